@@ -1,0 +1,37 @@
+"""lvctrl: control design for whole-spacecraft launch vibration isolation.
+
+The system of the 1999 thesis "Whole Spacecraft Vibration Isolation": a
+time-varying launch-vehicle + satellite lumped-mass model, frozen-time linear
+plants for controller design, and verification on the full flight.
+"""
+
+from . import reference
+from ._validate import FileFormatError
+from .massprops import COMPONENTS, ComponentMasses, component_masses
+from .modes import MODE_LABELS, Crossing, ModeHistory, modes
+from .plant import OUTPUTS, STATES, axial_plant, plant_at
+from .structure import INPUTS, AxialChain, axial_chain
+from .vehicle import Vehicle, load_vehicle
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "AxialChain",
+    "COMPONENTS",
+    "ComponentMasses",
+    "Crossing",
+    "FileFormatError",
+    "INPUTS",
+    "MODE_LABELS",
+    "ModeHistory",
+    "OUTPUTS",
+    "STATES",
+    "Vehicle",
+    "axial_chain",
+    "axial_plant",
+    "component_masses",
+    "load_vehicle",
+    "modes",
+    "plant_at",
+    "reference",
+]

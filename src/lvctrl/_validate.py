@@ -1,0 +1,139 @@
+"""Validation helpers shared by every entry point.
+
+Each helper raises a ``ValueError`` subclass whose message names the argument
+(or file and key), what was given and what is allowed, in the style of
+scipy.signal's "number of poles is 3 but you should provide 4".
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any, get_type_hints
+
+import numpy as np
+
+__all__ = [
+    "FileFormatError",
+    "check_positive",
+    "check_damping_ratio",
+    "check_finite",
+    "table_to_dataclass",
+]
+
+
+class FileFormatError(ValueError):
+    """A vehicle or design file that does not describe a valid object.
+
+    The message always starts with ``<file>: [<section>] <key>:``.
+    """
+
+    def __init__(self, source: str | Path, key: str, message: str):
+        self.source = str(source)
+        self.key = key
+        super().__init__(f"{source}: {key}: {message}")
+
+
+def check_finite(name: str, value: Any) -> float:
+    """Return ``value`` as a float, or raise if it is not a finite real number."""
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return out
+
+
+def check_positive(name: str, value: Any, unit: str = "") -> float:
+    """Return ``value`` as a float, or raise unless it is finite and > 0."""
+    out = check_finite(name, value)
+    if out <= 0.0:
+        suffix = f" {unit}" if unit else ""
+        raise ValueError(f"{name} must be > 0{suffix}, got {value!r}")
+    return out
+
+
+def check_damping_ratio(name: str, value: Any) -> float:
+    """Return a damping ratio, or raise unless it lies in [0, 1)."""
+    out = check_finite(name, value)
+    if not 0.0 <= out < 1.0:
+        raise ValueError(f"{name} must lie in [0, 1), got {value!r}")
+    return out
+
+
+def _convert(value: Any, hint: Any, where: str, source: str) -> Any:
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise FileFormatError(source, where, f"got {value!r}; expected a number")
+        if not math.isfinite(float(value)):
+            raise FileFormatError(source, where, f"got {value!r}; expected a finite number")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise FileFormatError(source, where, f"got {value!r}; expected a string")
+        return value
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise FileFormatError(source, where, f"got {value!r}; expected an integer")
+        return value
+    if hint == tuple[int, ...]:
+        if not isinstance(value, list) or not all(
+            isinstance(v, int) and not isinstance(v, bool) for v in value
+        ):
+            raise FileFormatError(source, where, f"got {value!r}; expected a list of integers")
+        return tuple(value)
+    if hint == tuple[float, ...]:
+        if not isinstance(value, list) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value
+        ):
+            raise FileFormatError(source, where, f"got {value!r}; expected a list of numbers")
+        return tuple(float(v) for v in value)
+    raise TypeError(f"unsupported field type {hint!r} at {where}")  # programming error
+
+
+def table_to_dataclass(cls: type, table: Any, *, source: str, section: str) -> Any:
+    """Build the frozen dataclass ``cls`` from one TOML table, key by key.
+
+    Missing and unknown keys are errors naming ``source``, ``[section]`` and the
+    allowed keys; values are converted by the field's annotation.  Checks that
+    need the whole object live in the dataclass's ``__post_init__`` and raise
+    ``ValueError``; those are re-raised as :class:`FileFormatError`.
+    """
+    if not isinstance(table, dict):
+        raise FileFormatError(source, f"[{section}]", f"got {table!r}; expected a table")
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    hints = get_type_hints(cls)
+    unknown = sorted(set(table) - set(fields))
+    if unknown:
+        raise FileFormatError(
+            source,
+            f"[{section}] {unknown[0]}",
+            f"unknown key; allowed keys are {', '.join(sorted(fields))}",
+        )
+    kwargs = {}
+    for name, field in fields.items():
+        if name not in table:
+            has_default = (
+                field.default is not dataclasses.MISSING
+                or field.default_factory is not dataclasses.MISSING
+            )
+            if has_default:
+                continue
+            raise FileFormatError(source, f"[{section}] {name}", "missing required key")
+        kwargs[name] = _convert(table[name], hints[name], f"[{section}] {name}", source)
+    try:
+        return cls(**kwargs)
+    except FileFormatError:
+        raise
+    except ValueError as err:
+        raise FileFormatError(source, f"[{section}]", str(err)) from None
+
+
+def as_time_array(name: str, t: Any) -> np.ndarray:
+    """Return ``t`` as a float array, or raise if any element is not finite."""
+    arr = np.asarray(t, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {t!r}")
+    return arr

@@ -1,0 +1,111 @@
+"""The ``lvctrl`` command: argument parsing and calls into the library, nothing more."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from . import __version__
+from .massprops import COMPONENTS, component_masses
+from .modes import modes
+from .vehicle import load_vehicle
+
+
+def _time_grid(start: float, stop: float, step: float, end_s: float) -> np.ndarray:
+    if not 0.0 <= start < end_s:
+        raise ValueError(f"--from must lie in [0, {end_s:g}) s (the flight), got {start!r}")
+    if not 0.0 <= stop < end_s:
+        raise ValueError(f"--to must lie in [0, {end_s:g}) s (the flight), got {stop!r}")
+    if not step > 0:
+        raise ValueError(f"--step must be > 0 s, got {step!r}")
+    if stop < start:
+        raise ValueError(f"--to ({stop!r} s) must be >= --from ({start!r} s)")
+    n = int(np.floor((stop - start) / step + 1e-9)) + 1
+    return start + step * np.arange(n)
+
+
+def _add_span(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--from", dest="t_from", type=float, default=0.0, help="first time, s (0)")
+    p.add_argument("--to", dest="t_to", type=float, default=90.0, help="last time, s (90)")
+    p.add_argument("--step", type=float, default=1.0, help="time step, s (1)")
+    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the thesis vehicle)")
+
+
+def _cmd_modes(args) -> int:
+    veh = load_vehicle(args.vehicle)
+    hist = modes(
+        _time_grid(args.t_from, args.t_to, args.step, veh.end_s),
+        isolator_hz=args.isolator_hz, damping_ratio=args.damping, vehicle=veh,
+    )
+    print(f"# {veh.name}: axial modes, isolator {hist.isolator_hz:g} Hz, "
+          f"damping ratio {hist.isolator_damping_ratio:g}")
+    if args.crossings:
+        rows = hist.crossings()
+        print(f"{'t_s':>9}  {'mode':<9} {'dir':<5} {'crosses':<14} {'at_hz':>7}  note")
+        for c in rows:
+            note = "across a mass step (staging/jettison)" if c.at_event else ""
+            print(f"{c.t_s:9.2f}  {c.mode:<9} {c.direction:<5} {c.target:<14} {c.target_hz:7.2f}  {note}")
+        if not rows:
+            print("(no crossings in the span)")
+    else:
+        print(hist.table())
+    if args.csv:
+        hist.to_csv(args.csv)
+        print(f"# wrote {args.csv}")
+    if args.plot:
+        hist.plot(args.plot)
+        print(f"# wrote {args.plot}")
+    return 0
+
+
+def _cmd_masses(args) -> int:
+    veh = load_vehicle(args.vehicle)
+    m = component_masses(_time_grid(args.t_from, args.t_to, args.step, veh.end_s), veh)
+    cols = [f"{c}_kg" for c in COMPONENTS] + ["total_kg"]
+    print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
+    for k, t in enumerate(m.t_s):
+        vals = list(m.as_array()[k]) + [m.total_kg[k]]
+        print(f"{t:8.2f} " + " ".join(f"{v:12.2f}" for v in vals))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="lvctrl",
+        description="Whole-spacecraft launch vibration isolation: plants, modes, designs, verification.",
+    )
+    parser.add_argument("--version", action="version", version=f"lvctrl {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("modes", help="time-varying axial modal frequencies, tracked by shape")
+    _add_span(p)
+    p.add_argument("--isolator-hz", type=float, default=None,
+                   help="isolator frequency, Hz (default: the 200 Hz hard mount)")
+    p.add_argument("--damping", type=float, default=None,
+                   help="isolator damping ratio in [0, 1) (default 0.01)")
+    p.add_argument("--csv", default=None, help="write t_s,lv1_hz,lv2_hz,isolator_hz,sub_hz")
+    p.add_argument("--plot", default=None, help="write a frequency-vs-time figure (PNG, PDF)")
+    p.add_argument("--crossings", action="store_true",
+                   help="list when a mode crosses the sub-component, resonant-burn or isolator frequency")
+    p.set_defaults(func=_cmd_modes)
+
+    p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
+    _add_span(p)
+    p.set_defaults(func=_cmd_masses)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, FileNotFoundError) as err:
+        print(f"lvctrl {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

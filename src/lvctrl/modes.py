@@ -1,0 +1,300 @@
+r"""Time-varying modes of the axial chain, tracked by shape.
+
+At each instant the four elastic modes come from the eigenvalues of the reduced
+state matrix (damped: :math:`\lambda = -\zeta\omega \pm j\omega\sqrt{1-\zeta^2}`, so
+``freq_hz = |lambda| / 2 pi`` and ``zeta = -Re(lambda) / |lambda|``) and their
+shapes from the position part of the eigenvectors, mapped back to all five
+components.
+
+**Tracking by shape.**  A sorted list of frequencies swaps names whenever two
+modes pass each other; lvctrl instead names each mode by its shape, at every
+instant, from where it stores its strain energy,
+:math:`E_j = k_j (\phi_{j+1} - \phi_j)^2`: the mode with the largest share in
+the sub-component spring is ``sub``, of the others the one with the largest
+share in the isolator is ``isolator``, the remaining two are the launch-vehicle
+modes ``lv1`` and ``lv2`` (lower and higher; they never approach each other).
+So the second LV mode keeps its name as it sweeps up through the isolator
+(near 10 s with a 29 Hz isolator) and through the 50 Hz sub-component (near
+60 s), instead of handing it to the mode it passes.  The name follows the
+character, not the continuous branch: across a strongly coupled near-crossing
+(veering) the two branches exchange shapes and the labelled frequency curves
+jump by the gap there.  ``ModeHistory.purity`` (the share of a mode's energy in
+its own springs) and ``ModeHistory.continuity`` (the mass-weighted modal
+assurance criterion between a mode's shapes at neighbouring instants,
+:math:`\mathrm{MAC}_{ab} = |\phi_a^H M \phi_b|^2 / (\phi_a^H M \phi_a\,\phi_b^H M \phi_b)`)
+show where that happens: purity near 0.5 and continuity well below 1.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ._validate import check_damping_ratio, check_positive
+from .massprops import check_flight_time
+from .plant import state_matrices
+from .structure import AxialChain, axial_chain
+from .vehicle import Vehicle, resolve_vehicle
+
+__all__ = [
+    "ModeHistory", "Crossing", "modes", "chain_modes", "label_by_energy", "MODE_LABELS", "mac_matrix",
+]
+
+#: Labels of the four axial elastic modes, in the order of :class:`ModeHistory` columns.
+MODE_LABELS = ("lv1", "lv2", "isolator", "sub")
+
+
+def chain_modes(chain: AxialChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Damped modes of one chain, in ascending frequency.
+
+    Returns
+    -------
+    freq_hz : ndarray, shape (4,)
+        Undamped natural frequencies |lambda| / 2 pi, Hz.
+    damping_ratio : ndarray, shape (4,)
+    shapes : ndarray, shape (5, 4), complex
+        Mode shapes over all five components, phase-aligned so the largest
+        entry is real and positive, scaled to unit modal mass.
+
+    Raises
+    ------
+    ValueError
+        If a mode is not underdamped (no oscillatory pair).
+    """
+    a, _ = state_matrices(chain)
+    lam, vec = np.linalg.eig(a)
+    osc = lam.imag > 0
+    if osc.sum() != 4:
+        raise ValueError(
+            f"the chain has {int(osc.sum())} underdamped modes, expected 4 "
+            f"(eigenvalues {np.sort_complex(lam)!r}); reduce the damping"
+        )
+    lam, vec = lam[osc], vec[:4, osc]
+    order = np.argsort(np.abs(lam))
+    lam, vec = lam[order], vec[:, order]
+    shapes = chain.reduction_matrix() @ vec
+    big = np.argmax(np.abs(shapes), axis=0)
+    shapes = shapes * (np.abs(shapes[big, range(4)]) / shapes[big, range(4)])
+    modal_mass = np.einsum("im,i,im->m", shapes.conj(), chain.masses_kg, shapes).real
+    shapes = shapes / np.sqrt(modal_mass)
+    omega = np.abs(lam)
+    return omega / (2 * np.pi), -lam.real / omega, shapes
+
+
+def mac_matrix(a: np.ndarray, b: np.ndarray, masses_kg: np.ndarray) -> np.ndarray:
+    """Mass-weighted MAC between the columns of ``a`` and ``b`` (both 5 x n)."""
+    cross = np.abs(a.conj().T @ (masses_kg[:, None] * b)) ** 2
+    na = np.einsum("im,i,im->m", a.conj(), masses_kg, a).real
+    nb = np.einsum("im,i,im->m", b.conj(), masses_kg, b).real
+    return cross / np.outer(na, nb)
+
+
+#: The springs (rows of SPRINGS) that characterise each label.
+_OWN_SPRINGS = {"lv1": (0, 1), "lv2": (0, 1), "isolator": (2,), "sub": (3,)}
+
+
+def label_by_energy(
+    chain: AxialChain, shapes: np.ndarray, freq_hz: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Order (indices into the given modes) for lv1, lv2, isolator, sub, and purity.
+
+    Purity is the share of each labelled mode's strain energy in its own springs.
+    """
+    diff = np.diff(shapes.real, axis=0)  # (4 springs, 4 modes)
+    energy = chain.stiffness_n_m[:, None] * diff**2
+    share = energy / energy.sum(axis=0)
+    remaining = list(range(4))
+    sub = max(remaining, key=lambda m: share[3, m])
+    remaining.remove(sub)
+    iso = max(remaining, key=lambda m: share[2, m])
+    remaining.remove(iso)
+    lv1, lv2 = sorted(remaining, key=lambda m: freq_hz[m])
+    order = np.array([lv1, lv2, iso, sub])
+    purity = np.array(
+        [share[list(_OWN_SPRINGS[label]), m].sum() for label, m in zip(MODE_LABELS, order)]
+    )
+    return order, purity
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A tracked mode passing a reference frequency."""
+
+    mode: str
+    target: str
+    target_hz: float
+    t_s: float
+    direction: str  # "up" or "down"
+    at_event: bool  # a mass step (staging, jettison) lies inside the interval
+
+
+@dataclass(frozen=True, eq=False)
+class ModeHistory:
+    """Tracked axial modes over a set of flight instants.
+
+    Attributes
+    ----------
+    t_s : ndarray, shape (n,)
+    freq_hz, damping_ratio : ndarray, shape (n, 4)
+        Columns in :data:`MODE_LABELS` order (tracked by shape).
+    shapes : ndarray, shape (n, 5, 4), complex
+        Unit-modal-mass shapes over the five components, columns as above.
+    sorted_freq_hz : ndarray, shape (n, 4)
+        The same frequencies sorted per row (what a plain eigen-solve gives).
+    purity : ndarray, shape (n, 4)
+        Share of each mode's strain energy in its own springs (LV springs for
+        ``lv1``/``lv2``, the isolator, the sub-component spring).
+    continuity : ndarray, shape (n, 4)
+        MAC between each mode's shape and its shape at the previous instant
+        (1 at the first instant); well below 1 where a label changes branch.
+    isolator_hz, isolator_damping_ratio : float
+    reference_hz : dict
+        The frequencies crossings are reported against.
+    event_times_s : tuple of float
+        Mass steps inside the span (staging, jettison).
+    """
+
+    t_s: np.ndarray
+    freq_hz: np.ndarray
+    damping_ratio: np.ndarray
+    shapes: np.ndarray
+    sorted_freq_hz: np.ndarray
+    purity: np.ndarray
+    continuity: np.ndarray
+    isolator_hz: float
+    isolator_damping_ratio: float
+    reference_hz: dict
+    event_times_s: tuple
+    labels: tuple = MODE_LABELS
+
+    def __getitem__(self, label: str) -> np.ndarray:
+        """Frequency history (Hz) of the mode called ``label``."""
+        if label not in self.labels:
+            raise KeyError(f"mode label {label!r} unknown; allowed: {', '.join(self.labels)}")
+        return self.freq_hz[:, self.labels.index(label)]
+
+    def crossings(self) -> list[Crossing]:
+        """Every instant a tracked mode passes a reference frequency.
+
+        A mode is not checked against its own nominal (``sub`` against the
+        sub-component frequency, ``isolator`` against the isolator frequency);
+        the resonant-burn line is only checked while it burns.
+        """
+        own = {"sub_component": "sub", "isolator": "isolator"}
+        out = []
+        for target, (hz, t_max) in self.reference_hz.items():
+            for m, label in enumerate(self.labels):
+                if own.get(target) == label:
+                    continue
+                d = self.freq_hz[:, m] - hz
+                for k in range(len(self.t_s) - 1):
+                    if d[k] == 0.0 or d[k] * d[k + 1] > 0.0:
+                        continue
+                    t0, t1 = self.t_s[k], self.t_s[k + 1]
+                    tc = t0 + (t1 - t0) * d[k] / (d[k] - d[k + 1])
+                    if tc >= t_max:
+                        continue
+                    at_event = any(t0 < te <= t1 for te in self.event_times_s)
+                    out.append(Crossing(label, target, hz, float(tc),
+                                        "up" if d[k + 1] > d[k] else "down", at_event))
+        return sorted(out, key=lambda c: (c.t_s, c.mode))
+
+    def to_csv(self, path: str | Path) -> None:
+        """Write ``t_s,lv1_hz,lv2_hz,isolator_hz,sub_hz`` and the damping ratios."""
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["t_s", *(f"{m}_hz" for m in self.labels),
+                        *(f"{m}_zeta" for m in self.labels)])
+            for k, t in enumerate(self.t_s):
+                w.writerow([f"{t:.6g}", *(f"{f:.6f}" for f in self.freq_hz[k]),
+                            *(f"{z:.6g}" for z in self.damping_ratio[k])])
+
+    def table(self) -> str:
+        """A fixed-width text table of the tracked frequencies."""
+        head = f"{'t_s':>8} " + " ".join(f"{m + '_hz':>12}" for m in self.labels)
+        rows = [head, "-" * len(head)]
+        for k, t in enumerate(self.t_s):
+            rows.append(f"{t:8.2f} " + " ".join(f"{f:12.4f}" for f in self.freq_hz[k]))
+        return "\n".join(rows)
+
+    def plot(self, path: str | Path | None = None):
+        """Frequency vs time of each tracked mode; see :func:`lvctrl.plotting.plot_modes`."""
+        from .plotting import plot_modes
+
+        return plot_modes(self, path)
+
+
+def _event_times(veh: Vehicle) -> list[float]:
+    times = [s.separation_s for s in veh.stages[:-1]] + [veh.fairing.jettison_s]
+    return sorted(set(times))
+
+
+def modes(
+    times,
+    *,
+    isolator_hz: float | None = None,
+    damping_ratio: float | None = None,
+    vehicle: Vehicle | str | None = None,
+) -> ModeHistory:
+    """Natural frequencies, damping ratios and shapes of the axial modes over time.
+
+    Parameters
+    ----------
+    times : array_like
+        Increasing flight times, s, in ``[0, vehicle.end_s)``.  Tracking
+        compares neighbouring instants, so sample finely enough that shapes
+        change little from one to the next (1 s is ample over stage 1).
+    isolator_hz : float, optional
+        Isolator frequency, Hz (> 0); default the baseline hard mount.
+    damping_ratio : float, optional
+        Isolator damping ratio in [0, 1).
+    vehicle : Vehicle or path, optional
+
+    Returns
+    -------
+    ModeHistory
+    """
+    veh = resolve_vehicle(vehicle)
+    iso_hz = check_positive(
+        "isolator_hz", veh.isolator.baseline_freq_hz if isolator_hz is None else isolator_hz, "Hz"
+    )
+    zeta_iso = check_damping_ratio(
+        "damping_ratio", veh.isolator.damping_ratio if damping_ratio is None else damping_ratio
+    )
+    t = np.atleast_1d(check_flight_time("times", times, veh))
+    if t.ndim != 1 or t.size == 0:
+        raise ValueError(f"times must be a non-empty 1-D sequence of s, got shape {t.shape}")
+    if np.any(np.diff(t) <= 0):
+        raise ValueError("times must be strictly increasing")
+    n = t.size
+    freq = np.empty((n, 4))
+    zeta = np.empty((n, 4))
+    shapes = np.empty((n, 5, 4), dtype=complex)
+    sorted_freq = np.empty((n, 4))
+    purity = np.empty((n, 4))
+    continuity = np.ones((n, 4))
+    for k, tk in enumerate(t):
+        chain = axial_chain(tk, isolator_hz=iso_hz, damping_ratio=zeta_iso, vehicle=veh)
+        f, z, s = chain_modes(chain)
+        sorted_freq[k] = f
+        order, purity[k] = label_by_energy(chain, s, f)
+        freq[k], zeta[k], shapes[k] = f[order], z[order], s[:, order]
+        if k:
+            continuity[k] = np.diag(mac_matrix(shapes[k - 1], shapes[k], chain.masses_kg))
+    env = veh.environment
+    reference = {
+        "sub_component": (veh.payload.sub_freq_hz, np.inf),
+        "resonant_burn": (env.resonant_burn_hz, env.resonant_burn_end_s),
+        "isolator": (iso_hz, np.inf),
+    }
+    events = tuple(te for te in _event_times(veh) if t[0] < te <= t[-1])
+    return ModeHistory(
+        t_s=t, freq_hz=freq, damping_ratio=zeta, shapes=shapes, sorted_freq_hz=sorted_freq,
+        purity=purity, continuity=continuity,
+        isolator_hz=iso_hz, isolator_damping_ratio=zeta_iso,
+        reference_hz=reference, event_times_s=events,
+    )
+

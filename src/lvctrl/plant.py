@@ -1,0 +1,127 @@
+r"""Frozen-time axial plants as python-control ``StateSpace`` systems.
+
+The state is the reduced coordinate vector of :mod:`lvctrl.structure`,
+``(x_L, x_I, x_P, x_1)`` and its rate; the model is
+
+.. math::
+
+    \dot{\mathbf x} = \begin{bmatrix} 0 & I \\ -M_r^{-1} K_r & -M_r^{-1} C_r
+    \end{bmatrix} \mathbf x + \begin{bmatrix} 0 \\ M_r^{-1} T^T F \end{bmatrix} u .
+
+Outputs (all relative to the vehicle CM frame unless said otherwise), in order:
+the five component positions ``x_<c>_m``, velocities ``v_<c>_m_s``,
+accelerations ``a_<c>_m_s2`` and the same in g ``a_<c>_g`` (relative
+accelerations: what the thesis's ``rmsg`` takes the RMS of); the isolator stroke
+``stroke_m = x_P - x_I``; and the payload accelerometer
+``payload_accel_meas_m_s2`` / ``_g``: the payload's specific force along the
+axis, i.e. the relative acceleration plus the CM acceleration due to the
+external inputs ``(T + N_M - D + N_A) / m_G`` (gravity is not sensed).
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from .massprops import COMPONENTS
+from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
+from .vehicle import Vehicle, resolve_vehicle
+
+__all__ = ["axial_plant", "plant_at", "STATES", "OUTPUTS", "state_matrices"]
+
+_REDUCED = ("lower", "inert", "payload", "sub")
+#: Names of the plant states.
+STATES = tuple(f"x_{c}_m" for c in _REDUCED) + tuple(f"v_{c}_m_s" for c in _REDUCED)
+#: Names of the plant outputs, in order.
+OUTPUTS = (
+    tuple(f"x_{c}_m" for c in COMPONENTS)
+    + tuple(f"v_{c}_m_s" for c in COMPONENTS)
+    + tuple(f"a_{c}_m_s2" for c in COMPONENTS)
+    + tuple(f"a_{c}_g" for c in COMPONENTS)
+    + ("stroke_m", "payload_accel_meas_m_s2", "payload_accel_meas_g")
+)
+
+
+def state_matrices(chain: AxialChain) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of the reduced first-order model of ``chain`` (8 states, 5 inputs)."""
+    mr, cr, kr, br = chain.reduced()
+    a21 = -np.linalg.solve(mr, kr)
+    a22 = -np.linalg.solve(mr, cr)
+    a = np.block([[np.zeros((4, 4)), np.eye(4)], [a21, a22]])
+    b = np.vstack([np.zeros((4, len(INPUTS))), np.linalg.solve(mr, br)])
+    return a, b
+
+
+def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial") -> control.StateSpace:
+    """The frozen-time plant of one :class:`~lvctrl.structure.AxialChain`.
+
+    Parameters
+    ----------
+    chain : AxialChain
+        Masses, stiffnesses and dampings at the instant.
+    g0_m_s2 : float
+        Standard gravity used for the outputs in g (the thesis's 9.81).
+    name : str
+        System name for python-control.
+
+    Returns
+    -------
+    control.StateSpace
+        Named states :data:`STATES`, inputs :data:`~lvctrl.structure.INPUTS`,
+        outputs :data:`OUTPUTS`.
+    """
+    a, b = state_matrices(chain)
+    t = chain.reduction_matrix()
+    zero = np.zeros((5, 4))
+    pos = np.hstack([t, zero])
+    vel = np.hstack([zero, t])
+    acc_c = t @ a[4:, :]
+    acc_d = t @ b[4:, :]
+    ext_d = EXTERNAL_SIGN / chain.total_mass_kg
+    c_rows = [pos, vel, acc_c, acc_c / g0_m_s2, pos[3] - pos[2], acc_c[3], acc_c[3] / g0_m_s2]
+    d_rows = [
+        np.zeros((5, 5)), np.zeros((5, 5)), acc_d, acc_d / g0_m_s2, np.zeros(5),
+        acc_d[3] + ext_d, (acc_d[3] + ext_d) / g0_m_s2,
+    ]
+    c = np.vstack([np.atleast_2d(r) for r in c_rows])
+    d = np.vstack([np.atleast_2d(r) for r in d_rows])
+    return control.ss(a, b, c, d, states=list(STATES), inputs=list(INPUTS),
+                      outputs=list(OUTPUTS), name=name)
+
+
+def plant_at(
+    t: float,
+    *,
+    isolator_hz: float | None = None,
+    damping_ratio: float | None = None,
+    vehicle: Vehicle | str | None = None,
+) -> control.StateSpace:
+    """Frozen-time linear axial plant of the LV + satellite at flight time ``t``.
+
+    Parameters
+    ----------
+    t : float
+        Flight time, s, anywhere in ``[0, vehicle.end_s)`` (after staging too).
+    isolator_hz : float, optional
+        Isolator critical frequency, Hz (> 0); default the baseline hard mount.
+    damping_ratio : float, optional
+        Isolator damping ratio in [0, 1); default the vehicle's (0.01).
+    vehicle : Vehicle or path, optional
+        Defaults to the thesis vehicle.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``thrust_n, motor_noise_n, drag_n, aero_noise_n, actuator_n`` (N);
+        the outputs listed in :data:`OUTPUTS`.
+
+    Examples
+    --------
+    >>> import lvctrl
+    >>> sys = lvctrl.plant_at(27.0, isolator_hz=29.0)
+    >>> sys.nstates, sys.ninputs
+    (8, 5)
+    """
+    veh = resolve_vehicle(vehicle)
+    chain = axial_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio, vehicle=veh)
+    return axial_plant(chain, g0_m_s2=veh.earth.g0_m_s2, name=f"axial_t{float(t):g}s".replace(".", "p"))

@@ -1,0 +1,63 @@
+"""Figures.  matplotlib is imported here, lazily, never at package import."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def _pyplot():
+    import matplotlib.pyplot as plt  # falls back to Agg where there is no display
+
+    return plt
+
+
+def _finish(fig, path: str | Path | None):
+    if path is not None:
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        _pyplot().close(fig)
+    return fig
+
+
+def plot_modes(history, path: str | Path | None = None):
+    """Tracked modal frequency vs flight time, with reference lines and mass events.
+
+    Parameters
+    ----------
+    history : lvctrl.ModeHistory
+    path : str or Path, optional
+        Write the figure there (PNG, PDF, ... by suffix) and close it.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    import numpy as np
+
+    t = np.asarray(history.t_s, dtype=float)
+    # break the curves at mass steps so a staging jump is not drawn as a ramp
+    cut = np.searchsorted(t, history.event_times_s, side="left")
+    for m, label in enumerate(history.labels):
+        f = np.insert(history.freq_hz[:, m].astype(float), cut, np.nan)
+        ax.plot(np.insert(t, cut, np.nan), f, label=label, lw=1.6)
+    by_hz: dict[float, list[str]] = {}
+    for name, (hz, _) in history.reference_hz.items():
+        by_hz.setdefault(hz, []).append(name.replace("_", "-"))
+    for hz, names in by_hz.items():
+        ax.axhline(hz, color="0.5", ls=":", lw=0.8)
+        ax.annotate(f"{' / '.join(names)} {hz:g} Hz", (t[-1], hz), fontsize=7, color="0.35",
+                    va="bottom", ha="right")
+    for te in history.event_times_s:
+        ax.axvline(te, color="k", ls="--", lw=0.7)
+    ax.set_xlabel("flight time (s)")
+    ax.set_ylabel("natural frequency (Hz)")
+    ax.set_title(
+        f"Axial modes, isolator {history.isolator_hz:g} Hz, "
+        f"zeta {history.isolator_damping_ratio:g}"
+    )
+    top = min(float(history.freq_hz.max()) * 1.05, 120.0)
+    ax.set_ylim(0, max(top, 60.0))
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    return _finish(fig, path)

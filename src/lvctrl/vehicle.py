@@ -1,0 +1,424 @@
+"""The launch vehicle as data: frozen, validated dataclasses and the TOML loader.
+
+The thesis vehicle (Table 1 and the Simulink masks, see
+``shared/reference/thesis-model.md``) ships as ``lvctrl/data/thesis.toml``;
+:func:`load_vehicle` reads it, or a user's own file of the same form.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+from ._validate import FileFormatError, table_to_dataclass
+
+__all__ = [
+    "Stage",
+    "Fairing",
+    "Payload",
+    "Structure",
+    "IsolatorDefaults",
+    "Earth",
+    "Atmosphere",
+    "Ascent",
+    "Environment",
+    "Vehicle",
+    "load_vehicle",
+    "DEFAULT_VEHICLE_NAME",
+]
+
+DEFAULT_VEHICLE_NAME = "thesis.toml"
+
+
+def _require(cond: bool, key: str, value, allowed: str) -> None:
+    if not cond:
+        raise ValueError(f"{key}: got {value!r}; allowed: {allowed}")
+
+
+def _check_nonnegative(obj, names: tuple[str, ...]) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        _require(value >= 0.0, name, value, ">= 0")
+
+
+def _check_positive(obj, names: tuple[str, ...]) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        _require(value > 0.0, name, value, "> 0")
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One solid-rocket stage (thesis Table 1, thrust from the St-n Thrust blocks).
+
+    Thrust while burning is ``thrust_sl_n + (1 - P/P0) thrust_backpressure_n``,
+    tailing off as ``T exp(-(t - t_to))`` over the last ``tailoff_s`` of the burn.
+    The stage is the operating component pair (Lower, Upper) from the previous
+    stage's separation until its own ``separation_s``.
+    """
+
+    name: str
+    length_m: float
+    diameter_m: float
+    total_mass_kg: float
+    propellant_kg: float
+    case_kg: float
+    nozzle_kg: float
+    mass_flow_kg_s: float
+    burn_time_s: float
+    grain_diameter_m: float
+    propellant_density_kg_m3: float
+    case_density_kg_m3: float
+    case_wall_m: float
+    ignition_s: float
+    separation_s: float
+    thrust_sl_n: float
+    thrust_backpressure_n: float
+    tailoff_s: float
+
+    def __post_init__(self):
+        _check_positive(
+            self,
+            (
+                "length_m", "diameter_m", "total_mass_kg", "propellant_kg", "case_kg",
+                "mass_flow_kg_s", "burn_time_s", "grain_diameter_m",
+                "propellant_density_kg_m3", "case_density_kg_m3", "case_wall_m",
+            ),
+        )
+        _check_nonnegative(
+            self, ("nozzle_kg", "ignition_s", "thrust_sl_n", "thrust_backpressure_n", "tailoff_s")
+        )
+        parts = self.propellant_kg + self.case_kg + self.nozzle_kg
+        _require(
+            abs(parts - self.total_mass_kg) <= 1e-3 * self.total_mass_kg,
+            "total_mass_kg", self.total_mass_kg,
+            f"propellant + case + nozzle = {parts:g} kg within 0.1 %",
+        )
+        burned = self.mass_flow_kg_s * self.burn_time_s
+        _require(
+            burned <= self.propellant_kg * (1 + 1e-4),
+            "mass_flow_kg_s", self.mass_flow_kg_s,
+            f"at most propellant_kg / burn_time_s = {self.propellant_kg / self.burn_time_s:g} kg/s",
+        )
+        _require(
+            self.separation_s >= self.burnout_s, "separation_s", self.separation_s,
+            f">= burn-out at ignition_s + burn_time_s = {self.burnout_s:g} s",
+        )
+        _require(
+            self.tailoff_s <= self.burn_time_s, "tailoff_s", self.tailoff_s,
+            f"<= burn_time_s = {self.burn_time_s:g} s",
+        )
+
+    @property
+    def burnout_s(self) -> float:
+        """Time the propellant is exhausted, s."""
+        return self.ignition_s + self.burn_time_s
+
+    @property
+    def burned_kg(self) -> float:
+        """Propellant burned over the whole burn, kg (mass flow x burn time)."""
+        return self.mass_flow_kg_s * self.burn_time_s
+
+
+@dataclass(frozen=True)
+class Fairing:
+    """Payload fairing, part of the Inert component until jettison."""
+
+    mass_kg: float
+    length_m: float
+    diameter_m: float
+    jettison_s: float
+
+    def __post_init__(self):
+        _check_positive(self, ("length_m", "diameter_m"))
+        _check_nonnegative(self, ("mass_kg", "jettison_s"))
+
+
+@dataclass(frozen=True)
+class Payload:
+    """The satellite (Payload component) and its Sub-component 1 (thesis Fig. 4)."""
+
+    mass_kg: float
+    length_m: float
+    diameter_m: float
+    sub_mass_kg: float
+    sub_freq_hz: float
+    sub_damping_ratio: float
+
+    def __post_init__(self):
+        _check_positive(self, ("mass_kg", "length_m", "diameter_m", "sub_mass_kg", "sub_freq_hz"))
+        _require(
+            self.sub_mass_kg < self.mass_kg, "sub_mass_kg", self.sub_mass_kg,
+            f"< mass_kg = {self.mass_kg:g} (the sub-component is part of the payload)",
+        )
+        _require(
+            0.0 <= self.sub_damping_ratio < 1.0, "sub_damping_ratio", self.sub_damping_ratio,
+            "[0, 1)",
+        )
+
+    @property
+    def component_kg(self) -> float:
+        """Mass of the Payload component without its sub-component, kg."""
+        return self.mass_kg - self.sub_mass_kg
+
+
+@dataclass(frozen=True)
+class Structure:
+    """Inter-component stiffness and damping of the launch vehicle (Eq. 9)."""
+
+    k_lower_upper_n_m: float
+    k_upper_inert_n_m: float
+    c_lower_upper_n_s_m: float
+    c_upper_inert_n_s_m: float
+    final_stage_inert_kg: float
+
+    def __post_init__(self):
+        _check_positive(self, ("k_lower_upper_n_m", "k_upper_inert_n_m", "final_stage_inert_kg"))
+        _check_nonnegative(self, ("c_lower_upper_n_s_m", "c_upper_inert_n_s_m"))
+
+
+@dataclass(frozen=True)
+class IsolatorDefaults:
+    """The isolator used when none is named: the baseline hard mount."""
+
+    baseline_freq_hz: float
+    damping_ratio: float
+
+    def __post_init__(self):
+        _check_positive(self, ("baseline_freq_hz",))
+        _require(0.0 <= self.damping_ratio < 1.0, "damping_ratio", self.damping_ratio, "[0, 1)")
+
+
+@dataclass(frozen=True)
+class Earth:
+    """Non-rotating spherical earth: g = g0 (R / (R + H))^2."""
+
+    radius_m: float
+    g0_m_s2: float
+
+    def __post_init__(self):
+        _check_positive(self, ("radius_m", "g0_m_s2"))
+
+
+@dataclass(frozen=True)
+class Atmosphere:
+    """Isothermal atmosphere: rho = rho0 exp(-beta H), P = P0 exp(-beta H)."""
+
+    temperature_k: float
+    rho0_kg_m3: float
+    p0_pa: float
+    scale_per_m: float
+    gamma: float
+    gas_constant_j_kg_k: float
+
+    def __post_init__(self):
+        _check_positive(
+            self,
+            ("temperature_k", "rho0_kg_m3", "p0_pa", "gamma", "gas_constant_j_kg_k"),
+        )
+        _check_nonnegative(self, ("scale_per_m",))
+
+
+@dataclass(frozen=True)
+class Ascent:
+    """Gravity-turn parameters of the LV CG Dynamics mask."""
+
+    drag_coefficient_kg_m: float
+    hold_until_s: float
+    pitch_gain_rad: float
+    pitch_start_s: float
+    pitch_peak_s: float
+    pitch_end_s: float
+    alpha0_rad: float
+
+    def __post_init__(self):
+        _check_nonnegative(self, ("drag_coefficient_kg_m", "hold_until_s", "pitch_start_s"))
+        _require(
+            self.pitch_start_s <= self.pitch_peak_s <= self.pitch_end_s,
+            "pitch_peak_s", self.pitch_peak_s,
+            f"between pitch_start_s = {self.pitch_start_s:g} and pitch_end_s = {self.pitch_end_s:g}",
+        )
+
+
+@dataclass(frozen=True)
+class Environment:
+    """Noise Generator mask: band-limited white noise, shaping filter, scales."""
+
+    sample_time_s: float
+    motor_covariance: float
+    aero_covariance: float
+    seeds: tuple[int, ...]
+    highpass_hz: float
+    highpass_order: int
+    motor_gain: float
+    motor_thrust_ref_n: float
+    resonant_burn_n: float
+    resonant_burn_hz: float
+    resonant_burn_end_s: float
+
+    def __post_init__(self):
+        _check_positive(
+            self, ("sample_time_s", "highpass_hz", "motor_thrust_ref_n", "resonant_burn_hz")
+        )
+        _check_nonnegative(
+            self,
+            ("motor_covariance", "aero_covariance", "motor_gain", "resonant_burn_n",
+             "resonant_burn_end_s"),
+        )
+        _require(self.highpass_order >= 1, "highpass_order", self.highpass_order, ">= 1")
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A launch vehicle + satellite: everything the models read from a file."""
+
+    name: str
+    stages: tuple[Stage, ...]
+    fairing: Fairing
+    payload: Payload
+    structure: Structure
+    isolator: IsolatorDefaults
+    earth: Earth
+    atmosphere: Atmosphere
+    ascent: Ascent
+    environment: Environment
+    source: str = "<memory>"
+
+    def __post_init__(self):
+        if len(self.stages) < 1:
+            raise ValueError("stages: got 0 stages; allowed: at least one [[stages]] table")
+        for i in range(1, len(self.stages)):
+            prev, cur = self.stages[i - 1], self.stages[i]
+            _require(
+                cur.ignition_s >= prev.burnout_s,
+                f"stages[{i}].ignition_s", cur.ignition_s,
+                f">= burn-out of {prev.name} at {prev.burnout_s:g} s (burns may not overlap)",
+            )
+            _require(
+                cur.ignition_s >= prev.separation_s,
+                f"stages[{i}].ignition_s", cur.ignition_s,
+                f">= separation of {prev.name} at {prev.separation_s:g} s",
+            )
+        _require(
+            self.fairing.jettison_s < self.end_s, "fairing.jettison_s", self.fairing.jettison_s,
+            f"< end of the flight at {self.end_s:g} s",
+        )
+
+    @property
+    def end_s(self) -> float:
+        """End of the flight: separation of the last stage, s."""
+        return self.stages[-1].separation_s
+
+    @property
+    def stack_mass_kg(self) -> float:
+        """Lift-off mass without the payload, kg (Simulink Mass Flow initial condition)."""
+        return sum(s.total_mass_kg for s in self.stages) + self.fairing.mass_kg
+
+    @property
+    def liftoff_mass_kg(self) -> float:
+        """Lift-off mass including the payload, kg."""
+        return self.stack_mass_kg + self.payload.mass_kg
+
+    def replace(self, **changes) -> "Vehicle":
+        """Return a copy with top-level fields replaced (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+
+_SECTIONS = {
+    "fairing": Fairing,
+    "payload": Payload,
+    "structure": Structure,
+    "isolator": IsolatorDefaults,
+    "earth": Earth,
+    "atmosphere": Atmosphere,
+    "ascent": Ascent,
+    "environment": Environment,
+}
+
+
+def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
+    """Build a :class:`Vehicle` from a parsed TOML document.
+
+    Raises
+    ------
+    FileFormatError
+        Naming ``source``, the offending key, the value given and what is allowed.
+    """
+    allowed = {"name", "stages", *_SECTIONS}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise FileFormatError(
+            source, unknown[0], f"unknown top-level key; allowed keys are {', '.join(sorted(allowed))}"
+        )
+    for key in sorted(allowed):
+        if key not in data:
+            raise FileFormatError(source, key, "missing required key")
+    if not isinstance(data["name"], str):
+        raise FileFormatError(source, "name", f"got {data['name']!r}; expected a string")
+    if not isinstance(data["stages"], list) or not data["stages"]:
+        raise FileFormatError(
+            source, "stages", f"got {data['stages']!r}; expected one or more [[stages]] tables"
+        )
+    stages = tuple(
+        table_to_dataclass(Stage, table, source=source, section=f"stages[{i}]")
+        for i, table in enumerate(data["stages"])
+    )
+    sections = {
+        key: table_to_dataclass(cls, data[key], source=source, section=key)
+        for key, cls in _SECTIONS.items()
+    }
+    try:
+        return Vehicle(name=data["name"], stages=stages, source=source, **sections)
+    except ValueError as err:
+        raise FileFormatError(source, "vehicle", str(err)) from None
+
+
+@lru_cache(maxsize=1)
+def _default_vehicle() -> Vehicle:
+    ref = resources.files("lvctrl") / "data" / DEFAULT_VEHICLE_NAME
+    with ref.open("rb") as fh:
+        data = tomllib.load(fh)
+    return vehicle_from_dict(data, source=f"lvctrl/data/{DEFAULT_VEHICLE_NAME}")
+
+
+def load_vehicle(path: str | Path | None = None) -> Vehicle:
+    """Load a vehicle file; with no path, the thesis vehicle shipped with lvctrl.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A TOML file with the sections of ``lvctrl/data/thesis.toml``.
+
+    Returns
+    -------
+    Vehicle
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``path`` does not exist.
+    FileFormatError
+        If the file is not TOML, or a key is missing, unknown or out of range.
+    """
+    if path is None:
+        return _default_vehicle()
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"vehicle file {str(path)!r} does not exist")
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as err:
+        raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
+    return vehicle_from_dict(data, source=str(path))
+
+
+def resolve_vehicle(vehicle: Vehicle | str | Path | None) -> Vehicle:
+    """Accept a Vehicle, a path to a vehicle file, or None for the default."""
+    if isinstance(vehicle, Vehicle):
+        return vehicle
+    return load_vehicle(vehicle)

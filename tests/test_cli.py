@@ -1,0 +1,51 @@
+"""The lvctrl command, driven through main() as a user would."""
+
+import csv
+
+import pytest
+
+from lvctrl.cli import main
+
+
+def test_modes_table(capsys):
+    assert main(["modes", "--from", "0", "--to", "90", "--step", "10", "--isolator-hz", "30"]) == 0
+    out = capsys.readouterr().out
+    assert "lv1_hz" in out and "isolator 30 Hz" in out
+    assert len([ln for ln in out.splitlines() if ln.strip().startswith(("0.00", "90.00"))]) == 2
+
+
+def test_modes_crossings(capsys):
+    assert main(["modes", "--isolator-hz", "29", "--crossings"]) == 0
+    out = capsys.readouterr().out
+    rows = [ln.split() for ln in out.splitlines() if " lv2 " in f" {ln} " and "sub_component" in ln]
+    assert len(rows) == 1 and 55 < float(rows[0][0]) < 65
+
+
+def test_modes_csv_and_plot(tmp_path, capsys):
+    path, png = tmp_path / "m.csv", tmp_path / "m.png"
+    assert main(["modes", "--step", "5", "--csv", str(path), "--plot", str(png)]) == 0
+    with path.open() as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:5] == ["t_s", "lv1_hz", "lv2_hz", "isolator_hz", "sub_hz"]
+    assert len(rows) == 1 + 19
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["modes", "--isolator-hz", "-1"], "isolator_hz must be > 0 Hz, got -1.0"),
+        (["modes", "--damping", "1.5"], r"damping_ratio must lie in [0, 1), got 1.5"),
+        (["modes", "--to", "800"], "--to must lie in [0, 764) s"),
+        (["modes", "--step", "0"], "--step must be > 0 s"),
+        (["modes", "--vehicle", "/no/such.toml"], "vehicle file '/no/such.toml' does not exist"),
+    ],
+)
+def test_errors_exit_2_with_a_message(argv, message, capsys):
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_masses(capsys):
+    assert main(["masses", "--to", "0"]) == 0
+    assert "73380.00" in capsys.readouterr().out
