@@ -49,3 +49,23 @@ def test_errors_exit_2_with_a_message(argv, message, capsys):
 def test_masses(capsys):
     assert main(["masses", "--to", "0"]) == 0
     assert "73380.00" in capsys.readouterr().out
+
+
+def test_flight_event_table_csv_and_plot(tmp_path, capsys):
+    path, png = tmp_path / "f.csv", tmp_path / "f.png"
+    assert main(["flight", "--to", "90", "--csv", str(path), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    mach1 = [ln.split() for ln in out.splitlines() if ln.startswith("Mach 1")]
+    assert len(mach1) == 1 and 26.0 < float(mach1[0][2]) < 28.0
+    assert "max-q" in out and "stage1 burn-out + separation" in out
+    with path.open() as fh:
+        rows = list(csv.reader(fh))
+    for col in ("t_s", "altitude_m", "speed_m_s", "mach", "q_pa", "axial_g", "mass_kg", "thrust_n"):
+        assert col in rows[0]
+    assert len(rows) == 1 + 901 and float(rows[1][rows[0].index("mass_kg")]) == 73380.0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_flight_bad_end(capsys):
+    assert main(["flight", "--to", "900"]) == 2
+    assert "t_end = 900 s is outside the flight" in capsys.readouterr().err

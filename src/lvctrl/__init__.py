@@ -5,8 +5,9 @@ time-varying launch-vehicle + satellite lumped-mass model, frozen-time linear
 plants for controller design, and verification on the full flight.
 """
 
-from . import reference
+from . import environment, reference
 from ._validate import FileFormatError
+from .ascent import Flight, FlightEvent, fly
 from .massprops import COMPONENTS, ComponentMasses, component_masses
 from .modes import MODE_LABELS, Crossing, ModeHistory, modes
 from .plant import OUTPUTS, STATES, axial_plant, plant_at
@@ -17,6 +18,10 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AxialChain",
+    "Flight",
+    "FlightEvent",
+    "fly",
+    "environment",
     "COMPONENTS",
     "ComponentMasses",
     "Crossing",

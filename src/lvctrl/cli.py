@@ -9,7 +9,9 @@ import numpy as np
 
 from . import __version__
 from .massprops import COMPONENTS, component_masses
+from .ascent import fly, write_flight_csv
 from .modes import modes
+from .orbit import final_orbit, search_orbit
 from .vehicle import load_vehicle
 
 
@@ -60,6 +62,36 @@ def _cmd_modes(args) -> int:
     return 0
 
 
+def _cmd_flight(args) -> int:
+    veh = load_vehicle(args.vehicle)
+    flight = fly(veh, t_end=args.t_to)
+    print(f"# {veh.name}: gravity-turn ascent 0-{flight.t_end_s:g} s")
+    print(f"{'event':<30} {'t_s':>8} {'alt_km':>9} {'speed_m_s':>10} {'mach':>6} {'q_kpa':>7} {'axial_g':>8}")
+    for ev in flight.events():
+        print(f"{ev.name:<30} {ev.t_s:8.2f} {ev.altitude_m / 1e3:9.3f} {ev.speed_m_s:10.1f} "
+              f"{ev.mach:6.2f} {ev.q_pa / 1e3:7.2f} {ev.axial_g:8.3f}")
+    if args.csv:
+        t = _time_grid(0.0, flight.t_end_s, args.step, np.inf)
+        write_flight_csv(flight, t, args.csv)
+        print(f"# wrote {args.csv}")
+    if args.plot:
+        from .plotting import plot_flight
+
+        plot_flight(flight, args.plot)
+        print(f"# wrote {args.plot}")
+    if args.orbit:
+        el, _ = final_orbit(veh)
+        print(f"# end of the last burn: {el.summary()}")
+        if not el.in_orbit:
+            best, el2 = search_orbit(veh)
+            print(f"# highest orbit by pitch gain and last-stage ignition: pitch gain "
+                  f"{best.ascent.pitch_gain_rad:.6f} rad (file: {veh.ascent.pitch_gain_rad:g}), "
+                  f"{best.stages[-1].name} ignition {best.stages[-1].ignition_s:.2f} s "
+                  f"(file: {veh.stages[-1].ignition_s:g} s)")
+            print(f"#   {el2.summary()}")
+    return 0
+
+
 def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
     m = component_masses(_time_grid(args.t_from, args.t_to, args.step, veh.end_s), veh)
@@ -90,6 +122,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--crossings", action="store_true",
                    help="list when a mode crosses the sub-component, resonant-burn or isolator frequency")
     p.set_defaults(func=_cmd_modes)
+
+    p = sub.add_parser("flight", help="gravity-turn ascent: event table, CSV, figure, orbit check")
+    p.add_argument("--to", dest="t_to", type=float, default=90.0, help="end time, s (90)")
+    p.add_argument("--step", type=float, default=0.1, help="CSV time step, s (0.1)")
+    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the thesis vehicle)")
+    p.add_argument("--csv", default=None,
+                   help="write t_s,altitude_m,speed_m_s,mach,q_pa,axial_g,mass_kg,thrust_n,...")
+    p.add_argument("--plot", default=None, help="write altitude/speed/Mach/q/axial g/Eq. 19 figure")
+    p.add_argument("--orbit", action="store_true",
+                   help="fly to the end of the last burn, report the orbit, search one if none")
+    p.set_defaults(func=_cmd_flight)
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)

@@ -61,3 +61,42 @@ def plot_modes(history, path: str | Path | None = None):
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
     return _finish(fig, path)
+
+
+def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
+    """Altitude, speed, Mach, dynamic pressure, axial g and the Eq. 19 scale (thesis Figs 6, 8).
+
+    Parameters
+    ----------
+    flight : lvctrl.Flight
+    path : str or Path, optional
+        Write the figure there and close it.
+    n : int
+        Points per curve.
+    """
+    import numpy as np
+
+    plt = _pyplot()
+    t = np.linspace(0.0, flight.t_end_s, n)
+    panels = [
+        ("altitude (km)", flight.altitude_m(t) / 1e3),
+        ("speed (m/s)", flight.speed_m_s(t)),
+        ("Mach", flight.mach(t)),
+        ("dynamic pressure (kPa)", flight.dynamic_pressure_pa(t) / 1e3),
+        ("axial acceleration (g)", flight.axial_g(t)),
+        ("aero scale S, Eq. 19", flight.aero_scale(t)),
+    ]
+    fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True)
+    events = flight.events()
+    for ax, (label, y) in zip(axes.ravel(), panels):
+        ax.plot(t, y, lw=1.4)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        for ev in events:
+            if ev.name in ("Mach 1", "max-q") or "separation" in ev.name:
+                ax.axvline(ev.t_s, color="0.6", ls="--", lw=0.7)
+    for ax in axes[-1]:
+        ax.set_xlabel("flight time (s)")
+    fig.suptitle(f"{flight.vehicle.name}: ascent (dashed: Mach 1, max-q, separations)")
+    fig.tight_layout()
+    return _finish(fig, path)

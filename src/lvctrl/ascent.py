@@ -1,0 +1,377 @@
+r"""Gravity-turn ascent of the launch vehicle's centre of mass (thesis 2.1.1, Eq. 1-8).
+
+Equations
+---------
+States: range :math:`X`, altitude :math:`H`, speed :math:`V`, flight-path angle
+:math:`\alpha` (from the local horizontal; :math:`\pi/2` on the pad).  With the
+velocity-frame acceleration :math:`\dot V \hat v_1 + V\dot\alpha \hat v_2`, Eq. 4
+resolved along and across the velocity gives Eq. 5:
+
+.. math::
+
+    \dot X = V\cos\alpha, \quad \dot H = V\sin\alpha,
+
+    m\dot V = T - D + N - m\frac{\dot X\dot H}{R+H}\cos\alpha
+              - m\Big(g - \frac{\dot X^2}{R+H}\Big)\sin\alpha,
+
+    mV\dot\alpha = m\frac{\dot X\dot H}{R+H}\sin\alpha
+              - m\Big(g - \frac{\dot X^2}{R+H}\Big)\cos\alpha .
+
+Substituting 5a-5b, the centripetal terms of 5c cancel
+(:math:`-V^2\cos^2\alpha\sin\alpha + V^2\cos^2\alpha\sin\alpha = 0`) and those of 5d
+add to :math:`V^2\cos\alpha/(R+H)`:
+
+.. math::
+
+    \dot V = \frac{T - D + N}{m} - g\sin\alpha, \qquad
+    \dot\alpha = -\Big(\frac{g}{V} - \frac{V}{R+H}\Big)\cos\alpha .
+
+(The Simulink *Alpha Dot* block is garbled and differs; lvctrl uses the algebra.)
+:math:`g = g_0 (R/(R+H))^2`; drag :math:`D = c_D \rho V^2` (``0.08 rho V^2``);
+:math:`N = N_M + N_A` are the vibration forces (the "Vibes" input, optional).
+
+Pitch program: :math:`\dot\alpha` is held at 0 until the tower is cleared (2 s);
+a triangle 0 -> 1 -> 0 over 2-5-8 s, times the pitch gain, is *subtracted* from
+:math:`\alpha` wherever its sine and cosine are taken (the "+-" Sum block).
+
+Thrust of the burning stage: ``T_sl + (1 - P/P0) T_bp``, times
+``exp(-(t - t_to))`` over the last ``tailoff_s`` (``t_to = burn-out - tailoff_s``);
+zero in coasts.  Mass: the Simulink "Tot Mass" of :mod:`lvctrl.massprops`.
+
+Integration
+-----------
+Every instant where the right-hand side is not smooth is known in advance:
+the end of the hold, the pitch-program corners, each ignition, tail-off start,
+burn-out and separation, and the fairing jettison.  The ascent is integrated
+segment by segment between them (DOP853), never across one; ground impact in a
+coast ends the flight (a terminal event).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
+
+from ._validate import check_positive
+from .massprops import check_flight_time, component_masses
+from .vehicle import Vehicle, resolve_vehicle
+
+__all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "atmosphere", "thrust_n", "pitch_rad", "breakpoints"]
+
+
+def atmosphere(h_m, vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray, float]:
+    """Isothermal atmosphere: (density kg/m^3, pressure Pa, speed of sound m/s) at altitude."""
+    atm = vehicle.atmosphere
+    decay = np.exp(-atm.scale_per_m * np.asarray(h_m, dtype=float))
+    c = float(np.sqrt(atm.gamma * atm.gas_constant_j_kg_k * atm.temperature_k))
+    return atm.rho0_kg_m3 * decay, atm.p0_pa * decay, c
+
+
+def pitch_rad(t, vehicle: Vehicle) -> np.ndarray:
+    """Pitch-program angle (rad): the gain times a 0 -> 1 -> 0 triangle."""
+    a = vehicle.ascent
+    t = np.asarray(t, dtype=float)
+    up = (t - a.pitch_start_s) / max(a.pitch_peak_s - a.pitch_start_s, 1e-300)
+    down = (a.pitch_end_s - t) / max(a.pitch_end_s - a.pitch_peak_s, 1e-300)
+    tri = np.where(t < a.pitch_peak_s, up, down)
+    tri = np.where((t <= a.pitch_start_s) | (t >= a.pitch_end_s), 0.0, tri)
+    return a.pitch_gain_rad * tri
+
+
+def thrust_n(t, pressure_pa, vehicle: Vehicle) -> np.ndarray:
+    """Thrust (N) at time ``t`` and ambient pressure (Pa): burning stage, tail-off, coasts."""
+    t = np.asarray(t, dtype=float)
+    p = np.asarray(pressure_pa, dtype=float)
+    out = np.zeros(np.broadcast(t, p).shape)
+    for st in vehicle.stages:
+        t_to = st.burnout_s - st.tailoff_s
+        burning = (t >= st.ignition_s) & (t < st.burnout_s)
+        nominal = st.thrust_sl_n + (1.0 - p / vehicle.atmosphere.p0_pa) * st.thrust_backpressure_n
+        tail = np.where(t >= t_to, np.exp(-np.clip(t - t_to, 0.0, None)), 1.0)
+        out = np.where(burning, nominal * tail, out)
+    return out
+
+
+def breakpoints(vehicle: Vehicle, t_end: float) -> np.ndarray:
+    """Every instant in [0, t_end] where the ascent's right-hand side is not smooth."""
+    a = vehicle.ascent
+    pts = [0.0, a.hold_until_s, a.pitch_start_s, a.pitch_peak_s, a.pitch_end_s,
+           vehicle.fairing.jettison_s]
+    for st in vehicle.stages:
+        pts += [st.ignition_s, st.burnout_s - st.tailoff_s, st.burnout_s, st.separation_s]
+    pts = np.unique(np.array(pts + [t_end]))
+    return pts[(pts >= 0.0) & (pts <= t_end)]
+
+
+@dataclass(frozen=True)
+class FlightEvent:
+    """A named instant of the flight and the state there."""
+
+    name: str
+    t_s: float
+    altitude_m: float
+    speed_m_s: float
+    mach: float
+    q_pa: float
+    axial_g: float
+
+
+@dataclass(frozen=True, eq=False)
+class Flight:
+    """An integrated ascent; every quantity is interpolable at any t in ``[0, t_end_s]``.
+
+    Use :meth:`state` for (X, H, V, alpha) and the named methods for derived
+    quantities; all accept scalars or arrays of t (s).
+    """
+
+    vehicle: Vehicle
+    t_end_s: float
+    segments: tuple  # ((t0, t1, OdeSolution), ...)
+    vibes: object = None
+    impact_s: float | None = None
+    nfev: int = 0
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    # -- raw state ---------------------------------------------------------
+    def state(self, t) -> np.ndarray:
+        """(X m, H m, V m/s, alpha rad) at ``t``; shape ``(4,) + t.shape``."""
+        t = np.asarray(t, dtype=float)
+        if np.any((t < 0.0) | (t > self.t_end_s)) or not np.all(np.isfinite(t)):
+            bad = t[(t < 0) | (t > self.t_end_s) | ~np.isfinite(t)].flat[0]
+            raise ValueError(
+                f"t = {bad:g} s is outside the flight; allowed: 0 <= t <= {self.t_end_s:g} s"
+            )
+        flat = t.ravel()
+        out = np.empty((4, flat.size))
+        edges = np.array([s[0] for s in self.segments[1:]])
+        idx = np.searchsorted(edges, flat, side="right")
+        for k in np.unique(idx):
+            sel = idx == k
+            out[:, sel] = self.segments[k][2](flat[sel])
+        if self.vibes is not None:
+            out[2] += self.vibes.speed_offset(flat)
+        return out.reshape((4,) + t.shape)
+
+    def range_m(self, t):
+        return self.state(t)[0]
+
+    def altitude_m(self, t):
+        return self.state(t)[1]
+
+    def speed_m_s(self, t):
+        return self.state(t)[2]
+
+    def flight_path_rad(self, t):
+        """Flight-path angle alpha (rad, from the local horizontal)."""
+        return self.state(t)[3]
+
+    def mass_kg(self, t):
+        return component_masses(np.minimum(t, np.nextafter(self.vehicle.end_s, 0)),
+                                self.vehicle).total_kg
+
+    def density_kg_m3(self, t):
+        return atmosphere(self.altitude_m(t), self.vehicle)[0]
+
+    def pressure_pa(self, t):
+        return atmosphere(self.altitude_m(t), self.vehicle)[1]
+
+    def mach(self, t):
+        return self.speed_m_s(t) / atmosphere(0.0, self.vehicle)[2]
+
+    def dynamic_pressure_pa(self, t):
+        x = self.state(t)
+        rho = atmosphere(x[1], self.vehicle)[0]
+        return 0.5 * rho * x[2] ** 2
+
+    def thrust_n(self, t):
+        return thrust_n(t, self.pressure_pa(t), self.vehicle)
+
+    def drag_n(self, t):
+        x = self.state(t)
+        rho = atmosphere(x[1], self.vehicle)[0]
+        return self.vehicle.ascent.drag_coefficient_kg_m * rho * x[2] ** 2
+
+    def axial_g(self, t):
+        """Quasi-static axial acceleration a sensor reads, (T - D) / m, in g."""
+        return (self.thrust_n(t) - self.drag_n(t)) / self.mass_kg(t) / self.vehicle.earth.g0_m_s2
+
+    def aero_scale(self, t):
+        r"""Eq. 19: :math:`S = \rho [1/(0.5 + |1 - M^2|^{1/2}) + 12 q / 101325]`."""
+        x = self.state(t)
+        rho, _, c = atmosphere(x[1], self.vehicle)
+        mach = x[2] / c
+        q = 0.5 * rho * x[2] ** 2
+        return rho * (1.0 / (0.5 + np.sqrt(np.abs(1.0 - mach**2))) + 12.0 * q / 101325.0)
+
+    # -- events ---------------------------------------------------------------
+    def mach1_s(self) -> float:
+        """First time the vehicle reaches Mach 1, s."""
+        c = atmosphere(0.0, self.vehicle)[2]
+        grid = np.linspace(0.0, min(self.t_end_s, self.vehicle.stages[0].burnout_s), 2001)
+        v = self.speed_m_s(grid) - c
+        k = int(np.argmax(v > 0))
+        if v[k] <= 0:
+            raise ValueError("the flight never reaches Mach 1")
+        return brentq(lambda s: float(self.speed_m_s(s)) - c, grid[k - 1], grid[k], xtol=1e-9)
+
+    def max_q_s(self) -> float:
+        """Time of maximum dynamic pressure, s (within the first stage burn and beyond)."""
+        grid = np.linspace(0.0, self.t_end_s, 4001)
+        k = int(np.argmax(self.dynamic_pressure_pa(grid)))
+        lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+        res = minimize_scalar(lambda s: -float(self.dynamic_pressure_pa(s)), bounds=(lo, hi),
+                              method="bounded", options={"xatol": 1e-6})
+        return float(res.x)
+
+    def events(self) -> list[FlightEvent]:
+        """Lift-off, Mach 1, max-q, burn-outs, separations, ignitions, fairing jettison."""
+        veh = self.vehicle
+        named = [("lift-off", 0.0)]
+        try:
+            named.append(("Mach 1", self.mach1_s()))
+        except ValueError:
+            pass
+        named.append(("max-q", self.max_q_s()))
+        for i, st in enumerate(veh.stages):
+            if i:
+                named.append((f"{st.name} ignition", st.ignition_s))
+            if st.separation_s == st.burnout_s:
+                named.append((f"{st.name} burn-out + separation", st.burnout_s))
+            else:
+                named.append((f"{st.name} burn-out", st.burnout_s))
+                named.append((f"{st.name} separation", st.separation_s))
+        named.append(("fairing jettison", veh.fairing.jettison_s))
+        if self.impact_s is not None:
+            named.append(("impact", self.impact_s))
+        out = []
+        for name, t in sorted(named, key=lambda e: e[1]):
+            if t > self.t_end_s:
+                continue
+            # report the state just after a mass step (right-continuous, as the masses)
+            out.append(FlightEvent(
+                name, float(t), float(self.altitude_m(t)), float(self.speed_m_s(t)),
+                float(self.mach(t)), float(self.dynamic_pressure_pa(t)),
+                float(self.axial_g(min(t, self.t_end_s))),
+            ))
+        return out
+
+
+def _rhs_factory(veh: Vehicle, vibes):
+    earth, asc = veh.earth, veh.ascent
+    r0, g0 = earth.radius_m, earth.g0_m_s2
+    atm = veh.atmosphere
+    c_d = asc.drag_coefficient_kg_m
+
+    def rhs(t, y, stage, m0, t0, mdot):
+        _, h, v, alpha = y
+        ae = alpha - float(pitch_rad(t, veh))
+        decay = np.exp(-atm.scale_per_m * h)
+        rho, p = atm.rho0_kg_m3 * decay, atm.p0_pa * decay
+        thrust = 0.0
+        if stage is not None:
+            thrust = stage.thrust_sl_n + (1.0 - p / atm.p0_pa) * stage.thrust_backpressure_n
+            t_to = stage.burnout_s - stage.tailoff_s
+            if t >= t_to:
+                thrust *= np.exp(-(t - t_to))
+        m = m0 - mdot * (t - t0)
+        if vibes is not None:
+            v = v + vibes.speed_offset(t)
+        g = g0 * (r0 / (r0 + h)) ** 2
+        sa, ca = np.sin(ae), np.cos(ae)
+        vdot = (thrust - c_d * rho * v * v) / m - g * sa
+        adot = 0.0 if t < asc.hold_until_s else -(g / v - v / (r0 + h)) * ca
+        return [v * ca, v * sa, vdot, adot]
+
+    return rhs
+
+
+def fly(
+    vehicle: Vehicle | str | None = None,
+    *,
+    t_end: float = 90.0,
+    vibes=None,
+    rtol: float = 1e-10,
+    atol: float = 1e-8,
+) -> "Flight":
+    """Integrate the gravity-turn ascent from lift-off to ``t_end``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle or path, optional
+        Defaults to the thesis vehicle.
+    t_end : float
+        End time, s, in (0, vehicle.end_s).  The default 90 s covers stage 1,
+        staging at 81.5 s and the start of stage 2; the end of stage 4 burn is
+        ``vehicle.stages[-1].burnout_s`` (704 s).
+    vibes : optional
+        An object with ``speed_offset(t)`` (m/s): the integral of the vibration
+        forces over mass (see :func:`lvctrl.environment.couple`), added to V.
+        None (default) flies without the "Vibes" input.
+    rtol, atol : float
+        DOP853 tolerances within each smooth segment.
+
+    Returns
+    -------
+    Flight
+    """
+    veh = resolve_vehicle(vehicle)
+    t_end = check_positive("t_end", t_end, "s")
+    check_flight_time("t_end", t_end, veh)
+    asc = veh.ascent
+    rhs = _rhs_factory(veh, vibes)
+    pts = breakpoints(veh, t_end)
+    y = np.array([0.0, 0.0, 0.0, asc.alpha0_rad])
+
+    def impact(t, y, *args):
+        return y[1] + 1.0  # 1 m below the pad: not the lift-off instant
+
+    impact.terminal = True
+    impact.direction = -1
+    segments, nfev, impact_s = [], 0, None
+    for t0, t1 in zip(pts[:-1], pts[1:]):
+        m = component_masses(t0, veh)
+        idx = int(m.stage_index)
+        st = veh.stages[idx]
+        burning = st.ignition_s <= t0 < st.burnout_s
+        mdot = st.mass_flow_kg_s if burning else 0.0
+        sol = solve_ivp(rhs, (t0, t1), y, method="DOP853", rtol=rtol, atol=atol,
+                        dense_output=True, events=impact if t0 > asc.hold_until_s else None,
+                        args=(st if burning else None, float(m.total_kg), t0, mdot))
+        if not sol.success:
+            raise RuntimeError(f"ascent integration failed in [{t0:g}, {t1:g}] s: {sol.message}")
+        nfev += sol.nfev
+        segments.append((t0, float(sol.t[-1]), sol.sol))
+        y = sol.y[:, -1]
+        if sol.status == 1:
+            impact_s = float(sol.t[-1])
+            break
+    t_stop = segments[-1][1]
+    return Flight(vehicle=veh, t_end_s=t_stop, segments=tuple(segments), vibes=vibes,
+                  impact_s=impact_s, nfev=nfev)
+
+
+FLIGHT_CSV_COLUMNS = (
+    "t_s", "altitude_m", "speed_m_s", "mach", "q_pa", "axial_g", "mass_kg", "thrust_n",
+    "drag_n", "range_m", "flight_path_deg", "density_kg_m3", "aero_scale",
+)
+
+
+def write_flight_csv(flight: Flight, t, path) -> None:
+    """Write the flight's quantities at times ``t`` (s) as CSV, columns ``FLIGHT_CSV_COLUMNS``."""
+    import csv
+
+    t = np.asarray(t, dtype=float)
+    cols = [
+        t, flight.altitude_m(t), flight.speed_m_s(t), flight.mach(t),
+        flight.dynamic_pressure_pa(t), flight.axial_g(t), flight.mass_kg(t), flight.thrust_n(t),
+        flight.drag_n(t), flight.range_m(t), np.degrees(flight.flight_path_rad(t)),
+        flight.density_kg_m3(t), flight.aero_scale(t),
+    ]
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(FLIGHT_CSV_COLUMNS)
+        for row in np.column_stack(cols):
+            w.writerow([f"{v:.9g}" for v in row])
