@@ -5,9 +5,10 @@ time-varying launch-vehicle + satellite lumped-mass model, frozen-time linear
 plants for controller design, and verification on the full flight.
 """
 
-from . import environment, reference
+from . import analysis, controllers, environment, reference
 from ._validate import FileFormatError
 from .ascent import Flight, FlightEvent, fly
+from .designs import Design, load_design, save_design
 from .massprops import COMPONENTS, ComponentMasses, component_masses
 from .modes import MODE_LABELS, Crossing, ModeHistory, modes
 from .plant import OUTPUTS, STATES, axial_plant, plant_at
@@ -18,6 +19,11 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AxialChain",
+    "Design",
+    "load_design",
+    "save_design",
+    "analysis",
+    "controllers",
     "Flight",
     "FlightEvent",
     "fly",

@@ -92,6 +92,68 @@ def _cmd_flight(args) -> int:
     return 0
 
 
+def _cmd_design(args) -> int:
+    from . import analysis
+    from .controllers import closed_loop, loop_transfer, ppf_normalised_gain
+    from .designs import load_design
+
+    d = load_design(args.design)
+    iso = d.isolator
+    print(f"# {d.name}: {d.description}")
+    print(f"# isolator {iso.freq_hz:g} Hz, damping ratio {iso.damping_ratio:g}; sensor "
+          f"{d.sensor.kind}; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s")
+    cl = closed_loop(d)
+    stable = bool(cl.poles().real.max() < 0)
+    print(f"closed loop at the design instant: {'stable' if stable else 'UNSTABLE'}")
+    print(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
+    for row in analysis.pole_table(d):
+        print(f"{row.label:<9} {row.freq_hz:9.3f} {row.damping_ratio:9.4f}")
+    single = d.controller_type in ("pid", "ppf", "lqg")
+    if single:
+        m = analysis.stability_margins(d)
+        print(f"margins: gain {m['gain_margin_db']:.2f} dB (at {m['phase_crossover_hz']:.2f} Hz), "
+              f"phase {m['phase_margin_deg']:.2f} deg (at {m['gain_crossover_hz']:.2f} Hz)")
+    if d.controller_type == "ppf":
+        gamma = ppf_normalised_gain(d)
+        print(f"PPF normalised gain {gamma:.4g}: statically "
+              f"{'stable (< 1)' if gamma < 1 else 'UNSTABLE (>= 1)'}")
+    rms = analysis.frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"))
+    print(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
+          f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
+          f"actuator {rms['actuator_n']:.1f} N")
+    if args.bode or args.rlocus:
+        if not single:
+            raise ValueError(f"--bode/--rlocus need a single-sensor loop; {d.name} is "
+                             f"{d.controller_type}")
+        from .plotting import plot_bode, plot_root_locus
+
+        loop = loop_transfer(d)
+        if args.bode:
+            plot_bode(loop, args.bode, title=f"{d.name}: loop -K G at {d.design_time_s:g} s")
+            print(f"# wrote {args.bode}")
+        if args.rlocus:
+            plot_root_locus(loop, args.rlocus, title=f"{d.name}: root locus of 1 + k L, k = 1 marked")
+            print(f"# wrote {args.rlocus}")
+    if args.robust:
+        rows = analysis.robustness(d)
+        print(f"\nfrozen-time robustness, controller fixed at its {d.design_time_s:g} s design")
+        print(f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(
+            f"{'z_' + m:>10}" for m in ("lv1", "lv2", "isolator", "sub")) +
+            f" {'gm_db':>8} {'pm_deg':>8}  flag")
+        for r in rows:
+            z = " ".join(f"{r.mode_damping.get(m, float('nan')):10.4f}"
+                         for m in ("lv1", "lv2", "isolator", "sub"))
+            print(f"{r.t_s:6.1f} {'yes' if r.stable else 'NO':>6} {r.min_damping_ratio:9.4f} {z} "
+                  f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f}  {r.flag}")
+        flagged = [r for r in rows if r.flag]
+        if flagged:
+            print(f"# {len(flagged)} of {len(rows)} instants flagged: "
+                  + ", ".join(f"{r.t_s:g} s {r.flag}" for r in flagged[:20]))
+        else:
+            print(f"# stable with margins at all {len(rows)} instants 0-90 s")
+    return 0
+
+
 def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
     m = component_masses(_time_grid(args.t_from, args.t_to, args.step, veh.end_s), veh)
@@ -133,6 +195,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--orbit", action="store_true",
                    help="fly to the end of the last burn, report the orbit, search one if none")
     p.set_defaults(func=_cmd_flight)
+
+    p = sub.add_parser("design", help="poles, margins, PPF check and robustness of a design file")
+    p.add_argument("design", help="design file (TOML), e.g. designs/ppf_thesis_32hz.toml")
+    p.add_argument("--bode", default=None, help="write the loop's Bode diagram (PNG)")
+    p.add_argument("--rlocus", default=None, help="write the loop's root locus (PNG)")
+    p.add_argument("--robust", action="store_true",
+                   help="stability, mode damping and margins at every second 0-90 s")
+    p.set_defaults(func=_cmd_design)
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)

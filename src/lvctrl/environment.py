@@ -373,3 +373,20 @@ def gust_for(excite_hz: float, force_n: float, t_start_s: float) -> Gust:
     """
     f = check_positive("excite_hz", excite_hz, "Hz")
     return Gust(t_start_s=float(t_start_s), duration_s=0.5 / f, force_n=float(force_n))
+
+
+def force_psd(flight: Flight, t: float, freq_hz: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    r"""One-sided PSDs (N^2/Hz) of the random motor and aero forces at instant ``t``.
+
+    :math:`2\,\mathrm{Cov}\,|H(f)|^2\,\mathrm{sinc}^2(f T_s)` times the squared scale
+    (``g_M T/T_ref`` for motor, Eq. 19's S for aero) at ``t``, and the amplitude
+    (N) of the 50 Hz resonant-burn line (0 after stage-1 burn-out).
+    """
+    env = flight.vehicle.environment
+    f = np.asarray(freq_hz, dtype=float)
+    _, h = scipy.signal.freqs(*noisefilt(env), 2 * np.pi * f)
+    shape = 2.0 * np.abs(h) ** 2 * np.sinc(f * env.sample_time_s) ** 2
+    motor = (env.motor_gain * float(flight.thrust_n(t)) / env.motor_thrust_ref_n) ** 2
+    aero = float(flight.aero_scale(t)) ** 2
+    line = env.resonant_burn_n if t < env.resonant_burn_end_s else 0.0
+    return shape * motor * env.motor_covariance, shape * aero * env.aero_covariance, line

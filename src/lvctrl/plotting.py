@@ -100,3 +100,49 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
     fig.suptitle(f"{flight.vehicle.name}: ascent (dashed: Mach 1, max-q, separations)")
     fig.tight_layout()
     return _finish(fig, path)
+
+
+def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: str = ""):
+    """Root locus of ``1 + k L(s)`` (``control.root_locus_plot``), design gain k = 1 marked.
+
+    Parameters
+    ----------
+    loop : control.StateSpace
+        SISO loop transfer in the negative-feedback convention
+        (:func:`lvctrl.controllers.loop_transfer`).
+    gains : array_like, optional
+        Gain multipliers k; default 0 to 4 on a log grid.
+    """
+    import control
+    import numpy as np
+
+    plt = _pyplot()
+    gains = np.concatenate([[0.0], np.logspace(-3, np.log10(4.0), 300)]) if gains is None else gains
+    fig = plt.figure(figsize=(7, 6))
+    control.root_locus_plot(loop, gains=gains, initial_gain=1.0, ax=fig.gca())
+    ax = fig.gca()
+    poles = loop.poles()
+    top = max(float(np.max(np.abs(poles.imag))) * 1.1, 1.0)
+    ax.set_ylim(-top, top)
+    ax.set_xlim(-min(0.3 * top, 2 * float(np.max(np.abs(poles.real))) + 50.0), 0.05 * top)
+    ax.set_title(title or "root locus (x: open loop, k = 1 marked: the design)")
+    return _finish(fig, path)
+
+
+def plot_bode(loop, path: str | Path | None = None, *, title: str = ""):
+    """Bode diagram of the loop (``control.bode_plot``, Hz, phase wrapped to +-180 deg).
+
+    Put the margins in ``title`` (:func:`lvctrl.analysis.stability_margins` takes the
+    worst over every crossover, measured from the -1 point).
+    """
+    import control
+    import numpy as np
+
+    plt = _pyplot()
+    omega = 2 * np.pi * np.logspace(-1, np.log10(300.0), 1500)
+    control.bode_plot(loop, omega, Hz=True, dB=True, wrap_phase=True, title=title or None)
+    fig = plt.gcf()
+    fig.set_size_inches(8, 6)
+    for ax in fig.axes:
+        ax.grid(alpha=0.3)
+    return _finish(fig, path)

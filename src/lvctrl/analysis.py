@@ -1,0 +1,270 @@
+"""Frozen-time analysis of a design: RMS under the environment, margins, poles,
+transmissibility, PID tuning and robustness over the flight.
+
+The RMS here is the frequency-domain one of the frozen closed loop,
+:math:`\\sigma^2 = \\int_0^{f_{max}} \\sum_j S_j(f) |G_j(j 2\\pi f)|^2 df + \\tfrac12 |G_M(j 2\\pi 50)|^2 A^2`,
+with the environment's force PSDs at the instant (:func:`lvctrl.environment.force_psd`)
+and the resonant-burn line of amplitude A; it is what the time-domain RMS of a
+long stationary record at that instant would converge to.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import control
+import numpy as np
+from scipy.optimize import minimize
+
+from .ascent import fly
+from .controllers import DISTURBANCES, build_controller, closed_loop, design_plant, loop_transfer
+from .designs import Design, PIDSpec, resolve_design
+from .environment import force_psd
+from .modes import MODE_LABELS, chain_modes, mac_matrix
+from .structure import axial_chain
+
+__all__ = [
+    "frozen_rms", "stability_margins", "pole_table", "transmissibility", "tune_pid",
+    "robustness", "RobustnessRow", "PoleRow",
+]
+
+_FREQ_HZ = np.concatenate([np.linspace(0.5, 120.0, 1200), np.linspace(120.5, 200.0, 160)])
+
+
+@lru_cache(maxsize=4)
+def _flight(t_end: float):
+    return fly(t_end=t_end)
+
+
+def _flight_covering(t: float):
+    return _flight(float(max(90.0, np.ceil(t) + 1.0)))
+
+
+def frozen_rms(design: Design, t: float | None = None, *, controller=None,
+               outputs=("a_payload_g", "a_sub_g")) -> dict:
+    """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``."""
+    design = resolve_design(design)
+    t = design.design_time_s if t is None else float(t)
+    cl = closed_loop(design, t, controller=controller)
+    flight = _flight_covering(t)
+    psd_m, psd_a, line = force_psd(flight, t, _FREQ_HZ)
+    resp = cl.frequency_response(2 * np.pi * _FREQ_HZ)
+    mag = np.abs(resp.complex)  # (outputs, inputs, freqs)
+    out = {}
+    im, ia = DISTURBANCES.index("motor_noise_n"), DISTURBANCES.index("aero_noise_n")
+    g50 = cl.frequency_response([2 * np.pi * 50.0]).complex[..., 0]
+    for name in outputs:
+        o = cl.output_labels.index(name)
+        var = np.trapezoid(psd_m * mag[o, im] ** 2 + psd_a * mag[o, ia] ** 2, _FREQ_HZ)
+        var += 0.5 * (abs(g50[o, im]) * line) ** 2
+        out[name] = float(np.sqrt(var))
+    return out
+
+
+def stability_margins(design: Design, t: float | None = None, *, controller=None) -> dict:
+    """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop.
+
+    ``control.stability_margins(L, returnall=True)`` lists every gain and phase
+    crossover; lightly damped modes make several.  The phase margin at a gain
+    crossover is the angle from the -1 point, ``180 - |wrap(angle L)|`` (python-
+    control reports ``180 + angle`` from an unwrapped phase, which reads -64 deg
+    where the loop is 64 deg away from -1); the gain margin at a phase
+    crossover is ``-20 log10 |L|``.  The smallest of each is returned.
+    """
+    loop = loop_transfer(design, t, controller=controller)
+    _, _, _, wpc, wgc, _ = control.stability_margins(loop, returnall=True)
+    wgc = np.atleast_1d(wgc)
+    wpc = np.atleast_1d(wpc)
+    # crossovers below 0.01 Hz are the DC end of a leaky integrator / zero, not a loop
+    floor = 2 * np.pi * 0.01
+    wgc = wgc[np.isfinite(wgc) & (wgc > floor)]
+    wpc = wpc[np.isfinite(wpc) & (wpc > floor)]
+    pm, wg = np.inf, np.nan
+    if wgc.size:
+        ang = np.angle(loop.frequency_response(wgc).complex.ravel(), deg=True)
+        margins = 180.0 - np.abs(ang)
+        k = int(np.argmin(margins))
+        pm, wg = float(margins[k]), float(wgc[k])
+    gm, wp = np.inf, np.nan
+    if wpc.size:
+        mag = np.abs(loop.frequency_response(wpc).complex.ravel())
+        gms = -20 * np.log10(mag)
+        k = int(np.argmin(gms))
+        gm, wp = float(gms[k]), float(wpc[k])
+    return {"gain_margin_db": gm, "phase_margin_deg": pm,
+            "phase_crossover_hz": wp / (2 * np.pi), "gain_crossover_hz": wg / (2 * np.pi)}
+
+
+@dataclass(frozen=True)
+class PoleRow:
+    label: str
+    freq_hz: float
+    damping_ratio: float
+    real_rad_s: float
+
+
+def _scaled(ctrl, k: float):
+    return control.ss(ctrl.A, ctrl.B, k * ctrl.C, k * ctrl.D, inputs=list(ctrl.input_labels),
+                      outputs=list(ctrl.output_labels), states=list(ctrl.state_labels),
+                      name=ctrl.name)
+
+
+def pole_table(design: Design, t: float | None = None, *, controller=None,
+               steps: int = 24) -> list[PoleRow]:
+    """Closed-loop poles with frequency, damping and the mode each one belongs to.
+
+    Each closed-loop pole is followed back along the root locus ``u = k K y``,
+    k from 1 to 0 (``steps`` geometric steps, poles paired by nearest distance),
+    to the open-loop pole it starts from: a plant mode (``lv1 lv2 isolator sub``,
+    named by :mod:`lvctrl.modes`) or a controller pole (``ctrl``).
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    from .modes import label_by_energy
+
+    design = resolve_design(design)
+    t = design.design_time_s if t is None else float(t)
+    ctrl = build_controller(design) if controller is None else controller
+    chain = axial_chain(t, isolator_hz=design.isolator.freq_hz,
+                        damping_ratio=design.isolator.damping_ratio)
+    f_ol, _, shapes = chain_modes(chain)
+    order, _ = label_by_energy(chain, shapes, f_ol)
+    plant_poles = design_plant(design, t).poles()
+    names = {}
+    for label, m in zip(MODE_LABELS, order):
+        names[label] = f_ol[m]
+    lam = list(plant_poles) + (list(ctrl.poles()) if ctrl is not None and ctrl.nstates else [])
+    labels = []
+    for p in plant_poles:
+        fp = abs(p) / (2 * np.pi)
+        labels.append(min(names, key=lambda n: abs(names[n] - fp)))
+    labels += ["ctrl"] * (len(lam) - len(plant_poles))
+    lam = np.array(lam)
+    if ctrl is not None:
+        for k in np.concatenate([np.geomspace(1e-4, 1.0, steps)]):
+            new = closed_loop(design, t, controller=_scaled(ctrl, k)).poles()
+            cost = np.abs(lam[:, None] - new[None, :])
+            rows_, cols = linear_sum_assignment(cost)
+            lam = new[cols[np.argsort(rows_)]]
+    out = []
+    for pole, label in sorted(zip(lam, labels), key=lambda x: abs(x[0])):
+        if pole.imag < 0:
+            continue
+        wn = abs(pole)
+        out.append(PoleRow(label, float(wn / (2 * np.pi)), float(-pole.real / wn) if wn else 1.0,
+                           float(pole.real)))
+    return out
+
+
+def transmissibility(design: Design, freq_hz, t: float | None = None, *, controller=None):
+    """|a_P / a_I| and |a_1 / a_I| (absolute accelerations) vs frequency (Hz).
+
+    The LV-interface (Inert) motion drives the payload side of the isolator
+    whatever moves the Inert, so the ratio is taken on the motor-noise input.
+    """
+    design = resolve_design(design)
+    cl = closed_loop(design, t, controller=controller)
+    f = np.asarray(freq_hz, dtype=float)
+    resp = cl.frequency_response(2 * np.pi * f).complex
+    i = DISTURBANCES.index("motor_noise_n")
+    o = cl.output_labels.index
+    # absolute = relative + CM acceleration; the CM term is the same for every component
+    ext = resp[o("payload_accel_meas_m_s2"), i] - resp[o("a_payload_m_s2"), i]
+    a_i = resp[o("a_inert_m_s2"), i] + ext
+    return (np.abs(resp[o("a_payload_m_s2"), i] + ext) / np.abs(a_i),
+            np.abs(resp[o("a_sub_m_s2"), i] + ext) / np.abs(a_i))
+
+
+def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
+             max_force_rms_n: float | None = None,
+             start: PIDSpec | None = None) -> tuple[PIDSpec, dict]:
+    """PID gains minimising the frozen payload RMS (g) subject to a phase margin.
+
+    Nelder-Mead over log(kp, ki, kd) from ``start`` (default: the design's own
+    gains); an unstable loop, a phase margin below ``min_phase_margin_deg`` or
+    an actuator RMS force above ``max_force_rms_n`` (default: a third of the
+    design's force limit, i.e. the limit at 3 sigma; none if it has none) is
+    penalised.  Without a force budget the optimum is an unbounded sky-hook.
+    Returns the gains and ``frozen_rms`` (payload, sub-component, force) of the result.
+    """
+    design = resolve_design(design)
+    if design.controller_type != "pid":
+        raise ValueError(f"tune_pid needs a pid design, got {design.controller_type!r}")
+    start = design.controller if start is None else start
+    wf = start.derivative_filter_hz
+    if max_force_rms_n is None and design.actuator.limit_n is not None:
+        max_force_rms_n = design.actuator.limit_n / 3.0
+    x0 = np.log(np.maximum([start.kp, start.ki, start.kd], 1e-6))
+
+    def spec_of(x):
+        return PIDSpec(kp=float(np.exp(x[0])), ki=float(np.exp(x[1])), kd=float(np.exp(x[2])),
+                       derivative_filter_hz=wf, integrator_leak_hz=start.integrator_leak_hz)
+
+    def cost(x):
+        ctrl = build_controller(_with_controller(design, spec_of(x)))
+        cl = closed_loop(design, controller=ctrl)
+        if np.max(cl.poles().real) >= 0:
+            return 1e3
+        pm = stability_margins(design, controller=ctrl)["phase_margin_deg"]
+        rms = frozen_rms(design, controller=ctrl, outputs=("a_payload_g", "actuator_n"))
+        over = 0.0 if max_force_rms_n is None else max(0.0, rms["actuator_n"] / max_force_rms_n - 1)
+        return rms["a_payload_g"] * (1.0 + max(0.0, min_phase_margin_deg - pm) + 100 * over)
+
+    res = minimize(cost, x0, method="Nelder-Mead", options={"xatol": 1e-3, "fatol": 1e-7,
+                                                            "maxiter": 300})
+    best = spec_of(res.x)
+    return best, frozen_rms(design, controller=build_controller(_with_controller(design, best)),
+                            outputs=("a_payload_g", "a_sub_g", "actuator_n"))
+
+
+def _with_controller(design: Design, spec) -> Design:
+    import dataclasses
+
+    return dataclasses.replace(design, controller=spec)
+
+
+@dataclass(frozen=True)
+class RobustnessRow:
+    t_s: float
+    stable: bool
+    max_real_rad_s: float
+    min_damping_ratio: float
+    mode_damping: dict
+    gain_margin_db: float
+    phase_margin_deg: float
+    flag: str
+
+
+def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
+               min_phase_margin_deg: float = 30.0) -> list[RobustnessRow]:
+    """Stability, damping of each mode and margins of the fixed controller over the flight.
+
+    The controller is designed at the design instant and kept; the plant is
+    frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
+    flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the given margins).
+    """
+    design = resolve_design(design)
+    times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times, dtype=float)
+    ctrl = build_controller(design)
+    rows = []
+    for t in times:
+        cl = closed_loop(design, t, controller=ctrl)
+        poles = cl.poles()
+        stable = bool(np.max(poles.real) < 0)
+        table = pole_table(design, t, controller=ctrl, steps=12)
+        modes = {}
+        for r in table:
+            if r.label != "ctrl":
+                modes[r.label] = min(modes.get(r.label, 1.0), r.damping_ratio)
+        if design.controller_type in ("pid", "ppf", "lqg"):
+            m = stability_margins(design, t, controller=ctrl)
+            gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
+        else:
+            gm = pm = np.inf
+        flag = "UNSTABLE" if not stable else (
+            "LOW MARGIN" if gm < min_gain_margin_db or pm < min_phase_margin_deg else "")
+        zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
+        rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
+                                  modes, gm, pm, flag))
+    return rows

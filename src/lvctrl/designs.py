@@ -1,0 +1,366 @@
+"""Design files: a hybrid isolator (passive spring + active actuator) as TOML.
+
+A design file holds the isolator, the instant the plant is frozen at, the
+sensor, the actuator and the controller::
+
+    name = "pid_32hz"
+    design_time_s = 27.0
+
+    [isolator]
+    freq_hz = 32.0
+    damping_ratio = 0.01
+
+    [sensor]
+    kind = "payload_accel"     # payload_accel | stroke | payload_position | state
+
+    [actuator]                 # force between Inert and Payload
+    force_limit_n = 2000.0     # optional
+
+    [controller]
+    type = "pid"               # none | pid | ppf | lqr | lqg
+    ...
+
+Controller tables (units follow the sensor: N per m/s^2 for ``payload_accel``,
+N per m for ``stroke`` / ``payload_position``):
+
+* ``pid``: ``kp``, ``ki``, ``kd``, ``derivative_filter_hz``, ``integrator_leak_hz``
+  (optional); the actuator force is
+  ``u = -(kp + ki/(s + w_l) + kd s w_f/(s + w_f)) y`` (negative feedback).  On an
+  accelerometer the integral is the payload velocity, and a pure integrator
+  leaves a pole at s = 0 that nothing restores (and that an accelerometer bias
+  would wind up): give it a leak well below the isolator (e.g. 0.5 Hz).
+* ``ppf``: ``[[controller.filters]]`` with ``freq_hz``, ``damping_ratio``,
+  ``gain`` (normalised to the isolator stiffness ``k_IP``), and ``convention``:
+  ``"physical"`` (default: ``u = +k_IP sum g_i w_i^2 / (s^2 + 2 z_i w_i s + w_i^2) y``,
+  positive position feedback) or ``"sscont3ppf"`` (the listing's sign, ``Bc < 0``,
+  and, for the reference comparison, its plant; see :mod:`lvctrl.reference`).
+* ``lqr`` / ``lqg``: weights ``w_payload_accel`` (1/(m/s^2)^2), ``w_sub_accel``,
+  ``w_stroke`` (1/m^2), ``w_force`` (1/N^2); ``lqg`` adds the Kalman filter's
+  ``motor_noise_psd``, ``aero_noise_psd`` (N^2/Hz) and ``sensor_noise_psd``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from ._validate import FileFormatError, table_to_dataclass
+
+__all__ = [
+    "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
+    "LQGSpec", "load_design", "design_from_dict", "save_design", "design_to_toml", "SENSORS",
+    "CONTROLLER_TYPES",
+]
+
+#: Sensor kinds and the plant output each reads.
+SENSORS = {
+    "payload_accel": "a_payload_m_s2",
+    "stroke": "stroke_m",
+    "payload_position": "x_payload_m",
+    "state": None,
+}
+CONTROLLER_TYPES = ("none", "pid", "ppf", "lqr", "lqg")
+#: Which sensors each controller type can use.
+_USABLE = {
+    "none": tuple(SENSORS),
+    "pid": ("payload_accel", "stroke", "payload_position"),
+    "ppf": ("stroke", "payload_position"),
+    "lqr": ("state",),
+    "lqg": ("payload_accel", "stroke", "payload_position"),
+}
+
+
+def _positive(obj, *names):
+    for n in names:
+        v = getattr(obj, n)
+        if not v > 0:
+            raise ValueError(f"{n}: got {v!r}; allowed: > 0")
+
+
+def _nonnegative(obj, *names):
+    for n in names:
+        v = getattr(obj, n)
+        if not v >= 0:
+            raise ValueError(f"{n}: got {v!r}; allowed: >= 0")
+
+
+def _damping(obj, *names):
+    for n in names:
+        v = getattr(obj, n)
+        if not 0.0 <= v < 1.0:
+            raise ValueError(f"{n}: got {v!r}; allowed: [0, 1)")
+
+
+@dataclass(frozen=True)
+class IsolatorSpec:
+    """Passive isolator: critical frequency on the payload mass and damping ratio."""
+
+    freq_hz: float
+    damping_ratio: float
+
+    def __post_init__(self):
+        _positive(self, "freq_hz")
+        _damping(self, "damping_ratio")
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    kind: str
+
+    def __post_init__(self):
+        if self.kind not in SENSORS:
+            raise ValueError(f"kind: got {self.kind!r}; allowed: {', '.join(SENSORS)}")
+
+    @property
+    def output(self) -> str | None:
+        """The plant output this sensor reads (None for full state)."""
+        return SENSORS[self.kind]
+
+
+@dataclass(frozen=True)
+class ActuatorSpec:
+    """Force actuator between Inert and Payload; ``force_limit_n = 0`` means no limit."""
+
+    force_limit_n: float = 0.0
+
+    def __post_init__(self):
+        _nonnegative(self, "force_limit_n")
+
+    @property
+    def limit_n(self) -> float | None:
+        return self.force_limit_n if self.force_limit_n > 0 else None
+
+
+@dataclass(frozen=True)
+class PIDSpec:
+    kp: float
+    ki: float
+    kd: float
+    derivative_filter_hz: float
+    integrator_leak_hz: float = 0.0
+
+    def __post_init__(self):
+        _nonnegative(self, "kp", "ki", "kd", "integrator_leak_hz")
+        _positive(self, "derivative_filter_hz")
+
+
+@dataclass(frozen=True)
+class PPFFilter:
+    freq_hz: float
+    damping_ratio: float
+    gain: float
+
+    def __post_init__(self):
+        _positive(self, "freq_hz")
+        _damping(self, "damping_ratio")
+
+
+@dataclass(frozen=True)
+class PPFSpec:
+    filters: tuple
+    convention: str = "physical"
+
+    def __post_init__(self):
+        if self.convention not in ("physical", "sscont3ppf"):
+            raise ValueError(
+                f"convention: got {self.convention!r}; allowed: physical, sscont3ppf"
+            )
+        if not self.filters:
+            raise ValueError("filters: got none; allowed: one or more [[controller.filters]]")
+
+
+@dataclass(frozen=True)
+class LQGSpec:
+    w_payload_accel: float
+    w_sub_accel: float
+    w_stroke: float
+    w_force: float
+    motor_noise_psd: float = 0.0
+    aero_noise_psd: float = 0.0
+    sensor_noise_psd: float = 0.0
+
+    def __post_init__(self):
+        _nonnegative(self, "w_payload_accel", "w_sub_accel", "w_stroke", "motor_noise_psd",
+                     "aero_noise_psd", "sensor_noise_psd")
+        _positive(self, "w_force")
+
+
+@dataclass(frozen=True)
+class Design:
+    """A hybrid isolator design, as loaded from a design file."""
+
+    name: str
+    description: str
+    design_time_s: float
+    isolator: IsolatorSpec
+    sensor: SensorSpec
+    actuator: ActuatorSpec
+    controller_type: str
+    controller: object = None
+    source: str = "<memory>"
+
+    @property
+    def is_passive(self) -> bool:
+        return self.controller_type == "none"
+
+
+def _controller(table, source: str, sensor: SensorSpec):
+    if not isinstance(table, dict):
+        raise FileFormatError(source, "[controller]", f"got {table!r}; expected a table")
+    ctype = table.get("type")
+    if ctype not in CONTROLLER_TYPES:
+        raise FileFormatError(
+            source, "[controller] type", f"got {ctype!r}; allowed: {', '.join(CONTROLLER_TYPES)}"
+        )
+    if sensor.kind not in _USABLE[ctype]:
+        raise FileFormatError(
+            source, "[sensor] kind",
+            f"got {sensor.kind!r}, which a {ctype} controller cannot use; "
+            f"allowed: {', '.join(_USABLE[ctype])}",
+        )
+    rest = {k: v for k, v in table.items() if k != "type"}
+    if ctype == "none":
+        if rest:
+            raise FileFormatError(source, f"[controller] {sorted(rest)[0]}",
+                                  "unknown key; a passive design has only type = \"none\"")
+        return ctype, None
+    if ctype == "pid":
+        return ctype, table_to_dataclass(PIDSpec, rest, source=source, section="controller")
+    if ctype == "ppf":
+        filters = rest.pop("filters", None)
+        if not isinstance(filters, list) or not filters:
+            raise FileFormatError(source, "[controller] filters",
+                                  "missing; expected one or more [[controller.filters]] tables")
+        unknown = sorted(set(rest) - {"convention"})
+        if unknown:
+            raise FileFormatError(source, f"[controller] {unknown[0]}",
+                                  "unknown key; allowed keys are convention, filters, type")
+        parsed = tuple(
+            table_to_dataclass(PPFFilter, f, source=source, section=f"controller.filters[{i}]")
+            for i, f in enumerate(filters)
+        )
+        conv = rest.get("convention", "physical")
+        try:
+            return ctype, PPFSpec(filters=parsed, convention=conv)
+        except ValueError as err:
+            raise FileFormatError(source, "[controller]", str(err)) from None
+    spec = table_to_dataclass(LQGSpec, rest, source=source, section="controller")
+    if ctype == "lqg" and spec.sensor_noise_psd <= 0:
+        raise FileFormatError(source, "[controller] sensor_noise_psd",
+                              f"got {spec.sensor_noise_psd!r}; allowed: > 0 for lqg")
+    return ctype, spec
+
+
+def design_from_dict(data: dict, source: str = "<dict>") -> Design:
+    """Build and validate a :class:`Design` from a parsed design file."""
+    allowed = {"name", "description", "design_time_s", "isolator", "sensor", "actuator",
+               "controller"}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise FileFormatError(source, unknown[0],
+                              f"unknown key; allowed keys are {', '.join(sorted(allowed))}")
+    for key in ("name", "design_time_s", "isolator", "sensor", "controller"):
+        if key not in data:
+            raise FileFormatError(source, key, "missing required key")
+    if not isinstance(data["name"], str):
+        raise FileFormatError(source, "name", f"got {data['name']!r}; expected a string")
+    t = data["design_time_s"]
+    if isinstance(t, bool) or not isinstance(t, (int, float)) or t < 0:
+        raise FileFormatError(source, "design_time_s", f"got {t!r}; allowed: a time >= 0 s")
+    iso = table_to_dataclass(IsolatorSpec, data["isolator"], source=source, section="isolator")
+    sensor = table_to_dataclass(SensorSpec, data["sensor"], source=source, section="sensor")
+    act = table_to_dataclass(ActuatorSpec, data.get("actuator", {}), source=source,
+                             section="actuator")
+    ctype, spec = _controller(data["controller"], source, sensor)
+    design = Design(
+        name=data["name"], description=str(data.get("description", "")),
+        design_time_s=float(t), isolator=iso, sensor=sensor, actuator=act,
+        controller_type=ctype, controller=spec, source=source,
+    )
+    _check_against_plant(design)
+    return design
+
+
+def _check_against_plant(design: Design) -> None:
+    """Checks that need the frozen plant: time inside the flight, PPF static stability."""
+    from .controllers import ppf_normalised_gain
+    from .massprops import check_flight_time
+    from .vehicle import load_vehicle
+
+    try:
+        check_flight_time("design_time_s", design.design_time_s, load_vehicle())
+    except ValueError as err:
+        raise FileFormatError(design.source, "design_time_s", str(err)) from None
+    if design.controller_type == "ppf":
+        gamma = ppf_normalised_gain(design)
+        if gamma >= 1.0:
+            raise FileFormatError(
+                design.source, "[controller] filters",
+                f"normalised PPF gain {gamma:.4g} >= 1; allowed: < 1 (the closed loop is "
+                "statically stable only below 1)",
+            )
+
+
+def load_design(path: str | Path) -> Design:
+    """Load and validate a design file (TOML).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file does not exist.
+    FileFormatError
+        Naming the file, the key, what was given and what is allowed.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"design file {str(path)!r} does not exist")
+    try:
+        with path.open("rb") as fh:
+            data = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as err:
+        raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
+    return design_from_dict(data, source=str(path))
+
+
+def resolve_design(design: Design | str | Path) -> Design:
+    """Accept a loaded :class:`Design` or a path to a design file."""
+    return design if isinstance(design, Design) else load_design(design)
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return repr(float(v)) if isinstance(v, float) else repr(v)
+
+
+def design_to_toml(design: Design) -> str:
+    """The design file text of ``design`` (round-trips through :func:`load_design`)."""
+    import dataclasses
+
+    lines = [f"name = {_toml_value(design.name)}",
+             f"description = {_toml_value(design.description)}",
+             f"design_time_s = {_toml_value(design.design_time_s)}", "", "[isolator]",
+             f"freq_hz = {_toml_value(design.isolator.freq_hz)}",
+             f"damping_ratio = {_toml_value(design.isolator.damping_ratio)}", "", "[sensor]",
+             f"kind = {_toml_value(design.sensor.kind)}", "", "[actuator]",
+             f"force_limit_n = {_toml_value(design.actuator.force_limit_n)}", "", "[controller]",
+             f"type = {_toml_value(design.controller_type)}"]
+    spec = design.controller
+    if isinstance(spec, PPFSpec):
+        lines.append(f"convention = {_toml_value(spec.convention)}")
+        for f in spec.filters:
+            lines += ["", "[[controller.filters]]"]
+            lines += [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(f).items()]
+    elif spec is not None:
+        lines += [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(spec).items()]
+    return "\n".join(lines) + "\n"
+
+
+def save_design(design: Design, path: str | Path) -> Path:
+    """Write ``design`` as a design file; returns the path."""
+    path = Path(path)
+    path.write_text(design_to_toml(design))
+    return path
