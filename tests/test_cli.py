@@ -91,3 +91,25 @@ def test_design_command_errors(tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
     assert main(["design", str(root / "designs" / "baseline.toml"), "--bode", "x.png"]) == 2
     assert "--bode/--rlocus need a single-sensor loop" in capsys.readouterr().err
+
+
+def test_verify_command_writes_figures_and_json(tmp_path, capsys):
+    import json
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    out = tmp_path / "out"
+    assert main(["verify", str(root / "designs" / "ppf_thesis_32hz.toml"), "--span", "24:30",
+                 "--plot", str(out), "--json", str(out / "r.json")]) == 0
+    text = capsys.readouterr().out
+    assert "payload RMS (g)" in text and "baseline" in text
+    data = json.loads((out / "r.json").read_text())
+    assert data["design"] == "ppf_thesis_32hz" and data["span_s"] == [24.0, 30.0]
+    assert data["stable"] is True and data["seed"] == 0
+    for kind in ("psd", "spectrogram", "transmission", "history"):
+        assert (out / f"ppf_thesis_32hz_{kind}.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_verify_command_bad_span(capsys):
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    assert main(["verify", str(root / "designs" / "baseline.toml"), "--span", "0-90"]) == 2
+    assert "--span must be START:END in s" in capsys.readouterr().err

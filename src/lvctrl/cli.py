@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -154,6 +155,54 @@ def _cmd_design(args) -> int:
     return 0
 
 
+def _parse_span(text: str) -> tuple[float, float]:
+    try:
+        a, b = text.split(":")
+        return float(a), float(b)
+    except ValueError:
+        raise ValueError(f"--span must be START:END in s (e.g. 0:90), got {text!r}") from None
+
+
+def _cmd_verify(args) -> int:
+    import json
+
+    from .verify import verify
+
+    result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
+                    coupled=args.coupled)
+    summary = result.summary()
+    print(f"# {result.design}: verified on the flight {result.span_s[0]:g}-{result.span_s[1]:g} s, "
+          f"seed {args.seed}")
+    if not result.stable:
+        print(f"DIVERGED at t = {result.diverged_at_s:.4f} s: the closed loop is unstable on the "
+              "flight; statistics below cover the samples before that")
+    rows = [("payload RMS (g)", result.payload_rms_g, result.baseline_payload_rms_g,
+             result.payload_change_vs_baseline_pct),
+            ("sub-component RMS (g)", result.sub_rms_g, result.baseline_sub_rms_g,
+             result.sub_change_vs_baseline_pct)]
+    print(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}")
+    for label, v, b, c in rows:
+        print(f"{label:24} {v:10.4f} {b:10.4f} {c:9.1f}")
+    print(f"peak stroke {1e3 * result.peak_stroke_m:.3f} mm, actuator RMS {result.actuator_rms_n:.1f} N "
+          f"(peak {result.actuator_peak_n:.1f} N, saturated {100 * result.saturated_fraction:.2f} % of "
+          f"samples), actuator power RMS {result.actuator_power_rms_w:.2f} W")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        result.to_json(args.json)
+        print(f"# wrote {args.json}")
+    if args.npz:
+        result.to_npz(args.npz)
+        print(f"# wrote {args.npz}")
+    if args.csv:
+        result.to_csv(args.csv)
+        print(f"# wrote {args.csv}")
+    if args.plot:
+        for p in result.plot(args.plot):
+            print(f"# wrote {p}")
+    del json, summary
+    return 0 if result.stable else 3
+
+
 def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
     m = component_masses(_time_grid(args.t_from, args.t_to, args.step, veh.end_s), veh)
@@ -203,6 +252,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--robust", action="store_true",
                    help="stability, mode damping and margins at every second 0-90 s")
     p.set_defaults(func=_cmd_design)
+
+    p = sub.add_parser("verify", help="fly a design through the full nonlinear flight")
+    p.add_argument("design", help="design file (TOML)")
+    p.add_argument("--seed", type=int, default=0, help="noise seed (0)")
+    p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
+    p.add_argument("--coupled", action="store_true",
+                   help="put the vibration forces into the ascent's speed equation")
+    p.add_argument("--plot", default=None, help="directory for PSD, spectrogram, ratio, history")
+    p.add_argument("--json", default=None, help="write the summary as JSON")
+    p.add_argument("--npz", default=None, help="write the time histories (.npz)")
+    p.add_argument("--csv", default=None, help="write the time histories (.csv)")
+    p.set_defaults(func=_cmd_verify)
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)

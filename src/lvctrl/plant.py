@@ -27,7 +27,7 @@ from .massprops import COMPONENTS
 from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["axial_plant", "plant_at", "STATES", "OUTPUTS", "state_matrices"]
+__all__ = ["axial_plant", "plant_at", "plant_matrices", "STATES", "OUTPUTS", "state_matrices"]
 
 _REDUCED = ("lower", "inert", "payload", "sub")
 #: Names of the plant states.
@@ -52,6 +52,22 @@ def state_matrices(chain: AxialChain) -> tuple[np.ndarray, np.ndarray]:
     return a, b
 
 
+def plant_matrices(chain: AxialChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
+    """(A, B, C, D) of :func:`axial_plant` as plain arrays (no python-control object)."""
+    a, b = state_matrices(chain)
+    t = chain.reduction_matrix()
+    zero = np.zeros((5, 4))
+    pos = np.hstack([t, zero])
+    vel = np.hstack([zero, t])
+    acc_c = t @ a[4:, :]
+    acc_d = t @ b[4:, :]
+    ext_d = EXTERNAL_SIGN / chain.total_mass_kg
+    c = np.vstack([pos, vel, acc_c, acc_c / g0_m_s2, pos[3] - pos[2], acc_c[3], acc_c[3] / g0_m_s2])
+    d = np.vstack([np.zeros((10, 5)), acc_d, acc_d / g0_m_s2, np.zeros(5), acc_d[3] + ext_d,
+                   (acc_d[3] + ext_d) / g0_m_s2])
+    return a, b, c, d
+
+
 def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial") -> control.StateSpace:
     """The frozen-time plant of one :class:`~lvctrl.structure.AxialChain`.
 
@@ -70,21 +86,7 @@ def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial"
         Named states :data:`STATES`, inputs :data:`~lvctrl.structure.INPUTS`,
         outputs :data:`OUTPUTS`.
     """
-    a, b = state_matrices(chain)
-    t = chain.reduction_matrix()
-    zero = np.zeros((5, 4))
-    pos = np.hstack([t, zero])
-    vel = np.hstack([zero, t])
-    acc_c = t @ a[4:, :]
-    acc_d = t @ b[4:, :]
-    ext_d = EXTERNAL_SIGN / chain.total_mass_kg
-    c_rows = [pos, vel, acc_c, acc_c / g0_m_s2, pos[3] - pos[2], acc_c[3], acc_c[3] / g0_m_s2]
-    d_rows = [
-        np.zeros((5, 5)), np.zeros((5, 5)), acc_d, acc_d / g0_m_s2, np.zeros(5),
-        acc_d[3] + ext_d, (acc_d[3] + ext_d) / g0_m_s2,
-    ]
-    c = np.vstack([np.atleast_2d(r) for r in c_rows])
-    d = np.vstack([np.atleast_2d(r) for r in d_rows])
+    a, b, c, d = plant_matrices(chain, g0_m_s2)
     return control.ss(a, b, c, d, states=list(STATES), inputs=list(INPUTS),
                       outputs=list(OUTPUTS), name=name)
 

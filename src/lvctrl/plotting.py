@@ -146,3 +146,103 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = ""):
     for ax in fig.axes:
         ax.grid(alpha=0.3)
     return _finish(fig, path)
+
+
+def _mark_events(ax, events, t_lo, t_hi):
+    for name, te in events:
+        if t_lo <= te <= t_hi and name not in ("lift-off",):
+            ax.axvline(te, color="w", ls="--", lw=0.8, alpha=0.8)
+
+
+def plot_verification(result, directory: str | Path) -> list[Path]:
+    """PSD, spectrogram, transmission-ratio and time-history figures of a verification.
+
+    Writes ``<design>_psd.png``, ``<design>_spectrogram.png`` (payload and
+    sub-component, thesis Figs 13-18), ``<design>_transmission.png`` (Figs 29, 31) and
+    ``<design>_history.png`` (accelerations, stroke, force, sliding RMS) with the
+    flight events marked; returns their paths.
+    """
+    import numpy as np
+
+    plt = _pyplot()
+    out_dir = Path(directory)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    name = result.design
+    paths = []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for ax, comp in zip(axes, ("payload", "sub")):
+        f, p = result.psd(comp)
+        fb, pb = result.psd(comp, baseline=True)
+        ax.semilogy(fb, pb, color="0.5", lw=1.0, label="baseline (hard mount)")
+        ax.semilogy(f, p, lw=1.2, label=name)
+        ax.set_xlim(0, 200)
+        ax.set_xlabel("frequency (Hz)")
+        ax.set_ylabel(f"{comp} acceleration PSD (g$^2$/Hz)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{name}: Welch PSD over {result.span_s[0]:g}-{result.span_s[1]:g} s")
+    fig.tight_layout()
+    paths.append(out_dir / f"{name}_psd.png")
+    _finish(fig, paths[-1])
+
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True, sharey=True)
+    for row, comp in enumerate(("payload", "sub")):
+        for col, base in enumerate((False, True)):
+            ax = axes[row, col]
+            f, t, sxx = result.spectrogram(comp, baseline=base)
+            db = 10 * np.log10(np.maximum(sxx, 1e-16))
+            top = float(np.max(db))
+            mesh = ax.pcolormesh(t, f, db, shading="auto", cmap="viridis", vmin=top - 70,
+                                 vmax=top)
+            _mark_events(ax, result.events, t[0], t[-1])
+            ax.set_ylim(0, 120)
+            ax.set_title(f"{comp}, {'baseline' if base else name}", fontsize=9)
+            if col == 0:
+                ax.set_ylabel("frequency (Hz)")
+            if row == 1:
+                ax.set_xlabel("flight time (s)")
+    fig.colorbar(mesh, ax=axes, label="dB re 1 g$^2$/Hz")
+    fig.suptitle(f"{name}: spectrograms (dashed: flight events)")
+    paths.append(out_dir / f"{name}_spectrogram.png")
+    _finish(fig, paths[-1])
+
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for comp in ("payload", "sub"):
+        f, tr = result.transmission_ratio(comp)
+        ax.semilogy(f, tr, lw=1.2, label=comp)
+    ax.axhline(1.0, color="k", lw=0.7)
+    ax.set_xlim(0, 200)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("PSD ratio to baseline")
+    ax.set_title(f"{name}: transmission ratio to the hard mount, same noise")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    paths.append(out_dir / f"{name}_transmission.png")
+    _finish(fig, paths[-1])
+
+    fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
+    t = result.t_s
+    axes[0].plot(t, result.baseline_accel_g["payload"], color="0.6", lw=0.5, label="baseline")
+    axes[0].plot(t, result.accel_g["payload"], lw=0.5, label=name)
+    axes[0].set_ylabel("payload accel (g)")
+    axes[0].legend(fontsize=8, loc="upper right")
+    axes[1].plot(t, 1e3 * result.stroke_m, lw=0.6)
+    axes[1].set_ylabel("stroke (mm)")
+    axes[2].plot(t, result.actuator_n, lw=0.6)
+    axes[2].set_ylabel("actuator force (N)")
+    for comp in ("payload", "sub"):
+        tt, r = result.sliding_rms(comp)
+        axes[3].plot(tt, r, lw=1.2, label=comp)
+    axes[3].set_ylabel("RMS over 1 s (g)")
+    axes[3].set_xlabel("flight time (s)")
+    axes[3].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        for ev, te in result.events:
+            if t[0] <= te <= t[-1] and ev != "lift-off":
+                ax.axvline(te, color="0.3", ls="--", lw=0.7)
+    fig.suptitle(f"{name}: time histories (dashed: flight events)")
+    fig.tight_layout()
+    paths.append(out_dir / f"{name}_history.png")
+    _finish(fig, paths[-1])
+    return paths

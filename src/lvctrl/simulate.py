@@ -1,0 +1,335 @@
+r"""The closed-loop, time-varying axial vibration model as one linear system per instant.
+
+Between two samples of the white noise (1/400 s) everything the vibration model
+contains is linear: the reduced 5-DoF chain (:mod:`lvctrl.plant`), the two
+``noisefilt`` high-pass filters, the 50 Hz resonant burn (an undamped
+oscillator state, so the sine is exact), and the controller.  Its inputs, held
+over the sample, are the two white-noise values, the thrust and the drag.  Its
+coefficients — the component masses, the motor-noise scale ``100 T / 1.65e6``
+and Eq. 19's aero scale — change slowly along the flight.
+
+:class:`AugmentedModel` assembles, for the coefficients at one instant, the
+continuous closed-loop matrices
+
+.. math::
+
+    \dot z = A z + B u, \qquad z = (q, \dot q, f_M, f_A, r, x_c), \quad
+    u = (w_M, w_A, T, D),
+
+and, when the actuator saturates, the same with the actuator force as a fifth
+(held) input.  The algebraic loop between an accelerometer's feed-through of
+the actuator force and a controller's direct term is solved exactly:
+:math:`u_a = (1 - D_c D_{ya})^{-1}(C_c x_c + D_c (C_y z + D_{yu} u))`.
+
+:mod:`lvctrl.verify` discretises these matrices exactly (zero-order hold) and
+:mod:`lvctrl.reference_sim` integrates them with ``solve_ivp`` as a reference.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.signal
+
+from .ascent import Flight
+from .controllers import build_controller
+from .designs import Design
+from .environment import noisefilt
+from .massprops import COMPONENTS, component_masses
+from .plant import OUTPUTS, plant_matrices
+from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, isolator_stiffness_damping
+from .vehicle import Vehicle
+
+__all__ = ["AugmentedModel", "Coefficients", "coefficients_at", "stage_change_map",
+           "RECORD", "static_state"]
+
+#: What a verification records at every sample, in this order.
+RECORD = (
+    tuple(f"a_{c}_m_s2" for c in COMPONENTS)          # relative (CM frame), as rmsg uses
+    + tuple(f"a_{c}_abs_m_s2" for c in COMPONENTS)    # absolute specific force, as sensed
+    + ("stroke_m", "stroke_rate_m_s", "actuator_n")
+)
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """The slowly varying coefficients of the vibration model at one instant."""
+
+    t_s: float
+    masses_kg: np.ndarray
+    stage_index: int
+    motor_scale: float   # g_M T / T_ref
+    aero_scale: float    # Eq. 19 S
+    resonant_on: bool
+
+
+def coefficients_at(flight: Flight, t: float) -> Coefficients:
+    """Masses and force scales from the flight at ``t`` (s)."""
+    veh = flight.vehicle
+    env = veh.environment
+    m = component_masses(t, veh)
+    return Coefficients(
+        t_s=float(t), masses_kg=m.as_array(), stage_index=int(m.stage_index),
+        motor_scale=float(env.motor_gain * flight.thrust_n(t) / env.motor_thrust_ref_n),
+        aero_scale=float(flight.aero_scale(t)), resonant_on=bool(t < env.resonant_burn_end_s),
+    )
+
+
+def _chain(veh: Vehicle, masses: np.ndarray, design: Design) -> AxialChain:
+    k_ip, c_ip = isolator_stiffness_damping(design.isolator.freq_hz,
+                                            design.isolator.damping_ratio, masses[3])
+    pay = veh.payload
+    k_p1, c_p1 = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, masses[4])
+    st = veh.structure
+    return AxialChain(masses_kg=masses,
+                      stiffness_n_m=np.array([st.k_lower_upper_n_m, st.k_upper_inert_n_m, k_ip, k_p1]),
+                      damping_n_s_m=np.array([st.c_lower_upper_n_s_m, st.c_upper_inert_n_s_m, c_ip, c_p1]))
+
+
+@dataclass(frozen=True)
+class _Mass:
+    total_mass_kg: float
+
+
+class AugmentedModel:
+    """Builds the closed-loop matrices of a design for any :class:`Coefficients`.
+
+    Parameters
+    ----------
+    design : Design
+    vehicle : Vehicle
+    controller : control.StateSpace or None
+        Default: the design's controller, built once at the design instant.
+    """
+
+    def __init__(self, design: Design, vehicle: Vehicle, controller=None):
+        self.design = design
+        self.vehicle = vehicle
+        self.controller = build_controller(design) if controller is None else controller
+        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
+        self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
+        self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
+        self.nf = a_f.shape[0]
+        self.nc = 0 if self.controller is None else self.controller.nstates
+        self.n = 8 + 2 * self.nf + 2 + self.nc
+        self.limit = design.actuator.limit_n
+        ctrl = self.controller
+        if ctrl is not None:
+            self.sensor_rows = [OUTPUTS.index(name) for name in ctrl.input_labels]
+        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + self.nf),
+                    "fa": slice(8 + self.nf, 8 + 2 * self.nf),
+                    "res": slice(8 + 2 * self.nf, 10 + 2 * self.nf),
+                    "ctrl": slice(10 + 2 * self.nf, self.n)}
+
+    # -- the plant at some masses -------------------------------------------------
+    def plant(self, masses: np.ndarray):
+        """(A, B, C, D, chain) of the reduced plant, outputs :data:`lvctrl.plant.OUTPUTS`."""
+        chain = _chain(self.vehicle, masses, self.design)
+        return (*plant_matrices(chain, self.vehicle.earth.g0_m_s2), chain)
+
+    def _fast_plant(self, masses: np.ndarray):
+        """:meth:`plant` without building an AxialChain: K and C do not change in flight
+        (the isolator and sub-component springs are set on the constant payload
+        masses), only M and the reduction T do.  Same matrices to rounding
+        (``tests/test_verify.py``)."""
+        if not hasattr(self, "_kc"):
+            ch = _chain(self.vehicle, masses, self.design)
+            self._kc = (ch.stiffness_matrix(), ch.damping_matrix(), ch.placement_matrix())
+        k, c, f = self._kc
+        m = masses
+        t = np.zeros((5, 4))
+        t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
+        t[1] = -m[[0, 2, 3, 4]] / m[1]
+        mr = t.T @ (m[:, None] * t)
+        mr_inv = np.linalg.inv(mr)
+        a21 = -mr_inv @ (t.T @ k @ t)
+        a22 = -mr_inv @ (t.T @ c @ t)
+        b2 = mr_inv @ (t.T @ f)
+        a = np.zeros((8, 8))
+        a[:4, 4:] = np.eye(4)
+        a[4:, :4], a[4:, 4:] = a21, a22
+        b = np.zeros((8, 5))
+        b[4:] = b2
+        acc_c = t @ a[4:]
+        acc_d = t @ b2
+        g0 = self.vehicle.earth.g0_m_s2
+        ext_d = EXTERNAL_SIGN / m.sum()
+        cp = np.zeros((23, 8))
+        cp[0:5, :4] = t
+        cp[5:10, 4:] = t
+        cp[10:15] = acc_c
+        cp[15:20] = acc_c / g0
+        cp[20, :4] = t[3] - t[2]
+        cp[21] = acc_c[3]
+        cp[22] = acc_c[3] / g0
+        dp = np.zeros((23, 5))
+        dp[10:15] = acc_d
+        dp[15:20] = acc_d / g0
+        dp[21] = acc_d[3] + ext_d
+        dp[22] = dp[21] / g0
+        return a, b, cp, dp, _Mass(float(m.sum()))
+
+    def matrices(self, coef: Coefficients, *, saturation: bool | None = None):
+        """Closed-loop (A, B) and the record matrices (Cr, Dr) for ``coef``.
+
+        Returns
+        -------
+        dict with ``A``, ``B`` (inputs w_M, w_A, T, D), ``A_sat``, ``B_sat`` (a
+        fifth input: the actuator force, for saturated samples), ``Cr``, ``Dr``,
+        ``Dr_sat`` (the :data:`RECORD` rows), ``Lz``, ``Lu`` (the unsaturated
+        actuator force ``Lz z + Lu u``).  The ``_sat`` entries are built only
+        when the design has a force limit (or ``saturation=True``).
+        """
+        saturation = self.limit is not None if saturation is None else saturation
+        ap, bp, cp, dp, chain = self._fast_plant(coef.masses_kg)
+        a_f, b_f, c_f, d_f = self.filt
+        n, ix = self.n, self.idx
+        # plant input p (thrust, motor, drag, aero, actuator) = Gz z + Gu u + e_a u_a
+        gz = np.zeros((5, n))
+        gu = np.zeros((5, 4))
+        gz[1, ix["fm"]] = coef.motor_scale * c_f
+        gu[1, 0] = coef.motor_scale * d_f
+        if coef.resonant_on:
+            gz[1, ix["res"].start] = 1.0
+        gz[3, ix["fa"]] = coef.aero_scale * c_f
+        gu[3, 1] = coef.aero_scale * d_f
+        gu[0, 2] = 1.0
+        gu[2, 3] = 1.0
+        e_a = np.zeros(5)
+        e_a[4] = 1.0
+        # plant outputs y = Cp xp + Dp p
+        cz = np.zeros((cp.shape[0], n))
+        cz[:, ix["plant"]] = cp
+        y_z = cz + dp @ gz
+        y_u = dp @ gu
+        y_a = dp @ e_a
+        ctrl = self.controller
+        lz = np.zeros(n)
+        lu = np.zeros(4)
+        if ctrl is not None:
+            rows = self.sensor_rows
+            dc = ctrl.D[0]
+            denom = 1.0 - float(dc @ y_a[rows])
+            if abs(denom) < 1e-12:
+                raise ValueError(f"design {self.design.name!r}: the loop's direct path is "
+                                 "singular (1 - Dc Dya = 0)")
+            cc = np.zeros(n)
+            cc[ix["ctrl"]] = ctrl.C[0]
+            lz = (cc + dc @ y_z[rows]) / denom
+            lu = (dc @ y_u[rows]) / denom
+
+        def assemble(with_loop: bool):
+            """A, B for the actuator closed (with_loop) or held as an input."""
+            pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
+            pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
+            a = np.zeros((n, n))
+            b = np.zeros((n, 5))
+            a[ix["plant"], ix["plant"]] = ap
+            a[ix["plant"]] += bp @ pz
+            b[ix["plant"], :4] = bp @ pu
+            if not with_loop:
+                b[ix["plant"], 4] = bp @ e_a
+            a[ix["fm"], ix["fm"]] = a_f
+            b[ix["fm"], 0] = b_f
+            a[ix["fa"], ix["fa"]] = a_f
+            b[ix["fa"], 1] = b_f
+            r = ix["res"]
+            a[r.start, r.start + 1] = 1.0
+            a[r.start + 1, r.start] = -self.omega_burn**2
+            if ctrl is not None:
+                rows = self.sensor_rows
+                ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
+                ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
+                a[ix["ctrl"], ix["ctrl"]] += ctrl.A
+                a[ix["ctrl"]] += ctrl.B @ ys_z
+                b[ix["ctrl"], :4] = ctrl.B @ ys_u
+                if not with_loop:
+                    b[ix["ctrl"], 4] = (ctrl.B @ y_a[rows][:, None])[:, 0]
+            return a, b, pz, pu
+
+        a_cl, b_cl, pz, pu = assemble(True)
+        cr, dr = self._record(cp, dp, pz, pu, chain, lz, lu)
+        out = {"A": a_cl, "B": b_cl[:, :4], "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
+        if saturation:
+            a_ol, b_ol, pz_ol, pu_ol = assemble(False)
+            cr_ol, dr_ol = self._record(cp, dp, pz_ol, pu_ol, chain, np.zeros(n), np.zeros(4))
+            out.update(A_sat=a_ol, B_sat=b_ol, Cr_sat=cr_ol,
+                       Dr_sat=np.hstack([dr_ol, self._record_actuator(cp, dp, chain)[:, None]]))
+        return out
+
+    _REL = [OUTPUTS.index(f"a_{c}_m_s2") for c in COMPONENTS]
+    _SEL = _REL + _REL + [OUTPUTS.index("stroke_m"), OUTPUTS.index("v_payload_m_s")]
+    _V_INERT = OUTPUTS.index("v_inert_m_s")
+
+    def _record(self, cp, dp, pz, pu, chain, lz, lu):
+        """:data:`RECORD` rows as (Cr, Dr) on the augmented state and held inputs."""
+        ix = self.idx
+        sel = self._SEL
+        cr = np.zeros((len(RECORD), self.n))
+        cr[:12, ix["plant"]] = cp[sel]
+        cr[11, ix["plant"]] -= cp[self._V_INERT]
+        cr[:12] += dp[sel] @ pz
+        cr[11] -= dp[self._V_INERT] @ pz
+        dr = np.zeros((len(RECORD), pu.shape[1]))
+        dr[:12] = dp[sel] @ pu
+        dr[11] -= dp[self._V_INERT] @ pu
+        m_g = chain.total_mass_kg
+        cr[5:10] += (EXTERNAL_SIGN @ pz) / m_g
+        dr[5:10] += (EXTERNAL_SIGN @ pu) / m_g
+        cr[12], dr[12] = lz, lu
+        return cr, dr
+
+    def _record_actuator(self, cp, dp, chain):
+        """Record rows' dependence on a held actuator force (saturated samples)."""
+        o = OUTPUTS.index
+        d_a = dp[:, INPUTS.index("actuator_n")]
+        rel = d_a[[o(f"a_{c}_m_s2") for c in COMPONENTS]]
+        return np.concatenate([rel, rel, [d_a[o("stroke_m")], 0.0, 1.0]])
+
+    def resonant_state(self, t: float) -> np.ndarray:
+        """Oscillator state (r, r') giving ``A sin(w t)`` from ``t`` on."""
+        amp = self.vehicle.environment.resonant_burn_n
+        w = self.omega_burn
+        return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
+
+
+def static_state(model: AugmentedModel, coef: Coefficients, thrust_n: float,
+                 drag_n: float) -> np.ndarray:
+    """Quasi-static deflection of the chain under the thrust and drag at an instant.
+
+    ``q = Kr^-1 T' F~ (T, 0, D, 0, 0)``, velocities zero; filters and controller
+    at rest.  Used to start a span part-way through the flight without an
+    artificial "thrust switched on" transient.
+    """
+    ap, bp, _, _, chain = model.plant(coef.masses_kg)
+    _, _, kr, br = chain.reduced()
+    p = np.array([thrust_n, 0.0, drag_n, 0.0, 0.0])
+    z = np.zeros(model.n)
+    z[:4] = np.linalg.solve(kr, br @ p)
+    return z
+
+
+def stage_change_map(old: np.ndarray, new: np.ndarray, old_stage: int, new_stage: int,
+                     q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Map reduced positions/velocities across a mass step (separation, jettison).
+
+    Full positions are rebuilt from the reduced ones with the old masses; at a
+    separation the new Lower and Upper are the stage that was inside Inert, so
+    they start where Inert was; then everything is re-expressed relative to the
+    new centre of mass.  Velocities likewise.
+    """
+    def full(vec, m):
+        mu = m[1]
+        x_u = -(m[0] * vec[0] + m[2] * vec[1] + m[3] * vec[2] + m[4] * vec[3]) / mu
+        return np.array([vec[0], x_u, vec[1], vec[2], vec[3]])
+
+    out = []
+    for vec in (q, v):
+        x = full(vec, old)
+        if new_stage != old_stage:
+            x[0] = x[1] = x[2]
+        x = x - (new @ x) / new.sum()
+        out.append(x[[0, 2, 3, 4]])
+    return out[0], out[1]
+

@@ -1,0 +1,144 @@
+"""The flight verifier against a tight solve_ivp of the same equations, and its reports."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lvctrl
+from lvctrl.ascent import fly
+from lvctrl.designs import load_design
+from lvctrl.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.plant import plant_matrices
+from lvctrl.reference_sim import reference_simulation
+from lvctrl.simulate import AugmentedModel
+from lvctrl.verify import _draws, simulate_design, verify
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGN = {n: load_design(ROOT / "designs" / f"{n}.toml")
+          for n in ("baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz")}
+
+
+@pytest.fixture(scope="module")
+def flight():
+    return fly(t_end=90.0025)
+
+
+@pytest.mark.parametrize("window", [(25.0, 29.0), (80.0, 83.0)], ids=["transonic", "staging"])
+@pytest.mark.parametrize("name", ["baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz"])
+def test_agrees_with_tight_solve_ivp(flight, name, window):
+    # Acceptance: within 0.5 % on payload and sub-component RMS and 2 % per 1/3-octave
+    # band (12-180 Hz) of a DOP853 (rtol 1e-10) integration of the same equations with
+    # continuously varying coefficients, on the same held noise
+    k0, k1 = int(round(window[0] * 400)), int(round(window[1] * 400))
+    draws = _draws(k0, k1, 0, None)
+    design = DESIGN[name]
+    fast = simulate_design(design, flight, draws, window[0])
+    ref = reference_simulation(design, flight, draws, window[0], rtol=1e-10, atol=1e-12)
+    bands = third_octave_bands(12.0, 180.0)
+    for c in ("a_payload_m_s2", "a_sub_m_s2"):
+        assert rmsg(fast[c]) == pytest.approx(rmsg(ref[c]), rel=5e-3)
+        f, p = psd(fast[c], 400.0, 256)
+        _, p_ref = psd(ref[c], 400.0, 256)
+        ratio = band_average(f, p, bands) / band_average(f, p_ref, bands)
+        assert np.all(np.abs(ratio - 1) < 0.02), (c, ratio)
+
+
+def test_fast_plant_is_the_plant(flight):
+    model = AugmentedModel(DESIGN["pid_32hz"], lvctrl.load_vehicle())
+    for t in (0.0, 50.0, 100.0):
+        m = lvctrl.component_masses(t).as_array()
+        slow = model.plant(m)
+        fast = model._fast_plant(m)
+        for x, y in zip(slow[:4], fast[:4]):
+            np.testing.assert_allclose(y, x, rtol=1e-12, atol=1e-12 * np.abs(x).max())
+
+
+def test_resonant_burn_is_exact():
+    # the baseline's payload response to the 50 Hz line alone (no noise) equals the
+    # steady-state harmonic response of the frozen plant, |G(j 2 pi 50)| * 5e4 / sqrt(2) RMS
+    design = DESIGN["baseline"]
+    t0, t1 = 30.0, 32.0
+    f = fly(t_end=t1 + 0.01)
+    draws = np.zeros((int(round((t1 - t0) * 400)), 2))
+    rec = simulate_design(design, f, draws, t0)
+    late = rec.t_s > 31.0  # the start transient of the sub-component (zeta 1 %) has decayed
+    plant = lvctrl.controllers.design_plant(design, 31.0)
+    g = plant.frequency_response([2 * np.pi * 50.0]).complex[..., 0]
+    amp = abs(g[plant.output_labels.index("a_payload_m_s2"), plant.input_labels.index("motor_noise_n")])
+    assert rmsg(rec["a_payload_m_s2"][late]) == pytest.approx(amp * 5e4 / np.sqrt(2), rel=0.03)
+
+
+def test_same_seed_same_numbers_and_span_independent_noise():
+    a = verify(DESIGN["passive_30hz"], span_s=(20.0, 22.0), seed=3)
+    b = verify(DESIGN["passive_30hz"], span_s=(20.0, 22.0), seed=3)
+    c = verify(DESIGN["passive_30hz"], span_s=(20.0, 22.0), seed=4)
+    assert a.payload_rms_g == b.payload_rms_g and a.sub_rms_g == b.sub_rms_g
+    assert a.payload_rms_g != c.payload_rms_g
+    # the raw draws for the span, passed in, give the same result as the seed
+    draws = np.random.default_rng(3).standard_normal((int(22.0 * 400), 2))[int(20.0 * 400):]
+    d = verify(DESIGN["passive_30hz"], span_s=(20.0, 22.0), white_noise=draws)
+    assert d.payload_rms_g == a.payload_rms_g
+
+
+def test_divergence_reported_with_its_time():
+    # a PPF on the stroke with normalised gain 1.5 is statically unstable (gamma > 1):
+    # the run stops when it diverges, with no NaN
+    from lvctrl.designs import PPFFilter, PPFSpec, SensorSpec
+
+    bad = dataclasses.replace(DESIGN["passive_30hz"], name="ppf_gain_1p5",
+                              sensor=SensorSpec("stroke"), controller_type="ppf",
+                              controller=PPFSpec((PPFFilter(30.0, 0.1, 1.5),)))
+    r = verify(bad, span_s=(20.0, 40.0))
+    assert not r.stable and 20.0 < r.diverged_at_s < 40.0
+    assert np.all(np.isfinite(r.accel_g["payload"])) and r.t_s[-1] < r.diverged_at_s + 1e-9
+    assert np.isfinite(r.payload_rms_g)
+    assert json.loads(json.dumps(r.summary()))["diverged_at_s"] == r.diverged_at_s
+
+
+def test_thesis_signature_baseline_vs_passive():
+    # Acceptance: the 50 Hz resonant-burn line, the LV-mode trace and the staging shock in
+    # the spectrogram; a passive 30 Hz isolator cuts payload RMS well below the baseline
+    r = verify(DESIGN["passive_30hz"], span_s=(40.0, 84.0))
+    assert r.payload_rms_g < 0.8 * r.baseline_payload_rms_g
+    f, t, sxx = r.spectrogram("sub", baseline=True)
+    burn = (t > 45) & (t < 80)
+    line = sxx[np.argmin(abs(f - 50.0)), burn].mean()
+    nearby = sxx[(abs(f - 42.0) < 2), :][:, burn].mean()
+    assert line > 30 * nearby  # the resonant burn stands out of the broadband noise
+    # and stops at burn-out: once the 1 %-damped sub-component (tau = 0.32 s) has rung down
+    after = (t > 82.8) & (t < 83.5)
+    assert sxx[np.argmin(abs(f - 50.0)), after].mean() < line / 30
+    # staging at 81.5 s: a broadband jump at 80-120 Hz in the payload spectrogram
+    fp, tp, sp = r.spectrogram("payload", baseline=True)
+    hi = (fp > 80) & (fp < 120)
+    shock = sp[hi][:, np.argmin(abs(tp - 81.6))].mean()
+    quiet = sp[hi][:, (tp > 82.5) & (tp < 83.5)].mean()
+    assert shock > 10 * quiet
+    # the first LV mode: a peak in the baseline payload PSD near 15-16 Hz over 40-84 s
+    fpsd, ppsd = r.psd("payload", baseline=True)
+    low = (fpsd > 10) & (fpsd < 25)
+    assert 13.5 < fpsd[low][np.argmax(ppsd[low])] < 24.0
+
+
+def test_outputs_and_bad_input(tmp_path):
+    r = verify(DESIGN["ppf_thesis_32hz"], span_s=(25.0, 26.0))
+    r.to_json(tmp_path / "r.json")
+    data = json.loads((tmp_path / "r.json").read_text())
+    for key in ("design", "seed", "span_s", "payload_rms_g", "sub_rms_g", "baseline_payload_rms_g",
+                "baseline_sub_rms_g", "peak_stroke_m", "actuator_rms_n", "stable"):
+        assert key in data
+    r.to_npz(tmp_path / "r.npz")
+    assert np.load(tmp_path / "r.npz")["a_payload_g"].size == 400
+    r.to_csv(tmp_path / "r.csv")
+    assert (tmp_path / "r.csv").read_text().splitlines()[0].startswith("t_s,a_lower_g")
+    # absolute acceleration = relative + the CM's specific force (the quasi-static ~2.5 g)
+    assert 2.0 < np.mean(r.accel_abs_g["payload"]) < 3.0 and abs(np.mean(r.accel_g["payload"])) < 0.05
+    with pytest.raises(ValueError, match=r"span_s end = 800 s is outside the flight"):
+        verify(DESIGN["baseline"], span_s=(0.0, 800.0))
+    with pytest.raises(ValueError, match=r"must lie on the 0.0025 s noise sample grid"):
+        verify(DESIGN["baseline"], span_s=(0.0, 1.0001))
+    with pytest.raises(ValueError, match=r"white_noise must be finite with shape \(n_samples >= 400, 2\)"):
+        verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
