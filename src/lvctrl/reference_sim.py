@@ -4,8 +4,8 @@ The same closed-loop model as :mod:`lvctrl.verify` (the matrices of
 :class:`lvctrl.simulate.AugmentedModel`), but with the coefficients varying
 *continuously* in time instead of frozen over blocks, the thrust and drag
 varying within each sample.  The actuator limit is the model's 400 Hz sampled
-limiter in both (decided from the force at the start of each hold, the limited
-force held over it), so that both integrate the same equations.
+limiter in both (decided on the unsaturated force at the middle of each hold,
+the limited force held over it), so that both integrate the same equations.
 Each 1/400 s hold is integrated separately (the held noise is a step at every
 sample, which an adaptive solver must not step across), with the coefficient
 matrices interpolated quadratically through their values at the start, middle
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.linalg import expm
 
 from .ascent import Flight
 from .designs import Design
@@ -46,7 +47,7 @@ def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: 
     inner = grid.copy()
     inner[0::2] += eps
     t_lo = np.minimum(inner, flight.t_end_s)
-    t_hi = np.minimum(grid - eps, flight.t_end_s)
+    t_hi = np.clip(grid - eps, 0.0, flight.t_end_s)
     thrust_lo, thrust_hi = flight.thrust_n(t_lo), flight.thrust_n(t_hi)
     drag_lo, drag_hi = flight.drag_n(t_lo), flight.drag_n(t_hi)
     s_m_lo = env.motor_gain * thrust_lo / env.motor_thrust_ref_n
@@ -100,9 +101,17 @@ def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: 
 
         held = None
         if limit is not None:
-            ua0 = mats[0]["Lz"] @ z + mats[0]["Lu"] @ inputs(t_a)
-            if abs(ua0) > limit:
-                held = np.copysign(limit, ua0)
+            # the model's sampled limiter: the unsaturated loop's force at mid-hold, from
+            # the exact half-step transition of the mid-hold matrices
+            n_z, n_u = mats[1]["B"].shape
+            big = np.zeros((n_z + n_u, n_z + n_u))
+            big[:n_z, :n_z], big[:n_z, n_z:] = mats[1]["A"], mats[1]["B"]
+            e_h = expm(big * 0.5 * ts)
+            u_mid = inputs(grid[jm])
+            z_pred = e_h[:n_z, :n_z] @ z + e_h[:n_z, n_z:] @ u_mid
+            ua_mid = mats[1]["Lz"] @ z_pred + mats[1]["Lu"] @ u_mid
+            if abs(ua_mid) > limit:
+                held = np.copysign(limit, ua_mid)
                 sat[k] = True
 
         def rhs(tt, y):

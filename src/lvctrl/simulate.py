@@ -62,6 +62,10 @@ class Coefficients:
     motor_scale: float   # g_M T / T_ref
     aero_scale: float    # Eq. 19 S
     resonant_on: bool
+    motor_log_rate: float = 0.0   # d ln(motor scale)/dt, 1/s (scaled-state form)
+    aero_log_rate: float = 0.0    # d ln S / dt, 1/s
+    motor_raw: bool = False       # scale 0 over the block (a coast): filter kept unscaled
+    aero_raw: bool = False
 
 
 def coefficients_at(flight: Flight, t: float) -> Coefficients:
@@ -170,8 +174,18 @@ class AugmentedModel:
         dp[22] = dp[21] / g0
         return a, b, cp, dp, _Mass(float(m.sum()))
 
-    def matrices(self, coef: Coefficients, *, saturation: bool | None = None):
+    def matrices(self, coef: Coefficients, *, saturation: bool | None = None,
+                 scaled: bool = False):
         """Closed-loop (A, B) and the record matrices (Cr, Dr) for ``coef``.
+
+        Two exact forms of the same equations.  Direct (``scaled=False``): the
+        filter states are the filters' own and the force scales multiply their
+        outputs, so the scales sit inside A.  Scaled (``scaled=True``): the
+        states are ``f = s x`` (s the channel's force scale), so that
+        ``f' = (A_f + (ds/dt)/s) f + B_f (s w)`` and the force is
+        ``C_f f + D_f (s w)``: the scale then enters only through the held input
+        ``s w`` and its slowly varying log-rate.  With a zero scale (a coast) the
+        channel keeps the unscaled filter and contributes no force.
 
         Returns
         -------
@@ -188,12 +202,19 @@ class AugmentedModel:
         # plant input p (thrust, motor, drag, aero, actuator) = Gz z + Gu u + e_a u_a
         gz = np.zeros((5, n))
         gu = np.zeros((5, 4))
-        gz[1, ix["fm"]] = coef.motor_scale * c_f
-        gu[1, 0] = coef.motor_scale * d_f
+        if scaled:
+            gm = 0.0 if coef.motor_raw else 1.0
+            ga = 0.0 if coef.aero_raw else 1.0
+        else:
+            gm, ga = coef.motor_scale, coef.aero_scale
+        gz[1, ix["fm"]] = gm * c_f
+        gu[1, 0] = gm * d_f
         if coef.resonant_on:
             gz[1, ix["res"].start] = 1.0
-        gz[3, ix["fa"]] = coef.aero_scale * c_f
-        gu[3, 1] = coef.aero_scale * d_f
+        gz[3, ix["fa"]] = ga * c_f
+        gu[3, 1] = ga * d_f
+        rate_m = coef.motor_log_rate if scaled and not coef.motor_raw else 0.0
+        rate_a = coef.aero_log_rate if scaled and not coef.aero_raw else 0.0
         gu[0, 2] = 1.0
         gu[2, 3] = 1.0
         e_a = np.zeros(5)
@@ -230,9 +251,9 @@ class AugmentedModel:
             b[ix["plant"], :4] = bp @ pu
             if not with_loop:
                 b[ix["plant"], 4] = bp @ e_a
-            a[ix["fm"], ix["fm"]] = a_f
+            a[ix["fm"], ix["fm"]] = a_f + rate_m * np.eye(self.nf)
             b[ix["fm"], 0] = b_f
-            a[ix["fa"], ix["fa"]] = a_f
+            a[ix["fa"], ix["fa"]] = a_f + rate_a * np.eye(self.nf)
             b[ix["fa"], 1] = b_f
             r = ix["res"]
             a[r.start, r.start + 1] = 1.0

@@ -20,23 +20,33 @@ middle of each hold (exact half-step transition), like the shaped noise.
 the held noise, the held thrust and drag and the 50 Hz resonant burn (an
 oscillator state): no integration error at all, whatever the frequency.
 
-**Where it approximates.** (1) The coefficients — component masses, the motor
-scale ``100 T / 1.65e6`` and Eq. 19's aero scale — are frozen over blocks of
-samples and refreshed whenever any of them has moved by ``refresh_tol``
-(default 1 %) or ``max_block_s`` (0.25 s) has passed; within a block they take their
-mid-block value.  (2) Thrust and drag are held at their mid-sample values.
-(3) With a force limit, saturation is decided at the start of each sample and
-the saturated force held over it (a 400 Hz sampled limiter).  (4) The
-vibration forces' effect on the trajectory (cm/s, see
+**The varying coefficients.**  The force scales (``100 T / 1.65e6``, Eq. 19's S)
+are taken out of the matrices by scaling the filter states (``f = s x``, see
+:meth:`lvctrl.simulate.AugmentedModel.matrices`): they then enter through the
+held input ``s w``, exact per sample, and through their slowly varying
+log-rate.  What remains slowly varying — masses and log-rates — is evaluated
+at the ends of blocks of samples and the transition matrices are interpolated
+linearly across each block (second order in the block length, continuous from
+block to block).  A block ends at every event and kink of the ascent
+(separations, ignitions, tail-off starts, pitch corners, the end of the
+resonant burn, coasts), where any mass has moved by ``refresh_tol`` (1 %),
+where a log-scale leaves its tangent by ``scale_tol`` (1 %), or after
+``max_block_s`` (1 s): about 300 blocks over 0-90 s.
+
+**Where it approximates.** (1) The interpolation of the slowly varying
+coefficients within blocks; (2) thrust and drag held at their mid-sample values
+(they vary by < 0.3 % over a hold); (3) with a force limit, saturation is
+decided on the force the unsaturated loop would have at the middle of each
+hold, and the limited force is then held over that hold (a 400 Hz sampled
+limiter: the model's definition, shared by the reference; within a hold the
+force of an unsaturated sample can pass the limit by its change over half a
+hold);
+(4) the vibration forces' effect on the trajectory (cm/s, see
 :mod:`lvctrl.environment`) is left out unless ``coupled=True``.
 ``tests/test_verify.py`` measures (1)-(2) against ``solve_ivp`` (DOP853,
-rtol 1e-10) of the same equations with continuously varying coefficients.
-
-**Refreshes are adiabatic.**  When the frozen coefficients are refreshed the
-state is moved by the change of the closed-loop equilibrium under the current
-thrust and drag (:func:`_equilibrium`), as it moves smoothly in the
-continuously varying system; without that, each refresh would be a small
-step in the static deflection and ring the lightly damped modes.
+rtol 1e-10) of the same equations in the direct form with continuously
+varying coefficients (:mod:`lvctrl.reference_sim`): RMS within 0.02 %, 1/3-octave
+bands within 0.2 % on the transonic and staging windows.
 
 **Mass steps.** At a separation the new Lower and Upper (the next stage) start
 where the Inert was and all positions are re-expressed relative to the new
@@ -56,7 +66,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg
 
-from .ascent import Flight, fly
+from .ascent import Flight, atmosphere, breakpoints, fly, thrust_n
 from .designs import Design, IsolatorSpec, SensorSpec, ActuatorSpec, resolve_design
 from .environment import couple, environment as make_environment
 from .massprops import COMPONENTS, check_flight_time, component_masses
@@ -146,22 +156,30 @@ def _zoh(a: np.ndarray, b: np.ndarray, ts: float):
     return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
 
 
-def _blocks(masses, stage, fairing_on, res_on, s_m, s_a, tol, max_len, scale_tol=None):
+def _log_scale(s_edge: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore"):
+        return np.where(s_edge > 0, np.log(np.maximum(s_edge, 1e-300)), -np.inf)
+
+
+def _blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts, tol, scale_tol,
+            max_len, kinks=None):
     """Start indices of coefficient blocks on the sample grid, and which starts are mass steps.
 
-    A block ends before the first sample where a mass step or a resonant-burn
-    switch happens, where any mass or force scale has moved by ``tol``
-    (relative; the scales against 1e-3 of their span maximum when near zero), or
-    after ``max_len`` samples.
+    A block ends before the first sample where a mass step, a resonant-burn
+    switch or a coast boundary (a force scale becoming zero or non-zero)
+    happens; where any mass has moved by ``tol`` (relative); where the log of a
+    force scale has left its tangent at the block start by ``scale_tol`` (the
+    scaled-state form takes the log-scale linear over a block); or after
+    ``max_len`` samples.  ``ln_m``, ``ln_a`` are the log-scales at the sample
+    edges (length n + 1).
     """
-    scale_tol = tol if scale_tol is None else scale_tol
     n = masses.shape[0]
-    floor_m = 1e-3 * max(np.max(np.abs(s_m)), 1e-300)
-    floor_a = 1e-3 * max(np.max(np.abs(s_a)), 1e-300)
     change = np.zeros(n, dtype=bool)
     change[1:] = (stage[1:] != stage[:-1]) | (fairing_on[1:] != fairing_on[:-1])
-    switch = np.zeros(n, dtype=bool)
-    switch[1:] = change[1:] | (res_on[1:] != res_on[:-1])
+    switch = change.copy()
+    switch[1:] |= (res_on[1:] != res_on[:-1]) | (raw_m[1:] != raw_m[:-1]) | (raw_a[1:] != raw_a[:-1])
+    if kinks is not None:
+        switch |= kinks
     starts, steps = [], []
     b = 0
     while b < n:
@@ -171,20 +189,15 @@ def _blocks(masses, stage, fairing_on, res_on, s_m, s_a, tol, max_len, scale_tol
         w = slice(b + 1, e)
         bad = switch[w].copy()
         bad |= np.max(np.abs(masses[w] - masses[b]) / masses[b], axis=1) > tol
-        bad |= np.abs(s_m[w] - s_m[b]) > scale_tol * max(abs(s_m[b]), floor_m)
-        bad |= np.abs(s_a[w] - s_a[b]) > scale_tol * max(abs(s_a[b]), floor_a)
-        k = int(np.argmax(bad)) if np.any(bad) else None
-        b = b + 1 + k if k is not None else e
+        k = np.arange(1, e - b)
+        for ln, raw in ((ln_m, raw_m), (ln_a, raw_a)):
+            if not raw[b]:
+                slope = ln[b + 1] - ln[b]
+                dev = np.abs(ln[b + 1:e] - ln[b] - slope * k)
+                bad |= ~np.isfinite(dev) | (dev > scale_tol)
+        j = int(np.argmax(bad)) if np.any(bad) else None
+        b = b + 1 + j if j is not None else e
     return starts, steps
-
-
-def _equilibrium(mats: dict, u: np.ndarray) -> np.ndarray:
-    """Closed-loop equilibrium ``-A^-1 B (0, 0, T, D)`` for the held thrust and drag."""
-    rhs = -mats["B"][:, 2:] @ u[2:]
-    try:
-        return np.linalg.solve(mats["A"], rhs)
-    except np.linalg.LinAlgError:  # a pure integrator: any equilibrium will do
-        return np.linalg.lstsq(mats["A"], rhs, rcond=None)[0]
 
 
 def _initial_static(model: AugmentedModel, flight: Flight, t0: float) -> np.ndarray:
@@ -195,11 +208,78 @@ def _initial_static(model: AugmentedModel, flight: Flight, t0: float) -> np.ndar
     return static_state(model, coef, float(flight.thrust_n(t0)), float(flight.drag_n(t0)))
 
 
+@dataclass(frozen=True, eq=False)
+class FlightSamples:
+    """What the vibration model reads from the flight on one span's sample grid."""
+
+    edges: np.ndarray
+    mid: np.ndarray
+    thrust: np.ndarray
+    drag: np.ndarray
+    masses: np.ndarray
+    stage: np.ndarray
+    fairing_on: np.ndarray
+    res_on: np.ndarray
+    s_m: np.ndarray
+    s_a: np.ndarray
+    s_m_lo: np.ndarray
+    s_m_hi: np.ndarray
+    s_a_lo: np.ndarray
+    s_a_hi: np.ndarray
+
+
+def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
+    """Thrust, drag, masses and force scales at the mid-holds and (one-sided) hold edges.
+
+    The edge values are taken just inside each hold (just after its start, just
+    before its end), so a hold that ends at a discontinuity sees its own side.
+    """
+    veh = flight.vehicle
+    env = veh.environment
+    ts = env.sample_time_s
+    edges = t0 + ts * np.arange(n + 1)
+    mid = edges[:-1] + 0.5 * ts
+    t_of = lambda t: np.clip(t, 0.0, flight.t_end_s)  # noqa: E731
+    eps = 1e-9
+    k_m = env.motor_gain / env.motor_thrust_ref_n
+    x_mid = flight.state(t_of(mid))
+    x_lo = flight.state(t_of(edges[:-1] + eps))
+    x_hi = flight.state(t_of(edges[1:] - eps))
+
+    def thrust_drag_scale(t, x):
+        rho, p, c = atmosphere(x[1], veh)
+        thr = thrust_n(t, p, veh)
+        mach = x[2] / c
+        q = 0.5 * rho * x[2] ** 2
+        s_aero = rho * (1.0 / (0.5 + np.sqrt(np.abs(1.0 - mach**2))) + 12.0 * q / 101325.0)
+        return thr, veh.ascent.drag_coefficient_kg_m * rho * x[2] ** 2, s_aero
+
+    thrust, drag, s_a = thrust_drag_scale(mid, x_mid)
+    thr_lo, _, s_a_lo = thrust_drag_scale(edges[:-1] + eps, x_lo)
+    thr_hi, _, s_a_hi = thrust_drag_scale(edges[1:] - eps, x_hi)
+    cm = component_masses(mid, veh)
+    return FlightSamples(
+        edges=edges, mid=mid, thrust=thrust, drag=drag, masses=cm.as_array(),
+        stage=cm.stage_index, fairing_on=mid < veh.fairing.jettison_s,
+        res_on=mid < env.resonant_burn_end_s, s_m=k_m * thrust, s_a=s_a,
+        s_m_lo=k_m * thr_lo, s_m_hi=k_m * thr_hi, s_a_lo=s_a_lo, s_a_hi=s_a_hi)
+
+
+class _Transitions:
+    """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
+
+    def __init__(self, mats: dict, ts: float, limit):
+        self.phi, self.gam, self.phi_h, self.gam_h = _zoh(mats["A"], mats["B"], ts)
+        self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
+        if limit is not None:
+            (self.phi_s, self.gam_s, self.phi_hs, self.gam_hs) = _zoh(mats["A_sat"], mats["B_sat"], ts)
+            self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+
+
 def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
-    refresh_tol: float = 1e-2, max_block_s: float = 0.25, scale_tol: float | None = None,
-    vibes=None,
-    divergence_m: float = 10.0, on_divergence: str = "stop",
+    refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
+    divergence_m: float = 10.0, on_divergence: str = "stop", samples=None,
 ) -> SimulationRecord:
     """Run one design over ``len(draws)`` samples from ``t0`` (s); see the module notes."""
     veh = flight.vehicle
@@ -207,91 +287,137 @@ def simulate_design(
     ts = env.sample_time_s
     n = draws.shape[0]
     model = AugmentedModel(design, veh)
-    t = t0 + ts * np.arange(n)
-    mid = t + 0.5 * ts
-    flight_t = np.minimum(mid, flight.t_end_s)
-    thrust = flight.thrust_n(flight_t)
-    drag = flight.drag_n(flight_t)
-    cm = component_masses(mid, veh)
-    masses = cm.as_array()
-    stage = cm.stage_index
-    fairing_on = mid < veh.fairing.jettison_s
-    res_on = mid < env.resonant_burn_end_s
-    s_m = env.motor_gain * thrust / env.motor_thrust_ref_n
-    s_a = flight.aero_scale(flight_t)
+    fs = samples if samples is not None else flight_samples(flight, t0, n)
+    edges, mid = fs.edges, fs.mid
+    eps = 1e-9
+    end_m = np.nextafter(veh.end_s, 0)
+    thrust, drag, masses, stage = fs.thrust, fs.drag, fs.masses, fs.stage
+    fairing_on, res_on, s_m, s_a = fs.fairing_on, fs.res_on, fs.s_m, fs.s_a
+    s_m_lo, s_m_hi, s_a_lo, s_a_hi = fs.s_m_lo, fs.s_m_hi, fs.s_a_lo, fs.s_a_hi
+    raw_m, raw_a = s_m <= 0.0, s_a <= 0.0
+    ln_m = _log_scale(np.append(s_m_lo, s_m_hi[-1]))
+    ln_a = _log_scale(np.append(s_a_lo, s_a_hi[-1]))
     scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
-    u_all = np.column_stack([draws * scale, thrust, drag])
-    starts, steps = _blocks(masses, stage, fairing_on, res_on, s_m, s_a, refresh_tol,
-                            max(1, int(round(max_block_s / ts))), scale_tol)
+    gain = np.column_stack([np.where(raw_m, 1.0, s_m), np.where(raw_a, 1.0, s_a)])
+    u_all = np.column_stack([draws * scale * gain, thrust, drag])
+    # the ascent's own breakpoints (tail-off starts, pitch corners, ...) start blocks too,
+    # so that no block interpolates across a kink in thrust or flight path
+    kinks = np.zeros(n, dtype=bool)
+    for tb in breakpoints(veh, flight.t_end_s):
+        k = int(round((tb - t0) / ts))
+        if 0 < k < n and abs(edges[k] - tb) < 1e-9:
+            kinks[k] = True
+    starts, steps = _blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts,
+                            refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))), kinks)
     ends = starts[1:] + [n]
+    limit = model.limit
+
+    def log_rate(raw, lo, hi, k, side):
+        """d ln s / dt at edge k from inside hold k (side +1) or hold k - 1 (side -1)."""
+        j = k if side > 0 else k - 1
+        if raw[j]:
+            return 0.0
+        return float(np.log(hi[j] / lo[j]) / ts)
+
+    def transitions(k: int, side: int) -> _Transitions:
+        """Matrices at edge k, from the hold after it (side +1) or before it (side -1)."""
+        j = k if side > 0 else k - 1
+        t_e = edges[k] + side * eps
+        m = component_masses(min(max(t_e, 0.0), end_m), veh)
+        coef = Coefficients(
+            t_s=float(t_e), masses_kg=m.as_array(), stage_index=int(m.stage_index),
+            motor_scale=float(s_m[j]), aero_scale=float(s_a[j]), resonant_on=bool(res_on[j]),
+            motor_log_rate=log_rate(raw_m, s_m_lo, s_m_hi, k, side),
+            aero_log_rate=log_rate(raw_a, s_a_lo, s_a_hi, k, side),
+            motor_raw=bool(raw_m[j]), aero_raw=bool(raw_a[j]))
+        return _Transitions(model.matrices(coef, scaled=True), ts, limit)
+
     rec = np.empty((n, len(RECORD)))
     sat = np.zeros(n, dtype=bool)
-    limit = model.limit
-    z = None
+    fm, fa = model.idx["fm"], model.idx["fa"]
+    z = _initial_static(model, flight, t0) if t0 > 0.0 else np.zeros(model.n)
+    if res_on[0]:
+        z[model.idx["res"]] = model.resonant_state(t0)
     diverged = None
     done = 0
-    for b, e, is_step in zip(starts, ends, steps):
-        km = (b + e - 1) // 2
-        coef = Coefficients(t_s=float(mid[km]), masses_kg=masses[km], stage_index=int(stage[km]),
-                            motor_scale=float(s_m[km]), aero_scale=float(s_a[km]),
-                            resonant_on=bool(res_on[km]))
-        mats = model.matrices(coef)
-        if z is None:
-            if t0 > 0.0:
-                z = _initial_static(model, flight, t0)
-            else:
-                z = np.zeros(model.n)
-            if res_on[0]:
-                z[model.idx["res"]] = model.resonant_state(t0)
-        elif is_step:
-            q, v = stage_change_map(masses[b - 1], masses[b], int(stage[b - 1]), int(stage[b]),
-                                    z[:4], z[4:8])
-            z = z.copy()
-            z[:4], z[4:8] = q, v
-        else:
-            # adiabatic refresh: move the state with the equilibrium under the current
-            # thrust and drag, as the continuously varying system does, instead of
-            # letting the jump in coefficients ring the lightly damped modes
-            z = z + _equilibrium(mats, u_all[b]) - _equilibrium(prev, u_all[b])
-        prev = mats
-        phi, gam, phi_h, gam_h = _zoh(mats["A"], mats["B"], ts)
+    right = transitions(0, +1)
+    for bi, (b, e) in enumerate(zip(starts, ends)):
+        left = right
+        # the matrices at the block's end, from inside it; the next block starts from
+        # the same ones unless an event (mass step, switch) lies on that edge
+        end = transitions(e, -1) if e < n or e == n else None
+        nxt_event = e < n and (steps[bi + 1] or res_on[e] != res_on[e - 1]
+                               or raw_m[e] != raw_m[e - 1] or raw_a[e] != raw_a[e - 1])
+        length = e - b
+        lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
         u = u_all[b:e]
-        gu = u @ gam.T
-        zs = np.empty((e - b, model.n))
+        # coefficients interpolated linearly between the block's ends (second order)
+        gu = (1 - lam)[:, None] * (u @ left.gam.T) + lam[:, None] * (u @ end.gam.T)
+        nz = model.n
+        stacked = np.vstack([left.phi, end.phi - left.phi])
+        zs = np.empty((length, nz))
         if limit is None:
-            for j in range(e - b):
+            for j in range(length):
                 zs[j] = z
-                z = phi @ z + gu[j]
+                y = stacked @ z
+                z = y[:nz] + lam[j] * y[nz:] + gu[j]
         else:
-            phi_s, gam_s, phi_hs, gam_hs = _zoh(mats["A_sat"], mats["B_sat"], ts)
-            lz, lu = mats["Lz"], u @ mats["Lu"]
-            for j in range(e - b):
+            # the limiter acts on the force at the middle of each hold (what is recorded):
+            # predict it with the unsaturated half-step transition, then hold the limit
+            lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
+            lz_h = np.vstack([left.lz @ left.phi_h, end.lz @ end.phi_h - left.lz @ left.phi_h])
+            gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
+            for j in range(length):
                 zs[j] = z
-                ua = lz @ z + lu[j]
+                yl = lz_h @ z
+                ua = yl[0] + lam[j] * yl[1] + gh[j] + lu[j]
                 if abs(ua) > limit:
                     sat[b + j] = True
-                    z = phi_s @ z + gam_s @ np.append(u[j], np.copysign(limit, ua))
+                    u5 = np.append(u[j], np.copysign(limit, ua))
+                    z = ((1 - lam[j]) * (left.phi_s @ z + left.gam_s @ u5)
+                         + lam[j] * (end.phi_s @ z + end.gam_s @ u5))
                 else:
-                    z = phi @ z + gu[j]
-        zm = zs @ phi_h.T + u @ gam_h.T
-        rec[b:e] = zm @ mats["Cr"].T + u @ mats["Dr"].T
+                    y = stacked @ z
+                    z = y[:nz] + lam[j] * y[nz:] + gu[j]
+        w0, w1 = (1 - lam)[:, None], lam[:, None]
+        zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
+        rec[b:e] = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
         if limit is not None and np.any(sat[b:e]):
             js = np.nonzero(sat[b:e])[0]
-            ua = np.copysign(limit, zs[js] @ mats["Lz"] + u[js] @ mats["Lu"])
+            ua = np.copysign(limit, rec[b + js, RECORD.index("actuator_n")])
             u5 = np.column_stack([u[js], ua])
-            zms = zs[js] @ phi_hs.T + u5 @ gam_hs.T
-            rec[b + js] = zms @ mats["Cr_sat"].T + u5 @ mats["Dr_sat"].T
+            a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
+            zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
+                + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
+            rec[b + js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) \
+                + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
         bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1)
                                                           > divergence_m)
         if np.any(bad) or not np.all(np.isfinite(z)):
-            j = int(np.argmax(bad)) if np.any(bad) else e - b - 1
-            diverged = float(t[b + j])
+            j = int(np.argmax(bad)) if np.any(bad) else length - 1
+            diverged = float(edges[b + j])
             done = b + j
             if on_divergence == "raise":
                 raise DivergenceError(design.name, diverged,
                                       f"a component's relative position passed {divergence_m:g} m")
             break
         done = e
+        if e == n:
+            break
+        if nxt_event:
+            z = z.copy()
+            if steps[bi + 1]:
+                z[:4], z[4:8] = stage_change_map(masses[e - 1], masses[e], int(stage[e - 1]),
+                                                 int(stage[e]), z[:4], z[4:8])
+            # scaled filter states f = s x: carry x across a jump of the scale
+            for sl, raw, lo, hi in ((fm, raw_m, s_m_lo, s_m_hi), (fa, raw_a, s_a_lo, s_a_hi)):
+                old = 1.0 if raw[e - 1] else hi[e - 1]
+                new = 1.0 if raw[e] else lo[e]
+                if old != new:
+                    z[sl] *= new / old
+            right = transitions(e, +1)
+        else:
+            right = end
     return SimulationRecord(t_s=mid[:done], record=rec[:done], saturated=sat[:done],
                             diverged_at_s=diverged, n_blocks=len(starts))
 
@@ -417,7 +543,8 @@ def verify(
     white_noise: np.ndarray | None = None,
     coupled: bool = False,
     refresh_tol: float = 1e-2,
-    max_block_s: float = 0.25,
+    max_block_s: float = 1.0,
+    scale_tol: float = 1e-2,
     vehicle: Vehicle | str | None = None,
 ) -> VerificationResult:
     """Fly ``design`` through the flight and measure what the payload sees.
@@ -457,9 +584,10 @@ def verify(
     if coupled:
         env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
         flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
-    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s}
-    rec = simulate_design(design, flight, draws, t0, **kw)
-    base = simulate_design(baseline_design(veh), flight, draws, t0, **kw)
+    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
+    samples = flight_samples(flight, t0, draws.shape[0])
+    rec = simulate_design(design, flight, draws, t0, samples=samples, **kw)
+    base = simulate_design(baseline_design(veh), flight, draws, t0, samples=samples, **kw)
     g0 = veh.earth.g0_m_s2
     n = rec.t_s.size
     acc = _g(rec, g0, "rel")

@@ -1,0 +1,90 @@
+"""Speed and accuracy of one 90 s verification against solve_ivp of the same equations.
+
+Peers, measured in the same run on the same noise (seed 0):
+  (a) scipy.integrate.solve_ivp RK45 at the thesis's ode45 tolerances (rtol 1e-3, atol 1e-6),
+  (b) solve_ivp DOP853 at rtol 1e-10 (the tight reference),
+both through lvctrl.reference_sim (one solve_ivp per 1/400 s hold, the held noise being a step
+at every sample; coefficients interpolated within each hold). lvctrl's timing is the best of
+three; each peer runs once.
+
+    python benchmarks/bench_verify.py [--design designs/pid_32hz.toml] [--span 0:90]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+import lvctrl
+from lvctrl.ascent import fly
+from lvctrl.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.reference_sim import reference_simulation
+from lvctrl.verify import _draws, flight_samples, simulate_design, verify
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def best_of(fn, repeat=3):
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return min(times), out
+
+
+def compare(rec, ref):
+    bands = third_octave_bands(12.0, 180.0)
+    out = {}
+    for c in ("a_payload_m_s2", "a_sub_m_s2"):
+        f, p = psd(rec[c], 400.0, 1024)
+        _, p_ref = psd(ref[c], 400.0, 1024)
+        out[c] = (rmsg(rec[c]) / rmsg(ref[c]) - 1.0,
+                  float(np.nanmax(np.abs(band_average(f, p, bands) / band_average(f, p_ref, bands) - 1))))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--design", default=str(ROOT / "designs" / "pid_32hz.toml"))
+    ap.add_argument("--span", default="0:90")
+    args = ap.parse_args()
+    t0, t1 = (float(v) for v in args.span.split(":"))
+    design = lvctrl.load_design(args.design)
+    k0, k1 = int(round(t0 * 400)), int(round(t1 * 400))
+    draws = _draws(k0, k1, 0, None)
+    flight = fly(t_end=t1 + 0.0025)
+
+    t_verify, result = best_of(lambda: verify(design, span_s=(t0, t1)))
+    samples = flight_samples(flight, t0, draws.shape[0])
+    t_sim, rec = best_of(lambda: simulate_design(design, flight, draws, t0, samples=samples))
+    print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0")
+    print(f"lvctrl.verify (design + baseline, flight included): {t_verify:8.3f} s")
+    print(f"lvctrl simulate_design (this design only):          {t_sim:8.3f} s "
+          f"({rec.n_blocks} coefficient blocks)")
+
+    t = time.perf_counter()
+    ref_a = reference_simulation(design, flight, draws, t0, method="RK45", rtol=1e-3, atol=1e-6)
+    t_a = time.perf_counter() - t
+    print(f"(a) solve_ivp RK45 rtol 1e-3 atol 1e-6:             {t_a:8.1f} s")
+    t = time.perf_counter()
+    ref_b = reference_simulation(design, flight, draws, t0, method="DOP853", rtol=1e-10, atol=1e-12)
+    t_b = time.perf_counter() - t
+    print(f"(b) solve_ivp DOP853 rtol 1e-10:                    {t_b:8.1f} s")
+
+    print("\nratios (peer time / lvctrl time)")
+    print(f"  (a) / simulate_design = {t_a / t_sim:7.0f}x    (a) / verify = {t_a / t_verify:7.0f}x")
+    print(f"  (b) / simulate_design = {t_b / t_sim:7.0f}x    (b) / verify = {t_b / t_verify:7.0f}x")
+    print("\naccuracy against (b): RMS difference, worst 1/3-octave band 12-180 Hz")
+    for name, r in (("lvctrl", rec), ("(a) RK45 thesis tolerances", ref_a)):
+        for c, (d_rms, d_band) in compare(r, ref_b).items():
+            print(f"  {name:28s} {c:16s} RMS {100 * d_rms:+8.4f} %   band {100 * d_band:7.4f} %")
+    print(f"\npayload RMS {result.payload_rms_g:.4f} g (baseline {result.baseline_payload_rms_g:.4f} g), "
+          f"sub-component {result.sub_rms_g:.4f} g")
+
+
+if __name__ == "__main__":
+    main()
