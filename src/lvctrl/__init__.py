@@ -14,6 +14,7 @@ from .modes import MODE_LABELS, Crossing, ModeHistory, modes
 from .plant import OUTPUTS, STATES, axial_plant, plant_at
 from .structure import INPUTS, AxialChain, axial_chain
 from .vehicle import Vehicle, load_vehicle
+from .verify import VerificationResult, verify
 
 __version__ = "0.1.0"
 
@@ -38,6 +39,8 @@ __all__ = [
     "OUTPUTS",
     "STATES",
     "Vehicle",
+    "VerificationResult",
+    "verify",
     "axial_chain",
     "axial_plant",
     "component_masses",
