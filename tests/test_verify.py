@@ -11,7 +11,6 @@ import lvctrl
 from lvctrl.ascent import fly
 from lvctrl.designs import load_design
 from lvctrl.metrics import band_average, psd, rmsg, third_octave_bands
-from lvctrl.plant import plant_matrices
 from lvctrl.reference_sim import reference_simulation
 from lvctrl.simulate import AugmentedModel
 from lvctrl.verify import _draws, simulate_design, verify

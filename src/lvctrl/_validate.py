@@ -20,6 +20,7 @@ __all__ = [
     "check_damping_ratio",
     "check_finite",
     "table_to_dataclass",
+    "read_toml",
 ]
 
 
@@ -129,6 +130,20 @@ def table_to_dataclass(cls: type, table: Any, *, source: str, section: str) -> A
         raise
     except ValueError as err:
         raise FileFormatError(source, f"[{section}]", str(err)) from None
+
+
+def read_toml(path: str | Path, what: str) -> dict:
+    """Parse a TOML file, with errors that name the file (``what``: "vehicle", "design")."""
+    import tomllib
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{what} file {str(path)!r} does not exist")
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh)
+    except tomllib.TOMLDecodeError as err:
+        raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
 
 
 def as_time_array(name: str, t: Any) -> np.ndarray:

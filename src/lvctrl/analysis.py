@@ -21,7 +21,7 @@ from .ascent import fly
 from .controllers import DISTURBANCES, build_controller, closed_loop, design_plant, loop_transfer
 from .designs import Design, PIDSpec, resolve_design
 from .environment import force_psd
-from .modes import MODE_LABELS, chain_modes, mac_matrix
+from .modes import MODE_LABELS, chain_modes
 from .structure import axial_chain
 
 __all__ = [

@@ -164,13 +164,10 @@ def _parse_span(text: str) -> tuple[float, float]:
 
 
 def _cmd_verify(args) -> int:
-    import json
-
     from .verify import verify
 
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
                     coupled=args.coupled)
-    summary = result.summary()
     print(f"# {result.design}: verified on the flight {result.span_s[0]:g}-{result.span_s[1]:g} s, "
           f"seed {args.seed}")
     if not result.stable:
@@ -199,7 +196,6 @@ def _cmd_verify(args) -> int:
     if args.plot:
         for p in result.plot(args.plot):
             print(f"# wrote {p}")
-    del json, summary
     return 0 if result.stable else 3
 
 

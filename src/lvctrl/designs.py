@@ -41,11 +41,10 @@ N per m for ``stroke`` / ``payload_position``):
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from ._validate import FileFormatError, table_to_dataclass
+from ._validate import FileFormatError, read_toml, table_to_dataclass
 
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
@@ -312,15 +311,7 @@ def load_design(path: str | Path) -> Design:
     FileFormatError
         Naming the file, the key, what was given and what is allowed.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"design file {str(path)!r} does not exist")
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as err:
-        raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
-    return design_from_dict(data, source=str(path))
+    return design_from_dict(read_toml(path, "design"), source=str(path))
 
 
 def resolve_design(design: Design | str | Path) -> Design:

@@ -58,6 +58,7 @@ def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: 
     sat = np.zeros(n, dtype=bool)
 
     z = None
+    prev_masses, prev_stage = None, None
     for k in range(n):
         j0, jm, j1 = 2 * k, 2 * k + 1, 2 * k + 2
         # the hold's own stage: the masses just inside its ends

@@ -32,16 +32,15 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from .ascent import Flight
 from .controllers import build_controller
 from .designs import Design
 from .environment import noisefilt
-from .massprops import COMPONENTS, component_masses
+from .massprops import COMPONENTS
 from .plant import OUTPUTS, plant_matrices
-from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, isolator_stiffness_damping
+from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
 from .vehicle import Vehicle
 
-__all__ = ["AugmentedModel", "Coefficients", "coefficients_at", "stage_change_map",
+__all__ = ["AugmentedModel", "Coefficients", "stage_change_map",
            "RECORD", "static_state"]
 
 #: What a verification records at every sample, in this order.
@@ -68,27 +67,9 @@ class Coefficients:
     aero_raw: bool = False
 
 
-def coefficients_at(flight: Flight, t: float) -> Coefficients:
-    """Masses and force scales from the flight at ``t`` (s)."""
-    veh = flight.vehicle
-    env = veh.environment
-    m = component_masses(t, veh)
-    return Coefficients(
-        t_s=float(t), masses_kg=m.as_array(), stage_index=int(m.stage_index),
-        motor_scale=float(env.motor_gain * flight.thrust_n(t) / env.motor_thrust_ref_n),
-        aero_scale=float(flight.aero_scale(t)), resonant_on=bool(t < env.resonant_burn_end_s),
-    )
-
-
 def _chain(veh: Vehicle, masses: np.ndarray, design: Design) -> AxialChain:
-    k_ip, c_ip = isolator_stiffness_damping(design.isolator.freq_hz,
-                                            design.isolator.damping_ratio, masses[3])
-    pay = veh.payload
-    k_p1, c_p1 = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, masses[4])
-    st = veh.structure
-    return AxialChain(masses_kg=masses,
-                      stiffness_n_m=np.array([st.k_lower_upper_n_m, st.k_upper_inert_n_m, k_ip, k_p1]),
-                      damping_n_s_m=np.array([st.c_lower_upper_n_s_m, st.c_upper_inert_n_s_m, c_ip, c_p1]))
+    return chain_for_masses(masses, isolator_hz=design.isolator.freq_hz,
+                            damping_ratio=design.isolator.damping_ratio, vehicle=veh)
 
 
 @dataclass(frozen=True)

@@ -59,7 +59,7 @@ from ._validate import check_damping_ratio, check_positive
 from .massprops import component_masses
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["AxialChain", "axial_chain", "chain_matrix", "INPUTS", "SPRINGS", "EXTERNAL_SIGN"]
+__all__ = ["AxialChain", "axial_chain", "chain_for_masses", "chain_matrix", "INPUTS", "SPRINGS", "EXTERNAL_SIGN"]
 
 #: Inputs of the axial model, in the column order of the forcing matrix
 #: (the order of the listing's five B columns).
@@ -203,14 +203,24 @@ def axial_chain(
     zeta = check_damping_ratio("damping_ratio", zeta)
     if np.ndim(t) != 0:
         raise ValueError(f"t must be a single time in s, got an array of shape {np.shape(t)}")
-    masses = component_masses(t, veh).as_array()
-    pay = veh.payload
-    k_ip, c_ip = isolator_stiffness_damping(iso_hz, zeta, masses[3])
+    return chain_for_masses(component_masses(t, veh).as_array(), isolator_hz=iso_hz,
+                            damping_ratio=zeta, vehicle=veh)
+
+
+def chain_for_masses(masses_kg: np.ndarray, *, isolator_hz: float, damping_ratio: float,
+                     vehicle: Vehicle) -> AxialChain:
+    """The chain for given component masses, with ``vehicle``'s springs and dampers.
+
+    The isolator (``k_IP = (2 pi f)^2 m_P``, ``c_IP = 2 zeta (2 pi f) m_P``) and the
+    sub-component spring are set on the payload-side masses in ``masses_kg``.
+    """
+    masses = np.asarray(masses_kg, dtype=float)
+    pay = vehicle.payload
+    k_ip, c_ip = isolator_stiffness_damping(isolator_hz, damping_ratio, masses[3])
     k_p1, c_p1 = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, masses[4])
-    st = veh.structure
+    st = vehicle.structure
     return AxialChain(
         masses_kg=masses,
         stiffness_n_m=np.array([st.k_lower_upper_n_m, st.k_upper_inert_n_m, k_ip, k_p1]),
         damping_n_s_m=np.array([st.c_lower_upper_n_s_m, st.c_upper_inert_n_s_m, c_ip, c_p1]),
     )
-

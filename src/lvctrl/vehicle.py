@@ -14,7 +14,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-from ._validate import FileFormatError, table_to_dataclass
+from ._validate import FileFormatError, read_toml, table_to_dataclass
 
 __all__ = [
     "Stage",
@@ -406,15 +406,7 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
     """
     if path is None:
         return _default_vehicle()
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"vehicle file {str(path)!r} does not exist")
-    try:
-        with path.open("rb") as fh:
-            data = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as err:
-        raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
-    return vehicle_from_dict(data, source=str(path))
+    return vehicle_from_dict(read_toml(path, "vehicle"), source=str(path))
 
 
 def resolve_vehicle(vehicle: Vehicle | str | Path | None) -> Vehicle:

@@ -580,7 +580,6 @@ def verify(
     t0 = k0 * ts
     draws = _draws(k0, k1, seed, white_noise)
     flight = fly(veh, t_end=min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
-    vibes = None
     if coupled:
         env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
         flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
