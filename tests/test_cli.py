@@ -73,16 +73,17 @@ def test_flight_bad_end(capsys):
 
 def test_design_command_prints_poles_margins_ppf_check_and_robustness(tmp_path, capsys):
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
-    bode, rl = tmp_path / "b.png", tmp_path / "r.png"
+    bode, rl, nyq = tmp_path / "b.png", tmp_path / "r.png", tmp_path / "n.png"
     assert main(["design", str(root / "designs" / "ppf_thesis_32hz.toml"), "--bode", str(bode),
-                 "--rlocus", str(rl), "--robust"]) == 0
+                 "--rlocus", str(rl), "--nyquist", str(nyq), "--robust"]) == 0
     out = capsys.readouterr().out
     assert "closed loop at the design instant: stable" in out
     assert "PPF normalised gain -0.005815: statically stable (< 1)" in out
     assert "margins: gain" in out and "# stable with margins at all 91 instants 0-90 s" in out
     rows = [ln for ln in out.splitlines() if ln[:6].strip().replace(".", "").isdigit()]
     assert len(rows) == 91
-    assert bode.read_bytes()[:4] == b"\x89PNG" and rl.read_bytes()[:4] == b"\x89PNG"
+    for png in (bode, rl, nyq):
+        assert png.read_bytes()[:4] == b"\x89PNG"
 
 
 def test_design_command_errors(tmp_path, capsys):
@@ -90,7 +91,7 @@ def test_design_command_errors(tmp_path, capsys):
     assert main(["design", str(tmp_path / "none.toml")]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert main(["design", str(root / "designs" / "baseline.toml"), "--bode", "x.png"]) == 2
-    assert "--bode/--rlocus need a single-sensor loop" in capsys.readouterr().err
+    assert "--bode/--rlocus/--nyquist need a single-sensor loop" in capsys.readouterr().err
 
 
 def test_verify_command_writes_figures_and_json(tmp_path, capsys):

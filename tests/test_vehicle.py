@@ -94,3 +94,9 @@ def test_user_vehicle_file_round_trip(tmp_path, thesis_text):
     veh = load_vehicle(_write(tmp_path, text, "heavy.toml"))
     assert veh.payload.component_kg == 2779.0
     assert lvctrl.component_masses(0.0, veh).total_kg == pytest.approx(74380.0)
+
+
+def test_negative_thrust(tmp_path, thesis_text):
+    text = thesis_text.replace("thrust_sl_n = 1313900.0", "thrust_sl_n = -1313900.0", 1)
+    with pytest.raises(FileFormatError, match=r"\[stages\[0\]\]: thrust_sl_n: got -1313900.0; allowed: >= 0"):
+        load_vehicle(_write(tmp_path, text))

@@ -122,11 +122,11 @@ def _cmd_design(args) -> int:
     print(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
           f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
           f"actuator {rms['actuator_n']:.1f} N")
-    if args.bode or args.rlocus:
+    if args.bode or args.rlocus or args.nyquist:
         if not single:
-            raise ValueError(f"--bode/--rlocus need a single-sensor loop; {d.name} is "
+            raise ValueError(f"--bode/--rlocus/--nyquist need a single-sensor loop; {d.name} is "
                              f"{d.controller_type}")
-        from .plotting import plot_bode, plot_root_locus
+        from .plotting import plot_bode, plot_nyquist, plot_root_locus
 
         loop = loop_transfer(d)
         if args.bode:
@@ -135,6 +135,9 @@ def _cmd_design(args) -> int:
         if args.rlocus:
             plot_root_locus(loop, args.rlocus, title=f"{d.name}: root locus of 1 + k L, k = 1 marked")
             print(f"# wrote {args.rlocus}")
+        if args.nyquist:
+            plot_nyquist(loop, args.nyquist, title=f"{d.name}: Nyquist of L at {d.design_time_s:g} s")
+            print(f"# wrote {args.nyquist}")
     if args.robust:
         rows = analysis.robustness(d)
         print(f"\nfrozen-time robustness, controller fixed at its {d.design_time_s:g} s design")
@@ -245,6 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("design", help="design file (TOML), e.g. designs/ppf_thesis_32hz.toml")
     p.add_argument("--bode", default=None, help="write the loop's Bode diagram (PNG)")
     p.add_argument("--rlocus", default=None, help="write the loop's root locus (PNG)")
+    p.add_argument("--nyquist", default=None, help="write the loop's Nyquist diagram (PNG)")
     p.add_argument("--robust", action="store_true",
                    help="stability, mode damping and margins at every second 0-90 s")
     p.set_defaults(func=_cmd_design)

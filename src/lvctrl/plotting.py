@@ -246,3 +246,17 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
     paths.append(out_dir / f"{name}_history.png")
     _finish(fig, paths[-1])
     return paths
+
+
+def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
+    """Nyquist diagram of the loop (``control.nyquist_plot``), with the -1 point."""
+    import control
+    import numpy as np
+
+    plt = _pyplot()
+    fig = plt.figure(figsize=(6.5, 6))
+    omega = 2 * np.pi * np.logspace(-2, np.log10(500.0), 4000)
+    control.nyquist_plot(loop, omega, ax=fig.gca(), title=title or None)
+    ax = fig.gca()
+    ax.grid(alpha=0.3)
+    return _finish(fig, path)
