@@ -202,6 +202,28 @@ def _cmd_verify(args) -> int:
     return 0 if result.stable else 3
 
 
+def _cmd_compare(args) -> int:
+    import glob
+
+    from .studies import compare, format_table, write_csv
+
+    paths = []
+    for pattern in args.designs:
+        hits = sorted(glob.glob(pattern))
+        paths += hits if hits else ([pattern] if Path(pattern).is_file() else [])
+    if not paths:
+        raise ValueError(f"no design files matched {' '.join(args.designs)!r}")
+    rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
+                   progress=not args.quiet)
+    print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
+          f"{args.span} s; mean ± 95 % interval")
+    print(format_table(rows, markdown=args.markdown))
+    if args.csv:
+        write_csv(rows, args.csv)
+        print(f"# wrote {args.csv}")
+    return 0
+
+
 def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
     m = component_masses(_time_grid(args.t_from, args.t_to, args.step, veh.end_s), veh)
@@ -264,6 +286,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--npz", default=None, help="write the time histories (.npz)")
     p.add_argument("--csv", default=None, help="write the time histories (.csv)")
     p.set_defaults(func=_cmd_verify)
+
+    p = sub.add_parser("compare", help="comparison table of designs over noise seeds")
+    p.add_argument("designs", nargs="+", help="design files or globs, e.g. 'designs/*.toml'")
+    p.add_argument("--seeds", type=int, default=4, help="noise seeds 0..N-1 (4)")
+    p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--markdown", action="store_true", help="print a Markdown table")
+    p.add_argument("--csv", default=None, help="write the table as CSV")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)
