@@ -66,3 +66,74 @@ def test_compare_bad_input(tmp_path, capsys):
         compare(DESIGNS[:1], seeds=0)
     with pytest.raises(ValueError, match="no design files matched"):
         compare([])
+
+
+def test_dask_local_cluster_gives_the_serial_results():
+    distributed = pytest.importorskip("dask.distributed")
+    span = (24.0, 26.0)
+    paths = [p for p in DESIGNS if Path(p).stem == "passive_30hz"]
+    serial = compare(paths, seeds=2, span_s=span, workers=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_cluster = compare(paths, seeds=2, span_s=span, scheduler=client)
+    assert on_cluster == serial
+
+
+def test_unreachable_scheduler():
+    pytest.importorskip("dask.distributed")
+    with pytest.raises(ValueError, match=r"--scheduler 'tcp://127.0.0.1:9': cannot reach the Dask"):
+        compare(DESIGNS[:1], seeds=1, span_s=(25.0, 25.5), scheduler="tcp://127.0.0.1:9")
+
+
+def test_sweeps_tables_and_figures(tmp_path):
+    from lvctrl.studies import _freqs, sweep_hybrid, sweep_passive, sweep_sub
+
+    span = (24.0, 26.0)
+    p = sweep_passive(_freqs(28, 32, 2), (0.01, 0.02), span_s=span, workers=1)
+    assert [r["isolator_hz"] for r in p.rows] == [28.0, 30.0, 32.0] * 2
+    # every point shares the baseline: its change is measured on the same noise
+    base = {r["baseline_payload_rms_g"] for r in p.rows}
+    assert len(base) == 1
+    r0 = p.rows[1]
+    assert r0["payload_change_vs_baseline_pct"] == pytest.approx(
+        100 * (r0["payload_rms_g"] / r0["baseline_payload_rms_g"] - 1), rel=1e-12)
+    h = sweep_hybrid("pid", [32.0], span_s=span, workers=1)
+    assert h.rows[0]["payload_change_vs_passive_pct"] < 0
+    s = sweep_sub([40.0, 60.0], span_s=span, workers=1)
+    assert [r["sub_hz"] for r in s.rows] == [40.0, 60.0]
+    for res, name in ((p, "p"), (h, "h"), (s, "s")):
+        res.to_csv(tmp_path / f"{name}.csv")
+        res.plot(tmp_path / f"{name}.png")
+        assert (tmp_path / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
+    out = tmp_path / "sw"
+    assert main(["sweep", "passive", "--from", "29", "--to", "31", "--step", "1", "--span", "24:25",
+                 "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    assert (out / "sweep_passive.csv").is_file() and (out / "sweep_passive.png").is_file()
+    bad = tmp_path / "bad"
+    assert main(["sweep", "passive", "--step", "0", "--out", str(bad)]) == 2
+    assert "--step must be > 0 Hz, got 0.0" in capsys.readouterr().err
+    assert not bad.exists()  # no partial output
+    assert main(["sweep", "passive", "--damping", "0.01,1.5", "--out", str(bad)]) == 2
+    assert "--damping values must lie in [0, 1), got 1.5" in capsys.readouterr().err
+    assert main(["sweep", "hybrid", "--controller", "pid", "--scheduler", "tcp://127.0.0.1:9",
+                 "--span", "24:25", "--from", "30", "--to", "30", "--out", str(bad)]) == 2
+    assert "cannot reach the Dask scheduler" in capsys.readouterr().err
+    assert not bad.exists()
+
+
+def test_reproduce_writes_every_claim(tmp_path):
+    from lvctrl.reproduce import reproduce
+
+    path = reproduce(tmp_path, seeds=1, hybrid_seeds=1, workers=2, span_s=(24.0, 27.0),
+                     freqs_hz=[28.0, 32.0], ode45_window_s=(24.0, 25.0))
+    text = path.read_text()
+    for claim in ("best passive isolator frequency", "-87.5 %", "-83.7 %", "-9.8 %",
+                  "PID about equal to PPF", "loaded more under hybrid", "near 60 Hz", "7 Hz line",
+                  "damping 0.25-4 %", "70 Hz sub-component"):
+        assert claim in text, claim
+    assert text.count("**agrees**") + text.count("**disagrees**") >= 10
+    assert (tmp_path / "figures" / "passive_sweep_1pct.png").is_file()

@@ -214,13 +214,51 @@ def _cmd_compare(args) -> int:
     if not paths:
         raise ValueError(f"no design files matched {' '.join(args.designs)!r}")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
-                   progress=not args.quiet)
+                   progress=not args.quiet, scheduler=args.scheduler)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
     if args.csv:
         write_csv(rows, args.csv)
         print(f"# wrote {args.csv}")
+    return 0
+
+
+def _cmd_sweep(args) -> int:
+    from .studies import _freqs, sweep_hybrid, sweep_passive, sweep_sub
+
+    common = {"seeds": args.seeds, "span_s": _parse_span(args.span), "workers": args.workers,
+              "scheduler": args.scheduler, "progress": not args.quiet}
+    freqs = _freqs(args.t_from, args.t_to, args.step)
+    if args.kind == "passive":
+        try:
+            dampings = [float(v) for v in args.damping.split(",")]
+        except ValueError:
+            raise ValueError(f"--damping must be a comma-separated list, got {args.damping!r}") from None
+        for z in dampings:
+            if not 0.0 <= z < 1.0:
+                raise ValueError(f"--damping values must lie in [0, 1), got {z!r}")
+        result = sweep_passive(freqs, dampings, **common)
+    elif args.kind == "hybrid":
+        result = sweep_hybrid(args.controller, freqs, **common)
+    else:
+        result = sweep_sub(freqs, isolator_hz=args.isolator_hz, **common)
+    print(result.table())
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = f"sweep_{args.kind}" + (f"_{args.controller}" if args.kind == "hybrid" else "")
+    result.to_csv(out / f"{stem}.csv")
+    result.plot(out / f"{stem}.png")
+    print(f"# wrote {out / (stem + '.csv')} and {out / (stem + '.png')}")
+    return 0
+
+
+def _cmd_reproduce(args) -> int:
+    from .reproduce import reproduce
+
+    path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
+                     progress=not args.quiet)
+    print(f"# wrote {path} and its figures")
     return 0
 
 
@@ -292,10 +330,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", type=int, default=4, help="noise seeds 0..N-1 (4)")
     p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
     p.add_argument("--markdown", action="store_true", help="print a Markdown table")
     p.add_argument("--csv", default=None, help="write the table as CSV")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("sweep", help="passive, hybrid or sub-component frequency sweeps")
+    p.add_argument("kind", choices=("passive", "hybrid", "sub"))
+    p.add_argument("--from", dest="t_from", type=float, default=25.0, help="first frequency, Hz")
+    p.add_argument("--to", dest="t_to", type=float, default=40.0, help="last frequency, Hz")
+    p.add_argument("--step", type=float, default=1.0, help="frequency step, Hz")
+    p.add_argument("--damping", default="0.01", help="passive: isolator damping ratio(s), comma-separated")
+    p.add_argument("--controller", default="pid", choices=("pid", "ppf", "lqg"), help="hybrid: controller")
+    p.add_argument("--isolator-hz", type=float, default=30.0, help="sub: the passive isolator, Hz")
+    p.add_argument("--seeds", type=int, default=1, help="noise seeds 0..N-1 (1)")
+    p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
+    p.add_argument("--out", default="out", help="directory for the table (CSV) and figure (out)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser("reproduce", help="the thesis's chapter 3 beside lvctrl's numbers")
+    p.add_argument("--out", default="docs", help="directory for reproduction.md and figures (docs)")
+    p.add_argument("--seeds", type=int, default=4, help="noise seeds for the passive studies (4)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)

@@ -110,8 +110,19 @@ def lqr_gain(plant: control.StateSpace, spec: LQGSpec) -> np.ndarray:
     q = 0.5 * (q + q.T)  # exactly symmetric for the Riccati solver
     r = dz.T @ w @ dz + spec.w_force
     nn = cz.T @ w @ dz
-    k, _, _ = control.lqr(plant.A, bu, q, r, nn)
+    k, _, _ = _riccati(control.lqr, plant.A, bu, q, r, nn)
     return np.atleast_2d(k)
+
+
+def _riccati(solver, *args):
+    """Call ``control.lqr``/``control.lqe``; if slycot reports an inaccurate solution
+    (poor scaling), solve again with scipy's Riccati solver."""
+    try:
+        return solver(*args)
+    except Exception as err:  # slycot raises SlycotResultWarning as an exception here
+        if "slycot" not in type(err).__module__.lower():
+            raise
+        return solver(*args, method="scipy")
 
 
 def lqg_controller(plant: control.StateSpace, spec: LQGSpec, sensor_output: str,
@@ -129,7 +140,7 @@ def lqg_controller(plant: control.StateSpace, spec: LQGSpec, sensor_output: str,
     g = plant.B[:, dist]
     qx = g @ qn @ g.T
     qx = 0.5 * (qx + qx.T)  # exactly symmetric for the Riccati solver
-    ell, _, _ = control.lqe(plant.A, np.eye(plant.nstates), c, qx, rn)
+    ell, _, _ = _riccati(control.lqe, plant.A, np.eye(plant.nstates), c, qx, rn)
     bu = plant.B[:, [u]]
     a_c = plant.A - bu @ k - ell @ c + ell @ d_u @ k
     return control.ss(a_c, ell, -k, [[0.0]], inputs=[sensor_output], outputs=["actuator_n"],

@@ -260,3 +260,41 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
     ax = fig.gca()
     ax.grid(alpha=0.3)
     return _finish(fig, path)
+
+
+def plot_sweep(result, path: str | Path | None = None):
+    """Payload and sub-component RMS change vs the swept parameter (thesis Figs 19-20, 26-28)."""
+    import numpy as np
+
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    rows = result.rows
+    groups = {}
+    for r in rows:
+        key = r.get("damping_ratio", r.get("controller", ""))
+        groups.setdefault(key, []).append(r)
+    for ax, metric, label in ((axes[0], "payload_change_vs_baseline_pct", "payload"),
+                              (axes[1], "sub_change_vs_baseline_pct", "sub-component")):
+        for key, rs in groups.items():
+            x = np.array([r[result.parameter] for r in rs])
+            y = np.array([r[metric] for r in rs])
+            ci = np.array([r.get(f"{metric}_ci95", np.nan) for r in rs])
+            name = f"zeta {key:g}" if isinstance(key, float) else (str(key) or result.kind)
+            ax.plot(x, y, "o-", ms=3, label=name)
+            if np.all(np.isfinite(ci)):
+                ax.fill_between(x, y - ci, y + ci, alpha=0.2)
+            if "passive_payload_rms_g" in rs[0]:
+                base = np.array([r[f"baseline_{'payload' if label == 'payload' else 'sub'}_rms_g"]
+                                 for r in rs])
+                pas = np.array([r[f"passive_{'payload' if label == 'payload' else 'sub'}_rms_g"]
+                                for r in rs])
+                ax.plot(x, 100 * (pas / base - 1), "s--", ms=3, color="0.5", label="passive")
+        ax.axhline(0.0, color="k", lw=0.7)
+        ax.set_xlabel(result.parameter.replace("_", " "))
+        ax.set_ylabel(f"{label} RMS change vs baseline (%)")
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+    fig.suptitle(f"{result.kind} sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
+    fig.tight_layout()
+    return _finish(fig, path)

@@ -99,20 +99,20 @@ def _passive_twin(design: Design) -> Design:
 
 
 @lru_cache(maxsize=8)
-def _flight_for(t_end: float):
+def _flight_for(vehicle, t_end: float):
     from .ascent import fly
 
-    return fly(t_end=t_end)
+    return fly(vehicle, t_end=t_end)
 
 
 def _run(task) -> dict:
-    """One (design, seed) run: the summary numbers of its records."""
-    design, seed, span = task
-    veh = load_vehicle()
+    """One (design, seed, span[, vehicle]) run: the summary numbers of its records."""
+    design, seed, span = task[:3]
+    veh = task[3] if len(task) > 3 and task[3] is not None else load_vehicle()
     ts = veh.environment.sample_time_s
     k0, k1 = _span(span, veh, ts)
     t0 = k0 * ts
-    flight = _flight_for(min(k1 * ts + ts, float(np.nextafter(veh.end_s, 0))))
+    flight = _flight_for(veh, min(k1 * ts + ts, float(np.nextafter(veh.end_s, 0))))
     draws = _draws(k0, k1, seed, None)
     rec = simulate_design(design, flight, draws, t0, samples=_samples_for(flight, t0, k1 - k0))
     g0 = veh.earth.g0_m_s2
@@ -153,7 +153,29 @@ def _one_blas_thread():
     _LIMITS = threadpool_limits(limits=1)
 
 
-def _execute(tasks, workers: int | None, progress: bool):
+def _dask_client(scheduler):
+    """A ``dask.distributed.Client``: given one, or connected to an address."""
+    try:
+        from dask.distributed import Client
+    except ImportError:  # pragma: no cover - the cluster extra is not installed
+        raise ValueError("--scheduler needs dask.distributed: pip install 'lvctrl[cluster]'") from None
+    if isinstance(scheduler, Client):
+        return scheduler, False
+    try:
+        return Client(str(scheduler), timeout="5s"), True
+    except (OSError, TimeoutError) as err:
+        raise ValueError(f"--scheduler {scheduler!r}: cannot reach the Dask scheduler ({err})") from None
+
+
+def _execute(tasks, workers: int | None, progress: bool, scheduler=None):
+    if scheduler is not None:
+        client, own = _dask_client(scheduler)
+        try:
+            futures = client.map(_run, tasks, pure=False)
+            return client.gather(futures)
+        finally:
+            if own:
+                client.close()
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"--workers must be >= 1, got {workers!r}")
@@ -184,7 +206,7 @@ def _collect(iterator, total: int, progress: bool) -> list:
 
 
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
-            progress: bool = False) -> list[ComparisonRow]:
+            progress: bool = False, scheduler=None) -> list[ComparisonRow]:
     """The comparison table of ``designs`` over ``seeds`` noise realisations.
 
     Parameters
@@ -197,6 +219,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         Processes; default every local core, 1 for serial.
     progress : bool
         Print a progress bar on stderr.
+    scheduler : str or dask.distributed.Client, optional
+        Run on a Dask cluster instead of local processes.
     """
     designs = [resolve_design(d) for d in designs]
     if not designs:
@@ -214,7 +238,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
             twins[key] = _passive_twin(d)
     runs = [base] + list(twins.values()) + designs
     tasks = [(d, s, tuple(span_s)) for d in runs for s in range(seeds)]
-    results = _execute(tasks, workers, progress)
+    results = _execute(tasks, workers, progress, scheduler)
     by = {}
     for (d, s, _), r in zip(tasks, results):
         by.setdefault(id(d), []).append(r)
@@ -291,3 +315,208 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
     fmt = "  ".join(f"{{:<{w}}}" for w in widths)
     return "\n".join([fmt.format(*head), fmt.format(*("-" * w for w in widths))]
                      + [fmt.format(*row) for row in body])
+
+
+# -- sweeps -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """A sweep's table: one row per point, statistics over the seeds.
+
+    ``rows`` are dicts with the swept parameters and, for each metric,
+    ``<metric>`` (mean) and ``<metric>_ci95``.
+    """
+
+    kind: str
+    parameter: str
+    rows: tuple
+    seeds: int
+    span_s: tuple
+
+    def column(self, name: str) -> np.ndarray:
+        return np.array([r[name] for r in self.rows], dtype=float)
+
+    def to_csv(self, path: str | Path) -> None:
+        keys = list(self.rows[0].keys())
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(keys)
+            for r in self.rows:
+                w.writerow([f"{r[k]:.6g}" if isinstance(r[k], float) else r[k] for k in keys])
+
+    def table(self) -> str:
+        keys = [k for k in self.rows[0] if not k.endswith("_ci95")]
+        head = "  ".join(f"{k:>14}" for k in keys)
+        lines = [head, "-" * len(head)]
+        for r in self.rows:
+            cells = []
+            for k in keys:
+                v = r[k]
+                ci = r.get(f"{k}_ci95")
+                text = f"{v:.4g}" if isinstance(v, float) else str(v)
+                if isinstance(ci, float) and np.isfinite(ci):
+                    text += f"±{ci:.2g}"
+                cells.append(f"{text:>14}")
+            lines.append("  ".join(cells))
+        return "\n".join(lines)
+
+    def plot(self, path: str | Path | None = None):
+        from .plotting import plot_sweep
+
+        return plot_sweep(self, path)
+
+
+_METRICS = ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n")
+
+
+def _grid(points, seeds, span_s, workers, scheduler, progress):
+    """Run (label, design, vehicle) points with their baselines; return stats per point."""
+    veh0 = load_vehicle()
+    _span(span_s, veh0, veh0.environment.sample_time_s)
+    if int(seeds) < 1:
+        raise ValueError(f"--seeds must be >= 1, got {seeds!r}")
+    vehicles = []
+    for _, _, v in points:
+        if v not in vehicles:
+            vehicles.append(v)
+    bases = {i: baseline_design(v if v is not None else veh0) for i, v in enumerate(vehicles)}
+    runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
+    tasks = [(d, s, tuple(span_s), v) for d, v in runs for s in range(int(seeds))]
+    results = _execute(tasks, workers, progress, scheduler)
+    n = int(seeds)
+    chunks = [results[i * n:(i + 1) * n] for i in range(len(runs))]
+    base_of = {id(v): chunks[i] for i, v in enumerate(vehicles)}
+    out = []
+    for (label, d, v), mine in zip(points, chunks[len(vehicles):]):
+        b = base_of[id(v)]
+        row = dict(label)
+        for m in _METRICS:
+            st = Statistic.of([r[m] for r in mine])
+            row[m], row[f"{m}_ci95"] = st.mean, st.ci95
+        for m in ("payload_rms_g", "sub_rms_g"):
+            st = Statistic.of([100 * (r[m] / rb[m] - 1) for r, rb in zip(mine, b)])
+            key = m.replace("_rms_g", "_change_vs_baseline_pct")
+            row[key], row[f"{key}_ci95"] = st.mean, st.ci95
+            st = Statistic.of([rb[m] for rb in b])
+            row[f"baseline_{m}"] = st.mean
+        row["diverged_runs"] = int(sum(r["diverged"] for r in mine))
+        out.append(row)
+    return out
+
+
+def _freqs(start: float, stop: float, step: float) -> np.ndarray:
+    if not step > 0:
+        raise ValueError(f"--step must be > 0 Hz, got {step!r}")
+    if not (start > 0 and stop >= start):
+        raise ValueError(f"--from/--to must satisfy 0 < from <= to (Hz), got {start!r}, {stop!r}")
+    return start + step * np.arange(int(np.floor((stop - start) / step + 1e-9)) + 1)
+
+
+def passive_design(freq_hz: float, damping_ratio: float) -> Design:
+    """A passive isolator design at ``freq_hz`` with ``damping_ratio``."""
+    from .designs import IsolatorSpec, SensorSpec
+
+    return Design(name=f"passive_{freq_hz:g}hz_z{damping_ratio:g}", description="passive sweep",
+                  design_time_s=27.0, isolator=IsolatorSpec(float(freq_hz), float(damping_ratio)),
+                  sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
+                  controller_type="none", controller=None, source="<sweep>")
+
+
+def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90.0),
+                  workers=None, scheduler=None, progress=False) -> SweepResult:
+    """Passive isolators over frequencies (thesis Figs 19-20) and damping ratios (Fig 26)."""
+    pts = [({"isolator_hz": float(f), "damping_ratio": float(z)}, passive_design(f, z), None)
+           for z in dampings for f in freqs_hz]
+    return SweepResult("passive", "isolator_hz", tuple(_grid(pts, seeds, span_s, workers,
+                                                             scheduler, progress)),
+                       int(seeds), tuple(span_s))
+
+
+def retuned(controller: str, freq_hz: float) -> Design:
+    """The shipped hybrid design of ``controller`` retuned for an isolator at ``freq_hz``.
+
+    * ``pid``: ``pid_32hz``'s gains with the sky-hook gain ``ki`` scaled by
+      ``freq_hz / 32`` (the same sky-hook damping ratio ``ki / (2 w m_P)``),
+      ``kp`` (added inertia ratio) and ``kd`` kept;
+    * ``ppf``: ``ppf_thesis_32hz``'s filters (49.5, 13.1, 29.0 Hz) with the one
+      near the isolator scaled with it (``29 f / 32``), same gains, damping and
+      sign.  (Re-placing the filters exactly on the plant's modes with the
+      listing's sign makes things worse than passive: that sign feeds energy in
+      at the filter frequency.)
+    * ``lqg``: ``lqg_32hz``'s weights, redesigned (``control.lqr``/``lqe``) on
+      the plant with the new isolator.
+    """
+    from .designs import IsolatorSpec, PPFSpec, load_design
+
+    root = Path(__file__).resolve().parents[2] / "designs"
+    names = {"pid": "pid_32hz", "ppf": "ppf_thesis_32hz", "lqg": "lqg_32hz"}
+    if controller not in names:
+        raise ValueError(f"--controller: got {controller!r}; allowed: pid, ppf, lqg")
+    template = load_design(root / f"{names[controller]}.toml")
+    d = dataclasses.replace(template, name=f"{controller}_{freq_hz:g}hz",
+                            isolator=IsolatorSpec(float(freq_hz), template.isolator.damping_ratio))
+    if controller == "pid":
+        spec = dataclasses.replace(template.controller, ki=template.controller.ki * freq_hz / 32.0)
+        return dataclasses.replace(d, controller=spec)
+    if controller == "ppf":
+        old = template.controller.filters
+        scaled = tuple(dataclasses.replace(f, freq_hz=f.freq_hz * freq_hz / 32.0)
+                       if abs(f.freq_hz - 29.0) < 1e-9 else f for f in old)
+        spec = PPFSpec(scaled, convention=template.controller.convention)
+        return dataclasses.replace(d, controller=spec)
+    return d
+
+
+def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0),
+                 workers=None, scheduler=None, progress=False) -> SweepResult:
+    """Hybrid isolators retuned at each isolator frequency (thesis Figs 27-28).
+
+    Each row also carries the passive isolator at the same frequency and damping
+    on the same noise (``passive_*`` columns, ``change_vs_passive_pct``).
+    """
+    pts = []
+    for f in freqs_hz:
+        d = retuned(controller, float(f))
+        pts.append(({"isolator_hz": float(f), "controller": controller}, d, None))
+        pts.append(({"isolator_hz": float(f), "controller": "passive"},
+                    passive_design(float(f), d.isolator.damping_ratio), None))
+    rows = _grid(pts, seeds, span_s, workers, scheduler, progress)
+    out = []
+    for hyb, pas in zip(rows[0::2], rows[1::2]):
+        row = dict(hyb)
+        for m in ("payload_rms_g", "sub_rms_g"):
+            row[f"passive_{m}"] = pas[m]
+            row[m.replace("_rms_g", "_change_vs_passive_pct")] = 100 * (hyb[m] / pas[m] - 1)
+        out.append(row)
+    return SweepResult("hybrid", "isolator_hz", tuple(out), int(seeds), tuple(span_s))
+
+
+def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, seeds: int = 1,
+              span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False) -> SweepResult:
+    """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount."""
+    veh = load_vehicle()
+    pts = []
+    for f in freqs_hz:
+        v = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, sub_freq_hz=float(f)))
+        pts.append(({"sub_hz": float(f)}, passive_design(isolator_hz, damping_ratio), v))
+    return SweepResult("sub", "sub_hz", tuple(_grid(pts, seeds, span_s, workers, scheduler,
+                                                    progress)), int(seeds), tuple(span_s))
+
+
+def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
+    """Where the passive payload PSD falls below the baseline's (thesis Fig 21), Hz.
+
+    The ratio of Welch PSDs (averaged in 1/3-octave-wide moving windows) is
+    searched, above the isolator, for its last downward crossing of 1.
+    """
+    f, ratio = result.transmission_ratio("payload", nperseg=1024)
+    sel = (f >= lo_hz) & (f <= hi_hz)
+    f, r = f[sel], np.log(ratio[sel])
+    width = max(1, int(round(len(f) * 0.04)))
+    smooth = np.convolve(r, np.ones(width) / width, mode="same")
+    down = np.nonzero((smooth[:-1] > 0) & (smooth[1:] <= 0))[0]
+    if down.size == 0:
+        return float("nan")
+    k = down[-1]
+    return float(f[k] + (f[k + 1] - f[k]) * smooth[k] / (smooth[k] - smooth[k + 1]))

@@ -1,0 +1,267 @@
+"""The thesis's chapter 3, reproduced: ``lvctrl reproduce --out docs/``.
+
+Runs the studies behind each chapter-3 claim and writes ``reproduction.md``
+with figures, setting each claim beside lvctrl's number and saying whether it
+agrees.  Where a claim depends on a reading of the scanned model, both readings
+are run: the isolator damping is the one that matters.  lvctrl's reading puts
+1 % of critical damping on the payload mass (``c = 2 zeta w m_P``); the
+Vibration Dynamics mask's ``4*0.01*pi*freq`` has no mass factor, which is a
+damping ratio of ``0.01 / 1779 = 5.6e-6``.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .metrics import psd
+from .studies import passive_design, sweep_hybrid, sweep_passive, sweep_sub
+from .verify import verify
+
+__all__ = ["reproduce", "MASK_DAMPING_RATIO"]
+
+#: The mask's isolator damping read literally: c_IP = 4 * 0.01 * pi * f on 1779 kg.
+MASK_DAMPING_RATIO = 0.01 / 1779.0
+
+_FREQS = np.arange(25.0, 40.5, 1.0)
+
+
+def _line_ratio(f, p, f0, half=0.6, ring=(3.0, 11.0)):
+    """PSD at ``f0`` over the median PSD of the band ``ring`` outside ``f0 +- half``."""
+    at = p[np.argmin(np.abs(f - f0))]
+    sel = (f >= ring[0]) & (f <= ring[1]) & (np.abs(f - f0) > half)
+    return float(at / np.median(p[sel]))
+
+
+def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int = 2,
+              workers=None, scheduler=None, progress: bool = False, span_s=(0.0, 90.0),
+              freqs_hz=None, ode45_window_s=(30.0, 50.0)) -> Path:
+    """Run the chapter-3 studies and write ``<out_dir>/reproduction.md`` with figures.
+
+    All results are computed before anything is written, so a failure leaves no
+    partial report.  Returns the report's path.  ``span_s``, ``freqs_hz`` and
+    ``ode45_window_s`` (the window flown with RK45 at the thesis's tolerances to
+    look for its 7 Hz line) exist to make a quick run possible.
+    """
+    from .ascent import fly
+    from .reference_sim import reference_simulation
+    from .studies import psd_crossover
+    from .verify import _draws, baseline_design
+
+    t_start = time.perf_counter()
+    freqs = _FREQS if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
+    kw = {"workers": workers, "scheduler": scheduler, "progress": progress, "span_s": span_s}
+    passive_a = sweep_passive(freqs, (0.01,), seeds=seeds, **kw)
+    passive_b = sweep_passive(freqs, (MASK_DAMPING_RATIO,), seeds=seeds, **kw)
+    damping = sweep_passive([30.0], (0.0025, 0.005, 0.01, 0.02, 0.04), seeds=seeds, **kw)
+    hybrid = {c: sweep_hybrid(c, freqs, seeds=hybrid_seeds, **kw) for c in ("pid", "ppf", "lqg")}
+    sub = sweep_sub(np.arange(30.0, 70.5, 5.0), isolator_hz=30.0, seeds=seeds, **kw)
+    cross = [verify(passive_design(30.0, 0.01), seed=s, span_s=span_s) for s in range(seeds)]
+    crossover = np.array([psd_crossover(r) for r in cross])
+    f7, p7 = psd(cross[0].baseline_accel_g["sub"], 400.0, 4096)
+    line7 = _line_ratio(f7, p7, 7.0)
+    band = (f7 > 11) & (f7 < 16)
+    line13 = _line_ratio(f7, p7, float(f7[band][np.argmax(p7[band])]), ring=(3.0, 20.0))
+    # the thesis's integrator: RK45 at rtol 1e-3, atol 1e-6 over a window, same noise
+    w0, w1 = ode45_window_s
+    k0, k1 = int(round(w0 * 400)), int(round(w1 * 400))
+    ode45 = reference_simulation(baseline_design(), fly(t_end=w1 + 0.01), _draws(k0, k1, 0, None),
+                                 w0, method="RK45", rtol=1e-3, atol=1e-6)
+    fo, po = psd(ode45["a_sub_m_s2"], 400.0, min(4096, k1 - k0))
+    line7_ode45 = _line_ratio(fo, po, 7.0)
+    elapsed = time.perf_counter() - t_start
+
+    out = Path(out_dir)
+    fig_dir = out / "figures"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    passive_a.plot(fig_dir / "passive_sweep_1pct.png")
+    passive_b.plot(fig_dir / "passive_sweep_mask_damping.png")
+    damping.plot(fig_dir / "damping_sweep_30hz.png")
+    for c, h in hybrid.items():
+        h.plot(fig_dir / f"hybrid_sweep_{c}.png")
+    sub.plot(fig_dir / "sub_frequency_sweep.png")
+    cross[0].plot(fig_dir)
+    _plot_crossover(cross[0], crossover, fig_dir / "psd_crossover.png")
+
+    text = _report(passive_a, passive_b, damping, hybrid, sub, crossover, line7, line13, seeds,
+                   hybrid_seeds, elapsed, line7_ode45, ode45_window_s, span_s)
+    path = out / "reproduction.md"
+    path.write_text(text)
+    return path
+
+
+def _plot_crossover(result, crossover, path):
+    from .plotting import _finish, _pyplot
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    f, p = result.psd("payload")
+    _, pb = result.psd("payload", baseline=True)
+    ax.semilogy(f, pb, color="0.5", label="baseline (hard mount)")
+    ax.semilogy(f, p, label="passive 30 Hz, 1 %")
+    ax.axvline(float(np.nanmean(crossover)), color="k", ls="--", lw=0.8,
+               label=f"crossover {np.nanmean(crossover):.1f} Hz")
+    ax.set_xlim(0, 150)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("payload PSD (g$^2$/Hz)")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    _finish(fig, path)
+
+
+def _verdict(ok: bool) -> str:
+    return "**agrees**" if ok else "**disagrees**"
+
+
+def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseeds, elapsed,
+            line7_ode45, ode45_window, span_s):
+    ch_a = pa.column("payload_change_vs_baseline_pct")
+    ch_b = pb.column("payload_change_vs_baseline_pct")
+    f = pa.column("isolator_hz")
+    best_a, best_b = int(np.argmin(ch_a)), int(np.argmin(ch_b))
+    sub_a = pa.column("sub_change_vs_baseline_pct")
+    hyb = {c: h.column("payload_change_vs_passive_pct") for c, h in hybrid.items()}
+    hyb_sub = {c: h.column("sub_change_vs_passive_pct") for c, h in hybrid.items()}
+    d_ch = damping.column("payload_change_vs_baseline_pct")
+    d_z = damping.column("damping_ratio")
+    sub_f = sub.column("sub_hz")
+    sub_ch = sub.column("sub_change_vs_baseline_pct")
+    cx = float(np.nanmean(crossover))
+    lines = [
+        "# The thesis's chapter 3, reproduced by lvctrl",
+        "",
+        "Generated by `lvctrl reproduce --out docs/` "
+        f"({seeds} noise seeds for the passive studies, {hseeds} for the hybrid sweeps; "
+        f"{elapsed:.0f} s on this machine). Every number is a mean over the seeds of the "
+        f"{span_s[0]:g}-{span_s[1]:g} s flight (`lvctrl.verify`), each design and its baseline on "
+        "the same noise. RMS is the thesis's `rmsg` of the relative accelerations. A claim "
+        "\"agrees\" when lvctrl's number is within 10 percentage points (10 Hz for "
+        "frequencies, 5 points for the hybrid increments) of the thesis's, or has the sign or "
+        "trend the claim states.",
+        "",
+        "**Two readings of the isolator damping.** lvctrl puts the damping ratio on the "
+        "payload mass (1 % of critical: `c = 2 zeta w m_P`); the scanned Vibration Dynamics "
+        "mask gives `c_IP = 4*0.01*pi*freq` with no mass factor, a damping ratio of "
+        f"{MASK_DAMPING_RATIO:.2e}. Claims that depend on it are shown under both.",
+        "",
+        "| claim (thesis ch. 3) | thesis | lvctrl, 1 % damping | lvctrl, mask damping | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    lines.append(
+        f"| best passive isolator frequency | 30 Hz | {f[best_a]:.0f} Hz | {f[best_b]:.0f} Hz | "
+        f"{_verdict(abs(f[best_a] - 30) <= 1)} on the frequency with 1 % damping (the optimum is "
+        f"flat: {ch_a.min():.1f} % to {ch_a.max():.1f} % over 25-40 Hz) |")
+    lines.append(
+        f"| payload RMS change at the best frequency | -87.5 % | {ch_a[best_a]:.1f} % | "
+        f"{ch_b[best_b]:.1f} % | {_verdict(abs(ch_a[best_a] + 87.5) < 10 or abs(ch_b[best_b] + 87.5) < 10)}: "
+        "the isolator's resonance lies inside the broadband noise (10-200 Hz), so it "
+        "amplifies what it does not attenuate |")
+    lines.append(
+        f"| average payload change, 25-40 Hz | -83.7 % | {ch_a.mean():.1f} % | {ch_b.mean():.1f} % | "
+        f"{_verdict(abs(ch_a.mean() + 83.7) < 10 or abs(ch_b.mean() + 83.7) < 10)} |")
+    lines.append(
+        f"| sub-component rises slightly, more with isolator frequency | rises, grows | "
+        f"{sub_a[0]:+.1f} % at 25 Hz to {sub_a[-1]:+.1f} % at 40 Hz | "
+        f"{pb.column('sub_change_vs_baseline_pct')[0]:+.1f} % to "
+        f"{pb.column('sub_change_vs_baseline_pct')[-1]:+.1f} % | "
+        f"{_verdict(bool(sub_a[-1] > sub_a[0]))} that it grows with frequency; it falls below the "
+        "baseline for soft isolators |")
+    k70 = int(np.argmin(np.abs(sub_f - 70)))
+    lines.append(
+        f"| a 70 Hz sub-component sees less than baseline (30 Hz isolator) | less | "
+        f"{sub_ch[k70]:+.1f} % | - | {_verdict(bool(sub_ch[k70] < 0))} |")
+    lines.append(
+        f"| baseline/passive payload PSDs cross | near 60 Hz | {cx:.1f} Hz "
+        f"(seeds: {', '.join(f'{c:.1f}' for c in crossover)}) | - | "
+        f"{_verdict(abs(cx - 60) < 10)} |")
+    lines.append(
+        f"| isolator damping 0.25-4 % changes the payload little | little | "
+        + ", ".join(f"{z:g}: {c:.1f} %" for z, c in zip(d_z, d_ch))
+        + f" | - | {_verdict(float(np.ptp(d_ch)) < 5)}: from {d_ch.max():.1f} % to {d_ch.min():.1f} % |")
+    for c in ("pid", "ppf", "lqg"):
+        lines.append(
+            f"| hybrid ({c.upper()}) further change vs passive, average 25-40 Hz | -9.8 % "
+            f"{'(PID and PPF)' if c != 'lqg' else '(not studied)'} | {hyb[c].mean():.1f} % "
+            f"({hyb[c].min():.1f} to {hyb[c].max():.1f}) | - | "
+            f"{_verdict(abs(hyb[c].mean() + 9.8) < 5) if c != 'lqg' else '-'} |")
+    lines.append(
+        f"| PID about equal to PPF | about equal | PID {hyb['pid'].mean():.1f} %, PPF "
+        f"{hyb['ppf'].mean():.1f} % | - | {_verdict(abs(hyb['pid'].mean() - hyb['ppf'].mean()) < 3)} |")
+    lines.append(
+        f"| the sub-component is loaded more under hybrid than passive | more | PID "
+        f"{hyb_sub['pid'].mean():+.1f} %, PPF {hyb_sub['ppf'].mean():+.1f} %, LQG "
+        f"{hyb_sub['lqg'].mean():+.1f} % | - | "
+        f"{_verdict(bool(hyb_sub['pid'].mean() > 0 and hyb_sub['ppf'].mean() > 0))} for PID and PPF; "
+        "LQG's weights trade the sub-component for the payload |")
+    lines.append(
+        f"| an unexplained 7 Hz line in the baseline sub-component spectrogram | present | "
+        f"none: the PSD at 7 Hz is {line7:.2f} times the median of 3-11 Hz (the first LV mode "
+        f"stands {line13:.0f} times above its surroundings); RK45 at the thesis's rtol 1e-3 over "
+        f"{ode45_window[0]:g}-{ode45_window[1]:g} s: {line7_ode45:.2f} | - | {_verdict(line7 > 3)} |")
+    lines += [
+        "",
+        "## What explains the disagreements",
+        "",
+        "- **The size of the passive reduction.** The thesis's environment is broadband: both "
+        "noise channels are white above 10 Hz up to the 400 Hz sample rate, and the 50 Hz "
+        "resonant burn is 50 kN. A 25-40 Hz isolator cannot attenuate the band around and below "
+        "its own resonance, where it amplifies instead (by its Q: 50 at 1 % damping, about "
+        "90 000 with the mask's damping). lvctrl's reductions come from the band above "
+        "roughly 1.4 times the isolator frequency. An -87.5 % reduction needs the payload "
+        "response to be dominated by content above about 50 Hz; the scan gives no reading of "
+        "the model under which that holds. The damping sweep shows that the result depends "
+        "strongly on the isolator damping, which the thesis reports changes little.",
+        "- **Hybrid control.** lvctrl's `pid_32hz` (tuned on the frozen plant under the "
+        "environment's spectrum, 2 kN RMS force budget) gives far more than the thesis's "
+        "-9.8 %; the thesis's own PID gains (5e-10, 3e-10, 8e-11) have no units, and read as "
+        "N per m/s^2 they do nothing. The thesis's PPF as printed in `sscont3ppf.m` (gain "
+        "0.002, its sign) is nearly inert on the physical plant (normalised gain -0.006): "
+        "it gives a few per cent either way, consistently with the listing being a demonstration.",
+        "- **The 7 Hz line.** The model has no mode below the first LV mode (12.6 Hz at "
+        "lift-off), and the noise is high-passed at 10 Hz, so a 7 Hz line cannot come from "
+        "the equations. Nor does the thesis's integrator make one: RK45 at rtol 1e-3 on the "
+        "same noise (which misses the sub-component RMS by 11 %, see the benchmark) shows none "
+        "either. It is more likely an artefact of the thesis's spectrogram settings or of a "
+        "model detail the scan lost.",
+        "",
+        "## Figures",
+        "",
+        "Passive sweep, 1 % damping (thesis Figs 19-20): ![](figures/passive_sweep_1pct.png)",
+        "",
+        "Passive sweep, the mask's damping: ![](figures/passive_sweep_mask_damping.png)",
+        "",
+        "Isolator damping at 30 Hz (Fig 26): ![](figures/damping_sweep_30hz.png)",
+        "",
+        "Hybrid sweeps (Figs 27-28): ![](figures/hybrid_sweep_pid.png) "
+        "![](figures/hybrid_sweep_ppf.png) ![](figures/hybrid_sweep_lqg.png)",
+        "",
+        "Sub-component frequency: ![](figures/sub_frequency_sweep.png)",
+        "",
+        "Baseline/passive payload PSD crossover (Fig 21): ![](figures/psd_crossover.png)",
+        "",
+        "Spectrograms of the 30 Hz passive isolator and the baseline (Figs 13-18): "
+        "![](figures/passive_30hz_z0.01_spectrogram.png)",
+        "",
+        "## The tables",
+        "",
+        "Passive, 1 % damping:",
+        "",
+        "```",
+        pa.table(),
+        "```",
+        "",
+        "Passive, the mask's damping:",
+        "",
+        "```",
+        pb.table(),
+        "```",
+        "",
+    ]
+    for c, h in hybrid.items():
+        lines += [f"Hybrid, {c.upper()} (retuned per frequency, see `lvctrl.studies.retuned`):",
+                  "", "```", h.table(), "```", ""]
+    lines += ["Sub-component frequency, 30 Hz passive isolator vs baseline:", "", "```",
+              sub.table(), "```", ""]
+    return "\n".join(lines)
