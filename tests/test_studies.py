@@ -137,3 +137,11 @@ def test_reproduce_writes_every_claim(tmp_path):
         assert claim in text, claim
     assert text.count("**agrees**") + text.count("**disagrees**") >= 10
     assert (tmp_path / "figures" / "passive_sweep_1pct.png").is_file()
+
+
+def test_crossover_sweep_lies_above_the_isolator():
+    from lvctrl.studies import sweep_crossover
+
+    r = sweep_crossover([30.0], span_s=(40.0, 60.0))
+    # a passive isolator only attenuates above sqrt(2) f_n (SDOF transmissibility < 1)
+    assert r.rows[0]["crossover_hz"] > np.sqrt(2) * 30.0

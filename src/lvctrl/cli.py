@@ -225,7 +225,7 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .studies import _freqs, sweep_hybrid, sweep_passive, sweep_sub
+    from .studies import _freqs, sweep_crossover, sweep_hybrid, sweep_passive, sweep_sub
 
     common = {"seeds": args.seeds, "span_s": _parse_span(args.span), "workers": args.workers,
               "scheduler": args.scheduler, "progress": not args.quiet}
@@ -241,6 +241,8 @@ def _cmd_sweep(args) -> int:
         result = sweep_passive(freqs, dampings, **common)
     elif args.kind == "hybrid":
         result = sweep_hybrid(args.controller, freqs, **common)
+    elif args.kind == "crossover":
+        result = sweep_crossover(freqs, seeds=args.seeds, span_s=common["span_s"])
     else:
         result = sweep_sub(freqs, isolator_hz=args.isolator_hz, **common)
     print(result.table())
@@ -336,8 +338,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_compare)
 
-    p = sub.add_parser("sweep", help="passive, hybrid or sub-component frequency sweeps")
-    p.add_argument("kind", choices=("passive", "hybrid", "sub"))
+    p = sub.add_parser("sweep", help="passive, hybrid, sub-component or PSD-crossover sweeps")
+    p.add_argument("kind", choices=("passive", "hybrid", "sub", "crossover"))
     p.add_argument("--from", dest="t_from", type=float, default=25.0, help="first frequency, Hz")
     p.add_argument("--to", dest="t_to", type=float, default=40.0, help="last frequency, Hz")
     p.add_argument("--step", type=float, default=1.0, help="frequency step, Hz")

@@ -263,10 +263,24 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
 
 
 def plot_sweep(result, path: str | Path | None = None):
-    """Payload and sub-component RMS change vs the swept parameter (thesis Figs 19-20, 26-28)."""
+    """Payload and sub-component RMS change vs the swept parameter (thesis Figs 19-20, 26-28).
+
+    A crossover sweep plots the crossover frequency against the isolator's instead.
+    """
     import numpy as np
 
     plt = _pyplot()
+    if result.kind == "crossover":
+        fig, ax = plt.subplots(figsize=(7, 4))
+        x = result.column("isolator_hz")
+        ax.plot(x, result.column("crossover_hz"), "o-", label="payload PSD crossover")
+        ax.plot(x, np.sqrt(2) * x, "k:", label="sqrt(2) x isolator (SDOF)")
+        ax.set_xlabel("isolator frequency (Hz)")
+        ax.set_ylabel("crossover frequency (Hz)")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        ax.set_title("where the passive payload PSD falls below the baseline's (Fig 21)")
+        return _finish(fig, path)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     rows = result.rows
     groups = {}

@@ -520,3 +520,23 @@ def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
         return float("nan")
     k = down[-1]
     return float(f[k] + (f[k + 1] - f[k]) * smooth[k] / (smooth[k] - smooth[k + 1]))
+
+
+def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1,
+                    span_s=(0.0, 90.0), workers=None, scheduler=None,
+                    progress=False) -> SweepResult:
+    """Where each passive isolator's payload PSD drops below the baseline's (Fig 21), Hz."""
+    from .verify import verify
+
+    if int(seeds) < 1:
+        raise ValueError(f"--seeds must be >= 1, got {seeds!r}")
+    rows = []
+    for f in freqs_hz:
+        values = [psd_crossover(verify(passive_design(float(f), damping_ratio), seed=s,
+                                       span_s=span_s))
+                  for s in range(int(seeds))]
+        st = Statistic.of(values)
+        rows.append({"isolator_hz": float(f), "damping_ratio": float(damping_ratio),
+                     "crossover_hz": st.mean, "crossover_hz_ci95": st.ci95,
+                     "crossover_over_isolator": st.mean / float(f)})
+    return SweepResult("crossover", "isolator_hz", tuple(rows), int(seeds), tuple(span_s))
