@@ -28,6 +28,18 @@ def test_every_required_design_ships():
 
 
 @pytest.mark.parametrize("path", DESIGNS, ids=lambda p: Path(p).stem)
+def test_packaged_copies_are_the_design_files(path):
+    # the package carries designs/ for lvctrl.designs.shipped_design (sweep templates)
+    from importlib import resources
+
+    packaged = resources.files("lvctrl") / "data" / "designs" / Path(path).name
+    assert packaged.read_text() == Path(path).read_text()
+    from lvctrl.designs import shipped_design
+
+    assert shipped_design(Path(path).stem).controller == load_design(path).controller
+
+
+@pytest.mark.parametrize("path", DESIGNS, ids=lambda p: Path(p).stem)
 def test_shipped_designs_are_stable_at_their_design_instant(path):
     d = load_design(path)
     assert np.max(closed_loop(d).poles().real) < 0

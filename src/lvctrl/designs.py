@@ -49,6 +49,7 @@ from ._validate import FileFormatError, read_toml, table_to_dataclass
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
     "LQGSpec", "load_design", "design_from_dict", "save_design", "design_to_toml", "SENSORS",
+    "shipped_design",
     "CONTROLLER_TYPES",
 ]
 
@@ -312,6 +313,22 @@ def load_design(path: str | Path) -> Design:
         Naming the file, the key, what was given and what is allowed.
     """
     return design_from_dict(read_toml(path, "design"), source=str(path))
+
+
+def shipped_design(name: str) -> Design:
+    """A design shipped with lvctrl (the files of ``designs/``, packaged), by name.
+
+    ``baseline``, ``passive_30hz``, ``ppf_thesis_32hz``, ``pid_32hz``, ``lqg_32hz``.
+    """
+    from importlib import resources
+
+    ref = resources.files("lvctrl") / "data" / "designs" / f"{name}.toml"
+    if not ref.is_file():
+        names = sorted(p.name[:-5] for p in (resources.files("lvctrl") / "data" / "designs").iterdir()
+                       if p.name.endswith(".toml"))
+        raise ValueError(f"shipped design {name!r} unknown; allowed: {', '.join(names)}")
+    with resources.as_file(ref) as path:
+        return load_design(path)
 
 
 def resolve_design(design: Design | str | Path) -> Design:

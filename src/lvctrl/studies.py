@@ -447,13 +447,12 @@ def retuned(controller: str, freq_hz: float) -> Design:
     * ``lqg``: ``lqg_32hz``'s weights, redesigned (``control.lqr``/``lqe``) on
       the plant with the new isolator.
     """
-    from .designs import IsolatorSpec, PPFSpec, load_design
+    from .designs import IsolatorSpec, PPFSpec, shipped_design
 
-    root = Path(__file__).resolve().parents[2] / "designs"
     names = {"pid": "pid_32hz", "ppf": "ppf_thesis_32hz", "lqg": "lqg_32hz"}
     if controller not in names:
         raise ValueError(f"--controller: got {controller!r}; allowed: pid, ppf, lqg")
-    template = load_design(root / f"{names[controller]}.toml")
+    template = shipped_design(names[controller])
     d = dataclasses.replace(template, name=f"{controller}_{freq_hz:g}hz",
                             isolator=IsolatorSpec(float(freq_hz), template.isolator.damping_ratio))
     if controller == "pid":
