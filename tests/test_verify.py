@@ -141,3 +141,28 @@ def test_outputs_and_bad_input(tmp_path):
         verify(DESIGN["baseline"], span_s=(0.0, 1.0001))
     with pytest.raises(ValueError, match=r"white_noise must be finite with shape \(n_samples >= 400, 2\)"):
         verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
+
+
+def test_compiled_kernels_equal_the_python_ones():
+    from lvctrl import _kernels
+
+    rng = np.random.default_rng(5)
+    n, length = 12, 40
+    phi0 = rng.standard_normal((n, n)) * 0.2
+    dphi = rng.standard_normal((n, n)) * 1e-3
+    gu = rng.standard_normal((length, n))
+    lam = (np.arange(length) + 0.5) / length
+    z0 = rng.standard_normal(n)
+    zs_a, zs_b = np.empty((length, n)), np.empty((length, n))
+    za = _kernels.run_free(phi0, dphi, gu, lam, z0.copy(), zs_a)
+    zb = _kernels.python_run_free(phi0, dphi, gu, lam, z0.copy(), zs_b)
+    np.testing.assert_allclose(za, zb, rtol=1e-12)
+    np.testing.assert_allclose(zs_a, zs_b, rtol=1e-12)
+    args = (rng.standard_normal(n), rng.standard_normal(n) * 1e-3, rng.standard_normal(length),
+            rng.standard_normal(length), 0.8, phi0, rng.standard_normal((n, 5)), phi0 + dphi,
+            rng.standard_normal((n, 5)), rng.standard_normal((length, 4)))
+    sa, sb = np.zeros(length, dtype=bool), np.zeros(length, dtype=bool)
+    za = _kernels.run_limited(phi0, dphi, gu, lam, z0.copy(), zs_a, *args, sa)
+    zb = _kernels.python_run_limited(phi0, dphi, gu, lam, z0.copy(), zs_b, *args, sb)
+    np.testing.assert_allclose(za, zb, rtol=1e-12)
+    assert sa.any() and (sa == sb).all()

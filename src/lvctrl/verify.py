@@ -71,6 +71,7 @@ from .designs import Design, IsolatorSpec, SensorSpec, ActuatorSpec, resolve_des
 from .environment import couple, environment as make_environment
 from .massprops import COMPONENTS, check_flight_time, component_masses
 from .metrics import psd, rmsg, sliding_rms, spectrogram, transmission_ratio
+from ._kernels import run_free, run_limited
 from .simulate import RECORD, AugmentedModel, Coefficients, stage_change_map, static_state
 from .vehicle import Vehicle, load_vehicle
 
@@ -319,13 +320,23 @@ def simulate_design(
             return 0.0
         return float(np.log(hi[j] / lo[j]) / ts)
 
+    # masses at both sides of every block edge, in one vectorised call
+    edge_idx = np.array(sorted(set(starts) | {n}))
+    t_sides = np.concatenate([edges[edge_idx] + eps, edges[edge_idx] - eps])
+    m_sides = component_masses(np.clip(t_sides, 0.0, end_m), veh)
+    side_of = {}
+    for i, k in enumerate(edge_idx):
+        side_of[(int(k), +1)] = (m_sides.as_array()[i], int(m_sides.stage_index[i]))
+        side_of[(int(k), -1)] = (m_sides.as_array()[i + len(edge_idx)],
+                                 int(m_sides.stage_index[i + len(edge_idx)]))
+
     def transitions(k: int, side: int) -> _Transitions:
         """Matrices at edge k, from the hold after it (side +1) or before it (side -1)."""
         j = k if side > 0 else k - 1
         t_e = edges[k] + side * eps
-        m = component_masses(min(max(t_e, 0.0), end_m), veh)
+        m_arr, m_stage = side_of[(int(k), side)]
         coef = Coefficients(
-            t_s=float(t_e), masses_kg=m.as_array(), stage_index=int(m.stage_index),
+            t_s=float(t_e), masses_kg=m_arr, stage_index=m_stage,
             motor_scale=float(s_m[j]), aero_scale=float(s_a[j]), resonant_on=bool(res_on[j]),
             motor_log_rate=log_rate(raw_m, s_m_lo, s_m_hi, k, side),
             aero_log_rate=log_rate(raw_a, s_a_lo, s_a_hi, k, side),
@@ -353,32 +364,22 @@ def simulate_design(
         u = u_all[b:e]
         # coefficients interpolated linearly between the block's ends (second order)
         gu = (1 - lam)[:, None] * (u @ left.gam.T) + lam[:, None] * (u @ end.gam.T)
-        nz = model.n
-        stacked = np.vstack([left.phi, end.phi - left.phi])
-        zs = np.empty((length, nz))
+        zs = np.empty((length, model.n))
+        z = np.ascontiguousarray(z, dtype=float).copy()
         if limit is None:
-            for j in range(length):
-                zs[j] = z
-                y = stacked @ z
-                z = y[:nz] + lam[j] * y[nz:] + gu[j]
+            z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
         else:
             # the limiter acts on the force at the middle of each hold (what is recorded):
             # predict it with the unsaturated half-step transition, then hold the limit
             lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
-            lz_h = np.vstack([left.lz @ left.phi_h, end.lz @ end.phi_h - left.lz @ left.phi_h])
+            lz_h0 = left.lz @ left.phi_h
+            lz_h1 = end.lz @ end.phi_h - lz_h0
             gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
-            for j in range(length):
-                zs[j] = z
-                yl = lz_h @ z
-                ua = yl[0] + lam[j] * yl[1] + gh[j] + lu[j]
-                if abs(ua) > limit:
-                    sat[b + j] = True
-                    u5 = np.append(u[j], np.copysign(limit, ua))
-                    z = ((1 - lam[j]) * (left.phi_s @ z + left.gam_s @ u5)
-                         + lam[j] * (end.phi_s @ z + end.gam_s @ u5))
-                else:
-                    y = stacked @ z
-                    z = y[:nz] + lam[j] * y[nz:] + gu[j]
+            flags = np.zeros(length, dtype=np.bool_)
+            z = run_limited(left.phi, end.phi - left.phi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu,
+                            float(limit), left.phi_s, left.gam_s, end.phi_s, end.gam_s,
+                            np.ascontiguousarray(u), flags)
+            sat[b:e] = flags
         w0, w1 = (1 - lam)[:, None], lam[:, None]
         zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
         rec[b:e] = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
