@@ -177,7 +177,7 @@ def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseed
         f"(seeds: {', '.join(f'{c:.1f}' for c in crossover)}) | - | "
         f"{_verdict(abs(cx - 60) < 10)} |")
     lines.append(
-        f"| isolator damping 0.25-4 % changes the payload little | little | "
+        "| isolator damping 0.25-4 % changes the payload little | little | "
         + ", ".join(f"{z:g}: {c:.1f} %" for z, c in zip(d_z, d_ch))
         + f" | - | {_verdict(float(np.ptp(d_ch)) < 5)}: from {d_ch.max():.1f} % to {d_ch.min():.1f} % |")
     for c in ("pid", "ppf", "lqg"):

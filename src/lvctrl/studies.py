@@ -145,6 +145,9 @@ def frozen_stability(design: Design, times=None) -> str:
     return f"{ok}/{len(times)}"
 
 
+_LIMITS = None  # the worker's threadpool limit, kept alive for the worker's lifetime
+
+
 def _one_blas_thread():
     """Worker initializer: the matrices are 30 x 30, so BLAS threads only contend."""
     from threadpoolctl import threadpool_limits
