@@ -166,3 +166,18 @@ def test_compiled_kernels_equal_the_python_ones():
     zb = _kernels.python_run_limited(phi0, dphi, gu, lam, z0.copy(), zs_b, *args, sb)
     np.testing.assert_allclose(za, zb, rtol=1e-12)
     assert sa.any() and (sa == sb).all()
+
+
+@pytest.mark.parametrize("window", [(153.5, 156.0), (166.0, 170.5)],
+                         ids=["stage2-burnout-coast", "stage3-ignition-jettison"])
+def test_coast_ignition_and_jettison_agree_with_solve_ivp(window):
+    # after stage 2: the motor noise switches off in the coast (scale 0), comes back at
+    # stage-3 ignition, and the fairing leaves the Inert at 169.8 s
+    flight = fly(t_end=window[1] + 0.01)
+    k0, k1 = int(round(window[0] * 400)), int(round(window[1] * 400))
+    draws = _draws(k0, k1, 0, None)
+    design = DESIGN["pid_32hz"]
+    fast = simulate_design(design, flight, draws, window[0])
+    ref = reference_simulation(design, flight, draws, window[0])
+    for c in ("a_payload_m_s2", "a_sub_m_s2", "stroke_m"):
+        assert rmsg(fast[c]) == pytest.approx(rmsg(ref[c]), rel=5e-3)
