@@ -33,10 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validate import check_damping_ratio, check_positive
 from .massprops import check_flight_time
 from .plant import state_matrices
-from .structure import AxialChain, axial_chain
+from .structure import AxialChain, axial_chain, resolve_isolator
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = [
@@ -258,12 +257,7 @@ def modes(
     ModeHistory
     """
     veh = resolve_vehicle(vehicle)
-    iso_hz = check_positive(
-        "isolator_hz", veh.isolator.baseline_freq_hz if isolator_hz is None else isolator_hz, "Hz"
-    )
-    zeta_iso = check_damping_ratio(
-        "damping_ratio", veh.isolator.damping_ratio if damping_ratio is None else damping_ratio
-    )
+    iso_hz, zeta_iso = resolve_isolator(veh, isolator_hz, damping_ratio)
     t = np.atleast_1d(check_flight_time("times", times, veh))
     if t.ndim != 1 or t.size == 0:
         raise ValueError(f"times must be a non-empty 1-D sequence of s, got shape {t.shape}")

@@ -175,6 +175,14 @@ def isolator_stiffness_damping(
     return omega**2 * payload_kg, 2.0 * damping_ratio * omega * payload_kg
 
 
+def resolve_isolator(vehicle: Vehicle, isolator_hz: float | None,
+                     damping_ratio: float | None) -> tuple[float, float]:
+    """Checked (isolator_hz, damping_ratio), defaulting to the vehicle's hard mount."""
+    iso_hz = vehicle.isolator.baseline_freq_hz if isolator_hz is None else isolator_hz
+    zeta = vehicle.isolator.damping_ratio if damping_ratio is None else damping_ratio
+    return check_positive("isolator_hz", iso_hz, "Hz"), check_damping_ratio("damping_ratio", zeta)
+
+
 def axial_chain(
     t: float,
     *,
@@ -197,10 +205,7 @@ def axial_chain(
     vehicle : Vehicle or path, optional
     """
     veh = resolve_vehicle(vehicle)
-    iso_hz = veh.isolator.baseline_freq_hz if isolator_hz is None else isolator_hz
-    iso_hz = check_positive("isolator_hz", iso_hz, "Hz")
-    zeta = veh.isolator.damping_ratio if damping_ratio is None else damping_ratio
-    zeta = check_damping_ratio("damping_ratio", zeta)
+    iso_hz, zeta = resolve_isolator(veh, isolator_hz, damping_ratio)
     if np.ndim(t) != 0:
         raise ValueError(f"t must be a single time in s, got an array of shape {np.shape(t)}")
     return chain_for_masses(component_masses(t, veh).as_array(), isolator_hz=iso_hz,
