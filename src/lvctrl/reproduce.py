@@ -54,7 +54,11 @@ def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int
     freqs = _FREQS if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
     kw = {"workers": workers, "scheduler": scheduler, "progress": progress, "span_s": span_s}
     passive_a = sweep_passive(freqs, (0.01,), seeds=seeds, **kw)
-    passive_b = sweep_passive(freqs, (MASK_DAMPING_RATIO,), seeds=seeds, **kw)
+    # the mask's reading applied throughout: the hard mount is then nearly undamped too
+    passive_b = sweep_passive(freqs, (MASK_DAMPING_RATIO,), seeds=seeds,
+                              baseline_damping_ratio=MASK_DAMPING_RATIO, **kw)
+    passive_mixed = sweep_passive(freqs, (0.01,), seeds=seeds,
+                                  baseline_damping_ratio=MASK_DAMPING_RATIO, **kw)
     damping = sweep_passive([30.0], (0.0025, 0.005, 0.01, 0.02, 0.04), seeds=seeds, **kw)
     hybrid = {c: sweep_hybrid(c, freqs, seeds=hybrid_seeds, **kw) for c in ("pid", "ppf", "lqg")}
     sub = sweep_sub(np.arange(30.0, 70.5, 5.0), isolator_hz=30.0, seeds=seeds, **kw)
@@ -78,6 +82,7 @@ def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int
     fig_dir.mkdir(parents=True, exist_ok=True)
     passive_a.plot(fig_dir / "passive_sweep_1pct.png")
     passive_b.plot(fig_dir / "passive_sweep_mask_damping.png")
+    passive_mixed.plot(fig_dir / "passive_sweep_1pct_vs_mask_baseline.png")
     damping.plot(fig_dir / "damping_sweep_30hz.png")
     for c, h in hybrid.items():
         h.plot(fig_dir / f"hybrid_sweep_{c}.png")
@@ -86,7 +91,7 @@ def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int
     _plot_crossover(cross[0], crossover, fig_dir / "psd_crossover.png")
 
     text = _report(passive_a, passive_b, damping, hybrid, sub, crossover, line7, line13, seeds,
-                   hybrid_seeds, elapsed, line7_ode45, ode45_window_s, span_s)
+                   hybrid_seeds, elapsed, line7_ode45, ode45_window_s, span_s, passive_mixed)
     path = out / "reproduction.md"
     path.write_text(text)
     return path
@@ -116,7 +121,7 @@ def _verdict(ok: bool) -> str:
 
 
 def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseeds, elapsed,
-            line7_ode45, ode45_window, span_s):
+            line7_ode45, ode45_window, span_s, pmix):
     ch_a = pa.column("payload_change_vs_baseline_pct")
     ch_b = pb.column("payload_change_vs_baseline_pct")
     f = pa.column("isolator_hz")
@@ -144,23 +149,41 @@ def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseed
         "**Two readings of the isolator damping.** lvctrl puts the damping ratio on the "
         "payload mass (1 % of critical: `c = 2 zeta w m_P`); the scanned Vibration Dynamics "
         "mask gives `c_IP = 4*0.01*pi*freq` with no mass factor, a damping ratio of "
-        f"{MASK_DAMPING_RATIO:.2e}. Claims that depend on it are shown under both.",
+        f"{MASK_DAMPING_RATIO:.2e}. Claims that depend on it are shown under both, each "
+        "applied to the isolators *and* the 200 Hz hard mount they are compared with.",
+        "",
+        f"Under the mask's reading the hard mount is nearly undamped: its 209 Hz mode rings "
+        f"and the baseline payload RMS is {pb.rows[0]['baseline_payload_rms_g']:.2f} g, against "
+        f"{pa.rows[0]['baseline_payload_rms_g']:.2f} g with 1 % damping. Against that baseline "
+        f"even a 1 %-damped 25-40 Hz isolator cuts the payload RMS by "
+        f"{-pmix.column('payload_change_vs_baseline_pct').max():.1f} to "
+        f"{-pmix.column('payload_change_vs_baseline_pct').min():.1f} % — the size of the "
+        "thesis's reductions. The thesis's -87.5 % is explained by the baseline's damping.",
         "",
         "| claim (thesis ch. 3) | thesis | lvctrl, 1 % damping | lvctrl, mask damping | verdict |",
         "|---|---|---|---|---|",
     ]
+    def which(ok_a: bool, ok_b: bool) -> str:
+        if ok_a and ok_b:
+            return "**agrees** under both readings"
+        if ok_b:
+            return "**agrees** under the mask's reading, **disagrees** under 1 %"
+        if ok_a:
+            return "**agrees** under 1 %, **disagrees** under the mask's reading"
+        return "**disagrees** under both readings"
+
     lines.append(
         f"| best passive isolator frequency | 30 Hz | {f[best_a]:.0f} Hz | {f[best_b]:.0f} Hz | "
-        f"{_verdict(abs(f[best_a] - 30) <= 1)} on the frequency with 1 % damping (the optimum is "
-        f"flat: {ch_a.min():.1f} % to {ch_a.max():.1f} % over 25-40 Hz) |")
+        f"{which(abs(f[best_a] - 30) <= 1, abs(f[best_b] - 30) <= 1)} (within 1 Hz); the optimum "
+        f"is flat: {ch_a.min():.1f} to {ch_a.max():.1f} % (1 %), {ch_b.min():.1f} to "
+        f"{ch_b.max():.1f} % (mask) over the sweep |")
     lines.append(
         f"| payload RMS change at the best frequency | -87.5 % | {ch_a[best_a]:.1f} % | "
-        f"{ch_b[best_b]:.1f} % | {_verdict(abs(ch_a[best_a] + 87.5) < 10 or abs(ch_b[best_b] + 87.5) < 10)}: "
-        "the isolator's resonance lies inside the broadband noise (10-200 Hz), so it "
-        "amplifies what it does not attenuate |")
+        f"{ch_b[best_b]:.1f} % | {which(abs(ch_a[best_a] + 87.5) < 10, abs(ch_b[best_b] + 87.5) < 10)}"
+        " (within 10 points) |")
     lines.append(
-        f"| average payload change, 25-40 Hz | -83.7 % | {ch_a.mean():.1f} % | {ch_b.mean():.1f} % | "
-        f"{_verdict(abs(ch_a.mean() + 83.7) < 10 or abs(ch_b.mean() + 83.7) < 10)} |")
+        f"| average payload change over the sweep | -83.7 % | {ch_a.mean():.1f} % | "
+        f"{ch_b.mean():.1f} % | {which(abs(ch_a.mean() + 83.7) < 10, abs(ch_b.mean() + 83.7) < 10)} |")
     lines.append(
         f"| sub-component rises slightly, more with isolator frequency | rises, grows | "
         f"{sub_a[0]:+.1f} % at 25 Hz to {sub_a[-1]:+.1f} % at 40 Hz | "
@@ -204,15 +227,15 @@ def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseed
         "",
         "## What explains the disagreements",
         "",
-        "- **The size of the passive reduction.** The thesis's environment is broadband: both "
-        "noise channels are white above 10 Hz up to the 400 Hz sample rate, and the 50 Hz "
-        "resonant burn is 50 kN. A 25-40 Hz isolator cannot attenuate the band around and below "
-        "its own resonance, where it amplifies instead (by its Q: 50 at 1 % damping, about "
-        "90 000 with the mask's damping). lvctrl's reductions come from the band above "
-        "roughly 1.4 times the isolator frequency. An -87.5 % reduction needs the payload "
-        "response to be dominated by content above about 50 Hz; the scan gives no reading of "
-        "the model under which that holds. The damping sweep shows that the result depends "
-        "strongly on the isolator damping, which the thesis reports changes little.",
+        "- **The size of the passive reduction** depends on the hard mount's damping, which the "
+        "scan leaves ambiguous. With 1 % on the payload mass the baseline is well behaved and a "
+        "25-40 Hz isolator, whose own resonance lies inside the broadband noise (white above "
+        "10 Hz to the 400 Hz sample rate) and amplifies there by its Q, cuts the payload RMS by "
+        "a quarter to a third. With the mask's damping the hard mount's 209 Hz mode (excited "
+        "by the held noise, whose spectrum reaches past 200 Hz) dominates the baseline, and "
+        "the reductions reach the thesis's -80 to -90 %. The thesis's own finding that "
+        "isolator damping changes the payload little is not reproduced under either reading: "
+        "the damping sweep moves it by tens of per cent.",
         "- **Hybrid control.** lvctrl's `pid_32hz` (tuned on the frozen plant under the "
         "environment's spectrum, 2 kN RMS force budget) gives far more than the thesis's "
         "-9.8 %; the thesis's own PID gains (5e-10, 3e-10, 8e-11) have no units, and read as "

@@ -373,7 +373,7 @@ class SweepResult:
 _METRICS = ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n")
 
 
-def _grid(points, seeds, span_s, workers, scheduler, progress):
+def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None):
     """Run (label, design, vehicle) points with their baselines; return stats per point."""
     veh0 = load_vehicle()
     _span(span_s, veh0, veh0.environment.sample_time_s)
@@ -383,7 +383,8 @@ def _grid(points, seeds, span_s, workers, scheduler, progress):
     for _, _, v in points:
         if v not in vehicles:
             vehicles.append(v)
-    bases = {i: baseline_design(v if v is not None else veh0) for i, v in enumerate(vehicles)}
+    bases = {i: baseline_design(v if v is not None else veh0, baseline_damping_ratio)
+             for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
     tasks = [(d, s, tuple(span_s), v) for d, v in runs for s in range(int(seeds))]
     results = _execute(tasks, workers, progress, scheduler)
@@ -427,12 +428,19 @@ def passive_design(freq_hz: float, damping_ratio: float) -> Design:
 
 
 def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90.0),
-                  workers=None, scheduler=None, progress=False) -> SweepResult:
-    """Passive isolators over frequencies (thesis Figs 19-20) and damping ratios (Fig 26)."""
+                  workers=None, scheduler=None, progress=False,
+                  baseline_damping_ratio: float | None = None) -> SweepResult:
+    """Passive isolators over frequencies (thesis Figs 19-20) and damping ratios (Fig 26).
+
+    ``baseline_damping_ratio`` sets the hard mount's damping (default: the
+    vehicle's), e.g. to the mask's reading so that both sides of the comparison
+    use it.
+    """
     pts = [({"isolator_hz": float(f), "damping_ratio": float(z)}, passive_design(f, z), None)
            for z in dampings for f in freqs_hz]
     return SweepResult("passive", "isolator_hz", tuple(_grid(pts, seeds, span_s, workers,
-                                                             scheduler, progress)),
+                                                             scheduler, progress,
+                                                             baseline_damping_ratio)),
                        int(seeds), tuple(span_s))
 
 

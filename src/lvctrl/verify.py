@@ -87,11 +87,12 @@ class DivergenceError(RuntimeError):
         super().__init__(f"design {design!r} diverged at t = {t_s:.4f} s ({detail})")
 
 
-def baseline_design(vehicle: Vehicle | None = None) -> Design:
-    """The thesis baseline: the vehicle's hard mount, passive."""
+def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None = None) -> Design:
+    """The thesis baseline: the vehicle's hard mount, passive (its damping unless given)."""
     veh = load_vehicle() if vehicle is None else vehicle
+    zeta = veh.isolator.damping_ratio if damping_ratio is None else float(damping_ratio)
     return Design(name="baseline", description="hard mount", design_time_s=27.0,
-                  isolator=IsolatorSpec(veh.isolator.baseline_freq_hz, veh.isolator.damping_ratio),
+                  isolator=IsolatorSpec(veh.isolator.baseline_freq_hz, zeta),
                   sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
                   controller_type="none", controller=None, source="<baseline>")
 
