@@ -59,7 +59,7 @@ from ._validate import check_positive
 from .massprops import check_flight_time, component_masses
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "atmosphere", "thrust_n", "pitch_rad", "breakpoints"]
+__all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n", "pitch_rad", "breakpoints"]
 
 
 def atmosphere(h_m, vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray, float]:
@@ -93,6 +93,19 @@ def thrust_n(t, pressure_pa, vehicle: Vehicle) -> np.ndarray:
         tail = np.where(t >= t_to, np.exp(-np.clip(t - t_to, 0.0, None)), 1.0)
         out = np.where(burning, nominal * tail, out)
     return out
+
+
+def loads_from_state(t, x: np.ndarray, vehicle: Vehicle) -> tuple[np.ndarray, ...]:
+    r"""(thrust N, drag N, Eq. 19 aero scale) at times ``t`` with states ``x`` = (X, H, V, alpha).
+
+    :math:`D = c_D \rho V^2`, :math:`S = \rho [1/(0.5 + |1 - M^2|^{1/2}) + 12 q / 101325]`.
+    """
+    rho, p, c = atmosphere(x[1], vehicle)
+    v = x[2]
+    mach = v / c
+    q = 0.5 * rho * v**2
+    scale = rho * (1.0 / (0.5 + np.sqrt(np.abs(1.0 - mach**2))) + 12.0 * q / 101325.0)
+    return thrust_n(t, p, vehicle), vehicle.ascent.drag_coefficient_kg_m * rho * v**2, scale
 
 
 def breakpoints(vehicle: Vehicle, t_end: float) -> np.ndarray:
@@ -187,12 +200,10 @@ class Flight:
         return 0.5 * rho * x[2] ** 2
 
     def thrust_n(self, t):
-        return thrust_n(t, self.pressure_pa(t), self.vehicle)
+        return loads_from_state(t, self.state(t), self.vehicle)[0]
 
     def drag_n(self, t):
-        x = self.state(t)
-        rho = atmosphere(x[1], self.vehicle)[0]
-        return self.vehicle.ascent.drag_coefficient_kg_m * rho * x[2] ** 2
+        return loads_from_state(t, self.state(t), self.vehicle)[1]
 
     def axial_g(self, t):
         """Quasi-static axial acceleration a sensor reads, (T - D) / m, in g."""
@@ -200,11 +211,7 @@ class Flight:
 
     def aero_scale(self, t):
         r"""Eq. 19: :math:`S = \rho [1/(0.5 + |1 - M^2|^{1/2}) + 12 q / 101325]`."""
-        x = self.state(t)
-        rho, _, c = atmosphere(x[1], self.vehicle)
-        mach = x[2] / c
-        q = 0.5 * rho * x[2] ** 2
-        return rho * (1.0 / (0.5 + np.sqrt(np.abs(1.0 - mach**2))) + 12.0 * q / 101325.0)
+        return loads_from_state(t, self.state(t), self.vehicle)[2]
 
     # -- events ---------------------------------------------------------------
     def mach1_s(self) -> float:

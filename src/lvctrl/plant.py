@@ -27,7 +27,7 @@ from .massprops import COMPONENTS
 from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["axial_plant", "plant_at", "plant_matrices", "STATES", "OUTPUTS", "state_matrices"]
+__all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS", "state_matrices"]
 
 _REDUCED = ("lower", "inert", "payload", "sub")
 #: Names of the plant states.
@@ -55,17 +55,23 @@ def state_matrices(chain: AxialChain) -> tuple[np.ndarray, np.ndarray]:
 def plant_matrices(chain: AxialChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
     """(A, B, C, D) of :func:`axial_plant` as plain arrays (no python-control object)."""
     a, b = state_matrices(chain)
-    t = chain.reduction_matrix()
+    c, d = output_matrices(chain.reduction_matrix(), a, b, chain.total_mass_kg, g0_m_s2)
+    return a, b, c, d
+
+
+def output_matrices(t: np.ndarray, a: np.ndarray, b: np.ndarray, total_mass_kg: float,
+                    g0_m_s2: float) -> tuple[np.ndarray, np.ndarray]:
+    """(C, D) of the outputs :data:`OUTPUTS` from the reduction T and the state matrices."""
     zero = np.zeros((5, 4))
     pos = np.hstack([t, zero])
     vel = np.hstack([zero, t])
     acc_c = t @ a[4:, :]
     acc_d = t @ b[4:, :]
-    ext_d = EXTERNAL_SIGN / chain.total_mass_kg
+    ext_d = EXTERNAL_SIGN / total_mass_kg
     c = np.vstack([pos, vel, acc_c, acc_c / g0_m_s2, pos[3] - pos[2], acc_c[3], acc_c[3] / g0_m_s2])
     d = np.vstack([np.zeros((10, 5)), acc_d, acc_d / g0_m_s2, np.zeros(5), acc_d[3] + ext_d,
                    (acc_d[3] + ext_d) / g0_m_s2])
-    return a, b, c, d
+    return c, d
 
 
 def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial") -> control.StateSpace:

@@ -36,7 +36,7 @@ from .controllers import build_controller
 from .designs import Design
 from .environment import noisefilt
 from .massprops import COMPONENTS
-from .plant import OUTPUTS, plant_matrices
+from .plant import OUTPUTS, output_matrices, plant_matrices
 from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
 from .vehicle import Vehicle
 
@@ -70,11 +70,6 @@ class Coefficients:
 def _chain(veh: Vehicle, masses: np.ndarray, design: Design) -> AxialChain:
     return chain_for_masses(masses, isolator_hz=design.isolator.freq_hz,
                             damping_ratio=design.isolator.damping_ratio, vehicle=veh)
-
-
-@dataclass(frozen=True)
-class _Mass:
-    total_mass_kg: float
 
 
 class AugmentedModel:
@@ -136,24 +131,8 @@ class AugmentedModel:
         a[4:, :4], a[4:, 4:] = a21, a22
         b = np.zeros((8, 5))
         b[4:] = b2
-        acc_c = t @ a[4:]
-        acc_d = t @ b2
-        g0 = self.vehicle.earth.g0_m_s2
-        ext_d = EXTERNAL_SIGN / m.sum()
-        cp = np.zeros((23, 8))
-        cp[0:5, :4] = t
-        cp[5:10, 4:] = t
-        cp[10:15] = acc_c
-        cp[15:20] = acc_c / g0
-        cp[20, :4] = t[3] - t[2]
-        cp[21] = acc_c[3]
-        cp[22] = acc_c[3] / g0
-        dp = np.zeros((23, 5))
-        dp[10:15] = acc_d
-        dp[15:20] = acc_d / g0
-        dp[21] = acc_d[3] + ext_d
-        dp[22] = dp[21] / g0
-        return a, b, cp, dp, _Mass(float(m.sum()))
+        cp, dp = output_matrices(t, a, b, float(m.sum()), self.vehicle.earth.g0_m_s2)
+        return a, b, cp, dp, float(m.sum())
 
     def matrices(self, coef: Coefficients, *, saturation: bool | None = None,
                  scaled: bool = False):
@@ -177,7 +156,7 @@ class AugmentedModel:
         when the design has a force limit (or ``saturation=True``).
         """
         saturation = self.limit is not None if saturation is None else saturation
-        ap, bp, cp, dp, chain = self._fast_plant(coef.masses_kg)
+        ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg)
         a_f, b_f, c_f, d_f = self.filt
         n, ix = self.n, self.idx
         # plant input p (thrust, motor, drag, aero, actuator) = Gz z + Gu u + e_a u_a
@@ -251,20 +230,20 @@ class AugmentedModel:
             return a, b, pz, pu
 
         a_cl, b_cl, pz, pu = assemble(True)
-        cr, dr = self._record(cp, dp, pz, pu, chain, lz, lu)
+        cr, dr = self._record(cp, dp, pz, pu, m_g, lz, lu)
         out = {"A": a_cl, "B": b_cl[:, :4], "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
         if saturation:
             a_ol, b_ol, pz_ol, pu_ol = assemble(False)
-            cr_ol, dr_ol = self._record(cp, dp, pz_ol, pu_ol, chain, np.zeros(n), np.zeros(4))
+            cr_ol, dr_ol = self._record(cp, dp, pz_ol, pu_ol, m_g, np.zeros(n), np.zeros(4))
             out.update(A_sat=a_ol, B_sat=b_ol, Cr_sat=cr_ol,
-                       Dr_sat=np.hstack([dr_ol, self._record_actuator(cp, dp, chain)[:, None]]))
+                       Dr_sat=np.hstack([dr_ol, self._record_actuator(dp)[:, None]]))
         return out
 
     _REL = [OUTPUTS.index(f"a_{c}_m_s2") for c in COMPONENTS]
     _SEL = _REL + _REL + [OUTPUTS.index("stroke_m"), OUTPUTS.index("v_payload_m_s")]
     _V_INERT = OUTPUTS.index("v_inert_m_s")
 
-    def _record(self, cp, dp, pz, pu, chain, lz, lu):
+    def _record(self, cp, dp, pz, pu, m_g, lz, lu):
         """:data:`RECORD` rows as (Cr, Dr) on the augmented state and held inputs."""
         ix = self.idx
         sel = self._SEL
@@ -276,13 +255,12 @@ class AugmentedModel:
         dr = np.zeros((len(RECORD), pu.shape[1]))
         dr[:12] = dp[sel] @ pu
         dr[11] -= dp[self._V_INERT] @ pu
-        m_g = chain.total_mass_kg
         cr[5:10] += (EXTERNAL_SIGN @ pz) / m_g
         dr[5:10] += (EXTERNAL_SIGN @ pu) / m_g
         cr[12], dr[12] = lz, lu
         return cr, dr
 
-    def _record_actuator(self, cp, dp, chain):
+    def _record_actuator(self, dp):
         """Record rows' dependence on a held actuator force (saturated samples)."""
         o = OUTPUTS.index
         d_a = dp[:, INPUTS.index("actuator_n")]

@@ -66,7 +66,7 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg
 
-from .ascent import Flight, atmosphere, breakpoints, fly, thrust_n
+from .ascent import Flight, breakpoints, fly, loads_from_state
 from .designs import Design, IsolatorSpec, SensorSpec, ActuatorSpec, resolve_design
 from .environment import couple, environment as make_environment
 from .massprops import COMPONENTS, check_flight_time, component_masses
@@ -248,17 +248,9 @@ def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
     x_lo = flight.state(t_of(edges[:-1] + eps))
     x_hi = flight.state(t_of(edges[1:] - eps))
 
-    def thrust_drag_scale(t, x):
-        rho, p, c = atmosphere(x[1], veh)
-        thr = thrust_n(t, p, veh)
-        mach = x[2] / c
-        q = 0.5 * rho * x[2] ** 2
-        s_aero = rho * (1.0 / (0.5 + np.sqrt(np.abs(1.0 - mach**2))) + 12.0 * q / 101325.0)
-        return thr, veh.ascent.drag_coefficient_kg_m * rho * x[2] ** 2, s_aero
-
-    thrust, drag, s_a = thrust_drag_scale(mid, x_mid)
-    thr_lo, _, s_a_lo = thrust_drag_scale(edges[:-1] + eps, x_lo)
-    thr_hi, _, s_a_hi = thrust_drag_scale(edges[1:] - eps, x_hi)
+    thrust, drag, s_a = loads_from_state(mid, x_mid, veh)
+    thr_lo, _, s_a_lo = loads_from_state(edges[:-1] + eps, x_lo, veh)
+    thr_hi, _, s_a_hi = loads_from_state(edges[1:] - eps, x_hi, veh)
     cm = component_masses(mid, veh)
     return FlightSamples(
         edges=edges, mid=mid, thrust=thrust, drag=drag, masses=cm.as_array(),
