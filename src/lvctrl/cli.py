@@ -275,6 +275,16 @@ def _cmd_masses(args) -> int:
     return 0
 
 
+def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = True) -> None:
+    """Options of the commands that run many verifications: seeds, span, where to run."""
+    p.add_argument("--seeds", type=int, default=seeds, help=f"noise seeds 0..N-1 ({seeds})")
+    if span:
+        p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lvctrl",
@@ -329,13 +339,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("compare", help="comparison table of designs over noise seeds")
     p.add_argument("designs", nargs="+", help="design files or globs, e.g. 'designs/*.toml'")
-    p.add_argument("--seeds", type=int, default=4, help="noise seeds 0..N-1 (4)")
-    p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
-    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
+    _add_run_options(p, seeds=4)
     p.add_argument("--markdown", action="store_true", help="print a Markdown table")
     p.add_argument("--csv", default=None, help="write the table as CSV")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("sweep", help="passive, hybrid, sub-component or PSD-crossover sweeps")
@@ -346,20 +352,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--damping", default="0.01", help="passive: isolator damping ratio(s), comma-separated")
     p.add_argument("--controller", default="pid", choices=("pid", "ppf", "lqg"), help="hybrid: controller")
     p.add_argument("--isolator-hz", type=float, default=30.0, help="sub: the passive isolator, Hz")
-    p.add_argument("--seeds", type=int, default=1, help="noise seeds 0..N-1 (1)")
-    p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
-    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
+    _add_run_options(p, seeds=1)
     p.add_argument("--out", default="out", help="directory for the table (CSV) and figure (out)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("reproduce", help="the thesis's chapter 3 beside lvctrl's numbers")
     p.add_argument("--out", default="docs", help="directory for reproduction.md and figures (docs)")
-    p.add_argument("--seeds", type=int, default=4, help="noise seeds for the passive studies (4)")
-    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
-    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_run_options(p, seeds=4, span=False)
     p.set_defaults(func=_cmd_reproduce)
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")

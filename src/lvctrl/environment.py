@@ -43,7 +43,6 @@ both places, so the ascent and the structure see the same force.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,7 +55,6 @@ from .vehicle import Environment, Vehicle, resolve_vehicle
 
 __all__ = [
     "noisefilt",
-    "dense_shaped_noise",
     "shaping_filter_zoh",
     "white_noise",
     "shape_noise",
@@ -183,21 +181,6 @@ def shape_noise(draws: np.ndarray, env: Environment) -> tuple[np.ndarray, np.nda
     shaped = np.einsum("s,ksj->kj", hf.c_mid, x) + hf.d_mid * u
     mean = np.einsum("s,ksj->kj", hf.c_mean, x) + hf.d_mean * u
     return shaped, mean
-
-
-def dense_shaped_noise(draws: np.ndarray, env: Environment, oversample: int = 8) -> np.ndarray:
-    """The continuous shaped noise at ``oversample`` points per sample interval (exact).
-
-    Each held value is repeated ``oversample`` times and the filter discretised
-    at ``Ts / oversample``: the zero-order hold is then still exact.  Returns
-    shape ``(n * oversample, 2)``, at ``t = j Ts / oversample``.
-    """
-    if int(oversample) < 1:
-        raise ValueError(f"oversample must be >= 1, got {oversample!r}")
-    fine = dataclasses.replace(env, sample_time_s=env.sample_time_s / int(oversample))
-    # the same draws scaled for the coarse Ts: rescale so sqrt(Cov/Ts) is kept
-    draws = np.repeat(np.asarray(draws, dtype=float), int(oversample), axis=0)
-    return shape_noise(draws / np.sqrt(int(oversample)), fine)[0]
 
 
 @dataclass(frozen=True, eq=False)
