@@ -58,11 +58,15 @@ def main():
     draws = _draws(k0, k1, 0, None)
     flight = fly(t_end=t1 + 0.0025)
 
-    t_verify, result = best_of(lambda: verify(design, span_s=(t0, t1)))
+    # the axial verification the peers integrate; the lateral model has its own benchmark
+    # (bench_lateral.py), and verify with it is timed below for reference
+    t_verify, result = best_of(lambda: verify(design, span_s=(t0, t1), lateral=False))
+    t_verify_lat, _ = best_of(lambda: verify(design, span_s=(t0, t1)))
     samples = flight_samples(flight, t0, draws.shape[0])
     t_sim, rec = best_of(lambda: simulate_design(design, flight, draws, t0, samples=samples))
     print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0")
     print(f"lvctrl.verify (design + baseline, flight included): {t_verify:8.3f} s")
+    print(f"  the same with the lateral model and floor check:   {t_verify_lat:8.3f} s")
     print(f"lvctrl simulate_design (this design only):          {t_sim:8.3f} s "
           f"({rec.n_blocks} coefficient blocks)")
 

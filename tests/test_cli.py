@@ -2,7 +2,10 @@
 
 import csv
 
+import numpy as np
 import pytest
+
+import lvctrl
 
 from lvctrl.cli import main
 
@@ -106,11 +109,33 @@ def test_verify_command_writes_figures_and_json(tmp_path, capsys):
     data = json.loads((out / "r.json").read_text())
     assert data["design"] == "ppf_thesis_32hz" and data["span_s"] == [24.0, 30.0]
     assert data["stable"] is True and data["seed"] == 0
-    for kind in ("psd", "spectrogram", "transmission", "history"):
+    for kind in ("psd", "spectrogram", "transmission", "history", "lateral"):
         assert (out / f"ppf_thesis_32hz_{kind}.png").read_bytes()[:4] == b"\x89PNG"
+    lat = data["lateral"]
+    assert lat["envelope_m"] == 0.0254 and lat["gnc_floor_hz"] == 6.0
+    assert 0 < lat["peak_payload_top_m"] < lat["envelope_m"] and lat["envelope_ok"] is True
+    assert "outside the span" in text  # the max-q gust (51 s) is not in 24-30 s
 
 
 def test_verify_command_bad_span(capsys):
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     assert main(["verify", str(root / "designs" / "baseline.toml"), "--span", "0-90"]) == 2
     assert "--span must be START:END in s" in capsys.readouterr().err
+
+
+def test_modes_lateral_table_and_floor_crossing(capsys):
+    assert main(["modes", "--lateral", "--isolator-hz", "30", "--to", "10", "--step", "5"]) == 0
+    out = capsys.readouterr().out
+    assert "lateral (rocking) modes, 'ring' ring reading" in out
+    rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
+    # the table's rocking column is lvctrl.modes(axis="lateral")'s isolator mode
+    ref = lvctrl.modes([0.0, 5.0, 10.0], isolator_hz=30.0, axis="lateral")["isolator"]
+    np.testing.assert_allclose([float(r[3]) for r in rows], ref, atol=1e-4)
+    # a 13.2 Hz axial isolator rocks below the 6 Hz floor at lift-off and rises through it
+    assert main(["modes", "--lateral", "--isolator-hz", "13.2", "--to", "80", "--step", "1",
+                 "--crossings"]) == 0
+    out = capsys.readouterr().out
+    assert any("isolator" in line and "gnc_floor" in line and " up " in line
+               for line in out.splitlines())
+    assert main(["modes", "--reading", "thesis", "--to", "1"]) == 2
+    assert "applies to axis='lateral' only" in capsys.readouterr().err

@@ -19,7 +19,7 @@ from lvctrl.designs import PIDSpec, PPFFilter, PPFSpec, design_from_dict, design
 from lvctrl.reference import sscont3ppf
 
 DESIGNS = sorted(glob.glob(str(Path(__file__).resolve().parents[1] / "designs" / "*.toml")))
-SHIPPED = {"baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz"}
+SHIPPED = {"baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz", "pid_32hz_rocking"}
 BASE = {"name": "t", "design_time_s": 27.0, "isolator": {"freq_hz": 32.0, "damping_ratio": 0.01}}
 
 
@@ -231,3 +231,69 @@ def test_shipped_pid_meets_its_documented_tuning():
     assert rms["actuator_n"] <= 2000.0 * 1.001
     passive = dataclasses.replace(d, controller_type="none", controller=None)
     assert rms["a_payload_g"] < analysis.frozen_rms(passive)["a_payload_g"]
+
+
+# -- the [lateral] table: a controller on the differential actuators -----------------------
+
+LATERAL_PID = {"sensor": "rocking_rate",
+               "controller": {"type": "pid", "kp": 5.4e4, "ki": 0.0, "kd": 0.0,
+                              "derivative_filter_hz": 200.0}}
+PASSIVE = {**BASE, "sensor": {"kind": "payload_accel"}, "controller": {"type": "none"}}
+
+
+def test_lateral_table_round_trips_and_damps_the_rocking_mode():
+    from lvctrl.analysis import lateral_report
+
+    d = design_from_dict({**PASSIVE, "lateral": LATERAL_PID})
+    again = design_from_dict(__import__("tomllib").loads(design_to_toml(d)), "x")
+    assert again.lateral == d.lateral
+    rep = lateral_report(d)
+    # rate feedback through the couple 2 r u adds the rotational damper c = 2 r kp:
+    # zeta = c / (2 sqrt(K_rot J)) with J = K_rot / omega^2 -> c omega / (2 K_rot)
+    from lvctrl.lateral import lateral_chain
+
+    chain = lateral_chain(27.0, isolator_hz=32.0, damping_ratio=0.01)
+    k_rot = chain.stiffness_n_m[2]
+    w = 2 * np.pi * rep["rocking_open_hz"]
+    zeta_added = 2 * 0.65 * 5.4e4 * w / (2 * k_rot)
+    assert rep["stable"]
+    assert rep["rocking_closed_zeta"] == pytest.approx(rep["rocking_open_zeta"] + zeta_added, rel=0.15)
+    assert rep["phase_margin_deg"] > 60
+
+
+def test_lateral_lqg_and_ppf_build_and_stabilise():
+    from lvctrl.controllers import build_lateral_controller, lateral_closed_loop
+
+    lqg = design_from_dict({**PASSIVE, "lateral": {
+        "sensor": "rocking", "controller": {
+            "type": "lqg", "w_payload_accel": 1.0, "w_sub_accel": 0.0, "w_stroke": 1e6,
+            "w_force": 1e-8, "motor_noise_psd": 1e6, "aero_noise_psd": 1e8,
+            "sensor_noise_psd": 1e-14}}})
+    k = build_lateral_controller(lqg)
+    assert k.nstates == 8 and tuple(k.input_labels) == ("rocking_rad",)
+    assert np.max(lateral_closed_loop(lqg).poles().real) < 0
+    ppf = design_from_dict({**PASSIVE, "lateral": {
+        "sensor": "rocking", "controller": {
+            "type": "ppf", "filters": [{"freq_hz": 14.0, "damping_ratio": 0.3, "gain": 0.3}]}}})
+    assert np.max(lateral_closed_loop(ppf).poles().real) < 0
+
+
+@pytest.mark.parametrize("lateral, key, allowed", [
+    ({"sensor": "yaw", "controller": LATERAL_PID["controller"]}, r"\[lateral\] sensor",
+     "rocking, rocking_rate, payload_top"),
+    ({"sensor": "rocking", "controller": {"type": "lqr"}}, r"\[lateral.controller\] type",
+     "pid, ppf, lqg"),
+    ({"sensor": "rocking", "gain": 1.0, "controller": LATERAL_PID["controller"]},
+     r"\[lateral\] gain", "controller, sensor"),
+    ({"sensor": "rocking", "controller": {"type": "pid", "kp": -1.0, "ki": 0.0, "kd": 0.0,
+                                          "derivative_filter_hz": 200.0}},
+     r"\[lateral.controller\]", ">= 0"),
+    # PPF with a normalised gain of 3 on the ring: statically unstable at the design instant
+    ({"sensor": "rocking", "controller": {"type": "ppf", "filters": [
+        {"freq_hz": 20.0, "damping_ratio": 0.1, "gain": 3.0}]}}, r"\[lateral.controller\]",
+     "stabilising"),
+])
+def test_bad_lateral_tables_name_the_key(lateral, key, allowed):
+    with pytest.raises(lvctrl.FileFormatError, match=key) as err:
+        design_from_dict({**PASSIVE, "lateral": lateral}, "my_design.toml")
+    assert "my_design.toml" in str(err.value) and allowed in str(err.value)

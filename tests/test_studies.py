@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
+import lvctrl
 from lvctrl.cli import main
 from lvctrl.studies import CSV_COLUMNS, Statistic, compare
 from lvctrl.verify import verify
@@ -133,9 +134,9 @@ def test_reproduce_writes_every_claim(tmp_path):
     text = path.read_text()
     for claim in ("best passive isolator frequency", "-87.5 %", "-83.7 %", "-9.8 %",
                   "PID about equal to PPF", "loaded more under hybrid", "near 60 Hz", "7 Hz line",
-                  "damping 0.25-4 %", "70 Hz sub-component"):
+                  "damping 0.25-4 %", "70 Hz sub-component", "GN&C", "GFO"):
         assert claim in text, claim
-    assert text.count("**agrees**") + text.count("**disagrees**") >= 10
+    assert text.count("**agrees**") + text.count("**disagrees**") >= 12
     assert (tmp_path / "figures" / "passive_sweep_1pct.png").is_file()
 
 
@@ -145,3 +146,23 @@ def test_crossover_sweep_lies_above_the_isolator():
     r = sweep_crossover([30.0], span_s=(40.0, 60.0))
     # a passive isolator only attenuates above sqrt(2) f_n (SDOF transmissibility < 1)
     assert r.rows[0]["crossover_hz"] > np.sqrt(2) * 30.0
+
+
+def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys):
+    from lvctrl.lateral_sim import isolator_floor
+    from lvctrl.studies import passive_design, sweep_lateral
+
+    # the span holds the max-q gust (51 s), which a soft ring answers with a large rocking
+    res = sweep_lateral([12.0, 30.0], seeds=1, span_s=(49.0, 53.0), workers=1)
+    rock = res.column("rocking_min_hz")
+    # the floor check is the frozen modes' own, independently recomputed here
+    for f, r in zip((12.0, 30.0), rock):
+        assert r == pytest.approx(isolator_floor(passive_design(f, 0.01), (49.0, 53.0),
+                                                 lvctrl.load_vehicle()).lateral_min_hz)
+    assert rock[0] < 6.0 < rock[1]
+    assert [row["floor_ok"] for row in res.rows] == [False, True]
+    top = res.column("peak_payload_top_m")
+    assert top[0] > top[1] > 0
+    assert main(["sweep", "lateral", "--from", "30", "--to", "30", "--span", "24:25",
+                 "--out", str(tmp_path), "--quiet", "--workers", "1"]) == 0
+    assert (tmp_path / "sweep_lateral.png").is_file() and (tmp_path / "sweep_lateral.csv").is_file()

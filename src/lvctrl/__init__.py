@@ -9,6 +9,8 @@ from . import analysis, controllers, environment, reference
 from ._validate import FileFormatError
 from .ascent import Flight, FlightEvent, fly
 from .designs import Design, load_design, save_design
+from .lateral import LateralChain, lateral_chain, lateral_plant
+from .lateral_massprops import lateral_properties
 from .massprops import COMPONENTS, ComponentMasses, component_masses
 from .modes import MODE_LABELS, Crossing, ModeHistory, modes
 from .plant import OUTPUTS, STATES, axial_plant, plant_at
@@ -20,6 +22,10 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AxialChain",
+    "LateralChain",
+    "lateral_chain",
+    "lateral_plant",
+    "lateral_properties",
     "Design",
     "load_design",
     "save_design",

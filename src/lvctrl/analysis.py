@@ -72,7 +72,11 @@ def stability_margins(design: Design, t: float | None = None, *, controller=None
     where the loop is 64 deg away from -1); the gain margin at a phase
     crossover is ``-20 log10 |L|``.  The smallest of each is returned.
     """
-    loop = loop_transfer(design, t, controller=controller)
+    return loop_margins(loop_transfer(design, t, controller=controller))
+
+
+def loop_margins(loop) -> dict:
+    """Worst gain and phase margins of a loop transfer ``L`` (see :func:`stability_margins`)."""
     _, _, _, wpc, wgc, _ = control.stability_margins(loop, returnall=True)
     wgc = np.atleast_1d(wgc)
     wpc = np.atleast_1d(wpc)
@@ -268,3 +272,36 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
                                   modes, gm, pm, flag))
     return rows
+
+
+def lateral_report(design: Design, t: float | None = None) -> dict:
+    """The lateral loop of a design at ``t`` (default its design instant).
+
+    Returns the payload rocking mode (frequency, damping) open and closed (the
+    closed-loop pole nearest the open-loop mode), whether the lateral closed loop
+    is stable, and, with a lateral controller, the worst margins of
+    ``L = -K G`` on the sensor -> differential-force channel.
+    """
+    from .controllers import build_lateral_controller, lateral_closed_loop, lateral_design_plant
+    from .lateral import lateral_chain
+    from .modes import MODE_LABELS, chain_modes, label_by_energy
+
+    t = design.design_time_s if t is None else t
+    chain = lateral_chain(t, isolator_hz=design.isolator.freq_hz,
+                          damping_ratio=design.isolator.damping_ratio)
+    f, z, shapes = chain_modes(chain)
+    order, _ = label_by_energy(chain, shapes, f)
+    k = order[MODE_LABELS.index("isolator")]
+    out = {"rocking_open_hz": float(f[k]), "rocking_open_zeta": float(z[k])}
+    poles = lateral_closed_loop(design, t).poles()
+    s0 = -z[k] * 2 * np.pi * f[k] + 1j * 2 * np.pi * f[k] * np.sqrt(1 - z[k] ** 2)
+    p = poles[np.argmin(np.abs(poles - s0))]
+    out.update(stable=bool(poles.real.max() < 0), rocking_closed_hz=float(abs(p) / (2 * np.pi)),
+               rocking_closed_zeta=float(-p.real / abs(p)))
+    ctrl = build_lateral_controller(design)
+    if ctrl is not None:
+        plant = lateral_design_plant(design, t)
+        g = plant[plant.output_labels.index(design.lateral.output),
+                  plant.input_labels.index("actuator_n")]
+        out.update(loop_margins(-control.series(g, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))))
+    return out

@@ -41,9 +41,16 @@ def _cmd_modes(args) -> int:
     hist = modes(
         _time_grid(args.t_from, args.t_to, args.step, veh.end_s),
         isolator_hz=args.isolator_hz, damping_ratio=args.damping, vehicle=veh,
+        axis="lateral" if args.lateral else "axial", reading=args.reading,
     )
-    print(f"# {veh.name}: axial modes, isolator {hist.isolator_hz:g} Hz, "
-          f"damping ratio {hist.isolator_damping_ratio:g}")
+    if args.lateral:
+        reading = args.reading or veh.lateral.reading
+        print(f"# {veh.name}: lateral (rocking) modes, '{reading}' ring reading; isolator_hz = the "
+              f"payload rocking on its ring ({hist.isolator_hz:g} Hz axial isolator, damping ratio "
+              f"{hist.isolator_damping_ratio:g}); GN&C floor {veh.lateral.gnc_floor_hz:g} Hz")
+    else:
+        print(f"# {veh.name}: axial modes, isolator {hist.isolator_hz:g} Hz, "
+              f"damping ratio {hist.isolator_damping_ratio:g}")
     if args.crossings:
         rows = hist.crossings()
         print(f"{'t_s':>9}  {'mode':<9} {'dir':<5} {'crosses':<14} {'at_hz':>7}  note")
@@ -118,6 +125,15 @@ def _cmd_design(args) -> int:
         gamma = ppf_normalised_gain(d)
         print(f"PPF normalised gain {gamma:.4g}: statically "
               f"{'stable (< 1)' if gamma < 1 else 'UNSTABLE (>= 1)'}")
+    lat = analysis.lateral_report(d)
+    what = (f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None
+            else "passive")
+    print(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
+          f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
+          f"{lat['rocking_closed_zeta']:.4f}; closed loop {'stable' if lat['stable'] else 'UNSTABLE'}")
+    if d.lateral is not None:
+        print(f"lateral margins: gain {lat['gain_margin_db']:.2f} dB, phase "
+              f"{lat['phase_margin_deg']:.2f} deg (at {lat['gain_crossover_hz']:.2f} Hz)")
     rms = analysis.frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"))
     print(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
           f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
@@ -170,7 +186,7 @@ def _cmd_verify(args) -> int:
     from .verify import verify
 
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
-                    coupled=args.coupled)
+                    coupled=args.coupled, lateral=not args.no_lateral)
     print(f"# {result.design}: verified on the flight {result.span_s[0]:g}-{result.span_s[1]:g} s, "
           f"seed {args.seed}")
     if not result.stable:
@@ -186,6 +202,25 @@ def _cmd_verify(args) -> int:
     print(f"peak stroke {1e3 * result.peak_stroke_m:.3f} mm, actuator RMS {result.actuator_rms_n:.1f} N "
           f"(peak {result.actuator_peak_n:.1f} N, saturated {100 * result.saturated_fraction:.2f} % of "
           f"samples), actuator power RMS {result.actuator_power_rms_w:.2f} W")
+    lat = result.lateral
+    if lat is not None:
+        fl = lat.floor
+        g = lat.gust
+        print(f"lateral: peak payload-top displacement {1e3 * lat.peak_payload_top_m:.3f} mm "
+              f"(peak-to-peak {1e3 * lat.payload_top_peak_to_peak_m:.3f} mm, RMS "
+              f"{1e3 * lat.payload_top_rms_m:.3f} mm) vs the {1e3 * lat.envelope_m:.1f} mm fairing "
+              f"envelope: {'HOLDS' if lat.envelope_ok else 'VIOLATED'}; peak rocking "
+              f"{np.degrees(lat.peak_rocking_rad):.4f} deg, payload lateral RMS "
+              f"{lat.payload_lateral_rms_g:.4f} g"
+              + (f", differential force RMS {lat.actuator_rms_n:.1f} N" if lat.actuator_rms_n > 0 else "")
+              + f"; gust {g.force_n:g} N at {g.t_start_s:g} s for "
+              f"{1e3 * g.duration_s:.1f} ms (half a period of {lat.gust_excite_hz:.2f} Hz)"
+              + ("" if result.span_s[0] <= g.t_start_s < result.span_s[1] else ", outside the span"))
+        if lat.diverged_at_s is not None:
+            print(f"lateral DIVERGED at t = {lat.diverged_at_s:.4f} s")
+        print(f"isolator modes: axial min {fl.axial_min_hz:.2f} Hz (at {fl.axial_min_at_s:g} s), "
+              f"lateral rocking min {fl.lateral_min_hz:.2f} Hz (at {fl.lateral_min_at_s:g} s) vs the "
+              f"{fl.floor_hz:g} Hz GN&C floor: {'HOLDS' if fl.ok else 'VIOLATED'}")
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         result.to_json(args.json)
@@ -214,7 +249,7 @@ def _cmd_compare(args) -> int:
     if not paths:
         raise ValueError(f"no design files matched {' '.join(args.designs)!r}")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
-                   progress=not args.quiet, scheduler=args.scheduler)
+                   progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
@@ -225,7 +260,7 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .studies import _freqs, sweep_crossover, sweep_hybrid, sweep_passive, sweep_sub
+    from .studies import _freqs, sweep_crossover, sweep_hybrid, sweep_lateral, sweep_passive, sweep_sub
 
     common = {"seeds": args.seeds, "span_s": _parse_span(args.span), "workers": args.workers,
               "scheduler": args.scheduler, "progress": not args.quiet}
@@ -243,6 +278,14 @@ def _cmd_sweep(args) -> int:
         result = sweep_hybrid(args.controller, freqs, **common)
     elif args.kind == "crossover":
         result = sweep_crossover(freqs, seeds=args.seeds, span_s=common["span_s"])
+    elif args.kind == "lateral":
+        try:
+            zeta = float(args.damping)
+        except ValueError:
+            raise ValueError(f"--damping must be one number for a lateral sweep, got {args.damping!r}") from None
+        if not 0.0 <= zeta < 1.0:
+            raise ValueError(f"--damping must lie in [0, 1), got {zeta!r}")
+        result = sweep_lateral(freqs, damping_ratio=zeta, **common)
     else:
         result = sweep_sub(freqs, isolator_hz=args.isolator_hz, **common)
     print(result.table())
@@ -293,8 +336,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"lvctrl {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("modes", help="time-varying axial modal frequencies, tracked by shape")
+    p = sub.add_parser("modes", help="time-varying axial (or lateral) modal frequencies, tracked by shape")
     _add_span(p)
+    p.add_argument("--lateral", action="store_true",
+                   help="the lateral (rocking) chain of Eq. 13 instead of the axial one")
+    p.add_argument("--reading", choices=("ring", "thesis"), default=None,
+                   help="lateral: ring law r^2 K/2 (ring, default) or Eq. 16 as printed (thesis)")
     p.add_argument("--isolator-hz", type=float, default=None,
                    help="isolator frequency, Hz (default: the 200 Hz hard mount)")
     p.add_argument("--damping", type=float, default=None,
@@ -302,7 +349,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", default=None, help="write t_s,lv1_hz,lv2_hz,isolator_hz,sub_hz")
     p.add_argument("--plot", default=None, help="write a frequency-vs-time figure (PNG, PDF)")
     p.add_argument("--crossings", action="store_true",
-                   help="list when a mode crosses the sub-component, resonant-burn or isolator frequency")
+                   help="list when a mode crosses the sub-component, resonant-burn, isolator or GN&C-floor frequency")
     p.set_defaults(func=_cmd_modes)
 
     p = sub.add_parser("flight", help="gravity-turn ascent: event table, CSV, figure, orbit check")
@@ -335,6 +382,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", default=None, help="write the summary as JSON")
     p.add_argument("--npz", default=None, help="write the time histories (.npz)")
     p.add_argument("--csv", default=None, help="write the time histories (.csv)")
+    p.add_argument("--no-lateral", action="store_true",
+                   help="skip the lateral (rocking) model: fairing envelope and GN&C floor checks")
     p.set_defaults(func=_cmd_verify)
 
     p = sub.add_parser("compare", help="comparison table of designs over noise seeds")
@@ -342,10 +391,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run_options(p, seeds=4)
     p.add_argument("--markdown", action="store_true", help="print a Markdown table")
     p.add_argument("--csv", default=None, help="write the table as CSV")
+    p.add_argument("--no-lateral", action="store_true",
+                   help="leave out the lateral columns (payload-top displacement, GN&C floor)")
     p.set_defaults(func=_cmd_compare)
 
-    p = sub.add_parser("sweep", help="passive, hybrid, sub-component or PSD-crossover sweeps")
-    p.add_argument("kind", choices=("passive", "hybrid", "sub", "crossover"))
+    p = sub.add_parser("sweep", help="passive, hybrid, sub-component, PSD-crossover or lateral sweeps")
+    p.add_argument("kind", choices=("passive", "hybrid", "sub", "crossover", "lateral"))
     p.add_argument("--from", dest="t_from", type=float, default=25.0, help="first frequency, Hz")
     p.add_argument("--to", dest="t_to", type=float, default=40.0, help="last frequency, Hz")
     p.add_argument("--step", type=float, default=1.0, help="frequency step, Hz")

@@ -37,7 +37,8 @@ from .structure import INPUTS, isolator_stiffness_damping
 __all__ = [
     "design_plant", "build_controller", "closed_loop", "loop_transfer", "pid_controller",
     "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain", "listing_closed_loop",
-    "place_ppf", "DISTURBANCES",
+    "place_ppf", "DISTURBANCES", "close_loop", "lateral_design_plant", "build_lateral_controller",
+    "lateral_closed_loop", "ring_force_per_rad",
 ]
 
 #: Plant inputs that are disturbances (everything but the actuator).
@@ -96,8 +97,15 @@ def ppf_controller(spec: PPFSpec, k_ip_n_m: float, sensor_output: str) -> contro
                       name="ppf")
 
 
+#: LQR performance outputs (payload and sub-component accelerations, stroke or
+#: rocking angle) of the axial and the lateral plant.
+_PERFORMANCE = {"axial": ("a_payload_m_s2", "a_sub_m_s2", "stroke_m"),
+                "lateral": ("ay_payload_m_s2", "ay_sub_m_s2", "rocking_rad")}
+
+
 def _performance(plant: control.StateSpace):
-    rows = [plant.output_labels.index(n) for n in ("a_payload_m_s2", "a_sub_m_s2", "stroke_m")]
+    axis = "lateral" if "rocking_rad" in plant.output_labels else "axial"
+    rows = [plant.output_labels.index(n) for n in _PERFORMANCE[axis]]
     u = plant.input_labels.index("actuator_n")
     return plant.C[rows], plant.D[rows][:, [u]], plant.B[:, [u]]
 
@@ -181,22 +189,31 @@ def closed_loop(design: Design, t: float | None = None, *, controller=None,
     design = resolve_design(design)
     plant = design_plant(design, t, vehicle)
     ctrl = build_controller(design) if controller is None else controller
+    return close_loop(plant, ctrl, name=f"{design.name}_closed")
+
+
+def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSpace:
+    """``plant`` (axial or lateral, input ``actuator_n``) closed by ``ctrl`` (or open if None).
+
+    Inputs: the plant's other inputs; outputs: the plant's outputs and ``actuator_n``.
+    """
+    inputs = list(plant.input_labels)
     n_out = plant.noutputs
-    u_col = INPUTS.index("actuator_n")
+    u_col = inputs.index("actuator_n")
     # the plant with its actuator input passed through as an extra output
     aug = control.ss(plant.A, plant.B, np.vstack([plant.C, np.zeros((1, plant.nstates))]),
-                     np.vstack([plant.D, np.eye(len(INPUTS))[[u_col]]]),
-                     states=list(plant.state_labels), inputs=list(plant.input_labels),
+                     np.vstack([plant.D, np.eye(len(inputs))[[u_col]]]),
+                     states=list(plant.state_labels), inputs=inputs,
                      outputs=list(plant.output_labels) + ["actuator_n"], name="plant")
     if ctrl is None:
         closed = aug
     else:
-        rows = [aug.output_labels.index(name) for name in ctrl.input_labels]
+        rows = [aug.output_labels.index(n) for n in ctrl.input_labels]
         b = np.zeros((ctrl.nstates, n_out + 1))
         b[:, rows] = ctrl.B
-        c = np.zeros((len(INPUTS), ctrl.nstates))
+        c = np.zeros((len(inputs), ctrl.nstates))
         c[u_col] = ctrl.C[0]
-        d = np.zeros((len(INPUTS), n_out + 1))
+        d = np.zeros((len(inputs), n_out + 1))
         d[u_col, rows] = ctrl.D[0]
         k_emb = control.ss(ctrl.A, b, c, d, inputs=list(aug.output_labels),
                            outputs=list(aug.input_labels), name=ctrl.name)
@@ -205,11 +222,55 @@ def closed_loop(design: Design, t: float | None = None, *, controller=None,
                             states=list(plant.state_labels) + [f"{ctrl.name}.{s}" for s in
                                                                ctrl.state_labels],
                             inputs=list(aug.input_labels), outputs=list(aug.output_labels))
-    keep = [INPUTS.index(n) for n in DISTURBANCES]
+    keep = [i for i, n in enumerate(inputs) if n != "actuator_n"]
     sub = closed[:, keep]
     return control.ss(sub.A, sub.B, sub.C, sub.D, states=list(closed.state_labels),
-                      inputs=list(DISTURBANCES), outputs=list(closed.output_labels),
-                      name=f"{design.name}_closed")
+                      inputs=[inputs[i] for i in keep], outputs=list(closed.output_labels),
+                      name=name)
+
+
+def lateral_design_plant(design: Design, t: float | None = None, vehicle=None) -> control.StateSpace:
+    """The frozen lateral plant with the design's isolator ring, at ``t`` (default: design instant)."""
+    t = design.design_time_s if t is None else t
+    return plant_at(t, isolator_hz=design.isolator.freq_hz,
+                    damping_ratio=design.isolator.damping_ratio, vehicle=vehicle, axis="lateral")
+
+
+def ring_force_per_rad(design: Design, vehicle=None) -> float:
+    """``K_rot / (2 r)``: the differential force (N) whose couple equals the ring's
+    restoring torque per radian; the scale of a lateral PPF gain."""
+    from .lateral import lateral_chain
+
+    chain = lateral_chain(design.design_time_s, isolator_hz=design.isolator.freq_hz,
+                          damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
+    return float(chain.stiffness_n_m[2] / chain.forcing[3, 3])
+
+
+def build_lateral_controller(design: Design, plant: control.StateSpace | None = None, vehicle=None):
+    """The design's ``[lateral]`` controller (None without one), on the differential actuators."""
+    design = resolve_design(design)
+    lat = design.lateral
+    if lat is None:
+        return None
+    if lat.controller_type == "pid":
+        ctrl = pid_controller(lat.controller, lat.output)
+    elif lat.controller_type == "ppf":
+        ctrl = ppf_controller(lat.controller, ring_force_per_rad(design, vehicle), lat.output)
+    else:
+        plant = lateral_design_plant(design, vehicle=vehicle) if plant is None else plant
+        ctrl = lqg_controller(plant, lat.controller, lat.output)
+    return control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, inputs=list(ctrl.input_labels),
+                      outputs=["actuator_n"], states=list(ctrl.state_labels) or None,
+                      name=f"lateral_{ctrl.name}")
+
+
+def lateral_closed_loop(design: Design, t: float | None = None, *, controller=None,
+                        vehicle=None) -> control.StateSpace:
+    """The lateral plant at ``t`` closed by the design's lateral controller (open if none)."""
+    design = resolve_design(design)
+    plant = lateral_design_plant(design, t, vehicle)
+    ctrl = build_lateral_controller(design, vehicle=vehicle) if controller is None else controller
+    return close_loop(plant, ctrl, name=f"{design.name}_lateral_closed")
 
 
 def loop_transfer(design: Design, t: float | None = None, *, controller=None,

@@ -20,6 +20,20 @@ sensor, the actuator and the controller::
     type = "pid"               # none | pid | ppf | lqr | lqg
     ...
 
+An optional ``[lateral]`` table adds a controller on the differential actuators
+(``I_R = +u``, ``I_L = -u`` on the ring, see :mod:`lvctrl.lateral`), designed on
+the frozen lateral plant::
+
+    [lateral]
+    sensor = "rocking_rate"    # rocking | rocking_rate | payload_top
+    [lateral.controller]
+    type = "pid"               # pid | ppf | lqg, the tables below
+    ...
+
+(units: N per rad, N per rad/s, N per m; ``lqg`` weights ``w_payload_accel``,
+``w_sub_accel`` on the lateral accelerations and ``w_stroke`` on the rocking
+angle, 1/rad^2; a PPF gain is normalised to the ring's ``K_rot / (2 r)``).
+
 Controller tables (units follow the sensor: N per m/s^2 for ``payload_accel``,
 N per m for ``stroke`` / ``payload_position``):
 
@@ -50,7 +64,7 @@ __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
     "LQGSpec", "load_design", "design_from_dict", "save_design", "design_to_toml", "SENSORS",
     "shipped_design",
-    "CONTROLLER_TYPES",
+    "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
 ]
 
 #: Sensor kinds and the plant output each reads.
@@ -61,6 +75,13 @@ SENSORS = {
     "state": None,
 }
 CONTROLLER_TYPES = ("none", "pid", "ppf", "lqr", "lqg")
+#: Lateral sensor kinds and the lateral plant output each reads.
+LATERAL_SENSORS = {
+    "rocking": "rocking_rad",
+    "rocking_rate": "rocking_rate_rad_s",
+    "payload_top": "payload_top_m",
+}
+_LATERAL_TYPES = ("pid", "ppf", "lqg")
 #: Which sensors each controller type can use.
 _USABLE = {
     "none": tuple(SENSORS),
@@ -187,6 +208,20 @@ class LQGSpec:
 
 
 @dataclass(frozen=True)
+class LateralControl:
+    """The ``[lateral]`` table: a controller on the differential actuators."""
+
+    sensor: str
+    controller_type: str
+    controller: object
+
+    @property
+    def output(self) -> str:
+        """The lateral plant output the sensor reads."""
+        return LATERAL_SENSORS[self.sensor]
+
+
+@dataclass(frozen=True)
 class Design:
     """A hybrid isolator design, as loaded from a design file."""
 
@@ -199,21 +234,42 @@ class Design:
     controller_type: str
     controller: object = None
     source: str = "<memory>"
+    lateral: LateralControl | None = None
 
     @property
     def is_passive(self) -> bool:
         return self.controller_type == "none"
 
 
-def _controller(table, source: str, sensor: SensorSpec):
+def _lateral(table, source: str) -> LateralControl:
     if not isinstance(table, dict):
-        raise FileFormatError(source, "[controller]", f"got {table!r}; expected a table")
+        raise FileFormatError(source, "[lateral]", f"got {table!r}; expected a table")
+    unknown = sorted(set(table) - {"sensor", "controller"})
+    if unknown:
+        raise FileFormatError(source, f"[lateral] {unknown[0]}",
+                              "unknown key; allowed keys are controller, sensor")
+    sensor = table.get("sensor")
+    if sensor not in LATERAL_SENSORS:
+        raise FileFormatError(source, "[lateral] sensor",
+                              f"got {sensor!r}; allowed: {', '.join(LATERAL_SENSORS)}")
+    ctrl = table.get("controller")
+    ctype = ctrl.get("type") if isinstance(ctrl, dict) else None
+    if ctype not in _LATERAL_TYPES:
+        raise FileFormatError(source, "[lateral.controller] type",
+                              f"got {ctype!r}; allowed: {', '.join(_LATERAL_TYPES)}")
+    _, spec = _controller(ctrl, source, None, section="lateral.controller")
+    return LateralControl(sensor=sensor, controller_type=ctype, controller=spec)
+
+
+def _controller(table, source: str, sensor: SensorSpec | None, section: str = "controller"):
+    if not isinstance(table, dict):
+        raise FileFormatError(source, f"[{section}]", f"got {table!r}; expected a table")
     ctype = table.get("type")
     if ctype not in CONTROLLER_TYPES:
         raise FileFormatError(
-            source, "[controller] type", f"got {ctype!r}; allowed: {', '.join(CONTROLLER_TYPES)}"
+            source, f"[{section}] type", f"got {ctype!r}; allowed: {', '.join(CONTROLLER_TYPES)}"
         )
-    if sensor.kind not in _USABLE[ctype]:
+    if sensor is not None and sensor.kind not in _USABLE[ctype]:
         raise FileFormatError(
             source, "[sensor] kind",
             f"got {sensor.kind!r}, which a {ctype} controller cannot use; "
@@ -222,32 +278,32 @@ def _controller(table, source: str, sensor: SensorSpec):
     rest = {k: v for k, v in table.items() if k != "type"}
     if ctype == "none":
         if rest:
-            raise FileFormatError(source, f"[controller] {sorted(rest)[0]}",
+            raise FileFormatError(source, f"[{section}] {sorted(rest)[0]}",
                                   "unknown key; a passive design has only type = \"none\"")
         return ctype, None
     if ctype == "pid":
-        return ctype, table_to_dataclass(PIDSpec, rest, source=source, section="controller")
+        return ctype, table_to_dataclass(PIDSpec, rest, source=source, section=section)
     if ctype == "ppf":
         filters = rest.pop("filters", None)
         if not isinstance(filters, list) or not filters:
-            raise FileFormatError(source, "[controller] filters",
+            raise FileFormatError(source, f"[{section}] filters",
                                   "missing; expected one or more [[controller.filters]] tables")
         unknown = sorted(set(rest) - {"convention"})
         if unknown:
-            raise FileFormatError(source, f"[controller] {unknown[0]}",
+            raise FileFormatError(source, f"[{section}] {unknown[0]}",
                                   "unknown key; allowed keys are convention, filters, type")
         parsed = tuple(
-            table_to_dataclass(PPFFilter, f, source=source, section=f"controller.filters[{i}]")
+            table_to_dataclass(PPFFilter, f, source=source, section=f"{section}.filters[{i}]")
             for i, f in enumerate(filters)
         )
         conv = rest.get("convention", "physical")
         try:
             return ctype, PPFSpec(filters=parsed, convention=conv)
         except ValueError as err:
-            raise FileFormatError(source, "[controller]", str(err)) from None
-    spec = table_to_dataclass(LQGSpec, rest, source=source, section="controller")
+            raise FileFormatError(source, f"[{section}]", str(err)) from None
+    spec = table_to_dataclass(LQGSpec, rest, source=source, section=section)
     if ctype == "lqg" and spec.sensor_noise_psd <= 0:
-        raise FileFormatError(source, "[controller] sensor_noise_psd",
+        raise FileFormatError(source, f"[{section}] sensor_noise_psd",
                               f"got {spec.sensor_noise_psd!r}; allowed: > 0 for lqg")
     return ctype, spec
 
@@ -255,7 +311,7 @@ def _controller(table, source: str, sensor: SensorSpec):
 def design_from_dict(data: dict, source: str = "<dict>") -> Design:
     """Build and validate a :class:`Design` from a parsed design file."""
     allowed = {"name", "description", "design_time_s", "isolator", "sensor", "actuator",
-               "controller"}
+               "controller", "lateral"}
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise FileFormatError(source, unknown[0],
@@ -273,10 +329,11 @@ def design_from_dict(data: dict, source: str = "<dict>") -> Design:
     act = table_to_dataclass(ActuatorSpec, data.get("actuator", {}), source=source,
                              section="actuator")
     ctype, spec = _controller(data["controller"], source, sensor)
+    lateral = _lateral(data["lateral"], source) if "lateral" in data else None
     design = Design(
         name=data["name"], description=str(data.get("description", "")),
         design_time_s=float(t), isolator=iso, sensor=sensor, actuator=act,
-        controller_type=ctype, controller=spec, source=source,
+        controller_type=ctype, controller=spec, source=source, lateral=lateral,
     )
     _check_against_plant(design)
     return design
@@ -292,6 +349,16 @@ def _check_against_plant(design: Design) -> None:
         check_flight_time("design_time_s", design.design_time_s, load_vehicle())
     except ValueError as err:
         raise FileFormatError(design.source, "design_time_s", str(err)) from None
+    if design.lateral is not None:
+        from .controllers import lateral_closed_loop
+
+        worst = float(lateral_closed_loop(design).poles().real.max())
+        if worst >= 0:
+            raise FileFormatError(
+                design.source, "[lateral.controller]",
+                f"the lateral closed loop is unstable at design_time_s = {design.design_time_s:g} s "
+                f"(a pole at Re = {worst:.4g} 1/s); allowed: a stabilising controller",
+            )
     if design.controller_type == "ppf":
         gamma = ppf_normalised_gain(design)
         if gamma >= 1.0:
@@ -356,14 +423,24 @@ def design_to_toml(design: Design) -> str:
              f"kind = {_toml_value(design.sensor.kind)}", "", "[actuator]",
              f"force_limit_n = {_toml_value(design.actuator.force_limit_n)}", "", "[controller]",
              f"type = {_toml_value(design.controller_type)}"]
-    spec = design.controller
-    if isinstance(spec, PPFSpec):
-        lines.append(f"convention = {_toml_value(spec.convention)}")
-        for f in spec.filters:
-            lines += ["", "[[controller.filters]]"]
-            lines += [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(f).items()]
-    elif spec is not None:
-        lines += [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(spec).items()]
+
+    def spec_lines(spec, section: str) -> list[str]:
+        if isinstance(spec, PPFSpec):
+            out = [f"convention = {_toml_value(spec.convention)}"]
+            for f in spec.filters:
+                out += ["", f"[[{section}.filters]]"]
+                out += [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(f).items()]
+            return out
+        if spec is None:
+            return []
+        return [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(spec).items()]
+
+    lines += spec_lines(design.controller, "controller")
+    lat = design.lateral
+    if lat is not None:
+        lines += ["", "[lateral]", f"sensor = {_toml_value(lat.sensor)}", "",
+                  "[lateral.controller]", f"type = {_toml_value(lat.controller_type)}"]
+        lines += spec_lines(lat.controller, "lateral.controller")
     return "\n".join(lines) + "\n"
 
 

@@ -110,6 +110,17 @@ class LateralProperties:
     cm_m: np.ndarray
     inertia_kg_m2: np.ndarray
     vehicle_cm_m: float
+    #: heights (m from the base of stage 1) of the joints Lower-Upper (middle of the
+    #: operating stage), Upper-Inert (its top), Inert-Payload (the interface ring)
+    #: and the sub-component's bracket hinge
+    joint_m: np.ndarray = None
+    #: nozzle exit of the operating stage (its base): where motor noise and gusts act
+    nozzle_m: float = 0.0
+    #: top of the payload
+    payload_top_m: float = 0.0
+    #: radius of the operating stage and of the payload interface ring
+    stage_radius_m: float = 0.0
+    interface_radius_m: float = 0.0
 
     @property
     def inertia_about_vehicle_cm_kg_m2(self) -> np.ndarray:
@@ -153,11 +164,20 @@ def lateral_properties(t: float, vehicle: Vehicle | str | None = None) -> Latera
         parts["inert"].append(_Piece(f.mass_kg, top - f.length_m / 2,
                                      f.mass_kg * (r**2 / 2 + f.length_m**2 / 12)))
     if s_op == len(veh.stages) - 1:
-        parts["inert"].append(_Piece(veh.structure.final_stage_inert_kg, top_stage, 0.0))
+        # a thin disc of the stage's diameter: m r^2 / 4 = 10.6 kg m^2 for 100 kg,
+        # which is Table 3's "constant inert inertia" of the fourth configuration
+        m_f = veh.structure.final_stage_inert_kg
+        r_f = veh.stages[-1].diameter_m / 2
+        parts["inert"].append(_Piece(m_f, top_stage, m_f * r_f**2 / 4))
     combined = [_combine(parts[c]) for c in COMPONENTS]
     mass = np.array([c[0] for c in combined])
     centre = np.array([c[1] for c in combined])
     inertia = np.array([c[2] for c in combined])
     z_cm = float((mass * centre).sum() / mass.sum())
+    op = veh.stages[s_op]
+    joints = np.array([z[s_op] + op.length_m / 2, z[s_op] + op.length_m, top_stage,
+                       centre[4] - veh.lateral.sub_arm_m])
     return LateralProperties(t_s=t, mass_kg=mass, cm_m=centre, inertia_kg_m2=inertia,
-                             vehicle_cm_m=z_cm)
+                             vehicle_cm_m=z_cm, joint_m=joints, nozzle_m=float(z[s_op]),
+                             payload_top_m=top_stage + p_len,
+                             stage_radius_m=op.diameter_m / 2, interface_radius_m=r_p)

@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .lateral import LateralChain, lateral_chain, lateral_state_matrices
 from .massprops import check_flight_time
 from .plant import state_matrices
 from .structure import AxialChain, axial_chain, resolve_isolator
@@ -46,8 +47,16 @@ __all__ = [
 MODE_LABELS = ("lv1", "lv2", "isolator", "sub")
 
 
-def chain_modes(chain: AxialChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Damped modes of one chain, in ascending frequency.
+AXES = ("axial", "lateral")
+
+
+def _weights(chain) -> np.ndarray:
+    """The chain's mass (axial) or inertia (lateral) matrix."""
+    return chain.mass_matrix()
+
+
+def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Damped modes of one chain (axial or lateral), in ascending frequency.
 
     Returns
     -------
@@ -55,15 +64,16 @@ def chain_modes(chain: AxialChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         Undamped natural frequencies |lambda| / 2 pi, Hz.
     damping_ratio : ndarray, shape (4,)
     shapes : ndarray, shape (5, 4), complex
-        Mode shapes over all five components, phase-aligned so the largest
-        entry is real and positive, scaled to unit modal mass.
+        Mode shapes over all five components (positions, or rotations for a
+        lateral chain), phase-aligned so the largest entry is real and
+        positive, scaled to unit modal mass (inertia).
 
     Raises
     ------
     ValueError
         If a mode is not underdamped (no oscillatory pair).
     """
-    a, _ = state_matrices(chain)
+    a, _ = lateral_state_matrices(chain) if isinstance(chain, LateralChain) else state_matrices(chain)
     lam, vec = np.linalg.eig(a)
     osc = lam.imag > 0
     if osc.sum() != 4:
@@ -77,17 +87,21 @@ def chain_modes(chain: AxialChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     shapes = chain.reduction_matrix() @ vec
     big = np.argmax(np.abs(shapes), axis=0)
     shapes = shapes * (np.abs(shapes[big, range(4)]) / shapes[big, range(4)])
-    modal_mass = np.einsum("im,i,im->m", shapes.conj(), chain.masses_kg, shapes).real
+    modal_mass = np.einsum("im,ij,jm->m", shapes.conj(), _weights(chain), shapes).real
     shapes = shapes / np.sqrt(modal_mass)
     omega = np.abs(lam)
     return omega / (2 * np.pi), -lam.real / omega, shapes
 
 
 def mac_matrix(a: np.ndarray, b: np.ndarray, masses_kg: np.ndarray) -> np.ndarray:
-    """Mass-weighted MAC between the columns of ``a`` and ``b`` (both 5 x n)."""
-    cross = np.abs(a.conj().T @ (masses_kg[:, None] * b)) ** 2
-    na = np.einsum("im,i,im->m", a.conj(), masses_kg, a).real
-    nb = np.einsum("im,i,im->m", b.conj(), masses_kg, b).real
+    """Mass-weighted MAC between the columns of ``a`` and ``b`` (both 5 x n).
+
+    ``masses_kg``: the five masses, or a full 5 x 5 mass (inertia) matrix.
+    """
+    w = np.diag(masses_kg) if np.ndim(masses_kg) == 1 else np.asarray(masses_kg)
+    cross = np.abs(a.conj().T @ w @ b) ** 2
+    na = np.einsum("im,ij,jm->m", a.conj(), w, a).real
+    nb = np.einsum("im,ij,jm->m", b.conj(), w, b).real
     return cross / np.outer(na, nb)
 
 
@@ -96,7 +110,7 @@ _OWN_SPRINGS = {"lv1": (0, 1), "lv2": (0, 1), "isolator": (2,), "sub": (3,)}
 
 
 def label_by_energy(
-    chain: AxialChain, shapes: np.ndarray, freq_hz: np.ndarray
+    chain: AxialChain | LateralChain, shapes: np.ndarray, freq_hz: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Order (indices into the given modes) for lv1, lv2, isolator, sub, and purity.
 
@@ -132,7 +146,10 @@ class Crossing:
 
 @dataclass(frozen=True, eq=False)
 class ModeHistory:
-    """Tracked axial modes over a set of flight instants.
+    """Tracked modes (axial, or lateral rocking) over a set of flight instants.
+
+    For ``axis == "lateral"`` the shapes are rotations and ``isolator`` is the
+    payload rocking on the isolator ring.
 
     Attributes
     ----------
@@ -168,6 +185,7 @@ class ModeHistory:
     reference_hz: dict
     event_times_s: tuple
     labels: tuple = MODE_LABELS
+    axis: str = "axial"
 
     def __getitem__(self, label: str) -> np.ndarray:
         """Frequency history (Hz) of the mode called ``label``."""
@@ -237,8 +255,10 @@ def modes(
     isolator_hz: float | None = None,
     damping_ratio: float | None = None,
     vehicle: Vehicle | str | None = None,
+    axis: str = "axial",
+    reading: str | None = None,
 ) -> ModeHistory:
-    """Natural frequencies, damping ratios and shapes of the axial modes over time.
+    """Natural frequencies, damping ratios and shapes of the axial or lateral modes over time.
 
     Parameters
     ----------
@@ -251,11 +271,26 @@ def modes(
     damping_ratio : float, optional
         Isolator damping ratio in [0, 1).
     vehicle : Vehicle or path, optional
+    axis : {"axial", "lateral"}
+        ``"lateral"``: the rocking chain of :mod:`lvctrl.lateral` (the vehicle's
+        ``[lateral] reading``), labelled the same way by where each mode stores
+        its strain energy (``isolator``: the payload rocking on its ring).
+    reading : {"ring", "thesis"}, optional
+        Lateral only: the interface ring law (default the vehicle's).
 
     Returns
     -------
     ModeHistory
     """
+    if axis not in AXES:
+        raise ValueError(f"axis: got {axis!r}; allowed: {', '.join(map(repr, AXES))}")
+    if axis == "lateral":
+        def build(tk, **kw):
+            return lateral_chain(tk, reading=reading, **kw)
+    elif reading is not None:
+        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
+    else:
+        build = axial_chain
     veh = resolve_vehicle(vehicle)
     iso_hz, zeta_iso = resolve_isolator(veh, isolator_hz, damping_ratio)
     t = np.atleast_1d(check_flight_time("times", times, veh))
@@ -271,24 +306,25 @@ def modes(
     purity = np.empty((n, 4))
     continuity = np.ones((n, 4))
     for k, tk in enumerate(t):
-        chain = axial_chain(tk, isolator_hz=iso_hz, damping_ratio=zeta_iso, vehicle=veh)
+        chain = build(tk, isolator_hz=iso_hz, damping_ratio=zeta_iso, vehicle=veh)
         f, z, s = chain_modes(chain)
         sorted_freq[k] = f
         order, purity[k] = label_by_energy(chain, s, f)
         freq[k], zeta[k], shapes[k] = f[order], z[order], s[:, order]
         if k:
-            continuity[k] = np.diag(mac_matrix(shapes[k - 1], shapes[k], chain.masses_kg))
+            continuity[k] = np.diag(mac_matrix(shapes[k - 1], shapes[k], _weights(chain)))
     env = veh.environment
     reference = {
         "sub_component": (veh.payload.sub_freq_hz, np.inf),
         "resonant_burn": (env.resonant_burn_hz, env.resonant_burn_end_s),
         "isolator": (iso_hz, np.inf),
+        "gnc_floor": (veh.lateral.gnc_floor_hz, np.inf),
     }
     events = tuple(te for te in _event_times(veh) if t[0] < te <= t[-1])
     return ModeHistory(
         t_s=t, freq_hz=freq, damping_ratio=zeta, shapes=shapes, sorted_freq_hz=sorted_freq,
         purity=purity, continuity=continuity,
         isolator_hz=iso_hz, isolator_damping_ratio=zeta_iso,
-        reference_hz=reference, event_times_s=events,
+        reference_hz=reference, event_times_s=events, axis=axis,
     )
 

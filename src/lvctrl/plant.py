@@ -103,8 +103,10 @@ def plant_at(
     isolator_hz: float | None = None,
     damping_ratio: float | None = None,
     vehicle: Vehicle | str | None = None,
+    axis: str = "axial",
+    reading: str | None = None,
 ) -> control.StateSpace:
-    """Frozen-time linear axial plant of the LV + satellite at flight time ``t``.
+    """Frozen-time linear plant of the LV + satellite at flight time ``t``.
 
     Parameters
     ----------
@@ -116,12 +118,19 @@ def plant_at(
         Isolator damping ratio in [0, 1); default the vehicle's (0.01).
     vehicle : Vehicle or path, optional
         Defaults to the thesis vehicle.
+    axis : {"axial", "lateral"}
+        ``"lateral"``: the rocking model of :mod:`lvctrl.lateral`
+        (:func:`lvctrl.lateral.lateral_plant`; inputs ``gust_n, motor_noise_n,
+        aero_noise_n, actuator_n``, the last the differential actuator force).
+    reading : {"ring", "thesis"}, optional
+        Lateral only: the interface ring law (default the vehicle's).
 
     Returns
     -------
     control.StateSpace
-        Inputs ``thrust_n, motor_noise_n, drag_n, aero_noise_n, actuator_n`` (N);
-        the outputs listed in :data:`OUTPUTS`.
+        Axial: inputs ``thrust_n, motor_noise_n, drag_n, aero_noise_n, actuator_n`` (N);
+        the outputs listed in :data:`OUTPUTS`.  Lateral: see
+        :data:`lvctrl.lateral.LATERAL_OUTPUTS`.
 
     Examples
     --------
@@ -131,5 +140,16 @@ def plant_at(
     (8, 5)
     """
     veh = resolve_vehicle(vehicle)
+    if axis == "lateral":
+        from .lateral import lateral_chain, lateral_plant
+
+        chain = lateral_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio,
+                              vehicle=veh, reading=reading)
+        return lateral_plant(chain, g0_m_s2=veh.earth.g0_m_s2,
+                             name=f"lateral_t{float(t):g}s".replace(".", "p"))
+    if axis != "axial":
+        raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
+    if reading is not None:
+        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
     chain = axial_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio, vehicle=veh)
     return axial_plant(chain, g0_m_s2=veh.earth.g0_m_s2, name=f"axial_t{float(t):g}s".replace(".", "p"))

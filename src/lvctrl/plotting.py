@@ -52,8 +52,10 @@ def plot_modes(history, path: str | Path | None = None):
         ax.axvline(te, color="k", ls="--", lw=0.7)
     ax.set_xlabel("flight time (s)")
     ax.set_ylabel("natural frequency (Hz)")
+    what = ("Lateral (rocking) modes" if getattr(history, "axis", "axial") == "lateral"
+            else "Axial modes")
     ax.set_title(
-        f"Axial modes, isolator {history.isolator_hz:g} Hz, "
+        f"{what}, isolator {history.isolator_hz:g} Hz, "
         f"zeta {history.isolator_damping_ratio:g}"
     )
     top = min(float(history.freq_hz.max()) * 1.05, 120.0)
@@ -245,7 +247,43 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
     fig.tight_layout()
     paths.append(out_dir / f"{name}_history.png")
     _finish(fig, paths[-1])
+    if getattr(result, "lateral", None) is not None:
+        paths.append(out_dir / f"{name}_lateral.png")
+        plot_lateral(result.lateral, paths[-1], title=name)
     return paths
+
+
+def plot_lateral(lateral, path: str | Path | None = None, *, title: str = ""):
+    """Payload-top displacement against the fairing envelope, rocking angle and lateral
+    acceleration over the flight, the gust marked (``lvctrl verify --plot``)."""
+    import numpy as np
+
+    plt = _pyplot()
+    rec = lateral.record
+    t = rec.t_s
+    fig, axes = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True)
+    env = 1e3 * lateral.envelope_m
+    axes[0].plot(t, 1e3 * rec["payload_top_m"], lw=0.5)
+    for sign in (1, -1):
+        axes[0].axhline(sign * env, color="r", ls="--", lw=0.8)
+    peak = 1e3 * lateral.peak_payload_top_m
+    axes[0].set_ylim(-max(1.2 * peak, 0.1 * env), max(1.2 * peak, 0.1 * env))
+    axes[0].set_ylabel("payload top vs fairing (mm)")
+    axes[0].set_title(f"envelope ±{env:.1f} mm (off scale when far): "
+                      f"{'holds' if lateral.envelope_ok else 'VIOLATED'}", fontsize=9)
+    axes[1].plot(t, np.degrees(rec["rocking_rad"]), lw=0.5)
+    axes[1].set_ylabel("rocking (deg)")
+    axes[2].plot(t, rec["ay_payload_m_s2"] / 9.81, lw=0.5)
+    axes[2].set_ylabel("payload lateral accel (g)")
+    axes[2].set_xlabel("flight time (s)")
+    g = lateral.gust
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        if t.size and t[0] <= g.t_start_s <= t[-1]:
+            ax.axvspan(g.t_start_s, g.t_start_s + g.duration_s, color="orange", alpha=0.4)
+    fig.suptitle(f"{title}: lateral (rocking) response, gust shaded")
+    fig.tight_layout()
+    return _finish(fig, path)
 
 
 def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
@@ -280,6 +318,29 @@ def plot_sweep(result, path: str | Path | None = None):
         ax.grid(alpha=0.3)
         ax.legend()
         ax.set_title("where the passive payload PSD falls below the baseline's (Fig 21)")
+        return _finish(fig, path)
+    if result.kind == "lateral":
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        x = result.column("isolator_hz")
+        floor = result.rows[0].get("gnc_floor_hz", 6.0)
+        axes[0].plot(x, result.column("rocking_min_hz"), "o-", ms=3, label="rocking (lowest over span)")
+        axes[0].plot(x, result.column("axial_isolator_min_hz"), "s-", ms=3, label="axial isolator")
+        axes[0].axhline(floor, color="r", ls="--", lw=0.8, label=f"GN&C floor {floor:g} Hz")
+        axes[0].set_ylabel("isolator mode (Hz)")
+        top = 1e3 * result.column("peak_payload_top_m")
+        axes[1].plot(x, top, "o-", ms=3, label="peak payload-top displacement (mm)")
+        ax2 = axes[1].twinx()
+        ax2.plot(x, result.column("payload_lateral_rms_g"), "s--", ms=3, color="C1",
+                 label="payload lateral RMS (g)")
+        ax2.set_ylabel("payload lateral RMS (g)")
+        axes[1].set_ylabel("peak payload-top displacement (mm)")
+        for ax in axes:
+            ax.set_xlabel("axial isolator frequency (Hz)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8, loc="upper left")
+        ax2.legend(fontsize=8, loc="upper right")
+        fig.suptitle(f"lateral sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
+        fig.tight_layout()
         return _finish(fig, path)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     rows = result.rows

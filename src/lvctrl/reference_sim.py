@@ -27,7 +27,7 @@ from .massprops import component_masses
 from .simulate import AugmentedModel, Coefficients, stage_change_map
 from .verify import SimulationRecord, _initial_static
 
-__all__ = ["reference_simulation"]
+__all__ = ["reference_simulation", "reference_lateral"]
 
 
 def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
@@ -136,3 +136,71 @@ def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: 
         prev_masses, prev_stage = m_mid, st
     return SimulationRecord(t_s=grid[1::2], record=rec, saturated=sat, diverged_at_s=None,
                             n_blocks=n)
+
+
+def reference_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, gust, *,
+                      method: str = "DOP853", rtol: float = 1e-9, atol: float = 1e-12):
+    """``solve_ivp`` (default DOP853) of the lateral model of :mod:`lvctrl.lateral_sim`, hold by hold.
+
+    The direct form (unscaled filters, the thrust and Eq. 19 scales multiplying
+    their outputs), with the inertia matrix, springs and scales varying within
+    each hold (quadratic through its start, middle and end).  Mass steps use the
+    model's :func:`~lvctrl.lateral_sim.remap_rotations`.  Returns a
+    :class:`~lvctrl.lateral_sim.LateralRecord`.
+    """
+    from .lateral_sim import LATERAL_RECORD, LateralModel, LateralRecord, remap_rotations
+
+    veh = flight.vehicle
+    env = veh.environment
+    ts = env.sample_time_s
+    n = draws.shape[0]
+    model = LateralModel(design, veh)
+    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
+    grid = t0 + 0.5 * ts * np.arange(2 * n + 1)
+    eps = 1e-9
+    # each hold at just after its start, its middle and just before its end (its own side
+    # of a separation or ignition on its edge)
+    hi = min(flight.t_end_s, np.nextafter(veh.end_s, 0))
+    t3 = np.clip(np.column_stack([grid[0:-1:2] + eps, grid[1::2], grid[2::2] - eps]), 0.0, hi)
+    s_m = env.motor_gain * flight.thrust_n(t3.ravel()).reshape(t3.shape) / env.motor_thrust_ref_n
+    s_a = flight.aero_scale(t3.ravel()).reshape(t3.shape)
+    g_mid = gust.force(grid[1::2])
+    rec = np.empty((n, len(LATERAL_RECORD)))
+    z, prev_chain, prev_stage = None, None, None
+    for k in range(n):
+        j = (2 * k, 2 * k + 1, 2 * k + 2)
+        res_on = bool(grid[j[1]] < env.resonant_burn_end_s)
+        chains = [model.chain(float(t3[k, i])) for i in range(3)]
+        mats = [model.matrices(c, res_on=res_on, direct_scales=(float(s_m[k, i]), float(s_a[k, i])))
+                for i, c in enumerate(chains)]
+        stage = int(component_masses(grid[j[1]], veh).stage_index)
+        if z is None:
+            z = np.zeros(model.n)
+            if res_on:
+                z[model.idx["res"]] = model.resonant_state(t0)
+        elif (stage != prev_stage
+              or np.max(np.abs(chains[0].inertia_matrix - prev_chain.inertia_matrix))
+              > 1e-3 * np.max(np.abs(prev_chain.inertia_matrix))):
+            z = z.copy()
+            z[:4], z[4:8] = remap_rotations(prev_chain, chains[0], stage != prev_stage, z[:4], z[4:8])
+        u = np.array([draws[k, 0] * scale[0], draws[k, 1] * scale[1], g_mid[k]])
+        t_a, t_b = grid[j[0]], grid[j[2]]
+
+        def lagrange(tt):
+            x = (tt - t_a) / (t_b - t_a)
+            return (2 * (x - 0.5) * (x - 1), -4 * x * (x - 1), 2 * x * (x - 0.5))
+
+        def rhs(tt, y):
+            l0, l1, l2 = lagrange(tt)
+            a = l0 * mats[0]["A"] + l1 * mats[1]["A"] + l2 * mats[2]["A"]
+            b = l0 * mats[0]["B"] + l1 * mats[1]["B"] + l2 * mats[2]["B"]
+            return a @ y + b @ u
+
+        sol = solve_ivp(rhs, (t_a, t_b), z, method=method, rtol=rtol, atol=atol,
+                        dense_output=True)
+        if not sol.success:
+            raise RuntimeError(f"reference integration failed at t = {t_a:g} s: {sol.message}")
+        rec[k] = mats[1]["Cr"] @ sol.sol(grid[j[1]]) + mats[1]["Dr"] @ u
+        z = sol.y[:, -1]
+        prev_chain, prev_stage = chains[2], stage
+    return LateralRecord(t_s=grid[1::2], record=rec, gust=gust, diverged_at_s=None, n_blocks=n)

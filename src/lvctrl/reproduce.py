@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .metrics import psd
-from .studies import passive_design, sweep_hybrid, sweep_passive, sweep_sub
+from .studies import passive_design, sweep_hybrid, sweep_lateral, sweep_passive, sweep_sub
 from .verify import verify
 
 __all__ = ["reproduce", "MASK_DAMPING_RATIO"]
@@ -37,13 +37,14 @@ def _line_ratio(f, p, f0, half=0.6, ring=(3.0, 11.0)):
 
 def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int = 2,
               workers=None, scheduler=None, progress: bool = False, span_s=(0.0, 90.0),
-              freqs_hz=None, ode45_window_s=(30.0, 50.0)) -> Path:
+              freqs_hz=None, ode45_window_s=(30.0, 50.0), lateral_freqs_hz=None) -> Path:
     """Run the chapter-3 studies and write ``<out_dir>/reproduction.md`` with figures.
 
     All results are computed before anything is written, so a failure leaves no
     partial report.  Returns the report's path.  ``span_s``, ``freqs_hz`` and
     ``ode45_window_s`` (the window flown with RK45 at the thesis's tolerances to
-    look for its 7 Hz line) exist to make a quick run possible.
+    look for its 7 Hz line) exist to make a quick run possible; ``lateral_freqs_hz``
+    are the isolators of the lateral sweep (default 10-40 Hz by 2.5 Hz).
     """
     from .ascent import fly
     from .reference_sim import reference_simulation
@@ -62,6 +63,9 @@ def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int
     damping = sweep_passive([30.0], (0.0025, 0.005, 0.01, 0.02, 0.04), seeds=seeds, **kw)
     hybrid = {c: sweep_hybrid(c, freqs, seeds=hybrid_seeds, **kw) for c in ("pid", "ppf", "lqg")}
     sub = sweep_sub(np.arange(30.0, 70.5, 5.0), isolator_hz=30.0, seeds=seeds, **kw)
+    lat_f = np.arange(10.0, 40.01, 2.5) if lateral_freqs_hz is None else np.asarray(lateral_freqs_hz)
+    lateral = sweep_lateral(lat_f, seeds=seeds, **kw)
+    lateral_points = _lateral_points(span_s)
     cross = [verify(passive_design(30.0, 0.01), seed=s, span_s=span_s) for s in range(seeds)]
     crossover = np.array([psd_crossover(r) for r in cross])
     f7, p7 = psd(cross[0].baseline_accel_g["sub"], 400.0, 4096)
@@ -87,14 +91,32 @@ def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int
     for c, h in hybrid.items():
         h.plot(fig_dir / f"hybrid_sweep_{c}.png")
     sub.plot(fig_dir / "sub_frequency_sweep.png")
+    lateral.plot(fig_dir / "lateral_sweep.png")
     cross[0].plot(fig_dir)
     _plot_crossover(cross[0], crossover, fig_dir / "psd_crossover.png")
 
     text = _report(passive_a, passive_b, damping, hybrid, sub, crossover, line7, line13, seeds,
-                   hybrid_seeds, elapsed, line7_ode45, ode45_window_s, span_s, passive_mixed)
+                   hybrid_seeds, elapsed, line7_ode45, ode45_window_s, span_s, passive_mixed,
+                   lateral, lateral_points)
     path = out / "reproduction.md"
     path.write_text(text)
     return path
+
+
+def _lateral_points(span_s) -> dict:
+    """Lowest rocking mode over the span for the isolators the thesis names, both readings."""
+    import dataclasses
+
+    from .lateral_sim import isolator_floor
+    from .vehicle import load_vehicle
+
+    veh = load_vehicle()
+    out = {}
+    for reading in ("ring", "thesis"):
+        v = veh.replace(lateral=dataclasses.replace(veh.lateral, reading=reading))
+        for f in (13.2, 25.0, 40.0, 200.0):
+            out[(reading, f)] = isolator_floor(passive_design(f, 0.01), tuple(span_s), v).lateral_min_hz
+    return out
 
 
 def _plot_crossover(result, crossover, path):
@@ -121,7 +143,7 @@ def _verdict(ok: bool) -> str:
 
 
 def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseeds, elapsed,
-            line7_ode45, ode45_window, span_s, pmix):
+            line7_ode45, ode45_window, span_s, pmix, lateral, lat_pts):
     ch_a = pa.column("payload_change_vs_baseline_pct")
     ch_b = pb.column("payload_change_vs_baseline_pct")
     f = pa.column("isolator_hz")
@@ -223,6 +245,32 @@ def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseed
         f"none: the PSD at 7 Hz is {line7:.2f} times the median of 3-11 Hz (the first LV mode "
         f"stands {line13:.0f} times above its surroundings); RK45 at the thesis's rtol 1e-3 over "
         f"{ode45_window[0]:g}-{ode45_window[1]:g} s: {line7_ode45:.2f} | - | {_verdict(line7 > 3)} |")
+    from .vehicle import load_vehicle
+
+    floor = load_vehicle().lateral.gnc_floor_hz
+    lf = lateral.column("isolator_hz")
+    rock = lateral.column("rocking_min_hz")
+    top = 1e3 * lateral.column("peak_payload_top_m")
+    ay = lateral.column("payload_lateral_rms_g")
+    below = lf[rock < floor]
+    cross_txt = (f"the floor is crossed between {below.max():g} and {lf[rock >= floor].min():g} Hz axial"
+                 if below.size and np.any(rock >= floor) else "no crossing in the sweep")
+    r132, r25 = lat_pts[("ring", 13.2)], lat_pts[("ring", 25.0)]
+    t132, t25, t200 = lat_pts[("thesis", 13.2)], lat_pts[("thesis", 25.0)], lat_pts[("thesis", 200.0)]
+    lines.append(
+        f"| isolators near the 13.2 Hz LV mode left out: their payload rocking may reach the GN&C "
+        f"band (GFO: no mode below 6 Hz); 25 Hz a reasonable lower limit | 13.2 Hz too soft, 25 Hz "
+        f"acceptable | rocking {r132:.2f} Hz at 13.2 Hz, {r25:.2f} Hz at 25 Hz; {cross_txt} "
+        f"(`ring` reading, the default) | the `thesis` reading (inertias about the vehicle CM): "
+        f"{t132:.2f} Hz at 13.2 Hz, {t25:.2f} Hz at 25 Hz, {t200:.2f} Hz on the hard mount | "
+        f"{_verdict(r132 < floor <= r25)} under the `ring` reading; "
+        f"{_verdict(t132 < floor <= t25)} under the `thesis` reading |")
+    lines.append(
+        f"| GFO: lateral loads rose as the axial stiffness fell | rise | peak payload-top "
+        f"displacement {top[-1]:.2f} mm at {lf[-1]:g} Hz to {top[0]:.2f} mm at {lf[0]:g} Hz "
+        f"(envelope 25.4 mm); payload lateral RMS {ay[-1]:.3f} g to {ay[0]:.3f} g | - | "
+        f"{_verdict(bool(top[0] > top[-1]))} for the displacement; the lateral acceleration "
+        f"{'rises too' if ay[0] > ay[-1] else 'falls (the softer ring isolates as well)'} |")
     lines += [
         "",
         "## What explains the disagreements",
@@ -262,6 +310,9 @@ def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseed
         "",
         "Sub-component frequency: ![](figures/sub_frequency_sweep.png)",
         "",
+        "The lateral axis (rocking on the isolator ring, `lvctrl sweep lateral`): "
+        "![](figures/lateral_sweep.png)",
+        "",
         "Baseline/passive payload PSD crossover (Fig 21): ![](figures/psd_crossover.png)",
         "",
         "Spectrograms of the 30 Hz passive isolator and the baseline (Figs 13-18): "
@@ -287,4 +338,6 @@ def _report(pa, pb, damping, hybrid, sub, crossover, line7, line13, seeds, hseed
                   "", "```", h.table(), "```", ""]
     lines += ["Sub-component frequency, 30 Hz passive isolator vs baseline:", "", "```",
               sub.table(), "```", ""]
+    lines += ["Lateral sweep, passive isolators (1 % damping), the vehicle's gust and lateral noise:",
+              "", "```", lateral.table(), "```", ""]
     return "\n".join(lines)

@@ -45,7 +45,9 @@ CSV_COLUMNS = (
     "sub_change_vs_passive_pct", "sub_change_vs_passive_pct_ci95",
     "peak_stroke_m", "peak_stroke_m_ci95", "actuator_rms_n", "actuator_rms_n_ci95",
     "actuator_power_rms_w", "actuator_power_rms_w_ci95", "frozen_stable_instants",
-    "diverged_runs",
+    "diverged_runs", "peak_payload_top_m", "peak_payload_top_m_ci95", "lateral_actuator_rms_n",
+    "lateral_actuator_rms_n_ci95", "envelope_m",
+    "envelope_ok", "axial_isolator_min_hz", "lateral_isolator_min_hz", "gnc_floor_hz", "floor_ok",
 )
 
 
@@ -89,6 +91,12 @@ class ComparisonRow:
     actuator_power_rms_w: Statistic
     frozen_stable_instants: str
     diverged_runs: int
+    #: lateral: worst payload-top displacement (fairing on) per seed, and the floor check
+    peak_payload_top_m: Statistic | None = None
+    lateral_actuator_rms_n: Statistic | None = None
+    envelope_m: float | None = None
+    envelope_ok: bool | None = None
+    floor: object = None
 
 
 def _passive_twin(design: Design) -> Design:
@@ -114,9 +122,21 @@ def _run(task) -> dict:
     t0 = k0 * ts
     flight = _flight_for(veh, min(k1 * ts + ts, float(np.nextafter(veh.end_s, 0))))
     draws = _draws(k0, k1, seed, None)
-    rec = simulate_design(design, flight, draws, t0, samples=_samples_for(flight, t0, k1 - k0))
+    samples = _samples_for(flight, t0, k1 - k0)
+    rec = simulate_design(design, flight, draws, t0, samples=samples)
     g0 = veh.earth.g0_m_s2
+    lateral = {}
+    if len(task) > 4 and task[4]:
+        from .lateral_sim import simulate_lateral
+
+        lrec = simulate_lateral(design, flight, draws, t0, samples=samples)
+        top = lrec["payload_top_m"][lrec.t_s < veh.fairing.jettison_s]
+        lateral = {"peak_payload_top_m": float(np.max(np.abs(top))) if top.size else 0.0,
+                   "payload_lateral_rms_g": rmsg(lrec["ay_payload_m_s2"]) / g0,
+                   "lateral_actuator_rms_n": rmsg(lrec["actuator_n"]),
+                   "lateral_diverged": lrec.diverged_at_s is not None}
     return {
+        **lateral,
         "payload_rms_g": rmsg(rec["a_payload_m_s2"]) / g0,
         "sub_rms_g": rmsg(rec["a_sub_m_s2"]) / g0,
         "peak_stroke_m": float(np.max(np.abs(rec["stroke_m"]))) if rec.t_s.size else np.nan,
@@ -139,9 +159,23 @@ def _samples_for(flight, t0: float, n: int):
 
 
 def frozen_stability(design: Design, times=None) -> str:
-    """``"k/n"``: at how many frozen instants 0-90 s (1 s) the closed loop is stable."""
+    """``"k/n"``: at how many frozen instants 0-90 s (1 s) the closed loop is stable.
+
+    With a ``[lateral]`` controller, an instant counts only if the lateral loop is
+    stable there too.
+    """
+    from .controllers import build_lateral_controller, lateral_closed_loop
+
     times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times)
-    ok = sum(bool(np.max(closed_loop(design, float(t)).poles().real) < 0) for t in times)
+    lat = build_lateral_controller(design) if design.lateral is not None else None
+
+    def stable(t: float) -> bool:
+        if np.max(closed_loop(design, t).poles().real) >= 0:
+            return False
+        return lat is None or bool(np.max(lateral_closed_loop(design, t, controller=lat)
+                                          .poles().real) < 0)
+
+    ok = sum(stable(float(t)) for t in times)
     return f"{ok}/{len(times)}"
 
 
@@ -209,7 +243,7 @@ def _collect(iterator, total: int, progress: bool) -> list:
 
 
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
-            progress: bool = False, scheduler=None) -> list[ComparisonRow]:
+            progress: bool = False, scheduler=None, lateral: bool = True) -> list[ComparisonRow]:
     """The comparison table of ``designs`` over ``seeds`` noise realisations.
 
     Parameters
@@ -224,6 +258,10 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         Print a progress bar on stderr.
     scheduler : str or dask.distributed.Client, optional
         Run on a Dask cluster instead of local processes.
+    lateral : bool
+        Also fly each design's lateral model (:mod:`lvctrl.lateral_sim`) on the
+        same noise: peak payload-top displacement against the fairing envelope,
+        and its isolator modes against the GN&C floor.
     """
     designs = [resolve_design(d) for d in designs]
     if not designs:
@@ -240,10 +278,12 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         if key not in twins:
             twins[key] = _passive_twin(d)
     runs = [base] + list(twins.values()) + designs
-    tasks = [(d, s, tuple(span_s)) for d in runs for s in range(seeds)]
+    mine_ids = {id(d) for d in designs}
+    tasks = [(d, s, tuple(span_s), None, lateral and id(d) in mine_ids)
+             for d in runs for s in range(seeds)]
     results = _execute(tasks, workers, progress, scheduler)
     by = {}
-    for (d, s, _), r in zip(tasks, results):
+    for (d, *_), r in zip(tasks, results):
         by.setdefault(id(d), []).append(r)
 
     def col(runs_, key):
@@ -251,12 +291,14 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
 
     rows = []
     b = by[id(base)]
+    t0, t1 = (float(v) for v in span_s)
     for d in designs:
         mine = by[id(d)]
         twin = by[id(twins[(d.isolator.freq_hz, d.isolator.damping_ratio)])]
         pct = lambda a, r: 100.0 * (a / r - 1.0)  # noqa: E731
+        ctrl = d.controller_type + (f" + lateral {d.lateral.controller_type}" if d.lateral else "")
         rows.append(ComparisonRow(
-            design=d.name, controller=d.controller_type, isolator_hz=d.isolator.freq_hz,
+            design=d.name, controller=ctrl, isolator_hz=d.isolator.freq_hz,
             seeds=seeds,
             payload_rms_g=Statistic.of(col(mine, "payload_rms_g")),
             payload_change_vs_baseline_pct=Statistic.of(
@@ -270,13 +312,29 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
             actuator_rms_n=Statistic.of(col(mine, "actuator_rms_n")),
             actuator_power_rms_w=Statistic.of(col(mine, "actuator_power_rms_w")),
             frozen_stable_instants=frozen_stability(d),
-            diverged_runs=int(sum(r["diverged"] for r in mine)),
+            diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
+            **({} if not lateral else _lateral_columns(d, mine, veh, (t0, t1))),
         ))
     return rows
 
 
+def _lateral_columns(design: Design, runs: list, veh, span) -> dict:
+    from .lateral_sim import isolator_floor
+
+    peaks = col_of(runs, "peak_payload_top_m")
+    ok = bool(np.all(peaks <= veh.lateral.envelope_m)) and not any(
+        r.get("lateral_diverged", False) for r in runs)
+    return {"peak_payload_top_m": Statistic.of(peaks), "envelope_m": veh.lateral.envelope_m,
+            "envelope_ok": ok, "floor": isolator_floor(design, span, veh),
+            "lateral_actuator_rms_n": Statistic.of(col_of(runs, "lateral_actuator_rms_n"))}
+
+
+def col_of(runs: list, key: str) -> np.ndarray:
+    return np.array([r[key] for r in runs])
+
+
 def _stat_fields():
-    return [f.name for f in dataclasses.fields(ComparisonRow) if f.type in ("Statistic", Statistic)]
+    return [f.name for f in dataclasses.fields(ComparisonRow) if f.type in ("Statistic", Statistic, "Statistic | None")]
 
 
 def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
@@ -290,7 +348,16 @@ def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
                     "diverged_runs": r.diverged_runs}
             for name in _stat_fields():
                 st = getattr(r, name)
-                vals[name], vals[f"{name}_ci95"] = st.mean, st.ci95
+                if st is None:
+                    vals[name] = vals[f"{name}_ci95"] = ""
+                else:
+                    vals[name], vals[f"{name}_ci95"] = st.mean, st.ci95
+            fl = r.floor
+            vals.update(envelope_m=r.envelope_m if r.envelope_m is not None else "",
+                        envelope_ok="" if r.envelope_ok is None else r.envelope_ok,
+                        axial_isolator_min_hz=fl.axial_min_hz if fl else "",
+                        lateral_isolator_min_hz=fl.lateral_min_hz if fl else "",
+                        gnc_floor_hz=fl.floor_hz if fl else "", floor_ok=fl.ok if fl else "")
             w.writerow([vals[c] if not isinstance(vals[c], float) else f"{vals[c]:.6g}"
                         for c in CSV_COLUMNS])
 
@@ -299,8 +366,19 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
     """The table as fixed-width text or GitHub Markdown (mean ± 95 % half-width)."""
     head = ["design", "ctrl", "iso Hz", "payload g", "vs base %", "vs passive %", "sub g",
             "vs base %", "vs passive %", "stroke mm", "force N", "power W", "frozen stable"]
+    lateral = any(r.floor is not None for r in rows)
+    if lateral:
+        head += ["top mm", "lat force N", "envelope", "iso min Hz ax/lat", "GN&C floor"]
     body = []
     for r in rows:
+        extra = []
+        if lateral:
+            fl = r.floor
+            extra = [Statistic(1e3 * r.peak_payload_top_m.mean, 1e3 * r.peak_payload_top_m.ci95).text(".2f"),
+                     r.lateral_actuator_rms_n.text(".0f"),
+                     f"{'ok' if r.envelope_ok else 'VIOLATED'} ({1e3 * r.envelope_m:.1f})",
+                     f"{fl.axial_min_hz:.1f}/{fl.lateral_min_hz:.1f}",
+                     f"{'ok' if fl.ok else 'VIOLATED'} ({fl.floor_hz:g})"]
         body.append([
             r.design, r.controller, f"{r.isolator_hz:g}", r.payload_rms_g.text(),
             r.payload_change_vs_baseline_pct.text(".1f"), r.payload_change_vs_passive_pct.text(".1f"),
@@ -309,7 +387,7 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
             Statistic(1e3 * r.peak_stroke_m.mean, 1e3 * r.peak_stroke_m.ci95).text(".2f"),
             r.actuator_rms_n.text(".0f"), r.actuator_power_rms_w.text(".1f"),
             r.frozen_stable_instants + (f" ({r.diverged_runs} diverged)" if r.diverged_runs else ""),
-        ])
+        ] + extra)
     if markdown:
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         lines += ["| " + " | ".join(row) + " |" for row in body]
@@ -442,6 +520,41 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90
                                                              scheduler, progress,
                                                              baseline_damping_ratio)),
                        int(seeds), tuple(span_s))
+
+
+def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span_s=(0.0, 90.0),
+                  workers=None, scheduler=None, progress=False) -> SweepResult:
+    """Passive isolators on the lateral axis: what softening the ring does to the rocking.
+
+    Per isolator frequency: the lowest frozen rocking mode over the span against
+    the GN&C floor (:func:`lvctrl.lateral_sim.isolator_floor`), and, flown on the
+    seeds' noise with the vehicle's gust, the peak payload-top displacement
+    (fairing on) and the payload's lateral RMS acceleration (the GFO trend: a
+    softer axial isolator, more lateral motion), beside the axial payload RMS.
+    """
+    from .lateral_sim import isolator_floor
+
+    veh = load_vehicle()
+    _span(span_s, veh, veh.environment.sample_time_s)
+    if int(seeds) < 1:
+        raise ValueError(f"--seeds must be >= 1, got {seeds!r}")
+    designs = [passive_design(f, damping_ratio) for f in freqs_hz]
+    tasks = [(d, s, tuple(span_s), None, True) for d in designs for s in range(int(seeds))]
+    results = _execute(tasks, workers, progress, scheduler)
+    n = int(seeds)
+    rows = []
+    for i, d in enumerate(designs):
+        mine = results[i * n:(i + 1) * n]
+        fl = isolator_floor(d, tuple(float(v) for v in span_s), veh)
+        row = {"isolator_hz": float(d.isolator.freq_hz), "damping_ratio": float(damping_ratio),
+               "rocking_min_hz": fl.lateral_min_hz, "axial_isolator_min_hz": fl.axial_min_hz,
+               "floor_ok": fl.ok}
+        for m in ("peak_payload_top_m", "payload_lateral_rms_g", "payload_rms_g"):
+            st = Statistic.of([r[m] for r in mine])
+            row[m], row[f"{m}_ci95"] = st.mean, st.ci95
+        row["diverged_runs"] = int(sum(r["diverged"] or r["lateral_diverged"] for r in mine))
+        rows.append(row)
+    return SweepResult("lateral", "isolator_hz", tuple(rows), n, tuple(span_s))
 
 
 def retuned(controller: str, freq_hz: float) -> Design:

@@ -26,6 +26,7 @@ __all__ = [
     "Atmosphere",
     "Ascent",
     "Environment",
+    "Lateral",
     "Vehicle",
     "load_vehicle",
     "DEFAULT_VEHICLE_NAME",
@@ -272,6 +273,44 @@ class Environment:
         _require(self.highpass_order >= 1, "highpass_order", self.highpass_order, ">= 1")
 
 
+#: Readings of the interface ring law (Eq. 15-16), see :mod:`lvctrl.lateral`.
+LATERAL_READINGS = ("ring", "thesis")
+
+
+@dataclass(frozen=True)
+class Lateral:
+    """The lateral (rocking) model's parameters that the scan does not give (lvctrl choices).
+
+    ``reading``: ``"ring"`` (default) integrates Eq. 15 (``K_rot = r^2 K / 2``, the
+    components hinged at their joints); ``"thesis"`` is Eq. 13-16 as printed
+    (``K_rot = (d/4) K``, every inertia about the vehicle CM).  The transmission
+    factors ``T_N``, ``T_I`` (Eq. 12-14) are fractions of the axial motor and aero
+    noise forces applied laterally at the nozzle and at the interface.  The gust
+    (section 2.2.3) is a rectangular lateral force pulse at the base of Lower,
+    lasting half a period of ``gust_excite_hz`` (0: the design's payload rocking
+    mode at ``gust_start_s``).  ``envelope_m`` is the fairing's dynamic envelope
+    for the payload top (GFO: one inch), ``gnc_floor_hz`` the lowest isolator
+    mode guidance and control accept (GFO: 6 Hz).
+    """
+
+    reading: str = "ring"
+    motor_transmission: float = 0.1
+    aero_transmission: float = 0.1
+    sub_arm_m: float = 0.1
+    gust_force_n: float = 2.0e4
+    gust_start_s: float = 51.0
+    gust_excite_hz: float = 0.0
+    envelope_m: float = 0.0254
+    gnc_floor_hz: float = 6.0
+
+    def __post_init__(self):
+        _require(self.reading in LATERAL_READINGS, "reading", self.reading,
+                 " or ".join(repr(r) for r in LATERAL_READINGS))
+        _check_positive(self, ("sub_arm_m", "envelope_m"))
+        _check_nonnegative(self, ("motor_transmission", "aero_transmission", "gust_force_n",
+                                  "gust_start_s", "gust_excite_hz", "gnc_floor_hz"))
+
+
 @dataclass(frozen=True)
 class Vehicle:
     """A launch vehicle + satellite: everything the models read from a file."""
@@ -286,6 +325,7 @@ class Vehicle:
     atmosphere: Atmosphere
     ascent: Ascent
     environment: Environment
+    lateral: Lateral = Lateral()
     source: str = "<memory>"
 
     def __post_init__(self):
@@ -349,10 +389,12 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
         Naming ``source``, the offending key, the value given and what is allowed.
     """
     allowed = {"name", "stages", *_SECTIONS}
-    unknown = sorted(set(data) - allowed)
+    optional = {"lateral"}
+    unknown = sorted(set(data) - allowed - optional)
     if unknown:
         raise FileFormatError(
-            source, unknown[0], f"unknown top-level key; allowed keys are {', '.join(sorted(allowed))}"
+            source, unknown[0],
+            f"unknown top-level key; allowed keys are {', '.join(sorted(allowed | optional))}"
         )
     for key in sorted(allowed):
         if key not in data:
@@ -371,6 +413,9 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
         key: table_to_dataclass(cls, data[key], source=source, section=key)
         for key, cls in _SECTIONS.items()
     }
+    if "lateral" in data:
+        sections["lateral"] = table_to_dataclass(Lateral, data["lateral"], source=source,
+                                                 section="lateral")
     try:
         return Vehicle(name=data["name"], stages=stages, source=source, **sections)
     except ValueError as err:

@@ -202,6 +202,32 @@ def _blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts, tol
     return starts, steps
 
 
+def _kinks(flight: Flight, edges: np.ndarray, t0: float) -> np.ndarray:
+    """Samples at which one of the ascent's breakpoints (tail-off starts, pitch corners,
+    ...) falls on a hold edge: blocks start there, so none interpolates across a kink."""
+    n = edges.size - 1
+    ts = edges[1] - edges[0] if n else 1.0
+    kinks = np.zeros(n, dtype=bool)
+    for tb in breakpoints(flight.vehicle, flight.t_end_s):
+        k = int(round((tb - t0) / ts))
+        if 0 < k < n and abs(edges[k] - tb) < 1e-9:
+            kinks[k] = True
+    return kinks
+
+
+def _carry_scaled_filters(z: np.ndarray, e: int, channels) -> None:
+    """Scaled filter states ``f = s x``: keep ``x`` across a jump of the scale at edge ``e``.
+
+    ``channels``: (state slice, raw flags, scale just after each hold start, just
+    before each hold end) per channel; a raw (zero-scale) hold counts as scale 1.
+    """
+    for sl, raw, lo, hi in channels:
+        old = 1.0 if raw[e - 1] else hi[e - 1]
+        new = 1.0 if raw[e] else lo[e]
+        if old != new:
+            z[sl] *= new / old
+
+
 def _initial_static(model: AugmentedModel, flight: Flight, t0: float) -> np.ndarray:
     """Quasi-static start at exactly ``t0``: masses, thrust and drag there."""
     m = component_masses(t0, flight.vehicle)
@@ -296,11 +322,7 @@ def simulate_design(
     u_all = np.column_stack([draws * scale * gain, thrust, drag])
     # the ascent's own breakpoints (tail-off starts, pitch corners, ...) start blocks too,
     # so that no block interpolates across a kink in thrust or flight path
-    kinks = np.zeros(n, dtype=bool)
-    for tb in breakpoints(veh, flight.t_end_s):
-        k = int(round((tb - t0) / ts))
-        if 0 < k < n and abs(edges[k] - tb) < 1e-9:
-            kinks[k] = True
+    kinks = _kinks(flight, edges, t0)
     starts, steps = _blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts,
                             refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))), kinks)
     ends = starts[1:] + [n]
@@ -403,12 +425,7 @@ def simulate_design(
             if steps[bi + 1]:
                 z[:4], z[4:8] = stage_change_map(masses[e - 1], masses[e], int(stage[e - 1]),
                                                  int(stage[e]), z[:4], z[4:8])
-            # scaled filter states f = s x: carry x across a jump of the scale
-            for sl, raw, lo, hi in ((fm, raw_m, s_m_lo, s_m_hi), (fa, raw_a, s_a_lo, s_a_hi)):
-                old = 1.0 if raw[e - 1] else hi[e - 1]
-                new = 1.0 if raw[e] else lo[e]
-                if old != new:
-                    z[sl] *= new / old
+            _carry_scaled_filters(z, e, ((fm, raw_m, s_m_lo, s_m_hi), (fa, raw_a, s_a_lo, s_a_hi)))
             right = transitions(e, +1)
         else:
             right = end
@@ -447,6 +464,8 @@ class VerificationResult:
     baseline_accel_g: dict = field(repr=False)
     sample_rate_hz: float = 400.0
     events: tuple = ()
+    #: the lateral axis (:class:`lvctrl.lateral_sim.LateralSummary`), unless verify(lateral=False)
+    lateral: object = field(default=None, repr=False)
 
     @property
     def payload_change_vs_baseline_pct(self) -> float:
@@ -492,6 +511,7 @@ class VerificationResult:
             "actuator_power_rms_w": self.actuator_power_rms_w,
             "saturated_fraction": self.saturated_fraction,
             "stable": self.stable, "diverged_at_s": self.diverged_at_s,
+            **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
         }
 
     def to_json(self, path: str | Path) -> None:
@@ -540,6 +560,7 @@ def verify(
     max_block_s: float = 1.0,
     scale_tol: float = 1e-2,
     vehicle: Vehicle | str | None = None,
+    lateral: bool = True,
 ) -> VerificationResult:
     """Fly ``design`` through the flight and measure what the payload sees.
 
@@ -559,6 +580,10 @@ def verify(
     refresh_tol, max_block_s : float
         When the frozen coefficients are refreshed (see the module notes).
     vehicle : Vehicle or path, optional
+    lateral : bool
+        Also fly the lateral (rocking) model on the same noise with the gust
+        (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
+        fairing envelope, and the isolator modes against the GN&C floor.
 
     Returns
     -------
@@ -592,6 +617,12 @@ def verify(
     if n == 0:
         raise ValueError(f"design {design.name!r} diverged at the first sample")
     events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
+    lat = None
+    if lateral:
+        from .lateral_sim import isolator_floor, lateral_summary, simulate_lateral
+
+        lrec = simulate_lateral(design, flight, draws, t0, samples=samples)
+        lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh)
     return VerificationResult(
         design=design.name, seed=seed if white_noise is None else "white_noise",
         span_s=(t0, k1 * ts),
@@ -603,4 +634,5 @@ def verify(
         stable=rec.diverged_at_s is None, diverged_at_s=rec.diverged_at_s,
         t_s=rec.t_s, accel_g=acc, accel_abs_g=acc_abs, stroke_m=stroke, actuator_n=force,
         power_w=power, baseline_accel_g=bacc, sample_rate_hz=1.0 / ts, events=events,
+        lateral=lat,
     )

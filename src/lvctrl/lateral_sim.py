@@ -1,0 +1,391 @@
+r"""The lateral (rocking) response over the flight: gust, lateral noise, differential control.
+
+The lateral chain (:mod:`lvctrl.lateral`) is driven by the same held white noise
+as the axial verification (the same draws, through the same ``noisefilt``
+filters and Eq. 19 / thrust scales, times the transmission factors), by the
+50 Hz resonant burn (times ``T_N``), and by the gust pulse at the base of Lower.
+As in :mod:`lvctrl.verify`, everything is linear between noise samples and each
+1/400 s hold is advanced by its exact zero-order-hold transition, with the
+force scales carried by scaled filter states (``f = s x``, the scale entering
+through the held input ``s w`` and a log-rate).
+
+What varies slowly — the inertia matrix, the rotational springs of the
+operating stage, the log-rates of the scales — is evaluated at the ends of
+blocks of samples, and the transition matrices are interpolated linearly
+across each block (the verifier's scheme: blocks end at every event and kink,
+where a mass moves by 1 %, where a log-scale leaves its tangent by 1 %, or
+after ``max_block_s`` = 1 s).  At a separation the new Lower and Upper start with the
+rotation the Inert had and the rigid pitch is removed again with the new
+inertias; a jettison only re-centres.  ``tests/test_lateral.py`` checks the
+result against ``solve_ivp`` (DOP853) of the same equations with continuously
+varying coefficients and the scale multiplying the filter output directly.
+
+The gust is held per sample (its start and length rounded to the 2.5 ms grid).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.signal
+
+from ._kernels import run_free
+from .ascent import Flight
+from .controllers import build_lateral_controller
+from .designs import Design
+from .environment import Gust, gust_for, noisefilt
+from .lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_properties, lateral_plant_matrices
+from .lateral_massprops import lateral_properties
+from .vehicle import Vehicle
+
+__all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD"]
+
+#: What a lateral run records at every sample (middle of each hold).
+LATERAL_RECORD = ("rocking_rad", "payload_top_m", "payload_top_abs_m", "ay_payload_m_s2",
+                  "actuator_n")
+
+
+@dataclass(frozen=True, eq=False)
+class LateralRecord:
+    """Arrays over the samples that ran."""
+
+    t_s: np.ndarray
+    record: np.ndarray  # (n, len(LATERAL_RECORD))
+    gust: Gust
+    diverged_at_s: float | None
+    n_blocks: int
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.record[:, LATERAL_RECORD.index(name)]
+
+
+class LateralModel:
+    """Closed-loop lateral matrices of a design for the coefficients at one instant.
+
+    State ``z = (q, q', f_M, f_A, r, x_c)``: the reduced rotations and rates, the
+    two (scaled) shaping filters, the resonant-burn oscillator and the lateral
+    controller; held inputs ``u = (s_M w_M, s_A w_A, gust)``.
+    """
+
+    def __init__(self, design: Design, vehicle: Vehicle, controller=None):
+        self.design = design
+        self.vehicle = vehicle
+        self.controller = (build_lateral_controller(design, vehicle=vehicle)
+                           if controller is None else controller)
+        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
+        self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
+        self.nf = nf = a_f.shape[0]
+        self.nc = 0 if self.controller is None else self.controller.nstates
+        self.n = 8 + 2 * nf + 2 + self.nc
+        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
+                    "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
+        self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
+        if self.controller is not None:
+            self.sensor_rows = [LATERAL_OUTPUTS.index(n) for n in self.controller.input_labels]
+        self._rec_rows = [LATERAL_OUTPUTS.index(n) for n in LATERAL_RECORD[:-1]]
+
+    def chain(self, t: float) -> LateralChain:
+        props = lateral_properties(t, self.vehicle)
+        return chain_for_properties(props, isolator_hz=self.design.isolator.freq_hz,
+                                    damping_ratio=self.design.isolator.damping_ratio,
+                                    vehicle=self.vehicle)
+
+    def matrices(self, chain: LateralChain, *, res_on: bool, motor_raw: bool = False,
+                 aero_raw: bool = False, motor_log_rate: float = 0.0, aero_log_rate: float = 0.0,
+                 direct_scales: tuple[float, float] | None = None) -> dict:
+        """Closed-loop ``A``, ``B`` and the record rows ``Cr``, ``Dr``.
+
+        Scaled filter form (held inputs ``s w``), or with ``direct_scales = (s_M, s_A)``
+        the direct form: unscaled filter states, the scales multiplying their
+        outputs, held inputs ``w`` (what :mod:`lvctrl.reference_sim` integrates).
+        """
+        ap, bp, cp, dp = lateral_plant_matrices(chain, self.vehicle.earth.g0_m_s2)
+        a_f, b_f, c_f, d_f = self.filt
+        n, ix = self.n, self.idx
+        n_in = len(LATERAL_INPUTS)
+        gz = np.zeros((n_in, n))
+        gu = np.zeros((n_in, 3))
+        if direct_scales is not None:
+            gm, ga = direct_scales
+            motor_log_rate = aero_log_rate = 0.0
+        else:
+            gm = 0.0 if motor_raw else 1.0
+            ga = 0.0 if aero_raw else 1.0
+        gu[0, 2] = 1.0
+        gz[1, ix["fm"]], gu[1, 0] = gm * c_f, gm * d_f
+        if res_on:
+            gz[1, ix["res"].start] = 1.0
+        gz[2, ix["fa"]], gu[2, 1] = ga * c_f, ga * d_f
+        e_a = np.zeros(n_in)
+        e_a[LATERAL_INPUTS.index("actuator_n")] = 1.0
+        cz = np.zeros((cp.shape[0], n))
+        cz[:, ix["plant"]] = cp
+        y_z, y_u, y_a = cz + dp @ gz, dp @ gu, dp @ e_a
+        lz, lu = np.zeros(n), np.zeros(3)
+        ctrl = self.controller
+        if ctrl is not None:
+            rows = self.sensor_rows
+            dc = ctrl.D[0]
+            denom = 1.0 - float(dc @ y_a[rows])
+            cc = np.zeros(n)
+            cc[ix["ctrl"]] = ctrl.C[0]
+            lz = (cc + dc @ y_z[rows]) / denom
+            lu = (dc @ y_u[rows]) / denom
+        pz = gz + np.outer(e_a, lz)
+        pu = gu + np.outer(e_a, lu)
+        a = np.zeros((n, n))
+        b = np.zeros((n, 3))
+        a[ix["plant"], ix["plant"]] = ap
+        a[ix["plant"]] += bp @ pz
+        b[ix["plant"]] = bp @ pu
+        rate_m = 0.0 if motor_raw else motor_log_rate
+        rate_a = 0.0 if aero_raw else aero_log_rate
+        a[ix["fm"], ix["fm"]] = a_f + rate_m * np.eye(self.nf)
+        b[ix["fm"], 0] = b_f
+        a[ix["fa"], ix["fa"]] = a_f + rate_a * np.eye(self.nf)
+        b[ix["fa"], 1] = b_f
+        r = ix["res"].start
+        a[r, r + 1] = 1.0
+        a[r + 1, r] = -self.omega_burn**2
+        if ctrl is not None:
+            rows = self.sensor_rows
+            ys_z = y_z[rows] + np.outer(y_a[rows], lz)
+            ys_u = y_u[rows] + np.outer(y_a[rows], lu)
+            a[ix["ctrl"], ix["ctrl"]] += ctrl.A
+            a[ix["ctrl"]] += ctrl.B @ ys_z
+            b[ix["ctrl"]] = ctrl.B @ ys_u
+        sel = self._rec_rows
+        cr = np.vstack([cz[sel] + dp[sel] @ pz, lz])
+        dr = np.vstack([dp[sel] @ pu, lu])
+        return {"A": a, "B": b, "Cr": cr, "Dr": dr}
+
+    def resonant_state(self, t: float) -> np.ndarray:
+        amp = self.vehicle.environment.resonant_burn_n
+        w = self.omega_burn
+        return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
+
+
+def design_gust(design: Design, vehicle: Vehicle) -> Gust:
+    """The vehicle's gust for this design: half a period of ``gust_excite_hz``, or of
+    the design's payload rocking mode at the gust time when that is 0."""
+    from .modes import MODE_LABELS, modes
+
+    lat = vehicle.lateral
+    f = lat.gust_excite_hz
+    if f <= 0:
+        hist = modes([lat.gust_start_s], isolator_hz=design.isolator.freq_hz,
+                     damping_ratio=design.isolator.damping_ratio, vehicle=vehicle, axis="lateral")
+        f = float(hist.freq_hz[0, MODE_LABELS.index("isolator")])
+    return gust_for(f, lat.gust_force_n, lat.gust_start_s)
+
+
+def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
+                    q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Reduced rotations and rates across a mass step (separation, jettison).
+
+    Full rotations from the old reduction; at a separation the new Lower and
+    Upper (the stage that was in Inert) take Inert's rotation; the rigid pitch is
+    then removed with the new inertias (``w^T Theta = 0``).
+    """
+    w = new.momentum_weights()
+    out = []
+    for vec in (q, v):
+        th = old.reduction_matrix() @ vec
+        if stage_changed:
+            th[0] = th[1] = th[2]
+        th = th - (w @ th) / w.sum()
+        out.append(th[[0, 2, 3, 4]])
+    return out[0], out[1]
+
+
+def simulate_lateral(
+    design: Design, flight: Flight, draws: np.ndarray, t0: float, *, samples=None,
+    gust: Gust | None = None, max_block_s: float = 1.0, refresh_tol: float = 1e-2,
+    scale_tol: float = 1e-2, divergence_rad: float = 1.0, controller=None,
+) -> LateralRecord:
+    """Lateral response of ``design`` over ``len(draws)`` samples from ``t0`` (s).
+
+    ``draws`` are the standard-normal noise draws of the axial verification
+    (shape (n, 2)); ``samples`` its :class:`lvctrl.verify.FlightSamples`.
+    """
+    from .verify import _blocks, _carry_scaled_filters, _kinks, _log_scale, _zoh, flight_samples
+
+    veh = flight.vehicle
+    env = veh.environment
+    ts = env.sample_time_s
+    n = draws.shape[0]
+    model = LateralModel(design, veh, controller)
+    fs = samples if samples is not None else flight_samples(flight, t0, n)
+    gust = design_gust(design, veh) if gust is None else gust
+    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
+    ln_m = _log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
+    ln_a = _log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
+    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
+    gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
+    u_all = np.column_stack([draws * scale * gain, gust.force(fs.mid)])
+    kinks = _kinks(flight, fs.edges, t0)
+    starts, steps = _blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a, ln_m, ln_a,
+                            ts, refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))), kinks)
+    ends = starts[1:] + [n]
+    eps = 1e-9
+    end_m = float(np.nextafter(veh.end_s, 0))
+
+    def transitions(k: int, side: int):
+        """(chain, (Phi, Gamma, Phi_h, Gamma_h), matrices) at edge k from inside hold k
+        (side +1) or hold k - 1 (side -1)."""
+        j = k if side > 0 else k - 1
+        chain = model.chain(float(np.clip(fs.edges[k] + side * eps, 0.0, end_m)))
+        rate = [0.0 if raw[j] else float(np.log(hi[j] / lo[j]) / ts)
+                for raw, lo, hi in ((raw_m, fs.s_m_lo, fs.s_m_hi), (raw_a, fs.s_a_lo, fs.s_a_hi))]
+        mats = model.matrices(chain, res_on=bool(fs.res_on[j]), motor_raw=bool(raw_m[j]),
+                              aero_raw=bool(raw_a[j]), motor_log_rate=rate[0], aero_log_rate=rate[1])
+        return chain, _zoh(mats["A"], mats["B"], ts), mats
+
+    rec = np.empty((n, len(LATERAL_RECORD)))
+    fm, fa, res = model.idx["fm"], model.idx["fa"], model.idx["res"]
+    z = np.zeros(model.n)
+    if fs.res_on[0]:
+        z[res] = model.resonant_state(t0)
+    diverged, done = None, 0
+    right = transitions(0, +1)
+    for bi, (b, e) in enumerate(zip(starts, ends)):
+        left = right
+        end = transitions(e, -1)
+        (phi0, gam0, phh0, ghh0), (phi1, gam1, phh1, ghh1) = left[1], end[1]
+        length = e - b
+        lam = (np.arange(length) + 0.5) / length
+        u = u_all[b:e]
+        w0, w1 = (1 - lam)[:, None], lam[:, None]
+        # the transitions interpolated linearly between the block's ends (second order)
+        gu = w0 * (u @ gam0.T) + w1 * (u @ gam1.T)
+        zs = np.empty((length, model.n))
+        z = run_free(phi0, phi1 - phi0, np.ascontiguousarray(gu), lam,
+                     np.ascontiguousarray(z, dtype=float).copy(), zs)
+        zm = w0 * (zs @ phh0.T + u @ ghh0.T) + w1 * (zs @ phh1.T + u @ ghh1.T)
+        rec[b:e] = (w0 * (zm @ left[2]["Cr"].T + u @ left[2]["Dr"].T)
+                    + w1 * (zm @ end[2]["Cr"].T + u @ end[2]["Dr"].T))
+        bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1)
+                                                          > divergence_rad)
+        if np.any(bad) or not np.all(np.isfinite(z)):
+            j = int(np.argmax(bad)) if np.any(bad) else length - 1
+            diverged, done = float(fs.edges[b + j]), b + j
+            break
+        done = e
+        if e == n:
+            break
+        event = (steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1] or raw_m[e] != raw_m[e - 1]
+                 or raw_a[e] != raw_a[e - 1])
+        if not event:
+            right = end
+            continue
+        right = transitions(e, +1)
+        z = z.copy()
+        if steps[bi + 1]:
+            z[:4], z[4:8] = remap_rotations(end[0], right[0], fs.stage[e] != fs.stage[e - 1],
+                                            z[:4], z[4:8])
+        _carry_scaled_filters(z, e, ((fm, raw_m, fs.s_m_lo, fs.s_m_hi),
+                                     (fa, raw_a, fs.s_a_lo, fs.s_a_hi)))
+    return LateralRecord(t_s=fs.mid[:done], record=rec[:done], gust=gust, diverged_at_s=diverged,
+                         n_blocks=len(starts))
+
+
+@dataclass(frozen=True)
+class FloorCheck:
+    """The lowest isolator modes (axial and lateral rocking) of a design over a span.
+
+    Frozen-time modes of the passive structure (the design's isolator; a
+    controller's own poles are checked by ``lvctrl design --robust``) at every
+    second and on both sides of every mass step.
+    """
+
+    floor_hz: float
+    axial_min_hz: float
+    axial_min_at_s: float
+    lateral_min_hz: float
+    lateral_min_at_s: float
+
+    @property
+    def ok(self) -> bool:
+        return min(self.axial_min_hz, self.lateral_min_hz) >= self.floor_hz
+
+
+def isolator_floor(design: Design, span_s: tuple[float, float], vehicle: Vehicle) -> FloorCheck:
+    """:class:`FloorCheck` of ``design`` over ``span_s`` against the vehicle's GN&C floor."""
+    from .modes import MODE_LABELS, modes
+
+    t0, t1 = span_s
+    end = float(np.nextafter(min(t1, vehicle.end_s), 0))
+    times = set(np.arange(t0, end, 1.0).tolist()) | {end}
+    steps = [s.separation_s for s in vehicle.stages[:-1]] + [vehicle.fairing.jettison_s]
+    for te in steps:
+        if t0 < te < end:
+            times |= {float(np.nextafter(te, 0)), te}
+    times = np.array(sorted(times))
+    k = MODE_LABELS.index("isolator")
+    out = []
+    for axis in ("axial", "lateral"):
+        f = modes(times, isolator_hz=design.isolator.freq_hz,
+                  damping_ratio=design.isolator.damping_ratio, vehicle=vehicle,
+                  axis=axis).freq_hz[:, k]
+        i = int(np.argmin(f))
+        out += [float(f[i]), float(times[i])]
+    return FloorCheck(vehicle.lateral.gnc_floor_hz, *out)
+
+
+@dataclass(frozen=True, eq=False)
+class LateralSummary:
+    """What verification reports on the lateral axis (the fairing envelope, the GN&C floor)."""
+
+    peak_payload_top_m: float       # max |payload top - fairing| while the fairing is on
+    payload_top_peak_to_peak_m: float
+    payload_top_rms_m: float
+    peak_rocking_rad: float
+    payload_lateral_rms_g: float
+    actuator_rms_n: float
+    envelope_m: float
+    gust: Gust
+    gust_excite_hz: float
+    floor: FloorCheck
+    diverged_at_s: float | None
+    record: LateralRecord
+
+    @property
+    def envelope_ok(self) -> bool:
+        return self.diverged_at_s is None and self.peak_payload_top_m <= self.envelope_m
+
+    def summary(self) -> dict:
+        return {
+            "peak_payload_top_m": self.peak_payload_top_m,
+            "payload_top_peak_to_peak_m": self.payload_top_peak_to_peak_m,
+            "payload_top_rms_m": self.payload_top_rms_m,
+            "peak_rocking_deg": float(np.degrees(self.peak_rocking_rad)),
+            "payload_lateral_rms_g": self.payload_lateral_rms_g,
+            "lateral_actuator_rms_n": self.actuator_rms_n,
+            "envelope_m": self.envelope_m, "envelope_ok": self.envelope_ok,
+            "gust_start_s": self.gust.t_start_s, "gust_duration_s": self.gust.duration_s,
+            "gust_force_n": self.gust.force_n, "gust_excite_hz": self.gust_excite_hz,
+            "gnc_floor_hz": self.floor.floor_hz, "floor_ok": self.floor.ok,
+            "axial_isolator_min_hz": self.floor.axial_min_hz,
+            "axial_isolator_min_at_s": self.floor.axial_min_at_s,
+            "lateral_isolator_min_hz": self.floor.lateral_min_hz,
+            "lateral_isolator_min_at_s": self.floor.lateral_min_at_s,
+            "lateral_diverged_at_s": self.diverged_at_s,
+        }
+
+
+def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle) -> LateralSummary:
+    """Peak and RMS numbers of a lateral run; the envelope counts while the fairing is on."""
+    top = rec["payload_top_m"]
+    on = rec.t_s < vehicle.fairing.jettison_s
+    top_on = top[on] if np.any(on) else np.zeros(1)
+    g0 = vehicle.earth.g0_m_s2
+    rms = lambda x: float(np.sqrt(np.mean(x**2))) if x.size else float("nan")  # noqa: E731
+    return LateralSummary(
+        peak_payload_top_m=float(np.max(np.abs(top_on))),
+        payload_top_peak_to_peak_m=float(np.ptp(top_on)),
+        payload_top_rms_m=rms(top), peak_rocking_rad=float(np.max(np.abs(rec["rocking_rad"]))),
+        payload_lateral_rms_g=rms(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rms(rec["actuator_n"]),
+        envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,
+        gust_excite_hz=0.5 / rec.gust.duration_s, floor=floor, diverged_at_s=rec.diverged_at_s,
+        record=rec)
