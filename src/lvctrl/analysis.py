@@ -238,6 +238,8 @@ class RobustnessRow:
     gain_margin_db: float
     phase_margin_deg: float
     flag: str
+    #: the lateral loop there (:func:`lateral_report`): rocking mode, stability, margins
+    lateral: dict | None = None
 
 
 def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
@@ -248,9 +250,12 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
     frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
     flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the given margins).
     """
+    from .controllers import build_lateral_controller
+
     design = resolve_design(design)
     times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times, dtype=float)
     ctrl = build_controller(design)
+    lat_ctrl = build_lateral_controller(design)
     rows = []
     for t in times:
         cl = closed_loop(design, t, controller=ctrl)
@@ -268,19 +273,26 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
             gm = pm = np.inf
         flag = "UNSTABLE" if not stable else (
             "LOW MARGIN" if gm < min_gain_margin_db or pm < min_phase_margin_deg else "")
+        lat = lateral_report(design, float(t), controller=lat_ctrl)
+        if not lat["stable"]:
+            flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
+        elif lat_ctrl is not None and (lat["gain_margin_db"] < min_gain_margin_db
+                                       or lat["phase_margin_deg"] < min_phase_margin_deg):
+            flag = (flag + " " if flag else "") + "LATERAL LOW MARGIN"
         zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
         rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
-                                  modes, gm, pm, flag))
+                                  modes, gm, pm, flag, lat))
     return rows
 
 
-def lateral_report(design: Design, t: float | None = None) -> dict:
+def lateral_report(design: Design, t: float | None = None, *, controller=None) -> dict:
     """The lateral loop of a design at ``t`` (default its design instant).
 
     Returns the payload rocking mode (frequency, damping) open and closed (the
     closed-loop pole nearest the open-loop mode), whether the lateral closed loop
     is stable, and, with a lateral controller, the worst margins of
-    ``L = -K G`` on the sensor -> differential-force channel.
+    ``L = -K G`` on the sensor -> differential-force channel.  ``controller``:
+    the lateral controller to use (default: built from the design).
     """
     from .controllers import build_lateral_controller, lateral_closed_loop, lateral_design_plant
     from .lateral import lateral_chain
@@ -293,12 +305,12 @@ def lateral_report(design: Design, t: float | None = None) -> dict:
     order, _ = label_by_energy(chain, shapes, f)
     k = order[MODE_LABELS.index("isolator")]
     out = {"rocking_open_hz": float(f[k]), "rocking_open_zeta": float(z[k])}
-    poles = lateral_closed_loop(design, t).poles()
+    ctrl = build_lateral_controller(design) if controller is None else controller
+    poles = lateral_closed_loop(design, t, controller=ctrl).poles()
     s0 = -z[k] * 2 * np.pi * f[k] + 1j * 2 * np.pi * f[k] * np.sqrt(1 - z[k] ** 2)
     p = poles[np.argmin(np.abs(poles - s0))]
     out.update(stable=bool(poles.real.max() < 0), rocking_closed_hz=float(abs(p) / (2 * np.pi)),
                rocking_closed_zeta=float(-p.real / abs(p)))
-    ctrl = build_lateral_controller(design)
     if ctrl is not None:
         plant = lateral_design_plant(design, t)
         g = plant[plant.output_labels.index(design.lateral.output),

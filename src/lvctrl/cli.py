@@ -159,18 +159,21 @@ def _cmd_design(args) -> int:
         print(f"\nfrozen-time robustness, controller fixed at its {d.design_time_s:g} s design")
         print(f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(
             f"{'z_' + m:>10}" for m in ("lv1", "lv2", "isolator", "sub")) +
-            f" {'gm_db':>8} {'pm_deg':>8}  flag")
+            f" {'gm_db':>8} {'pm_deg':>8} {'rock_hz':>8} {'z_rock':>7}  flag")
         for r in rows:
             z = " ".join(f"{r.mode_damping.get(m, float('nan')):10.4f}"
                          for m in ("lv1", "lv2", "isolator", "sub"))
             print(f"{r.t_s:6.1f} {'yes' if r.stable else 'NO':>6} {r.min_damping_ratio:9.4f} {z} "
-                  f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f}  {r.flag}")
+                  f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f} "
+                  f"{r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
+                  f"  {r.flag}")
         flagged = [r for r in rows if r.flag]
         if flagged:
             print(f"# {len(flagged)} of {len(rows)} instants flagged: "
                   + ", ".join(f"{r.t_s:g} s {r.flag}" for r in flagged[:20]))
         else:
-            print(f"# stable with margins at all {len(rows)} instants 0-90 s")
+            print(f"# stable with margins at all {len(rows)} instants 0-90 s"
+                  + (" (axial and lateral loops)" if d.lateral is not None else ""))
     return 0
 
 
@@ -209,7 +212,9 @@ def _cmd_verify(args) -> int:
         print(f"lateral: peak payload-top displacement {1e3 * lat.peak_payload_top_m:.3f} mm "
               f"(peak-to-peak {1e3 * lat.payload_top_peak_to_peak_m:.3f} mm, RMS "
               f"{1e3 * lat.payload_top_rms_m:.3f} mm) vs the {1e3 * lat.envelope_m:.1f} mm fairing "
-              f"envelope: {'HOLDS' if lat.envelope_ok else 'VIOLATED'}; peak rocking "
+              f"envelope: {'HOLDS' if lat.envelope_ok else 'VIOLATED'}"
+              + ("" if lat.fairing_in_span else " (the fairing is jettisoned before the span: no envelope)")
+              + "; peak rocking "
               f"{np.degrees(lat.peak_rocking_rad):.4f} deg, payload lateral RMS "
               f"{lat.payload_lateral_rms_g:.4f} g"
               + (f", differential force RMS {lat.actuator_rms_n:.1f} N" if lat.actuator_rms_n > 0 else "")
@@ -369,7 +374,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rlocus", default=None, help="write the loop's root locus (PNG)")
     p.add_argument("--nyquist", default=None, help="write the loop's Nyquist diagram (PNG)")
     p.add_argument("--robust", action="store_true",
-                   help="stability, mode damping and margins at every second 0-90 s")
+                   help="stability, mode damping and margins (axial and rocking) at every second 0-90 s")
     p.set_defaults(func=_cmd_design)
 
     p = sub.add_parser("verify", help="fly a design through the full nonlinear flight")

@@ -337,7 +337,7 @@ def isolator_floor(design: Design, span_s: tuple[float, float], vehicle: Vehicle
 class LateralSummary:
     """What verification reports on the lateral axis (the fairing envelope, the GN&C floor)."""
 
-    peak_payload_top_m: float       # max |payload top - fairing| while the fairing is on
+    peak_payload_top_m: float       # max |payload top - fairing| while the fairing is on (0 if never)
     payload_top_peak_to_peak_m: float
     payload_top_rms_m: float
     peak_rocking_rad: float
@@ -349,6 +349,7 @@ class LateralSummary:
     floor: FloorCheck
     diverged_at_s: float | None
     record: LateralRecord
+    fairing_in_span: bool = True
 
     @property
     def envelope_ok(self) -> bool:
@@ -363,6 +364,7 @@ class LateralSummary:
             "payload_lateral_rms_g": self.payload_lateral_rms_g,
             "lateral_actuator_rms_n": self.actuator_rms_n,
             "envelope_m": self.envelope_m, "envelope_ok": self.envelope_ok,
+            "fairing_in_span": self.fairing_in_span,
             "gust_start_s": self.gust.t_start_s, "gust_duration_s": self.gust.duration_s,
             "gust_force_n": self.gust.force_n, "gust_excite_hz": self.gust_excite_hz,
             "gnc_floor_hz": self.floor.floor_hz, "floor_ok": self.floor.ok,
@@ -388,4 +390,4 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle) -> 
         payload_lateral_rms_g=rms(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rms(rec["actuator_n"]),
         envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,
         gust_excite_hz=0.5 / rec.gust.duration_s, floor=floor, diverged_at_s=rec.diverged_at_s,
-        record=rec)
+        record=rec, fairing_in_span=bool(np.any(on)))
