@@ -139,3 +139,19 @@ def test_modes_lateral_table_and_floor_crossing(capsys):
                for line in out.splitlines())
     assert main(["modes", "--reading", "thesis", "--to", "1"]) == 2
     assert "applies to axis='lateral' only" in capsys.readouterr().err
+
+
+def test_masses_lateral_prints_inertias_about_the_cm(capsys):
+    assert main(["masses", "--lateral", "--to", "100", "--step", "50"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()
+            if line.strip()[:1].isdigit()]
+    assert [float(r[0]) for r in rows] == [0.0, 50.0, 100.0]
+    from lvctrl.lateral_massprops import lateral_properties
+
+    for r in rows:
+        lp = lateral_properties(float(r[0]))
+        # I_V is the sum of the component inertias about the vehicle CM (parallel axes)
+        assert float(r[6]) == pytest.approx(lp.inertia_about_vehicle_cm_kg_m2.sum(), rel=1e-4)
+        assert float(r[7]) == pytest.approx(lp.vehicle_cm_m, abs=1e-4)
+    # lift-off: 2.503e6 kg m^2 about the CM at 7.536 m (tests/test_lateral_massprops.py)
+    assert float(rows[0][6]) == pytest.approx(2.503e6, rel=1e-3)

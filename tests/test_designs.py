@@ -280,9 +280,9 @@ def test_lateral_lqg_and_ppf_build_and_stabilise():
 
 @pytest.mark.parametrize("lateral, key, allowed", [
     ({"sensor": "yaw", "controller": LATERAL_PID["controller"]}, r"\[lateral\] sensor",
-     "rocking, rocking_rate, payload_top"),
-    ({"sensor": "rocking", "controller": {"type": "lqr"}}, r"\[lateral.controller\] type",
-     "pid, ppf, lqg"),
+     "rocking, rocking_rate, payload_top, state"),
+    ({"sensor": "rocking", "controller": {"type": "none"}}, r"\[lateral.controller\] type",
+     "pid, ppf, lqr, lqg"),
     ({"sensor": "rocking", "gain": 1.0, "controller": LATERAL_PID["controller"]},
      r"\[lateral\] gain", "controller, sensor"),
     ({"sensor": "rocking", "controller": {"type": "pid", "kp": -1.0, "ki": 0.0, "kd": 0.0,
@@ -297,3 +297,26 @@ def test_bad_lateral_tables_name_the_key(lateral, key, allowed):
     with pytest.raises(lvctrl.FileFormatError, match=key) as err:
         design_from_dict({**PASSIVE, "lateral": lateral}, "my_design.toml")
     assert "my_design.toml" in str(err.value) and allowed in str(err.value)
+
+
+def test_lateral_lqr_is_control_lqr_on_the_lateral_plant():
+    from lvctrl.controllers import build_lateral_controller, lateral_closed_loop, lateral_design_plant
+
+    weights = {"w_payload_accel": 1.0, "w_sub_accel": 0.0, "w_stroke": 1e6, "w_force": 1e-7}
+    d = design_from_dict({**PASSIVE, "lateral": {"sensor": "state",
+                                                 "controller": {"type": "lqr", **weights}}})
+    plant = lateral_design_plant(d)
+    o, i = plant.output_labels.index, plant.input_labels.index
+    # independent: the performance rows taken by name, control.lqr called directly
+    rows = [o("ay_payload_m_s2"), o("ay_sub_m_s2"), o("rocking_rad")]
+    cz, dz = plant.C[rows], plant.D[rows][:, [i("actuator_n")]]
+    w = np.diag([1.0, 0.0, 1e6])
+    q = cz.T @ w @ cz
+    k_ref, _, _ = control.lqr(plant.A, plant.B[:, [i("actuator_n")]], (q + q.T) / 2,
+                              dz.T @ w @ dz + 1e-7, cz.T @ w @ dz)
+    k = build_lateral_controller(d)
+    np.testing.assert_allclose(-k.D, k_ref, rtol=1e-8)
+    assert np.max(lateral_closed_loop(d).poles().real) < 0
+    with pytest.raises(lvctrl.FileFormatError, match=r"\[lateral\] sensor.*'state' with lqr only"):
+        design_from_dict({**PASSIVE, "lateral": {"sensor": "rocking",
+                                                 "controller": {"type": "lqr", **weights}}}, "x")

@@ -276,8 +276,8 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         lat = lateral_report(design, float(t), controller=lat_ctrl)
         if not lat["stable"]:
             flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
-        elif lat_ctrl is not None and (lat["gain_margin_db"] < min_gain_margin_db
-                                       or lat["phase_margin_deg"] < min_phase_margin_deg):
+        elif lat_ctrl is not None and (lat.get("gain_margin_db", np.inf) < min_gain_margin_db
+                                       or lat.get("phase_margin_deg", np.inf) < min_phase_margin_deg):
             flag = (flag + " " if flag else "") + "LATERAL LOW MARGIN"
         zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
         rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
@@ -311,7 +311,7 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None) -
     p = poles[np.argmin(np.abs(poles - s0))]
     out.update(stable=bool(poles.real.max() < 0), rocking_closed_hz=float(abs(p) / (2 * np.pi)),
                rocking_closed_zeta=float(-p.real / abs(p)))
-    if ctrl is not None:
+    if ctrl is not None and design.lateral.output is not None:
         plant = lateral_design_plant(design, t)
         g = plant[plant.output_labels.index(design.lateral.output),
                   plant.input_labels.index("actuator_n")]

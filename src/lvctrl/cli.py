@@ -131,7 +131,7 @@ def _cmd_design(args) -> int:
     print(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
           f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
           f"{lat['rocking_closed_zeta']:.4f}; closed loop {'stable' if lat['stable'] else 'UNSTABLE'}")
-    if d.lateral is not None:
+    if d.lateral is not None and "gain_margin_db" in lat:
         print(f"lateral margins: gain {lat['gain_margin_db']:.2f} dB, phase "
               f"{lat['phase_margin_deg']:.2f} deg (at {lat['gain_crossover_hz']:.2f} Hz)")
     rms = analysis.frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"))
@@ -314,7 +314,21 @@ def _cmd_reproduce(args) -> int:
 
 def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
-    m = component_masses(_time_grid(args.t_from, args.t_to, args.step, veh.end_s), veh)
+    times = _time_grid(args.t_from, args.t_to, args.step, veh.end_s)
+    if args.lateral:
+        from .lateral_massprops import lateral_properties
+
+        print("# pitch inertias about the vehicle CM (Eq. 17-18, parallel axes), kg m^2; "
+              "heights from the base of stage 1, m")
+        cols = [f"I_{c}" for c in COMPONENTS] + ["I_V", "z_cm_m", "z_inert_m", "z_payload_m"]
+        print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
+        for t in times:
+            lp = lateral_properties(float(t), veh)
+            vals = list(lp.inertia_about_vehicle_cm_kg_m2) + [lp.vehicle_inertia_kg_m2]
+            print(f"{t:8.2f} " + " ".join(f"{v:12.5g}" for v in vals)
+                  + f" {lp.vehicle_cm_m:12.4f} {lp.cm_m[2]:12.4f} {lp.cm_m[3]:12.4f}")
+        return 0
+    m = component_masses(times, veh)
     cols = [f"{c}_kg" for c in COMPONENTS] + ["total_kg"]
     print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
     for k, t in enumerate(m.t_s):
@@ -419,6 +433,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)
+    p.add_argument("--lateral", action="store_true",
+                   help="pitch inertias about the vehicle CM and the CM heights instead")
     p.set_defaults(func=_cmd_masses)
     return parser
 

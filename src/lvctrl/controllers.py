@@ -258,7 +258,13 @@ def build_lateral_controller(design: Design, plant: control.StateSpace | None = 
         ctrl = ppf_controller(lat.controller, ring_force_per_rad(design, vehicle), lat.output)
     else:
         plant = lateral_design_plant(design, vehicle=vehicle) if plant is None else plant
-        ctrl = lqg_controller(plant, lat.controller, lat.output)
+        if lat.controller_type == "lqr":
+            from .lateral import LATERAL_STATES
+
+            ctrl = control.ss([], [], [], -lqr_gain(plant, lat.controller),
+                              inputs=list(LATERAL_STATES), outputs=["actuator_n"], name="lqr")
+        else:
+            ctrl = lqg_controller(plant, lat.controller, lat.output)
     return control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, inputs=list(ctrl.input_labels),
                       outputs=["actuator_n"], states=list(ctrl.state_labels) or None,
                       name=f"lateral_{ctrl.name}")

@@ -25,12 +25,13 @@ An optional ``[lateral]`` table adds a controller on the differential actuators
 the frozen lateral plant::
 
     [lateral]
-    sensor = "rocking_rate"    # rocking | rocking_rate | payload_top
+    sensor = "rocking_rate"    # rocking | rocking_rate | payload_top | state
     [lateral.controller]
-    type = "pid"               # pid | ppf | lqg, the tables below
+    type = "pid"               # pid | ppf | lqr | lqg, the tables below
     ...
 
-(units: N per rad, N per rad/s, N per m; ``lqg`` weights ``w_payload_accel``,
+(units: N per rad, N per rad/s, N per m; ``lqr`` (full state, sensor ``state``) and
+``lqg`` weights ``w_payload_accel``,
 ``w_sub_accel`` on the lateral accelerations and ``w_stroke`` on the rocking
 angle, 1/rad^2; a PPF gain is normalised to the ring's ``K_rot / (2 r)``).
 
@@ -80,8 +81,9 @@ LATERAL_SENSORS = {
     "rocking": "rocking_rad",
     "rocking_rate": "rocking_rate_rad_s",
     "payload_top": "payload_top_m",
+    "state": None,
 }
-_LATERAL_TYPES = ("pid", "ppf", "lqg")
+_LATERAL_TYPES = ("pid", "ppf", "lqr", "lqg")
 #: Which sensors each controller type can use.
 _USABLE = {
     "none": tuple(SENSORS),
@@ -216,8 +218,8 @@ class LateralControl:
     controller: object
 
     @property
-    def output(self) -> str:
-        """The lateral plant output the sensor reads."""
+    def output(self) -> str | None:
+        """The lateral plant output the sensor reads (None for full state)."""
         return LATERAL_SENSORS[self.sensor]
 
 
@@ -257,6 +259,10 @@ def _lateral(table, source: str) -> LateralControl:
     if ctype not in _LATERAL_TYPES:
         raise FileFormatError(source, "[lateral.controller] type",
                               f"got {ctype!r}; allowed: {', '.join(_LATERAL_TYPES)}")
+    if (ctype == "lqr") != (sensor == "state"):
+        raise FileFormatError(source, "[lateral] sensor",
+                              f"got {sensor!r} for a {ctype} controller; allowed: 'state' with lqr "
+                              "only, and lqr with 'state' only")
     _, spec = _controller(ctrl, source, None, section="lateral.controller")
     return LateralControl(sensor=sensor, controller_type=ctype, controller=spec)
 
