@@ -159,3 +159,39 @@ def test_unstable_lateral_loop_reports_when_it_diverged():
     assert lat.diverged_at_s is not None and 20.0 <= lat.diverged_at_s < 30.0
     assert not lat.envelope_ok
     assert np.all(np.isfinite(lat.record.record))
+
+
+def test_lateral_limiter_holds_the_headroom(flight):
+    # a 60 N headroom (far below the loop's demand): the sampled limiter holds |u| at it
+    d = lvctrl.load_design("designs/pid_32hz_rocking.toml")
+    k0, k1 = int(round(26.0 / TS)), int(round(27.0 / TS))
+    draws = _draws(k0, k1, 2, None)
+    gust = gust_for(14.0, 2.0e4, 26.5)
+    free = simulate_lateral(d, flight, draws, 26.0, gust=gust)
+    room = np.full(k1 - k0, 60.0)
+    held = simulate_lateral(d, flight, draws, 26.0, gust=gust, headroom_n=room)
+    u = held["actuator_n"]
+    assert held.saturated.any() and not held.saturated.all()
+    np.testing.assert_allclose(np.abs(u[held.saturated]), 60.0, rtol=1e-12)
+    first = int(np.argmax(held.saturated))
+    # before the first saturated hold the two runs are the same system
+    np.testing.assert_allclose(held.record[:first], free.record[:first], rtol=1e-12, atol=1e-15)
+    assert np.max(np.abs(free["actuator_n"])) > 60.0
+    with pytest.raises(ValueError, match="headroom_n"):
+        simulate_lateral(d, flight, draws, 26.0, gust=gust, headroom_n=np.full(3, 1.0))
+
+
+def test_verify_keeps_each_actuator_within_half_the_limit():
+    from lvctrl.lateral_sim import actuator_headroom
+
+    # each ring actuator carries F/2 +- u: the closed form of the headroom
+    np.testing.assert_allclose(actuator_headroom(np.array([0.0, 2000.0, -6000.0, 7000.0]), 6000.0),
+                               [3000.0, 2000.0, 0.0, 0.0])
+    assert actuator_headroom(np.zeros(3), None) is None
+    res = verify("designs/pid_32hz_rocking.toml", span_s=(25.0, 35.0))
+    lat = res.lateral
+    half = 0.5 * np.asarray(res.actuator_n)
+    u = lat.record["actuator_n"]
+    per = np.max(np.maximum(np.abs(half + u), np.abs(half - u)))
+    assert per == pytest.approx(lat.per_actuator_peak_n)
+    assert lat.per_actuator_limit_n == 3000.0 and per <= 3000.0 * (1 + 1e-9) and lat.actuators_ok

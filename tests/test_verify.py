@@ -159,7 +159,7 @@ def test_compiled_kernels_equal_the_python_ones():
     np.testing.assert_allclose(za, zb, rtol=1e-12)
     np.testing.assert_allclose(zs_a, zs_b, rtol=1e-12)
     args = (rng.standard_normal(n), rng.standard_normal(n) * 1e-3, rng.standard_normal(length),
-            rng.standard_normal(length), 0.8, phi0, rng.standard_normal((n, 5)), phi0 + dphi,
+            rng.standard_normal(length), np.full(length, 0.8), phi0, rng.standard_normal((n, 5)), phi0 + dphi,
             rng.standard_normal((n, 5)), rng.standard_normal((length, 4)))
     sa, sb = np.zeros(length, dtype=bool), np.zeros(length, dtype=bool)
     za = _kernels.run_limited(phi0, dphi, gu, lam, z0.copy(), zs_a, *args, sa)

@@ -1,7 +1,7 @@
 """The verifier's per-hold recursions, compiled with numba when it is available.
 
 ``z[j+1] = (Phi0 + lam_j (Phi1 - Phi0)) z[j] + g_j`` over a block of holds, and
-the same with the sampled force limiter.  They are the one Python-level loop of
+the same with the sampled force limiter (a limit per hold).  They are the one Python-level loop of
 a verification (36 000 holds per design over 90 s); numba runs them at C speed,
 the plain-Python versions (identical arithmetic) are the fallback.
 """
@@ -24,7 +24,7 @@ def _run_free(phi0, dphi, gu, lam, z, zs):
     return z
 
 
-def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limit, phi_s0, gam_s0,
+def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limits, phi_s0, gam_s0,
                  phi_s1, gam_s1, u, sat):
     n = z.shape[0]
     m = u.shape[1]
@@ -32,10 +32,10 @@ def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limit, phi_s0
     for j in range(gu.shape[0]):
         zs[j] = z
         ua = lz_h0 @ z + lam[j] * (lz_h1 @ z) + gh[j] + lu[j]
-        if abs(ua) > limit:
+        if abs(ua) > limits[j]:
             sat[j] = True
             u5[:m] = u[j]
-            u5[m] = limit if ua > 0 else -limit
+            u5[m] = limits[j] if ua > 0 else -limits[j]
             a = phi_s0 @ z + gam_s0 @ u5
             b = phi_s1 @ z + gam_s1 @ u5
             for i in range(n):

@@ -223,6 +223,14 @@ def _cmd_verify(args) -> int:
               + ("" if result.span_s[0] <= g.t_start_s < result.span_s[1] else ", outside the span"))
         if lat.diverged_at_s is not None:
             print(f"lateral DIVERGED at t = {lat.diverged_at_s:.4f} s")
+        if lat.actuator_peak_n > 0 and lat.per_actuator_peak_n is not None:
+            cap = lat.per_actuator_limit_n
+            print(f"actuators: each carries half the axial force +- the differential one: peak "
+                  f"{lat.per_actuator_peak_n:.1f} N"
+                  + ("" if cap is None else f" vs {cap:.1f} N (half the force limit): "
+                     + ("within" if lat.actuators_ok else "EXCEEDED")
+                     + f"; the differential force was held at the headroom the axial force left "
+                     f"in {100 * lat.saturated_fraction:.2f} % of samples"))
         print(f"isolator modes: axial min {fl.axial_min_hz:.2f} Hz (at {fl.axial_min_at_s:g} s), "
               f"lateral rocking min {fl.lateral_min_hz:.2f} Hz (at {fl.lateral_min_at_s:g} s) vs the "
               f"{fl.floor_hz:g} Hz GN&C floor: {'HOLDS' if fl.ok else 'VIOLATED'}")

@@ -21,6 +21,13 @@ result against ``solve_ivp`` (DOP853) of the same equations with continuously
 varying coefficients and the scale multiplying the filter output directly.
 
 The gust is held per sample (its start and length rounded to the 2.5 ms grid).
+
+**Actuator limit.** The differential force shares the two ring actuators with the
+axial command (``F/2 + u`` and ``F/2 - u``), each good for half the design's
+``force_limit_n``.  The axial loop has priority: the lateral loop gets a 400 Hz
+sampled limiter at the headroom the axial force leaves in each hold
+(:func:`actuator_headroom`), like the axial limiter (decided on the force the
+unsaturated loop would have at mid-hold, then held).
 """
 
 from __future__ import annotations
@@ -30,7 +37,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from ._kernels import run_free
 from .ascent import Flight
 from .controllers import build_lateral_controller
 from .designs import Design
@@ -39,7 +45,8 @@ from .lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_pr
 from .lateral_massprops import lateral_properties
 from .vehicle import Vehicle
 
-__all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD"]
+__all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD",
+           "actuator_headroom", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck"]
 
 #: What a lateral run records at every sample (middle of each hold).
 LATERAL_RECORD = ("rocking_rad", "payload_top_m", "payload_top_abs_m", "ay_payload_m_s2",
@@ -55,6 +62,7 @@ class LateralRecord:
     gust: Gust
     diverged_at_s: float | None
     n_blocks: int
+    saturated: np.ndarray | None = None  # (n,) bool: the differential force held at its headroom
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.record[:, LATERAL_RECORD.index(name)]
@@ -93,8 +101,12 @@ class LateralModel:
 
     def matrices(self, chain: LateralChain, *, res_on: bool, motor_raw: bool = False,
                  aero_raw: bool = False, motor_log_rate: float = 0.0, aero_log_rate: float = 0.0,
-                 direct_scales: tuple[float, float] | None = None) -> dict:
-        """Closed-loop ``A``, ``B`` and the record rows ``Cr``, ``Dr``.
+                 direct_scales: tuple[float, float] | None = None,
+                 saturation: bool = False) -> dict:
+        """Closed-loop ``A``, ``B``, the record rows ``Cr``, ``Dr`` and the force ``Lz z + Lu u``.
+
+        With ``saturation``, also ``A_sat``, ``B_sat``, ``Cr_sat``, ``Dr_sat``: the
+        same with the differential force held as a fourth input (a saturated hold).
 
         Scaled filter form (held inputs ``s w``), or with ``direct_scales = (s_M, s_A)``
         the direct form: unscaled filter states, the scales multiplying their
@@ -132,33 +144,49 @@ class LateralModel:
             cc[ix["ctrl"]] = ctrl.C[0]
             lz = (cc + dc @ y_z[rows]) / denom
             lu = (dc @ y_u[rows]) / denom
-        pz = gz + np.outer(e_a, lz)
-        pu = gu + np.outer(e_a, lu)
-        a = np.zeros((n, n))
-        b = np.zeros((n, 3))
-        a[ix["plant"], ix["plant"]] = ap
-        a[ix["plant"]] += bp @ pz
-        b[ix["plant"]] = bp @ pu
         rate_m = 0.0 if motor_raw else motor_log_rate
         rate_a = 0.0 if aero_raw else aero_log_rate
-        a[ix["fm"], ix["fm"]] = a_f + rate_m * np.eye(self.nf)
-        b[ix["fm"], 0] = b_f
-        a[ix["fa"], ix["fa"]] = a_f + rate_a * np.eye(self.nf)
-        b[ix["fa"], 1] = b_f
-        r = ix["res"].start
-        a[r, r + 1] = 1.0
-        a[r + 1, r] = -self.omega_burn**2
-        if ctrl is not None:
-            rows = self.sensor_rows
-            ys_z = y_z[rows] + np.outer(y_a[rows], lz)
-            ys_u = y_u[rows] + np.outer(y_a[rows], lu)
-            a[ix["ctrl"], ix["ctrl"]] += ctrl.A
-            a[ix["ctrl"]] += ctrl.B @ ys_z
-            b[ix["ctrl"]] = ctrl.B @ ys_u
         sel = self._rec_rows
-        cr = np.vstack([cz[sel] + dp[sel] @ pz, lz])
-        dr = np.vstack([dp[sel] @ pu, lu])
-        return {"A": a, "B": b, "Cr": cr, "Dr": dr}
+
+        def assemble(with_loop: bool):
+            """A, B and record rows with the loop closed, or the force held as a 4th input."""
+            pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
+            pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
+            a = np.zeros((n, n))
+            b = np.zeros((n, 4))
+            a[ix["plant"], ix["plant"]] = ap
+            a[ix["plant"]] += bp @ pz
+            b[ix["plant"], :3] = bp @ pu
+            if not with_loop:
+                b[ix["plant"], 3] = bp @ e_a
+            a[ix["fm"], ix["fm"]] = a_f + rate_m * np.eye(self.nf)
+            b[ix["fm"], 0] = b_f
+            a[ix["fa"], ix["fa"]] = a_f + rate_a * np.eye(self.nf)
+            b[ix["fa"], 1] = b_f
+            r = ix["res"].start
+            a[r, r + 1] = 1.0
+            a[r + 1, r] = -self.omega_burn**2
+            if ctrl is not None:
+                rows = self.sensor_rows
+                ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
+                ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
+                a[ix["ctrl"], ix["ctrl"]] += ctrl.A
+                a[ix["ctrl"]] += ctrl.B @ ys_z
+                b[ix["ctrl"], :3] = ctrl.B @ ys_u
+                if not with_loop:
+                    b[ix["ctrl"], 3] = (ctrl.B @ y_a[rows][:, None])[:, 0]
+            cr = np.vstack([cz[sel] + dp[sel] @ pz, lz if with_loop else np.zeros(n)])
+            dr = np.vstack([dp[sel] @ pu, lu if with_loop else np.zeros(3)])
+            if not with_loop:
+                dr = np.hstack([dr, np.append(dp[sel] @ e_a, 1.0)[:, None]])
+                return a, b, cr, dr
+            return a, b[:, :3], cr, dr
+
+        a_cl, b_cl, cr, dr = assemble(True)
+        out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
+        if saturation:
+            out["A_sat"], out["B_sat"], out["Cr_sat"], out["Dr_sat"] = assemble(False)
+        return out
 
     def resonant_state(self, t: float) -> np.ndarray:
         amp = self.vehicle.environment.resonant_burn_n
@@ -178,6 +206,18 @@ def design_gust(design: Design, vehicle: Vehicle) -> Gust:
                      damping_ratio=design.isolator.damping_ratio, vehicle=vehicle, axis="lateral")
         f = float(hist.freq_hz[0, MODE_LABELS.index("isolator")])
     return gust_for(f, lat.gust_force_n, lat.gust_start_s)
+
+
+def actuator_headroom(axial_force_n: np.ndarray, limit_n: float | None) -> np.ndarray | None:
+    """The differential force each hold leaves to the lateral loop (None without a limit).
+
+    The two ring actuators carry ``F_axial / 2 + u`` and ``F_axial / 2 - u``; each may
+    carry half the design's force limit.  The axial command has priority (the axial
+    model does not depend on the lateral one), so ``|u| <= (limit - |F_axial|) / 2``.
+    """
+    if limit_n is None:
+        return None
+    return np.maximum(0.5 * (limit_n - np.abs(np.asarray(axial_force_n, dtype=float))), 0.0)
 
 
 def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
@@ -203,13 +243,17 @@ def simulate_lateral(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *, samples=None,
     gust: Gust | None = None, max_block_s: float = 1.0, refresh_tol: float = 1e-2,
     scale_tol: float = 1e-2, divergence_rad: float = 1.0, controller=None,
+    headroom_n: np.ndarray | None = None,
 ) -> LateralRecord:
     """Lateral response of ``design`` over ``len(draws)`` samples from ``t0`` (s).
 
     ``draws`` are the standard-normal noise draws of the axial verification
     (shape (n, 2)); ``samples`` its :class:`lvctrl.verify.FlightSamples`.
+    ``headroom_n`` (one per sample): the largest differential force each hold
+    allows, for the sampled limiter (see :func:`actuator_headroom`); None: no limit.
     """
-    from .verify import _blocks, _carry_scaled_filters, _kinks, _log_scale, _zoh, flight_samples
+    from .verify import (_advance_block, _blocks, _carry_scaled_filters, _kinks, _log_scale,
+                         _Transitions, flight_samples)
 
     veh = flight.vehicle
     env = veh.environment
@@ -231,18 +275,25 @@ def simulate_lateral(
     eps = 1e-9
     end_m = float(np.nextafter(veh.end_s, 0))
 
+    limited = headroom_n is not None and model.controller is not None
+    if limited:
+        headroom_n = np.asarray(headroom_n, dtype=float)
+        if headroom_n.shape != (n,) or np.any(headroom_n < 0) or not np.all(np.isfinite(headroom_n)):
+            raise ValueError(f"headroom_n must be {n} finite values >= 0 N, got shape {headroom_n.shape}")
+
     def transitions(k: int, side: int):
-        """(chain, (Phi, Gamma, Phi_h, Gamma_h), matrices) at edge k from inside hold k
-        (side +1) or hold k - 1 (side -1)."""
+        """(chain, transitions) at edge k from inside hold k (side +1) or hold k - 1 (side -1)."""
         j = k if side > 0 else k - 1
         chain = model.chain(float(np.clip(fs.edges[k] + side * eps, 0.0, end_m)))
         rate = [0.0 if raw[j] else float(np.log(hi[j] / lo[j]) / ts)
                 for raw, lo, hi in ((raw_m, fs.s_m_lo, fs.s_m_hi), (raw_a, fs.s_a_lo, fs.s_a_hi))]
         mats = model.matrices(chain, res_on=bool(fs.res_on[j]), motor_raw=bool(raw_m[j]),
-                              aero_raw=bool(raw_a[j]), motor_log_rate=rate[0], aero_log_rate=rate[1])
-        return chain, _zoh(mats["A"], mats["B"], ts), mats
+                              aero_raw=bool(raw_a[j]), motor_log_rate=rate[0], aero_log_rate=rate[1],
+                              saturation=limited)
+        return chain, _Transitions(mats, ts, 1.0 if limited else None)
 
     rec = np.empty((n, len(LATERAL_RECORD)))
+    sat = np.zeros(n, dtype=bool)
     fm, fa, res = model.idx["fm"], model.idx["fa"], model.idx["res"]
     z = np.zeros(model.n)
     if fs.res_on[0]:
@@ -252,19 +303,10 @@ def simulate_lateral(
     for bi, (b, e) in enumerate(zip(starts, ends)):
         left = right
         end = transitions(e, -1)
-        (phi0, gam0, phh0, ghh0), (phi1, gam1, phh1, ghh1) = left[1], end[1]
         length = e - b
-        lam = (np.arange(length) + 0.5) / length
-        u = u_all[b:e]
-        w0, w1 = (1 - lam)[:, None], lam[:, None]
-        # the transitions interpolated linearly between the block's ends (second order)
-        gu = w0 * (u @ gam0.T) + w1 * (u @ gam1.T)
-        zs = np.empty((length, model.n))
-        z = run_free(phi0, phi1 - phi0, np.ascontiguousarray(gu), lam,
-                     np.ascontiguousarray(z, dtype=float).copy(), zs)
-        zm = w0 * (zs @ phh0.T + u @ ghh0.T) + w1 * (zs @ phh1.T + u @ ghh1.T)
-        rec[b:e] = (w0 * (zm @ left[2]["Cr"].T + u @ left[2]["Dr"].T)
-                    + w1 * (zm @ end[2]["Cr"].T + u @ end[2]["Dr"].T))
+        z, zs, rec[b:e], sat[b:e] = _advance_block(
+            left[1], end[1], u_all[b:e], z, headroom_n[b:e] if limited else None,
+            LATERAL_RECORD.index("actuator_n"))
         bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1)
                                                           > divergence_rad)
         if np.any(bad) or not np.all(np.isfinite(z)):
@@ -287,7 +329,7 @@ def simulate_lateral(
         _carry_scaled_filters(z, e, ((fm, raw_m, fs.s_m_lo, fs.s_m_hi),
                                      (fa, raw_a, fs.s_a_lo, fs.s_a_hi)))
     return LateralRecord(t_s=fs.mid[:done], record=rec[:done], gust=gust, diverged_at_s=diverged,
-                         n_blocks=len(starts))
+                         n_blocks=len(starts), saturated=sat[:done])
 
 
 @dataclass(frozen=True)
@@ -350,6 +392,18 @@ class LateralSummary:
     diverged_at_s: float | None
     record: LateralRecord
     fairing_in_span: bool = True
+    actuator_peak_n: float = 0.0
+    #: each of the two actuators carries half the axial command plus or minus the
+    #: differential one: max |F_axial / 2 +- u| over the span, and half the design's
+    #: axial force limit as its capacity (None without a limit)
+    per_actuator_peak_n: float | None = None
+    per_actuator_limit_n: float | None = None
+    saturated_fraction: float = 0.0   # of the samples, the differential force at its headroom
+
+    @property
+    def actuators_ok(self) -> bool:
+        return (self.per_actuator_limit_n is None or self.per_actuator_peak_n is None
+                or self.per_actuator_peak_n <= self.per_actuator_limit_n * (1 + 1e-9))
 
     @property
     def envelope_ok(self) -> bool:
@@ -363,6 +417,10 @@ class LateralSummary:
             "peak_rocking_deg": float(np.degrees(self.peak_rocking_rad)),
             "payload_lateral_rms_g": self.payload_lateral_rms_g,
             "lateral_actuator_rms_n": self.actuator_rms_n,
+            "lateral_actuator_peak_n": self.actuator_peak_n,
+            "per_actuator_peak_n": self.per_actuator_peak_n,
+            "per_actuator_limit_n": self.per_actuator_limit_n,
+            "lateral_saturated_fraction": self.saturated_fraction,
             "envelope_m": self.envelope_m, "envelope_ok": self.envelope_ok,
             "fairing_in_span": self.fairing_in_span,
             "gust_start_s": self.gust.t_start_s, "gust_duration_s": self.gust.duration_s,
@@ -376,13 +434,25 @@ class LateralSummary:
         }
 
 
-def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle) -> LateralSummary:
-    """Peak and RMS numbers of a lateral run; the envelope counts while the fairing is on."""
+def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
+                    axial_force_n: np.ndarray | None = None,
+                    axial_limit_n: float | None = None) -> LateralSummary:
+    """Peak and RMS numbers of a lateral run; the envelope counts while the fairing is on.
+
+    ``axial_force_n``: the axial actuator force on the same samples (from the
+    axial verification), for the load on each of the two actuators.
+    """
     top = rec["payload_top_m"]
     on = rec.t_s < vehicle.fairing.jettison_s
     top_on = top[on] if np.any(on) else np.zeros(1)
     g0 = vehicle.earth.g0_m_s2
     rms = lambda x: float(np.sqrt(np.mean(x**2))) if x.size else float("nan")  # noqa: E731
+    u = rec["actuator_n"]
+    per = None
+    if axial_force_n is not None:
+        k = min(u.size, np.size(axial_force_n))
+        half = 0.5 * np.asarray(axial_force_n)[:k]
+        per = float(np.max(np.abs(half) + np.abs(u[:k]))) if k else 0.0
     return LateralSummary(
         peak_payload_top_m=float(np.max(np.abs(top_on))),
         payload_top_peak_to_peak_m=float(np.ptp(top_on)),
@@ -390,4 +460,8 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle) -> 
         payload_lateral_rms_g=rms(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rms(rec["actuator_n"]),
         envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,
         gust_excite_hz=0.5 / rec.gust.duration_s, floor=floor, diverged_at_s=rec.diverged_at_s,
-        record=rec, fairing_in_span=bool(np.any(on)))
+        record=rec, fairing_in_span=bool(np.any(on)),
+        actuator_peak_n=float(np.max(np.abs(u))) if u.size else 0.0, per_actuator_peak_n=per,
+        per_actuator_limit_n=None if axial_limit_n is None else 0.5 * axial_limit_n,
+        saturated_fraction=float(np.mean(rec.saturated)) if rec.saturated is not None
+        and rec.saturated.size else 0.0)

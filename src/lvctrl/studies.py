@@ -127,9 +127,12 @@ def _run(task) -> dict:
     g0 = veh.earth.g0_m_s2
     lateral = {}
     if len(task) > 4 and task[4]:
-        from .lateral_sim import simulate_lateral
+        from .lateral_sim import actuator_headroom, simulate_lateral
 
-        lrec = simulate_lateral(design, flight, draws, t0, samples=samples)
+        room = actuator_headroom(rec["actuator_n"], design.actuator.limit_n)
+        lrec = simulate_lateral(design, flight, draws, t0, samples=samples,
+                                headroom_n=None if room is None or room.size != draws.shape[0]
+                                else room)
         top = lrec["payload_top_m"][lrec.t_s < veh.fairing.jettison_s]
         lateral = {"peak_payload_top_m": float(np.max(np.abs(top))) if top.size else 0.0,
                    "payload_lateral_rms_g": rmsg(lrec["ay_payload_m_s2"]) / g0,

@@ -296,6 +296,51 @@ class _Transitions:
             self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
 
 
+def _advance_block(left: "_Transitions", end: "_Transitions", u: np.ndarray, z: np.ndarray,
+                   limits: np.ndarray | None, actuator_col: int):
+    """Advance one coefficient block and record its mid-hold samples.
+
+    The transitions are interpolated linearly between the block's ends
+    (``left``, ``end``; second order in the block length).  With ``limits`` (one
+    per hold) the sampled limiter acts on the force at the middle of each hold:
+    it is predicted with the unsaturated half-step transition, and where it
+    passes the limit the limit is held over that hold.
+
+    Returns
+    -------
+    z : the state at the block's end; zs : (holds, n) the states at the hold starts;
+    rec : (holds, rows) the record at mid-hold; sat : (holds,) bool.
+    """
+    length = u.shape[0]
+    lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
+    w0, w1 = (1 - lam)[:, None], lam[:, None]
+    gu = w0 * (u @ left.gam.T) + w1 * (u @ end.gam.T)
+    zs = np.empty((length, z.size))
+    z = np.ascontiguousarray(z, dtype=float).copy()
+    flags = np.zeros(length, dtype=np.bool_)
+    if limits is None:
+        z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
+    else:
+        lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
+        lz_h0 = left.lz @ left.phi_h
+        lz_h1 = end.lz @ end.phi_h - lz_h0
+        gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
+        z = run_limited(left.phi, end.phi - left.phi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu,
+                        np.ascontiguousarray(limits, dtype=float), left.phi_s, left.gam_s,
+                        end.phi_s, end.gam_s, np.ascontiguousarray(u), flags)
+    zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
+    rec = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
+    if limits is not None and np.any(flags):
+        js = np.nonzero(flags)[0]
+        ua = np.copysign(limits[js], rec[js, actuator_col])
+        u5 = np.column_stack([u[js], ua])
+        a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
+        zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
+            + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
+        rec[js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
+    return z, zs, rec, flags
+
+
 def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
     refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
@@ -374,39 +419,10 @@ def simulate_design(
         end = transitions(e, -1) if e < n or e == n else None
         nxt_event = e < n and (steps[bi + 1] or res_on[e] != res_on[e - 1]
                                or raw_m[e] != raw_m[e - 1] or raw_a[e] != raw_a[e - 1])
+        limits = None if limit is None else np.full(e - b, float(limit))
+        z, zs, rec[b:e], sat[b:e] = _advance_block(left, end, u_all[b:e], z, limits,
+                                                   RECORD.index("actuator_n"))
         length = e - b
-        lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
-        u = u_all[b:e]
-        # coefficients interpolated linearly between the block's ends (second order)
-        gu = (1 - lam)[:, None] * (u @ left.gam.T) + lam[:, None] * (u @ end.gam.T)
-        zs = np.empty((length, model.n))
-        z = np.ascontiguousarray(z, dtype=float).copy()
-        if limit is None:
-            z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
-        else:
-            # the limiter acts on the force at the middle of each hold (what is recorded):
-            # predict it with the unsaturated half-step transition, then hold the limit
-            lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
-            lz_h0 = left.lz @ left.phi_h
-            lz_h1 = end.lz @ end.phi_h - lz_h0
-            gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
-            flags = np.zeros(length, dtype=np.bool_)
-            z = run_limited(left.phi, end.phi - left.phi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu,
-                            float(limit), left.phi_s, left.gam_s, end.phi_s, end.gam_s,
-                            np.ascontiguousarray(u), flags)
-            sat[b:e] = flags
-        w0, w1 = (1 - lam)[:, None], lam[:, None]
-        zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
-        rec[b:e] = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
-        if limit is not None and np.any(sat[b:e]):
-            js = np.nonzero(sat[b:e])[0]
-            ua = np.copysign(limit, rec[b + js, RECORD.index("actuator_n")])
-            u5 = np.column_stack([u[js], ua])
-            a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
-            zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
-                + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
-            rec[b + js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) \
-                + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
         bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1)
                                                           > divergence_m)
         if np.any(bad) or not np.all(np.isfinite(z)):
@@ -619,10 +635,14 @@ def verify(
     events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
     lat = None
     if lateral:
-        from .lateral_sim import isolator_floor, lateral_summary, simulate_lateral
+        from .lateral_sim import actuator_headroom, isolator_floor, lateral_summary, simulate_lateral
 
-        lrec = simulate_lateral(design, flight, draws, t0, samples=samples)
-        lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh)
+        room = actuator_headroom(force, design.actuator.limit_n)
+        lrec = simulate_lateral(design, flight, draws, t0, samples=samples,
+                                headroom_n=None if room is None or room.size != draws.shape[0]
+                                else room)
+        lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh,
+                              axial_force_n=rec["actuator_n"], axial_limit_n=design.actuator.limit_n)
     return VerificationResult(
         design=design.name, seed=seed if white_noise is None else "white_noise",
         span_s=(t0, k1 * ts),
