@@ -43,6 +43,7 @@ from .designs import Design
 from .environment import Gust, gust_for, noisefilt
 from .lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_properties, lateral_plant_matrices
 from .lateral_massprops import lateral_properties
+from .simulate import assemble_loop, loop_force
 from .vehicle import Vehicle
 
 __all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD",
@@ -113,7 +114,7 @@ class LateralModel:
         outputs, held inputs ``w`` (what :mod:`lvctrl.reference_sim` integrates).
         """
         ap, bp, cp, dp = lateral_plant_matrices(chain, self.vehicle.earth.g0_m_s2)
-        a_f, b_f, c_f, d_f = self.filt
+        _, _, c_f, d_f = self.filt
         n, ix = self.n, self.idx
         n_in = len(LATERAL_INPUTS)
         gz = np.zeros((n_in, n))
@@ -134,47 +135,16 @@ class LateralModel:
         cz = np.zeros((cp.shape[0], n))
         cz[:, ix["plant"]] = cp
         y_z, y_u, y_a = cz + dp @ gz, dp @ gu, dp @ e_a
-        lz, lu = np.zeros(n), np.zeros(3)
         ctrl = self.controller
-        if ctrl is not None:
-            rows = self.sensor_rows
-            dc = ctrl.D[0]
-            denom = 1.0 - float(dc @ y_a[rows])
-            cc = np.zeros(n)
-            cc[ix["ctrl"]] = ctrl.C[0]
-            lz = (cc + dc @ y_z[rows]) / denom
-            lu = (dc @ y_u[rows]) / denom
-        rate_m = 0.0 if motor_raw else motor_log_rate
-        rate_a = 0.0 if aero_raw else aero_log_rate
+        rows = self.sensor_rows if ctrl is not None else None
+        lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
+        rates = (0.0 if motor_raw else motor_log_rate, 0.0 if aero_raw else aero_log_rate)
         sel = self._rec_rows
 
         def assemble(with_loop: bool):
             """A, B and record rows with the loop closed, or the force held as a 4th input."""
-            pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
-            pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
-            a = np.zeros((n, n))
-            b = np.zeros((n, 4))
-            a[ix["plant"], ix["plant"]] = ap
-            a[ix["plant"]] += bp @ pz
-            b[ix["plant"], :3] = bp @ pu
-            if not with_loop:
-                b[ix["plant"], 3] = bp @ e_a
-            a[ix["fm"], ix["fm"]] = a_f + rate_m * np.eye(self.nf)
-            b[ix["fm"], 0] = b_f
-            a[ix["fa"], ix["fa"]] = a_f + rate_a * np.eye(self.nf)
-            b[ix["fa"], 1] = b_f
-            r = ix["res"].start
-            a[r, r + 1] = 1.0
-            a[r + 1, r] = -self.omega_burn**2
-            if ctrl is not None:
-                rows = self.sensor_rows
-                ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
-                ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
-                a[ix["ctrl"], ix["ctrl"]] += ctrl.A
-                a[ix["ctrl"]] += ctrl.B @ ys_z
-                b[ix["ctrl"], :3] = ctrl.B @ ys_u
-                if not with_loop:
-                    b[ix["ctrl"], 3] = (ctrl.B @ y_a[rows][:, None])[:, 0]
+            a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
+                                         self.omega_burn, ctrl, rows, y_z, y_u, y_a, with_loop)
             cr = np.vstack([cz[sel] + dp[sel] @ pz, lz if with_loop else np.zeros(n)])
             dr = np.vstack([dp[sel] @ pu, lu if with_loop else np.zeros(3)])
             if not with_loop:

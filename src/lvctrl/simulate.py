@@ -157,7 +157,7 @@ class AugmentedModel:
         """
         saturation = self.limit is not None if saturation is None else saturation
         ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg)
-        a_f, b_f, c_f, d_f = self.filt
+        _, _, c_f, d_f = self.filt
         n, ix = self.n, self.idx
         # plant input p (thrust, motor, drag, aero, actuator) = Gz z + Gu u + e_a u_a
         gz = np.zeros((5, n))
@@ -186,48 +186,12 @@ class AugmentedModel:
         y_u = dp @ gu
         y_a = dp @ e_a
         ctrl = self.controller
-        lz = np.zeros(n)
-        lu = np.zeros(4)
-        if ctrl is not None:
-            rows = self.sensor_rows
-            dc = ctrl.D[0]
-            denom = 1.0 - float(dc @ y_a[rows])
-            if abs(denom) < 1e-12:
-                raise ValueError(f"design {self.design.name!r}: the loop's direct path is "
-                                 "singular (1 - Dc Dya = 0)")
-            cc = np.zeros(n)
-            cc[ix["ctrl"]] = ctrl.C[0]
-            lz = (cc + dc @ y_z[rows]) / denom
-            lu = (dc @ y_u[rows]) / denom
+        rows = self.sensor_rows if ctrl is not None else None
+        lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
 
         def assemble(with_loop: bool):
-            """A, B for the actuator closed (with_loop) or held as an input."""
-            pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
-            pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
-            a = np.zeros((n, n))
-            b = np.zeros((n, 5))
-            a[ix["plant"], ix["plant"]] = ap
-            a[ix["plant"]] += bp @ pz
-            b[ix["plant"], :4] = bp @ pu
-            if not with_loop:
-                b[ix["plant"], 4] = bp @ e_a
-            a[ix["fm"], ix["fm"]] = a_f + rate_m * np.eye(self.nf)
-            b[ix["fm"], 0] = b_f
-            a[ix["fa"], ix["fa"]] = a_f + rate_a * np.eye(self.nf)
-            b[ix["fa"], 1] = b_f
-            r = ix["res"]
-            a[r.start, r.start + 1] = 1.0
-            a[r.start + 1, r.start] = -self.omega_burn**2
-            if ctrl is not None:
-                rows = self.sensor_rows
-                ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
-                ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
-                a[ix["ctrl"], ix["ctrl"]] += ctrl.A
-                a[ix["ctrl"]] += ctrl.B @ ys_z
-                b[ix["ctrl"], :4] = ctrl.B @ ys_u
-                if not with_loop:
-                    b[ix["ctrl"], 4] = (ctrl.B @ y_a[rows][:, None])[:, 0]
-            return a, b, pz, pu
+            return assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, (rate_m, rate_a),
+                                 self.omega_burn, ctrl, rows, y_z, y_u, y_a, with_loop)
 
         a_cl, b_cl, pz, pu = assemble(True)
         cr, dr = self._record(cp, dp, pz, pu, m_g, lz, lu)
@@ -272,6 +236,68 @@ class AugmentedModel:
         amp = self.vehicle.environment.resonant_burn_n
         w = self.omega_burn
         return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
+
+
+def loop_force(ctrl, rows, y_z: np.ndarray, y_u: np.ndarray, y_a: np.ndarray, ctrl_slice: slice,
+               name: str) -> tuple[np.ndarray, np.ndarray]:
+    r"""``(Lz, Lu)`` of the actuator force ``u_a = Lz z + Lu u`` with the loop closed.
+
+    The sensor rows ``y = y_z z + y_u u + y_a u_a`` (``rows`` of the plant outputs)
+    and a controller with direct term ``D_c`` make an algebraic loop, solved
+    exactly: :math:`u_a = (1 - D_c y_a)^{-1}(C_c x_c + D_c (y_z z + y_u u))`.
+    Zero without a controller.
+    """
+    n = y_z.shape[1]
+    lz, lu = np.zeros(n), np.zeros(y_u.shape[1])
+    if ctrl is None:
+        return lz, lu
+    dc = ctrl.D[0]
+    denom = 1.0 - float(dc @ y_a[rows])
+    if abs(denom) < 1e-12:
+        raise ValueError(f"design {name!r}: the loop's direct path is singular (1 - Dc Dya = 0)")
+    cc = np.zeros(n)
+    cc[ctrl_slice] = ctrl.C[0]
+    return (cc + dc @ y_z[rows]) / denom, (dc @ y_u[rows]) / denom
+
+
+def assemble_loop(ix: dict, ap, bp, gz, gu, e_a, lz, lu, filt, rates, omega_burn, ctrl, rows,
+                  y_z, y_u, y_a, with_loop: bool):
+    """Augmented ``(A, B, Pz, Pu)`` of plant + shaping filters + resonant burn + controller.
+
+    The plant input is ``p = Pz z + Pu u`` (plus ``e_a u_a`` when the actuator force
+    is held as the last column of ``B``, ``with_loop=False``; with the loop
+    closed that column is zero).  ``ix`` names the state slices ``plant``, ``fm``,
+    ``fa``, ``res``, ``ctrl``; ``filt`` is the filter's (A, b, c, d); ``rates`` the
+    scaled filters' log-rates.  Shared by the axial and the lateral verifier.
+    """
+    a_f, b_f, _, _ = filt
+    n, m = gz.shape[1], gu.shape[1]
+    nf = a_f.shape[0]
+    pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
+    pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
+    a = np.zeros((n, n))
+    b = np.zeros((n, m + 1))
+    a[ix["plant"], ix["plant"]] = ap
+    a[ix["plant"]] += bp @ pz
+    b[ix["plant"], :m] = bp @ pu
+    if not with_loop:
+        b[ix["plant"], m] = bp @ e_a
+    a[ix["fm"], ix["fm"]] = a_f + rates[0] * np.eye(nf)
+    b[ix["fm"], 0] = b_f
+    a[ix["fa"], ix["fa"]] = a_f + rates[1] * np.eye(nf)
+    b[ix["fa"], 1] = b_f
+    r = ix["res"].start
+    a[r, r + 1] = 1.0
+    a[r + 1, r] = -omega_burn**2
+    if ctrl is not None:
+        ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
+        ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
+        a[ix["ctrl"], ix["ctrl"]] += ctrl.A
+        a[ix["ctrl"]] += ctrl.B @ ys_z
+        b[ix["ctrl"], :m] = ctrl.B @ ys_u
+        if not with_loop:
+            b[ix["ctrl"], m] = (ctrl.B @ y_a[rows][:, None])[:, 0]
+    return a, b, pz, pu
 
 
 def static_state(model: AugmentedModel, coef: Coefficients, thrust_n: float,
