@@ -80,7 +80,8 @@ import numpy as np
 
 from .lateral_massprops import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
-from .structure import chain_matrix, resolve_isolator
+from .plant import state_matrices
+from .structure import chain_matrix, reduction_for_weights, resolve_isolator
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
 
 __all__ = [
@@ -168,11 +169,7 @@ class LateralChain:
 
     def reduction_matrix(self) -> np.ndarray:
         """T (5 x 4): rotations from (Theta_L, Theta_I, Theta_P, Theta_2), eliminating Theta_U."""
-        w = self.momentum_weights()
-        t = np.zeros((5, 4))
-        t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
-        t[1] = -w[[0, 2, 3, 4]] / w[1]
-        return t
+        return reduction_for_weights(self.momentum_weights())
 
     def reduced(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(Mr, Cr, Kr, Br) = T^T (M, C, K, Q) T of the reduced model."""
@@ -304,18 +301,9 @@ def chain_for_properties(props: LateralProperties, *, isolator_hz: float, dampin
     )
 
 
-def lateral_state_matrices(chain: LateralChain) -> tuple[np.ndarray, np.ndarray]:
-    """(A, B) of the reduced first-order lateral model (8 states, 4 inputs)."""
-    mr, cr, kr, br = chain.reduced()
-    a = np.block([[np.zeros((4, 4)), np.eye(4)],
-                  [-np.linalg.solve(mr, kr), -np.linalg.solve(mr, cr)]])
-    b = np.vstack([np.zeros((4, br.shape[1])), np.linalg.solve(mr, br)])
-    return a, b
-
-
 def lateral_plant_matrices(chain: LateralChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
     """(A, B, C, D) of :func:`lateral_plant` as arrays; outputs :data:`LATERAL_OUTPUTS`."""
-    a, b = lateral_state_matrices(chain)
+    a, b = state_matrices(chain)
     t = chain.reduction_matrix()
     zero = np.zeros((5, 4))
     pos = np.hstack([t, zero])

@@ -35,15 +35,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
 from .ascent import Flight
 from .controllers import build_lateral_controller
 from .designs import Design
-from .environment import Gust, gust_for, noisefilt
+from .environment import Gust, gust_for
 from .lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_properties, lateral_plant_matrices
 from .lateral_massprops import lateral_properties
-from .simulate import assemble_loop, loop_force
+from .metrics import rmsg
+from .simulate import AugmentedLayout, assemble_loop, loop_force, stage_change_map
 from .vehicle import Vehicle
 
 __all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD",
@@ -69,29 +69,19 @@ class LateralRecord:
         return self.record[:, LATERAL_RECORD.index(name)]
 
 
-class LateralModel:
+class LateralModel(AugmentedLayout):
     """Closed-loop lateral matrices of a design for the coefficients at one instant.
 
-    State ``z = (q, q', f_M, f_A, r, x_c)``: the reduced rotations and rates, the
-    two (scaled) shaping filters, the resonant-burn oscillator and the lateral
-    controller; held inputs ``u = (s_M w_M, s_A w_A, gust)``.
+    State ``z = (q, q', f_M, f_A, r, x_c)`` (:class:`lvctrl.simulate.AugmentedLayout`):
+    the reduced rotations and rates, the two (scaled) shaping filters, the
+    resonant-burn oscillator and the lateral controller; held inputs
+    ``u = (s_M w_M, s_A w_A, gust)``.
     """
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None):
-        self.design = design
-        self.vehicle = vehicle
-        self.controller = (build_lateral_controller(design, vehicle=vehicle)
-                           if controller is None else controller)
-        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
-        self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
-        self.nf = nf = a_f.shape[0]
-        self.nc = 0 if self.controller is None else self.controller.nstates
-        self.n = 8 + 2 * nf + 2 + self.nc
-        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
-                    "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
-        self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
-        if self.controller is not None:
-            self.sensor_rows = [LATERAL_OUTPUTS.index(n) for n in self.controller.input_labels]
+        super().__init__(design, vehicle,
+                         build_lateral_controller(design, vehicle=vehicle)
+                         if controller is None else controller, LATERAL_OUTPUTS)
         self._rec_rows = [LATERAL_OUTPUTS.index(n) for n in LATERAL_RECORD[:-1]]
 
     def chain(self, t: float) -> LateralChain:
@@ -158,12 +148,6 @@ class LateralModel:
             out["A_sat"], out["B_sat"], out["Cr_sat"], out["Dr_sat"] = assemble(False)
         return out
 
-    def resonant_state(self, t: float) -> np.ndarray:
-        amp = self.vehicle.environment.resonant_burn_n
-        w = self.omega_burn
-        return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
-
-
 def design_gust(design: Design, vehicle: Vehicle) -> Gust:
     """The vehicle's gust for this design: half a period of ``gust_excite_hz``, or of
     the design's payload rocking mode at the gust time when that is 0."""
@@ -194,19 +178,13 @@ def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
                     q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Reduced rotations and rates across a mass step (separation, jettison).
 
-    Full rotations from the old reduction; at a separation the new Lower and
-    Upper (the stage that was in Inert) take Inert's rotation; the rigid pitch is
-    then removed with the new inertias (``w^T Theta = 0``).
+    The axial :func:`lvctrl.simulate.stage_change_map` with the momentum weights
+    ``M 1`` in place of the masses: full rotations from the old reduction; at a
+    separation the new Lower and Upper (the stage that was in Inert) take Inert's
+    rotation; the rigid pitch is then removed with the new inertias (``w^T Theta = 0``).
     """
-    w = new.momentum_weights()
-    out = []
-    for vec in (q, v):
-        th = old.reduction_matrix() @ vec
-        if stage_changed:
-            th[0] = th[1] = th[2]
-        th = th - (w @ th) / w.sum()
-        out.append(th[[0, 2, 3, 4]])
-    return out[0], out[1]
+    return stage_change_map(old.momentum_weights(), new.momentum_weights(), 0,
+                            1 if stage_changed else 0, q, v)
 
 
 def simulate_lateral(
@@ -222,26 +200,17 @@ def simulate_lateral(
     ``headroom_n`` (one per sample): the largest differential force each hold
     allows, for the sampled limiter (see :func:`actuator_headroom`); None: no limit.
     """
-    from .verify import (_advance_block, _blocks, _carry_scaled_filters, _kinks, _log_scale,
-                         _Transitions, flight_samples)
+    from .verify import _run_blocks, _schedule, _Transitions, flight_samples
 
     veh = flight.vehicle
-    env = veh.environment
-    ts = env.sample_time_s
+    ts = veh.environment.sample_time_s
     n = draws.shape[0]
     model = LateralModel(design, veh, controller)
     fs = samples if samples is not None else flight_samples(flight, t0, n)
     gust = design_gust(design, veh) if gust is None else gust
-    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
-    ln_m = _log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
-    ln_a = _log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
-    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
-    gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
-    u_all = np.column_stack([draws * scale * gain, gust.force(fs.mid)])
-    kinks = _kinks(flight, fs.edges, t0)
-    starts, steps = _blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a, ln_m, ln_a,
-                            ts, refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))), kinks)
-    ends = starts[1:] + [n]
+    sched = _schedule(flight, fs, draws, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
+                      max_block_s=max_block_s)
+    u_all = np.column_stack([sched.noise, gust.force(fs.mid)])
     eps = 1e-9
     end_m = float(np.nextafter(veh.end_s, 0))
 
@@ -252,54 +221,29 @@ def simulate_lateral(
             raise ValueError(f"headroom_n must be {n} finite values >= 0 N, got shape {headroom_n.shape}")
 
     def transitions(k: int, side: int):
-        """(chain, transitions) at edge k from inside hold k (side +1) or hold k - 1 (side -1)."""
+        """(transitions, chain) at edge k from inside hold k (side +1) or hold k - 1 (side -1)."""
         j = k if side > 0 else k - 1
         chain = model.chain(float(np.clip(fs.edges[k] + side * eps, 0.0, end_m)))
-        rate = [0.0 if raw[j] else float(np.log(hi[j] / lo[j]) / ts)
-                for raw, lo, hi in ((raw_m, fs.s_m_lo, fs.s_m_hi), (raw_a, fs.s_a_lo, fs.s_a_hi))]
-        mats = model.matrices(chain, res_on=bool(fs.res_on[j]), motor_raw=bool(raw_m[j]),
-                              aero_raw=bool(raw_a[j]), motor_log_rate=rate[0], aero_log_rate=rate[1],
-                              saturation=limited)
-        return chain, _Transitions(mats, ts, 1.0 if limited else None)
+        rate_m, rate_a = sched.log_rates(fs, k, side, ts)
+        mats = model.matrices(chain, res_on=bool(fs.res_on[j]), motor_raw=bool(sched.raw_m[j]),
+                              aero_raw=bool(sched.raw_a[j]), motor_log_rate=rate_m,
+                              aero_log_rate=rate_a, saturation=limited)
+        return _Transitions(mats, ts, 1.0 if limited else None), chain
+
+    def remap(e, before, after, z):
+        z[:4], z[4:8] = remap_rotations(before, after, fs.stage[e] != fs.stage[e - 1], z[:4], z[4:8])
 
     rec = np.empty((n, len(LATERAL_RECORD)))
     sat = np.zeros(n, dtype=bool)
-    fm, fa, res = model.idx["fm"], model.idx["fa"], model.idx["res"]
     z = np.zeros(model.n)
     if fs.res_on[0]:
-        z[res] = model.resonant_state(t0)
-    diverged, done = None, 0
-    right = transitions(0, +1)
-    for bi, (b, e) in enumerate(zip(starts, ends)):
-        left = right
-        end = transitions(e, -1)
-        length = e - b
-        z, zs, rec[b:e], sat[b:e] = _advance_block(
-            left[1], end[1], u_all[b:e], z, headroom_n[b:e] if limited else None,
-            LATERAL_RECORD.index("actuator_n"))
-        bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1)
-                                                          > divergence_rad)
-        if np.any(bad) or not np.all(np.isfinite(z)):
-            j = int(np.argmax(bad)) if np.any(bad) else length - 1
-            diverged, done = float(fs.edges[b + j]), b + j
-            break
-        done = e
-        if e == n:
-            break
-        event = (steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1] or raw_m[e] != raw_m[e - 1]
-                 or raw_a[e] != raw_a[e - 1])
-        if not event:
-            right = end
-            continue
-        right = transitions(e, +1)
-        z = z.copy()
-        if steps[bi + 1]:
-            z[:4], z[4:8] = remap_rotations(end[0], right[0], fs.stage[e] != fs.stage[e - 1],
-                                            z[:4], z[4:8])
-        _carry_scaled_filters(z, e, ((fm, raw_m, fs.s_m_lo, fs.s_m_hi),
-                                     (fa, raw_a, fs.s_a_lo, fs.s_a_hi)))
+        z[model.idx["res"]] = model.resonant_state(t0)
+    done, diverged = _run_blocks(
+        sched, fs, transitions, u_all, z, rec, sat, limits=headroom_n if limited else None,
+        actuator_col=LATERAL_RECORD.index("actuator_n"), bound=divergence_rad,
+        filters=(model.idx["fm"], model.idx["fa"]), remap=remap)
     return LateralRecord(t_s=fs.mid[:done], record=rec[:done], gust=gust, diverged_at_s=diverged,
-                         n_blocks=len(starts), saturated=sat[:done])
+                         n_blocks=len(sched.starts), saturated=sat[:done])
 
 
 @dataclass(frozen=True)
@@ -416,7 +360,6 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
     on = rec.t_s < vehicle.fairing.jettison_s
     top_on = top[on] if np.any(on) else np.zeros(1)
     g0 = vehicle.earth.g0_m_s2
-    rms = lambda x: float(np.sqrt(np.mean(x**2))) if x.size else float("nan")  # noqa: E731
     u = rec["actuator_n"]
     per = None
     if axial_force_n is not None:
@@ -426,8 +369,8 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
     return LateralSummary(
         peak_payload_top_m=float(np.max(np.abs(top_on))),
         payload_top_peak_to_peak_m=float(np.ptp(top_on)),
-        payload_top_rms_m=rms(top), peak_rocking_rad=float(np.max(np.abs(rec["rocking_rad"]))),
-        payload_lateral_rms_g=rms(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rms(rec["actuator_n"]),
+        payload_top_rms_m=rmsg(top), peak_rocking_rad=float(np.max(np.abs(rec["rocking_rad"]))),
+        payload_lateral_rms_g=rmsg(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rmsg(u),
         envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,
         gust_excite_hz=0.5 / rec.gust.duration_s, floor=floor, diverged_at_s=rec.diverged_at_s,
         record=rec, fairing_in_span=bool(np.any(on)),

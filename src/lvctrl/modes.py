@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .lateral import LateralChain, lateral_chain, lateral_state_matrices
+from .lateral import LateralChain, lateral_chain
 from .massprops import check_flight_time
 from .plant import state_matrices
 from .structure import AxialChain, axial_chain, resolve_isolator
@@ -73,7 +73,7 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
     ValueError
         If a mode is not underdamped (no oscillatory pair).
     """
-    a, _ = lateral_state_matrices(chain) if isinstance(chain, LateralChain) else state_matrices(chain)
+    a, _ = state_matrices(chain)
     lam, vec = np.linalg.eig(a)
     osc = lam.imag > 0
     if osc.sum() != 4:

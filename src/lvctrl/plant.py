@@ -42,13 +42,17 @@ OUTPUTS = (
 )
 
 
-def state_matrices(chain: AxialChain) -> tuple[np.ndarray, np.ndarray]:
-    """(A, B) of the reduced first-order model of ``chain`` (8 states, 5 inputs)."""
+def state_matrices(chain) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of the reduced first-order model of a chain (8 states).
+
+    ``chain``: an :class:`~lvctrl.structure.AxialChain` (5 inputs) or a
+    :class:`~lvctrl.lateral.LateralChain` (4 inputs); anything with ``reduced()``.
+    """
     mr, cr, kr, br = chain.reduced()
     a21 = -np.linalg.solve(mr, kr)
     a22 = -np.linalg.solve(mr, cr)
     a = np.block([[np.zeros((4, 4)), np.eye(4)], [a21, a22]])
-    b = np.vstack([np.zeros((4, len(INPUTS))), np.linalg.solve(mr, br)])
+    b = np.vstack([np.zeros((4, br.shape[1])), np.linalg.solve(mr, br)])
     return a, b
 
 

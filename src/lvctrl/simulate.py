@@ -37,10 +37,10 @@ from .designs import Design
 from .environment import noisefilt
 from .massprops import COMPONENTS
 from .plant import OUTPUTS, output_matrices, plant_matrices
-from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
+from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses, reduction_for_weights
 from .vehicle import Vehicle
 
-__all__ = ["AugmentedModel", "Coefficients", "stage_change_map",
+__all__ = ["AugmentedModel", "AugmentedLayout", "Coefficients", "stage_change_map",
            "RECORD", "static_state"]
 
 #: What a verification records at every sample, in this order.
@@ -72,7 +72,39 @@ def _chain(veh: Vehicle, masses: np.ndarray, design: Design) -> AxialChain:
                             damping_ratio=design.isolator.damping_ratio, vehicle=veh)
 
 
-class AugmentedModel:
+class AugmentedLayout:
+    """The augmented state ``z = (q, q', f_M, f_A, r, x_c)`` of a closed loop.
+
+    The 8 plant states (4 reduced coordinates and their rates), the two shaping
+    filters, the resonant-burn oscillator and the controller: shared by the
+    axial (:class:`AugmentedModel`) and the lateral
+    (:class:`lvctrl.lateral_sim.LateralModel`) verifier.  ``outputs`` are the
+    plant's output names, in which the controller's sensors are looked up.
+    """
+
+    def __init__(self, design: Design, vehicle: Vehicle, controller, outputs):
+        self.design = design
+        self.vehicle = vehicle
+        self.controller = controller
+        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
+        self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
+        self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
+        self.nf = nf = a_f.shape[0]
+        self.nc = 0 if controller is None else controller.nstates
+        self.n = 8 + 2 * nf + 2 + self.nc
+        if controller is not None:
+            self.sensor_rows = [outputs.index(name) for name in controller.input_labels]
+        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
+                    "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
+
+    def resonant_state(self, t: float) -> np.ndarray:
+        """Oscillator state (r, r') giving ``A sin(w t)`` from ``t`` on."""
+        amp = self.vehicle.environment.resonant_burn_n
+        w = self.omega_burn
+        return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
+
+
+class AugmentedModel(AugmentedLayout):
     """Builds the closed-loop matrices of a design for any :class:`Coefficients`.
 
     Parameters
@@ -84,23 +116,9 @@ class AugmentedModel:
     """
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None):
-        self.design = design
-        self.vehicle = vehicle
-        self.controller = build_controller(design) if controller is None else controller
-        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
-        self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
-        self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
-        self.nf = a_f.shape[0]
-        self.nc = 0 if self.controller is None else self.controller.nstates
-        self.n = 8 + 2 * self.nf + 2 + self.nc
+        super().__init__(design, vehicle,
+                         build_controller(design) if controller is None else controller, OUTPUTS)
         self.limit = design.actuator.limit_n
-        ctrl = self.controller
-        if ctrl is not None:
-            self.sensor_rows = [OUTPUTS.index(name) for name in ctrl.input_labels]
-        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + self.nf),
-                    "fa": slice(8 + self.nf, 8 + 2 * self.nf),
-                    "res": slice(8 + 2 * self.nf, 10 + 2 * self.nf),
-                    "ctrl": slice(10 + 2 * self.nf, self.n)}
 
     # -- the plant at some masses -------------------------------------------------
     def plant(self, masses: np.ndarray):
@@ -118,9 +136,7 @@ class AugmentedModel:
             self._kc = (ch.stiffness_matrix(), ch.damping_matrix(), ch.placement_matrix())
         k, c, f = self._kc
         m = masses
-        t = np.zeros((5, 4))
-        t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
-        t[1] = -m[[0, 2, 3, 4]] / m[1]
+        t = reduction_for_weights(m)
         mr = t.T @ (m[:, None] * t)
         mr_inv = np.linalg.inv(mr)
         a21 = -mr_inv @ (t.T @ k @ t)
@@ -231,13 +247,6 @@ class AugmentedModel:
         rel = d_a[[o(f"a_{c}_m_s2") for c in COMPONENTS]]
         return np.concatenate([rel, rel, [d_a[o("stroke_m")], 0.0, 1.0]])
 
-    def resonant_state(self, t: float) -> np.ndarray:
-        """Oscillator state (r, r') giving ``A sin(w t)`` from ``t`` on."""
-        amp = self.vehicle.environment.resonant_burn_n
-        w = self.omega_burn
-        return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
-
-
 def loop_force(ctrl, rows, y_z: np.ndarray, y_u: np.ndarray, y_a: np.ndarray, ctrl_slice: slice,
                name: str) -> tuple[np.ndarray, np.ndarray]:
     r"""``(Lz, Lu)`` of the actuator force ``u_a = Lz z + Lu u`` with the loop closed.
@@ -320,19 +329,17 @@ def stage_change_map(old: np.ndarray, new: np.ndarray, old_stage: int, new_stage
                      q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Map reduced positions/velocities across a mass step (separation, jettison).
 
-    Full positions are rebuilt from the reduced ones with the old masses; at a
+    ``old``, ``new``: the masses (or, for the lateral chain, the momentum weights
+    ``M 1``) before and after.  Full positions are rebuilt from the reduced ones
+    with the old weights; at a
     separation the new Lower and Upper are the stage that was inside Inert, so
     they start where Inert was; then everything is re-expressed relative to the
     new centre of mass.  Velocities likewise.
     """
-    def full(vec, m):
-        mu = m[1]
-        x_u = -(m[0] * vec[0] + m[2] * vec[1] + m[3] * vec[2] + m[4] * vec[3]) / mu
-        return np.array([vec[0], x_u, vec[1], vec[2], vec[3]])
-
+    t_old = reduction_for_weights(old)
     out = []
     for vec in (q, v):
-        x = full(vec, old)
+        x = t_old @ vec
         if new_stage != old_stage:
             x[0] = x[1] = x[2]
         x = x - (new @ x) / new.sum()

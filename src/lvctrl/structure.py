@@ -59,7 +59,7 @@ from ._validate import check_damping_ratio, check_positive
 from .massprops import component_masses
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["AxialChain", "axial_chain", "chain_for_masses", "chain_matrix", "INPUTS", "SPRINGS", "EXTERNAL_SIGN"]
+__all__ = ["AxialChain", "axial_chain", "chain_for_masses", "chain_matrix", "reduction_for_weights", "INPUTS", "SPRINGS", "EXTERNAL_SIGN"]
 
 #: Inputs of the axial model, in the column order of the forcing matrix
 #: (the order of the listing's five B columns).
@@ -76,6 +76,17 @@ _INPUT_AT = {
 }
 #: Net external force per unit input (what accelerates the CM).
 EXTERNAL_SIGN = np.array([sum(s for _, s in _INPUT_AT[name]) for name in INPUTS])
+
+
+def reduction_for_weights(weights: np.ndarray) -> np.ndarray:
+    """T (5 x 4) of the rigid-body reduction: coordinates 0, 2, 3, 4 kept, the second
+    eliminated by ``weights . x = 0`` (the masses: the CM fixed; for the lateral
+    chain the row sums of the inertia matrix: no angular momentum)."""
+    w = np.asarray(weights, dtype=float)
+    t = np.zeros((5, 4))
+    t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
+    t[1] = -w[[0, 2, 3, 4]] / w[1]
+    return t
 
 
 def chain_matrix(values: np.ndarray) -> np.ndarray:
@@ -149,12 +160,7 @@ class AxialChain:
 
     def reduction_matrix(self) -> np.ndarray:
         """T (5 x 4): full coordinates from (x_L, x_I, x_P, x_1), eliminating x_U."""
-        m = self.masses_kg
-        t = np.zeros((5, 4))
-        t[0, 0] = 1.0
-        t[1, :] = -m[[0, 2, 3, 4]] / m[1]
-        t[2, 1] = t[3, 2] = t[4, 3] = 1.0
-        return t
+        return reduction_for_weights(self.masses_kg)
 
     def reduced(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(Mr, Cr, Kr, Br) = T^T (M, C, K, F~) T of the reduced model."""

@@ -341,6 +341,89 @@ def _advance_block(left: "_Transitions", end: "_Transitions", u: np.ndarray, z: 
     return z, zs, rec, flags
 
 
+@dataclass(frozen=True, eq=False)
+class _Schedule:
+    """The held noise inputs and the coefficient blocks of one span (axial and lateral)."""
+
+    raw_m: np.ndarray        # (n,) bool: the motor scale is zero (a coast)
+    raw_a: np.ndarray
+    noise: np.ndarray        # (n, 2) held noise inputs s w (raw channels: w)
+    starts: list
+    ends: list
+    steps: list              # per block: it starts at a mass step
+
+    def event_after(self, bi: int, fs: FlightSamples) -> bool:
+        """Does block ``bi`` end at an event (mass step, burn or coast switch)?"""
+        e = self.ends[bi]
+        return bool(self.steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1]
+                    or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1])
+
+    def log_rates(self, fs: FlightSamples, k: int, side: int, ts: float) -> tuple[float, float]:
+        """d ln s / dt of both scales at edge k, from inside hold k (side +1) or k - 1 (side -1)."""
+        j = k if side > 0 else k - 1
+        return tuple(0.0 if raw[j] else float(np.log(hi[j] / lo[j]) / ts)
+                     for raw, lo, hi in ((self.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                         (self.raw_a, fs.s_a_lo, fs.s_a_hi)))
+
+
+def _schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
+              refresh_tol: float, scale_tol: float, max_block_s: float) -> _Schedule:
+    """Held noise ``sqrt(Cov/Ts) w`` times each channel's scale, and the blocks (see
+    :func:`_blocks`); the ascent's breakpoints start blocks too, so that no block
+    interpolates across a kink in thrust or flight path."""
+    env = flight.vehicle.environment
+    ts = env.sample_time_s
+    n = draws.shape[0]
+    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
+    ln_m = _log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
+    ln_a = _log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
+    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
+    gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
+    starts, steps = _blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a, ln_m, ln_a,
+                            ts, refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))),
+                            _kinks(flight, fs.edges, t0))
+    return _Schedule(raw_m=raw_m, raw_a=raw_a, noise=draws * scale * gain, starts=starts,
+                     ends=starts[1:] + [n], steps=steps)
+
+
+def _run_blocks(sched: _Schedule, fs: FlightSamples, transitions, u_all: np.ndarray, z: np.ndarray,
+                rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
+                bound: float, filters: tuple[slice, slice], remap) -> tuple[int, float | None]:
+    """Advance a span block by block; shared by the axial and the lateral verifier.
+
+    ``transitions(k, side)`` gives ``(_Transitions, aux)`` at edge k from inside
+    hold k (side +1) or k - 1 (side -1); a block starts from the previous one's
+    end unless an event lies on that edge.  At a mass step ``remap(e, aux_before,
+    aux_after, z)`` maps the structure's states in place; the scaled filters keep
+    their unscaled state across a jump of the scale.  Fills ``rec`` and ``sat``;
+    returns (samples done, the time the first of the state's first four entries
+    left ``bound`` or became non-finite, or None).
+    """
+    n = u_all.shape[0]
+    right = transitions(0, +1)
+    for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
+        left, end = right, transitions(e, -1)
+        z, zs, rec[b:e], sat[b:e] = _advance_block(left[0], end[0], u_all[b:e], z,
+                                                   None if limits is None else limits[b:e],
+                                                   actuator_col)
+        bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1) > bound)
+        if np.any(bad) or not np.all(np.isfinite(z)):
+            j = int(np.argmax(bad)) if np.any(bad) else e - b - 1
+            return b + j, float(fs.edges[b + j])
+        if e == n:
+            break
+        if not sched.event_after(bi, fs):
+            right = end
+            continue
+        right = transitions(e, +1)
+        z = z.copy()
+        if sched.steps[bi + 1]:
+            remap(e, end[1], right[1], z)
+        _carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                     (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
+    return n, None
+
+
 def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
     refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
@@ -348,41 +431,20 @@ def simulate_design(
 ) -> SimulationRecord:
     """Run one design over ``len(draws)`` samples from ``t0`` (s); see the module notes."""
     veh = flight.vehicle
-    env = veh.environment
-    ts = env.sample_time_s
+    ts = veh.environment.sample_time_s
     n = draws.shape[0]
     model = AugmentedModel(design, veh)
     fs = samples if samples is not None else flight_samples(flight, t0, n)
-    edges, mid = fs.edges, fs.mid
     eps = 1e-9
     end_m = np.nextafter(veh.end_s, 0)
-    thrust, drag, masses, stage = fs.thrust, fs.drag, fs.masses, fs.stage
-    fairing_on, res_on, s_m, s_a = fs.fairing_on, fs.res_on, fs.s_m, fs.s_a
-    s_m_lo, s_m_hi, s_a_lo, s_a_hi = fs.s_m_lo, fs.s_m_hi, fs.s_a_lo, fs.s_a_hi
-    raw_m, raw_a = s_m <= 0.0, s_a <= 0.0
-    ln_m = _log_scale(np.append(s_m_lo, s_m_hi[-1]))
-    ln_a = _log_scale(np.append(s_a_lo, s_a_hi[-1]))
-    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
-    gain = np.column_stack([np.where(raw_m, 1.0, s_m), np.where(raw_a, 1.0, s_a)])
-    u_all = np.column_stack([draws * scale * gain, thrust, drag])
-    # the ascent's own breakpoints (tail-off starts, pitch corners, ...) start blocks too,
-    # so that no block interpolates across a kink in thrust or flight path
-    kinks = _kinks(flight, edges, t0)
-    starts, steps = _blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts,
-                            refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))), kinks)
-    ends = starts[1:] + [n]
+    sched = _schedule(flight, fs, draws, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
+                      max_block_s=max_block_s)
+    u_all = np.column_stack([sched.noise, fs.thrust, fs.drag])
     limit = model.limit
 
-    def log_rate(raw, lo, hi, k, side):
-        """d ln s / dt at edge k from inside hold k (side +1) or hold k - 1 (side -1)."""
-        j = k if side > 0 else k - 1
-        if raw[j]:
-            return 0.0
-        return float(np.log(hi[j] / lo[j]) / ts)
-
     # masses at both sides of every block edge, in one vectorised call
-    edge_idx = np.array(sorted(set(starts) | {n}))
-    t_sides = np.concatenate([edges[edge_idx] + eps, edges[edge_idx] - eps])
+    edge_idx = np.array(sorted(set(sched.starts) | {n}))
+    t_sides = np.concatenate([fs.edges[edge_idx] + eps, fs.edges[edge_idx] - eps])
     m_sides = component_masses(np.clip(t_sides, 0.0, end_m), veh)
     side_of = {}
     for i, k in enumerate(edge_idx):
@@ -390,63 +452,37 @@ def simulate_design(
         side_of[(int(k), -1)] = (m_sides.as_array()[i + len(edge_idx)],
                                  int(m_sides.stage_index[i + len(edge_idx)]))
 
-    def transitions(k: int, side: int) -> _Transitions:
+    def transitions(k: int, side: int):
         """Matrices at edge k, from the hold after it (side +1) or before it (side -1)."""
         j = k if side > 0 else k - 1
-        t_e = edges[k] + side * eps
         m_arr, m_stage = side_of[(int(k), side)]
+        rate_m, rate_a = sched.log_rates(fs, k, side, ts)
         coef = Coefficients(
-            t_s=float(t_e), masses_kg=m_arr, stage_index=m_stage,
-            motor_scale=float(s_m[j]), aero_scale=float(s_a[j]), resonant_on=bool(res_on[j]),
-            motor_log_rate=log_rate(raw_m, s_m_lo, s_m_hi, k, side),
-            aero_log_rate=log_rate(raw_a, s_a_lo, s_a_hi, k, side),
-            motor_raw=bool(raw_m[j]), aero_raw=bool(raw_a[j]))
-        return _Transitions(model.matrices(coef, scaled=True), ts, limit)
+            t_s=float(fs.edges[k] + side * eps), masses_kg=m_arr, stage_index=m_stage,
+            motor_scale=float(fs.s_m[j]), aero_scale=float(fs.s_a[j]),
+            resonant_on=bool(fs.res_on[j]), motor_log_rate=rate_m, aero_log_rate=rate_a,
+            motor_raw=bool(sched.raw_m[j]), aero_raw=bool(sched.raw_a[j]))
+        return _Transitions(model.matrices(coef, scaled=True), ts, limit), None
+
+    def remap(e, _before, _after, z):
+        z[:4], z[4:8] = stage_change_map(fs.masses[e - 1], fs.masses[e], int(fs.stage[e - 1]),
+                                         int(fs.stage[e]), z[:4], z[4:8])
 
     rec = np.empty((n, len(RECORD)))
     sat = np.zeros(n, dtype=bool)
-    fm, fa = model.idx["fm"], model.idx["fa"]
     z = _initial_static(model, flight, t0) if t0 > 0.0 else np.zeros(model.n)
-    if res_on[0]:
+    if fs.res_on[0]:
         z[model.idx["res"]] = model.resonant_state(t0)
-    diverged = None
-    done = 0
-    right = transitions(0, +1)
-    for bi, (b, e) in enumerate(zip(starts, ends)):
-        left = right
-        # the matrices at the block's end, from inside it; the next block starts from
-        # the same ones unless an event (mass step, switch) lies on that edge
-        end = transitions(e, -1) if e < n or e == n else None
-        nxt_event = e < n and (steps[bi + 1] or res_on[e] != res_on[e - 1]
-                               or raw_m[e] != raw_m[e - 1] or raw_a[e] != raw_a[e - 1])
-        limits = None if limit is None else np.full(e - b, float(limit))
-        z, zs, rec[b:e], sat[b:e] = _advance_block(left, end, u_all[b:e], z, limits,
-                                                   RECORD.index("actuator_n"))
-        length = e - b
-        bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1)
-                                                          > divergence_m)
-        if np.any(bad) or not np.all(np.isfinite(z)):
-            j = int(np.argmax(bad)) if np.any(bad) else length - 1
-            diverged = float(edges[b + j])
-            done = b + j
-            if on_divergence == "raise":
-                raise DivergenceError(design.name, diverged,
-                                      f"a component's relative position passed {divergence_m:g} m")
-            break
-        done = e
-        if e == n:
-            break
-        if nxt_event:
-            z = z.copy()
-            if steps[bi + 1]:
-                z[:4], z[4:8] = stage_change_map(masses[e - 1], masses[e], int(stage[e - 1]),
-                                                 int(stage[e]), z[:4], z[4:8])
-            _carry_scaled_filters(z, e, ((fm, raw_m, s_m_lo, s_m_hi), (fa, raw_a, s_a_lo, s_a_hi)))
-            right = transitions(e, +1)
-        else:
-            right = end
-    return SimulationRecord(t_s=mid[:done], record=rec[:done], saturated=sat[:done],
-                            diverged_at_s=diverged, n_blocks=len(starts))
+    done, diverged = _run_blocks(
+        sched, fs, transitions, u_all, z, rec, sat,
+        limits=None if limit is None else np.full(n, float(limit)),
+        actuator_col=RECORD.index("actuator_n"), bound=divergence_m,
+        filters=(model.idx["fm"], model.idx["fa"]), remap=remap)
+    if diverged is not None and on_divergence == "raise":
+        raise DivergenceError(design.name, diverged,
+                              f"a component's relative position passed {divergence_m:g} m")
+    return SimulationRecord(t_s=fs.mid[:done], record=rec[:done], saturated=sat[:done],
+                            diverged_at_s=diverged, n_blocks=len(sched.starts))
 
 
 @dataclass(frozen=True, eq=False)
