@@ -294,25 +294,23 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None) -
     ``L = -K G`` on the sensor -> differential-force channel.  ``controller``:
     the lateral controller to use (default: built from the design).
     """
-    from .controllers import build_lateral_controller, lateral_closed_loop, lateral_design_plant
-    from .lateral import lateral_chain
-    from .modes import MODE_LABELS, chain_modes, label_by_energy
+    from .controllers import build_lateral_controller, close_loop, lateral_design_plant
+    from .modes import MODE_LABELS, modes
 
     t = design.design_time_s if t is None else t
-    chain = lateral_chain(t, isolator_hz=design.isolator.freq_hz,
-                          damping_ratio=design.isolator.damping_ratio)
-    f, z, shapes = chain_modes(chain)
-    order, _ = label_by_energy(chain, shapes, f)
-    k = order[MODE_LABELS.index("isolator")]
-    out = {"rocking_open_hz": float(f[k]), "rocking_open_zeta": float(z[k])}
+    hist = modes([t], isolator_hz=design.isolator.freq_hz,
+                 damping_ratio=design.isolator.damping_ratio, axis="lateral")
+    k = MODE_LABELS.index("isolator")
+    f, z = float(hist.freq_hz[0, k]), float(hist.damping_ratio[0, k])
+    out = {"rocking_open_hz": f, "rocking_open_zeta": z}
     ctrl = build_lateral_controller(design) if controller is None else controller
-    poles = lateral_closed_loop(design, t, controller=ctrl).poles()
-    s0 = -z[k] * 2 * np.pi * f[k] + 1j * 2 * np.pi * f[k] * np.sqrt(1 - z[k] ** 2)
+    plant = lateral_design_plant(design, t)
+    poles = close_loop(plant, ctrl, name=f"{design.name}_lateral_closed").poles()
+    s0 = -z * 2 * np.pi * f + 1j * 2 * np.pi * f * np.sqrt(1 - z**2)
     p = poles[np.argmin(np.abs(poles - s0))]
     out.update(stable=bool(poles.real.max() < 0), rocking_closed_hz=float(abs(p) / (2 * np.pi)),
                rocking_closed_zeta=float(-p.real / abs(p)))
     if ctrl is not None and design.lateral.output is not None:
-        plant = lateral_design_plant(design, t)
         g = plant[plant.output_labels.index(design.lateral.output),
                   plant.input_labels.index("actuator_n")]
         out.update(loop_margins(-control.series(g, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))))

@@ -47,7 +47,7 @@ from .simulate import AugmentedLayout, assemble_loop, loop_force, stage_change_m
 from .vehicle import Vehicle
 
 __all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD",
-           "actuator_headroom", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck"]
+           "actuator_headroom", "fly_lateral", "fairing_on_top", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck"]
 
 #: What a lateral run records at every sample (middle of each hold).
 LATERAL_RECORD = ("rocking_rad", "payload_top_m", "payload_top_abs_m", "ay_payload_m_s2",
@@ -246,6 +246,22 @@ def simulate_lateral(
                          n_blocks=len(sched.starts), saturated=sat[:done])
 
 
+def fly_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, *, samples,
+                axial_force_n: np.ndarray) -> LateralRecord:
+    """The lateral run beside an axial one on the same draws: the differential force
+    limited to the headroom the axial force leaves (:func:`actuator_headroom`).  If
+    the axial run stopped early (diverged), the lateral loop runs unlimited."""
+    room = actuator_headroom(axial_force_n, design.actuator.limit_n)
+    if room is not None and room.size != draws.shape[0]:
+        room = None
+    return simulate_lateral(design, flight, draws, t0, samples=samples, headroom_n=room)
+
+
+def fairing_on_top(rec: LateralRecord, vehicle: Vehicle) -> np.ndarray:
+    """The payload-top displacement at the samples while the fairing is on."""
+    return rec["payload_top_m"][rec.t_s < vehicle.fairing.jettison_s]
+
+
 @dataclass(frozen=True)
 class FloorCheck:
     """The lowest isolator modes (axial and lateral rocking) of a design over a span.
@@ -313,6 +329,7 @@ class LateralSummary:
     per_actuator_peak_n: float | None = None
     per_actuator_limit_n: float | None = None
     saturated_fraction: float = 0.0   # of the samples, the differential force at its headroom
+    g0_m_s2: float = 9.81             # the vehicle's standard gravity, for accelerations in g
 
     @property
     def actuators_ok(self) -> bool:
@@ -357,8 +374,10 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
     axial verification), for the load on each of the two actuators.
     """
     top = rec["payload_top_m"]
-    on = rec.t_s < vehicle.fairing.jettison_s
-    top_on = top[on] if np.any(on) else np.zeros(1)
+    top_on = fairing_on_top(rec, vehicle)
+    fairing_in_span = bool(top_on.size)
+    if not fairing_in_span:
+        top_on = np.zeros(1)
     g0 = vehicle.earth.g0_m_s2
     u = rec["actuator_n"]
     per = None
@@ -373,8 +392,8 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
         payload_lateral_rms_g=rmsg(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rmsg(u),
         envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,
         gust_excite_hz=0.5 / rec.gust.duration_s, floor=floor, diverged_at_s=rec.diverged_at_s,
-        record=rec, fairing_in_span=bool(np.any(on)),
+        record=rec, fairing_in_span=fairing_in_span,
         actuator_peak_n=float(np.max(np.abs(u))) if u.size else 0.0, per_actuator_peak_n=per,
         per_actuator_limit_n=None if axial_limit_n is None else 0.5 * axial_limit_n,
         saturated_fraction=float(np.mean(rec.saturated)) if rec.saturated is not None
-        and rec.saturated.size else 0.0)
+        and rec.saturated.size else 0.0, g0_m_s2=g0)

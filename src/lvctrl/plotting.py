@@ -273,7 +273,7 @@ def plot_lateral(lateral, path: str | Path | None = None, *, title: str = ""):
                       f"{'holds' if lateral.envelope_ok else 'VIOLATED'}", fontsize=9)
     axes[1].plot(t, np.degrees(rec["rocking_rad"]), lw=0.5)
     axes[1].set_ylabel("rocking (deg)")
-    axes[2].plot(t, rec["ay_payload_m_s2"] / 9.81, lw=0.5)
+    axes[2].plot(t, rec["ay_payload_m_s2"] / lateral.g0_m_s2, lw=0.5)
     axes[2].set_ylabel("payload lateral accel (g)")
     axes[2].set_xlabel("flight time (s)")
     g = lateral.gust

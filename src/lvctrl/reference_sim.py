@@ -30,6 +30,20 @@ from .verify import SimulationRecord, _initial_static
 __all__ = ["reference_simulation", "reference_lateral"]
 
 
+def _lagrange3(tt: float, t_a: float, t_b: float) -> tuple[float, float, float]:
+    """Quadratic Lagrange weights of a hold's start, middle and end at ``tt``."""
+    x = (tt - t_a) / (t_b - t_a)
+    return (2 * (x - 0.5) * (x - 1), -4 * x * (x - 1), 2 * x * (x - 0.5))
+
+
+def _solve_hold(rhs, t_a: float, t_b: float, z: np.ndarray, method: str, rtol: float, atol: float):
+    """One hold integrated by ``solve_ivp`` (dense output); an error names the time."""
+    sol = solve_ivp(rhs, (t_a, t_b), z, method=method, rtol=rtol, atol=atol, dense_output=True)
+    if not sol.success:
+        raise RuntimeError(f"reference integration failed at t = {t_a:g} s: {sol.message}")
+    return sol
+
+
 def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
                          method: str = "DOP853", rtol: float = 1e-10,
                          atol: float = 1e-12) -> SimulationRecord:
@@ -87,16 +101,12 @@ def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: 
         w = draws[k] * scale
         t_a, t_b = grid[j0], grid[j1]
 
-        def lagrange(tt):
-            x = (tt - t_a) / (t_b - t_a)
-            return (2 * (x - 0.5) * (x - 1), -4 * x * (x - 1), 2 * x * (x - 0.5))
-
         def interp(key, tt):
-            l0, l1, l2 = lagrange(tt)
+            l0, l1, l2 = _lagrange3(tt, t_a, t_b)
             return l0 * mats[0][key] + l1 * mats[1][key] + l2 * mats[2][key]
 
         def inputs(tt):
-            l0, l1, l2 = lagrange(tt)
+            l0, l1, l2 = _lagrange3(tt, t_a, t_b)
             return np.array([w[0], w[1], l0 * thrust3[0] + l1 * thrust3[1] + l2 * thrust3[2],
                              l0 * drag3[0] + l1 * drag3[1] + l2 * drag3[2]])
 
@@ -121,10 +131,7 @@ def reference_simulation(design: Design, flight: Flight, draws: np.ndarray, t0: 
                 return interp("A_sat", tt) @ y + interp("B_sat", tt) @ np.append(u, held)
             return interp("A", tt) @ y + interp("B", tt) @ u
 
-        sol = solve_ivp(rhs, (t_a, t_b), z, method=method, rtol=rtol, atol=atol,
-                        dense_output=True)
-        if not sol.success:
-            raise RuntimeError(f"reference integration failed at t = {t_a:g} s: {sol.message}")
+        sol = _solve_hold(rhs, t_a, t_b, z, method, rtol, atol)
         zm = sol.sol(grid[jm])
         u = inputs(grid[jm])
         mm = mats[1]
@@ -186,20 +193,13 @@ def reference_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: flo
         u = np.array([draws[k, 0] * scale[0], draws[k, 1] * scale[1], g_mid[k]])
         t_a, t_b = grid[j[0]], grid[j[2]]
 
-        def lagrange(tt):
-            x = (tt - t_a) / (t_b - t_a)
-            return (2 * (x - 0.5) * (x - 1), -4 * x * (x - 1), 2 * x * (x - 0.5))
-
         def rhs(tt, y):
-            l0, l1, l2 = lagrange(tt)
+            l0, l1, l2 = _lagrange3(tt, t_a, t_b)
             a = l0 * mats[0]["A"] + l1 * mats[1]["A"] + l2 * mats[2]["A"]
             b = l0 * mats[0]["B"] + l1 * mats[1]["B"] + l2 * mats[2]["B"]
             return a @ y + b @ u
 
-        sol = solve_ivp(rhs, (t_a, t_b), z, method=method, rtol=rtol, atol=atol,
-                        dense_output=True)
-        if not sol.success:
-            raise RuntimeError(f"reference integration failed at t = {t_a:g} s: {sol.message}")
+        sol = _solve_hold(rhs, t_a, t_b, z, method, rtol, atol)
         rec[k] = mats[1]["Cr"] @ sol.sol(grid[j[1]]) + mats[1]["Dr"] @ u
         z = sol.y[:, -1]
         prev_chain, prev_stage = chains[2], stage

@@ -127,13 +127,10 @@ def _run(task) -> dict:
     g0 = veh.earth.g0_m_s2
     lateral = {}
     if len(task) > 4 and task[4]:
-        from .lateral_sim import actuator_headroom, simulate_lateral
+        from .lateral_sim import fairing_on_top, fly_lateral
 
-        room = actuator_headroom(rec["actuator_n"], design.actuator.limit_n)
-        lrec = simulate_lateral(design, flight, draws, t0, samples=samples,
-                                headroom_n=None if room is None or room.size != draws.shape[0]
-                                else room)
-        top = lrec["payload_top_m"][lrec.t_s < veh.fairing.jettison_s]
+        lrec = fly_lateral(design, flight, draws, t0, samples=samples, axial_force_n=rec["actuator_n"])
+        top = fairing_on_top(lrec, veh)
         lateral = {"peak_payload_top_m": float(np.max(np.abs(top))) if top.size else 0.0,
                    "payload_lateral_rms_g": rmsg(lrec["ay_payload_m_s2"]) / g0,
                    "lateral_actuator_rms_n": rmsg(lrec["actuator_n"]),
@@ -289,9 +286,6 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     for (d, *_), r in zip(tasks, results):
         by.setdefault(id(d), []).append(r)
 
-    def col(runs_, key):
-        return np.array([r[key] for r in runs_])
-
     rows = []
     b = by[id(base)]
     t0, t1 = (float(v) for v in span_s)
@@ -303,17 +297,17 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         rows.append(ComparisonRow(
             design=d.name, controller=ctrl, isolator_hz=d.isolator.freq_hz,
             seeds=seeds,
-            payload_rms_g=Statistic.of(col(mine, "payload_rms_g")),
+            payload_rms_g=Statistic.of(_column(mine, "payload_rms_g")),
             payload_change_vs_baseline_pct=Statistic.of(
-                pct(col(mine, "payload_rms_g"), col(b, "payload_rms_g"))),
+                pct(_column(mine, "payload_rms_g"), _column(b, "payload_rms_g"))),
             payload_change_vs_passive_pct=Statistic.of(
-                pct(col(mine, "payload_rms_g"), col(twin, "payload_rms_g"))),
-            sub_rms_g=Statistic.of(col(mine, "sub_rms_g")),
-            sub_change_vs_baseline_pct=Statistic.of(pct(col(mine, "sub_rms_g"), col(b, "sub_rms_g"))),
-            sub_change_vs_passive_pct=Statistic.of(pct(col(mine, "sub_rms_g"), col(twin, "sub_rms_g"))),
-            peak_stroke_m=Statistic.of(col(mine, "peak_stroke_m")),
-            actuator_rms_n=Statistic.of(col(mine, "actuator_rms_n")),
-            actuator_power_rms_w=Statistic.of(col(mine, "actuator_power_rms_w")),
+                pct(_column(mine, "payload_rms_g"), _column(twin, "payload_rms_g"))),
+            sub_rms_g=Statistic.of(_column(mine, "sub_rms_g")),
+            sub_change_vs_baseline_pct=Statistic.of(pct(_column(mine, "sub_rms_g"), _column(b, "sub_rms_g"))),
+            sub_change_vs_passive_pct=Statistic.of(pct(_column(mine, "sub_rms_g"), _column(twin, "sub_rms_g"))),
+            peak_stroke_m=Statistic.of(_column(mine, "peak_stroke_m")),
+            actuator_rms_n=Statistic.of(_column(mine, "actuator_rms_n")),
+            actuator_power_rms_w=Statistic.of(_column(mine, "actuator_power_rms_w")),
             frozen_stable_instants=frozen_stability(d),
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
             **({} if not lateral else _lateral_columns(d, mine, veh, (t0, t1))),
@@ -324,15 +318,16 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
 def _lateral_columns(design: Design, runs: list, veh, span) -> dict:
     from .lateral_sim import isolator_floor
 
-    peaks = col_of(runs, "peak_payload_top_m")
+    peaks = _column(runs, "peak_payload_top_m")
     ok = bool(np.all(peaks <= veh.lateral.envelope_m)) and not any(
         r.get("lateral_diverged", False) for r in runs)
     return {"peak_payload_top_m": Statistic.of(peaks), "envelope_m": veh.lateral.envelope_m,
             "envelope_ok": ok, "floor": isolator_floor(design, span, veh),
-            "lateral_actuator_rms_n": Statistic.of(col_of(runs, "lateral_actuator_rms_n"))}
+            "lateral_actuator_rms_n": Statistic.of(_column(runs, "lateral_actuator_rms_n"))}
 
 
-def col_of(runs: list, key: str) -> np.ndarray:
+def _column(runs: list, key: str) -> np.ndarray:
+    """One metric of every run, as an array."""
     return np.array([r[key] for r in runs])
 
 

@@ -671,12 +671,9 @@ def verify(
     events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
     lat = None
     if lateral:
-        from .lateral_sim import actuator_headroom, isolator_floor, lateral_summary, simulate_lateral
+        from .lateral_sim import fly_lateral, isolator_floor, lateral_summary
 
-        room = actuator_headroom(force, design.actuator.limit_n)
-        lrec = simulate_lateral(design, flight, draws, t0, samples=samples,
-                                headroom_n=None if room is None or room.size != draws.shape[0]
-                                else room)
+        lrec = fly_lateral(design, flight, draws, t0, samples=samples, axial_force_n=force)
         lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh,
                               axial_force_n=rec["actuator_n"], axial_limit_n=design.actuator.limit_n)
     return VerificationResult(
