@@ -155,6 +155,22 @@ def lqg_controller(plant: control.StateSpace, spec: LQGSpec, sensor_output: str,
                       name="lqg")
 
 
+def _make_controller(ctype: str, spec, sensor: str | None, *, ppf_stiffness, plant, states):
+    """A controller of type ``ctype`` from its spec: the dispatch the axial and the
+    lateral loop share.  ``ppf_stiffness()`` scales a PPF's gains, ``plant()`` is the
+    frozen plant LQR/LQG are designed on, ``states`` its state names (LQR's inputs)."""
+    if ctype == "none":
+        return None
+    if ctype == "pid":
+        return pid_controller(spec, sensor)
+    if ctype == "ppf":
+        return ppf_controller(spec, ppf_stiffness(), sensor)
+    if ctype == "lqr":
+        return control.ss([], [], [], -lqr_gain(plant(), spec), inputs=list(states),
+                          outputs=["actuator_n"], name="lqr")
+    return lqg_controller(plant(), spec, sensor)
+
+
 def build_controller(design: Design, plant: control.StateSpace | None = None):
     """The design's controller as a StateSpace (None for a passive design).
 
@@ -162,19 +178,10 @@ def build_controller(design: Design, plant: control.StateSpace | None = None):
     and then kept fixed, as they would be in flight.
     """
     design = resolve_design(design)
-    spec = design.controller
-    out = design.sensor.output
-    if design.controller_type == "none":
-        return None
-    if design.controller_type == "pid":
-        return pid_controller(spec, out)
-    if design.controller_type == "ppf":
-        return ppf_controller(spec, _isolator_stiffness(design), out)
-    plant = design_plant(design) if plant is None else plant
-    if design.controller_type == "lqr":
-        k = lqr_gain(plant, spec)
-        return control.ss([], [], [], -k, inputs=list(STATES), outputs=["actuator_n"], name="lqr")
-    return lqg_controller(plant, spec, out)
+    return _make_controller(
+        design.controller_type, design.controller, design.sensor.output,
+        ppf_stiffness=lambda: _isolator_stiffness(design),
+        plant=lambda: design_plant(design) if plant is None else plant, states=STATES)
 
 
 def closed_loop(design: Design, t: float | None = None, *, controller=None,
@@ -248,23 +255,17 @@ def ring_force_per_rad(design: Design, vehicle=None) -> float:
 
 def build_lateral_controller(design: Design, plant: control.StateSpace | None = None, vehicle=None):
     """The design's ``[lateral]`` controller (None without one), on the differential actuators."""
+    from .lateral import LATERAL_STATES
+
     design = resolve_design(design)
     lat = design.lateral
     if lat is None:
         return None
-    if lat.controller_type == "pid":
-        ctrl = pid_controller(lat.controller, lat.output)
-    elif lat.controller_type == "ppf":
-        ctrl = ppf_controller(lat.controller, ring_force_per_rad(design, vehicle), lat.output)
-    else:
-        plant = lateral_design_plant(design, vehicle=vehicle) if plant is None else plant
-        if lat.controller_type == "lqr":
-            from .lateral import LATERAL_STATES
-
-            ctrl = control.ss([], [], [], -lqr_gain(plant, lat.controller),
-                              inputs=list(LATERAL_STATES), outputs=["actuator_n"], name="lqr")
-        else:
-            ctrl = lqg_controller(plant, lat.controller, lat.output)
+    ctrl = _make_controller(
+        lat.controller_type, lat.controller, lat.output,
+        ppf_stiffness=lambda: ring_force_per_rad(design, vehicle),
+        plant=lambda: lateral_design_plant(design, vehicle=vehicle) if plant is None else plant,
+        states=LATERAL_STATES)
     return control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, inputs=list(ctrl.input_labels),
                       outputs=["actuator_n"], states=list(ctrl.state_labels) or None,
                       name=f"lateral_{ctrl.name}")

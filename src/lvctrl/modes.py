@@ -35,7 +35,7 @@ import numpy as np
 
 from .lateral import LateralChain, lateral_chain
 from .massprops import check_flight_time
-from .plant import state_matrices
+from .plant import check_axis, state_matrices
 from .structure import AxialChain, axial_chain, resolve_isolator
 from .vehicle import Vehicle, resolve_vehicle
 
@@ -45,14 +45,6 @@ __all__ = [
 
 #: Labels of the four axial elastic modes, in the order of :class:`ModeHistory` columns.
 MODE_LABELS = ("lv1", "lv2", "isolator", "sub")
-
-
-AXES = ("axial", "lateral")
-
-
-def _weights(chain) -> np.ndarray:
-    """The chain's mass (axial) or inertia (lateral) matrix."""
-    return chain.mass_matrix()
 
 
 def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -87,7 +79,7 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
     shapes = chain.reduction_matrix() @ vec
     big = np.argmax(np.abs(shapes), axis=0)
     shapes = shapes * (np.abs(shapes[big, range(4)]) / shapes[big, range(4)])
-    modal_mass = np.einsum("im,ij,jm->m", shapes.conj(), _weights(chain), shapes).real
+    modal_mass = np.einsum("im,ij,jm->m", shapes.conj(), chain.mass_matrix(), shapes).real
     shapes = shapes / np.sqrt(modal_mass)
     omega = np.abs(lam)
     return omega / (2 * np.pi), -lam.real / omega, shapes
@@ -282,13 +274,10 @@ def modes(
     -------
     ModeHistory
     """
-    if axis not in AXES:
-        raise ValueError(f"axis: got {axis!r}; allowed: {', '.join(map(repr, AXES))}")
+    check_axis(axis, reading)
     if axis == "lateral":
         def build(tk, **kw):
             return lateral_chain(tk, reading=reading, **kw)
-    elif reading is not None:
-        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
     else:
         build = axial_chain
     veh = resolve_vehicle(vehicle)
@@ -312,7 +301,7 @@ def modes(
         order, purity[k] = label_by_energy(chain, s, f)
         freq[k], zeta[k], shapes[k] = f[order], z[order], s[:, order]
         if k:
-            continuity[k] = np.diag(mac_matrix(shapes[k - 1], shapes[k], _weights(chain)))
+            continuity[k] = np.diag(mac_matrix(shapes[k - 1], shapes[k], chain.mass_matrix()))
     env = veh.environment
     reference = {
         "sub_component": (veh.payload.sub_freq_hz, np.inf),

@@ -42,6 +42,18 @@ OUTPUTS = (
 )
 
 
+#: The two models: the axial chain (Eq. 9-10) and the lateral rocking chain (Eq. 13-14).
+AXES = ("axial", "lateral")
+
+
+def check_axis(axis: str, reading: str | None) -> None:
+    """``axis`` is one of :data:`AXES`; a ring ``reading`` is given for the lateral one only."""
+    if axis not in AXES:
+        raise ValueError(f"axis: got {axis!r}; allowed: {', '.join(map(repr, AXES))}")
+    if reading is not None and axis != "lateral":
+        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
+
+
 def state_matrices(chain) -> tuple[np.ndarray, np.ndarray]:
     """(A, B) of the reduced first-order model of a chain (8 states).
 
@@ -143,6 +155,7 @@ def plant_at(
     >>> sys.nstates, sys.ninputs
     (8, 5)
     """
+    check_axis(axis, reading)
     veh = resolve_vehicle(vehicle)
     if axis == "lateral":
         from .lateral import lateral_chain, lateral_plant
@@ -151,9 +164,5 @@ def plant_at(
                               vehicle=veh, reading=reading)
         return lateral_plant(chain, g0_m_s2=veh.earth.g0_m_s2,
                              name=f"lateral_t{float(t):g}s".replace(".", "p"))
-    if axis != "axial":
-        raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
-    if reading is not None:
-        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
     chain = axial_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio, vehicle=veh)
     return axial_plant(chain, g0_m_s2=veh.earth.g0_m_s2, name=f"axial_t{float(t):g}s".replace(".", "p"))
