@@ -155,3 +155,20 @@ def test_masses_lateral_prints_inertias_about_the_cm(capsys):
         assert float(r[7]) == pytest.approx(lp.vehicle_cm_m, abs=1e-4)
     # lift-off: 2.503e6 kg m^2 about the CM at 7.536 m (tests/test_lateral_massprops.py)
     assert float(rows[0][6]) == pytest.approx(2.503e6, rel=1e-3)
+
+
+def test_verify_exits_3_when_the_lateral_loop_diverges(tmp_path, monkeypatch, capsys):
+    # a lateral PPF with a normalised gain of 3 is statically unstable; load_design refuses
+    # it, so its design-instant check is switched off here to fly it anyway
+    import lvctrl.designs
+
+    monkeypatch.setattr(lvctrl.designs, "_check_against_plant", lambda design: None)
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    text = (root / "designs" / "passive_30hz.toml").read_text() + (
+        '\n[lateral]\nsensor = "rocking"\n\n[lateral.controller]\ntype = "ppf"\n\n'
+        "[[lateral.controller.filters]]\nfreq_hz = 20.0\ndamping_ratio = 0.1\ngain = 3.0\n")
+    path = tmp_path / "unstable_lateral.toml"
+    path.write_text(text)
+    assert main(["verify", str(path), "--span", "20:30"]) == 3
+    out = capsys.readouterr().out
+    assert "lateral DIVERGED at t = " in out and "envelope: VIOLATED" in out

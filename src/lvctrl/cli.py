@@ -222,7 +222,8 @@ def _cmd_verify(args) -> int:
               f"{1e3 * g.duration_s:.1f} ms (half a period of {lat.gust_excite_hz:.2f} Hz)"
               + ("" if result.span_s[0] <= g.t_start_s < result.span_s[1] else ", outside the span"))
         if lat.diverged_at_s is not None:
-            print(f"lateral DIVERGED at t = {lat.diverged_at_s:.4f} s")
+            print(f"lateral DIVERGED at t = {lat.diverged_at_s:.4f} s: the lateral loop is unstable "
+                  "on the flight; its statistics cover the samples before that")
         if lat.actuator_peak_n > 0 and lat.per_actuator_peak_n is not None:
             cap = lat.per_actuator_limit_n
             print(f"actuators: each carries half the axial force +- the differential one: peak "
@@ -247,7 +248,8 @@ def _cmd_verify(args) -> int:
     if args.plot:
         for p in result.plot(args.plot):
             print(f"# wrote {p}")
-    return 0 if result.stable else 3
+    lateral_ok = lat is None or lat.diverged_at_s is None
+    return 0 if result.stable and lateral_ok else 3
 
 
 def _cmd_compare(args) -> int:
