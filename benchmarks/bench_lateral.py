@@ -19,10 +19,10 @@ from pathlib import Path
 import numpy as np
 
 import lvctrl
-from lvctrl.ascent import fly
-from lvctrl.lateral_sim import design_gust, simulate_lateral
-from lvctrl.reference_sim import reference_lateral
-from lvctrl.verify import _draws, flight_samples
+from lvctrl.flight.ascent import fly
+from lvctrl.sim.lateral import LateralModel, design_gust
+from lvctrl.sim.engine import flight_samples, noise_draws as _draws
+from lvctrl.sim.verify import simulate_design
 
 ROOT = Path(__file__).resolve().parents[1]
 KEYS = ("payload_top_m", "rocking_rad", "ay_payload_m_s2")

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from lvctrl.studies import sweep_passive
+from lvctrl.studies.sweeps import sweep_passive
 
 
 def main():

@@ -19,10 +19,11 @@ from pathlib import Path
 import numpy as np
 
 import lvctrl
-from lvctrl.ascent import fly
-from lvctrl.metrics import band_average, psd, rmsg, third_octave_bands
-from lvctrl.reference_sim import reference_simulation
-from lvctrl.verify import _draws, flight_samples, simulate_design, verify
+from lvctrl.flight.ascent import fly
+from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.engine import flight_samples, noise_draws as _draws
+from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]
 

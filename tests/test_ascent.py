@@ -7,7 +7,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import lvctrl
-from lvctrl.ascent import breakpoints, fly, thrust_n
+from lvctrl.flight.ascent import breakpoints, fly, thrust_n
 
 VEH = lvctrl.load_vehicle()
 
@@ -113,11 +113,11 @@ def test_quantities_and_bad_times(flight90):
     rho = flight90.density_kg_m3(t)
     np.testing.assert_allclose(q, 0.5 * rho * flight90.speed_m_s(t) ** 2)
     assert flight90.axial_g(0.0) == pytest.approx(1313900 / 73380 / 9.81)
-    with pytest.raises(ValueError, match=r"t = 95 s is outside the flight; allowed: 0 <= t <= 90 s"):
+    with pytest.raises(ValueError, match=r"t: got 95 s, outside the flight; allowed: 0 <= t <= 90 s"):
         flight90.altitude_m(95.0)
-    with pytest.raises(ValueError, match=r"t_end = 800 s is outside the flight"):
+    with pytest.raises(ValueError, match=r"t_end: got 800 s, outside the flight"):
         fly(t_end=800.0)
-    with pytest.raises(ValueError, match=r"t_end must be > 0 s"):
+    with pytest.raises(ValueError, match=r"t_end: got 0.0; allowed: a finite number > 0 s"):
         fly(t_end=0.0)
 
 

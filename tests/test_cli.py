@@ -37,10 +37,10 @@ def test_modes_csv_and_plot(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["modes", "--isolator-hz", "-1"], "isolator_hz must be > 0 Hz, got -1.0"),
-        (["modes", "--damping", "1.5"], r"damping_ratio must lie in [0, 1), got 1.5"),
-        (["modes", "--to", "800"], "--to must lie in [0, 764) s"),
-        (["modes", "--step", "0"], "--step must be > 0 s"),
+        (["modes", "--isolator-hz", "-1"], "isolator_hz: got -1.0; allowed: a finite number > 0 Hz"),
+        (["modes", "--damping", "1.5"], r"damping_ratio: got 1.5; allowed: [0, 1)"),
+        (["modes", "--to", "800"], "--to: got 800.0; allowed: 0 <= --to < 764 s"),
+        (["modes", "--step", "0"], "--step: got 0.0; allowed: a finite number > 0 s"),
         (["modes", "--vehicle", "/no/such.toml"], "vehicle file '/no/such.toml' does not exist"),
     ],
 )
@@ -71,7 +71,7 @@ def test_flight_event_table_csv_and_plot(tmp_path, capsys):
 
 def test_flight_bad_end(capsys):
     assert main(["flight", "--to", "900"]) == 2
-    assert "t_end = 900 s is outside the flight" in capsys.readouterr().err
+    assert "t_end: got 900 s, outside the flight" in capsys.readouterr().err
 
 
 def test_design_command_prints_poles_margins_ppf_check_and_robustness(tmp_path, capsys):
@@ -120,7 +120,7 @@ def test_verify_command_writes_figures_and_json(tmp_path, capsys):
 def test_verify_command_bad_span(capsys):
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     assert main(["verify", str(root / "designs" / "baseline.toml"), "--span", "0-90"]) == 2
-    assert "--span must be START:END in s" in capsys.readouterr().err
+    assert "--span: got" in capsys.readouterr().err
 
 
 def test_modes_lateral_table_and_floor_crossing(capsys):
@@ -146,7 +146,7 @@ def test_masses_lateral_prints_inertias_about_the_cm(capsys):
     rows = [line.split() for line in capsys.readouterr().out.splitlines()
             if line.strip()[:1].isdigit()]
     assert [float(r[0]) for r in rows] == [0.0, 50.0, 100.0]
-    from lvctrl.lateral_massprops import lateral_properties
+    from lvctrl.model.inertia import lateral_properties
 
     for r in rows:
         lp = lateral_properties(float(r[0]))
@@ -160,9 +160,9 @@ def test_masses_lateral_prints_inertias_about_the_cm(capsys):
 def test_verify_exits_3_when_the_lateral_loop_diverges(tmp_path, monkeypatch, capsys):
     # a lateral PPF with a normalised gain of 3 is statically unstable; load_design refuses
     # it, so its design-instant check is switched off here to fly it anyway
-    import lvctrl.designs
+    import lvctrl.design.controllers
 
-    monkeypatch.setattr(lvctrl.designs, "_check_against_plant", lambda design: None)
+    monkeypatch.setattr(lvctrl.design.controllers, "check_design", lambda design, vehicle=None: design)
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     text = (root / "designs" / "passive_30hz.toml").read_text() + (
         '\n[lateral]\nsensor = "rocking"\n\n[lateral.controller]\ntype = "ppf"\n\n'

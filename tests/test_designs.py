@@ -11,12 +11,13 @@ import pytest
 
 import lvctrl
 from lvctrl import analysis
-from lvctrl.controllers import (
+from lvctrl.design.controllers import (
     build_controller, closed_loop, design_plant, listing_closed_loop, lqr_gain, pid_controller,
     place_ppf, ppf_controller, ppf_normalised_gain,
 )
-from lvctrl.designs import PIDSpec, PPFFilter, PPFSpec, design_from_dict, design_to_toml, load_design
-from lvctrl.reference import sscont3ppf
+from lvctrl.design.controllers import design_from_dict, load_design
+from lvctrl.design.files import PIDSpec, PPFFilter, PPFSpec, design_to_toml
+from lvctrl.model.listings import sscont3ppf
 
 DESIGNS = sorted(glob.glob(str(Path(__file__).resolve().parents[1] / "designs" / "*.toml")))
 SHIPPED = {"baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz", "pid_32hz_rocking"}
@@ -34,7 +35,7 @@ def test_packaged_copies_are_the_design_files(path):
 
     packaged = resources.files("lvctrl") / "data" / "designs" / Path(path).name
     assert packaged.read_text() == Path(path).read_text()
-    from lvctrl.designs import shipped_design
+    from lvctrl.design.controllers import shipped_design
 
     assert shipped_design(Path(path).stem).controller == load_design(path).controller
 
@@ -144,7 +145,7 @@ gain = 0.3
     ('kind = "stroke"', 'kind = "payload_accel"',
      r"\[sensor\] kind: got 'payload_accel', which a ppf controller cannot use; allowed: stroke, payload_position"),
     ("damping_ratio = 0.01", "damping_ratio = 0.01\ncolour = 3", r"\[isolator\] colour: unknown key; allowed keys are damping_ratio, freq_hz"),
-    ("design_time_s = 27.0", "design_time_s = 900.0", r"design_time_s: design_time_s = 900 s is outside the flight"),
+    ("design_time_s = 27.0", "design_time_s = 900.0", r"design_time_s: got 900 s, outside the flight"),
 ])
 def test_bad_design_files(tmp_path, old, new, message):
     path = _write(tmp_path, GOOD.replace(old, new, 1))
@@ -169,7 +170,7 @@ def test_place_ppf_on_named_modes():
 def test_margins_match_a_dense_frequency_sweep():
     d = load_design([p for p in DESIGNS if p.endswith("lqg_32hz.toml")][0])
     m = analysis.stability_margins(d)
-    from lvctrl.controllers import loop_transfer
+    from lvctrl.design.controllers import loop_transfer
 
     loop = loop_transfer(d)
     w = 2 * np.pi * np.geomspace(0.05, 400, 200001)
@@ -242,7 +243,7 @@ PASSIVE = {**BASE, "sensor": {"kind": "payload_accel"}, "controller": {"type": "
 
 
 def test_lateral_table_round_trips_and_damps_the_rocking_mode():
-    from lvctrl.analysis import lateral_report
+    from lvctrl.design.analysis import lateral_report
 
     d = design_from_dict({**PASSIVE, "lateral": LATERAL_PID})
     again = design_from_dict(__import__("tomllib").loads(design_to_toml(d)), "x")
@@ -250,7 +251,7 @@ def test_lateral_table_round_trips_and_damps_the_rocking_mode():
     rep = lateral_report(d)
     # rate feedback through the couple 2 r u adds the rotational damper c = 2 r kp:
     # zeta = c / (2 sqrt(K_rot J)) with J = K_rot / omega^2 -> c omega / (2 K_rot)
-    from lvctrl.lateral import lateral_chain
+    from lvctrl.model.lateral import lateral_chain
 
     chain = lateral_chain(27.0, isolator_hz=32.0, damping_ratio=0.01)
     k_rot = chain.stiffness_n_m[2]
@@ -262,20 +263,20 @@ def test_lateral_table_round_trips_and_damps_the_rocking_mode():
 
 
 def test_lateral_lqg_and_ppf_build_and_stabilise():
-    from lvctrl.controllers import build_lateral_controller, lateral_closed_loop
+    from lvctrl.design.controllers import build_controller, closed_loop
 
     lqg = design_from_dict({**PASSIVE, "lateral": {
         "sensor": "rocking", "controller": {
             "type": "lqg", "w_payload_accel": 1.0, "w_sub_accel": 0.0, "w_stroke": 1e6,
             "w_force": 1e-8, "motor_noise_psd": 1e6, "aero_noise_psd": 1e8,
             "sensor_noise_psd": 1e-14}}})
-    k = build_lateral_controller(lqg)
+    k = build_controller(lqg, axis="lateral")
     assert k.nstates == 8 and tuple(k.input_labels) == ("rocking_rad",)
-    assert np.max(lateral_closed_loop(lqg).poles().real) < 0
+    assert np.max(closed_loop(lqg, axis="lateral").poles().real) < 0
     ppf = design_from_dict({**PASSIVE, "lateral": {
         "sensor": "rocking", "controller": {
             "type": "ppf", "filters": [{"freq_hz": 14.0, "damping_ratio": 0.3, "gain": 0.3}]}}})
-    assert np.max(lateral_closed_loop(ppf).poles().real) < 0
+    assert np.max(closed_loop(ppf, axis="lateral").poles().real) < 0
 
 
 @pytest.mark.parametrize("lateral, key, allowed", [
@@ -300,12 +301,12 @@ def test_bad_lateral_tables_name_the_key(lateral, key, allowed):
 
 
 def test_lateral_lqr_is_control_lqr_on_the_lateral_plant():
-    from lvctrl.controllers import build_lateral_controller, lateral_closed_loop, lateral_design_plant
+    from lvctrl.design.controllers import build_controller, closed_loop, design_plant
 
     weights = {"w_payload_accel": 1.0, "w_sub_accel": 0.0, "w_stroke": 1e6, "w_force": 1e-7}
     d = design_from_dict({**PASSIVE, "lateral": {"sensor": "state",
                                                  "controller": {"type": "lqr", **weights}}})
-    plant = lateral_design_plant(d)
+    plant = design_plant(d, axis="lateral")
     o, i = plant.output_labels.index, plant.input_labels.index
     # independent: the performance rows taken by name, control.lqr called directly
     rows = [o("ay_payload_m_s2"), o("ay_sub_m_s2"), o("rocking_rad")]
@@ -314,9 +315,9 @@ def test_lateral_lqr_is_control_lqr_on_the_lateral_plant():
     q = cz.T @ w @ cz
     k_ref, _, _ = control.lqr(plant.A, plant.B[:, [i("actuator_n")]], (q + q.T) / 2,
                               dz.T @ w @ dz + 1e-7, cz.T @ w @ dz)
-    k = build_lateral_controller(d)
+    k = build_controller(d, axis="lateral")
     np.testing.assert_allclose(-k.D, k_ref, rtol=1e-8)
-    assert np.max(lateral_closed_loop(d).poles().real) < 0
-    with pytest.raises(lvctrl.FileFormatError, match=r"\[lateral\] sensor.*'state' with lqr only"):
+    assert np.max(closed_loop(d, axis="lateral").poles().real) < 0
+    with pytest.raises(lvctrl.FileFormatError, match=r"\[lateral\] sensor: got 'rocking' for a lqr controller; allowed: state"):
         design_from_dict({**PASSIVE, "lateral": {"sensor": "rocking",
                                                  "controller": {"type": "lqr", **weights}}}, "x")

@@ -6,8 +6,8 @@ import scipy.signal
 from scipy.integrate import solve_ivp
 
 import lvctrl
-from lvctrl.ascent import fly
-from lvctrl.environment import (
+from lvctrl.flight.ascent import fly
+from lvctrl.flight.environment import (
     couple, environment, fly_with_vibes, gust_for, noisefilt, shape_noise, white_noise,
 )
 
@@ -105,11 +105,11 @@ def test_vibes_coupling_switch():
 
 
 def test_bad_environment_input(flight90):
-    with pytest.raises(ValueError, match=r"white_noise must have shape \(n_samples >= 1600, 2\)"):
+    with pytest.raises(ValueError, match=r"white_noise: got shape .*; allowed: \(n_samples >= 1600, 2\)"):
         environment(flight90, span_s=(25.0, 29.0), white_noise=np.zeros((10, 2)))
-    with pytest.raises(ValueError, match=r"span_s = \(80.0, 95.0\) must satisfy 0 <= start < end <= 90 s"):
+    with pytest.raises(ValueError, match=r"span_s: got \(80.0, 95.0\); allowed: 0 <= start < end <= 90 s"):
         environment(flight90, span_s=(80.0, 95.0))
-    with pytest.raises(TypeError, match="rng must be a numpy.random.Generator"):
+    with pytest.raises(TypeError, match="rng: got a .*; allowed: a numpy.random.Generator"):
         white_noise(10, 123)
 
 

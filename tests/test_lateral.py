@@ -7,10 +7,10 @@ import pytest
 import scipy.linalg
 
 import lvctrl
-from lvctrl.lateral import (LATERAL_INPUTS, LATERAL_OUTPUTS, chain_for_properties, lateral_chain,
+from lvctrl.model.lateral import (LATERAL_INPUTS, LATERAL_OUTPUTS, chain_for_properties, lateral_chain,
                             lateral_plant_matrices, ring_rotational_stiffness)
-from lvctrl.lateral_massprops import lateral_properties
-from lvctrl.modes import MODE_LABELS, chain_modes, label_by_energy
+from lvctrl.model.inertia import lateral_properties
+from lvctrl.model.modes import MODE_LABELS, chain_modes, label_by_energy
 
 VEH = lvctrl.load_vehicle()
 M_P = VEH.payload.component_kg
@@ -97,7 +97,7 @@ def test_rigid_pitch_is_removed_and_the_displacements_are_about_the_cm():
     chain = chain_for_properties(props, isolator_hz=30.0, damping_ratio=0.01, vehicle=VEH)
     # a rigid rotation theta = 1 moves every centre by (z - z_G)
     ones = np.ones(5)
-    for i, c in enumerate(lvctrl.massprops.COMPONENTS):
+    for i, c in enumerate(lvctrl.model.massprops.COMPONENTS):
         assert chain.outputs[f"y_{c}_m"] @ ones == pytest.approx(props.cm_m[i] - props.vehicle_cm_m)
     assert np.allclose(chain.stiffness_matrix() @ ones, 0.0)
     # the reduced coordinates carry no angular momentum about the CM

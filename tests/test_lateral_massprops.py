@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.lateral_massprops import cylinder_inertia, hollow_cylinder_inertia, lateral_properties
+from lvctrl.model.inertia import cylinder_inertia, hollow_cylinder_inertia, lateral_properties
 
 VEH = lvctrl.load_vehicle()
 
@@ -92,5 +92,5 @@ def test_liftoff_inertia_against_an_independent_slice_sum():
 
 
 def test_time_outside_flight():
-    with pytest.raises(ValueError, match="t = 800 s is outside the flight"):
+    with pytest.raises(ValueError, match="t: got 800 s, outside the flight"):
         lateral_properties(800.0)

@@ -7,14 +7,15 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.designs import LateralControl, PPFFilter, PPFSpec
-from lvctrl.environment import gust_for
-from lvctrl.lateral_sim import design_gust, isolator_floor, remap_rotations, simulate_lateral
-from lvctrl.lateral import lateral_chain
-from lvctrl.modes import MODE_LABELS
-from lvctrl.reference_sim import reference_lateral
+from lvctrl.design.files import LateralControl, PPFFilter, PPFSpec
+from lvctrl.flight.environment import gust_for
+from lvctrl.sim.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
+from lvctrl.model.lateral import lateral_chain
+from lvctrl.sim.reference import reference_simulation
+from lvctrl.model.modes import MODE_LABELS
 from lvctrl.cli import main as cli_main
-from lvctrl.verify import _draws, verify
+from lvctrl.sim.engine import noise_draws as _draws
+from lvctrl.sim.verify import simulate_design, verify
 
 VEH = lvctrl.load_vehicle()
 TS = VEH.environment.sample_time_s
@@ -38,10 +39,10 @@ def test_lateral_response_matches_solve_ivp(flight, name, t0, t1, gust_at):
     k0, k1 = int(round(t0 / TS)), int(round(t1 / TS))
     draws = _draws(k0, k1, 0, None)
     gust = gust_for(13.0, 2.0e4, gust_at)
-    fast = simulate_lateral(design, flight, draws, t0, gust=gust)
+    fast = simulate_design(design, flight, draws, t0, axis='lateral', gust=gust)
     # reference: DOP853 hold by hold, coefficients and scales varying within each hold,
     # the scales multiplying the filter outputs directly (no scaled states, no blocks)
-    ref = reference_lateral(design, flight, draws, t0, gust)
+    ref = reference_simulation(LateralModel(design, flight.vehicle, gust=gust), flight, draws, t0, rtol=1e-9)
     for key in ("rocking_rad", "payload_top_m", "ay_payload_m_s2", "actuator_n"):
         a, b = fast[key], ref[key]
         if _rms(b) == 0.0:
@@ -124,8 +125,8 @@ def test_rocking_control_reduces_the_payload_top_motion(flight):
     k0, k1 = int(round(20.0 / TS)), int(round(30.0 / TS))
     draws = _draws(k0, k1, 5, None)
     gust = gust_for(14.0, 2.0e4, 27.0)
-    plain = simulate_lateral(lvctrl.load_design("designs/pid_32hz.toml"), flight, draws, 20.0, gust=gust)
-    damped = simulate_lateral(lvctrl.load_design("designs/pid_32hz_rocking.toml"), flight, draws, 20.0,
+    plain = simulate_design(lvctrl.load_design("designs/pid_32hz.toml"), flight, draws, 20.0, axis='lateral', gust=gust)
+    damped = simulate_design(lvctrl.load_design("designs/pid_32hz_rocking.toml"), flight, draws, 20.0, axis='lateral',
                               gust=gust)
     assert _rms(damped["payload_top_m"]) < 0.6 * _rms(plain["payload_top_m"])
     assert np.max(np.abs(damped["payload_top_m"])) < np.max(np.abs(plain["payload_top_m"]))
@@ -135,8 +136,8 @@ def test_rocking_control_reduces_the_payload_top_motion(flight):
 def test_same_seed_same_numbers(flight):
     d = lvctrl.load_design("designs/passive_30hz.toml")
     draws = _draws(0, 800, 7, None)
-    a = simulate_lateral(d, flight, draws, 0.0)
-    b = simulate_lateral(d, flight, _draws(0, 800, 7, None), 0.0)
+    a = simulate_design(d, flight, draws, 0.0, axis='lateral')
+    b = simulate_design(d, flight, _draws(0, 800, 7, None), 0.0, axis='lateral')
     np.testing.assert_array_equal(a.record, b.record)
 
 
@@ -167,9 +168,9 @@ def test_lateral_limiter_holds_the_headroom(flight):
     k0, k1 = int(round(26.0 / TS)), int(round(27.0 / TS))
     draws = _draws(k0, k1, 2, None)
     gust = gust_for(14.0, 2.0e4, 26.5)
-    free = simulate_lateral(d, flight, draws, 26.0, gust=gust)
+    free = simulate_design(d, flight, draws, 26.0, axis='lateral', gust=gust)
     room = np.full(k1 - k0, 60.0)
-    held = simulate_lateral(d, flight, draws, 26.0, gust=gust, headroom_n=room)
+    held = simulate_design(d, flight, draws, 26.0, axis='lateral', gust=gust, limits=room)
     u = held["actuator_n"]
     assert held.saturated.any() and not held.saturated.all()
     np.testing.assert_allclose(np.abs(u[held.saturated]), 60.0, rtol=1e-12)
@@ -177,12 +178,12 @@ def test_lateral_limiter_holds_the_headroom(flight):
     # before the first saturated hold the two runs are the same system
     np.testing.assert_allclose(held.record[:first], free.record[:first], rtol=1e-12, atol=1e-15)
     assert np.max(np.abs(free["actuator_n"])) > 60.0
-    with pytest.raises(ValueError, match="headroom_n"):
-        simulate_lateral(d, flight, draws, 26.0, gust=gust, headroom_n=np.full(3, 1.0))
+    with pytest.raises(ValueError, match="limits"):
+        simulate_design(d, flight, draws, 26.0, axis='lateral', gust=gust, limits=np.full(3, 1.0))
 
 
 def test_verify_keeps_each_actuator_within_half_the_limit():
-    from lvctrl.lateral_sim import actuator_headroom
+    from lvctrl.sim.lateral import actuator_headroom
 
     # each ring actuator carries F/2 +- u: the closed form of the headroom
     np.testing.assert_allclose(actuator_headroom(np.array([0.0, 2000.0, -6000.0, 7000.0]), 6000.0),

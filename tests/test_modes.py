@@ -85,7 +85,7 @@ def test_crossings_across_staging_are_flagged():
 def test_bad_times():
     with pytest.raises(ValueError, match="strictly increasing"):
         modes([2.0, 1.0])
-    with pytest.raises(ValueError, match="times = 800 s is outside the flight"):
+    with pytest.raises(ValueError, match="times: got 800 s, outside the flight"):
         modes([0.0, 800.0])
     with pytest.raises(KeyError, match="mode label 'lv3' unknown"):
         modes([0.0])["lv3"]

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.orbit import elements_from_state, final_orbit, with_timing
+from lvctrl.flight.orbit import elements_from_state, final_orbit, with_timing
 
 VEH = lvctrl.load_vehicle()
 MU = 9.81 * 6378135.0**2

@@ -36,10 +36,10 @@ def test_plant_after_staging_uses_stage_two():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"isolator_hz": 0.0}, r"isolator_hz must be > 0 Hz, got 0.0"),
-        ({"isolator_hz": -30.0}, r"isolator_hz must be > 0 Hz, got -30.0"),
-        ({"damping_ratio": 1.0}, r"damping_ratio must lie in \[0, 1\), got 1.0"),
-        ({"damping_ratio": -0.01}, r"damping_ratio must lie in \[0, 1\), got -0.01"),
+        ({"isolator_hz": 0.0}, r"isolator_hz: got 0.0; allowed: a finite number > 0 Hz"),
+        ({"isolator_hz": -30.0}, r"isolator_hz: got -30.0; allowed: a finite number > 0 Hz"),
+        ({"damping_ratio": 1.0}, r"damping_ratio: got 1.0; allowed: \[0, 1\)"),
+        ({"damping_ratio": -0.01}, r"damping_ratio: got -0.01; allowed: \[0, 1\)"),
     ],
 )
 def test_bad_arguments(kwargs, message):
@@ -49,10 +49,10 @@ def test_bad_arguments(kwargs, message):
 
 @pytest.mark.parametrize("t", [-1.0, 764.0, 900.0])
 def test_time_outside_flight(t):
-    with pytest.raises(ValueError, match=rf"t = {t:g} s is outside the flight; allowed: 0 <= t < 764 s"):
+    with pytest.raises(ValueError, match=rf"t: got {t:g} s, outside the flight; allowed: 0 <= t < 764 s"):
         plant_at(t)
 
 
 def test_array_time_rejected():
-    with pytest.raises(ValueError, match="t must be a single time"):
+    with pytest.raises(ValueError, match="t: got an array of shape .*; allowed: a single time"):
         plant_at(np.array([1.0, 2.0]))

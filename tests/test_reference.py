@@ -6,8 +6,8 @@ import pytest
 
 import lvctrl
 from lvctrl import AxialChain, axial_plant
-from lvctrl.modes import chain_modes
-from lvctrl.reference import freqflux2, sscont3ppf, sscont3ppf_matrices
+from lvctrl.model.modes import chain_modes
+from lvctrl.model.listings import freqflux2, sscont3ppf, sscont3ppf_matrices
 
 
 def test_freqflux2_at_liftoff():
@@ -91,7 +91,7 @@ def test_listing_b_has_no_inverse_mass():
 
 @pytest.mark.parametrize("bad", [0.0, -29.0])
 def test_reference_bad_frequency(bad):
-    with pytest.raises(ValueError, match=rf"f_iso_hz must be > 0 Hz, got {bad}"):
+    with pytest.raises(ValueError, match=rf"f_iso_hz: got {bad}; allowed: a finite number > 0 Hz"):
         freqflux2(bad)
-    with pytest.raises(ValueError, match=r"f_iso_hz must be > 0 Hz"):
+    with pytest.raises(ValueError, match=r"f_iso_hz: got .*; allowed: a finite number > 0 Hz"):
         sscont3ppf(bad)

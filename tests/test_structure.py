@@ -7,7 +7,7 @@ import scipy.linalg
 
 import lvctrl
 from lvctrl import AxialChain, INPUTS, OUTPUTS, axial_chain, axial_plant, plant_at
-from lvctrl.modes import chain_modes
+from lvctrl.model.modes import chain_modes
 
 TIMES = [0.0, 27.0, 60.0, 81.0, 100.0, 160.0, 170.0, 300.0, 650.0]
 
@@ -115,7 +115,7 @@ def test_static_responses_closed_form():
 
 
 def test_chain_validation():
-    with pytest.raises(ValueError, match="masses_kg must all be > 0 kg"):
+    with pytest.raises(ValueError, match=r"masses_kg: got .*; allowed: all > 0 kg"):
         AxialChain(np.array([1.0, -1, 1, 1, 1]), np.ones(4), np.zeros(4))
-    with pytest.raises(ValueError, match="stiffness_n_m must be 4 finite numbers"):
+    with pytest.raises(ValueError, match="stiffness_n_m: got .*; allowed: 4 finite numbers"):
         AxialChain(np.ones(5), np.ones(3), np.zeros(4))

@@ -10,8 +10,8 @@ from scipy import stats
 
 import lvctrl
 from lvctrl.cli import main
-from lvctrl.studies import CSV_COLUMNS, Statistic, compare
-from lvctrl.verify import verify
+from lvctrl.studies.compare import CSV_COLUMNS, Statistic, compare
+from lvctrl.sim.verify import verify
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = sorted(glob.glob(str(ROOT / "designs" / "*.toml")))
@@ -63,9 +63,9 @@ def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
 def test_compare_bad_input(tmp_path, capsys):
     assert main(["compare", str(tmp_path / "*.toml")]) == 2
     assert "no design files matched" in capsys.readouterr().err
-    with pytest.raises(ValueError, match="--seeds must be >= 1, got 0"):
+    with pytest.raises(ValueError, match="--seeds: got 0; allowed: an integer >= 1"):
         compare(DESIGNS[:1], seeds=0)
-    with pytest.raises(ValueError, match="no design files matched"):
+    with pytest.raises(ValueError, match="designs: got none; allowed: one or more design files"):
         compare([])
 
 
@@ -88,7 +88,7 @@ def test_unreachable_scheduler():
 
 
 def test_sweeps_tables_and_figures(tmp_path):
-    from lvctrl.studies import _freqs, sweep_hybrid, sweep_passive, sweep_sub
+    from lvctrl.studies.sweeps import frequency_grid as _freqs, sweep_hybrid, sweep_passive, sweep_sub
 
     span = (24.0, 26.0)
     p = sweep_passive(_freqs(28, 32, 2), (0.01, 0.02), span_s=span, workers=1)
@@ -116,10 +116,10 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
     assert (out / "sweep_passive.csv").is_file() and (out / "sweep_passive.png").is_file()
     bad = tmp_path / "bad"
     assert main(["sweep", "passive", "--step", "0", "--out", str(bad)]) == 2
-    assert "--step must be > 0 Hz, got 0.0" in capsys.readouterr().err
+    assert "--step: got 0.0; allowed: a finite number > 0 Hz" in capsys.readouterr().err
     assert not bad.exists()  # no partial output
     assert main(["sweep", "passive", "--damping", "0.01,1.5", "--out", str(bad)]) == 2
-    assert "--damping values must lie in [0, 1), got 1.5" in capsys.readouterr().err
+    assert "--damping: got 1.5; allowed: [0, 1)" in capsys.readouterr().err
     assert main(["sweep", "hybrid", "--controller", "pid", "--scheduler", "tcp://127.0.0.1:9",
                  "--span", "24:25", "--from", "30", "--to", "30", "--out", str(bad)]) == 2
     assert "cannot reach the Dask scheduler" in capsys.readouterr().err
@@ -127,7 +127,7 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
 
 
 def test_reproduce_writes_every_claim(tmp_path):
-    from lvctrl.reproduce import reproduce
+    from lvctrl.studies.reproduce import reproduce
 
     path = reproduce(tmp_path, seeds=1, hybrid_seeds=1, workers=2, span_s=(24.0, 27.0),
                      freqs_hz=[28.0, 32.0], ode45_window_s=(24.0, 25.0))
@@ -141,7 +141,7 @@ def test_reproduce_writes_every_claim(tmp_path):
 
 
 def test_crossover_sweep_lies_above_the_isolator():
-    from lvctrl.studies import sweep_crossover
+    from lvctrl.studies.sweeps import sweep_crossover
 
     r = sweep_crossover([30.0], span_s=(40.0, 60.0))
     # a passive isolator only attenuates above sqrt(2) f_n (SDOF transmissibility < 1)
@@ -149,8 +149,8 @@ def test_crossover_sweep_lies_above_the_isolator():
 
 
 def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys):
-    from lvctrl.lateral_sim import isolator_floor
-    from lvctrl.studies import passive_design, sweep_lateral
+    from lvctrl.sim.lateral import isolator_floor
+    from lvctrl.studies.sweeps import passive_design, sweep_lateral
 
     # the span holds the max-q gust (51 s), which a soft ring answers with a large rocking
     res = sweep_lateral([12.0, 30.0], seeds=1, span_s=(49.0, 53.0), workers=1)

@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.ascent import fly
-from lvctrl.designs import load_design
-from lvctrl.metrics import band_average, psd, rmsg, third_octave_bands
-from lvctrl.reference_sim import reference_simulation
-from lvctrl.simulate import AugmentedModel
-from lvctrl.verify import _draws, simulate_design, verify
+from lvctrl.flight.ascent import fly
+from lvctrl.design.controllers import load_design
+from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.axial import AxialModel
+from lvctrl.sim.engine import noise_draws as _draws
+from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = {n: load_design(ROOT / "designs" / f"{n}.toml")
@@ -46,7 +47,7 @@ def test_agrees_with_tight_solve_ivp(flight, name, window):
 
 
 def test_fast_plant_is_the_plant(flight):
-    model = AugmentedModel(DESIGN["pid_32hz"], lvctrl.load_vehicle())
+    model = AxialModel(DESIGN["pid_32hz"], lvctrl.load_vehicle())
     for t in (0.0, 50.0, 100.0):
         m = lvctrl.component_masses(t).as_array()
         slow = model.plant(m)
@@ -64,7 +65,7 @@ def test_resonant_burn_is_exact():
     draws = np.zeros((int(round((t1 - t0) * 400)), 2))
     rec = simulate_design(design, f, draws, t0)
     late = rec.t_s > 31.0  # the start transient of the sub-component (zeta 1 %) has decayed
-    plant = lvctrl.controllers.design_plant(design, 31.0)
+    plant = lvctrl.design.controllers.design_plant(design, 31.0)
     g = plant.frequency_response([2 * np.pi * 50.0]).complex[..., 0]
     amp = abs(g[plant.output_labels.index("a_payload_m_s2"), plant.input_labels.index("motor_noise_n")])
     assert rmsg(rec["a_payload_m_s2"][late]) == pytest.approx(amp * 5e4 / np.sqrt(2), rel=0.03)
@@ -85,7 +86,7 @@ def test_same_seed_same_numbers_and_span_independent_noise():
 def test_divergence_reported_with_its_time():
     # a PPF on the stroke with normalised gain 1.5 is statically unstable (gamma > 1):
     # the run stops when it diverges, with no NaN
-    from lvctrl.designs import PPFFilter, PPFSpec, SensorSpec
+    from lvctrl.design.files import PPFFilter, PPFSpec, SensorSpec
 
     bad = dataclasses.replace(DESIGN["passive_30hz"], name="ppf_gain_1p5",
                               sensor=SensorSpec("stroke"), controller_type="ppf",
@@ -135,16 +136,16 @@ def test_outputs_and_bad_input(tmp_path):
     assert (tmp_path / "r.csv").read_text().splitlines()[0].startswith("t_s,a_lower_g")
     # absolute acceleration = relative + the CM's specific force (the quasi-static ~2.5 g)
     assert 2.0 < np.mean(r.accel_abs_g["payload"]) < 3.0 and abs(np.mean(r.accel_g["payload"])) < 0.05
-    with pytest.raises(ValueError, match=r"span_s end = 800 s is outside the flight"):
+    with pytest.raises(ValueError, match=r"span_s end: got 800 s, outside the flight"):
         verify(DESIGN["baseline"], span_s=(0.0, 800.0))
-    with pytest.raises(ValueError, match=r"must lie on the 0.0025 s noise sample grid"):
+    with pytest.raises(ValueError, match=r"allowed: times on the 0.0025 s noise sample grid"):
         verify(DESIGN["baseline"], span_s=(0.0, 1.0001))
-    with pytest.raises(ValueError, match=r"white_noise must be finite with shape \(n_samples >= 400, 2\)"):
+    with pytest.raises(ValueError, match=r"white_noise: got shape .*; allowed: finite with shape \(n_samples >= 400, 2\)"):
         verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
 
 
 def test_compiled_kernels_equal_the_python_ones():
-    from lvctrl import _kernels
+    from lvctrl.sim import kernels as _kernels
 
     rng = np.random.default_rng(5)
     n, length = 12, 40

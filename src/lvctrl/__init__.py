@@ -5,20 +5,30 @@ time-varying launch-vehicle + satellite lumped-mass model, frozen-time linear
 plants for controller design, and verification on the full flight.
 """
 
-from . import analysis, controllers, environment, reference
-from ._validate import FileFormatError
-from .ascent import Flight, FlightEvent, fly
-from .designs import Design, load_design, save_design
-from .lateral import LateralChain, lateral_chain, lateral_plant
-from .lateral_massprops import lateral_properties
-from .massprops import COMPONENTS, ComponentMasses, component_masses
-from .modes import MODE_LABELS, Crossing, ModeHistory, modes
-from .plant import OUTPUTS, STATES, axial_plant, plant_at
-from .structure import INPUTS, AxialChain, axial_chain
-from .vehicle import Vehicle, load_vehicle
-from .verify import VerificationResult, verify
+from importlib.metadata import PackageNotFoundError, version as _dist_version
 
-__version__ = "0.1.0"
+from . import design, flight, model, sim, studies
+from .design import analysis, controllers
+from .design.controllers import load_design
+from .design.files import Design, save_design
+from .flight import environment, orbit
+from .flight.ascent import Flight, FlightEvent, fly
+from .model import listings as reference
+from .model.axial import INPUTS, AxialChain, axial_chain
+from .model.inertia import lateral_properties
+from .model.lateral import LateralChain, lateral_chain, lateral_plant
+from .model.massprops import COMPONENTS, ComponentMasses, component_masses
+from .model.modes import MODE_LABELS, Crossing, ModeHistory, modes
+from .model.plant import OUTPUTS, STATES, axial_plant, plant_at
+from .model.vehicle import Vehicle, load_vehicle
+from .sim import reference as reference_sim
+from .sim.verify import VerificationResult, verify
+from .validation import FileFormatError
+
+try:  # one version string: the one pyproject.toml gives the installed distribution
+    __version__ = _dist_version("lvctrl")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0+unknown"
 
 __all__ = [
     "AxialChain",
@@ -54,4 +64,12 @@ __all__ = [
     "modes",
     "plant_at",
     "reference",
+    "reference_sim",
+    "orbit",
+    "model",
+    "flight",
+    "design",
+    "sim",
+    "studies",
+    "__version__",
 ]

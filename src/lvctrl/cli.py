@@ -9,22 +9,22 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .massprops import COMPONENTS, component_masses
-from .ascent import fly, write_flight_csv
-from .modes import modes
-from .orbit import final_orbit, search_orbit
-from .vehicle import load_vehicle
+from .model.massprops import COMPONENTS, component_masses
+from .flight.ascent import fly, write_flight_csv
+from .model.modes import modes
+from .flight.orbit import final_orbit, search_orbit
+from .model.vehicle import load_vehicle
 
 
 def _time_grid(start: float, stop: float, step: float, end_s: float) -> np.ndarray:
     if not 0.0 <= start < end_s:
-        raise ValueError(f"--from must lie in [0, {end_s:g}) s (the flight), got {start!r}")
+        raise ValueError(f"--from: got {start!r}; allowed: 0 <= --from < {end_s:g} s (the flight)")
     if not 0.0 <= stop < end_s:
-        raise ValueError(f"--to must lie in [0, {end_s:g}) s (the flight), got {stop!r}")
+        raise ValueError(f"--to: got {stop!r}; allowed: 0 <= --to < {end_s:g} s (the flight)")
     if not step > 0:
-        raise ValueError(f"--step must be > 0 s, got {step!r}")
+        raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 s")
     if stop < start:
-        raise ValueError(f"--to ({stop!r} s) must be >= --from ({start!r} s)")
+        raise ValueError(f"--to: got {stop!r} s; allowed: >= --from ({start!r} s)")
     n = int(np.floor((stop - start) / step + 1e-9)) + 1
     return start + step * np.arange(n)
 
@@ -33,7 +33,7 @@ def _add_span(p: argparse.ArgumentParser) -> None:
     p.add_argument("--from", dest="t_from", type=float, default=0.0, help="first time, s (0)")
     p.add_argument("--to", dest="t_to", type=float, default=90.0, help="last time, s (90)")
     p.add_argument("--step", type=float, default=1.0, help="time step, s (1)")
-    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the thesis vehicle)")
+    _add_vehicle(p)
 
 
 def _cmd_modes(args) -> int:
@@ -101,50 +101,20 @@ def _cmd_flight(args) -> int:
 
 
 def _cmd_design(args) -> int:
-    from . import analysis
-    from .controllers import closed_loop, loop_transfer, ppf_normalised_gain
-    from .designs import load_design
+    from .design import analysis
+    from .design.controllers import load_design, loop_transfer
+    from .design.registry import controller_type
 
-    d = load_design(args.design)
-    iso = d.isolator
-    print(f"# {d.name}: {d.description}")
-    print(f"# isolator {iso.freq_hz:g} Hz, damping ratio {iso.damping_ratio:g}; sensor "
-          f"{d.sensor.kind}; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s")
-    cl = closed_loop(d)
-    stable = bool(cl.poles().real.max() < 0)
-    print(f"closed loop at the design instant: {'stable' if stable else 'UNSTABLE'}")
-    print(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
-    for row in analysis.pole_table(d):
-        print(f"{row.label:<9} {row.freq_hz:9.3f} {row.damping_ratio:9.4f}")
-    single = d.controller_type in ("pid", "ppf", "lqg")
-    if single:
-        m = analysis.stability_margins(d)
-        print(f"margins: gain {m['gain_margin_db']:.2f} dB (at {m['phase_crossover_hz']:.2f} Hz), "
-              f"phase {m['phase_margin_deg']:.2f} deg (at {m['gain_crossover_hz']:.2f} Hz)")
-    if d.controller_type == "ppf":
-        gamma = ppf_normalised_gain(d)
-        print(f"PPF normalised gain {gamma:.4g}: statically "
-              f"{'stable (< 1)' if gamma < 1 else 'UNSTABLE (>= 1)'}")
-    lat = analysis.lateral_report(d)
-    what = (f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None
-            else "passive")
-    print(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
-          f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
-          f"{lat['rocking_closed_zeta']:.4f}; closed loop {'stable' if lat['stable'] else 'UNSTABLE'}")
-    if d.lateral is not None and "gain_margin_db" in lat:
-        print(f"lateral margins: gain {lat['gain_margin_db']:.2f} dB, phase "
-              f"{lat['phase_margin_deg']:.2f} deg (at {lat['gain_crossover_hz']:.2f} Hz)")
-    rms = analysis.frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"))
-    print(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
-          f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
-          f"actuator {rms['actuator_n']:.1f} N")
+    veh = load_vehicle(args.vehicle)
+    d = load_design(args.design, veh)
+    print(analysis.design_report(d, vehicle=veh))
     if args.bode or args.rlocus or args.nyquist:
-        if not single:
+        if not controller_type(d.controller_type).single_loop:
             raise ValueError(f"--bode/--rlocus/--nyquist need a single-sensor loop; {d.name} is "
                              f"{d.controller_type}")
         from .plotting import plot_bode, plot_nyquist, plot_root_locus
 
-        loop = loop_transfer(d)
+        loop = loop_transfer(d, vehicle=veh)
         if args.bode:
             plot_bode(loop, args.bode, title=f"{d.name}: loop -K G at {d.design_time_s:g} s")
             print(f"# wrote {args.bode}")
@@ -155,25 +125,7 @@ def _cmd_design(args) -> int:
             plot_nyquist(loop, args.nyquist, title=f"{d.name}: Nyquist of L at {d.design_time_s:g} s")
             print(f"# wrote {args.nyquist}")
     if args.robust:
-        rows = analysis.robustness(d)
-        print(f"\nfrozen-time robustness, controller fixed at its {d.design_time_s:g} s design")
-        print(f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(
-            f"{'z_' + m:>10}" for m in ("lv1", "lv2", "isolator", "sub")) +
-            f" {'gm_db':>8} {'pm_deg':>8} {'rock_hz':>8} {'z_rock':>7}  flag")
-        for r in rows:
-            z = " ".join(f"{r.mode_damping.get(m, float('nan')):10.4f}"
-                         for m in ("lv1", "lv2", "isolator", "sub"))
-            print(f"{r.t_s:6.1f} {'yes' if r.stable else 'NO':>6} {r.min_damping_ratio:9.4f} {z} "
-                  f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f} "
-                  f"{r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
-                  f"  {r.flag}")
-        flagged = [r for r in rows if r.flag]
-        if flagged:
-            print(f"# {len(flagged)} of {len(rows)} instants flagged: "
-                  + ", ".join(f"{r.t_s:g} s {r.flag}" for r in flagged[:20]))
-        else:
-            print(f"# stable with margins at all {len(rows)} instants 0-90 s"
-                  + (" (axial and lateral loops)" if d.lateral is not None else ""))
+        print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh)))
     return 0
 
 
@@ -182,59 +134,16 @@ def _parse_span(text: str) -> tuple[float, float]:
         a, b = text.split(":")
         return float(a), float(b)
     except ValueError:
-        raise ValueError(f"--span must be START:END in s (e.g. 0:90), got {text!r}") from None
+        raise ValueError(f"--span: got {text!r}; allowed: START:END in s (e.g. 0:90)") from None
 
 
 def _cmd_verify(args) -> int:
-    from .verify import verify
+    from .sim.verify import verify
 
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
-                    coupled=args.coupled, lateral=not args.no_lateral)
-    print(f"# {result.design}: verified on the flight {result.span_s[0]:g}-{result.span_s[1]:g} s, "
-          f"seed {args.seed}")
-    if not result.stable:
-        print(f"DIVERGED at t = {result.diverged_at_s:.4f} s: the closed loop is unstable on the "
-              "flight; statistics below cover the samples before that")
-    rows = [("payload RMS (g)", result.payload_rms_g, result.baseline_payload_rms_g,
-             result.payload_change_vs_baseline_pct),
-            ("sub-component RMS (g)", result.sub_rms_g, result.baseline_sub_rms_g,
-             result.sub_change_vs_baseline_pct)]
-    print(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}")
-    for label, v, b, c in rows:
-        print(f"{label:24} {v:10.4f} {b:10.4f} {c:9.1f}")
-    print(f"peak stroke {1e3 * result.peak_stroke_m:.3f} mm, actuator RMS {result.actuator_rms_n:.1f} N "
-          f"(peak {result.actuator_peak_n:.1f} N, saturated {100 * result.saturated_fraction:.2f} % of "
-          f"samples), actuator power RMS {result.actuator_power_rms_w:.2f} W")
-    lat = result.lateral
-    if lat is not None:
-        fl = lat.floor
-        g = lat.gust
-        print(f"lateral: peak payload-top displacement {1e3 * lat.peak_payload_top_m:.3f} mm "
-              f"(peak-to-peak {1e3 * lat.payload_top_peak_to_peak_m:.3f} mm, RMS "
-              f"{1e3 * lat.payload_top_rms_m:.3f} mm) vs the {1e3 * lat.envelope_m:.1f} mm fairing "
-              f"envelope: {'HOLDS' if lat.envelope_ok else 'VIOLATED'}"
-              + ("" if lat.fairing_in_span else " (the fairing is jettisoned before the span: no envelope)")
-              + "; peak rocking "
-              f"{np.degrees(lat.peak_rocking_rad):.4f} deg, payload lateral RMS "
-              f"{lat.payload_lateral_rms_g:.4f} g"
-              + (f", differential force RMS {lat.actuator_rms_n:.1f} N" if lat.actuator_rms_n > 0 else "")
-              + f"; gust {g.force_n:g} N at {g.t_start_s:g} s for "
-              f"{1e3 * g.duration_s:.1f} ms (half a period of {lat.gust_excite_hz:.2f} Hz)"
-              + ("" if result.span_s[0] <= g.t_start_s < result.span_s[1] else ", outside the span"))
-        if lat.diverged_at_s is not None:
-            print(f"lateral DIVERGED at t = {lat.diverged_at_s:.4f} s: the lateral loop is unstable "
-                  "on the flight; its statistics cover the samples before that")
-        if lat.actuator_peak_n > 0 and lat.per_actuator_peak_n is not None:
-            cap = lat.per_actuator_limit_n
-            print(f"actuators: each carries half the axial force +- the differential one: peak "
-                  f"{lat.per_actuator_peak_n:.1f} N"
-                  + ("" if cap is None else f" vs {cap:.1f} N (half the force limit): "
-                     + ("within" if lat.actuators_ok else "EXCEEDED")
-                     + f"; the differential force was held at the headroom the axial force left "
-                     f"in {100 * lat.saturated_fraction:.2f} % of samples"))
-        print(f"isolator modes: axial min {fl.axial_min_hz:.2f} Hz (at {fl.axial_min_at_s:g} s), "
-              f"lateral rocking min {fl.lateral_min_hz:.2f} Hz (at {fl.lateral_min_at_s:g} s) vs the "
-              f"{fl.floor_hz:g} Hz GN&C floor: {'HOLDS' if fl.ok else 'VIOLATED'}")
+                    coupled=args.coupled, lateral=not args.no_lateral,
+                    vehicle=load_vehicle(args.vehicle))
+    print(result.report())
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         result.to_json(args.json)
@@ -248,14 +157,13 @@ def _cmd_verify(args) -> int:
     if args.plot:
         for p in result.plot(args.plot):
             print(f"# wrote {p}")
-    lateral_ok = lat is None or lat.diverged_at_s is None
-    return 0 if result.stable and lateral_ok else 3
+    return 0 if result.ok else 3
 
 
 def _cmd_compare(args) -> int:
     import glob
 
-    from .studies import compare, format_table, write_csv
+    from .studies.compare import compare, format_table, write_csv
 
     paths = []
     for pattern in args.designs:
@@ -264,7 +172,8 @@ def _cmd_compare(args) -> int:
     if not paths:
         raise ValueError(f"no design files matched {' '.join(args.designs)!r}")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
-                   progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral)
+                   progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
+                   vehicle=load_vehicle(args.vehicle))
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
@@ -275,31 +184,34 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .studies import _freqs, sweep_crossover, sweep_hybrid, sweep_lateral, sweep_passive, sweep_sub
+    from .studies.sweeps import (frequency_grid, sweep_crossover, sweep_hybrid, sweep_lateral,
+                                 sweep_passive, sweep_sub)
 
     common = {"seeds": args.seeds, "span_s": _parse_span(args.span), "workers": args.workers,
-              "scheduler": args.scheduler, "progress": not args.quiet}
-    freqs = _freqs(args.t_from, args.t_to, args.step)
+              "scheduler": args.scheduler, "progress": not args.quiet,
+              "vehicle": load_vehicle(args.vehicle)}
+    freqs = frequency_grid(args.t_from, args.t_to, args.step)
     if args.kind == "passive":
         try:
             dampings = [float(v) for v in args.damping.split(",")]
         except ValueError:
-            raise ValueError(f"--damping must be a comma-separated list, got {args.damping!r}") from None
+            raise ValueError(f"--damping: got {args.damping!r}; allowed: a comma-separated list of damping ratios") from None
         for z in dampings:
             if not 0.0 <= z < 1.0:
-                raise ValueError(f"--damping values must lie in [0, 1), got {z!r}")
+                raise ValueError(f"--damping: got {z!r}; allowed: [0, 1)")
         result = sweep_passive(freqs, dampings, **common)
     elif args.kind == "hybrid":
         result = sweep_hybrid(args.controller, freqs, **common)
     elif args.kind == "crossover":
-        result = sweep_crossover(freqs, seeds=args.seeds, span_s=common["span_s"])
+        result = sweep_crossover(freqs, seeds=args.seeds, span_s=common["span_s"],
+                                 vehicle=common["vehicle"])
     elif args.kind == "lateral":
         try:
             zeta = float(args.damping)
         except ValueError:
-            raise ValueError(f"--damping must be one number for a lateral sweep, got {args.damping!r}") from None
+            raise ValueError(f"--damping: got {args.damping!r}; allowed: one damping ratio for a lateral sweep") from None
         if not 0.0 <= zeta < 1.0:
-            raise ValueError(f"--damping must lie in [0, 1), got {zeta!r}")
+            raise ValueError(f"--damping: got {zeta!r}; allowed: [0, 1)")
         result = sweep_lateral(freqs, damping_ratio=zeta, **common)
     else:
         result = sweep_sub(freqs, isolator_hz=args.isolator_hz, **common)
@@ -314,10 +226,10 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    from .reproduce import reproduce
+    from .studies.reproduce import reproduce
 
     path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
-                     progress=not args.quiet)
+                     progress=not args.quiet, vehicle=load_vehicle(args.vehicle))
     print(f"# wrote {path} and its figures")
     return 0
 
@@ -326,7 +238,7 @@ def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
     times = _time_grid(args.t_from, args.t_to, args.step, veh.end_s)
     if args.lateral:
-        from .lateral_massprops import lateral_properties
+        from .model.inertia import lateral_properties
 
         print("# pitch inertias about the vehicle CM (Eq. 17-18, parallel axes), kg m^2; "
               "heights from the base of stage 1, m")
@@ -355,16 +267,14 @@ def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = Tru
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_vehicle(p)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="lvctrl",
-        description="Whole-spacecraft launch vibration isolation: plants, modes, designs, verification.",
-    )
-    parser.add_argument("--version", action="version", version=f"lvctrl {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+def _add_vehicle(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the thesis vehicle)")
 
+
+def _parser_modes(sub) -> None:
     p = sub.add_parser("modes", help="time-varying axial (or lateral) modal frequencies, tracked by shape")
     _add_span(p)
     p.add_argument("--lateral", action="store_true",
@@ -381,10 +291,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="list when a mode crosses the sub-component, resonant-burn, isolator or GN&C-floor frequency")
     p.set_defaults(func=_cmd_modes)
 
+
+def _parser_flight(sub) -> None:
     p = sub.add_parser("flight", help="gravity-turn ascent: event table, CSV, figure, orbit check")
     p.add_argument("--to", dest="t_to", type=float, default=90.0, help="end time, s (90)")
     p.add_argument("--step", type=float, default=0.1, help="CSV time step, s (0.1)")
-    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the thesis vehicle)")
+    _add_vehicle(p)
     p.add_argument("--csv", default=None,
                    help="write t_s,altitude_m,speed_m_s,mach,q_pa,axial_g,mass_kg,thrust_n,...")
     p.add_argument("--plot", default=None, help="write altitude/speed/Mach/q/axial g/Eq. 19 figure")
@@ -392,6 +304,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="fly to the end of the last burn, report the orbit, search one if none")
     p.set_defaults(func=_cmd_flight)
 
+
+def _parser_design(sub) -> None:
     p = sub.add_parser("design", help="poles, margins, PPF check and robustness of a design file")
     p.add_argument("design", help="design file (TOML), e.g. designs/ppf_thesis_32hz.toml")
     p.add_argument("--bode", default=None, help="write the loop's Bode diagram (PNG)")
@@ -399,8 +313,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--nyquist", default=None, help="write the loop's Nyquist diagram (PNG)")
     p.add_argument("--robust", action="store_true",
                    help="stability, mode damping and margins (axial and rocking) at every second 0-90 s")
+    _add_vehicle(p)
     p.set_defaults(func=_cmd_design)
 
+
+def _parser_verify(sub) -> None:
     p = sub.add_parser("verify", help="fly a design through the full nonlinear flight")
     p.add_argument("design", help="design file (TOML)")
     p.add_argument("--seed", type=int, default=0, help="noise seed (0)")
@@ -413,8 +330,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", default=None, help="write the time histories (.csv)")
     p.add_argument("--no-lateral", action="store_true",
                    help="skip the lateral (rocking) model: fairing envelope and GN&C floor checks")
+    _add_vehicle(p)
     p.set_defaults(func=_cmd_verify)
 
+
+def _parser_compare(sub) -> None:
     p = sub.add_parser("compare", help="comparison table of designs over noise seeds")
     p.add_argument("designs", nargs="+", help="design files or globs, e.g. 'designs/*.toml'")
     _add_run_options(p, seeds=4)
@@ -424,6 +344,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="leave out the lateral columns (payload-top displacement, GN&C floor)")
     p.set_defaults(func=_cmd_compare)
 
+
+def _parser_sweep(sub) -> None:
     p = sub.add_parser("sweep", help="passive, hybrid, sub-component, PSD-crossover or lateral sweeps")
     p.add_argument("kind", choices=("passive", "hybrid", "sub", "crossover", "lateral"))
     p.add_argument("--from", dest="t_from", type=float, default=25.0, help="first frequency, Hz")
@@ -436,16 +358,37 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out", help="directory for the table (CSV) and figure (out)")
     p.set_defaults(func=_cmd_sweep)
 
+
+def _parser_reproduce(sub) -> None:
     p = sub.add_parser("reproduce", help="the thesis's chapter 3 beside lvctrl's numbers")
     p.add_argument("--out", default="docs", help="directory for reproduction.md and figures (docs)")
     _add_run_options(p, seeds=4, span=False)
     p.set_defaults(func=_cmd_reproduce)
 
+
+def _parser_masses(sub) -> None:
     p = sub.add_parser("masses", help="component masses vs time (Mass Properties block)")
     _add_span(p)
     p.add_argument("--lateral", action="store_true",
                    help="pitch inertias about the vehicle CM and the CM heights instead")
     p.set_defaults(func=_cmd_masses)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="lvctrl",
+        description="Whole-spacecraft launch vibration isolation: plants, modes, designs, verification.",
+    )
+    parser.add_argument("--version", action="version", version=f"lvctrl {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    _parser_modes(sub)
+    _parser_flight(sub)
+    _parser_design(sub)
+    _parser_verify(sub)
+    _parser_compare(sub)
+    _parser_sweep(sub)
+    _parser_reproduce(sub)
+    _parser_masses(sub)
     return parser
 
 

@@ -156,21 +156,9 @@ def _mark_events(ax, events, t_lo, t_hi):
             ax.axvline(te, color="w", ls="--", lw=0.8, alpha=0.8)
 
 
-def plot_verification(result, directory: str | Path) -> list[Path]:
-    """PSD, spectrogram, transmission-ratio and time-history figures of a verification.
-
-    Writes ``<design>_psd.png``, ``<design>_spectrogram.png`` (payload and
-    sub-component, thesis Figs 13-18), ``<design>_transmission.png`` (Figs 29, 31) and
-    ``<design>_history.png`` (accelerations, stroke, force, sliding RMS) with the
-    flight events marked; returns their paths.
-    """
-    import numpy as np
-
+def _psd_figure(result, path: Path) -> None:
     plt = _pyplot()
-    out_dir = Path(directory)
-    out_dir.mkdir(parents=True, exist_ok=True)
     name = result.design
-    paths = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for ax, comp in zip(axes, ("payload", "sub")):
         f, p = result.psd(comp)
@@ -184,9 +172,14 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
         ax.legend(fontsize=8)
     fig.suptitle(f"{name}: Welch PSD over {result.span_s[0]:g}-{result.span_s[1]:g} s")
     fig.tight_layout()
-    paths.append(out_dir / f"{name}_psd.png")
-    _finish(fig, paths[-1])
+    _finish(fig, path)
 
+
+def _spectrogram_figure(result, path: Path) -> None:
+    import numpy as np
+
+    plt = _pyplot()
+    name = result.design
     fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True, sharey=True)
     for row, comp in enumerate(("payload", "sub")):
         for col, base in enumerate((False, True)):
@@ -205,9 +198,11 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
                 ax.set_xlabel("flight time (s)")
     fig.colorbar(mesh, ax=axes, label="dB re 1 g$^2$/Hz")
     fig.suptitle(f"{name}: spectrograms (dashed: flight events)")
-    paths.append(out_dir / f"{name}_spectrogram.png")
-    _finish(fig, paths[-1])
+    _finish(fig, path)
 
+
+def _transmission_figure(result, path: Path) -> None:
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     for comp in ("payload", "sub"):
         f, tr = result.transmission_ratio(comp)
@@ -216,12 +211,15 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
     ax.set_xlim(0, 200)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("PSD ratio to baseline")
-    ax.set_title(f"{name}: transmission ratio to the hard mount, same noise")
+    ax.set_title(f"{result.design}: transmission ratio to the hard mount, same noise")
     ax.grid(alpha=0.3)
     ax.legend()
-    paths.append(out_dir / f"{name}_transmission.png")
-    _finish(fig, paths[-1])
+    _finish(fig, path)
 
+
+def _history_figure(result, path: Path) -> None:
+    plt = _pyplot()
+    name = result.design
     fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
     t = result.t_s
     axes[0].plot(t, result.baseline_accel_g["payload"], color="0.6", lw=0.5, label="baseline")
@@ -245,8 +243,25 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
                 ax.axvline(te, color="0.3", ls="--", lw=0.7)
     fig.suptitle(f"{name}: time histories (dashed: flight events)")
     fig.tight_layout()
-    paths.append(out_dir / f"{name}_history.png")
-    _finish(fig, paths[-1])
+    _finish(fig, path)
+
+
+def plot_verification(result, directory: str | Path) -> list[Path]:
+    """PSD, spectrogram, transmission-ratio and time-history figures of a verification.
+
+    Writes ``<design>_psd.png``, ``<design>_spectrogram.png`` (payload and
+    sub-component, thesis Figs 13-18), ``<design>_transmission.png`` (Figs 29, 31) and
+    ``<design>_history.png`` (accelerations, stroke, force, sliding RMS) with the
+    flight events marked; returns their paths.
+    """
+    out_dir = Path(directory)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    name = result.design
+    paths = []
+    for suffix, draw in (("psd", _psd_figure), ("spectrogram", _spectrogram_figure),
+                         ("transmission", _transmission_figure), ("history", _history_figure)):
+        paths.append(out_dir / f"{name}_{suffix}.png")
+        draw(result, paths[-1])
     if getattr(result, "lateral", None) is not None:
         paths.append(out_dir / f"{name}_lateral.png")
         plot_lateral(result.lateral, paths[-1], title=name)
@@ -372,4 +387,24 @@ def plot_sweep(result, path: str | Path | None = None):
             ax.legend(fontsize=8)
     fig.suptitle(f"{result.kind} sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
     fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_crossover(result, crossover, path: str | Path | None = None):
+    """Baseline and passive payload PSDs with their mean crossover (thesis Fig 21)."""
+    import numpy as np
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    f, p = result.psd("payload")
+    _, pb = result.psd("payload", baseline=True)
+    ax.semilogy(f, pb, color="0.5", label="baseline (hard mount)")
+    ax.semilogy(f, p, label="passive 30 Hz, 1 %")
+    ax.axvline(float(np.nanmean(crossover)), color="k", ls="--", lw=0.8,
+               label=f"crossover {np.nanmean(crossover):.1f} Hz")
+    ax.set_xlim(0, 150)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("payload PSD (g$^2$/Hz)")
+    ax.legend()
+    ax.grid(alpha=0.3)
     return _finish(fig, path)

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import as_time_array
+from ..validation import as_time_array
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = ["ComponentMasses", "component_masses", "check_flight_time", "COMPONENTS"]
@@ -50,7 +50,7 @@ def check_flight_time(name: str, t, vehicle: Vehicle) -> np.ndarray:
     if np.any(bad):
         first = arr[bad].flat[0]
         raise ValueError(
-            f"{name} = {first:g} s is outside the flight; allowed: 0 <= {name} < "
+            f"{name}: got {first:g} s, outside the flight; allowed: 0 <= {name} < "
             f"{vehicle.end_s:g} s (separation of {vehicle.stages[-1].name})"
         )
     return arr

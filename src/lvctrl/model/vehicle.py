@@ -14,7 +14,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-from ._validate import FileFormatError, read_toml, table_to_dataclass
+from ..validation import FileFormatError, read_toml, require, require_fields, table_to_dataclass
 
 __all__ = [
     "Stage",
@@ -36,20 +36,15 @@ DEFAULT_VEHICLE_NAME = "thesis.toml"
 
 
 def _require(cond: bool, key: str, value, allowed: str) -> None:
-    if not cond:
-        raise ValueError(f"{key}: got {value!r}; allowed: {allowed}")
+    require(cond, key, value, allowed)
 
 
 def _check_nonnegative(obj, names: tuple[str, ...]) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        _require(value >= 0.0, name, value, ">= 0")
+    require_fields(obj, "nonnegative", *names)
 
 
 def _check_positive(obj, names: tuple[str, ...]) -> None:
-    for name in names:
-        value = getattr(obj, name)
-        _require(value > 0.0, name, value, "> 0")
+    require_fields(obj, "positive", *names)
 
 
 @dataclass(frozen=True)

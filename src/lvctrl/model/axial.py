@@ -55,7 +55,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import check_damping_ratio, check_positive
+from ..validation import check_damping_ratio, check_positive
+from .chain import chain_matrix, reduction_for_weights
 from .massprops import component_masses
 from .vehicle import Vehicle, resolve_vehicle
 
@@ -78,27 +79,6 @@ _INPUT_AT = {
 EXTERNAL_SIGN = np.array([sum(s for _, s in _INPUT_AT[name]) for name in INPUTS])
 
 
-def reduction_for_weights(weights: np.ndarray) -> np.ndarray:
-    """T (5 x 4) of the rigid-body reduction: coordinates 0, 2, 3, 4 kept, the second
-    eliminated by ``weights . x = 0`` (the masses: the CM fixed; for the lateral
-    chain the row sums of the inertia matrix: no angular momentum)."""
-    w = np.asarray(weights, dtype=float)
-    t = np.zeros((5, 4))
-    t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
-    t[1] = -w[[0, 2, 3, 4]] / w[1]
-    return t
-
-
-def chain_matrix(values: np.ndarray) -> np.ndarray:
-    """Tridiagonal stiffness-like matrix of a chain of ``len(values)`` springs."""
-    values = np.asarray(values, dtype=float)
-    n = values.size + 1
-    out = np.zeros((n, n))
-    for j, v in enumerate(values):
-        out[j : j + 2, j : j + 2] += v * np.array([[1.0, -1.0], [-1.0, 1.0]])
-    return out
-
-
 @dataclass(frozen=True, eq=False)
 class AxialChain:
     """Masses, springs and dampers of the five-component axial chain at one instant.
@@ -119,14 +99,14 @@ class AxialChain:
         for name, size in (("masses_kg", 5), ("stiffness_n_m", 4), ("damping_n_s_m", 4)):
             arr = np.asarray(getattr(self, name), dtype=float)
             if arr.shape != (size,) or not np.all(np.isfinite(arr)):
-                raise ValueError(f"{name} must be {size} finite numbers, got {arr!r}")
+                raise ValueError(f"{name}: got {arr!r}; allowed: {size} finite numbers")
             object.__setattr__(self, name, arr)
         if np.any(self.masses_kg <= 0):
-            raise ValueError(f"masses_kg must all be > 0 kg, got {self.masses_kg!r}")
+            raise ValueError(f"masses_kg: got {self.masses_kg!r}; allowed: all > 0 kg")
         if np.any(self.stiffness_n_m <= 0):
-            raise ValueError(f"stiffness_n_m must all be > 0 N/m, got {self.stiffness_n_m!r}")
+            raise ValueError(f"stiffness_n_m: got {self.stiffness_n_m!r}; allowed: all > 0 N/m")
         if np.any(self.damping_n_s_m < 0):
-            raise ValueError(f"damping_n_s_m must all be >= 0 N s/m, got {self.damping_n_s_m!r}")
+            raise ValueError(f"damping_n_s_m: got {self.damping_n_s_m!r}; allowed: all >= 0 N s/m")
 
     @property
     def total_mass_kg(self) -> float:
@@ -213,7 +193,7 @@ def axial_chain(
     veh = resolve_vehicle(vehicle)
     iso_hz, zeta = resolve_isolator(veh, isolator_hz, damping_ratio)
     if np.ndim(t) != 0:
-        raise ValueError(f"t must be a single time in s, got an array of shape {np.shape(t)}")
+        raise ValueError(f"t: got an array of shape {np.shape(t)}; allowed: a single time in s")
     return chain_for_masses(component_masses(t, veh).as_array(), isolator_hz=iso_hz,
                             damping_ratio=zeta, vehicle=veh)
 

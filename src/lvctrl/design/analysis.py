@@ -17,37 +17,43 @@ import control
 import numpy as np
 from scipy.optimize import minimize
 
-from .ascent import fly
-from .controllers import DISTURBANCES, build_controller, closed_loop, design_plant, loop_transfer
-from .designs import Design, PIDSpec, resolve_design
-from .environment import force_psd
-from .modes import MODE_LABELS, chain_modes
-from .structure import axial_chain
+from scipy.optimize import linear_sum_assignment
+
+from ..flight.ascent import fly
+from ..flight.environment import force_psd
+from ..model.axial import axial_chain
+from ..model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
+from ..model.vehicle import resolve_vehicle
+from .controllers import (DISTURBANCES, build_controller, close_loop, closed_loop, design_plant,
+                          loop_transfer, ppf_normalised_gain, resolve_design)
+from .files import Design
+from .registry import PIDSpec, controller_type
 
 __all__ = [
     "frozen_rms", "stability_margins", "pole_table", "transmissibility", "tune_pid",
-    "robustness", "RobustnessRow", "PoleRow",
+    "robustness", "RobustnessRow", "PoleRow", "loop_margins", "lateral_report", "design_report",
+    "robustness_report",
 ]
 
 _FREQ_HZ = np.concatenate([np.linspace(0.5, 120.0, 1200), np.linspace(120.5, 200.0, 160)])
 
 
 @lru_cache(maxsize=4)
-def _flight(t_end: float):
-    return fly(t_end=t_end)
+def _flight(t_end: float, vehicle):
+    return fly(vehicle, t_end=t_end)
 
 
-def _flight_covering(t: float):
-    return _flight(float(max(90.0, np.ceil(t) + 1.0)))
+def _flight_covering(t: float, vehicle):
+    return _flight(float(max(90.0, np.ceil(t) + 1.0)), resolve_vehicle(vehicle))
 
 
 def frozen_rms(design: Design, t: float | None = None, *, controller=None,
-               outputs=("a_payload_g", "a_sub_g")) -> dict:
+               outputs=("a_payload_g", "a_sub_g"), vehicle=None) -> dict:
     """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``."""
-    design = resolve_design(design)
+    design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
-    cl = closed_loop(design, t, controller=controller)
-    flight = _flight_covering(t)
+    cl = closed_loop(design, t, controller=controller, vehicle=vehicle)
+    flight = _flight_covering(t, vehicle)
     psd_m, psd_a, line = force_psd(flight, t, _FREQ_HZ)
     resp = cl.frequency_response(2 * np.pi * _FREQ_HZ)
     mag = np.abs(resp.complex)  # (outputs, inputs, freqs)
@@ -62,7 +68,8 @@ def frozen_rms(design: Design, t: float | None = None, *, controller=None,
     return out
 
 
-def stability_margins(design: Design, t: float | None = None, *, controller=None) -> dict:
+def stability_margins(design: Design, t: float | None = None, *, controller=None,
+                      vehicle=None) -> dict:
     """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop.
 
     ``control.stability_margins(L, returnall=True)`` lists every gain and phase
@@ -72,7 +79,7 @@ def stability_margins(design: Design, t: float | None = None, *, controller=None
     where the loop is 64 deg away from -1); the gain margin at a phase
     crossover is ``-20 log10 |L|``.  The smallest of each is returned.
     """
-    return loop_margins(loop_transfer(design, t, controller=controller))
+    return loop_margins(loop_transfer(design, t, controller=controller, vehicle=vehicle))
 
 
 def loop_margins(loop) -> dict:
@@ -115,7 +122,7 @@ def _scaled(ctrl, k: float):
 
 
 def pole_table(design: Design, t: float | None = None, *, controller=None,
-               steps: int = 24) -> list[PoleRow]:
+               steps: int = 24, vehicle=None) -> list[PoleRow]:
     """Closed-loop poles with frequency, damping and the mode each one belongs to.
 
     Each closed-loop pole is followed back along the root locus ``u = k K y``,
@@ -123,18 +130,14 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     to the open-loop pole it starts from: a plant mode (``lv1 lv2 isolator sub``,
     named by :mod:`lvctrl.modes`) or a controller pole (``ctrl``).
     """
-    from scipy.optimize import linear_sum_assignment
-
-    from .modes import label_by_energy
-
-    design = resolve_design(design)
+    design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
-    ctrl = build_controller(design) if controller is None else controller
+    ctrl = build_controller(design, vehicle=vehicle) if controller is None else controller
     chain = axial_chain(t, isolator_hz=design.isolator.freq_hz,
-                        damping_ratio=design.isolator.damping_ratio)
+                        damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
     f_ol, _, shapes = chain_modes(chain)
     order, _ = label_by_energy(chain, shapes, f_ol)
-    plant_poles = design_plant(design, t).poles()
+    plant_poles = design_plant(design, t, vehicle).poles()
     names = {}
     for label, m in zip(MODE_LABELS, order):
         names[label] = f_ol[m]
@@ -147,7 +150,7 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     lam = np.array(lam)
     if ctrl is not None:
         for k in np.concatenate([np.geomspace(1e-4, 1.0, steps)]):
-            new = closed_loop(design, t, controller=_scaled(ctrl, k)).poles()
+            new = closed_loop(design, t, controller=_scaled(ctrl, k), vehicle=vehicle).poles()
             cost = np.abs(lam[:, None] - new[None, :])
             rows_, cols = linear_sum_assignment(cost)
             lam = new[cols[np.argsort(rows_)]]
@@ -161,14 +164,15 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     return out
 
 
-def transmissibility(design: Design, freq_hz, t: float | None = None, *, controller=None):
+def transmissibility(design: Design, freq_hz, t: float | None = None, *, controller=None,
+                     vehicle=None):
     """|a_P / a_I| and |a_1 / a_I| (absolute accelerations) vs frequency (Hz).
 
     The LV-interface (Inert) motion drives the payload side of the isolator
     whatever moves the Inert, so the ratio is taken on the motor-noise input.
     """
-    design = resolve_design(design)
-    cl = closed_loop(design, t, controller=controller)
+    design = resolve_design(design, vehicle)
+    cl = closed_loop(design, t, controller=controller, vehicle=vehicle)
     f = np.asarray(freq_hz, dtype=float)
     resp = cl.frequency_response(2 * np.pi * f).complex
     i = DISTURBANCES.index("motor_noise_n")
@@ -182,7 +186,7 @@ def transmissibility(design: Design, freq_hz, t: float | None = None, *, control
 
 def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
              max_force_rms_n: float | None = None,
-             start: PIDSpec | None = None) -> tuple[PIDSpec, dict]:
+             start: PIDSpec | None = None, vehicle=None) -> tuple[PIDSpec, dict]:
     """PID gains minimising the frozen payload RMS (g) subject to a phase margin.
 
     Nelder-Mead over log(kp, ki, kd) from ``start`` (default: the design's own
@@ -192,7 +196,7 @@ def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
     penalised.  Without a force budget the optimum is an unbounded sky-hook.
     Returns the gains and ``frozen_rms`` (payload, sub-component, force) of the result.
     """
-    design = resolve_design(design)
+    design = resolve_design(design, vehicle)
     if design.controller_type != "pid":
         raise ValueError(f"tune_pid needs a pid design, got {design.controller_type!r}")
     start = design.controller if start is None else start
@@ -206,20 +210,22 @@ def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
                        derivative_filter_hz=wf, integrator_leak_hz=start.integrator_leak_hz)
 
     def cost(x):
-        ctrl = build_controller(_with_controller(design, spec_of(x)))
-        cl = closed_loop(design, controller=ctrl)
+        ctrl = build_controller(_with_controller(design, spec_of(x)), vehicle=vehicle)
+        cl = closed_loop(design, controller=ctrl, vehicle=vehicle)
         if np.max(cl.poles().real) >= 0:
             return 1e3
-        pm = stability_margins(design, controller=ctrl)["phase_margin_deg"]
-        rms = frozen_rms(design, controller=ctrl, outputs=("a_payload_g", "actuator_n"))
+        pm = stability_margins(design, controller=ctrl, vehicle=vehicle)["phase_margin_deg"]
+        rms = frozen_rms(design, controller=ctrl, outputs=("a_payload_g", "actuator_n"),
+                         vehicle=vehicle)
         over = 0.0 if max_force_rms_n is None else max(0.0, rms["actuator_n"] / max_force_rms_n - 1)
         return rms["a_payload_g"] * (1.0 + max(0.0, min_phase_margin_deg - pm) + 100 * over)
 
     res = minimize(cost, x0, method="Nelder-Mead", options={"xatol": 1e-3, "fatol": 1e-7,
                                                             "maxiter": 300})
     best = spec_of(res.x)
-    return best, frozen_rms(design, controller=build_controller(_with_controller(design, best)),
-                            outputs=("a_payload_g", "a_sub_g", "actuator_n"))
+    best_ctrl = build_controller(_with_controller(design, best), vehicle=vehicle)
+    return best, frozen_rms(design, controller=best_ctrl,
+                            outputs=("a_payload_g", "a_sub_g", "actuator_n"), vehicle=vehicle)
 
 
 def _with_controller(design: Design, spec) -> Design:
@@ -243,37 +249,35 @@ class RobustnessRow:
 
 
 def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
-               min_phase_margin_deg: float = 30.0) -> list[RobustnessRow]:
+               min_phase_margin_deg: float = 30.0, vehicle=None) -> list[RobustnessRow]:
     """Stability, damping of each mode and margins of the fixed controller over the flight.
 
     The controller is designed at the design instant and kept; the plant is
     frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
     flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the given margins).
     """
-    from .controllers import build_lateral_controller
-
-    design = resolve_design(design)
+    design = resolve_design(design, vehicle)
     times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times, dtype=float)
-    ctrl = build_controller(design)
-    lat_ctrl = build_lateral_controller(design)
+    ctrl = build_controller(design, vehicle=vehicle)
+    lat_ctrl = build_controller(design, axis="lateral", vehicle=vehicle)
     rows = []
     for t in times:
-        cl = closed_loop(design, t, controller=ctrl)
+        cl = closed_loop(design, t, controller=ctrl, vehicle=vehicle)
         poles = cl.poles()
         stable = bool(np.max(poles.real) < 0)
-        table = pole_table(design, t, controller=ctrl, steps=12)
+        table = pole_table(design, t, controller=ctrl, steps=12, vehicle=vehicle)
         modes = {}
         for r in table:
             if r.label != "ctrl":
                 modes[r.label] = min(modes.get(r.label, 1.0), r.damping_ratio)
-        if design.controller_type in ("pid", "ppf", "lqg"):
-            m = stability_margins(design, t, controller=ctrl)
+        if controller_type(design.controller_type).single_loop:
+            m = stability_margins(design, t, controller=ctrl, vehicle=vehicle)
             gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
         else:
             gm = pm = np.inf
         flag = "UNSTABLE" if not stable else (
             "LOW MARGIN" if gm < min_gain_margin_db or pm < min_phase_margin_deg else "")
-        lat = lateral_report(design, float(t), controller=lat_ctrl)
+        lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle)
         if not lat["stable"]:
             flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
         elif lat_ctrl is not None and (lat.get("gain_margin_db", np.inf) < min_gain_margin_db
@@ -285,7 +289,8 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
     return rows
 
 
-def lateral_report(design: Design, t: float | None = None, *, controller=None) -> dict:
+def lateral_report(design: Design, t: float | None = None, *, controller=None,
+                   vehicle=None) -> dict:
     """The lateral loop of a design at ``t`` (default its design instant).
 
     Returns the payload rocking mode (frequency, damping) open and closed (the
@@ -294,17 +299,16 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None) -
     ``L = -K G`` on the sensor -> differential-force channel.  ``controller``:
     the lateral controller to use (default: built from the design).
     """
-    from .controllers import build_lateral_controller, close_loop, lateral_design_plant
-    from .modes import MODE_LABELS, modes
-
     t = design.design_time_s if t is None else t
     hist = modes([t], isolator_hz=design.isolator.freq_hz,
-                 damping_ratio=design.isolator.damping_ratio, axis="lateral")
+                 damping_ratio=design.isolator.damping_ratio, axis="lateral", vehicle=vehicle)
     k = MODE_LABELS.index("isolator")
     f, z = float(hist.freq_hz[0, k]), float(hist.damping_ratio[0, k])
     out = {"rocking_open_hz": f, "rocking_open_zeta": z}
-    ctrl = build_lateral_controller(design) if controller is None else controller
-    plant = lateral_design_plant(design, t)
+    if controller is None:
+        controller = build_controller(design, axis="lateral", vehicle=vehicle)
+    ctrl = controller
+    plant = design_plant(design, t, vehicle, axis="lateral")
     poles = close_loop(plant, ctrl, name=f"{design.name}_lateral_closed").poles()
     s0 = -z * 2 * np.pi * f + 1j * 2 * np.pi * f * np.sqrt(1 - z**2)
     p = poles[np.argmin(np.abs(poles - s0))]
@@ -315,3 +319,61 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None) -
                   plant.input_labels.index("actuator_n")]
         out.update(loop_margins(-control.series(g, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))))
     return out
+
+
+def design_report(design: Design, vehicle=None) -> str:
+    """The text ``lvctrl design`` prints: poles, margins, PPF check, lateral loop, frozen RMS."""
+    d = resolve_design(design, vehicle)
+    iso = d.isolator
+    lines = [f"# {d.name}: {d.description}",
+             f"# isolator {iso.freq_hz:g} Hz, damping ratio {iso.damping_ratio:g}; sensor "
+             f"{d.sensor.kind}; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s"]
+    stable = bool(closed_loop(d, vehicle=vehicle).poles().real.max() < 0)
+    lines.append(f"closed loop at the design instant: {'stable' if stable else 'UNSTABLE'}")
+    lines.append(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
+    lines += [f"{r.label:<9} {r.freq_hz:9.3f} {r.damping_ratio:9.4f}"
+              for r in pole_table(d, vehicle=vehicle)]
+    if controller_type(d.controller_type).single_loop:
+        m = stability_margins(d, vehicle=vehicle)
+        lines.append(f"margins: gain {m['gain_margin_db']:.2f} dB (at {m['phase_crossover_hz']:.2f} Hz), "
+                     f"phase {m['phase_margin_deg']:.2f} deg (at {m['gain_crossover_hz']:.2f} Hz)")
+    if d.controller_type == "ppf":
+        gamma = ppf_normalised_gain(d, vehicle)
+        lines.append(f"PPF normalised gain {gamma:.4g}: statically "
+                     f"{'stable (< 1)' if gamma < 1 else 'UNSTABLE (>= 1)'}")
+    lat = lateral_report(d, vehicle=vehicle)
+    what = f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None else "passive"
+    lines.append(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
+                 f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
+                 f"{lat['rocking_closed_zeta']:.4f}; closed loop "
+                 f"{'stable' if lat['stable'] else 'UNSTABLE'}")
+    if d.lateral is not None and "gain_margin_db" in lat:
+        lines.append(f"lateral margins: gain {lat['gain_margin_db']:.2f} dB, phase "
+                     f"{lat['phase_margin_deg']:.2f} deg (at {lat['gain_crossover_hz']:.2f} Hz)")
+    rms = frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"), vehicle=vehicle)
+    lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
+                 f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
+                 f"actuator {rms['actuator_n']:.1f} N")
+    return "\n".join(lines)
+
+
+def robustness_report(design: Design, rows: list[RobustnessRow]) -> str:
+    """The table ``lvctrl design --robust`` prints for :func:`robustness`'s rows."""
+    labels = ("lv1", "lv2", "isolator", "sub")
+    lines = ["", f"frozen-time robustness, controller fixed at its {design.design_time_s:g} s design",
+             f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(f"{'z_' + m:>10}" for m in labels)
+             + f" {'gm_db':>8} {'pm_deg':>8} {'rock_hz':>8} {'z_rock':>7}  flag"]
+    for r in rows:
+        z = " ".join(f"{r.mode_damping.get(m, float('nan')):10.4f}" for m in labels)
+        lines.append(f"{r.t_s:6.1f} {'yes' if r.stable else 'NO':>6} {r.min_damping_ratio:9.4f} {z} "
+                     f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f} "
+                     f"{r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
+                     f"  {r.flag}")
+    flagged = [r for r in rows if r.flag]
+    if flagged:
+        lines.append(f"# {len(flagged)} of {len(rows)} instants flagged: "
+                     + ", ".join(f"{r.t_s:g} s {r.flag}" for r in flagged[:20]))
+    else:
+        lines.append(f"# stable with margins at all {len(rows)} instants 0-90 s"
+                     + (" (axial and lateral loops)" if design.lateral is not None else ""))
+    return "\n".join(lines)

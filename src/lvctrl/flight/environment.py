@@ -49,9 +49,9 @@ import numpy as np
 import scipy.linalg
 import scipy.signal
 
-from ._validate import check_positive
+from ..validation import check_positive
 from .ascent import Flight, fly
-from .vehicle import Environment, Vehicle, resolve_vehicle
+from ..model.vehicle import Environment, Vehicle, resolve_vehicle
 
 __all__ = [
     "noisefilt",
@@ -149,7 +149,7 @@ def zoh_states(ad: np.ndarray, bd: np.ndarray, u: np.ndarray) -> np.ndarray:
 def white_noise(n_samples: int, rng: np.random.Generator) -> np.ndarray:
     """Unit-variance standard-normal draws, shape ``(n_samples, 2)`` (motor, aero)."""
     if not isinstance(rng, np.random.Generator):
-        raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+        raise TypeError(f"rng: got a {type(rng).__name__}; allowed: a numpy.random.Generator")
     return rng.standard_normal((int(n_samples), 2))
 
 
@@ -171,9 +171,9 @@ def shape_noise(draws: np.ndarray, env: Environment) -> tuple[np.ndarray, np.nda
     """
     draws = np.asarray(draws, dtype=float)
     if draws.ndim != 2 or draws.shape[1] != 2:
-        raise ValueError(f"white_noise must have shape (n_samples, 2), got {draws.shape}")
+        raise ValueError(f"white_noise: got shape {draws.shape}; allowed: (n_samples, 2)")
     if not np.all(np.isfinite(draws)):
-        raise ValueError("white_noise must be finite")
+        raise ValueError("white_noise: got non-finite values; allowed: finite draws")
     ts = env.sample_time_s
     u = draws * np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
     hf = shaping_filter_zoh(env)
@@ -261,7 +261,7 @@ def environment(
     t0, t1 = float(span_s[0]), float(span_s[1])
     if not 0.0 <= t0 < t1 <= flight.t_end_s:
         raise ValueError(
-            f"span_s = {span_s!r} must satisfy 0 <= start < end <= {flight.t_end_s:g} s "
+            f"span_s: got {span_s!r}; allowed: 0 <= start < end <= {flight.t_end_s:g} s "
             "(the integrated flight)"
         )
     ts = env.sample_time_s
@@ -272,8 +272,8 @@ def environment(
         draws = np.asarray(white_noise, dtype=float)
         if draws.ndim != 2 or draws.shape[1] != 2 or draws.shape[0] < n:
             raise ValueError(
-                f"white_noise must have shape (n_samples >= {n}, 2) for span {span_s!r}, "
-                f"got {draws.shape}"
+                f"white_noise: got shape {draws.shape}; allowed: (n_samples >= {n}, 2) for span "
+                f"{span_s!r}"
             )
         draws = draws[:n]
     shaped, mean = shape_noise(draws, env)

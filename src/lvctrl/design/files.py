@@ -21,7 +21,7 @@ sensor, the actuator and the controller::
     ...
 
 An optional ``[lateral]`` table adds a controller on the differential actuators
-(``I_R = +u``, ``I_L = -u`` on the ring, see :mod:`lvctrl.lateral`), designed on
+(``I_R = +u``, ``I_L = -u`` on the ring, see :mod:`lvctrl.model.lateral`), designed on
 the frozen lateral plant::
 
     [lateral]
@@ -34,6 +34,12 @@ the frozen lateral plant::
 ``lqg`` weights ``w_payload_accel``,
 ``w_sub_accel`` on the lateral accelerations and ``w_stroke`` on the rocking
 angle, 1/rad^2; a PPF gain is normalised to the ring's ``K_rot / (2 r)``).
+
+The controller types, their sensors and tables are registered in
+:mod:`lvctrl.design.registry`.  This module reads and writes the files; the
+checks that need the frozen plant (design instant inside the flight, PPF static
+stability, a stabilising lateral loop) are :func:`lvctrl.design.controllers.check_design`,
+which :func:`lvctrl.load_design` runs.
 
 Controller tables (units follow the sensor: N per m/s^2 for ``payload_accel``,
 N per m for ``stroke`` / ``payload_position``):
@@ -48,7 +54,7 @@ N per m for ``stroke`` / ``payload_position``):
   ``gain`` (normalised to the isolator stiffness ``k_IP``), and ``convention``:
   ``"physical"`` (default: ``u = +k_IP sum g_i w_i^2 / (s^2 + 2 z_i w_i s + w_i^2) y``,
   positive position feedback) or ``"sscont3ppf"`` (the listing's sign, ``Bc < 0``,
-  and, for the reference comparison, its plant; see :mod:`lvctrl.reference`).
+  and, for the reference comparison, its plant; see :mod:`lvctrl.model.listings`).
 * ``lqr`` / ``lqg``: weights ``w_payload_accel`` (1/(m/s^2)^2), ``w_sub_accel``,
   ``w_stroke`` (1/m^2), ``w_force`` (1/N^2); ``lqg`` adds the Kalman filter's
   ``motor_noise_psd``, ``aero_noise_psd`` (N^2/Hz) and ``sensor_noise_psd``.
@@ -59,13 +65,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ._validate import FileFormatError, read_toml, table_to_dataclass
+from ..validation import FileFormatError, read_toml, require, require_fields, table_to_dataclass
+from .registry import CONTROLLER_TYPES, ControllerSpec, LQGSpec, PIDSpec, PPFFilter, PPFSpec, controller_type
 
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
-    "LQGSpec", "load_design", "design_from_dict", "save_design", "design_to_toml", "SENSORS",
-    "shipped_design",
-    "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
+    "LQGSpec", "parse_design", "read_design", "save_design", "design_to_toml", "SENSORS",
+    "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
 ]
 
 #: Sensor kinds and the plant output each reads.
@@ -75,7 +81,6 @@ SENSORS = {
     "payload_position": "x_payload_m",
     "state": None,
 }
-CONTROLLER_TYPES = ("none", "pid", "ppf", "lqr", "lqg")
 #: Lateral sensor kinds and the lateral plant output each reads.
 LATERAL_SENSORS = {
     "rocking": "rocking_rad",
@@ -83,36 +88,6 @@ LATERAL_SENSORS = {
     "payload_top": "payload_top_m",
     "state": None,
 }
-_LATERAL_TYPES = ("pid", "ppf", "lqr", "lqg")
-#: Which sensors each controller type can use.
-_USABLE = {
-    "none": tuple(SENSORS),
-    "pid": ("payload_accel", "stroke", "payload_position"),
-    "ppf": ("stroke", "payload_position"),
-    "lqr": ("state",),
-    "lqg": ("payload_accel", "stroke", "payload_position"),
-}
-
-
-def _positive(obj, *names):
-    for n in names:
-        v = getattr(obj, n)
-        if not v > 0:
-            raise ValueError(f"{n}: got {v!r}; allowed: > 0")
-
-
-def _nonnegative(obj, *names):
-    for n in names:
-        v = getattr(obj, n)
-        if not v >= 0:
-            raise ValueError(f"{n}: got {v!r}; allowed: >= 0")
-
-
-def _damping(obj, *names):
-    for n in names:
-        v = getattr(obj, n)
-        if not 0.0 <= v < 1.0:
-            raise ValueError(f"{n}: got {v!r}; allowed: [0, 1)")
 
 
 @dataclass(frozen=True)
@@ -123,8 +98,8 @@ class IsolatorSpec:
     damping_ratio: float
 
     def __post_init__(self):
-        _positive(self, "freq_hz")
-        _damping(self, "damping_ratio")
+        require_fields(self, "positive", "freq_hz")
+        require_fields(self, "damping", "damping_ratio")
 
 
 @dataclass(frozen=True)
@@ -132,8 +107,7 @@ class SensorSpec:
     kind: str
 
     def __post_init__(self):
-        if self.kind not in SENSORS:
-            raise ValueError(f"kind: got {self.kind!r}; allowed: {', '.join(SENSORS)}")
+        require(self.kind in SENSORS, "kind", self.kind, ", ".join(SENSORS))
 
     @property
     def output(self) -> str | None:
@@ -148,65 +122,11 @@ class ActuatorSpec:
     force_limit_n: float = 0.0
 
     def __post_init__(self):
-        _nonnegative(self, "force_limit_n")
+        require_fields(self, "nonnegative", "force_limit_n")
 
     @property
     def limit_n(self) -> float | None:
         return self.force_limit_n if self.force_limit_n > 0 else None
-
-
-@dataclass(frozen=True)
-class PIDSpec:
-    kp: float
-    ki: float
-    kd: float
-    derivative_filter_hz: float
-    integrator_leak_hz: float = 0.0
-
-    def __post_init__(self):
-        _nonnegative(self, "kp", "ki", "kd", "integrator_leak_hz")
-        _positive(self, "derivative_filter_hz")
-
-
-@dataclass(frozen=True)
-class PPFFilter:
-    freq_hz: float
-    damping_ratio: float
-    gain: float
-
-    def __post_init__(self):
-        _positive(self, "freq_hz")
-        _damping(self, "damping_ratio")
-
-
-@dataclass(frozen=True)
-class PPFSpec:
-    filters: tuple
-    convention: str = "physical"
-
-    def __post_init__(self):
-        if self.convention not in ("physical", "sscont3ppf"):
-            raise ValueError(
-                f"convention: got {self.convention!r}; allowed: physical, sscont3ppf"
-            )
-        if not self.filters:
-            raise ValueError("filters: got none; allowed: one or more [[controller.filters]]")
-
-
-@dataclass(frozen=True)
-class LQGSpec:
-    w_payload_accel: float
-    w_sub_accel: float
-    w_stroke: float
-    w_force: float
-    motor_noise_psd: float = 0.0
-    aero_noise_psd: float = 0.0
-    sensor_noise_psd: float = 0.0
-
-    def __post_init__(self):
-        _nonnegative(self, "w_payload_accel", "w_sub_accel", "w_stroke", "motor_noise_psd",
-                     "aero_noise_psd", "sensor_noise_psd")
-        _positive(self, "w_force")
 
 
 @dataclass(frozen=True)
@@ -215,7 +135,7 @@ class LateralControl:
 
     sensor: str
     controller_type: str
-    controller: object
+    controller: ControllerSpec
 
     @property
     def output(self) -> str | None:
@@ -234,7 +154,7 @@ class Design:
     sensor: SensorSpec
     actuator: ActuatorSpec
     controller_type: str
-    controller: object = None
+    controller: ControllerSpec = None
     source: str = "<memory>"
     lateral: LateralControl | None = None
 
@@ -256,13 +176,14 @@ def _lateral(table, source: str) -> LateralControl:
                               f"got {sensor!r}; allowed: {', '.join(LATERAL_SENSORS)}")
     ctrl = table.get("controller")
     ctype = ctrl.get("type") if isinstance(ctrl, dict) else None
-    if ctype not in _LATERAL_TYPES:
+    lateral_types = [n for n, e in CONTROLLER_TYPES.items() if e.lateral_sensors]
+    if ctype not in lateral_types:
         raise FileFormatError(source, "[lateral.controller] type",
-                              f"got {ctype!r}; allowed: {', '.join(_LATERAL_TYPES)}")
-    if (ctype == "lqr") != (sensor == "state"):
+                              f"got {ctype!r}; allowed: {', '.join(lateral_types)}")
+    usable = CONTROLLER_TYPES[ctype].lateral_sensors
+    if sensor not in usable:
         raise FileFormatError(source, "[lateral] sensor",
-                              f"got {sensor!r} for a {ctype} controller; allowed: 'state' with lqr "
-                              "only, and lqr with 'state' only")
+                              f"got {sensor!r} for a {ctype} controller; allowed: {', '.join(usable)}")
     _, spec = _controller(ctrl, source, None, section="lateral.controller")
     return LateralControl(sensor=sensor, controller_type=ctype, controller=spec)
 
@@ -275,47 +196,23 @@ def _controller(table, source: str, sensor: SensorSpec | None, section: str = "c
         raise FileFormatError(
             source, f"[{section}] type", f"got {ctype!r}; allowed: {', '.join(CONTROLLER_TYPES)}"
         )
-    if sensor is not None and sensor.kind not in _USABLE[ctype]:
+    entry = controller_type(ctype)
+    if sensor is not None and sensor.kind not in entry.sensors:
         raise FileFormatError(
             source, "[sensor] kind",
             f"got {sensor.kind!r}, which a {ctype} controller cannot use; "
-            f"allowed: {', '.join(_USABLE[ctype])}",
+            f"allowed: {', '.join(entry.sensors)}",
         )
     rest = {k: v for k, v in table.items() if k != "type"}
-    if ctype == "none":
-        if rest:
-            raise FileFormatError(source, f"[{section}] {sorted(rest)[0]}",
-                                  "unknown key; a passive design has only type = \"none\"")
-        return ctype, None
-    if ctype == "pid":
-        return ctype, table_to_dataclass(PIDSpec, rest, source=source, section=section)
-    if ctype == "ppf":
-        filters = rest.pop("filters", None)
-        if not isinstance(filters, list) or not filters:
-            raise FileFormatError(source, f"[{section}] filters",
-                                  "missing; expected one or more [[controller.filters]] tables")
-        unknown = sorted(set(rest) - {"convention"})
-        if unknown:
-            raise FileFormatError(source, f"[{section}] {unknown[0]}",
-                                  "unknown key; allowed keys are convention, filters, type")
-        parsed = tuple(
-            table_to_dataclass(PPFFilter, f, source=source, section=f"{section}.filters[{i}]")
-            for i, f in enumerate(filters)
-        )
-        conv = rest.get("convention", "physical")
-        try:
-            return ctype, PPFSpec(filters=parsed, convention=conv)
-        except ValueError as err:
-            raise FileFormatError(source, f"[{section}]", str(err)) from None
-    spec = table_to_dataclass(LQGSpec, rest, source=source, section=section)
-    if ctype == "lqg" and spec.sensor_noise_psd <= 0:
-        raise FileFormatError(source, f"[{section}] sensor_noise_psd",
-                              f"got {spec.sensor_noise_psd!r}; allowed: > 0 for lqg")
-    return ctype, spec
+    return ctype, entry.read(rest, source, section)
 
 
-def design_from_dict(data: dict, source: str = "<dict>") -> Design:
-    """Build and validate a :class:`Design` from a parsed design file."""
+def parse_design(data: dict, source: str = "<dict>") -> Design:
+    """Build and validate a :class:`Design` from a parsed design file.
+
+    Checks the file's keys and values; the checks that need the frozen plant are
+    :func:`lvctrl.design.controllers.check_design` (run by :func:`lvctrl.load_design`).
+    """
     allowed = {"name", "description", "design_time_s", "isolator", "sensor", "actuator",
                "controller", "lateral"}
     unknown = sorted(set(data) - allowed)
@@ -341,42 +238,11 @@ def design_from_dict(data: dict, source: str = "<dict>") -> Design:
         design_time_s=float(t), isolator=iso, sensor=sensor, actuator=act,
         controller_type=ctype, controller=spec, source=source, lateral=lateral,
     )
-    _check_against_plant(design)
     return design
 
 
-def _check_against_plant(design: Design) -> None:
-    """Checks that need the frozen plant: time inside the flight, PPF static stability."""
-    from .controllers import ppf_normalised_gain
-    from .massprops import check_flight_time
-    from .vehicle import load_vehicle
-
-    try:
-        check_flight_time("design_time_s", design.design_time_s, load_vehicle())
-    except ValueError as err:
-        raise FileFormatError(design.source, "design_time_s", str(err)) from None
-    if design.lateral is not None:
-        from .controllers import lateral_closed_loop
-
-        worst = float(lateral_closed_loop(design).poles().real.max())
-        if worst >= 0:
-            raise FileFormatError(
-                design.source, "[lateral.controller]",
-                f"the lateral closed loop is unstable at design_time_s = {design.design_time_s:g} s "
-                f"(a pole at Re = {worst:.4g} 1/s); allowed: a stabilising controller",
-            )
-    if design.controller_type == "ppf":
-        gamma = ppf_normalised_gain(design)
-        if gamma >= 1.0:
-            raise FileFormatError(
-                design.source, "[controller] filters",
-                f"normalised PPF gain {gamma:.4g} >= 1; allowed: < 1 (the closed loop is "
-                "statically stable only below 1)",
-            )
-
-
-def load_design(path: str | Path) -> Design:
-    """Load and validate a design file (TOML).
+def read_design(path: str | Path) -> Design:
+    """Read a design file (TOML) and check its keys and values (not the plant checks).
 
     Raises
     ------
@@ -385,28 +251,19 @@ def load_design(path: str | Path) -> Design:
     FileFormatError
         Naming the file, the key, what was given and what is allowed.
     """
-    return design_from_dict(read_toml(path, "design"), source=str(path))
+    return parse_design(read_toml(path, "design"), source=str(path))
 
 
-def shipped_design(name: str) -> Design:
-    """A design shipped with lvctrl (the files of ``designs/``, packaged), by name.
-
-    ``baseline``, ``passive_30hz``, ``ppf_thesis_32hz``, ``pid_32hz``, ``lqg_32hz``.
-    """
+def shipped_design_path(name: str):
+    """The packaged copy of a design of ``designs/`` (a ``Traversable``), by name."""
     from importlib import resources
 
-    ref = resources.files("lvctrl") / "data" / "designs" / f"{name}.toml"
+    folder = resources.files("lvctrl") / "data" / "designs"
+    ref = folder / f"{name}.toml"
     if not ref.is_file():
-        names = sorted(p.name[:-5] for p in (resources.files("lvctrl") / "data" / "designs").iterdir()
-                       if p.name.endswith(".toml"))
-        raise ValueError(f"shipped design {name!r} unknown; allowed: {', '.join(names)}")
-    with resources.as_file(ref) as path:
-        return load_design(path)
-
-
-def resolve_design(design: Design | str | Path) -> Design:
-    """Accept a loaded :class:`Design` or a path to a design file."""
-    return design if isinstance(design, Design) else load_design(design)
+        names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+        raise ValueError(f"shipped design: got {name!r}; allowed: {', '.join(names)}")
+    return ref
 
 
 def _toml_value(v) -> str:
@@ -419,8 +276,6 @@ def _toml_value(v) -> str:
 
 def design_to_toml(design: Design) -> str:
     """The design file text of ``design`` (round-trips through :func:`load_design`)."""
-    import dataclasses
-
     lines = [f"name = {_toml_value(design.name)}",
              f"description = {_toml_value(design.description)}",
              f"design_time_s = {_toml_value(design.design_time_s)}", "", "[isolator]",
@@ -430,23 +285,19 @@ def design_to_toml(design: Design) -> str:
              f"force_limit_n = {_toml_value(design.actuator.force_limit_n)}", "", "[controller]",
              f"type = {_toml_value(design.controller_type)}"]
 
-    def spec_lines(spec, section: str) -> list[str]:
-        if isinstance(spec, PPFSpec):
-            out = [f"convention = {_toml_value(spec.convention)}"]
-            for f in spec.filters:
-                out += ["", f"[[{section}.filters]]"]
-                out += [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(f).items()]
-            return out
-        if spec is None:
-            return []
-        return [f"{k} = {_toml_value(v)}" for k, v in dataclasses.asdict(spec).items()]
+    def spec_lines(ctype: str, spec, section: str) -> list[str]:
+        out = []
+        for header, values in controller_type(ctype).write(spec, section):
+            out += ["", header] if header else []
+            out += [f"{k} = {_toml_value(v)}" for k, v in values.items()]
+        return out
 
-    lines += spec_lines(design.controller, "controller")
+    lines += spec_lines(design.controller_type, design.controller, "controller")
     lat = design.lateral
     if lat is not None:
         lines += ["", "[lateral]", f"sensor = {_toml_value(lat.sensor)}", "",
                   "[lateral.controller]", f"type = {_toml_value(lat.controller_type)}"]
-        lines += spec_lines(lat.controller, "lateral.controller")
+        lines += spec_lines(lat.controller_type, lat.controller, "lateral.controller")
     return "\n".join(lines) + "\n"
 
 

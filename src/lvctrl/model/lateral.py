@@ -78,10 +78,10 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from .lateral_massprops import LateralProperties, lateral_properties
+from .inertia import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
-from .plant import state_matrices
-from .structure import chain_matrix, reduction_for_weights, resolve_isolator
+from .axial import resolve_isolator
+from .chain import chain_matrix, reduction_for_weights, state_matrices
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
 
 __all__ = [
@@ -145,14 +145,15 @@ class LateralChain:
                             ("damping_n_s_m", (4,)), ("forcing", (5, len(LATERAL_INPUTS)))):
             arr = np.asarray(getattr(self, name), dtype=float)
             if arr.shape != shape or not np.all(np.isfinite(arr)):
-                raise ValueError(f"{name} must be finite with shape {shape}, got {arr.shape}")
+                raise ValueError(f"{name}: got shape {arr.shape}; allowed: finite with shape {shape}")
             object.__setattr__(self, name, arr)
         m = self.inertia_matrix
         if not np.allclose(m, m.T, rtol=1e-12, atol=0.0) or np.linalg.eigvalsh(m).min() <= 0:
-            raise ValueError("inertia_matrix must be symmetric positive definite")
+            raise ValueError("inertia_matrix: got a matrix that is not symmetric positive definite; "
+                             "allowed: symmetric positive definite")
         if np.any(self.stiffness_n_m <= 0) or np.any(self.damping_n_s_m < 0):
-            raise ValueError(f"stiffness_n_m must be > 0 and damping_n_s_m >= 0, got "
-                             f"{self.stiffness_n_m!r}, {self.damping_n_s_m!r}")
+            raise ValueError(f"stiffness_n_m, damping_n_s_m: got {self.stiffness_n_m!r}, "
+                             f"{self.damping_n_s_m!r}; allowed: stiffnesses > 0, dampings >= 0")
 
     def mass_matrix(self) -> np.ndarray:
         return self.inertia_matrix
@@ -227,7 +228,7 @@ def lateral_chain(
     veh = resolve_vehicle(vehicle)
     iso_hz, zeta = resolve_isolator(veh, isolator_hz, damping_ratio)
     if np.ndim(t) != 0:
-        raise ValueError(f"t must be a single time in s, got an array of shape {np.shape(t)}")
+        raise ValueError(f"t: got an array of shape {np.shape(t)}; allowed: a single time in s")
     props = lateral_properties(float(t), veh)
     return chain_for_properties(props, isolator_hz=iso_hz, damping_ratio=zeta, vehicle=veh,
                                 reading=reading)

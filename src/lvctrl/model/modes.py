@@ -35,8 +35,8 @@ import numpy as np
 
 from .lateral import LateralChain, lateral_chain
 from .massprops import check_flight_time
-from .plant import check_axis, state_matrices
-from .structure import AxialChain, axial_chain, resolve_isolator
+from .chain import check_axis, state_matrices
+from .axial import AxialChain, axial_chain, resolve_isolator
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = [
@@ -231,7 +231,7 @@ class ModeHistory:
 
     def plot(self, path: str | Path | None = None):
         """Frequency vs time of each tracked mode; see :func:`lvctrl.plotting.plot_modes`."""
-        from .plotting import plot_modes
+        from ..plotting import plot_modes
 
         return plot_modes(self, path)
 
@@ -284,9 +284,9 @@ def modes(
     iso_hz, zeta_iso = resolve_isolator(veh, isolator_hz, damping_ratio)
     t = np.atleast_1d(check_flight_time("times", times, veh))
     if t.ndim != 1 or t.size == 0:
-        raise ValueError(f"times must be a non-empty 1-D sequence of s, got shape {t.shape}")
+        raise ValueError(f"times: got shape {t.shape}; allowed: a non-empty 1-D sequence of times in s")
     if np.any(np.diff(t) <= 0):
-        raise ValueError("times must be strictly increasing")
+        raise ValueError(f"times: got {t!r}; allowed: strictly increasing times")
     n = t.size
     freq = np.empty((n, 4))
     zeta = np.empty((n, 4))

@@ -1,10 +1,10 @@
 r"""The lateral (rocking) response over the flight: gust, lateral noise, differential control.
 
-The lateral chain (:mod:`lvctrl.lateral`) is driven by the same held white noise
+The lateral chain (:mod:`lvctrl.model.lateral`) is driven by the same held white noise
 as the axial verification (the same draws, through the same ``noisefilt``
 filters and Eq. 19 / thrust scales, times the transmission factors), by the
 50 Hz resonant burn (times ``T_N``), and by the gust pulse at the base of Lower.
-As in :mod:`lvctrl.verify`, everything is linear between noise samples and each
+As on the axial axis, everything is linear between noise samples and each
 1/400 s hold is advanced by its exact zero-order-hold transition, with the
 force scales carried by scaled filter states (``f = s x``, the scale entering
 through the held input ``s w`` and a log-rate).
@@ -19,6 +19,9 @@ rotation the Inert had and the rigid pitch is removed again with the new
 inertias; a jettison only re-centres.  ``tests/test_lateral.py`` checks the
 result against ``solve_ivp`` (DOP853) of the same equations with continuously
 varying coefficients and the scale multiplying the filter output directly.
+
+:class:`LateralModel` is a :class:`lvctrl.sim.loop.VibrationModel`, run by the same
+engine (:func:`lvctrl.sim.engine.simulate`) as the axial one.
 
 The gust is held per sample (its start and length rounded to the 2.5 ms grid).
 
@@ -36,122 +39,120 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .ascent import Flight
-from .controllers import build_lateral_controller
-from .designs import Design
-from .environment import Gust, gust_for
-from .lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_properties, lateral_plant_matrices
-from .lateral_massprops import lateral_properties
-from .metrics import rmsg
-from .simulate import AugmentedLayout, assemble_loop, loop_force, stage_change_map
-from .vehicle import Vehicle
+from ..design.controllers import build_controller
+from ..design.files import Design
+from ..flight.ascent import Flight
+from ..flight.environment import Gust, gust_for
+from ..model.inertia import lateral_properties
+from ..model.lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_properties, lateral_plant_matrices
+from ..model.modes import MODE_LABELS, modes
+from ..model.vehicle import Vehicle
+from .axial import stage_change_map
+from .engine import FlightSamples, SimulationRecord, simulate
+from .loop import Coefficients, VibrationModel
+from .metrics import rmsg, run_metrics
 
-__all__ = ["LateralModel", "LateralRecord", "simulate_lateral", "design_gust", "LATERAL_RECORD",
-           "actuator_headroom", "fly_lateral", "fairing_on_top", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck"]
+__all__ = ["LateralModel", "design_gust", "LATERAL_RECORD", "actuator_headroom", "fly_lateral",
+           "fairing_on_top", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck",
+           "remap_rotations"]
 
 #: What a lateral run records at every sample (middle of each hold).
 LATERAL_RECORD = ("rocking_rad", "payload_top_m", "payload_top_abs_m", "ay_payload_m_s2",
                   "actuator_n")
 
 
-@dataclass(frozen=True, eq=False)
-class LateralRecord:
-    """Arrays over the samples that ran."""
+class LateralModel(VibrationModel):
+    """The lateral closed loop of a design for the coefficients at one instant.
 
-    t_s: np.ndarray
-    record: np.ndarray  # (n, len(LATERAL_RECORD))
-    gust: Gust
-    diverged_at_s: float | None
-    n_blocks: int
-    saturated: np.ndarray | None = None  # (n,) bool: the differential force held at its headroom
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self.record[:, LATERAL_RECORD.index(name)]
-
-
-class LateralModel(AugmentedLayout):
-    """Closed-loop lateral matrices of a design for the coefficients at one instant.
-
-    State ``z = (q, q', f_M, f_A, r, x_c)`` (:class:`lvctrl.simulate.AugmentedLayout`):
+    State ``z = (q, q', f_M, f_A, r, x_c)`` (:class:`lvctrl.sim.loop.VibrationModel`):
     the reduced rotations and rates, the two (scaled) shaping filters, the
     resonant-burn oscillator and the lateral controller; held inputs
-    ``u = (s_M w_M, s_A w_A, gust)``.
+    ``u = (s_M w_M, s_A w_A, gust)``; records :data:`LATERAL_RECORD`; diverges when a
+    reduced rotation passes 1 rad.
+
+    Parameters
+    ----------
+    design : Design
+    vehicle : Vehicle
+    controller : control.StateSpace or None
+        Default: the design's lateral controller (None without a ``[lateral]`` table).
+    gust : Gust, optional
+        Default: :func:`design_gust`.
     """
 
-    def __init__(self, design: Design, vehicle: Vehicle, controller=None):
+    record_names = LATERAL_RECORD
+    extra_held = True
+    divergence_bound = 1.0
+    divergence_what = "a rotation (rad)"
+
+    def __init__(self, design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
         super().__init__(design, vehicle,
-                         build_lateral_controller(design, vehicle=vehicle)
+                         build_controller(design, axis="lateral", vehicle=vehicle)
                          if controller is None else controller, LATERAL_OUTPUTS)
         self._rec_rows = [LATERAL_OUTPUTS.index(n) for n in LATERAL_RECORD[:-1]]
+        self.gust = design_gust(design, vehicle) if gust is None else gust
+        self.fairing_s = vehicle.fairing.jettison_s
 
     def chain(self, t: float) -> LateralChain:
+        """The lateral chain of the design's isolator at ``t``, s."""
         props = lateral_properties(t, self.vehicle)
         return chain_for_properties(props, isolator_hz=self.design.isolator.freq_hz,
                                     damping_ratio=self.design.isolator.damping_ratio,
                                     vehicle=self.vehicle)
 
-    def matrices(self, chain: LateralChain, *, res_on: bool, motor_raw: bool = False,
-                 aero_raw: bool = False, motor_log_rate: float = 0.0, aero_log_rate: float = 0.0,
-                 direct_scales: tuple[float, float] | None = None,
+    def matrices(self, coef: Coefficients, *, scaled: bool = True,
                  saturation: bool = False) -> dict:
         """Closed-loop ``A``, ``B``, the record rows ``Cr``, ``Dr`` and the force ``Lz z + Lu u``.
 
-        With ``saturation``, also ``A_sat``, ``B_sat``, ``Cr_sat``, ``Dr_sat``: the
-        same with the differential force held as a fourth input (a saturated hold).
-
-        Scaled filter form (held inputs ``s w``), or with ``direct_scales = (s_M, s_A)``
-        the direct form: unscaled filter states, the scales multiplying their
-        outputs, held inputs ``w`` (what :mod:`lvctrl.reference_sim` integrates).
+        The chain is taken at ``coef.t_s``.  With ``saturation``, also ``A_sat``,
+        ``B_sat``, ``Cr_sat``, ``Dr_sat``: the same with the differential force held
+        as a fourth input (a saturated hold).  Scaled filter form (held inputs
+        ``s w``), or with ``scaled=False`` the direct form: unscaled filter states,
+        the scales multiplying their outputs, held inputs ``w`` (what
+        :mod:`lvctrl.sim.reference` integrates).
         """
+        chain = self.chain(coef.t_s)
         ap, bp, cp, dp = lateral_plant_matrices(chain, self.vehicle.earth.g0_m_s2)
         _, _, c_f, d_f = self.filt
         n, ix = self.n, self.idx
         n_in = len(LATERAL_INPUTS)
         gz = np.zeros((n_in, n))
         gu = np.zeros((n_in, 3))
-        if direct_scales is not None:
-            gm, ga = direct_scales
-            motor_log_rate = aero_log_rate = 0.0
-        else:
-            gm = 0.0 if motor_raw else 1.0
-            ga = 0.0 if aero_raw else 1.0
+        gm, ga = coef.channel_gains(scaled)
         gu[0, 2] = 1.0
         gz[1, ix["fm"]], gu[1, 0] = gm * c_f, gm * d_f
-        if res_on:
+        if coef.resonant_on:
             gz[1, ix["res"].start] = 1.0
         gz[2, ix["fa"]], gu[2, 1] = ga * c_f, ga * d_f
         e_a = np.zeros(n_in)
         e_a[LATERAL_INPUTS.index("actuator_n")] = 1.0
         cz = np.zeros((cp.shape[0], n))
         cz[:, ix["plant"]] = cp
-        y_z, y_u, y_a = cz + dp @ gz, dp @ gu, dp @ e_a
-        ctrl = self.controller
-        rows = self.sensor_rows if ctrl is not None else None
-        lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
-        rates = (0.0 if motor_raw else motor_log_rate, 0.0 if aero_raw else aero_log_rate)
         sel = self._rec_rows
 
-        def assemble(with_loop: bool):
-            """A, B and record rows with the loop closed, or the force held as a 4th input."""
-            a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
-                                         self.omega_burn, ctrl, rows, y_z, y_u, y_a, with_loop)
+        def record(pz, pu, lz, lu, with_loop):
             cr = np.vstack([cz[sel] + dp[sel] @ pz, lz if with_loop else np.zeros(n)])
             dr = np.vstack([dp[sel] @ pu, lu if with_loop else np.zeros(3)])
             if not with_loop:
                 dr = np.hstack([dr, np.append(dp[sel] @ e_a, 1.0)[:, None]])
-                return a, b, cr, dr
-            return a, b[:, :3], cr, dr
+            return cr, dr
 
-        a_cl, b_cl, cr, dr = assemble(True)
-        out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
-        if saturation:
-            out["A_sat"], out["B_sat"], out["Cr_sat"], out["Dr_sat"] = assemble(False)
-        return out
+        return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
+                                  coef.log_rates(scaled), record, saturation=saturation)
+
+    def extra_inputs(self, t_s, thrust_n, drag_n) -> np.ndarray:
+        """The gust force, N, held over each hold."""
+        return self.gust.force(np.asarray(t_s))[:, None]
+
+    def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
+        """:func:`remap_rotations` between the chains just before and after the edge."""
+        z[:4], z[4:8] = remap_rotations(self.chain(before.t_s), self.chain(after.t_s),
+                                        after.stage_index != before.stage_index, z[:4], z[4:8])
+
 
 def design_gust(design: Design, vehicle: Vehicle) -> Gust:
     """The vehicle's gust for this design: half a period of ``gust_excite_hz``, or of
     the design's payload rocking mode at the gust time when that is 0."""
-    from .modes import MODE_LABELS, modes
 
     lat = vehicle.lateral
     f = lat.gust_excite_hz
@@ -178,7 +179,7 @@ def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
                     q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Reduced rotations and rates across a mass step (separation, jettison).
 
-    The axial :func:`lvctrl.simulate.stage_change_map` with the momentum weights
+    The axial :func:`lvctrl.sim.axial.stage_change_map` with the momentum weights
     ``M 1`` in place of the masses: full rotations from the old reduction; at a
     separation the new Lower and Upper (the stage that was in Inert) take Inert's
     rotation; the rigid pitch is then removed with the new inertias (``w^T Theta = 0``).
@@ -187,77 +188,30 @@ def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
                             1 if stage_changed else 0, q, v)
 
 
-def simulate_lateral(
-    design: Design, flight: Flight, draws: np.ndarray, t0: float, *, samples=None,
-    gust: Gust | None = None, max_block_s: float = 1.0, refresh_tol: float = 1e-2,
-    scale_tol: float = 1e-2, divergence_rad: float = 1.0, controller=None,
-    headroom_n: np.ndarray | None = None,
-) -> LateralRecord:
-    """Lateral response of ``design`` over ``len(draws)`` samples from ``t0`` (s).
+def fly_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
+                samples: FlightSamples | None = None, axial_force_n: np.ndarray | None = None,
+                headroom_n: np.ndarray | None = None, gust: Gust | None = None,
+                controller=None, **engine_options) -> SimulationRecord:
+    """The lateral run of ``design`` on the same draws as an axial one.
 
-    ``draws`` are the standard-normal noise draws of the axial verification
-    (shape (n, 2)); ``samples`` its :class:`lvctrl.verify.FlightSamples`.
-    ``headroom_n`` (one per sample): the largest differential force each hold
-    allows, for the sampled limiter (see :func:`actuator_headroom`); None: no limit.
+    The differential force is limited to ``headroom_n`` (one per hold) or, given
+    the axial run's ``axial_force_n``, to the headroom it leaves
+    (:func:`actuator_headroom`); if the axial run stopped early (diverged), the
+    lateral loop runs unlimited.  ``engine_options`` go to
+    :func:`lvctrl.sim.engine.simulate`.
     """
-    from .verify import _run_blocks, _schedule, _Transitions, flight_samples
-
-    veh = flight.vehicle
-    ts = veh.environment.sample_time_s
-    n = draws.shape[0]
-    model = LateralModel(design, veh, controller)
-    fs = samples if samples is not None else flight_samples(flight, t0, n)
-    gust = design_gust(design, veh) if gust is None else gust
-    sched = _schedule(flight, fs, draws, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
-                      max_block_s=max_block_s)
-    u_all = np.column_stack([sched.noise, gust.force(fs.mid)])
-    eps = 1e-9
-    end_m = float(np.nextafter(veh.end_s, 0))
-
-    limited = headroom_n is not None and model.controller is not None
-    if limited:
-        headroom_n = np.asarray(headroom_n, dtype=float)
-        if headroom_n.shape != (n,) or np.any(headroom_n < 0) or not np.all(np.isfinite(headroom_n)):
-            raise ValueError(f"headroom_n must be {n} finite values >= 0 N, got shape {headroom_n.shape}")
-
-    def transitions(k: int, side: int):
-        """(transitions, chain) at edge k from inside hold k (side +1) or hold k - 1 (side -1)."""
-        j = k if side > 0 else k - 1
-        chain = model.chain(float(np.clip(fs.edges[k] + side * eps, 0.0, end_m)))
-        rate_m, rate_a = sched.log_rates(fs, k, side, ts)
-        mats = model.matrices(chain, res_on=bool(fs.res_on[j]), motor_raw=bool(sched.raw_m[j]),
-                              aero_raw=bool(sched.raw_a[j]), motor_log_rate=rate_m,
-                              aero_log_rate=rate_a, saturation=limited)
-        return _Transitions(mats, ts, 1.0 if limited else None), chain
-
-    def remap(e, before, after, z):
-        z[:4], z[4:8] = remap_rotations(before, after, fs.stage[e] != fs.stage[e - 1], z[:4], z[4:8])
-
-    rec = np.empty((n, len(LATERAL_RECORD)))
-    sat = np.zeros(n, dtype=bool)
-    z = np.zeros(model.n)
-    if fs.res_on[0]:
-        z[model.idx["res"]] = model.resonant_state(t0)
-    done, diverged = _run_blocks(
-        sched, fs, transitions, u_all, z, rec, sat, limits=headroom_n if limited else None,
-        actuator_col=LATERAL_RECORD.index("actuator_n"), bound=divergence_rad,
-        filters=(model.idx["fm"], model.idx["fa"]), remap=remap)
-    return LateralRecord(t_s=fs.mid[:done], record=rec[:done], gust=gust, diverged_at_s=diverged,
-                         n_blocks=len(sched.starts), saturated=sat[:done])
-
-
-def fly_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, *, samples,
-                axial_force_n: np.ndarray) -> LateralRecord:
-    """The lateral run beside an axial one on the same draws: the differential force
-    limited to the headroom the axial force leaves (:func:`actuator_headroom`).  If
-    the axial run stopped early (diverged), the lateral loop runs unlimited."""
-    room = actuator_headroom(axial_force_n, design.actuator.limit_n)
-    if room is not None and room.size != draws.shape[0]:
+    model = LateralModel(design, flight.vehicle, controller, gust)
+    room = headroom_n
+    if room is None and axial_force_n is not None:
+        room = actuator_headroom(axial_force_n, design.actuator.limit_n)
+        if room is not None and room.size != draws.shape[0]:
+            room = None
+    if model.controller is None:
         room = None
-    return simulate_lateral(design, flight, draws, t0, samples=samples, headroom_n=room)
+    return simulate(model, flight, draws, t0, samples=samples, limits=room, **engine_options)
 
 
-def fairing_on_top(rec: LateralRecord, vehicle: Vehicle) -> np.ndarray:
+def fairing_on_top(rec: SimulationRecord, vehicle: Vehicle) -> np.ndarray:
     """The payload-top displacement at the samples while the fairing is on."""
     return rec["payload_top_m"][rec.t_s < vehicle.fairing.jettison_s]
 
@@ -284,7 +238,6 @@ class FloorCheck:
 
 def isolator_floor(design: Design, span_s: tuple[float, float], vehicle: Vehicle) -> FloorCheck:
     """:class:`FloorCheck` of ``design`` over ``span_s`` against the vehicle's GN&C floor."""
-    from .modes import MODE_LABELS, modes
 
     t0, t1 = span_s
     end = float(np.nextafter(min(t1, vehicle.end_s), 0))
@@ -320,7 +273,7 @@ class LateralSummary:
     gust_excite_hz: float
     floor: FloorCheck
     diverged_at_s: float | None
-    record: LateralRecord
+    record: SimulationRecord
     fairing_in_span: bool = True
     actuator_peak_n: float = 0.0
     #: each of the two actuators carries half the axial command plus or minus the
@@ -339,6 +292,39 @@ class LateralSummary:
     @property
     def envelope_ok(self) -> bool:
         return self.diverged_at_s is None and self.peak_payload_top_m <= self.envelope_m
+
+    def report(self, span_s: tuple) -> str:
+        """The lateral lines of ``lvctrl verify`` for a run over ``span_s``."""
+        fl, g = self.floor, self.gust
+        lines = [
+            f"lateral: peak payload-top displacement {1e3 * self.peak_payload_top_m:.3f} mm "
+            f"(peak-to-peak {1e3 * self.payload_top_peak_to_peak_m:.3f} mm, RMS "
+            f"{1e3 * self.payload_top_rms_m:.3f} mm) vs the {1e3 * self.envelope_m:.1f} mm fairing "
+            f"envelope: {'HOLDS' if self.envelope_ok else 'VIOLATED'}"
+            + ("" if self.fairing_in_span else " (the fairing is jettisoned before the span: no envelope)")
+            + f"; peak rocking {np.degrees(self.peak_rocking_rad):.4f} deg, payload lateral RMS "
+            f"{self.payload_lateral_rms_g:.4f} g"
+            + (f", differential force RMS {self.actuator_rms_n:.1f} N" if self.actuator_rms_n > 0 else "")
+            + f"; gust {g.force_n:g} N at {g.t_start_s:g} s for "
+            f"{1e3 * g.duration_s:.1f} ms (half a period of {self.gust_excite_hz:.2f} Hz)"
+            + ("" if span_s[0] <= g.t_start_s < span_s[1] else ", outside the span")]
+        if self.diverged_at_s is not None:
+            lines.append(f"lateral DIVERGED at t = {self.diverged_at_s:.4f} s: the lateral loop is "
+                         "unstable on the flight; its statistics cover the samples before that")
+        if self.actuator_peak_n > 0 and self.per_actuator_peak_n is not None:
+            cap = self.per_actuator_limit_n
+            lines.append(
+                f"actuators: each carries half the axial force +- the differential one: peak "
+                f"{self.per_actuator_peak_n:.1f} N"
+                + ("" if cap is None else f" vs {cap:.1f} N (half the force limit): "
+                   + ("within" if self.actuators_ok else "EXCEEDED")
+                   + "; the differential force was held at the headroom the axial force left "
+                   f"in {100 * self.saturated_fraction:.2f} % of samples"))
+        lines.append(
+            f"isolator modes: axial min {fl.axial_min_hz:.2f} Hz (at {fl.axial_min_at_s:g} s), "
+            f"lateral rocking min {fl.lateral_min_hz:.2f} Hz (at {fl.lateral_min_at_s:g} s) vs the "
+            f"{fl.floor_hz:g} Hz GN&C floor: {'HOLDS' if fl.ok else 'VIOLATED'}")
+        return "\n".join(lines)
 
     def summary(self) -> dict:
         return {
@@ -365,7 +351,7 @@ class LateralSummary:
         }
 
 
-def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
+def lateral_summary(rec: SimulationRecord, floor: FloorCheck, vehicle: Vehicle, *,
                     axial_force_n: np.ndarray | None = None,
                     axial_limit_n: float | None = None) -> LateralSummary:
     """Peak and RMS numbers of a lateral run; the envelope counts while the fairing is on.
@@ -385,11 +371,13 @@ def lateral_summary(rec: LateralRecord, floor: FloorCheck, vehicle: Vehicle, *,
         k = min(u.size, np.size(axial_force_n))
         half = 0.5 * np.asarray(axial_force_n)[:k]
         per = float(np.max(np.abs(half) + np.abs(u[:k]))) if k else 0.0
+    metrics = run_metrics(rec, g0, "lateral")
     return LateralSummary(
-        peak_payload_top_m=float(np.max(np.abs(top_on))),
+        peak_payload_top_m=metrics["peak_payload_top_m"],
         payload_top_peak_to_peak_m=float(np.ptp(top_on)),
         payload_top_rms_m=rmsg(top), peak_rocking_rad=float(np.max(np.abs(rec["rocking_rad"]))),
-        payload_lateral_rms_g=rmsg(rec["ay_payload_m_s2"]) / g0, actuator_rms_n=rmsg(u),
+        payload_lateral_rms_g=metrics["payload_lateral_rms_g"],
+        actuator_rms_n=metrics["lateral_actuator_rms_n"],
         envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,
         gust_excite_hz=0.5 / rec.gust.duration_s, floor=floor, diverged_at_s=rec.diverged_at_s,
         record=rec, fairing_in_span=fairing_in_span,

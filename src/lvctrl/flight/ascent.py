@@ -55,9 +55,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, minimize_scalar
 
-from ._validate import check_positive
-from .massprops import check_flight_time, component_masses
-from .vehicle import Vehicle, resolve_vehicle
+from ..validation import check_positive
+from ..model.massprops import check_flight_time, component_masses
+from ..model.vehicle import Vehicle, resolve_vehicle
 
 __all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n", "pitch_rad", "breakpoints"]
 
@@ -155,7 +155,7 @@ class Flight:
         if np.any((t < 0.0) | (t > self.t_end_s)) or not np.all(np.isfinite(t)):
             bad = t[(t < 0) | (t > self.t_end_s) | ~np.isfinite(t)].flat[0]
             raise ValueError(
-                f"t = {bad:g} s is outside the flight; allowed: 0 <= t <= {self.t_end_s:g} s"
+                f"t: got {bad:g} s, outside the flight; allowed: 0 <= t <= {self.t_end_s:g} s"
             )
         flat = t.ravel()
         out = np.empty((4, flat.size))

@@ -1,6 +1,6 @@
 r"""Frozen-time axial plants as python-control ``StateSpace`` systems.
 
-The state is the reduced coordinate vector of :mod:`lvctrl.structure`,
+The state is the reduced coordinate vector of :mod:`lvctrl.model.axial`,
 ``(x_L, x_I, x_P, x_1)`` and its rate; the model is
 
 .. math::
@@ -23,11 +23,14 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from .axial import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
+from .chain import AXES, check_axis, state_matrices
+from .lateral import lateral_chain, lateral_plant
 from .massprops import COMPONENTS
-from .structure import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS", "state_matrices"]
+__all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS",
+           "AXES", "check_axis"]
 
 _REDUCED = ("lower", "inert", "payload", "sub")
 #: Names of the plant states.
@@ -40,32 +43,6 @@ OUTPUTS = (
     + tuple(f"a_{c}_g" for c in COMPONENTS)
     + ("stroke_m", "payload_accel_meas_m_s2", "payload_accel_meas_g")
 )
-
-
-#: The two models: the axial chain (Eq. 9-10) and the lateral rocking chain (Eq. 13-14).
-AXES = ("axial", "lateral")
-
-
-def check_axis(axis: str, reading: str | None) -> None:
-    """``axis`` is one of :data:`AXES`; a ring ``reading`` is given for the lateral one only."""
-    if axis not in AXES:
-        raise ValueError(f"axis: got {axis!r}; allowed: {', '.join(map(repr, AXES))}")
-    if reading is not None and axis != "lateral":
-        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
-
-
-def state_matrices(chain) -> tuple[np.ndarray, np.ndarray]:
-    """(A, B) of the reduced first-order model of a chain (8 states).
-
-    ``chain``: an :class:`~lvctrl.structure.AxialChain` (5 inputs) or a
-    :class:`~lvctrl.lateral.LateralChain` (4 inputs); anything with ``reduced()``.
-    """
-    mr, cr, kr, br = chain.reduced()
-    a21 = -np.linalg.solve(mr, kr)
-    a22 = -np.linalg.solve(mr, cr)
-    a = np.block([[np.zeros((4, 4)), np.eye(4)], [a21, a22]])
-    b = np.vstack([np.zeros((4, br.shape[1])), np.linalg.solve(mr, br)])
-    return a, b
 
 
 def plant_matrices(chain: AxialChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
@@ -158,8 +135,6 @@ def plant_at(
     check_axis(axis, reading)
     veh = resolve_vehicle(vehicle)
     if axis == "lateral":
-        from .lateral import lateral_chain, lateral_plant
-
         chain = lateral_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio,
                               vehicle=veh, reading=reading)
         return lateral_plant(chain, g0_m_s2=veh.earth.g0_m_s2,

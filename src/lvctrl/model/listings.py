@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ._validate import check_positive
+from ..validation import check_positive
 
 __all__ = ["freqflux2", "sscont3ppf", "sscont3ppf_matrices", "ListingMatrices"]
 
@@ -84,7 +84,7 @@ def freqflux2(f_iso_hz: float = 29.0, *, stage: int = 1) -> tuple[np.ndarray, np
     """
     f_iso_hz = check_positive("f_iso_hz", f_iso_hz, "Hz")
     if stage not in (1, 2, 3, 4):
-        raise ValueError(f"stage must be 1, 2, 3 or 4, got {stage!r}")
+        raise ValueError(f"stage: got {stage!r}; allowed: 1, 2, 3 or 4")
     x = stage - 1
     t = np.arange(_FF2_COUNTS[x]) / 10.0
     k1, k2 = 4e8, 1e8

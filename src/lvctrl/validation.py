@@ -1,8 +1,14 @@
 """Validation helpers shared by every entry point.
 
-Each helper raises a ``ValueError`` subclass whose message names the argument
-(or file and key), what was given and what is allowed, in the style of
-scipy.signal's "number of poles is 3 but you should provide 4".
+One vocabulary for every message: ``<name>: got <value>; allowed: <what is allowed>``,
+prefixed by ``<file>: [<section>]`` for a file (:class:`FileFormatError`).  Each
+helper raises a ``ValueError`` (or subclass) in that form, for an argument
+(``check_*``), a dataclass field (``require_fields``) or a file key.
+
+>>> check_positive("isolator_hz", -1.0, "Hz")
+Traceback (most recent call last):
+...
+ValueError: isolator_hz: got -1.0; allowed: a finite number > 0 Hz
 """
 
 from __future__ import annotations
@@ -19,9 +25,43 @@ __all__ = [
     "check_positive",
     "check_damping_ratio",
     "check_finite",
+    "require",
+    "require_fields",
     "table_to_dataclass",
     "read_toml",
+    "as_time_array",
 ]
+
+#: The field rules :func:`require_fields` knows: (test, what is allowed).
+RULES = {
+    "positive": (lambda v: v > 0, "> 0"),
+    "nonnegative": (lambda v: v >= 0, ">= 0"),
+    "damping": (lambda v: 0.0 <= v < 1.0, "[0, 1)"),
+}
+
+
+def require(cond: bool, name: str, value: Any, allowed: str) -> None:
+    """Raise ``ValueError("<name>: got <value>; allowed: <allowed>")`` unless ``cond``."""
+    if not cond:
+        raise ValueError(f"{name}: got {value!r}; allowed: {allowed}")
+
+
+def require_fields(obj: Any, rule: str, *names: str) -> None:
+    """Check the fields ``names`` of a dataclass against one of :data:`RULES`.
+
+    >>> from dataclasses import dataclass
+    >>> @dataclass
+    ... class Spring:
+    ...     k_n_m: float
+    >>> require_fields(Spring(-3.0), "positive", "k_n_m")
+    Traceback (most recent call last):
+    ...
+    ValueError: k_n_m: got -3.0; allowed: > 0
+    """
+    test, allowed = RULES[rule]
+    for name in names:
+        value = getattr(obj, name)
+        require(bool(test(value)), name, value, allowed)
 
 
 class FileFormatError(ValueError):
@@ -41,26 +81,29 @@ def check_finite(name: str, value: Any) -> float:
     try:
         out = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        raise ValueError(f"{name}: got {value!r}; allowed: a real number") from None
+    require(math.isfinite(out), name, value, "a finite number")
     return out
 
 
 def check_positive(name: str, value: Any, unit: str = "") -> float:
     """Return ``value`` as a float, or raise unless it is finite and > 0."""
-    out = check_finite(name, value)
-    if out <= 0.0:
-        suffix = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be > 0{suffix}, got {value!r}")
+    suffix = f" {unit}" if unit else ""
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        out = math.nan
+    require(math.isfinite(out) and out > 0.0, name, value, f"a finite number > 0{suffix}")
     return out
 
 
 def check_damping_ratio(name: str, value: Any) -> float:
     """Return a damping ratio, or raise unless it lies in [0, 1)."""
-    out = check_finite(name, value)
-    if not 0.0 <= out < 1.0:
-        raise ValueError(f"{name} must lie in [0, 1), got {value!r}")
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        out = math.nan
+    require(0.0 <= out < 1.0, name, value, "[0, 1)")
     return out
 
 
@@ -138,17 +181,23 @@ def read_toml(path: str | Path, what: str) -> dict:
 
     path = Path(path)
     if not path.is_file():
+        if path.is_dir():
+            raise FileFormatError(path, "file", f"got a directory; allowed: a {what} file (TOML)")
         raise FileNotFoundError(f"{what} file {str(path)!r} does not exist")
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
+    except UnicodeDecodeError as err:
+        raise FileFormatError(path, "toml", f"not UTF-8 text ({err.reason} at byte {err.start})") from None
 
 
 def as_time_array(name: str, t: Any) -> np.ndarray:
     """Return ``t`` as a float array, or raise if any element is not finite."""
-    arr = np.asarray(t, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {t!r}")
+    try:
+        arr = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: got {t!r}; allowed: real times in s") from None
+    require(bool(np.all(np.isfinite(arr))), name, t, "finite times in s")
     return arr

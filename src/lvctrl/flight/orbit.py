@@ -27,7 +27,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from .ascent import Flight, fly
-from .vehicle import Vehicle, resolve_vehicle
+from ..model.vehicle import Vehicle, resolve_vehicle
 
 __all__ = ["OrbitElements", "orbit_elements", "elements_from_state", "final_orbit", "with_timing", "search_orbit"]
 

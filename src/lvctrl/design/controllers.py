@@ -1,0 +1,319 @@
+r"""Controllers of a design as python-control systems, and the closed loop.
+
+Every controller is a ``control.StateSpace`` from the design's sensor signal (a
+plant output name) to ``actuator_n``, the force pushing Payload away from
+Inert.  Closing the loop uses ``control.feedback`` on those names.  The types and their
+builders are registered in :mod:`lvctrl.design.registry`; this module builds a
+design's controller for either axis on the vehicle it is given, closes loops, and
+runs the design-file checks that need the frozen plant (:func:`check_design`,
+:func:`load_design`).
+
+* **PID** (negative feedback, realisable derivative, optionally leaky integral):
+  :math:`K(s) = -\left(k_p + \frac{k_i}{s + \omega_l} + k_d\,\frac{s\,\omega_f}{s + \omega_f}\right)`.
+* **PPF** (Goh & Caughey; thesis Eq. 21): filters
+  :math:`\ddot\eta_i + 2\zeta_i\omega_i\dot\eta_i + \omega_i^2\eta_i = \omega_i^2 y`
+  and force :math:`u = \sigma\,k_{IP}\sum_i g_i \eta_i`, :math:`\sigma = +1` (physical,
+  positive position feedback) or :math:`-1` (``sscont3ppf``'s ``Bc < 0``).  The
+  normalised gain is the DC loop gain
+  :math:`\gamma = \sigma k_{IP} \sum_i g_i \, G_{yu}(0)`; the closed loop is
+  statically stable only while :math:`\gamma < 1`.
+* **LQR**: ``control.lqr`` on :math:`\int z^T W z + w_u u^2\,dt` with
+  :math:`z = (a_P, a_1, x_P - x_I)` from the plant's own output rows, full state
+  measured.
+* **LQG**: that LQR gain on the estimate of ``control.lqe`` (process noise into the
+  motor and aero channels, the chosen sensor with white noise):
+  :math:`\dot{\hat x} = (A - BK - LC + LDK)\hat x + L y`, :math:`u = -K\hat x`.
+  python-control's ``lqe`` does not take the cross-covariance that a sensor
+  with direct feed-through of the disturbances has; it is folded into the
+  sensor noise (:math:`R_N + D_w Q_N D_w^T`), which makes the filter
+  conservative, not wrong.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import control
+import numpy as np
+
+from ..model.axial import INPUTS, isolator_stiffness_damping
+from ..model.lateral import LATERAL_STATES, lateral_chain
+from ..model.listings import sscont3ppf_matrices
+from ..model.massprops import check_flight_time
+from ..model.modes import MODE_LABELS, modes as mode_history
+from ..model.plant import STATES, check_axis, plant_at
+from ..model.vehicle import Vehicle, resolve_vehicle
+from ..validation import FileFormatError
+from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path
+from .registry import (BuildContext, LQGSpec, PIDSpec, controller_type, lqg_controller, lqr_gain,
+                       pid_controller, ppf_controller)
+
+__all__ = [
+    "design_plant", "build_controller", "closed_loop", "loop_transfer", "pid_controller",
+    "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain", "listing_closed_loop",
+    "place_ppf", "DISTURBANCES", "close_loop", "ring_force_per_rad", "isolator_stiffness",
+    "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design",
+    "LQGSpec", "PIDSpec", "PPFSpec",
+]
+
+#: Plant inputs that are disturbances (everything but the actuator).
+DISTURBANCES = tuple(i for i in INPUTS if i != "actuator_n")
+
+
+def design_plant(design: Design, t: float | None = None, vehicle=None, *,
+                 axis: str = "axial") -> control.StateSpace:
+    """The frozen plant (axial or lateral) with the design's isolator on ``vehicle``, at
+    ``t`` (default: the design instant)."""
+    t = design.design_time_s if t is None else t
+    return plant_at(t, isolator_hz=design.isolator.freq_hz,
+                    damping_ratio=design.isolator.damping_ratio, vehicle=vehicle, axis=axis)
+
+
+def isolator_stiffness(design: Design, vehicle=None) -> float:
+    """``k_IP = m_P (2 pi f)^2`` (N/m) of the design's isolator on the vehicle's payload:
+    the stiffness an axial PPF gain is normalised to."""
+    m_p = resolve_vehicle(vehicle).payload.component_kg
+    return isolator_stiffness_damping(design.isolator.freq_hz, 0.0, m_p)[0]
+
+
+def ring_force_per_rad(design: Design, vehicle=None) -> float:
+    """``K_rot / (2 r)``: the differential force (N) whose couple equals the ring's
+    restoring torque per radian; the scale of a lateral PPF gain."""
+    chain = lateral_chain(design.design_time_s, isolator_hz=design.isolator.freq_hz,
+                          damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
+    return float(chain.stiffness_n_m[2] / chain.forcing[3, 3])
+
+
+def build_controller(design: Design, plant: control.StateSpace | None = None, *,
+                     axis: str = "axial", vehicle=None):
+    """The design's controller on one axis as a StateSpace (None if it has none there).
+
+    Built through the registry (:mod:`lvctrl.design.registry`) on ``vehicle`` (the
+    thesis vehicle by default): a PPF's gains scale with that vehicle's isolator
+    stiffness (or ring), LQR/LQG gains are computed on ``plant`` (default: the
+    design-instant plant of that vehicle) and then kept fixed, as they would be in
+    flight.  The lateral controller is the design's ``[lateral]`` table, on the
+    differential actuators.
+    """
+    check_axis(axis)
+    design = resolve_design(design, vehicle)
+    veh = resolve_vehicle(vehicle)
+    if axis == "axial":
+        ctype, spec, sensor = design.controller_type, design.controller, design.sensor.output
+        scale, states = (lambda: isolator_stiffness(design, veh)), STATES
+    else:
+        if design.lateral is None:
+            return None
+        lat = design.lateral
+        ctype, spec, sensor = lat.controller_type, lat.controller, lat.output
+        scale, states = (lambda: ring_force_per_rad(design, veh)), LATERAL_STATES
+    ctx = BuildContext(sensor_output=sensor, ppf_scale=scale, states=states,
+                       plant=lambda: design_plant(design, vehicle=veh, axis=axis)
+                       if plant is None else plant)
+    ctrl = controller_type(ctype).build(spec, ctx)
+    if ctrl is None or axis == "axial":
+        return ctrl
+    return control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, inputs=list(ctrl.input_labels),
+                      outputs=["actuator_n"], states=list(ctrl.state_labels) or None,
+                      name=f"lateral_{ctrl.name}")
+
+
+def closed_loop(design: Design, t: float | None = None, *, controller=None, vehicle=None,
+                axis: str = "axial") -> control.StateSpace:
+    """Plant at ``t`` with the design's controller (designed at the design instant).
+
+    Inputs: the plant's disturbances; outputs: every plant output and ``actuator_n``.
+    Closed with ``control.feedback(plant, K, sign=+1)`` on the named sensor and
+    actuator channels (``u = K y``); ``feedback`` solves the algebraic loop that an
+    acceleration sensor's feed-through and a PID's proportional path make.  On the
+    lateral axis, the lateral plant and the ``[lateral]`` controller (open if none).
+    """
+    design = resolve_design(design, vehicle)
+    plant = design_plant(design, t, vehicle, axis=axis)
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle) if controller is None else controller
+    suffix = "_closed" if axis == "axial" else "_lateral_closed"
+    return close_loop(plant, ctrl, name=f"{design.name}{suffix}")
+
+
+def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSpace:
+    """``plant`` (axial or lateral, input ``actuator_n``) closed by ``ctrl`` (or open if None).
+
+    Inputs: the plant's other inputs; outputs: the plant's outputs and ``actuator_n``.
+    """
+    inputs = list(plant.input_labels)
+    n_out = plant.noutputs
+    u_col = inputs.index("actuator_n")
+    # the plant with its actuator input passed through as an extra output
+    aug = control.ss(plant.A, plant.B, np.vstack([plant.C, np.zeros((1, plant.nstates))]),
+                     np.vstack([plant.D, np.eye(len(inputs))[[u_col]]]),
+                     states=list(plant.state_labels), inputs=inputs,
+                     outputs=list(plant.output_labels) + ["actuator_n"], name="plant")
+    if ctrl is None:
+        closed = aug
+    else:
+        rows = [aug.output_labels.index(n) for n in ctrl.input_labels]
+        b = np.zeros((ctrl.nstates, n_out + 1))
+        b[:, rows] = ctrl.B
+        c = np.zeros((len(inputs), ctrl.nstates))
+        c[u_col] = ctrl.C[0]
+        d = np.zeros((len(inputs), n_out + 1))
+        d[u_col, rows] = ctrl.D[0]
+        k_emb = control.ss(ctrl.A, b, c, d, inputs=list(aug.output_labels),
+                           outputs=list(aug.input_labels), name=ctrl.name)
+        closed = control.feedback(aug, k_emb, sign=+1)
+        closed = control.ss(closed.A, closed.B, closed.C, closed.D,
+                            states=list(plant.state_labels) + [f"{ctrl.name}.{s}" for s in
+                                                               ctrl.state_labels],
+                            inputs=list(aug.input_labels), outputs=list(aug.output_labels))
+    keep = [i for i, n in enumerate(inputs) if n != "actuator_n"]
+    sub = closed[:, keep]
+    return control.ss(sub.A, sub.B, sub.C, sub.D, states=list(closed.state_labels),
+                      inputs=[inputs[i] for i in keep], outputs=list(closed.output_labels),
+                      name=name)
+
+
+def loop_transfer(design: Design, t: float | None = None, *, controller=None,
+                  vehicle=None) -> control.StateSpace:
+    """Loop transfer L = -K G_yu in python-control's negative-feedback convention.
+
+    The closed loop is ``feedback(G, K, sign=+1)`` for ``u = K y``, i.e. the
+    characteristic equation ``1 + L = 0``; margins and root locus use L.
+    Single-sensor designs only (the registry's ``single_loop`` types).
+    """
+    design = resolve_design(design, vehicle)
+    if not controller_type(design.controller_type).single_loop:
+        from .registry import CONTROLLER_TYPES
+
+        allowed = [n for n, e in CONTROLLER_TYPES.items() if e.single_loop]
+        raise ValueError(
+            f"design {design.name!r} ({design.controller_type}) has no single-channel loop; "
+            f"allowed: {', '.join(allowed)}"
+        )
+    plant = design_plant(design, t, vehicle)
+    ctrl = build_controller(design, vehicle=vehicle) if controller is None else controller
+    g_yu = plant[plant.output_labels.index(design.sensor.output), INPUTS.index("actuator_n")]
+    return -control.series(g_yu, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+
+
+def ppf_normalised_gain(design: Design, vehicle=None) -> float:
+    r"""DC loop gain :math:`\gamma = K(0) G_{yu}(0)` of a PPF design (static stability: < 1)."""
+    ctrl = ppf_controller(design.controller, isolator_stiffness(design, vehicle),
+                          design.sensor.output)
+    plant = design_plant(design, vehicle=vehicle)
+    g0 = control.dcgain(plant[plant.output_labels.index(design.sensor.output),
+                              INPUTS.index("actuator_n")])
+    return float(np.real(control.dcgain(ctrl)) * np.real(g0))
+
+
+def check_design(design: Design, vehicle=None) -> Design:
+    """The design-file checks that need the frozen plant of ``vehicle``.
+
+    The design instant lies inside the flight; a PPF is statically stable (normalised
+    gain < 1); a ``[lateral]`` controller stabilises the lateral loop at the design
+    instant.  Raises :class:`~lvctrl.validation.FileFormatError` naming the file and
+    key; returns ``design``.
+    """
+    veh = resolve_vehicle(vehicle)
+    try:
+        check_flight_time("design_time_s", design.design_time_s, veh)
+    except ValueError as err:
+        raise FileFormatError(design.source, "design_time_s",
+                              str(err).removeprefix("design_time_s: ")) from None
+    if design.lateral is not None:
+        worst = float(closed_loop(design, vehicle=veh, axis="lateral").poles().real.max())
+        if worst >= 0:
+            raise FileFormatError(
+                design.source, "[lateral.controller]",
+                f"the lateral closed loop is unstable at design_time_s = {design.design_time_s:g} s "
+                f"(a pole at Re = {worst:.4g} 1/s); allowed: a stabilising controller",
+            )
+    if design.controller_type == "ppf":
+        gamma = ppf_normalised_gain(design, veh)
+        if gamma >= 1.0:
+            raise FileFormatError(
+                design.source, "[controller] filters",
+                f"normalised PPF gain {gamma:.4g} >= 1; allowed: < 1 (the closed loop is "
+                "statically stable only below 1)",
+            )
+    return design
+
+
+def design_from_dict(data: dict, source: str = "<dict>", vehicle=None) -> Design:
+    """A design from a parsed design file, with every check (:func:`check_design` on ``vehicle``)."""
+    return check_design(parse_design(data, source), vehicle)
+
+
+def load_design(path: str | Path, vehicle=None) -> Design:
+    """Load and validate a design file (TOML) for ``vehicle`` (default: the thesis vehicle).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file does not exist.
+    FileFormatError
+        Naming the file, the key, what was given and what is allowed.
+    """
+    return check_design(read_design(path), vehicle)
+
+
+def resolve_design(design: Design | str | Path, vehicle=None) -> Design:
+    """Accept a loaded :class:`Design` or a path to a design file (loaded for ``vehicle``)."""
+    return design if isinstance(design, Design) else load_design(design, vehicle)
+
+
+def shipped_design(name: str, vehicle=None) -> Design:
+    """A design shipped with lvctrl (the files of ``designs/``, packaged), by name.
+
+    ``baseline``, ``passive_30hz``, ``ppf_thesis_32hz``, ``pid_32hz``, ``lqg_32hz``, ...
+    """
+    from importlib import resources
+
+    with resources.as_file(shipped_design_path(name)) as path:
+        return load_design(path, vehicle)
+
+
+def listing_closed_loop(design: Design) -> control.StateSpace:
+    """A PPF design closed on ``sscont3ppf``'s own plant, as the listing does.
+
+    The listing's single gain G becomes the filters' gains (``Cc = [g_1 g_2 g_3 0 0 0]``
+    with input 5 scaled by ``(2 pi f)^2``); positive feedback from output 3 into input 5.
+    """
+    design = resolve_design(design)
+    if design.controller_type != "ppf" or design.controller.convention != "sscont3ppf":
+        raise ValueError(f"design {design.name!r} is not a PPF in the sscont3ppf convention")
+    lm = sscont3ppf_matrices(design.isolator.freq_hz)
+    spec = design.controller
+    b5 = lm.B[:, [4]] / lm.gain  # the listing's input 5 per unit G
+    sys = control.ss(lm.A, np.hstack([lm.B[:, :4], b5]), np.eye(8), np.zeros((8, 5)),
+                     inputs=5, outputs=8, name="sys")
+    w = np.array([2 * np.pi * f.freq_hz for f in spec.filters])
+    n = w.size
+    ac = np.block([[np.zeros((n, n)), np.eye(n)],
+                   [-np.diag(w**2), -np.diag(2 * np.array([f.damping_ratio for f in spec.filters]) * w)]])
+    bc = -np.concatenate([np.zeros(n), w**2])[:, None]
+    cc = np.concatenate([[f.gain for f in spec.filters], np.zeros(n)])[None, :]
+    cntrl = control.ss(ac, bc, cc, 0.0, inputs=["y_ppf"], outputs=["u_ppf"], name="cntrl")
+    closed = control.interconnect(
+        [sys, cntrl], connections=[["cntrl.y_ppf", "sys.y[2]"], ["sys.u[4]", "cntrl.u_ppf"]],
+        inplist=[f"sys.u[{i}]" for i in range(5)], outlist=[f"sys.y[{i}]" for i in range(8)],
+        name="sysfeed",
+    )
+    return control.ss(closed)
+
+
+def place_ppf(design: Design, modes=("isolator",), *, gain: float = 0.1,
+              damping_ratio: float = 0.1, convention: str = "physical", vehicle=None) -> PPFSpec:
+    """PPF filters tuned to named modes of the design's frozen plant on ``vehicle``.
+
+    One filter per label in ``modes`` (``lv1``, ``lv2``, ``isolator``, ``sub``),
+    at that mode's natural frequency at the design instant, each with the given
+    normalised ``gain`` and ``damping_ratio``.
+    """
+    design = resolve_design(design, vehicle)
+    bad = [m for m in modes if m not in MODE_LABELS]
+    if bad:
+        raise ValueError(f"modes: got {bad[0]!r}; allowed: {', '.join(MODE_LABELS)}")
+    hist = mode_history([design.design_time_s], isolator_hz=design.isolator.freq_hz,
+                        damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
+    return PPFSpec(filters=tuple(PPFFilter(freq_hz=float(hist[m][0]), damping_ratio=damping_ratio,
+                                           gain=gain) for m in modes), convention=convention)

@@ -1,0 +1,335 @@
+"""The one registry of controller types: spec, sensors, loop shape, builder, TOML reader/writer.
+
+A controller type is one :class:`ControllerType` entry in :data:`CONTROLLER_TYPES`;
+adding a type means adding its spec dataclass, its builder and its entry here (and
+its tests): the design-file reader and writer (:mod:`lvctrl.design.files`), the
+controller construction (:mod:`lvctrl.design.controllers`), the frozen analysis
+and the CLI all go through this table.
+
+The builders make python-control ``StateSpace`` systems from a named plant output
+(the sensor) to ``actuator_n``, in the loop convention ``u = K y``
+(:func:`lvctrl.design.controllers.close_loop` closes ``feedback(G, K, sign=+1)``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Callable, Union
+
+import control
+import numpy as np
+
+from ..validation import FileFormatError, require, require_fields, table_to_dataclass
+
+__all__ = [
+    "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "ControllerSpec", "ControllerType",
+    "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
+    "lqr_gain", "lqg_controller", "PERFORMANCE",
+]
+
+
+# -- the specs ---------------------------------------------------------------------------
+@dataclass(frozen=True)
+class PIDSpec:
+    """PID with a filtered derivative and an optional leaky integral (see :func:`pid_controller`)."""
+
+    kp: float
+    ki: float
+    kd: float
+    derivative_filter_hz: float
+    integrator_leak_hz: float = 0.0
+
+    def __post_init__(self):
+        require_fields(self, "nonnegative", "kp", "ki", "kd", "integrator_leak_hz")
+        require_fields(self, "positive", "derivative_filter_hz")
+
+
+@dataclass(frozen=True)
+class PPFFilter:
+    """One second-order PPF filter; ``gain`` normalised to the isolator stiffness."""
+
+    freq_hz: float
+    damping_ratio: float
+    gain: float
+
+    def __post_init__(self):
+        require_fields(self, "positive", "freq_hz")
+        require_fields(self, "damping", "damping_ratio")
+
+
+PPF_CONVENTIONS = ("physical", "sscont3ppf")
+
+
+@dataclass(frozen=True)
+class PPFSpec:
+    """A sum of PPF filters in one of :data:`PPF_CONVENTIONS` (see :func:`ppf_controller`)."""
+
+    filters: tuple
+    convention: str = "physical"
+
+    def __post_init__(self):
+        require(self.convention in PPF_CONVENTIONS, "convention", self.convention,
+                ", ".join(PPF_CONVENTIONS))
+        require(bool(self.filters), "filters", self.filters, "one or more [[controller.filters]]")
+
+
+@dataclass(frozen=True)
+class LQGSpec:
+    """LQR weights (and, for LQG, the Kalman filter's noise intensities)."""
+
+    w_payload_accel: float
+    w_sub_accel: float
+    w_stroke: float
+    w_force: float
+    motor_noise_psd: float = 0.0
+    aero_noise_psd: float = 0.0
+    sensor_noise_psd: float = 0.0
+
+    def __post_init__(self):
+        require_fields(self, "nonnegative", "w_payload_accel", "w_sub_accel", "w_stroke",
+                       "motor_noise_psd", "aero_noise_psd", "sensor_noise_psd")
+        require_fields(self, "positive", "w_force")
+
+
+#: What ``Design.controller`` holds: one of the registered specs, or None (passive).
+ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, None]
+
+
+# -- the builders ------------------------------------------------------------------------
+def pid_controller(spec: PIDSpec, sensor_output: str) -> control.StateSpace:
+    """PID with a first-order derivative filter, negative feedback, as a StateSpace.
+
+    ``u = -(kp + ki/(s + w_l) + kd s w_f/(s + w_f)) y``.  States: the integral of y
+    (only if ``ki > 0``) and the derivative filter (only if ``kd > 0``):
+    ``s w_f / (s + w_f) = w_f - w_f^2 / (s + w_f)``.
+    """
+    wf = 2 * np.pi * spec.derivative_filter_hz
+    a, b, c, names = [], [], [], []
+    if spec.ki > 0:
+        a.append(-2 * np.pi * spec.integrator_leak_hz), b.append(1.0), c.append(-spec.ki)
+        names.append("pid_integral")
+    if spec.kd > 0:
+        a.append(-wf), b.append(1.0), c.append(spec.kd * wf**2), names.append("pid_derivative")
+    d = -(spec.kp + spec.kd * wf)
+    return control.ss(np.diag(a) if a else np.zeros((0, 0)), np.array(b)[:, None] if b else
+                      np.zeros((0, 1)), np.array(c)[None, :] if c else np.zeros((1, 0)), [[d]],
+                      inputs=[sensor_output], outputs=["actuator_n"], states=names or None,
+                      name="pid")
+
+
+def ppf_controller(spec: PPFSpec, k_ip_n_m: float, sensor_output: str) -> control.StateSpace:
+    """The sum of second-order PPF filters, force out, as one StateSpace.
+
+    ``u = +k sum g_i w_i^2 / (s^2 + 2 z_i w_i s + w_i^2) y`` (``physical``; the
+    ``sscont3ppf`` convention flips the sign as the listing's ``Bc < 0`` does).
+    States are the filter coordinates then their rates (the listing's layout).
+    """
+    w = np.array([2 * np.pi * f.freq_hz for f in spec.filters])
+    z = np.array([f.damping_ratio for f in spec.filters])
+    g = np.array([f.gain for f in spec.filters])
+    n = w.size
+    sign = -1.0 if spec.convention == "sscont3ppf" else 1.0
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(w**2), -np.diag(2 * z * w)]])
+    b = np.concatenate([np.zeros(n), w**2])[:, None]
+    c = sign * k_ip_n_m * np.concatenate([g, np.zeros(n)])[None, :]
+    return control.ss(a, b, c, [[0.0]], inputs=[sensor_output], outputs=["actuator_n"],
+                      states=[f"eta{i}" for i in range(n)] + [f"eta{i}_dot" for i in range(n)],
+                      name="ppf")
+
+
+#: LQR performance outputs (payload and sub-component accelerations, stroke or
+#: rocking angle) of the axial and the lateral plant.
+PERFORMANCE = {"axial": ("a_payload_m_s2", "a_sub_m_s2", "stroke_m"),
+               "lateral": ("ay_payload_m_s2", "ay_sub_m_s2", "rocking_rad")}
+
+
+def _performance(plant: control.StateSpace):
+    axis = "lateral" if "rocking_rad" in plant.output_labels else "axial"
+    rows = [plant.output_labels.index(n) for n in PERFORMANCE[axis]]
+    u = plant.input_labels.index("actuator_n")
+    return plant.C[rows], plant.D[rows][:, [u]], plant.B[:, [u]]
+
+
+def _riccati(solver, *args):
+    """Call ``control.lqr``/``control.lqe``; if slycot reports an inaccurate solution
+    (poor scaling), solve again with scipy's Riccati solver."""
+    try:
+        return solver(*args)
+    except Exception as err:  # slycot raises SlycotResultWarning as an exception here
+        if "slycot" not in type(err).__module__.lower():
+            raise
+        return solver(*args, method="scipy")
+
+
+def lqr_gain(plant: control.StateSpace, spec: LQGSpec) -> np.ndarray:
+    """``control.lqr`` gain K (1 x n) for the design's weights on this plant.
+
+    Minimises the integral of ``z' W z + w_force u^2`` with ``z`` the
+    :data:`PERFORMANCE` outputs (cross term from their feed-through of ``u``).
+    """
+    cz, dz, bu = _performance(plant)
+    w = np.diag([spec.w_payload_accel, spec.w_sub_accel, spec.w_stroke])
+    q = cz.T @ w @ cz
+    q = 0.5 * (q + q.T)  # exactly symmetric for the Riccati solver
+    r = dz.T @ w @ dz + spec.w_force
+    nn = cz.T @ w @ dz
+    k, _, _ = _riccati(control.lqr, plant.A, bu, q, r, nn)
+    return np.atleast_2d(k)
+
+
+def lqg_controller(plant: control.StateSpace, spec: LQGSpec, sensor_output: str,
+                   gain: np.ndarray | None = None) -> control.StateSpace:
+    """LQR gain on a ``control.lqe`` estimate from one sensor."""
+    k = lqr_gain(plant, spec) if gain is None else gain
+    row = plant.output_labels.index(sensor_output)
+    u = plant.input_labels.index("actuator_n")
+    dist = [plant.input_labels.index(n) for n in ("motor_noise_n", "aero_noise_n")]
+    c = plant.C[[row]]
+    d_u = plant.D[[row]][:, [u]]
+    d_w = plant.D[[row]][:, dist]
+    qn = np.diag([spec.motor_noise_psd, spec.aero_noise_psd])
+    rn = np.atleast_2d(spec.sensor_noise_psd) + d_w @ qn @ d_w.T
+    g = plant.B[:, dist]
+    qx = g @ qn @ g.T
+    qx = 0.5 * (qx + qx.T)  # exactly symmetric for the Riccati solver
+    ell, _, _ = _riccati(control.lqe, plant.A, np.eye(plant.nstates), c, qx, rn)
+    bu = plant.B[:, [u]]
+    a_c = plant.A - bu @ k - ell @ c + ell @ d_u @ k
+    return control.ss(a_c, ell, -k, [[0.0]], inputs=[sensor_output], outputs=["actuator_n"],
+                      name="lqg")
+
+
+@dataclass(frozen=True)
+class BuildContext:
+    """What a builder may need, each computed only when asked for.
+
+    ``sensor_output``: the plant output the sensor reads (None: full state);
+    ``ppf_scale()``: the stiffness (N/m, or N per rad laterally) a PPF gain is
+    normalised to; ``plant()``: the frozen plant at the design instant; ``states``:
+    its state names (a full-state controller's inputs).
+    """
+
+    sensor_output: str | None
+    ppf_scale: Callable[[], float]
+    plant: Callable[[], control.StateSpace]
+    states: tuple
+
+
+def _build_lqr(spec, ctx: BuildContext):
+    return control.ss([], [], [], -lqr_gain(ctx.plant(), spec), inputs=list(ctx.states),
+                      outputs=["actuator_n"], name="lqr")
+
+
+# -- the TOML side -----------------------------------------------------------------------
+def _read_dataclass(cls):
+    def read(rest: dict, source: str, section: str):
+        return table_to_dataclass(cls, rest, source=source, section=section)
+    return read
+
+
+def _read_lqg(rest: dict, source: str, section: str):
+    spec = table_to_dataclass(LQGSpec, rest, source=source, section=section)
+    if spec.sensor_noise_psd <= 0:
+        raise FileFormatError(source, f"[{section}] sensor_noise_psd",
+                              f"got {spec.sensor_noise_psd!r}; allowed: > 0 for lqg")
+    return spec
+
+
+def _read_ppf(rest: dict, source: str, section: str):
+    rest = dict(rest)
+    filters = rest.pop("filters", None)
+    if not isinstance(filters, list) or not filters:
+        raise FileFormatError(source, f"[{section}] filters",
+                              f"got {filters!r}; allowed: one or more [[{section}.filters]] tables")
+    unknown = sorted(set(rest) - {"convention"})
+    if unknown:
+        raise FileFormatError(source, f"[{section}] {unknown[0]}",
+                              "unknown key; allowed keys are convention, filters, type")
+    parsed = tuple(table_to_dataclass(PPFFilter, f, source=source, section=f"{section}.filters[{i}]")
+                   for i, f in enumerate(filters))
+    try:
+        return PPFSpec(filters=parsed, convention=rest.get("convention", "physical"))
+    except ValueError as err:
+        raise FileFormatError(source, f"[{section}]", str(err)) from None
+
+
+def _read_none(rest: dict, source: str, section: str):
+    if rest:
+        raise FileFormatError(source, f"[{section}] {sorted(rest)[0]}",
+                              "unknown key; a passive design has only type = \"none\"")
+    return None
+
+
+def _fields(spec, section: str) -> list:
+    """(key, value) pairs of a flat spec (the writer's input)."""
+    return [("", dataclasses.asdict(spec))]
+
+
+def _write_ppf(spec: PPFSpec, section: str) -> list:
+    out = [("", {"convention": spec.convention})]
+    out += [(f"[[{section}.filters]]", dataclasses.asdict(f)) for f in spec.filters]
+    return out
+
+
+# -- the registry ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ControllerType:
+    """One controller type: everything lvctrl needs to read, write, build and analyse it.
+
+    Attributes
+    ----------
+    name : str
+        The design file's ``type``.
+    spec : type or None
+        The spec dataclass a design holds (None: no parameters).
+    sensors : tuple of str
+        The axial sensor kinds it can use (``[sensor] kind``).
+    lateral_sensors : tuple of str
+        The lateral sensor kinds it can use as the ``[lateral.controller]`` (empty:
+        not allowed there).
+    single_loop : bool
+        One sensor channel (margins, root locus, Nyquist apply).
+    read, write : callable
+        TOML table -> spec (``read(rest, source, section)``); spec -> list of
+        ``(table header or "", {key: value})`` (``write(spec, section)``).
+    build : callable
+        ``build(spec, ctx: BuildContext)`` -> ``control.StateSpace`` or None.
+    """
+
+    name: str
+    spec: type | None
+    sensors: tuple
+    lateral_sensors: tuple
+    single_loop: bool
+    read: Callable
+    write: Callable
+    build: Callable
+
+
+_SENSING = ("payload_accel", "stroke", "payload_position")
+_LATERAL_SENSING = ("rocking", "rocking_rate", "payload_top")
+
+CONTROLLER_TYPES: dict[str, ControllerType] = {t.name: t for t in (
+    ControllerType("none", None, ("payload_accel", "stroke", "payload_position", "state"),
+                   lateral_sensors=(), single_loop=False, read=_read_none, write=lambda s, sec: [],
+                   build=lambda spec, ctx: None),
+    ControllerType("pid", PIDSpec, _SENSING, lateral_sensors=_LATERAL_SENSING, single_loop=True,
+                   read=_read_dataclass(PIDSpec), write=_fields,
+                   build=lambda spec, ctx: pid_controller(spec, ctx.sensor_output)),
+    ControllerType("ppf", PPFSpec, ("stroke", "payload_position"),
+                   lateral_sensors=_LATERAL_SENSING, single_loop=True,
+                   read=_read_ppf, write=_write_ppf,
+                   build=lambda spec, ctx: ppf_controller(spec, ctx.ppf_scale(), ctx.sensor_output)),
+    ControllerType("lqr", LQGSpec, ("state",), lateral_sensors=("state",), single_loop=False,
+                   read=_read_dataclass(LQGSpec), write=_fields, build=_build_lqr),
+    ControllerType("lqg", LQGSpec, _SENSING, lateral_sensors=_LATERAL_SENSING, single_loop=True,
+                   read=_read_lqg, write=_fields,
+                   build=lambda spec, ctx: lqg_controller(ctx.plant(), spec, ctx.sensor_output)),
+)}
+
+
+def controller_type(name: str) -> ControllerType:
+    """The registry entry ``name``; a ``ValueError`` names the allowed types."""
+    require(name in CONTROLLER_TYPES, "controller type", name, ", ".join(CONTROLLER_TYPES))
+    return CONTROLLER_TYPES[name]

@@ -1,0 +1,65 @@
+r"""Chain algebra shared by the axial and the lateral model (and any chain of masses).
+
+A chain of N lumped masses (or inertias) joined by springs and dampers has the
+tridiagonal stiffness :func:`chain_matrix`; its rigid-body motion (translation of
+the CM axially, pitch about it laterally) is removed by the reduction
+``x = T q`` of :func:`reduction_for_weights`, and :func:`state_matrices` gives the
+first-order model of the reduced chain,
+
+.. math::
+
+    \dot{\mathbf x} = \begin{bmatrix} 0 & I \\ -M_r^{-1} K_r & -M_r^{-1} C_r
+    \end{bmatrix} \mathbf x + \begin{bmatrix} 0 \\ M_r^{-1} T^T F \end{bmatrix} u .
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["AXES", "check_axis", "chain_matrix", "reduction_for_weights", "state_matrices"]
+
+#: The two models: the axial chain (Eq. 9-10) and the lateral rocking chain (Eq. 13-14).
+AXES = ("axial", "lateral")
+
+
+def check_axis(axis: str, reading: str | None = None) -> None:
+    """``axis`` is one of :data:`AXES`; a ring ``reading`` is given for the lateral one only."""
+    if axis not in AXES:
+        raise ValueError(f"axis: got {axis!r}; allowed: {', '.join(map(repr, AXES))}")
+    if reading is not None and axis != "lateral":
+        raise ValueError(f"reading = {reading!r} applies to axis='lateral' only")
+
+
+def reduction_for_weights(weights: np.ndarray) -> np.ndarray:
+    """T (5 x 4) of the rigid-body reduction: coordinates 0, 2, 3, 4 kept, the second
+    eliminated by ``weights . x = 0`` (the masses: the CM fixed; for the lateral
+    chain the row sums of the inertia matrix: no angular momentum)."""
+    w = np.asarray(weights, dtype=float)
+    t = np.zeros((5, 4))
+    t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
+    t[1] = -w[[0, 2, 3, 4]] / w[1]
+    return t
+
+
+def chain_matrix(values: np.ndarray) -> np.ndarray:
+    """Tridiagonal stiffness-like matrix of a chain of ``len(values)`` springs."""
+    values = np.asarray(values, dtype=float)
+    n = values.size + 1
+    out = np.zeros((n, n))
+    for j, v in enumerate(values):
+        out[j : j + 2, j : j + 2] += v * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    return out
+
+
+def state_matrices(chain) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of the reduced first-order model of a chain (8 states).
+
+    ``chain``: an :class:`~lvctrl.model.axial.AxialChain` (5 inputs) or a
+    :class:`~lvctrl.model.lateral.LateralChain` (4 inputs); anything with ``reduced()``.
+    """
+    mr, cr, kr, br = chain.reduced()
+    a21 = -np.linalg.solve(mr, kr)
+    a22 = -np.linalg.solve(mr, cr)
+    a = np.block([[np.zeros((4, 4)), np.eye(4)], [a21, a22]])
+    b = np.vstack([np.zeros((4, br.shape[1])), np.linalg.solve(mr, br)])
+    return a, b

@@ -1,0 +1,242 @@
+r"""The closed-loop, time-varying axial vibration model as one linear system per instant.
+
+Between two samples of the white noise (1/400 s) everything the vibration model
+contains is linear: the reduced 5-DoF chain (:mod:`lvctrl.plant`), the two
+``noisefilt`` high-pass filters, the 50 Hz resonant burn (an undamped
+oscillator state, so the sine is exact), and the controller.  Its inputs, held
+over the sample, are the two white-noise values, the thrust and the drag.  Its
+coefficients — the component masses, the motor-noise scale ``100 T / 1.65e6``
+and Eq. 19's aero scale — change slowly along the flight.
+
+:class:`AxialModel` assembles, for the coefficients at one instant, the
+continuous closed-loop matrices
+
+.. math::
+
+    \dot z = A z + B u, \qquad z = (q, \dot q, f_M, f_A, r, x_c), \quad
+    u = (w_M, w_A, T, D),
+
+and, when the actuator saturates, the same with the actuator force as a fifth
+(held) input.  The algebraic loop between an accelerometer's feed-through of
+the actuator force and a controller's direct term is solved exactly:
+:math:`u_a = (1 - D_c D_{ya})^{-1}(C_c x_c + D_c (C_y z + D_{yu} u))`.
+
+:class:`AxialModel` is a :class:`lvctrl.sim.loop.VibrationModel`:
+:func:`lvctrl.sim.engine.simulate` discretises its matrices exactly (zero-order
+hold) and :func:`lvctrl.sim.reference.reference_simulation` integrates them with
+``solve_ivp`` as a reference.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..design.controllers import build_controller
+from ..design.files import Design
+from ..model.axial import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
+from ..model.chain import reduction_for_weights
+from ..model.massprops import COMPONENTS, component_masses
+from ..model.plant import OUTPUTS, output_matrices, plant_matrices
+from ..model.vehicle import Vehicle
+from .loop import Coefficients, VibrationModel
+
+__all__ = ["AxialModel", "stage_change_map", "RECORD"]
+
+#: What an axial run records at every sample, in this order.
+RECORD = (
+    tuple(f"a_{c}_m_s2" for c in COMPONENTS)          # relative (CM frame), as rmsg uses
+    + tuple(f"a_{c}_abs_m_s2" for c in COMPONENTS)    # absolute specific force, as sensed
+    + ("stroke_m", "stroke_rate_m_s", "actuator_n")
+)
+
+
+def _chain(veh: Vehicle, masses: np.ndarray, design: Design) -> AxialChain:
+    return chain_for_masses(masses, isolator_hz=design.isolator.freq_hz,
+                            damping_ratio=design.isolator.damping_ratio, vehicle=veh)
+
+
+class AxialModel(VibrationModel):
+    """The axial closed loop of a design for any :class:`~lvctrl.sim.loop.Coefficients`.
+
+    Held inputs ``u = (w_M, w_A, T, D)`` (the noise, thrust and drag); records
+    :data:`RECORD`; diverges when a reduced position passes 10 m.
+
+    Parameters
+    ----------
+    design : Design
+    vehicle : Vehicle
+    controller : control.StateSpace or None
+        Default: the design's controller, built once at the design instant on ``vehicle``.
+    """
+
+    record_names = RECORD
+    divergence_bound = 10.0
+    divergence_what = "a component's relative position (m)"
+
+    def __init__(self, design: Design, vehicle: Vehicle, controller=None):
+        super().__init__(design, vehicle,
+                         build_controller(design, vehicle=vehicle) if controller is None
+                         else controller, OUTPUTS)
+        self.limit = design.actuator.limit_n
+
+    # -- the plant at some masses -------------------------------------------------
+    def plant(self, masses: np.ndarray):
+        """(A, B, C, D, chain) of the reduced plant, outputs :data:`lvctrl.plant.OUTPUTS`."""
+        chain = _chain(self.vehicle, masses, self.design)
+        return (*plant_matrices(chain, self.vehicle.earth.g0_m_s2), chain)
+
+    def _fast_plant(self, masses: np.ndarray):
+        """:meth:`plant` without building an AxialChain: K and C do not change in flight
+        (the isolator and sub-component springs are set on the constant payload
+        masses), only M and the reduction T do.  Same matrices to rounding
+        (``tests/test_verify.py``)."""
+        if not hasattr(self, "_kc"):
+            ch = _chain(self.vehicle, masses, self.design)
+            self._kc = (ch.stiffness_matrix(), ch.damping_matrix(), ch.placement_matrix())
+        k, c, f = self._kc
+        m = masses
+        t = reduction_for_weights(m)
+        mr = t.T @ (m[:, None] * t)
+        mr_inv = np.linalg.inv(mr)
+        a21 = -mr_inv @ (t.T @ k @ t)
+        a22 = -mr_inv @ (t.T @ c @ t)
+        b2 = mr_inv @ (t.T @ f)
+        a = np.zeros((8, 8))
+        a[:4, 4:] = np.eye(4)
+        a[4:, :4], a[4:, 4:] = a21, a22
+        b = np.zeros((8, 5))
+        b[4:] = b2
+        cp, dp = output_matrices(t, a, b, float(m.sum()), self.vehicle.earth.g0_m_s2)
+        return a, b, cp, dp, float(m.sum())
+
+    def matrices(self, coef: Coefficients, *, scaled: bool = True,
+                 saturation: bool = False) -> dict:
+        """Closed-loop (A, B) and the record matrices (Cr, Dr) for ``coef``.
+
+        Two exact forms of the same equations.  Direct (``scaled=False``): the
+        filter states are the filters' own and the force scales multiply their
+        outputs, so the scales sit inside A.  Scaled (``scaled=True``): the
+        states are ``f = s x`` (s the channel's force scale), so that
+        ``f' = (A_f + (ds/dt)/s) f + B_f (s w)`` and the force is
+        ``C_f f + D_f (s w)``: the scale then enters only through the held input
+        ``s w`` and its slowly varying log-rate.  With a zero scale (a coast) the
+        channel keeps the unscaled filter and contributes no force.
+
+        Returns
+        -------
+        dict with ``A``, ``B`` (inputs w_M, w_A, T, D), ``Cr``, ``Dr`` (the
+        :data:`RECORD` rows), ``Lz``, ``Lu`` (the unsaturated actuator force
+        ``Lz z + Lu u``) and, with ``saturation``, ``A_sat``, ``B_sat``, ``Cr_sat``,
+        ``Dr_sat`` (a fifth input: the actuator force, for saturated holds).
+        """
+        ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg)
+        _, _, c_f, d_f = self.filt
+        n, ix = self.n, self.idx
+        # plant input p (thrust, motor, drag, aero, actuator) = Gz z + Gu u + e_a u_a
+        gz = np.zeros((5, n))
+        gu = np.zeros((5, 4))
+        gm, ga = coef.channel_gains(scaled)
+        gz[1, ix["fm"]] = gm * c_f
+        gu[1, 0] = gm * d_f
+        if coef.resonant_on:
+            gz[1, ix["res"].start] = 1.0
+        gz[3, ix["fa"]] = ga * c_f
+        gu[3, 1] = ga * d_f
+        gu[0, 2] = 1.0
+        gu[2, 3] = 1.0
+        e_a = np.zeros(5)
+        e_a[4] = 1.0
+        # plant outputs y = Cp xp + Dp p
+        cz = np.zeros((cp.shape[0], n))
+        cz[:, ix["plant"]] = cp
+        d_act = self._record_actuator(dp)
+
+        def record(pz, pu, lz, lu, with_loop):
+            if with_loop:
+                return self._record(cp, dp, pz, pu, m_g, lz, lu)
+            cr, dr = self._record(cp, dp, pz, pu, m_g, np.zeros(n), np.zeros(4))
+            return cr, np.hstack([dr, d_act[:, None]])
+
+        return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
+                                  coef.log_rates(scaled), record, saturation=saturation)
+
+    _REL = [OUTPUTS.index(f"a_{c}_m_s2") for c in COMPONENTS]
+    _SEL = _REL + _REL + [OUTPUTS.index("stroke_m"), OUTPUTS.index("v_payload_m_s")]
+    _V_INERT = OUTPUTS.index("v_inert_m_s")
+
+    def _record(self, cp, dp, pz, pu, m_g, lz, lu):
+        """:data:`RECORD` rows as (Cr, Dr) on the augmented state and held inputs."""
+        ix = self.idx
+        sel = self._SEL
+        cr = np.zeros((len(RECORD), self.n))
+        cr[:12, ix["plant"]] = cp[sel]
+        cr[11, ix["plant"]] -= cp[self._V_INERT]
+        cr[:12] += dp[sel] @ pz
+        cr[11] -= dp[self._V_INERT] @ pz
+        dr = np.zeros((len(RECORD), pu.shape[1]))
+        dr[:12] = dp[sel] @ pu
+        dr[11] -= dp[self._V_INERT] @ pu
+        cr[5:10] += (EXTERNAL_SIGN @ pz) / m_g
+        dr[5:10] += (EXTERNAL_SIGN @ pu) / m_g
+        cr[12], dr[12] = lz, lu
+        return cr, dr
+
+    def _record_actuator(self, dp):
+        """Record rows' dependence on a held actuator force (saturated samples)."""
+        o = OUTPUTS.index
+        d_a = dp[:, INPUTS.index("actuator_n")]
+        rel = d_a[[o(f"a_{c}_m_s2") for c in COMPONENTS]]
+        return np.concatenate([rel, rel, [d_a[o("stroke_m")], 0.0, 1.0]])
+
+    # -- what the engine asks besides the matrices ----------------------------------
+    def extra_inputs(self, t_s, thrust_n, drag_n) -> np.ndarray:
+        """Thrust and drag, N, held over each hold."""
+        return np.column_stack([thrust_n, drag_n])
+
+    def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
+        """:func:`stage_change_map` with the masses just before and after the edge."""
+        z[:4], z[4:8] = stage_change_map(before.masses_kg, after.masses_kg, before.stage_index,
+                                         after.stage_index, z[:4], z[4:8])
+
+    def initial_state(self, flight, t0: float) -> np.ndarray:
+        """At rest at lift-off (the thesis's integrators start there: the ignition
+        transient); part-way through the flight, the quasi-static deflection under the
+        thrust and drag at ``t0`` (no artificial "thrust switched on" transient)."""
+        if t0 <= 0.0:
+            return np.zeros(self.n)
+        m = component_masses(t0, flight.vehicle)
+        return self.static_state(m.as_array(), float(flight.thrust_n(t0)),
+                                 float(flight.drag_n(t0)))
+
+    def static_state(self, masses_kg: np.ndarray, thrust_n: float, drag_n: float) -> np.ndarray:
+        """Quasi-static deflection ``q = Kr^-1 T' F~ (T, 0, D, 0, 0)``; rates, filters and
+        controller at rest."""
+        _, _, _, _, chain = self.plant(masses_kg)
+        _, _, kr, br = chain.reduced()
+        p = np.array([thrust_n, 0.0, drag_n, 0.0, 0.0])
+        z = np.zeros(self.n)
+        z[:4] = np.linalg.solve(kr, br @ p)
+        return z
+
+
+def stage_change_map(old: np.ndarray, new: np.ndarray, old_stage: int, new_stage: int,
+                     q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Map reduced positions/velocities across a mass step (separation, jettison).
+
+    ``old``, ``new``: the masses (or, for the lateral chain, the momentum weights
+    ``M 1``) before and after.  Full positions are rebuilt from the reduced ones
+    with the old weights; at a
+    separation the new Lower and Upper are the stage that was inside Inert, so
+    they start where Inert was; then everything is re-expressed relative to the
+    new centre of mass.  Velocities likewise.
+    """
+    t_old = reduction_for_weights(old)
+    out = []
+    for vec in (q, v):
+        x = t_old @ vec
+        if new_stage != old_stage:
+            x[0] = x[1] = x[2]
+        x = x - (new @ x) / new.sum()
+        out.append(x[[0, 2, 3, 4]])
+    return out[0], out[1]
+

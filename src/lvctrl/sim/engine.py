@@ -1,0 +1,486 @@
+r"""One stepping engine for every vibration model: exact zero-order-hold blocks over a flight.
+
+Method
+------
+Between two noise samples a vibration model (:class:`lvctrl.sim.loop.VibrationModel`:
+the axial chain or the lateral rocking chain, each with its filters, resonant burn
+and controller) is linear, so over each 1/400 s hold it is advanced by the exact
+zero-order-hold transition
+
+.. math::
+
+    z_{k+1} = \Phi z_k + \Gamma u_k, \qquad
+    \begin{bmatrix}\Phi & \Gamma\\ 0 & I\end{bmatrix}
+    = \exp\!\left(\begin{bmatrix}A & B\\ 0 & 0\end{bmatrix} T_s\right),
+
+one small matrix-vector product per sample; the records are taken at the middle
+of each hold (exact half-step transition), like the shaped noise.
+
+**What is exact.** For frozen coefficients the result is the exact response to
+the held noise, the held thrust, drag and gust and the 50 Hz resonant burn (an
+oscillator state): no integration error at all, whatever the frequency.
+
+**The varying coefficients.**  The force scales (``100 T / 1.65e6``, Eq. 19's S)
+are taken out of the matrices by scaling the filter states (``f = s x``): they
+then enter through the held input ``s w``, exact per sample, and through their
+slowly varying log-rate.  What remains slowly varying (masses, inertias,
+log-rates) is evaluated at the ends of blocks of samples
+(:func:`coefficient_blocks`) and the transition matrices are interpolated
+linearly across each block (second order in the block length, continuous from
+block to block).  A block ends at every event and kink of the ascent
+(separations, ignitions, tail-off starts, pitch corners, the end of the
+resonant burn, coasts), where any mass has moved by ``refresh_tol`` (1 %),
+where a log-scale leaves its tangent by ``scale_tol`` (1 %), or after
+``max_block_s`` (1 s): about 300 blocks over 0-90 s.
+
+**Where it approximates.** (1) The interpolation of the slowly varying
+coefficients within blocks; (2) thrust and drag held at their mid-sample values
+(they vary by < 0.3 % over a hold); (3) with a force limit, saturation is
+decided on the force the unsaturated loop would have at the middle of each
+hold, and the limited force is then held over that hold (a 400 Hz sampled
+limiter: the model's definition, shared by the reference).  ``tests/test_verify.py``
+and ``tests/test_lateral_sim.py`` measure (1)-(2) against ``solve_ivp`` of the same
+equations with continuously varying coefficients (:mod:`lvctrl.sim.reference`).
+
+**Mass steps.** At a separation or jettison the model maps its states
+(:meth:`lvctrl.sim.loop.VibrationModel.remap`, with the coefficients just before
+and just after the edge); the scaled filters keep their unscaled state across a
+jump of the scale.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..flight.ascent import Flight, breakpoints, loads_from_state
+from ..model.massprops import check_flight_time, component_masses
+from ..model.vehicle import Vehicle
+from .kernels import run_free, run_limited
+from .loop import Coefficients, VibrationModel
+
+__all__ = ["simulate", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
+           "span_indices", "noise_draws", "schedule", "Schedule", "Transitions", "zoh"]
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationRecord:
+    """What one run of a model records: arrays over the samples that ran (mid-hold).
+
+    ``record[:, i]`` is ``names[i]`` (a model's :attr:`record_names`); ``rec[name]``
+    gives one column.  ``gust`` is the lateral model's gust pulse (None axially).
+    """
+
+    t_s: np.ndarray
+    record: np.ndarray         # (n, len(names))
+    saturated: np.ndarray      # (n,) bool
+    diverged_at_s: float | None
+    n_blocks: int
+    names: tuple = ()
+    gust: object = None
+    fairing_s: float | None = None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.record[:, self.names.index(name)]
+
+
+class DivergenceError(RuntimeError):
+    """Raised by :func:`simulate_design` with ``on_divergence="raise"``."""
+
+    def __init__(self, design: str, t_s: float, detail: str):
+        self.t_s = t_s
+        super().__init__(f"design {design!r} diverged at t = {t_s:.4f} s ({detail})")
+
+
+def span_indices(span_s, veh: Vehicle, ts: float) -> tuple[int, int]:
+    try:
+        t0, t1 = (float(v) for v in span_s)
+    except (TypeError, ValueError):
+        raise ValueError(f"span_s: got {span_s!r}; allowed: (start, end) in s") from None
+    check_flight_time("span_s start", t0, veh)
+    check_flight_time("span_s end", t1, veh)
+    if t1 <= t0:
+        raise ValueError(f"span_s: got {span_s!r}; allowed: an end after the start")
+    k0, k1 = int(round(t0 / ts)), int(round(t1 / ts))
+    if abs(k0 * ts - t0) > 1e-9 or abs(k1 * ts - t1) > 1e-9:
+        raise ValueError(f"span_s: got {span_s!r}; allowed: times on the {ts:g} s noise sample grid")
+    return k0, k1
+
+
+def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
+    n = k1 - k0
+    if white_noise is not None:
+        w = np.asarray(white_noise, dtype=float)
+        if w.ndim != 2 or w.shape[1] != 2 or w.shape[0] < n or not np.all(np.isfinite(w)):
+            raise ValueError(
+                f"white_noise: got shape {w.shape}; allowed: finite with shape "
+                f"(n_samples >= {n}, 2) for the span"
+            )
+        return w[:n]
+    if isinstance(seed, np.random.Generator):
+        rng = seed
+        return rng.standard_normal((n, 2))
+    rng = np.random.default_rng(seed)
+    # the draw for sample k is the same whatever span it is simulated in
+    return rng.standard_normal((k1, 2))[k0:]
+
+
+def zoh(a: np.ndarray, b: np.ndarray, ts: float):
+    """Exact held-input transitions over half a sample and a whole one.
+
+    One matrix exponential over ``ts / 2``; the whole step is its square:
+    ``Phi = Phi_h^2``, ``Gamma = Gamma_h + Phi_h Gamma_h``.
+    """
+    n, m = b.shape
+    big = np.zeros((n + m, n + m))
+    big[:n, :n], big[:n, n:] = a, b
+    e = scipy.linalg.expm(big * (0.5 * ts))
+    phi_h, gam_h = e[:n, :n], e[:n, n:]
+    return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
+
+
+def log_scale(s_edge: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore"):
+        return np.where(s_edge > 0, np.log(np.maximum(s_edge, 1e-300)), -np.inf)
+
+
+def coefficient_blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts, tol, scale_tol,
+            max_len, kinks=None):
+    """Start indices of coefficient blocks on the sample grid, and which starts are mass steps.
+
+    A block ends before the first sample where a mass step, a resonant-burn
+    switch or a coast boundary (a force scale becoming zero or non-zero)
+    happens; where any mass has moved by ``tol`` (relative); where the log of a
+    force scale has left its tangent at the block start by ``scale_tol`` (the
+    scaled-state form takes the log-scale linear over a block); or after
+    ``max_len`` samples.  ``ln_m``, ``ln_a`` are the log-scales at the sample
+    edges (length n + 1).
+    """
+    n = masses.shape[0]
+    change = np.zeros(n, dtype=bool)
+    change[1:] = (stage[1:] != stage[:-1]) | (fairing_on[1:] != fairing_on[:-1])
+    switch = change.copy()
+    switch[1:] |= (res_on[1:] != res_on[:-1]) | (raw_m[1:] != raw_m[:-1]) | (raw_a[1:] != raw_a[:-1])
+    if kinks is not None:
+        switch |= kinks
+    starts, steps = [], []
+    b = 0
+    while b < n:
+        starts.append(b)
+        steps.append(bool(change[b]))
+        e = min(n, b + max_len)
+        w = slice(b + 1, e)
+        bad = switch[w].copy()
+        bad |= np.max(np.abs(masses[w] - masses[b]) / masses[b], axis=1) > tol
+        k = np.arange(1, e - b)
+        for ln, raw in ((ln_m, raw_m), (ln_a, raw_a)):
+            if not raw[b]:
+                slope = ln[b + 1] - ln[b]
+                dev = np.abs(ln[b + 1:e] - ln[b] - slope * k)
+                bad |= ~np.isfinite(dev) | (dev > scale_tol)
+        j = int(np.argmax(bad)) if np.any(bad) else None
+        b = b + 1 + j if j is not None else e
+    return starts, steps
+
+
+def kink_samples(flight: Flight, edges: np.ndarray, t0: float) -> np.ndarray:
+    """Samples at which one of the ascent's breakpoints (tail-off starts, pitch corners,
+    ...) falls on a hold edge: blocks start there, so none interpolates across a kink."""
+    n = edges.size - 1
+    ts = edges[1] - edges[0] if n else 1.0
+    kinks = np.zeros(n, dtype=bool)
+    for tb in breakpoints(flight.vehicle, flight.t_end_s):
+        k = int(round((tb - t0) / ts))
+        if 0 < k < n and abs(edges[k] - tb) < 1e-9:
+            kinks[k] = True
+    return kinks
+
+
+def carry_scaled_filters(z: np.ndarray, e: int, channels) -> None:
+    """Scaled filter states ``f = s x``: keep ``x`` across a jump of the scale at edge ``e``.
+
+    ``channels``: (state slice, raw flags, scale just after each hold start, just
+    before each hold end) per channel; a raw (zero-scale) hold counts as scale 1.
+    """
+    for sl, raw, lo, hi in channels:
+        old = 1.0 if raw[e - 1] else hi[e - 1]
+        new = 1.0 if raw[e] else lo[e]
+        if old != new:
+            z[sl] *= new / old
+
+
+@dataclass(frozen=True, eq=False)
+class FlightSamples:
+    """What the vibration model reads from the flight on one span's sample grid."""
+
+    edges: np.ndarray
+    mid: np.ndarray
+    thrust: np.ndarray
+    drag: np.ndarray
+    masses: np.ndarray
+    stage: np.ndarray
+    fairing_on: np.ndarray
+    res_on: np.ndarray
+    s_m: np.ndarray
+    s_a: np.ndarray
+    s_m_lo: np.ndarray
+    s_m_hi: np.ndarray
+    s_a_lo: np.ndarray
+    s_a_hi: np.ndarray
+
+
+def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
+    """Thrust, drag, masses and force scales at the mid-holds and (one-sided) hold edges.
+
+    The edge values are taken just inside each hold (just after its start, just
+    before its end), so a hold that ends at a discontinuity sees its own side.
+    """
+    veh = flight.vehicle
+    env = veh.environment
+    ts = env.sample_time_s
+    edges = t0 + ts * np.arange(n + 1)
+    mid = edges[:-1] + 0.5 * ts
+    t_of = lambda t: np.clip(t, 0.0, flight.t_end_s)  # noqa: E731
+    eps = 1e-9
+    k_m = env.motor_gain / env.motor_thrust_ref_n
+    x_mid = flight.state(t_of(mid))
+    x_lo = flight.state(t_of(edges[:-1] + eps))
+    x_hi = flight.state(t_of(edges[1:] - eps))
+
+    thrust, drag, s_a = loads_from_state(mid, x_mid, veh)
+    thr_lo, _, s_a_lo = loads_from_state(edges[:-1] + eps, x_lo, veh)
+    thr_hi, _, s_a_hi = loads_from_state(edges[1:] - eps, x_hi, veh)
+    cm = component_masses(mid, veh)
+    return FlightSamples(
+        edges=edges, mid=mid, thrust=thrust, drag=drag, masses=cm.as_array(),
+        stage=cm.stage_index, fairing_on=mid < veh.fairing.jettison_s,
+        res_on=mid < env.resonant_burn_end_s, s_m=k_m * thrust, s_a=s_a,
+        s_m_lo=k_m * thr_lo, s_m_hi=k_m * thr_hi, s_a_lo=s_a_lo, s_a_hi=s_a_hi)
+
+
+class Transitions:
+    """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
+
+    def __init__(self, mats: dict, ts: float, saturation: bool):
+        self.phi, self.gam, self.phi_h, self.gam_h = zoh(mats["A"], mats["B"], ts)
+        self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
+        if saturation:
+            (self.phi_s, self.gam_s, self.phi_hs, self.gam_hs) = zoh(mats["A_sat"], mats["B_sat"], ts)
+            self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+
+
+def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.ndarray,
+                   limits: np.ndarray | None, actuator_col: int):
+    """Advance one coefficient block and record its mid-hold samples.
+
+    The transitions are interpolated linearly between the block's ends
+    (``left``, ``end``; second order in the block length).  With ``limits`` (one
+    per hold) the sampled limiter acts on the force at the middle of each hold:
+    it is predicted with the unsaturated half-step transition, and where it
+    passes the limit the limit is held over that hold.
+
+    Returns
+    -------
+    z : the state at the block's end; zs : (holds, n) the states at the hold starts;
+    rec : (holds, rows) the record at mid-hold; sat : (holds,) bool.
+    """
+    length = u.shape[0]
+    lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
+    w0, w1 = (1 - lam)[:, None], lam[:, None]
+    gu = w0 * (u @ left.gam.T) + w1 * (u @ end.gam.T)
+    zs = np.empty((length, z.size))
+    z = np.ascontiguousarray(z, dtype=float).copy()
+    flags = np.zeros(length, dtype=np.bool_)
+    if limits is None:
+        z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
+    else:
+        lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
+        lz_h0 = left.lz @ left.phi_h
+        lz_h1 = end.lz @ end.phi_h - lz_h0
+        gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
+        z = run_limited(left.phi, end.phi - left.phi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu,
+                        np.ascontiguousarray(limits, dtype=float), left.phi_s, left.gam_s,
+                        end.phi_s, end.gam_s, np.ascontiguousarray(u), flags)
+    zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
+    rec = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
+    if limits is not None and np.any(flags):
+        js = np.nonzero(flags)[0]
+        ua = np.copysign(limits[js], rec[js, actuator_col])
+        u5 = np.column_stack([u[js], ua])
+        a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
+        zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
+            + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
+        rec[js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
+    return z, zs, rec, flags
+
+
+@dataclass(frozen=True, eq=False)
+class Schedule:
+    """The held noise inputs and the coefficient blocks of one span (axial and lateral)."""
+
+    raw_m: np.ndarray        # (n,) bool: the motor scale is zero (a coast)
+    raw_a: np.ndarray
+    noise: np.ndarray        # (n, 2) held noise inputs s w (raw channels: w)
+    starts: list
+    ends: list
+    steps: list              # per block: it starts at a mass step
+
+    def event_after(self, bi: int, fs: FlightSamples) -> bool:
+        """Does block ``bi`` end at an event (mass step, burn or coast switch)?"""
+        e = self.ends[bi]
+        return bool(self.steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1]
+                    or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1])
+
+    def log_rates(self, fs: FlightSamples, k: int, side: int, ts: float) -> tuple[float, float]:
+        """d ln s / dt of both scales at edge k, from inside hold k (side +1) or k - 1 (side -1)."""
+        j = k if side > 0 else k - 1
+        return tuple(0.0 if raw[j] else float(np.log(hi[j] / lo[j]) / ts)
+                     for raw, lo, hi in ((self.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                         (self.raw_a, fs.s_a_lo, fs.s_a_hi)))
+
+
+def schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
+              refresh_tol: float, scale_tol: float, max_block_s: float) -> Schedule:
+    """Held noise ``sqrt(Cov/Ts) w`` times each channel's scale, and the blocks (see
+    :func:`coefficient_blocks`); the ascent's breakpoints start blocks too, so that no block
+    interpolates across a kink in thrust or flight path."""
+    env = flight.vehicle.environment
+    ts = env.sample_time_s
+    n = draws.shape[0]
+    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
+    ln_m = log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
+    ln_a = log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
+    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
+    gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
+    starts, steps = coefficient_blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a, ln_m, ln_a,
+                            ts, refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))),
+                            kink_samples(flight, fs.edges, t0))
+    return Schedule(raw_m=raw_m, raw_a=raw_a, noise=draws * scale * gain, starts=starts,
+                     ends=starts[1:] + [n], steps=steps)
+
+
+def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarray, z: np.ndarray,
+                rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
+                bound: float, filters: tuple[slice, slice], remap) -> tuple[int, float | None]:
+    """Advance a span block by block; shared by the axial and the lateral verifier.
+
+    ``transitions(k, side)`` gives ``(Transitions, aux)`` at edge k from inside
+    hold k (side +1) or k - 1 (side -1); a block starts from the previous one's
+    end unless an event lies on that edge.  At a mass step ``remap(e, aux_before,
+    aux_after, z)`` maps the structure's states in place; the scaled filters keep
+    their unscaled state across a jump of the scale.  Fills ``rec`` and ``sat``;
+    returns (samples done, the time the first of the state's first four entries
+    left ``bound`` or became non-finite, or None).
+    """
+    n = u_all.shape[0]
+    right = transitions(0, +1)
+    for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
+        left, end = right, transitions(e, -1)
+        z, zs, rec[b:e], sat[b:e] = advance_block(left[0], end[0], u_all[b:e], z,
+                                                   None if limits is None else limits[b:e],
+                                                   actuator_col)
+        bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1) > bound)
+        if np.any(bad) or not np.all(np.isfinite(z)):
+            j = int(np.argmax(bad)) if np.any(bad) else e - b - 1
+            return b + j, float(fs.edges[b + j])
+        if e == n:
+            break
+        if not sched.event_after(bi, fs):
+            right = end
+            continue
+        right = transitions(e, +1)
+        z = z.copy()
+        if sched.steps[bi + 1]:
+            remap(e, end[1], right[1], z)
+        carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                     (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
+    return n, None
+
+
+def edge_coefficients(fs: FlightSamples, sched: Schedule, k: int, side: int, masses, stage,
+                      end_m: float, eps: float = 1e-9) -> Coefficients:
+    """The coefficients at edge ``k`` from inside hold k (side +1) or hold k - 1 (side -1)."""
+    ts = fs.edges[1] - fs.edges[0]
+    j = k if side > 0 else k - 1
+    rate_m, rate_a = sched.log_rates(fs, k, side, ts)
+    return Coefficients(
+        t_s=float(np.clip(fs.edges[k] + side * eps, 0.0, end_m)), masses_kg=masses,
+        stage_index=int(stage), motor_scale=float(fs.s_m[j]), aero_scale=float(fs.s_a[j]),
+        resonant_on=bool(fs.res_on[j]), motor_log_rate=rate_m, aero_log_rate=rate_a,
+        motor_raw=bool(sched.raw_m[j]), aero_raw=bool(sched.raw_a[j]))
+
+
+def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
+             samples: FlightSamples | None = None, limits: np.ndarray | None = None,
+             refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
+             on_divergence: str = "stop") -> SimulationRecord:
+    """Run ``model`` over ``len(draws)`` holds from ``t0`` (s); see the module notes.
+
+    Parameters
+    ----------
+    model : VibrationModel
+        The closed loop of one axis (axial or lateral).
+    flight : Flight
+    draws : ndarray, shape (n, 2)
+        Standard-normal noise draws, one row per hold.
+    t0 : float
+        Start, s, on the hold grid.
+    samples : FlightSamples, optional
+        The flight on this span's grid (computed if not given; share it between runs).
+    limits : ndarray, shape (n,), optional
+        The sampled limiter's force limit in each hold, N; None: no limit.
+    refresh_tol, max_block_s, scale_tol : float
+        When the frozen coefficients are refreshed (:func:`coefficient_blocks`).
+    on_divergence : {"stop", "raise"}
+        A run whose first four states leave ``model.divergence_bound`` stops there
+        (``diverged_at_s`` set) or raises :class:`DivergenceError`.
+    """
+    veh = flight.vehicle
+    ts = veh.environment.sample_time_s
+    n = draws.shape[0]
+    fs = samples if samples is not None else flight_samples(flight, t0, n)
+    sched = schedule(flight, fs, draws, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
+                     max_block_s=max_block_s)
+    u_all = np.column_stack([sched.noise, model.extra_inputs(fs.mid, fs.thrust, fs.drag)])
+    saturation = limits is not None
+    if saturation:
+        limits = np.asarray(limits, dtype=float)
+        if limits.shape != (n,) or np.any(limits < 0) or not np.all(np.isfinite(limits)):
+            raise ValueError(f"limits: got shape {limits.shape}; allowed: {n} finite values >= 0 N "
+                             "(one per hold)")
+    eps = 1e-9
+    end_m = float(np.nextafter(veh.end_s, 0))
+    # masses at both sides of every block edge, in one vectorised call
+    edge_idx = np.array(sorted(set(sched.starts) | {n}))
+    t_sides = np.concatenate([fs.edges[edge_idx] + eps, fs.edges[edge_idx] - eps])
+    m_sides = component_masses(np.clip(t_sides, 0.0, end_m), veh)
+    m_arr, m_stage = m_sides.as_array(), m_sides.stage_index
+    side_of = {}
+    for i, k in enumerate(edge_idx):
+        side_of[(int(k), +1)] = (m_arr[i], m_stage[i])
+        side_of[(int(k), -1)] = (m_arr[i + len(edge_idx)], m_stage[i + len(edge_idx)])
+
+    def transitions(k: int, side: int):
+        coef = edge_coefficients(fs, sched, k, side, *side_of[(int(k), side)], end_m, eps)
+        return Transitions(model.matrices(coef, scaled=True, saturation=saturation), ts,
+                           saturation), coef
+
+    names = model.record_names
+    rec = np.empty((n, len(names)))
+    sat = np.zeros(n, dtype=bool)
+    z = model.initial_state(flight, t0)
+    if fs.res_on[0]:
+        z[model.idx["res"]] = model.resonant_state(t0)
+    done, diverged = run_blocks(
+        sched, fs, transitions, u_all, z, rec, sat, limits=limits,
+        actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
+        filters=(model.idx["fm"], model.idx["fa"]),
+        remap=lambda e, before, after, zz: model.remap(zz, before, after))
+    if diverged is not None and on_divergence == "raise":
+        raise DivergenceError(model.design.name, diverged,
+                              f"{model.divergence_what} passed {model.divergence_bound:g}")
+    return SimulationRecord(t_s=fs.mid[:done], record=rec[:done], saturated=sat[:done],
+                            diverged_at_s=diverged, n_blocks=len(sched.starts), names=names,
+                            gust=model.gust, fairing_s=model.fairing_s)

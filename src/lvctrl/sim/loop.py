@@ -1,0 +1,227 @@
+r"""The interface every vibration model implements, and the loop algebra they share.
+
+A vibration model (the axial chain, :class:`lvctrl.sim.axial.AxialModel`, or the
+lateral rocking chain, :class:`lvctrl.sim.lateral.LateralModel`) is, between two
+noise samples, one linear system
+
+.. math::
+
+    \dot z = A z + B u, \qquad z = (q, \dot q, f_M, f_A, r, x_c),
+
+the 8 plant states (4 reduced coordinates and their rates), the two ``noisefilt``
+shaping filters, the 50 Hz resonant-burn oscillator and the controller, with held
+inputs ``u = (w_M, w_A, extra...)`` (the extra held inputs are the model's own:
+thrust and drag axially, the gust laterally).  Its coefficients
+(:class:`Coefficients`) vary slowly along the flight.
+
+:class:`VibrationModel` is what :mod:`lvctrl.sim.engine` (the exact
+zero-order-hold stepper) and :mod:`lvctrl.sim.reference` (the ``solve_ivp``
+reference) need of a model: the closed-loop matrices for given coefficients
+(:meth:`VibrationModel.matrices`), the map across a mass step
+(:meth:`VibrationModel.remap`), the extra held inputs, the start state and the
+names of what it records.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.signal
+
+from ..flight.environment import noisefilt
+
+__all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop"]
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """The slowly varying coefficients of a vibration model at one instant.
+
+    ``t_s`` is the instant (just inside a hold when taken at a hold edge), the
+    masses and stage those of :func:`lvctrl.component_masses` there.
+    """
+
+    t_s: float
+    masses_kg: np.ndarray
+    stage_index: int
+    motor_scale: float   # g_M T / T_ref
+    aero_scale: float    # Eq. 19 S
+    resonant_on: bool
+    motor_log_rate: float = 0.0   # d ln(motor scale)/dt, 1/s (scaled-state form)
+    aero_log_rate: float = 0.0    # d ln S / dt, 1/s
+    motor_raw: bool = False       # scale 0 over the block (a coast): filter kept unscaled
+    aero_raw: bool = False
+
+    def channel_gains(self, scaled: bool) -> tuple[float, float]:
+        """What multiplies each filter's output: 1 (or 0 in a coast) in the scaled form
+        (the scale is in the held input), the scale itself in the direct form."""
+        if scaled:
+            return 0.0 if self.motor_raw else 1.0, 0.0 if self.aero_raw else 1.0
+        return self.motor_scale, self.aero_scale
+
+    def log_rates(self, scaled: bool) -> tuple[float, float]:
+        """The scaled filters' log-rates (zero in the direct form and in a coast)."""
+        if not scaled:
+            return 0.0, 0.0
+        return (0.0 if self.motor_raw else self.motor_log_rate,
+                0.0 if self.aero_raw else self.aero_log_rate)
+
+
+class VibrationModel:
+    """The closed loop of one axis of a design: the state layout and what the engine asks.
+
+    Subclasses set :attr:`record_names` (what :meth:`matrices`' ``Cr``, ``Dr`` rows
+    record, with ``actuator_n`` among them), :attr:`divergence_bound` (a bound on the
+    first four states: the reduced positions, m or rad) and implement
+    :meth:`matrices`, :meth:`remap` and :meth:`extra_inputs`.
+
+    Parameters
+    ----------
+    design : Design
+    vehicle : Vehicle
+    controller : control.StateSpace or None
+        The controller of this axis (inputs named after ``outputs``), or None.
+    outputs : sequence of str
+        The plant's output names, in which the controller's inputs are looked up.
+    """
+
+    record_names: tuple = ()
+    #: the extra inputs are held per sample in the reference too (the gust), not
+    #: continuous functions of time (thrust and drag)
+    extra_held: bool = False
+    divergence_bound: float = np.inf
+    divergence_what: str = "a state"
+    #: passed to the record: the lateral gust, and when the fairing goes (the envelope)
+    gust = None
+    fairing_s: float | None = None
+
+    def __init__(self, design, vehicle, controller, outputs):
+        self.design = design
+        self.vehicle = vehicle
+        self.controller = controller
+        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
+        self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
+        self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
+        self.nf = nf = a_f.shape[0]
+        self.nc = 0 if controller is None else controller.nstates
+        self.n = 8 + 2 * nf + 2 + self.nc
+        self.sensor_rows = None
+        if controller is not None:
+            self.sensor_rows = [list(outputs).index(name) for name in controller.input_labels]
+        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
+                    "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
+
+    # -- what the engine asks of a model -------------------------------------------
+    def matrices(self, coef: Coefficients, *, scaled: bool = True,
+                 saturation: bool = False) -> dict:
+        """Closed-loop ``A``, ``B``, record rows ``Cr``, ``Dr`` and the actuator force
+        ``Lz z + Lu u`` at ``coef``; with ``saturation`` also ``A_sat``, ``B_sat``,
+        ``Cr_sat``, ``Dr_sat`` (the force held as one more input)."""
+        raise NotImplementedError
+
+    def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
+        """Map the structure's states in place across a mass step at one hold edge."""
+        raise NotImplementedError
+
+    def extra_inputs(self, t_s: np.ndarray, thrust_n: np.ndarray, drag_n: np.ndarray) -> np.ndarray:
+        """The held inputs after the two noise channels at instants ``t_s``, shape (n, k)."""
+        raise NotImplementedError
+
+    def initial_state(self, flight, t0: float) -> np.ndarray:
+        """The state at the span's start (rest; the resonant oscillator is set by the engine)."""
+        return np.zeros(self.n)
+
+    def resonant_state(self, t: float) -> np.ndarray:
+        """Oscillator state (r, r') giving ``A sin(w t)`` from ``t`` on."""
+        amp = self.vehicle.environment.resonant_burn_n
+        w = self.omega_burn
+        return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
+
+    # -- shared assembly -------------------------------------------------------------
+    def loop_matrices(self, ap, bp, gz, gu, e_a, y_z, y_u, y_a, rates, record, *,
+                      saturation: bool) -> dict:
+        """Close the loop and build the dictionary :meth:`matrices` returns.
+
+        ``ap, bp``: the plant; its input is ``p = gz z + gu u + e_a u_a``; the plant
+        outputs are ``y = y_z z + y_u u + y_a u_a``; ``rates`` the filters' log-rates.
+        ``record(pz, pu, lz, lu, with_loop)`` gives the record rows ``(Cr, Dr)`` for
+        the plant input ``p = Pz z + Pu u``; with the loop open (a saturated hold,
+        the force held as the last input) ``Dr`` carries that one more column.
+        """
+        ctrl, rows, ix = self.controller, self.sensor_rows, self.idx
+        lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
+        m = gu.shape[1]
+
+        def assemble(with_loop: bool):
+            a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
+                                         self.omega_burn, ctrl, rows, y_z, y_u, y_a, with_loop)
+            return (a, b[:, :m] if with_loop else b, *record(pz, pu, lz, lu, with_loop))
+
+        a_cl, b_cl, cr, dr = assemble(True)
+        out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
+        if saturation:
+            out["A_sat"], out["B_sat"], out["Cr_sat"], out["Dr_sat"] = assemble(False)
+        return out
+
+
+def loop_force(ctrl, rows, y_z: np.ndarray, y_u: np.ndarray, y_a: np.ndarray, ctrl_slice: slice,
+               name: str) -> tuple[np.ndarray, np.ndarray]:
+    r"""``(Lz, Lu)`` of the actuator force ``u_a = Lz z + Lu u`` with the loop closed.
+
+    The sensor rows ``y = y_z z + y_u u + y_a u_a`` (``rows`` of the plant outputs)
+    and a controller with direct term ``D_c`` make an algebraic loop, solved
+    exactly: :math:`u_a = (1 - D_c y_a)^{-1}(C_c x_c + D_c (y_z z + y_u u))`.
+    Zero without a controller.
+    """
+    n = y_z.shape[1]
+    lz, lu = np.zeros(n), np.zeros(y_u.shape[1])
+    if ctrl is None:
+        return lz, lu
+    dc = ctrl.D[0]
+    denom = 1.0 - float(dc @ y_a[rows])
+    if abs(denom) < 1e-12:
+        raise ValueError(f"design {name!r}: the loop's direct path is singular (1 - Dc Dya = 0)")
+    cc = np.zeros(n)
+    cc[ctrl_slice] = ctrl.C[0]
+    return (cc + dc @ y_z[rows]) / denom, (dc @ y_u[rows]) / denom
+
+
+def assemble_loop(ix: dict, ap, bp, gz, gu, e_a, lz, lu, filt, rates, omega_burn, ctrl, rows,
+                  y_z, y_u, y_a, with_loop: bool):
+    """Augmented ``(A, B, Pz, Pu)`` of plant + shaping filters + resonant burn + controller.
+
+    The plant input is ``p = Pz z + Pu u`` (plus ``e_a u_a`` when the actuator force
+    is held as the last column of ``B``, ``with_loop=False``; with the loop
+    closed that column is zero).  ``ix`` names the state slices ``plant``, ``fm``,
+    ``fa``, ``res``, ``ctrl``; ``filt`` is the filter's (A, b, c, d); ``rates`` the
+    scaled filters' log-rates.
+    """
+    a_f, b_f, _, _ = filt
+    n, m = gz.shape[1], gu.shape[1]
+    nf = a_f.shape[0]
+    pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
+    pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
+    a = np.zeros((n, n))
+    b = np.zeros((n, m + 1))
+    a[ix["plant"], ix["plant"]] = ap
+    a[ix["plant"]] += bp @ pz
+    b[ix["plant"], :m] = bp @ pu
+    if not with_loop:
+        b[ix["plant"], m] = bp @ e_a
+    a[ix["fm"], ix["fm"]] = a_f + rates[0] * np.eye(nf)
+    b[ix["fm"], 0] = b_f
+    a[ix["fa"], ix["fa"]] = a_f + rates[1] * np.eye(nf)
+    b[ix["fa"], 1] = b_f
+    r = ix["res"].start
+    a[r, r + 1] = 1.0
+    a[r + 1, r] = -omega_burn**2
+    if ctrl is not None:
+        ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
+        ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
+        a[ix["ctrl"], ix["ctrl"]] += ctrl.A
+        a[ix["ctrl"]] += ctrl.B @ ys_z
+        b[ix["ctrl"], :m] = ctrl.B @ ys_u
+        if not with_loop:
+            b[ix["ctrl"], m] = (ctrl.B @ y_a[rows][:, None])[:, 0]
+    return a, b, pz, pu

@@ -1,0 +1,169 @@
+"""A reference integration of any vibration model with ``solve_ivp``, hold by hold.
+
+The same closed-loop model as the engine (:mod:`lvctrl.sim.engine`: the
+matrices of a :class:`lvctrl.sim.loop.VibrationModel`, axial or lateral), but in
+the direct form (unscaled filter states, the thrust and Eq. 19 scales multiplying
+their outputs) and with the coefficients varying *continuously* in time instead of
+frozen over blocks, the thrust and drag varying within each hold.  Each 1/400 s
+hold is integrated separately (the held noise is a step at every sample, which
+an adaptive solver must not step across), with the coefficient matrices and the
+extra held inputs interpolated quadratically through their values just after the
+start, at the middle and just before the end of the hold (their own variation
+over 2.5 ms is smooth and tiny).  A mass step between two holds is mapped by the
+model's own :meth:`~lvctrl.sim.loop.VibrationModel.remap`.  With force limits the
+limiter is the model's 400 Hz sampled one (decided on the unsaturated force at the
+middle of each hold, the limited force held over it), so that both integrate the
+same equations.
+
+Used by the tests (short windows, DOP853 at rtol 1e-10) and by the benchmarks
+(90 s, also RK45 at the thesis's ode45 tolerances rtol 1e-3, atol 1e-6).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from ..design.files import Design
+from ..flight.ascent import Flight
+from ..model.massprops import component_masses
+from .axial import AxialModel
+from .engine import SimulationRecord
+from .loop import Coefficients, VibrationModel
+
+__all__ = ["reference_simulation"]
+
+
+def _lagrange3(tt: float, t_a: float, t_b: float) -> tuple[float, float, float]:
+    """Quadratic Lagrange weights of a hold's start, middle and end at ``tt``."""
+    x = (tt - t_a) / (t_b - t_a)
+    return (2 * (x - 0.5) * (x - 1), -4 * x * (x - 1), 2 * x * (x - 0.5))
+
+
+def _solve_hold(rhs, t_a: float, t_b: float, z: np.ndarray, method: str, rtol: float, atol: float):
+    """One hold integrated by ``solve_ivp`` (dense output); an error names the time."""
+    sol = solve_ivp(rhs, (t_a, t_b), z, method=method, rtol=rtol, atol=atol, dense_output=True)
+    if not sol.success:
+        raise RuntimeError(f"reference integration failed at t = {t_a:g} s: {sol.message}")
+    return sol
+
+
+def _hold_inputs(model: VibrationModel, flight: Flight, t3: np.ndarray) -> np.ndarray:
+    """(n, 3, k) extra held inputs at each hold's start, middle and end (all at the middle
+    for a model whose extra inputs are held per sample, ``model.extra_held``)."""
+    if model.extra_held:
+        t3 = np.repeat(t3[:, 1:2], 3, axis=1)
+    flat = t3.ravel()
+    extra = model.extra_inputs(flat, flight.thrust_n(flat), flight.drag_n(flat))
+    return extra.reshape(t3.shape + (extra.shape[1],))
+
+
+def _limited_force(mid: dict, z: np.ndarray, u_mid: np.ndarray, ts: float) -> float:
+    """The unsaturated loop's force at mid-hold, from the exact half-step transition of
+    the mid-hold matrices (the model's sampled limiter)."""
+    n_z, n_u = mid["B"].shape
+    big = np.zeros((n_z + n_u, n_z + n_u))
+    big[:n_z, :n_z], big[:n_z, n_z:] = mid["A"], mid["B"]
+    e_h = expm(big * 0.5 * ts)
+    z_pred = e_h[:n_z, :n_z] @ z + e_h[:n_z, n_z:] @ u_mid
+    return float(mid["Lz"] @ z_pred + mid["Lu"] @ u_mid)
+
+
+def _integrate_hold(mats: list, z: np.ndarray, t3: tuple, w: np.ndarray, ex: np.ndarray,
+                    limit: float | None, ts: float, solver: tuple):
+    """One hold ``t3 = (start, middle, end)``: the matrices at its start, middle and end
+    (``mats``), noise ``w`` held, the extra inputs ``ex`` (3, k) interpolated.  Returns
+    (the record at mid-hold, the state at the end, whether the limiter held the force)."""
+    t_a, t_m, t_b = t3
+
+    def inputs(tt):
+        l0, l1, l2 = _lagrange3(tt, t_a, t_b)
+        return np.concatenate([w, l0 * ex[0] + l1 * ex[1] + l2 * ex[2]])
+
+    held = None
+    u_mid = inputs(t_m)
+    if limit is not None:
+        ua_mid = _limited_force(mats[1], z, u_mid, ts)
+        if abs(ua_mid) > limit:
+            held = np.copysign(limit, ua_mid)
+    key_a, key_b = ("A_sat", "B_sat") if held is not None else ("A", "B")
+
+    def rhs(tt, y):
+        l0, l1, l2 = _lagrange3(tt, t_a, t_b)
+        u = inputs(tt) if held is None else np.append(inputs(tt), held)
+        a = l0 * mats[0][key_a] + l1 * mats[1][key_a] + l2 * mats[2][key_a]
+        b = l0 * mats[0][key_b] + l1 * mats[1][key_b] + l2 * mats[2][key_b]
+        return a @ y + b @ u
+
+    sol = _solve_hold(rhs, t_a, t_b, z, *solver)
+    zm = sol.sol(t_m)
+    if held is not None:
+        row = mats[1]["Cr_sat"] @ zm + mats[1]["Dr_sat"] @ np.append(u_mid, held)
+    else:
+        row = mats[1]["Cr"] @ zm + mats[1]["Dr"] @ u_mid
+    return row, sol.y[:, -1], held is not None
+
+
+def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: np.ndarray,
+                         t0: float, *, limits: np.ndarray | None = None, method: str = "DOP853",
+                         rtol: float = 1e-10, atol: float = 1e-12) -> SimulationRecord:
+    """Integrate ``model`` over ``len(draws)`` holds from ``t0`` (s).
+
+    Parameters
+    ----------
+    model : VibrationModel or Design
+        A model (e.g. ``LateralModel(design, vehicle, gust=...)``), or a design for its
+        axial model (:class:`~lvctrl.sim.axial.AxialModel`, its force limit applied).
+    limits : ndarray, shape (n,), optional
+        The sampled limiter's limit per hold, N (the engine's ``limits``).
+    method, rtol, atol
+        ``solve_ivp``'s.
+    """
+    if isinstance(model, Design):
+        model = AxialModel(model, flight.vehicle)
+        if model.limit is not None and limits is None:
+            limits = np.full(draws.shape[0], float(model.limit))
+    veh = flight.vehicle
+    env = veh.environment
+    ts = env.sample_time_s
+    n = draws.shape[0]
+    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
+    grid = t0 + 0.5 * ts * np.arange(2 * n + 1)  # starts, middles, ends
+    # each hold just after its start, its middle and just before its end: a hold that
+    # ends at an event (burn-out, ignition) interpolates its own side of it
+    eps = 1e-9
+    hi = min(flight.t_end_s, float(np.nextafter(veh.end_s, 0)))
+    t3 = np.clip(np.column_stack([grid[0:-1:2] + eps, grid[1::2], grid[2::2] - eps]), 0.0, hi)
+    s_m = env.motor_gain * flight.thrust_n(t3.ravel()).reshape(t3.shape) / env.motor_thrust_ref_n
+    s_a = flight.aero_scale(t3.ravel()).reshape(t3.shape)
+    extra = _hold_inputs(model, flight, t3)
+    cm = component_masses(t3.ravel(), veh)
+    masses = cm.as_array().reshape(t3.shape + (-1,))
+    stage_mid = cm.stage_index.reshape(t3.shape)[:, 1]
+    rec = np.empty((n, len(model.record_names)))
+    sat = np.zeros(n, dtype=bool)
+    z, prev_end = None, None
+    for k in range(n):
+        res_on = bool(grid[2 * k + 1] < env.resonant_burn_end_s)
+        coefs = [Coefficients(t_s=float(t3[k, i]), masses_kg=masses[k, i], stage_index=int(stage_mid[k]),
+                              motor_scale=float(s_m[k, i]), aero_scale=float(s_a[k, i]),
+                              resonant_on=res_on) for i in range(3)]
+        mats = [model.matrices(c, scaled=False, saturation=limits is not None) for c in coefs]
+        if z is None:
+            z = model.initial_state(flight, t0)
+            if res_on:
+                z[model.idx["res"]] = model.resonant_state(t0)
+        elif (coefs[0].stage_index != prev_end.stage_index
+              or np.max(np.abs(coefs[0].masses_kg - prev_end.masses_kg)) > 1.0):
+            z = z.copy()
+            model.remap(z, prev_end, coefs[0])
+        rec[k], z, sat[k] = _integrate_hold(
+            mats, z, tuple(grid[2 * k:2 * k + 3]), draws[k] * scale, extra[k],
+            None if limits is None else float(limits[k]), ts, (method, rtol, atol))
+        prev_end = Coefficients(t_s=float(t3[k, 2]), masses_kg=masses[k, 2],
+                                stage_index=int(cm.stage_index.reshape(t3.shape)[k, 2]),
+                                motor_scale=0.0, aero_scale=0.0, resonant_on=res_on)
+    return SimulationRecord(t_s=grid[1::2], record=rec, saturated=sat, diverged_at_s=None,
+                            n_blocks=n, names=model.record_names, gust=model.gust,
+                            fairing_s=model.fairing_s)

@@ -1,0 +1,309 @@
+"""Verify a design on the full nonlinear, time-varying flight: run, summarise, report.
+
+:func:`verify` flies the design and the baseline hard mount on the same noise
+through the ascent (:func:`lvctrl.fly`), both axes by the one engine
+(:func:`lvctrl.sim.engine.simulate`, whose notes say what is exact and what is
+approximated), and returns a :class:`VerificationResult`.  The vibration forces'
+effect on the trajectory (cm/s, see :mod:`lvctrl.flight.environment`) is left
+out unless ``coupled=True``.  A span that starts after lift-off starts from the
+quasi-static deflection under the thrust and drag at its start; a span from 0
+starts at rest, as the thesis's Simulink integrators do (the ignition transient).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..design.controllers import resolve_design
+from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
+from ..flight.ascent import Flight, fly
+from ..flight.environment import couple, environment as make_environment
+from ..model.massprops import COMPONENTS
+from ..model.vehicle import Vehicle, resolve_vehicle
+from .axial import AxialModel
+from .engine import (DivergenceError, FlightSamples, SimulationRecord, flight_samples, noise_draws, simulate,
+                     span_indices)
+from .lateral import LateralModel, fly_lateral, isolator_floor, lateral_summary
+from .metrics import psd, rmsg, run_metrics, sliding_rms, spectrogram, transmission_ratio
+
+__all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "baseline_design",
+           "SimulationRecord"]
+
+
+def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None = None) -> Design:
+    """The thesis baseline: the vehicle's hard mount, passive (its damping unless given)."""
+    veh = resolve_vehicle(vehicle)
+    zeta = veh.isolator.damping_ratio if damping_ratio is None else float(damping_ratio)
+    return Design(name="baseline", description="hard mount", design_time_s=27.0,
+                  isolator=IsolatorSpec(veh.isolator.baseline_freq_hz, zeta),
+                  sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
+                  controller_type="none", controller=None, source="<baseline>")
+
+
+def simulate_design(
+    design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
+    controller=None, gust=None, limits: np.ndarray | None = None,
+    samples: FlightSamples | None = None, refresh_tol: float = 1e-2, max_block_s: float = 1.0,
+    scale_tol: float = 1e-2, on_divergence: str = "stop",
+) -> SimulationRecord:
+    """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s).
+
+    Builds the axis's model (:class:`~lvctrl.sim.axial.AxialModel` or
+    :class:`~lvctrl.sim.lateral.LateralModel`, on ``flight.vehicle``; ``controller``
+    overrides the design's, ``gust`` the lateral gust) and runs it through
+    :func:`lvctrl.sim.engine.simulate`.  Axially the design's force limit applies
+    unless ``limits`` (one per hold, N) is given; laterally only ``limits`` does.
+    """
+    veh = flight.vehicle
+    if axis == "axial":
+        model = AxialModel(design, veh, controller)
+        if limits is None and model.limit is not None:
+            limits = np.full(draws.shape[0], float(model.limit))
+    elif axis == "lateral":
+        model = LateralModel(design, veh, controller, gust)
+        if model.controller is None:
+            limits = None
+    else:
+        raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
+    return simulate(model, flight, draws, t0, samples=samples, limits=limits,
+                    refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol,
+                    on_divergence=on_divergence)
+
+
+@dataclass(frozen=True, eq=False)
+class VerificationResult:
+    """A design verified on the flight, with the baseline on the same noise.
+
+    The scalar fields are those of the JSON report; arrays are over the
+    samples (mid-hold instants ``t_s``, 400 Hz).
+    """
+
+    design: str
+    seed: object
+    span_s: tuple
+    payload_rms_g: float
+    sub_rms_g: float
+    baseline_payload_rms_g: float
+    baseline_sub_rms_g: float
+    peak_stroke_m: float
+    actuator_rms_n: float
+    actuator_peak_n: float
+    actuator_power_rms_w: float
+    saturated_fraction: float
+    stable: bool
+    diverged_at_s: float | None
+    t_s: np.ndarray = field(repr=False)
+    accel_g: dict = field(repr=False)        # relative, by component
+    accel_abs_g: dict = field(repr=False)    # absolute specific force, by component
+    stroke_m: np.ndarray = field(repr=False)
+    actuator_n: np.ndarray = field(repr=False)
+    power_w: np.ndarray = field(repr=False)
+    baseline_accel_g: dict = field(repr=False)
+    sample_rate_hz: float = 400.0
+    events: tuple = ()
+    #: the lateral axis (:class:`lvctrl.sim.lateral.LateralSummary`), unless verify(lateral=False)
+    lateral: object = field(default=None, repr=False)
+
+    @property
+    def payload_change_vs_baseline_pct(self) -> float:
+        return 100.0 * (self.payload_rms_g / self.baseline_payload_rms_g - 1.0)
+
+    @property
+    def sub_change_vs_baseline_pct(self) -> float:
+        return 100.0 * (self.sub_rms_g / self.baseline_sub_rms_g - 1.0)
+
+    def psd(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 1024):
+        """Welch PSD (g^2/Hz) of a component's relative acceleration."""
+        src = self.baseline_accel_g if baseline else self.accel_g
+        return psd(src[component], self.sample_rate_hz, nperseg)
+
+    def spectrogram(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 256):
+        """(f Hz, t s, Sxx g^2/Hz); t is flight time."""
+        src = self.baseline_accel_g if baseline else self.accel_g
+        f, tt, sxx = spectrogram(src[component], self.sample_rate_hz, nperseg)
+        return f, tt + self.t_s[0] - 0.5 / self.sample_rate_hz, sxx
+
+    def transmission_ratio(self, component: str = "payload", nperseg: int = 1024):
+        """PSD ratio to the baseline on the same noise (thesis Figs 29, 31)."""
+        return transmission_ratio(self.accel_g[component], self.baseline_accel_g[component],
+                                  self.sample_rate_hz, nperseg)
+
+    def sliding_rms(self, component: str = "payload", window_s: float = 1.0):
+        """(flight time s, RMS g) over consecutive windows."""
+        tt, r = sliding_rms(self.accel_g[component], self.sample_rate_hz, window_s)
+        return tt + self.t_s[0] - 0.5 / self.sample_rate_hz, r
+
+    def summary(self) -> dict:
+        """The JSON fields."""
+        return {
+            "design": self.design, "seed": self.seed if not isinstance(self.seed, np.random.Generator)
+            else "generator", "span_s": list(self.span_s),
+            "payload_rms_g": self.payload_rms_g, "sub_rms_g": self.sub_rms_g,
+            "baseline_payload_rms_g": self.baseline_payload_rms_g,
+            "baseline_sub_rms_g": self.baseline_sub_rms_g,
+            "payload_change_vs_baseline_pct": self.payload_change_vs_baseline_pct,
+            "sub_change_vs_baseline_pct": self.sub_change_vs_baseline_pct,
+            "peak_stroke_m": self.peak_stroke_m, "actuator_rms_n": self.actuator_rms_n,
+            "actuator_peak_n": self.actuator_peak_n,
+            "actuator_power_rms_w": self.actuator_power_rms_w,
+            "saturated_fraction": self.saturated_fraction,
+            "stable": self.stable, "diverged_at_s": self.diverged_at_s,
+            **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
+        }
+
+    def report(self) -> str:
+        """The text ``lvctrl verify`` prints: axial RMS against the baseline, stroke and
+        force, and the lateral summary (:meth:`lvctrl.sim.lateral.LateralSummary.report`)."""
+        seed = self.seed if not isinstance(self.seed, np.random.Generator) else "generator"
+        lines = [f"# {self.design}: verified on the flight {self.span_s[0]:g}-{self.span_s[1]:g} s, "
+                 f"seed {seed}"]
+        if not self.stable:
+            lines.append(f"DIVERGED at t = {self.diverged_at_s:.4f} s: the closed loop is unstable "
+                         "on the flight; statistics below cover the samples before that")
+        lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}")
+        for label, v, b, c in (
+                ("payload RMS (g)", self.payload_rms_g, self.baseline_payload_rms_g,
+                 self.payload_change_vs_baseline_pct),
+                ("sub-component RMS (g)", self.sub_rms_g, self.baseline_sub_rms_g,
+                 self.sub_change_vs_baseline_pct)):
+            lines.append(f"{label:24} {v:10.4f} {b:10.4f} {c:9.1f}")
+        lines.append(
+            f"peak stroke {1e3 * self.peak_stroke_m:.3f} mm, actuator RMS {self.actuator_rms_n:.1f} N "
+            f"(peak {self.actuator_peak_n:.1f} N, saturated {100 * self.saturated_fraction:.2f} % of "
+            f"samples), actuator power RMS {self.actuator_power_rms_w:.2f} W")
+        if self.lateral is not None:
+            lines.append(self.lateral.report(self.span_s))
+        return "\n".join(lines)
+
+    @property
+    def ok(self) -> bool:
+        """Both axes flew without diverging (``lvctrl verify`` exits 3 otherwise)."""
+        return self.stable and (self.lateral is None or self.lateral.diverged_at_s is None)
+
+    def to_json(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.summary(), indent=2) + "\n")
+
+    def to_npz(self, path: str | Path) -> None:
+        arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
+                  "power_w": self.power_w}
+        for c in COMPONENTS:
+            arrays[f"a_{c}_g"] = self.accel_g[c]
+            arrays[f"a_{c}_abs_g"] = self.accel_abs_g[c]
+            arrays[f"baseline_a_{c}_g"] = self.baseline_accel_g[c]
+        np.savez_compressed(path, **arrays)
+
+    def to_csv(self, path: str | Path) -> None:
+        cols = ["t_s"] + [f"a_{c}_g" for c in COMPONENTS] + [f"a_{c}_abs_g" for c in COMPONENTS] \
+            + ["stroke_m", "actuator_n", "power_w"]
+        data = np.column_stack([self.t_s] + [self.accel_g[c] for c in COMPONENTS]
+                               + [self.accel_abs_g[c] for c in COMPONENTS]
+                               + [self.stroke_m, self.actuator_n, self.power_w])
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(cols)
+            w.writerows([[f"{v:.9g}" for v in row] for row in data])
+
+    def plot(self, directory: str | Path) -> list[Path]:
+        """PSD, spectrogram, transmission-ratio and time-history figures; returns the paths."""
+        from ..plotting import plot_verification
+
+        return plot_verification(self, directory)
+
+
+def _head(rec: SimulationRecord, n: int) -> SimulationRecord:
+    """The first ``n`` samples of a record."""
+    return dataclasses.replace(rec, t_s=rec.t_s[:n], record=rec.record[:n], saturated=rec.saturated[:n])
+
+
+def _g(rec: SimulationRecord, g0: float, kind: str) -> dict:
+    suffix = "_m_s2" if kind == "rel" else "_abs_m_s2"
+    return {c: rec[f"a_{c}{suffix}"] / g0 for c in COMPONENTS}
+
+
+def verify(
+    design: Design | str | Path,
+    *,
+    span_s: tuple[float, float] = (0.0, 90.0),
+    seed=0,
+    white_noise: np.ndarray | None = None,
+    coupled: bool = False,
+    refresh_tol: float = 1e-2,
+    max_block_s: float = 1.0,
+    scale_tol: float = 1e-2,
+    vehicle: Vehicle | str | None = None,
+    lateral: bool = True,
+) -> VerificationResult:
+    """Fly ``design`` through the flight and measure what the payload sees.
+
+    Parameters
+    ----------
+    design : Design or path
+        A design file or a loaded design.
+    span_s : (float, float)
+        Start and end of the simulated window, s, on the 1/400 s grid.
+    seed : int or numpy.random.Generator
+        Noise seed (default 0).  With an int the draw of sample k is the same
+        for any span; the same seed gives the same numbers.
+    white_noise : ndarray, shape (n_samples, 2), optional
+        Raw unit-variance draws for the span's samples, overriding ``seed``.
+    coupled : bool
+        Put the vibration forces into the ascent's speed equation ("Vibes").
+    refresh_tol, max_block_s : float
+        When the frozen coefficients are refreshed (see the module notes).
+    vehicle : Vehicle or path, optional
+    lateral : bool
+        Also fly the lateral (rocking) model on the same noise with the gust
+        (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
+        fairing envelope, and the isolator modes against the GN&C floor.
+
+    Returns
+    -------
+    VerificationResult
+        With the baseline (hard mount) simulated on the same noise.  A design
+        that diverges is reported with ``stable = False`` and ``diverged_at_s``;
+        its records stop there (no NaN).
+    """
+    veh = resolve_vehicle(vehicle)
+    design = resolve_design(design, veh)
+    ts = veh.environment.sample_time_s
+    k0, k1 = span_indices(span_s, veh, ts)
+    t0 = k0 * ts
+    draws = noise_draws(k0, k1, seed, white_noise)
+    flight = fly(veh, t_end=min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
+    if coupled:
+        env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
+        flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
+    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
+    samples = flight_samples(flight, t0, draws.shape[0])
+    rec = simulate_design(design, flight, draws, t0, samples=samples, **kw)
+    base = simulate_design(baseline_design(veh), flight, draws, t0, samples=samples, **kw)
+    g0 = veh.earth.g0_m_s2
+    n = rec.t_s.size
+    if n == 0:
+        raise ValueError(f"design {design.name!r} diverged at the first sample")
+    acc = _g(rec, g0, "rel")
+    bacc = {c: v[:n] for c, v in _g(base, g0, "rel").items()}
+    force = rec["actuator_n"]
+    events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
+    lat = None
+    if lateral:
+        lrec = fly_lateral(design, flight, draws, t0, samples=samples, axial_force_n=force)
+        lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh,
+                              axial_force_n=force, axial_limit_n=design.actuator.limit_n)
+    return VerificationResult(
+        design=design.name, seed=seed if white_noise is None else "white_noise",
+        span_s=(t0, k1 * ts), **run_metrics(rec, g0, "axial"),
+        # the baseline on the design's samples, by the same formula as the design's metrics
+        **{f"baseline_{k}": v for k, v in run_metrics(_head(base, n), g0, "axial").items()
+           if k in ("payload_rms_g", "sub_rms_g")},
+        stable=rec.diverged_at_s is None, diverged_at_s=rec.diverged_at_s,
+        t_s=rec.t_s, accel_g=acc, accel_abs_g=_g(rec, g0, "abs"), stroke_m=rec["stroke_m"],
+        actuator_n=force, power_w=force * rec["stroke_rate_m_s"], baseline_accel_g=bacc,
+        sample_rate_hz=1.0 / ts, events=events, lateral=lat,
+    )

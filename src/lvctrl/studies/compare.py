@@ -1,0 +1,265 @@
+"""Studies over many designs and noise seeds: the comparison table.
+
+Every design is flown through the same flight on the same noise realisations
+(seeds 0 .. N-1), together with the baseline hard mount and, for each isolator
+an active design uses, the passive isolator alone, so every "change vs" is a
+paired comparison on identical noise.  Each statistic is reported as the mean
+over the seeds with a 95 % confidence interval from Student's t
+(:class:`~lvctrl.studies.runs.Statistic`).  The columns are made from the one list
+of run metrics, :data:`lvctrl.sim.metrics.RUN_METRICS`.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..design.controllers import build_controller, closed_loop, resolve_design
+from ..design.files import ActuatorSpec, Design
+from ..model.vehicle import resolve_vehicle
+from ..sim.lateral import FloorCheck, isolator_floor
+from ..sim.metrics import RUN_METRICS, RunMetric
+from ..sim.verify import baseline_design
+from .runs import Run, Statistic, check_seeds, check_span, execute
+
+__all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_csv",
+           "format_table", "CSV_COLUMNS", "change_key", "passive_twin"]
+
+
+def change_key(metric: RunMetric | str, against: str) -> str:
+    """The name of a paired metric's change (%) ``against`` "baseline" or "passive".
+
+    >>> change_key("payload_rms_g", "baseline")
+    'payload_change_vs_baseline_pct'
+    """
+    name = metric if isinstance(metric, str) else metric.name
+    return f"{name.rsplit('_rms', 1)[0]}_change_vs_{against}_pct"
+
+
+def _metric_columns(axis: str) -> list[str]:
+    cols = []
+    for m in RUN_METRICS:
+        if m.axis == axis:
+            cols.append(m.name)
+            if m.paired:
+                cols += [change_key(m, "baseline"), change_key(m, "passive")]
+    return cols
+
+
+def _stat_columns(axis: str) -> list[str]:
+    return [c for name in _metric_columns(axis) for c in (name, f"{name}_ci95")]
+
+
+#: Columns of ``lvctrl compare --csv``.
+CSV_COLUMNS = tuple(
+    ["design", "controller", "isolator_hz", "seeds"] + _stat_columns("axial")
+    + ["frozen_stable_instants", "diverged_runs"] + _stat_columns("lateral")
+    + ["envelope_m", "envelope_ok", "axial_isolator_min_hz", "lateral_isolator_min_hz",
+       "gnc_floor_hz", "floor_ok"])
+
+
+@dataclass(frozen=True)
+class ComparisonRow:
+    """One design's line of the comparison: a :class:`Statistic` per run metric.
+
+    ``stats`` maps every metric name of :data:`~lvctrl.sim.metrics.RUN_METRICS`
+    (lateral ones only with the lateral model) and, for paired metrics, their
+    :func:`change_key` s to a statistic over the seeds; ``row.payload_rms_g`` is
+    ``row.stats["payload_rms_g"]``.
+    """
+
+    design: str
+    controller: str
+    isolator_hz: float
+    seeds: int
+    stats: dict = field(repr=False)
+    frozen_stable_instants: str = ""
+    diverged_runs: int = 0
+    envelope_m: float | None = None
+    envelope_ok: bool | None = None
+    floor: FloorCheck | None = None
+
+    def __getattr__(self, name: str):
+        stats = self.__dict__.get("stats", {})
+        if name in stats:
+            return stats[name]
+        raise AttributeError(f"ComparisonRow has no attribute or metric {name!r}")
+
+    @property
+    def lateral(self) -> bool:
+        return self.floor is not None
+
+
+def passive_twin(design: Design) -> Design:
+    """The same isolator with no controller."""
+    return dataclasses.replace(design, name=f"passive@{design.isolator.freq_hz:g}Hz",
+                               controller_type="none", controller=None, lateral=None,
+                               actuator=ActuatorSpec(), source="<passive twin>")
+
+
+def frozen_stability(design: Design, times=None, vehicle=None) -> str:
+    """``"k/n"``: at how many frozen instants 0-90 s (1 s) the closed loop is stable.
+
+    With a ``[lateral]`` controller, an instant counts only if the lateral loop is
+    stable there too.
+    """
+    times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times)
+    ctrl = build_controller(design, vehicle=vehicle)
+    lat = build_controller(design, axis="lateral", vehicle=vehicle)
+
+    def stable(t: float) -> bool:
+        if np.max(closed_loop(design, t, controller=ctrl, vehicle=vehicle).poles().real) >= 0:
+            return False
+        return lat is None or bool(np.max(closed_loop(design, t, controller=lat, vehicle=vehicle,
+                                                      axis="lateral").poles().real) < 0)
+
+    ok = sum(stable(float(t)) for t in times)
+    return f"{ok}/{len(times)}"
+
+
+def _row_stats(mine: list, base: list, twin: list, lateral: bool) -> dict:
+    out = {}
+    for m in RUN_METRICS:
+        if m.axis == "lateral" and not lateral:
+            continue
+        v = np.array([r[m.name] for r in mine])
+        out[m.name] = Statistic.of(v)
+        if m.paired:
+            for against, ref in (("baseline", base), ("passive", twin)):
+                r0 = np.array([r[m.name] for r in ref])
+                out[change_key(m, against)] = Statistic.of(100.0 * (v / r0 - 1.0))
+    return out
+
+
+def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
+            progress: bool = False, scheduler=None, lateral: bool = True,
+            vehicle=None) -> list[ComparisonRow]:
+    """The comparison table of ``designs`` over ``seeds`` noise realisations.
+
+    Parameters
+    ----------
+    designs : sequence of Design or paths
+    seeds : int
+        Number of noise seeds (0 .. seeds-1), the same for every design.
+    span_s : (float, float)
+    workers : int, optional
+        Processes; default every local core, 1 for serial.
+    progress : bool
+        Print a progress bar on stderr.
+    scheduler : str or dask.distributed.Client, optional
+        Run on a Dask cluster instead of local processes.
+    lateral : bool
+        Also fly each design's lateral model (:mod:`lvctrl.sim.lateral`) on the
+        same noise: peak payload-top displacement against the fairing envelope,
+        and its isolator modes against the GN&C floor.
+    vehicle : Vehicle or path, optional
+        The vehicle every design, its controller and the baseline are built and
+        flown on (default: the thesis vehicle).
+    """
+    veh = resolve_vehicle(vehicle)
+    designs = [resolve_design(d, veh) for d in designs]
+    if not designs:
+        raise ValueError("designs: got none; allowed: one or more design files (designs/*.toml)")
+    seeds = check_seeds(seeds)
+    span = check_span(span_s, veh)
+    base = baseline_design(veh)
+    twins = {}
+    for d in designs:
+        twins.setdefault((d.isolator.freq_hz, d.isolator.damping_ratio), passive_twin(d))
+    runs = [base] + list(twins.values()) + designs
+    mine_ids = {id(d) for d in designs}
+    tasks = [Run(d, s, span, veh, lateral and id(d) in mine_ids) for d in runs for s in range(seeds)]
+    results = execute(tasks, workers, progress, scheduler)
+    by = {}
+    for task, r in zip(tasks, results):
+        by.setdefault(id(task.design), []).append(r)
+    rows = []
+    for d in designs:
+        mine = by[id(d)]
+        twin = by[id(twins[(d.isolator.freq_hz, d.isolator.damping_ratio)])]
+        ctrl = d.controller_type + (f" + lateral {d.lateral.controller_type}" if d.lateral else "")
+        extra = {}
+        if lateral:
+            ok = all(r["peak_payload_top_m"] <= veh.lateral.envelope_m and not r["lateral_diverged"]
+                     for r in mine)
+            extra = {"envelope_m": veh.lateral.envelope_m, "envelope_ok": ok,
+                     "floor": isolator_floor(d, span, veh)}
+        rows.append(ComparisonRow(
+            design=d.name, controller=ctrl, isolator_hz=d.isolator.freq_hz, seeds=seeds,
+            stats=_row_stats(mine, by[id(base)], twin, lateral),
+            frozen_stable_instants=frozen_stability(d, vehicle=veh),
+            diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
+            **extra))
+    return rows
+
+
+def _csv_values(r: ComparisonRow) -> dict:
+    vals = {"design": r.design, "controller": r.controller, "isolator_hz": r.isolator_hz,
+            "seeds": r.seeds, "frozen_stable_instants": r.frozen_stable_instants,
+            "diverged_runs": r.diverged_runs}
+    for name in _metric_columns("axial") + _metric_columns("lateral"):
+        st = r.stats.get(name)
+        vals[name], vals[f"{name}_ci95"] = ("", "") if st is None else (st.mean, st.ci95)
+    fl = r.floor
+    vals.update(envelope_m=r.envelope_m if r.envelope_m is not None else "",
+                envelope_ok="" if r.envelope_ok is None else r.envelope_ok,
+                axial_isolator_min_hz=fl.axial_min_hz if fl else "",
+                lateral_isolator_min_hz=fl.lateral_min_hz if fl else "",
+                gnc_floor_hz=fl.floor_hz if fl else "", floor_ok=fl.ok if fl else "")
+    return vals
+
+
+def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
+    """Write the table with :data:`CSV_COLUMNS` (means and 95 % half-widths)."""
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(CSV_COLUMNS)
+        for r in rows:
+            vals = _csv_values(r)
+            w.writerow([vals[c] if not isinstance(vals[c], float) else f"{vals[c]:.6g}"
+                        for c in CSV_COLUMNS])
+
+
+def _cells(r: ComparisonRow, axis: str) -> tuple[list[str], list[str]]:
+    """(headers, cells) of one axis's metrics that have a table column."""
+    head, cells = [], []
+    for m in RUN_METRICS:
+        if m.axis != axis or m.header is None:
+            continue
+        head.append(m.header)
+        cells.append(r.stats[m.name].scaled(m.scale).text(m.fmt))
+        if m.paired:
+            head += ["vs base %", "vs passive %"]
+            cells += [r.stats[change_key(m, k)].text(".1f") for k in ("baseline", "passive")]
+    return head, cells
+
+
+def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
+    """The table as fixed-width text or GitHub Markdown (mean ± 95 % half-width)."""
+    lateral = any(r.lateral for r in rows)
+    head, body = [], []
+    for r in rows:
+        h_ax, c_ax = _cells(r, "axial")
+        head = ["design", "ctrl", "iso Hz"] + h_ax + ["frozen stable"]
+        row = [r.design, r.controller, f"{r.isolator_hz:g}"] + c_ax + [
+            r.frozen_stable_instants + (f" ({r.diverged_runs} diverged)" if r.diverged_runs else "")]
+        if lateral:
+            h_lat, c_lat = _cells(r, "lateral")
+            fl = r.floor
+            head += h_lat + ["envelope", "iso min Hz ax/lat", "GN&C floor"]
+            row += c_lat + [f"{'ok' if r.envelope_ok else 'VIOLATED'} ({1e3 * r.envelope_m:.1f})",
+                            f"{fl.axial_min_hz:.1f}/{fl.lateral_min_hz:.1f}",
+                            f"{'ok' if fl.ok else 'VIOLATED'} ({fl.floor_hz:g})"]
+        body.append(row)
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(row) + " |" for row in body]
+        return "\n".join(lines)
+    widths = [max(len(h), *(len(row[i]) for row in body)) for i, h in enumerate(head)]
+    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
+    return "\n".join([fmt.format(*head), fmt.format(*("-" * w for w in widths))]
+                     + [fmt.format(*row) for row in body])

@@ -1,0 +1,193 @@
+"""Independent (design, seed, span, vehicle) flights, run locally or on a Dask cluster.
+
+Every study (comparison table, sweeps, the reproduction) is a list of such runs;
+each returns the :data:`lvctrl.sim.metrics.RUN_METRICS` of its flight (axial, and
+lateral when asked), so the studies only aggregate.  Runs go to every local core
+by default (``concurrent.futures.ProcessPoolExecutor``, one BLAS thread each via
+``threadpoolctl``: the matrices are 30 x 30, so threads only contend), serially
+with ``workers=1``, or to a Dask cluster; the results do not depend on which.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy import stats
+
+from ..flight.ascent import fly
+from ..model.vehicle import resolve_vehicle
+from ..sim.engine import flight_samples, noise_draws, span_indices
+from ..sim.lateral import fly_lateral
+from ..sim.metrics import run_metrics
+from ..sim.verify import simulate_design
+
+__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span"]
+
+
+@dataclass(frozen=True)
+class Statistic:
+    """Mean over seeds with the half-width of its 95 % confidence interval.
+
+    Student's t: ``t_{0.975, N-1} s / sqrt(N)``; no interval (NaN) for one seed.
+
+    >>> Statistic.of([1.0, 2.0, 3.0]).text(".2f")
+    '2.00 ± 2.48'
+    """
+
+    mean: float
+    ci95: float
+
+    @classmethod
+    def of(cls, values) -> "Statistic":
+        v = np.asarray(values, dtype=float)
+        if v.size == 0:
+            return cls(float("nan"), float("nan"))
+        if v.size == 1:
+            return cls(float(v[0]), float("nan"))
+        half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
+        return cls(float(v.mean()), float(half))
+
+    def scaled(self, k: float) -> "Statistic":
+        """The same statistic of ``k`` times the values."""
+        return Statistic(k * self.mean, k * self.ci95)
+
+    def text(self, fmt: str = ".4f") -> str:
+        if np.isnan(self.ci95):
+            return f"{self.mean:{fmt}}"
+        return f"{self.mean:{fmt}} ± {self.ci95:{fmt}}"
+
+
+@dataclass(frozen=True)
+class Run:
+    """One flight to fly: a design on a seed over a span, on a vehicle (None: the thesis's)."""
+
+    design: object
+    seed: int
+    span_s: tuple
+    vehicle: object = None
+    lateral: bool = False
+
+
+def check_seeds(seeds) -> int:
+    """The number of seeds as an int >= 1, or a ``ValueError`` naming ``--seeds``."""
+    try:
+        n = int(seeds)
+    except (TypeError, ValueError):
+        n = 0
+    if n < 1 or n != seeds:
+        raise ValueError(f"--seeds: got {seeds!r}; allowed: an integer >= 1")
+    return n
+
+
+def check_span(span_s, vehicle) -> tuple:
+    """``span_s`` as two floats on the vehicle's sample grid (a ``ValueError`` otherwise)."""
+    veh = resolve_vehicle(vehicle)
+    span_indices(span_s, veh, veh.environment.sample_time_s)
+    return tuple(float(v) for v in span_s)
+
+
+@lru_cache(maxsize=8)
+def _flight_for(vehicle, t_end: float):
+    return fly(vehicle, t_end=t_end)
+
+
+_SAMPLES: dict = {}
+
+
+def _samples_for(flight, t0: float, n: int):
+    key = (id(flight), t0, n)
+    if key not in _SAMPLES:
+        _SAMPLES.clear()
+        _SAMPLES[key] = flight_samples(flight, t0, n)
+    return _SAMPLES[key]
+
+
+def run(task: Run) -> dict:
+    """Fly one :class:`Run`: the axial metrics (and lateral ones with ``task.lateral``)
+    and whether each axis diverged."""
+    veh = resolve_vehicle(task.vehicle)
+    ts = veh.environment.sample_time_s
+    k0, k1 = span_indices(task.span_s, veh, ts)
+    t0 = k0 * ts
+    flight = _flight_for(veh, min(k1 * ts + ts, float(np.nextafter(veh.end_s, 0))))
+    draws = noise_draws(k0, k1, task.seed, None)
+    samples = _samples_for(flight, t0, k1 - k0)
+    rec = simulate_design(task.design, flight, draws, t0, samples=samples)
+    g0 = veh.earth.g0_m_s2
+    out = {**run_metrics(rec, g0, "axial"), "diverged": rec.diverged_at_s is not None}
+    if task.lateral:
+        lrec = fly_lateral(task.design, flight, draws, t0, samples=samples,
+                           axial_force_n=rec["actuator_n"])
+        out.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
+    return out
+
+
+_LIMITS = None  # the worker's threadpool limit, kept alive for the worker's lifetime
+
+
+def _one_blas_thread():
+    """Worker initializer: the matrices are 30 x 30, so BLAS threads only contend."""
+    from threadpoolctl import threadpool_limits
+
+    global _LIMITS
+    _LIMITS = threadpool_limits(limits=1)
+
+
+def _dask_client(scheduler):
+    """A ``dask.distributed.Client``: given one, or connected to an address."""
+    try:
+        from dask.distributed import Client
+    except ImportError:  # pragma: no cover - the cluster extra is not installed
+        raise ValueError("--scheduler needs dask.distributed: pip install 'lvctrl[cluster]'") from None
+    if isinstance(scheduler, Client):
+        return scheduler, False
+    try:
+        return Client(str(scheduler), timeout="5s"), True
+    except (OSError, TimeoutError) as err:
+        raise ValueError(f"--scheduler {scheduler!r}: cannot reach the Dask scheduler ({err})") from None
+
+
+def execute(tasks: list[Run], workers: int | None = None, progress: bool = False,
+            scheduler=None) -> list[dict]:
+    """:func:`run` every task, in order: on ``scheduler`` (Dask), serially
+    (``workers=1``), or on ``workers`` local processes (default: every core)."""
+    if scheduler is not None:
+        client, own = _dask_client(scheduler)
+        try:
+            futures = client.map(run, tasks, pure=False)
+            return client.gather(futures)
+        finally:
+            if own:
+                client.close()
+    workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f"--workers: got {workers!r}; allowed: an integer >= 1")
+    if workers == 1 or len(tasks) == 1:
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1):
+            return _collect(map(run, tasks), len(tasks), progress)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_one_blas_thread)
+    try:
+        return _collect(pool.map(run, tasks), len(tasks), progress)
+    finally:
+        pool.shutdown()
+
+
+def _collect(iterator, total: int, progress: bool) -> list:
+    out = []
+    try:
+        for i, result in enumerate(iterator, 1):
+            out.append(result)
+            if progress:
+                bar = "#" * int(30 * i / total)
+                print(f"\r[{bar:<30}] {i}/{total} runs", end="", file=sys.stderr, flush=True)
+    finally:
+        if progress:
+            print(file=sys.stderr)
+    return out

@@ -1,0 +1,292 @@
+"""Sweeps: passive isolators over frequency and damping, hybrid designs retuned per
+isolator, the sub-component's frequency, the lateral axis, and the PSD crossover
+(thesis chapter 3, Figs 19-21, 26-28).
+
+Each sweep is a list of :class:`~lvctrl.studies.runs.Run` flights with their
+baselines on the same noise; the statistics are over the seeds.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..design.controllers import shipped_design
+from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSpec
+from ..model.vehicle import resolve_vehicle
+from ..sim.lateral import isolator_floor
+from ..sim.verify import baseline_design, verify
+from .runs import Run, Statistic, check_seeds, check_span, execute
+
+__all__ = ["SweepResult", "sweep_passive", "sweep_hybrid", "sweep_sub", "sweep_lateral",
+           "sweep_crossover", "retuned", "passive_design", "psd_crossover", "frequency_grid",
+           "SWEEP_METRICS"]
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """A sweep's table: one row per point, statistics over the seeds.
+
+    ``rows`` are dicts with the swept parameters and, for each metric,
+    ``<metric>`` (mean) and ``<metric>_ci95``.
+    """
+
+    kind: str
+    parameter: str
+    rows: tuple
+    seeds: int
+    span_s: tuple
+
+    def column(self, name: str) -> np.ndarray:
+        return np.array([r[name] for r in self.rows], dtype=float)
+
+    def to_csv(self, path: str | Path) -> None:
+        keys = list(self.rows[0].keys())
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(keys)
+            for r in self.rows:
+                w.writerow([f"{r[k]:.6g}" if isinstance(r[k], float) else r[k] for k in keys])
+
+    def table(self) -> str:
+        keys = [k for k in self.rows[0] if not k.endswith("_ci95")]
+        head = "  ".join(f"{k:>14}" for k in keys)
+        lines = [head, "-" * len(head)]
+        for r in self.rows:
+            cells = []
+            for k in keys:
+                v = r[k]
+                ci = r.get(f"{k}_ci95")
+                text = f"{v:.4g}" if isinstance(v, float) else str(v)
+                if isinstance(ci, float) and np.isfinite(ci):
+                    text += f"±{ci:.2g}"
+                cells.append(f"{text:>14}")
+            lines.append("  ".join(cells))
+        return "\n".join(lines)
+
+    def plot(self, path: str | Path | None = None):
+        from ..plotting import plot_sweep
+
+        return plot_sweep(self, path)
+
+
+#: The :data:`~lvctrl.sim.metrics.RUN_METRICS` a passive/hybrid/sub sweep tabulates.
+SWEEP_METRICS = ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n")
+
+
+def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None,
+          vehicle=None):
+    """Run (label, design, vehicle) points with their baselines; return stats per point.
+
+    A point's vehicle None means ``vehicle`` (default: the thesis vehicle).
+    """
+    veh0 = resolve_vehicle(vehicle)
+    span = check_span(span_s, veh0)
+    seeds = check_seeds(seeds)
+    points = [(label, d, veh0 if v is None else v) for label, d, v in points]
+    vehicles = []
+    for _, _, v in points:
+        if v not in vehicles:
+            vehicles.append(v)
+    bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
+    runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
+    tasks = [Run(d, s, span, v) for d, v in runs for s in range(seeds)]
+    results = execute(tasks, workers, progress, scheduler)
+    n = seeds
+    chunks = [results[i * n:(i + 1) * n] for i in range(len(runs))]
+    out = []
+    for (label, d, v), mine in zip(points, chunks[len(vehicles):]):
+        b = chunks[vehicles.index(v)]
+        row = dict(label)
+        for m in SWEEP_METRICS:
+            st = Statistic.of([r[m] for r in mine])
+            row[m], row[f"{m}_ci95"] = st.mean, st.ci95
+        for m in ("payload_rms_g", "sub_rms_g"):
+            st = Statistic.of([100 * (r[m] / rb[m] - 1) for r, rb in zip(mine, b)])
+            key = m.replace("_rms_g", "_change_vs_baseline_pct")
+            row[key], row[f"{key}_ci95"] = st.mean, st.ci95
+            st = Statistic.of([rb[m] for rb in b])
+            row[f"baseline_{m}"] = st.mean
+        row["diverged_runs"] = int(sum(r["diverged"] for r in mine))
+        out.append(row)
+    return out
+
+
+def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
+    """``start, start + step, ...`` up to ``stop`` (Hz), for the sweeps' ``--from --to --step``.
+
+    >>> frequency_grid(25, 40, 5)
+    array([25., 30., 35., 40.])
+    """
+    if not (np.isfinite(step) and step > 0):
+        raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 Hz")
+    if not (np.isfinite(start) and np.isfinite(stop) and start > 0 and stop >= start):
+        raise ValueError(f"--from/--to: got {start!r}, {stop!r}; allowed: finite, 0 < from <= to (Hz)")
+    count = int(np.floor((stop - start) / step + 1e-9)) + 1
+    if count > 10_000:
+        raise ValueError(f"--from/--to/--step: got {count} frequencies; allowed: at most 10000")
+    return start + step * np.arange(int(np.floor((stop - start) / step + 1e-9)) + 1)
+
+
+def passive_design(freq_hz: float, damping_ratio: float) -> Design:
+    """A passive isolator design at ``freq_hz`` with ``damping_ratio``."""
+    return Design(name=f"passive_{freq_hz:g}hz_z{damping_ratio:g}", description="passive sweep",
+                  design_time_s=27.0, isolator=IsolatorSpec(float(freq_hz), float(damping_ratio)),
+                  sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
+                  controller_type="none", controller=None, source="<sweep>")
+
+
+def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90.0),
+                  workers=None, scheduler=None, progress=False,
+                  baseline_damping_ratio: float | None = None, vehicle=None) -> SweepResult:
+    """Passive isolators over frequencies (thesis Figs 19-20) and damping ratios (Fig 26).
+
+    ``baseline_damping_ratio`` sets the hard mount's damping (default: the
+    vehicle's), e.g. to the mask's reading so that both sides of the comparison
+    use it.
+    """
+    pts = [({"isolator_hz": float(f), "damping_ratio": float(z)}, passive_design(f, z), None)
+           for z in dampings for f in freqs_hz]
+    return SweepResult("passive", "isolator_hz", tuple(_grid(pts, seeds, span_s, workers,
+                                                             scheduler, progress,
+                                                             baseline_damping_ratio, vehicle)),
+                       check_seeds(seeds), tuple(span_s))
+
+
+def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span_s=(0.0, 90.0),
+                  workers=None, scheduler=None, progress=False, vehicle=None) -> SweepResult:
+    """Passive isolators on the lateral axis: what softening the ring does to the rocking.
+
+    Per isolator frequency: the lowest frozen rocking mode over the span against
+    the GN&C floor (:func:`lvctrl.sim.lateral.isolator_floor`), and, flown on the
+    seeds' noise with the vehicle's gust, the peak payload-top displacement
+    (fairing on) and the payload's lateral RMS acceleration (the GFO trend: a
+    softer axial isolator, more lateral motion), beside the axial payload RMS.
+    """
+    veh = resolve_vehicle(vehicle)
+    span = check_span(span_s, veh)
+    n = check_seeds(seeds)
+    designs = [passive_design(f, damping_ratio) for f in freqs_hz]
+    tasks = [Run(d, s, span, veh, True) for d in designs for s in range(n)]
+    results = execute(tasks, workers, progress, scheduler)
+    rows = []
+    for i, d in enumerate(designs):
+        mine = results[i * n:(i + 1) * n]
+        fl = isolator_floor(d, span, veh)
+        row = {"isolator_hz": float(d.isolator.freq_hz), "damping_ratio": float(damping_ratio),
+               "rocking_min_hz": fl.lateral_min_hz, "axial_isolator_min_hz": fl.axial_min_hz,
+               "floor_ok": fl.ok}
+        for m in ("peak_payload_top_m", "payload_lateral_rms_g", "payload_rms_g"):
+            st = Statistic.of([r[m] for r in mine])
+            row[m], row[f"{m}_ci95"] = st.mean, st.ci95
+        row["diverged_runs"] = int(sum(r["diverged"] or r["lateral_diverged"] for r in mine))
+        rows.append(row)
+    return SweepResult("lateral", "isolator_hz", tuple(rows), n, tuple(span_s))
+
+
+def retuned(controller: str, freq_hz: float, vehicle=None) -> Design:
+    """The shipped hybrid design of ``controller`` retuned for an isolator at ``freq_hz``.
+
+    * ``pid``: ``pid_32hz``'s gains with the sky-hook gain ``ki`` scaled by
+      ``freq_hz / 32`` (the same sky-hook damping ratio ``ki / (2 w m_P)``),
+      ``kp`` (added inertia ratio) and ``kd`` kept;
+    * ``ppf``: ``ppf_thesis_32hz``'s filters (49.5, 13.1, 29.0 Hz) with the one
+      near the isolator scaled with it (``29 f / 32``), same gains, damping and
+      sign.  (Re-placing the filters exactly on the plant's modes with the
+      listing's sign makes things worse than passive: that sign feeds energy in
+      at the filter frequency.)
+    * ``lqg``: ``lqg_32hz``'s weights, redesigned (``control.lqr``/``lqe``) on
+      the plant with the new isolator.
+    """
+    names = {"pid": "pid_32hz", "ppf": "ppf_thesis_32hz", "lqg": "lqg_32hz"}
+    if controller not in names:
+        raise ValueError(f"--controller: got {controller!r}; allowed: pid, ppf, lqg")
+    template = shipped_design(names[controller], vehicle)
+    d = dataclasses.replace(template, name=f"{controller}_{freq_hz:g}hz",
+                            isolator=IsolatorSpec(float(freq_hz), template.isolator.damping_ratio))
+    if controller == "pid":
+        spec = dataclasses.replace(template.controller, ki=template.controller.ki * freq_hz / 32.0)
+        return dataclasses.replace(d, controller=spec)
+    if controller == "ppf":
+        old = template.controller.filters
+        scaled = tuple(dataclasses.replace(f, freq_hz=f.freq_hz * freq_hz / 32.0)
+                       if abs(f.freq_hz - 29.0) < 1e-9 else f for f in old)
+        spec = PPFSpec(scaled, convention=template.controller.convention)
+        return dataclasses.replace(d, controller=spec)
+    return d
+
+
+def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0),
+                 workers=None, scheduler=None, progress=False, vehicle=None) -> SweepResult:
+    """Hybrid isolators retuned at each isolator frequency (thesis Figs 27-28).
+
+    Each row also carries the passive isolator at the same frequency and damping
+    on the same noise (``passive_*`` columns, ``change_vs_passive_pct``).
+    """
+    pts = []
+    for f in freqs_hz:
+        d = retuned(controller, float(f), vehicle)
+        pts.append(({"isolator_hz": float(f), "controller": controller}, d, None))
+        pts.append(({"isolator_hz": float(f), "controller": "passive"},
+                    passive_design(float(f), d.isolator.damping_ratio), None))
+    rows = _grid(pts, seeds, span_s, workers, scheduler, progress, vehicle=vehicle)
+    out = []
+    for hyb, pas in zip(rows[0::2], rows[1::2]):
+        row = dict(hyb)
+        for m in ("payload_rms_g", "sub_rms_g"):
+            row[f"passive_{m}"] = pas[m]
+            row[m.replace("_rms_g", "_change_vs_passive_pct")] = 100 * (hyb[m] / pas[m] - 1)
+        out.append(row)
+    return SweepResult("hybrid", "isolator_hz", tuple(out), check_seeds(seeds), tuple(span_s))
+
+
+def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, seeds: int = 1,
+              span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False,
+              vehicle=None) -> SweepResult:
+    """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount."""
+    veh = resolve_vehicle(vehicle)
+    pts = []
+    for f in freqs_hz:
+        v = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, sub_freq_hz=float(f)))
+        pts.append(({"sub_hz": float(f)}, passive_design(isolator_hz, damping_ratio), v))
+    return SweepResult("sub", "sub_hz", tuple(_grid(pts, seeds, span_s, workers, scheduler,
+                                                    progress)), check_seeds(seeds), tuple(span_s))
+
+
+def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
+    """Where the passive payload PSD falls below the baseline's (thesis Fig 21), Hz.
+
+    The ratio of Welch PSDs (averaged in 1/3-octave-wide moving windows) is
+    searched, above the isolator, for its last downward crossing of 1.
+    """
+    f, ratio = result.transmission_ratio("payload", nperseg=1024)
+    sel = (f >= lo_hz) & (f <= hi_hz)
+    f, r = f[sel], np.log(ratio[sel])
+    width = max(1, int(round(len(f) * 0.04)))
+    smooth = np.convolve(r, np.ones(width) / width, mode="same")
+    down = np.nonzero((smooth[:-1] > 0) & (smooth[1:] <= 0))[0]
+    if down.size == 0:
+        return float("nan")
+    k = down[-1]
+    return float(f[k] + (f[k + 1] - f[k]) * smooth[k] / (smooth[k] - smooth[k + 1]))
+
+
+def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1,
+                    span_s=(0.0, 90.0), workers=None, scheduler=None,
+                    progress=False, vehicle=None) -> SweepResult:
+    """Where each passive isolator's payload PSD drops below the baseline's (Fig 21), Hz."""
+    seeds = check_seeds(seeds)
+    rows = []
+    for f in freqs_hz:
+        values = [psd_crossover(verify(passive_design(float(f), damping_ratio), seed=s,
+                                       span_s=span_s, vehicle=vehicle, lateral=False))
+                  for s in range(seeds)]
+        st = Statistic.of(values)
+        rows.append({"isolator_hz": float(f), "damping_ratio": float(damping_ratio),
+                     "crossover_hz": st.mean, "crossover_hz_ci95": st.ci95,
+                     "crossover_over_isolator": st.mean / float(f)})
+    return SweepResult("crossover", "isolator_hz", tuple(rows), check_seeds(seeds), tuple(span_s))

@@ -1,0 +1,152 @@
+"""The package's layout promises: the vehicle travels with the work, one controller
+registry, one list of run metrics, one validation vocabulary, no import circles."""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+from pathlib import Path
+
+import control
+import numpy as np
+import pytest
+
+import lvctrl
+from lvctrl.design import registry
+from lvctrl.design.controllers import build_controller, design_plant, isolator_stiffness
+from lvctrl.design.files import design_to_toml, parse_design
+from lvctrl.sim.axial import AxialModel
+from lvctrl.sim.metrics import RUN_METRICS
+from lvctrl.studies.compare import CSV_COLUMNS, change_key
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def heavy():
+    # a 3000 kg payload instead of the thesis's 1780 kg (sub-component unchanged)
+    veh = lvctrl.load_vehicle()
+    return veh.replace(payload=dataclasses.replace(veh.payload, mass_kg=3000.0))
+
+
+def test_lqg_is_designed_on_the_vehicle_it_flies(heavy):
+    d = lvctrl.load_design(ROOT / "designs" / "lqg_32hz.toml", heavy)
+    # independent: control.lqr / control.lqe through the builder, on the heavy plant
+    plant = design_plant(d, vehicle=heavy)
+    ref = registry.lqg_controller(plant, d.controller, d.sensor.output)
+    flown = AxialModel(d, heavy).controller
+    np.testing.assert_allclose(flown.A, ref.A, rtol=1e-9, atol=1e-9 * np.abs(ref.A).max())
+    np.testing.assert_allclose(flown.B, ref.B, rtol=1e-9, atol=1e-12)
+    thesis = build_controller(d)
+    # and it is not the thesis vehicle's controller (the bug this guards against)
+    assert np.max(np.abs(thesis.A - flown.A)) > 1e-3 * np.abs(flown.A).max()
+
+
+def test_ppf_gain_scales_with_the_vehicle_payload(heavy):
+    d = lvctrl.load_design(ROOT / "designs" / "ppf_thesis_32hz.toml", heavy)
+    # k_IP = m_P (2 pi f)^2 on the payload component (the 1 kg sub-component left out):
+    # 2999 kg here, 1779 kg on the thesis vehicle (Table 1's 1780 kg satellite)
+    k_heavy = isolator_stiffness(d, heavy)
+    assert k_heavy == pytest.approx(2999.0 * (2 * np.pi * 32.0) ** 2, rel=1e-12)
+    flown = AxialModel(d, heavy).controller
+    ref = registry.ppf_controller(d.controller, k_heavy, d.sensor.output)
+    np.testing.assert_allclose(flown.C, ref.C, rtol=1e-12)
+    thesis = AxialModel(d, lvctrl.load_vehicle()).controller
+    nz = thesis.C != 0  # the filter rates carry no gain
+    np.testing.assert_allclose(flown.C[nz] / thesis.C[nz], 2999.0 / 1779.0, rtol=1e-12)
+
+
+def test_verify_on_a_vehicle_uses_its_controller(heavy):
+    from lvctrl.flight.ascent import fly
+    from lvctrl.sim.engine import noise_draws
+    from lvctrl.sim.verify import simulate_design
+
+    d = lvctrl.load_design(ROOT / "designs" / "lqg_32hz.toml", heavy)
+    res = lvctrl.verify(d, span_s=(26.0, 27.0), vehicle=heavy, lateral=False)
+    flight = fly(heavy, t_end=27.1)
+    ctrl = registry.lqg_controller(design_plant(d, vehicle=heavy), d.controller, d.sensor.output)
+    rec = simulate_design(d, flight, noise_draws(10400, 10800, 0, None), 26.0, controller=ctrl)
+    np.testing.assert_allclose(res.actuator_n, rec["actuator_n"], rtol=1e-9, atol=1e-9)
+
+
+def test_every_controller_type_round_trips_through_its_registry_entry():
+    # each registered type is read back from the text its writer made
+    assert set(registry.CONTROLLER_TYPES) == {"none", "pid", "ppf", "lqr", "lqg"}
+    for path in sorted((ROOT / "designs").glob("*.toml")):
+        d = lvctrl.load_design(path)
+        again = parse_design(__import__("tomllib").loads(design_to_toml(d)), "x")
+        assert again.controller == d.controller and again.lateral == d.lateral
+        entry = registry.controller_type(d.controller_type)
+        assert d.sensor.kind in entry.sensors
+        assert (d.controller is None) == (entry.spec is None)
+    with pytest.raises(ValueError, match="controller type: got 'hinf'; allowed: none, pid, ppf, lqr, lqg"):
+        registry.controller_type("hinf")
+
+
+def test_run_metrics_make_the_result_the_table_and_the_csv():
+    fields = {f.name for f in dataclasses.fields(lvctrl.VerificationResult)}
+    for m in RUN_METRICS:
+        if m.axis == "axial":
+            assert m.name in fields, m.name
+        assert m.name in CSV_COLUMNS and f"{m.name}_ci95" in CSV_COLUMNS
+        if m.paired:
+            assert change_key(m, "baseline") in CSV_COLUMNS
+    # the lateral summary's numbers come from the same list
+    res = lvctrl.verify(ROOT / "designs" / "passive_30hz.toml", span_s=(50.0, 51.0))
+    from lvctrl.sim.metrics import run_metrics
+
+    lat = run_metrics(res.lateral.record, 9.81, "lateral")
+    assert lat["peak_payload_top_m"] == res.lateral.peak_payload_top_m
+    assert lat["lateral_actuator_rms_n"] == res.lateral.actuator_rms_n == 0.0
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: lvctrl.plant_at(27.0, isolator_hz=-1.0), r"^isolator_hz: got -1.0; allowed: "),
+    (lambda: lvctrl.plant_at(27.0, damping_ratio=1.5), r"^damping_ratio: got 1.5; allowed: \[0, 1\)"),
+    (lambda: lvctrl.plant_at(900.0), r"^t: got 900 s, outside the flight; allowed: "),
+    (lambda: lvctrl.fly(t_end=-1.0), r"^t_end: got -1.0; allowed: "),
+    (lambda: lvctrl.verify(ROOT / "designs" / "baseline.toml", span_s=(0, 0.001)),
+     r"^span_s: got \(0, 0.001\); allowed: times on the 0.0025 s noise sample grid"),
+])
+def test_one_validation_vocabulary(call, message):
+    # every argument error reads "<name>: got <value>; allowed: <what>"
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_no_import_circles_and_no_private_names_across_modules():
+    tool = ROOT.parent / "shared" / "tools" / "import-graph.py"
+    if not tool.is_file():
+        pytest.skip("shared/tools/import-graph.py is not beside this checkout")
+    out = subprocess.run([sys.executable, str(tool), str(ROOT / "src")], capture_output=True,
+                         text=True, check=True).stdout
+    assert "circles: 0" in out
+    assert "underscore names taken from another module: 0" in out
+
+
+def test_wings_import_only_downwards():
+    # model < flight < design < sim < studies < cli; validation and plotting are leaves
+    order = ["validation", "plotting", "model", "flight", "design", "sim", "studies", "cli"]
+    src = ROOT / "src" / "lvctrl"
+    import re
+
+    for path in src.rglob("*.py"):
+        rel = path.relative_to(src)
+        wing = rel.parts[0].removesuffix(".py")
+        if wing == "__init__" or wing == "data":
+            continue
+        text = path.read_text()
+        for m in re.finditer(r"^\s*from (\.+)([a-z_]*)", text, flags=re.M):
+            dots, name = len(m.group(1)), m.group(2)
+            if len(rel.parts) == 1:  # a top-level module
+                target = name.split(".")[0]
+            elif dots == 1:
+                target = wing
+            else:
+                target = name.split(".")[0]
+            if target in ("", "__init__"):
+                continue
+            assert order.index(target) <= order.index(wing), f"{rel} imports {target}"
+            if wing in ("validation", "plotting"):
+                assert target == wing, f"{rel} is a leaf but imports {target}"
