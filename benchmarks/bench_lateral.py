@@ -3,7 +3,7 @@
 Peers, measured in the same run on the same noise (seed 0) and gust:
   (a) scipy.integrate.solve_ivp RK45 at the thesis's ode45 tolerances (rtol 1e-3, atol 1e-6),
   (b) solve_ivp DOP853 at rtol 1e-9 (the tight reference),
-both through lvctrl.reference_sim.reference_lateral (one solve_ivp per 1/400 s hold, the
+both through lvctrl.sim.reference.reference_simulation of the same LateralModel (one solve_ivp per 1/400 s hold, the
 direct form with the coefficients varying within each hold).  lvctrl's time is the best of
 three; each peer runs once.
 
@@ -20,8 +20,10 @@ import numpy as np
 
 import lvctrl
 from lvctrl.flight.ascent import fly
+from lvctrl.sim.engine import flight_samples
+from lvctrl.sim.engine import noise_draws as _draws
 from lvctrl.sim.lateral import LateralModel, design_gust
-from lvctrl.sim.engine import flight_samples, noise_draws as _draws
+from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.verify import simulate_design
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -48,18 +50,19 @@ def main():
     times = []
     for _ in range(3):
         t = time.perf_counter()
-        rec = simulate_lateral(design, flight, draws, t0, samples=samples, gust=gust)
+        rec = simulate_design(design, flight, draws, t0, samples=samples, gust=gust, axis="lateral")
         times.append(time.perf_counter() - t)
     t_lv = min(times)
     print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0, gust "
           f"{gust.force_n:g} N at {gust.t_start_s:g} s for {1e3 * gust.duration_s:.1f} ms")
-    print(f"lvctrl simulate_lateral:                 {t_lv:8.3f} s ({rec.n_blocks} blocks)")
+    print(f"lvctrl lateral simulation:              {t_lv:8.3f} s ({rec.n_blocks} blocks)")
     t = time.perf_counter()
-    ref_a = reference_lateral(design, flight, draws, t0, gust, method="RK45", rtol=1e-3, atol=1e-6)
+    model = LateralModel(design, veh, gust=gust)
+    ref_a = reference_simulation(model, flight, draws, t0, method="RK45", rtol=1e-3, atol=1e-6)
     t_a = time.perf_counter() - t
     print(f"(a) solve_ivp RK45 rtol 1e-3 atol 1e-6:  {t_a:8.1f} s")
     t = time.perf_counter()
-    ref_b = reference_lateral(design, flight, draws, t0, gust)
+    ref_b = reference_simulation(model, flight, draws, t0, rtol=1e-9)
     t_b = time.perf_counter() - t
     print(f"(b) solve_ivp DOP853 rtol 1e-9:          {t_b:8.1f} s")
     print(f"\nratios (peer time / lvctrl time): (a) {t_a / t_lv:6.0f}x   (b) {t_b / t_lv:6.0f}x")

@@ -20,9 +20,10 @@ import numpy as np
 
 import lvctrl
 from lvctrl.flight.ascent import fly
+from lvctrl.sim.engine import flight_samples
+from lvctrl.sim.engine import noise_draws as _draws
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
 from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.engine import flight_samples, noise_draws as _draws
 from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]

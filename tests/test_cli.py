@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import lvctrl
-
 from lvctrl.cli import main
 
 

@@ -12,10 +12,18 @@ import pytest
 import lvctrl
 from lvctrl import analysis
 from lvctrl.design.controllers import (
-    build_controller, closed_loop, design_plant, listing_closed_loop, lqr_gain, pid_controller,
-    place_ppf, ppf_controller, ppf_normalised_gain,
+    build_controller,
+    closed_loop,
+    design_from_dict,
+    design_plant,
+    listing_closed_loop,
+    load_design,
+    lqr_gain,
+    pid_controller,
+    place_ppf,
+    ppf_controller,
+    ppf_normalised_gain,
 )
-from lvctrl.design.controllers import design_from_dict, load_design
 from lvctrl.design.files import PIDSpec, PPFFilter, PPFSpec, design_to_toml
 from lvctrl.model.listings import sscont3ppf
 
@@ -144,7 +152,8 @@ gain = 0.3
     ("freq_hz = 32.0", "freq_hz = -32.0", r"\[isolator\]: freq_hz: got -32.0; allowed: > 0"),
     ('kind = "stroke"', 'kind = "payload_accel"',
      r"\[sensor\] kind: got 'payload_accel', which a ppf controller cannot use; allowed: stroke, payload_position"),
-    ("damping_ratio = 0.01", "damping_ratio = 0.01\ncolour = 3", r"\[isolator\] colour: unknown key; allowed keys are damping_ratio, freq_hz"),
+    ("damping_ratio = 0.01", "damping_ratio = 0.01\ncolour = 3",
+     r"\[isolator\] colour: unknown key; allowed keys are damping_ratio, freq_hz"),
     ("design_time_s = 27.0", "design_time_s = 900.0", r"design_time_s: got 900 s, outside the flight"),
 ])
 def test_bad_design_files(tmp_path, old, new, message):
@@ -318,6 +327,7 @@ def test_lateral_lqr_is_control_lqr_on_the_lateral_plant():
     k = build_controller(d, axis="lateral")
     np.testing.assert_allclose(-k.D, k_ref, rtol=1e-8)
     assert np.max(closed_loop(d, axis="lateral").poles().real) < 0
-    with pytest.raises(lvctrl.FileFormatError, match=r"\[lateral\] sensor: got 'rocking' for a lqr controller; allowed: state"):
+    with pytest.raises(lvctrl.FileFormatError,
+                       match=r"\[lateral\] sensor: got 'rocking' for a lqr controller; allowed: state"):
         design_from_dict({**PASSIVE, "lateral": {"sensor": "rocking",
                                                  "controller": {"type": "lqr", **weights}}}, "x")

@@ -8,7 +8,13 @@ from scipy.integrate import solve_ivp
 import lvctrl
 from lvctrl.flight.ascent import fly
 from lvctrl.flight.environment import (
-    couple, environment, fly_with_vibes, gust_for, noisefilt, shape_noise, white_noise,
+    couple,
+    environment,
+    fly_with_vibes,
+    gust_for,
+    noisefilt,
+    shape_noise,
+    white_noise,
 )
 
 VEH = lvctrl.load_vehicle()
@@ -36,7 +42,7 @@ def test_shaping_is_the_continuous_filter_on_held_noise():
     ts = ENV.sample_time_s
     x = np.zeros(4)
     for k in range(60):
-        sol = solve_ivp(lambda t, x: a @ x + b[:, 0] * u[k], (0, ts), x, method="DOP853",
+        sol = solve_ivp(lambda t, x, uk=u[k]: a @ x + b[:, 0] * uk, (0, ts), x, method="DOP853",
                         rtol=1e-12, atol=1e-12, dense_output=True)
         y_mid = c[0] @ sol.sol(ts / 2) + d[0, 0] * u[k]
         assert shaped[k, 1] == pytest.approx(y_mid, rel=1e-7, abs=1e-6 * abs(u).max())

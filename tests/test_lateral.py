@@ -7,9 +7,15 @@ import pytest
 import scipy.linalg
 
 import lvctrl
-from lvctrl.model.lateral import (LATERAL_INPUTS, LATERAL_OUTPUTS, chain_for_properties, lateral_chain,
-                            lateral_plant_matrices, ring_rotational_stiffness)
 from lvctrl.model.inertia import lateral_properties
+from lvctrl.model.lateral import (
+    LATERAL_INPUTS,
+    LATERAL_OUTPUTS,
+    chain_for_properties,
+    lateral_chain,
+    lateral_plant_matrices,
+    ring_rotational_stiffness,
+)
 from lvctrl.model.modes import MODE_LABELS, chain_modes, label_by_energy
 
 VEH = lvctrl.load_vehicle()

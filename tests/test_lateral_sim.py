@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 
 import lvctrl
+from lvctrl.cli import main as cli_main
 from lvctrl.design.files import LateralControl, PPFFilter, PPFSpec
 from lvctrl.flight.environment import gust_for
-from lvctrl.sim.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
 from lvctrl.model.lateral import lateral_chain
-from lvctrl.sim.reference import reference_simulation
 from lvctrl.model.modes import MODE_LABELS
-from lvctrl.cli import main as cli_main
 from lvctrl.sim.engine import noise_draws as _draws
+from lvctrl.sim.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
+from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.verify import simulate_design, verify
 
 VEH = lvctrl.load_vehicle()

@@ -8,7 +8,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import control
 import numpy as np
 import pytest
 

@@ -92,5 +92,6 @@ def test_vectorised_matches_scalar():
 
 @pytest.mark.parametrize("bad", [-0.1, 764.0, 1e4, np.nan])
 def test_time_outside_flight(bad):
-    with pytest.raises(ValueError, match=r"t: got .* outside the flight; allowed: 0 <= t < 764 s|t: got .*; allowed: finite times in s"):
+    with pytest.raises(ValueError, match=r"t: got .* outside the flight; allowed: 0 <= t < 764 s"
+                                         r"|t: got .*; allowed: finite times in s"):
         component_masses(bad)

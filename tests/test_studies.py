@@ -10,8 +10,8 @@ from scipy import stats
 
 import lvctrl
 from lvctrl.cli import main
-from lvctrl.studies.compare import CSV_COLUMNS, Statistic, compare
 from lvctrl.sim.verify import verify
+from lvctrl.studies.compare import CSV_COLUMNS, Statistic, compare
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = sorted(glob.glob(str(ROOT / "designs" / "*.toml")))
@@ -88,7 +88,8 @@ def test_unreachable_scheduler():
 
 
 def test_sweeps_tables_and_figures(tmp_path):
-    from lvctrl.studies.sweeps import frequency_grid as _freqs, sweep_hybrid, sweep_passive, sweep_sub
+    from lvctrl.studies.sweeps import frequency_grid as _freqs
+    from lvctrl.studies.sweeps import sweep_hybrid, sweep_passive, sweep_sub
 
     span = (24.0, 26.0)
     p = sweep_passive(_freqs(28, 32, 2), (0.01, 0.02), span_s=span, workers=1)
@@ -166,3 +167,60 @@ def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys)
     assert main(["sweep", "lateral", "--from", "30", "--to", "30", "--span", "24:25",
                  "--out", str(tmp_path), "--quiet", "--workers", "1"]) == 0
     assert (tmp_path / "sweep_lateral.png").is_file() and (tmp_path / "sweep_lateral.csv").is_file()
+
+
+def _sweep(kind, rows):
+    from lvctrl.studies.sweeps import SweepResult
+
+    return SweepResult(kind, "isolator_hz", tuple(rows), 1, (0.0, 90.0))
+
+
+def _studies(best_change_pct, mask_best_pct):
+    """A synthetic chapter-3 result: passive sweeps whose best reduction is given."""
+    from lvctrl.studies.reproduce import Studies
+
+    def passive(best):
+        return _sweep("passive", [
+            {"isolator_hz": f, "payload_change_vs_baseline_pct": best + abs(f - 30.0),
+             "sub_change_vs_baseline_pct": f - 30.0, "baseline_payload_rms_g": 1.0}
+            for f in (25.0, 30.0, 35.0, 40.0)])
+
+    hyb = {c: _sweep("hybrid", [{"payload_change_vs_passive_pct": v, "sub_change_vs_passive_pct": 1.0}
+                                for v in (-10.0, -9.0)]) for c in ("pid", "ppf", "lqg")}
+    lat = _sweep("lateral", [{"isolator_hz": f, "rocking_min_hz": 0.44 * f,
+                              "peak_payload_top_m": 0.02 / f, "payload_lateral_rms_g": 0.1}
+                             for f in (10.0, 20.0, 40.0)])
+    return Studies(
+        passive=passive(best_change_pct), passive_mask=passive(mask_best_pct),
+        passive_mixed=passive(mask_best_pct),
+        damping=_sweep("passive", [{"damping_ratio": z, "payload_change_vs_baseline_pct": -30.0 + z}
+                                   for z in (0.01, 0.02)]),
+        hybrid=hyb, sub=_sweep("sub", [{"sub_hz": 70.0, "sub_change_vs_baseline_pct": -5.0}]),
+        lateral=lat, lateral_points={(r, f): (0.44 if r == "ring" else 0.04) * f
+                                     for r in ("ring", "thesis") for f in (13.2, 25.0, 40.0, 200.0)},
+        crossover=np.array([62.0, 64.0]), line7=0.8, line13=200.0, line7_ode45=0.7,
+        ode45_window_s=(30.0, 50.0), seeds=1, hybrid_seeds=1, span_s=(0.0, 90.0), elapsed_s=1.0,
+        gnc_floor_hz=6.0)
+
+
+def test_reproduction_verdicts_follow_the_tolerances():
+    # the verdicts are computed from the numbers and the tolerances (data), not written in
+    from lvctrl.studies.reproduce import TOLERANCES, claims, render
+
+    s = _studies(best_change_pct=-80.0, mask_best_pct=-60.0)
+    rows = {c.claim: c for c in claims(s)}
+    best = rows["payload RMS change at the best frequency"]
+    # -80 % is within 10 points of the thesis's -87.5 %; -60 % is not
+    assert best.agrees is True and best.agrees_mask is False
+    assert rows["best passive isolator frequency"].agrees  # 30 Hz is the minimum built in
+    assert rows["baseline/passive payload PSDs cross"].agrees  # 63 Hz, thesis near 60
+    # hybrid -9.5 % on average: within the 5 points of -9.8 %
+    assert rows["hybrid (PID) further change vs passive, average 25-40 Hz"].agrees
+    assert rows["hybrid (LQG) further change vs passive, average 25-40 Hz"].agrees is None
+    assert rows["an unexplained 7 Hz line in the baseline sub-component spectrogram"].agrees is False
+    # a tighter tolerance flips the verdict: |-80 + 87.5| = 7.5 > 5
+    tight = {c.claim: c for c in claims(s, {"reduction_points": 5.0})}
+    assert tight["payload RMS change at the best frequency"].agrees is False
+    assert TOLERANCES["reduction_points"] == 10.0
+    text = render(s, claims(s))
+    assert text.count("\n| ") == len(claims(s)) + 1  # one table row per claim, after the header

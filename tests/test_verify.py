@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.flight.ascent import fly
 from lvctrl.design.controllers import load_design
-from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
-from lvctrl.sim.reference import reference_simulation
+from lvctrl.flight.ascent import fly
 from lvctrl.sim.axial import AxialModel
 from lvctrl.sim.engine import noise_draws as _draws
+from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -140,7 +140,8 @@ def test_outputs_and_bad_input(tmp_path):
         verify(DESIGN["baseline"], span_s=(0.0, 800.0))
     with pytest.raises(ValueError, match=r"allowed: times on the 0.0025 s noise sample grid"):
         verify(DESIGN["baseline"], span_s=(0.0, 1.0001))
-    with pytest.raises(ValueError, match=r"white_noise: got shape .*; allowed: finite with shape \(n_samples >= 400, 2\)"):
+    with pytest.raises(ValueError,
+                       match=r"white_noise: got shape .*; allowed: finite with shape \(n_samples >= 400, 2\)"):
         verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
 
 

@@ -5,7 +5,8 @@ time-varying launch-vehicle + satellite lumped-mass model, frozen-time linear
 plants for controller design, and verification on the full flight.
 """
 
-from importlib.metadata import PackageNotFoundError, version as _dist_version
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _dist_version
 
 from . import design, flight, model, sim, studies
 from .design import analysis, controllers

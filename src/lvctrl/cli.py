@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .model.massprops import COMPONENTS, component_masses
 from .flight.ascent import fly, write_flight_csv
-from .model.modes import modes
 from .flight.orbit import final_orbit, search_orbit
+from .model.massprops import COMPONENTS, component_masses
+from .model.modes import modes
 from .model.vehicle import load_vehicle
 
 
@@ -184,8 +184,14 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .studies.sweeps import (frequency_grid, sweep_crossover, sweep_hybrid, sweep_lateral,
-                                 sweep_passive, sweep_sub)
+    from .studies.sweeps import (
+        frequency_grid,
+        sweep_crossover,
+        sweep_hybrid,
+        sweep_lateral,
+        sweep_passive,
+        sweep_sub,
+    )
 
     common = {"seeds": args.seeds, "span_s": _parse_span(args.span), "workers": args.workers,
               "scheduler": args.scheduler, "progress": not args.quiet,
@@ -195,7 +201,8 @@ def _cmd_sweep(args) -> int:
         try:
             dampings = [float(v) for v in args.damping.split(",")]
         except ValueError:
-            raise ValueError(f"--damping: got {args.damping!r}; allowed: a comma-separated list of damping ratios") from None
+            raise ValueError(f"--damping: got {args.damping!r}; allowed: a comma-separated list of "
+                             "damping ratios") from None
         for z in dampings:
             if not 0.0 <= z < 1.0:
                 raise ValueError(f"--damping: got {z!r}; allowed: [0, 1)")
@@ -209,7 +216,8 @@ def _cmd_sweep(args) -> int:
         try:
             zeta = float(args.damping)
         except ValueError:
-            raise ValueError(f"--damping: got {args.damping!r}; allowed: one damping ratio for a lateral sweep") from None
+            raise ValueError(f"--damping: got {args.damping!r}; allowed: one damping ratio for a "
+                             "lateral sweep") from None
         if not 0.0 <= zeta < 1.0:
             raise ValueError(f"--damping: got {zeta!r}; allowed: [0, 1)")
         result = sweep_lateral(freqs, damping_ratio=zeta, **common)

@@ -15,17 +15,23 @@ from functools import lru_cache
 
 import control
 import numpy as np
-from scipy.optimize import minimize
-
-from scipy.optimize import linear_sum_assignment
+from scipy.optimize import linear_sum_assignment, minimize
 
 from ..flight.ascent import fly
 from ..flight.environment import force_psd
 from ..model.axial import axial_chain
 from ..model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
 from ..model.vehicle import resolve_vehicle
-from .controllers import (DISTURBANCES, build_controller, close_loop, closed_loop, design_plant,
-                          loop_transfer, ppf_normalised_gain, resolve_design)
+from .controllers import (
+    DISTURBANCES,
+    build_controller,
+    close_loop,
+    closed_loop,
+    design_plant,
+    loop_transfer,
+    ppf_normalised_gain,
+    resolve_design,
+)
 from .files import Design
 from .registry import PIDSpec, controller_type
 
@@ -166,7 +172,7 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
 
 def transmissibility(design: Design, freq_hz, t: float | None = None, *, controller=None,
                      vehicle=None):
-    """|a_P / a_I| and |a_1 / a_I| (absolute accelerations) vs frequency (Hz).
+    """``|a_P / a_I|`` and ``|a_1 / a_I|`` (absolute accelerations) vs frequency (Hz).
 
     The LV-interface (Inert) motion drives the payload side of the isolator
     whatever moves the Inert, so the ratio is taken on the motor-noise input.

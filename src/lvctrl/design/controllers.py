@@ -40,13 +40,22 @@ from ..model.axial import INPUTS, isolator_stiffness_damping
 from ..model.lateral import LATERAL_STATES, lateral_chain
 from ..model.listings import sscont3ppf_matrices
 from ..model.massprops import check_flight_time
-from ..model.modes import MODE_LABELS, modes as mode_history
+from ..model.modes import MODE_LABELS
+from ..model.modes import modes as mode_history
 from ..model.plant import STATES, check_axis, plant_at
-from ..model.vehicle import Vehicle, resolve_vehicle
+from ..model.vehicle import resolve_vehicle
 from ..validation import FileFormatError
 from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path
-from .registry import (BuildContext, LQGSpec, PIDSpec, controller_type, lqg_controller, lqr_gain,
-                       pid_controller, ppf_controller)
+from .registry import (
+    BuildContext,
+    LQGSpec,
+    PIDSpec,
+    controller_type,
+    lqg_controller,
+    lqr_gain,
+    pid_controller,
+    ppf_controller,
+)
 
 __all__ = [
     "design_plant", "build_controller", "closed_loop", "loop_transfer", "pid_controller",

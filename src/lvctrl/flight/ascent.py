@@ -55,11 +55,12 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, minimize_scalar
 
-from ..validation import check_positive
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
+from ..validation import check_positive
 
-__all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n", "pitch_rad", "breakpoints"]
+__all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n",
+           "pitch_rad", "breakpoints"]
 
 
 def atmosphere(h_m, vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray, float]:

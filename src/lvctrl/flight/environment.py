@@ -49,9 +49,9 @@ import numpy as np
 import scipy.linalg
 import scipy.signal
 
+from ..model.vehicle import Environment, Vehicle, resolve_vehicle
 from ..validation import check_positive
 from .ascent import Flight, fly
-from ..model.vehicle import Environment, Vehicle, resolve_vehicle
 
 __all__ = [
     "noisefilt",

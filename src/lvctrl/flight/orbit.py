@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from .ascent import Flight, fly
 from ..model.vehicle import Vehicle, resolve_vehicle
+from .ascent import Flight, fly
 
 __all__ = ["OrbitElements", "orbit_elements", "elements_from_state", "final_orbit", "with_timing", "search_orbit"]
 

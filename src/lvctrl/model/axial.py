@@ -60,7 +60,8 @@ from .chain import chain_matrix, reduction_for_weights
 from .massprops import component_masses
 from .vehicle import Vehicle, resolve_vehicle
 
-__all__ = ["AxialChain", "axial_chain", "chain_for_masses", "chain_matrix", "reduction_for_weights", "INPUTS", "SPRINGS", "EXTERNAL_SIGN"]
+__all__ = ["AxialChain", "axial_chain", "chain_for_masses", "INPUTS", "SPRINGS", "EXTERNAL_SIGN",
+           "isolator_stiffness_damping", "resolve_isolator"]
 
 #: Inputs of the axial model, in the column order of the forcing matrix
 #: (the order of the listing's five B columns).

@@ -78,10 +78,10 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from .inertia import LateralProperties, lateral_properties
-from .massprops import COMPONENTS
 from .axial import resolve_isolator
 from .chain import chain_matrix, reduction_for_weights, state_matrices
+from .inertia import LateralProperties, lateral_properties
+from .massprops import COMPONENTS
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
 
 __all__ = [

@@ -33,10 +33,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .axial import AxialChain, axial_chain, resolve_isolator
+from .chain import check_axis, state_matrices
 from .lateral import LateralChain, lateral_chain
 from .massprops import check_flight_time
-from .chain import check_axis, state_matrices
-from .axial import AxialChain, axial_chain, resolve_isolator
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = [
@@ -53,7 +53,7 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
     Returns
     -------
     freq_hz : ndarray, shape (4,)
-        Undamped natural frequencies |lambda| / 2 pi, Hz.
+        Undamped natural frequencies ``|lambda| / 2 pi``, Hz.
     damping_ratio : ndarray, shape (4,)
     shapes : ndarray, shape (5, 4), complex
         Mode shapes over all five components (positions, or rotations for a

@@ -44,7 +44,13 @@ from ..design.files import Design
 from ..flight.ascent import Flight
 from ..flight.environment import Gust, gust_for
 from ..model.inertia import lateral_properties
-from ..model.lateral import LATERAL_INPUTS, LATERAL_OUTPUTS, LateralChain, chain_for_properties, lateral_plant_matrices
+from ..model.lateral import (
+    LATERAL_INPUTS,
+    LATERAL_OUTPUTS,
+    LateralChain,
+    chain_for_properties,
+    lateral_plant_matrices,
+)
 from ..model.modes import MODE_LABELS, modes
 from ..model.vehicle import Vehicle
 from .axial import stage_change_map
@@ -277,7 +283,7 @@ class LateralSummary:
     fairing_in_span: bool = True
     actuator_peak_n: float = 0.0
     #: each of the two actuators carries half the axial command plus or minus the
-    #: differential one: max |F_axial / 2 +- u| over the span, and half the design's
+    #: differential one: max ``|F_axial / 2 +- u|`` over the span, and half the design's
     #: axial force limit as its capacity (None without a limit)
     per_actuator_peak_n: float | None = None
     per_actuator_limit_n: float | None = None

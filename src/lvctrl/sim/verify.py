@@ -23,14 +23,22 @@ import numpy as np
 from ..design.controllers import resolve_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
 from ..flight.ascent import Flight, fly
-from ..flight.environment import couple, environment as make_environment
+from ..flight.environment import couple
+from ..flight.environment import environment as make_environment
 from ..model.massprops import COMPONENTS
 from ..model.vehicle import Vehicle, resolve_vehicle
 from .axial import AxialModel
-from .engine import (DivergenceError, FlightSamples, SimulationRecord, flight_samples, noise_draws, simulate,
-                     span_indices)
+from .engine import (
+    DivergenceError,
+    FlightSamples,
+    SimulationRecord,
+    flight_samples,
+    noise_draws,
+    simulate,
+    span_indices,
+)
 from .lateral import LateralModel, fly_lateral, isolator_floor, lateral_summary
-from .metrics import psd, rmsg, run_metrics, sliding_rms, spectrogram, transmission_ratio
+from .metrics import psd, run_metrics, sliding_rms, spectrogram, transmission_ratio
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "baseline_design",
            "SimulationRecord"]

@@ -6,8 +6,17 @@ aggregate them; ``reproduce`` writes the chapter-3 report.
 """
 
 from .compare import ComparisonRow, Statistic, compare, format_table, frozen_stability, write_csv
-from .sweeps import (SweepResult, passive_design, psd_crossover, retuned, sweep_crossover,
-                     sweep_hybrid, sweep_lateral, sweep_passive, sweep_sub)
+from .sweeps import (
+                     SweepResult,
+                     passive_design,
+                     psd_crossover,
+                     retuned,
+                     sweep_crossover,
+                     sweep_hybrid,
+                     sweep_lateral,
+                     sweep_passive,
+                     sweep_sub,
+)
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "format_table", "frozen_stability",
            "write_csv", "SweepResult", "passive_design", "psd_crossover", "retuned",

@@ -26,8 +26,15 @@ from ..sim.lateral import isolator_floor
 from ..sim.metrics import psd
 from ..sim.reference import reference_simulation
 from ..sim.verify import baseline_design, verify
-from .sweeps import (SweepResult, passive_design, psd_crossover, sweep_hybrid, sweep_lateral,
-                     sweep_passive, sweep_sub)
+from .sweeps import (
+    SweepResult,
+    passive_design,
+    psd_crossover,
+    sweep_hybrid,
+    sweep_lateral,
+    sweep_passive,
+    sweep_sub,
+)
 
 __all__ = ["reproduce", "run_studies", "claims", "render", "Claim", "Studies", "TOLERANCES",
            "MASK_DAMPING_RATIO"]
@@ -86,6 +93,11 @@ class Claim:
     agrees: bool | None
     agrees_mask: bool | None = None
     verdict: str = ""
+
+    def __post_init__(self):
+        for name in ("agrees", "agrees_mask"):
+            value = getattr(self, name)
+            object.__setattr__(self, name, None if value is None else bool(value))
 
 
 def _line_ratio(f, p, f0, half=0.6, ring=(3.0, 11.0)):
@@ -259,7 +271,7 @@ def _line_and_lateral_claims(s: Studies, tol: dict) -> list[Claim]:
               f"rtol 1e-3 over {w[0]:g}-{w[1]:g} s: {s.line7_ode45:.2f}", "-", present, None,
               _verdict(present)),
         Claim("isolators near the 13.2 Hz LV mode left out: their payload rocking may reach the "
-              f"GN&C band (GFO: no mode below 6 Hz); 25 Hz a reasonable lower limit",
+              "GN&C band (GFO: no mode below 6 Hz); 25 Hz a reasonable lower limit",
               "13.2 Hz too soft, 25 Hz acceptable",
               f"rocking {r132:.2f} Hz at 13.2 Hz, {r25:.2f} Hz at 25 Hz; {cross_txt} (`ring` "
               "reading, the default)",

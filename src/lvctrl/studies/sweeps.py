@@ -99,7 +99,7 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
     n = seeds
     chunks = [results[i * n:(i + 1) * n] for i in range(len(runs))]
     out = []
-    for (label, d, v), mine in zip(points, chunks[len(vehicles):]):
+    for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
         b = chunks[vehicles.index(v)]
         row = dict(label)
         for m in SWEEP_METRICS:
@@ -122,6 +122,7 @@ def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
     >>> frequency_grid(25, 40, 5)
     array([25., 30., 35., 40.])
     """
+    start, stop, step = float(start), float(stop), float(step)
     if not (np.isfinite(step) and step > 0):
         raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 Hz")
     if not (np.isfinite(start) and np.isfinite(stop) and start > 0 and stop >= start):
