@@ -1,0 +1,35 @@
+"""Every docstring example of the installed package runs and prints what it says.
+
+The doctests run on the modules as imported (installed or editable), one test per
+module, so a failing example names its module.
+"""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import pkgutil
+
+import pytest
+
+import lvctrl
+
+MODULES = sorted(m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl."))
+
+
+def test_every_wing_is_walked():
+    # the walk finds the package's modules (not an empty list that would pass vacuously)
+    assert {"lvctrl.validation", "lvctrl.model.plant", "lvctrl.sim.engine",
+            "lvctrl.studies.sweeps", "lvctrl.cli"} <= set(MODULES)
+    finder = doctest.DocTestFinder()
+    examples = sum(len(t.examples) for name in MODULES
+                   for t in finder.find(importlib.import_module(name)))
+    assert examples >= 10
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_docstring_examples(name):
+    module = importlib.import_module(name)
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE,
+                             verbose=False, report=True)
+    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
