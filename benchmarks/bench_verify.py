@@ -3,9 +3,13 @@
 Peers, measured in the same run on the same noise (seed 0):
   (a) scipy.integrate.solve_ivp RK45 at the thesis's ode45 tolerances (rtol 1e-3, atol 1e-6),
   (b) solve_ivp DOP853 at rtol 1e-10 (the tight reference),
-both through lvctrl.reference_sim (one solve_ivp per 1/400 s hold, the held noise being a step
-at every sample; coefficients interpolated within each hold). lvctrl's timing is the best of
-three; each peer runs once.
+both through lvctrl.sim.reference (one solve_ivp per 1/400 s hold, the held noise being a step
+at every sample; coefficients interpolated within each hold). lvctrl's in-process timings
+are the best of three warm calls (the numba kernels compiled and cached, the first call
+made); each peer runs once.  It also times the command a user types, `lvctrl verify
+designs/pid_32hz.toml` (lateral on, as by default), as a whole process: median of five.
+Everything runs with one BLAS thread (threadpoolctl; the matrices are at most 30 x 30),
+which it prints.
 
     python benchmarks/bench_verify.py [--design designs/pid_32hz.toml] [--span 0:90]
 """
@@ -13,10 +17,13 @@ three; each peer runs once.
 from __future__ import annotations
 
 import argparse
+import shutil
+import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
 from lvctrl.flight.ascent import fly
@@ -61,14 +68,21 @@ def main():
     flight = fly(t_end=t1 + 0.0025)
 
     # the axial verification the peers integrate; the lateral model has its own benchmark
-    # (bench_lateral.py), and verify with it is timed below for reference
+    # (bench_lateral.py), and verify with it (the default) is timed too
+    verify(design, span_s=(t0, t1))  # the first call: kernels loaded, caches filled
     t_verify, result = best_of(lambda: verify(design, span_s=(t0, t1), lateral=False))
     t_verify_lat, _ = best_of(lambda: verify(design, span_s=(t0, t1)))
     samples = flight_samples(flight, t0, draws.shape[0])
     t_sim, rec = best_of(lambda: simulate_design(design, flight, draws, t0, samples=samples))
-    print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0")
-    print(f"lvctrl.verify (design + baseline, flight included): {t_verify:8.3f} s")
-    print(f"  the same with the lateral model and floor check:   {t_verify_lat:8.3f} s")
+    blas = ", ".join(f"{i['internal_api']} {i['num_threads']} thread(s)" for i in threadpool_info()
+                     if i["user_api"] == "blas")
+    print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0; BLAS: {blas}")
+    cmd = _command_time(args.design) if args.span == "0:90" else None
+    if cmd is not None:
+        print(f"`lvctrl verify {Path(args.design).relative_to(ROOT)}` (whole process, median of 5): "
+              f"{cmd:6.2f} s")
+    print(f"lvctrl.verify, warm, lateral on (the default):      {t_verify_lat:8.3f} s")
+    print(f"lvctrl.verify, warm, lateral off (design + baseline + flight): {t_verify:5.3f} s")
     print(f"lvctrl simulate_design (this design only):          {t_sim:8.3f} s "
           f"({rec.n_blocks} coefficient blocks)")
 
@@ -92,5 +106,20 @@ def main():
           f"sub-component {result.sub_rms_g:.4f} g")
 
 
+def _command_time(design: str, repeat: int = 5) -> float | None:
+    """Median wall time of ``lvctrl verify DESIGN`` as a whole process (None without it)."""
+    exe = shutil.which("lvctrl")
+    if exe is None:
+        return None
+    subprocess.run([exe, "verify", design], capture_output=True, check=True)  # numba cache warm
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run([exe, "verify", design], capture_output=True, check=True)
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
 if __name__ == "__main__":
-    main()
+    with threadpool_limits(limits=1):
+        main()

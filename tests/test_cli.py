@@ -36,7 +36,7 @@ def test_modes_csv_and_plot(tmp_path, capsys):
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["modes", "--isolator-hz", "-1"], "isolator_hz: got -1.0; allowed: a finite number > 0 Hz"),
+        (["modes", "--isolator-hz", "-1"], "isolator_hz: got -1.0; allowed: a frequency 0.1 <= f <= 10000 Hz"),
         (["modes", "--damping", "1.5"], r"damping_ratio: got 1.5; allowed: [0, 1)"),
         (["modes", "--to", "800"], "--to: got 800.0; allowed: 0 <= --to < 764 s"),
         (["modes", "--step", "0"], "--step: got 0.0; allowed: a finite number > 0 s"),
@@ -80,7 +80,7 @@ def test_design_command_prints_poles_margins_ppf_check_and_robustness(tmp_path, 
                  "--rlocus", str(rl), "--nyquist", str(nyq), "--robust"]) == 0
     out = capsys.readouterr().out
     assert "closed loop at the design instant: stable" in out
-    assert "PPF normalised gain -0.005815: statically stable (< 1)" in out
+    assert "PPF normalised gain -0.005815 (the sscont3ppf sign): statically stable (< 1)" in out
     assert "margins: gain" in out and "# stable with margins at all 91 instants 0-90 s" in out
     rows = [ln for ln in out.splitlines() if ln[:6].strip().replace(".", "").isdigit()]
     assert len(rows) == 91

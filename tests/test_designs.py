@@ -148,8 +148,9 @@ gain = 0.3
 @pytest.mark.parametrize("old, new, message", [
     ('type = "ppf"', 'type = "fuzzy"', r"\[controller\] type: got 'fuzzy'; allowed: none, pid, ppf, lqr, lqg"),
     ("gain = 0.3", "gain = 1.2", r"\[controller\] filters: normalised PPF gain 1.2 >= 1; allowed: < 1"),
-    ("freq_hz = 30.0", "freq_hz = -30.0", r"\[controller.filters\[0\]\]: freq_hz: got -30.0; allowed: > 0"),
-    ("freq_hz = 32.0", "freq_hz = -32.0", r"\[isolator\]: freq_hz: got -32.0; allowed: > 0"),
+    ("freq_hz = 30.0", "freq_hz = -30.0",
+     r"\[controller.filters\[0\]\]: freq_hz: got -30.0; allowed: 0.1 <= f <= 10000 Hz"),
+    ("freq_hz = 32.0", "freq_hz = -32.0", r"\[isolator\]: freq_hz: got -32.0; allowed: 0.1 <= f <= 10000 Hz"),
     ('kind = "stroke"', 'kind = "payload_accel"',
      r"\[sensor\] kind: got 'payload_accel', which a ppf controller cannot use; allowed: stroke, payload_position"),
     ("damping_ratio = 0.01", "damping_ratio = 0.01\ncolour = 3",

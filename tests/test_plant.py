@@ -36,8 +36,8 @@ def test_plant_after_staging_uses_stage_two():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"isolator_hz": 0.0}, r"isolator_hz: got 0.0; allowed: a finite number > 0 Hz"),
-        ({"isolator_hz": -30.0}, r"isolator_hz: got -30.0; allowed: a finite number > 0 Hz"),
+        ({"isolator_hz": 0.0}, r"isolator_hz: got 0.0; allowed: a frequency 0.1 <= f <= 10000 Hz"),
+        ({"isolator_hz": -30.0}, r"isolator_hz: got -30.0; allowed: a frequency 0.1 <= f <= 10000 Hz"),
         ({"damping_ratio": 1.0}, r"damping_ratio: got 1.0; allowed: \[0, 1\)"),
         ({"damping_ratio": -0.01}, r"damping_ratio: got -0.01; allowed: \[0, 1\)"),
     ],

@@ -62,7 +62,7 @@ def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
 
 def test_compare_bad_input(tmp_path, capsys):
     assert main(["compare", str(tmp_path / "*.toml")]) == 2
-    assert "no design files matched" in capsys.readouterr().err
+    assert "which matches no design file" in capsys.readouterr().err
     with pytest.raises(ValueError, match="--seeds: got 0; allowed: an integer >= 1"):
         compare(DESIGNS[:1], seeds=0)
     with pytest.raises(ValueError, match="designs: got none; allowed: one or more design files"):

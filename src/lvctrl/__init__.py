@@ -3,74 +3,63 @@
 The system of the 1999 thesis "Whole Spacecraft Vibration Isolation": a
 time-varying launch-vehicle + satellite lumped-mass model, frozen-time linear
 plants for controller design, and verification on the full flight.
+
+The public names below are loaded on first use (PEP 562), so ``import lvctrl`` and
+the ``lvctrl`` command start quickly and import python-control, scipy.signal and
+matplotlib only when a call needs them.
 """
 
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _dist_version
-
-from . import design, flight, model, sim, studies
-from .design import analysis, controllers
-from .design.controllers import load_design
-from .design.files import Design, save_design
-from .flight import environment, orbit
-from .flight.ascent import Flight, FlightEvent, fly
-from .model import listings as reference
-from .model.axial import INPUTS, AxialChain, axial_chain
-from .model.inertia import lateral_properties
-from .model.lateral import LateralChain, lateral_chain, lateral_plant
-from .model.massprops import COMPONENTS, ComponentMasses, component_masses
-from .model.modes import MODE_LABELS, Crossing, ModeHistory, modes
-from .model.plant import OUTPUTS, STATES, axial_plant, plant_at
-from .model.vehicle import Vehicle, load_vehicle
-from .sim import reference as reference_sim
-from .sim.verify import VerificationResult, verify
-from .validation import FileFormatError
 
 try:  # one version string: the one pyproject.toml gives the installed distribution
     __version__ = _dist_version("lvctrl")
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0+unknown"
 
-__all__ = [
-    "AxialChain",
-    "LateralChain",
-    "lateral_chain",
-    "lateral_plant",
-    "lateral_properties",
-    "Design",
-    "load_design",
-    "save_design",
-    "analysis",
-    "controllers",
-    "Flight",
-    "FlightEvent",
-    "fly",
-    "environment",
-    "COMPONENTS",
-    "ComponentMasses",
-    "Crossing",
-    "FileFormatError",
-    "INPUTS",
-    "MODE_LABELS",
-    "ModeHistory",
-    "OUTPUTS",
-    "STATES",
-    "Vehicle",
-    "VerificationResult",
-    "verify",
-    "axial_chain",
-    "axial_plant",
-    "component_masses",
-    "load_vehicle",
-    "modes",
-    "plant_at",
-    "reference",
-    "reference_sim",
-    "orbit",
-    "model",
-    "flight",
-    "design",
-    "sim",
-    "studies",
-    "__version__",
-]
+#: public name -> (module below lvctrl, attribute or None for the module itself)
+_PUBLIC = {
+    "model": ("model", None), "flight": ("flight", None), "design": ("design", None),
+    "sim": ("sim", None), "studies": ("studies", None),
+    "analysis": ("design.analysis", None), "controllers": ("design.controllers", None),
+    "environment": ("flight.environment", None), "orbit": ("flight.orbit", None),
+    "reference": ("model.listings", None), "reference_sim": ("sim.reference", None),
+    "load_design": ("design.controllers", "load_design"),
+    "Design": ("design.files", "Design"), "save_design": ("design.files", "save_design"),
+    "Flight": ("flight.ascent", "Flight"), "FlightEvent": ("flight.ascent", "FlightEvent"),
+    "fly": ("flight.ascent", "fly"),
+    "INPUTS": ("model.axial", "INPUTS"), "AxialChain": ("model.axial", "AxialChain"),
+    "axial_chain": ("model.axial", "axial_chain"),
+    "lateral_properties": ("model.inertia", "lateral_properties"),
+    "LateralChain": ("model.lateral", "LateralChain"), "lateral_chain": ("model.lateral", "lateral_chain"),
+    "lateral_plant": ("model.lateral", "lateral_plant"),
+    "COMPONENTS": ("model.massprops", "COMPONENTS"),
+    "ComponentMasses": ("model.massprops", "ComponentMasses"),
+    "component_masses": ("model.massprops", "component_masses"),
+    "MODE_LABELS": ("model.modes", "MODE_LABELS"), "Crossing": ("model.modes", "Crossing"),
+    "ModeHistory": ("model.modes", "ModeHistory"), "modes": ("model.modes", "modes"),
+    "OUTPUTS": ("model.plant", "OUTPUTS"), "STATES": ("model.plant", "STATES"),
+    "axial_plant": ("model.plant", "axial_plant"), "plant_at": ("model.plant", "plant_at"),
+    "Vehicle": ("model.vehicle", "Vehicle"), "load_vehicle": ("model.vehicle", "load_vehicle"),
+    "VerificationResult": ("sim.verify", "VerificationResult"), "verify": ("sim.verify", "verify"),
+    "FileFormatError": ("validation", "FileFormatError"),
+}
+
+__all__ = sorted(_PUBLIC) + ["__version__"]
+
+
+def __getattr__(name: str):
+    try:
+        module, attr = _PUBLIC[name]
+    except KeyError:
+        raise AttributeError(f"module 'lvctrl' has no attribute {name!r}") from None
+    value = import_module(f".{module}", __name__)
+    if attr is not None:
+        value = getattr(value, attr)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return __all__

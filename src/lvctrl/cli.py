@@ -6,26 +6,32 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from . import __version__
-from .flight.ascent import fly, write_flight_csv
-from .flight.orbit import final_orbit, search_orbit
-from .model.massprops import COMPONENTS, component_masses
-from .model.modes import modes
-from .model.vehicle import load_vehicle
+from .outputs import OutputError, check_output_dir, check_output_file
+
+# Each command imports what it uses when it runs (inside main's error handling), so
+# `lvctrl --help` starts at once and Ctrl-C during the imports is handled too.
+
+#: The most instants a time grid of the CLI may have (a 90 s flight at 1 ms is 90 001).
+MAX_GRID_POINTS = 1_000_000
 
 
-def _time_grid(start: float, stop: float, step: float, end_s: float) -> np.ndarray:
+def _time_grid(start: float, stop: float, step: float, end_s: float):
+    """``--from --to --step`` as a time grid, each checked, at most :data:`MAX_GRID_POINTS`."""
+    import numpy as np
+
     if not 0.0 <= start < end_s:
         raise ValueError(f"--from: got {start!r}; allowed: 0 <= --from < {end_s:g} s (the flight)")
     if not 0.0 <= stop < end_s:
         raise ValueError(f"--to: got {stop!r}; allowed: 0 <= --to < {end_s:g} s (the flight)")
-    if not step > 0:
+    if not (np.isfinite(step) and step > 0):
         raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 s")
     if stop < start:
         raise ValueError(f"--to: got {stop!r} s; allowed: >= --from ({start!r} s)")
     n = int(np.floor((stop - start) / step + 1e-9)) + 1
+    if n > MAX_GRID_POINTS:
+        raise ValueError(f"--step: got {step!r} s, {n} instants from {start:g} to {stop:g} s; "
+                         f"allowed: at most {MAX_GRID_POINTS} instants (a larger --step)")
     return start + step * np.arange(n)
 
 
@@ -37,6 +43,9 @@ def _add_span(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_modes(args) -> int:
+    from .model.modes import modes
+    from .model.vehicle import load_vehicle
+
     veh = load_vehicle(args.vehicle)
     hist = modes(
         _time_grid(args.t_from, args.t_to, args.step, veh.end_s),
@@ -71,6 +80,12 @@ def _cmd_modes(args) -> int:
 
 
 def _cmd_flight(args) -> int:
+    import numpy as np
+
+    from .flight.ascent import fly, write_flight_csv
+    from .flight.orbit import final_orbit, search_orbit
+    from .model.vehicle import load_vehicle
+
     veh = load_vehicle(args.vehicle)
     flight = fly(veh, t_end=args.t_to)
     print(f"# {veh.name}: gravity-turn ascent 0-{flight.t_end_s:g} s")
@@ -87,6 +102,9 @@ def _cmd_flight(args) -> int:
 
         plot_flight(flight, args.plot)
         print(f"# wrote {args.plot}")
+    if flight.impact_s is not None:
+        print(f"# the vehicle falls back and hits the ground at t = {flight.impact_s:.2f} s")
+        return 3
     if args.orbit:
         el, _ = final_orbit(veh)
         print(f"# end of the last burn: {el.summary()}")
@@ -104,6 +122,7 @@ def _cmd_design(args) -> int:
     from .design import analysis
     from .design.controllers import load_design, loop_transfer
     from .design.registry import controller_type
+    from .model.vehicle import load_vehicle
 
     veh = load_vehicle(args.vehicle)
     d = load_design(args.design, veh)
@@ -116,10 +135,12 @@ def _cmd_design(args) -> int:
 
         loop = loop_transfer(d, vehicle=veh)
         if args.bode:
-            plot_bode(loop, args.bode, title=f"{d.name}: loop -K G at {d.design_time_s:g} s")
+            plot_bode(loop, args.bode, title=f"{d.name}: loop -K G at {d.design_time_s:g} s",
+                      margins=analysis.stability_margins(d, vehicle=veh))
             print(f"# wrote {args.bode}")
         if args.rlocus:
-            plot_root_locus(loop, args.rlocus, title=f"{d.name}: root locus of 1 + k L, k = 1 marked")
+            plot_root_locus(loop, args.rlocus,
+                            title=f"{d.name}: root locus of 1 + k L, k from 0 to 100 (k = 1: the design)")
             print(f"# wrote {args.rlocus}")
         if args.nyquist:
             plot_nyquist(loop, args.nyquist, title=f"{d.name}: Nyquist of L at {d.design_time_s:g} s")
@@ -138,6 +159,7 @@ def _parse_span(text: str) -> tuple[float, float]:
 
 
 def _cmd_verify(args) -> int:
+    from .model.vehicle import load_vehicle
     from .sim.verify import verify
 
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
@@ -145,7 +167,6 @@ def _cmd_verify(args) -> int:
                     vehicle=load_vehicle(args.vehicle))
     print(result.report())
     if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         result.to_json(args.json)
         print(f"# wrote {args.json}")
     if args.npz:
@@ -163,14 +184,16 @@ def _cmd_verify(args) -> int:
 def _cmd_compare(args) -> int:
     import glob
 
+    from .model.vehicle import load_vehicle
     from .studies.compare import compare, format_table, write_csv
 
     paths = []
     for pattern in args.designs:
         hits = sorted(glob.glob(pattern))
-        paths += hits if hits else ([pattern] if Path(pattern).is_file() else [])
-    if not paths:
-        raise ValueError(f"no design files matched {' '.join(args.designs)!r}")
+        if not hits and not Path(pattern).is_file():
+            raise ValueError(f"designs: got {pattern!r}, which matches no design file; allowed: "
+                             "design files (TOML) or globs that match some")
+        paths += hits if hits else [pattern]
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
                    vehicle=load_vehicle(args.vehicle))
@@ -184,6 +207,7 @@ def _cmd_compare(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
+    from .model.vehicle import load_vehicle
     from .studies.sweeps import (
         frequency_grid,
         sweep_crossover,
@@ -234,6 +258,7 @@ def _cmd_sweep(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
+    from .model.vehicle import load_vehicle
     from .studies.reproduce import reproduce
 
     path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
@@ -243,6 +268,9 @@ def _cmd_reproduce(args) -> int:
 
 
 def _cmd_masses(args) -> int:
+    from .model.massprops import COMPONENTS, component_masses
+    from .model.vehicle import load_vehicle
+
     veh = load_vehicle(args.vehicle)
     times = _time_grid(args.t_from, args.t_to, args.step, veh.end_s)
     if args.lateral:
@@ -369,7 +397,8 @@ def _parser_sweep(sub) -> None:
 
 def _parser_reproduce(sub) -> None:
     p = sub.add_parser("reproduce", help="the thesis's chapter 3 beside lvctrl's numbers")
-    p.add_argument("--out", default="docs", help="directory for reproduction.md and figures (docs)")
+    p.add_argument("--out", default="out", help="directory for reproduction.md and figures (out; "
+                   "the shipped report is docs/, written only when asked: --out docs)")
     _add_run_options(p, seeds=4, span=False)
     p.set_defaults(func=_cmd_reproduce)
 
@@ -400,15 +429,97 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Output options of each command: "file" (its folder is created if need be) or "dir".
+OUTPUTS = {
+    "modes": {"csv": "file", "plot": "file"},
+    "flight": {"csv": "file", "plot": "file"},
+    "design": {"bode": "file", "rlocus": "file", "nyquist": "file"},
+    "verify": {"json": "file", "npz": "file", "csv": "file", "plot": "dir"},
+    "compare": {"csv": "file"},
+    "sweep": {"out": "dir"},
+    "reproduce": {"out": "dir"},
+}
+
+
+def check_outputs(args) -> None:
+    """Check every output location of the command before anything is computed."""
+    for attr, kind in OUTPUTS.get(args.command, {}).items():
+        value = getattr(args, attr, None)
+        if value is None:
+            continue
+        option = f"--{attr}"
+        if kind == "dir":
+            check_output_dir(value, option)
+        else:
+            check_output_file(value, option)
+
+
+def _interrupted(err: BaseException) -> bool:
+    """Ctrl-C, also when it surfaces through a compiled kernel as a SystemError."""
+    while err is not None:
+        if isinstance(err, KeyboardInterrupt):
+            return True
+        err = err.__cause__ or err.__context__
+    return False
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one ``lvctrl`` command; exit status 0 ok, 2 bad input or output location,
+    3 a design that diverged or is not stable, 1 a file-system failure while writing,
+    130 interrupted.  Every error is one line on stderr, never a traceback."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    where = f"lvctrl {args.command}"
     try:
-        return args.func(args)
-    except (ValueError, FileNotFoundError) as err:
-        print(f"lvctrl {args.command}: error: {err}", file=sys.stderr)
+        check_outputs(args)
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1):  # small dense matrices: BLAS threads only contend
+            return args.func(args)
+    except KeyboardInterrupt:
+        print(f"{where}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        _quiet_stdout()
+        print(f"{where}: output pipe closed", file=sys.stderr)
+        return 0
+    except OutputError as err:
+        print(f"{where}: error: {err}", file=sys.stderr)
         return 2
+    except (ValueError, FileNotFoundError, OverflowError, FloatingPointError) as err:
+        print(f"{where}: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        name = f" {err.filename!r}" if getattr(err, "filename", None) else ""
+        print(f"{where}: error: cannot write{name}: {err.strerror or err}", file=sys.stderr)
+        return 1
+    except SystemError as err:
+        if _interrupted(err):
+            print(f"{where}: interrupted", file=sys.stderr)
+            return 130
+        raise
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: point stdout at /dev/null so the interpreter's final flush
+    does not raise again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+def run() -> int:
+    """The console-script entry point: :func:`main` with Ctrl-C during start-up handled."""
+    try:
+        return main()
+    except KeyboardInterrupt:
+        print("lvctrl: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(run())

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .outputs import atomic_path
+
 
 def _pyplot():
     import matplotlib.pyplot as plt  # falls back to Agg where there is no display
@@ -13,8 +15,11 @@ def _pyplot():
 
 def _finish(fig, path: str | Path | None):
     if path is not None:
-        fig.savefig(path, dpi=120, bbox_inches="tight")
-        _pyplot().close(fig)
+        try:
+            with atomic_path(path) as tmp:  # the whole figure or none of it
+                fig.savefig(tmp, dpi=120, bbox_inches="tight")
+        finally:
+            _pyplot().close(fig)
     return fig
 
 
@@ -43,7 +48,9 @@ def plot_modes(history, path: str | Path | None = None):
         ax.plot(np.insert(t, cut, np.nan), f, label=label, lw=1.6)
     by_hz: dict[float, list[str]] = {}
     for name, (hz, _) in history.reference_hz.items():
-        by_hz.setdefault(hz, []).append(name.replace("_", "-"))
+        if np.ndim(hz):  # a time-varying reference (the lateral rocking) is a curve already
+            continue
+        by_hz.setdefault(float(hz), []).append(name.replace("_", "-"))
     for hz, names in by_hz.items():
         ax.axhline(hz, color="0.5", ls=":", lw=0.8)
         ax.annotate(f"{' / '.join(names)} {hz:g} Hz", (t[-1], hz), fontsize=7, color="0.35",
@@ -104,8 +111,30 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
     return _finish(fig, path)
 
 
+def root_locus_branches(loop, gains):
+    """Closed-loop poles of ``1 + k L(s) = 0`` for each gain in ``gains``: (len(gains), n).
+
+    ``A_k = A - k B (1 + k D)^{-1} C`` of the SISO state-space loop; each gain's poles
+    are paired with the previous gain's by nearest distance, so a column is a branch.
+    """
+    import numpy as np
+    from scipy.optimize import linear_sum_assignment
+
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (loop.A, loop.B, loop.C, loop.D))
+    out = np.empty((len(gains), a.shape[0]), dtype=complex)
+    prev = None
+    for i, k in enumerate(gains):
+        lam = np.linalg.eigvals(a - k * b @ c / (1.0 + k * float(d[0, 0])))
+        if prev is not None:
+            rows, cols = linear_sum_assignment(np.abs(prev[:, None] - lam[None, :]))
+            lam = lam[cols[np.argsort(rows)]]
+        out[i] = prev = lam
+    return out
+
+
 def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: str = ""):
-    """Root locus of ``1 + k L(s)`` (``control.root_locus_plot``), design gain k = 1 marked.
+    """Root locus of ``1 + k L(s)``: the branches for k from 0 to 100 times the design,
+    open-loop poles (x), zeros (o) and the design's closed-loop poles (k = 1, squares).
 
     Parameters
     ----------
@@ -113,29 +142,43 @@ def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: 
         SISO loop transfer in the negative-feedback convention
         (:func:`lvctrl.controllers.loop_transfer`).
     gains : array_like, optional
-        Gain multipliers k; default 0 to 4 on a log grid.
+        Gain multipliers k (default: 0, then 1e-3 to 100 on a log grid), so that a nearly
+        inert design (the thesis's PPF) still shows where its branches go.
     """
-    import control
     import numpy as np
 
     plt = _pyplot()
-    gains = np.concatenate([[0.0], np.logspace(-3, np.log10(4.0), 300)]) if gains is None else gains
-    fig = plt.figure(figsize=(7, 6))
-    control.root_locus_plot(loop, gains=gains, initial_gain=1.0, ax=fig.gca())
-    ax = fig.gca()
-    poles = loop.poles()
-    top = max(float(np.max(np.abs(poles.imag))) * 1.1, 1.0)
+    gains = np.concatenate([[0.0], np.logspace(-3, 2, 400)]) if gains is None else np.asarray(gains)
+    branches = root_locus_branches(loop, gains)
+    design = root_locus_branches(loop, [0.0, 1.0])[-1]
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
+    for col in range(branches.shape[1]):
+        ax.plot(branches[:, col].real, branches[:, col].imag, lw=1.0, color="C0", alpha=0.8)
+    zeros = np.asarray(loop.zeros())
+    ax.plot(zeros.real, zeros.imag, "o", mfc="none", color="C2", ms=7, label="open-loop zeros")
+    ax.plot(design.real, design.imag, "s", mfc="none", color="k", ms=8, mew=1.3,
+            label="closed loop, k = 1 (the design)")
+    poles = branches[0]
+    ax.plot(poles.real, poles.imag, "x", color="C3", ms=8, mew=1.6, zorder=5, label="open-loop poles")
+    top = max(float(np.max(np.abs(poles.imag))) * 1.15, 1.0)
     ax.set_ylim(-top, top)
     ax.set_xlim(-min(0.3 * top, 2 * float(np.max(np.abs(poles.real))) + 50.0), 0.05 * top)
-    ax.set_title(title or "root locus (x: open loop, k = 1 marked: the design)")
+    ax.axvline(0.0, color="0.5", lw=0.7)
+    ax.set_xlabel("real part (1/s)")
+    ax.set_ylabel("imaginary part (rad/s; divide by 2\u03c0 for Hz)")
+    ax.set_title(title or "root locus of 1 + k L, k from 0 to 100")
+    ax.legend(fontsize=8, loc="lower left")
+    ax.grid(alpha=0.3)
     return _finish(fig, path)
 
 
-def plot_bode(loop, path: str | Path | None = None, *, title: str = ""):
-    """Bode diagram of the loop (``control.bode_plot``, Hz, phase wrapped to +-180 deg).
+def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins: dict | None = None):
+    """Bode diagram of the loop (``control.bode_plot``, Hz, phase wrapped to +-180 deg),
+    with the margins marked where they are measured.
 
-    Put the margins in ``title`` (:func:`lvctrl.analysis.stability_margins` takes the
-    worst over every crossover, measured from the -1 point).
+    ``margins``: :func:`lvctrl.design.analysis.stability_margins`'s dictionary (the worst
+    over every crossover, from the -1 point); the gain crossover is marked on both axes
+    with the phase margin, the phase crossover with the gain margin.
     """
     import control
     import numpy as np
@@ -145,26 +188,55 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = ""):
     control.bode_plot(loop, omega, Hz=True, dB=True, wrap_phase=True, title=title or None)
     fig = plt.gcf()
     fig.set_size_inches(8, 6)
+    mag_ax, phase_ax = fig.axes[0], fig.axes[1]
+    if margins is not None:
+        fg, pm = margins.get("gain_crossover_hz"), margins.get("phase_margin_deg")
+        fp, gm = margins.get("phase_crossover_hz"), margins.get("gain_margin_db")
+        if fg is not None and np.isfinite(fg):
+            for ax in (mag_ax, phase_ax):
+                ax.axvline(fg, color="C3", ls="--", lw=0.9)
+            mag_ax.axhline(0.0, color="C3", lw=0.6)
+            phase_ax.annotate(f"phase margin {pm:.1f} deg at {fg:.2f} Hz", (fg, 0.0), fontsize=8,
+                              color="C3", xytext=(5, 5), textcoords="offset points")
+        if fp is not None and np.isfinite(fp):
+            for ax in (mag_ax, phase_ax):
+                ax.axvline(fp, color="C2", ls="--", lw=0.9)
+            mag_ax.annotate(f"gain margin {gm:.1f} dB at {fp:.2f} Hz", (fp, -gm), fontsize=8,
+                            color="C2", xytext=(5, -12), textcoords="offset points")
+        elif gm is not None and not np.isfinite(gm):
+            mag_ax.annotate("gain margin infinite (no phase crossover)", (0.02, 0.04),
+                            xycoords="axes fraction", fontsize=8, color="C2")
     for ax in fig.axes:
         ax.grid(alpha=0.3)
     return _finish(fig, path)
 
 
-def _mark_events(ax, events, t_lo, t_hi):
+def _mark_events(ax, events, t_lo, t_hi, color="w", label=True):
+    """Dashed lines at the flight events (Mach 1, max-q, staging, ...), each named."""
+    done = set()
     for name, te in events:
         if t_lo <= te <= t_hi and name not in ("lift-off",):
-            ax.axvline(te, color="w", ls="--", lw=0.8, alpha=0.8)
+            ax.axvline(te, color=color, ls="--", lw=0.8, alpha=0.8)
+            if label and round(te, 1) not in done:
+                done.add(round(te, 1))
+                ax.annotate(name.split(" + ")[0], (te, 1.0), xycoords=("data", "axes fraction"),
+                            rotation=90, fontsize=6.5, color=color, ha="right", va="top",
+                            xytext=(-2, -3), textcoords="offset points")
 
 
 def _psd_figure(result, path: Path) -> None:
+    import numpy as np
+
     plt = _pyplot()
     name = result.design
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for ax, comp in zip(axes, ("payload", "sub")):
         f, p = result.psd(comp)
         fb, pb = result.psd(comp, baseline=True)
-        ax.semilogy(fb, pb, color="0.5", lw=1.0, label="baseline (hard mount)")
-        ax.semilogy(f, p, lw=1.2, label=name)
+        rms = float(np.sqrt(np.mean(result.accel_g[comp] ** 2)))
+        rms_b = float(np.sqrt(np.mean(result.baseline_accel_g[comp] ** 2)))
+        ax.semilogy(fb, pb, color="0.5", lw=1.0, label=f"baseline (hard mount), RMS {rms_b:.3f} g")
+        ax.semilogy(f, p, lw=1.2, label=f"{name}, RMS {rms:.3f} g")
         ax.set_xlim(0, 200)
         ax.set_xlabel("frequency (Hz)")
         ax.set_ylabel(f"{comp} acceleration PSD (g$^2$/Hz)")
@@ -236,11 +308,9 @@ def _history_figure(result, path: Path) -> None:
     axes[3].set_ylabel("RMS over 1 s (g)")
     axes[3].set_xlabel("flight time (s)")
     axes[3].legend(fontsize=8)
-    for ax in axes:
+    for i, ax in enumerate(axes):
         ax.grid(alpha=0.3)
-        for ev, te in result.events:
-            if t[0] <= te <= t[-1] and ev != "lift-off":
-                ax.axvline(te, color="0.3", ls="--", lw=0.7)
+        _mark_events(ax, result.events, t[0], t[-1], color="0.3", label=i == 0)
     fig.suptitle(f"{name}: time histories (dashed: flight events)")
     fig.tight_layout()
     _finish(fig, path)
@@ -309,8 +379,11 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
     plt = _pyplot()
     fig = plt.figure(figsize=(6.5, 6))
     omega = 2 * np.pi * np.logspace(-2, np.log10(500.0), 4000)
-    control.nyquist_plot(loop, omega, ax=fig.gca(), title=title or None)
+    control.nyquist_plot(loop, omega, ax=fig.gca())
     ax = fig.gca()
+    ax.set_title(title or "Nyquist diagram of L(j\u03c9) (+: the -1 point)")
+    ax.set_xlabel("real part of L")
+    ax.set_ylabel("imaginary part of L")
     ax.grid(alpha=0.3)
     return _finish(fig, path)
 

@@ -25,6 +25,7 @@ __all__ = [
     "check_positive",
     "check_damping_ratio",
     "check_finite",
+    "check_frequency",
     "require",
     "require_fields",
     "table_to_dataclass",
@@ -32,11 +33,20 @@ __all__ = [
     "as_time_array",
 ]
 
+#: The largest magnitude a number in a vehicle or design file may have (SI units; the
+#: largest in the thesis vehicle is the Earth's GM, 3.986e14 m^3/s^2).
+FILE_NUMBER_MAX = 1e16
+#: The frequencies lvctrl models (isolators, filters, sub-components), Hz: above the
+#: 400 Hz noise sampling by 25x, below any isolator worth the name by 10x.
+FREQUENCY_RANGE_HZ = (0.1, 1e4)
+
 #: The field rules :func:`require_fields` knows: (test, what is allowed).
 RULES = {
     "positive": (lambda v: v > 0, "> 0"),
     "nonnegative": (lambda v: v >= 0, ">= 0"),
     "damping": (lambda v: 0.0 <= v < 1.0, "[0, 1)"),
+    "frequency": (lambda v: FREQUENCY_RANGE_HZ[0] <= v <= FREQUENCY_RANGE_HZ[1],
+                  f"{FREQUENCY_RANGE_HZ[0]:g} <= f <= {FREQUENCY_RANGE_HZ[1]:g} Hz"),
 }
 
 
@@ -97,6 +107,23 @@ def check_positive(name: str, value: Any, unit: str = "") -> float:
     return out
 
 
+def check_frequency(name: str, value: Any) -> float:
+    """Return a frequency in Hz, or raise unless it lies in :data:`FREQUENCY_RANGE_HZ`.
+
+    >>> check_frequency("isolator_hz", 1e300)
+    Traceback (most recent call last):
+    ...
+    ValueError: isolator_hz: got 1e+300; allowed: a frequency 0.1 <= f <= 10000 Hz
+    """
+    lo, hi = FREQUENCY_RANGE_HZ
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        out = math.nan
+    require(lo <= out <= hi, name, value, f"a frequency {lo:g} <= f <= {hi:g} Hz")
+    return out
+
+
 def check_damping_ratio(name: str, value: Any) -> float:
     """Return a damping ratio, or raise unless it lies in [0, 1)."""
     try:
@@ -113,6 +140,9 @@ def _convert(value: Any, hint: Any, where: str, source: str) -> Any:
             raise FileFormatError(source, where, f"got {value!r}; expected a number")
         if not math.isfinite(float(value)):
             raise FileFormatError(source, where, f"got {value!r}; expected a finite number")
+        if abs(float(value)) > FILE_NUMBER_MAX:
+            raise FileFormatError(source, where, f"got {value!r}; allowed: a number of magnitude "
+                                  f"<= {FILE_NUMBER_MAX:g} (SI units)")
         return float(value)
     if hint is str:
         if not isinstance(value, str):

@@ -38,7 +38,7 @@ from .registry import PIDSpec, controller_type
 __all__ = [
     "frozen_rms", "stability_margins", "pole_table", "transmissibility", "tune_pid",
     "robustness", "RobustnessRow", "PoleRow", "loop_margins", "lateral_report", "design_report",
-    "robustness_report",
+    "robustness_report", "margins_text",
 ]
 
 _FREQ_HZ = np.concatenate([np.linspace(0.5, 120.0, 1200), np.linspace(120.5, 200.0, 160)])
@@ -334,19 +334,21 @@ def design_report(design: Design, vehicle=None) -> str:
     lines = [f"# {d.name}: {d.description}",
              f"# isolator {iso.freq_hz:g} Hz, damping ratio {iso.damping_ratio:g}; sensor "
              f"{d.sensor.kind}; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s"]
-    stable = bool(closed_loop(d, vehicle=vehicle).poles().real.max() < 0)
-    lines.append(f"closed loop at the design instant: {'stable' if stable else 'UNSTABLE'}")
+    worst = float(closed_loop(d, vehicle=vehicle).poles().real.max())
+    stable = worst < 0
+    lines.append("closed loop at the design instant: "
+                 + ("stable" if stable else f"UNSTABLE (a pole at Re = {worst:.4g} 1/s)"))
     lines.append(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
     lines += [f"{r.label:<9} {r.freq_hz:9.3f} {r.damping_ratio:9.4f}"
               for r in pole_table(d, vehicle=vehicle)]
     if controller_type(d.controller_type).single_loop:
-        m = stability_margins(d, vehicle=vehicle)
-        lines.append(f"margins: gain {m['gain_margin_db']:.2f} dB (at {m['phase_crossover_hz']:.2f} Hz), "
-                     f"phase {m['phase_margin_deg']:.2f} deg (at {m['gain_crossover_hz']:.2f} Hz)")
+        lines.append("margins: " + margins_text(stability_margins(d, vehicle=vehicle)))
     if d.controller_type == "ppf":
         gamma = ppf_normalised_gain(d, vehicle)
-        lines.append(f"PPF normalised gain {gamma:.4g}: statically "
-                     f"{'stable (< 1)' if gamma < 1 else 'UNSTABLE (>= 1)'}")
+        sign = " (the sscont3ppf sign)" if d.controller.convention == "sscont3ppf" else ""
+        lines.append(f"PPF normalised gain {gamma:.4g}{sign}: statically "
+                     + ("stable (< 1)" if gamma < 1 else "UNSTABLE (>= 1)")
+                     + ("" if stable or gamma >= 1 else "; the closed loop is dynamically UNSTABLE"))
     lat = lateral_report(d, vehicle=vehicle)
     what = f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None else "passive"
     lines.append(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
@@ -354,13 +356,31 @@ def design_report(design: Design, vehicle=None) -> str:
                  f"{lat['rocking_closed_zeta']:.4f}; closed loop "
                  f"{'stable' if lat['stable'] else 'UNSTABLE'}")
     if d.lateral is not None and "gain_margin_db" in lat:
-        lines.append(f"lateral margins: gain {lat['gain_margin_db']:.2f} dB, phase "
-                     f"{lat['phase_margin_deg']:.2f} deg (at {lat['gain_crossover_hz']:.2f} Hz)")
+        lines.append("lateral margins: " + margins_text(lat))
+    if not stable:
+        lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: none (the closed "
+                     "loop is unstable: its response grows without bound)")
+        return "\n".join(lines)
     rms = frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"), vehicle=vehicle)
     lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
                  f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
                  f"actuator {rms['actuator_n']:.1f} N")
     return "\n".join(lines)
+
+
+def margins_text(m: dict) -> str:
+    """Gain and phase margins as text; a margin with no crossover is said so, not "inf at nan".
+
+    >>> margins_text({"gain_margin_db": float("inf"), "phase_crossover_hz": float("nan"),
+    ...               "phase_margin_deg": 76.23, "gain_crossover_hz": 32.03})
+    'gain infinite (no phase crossover), phase 76.23 deg (at 32.03 Hz)'
+    """
+    gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
+    gain = (f"gain {gm:.2f} dB (at {m['phase_crossover_hz']:.2f} Hz)" if np.isfinite(gm)
+            else "gain infinite (no phase crossover)")
+    phase = (f"phase {pm:.2f} deg (at {m['gain_crossover_hz']:.2f} Hz)" if np.isfinite(pm)
+             else "phase infinite (no gain crossover)")
+    return f"{gain}, {phase}"
 
 
 def robustness_report(design: Design, rows: list[RobustnessRow]) -> str:

@@ -62,9 +62,11 @@ N per m for ``stroke`` / ``payload_position``):
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..outputs import atomic_open
 from ..validation import FileFormatError, read_toml, require, require_fields, table_to_dataclass
 from .registry import CONTROLLER_TYPES, ControllerSpec, LQGSpec, PIDSpec, PPFFilter, PPFSpec, controller_type
 
@@ -73,6 +75,9 @@ __all__ = [
     "LQGSpec", "parse_design", "read_design", "save_design", "design_to_toml", "SENSORS",
     "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
 ]
+
+#: What a design's name may be: it becomes part of output file names.
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+@-]{0,99}")
 
 #: Sensor kinds and the plant output each reads.
 SENSORS = {
@@ -98,7 +103,7 @@ class IsolatorSpec:
     damping_ratio: float
 
     def __post_init__(self):
-        require_fields(self, "positive", "freq_hz")
+        require_fields(self, "frequency", "freq_hz")
         require_fields(self, "damping", "damping_ratio")
 
 
@@ -224,6 +229,9 @@ def parse_design(data: dict, source: str = "<dict>") -> Design:
             raise FileFormatError(source, key, "missing required key")
     if not isinstance(data["name"], str):
         raise FileFormatError(source, "name", f"got {data['name']!r}; expected a string")
+    if not NAME_PATTERN.fullmatch(data["name"]) or ".." in data["name"]:
+        raise FileFormatError(source, "name", f"got {data['name']!r}; allowed: letters, digits and "
+                              "_ - . + @ (it names output files: no path separators, no '..')")
     t = data["design_time_s"]
     if isinstance(t, bool) or not isinstance(t, (int, float)) or t < 0:
         raise FileFormatError(source, "design_time_s", f"got {t!r}; allowed: a time >= 0 s")
@@ -304,5 +312,6 @@ def design_to_toml(design: Design) -> str:
 def save_design(design: Design, path: str | Path) -> Path:
     """Write ``design`` as a design file; returns the path."""
     path = Path(path)
-    path.write_text(design_to_toml(design))
+    with atomic_open(path, "w") as fh:
+        fh.write(design_to_toml(design))
     return path

@@ -54,7 +54,7 @@ class PPFFilter:
     gain: float
 
     def __post_init__(self):
-        require_fields(self, "positive", "freq_hz")
+        require_fields(self, "frequency", "freq_hz")
         require_fields(self, "damping", "damping_ratio")
 
 

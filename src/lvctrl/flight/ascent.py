@@ -57,6 +57,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
+from ..outputs import atomic_open
 from ..validation import check_positive
 
 __all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n",
@@ -267,6 +268,20 @@ class Flight:
         return out
 
 
+def check_liftoff(veh: Vehicle) -> None:
+    """A vehicle whose thrust at lift-off does not exceed its weight never leaves the pad:
+    a ``ValueError`` says so (the equations would fly it underground)."""
+    m0 = float(component_masses(0.0, veh).total_kg)
+    st = veh.stages[0]
+    thrust = st.thrust_sl_n if st.ignition_s <= 0.0 < st.burnout_s else 0.0
+    weight = m0 * veh.earth.g0_m_s2
+    if not thrust > weight:
+        raise ValueError(
+            f"{veh.source}: [stages[0]] thrust_sl_n: got a lift-off thrust of {thrust:.6g} N, not "
+            f"more than the weight {weight:.6g} N ({m0:.6g} kg): the vehicle never leaves the "
+            f"ground; allowed: {st.name} igniting at 0 s with thrust_sl_n > {weight:.6g} N")
+
+
 def _rhs_factory(veh: Vehicle, vibes):
     earth, asc = veh.earth, veh.ascent
     r0, g0 = earth.radius_m, earth.g0_m_s2
@@ -328,6 +343,7 @@ def fly(
     veh = resolve_vehicle(vehicle)
     t_end = check_positive("t_end", t_end, "s")
     check_flight_time("t_end", t_end, veh)
+    check_liftoff(veh)
     asc = veh.ascent
     rhs = _rhs_factory(veh, vibes)
     pts = breakpoints(veh, t_end)
@@ -378,7 +394,7 @@ def write_flight_csv(flight: Flight, t, path) -> None:
         flight.drag_n(t), flight.range_m(t), np.degrees(flight.flight_path_rad(t)),
         flight.density_kg_m3(t), flight.aero_scale(t),
     ]
-    with open(path, "w", newline="") as fh:
+    with atomic_open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(FLIGHT_CSV_COLUMNS)
         for row in np.column_stack(cols):

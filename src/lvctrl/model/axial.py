@@ -55,7 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import check_damping_ratio, check_positive
+from ..validation import check_damping_ratio, check_frequency
 from .chain import chain_matrix, reduction_for_weights
 from .massprops import component_masses
 from .vehicle import Vehicle, resolve_vehicle
@@ -167,7 +167,7 @@ def resolve_isolator(vehicle: Vehicle, isolator_hz: float | None,
     """Checked (isolator_hz, damping_ratio), defaulting to the vehicle's hard mount."""
     iso_hz = vehicle.isolator.baseline_freq_hz if isolator_hz is None else isolator_hz
     zeta = vehicle.isolator.damping_ratio if damping_ratio is None else damping_ratio
-    return check_positive("isolator_hz", iso_hz, "Hz"), check_damping_ratio("damping_ratio", zeta)
+    return check_frequency("isolator_hz", iso_hz), check_damping_ratio("damping_ratio", zeta)
 
 
 def axial_chain(

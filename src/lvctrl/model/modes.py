@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..outputs import atomic_open
 from .axial import AxialChain, axial_chain, resolve_isolator
 from .chain import check_axis, state_matrices
 from .lateral import LateralChain, lateral_chain
@@ -198,22 +199,24 @@ class ModeHistory:
             for m, label in enumerate(self.labels):
                 if own.get(target) == label:
                     continue
-                d = self.freq_hz[:, m] - hz
+                ref = np.broadcast_to(np.asarray(hz, dtype=float), self.t_s.shape)
+                d = self.freq_hz[:, m] - ref
                 for k in range(len(self.t_s) - 1):
                     if d[k] == 0.0 or d[k] * d[k + 1] > 0.0:
                         continue
                     t0, t1 = self.t_s[k], self.t_s[k + 1]
-                    tc = t0 + (t1 - t0) * d[k] / (d[k] - d[k + 1])
+                    w = d[k] / (d[k] - d[k + 1])
+                    tc = t0 + (t1 - t0) * w
                     if tc >= t_max:
                         continue
                     at_event = any(t0 < te <= t1 for te in self.event_times_s)
-                    out.append(Crossing(label, target, hz, float(tc),
-                                        "up" if d[k + 1] > d[k] else "down", at_event))
+                    out.append(Crossing(label, target, float(ref[k] + w * (ref[k + 1] - ref[k])),
+                                        float(tc), "up" if d[k + 1] > d[k] else "down", at_event))
         return sorted(out, key=lambda c: (c.t_s, c.mode))
 
     def to_csv(self, path: str | Path) -> None:
         """Write ``t_s,lv1_hz,lv2_hz,isolator_hz,sub_hz`` and the damping ratios."""
-        with open(path, "w", newline="") as fh:
+        with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["t_s", *(f"{m}_hz" for m in self.labels),
                         *(f"{m}_zeta" for m in self.labels)])
@@ -306,7 +309,10 @@ def modes(
     reference = {
         "sub_component": (veh.payload.sub_freq_hz, np.inf),
         "resonant_burn": (env.resonant_burn_hz, env.resonant_burn_end_s),
-        "isolator": (iso_hz, np.inf),
+        # the isolator: the axial isolator frequency, or, laterally, the payload's own
+        # rocking on its ring (the mode labelled isolator) at each instant
+        "isolator": (iso_hz if axis == "axial" else freq[:, MODE_LABELS.index("isolator")].copy(),
+                     np.inf),
         "gnc_floor": (veh.lateral.gnc_floor_hz, np.inf),
     }
     events = tuple(te for te in _event_times(veh) if t[0] < te <= t[-1])

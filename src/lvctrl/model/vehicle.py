@@ -146,7 +146,8 @@ class Payload:
     sub_damping_ratio: float
 
     def __post_init__(self):
-        _check_positive(self, ("mass_kg", "length_m", "diameter_m", "sub_mass_kg", "sub_freq_hz"))
+        _check_positive(self, ("mass_kg", "length_m", "diameter_m", "sub_mass_kg"))
+        require_fields(self, "frequency", "sub_freq_hz")
         _require(
             self.sub_mass_kg < self.mass_kg, "sub_mass_kg", self.sub_mass_kg,
             f"< mass_kg = {self.mass_kg:g} (the sub-component is part of the payload)",
@@ -185,7 +186,7 @@ class IsolatorDefaults:
     damping_ratio: float
 
     def __post_init__(self):
-        _check_positive(self, ("baseline_freq_hz",))
+        require_fields(self, "frequency", "baseline_freq_hz")
         _require(0.0 <= self.damping_ratio < 1.0, "damping_ratio", self.damping_ratio, "[0, 1)")
 
 

@@ -58,6 +58,7 @@ import scipy.linalg
 from ..flight.ascent import Flight, breakpoints, loads_from_state
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle
+from ..validation import check_positive
 from .kernels import run_free, run_limited
 from .loop import Coefficients, VibrationModel
 
@@ -112,6 +113,8 @@ def span_indices(span_s, veh: Vehicle, ts: float) -> tuple[int, int]:
 def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
     n = k1 - k0
     if white_noise is not None:
+        if np.iscomplexobj(white_noise):
+            raise ValueError("white_noise: got complex values; allowed: real draws")
         w = np.asarray(white_noise, dtype=float)
         if w.ndim != 2 or w.shape[1] != 2 or w.shape[0] < n or not np.all(np.isfinite(w)):
             raise ValueError(
@@ -122,6 +125,8 @@ def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
     if isinstance(seed, np.random.Generator):
         rng = seed
         return rng.standard_normal((n, 2))
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: got {seed!r}; allowed: an integer >= 0 or a numpy.random.Generator")
     rng = np.random.default_rng(seed)
     # the draw for sample k is the same whatever span it is simulated in
     return rng.standard_normal((k1, 2))[k0:]
@@ -437,6 +442,11 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
         A run whose first four states leave ``model.divergence_bound`` stops there
         (``diverged_at_s`` set) or raises :class:`DivergenceError`.
     """
+    for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
+                        ("scale_tol", scale_tol)):
+        check_positive(name, value)
+    if on_divergence not in ("stop", "raise"):
+        raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
     veh = flight.vehicle
     ts = veh.environment.sample_time_s
     n = draws.shape[0]

@@ -31,10 +31,16 @@ def psd(x: np.ndarray, fs: float, nperseg: int = 1024) -> tuple[np.ndarray, np.n
 
 def spectrogram(x: np.ndarray, fs: float, nperseg: int = 256,
                 noverlap: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(f Hz, t s from the record start, Sxx unit^2/Hz), thesis Figs 13-18 and 22-25."""
+    """(f Hz, t s from the record start, Sxx unit^2/Hz), thesis Figs 13-18 and 22-25.
+
+    A Hann window (side lobes falling 18 dB per octave): the 50 Hz resonant-burn line
+    is strong while the second LV mode passes it (57-81 s), and scipy's default Tukey
+    window (flat-topped, slowly falling side lobes) leaked it over +-10 Hz at the 70 dB
+    the figures show: a sharp-edged block around the line that is not in the signal.
+    """
     x = np.asarray(x, dtype=float)
     n = min(nperseg, x.size)
-    return scipy.signal.spectrogram(x, fs=fs, nperseg=n,
+    return scipy.signal.spectrogram(x, fs=fs, window="hann", nperseg=n,
                                     noverlap=n * 3 // 4 if noverlap is None else noverlap)
 
 

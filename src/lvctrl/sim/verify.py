@@ -25,8 +25,9 @@ from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
 from ..flight.ascent import Flight, fly
 from ..flight.environment import couple
 from ..flight.environment import environment as make_environment
-from ..model.massprops import COMPONENTS
+from ..model.massprops import COMPONENTS, component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
+from ..outputs import atomic_open
 from .axial import AxialModel
 from .engine import (
     DivergenceError,
@@ -38,6 +39,7 @@ from .engine import (
     span_indices,
 )
 from .lateral import LateralModel, fly_lateral, isolator_floor, lateral_summary
+from .loop import Coefficients
 from .metrics import psd, run_metrics, sliding_rms, spectrogram, transmission_ratio
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "baseline_design",
@@ -52,6 +54,31 @@ def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None 
                   isolator=IsolatorSpec(veh.isolator.baseline_freq_hz, zeta),
                   sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
                   controller_type="none", controller=None, source="<baseline>")
+
+
+#: A loop at its force limit in more than this share of the holds is not called stable.
+MAX_SATURATED_FRACTION = 0.05
+#: A baseline RMS below this (g) is numerically zero (a coast): no change is reported.
+BASELINE_FLOOR_G = 1e-9
+
+
+def frozen_stability(design: Design, vehicle: Vehicle) -> tuple[bool, float]:
+    """(stable, largest real part 1/s) of the frozen axial closed loop (plant + controller)
+    at the design instant.
+
+    The augmented model's filters and resonant-burn oscillator drive the plant but are
+    not driven by it, so the closed loop's own poles are the eigenvalues of the plant +
+    controller block of its matrix (the oscillator's are on the imaginary axis by design).
+    """
+    model = AxialModel(design, vehicle)
+    m = component_masses(design.design_time_s, vehicle)
+    coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(),
+                        stage_index=int(m.stage_index), motor_scale=1.0, aero_scale=1.0,
+                        resonant_on=False)
+    a = model.matrices(coef, scaled=False)["A"]
+    keep = np.r_[np.arange(8), np.arange(model.idx["ctrl"].start, model.n)]
+    worst = float(np.max(np.linalg.eigvals(a[np.ix_(keep, keep)]).real))
+    return worst < 0.0, worst
 
 
 def simulate_design(
@@ -104,7 +131,7 @@ class VerificationResult:
     actuator_peak_n: float
     actuator_power_rms_w: float
     saturated_fraction: float
-    stable: bool
+    stable: bool   # flew without diverging, frozen-stable at the design instant, not held by its limit
     diverged_at_s: float | None
     t_s: np.ndarray = field(repr=False)
     accel_g: dict = field(repr=False)        # relative, by component
@@ -117,14 +144,32 @@ class VerificationResult:
     events: tuple = ()
     #: the lateral axis (:class:`lvctrl.sim.lateral.LateralSummary`), unless verify(lateral=False)
     lateral: object = field(default=None, repr=False)
+    #: the frozen closed loop (plant + controller) at the design instant is stable
+    frozen_stable: bool = True
+    frozen_max_real_rad_s: float = float("-inf")
+    #: the share of holds at the force limit above which the loop is not called stable
+    max_saturated_fraction: float = MAX_SATURATED_FRACTION
+
+    @property
+    def verdict(self) -> str:
+        """``stable``, or why not: ``DIVERGED``, ``UNSTABLE`` (frozen at the design instant),
+        ``SATURATED`` (held up by its force limit)."""
+        reasons = []
+        if self.diverged_at_s is not None:
+            reasons.append("DIVERGED")
+        if not self.frozen_stable:
+            reasons.append("UNSTABLE")
+        if self.saturated_fraction > self.max_saturated_fraction:
+            reasons.append("SATURATED")
+        return " ".join(reasons) or "stable"
 
     @property
     def payload_change_vs_baseline_pct(self) -> float:
-        return 100.0 * (self.payload_rms_g / self.baseline_payload_rms_g - 1.0)
+        return self._change(self.payload_rms_g, self.baseline_payload_rms_g)
 
     @property
     def sub_change_vs_baseline_pct(self) -> float:
-        return 100.0 * (self.sub_rms_g / self.baseline_sub_rms_g - 1.0)
+        return self._change(self.sub_rms_g, self.baseline_sub_rms_g)
 
     def psd(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 1024):
         """Welch PSD (g^2/Hz) of a component's relative acceleration."""
@@ -161,7 +206,9 @@ class VerificationResult:
             "actuator_peak_n": self.actuator_peak_n,
             "actuator_power_rms_w": self.actuator_power_rms_w,
             "saturated_fraction": self.saturated_fraction,
-            "stable": self.stable, "diverged_at_s": self.diverged_at_s,
+            "stable": self.stable, "verdict": self.verdict, "diverged_at_s": self.diverged_at_s,
+            "frozen_stable": self.frozen_stable, "frozen_max_real_rad_s": self.frozen_max_real_rad_s,
+            "max_saturated_fraction": self.max_saturated_fraction,
             **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
         }
 
@@ -171,16 +218,25 @@ class VerificationResult:
         seed = self.seed if not isinstance(self.seed, np.random.Generator) else "generator"
         lines = [f"# {self.design}: verified on the flight {self.span_s[0]:g}-{self.span_s[1]:g} s, "
                  f"seed {seed}"]
-        if not self.stable:
+        if self.diverged_at_s is not None:
             lines.append(f"DIVERGED at t = {self.diverged_at_s:.4f} s: the closed loop is unstable "
                          "on the flight; statistics below cover the samples before that")
+        if not self.frozen_stable:
+            lines.append(f"UNSTABLE: the frozen closed loop at the design instant has a pole at "
+                         f"Re = {self.frozen_max_real_rad_s:.4g} 1/s; whatever the flight shows is held "
+                         "up by the force limit, not by the controller")
+        if self.saturated_fraction > self.max_saturated_fraction:
+            lines.append(f"SATURATED: the actuator is at its force limit in "
+                         f"{100 * self.saturated_fraction:.1f} % of the holds (more than "
+                         f"{100 * self.max_saturated_fraction:g} %): the loop is held up by its limit")
         lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}")
         for label, v, b, c in (
                 ("payload RMS (g)", self.payload_rms_g, self.baseline_payload_rms_g,
                  self.payload_change_vs_baseline_pct),
                 ("sub-component RMS (g)", self.sub_rms_g, self.baseline_sub_rms_g,
                  self.sub_change_vs_baseline_pct)):
-            lines.append(f"{label:24} {v:10.4f} {b:10.4f} {c:9.1f}")
+            change = f"{c:9.1f}" if np.isfinite(c) else f"{'n/a':>9}"
+            lines.append(f"{label:24} {v:10.4f} {b:10.4f} {change}")
         lines.append(
             f"peak stroke {1e3 * self.peak_stroke_m:.3f} mm, actuator RMS {self.actuator_rms_n:.1f} N "
             f"(peak {self.actuator_peak_n:.1f} N, saturated {100 * self.saturated_fraction:.2f} % of "
@@ -194,8 +250,16 @@ class VerificationResult:
         """Both axes flew without diverging (``lvctrl verify`` exits 3 otherwise)."""
         return self.stable and (self.lateral is None or self.lateral.diverged_at_s is None)
 
+    def _change(self, value: float, base: float) -> float:
+        """% change vs the baseline; NaN where the baseline is numerically zero (a coast)."""
+        if not base > BASELINE_FLOOR_G:
+            return float("nan")
+        return 100.0 * (value / base - 1.0)
+
     def to_json(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.summary(), indent=2) + "\n")
+        """Write :meth:`summary` as JSON (whole or not at all)."""
+        with atomic_open(path, "w") as fh:  # NaN (no baseline to compare with) as null
+            fh.write(json.dumps(_nan_to_none(self.summary()), indent=2, allow_nan=False) + "\n")
 
     def to_npz(self, path: str | Path) -> None:
         arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
@@ -204,7 +268,8 @@ class VerificationResult:
             arrays[f"a_{c}_g"] = self.accel_g[c]
             arrays[f"a_{c}_abs_g"] = self.accel_abs_g[c]
             arrays[f"baseline_a_{c}_g"] = self.baseline_accel_g[c]
-        np.savez_compressed(path, **arrays)
+        with atomic_open(path, "wb") as fh:  # exactly ``path``: no ".npz" appended
+            np.savez_compressed(fh, **arrays)
 
     def to_csv(self, path: str | Path) -> None:
         cols = ["t_s"] + [f"a_{c}_g" for c in COMPONENTS] + [f"a_{c}_abs_g" for c in COMPONENTS] \
@@ -212,7 +277,7 @@ class VerificationResult:
         data = np.column_stack([self.t_s] + [self.accel_g[c] for c in COMPONENTS]
                                + [self.accel_abs_g[c] for c in COMPONENTS]
                                + [self.stroke_m, self.actuator_n, self.power_w])
-        with open(path, "w", newline="") as fh:
+        with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(cols)
             w.writerows([[f"{v:.9g}" for v in row] for row in data])
@@ -222,6 +287,15 @@ class VerificationResult:
         from ..plotting import plot_verification
 
         return plot_verification(self, directory)
+
+
+def _nan_to_none(value):
+    """JSON has no NaN: a missing number (no baseline to compare with) is null."""
+    if isinstance(value, dict):
+        return {k: _nan_to_none(v) for k, v in value.items()}
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
 
 
 def _head(rec: SimulationRecord, n: int) -> SimulationRecord:
@@ -299,6 +373,8 @@ def verify(
     bacc = {c: v[:n] for c, v in _g(base, g0, "rel").items()}
     force = rec["actuator_n"]
     events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
+    metrics = run_metrics(rec, g0, "axial")
+    frozen = frozen_stability(design, veh)
     lat = None
     if lateral:
         lrec = fly_lateral(design, flight, draws, t0, samples=samples, axial_force_n=force)
@@ -306,11 +382,13 @@ def verify(
                               axial_force_n=force, axial_limit_n=design.actuator.limit_n)
     return VerificationResult(
         design=design.name, seed=seed if white_noise is None else "white_noise",
-        span_s=(t0, k1 * ts), **run_metrics(rec, g0, "axial"),
+        span_s=(t0, k1 * ts), **metrics,
         # the baseline on the design's samples, by the same formula as the design's metrics
         **{f"baseline_{k}": v for k, v in run_metrics(_head(base, n), g0, "axial").items()
            if k in ("payload_rms_g", "sub_rms_g")},
-        stable=rec.diverged_at_s is None, diverged_at_s=rec.diverged_at_s,
+        stable=rec.diverged_at_s is None and frozen[0] and metrics["saturated_fraction"]
+        <= MAX_SATURATED_FRACTION, diverged_at_s=rec.diverged_at_s,
+        frozen_stable=frozen[0], frozen_max_real_rad_s=frozen[1],
         t_s=rec.t_s, accel_g=acc, accel_abs_g=_g(rec, g0, "abs"), stroke_m=rec["stroke_m"],
         actuator_n=force, power_w=force * rec["stroke_rate_m_s"], baseline_accel_g=bacc,
         sample_rate_hz=1.0 / ts, events=events, lateral=lat,

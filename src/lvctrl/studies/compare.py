@@ -21,6 +21,7 @@ import numpy as np
 from ..design.controllers import build_controller, closed_loop, resolve_design
 from ..design.files import ActuatorSpec, Design
 from ..model.vehicle import resolve_vehicle
+from ..outputs import atomic_open
 from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, RunMetric
 from ..sim.verify import baseline_design
@@ -215,7 +216,7 @@ def _csv_values(r: ComparisonRow) -> dict:
 
 def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
     """Write the table with :data:`CSV_COLUMNS` (means and 95 % half-widths)."""
-    with open(path, "w", newline="") as fh:
+    with atomic_open(path, "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(CSV_COLUMNS)
         for r in rows:

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..flight.ascent import fly
 from ..model.vehicle import resolve_vehicle
+from ..outputs import atomic_open
 from ..sim.engine import noise_draws
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import psd
@@ -429,7 +430,7 @@ def _figures(s: Studies, fig_dir: Path) -> None:
     plot_crossover(s.crossover_result, s.crossover, fig_dir / "psd_crossover.png")
 
 
-def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int = 2,
+def reproduce(out_dir: str | Path = "out", *, seeds: int = 4, hybrid_seeds: int = 2,
               workers=None, scheduler=None, progress: bool = False, span_s=(0.0, 90.0),
               freqs_hz=None, ode45_window_s=(30.0, 50.0), lateral_freqs_hz=None,
               vehicle=None) -> Path:
@@ -450,5 +451,6 @@ def reproduce(out_dir: str | Path = "docs", *, seeds: int = 4, hybrid_seeds: int
     fig_dir.mkdir(parents=True, exist_ok=True)
     _figures(s, fig_dir)
     path = out / "reproduction.md"
-    path.write_text(render(s, claims(s)))
+    with atomic_open(path, "w") as fh:
+        fh.write(render(s, claims(s)))
     return path

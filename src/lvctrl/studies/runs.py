@@ -131,11 +131,16 @@ _LIMITS = None  # the worker's threadpool limit, kept alive for the worker's lif
 
 
 def _one_blas_thread():
-    """Worker initializer: the matrices are 30 x 30, so BLAS threads only contend."""
+    """Worker initializer: one BLAS thread (the matrices are 30 x 30, so threads only
+    contend), and Ctrl-C left to the parent, which cancels the runs (a worker would
+    otherwise print its own traceback)."""
+    import signal
+
     from threadpoolctl import threadpool_limits
 
     global _LIMITS
     _LIMITS = threadpool_limits(limits=1)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _dask_client(scheduler):
@@ -164,9 +169,7 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
         finally:
             if own:
                 client.close()
-    workers = (os.cpu_count() or 1) if workers is None else int(workers)
-    if workers < 1:
-        raise ValueError(f"--workers: got {workers!r}; allowed: an integer >= 1")
+    workers = _worker_count(workers, len(tasks))
     if workers == 1 or len(tasks) == 1:
         from threadpoolctl import threadpool_limits
 
@@ -174,9 +177,27 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
             return _collect(map(run, tasks), len(tasks), progress)
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_one_blas_thread)
     try:
-        return _collect(pool.map(run, tasks), len(tasks), progress)
-    finally:
-        pool.shutdown()
+        out = _collect(pool.map(run, tasks), len(tasks), progress)
+    except BaseException:  # Ctrl-C or a failed run: do not wait for the queued runs
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+    return out
+
+
+def _worker_count(workers, tasks: int) -> int:
+    """``workers`` checked and capped at the number of tasks and of cores (a warning on
+    stderr when capped); None: every core the tasks can use."""
+    cores = os.cpu_count() or 1
+    if workers is None:
+        return max(1, min(cores, tasks))
+    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+        raise ValueError(f"--workers: got {workers!r}; allowed: an integer >= 1")
+    cap = max(1, min(cores, tasks))
+    if workers > cap:
+        print(f"lvctrl: --workers {workers} capped at {cap} ({tasks} runs, {cores} cores)",
+              file=sys.stderr)
+    return min(int(workers), cap)
 
 
 def _collect(iterator, total: int, progress: bool) -> list:

@@ -18,8 +18,10 @@ import numpy as np
 from ..design.controllers import shipped_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSpec
 from ..model.vehicle import resolve_vehicle
+from ..outputs import atomic_open
 from ..sim.lateral import isolator_floor
 from ..sim.verify import baseline_design, verify
+from ..validation import check_frequency
 from .runs import Run, Statistic, check_seeds, check_span, execute
 
 __all__ = ["SweepResult", "sweep_passive", "sweep_hybrid", "sweep_sub", "sweep_lateral",
@@ -46,7 +48,7 @@ class SweepResult:
 
     def to_csv(self, path: str | Path) -> None:
         keys = list(self.rows[0].keys())
-        with open(path, "w", newline="") as fh:
+        with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(keys)
             for r in self.rows:
@@ -125,8 +127,10 @@ def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
     start, stop, step = float(start), float(stop), float(step)
     if not (np.isfinite(step) and step > 0):
         raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 Hz")
-    if not (np.isfinite(start) and np.isfinite(stop) and start > 0 and stop >= start):
-        raise ValueError(f"--from/--to: got {start!r}, {stop!r}; allowed: finite, 0 < from <= to (Hz)")
+    check_frequency("--from", start)
+    check_frequency("--to", stop)
+    if stop < start:
+        raise ValueError(f"--to: got {stop!r}; allowed: >= --from ({start!r} Hz)")
     count = int(np.floor((stop - start) / step + 1e-9)) + 1
     if count > 10_000:
         raise ValueError(f"--from/--to/--step: got {count} frequencies; allowed: at most 10000")

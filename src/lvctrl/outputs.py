@@ -1,0 +1,136 @@
+"""Nothing lost: every file lvctrl writes is written whole or not at all.
+
+A writer opens a temporary file in the target's own directory (so the final rename
+stays on one file system), writes it, flushes it to disk and renames it over the
+target (:func:`os.replace`, atomic on POSIX and Windows).  If anything goes wrong
+on the way (a full disk, Ctrl-C, a crash in the computation that feeds it) the
+temporary file is removed and the previous file, if any, is left as it was.  Two
+processes writing the same target each rename a complete file of their own; the
+last one wins, and the file is never a mix.
+
+:func:`check_output_file` and :func:`check_output_dir` check a location before a
+computation starts (``lvctrl`` calls them on every output option first), with a
+message that names the option, the path and what is wrong.
+
+>>> import tempfile, pathlib
+>>> target = pathlib.Path(tempfile.mkdtemp()) / "table.csv"
+>>> with atomic_open(target, "w") as fh:
+...     _ = fh.write("a,b\\n1,2\\n")
+>>> target.read_text()
+'a,b\\n1,2\\n'
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+
+__all__ = ["atomic_open", "atomic_path", "check_output_file", "check_output_dir", "OutputError"]
+
+
+class OutputError(OSError):
+    """An output location that cannot be written: names the option, the path and why."""
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path, suffix: str | None = None):
+    """Yield a temporary path beside ``path``; on success rename it onto ``path``.
+
+    For writers that take a file name (``savefig``, ``np.savez``).  ``suffix`` is the
+    temporary file's extension (default: the target's), which some writers use to
+    choose the format.
+    """
+    target = Path(path)
+    if target.exists() and not target.is_file():
+        # a device, a FIFO or a terminal (/dev/stdout, a named pipe): written in place,
+        # never renamed over
+        yield target
+        return
+    directory = target.parent if str(target.parent) else Path(".")
+    directory.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix if suffix is None
+                               else suffix, dir=directory)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        _fsync(tmp)
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | Path, mode: str = "w", **kwargs):
+    """``open(path, mode)`` that writes to a temporary file and renames it into place."""
+    if not any(c in mode for c in "wx"):
+        raise ValueError(f"mode: got {mode!r}; allowed: a write mode ('w', 'wb')")
+    try:
+        with atomic_path(path) as tmp:
+            with open(tmp, mode, **kwargs) as fh:
+                yield fh
+                fh.flush()
+    except OSError as err:
+        if err.filename is None and err.errno is not None:  # name the file being written
+            raise OSError(err.errno, err.strerror, str(path)) from None
+        raise
+
+
+def _fsync(path: str | Path) -> None:
+    with open(path, "rb") as fh:
+        os.fsync(fh.fileno())
+
+
+def _writable_dir(directory: Path, option: str, given: Path) -> None:
+    """Raise :class:`OutputError` unless ``directory`` takes a new file (tried, not assumed:
+    ``os.access`` says yes to root on a read-only file system)."""
+    where = "" if directory == given else f": its folder {str(directory)!r}"
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".lvctrl-probe-", dir=directory)
+    except OSError as err:
+        raise OutputError(f"{option}: got {str(given)!r}{where} is not writable ({err.strerror}); "
+                          "allowed: a location lvctrl can write") from None
+    os.close(fd)
+    os.unlink(probe)
+
+
+def check_output_file(path: str | Path | None, option: str) -> None:
+    """Check that ``path`` (given as ``option``) can be written: it is not a directory and
+    its folder exists and is writable, or can be created.  None passes (no output asked for)."""
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise OutputError(f"{option}: got {str(target)!r}, which is a directory; allowed: a file name")
+    if target.exists() and not target.is_file():
+        return  # a device or a pipe: written in place
+    _check_dir(target.parent if str(target.parent) else Path("."), option, target)
+    if target.exists() and not os.access(target, os.W_OK):
+        raise OutputError(f"{option}: got {str(target)!r}, which is not writable; allowed: a "
+                          "writable file")
+
+
+def check_output_dir(path: str | Path | None, option: str) -> None:
+    """Check that the directory ``path`` (given as ``option``) can be written to, or, if it
+    does not exist yet, created (its nearest existing ancestor is a writable directory).
+    Nothing is created here: a command that then fails on its input leaves no folder.
+    None passes."""
+    if path is None:
+        return
+    _check_dir(Path(path), option, Path(path))
+
+
+def _check_dir(target: Path, option: str, given: Path) -> None:
+    if target.exists() and not target.is_dir():
+        raise OutputError(f"{option}: got {str(given)!r}, where {str(target)!r} is a file; allowed: "
+                          "a directory")
+    ancestor = target
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputError(f"{option}: got {str(given)!r}, under {str(ancestor)!r}, which is a "
+                          "file; allowed: a directory that exists or can be created")
+    _writable_dir(ancestor, option, given)

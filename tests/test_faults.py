@@ -1,0 +1,332 @@
+"""Nothing lost, nothing misreported: bad input, file-system faults, signals and pipes.
+
+Each case runs the command as a user would (in-process through ``lvctrl.cli.main``, or
+as a child process where a signal or a pipe is involved) and checks the exit status,
+that the error is one line naming the culprit (no traceback), and that an existing
+output file is intact or the new one complete.
+"""
+
+from __future__ import annotations
+
+import csv
+import errno
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lvctrl
+from lvctrl.cli import build_parser, main
+from lvctrl.outputs import atomic_open
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGNS = ROOT / "designs"
+THESIS = ROOT / "src" / "lvctrl" / "data" / "thesis.toml"
+LVCTRL = [sys.executable, "-c", "import sys; from lvctrl.cli import run; sys.exit(run())"]
+
+
+def _one_line_error(err: str, *needles: str) -> None:
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    for needle in needles:
+        assert needle in lines[0], (needle, lines[0])
+
+
+def _run(argv, capsys) -> tuple[int, str, str]:
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _leftovers(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+# -- output locations, checked before the computation ---------------------------------
+def test_a_file_as_the_output_folder(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, out, err = _run(["flight", "--csv", blocker / "f.csv"], capsys)
+    assert code == 2 and out == ""  # nothing computed, nothing printed
+    _one_line_error(err, "--csv: got", f"where {str(blocker)!r} is a file")
+
+
+def test_an_output_folder_that_cannot_be_created(capsys):
+    # /proc does not take new entries, whoever asks (root included)
+    code, out, err = _run(["verify", DESIGNS / "pid_32hz.toml", "--json", "/proc/lvctrl/r.json"], capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, "--json", "/proc/lvctrl")
+
+
+def test_a_directory_as_the_output_file(tmp_path, capsys):
+    code, out, err = _run(["modes", "--csv", tmp_path], capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, "--csv", "which is a directory")
+
+
+def test_plot_into_a_missing_folder_creates_it(tmp_path, capsys):
+    target = tmp_path / "nodir" / "m.png"
+    code, _, _ = _run(["modes", "--step", "30", "--plot", target], capsys)
+    assert code == 0 and target.stat().st_size > 1000
+
+
+def test_reproduce_does_not_write_into_docs_by_default():
+    args = build_parser().parse_args(["reproduce"])
+    assert args.out == "out"
+
+
+# -- disk full, Ctrl-C, closed pipes, concurrent writers --------------------------------
+def test_disk_full_on_a_device_is_one_line_and_status_1(capsys):
+    if not Path("/dev/full").exists():
+        pytest.skip("no /dev/full")
+    code, _, err = _run(["modes", "--step", "30", "--csv", "/dev/full"], capsys)
+    assert code == 1
+    _one_line_error(err, "/dev/full", "No space left on device")
+    assert Path("/dev/full").is_char_device()  # written in place, never renamed over
+
+
+def test_disk_full_mid_write_leaves_the_old_file(tmp_path, monkeypatch, capsys):
+    target = tmp_path / "flight.csv"
+    target.write_text("the previous, complete file\n")
+
+    class Full:
+        """A writer that fills the disk after the header."""
+
+        def __init__(self, fh):
+            self.fh, self.rows = fh, 0
+
+        def writerow(self, row):
+            self.rows += 1
+            if self.rows > 1:
+                raise OSError(errno.ENOSPC, "No space left on device")
+            self.fh.write(",".join(map(str, row)) + "\n")
+
+        def writerows(self, rows):
+            for row in rows:
+                self.writerow(row)
+
+    import csv as csv_module
+
+    monkeypatch.setattr(csv_module, "writer", Full)
+    code, _, err = _run(["flight", "--csv", target], capsys)
+    assert code == 1
+    _one_line_error(err, str(target), "No space left on device")
+    assert target.read_text() == "the previous, complete file\n"
+    assert _leftovers(tmp_path) == []
+
+
+def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
+    good = tmp_path / "good.csv"
+    good.write_text("t_s,a\n0,1\n")
+    proc = subprocess.Popen(LVCTRL + ["verify", str(DESIGNS / "pid_32hz.toml"), "--csv", str(good)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.2)  # inside the computation (the whole command takes 2 s or more)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    if proc.returncode == 0:
+        pytest.skip("the command finished before the signal arrived")
+    assert proc.returncode == 130
+    _one_line_error(err, "interrupted")
+    assert good.read_text() == "t_s,a\n0,1\n"
+    assert _leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
+    # a terminal's Ctrl-C reaches the whole process group: the parent and its workers
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz.toml"), "--seeds", "4",
+                                      "--workers", workers, "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    time.sleep(2.5)
+    os.killpg(proc.pid, signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the comparison finished before the signal arrived")
+    assert proc.returncode == 130, err
+    _one_line_error(err, "interrupted")
+
+
+def test_a_pipe_closed_early_is_not_a_traceback():
+    proc = subprocess.Popen(LVCTRL + ["modes", "--step", "0.01", "--to", "90"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    first = proc.stdout.readline()
+    proc.stdout.close()  # as `| head -1` does
+    err = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert first.startswith(b"#")
+    assert proc.returncode == 0
+    _one_line_error(err, "output pipe closed")
+
+
+def test_concurrent_writers_leave_one_complete_file(tmp_path):
+    target = tmp_path / "same.csv"
+    argv = LVCTRL + ["verify", str(DESIGNS / "passive_30hz.toml"), "--span", "20:22", "--no-lateral",
+                     "--csv", str(target)]
+    for _ in range(2):
+        procs = [subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE) for _ in range(3)]
+        assert all(p.wait(timeout=120) == 0 for p in procs)
+        rows = list(csv.reader(target.open()))
+        # 2 s at 400 Hz: a header and 800 rows, every row as long as the header
+        assert len(rows) == 801 and {len(r) for r in rows} == {len(rows[0])}
+    assert _leftovers(tmp_path) == []
+
+
+def test_atomic_open_removes_its_temporary_on_failure(tmp_path):
+    target = tmp_path / "x.txt"
+    target.write_text("old")
+    with pytest.raises(RuntimeError):
+        with atomic_open(target) as fh:
+            fh.write("half")
+            raise RuntimeError("the computation failed")
+    assert target.read_text() == "old" and _leftovers(tmp_path) == []
+
+
+# -- a loop held up by its force limit is not stable ------------------------------------
+UNSTABLE_PID = """name = "pid_kd1000"
+design_time_s = 27.0
+[isolator]
+freq_hz = 32.0
+damping_ratio = 0.01
+[sensor]
+kind = "payload_accel"
+[actuator]
+force_limit_n = {limit}
+[controller]
+type = "pid"
+kp = 0.0
+ki = 0.0
+kd = 1000.0
+derivative_filter_hz = 200.0
+"""
+
+
+def test_a_saturated_unstable_loop_is_reported_unstable(tmp_path, capsys):
+    path = tmp_path / "pid_kd1000.toml"
+    path.write_text(UNSTABLE_PID.format(limit=6000.0))
+    out_json = tmp_path / "r.json"
+    code, out, _ = _run(["verify", path, "--no-lateral", "--json", out_json], capsys)
+    assert code == 3
+    assert "UNSTABLE: the frozen closed loop" in out and "SATURATED" in out
+    summary = json.loads(out_json.read_text())
+    assert summary["stable"] is False and summary["verdict"] == "UNSTABLE SATURATED"
+    # its frozen closed loop has a pole in the right half plane (python-control's own poles)
+    assert lvctrl.controllers.closed_loop(lvctrl.load_design(path)).poles().real.max() > 0
+    assert summary["frozen_max_real_rad_s"] > 0 and summary["saturated_fraction"] > 0.5
+
+
+def test_design_report_of_an_unstable_loop_gives_no_frozen_rms(tmp_path, capsys):
+    path = tmp_path / "pid_kd1000.toml"
+    path.write_text(UNSTABLE_PID.format(limit=0.0))
+    code, out, _ = _run(["design", path], capsys)
+    assert code == 0
+    assert "UNSTABLE (a pole at Re =" in out
+    assert "frozen RMS under the environment at 27 s: none" in out
+
+
+def test_shipped_designs_stay_stable_under_the_rule():
+    for name in ("pid_32hz", "lqg_32hz", "ppf_thesis_32hz"):
+        r = lvctrl.verify(DESIGNS / f"{name}.toml", span_s=(25.0, 27.0), lateral=False)
+        assert r.stable and r.verdict == "stable" and r.frozen_stable, name
+
+
+# -- a vehicle that cannot fly, names that escape, numbers out of range ------------------
+def test_a_vehicle_without_lift_off_thrust_never_leaves_the_ground(tmp_path, capsys):
+    text = THESIS.read_text().replace("thrust_sl_n = 1313900.0", "thrust_sl_n = 0.0", 1)
+    path = tmp_path / "nothrust.toml"
+    path.write_text(text)
+    code, out, err = _run(["flight", "--vehicle", path], capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, str(path), "never leaves the ground")
+
+
+def test_a_design_name_cannot_escape_the_output_folder(tmp_path, capsys):
+    text = (DESIGNS / "pid_32hz.toml").read_text().replace('name = "pid_32hz"', 'name = "../../ESCAPED"')
+    path = tmp_path / "esc.toml"
+    path.write_text(text)
+    code, _, err = _run(["verify", path, "--plot", tmp_path / "a" / "b"], capsys)
+    assert code == 2
+    _one_line_error(err, str(path), "name: got '../../ESCAPED'")
+    assert not list(tmp_path.parent.glob("ESCAPED*"))
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["modes", "--isolator-hz", "1e300"], "isolator_hz: got 1e+300; allowed: a frequency"),
+    (["modes", "--isolator-hz", "1e-300"], "isolator_hz: got 1e-300; allowed: a frequency"),
+    (["modes", "--step", "1e-9"], "--step: got 1e-09 s"),
+    (["modes", "--step", "inf"], "--step: got inf"),
+    (["sweep", "passive", "--to", "inf"], "--to: got inf"),
+    (["verify", str(DESIGNS / "pid_32hz.toml"), "--seed", "-1"], "seed: got -1"),
+    (["compare", "nope/*.toml"], "designs: got 'nope/*.toml'"),
+    (["verify", str(DESIGNS)], "got a directory; allowed: a design file"),
+])
+def test_bad_arguments_are_one_line_naming_the_value(argv, needle, capsys):
+    code, _, err = _run(argv, capsys)
+    assert code == 2
+    _one_line_error(err, needle)
+
+
+def test_extreme_numbers_in_files_name_file_and_key(tmp_path, capsys):
+    stiff = tmp_path / "stiff.toml"
+    stiff.write_text(THESIS.read_text().replace("k_lower_upper_n_m = 4.0e8", "k_lower_upper_n_m = 1e300"))
+    code, _, err = _run(["modes", "--vehicle", stiff], capsys)
+    assert code == 2
+    _one_line_error(err, str(stiff), "[structure] k_lower_upper_n_m: got 1e+300")
+    design = tmp_path / "huge.toml"
+    design.write_text((DESIGNS / "passive_30hz.toml").read_text().replace("freq_hz = 30.0", "freq_hz = 1e300"))
+    code, _, err = _run(["verify", design], capsys)
+    assert code == 2
+    _one_line_error(err, str(design), "freq_hz: got 1e+300")
+    raw = tmp_path / "latin1.toml"
+    raw.write_bytes(b'name = "caf\xe9"\n')
+    code, _, err = _run(["design", raw], capsys)
+    assert code == 2
+    _one_line_error(err, str(raw), "not UTF-8")
+
+
+def test_workers_are_capped_at_the_runs_and_cores(capsys):
+    from lvctrl.studies.runs import Run, execute
+
+    design = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
+    out = execute([Run(design, s, (20.0, 20.5)) for s in range(2)], workers=1000)
+    assert len(out) == 2
+    assert "--workers 1000 capped at" in capsys.readouterr().err
+
+
+# -- silent acceptances ------------------------------------------------------------------
+def test_engine_options_and_noise_are_checked():
+    from lvctrl.flight.ascent import fly
+    from lvctrl.sim.verify import simulate_design
+
+    d = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
+    flight = fly(t_end=21.0)
+    draws = np.zeros((40, 2))
+    for bad in ({"max_block_s": 0.0}, {"max_block_s": -1.0}, {"refresh_tol": float("nan")}):
+        name = next(iter(bad))
+        with pytest.raises(ValueError, match=f"{name}: got"):
+            simulate_design(d, flight, draws, 20.0, **bad)
+    with pytest.raises(ValueError, match="white_noise: got complex values"):
+        lvctrl.verify(d, span_s=(20.0, 20.1), white_noise=np.ones((40, 2)) * (1 + 1j))
+
+
+def test_npz_is_written_under_the_name_given(tmp_path, capsys):
+    target = tmp_path / "noext"
+    code, out, _ = _run(["verify", DESIGNS / "passive_30hz.toml", "--span", "20:21", "--no-lateral",
+                         "--npz", target], capsys)
+    assert code == 0 and f"# wrote {target}" in out
+    assert target.is_file() and not (tmp_path / "noext.npz").exists()
+    assert np.load(target)["t_s"].size == 400
+
+
+def test_a_coast_reports_no_change_against_a_zero_baseline(capsys):
+    # 760-763 s: every motor has burnt out, the fairing is gone: nothing excites the chain
+    code, out, _ = _run(["verify", DESIGNS / "pid_32hz.toml", "--span", "760:763", "--no-lateral"], capsys)
+    assert code == 0
+    assert "n/a" in out and "%" not in out.split("change %")[1].split("peak")[0].replace("n/a", "")
