@@ -17,6 +17,7 @@ import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment, minimize
 
+from ..blas import one_blas_thread
 from ..flight.ascent import fly
 from ..flight.environment import force_psd
 from ..model.axial import axial_chain
@@ -53,6 +54,7 @@ def _flight_covering(t: float, vehicle):
     return _flight(float(max(90.0, np.ceil(t) + 1.0)), resolve_vehicle(vehicle))
 
 
+@one_blas_thread
 def frozen_rms(design: Design, t: float | None = None, *, controller=None,
                outputs=("a_payload_g", "a_sub_g"), vehicle=None) -> dict:
     """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``."""
@@ -127,6 +129,7 @@ def _scaled(ctrl, k: float):
                       name=ctrl.name)
 
 
+@one_blas_thread
 def pole_table(design: Design, t: float | None = None, *, controller=None,
                steps: int = 24, vehicle=None) -> list[PoleRow]:
     """Closed-loop poles with frequency, damping and the mode each one belongs to.
@@ -190,6 +193,7 @@ def transmissibility(design: Design, freq_hz, t: float | None = None, *, control
             np.abs(resp[o("a_sub_m_s2"), i] + ext) / np.abs(a_i))
 
 
+@one_blas_thread
 def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
              max_force_rms_n: float | None = None,
              start: PIDSpec | None = None, vehicle=None) -> tuple[PIDSpec, dict]:
@@ -254,6 +258,7 @@ class RobustnessRow:
     lateral: dict | None = None
 
 
+@one_blas_thread
 def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
                min_phase_margin_deg: float = 30.0, vehicle=None) -> list[RobustnessRow]:
     """Stability, damping of each mode and margins of the fixed controller over the flight.

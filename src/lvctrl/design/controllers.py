@@ -32,17 +32,17 @@ runs the design-file checks that need the frozen plant (:func:`check_design`,
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
-from ..model.axial import INPUTS, isolator_stiffness_damping
+from ..model.axial import INPUTS, axial_chain, isolator_stiffness_damping
 from ..model.lateral import LATERAL_STATES, lateral_chain
 from ..model.listings import sscont3ppf_matrices
 from ..model.massprops import check_flight_time
 from ..model.modes import MODE_LABELS
 from ..model.modes import modes as mode_history
-from ..model.plant import STATES, check_axis, plant_at
+from ..model.plant import STATES, check_axis, plant_at, plant_matrices
 from ..model.vehicle import resolve_vehicle
 from ..validation import FileFormatError
 from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path
@@ -50,6 +50,7 @@ from .registry import (
     BuildContext,
     LQGSpec,
     PIDSpec,
+    Realization,
     controller_type,
     lqg_controller,
     lqr_gain,
@@ -62,15 +63,17 @@ __all__ = [
     "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain", "listing_closed_loop",
     "place_ppf", "DISTURBANCES", "close_loop", "ring_force_per_rad", "isolator_stiffness",
     "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design",
-    "LQGSpec", "PIDSpec", "PPFSpec",
+    "LQGSpec", "PIDSpec", "PPFSpec", "controller_realization",
 ]
+
+if TYPE_CHECKING:  # python-control is imported where a function needs it
+    import control
 
 #: Plant inputs that are disturbances (everything but the actuator).
 DISTURBANCES = tuple(i for i in INPUTS if i != "actuator_n")
 
 
-def design_plant(design: Design, t: float | None = None, vehicle=None, *,
-                 axis: str = "axial") -> control.StateSpace:
+def design_plant(design: Design, t: float | None = None, vehicle=None, *, axis: str = "axial"):
     """The frozen plant (axial or lateral) with the design's isolator on ``vehicle``, at
     ``t`` (default: the design instant)."""
     t = design.design_time_s if t is None else t
@@ -93,9 +96,16 @@ def ring_force_per_rad(design: Design, vehicle=None) -> float:
     return float(chain.stiffness_n_m[2] / chain.forcing[3, 3])
 
 
-def build_controller(design: Design, plant: control.StateSpace | None = None, *,
-                     axis: str = "axial", vehicle=None):
-    """The design's controller on one axis as a StateSpace (None if it has none there).
+def build_controller(design: Design, plant=None, *, axis: str = "axial", vehicle=None):
+    """The design's controller on one axis as a ``control.StateSpace`` (None if it has none
+    there): :func:`controller_realization` as a python-control system."""
+    ctrl = controller_realization(design, plant, axis=axis, vehicle=vehicle)
+    return None if ctrl is None else ctrl.to_statespace()
+
+
+def controller_realization(design: Design, plant=None, *, axis: str = "axial",
+                           vehicle=None) -> Realization | None:
+    """The design's controller on one axis as plain matrices (None if it has none there).
 
     Built through the registry (:mod:`lvctrl.design.registry`) on ``vehicle`` (the
     thesis vehicle by default): a PPF's gains scale with that vehicle's isolator
@@ -122,9 +132,8 @@ def build_controller(design: Design, plant: control.StateSpace | None = None, *,
     ctrl = controller_type(ctype).build(spec, ctx)
     if ctrl is None or axis == "axial":
         return ctrl
-    return control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, inputs=list(ctrl.input_labels),
-                      outputs=["actuator_n"], states=list(ctrl.state_labels) or None,
-                      name=f"lateral_{ctrl.name}")
+    return Realization(ctrl.A, ctrl.B, ctrl.C, ctrl.D, ctrl.input_labels, ctrl.state_labels,
+                       f"lateral_{ctrl.name}")
 
 
 def closed_loop(design: Design, t: float | None = None, *, controller=None, vehicle=None,
@@ -149,6 +158,8 @@ def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSp
 
     Inputs: the plant's other inputs; outputs: the plant's outputs and ``actuator_n``.
     """
+    import control
+
     inputs = list(plant.input_labels)
     n_out = plant.noutputs
     u_col = inputs.index("actuator_n")
@@ -189,6 +200,8 @@ def loop_transfer(design: Design, t: float | None = None, *, controller=None,
     characteristic equation ``1 + L = 0``; margins and root locus use L.
     Single-sensor designs only (the registry's ``single_loop`` types).
     """
+    import control
+
     design = resolve_design(design, vehicle)
     if not controller_type(design.controller_type).single_loop:
         from .registry import CONTROLLER_TYPES
@@ -204,14 +217,25 @@ def loop_transfer(design: Design, t: float | None = None, *, controller=None,
     return -control.series(g_yu, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))
 
 
+def _dc_gain(a, b, c, d) -> np.ndarray:
+    """``D - C A^-1 B``: the steady-state gain of a stable state space."""
+    return d - c @ np.linalg.solve(a, b) if a.size else d
+
+
 def ppf_normalised_gain(design: Design, vehicle=None) -> float:
     r"""DC loop gain :math:`\gamma = K(0) G_{yu}(0)` of a PPF design (static stability: < 1)."""
-    ctrl = ppf_controller(design.controller, isolator_stiffness(design, vehicle),
-                          design.sensor.output)
-    plant = design_plant(design, vehicle=vehicle)
-    g0 = control.dcgain(plant[plant.output_labels.index(design.sensor.output),
-                              INPUTS.index("actuator_n")])
-    return float(np.real(control.dcgain(ctrl)) * np.real(g0))
+    from .registry import ppf_realization
+
+    veh = resolve_vehicle(vehicle)
+    ctrl = ppf_realization(design.controller, isolator_stiffness(design, veh), design.sensor.output)
+    chain = axial_chain(design.design_time_s, isolator_hz=design.isolator.freq_hz,
+                        damping_ratio=design.isolator.damping_ratio, vehicle=veh)
+    a, b, c, d = plant_matrices(chain, veh.earth.g0_m_s2)
+    from ..model.plant import OUTPUTS
+
+    row, col = OUTPUTS.index(design.sensor.output), INPUTS.index("actuator_n")
+    g0 = _dc_gain(a, b[:, [col]], c[[row]], d[[row]][:, [col]])[0, 0]
+    return float(_dc_gain(ctrl.A, ctrl.B, ctrl.C, ctrl.D)[0, 0] * g0)
 
 
 def check_design(design: Design, vehicle=None) -> Design:
@@ -287,6 +311,8 @@ def listing_closed_loop(design: Design) -> control.StateSpace:
     The listing's single gain G becomes the filters' gains (``Cc = [g_1 g_2 g_3 0 0 0]``
     with input 5 scaled by ``(2 pi f)^2``); positive feedback from output 3 into input 5.
     """
+    import control
+
     design = resolve_design(design)
     if design.controller_type != "ppf" or design.controller.convention != "sscont3ppf":
         raise ValueError(f"design {design.name!r} is not a PPF in the sscont3ppf convention")

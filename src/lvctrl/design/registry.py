@@ -17,7 +17,6 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Callable, Union
 
-import control
 import numpy as np
 
 from ..validation import FileFormatError, require, require_fields, table_to_dataclass
@@ -25,8 +24,51 @@ from ..validation import FileFormatError, require, require_fields, table_to_data
 __all__ = [
     "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "ControllerSpec", "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
-    "lqr_gain", "lqg_controller", "PERFORMANCE",
+    "lqr_gain", "lqg_controller", "PERFORMANCE", "Realization", "pid_realization",
+    "ppf_realization",
 ]
+
+
+@dataclass(frozen=True, eq=False)
+class Realization:
+    """A controller's state-space matrices and signal names, without python-control.
+
+    What the flight simulation needs of a controller (it is built for every run, and
+    importing python-control costs a command most of a second); :meth:`to_statespace`
+    gives the python-control system the design tools use, and :meth:`from_lti` takes
+    any python-control ``StateSpace`` (or anything with ``A, B, C, D`` and labels).
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    input_labels: tuple
+    state_labels: tuple = ()
+    name: str = "controller"
+    output_labels: tuple = ("actuator_n",)
+
+    @property
+    def nstates(self) -> int:
+        return self.A.shape[0]
+
+    def to_statespace(self):
+        """The same system as a ``control.StateSpace``."""
+        import control
+
+        return control.ss(self.A, self.B, self.C, self.D, inputs=list(self.input_labels),
+                          outputs=list(self.output_labels), states=list(self.state_labels) or None,
+                          name=self.name)
+
+    @classmethod
+    def from_lti(cls, sys, name: str | None = None) -> "Realization":
+        """The matrices and labels of a python-control system (or a Realization)."""
+        if isinstance(sys, cls):
+            return sys
+        return cls(np.asarray(sys.A, dtype=float), np.asarray(sys.B, dtype=float),
+                   np.asarray(sys.C, dtype=float), np.asarray(sys.D, dtype=float),
+                   tuple(sys.input_labels), tuple(getattr(sys, "state_labels", ()) or ()),
+                   name or getattr(sys, "name", "controller"), tuple(sys.output_labels))
 
 
 # -- the specs ---------------------------------------------------------------------------
@@ -97,8 +139,13 @@ ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, None]
 
 
 # -- the builders ------------------------------------------------------------------------
-def pid_controller(spec: PIDSpec, sensor_output: str) -> control.StateSpace:
-    """PID with a first-order derivative filter, negative feedback, as a StateSpace.
+def pid_controller(spec: PIDSpec, sensor_output: str):
+    """:func:`pid_realization` as a ``control.StateSpace``."""
+    return pid_realization(spec, sensor_output).to_statespace()
+
+
+def pid_realization(spec: PIDSpec, sensor_output: str) -> Realization:
+    """PID with a first-order derivative filter, negative feedback, as a state space.
 
     ``u = -(kp + ki/(s + w_l) + kd s w_f/(s + w_f)) y``.  States: the integral of y
     (only if ``ki > 0``) and the derivative filter (only if ``kd > 0``):
@@ -112,14 +159,19 @@ def pid_controller(spec: PIDSpec, sensor_output: str) -> control.StateSpace:
     if spec.kd > 0:
         a.append(-wf), b.append(1.0), c.append(spec.kd * wf**2), names.append("pid_derivative")
     d = -(spec.kp + spec.kd * wf)
-    return control.ss(np.diag(a) if a else np.zeros((0, 0)), np.array(b)[:, None] if b else
-                      np.zeros((0, 1)), np.array(c)[None, :] if c else np.zeros((1, 0)), [[d]],
-                      inputs=[sensor_output], outputs=["actuator_n"], states=names or None,
-                      name="pid")
+    return Realization(np.diag(a) if a else np.zeros((0, 0)),
+                       np.array(b)[:, None] if b else np.zeros((0, 1)),
+                       np.array(c)[None, :] if c else np.zeros((1, 0)), np.array([[d]]),
+                       (sensor_output,), tuple(names), "pid")
 
 
-def ppf_controller(spec: PPFSpec, k_ip_n_m: float, sensor_output: str) -> control.StateSpace:
-    """The sum of second-order PPF filters, force out, as one StateSpace.
+def ppf_controller(spec: PPFSpec, k_ip_n_m: float, sensor_output: str):
+    """:func:`ppf_realization` as a ``control.StateSpace``."""
+    return ppf_realization(spec, k_ip_n_m, sensor_output).to_statespace()
+
+
+def ppf_realization(spec: PPFSpec, k_ip_n_m: float, sensor_output: str) -> Realization:
+    """The sum of second-order PPF filters, force out, as one state space.
 
     ``u = +k sum g_i w_i^2 / (s^2 + 2 z_i w_i s + w_i^2) y`` (``physical``; the
     ``sscont3ppf`` convention flips the sign as the listing's ``Bc < 0`` does).
@@ -133,9 +185,9 @@ def ppf_controller(spec: PPFSpec, k_ip_n_m: float, sensor_output: str) -> contro
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-np.diag(w**2), -np.diag(2 * z * w)]])
     b = np.concatenate([np.zeros(n), w**2])[:, None]
     c = sign * k_ip_n_m * np.concatenate([g, np.zeros(n)])[None, :]
-    return control.ss(a, b, c, [[0.0]], inputs=[sensor_output], outputs=["actuator_n"],
-                      states=[f"eta{i}" for i in range(n)] + [f"eta{i}_dot" for i in range(n)],
-                      name="ppf")
+    return Realization(a, b, c, np.zeros((1, 1)), (sensor_output,),
+                       tuple(f"eta{i}" for i in range(n)) + tuple(f"eta{i}_dot" for i in range(n)),
+                       "ppf")
 
 
 #: LQR performance outputs (payload and sub-component accelerations, stroke or
@@ -144,7 +196,7 @@ PERFORMANCE = {"axial": ("a_payload_m_s2", "a_sub_m_s2", "stroke_m"),
                "lateral": ("ay_payload_m_s2", "ay_sub_m_s2", "rocking_rad")}
 
 
-def _performance(plant: control.StateSpace):
+def _performance(plant):
     axis = "lateral" if "rocking_rad" in plant.output_labels else "axial"
     rows = [plant.output_labels.index(n) for n in PERFORMANCE[axis]]
     u = plant.input_labels.index("actuator_n")
@@ -162,7 +214,7 @@ def _riccati(solver, *args):
         return solver(*args, method="scipy")
 
 
-def lqr_gain(plant: control.StateSpace, spec: LQGSpec) -> np.ndarray:
+def lqr_gain(plant, spec: LQGSpec) -> np.ndarray:
     """``control.lqr`` gain K (1 x n) for the design's weights on this plant.
 
     Minimises the integral of ``z' W z + w_force u^2`` with ``z`` the
@@ -174,12 +226,13 @@ def lqr_gain(plant: control.StateSpace, spec: LQGSpec) -> np.ndarray:
     q = 0.5 * (q + q.T)  # exactly symmetric for the Riccati solver
     r = dz.T @ w @ dz + spec.w_force
     nn = cz.T @ w @ dz
+    import control
+
     k, _, _ = _riccati(control.lqr, plant.A, bu, q, r, nn)
     return np.atleast_2d(k)
 
 
-def lqg_controller(plant: control.StateSpace, spec: LQGSpec, sensor_output: str,
-                   gain: np.ndarray | None = None) -> control.StateSpace:
+def lqg_controller(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
     """LQR gain on a ``control.lqe`` estimate from one sensor."""
     k = lqr_gain(plant, spec) if gain is None else gain
     row = plant.output_labels.index(sensor_output)
@@ -193,6 +246,8 @@ def lqg_controller(plant: control.StateSpace, spec: LQGSpec, sensor_output: str,
     g = plant.B[:, dist]
     qx = g @ qn @ g.T
     qx = 0.5 * (qx + qx.T)  # exactly symmetric for the Riccati solver
+    import control
+
     ell, _, _ = _riccati(control.lqe, plant.A, np.eye(plant.nstates), c, qx, rn)
     bu = plant.B[:, [u]]
     a_c = plant.A - bu @ k - ell @ c + ell @ d_u @ k
@@ -212,13 +267,13 @@ class BuildContext:
 
     sensor_output: str | None
     ppf_scale: Callable[[], float]
-    plant: Callable[[], control.StateSpace]
+    plant: Callable
     states: tuple
 
 
-def _build_lqr(spec, ctx: BuildContext):
-    return control.ss([], [], [], -lqr_gain(ctx.plant(), spec), inputs=list(ctx.states),
-                      outputs=["actuator_n"], name="lqr")
+def _build_lqr(spec, ctx: BuildContext) -> Realization:
+    return Realization(np.zeros((0, 0)), np.zeros((0, len(ctx.states))), np.zeros((1, 0)),
+                       -lqr_gain(ctx.plant(), spec), tuple(ctx.states), (), "lqr")
 
 
 # -- the TOML side -----------------------------------------------------------------------
@@ -294,7 +349,7 @@ class ControllerType:
         TOML table -> spec (``read(rest, source, section)``); spec -> list of
         ``(table header or "", {key: value})`` (``write(spec, section)``).
     build : callable
-        ``build(spec, ctx: BuildContext)`` -> ``control.StateSpace`` or None.
+        ``build(spec, ctx: BuildContext)`` -> :class:`Realization` or None.
     """
 
     name: str
@@ -316,16 +371,17 @@ CONTROLLER_TYPES: dict[str, ControllerType] = {t.name: t for t in (
                    build=lambda spec, ctx: None),
     ControllerType("pid", PIDSpec, _SENSING, lateral_sensors=_LATERAL_SENSING, single_loop=True,
                    read=_read_dataclass(PIDSpec), write=_fields,
-                   build=lambda spec, ctx: pid_controller(spec, ctx.sensor_output)),
+                   build=lambda spec, ctx: pid_realization(spec, ctx.sensor_output)),
     ControllerType("ppf", PPFSpec, ("stroke", "payload_position"),
                    lateral_sensors=_LATERAL_SENSING, single_loop=True,
                    read=_read_ppf, write=_write_ppf,
-                   build=lambda spec, ctx: ppf_controller(spec, ctx.ppf_scale(), ctx.sensor_output)),
+                   build=lambda spec, ctx: ppf_realization(spec, ctx.ppf_scale(), ctx.sensor_output)),
     ControllerType("lqr", LQGSpec, ("state",), lateral_sensors=("state",), single_loop=False,
                    read=_read_dataclass(LQGSpec), write=_fields, build=_build_lqr),
     ControllerType("lqg", LQGSpec, _SENSING, lateral_sensors=_LATERAL_SENSING, single_loop=True,
                    read=_read_lqg, write=_fields,
-                   build=lambda spec, ctx: lqg_controller(ctx.plant(), spec, ctx.sensor_output)),
+                   build=lambda spec, ctx: Realization.from_lti(
+                       lqg_controller(ctx.plant(), spec, ctx.sensor_output))),
 )}
 
 

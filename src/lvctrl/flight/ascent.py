@@ -53,7 +53,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq, minimize_scalar
 
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
@@ -224,6 +223,8 @@ class Flight:
         k = int(np.argmax(v > 0))
         if v[k] <= 0:
             raise ValueError("the flight never reaches Mach 1")
+        from scipy.optimize import brentq
+
         return brentq(lambda s: float(self.speed_m_s(s)) - c, grid[k - 1], grid[k], xtol=1e-9)
 
     def max_q_s(self) -> float:
@@ -231,6 +232,8 @@ class Flight:
         grid = np.linspace(0.0, self.t_end_s, 4001)
         k = int(np.argmax(self.dynamic_pressure_pa(grid)))
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+        from scipy.optimize import minimize_scalar
+
         res = minimize_scalar(lambda s: -float(self.dynamic_pressure_pa(s)), bounds=(lo, hi),
                               method="bounded", options={"xatol": 1e-6})
         return float(res.x)

@@ -47,7 +47,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from ..model.vehicle import Environment, Vehicle, resolve_vehicle
 from ..validation import check_positive
@@ -77,14 +76,31 @@ def noisefilt(env: Environment | None = None) -> tuple[np.ndarray, np.ndarray]:
         Numerator and denominator of the analog high-pass :math:`H(s)`.
     """
     env = resolve_vehicle(None).environment if env is None else env
-    z, p, k = scipy.signal.buttap(env.highpass_order)
-    b, a = scipy.signal.zpk2tf(z, p, k)
-    return scipy.signal.lp2hp(b, a, 2 * np.pi * env.highpass_hz)
+    order, wo = env.highpass_order, 2 * np.pi * env.highpass_hz
+    # buttap: no zeros, the poles on the left half of the unit circle, gain 1
+    poles = -np.exp(1j * np.pi * np.arange(-order + 1, order, 2) / (2 * order))
+    a = np.poly(poles).real
+    # lp2hp of b = [1]: s -> wo / s reverses the coefficients and scales them by wo^k
+    pwo = wo ** np.arange(order + 1)
+    outa = a[::-1] * pwo
+    outb = np.zeros(order + 1)
+    outb[0] = 1.0
+    return outb / outa[0], outa / outa[0]
+
+
+def filter_state_space(env: Environment | None = None):
+    """(A, B, C, D) of :func:`noisefilt`'s :math:`H(s)` in controller canonical form
+    (the form ``scipy.signal.tf2ss`` gives, without importing scipy.signal)."""
+    num, den = noisefilt(env)
+    k = den.size
+    a = np.vstack([-den[1:][None, :], np.eye(k - 2, k - 1)])
+    b = np.eye(k - 1, 1)
+    c = (num[1:] - num[0] * den[1:])[None, :]
+    return a, b, c, np.array([[num[0]]])
 
 
 def _filter_ss(env: Environment):
-    bp, ap = noisefilt(env)
-    return scipy.signal.tf2ss(bp, ap)
+    return filter_state_space(env)
 
 
 @dataclass(frozen=True, eq=False)
@@ -138,6 +154,8 @@ def zoh_states(ad: np.ndarray, bd: np.ndarray, u: np.ndarray) -> np.ndarray:
     ``scipy.signal.lfilter`` in C.  Returns shape ``(n, n_states, n_columns)``,
     ``x[0] = 0``.
     """
+    import scipy.signal
+
     lam, vec = np.linalg.eig(ad)
     w = np.linalg.solve(vec, bd[:, 0])  # modal input gains
     z = np.empty((u.shape[0], lam.size, u.shape[1]), dtype=complex)
@@ -367,6 +385,8 @@ def force_psd(flight: Flight, t: float, freq_hz: np.ndarray) -> tuple[np.ndarray
     """
     env = flight.vehicle.environment
     f = np.asarray(freq_hz, dtype=float)
+    import scipy.signal
+
     _, h = scipy.signal.freqs(*noisefilt(env), 2 * np.pi * f)
     shape = 2.0 * np.abs(h) ** 2 * np.sinc(f * env.sample_time_s) ** 2
     motor = (env.motor_gain * float(flight.thrust_n(t)) / env.motor_thrust_ref_n) ** 2

@@ -74,8 +74,8 @@ exerts no torque about the CM and deforms nothing in free flight.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .axial import resolve_isolator
@@ -83,6 +83,9 @@ from .chain import chain_matrix, reduction_for_weights, state_matrices
 from .inertia import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
+
+if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
+    import control
 
 __all__ = [
     "LateralChain", "lateral_chain", "lateral_plant", "lateral_plant_matrices",
@@ -337,5 +340,7 @@ def lateral_plant(chain: LateralChain, *, g0_m_s2: float = 9.81,
     the vehicle's rigid motion, ``payload_top_abs_m``.
     """
     a, b, c, d = lateral_plant_matrices(chain, g0_m_s2)
+    import control
+
     return control.ss(a, b, c, d, states=list(LATERAL_STATES), inputs=list(LATERAL_INPUTS),
                       outputs=list(LATERAL_OUTPUTS), name=name)

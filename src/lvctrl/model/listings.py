@@ -38,11 +38,14 @@ The departures, each checked in ``tests/test_reference.py``:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from ..validation import check_positive
+
+if TYPE_CHECKING:  # python-control is imported by sscont3ppf
+    import control
 
 __all__ = ["freqflux2", "sscont3ppf", "sscont3ppf_matrices", "ListingMatrices"]
 
@@ -180,6 +183,8 @@ def sscont3ppf(f_iso_hz: float = 32.0) -> tuple[control.StateSpace, control.Stat
         (``u[4]``); same inputs and outputs as ``sys``, 14 states.
     """
     lm = sscont3ppf_matrices(f_iso_hz)
+    import control
+
     sys = control.ss(lm.A, lm.B, np.eye(8), np.zeros((8, 5)), inputs=5,
                      outputs=8, name="sys")
     cntrl = control.ss(lm.Ac, lm.Bc, lm.Cc, 0.0, inputs=["y_ppf"], outputs=["u_ppf"],

@@ -20,7 +20,8 @@ external inputs ``(T + N_M - D + N_A) / m_G`` (gravity is not sensed).
 
 from __future__ import annotations
 
-import control
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .axial import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
@@ -28,6 +29,9 @@ from .chain import AXES, check_axis, state_matrices
 from .lateral import lateral_chain, lateral_plant
 from .massprops import COMPONENTS
 from .vehicle import Vehicle, resolve_vehicle
+
+if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
+    import control
 
 __all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS",
            "AXES", "check_axis"]
@@ -86,6 +90,8 @@ def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial"
         outputs :data:`OUTPUTS`.
     """
     a, b, c, d = plant_matrices(chain, g0_m_s2)
+    import control
+
     return control.ss(a, b, c, d, states=list(STATES), inputs=list(INPUTS),
                       outputs=list(OUTPUTS), name=name)
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..design.controllers import build_controller
+from ..design.controllers import controller_realization
 from ..design.files import Design
 from ..model.axial import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
 from ..model.chain import reduction_for_weights
@@ -75,7 +75,7 @@ class AxialModel(VibrationModel):
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None):
         super().__init__(design, vehicle,
-                         build_controller(design, vehicle=vehicle) if controller is None
+                         controller_realization(design, vehicle=vehicle) if controller is None
                          else controller, OUTPUTS)
         self.limit = design.actuator.limit_n
 

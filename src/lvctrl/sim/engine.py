@@ -268,12 +268,26 @@ def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
 class Transitions:
     """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
 
-    def __init__(self, mats: dict, ts: float, saturation: bool):
+    def __init__(self, mats: dict, ts: float, saturation=False):
+        """``saturation``: True (``mats`` has the ``_sat`` entries), False, or a callable
+        returning matrices with them, called only if a hold of the block saturates."""
+        self.ts = ts
         self.phi, self.gam, self.phi_h, self.gam_h = zoh(mats["A"], mats["B"], ts)
         self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
-        if saturation:
-            (self.phi_s, self.gam_s, self.phi_hs, self.gam_hs) = zoh(mats["A_sat"], mats["B_sat"], ts)
-            self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+        self._make_sat = saturation if callable(saturation) else None
+        self.has_saturation = False
+        if saturation is True:
+            self._set_saturation(mats)
+
+    def _set_saturation(self, mats: dict) -> None:
+        (self.phi_s, self.gam_s, self.phi_hs, self.gam_hs) = zoh(mats["A_sat"], mats["B_sat"], self.ts)
+        self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+        self.has_saturation = True
+
+    def ensure_saturation(self) -> None:
+        """Build the saturated-hold transitions (the force held as an input) if not yet."""
+        if not self.has_saturation:
+            self._set_saturation(self._make_sat())
 
 
 def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.ndarray,
@@ -298,16 +312,23 @@ def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.
     zs = np.empty((length, z.size))
     z = np.ascontiguousarray(z, dtype=float).copy()
     flags = np.zeros(length, dtype=np.bool_)
-    if limits is None:
-        z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
-    else:
+    z0 = z.copy()
+    z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
+    if limits is not None:
         lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
         lz_h0 = left.lz @ left.phi_h
         lz_h1 = end.lz @ end.phi_h - lz_h0
         gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
-        z = run_limited(left.phi, end.phi - left.phi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu,
-                        np.ascontiguousarray(limits, dtype=float), left.phi_s, left.gam_s,
-                        end.phi_s, end.gam_s, np.ascontiguousarray(u), flags)
+        # the unlimited path's mid-hold forces: if none comes near its limit, the limited
+        # recursion would take this very path (its arithmetic is the same), so keep it;
+        # otherwise run the limiter from the block's start
+        ua = zs @ lz_h0 + lam * (zs @ lz_h1) + gh + lu
+        if np.any(np.abs(ua) > np.asarray(limits) * (1.0 - 1e-9)):
+            left.ensure_saturation()
+            end.ensure_saturation()
+            z = run_limited(left.phi, end.phi - left.phi, gu, lam, z0, zs, lz_h0, lz_h1, gh, lu,
+                            np.ascontiguousarray(limits, dtype=float), left.phi_s, left.gam_s,
+                            end.phi_s, end.gam_s, np.ascontiguousarray(u), flags)
     zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
     rec = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
     if limits is not None and np.any(flags):
@@ -474,8 +495,9 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
 
     def transitions(k: int, side: int):
         coef = edge_coefficients(fs, sched, k, side, *side_of[(int(k), side)], end_m, eps)
-        return Transitions(model.matrices(coef, scaled=True, saturation=saturation), ts,
-                           saturation), coef
+        # the saturated-hold matrices are built only for blocks where the limit is reached
+        make_sat = (lambda: model.matrices(coef, scaled=True, saturation=True)) if saturation else False
+        return Transitions(model.matrices(coef, scaled=True), ts, make_sat), coef
 
     names = model.record_names
     rec = np.empty((n, len(names)))

@@ -35,11 +35,12 @@ unsaturated loop would have at mid-hold, then held).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..design.controllers import build_controller
+from ..design.controllers import controller_realization
 from ..design.files import Design
 from ..flight.ascent import Flight
 from ..flight.environment import Gust, gust_for
@@ -93,7 +94,7 @@ class LateralModel(VibrationModel):
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
         super().__init__(design, vehicle,
-                         build_controller(design, axis="lateral", vehicle=vehicle)
+                         controller_realization(design, axis="lateral", vehicle=vehicle)
                          if controller is None else controller, LATERAL_OUTPUTS)
         self._rec_rows = [LATERAL_OUTPUTS.index(n) for n in LATERAL_RECORD[:-1]]
         self.gust = design_gust(design, vehicle) if gust is None else gust
@@ -163,10 +164,17 @@ def design_gust(design: Design, vehicle: Vehicle) -> Gust:
     lat = vehicle.lateral
     f = lat.gust_excite_hz
     if f <= 0:
-        hist = modes([lat.gust_start_s], isolator_hz=design.isolator.freq_hz,
-                     damping_ratio=design.isolator.damping_ratio, vehicle=vehicle, axis="lateral")
-        f = float(hist.freq_hz[0, MODE_LABELS.index("isolator")])
+        f = _rocking_hz(design.isolator.freq_hz, design.isolator.damping_ratio, lat.gust_start_s,
+                        vehicle)
     return gust_for(f, lat.gust_force_n, lat.gust_start_s)
+
+
+@functools.lru_cache(maxsize=32)
+def _rocking_hz(freq_hz: float, damping_ratio: float, t_s: float, vehicle: Vehicle) -> float:
+    """The payload's rocking mode on its ring at ``t_s`` (the gust's tuning)."""
+    hist = modes([t_s], isolator_hz=freq_hz, damping_ratio=damping_ratio, vehicle=vehicle,
+                 axis="lateral")
+    return float(hist.freq_hz[0, MODE_LABELS.index("isolator")])
 
 
 def actuator_headroom(axial_force_n: np.ndarray, limit_n: float | None) -> np.ndarray | None:
@@ -243,8 +251,17 @@ class FloorCheck:
 
 
 def isolator_floor(design: Design, span_s: tuple[float, float], vehicle: Vehicle) -> FloorCheck:
-    """:class:`FloorCheck` of ``design`` over ``span_s`` against the vehicle's GN&C floor."""
+    """:class:`FloorCheck` of ``design`` over ``span_s`` against the vehicle's GN&C floor.
 
+    It depends on the design's isolator only, and is remembered per isolator, span and
+    vehicle for the session.
+    """
+    return _floor(design.isolator.freq_hz, design.isolator.damping_ratio,
+                  tuple(float(v) for v in span_s), vehicle)
+
+
+@functools.lru_cache(maxsize=32)
+def _floor(freq_hz: float, damping_ratio: float, span_s: tuple, vehicle: Vehicle) -> FloorCheck:
     t0, t1 = span_s
     end = float(np.nextafter(min(t1, vehicle.end_s), 0))
     times = set(np.arange(t0, end, 1.0).tolist()) | {end}
@@ -256,8 +273,7 @@ def isolator_floor(design: Design, span_s: tuple[float, float], vehicle: Vehicle
     k = MODE_LABELS.index("isolator")
     out = []
     for axis in ("axial", "lateral"):
-        f = modes(times, isolator_hz=design.isolator.freq_hz,
-                  damping_ratio=design.isolator.damping_ratio, vehicle=vehicle,
+        f = modes(times, isolator_hz=freq_hz, damping_ratio=damping_ratio, vehicle=vehicle,
                   axis=axis).freq_hz[:, k]
         i = int(np.argmin(f))
         out += [float(f[i]), float(times[i])]

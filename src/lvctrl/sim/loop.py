@@ -27,9 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
-from ..flight.environment import noisefilt
+from ..flight.environment import filter_state_space
 
 __all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop"]
 
@@ -100,7 +99,7 @@ class VibrationModel:
         self.design = design
         self.vehicle = vehicle
         self.controller = controller
-        a_f, b_f, c_f, d_f = scipy.signal.tf2ss(*noisefilt(vehicle.environment))
+        a_f, b_f, c_f, d_f = filter_state_space(vehicle.environment)
         self.filt = (a_f, b_f[:, 0], c_f[0], float(d_f[0, 0]))
         self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
         self.nf = nf = a_f.shape[0]

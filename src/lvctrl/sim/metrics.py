@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-import scipy.signal
 
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
            "band_average", "RunMetric", "RUN_METRICS", "run_metrics"]
@@ -25,6 +24,8 @@ def rmsg(x: np.ndarray) -> float:
 
 def psd(x: np.ndarray, fs: float, nperseg: int = 1024) -> tuple[np.ndarray, np.ndarray]:
     """One-sided Welch PSD (Hann, 50 % overlap): (f Hz, Pxx in unit^2/Hz)."""
+    import scipy.signal
+
     x = np.asarray(x, dtype=float)
     return scipy.signal.welch(x, fs=fs, nperseg=min(nperseg, x.size), axis=-1)
 
@@ -38,6 +39,8 @@ def spectrogram(x: np.ndarray, fs: float, nperseg: int = 256,
     window (flat-topped, slowly falling side lobes) leaked it over +-10 Hz at the 70 dB
     the figures show: a sharp-edged block around the line that is not in the signal.
     """
+    import scipy.signal
+
     x = np.asarray(x, dtype=float)
     n = min(nperseg, x.size)
     return scipy.signal.spectrogram(x, fs=fs, window="hann", nperseg=n,

@@ -12,14 +12,17 @@ starts at rest, as the thesis's Simulink integrators do (the ignition transient)
 
 from __future__ import annotations
 
+import collections
 import csv
 import dataclasses
+import functools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from ..blas import one_blas_thread
 from ..design.controllers import resolve_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
 from ..flight.ascent import Flight, fly
@@ -81,6 +84,7 @@ def frozen_stability(design: Design, vehicle: Vehicle) -> tuple[bool, float]:
     return worst < 0.0, worst
 
 
+@one_blas_thread
 def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
     controller=None, gust=None, limits: np.ndarray | None = None,
@@ -289,6 +293,36 @@ class VerificationResult:
         return plot_verification(self, directory)
 
 
+@functools.lru_cache(maxsize=8)
+def _cached_flight(vehicle: Vehicle, t_end: float) -> Flight:
+    return fly(vehicle, t_end=t_end)
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_samples(vehicle: Vehicle, t_end: float, t0: float, n: int) -> FlightSamples:
+    return flight_samples(_cached_flight(vehicle, t_end), t0, n)
+
+
+_SHARED: collections.OrderedDict = collections.OrderedDict()
+_SHARED_MAX = 32
+
+
+def _shared_run(key, run):
+    """``run()``, remembered under ``key`` (None: not shared) for the rest of the session:
+    the baseline on a seed and vehicle, a lateral run that depends on the isolator only."""
+    if key is None:
+        return run()
+    if key in _SHARED:
+        _SHARED.move_to_end(key)
+        return _SHARED[key]
+    out = _SHARED[key] = run()
+    for arr in (out.t_s, out.record, out.saturated):  # shared: nobody may change it
+        arr.flags.writeable = False
+    while len(_SHARED) > _SHARED_MAX:
+        _SHARED.popitem(last=False)
+    return out
+
+
 def _nan_to_none(value):
     """JSON has no NaN: a missing number (no baseline to compare with) is null."""
     if isinstance(value, dict):
@@ -308,6 +342,7 @@ def _g(rec: SimulationRecord, g0: float, kind: str) -> dict:
     return {c: rec[f"a_{c}{suffix}"] / g0 for c in COMPONENTS}
 
 
+@one_blas_thread
 def verify(
     design: Design | str | Path,
     *,
@@ -357,14 +392,24 @@ def verify(
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
     draws = noise_draws(k0, k1, seed, white_noise)
-    flight = fly(veh, t_end=min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
+    t_end = float(min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
+    n = k1 - k0
+    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
+    # what does not depend on the design is computed once per session: the flight, its
+    # samples, and, for an integer seed, the baseline and a passive lateral run
+    shared = None
     if coupled:
+        flight = fly(veh, t_end=t_end)
         env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
         flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
-    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
-    samples = flight_samples(flight, t0, draws.shape[0])
+        samples = flight_samples(flight, t0, n)
+    else:
+        flight, samples = _cached_flight(veh, t_end), _cached_samples(veh, t_end, t0, n)
+        if white_noise is None and isinstance(seed, (int, np.integer)):
+            shared = (veh, t_end, t0, n, int(seed), tuple(sorted(kw.items())))
     rec = simulate_design(design, flight, draws, t0, samples=samples, **kw)
-    base = simulate_design(baseline_design(veh), flight, draws, t0, samples=samples, **kw)
+    base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_design(
+        baseline_design(veh), flight, draws, t0, samples=samples, **kw))
     g0 = veh.earth.g0_m_s2
     n = rec.t_s.size
     if n == 0:
@@ -377,7 +422,10 @@ def verify(
     frozen = frozen_stability(design, veh)
     lat = None
     if lateral:
-        lrec = fly_lateral(design, flight, draws, t0, samples=samples, axial_force_n=force)
+        # without a lateral controller the lateral run depends on the isolator alone
+        key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
+        lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
+                                                    axial_force_n=force))
         lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh,
                               axial_force_n=force, axial_limit_n=design.actuator.limit_n)
     return VerificationResult(
