@@ -49,6 +49,7 @@ coast ends the flight (a terminal event).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -239,7 +240,12 @@ class Flight:
         return float(res.x)
 
     def events(self) -> list[FlightEvent]:
-        """Lift-off, Mach 1, max-q, burn-outs, separations, ignitions, fairing jettison."""
+        """Lift-off, Mach 1, max-q, burn-outs, separations, ignitions, fairing jettison
+        (found once per flight: a root search for Mach 1 and max-q)."""
+        return list(self._events)
+
+    @functools.cached_property
+    def _events(self) -> tuple:
         veh = self.vehicle
         named = [("lift-off", 0.0)]
         try:
@@ -268,7 +274,7 @@ class Flight:
                 float(self.mach(t)), float(self.dynamic_pressure_pa(t)),
                 float(self.axial_g(min(t, self.t_end_s))),
             ))
-        return out
+        return tuple(out)
 
 
 def check_liftoff(veh: Vehicle) -> None:

@@ -160,6 +160,123 @@ class AxialModel(VibrationModel):
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
                                   coef.log_rates(scaled), record, saturation=saturation)
 
+    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
+        """:meth:`matrices` (closed loop, no saturation) at many coefficients at once.
+
+        The same algebra on stacks of matrices (one numpy call per step for all the
+        block edges of a flight instead of one per edge); equal to :meth:`matrices` to
+        rounding (``tests/test_verify.py``).
+        """
+        e = len(coefs)
+        if e == 0:
+            return []
+        n, ix, g0 = self.n, self.idx, self.vehicle.earth.g0_m_s2
+        masses = np.array([c.masses_kg for c in coefs], dtype=float)
+        ap, bp, cp, dp, m_g = self._plants(masses, g0)
+        _, _, c_f, d_f = self.filt
+        gains = np.array([c.channel_gains(scaled) for c in coefs])
+        rates = np.array([c.log_rates(scaled) for c in coefs])
+        gz = np.zeros((e, 5, n))
+        gu = np.zeros((e, 5, 4))
+        gz[:, 1, ix["fm"]] = gains[:, :1] * c_f
+        gu[:, 1, 0] = gains[:, 0] * d_f
+        gz[:, 1, ix["res"].start] = [1.0 if c.resonant_on else 0.0 for c in coefs]
+        gz[:, 3, ix["fa"]] = gains[:, 1:] * c_f
+        gu[:, 3, 1] = gains[:, 1] * d_f
+        gu[:, 0, 2] = 1.0
+        gu[:, 2, 3] = 1.0
+        d_a = dp[:, :, 4]                       # the plant outputs' feed-through of the force
+        y_z = dp @ gz
+        y_z[:, :, ix["plant"]] += cp
+        y_u = dp @ gu
+        ctrl, rows = self.controller, self.sensor_rows
+        lz, lu = np.zeros((e, n)), np.zeros((e, 4))
+        if ctrl is not None:
+            dc = np.asarray(ctrl.D, dtype=float)[0]
+            denom = 1.0 - d_a[:, rows] @ dc
+            if np.any(np.abs(denom) < 1e-12):
+                raise ValueError(f"design {self.design.name!r}: the loop's direct path is singular "
+                                 "(1 - Dc Dya = 0)")
+            lz = np.einsum("p,epn->en", dc, y_z[:, rows, :])
+            lz[:, ix["ctrl"]] += np.asarray(ctrl.C, dtype=float)[0]
+            lz /= denom[:, None]
+            lu = np.einsum("p,epm->em", dc, y_u[:, rows, :]) / denom[:, None]
+        pz, pu = gz.copy(), gu.copy()
+        pz[:, 4, :] += lz
+        pu[:, 4, :] += lu
+        a = np.zeros((e, n, n))
+        b = np.zeros((e, n, 4))
+        pl = ix["plant"]
+        a[:, pl, pl] = ap
+        a[:, pl, :] += bp @ pz
+        b[:, pl, :] = bp @ pu
+        a_f, b_f, _, _ = self.filt
+        eye = np.eye(self.nf)
+        a[:, ix["fm"], ix["fm"]] = a_f + rates[:, 0, None, None] * eye
+        a[:, ix["fa"], ix["fa"]] = a_f + rates[:, 1, None, None] * eye
+        b[:, ix["fm"], 0] = b_f
+        b[:, ix["fa"], 1] = b_f
+        r = ix["res"].start
+        a[:, r, r + 1] = 1.0
+        a[:, r + 1, r] = -self.omega_burn**2
+        if ctrl is not None:
+            ys_z = y_z[:, rows, :] + d_a[:, rows, None] * lz[:, None, :]
+            ys_u = y_u[:, rows, :] + d_a[:, rows, None] * lu[:, None, :]
+            cb = np.asarray(ctrl.B, dtype=float)
+            a[:, ix["ctrl"], ix["ctrl"]] += np.asarray(ctrl.A, dtype=float)
+            a[:, ix["ctrl"], :] += cb @ ys_z
+            b[:, ix["ctrl"], :] = cb @ ys_u
+        cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
+        return [{"A": a[i], "B": b[i], "Cr": cr[i], "Dr": dr[i], "Lz": lz[i], "Lu": lu[i]}
+                for i in range(e)]
+
+    def _plants(self, masses: np.ndarray, g0: float):
+        """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5)."""
+        if not hasattr(self, "_kc"):
+            self._fast_plant(masses[0])
+        k, c, f = self._kc
+        e = masses.shape[0]
+        t = np.zeros((e, 5, 4))
+        t[:, 0, 0] = t[:, 2, 1] = t[:, 3, 2] = t[:, 4, 3] = 1.0
+        t[:, 1, :] = -masses[:, [0, 2, 3, 4]] / masses[:, 1:2]
+        tt = np.swapaxes(t, 1, 2)
+        mr_inv = np.linalg.inv(tt @ (masses[:, :, None] * t))
+        ap = np.zeros((e, 8, 8))
+        ap[:, :4, 4:] = np.eye(4)
+        ap[:, 4:, :4] = -mr_inv @ (tt @ k @ t)
+        ap[:, 4:, 4:] = -mr_inv @ (tt @ c @ t)
+        bp = np.zeros((e, 8, 5))
+        bp[:, 4:] = mr_inv @ (tt @ f)
+        m_g = masses.sum(axis=1)
+        acc_c = t @ ap[:, 4:, :]
+        acc_d = t @ bp[:, 4:, :]
+        ext_d = EXTERNAL_SIGN[None, :] / m_g[:, None]
+        pos = np.concatenate([t, np.zeros((e, 5, 4))], axis=2)
+        vel = np.concatenate([np.zeros((e, 5, 4)), t], axis=2)
+        cp = np.concatenate([pos, vel, acc_c, acc_c / g0, (pos[:, 3] - pos[:, 2])[:, None],
+                             acc_c[:, 3:4], acc_c[:, 3:4] / g0], axis=1)
+        meas = (acc_d[:, 3] + ext_d)[:, None]
+        dp = np.concatenate([np.zeros((e, 10, 5)), acc_d, acc_d / g0, np.zeros((e, 1, 5)), meas,
+                             meas / g0], axis=1)
+        return ap, bp, cp, dp, m_g
+
+    def _records(self, cp, dp, pz, pu, m_g, lz, lu):
+        """:meth:`_record` on stacks (leading axis: the edges)."""
+        ix, sel, vi = self.idx, self._SEL, self._V_INERT
+        e = cp.shape[0]
+        cr = np.zeros((e, len(RECORD), self.n))
+        cr[:, :12, ix["plant"]] = cp[:, sel]
+        cr[:, 11, ix["plant"]] -= cp[:, vi]
+        cr[:, :12] += dp[:, sel] @ pz
+        cr[:, 11] -= np.einsum("ep,epn->en", dp[:, vi], pz)
+        dr = np.zeros((e, len(RECORD), pu.shape[2]))
+        dr[:, :12] = dp[:, sel] @ pu
+        dr[:, 11] -= np.einsum("ep,epm->em", dp[:, vi], pu)
+        cr[:, 5:10] += (np.einsum("p,epn->en", EXTERNAL_SIGN, pz) / m_g[:, None])[:, None, :]
+        dr[:, 5:10] += (np.einsum("p,epm->em", EXTERNAL_SIGN, pu) / m_g[:, None])[:, None, :]
+        cr[:, 12], dr[:, 12] = lz, lu
+        return cr, dr
+
     _REL = [OUTPUTS.index(f"a_{c}_m_s2") for c in COMPONENTS]
     _SEL = _REL + _REL + [OUTPUTS.index("stroke_m"), OUTPUTS.index("v_payload_m_s")]
     _V_INERT = OUTPUTS.index("v_inert_m_s")

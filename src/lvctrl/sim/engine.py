@@ -62,7 +62,7 @@ from ..validation import check_positive
 from .kernels import run_free, run_limited
 from .loop import Coefficients, VibrationModel
 
-__all__ = ["simulate", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
+__all__ = ["simulate", "simulate_many", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
            "span_indices", "noise_draws", "schedule", "Schedule", "Transitions", "zoh"]
 
 
@@ -146,6 +146,16 @@ def zoh(a: np.ndarray, b: np.ndarray, ts: float):
     return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
 
 
+def zoh_many(a: np.ndarray, b: np.ndarray, ts: float):
+    """:func:`zoh` of stacks ``a`` (E, n, n), ``b`` (E, n, m): one stacked matrix exponential."""
+    e, n, m = b.shape
+    big = np.zeros((e, n + m, n + m))
+    big[:, :n, :n], big[:, :n, n:] = a, b
+    ex = scipy.linalg.expm(big * (0.5 * ts))
+    phi_h, gam_h = ex[:, :n, :n], ex[:, :n, n:]
+    return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
+
+
 def log_scale(s_edge: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore"):
         return np.where(s_edge > 0, np.log(np.maximum(s_edge, 1e-300)), -np.inf)
@@ -213,7 +223,7 @@ def carry_scaled_filters(z: np.ndarray, e: int, channels) -> None:
         old = 1.0 if raw[e - 1] else hi[e - 1]
         new = 1.0 if raw[e] else lo[e]
         if old != new:
-            z[sl] *= new / old
+            z[..., sl] *= new / old
 
 
 @dataclass(frozen=True, eq=False)
@@ -268,11 +278,13 @@ def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
 class Transitions:
     """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
 
-    def __init__(self, mats: dict, ts: float, saturation=False):
+    def __init__(self, mats: dict, ts: float, saturation=False, transition=None):
         """``saturation``: True (``mats`` has the ``_sat`` entries), False, or a callable
-        returning matrices with them, called only if a hold of the block saturates."""
+        returning matrices with them, called only if a hold of the block saturates.
+        ``transition``: ``zoh(A, B, ts)`` if already computed."""
         self.ts = ts
-        self.phi, self.gam, self.phi_h, self.gam_h = zoh(mats["A"], mats["B"], ts)
+        self.phi, self.gam, self.phi_h, self.gam_h = (zoh(mats["A"], mats["B"], ts)
+                                                      if transition is None else transition)
         self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
         self._make_sat = saturation if callable(saturation) else None
         self.has_saturation = False
@@ -291,29 +303,36 @@ class Transitions:
 
 
 def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.ndarray,
-                   limits: np.ndarray | None, actuator_col: int):
-    """Advance one coefficient block and record its mid-hold samples.
+                  limits: np.ndarray | None, actuator_col: int):
+    """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
     (``left``, ``end``; second order in the block length).  With ``limits`` (one
-    per hold) the sampled limiter acts on the force at the middle of each hold:
-    it is predicted with the unsaturated half-step transition, and where it
+    per seed and hold) the sampled limiter acts on the force at the middle of each
+    hold: it is predicted with the unsaturated half-step transition, and where it
     passes the limit the limit is held over that hold.
+
+    ``u`` (N, holds, m) and ``z`` (N, n): N seeds advanced together through the same
+    transitions (the recursion itself runs seed by seed, compiled).
 
     Returns
     -------
-    z : the state at the block's end; zs : (holds, n) the states at the hold starts;
-    rec : (holds, rows) the record at mid-hold; sat : (holds,) bool.
+    z : (N, n) the states at the block's end; zs : (N, holds, n) the states at the hold
+    starts; rec : (N, holds, rows) the record at mid-hold; sat : (N, holds) bool.
     """
-    length = u.shape[0]
+    seeds, length = u.shape[0], u.shape[1]
     lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
     w0, w1 = (1 - lam)[:, None], lam[:, None]
-    gu = w0 * (u @ left.gam.T) + w1 * (u @ end.gam.T)
-    zs = np.empty((length, z.size))
-    z = np.ascontiguousarray(z, dtype=float).copy()
-    flags = np.zeros(length, dtype=np.bool_)
-    z0 = z.copy()
-    z = run_free(left.phi, end.phi - left.phi, gu, lam, z, zs)
+    u2 = u.reshape(-1, u.shape[2])
+    gu = (np.tile(w0, (seeds, 1)) * (u2 @ left.gam.T) + np.tile(w1, (seeds, 1)) * (u2 @ end.gam.T)
+          ).reshape(seeds, length, -1)
+    zs = np.empty((seeds, length, z.shape[1]))
+    z0 = np.array(z, dtype=float)
+    z = z0.copy()
+    flags = np.zeros((seeds, length), dtype=np.bool_)
+    dphi = end.phi - left.phi
+    for s in range(seeds):
+        z[s] = run_free(left.phi, dphi, gu[s], lam, z[s].copy(), zs[s])
     if limits is not None:
         lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
         lz_h0 = left.lz @ left.phi_h
@@ -323,22 +342,29 @@ def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.
         # recursion would take this very path (its arithmetic is the same), so keep it;
         # otherwise run the limiter from the block's start
         ua = zs @ lz_h0 + lam * (zs @ lz_h1) + gh + lu
-        if np.any(np.abs(ua) > np.asarray(limits) * (1.0 - 1e-9)):
+        near = np.any(np.abs(ua) > np.asarray(limits) * (1.0 - 1e-9), axis=1)
+        if np.any(near):
             left.ensure_saturation()
             end.ensure_saturation()
-            z = run_limited(left.phi, end.phi - left.phi, gu, lam, z0, zs, lz_h0, lz_h1, gh, lu,
-                            np.ascontiguousarray(limits, dtype=float), left.phi_s, left.gam_s,
-                            end.phi_s, end.gam_s, np.ascontiguousarray(u), flags)
-    zm = w0 * (zs @ left.phi_h.T + u @ left.gam_h.T) + w1 * (zs @ end.phi_h.T + u @ end.gam_h.T)
-    rec = w0 * (zm @ left.cr.T + u @ left.dr.T) + w1 * (zm @ end.cr.T + u @ end.dr.T)
-    if limits is not None and np.any(flags):
-        js = np.nonzero(flags)[0]
-        ua = np.copysign(limits[js], rec[js, actuator_col])
-        u5 = np.column_stack([u[js], ua])
+        for s in np.nonzero(near)[0]:
+            z[s] = run_limited(left.phi, dphi, gu[s], lam, z0[s].copy(), zs[s], lz_h0, lz_h1,
+                               np.ascontiguousarray(gh[s]), np.ascontiguousarray(lu[s]),
+                               np.ascontiguousarray(limits[s], dtype=float), left.phi_s, left.gam_s,
+                               end.phi_s, end.gam_s, np.ascontiguousarray(u[s]), flags[s])
+    # the records of every seed at once: (seeds x holds, n) against each matrix, one gemm each
+    x, uu = zs.reshape(-1, zs.shape[2]), u.reshape(-1, u.shape[2])
+    v0, v1 = np.tile(w0, (seeds, 1)), np.tile(w1, (seeds, 1))
+    zm = v0 * (x @ left.phi_h.T + uu @ left.gam_h.T) + v1 * (x @ end.phi_h.T + uu @ end.gam_h.T)
+    rec = (v0 * (zm @ left.cr.T + uu @ left.dr.T) + v1 * (zm @ end.cr.T + uu @ end.dr.T)).reshape(
+        seeds, length, -1)
+    for s in np.nonzero(flags.any(axis=1))[0]:
+        js = np.nonzero(flags[s])[0]
+        ua = np.copysign(limits[s, js], rec[s, js, actuator_col])
+        u5 = np.column_stack([u[s, js], ua])
         a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
-        zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
-            + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
-        rec[js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
+        zms = a0 * (zs[s, js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
+            + a1 * (zs[s, js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
+        rec[s, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
     return z, zs, rec, flags
 
 
@@ -374,7 +400,7 @@ def schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
     interpolates across a kink in thrust or flight path."""
     env = flight.vehicle.environment
     ts = env.sample_time_s
-    n = draws.shape[0]
+    n = draws.shape[-2]  # draws: (holds, 2), or (seeds, holds, 2)
     raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
     ln_m = log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
     ln_a = log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
@@ -388,41 +414,52 @@ def schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
 
 
 def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarray, z: np.ndarray,
-                rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
-                bound: float, filters: tuple[slice, slice], remap) -> tuple[int, float | None]:
-    """Advance a span block by block; shared by the axial and the lateral verifier.
+               rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
+               bound: float, filters: tuple[slice, slice], remap) -> list:
+    """Advance a span block by block, every seed through the same transitions.
 
     ``transitions(k, side)`` gives ``(Transitions, aux)`` at edge k from inside
     hold k (side +1) or k - 1 (side -1); a block starts from the previous one's
     end unless an event lies on that edge.  At a mass step ``remap(e, aux_before,
-    aux_after, z)`` maps the structure's states in place; the scaled filters keep
-    their unscaled state across a jump of the scale.  Fills ``rec`` and ``sat``;
-    returns (samples done, the time the first of the state's first four entries
-    left ``bound`` or became non-finite, or None).
+    aux_after, z)`` maps the structure's states of one seed in place; the scaled
+    filters keep their unscaled state across a jump of the scale.  ``u_all`` (N, holds,
+    m), ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
+    holds) or None.  Fills ``rec`` and ``sat``; returns, per seed, (samples done, the
+    time the first of the state's first four entries left ``bound`` or became
+    non-finite, or None).  A seed that diverges stops there; the others go on.
     """
-    n = u_all.shape[0]
+    seeds, n = u_all.shape[0], u_all.shape[1]
+    out = [(n, None)] * seeds
+    active = np.arange(seeds)
     right = transitions(0, +1)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = right, transitions(e, -1)
-        z, zs, rec[b:e], sat[b:e] = advance_block(left[0], end[0], u_all[b:e], z,
-                                                   None if limits is None else limits[b:e],
-                                                   actuator_col)
-        bad = ~np.all(np.isfinite(zs[:, :4]), axis=1) | (np.max(np.abs(zs[:, :4]), axis=1) > bound)
-        if np.any(bad) or not np.all(np.isfinite(z)):
-            j = int(np.argmax(bad)) if np.any(bad) else e - b - 1
-            return b + j, float(fs.edges[b + j])
-        if e == n:
+        sel = slice(None) if active.size == seeds else active  # slices, not copies, when all run
+        z_new, zs, rec[sel, b:e], sat[sel, b:e] = advance_block(
+            left[0], end[0], u_all[sel, b:e], z[sel],
+            None if limits is None else limits[sel, b:e], actuator_col)
+        z[sel] = z_new
+        head = np.abs(zs[:, :, :4])
+        bad = ~(np.max(head, axis=2) <= bound)  # also NaN
+        stopped = np.any(bad, axis=1) | ~np.all(np.isfinite(z_new), axis=1)
+        for i in np.nonzero(stopped)[0]:
+            j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b - 1
+            out[active[i]] = (b + j, float(fs.edges[b + j]))
+        active = active[~stopped]
+        if e == n or active.size == 0:
             break
         if not sched.event_after(bi, fs):
             right = end
             continue
         right = transitions(e, +1)
-        z = z.copy()
         if sched.steps[bi + 1]:
-            remap(e, end[1], right[1], z)
+            for s in active:
+                zs_s = z[s].copy()
+                remap(e, end[1], right[1], zs_s)
+                z[s] = zs_s
         carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
-                                     (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
-    return n, None
+                                    (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
+    return out
 
 
 def edge_coefficients(fs: FlightSamples, sched: Schedule, k: int, side: int, masses, stage,
@@ -463,24 +500,76 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
         A run whose first four states leave ``model.divergence_bound`` stops there
         (``diverged_at_s`` set) or raises :class:`DivergenceError`.
     """
+    draws = np.asarray(draws, dtype=float)
+    return simulate_many(model, flight, draws[None], t0, samples=samples,
+                         limits=None if limits is None else np.asarray(limits, dtype=float)[None],
+                         refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol,
+                         on_divergence=on_divergence)[0]
+
+
+def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
+                  samples: FlightSamples | None = None, limits: np.ndarray | None = None,
+                  refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
+                  on_divergence: str = "stop") -> list[SimulationRecord]:
+    """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2).
+
+    The flight, the coefficient blocks and every transition are shared (computed once);
+    the state is advanced seed by seed through them; each seed has its own limiter
+    (``limits`` (N, n) or (n,)) and its own divergence.  Each record equals the one
+    :func:`simulate` gives for that seed alone.
+    """
     for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
                         ("scale_tol", scale_tol)):
         check_positive(name, value)
     if on_divergence not in ("stop", "raise"):
         raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
+    draws = np.asarray(draws, dtype=float)
+    if draws.ndim != 3 or draws.shape[2] != 2:
+        raise ValueError(f"draws: got shape {draws.shape}; allowed: (seeds, holds, 2)")
     veh = flight.vehicle
     ts = veh.environment.sample_time_s
-    n = draws.shape[0]
+    seeds, n = draws.shape[0], draws.shape[1]
     fs = samples if samples is not None else flight_samples(flight, t0, n)
     sched = schedule(flight, fs, draws, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
                      max_block_s=max_block_s)
-    u_all = np.column_stack([sched.noise, model.extra_inputs(fs.mid, fs.thrust, fs.drag)])
+    extra = model.extra_inputs(fs.mid, fs.thrust, fs.drag)
+    u_all = np.concatenate([sched.noise, np.broadcast_to(extra, (seeds,) + extra.shape)], axis=2)
     saturation = limits is not None
     if saturation:
-        limits = np.asarray(limits, dtype=float)
-        if limits.shape != (n,) or np.any(limits < 0) or not np.all(np.isfinite(limits)):
-            raise ValueError(f"limits: got shape {limits.shape}; allowed: {n} finite values >= 0 N "
+        limits = np.broadcast_to(np.asarray(limits, dtype=float), (seeds, n)) if np.ndim(limits) <= 2 \
+            and np.shape(limits)[-1] == n else np.asarray(limits, dtype=float)
+        if limits.shape != (seeds, n) or np.any(limits < 0) or not np.all(np.isfinite(limits)):
+            raise ValueError(f"limits: got shape {np.shape(limits)}; allowed: {n} finite values >= 0 N "
                              "(one per hold)")
+    transitions = _edge_transitions(model, fs, sched, veh, n, ts, saturation)
+    names = model.record_names
+    rec = np.empty((seeds, n, len(names)))
+    sat = np.zeros((seeds, n), dtype=bool)
+    z = model.initial_state(flight, t0)
+    if fs.res_on[0]:
+        z[model.idx["res"]] = model.resonant_state(t0)
+    z = np.tile(z, (seeds, 1))
+    results = run_blocks(
+        sched, fs, transitions, u_all, z, rec, sat, limits=limits,
+        actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
+        filters=(model.idx["fm"], model.idx["fa"]),
+        remap=lambda e, before, after, zz: model.remap(zz, before, after))
+    out = []
+    for s, (done, diverged) in enumerate(results):
+        if diverged is not None and on_divergence == "raise":
+            raise DivergenceError(model.design.name, diverged,
+                                  f"{model.divergence_what} passed {model.divergence_bound:g}")
+        out.append(SimulationRecord(t_s=fs.mid[:done], record=rec[s, :done], saturated=sat[s, :done],
+                                    diverged_at_s=diverged, n_blocks=len(sched.starts), names=names,
+                                    gust=model.gust, fairing_s=model.fairing_s))
+    return out
+
+
+def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
+                      ts: float, saturation: bool):
+    """``transitions(k, side)`` for :func:`run_blocks`: every edge's matrices and exact
+    transitions computed at once (the block ends from inside, the starts after events);
+    the saturated-hold ones only for blocks where a limit is reached."""
     eps = 1e-9
     end_m = float(np.nextafter(veh.end_s, 0))
     # masses at both sides of every block edge, in one vectorised call
@@ -492,27 +581,18 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
     for i, k in enumerate(edge_idx):
         side_of[(int(k), +1)] = (m_arr[i], m_stage[i])
         side_of[(int(k), -1)] = (m_arr[i + len(edge_idx)], m_stage[i + len(edge_idx)])
+    needed = [(0, +1)] + [(e, -1) for e in sched.ends]
+    needed += [(e, +1) for bi, e in enumerate(sched.ends[:-1]) if sched.event_after(bi, fs)]
+    coefs = {key: edge_coefficients(fs, sched, key[0], key[1], *side_of[(int(key[0]), key[1])],
+                                    end_m, eps) for key in needed}
+    mats = dict(zip(coefs, model.matrices_many(list(coefs.values()), scaled=True)))
+    keys = list(mats)
+    stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]), ts)
+    zohs = {k: tuple(s[i] for s in stacked) for i, k in enumerate(keys)}
 
     def transitions(k: int, side: int):
-        coef = edge_coefficients(fs, sched, k, side, *side_of[(int(k), side)], end_m, eps)
-        # the saturated-hold matrices are built only for blocks where the limit is reached
+        coef = coefs[(k, side)]
         make_sat = (lambda: model.matrices(coef, scaled=True, saturation=True)) if saturation else False
-        return Transitions(model.matrices(coef, scaled=True), ts, make_sat), coef
+        return Transitions(mats[(k, side)], ts, make_sat, zohs[(k, side)]), coef
 
-    names = model.record_names
-    rec = np.empty((n, len(names)))
-    sat = np.zeros(n, dtype=bool)
-    z = model.initial_state(flight, t0)
-    if fs.res_on[0]:
-        z[model.idx["res"]] = model.resonant_state(t0)
-    done, diverged = run_blocks(
-        sched, fs, transitions, u_all, z, rec, sat, limits=limits,
-        actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
-        filters=(model.idx["fm"], model.idx["fa"]),
-        remap=lambda e, before, after, zz: model.remap(zz, before, after))
-    if diverged is not None and on_divergence == "raise":
-        raise DivergenceError(model.design.name, diverged,
-                              f"{model.divergence_what} passed {model.divergence_bound:g}")
-    return SimulationRecord(t_s=fs.mid[:done], record=rec[:done], saturated=sat[:done],
-                            diverged_at_s=diverged, n_blocks=len(sched.starts), names=names,
-                            gust=model.gust, fairing_s=model.fairing_s)
+    return transitions

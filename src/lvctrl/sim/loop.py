@@ -119,6 +119,11 @@ class VibrationModel:
         ``Cr_sat``, ``Dr_sat`` (the force held as one more input)."""
         raise NotImplementedError
 
+    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
+        """:meth:`matrices` (closed loop, no saturation) at each of ``coefs``; a model may
+        compute them all at once (the axial one does)."""
+        return [self.matrices(c, scaled=scaled) for c in coefs]
+
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
         """Map the structure's states in place across a mass step at one hold edge."""
         raise NotImplementedError
