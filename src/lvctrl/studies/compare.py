@@ -25,7 +25,7 @@ from ..outputs import atomic_open
 from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, RunMetric
 from ..sim.verify import baseline_design
-from .runs import Run, Statistic, check_seeds, check_span, execute
+from .runs import Statistic, batches, check_seeds, check_span, execute, flatten
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_csv",
            "format_table", "CSV_COLUMNS", "change_key", "passive_twin"]
@@ -173,10 +173,11 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         twins.setdefault((d.isolator.freq_hz, d.isolator.damping_ratio), passive_twin(d))
     runs = [base] + list(twins.values()) + designs
     mine_ids = {id(d) for d in designs}
-    tasks = [Run(d, s, span, veh, lateral and id(d) in mine_ids) for d in runs for s in range(seeds)]
-    results = execute(tasks, workers, progress, scheduler)
+    # each design's seeds fly together (one set of transitions), split over the workers
+    tasks = [run for d in runs for run in batches(d, seeds, span, veh, lateral and id(d) in mine_ids,
+                                                  workers)]
     by = {}
-    for task, r in zip(tasks, results):
+    for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
     rows = []
     for d in designs:

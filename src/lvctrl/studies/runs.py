@@ -21,12 +21,12 @@ from scipy import stats
 
 from ..flight.ascent import fly
 from ..model.vehicle import resolve_vehicle
-from ..sim.engine import flight_samples, noise_draws, span_indices
-from ..sim.lateral import fly_lateral
+from ..sim.axial import AxialModel
+from ..sim.engine import flight_samples, noise_draws, simulate_many, span_indices
+from ..sim.lateral import LateralModel, actuator_headroom
 from ..sim.metrics import run_metrics
-from ..sim.verify import simulate_design
 
-__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span"]
+__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches"]
 
 
 @dataclass(frozen=True)
@@ -64,13 +64,18 @@ class Statistic:
 
 @dataclass(frozen=True)
 class Run:
-    """One flight to fly: a design on a seed over a span, on a vehicle (None: the thesis's)."""
+    """Flights to fly: a design on one seed (or several, flown together through one set of
+    transitions) over a span, on a vehicle (None: the thesis's)."""
 
     design: object
-    seed: int
+    seed: int | tuple
     span_s: tuple
     vehicle: object = None
     lateral: bool = False
+
+    @property
+    def seeds(self) -> tuple:
+        return tuple(self.seed) if isinstance(self.seed, (tuple, list, range)) else (self.seed,)
 
 
 def check_seeds(seeds) -> int:
@@ -107,24 +112,33 @@ def _samples_for(flight, t0: float, n: int):
     return _SAMPLES[key]
 
 
-def run(task: Run) -> dict:
-    """Fly one :class:`Run`: the axial metrics (and lateral ones with ``task.lateral``)
-    and whether each axis diverged."""
+def run(task: Run):
+    """Fly one :class:`Run`: per seed, the axial metrics (and the lateral ones with
+    ``task.lateral``) and whether each axis diverged; a dict for a single seed, a list of
+    them for several (flown together by :func:`lvctrl.sim.engine.simulate_many`)."""
     veh = resolve_vehicle(task.vehicle)
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(task.span_s, veh, ts)
     t0 = k0 * ts
     flight = _flight_for(veh, min(k1 * ts + ts, float(np.nextafter(veh.end_s, 0))))
-    draws = noise_draws(k0, k1, task.seed, None)
+    draws = np.stack([noise_draws(k0, k1, s, None) for s in task.seeds])
     samples = _samples_for(flight, t0, k1 - k0)
-    rec = simulate_design(task.design, flight, draws, t0, samples=samples)
+    model = AxialModel(task.design, veh)
+    limits = None if model.limit is None else np.full(k1 - k0, float(model.limit))
+    recs = simulate_many(model, flight, draws, t0, samples=samples, limits=limits)
     g0 = veh.earth.g0_m_s2
-    out = {**run_metrics(rec, g0, "axial"), "diverged": rec.diverged_at_s is not None}
+    out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None} for r in recs]
     if task.lateral:
-        lrec = fly_lateral(task.design, flight, draws, t0, samples=samples,
-                           axial_force_n=rec["actuator_n"])
-        out.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
-    return out
+        lat = LateralModel(task.design, veh)
+        room = None
+        if lat.controller is not None and model.limit is not None:
+            # a seed whose axial run diverged flies its lateral loop unlimited (as verify does)
+            room = np.stack([actuator_headroom(r["actuator_n"], model.limit)
+                             if r.t_s.size == k1 - k0 else np.full(k1 - k0, np.finfo(float).max)
+                             for r in recs])
+        for o, lrec in zip(out, simulate_many(lat, flight, draws, t0, samples=samples, limits=room)):
+            o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
+    return out if isinstance(task.seed, (tuple, list, range)) else out[0]
 
 
 _LIMITS = None  # the worker's threadpool limit, kept alive for the worker's lifetime
@@ -182,6 +196,23 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
         pool.shutdown(wait=False, cancel_futures=True)
         raise
     pool.shutdown()
+    return out
+
+
+def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None) -> list[Run]:
+    """The runs of one design over seeds 0 .. seeds-1, in as many batches as there are
+    workers to share them (a batch is flown through one set of transitions)."""
+    parts = max(1, min(seeds, workers or (os.cpu_count() or 1)))
+    groups = np.array_split(np.arange(seeds), parts)
+    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral) for g in groups if g.size]
+
+
+def flatten(tasks: list[Run], results: list) -> list[tuple]:
+    """(task, seed, metrics) for every seed of every run."""
+    out = []
+    for task, res in zip(tasks, results):
+        res = res if isinstance(res, list) else [res]
+        out += [(task, s, r) for s, r in zip(task.seeds, res)]
     return out
 
 

@@ -96,10 +96,8 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
             vehicles.append(v)
     bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
-    tasks = [Run(d, s, span, v) for d, v in runs for s in range(seeds)]
-    results = execute(tasks, workers, progress, scheduler)
-    n = seeds
-    chunks = [results[i * n:(i + 1) * n] for i in range(len(runs))]
+    tasks = [Run(d, tuple(range(seeds)), span, v) for d, v in runs]  # each design's seeds together
+    chunks = execute(tasks, workers, progress, scheduler)
     out = []
     for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
         b = chunks[vehicles.index(v)]
@@ -176,8 +174,8 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span
     span = check_span(span_s, veh)
     n = check_seeds(seeds)
     designs = [passive_design(f, damping_ratio) for f in freqs_hz]
-    tasks = [Run(d, s, span, veh, True) for d in designs for s in range(n)]
-    results = execute(tasks, workers, progress, scheduler)
+    tasks = [Run(d, tuple(range(n)), span, veh, True) for d in designs]
+    results = [r for batch in execute(tasks, workers, progress, scheduler) for r in batch]
     rows = []
     for i, d in enumerate(designs):
         mine = results[i * n:(i + 1) * n]
