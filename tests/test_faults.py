@@ -141,11 +141,11 @@ def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
 @pytest.mark.parametrize("workers", ["1", "2"])
 def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
     # a terminal's Ctrl-C reaches the whole process group: the parent and its workers
-    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz.toml"), "--seeds", "4",
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "60",
                                       "--workers", workers, "--quiet"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
-    time.sleep(2.5)
+    time.sleep(2.0)
     os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     if proc.returncode == 0:

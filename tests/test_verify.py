@@ -152,20 +152,35 @@ def test_compiled_kernels_equal_the_python_ones():
     n, length = 12, 40
     phi0 = rng.standard_normal((n, n)) * 0.2
     dphi = rng.standard_normal((n, n)) * 1e-3
-    gu = rng.standard_normal((length, n))
+    seeds = 3
+    gus = rng.standard_normal((seeds, length, n))
     lam = (np.arange(length) + 0.5) / length
-    z0 = rng.standard_normal(n)
-    zs_a, zs_b = np.empty((length, n)), np.empty((length, n))
-    za = _kernels.run_free(phi0, dphi, gu, lam, z0.copy(), zs_a)
-    zb = _kernels.python_run_free(phi0, dphi, gu, lam, z0.copy(), zs_b)
+    z0s = rng.standard_normal((seeds, n))
+    pt, dt = phi0.T.copy(), dphi.T.copy()  # the kernels take the matrices transposed
+    zs_a, zs_b = np.empty((seeds, length, n)), np.empty((seeds, length, n))
+    za = _kernels.run_free(pt, dt, gus, lam, z0s.copy(), zs_a)
+    zb = _kernels.python_run_free(pt, dt, gus, lam, z0s.copy(), zs_b)
     np.testing.assert_allclose(za, zb, rtol=1e-12)
     np.testing.assert_allclose(zs_a, zs_b, rtol=1e-12)
+    # each seed of the batch is what it would be alone, to the last bit, and the
+    # recursion is the matrix one: z[j+1] = (phi0 + lam dphi) z[j] + g[j]
+    for s in range(seeds):
+        alone = np.empty((1, length, n))
+        z1 = _kernels.run_free(pt, dt, gus[s:s + 1], lam, z0s[s:s + 1].copy(), alone)
+        assert np.array_equal(z1[0], za[s]) and np.array_equal(alone[0], zs_a[s])
+        z = z0s[s].copy()
+        for j in range(length):
+            assert np.allclose(zs_a[s, j], z, rtol=1e-12, atol=1e-12)
+            z = (phi0 + lam[j] * dphi) @ z + gus[s, j]
+    gu = gus[0]
+    z0 = z0s[0].copy()
+    zs_a, zs_b = np.empty((length, n)), np.empty((length, n))
     args = (rng.standard_normal(n), rng.standard_normal(n) * 1e-3, rng.standard_normal(length),
             rng.standard_normal(length), np.full(length, 0.8), phi0, rng.standard_normal((n, 5)), phi0 + dphi,
             rng.standard_normal((n, 5)), rng.standard_normal((length, 4)))
     sa, sb = np.zeros(length, dtype=bool), np.zeros(length, dtype=bool)
-    za = _kernels.run_limited(phi0, dphi, gu, lam, z0.copy(), zs_a, *args, sa)
-    zb = _kernels.python_run_limited(phi0, dphi, gu, lam, z0.copy(), zs_b, *args, sb)
+    za = _kernels.run_limited(pt, dt, gu, lam, z0.copy(), zs_a, *args, sa)
+    zb = _kernels.python_run_limited(pt, dt, gu, lam, z0.copy(), zs_b, *args, sb)
     np.testing.assert_allclose(za, zb, rtol=1e-12)
     assert sa.any() and (sa == sb).all()
 

@@ -59,7 +59,7 @@ from ..flight.ascent import Flight, breakpoints, loads_from_state
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle
 from ..validation import check_positive
-from .kernels import run_free, run_limited
+from .kernels import run_free_rec, run_limited
 from .loop import Coefficients, VibrationModel
 
 __all__ = ["simulate", "simulate_many", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
@@ -302,6 +302,14 @@ class Transitions:
             self._set_saturation(self._make_sat())
 
 
+def _record_products(left: "Transitions", end: "Transitions"):
+    """``[Phi_h; Gamma_h]^T`` of each end times each end's record rows: the three matrices
+    the interpolated record of a block is made of (see :func:`advance_block`)."""
+    hl = np.vstack([left.phi_h.T, left.gam_h.T])
+    he = np.vstack([end.phi_h.T, end.gam_h.T])
+    return hl @ left.cr.T, he @ left.cr.T + hl @ end.cr.T, he @ end.cr.T
+
+
 def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.ndarray,
                   limits: np.ndarray | None, actuator_col: int):
     """Advance one coefficient block for every seed and record its mid-hold samples.
@@ -317,55 +325,69 @@ def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.
 
     Returns
     -------
-    z : (N, n) the states at the block's end; zs : (N, holds, n) the states at the hold
-    starts; rec : (N, holds, rows) the record at mid-hold; sat : (N, holds) bool.
+    z : (N, n) the states at the block's end; head : (N, holds) the largest of the first
+    four states (the reduced positions) at each hold's start, NaN when not finite; rec :
+    (N, holds, rows) the record at mid-hold; sat : (N, holds) bool.
     """
     seeds, length = u.shape[0], u.shape[1]
     lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
     w0, w1 = (1 - lam)[:, None], lam[:, None]
+    u = np.ascontiguousarray(u)
     u2 = u.reshape(-1, u.shape[2])
     gu = (np.tile(w0, (seeds, 1)) * (u2 @ left.gam.T) + np.tile(w1, (seeds, 1)) * (u2 @ end.gam.T)
           ).reshape(seeds, length, -1)
-    zs = np.empty((seeds, length, z.shape[1]))
+    n = z.shape[1]
     z0 = np.array(z, dtype=float)
-    z = z0.copy()
     flags = np.zeros((seeds, length), dtype=np.bool_)
     dphi = end.phi - left.phi
-    for s in range(seeds):
-        z[s] = run_free(left.phi, dphi, gu[s], lam, z[s].copy(), zs[s])
+    phi_t, dphi_t = np.ascontiguousarray(left.phi.T), np.ascontiguousarray(dphi.T)
+    # the record rows at mid-hold interpolate the half-step transitions and the rows
+    # themselves: rec = w0^2 X P_LL + w0 w1 X P_X + w1^2 X P_EE + u (w0 D_L + w1 D_E),
+    # X = [z, u], the products P precomputed; the compiled recursion evaluates it per hold
+    p_ll, p_x, p_ee = _record_products(left, end)
+    d_l, d_e = np.ascontiguousarray(left.dr.T), np.ascontiguousarray(end.dr.T)
     if limits is not None:
-        lu = (1 - lam) * (u @ left.lu) + lam * (u @ end.lu)
+        lu = np.ascontiguousarray((1 - lam) * (u @ left.lu) + lam * (u @ end.lu))
         lz_h0 = left.lz @ left.phi_h
         lz_h1 = end.lz @ end.phi_h - lz_h0
-        gh = (1 - lam) * (u @ (left.gam_h.T @ left.lz)) + lam * (u @ (end.gam_h.T @ end.lz))
-        # the unlimited path's mid-hold forces: if none comes near its limit, the limited
-        # recursion would take this very path (its arithmetic is the same), so keep it;
-        # otherwise run the limiter from the block's start
-        ua = zs @ lz_h0 + lam * (zs @ lz_h1) + gh + lu
-        near = np.any(np.abs(ua) > np.asarray(limits) * (1.0 - 1e-9), axis=1)
-        if np.any(near):
-            left.ensure_saturation()
-            end.ensure_saturation()
-        for s in np.nonzero(near)[0]:
-            z[s] = run_limited(left.phi, dphi, gu[s], lam, z0[s].copy(), zs[s], lz_h0, lz_h1,
-                               np.ascontiguousarray(gh[s]), np.ascontiguousarray(lu[s]),
-                               np.ascontiguousarray(limits[s], dtype=float), left.phi_s, left.gam_s,
-                               end.phi_s, end.gam_s, np.ascontiguousarray(u[s]), flags[s])
-    # the records of every seed at once: (seeds x holds, n) against each matrix, one gemm each
-    x, uu = zs.reshape(-1, zs.shape[2]), u.reshape(-1, u.shape[2])
-    v0, v1 = np.tile(w0, (seeds, 1)), np.tile(w1, (seeds, 1))
-    zm = v0 * (x @ left.phi_h.T + uu @ left.gam_h.T) + v1 * (x @ end.phi_h.T + uu @ end.gam_h.T)
-    rec = (v0 * (zm @ left.cr.T + uu @ left.dr.T) + v1 * (zm @ end.cr.T + uu @ end.dr.T)).reshape(
-        seeds, length, -1)
-    for s in np.nonzero(flags.any(axis=1))[0]:
+        gh = np.ascontiguousarray((1 - lam) * (u @ (left.gam_h.T @ left.lz))
+                                  + lam * (u @ (end.gam_h.T @ end.lz)))
+    else:
+        lu = gh = np.zeros((seeds, length))
+        lz_h0 = lz_h1 = np.zeros(n)
+    rec = np.empty((seeds, length, p_ll.shape[1]))
+    ua = np.empty((seeds, length))
+    head = np.empty((seeds, length))
+    z = run_free_rec(phi_t, dphi_t, gu, lam, z0.copy(), u, p_ll, p_x, p_ee, d_l, d_e, lz_h0, lz_h1,
+                     gh, lu, rec, ua, head)
+    if limits is None:
+        return z, head, rec, flags
+    # the unlimited path's mid-hold forces: if none comes near its limit, the limited
+    # recursion would take this very path (its arithmetic is the same), so keep it;
+    # otherwise run the limiter over the block from its start
+    near = np.any(np.abs(ua) > np.asarray(limits) * (1.0 - 1e-9), axis=1)
+    if np.any(near):
+        left.ensure_saturation()
+        end.ensure_saturation()
+    for s in np.nonzero(near)[0]:
+        zs = np.empty((length, n))
+        z[s] = run_limited(phi_t, dphi_t, gu[s], lam, z0[s].copy(), zs, lz_h0, lz_h1, gh[s], lu[s],
+                           np.ascontiguousarray(limits[s], dtype=float), left.phi_s, left.gam_s,
+                           end.phi_s, end.gam_s, u[s], flags[s])
+        head[s] = np.max(np.abs(zs[:, :4]), axis=1)
+        x = np.concatenate([zs, u[s]], axis=1)
+        rec[s] = (w0 * w0 * (x @ p_ll) + w0 * w1 * (x @ p_x) + w1 * w1 * (x @ p_ee)
+                  + w0 * (u[s] @ d_l) + w1 * (u[s] @ d_e))
         js = np.nonzero(flags[s])[0]
-        ua = np.copysign(limits[s, js], rec[s, js, actuator_col])
-        u5 = np.column_stack([u[s, js], ua])
-        a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
-        zms = a0 * (zs[s, js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
-            + a1 * (zs[s, js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
-        rec[s, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
-    return z, zs, rec, flags
+        if js.size:  # the saturated holds: the limit held as an input
+            ua_s = np.copysign(limits[s, js], rec[s, js, actuator_col])
+            u5 = np.column_stack([u[s, js], ua_s])
+            a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
+            zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
+                + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
+            rec[s, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) \
+                + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
+    return z, head, rec, flags
 
 
 @dataclass(frozen=True, eq=False)
@@ -435,12 +457,11 @@ def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarra
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = right, transitions(e, -1)
         sel = slice(None) if active.size == seeds else active  # slices, not copies, when all run
-        z_new, zs, rec[sel, b:e], sat[sel, b:e] = advance_block(
+        z_new, head, rec[sel, b:e], sat[sel, b:e] = advance_block(
             left[0], end[0], u_all[sel, b:e], z[sel],
             None if limits is None else limits[sel, b:e], actuator_col)
         z[sel] = z_new
-        head = np.abs(zs[:, :, :4])
-        bad = ~(np.max(head, axis=2) <= bound)  # also NaN
+        bad = ~(head <= bound)  # also NaN
         stopped = np.any(bad, axis=1) | ~np.all(np.isfinite(z_new), axis=1)
         for i in np.nonzero(stopped)[0]:
             j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b - 1
@@ -510,8 +531,12 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
 def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
-                  on_divergence: str = "stop") -> list[SimulationRecord]:
+                  on_divergence: str = "stop", records: tuple | None = None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2).
+
+    ``records``: the record names to keep (default all of ``model.record_names``;
+    ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
+    metrics of many flights records only what they are made of.
 
     The flight, the coefficient blocks and every transition are shared (computed once);
     the state is advanced seed by seed through them; each seed has its own limiter
@@ -541,8 +566,14 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         if limits.shape != (seeds, n) or np.any(limits < 0) or not np.all(np.isfinite(limits)):
             raise ValueError(f"limits: got shape {np.shape(limits)}; allowed: {n} finite values >= 0 N "
                              "(one per hold)")
-    transitions = _edge_transitions(model, fs, sched, veh, n, ts, saturation)
-    names = model.record_names
+    names = tuple(model.record_names)
+    if records is not None:
+        unknown = sorted(set(records) - set(names))
+        if unknown:
+            raise ValueError(f"records: got {unknown[0]!r}; allowed: {', '.join(names)}")
+        names = tuple(r for r in names if r in set(records) | {"actuator_n"})
+    rows = [model.record_names.index(r) for r in names]
+    transitions = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows)
     rec = np.empty((seeds, n, len(names)))
     sat = np.zeros((seeds, n), dtype=bool)
     z = model.initial_state(flight, t0)
@@ -565,8 +596,17 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     return out
 
 
+def _rows(mats: dict, rows: list) -> dict:
+    """``mats`` with only the record rows ``rows`` kept."""
+    out = dict(mats)
+    for key in ("Cr", "Dr", "Cr_sat", "Dr_sat"):
+        if key in out:
+            out[key] = out[key][rows]
+    return out
+
+
 def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
-                      ts: float, saturation: bool):
+                      ts: float, saturation: bool, rows: list):
     """``transitions(k, side)`` for :func:`run_blocks`: every edge's matrices and exact
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
@@ -585,14 +625,16 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
     needed += [(e, +1) for bi, e in enumerate(sched.ends[:-1]) if sched.event_after(bi, fs)]
     coefs = {key: edge_coefficients(fs, sched, key[0], key[1], *side_of[(int(key[0]), key[1])],
                                     end_m, eps) for key in needed}
-    mats = dict(zip(coefs, model.matrices_many(list(coefs.values()), scaled=True)))
+    mats = dict(zip(coefs, (_rows(m, rows) for m in model.matrices_many(list(coefs.values()),
+                                                                           scaled=True))))
     keys = list(mats)
     stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]), ts)
     zohs = {k: tuple(s[i] for s in stacked) for i, k in enumerate(keys)}
 
     def transitions(k: int, side: int):
         coef = coefs[(k, side)]
-        make_sat = (lambda: model.matrices(coef, scaled=True, saturation=True)) if saturation else False
+        make_sat = (lambda: _rows(model.matrices(coef, scaled=True, saturation=True), rows)
+                    ) if saturation else False
         return Transitions(mats[(k, side)], ts, make_sat, zohs[(k, side)]), coef
 
     return transitions

@@ -13,7 +13,7 @@ from typing import Callable
 import numpy as np
 
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
-           "band_average", "RunMetric", "RUN_METRICS", "run_metrics"]
+           "band_average", "RunMetric", "RUN_METRICS", "run_metrics", "metric_records"]
 
 
 def rmsg(x: np.ndarray) -> float:
@@ -110,6 +110,8 @@ class RunMetric:
     scale: float = 1.0
     fmt: str = ".4f"
     paired: bool = False
+    #: the record names it is computed from (a study records only these)
+    uses: tuple = ()
 
 
 def _peak(x: np.ndarray) -> float:
@@ -130,26 +132,32 @@ def _fairing_on(rec) -> np.ndarray:
 #: ``verify``'s JSON (axial), ``compare``'s rows, CSV and table, and the sweeps.
 RUN_METRICS = (
     RunMetric("payload_rms_g", "axial", lambda r, g0: _rms_or_nan(r["a_payload_m_s2"]) / g0,
-              "payload g", paired=True),
+              "payload g", paired=True, uses=("a_payload_m_s2",)),
     RunMetric("sub_rms_g", "axial", lambda r, g0: _rms_or_nan(r["a_sub_m_s2"]) / g0,
-              "sub g", paired=True),
-    RunMetric("peak_stroke_m", "axial", lambda r, g0: _peak(r["stroke_m"]), "stroke mm", 1e3, ".2f"),
+              "sub g", paired=True, uses=("a_sub_m_s2",)),
+    RunMetric("peak_stroke_m", "axial", lambda r, g0: _peak(r["stroke_m"]), "stroke mm", 1e3, ".2f",
+              uses=("stroke_m",)),
     RunMetric("actuator_rms_n", "axial", lambda r, g0: _rms_or_nan(r["actuator_n"]), "force N",
-              fmt=".0f"),
+              fmt=".0f", uses=("actuator_n",)),
     RunMetric("actuator_power_rms_w", "axial",
               lambda r, g0: _rms_or_nan(r["actuator_n"] * r["stroke_rate_m_s"]), "power W",
-              fmt=".1f"),
-    RunMetric("actuator_peak_n", "axial", lambda r, g0: _peak(r["actuator_n"])),
+              fmt=".1f", uses=("actuator_n", "stroke_rate_m_s")),
+    RunMetric("actuator_peak_n", "axial", lambda r, g0: _peak(r["actuator_n"]), uses=("actuator_n",)),
     RunMetric("saturated_fraction", "axial",
               lambda r, g0: float(np.mean(r.saturated)) if r.saturated.size else 0.0),
     RunMetric("peak_payload_top_m", "lateral",
               lambda r, g0: float(np.max(np.abs(_fairing_on(r)))) if _fairing_on(r).size else 0.0,
-              "top mm", 1e3, ".2f"),
+              "top mm", 1e3, ".2f", uses=("payload_top_m",)),
     RunMetric("payload_lateral_rms_g", "lateral",
-              lambda r, g0: _rms_or_nan(r["ay_payload_m_s2"]) / g0),
+              lambda r, g0: _rms_or_nan(r["ay_payload_m_s2"]) / g0, uses=("ay_payload_m_s2",)),
     RunMetric("lateral_actuator_rms_n", "lateral", lambda r, g0: _rms_or_nan(r["actuator_n"]),
-              "lat force N", fmt=".0f"),
+              "lat force N", fmt=".0f", uses=("actuator_n",)),
 )
+
+
+def metric_records(axis: str = "axial") -> tuple:
+    """The record names :data:`RUN_METRICS` of ``axis`` are computed from."""
+    return tuple(sorted({u for m in RUN_METRICS if m.axis == axis for u in m.uses}))
 
 
 def run_metrics(rec, g0_m_s2: float, axis: str = "axial") -> dict:

@@ -24,7 +24,7 @@ from ..model.vehicle import resolve_vehicle
 from ..sim.axial import AxialModel
 from ..sim.engine import flight_samples, noise_draws, simulate_many, span_indices
 from ..sim.lateral import LateralModel, actuator_headroom
-from ..sim.metrics import run_metrics
+from ..sim.metrics import metric_records, run_metrics
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches"]
 
@@ -125,7 +125,8 @@ def run(task: Run):
     samples = _samples_for(flight, t0, k1 - k0)
     model = AxialModel(task.design, veh)
     limits = None if model.limit is None else np.full(k1 - k0, float(model.limit))
-    recs = simulate_many(model, flight, draws, t0, samples=samples, limits=limits)
+    recs = simulate_many(model, flight, draws, t0, samples=samples, limits=limits,
+                         records=metric_records("axial"))
     g0 = veh.earth.g0_m_s2
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None} for r in recs]
     if task.lateral:
@@ -136,7 +137,8 @@ def run(task: Run):
             room = np.stack([actuator_headroom(r["actuator_n"], model.limit)
                              if r.t_s.size == k1 - k0 else np.full(k1 - k0, np.finfo(float).max)
                              for r in recs])
-        for o, lrec in zip(out, simulate_many(lat, flight, draws, t0, samples=samples, limits=room)):
+        for o, lrec in zip(out, simulate_many(lat, flight, draws, t0, samples=samples, limits=room,
+                                              records=metric_records("lateral"))):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
 
