@@ -72,6 +72,9 @@ def main():
     verify(design, span_s=(t0, t1))  # the first call: kernels loaded, caches filled
     t_verify, result = best_of(lambda: verify(design, span_s=(t0, t1), lateral=False))
     t_verify_lat, _ = best_of(lambda: verify(design, span_s=(t0, t1)))
+    # on a seed not flown before nothing is shared yet: the baseline and the lateral run too
+    t_new_seed = min(best_of(lambda s=s: verify(design, span_s=(t0, t1), seed=s), repeat=1)[0]
+                     for s in (101, 102, 103))
     samples = flight_samples(flight, t0, draws.shape[0])
     t_sim, rec = best_of(lambda: simulate_design(design, flight, draws, t0, samples=samples))
     blas = ", ".join(f"{i['internal_api']} {i['num_threads']} thread(s)" for i in threadpool_info()
@@ -83,6 +86,8 @@ def main():
               f"{cmd:6.2f} s")
     print(f"lvctrl.verify, warm, lateral on (the default):      {t_verify_lat:8.3f} s")
     print(f"lvctrl.verify, warm, lateral off (design + baseline + flight): {t_verify:5.3f} s")
+    print("  (the flight, the baseline and the passive lateral run shared from the first call;")
+    print(f"   on a new seed, lateral on, everything flown: {t_new_seed:.3f} s)")
     print(f"lvctrl simulate_design (this design only):          {t_sim:8.3f} s "
           f"({rec.n_blocks} coefficient blocks)")
 

@@ -330,3 +330,54 @@ def test_a_coast_reports_no_change_against_a_zero_baseline(capsys):
     code, out, _ = _run(["verify", DESIGNS / "pid_32hz.toml", "--span", "760:763", "--no-lateral"], capsys)
     assert code == 0
     assert "n/a" in out and "%" not in out.split("change %")[1].split("peak")[0].replace("n/a", "")
+
+
+def test_an_existing_file_as_an_output_folder(tmp_path, capsys):
+    # --plot and --out name folders: an existing file there is refused before any work
+    existing = tmp_path / "f"
+    existing.write_text("keep me")
+    code, out, err = _run(["verify", DESIGNS / "passive_30hz.toml", "--plot", existing], capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, "--plot", "is a file")
+    code, out, err = _run(["reproduce", "--out", existing], capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, "--out", "is a file")
+    assert existing.read_text() == "keep me"
+
+
+def test_a_ppf_statically_stable_but_dynamically_unstable_is_said_so(tmp_path, capsys):
+    # the thesis PPF with 500 times its gain: normalised gain -2.9 in the sscont3ppf sign
+    # (statically fine, 1 - gamma > 0), but its frozen closed loop has a right-half-plane pole
+    text = (DESIGNS / "ppf_thesis_32hz.toml").read_text().replace("gain = 0.002", "gain = 1.0")
+    path = tmp_path / "ppf_big.toml"
+    path.write_text(text)
+    code, out, _ = _run(["design", path], capsys)
+    assert code == 0
+    assert "(the sscont3ppf sign): statically stable (< 1); the closed loop is dynamically UNSTABLE" in out
+    assert lvctrl.controllers.closed_loop(lvctrl.load_design(path)).poles().real.max() > 0
+
+
+def test_a_payload_of_1e300_kg_names_the_key(tmp_path, capsys):
+    path = tmp_path / "heavy.toml"
+    path.write_text(THESIS.read_text().replace("mass_kg = 1780.0", "mass_kg = 1e300"))
+    code, _, err = _run(["flight", "--vehicle", path], capsys)
+    assert code == 2
+    _one_line_error(err, str(path), "[payload] mass_kg: got 1e+300")
+
+
+def test_lateral_crossings_are_against_the_rocking_mode(capsys):
+    # a 32 Hz axial isolator rocks at ~14 Hz: nothing crosses "isolator" at 32 Hz laterally
+    code, out, _ = _run(["modes", "--lateral", "--crossings", "--isolator-hz", "32"], capsys)
+    assert code == 0
+    rows = [line.split() for line in out.splitlines()[2:] if "isolator" in line]
+    hist = lvctrl.modes(np.arange(0.0, 91.0, 1.0), isolator_hz=32.0, axis="lateral")
+    rocking = hist.freq_hz[:, lvctrl.MODE_LABELS.index("isolator")]
+    for row in rows:
+        assert abs(float(row[4]) - 32.0) > 5.0  # not the axial isolator frequency
+        assert rocking.min() - 1.0 <= float(row[4]) <= rocking.max() + 1.0
+
+
+def test_modules_the_readme_names_are_reachable_after_import():
+    for name in ("orbit", "studies", "reference_sim", "environment", "controllers", "analysis"):
+        assert getattr(lvctrl, name) is not None
+    assert callable(lvctrl.orbit.search_orbit) and callable(lvctrl.studies.retuned)

@@ -293,6 +293,39 @@ class VerificationResult:
         return plot_verification(self, directory)
 
 
+def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: float, samples,
+             force: np.ndarray, shared):
+    """The lateral run beside the axial one and its summary (fairing envelope, GN&C floor).
+    Without a lateral controller the run depends on the isolator alone and is shared."""
+    veh = flight.vehicle
+    key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
+    lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
+                                                axial_force_n=force))
+    return lateral_summary(lrec, isolator_floor(design, (t0, t1), veh), veh, axial_force_n=force,
+                           axial_limit_n=design.actuator.limit_n)
+
+
+def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: bool, seed, kw: dict):
+    """(flight, its samples on the span, the key of the runs shared on this seed or None).
+
+    What does not depend on the design is computed once per session: the flight, its
+    samples, and, for an integer seed, the baseline and a passive lateral run.  A coupled
+    flight ("Vibes") depends on the noise and is flown each time.
+    """
+    ts = veh.environment.sample_time_s
+    t0, n = k0 * ts, k1 - k0
+    t_end = float(min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
+    if coupled:
+        flight = fly(veh, t_end=t_end)
+        env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
+        flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
+        return flight, flight_samples(flight, t0, n), None
+    shared = None
+    if isinstance(seed, (int, np.integer)):
+        shared = (veh, t_end, t0, n, int(seed), tuple(sorted(kw.items())))
+    return _cached_flight(veh, t_end), _cached_samples(veh, t_end, t0, n), shared
+
+
 @functools.lru_cache(maxsize=8)
 def _cached_flight(vehicle: Vehicle, t_end: float) -> Flight:
     return fly(vehicle, t_end=t_end)
@@ -392,21 +425,9 @@ def verify(
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
     draws = noise_draws(k0, k1, seed, white_noise)
-    t_end = float(min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
-    n = k1 - k0
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
-    # what does not depend on the design is computed once per session: the flight, its
-    # samples, and, for an integer seed, the baseline and a passive lateral run
-    shared = None
-    if coupled:
-        flight = fly(veh, t_end=t_end)
-        env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
-        flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
-        samples = flight_samples(flight, t0, n)
-    else:
-        flight, samples = _cached_flight(veh, t_end), _cached_samples(veh, t_end, t0, n)
-        if white_noise is None and isinstance(seed, (int, np.integer)):
-            shared = (veh, t_end, t0, n, int(seed), tuple(sorted(kw.items())))
+    flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
+                                           seed if white_noise is None else None, kw)
     rec = simulate_design(design, flight, draws, t0, samples=samples, **kw)
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_design(
         baseline_design(veh), flight, draws, t0, samples=samples, **kw))
@@ -420,14 +441,7 @@ def verify(
     events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
     metrics = run_metrics(rec, g0, "axial")
     frozen = frozen_stability(design, veh)
-    lat = None
-    if lateral:
-        # without a lateral controller the lateral run depends on the isolator alone
-        key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
-        lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
-                                                    axial_force_n=force))
-        lat = lateral_summary(lrec, isolator_floor(design, (t0, k1 * ts), veh), veh,
-                              axial_force_n=force, axial_limit_n=design.actuator.limit_n)
+    lat = _lateral(design, flight, draws, t0, k1 * ts, samples, force, shared) if lateral else None
     return VerificationResult(
         design=design.name, seed=seed if white_noise is None else "white_noise",
         span_s=(t0, k1 * ts), **metrics,
