@@ -17,13 +17,14 @@ __all__ = ["run_free", "run_free_rec", "run_limited", "COMPILED", "python_run_fr
            "python_run_free_rec", "python_run_limited"]
 
 
-def _step(phi0, dphi, lam, z, g, out):
+def _step(phi0, dphi, lam, z, g, out, a0, a1):
     """``out = phi0 z + lam (dphi z) + g`` for one state vector; each entry's sums taken in
     k order (the loop over i innermost, so it vectorises).  ``phi0`` and ``dphi`` are
-    passed transposed: ``phi0[k, i]``."""
+    passed transposed: ``phi0[k, i]``; ``a0``, ``a1`` are work vectors of the state's size."""
     n = z.shape[0]
-    a0 = np.zeros(n)
-    a1 = np.zeros(n)
+    for i in range(n):
+        a0[i] = 0.0
+        a1[i] = 0.0
     for k in range(n):
         zk = z[k]
         for i in range(n):
@@ -39,12 +40,14 @@ def _run_free(phi0, dphi, gu, lam, zt, zs):
     (N, L, n) filled with each hold's start state."""
     seeds, n = zt.shape
     y = np.empty(n)
+    w0 = np.empty(n)
+    w1 = np.empty(n)
     for s in range(seeds):
         z = zt[s]
         for j in range(gu.shape[1]):
             for i in range(n):
                 zs[s, j, i] = z[i]
-            _step_c(phi0, dphi, lam[j], z, gu[s, j], y)
+            _step_c(phi0, dphi, lam[j], z, gu[s, j], y, w0, w1)
             for i in range(n):
                 z[i] = y[i]
     return zt
@@ -63,6 +66,8 @@ def _run_free_rec(phi0, dphi, gu, lam, zt, u, p_ll, p_x, p_ee, d_l, d_e, lz0, lz
     m = u.shape[2]
     r = rec.shape[2]
     y = np.empty(n)
+    s0 = np.empty(n)
+    s1 = np.empty(n)
     a_ll = np.empty(r)
     a_x = np.empty(r)
     a_ee = np.empty(r)
@@ -104,7 +109,7 @@ def _run_free_rec(phi0, dphi, gu, lam, zt, u, p_ll, p_x, p_ee, d_l, d_e, lz0, lz
                 if not a <= top:  # a larger one, or NaN (which then stays)
                     top = a
             head[s, j] = top
-            _step_c(phi0, dphi, lam[j], z, gu[s, j], y)
+            _step_c(phi0, dphi, lam[j], z, gu[s, j], y, s0, s1)
             for i in range(n):
                 z[i] = y[i]
     return zt
@@ -118,6 +123,8 @@ def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limits, phi_s
     m = u.shape[1]
     u5 = np.empty(m + 1)
     y = np.empty(n)
+    s0 = np.empty(n)
+    s1 = np.empty(n)
     for j in range(gu.shape[0]):
         zs[j] = z
         ua = lz_h0 @ z + lam[j] * (lz_h1 @ z) + gh[j] + lu[j]
@@ -130,7 +137,7 @@ def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limits, phi_s
             for i in range(n):
                 z[i] = (1.0 - lam[j]) * a[i] + lam[j] * b[i]
         else:
-            _step_c(phi0, dphi, lam[j], z, gu[j], y)
+            _step_c(phi0, dphi, lam[j], z, gu[j], y, s0, s1)
             for i in range(n):
                 z[i] = y[i]
     return z
