@@ -146,7 +146,8 @@ gain = 0.3
 
 
 @pytest.mark.parametrize("old, new, message", [
-    ('type = "ppf"', 'type = "fuzzy"', r"\[controller\] type: got 'fuzzy'; allowed: none, pid, ppf, lqr, lqg"),
+    ('type = "ppf"', 'type = "fuzzy"',
+     r"\[controller\] type: got 'fuzzy'; allowed: none, pid, ppf, lqr, lqg, statespace"),
     ("gain = 0.3", "gain = 1.2", r"\[controller\] filters: normalised PPF gain 1.2 >= 1; allowed: < 1"),
     ("freq_hz = 30.0", "freq_hz = -30.0",
      r"\[controller.filters\[0\]\]: freq_hz: got -30.0; allowed: 0.1 <= f <= 10000 Hz"),
@@ -293,7 +294,7 @@ def test_lateral_lqg_and_ppf_build_and_stabilise():
     ({"sensor": "yaw", "controller": LATERAL_PID["controller"]}, r"\[lateral\] sensor",
      "rocking, rocking_rate, payload_top, state"),
     ({"sensor": "rocking", "controller": {"type": "none"}}, r"\[lateral.controller\] type",
-     "pid, ppf, lqr, lqg"),
+     "pid, ppf, lqr, lqg, statespace"),
     ({"sensor": "rocking", "gain": 1.0, "controller": LATERAL_PID["controller"]},
      r"\[lateral\] gain", "controller, sensor"),
     ({"sensor": "rocking", "controller": {"type": "pid", "kp": -1.0, "ki": 0.0, "kd": 0.0,

@@ -71,7 +71,7 @@ def test_verify_on_a_vehicle_uses_its_controller(heavy):
 
 def test_every_controller_type_round_trips_through_its_registry_entry():
     # each registered type is read back from the text its writer made
-    assert set(registry.CONTROLLER_TYPES) == {"none", "pid", "ppf", "lqr", "lqg"}
+    assert set(registry.CONTROLLER_TYPES) == {"none", "pid", "ppf", "lqr", "lqg", "statespace"}
     for path in sorted((ROOT / "designs").glob("*.toml")):
         d = lvctrl.load_design(path)
         again = parse_design(__import__("tomllib").loads(design_to_toml(d)), "x")
@@ -79,7 +79,7 @@ def test_every_controller_type_round_trips_through_its_registry_entry():
         entry = registry.controller_type(d.controller_type)
         assert d.sensor.kind in entry.sensors
         assert (d.controller is None) == (entry.spec is None)
-    with pytest.raises(ValueError, match="controller type: got 'hinf'; allowed: none, pid, ppf, lqr, lqg"):
+    with pytest.raises(ValueError, match="controller type: got 'hinf'; allowed: none, pid, ppf, lqr, lqg, statespace"):
         registry.controller_type("hinf")
 
 

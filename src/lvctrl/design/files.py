@@ -17,7 +17,7 @@ sensor, the actuator and the controller::
     force_limit_n = 2000.0     # optional
 
     [controller]
-    type = "pid"               # none | pid | ppf | lqr | lqg
+    type = "pid"               # none | pid | ppf | lqr | lqg | statespace
     ...
 
 An optional ``[lateral]`` table adds a controller on the differential actuators
@@ -55,6 +55,11 @@ N per m for ``stroke`` / ``payload_position``):
   ``"physical"`` (default: ``u = +k_IP sum g_i w_i^2 / (s^2 + 2 z_i w_i s + w_i^2) y``,
   positive position feedback) or ``"sscont3ppf"`` (the listing's sign, ``Bc < 0``,
   and, for the reference comparison, its plant; see :mod:`lvctrl.model.listings`).
+* ``statespace``: any continuous LTI controller by its matrices ``A``, ``B``, ``C``, ``D``
+  (lists of rows) from the plant outputs named in ``inputs`` to the force, designed
+  for ``feedback = "negative"`` (python-control's ``control.feedback(P, K)``, the
+  default) or ``"positive"`` (``u = +K y``); :meth:`lvctrl.design.registry.StateSpaceSpec.from_lti`
+  makes one from a python-control system.
 * ``lqr`` / ``lqg``: weights ``w_payload_accel`` (1/(m/s^2)^2), ``w_sub_accel``,
   ``w_stroke`` (1/m^2), ``w_force`` (1/N^2); ``lqg`` adds the Kalman filter's
   ``motor_noise_psd``, ``aero_noise_psd`` (N^2/Hz) and ``sensor_noise_psd``.
@@ -72,7 +77,7 @@ from .registry import CONTROLLER_TYPES, ControllerSpec, LQGSpec, PIDSpec, PPFFil
 
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
-    "LQGSpec", "parse_design", "read_design", "save_design", "design_to_toml", "SENSORS",
+    "LQGSpec", "parse_design", "read_design", "save_design", "design_to_toml", "design_to_dict", "SENSORS",
     "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
 ]
 
@@ -274,39 +279,42 @@ def shipped_design_path(name: str):
     return ref
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    return repr(float(v)) if isinstance(v, float) else repr(v)
+def _controller_table(ctype: str, spec, section: str) -> dict:
+    """The ``[controller]`` table of a spec (through its registry entry's writer)."""
+    table = {"type": ctype}
+    for header, values in controller_type(ctype).write(spec, section):
+        if header:  # an array of tables, e.g. [[controller.filters]]
+            table.setdefault(header.strip("[]").rsplit(".", 1)[1], []).append(dict(values))
+        else:
+            table.update(values)
+    return table
+
+
+def design_to_dict(design: Design) -> dict:
+    """The design file's tables as a dictionary (what :func:`parse_design` reads)."""
+    data = {"name": design.name, "description": design.description,
+            "design_time_s": float(design.design_time_s),
+            "isolator": {"freq_hz": design.isolator.freq_hz,
+                         "damping_ratio": design.isolator.damping_ratio},
+            "sensor": {"kind": design.sensor.kind},
+            "actuator": {"force_limit_n": design.actuator.force_limit_n},
+            "controller": _controller_table(design.controller_type, design.controller, "controller")}
+    lat = design.lateral
+    if lat is not None:
+        data["lateral"] = {"sensor": lat.sensor, "controller": _controller_table(
+            lat.controller_type, lat.controller, "lateral.controller")}
+    return data
 
 
 def design_to_toml(design: Design) -> str:
-    """The design file text of ``design`` (round-trips through :func:`load_design`)."""
-    lines = [f"name = {_toml_value(design.name)}",
-             f"description = {_toml_value(design.description)}",
-             f"design_time_s = {_toml_value(design.design_time_s)}", "", "[isolator]",
-             f"freq_hz = {_toml_value(design.isolator.freq_hz)}",
-             f"damping_ratio = {_toml_value(design.isolator.damping_ratio)}", "", "[sensor]",
-             f"kind = {_toml_value(design.sensor.kind)}", "", "[actuator]",
-             f"force_limit_n = {_toml_value(design.actuator.force_limit_n)}", "", "[controller]",
-             f"type = {_toml_value(design.controller_type)}"]
+    """The design file text of ``design`` (round-trips through :func:`load_design`).
 
-    def spec_lines(ctype: str, spec, section: str) -> list[str]:
-        out = []
-        for header, values in controller_type(ctype).write(spec, section):
-            out += ["", header] if header else []
-            out += [f"{k} = {_toml_value(v)}" for k, v in values.items()]
-        return out
+    Written by ``tomli-w``, so any text (a description with newlines or quotes) and any
+    number is valid TOML.
+    """
+    import tomli_w
 
-    lines += spec_lines(design.controller_type, design.controller, "controller")
-    lat = design.lateral
-    if lat is not None:
-        lines += ["", "[lateral]", f"sensor = {_toml_value(lat.sensor)}", "",
-                  "[lateral.controller]", f"type = {_toml_value(lat.controller_type)}"]
-        lines += spec_lines(lat.controller_type, lat.controller, "lateral.controller")
-    return "\n".join(lines) + "\n"
+    return tomli_w.dumps(design_to_dict(design))
 
 
 def save_design(design: Design, path: str | Path) -> Path:

@@ -22,7 +22,7 @@ import numpy as np
 from ..validation import FileFormatError, require, require_fields, table_to_dataclass
 
 __all__ = [
-    "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "ControllerSpec", "ControllerType",
+    "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "StateSpaceSpec", "ControllerSpec", "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
     "lqr_gain", "lqg_controller", "PERFORMANCE", "Realization", "pid_realization",
     "ppf_realization",
@@ -134,8 +134,73 @@ class LQGSpec:
         require_fields(self, "positive", "w_force")
 
 
+FEEDBACK = ("negative", "positive")
+
+
+@dataclass(frozen=True)
+class StateSpaceSpec:
+    """A controller given by its matrices, from named plant outputs to the actuator force.
+
+    ``x' = A x + B y``, ``v = C x + D y`` with ``y`` the plant outputs named in ``inputs``
+    (one or several).  ``feedback`` says how it was designed: ``"negative"`` (the default,
+    python-control's ``control.feedback(P, K)``: the force is ``u = -v``) or
+    ``"positive"`` (lvctrl's loop convention ``u = +v``).  Continuous-time (``dt = 0``).
+    """
+
+    a: tuple
+    b: tuple
+    c: tuple
+    d: tuple
+    inputs: tuple
+    feedback: str = "negative"
+    dt: float = 0.0
+
+    def __post_init__(self):
+        require(self.feedback in FEEDBACK, "feedback", self.feedback, ", ".join(FEEDBACK))
+        require(self.dt == 0.0, "dt", self.dt, "0 (continuous-time; a discrete controller does "
+                "not fly yet)")
+        p = len(self.inputs)
+        require(p >= 1 and all(isinstance(s, str) for s in self.inputs), "inputs", self.inputs,
+                "one or more plant output names")
+        a, b, c, d = self._matrices()
+        n = a.shape[0]
+        for name, m, shape in (("A", a, (n, n)), ("B", b, (n, p)), ("C", c, (1, n)), ("D", d, (1, p))):
+            require(m.shape == shape, name, f"a {m.shape[0]} x {m.shape[1] if m.ndim > 1 else 0} matrix",
+                    f"{shape[0]} x {shape[1]} ({n} states, {p} inputs, one force)")
+            require(bool(np.all(np.isfinite(m))), name, "non-finite values", "finite numbers")
+
+    def _matrices(self):
+        def as2d(m, cols):
+            arr = np.asarray(m, dtype=float)
+            return arr if arr.ndim == 2 else arr.reshape(0, cols)
+        a = as2d(self.a, 0)
+        n = a.shape[0]
+        return a, as2d(self.b, len(self.inputs)), as2d(self.c, n), as2d(self.d, len(self.inputs))
+
+    def realization(self) -> "Realization":
+        """The controller in lvctrl's loop convention (``u = +K y``)."""
+        a, b, c, d = self._matrices()
+        if a.shape[0] == 0:
+            b, c = np.zeros((0, len(self.inputs))), np.zeros((1, 0))
+        sign = -1.0 if self.feedback == "negative" else 1.0
+        return Realization(a, b, sign * c, sign * d, tuple(self.inputs), (), "statespace")
+
+    @classmethod
+    def from_lti(cls, sys, feedback: str = "negative") -> "StateSpaceSpec":
+        """The spec of a python-control system (``StateSpace``, ``TransferFunction``)."""
+        if not hasattr(sys, "A"):
+            import control
+
+            sys = control.ss(sys)
+        def rows(m):
+            return tuple(tuple(float(v) for v in row) for row in np.atleast_2d(np.asarray(m, dtype=float)))
+        return cls(rows(sys.A) if np.size(sys.A) else (), rows(sys.B) if np.size(sys.B) else (),
+                   rows(sys.C) if np.size(sys.C) else (), rows(sys.D), tuple(sys.input_labels),
+                   feedback, float(getattr(sys, "dt", 0) or 0.0))
+
+
 #: What ``Design.controller`` holds: one of the registered specs, or None (passive).
-ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, None]
+ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, StateSpaceSpec, None]
 
 
 # -- the builders ------------------------------------------------------------------------
@@ -309,6 +374,38 @@ def _read_ppf(rest: dict, source: str, section: str):
         raise FileFormatError(source, f"[{section}]", str(err)) from None
 
 
+def _read_statespace(rest: dict, source: str, section: str):
+    unknown = sorted(set(rest) - {"A", "B", "C", "D", "inputs", "feedback", "dt"})
+    if unknown:
+        raise FileFormatError(source, f"[{section}] {unknown[0]}",
+                              "unknown key; allowed keys are A, B, C, D, dt, feedback, inputs, type")
+    for key in ("B", "C", "D", "inputs"):
+        if key not in rest:
+            raise FileFormatError(source, f"[{section}] {key}", "missing required key")
+
+    def matrix(key):
+        value = rest.get(key, [])
+        ok = isinstance(value, list) and all(isinstance(r, list) and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in r) for r in value)
+        if not ok:
+            raise FileFormatError(source, f"[{section}] {key}",
+                                  f"got {value!r}; allowed: a matrix as a list of rows of numbers")
+        return tuple(tuple(float(v) for v in r) for r in value)
+
+    try:
+        return StateSpaceSpec(matrix("A"), matrix("B"), matrix("C"), matrix("D"),
+                              tuple(rest["inputs"]) if isinstance(rest["inputs"], list) else (),
+                              rest.get("feedback", "negative"), float(rest.get("dt", 0.0)))
+    except (ValueError, TypeError) as err:
+        raise FileFormatError(source, f"[{section}]", str(err)) from None
+
+
+def _write_statespace(spec: StateSpaceSpec, section: str) -> list:
+    return [("", {"A": [list(r) for r in spec.a], "B": [list(r) for r in spec.b],
+                  "C": [list(r) for r in spec.c], "D": [list(r) for r in spec.d],
+                  "inputs": list(spec.inputs), "feedback": spec.feedback, "dt": spec.dt})]
+
+
 def _read_none(rest: dict, source: str, section: str):
     if rest:
         raise FileFormatError(source, f"[{section}] {sorted(rest)[0]}",
@@ -382,6 +479,10 @@ CONTROLLER_TYPES: dict[str, ControllerType] = {t.name: t for t in (
                    read=_read_lqg, write=_fields,
                    build=lambda spec, ctx: Realization.from_lti(
                        lqg_controller(ctx.plant(), spec, ctx.sensor_output))),
+    ControllerType("statespace", StateSpaceSpec, _SENSING + ("state",),
+                   lateral_sensors=_LATERAL_SENSING + ("state",), single_loop=False,
+                   read=_read_statespace, write=_write_statespace,
+                   build=lambda spec, ctx: spec.realization()),
 )}
 
 

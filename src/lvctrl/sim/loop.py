@@ -107,7 +107,12 @@ class VibrationModel:
         self.n = 8 + 2 * nf + 2 + self.nc
         self.sensor_rows = None
         if controller is not None:
-            self.sensor_rows = [list(outputs).index(name) for name in controller.input_labels]
+            outputs = list(outputs)
+            for name in controller.input_labels:
+                if name not in outputs:
+                    raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
+                                     f"allowed: {', '.join(outputs)}")
+            self.sensor_rows = [outputs.index(name) for name in controller.input_labels]
         self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
                     "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
 

@@ -25,6 +25,7 @@ import numpy as np
 from ..blas import one_blas_thread
 from ..design.controllers import resolve_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
+from ..design.registry import StateSpaceSpec
 from ..flight.ascent import Flight, fly
 from ..flight.environment import couple
 from ..flight.environment import environment as make_environment
@@ -65,7 +66,7 @@ MAX_SATURATED_FRACTION = 0.05
 BASELINE_FLOOR_G = 1e-9
 
 
-def frozen_stability(design: Design, vehicle: Vehicle) -> tuple[bool, float]:
+def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple[bool, float]:
     """(stable, largest real part 1/s) of the frozen axial closed loop (plant + controller)
     at the design instant.
 
@@ -73,7 +74,7 @@ def frozen_stability(design: Design, vehicle: Vehicle) -> tuple[bool, float]:
     not driven by it, so the closed loop's own poles are the eigenvalues of the plant +
     controller block of its matrix (the oscillator's are on the imaginary axis by design).
     """
-    model = AxialModel(design, vehicle)
+    model = AxialModel(design, vehicle, controller)
     m = component_masses(design.design_time_s, vehicle)
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(),
                         stage_index=int(m.stage_index), motor_scale=1.0, aero_scale=1.0,
@@ -294,13 +295,13 @@ class VerificationResult:
 
 
 def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: float, samples,
-             force: np.ndarray, shared):
+             force: np.ndarray, shared, controller=None):
     """The lateral run beside the axial one and its summary (fairing envelope, GN&C floor).
     Without a lateral controller the run depends on the isolator alone and is shared."""
     veh = flight.vehicle
     key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
     lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
-                                                axial_force_n=force))
+                                                axial_force_n=force, controller=controller))
     return lateral_summary(lrec, isolator_floor(design, (t0, t1), veh), veh, axial_force_n=force,
                            axial_limit_n=design.actuator.limit_n)
 
@@ -388,6 +389,9 @@ def verify(
     scale_tol: float = 1e-2,
     vehicle: Vehicle | str | None = None,
     lateral: bool = True,
+    controller=None,
+    lateral_controller=None,
+    feedback: str = "negative",
 ) -> VerificationResult:
     """Fly ``design`` through the flight and measure what the payload sees.
 
@@ -407,6 +411,13 @@ def verify(
     refresh_tol, max_block_s : float
         When the frozen coefficients are refreshed (see the module notes).
     vehicle : Vehicle or path, optional
+    controller, lateral_controller : control.StateSpace or TransferFunction, optional
+        Fly these instead of the design's own controllers (axial; lateral, on the
+        differential actuators): continuous-time systems from the plant outputs their
+        inputs are named after (one or several) to the actuator force, designed for
+        ``feedback``: ``"negative"`` (python-control's ``control.feedback(P, K)``, the
+        default) or ``"positive"`` (lvctrl's ``u = K y``, what
+        :func:`lvctrl.controllers.build_controller` gives).
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
@@ -428,7 +439,10 @@ def verify(
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw)
-    rec = simulate_design(design, flight, draws, t0, samples=samples, **kw)
+    ctrl = None if controller is None else StateSpaceSpec.from_lti(controller, feedback).realization()
+    lat_ctrl = (None if lateral_controller is None
+                else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
+    rec = simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_design(
         baseline_design(veh), flight, draws, t0, samples=samples, **kw))
     g0 = veh.earth.g0_m_s2
@@ -440,8 +454,9 @@ def verify(
     force = rec["actuator_n"]
     events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
     metrics = run_metrics(rec, g0, "axial")
-    frozen = frozen_stability(design, veh)
-    lat = _lateral(design, flight, draws, t0, k1 * ts, samples, force, shared) if lateral else None
+    frozen = frozen_stability(design, veh, ctrl)
+    lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, force,
+                    shared if lat_ctrl is None else None, lat_ctrl) if lateral else None)
     return VerificationResult(
         design=design.name, seed=seed if white_noise is None else "white_noise",
         span_s=(t0, k1 * ts), **metrics,
