@@ -445,21 +445,27 @@ def verify(
     rec = simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_design(
         baseline_design(veh), flight, draws, t0, samples=samples, **kw))
-    g0 = veh.earth.g0_m_s2
-    n = rec.t_s.size
-    if n == 0:
+    if rec.t_s.size == 0:
         raise ValueError(f"design {design.name!r} diverged at the first sample")
+    lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
+                    shared if lat_ctrl is None else None, lat_ctrl) if lateral else None)
+    return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
+                   frozen_stability(design, veh, ctrl), flight, lat)
+
+
+def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: SimulationRecord,
+            frozen: tuple, flight: Flight, lat) -> VerificationResult:
+    """The :class:`VerificationResult` of a design's record and its baseline's."""
+    veh = flight.vehicle
+    g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
+    n = rec.t_s.size
     acc = _g(rec, g0, "rel")
     bacc = {c: v[:n] for c, v in _g(base, g0, "rel").items()}
     force = rec["actuator_n"]
-    events = tuple((e.name, e.t_s) for e in flight.events() if t0 <= e.t_s <= k1 * ts)
+    events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
     metrics = run_metrics(rec, g0, "axial")
-    frozen = frozen_stability(design, veh, ctrl)
-    lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, force,
-                    shared if lat_ctrl is None else None, lat_ctrl) if lateral else None)
     return VerificationResult(
-        design=design.name, seed=seed if white_noise is None else "white_noise",
-        span_s=(t0, k1 * ts), **metrics,
+        design=design.name, seed=seed, span_s=span, **metrics,
         # the baseline on the design's samples, by the same formula as the design's metrics
         **{f"baseline_{k}": v for k, v in run_metrics(_head(base, n), g0, "axial").items()
            if k in ("payload_rms_g", "sub_rms_g")},
