@@ -274,11 +274,14 @@ def test_bad_arguments_are_one_line_naming_the_value(argv, needle, capsys):
 
 
 def test_extreme_numbers_in_files_name_file_and_key(tmp_path, capsys):
-    stiff = tmp_path / "stiff.toml"
-    stiff.write_text(THESIS.read_text().replace("k_lower_upper_n_m = 4.0e8", "k_lower_upper_n_m = 1e300"))
-    code, _, err = _run(["modes", "--vehicle", stiff], capsys)
-    assert code == 2
-    _one_line_error(err, str(stiff), "[structure] k_lower_upper_n_m: got 1e+300")
+    for old, new, key in (("k_lower_upper_n_m = 4.0e8", "k_lower_upper_n_m = 1e300",
+                           "[structure] k_lower_upper_n_m"),
+                          ("mass_kg = 1780.0", "mass_kg = 1e300", "[payload] mass_kg")):
+        path = tmp_path / "extreme.toml"
+        path.write_text(THESIS.read_text().replace(old, new))
+        code, _, err = _run(["modes", "--vehicle", path], capsys)
+        assert code == 2
+        _one_line_error(err, str(path), f"{key}: got 1e+300")
     design = tmp_path / "huge.toml"
     design.write_text((DESIGNS / "passive_30hz.toml").read_text().replace("freq_hz = 30.0", "freq_hz = 1e300"))
     code, _, err = _run(["verify", design], capsys)
@@ -355,14 +358,6 @@ def test_a_ppf_statically_stable_but_dynamically_unstable_is_said_so(tmp_path, c
     assert code == 0
     assert "(the sscont3ppf sign): statically stable (< 1); the closed loop is dynamically UNSTABLE" in out
     assert lvctrl.controllers.closed_loop(lvctrl.load_design(path)).poles().real.max() > 0
-
-
-def test_a_payload_of_1e300_kg_names_the_key(tmp_path, capsys):
-    path = tmp_path / "heavy.toml"
-    path.write_text(THESIS.read_text().replace("mass_kg = 1780.0", "mass_kg = 1e300"))
-    code, _, err = _run(["flight", "--vehicle", path], capsys)
-    assert code == 2
-    _one_line_error(err, str(path), "[payload] mass_kg: got 1e+300")
 
 
 def test_lateral_crossings_are_against_the_rocking_mode(capsys):

@@ -145,28 +145,43 @@ def test_outputs_and_bad_input(tmp_path):
         verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
 
 
+def _recorded_states(kernel, pt, dt, gus, lam, z0s, u):
+    """Run a recording kernel with record rows that are the state itself (rec = z)."""
+    seeds, length, n = gus.shape
+    m = u.shape[2]
+    p_ll = np.vstack([np.eye(n), np.zeros((m, n))])
+    zero = np.zeros_like(p_ll)
+    rec, ua, head = np.empty((seeds, length, n)), np.empty((seeds, length)), np.empty((seeds, length))
+    z = kernel(pt, dt, gus, lam, z0s.copy(), u, p_ll, zero, zero, np.zeros((m, n)), np.zeros((m, n)),
+               np.zeros(n), np.zeros(n), np.zeros((seeds, length)), np.zeros((seeds, length)), rec, ua,
+               head)
+    w0 = (1 - lam)[None, :, None]
+    return z, rec / (w0 * w0), head
+
+
 def test_compiled_kernels_equal_the_python_ones():
     from lvctrl.sim import kernels as _kernels
 
     rng = np.random.default_rng(5)
-    n, length = 12, 40
+    n, length, m = 12, 40, 4
     phi0 = rng.standard_normal((n, n)) * 0.2
     dphi = rng.standard_normal((n, n)) * 1e-3
     seeds = 3
     gus = rng.standard_normal((seeds, length, n))
+    u = rng.standard_normal((seeds, length, m))
     lam = (np.arange(length) + 0.5) / length
     z0s = rng.standard_normal((seeds, n))
     pt, dt = phi0.T.copy(), dphi.T.copy()  # the kernels take the matrices transposed
-    zs_a, zs_b = np.empty((seeds, length, n)), np.empty((seeds, length, n))
-    za = _kernels.run_free(pt, dt, gus, lam, z0s.copy(), zs_a)
-    zb = _kernels.python_run_free(pt, dt, gus, lam, z0s.copy(), zs_b)
+    za, zs_a, head = _recorded_states(_kernels.run_free_rec, pt, dt, gus, lam, z0s, u)
+    zb, zs_b, _ = _recorded_states(_kernels.python_run_free_rec, pt, dt, gus, lam, z0s, u)
     np.testing.assert_allclose(za, zb, rtol=1e-12)
     np.testing.assert_allclose(zs_a, zs_b, rtol=1e-12)
+    np.testing.assert_allclose(head, np.max(np.abs(zs_a[:, :, :4]), axis=2), rtol=1e-12)
     # each seed of the batch is what it would be alone, to the last bit, and the
     # recursion is the matrix one: z[j+1] = (phi0 + lam dphi) z[j] + g[j]
     for s in range(seeds):
-        alone = np.empty((1, length, n))
-        z1 = _kernels.run_free(pt, dt, gus[s:s + 1], lam, z0s[s:s + 1].copy(), alone)
+        z1, alone, _ = _recorded_states(_kernels.run_free_rec, pt, dt, gus[s:s + 1], lam,
+                                        z0s[s:s + 1], u[s:s + 1])
         assert np.array_equal(z1[0], za[s]) and np.array_equal(alone[0], zs_a[s])
         z = z0s[s].copy()
         for j in range(length):

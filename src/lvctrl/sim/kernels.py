@@ -13,8 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["run_free", "run_free_rec", "run_limited", "COMPILED", "python_run_free",
-           "python_run_free_rec", "python_run_limited"]
+__all__ = ["run_free_rec", "run_limited", "COMPILED", "python_run_free_rec", "python_run_limited"]
 
 
 def _step(phi0, dphi, lam, z, g, out, a0, a1):
@@ -34,28 +33,11 @@ def _step(phi0, dphi, lam, z, g, out, a0, a1):
         out[i] = a0[i] + lam * a1[i] + g[i]
 
 
-def _run_free(phi0, dphi, gu, lam, zt, zs):
-    """Advance every seed over a block: ``phi0``, ``dphi`` transposed (``[k, i]``),
-    ``gu`` (N, L, n), ``zt`` (N, n) the states (updated in place, returned), ``zs``
-    (N, L, n) filled with each hold's start state."""
-    seeds, n = zt.shape
-    y = np.empty(n)
-    w0 = np.empty(n)
-    w1 = np.empty(n)
-    for s in range(seeds):
-        z = zt[s]
-        for j in range(gu.shape[1]):
-            for i in range(n):
-                zs[s, j, i] = z[i]
-            _step_c(phi0, dphi, lam[j], z, gu[s, j], y, w0, w1)
-            for i in range(n):
-                z[i] = y[i]
-    return zt
-
-
 def _run_free_rec(phi0, dphi, gu, lam, zt, u, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, gh, lu, rec, ua,
                   head):
-    """:func:`_run_free` that records instead of keeping the states: for each seed and hold,
+    """Advance every seed over a block and record it: ``phi0``, ``dphi`` transposed
+    (``[k, i]``), ``gu`` (N, L, n), ``zt`` (N, n) the states (updated in place, returned),
+    ``u`` (N, L, m) the held inputs; for each seed and hold
     the record rows ``rec`` (N, L, r) at mid-hold from ``x = [z, u]`` (the interpolated
     half-step transitions and record rows folded into ``p_ll``, ``p_x``, ``p_ee`` (n + m, r)
     and ``d_l``, ``d_e`` (m, r), see :func:`lvctrl.sim.engine.advance_block`), and the
@@ -118,7 +100,7 @@ def _run_free_rec(phi0, dphi, gu, lam, zt, u, p_ll, p_x, p_ee, d_l, d_e, lz0, lz
 def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limits, phi_s0, gam_s0,
                  phi_s1, gam_s1, u, sat):
     """One seed over a block with the sampled limiter (see :func:`lvctrl.sim.engine.advance_block`);
-    ``phi0``, ``dphi`` transposed as for :func:`_run_free`."""
+    ``phi0``, ``dphi`` transposed as for :func:`_run_free_rec`."""
     n = z.shape[0]
     m = u.shape[1]
     u5 = np.empty(m + 1)
@@ -144,17 +126,16 @@ def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limits, phi_s
 
 
 #: the plain-Python recursions (what runs without numba; the tests compare the two)
-python_run_free, python_run_limited, python_run_free_rec = _run_free, _run_limited, _run_free_rec
+python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 
 try:  # pragma: no cover - exercised whichever way the machine has it
     from numba import njit
 
     _step_c = njit(cache=True, inline="always")(_step)
-    run_free = njit(cache=True)(_run_free)
     run_free_rec = njit(cache=True)(_run_free_rec)
     run_limited = njit(cache=True)(_run_limited)
     COMPILED = True
 except ImportError:  # pragma: no cover
     _step_c = _step
-    run_free, run_limited, run_free_rec = _run_free, _run_limited, _run_free_rec
+    run_limited, run_free_rec = _run_limited, _run_free_rec
     COMPILED = False
