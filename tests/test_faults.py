@@ -125,9 +125,11 @@ def test_disk_full_mid_write_leaves_the_old_file(tmp_path, monkeypatch, capsys):
 def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
     good = tmp_path / "good.csv"
     good.write_text("t_s,a\n0,1\n")
-    proc = subprocess.Popen(LVCTRL + ["verify", str(DESIGNS / "pid_32hz.toml"), "--csv", str(good)],
+    # a comparison of 40 seeds on one worker runs for several seconds
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "40",
+                                      "--workers", "1", "--quiet", "--csv", str(good)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.2)  # inside the computation (the whole command takes 2 s or more)
+    time.sleep(2.0)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     if proc.returncode == 0:
