@@ -50,6 +50,7 @@ jump of the scale.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -415,6 +416,22 @@ class Schedule:
                                          (self.raw_a, fs.s_a_lo, fs.s_a_hi)))
 
 
+@functools.lru_cache(maxsize=16)
+def _blocks_of(flight: Flight, fs: FlightSamples, t0: float, refresh_tol: float, scale_tol: float,
+               max_block_s: float) -> tuple[list, list]:
+    """:func:`coefficient_blocks` of a flight's samples: they depend on the flight alone (not
+    on the noise or the design), so every run on the same samples shares them."""
+    ts = flight.vehicle.environment.sample_time_s
+    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
+    ln_m = log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
+    ln_a = log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
+    starts, steps = coefficient_blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a,
+                                       ln_m, ln_a, ts, refresh_tol, scale_tol,
+                                       max(1, int(round(max_block_s / ts))),
+                                       kink_samples(flight, fs.edges, t0))
+    return tuple(starts), tuple(steps)  # shared: not to be changed
+
+
 def schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
               refresh_tol: float, scale_tol: float, max_block_s: float) -> Schedule:
     """Held noise ``sqrt(Cov/Ts) w`` times each channel's scale, and the blocks (see
@@ -424,15 +441,11 @@ def schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
     ts = env.sample_time_s
     n = draws.shape[-2]  # draws: (holds, 2), or (seeds, holds, 2)
     raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
-    ln_m = log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
-    ln_a = log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
     scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
     gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
-    starts, steps = coefficient_blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a, ln_m, ln_a,
-                            ts, refresh_tol, scale_tol, max(1, int(round(max_block_s / ts))),
-                            kink_samples(flight, fs.edges, t0))
-    return Schedule(raw_m=raw_m, raw_a=raw_a, noise=draws * scale * gain, starts=starts,
-                     ends=starts[1:] + [n], steps=steps)
+    starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s))
+    return Schedule(raw_m=raw_m, raw_a=raw_a, noise=draws * scale * gain, starts=list(starts),
+                    ends=list(starts[1:]) + [n], steps=list(steps))
 
 
 def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarray, z: np.ndarray,
