@@ -31,6 +31,10 @@ __all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_c
            "format_table", "CSV_COLUMNS", "change_key", "passive_twin"]
 
 
+#: The metrics a lateral run gives (what a design without a lateral controller shares).
+_LATERAL_KEYS = frozenset(m.name for m in RUN_METRICS if m.axis == "lateral")
+
+
 def change_key(metric: RunMetric | str, against: str) -> str:
     """The name of a paired metric's change (%) ``against`` "baseline" or "passive".
 
@@ -172,13 +176,25 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     for d in designs:
         twins.setdefault((d.isolator.freq_hz, d.isolator.damping_ratio), passive_twin(d))
     runs = [base] + list(twins.values()) + designs
-    mine_ids = {id(d) for d in designs}
+    # a design without a lateral controller flies the same lateral run as any other on its
+    # isolator: one of them flies it, the others take its numbers
+    lateral_of = {}
+    for d in designs:
+        key = id(d) if d.lateral is not None else (d.isolator.freq_hz, d.isolator.damping_ratio)
+        lateral_of.setdefault(key, d)
+    flies_lateral = {id(d) for d in lateral_of.values()} if lateral else set()
     # each design's seeds fly together (one set of transitions), split over the workers
-    tasks = [run for d in runs for run in batches(d, seeds, span, veh, lateral and id(d) in mine_ids,
-                                                  workers)]
+    tasks = [run for d in runs for run in batches(d, seeds, span, veh, id(d) in flies_lateral, workers)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
+    for d in designs if lateral else ():
+        source = lateral_of[id(d) if d.lateral is not None else (d.isolator.freq_hz,
+                                                                 d.isolator.damping_ratio)]
+        if source is not d:
+            for mine, theirs in zip(by[id(d)], by[id(source)]):
+                mine.update({k: v for k, v in theirs.items()
+                             if k in _LATERAL_KEYS or k == "lateral_diverged"})
     rows = []
     for d in designs:
         mine = by[id(d)]
