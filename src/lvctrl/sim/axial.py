@@ -29,6 +29,8 @@ hold) and :func:`lvctrl.sim.reference.reference_simulation` integrates them with
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..design.controllers import controller_realization
@@ -36,7 +38,7 @@ from ..design.files import Design
 from ..model.axial import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
 from ..model.chain import reduction_for_weights
 from ..model.massprops import COMPONENTS, component_masses
-from ..model.plant import OUTPUTS, output_matrices, plant_matrices
+from ..model.plant import OUTPUTS, plant_matrices
 from ..model.vehicle import Vehicle
 from .loop import Coefficients, VibrationModel
 
@@ -86,28 +88,19 @@ class AxialModel(VibrationModel):
         return (*plant_matrices(chain, self.vehicle.earth.g0_m_s2), chain)
 
     def _fast_plant(self, masses: np.ndarray):
-        """:meth:`plant` without building an AxialChain: K and C do not change in flight
-        (the isolator and sub-component springs are set on the constant payload
-        masses), only M and the reduction T do.  Same matrices to rounding
-        (``tests/test_verify.py``)."""
-        if not hasattr(self, "_kc"):
-            ch = _chain(self.vehicle, masses, self.design)
-            self._kc = (ch.stiffness_matrix(), ch.damping_matrix(), ch.placement_matrix())
-        k, c, f = self._kc
-        m = masses
-        t = reduction_for_weights(m)
-        mr = t.T @ (m[:, None] * t)
-        mr_inv = np.linalg.inv(mr)
-        a21 = -mr_inv @ (t.T @ k @ t)
-        a22 = -mr_inv @ (t.T @ c @ t)
-        b2 = mr_inv @ (t.T @ f)
-        a = np.zeros((8, 8))
-        a[:4, 4:] = np.eye(4)
-        a[4:, :4], a[4:, 4:] = a21, a22
-        b = np.zeros((8, 5))
-        b[4:] = b2
-        cp, dp = output_matrices(t, a, b, float(m.sum()), self.vehicle.earth.g0_m_s2)
-        return a, b, cp, dp, float(m.sum())
+        """:meth:`plant` without building an AxialChain (:meth:`_plants` at one set of
+        masses).  Same matrices to rounding (``tests/test_verify.py``)."""
+        a, b, cp, dp, m_g = self._plants(np.asarray(masses, dtype=float)[None],
+                                         self.vehicle.earth.g0_m_s2)
+        return a[0], b[0], cp[0], dp[0], float(m_g[0])
+
+    @functools.cached_property
+    def _kcf(self) -> tuple:
+        """K, C and the forcing F: they do not change in flight (the isolator and
+        sub-component springs are set on the constant payload masses), only M and T do."""
+        ch = _chain(self.vehicle, component_masses(self.design.design_time_s, self.vehicle).as_array(),
+                    self.design)
+        return ch.stiffness_matrix(), ch.damping_matrix(), ch.placement_matrix()
 
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
                  saturation: bool = False) -> dict:
@@ -232,9 +225,7 @@ class AxialModel(VibrationModel):
 
     def _plants(self, masses: np.ndarray, g0: float):
         """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5)."""
-        if not hasattr(self, "_kc"):
-            self._fast_plant(masses[0])
-        k, c, f = self._kc
+        k, c, f = self._kcf
         e = masses.shape[0]
         t = np.zeros((e, 5, 4))
         t[:, 0, 0] = t[:, 2, 1] = t[:, 3, 2] = t[:, 4, 3] = 1.0
@@ -282,21 +273,11 @@ class AxialModel(VibrationModel):
     _V_INERT = OUTPUTS.index("v_inert_m_s")
 
     def _record(self, cp, dp, pz, pu, m_g, lz, lu):
-        """:data:`RECORD` rows as (Cr, Dr) on the augmented state and held inputs."""
-        ix = self.idx
-        sel = self._SEL
-        cr = np.zeros((len(RECORD), self.n))
-        cr[:12, ix["plant"]] = cp[sel]
-        cr[11, ix["plant"]] -= cp[self._V_INERT]
-        cr[:12] += dp[sel] @ pz
-        cr[11] -= dp[self._V_INERT] @ pz
-        dr = np.zeros((len(RECORD), pu.shape[1]))
-        dr[:12] = dp[sel] @ pu
-        dr[11] -= dp[self._V_INERT] @ pu
-        cr[5:10] += (EXTERNAL_SIGN @ pz) / m_g
-        dr[5:10] += (EXTERNAL_SIGN @ pu) / m_g
-        cr[12], dr[12] = lz, lu
-        return cr, dr
+        """:data:`RECORD` rows as (Cr, Dr) on the augmented state and held inputs
+        (:meth:`_records` of one edge)."""
+        cr, dr = self._records(cp[None], dp[None], pz[None], pu[None], np.array([m_g]), lz[None],
+                               lu[None])
+        return cr[0], dr[0]
 
     def _record_actuator(self, dp):
         """Record rows' dependence on a held actuator force (saturated samples)."""

@@ -134,21 +134,15 @@ def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
 
 
 def zoh(a: np.ndarray, b: np.ndarray, ts: float):
-    """Exact held-input transitions over half a sample and a whole one.
-
-    One matrix exponential over ``ts / 2``; the whole step is its square:
-    ``Phi = Phi_h^2``, ``Gamma = Gamma_h + Phi_h Gamma_h``.
-    """
-    n, m = b.shape
-    big = np.zeros((n + m, n + m))
-    big[:n, :n], big[:n, n:] = a, b
-    e = scipy.linalg.expm(big * (0.5 * ts))
-    phi_h, gam_h = e[:n, :n], e[:n, n:]
-    return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
+    """Exact held-input transitions over half a sample and a whole one (:func:`zoh_many` of
+    one matrix)."""
+    return tuple(x[0] for x in zoh_many(a[None], b[None], ts))
 
 
 def zoh_many(a: np.ndarray, b: np.ndarray, ts: float):
-    """:func:`zoh` of stacks ``a`` (E, n, n), ``b`` (E, n, m): one stacked matrix exponential."""
+    """Exact held-input transitions of stacks ``a`` (E, n, n), ``b`` (E, n, m) over half a
+    sample and a whole one: one stacked matrix exponential over ``ts / 2``; the whole step
+    is its square, ``Phi = Phi_h^2``, ``Gamma = Gamma_h + Phi_h Gamma_h``."""
     e, n, m = b.shape
     big = np.zeros((e, n + m, n + m))
     big[:, :n, :n], big[:, :n, n:] = a, b
@@ -279,28 +273,23 @@ def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
 class Transitions:
     """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
 
-    def __init__(self, mats: dict, ts: float, saturation=False, transition=None):
-        """``saturation``: True (``mats`` has the ``_sat`` entries), False, or a callable
-        returning matrices with them, called only if a hold of the block saturates.
-        ``transition``: ``zoh(A, B, ts)`` if already computed."""
+    def __init__(self, mats: dict, transition: tuple, ts: float, make_saturated=None):
+        """``transition``: ``zoh(A, B, ts)`` of ``mats``; ``make_saturated``: a callable
+        returning the matrices with the ``_sat`` entries, called only if a hold of a block
+        that ends here reaches the force limit (None: no limit)."""
         self.ts = ts
-        self.phi, self.gam, self.phi_h, self.gam_h = (zoh(mats["A"], mats["B"], ts)
-                                                      if transition is None else transition)
+        self.phi, self.gam, self.phi_h, self.gam_h = transition
         self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
-        self._make_sat = saturation if callable(saturation) else None
+        self._make_saturated = make_saturated
         self.has_saturation = False
-        if saturation is True:
-            self._set_saturation(mats)
-
-    def _set_saturation(self, mats: dict) -> None:
-        (self.phi_s, self.gam_s, self.phi_hs, self.gam_hs) = zoh(mats["A_sat"], mats["B_sat"], self.ts)
-        self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
-        self.has_saturation = True
 
     def ensure_saturation(self) -> None:
         """Build the saturated-hold transitions (the force held as an input) if not yet."""
         if not self.has_saturation:
-            self._set_saturation(self._make_sat())
+            mats = self._make_saturated()
+            self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = zoh(mats["A_sat"], mats["B_sat"], self.ts)
+            self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+            self.has_saturation = True
 
 
 def _record_products(left: "Transitions", end: "Transitions"):
@@ -647,7 +636,7 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
     def transitions(k: int, side: int):
         coef = coefs[(k, side)]
         make_sat = (lambda: _rows(model.matrices(coef, scaled=True, saturation=True), rows)
-                    ) if saturation else False
-        return Transitions(mats[(k, side)], ts, make_sat, zohs[(k, side)]), coef
+                    ) if saturation else None
+        return Transitions(mats[(k, side)], zohs[(k, side)], ts, make_sat), coef
 
     return transitions
