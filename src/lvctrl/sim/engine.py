@@ -56,7 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ..flight.ascent import Flight, breakpoints, loads_from_state
+from ..flight.ascent import Flight, breakpoints, fly, loads_from_state
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle
 from ..validation import check_positive
@@ -64,6 +64,7 @@ from .kernels import run_free_rec, run_limited
 from .loop import Coefficients, VibrationModel
 
 __all__ = ["simulate", "simulate_many", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
+           "span_flight", "span_end_s",
            "span_indices", "noise_draws", "schedule", "Schedule", "Transitions", "zoh"]
 
 
@@ -239,6 +240,25 @@ class FlightSamples:
     s_m_hi: np.ndarray
     s_a_lo: np.ndarray
     s_a_hi: np.ndarray
+
+
+def span_end_s(vehicle: Vehicle, k1: int) -> float:
+    """How far to fly for a span ending at hold ``k1``: one hold more, within the flight."""
+    ts = vehicle.environment.sample_time_s
+    return float(min(k1 * ts + ts, np.nextafter(vehicle.end_s, 0)))
+
+
+@functools.lru_cache(maxsize=8)
+def span_flight(vehicle: Vehicle, k0: int, k1: int) -> tuple[Flight, FlightSamples]:
+    """The flight for the holds ``k0 .. k1`` and its samples there, computed once per
+    session (they depend on the vehicle alone; every run on the span shares them)."""
+    flight = _flight_to(vehicle, span_end_s(vehicle, k1))
+    return flight, flight_samples(flight, k0 * vehicle.environment.sample_time_s, k1 - k0)
+
+
+@functools.lru_cache(maxsize=8)
+def _flight_to(vehicle: Vehicle, t_end: float) -> Flight:
+    return fly(vehicle, t_end=t_end)
 
 
 def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:

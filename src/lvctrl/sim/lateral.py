@@ -55,11 +55,11 @@ from ..model.lateral import (
 from ..model.modes import MODE_LABELS, modes
 from ..model.vehicle import Vehicle
 from .axial import stage_change_map
-from .engine import FlightSamples, SimulationRecord, simulate
+from .engine import FlightSamples, SimulationRecord, simulate_many
 from .loop import Coefficients, VibrationModel
 from .metrics import rmsg, run_metrics
 
-__all__ = ["LateralModel", "design_gust", "LATERAL_RECORD", "actuator_headroom", "fly_lateral",
+__all__ = ["LateralModel", "design_gust", "LATERAL_RECORD", "actuator_headroom", "fly_lateral", "fly_lateral_many",
            "fairing_on_top", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck",
            "remap_rotations"]
 
@@ -204,25 +204,31 @@ def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
 
 def fly_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
                 samples: FlightSamples | None = None, axial_force_n: np.ndarray | None = None,
-                headroom_n: np.ndarray | None = None, gust: Gust | None = None,
                 controller=None, **engine_options) -> SimulationRecord:
-    """The lateral run of ``design`` on the same draws as an axial one.
+    """The lateral run of ``design`` on the same draws as an axial one
+    (:func:`fly_lateral_many` of one seed)."""
+    return fly_lateral_many(design, flight, np.asarray(draws)[None], t0, samples=samples,
+                            axial_forces_n=None if axial_force_n is None else [axial_force_n],
+                            controller=controller, **engine_options)[0]
 
-    The differential force is limited to ``headroom_n`` (one per hold) or, given
-    the axial run's ``axial_force_n``, to the headroom it leaves
-    (:func:`actuator_headroom`); if the axial run stopped early (diverged), the
-    lateral loop runs unlimited.  ``engine_options`` go to
-    :func:`lvctrl.sim.engine.simulate`.
+
+def fly_lateral_many(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
+                     samples: FlightSamples | None = None, axial_forces_n: list | None = None,
+                     controller=None, **engine_options) -> list[SimulationRecord]:
+    """The lateral runs of ``design`` on the draws (N, n, 2) of N axial ones.
+
+    With a lateral controller and a force limit, each seed's differential force is
+    limited to the headroom its axial force leaves (:func:`actuator_headroom`); a seed
+    whose axial run stopped early (diverged) flies its lateral loop unlimited.
+    ``engine_options`` go to :func:`lvctrl.sim.engine.simulate_many`.
     """
-    model = LateralModel(design, flight.vehicle, controller, gust)
-    room = headroom_n
-    if room is None and axial_force_n is not None:
-        room = actuator_headroom(axial_force_n, design.actuator.limit_n)
-        if room is not None and room.size != draws.shape[0]:
-            room = None
-    if model.controller is None:
-        room = None
-    return simulate(model, flight, draws, t0, samples=samples, limits=room, **engine_options)
+    model = LateralModel(design, flight.vehicle, controller)
+    n = draws.shape[1]
+    room = None
+    if model.controller is not None and design.actuator.limit_n is not None and axial_forces_n:
+        room = np.stack([actuator_headroom(f, design.actuator.limit_n) if np.size(f) == n
+                         else np.full(n, np.finfo(float).max) for f in axial_forces_n])
+    return simulate_many(model, flight, draws, t0, samples=samples, limits=room, **engine_options)
 
 
 def fairing_on_top(rec: SimulationRecord, vehicle: Vehicle) -> np.ndarray:

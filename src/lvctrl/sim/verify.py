@@ -15,7 +15,6 @@ from __future__ import annotations
 import collections
 import csv
 import dataclasses
-import functools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -39,15 +38,17 @@ from .engine import (
     SimulationRecord,
     flight_samples,
     noise_draws,
-    simulate,
+    simulate_many,
+    span_end_s,
+    span_flight,
     span_indices,
 )
 from .lateral import LateralModel, fly_lateral, isolator_floor, lateral_summary
 from .loop import Coefficients
 from .metrics import psd, run_metrics, sliding_rms, spectrogram, transmission_ratio
 
-__all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "baseline_design",
-           "SimulationRecord"]
+__all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
+           "baseline_design", "SimulationRecord"]
 
 
 def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None = None) -> Design:
@@ -85,35 +86,47 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
     return worst < 0.0, worst
 
 
-@one_blas_thread
 def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
     controller=None, gust=None, limits: np.ndarray | None = None,
     samples: FlightSamples | None = None, refresh_tol: float = 1e-2, max_block_s: float = 1.0,
     scale_tol: float = 1e-2, on_divergence: str = "stop",
 ) -> SimulationRecord:
-    """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s).
+    """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s):
+    :func:`simulate_designs` of one seed (``limits`` one per hold, N)."""
+    draws = np.asarray(draws, dtype=float)
+    return simulate_designs(design, flight, draws[None], t0, axis=axis, controller=controller,
+                            gust=gust, limits=None if limits is None else np.asarray(limits)[None],
+                            samples=samples, refresh_tol=refresh_tol, max_block_s=max_block_s,
+                            scale_tol=scale_tol, on_divergence=on_divergence)[0]
+
+
+@one_blas_thread
+def simulate_designs(
+    design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
+    controller=None, gust=None, limits: np.ndarray | None = None, **engine_options,
+) -> list[SimulationRecord]:
+    """Run one axis of one design on the draws (N, n, 2) of N seeds from ``t0`` (s).
 
     Builds the axis's model (:class:`~lvctrl.sim.axial.AxialModel` or
     :class:`~lvctrl.sim.lateral.LateralModel`, on ``flight.vehicle``; ``controller``
     overrides the design's, ``gust`` the lateral gust) and runs it through
-    :func:`lvctrl.sim.engine.simulate`.  Axially the design's force limit applies
-    unless ``limits`` (one per hold, N) is given; laterally only ``limits`` does.
+    :func:`lvctrl.sim.engine.simulate_many` (``engine_options`` go there).  Axially the
+    design's force limit applies unless ``limits`` ((N, n) or (n,)) is given; laterally
+    only ``limits`` does.
     """
     veh = flight.vehicle
     if axis == "axial":
         model = AxialModel(design, veh, controller)
         if limits is None and model.limit is not None:
-            limits = np.full(draws.shape[0], float(model.limit))
+            limits = np.full(np.shape(draws)[1], float(model.limit))
     elif axis == "lateral":
         model = LateralModel(design, veh, controller, gust)
         if model.controller is None:
             limits = None
     else:
         raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
-    return simulate(model, flight, draws, t0, samples=samples, limits=limits,
-                    refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol,
-                    on_divergence=on_divergence)
+    return simulate_many(model, flight, draws, t0, limits=limits, **engine_options)
 
 
 @dataclass(frozen=True, eq=False)
@@ -309,32 +322,22 @@ def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: f
 def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: bool, seed, kw: dict):
     """(flight, its samples on the span, the key of the runs shared on this seed or None).
 
-    What does not depend on the design is computed once per session: the flight, its
-    samples, and, for an integer seed, the baseline and a passive lateral run.  A coupled
-    flight ("Vibes") depends on the noise and is flown each time.
+    What does not depend on the design is computed once per session: the flight and its
+    samples (:func:`lvctrl.sim.engine.span_flight`, shared with the studies) and, for an
+    integer seed, the baseline and a passive lateral run.  A coupled flight ("Vibes")
+    depends on the noise and is flown each time.
     """
     ts = veh.environment.sample_time_s
     t0, n = k0 * ts, k1 - k0
-    t_end = float(min(k1 * ts + ts, np.nextafter(veh.end_s, 0)))
     if coupled:
-        flight = fly(veh, t_end=t_end)
+        flight = fly(veh, t_end=span_end_s(veh, k1))
         env = make_environment(flight, span_s=(t0, k1 * ts), white_noise=draws)
         flight = fly(veh, t_end=flight.t_end_s, vibes=couple(flight, env), rtol=1e-8, atol=1e-6)
         return flight, flight_samples(flight, t0, n), None
     shared = None
     if isinstance(seed, (int, np.integer)):
-        shared = (veh, t_end, t0, n, int(seed), tuple(sorted(kw.items())))
-    return _cached_flight(veh, t_end), _cached_samples(veh, t_end, t0, n), shared
-
-
-@functools.lru_cache(maxsize=8)
-def _cached_flight(vehicle: Vehicle, t_end: float) -> Flight:
-    return fly(vehicle, t_end=t_end)
-
-
-@functools.lru_cache(maxsize=8)
-def _cached_samples(vehicle: Vehicle, t_end: float, t0: float, n: int) -> FlightSamples:
-    return flight_samples(_cached_flight(vehicle, t_end), t0, n)
+        shared = (veh, k0, k1, int(seed), tuple(sorted(kw.items())))
+    return (*span_flight(veh, k0, k1), shared)
 
 
 _SHARED: collections.OrderedDict = collections.OrderedDict()

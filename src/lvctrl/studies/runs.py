@@ -14,17 +14,15 @@ import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 from scipy import stats
 
-from ..flight.ascent import fly
 from ..model.vehicle import resolve_vehicle
-from ..sim.axial import AxialModel
-from ..sim.engine import flight_samples, noise_draws, simulate_many, span_indices
-from ..sim.lateral import LateralModel, actuator_headroom
+from ..sim.engine import noise_draws, span_flight, span_indices
+from ..sim.lateral import fly_lateral_many
 from ..sim.metrics import metric_records, run_metrics
+from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches"]
 
@@ -96,22 +94,6 @@ def check_span(span_s, vehicle) -> tuple:
     return tuple(float(v) for v in span_s)
 
 
-@lru_cache(maxsize=8)
-def _flight_for(vehicle, t_end: float):
-    return fly(vehicle, t_end=t_end)
-
-
-_SAMPLES: dict = {}
-
-
-def _samples_for(flight, t0: float, n: int):
-    key = (id(flight), t0, n)
-    if key not in _SAMPLES:
-        _SAMPLES.clear()
-        _SAMPLES[key] = flight_samples(flight, t0, n)
-    return _SAMPLES[key]
-
-
 def run(task: Run):
     """Fly one :class:`Run`: per seed, the axial metrics (and the lateral ones with
     ``task.lateral``) and whether each axis diverged; a dict for a single seed, a list of
@@ -120,25 +102,18 @@ def run(task: Run):
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(task.span_s, veh, ts)
     t0 = k0 * ts
-    flight = _flight_for(veh, min(k1 * ts + ts, float(np.nextafter(veh.end_s, 0))))
+    flight, samples = span_flight(veh, k0, k1)
     draws = np.stack([noise_draws(k0, k1, s, None) for s in task.seeds])
-    samples = _samples_for(flight, t0, k1 - k0)
-    model = AxialModel(task.design, veh)
-    limits = None if model.limit is None else np.full(k1 - k0, float(model.limit))
-    recs = simulate_many(model, flight, draws, t0, samples=samples, limits=limits,
-                         records=metric_records("axial"))
+    recs = simulate_designs(task.design, flight, draws, t0, samples=samples,
+                            records=metric_records("axial"))
     g0 = veh.earth.g0_m_s2
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None} for r in recs]
     if task.lateral:
-        lat = LateralModel(task.design, veh)
-        room = None
-        if lat.controller is not None and model.limit is not None:
-            # a seed whose axial run diverged flies its lateral loop unlimited (as verify does)
-            room = np.stack([actuator_headroom(r["actuator_n"], model.limit)
-                             if r.t_s.size == k1 - k0 else np.full(k1 - k0, np.finfo(float).max)
-                             for r in recs])
-        for o, lrec in zip(out, simulate_many(lat, flight, draws, t0, samples=samples, limits=room,
-                                              records=metric_records("lateral"))):
+        # each seed's lateral loop in the headroom its axial force leaves (as verify does)
+        lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,
+                                 axial_forces_n=[r["actuator_n"] for r in recs],
+                                 records=metric_records("lateral"))
+        for o, lrec in zip(out, lrecs):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
 
