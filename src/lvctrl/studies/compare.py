@@ -140,6 +140,11 @@ def _row_stats(mine: list, base: list, twin: list, lateral: bool) -> dict:
     return out
 
 
+def _lateral_key(design: Design):
+    """What a design's lateral run depends on: its isolator, unless it has a lateral controller."""
+    return id(design) if design.lateral is not None else design.isolator
+
+
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
             vehicle=None) -> list[ComparisonRow]:
@@ -174,14 +179,13 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     base = baseline_design(veh)
     twins = {}
     for d in designs:
-        twins.setdefault((d.isolator.freq_hz, d.isolator.damping_ratio), passive_twin(d))
+        twins.setdefault(d.isolator, passive_twin(d))
     runs = [base] + list(twins.values()) + designs
     # a design without a lateral controller flies the same lateral run as any other on its
     # isolator: one of them flies it, the others take its numbers
     lateral_of = {}
     for d in designs:
-        key = id(d) if d.lateral is not None else (d.isolator.freq_hz, d.isolator.damping_ratio)
-        lateral_of.setdefault(key, d)
+        lateral_of.setdefault(_lateral_key(d), d)
     flies_lateral = {id(d) for d in lateral_of.values()} if lateral else set()
     # each design's seeds fly together (one set of transitions), split over the workers
     tasks = [run for d in runs for run in batches(d, seeds, span, veh, id(d) in flies_lateral, workers)]
@@ -189,8 +193,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
     for d in designs if lateral else ():
-        source = lateral_of[id(d) if d.lateral is not None else (d.isolator.freq_hz,
-                                                                 d.isolator.damping_ratio)]
+        source = lateral_of[_lateral_key(d)]
         if source is not d:
             for mine, theirs in zip(by[id(d)], by[id(source)]):
                 mine.update({k: v for k, v in theirs.items()
@@ -198,7 +201,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     rows = []
     for d in designs:
         mine = by[id(d)]
-        twin = by[id(twins[(d.isolator.freq_hz, d.isolator.damping_ratio)])]
+        twin = by[id(twins[d.isolator])]
         ctrl = d.controller_type + (f" + lateral {d.lateral.controller_type}" if d.lateral else "")
         extra = {}
         if lateral:
