@@ -18,21 +18,13 @@ MAX_GRID_POINTS = 1_000_000
 
 def _time_grid(start: float, stop: float, step: float, end_s: float):
     """``--from --to --step`` as a time grid, each checked, at most :data:`MAX_GRID_POINTS`."""
-    import numpy as np
+    from .validation import check_grid
 
     if not 0.0 <= start < end_s:
         raise ValueError(f"--from: got {start!r}; allowed: 0 <= --from < {end_s:g} s (the flight)")
     if not 0.0 <= stop < end_s:
         raise ValueError(f"--to: got {stop!r}; allowed: 0 <= --to < {end_s:g} s (the flight)")
-    if not (np.isfinite(step) and step > 0):
-        raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 s")
-    if stop < start:
-        raise ValueError(f"--to: got {stop!r} s; allowed: >= --from ({start!r} s)")
-    n = int(np.floor((stop - start) / step + 1e-9)) + 1
-    if n > MAX_GRID_POINTS:
-        raise ValueError(f"--step: got {step!r} s, {n} instants from {start:g} to {stop:g} s; "
-                         f"allowed: at most {MAX_GRID_POINTS} instants (a larger --step)")
-    return start + step * np.arange(n)
+    return check_grid(start, stop, step, unit="s", what="instants", max_points=MAX_GRID_POINTS)
 
 
 def _add_span(p: argparse.ArgumentParser) -> None:
@@ -216,6 +208,7 @@ def _cmd_sweep(args) -> int:
         sweep_passive,
         sweep_sub,
     )
+    from .validation import check_damping_ratio
 
     common = {"seeds": args.seeds, "span_s": _parse_span(args.span), "workers": args.workers,
               "scheduler": args.scheduler, "progress": not args.quiet,
@@ -227,10 +220,7 @@ def _cmd_sweep(args) -> int:
         except ValueError:
             raise ValueError(f"--damping: got {args.damping!r}; allowed: a comma-separated list of "
                              "damping ratios") from None
-        for z in dampings:
-            if not 0.0 <= z < 1.0:
-                raise ValueError(f"--damping: got {z!r}; allowed: [0, 1)")
-        result = sweep_passive(freqs, dampings, **common)
+        result = sweep_passive(freqs, [check_damping_ratio("--damping", z) for z in dampings], **common)
     elif args.kind == "hybrid":
         result = sweep_hybrid(args.controller, freqs, **common)
     elif args.kind == "crossover":
@@ -242,9 +232,7 @@ def _cmd_sweep(args) -> int:
         except ValueError:
             raise ValueError(f"--damping: got {args.damping!r}; allowed: one damping ratio for a "
                              "lateral sweep") from None
-        if not 0.0 <= zeta < 1.0:
-            raise ValueError(f"--damping: got {zeta!r}; allowed: [0, 1)")
-        result = sweep_lateral(freqs, damping_ratio=zeta, **common)
+        result = sweep_lateral(freqs, damping_ratio=check_damping_ratio("--damping", zeta), **common)
     else:
         result = sweep_sub(freqs, isolator_hz=args.isolator_hz, **common)
     print(result.table())

@@ -31,6 +31,7 @@ __all__ = [
     "table_to_dataclass",
     "read_toml",
     "as_time_array",
+    "check_grid",
 ]
 
 #: The largest magnitude a number in a vehicle or design file may have (SI units; the
@@ -231,3 +232,26 @@ def as_time_array(name: str, t: Any) -> np.ndarray:
         raise ValueError(f"{name}: got {t!r}; allowed: real times in s") from None
     require(bool(np.all(np.isfinite(arr))), name, t, "finite times in s")
     return arr
+
+
+def check_grid(start: float, stop: float, step: float, *, unit: str, what: str,
+               max_points: int) -> np.ndarray:
+    """``start, start + step, ...`` up to ``stop``: a command's ``--from --to --step``, with
+    ``step`` checked, ``stop >= start`` and at most ``max_points`` ``what`` (instants,
+    frequencies) in ``unit``.
+
+    >>> check_grid(0.0, 1.0, 0.5, unit="s", what="instants", max_points=10)
+    array([0. , 0.5, 1. ])
+    >>> check_grid(0.0, 1.0, 0.01, unit="s", what="instants", max_points=10)
+    Traceback (most recent call last):
+    ...
+    ValueError: --step: got 0.01 s, 101 instants from 0 to 1 s; allowed: at most 10 instants (a larger --step)
+    """
+    check_positive("--step", step, unit)
+    if stop < start:
+        raise ValueError(f"--to: got {stop!r} {unit}; allowed: >= --from ({start!r} {unit})")
+    n = int(np.floor((stop - start) / step + 1e-9)) + 1
+    if n > max_points:
+        raise ValueError(f"--step: got {step!r} {unit}, {n} {what} from {start:g} to {stop:g} {unit}; "
+                         f"allowed: at most {max_points} {what} (a larger --step)")
+    return start + step * np.arange(n)

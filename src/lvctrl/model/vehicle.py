@@ -35,18 +35,6 @@ __all__ = [
 DEFAULT_VEHICLE_NAME = "thesis.toml"
 
 
-def _require(cond: bool, key: str, value, allowed: str) -> None:
-    require(cond, key, value, allowed)
-
-
-def _check_nonnegative(obj, names: tuple[str, ...]) -> None:
-    require_fields(obj, "nonnegative", *names)
-
-
-def _check_positive(obj, names: tuple[str, ...]) -> None:
-    require_fields(obj, "positive", *names)
-
-
 @dataclass(frozen=True)
 class Stage:
     """One solid-rocket stage (thesis Table 1, thrust from the St-n Thrust blocks).
@@ -77,34 +65,28 @@ class Stage:
     tailoff_s: float
 
     def __post_init__(self):
-        _check_positive(
-            self,
-            (
-                "length_m", "diameter_m", "total_mass_kg", "propellant_kg", "case_kg",
-                "mass_flow_kg_s", "burn_time_s", "grain_diameter_m",
-                "propellant_density_kg_m3", "case_density_kg_m3", "case_wall_m",
-            ),
-        )
-        _check_nonnegative(
-            self, ("nozzle_kg", "ignition_s", "thrust_sl_n", "thrust_backpressure_n", "tailoff_s")
-        )
+        require_fields(self, "positive", "length_m", "diameter_m", "total_mass_kg", "propellant_kg",
+                       "case_kg", "mass_flow_kg_s", "burn_time_s", "grain_diameter_m",
+                       "propellant_density_kg_m3", "case_density_kg_m3", "case_wall_m")
+        require_fields(self, "nonnegative", "nozzle_kg", "ignition_s", "thrust_sl_n",
+                       "thrust_backpressure_n", "tailoff_s")
         parts = self.propellant_kg + self.case_kg + self.nozzle_kg
-        _require(
+        require(
             abs(parts - self.total_mass_kg) <= 1e-3 * self.total_mass_kg,
             "total_mass_kg", self.total_mass_kg,
             f"propellant + case + nozzle = {parts:g} kg within 0.1 %",
         )
         burned = self.mass_flow_kg_s * self.burn_time_s
-        _require(
+        require(
             burned <= self.propellant_kg * (1 + 1e-4),
             "mass_flow_kg_s", self.mass_flow_kg_s,
             f"at most propellant_kg / burn_time_s = {self.propellant_kg / self.burn_time_s:g} kg/s",
         )
-        _require(
+        require(
             self.separation_s >= self.burnout_s, "separation_s", self.separation_s,
             f">= burn-out at ignition_s + burn_time_s = {self.burnout_s:g} s",
         )
-        _require(
+        require(
             self.tailoff_s <= self.burn_time_s, "tailoff_s", self.tailoff_s,
             f"<= burn_time_s = {self.burn_time_s:g} s",
         )
@@ -130,8 +112,8 @@ class Fairing:
     jettison_s: float
 
     def __post_init__(self):
-        _check_positive(self, ("length_m", "diameter_m"))
-        _check_nonnegative(self, ("mass_kg", "jettison_s"))
+        require_fields(self, "positive", "length_m", "diameter_m")
+        require_fields(self, "nonnegative", "mass_kg", "jettison_s")
 
 
 @dataclass(frozen=True)
@@ -146,16 +128,13 @@ class Payload:
     sub_damping_ratio: float
 
     def __post_init__(self):
-        _check_positive(self, ("mass_kg", "length_m", "diameter_m", "sub_mass_kg"))
+        require_fields(self, "positive", "mass_kg", "length_m", "diameter_m", "sub_mass_kg")
         require_fields(self, "frequency", "sub_freq_hz")
-        _require(
+        require(
             self.sub_mass_kg < self.mass_kg, "sub_mass_kg", self.sub_mass_kg,
             f"< mass_kg = {self.mass_kg:g} (the sub-component is part of the payload)",
         )
-        _require(
-            0.0 <= self.sub_damping_ratio < 1.0, "sub_damping_ratio", self.sub_damping_ratio,
-            "[0, 1)",
-        )
+        require_fields(self, "damping", "sub_damping_ratio")
 
     @property
     def component_kg(self) -> float:
@@ -174,8 +153,9 @@ class Structure:
     final_stage_inert_kg: float
 
     def __post_init__(self):
-        _check_positive(self, ("k_lower_upper_n_m", "k_upper_inert_n_m", "final_stage_inert_kg"))
-        _check_nonnegative(self, ("c_lower_upper_n_s_m", "c_upper_inert_n_s_m"))
+        require_fields(self, "positive", "k_lower_upper_n_m", "k_upper_inert_n_m",
+                       "final_stage_inert_kg")
+        require_fields(self, "nonnegative", "c_lower_upper_n_s_m", "c_upper_inert_n_s_m")
 
 
 @dataclass(frozen=True)
@@ -187,7 +167,7 @@ class IsolatorDefaults:
 
     def __post_init__(self):
         require_fields(self, "frequency", "baseline_freq_hz")
-        _require(0.0 <= self.damping_ratio < 1.0, "damping_ratio", self.damping_ratio, "[0, 1)")
+        require_fields(self, "damping", "damping_ratio")
 
 
 @dataclass(frozen=True)
@@ -198,7 +178,7 @@ class Earth:
     g0_m_s2: float
 
     def __post_init__(self):
-        _check_positive(self, ("radius_m", "g0_m_s2"))
+        require_fields(self, "positive", "radius_m", "g0_m_s2")
 
 
 @dataclass(frozen=True)
@@ -213,11 +193,9 @@ class Atmosphere:
     gas_constant_j_kg_k: float
 
     def __post_init__(self):
-        _check_positive(
-            self,
-            ("temperature_k", "rho0_kg_m3", "p0_pa", "gamma", "gas_constant_j_kg_k"),
-        )
-        _check_nonnegative(self, ("scale_per_m",))
+        require_fields(self, "positive", "temperature_k", "rho0_kg_m3", "p0_pa", "gamma",
+                       "gas_constant_j_kg_k")
+        require_fields(self, "nonnegative", "scale_per_m")
 
 
 @dataclass(frozen=True)
@@ -233,8 +211,9 @@ class Ascent:
     alpha0_rad: float
 
     def __post_init__(self):
-        _check_nonnegative(self, ("drag_coefficient_kg_m", "hold_until_s", "pitch_start_s"))
-        _require(
+        require_fields(self, "nonnegative", "drag_coefficient_kg_m", "hold_until_s",
+                       "pitch_start_s")
+        require(
             self.pitch_start_s <= self.pitch_peak_s <= self.pitch_end_s,
             "pitch_peak_s", self.pitch_peak_s,
             f"between pitch_start_s = {self.pitch_start_s:g} and pitch_end_s = {self.pitch_end_s:g}",
@@ -258,15 +237,11 @@ class Environment:
     resonant_burn_end_s: float
 
     def __post_init__(self):
-        _check_positive(
-            self, ("sample_time_s", "highpass_hz", "motor_thrust_ref_n", "resonant_burn_hz")
-        )
-        _check_nonnegative(
-            self,
-            ("motor_covariance", "aero_covariance", "motor_gain", "resonant_burn_n",
-             "resonant_burn_end_s"),
-        )
-        _require(self.highpass_order >= 1, "highpass_order", self.highpass_order, ">= 1")
+        require_fields(self, "positive", "sample_time_s", "highpass_hz", "motor_thrust_ref_n",
+                       "resonant_burn_hz")
+        require_fields(self, "nonnegative", "motor_covariance", "aero_covariance", "motor_gain",
+                       "resonant_burn_n", "resonant_burn_end_s")
+        require(self.highpass_order >= 1, "highpass_order", self.highpass_order, ">= 1")
 
 
 #: Readings of the interface ring law (Eq. 15-16), see :mod:`lvctrl.lateral`.
@@ -300,11 +275,11 @@ class Lateral:
     gnc_floor_hz: float = 6.0
 
     def __post_init__(self):
-        _require(self.reading in LATERAL_READINGS, "reading", self.reading,
-                 " or ".join(repr(r) for r in LATERAL_READINGS))
-        _check_positive(self, ("sub_arm_m", "envelope_m"))
-        _check_nonnegative(self, ("motor_transmission", "aero_transmission", "gust_force_n",
-                                  "gust_start_s", "gust_excite_hz", "gnc_floor_hz"))
+        require(self.reading in LATERAL_READINGS, "reading", self.reading,
+                " or ".join(repr(r) for r in LATERAL_READINGS))
+        require_fields(self, "positive", "sub_arm_m", "envelope_m")
+        require_fields(self, "nonnegative", "motor_transmission", "aero_transmission",
+                       "gust_force_n", "gust_start_s", "gust_excite_hz", "gnc_floor_hz")
 
 
 @dataclass(frozen=True)
@@ -329,17 +304,17 @@ class Vehicle:
             raise ValueError("stages: got 0 stages; allowed: at least one [[stages]] table")
         for i in range(1, len(self.stages)):
             prev, cur = self.stages[i - 1], self.stages[i]
-            _require(
+            require(
                 cur.ignition_s >= prev.burnout_s,
                 f"stages[{i}].ignition_s", cur.ignition_s,
                 f">= burn-out of {prev.name} at {prev.burnout_s:g} s (burns may not overlap)",
             )
-            _require(
+            require(
                 cur.ignition_s >= prev.separation_s,
                 f"stages[{i}].ignition_s", cur.ignition_s,
                 f">= separation of {prev.name} at {prev.separation_s:g} s",
             )
-        _require(
+        require(
             self.fairing.jettison_s < self.end_s, "fairing.jettison_s", self.fairing.jettison_s,
             f"< end of the flight at {self.end_s:g} s",
         )

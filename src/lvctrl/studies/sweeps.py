@@ -21,7 +21,7 @@ from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
 from ..sim.lateral import isolator_floor
 from ..sim.verify import baseline_design, verify
-from ..validation import check_frequency
+from ..validation import check_frequency, check_grid
 from .runs import Run, Statistic, check_seeds, check_span, execute
 
 __all__ = ["SweepResult", "sweep_passive", "sweep_hybrid", "sweep_sub", "sweep_lateral",
@@ -116,6 +116,10 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
     return out
 
 
+#: The most frequencies a sweep's ``--from --to --step`` may give.
+MAX_FREQUENCIES = 10_000
+
+
 def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
     """``start, start + step, ...`` up to ``stop`` (Hz), for the sweeps' ``--from --to --step``.
 
@@ -123,16 +127,9 @@ def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
     array([25., 30., 35., 40.])
     """
     start, stop, step = float(start), float(stop), float(step)
-    if not (np.isfinite(step) and step > 0):
-        raise ValueError(f"--step: got {step!r}; allowed: a finite number > 0 Hz")
     check_frequency("--from", start)
     check_frequency("--to", stop)
-    if stop < start:
-        raise ValueError(f"--to: got {stop!r}; allowed: >= --from ({start!r} Hz)")
-    count = int(np.floor((stop - start) / step + 1e-9)) + 1
-    if count > 10_000:
-        raise ValueError(f"--from/--to/--step: got {count} frequencies; allowed: at most 10000")
-    return start + step * np.arange(int(np.floor((stop - start) / step + 1e-9)) + 1)
+    return check_grid(start, stop, step, unit="Hz", what="frequencies", max_points=MAX_FREQUENCIES)
 
 
 def passive_design(freq_hz: float, damping_ratio: float) -> Design:
