@@ -158,7 +158,7 @@ def log_scale(s_edge: np.ndarray) -> np.ndarray:
 
 
 def coefficient_blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts, tol, scale_tol,
-            max_len, kinks=None):
+                       max_len, kinks=None):
     """Start indices of coefficient blocks on the sample grid, and which starts are mass steps.
 
     A block ends before the first sample where a mass step, a resonant-burn
@@ -497,9 +497,7 @@ def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarra
         right = transitions(e, +1)
         if sched.steps[bi + 1]:
             for s in active:
-                zs_s = z[s].copy()
-                remap(e, end[1], right[1], zs_s)
-                z[s] = zs_s
+                remap(e, end[1], right[1], z[s])  # z[s]: a view, mapped in place
         carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
                                     (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
     return out
