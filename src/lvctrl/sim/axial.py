@@ -40,7 +40,7 @@ from ..model.chain import reduction_for_weights
 from ..model.massprops import COMPONENTS, component_masses
 from ..model.plant import OUTPUTS, plant_matrices
 from ..model.vehicle import Vehicle
-from .loop import Coefficients, VibrationModel
+from .loop import Coefficients, VibrationModel, assemble_loop, loop_force
 
 __all__ = ["AxialModel", "stage_change_map", "RECORD"]
 
@@ -72,6 +72,8 @@ class AxialModel(VibrationModel):
     """
 
     record_names = RECORD
+    plant_inputs = INPUTS
+    extra_inputs_to = ("thrust_n", "drag_n")
     divergence_bound = 10.0
     divergence_what = "a component's relative position (m)"
 
@@ -123,22 +125,9 @@ class AxialModel(VibrationModel):
         ``Dr_sat`` (a fifth input: the actuator force, for saturated holds).
         """
         ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg)
-        _, _, c_f, d_f = self.filt
         n, ix = self.n, self.idx
-        # plant input p (thrust, motor, drag, aero, actuator) = Gz z + Gu u + e_a u_a
-        gz = np.zeros((5, n))
-        gu = np.zeros((5, 4))
-        gm, ga = coef.channel_gains(scaled)
-        gz[1, ix["fm"]] = gm * c_f
-        gu[1, 0] = gm * d_f
-        if coef.resonant_on:
-            gz[1, ix["res"].start] = 1.0
-        gz[3, ix["fa"]] = ga * c_f
-        gu[3, 1] = ga * d_f
-        gu[0, 2] = 1.0
-        gu[2, 3] = 1.0
-        e_a = np.zeros(5)
-        e_a[4] = 1.0
+        gz, gu, e_a, rates = self.input_maps([coef], scaled)
+        gz, gu, rates = gz[0], gu[0], rates[0]
         # plant outputs y = Cp xp + Dp p
         cz = np.zeros((cp.shape[0], n))
         cz[:, ix["plant"]] = cp
@@ -151,74 +140,32 @@ class AxialModel(VibrationModel):
             return cr, np.hstack([dr, d_act[:, None]])
 
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
-                                  coef.log_rates(scaled), record, saturation=saturation)
+                                  rates, record, saturation=saturation)
 
     def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
         """:meth:`matrices` (closed loop, no saturation) at many coefficients at once.
 
-        The same algebra on stacks of matrices (one numpy call per step for all the
-        block edges of a flight instead of one per edge); equal to :meth:`matrices` to
-        rounding (``tests/test_verify.py``).
+        The same loop algebra (:func:`lvctrl.sim.loop.loop_force`,
+        :func:`lvctrl.sim.loop.assemble_loop`) on stacks of matrices: one numpy call per
+        step for all the block edges of a flight instead of one per edge; equal to
+        :meth:`matrices` to rounding (``tests/test_verify.py``).
         """
         e = len(coefs)
         if e == 0:
             return []
-        n, ix, g0 = self.n, self.idx, self.vehicle.earth.g0_m_s2
+        ix = self.idx
         masses = np.array([c.masses_kg for c in coefs], dtype=float)
-        ap, bp, cp, dp, m_g = self._plants(masses, g0)
-        _, _, c_f, d_f = self.filt
-        gains = np.array([c.channel_gains(scaled) for c in coefs])
-        rates = np.array([c.log_rates(scaled) for c in coefs])
-        gz = np.zeros((e, 5, n))
-        gu = np.zeros((e, 5, 4))
-        gz[:, 1, ix["fm"]] = gains[:, :1] * c_f
-        gu[:, 1, 0] = gains[:, 0] * d_f
-        gz[:, 1, ix["res"].start] = [1.0 if c.resonant_on else 0.0 for c in coefs]
-        gz[:, 3, ix["fa"]] = gains[:, 1:] * c_f
-        gu[:, 3, 1] = gains[:, 1] * d_f
-        gu[:, 0, 2] = 1.0
-        gu[:, 2, 3] = 1.0
-        d_a = dp[:, :, 4]                       # the plant outputs' feed-through of the force
+        ap, bp, cp, dp, m_g = self._plants(masses, self.vehicle.earth.g0_m_s2)
+        gz, gu, e_a, rates = self.input_maps(coefs, scaled)
         y_z = dp @ gz
         y_z[:, :, ix["plant"]] += cp
-        y_u = dp @ gu
-        ctrl, rows = self.controller, self.sensor_rows
-        lz, lu = np.zeros((e, n)), np.zeros((e, 4))
-        if ctrl is not None:
-            dc = np.asarray(ctrl.D, dtype=float)[0]
-            denom = 1.0 - d_a[:, rows] @ dc
-            if np.any(np.abs(denom) < 1e-12):
-                raise ValueError(f"design {self.design.name!r}: the loop's direct path is singular "
-                                 "(1 - Dc Dya = 0)")
-            lz = np.einsum("p,epn->en", dc, y_z[:, rows, :])
-            lz[:, ix["ctrl"]] += np.asarray(ctrl.C, dtype=float)[0]
-            lz /= denom[:, None]
-            lu = np.einsum("p,epm->em", dc, y_u[:, rows, :]) / denom[:, None]
-        pz, pu = gz.copy(), gu.copy()
-        pz[:, 4, :] += lz
-        pu[:, 4, :] += lu
-        a = np.zeros((e, n, n))
-        b = np.zeros((e, n, 4))
-        pl = ix["plant"]
-        a[:, pl, pl] = ap
-        a[:, pl, :] += bp @ pz
-        b[:, pl, :] = bp @ pu
-        a_f, b_f, _, _ = self.filt
-        eye = np.eye(self.nf)
-        a[:, ix["fm"], ix["fm"]] = a_f + rates[:, 0, None, None] * eye
-        a[:, ix["fa"], ix["fa"]] = a_f + rates[:, 1, None, None] * eye
-        b[:, ix["fm"], 0] = b_f
-        b[:, ix["fa"], 1] = b_f
-        r = ix["res"].start
-        a[:, r, r + 1] = 1.0
-        a[:, r + 1, r] = -self.omega_burn**2
-        if ctrl is not None:
-            ys_z = y_z[:, rows, :] + d_a[:, rows, None] * lz[:, None, :]
-            ys_u = y_u[:, rows, :] + d_a[:, rows, None] * lu[:, None, :]
-            cb = np.asarray(ctrl.B, dtype=float)
-            a[:, ix["ctrl"], ix["ctrl"]] += np.asarray(ctrl.A, dtype=float)
-            a[:, ix["ctrl"], :] += cb @ ys_z
-            b[:, ix["ctrl"], :] = cb @ ys_u
+        y_u, y_a = dp @ gu, dp @ e_a
+        lz, lu = loop_force(self.controller, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"],
+                            self.design.name)
+        a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
+                                     self.omega_burn, self.controller, self.sensor_rows, y_z, y_u,
+                                     y_a, True)
+        b = b[..., :4]
         cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
         return [{"A": a[i], "B": b[i], "Cr": cr[i], "Dr": dr[i], "Lz": lz[i], "Lu": lu[i]}
                 for i in range(e)]

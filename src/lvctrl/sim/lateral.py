@@ -88,6 +88,8 @@ class LateralModel(VibrationModel):
     """
 
     record_names = LATERAL_RECORD
+    plant_inputs = LATERAL_INPUTS
+    extra_inputs_to = ("gust_n",)
     extra_held = True
     divergence_bound = 1.0
     divergence_what = "a rotation (rad)"
@@ -120,19 +122,9 @@ class LateralModel(VibrationModel):
         """
         chain = self.chain(coef.t_s)
         ap, bp, cp, dp = lateral_plant_matrices(chain, self.vehicle.earth.g0_m_s2)
-        _, _, c_f, d_f = self.filt
         n, ix = self.n, self.idx
-        n_in = len(LATERAL_INPUTS)
-        gz = np.zeros((n_in, n))
-        gu = np.zeros((n_in, 3))
-        gm, ga = coef.channel_gains(scaled)
-        gu[0, 2] = 1.0
-        gz[1, ix["fm"]], gu[1, 0] = gm * c_f, gm * d_f
-        if coef.resonant_on:
-            gz[1, ix["res"].start] = 1.0
-        gz[2, ix["fa"]], gu[2, 1] = ga * c_f, ga * d_f
-        e_a = np.zeros(n_in)
-        e_a[LATERAL_INPUTS.index("actuator_n")] = 1.0
+        gz, gu, e_a, rates = self.input_maps([coef], scaled)
+        gz, gu, rates = gz[0], gu[0], rates[0]
         cz = np.zeros((cp.shape[0], n))
         cz[:, ix["plant"]] = cp
         sel = self._rec_rows
@@ -145,7 +137,7 @@ class LateralModel(VibrationModel):
             return cr, dr
 
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
-                                  coef.log_rates(scaled), record, saturation=saturation)
+                                  rates, record, saturation=saturation)
 
     def extra_inputs(self, t_s, thrust_n, drag_n) -> np.ndarray:
         """The gust force, N, held over each hold."""

@@ -71,7 +71,8 @@ class VibrationModel:
     """The closed loop of one axis of a design: the state layout and what the engine asks.
 
     Subclasses set :attr:`record_names` (what :meth:`matrices`' ``Cr``, ``Dr`` rows
-    record, with ``actuator_n`` among them), :attr:`divergence_bound` (a bound on the
+    record, with ``actuator_n`` among them), :attr:`plant_inputs` and
+    :attr:`extra_inputs_to` (see :meth:`input_maps`), :attr:`divergence_bound` (a bound on the
     first four states: the reduced positions, m or rad) and implement
     :meth:`matrices`, :meth:`remap` and :meth:`extra_inputs`.
 
@@ -86,6 +87,9 @@ class VibrationModel:
     """
 
     record_names: tuple = ()
+    #: the plant's input names, and those the held inputs after the noise feed
+    plant_inputs: tuple = ()
+    extra_inputs_to: tuple = ()
     #: the extra inputs are held per sample in the reference too (the gust), not
     #: continuous functions of time (thrust and drag)
     extra_held: bool = False
@@ -148,6 +152,33 @@ class VibrationModel:
         return np.array([amp * np.sin(w * t), amp * w * np.cos(w * t)])
 
     # -- shared assembly -------------------------------------------------------------
+    def input_maps(self, coefs: list, scaled: bool):
+        """``(Gz, Gu, e_a, rates)`` at each of ``coefs``: the plant input ``p = Gz z + Gu u
+        + e_a u_a`` and the filters' log-rates.
+
+        :attr:`plant_inputs` names the plant inputs (``motor_noise_n``, ``aero_noise_n``
+        and ``actuator_n`` among them); the held inputs are ``u = (w_M, w_A, extras...)``,
+        the extras passed straight to the plant inputs :attr:`extra_inputs_to`.  Each
+        shaped noise enters as ``C_f f + D_f w`` times its channel gain, the resonant
+        burn with the motor noise.
+        """
+        e, ix = len(coefs), self.idx
+        inputs, extras = self.plant_inputs, self.extra_inputs_to
+        _, _, c_f, d_f = self.filt
+        motor, aero = inputs.index("motor_noise_n"), inputs.index("aero_noise_n")
+        gains = np.array([c.channel_gains(scaled) for c in coefs])
+        gz = np.zeros((e, len(inputs), self.n))
+        gu = np.zeros((e, len(inputs), 2 + len(extras)))
+        gz[:, motor, ix["fm"]] = gains[:, :1] * c_f
+        gu[:, motor, 0] = gains[:, 0] * d_f
+        gz[:, motor, ix["res"].start] = [1.0 if c.resonant_on else 0.0 for c in coefs]
+        gz[:, aero, ix["fa"]] = gains[:, 1:] * c_f
+        gu[:, aero, 1] = gains[:, 1] * d_f
+        for j, name in enumerate(extras):
+            gu[:, inputs.index(name), 2 + j] = 1.0
+        e_a = np.eye(len(inputs))[inputs.index("actuator_n")]
+        return gz, gu, e_a, np.array([c.log_rates(scaled) for c in coefs])
+
     def loop_matrices(self, ap, bp, gz, gu, e_a, y_z, y_u, y_a, rates, record, *,
                       saturation: bool) -> dict:
         """Close the loop and build the dictionary :meth:`matrices` returns.
@@ -181,19 +212,21 @@ def loop_force(ctrl, rows, y_z: np.ndarray, y_u: np.ndarray, y_a: np.ndarray, ct
     The sensor rows ``y = y_z z + y_u u + y_a u_a`` (``rows`` of the plant outputs)
     and a controller with direct term ``D_c`` make an algebraic loop, solved
     exactly: :math:`u_a = (1 - D_c y_a)^{-1}(C_c x_c + D_c (y_z z + y_u u))`.
-    Zero without a controller.
+    Zero without a controller.  On one instant or a stack (leading axes: the instants).
     """
-    n = y_z.shape[1]
-    lz, lu = np.zeros(n), np.zeros(y_u.shape[1])
+    lz = np.zeros(y_z.shape[:-2] + y_z.shape[-1:])
+    lu = np.zeros(y_u.shape[:-2] + y_u.shape[-1:])
     if ctrl is None:
         return lz, lu
-    dc = ctrl.D[0]
-    denom = 1.0 - float(dc @ y_a[rows])
-    if abs(denom) < 1e-12:
+    dc = np.asarray(ctrl.D, dtype=float)[0]
+    denom = 1.0 - y_a[..., rows] @ dc
+    if np.any(np.abs(denom) < 1e-12):
         raise ValueError(f"design {name!r}: the loop's direct path is singular (1 - Dc Dya = 0)")
-    cc = np.zeros(n)
-    cc[ctrl_slice] = ctrl.C[0]
-    return (cc + dc @ y_z[rows]) / denom, (dc @ y_u[rows]) / denom
+    lz = np.einsum("p,...pn->...n", dc, y_z[..., rows, :])
+    lz[..., ctrl_slice] += np.asarray(ctrl.C, dtype=float)[0]
+    lz /= np.asarray(denom)[..., None]
+    lu = np.einsum("p,...pm->...m", dc, y_u[..., rows, :]) / np.asarray(denom)[..., None]
+    return lz, lu
 
 
 def assemble_loop(ix: dict, ap, bp, gz, gu, e_a, lz, lu, filt, rates, omega_burn, ctrl, rows,
@@ -204,33 +237,38 @@ def assemble_loop(ix: dict, ap, bp, gz, gu, e_a, lz, lu, filt, rates, omega_burn
     is held as the last column of ``B``, ``with_loop=False``; with the loop
     closed that column is zero).  ``ix`` names the state slices ``plant``, ``fm``,
     ``fa``, ``res``, ``ctrl``; ``filt`` is the filter's (A, b, c, d); ``rates`` the
-    scaled filters' log-rates.
+    scaled filters' log-rates.  On one instant or a stack (leading axes: the
+    instants; ``e_a`` and the controller are the same for all).
     """
     a_f, b_f, _, _ = filt
-    n, m = gz.shape[1], gu.shape[1]
-    nf = a_f.shape[0]
-    pz = gz + (np.outer(e_a, lz) if with_loop else 0.0)
-    pu = gu + (np.outer(e_a, lu) if with_loop else 0.0)
-    a = np.zeros((n, n))
-    b = np.zeros((n, m + 1))
-    a[ix["plant"], ix["plant"]] = ap
-    a[ix["plant"]] += bp @ pz
-    b[ix["plant"], :m] = bp @ pu
+    n, m = gz.shape[-1], gu.shape[-1]
+    lead = gz.shape[:-2]
+    rates = np.asarray(rates, dtype=float)
+    pz = gz + (e_a[:, None] * lz[..., None, :] if with_loop else 0.0)
+    pu = gu + (e_a[:, None] * lu[..., None, :] if with_loop else 0.0)
+    a = np.zeros(lead + (n, n))
+    b = np.zeros(lead + (n, m + 1))
+    pl = ix["plant"]
+    a[..., pl, pl] = ap
+    a[..., pl, :] += bp @ pz
+    b[..., pl, :m] = bp @ pu
     if not with_loop:
-        b[ix["plant"], m] = bp @ e_a
-    a[ix["fm"], ix["fm"]] = a_f + rates[0] * np.eye(nf)
-    b[ix["fm"], 0] = b_f
-    a[ix["fa"], ix["fa"]] = a_f + rates[1] * np.eye(nf)
-    b[ix["fa"], 1] = b_f
+        b[..., pl, m] = bp @ e_a
+    eye = np.eye(a_f.shape[0])
+    a[..., ix["fm"], ix["fm"]] = a_f + rates[..., 0, None, None] * eye
+    b[..., ix["fm"], 0] = b_f
+    a[..., ix["fa"], ix["fa"]] = a_f + rates[..., 1, None, None] * eye
+    b[..., ix["fa"], 1] = b_f
     r = ix["res"].start
-    a[r, r + 1] = 1.0
-    a[r + 1, r] = -omega_burn**2
+    a[..., r, r + 1] = 1.0
+    a[..., r + 1, r] = -omega_burn**2
     if ctrl is not None:
-        ys_z = y_z[rows] + (np.outer(y_a[rows], lz) if with_loop else 0.0)
-        ys_u = y_u[rows] + (np.outer(y_a[rows], lu) if with_loop else 0.0)
-        a[ix["ctrl"], ix["ctrl"]] += ctrl.A
-        a[ix["ctrl"]] += ctrl.B @ ys_z
-        b[ix["ctrl"], :m] = ctrl.B @ ys_u
+        ys_z = y_z[..., rows, :] + (y_a[..., rows, None] * lz[..., None, :] if with_loop else 0.0)
+        ys_u = y_u[..., rows, :] + (y_a[..., rows, None] * lu[..., None, :] if with_loop else 0.0)
+        cb = np.asarray(ctrl.B, dtype=float)
+        a[..., ix["ctrl"], ix["ctrl"]] += np.asarray(ctrl.A, dtype=float)
+        a[..., ix["ctrl"], :] += cb @ ys_z
+        b[..., ix["ctrl"], :m] = cb @ ys_u
         if not with_loop:
-            b[ix["ctrl"], m] = (ctrl.B @ y_a[rows][:, None])[:, 0]
+            b[..., ix["ctrl"], m] = cb @ y_a[..., rows]
     return a, b, pz, pu
