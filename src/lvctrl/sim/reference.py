@@ -23,13 +23,12 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.linalg import expm
 
 from ..design.files import Design
 from ..flight.ascent import Flight
 from ..model.massprops import component_masses
 from .axial import AxialModel
-from .engine import SimulationRecord
+from .engine import SimulationRecord, zoh
 from .loop import Coefficients, VibrationModel
 
 __all__ = ["reference_simulation"]
@@ -62,11 +61,8 @@ def _hold_inputs(model: VibrationModel, flight: Flight, t3: np.ndarray) -> np.nd
 def _limited_force(mid: dict, z: np.ndarray, u_mid: np.ndarray, ts: float) -> float:
     """The unsaturated loop's force at mid-hold, from the exact half-step transition of
     the mid-hold matrices (the model's sampled limiter)."""
-    n_z, n_u = mid["B"].shape
-    big = np.zeros((n_z + n_u, n_z + n_u))
-    big[:n_z, :n_z], big[:n_z, n_z:] = mid["A"], mid["B"]
-    e_h = expm(big * 0.5 * ts)
-    z_pred = e_h[:n_z, :n_z] @ z + e_h[:n_z, n_z:] @ u_mid
+    _, _, phi_h, gam_h = zoh(mid["A"], mid["B"], ts)
+    z_pred = phi_h @ z + gam_h @ u_mid
     return float(mid["Lz"] @ z_pred + mid["Lu"] @ u_mid)
 
 
@@ -140,13 +136,13 @@ def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: 
     extra = _hold_inputs(model, flight, t3)
     cm = component_masses(t3.ravel(), veh)
     masses = cm.as_array().reshape(t3.shape + (-1,))
-    stage_mid = cm.stage_index.reshape(t3.shape)[:, 1]
+    stages = cm.stage_index.reshape(t3.shape)
     rec = np.empty((n, len(model.record_names)))
     sat = np.zeros(n, dtype=bool)
     z, prev_end = None, None
     for k in range(n):
         res_on = bool(grid[2 * k + 1] < env.resonant_burn_end_s)
-        coefs = [Coefficients(t_s=float(t3[k, i]), masses_kg=masses[k, i], stage_index=int(stage_mid[k]),
+        coefs = [Coefficients(t_s=float(t3[k, i]), masses_kg=masses[k, i], stage_index=int(stages[k, 1]),
                               motor_scale=float(s_m[k, i]), aero_scale=float(s_a[k, i]),
                               resonant_on=res_on) for i in range(3)]
         mats = [model.matrices(c, scaled=False, saturation=limits is not None) for c in coefs]
@@ -162,7 +158,7 @@ def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: 
             mats, z, tuple(grid[2 * k:2 * k + 3]), draws[k] * scale, extra[k],
             None if limits is None else float(limits[k]), ts, (method, rtol, atol))
         prev_end = Coefficients(t_s=float(t3[k, 2]), masses_kg=masses[k, 2],
-                                stage_index=int(cm.stage_index.reshape(t3.shape)[k, 2]),
+                                stage_index=int(stages[k, 2]),
                                 motor_scale=0.0, aero_scale=0.0, resonant_on=res_on)
     return SimulationRecord(t_s=grid[1::2], record=rec, saturated=sat, diverged_at_s=None,
                             n_blocks=n, names=model.record_names, gust=model.gust,
