@@ -73,7 +73,17 @@ from pathlib import Path
 
 from ..outputs import atomic_open
 from ..validation import FileFormatError, read_toml, require, require_fields, table_to_dataclass
-from .registry import CONTROLLER_TYPES, ControllerSpec, LQGSpec, PIDSpec, PPFFilter, PPFSpec, controller_type
+from .registry import (
+    CONTROLLER_TYPES,
+    LATERAL_SENSORS,
+    SENSORS,
+    ControllerSpec,
+    LQGSpec,
+    PIDSpec,
+    PPFFilter,
+    PPFSpec,
+    controller_type,
+)
 
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
@@ -84,20 +94,6 @@ __all__ = [
 #: What a design's name may be: it becomes part of output file names.
 NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+@-]{0,99}")
 
-#: Sensor kinds and the plant output each reads.
-SENSORS = {
-    "payload_accel": "a_payload_m_s2",
-    "stroke": "stroke_m",
-    "payload_position": "x_payload_m",
-    "state": None,
-}
-#: Lateral sensor kinds and the lateral plant output each reads.
-LATERAL_SENSORS = {
-    "rocking": "rocking_rad",
-    "rocking_rate": "rocking_rate_rad_s",
-    "payload_top": "payload_top_m",
-    "state": None,
-}
 
 
 @dataclass(frozen=True)

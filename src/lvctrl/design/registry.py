@@ -25,7 +25,7 @@ __all__ = [
     "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "StateSpaceSpec", "ControllerSpec", "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
     "lqr_gain", "lqg_controller", "PERFORMANCE", "Realization", "pid_realization",
-    "ppf_realization",
+    "ppf_realization", "SENSORS", "LATERAL_SENSORS",
 ]
 
 
@@ -459,11 +459,26 @@ class ControllerType:
     build: Callable
 
 
-_SENSING = ("payload_accel", "stroke", "payload_position")
-_LATERAL_SENSING = ("rocking", "rocking_rate", "payload_top")
+#: Sensor kinds and the plant output each reads ("state": full-state feedback, no output).
+SENSORS = {
+    "payload_accel": "a_payload_m_s2",
+    "stroke": "stroke_m",
+    "payload_position": "x_payload_m",
+    "state": None,
+}
+#: Lateral sensor kinds and the lateral plant output each reads.
+LATERAL_SENSORS = {
+    "rocking": "rocking_rad",
+    "rocking_rate": "rocking_rate_rad_s",
+    "payload_top": "payload_top_m",
+    "state": None,
+}
+#: The kinds that read one plant output (what an output-feedback controller can use).
+_SENSING = tuple(k for k, out in SENSORS.items() if out is not None)
+_LATERAL_SENSING = tuple(k for k, out in LATERAL_SENSORS.items() if out is not None)
 
 CONTROLLER_TYPES: dict[str, ControllerType] = {t.name: t for t in (
-    ControllerType("none", None, ("payload_accel", "stroke", "payload_position", "state"),
+    ControllerType("none", None, tuple(SENSORS),
                    lateral_sensors=(), single_loop=False, read=_read_none, write=lambda s, sec: [],
                    build=lambda spec, ctx: None),
     ControllerType("pid", PIDSpec, _SENSING, lateral_sensors=_LATERAL_SENSING, single_loop=True,
