@@ -22,7 +22,7 @@ import numpy as np
 from ..flight.ascent import fly
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
-from ..sim.engine import noise_draws
+from ..sim.engine import noise_draws, span_indices
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import psd
 from ..sim.reference import reference_simulation
@@ -122,16 +122,17 @@ def _lateral_points(span_s, vehicle) -> dict:
 def _spectral_lines(cross0, ode45_window_s, vehicle) -> tuple[float, float, float]:
     """The 7 Hz line and the first LV mode in the baseline sub-component PSD, and the 7 Hz
     line from RK45 at rtol 1e-3, atol 1e-6 (the thesis's integrator) over a window."""
-    f7, p7 = psd(cross0.baseline_accel_g["sub"], 400.0, 4096)
+    f7, p7 = psd(cross0.baseline_accel_g["sub"], cross0.sample_rate_hz, 4096)
     band = (f7 > 11) & (f7 < 16)
     line13 = _line_ratio(f7, p7, float(f7[band][np.argmax(p7[band])]), ring=(3.0, 20.0))
     veh = resolve_vehicle(vehicle)
+    ts = veh.environment.sample_time_s
     w0, w1 = ode45_window_s
-    k0, k1 = int(round(w0 * 400)), int(round(w1 * 400))
+    k0, k1 = span_indices(ode45_window_s, veh, ts)
     ode45 = reference_simulation(baseline_design(veh), fly(veh, t_end=w1 + 0.01),
                                  noise_draws(k0, k1, 0, None), w0, method="RK45", rtol=1e-3,
                                  atol=1e-6)
-    fo, po = psd(ode45["a_sub_m_s2"], 400.0, min(4096, k1 - k0))
+    fo, po = psd(ode45["a_sub_m_s2"], 1.0 / ts, min(4096, k1 - k0))
     return _line_ratio(f7, p7, 7.0), line13, _line_ratio(fo, po, 7.0)
 
 
