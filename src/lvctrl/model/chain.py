@@ -16,10 +16,15 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["AXES", "check_axis", "chain_matrix", "reduction_for_weights", "state_matrices"]
+__all__ = ["AXES", "KEPT", "REDUCED_COMPONENTS", "check_axis", "chain_matrix", "reduction_for_weights",
+           "state_matrices"]
 
 #: The two models: the axial chain (Eq. 9-10) and the lateral rocking chain (Eq. 13-14).
 AXES = ("axial", "lateral")
+#: The chain coordinates kept by the reduction (Lower, Inert, Payload, Sub; Upper's is
+#: eliminated) and the components they belong to.
+KEPT = (0, 2, 3, 4)
+REDUCED_COMPONENTS = ("lower", "inert", "payload", "sub")
 
 
 def check_axis(axis: str, reading: str | None = None) -> None:
@@ -31,13 +36,15 @@ def check_axis(axis: str, reading: str | None = None) -> None:
 
 
 def reduction_for_weights(weights: np.ndarray) -> np.ndarray:
-    """T (5 x 4) of the rigid-body reduction: coordinates 0, 2, 3, 4 kept, the second
-    eliminated by ``weights . x = 0`` (the masses: the CM fixed; for the lateral
-    chain the row sums of the inertia matrix: no angular momentum)."""
+    """T (5 x 4) of the rigid-body reduction: the coordinates :data:`KEPT` kept, the
+    second eliminated by ``weights . x = 0`` (the masses: the CM fixed; for the lateral
+    chain the row sums of the inertia matrix: no angular momentum).  Weights (5,) or a
+    stack (E, 5) of them, giving (E, 5, 4)."""
     w = np.asarray(weights, dtype=float)
-    t = np.zeros((5, 4))
-    t[0, 0] = t[2, 1] = t[3, 2] = t[4, 3] = 1.0
-    t[1] = -w[[0, 2, 3, 4]] / w[1]
+    t = np.zeros(w.shape[:-1] + (5, 4))
+    for j, i in enumerate(KEPT):
+        t[..., i, j] = 1.0
+    t[..., 1, :] = -w[..., list(KEPT)] / w[..., 1:2]
     return t
 
 

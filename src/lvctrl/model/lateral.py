@@ -79,7 +79,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .axial import resolve_isolator
-from .chain import chain_matrix, reduction_for_weights, state_matrices
+from .chain import REDUCED_COMPONENTS, chain_matrix, reduction_for_weights, state_matrices
 from .inertia import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
@@ -94,9 +94,9 @@ __all__ = [
 
 #: Inputs of the lateral model, in the column order of its forcing matrix.
 LATERAL_INPUTS = ("gust_n", "motor_noise_n", "aero_noise_n", "actuator_n")
-_REDUCED = ("lower", "inert", "payload", "sub")
 #: Names of the lateral plant states (the reduced rotations and their rates).
-LATERAL_STATES = tuple(f"theta_{c}_rad" for c in _REDUCED) + tuple(f"omega_{c}_rad_s" for c in _REDUCED)
+LATERAL_STATES = (tuple(f"theta_{c}_rad" for c in REDUCED_COMPONENTS)
+                  + tuple(f"omega_{c}_rad_s" for c in REDUCED_COMPONENTS))
 #: Names of the lateral plant outputs, in order.
 LATERAL_OUTPUTS = (
     tuple(f"theta_{c}_rad" for c in COMPONENTS)

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .axial import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
-from .chain import AXES, check_axis, state_matrices
+from .chain import AXES, REDUCED_COMPONENTS, check_axis, state_matrices
 from .lateral import lateral_chain, lateral_plant
 from .massprops import COMPONENTS
 from .vehicle import Vehicle, resolve_vehicle
@@ -36,9 +36,8 @@ if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
 __all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS",
            "AXES", "check_axis"]
 
-_REDUCED = ("lower", "inert", "payload", "sub")
 #: Names of the plant states.
-STATES = tuple(f"x_{c}_m" for c in _REDUCED) + tuple(f"v_{c}_m_s" for c in _REDUCED)
+STATES = tuple(f"x_{c}_m" for c in REDUCED_COMPONENTS) + tuple(f"v_{c}_m_s" for c in REDUCED_COMPONENTS)
 #: Names of the plant outputs, in order.
 OUTPUTS = (
     tuple(f"x_{c}_m" for c in COMPONENTS)

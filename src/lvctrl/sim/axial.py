@@ -36,7 +36,7 @@ import numpy as np
 from ..design.controllers import controller_realization
 from ..design.files import Design
 from ..model.axial import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
-from ..model.chain import reduction_for_weights
+from ..model.chain import KEPT, reduction_for_weights
 from ..model.massprops import COMPONENTS, component_masses
 from ..model.plant import OUTPUTS, plant_matrices
 from ..model.vehicle import Vehicle
@@ -174,9 +174,7 @@ class AxialModel(VibrationModel):
         """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5)."""
         k, c, f = self._kcf
         e = masses.shape[0]
-        t = np.zeros((e, 5, 4))
-        t[:, 0, 0] = t[:, 2, 1] = t[:, 3, 2] = t[:, 4, 3] = 1.0
-        t[:, 1, :] = -masses[:, [0, 2, 3, 4]] / masses[:, 1:2]
+        t = reduction_for_weights(masses)
         tt = np.swapaxes(t, 1, 2)
         mr_inv = np.linalg.inv(tt @ (masses[:, :, None] * t))
         ap = np.zeros((e, 8, 8))
@@ -282,6 +280,6 @@ def stage_change_map(old: np.ndarray, new: np.ndarray, old_stage: int, new_stage
         if new_stage != old_stage:
             x[0] = x[1] = x[2]
         x = x - (new @ x) / new.sum()
-        out.append(x[[0, 2, 3, 4]])
+        out.append(x[list(KEPT)])
     return out[0], out[1]
 
