@@ -48,7 +48,7 @@ def atomic_path(path: str | Path, suffix: str | None = None):
         # never renamed over
         yield target
         return
-    directory = target.parent if str(target.parent) else Path(".")
+    directory = target.parent  # "." for a bare file name
     directory.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix if suffix is None
                                else suffix, dir=directory)
@@ -107,7 +107,7 @@ def check_output_file(path: str | Path | None, option: str) -> None:
         raise OutputError(f"{option}: got {str(target)!r}, which is a directory; allowed: a file name")
     if target.exists() and not target.is_file():
         return  # a device or a pipe: written in place
-    _check_dir(target.parent if str(target.parent) else Path("."), option, target)
+    _check_dir(target.parent, option, target)
     if target.exists() and not os.access(target, os.W_OK):
         raise OutputError(f"{option}: got {str(target)!r}, which is not writable; allowed: a "
                           "writable file")
