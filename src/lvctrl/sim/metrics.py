@@ -114,8 +114,9 @@ class RunMetric:
     uses: tuple = ()
 
 
-def _peak(x: np.ndarray) -> float:
-    return float(np.max(np.abs(x))) if x.size else float("nan")
+def _peak(x: np.ndarray, empty: float = float("nan")) -> float:
+    """The largest magnitude in ``x``; ``empty`` for no samples."""
+    return float(np.max(np.abs(x))) if x.size else empty
 
 
 def _rms_or_nan(x: np.ndarray) -> float:
@@ -146,7 +147,7 @@ RUN_METRICS = (
     RunMetric("saturated_fraction", "axial",
               lambda r, g0: float(np.mean(r.saturated)) if r.saturated.size else 0.0),
     RunMetric("peak_payload_top_m", "lateral",
-              lambda r, g0: float(np.max(np.abs(_fairing_on(r)))) if _fairing_on(r).size else 0.0,
+              lambda r, g0: _peak(_fairing_on(r), empty=0.0),
               "top mm", 1e3, ".2f", uses=("payload_top_m",)),
     RunMetric("payload_lateral_rms_g", "lateral",
               lambda r, g0: _rms_or_nan(r["ay_payload_m_s2"]) / g0, uses=("ay_payload_m_s2",)),
