@@ -13,7 +13,8 @@ from typing import Callable
 import numpy as np
 
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
-           "band_average", "RunMetric", "RUN_METRICS", "run_metrics", "metric_records"]
+           "band_average", "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key",
+           "percent_change"]
 
 
 def rmsg(x: np.ndarray) -> float:
@@ -164,3 +165,19 @@ def metric_records(axis: str = "axial") -> tuple:
 def run_metrics(rec, g0_m_s2: float, axis: str = "axial") -> dict:
     """Every :data:`RUN_METRICS` entry of ``axis`` computed from one run's record."""
     return {m.name: m.of(rec, g0_m_s2) for m in RUN_METRICS if m.axis == axis}
+
+
+def change_key(metric: RunMetric | str, against: str) -> str:
+    """The name of a paired metric's change (%) ``against`` "baseline" or "passive".
+
+    >>> change_key("payload_rms_g", "baseline")
+    'payload_change_vs_baseline_pct'
+    """
+    name = metric if isinstance(metric, str) else metric.name
+    return f"{name.rsplit('_rms', 1)[0]}_change_vs_{against}_pct"
+
+
+def percent_change(values, reference) -> np.ndarray:
+    """A paired metric's change (%) against the reference runs on the same noise:
+    ``100 (v / r - 1)``, seed by seed."""
+    return 100.0 * (np.asarray(values, dtype=float) / np.asarray(reference, dtype=float) - 1.0)

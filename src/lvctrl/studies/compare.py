@@ -23,7 +23,7 @@ from ..design.files import ActuatorSpec, Design
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
 from ..sim.lateral import FloorCheck, isolator_floor
-from ..sim.metrics import RUN_METRICS, RunMetric
+from ..sim.metrics import RUN_METRICS, change_key, percent_change
 from ..sim.verify import baseline_design
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten
 
@@ -33,16 +33,6 @@ __all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_c
 
 #: The metrics a lateral run gives (what a design without a lateral controller shares).
 _LATERAL_KEYS = frozenset(m.name for m in RUN_METRICS if m.axis == "lateral")
-
-
-def change_key(metric: RunMetric | str, against: str) -> str:
-    """The name of a paired metric's change (%) ``against`` "baseline" or "passive".
-
-    >>> change_key("payload_rms_g", "baseline")
-    'payload_change_vs_baseline_pct'
-    """
-    name = metric if isinstance(metric, str) else metric.name
-    return f"{name.rsplit('_rms', 1)[0]}_change_vs_{against}_pct"
 
 
 def _metric_columns(axis: str) -> list[str]:
@@ -136,7 +126,7 @@ def _row_stats(mine: list, base: list, twin: list, lateral: bool) -> dict:
         if m.paired:
             for against, ref in (("baseline", base), ("passive", twin)):
                 r0 = np.array([r[m.name] for r in ref])
-                out[change_key(m, against)] = Statistic.of(100.0 * (v / r0 - 1.0))
+                out[change_key(m, against)] = Statistic.of(percent_change(v, r0))
     return out
 
 

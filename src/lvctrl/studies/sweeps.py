@@ -20,6 +20,7 @@ from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSp
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
 from ..sim.lateral import isolator_floor
+from ..sim.metrics import change_key, percent_change
 from ..sim.verify import baseline_design, verify
 from ..validation import check_frequency, check_grid
 from .runs import Run, Statistic, check_seeds, check_span, execute
@@ -106,8 +107,8 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
             st = Statistic.of([r[m] for r in mine])
             row[m], row[f"{m}_ci95"] = st.mean, st.ci95
         for m in ("payload_rms_g", "sub_rms_g"):
-            st = Statistic.of([100 * (r[m] / rb[m] - 1) for r, rb in zip(mine, b)])
-            key = m.replace("_rms_g", "_change_vs_baseline_pct")
+            st = Statistic.of(percent_change([r[m] for r in mine], [rb[m] for rb in b]))
+            key = change_key(m, "baseline")
             row[key], row[f"{key}_ci95"] = st.mean, st.ci95
             st = Statistic.of([rb[m] for rb in b])
             row[f"baseline_{m}"] = st.mean
