@@ -16,7 +16,7 @@ from lvctrl.model.lateral import (
     lateral_plant_matrices,
     ring_rotational_stiffness,
 )
-from lvctrl.model.modes import MODE_LABELS, chain_modes, label_by_energy
+from lvctrl.model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
 
 VEH = lvctrl.load_vehicle()
 M_P = VEH.payload.component_kg
@@ -199,3 +199,35 @@ def test_vehicle_lateral_section_is_validated(tmp_path, thesis_text):
     start = vehicle_text.index("[lateral]")
     path.write_text(vehicle_text[:start])
     assert lvctrl.load_vehicle(path).lateral == VEH.lateral
+
+
+@pytest.mark.parametrize("axis", ["axial", "lateral"])
+def test_modes_of_many_instants_are_scipy_eig_at_each(axis):
+    # modes() builds every instant's chain in one stack and solves one stacked eig; at each
+    # instant (all four stages, both sides of the fairing jettison) the frequencies must be
+    # those of scipy.linalg.eig of that instant's unreduced 5-DoF first-order system
+    times = np.concatenate([np.linspace(0.0, 700.0, 57), [81.49, 81.5, 169.79, 169.8]])
+    times = np.sort(times)
+    hist = modes(times, isolator_hz=30.0, damping_ratio=0.05, axis=axis)
+    for k, t in enumerate(times):
+        chain = (lateral_chain(t, isolator_hz=30.0, damping_ratio=0.05) if axis == "lateral"
+                 else lvctrl.axial_chain(t, isolator_hz=30.0, damping_ratio=0.05))
+        lam = scipy.linalg.eig(_full_first_order(chain))[0]
+        lam = lam[(lam.imag > 0) & (np.abs(lam) > 1e-3)]
+        np.testing.assert_allclose(hist.sorted_freq_hz[k], np.sort(np.abs(lam)) / (2 * np.pi), rtol=1e-8)
+
+
+def test_stacked_lateral_plants_equal_the_one_instant_ones():
+    from lvctrl.model.inertia import lateral_properties_many
+    from lvctrl.model.lateral import chain_arrays, lateral_plant_matrices, lateral_plant_matrices_many
+
+    times = np.array([0.0, 12.5, 81.49, 81.5, 150.0, 169.8, 300.0, 650.0])
+    for reading in ("ring", "thesis"):
+        stacked = lateral_plant_matrices_many(
+            chain_arrays(lateral_properties_many(times, VEH), isolator_hz=25.0, damping_ratio=0.1,
+                         vehicle=VEH, reading=reading), VEH.earth.g0_m_s2)
+        for k, t in enumerate(times):
+            one = lateral_plant_matrices(lateral_chain(t, isolator_hz=25.0, damping_ratio=0.1,
+                                                       vehicle=VEH, reading=reading), VEH.earth.g0_m_s2)
+            for a, b in zip(stacked, one):
+                np.testing.assert_allclose(a[k], b, rtol=1e-12, atol=1e-12 * np.max(np.abs(b)))

@@ -207,12 +207,20 @@ def chain_for_masses(masses_kg: np.ndarray, *, isolator_hz: float, damping_ratio
     sub-component spring are set on the payload-side masses in ``masses_kg``.
     """
     masses = np.asarray(masses_kg, dtype=float)
+    k, c = springs_for_masses(masses[None], isolator_hz=isolator_hz, damping_ratio=damping_ratio,
+                              vehicle=vehicle)
+    return AxialChain(masses_kg=masses, stiffness_n_m=k[0], damping_n_s_m=c[0])
+
+
+def springs_for_masses(masses_kg: np.ndarray, *, isolator_hz: float, damping_ratio: float,
+                       vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+    """The springs and dampers (E, 4) of :func:`chain_for_masses` for each row of
+    ``masses_kg`` (E, 5): the vehicle's structure, the isolator and the sub-component
+    spring on each row's payload-side masses."""
     pay = vehicle.payload
-    k_ip, c_ip = isolator_stiffness_damping(isolator_hz, damping_ratio, masses[3])
-    k_p1, c_p1 = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, masses[4])
+    k_ip, c_ip = isolator_stiffness_damping(isolator_hz, damping_ratio, masses_kg[:, 3])
+    k_p1, c_p1 = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, masses_kg[:, 4])
     st = vehicle.structure
-    return AxialChain(
-        masses_kg=masses,
-        stiffness_n_m=np.array([st.k_lower_upper_n_m, st.k_upper_inert_n_m, k_ip, k_p1]),
-        damping_n_s_m=np.array([st.c_lower_upper_n_s_m, st.c_upper_inert_n_s_m, c_ip, c_p1]),
-    )
+    ones = np.ones(masses_kg.shape[0])
+    return (np.column_stack([st.k_lower_upper_n_m * ones, st.k_upper_inert_n_m * ones, k_ip, k_p1]),
+            np.column_stack([st.c_lower_upper_n_s_m * ones, st.c_upper_inert_n_s_m * ones, c_ip, c_p1]))

@@ -49,12 +49,13 @@ def reduction_for_weights(weights: np.ndarray) -> np.ndarray:
 
 
 def chain_matrix(values: np.ndarray) -> np.ndarray:
-    """Tridiagonal stiffness-like matrix of a chain of ``len(values)`` springs."""
+    """Tridiagonal stiffness-like matrix of a chain of ``len(values)`` springs; ``values``
+    (k,) or a stack (..., k), giving (..., k + 1, k + 1)."""
     values = np.asarray(values, dtype=float)
-    n = values.size + 1
-    out = np.zeros((n, n))
-    for j, v in enumerate(values):
-        out[j : j + 2, j : j + 2] += v * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    k = values.shape[-1]
+    out = np.zeros(values.shape[:-1] + (k + 1, k + 1))
+    for j in range(k):
+        out[..., j : j + 2, j : j + 2] += values[..., j, None, None] * np.array([[1.0, -1.0], [-1.0, 1.0]])
     return out
 
 

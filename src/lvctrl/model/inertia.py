@@ -29,7 +29,8 @@ import numpy as np
 from .massprops import COMPONENTS, check_flight_time, component_masses
 from .vehicle import Stage, Vehicle, resolve_vehicle
 
-__all__ = ["cylinder_inertia", "hollow_cylinder_inertia", "LateralProperties", "lateral_properties"]
+__all__ = ["cylinder_inertia", "hollow_cylinder_inertia", "LateralProperties", "lateral_properties",
+           "lateral_properties_many"]
 
 
 def cylinder_inertia(density_kg_m3: float, radius_m: float, length_m: float) -> tuple[float, float]:
@@ -52,21 +53,18 @@ def _grain_length(st: Stage) -> float:
     return st.propellant_kg / (st.propellant_density_kg_m3 * np.pi * (r_i**2 - r_b**2))
 
 
-@dataclass(frozen=True)
-class _Piece:
-    mass: float
-    z: float       # centre, m from the base of stage 1
-    inertia: float  # about its own centre
-
-
-def _stage_pieces(st: Stage, z0: float, burned_kg: float, half: str | None) -> list[_Piece]:
-    """Case, propellant and nozzle of a stage (or its aft/forward half) at ``z0``."""
+def _stage_pieces(st: Stage, z0: float, burned_kg: np.ndarray, half: str | None) -> list[tuple]:
+    """Case, propellant and nozzle of a stage (or its aft/forward half) at ``z0``:
+    ``(mass, centre z, inertia about its centre)`` each, arrays over the instants of
+    ``burned_kg`` (the burned propellant).  A burned-out grain is a piece of zero mass and
+    inertia, which adds exactly nothing to :func:`_combine`."""
     r_o = st.diameter_m / 2
     r_i = r_o - st.case_wall_m
     length = st.length_m
     l_p = _grain_length(st)
-    m_p = max(st.propellant_kg - burned_kg, 0.0)
-    r_b2 = max(r_i**2 - m_p / (st.propellant_density_kg_m3 * np.pi * l_p), 0.0)
+    m_p = np.maximum(st.propellant_kg - burned_kg, 0.0)
+    r_b2 = np.maximum(r_i**2 - m_p / (st.propellant_density_kg_m3 * np.pi * l_p), 0.0)
+    zero = np.zeros_like(m_p)
     pieces = []
     # the slab of each cylinder inside [a, b] of the stage's own axis
     spans = {"aft": (0.0, length / 2), "fwd": (length / 2, length), None: (0.0, length)}
@@ -74,26 +72,28 @@ def _stage_pieces(st: Stage, z0: float, burned_kg: float, half: str | None) -> l
     seg = b - a
     # case shell over [a, b] (the case density reproduces Table 1's case mass to 0.3 %)
     m_c, i_c = hollow_cylinder_inertia(st.case_density_kg_m3, r_o, r_i, seg)
-    pieces.append(_Piece(m_c, z0 + (a + b) / 2, i_c))
+    pieces.append((zero + m_c, z0 + (a + b) / 2, zero + i_c))
     # grain over its own span [g0, g1] intersected with [a, b]
     g0 = (length - l_p) / 2
     lo, hi = max(a, g0), min(b, g0 + l_p)
-    if hi > lo and m_p > 0:
+    if hi > lo:
         m_g, i_g = hollow_cylinder_inertia(st.propellant_density_kg_m3, r_i, np.sqrt(r_b2), hi - lo)
-        pieces.append(_Piece(m_g, z0 + (lo + hi) / 2, i_g))
+        left = m_p > 0
+        pieces.append((np.where(left, m_g, 0.0), z0 + (lo + hi) / 2, np.where(left, i_g, 0.0)))
     if half in (None, "aft"):
-        pieces.append(_Piece(st.nozzle_kg, z0, 0.0))
+        pieces.append((zero + st.nozzle_kg, z0, zero))
     return pieces
 
 
-def _combine(pieces: list[_Piece]) -> tuple[float, float, float]:
-    """(mass, centre z, inertia about that centre) of several pieces (parallel axes)."""
-    m = sum(p.mass for p in pieces)
-    if m <= 0:
-        return 0.0, 0.0, 0.0
-    z = sum(p.mass * p.z for p in pieces) / m
-    inertia = sum(p.inertia + p.mass * (p.z - z) ** 2 for p in pieces)
-    return m, z, inertia
+def _combine(pieces: list[tuple], shape: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(mass, centre z, inertia about that centre) of several pieces (parallel axes);
+    zeros where there is no mass."""
+    m = sum((p[0] for p in pieces), np.zeros(shape))
+    has = m > 0
+    safe = np.where(has, m, 1.0)
+    z = sum((p[0] * p[1] for p in pieces), np.zeros(shape)) / safe
+    inertia = sum((p[2] + p[0] * (p[1] - z) ** 2 for p in pieces), np.zeros(shape))
+    return m, np.where(has, z, 0.0), np.where(has, inertia, 0.0)
 
 
 @dataclass(frozen=True)
@@ -124,60 +124,87 @@ class LateralProperties:
 
     @property
     def inertia_about_vehicle_cm_kg_m2(self) -> np.ndarray:
-        return self.inertia_kg_m2 + self.mass_kg * (self.cm_m - self.vehicle_cm_m) ** 2
+        return self.inertia_kg_m2 + self.mass_kg * (self.cm_m - np.asarray(self.vehicle_cm_m)[..., None]) ** 2
 
     @property
-    def vehicle_inertia_kg_m2(self) -> float:
-        """I_V: the whole vehicle about its CM."""
-        return float(self.inertia_about_vehicle_cm_kg_m2.sum())
+    def vehicle_inertia_kg_m2(self) -> float | np.ndarray:
+        """I_V: the whole vehicle about its CM (per instant for a stack)."""
+        total = self.inertia_about_vehicle_cm_kg_m2.sum(axis=-1)
+        return float(total) if np.ndim(total) == 0 else total
+
+    def at(self, i: int) -> "LateralProperties":
+        """Instant ``i`` of a stack (:func:`lateral_properties_many`), with float fields."""
+        return LateralProperties(
+            t_s=float(self.t_s[i]), mass_kg=self.mass_kg[i], cm_m=self.cm_m[i],
+            inertia_kg_m2=self.inertia_kg_m2[i], vehicle_cm_m=float(self.vehicle_cm_m[i]),
+            joint_m=self.joint_m[i], nozzle_m=float(self.nozzle_m[i]),
+            payload_top_m=float(self.payload_top_m[i]), stage_radius_m=float(self.stage_radius_m[i]),
+            interface_radius_m=float(self.interface_radius_m[i]))
 
 
 def lateral_properties(t: float, vehicle: Vehicle | str | None = None) -> LateralProperties:
     """Component pitch inertias at flight time ``t`` (s); see the module notes."""
     veh = resolve_vehicle(vehicle)
     t = float(check_flight_time("t", t, veh))
-    cm = component_masses(t, veh)
-    s_op = int(cm.stage_index)
+    return lateral_properties_many([t], veh).at(0)
+
+
+def lateral_properties_many(times, vehicle: Vehicle | str | None = None) -> LateralProperties:
+    """:func:`lateral_properties` at each of ``times`` (s) at once: a
+    :class:`LateralProperties` whose fields carry a leading axis, the instants (``t_s``,
+    ``vehicle_cm_m``, ``nozzle_m``, ... shape (E,); ``mass_kg``, ... (E, 5); ``joint_m``
+    (E, 4)).  Instants of the same operating stage and fairing state are computed together;
+    :meth:`LateralProperties.at` takes one instant out.
+    """
+    veh = resolve_vehicle(vehicle)
+    t = np.atleast_1d(check_flight_time("times", times, veh)).astype(float).ravel()
+    e = t.size
+    s_all = np.asarray(component_masses(t, veh).stage_index, dtype=int).reshape(e)
+    fair_all = t < veh.fairing.jettison_s
     z = np.concatenate([[0.0], np.cumsum([st.length_m for st in veh.stages])])
-    parts = {c: [] for c in COMPONENTS}
-    for i, st in enumerate(veh.stages):
-        if i < s_op:
-            continue  # already dropped
-        burned = st.mass_flow_kg_s * np.clip(t - st.ignition_s, 0.0, st.burn_time_s)
-        if i == s_op:
-            parts["lower"] += _stage_pieces(st, z[i], burned, "aft")
-            parts["upper"] += _stage_pieces(st, z[i], burned, "fwd")
-        else:
-            parts["inert"] += _stage_pieces(st, z[i], burned, None)
     top_stage = z[-1]
     pay = veh.payload
     p_len = pay.length_m
     m_pay = pay.component_kg
     r_p = pay.diameter_m / 2
-    parts["payload"].append(_Piece(m_pay, top_stage + p_len / 2, m_pay * (3 * r_p**2 + p_len**2) / 12))
-    parts["sub"].append(_Piece(pay.sub_mass_kg, top_stage + p_len / 2, 0.0))
-    if t < veh.fairing.jettison_s:
-        f = veh.fairing
-        top = top_stage + p_len
-        r = f.diameter_m / 2
-        # thin shell: I = m (r^2/2 + l^2/12) about its centre
-        parts["inert"].append(_Piece(f.mass_kg, top - f.length_m / 2,
-                                     f.mass_kg * (r**2 / 2 + f.length_m**2 / 12)))
-    if s_op == len(veh.stages) - 1:
-        # a thin disc of the stage's diameter: m r^2 / 4 = 10.6 kg m^2 for 100 kg,
-        # which is Table 3's "constant inert inertia" of the fourth configuration
-        m_f = veh.structure.final_stage_inert_kg
-        r_f = veh.stages[-1].diameter_m / 2
-        parts["inert"].append(_Piece(m_f, top_stage, m_f * r_f**2 / 4))
-    combined = [_combine(parts[c]) for c in COMPONENTS]
-    mass = np.array([c[0] for c in combined])
-    centre = np.array([c[1] for c in combined])
-    inertia = np.array([c[2] for c in combined])
-    z_cm = float((mass * centre).sum() / mass.sum())
-    op = veh.stages[s_op]
-    joints = np.array([z[s_op] + op.length_m / 2, z[s_op] + op.length_m, top_stage,
-                       centre[4] - veh.lateral.sub_arm_m])
+    mass, centre, inertia = np.zeros((e, 5)), np.zeros((e, 5)), np.zeros((e, 5))
+    for s_op, fair in sorted(set(zip(s_all.tolist(), fair_all.tolist()))):
+        sel = (s_all == s_op) & (fair_all == fair)
+        ts = t[sel]
+        zero = np.zeros(ts.size)
+        parts = {c: [] for c in COMPONENTS}
+        for i, st in enumerate(veh.stages):
+            if i < s_op:
+                continue  # already dropped
+            burned = st.mass_flow_kg_s * np.clip(ts - st.ignition_s, 0.0, st.burn_time_s)
+            if i == s_op:
+                parts["lower"] += _stage_pieces(st, z[i], burned, "aft")
+                parts["upper"] += _stage_pieces(st, z[i], burned, "fwd")
+            else:
+                parts["inert"] += _stage_pieces(st, z[i], burned, None)
+        parts["payload"].append((zero + m_pay, top_stage + p_len / 2,
+                                 zero + m_pay * (3 * r_p**2 + p_len**2) / 12))
+        parts["sub"].append((zero + pay.sub_mass_kg, top_stage + p_len / 2, zero))
+        if fair:
+            f = veh.fairing
+            r = f.diameter_m / 2
+            # thin shell: I = m (r^2/2 + l^2/12) about its centre
+            parts["inert"].append((zero + f.mass_kg, top_stage + p_len - f.length_m / 2,
+                                   zero + f.mass_kg * (r**2 / 2 + f.length_m**2 / 12)))
+        if s_op == len(veh.stages) - 1:
+            # a thin disc of the stage's diameter: m r^2 / 4 = 10.6 kg m^2 for 100 kg,
+            # which is Table 3's "constant inert inertia" of the fourth configuration
+            m_f = veh.structure.final_stage_inert_kg
+            r_f = veh.stages[-1].diameter_m / 2
+            parts["inert"].append((zero + m_f, top_stage, zero + m_f * r_f**2 / 4))
+        for j, c in enumerate(COMPONENTS):
+            mass[sel, j], centre[sel, j], inertia[sel, j] = _combine(parts[c], ts.shape)
+    z_cm = (mass * centre).sum(axis=1) / mass.sum(axis=1)
+    op_len = np.array([st.length_m for st in veh.stages])[s_all]
+    op_radius = np.array([st.diameter_m / 2 for st in veh.stages])[s_all]
+    joints = np.column_stack([z[s_all] + op_len / 2, z[s_all] + op_len, np.full(e, top_stage),
+                              centre[:, 4] - veh.lateral.sub_arm_m])
     return LateralProperties(t_s=t, mass_kg=mass, cm_m=centre, inertia_kg_m2=inertia,
-                             vehicle_cm_m=z_cm, joint_m=joints, nozzle_m=float(z[s_op]),
-                             payload_top_m=top_stage + p_len,
-                             stage_radius_m=op.diameter_m / 2, interface_radius_m=r_p)
+                             vehicle_cm_m=z_cm, joint_m=joints, nozzle_m=z[s_all],
+                             payload_top_m=np.full(e, top_stage + p_len),
+                             stage_radius_m=op_radius, interface_radius_m=np.full(e, r_p))

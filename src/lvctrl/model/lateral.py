@@ -79,7 +79,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .axial import resolve_isolator
-from .chain import REDUCED_COMPONENTS, chain_matrix, reduction_for_weights, state_matrices
+from .chain import REDUCED_COMPONENTS, chain_matrix, reduction_for_weights
 from .inertia import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
@@ -88,7 +88,8 @@ if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
     import control
 
 __all__ = [
-    "LateralChain", "lateral_chain", "lateral_plant", "lateral_plant_matrices",
+    "LateralChain", "lateral_chain", "chain_arrays", "lateral_plant", "lateral_plant_matrices",
+    "lateral_plant_matrices_many",
     "ring_rotational_stiffness", "LATERAL_INPUTS", "LATERAL_STATES", "LATERAL_OUTPUTS",
 ]
 
@@ -182,29 +183,31 @@ class LateralChain:
                 t.T @ self.stiffness_matrix() @ t, t.T @ self.forcing)
 
 
-def _point_row(b: int, z: float, props: LateralProperties) -> np.ndarray:
-    """Lateral displacement of height ``z`` on component ``b`` per rotation (y_0 aside)."""
-    h = np.concatenate([[props.cm_m[0]], props.joint_m])  # Lower's reference: its centre
-    row = np.zeros(5)
-    for j in range(b):
-        row[j] = h[j + 1] - h[j]
-    row[b] = z - h[b]
-    return row
+def _point_rows(b: int, z: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Lateral displacement of height ``z`` on component ``b`` per rotation (y_0 aside), at
+    each instant: ``h`` (E, 5) the reference heights (Lower's centre, then the joints)."""
+    rows = np.zeros(h.shape)
+    rows[:, :b] = h[:, 1:b + 1] - h[:, :b]
+    rows[:, b] = z - h[:, b]
+    return rows
 
 
 def _ring_matrices(props: LateralProperties):
-    """Hinged-chain inertia matrix and the map from rotations to CM-frame displacements."""
+    """Hinged-chain inertia matrices (E, 5, 5) and the map from rotations to CM-frame
+    displacements, on stacked properties."""
     m = props.mass_kg
-    a = np.array([_point_row(i, props.cm_m[i], props) for i in range(5)])
-    proj = np.eye(5) - np.outer(np.ones(5), m) / m.sum()
+    h = np.concatenate([props.cm_m[:, :1], props.joint_m], axis=1)  # Lower's reference: its centre
+    a = np.stack([_point_rows(i, props.cm_m[:, i], h) for i in range(5)], axis=1)
+    total = m.sum(axis=1)
+    proj = np.eye(5) - np.ones(5)[None, :, None] * m[:, None, :] / total[:, None, None]
     pa = proj @ a
-    inertia = pa.T @ (m[:, None] * pa) + np.diag(props.inertia_kg_m2)
-    corr = m @ a / m.sum()  # y_0 = -corr . Theta
+    inertia = np.swapaxes(pa, 1, 2) @ (m[:, :, None] * pa) + props.inertia_kg_m2[:, :, None] * np.eye(5)
+    corr = np.einsum("ei,eij->ej", m, a) / total[:, None]  # y_0 = -corr . Theta
 
-    def displacement(b: int, z: float) -> np.ndarray:
-        return _point_row(b, z, props) - corr
+    def displacement(b: int, z: np.ndarray) -> np.ndarray:
+        return _point_rows(b, z, h) - corr
 
-    return 0.5 * (inertia + inertia.T), displacement
+    return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement
 
 
 def lateral_chain(
@@ -240,90 +243,129 @@ def lateral_chain(
 def chain_for_properties(props: LateralProperties, *, isolator_hz: float, damping_ratio: float,
                          vehicle: Vehicle, reading: str | None = None) -> LateralChain:
     """The lateral chain for given mass properties (see :func:`lateral_chain`)."""
+    one = LateralProperties(**{f: np.asarray(getattr(props, f), dtype=float)[None]
+                               for f in props.__dataclass_fields__})
+    arr = chain_arrays(one, isolator_hz=isolator_hz, damping_ratio=damping_ratio, vehicle=vehicle,
+                       reading=reading)
+    return LateralChain(inertia_matrix=arr["inertia_matrix"][0], stiffness_n_m=arr["stiffness_n_m"][0],
+                        damping_n_s_m=arr["damping_n_s_m"][0], forcing=arr["forcing"][0],
+                        outputs={k: v[0] for k, v in arr["outputs"].items()}, reading=arr["reading"])
+
+
+def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio: float,
+                 vehicle: Vehicle, reading: str | None = None) -> dict:
+    """The fields of :class:`LateralChain` at each instant of stacked properties
+    (:func:`lvctrl.model.inertia.lateral_properties_many`): ``inertia_matrix`` (E, 5, 5),
+    ``stiffness_n_m`` and ``damping_n_s_m`` (E, 4), ``forcing`` (E, 5, 4), ``outputs`` (a
+    dict of (E, 5) rows) and ``reading``; unvalidated (:class:`LateralChain` checks one)."""
     lat = vehicle.lateral
     reading = lat.reading if reading is None else reading
     if reading not in LATERAL_READINGS:
         raise ValueError(f"reading: got {reading!r}; allowed: {', '.join(map(repr, LATERAL_READINGS))}")
     m = props.mass_kg
+    e = m.shape[0]
     z_g = props.vehicle_cm_m
-    m_p = m[3]
+    m_p = m[:, 3]
     omega_iso = 2 * np.pi * isolator_hz
     k_ip, c_ip = omega_iso**2 * m_p, 2 * damping_ratio * omega_iso * m_p
     st = vehicle.structure
     r_s, r_i = props.stage_radius_m, props.interface_radius_m
     ring = lambda k, r: ring_rotational_stiffness(k, r, reading)  # noqa: E731
     z_top = props.payload_top_m
-    z_n, z_if = props.nozzle_m, props.joint_m[2]
+    z_n, z_if = props.nozzle_m, props.joint_m[:, 2]
+    top = np.zeros((e, 5))
     if reading == "ring":
         inertia, disp = _ring_matrices(props)
-        i_sub = m[4] * vehicle.lateral.sub_arm_m**2  # on a fixed payload, about its hinge
+        i_sub = m[:, 4] * vehicle.lateral.sub_arm_m**2  # on a fixed payload, about its hinge
         couple = 2 * r_i
-        rows = {f"y_{c}_m": disp(i, props.cm_m[i]) for i, c in enumerate(COMPONENTS)}
+        rows = {f"y_{c}_m": disp(i, props.cm_m[:, i]) for i, c in enumerate(COMPONENTS)}
         rows["payload_top_abs_m"] = disp(3, z_top)
-        top = np.zeros(5)
-        top[3], top[2] = z_top - z_if, -(z_top - z_if)
+        top[:, 3], top[:, 2] = z_top - z_if, -(z_top - z_if)
         rows["payload_top_m"] = top
 
-        def force_at(b: int, z: float) -> np.ndarray:
+        def force_at(b: int, z: np.ndarray) -> np.ndarray:
             return disp(b, z)
     else:
-        i_cm = props.inertia_kg_m2 + m * (props.cm_m - z_g) ** 2
-        inertia = np.diag(i_cm)
-        i_sub = i_cm[4]
+        i_cm = props.inertia_kg_m2 + m * (props.cm_m - z_g[:, None]) ** 2
+        inertia = i_cm[:, :, None] * np.eye(5)
+        i_sub = i_cm[:, 4]
         couple = r_i
         rows = {}
+
+        def unit(b: int, z: np.ndarray) -> np.ndarray:
+            out = np.zeros((e, 5))
+            out[:, b] = z - z_g
+            return out
+
         for i, c in enumerate(COMPONENTS):
-            e = np.zeros(5)
-            e[i] = props.cm_m[i] - z_g
-            rows[f"y_{c}_m"] = e
-        e = np.zeros(5)
-        e[3] = z_top - z_g
-        rows["payload_top_abs_m"] = e
-        top = np.zeros(5)
-        top[3], top[2] = z_top - z_g, -(z_top - z_g)
+            rows[f"y_{c}_m"] = unit(i, props.cm_m[:, i])
+        rows["payload_top_abs_m"] = unit(3, z_top)
+        top[:, 3], top[:, 2] = z_top - z_g, -(z_top - z_g)
         rows["payload_top_m"] = top
 
-        def force_at(b: int, z: float) -> np.ndarray:
-            e = np.zeros(5)
-            e[b] = z - z_g
-            return e - i_cm * e.sum() / i_cm.sum()  # Eq. 14: less the I_i / I_V share
+        def force_at(b: int, z: np.ndarray) -> np.ndarray:
+            u = unit(b, z)  # Eq. 14: less the I_i / I_V share
+            return u - i_cm * (u.sum(axis=1) / i_cm.sum(axis=1))[:, None]
     omega_sub = 2 * np.pi * vehicle.payload.sub_freq_hz
     k_sub = i_sub * omega_sub**2
     c_sub = 2 * vehicle.payload.sub_damping_ratio * omega_sub * i_sub
-    forcing = np.zeros((5, len(LATERAL_INPUTS)))
-    forcing[:, 0] = force_at(0, z_n)
-    forcing[:, 1] = lat.motor_transmission * force_at(0, z_n)
-    forcing[:, 2] = lat.aero_transmission * force_at(2, z_if)
-    forcing[3, 3], forcing[2, 3] = couple, -couple
-    return LateralChain(
-        inertia_matrix=inertia,
-        stiffness_n_m=np.array([ring(st.k_lower_upper_n_m, r_s), ring(st.k_upper_inert_n_m, r_s),
-                                ring(k_ip, r_i), k_sub]),
-        damping_n_s_m=np.array([ring(st.c_lower_upper_n_s_m, r_s), ring(st.c_upper_inert_n_s_m, r_s),
-                                ring(c_ip, r_i), c_sub]),
-        forcing=forcing, outputs=rows, reading=reading,
-    )
+    forcing = np.zeros((e, 5, len(LATERAL_INPUTS)))
+    forcing[:, :, 0] = force_at(0, z_n)
+    forcing[:, :, 1] = lat.motor_transmission * force_at(0, z_n)
+    forcing[:, :, 2] = lat.aero_transmission * force_at(2, z_if)
+    forcing[:, 3, 3], forcing[:, 2, 3] = couple, -couple
+    ones = np.ones(e)
+    return {
+        "inertia_matrix": inertia,
+        "stiffness_n_m": np.column_stack([ring(st.k_lower_upper_n_m, r_s), ring(st.k_upper_inert_n_m, r_s),
+                                          ring(k_ip, r_i), k_sub * ones]),
+        "damping_n_s_m": np.column_stack([ring(st.c_lower_upper_n_s_m, r_s), ring(st.c_upper_inert_n_s_m, r_s),
+                                          ring(c_ip, r_i), c_sub * ones]),
+        "forcing": forcing, "outputs": rows, "reading": reading,
+    }
 
 
 def lateral_plant_matrices(chain: LateralChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
     """(A, B, C, D) of :func:`lateral_plant` as arrays; outputs :data:`LATERAL_OUTPUTS`."""
-    a, b = state_matrices(chain)
-    t = chain.reduction_matrix()
-    zero = np.zeros((5, 4))
-    pos = np.hstack([t, zero])
-    vel = np.hstack([zero, t])
-    acc_c, acc_d = t @ a[4:], t @ b[4:]
-    disp = np.array([chain.outputs[f"y_{c}_m"] for c in COMPONENTS])
-    rows_c = [pos, vel, disp @ pos, disp @ acc_c]
-    rows_d = [np.zeros((5, b.shape[1])), np.zeros((5, b.shape[1])),
-              np.zeros((5, b.shape[1])), disp @ acc_d]
+    arr = {"inertia_matrix": chain.inertia_matrix[None], "stiffness_n_m": chain.stiffness_n_m[None],
+           "damping_n_s_m": chain.damping_n_s_m[None], "forcing": chain.forcing[None],
+           "outputs": {k: np.asarray(v)[None] for k, v in chain.outputs.items()}}
+    return tuple(x[0] for x in lateral_plant_matrices_many(arr, g0_m_s2))
+
+
+def lateral_plant_matrices_many(chains: dict, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
+    """:func:`lateral_plant_matrices` of stacked chains (:func:`chain_arrays`): (A, B, C, D)
+    with a leading axis, the instants."""
+    inertia = chains["inertia_matrix"]
+    e = inertia.shape[0]
+    t = reduction_for_weights(inertia.sum(axis=2))  # the momentum weights M 1
+    tt = np.swapaxes(t, 1, 2)
+    mr = tt @ inertia @ t
+    kr = tt @ chain_matrix(chains["stiffness_n_m"]) @ t
+    cr = tt @ chain_matrix(chains["damping_n_s_m"]) @ t
+    br = tt @ chains["forcing"]
+    m_in = br.shape[2]
+    a = np.zeros((e, 8, 8))
+    a[:, :4, 4:] = np.eye(4)
+    a[:, 4:, :4] = -np.linalg.solve(mr, kr)
+    a[:, 4:, 4:] = -np.linalg.solve(mr, cr)
+    b = np.zeros((e, 8, m_in))
+    b[:, 4:] = np.linalg.solve(mr, br)
+    zero = np.zeros((e, 5, 4))
+    pos = np.concatenate([t, zero], axis=2)
+    vel = np.concatenate([zero, t], axis=2)
+    acc_c, acc_d = t @ a[:, 4:], t @ b[:, 4:]
+    disp = np.stack([chains["outputs"][f"y_{c}_m"] for c in COMPONENTS], axis=1)
     rock = np.zeros(5)
     rock[3], rock[2] = 1.0, -1.0
-    extra_c = [disp[3] @ acc_c / g0_m_s2, rock @ pos, rock @ vel,
-               chain.outputs["payload_top_m"] @ pos, chain.outputs["payload_top_abs_m"] @ pos]
-    extra_d = [disp[3] @ acc_d / g0_m_s2] + [np.zeros(b.shape[1])] * 4
-    c = np.vstack(rows_c + [np.vstack(extra_c)])
-    d = np.vstack(rows_d + [np.vstack(extra_d)])
+    out = chains["outputs"]
+    extra_c = [(disp[:, 3, None, :] @ acc_c) / g0_m_s2, rock @ pos, rock @ vel,
+               out["payload_top_m"][:, None, :] @ pos, out["payload_top_abs_m"][:, None, :] @ pos]
+    extra_c = [x.reshape(e, 1, 8) for x in extra_c]
+    none = np.zeros((e, 5, m_in))
+    c = np.concatenate([pos, vel, disp @ pos, disp @ acc_c] + extra_c, axis=1)
+    d = np.concatenate([none, none, none, disp @ acc_d, (disp[:, 3, None, :] @ acc_d) / g0_m_s2,
+                        np.zeros((e, 4, m_in))], axis=1)
     return a, b, c, d
 
 

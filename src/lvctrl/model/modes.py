@@ -34,10 +34,11 @@ from pathlib import Path
 import numpy as np
 
 from ..outputs import atomic_open
-from .axial import AxialChain, axial_chain, resolve_isolator
-from .chain import check_axis, state_matrices
-from .lateral import LateralChain, lateral_chain
-from .massprops import check_flight_time
+from .axial import AxialChain, resolve_isolator, springs_for_masses
+from .chain import chain_matrix, check_axis, reduction_for_weights
+from .inertia import lateral_properties_many
+from .lateral import LateralChain, chain_arrays
+from .massprops import check_flight_time, component_masses
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = [
@@ -66,22 +67,46 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
     ValueError
         If a mode is not underdamped (no oscillatory pair).
     """
-    a, _ = state_matrices(chain)
+    f, z, shapes = stacked_modes(chain.mass_matrix()[None], chain.stiffness_n_m[None],
+                                 chain.damping_n_s_m[None])
+    return f[0], z[0], shapes[0]
+
+
+def stacked_modes(mass: np.ndarray, stiffness: np.ndarray,
+                  damping: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`chain_modes` of E chains at once: mass (inertia) matrices (E, 5, 5), springs
+    and dampers (E, 4); frequencies and damping ratios (E, 4), shapes (E, 5, 4).
+
+    The reduced state matrix eliminates the second coordinate by ``(M 1) . x = 0``
+    (:func:`~lvctrl.model.chain.reduction_for_weights`) and its eigenvalues come from one
+    stacked ``numpy.linalg.eig``.
+    """
+    t = reduction_for_weights(mass.sum(axis=2))
+    tt = np.swapaxes(t, 1, 2)
+    mr = tt @ mass @ t
+    e = mass.shape[0]
+    a = np.zeros((e, 8, 8))
+    a[:, :4, 4:] = np.eye(4)
+    a[:, 4:, :4] = -np.linalg.solve(mr, tt @ chain_matrix(stiffness) @ t)
+    a[:, 4:, 4:] = -np.linalg.solve(mr, tt @ chain_matrix(damping) @ t)
     lam, vec = np.linalg.eig(a)
     osc = lam.imag > 0
-    if osc.sum() != 4:
+    count = osc.sum(axis=1)
+    if np.any(count != 4):
+        i = int(np.argmax(count != 4))
         raise ValueError(
-            f"the chain has {int(osc.sum())} underdamped modes, expected 4 "
-            f"(eigenvalues {np.sort_complex(lam)!r}); reduce the damping"
+            f"the chain has {int(count[i])} underdamped modes, expected 4 "
+            f"(eigenvalues {np.sort_complex(lam[i])!r}); reduce the damping"
         )
-    lam, vec = lam[osc], vec[:4, osc]
-    order = np.argsort(np.abs(lam))
-    lam, vec = lam[order], vec[:, order]
-    shapes = chain.reduction_matrix() @ vec
-    big = np.argmax(np.abs(shapes), axis=0)
-    shapes = shapes * (np.abs(shapes[big, range(4)]) / shapes[big, range(4)])
-    modal_mass = np.einsum("im,ij,jm->m", shapes.conj(), chain.mass_matrix(), shapes).real
-    shapes = shapes / np.sqrt(modal_mass)
+    order = np.argsort(np.where(osc, np.abs(lam), np.inf), axis=1, kind="stable")[:, :4]
+    lam = np.take_along_axis(lam, order, axis=1)
+    vec = np.take_along_axis(vec[:, :4, :], order[:, None, :], axis=2)
+    shapes = t @ vec
+    big = np.argmax(np.abs(shapes), axis=1)
+    top = np.take_along_axis(shapes, big[:, None, :], axis=1)
+    shapes = shapes * (np.abs(top) / top)
+    modal_mass = np.einsum("eim,eij,ejm->em", shapes.conj(), mass, shapes).real
+    shapes = shapes / np.sqrt(modal_mass)[:, None, :]
     omega = np.abs(lam)
     return omega / (2 * np.pi), -lam.real / omega, shapes
 
@@ -109,19 +134,33 @@ def label_by_energy(
 
     Purity is the share of each labelled mode's strain energy in its own springs.
     """
-    diff = np.diff(shapes.real, axis=0)  # (4 springs, 4 modes)
-    energy = chain.stiffness_n_m[:, None] * diff**2
-    share = energy / energy.sum(axis=0)
-    remaining = list(range(4))
-    sub = max(remaining, key=lambda m: share[3, m])
-    remaining.remove(sub)
-    iso = max(remaining, key=lambda m: share[2, m])
-    remaining.remove(iso)
-    lv1, lv2 = sorted(remaining, key=lambda m: freq_hz[m])
-    order = np.array([lv1, lv2, iso, sub])
-    purity = np.array(
-        [share[list(_OWN_SPRINGS[label]), m].sum() for label, m in zip(MODE_LABELS, order)]
-    )
+    order, purity = stacked_labels(chain.stiffness_n_m[None], shapes[None], np.asarray(freq_hz)[None])
+    return order[0], purity[0]
+
+
+def stacked_labels(stiffness: np.ndarray, shapes: np.ndarray,
+                   freq_hz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`label_by_energy` of E instants at once: springs (E, 4), shapes (E, 5, 4),
+    frequencies (E, 4); the orders and purities (E, 4)."""
+    diff = np.diff(shapes.real, axis=1)  # (E, 4 springs, 4 modes)
+    energy = stiffness[:, :, None] * diff**2
+    share = energy / energy.sum(axis=1, keepdims=True)
+    rows = np.arange(share.shape[0])
+    sub = np.argmax(share[:, 3], axis=1)
+    iso_share = share[:, 2].copy()
+    iso_share[rows, sub] = -np.inf
+    iso = np.argmax(iso_share, axis=1)
+    rest = np.ones(share.shape[::2], dtype=bool)
+    rest[rows, sub] = rest[rows, iso] = False
+    # the remaining two, lower and higher frequency
+    pair = np.sort(np.where(rest, np.arange(4), 4), axis=1)[:, :2]
+    f_pair = np.take_along_axis(freq_hz, pair, axis=1)
+    swap = f_pair[:, 1] < f_pair[:, 0]
+    lv1 = np.where(swap, pair[:, 1], pair[:, 0])
+    lv2 = np.where(swap, pair[:, 0], pair[:, 1])
+    order = np.column_stack([lv1, lv2, iso, sub])
+    purity = np.column_stack([share[rows, :, order[:, j]][:, list(_OWN_SPRINGS[label])].sum(axis=1)
+                              for j, label in enumerate(MODE_LABELS)])
     return order, purity
 
 
@@ -239,6 +278,25 @@ class ModeHistory:
         return plot_modes(self, path)
 
 
+def _stacked_chains(t: np.ndarray, iso_hz: float, zeta: float, veh: Vehicle, axis: str,
+                    reading: str | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mass (inertia) matrices (E, 5, 5), springs and dampers (E, 4) of the axial or lateral
+    chain at each of ``t``: what :func:`~lvctrl.model.axial.axial_chain` and
+    :func:`~lvctrl.model.lateral.lateral_chain` give one instant at a time."""
+    if axis == "lateral":
+        arr = chain_arrays(lateral_properties_many(t, veh), isolator_hz=iso_hz, damping_ratio=zeta,
+                           vehicle=veh, reading=reading)
+        mass, k, c = arr["inertia_matrix"], arr["stiffness_n_m"], arr["damping_n_s_m"]
+    else:
+        masses = component_masses(t, veh).as_array()
+        k, c = springs_for_masses(masses, isolator_hz=iso_hz, damping_ratio=zeta, vehicle=veh)
+        mass = masses[:, :, None] * np.eye(5)
+    if not (np.all(np.isfinite(mass)) and np.all(k > 0) and np.all(c >= 0)):
+        raise ValueError(f"vehicle {veh.name!r}: the {axis} chain has a non-finite mass or a spring "
+                         "<= 0 (or damper < 0) in the times asked; allowed: finite masses, springs > 0")
+    return mass, k, c
+
+
 def _event_times(veh: Vehicle) -> list[float]:
     times = [s.separation_s for s in veh.stages[:-1]] + [veh.fairing.jettison_s]
     return sorted(set(times))
@@ -278,11 +336,6 @@ def modes(
     ModeHistory
     """
     check_axis(axis, reading)
-    if axis == "lateral":
-        def build(tk, **kw):
-            return lateral_chain(tk, reading=reading, **kw)
-    else:
-        build = axial_chain
     veh = resolve_vehicle(vehicle)
     iso_hz, zeta_iso = resolve_isolator(veh, isolator_hz, damping_ratio)
     t = np.atleast_1d(check_flight_time("times", times, veh))
@@ -290,21 +343,19 @@ def modes(
         raise ValueError(f"times: got shape {t.shape}; allowed: a non-empty 1-D sequence of times in s")
     if np.any(np.diff(t) <= 0):
         raise ValueError(f"times: got {t!r}; allowed: strictly increasing times")
-    n = t.size
-    freq = np.empty((n, 4))
-    zeta = np.empty((n, 4))
-    shapes = np.empty((n, 5, 4), dtype=complex)
-    sorted_freq = np.empty((n, 4))
-    purity = np.empty((n, 4))
-    continuity = np.ones((n, 4))
-    for k, tk in enumerate(t):
-        chain = build(tk, isolator_hz=iso_hz, damping_ratio=zeta_iso, vehicle=veh)
-        f, z, s = chain_modes(chain)
-        sorted_freq[k] = f
-        order, purity[k] = label_by_energy(chain, s, f)
-        freq[k], zeta[k], shapes[k] = f[order], z[order], s[:, order]
-        if k:
-            continuity[k] = np.diag(mac_matrix(shapes[k - 1], shapes[k], chain.mass_matrix()))
+    mass, k, c = _stacked_chains(t, iso_hz, zeta_iso, veh, axis, reading)
+    sorted_freq, z, s = stacked_modes(mass, k, c)
+    order, purity = stacked_labels(k, s, sorted_freq)
+    freq = np.take_along_axis(sorted_freq, order, axis=1)
+    zeta = np.take_along_axis(z, order, axis=1)
+    shapes = np.take_along_axis(s, order[:, None, :], axis=2)
+    # the diagonal of the mass-weighted MAC (mac_matrix) between neighbouring instants
+    continuity = np.ones(freq.shape)
+    a, b, w = shapes[:-1], shapes[1:], mass[1:]
+    cross = np.abs(np.einsum("eim,eij,ejm->em", a.conj(), w, b)) ** 2
+    na = np.einsum("eim,eij,ejm->em", a.conj(), w, a).real
+    nb = np.einsum("eim,eij,ejm->em", b.conj(), w, b).real
+    continuity[1:] = cross / (na * nb)
     env = veh.environment
     reference = {
         "sub_component": (veh.payload.sub_freq_hz, np.inf),

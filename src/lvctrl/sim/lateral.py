@@ -44,13 +44,14 @@ from ..design.controllers import controller_realization
 from ..design.files import Design
 from ..flight.ascent import Flight
 from ..flight.environment import Gust, gust_for
-from ..model.inertia import lateral_properties
+from ..model.inertia import lateral_properties, lateral_properties_many
 from ..model.lateral import (
     LATERAL_INPUTS,
     LATERAL_OUTPUTS,
     LateralChain,
+    chain_arrays,
     chain_for_properties,
-    lateral_plant_matrices,
+    lateral_plant_matrices_many,
 )
 from ..model.modes import MODE_LABELS, modes
 from ..model.vehicle import Vehicle
@@ -120,20 +121,37 @@ class LateralModel(VibrationModel):
         the scales multiplying their outputs, held inputs ``w`` (what
         :mod:`lvctrl.sim.reference` integrates).
         """
-        chain = self.chain(coef.t_s)
-        ap, bp, cp, dp = lateral_plant_matrices(chain, self.vehicle.earth.g0_m_s2)
-        n, ix = self.n, self.idx
-        gz, gu, e_a, rates = self.input_maps([coef], scaled)
-        gz, gu, rates = gz[0], gu[0], rates[0]
-        cz = np.zeros((cp.shape[0], n))
-        cz[:, ix["plant"]] = cp
+        return {k: v[0] for k, v in self._stacked([coef], scaled, saturation).items()}
+
+    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
+        """:meth:`matrices` at every edge at once: the mass properties, chains and plants of
+        all the instants stacked (:func:`~lvctrl.model.inertia.lateral_properties_many`,
+        :func:`~lvctrl.model.lateral.chain_arrays`), then the shared loop algebra."""
+        if not coefs:
+            return []
+        out = self._stacked(coefs, scaled, False)
+        return [{k: v[i] for k, v in out.items()} for i in range(len(coefs))]
+
+    def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> dict:
+        """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
+        props = lateral_properties_many([c.t_s for c in coefs], self.vehicle)
+        chains = chain_arrays(props, isolator_hz=self.design.isolator.freq_hz,
+                              damping_ratio=self.design.isolator.damping_ratio, vehicle=self.vehicle)
+        ap, bp, cp, dp = lateral_plant_matrices_many(chains, self.vehicle.earth.g0_m_s2)
+        e, n, ix = len(coefs), self.n, self.idx
+        gz, gu, e_a, rates = self.input_maps(coefs, scaled)
+        cz = np.zeros((e, cp.shape[1], n))
+        cz[:, :, ix["plant"]] = cp
         sel = self._rec_rows
 
         def record(pz, pu, lz, lu, with_loop):
-            cr = np.vstack([cz[sel] + dp[sel] @ pz, lz if with_loop else np.zeros(n)])
-            dr = np.vstack([dp[sel] @ pu, lu if with_loop else np.zeros(3)])
+            cr = np.concatenate([cz[:, sel] + dp[:, sel] @ pz,
+                                 (lz if with_loop else np.zeros_like(lz))[:, None, :]], axis=1)
+            dr = np.concatenate([dp[:, sel] @ pu, (lu if with_loop else np.zeros_like(lu))[:, None, :]],
+                                axis=1)
             if not with_loop:
-                dr = np.hstack([dr, np.append(dp[sel] @ e_a, 1.0)[:, None]])
+                col = np.concatenate([dp[:, sel] @ e_a, np.ones((e, 1))], axis=1)
+                dr = np.concatenate([dr, col[:, :, None]], axis=2)
             return cr, dr
 
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,

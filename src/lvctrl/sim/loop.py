@@ -191,12 +191,12 @@ class VibrationModel:
         """
         ctrl, rows, ix = self.controller, self.sensor_rows, self.idx
         lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
-        m = gu.shape[1]
+        m = gu.shape[-1]
 
         def assemble(with_loop: bool):
             a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
                                          self.omega_burn, ctrl, rows, y_z, y_u, y_a, with_loop)
-            return (a, b[:, :m] if with_loop else b, *record(pz, pu, lz, lu, with_loop))
+            return (a, b[..., :m] if with_loop else b, *record(pz, pu, lz, lu, with_loop))
 
         a_cl, b_cl, cr, dr = assemble(True)
         out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
@@ -270,5 +270,5 @@ def assemble_loop(ix: dict, ap, bp, gz, gu, e_a, lz, lu, filt, rates, omega_burn
         a[..., ix["ctrl"], :] += cb @ ys_z
         b[..., ix["ctrl"], :m] = cb @ ys_u
         if not with_loop:
-            b[..., ix["ctrl"], m] = cb @ y_a[..., rows]
+            b[..., ix["ctrl"], m] = (cb @ y_a[..., rows, None])[..., 0]
     return a, b, pz, pu
