@@ -18,7 +18,7 @@ from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = {n: load_design(ROOT / "designs" / f"{n}.toml")
-          for n in ("baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz")}
+          for n in ("baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz", "pid_32hz_rocking")}
 
 
 @pytest.fixture(scope="module")
@@ -145,59 +145,110 @@ def test_outputs_and_bad_input(tmp_path):
         verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
 
 
-def _recorded_states(kernel, pt, dt, gus, lam, z0s, u):
-    """Run a recording kernel with record rows that are the state itself (rec = z)."""
-    seeds, length, n = gus.shape
-    m = u.shape[2]
-    p_ll = np.vstack([np.eye(n), np.zeros((m, n))])
-    zero = np.zeros_like(p_ll)
-    rec, ua, head = np.empty((seeds, length, n)), np.empty((seeds, length)), np.empty((seeds, length))
-    z = kernel(pt, dt, gus, lam, z0s.copy(), u, p_ll, zero, zero, np.zeros((m, n)), np.zeros((m, n)),
-               np.zeros(n), np.zeros(n), np.zeros((seeds, length)), np.zeros((seeds, length)), rec, ua,
-               head)
-    w0 = (1 - lam)[None, :, None]
-    return z, rec / (w0 * w0), head
+def _kernel_case(seeds=3, n=12, length=40, p=2, q=2, r=5, seed=5):
+    """Random arguments of the recursions (kernels.run_free_rec), untransposed copies too."""
+    rng = np.random.default_rng(seed)
+    m = p + q
+    c = {"phi0": 0.2 * rng.standard_normal((n, n)), "dphi": 1e-3 * rng.standard_normal((n, n)),
+         "gam0": rng.standard_normal((n, m)), "gam1": rng.standard_normal((n, m)),
+         "lam": (np.arange(length) + 0.5) / length, "z0": rng.standard_normal((seeds, n)),
+         "w": rng.standard_normal((seeds, length, p)), "sg": rng.uniform(0.5, 2.0, (length, p)),
+         "x": rng.standard_normal((length, q)),
+         "p_ll": rng.standard_normal((n + m, r)), "p_x": rng.standard_normal((n + m, r)),
+         "p_ee": rng.standard_normal((n + m, r)), "d_l": rng.standard_normal((m, r)),
+         "d_e": rng.standard_normal((m, r)), "lz0": rng.standard_normal(n),
+         "lz1": 1e-3 * rng.standard_normal(n), "q0": rng.standard_normal(m), "q1": rng.standard_normal(m)}
+    return c
 
 
-def test_compiled_kernels_equal_the_python_ones():
+def _free(kernel, c, sl=slice(None)):
+    seeds, length = c["w"][sl].shape[:2]
+    r = c["p_ll"].shape[1]
+    rec, ua, head = np.empty((seeds, length, r)), np.empty((seeds, length)), np.empty((seeds, length))
+    z = kernel(c["phi0"].T.copy(), c["dphi"].T.copy(), c["gam0"].T.copy(), c["gam1"].T.copy(), c["lam"],
+               c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], c["p_ll"], c["p_x"], c["p_ee"], c["d_l"],
+               c["d_e"], c["lz0"], c["lz1"], c["q0"], c["q1"], rec, ua, head)
+    return z, rec, ua, head
+
+
+def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     from lvctrl.sim import kernels as _kernels
 
-    rng = np.random.default_rng(5)
-    n, length, m = 12, 40, 4
-    phi0 = rng.standard_normal((n, n)) * 0.2
-    dphi = rng.standard_normal((n, n)) * 1e-3
-    seeds = 3
-    gus = rng.standard_normal((seeds, length, n))
-    u = rng.standard_normal((seeds, length, m))
-    lam = (np.arange(length) + 0.5) / length
-    z0s = rng.standard_normal((seeds, n))
-    pt, dt = phi0.T.copy(), dphi.T.copy()  # the kernels take the matrices transposed
-    za, zs_a, head = _recorded_states(_kernels.run_free_rec, pt, dt, gus, lam, z0s, u)
-    zb, zs_b, _ = _recorded_states(_kernels.python_run_free_rec, pt, dt, gus, lam, z0s, u)
-    np.testing.assert_allclose(za, zb, rtol=1e-12)
-    np.testing.assert_allclose(zs_a, zs_b, rtol=1e-12)
-    np.testing.assert_allclose(head, np.max(np.abs(zs_a[:, :, :4]), axis=2), rtol=1e-12)
-    # each seed of the batch is what it would be alone, to the last bit, and the
-    # recursion is the matrix one: z[j+1] = (phi0 + lam dphi) z[j] + g[j]
-    for s in range(seeds):
-        z1, alone, _ = _recorded_states(_kernels.run_free_rec, pt, dt, gus[s:s + 1], lam,
-                                        z0s[s:s + 1], u[s:s + 1])
-        assert np.array_equal(z1[0], za[s]) and np.array_equal(alone[0], zs_a[s])
-        z = z0s[s].copy()
-        for j in range(length):
-            assert np.allclose(zs_a[s, j], z, rtol=1e-12, atol=1e-12)
-            z = (phi0 + lam[j] * dphi) @ z + gus[s, j]
-    gu = gus[0]
-    z0 = z0s[0].copy()
-    zs_a, zs_b = np.empty((length, n)), np.empty((length, n))
-    args = (rng.standard_normal(n), rng.standard_normal(n) * 1e-3, rng.standard_normal(length),
-            rng.standard_normal(length), np.full(length, 0.8), phi0, rng.standard_normal((n, 5)), phi0 + dphi,
-            rng.standard_normal((n, 5)), rng.standard_normal((length, 4)))
-    sa, sb = np.zeros(length, dtype=bool), np.zeros(length, dtype=bool)
-    za = _kernels.run_limited(pt, dt, gu, lam, z0.copy(), zs_a, *args, sa)
-    zb = _kernels.python_run_limited(pt, dt, gu, lam, z0.copy(), zs_b, *args, sb)
-    np.testing.assert_allclose(za, zb, rtol=1e-12)
-    assert sa.any() and (sa == sb).all()
+    c = _kernel_case()
+    fast = _free(_kernels.run_free_rec, c)
+    slow = _free(_kernels.python_run_free_rec, c)
+    for a, b in zip(fast, slow):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    # each seed of the batch is what it is alone, to the last bit
+    for s in range(c["w"].shape[0]):
+        alone = _free(_kernels.run_free_rec, c, slice(s, s + 1))
+        assert all(np.array_equal(a[0], b[s]) for a, b in zip(alone, fast))
+    # and the recursion is the interpolated matrix one, written out in numpy:
+    # z[j+1] = (Phi0 + lam Phi') z[j] + (w0 Gam0 + w1 Gam1) u[j], u = [w sg, x]; the record at
+    # mid-hold [z, u] (w0^2 P_LL + w0 w1 P_X + w1^2 P_EE) + u (w0 D_L + w1 D_E); the force
+    # (lz0 + lam lz1) z + (w0 q0 + w1 q1) u; head: max |z[:4]| at the hold's start
+    z_end, rec, ua, head = fast
+    for s in range(c["w"].shape[0]):
+        z = c["z0"][s].copy()
+        for j, lam in enumerate(c["lam"]):
+            w0, w1 = 1 - lam, lam
+            u = np.concatenate([c["w"][s, j] * c["sg"][j], c["x"][j]])
+            xz = np.concatenate([z, u])
+            want = xz @ (w0 * w0 * c["p_ll"] + w0 * w1 * c["p_x"] + w1 * w1 * c["p_ee"]) \
+                + u @ (w0 * c["d_l"] + w1 * c["d_e"])
+            np.testing.assert_allclose(rec[s, j], want, rtol=1e-10, atol=1e-10)
+            f = (c["lz0"] + lam * c["lz1"]) @ z + (w0 * c["q0"] + w1 * c["q1"]) @ u
+            assert ua[s, j] == pytest.approx(f, rel=1e-10, abs=1e-10)
+            assert head[s, j] == pytest.approx(np.max(np.abs(z[:4])), rel=1e-12)
+            z = (c["phi0"] + lam * c["dphi"]) @ z + (w0 * c["gam0"] + w1 * c["gam1"]) @ u
+        np.testing.assert_allclose(z_end[s], z, rtol=1e-10, atol=1e-10)
+
+
+def _limited(kernel, c, limits, sat_mats):
+    length, n = c["w"].shape[1], c["z0"].shape[1]
+    zs, rec = np.empty((length, n)), np.empty((length, c["p_ll"].shape[1]))
+    sat = np.zeros(length, dtype=bool)
+    z = kernel(c["phi0"].T.copy(), c["dphi"].T.copy(), c["gam0"].T.copy(), c["gam1"].T.copy(), c["lam"],
+               c["z0"][0].copy(), zs, c["w"][0], c["sg"], c["x"], c["p_ll"], c["p_x"], c["p_ee"], c["d_l"],
+               c["d_e"], c["lz0"], c["lz1"], c["q0"], c["q1"], limits, *sat_mats, rec, sat)
+    return z, zs, rec, sat
+
+
+def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
+    from lvctrl.sim import kernels as _kernels
+
+    c = _kernel_case(seeds=1)
+    n, length, m = c["z0"].shape[1], c["w"].shape[1], c["gam0"].shape[1]
+    rng = np.random.default_rng(9)
+    sat_mats = (c["phi0"], rng.standard_normal((n, m + 1)), c["phi0"] + c["dphi"],
+                rng.standard_normal((n, m + 1)))
+    _, _, ua, _ = _free(_kernels.run_free_rec, c)
+    limits = np.full(length, np.median(np.abs(ua)))  # about half the holds pass it
+    fast = _limited(_kernels.run_limited, c, limits, sat_mats)
+    slow = _limited(_kernels.python_run_limited, c, limits, sat_mats)
+    for a, b in zip(fast[:3], slow[:3]):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    assert fast[3].any() and not fast[3].all() and np.array_equal(fast[3], slow[3])
+    # the first saturated hold: before it, states and records are the free recursion's to
+    # the last bit; over it, z <- (1 - lam) (Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5)
+    # with the limit (signed as the force) held as the last input
+    j = int(np.argmax(fast[3]))
+    free_z, free_rec, free_ua, _ = _free(_kernels.run_free_rec, c)
+    zs = fast[1]
+    z_free = c["z0"][0].copy()
+    for k in range(j):
+        lam = c["lam"][k]
+        u = np.concatenate([c["w"][0, k] * c["sg"][k], c["x"][k]])
+        z_free = (c["phi0"] + lam * c["dphi"]) @ z_free + ((1 - lam) * c["gam0"] + lam * c["gam1"]) @ u
+    np.testing.assert_allclose(zs[j], z_free, rtol=1e-10, atol=1e-10)
+    assert np.array_equal(fast[2][:j], free_rec[0, :j])
+    lam = c["lam"][j]
+    u5 = np.concatenate([c["w"][0, j] * c["sg"][j], c["x"][j], [np.copysign(limits[j], free_ua[0, j])]])
+    want = (1 - lam) * (sat_mats[0] @ zs[j] + sat_mats[1] @ u5) + lam * (sat_mats[2] @ zs[j] + sat_mats[3] @ u5)
+    np.testing.assert_allclose(zs[j + 1], want, rtol=1e-10, atol=1e-10)
+    # no limit reached: the free recursion exactly
+    free = _limited(_kernels.run_limited, c, np.full(length, np.inf), sat_mats)
+    assert not free[3].any() and np.array_equal(free[0], free_z[0]) and np.array_equal(free[2], free_rec[0])
 
 
 @pytest.mark.parametrize("window", [(153.5, 156.0), (166.0, 170.5)],
@@ -213,3 +264,31 @@ def test_coast_ignition_and_jettison_agree_with_solve_ivp(window):
     ref = reference_simulation(design, flight, draws, window[0])
     for c in ("a_payload_m_s2", "a_sub_m_s2", "stroke_m"):
         assert rmsg(fast[c]) == pytest.approx(rmsg(ref[c]), rel=5e-3)
+
+
+def _same(a, b) -> bool:
+    """Equal to the last bit: arrays, dicts of arrays, floats (NaN equal to NaN), dataclasses."""
+    if dataclasses.is_dataclass(a) and not isinstance(a, type):
+        return all(_same(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (np.ndarray, float, np.floating)):
+        return np.array_equal(a, b, equal_nan=True)
+    return a == b
+
+
+def test_many_seeds_at_once_equal_one_verify_per_seed():
+    # verify(seeds=...) flies the design, its baseline and the lateral run of all the seeds
+    # together through one set of transitions; each result must be the one-seed verify's to
+    # the last bit (a lateral controller with the shared force limit: pid_32hz_rocking)
+    design = DESIGN["pid_32hz_rocking"]
+    many = verify(design, seeds=[5, 0, 2], span_s=(79.0, 84.0))
+    assert [r.seed for r in many] == [5, 0, 2]
+    for r in many:
+        assert _same(r, verify(design, seed=r.seed, span_s=(79.0, 84.0)))
+    assert many[0].payload_rms_g != many[1].payload_rms_g  # the seeds differ
+    for bad in ([], [1.5], [-1], "abc", 3):
+        with pytest.raises(ValueError, match=r"seeds: got .*; allowed: a non-empty iterable of integers >= 0"):
+            verify(design, seeds=bad, span_s=(79.0, 84.0))
+    with pytest.raises(ValueError, match=r"seeds: given with seed, white_noise or coupled"):
+        verify(design, seeds=[1], seed=3, span_s=(79.0, 84.0))

@@ -320,8 +320,9 @@ def _record_products(left: "Transitions", end: "Transitions"):
     return hl @ left.cr.T, he @ left.cr.T + hl @ end.cr.T, he @ end.cr.T
 
 
-def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.ndarray,
-                  limits: np.ndarray | None, actuator_col: int):
+def advance_block(left: "Transitions", end: "Transitions", w: np.ndarray, sg: np.ndarray,
+                  x: np.ndarray, z: np.ndarray, limits: np.ndarray | None, actuator_col: int,
+                  rec: np.ndarray, sat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
@@ -330,48 +331,39 @@ def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.
     hold: it is predicted with the unsaturated half-step transition, and where it
     passes the limit the limit is held over that hold.
 
-    ``u`` (N, holds, m) and ``z`` (N, n): N seeds advanced together through the same
-    transitions (the recursion itself runs seed by seed, compiled).
+    The held inputs are ``u = [w sg, x]``: ``w`` (N, holds, p) each seed's noise draws,
+    ``sg`` (holds, p) their gains, ``x`` (holds, q) the inputs all seeds share; ``z`` (N,
+    n): N seeds advanced together through the same transitions (the compiled recursion
+    forms each hold's transitions once and applies them to every seed).
 
-    Returns
-    -------
-    z : (N, n) the states at the block's end; head : (N, holds) the largest of the first
-    four states (the reduced positions) at each hold's start, NaN when not finite; rec :
-    (N, holds, rows) the record at mid-hold; sat : (N, holds) bool.
+    Fills ``rec`` (N, holds, rows), the record at mid-hold, and ``sat`` (N, holds) bool,
+    the holds the limiter held.  Returns ``z`` (N, n), the states at the block's end, and
+    ``head`` (N, holds), the largest of the first four states (the reduced positions) at
+    each hold's start, NaN when not finite.
     """
-    seeds, length = u.shape[0], u.shape[1]
+    seeds, length = w.shape[0], w.shape[1]
     lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
-    w0, w1 = (1 - lam)[:, None], lam[:, None]
-    u = np.ascontiguousarray(u)
-    u2 = u.reshape(-1, u.shape[2])
-    gu = (np.tile(w0, (seeds, 1)) * (u2 @ left.gam.T) + np.tile(w1, (seeds, 1)) * (u2 @ end.gam.T)
-          ).reshape(seeds, length, -1)
-    n = z.shape[1]
+    n, m = z.shape[1], w.shape[2] + x.shape[1]
     z0 = np.array(z, dtype=float)
-    flags = np.zeros((seeds, length), dtype=np.bool_)
-    dphi = end.phi - left.phi
-    phi_t, dphi_t = np.ascontiguousarray(left.phi.T), np.ascontiguousarray(dphi.T)
+    t = np.ascontiguousarray
+    mats = (t(left.phi.T), t((end.phi - left.phi).T), t(left.gam.T), t(end.gam.T))
     # the record rows at mid-hold interpolate the half-step transitions and the rows
     # themselves: rec = w0^2 X P_LL + w0 w1 X P_X + w1^2 X P_EE + u (w0 D_L + w1 D_E),
-    # X = [z, u], the products P precomputed; the compiled recursion evaluates it per hold
+    # X = [z, u], the products P precomputed; the compiled recursion forms each hold's
+    # combination once and applies it to every seed
     p_ll, p_x, p_ee = _record_products(left, end)
-    d_l, d_e = np.ascontiguousarray(left.dr.T), np.ascontiguousarray(end.dr.T)
-    if limits is not None:
-        lu = np.ascontiguousarray((1 - lam) * (u @ left.lu) + lam * (u @ end.lu))
-        lz_h0 = left.lz @ left.phi_h
-        lz_h1 = end.lz @ end.phi_h - lz_h0
-        gh = np.ascontiguousarray((1 - lam) * (u @ (left.gam_h.T @ left.lz))
-                                  + lam * (u @ (end.gam_h.T @ end.lz)))
+    recs = (p_ll, p_x, p_ee, t(left.dr.T), t(end.dr.T))
+    if limits is not None:  # the mid-hold force: lz Phi_h z + (Gamma_h^T lz + Lu) u, interpolated
+        lz0 = left.lz @ left.phi_h
+        force = (lz0, end.lz @ end.phi_h - lz0, left.gam_h.T @ left.lz + left.lu,
+                 end.gam_h.T @ end.lz + end.lu)
     else:
-        lu = gh = np.zeros((seeds, length))
-        lz_h0 = lz_h1 = np.zeros(n)
-    rec = np.empty((seeds, length, p_ll.shape[1]))
+        force = (np.zeros(n), np.zeros(n), np.zeros(m), np.zeros(m))
     ua = np.empty((seeds, length))
     head = np.empty((seeds, length))
-    z = run_free_rec(phi_t, dphi_t, gu, lam, z0.copy(), u, p_ll, p_x, p_ee, d_l, d_e, lz_h0, lz_h1,
-                     gh, lu, rec, ua, head)
+    z = run_free_rec(*mats, lam, z0.copy(), w, sg, x, *recs, *force, rec, ua, head)
     if limits is None:
-        return z, head, rec, flags
+        return z, head
     # the unlimited path's mid-hold forces: if none comes near its limit, the limited
     # recursion would take this very path (its arithmetic is the same), so keep it;
     # otherwise run the limiter over the block from its start
@@ -381,32 +373,29 @@ def advance_block(left: "Transitions", end: "Transitions", u: np.ndarray, z: np.
         end.ensure_saturation()
     for s in np.nonzero(near)[0]:
         zs = np.empty((length, n))
-        z[s] = run_limited(phi_t, dphi_t, gu[s], lam, z0[s].copy(), zs, lz_h0, lz_h1, gh[s], lu[s],
+        z[s] = run_limited(*mats, lam, z0[s].copy(), zs, w[s], sg, x, *recs, *force,
                            np.ascontiguousarray(limits[s], dtype=float), left.phi_s, left.gam_s,
-                           end.phi_s, end.gam_s, u[s], flags[s])
+                           end.phi_s, end.gam_s, rec[s], sat[s])
         head[s] = np.max(np.abs(zs[:, :4]), axis=1)
-        x = np.concatenate([zs, u[s]], axis=1)
-        rec[s] = (w0 * w0 * (x @ p_ll) + w0 * w1 * (x @ p_x) + w1 * w1 * (x @ p_ee)
-                  + w0 * (u[s] @ d_l) + w1 * (u[s] @ d_e))
-        js = np.nonzero(flags[s])[0]
+        js = np.nonzero(sat[s])[0]
         if js.size:  # the saturated holds: the limit held as an input
             ua_s = np.copysign(limits[s, js], rec[s, js, actuator_col])
-            u5 = np.column_stack([u[s, js], ua_s])
+            u5 = np.column_stack([w[s, js] * sg[js], x[js], ua_s])
             a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
             zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
                 + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
             rec[s, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) \
                 + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
-    return z, head, rec, flags
+    return z, head
 
 
 @dataclass(frozen=True, eq=False)
 class Schedule:
-    """The held noise inputs and the coefficient blocks of one span (axial and lateral)."""
+    """The noise inputs' gains and the coefficient blocks of one span (axial and lateral)."""
 
     raw_m: np.ndarray        # (n,) bool: the motor scale is zero (a coast)
     raw_a: np.ndarray
-    noise: np.ndarray        # (n, 2) held noise inputs s w (raw channels: w)
+    noise_gain: np.ndarray   # (n, 2): the held noise input per unit draw, sqrt(Cov/Ts) s (raw: s = 1)
     starts: list
     ends: list
     steps: list              # per block: it starts at a mass step
@@ -441,24 +430,25 @@ def _blocks_of(flight: Flight, fs: FlightSamples, t0: float, refresh_tol: float,
     return tuple(starts), tuple(steps)  # shared: not to be changed
 
 
-def schedule(flight: Flight, fs: FlightSamples, draws: np.ndarray, t0: float, *,
+def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
               refresh_tol: float, scale_tol: float, max_block_s: float) -> Schedule:
-    """Held noise ``sqrt(Cov/Ts) w`` times each channel's scale, and the blocks (see
+    """The held noise's gains (a draw ``w`` is held as ``sqrt(Cov/Ts) w`` times the
+    channel's scale), and the blocks (see
     :func:`coefficient_blocks`); the ascent's breakpoints start blocks too, so that no block
     interpolates across a kink in thrust or flight path."""
     env = flight.vehicle.environment
     ts = env.sample_time_s
-    n = draws.shape[-2]  # draws: (holds, 2), or (seeds, holds, 2)
+    n = fs.mid.size
     raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
     scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
     gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
     starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s))
-    return Schedule(raw_m=raw_m, raw_a=raw_a, noise=draws * scale * gain, starts=list(starts),
+    return Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
                     ends=list(starts[1:]) + [n], steps=list(steps))
 
 
-def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarray, z: np.ndarray,
-               rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
+def run_blocks(sched: Schedule, fs: FlightSamples, transitions, draws: np.ndarray, extra: np.ndarray,
+               z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
                bound: float, filters: tuple[slice, slice], remap) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
@@ -466,22 +456,28 @@ def run_blocks(sched: Schedule, fs: FlightSamples, transitions, u_all: np.ndarra
     hold k (side +1) or k - 1 (side -1); a block starts from the previous one's
     end unless an event lies on that edge.  At a mass step ``remap(e, aux_before,
     aux_after, z)`` maps the structure's states of one seed in place; the scaled
-    filters keep their unscaled state across a jump of the scale.  ``u_all`` (N, holds,
-    m), ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
+    filters keep their unscaled state across a jump of the scale.  ``draws`` (N, holds,
+    2) the noise draws (held as ``sched.noise_gain`` times them), ``extra`` (holds, q) the
+    held inputs every seed shares, ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
     holds) or None.  Fills ``rec`` and ``sat``; returns, per seed, (samples done, the
     time the first of the state's first four entries left ``bound`` or became
     non-finite, or None).  A seed that diverges stops there; the others go on.
     """
-    seeds, n = u_all.shape[0], u_all.shape[1]
+    seeds, n = draws.shape[0], draws.shape[1]
     out = [(n, None)] * seeds
     active = np.arange(seeds)
     right = transitions(0, +1)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = right, transitions(e, -1)
-        sel = slice(None) if active.size == seeds else active  # slices, not copies, when all run
-        z_new, head, rec[sel, b:e], sat[sel, b:e] = advance_block(
-            left[0], end[0], u_all[sel, b:e], z[sel],
-            None if limits is None else limits[sel, b:e], actuator_col)
+        every = active.size == seeds  # then views, written in place; else copies, put back
+        sel = slice(None) if every else active
+        rec_b = rec[:, b:e] if every else np.empty((active.size, e - b, rec.shape[2]))
+        sat_b = sat[:, b:e] if every else np.zeros((active.size, e - b), dtype=bool)
+        z_new, head = advance_block(left[0], end[0], draws[sel, b:e], sched.noise_gain[b:e],
+                                    extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
+                                    actuator_col, rec_b, sat_b)
+        if not every:
+            rec[active, b:e], sat[active, b:e] = rec_b, sat_b
         z[sel] = z_new
         bad = ~(head <= bound)  # also NaN
         stopped = np.any(bad, axis=1) | ~np.all(np.isfinite(z_new), axis=1)
@@ -575,10 +571,9 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     ts = veh.environment.sample_time_s
     seeds, n = draws.shape[0], draws.shape[1]
     fs = samples if samples is not None else flight_samples(flight, t0, n)
-    sched = schedule(flight, fs, draws, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
+    sched = schedule(flight, fs, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
                      max_block_s=max_block_s)
-    extra = model.extra_inputs(fs.mid, fs.thrust, fs.drag)
-    u_all = np.concatenate([sched.noise, np.broadcast_to(extra, (seeds,) + extra.shape)], axis=2)
+    extra = np.ascontiguousarray(model.extra_inputs(fs.mid, fs.thrust, fs.drag), dtype=float)
     saturation = limits is not None
     if saturation:
         limits = np.broadcast_to(np.asarray(limits, dtype=float), (seeds, n)) if np.ndim(limits) <= 2 \
@@ -601,7 +596,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         z[model.idx["res"]] = model.resonant_state(t0)
     z = np.tile(z, (seeds, 1))
     results = run_blocks(
-        sched, fs, transitions, u_all, z, rec, sat, limits=limits,
+        sched, fs, transitions, draws, extra, z, rec, sat, limits=limits,
         actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
         filters=(model.idx["fm"], model.idx["fa"]),
         remap=lambda e, before, after, zz: model.remap(zz, before, after))

@@ -1,141 +1,326 @@
-"""The verifier's per-hold recursions, compiled with numba when it is available.
+"""The verifier's per-hold recursions: C (``_holds.c``, built at install), numba, or Python.
 
-``z[j+1] = (Phi0 + lam_j (Phi1 - Phi0)) z[j] + g_j`` over a block of holds, for many
-noise realisations (seeds) in one call, and the same with the sampled force limiter (a
-limit per hold) for one seed.  They are the one Python-level loop of a verification
-(36 000 holds per design over 90 s); numba runs them at C speed, the plain-Python
-versions (identical arithmetic) are the fallback.  Both recursions take the same
-products in the same order (:func:`_step`), so a hold the limiter leaves alone is
-advanced exactly as the free recursion advances it.
+``z[j+1] = Phi_j z[j] + Gamma_j u[j]`` over a block of holds, with ``Phi_j = Phi0 + lam_j
+(Phi1 - Phi0)`` and ``Gamma_j`` likewise (the block's end transitions interpolated, see
+:func:`lvctrl.sim.engine.advance_block`), for many noise realisations (seeds) in one call,
+and the same with the sampled force limiter (a limit per hold) for one seed.  Each hold's
+interpolated matrices are formed once and shared by every seed (:func:`_hold`), so a
+seed costs one state product and one record product per hold.  They are the one
+Python-level loop of a verification (36 000 holds per design over 90 s).  They run as C
+(``_holds.c``, an optional extension ``setup.py`` builds at install and this module loads
+with ctypes: nothing to compile or load at run time), else compiled by numba (about 0.45 s
+of import and first call per process, the compiled code cached on disk), else as the
+plain-Python functions below, which are the reference the other two are tested against
+(``tests/test_verify.py``); :data:`BACKEND` says which runs.  Both
+recursions take the same products in the same order, so a hold the limiter leaves alone
+is advanced and recorded exactly as the free recursion does it, and a seed of a batch is
+what it is alone, to the last bit.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["run_free_rec", "run_limited", "COMPILED", "python_run_free_rec", "python_run_limited"]
+__all__ = ["run_free_rec", "run_limited", "COMPILED", "BACKEND", "numba_kernels", "python_run_free_rec",
+           "python_run_limited"]
 
 
-def _step(phi0, dphi, lam, z, g, out, a0, a1):
-    """``out = phi0 z + lam (dphi z) + g`` for one state vector; each entry's sums taken in
-    k order (the loop over i innermost, so it vectorises).  ``phi0`` and ``dphi`` are
-    passed transposed: ``phi0[k, i]``; ``a0``, ``a1`` are work vectors of the state's size."""
+def _hold(w0, w1, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+          ph, ga, pr, lz, q):
+    """The transitions of one hold at its place in the block (``w1`` = lam, ``w0`` = 1 - lam),
+    shared by every seed: ``ph = phi0 + lam dphi`` and ``ga = w0 gam0 + w1 gam1`` (both
+    transposed, ``[k, i]``), the mid-hold record rows ``pr`` ((n + m, r): ``w0^2 P_LL +
+    w0 w1 P_X + w1^2 P_EE``, the inputs' rows plus ``w0 D_L + w1 D_E``), the limiter's
+    mid-hold force rows ``lz = lz0 + lam lz1`` (state) and ``q = w0 q0 + w1 q1`` (inputs)."""
+    n = ph.shape[0]
+    m = ga.shape[0]
+    r = pr.shape[1]
+    for k in range(n):
+        for i in range(n):
+            ph[k, i] = phi0[k, i] + w1 * dphi[k, i]
+    for k in range(m):
+        for i in range(n):
+            ga[k, i] = w0 * gam0[k, i] + w1 * gam1[k, i]
+    a, b, c = w0 * w0, w0 * w1, w1 * w1
+    for k in range(n + m):
+        for i in range(r):
+            pr[k, i] = a * p_ll[k, i] + b * p_x[k, i] + c * p_ee[k, i]
+    for k in range(m):
+        for i in range(r):
+            pr[n + k, i] += w0 * d_l[k, i] + w1 * d_e[k, i]
+    for i in range(n):
+        lz[i] = lz0[i] + w1 * lz1[i]
+    for k in range(m):
+        q[k] = w0 * q0[k] + w1 * q1[k]
+
+
+def _record(z, u, pr, out):
+    """``out = [z, u] pr``: one seed's mid-hold record; sums in k order, rows innermost."""
+    n = z.shape[0]
+    r = out.shape[0]
+    for i in range(r):
+        out[i] = 0.0
+    for k in range(n):
+        zk = z[k]
+        for i in range(r):
+            out[i] += zk * pr[k, i]
+    for k in range(u.shape[0]):
+        uk = u[k]
+        for i in range(r):
+            out[i] += uk * pr[n + k, i]
+
+
+def _force(z, u, lz, q):
+    """The unlimited loop's mid-hold force ``lz z + q u``."""
+    f = 0.0
+    for i in range(z.shape[0]):
+        f += lz[i] * z[i]
+    for k in range(u.shape[0]):
+        f += q[k] * u[k]
+    return f
+
+
+def _inputs(w, sg, x, u):
+    """``u = [w sg, x]``: one seed's held inputs in a hold, its noise draws ``w`` times the
+    channels' gains ``sg`` and the inputs every seed shares ``x`` (thrust, drag, ...)."""
+    p = w.shape[0]
+    for k in range(p):
+        u[k] = w[k] * sg[k]
+    for k in range(x.shape[0]):
+        u[p + k] = x[k]
+
+
+def _head(z):
+    """The largest magnitude of the first four states, NaN if one of them is NaN."""
+    top = 0.0
+    for k in range(4):
+        a = abs(z[k])
+        if not a <= top:  # a larger one, or NaN (which then stays)
+            top = a
+            if a != a:
+                break
+    return top
+
+
+def _step(ph, ga, z, u, y):
+    """``z <- ph^T z + ga^T u`` for one seed (``y`` a work vector of the state's size); sums
+    in k order, the loop over i innermost (it vectorises)."""
     n = z.shape[0]
     for i in range(n):
-        a0[i] = 0.0
-        a1[i] = 0.0
+        y[i] = 0.0
     for k in range(n):
         zk = z[k]
         for i in range(n):
-            a0[i] += phi0[k, i] * zk
-            a1[i] += dphi[k, i] * zk
+            y[i] += ph[k, i] * zk
+    for k in range(u.shape[0]):
+        uk = u[k]
+        for i in range(n):
+            y[i] += ga[k, i] * uk
     for i in range(n):
-        out[i] = a0[i] + lam * a1[i] + g[i]
+        z[i] = y[i]
 
 
-def _run_free_rec(phi0, dphi, gu, lam, zt, u, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, gh, lu, rec, ua,
-                  head):
-    """Advance every seed over a block and record it: ``phi0``, ``dphi`` transposed
-    (``[k, i]``), ``gu`` (N, L, n), ``zt`` (N, n) the states (updated in place, returned),
-    ``u`` (N, L, m) the held inputs; for each seed and hold
-    the record rows ``rec`` (N, L, r) at mid-hold from ``x = [z, u]`` (the interpolated
-    half-step transitions and record rows folded into ``p_ll``, ``p_x``, ``p_ee`` (n + m, r)
-    and ``d_l``, ``d_e`` (m, r), see :func:`lvctrl.sim.engine.advance_block`), and the
-    unlimited loop's mid-hold force ``ua`` (N, L) the limiter compares with its limit, and
-    ``head`` (N, L): the largest magnitude of the first four states (NaN if one is not
-    finite) for the divergence check."""
+def _run_free_rec(phi0, dphi, gam0, gam1, lam, zt, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+                  rec, ua, head):
+    """Advance every seed over a block and record it.
+
+    ``phi0``, ``dphi`` (n, n) and ``gam0``, ``gam1`` (m, n) transposed (``[k, i]``); ``lam``
+    (L,) where each hold sits in the block; ``zt`` (N, n) the states (updated in place,
+    returned); the held inputs ``u = [w sg, x]`` (:func:`_inputs`): ``w`` (N, L, p) each
+    seed's noise draws, ``sg`` (L, p) their gains, ``x`` (L, m - p) the shared inputs; the
+    record products ``p_ll``, ``p_x``, ``p_ee`` (n + m, r) and ``d_l``, ``d_e`` (m, r) and
+    the limiter's force rows ``lz0``, ``lz1`` (n) and ``q0``, ``q1`` (m) as :func:`_hold`
+    takes them.  Fills, per seed and hold, ``rec`` (N, L,
+    r) the record at mid-hold, ``ua`` (N, L) the unlimited loop's mid-hold force (the
+    limiter compares it with its limit) and ``head`` (N, L) the largest magnitude of the
+    first four states at the hold's start (NaN if one is not finite).
+    """
     seeds, n = zt.shape
-    m = u.shape[2]
+    m = w.shape[2] + x.shape[1]
     r = rec.shape[2]
+    ph = np.empty((n, n))
+    ga = np.empty((m, n))
+    pr = np.empty((n + m, r))
+    lz = np.empty(n)
+    q = np.empty(m)
     y = np.empty(n)
-    s0 = np.empty(n)
-    s1 = np.empty(n)
-    a_ll = np.empty(r)
-    a_x = np.empty(r)
-    a_ee = np.empty(r)
-    b_l = np.empty(r)
-    b_e = np.empty(r)
-    for s in range(seeds):
-        z = zt[s]
-        for j in range(gu.shape[1]):
-            w0 = 1.0 - lam[j]
-            w1 = lam[j]
-            # each row's sums in k order, the rows innermost (they vectorise)
-            for c in range(r):
-                a_ll[c] = 0.0
-                a_x[c] = 0.0
-                a_ee[c] = 0.0
-                b_l[c] = 0.0
-                b_e[c] = 0.0
-            for k in range(n):
-                zk = z[k]
-                for c in range(r):
-                    a_ll[c] += zk * p_ll[k, c]
-                    a_x[c] += zk * p_x[k, c]
-                    a_ee[c] += zk * p_ee[k, c]
-            for k in range(m):
-                uk = u[s, j, k]
-                for c in range(r):
-                    a_ll[c] += uk * p_ll[n + k, c]
-                    a_x[c] += uk * p_x[n + k, c]
-                    a_ee[c] += uk * p_ee[n + k, c]
-                    b_l[c] += uk * d_l[k, c]
-                    b_e[c] += uk * d_e[k, c]
-            for c in range(r):
-                rec[s, j, c] = w0 * w0 * a_ll[c] + w0 * w1 * a_x[c] + w1 * w1 * a_ee[c] \
-                    + w0 * b_l[c] + w1 * b_e[c]
-            ua[s, j] = lz0 @ z + lam[j] * (lz1 @ z) + gh[s, j] + lu[s, j]
-            top = 0.0
-            for k in range(4):
-                a = abs(z[k])
-                if not a <= top:  # a larger one, or NaN (which then stays)
-                    top = a
-            head[s, j] = top
-            _step_c(phi0, dphi, lam[j], z, gu[s, j], y, s0, s1)
-            for i in range(n):
-                z[i] = y[i]
+    uj = np.empty(m)
+    for j in range(lam.shape[0]):
+        _hold_c(1.0 - lam[j], lam[j], phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+                q0, q1, ph, ga, pr, lz, q)
+        for s in range(seeds):
+            z = zt[s]
+            _inputs_c(w[s, j], sg[j], x[j], uj)
+            _record_c(z, uj, pr, rec[s, j])
+            ua[s, j] = _force_c(z, uj, lz, q)
+            head[s, j] = _head_c(z)
+            _step_c(ph, ga, z, uj, y)
     return zt
 
 
-def _run_limited(phi0, dphi, gu, lam, z, zs, lz_h0, lz_h1, gh, lu, limits, phi_s0, gam_s0,
-                 phi_s1, gam_s1, u, sat):
-    """One seed over a block with the sampled limiter (see :func:`lvctrl.sim.engine.advance_block`);
-    ``phi0``, ``dphi`` transposed as for :func:`_run_free_rec`."""
+def _run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+                 limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
+    """One seed over a block with the sampled limiter (see
+    :func:`lvctrl.sim.engine.advance_block`): the arguments as :func:`_run_free_rec`
+    takes them for one seed (``z`` (n,), ``w`` (L, p), ``rec`` (L, r)), and ``zs`` (L, n) the
+    states at the holds' starts, ``limits`` (L,) and the saturated-hold transitions
+    ``phi_s*`` (n, n), ``gam_s*`` (n, m + 1) (not transposed: the force held as the last
+    input).  A hold whose mid-hold force passes its limit is flagged in ``sat`` and advanced
+    with the limit held; its record (written here as if unlimited) is the caller's to redo."""
     n = z.shape[0]
-    m = u.shape[1]
-    u5 = np.empty(m + 1)
+    m = w.shape[1] + x.shape[1]
+    r = rec.shape[1]
+    ph = np.empty((n, n))
+    ga = np.empty((m, n))
+    pr = np.empty((n + m, r))
+    lz = np.empty(n)
+    q = np.empty(m)
     y = np.empty(n)
-    s0 = np.empty(n)
-    s1 = np.empty(n)
-    for j in range(gu.shape[0]):
+    u5 = np.empty(m + 1)
+    uj = np.empty(m)
+    for j in range(lam.shape[0]):
+        _hold_c(1.0 - lam[j], lam[j], phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+                q0, q1, ph, ga, pr, lz, q)
+        _inputs_c(w[j], sg[j], x[j], uj)
         zs[j] = z
-        ua = lz_h0 @ z + lam[j] * (lz_h1 @ z) + gh[j] + lu[j]
-        if abs(ua) > limits[j]:
+        _record_c(z, uj, pr, rec[j])
+        f = _force_c(z, uj, lz, q)
+        if abs(f) > limits[j]:
             sat[j] = True
-            u5[:m] = u[j]
-            u5[m] = limits[j] if ua > 0 else -limits[j]
+            u5[:m] = uj
+            u5[m] = limits[j] if f > 0 else -limits[j]
             a = phi_s0 @ z + gam_s0 @ u5
             b = phi_s1 @ z + gam_s1 @ u5
             for i in range(n):
                 z[i] = (1.0 - lam[j]) * a[i] + lam[j] * b[i]
         else:
-            _step_c(phi0, dphi, lam[j], z, gu[j], y, s0, s1)
-            for i in range(n):
-                z[i] = y[i]
+            _step_c(ph, ga, z, uj, y)
     return z
 
 
-#: the plain-Python recursions (what runs without numba; the tests compare the two)
+#: the plain-Python recursions (what runs without a compiler; the tests compare them)
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
+_hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
 
-try:  # pragma: no cover - exercised whichever way the machine has it
-    from numba import njit
 
-    _step_c = njit(cache=True, inline="always")(_step)
-    run_free_rec = njit(cache=True)(_run_free_rec)
-    run_limited = njit(cache=True)(_run_limited)
-    COMPILED = True
-except ImportError:  # pragma: no cover
-    _step_c = _step
-    run_limited, run_free_rec = _run_limited, _run_free_rec
-    COMPILED = False
+def numba_kernels():
+    """``(run_free_rec, run_limited)`` compiled by numba (cached on disk), or None without
+    numba.  The fallback when the C extension was not built: numba's first call in a
+    process costs about 0.3 s (its compiler and the cached code loaded), the C one nothing."""
+    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c
+    try:
+        from numba import njit
+    except ImportError:  # pragma: no cover
+        return None
+    helper = njit(cache=True, inline="always")
+    _hold_c, _record_c, _force_c = helper(_hold), helper(_record), helper(_force)
+    _inputs_c, _head_c, _step_c = helper(_inputs), helper(_head), helper(_step)
+    return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
+
+
+#: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
+_ABI_VERSION = 2
+
+
+def _c_library():
+    """The built ``_holds`` extension (``setup.py``) loaded with ctypes, or None."""
+    import ctypes
+    import importlib.machinery
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parent
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        path = here / f"_holds{suffix}"
+        if path.is_file():
+            try:
+                lib = ctypes.CDLL(str(path))
+                lib.lv_abi_version.restype = ctypes.c_int
+                if lib.lv_abi_version() != _ABI_VERSION:
+                    return None  # an older build: its arguments are not these
+            except (OSError, AttributeError):  # pragma: no cover - a broken build: fall back
+                return None
+            i, l_, p = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
+            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p]
+            lib.lv_run_free_rec.restype = i
+            lib.lv_run_limited.argtypes = [i] * 5 + [p] * 13
+            lib.lv_run_limited.restype = i
+            return lib
+    return None
+
+
+def _ptr(a: np.ndarray, name: str) -> int:
+    if a.dtype != np.float64 or not a.flags.c_contiguous:
+        raise ValueError(f"{name}: the C recursion needs a C-contiguous float64 array")
+    return a.ctypes.data
+
+
+def _seed_rows(a: np.ndarray, name: str) -> tuple[int, int]:
+    """Pointer and seed stride (in elements) of a (N, L, k) float64 array whose rows are
+    contiguous (a view of whole flights, ``draws[:, b:e]``)."""
+    k = a.shape[2]
+    if a.dtype != np.float64 or a.strides[2] != 8 or (a.shape[1] > 1 and a.strides[1] != 8 * k) \
+            or a.strides[0] % 8:
+        raise ValueError(f"{name}: the C recursion needs float64 rows, contiguous within a seed")
+    return a.ctypes.data, a.strides[0] // 8
+
+
+def _pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1, lam) -> np.ndarray:
+    """A block's constants in one C-ordered buffer, in the order ``_holds.c``'s ``unpack`` reads."""
+    return np.concatenate([np.ravel(a) for a in (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+                                                 q0, q1, lam)]).astype(float, copy=False)
+
+
+def _c_kernels(lib):
+    """``(run_free_rec, run_limited)`` calling the C library: the signatures of
+    :func:`_run_free_rec` and :func:`_run_limited`, the same arithmetic."""
+
+    def run_free_rec(phi0, dphi, gam0, gam1, lam, zt, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+                     q0, q1, rec, ua, head):
+        seeds, n = zt.shape
+        length, pw = w.shape[1], w.shape[2]
+        if seeds == 0 or length == 0:
+            return zt
+        w_ptr, w_stride = _seed_rows(w, "w")
+        rec_ptr, rec_stride = _seed_rows(rec, "rec")
+        pack = _pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1, lam)
+        c = np.ascontiguousarray
+        status = lib.lv_run_free_rec(
+            seeds, n, pw, x.shape[1], rec.shape[2], length, pack.ctypes.data, _ptr(zt, "zt"), w_ptr, w_stride,
+            _ptr(c(sg), "sg"), _ptr(c(x), "x"), rec_ptr, rec_stride, _ptr(ua, "ua"), _ptr(head, "head"))
+        if status:  # pragma: no cover
+            raise MemoryError("the C recursion could not allocate its work space")
+        return zt
+
+    def run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+                    q0, q1, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
+        length = w.shape[0]
+        if length == 0:
+            return z
+        if sat.dtype != np.bool_ or not sat.flags.c_contiguous:
+            raise ValueError("sat: the C recursion needs a C-contiguous bool array")
+        pack = _pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1, lam)
+        c = np.ascontiguousarray
+        arrays = [z, zs, c(w), c(sg), c(x), c(limits), c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
+        status = lib.lv_run_limited(z.shape[0], w.shape[1], x.shape[1], rec.shape[1], length, pack.ctypes.data,
+                                    *(_ptr(a, "arrays") for a in arrays), sat.ctypes.data)
+        if status:  # pragma: no cover
+            raise MemoryError("the C recursion could not allocate its work space")
+        return z
+
+    return run_free_rec, run_limited
+
+
+_LIB = _c_library()
+if _LIB is not None:
+    run_free_rec, run_limited = _c_kernels(_LIB)
+    BACKEND = "c"
+else:  # pragma: no cover - exercised whichever way the machine has it
+    _compiled = numba_kernels()
+    if _compiled is not None:
+        run_free_rec, run_limited = _compiled
+        BACKEND = "numba"
+    else:
+        run_free_rec, run_limited = _run_free_rec, _run_limited
+        BACKEND = "python"
+#: whether the recursions run compiled (C, or numba), not as plain Python
+COMPILED = BACKEND != "python"

@@ -1,0 +1,228 @@
+/* The verifier's per-hold recursions in C (lvctrl.sim.kernels loads them with ctypes).
+ *
+ * The same arithmetic, in the same order, as the Python/numba recursions in
+ * kernels.py (_hold, _inputs, _record, _force, _step, _run_free_rec, _run_limited):
+ * each hold's interpolated transitions are formed once and applied to every seed,
+ *
+ *   z[j+1] = Phi_j z[j] + Gamma_j u[j],   Phi_j = Phi0 + lam_j dPhi,
+ *   Gamma_j = (1 - lam_j) Gamma0 + lam_j Gamma1,   u[j] = [w[j] sg[j], x[j]],
+ *
+ * with the mid-hold record [z, u] P_j and the unlimited loop's mid-hold force.
+ * Phi0, dPhi, Gamma0, Gamma1 come transposed ([k][i]); every array is C-contiguous
+ * except over seeds, where w and rec take a stride (they are views of whole flights).
+ * Built by setup.py as an optional extension; the module init below only lets the
+ * platform's extension machinery build and name it. */
+
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#if defined(_WIN32)
+#define LV_EXPORT __declspec(dllexport)
+#define restrict __restrict
+#else
+#define LV_EXPORT __attribute__((visibility("default")))
+#endif
+
+#define LV_ABI_VERSION 2
+
+typedef struct {
+    double *ph, *ga, *pr, *lz, *q, *y, *u;
+} work_t;
+
+static int work_alloc(work_t *wk, int n, int m, int r) {
+    size_t size = (size_t)n * n + (size_t)m * n + (size_t)(n + m) * r + n + m + n + m;
+    double *buf = (double *)malloc(size * sizeof(double));
+    if (buf == NULL) return -1;
+    wk->ph = buf;
+    wk->ga = wk->ph + (size_t)n * n;
+    wk->pr = wk->ga + (size_t)m * n;
+    wk->lz = wk->pr + (size_t)(n + m) * r;
+    wk->q = wk->lz + n;
+    wk->y = wk->q + m;
+    wk->u = wk->y + n;
+    return 0;
+}
+
+/* the transitions of one hold, shared by every seed (kernels._hold) */
+static void hold(double w0, double w1, int n, int m, int r, const double *phi0, const double *dphi,
+                 const double *gam0, const double *gam1, const double *p_ll, const double *p_x,
+                 const double *p_ee, const double *d_l, const double *d_e, const double *lz0,
+                 const double *lz1, const double *q0, const double *q1, work_t *wk) {
+    int k, i;
+    for (k = 0; k < n * n; k++) wk->ph[k] = phi0[k] + w1 * dphi[k];
+    for (k = 0; k < m * n; k++) wk->ga[k] = w0 * gam0[k] + w1 * gam1[k];
+    double a = w0 * w0, b = w0 * w1, c = w1 * w1;
+    for (k = 0; k < (n + m) * r; k++) wk->pr[k] = a * p_ll[k] + b * p_x[k] + c * p_ee[k];
+    for (k = 0; k < m; k++)
+        for (i = 0; i < r; i++) wk->pr[(n + k) * r + i] += w0 * d_l[k * r + i] + w1 * d_e[k * r + i];
+    for (i = 0; i < n; i++) wk->lz[i] = lz0[i] + w1 * lz1[i];
+    for (k = 0; k < m; k++) wk->q[k] = w0 * q0[k] + w1 * q1[k];
+}
+
+static void inputs(const double *w, const double *sg, const double *x, int p, int q, double *u) {
+    for (int k = 0; k < p; k++) u[k] = w[k] * sg[k];
+    for (int k = 0; k < q; k++) u[p + k] = x[k];
+}
+
+static void record(const double *restrict z, const double *restrict u, int n, int m, int r,
+                   const double *restrict pr, double *restrict out) {
+    int k, i;
+    for (i = 0; i < r; i++) out[i] = 0.0;
+    for (k = 0; k < n; k++) {
+        double zk = z[k];
+        for (i = 0; i < r; i++) out[i] += zk * pr[k * r + i];
+    }
+    for (k = 0; k < m; k++) {
+        double uk = u[k];
+        for (i = 0; i < r; i++) out[i] += uk * pr[(n + k) * r + i];
+    }
+}
+
+static double force(const double *z, const double *u, int n, int m, const double *lz, const double *q) {
+    double f = 0.0;
+    for (int i = 0; i < n; i++) f += lz[i] * z[i];
+    for (int k = 0; k < m; k++) f += q[k] * u[k];
+    return f;
+}
+
+static void step(const double *restrict ph, const double *restrict ga, double *restrict z,
+                 const double *restrict u, int n, int m, double *restrict y) {
+    int k, i;
+    for (i = 0; i < n; i++) y[i] = 0.0;
+    for (k = 0; k < n; k++) {
+        double zk = z[k];
+        for (i = 0; i < n; i++) y[i] += ph[k * n + i] * zk;
+    }
+    for (k = 0; k < m; k++) {
+        double uk = u[k];
+        for (i = 0; i < n; i++) y[i] += ga[k * n + i] * uk;
+    }
+    memcpy(z, y, (size_t)n * sizeof(double));
+}
+
+/* the largest |z[k]| of the first four, NaN if one is NaN (kernels: the head) */
+static double head_of(const double *z) {
+    double top = 0.0;
+    for (int k = 0; k < 4; k++) {
+        double a = fabs(z[k]);
+        if (!(a <= top)) {
+            top = a;
+            if (a != a) break;
+        }
+    }
+    return top;
+}
+
+/* the block's constants, packed by kernels._c_kernels in this order: Phi0^T, dPhi^T (n, n),
+ * Gamma0^T, Gamma1^T (m, n), P_LL, P_X, P_EE (n + m, r), D_L, D_E (m, r), lz0, lz1 (n), q0, q1 (m),
+ * lam (length) */
+typedef struct {
+    const double *phi0, *dphi, *gam0, *gam1, *p_ll, *p_x, *p_ee, *d_l, *d_e, *lz0, *lz1, *q0, *q1, *lam;
+} block_t;
+
+static block_t unpack(const double *pack, int n, int m, int r) {
+    block_t b;
+    b.phi0 = pack;
+    b.dphi = b.phi0 + (size_t)n * n;
+    b.gam0 = b.dphi + (size_t)n * n;
+    b.gam1 = b.gam0 + (size_t)m * n;
+    b.p_ll = b.gam1 + (size_t)m * n;
+    b.p_x = b.p_ll + (size_t)(n + m) * r;
+    b.p_ee = b.p_x + (size_t)(n + m) * r;
+    b.d_l = b.p_ee + (size_t)(n + m) * r;
+    b.d_e = b.d_l + (size_t)m * r;
+    b.lz0 = b.d_e + (size_t)m * r;
+    b.lz1 = b.lz0 + n;
+    b.q0 = b.lz1 + n;
+    b.q1 = b.q0 + m;
+    b.lam = b.q1 + m;
+    return b;
+}
+
+LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length, const double *pack,
+                              double *zt, const double *w, long w_stride, const double *sg, const double *x,
+                              double *rec, long rec_stride, double *ua, double *head) {
+    int m = p + q;
+    block_t bk = unpack(pack, n, m, r);
+    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1, *lam = bk.lam;
+    const double *p_ll = bk.p_ll, *p_x = bk.p_x, *p_ee = bk.p_ee, *d_l = bk.d_l, *d_e = bk.d_e;
+    const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
+    work_t wk;
+    if (work_alloc(&wk, n, m, r)) return -1;
+    for (int j = 0; j < length; j++) {
+        hold(1.0 - lam[j], lam[j], n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+             q0, q1, &wk);
+        for (int s = 0; s < seeds; s++) {
+            double *z = zt + (size_t)s * n;
+            inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
+            record(z, wk.u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
+            ua[(size_t)s * length + j] = force(z, wk.u, n, m, wk.lz, wk.q);
+            head[(size_t)s * length + j] = head_of(z);
+            step(wk.ph, wk.ga, z, wk.u, n, m, wk.y);
+        }
+    }
+    free(wk.ph);
+    return 0;
+}
+
+LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const double *pack, double *z, double *zs,
+                             const double *w, const double *sg, const double *x, const double *limits,
+                             const double *phi_s0, const double *gam_s0, const double *phi_s1,
+                             const double *gam_s1, double *rec, unsigned char *sat) {
+    int m = p + q;
+    block_t bk = unpack(pack, n, m, r);
+    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1, *lam = bk.lam;
+    const double *p_ll = bk.p_ll, *p_x = bk.p_x, *p_ee = bk.p_ee, *d_l = bk.d_l, *d_e = bk.d_e;
+    const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
+    work_t wk;
+    if (work_alloc(&wk, n, m, r)) return -1;
+    double *u5 = (double *)malloc((size_t)(m + 1) * sizeof(double));
+    if (u5 == NULL) {
+        free(wk.ph);
+        return -1;
+    }
+    for (int j = 0; j < length; j++) {
+        hold(1.0 - lam[j], lam[j], n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+             q0, q1, &wk);
+        inputs(w + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
+        memcpy(zs + (size_t)j * n, z, (size_t)n * sizeof(double));
+        record(z, wk.u, n, m, r, wk.pr, rec + (size_t)j * r);
+        double f = force(z, wk.u, n, m, wk.lz, wk.q);
+        if (fabs(f) > limits[j]) {
+            sat[j] = 1;
+            memcpy(u5, wk.u, (size_t)m * sizeof(double));
+            u5[m] = f > 0 ? limits[j] : -limits[j];
+            double w0 = 1.0 - lam[j], w1 = lam[j];
+            for (int i = 0; i < n; i++) {  /* (1 - lam)(Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5) */
+                double a = 0.0, b = 0.0;
+                for (int k = 0; k < n; k++) {
+                    a += phi_s0[(size_t)i * n + k] * z[k];
+                    b += phi_s1[(size_t)i * n + k] * z[k];
+                }
+                for (int k = 0; k <= m; k++) {
+                    a += gam_s0[(size_t)i * (m + 1) + k] * u5[k];
+                    b += gam_s1[(size_t)i * (m + 1) + k] * u5[k];
+                }
+                wk.y[i] = w0 * a + w1 * b;
+            }
+            memcpy(z, wk.y, (size_t)n * sizeof(double));
+        } else {
+            step(wk.ph, wk.ga, z, wk.u, n, m, wk.y);
+        }
+    }
+    free(u5);
+    free(wk.ph);
+    return 0;
+}
+
+/* the interface's version: kernels.py loads the library only if it is the one it was written for
+ * (a library left from an older build would otherwise be called with the wrong arguments) */
+LV_EXPORT int lv_abi_version(void) { return LV_ABI_VERSION; }
+
+static struct PyModuleDef holds_module = {PyModuleDef_HEAD_INIT, "_holds",
+                                          "lvctrl's per-hold recursions (called through ctypes).", -1, NULL};
+
+PyMODINIT_FUNC PyInit__holds(void) { return PyModule_Create(&holds_module); }
