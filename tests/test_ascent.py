@@ -126,3 +126,34 @@ def test_max_q_and_event_table(flight90):
     t = np.linspace(t_q - 2, t_q + 2, 401)
     assert np.all(flight90.dynamic_pressure_pa(t) <= flight90.dynamic_pressure_pa(t_q) + 1e-6)
     assert 40.0 < t_q < 60.0
+
+
+def test_cached_flight_is_the_integrated_one_to_the_last_bit(tmp_path, monkeypatch):
+    # the flight cache: a flight read back from it must equal the one integrated now
+    # (solve_ivp run with the cache off), its states at any instant and its events; a
+    # damaged file or an unwritable cache directory only means integrating again
+    from lvctrl.flight import ascent
+
+    veh = lvctrl.load_vehicle()
+    t = np.linspace(0.0, 120.0, 20001)
+    monkeypatch.setenv("LVCTRL_CACHE_DIR", "")
+    fresh = ascent.fly(veh, t_end=120.0)
+    monkeypatch.setenv("LVCTRL_CACHE_DIR", str(tmp_path))
+    first = ascent.fly(veh, t_end=120.0)  # integrated, and written
+    files = list(tmp_path.glob("flight-*.npz"))
+    assert len(files) == 1
+    again = ascent.fly(veh, t_end=120.0)  # read
+    assert again.nfev == fresh.nfev and again.segments[0][2] is not first.segments[0][2]
+    for f in (first, again):
+        assert np.array_equal(f.state(t), fresh.state(t))
+        assert f.events() == fresh.events()
+    # another vehicle (a heavier payload) is another entry
+    heavy = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, mass_kg=veh.payload.mass_kg + 100))
+    ascent.fly(heavy, t_end=120.0)
+    assert len(list(tmp_path.glob("flight-*.npz"))) == 2
+    files[0].write_bytes(b"not a zip archive")
+    assert np.array_equal(ascent.fly(veh, t_end=120.0).state(t), fresh.state(t))
+    blocked = tmp_path / "file"
+    blocked.write_text("")
+    monkeypatch.setenv("LVCTRL_CACHE_DIR", str(blocked / "sub"))  # a directory under a file
+    assert np.array_equal(ascent.fly(veh, t_end=120.0).state(t), fresh.state(t))

@@ -45,19 +45,32 @@ the end of the hold, the pitch-program corners, each ignition, tail-off start,
 burn-out and separation, and the fairing jettison.  The ascent is integrated
 segment by segment between them (DOP853), never across one; ground impact in a
 coast ends the flight (a terminal event).
+
+Each segment's dense output is kept as arrays (:class:`DenseSolution`: DOP853's
+interpolating polynomial per step, evaluated exactly as ``scipy``'s ``OdeSolution``
+does, for all instants at once) and, for a flight without the "Vibes" input, saved in
+the user's cache (``$LVCTRL_CACHE_DIR``, else ``$XDG_CACHE_HOME/lvctrl`` or
+``~/.cache/lvctrl``; ``LVCTRL_CACHE_DIR=""`` turns it off), keyed by the vehicle, the
+tolerances, the flight and mass-property code and the numpy and scipy versions: the
+next process reads the same arrays instead of integrating (and importing
+``scipy.integrate``), so a cached flight is the computed one to the last bit.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+import hashlib
+import os
+import zipfile
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
-from ..outputs import atomic_open
+from ..outputs import atomic_open, atomic_path
 from ..validation import check_positive
 
 __all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n",
@@ -121,6 +134,49 @@ def breakpoints(vehicle: Vehicle, t_end: float) -> np.ndarray:
     return pts[(pts >= 0.0) & (pts <= t_end)]
 
 
+class DenseSolution:
+    """DOP853's dense output over one segment, as arrays: ``scipy``'s ``OdeSolution`` of
+    ``Dop853DenseOutput`` steps, evaluated with the same arithmetic (the step chosen with
+    ``searchsorted(ts, t, side="left")``, then ``y = 0; y += F_k; y *= x or (1 - x)``, the
+    ``F`` in reverse, alternately, and ``+ y_old``), for every instant at once.
+
+    ``ts`` (S + 1,) the step boundaries; ``t_old``, ``h`` (S,); ``coeffs`` (S, K, n) each
+    step's ``F``; ``y_old`` (S, n).
+    """
+
+    def __init__(self, ts, t_old, h, coeffs, y_old):
+        self.ts, self.t_old, self.h = np.asarray(ts), np.asarray(t_old), np.asarray(h)
+        self.coeffs, self.y_old = np.asarray(coeffs), np.asarray(y_old)
+
+    @classmethod
+    def from_ode_solution(cls, sol) -> "DenseSolution | None":
+        """The arrays of a DOP853 ``OdeSolution``, or None if it is not made of steps with
+        ``t_old``, ``h``, ``F`` and ``y_old`` (another method, another scipy)."""
+        steps = getattr(sol, "interpolants", None)
+        if not steps or getattr(sol, "side", "left") != "left" or not getattr(sol, "ascending", True):
+            return None
+        try:
+            return cls(sol.ts, [st.t_old for st in steps], [st.h for st in steps],
+                       [np.array(st.F) for st in steps], [st.y_old for st in steps])
+        except (AttributeError, ValueError):
+            return None
+
+    def __call__(self, t) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        flat = t.ravel()
+        seg = np.clip(np.searchsorted(self.ts, flat, side="left") - 1, 0, self.t_old.size - 1)
+        x = ((flat - self.t_old[seg]) / self.h[seg])[:, None]
+        y = np.zeros((flat.size, self.y_old.shape[1]))
+        for i, k in enumerate(range(self.coeffs.shape[1] - 1, -1, -1)):
+            y += self.coeffs[seg, k]
+            if i % 2 == 0:
+                y *= x
+            else:
+                y *= 1 - x
+        y += self.y_old[seg]
+        return y.T.reshape((-1,) + t.shape)
+
+
 @dataclass(frozen=True)
 class FlightEvent:
     """A named instant of the flight and the state there."""
@@ -144,10 +200,12 @@ class Flight:
 
     vehicle: Vehicle
     t_end_s: float
-    segments: tuple  # ((t0, t1, OdeSolution), ...)
+    segments: tuple  # ((t0, t1, DenseSolution or OdeSolution), ...)
     vibes: object = None
     impact_s: float | None = None
     nfev: int = 0
+    #: the root searches' results once found ("mach1_s": None if never reached, "max_q_s"),
+    #: also read from the flight cache
     _cache: dict = field(default_factory=dict, repr=False)
 
     # -- raw state ---------------------------------------------------------
@@ -218,6 +276,16 @@ class Flight:
     # -- events ---------------------------------------------------------------
     def mach1_s(self) -> float:
         """First time the vehicle reaches Mach 1, s."""
+        if "mach1_s" not in self._cache:
+            try:
+                self._cache["mach1_s"] = self._find_mach1_s()
+            except ValueError:
+                self._cache["mach1_s"] = None
+        if self._cache["mach1_s"] is None:
+            raise ValueError("the flight never reaches Mach 1")
+        return self._cache["mach1_s"]
+
+    def _find_mach1_s(self) -> float:
         c = atmosphere(0.0, self.vehicle)[2]
         grid = np.linspace(0.0, min(self.t_end_s, self.vehicle.stages[0].burnout_s), 2001)
         v = self.speed_m_s(grid) - c
@@ -226,10 +294,15 @@ class Flight:
             raise ValueError("the flight never reaches Mach 1")
         from scipy.optimize import brentq
 
-        return brentq(lambda s: float(self.speed_m_s(s)) - c, grid[k - 1], grid[k], xtol=1e-9)
+        return float(brentq(lambda s: float(self.speed_m_s(s)) - c, grid[k - 1], grid[k], xtol=1e-9))
 
     def max_q_s(self) -> float:
         """Time of maximum dynamic pressure, s (within the first stage burn and beyond)."""
+        if "max_q_s" not in self._cache:
+            self._cache["max_q_s"] = self._find_max_q_s()
+        return self._cache["max_q_s"]
+
+    def _find_max_q_s(self) -> float:
         grid = np.linspace(0.0, self.t_end_s, 4001)
         k = int(np.argmax(self.dynamic_pressure_pa(grid)))
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
@@ -353,6 +426,12 @@ def fly(
     t_end = check_positive("t_end", t_end, "s")
     check_flight_time("t_end", t_end, veh)
     check_liftoff(veh)
+    key = _cache_key(veh, t_end, rtol, atol) if vibes is None else None
+    cached = _read_cached(key, veh)
+    if cached is not None:
+        return cached
+    from scipy.integrate import solve_ivp
+
     asc = veh.ascent
     rhs = _rhs_factory(veh, vibes)
     pts = breakpoints(veh, t_end)
@@ -376,14 +455,95 @@ def fly(
         if not sol.success:
             raise RuntimeError(f"ascent integration failed in [{t0:g}, {t1:g}] s: {sol.message}")
         nfev += sol.nfev
-        segments.append((t0, float(sol.t[-1]), sol.sol))
+        dense = DenseSolution.from_ode_solution(sol.sol)
+        segments.append((t0, float(sol.t[-1]), sol.sol if dense is None else dense))
         y = sol.y[:, -1]
         if sol.status == 1:
             impact_s = float(sol.t[-1])
             break
     t_stop = segments[-1][1]
-    return Flight(vehicle=veh, t_end_s=t_stop, segments=tuple(segments), vibes=vibes,
-                  impact_s=impact_s, nfev=nfev)
+    flight = Flight(vehicle=veh, t_end_s=t_stop, segments=tuple(segments), vibes=vibes,
+                    impact_s=impact_s, nfev=nfev)
+    _write_cached(key, flight)
+    return flight
+
+
+#: the modules whose code decides a flight (their source is part of the cache key)
+_FLIGHT_CODE = ("flight/ascent.py", "model/massprops.py", "model/vehicle.py")
+
+
+def _cache_dir() -> Path | None:
+    """Where flights are cached: ``$LVCTRL_CACHE_DIR`` (empty: nowhere), else
+    ``$XDG_CACHE_HOME/lvctrl`` or ``~/.cache/lvctrl``."""
+    env = os.environ.get("LVCTRL_CACHE_DIR")
+    if env is not None:
+        return Path(env) if env else None
+    base = os.environ.get("XDG_CACHE_HOME")
+    return (Path(base) if base else Path.home() / ".cache") / "lvctrl"
+
+
+def _cache_key(veh: Vehicle, t_end: float, rtol: float, atol: float) -> str:
+    """A digest of everything a flight depends on: the vehicle (not where it was read
+    from), ``t_end`` and the tolerances, the code of :data:`_FLIGHT_CODE`, numpy's and
+    scipy's versions."""
+    import scipy
+
+    h = hashlib.sha256()
+    h.update(repr((dataclasses.replace(veh, source=""), float(t_end), float(rtol), float(atol),
+                   np.__version__, scipy.__version__)).encode())
+    root = Path(__file__).resolve().parents[1]
+    for name in _FLIGHT_CODE:
+        h.update((root / name).read_bytes())
+    return h.hexdigest()
+
+
+def _read_cached(key: str | None, veh: Vehicle) -> Flight | None:
+    """The cached flight of ``key``, or None (no cache, no file, or a file that is not a
+    whole flight of this key: then it is computed again)."""
+    folder = _cache_dir()
+    if key is None or folder is None:
+        return None
+    path = folder / f"flight-{key[:32]}.npz"
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if str(data["key"]) != key:
+                return None
+            bounds = data["bounds"]
+            segments = tuple(
+                (float(t0), float(t1), DenseSolution(*(data[f"{name}_{k}"] for name in
+                                                       ("ts", "t_old", "h", "coeffs", "y_old"))))
+                for k, (t0, t1) in enumerate(bounds))
+            impact, mach1 = float(data["impact_s"]), float(data["mach1_s"])
+            roots = {"mach1_s": None if np.isnan(mach1) else mach1, "max_q_s": float(data["max_q_s"])}
+            return Flight(vehicle=veh, t_end_s=float(bounds[-1, 1]), segments=segments,
+                          impact_s=None if np.isnan(impact) else impact, nfev=int(data["nfev"]),
+                          _cache=roots)
+    except (OSError, KeyError, ValueError, EOFError, IndexError, zipfile.BadZipFile):
+        return None
+
+
+def _write_cached(key: str | None, flight: Flight) -> None:
+    """Save ``flight`` under ``key`` (atomically); a cache that cannot be written is
+    skipped, the flight is returned all the same."""
+    folder = _cache_dir()
+    if key is None or folder is None or not all(isinstance(s[2], DenseSolution) for s in flight.segments):
+        return
+    try:  # the events' root searches, so that a cached flight needs no scipy.optimize either
+        mach1 = flight.mach1_s()
+    except ValueError:
+        mach1 = np.nan
+    arrays = {"key": np.array(key), "bounds": np.array([(s[0], s[1]) for s in flight.segments]),
+              "impact_s": np.array(np.nan if flight.impact_s is None else flight.impact_s),
+              "nfev": np.array(flight.nfev), "mach1_s": np.array(mach1),
+              "max_q_s": np.array(flight.max_q_s())}
+    for k, (_, _, d) in enumerate(flight.segments):
+        arrays.update({f"ts_{k}": d.ts, f"t_old_{k}": d.t_old, f"h_{k}": d.h, f"coeffs_{k}": d.coeffs,
+                       f"y_old_{k}": d.y_old})
+    try:
+        with atomic_path(folder / f"flight-{key[:32]}.npz") as tmp:
+            np.savez(tmp, **arrays)
+    except OSError:
+        pass
 
 
 FLIGHT_CSV_COLUMNS = (
