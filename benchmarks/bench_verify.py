@@ -5,11 +5,14 @@ Peers, measured in the same run on the same noise (seed 0):
   (b) solve_ivp DOP853 at rtol 1e-10 (the tight reference),
 both through lvctrl.sim.reference (one solve_ivp per 1/400 s hold, the held noise being a step
 at every sample; coefficients interpolated within each hold). lvctrl's in-process timings
-are the best of three warm calls (the numba kernels compiled and cached, the first call
-made); each peer runs once.  It also times the command a user types, `lvctrl verify
-designs/pid_32hz.toml` (lateral on, as by default), as a whole process: median of five.
+are the best of three warm calls (the first call made); each peer runs once.  It also
+times the command a user types, `lvctrl verify designs/pid_32hz.toml` (lateral on, as by
+default), as a whole process: median of five, on a quiet machine and with a CPU-bound
+process running beside it (the ratio of the two printed), the console script next to this
+Python (what a virtualenv's `lvctrl` is; a pyenv shim on PATH adds its own ~0.1 s), after
+one run that fills the flight cache; beside it, a bare `python -c pass` for scale.
 Everything runs with one BLAS thread (threadpoolctl; the matrices are at most 30 x 30),
-which it prints.
+which it prints, and it prints which recursion runs (C, numba or Python).
 
     python benchmarks/bench_verify.py [--design designs/pid_32hz.toml] [--span 0:90]
 """
@@ -17,8 +20,8 @@ which it prints.
 from __future__ import annotations
 
 import argparse
-import shutil
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -29,6 +32,7 @@ import lvctrl
 from lvctrl.flight.ascent import fly
 from lvctrl.sim.engine import flight_samples
 from lvctrl.sim.engine import noise_draws as _draws
+from lvctrl.sim.kernels import BACKEND
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.verify import simulate_design, verify
@@ -79,11 +83,17 @@ def main():
     t_sim, rec = best_of(lambda: simulate_design(design, flight, draws, t0, samples=samples))
     blas = ", ".join(f"{i['internal_api']} {i['num_threads']} thread(s)" for i in threadpool_info()
                      if i["user_api"] == "blas")
-    print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0; BLAS: {blas}")
-    cmd = _command_time(args.design) if args.span == "0:90" else None
-    if cmd is not None:
+    print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0; BLAS: {blas}; "
+          f"recursion: {BACKEND}")
+    if args.span == "0:90":
+        exe = Path(sys.executable).with_name("lvctrl")
+        quiet, busy = _command_time([str(exe), "verify", args.design]), None
+        with _cpu_hog():
+            busy = _command_time([str(exe), "verify", args.design])
+        bare = _command_time([sys.executable, "-c", "pass"])
         print(f"`lvctrl verify {Path(args.design).relative_to(ROOT)}` (whole process, median of 5): "
-              f"{cmd:6.2f} s")
+              f"{quiet:6.2f} s quiet, {busy:6.2f} s beside a CPU-bound process ({busy / quiet:.2f}x); "
+              f"`python -c pass` {bare:.2f} s")
     print(f"lvctrl.verify, warm, lateral on (the default):      {t_verify_lat:8.3f} s")
     print(f"lvctrl.verify, warm, lateral off (design + baseline + flight): {t_verify:5.3f} s")
     print("  (the flight, the baseline and the passive lateral run shared from the first call;")
@@ -111,18 +121,28 @@ def main():
           f"sub-component {result.sub_rms_g:.4f} g")
 
 
-def _command_time(design: str, repeat: int = 5) -> float | None:
-    """Median wall time of ``lvctrl verify DESIGN`` as a whole process (None without it)."""
-    exe = shutil.which("lvctrl")
-    if exe is None:
-        return None
-    subprocess.run([exe, "verify", design], capture_output=True, check=True)  # numba cache warm
+def _command_time(cmd: list, repeat: int = 5) -> float:
+    """Median wall time of ``cmd`` as a whole process, after one run (caches filled)."""
+    subprocess.run(cmd, capture_output=True, check=True)
     times = []
     for _ in range(repeat):
         t = time.perf_counter()
-        subprocess.run([exe, "verify", design], capture_output=True, check=True)
+        subprocess.run(cmd, capture_output=True, check=True)
         times.append(time.perf_counter() - t)
     return float(np.median(times))
+
+
+class _cpu_hog:
+    """A busy-looping process for the duration of a ``with`` block."""
+
+    def __enter__(self):
+        self.proc = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        time.sleep(0.2)
+        return self
+
+    def __exit__(self, *exc):
+        self.proc.kill()
+        self.proc.wait()
 
 
 if __name__ == "__main__":

@@ -43,7 +43,7 @@ from .engine import (
     span_flight,
     span_indices,
 )
-from .lateral import LateralModel, fly_lateral, isolator_floor, lateral_summary
+from .lateral import LateralModel, fly_lateral, fly_lateral_many, isolator_floor, lateral_summary
 from .loop import Coefficients
 from .metrics import psd, run_metrics, sliding_rms, spectrogram, transmission_ratio
 
@@ -308,13 +308,13 @@ class VerificationResult:
 
 
 def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: float, samples,
-             force: np.ndarray, shared, controller=None):
+             force: np.ndarray, shared, controller=None, kw: dict | None = None):
     """The lateral run beside the axial one and its summary (fairing envelope, GN&C floor).
     Without a lateral controller the run depends on the isolator alone and is shared."""
     veh = flight.vehicle
     key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
     lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
-                                                axial_force_n=force, controller=controller))
+                                                axial_force_n=force, controller=controller, **(kw or {})))
     return lateral_summary(lrec, isolator_floor(design, (t0, t1), veh), veh, axial_force_n=force,
                            axial_limit_n=design.actuator.limit_n)
 
@@ -395,7 +395,8 @@ def verify(
     controller=None,
     lateral_controller=None,
     feedback: str = "negative",
-) -> VerificationResult:
+    seeds=None,
+) -> VerificationResult | list[VerificationResult]:
     """Fly ``design`` through the flight and measure what the payload sees.
 
     Parameters
@@ -425,10 +426,16 @@ def verify(
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
         fairing envelope, and the isolator modes against the GN&C floor.
+    seeds : iterable of int, optional
+        Many flights at once: the design, its baseline and the lateral run flown on all
+        these seeds together through one set of transitions
+        (:func:`lvctrl.sim.engine.simulate_many`; :data:`SEED_CHUNK` seeds at a time),
+        a list of results in the seeds' order, each equal to ``verify(design,
+        seed=s)``'s.  Not with ``seed``, ``white_noise`` or ``coupled``.
 
     Returns
     -------
-    VerificationResult
+    VerificationResult, or a list of them with ``seeds``
         With the baseline (hard mount) simulated on the same noise.  A design
         that diverges is reported with ``stable = False`` and ``diverged_at_s``;
         its records stop there (no NaN).
@@ -438,22 +445,71 @@ def verify(
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
-    draws = noise_draws(k0, k1, seed, white_noise)
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
-    flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
-                                           seed if white_noise is None else None, kw)
     ctrl = None if controller is None else StateSpaceSpec.from_lti(controller, feedback).realization()
     lat_ctrl = (None if lateral_controller is None
                 else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
+    if seeds is not None:
+        if white_noise is not None or coupled or seed != 0:
+            raise ValueError("seeds: given with seed, white_noise or coupled; allowed: seeds alone "
+                             "(an iterable of integers >= 0)")
+        return _verify_seeds(design, veh, _check_seed_list(seeds), k0, k1, kw, ctrl, lat_ctrl, lateral)
+    draws = noise_draws(k0, k1, seed, white_noise)
+    flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
+                                           seed if white_noise is None else None, kw)
     rec = simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_design(
         baseline_design(veh), flight, draws, t0, samples=samples, **kw))
     if rec.t_s.size == 0:
         raise ValueError(f"design {design.name!r} diverged at the first sample")
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
-                    shared if lat_ctrl is None else None, lat_ctrl) if lateral else None)
+                    shared if lat_ctrl is None else None, lat_ctrl, kw) if lateral else None)
     return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
                    frozen_stability(design, veh, ctrl), flight, lat)
+
+
+#: how many seeds :func:`verify` flies together with ``seeds=`` (the records of a chunk are
+#: in memory at once: about 6 MB per seed and run over 90 s)
+SEED_CHUNK = 32
+
+
+def _check_seed_list(seeds) -> list[int]:
+    """``seeds`` as a non-empty list of integers >= 0, or a ``ValueError`` naming it."""
+    try:
+        out = list(seeds)
+    except TypeError:
+        out = None
+    if not out or not all(isinstance(s, (int, np.integer)) and not isinstance(s, bool) and s >= 0
+                          for s in out):
+        raise ValueError(f"seeds: got {seeds!r}; allowed: a non-empty iterable of integers >= 0")
+    return [int(s) for s in out]
+
+
+def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: int, kw: dict, ctrl,
+                  lat_ctrl, lateral: bool) -> list[VerificationResult]:
+    """:func:`verify` on many seeds: each chunk of seeds flown together, design, baseline and
+    lateral run; per seed the result ``verify(design, seed=s)`` gives."""
+    ts = veh.environment.sample_time_s
+    t0, t1 = k0 * ts, k1 * ts
+    flight, samples = span_flight(veh, k0, k1)
+    frozen = frozen_stability(design, veh, ctrl)
+    out = []
+    for c in range(0, len(seeds), SEED_CHUNK):
+        chunk = seeds[c:c + SEED_CHUNK]
+        draws = np.stack([noise_draws(k0, k1, s, None) for s in chunk])
+        recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
+        bases = simulate_designs(baseline_design(veh), flight, draws, t0, samples=samples, **kw)
+        lrecs = (fly_lateral_many(design, flight, draws, t0, samples=samples,
+                                  axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
+                 if lateral else [None] * len(chunk))
+        for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):
+            if rec.t_s.size == 0:
+                raise ValueError(f"design {design.name!r} diverged at the first sample (seed {s})")
+            lat = None if lrec is None else lateral_summary(
+                lrec, isolator_floor(design, (t0, t1), veh), veh, axial_force_n=rec["actuator_n"],
+                axial_limit_n=design.actuator.limit_n)
+            out.append(_result(design, s, (t0, t1), rec, base, frozen, flight, lat))
+    return out
 
 
 def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: SimulationRecord,
