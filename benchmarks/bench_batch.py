@@ -6,6 +6,7 @@ Peers, in the same run on the same seeds 0..N-1 (0-90 s, pid_32hz, lateral off):
   (b) the batched path ``lvctrl.studies.runs``: each design's seeds flown together
       through one set of transitions (``lvctrl.sim.engine.simulate_many``), the design
       and its baseline, split over the workers;
+  (c) ``lvctrl.verify(design, seeds=range(N))`` in this one process (full results);
 and a floor: a bare compiled loop of the same number of 20-state matrix-vector products
 (one per hold, numba, no allocation).  One BLAS thread throughout (printed).
 
@@ -22,6 +23,7 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
+from lvctrl.sim.kernels import BACKEND
 from lvctrl.sim.verify import baseline_design
 from lvctrl.studies.runs import batches, execute, flatten
 
@@ -65,7 +67,8 @@ def main():
     span = (0.0, 90.0)
     blas = ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
                      if i["user_api"] == "blas")
-    print(f"{args.seeds} flights of {design.name}, 0-90 s, lateral off; BLAS threads: {blas}")
+    print(f"{args.seeds} flights of {design.name}, 0-90 s, lateral off; BLAS threads: {blas}; "
+          f"recursion: {BACKEND}")
     lvctrl.verify(design, span_s=span, seed=0, lateral=False)  # kernels loaded, flight cached
     t = time.perf_counter()
     separate = [lvctrl.verify(design, span_s=span, seed=s, lateral=False) for s in range(args.seeds)]
@@ -78,6 +81,12 @@ def main():
         t_b = time.perf_counter() - t
         print(f"(b) batched, {label:18s} on {args.workers} workers:        {t_b:7.2f} s   "
               f"(a)/(b) = {t_sep / t_b:5.1f}x")
+    t = time.perf_counter()
+    together = lvctrl.verify(design, span_s=span, seeds=range(args.seeds), lateral=False)
+    t_c = time.perf_counter() - t
+    print(f"(c) verify(seeds=range({args.seeds})), one process:          {t_c:7.2f} s   "
+          f"(a)/(c) = {t_sep / t_c:5.1f}x")
+    assert all(a.payload_rms_g == b.payload_rms_g for a, b in zip(together, separate))
     mine = {s: r for task, s, r in rows if task.design is design}
     same = max(abs(mine[s]["payload_rms_g"] - separate[s].payload_rms_g) for s in range(args.seeds))
     print(f"largest payload RMS difference batched vs separate: {same:.1e} g")

@@ -145,7 +145,7 @@ def test_outputs_and_bad_input(tmp_path):
         verify(DESIGN["baseline"], span_s=(25.0, 26.0), white_noise=np.zeros((5, 2)))
 
 
-def _kernel_case(seeds=3, n=12, length=40, p=2, q=2, r=5, seed=5):
+def _kernel_case(seeds=6, n=12, length=40, p=2, q=2, r=5, seed=5):
     """Random arguments of the recursions (kernels.run_free_rec), untransposed copies too."""
     rng = np.random.default_rng(seed)
     m = p + q
@@ -179,7 +179,8 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     slow = _free(_kernels.python_run_free_rec, c)
     for a, b in zip(fast, slow):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
-    # each seed of the batch is what it is alone, to the last bit
+    # each seed of the batch is what it is alone, to the last bit (the C recursion advances
+    # seeds four at a time and the rest one by one: six seeds take both paths)
     for s in range(c["w"].shape[0]):
         alone = _free(_kernels.run_free_rec, c, slice(s, s + 1))
         assert all(np.array_equal(a[0], b[s]) for a, b in zip(alone, fast))

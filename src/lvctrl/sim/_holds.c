@@ -103,6 +103,43 @@ static void step(const double *restrict ph, const double *restrict ga, double *r
     memcpy(z, y, (size_t)n * sizeof(double));
 }
 
+/* step() of four seeds at once: each seed's sums are step()'s, in the same order (so a seed
+ * is advanced to the same bits in a block of four as alone); the matrices are read once for
+ * the four */
+static void step4(const double *restrict ph, const double *restrict ga, double *restrict z0,
+                  double *restrict z1, double *restrict z2, double *restrict z3, const double *restrict u,
+                  int n, int m, double *restrict y) {
+    double *restrict y0 = y, *restrict y1 = y + n, *restrict y2 = y + 2 * n, *restrict y3 = y + 3 * n;
+    int k, i;
+    for (i = 0; i < 4 * n; i++) y[i] = 0.0;
+    for (k = 0; k < n; k++) {
+        const double *row = ph + (size_t)k * n;
+        double a0 = z0[k], a1 = z1[k], a2 = z2[k], a3 = z3[k];
+        for (i = 0; i < n; i++) {
+            double c = row[i];
+            y0[i] += c * a0;
+            y1[i] += c * a1;
+            y2[i] += c * a2;
+            y3[i] += c * a3;
+        }
+    }
+    for (k = 0; k < m; k++) {
+        const double *row = ga + (size_t)k * n;
+        double a0 = u[k], a1 = u[m + k], a2 = u[2 * m + k], a3 = u[3 * m + k];
+        for (i = 0; i < n; i++) {
+            double c = row[i];
+            y0[i] += c * a0;
+            y1[i] += c * a1;
+            y2[i] += c * a2;
+            y3[i] += c * a3;
+        }
+    }
+    memcpy(z0, y0, (size_t)n * sizeof(double));
+    memcpy(z1, y1, (size_t)n * sizeof(double));
+    memcpy(z2, y2, (size_t)n * sizeof(double));
+    memcpy(z3, y3, (size_t)n * sizeof(double));
+}
+
 /* the largest |z[k]| of the first four, NaN if one is NaN (kernels: the head) */
 static double head_of(const double *z) {
     double top = 0.0;
@@ -152,18 +189,30 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
+    double *u4 = (double *)malloc((size_t)4 * (m + n) * sizeof(double));
+    if (u4 == NULL) {
+        free(wk.ph);
+        return -1;
+    }
+    double *y4 = u4 + 4 * m;
+    int full = seeds - seeds % 4;
     for (int j = 0; j < length; j++) {
         hold(1.0 - lam[j], lam[j], n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
              q0, q1, &wk);
         for (int s = 0; s < seeds; s++) {
             double *z = zt + (size_t)s * n;
-            inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
-            record(z, wk.u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
-            ua[(size_t)s * length + j] = force(z, wk.u, n, m, wk.lz, wk.q);
+            double *u = s < full ? u4 + (size_t)(s % 4) * m : wk.u;
+            inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, u);
+            record(z, u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
+            ua[(size_t)s * length + j] = force(z, u, n, m, wk.lz, wk.q);
             head[(size_t)s * length + j] = head_of(z);
-            step(wk.ph, wk.ga, z, wk.u, n, m, wk.y);
+            if (s >= full)
+                step(wk.ph, wk.ga, z, u, n, m, wk.y);
+            else if (s % 4 == 3)
+                step4(wk.ph, wk.ga, z - 3 * n, z - 2 * n, z - n, z, u4, n, m, y4);
         }
     }
+    free(u4);
     free(wk.ph);
     return 0;
 }
