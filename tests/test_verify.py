@@ -161,13 +161,18 @@ def _kernel_case(seeds=6, n=12, length=40, p=2, q=2, r=5, seed=5):
     return c
 
 
+def _pack(c):
+    from lvctrl.sim.kernels import pack
+
+    return pack(c["phi0"].T, c["dphi"].T, c["gam0"].T, c["gam1"].T, c["p_ll"], c["p_x"], c["p_ee"], c["d_l"],
+                c["d_e"], c["lz0"], c["lz1"], c["q0"], c["q1"])
+
+
 def _free(kernel, c, sl=slice(None)):
     seeds, length = c["w"][sl].shape[:2]
     r = c["p_ll"].shape[1]
     rec, ua, head = np.empty((seeds, length, r)), np.empty((seeds, length)), np.empty((seeds, length))
-    z = kernel(c["phi0"].T.copy(), c["dphi"].T.copy(), c["gam0"].T.copy(), c["gam1"].T.copy(), c["lam"],
-               c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], c["p_ll"], c["p_x"], c["p_ee"], c["d_l"],
-               c["d_e"], c["lz0"], c["lz1"], c["q0"], c["q1"], rec, ua, head)
+    z = kernel(_pack(c), c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], rec, ua, head)
     return z, rec, ua, head
 
 
@@ -209,9 +214,7 @@ def _limited(kernel, c, limits, sat_mats):
     length, n = c["w"].shape[1], c["z0"].shape[1]
     zs, rec = np.empty((length, n)), np.empty((length, c["p_ll"].shape[1]))
     sat = np.zeros(length, dtype=bool)
-    z = kernel(c["phi0"].T.copy(), c["dphi"].T.copy(), c["gam0"].T.copy(), c["gam1"].T.copy(), c["lam"],
-               c["z0"][0].copy(), zs, c["w"][0], c["sg"], c["x"], c["p_ll"], c["p_x"], c["p_ee"], c["d_l"],
-               c["d_e"], c["lz0"], c["lz1"], c["q0"], c["q1"], limits, *sat_mats, rec, sat)
+    z = kernel(_pack(c), c["z0"][0].copy(), zs, c["w"][0], c["sg"], c["x"], limits, *sat_mats, rec, sat)
     return z, zs, rec, sat
 
 

@@ -26,7 +26,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 2
+#define LV_ABI_VERSION 3
 
 typedef struct {
     double *ph, *ga, *pr, *lz, *q, *y, *u;
@@ -153,11 +153,11 @@ static double head_of(const double *z) {
     return top;
 }
 
-/* the block's constants, packed by kernels._c_kernels in this order: Phi0^T, dPhi^T (n, n),
- * Gamma0^T, Gamma1^T (m, n), P_LL, P_X, P_EE (n + m, r), D_L, D_E (m, r), lz0, lz1 (n), q0, q1 (m),
- * lam (length) */
+/* the block's constants, packed by kernels.pack in this order: Phi0^T, dPhi^T (n, n),
+ * Gamma0^T, Gamma1^T (m, n), P_LL, P_X, P_EE (n + m, r), D_L, D_E (m, r), lz0, lz1 (n), q0, q1 (m);
+ * hold j of a block of L sits at lam = (j + 1/2) / L */
 typedef struct {
-    const double *phi0, *dphi, *gam0, *gam1, *p_ll, *p_x, *p_ee, *d_l, *d_e, *lz0, *lz1, *q0, *q1, *lam;
+    const double *phi0, *dphi, *gam0, *gam1, *p_ll, *p_x, *p_ee, *d_l, *d_e, *lz0, *lz1, *q0, *q1;
 } block_t;
 
 static block_t unpack(const double *pack, int n, int m, int r) {
@@ -175,7 +175,6 @@ static block_t unpack(const double *pack, int n, int m, int r) {
     b.lz1 = b.lz0 + n;
     b.q0 = b.lz1 + n;
     b.q1 = b.q0 + m;
-    b.lam = b.q1 + m;
     return b;
 }
 
@@ -184,7 +183,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
                               double *rec, long rec_stride, double *ua, double *head) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
-    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1, *lam = bk.lam;
+    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1;
     const double *p_ll = bk.p_ll, *p_x = bk.p_x, *p_ee = bk.p_ee, *d_l = bk.d_l, *d_e = bk.d_e;
     const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
     work_t wk;
@@ -197,7 +196,8 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     double *y4 = u4 + 4 * m;
     int full = seeds - seeds % 4;
     for (int j = 0; j < length; j++) {
-        hold(1.0 - lam[j], lam[j], n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+        double lam = (j + 0.5) / length;
+        hold(1.0 - lam, lam, n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
              q0, q1, &wk);
         for (int s = 0; s < seeds; s++) {
             double *z = zt + (size_t)s * n;
@@ -223,7 +223,7 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
                              const double *gam_s1, double *rec, unsigned char *sat) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
-    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1, *lam = bk.lam;
+    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1;
     const double *p_ll = bk.p_ll, *p_x = bk.p_x, *p_ee = bk.p_ee, *d_l = bk.d_l, *d_e = bk.d_e;
     const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
     work_t wk;
@@ -234,7 +234,8 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
         return -1;
     }
     for (int j = 0; j < length; j++) {
-        hold(1.0 - lam[j], lam[j], n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+        double lam = (j + 0.5) / length;
+        hold(1.0 - lam, lam, n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
              q0, q1, &wk);
         inputs(w + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
         memcpy(zs + (size_t)j * n, z, (size_t)n * sizeof(double));
@@ -244,7 +245,7 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
             sat[j] = 1;
             memcpy(u5, wk.u, (size_t)m * sizeof(double));
             u5[m] = f > 0 ? limits[j] : -limits[j];
-            double w0 = 1.0 - lam[j], w1 = lam[j];
+            double w0 = 1.0 - lam, w1 = lam;
             for (int i = 0; i < n; i++) {  /* (1 - lam)(Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5) */
                 double a = 0.0, b = 0.0;
                 for (int k = 0; k < n; k++) {

@@ -60,7 +60,7 @@ from ..flight.ascent import Flight, breakpoints, fly, loads_from_state
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle
 from ..validation import check_positive
-from .kernels import run_free_rec, run_limited
+from .kernels import pack, run_free_rec, run_limited
 from .loop import Coefficients, VibrationModel
 
 __all__ = ["simulate", "simulate_many", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
@@ -312,24 +312,18 @@ class Transitions:
             self.has_saturation = True
 
 
-def _record_products(left: "Transitions", end: "Transitions"):
-    """``[Phi_h; Gamma_h]^T`` of each end times each end's record rows: the three matrices
-    the interpolated record of a block is made of (see :func:`advance_block`)."""
-    hl = np.vstack([left.phi_h.T, left.gam_h.T])
-    he = np.vstack([end.phi_h.T, end.gam_h.T])
-    return hl @ left.cr.T, he @ left.cr.T + hl @ end.cr.T, he @ end.cr.T
-
-
-def advance_block(left: "Transitions", end: "Transitions", w: np.ndarray, sg: np.ndarray,
-                  x: np.ndarray, z: np.ndarray, limits: np.ndarray | None, actuator_col: int,
-                  rec: np.ndarray, sat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np.ndarray,
+                  sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
+                  actuator_col: int, rec: np.ndarray, sat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
-    (``left``, ``end``; second order in the block length).  With ``limits`` (one
-    per seed and hold) the sampled limiter acts on the force at the middle of each
-    hold: it is predicted with the unsaturated half-step transition, and where it
-    passes the limit the limit is held over that hold.
+    (``left``, ``end``; second order in the block length), whose constants ``pk``
+    (:func:`lvctrl.sim.kernels.pack`, made for every block at once by
+    :meth:`Edges.packs`) the compiled recursion reads.  With ``limits`` (one per seed and
+    hold) the sampled limiter acts on the force at the middle of each hold: it is
+    predicted with the unsaturated half-step transition, and where it passes the limit
+    the limit is held over that hold.
 
     The held inputs are ``u = [w sg, x]``: ``w`` (N, holds, p) each seed's noise draws,
     ``sg`` (holds, p) their gains, ``x`` (holds, q) the inputs all seeds share; ``z`` (N,
@@ -342,26 +336,11 @@ def advance_block(left: "Transitions", end: "Transitions", w: np.ndarray, sg: np
     each hold's start, NaN when not finite.
     """
     seeds, length = w.shape[0], w.shape[1]
-    lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
-    n, m = z.shape[1], w.shape[2] + x.shape[1]
+    n = z.shape[1]
     z0 = np.array(z, dtype=float)
-    t = np.ascontiguousarray
-    mats = (t(left.phi.T), t((end.phi - left.phi).T), t(left.gam.T), t(end.gam.T))
-    # the record rows at mid-hold interpolate the half-step transitions and the rows
-    # themselves: rec = w0^2 X P_LL + w0 w1 X P_X + w1^2 X P_EE + u (w0 D_L + w1 D_E),
-    # X = [z, u], the products P precomputed; the compiled recursion forms each hold's
-    # combination once and applies it to every seed
-    p_ll, p_x, p_ee = _record_products(left, end)
-    recs = (p_ll, p_x, p_ee, t(left.dr.T), t(end.dr.T))
-    if limits is not None:  # the mid-hold force: lz Phi_h z + (Gamma_h^T lz + Lu) u, interpolated
-        lz0 = left.lz @ left.phi_h
-        force = (lz0, end.lz @ end.phi_h - lz0, left.gam_h.T @ left.lz + left.lu,
-                 end.gam_h.T @ end.lz + end.lu)
-    else:
-        force = (np.zeros(n), np.zeros(n), np.zeros(m), np.zeros(m))
     ua = np.empty((seeds, length))
     head = np.empty((seeds, length))
-    z = run_free_rec(*mats, lam, z0.copy(), w, sg, x, *recs, *force, rec, ua, head)
+    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head)
     if limits is None:
         return z, head
     # the unlimited path's mid-hold forces: if none comes near its limit, the limited
@@ -371,11 +350,11 @@ def advance_block(left: "Transitions", end: "Transitions", w: np.ndarray, sg: np
     if np.any(near):
         left.ensure_saturation()
         end.ensure_saturation()
+    lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
     for s in np.nonzero(near)[0]:
         zs = np.empty((length, n))
-        z[s] = run_limited(*mats, lam, z0[s].copy(), zs, w[s], sg, x, *recs, *force,
-                           np.ascontiguousarray(limits[s], dtype=float), left.phi_s, left.gam_s,
-                           end.phi_s, end.gam_s, rec[s], sat[s])
+        z[s] = run_limited(pk, z0[s].copy(), zs, w[s], sg, x, np.ascontiguousarray(limits[s], dtype=float),
+                           left.phi_s, left.gam_s, end.phi_s, end.gam_s, rec[s], sat[s])
         head[s] = np.max(np.abs(zs[:, :4]), axis=1)
         js = np.nonzero(sat[s])[0]
         if js.size:  # the saturated holds: the limit held as an input
@@ -447,7 +426,7 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
                     ends=list(starts[1:]) + [n], steps=list(steps))
 
 
-def run_blocks(sched: Schedule, fs: FlightSamples, transitions, draws: np.ndarray, extra: np.ndarray,
+def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
                z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
                bound: float, filters: tuple[slice, slice], remap) -> list:
     """Advance a span block by block, every seed through the same transitions.
@@ -466,14 +445,19 @@ def run_blocks(sched: Schedule, fs: FlightSamples, transitions, draws: np.ndarra
     seeds, n = draws.shape[0], draws.shape[1]
     out = [(n, None)] * seeds
     active = np.arange(seeds)
-    right = transitions(0, +1)
+    # each block's two ends, known before the run: a block starts from the previous
+    # one's end unless an event lies on that edge
+    ends = [(e, -1) for e in sched.ends]
+    lefts = [(0, +1)] + [(sched.starts[bi], +1) if sched.event_after(bi - 1, fs) else ends[bi - 1]
+                         for bi in range(1, len(sched.starts))]
+    packs = edges.packs(lefts, ends, limits is not None)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
-        left, end = right, transitions(e, -1)
+        left, end = edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])
         every = active.size == seeds  # then views, written in place; else copies, put back
         sel = slice(None) if every else active
         rec_b = rec[:, b:e] if every else np.empty((active.size, e - b, rec.shape[2]))
         sat_b = sat[:, b:e] if every else np.zeros((active.size, e - b), dtype=bool)
-        z_new, head = advance_block(left[0], end[0], draws[sel, b:e], sched.noise_gain[b:e],
+        z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                     extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
                                     actuator_col, rec_b, sat_b)
         if not every:
@@ -488,12 +472,11 @@ def run_blocks(sched: Schedule, fs: FlightSamples, transitions, draws: np.ndarra
         if e == n or active.size == 0:
             break
         if not sched.event_after(bi, fs):
-            right = end
             continue
-        right = transitions(e, +1)
         if sched.steps[bi + 1]:
+            before, after = edges.coefs[ends[bi]], edges.coefs[lefts[bi + 1]]
             for s in active:
-                remap(e, end[1], right[1], z[s])  # z[s]: a view, mapped in place
+                remap(e, before, after, z[s])  # z[s]: a view, mapped in place
         carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
                                     (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
     return out
@@ -588,7 +571,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
             raise ValueError(f"records: got {unknown[0]!r}; allowed: {', '.join(names)}")
         names = tuple(r for r in names if r in set(records) | {"actuator_n"})
     rows = [model.record_names.index(r) for r in names]
-    transitions = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows)
+    edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows)
     rec = np.empty((seeds, n, len(names)))
     sat = np.zeros((seeds, n), dtype=bool)
     z = model.initial_state(flight, t0)
@@ -596,7 +579,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         z[model.idx["res"]] = model.resonant_state(t0)
     z = np.tile(z, (seeds, 1))
     results = run_blocks(
-        sched, fs, transitions, draws, extra, z, rec, sat, limits=limits,
+        sched, fs, edges, draws, extra, z, rec, sat, limits=limits,
         actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
         filters=(model.idx["fm"], model.idx["fa"]),
         remap=lambda e, before, after, zz: model.remap(zz, before, after))
@@ -622,7 +605,7 @@ def _rows(mats: dict, rows: list) -> dict:
 
 def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
                       ts: float, saturation: bool, rows: list):
-    """``transitions(k, side)`` for :func:`run_blocks`: every edge's matrices and exact
+    """The :class:`Edges` of :func:`run_blocks`: every edge's matrices and exact
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
     eps = 1e-9
@@ -644,12 +627,61 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
                                                                            scaled=True))))
     keys = list(mats)
     stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]), ts)
-    zohs = {k: tuple(s[i] for s in stacked) for i, k in enumerate(keys)}
 
-    def transitions(k: int, side: int):
-        coef = coefs[(k, side)]
-        make_sat = (lambda: _rows(model.matrices(coef, scaled=True, saturation=True), rows)
-                    ) if saturation else None
-        return Transitions(mats[(k, side)], zohs[(k, side)], ts, make_sat), coef
+    def make_saturated(key):
+        return _rows(model.matrices(coefs[key], scaled=True, saturation=True), rows)
 
-    return transitions
+    return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None)
+
+
+class Edges:
+    """The closed loop's exact transitions at every block edge of a span (each side of an
+    event), stacked: ``phi``, ``gam``, ``phi_h``, ``gam_h`` (E, ...) in ``keys`` order, the
+    record rows and force rows; ``coefs`` the coefficients of each key ``(k, side)``."""
+
+    def __init__(self, keys: list, coefs: dict, mats: dict, stacked: tuple, ts: float, make_saturated):
+        self.keys, self.coefs, self.ts = keys, coefs, ts
+        self.index = {k: i for i, k in enumerate(keys)}
+        self.phi, self.gam, self.phi_h, self.gam_h = stacked
+        self.cr = np.stack([mats[k]["Cr"] for k in keys])
+        self.dr = np.stack([mats[k]["Dr"] for k in keys])
+        self.lz = np.stack([mats[k]["Lz"] for k in keys])
+        self.lu = np.stack([mats[k]["Lu"] for k in keys])
+        self._mats, self._make_saturated, self._trans = mats, make_saturated, {}
+
+    def transitions(self, k: int, side: int) -> Transitions:
+        """The :class:`Transitions` at edge ``k`` from side ``side`` (for the limiter)."""
+        key = (k, side)
+        if key not in self._trans:
+            i = self.index[key]
+            make = (lambda: self._make_saturated(key)) if self._make_saturated else None
+            self._trans[key] = Transitions(self._mats[key], (self.phi[i], self.gam[i], self.phi_h[i],
+                                                              self.gam_h[i]), self.ts, make)
+        return self._trans[key]
+
+    def packs(self, lefts: list, ends: list, limited: bool) -> np.ndarray:
+        """The constants of every block (its ends ``lefts[b]``, ``ends[b]``), one
+        :func:`lvctrl.sim.kernels.pack` row per block, computed for all blocks at once.
+
+        The record rows at mid-hold interpolate the half-step transitions and the rows
+        themselves: ``rec = w0^2 X P_LL + w0 w1 X P_X + w1^2 X P_EE + u (w0 D_L + w1 D_E)``,
+        ``X = [z, u]``; the mid-hold force (with a limit) is ``lz Phi_h z + (Gamma_h^T lz +
+        Lu) u``, interpolated the same way.
+        """
+        li = np.array([self.index[k] for k in lefts])
+        ei = np.array([self.index[k] for k in ends])
+        tr = lambda a: np.swapaxes(a, 1, 2)  # noqa: E731
+        hl = np.concatenate([tr(self.phi_h[li]), tr(self.gam_h[li])], axis=1)  # [Phi_h; Gamma_h]^T
+        he = np.concatenate([tr(self.phi_h[ei]), tr(self.gam_h[ei])], axis=1)
+        cl, ce = tr(self.cr[li]), tr(self.cr[ei])
+        b, n, m = li.size, self.phi.shape[1], self.gam.shape[2]
+        if limited:
+            lz0 = np.einsum("bi,bij->bj", self.lz[li], self.phi_h[li])
+            lz1 = np.einsum("bi,bij->bj", self.lz[ei], self.phi_h[ei]) - lz0
+            q0 = np.einsum("bij,bi->bj", self.gam_h[li], self.lz[li]) + self.lu[li]
+            q1 = np.einsum("bij,bi->bj", self.gam_h[ei], self.lz[ei]) + self.lu[ei]
+        else:
+            lz0 = lz1 = np.zeros((b, n))
+            q0 = q1 = np.zeros((b, m))
+        return pack(tr(self.phi[li]), tr(self.phi[ei] - self.phi[li]), tr(self.gam[li]), tr(self.gam[ei]),
+                    hl @ cl, he @ cl + hl @ ce, he @ ce, tr(self.dr[li]), tr(self.dr[ei]), lz0, lz1, q0, q1)

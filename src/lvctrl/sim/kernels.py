@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["run_free_rec", "run_limited", "COMPILED", "BACKEND", "numba_kernels", "python_run_free_rec",
+__all__ = ["run_free_rec", "run_limited", "pack", "COMPILED", "BACKEND", "numba_kernels", "python_run_free_rec",
            "python_run_limited"]
 
 
@@ -120,24 +120,52 @@ def _step(ph, ga, z, u, y):
         z[i] = y[i]
 
 
-def _run_free_rec(phi0, dphi, gam0, gam1, lam, zt, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
-                  rec, ua, head):
+def pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1) -> np.ndarray:
+    """A block's constants in one C-ordered float64 buffer, the layout :func:`_unpack` (and
+    ``_holds.c``) read: ``phi0``, ``dphi`` (n, n) and ``gam0``, ``gam1`` (m, n) transposed
+    (``[k, i]``), the record products ``p_ll``, ``p_x``, ``p_ee`` (n + m, r) and ``d_l``, ``d_e``
+    (m, r), the limiter's force rows ``lz0``, ``lz1`` (n) and ``q0``, ``q1`` (m), as
+    :func:`_hold` takes them.  Each may carry one leading axis, the blocks: then one row per
+    block."""
+    arrays = (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1)
+    lead = np.shape(lz0)[:-1]
+    return np.concatenate([np.reshape(a, lead + (-1,)) for a in arrays], axis=-1).astype(float, copy=False)
+
+
+def _unpack(pk, n, m, r):
+    """Views of the block constants in a :func:`pack` buffer."""
+    o1 = n * n
+    o2 = o1 + n * n
+    o3 = o2 + m * n
+    o4 = o3 + m * n
+    o5 = o4 + (n + m) * r
+    o6 = o5 + (n + m) * r
+    o7 = o6 + (n + m) * r
+    o8 = o7 + m * r
+    o9 = o8 + m * r
+    return (pk[:o1].reshape((n, n)), pk[o1:o2].reshape((n, n)), pk[o2:o3].reshape((m, n)),
+            pk[o3:o4].reshape((m, n)), pk[o4:o5].reshape((n + m, r)), pk[o5:o6].reshape((n + m, r)),
+            pk[o6:o7].reshape((n + m, r)), pk[o7:o8].reshape((m, r)), pk[o8:o9].reshape((m, r)),
+            pk[o9:o9 + n], pk[o9 + n:o9 + 2 * n], pk[o9 + 2 * n:o9 + 2 * n + m],
+            pk[o9 + 2 * n + m:o9 + 2 * n + 2 * m])
+
+
+def _run_free_rec(pk, zt, w, sg, x, rec, ua, head):
     """Advance every seed over a block and record it.
 
-    ``phi0``, ``dphi`` (n, n) and ``gam0``, ``gam1`` (m, n) transposed (``[k, i]``); ``lam``
-    (L,) where each hold sits in the block; ``zt`` (N, n) the states (updated in place,
-    returned); the held inputs ``u = [w sg, x]`` (:func:`_inputs`): ``w`` (N, L, p) each
-    seed's noise draws, ``sg`` (L, p) their gains, ``x`` (L, m - p) the shared inputs; the
-    record products ``p_ll``, ``p_x``, ``p_ee`` (n + m, r) and ``d_l``, ``d_e`` (m, r) and
-    the limiter's force rows ``lz0``, ``lz1`` (n) and ``q0``, ``q1`` (m) as :func:`_hold`
-    takes them.  Fills, per seed and hold, ``rec`` (N, L,
-    r) the record at mid-hold, ``ua`` (N, L) the unlimited loop's mid-hold force (the
-    limiter compares it with its limit) and ``head`` (N, L) the largest magnitude of the
-    first four states at the hold's start (NaN if one is not finite).
+    ``pk`` the block's constants (:func:`pack`); ``zt`` (N, n) the states (updated in
+    place, returned); the held inputs ``u = [w sg, x]`` (:func:`_inputs`): ``w`` (N, L, p)
+    each seed's noise draws, ``sg`` (L, p) their gains, ``x`` (L, m - p) the shared inputs;
+    hold ``j`` sits at ``lam = (j + 1/2) / L`` in the block.  Fills, per seed and hold,
+    ``rec`` (N, L, r) the record at mid-hold, ``ua`` (N, L) the unlimited loop's mid-hold
+    force (the limiter compares it with its limit) and ``head`` (N, L) the largest
+    magnitude of the first four states at the hold's start (NaN if one is not finite).
     """
     seeds, n = zt.shape
+    length = w.shape[1]
     m = w.shape[2] + x.shape[1]
     r = rec.shape[2]
+    phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
     ph = np.empty((n, n))
     ga = np.empty((m, n))
     pr = np.empty((n + m, r))
@@ -145,8 +173,9 @@ def _run_free_rec(phi0, dphi, gam0, gam1, lam, zt, w, sg, x, p_ll, p_x, p_ee, d_
     q = np.empty(m)
     y = np.empty(n)
     uj = np.empty(m)
-    for j in range(lam.shape[0]):
-        _hold_c(1.0 - lam[j], lam[j], phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+    for j in range(length):
+        lam = (j + 0.5) / length
+        _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
                 q0, q1, ph, ga, pr, lz, q)
         for s in range(seeds):
             z = zt[s]
@@ -158,8 +187,7 @@ def _run_free_rec(phi0, dphi, gam0, gam1, lam, zt, w, sg, x, p_ll, p_x, p_ee, d_
     return zt
 
 
-def _run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
-                 limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
+def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
     """One seed over a block with the sampled limiter (see
     :func:`lvctrl.sim.engine.advance_block`): the arguments as :func:`_run_free_rec`
     takes them for one seed (``z`` (n,), ``w`` (L, p), ``rec`` (L, r)), and ``zs`` (L, n) the
@@ -168,8 +196,10 @@ def _run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, 
     input).  A hold whose mid-hold force passes its limit is flagged in ``sat`` and advanced
     with the limit held; its record (written here as if unlimited) is the caller's to redo."""
     n = z.shape[0]
+    length = w.shape[0]
     m = w.shape[1] + x.shape[1]
     r = rec.shape[1]
+    phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
     ph = np.empty((n, n))
     ga = np.empty((m, n))
     pr = np.empty((n + m, r))
@@ -178,8 +208,9 @@ def _run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, 
     y = np.empty(n)
     u5 = np.empty(m + 1)
     uj = np.empty(m)
-    for j in range(lam.shape[0]):
-        _hold_c(1.0 - lam[j], lam[j], phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+    for j in range(length):
+        lam = (j + 0.5) / length
+        _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
                 q0, q1, ph, ga, pr, lz, q)
         _inputs_c(w[j], sg[j], x[j], uj)
         zs[j] = z
@@ -192,7 +223,7 @@ def _run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, 
             a = phi_s0 @ z + gam_s0 @ u5
             b = phi_s1 @ z + gam_s1 @ u5
             for i in range(n):
-                z[i] = (1.0 - lam[j]) * a[i] + lam[j] * b[i]
+                z[i] = (1.0 - lam) * a[i] + lam * b[i]
         else:
             _step_c(ph, ga, z, uj, y)
     return z
@@ -201,13 +232,14 @@ def _run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, 
 #: the plain-Python recursions (what runs without a compiler; the tests compare them)
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
+_unpack_c = _unpack
 
 
 def numba_kernels():
     """``(run_free_rec, run_limited)`` compiled by numba (cached on disk), or None without
     numba.  The fallback when the C extension was not built: numba's first call in a
     process costs about 0.3 s (its compiler and the cached code loaded), the C one nothing."""
-    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c
+    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c
     try:
         from numba import njit
     except ImportError:  # pragma: no cover
@@ -215,11 +247,12 @@ def numba_kernels():
     helper = njit(cache=True, inline="always")
     _hold_c, _record_c, _force_c = helper(_hold), helper(_record), helper(_force)
     _inputs_c, _head_c, _step_c = helper(_inputs), helper(_head), helper(_step)
+    _unpack_c = helper(_unpack)
     return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 2
+_ABI_VERSION = 3
 
 
 def _c_library():
@@ -264,44 +297,35 @@ def _seed_rows(a: np.ndarray, name: str) -> tuple[int, int]:
     return a.ctypes.data, a.strides[0] // 8
 
 
-def _pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1, lam) -> np.ndarray:
-    """A block's constants in one C-ordered buffer, in the order ``_holds.c``'s ``unpack`` reads."""
-    return np.concatenate([np.ravel(a) for a in (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
-                                                 q0, q1, lam)]).astype(float, copy=False)
-
-
 def _c_kernels(lib):
     """``(run_free_rec, run_limited)`` calling the C library: the signatures of
     :func:`_run_free_rec` and :func:`_run_limited`, the same arithmetic."""
 
-    def run_free_rec(phi0, dphi, gam0, gam1, lam, zt, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
-                     q0, q1, rec, ua, head):
+    def run_free_rec(pk, zt, w, sg, x, rec, ua, head):
         seeds, n = zt.shape
         length, pw = w.shape[1], w.shape[2]
         if seeds == 0 or length == 0:
             return zt
         w_ptr, w_stride = _seed_rows(w, "w")
         rec_ptr, rec_stride = _seed_rows(rec, "rec")
-        pack = _pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1, lam)
         c = np.ascontiguousarray
         status = lib.lv_run_free_rec(
-            seeds, n, pw, x.shape[1], rec.shape[2], length, pack.ctypes.data, _ptr(zt, "zt"), w_ptr, w_stride,
-            _ptr(c(sg), "sg"), _ptr(c(x), "x"), rec_ptr, rec_stride, _ptr(ua, "ua"), _ptr(head, "head"))
+            seeds, n, pw, x.shape[1], rec.shape[2], length, _ptr(pk, "pack"), _ptr(zt, "zt"), w_ptr,
+            w_stride, _ptr(c(sg), "sg"), _ptr(c(x), "x"), rec_ptr, rec_stride, _ptr(ua, "ua"),
+            _ptr(head, "head"))
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return zt
 
-    def run_limited(phi0, dphi, gam0, gam1, lam, z, zs, w, sg, x, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
-                    q0, q1, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
+    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
         length = w.shape[0]
         if length == 0:
             return z
         if sat.dtype != np.bool_ or not sat.flags.c_contiguous:
             raise ValueError("sat: the C recursion needs a C-contiguous bool array")
-        pack = _pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1, lam)
         c = np.ascontiguousarray
-        arrays = [z, zs, c(w), c(sg), c(x), c(limits), c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
-        status = lib.lv_run_limited(z.shape[0], w.shape[1], x.shape[1], rec.shape[1], length, pack.ctypes.data,
+        arrays = [pk, z, zs, c(w), c(sg), c(x), c(limits), c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
+        status = lib.lv_run_limited(z.shape[0], w.shape[1], x.shape[1], rec.shape[1], length,
                                     *(_ptr(a, "arrays") for a in arrays), sat.ctypes.data)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
