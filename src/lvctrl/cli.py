@@ -142,25 +142,39 @@ def _cmd_design(args) -> int:
     return 0
 
 
-def _parse_span(text: str) -> tuple[float, float]:
+def _parse_span(text: str, option: str = "--span") -> tuple[float, float]:
     try:
         a, b = text.split(":")
         return float(a), float(b)
     except ValueError:
-        raise ValueError(f"--span: got {text!r}; allowed: START:END in s (e.g. 0:90)") from None
+        raise ValueError(f"{option}: got {text!r}; allowed: START:END in s (e.g. 0:90)") from None
 
 
 def _cmd_verify(args) -> int:
     from .model.vehicle import load_vehicle
-    from .sim.verify import verify
+    from .sim.verify import check_window, verify
+    from .validation import check_positive
 
+    window = None if args.srs is None else _parse_span(args.srs, "--srs")
+    if window is not None:
+        check_window(*window, _parse_span(args.span))
+    if args.srs_csv and window is None:
+        raise ValueError(f"--srs-csv: got {args.srs_csv!r} without --srs; allowed: with --srs START:END")
+    check_positive("--srs-q", args.srs_q)
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
                     coupled=args.coupled, lateral=not args.no_lateral,
                     vehicle=load_vehicle(args.vehicle))
     print(result.report())
+    shock = None
+    if window is not None:
+        shock = result.srs(window, q=args.srs_q)
+        print(shock.report())
     if args.json:
-        result.to_json(args.json)
+        result.to_json(args.json, shock=shock)
         print(f"# wrote {args.json}")
+    if args.srs_csv:
+        shock.to_csv(args.srs_csv)
+        print(f"# wrote {args.srs_csv}")
     if args.npz:
         result.to_npz(args.npz)
         print(f"# wrote {args.npz}")
@@ -170,6 +184,8 @@ def _cmd_verify(args) -> int:
     if args.plot:
         for p in result.plot(args.plot):
             print(f"# wrote {p}")
+        if shock is not None:
+            print(f"# wrote {shock.plot(Path(args.plot) / f'{result.design}_srs.png')}")
     return 0 if result.ok else 3
 
 
@@ -354,6 +370,11 @@ def _parser_verify(sub) -> None:
     p.add_argument("--csv", default=None, help="write the time histories (.csv)")
     p.add_argument("--no-lateral", action="store_true",
                    help="skip the lateral (rocking) model: fairing envelope and GN&C floor checks")
+    p.add_argument("--srs", default=None, metavar="START:END",
+                   help="shock response spectra of the payload and sub-component over this window, s "
+                        "(e.g. 80:83 for staging), in the report, the JSON and --plot")
+    p.add_argument("--srs-q", type=float, default=10.0, help="SRS quality factor (10)")
+    p.add_argument("--srs-csv", default=None, help="write the SRS table (.csv); needs --srs")
     _add_vehicle(p)
     p.set_defaults(func=_cmd_verify)
 
@@ -422,7 +443,7 @@ OUTPUTS = {
     "modes": {"csv": "file", "plot": "file"},
     "flight": {"csv": "file", "plot": "file"},
     "design": {"bode": "file", "rlocus": "file", "nyquist": "file"},
-    "verify": {"json": "file", "npz": "file", "csv": "file", "plot": "dir"},
+    "verify": {"json": "file", "npz": "file", "csv": "file", "plot": "dir", "srs_csv": "file"},
     "compare": {"csv": "file"},
     "sweep": {"out": "dir"},
     "reproduce": {"out": "dir"},
@@ -435,7 +456,7 @@ def check_outputs(args) -> None:
         value = getattr(args, attr, None)
         if value is None:
             continue
-        option = f"--{attr}"
+        option = f"--{attr.replace('_', '-')}"
         if kind == "dir":
             check_output_dir(value, option)
         else:

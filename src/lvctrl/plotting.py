@@ -338,6 +338,22 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
     return paths
 
 
+def plot_srs(shock, path: str | Path | None = None):
+    """Shock response spectra of a :class:`lvctrl.sim.verify.ShockSpectrum`, the design's
+    solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for name, v in shock.srs_g.items():
+        base = name.startswith("baseline_")
+        ax.loglog(shock.freq_hz, v, "--" if base else "-", label=name.replace("_", " "))
+    ax.set_xlabel("natural frequency (Hz)")
+    ax.set_ylabel("SRS, absolute acceleration (g)")
+    ax.set_title(f"{shock.design}: SRS {shock.window_s[0]:g}-{shock.window_s[1]:g} s, Q = {shock.q:g}")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return _finish(fig, path)
+
+
 def plot_lateral(lateral, path: str | Path | None = None, *, title: str = ""):
     """Payload-top displacement against the fairing envelope, rocking angle and lateral
     acceleration over the flight, the gust marked (``lvctrl verify --plot``)."""

@@ -13,7 +13,8 @@ from typing import Callable
 import numpy as np
 
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
-           "band_average", "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key",
+           "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd",
+           "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key",
            "percent_change"]
 
 
@@ -65,6 +66,98 @@ def sliding_rms(x: np.ndarray, fs: float, window_s: float = 1.0) -> tuple[np.nda
         return np.array([x.size / (2 * fs)]), np.array([rmsg(x)])
     blocks = x[: k * n].reshape(k, n)
     return (np.arange(k) + 0.5) * n / fs, np.sqrt(np.mean(blocks**2, axis=1))
+
+
+def srs_frequencies(fs: float, f_lo_hz: float = 5.0, per_octave: int = 12) -> np.ndarray:
+    """Log-spaced SRS natural frequencies, Hz: ``per_octave`` per octave from ``f_lo_hz`` up
+    to the record's Nyquist frequency ``fs / 2`` (excluded)."""
+    from ..validation import check_positive
+
+    check_positive("f_lo_hz", f_lo_hz, "Hz")
+    check_positive("fs", fs, "Hz")
+    if f_lo_hz >= fs / 2:
+        raise ValueError(f"f_lo_hz: got {f_lo_hz:g} Hz; allowed: below the Nyquist frequency {fs / 2:g} Hz")
+    k = np.arange(int(np.ceil(per_octave * np.log2(fs / 2 / f_lo_hz))))
+    return f_lo_hz * 2.0 ** (k / per_octave)
+
+
+def srs(x: np.ndarray, fs: float, freq_hz: np.ndarray | None = None, q: float = 10.0, *,
+        from_rest: bool = False, peak_from: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    r"""Absolute-acceleration shock response spectrum (maximax) of the base acceleration ``x``.
+
+    For each natural frequency ``f_n`` (Hz; default :func:`srs_frequencies`) the largest
+    ``|absolute acceleration|`` of a single-degree-of-freedom oscillator of quality factor
+    ``q`` (damping ratio ``1 / 2q``; 10, the aerospace default) on the base moving with
+    ``x``.  Smallwood's ramp-invariant recursion (D. O. Smallwood, "An improved recursive
+    formula for calculating shock response spectra", Shock and Vibration Bulletin 51,
+    1981): with :math:`A = \zeta\omega_n T`, :math:`B = \omega_d T`, :math:`E = e^{-A}`,
+    :math:`S = E \sin B / B`, the oscillator is the filter
+    ``b = [1 - S, 2 (S - E cos B), E^2 - S]``, ``a = [1, -2 E cos B, E^2]`` of
+    ``scipy.signal.lfilter``: exact for an input linear between samples (``tests/
+    test_loads.py`` checks it against ``scipy.signal.lsim``, a half-sine pulse's closed form
+    and the resonant response ``q sqrt(1 + 1/q^2)``).  Unless ``from_rest``, each oscillator
+    starts in equilibrium with the first sample (a record cut out of a flight, or one with a
+    quasi-static part, is then not a step from rest); ``peak_from`` (a sample index) takes
+    the peak from there on only, the samples before it a lead-in that brings each
+    oscillator to its response at the window's start.  The peak between samples is not
+    sought: keep ``f_n`` below about ``fs / 10`` where that matters (the sampled peak of a
+    ``f_n = fs / 4`` response is low by up to 30 %).
+
+    Returns
+    -------
+    freq_hz : ndarray
+    srs : ndarray
+        In the unit of ``x``.
+    """
+    import scipy.signal
+
+    from ..validation import check_positive
+
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1 or x.size < 2 or not np.all(np.isfinite(x)):
+        raise ValueError(f"x: got shape {x.shape}; allowed: a finite 1-D record of at least 2 samples")
+    if not 0 <= peak_from < x.size:
+        raise ValueError(f"peak_from: got {peak_from!r}; allowed: a sample index 0 .. {x.size - 1}")
+    check_positive("q", q)
+    check_positive("fs", fs, "Hz")
+    f = srs_frequencies(fs) if freq_hz is None else np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    if np.any(~(f > 0)) or np.any(f >= fs / 2):
+        raise ValueError(f"freq_hz: got {f.min():g}..{f.max():g} Hz; allowed: 0 < f < the Nyquist "
+                         f"frequency {fs / 2:g} Hz")
+    out = np.empty(f.size)
+    for i, fn in enumerate(f):
+        num, den = srs_filter(fn, fs, q)
+        zi = None if from_rest else scipy.signal.lfilter_zi(num, den) * x[0]
+        y = scipy.signal.lfilter(num, den, x) if zi is None else scipy.signal.lfilter(num, den, x, zi=zi)[0]
+        out[i] = np.max(np.abs(y[peak_from:]))
+    return f, out
+
+
+def srs_filter(fn_hz: float, fs: float, q: float = 10.0) -> tuple[list, list]:
+    """``(b, a)`` of Smallwood's ramp-invariant oscillator for :func:`srs` (absolute
+    acceleration of a base-driven oscillator of natural frequency ``fn_hz`` and quality
+    factor ``q``, sampled at ``fs``)."""
+    zeta, t = 0.5 / q, 1.0 / fs
+    w = 2 * np.pi * fn_hz
+    a_, b_ = zeta * w * t, w * np.sqrt(1 - zeta**2) * t
+    e = np.exp(-a_)
+    c, sb = e * np.cos(b_), e * np.sin(b_) / b_
+    return [1 - sb, 2 * (sb - c), e * e - sb], [1.0, -2 * c, e * e]
+
+
+def maximax_psd(x: np.ndarray, fs: float, window_s: float = 1.0, overlap: float = 0.5,
+                nperseg: int = 256) -> tuple[np.ndarray, np.ndarray]:
+    """The maximax PSD: the largest PSD at each frequency over sliding windows of
+    ``window_s`` (``overlap`` of them shared), each window's PSD by :func:`psd` (Welch,
+    ``nperseg`` samples at most).  (f Hz, unit^2/Hz)."""
+    x = np.asarray(x, dtype=float)
+    n = max(2, int(round(window_s * fs)))
+    if not 0.0 <= overlap < 1.0:
+        raise ValueError(f"overlap: got {overlap!r}; allowed: 0 <= overlap < 1")
+    step = max(1, int(round(n * (1 - overlap))))
+    starts = range(0, max(x.size - n, 0) + 1, step)
+    f, p = psd(np.stack([x[s:s + n] for s in starts]), fs, min(nperseg, n))
+    return f, p.max(axis=0)
 
 
 def third_octave_bands(f_lo: float = 12.0, f_hi: float = 180.0) -> np.ndarray:

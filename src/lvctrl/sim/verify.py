@@ -45,7 +45,7 @@ from .engine import (
 )
 from .lateral import LateralModel, fly_lateral, fly_lateral_many, isolator_floor, lateral_summary
 from .loop import Coefficients
-from .metrics import psd, run_metrics, sliding_rms, spectrogram, transmission_ratio
+from .metrics import psd, run_metrics, sliding_rms, spectrogram, srs, transmission_ratio
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
            "baseline_design", "SimulationRecord"]
@@ -130,6 +130,53 @@ def simulate_designs(
 
 
 @dataclass(frozen=True, eq=False)
+class ShockSpectrum:
+    """Shock response spectra (absolute acceleration, maximax, :func:`lvctrl.sim.metrics.srs`)
+    of a verification's accelerations over a window, the design's and the baseline's.
+
+    ``srs_g`` maps ``<component>`` and ``baseline_<component>`` to the SRS in g at
+    ``freq_hz``; the input is each component's acceleration relative to the vehicle's
+    centre of mass (the vibration, without the quasi-static thrust acceleration); each
+    oscillator starts at rest with the flown span (as the verifier's structure does) and
+    its peak is taken over the window.
+    """
+
+    design: str
+    window_s: tuple
+    q: float
+    freq_hz: np.ndarray
+    srs_g: dict
+
+    def summary(self) -> dict:
+        """The JSON fields."""
+        return {"window_s": list(self.window_s), "q": self.q, "freq_hz": self.freq_hz.tolist(),
+                **{f"{k}_g": v.tolist() for k, v in self.srs_g.items()}}
+
+    def report(self) -> str:
+        """Each spectrum's peak and where it is, design against baseline."""
+        lines = [f"SRS {self.window_s[0]:g}-{self.window_s[1]:g} s (Q = {self.q:g}, absolute "
+                 f"acceleration, {self.freq_hz[0]:.3g}-{self.freq_hz[-1]:.3g} Hz): peak g at Hz"]
+        for name, v in self.srs_g.items():
+            i = int(np.argmax(v))
+            lines.append(f"  {name:24} {v[i]:8.3f} g at {self.freq_hz[i]:7.2f} Hz")
+        return "\n".join(lines)
+
+    def to_csv(self, path: str | Path) -> None:
+        """One row per natural frequency: ``freq_hz`` and each spectrum in g."""
+        with atomic_open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["freq_hz"] + [f"{k}_g" for k in self.srs_g])
+            for i, f in enumerate(self.freq_hz):
+                w.writerow([f"{f:.9g}"] + [f"{v[i]:.9g}" for v in self.srs_g.values()])
+
+    def plot(self, path: str | Path) -> Path:
+        from ..plotting import plot_srs
+
+        plot_srs(self, path)
+        return Path(path)
+
+
+@dataclass(frozen=True, eq=False)
 class VerificationResult:
     """A design verified on the flight, with the baseline on the same noise.
 
@@ -205,6 +252,26 @@ class VerificationResult:
         return transmission_ratio(self.accel_g[component], self.baseline_accel_g[component],
                                   self.sample_rate_hz, nperseg)
 
+    def srs(self, window_s: tuple | None = None, *, components=("payload", "sub"), q: float = 10.0,
+            freq_hz=None) -> ShockSpectrum:
+        """:class:`ShockSpectrum` of ``components`` (and the baseline's) over ``window_s``
+        (flight time, s; default the whole span), quality factor ``q``, natural frequencies
+        ``freq_hz`` (default 12 per octave from 5 Hz to the 200 Hz Nyquist frequency)."""
+        t0, t1 = self.span_s if window_s is None else (float(window_s[0]), float(window_s[1]))
+        check_window(t0, t1, self.span_s)
+        first = int(np.searchsorted(self.t_s, t0))
+        end = int(np.searchsorted(self.t_s, t1, side="right"))
+        if end - first < 2:
+            raise ValueError(f"--srs: got {t0:g}:{t1:g} s; allowed: a window of at least two samples")
+        out, f = {}, None
+        for c in components:
+            if c not in self.accel_g:
+                raise ValueError(f"components: got {c!r}; allowed: {', '.join(self.accel_g)}")
+            for key, src in ((c, self.accel_g), (f"baseline_{c}", self.baseline_accel_g)):
+                f, out[key] = srs(src[c][:end], self.sample_rate_hz, freq_hz, q, from_rest=True,
+                                  peak_from=first)
+        return ShockSpectrum(self.design, (t0, t1), float(q), f, out)
+
     def sliding_rms(self, component: str = "payload", window_s: float = 1.0):
         """(flight time s, RMS g) over consecutive windows."""
         tt, r = sliding_rms(self.accel_g[component], self.sample_rate_hz, window_s)
@@ -274,10 +341,12 @@ class VerificationResult:
             return float("nan")
         return 100.0 * (value / base - 1.0)
 
-    def to_json(self, path: str | Path) -> None:
-        """Write :meth:`summary` as JSON (whole or not at all)."""
+    def to_json(self, path: str | Path, *, shock: ShockSpectrum | None = None) -> None:
+        """Write :meth:`summary` (and a :class:`ShockSpectrum` as ``"srs"``) as JSON, whole or
+        not at all."""
+        data = self.summary() if shock is None else {**self.summary(), "srs": shock.summary()}
         with atomic_open(path, "w") as fh:  # NaN (no baseline to compare with) as null
-            fh.write(json.dumps(_nan_to_none(self.summary()), indent=2, allow_nan=False) + "\n")
+            fh.write(json.dumps(_nan_to_none(data), indent=2, allow_nan=False) + "\n")
 
     def to_npz(self, path: str | Path) -> None:
         arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
@@ -466,6 +535,13 @@ def verify(
                     shared if lat_ctrl is None else None, lat_ctrl, kw) if lateral else None)
     return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
                    frozen_stability(design, veh, ctrl), flight, lat)
+
+
+def check_window(t0: float, t1: float, span_s: tuple, option: str = "--srs") -> None:
+    """A ``ValueError`` naming ``option`` unless ``span_s[0] <= t0 < t1 <= span_s[1]``."""
+    if not (span_s[0] <= t0 < t1 <= span_s[1]):
+        raise ValueError(f"{option}: got {t0:g}:{t1:g} s; allowed: START < END inside the verified span "
+                         f"{span_s[0]:g}:{span_s[1]:g} s")
 
 
 #: how many seeds :func:`verify` flies together with ``seeds=`` (the records of a chunk are

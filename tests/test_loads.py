@@ -1,0 +1,120 @@
+"""Launch-loads statistics: the shock response spectrum and the maximax PSD (issue 14)."""
+
+import numpy as np
+import pytest
+import scipy.signal
+
+from lvctrl.sim.metrics import maximax_psd, psd, srs, srs_filter, srs_frequencies
+
+
+def test_srs_filter_is_the_oscillator_for_an_input_linear_between_samples():
+    # the ramp-invariant recursion is exact for a piecewise-linear input: it must equal
+    # scipy.signal.lsim (which holds the input linear between samples) of the base-driven
+    # oscillator's absolute acceleration, H(s) = (2 zeta w s + w^2) / (s^2 + 2 zeta w s + w^2),
+    # started at rest one sample before the record (the filter's zero past)
+    fs, q = 400.0, 10.0
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal(2000)
+    t = np.arange(x.size + 1) / fs
+    for fn in (7.0, 31.0, 95.0):
+        w, zeta = 2 * np.pi * fn, 0.5 / q
+        _, y_ref, _ = scipy.signal.lsim(([2 * zeta * w, w * w], [1.0, 2 * zeta * w, w * w]),
+                                        np.concatenate([[0.0], x]), t)
+        y = scipy.signal.lfilter(*srs_filter(fn, fs, q), x)
+        np.testing.assert_allclose(y, y_ref[1:], rtol=1e-7, atol=1e-7 * np.max(np.abs(y_ref)))
+
+
+@pytest.mark.parametrize("fn", [15.0, 30.0, 80.0, 150.0, 400.0])
+def test_srs_of_a_half_sine_pulse_is_the_closed_form(fn):
+    # undamped oscillator under a half-sine base pulse A sin(pi t / tau), 0 <= t <= tau:
+    # during the pulse  a(t) = A w^2 / (w^2 - W^2) (sin W t - (W / w) sin w t),  W = pi / tau;
+    # after it, free vibration of amplitude  A w W / |w^2 - W^2| 2 |cos(w tau / 2)|
+    amp, tau, fs = 3.0, 0.011, 20000.0
+    t = np.arange(int(0.6 * fs)) / fs
+    x = np.where(t <= tau, amp * np.sin(np.pi * t / tau), 0.0)
+    w, big_w = 2 * np.pi * fn, np.pi / tau
+    tp = np.linspace(0.0, tau, 200001)
+    primary = np.max(np.abs(amp * w * w / (w * w - big_w**2) * (np.sin(big_w * tp) - big_w / w * np.sin(w * tp))))
+    residual = amp * w * big_w / abs(w * w - big_w**2) * 2 * abs(np.cos(w * tau / 2))
+    _, s = srs(x, fs, [fn], q=1e4, from_rest=True)
+    assert s[0] == pytest.approx(max(primary, residual), rel=1e-2)
+
+
+def test_srs_at_resonance_is_q_times_the_input():
+    # a long sine at the natural frequency: the steady response amplitude is the absolute
+    # acceleration transmissibility at resonance, sqrt(1 + 4 zeta^2) / (2 zeta) = q sqrt(1 + 1/q^2)
+    fs, fn = 2000.0, 20.0
+    t = np.arange(int(4.0 * fs)) / fs
+    for q in (10.0, 25.0):
+        _, s = srs(0.5 * np.sin(2 * np.pi * fn * t), fs, [fn], q=q, from_rest=True)
+        assert s[0] == pytest.approx(0.5 * q * np.sqrt(1 + 1 / q**2), rel=1e-2)
+
+
+def test_srs_starts_in_equilibrium_with_the_first_sample():
+    # a constant record (a quasi-static 2.5 g): from rest it is a step (twice the level at
+    # light damping); in equilibrium with the first sample the response is the constant
+    x = np.full(4000, 2.5)
+    _, rest = srs(x, 400.0, [10.0, 50.0], q=50.0, from_rest=True)
+    _, eq = srs(x, 400.0, [10.0, 50.0], q=50.0)
+    assert np.all(rest > 4.5) and np.allclose(eq, 2.5, rtol=1e-9)
+
+
+def test_srs_frequencies_and_bad_input():
+    f = srs_frequencies(400.0, 5.0, 12)
+    assert f[0] == 5.0 and f[-1] < 200.0 and f[-1] * 2 ** (1 / 12) >= 200.0 * 0.999
+    np.testing.assert_allclose(np.diff(np.log2(f)), 1 / 12)
+    with pytest.raises(ValueError, match=r"freq_hz: got .*; allowed: 0 < f < the Nyquist frequency 200 Hz"):
+        srs(np.zeros(10), 400.0, [250.0])
+    with pytest.raises(ValueError, match=r"q: got -1"):
+        srs(np.zeros(10), 400.0, [20.0], q=-1)
+
+
+def test_maximax_psd_is_the_largest_window():
+    # silence with one 1 s burst filling one window: the maximax PSD is the burst's PSD;
+    # over stationary noise it lies above the whole record's PSD
+    fs = 400.0
+    x = np.zeros(int(10 * fs))
+    burst = np.sin(2 * np.pi * 40 * np.arange(int(fs)) / fs) * np.hanning(int(fs))
+    x[2000:2400] = burst
+    f, p = maximax_psd(x, fs, window_s=1.0, overlap=0.0)
+    f_b, p_b = psd(burst, fs, 256)
+    np.testing.assert_allclose(p, p_b, rtol=1e-12)
+    noise = np.random.default_rng(1).standard_normal(int(30 * fs))
+    _, p_max = maximax_psd(noise, fs)
+    _, p_all = psd(noise, fs, 256)
+    assert np.all(p_max >= p_all)
+
+
+def test_verify_srs_over_a_window_and_the_command(tmp_path):
+    # the spectra of a verification: each oscillator run from the span's start (at rest, as
+    # the structure is) and its peak taken over the window; the same number from srs()
+    # applied to the record by hand; the command writes them to the JSON, a CSV and a figure
+    import json
+
+    import lvctrl
+    from lvctrl.cli import main
+
+    r = lvctrl.verify("designs/pid_32hz.toml", span_s=(78.0, 84.0), lateral=False)
+    shock = r.srs((80.0, 83.0), q=10.0)
+    i0, i1 = np.searchsorted(r.t_s, 80.0), np.searchsorted(r.t_s, 83.0, side="right")
+    for key, src in (("payload", r.accel_g), ("baseline_sub", r.baseline_accel_g)):
+        comp = key.replace("baseline_", "")
+        f, want = srs(src[comp][:i1], 400.0, shock.freq_hz, 10.0, from_rest=True, peak_from=int(i0))
+        np.testing.assert_array_equal(shock.srs_g[key], want)
+    # a lead-in matters: the window alone, started at rest, is another (lower-bound) answer
+    _, alone = srs(r.accel_g["payload"][i0:i1], 400.0, shock.freq_hz, 10.0, from_rest=True)
+    assert not np.allclose(alone, shock.srs_g["payload"])
+    assert shock.freq_hz[0] == 5.0 and shock.freq_hz[-1] < 200.0
+    rc = main(["verify", "designs/pid_32hz.toml", "--span", "78:84", "--no-lateral", "--srs", "80:83",
+               "--json", str(tmp_path / "r.json"), "--srs-csv", str(tmp_path / "s.csv"),
+               "--plot", str(tmp_path / "fig")])
+    assert rc == 0
+    data = json.loads((tmp_path / "r.json").read_text())["srs"]
+    assert data["window_s"] == [80.0, 83.0] and data["q"] == 10.0
+    np.testing.assert_allclose(data["payload_g"], shock.srs_g["payload"], rtol=1e-12)
+    rows = (tmp_path / "s.csv").read_text().splitlines()
+    assert rows[0] == "freq_hz,payload_g,baseline_payload_g,sub_g,baseline_sub_g"
+    assert len(rows) == shock.freq_hz.size + 1
+    assert (tmp_path / "fig" / "pid_32hz_srs.png").stat().st_size > 0
+    with pytest.raises(ValueError, match=r"--srs: got 83:85 s; allowed: START < END inside the verified span"):
+        r.srs((83.0, 85.0))
