@@ -118,3 +118,66 @@ def test_verify_srs_over_a_window_and_the_command(tmp_path):
     assert (tmp_path / "fig" / "pid_32hz_srs.png").stat().st_size > 0
     with pytest.raises(ValueError, match=r"--srs: got 83:85 s; allowed: START < END inside the verified span"):
         r.srs((83.0, 85.0))
+
+
+def test_p95_50_covers_the_95th_percentile_in_half_of_the_sets():
+    # the tolerance limit's defining property, on 2000 synthetic sets of 10 log-normal
+    # "flights": the P95/50 level lies above the true 95th percentile in about half of
+    # them, the P95/90 in about 90 % (binomial 3-sigma bands: 0.034, 0.020)
+    from scipy import stats
+
+    from lvctrl.studies.mpe import tolerance_limit
+
+    rng = np.random.default_rng(2024)
+    mu, sigma = -2.0, 0.3  # log10 of the level
+    true_p95 = 10 ** (mu + stats.norm.ppf(0.95) * sigma)
+    sets = 10 ** rng.normal(mu, sigma, size=(10, 2000))
+    for confidence, tol in ((0.5, 0.034), (0.9, 0.020)):
+        covered = np.mean(tolerance_limit(sets, 0.95, confidence, axis=0) > true_p95)
+        assert covered == pytest.approx(confidence, abs=tol)
+
+
+def test_tolerance_factor_closed_forms():
+    from scipy import stats
+
+    from lvctrl.studies.mpe import tolerance_factor
+
+    # many flights: k -> z_0.95; the tabulated one-sided factor for n = 10, 95 %/95 %: 2.911
+    assert tolerance_factor(100000) == pytest.approx(stats.norm.ppf(0.95), abs=2e-3)
+    assert tolerance_factor(10, 0.95, 0.95) == pytest.approx(2.911, abs=1e-3)
+    for bad in (1, 2.5):
+        with pytest.raises(ValueError, match=r"n: got .*; allowed: an integer >= 2"):
+            tolerance_factor(bad)
+
+
+def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, capsys):
+    # compare(mpe=True) flies the seeds on the batched path; its band limits must be the
+    # tolerance limits of the band levels of each seed verified on its own
+    import lvctrl
+    from lvctrl.cli import main
+    from lvctrl.sim.metrics import band_average, third_octave_bands
+    from lvctrl.studies.compare import compare
+    from lvctrl.studies.mpe import tolerance_limit
+
+    span = (25.0, 40.0)
+    rows = compare(["designs/pid_32hz.toml"], seeds=3, span_s=span, workers=1, lateral=False, mpe=True)
+    lim = rows[0].mpe
+    assert lim.flights == 3 and lim.label == "P95/50" and rows[0].baseline_mpe.design == "baseline"
+    levels, rms = [], []
+    for s in range(3):
+        r = lvctrl.verify("designs/pid_32hz.toml", span_s=span, seed=s, lateral=False)
+        f, p = r.psd("payload")
+        levels.append(band_average(f, p, third_octave_bands()))
+        rms.append(r.payload_rms_g)
+    np.testing.assert_allclose(lim.band_g2_hz["payload"], tolerance_limit(levels), rtol=1e-9)
+    assert lim.rms_g["payload"] == pytest.approx(float(tolerance_limit(rms)), rel=1e-9)
+    assert np.all(lim.maximax_g2_hz["payload"] > lim.band_g2_hz["payload"])
+    out = tmp_path / "mpe.csv"
+    assert main(["compare", "designs/pid_32hz.toml", "--seeds", "2", "--span", "25:30", "--workers", "1",
+                 "--no-lateral", "--quiet", "--mpe", "--mpe-csv", str(out)]) == 0
+    assert out.read_text().splitlines()[0].startswith("design,component,band_hz,limit,flights")
+    capsys.readouterr()
+    assert main(["compare", "designs/pid_32hz.toml", "--mpe-csv", str(out)]) == 2
+    assert "--mpe-csv, --mpe-plot: given without --mpe" in capsys.readouterr().err
+    with pytest.raises(ValueError, match=r"--seeds: got 1; allowed: at least 2 with --mpe"):
+        compare(["designs/pid_32hz.toml"], seeds=1, span_s=span, workers=1, lateral=False, mpe=True)

@@ -202,15 +202,31 @@ def _cmd_compare(args) -> int:
             raise ValueError(f"designs: got {pattern!r}, which matches no design file; allowed: "
                              "design files (TOML) or globs that match some")
         paths += hits if hits else [pattern]
+    if (args.mpe_csv or args.mpe_plot) and not args.mpe:
+        raise ValueError("--mpe-csv, --mpe-plot: given without --mpe; allowed: with --mpe")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
-                   vehicle=load_vehicle(args.vehicle))
+                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
     if args.csv:
         write_csv(rows, args.csv)
         print(f"# wrote {args.csv}")
+    if args.mpe:
+        from .studies.mpe import format_mpe, write_mpe_csv
+
+        limits = [rows[0].baseline_mpe] + [r.mpe for r in rows]
+        for component in ("payload", "sub"):
+            print(format_mpe(limits, component, markdown=args.markdown))
+        if args.mpe_csv:
+            write_mpe_csv(limits, args.mpe_csv)
+            print(f"# wrote {args.mpe_csv}")
+        if args.mpe_plot:
+            from .plotting import plot_mpe
+
+            plot_mpe(limits, args.mpe_plot)
+            print(f"# wrote {args.mpe_plot}")
     return 0
 
 
@@ -387,6 +403,11 @@ def _parser_compare(sub) -> None:
     p.add_argument("--csv", default=None, help="write the table as CSV")
     p.add_argument("--no-lateral", action="store_true",
                    help="leave out the lateral columns (payload-top displacement, GN&C floor)")
+    p.add_argument("--mpe", action="store_true",
+                   help="also the P95/50 maximum predicted environment of each design and the baseline "
+                        "over the seeds: per 1/3-octave band (PSD and 1 s maximax PSD) and RMS")
+    p.add_argument("--mpe-csv", default=None, help="write the P95/50 table (.csv); needs --mpe")
+    p.add_argument("--mpe-plot", default=None, help="figure of the P95/50 envelopes (.png); needs --mpe")
     p.set_defaults(func=_cmd_compare)
 
 
@@ -444,7 +465,7 @@ OUTPUTS = {
     "flight": {"csv": "file", "plot": "file"},
     "design": {"bode": "file", "rlocus": "file", "nyquist": "file"},
     "verify": {"json": "file", "npz": "file", "csv": "file", "plot": "dir", "srs_csv": "file"},
-    "compare": {"csv": "file"},
+    "compare": {"csv": "file", "mpe_csv": "file", "mpe_plot": "file"},
     "sweep": {"out": "dir"},
     "reproduce": {"out": "dir"},
 }

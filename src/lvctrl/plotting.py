@@ -338,6 +338,28 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
     return paths
 
 
+def plot_mpe(limits, path: str | Path | None = None):
+    """P95/50 envelopes (:class:`lvctrl.studies.mpe.EnvironmentLimit`): per component the
+    1/3-octave band limits of the PSD (solid) and the maximax PSD (dashed), each design
+    beside the baseline (``lvctrl compare --mpe --mpe-plot``)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
+    for ax, c in zip(axes, ("payload", "sub")):
+        for e in limits:
+            line, = ax.loglog(e.bands_hz, e.band_g2_hz[c], "o-", label=f"{e.design} PSD")
+            ax.loglog(e.bands_hz, e.maximax_g2_hz[c], "s--", color=line.get_color(),
+                      label=f"{e.design} maximax")
+        ax.set_title(f"{c}: {limits[0].label} over {limits[0].flights} flights")
+        ax.set_xlabel("1/3-octave band centre (Hz)")
+        ticks = [12.5, 25, 50, 100, 160]
+        ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
+        ax.minorticks_off()
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("PSD limit (g^2/Hz)")
+    axes[1].legend(fontsize=8)
+    return _finish(fig, path)
+
+
 def plot_srs(shock, path: str | Path | None = None):
     """Shock response spectra of a :class:`lvctrl.sim.verify.ShockSpectrum`, the design's
     solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``)."""

@@ -13,7 +13,8 @@ from typing import Callable
 import numpy as np
 
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
-           "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd",
+           "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd", "band_spectra",
+           "SPECTRA_COMPONENTS",
            "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key",
            "percent_change"]
 
@@ -174,6 +175,29 @@ def band_average(f: np.ndarray, p: np.ndarray, centres: np.ndarray) -> np.ndarra
         sel = (f >= fc * 2 ** (-1 / 6)) & (f < fc * 2 ** (1 / 6))
         out.append(np.mean(p[..., sel], axis=-1) if np.any(sel) else np.nan)
     return np.array(out)
+
+
+#: the components whose spectra a study keeps per flight (:func:`band_spectra`)
+SPECTRA_COMPONENTS = ("payload", "sub")
+
+
+def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *, window_s: float = 1.0,
+                 fs: float = 400.0) -> dict:
+    """Per flight, for the MPE (:mod:`lvctrl.studies.mpe`): the 1/3-octave band levels
+    (g^2/Hz, :func:`band_average` of the Welch :func:`psd`) of each of
+    :data:`SPECTRA_COMPONENTS`' relative acceleration over the record, and of its
+    :func:`maximax_psd` over sliding ``window_s`` windows (50 % overlap); keys
+    ``<component>_band_g2_hz`` and ``<component>_maximax_g2_hz``, lists over ``bands_hz``
+    (default :func:`third_octave_bands`, 12.5-160 Hz)."""
+    bands = third_octave_bands() if bands_hz is None else np.asarray(bands_hz, dtype=float)
+    out = {}
+    for c in SPECTRA_COMPONENTS:
+        x = rec[f"a_{c}_m_s2"] / g0_m_s2
+        f, p = psd(x, fs)
+        out[f"{c}_band_g2_hz"] = band_average(f, p, bands).tolist()
+        f, p = maximax_psd(x, fs, window_s)
+        out[f"{c}_maximax_g2_hz"] = band_average(f, p, bands).tolist()
+    return out
 
 
 # -- the run metrics ---------------------------------------------------------------------

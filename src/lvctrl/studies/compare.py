@@ -25,6 +25,7 @@ from ..outputs import atomic_open
 from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, change_key, percent_change
 from ..sim.verify import baseline_design
+from .mpe import EnvironmentLimit, environment_limit
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_csv",
@@ -77,6 +78,9 @@ class ComparisonRow:
     envelope_m: float | None = None
     envelope_ok: bool | None = None
     floor: FloorCheck | None = None
+    #: with ``compare(mpe=True)``: the design's and the baseline's environment limits
+    mpe: EnvironmentLimit | None = None
+    baseline_mpe: EnvironmentLimit | None = None
 
     def __getattr__(self, name: str):
         stats = self.__dict__.get("stats", {})
@@ -137,7 +141,8 @@ def _lateral_key(design: Design):
 
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
-            vehicle=None) -> list[ComparisonRow]:
+            vehicle=None, mpe: bool = False, mpe_p: float = 0.95,
+            mpe_confidence: float = 0.5) -> list[ComparisonRow]:
     """The comparison table of ``designs`` over ``seeds`` noise realisations.
 
     Parameters
@@ -159,6 +164,11 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     vehicle : Vehicle or path, optional
         The vehicle every design, its controller and the baseline are built and
         flown on (default: the thesis vehicle).
+    mpe : bool
+        Also the maximum predicted environments: each design's and the baseline's
+        flights keep their band spectra and every row gets the P``mpe_p``/``mpe_confidence``
+        limits (:func:`lvctrl.studies.mpe.environment_limit`; P95/50 by default) as
+        ``row.mpe`` and ``row.baseline_mpe``.
     """
     veh = resolve_vehicle(vehicle)
     designs = [resolve_design(d, veh) for d in designs]
@@ -178,7 +188,15 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         lateral_of.setdefault(_lateral_key(d), d)
     flies_lateral = {id(d) for d in lateral_of.values()} if lateral else set()
     # each design's seeds fly together (one set of transitions), split over the workers
-    tasks = [run for d in runs for run in batches(d, seeds, span, veh, id(d) in flies_lateral, workers)]
+    spectra = {id(base)} | {id(d) for d in designs} if mpe else set()
+    if mpe:
+        from .mpe import tolerance_factor
+
+        tolerance_factor(max(seeds, 2), mpe_p, mpe_confidence)  # the arguments checked first
+        if seeds < 2:
+            raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
+    tasks = [run for d in runs for run in batches(d, seeds, span, veh, id(d) in flies_lateral, workers,
+                                                  id(d) in spectra)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
@@ -189,6 +207,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
                 mine.update({k: v for k, v in theirs.items()
                              if k in _LATERAL_KEYS or k == "lateral_diverged"})
     rows = []
+    base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
     for d in designs:
         mine = by[id(d)]
         twin = by[id(twins[d.isolator])]
@@ -204,7 +223,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
             stats=_row_stats(mine, by[id(base)], twin, lateral),
             frozen_stable_instants=frozen_stability(d, vehicle=veh),
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
-            **extra))
+            mpe=environment_limit(d.name, mine, span, mpe_p, mpe_confidence) if mpe else None,
+            baseline_mpe=base_mpe, **extra))
     return rows
 
 

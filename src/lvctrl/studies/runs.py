@@ -21,7 +21,7 @@ from scipy import stats
 from ..model.vehicle import resolve_vehicle
 from ..sim.engine import noise_draws, span_flight, span_indices
 from ..sim.lateral import fly_lateral_many
-from ..sim.metrics import metric_records, run_metrics
+from ..sim.metrics import band_spectra, metric_records, run_metrics
 from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches"]
@@ -70,6 +70,8 @@ class Run:
     span_s: tuple
     vehicle: object = None
     lateral: bool = False
+    #: also each flight's band spectra (:func:`lvctrl.sim.metrics.band_spectra`, for the MPE)
+    spectra: bool = False
 
     @property
     def seeds(self) -> tuple:
@@ -108,6 +110,9 @@ def run(task: Run):
                             records=metric_records("axial"))
     g0 = veh.earth.g0_m_s2
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None} for r in recs]
+    if task.spectra:
+        for o, r in zip(out, recs):
+            o.update(band_spectra(r, g0, fs=1.0 / ts) if r.diverged_at_s is None else {})
     if task.lateral:
         # each seed's lateral loop in the headroom its axial force leaves (as verify does)
         lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,
@@ -176,12 +181,14 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
     return out
 
 
-def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None) -> list[Run]:
+def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
+            spectra: bool = False) -> list[Run]:
     """The runs of one design over seeds 0 .. seeds-1, in as many batches as there are
     workers to share them (a batch is flown through one set of transitions)."""
     parts = max(1, min(seeds, workers or (os.cpu_count() or 1)))
     groups = np.array_split(np.arange(seeds), parts)
-    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral) for g in groups if g.size]
+    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra)
+            for g in groups if g.size]
 
 
 def flatten(tasks: list[Run], results: list) -> list[tuple]:

@@ -1,0 +1,142 @@
+r"""Maximum predicted environments over many flights: the P95/50 level (issue 14).
+
+A launch-vibration environment is signed off as a statistical limit over flights, not as
+a mean: NASA-HDBK-7005 and NASA-STD-7001 take the level that at least a fraction ``p``
+of flights stay below, estimated with a confidence ``gamma`` from N flights, assuming
+the levels log-normal (the spread of vibration spectra over flights is).  With
+:math:`y_i = \log_{10} x_i` (sample mean :math:`\bar y`, standard deviation :math:`s`)
+the one-sided normal tolerance limit is
+
+.. math:: \mathrm{P}p/\gamma = 10^{\bar y + k s}, \qquad
+          k = \frac{t'_{\gamma}(N - 1, z_p \sqrt N)}{\sqrt N},
+
+:math:`t'_\gamma(\nu, \delta)` the :math:`\gamma` quantile of the noncentral t
+distribution and :math:`z_p` the standard normal :math:`p` quantile: the limit lies
+above the true :math:`p` quantile in a fraction :math:`\gamma` of N-flight sets
+(``tests/test_loads.py`` checks that coverage on 2000 synthetic sets).  P95/50 is the
+MPE of NASA-STD-7001; P95/90 and P97.7/50 (:math:`\bar y + 2 s`) are also in use.
+
+:func:`environment_limit` applies it per 1/3-octave band to each flight's band PSD
+levels and maximax band levels (:func:`lvctrl.sim.metrics.band_spectra`) and to the
+RMS; :func:`lvctrl.studies.compare.compare` with ``mpe=True`` flies the flights (design
+and baseline, on the batched path) and attaches the limits to its rows.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from ..outputs import atomic_open
+from ..sim.metrics import SPECTRA_COMPONENTS, third_octave_bands
+
+__all__ = ["tolerance_factor", "tolerance_limit", "EnvironmentLimit", "environment_limit", "format_mpe",
+           "write_mpe_csv"]
+
+
+def tolerance_factor(n: int, p: float = 0.95, confidence: float = 0.5) -> float:
+    """The one-sided normal tolerance factor ``k`` for ``n`` samples (module notes).
+
+    >>> round(tolerance_factor(10), 4)  # P95/50 of 10 flights
+    1.7016
+    """
+    from ..validation import require
+
+    require(isinstance(n, (int, np.integer)) and n >= 2, "n", n, "an integer >= 2 (flights)")
+    require(0.0 < p < 1.0, "p", p, "0 < p < 1")
+    require(0.0 < confidence < 1.0, "confidence", confidence, "0 < confidence < 1")
+    return float(stats.nct.ppf(confidence, n - 1, stats.norm.ppf(p) * np.sqrt(n)) / np.sqrt(n))
+
+
+def tolerance_limit(values, p: float = 0.95, confidence: float = 0.5, axis: int = 0) -> np.ndarray:
+    """The log-normal P``p``/``confidence`` level of positive ``values`` over ``axis``
+    (the flights): ``10 ** (mean + k std)`` of their base-10 logarithms."""
+    v = np.asarray(values, dtype=float)
+    if np.any(~(v > 0)):
+        raise ValueError("values: got a level <= 0 or NaN; allowed: positive levels (a log-normal limit)")
+    y = np.log10(v)
+    n = v.shape[axis]
+    k = tolerance_factor(int(n), p, confidence)
+    return 10.0 ** (y.mean(axis=axis) + k * y.std(axis=axis, ddof=1))
+
+
+@dataclass(frozen=True)
+class EnvironmentLimit:
+    """The P``p``/``confidence`` environment of one design over ``flights`` flights.
+
+    ``rms_g``: per component the limit of the flights' RMS (g); ``band_g2_hz`` and
+    ``maximax_g2_hz``: per component the limit in each 1/3-octave band of ``bands_hz`` of
+    the flights' band PSD levels and of their maximax PSD levels (g^2/Hz).
+    """
+
+    design: str
+    flights: int
+    span_s: tuple
+    p: float
+    confidence: float
+    bands_hz: np.ndarray = field(repr=False)
+    rms_g: dict = field(repr=False)
+    band_g2_hz: dict = field(repr=False)
+    maximax_g2_hz: dict = field(repr=False)
+
+    @property
+    def label(self) -> str:
+        """``P95/50`` and the like."""
+        return f"P{100 * self.p:g}/{100 * self.confidence:g}"
+
+
+def environment_limit(design: str, flights: list[dict], span_s, p: float = 0.95,
+                      confidence: float = 0.5) -> EnvironmentLimit:
+    """:class:`EnvironmentLimit` of a design's flights (each a run's metrics with its
+    :func:`~lvctrl.sim.metrics.band_spectra`); a flight that diverged is left out (and
+    with fewer than two left there is no limit: a ``ValueError``)."""
+    ok = [f for f in flights if not f.get("diverged") and f"{SPECTRA_COMPONENTS[0]}_band_g2_hz" in f]
+    if len(ok) < 2:
+        raise ValueError(f"design {design!r}: {len(ok)} flights did not diverge; allowed: at least 2 "
+                         "for an environment limit (--seeds)")
+    lim = {"rms_g": {}, "band_g2_hz": {}, "maximax_g2_hz": {}}
+    for c in SPECTRA_COMPONENTS:
+        lim["rms_g"][c] = float(tolerance_limit([f[f"{c}_rms_g"] for f in ok], p, confidence))
+        lim["band_g2_hz"][c] = tolerance_limit([f[f"{c}_band_g2_hz"] for f in ok], p, confidence)
+        lim["maximax_g2_hz"][c] = tolerance_limit([f[f"{c}_maximax_g2_hz"] for f in ok], p, confidence)
+    return EnvironmentLimit(design=design, flights=len(ok), span_s=tuple(span_s), p=p,
+                            confidence=confidence, bands_hz=third_octave_bands(), **lim)
+
+
+def format_mpe(limits: list[EnvironmentLimit], component: str = "payload", markdown: bool = False) -> str:
+    """A table: one row per 1/3-octave band, the band and maximax limits (g^2/Hz) of each
+    design (the first the baseline, as :func:`~lvctrl.studies.compare.compare` orders them),
+    and the RMS limit (g) in the last row."""
+    head = ["band Hz"] + [f"{e.design} {kind}" for e in limits for kind in ("PSD", "maximax")]
+    rows = []
+    for i, fc in enumerate(limits[0].bands_hz):
+        rows.append([f"{fc:.1f}"] + [f"{v[component][i]:.3e}" for e in limits
+                                      for v in (e.band_g2_hz, e.maximax_g2_hz)])
+    rows.append(["RMS g"] + [x for e in limits for x in (f"{e.rms_g[component]:.4f}", "")])
+    title = (f"# {limits[0].label} {component} environment over {limits[0].flights} flights, "
+             f"{limits[0].span_s[0]:g}-{limits[0].span_s[1]:g} s (g^2/Hz; log-normal tolerance limit)")
+    if markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+    else:
+        widths = [max(len(h), 10) for h in head]
+        lines = ["  ".join(h.rjust(w) for h, w in zip(head, widths))]
+        lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows]
+    return "\n".join([title] + lines)
+
+
+def write_mpe_csv(limits: list[EnvironmentLimit], path: str | Path) -> None:
+    """One row per design, component and band: the band and maximax limits (g^2/Hz)."""
+    import csv
+
+    with atomic_open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["design", "component", "band_hz", "limit", "flights", "psd_g2_hz", "maximax_g2_hz", "rms_g"])
+        for e in limits:
+            for c in SPECTRA_COMPONENTS:
+                for i, fc in enumerate(e.bands_hz):
+                    w.writerow([e.design, c, f"{fc:.6g}", e.label, e.flights, f"{e.band_g2_hz[c][i]:.9g}",
+                                f"{e.maximax_g2_hz[c][i]:.9g}", f"{e.rms_g[c]:.9g}"])
