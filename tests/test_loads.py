@@ -181,3 +181,73 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     assert "--mpe-csv, --mpe-plot: given without --mpe" in capsys.readouterr().err
     with pytest.raises(ValueError, match=r"--seeds: got 1; allowed: at least 2 with --mpe"):
         compare(["designs/pid_32hz.toml"], seeds=1, span_s=span, workers=1, lateral=False, mpe=True)
+
+
+@pytest.mark.parametrize("name, window", [("baseline", (25.0, 27.0)), ("passive_30hz", (25.0, 27.0)),
+                                          ("baseline", (80.0, 82.0)), ("passive_30hz", (80.5, 82.5))],
+                         ids=["baseline-transonic", "passive-transonic", "baseline-staging", "passive-staging"])
+def test_continuous_rms_is_the_continuous_signals(name, window):
+    # each hold's mean square integrated on 8 + 1 points (Romberg) against the mean square
+    # of a tight solve_ivp reference (DOP853, rtol 1e-10) by 10-point Gauss-Legendre on its
+    # dense output over every hold: within 0.05 % (issue 14; measured <= 0.003 %).  The
+    # mid-hold samples miss the hard mount's 209 Hz mode, above their 200 Hz Nyquist
+    # frequency: over the transonic window the baseline's sampled payload RMS is 2 % high
+    import lvctrl
+    from lvctrl.sim.axial import AxialModel
+    from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
+    from lvctrl.sim.reference import reference_simulation
+
+    veh = lvctrl.load_vehicle()
+    design = lvctrl.load_design(f"designs/{name}.toml")
+    k0, k1 = int(round(window[0] * 400)), int(round(window[1] * 400))
+    flight, samples = span_flight(veh, k0, k1)
+    draws = noise_draws(k0, k1, 0, None)
+    model = AxialModel(design, veh)
+    fine = simulate_many(model, flight, draws[None], window[0], samples=samples, points_per_hold=8)[0]
+    mid = simulate_many(model, flight, draws[None], window[0], samples=samples)[0]
+    ref = reference_simulation(model, flight, draws, window[0], gauss_points=10)
+    # the point at T/2 is the mid-hold record
+    np.testing.assert_allclose(fine.nodes[:, 4], mid.record, rtol=0, atol=1e-12 * np.max(np.abs(mid.record)))
+    for c in ("a_payload_m_s2", "a_sub_m_s2"):
+        assert np.sqrt(fine.mean_square(c) / ref.mean_square(c)) == pytest.approx(1.0, abs=5e-4), c
+    if name == "baseline" and window[0] == 25.0:
+        assert np.sqrt(mid.mean_square("a_payload_m_s2") / ref.mean_square("a_payload_m_s2")) > 1.01
+
+
+def test_romberg_weights_and_the_fine_records():
+    from lvctrl.sim.engine import romberg_weights
+
+    # exact for polynomials to degree 2 log2(K) + 1 on [0, 1]
+    for k in (2, 4, 8, 16):
+        x = np.linspace(0.0, 1.0, k + 1)
+        for deg in range(2 * int(np.log2(k)) + 2):
+            assert romberg_weights(k) @ x**deg == pytest.approx(1.0 / (deg + 1), rel=1e-12)
+    # records at 8 points per hold: a 3200 Hz grid whose PSD shows the hard mount's mode
+    # above the 200 Hz the mid-hold samples reach
+    import lvctrl
+
+    r = lvctrl.verify("designs/baseline.toml", span_s=(10.0, 20.0), lateral=False, points_per_hold=8)
+    assert r.sample_rate_hz == 3200.0 and r.accel_g["payload"].size == 8 * 4000
+    np.testing.assert_allclose(np.diff(r.t_s), 1 / 3200.0, rtol=1e-9)
+    f, p = r.psd("payload", nperseg=4096)
+    band = (f > 150) & (f < 400)
+    assert 195.0 < f[band][np.argmax(p[band])] < 230.0
+    with pytest.raises(ValueError, match=r"points_per_hold: got 3; allowed: 1, 2, 4, 8, 16, 32"):
+        lvctrl.verify("designs/baseline.toml", span_s=(10.0, 11.0), points_per_hold=3)
+
+
+def test_studies_take_the_continuous_rms_too():
+    # compare(points_per_hold=8) flies the seeds on the batched path with only the records
+    # its metrics need; its payload RMS must be verify(points_per_hold=8)'s of each seed
+    import lvctrl
+    from lvctrl.studies.compare import compare
+
+    span = (25.0, 30.0)
+    rows = compare(["designs/passive_30hz.toml"], seeds=2, span_s=span, workers=1, lateral=False,
+                   points_per_hold=8)
+    each = [lvctrl.verify("designs/passive_30hz.toml", span_s=span, seed=s, lateral=False, points_per_hold=8)
+            for s in range(2)]
+    assert rows[0].payload_rms_g.mean == pytest.approx(np.mean([r.payload_rms_g for r in each]), rel=1e-12)
+    base = np.array([r.baseline_payload_rms_g for r in each])
+    want = np.mean(100 * (np.array([r.payload_rms_g for r in each]) / base - 1))
+    assert rows[0].stats["payload_change_vs_baseline_pct"].mean == pytest.approx(want, rel=1e-9)

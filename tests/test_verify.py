@@ -172,7 +172,7 @@ def _free(kernel, c, sl=slice(None)):
     seeds, length = c["w"][sl].shape[:2]
     r = c["p_ll"].shape[1]
     rec, ua, head = np.empty((seeds, length, r)), np.empty((seeds, length)), np.empty((seeds, length))
-    z = kernel(_pack(c), c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], rec, ua, head)
+    z = kernel(_pack(c), c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], rec, ua, head, np.empty((0, 1, 1)))
     return z, rec, ua, head
 
 

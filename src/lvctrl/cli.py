@@ -152,6 +152,7 @@ def _parse_span(text: str, option: str = "--span") -> tuple[float, float]:
 
 def _cmd_verify(args) -> int:
     from .model.vehicle import load_vehicle
+    from .sim.engine import check_points_per_hold
     from .sim.verify import check_window, verify
     from .validation import check_positive
 
@@ -161,9 +162,10 @@ def _cmd_verify(args) -> int:
     if args.srs_csv and window is None:
         raise ValueError(f"--srs-csv: got {args.srs_csv!r} without --srs; allowed: with --srs START:END")
     check_positive("--srs-q", args.srs_q)
+    check_points_per_hold(args.points_per_hold, "--points-per-hold")
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
                     coupled=args.coupled, lateral=not args.no_lateral,
-                    vehicle=load_vehicle(args.vehicle))
+                    vehicle=load_vehicle(args.vehicle), points_per_hold=args.points_per_hold)
     print(result.report())
     shock = None
     if window is not None:
@@ -204,9 +206,12 @@ def _cmd_compare(args) -> int:
         paths += hits if hits else [pattern]
     if (args.mpe_csv or args.mpe_plot) and not args.mpe:
         raise ValueError("--mpe-csv, --mpe-plot: given without --mpe; allowed: with --mpe")
+    from .sim.engine import check_points_per_hold
+
+    check_points_per_hold(args.points_per_hold, "--points-per-hold")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
-                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe)
+                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=args.points_per_hold)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
@@ -279,10 +284,13 @@ def _cmd_sweep(args) -> int:
 
 def _cmd_reproduce(args) -> int:
     from .model.vehicle import load_vehicle
+    from .sim.engine import check_points_per_hold
     from .studies.reproduce import reproduce
 
+    check_points_per_hold(args.points_per_hold, "--points-per-hold")
     path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
-                     progress=not args.quiet, vehicle=load_vehicle(args.vehicle))
+                     progress=not args.quiet, vehicle=load_vehicle(args.vehicle),
+                     points_per_hold=args.points_per_hold)
     print(f"# wrote {path} and its figures")
     return 0
 
@@ -324,6 +332,13 @@ def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = Tru
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_vehicle(p)
+
+
+def _add_points(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--points-per-hold", type=int, default=1, metavar="K",
+                   help="records at K points of every 1/400 s hold (2, 4, 8, 16, 32): arrays and PSDs "
+                        "at K x 400 Hz, every RMS the continuous-time one (8 is within 1e-5); "
+                        "default 1, the mid-hold samples")
 
 
 def _add_vehicle(p: argparse.ArgumentParser) -> None:
@@ -391,6 +406,7 @@ def _parser_verify(sub) -> None:
                         "(e.g. 80:83 for staging), in the report, the JSON and --plot")
     p.add_argument("--srs-q", type=float, default=10.0, help="SRS quality factor (10)")
     p.add_argument("--srs-csv", default=None, help="write the SRS table (.csv); needs --srs")
+    _add_points(p)
     _add_vehicle(p)
     p.set_defaults(func=_cmd_verify)
 
@@ -408,6 +424,7 @@ def _parser_compare(sub) -> None:
                         "over the seeds: per 1/3-octave band (PSD and 1 s maximax PSD) and RMS")
     p.add_argument("--mpe-csv", default=None, help="write the P95/50 table (.csv); needs --mpe")
     p.add_argument("--mpe-plot", default=None, help="figure of the P95/50 envelopes (.png); needs --mpe")
+    _add_points(p)
     p.set_defaults(func=_cmd_compare)
 
 
@@ -430,6 +447,7 @@ def _parser_reproduce(sub) -> None:
     p.add_argument("--out", default="out", help="directory for reproduction.md and figures (out; "
                    "the shipped report is docs/, written only when asked: --out docs)")
     _add_run_options(p, seeds=4, span=False)
+    _add_points(p)
     p.set_defaults(func=_cmd_reproduce)
 
 

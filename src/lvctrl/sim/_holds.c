@@ -26,7 +26,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 3
+#define LV_ABI_VERSION 4
 
 typedef struct {
     double *ph, *ga, *pr, *lz, *q, *y, *u;
@@ -180,7 +180,8 @@ static block_t unpack(const double *pack, int n, int m, int r) {
 
 LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length, const double *pack,
                               double *zt, const double *w, long w_stride, const double *sg, const double *x,
-                              double *rec, long rec_stride, double *ua, double *head) {
+                              double *rec, long rec_stride, double *ua, double *head, double *zs,
+                              long zs_stride) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
     const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1;
@@ -202,6 +203,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
         for (int s = 0; s < seeds; s++) {
             double *z = zt + (size_t)s * n;
             double *u = s < full ? u4 + (size_t)(s % 4) * m : wk.u;
+            if (zs != NULL) memcpy(zs + (size_t)s * zs_stride + (size_t)j * n, z, (size_t)n * sizeof(double));
             inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, u);
             record(z, u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
             ua[(size_t)s * length + j] = force(z, u, n, m, wk.lz, wk.q);

@@ -84,9 +84,50 @@ class SimulationRecord:
     names: tuple = ()
     gust: object = None
     fairing_s: float | None = None
+    #: with several points per hold (``points_per_hold = K > 1``): the records at
+    #: ``j T / K``, j = 0 .. K, of every hold (n, K + 1, len(names)); j = 0 just after the
+    #: hold's start, j = K just before its end (the same held input)
+    nodes: np.ndarray | None = None
+    #: each hold's continuous-time mean square of every record (n, len(names)), when known:
+    #: Romberg's rule on the ``nodes`` here, Gauss-Legendre on the reference's dense output
+    hold_mean_square: np.ndarray | None = None
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.record[:, self.names.index(name)]
+
+    @property
+    def points_per_hold(self) -> int:
+        return 1 if self.nodes is None else self.nodes.shape[1] - 1
+
+    def fine(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """``(t_s, values)`` of ``name`` at K points per hold (``j T / K``, j = 0 .. K - 1:
+        a uniform grid at K times the hold rate), or at mid-hold with one point."""
+        col = self.names.index(name)
+        if self.nodes is None:
+            return self.t_s, self.record[:, col]
+        k = self.points_per_hold
+        ts = (self.t_s[1] - self.t_s[0]) if self.t_s.size > 1 else 0.0
+        t = (self.t_s[:, None] - 0.5 * ts + ts * np.arange(k)[None, :] / k).ravel()
+        return t, self.nodes[:, :k, col].ravel()
+
+    def mean_square(self, name: str, other: str | None = None) -> float:
+        """The mean over the run of ``name``'s square (of ``name`` times ``other`` squared
+        with ``other``): with several points per hold the continuous-time mean, each hold
+        integrated by Romberg's rule on its K + 1 points (:func:`romberg_weights`); with
+        one, the mean over the mid-hold samples.  NaN for no samples."""
+        col = self.names.index(name)
+        if other is None and self.hold_mean_square is not None:
+            v = self.hold_mean_square[:, col]
+            return float(np.mean(v)) if v.size else float("nan")
+        if self.nodes is None:
+            v = self.record[:, col] if other is None else self.record[:, col] * self[other]
+            return float(np.mean(v * v)) if v.size else float("nan")
+        v = self.nodes[:, :, col]
+        if other is not None:
+            v = v * self.nodes[:, :, self.names.index(other)]
+        if not v.size:
+            return float("nan")
+        return float(np.mean((v * v) @ romberg_weights(self.points_per_hold)))
 
 
 class DivergenceError(RuntimeError):
@@ -150,6 +191,58 @@ def zoh_many(a: np.ndarray, b: np.ndarray, ts: float):
     ex = scipy.linalg.expm(big * (0.5 * ts))
     phi_h, gam_h = ex[:, :n, :n], ex[:, :n, n:]
     return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
+
+
+_NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
+
+#: the records' points per hold lvctrl takes (1: the middle; more: powers of two)
+POINTS_PER_HOLD = (1, 2, 4, 8, 16, 32)
+
+
+def check_points_per_hold(k, name: str = "points_per_hold") -> int:
+    """``k`` as an int of :data:`POINTS_PER_HOLD`, or a ``ValueError`` naming ``name``."""
+    if isinstance(k, bool) or k not in POINTS_PER_HOLD:
+        raise ValueError(f"{name}: got {k!r}; allowed: {', '.join(map(str, POINTS_PER_HOLD))}")
+    return int(k)
+
+
+def node_transitions(a: np.ndarray, b: np.ndarray, ts: float, k: int) -> np.ndarray:
+    """``Psi(j ts / k)``, j = 0 .. k, of the held-input system ``[[A, B], [0, 0]]`` of each of
+    the stacks ``a`` (E, n, n), ``b`` (E, n, m): (E, k + 1, n + m, n + m), the state and the
+    held input after ``j ts / k`` from ``[z; u]``.  One stacked matrix exponential over
+    ``ts / k``, the rest its powers."""
+    e, n, m = b.shape
+    big = np.zeros((e, n + m, n + m))
+    big[:, :n, :n], big[:, :n, n:] = a, b
+    step = scipy.linalg.expm(big * (ts / k))
+    out = np.empty((e, k + 1, n + m, n + m))
+    out[:, 0] = np.eye(n + m)
+    out[:, 1] = step
+    for j in range(2, k + 1):
+        out[:, j] = out[:, j - 1] @ step
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def romberg_weights(k: int) -> np.ndarray:
+    """Weights (k + 1,) of Romberg's rule on k + 1 equally spaced points over [0, 1]
+    (k a power of two): trapezoid sums on 1, 2, 4 .. k intervals, Richardson-extrapolated
+    to order ``h^(2 log2 k + 2)``; they sum to 1.
+
+    >>> romberg_weights(2).tolist()  # Simpson's rule
+    [0.16666666666666666, 0.6666666666666666, 0.16666666666666666]
+    """
+    levels = int(round(np.log2(k)))
+    table = []
+    for lv in range(levels + 1):
+        step = k >> lv  # every step-th point: 2**lv intervals
+        w = np.zeros(k + 1)
+        w[::step] = 1.0
+        w[0] = w[-1] = 0.5
+        table.append(w / (2 ** lv))
+    for col in range(1, levels + 1):
+        table = [(4 ** col * table[i + 1] - table[i]) / (4 ** col - 1) for i in range(len(table) - 1)]
+    return table[0]
 
 
 def log_scale(s_edge: np.ndarray) -> np.ndarray:
@@ -293,11 +386,12 @@ def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
 class Transitions:
     """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
 
-    def __init__(self, mats: dict, transition: tuple, ts: float, make_saturated=None):
+    def __init__(self, mats: dict, transition: tuple, ts: float, make_saturated=None, points: int = 1):
         """``transition``: ``zoh(A, B, ts)`` of ``mats``; ``make_saturated``: a callable
         returning the matrices with the ``_sat`` entries, called only if a hold of a block
-        that ends here reaches the force limit (None: no limit)."""
-        self.ts = ts
+        that ends here reaches the force limit (None: no limit); ``points``: the records'
+        points per hold (more than one: the saturated hold's :func:`node_transitions` too)."""
+        self.ts, self.points = ts, points
         self.phi, self.gam, self.phi_h, self.gam_h = transition
         self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
         self._make_saturated = make_saturated
@@ -309,12 +403,16 @@ class Transitions:
             mats = self._make_saturated()
             self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = zoh(mats["A_sat"], mats["B_sat"], self.ts)
             self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+            if self.points > 1:
+                self.psi_s = node_transitions(mats["A_sat"][None], mats["B_sat"][None], self.ts, self.points)[0]
+                self.h_s = np.hstack([self.cr_s, self.dr_s])
             self.has_saturation = True
 
 
 def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np.ndarray,
                   sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
-                  actuator_col: int, rec: np.ndarray, sat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                  actuator_col: int, rec: np.ndarray, sat: np.ndarray,
+                  starts: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
@@ -330,8 +428,9 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     n): N seeds advanced together through the same transitions (the compiled recursion
     forms each hold's transitions once and applies them to every seed).
 
-    Fills ``rec`` (N, holds, rows), the record at mid-hold, and ``sat`` (N, holds) bool,
-    the holds the limiter held.  Returns ``z`` (N, n), the states at the block's end, and
+    Fills ``rec`` (N, holds, rows), the record at mid-hold, ``sat`` (N, holds) bool,
+    the holds the limiter held, and ``starts`` (N, holds, n) if given, the states at the
+    holds' starts.  Returns ``z`` (N, n), the states at the block's end, and
     ``head`` (N, holds), the largest of the first four states (the reduced positions) at
     each hold's start, NaN when not finite.
     """
@@ -340,7 +439,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     z0 = np.array(z, dtype=float)
     ua = np.empty((seeds, length))
     head = np.empty((seeds, length))
-    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head)
+    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts)
     if limits is None:
         return z, head
     # the unlimited path's mid-hold forces: if none comes near its limit, the limited
@@ -355,6 +454,8 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
         zs = np.empty((length, n))
         z[s] = run_limited(pk, z0[s].copy(), zs, w[s], sg, x, np.ascontiguousarray(limits[s], dtype=float),
                            left.phi_s, left.gam_s, end.phi_s, end.gam_s, rec[s], sat[s])
+        if starts is not None:
+            starts[s] = zs
         head[s] = np.max(np.abs(zs[:, :4]), axis=1)
         js = np.nonzero(sat[s])[0]
         if js.size:  # the saturated holds: the limit held as an input
@@ -428,7 +529,7 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
 
 def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
                z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
-               bound: float, filters: tuple[slice, slice], remap) -> list:
+               bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
     ``transitions(k, side)`` gives ``(Transitions, aux)`` at edge k from inside
@@ -438,7 +539,8 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     filters keep their unscaled state across a jump of the scale.  ``draws`` (N, holds,
     2) the noise draws (held as ``sched.noise_gain`` times them), ``extra`` (holds, q) the
     held inputs every seed shares, ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
-    holds) or None.  Fills ``rec`` and ``sat``; returns, per seed, (samples done, the
+    holds) or None; ``nodes`` (N, holds, K + 1, rows) with several points per hold
+    (:meth:`Edges.node_rows`).  Fills ``rec``, ``sat`` (and ``nodes``); returns, per seed, (samples done, the
     time the first of the state's first four entries left ``bound`` or became
     non-finite, or None).  A seed that diverges stops there; the others go on.
     """
@@ -457,11 +559,16 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
         sel = slice(None) if every else active
         rec_b = rec[:, b:e] if every else np.empty((active.size, e - b, rec.shape[2]))
         sat_b = sat[:, b:e] if every else np.zeros((active.size, e - b), dtype=bool)
+        starts = None if nodes is None else np.empty((active.size, e - b, z.shape[1]))
         z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                     extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
-                                    actuator_col, rec_b, sat_b)
+                                    actuator_col, rec_b, sat_b, starts)
         if not every:
             rec[active, b:e], sat[active, b:e] = rec_b, sat_b
+        if nodes is not None:
+            nodes[sel, b:e] = _block_nodes(edges, lefts[bi], ends[bi], left, end, starts,
+                                           draws[sel, b:e] * sched.noise_gain[b:e], extra[b:e], sat_b,
+                                           None if limits is None else limits[sel, b:e], rec_b[..., actuator_col])
         z[sel] = z_new
         bad = ~(head <= bound)  # also NaN
         stopped = np.any(bad, axis=1) | ~np.all(np.isfinite(z_new), axis=1)
@@ -480,6 +587,28 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
         carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
                                     (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
     return out
+
+
+def _block_nodes(edges: "Edges", left_key, end_key, left: Transitions, end: Transitions, starts: np.ndarray,
+                 noise: np.ndarray, extra: np.ndarray, sat: np.ndarray, limits, force: np.ndarray) -> np.ndarray:
+    """A block's records at K + 1 points of each hold (N, holds, K + 1, rows) from the states
+    at the holds' starts: the free loop's rows (:meth:`Edges.node_rows`), and in a
+    saturated hold the same with the limit held as the last input."""
+    seeds, length = starts.shape[:2]
+    lam = (np.arange(length) + 0.5) / length
+    w0, w1 = (1 - lam)[None, :, None], lam[None, :, None]
+    u = np.concatenate([noise, np.broadcast_to(extra, (seeds,) + extra.shape)], axis=2)
+    x = np.concatenate([starts, u], axis=2)
+    q_ll, q_x, q_ee = edges.node_rows(left_key, end_key)
+    y = w0 * w0 * (x @ q_ll) + w0 * w1 * (x @ q_x) + w1 * w1 * (x @ q_ee)
+    y = y.reshape(seeds, length, edges.points + 1, -1)
+    for s, j in zip(*np.nonzero(sat)):
+        x5 = np.append(x[s, j], np.copysign(limits[s, j], force[s, j]))
+        a, b = 1 - lam[j], lam[j]
+        qs = _quadratic_rows(left.h_s, end.h_s, left.psi_s, end.psi_s)
+        y[s, j] = (a * a * (x5 @ qs[0]) + a * b * (x5 @ qs[1]) + b * b * (x5 @ qs[2])).reshape(
+            edges.points + 1, -1)
+    return y
 
 
 def edge_coefficients(fs: FlightSamples, sched: Schedule, k: int, side: int, masses, stage,
@@ -530,8 +659,14 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
 def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
-                  on_divergence: str = "stop", records: tuple | None = None) -> list[SimulationRecord]:
+                  on_divergence: str = "stop", records: tuple | None = None,
+                  points_per_hold: int = 1) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2).
+
+    ``points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
+    record also at K + 1 points of every hold, ``j T / K`` (``SimulationRecord.nodes``,
+    ``.fine`` at K times the hold rate, ``.mean_square`` the continuous-time mean square
+    over each hold by Romberg's rule).
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -547,6 +682,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         check_positive(name, value)
     if on_divergence not in ("stop", "raise"):
         raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
+    points = check_points_per_hold(points_per_hold)
     draws = np.asarray(draws, dtype=float)
     if draws.ndim != 3 or draws.shape[2] != 2:
         raise ValueError(f"draws: got shape {draws.shape}; allowed: (seeds, holds, 2)")
@@ -571,9 +707,10 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
             raise ValueError(f"records: got {unknown[0]!r}; allowed: {', '.join(names)}")
         names = tuple(r for r in names if r in set(records) | {"actuator_n"})
     rows = [model.record_names.index(r) for r in names]
-    edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows)
+    edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points)
     rec = np.empty((seeds, n, len(names)))
     sat = np.zeros((seeds, n), dtype=bool)
+    nodes = np.empty((seeds, n, points + 1, len(names))) if points > 1 else None
     z = model.initial_state(flight, t0)
     if fs.res_on[0]:
         z[model.idx["res"]] = model.resonant_state(t0)
@@ -582,7 +719,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         sched, fs, edges, draws, extra, z, rec, sat, limits=limits,
         actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
         filters=(model.idx["fm"], model.idx["fa"]),
-        remap=lambda e, before, after, zz: model.remap(zz, before, after))
+        remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes)
     out = []
     for s, (done, diverged) in enumerate(results):
         if diverged is not None and on_divergence == "raise":
@@ -590,7 +727,11 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                                   f"{model.divergence_what} passed {model.divergence_bound:g}")
         out.append(SimulationRecord(t_s=fs.mid[:done], record=rec[s, :done], saturated=sat[s, :done],
                                     diverged_at_s=diverged, n_blocks=len(sched.starts), names=names,
-                                    gust=model.gust, fairing_s=model.fairing_s))
+                                    gust=model.gust, fairing_s=model.fairing_s,
+                                    nodes=None if nodes is None else nodes[s, :done],
+                                    hold_mean_square=None if nodes is None else
+                                    np.tensordot(nodes[s, :done] ** 2, romberg_weights(points),
+                                                 axes=([1], [0]))))
     return out
 
 
@@ -604,7 +745,7 @@ def _rows(mats: dict, rows: list) -> dict:
 
 
 def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
-                      ts: float, saturation: bool, rows: list):
+                      ts: float, saturation: bool, rows: list, points: int = 1):
     """The :class:`Edges` of :func:`run_blocks`: every edge's matrices and exact
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
@@ -631,7 +772,21 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
     def make_saturated(key):
         return _rows(model.matrices(coefs[key], scaled=True, saturation=True), rows)
 
-    return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None)
+    return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points)
+
+
+def _point_rows(h: np.ndarray, psi: np.ndarray) -> np.ndarray:
+    """(n + m, (K + 1) r): point j's rows ``(h psi_j)^T`` side by side, for rows ``h`` (r, n + m)
+    and transitions ``psi`` (K + 1, n + m, n + m)."""
+    return np.concatenate(list(np.swapaxes(h @ psi, 1, 2)), axis=1)
+
+
+def _quadratic_rows(h_l, h_e, psi_l, psi_e, own_l=None, own_e=None):
+    """``(Q_LL, Q_X, Q_EE)`` of a block's two ends (``own_*``: their :func:`_point_rows`, if
+    known)."""
+    own_l = _point_rows(h_l, psi_l) if own_l is None else own_l
+    own_e = _point_rows(h_e, psi_e) if own_e is None else own_e
+    return own_l, _point_rows(h_l, psi_e) + _point_rows(h_e, psi_l), own_e
 
 
 class Edges:
@@ -639,8 +794,9 @@ class Edges:
     event), stacked: ``phi``, ``gam``, ``phi_h``, ``gam_h`` (E, ...) in ``keys`` order, the
     record rows and force rows; ``coefs`` the coefficients of each key ``(k, side)``."""
 
-    def __init__(self, keys: list, coefs: dict, mats: dict, stacked: tuple, ts: float, make_saturated):
-        self.keys, self.coefs, self.ts = keys, coefs, ts
+    def __init__(self, keys: list, coefs: dict, mats: dict, stacked: tuple, ts: float, make_saturated,
+                 points: int = 1):
+        self.keys, self.coefs, self.ts, self.points = keys, coefs, ts, points
         self.index = {k: i for i, k in enumerate(keys)}
         self.phi, self.gam, self.phi_h, self.gam_h = stacked
         self.cr = np.stack([mats[k]["Cr"] for k in keys])
@@ -648,6 +804,11 @@ class Edges:
         self.lz = np.stack([mats[k]["Lz"] for k in keys])
         self.lu = np.stack([mats[k]["Lu"] for k in keys])
         self._mats, self._make_saturated, self._trans = mats, make_saturated, {}
+        if points > 1:  # the transitions to j T / K and the record rows on [z, u]
+            self.psi = node_transitions(np.stack([mats[k]["A"] for k in keys]),
+                                        np.stack([mats[k]["B"] for k in keys]), ts, points)
+            self.h = np.concatenate([self.cr, self.dr], axis=2)
+        self._own_rows: dict = {}
 
     def transitions(self, k: int, side: int) -> Transitions:
         """The :class:`Transitions` at edge ``k`` from side ``side`` (for the limiter)."""
@@ -656,8 +817,20 @@ class Edges:
             i = self.index[key]
             make = (lambda: self._make_saturated(key)) if self._make_saturated else None
             self._trans[key] = Transitions(self._mats[key], (self.phi[i], self.gam[i], self.phi_h[i],
-                                                              self.gam_h[i]), self.ts, make)
+                                                              self.gam_h[i]), self.ts, make, self.points)
         return self._trans[key]
+
+    def node_rows(self, left: tuple, end: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The three matrices (n + m, (K + 1) rows) of a block's records at its holds' K + 1
+        points from ``[z, u]`` at each hold's start: ``w0^2 Q_LL + w0 w1 Q_X + w1^2 Q_EE``, the
+        rows and the transitions to ``j T / K`` of the block's ends interpolated as the
+        mid-hold record's are (:meth:`packs`)."""
+        i, e = self.index[left], self.index[end]
+        for j in (i, e):  # an end's own rows, shared by the blocks on either side of it
+            if j not in self._own_rows:
+                self._own_rows[j] = _point_rows(self.h[j], self.psi[j])
+        return _quadratic_rows(self.h[i], self.h[e], self.psi[i], self.psi[e], self._own_rows[i],
+                               self._own_rows[e])
 
     def packs(self, lefts: list, ends: list, limited: bool) -> np.ndarray:
         """The constants of every block (its ends ``lefts[b]``, ``ends[b]``), one

@@ -150,7 +150,7 @@ def _unpack(pk, n, m, r):
             pk[o9 + 2 * n + m:o9 + 2 * n + 2 * m])
 
 
-def _run_free_rec(pk, zt, w, sg, x, rec, ua, head):
+def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
     """Advance every seed over a block and record it.
 
     ``pk`` the block's constants (:func:`pack`); ``zt`` (N, n) the states (updated in
@@ -159,7 +159,9 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head):
     hold ``j`` sits at ``lam = (j + 1/2) / L`` in the block.  Fills, per seed and hold,
     ``rec`` (N, L, r) the record at mid-hold, ``ua`` (N, L) the unlimited loop's mid-hold
     force (the limiter compares it with its limit) and ``head`` (N, L) the largest
-    magnitude of the first four states at the hold's start (NaN if one is not finite).
+    magnitude of the first four states at the hold's start (NaN if one is not finite);
+    and, unless it is empty (shape (0, ...)), ``zs`` (N, L, n) the states at the holds'
+    starts (for the records at several points per hold).
     """
     seeds, n = zt.shape
     length = w.shape[1]
@@ -173,12 +175,15 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head):
     q = np.empty(m)
     y = np.empty(n)
     uj = np.empty(m)
+    keep = zs.shape[0] > 0
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
                 q0, q1, ph, ga, pr, lz, q)
         for s in range(seeds):
             z = zt[s]
+            if keep:
+                zs[s, j] = z
             _inputs_c(w[s, j], sg[j], x[j], uj)
             _record_c(z, uj, pr, rec[s, j])
             ua[s, j] = _force_c(z, uj, lz, q)
@@ -252,7 +257,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 3
+_ABI_VERSION = 4
 
 
 def _c_library():
@@ -273,7 +278,7 @@ def _c_library():
             except (OSError, AttributeError):  # pragma: no cover - a broken build: fall back
                 return None
             i, l_, p = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
-            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p]
+            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_]
             lib.lv_run_free_rec.restype = i
             lib.lv_run_limited.argtypes = [i] * 5 + [p] * 13
             lib.lv_run_limited.restype = i
@@ -301,18 +306,19 @@ def _c_kernels(lib):
     """``(run_free_rec, run_limited)`` calling the C library: the signatures of
     :func:`_run_free_rec` and :func:`_run_limited`, the same arithmetic."""
 
-    def run_free_rec(pk, zt, w, sg, x, rec, ua, head):
+    def run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
         seeds, n = zt.shape
         length, pw = w.shape[1], w.shape[2]
         if seeds == 0 or length == 0:
             return zt
         w_ptr, w_stride = _seed_rows(w, "w")
         rec_ptr, rec_stride = _seed_rows(rec, "rec")
+        zs_ptr, zs_stride = _seed_rows(zs, "zs") if zs.shape[0] else (None, 0)
         c = np.ascontiguousarray
         status = lib.lv_run_free_rec(
             seeds, n, pw, x.shape[1], rec.shape[2], length, _ptr(pk, "pack"), _ptr(zt, "zt"), w_ptr,
             w_stride, _ptr(c(sg), "sg"), _ptr(c(x), "x"), rec_ptr, rec_stride, _ptr(ua, "ua"),
-            _ptr(head, "head"))
+            _ptr(head, "head"), zs_ptr, zs_stride)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return zt

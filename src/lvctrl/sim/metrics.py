@@ -181,18 +181,20 @@ def band_average(f: np.ndarray, p: np.ndarray, centres: np.ndarray) -> np.ndarra
 SPECTRA_COMPONENTS = ("payload", "sub")
 
 
-def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *, window_s: float = 1.0,
-                 fs: float = 400.0) -> dict:
+def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
+                 window_s: float = 1.0) -> dict:
     """Per flight, for the MPE (:mod:`lvctrl.studies.mpe`): the 1/3-octave band levels
     (g^2/Hz, :func:`band_average` of the Welch :func:`psd`) of each of
     :data:`SPECTRA_COMPONENTS`' relative acceleration over the record, and of its
     :func:`maximax_psd` over sliding ``window_s`` windows (50 % overlap); keys
     ``<component>_band_g2_hz`` and ``<component>_maximax_g2_hz``, lists over ``bands_hz``
-    (default :func:`third_octave_bands`, 12.5-160 Hz)."""
+    (default :func:`third_octave_bands`, 12.5-160 Hz); at the record's points per hold."""
     bands = third_octave_bands() if bands_hz is None else np.asarray(bands_hz, dtype=float)
     out = {}
+    ts = float(rec.t_s[1] - rec.t_s[0]) if rec.t_s.size > 1 else 1 / 400.0
+    fs = rec.points_per_hold / ts
     for c in SPECTRA_COMPONENTS:
-        x = rec[f"a_{c}_m_s2"] / g0_m_s2
+        x = rec.fine(f"a_{c}_m_s2")[1] / g0_m_s2
         f, p = psd(x, fs)
         out[f"{c}_band_g2_hz"] = band_average(f, p, bands).tolist()
         f, p = maximax_psd(x, fs, window_s)
@@ -241,6 +243,20 @@ def _rms_or_nan(x: np.ndarray) -> float:
     return rmsg(x) if x.size else float("nan")
 
 
+def _rms(rec, name: str, other: str | None = None) -> float:
+    """The RMS of record ``name`` (times ``other``) over a run: continuous-time where the run
+    has several points per hold (:meth:`~lvctrl.sim.engine.SimulationRecord.mean_square`),
+    else ``rmsg`` of the mid-hold samples; NaN for no samples."""
+    if rec.nodes is None and rec.hold_mean_square is None:
+        return _rms_or_nan(rec[name] if other is None else rec[name] * rec[other])
+    return float(np.sqrt(rec.mean_square(name, other)))
+
+
+def _peak_of(rec, name: str) -> float:
+    """The largest magnitude of record ``name`` over a run, at all its points per hold."""
+    return _peak(rec[name] if rec.nodes is None else rec.nodes[:, :, rec.names.index(name)])
+
+
 def _fairing_on(rec) -> np.ndarray:
     """The payload-top displacement while the fairing is on (``rec.fairing_s``)."""
     return rec["payload_top_m"][rec.t_s < rec.fairing_s] if rec.fairing_s is not None \
@@ -250,26 +266,26 @@ def _fairing_on(rec) -> np.ndarray:
 #: The run metrics, in table and CSV order; add a metric here and it appears in
 #: ``verify``'s JSON (axial), ``compare``'s rows, CSV and table, and the sweeps.
 RUN_METRICS = (
-    RunMetric("payload_rms_g", "axial", lambda r, g0: _rms_or_nan(r["a_payload_m_s2"]) / g0,
+    RunMetric("payload_rms_g", "axial", lambda r, g0: _rms(r, "a_payload_m_s2") / g0,
               "payload g", paired=True, uses=("a_payload_m_s2",)),
-    RunMetric("sub_rms_g", "axial", lambda r, g0: _rms_or_nan(r["a_sub_m_s2"]) / g0,
+    RunMetric("sub_rms_g", "axial", lambda r, g0: _rms(r, "a_sub_m_s2") / g0,
               "sub g", paired=True, uses=("a_sub_m_s2",)),
-    RunMetric("peak_stroke_m", "axial", lambda r, g0: _peak(r["stroke_m"]), "stroke mm", 1e3, ".2f",
+    RunMetric("peak_stroke_m", "axial", lambda r, g0: _peak_of(r, "stroke_m"), "stroke mm", 1e3, ".2f",
               uses=("stroke_m",)),
-    RunMetric("actuator_rms_n", "axial", lambda r, g0: _rms_or_nan(r["actuator_n"]), "force N",
+    RunMetric("actuator_rms_n", "axial", lambda r, g0: _rms(r, "actuator_n"), "force N",
               fmt=".0f", uses=("actuator_n",)),
     RunMetric("actuator_power_rms_w", "axial",
-              lambda r, g0: _rms_or_nan(r["actuator_n"] * r["stroke_rate_m_s"]), "power W",
+              lambda r, g0: _rms(r, "actuator_n", "stroke_rate_m_s"), "power W",
               fmt=".1f", uses=("actuator_n", "stroke_rate_m_s")),
-    RunMetric("actuator_peak_n", "axial", lambda r, g0: _peak(r["actuator_n"]), uses=("actuator_n",)),
+    RunMetric("actuator_peak_n", "axial", lambda r, g0: _peak_of(r, "actuator_n"), uses=("actuator_n",)),
     RunMetric("saturated_fraction", "axial",
               lambda r, g0: float(np.mean(r.saturated)) if r.saturated.size else 0.0),
     RunMetric("peak_payload_top_m", "lateral",
               lambda r, g0: _peak(_fairing_on(r), empty=0.0),
               "top mm", 1e3, ".2f", uses=("payload_top_m",)),
     RunMetric("payload_lateral_rms_g", "lateral",
-              lambda r, g0: _rms_or_nan(r["ay_payload_m_s2"]) / g0, uses=("ay_payload_m_s2",)),
-    RunMetric("lateral_actuator_rms_n", "lateral", lambda r, g0: _rms_or_nan(r["actuator_n"]),
+              lambda r, g0: _rms(r, "ay_payload_m_s2") / g0, uses=("ay_payload_m_s2",)),
+    RunMetric("lateral_actuator_rms_n", "lateral", lambda r, g0: _rms(r, "actuator_n"),
               "lat force N", fmt=".0f", uses=("actuator_n",)),
 )
 

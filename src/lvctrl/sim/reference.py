@@ -67,10 +67,12 @@ def _limited_force(mid: dict, z: np.ndarray, u_mid: np.ndarray, ts: float) -> fl
 
 
 def _integrate_hold(mats: list, z: np.ndarray, t3: tuple, w: np.ndarray, ex: np.ndarray,
-                    limit: float | None, ts: float, solver: tuple):
+                    limit: float | None, ts: float, solver: tuple, gauss: int = 0):
     """One hold ``t3 = (start, middle, end)``: the matrices at its start, middle and end
     (``mats``), noise ``w`` held, the extra inputs ``ex`` (3, k) interpolated.  Returns
-    (the record at mid-hold, the state at the end, whether the limiter held the force)."""
+    (the record at mid-hold, the state at the end, whether the limiter held the force, and
+    with ``gauss`` points each record's mean square over the hold by Gauss-Legendre on the
+    dense output, the record rows interpolated as the matrices are)."""
     t_a, t_m, t_b = t3
 
     def inputs(tt):
@@ -93,17 +95,27 @@ def _integrate_hold(mats: list, z: np.ndarray, t3: tuple, w: np.ndarray, ex: np.
         return a @ y + b @ u
 
     sol = _solve_hold(rhs, t_a, t_b, z, *solver)
-    zm = sol.sol(t_m)
-    if held is not None:
-        row = mats[1]["Cr_sat"] @ zm + mats[1]["Dr_sat"] @ np.append(u_mid, held)
-    else:
-        row = mats[1]["Cr"] @ zm + mats[1]["Dr"] @ u_mid
-    return row, sol.y[:, -1], held is not None
+    key_c, key_d = ("Cr_sat", "Dr_sat") if held is not None else ("Cr", "Dr")
+
+    def record(tt, lagrange):
+        zz = sol.sol(tt)
+        u = inputs(tt) if held is None else np.append(inputs(tt), held)
+        c = sum(li * m[key_c] for li, m in zip(lagrange, mats))
+        d = sum(li * m[key_d] for li, m in zip(lagrange, mats))
+        return c @ zz + d @ u
+
+    row = record(t_m, (0.0, 1.0, 0.0))
+    ms = None
+    if gauss:
+        x, wts = np.polynomial.legendre.leggauss(gauss)
+        taus = t_a + 0.5 * (x + 1.0) * (t_b - t_a)
+        ms = sum(wi * record(tt, _lagrange3(tt, t_a, t_b)) ** 2 for wi, tt in zip(wts, taus)) / 2.0
+    return row, sol.y[:, -1], held is not None, ms
 
 
 def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: np.ndarray,
                          t0: float, *, limits: np.ndarray | None = None, method: str = "DOP853",
-                         rtol: float = 1e-10, atol: float = 1e-12) -> SimulationRecord:
+                         rtol: float = 1e-10, atol: float = 1e-12, gauss_points: int = 0) -> SimulationRecord:
     """Integrate ``model`` over ``len(draws)`` holds from ``t0`` (s).
 
     Parameters
@@ -115,6 +127,9 @@ def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: 
         The sampled limiter's limit per hold, N (the engine's ``limits``).
     method, rtol, atol
         ``solve_ivp``'s.
+    gauss_points : int
+        With more than 0, also each hold's continuous-time mean square of every record
+        (``hold_mean_square``) by Gauss-Legendre on that many points of the dense output.
     """
     if isinstance(model, Design):
         model = AxialModel(model, flight.vehicle)
@@ -138,6 +153,7 @@ def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: 
     masses = cm.as_array().reshape(t3.shape + (-1,))
     stages = cm.stage_index.reshape(t3.shape)
     rec = np.empty((n, len(model.record_names)))
+    hms = np.empty((n, len(model.record_names))) if gauss_points else None
     sat = np.zeros(n, dtype=bool)
     z, prev_end = None, None
     for k in range(n):
@@ -154,12 +170,14 @@ def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: 
               or np.max(np.abs(coefs[0].masses_kg - prev_end.masses_kg)) > 1.0):
             z = z.copy()
             model.remap(z, prev_end, coefs[0])
-        rec[k], z, sat[k] = _integrate_hold(
+        rec[k], z, sat[k], ms = _integrate_hold(
             mats, z, tuple(grid[2 * k:2 * k + 3]), draws[k] * scale, extra[k],
-            None if limits is None else float(limits[k]), ts, (method, rtol, atol))
+            None if limits is None else float(limits[k]), ts, (method, rtol, atol), gauss_points)
+        if hms is not None:
+            hms[k] = ms
         prev_end = Coefficients(t_s=float(t3[k, 2]), masses_kg=masses[k, 2],
                                 stage_index=int(stages[k, 2]),
                                 motor_scale=0.0, aero_scale=0.0, resonant_on=res_on)
     return SimulationRecord(t_s=grid[1::2], record=rec, saturated=sat, diverged_at_s=None,
                             n_blocks=n, names=model.record_names, gust=model.gust,
-                            fairing_s=model.fairing_s)
+                            fairing_s=model.fairing_s, hold_mean_square=hms)

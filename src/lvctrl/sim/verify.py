@@ -36,6 +36,7 @@ from .engine import (
     DivergenceError,
     FlightSamples,
     SimulationRecord,
+    check_points_per_hold,
     flight_samples,
     noise_draws,
     simulate_many,
@@ -90,7 +91,7 @@ def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
     controller=None, gust=None, limits: np.ndarray | None = None,
     samples: FlightSamples | None = None, refresh_tol: float = 1e-2, max_block_s: float = 1.0,
-    scale_tol: float = 1e-2, on_divergence: str = "stop",
+    scale_tol: float = 1e-2, on_divergence: str = "stop", points_per_hold: int = 1,
 ) -> SimulationRecord:
     """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s):
     :func:`simulate_designs` of one seed (``limits`` one per hold, N)."""
@@ -98,7 +99,8 @@ def simulate_design(
     return simulate_designs(design, flight, draws[None], t0, axis=axis, controller=controller,
                             gust=gust, limits=None if limits is None else np.asarray(limits)[None],
                             samples=samples, refresh_tol=refresh_tol, max_block_s=max_block_s,
-                            scale_tol=scale_tol, on_divergence=on_divergence)[0]
+                            scale_tol=scale_tol, on_divergence=on_divergence,
+                            points_per_hold=points_per_hold)[0]
 
 
 @one_blas_thread
@@ -214,6 +216,9 @@ class VerificationResult:
     frozen_max_real_rad_s: float = float("-inf")
     #: the share of holds at the force limit above which the loop is not called stable
     max_saturated_fraction: float = MAX_SATURATED_FRACTION
+    #: the records' points per hold: 1, the mid-hold samples (the RMS their ``rmsg``); more,
+    #: the arrays at that many times 400 Hz and every RMS the continuous-time one
+    points_per_hold: int = 1
 
     @property
     def verdict(self) -> str:
@@ -294,6 +299,8 @@ class VerificationResult:
             "stable": self.stable, "verdict": self.verdict, "diverged_at_s": self.diverged_at_s,
             "frozen_stable": self.frozen_stable, "frozen_max_real_rad_s": self.frozen_max_real_rad_s,
             "max_saturated_fraction": self.max_saturated_fraction,
+            "points_per_hold": self.points_per_hold,
+            "rms": "continuous" if self.points_per_hold > 1 else "mid-hold samples",
             **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
         }
 
@@ -314,7 +321,9 @@ class VerificationResult:
             lines.append(f"SATURATED: the actuator is at its force limit in "
                          f"{100 * self.saturated_fraction:.1f} % of the holds (more than "
                          f"{100 * self.max_saturated_fraction:g} %): the loop is held up by its limit")
-        lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}")
+        lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}   RMS "
+                     + (f"continuous-time ({self.points_per_hold} points per hold)" if self.points_per_hold > 1
+                        else "over the 400 Hz mid-hold samples"))
         for label, v, b, c in (
                 ("payload RMS (g)", self.payload_rms_g, self.baseline_payload_rms_g,
                  self.payload_change_vs_baseline_pct),
@@ -439,13 +448,16 @@ def _nan_to_none(value):
 
 
 def _head(rec: SimulationRecord, n: int) -> SimulationRecord:
-    """The first ``n`` samples of a record."""
-    return dataclasses.replace(rec, t_s=rec.t_s[:n], record=rec.record[:n], saturated=rec.saturated[:n])
+    """The first ``n`` holds of a record."""
+    return dataclasses.replace(rec, t_s=rec.t_s[:n], record=rec.record[:n], saturated=rec.saturated[:n],
+                               nodes=None if rec.nodes is None else rec.nodes[:n],
+                               hold_mean_square=None if rec.hold_mean_square is None
+                               else rec.hold_mean_square[:n])
 
 
 def _g(rec: SimulationRecord, g0: float, kind: str) -> dict:
     suffix = "_m_s2" if kind == "rel" else "_abs_m_s2"
-    return {c: rec[f"a_{c}{suffix}"] / g0 for c in COMPONENTS}
+    return {c: rec.fine(f"a_{c}{suffix}")[1] / g0 for c in COMPONENTS}
 
 
 @one_blas_thread
@@ -465,6 +477,7 @@ def verify(
     lateral_controller=None,
     feedback: str = "negative",
     seeds=None,
+    points_per_hold: int = 1,
 ) -> VerificationResult | list[VerificationResult]:
     """Fly ``design`` through the flight and measure what the payload sees.
 
@@ -495,6 +508,12 @@ def verify(
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
         fairing envelope, and the isolator modes against the GN&C floor.
+    points_per_hold : int
+        1 (default): the records at the middle of each 1/400 s hold, the RMS over those
+        samples (the thesis's ``rmsg``).  2, 4 .. 32: the records at that many points of
+        every hold (the arrays, PSDs and spectrograms at that many times 400 Hz) and every
+        RMS the continuous-time one, each hold integrated exactly to Romberg's rule on
+        the points (8 is within 1e-5 of the continuous signal's, ``tests/test_loads.py``).
     seeds : iterable of int, optional
         Many flights at once: the design, its baseline and the lateral run flown on all
         these seeds together through one set of transitions
@@ -514,7 +533,8 @@ def verify(
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
-    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol}
+    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
+          "points_per_hold": check_points_per_hold(points_per_hold)}
     ctrl = None if controller is None else StateSpaceSpec.from_lti(controller, feedback).realization()
     lat_ctrl = (None if lateral_controller is None
                 else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
@@ -593,10 +613,11 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
     """The :class:`VerificationResult` of a design's record and its baseline's."""
     veh = flight.vehicle
     g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
+    k = rec.points_per_hold
     n = rec.t_s.size
     acc = _g(rec, g0, "rel")
-    bacc = {c: v[:n] for c, v in _g(base, g0, "rel").items()}
-    force = rec["actuator_n"]
+    bacc = {c: v[:n * k] for c, v in _g(base, g0, "rel").items()}
+    t_fine, force = rec.fine("actuator_n")
     events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
     metrics = run_metrics(rec, g0, "axial")
     return VerificationResult(
@@ -607,7 +628,7 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
         stable=rec.diverged_at_s is None and frozen[0] and metrics["saturated_fraction"]
         <= MAX_SATURATED_FRACTION, diverged_at_s=rec.diverged_at_s,
         frozen_stable=frozen[0], frozen_max_real_rad_s=frozen[1],
-        t_s=rec.t_s, accel_g=acc, accel_abs_g=_g(rec, g0, "abs"), stroke_m=rec["stroke_m"],
-        actuator_n=force, power_w=force * rec["stroke_rate_m_s"], baseline_accel_g=bacc,
-        sample_rate_hz=1.0 / ts, events=events, lateral=lat,
+        t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs"), stroke_m=rec.fine("stroke_m")[1],
+        actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1], baseline_accel_g=bacc,
+        sample_rate_hz=k / ts, events=events, lateral=lat, points_per_hold=k,
     )

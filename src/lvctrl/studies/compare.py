@@ -22,6 +22,7 @@ from ..design.controllers import build_controller, closed_loop, resolve_design
 from ..design.files import ActuatorSpec, Design
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
+from ..sim.engine import check_points_per_hold
 from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, change_key, percent_change
 from ..sim.verify import baseline_design
@@ -142,7 +143,7 @@ def _lateral_key(design: Design):
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
             vehicle=None, mpe: bool = False, mpe_p: float = 0.95,
-            mpe_confidence: float = 0.5) -> list[ComparisonRow]:
+            mpe_confidence: float = 0.5, points_per_hold: int = 1) -> list[ComparisonRow]:
     """The comparison table of ``designs`` over ``seeds`` noise realisations.
 
     Parameters
@@ -169,6 +170,9 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         flights keep their band spectra and every row gets the P``mpe_p``/``mpe_confidence``
         limits (:func:`lvctrl.studies.mpe.environment_limit`; P95/50 by default) as
         ``row.mpe`` and ``row.baseline_mpe``.
+    points_per_hold : int
+        The records' points per hold: 1, the RMS over the mid-hold samples; 8 (or 2 .. 32),
+        every RMS the continuous-time one (:func:`lvctrl.sim.verify.verify`).
     """
     veh = resolve_vehicle(vehicle)
     designs = [resolve_design(d, veh) for d in designs]
@@ -195,8 +199,9 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         tolerance_factor(max(seeds, 2), mpe_p, mpe_confidence)  # the arguments checked first
         if seeds < 2:
             raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
+    points = check_points_per_hold(points_per_hold)
     tasks = [run for d in runs for run in batches(d, seeds, span, veh, id(d) in flies_lateral, workers,
-                                                  id(d) in spectra)]
+                                                  id(d) in spectra, points)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)

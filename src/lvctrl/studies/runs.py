@@ -72,6 +72,8 @@ class Run:
     lateral: bool = False
     #: also each flight's band spectra (:func:`lvctrl.sim.metrics.band_spectra`, for the MPE)
     spectra: bool = False
+    #: the records' points per hold (more than one: continuous-time RMS, see ``lvctrl.verify``)
+    points_per_hold: int = 1
 
     @property
     def seeds(self) -> tuple:
@@ -107,17 +109,17 @@ def run(task: Run):
     flight, samples = span_flight(veh, k0, k1)
     draws = np.stack([noise_draws(k0, k1, s, None) for s in task.seeds])
     recs = simulate_designs(task.design, flight, draws, t0, samples=samples,
-                            records=metric_records("axial"))
+                            records=metric_records("axial"), points_per_hold=task.points_per_hold)
     g0 = veh.earth.g0_m_s2
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None} for r in recs]
     if task.spectra:
         for o, r in zip(out, recs):
-            o.update(band_spectra(r, g0, fs=1.0 / ts) if r.diverged_at_s is None else {})
+            o.update(band_spectra(r, g0) if r.diverged_at_s is None else {})
     if task.lateral:
         # each seed's lateral loop in the headroom its axial force leaves (as verify does)
         lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,
                                  axial_forces_n=[r["actuator_n"] for r in recs],
-                                 records=metric_records("lateral"))
+                                 records=metric_records("lateral"), points_per_hold=task.points_per_hold)
         for o, lrec in zip(out, lrecs):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
@@ -182,12 +184,12 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
 
 
 def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
-            spectra: bool = False) -> list[Run]:
+            spectra: bool = False, points_per_hold: int = 1) -> list[Run]:
     """The runs of one design over seeds 0 .. seeds-1, in as many batches as there are
     workers to share them (a batch is flown through one set of transitions)."""
     parts = max(1, min(seeds, workers or (os.cpu_count() or 1)))
     groups = np.array_split(np.arange(seeds), parts)
-    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra)
+    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, points_per_hold)
             for g in groups if g.size]
 
 

@@ -19,6 +19,7 @@ from ..design.controllers import shipped_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSpec
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
+from ..sim.engine import check_points_per_hold
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import change_key, percent_change
 from ..sim.verify import baseline_design, verify
@@ -82,7 +83,7 @@ SWEEP_METRICS = ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n"
 
 
 def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None,
-          vehicle=None):
+          vehicle=None, points_per_hold: int = 1):
     """Run (label, design, vehicle) points with their baselines; return stats per point.
 
     A point's vehicle None means ``vehicle`` (default: the thesis vehicle).
@@ -97,7 +98,8 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
             vehicles.append(v)
     bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
-    tasks = [Run(d, tuple(range(seeds)), span, v) for d, v in runs]  # each design's seeds together
+    tasks = [Run(d, tuple(range(seeds)), span, v, points_per_hold=check_points_per_hold(points_per_hold))
+             for d, v in runs]  # each design's seeds together
     chunks = execute(tasks, workers, progress, scheduler)
     out = []
     for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
@@ -143,7 +145,8 @@ def passive_design(freq_hz: float, damping_ratio: float) -> Design:
 
 def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90.0),
                   workers=None, scheduler=None, progress=False,
-                  baseline_damping_ratio: float | None = None, vehicle=None) -> SweepResult:
+                  baseline_damping_ratio: float | None = None, vehicle=None,
+                  points_per_hold: int = 1) -> SweepResult:
     """Passive isolators over frequencies (thesis Figs 19-20) and damping ratios (Fig 26).
 
     ``baseline_damping_ratio`` sets the hard mount's damping (default: the
@@ -154,12 +157,14 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90
            for z in dampings for f in freqs_hz]
     return SweepResult("passive", "isolator_hz", tuple(_grid(pts, seeds, span_s, workers,
                                                              scheduler, progress,
-                                                             baseline_damping_ratio, vehicle)),
+                                                             baseline_damping_ratio, vehicle,
+                                                             points_per_hold)),
                        check_seeds(seeds), tuple(span_s))
 
 
 def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span_s=(0.0, 90.0),
-                  workers=None, scheduler=None, progress=False, vehicle=None) -> SweepResult:
+                  workers=None, scheduler=None, progress=False, vehicle=None,
+                  points_per_hold: int = 1) -> SweepResult:
     """Passive isolators on the lateral axis: what softening the ring does to the rocking.
 
     Per isolator frequency: the lowest frozen rocking mode over the span against
@@ -172,7 +177,8 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span
     span = check_span(span_s, veh)
     n = check_seeds(seeds)
     designs = [passive_design(f, damping_ratio) for f in freqs_hz]
-    tasks = [Run(d, tuple(range(n)), span, veh, True) for d in designs]
+    tasks = [Run(d, tuple(range(n)), span, veh, True, points_per_hold=check_points_per_hold(points_per_hold))
+             for d in designs]
     results = [r for batch in execute(tasks, workers, progress, scheduler) for r in batch]
     rows = []
     for i, d in enumerate(designs):
@@ -222,7 +228,8 @@ def retuned(controller: str, freq_hz: float, vehicle=None) -> Design:
 
 
 def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0),
-                 workers=None, scheduler=None, progress=False, vehicle=None) -> SweepResult:
+                 workers=None, scheduler=None, progress=False, vehicle=None,
+                 points_per_hold: int = 1) -> SweepResult:
     """Hybrid isolators retuned at each isolator frequency (thesis Figs 27-28).
 
     Each row also carries the passive isolator at the same frequency and damping
@@ -234,7 +241,8 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
         pts.append(({"isolator_hz": float(f), "controller": controller}, d, None))
         pts.append(({"isolator_hz": float(f), "controller": "passive"},
                     passive_design(float(f), d.isolator.damping_ratio), None))
-    rows = _grid(pts, seeds, span_s, workers, scheduler, progress, vehicle=vehicle)
+    rows = _grid(pts, seeds, span_s, workers, scheduler, progress, vehicle=vehicle,
+                 points_per_hold=points_per_hold)
     out = []
     for hyb, pas in zip(rows[0::2], rows[1::2]):
         row = dict(hyb)
@@ -247,7 +255,7 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
 
 def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, seeds: int = 1,
               span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False,
-              vehicle=None) -> SweepResult:
+              vehicle=None, points_per_hold: int = 1) -> SweepResult:
     """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount."""
     veh = resolve_vehicle(vehicle)
     pts = []
@@ -255,7 +263,8 @@ def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.0
         v = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, sub_freq_hz=float(f)))
         pts.append(({"sub_hz": float(f)}, passive_design(isolator_hz, damping_ratio), v))
     return SweepResult("sub", "sub_hz", tuple(_grid(pts, seeds, span_s, workers, scheduler,
-                                                    progress)), check_seeds(seeds), tuple(span_s))
+                                                    progress, points_per_hold=points_per_hold)),
+                       check_seeds(seeds), tuple(span_s))
 
 
 def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
