@@ -251,3 +251,32 @@ def test_studies_take_the_continuous_rms_too():
     base = np.array([r.baseline_payload_rms_g for r in each])
     want = np.mean(100 * (np.array([r.payload_rms_g for r in each]) / base - 1))
     assert rows[0].stats["payload_change_vs_baseline_pct"].mean == pytest.approx(want, rel=1e-9)
+
+
+def test_compare_srs_is_each_seeds_verify_srs(capsys):
+    # compare(srs_window=...) on the batched path: the mean over the seeds of each seed's
+    # spectrum and peak, each seed's as verify(...).srs(...) gives it (to 1e-9: the batched
+    # path keeps fewer record rows, whose products round differently, ~1e-16, and the
+    # oscillators' recursions carry that over thousands of samples)
+    import lvctrl
+    from lvctrl.cli import main
+    from lvctrl.studies.compare import compare
+
+    span, window = (78.0, 84.0), (80.0, 83.0)
+    rows = compare(["designs/pid_32hz.toml"], seeds=2, span_s=span, workers=1, lateral=False,
+                   srs_window=window)
+    each = [lvctrl.verify("designs/pid_32hz.toml", span_s=span, seed=s, lateral=False).srs(window)
+            for s in range(2)]
+    got = rows[0].srs
+    np.testing.assert_allclose(got.freq_hz, each[0].freq_hz)
+    np.testing.assert_allclose(got.mean_g["payload"], np.mean([e.srs_g["payload"] for e in each], axis=0),
+                               rtol=1e-9)
+    assert got.peak_g["sub"].mean == pytest.approx(np.mean([e.srs_g["sub"].max() for e in each]), rel=1e-9)
+    base = rows[0].baseline_srs
+    np.testing.assert_allclose(base.mean_g["payload"],
+                               np.mean([e.srs_g["baseline_payload"] for e in each], axis=0), rtol=1e-9)
+    assert main(["compare", "designs/pid_32hz.toml", "--seeds", "2", "--span", "78:84", "--workers", "1",
+                 "--no-lateral", "--quiet", "--srs", "80:83"]) == 0
+    assert "payload SRS peak g" in capsys.readouterr().out
+    assert main(["compare", "designs/pid_32hz.toml", "--span", "78:84", "--srs", "70:83"]) == 2
+    assert "--srs: got 70:83 s; allowed: START < END inside the verified span 78:84 s" in capsys.readouterr().err

@@ -211,13 +211,18 @@ def _cmd_compare(args) -> int:
     check_points_per_hold(args.points_per_hold, "--points-per-hold")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
-                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=args.points_per_hold)
+                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=args.points_per_hold,
+                   srs_window=None if args.srs is None else _parse_span(args.srs, "--srs"), srs_q=args.srs_q)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
     if args.csv:
         write_csv(rows, args.csv)
         print(f"# wrote {args.csv}")
+    if args.srs is not None:
+        from .studies.compare import format_srs
+
+        print(format_srs([rows[0].baseline_srs] + [r.srs for r in rows], markdown=args.markdown))
     if args.mpe:
         from .studies.mpe import format_mpe, write_mpe_csv
 
@@ -424,6 +429,10 @@ def _parser_compare(sub) -> None:
                         "over the seeds: per 1/3-octave band (PSD and 1 s maximax PSD) and RMS")
     p.add_argument("--mpe-csv", default=None, help="write the P95/50 table (.csv); needs --mpe")
     p.add_argument("--mpe-plot", default=None, help="figure of the P95/50 envelopes (.png); needs --mpe")
+    p.add_argument("--srs", default=None, metavar="START:END",
+                   help="also each design's and the baseline's shock response spectra over this window, s "
+                        "(e.g. 80:83): each seed's peak, mean ± 95 % interval")
+    p.add_argument("--srs-q", type=float, default=10.0, help="SRS quality factor (10)")
     _add_points(p)
     p.set_defaults(func=_cmd_compare)
 

@@ -82,6 +82,10 @@ class ComparisonRow:
     #: with ``compare(mpe=True)``: the design's and the baseline's environment limits
     mpe: EnvironmentLimit | None = None
     baseline_mpe: EnvironmentLimit | None = None
+    #: with ``compare(srs_window=...)``: the design's and the baseline's shock spectra
+    #: (:class:`SeedSpectra`)
+    srs: object = None
+    baseline_srs: object = None
 
     def __getattr__(self, name: str):
         stats = self.__dict__.get("stats", {})
@@ -92,6 +96,51 @@ class ComparisonRow:
     @property
     def lateral(self) -> bool:
         return self.floor is not None
+
+
+@dataclass(frozen=True)
+class SeedSpectra:
+    """Shock response spectra of one design over the seeds: ``freq_hz``; per component the
+    mean spectrum over the seeds (g) and the :class:`Statistic` of each seed's peak."""
+
+    design: str
+    window_s: tuple
+    q: float
+    freq_hz: np.ndarray = field(repr=False)
+    mean_g: dict = field(repr=False)
+    peak_g: dict = field(repr=False)
+
+    @classmethod
+    def of(cls, design: str, flights: list[dict], window_s, q: float, fs: float) -> "SeedSpectra":
+        from ..sim.metrics import SPECTRA_COMPONENTS, srs_frequencies
+
+        ok = [f for f in flights if f"{SPECTRA_COMPONENTS[0]}_srs_g" in f]
+        mean, peak = {}, {}
+        for c in SPECTRA_COMPONENTS:
+            v = np.array([f[f"{c}_srs_g"] for f in ok])
+            mean[c], peak[c] = v.mean(axis=0), Statistic.of(v.max(axis=1))
+        return cls(design, tuple(window_s), q, srs_frequencies(fs), mean, peak)
+
+
+def format_srs(spectra: list, markdown: bool = False) -> str:
+    """Per design (the first the baseline): each component's SRS peak over the seeds (mean ±
+    95 % interval) and the natural frequency where the mean spectrum peaks."""
+    from ..sim.metrics import SPECTRA_COMPONENTS
+
+    s0 = spectra[0]
+    head = ["design"] + [h for c in SPECTRA_COMPONENTS for h in (f"{c} SRS peak g", "at Hz")]
+    body = [[s.design] + [x for c in SPECTRA_COMPONENTS
+                          for x in (s.peak_g[c].text(".2f"), f"{s.freq_hz[int(np.argmax(s.mean_g[c]))]:.1f}")]
+            for s in spectra]
+    title = (f"# SRS {s0.window_s[0]:g}-{s0.window_s[1]:g} s (absolute acceleration, Q = {s0.q:g}, "
+             f"{s0.freq_hz[0]:.3g}-{s0.freq_hz[-1]:.3g} Hz): each seed's peak, mean ± 95 % interval")
+    if markdown:
+        return "\n".join([title, "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+                         + ["| " + " | ".join(r) + " |" for r in body])
+    widths = [max(len(h), *(len(r[i]) for r in body)) for i, h in enumerate(head)]
+    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
+    return "\n".join([title, fmt.format(*head), fmt.format(*("-" * w for w in widths))]
+                     + [fmt.format(*r) for r in body])
 
 
 def passive_twin(design: Design) -> Design:
@@ -143,7 +192,8 @@ def _lateral_key(design: Design):
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
             vehicle=None, mpe: bool = False, mpe_p: float = 0.95,
-            mpe_confidence: float = 0.5, points_per_hold: int = 1) -> list[ComparisonRow]:
+            mpe_confidence: float = 0.5, points_per_hold: int = 1, srs_window=None,
+            srs_q: float = 10.0) -> list[ComparisonRow]:
     """The comparison table of ``designs`` over ``seeds`` noise realisations.
 
     Parameters
@@ -173,6 +223,10 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     points_per_hold : int
         The records' points per hold: 1, the RMS over the mid-hold samples; 8 (or 2 .. 32),
         every RMS the continuous-time one (:func:`lvctrl.sim.verify.verify`).
+    srs_window : (float, float), optional
+        Also each design's and the baseline's shock response spectra over this window
+        (s), at quality factor ``srs_q``, over the seeds (``row.srs``, ``row.baseline_srs``:
+        :class:`SeedSpectra`).
     """
     veh = resolve_vehicle(vehicle)
     designs = [resolve_design(d, veh) for d in designs]
@@ -200,8 +254,17 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         if seeds < 2:
             raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
     points = check_points_per_hold(points_per_hold)
-    tasks = [run for d in runs for run in batches(d, seeds, span, veh, id(d) in flies_lateral, workers,
-                                                  id(d) in spectra, points)]
+    if srs_window is not None:
+        from ..sim.verify import check_window
+        from ..validation import check_positive
+
+        srs_window = (float(srs_window[0]), float(srs_window[1]))
+        check_window(*srs_window, span, "--srs")
+        check_positive("--srs-q", srs_q)
+    shocks = spectra if mpe else {id(base)} | {id(d) for d in designs}
+    tasks = [run for d in runs for run in batches(
+        d, seeds, span, veh, id(d) in flies_lateral, workers, id(d) in spectra, points,
+        srs_window if srs_window is not None and id(d) in shocks else None, srs_q)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
@@ -213,6 +276,10 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
                              if k in _LATERAL_KEYS or k == "lateral_diverged"})
     rows = []
     base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
+    fs = points / veh.environment.sample_time_s
+
+    def shock(d):
+        return None if srs_window is None else SeedSpectra.of(d.name, by[id(d)], srs_window, srs_q, fs)
     for d in designs:
         mine = by[id(d)]
         twin = by[id(twins[d.isolator])]
@@ -229,7 +296,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
             frozen_stable_instants=frozen_stability(d, vehicle=veh),
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
             mpe=environment_limit(d.name, mine, span, mpe_p, mpe_confidence) if mpe else None,
-            baseline_mpe=base_mpe, **extra))
+            baseline_mpe=base_mpe, srs=shock(d), baseline_srs=shock(base), **extra))
     return rows
 
 

@@ -21,10 +21,10 @@ from scipy import stats
 from ..model.vehicle import resolve_vehicle
 from ..sim.engine import noise_draws, span_flight, span_indices
 from ..sim.lateral import fly_lateral_many
-from ..sim.metrics import band_spectra, metric_records, run_metrics
+from ..sim.metrics import SPECTRA_COMPONENTS, band_spectra, metric_records, run_metrics, srs
 from ..sim.verify import simulate_designs
 
-__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches"]
+__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs"]
 
 
 @dataclass(frozen=True)
@@ -74,6 +74,10 @@ class Run:
     spectra: bool = False
     #: the records' points per hold (more than one: continuous-time RMS, see ``lvctrl.verify``)
     points_per_hold: int = 1
+    #: also each flight's shock response spectra over this window (s) at quality factor
+    #: ``srs_q``: ``<component>_srs_g`` (:func:`flight_srs`)
+    srs_window: tuple | None = None
+    srs_q: float = 10.0
 
     @property
     def seeds(self) -> tuple:
@@ -115,6 +119,9 @@ def run(task: Run):
     if task.spectra:
         for o, r in zip(out, recs):
             o.update(band_spectra(r, g0) if r.diverged_at_s is None else {})
+    if task.srs_window is not None:
+        for o, r in zip(out, recs):
+            o.update(flight_srs(r, g0, task.srs_window, task.srs_q) if r.diverged_at_s is None else {})
     if task.lateral:
         # each seed's lateral loop in the headroom its axial force leaves (as verify does)
         lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,
@@ -123,6 +130,20 @@ def run(task: Run):
         for o, lrec in zip(out, lrecs):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
+
+
+def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
+    """One flight's absolute-acceleration SRS (g) of :data:`~lvctrl.sim.metrics.SPECTRA_COMPONENTS`'
+    relative accelerations over ``window_s``, as :meth:`lvctrl.sim.verify.VerificationResult.srs`
+    takes them (from rest at the span's start, the peak over the window): ``<component>_srs_g``
+    lists over :func:`~lvctrl.sim.metrics.srs_frequencies` of the record's rate."""
+    out = {}
+    for c in SPECTRA_COMPONENTS:
+        t, x = rec.fine(f"a_{c}_m_s2")
+        fs = rec.points_per_hold / float(rec.t_s[1] - rec.t_s[0])
+        first, end = int(np.searchsorted(t, window_s[0])), int(np.searchsorted(t, window_s[1], side="right"))
+        out[f"{c}_srs_g"] = (srs(x[:end] / g0_m_s2, fs, None, q, from_rest=True, peak_from=first)[1]).tolist()
+    return out
 
 
 _LIMITS = None  # the worker's threadpool limit, kept alive for the worker's lifetime
@@ -184,13 +205,14 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
 
 
 def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
-            spectra: bool = False, points_per_hold: int = 1) -> list[Run]:
+            spectra: bool = False, points_per_hold: int = 1, srs_window: tuple | None = None,
+            srs_q: float = 10.0) -> list[Run]:
     """The runs of one design over seeds 0 .. seeds-1, in as many batches as there are
     workers to share them (a batch is flown through one set of transitions)."""
     parts = max(1, min(seeds, workers or (os.cpu_count() or 1)))
     groups = np.array_split(np.arange(seeds), parts)
-    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, points_per_hold)
-            for g in groups if g.size]
+    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, points_per_hold,
+                srs_window, srs_q) for g in groups if g.size]
 
 
 def flatten(tasks: list[Run], results: list) -> list[tuple]:
