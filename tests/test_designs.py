@@ -191,7 +191,7 @@ def test_margins_match_a_dense_frequency_sweep():
     assert m["phase_margin_deg"] == pytest.approx(pm, abs=0.2)
     ang = np.angle(ell)
     pcross = np.nonzero((np.diff(np.sign(ang)) != 0) & (np.abs(ang[:-1]) > 3))[0]
-    gm = min(-20 * np.log10(abs(ell[k])) for k in pcross)
+    gm = min((-20 * np.log10(abs(ell[k])) for k in pcross), default=np.inf)  # none: infinite
     assert m["gain_margin_db"] == pytest.approx(gm, abs=0.05)
 
 

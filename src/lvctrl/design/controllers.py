@@ -20,13 +20,13 @@ runs the design-file checks that need the frozen plant (:func:`check_design`,
 * **LQR**: ``control.lqr`` on :math:`\int z^T W z + w_u u^2\,dt` with
   :math:`z = (a_P, a_1, x_P - x_I)` from the plant's own output rows, full state
   measured.
-* **LQG**: that LQR gain on the estimate of ``control.lqe`` (process noise into the
+* **LQG**: that LQR gain on the steady-state Kalman estimate (process noise into the
   motor and aero channels, the chosen sensor with white noise):
-  :math:`\dot{\hat x} = (A - BK - LC + LDK)\hat x + L y`, :math:`u = -K\hat x`.
-  python-control's ``lqe`` does not take the cross-covariance that a sensor
-  with direct feed-through of the disturbances has; it is folded into the
-  sensor noise (:math:`R_N + D_w Q_N D_w^T`), which makes the filter
-  conservative, not wrong.
+  :math:`\dot{\hat x} = (A - BK - LC + LDK)\hat x + L y`, :math:`u = -K\hat x`; the
+  cross-covariance that a sensor with direct feed-through of the disturbances has
+  with the process noise is solved exactly (:func:`lvctrl.design.registry.kalman_gain`;
+  python-control 0.10's ``lqe`` raises on it, and lvctrl had folded it into the sensor
+  noise, a conservative filter).
 """
 
 from __future__ import annotations

@@ -297,8 +297,34 @@ def lqr_gain(plant, spec: LQGSpec) -> np.ndarray:
     return np.atleast_2d(k)
 
 
+def kalman_gain(a: np.ndarray, c: np.ndarray, g: np.ndarray, d_w: np.ndarray, qn: np.ndarray,
+                rn: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r"""The steady-state Kalman filter's gain ``L`` and error covariance ``P`` with the
+    sensor/process-noise cross-covariance solved exactly.
+
+    Plant :math:`\dot x = A x + G w`, sensor :math:`y = C x + D_w w + v`, white ``w`` of
+    intensity ``qn`` and ``v`` of ``rn``: the sensor noise :math:`D_w w + v` has intensity
+    :math:`R = R_n + D_w Q_n D_w^T` and cross-intensity :math:`N = G Q_n D_w^T` with the
+    process noise, and
+
+    .. math:: A P + P A^T - (P C^T + N) R^{-1} (C P + N^T) + G Q_n G^T = 0, \qquad
+              L = (P C^T + N) R^{-1},
+
+    solved by ``scipy.linalg.solve_continuous_are`` (the dual problem with ``s = N``;
+    python-control 0.10's ``lqe`` raises on a cross term).
+    """
+    import scipy.linalg
+
+    r = np.atleast_2d(rn) + d_w @ qn @ d_w.T
+    nn = g @ qn @ d_w.T
+    qx = g @ qn @ g.T
+    qx = 0.5 * (qx + qx.T)
+    p = scipy.linalg.solve_continuous_are(a.T, c.T, qx, r, s=nn)
+    return (p @ c.T + nn) @ np.linalg.inv(r), p
+
+
 def lqg_controller(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
-    """LQR gain on a ``control.lqe`` estimate from one sensor."""
+    """LQR gain on the exact Kalman estimate from one sensor (:func:`kalman_gain`)."""
     k = lqr_gain(plant, spec) if gain is None else gain
     row = plant.output_labels.index(sensor_output)
     u = plant.input_labels.index("actuator_n")
@@ -307,13 +333,10 @@ def lqg_controller(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | 
     d_u = plant.D[[row]][:, [u]]
     d_w = plant.D[[row]][:, dist]
     qn = np.diag([spec.motor_noise_psd, spec.aero_noise_psd])
-    rn = np.atleast_2d(spec.sensor_noise_psd) + d_w @ qn @ d_w.T
     g = plant.B[:, dist]
-    qx = g @ qn @ g.T
-    qx = 0.5 * (qx + qx.T)  # exactly symmetric for the Riccati solver
+    ell, _ = kalman_gain(plant.A, c, g, d_w, qn, np.atleast_2d(spec.sensor_noise_psd))
     import control
 
-    ell, _, _ = _riccati(control.lqe, plant.A, np.eye(plant.nstates), c, qx, rn)
     bu = plant.B[:, [u]]
     a_c = plant.A - bu @ k - ell @ c + ell @ d_u @ k
     return control.ss(a_c, ell, -k, [[0.0]], inputs=[sensor_output], outputs=["actuator_n"],
