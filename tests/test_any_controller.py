@@ -88,3 +88,29 @@ def test_bad_statespace_files_name_the_key(tmp_path, bad, message):
     path.write_text(tomli_w.dumps({**base, "controller": table}))
     with pytest.raises(ValueError, match=message):
         lvctrl.verify(lvctrl.load_design(path), span_s=(24.0, 24.5), lateral=False)
+
+
+def test_robustness_takes_a_python_control_controller():
+    # robustness(controller=K) with K designed for control.feedback(P, K) (negative
+    # feedback): a StateSpace equal to pid_32hz's own controller (lvctrl's u = +K y, so
+    # K = -that) gives the design's own rows; the opposite sign destabilises it
+    import numpy as np
+
+    from lvctrl.design import analysis
+    from lvctrl.design.controllers import build_controller, load_design
+
+    d = load_design("designs/pid_32hz.toml")
+    times = [0.0, 27.0, 80.0]
+    own = analysis.robustness(d, times)
+    import control
+
+    own_k = build_controller(d)
+    k = control.ss(own_k.A, own_k.B, -own_k.C, -own_k.D, inputs=own_k.input_labels,
+                   outputs=own_k.output_labels)
+    given = analysis.robustness(d, times, controller=k)
+    for a, b in zip(own, given):
+        assert a.stable == b.stable and a.flag == b.flag
+        assert a.max_real_rad_s == b.max_real_rad_s
+        assert np.isclose(a.phase_margin_deg, b.phase_margin_deg, rtol=1e-12)
+    flipped = analysis.robustness(d, times, controller=k, feedback="positive")
+    assert not all(r.stable for r in flipped)

@@ -34,7 +34,7 @@ from .controllers import (
     resolve_design,
 )
 from .files import Design
-from .registry import PIDSpec, controller_type
+from .registry import PIDSpec, StateSpaceSpec, controller_type
 
 __all__ = [
     "frozen_rms", "stability_margins", "pole_table", "transmissibility", "tune_pid",
@@ -260,17 +260,30 @@ class RobustnessRow:
 
 @one_blas_thread
 def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
-               min_phase_margin_deg: float = 30.0, vehicle=None) -> list[RobustnessRow]:
+               min_phase_margin_deg: float = 30.0, vehicle=None, controller=None,
+               lateral_controller=None, feedback: str = "negative") -> list[RobustnessRow]:
     """Stability, damping of each mode and margins of the fixed controller over the flight.
 
     The controller is designed at the design instant and kept; the plant is
     frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
     flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the given margins).
+    ``controller``, ``lateral_controller``: python-control systems (``StateSpace`` or
+    ``TransferFunction``) from named plant outputs to the actuator force to use instead
+    of the design's, designed for ``feedback`` (``"negative"``: ``control.feedback(P, K)``,
+    the default, as :func:`lvctrl.sim.verify.verify` takes them; ``"positive"``: lvctrl's
+    ``u = K y``).
     """
     design = resolve_design(design, vehicle)
     times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times, dtype=float)
-    ctrl = build_controller(design, vehicle=vehicle)
-    lat_ctrl = build_controller(design, axis="lateral", vehicle=vehicle)
+
+    def given(k):
+        return StateSpaceSpec.from_lti(k, feedback).realization().to_statespace()
+
+    ctrl = build_controller(design, vehicle=vehicle) if controller is None else given(controller)
+    lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
+                else given(lateral_controller))
+    single = (controller_type(design.controller_type).single_loop if controller is None
+              else ctrl is not None and ctrl.ninputs == 1)
     rows = []
     for t in times:
         cl = closed_loop(design, t, controller=ctrl, vehicle=vehicle)
@@ -281,7 +294,7 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         for r in table:
             if r.label != "ctrl":
                 modes[r.label] = min(modes.get(r.label, 1.0), r.damping_ratio)
-        if controller_type(design.controller_type).single_loop:
+        if single:
             m = stability_margins(design, t, controller=ctrl, vehicle=vehicle)
             gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
         else:
