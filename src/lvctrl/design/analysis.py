@@ -351,7 +351,8 @@ def design_report(design: Design, vehicle=None) -> str:
     iso = d.isolator
     lines = [f"# {d.name}: {d.description}",
              f"# isolator {iso.freq_hz:g} Hz, damping ratio {iso.damping_ratio:g}; sensor "
-             f"{d.sensor.kind}; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s"]
+             f"{d.sensor.kind}" + (f" (washout {d.sensor.washout_hz:g} Hz)" if d.sensor.washout_hz else "")
+             + f"; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s"]
     worst = float(closed_loop(d, vehicle=vehicle).poles().real.max())
     stable = worst < 0
     lines.append("closed loop at the design instant: "

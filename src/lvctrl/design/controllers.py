@@ -56,6 +56,7 @@ from .registry import (
     lqr_gain,
     pid_controller,
     ppf_controller,
+    with_washout,
 )
 
 __all__ = [
@@ -130,8 +131,10 @@ def controller_realization(design: Design, plant=None, *, axis: str = "axial",
                        plant=lambda: design_plant(design, vehicle=veh, axis=axis)
                        if plant is None else plant)
     ctrl = controller_type(ctype).build(spec, ctx)
-    if ctrl is None or axis == "axial":
-        return ctrl
+    if ctrl is None:
+        return None
+    if axis == "axial":
+        return with_washout(ctrl, design.sensor.washout_hz) if design.sensor.washout_hz else ctrl
     return Realization(ctrl.A, ctrl.B, ctrl.C, ctrl.D, ctrl.input_labels, ctrl.state_labels,
                        f"lateral_{ctrl.name}")
 

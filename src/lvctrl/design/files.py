@@ -11,7 +11,8 @@ sensor, the actuator and the controller::
     damping_ratio = 0.01
 
     [sensor]
-    kind = "payload_accel"     # payload_accel | stroke | payload_position | state
+    kind = "payload_accel"     # payload_accel | payload_accel_meas | stroke | payload_position | state
+    washout_hz = 0.0           # optional: s / (s + 2 pi f) before the controller
 
     [actuator]                 # force between Inert and Payload
     force_limit_n = 2000.0     # optional
@@ -110,10 +111,19 @@ class IsolatorSpec:
 
 @dataclass(frozen=True)
 class SensorSpec:
+    """The sensor the axial controller reads: ``kind`` (:data:`~lvctrl.design.registry.SENSORS`)
+    and an optional first-order washout ``s / (s + 2 pi washout_hz)`` before the controller
+    (0: none), for the physical accelerometer ``payload_accel_meas`` whose quasi-static part
+    a controller must not act on."""
+
     kind: str
+    washout_hz: float = 0.0
 
     def __post_init__(self):
         require(self.kind in SENSORS, "kind", self.kind, ", ".join(SENSORS))
+        require_fields(self, "nonnegative", "washout_hz")
+        require(self.washout_hz == 0 or self.kind != "state", "washout_hz", self.washout_hz,
+                "0 with the full-state sensor")
 
     @property
     def output(self) -> str | None:
@@ -292,7 +302,8 @@ def design_to_dict(design: Design) -> dict:
             "design_time_s": float(design.design_time_s),
             "isolator": {"freq_hz": design.isolator.freq_hz,
                          "damping_ratio": design.isolator.damping_ratio},
-            "sensor": {"kind": design.sensor.kind},
+            "sensor": {"kind": design.sensor.kind,
+                       **({"washout_hz": design.sensor.washout_hz} if design.sensor.washout_hz else {})},
             "actuator": {"force_limit_n": design.actuator.force_limit_n},
             "controller": _controller_table(design.controller_type, design.controller, "controller")}
     lat = design.lateral

@@ -25,7 +25,7 @@ __all__ = [
     "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "StateSpaceSpec", "ControllerSpec", "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
     "lqr_gain", "lqg_controller", "PERFORMANCE", "Realization", "pid_realization",
-    "ppf_realization", "SENSORS", "LATERAL_SENSORS",
+    "ppf_realization", "SENSORS", "LATERAL_SENSORS", "with_washout",
 ]
 
 
@@ -204,6 +204,27 @@ ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, StateSpaceSpec, None]
 
 
 # -- the builders ------------------------------------------------------------------------
+def with_washout(ctrl: Realization, washout_hz: float) -> Realization:
+    """``ctrl`` after a first-order washout ``s / (s + w)``, ``w = 2 pi washout_hz``, on its
+    (single) sensor input: the sensor's slow part (a quasi-static acceleration) removed.
+    States: the washout's, then the controller's."""
+    if len(ctrl.input_labels) != 1:
+        raise ValueError(f"washout_hz: got a controller of {len(ctrl.input_labels)} inputs; allowed: "
+                         "a single-sensor controller")
+    w = 2 * np.pi * washout_hz
+    ak, bk, ck, dk = (np.asarray(m, dtype=float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+    n = ak.shape[0]
+    # washout: x_w' = -w x_w + y, its output y - w x_w
+    a = np.zeros((n + 1, n + 1))
+    a[0, 0] = -w
+    a[1:, 0] = -w * bk[:, 0]
+    a[1:, 1:] = ak
+    b = np.vstack([[[1.0]], bk])
+    c = np.hstack([-w * dk, ck])
+    return Realization(a, b, c, dk.copy(), ctrl.input_labels, ("washout",) + tuple(ctrl.state_labels),
+                       ctrl.name)
+
+
 def pid_controller(spec: PIDSpec, sensor_output: str):
     """:func:`pid_realization` as a ``control.StateSpace``."""
     return pid_realization(spec, sensor_output).to_statespace()
@@ -484,7 +505,12 @@ class ControllerType:
 
 #: Sensor kinds and the plant output each reads ("state": full-state feedback, no output).
 SENSORS = {
+    # the payload's acceleration relative to the vehicle's centre of mass (the vibration:
+    # no accelerometer measures it; what the thesis's loops feed back)
     "payload_accel": "a_payload_m_s2",
+    # the physical accelerometer on the payload: its specific force, the quasi-static
+    # thrust acceleration (1-3 g) in it; use it with a washout (``[sensor] washout_hz``)
+    "payload_accel_meas": "payload_accel_meas_m_s2",
     "stroke": "stroke_m",
     "payload_position": "x_payload_m",
     "state": None,
