@@ -184,6 +184,10 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     slow = _free(_kernels.python_run_free_rec, c)
     for a, b in zip(fast, slow):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    compiled = _kernels.numba_kernels()  # the fallback without the C extension: the same numbers
+    if compiled is not None:
+        for a, b in zip(_free(compiled[0], c), slow):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
     # each seed of the batch is what it is alone, to the last bit (the C recursion advances
     # seeds four at a time and the rest one by one: six seeds take both paths)
     for s in range(c["w"].shape[0]):

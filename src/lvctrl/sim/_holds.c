@@ -46,11 +46,36 @@ static int work_alloc(work_t *wk, int n, int m, int r) {
     return 0;
 }
 
+/* the block's constants, packed by kernels.pack in this order: Phi0^T, dPhi^T (n, n),
+ * Gamma0^T, Gamma1^T (m, n), P_LL, P_X, P_EE (n + m, r), D_L, D_E (m, r), lz0, lz1 (n), q0, q1 (m);
+ * hold j of a block of L sits at lam = (j + 1/2) / L */
+typedef struct {
+    const double *phi0, *dphi, *gam0, *gam1, *p_ll, *p_x, *p_ee, *d_l, *d_e, *lz0, *lz1, *q0, *q1;
+} block_t;
+
+static block_t unpack(const double *pack, int n, int m, int r) {
+    block_t b;
+    b.phi0 = pack;
+    b.dphi = b.phi0 + (size_t)n * n;
+    b.gam0 = b.dphi + (size_t)n * n;
+    b.gam1 = b.gam0 + (size_t)m * n;
+    b.p_ll = b.gam1 + (size_t)m * n;
+    b.p_x = b.p_ll + (size_t)(n + m) * r;
+    b.p_ee = b.p_x + (size_t)(n + m) * r;
+    b.d_l = b.p_ee + (size_t)(n + m) * r;
+    b.d_e = b.d_l + (size_t)m * r;
+    b.lz0 = b.d_e + (size_t)m * r;
+    b.lz1 = b.lz0 + n;
+    b.q0 = b.lz1 + n;
+    b.q1 = b.q0 + m;
+    return b;
+}
+
 /* the transitions of one hold, shared by every seed (kernels._hold) */
-static void hold(double w0, double w1, int n, int m, int r, const double *phi0, const double *dphi,
-                 const double *gam0, const double *gam1, const double *p_ll, const double *p_x,
-                 const double *p_ee, const double *d_l, const double *d_e, const double *lz0,
-                 const double *lz1, const double *q0, const double *q1, work_t *wk) {
+static void hold(double w0, double w1, int n, int m, int r, const block_t *bk, work_t *wk) {
+    const double *phi0 = bk->phi0, *dphi = bk->dphi, *gam0 = bk->gam0, *gam1 = bk->gam1;
+    const double *p_ll = bk->p_ll, *p_x = bk->p_x, *p_ee = bk->p_ee, *d_l = bk->d_l, *d_e = bk->d_e;
+    const double *lz0 = bk->lz0, *lz1 = bk->lz1, *q0 = bk->q0, *q1 = bk->q1;
     int k, i;
     for (k = 0; k < n * n; k++) wk->ph[k] = phi0[k] + w1 * dphi[k];
     for (k = 0; k < m * n; k++) wk->ga[k] = w0 * gam0[k] + w1 * gam1[k];
@@ -88,19 +113,24 @@ static double force(const double *z, const double *u, int n, int m, const double
     return f;
 }
 
-static void step(const double *restrict ph, const double *restrict ga, double *restrict z,
-                 const double *restrict u, int n, int m, double *restrict y) {
-    int k, i;
-    for (i = 0; i < n; i++) y[i] = 0.0;
-    for (k = 0; k < n; k++) {
-        double zk = z[k];
-        for (i = 0; i < n; i++) y[i] += ph[k * n + i] * zk;
-    }
-    for (k = 0; k < m; k++) {
-        double uk = u[k];
-        for (i = 0; i < n; i++) y[i] += ga[k * n + i] * uk;
-    }
+/* z <- [z, u] [ph; ga] for one seed: record() on the transition (ph and ga lie one after the
+ * other in the work space, an (n + m, n) matrix), then copied back */
+static void step(const double *restrict pg, double *restrict z, const double *restrict u, int n, int m,
+                 double *restrict y) {
+    record(z, u, n, m, n, pg, y);
     memcpy(z, y, (size_t)n * sizeof(double));
+}
+
+/* y_b += c * a_b for the four seeds b, over one row c of the transition */
+static void axpy4(const double *restrict c, double a0, double a1, double a2, double a3, int n,
+                  double *restrict y0, double *restrict y1, double *restrict y2, double *restrict y3) {
+    for (int i = 0; i < n; i++) {
+        double ci = c[i];
+        y0[i] += ci * a0;
+        y1[i] += ci * a1;
+        y2[i] += ci * a2;
+        y3[i] += ci * a3;
+    }
 }
 
 /* step() of four seeds at once: each seed's sums are step()'s, in the same order (so a seed
@@ -112,28 +142,8 @@ static void step4(const double *restrict ph, const double *restrict ga, double *
     double *restrict y0 = y, *restrict y1 = y + n, *restrict y2 = y + 2 * n, *restrict y3 = y + 3 * n;
     int k, i;
     for (i = 0; i < 4 * n; i++) y[i] = 0.0;
-    for (k = 0; k < n; k++) {
-        const double *row = ph + (size_t)k * n;
-        double a0 = z0[k], a1 = z1[k], a2 = z2[k], a3 = z3[k];
-        for (i = 0; i < n; i++) {
-            double c = row[i];
-            y0[i] += c * a0;
-            y1[i] += c * a1;
-            y2[i] += c * a2;
-            y3[i] += c * a3;
-        }
-    }
-    for (k = 0; k < m; k++) {
-        const double *row = ga + (size_t)k * n;
-        double a0 = u[k], a1 = u[m + k], a2 = u[2 * m + k], a3 = u[3 * m + k];
-        for (i = 0; i < n; i++) {
-            double c = row[i];
-            y0[i] += c * a0;
-            y1[i] += c * a1;
-            y2[i] += c * a2;
-            y3[i] += c * a3;
-        }
-    }
+    for (k = 0; k < n; k++) axpy4(ph + (size_t)k * n, z0[k], z1[k], z2[k], z3[k], n, y0, y1, y2, y3);
+    for (k = 0; k < m; k++) axpy4(ga + (size_t)k * n, u[k], u[m + k], u[2 * m + k], u[3 * m + k], n, y0, y1, y2, y3);
     memcpy(z0, y0, (size_t)n * sizeof(double));
     memcpy(z1, y1, (size_t)n * sizeof(double));
     memcpy(z2, y2, (size_t)n * sizeof(double));
@@ -153,40 +163,12 @@ static double head_of(const double *z) {
     return top;
 }
 
-/* the block's constants, packed by kernels.pack in this order: Phi0^T, dPhi^T (n, n),
- * Gamma0^T, Gamma1^T (m, n), P_LL, P_X, P_EE (n + m, r), D_L, D_E (m, r), lz0, lz1 (n), q0, q1 (m);
- * hold j of a block of L sits at lam = (j + 1/2) / L */
-typedef struct {
-    const double *phi0, *dphi, *gam0, *gam1, *p_ll, *p_x, *p_ee, *d_l, *d_e, *lz0, *lz1, *q0, *q1;
-} block_t;
-
-static block_t unpack(const double *pack, int n, int m, int r) {
-    block_t b;
-    b.phi0 = pack;
-    b.dphi = b.phi0 + (size_t)n * n;
-    b.gam0 = b.dphi + (size_t)n * n;
-    b.gam1 = b.gam0 + (size_t)m * n;
-    b.p_ll = b.gam1 + (size_t)m * n;
-    b.p_x = b.p_ll + (size_t)(n + m) * r;
-    b.p_ee = b.p_x + (size_t)(n + m) * r;
-    b.d_l = b.p_ee + (size_t)(n + m) * r;
-    b.d_e = b.d_l + (size_t)m * r;
-    b.lz0 = b.d_e + (size_t)m * r;
-    b.lz1 = b.lz0 + n;
-    b.q0 = b.lz1 + n;
-    b.q1 = b.q0 + m;
-    return b;
-}
-
 LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length, const double *pack,
                               double *zt, const double *w, long w_stride, const double *sg, const double *x,
                               double *rec, long rec_stride, double *ua, double *head, double *zs,
                               long zs_stride) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
-    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1;
-    const double *p_ll = bk.p_ll, *p_x = bk.p_x, *p_ee = bk.p_ee, *d_l = bk.d_l, *d_e = bk.d_e;
-    const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
     double *u4 = (double *)malloc((size_t)4 * (m + n) * sizeof(double));
@@ -198,8 +180,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     int full = seeds - seeds % 4;
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
-        hold(1.0 - lam, lam, n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
-             q0, q1, &wk);
+        hold(1.0 - lam, lam, n, m, r, &bk, &wk);
         for (int s = 0; s < seeds; s++) {
             double *z = zt + (size_t)s * n;
             double *u = s < full ? u4 + (size_t)(s % 4) * m : wk.u;
@@ -209,7 +190,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
             ua[(size_t)s * length + j] = force(z, u, n, m, wk.lz, wk.q);
             head[(size_t)s * length + j] = head_of(z);
             if (s >= full)
-                step(wk.ph, wk.ga, z, u, n, m, wk.y);
+                step(wk.ph, z, u, n, m, wk.y);
             else if (s % 4 == 3)
                 step4(wk.ph, wk.ga, z - 3 * n, z - 2 * n, z - n, z, u4, n, m, y4);
         }
@@ -225,9 +206,6 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
                              const double *gam_s1, double *rec, unsigned char *sat) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
-    const double *phi0 = bk.phi0, *dphi = bk.dphi, *gam0 = bk.gam0, *gam1 = bk.gam1;
-    const double *p_ll = bk.p_ll, *p_x = bk.p_x, *p_ee = bk.p_ee, *d_l = bk.d_l, *d_e = bk.d_e;
-    const double *lz0 = bk.lz0, *lz1 = bk.lz1, *q0 = bk.q0, *q1 = bk.q1;
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
     double *u5 = (double *)malloc((size_t)(m + 1) * sizeof(double));
@@ -237,8 +215,7 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
     }
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
-        hold(1.0 - lam, lam, n, m, r, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
-             q0, q1, &wk);
+        hold(1.0 - lam, lam, n, m, r, &bk, &wk);
         inputs(w + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
         memcpy(zs + (size_t)j * n, z, (size_t)n * sizeof(double));
         record(z, wk.u, n, m, r, wk.pr, rec + (size_t)j * r);
@@ -262,7 +239,7 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
             }
             memcpy(z, wk.y, (size_t)n * sizeof(double));
         } else {
-            step(wk.ph, wk.ga, z, wk.u, n, m, wk.y);
+            step(wk.ph, z, wk.u, n, m, wk.y);
         }
     }
     free(u5);

@@ -102,21 +102,11 @@ def _head(z):
     return top
 
 
-def _step(ph, ga, z, u, y):
-    """``z <- ph^T z + ga^T u`` for one seed (``y`` a work vector of the state's size); sums
-    in k order, the loop over i innermost (it vectorises)."""
-    n = z.shape[0]
-    for i in range(n):
-        y[i] = 0.0
-    for k in range(n):
-        zk = z[k]
-        for i in range(n):
-            y[i] += ph[k, i] * zk
-    for k in range(u.shape[0]):
-        uk = u[k]
-        for i in range(n):
-            y[i] += ga[k, i] * uk
-    for i in range(n):
+def _step(pg, z, u, y):
+    """``z <- [z, u] pg`` for one seed, ``pg`` (n + m, n) the hold's transposed transitions
+    ``[ph; ga]`` (:func:`_record` on them, ``y`` a work vector of the state's size)."""
+    _record_c(z, u, pg, y)
+    for i in range(z.shape[0]):
         z[i] = y[i]
 
 
@@ -150,6 +140,14 @@ def _unpack(pk, n, m, r):
             pk[o9 + 2 * n + m:o9 + 2 * n + 2 * m])
 
 
+def _workspace(n, m, r):
+    """One hold's work arrays: the transposed transitions ``pg = [ph; ga]`` (one (n + m, n)
+    array, :func:`_hold` fills its two parts), the record rows, the force rows, the step's
+    and the inputs' vectors."""
+    pg = np.empty((n + m, n))
+    return pg, pg[:n], pg[n:], np.empty((n + m, r)), np.empty(n), np.empty(m), np.empty(n), np.empty(m)
+
+
 def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
     """Advance every seed over a block and record it.
 
@@ -168,13 +166,7 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
     m = w.shape[2] + x.shape[1]
     r = rec.shape[2]
     phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
-    ph = np.empty((n, n))
-    ga = np.empty((m, n))
-    pr = np.empty((n + m, r))
-    lz = np.empty(n)
-    q = np.empty(m)
-    y = np.empty(n)
-    uj = np.empty(m)
+    pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
     keep = zs.shape[0] > 0
     for j in range(length):
         lam = (j + 0.5) / length
@@ -188,7 +180,7 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
             _record_c(z, uj, pr, rec[s, j])
             ua[s, j] = _force_c(z, uj, lz, q)
             head[s, j] = _head_c(z)
-            _step_c(ph, ga, z, uj, y)
+            _step_c(pg, z, uj, y)
     return zt
 
 
@@ -205,14 +197,8 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
     m = w.shape[1] + x.shape[1]
     r = rec.shape[1]
     phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
-    ph = np.empty((n, n))
-    ga = np.empty((m, n))
-    pr = np.empty((n + m, r))
-    lz = np.empty(n)
-    q = np.empty(m)
-    y = np.empty(n)
+    pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
     u5 = np.empty(m + 1)
-    uj = np.empty(m)
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
@@ -230,21 +216,21 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
             for i in range(n):
                 z[i] = (1.0 - lam) * a[i] + lam * b[i]
         else:
-            _step_c(ph, ga, z, uj, y)
+            _step_c(pg, z, uj, y)
     return z
 
 
 #: the plain-Python recursions (what runs without a compiler; the tests compare them)
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
-_unpack_c = _unpack
+_unpack_c, _workspace_c = _unpack, _workspace
 
 
 def numba_kernels():
     """``(run_free_rec, run_limited)`` compiled by numba (cached on disk), or None without
     numba.  The fallback when the C extension was not built: numba's first call in a
     process costs about 0.3 s (its compiler and the cached code loaded), the C one nothing."""
-    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c
+    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c, _workspace_c
     try:
         from numba import njit
     except ImportError:  # pragma: no cover
@@ -252,7 +238,7 @@ def numba_kernels():
     helper = njit(cache=True, inline="always")
     _hold_c, _record_c, _force_c = helper(_hold), helper(_record), helper(_force)
     _inputs_c, _head_c, _step_c = helper(_inputs), helper(_head), helper(_step)
-    _unpack_c = helper(_unpack)
+    _unpack_c, _workspace_c = helper(_unpack), helper(_workspace)
     return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
 
 
