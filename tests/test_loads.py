@@ -280,3 +280,19 @@ def test_compare_srs_is_each_seeds_verify_srs(capsys):
     assert "payload SRS peak g" in capsys.readouterr().out
     assert main(["compare", "designs/pid_32hz.toml", "--span", "78:84", "--srs", "70:83"]) == 2
     assert "--srs: got 70:83 s; allowed: START < END inside the verified span 78:84 s" in capsys.readouterr().err
+
+
+def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
+    # the band levels from records at 8 points per hold (a 3200 Hz grid) use 8 times the
+    # Welch segment, so every 1/3-octave band from 12.4 Hz keeps its bins; below 100 Hz the
+    # levels agree with the mid-hold samples' to 10 %, and towards their 200 Hz Nyquist
+    # frequency the samples' are higher: what lies above 200 Hz folds back onto them
+    from lvctrl.studies.compare import compare
+
+    kw = dict(seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False, mpe=True)
+    fine = compare(["designs/passive_30hz.toml"], points_per_hold=8, **kw)[0].mpe
+    mid = compare(["designs/passive_30hz.toml"], **kw)[0].mpe
+    f, lo = fine.bands_hz, fine.bands_hz < 100
+    assert np.all(np.isfinite(fine.band_g2_hz["payload"]))
+    np.testing.assert_allclose(fine.band_g2_hz["payload"][lo], mid.band_g2_hz["payload"][lo], rtol=0.1)
+    assert np.all(mid.band_g2_hz["payload"][f > 120] > 1.2 * fine.band_g2_hz["payload"][f > 120])

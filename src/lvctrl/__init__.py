@@ -43,6 +43,7 @@ _PUBLIC = {
     "axial_plant": ("model.plant", "axial_plant"), "plant_at": ("model.plant", "plant_at"),
     "Vehicle": ("model.vehicle", "Vehicle"), "load_vehicle": ("model.vehicle", "load_vehicle"),
     "VerificationResult": ("sim.verify", "VerificationResult"), "verify": ("sim.verify", "verify"),
+    "compare": ("studies.compare", "compare"),
     "FileFormatError": ("validation", "FileFormatError"),
 }
 

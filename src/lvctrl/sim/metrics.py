@@ -192,12 +192,13 @@ def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
     bands = third_octave_bands() if bands_hz is None else np.asarray(bands_hz, dtype=float)
     out = {}
     ts = float(rec.t_s[1] - rec.t_s[0]) if rec.t_s.size > 1 else 1 / 400.0
-    fs = rec.points_per_hold / ts
+    k = rec.points_per_hold
+    fs = k / ts
     for c in SPECTRA_COMPONENTS:
         x = rec.fine(f"a_{c}_m_s2")[1] / g0_m_s2
-        f, p = psd(x, fs)
+        f, p = psd(x, fs, 1024 * k)  # the same resolution (0.39 Hz) at any points per hold
         out[f"{c}_band_g2_hz"] = band_average(f, p, bands).tolist()
-        f, p = maximax_psd(x, fs, window_s)
+        f, p = maximax_psd(x, fs, window_s, nperseg=256 * k)
         out[f"{c}_maximax_g2_hz"] = band_average(f, p, bands).tolist()
     return out
 
