@@ -296,3 +296,27 @@ def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
     assert np.all(np.isfinite(fine.band_g2_hz["payload"]))
     np.testing.assert_allclose(fine.band_g2_hz["payload"][lo], mid.band_g2_hz["payload"][lo], rtol=0.1)
     assert np.all(mid.band_g2_hz["payload"][f > 120] > 1.2 * fine.band_g2_hz["payload"][f > 120])
+
+
+def test_points_in_a_saturated_hold_are_the_saturated_loops():
+    # pid_32hz reaches its 6 kN limit around staging: in those holds the records at the
+    # hold's points come from the loop with the limit held (the saturated transitions at
+    # j T / K); the point at T/2 must be the engine's saturated mid-hold record
+    import lvctrl
+    from lvctrl.sim.axial import AxialModel
+    from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
+
+    veh = lvctrl.load_vehicle()
+    design = lvctrl.load_design("designs/pid_32hz.toml")
+    k0, k1 = int(80.0 * 400), int(84.0 * 400)
+    flight, samples = span_flight(veh, k0, k1)
+    model = AxialModel(design, veh)
+    limits = np.full((1, k1 - k0), float(model.limit))
+    rec = simulate_many(model, flight, noise_draws(k0, k1, 0, None)[None], 80.0, samples=samples,
+                        limits=limits, points_per_hold=4)[0]
+    assert rec.saturated.sum() > 5
+    col = rec.names.index("actuator_n")
+    scale = np.max(np.abs(rec.record), axis=0)
+    assert np.all(np.abs(rec.nodes[:, 2] - rec.record) <= 1e-10 * scale)
+    # the force held at the limit at every point of a saturated hold
+    np.testing.assert_allclose(np.abs(rec.nodes[rec.saturated][:, :, col]), model.limit, rtol=1e-12)
