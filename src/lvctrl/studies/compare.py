@@ -189,6 +189,26 @@ def _lateral_key(design: Design):
     return id(design) if design.lateral is not None else design.isolator
 
 
+def _check_extras(seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confidence: float, srs_window,
+                  srs_q: float):
+    """Check the MPE and SRS options before anything flies; the SRS window as floats (or None)."""
+    if mpe:
+        from .mpe import tolerance_factor
+
+        tolerance_factor(max(seeds, 2), mpe_p, mpe_confidence)
+        if seeds < 2:
+            raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
+    if srs_window is None:
+        return None
+    from ..sim.verify import check_window
+    from ..validation import check_positive
+
+    window = (float(srs_window[0]), float(srs_window[1]))
+    check_window(*window, span, "--srs")
+    check_positive("--srs-q", srs_q)
+    return window
+
+
 def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
             vehicle=None, mpe: bool = False, mpe_p: float = 0.95,
@@ -245,26 +265,14 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     for d in designs:
         lateral_of.setdefault(_lateral_key(d), d)
     flies_lateral = {id(d) for d in lateral_of.values()} if lateral else set()
-    # each design's seeds fly together (one set of transitions), split over the workers
-    spectra = {id(base)} | {id(d) for d in designs} if mpe else set()
-    if mpe:
-        from .mpe import tolerance_factor
-
-        tolerance_factor(max(seeds, 2), mpe_p, mpe_confidence)  # the arguments checked first
-        if seeds < 2:
-            raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
+    srs_window = _check_extras(seeds, span, mpe, mpe_p, mpe_confidence, srs_window, srs_q)
     points = check_points_per_hold(points_per_hold)
-    if srs_window is not None:
-        from ..sim.verify import check_window
-        from ..validation import check_positive
-
-        srs_window = (float(srs_window[0]), float(srs_window[1]))
-        check_window(*srs_window, span, "--srs")
-        check_positive("--srs-q", srs_q)
-    shocks = spectra if mpe else {id(base)} | {id(d) for d in designs}
+    # the design and the baseline keep their spectra (MPE, SRS); the passive twins do not
+    kept = {id(base)} | {id(d) for d in designs}
+    # each design's seeds fly together (one set of transitions), split over the workers
     tasks = [run for d in runs for run in batches(
-        d, seeds, span, veh, id(d) in flies_lateral, workers, id(d) in spectra, points,
-        srs_window if srs_window is not None and id(d) in shocks else None, srs_q)]
+        d, seeds, span, veh, id(d) in flies_lateral, workers, mpe and id(d) in kept, points,
+        srs_window if id(d) in kept else None, srs_q)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
