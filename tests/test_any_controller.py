@@ -75,7 +75,7 @@ def test_negative_feedback_controllers_keep_the_poles_control_feedback_gives():
 @pytest.mark.parametrize("bad, message", [
     ({"inputs": ["nope_m"]}, "controller: got an input 'nope_m', which no plant output is"),
     ({"D": [[1.0, 2.0]]}, r"D: got 'a 1 x 2 matrix'; allowed: 1 x 1"),
-    ({"dt": 0.0025}, "dt: got 0.0025; allowed: 0 \\(continuous-time"),
+    ({"dt": -0.0025}, "dt: got -0.0025; allowed: 0 \\(continuous-time\\) or a sample period > 0 s"),
     ({"feedback": "up"}, "feedback: got 'up'; allowed: negative, positive"),
 ])
 def test_bad_statespace_files_name_the_key(tmp_path, bad, message):
@@ -114,3 +114,114 @@ def test_robustness_takes_a_python_control_controller():
         assert np.isclose(a.phase_margin_deg, b.phase_margin_deg, rtol=1e-12)
     flipped = analysis.robustness(d, times, controller=k, feedback="positive")
     assert not all(r.stable for r in flipped)
+
+
+def _discrete_pid(dt, method="tustin"):
+    import control
+
+    from lvctrl.design.controllers import build_controller, load_design
+
+    k = build_controller(load_design("designs/pid_32hz.toml"))  # lvctrl's u = +K y
+    kd = control.c2d(k, dt, method=method)
+    return control.ss(kd.A, kd.B, kd.C, kd.D, dt, inputs=k.input_labels, outputs=k.output_labels)
+
+
+def _unlimited(name="pid_32hz"):
+    import dataclasses
+
+    from lvctrl.design.controllers import load_design
+    from lvctrl.design.files import ActuatorSpec
+
+    return dataclasses.replace(load_design(f"designs/{name}.toml"), actuator=ActuatorSpec(), name=f"{name}_free")
+
+
+@pytest.mark.parametrize("k", [1, 10])
+def test_digital_controller_hold_map_is_python_controls_discrete_loop(k):
+    # the sampled loop's hold map at the design instant against python-control: the plant
+    # c2d'd (zero-order hold) at the controller's period, closed with control.feedback on
+    # the sensor and actuator channels; the hold's k periods make each pole lambda^k
+    import control
+    import numpy as np
+
+    import lvctrl
+    from lvctrl.design.controllers import design_plant
+    from lvctrl.design.registry import StateSpaceSpec
+    from lvctrl.model.massprops import component_masses
+    from lvctrl.sim.loop import Coefficients
+    from lvctrl.sim.sampled import SampledAxialModel
+
+    veh = lvctrl.load_vehicle()
+    design = _unlimited()
+    dt = 1 / 400 / k
+    kd = _discrete_pid(dt)
+    model = SampledAxialModel(design, veh, StateSpaceSpec.from_lti(kd, "positive").realization())
+    m = component_masses(design.design_time_s, veh)
+    coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(), stage_index=int(m.stage_index),
+                        motor_scale=1.0, aero_scale=1.0, resonant_on=False)
+    _, (phi, _, _, _) = model.hold_transitions([coef], 1 / 400)
+    keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
+    ours = np.linalg.eigvals(phi[0][np.ix_(keep, keep)])
+    plant = design_plant(design)
+    sensor = kd.input_labels[0]
+    p = control.c2d(plant[sensor, "actuator_n"], dt, method="zoh")
+    theirs = control.feedback(p, control.ss(kd.A, kd.B, kd.C, kd.D, dt), sign=+1).poles() ** k
+    ours = ours[np.abs(ours) > 1e-9]  # the held force's own (zero) eigenvalue
+    assert ours.size == theirs.size
+    for lam in theirs:
+        assert np.min(np.abs(ours - lam)) < 1e-7 * max(1.0, abs(lam))
+
+
+def test_digital_controllers_fly_and_approach_the_continuous_one():
+    # pid_32hz's controller discretised (Tustin) at 400 Hz and 4 kHz and flown without the
+    # force limit: the 4 kHz one within 0.5 % of the continuous payload RMS, the 400 Hz one
+    # further off (measured: -0.1 % and -1.5 %)
+    import lvctrl
+
+    design = _unlimited()
+    cont = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0))
+    fast = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(1 / 4000),
+                         feedback="positive")
+    slow = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(1 / 400),
+                         feedback="positive")
+    assert fast.stable and slow.stable
+    d_fast = abs(fast.payload_rms_g / cont.payload_rms_g - 1)
+    d_slow = abs(slow.payload_rms_g / cont.payload_rms_g - 1)
+    assert d_fast < 5e-3 and d_slow > 2 * d_fast
+
+
+def test_digital_controller_bad_input():
+    import lvctrl
+
+    design = _unlimited()
+    with pytest.raises(ValueError, match=r"dt: got 0.00333333 s; allowed: the 0.0025 s hold or an integer fraction"):
+        lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 300),
+                      feedback="positive")
+    with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit; allowed: the 0.0025 s hold"):
+        lvctrl.verify("designs/pid_32hz.toml", lateral=False, span_s=(20.0, 21.0),
+                      controller=_discrete_pid(1 / 4000), feedback="positive")
+    with pytest.raises(ValueError, match=r"points_per_hold: got 8 with a digital controller"):
+        lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 400),
+                      feedback="positive", points_per_hold=8)
+
+
+def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
+    # a discrete StateSpace saved as a design file (type = "statespace", dt) flies exactly as
+    # the in-memory controller; the frozen-time tools say they need a continuous one
+    import dataclasses
+
+    import lvctrl
+    from lvctrl.cli import main
+    from lvctrl.design.files import save_design
+    from lvctrl.design.registry import StateSpaceSpec
+
+    design = _unlimited()
+    kd = _discrete_pid(1 / 400)
+    mem = lvctrl.verify(design, lateral=False, span_s=(20.0, 24.0), controller=kd, feedback="positive")
+    spec = StateSpaceSpec.from_lti(kd, "positive")
+    assert spec.dt == 1 / 400
+    path = save_design(dataclasses.replace(design, controller_type="statespace", controller=spec,
+                                           name="pid_400hz"), tmp_path / "pid_400hz.toml")
+    from_file = lvctrl.verify(path, lateral=False, span_s=(20.0, 24.0))
+    assert from_file.payload_rms_g == mem.payload_rms_g and from_file.sub_rms_g == mem.sub_rms_g
+    assert main(["design", str(path)]) == 2
+    assert "got a digital controller (dt = 0.0025 s)" in capsys.readouterr().err

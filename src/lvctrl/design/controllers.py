@@ -163,6 +163,9 @@ def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSp
     """
     import control
 
+    if ctrl is not None and getattr(ctrl, "dt", 0):
+        raise ValueError(f"controller: got a digital controller (dt = {ctrl.dt:g} s); allowed here: a "
+                         "continuous-time one (the frozen-time tools; lvctrl.verify flies a digital one)")
     inputs = list(plant.input_labels)
     n_out = plant.noutputs
     u_col = inputs.index("actuator_n")

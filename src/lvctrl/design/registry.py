@@ -29,6 +29,14 @@ __all__ = [
 ]
 
 
+def _sample_period(dt) -> float:
+    """python-control's ``dt`` as lvctrl's: 0 continuous, else the period in s (a discrete
+    system of unspecified period, ``dt=True``, is refused: lvctrl must know it)."""
+    if dt is True or dt is None:
+        raise ValueError(f"dt: got {dt!r}; allowed: 0 (continuous-time) or a sample period in s")
+    return float(dt or 0.0)
+
+
 @dataclass(frozen=True, eq=False)
 class Realization:
     """A controller's state-space matrices and signal names, without python-control.
@@ -47,6 +55,8 @@ class Realization:
     state_labels: tuple = ()
     name: str = "controller"
     output_labels: tuple = ("actuator_n",)
+    #: the sample period, s, of a discrete-time controller (0: continuous-time)
+    dt: float = 0.0
 
     @property
     def nstates(self) -> int:
@@ -56,9 +66,9 @@ class Realization:
         """The same system as a ``control.StateSpace``."""
         import control
 
-        return control.ss(self.A, self.B, self.C, self.D, inputs=list(self.input_labels),
-                          outputs=list(self.output_labels), states=list(self.state_labels) or None,
-                          name=self.name)
+        return control.ss(self.A, self.B, self.C, self.D, *([self.dt] if self.dt else []),
+                          inputs=list(self.input_labels), outputs=list(self.output_labels),
+                          states=list(self.state_labels) or None, name=self.name)
 
     @classmethod
     def from_lti(cls, sys, name: str | None = None) -> "Realization":
@@ -68,7 +78,8 @@ class Realization:
         return cls(np.asarray(sys.A, dtype=float), np.asarray(sys.B, dtype=float),
                    np.asarray(sys.C, dtype=float), np.asarray(sys.D, dtype=float),
                    tuple(sys.input_labels), tuple(getattr(sys, "state_labels", ()) or ()),
-                   name or getattr(sys, "name", "controller"), tuple(sys.output_labels))
+                   name or getattr(sys, "name", "controller"), tuple(sys.output_labels),
+                   _sample_period(getattr(sys, "dt", 0)))
 
 
 # -- the specs ---------------------------------------------------------------------------
@@ -144,7 +155,9 @@ class StateSpaceSpec:
     ``x' = A x + B y``, ``v = C x + D y`` with ``y`` the plant outputs named in ``inputs``
     (one or several).  ``feedback`` says how it was designed: ``"negative"`` (the default,
     python-control's ``control.feedback(P, K)``: the force is ``u = -v``) or
-    ``"positive"`` (lvctrl's loop convention ``u = +v``).  Continuous-time (``dt = 0``).
+    ``"positive"`` (lvctrl's loop convention ``u = +v``).  ``dt``: 0, continuous-time, or
+    the sample period of a digital controller, s (the 1/400 s hold or an integer fraction
+    of it; :mod:`lvctrl.sim.sampled`), ``x[i+1] = A x[i] + B y[i]``.
     """
 
     a: tuple
@@ -157,8 +170,8 @@ class StateSpaceSpec:
 
     def __post_init__(self):
         require(self.feedback in FEEDBACK, "feedback", self.feedback, ", ".join(FEEDBACK))
-        require(self.dt == 0.0, "dt", self.dt, "0 (continuous-time; a discrete controller does "
-                "not fly yet)")
+        require(isinstance(self.dt, (int, float)) and np.isfinite(self.dt) and self.dt >= 0, "dt", self.dt,
+                "0 (continuous-time) or a sample period > 0 s")
         p = len(self.inputs)
         require(p >= 1 and all(isinstance(s, str) for s in self.inputs), "inputs", self.inputs,
                 "one or more plant output names")
@@ -183,7 +196,7 @@ class StateSpaceSpec:
         if a.shape[0] == 0:
             b, c = np.zeros((0, len(self.inputs))), np.zeros((1, 0))
         sign = -1.0 if self.feedback == "negative" else 1.0
-        return Realization(a, b, sign * c, sign * d, tuple(self.inputs), (), "statespace")
+        return Realization(a, b, sign * c, sign * d, tuple(self.inputs), (), "statespace", dt=float(self.dt))
 
     @classmethod
     def from_lti(cls, sys, feedback: str = "negative") -> "StateSpaceSpec":
@@ -196,7 +209,7 @@ class StateSpaceSpec:
             return tuple(tuple(float(v) for v in row) for row in np.atleast_2d(np.asarray(m, dtype=float)))
         return cls(rows(sys.A) if np.size(sys.A) else (), rows(sys.B) if np.size(sys.B) else (),
                    rows(sys.C) if np.size(sys.C) else (), rows(sys.D), tuple(sys.input_labels),
-                   feedback, float(getattr(sys, "dt", 0) or 0.0))
+                   feedback, _sample_period(getattr(sys, "dt", 0)))
 
 
 #: What ``Design.controller`` holds: one of the registered specs, or None (passive).

@@ -401,7 +401,11 @@ class Transitions:
         """Build the saturated-hold transitions (the force held as an input) if not yet."""
         if not self.has_saturation:
             mats = self._make_saturated()
-            self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = zoh(mats["A_sat"], mats["B_sat"], self.ts)
+            if "phi_s" in mats:  # a sampled loop gives its hold maps (lvctrl.sim.sampled)
+                self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = (mats[k] for k in ("phi_s", "gam_s", "phi_hs",
+                                                                                      "gam_hs"))
+            else:
+                self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = zoh(mats["A_sat"], mats["B_sat"], self.ts)
             self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
             if self.points > 1:
                 self.psi_s = node_transitions(mats["A_sat"][None], mats["B_sat"][None], self.ts, self.points)[0]
@@ -683,6 +687,9 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     if on_divergence not in ("stop", "raise"):
         raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
     points = check_points_per_hold(points_per_hold)
+    if points > 1 and hasattr(model, "hold_transitions"):
+        raise ValueError(f"points_per_hold: got {points} with a digital controller; allowed: 1 (its records "
+                         "at several points per hold are not built)")
     draws = np.asarray(draws, dtype=float)
     if draws.ndim != 3 or draws.shape[2] != 2:
         raise ValueError(f"draws: got shape {draws.shape}; allowed: (seeds, holds, 2)")
@@ -764,12 +771,21 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
     needed += [(e, +1) for bi, e in enumerate(sched.ends[:-1]) if sched.event_after(bi, fs)]
     coefs = {key: edge_coefficients(fs, sched, key[0], key[1], *side_of[(int(key[0]), key[1])],
                                     end_m, eps) for key in needed}
-    mats = dict(zip(coefs, (_rows(m, rows) for m in model.matrices_many(list(coefs.values()),
-                                                                           scaled=True))))
-    keys = list(mats)
-    stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]), ts)
+    sampled = hasattr(model, "hold_transitions")  # a digital controller (lvctrl.sim.sampled)
+    if sampled:
+        listed, stacked = model.hold_transitions(list(coefs.values()), ts)
+        mats = dict(zip(coefs, (_rows(m, rows) for m in listed)))
+        keys = list(mats)
+    else:
+        mats = dict(zip(coefs, (_rows(m, rows) for m in model.matrices_many(list(coefs.values()),
+                                                                               scaled=True))))
+        keys = list(mats)
+        stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]),
+                           ts)
 
     def make_saturated(key):
+        if sampled:
+            return _rows(model.saturated_transitions(coefs[key]), rows)
         return _rows(model.matrices(coefs[key], scaled=True, saturation=True), rows)
 
     return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points)

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..blas import one_blas_thread
-from ..design.controllers import resolve_design
+from ..design.controllers import controller_realization, resolve_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
 from ..design.registry import StateSpaceSpec
 from ..flight.ascent import Flight, fly
@@ -47,6 +47,7 @@ from .engine import (
 from .lateral import LateralModel, fly_lateral, fly_lateral_many, isolator_floor, lateral_summary
 from .loop import Coefficients
 from .metrics import psd, run_metrics, sliding_rms, spectrogram, srs, transmission_ratio
+from .sampled import SampledAxialModel
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
            "baseline_design", "SimulationRecord"]
@@ -68,6 +69,16 @@ MAX_SATURATED_FRACTION = 0.05
 BASELINE_FLOOR_G = 1e-9
 
 
+def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel:
+    """The axial loop of ``design`` (``controller`` instead of its own): an
+    :class:`~lvctrl.sim.axial.AxialModel`, or with a digital controller (``dt > 0``) a
+    :class:`~lvctrl.sim.sampled.SampledAxialModel`."""
+    ctrl = controller_realization(design, vehicle=vehicle) if controller is None else controller
+    if ctrl is not None and getattr(ctrl, "dt", 0.0) > 0:
+        return SampledAxialModel(design, vehicle, ctrl)
+    return AxialModel(design, vehicle, ctrl)
+
+
 def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple[bool, float]:
     """(stable, largest real part 1/s) of the frozen axial closed loop (plant + controller)
     at the design instant.
@@ -76,11 +87,17 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
     not driven by it, so the closed loop's own poles are the eigenvalues of the plant +
     controller block of its matrix (the oscillator's are on the imaginary axis by design).
     """
-    model = AxialModel(design, vehicle, controller)
+    model = axial_model(design, vehicle, controller)
     m = component_masses(design.design_time_s, vehicle)
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(),
                         stage_index=int(m.stage_index), motor_scale=1.0, aero_scale=1.0,
                         resonant_on=False)
+    if isinstance(model, SampledAxialModel):  # the hold map's eigenvalues inside the unit circle
+        _, (phi, _, _, _) = model.hold_transitions([coef], vehicle.environment.sample_time_s)
+        keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
+        lam = np.max(np.abs(np.linalg.eigvals(phi[0][np.ix_(keep, keep)])))
+        rate = float(np.log(max(lam, 1e-300)) / vehicle.environment.sample_time_s)
+        return rate < 0.0, rate
     a = model.matrices(coef, scaled=False)["A"]
     keep = np.r_[np.arange(8), np.arange(model.idx["ctrl"].start, model.n)]
     worst = float(np.max(np.linalg.eigvals(a[np.ix_(keep, keep)]).real))
@@ -119,7 +136,7 @@ def simulate_designs(
     """
     veh = flight.vehicle
     if axis == "axial":
-        model = AxialModel(design, veh, controller)
+        model = axial_model(design, veh, controller)
         if limits is None and model.limit is not None:
             limits = np.full(np.shape(draws)[1], float(model.limit))
     elif axis == "lateral":

@@ -1,0 +1,186 @@
+r"""A digital controller on the axial loop: the continuous plant sampled by a flight computer.
+
+A discrete-time controller of period ``dt`` (the 1/400 s hold ``T``, or ``T / k``) reads
+its sensors at each sample, :math:`y_i = Y_z z_i + Y_u u + Y_a f_i` (the plant's output
+rows, the algebraic loop through the sensor's feed-through of the force solved exactly),
+and holds its force until the next one:
+
+.. math:: f_i = C_d x_i + D_d y_i, \qquad x_{i+1} = A_d x_i + B_d y_i,
+
+while the continuous structure, filters and resonant burn (the open loop of
+:class:`~lvctrl.sim.axial.AxialModel`, the force a held input) move over the sub-step
+exactly (zero-order hold).  One hold is ``k`` such sub-steps: a linear map of the state
+``[z; x; f]`` (``f`` the force last held, which the records and the limiter read) and the
+hold's inputs, composed here per block edge and handed to the engine as its transitions
+(:meth:`SampledAxialModel.hold_transitions`), so the engine runs it as it runs a
+continuous loop.  The record at mid-hold takes the force held just before ``T / 2``.
+With a force limit the controller's period must be the hold (the limiter clamps the
+hold's force); ``tests/test_any_controller.py`` checks the hold map against
+python-control's own ``c2d`` and discrete ``feedback``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.plant import OUTPUTS
+from .axial import AxialModel
+from .engine import zoh
+from .loop import Coefficients, VibrationModel
+
+__all__ = ["SampledAxialModel", "sub_steps"]
+
+
+def sub_steps(dt: float, ts: float) -> int:
+    """How many controller periods ``dt`` make one hold ``ts``, or a ``ValueError``."""
+    k = int(round(ts / dt)) if dt > 0 else 0
+    if k < 1 or abs(k * dt - ts) > 1e-9 * ts:
+        raise ValueError(f"dt: got {dt:g} s; allowed: the {ts:g} s hold or an integer fraction of it "
+                         f"(1/{1 / ts:g} s / k)")
+    return k
+
+
+class SampledAxialModel(AxialModel):
+    """The axial loop with a discrete-time controller ``ctrl`` (a
+    :class:`~lvctrl.design.registry.Realization` with ``dt > 0``, lvctrl's ``u = K y``)."""
+
+    def __init__(self, design, vehicle, ctrl):
+        VibrationModel.__init__(self, design, vehicle, None, OUTPUTS)
+        self.limit = design.actuator.limit_n
+        # the open loop (no controller; the force a held input) whose pieces are composed
+        self.base = AxialModel.__new__(AxialModel)
+        VibrationModel.__init__(self.base, design, vehicle, None, OUTPUTS)
+        self.base.limit = self.limit
+        ts = vehicle.environment.sample_time_s
+        self.k = sub_steps(ctrl.dt, ts)
+        if self.limit is not None and self.k > 1:
+            raise ValueError(f"dt: got {ctrl.dt:g} s with a force limit; allowed: the {ts:g} s hold "
+                             "(the limiter clamps the force of a whole hold), or no limit")
+        for name in ctrl.input_labels:
+            if name not in OUTPUTS:
+                raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
+                                 f"allowed: {', '.join(OUTPUTS)}")
+        self.dctrl = ctrl
+        self.sensor_index = [OUTPUTS.index(name) for name in ctrl.input_labels]
+        self.n0, nd = self.n, ctrl.nstates
+        self.n = self.n0 + nd + 1
+        self.idx = dict(self.idx, ctrl=slice(self.n0, self.n0 + nd))
+
+    def initial_state(self, flight, t0: float) -> np.ndarray:
+        return np.concatenate([self.base.initial_state(flight, t0), np.zeros(self.n - self.n0)])
+
+    def _pieces(self, coef: Coefficients):
+        """The open loop at ``coef`` with the force held, the sensor rows and the force law
+        ``f = F_xi xi + F_u u`` on ``xi = [z; x; f]``."""
+        mats = self.base.matrices(coef, scaled=True, saturation=True)
+        a, b, cp, dp, _ = self.base._fast_plant(coef.masses_kg)
+        gz, gu, e_a, _ = self.base.input_maps([coef], True)
+        y_z = dp @ gz[0]
+        y_z[:, self.idx["plant"]] += cp
+        rows = self.sensor_index
+        ys_z, ys_u, ys_a = y_z[rows][:, : self.n0], (dp @ gu[0])[rows], (dp @ e_a)[rows]
+        c = self.dctrl
+        cd, dd = np.asarray(c.C, dtype=float)[0], np.asarray(c.D, dtype=float)[0]
+        den = 1.0 - dd @ ys_a
+        if abs(den) < 1e-12:
+            raise ValueError(f"design {self.design.name!r}: the loop's direct path is singular (1 - Dd Dya = 0)")
+        nd = self.n - self.n0 - 1
+        f_xi = np.concatenate([dd @ ys_z, cd, [0.0]]) / den
+        f_u = (dd @ ys_u) / den
+        return mats, (ys_z, ys_u, ys_a), f_xi, f_u, nd
+
+    def _sub_map(self, mats, sens, f_xi, f_u, nd, dt, *, held=None):
+        """One controller period: ``xi' = M xi + N u`` (``held``: the force fixed at that
+        value, a saturated hold: ``N`` then acts on ``[u, f]``) and the half-period's
+        ``[z; x; f]`` maps (the same form)."""
+        n0, m = self.n0, mats["B_sat"].shape[1] - 1
+        phi, gam, phi_h, gam_h = zoh(mats["A_sat"], mats["B_sat"], dt)
+        ys_z, ys_u, ys_a = sens
+        ad, bd = np.asarray(self.dctrl.A, dtype=float), np.asarray(self.dctrl.B, dtype=float)
+        big = self.n
+        cols = m + (1 if held is not None else 0)
+
+        def step(p, g):
+            mm, nn = np.zeros((big, big)), np.zeros((big, cols))
+            if held is None:  # f = F_xi xi + F_u u
+                fx, fu = f_xi, f_u
+            else:  # f = the held input (the last of [u, f])
+                fx, fu = np.zeros(big), np.zeros(m)
+            mm[:n0, :n0] = p
+            mm[:n0] += np.outer(g[:, m], fx)
+            nn[:n0, :m] = g[:, :m] + np.outer(g[:, m], fu)
+            # the controller's update from the sensor at the period's start
+            y_xi = np.zeros((len(self.sensor_index), big))
+            y_xi[:, :n0] = ys_z
+            y_xi += np.outer(ys_a, fx)
+            y_u = ys_u + np.outer(ys_a, fu)
+            sl = slice(n0, n0 + nd)
+            mm[sl, sl] += ad
+            mm[sl] += bd @ y_xi
+            nn[sl, :m] = bd @ y_u
+            mm[big - 1] = fx
+            nn[big - 1, :m] = fu
+            if held is not None:
+                nn[:n0, m] = g[:, m]
+                nn[sl, m] = bd @ ys_a
+                nn[big - 1, m] = 1.0
+            return mm, nn
+
+        full = step(phi, gam)
+        half = step(phi_h, gam_h)
+        # over half a period the controller has not updated yet: keep x
+        half[0][n0:n0 + nd] = 0.0
+        half[0][n0:n0 + nd, n0:n0 + nd] = np.eye(nd)
+        half[1][n0:n0 + nd] = 0.0
+        return full, half
+
+    def _hold(self, coef: Coefficients, held=None):
+        mats, sens, f_xi, f_u, nd = self._pieces(coef)
+        ts = self.vehicle.environment.sample_time_s
+        (mm, nn), (mh, nh) = self._sub_map(mats, sens, f_xi, f_u, nd, ts / self.k, held=held)
+        phi, gam = np.eye(self.n), np.zeros_like(nn)
+        steps = [(phi, gam)]
+        for _ in range(self.k):
+            phi, gam = mm @ phi, mm @ gam + nn
+            steps.append((phi, gam))
+        if self.k % 2 == 0:
+            phi_h, gam_h = steps[self.k // 2]
+        else:
+            p_s, g_s = steps[(self.k - 1) // 2]
+            phi_h, gam_h = mh @ p_s, mh @ g_s + nh
+        return mats, phi, gam, phi_h, gam_h
+
+    def _rows(self, mats, held: bool) -> tuple[np.ndarray, np.ndarray]:
+        """Record rows on ``[z; x; f]`` at mid-hold (``f`` the force held then)."""
+        m = mats["B_sat"].shape[1] - 1
+        cr = np.zeros((mats["Cr_sat"].shape[0], self.n))
+        cr[:, : self.n0] = mats["Cr_sat"]
+        if held:
+            return cr, mats["Dr_sat"]
+        cr[:, -1] = mats["Dr_sat"][:, m]
+        return cr, mats["Dr_sat"][:, :m]
+
+    def hold_transitions(self, coefs: list, ts: float) -> tuple[list, tuple]:
+        """Per coefficient set the engine's matrices (record rows ``Cr, Dr``, the force
+        ``Lz, Lu``) and the stacked hold transitions ``(Phi, Gamma, Phi_h, Gamma_h)``."""
+        out, stacks = [], [[], [], [], []]
+        for coef in coefs:
+            mats, phi, gam, phi_h, gam_h = self._hold(coef)
+            cr, dr = self._rows(mats, False)
+            lz = np.zeros(self.n)
+            lz[-1] = 1.0
+            out.append({"Cr": cr, "Dr": dr, "Lz": lz, "Lu": np.zeros(dr.shape[1])})
+            for s, v in zip(stacks, (phi, gam, phi_h, gam_h)):
+                s.append(v)
+        return out, tuple(np.array(s) for s in stacks)
+
+    def saturated_transitions(self, coef: Coefficients) -> dict:
+        """A hold at the force limit: the force held as the last input (``phi_s``, ``gam_s``,
+        ``phi_hs``, ``gam_hs``, ``Cr_sat``, ``Dr_sat`` on ``[u, f]``)."""
+        mats, phi, gam, phi_h, gam_h = self._hold(coef, held=True)
+        cr, dr = self._rows(mats, True)
+        return {"phi_s": phi, "gam_s": gam, "phi_hs": phi_h, "gam_hs": gam_h, "Cr_sat": cr, "Dr_sat": dr}
+
+    def matrices(self, coef: Coefficients, *, scaled: bool = True, saturation: bool = False) -> dict:
+        raise NotImplementedError("a sampled loop has hold maps, not continuous matrices: "
+                                  "SampledAxialModel.hold_transitions")
