@@ -225,3 +225,46 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
     assert from_file.payload_rms_g == mem.payload_rms_g and from_file.sub_rms_g == mem.sub_rms_g
     assert main(["design", str(path)]) == 2
     assert "got a digital controller (dt = 0.0025 s)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("k", [1, 4])
+def test_computation_delay_is_a_unit_delay_in_the_loop(k):
+    # with a one-sample computation delay the hold map equals python-control's discrete
+    # loop with the controller followed by a unit delay z^-1
+    import control
+    import numpy as np
+
+    import lvctrl
+    from lvctrl.design.controllers import design_plant
+    from lvctrl.design.registry import StateSpaceSpec
+    from lvctrl.model.massprops import component_masses
+    from lvctrl.sim.loop import Coefficients
+    from lvctrl.sim.sampled import SampledAxialModel
+
+    veh = lvctrl.load_vehicle()
+    design = _unlimited()
+    dt = 1 / 400 / k
+    kd = _discrete_pid(dt)
+    model = SampledAxialModel(design, veh, StateSpaceSpec.from_lti(kd, "positive", True).realization())
+    assert model.delay
+    m = component_masses(design.design_time_s, veh)
+    coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(), stage_index=int(m.stage_index),
+                        motor_scale=1.0, aero_scale=1.0, resonant_on=False)
+    _, (phi, _, _, _) = model.hold_transitions([coef], 1 / 400)
+    keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
+    ours = np.linalg.eigvals(phi[0][np.ix_(keep, keep)])
+    ours = ours[np.abs(ours) > 1e-9]
+    p = control.c2d(design_plant(design)[kd.input_labels[0], "actuator_n"], dt, method="zoh")
+    unit_delay = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt)
+    loop = control.feedback(p, control.series(control.ss(kd.A, kd.B, kd.C, kd.D, dt), unit_delay), sign=+1)
+    theirs = loop.poles() ** k
+    theirs = theirs[np.abs(theirs) > 1e-9]
+    assert ours.size == theirs.size
+    for lam in theirs:
+        assert np.min(np.abs(ours - lam)) < 1e-7 * max(1.0, abs(lam))
+    # and it flies: at 400 Hz the delay costs phase, the payload RMS rises
+    span = (20.0, 30.0)
+    late = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400),
+                         feedback="positive", computation_delay=True)
+    now = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400), feedback="positive")
+    assert late.stable and late.payload_rms_g > now.payload_rms_g

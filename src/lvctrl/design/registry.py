@@ -57,6 +57,8 @@ class Realization:
     output_labels: tuple = ("actuator_n",)
     #: the sample period, s, of a discrete-time controller (0: continuous-time)
     dt: float = 0.0
+    #: a digital controller's one-sample computation delay (its force applied a sample late)
+    delay: bool = False
 
     @property
     def nstates(self) -> int:
@@ -167,9 +169,13 @@ class StateSpaceSpec:
     inputs: tuple
     feedback: str = "negative"
     dt: float = 0.0
+    #: with ``dt > 0``: the force computed from a sample is applied at the next one
+    delay: bool = False
 
     def __post_init__(self):
         require(self.feedback in FEEDBACK, "feedback", self.feedback, ", ".join(FEEDBACK))
+        require(isinstance(self.delay, bool) and (not self.delay or self.dt > 0), "delay", self.delay,
+                "false, or true for a digital controller (dt > 0)")
         require(isinstance(self.dt, (int, float)) and np.isfinite(self.dt) and self.dt >= 0, "dt", self.dt,
                 "0 (continuous-time) or a sample period > 0 s")
         p = len(self.inputs)
@@ -196,10 +202,11 @@ class StateSpaceSpec:
         if a.shape[0] == 0:
             b, c = np.zeros((0, len(self.inputs))), np.zeros((1, 0))
         sign = -1.0 if self.feedback == "negative" else 1.0
-        return Realization(a, b, sign * c, sign * d, tuple(self.inputs), (), "statespace", dt=float(self.dt))
+        return Realization(a, b, sign * c, sign * d, tuple(self.inputs), (), "statespace", dt=float(self.dt),
+                           delay=self.delay)
 
     @classmethod
-    def from_lti(cls, sys, feedback: str = "negative") -> "StateSpaceSpec":
+    def from_lti(cls, sys, feedback: str = "negative", delay: bool = False) -> "StateSpaceSpec":
         """The spec of a python-control system (``StateSpace``, ``TransferFunction``)."""
         if not hasattr(sys, "A"):
             import control
@@ -209,7 +216,7 @@ class StateSpaceSpec:
             return tuple(tuple(float(v) for v in row) for row in np.atleast_2d(np.asarray(m, dtype=float)))
         return cls(rows(sys.A) if np.size(sys.A) else (), rows(sys.B) if np.size(sys.B) else (),
                    rows(sys.C) if np.size(sys.C) else (), rows(sys.D), tuple(sys.input_labels),
-                   feedback, _sample_period(getattr(sys, "dt", 0)))
+                   feedback, _sample_period(getattr(sys, "dt", 0)), delay)
 
 
 #: What ``Design.controller`` holds: one of the registered specs, or None (passive).
@@ -432,10 +439,10 @@ def _read_ppf(rest: dict, source: str, section: str):
 
 
 def _read_statespace(rest: dict, source: str, section: str):
-    unknown = sorted(set(rest) - {"A", "B", "C", "D", "inputs", "feedback", "dt"})
+    unknown = sorted(set(rest) - {"A", "B", "C", "D", "inputs", "feedback", "dt", "delay"})
     if unknown:
         raise FileFormatError(source, f"[{section}] {unknown[0]}",
-                              "unknown key; allowed keys are A, B, C, D, dt, feedback, inputs, type")
+                              "unknown key; allowed keys are A, B, C, D, delay, dt, feedback, inputs, type")
     for key in ("B", "C", "D", "inputs"):
         if key not in rest:
             raise FileFormatError(source, f"[{section}] {key}", "missing required key")
@@ -452,7 +459,8 @@ def _read_statespace(rest: dict, source: str, section: str):
     try:
         return StateSpaceSpec(matrix("A"), matrix("B"), matrix("C"), matrix("D"),
                               tuple(rest["inputs"]) if isinstance(rest["inputs"], list) else (),
-                              rest.get("feedback", "negative"), float(rest.get("dt", 0.0)))
+                              rest.get("feedback", "negative"), float(rest.get("dt", 0.0)),
+                              rest.get("delay", False))
     except (ValueError, TypeError) as err:
         raise FileFormatError(source, f"[{section}]", str(err)) from None
 
@@ -460,7 +468,8 @@ def _read_statespace(rest: dict, source: str, section: str):
 def _write_statespace(spec: StateSpaceSpec, section: str) -> list:
     return [("", {"A": [list(r) for r in spec.a], "B": [list(r) for r in spec.b],
                   "C": [list(r) for r in spec.c], "D": [list(r) for r in spec.d],
-                  "inputs": list(spec.inputs), "feedback": spec.feedback, "dt": spec.dt})]
+                  "inputs": list(spec.inputs), "feedback": spec.feedback, "dt": spec.dt,
+                  **({"delay": True} if spec.delay else {})})]
 
 
 def _read_none(rest: dict, source: str, section: str):

@@ -12,6 +12,8 @@ while the continuous structure, filters and resonant burn (the open loop of
 exactly (zero-order hold).  One hold is ``k`` such sub-steps: a linear map of the state
 ``[z; x; f]`` (``f`` the force last held, which the records and the limiter read) and the
 hold's inputs, composed here per block edge and handed to the engine as its transitions
+(with a one-sample computation delay, ``delay``, the force of a sample is the command
+computed at the one before, kept as one more state)
 (:meth:`SampledAxialModel.hold_transitions`), so the engine runs it as it runs a
 continuous loop.  The record at mid-hold takes the force held just before ``T / 2``.
 With a force limit the controller's period must be the hold (the limiter clamps the
@@ -62,8 +64,11 @@ class SampledAxialModel(AxialModel):
                                  f"allowed: {', '.join(OUTPUTS)}")
         self.dctrl = ctrl
         self.sensor_index = [OUTPUTS.index(name) for name in ctrl.input_labels]
+        #: a one-sample computation delay: the force computed from a sample is applied at
+        #: the next one (its command kept as a state ``c`` in between)
+        self.delay = bool(getattr(ctrl, "delay", False))
         self.n0, nd = self.n, ctrl.nstates
-        self.n = self.n0 + nd + 1
+        self.n = self.n0 + nd + (2 if self.delay else 1)
         self.idx = dict(self.idx, ctrl=slice(self.n0, self.n0 + nd))
 
     def initial_state(self, flight, t0: float) -> np.ndarray:
@@ -81,10 +86,14 @@ class SampledAxialModel(AxialModel):
         ys_z, ys_u, ys_a = y_z[rows][:, : self.n0], (dp @ gu[0])[rows], (dp @ e_a)[rows]
         c = self.dctrl
         cd, dd = np.asarray(c.C, dtype=float)[0], np.asarray(c.D, dtype=float)[0]
+        nd = c.nstates
+        if self.delay:  # the force is the command kept from the last sample: no algebraic loop
+            f_xi = np.zeros(self.n)
+            f_xi[self.n0 + nd] = 1.0
+            return mats, (ys_z, ys_u, ys_a), f_xi, np.zeros(ys_u.shape[1]), nd
         den = 1.0 - dd @ ys_a
         if abs(den) < 1e-12:
             raise ValueError(f"design {self.design.name!r}: the loop's direct path is singular (1 - Dd Dya = 0)")
-        nd = self.n - self.n0 - 1
         f_xi = np.concatenate([dd @ ys_z, cd, [0.0]]) / den
         f_u = (dd @ ys_u) / den
         return mats, (ys_z, ys_u, ys_a), f_xi, f_u, nd
@@ -97,6 +106,7 @@ class SampledAxialModel(AxialModel):
         phi, gam, phi_h, gam_h = zoh(mats["A_sat"], mats["B_sat"], dt)
         ys_z, ys_u, ys_a = sens
         ad, bd = np.asarray(self.dctrl.A, dtype=float), np.asarray(self.dctrl.B, dtype=float)
+        cd, dd = np.asarray(self.dctrl.C, dtype=float)[0], np.asarray(self.dctrl.D, dtype=float)[0]
         big = self.n
         cols = m + (1 if held is not None else 0)
 
@@ -124,14 +134,22 @@ class SampledAxialModel(AxialModel):
                 nn[:n0, m] = g[:, m]
                 nn[sl, m] = bd @ ys_a
                 nn[big - 1, m] = 1.0
+            if self.delay:  # the command for the next sample, from this sample's sensor
+                ic = n0 + nd
+                mm[ic] = dd @ y_xi
+                mm[ic, sl] += cd
+                nn[ic, :m] = dd @ y_u
+                if held is not None:
+                    nn[ic, m] = dd @ ys_a
             return mm, nn
 
         full = step(phi, gam)
         half = step(phi_h, gam_h)
-        # over half a period the controller has not updated yet: keep x
-        half[0][n0:n0 + nd] = 0.0
-        half[0][n0:n0 + nd, n0:n0 + nd] = np.eye(nd)
-        half[1][n0:n0 + nd] = 0.0
+        # over half a period the controller has not updated yet: keep x (and the command)
+        kept = slice(n0, n0 + nd + (1 if self.delay else 0))
+        half[0][kept] = 0.0
+        half[0][kept, kept] = np.eye(kept.stop - kept.start)
+        half[1][kept] = 0.0
         return full, half
 
     def _hold(self, coef: Coefficients, held=None):

@@ -495,6 +495,7 @@ def verify(
     feedback: str = "negative",
     seeds=None,
     points_per_hold: int = 1,
+    computation_delay: bool = False,
 ) -> VerificationResult | list[VerificationResult]:
     """Fly ``design`` through the flight and measure what the payload sees.
 
@@ -525,6 +526,9 @@ def verify(
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
         fairing envelope, and the isolator modes against the GN&C floor.
+    computation_delay : bool
+        With a digital ``controller``: its force computed from a sample is applied at the
+        next one (a flight computer's one-sample computation delay).
     points_per_hold : int
         1 (default): the records at the middle of each 1/400 s hold, the RMS over those
         samples (the thesis's ``rmsg``).  2, 4 .. 32: the records at that many points of
@@ -552,7 +556,8 @@ def verify(
     t0 = k0 * ts
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
           "points_per_hold": check_points_per_hold(points_per_hold)}
-    ctrl = None if controller is None else StateSpaceSpec.from_lti(controller, feedback).realization()
+    ctrl = (None if controller is None
+            else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
     lat_ctrl = (None if lateral_controller is None
                 else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
     if seeds is not None:
