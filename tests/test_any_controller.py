@@ -147,14 +147,15 @@ def test_digital_controller_hold_map_is_python_controls_discrete_loop(k):
     from lvctrl.design.controllers import design_plant
     from lvctrl.design.registry import StateSpaceSpec
     from lvctrl.model.massprops import component_masses
-    from lvctrl.sim.loop import Coefficients
-    from lvctrl.sim.sampled import SampledAxialModel
+    from lvctrl.sim.axial import AxialModel
+    from lvctrl.sim.loop import OPEN_LOOP, Coefficients
+    from lvctrl.sim.sampled import SampledModel
 
     veh = lvctrl.load_vehicle()
     design = _unlimited()
     dt = 1 / 400 / k
     kd = _discrete_pid(dt)
-    model = SampledAxialModel(design, veh, StateSpaceSpec.from_lti(kd, "positive").realization())
+    model = SampledModel(AxialModel(design, veh, OPEN_LOOP), StateSpaceSpec.from_lti(kd, "positive").realization())
     m = component_masses(design.design_time_s, veh)
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(), stage_index=int(m.stage_index),
                         motor_scale=1.0, aero_scale=1.0, resonant_on=False)
@@ -238,14 +239,16 @@ def test_computation_delay_is_a_unit_delay_in_the_loop(k):
     from lvctrl.design.controllers import design_plant
     from lvctrl.design.registry import StateSpaceSpec
     from lvctrl.model.massprops import component_masses
-    from lvctrl.sim.loop import Coefficients
-    from lvctrl.sim.sampled import SampledAxialModel
+    from lvctrl.sim.axial import AxialModel
+    from lvctrl.sim.loop import OPEN_LOOP, Coefficients
+    from lvctrl.sim.sampled import SampledModel
 
     veh = lvctrl.load_vehicle()
     design = _unlimited()
     dt = 1 / 400 / k
     kd = _discrete_pid(dt)
-    model = SampledAxialModel(design, veh, StateSpaceSpec.from_lti(kd, "positive", True).realization())
+    model = SampledModel(AxialModel(design, veh, OPEN_LOOP),
+                         StateSpaceSpec.from_lti(kd, "positive", True).realization())
     assert model.delay
     m = component_masses(design.design_time_s, veh)
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(), stage_index=int(m.stage_index),
@@ -268,3 +271,30 @@ def test_computation_delay_is_a_unit_delay_in_the_loop(k):
                          feedback="positive", computation_delay=True)
     now = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400), feedback="positive")
     assert late.stable and late.payload_rms_g > now.payload_rms_g
+
+
+def test_digital_lateral_controller_flies():
+    # pid_32hz_rocking's lateral rate feedback (a static gain) as a 400 Hz digital controller
+    # on the differential actuators, in the headroom the axial force leaves: the payload-top
+    # peak within 2 % of the continuous loop's (measured +0.7 %); a faster one with the
+    # shared force limit is refused (the limiter clamps a whole hold)
+    import control
+
+    import lvctrl
+    from lvctrl.design.controllers import build_controller, load_design
+
+    d = load_design("designs/pid_32hz_rocking.toml")
+    kl = build_controller(d, axis="lateral")
+
+    def digital(dt):
+        kd = control.c2d(kl, dt, method="tustin")
+        return control.ss(kd.A, kd.B, kd.C, kd.D, dt, inputs=kl.input_labels, outputs=kl.output_labels)
+
+    span = (40.0, 60.0)
+    cont = lvctrl.verify(d, span_s=span).lateral
+    dig = lvctrl.verify(d, span_s=span, lateral_controller=digital(1 / 400), feedback="positive").lateral
+    assert dig.diverged_at_s is None
+    assert dig.peak_payload_top_m == pytest.approx(cont.peak_payload_top_m, rel=0.02)
+    assert dig.peak_payload_top_m != cont.peak_payload_top_m
+    with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit"):
+        lvctrl.verify(d, span_s=span, lateral_controller=digital(1 / 4000), feedback="positive")

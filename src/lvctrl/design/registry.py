@@ -194,7 +194,10 @@ class StateSpaceSpec:
             return arr if arr.ndim == 2 else arr.reshape(0, cols)
         a = as2d(self.a, 0)
         n = a.shape[0]
-        return a, as2d(self.b, len(self.inputs)), as2d(self.c, n), as2d(self.d, len(self.inputs))
+        c = as2d(self.c, n)
+        if n == 0 and c.size == 0:  # a static gain: one force row over no states
+            c = np.zeros((1, 0))
+        return a, as2d(self.b, len(self.inputs)), c, as2d(self.d, len(self.inputs))
 
     def realization(self) -> "Realization":
         """The controller in lvctrl's loop convention (``u = +K y``)."""

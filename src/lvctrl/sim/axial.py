@@ -40,7 +40,7 @@ from ..model.chain import KEPT, reduction_for_weights
 from ..model.massprops import COMPONENTS, component_masses
 from ..model.plant import OUTPUTS, plant_matrices
 from ..model.vehicle import Vehicle
-from .loop import Coefficients, VibrationModel, assemble_loop, loop_force
+from .loop import OPEN_LOOP, Coefficients, VibrationModel, assemble_loop, loop_force
 
 __all__ = ["AxialModel", "stage_change_map", "RECORD"]
 
@@ -80,8 +80,17 @@ class AxialModel(VibrationModel):
     def __init__(self, design: Design, vehicle: Vehicle, controller=None):
         super().__init__(design, vehicle,
                          controller_realization(design, vehicle=vehicle) if controller is None
-                         else controller, OUTPUTS)
+                         else None if controller is OPEN_LOOP else controller, OUTPUTS)
         self.limit = design.actuator.limit_n
+
+    def output_rows(self, coef: Coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every plant output at ``coef`` as ``y = Y_z z + Y_u u + Y_a f`` on this model's state
+        ``z``, held inputs ``u`` and actuator force ``f`` (what a digital controller samples)."""
+        a, b, cp, dp, _ = self._fast_plant(coef.masses_kg)
+        gz, gu, e_a, _ = self.input_maps([coef], True)
+        y_z = dp @ gz[0]
+        y_z[:, self.idx["plant"]] += cp
+        return y_z, dp @ gu[0], dp @ e_a
 
     # -- the plant at some masses -------------------------------------------------
     def plant(self, masses: np.ndarray):

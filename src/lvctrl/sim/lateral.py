@@ -57,10 +57,12 @@ from ..model.modes import MODE_LABELS, modes
 from ..model.vehicle import Vehicle
 from .axial import stage_change_map
 from .engine import FlightSamples, SimulationRecord, simulate_many
-from .loop import Coefficients, VibrationModel
+from .loop import OPEN_LOOP, Coefficients, VibrationModel
 from .metrics import rmsg, run_metrics
+from .sampled import SampledModel
 
-__all__ = ["LateralModel", "design_gust", "LATERAL_RECORD", "actuator_headroom", "fly_lateral", "fly_lateral_many",
+__all__ = ["LateralModel", "lateral_model", "design_gust", "LATERAL_RECORD", "actuator_headroom", "fly_lateral",
+           "fly_lateral_many",
            "fairing_on_top", "isolator_floor", "lateral_summary", "LateralSummary", "FloorCheck",
            "remap_rotations"]
 
@@ -98,7 +100,8 @@ class LateralModel(VibrationModel):
     def __init__(self, design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
         super().__init__(design, vehicle,
                          controller_realization(design, axis="lateral", vehicle=vehicle)
-                         if controller is None else controller, LATERAL_OUTPUTS)
+                         if controller is None else None if controller is OPEN_LOOP else controller,
+                         LATERAL_OUTPUTS)
         self._rec_rows = [LATERAL_OUTPUTS.index(n) for n in LATERAL_RECORD[:-1]]
         self.gust = design_gust(design, vehicle) if gust is None else gust
         self.fairing_s = vehicle.fairing.jettison_s
@@ -131,6 +134,18 @@ class LateralModel(VibrationModel):
             return []
         out = self._stacked(coefs, scaled, False)
         return [{k: v[i] for k, v in out.items()} for i in range(len(coefs))]
+
+    def output_rows(self, coef: Coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every lateral plant output at ``coef`` as ``y = Y_z z + Y_u u + Y_a f`` (see
+        :meth:`lvctrl.sim.axial.AxialModel.output_rows`)."""
+        props = lateral_properties_many([coef.t_s], self.vehicle)
+        chains = chain_arrays(props, isolator_hz=self.design.isolator.freq_hz,
+                              damping_ratio=self.design.isolator.damping_ratio, vehicle=self.vehicle)
+        _, _, cp, dp = lateral_plant_matrices_many(chains, self.vehicle.earth.g0_m_s2)
+        gz, gu, e_a, _ = self.input_maps([coef], True)
+        y_z = dp[0] @ gz[0]
+        y_z[:, self.idx["plant"]] += cp[0]
+        return y_z, dp[0] @ gu[0], dp[0] @ e_a
 
     def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> dict:
         """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
@@ -165,6 +180,16 @@ class LateralModel(VibrationModel):
         """:func:`remap_rotations` between the chains just before and after the edge."""
         z[:4], z[4:8] = remap_rotations(self.chain(before.t_s), self.chain(after.t_s),
                                         after.stage_index != before.stage_index, z[:4], z[4:8])
+
+
+def lateral_model(design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
+    """The lateral loop of ``design`` (``controller`` instead of its own ``[lateral]`` one):
+    a :class:`LateralModel`, or with a digital controller (``dt > 0``) that loop's open loop
+    sampled by it (:class:`~lvctrl.sim.sampled.SampledModel`)."""
+    ctrl = controller_realization(design, axis="lateral", vehicle=vehicle) if controller is None else controller
+    if ctrl is not None and ctrl is not OPEN_LOOP and getattr(ctrl, "dt", 0.0) > 0:
+        return SampledModel(LateralModel(design, vehicle, OPEN_LOOP, gust), ctrl)
+    return LateralModel(design, vehicle, ctrl if ctrl is not None else OPEN_LOOP, gust)
 
 
 def design_gust(design: Design, vehicle: Vehicle) -> Gust:
@@ -232,7 +257,7 @@ def fly_lateral_many(design: Design, flight: Flight, draws: np.ndarray, t0: floa
     whose axial run stopped early (diverged) flies its lateral loop unlimited.
     ``engine_options`` go to :func:`lvctrl.sim.engine.simulate_many`.
     """
-    model = LateralModel(design, flight.vehicle, controller)
+    model = lateral_model(design, flight.vehicle, controller)
     n = draws.shape[1]
     room = None
     if model.controller is not None and design.actuator.limit_n is not None and axial_forces_n:

@@ -30,7 +30,11 @@ import numpy as np
 
 from ..flight.environment import filter_state_space
 
-__all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop"]
+__all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP"]
+
+#: Pass as a model's ``controller`` for the loop without a controller (``None`` means the
+#: design's own): the open loop a digital controller closes (:mod:`lvctrl.sim.sampled`).
+OPEN_LOOP = "open loop"
 
 
 @dataclass(frozen=True)
@@ -110,6 +114,7 @@ class VibrationModel:
         self.nc = 0 if controller is None else controller.nstates
         self.n = 8 + 2 * nf + 2 + self.nc
         self.sensor_rows = None
+        self.output_names = tuple(outputs)
         if controller is not None:
             outputs = list(outputs)
             for name in controller.input_labels:

@@ -1,4 +1,4 @@
-r"""A digital controller on the axial loop: the continuous plant sampled by a flight computer.
+r"""A digital controller on either loop: the continuous plant sampled by a flight computer.
 
 A discrete-time controller of period ``dt`` (the 1/400 s hold ``T``, or ``T / k``) reads
 its sensors at each sample, :math:`y_i = Y_z z_i + Y_u u + Y_a f_i` (the plant's output
@@ -7,14 +7,14 @@ and holds its force until the next one:
 
 .. math:: f_i = C_d x_i + D_d y_i, \qquad x_{i+1} = A_d x_i + B_d y_i,
 
-while the continuous structure, filters and resonant burn (the open loop of
-:class:`~lvctrl.sim.axial.AxialModel`, the force a held input) move over the sub-step
+while the continuous structure, filters and resonant burn (the open loop of the axial or
+lateral model, the force a held input) move over the sub-step
 exactly (zero-order hold).  One hold is ``k`` such sub-steps: a linear map of the state
 ``[z; x; f]`` (``f`` the force last held, which the records and the limiter read) and the
 hold's inputs, composed here per block edge and handed to the engine as its transitions
 (with a one-sample computation delay, ``delay``, the force of a sample is the command
 computed at the one before, kept as one more state)
-(:meth:`SampledAxialModel.hold_transitions`), so the engine runs it as it runs a
+(:meth:`SampledModel.hold_transitions`), so the engine runs it as it runs a
 continuous loop.  The record at mid-hold takes the force held just before ``T / 2``.
 With a force limit the controller's period must be the hold (the limiter clamps the
 hold's force); ``tests/test_any_controller.py`` checks the hold map against
@@ -25,12 +25,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.plant import OUTPUTS
-from .axial import AxialModel
 from .engine import zoh
-from .loop import Coefficients, VibrationModel
+from .loop import Coefficients
 
-__all__ = ["SampledAxialModel", "sub_steps"]
+__all__ = ["SampledModel", "sub_steps"]
 
 
 def sub_steps(dt: float, ts: float) -> int:
@@ -42,34 +40,39 @@ def sub_steps(dt: float, ts: float) -> int:
     return k
 
 
-class SampledAxialModel(AxialModel):
-    """The axial loop with a discrete-time controller ``ctrl`` (a
-    :class:`~lvctrl.design.registry.Realization` with ``dt > 0``, lvctrl's ``u = K y``)."""
+class SampledModel:
+    """The loop of ``base`` (an axial or lateral model built open, ``controller=OPEN_LOOP``)
+    closed by the discrete-time controller ``ctrl`` (a
+    :class:`~lvctrl.design.registry.Realization` with ``dt > 0``, lvctrl's ``u = K y``).
+    Everything but the state layout and the transitions is the open loop's."""
 
-    def __init__(self, design, vehicle, ctrl):
-        VibrationModel.__init__(self, design, vehicle, None, OUTPUTS)
+    def __init__(self, base, ctrl):
+        self.base = base
+        design, vehicle = base.design, base.vehicle
         self.limit = design.actuator.limit_n
-        # the open loop (no controller; the force a held input) whose pieces are composed
-        self.base = AxialModel.__new__(AxialModel)
-        VibrationModel.__init__(self.base, design, vehicle, None, OUTPUTS)
-        self.base.limit = self.limit
         ts = vehicle.environment.sample_time_s
         self.k = sub_steps(ctrl.dt, ts)
         if self.limit is not None and self.k > 1:
             raise ValueError(f"dt: got {ctrl.dt:g} s with a force limit; allowed: the {ts:g} s hold "
                              "(the limiter clamps the force of a whole hold), or no limit")
+        outputs = base.output_names
         for name in ctrl.input_labels:
-            if name not in OUTPUTS:
+            if name not in outputs:
                 raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
-                                 f"allowed: {', '.join(OUTPUTS)}")
-        self.dctrl = ctrl
-        self.sensor_index = [OUTPUTS.index(name) for name in ctrl.input_labels]
+                                 f"allowed: {', '.join(outputs)}")
+        self.controller = self.dctrl = ctrl
+        self.sensor_index = [outputs.index(name) for name in ctrl.input_labels]
         #: a one-sample computation delay: the force computed from a sample is applied at
         #: the next one (its command kept as a state ``c`` in between)
         self.delay = bool(getattr(ctrl, "delay", False))
-        self.n0, nd = self.n, ctrl.nstates
+        self.n0, nd = base.n, ctrl.nstates
         self.n = self.n0 + nd + (2 if self.delay else 1)
-        self.idx = dict(self.idx, ctrl=slice(self.n0, self.n0 + nd))
+        self.idx = dict(base.idx, ctrl=slice(self.n0, self.n0 + nd))
+
+    def __getattr__(self, name):  # record names, inputs, remap, extra inputs ...: the open loop's
+        if name == "base":
+            raise AttributeError(name)
+        return getattr(self.base, name)
 
     def initial_state(self, flight, t0: float) -> np.ndarray:
         return np.concatenate([self.base.initial_state(flight, t0), np.zeros(self.n - self.n0)])
@@ -78,12 +81,9 @@ class SampledAxialModel(AxialModel):
         """The open loop at ``coef`` with the force held, the sensor rows and the force law
         ``f = F_xi xi + F_u u`` on ``xi = [z; x; f]``."""
         mats = self.base.matrices(coef, scaled=True, saturation=True)
-        a, b, cp, dp, _ = self.base._fast_plant(coef.masses_kg)
-        gz, gu, e_a, _ = self.base.input_maps([coef], True)
-        y_z = dp @ gz[0]
-        y_z[:, self.idx["plant"]] += cp
+        y_z, y_u, y_a = self.base.output_rows(coef)
         rows = self.sensor_index
-        ys_z, ys_u, ys_a = y_z[rows][:, : self.n0], (dp @ gu[0])[rows], (dp @ e_a)[rows]
+        ys_z, ys_u, ys_a = y_z[rows][:, : self.n0], y_u[rows], y_a[rows]
         c = self.dctrl
         cd, dd = np.asarray(c.C, dtype=float)[0], np.asarray(c.D, dtype=float)[0]
         nd = c.nstates

@@ -44,10 +44,10 @@ from .engine import (
     span_flight,
     span_indices,
 )
-from .lateral import LateralModel, fly_lateral, fly_lateral_many, isolator_floor, lateral_summary
-from .loop import Coefficients
+from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_model, lateral_summary
+from .loop import OPEN_LOOP, Coefficients
 from .metrics import psd, run_metrics, sliding_rms, spectrogram, srs, transmission_ratio
-from .sampled import SampledAxialModel
+from .sampled import SampledModel
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
            "baseline_design", "SimulationRecord"]
@@ -71,12 +71,12 @@ BASELINE_FLOOR_G = 1e-9
 
 def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel:
     """The axial loop of ``design`` (``controller`` instead of its own): an
-    :class:`~lvctrl.sim.axial.AxialModel`, or with a digital controller (``dt > 0``) a
-    :class:`~lvctrl.sim.sampled.SampledAxialModel`."""
+    :class:`~lvctrl.sim.axial.AxialModel`, or with a digital controller (``dt > 0``) its open
+    loop sampled by it (:class:`~lvctrl.sim.sampled.SampledModel`)."""
     ctrl = controller_realization(design, vehicle=vehicle) if controller is None else controller
     if ctrl is not None and getattr(ctrl, "dt", 0.0) > 0:
-        return SampledAxialModel(design, vehicle, ctrl)
-    return AxialModel(design, vehicle, ctrl)
+        return SampledModel(AxialModel(design, vehicle, OPEN_LOOP), ctrl)
+    return AxialModel(design, vehicle, ctrl if ctrl is not None else OPEN_LOOP)
 
 
 def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple[bool, float]:
@@ -92,7 +92,7 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(),
                         stage_index=int(m.stage_index), motor_scale=1.0, aero_scale=1.0,
                         resonant_on=False)
-    if isinstance(model, SampledAxialModel):  # the hold map's eigenvalues inside the unit circle
+    if isinstance(model, SampledModel):  # the hold map's eigenvalues inside the unit circle
         _, (phi, _, _, _) = model.hold_transitions([coef], vehicle.environment.sample_time_s)
         keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
         lam = np.max(np.abs(np.linalg.eigvals(phi[0][np.ix_(keep, keep)])))
@@ -140,7 +140,7 @@ def simulate_designs(
         if limits is None and model.limit is not None:
             limits = np.full(np.shape(draws)[1], float(model.limit))
     elif axis == "lateral":
-        model = LateralModel(design, veh, controller, gust)
+        model = lateral_model(design, veh, controller, gust)
         if model.controller is None:
             limits = None
     else:
