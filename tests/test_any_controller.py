@@ -135,11 +135,12 @@ def _unlimited(name="pid_32hz"):
     return dataclasses.replace(load_design(f"designs/{name}.toml"), actuator=ActuatorSpec(), name=f"{name}_free")
 
 
-@pytest.mark.parametrize("k", [1, 10])
-def test_digital_controller_hold_map_is_python_controls_discrete_loop(k):
-    # the sampled loop's hold map at the design instant against python-control: the plant
-    # c2d'd (zero-order hold) at the controller's period, closed with control.feedback on
-    # the sensor and actuator channels; the hold's k periods make each pole lambda^k
+def _hold_map_against_python_control(k: int, delay: bool):
+    """The sampled loop's hold-map eigenvalues at the design instant (the plant, controller
+    and force states) and python-control's discrete loop's poles to the power k: the plant
+    c2d'd (zero-order hold) at the controller's period, closed with control.feedback on the
+    sensor and actuator channels, the controller followed by a unit delay z^-1 with
+    ``delay``; both without the held force's own zero eigenvalue."""
     import control
     import numpy as np
 
@@ -155,18 +156,29 @@ def test_digital_controller_hold_map_is_python_controls_discrete_loop(k):
     design = _unlimited()
     dt = 1 / 400 / k
     kd = _discrete_pid(dt)
-    model = SampledModel(AxialModel(design, veh, OPEN_LOOP), StateSpaceSpec.from_lti(kd, "positive").realization())
+    model = SampledModel(AxialModel(design, veh, OPEN_LOOP),
+                         StateSpaceSpec.from_lti(kd, "positive", delay).realization())
+    assert model.delay == delay
     m = component_masses(design.design_time_s, veh)
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(), stage_index=int(m.stage_index),
                         motor_scale=1.0, aero_scale=1.0, resonant_on=False)
     _, (phi, _, _, _) = model.hold_transitions([coef], 1 / 400)
     keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
     ours = np.linalg.eigvals(phi[0][np.ix_(keep, keep)])
-    plant = design_plant(design)
-    sensor = kd.input_labels[0]
-    p = control.c2d(plant[sensor, "actuator_n"], dt, method="zoh")
-    theirs = control.feedback(p, control.ss(kd.A, kd.B, kd.C, kd.D, dt), sign=+1).poles() ** k
-    ours = ours[np.abs(ours) > 1e-9]  # the held force's own (zero) eigenvalue
+    p = control.c2d(design_plant(design)[kd.input_labels[0], "actuator_n"], dt, method="zoh")
+    ctrl = control.ss(kd.A, kd.B, kd.C, kd.D, dt)
+    if delay:
+        ctrl = control.series(ctrl, control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt))
+    theirs = control.feedback(p, ctrl, sign=+1).poles() ** k
+    return ours[np.abs(ours) > 1e-9], theirs[np.abs(theirs) > 1e-9]
+
+
+@pytest.mark.parametrize("k, delay", [(1, False), (10, False), (1, True), (4, True)])
+def test_digital_controller_hold_map_is_python_controls_discrete_loop(k, delay):
+    # the hold's k controller periods make each of python-control's poles lambda^k
+    import numpy as np
+
+    ours, theirs = _hold_map_against_python_control(k, delay)
     assert ours.size == theirs.size
     for lam in theirs:
         assert np.min(np.abs(ours - lam)) < 1e-7 * max(1.0, abs(lam))
@@ -228,43 +240,10 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
     assert "got a digital controller (dt = 0.0025 s)" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("k", [1, 4])
-def test_computation_delay_is_a_unit_delay_in_the_loop(k):
-    # with a one-sample computation delay the hold map equals python-control's discrete
-    # loop with the controller followed by a unit delay z^-1
-    import control
-    import numpy as np
-
+def test_computation_delay_flies():
     import lvctrl
-    from lvctrl.design.controllers import design_plant
-    from lvctrl.design.registry import StateSpaceSpec
-    from lvctrl.model.massprops import component_masses
-    from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.loop import OPEN_LOOP, Coefficients
-    from lvctrl.sim.sampled import SampledModel
 
-    veh = lvctrl.load_vehicle()
     design = _unlimited()
-    dt = 1 / 400 / k
-    kd = _discrete_pid(dt)
-    model = SampledModel(AxialModel(design, veh, OPEN_LOOP),
-                         StateSpaceSpec.from_lti(kd, "positive", True).realization())
-    assert model.delay
-    m = component_masses(design.design_time_s, veh)
-    coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(), stage_index=int(m.stage_index),
-                        motor_scale=1.0, aero_scale=1.0, resonant_on=False)
-    _, (phi, _, _, _) = model.hold_transitions([coef], 1 / 400)
-    keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
-    ours = np.linalg.eigvals(phi[0][np.ix_(keep, keep)])
-    ours = ours[np.abs(ours) > 1e-9]
-    p = control.c2d(design_plant(design)[kd.input_labels[0], "actuator_n"], dt, method="zoh")
-    unit_delay = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt)
-    loop = control.feedback(p, control.series(control.ss(kd.A, kd.B, kd.C, kd.D, dt), unit_delay), sign=+1)
-    theirs = loop.poles() ** k
-    theirs = theirs[np.abs(theirs) > 1e-9]
-    assert ours.size == theirs.size
-    for lam in theirs:
-        assert np.min(np.abs(ours - lam)) < 1e-7 * max(1.0, abs(lam))
     # and it flies: at 400 Hz the delay costs phase, the payload RMS rises
     span = (20.0, 30.0)
     late = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400),
