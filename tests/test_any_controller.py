@@ -243,8 +243,8 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
 def test_computation_delay_flies():
     import lvctrl
 
+    # a one-sample computation delay at 400 Hz costs phase: the payload RMS rises
     design = _unlimited()
-    # and it flies: at 400 Hz the delay costs phase, the payload RMS rises
     span = (20.0, 30.0)
     late = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400),
                          feedback="positive", computation_delay=True)
