@@ -277,3 +277,34 @@ def test_digital_lateral_controller_flies():
     assert dig.peak_payload_top_m != cont.peak_payload_top_m
     with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit"):
         lvctrl.verify(d, span_s=span, lateral_controller=digital(1 / 4000), feedback="positive")
+
+
+def test_frozen_tools_take_a_python_control_controller_designed_for_negative_feedback():
+    # closed_loop, the loop transfer (margins), the pole table and the frozen RMS with
+    # feedback="negative": the closed-loop poles are control.feedback(P, K)'s (P the frozen
+    # plant's sensor-to-force channel), and the loop transfer is P K
+    import control
+    import numpy as np
+
+    from lvctrl.design import analysis
+    from lvctrl.design.controllers import closed_loop, design_plant, load_design, loop_transfer
+
+    d = load_design("designs/pid_32hz.toml")
+    # a lead-lag compensator, negative-feedback convention, on the CM-relative accelerometer
+    k = control.tf([2.0e-2 * 40.0, 2.0e-2 * 40.0 * 2 * np.pi * 10], [1.0, 2 * np.pi * 200])
+    k = control.ss(k)
+    k = control.ss(k.A, k.B, k.C, k.D, inputs=["a_payload_m_s2"], outputs=["actuator_n"])
+    plant = design_plant(d)
+    p = plant["a_payload_m_s2", "actuator_n"]
+    want = np.sort_complex(control.feedback(p, k).poles())
+    got = np.sort_complex(closed_loop(d, controller=k, feedback="negative").poles())
+    np.testing.assert_allclose(got, want, rtol=1e-7)
+    w = 2 * np.pi * np.array([5.0, 30.0, 120.0])
+    lt = loop_transfer(d, controller=k, feedback="negative").frequency_response(w).complex.ravel()
+    np.testing.assert_allclose(lt, (p * k).frequency_response(w).complex.ravel(), rtol=1e-9)
+    # the pole table lists the closed loop's poles (one row per pole pair or real pole)
+    rows = analysis.pole_table(d, controller=k, feedback="negative", steps=8)
+    upper = got[got.imag >= -1e-9]
+    assert sorted(r.real_rad_s for r in rows) == pytest.approx(sorted(upper.real), rel=1e-6, abs=1e-6)
+    rms = analysis.frozen_rms(d, controller=k, feedback="negative")
+    assert np.isfinite(rms["a_payload_g"]) and rms["a_payload_g"] > 0

@@ -25,6 +25,7 @@ from ..model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
 from ..model.vehicle import resolve_vehicle
 from .controllers import (
     DISTURBANCES,
+    as_controller,
     build_controller,
     close_loop,
     closed_loop,
@@ -56,11 +57,12 @@ def _flight_covering(t: float, vehicle):
 
 @one_blas_thread
 def frozen_rms(design: Design, t: float | None = None, *, controller=None,
-               outputs=("a_payload_g", "a_sub_g"), vehicle=None) -> dict:
-    """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``."""
+               outputs=("a_payload_g", "a_sub_g"), vehicle=None, feedback: str | None = None) -> dict:
+    """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``
+    (``controller``, ``feedback``: :func:`lvctrl.design.controllers.as_controller`)."""
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
-    cl = closed_loop(design, t, controller=controller, vehicle=vehicle)
+    cl = closed_loop(design, t, controller=controller, vehicle=vehicle, feedback=feedback)
     flight = _flight_covering(t, vehicle)
     psd_m, psd_a, line = force_psd(flight, t, _FREQ_HZ)
     resp = cl.frequency_response(2 * np.pi * _FREQ_HZ)
@@ -77,7 +79,7 @@ def frozen_rms(design: Design, t: float | None = None, *, controller=None,
 
 
 def stability_margins(design: Design, t: float | None = None, *, controller=None,
-                      vehicle=None) -> dict:
+                      vehicle=None, feedback: str | None = None) -> dict:
     """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop.
 
     ``control.stability_margins(L, returnall=True)`` lists every gain and phase
@@ -87,7 +89,7 @@ def stability_margins(design: Design, t: float | None = None, *, controller=None
     where the loop is 64 deg away from -1); the gain margin at a phase
     crossover is ``-20 log10 |L|``.  The smallest of each is returned.
     """
-    return loop_margins(loop_transfer(design, t, controller=controller, vehicle=vehicle))
+    return loop_margins(loop_transfer(design, t, controller=controller, vehicle=vehicle, feedback=feedback))
 
 
 def loop_margins(loop) -> dict:
@@ -131,7 +133,7 @@ def _scaled(ctrl, k: float):
 
 @one_blas_thread
 def pole_table(design: Design, t: float | None = None, *, controller=None,
-               steps: int = 24, vehicle=None) -> list[PoleRow]:
+               steps: int = 24, vehicle=None, feedback: str | None = None) -> list[PoleRow]:
     """Closed-loop poles with frequency, damping and the mode each one belongs to.
 
     Each closed-loop pole is followed back along the root locus ``u = k K y``,
@@ -141,6 +143,7 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     """
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
+    controller = as_controller(controller, feedback)
     ctrl = build_controller(design, vehicle=vehicle) if controller is None else controller
     chain = axial_chain(t, isolator_hz=design.isolator.freq_hz,
                         damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
@@ -174,14 +177,14 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
 
 
 def transmissibility(design: Design, freq_hz, t: float | None = None, *, controller=None,
-                     vehicle=None):
+                     vehicle=None, feedback: str | None = None):
     """``|a_P / a_I|`` and ``|a_1 / a_I|`` (absolute accelerations) vs frequency (Hz).
 
     The LV-interface (Inert) motion drives the payload side of the isolator
     whatever moves the Inert, so the ratio is taken on the motor-noise input.
     """
     design = resolve_design(design, vehicle)
-    cl = closed_loop(design, t, controller=controller, vehicle=vehicle)
+    cl = closed_loop(design, t, controller=controller, vehicle=vehicle, feedback=feedback)
     f = np.asarray(freq_hz, dtype=float)
     resp = cl.frequency_response(2 * np.pi * f).complex
     i = DISTURBANCES.index("motor_noise_n")

@@ -51,6 +51,7 @@ from .registry import (
     LQGSpec,
     PIDSpec,
     Realization,
+    StateSpaceSpec,
     controller_type,
     lqg_controller,
     lqr_gain,
@@ -60,7 +61,7 @@ from .registry import (
 )
 
 __all__ = [
-    "design_plant", "build_controller", "closed_loop", "loop_transfer", "pid_controller",
+    "design_plant", "build_controller", "as_controller", "closed_loop", "loop_transfer", "pid_controller",
     "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain", "listing_closed_loop",
     "place_ppf", "DISTURBANCES", "close_loop", "ring_force_per_rad", "isolator_stiffness",
     "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design",
@@ -139,8 +140,19 @@ def controller_realization(design: Design, plant=None, *, axis: str = "axial",
                        f"lateral_{ctrl.name}")
 
 
+def as_controller(controller, feedback: str | None):
+    """``controller`` in lvctrl's ``u = K y`` as a ``control.StateSpace``: as given with
+    ``feedback=None`` (what :func:`build_controller` returns), else a python-control
+    ``StateSpace`` or ``TransferFunction`` designed for ``feedback`` (``"negative"``:
+    ``control.feedback(P, K)``; ``"positive"``: ``u = K y``), its inputs named after plant
+    outputs."""
+    if controller is None or feedback is None:
+        return controller
+    return StateSpaceSpec.from_lti(controller, feedback).realization().to_statespace()
+
+
 def closed_loop(design: Design, t: float | None = None, *, controller=None, vehicle=None,
-                axis: str = "axial") -> control.StateSpace:
+                axis: str = "axial", feedback: str | None = None) -> control.StateSpace:
     """Plant at ``t`` with the design's controller (designed at the design instant).
 
     Inputs: the plant's disturbances; outputs: every plant output and ``actuator_n``.
@@ -148,9 +160,11 @@ def closed_loop(design: Design, t: float | None = None, *, controller=None, vehi
     actuator channels (``u = K y``); ``feedback`` solves the algebraic loop that an
     acceleration sensor's feed-through and a PID's proportional path make.  On the
     lateral axis, the lateral plant and the ``[lateral]`` controller (open if none).
+    ``controller`` instead of the design's: see :func:`as_controller` for ``feedback``.
     """
     design = resolve_design(design, vehicle)
     plant = design_plant(design, t, vehicle, axis=axis)
+    controller = as_controller(controller, feedback)
     ctrl = build_controller(design, axis=axis, vehicle=vehicle) if controller is None else controller
     suffix = "_closed" if axis == "axial" else "_lateral_closed"
     return close_loop(plant, ctrl, name=f"{design.name}{suffix}")
@@ -199,16 +213,25 @@ def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSp
 
 
 def loop_transfer(design: Design, t: float | None = None, *, controller=None,
-                  vehicle=None) -> control.StateSpace:
+                  vehicle=None, feedback: str | None = None) -> control.StateSpace:
     """Loop transfer L = -K G_yu in python-control's negative-feedback convention.
 
     The closed loop is ``feedback(G, K, sign=+1)`` for ``u = K y``, i.e. the
     characteristic equation ``1 + L = 0``; margins and root locus use L.
-    Single-sensor designs only (the registry's ``single_loop`` types).
+    Single-sensor designs only (the registry's ``single_loop`` types), or a single-input
+    ``controller`` (:func:`as_controller` for ``feedback``), on the plant output it reads.
     """
     import control
 
     design = resolve_design(design, vehicle)
+    controller = as_controller(controller, feedback)
+    if controller is not None:
+        if controller.ninputs != 1:
+            raise ValueError(f"controller: got {controller.ninputs} inputs; allowed: one sensor for a loop "
+                             "transfer (margins, root locus)")
+        plant = design_plant(design, t, vehicle)
+        g_yu = plant[plant.output_labels.index(controller.input_labels[0]), INPUTS.index("actuator_n")]
+        return -control.series(g_yu, control.ss(controller.A, controller.B, controller.C, controller.D))
     if not controller_type(design.controller_type).single_loop:
         from .registry import CONTROLLER_TYPES
 
@@ -218,8 +241,8 @@ def loop_transfer(design: Design, t: float | None = None, *, controller=None,
             f"allowed: {', '.join(allowed)}"
         )
     plant = design_plant(design, t, vehicle)
-    ctrl = build_controller(design, vehicle=vehicle) if controller is None else controller
-    g_yu = plant[plant.output_labels.index(design.sensor.output), INPUTS.index("actuator_n")]
+    ctrl = build_controller(design, vehicle=vehicle)
+    g_yu = plant[plant.output_labels.index(ctrl.input_labels[0]), INPUTS.index("actuator_n")]
     return -control.series(g_yu, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))
 
 
