@@ -46,7 +46,7 @@ from .engine import (
 )
 from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_model, lateral_summary
 from .loop import OPEN_LOOP, Coefficients
-from .metrics import psd, run_metrics, sliding_rms, spectrogram, srs, transmission_ratio
+from .metrics import RUN_METRICS, psd, run_metrics, sliding_rms, spectrogram, srs, transmission_ratio
 from .sampled import SampledModel
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
@@ -569,8 +569,8 @@ def verify(
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw)
     rec = simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
-    base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_design(
-        baseline_design(veh), flight, draws, t0, samples=samples, **kw))
+    base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
+        baseline_design(veh), flight, draws[None], t0, samples=samples, records=BASELINE_RECORDS, **kw)[0])
     if rec.t_s.size == 0:
         raise ValueError(f"design {design.name!r} diverged at the first sample")
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
@@ -589,6 +589,11 @@ def check_window(t0: float, t1: float, span_s: tuple, option: str = "--srs") -> 
 #: how many seeds :func:`verify` flies together with ``seeds=`` (the records of a chunk are
 #: in memory at once: about 6 MB per seed and run over 90 s)
 SEED_CHUNK = 32
+
+
+#: what a verification reads of its baseline: the components' relative accelerations (their
+#: RMS and spectra beside the design's); the force is always recorded
+BASELINE_RECORDS = tuple(f"a_{c}_m_s2" for c in COMPONENTS)
 
 
 def _check_seed_list(seeds) -> list[int]:
@@ -616,7 +621,8 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
         chunk = seeds[c:c + SEED_CHUNK]
         draws = np.stack([noise_draws(k0, k1, s, None) for s in chunk])
         recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
-        bases = simulate_designs(baseline_design(veh), flight, draws, t0, samples=samples, **kw)
+        bases = simulate_designs(baseline_design(veh), flight, draws, t0, samples=samples,
+                                 records=BASELINE_RECORDS, **kw)
         lrecs = (fly_lateral_many(design, flight, draws, t0, samples=samples,
                                   axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
                  if lateral else [None] * len(chunk))
@@ -645,8 +651,8 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
     return VerificationResult(
         design=design.name, seed=seed, span_s=span, **metrics,
         # the baseline on the design's samples, by the same formula as the design's metrics
-        **{f"baseline_{k}": v for k, v in run_metrics(_head(base, n), g0, "axial").items()
-           if k in ("payload_rms_g", "sub_rms_g")},
+        **{f"baseline_{m.name}": m.of(_head(base, n), g0) for m in RUN_METRICS
+           if m.name in ("payload_rms_g", "sub_rms_g")},
         stable=rec.diverged_at_s is None and frozen[0] and metrics["saturated_fraction"]
         <= MAX_SATURATED_FRACTION, diverged_at_s=rec.diverged_at_s,
         frozen_stable=frozen[0], frozen_max_real_rad_s=frozen[1],
