@@ -162,7 +162,8 @@ def maximax_psd(x: np.ndarray, fs: float, window_s: float = 1.0, overlap: float 
 
 
 def third_octave_bands(f_lo: float = 12.0, f_hi: float = 180.0) -> np.ndarray:
-    """Centres (Hz) of the base-10 1/3-octave bands whose centres lie in [f_lo, f_hi]."""
+    """Centres (Hz) of the 1/3-octave bands ``1000 * 2^(n/3)`` (base 2: 12.40, 15.63, 19.69 .. Hz)
+    whose centres lie in [f_lo, f_hi]."""
     n = np.arange(-40, 40)
     centres = 1000.0 * 2.0 ** (n / 3.0)
     return centres[(centres >= f_lo * 0.999) & (centres <= f_hi * 1.001)]
