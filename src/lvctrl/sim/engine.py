@@ -185,12 +185,19 @@ def zoh_many(a: np.ndarray, b: np.ndarray, ts: float):
     """Exact held-input transitions of stacks ``a`` (E, n, n), ``b`` (E, n, m) over half a
     sample and a whole one: one stacked matrix exponential over ``ts / 2``; the whole step
     is its square, ``Phi = Phi_h^2``, ``Gamma = Gamma_h + Phi_h Gamma_h``."""
+    n = a.shape[1]
+    ex = _held_input_exp(a, b, 0.5 * ts)
+    phi_h, gam_h = ex[:, :n, :n], ex[:, :n, n:]
+    return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
+
+
+def _held_input_exp(a: np.ndarray, b: np.ndarray, dt: float) -> np.ndarray:
+    """``expm([[A, B], [0, 0]] dt)`` of stacks ``a`` (E, n, n), ``b`` (E, n, m): the state and
+    the held input after ``dt`` from ``[z; u]`` (one stacked matrix exponential)."""
     e, n, m = b.shape
     big = np.zeros((e, n + m, n + m))
     big[:, :n, :n], big[:, :n, n:] = a, b
-    ex = scipy.linalg.expm(big * (0.5 * ts))
-    phi_h, gam_h = ex[:, :n, :n], ex[:, :n, n:]
-    return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
+    return scipy.linalg.expm(big * dt)
 
 
 _NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
@@ -212,9 +219,7 @@ def node_transitions(a: np.ndarray, b: np.ndarray, ts: float, k: int) -> np.ndar
     held input after ``j ts / k`` from ``[z; u]``.  One stacked matrix exponential over
     ``ts / k``, the rest its powers."""
     e, n, m = b.shape
-    big = np.zeros((e, n + m, n + m))
-    big[:, :n, :n], big[:, :n, n:] = a, b
-    step = scipy.linalg.expm(big * (ts / k))
+    step = _held_input_exp(a, b, ts / k)
     out = np.empty((e, k + 1, n + m, n + m))
     out[:, 0] = np.eye(n + m)
     out[:, 1] = step
@@ -536,10 +541,10 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
                bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
-    ``transitions(k, side)`` gives ``(Transitions, aux)`` at edge k from inside
-    hold k (side +1) or k - 1 (side -1); a block starts from the previous one's
-    end unless an event lies on that edge.  At a mass step ``remap(e, aux_before,
-    aux_after, z)`` maps the structure's states of one seed in place; the scaled
+    ``edges`` (:class:`Edges`) holds the transitions at edge k from inside hold k (side +1)
+    or k - 1 (side -1) and their coefficients; a block starts from the previous one's
+    end unless an event lies on that edge.  At a mass step ``remap(e, coefficients_before,
+    coefficients_after, z)`` maps the structure's states of one seed in place; the scaled
     filters keep their unscaled state across a jump of the scale.  ``draws`` (N, holds,
     2) the noise draws (held as ``sched.noise_gain`` times them), ``extra`` (holds, q) the
     held inputs every seed shares, ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
@@ -606,10 +611,11 @@ def _block_nodes(edges: "Edges", left_key, end_key, left: Transitions, end: Tran
     q_ll, q_x, q_ee = edges.node_rows(left_key, end_key)
     y = w0 * w0 * (x @ q_ll) + w0 * w1 * (x @ q_x) + w1 * w1 * (x @ q_ee)
     y = y.reshape(seeds, length, edges.points + 1, -1)
-    for s, j in zip(*np.nonzero(sat)):
+    held = np.nonzero(sat)
+    qs = _quadratic_rows(left.h_s, end.h_s, left.psi_s, end.psi_s) if held[0].size else None
+    for s, j in zip(*held):
         x5 = np.append(x[s, j], np.copysign(limits[s, j], force[s, j]))
         a, b = 1 - lam[j], lam[j]
-        qs = _quadratic_rows(left.h_s, end.h_s, left.psi_s, end.psi_s)
         y[s, j] = (a * a * (x5 @ qs[0]) + a * b * (x5 @ qs[1]) + b * b * (x5 @ qs[2])).reshape(
             edges.points + 1, -1)
     return y
@@ -772,14 +778,13 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
     coefs = {key: edge_coefficients(fs, sched, key[0], key[1], *side_of[(int(key[0]), key[1])],
                                     end_m, eps) for key in needed}
     sampled = hasattr(model, "hold_transitions")  # a digital controller (lvctrl.sim.sampled)
+    keys = list(coefs)
     if sampled:
         listed, stacked = model.hold_transitions(list(coefs.values()), ts)
-        mats = dict(zip(coefs, (_rows(m, rows) for m in listed)))
-        keys = list(mats)
+        mats = dict(zip(keys, (_rows(m, rows) for m in listed)))
     else:
-        mats = dict(zip(coefs, (_rows(m, rows) for m in model.matrices_many(list(coefs.values()),
-                                                                               scaled=True))))
-        keys = list(mats)
+        mats = dict(zip(keys, (_rows(m, rows) for m in model.matrices_many(list(coefs.values()),
+                                                                              scaled=True))))
         stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]),
                            ts)
 
