@@ -83,15 +83,6 @@ class AxialModel(VibrationModel):
                          else None if controller is OPEN_LOOP else controller, OUTPUTS)
         self.limit = design.actuator.limit_n
 
-    def output_rows(self, coef: Coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Every plant output at ``coef`` as ``y = Y_z z + Y_u u + Y_a f`` on this model's state
-        ``z``, held inputs ``u`` and actuator force ``f`` (what a digital controller samples)."""
-        a, b, cp, dp, _ = self._fast_plant(coef.masses_kg)
-        gz, gu, e_a, _ = self.input_maps([coef], True)
-        y_z = dp @ gz[0]
-        y_z[:, self.idx["plant"]] += cp
-        return y_z, dp @ gu[0], dp @ e_a
-
     # -- the plant at some masses -------------------------------------------------
     def plant(self, masses: np.ndarray):
         """(A, B, C, D, chain) of the reduced plant, outputs :data:`lvctrl.plant.OUTPUTS`."""

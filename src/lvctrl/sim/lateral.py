@@ -135,18 +135,6 @@ class LateralModel(VibrationModel):
         out = self._stacked(coefs, scaled, False)
         return [{k: v[i] for k, v in out.items()} for i in range(len(coefs))]
 
-    def output_rows(self, coef: Coefficients) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Every lateral plant output at ``coef`` as ``y = Y_z z + Y_u u + Y_a f`` (see
-        :meth:`lvctrl.sim.axial.AxialModel.output_rows`)."""
-        props = lateral_properties_many([coef.t_s], self.vehicle)
-        chains = chain_arrays(props, isolator_hz=self.design.isolator.freq_hz,
-                              damping_ratio=self.design.isolator.damping_ratio, vehicle=self.vehicle)
-        _, _, cp, dp = lateral_plant_matrices_many(chains, self.vehicle.earth.g0_m_s2)
-        gz, gu, e_a, _ = self.input_maps([coef], True)
-        y_z = dp[0] @ gz[0]
-        y_z[:, self.idx["plant"]] += cp[0]
-        return y_z, dp[0] @ gu[0], dp[0] @ e_a
-
     def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> dict:
         """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
         props = lateral_properties_many([c.t_s for c in coefs], self.vehicle)

@@ -192,7 +192,9 @@ class VibrationModel:
         outputs are ``y = y_z z + y_u u + y_a u_a``; ``rates`` the filters' log-rates.
         ``record(pz, pu, lz, lu, with_loop)`` gives the record rows ``(Cr, Dr)`` for
         the plant input ``p = Pz z + Pu u``; with the loop open (a saturated hold,
-        the force held as the last input) ``Dr`` carries that one more column.
+        the force held as the last input) ``Dr`` carries that one more column.  The
+        dictionary also carries the output rows ``Yz``, ``Yu``, ``Ya`` themselves (what a
+        digital controller samples, :class:`~lvctrl.sim.sampled.SampledModel`).
         """
         ctrl, rows, ix = self.controller, self.sensor_rows, self.idx
         lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
@@ -204,7 +206,8 @@ class VibrationModel:
             return (a, b[..., :m] if with_loop else b, *record(pz, pu, lz, lu, with_loop))
 
         a_cl, b_cl, cr, dr = assemble(True)
-        out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu}
+        out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu,
+               "Yz": y_z, "Yu": y_u, "Ya": y_a}
         if saturation:
             out["A_sat"], out["B_sat"], out["Cr_sat"], out["Dr_sat"] = assemble(False)
         return out

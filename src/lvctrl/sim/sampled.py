@@ -81,9 +81,8 @@ class SampledModel:
         """The open loop at ``coef`` with the force held, the sensor rows and the force law
         ``f = F_xi xi + F_u u`` on ``xi = [z; x; f]``."""
         mats = self.base.matrices(coef, scaled=True, saturation=True)
-        y_z, y_u, y_a = self.base.output_rows(coef)
         rows = self.sensor_index
-        ys_z, ys_u, ys_a = y_z[rows][:, : self.n0], y_u[rows], y_a[rows]
+        ys_z, ys_u, ys_a = mats["Yz"][rows][:, : self.n0], mats["Yu"][rows], mats["Ya"][rows]
         c = self.dctrl
         cd, dd = np.asarray(c.C, dtype=float)[0], np.asarray(c.D, dtype=float)[0]
         nd = c.nstates
