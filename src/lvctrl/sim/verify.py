@@ -410,7 +410,13 @@ def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: f
     key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
     lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
                                                 axial_force_n=force, controller=controller, **(kw or {})))
-    return lateral_summary(lrec, isolator_floor(design, (t0, t1), veh), veh, axial_force_n=force,
+    return _lateral_summary(design, lrec, (t0, t1), veh, force)
+
+
+def _lateral_summary(design: Design, lrec: SimulationRecord, span: tuple, veh: Vehicle,
+                     force: np.ndarray):
+    """:func:`lateral_summary` of a design's lateral record beside its axial ``force``, N."""
+    return lateral_summary(lrec, isolator_floor(design, span, veh), veh, axial_force_n=force,
                            axial_limit_n=design.actuator.limit_n)
 
 
@@ -629,9 +635,8 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
         for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):
             if rec.t_s.size == 0:
                 raise ValueError(f"design {design.name!r} diverged at the first sample (seed {s})")
-            lat = None if lrec is None else lateral_summary(
-                lrec, isolator_floor(design, (t0, t1), veh), veh, axial_force_n=rec["actuator_n"],
-                axial_limit_n=design.actuator.limit_n)
+            lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh,
+                                                             rec["actuator_n"])
             out.append(_result(design, s, (t0, t1), rec, base, frozen, flight, lat))
     return out
 
@@ -648,10 +653,11 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
     t_fine, force = rec.fine("actuator_n")
     events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
     metrics = run_metrics(rec, g0, "axial")
+    base_head = _head(base, n)
     return VerificationResult(
         design=design.name, seed=seed, span_s=span, **metrics,
         # the baseline on the design's samples, by the same formula as the design's metrics
-        **{f"baseline_{m.name}": m.of(_head(base, n), g0) for m in RUN_METRICS
+        **{f"baseline_{m.name}": m.of(base_head, g0) for m in RUN_METRICS
            if m.name in ("payload_rms_g", "sub_rms_g")},
         stable=rec.diverged_at_s is None and frozen[0] and metrics["saturated_fraction"]
         <= MAX_SATURATED_FRACTION, diverged_at_s=rec.diverged_at_s,

@@ -137,10 +137,10 @@ def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
     relative accelerations over ``window_s``, as :meth:`lvctrl.sim.verify.VerificationResult.srs`
     takes them (from rest at the span's start, the peak over the window): ``<component>_srs_g``
     lists over :func:`~lvctrl.sim.metrics.srs_frequencies` of the record's rate."""
+    fs = rec.points_per_hold / float(rec.t_s[1] - rec.t_s[0])
     out = {}
     for c in SPECTRA_COMPONENTS:
         t, x = rec.fine(f"a_{c}_m_s2")
-        fs = rec.points_per_hold / float(rec.t_s[1] - rec.t_s[0])
         first, end = int(np.searchsorted(t, window_s[0])), int(np.searchsorted(t, window_s[1], side="right"))
         out[f"{c}_srs_g"] = (srs(x[:end] / g0_m_s2, fs, None, q, from_rest=True, peak_from=first)[1]).tolist()
     return out
