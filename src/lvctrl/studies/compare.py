@@ -27,7 +27,7 @@ from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, change_key, percent_change
 from ..sim.verify import baseline_design
 from .mpe import EnvironmentLimit, environment_limit
-from .runs import Statistic, batches, check_seeds, check_span, execute, flatten
+from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_csv",
            "format_table", "CSV_COLUMNS", "change_key", "passive_twin"]
@@ -134,13 +134,7 @@ def format_srs(spectra: list, markdown: bool = False) -> str:
             for s in spectra]
     title = (f"# SRS {s0.window_s[0]:g}-{s0.window_s[1]:g} s (absolute acceleration, Q = {s0.q:g}, "
              f"{s0.freq_hz[0]:.3g}-{s0.freq_hz[-1]:.3g} Hz): each seed's peak, mean ± 95 % interval")
-    if markdown:
-        return "\n".join([title, "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-                         + ["| " + " | ".join(r) + " |" for r in body])
-    widths = [max(len(h), *(len(r[i]) for r in body)) for i, h in enumerate(head)]
-    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
-    return "\n".join([title, fmt.format(*head), fmt.format(*("-" * w for w in widths))]
-                     + [fmt.format(*r) for r in body])
+    return "\n".join([title] + format_rows(head, body, markdown=markdown))
 
 
 def passive_twin(design: Design) -> Design:
@@ -366,11 +360,4 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
                             f"{fl.axial_min_hz:.1f}/{fl.lateral_min_hz:.1f}",
                             f"{'ok' if fl.ok else 'VIOLATED'} ({fl.floor_hz:g})"]
         body.append(row)
-    if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(row) + " |" for row in body]
-        return "\n".join(lines)
-    widths = [max(len(h), *(len(row[i]) for row in body)) for i, h in enumerate(head)]
-    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
-    return "\n".join([fmt.format(*head), fmt.format(*("-" * w for w in widths))]
-                     + [fmt.format(*row) for row in body])
+    return "\n".join(format_rows(head, body, markdown=markdown))

@@ -32,6 +32,7 @@ from scipy import stats
 
 from ..outputs import atomic_open
 from ..sim.metrics import SPECTRA_COMPONENTS, third_octave_bands
+from .runs import format_rows
 
 __all__ = ["tolerance_factor", "tolerance_limit", "EnvironmentLimit", "environment_limit", "format_mpe",
            "write_mpe_csv"]
@@ -119,8 +120,7 @@ def format_mpe(limits: list[EnvironmentLimit], component: str = "payload", markd
     title = (f"# {limits[0].label} {component} environment over {limits[0].flights} flights, "
              f"{limits[0].span_s[0]:g}-{limits[0].span_s[1]:g} s (g^2/Hz; log-normal tolerance limit)")
     if markdown:
-        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        lines = format_rows(head, rows, markdown=True)
     else:
         widths = [max(len(h), 10) for h in head]
         lines = ["  ".join(h.rjust(w) for h, w in zip(head, widths))]

@@ -24,7 +24,8 @@ from ..sim.lateral import fly_lateral_many
 from ..sim.metrics import SPECTRA_COMPONENTS, band_spectra, metric_records, run_metrics, srs
 from ..sim.verify import simulate_designs
 
-__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs"]
+__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
+           "format_rows"]
 
 
 @dataclass(frozen=True)
@@ -144,6 +145,21 @@ def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
         first, end = int(np.searchsorted(t, window_s[0])), int(np.searchsorted(t, window_s[1], side="right"))
         out[f"{c}_srs_g"] = (srs(x[:end] / g0_m_s2, fs, None, q, from_rest=True, peak_from=first)[1]).tolist()
     return out
+
+
+def format_rows(head: list[str], body: list[list[str]], *, markdown: bool = False) -> list[str]:
+    """The lines of a table of text cells: GitHub Markdown, or fixed-width columns
+    (left-aligned, as wide as their widest cell) under a dashed rule.
+
+    >>> format_rows(["a", "bb"], [["1", "2"]], markdown=True)
+    ['| a | bb |', '|---|---|', '| 1 | 2 |']
+    """
+    if markdown:
+        return (["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+                + ["| " + " | ".join(row) + " |" for row in body])
+    widths = [max(len(h), *(len(row[i]) for row in body)) for i, h in enumerate(head)]
+    fmt = "  ".join(f"{{:<{w}}}" for w in widths)
+    return [fmt.format(*head), fmt.format(*("-" * w for w in widths))] + [fmt.format(*row) for row in body]
 
 
 _LIMITS = None  # the worker's threadpool limit, kept alive for the worker's lifetime
