@@ -200,4 +200,4 @@ class SampledModel:
 
     def matrices(self, coef: Coefficients, *, scaled: bool = True, saturation: bool = False) -> dict:
         raise NotImplementedError("a sampled loop has hold maps, not continuous matrices: "
-                                  "SampledAxialModel.hold_transitions")
+                                  "SampledModel.hold_transitions")
