@@ -1,10 +1,11 @@
 """Continuous-time RMS over the whole flight against a tight solve_ivp reference.
 
 For the hard mount (baseline) and the passive 30 Hz isolator, 0-90 s, seed 0: lvctrl's RMS
-with 8 points per hold (each hold's mean square by Romberg's rule, ``points_per_hold=8``)
-and over its mid-hold samples (the default), against ``lvctrl.sim.reference`` (one
+as verify reports it (each hold's mean square integrated exactly, the default), by
+Romberg's rule on 8 points per hold (``points_per_hold=8``) and over the mid-hold samples
+alone (no integral: the thesis's ``rmsg``), against ``lvctrl.sim.reference`` (one
 ``solve_ivp`` DOP853 per hold, rtol 1e-10) whose every hold's mean square is taken by
-10-point Gauss-Legendre on its dense output; the times of both, one BLAS thread.
+10-point Gauss-Legendre on its dense output; the times, one BLAS thread.
 
     python benchmarks/bench_continuous.py [--span 0:90]
 """
@@ -37,20 +38,27 @@ def main():
     print(f"span {t0:g}-{t1:g} s, seed 0; one BLAS thread")
     for name in ("baseline", "passive_30hz"):
         model = AxialModel(lvctrl.load_design(ROOT / "designs" / f"{name}.toml"), veh)
-        t = time.perf_counter()
-        fine = simulate_many(model, flight, draws[None], t0, samples=samples, points_per_hold=8)[0]
-        t_fine = time.perf_counter() - t
-        mid = simulate_many(model, flight, draws[None], t0, samples=samples)[0]
+        names = ("a_payload_m_s2", "a_sub_m_s2")
+
+        def run(model=model, **kw):
+            t = time.perf_counter()
+            rec = simulate_many(model, flight, draws[None], t0, samples=samples, **kw)[0]
+            return rec, time.perf_counter() - t
+
+        run(mean_squares=names)  # warm
+        exact, t_exact = run(mean_squares=names)
+        fine, t_fine = run(points_per_hold=8)
+        mid, t_mid = run()
         t = time.perf_counter()
         ref = reference_simulation(model, flight, draws, t0, gauss_points=10)
         t_ref = time.perf_counter() - t
-        print(f"{name}: lvctrl 8 points per hold {t_fine:.2f} s, reference {t_ref:.0f} s")
-        for c in ("a_payload_m_s2", "a_sub_m_s2"):
+        print(f"{name}: lvctrl exact hold integrals {t_exact:.3f} s, 8 points per hold {t_fine:.3f} s, "
+              f"mid-hold samples only {t_mid:.3f} s; reference {t_ref:.0f} s")
+        for c in names:
             r_ref = np.sqrt(ref.mean_square(c)) / veh.earth.g0_m_s2
-            d_fine = np.sqrt(fine.mean_square(c) / ref.mean_square(c)) - 1
-            d_mid = np.sqrt(mid.mean_square(c) / ref.mean_square(c)) - 1
-            print(f"  {c:16s} continuous {r_ref:.5f} g; lvctrl continuous {100 * d_fine:+.4f} %, "
-                  f"mid-hold samples {100 * d_mid:+.4f} %")
+            d = [100 * (np.sqrt(r.mean_square(c) / ref.mean_square(c)) - 1) for r in (exact, fine, mid)]
+            print(f"  {c:16s} continuous {r_ref:.5f} g; lvctrl exact {d[0]:+.4f} %, Romberg 8 points "
+                  f"{d[1]:+.4f} %, mid-hold samples {d[2]:+.4f} %")
 
 
 if __name__ == "__main__":

@@ -187,15 +187,18 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
                                           ("baseline", (80.0, 82.0)), ("passive_30hz", (80.5, 82.5))],
                          ids=["baseline-transonic", "passive-transonic", "baseline-staging", "passive-staging"])
 def test_continuous_rms_is_the_continuous_signals(name, window):
-    # each hold's mean square integrated on 8 + 1 points (Romberg) against the mean square
-    # of a tight solve_ivp reference (DOP853, rtol 1e-10) by 10-point Gauss-Legendre on its
-    # dense output over every hold: within 0.05 % (issue 14; measured <= 0.003 %).  The
-    # mid-hold samples miss the hard mount's 209 Hz mode, above their 200 Hz Nyquist
-    # frequency: over the transonic window the baseline's sampled payload RMS is 2 % high
+    # the RMS verify reports (each hold's mean square integrated exactly: the engine's
+    # default through simulate_designs) and the one by Romberg's rule on 8 + 1 points per
+    # hold, against the mean square of a tight solve_ivp reference (DOP853, rtol 1e-10) by
+    # 10-point Gauss-Legendre on its dense output over every hold: within 0.05 % (issue 14;
+    # measured <= 0.003 %).  The mid-hold samples miss the hard mount's 209 Hz mode, above
+    # their 200 Hz Nyquist frequency: over the transonic window the baseline's sampled
+    # payload RMS is 2 % high
     import lvctrl
     from lvctrl.sim.axial import AxialModel
     from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
     from lvctrl.sim.reference import reference_simulation
+    from lvctrl.sim.verify import simulate_designs
 
     veh = lvctrl.load_vehicle()
     design = lvctrl.load_design(f"designs/{name}.toml")
@@ -205,11 +208,19 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
     model = AxialModel(design, veh)
     fine = simulate_many(model, flight, draws[None], window[0], samples=samples, points_per_hold=8)[0]
     mid = simulate_many(model, flight, draws[None], window[0], samples=samples)[0]
+    exact = simulate_designs(design, flight, draws[None], window[0], samples=samples)[0]
+    assert exact.mean_square_names == ("a_payload_m_s2", "a_sub_m_s2", "actuator_n")
     ref = reference_simulation(model, flight, draws, window[0], gauss_points=10)
     # the point at T/2 is the mid-hold record
     np.testing.assert_allclose(fine.nodes[:, 4], mid.record, rtol=0, atol=1e-12 * np.max(np.abs(mid.record)))
     for c in ("a_payload_m_s2", "a_sub_m_s2"):
         assert np.sqrt(fine.mean_square(c) / ref.mean_square(c)) == pytest.approx(1.0, abs=5e-4), c
+        assert np.sqrt(exact.mean_square(c) / ref.mean_square(c)) == pytest.approx(1.0, abs=5e-4), c
+        # the exact integral and Romberg's 8 points agree far inside that
+        assert exact.mean_square(c) == pytest.approx(fine.mean_square(c), rel=2e-4), c
+    # the records themselves do not depend on whether the mean squares are integrated
+    np.testing.assert_allclose(exact.record[:, [exact.names.index(c) for c in mid.names]], mid.record,
+                               rtol=0, atol=1e-9 * np.max(np.abs(mid.record)))
     if name == "baseline" and window[0] == 25.0:
         assert np.sqrt(mid.mean_square("a_payload_m_s2") / ref.mean_square("a_payload_m_s2")) > 1.01
 
@@ -320,3 +331,34 @@ def test_points_in_a_saturated_hold_are_the_saturated_loops():
     assert np.all(np.abs(rec.nodes[:, 2] - rec.record) <= 1e-10 * scale)
     # the force held at the limit at every point of a saturated hold
     np.testing.assert_allclose(np.abs(rec.nodes[rec.saturated][:, :, col]), model.limit, rtol=1e-12)
+
+
+def test_hold_mean_square_rows_are_van_loans_integral():
+    # the factor C of the hold mean square (engine.mean_square_rows) against Van Loan's
+    # closed form of W = 1/T int_0^T Psi^T h^T h Psi dtau: the (2, 2)^T (1, 2) blocks of
+    # expm([[-M^T, h^T h], [0, M]] T), M = [[A, B], [0, 0]] (Van Loan 1978), for random
+    # stable systems with modes to 250 Hz (above the hard mount's 209 Hz) and a feedthrough
+    import scipy.linalg
+
+    from lvctrl.sim.engine import mean_square_rows, mean_square_step
+
+    rng = np.random.default_rng(3)
+    ts, n, m = 1 / 400, 8, 3
+    for _ in range(5):
+        w = 2 * np.pi * rng.uniform(5, 250, n // 2)
+        blocks = [np.array([[0, 1], [-wi ** 2, -2 * 0.05 * wi]]) for wi in w]
+        t = np.linalg.qr(rng.standard_normal((n, n)))[0] @ np.diag(rng.uniform(0.5, 2.0, n))
+        a = t @ scipy.linalg.block_diag(*blocks) @ np.linalg.inv(t)
+        b, h = rng.standard_normal((n, m)), rng.standard_normal((2, n + m))
+        c = mean_square_rows(mean_square_step(a[None], b[None], ts), h[None])[0]
+        big = np.zeros((n + m, n + m))
+        big[:n, :n], big[:n, n:] = a, b
+        for i in range(2):
+            van = np.zeros((2 * (n + m), 2 * (n + m)))
+            van[:n + m, :n + m], van[:n + m, n + m:], van[n + m:, n + m:] = -big.T, np.outer(h[i], h[i]), big
+            e = scipy.linalg.expm(van * ts)
+            wmat = e[n + m:, n + m:].T @ e[:n + m, n + m:] / ts
+            x = rng.standard_normal((50, n + m))
+            exact = np.einsum("si,ij,sj->s", x, wmat, x)
+            ci = c[:, i * (c.shape[1] // 2):(i + 1) * (c.shape[1] // 2)]
+            np.testing.assert_allclose(np.sum((x @ ci) ** 2, axis=1), exact, rtol=1e-6)

@@ -157,7 +157,9 @@ def _kernel_case(seeds=6, n=12, length=40, p=2, q=2, r=5, seed=5):
          "p_ll": rng.standard_normal((n + m, r)), "p_x": rng.standard_normal((n + m, r)),
          "p_ee": rng.standard_normal((n + m, r)), "d_l": rng.standard_normal((m, r)),
          "d_e": rng.standard_normal((m, r)), "lz0": rng.standard_normal(n),
-         "lz1": 1e-3 * rng.standard_normal(n), "q0": rng.standard_normal(m), "q1": rng.standard_normal(m)}
+         "lz1": 1e-3 * rng.standard_normal(n), "q0": rng.standard_normal(m), "q1": rng.standard_normal(m),
+         # mean-square factors at the block's two ends: 2 records of 3 columns each
+         "msc": rng.standard_normal((2, n + m, 6))}
     return c
 
 
@@ -172,8 +174,10 @@ def _free(kernel, c, sl=slice(None)):
     seeds, length = c["w"][sl].shape[:2]
     r = c["p_ll"].shape[1]
     rec, ua, head = np.empty((seeds, length, r)), np.empty((seeds, length)), np.empty((seeds, length))
-    z = kernel(_pack(c), c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], rec, ua, head, np.empty((0, 1, 1)))
-    return z, rec, ua, head
+    hms = np.empty((seeds, length, 2))
+    z = kernel(_pack(c), c["z0"][sl].copy(), c["w"][sl], c["sg"], c["x"], rec, ua, head, np.empty((0, 1, 1)),
+               c["msc"], hms)
+    return z, rec, ua, head, hms
 
 
 def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
@@ -196,8 +200,9 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     # and the recursion is the interpolated matrix one, written out in numpy:
     # z[j+1] = (Phi0 + lam Phi') z[j] + (w0 Gam0 + w1 Gam1) u[j], u = [w sg, x]; the record at
     # mid-hold [z, u] (w0^2 P_LL + w0 w1 P_X + w1^2 P_EE) + u (w0 D_L + w1 D_E); the force
-    # (lz0 + lam lz1) z + (w0 q0 + w1 q1) u; head: max |z[:4]| at the hold's start
-    z_end, rec, ua, head = fast
+    # (lz0 + lam lz1) z + (w0 q0 + w1 q1) u; head: max |z[:4]| at the hold's start; the mean
+    # squares sum over each record's columns of ([z, u] (w0 C_L + w1 C_E))^2
+    z_end, rec, ua, head, hms = fast
     for s in range(c["w"].shape[0]):
         z = c["z0"][s].copy()
         for j, lam in enumerate(c["lam"]):
@@ -210,6 +215,8 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
             f = (c["lz0"] + lam * c["lz1"]) @ z + (w0 * c["q0"] + w1 * c["q1"]) @ u
             assert ua[s, j] == pytest.approx(f, rel=1e-10, abs=1e-10)
             assert head[s, j] == pytest.approx(np.max(np.abs(z[:4])), rel=1e-12)
+            v = xz @ (w0 * c["msc"][0] + w1 * c["msc"][1])
+            np.testing.assert_allclose(hms[s, j], [np.sum(v[:3] ** 2), np.sum(v[3:] ** 2)], rtol=1e-10)
             z = (c["phi0"] + lam * c["dphi"]) @ z + (w0 * c["gam0"] + w1 * c["gam1"]) @ u
         np.testing.assert_allclose(z_end[s], z, rtol=1e-10, atol=1e-10)
 
@@ -217,9 +224,10 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
 def _limited(kernel, c, limits, sat_mats):
     length, n = c["w"].shape[1], c["z0"].shape[1]
     zs, rec = np.empty((length, n)), np.empty((length, c["p_ll"].shape[1]))
-    sat = np.zeros(length, dtype=bool)
-    z = kernel(_pack(c), c["z0"][0].copy(), zs, c["w"][0], c["sg"], c["x"], limits, *sat_mats, rec, sat)
-    return z, zs, rec, sat
+    sat, hms = np.zeros(length, dtype=bool), np.empty((length, 2))
+    z = kernel(_pack(c), c["z0"][0].copy(), zs, c["w"][0], c["sg"], c["x"], limits, *sat_mats, rec, sat,
+               c["msc"], hms)
+    return z, zs, rec, sat, hms
 
 
 def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
@@ -230,18 +238,18 @@ def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
     rng = np.random.default_rng(9)
     sat_mats = (c["phi0"], rng.standard_normal((n, m + 1)), c["phi0"] + c["dphi"],
                 rng.standard_normal((n, m + 1)))
-    _, _, ua, _ = _free(_kernels.run_free_rec, c)
+    _, _, ua, _, _ = _free(_kernels.run_free_rec, c)
     limits = np.full(length, np.median(np.abs(ua)))  # about half the holds pass it
     fast = _limited(_kernels.run_limited, c, limits, sat_mats)
     slow = _limited(_kernels.python_run_limited, c, limits, sat_mats)
-    for a, b in zip(fast[:3], slow[:3]):
+    for a, b in zip(fast[:3] + fast[4:], slow[:3] + slow[4:]):
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
     assert fast[3].any() and not fast[3].all() and np.array_equal(fast[3], slow[3])
     # the first saturated hold: before it, states and records are the free recursion's to
     # the last bit; over it, z <- (1 - lam) (Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5)
     # with the limit (signed as the force) held as the last input
     j = int(np.argmax(fast[3]))
-    free_z, free_rec, free_ua, _ = _free(_kernels.run_free_rec, c)
+    free_z, free_rec, free_ua, _, free_hms = _free(_kernels.run_free_rec, c)
     zs = fast[1]
     z_free = c["z0"][0].copy()
     for k in range(j):
@@ -257,6 +265,7 @@ def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
     # no limit reached: the free recursion exactly
     free = _limited(_kernels.run_limited, c, np.full(length, np.inf), sat_mats)
     assert not free[3].any() and np.array_equal(free[0], free_z[0]) and np.array_equal(free[2], free_rec[0])
+    assert np.array_equal(free[4], free_hms[0])
 
 
 @pytest.mark.parametrize("window", [(153.5, 156.0), (166.0, 170.5)],

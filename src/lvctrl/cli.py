@@ -341,9 +341,9 @@ def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = Tru
 
 def _add_points(p: argparse.ArgumentParser) -> None:
     p.add_argument("--points-per-hold", type=int, default=1, metavar="K",
-                   help="records at K points of every 1/400 s hold (2, 4, 8, 16, 32): arrays and PSDs "
-                        "at K x 400 Hz, every RMS the continuous-time one (8 is within 1e-5); "
-                        "default 1, the mid-hold samples")
+                   help="records at K points of every 1/400 s hold (2, 4, 8, 16, 32): arrays, PSDs and "
+                        "SRS at K x 400 Hz (the RMS is the continuous signals' whatever K); default 1, "
+                        "the mid-hold samples")
 
 
 def _add_vehicle(p: argparse.ArgumentParser) -> None:

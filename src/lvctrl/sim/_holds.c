@@ -7,7 +7,9 @@
  *   z[j+1] = Phi_j z[j] + Gamma_j u[j],   Phi_j = Phi0 + lam_j dPhi,
  *   Gamma_j = (1 - lam_j) Gamma0 + lam_j Gamma1,   u[j] = [w[j] sg[j], x[j]],
  *
- * with the mid-hold record [z, u] P_j and the unlimited loop's mid-hold force.
+ * with the mid-hold record [z, u] P_j and the unlimited loop's mid-hold force, and each
+ * hold's continuous-time mean squares sum_g ([z, u] ((1 - lam_j) C_L + lam_j C_E))_(o g + g')^2
+ * (engine.mean_square_rows: C_L, C_E the factors at the block's ends, G columns per record).
  * Phi0, dPhi, Gamma0, Gamma1 come transposed ([k][i]); every array is C-contiguous
  * except over seeds, where w and rec take a stride (they are views of whole flights).
  * Built by setup.py as an optional extension; the module init below only lets the
@@ -26,7 +28,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 4
+#define LV_ABI_VERSION 5
 
 typedef struct {
     double *ph, *ga, *pr, *lz, *q, *y, *u;
@@ -113,6 +115,30 @@ static double force(const double *z, const double *u, int n, int m, const double
     return f;
 }
 
+/* a hold's mean squares of one seed (kernels._mean_squares): for each column of the factors
+ * C_L, C_E ((n + m, c) row-major, c = o * g) the product with [z, u] at both ends, interpolated
+ * at lam, squared and summed over the g columns of each record; aw (2 c) a work space */
+static void mean_squares(const double *restrict z, const double *restrict u, int n, int m, int c, int g,
+                         double lam, const double *restrict cl, const double *restrict ce,
+                         double *restrict aw, double *restrict out) {
+    double *restrict a = aw, *restrict b = aw + c;
+    int k, i;
+    for (i = 0; i < c; i++) a[i] = b[i] = 0.0;
+    for (k = 0; k < n + m; k++) {
+        double xk = k < n ? z[k] : u[k - n];
+        const double *restrict rl = cl + (size_t)k * c, *restrict re = ce + (size_t)k * c;
+        for (i = 0; i < c; i++) {
+            a[i] += xk * rl[i];
+            b[i] += xk * re[i];
+        }
+    }
+    for (i = 0; i < c / g; i++) out[i] = 0.0;
+    for (i = 0; i < c; i++) {
+        double v = (1.0 - lam) * a[i] + lam * b[i];
+        out[i / g] += v * v;
+    }
+}
+
 /* z <- [z, u] [ph; ga] for one seed: record() on the transition (ph and ga lie one after the
  * other in the work space, an (n + m, n) matrix), then copied back */
 static void step(const double *restrict pg, double *restrict z, const double *restrict u, int n, int m,
@@ -166,17 +192,18 @@ static double head_of(const double *z) {
 LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length, const double *pack,
                               double *zt, const double *w, long w_stride, const double *sg, const double *x,
                               double *rec, long rec_stride, double *ua, double *head, double *zs,
-                              long zs_stride) {
+                              long zs_stride, int c, int g, const double *msc, double *hms, long hms_stride) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
-    double *u4 = (double *)malloc((size_t)4 * (m + n) * sizeof(double));
+    double *u4 = (double *)malloc(((size_t)4 * (m + n) + 2 * (size_t)c) * sizeof(double));
     if (u4 == NULL) {
         free(wk.ph);
         return -1;
     }
-    double *y4 = u4 + 4 * m;
+    double *y4 = u4 + 4 * m, *aw = y4 + 4 * n;
+    const double *ce = msc + (size_t)(n + m) * c;
     int full = seeds - seeds % 4;
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
@@ -187,6 +214,8 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
             if (zs != NULL) memcpy(zs + (size_t)s * zs_stride + (size_t)j * n, z, (size_t)n * sizeof(double));
             inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, u);
             record(z, u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
+            if (c > 0)
+                mean_squares(z, u, n, m, c, g, lam, msc, ce, aw, hms + (size_t)s * hms_stride + (size_t)j * (c / g));
             ua[(size_t)s * length + j] = force(z, u, n, m, wk.lz, wk.q);
             head[(size_t)s * length + j] = head_of(z);
             if (s >= full)
@@ -203,12 +232,15 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
 LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const double *pack, double *z, double *zs,
                              const double *w, const double *sg, const double *x, const double *limits,
                              const double *phi_s0, const double *gam_s0, const double *phi_s1,
-                             const double *gam_s1, double *rec, unsigned char *sat) {
+                             const double *gam_s1, double *rec, unsigned char *sat, int c, int g,
+                             const double *msc, double *hms) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
-    double *u5 = (double *)malloc((size_t)(m + 1) * sizeof(double));
+    double *u5 = (double *)malloc(((size_t)(m + 1) + 2 * (size_t)c) * sizeof(double));
+    double *aw = u5 + m + 1;
+    const double *ce = msc + (size_t)(n + m) * c;
     if (u5 == NULL) {
         free(wk.ph);
         return -1;
@@ -219,6 +251,7 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
         inputs(w + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
         memcpy(zs + (size_t)j * n, z, (size_t)n * sizeof(double));
         record(z, wk.u, n, m, r, wk.pr, rec + (size_t)j * r);
+        if (c > 0) mean_squares(z, wk.u, n, m, c, g, lam, msc, ce, aw, hms + (size_t)j * (c / g));
         double f = force(z, wk.u, n, m, wk.lz, wk.q);
         if (fabs(f) > limits[j]) {
             sat[j] = 1;

@@ -16,6 +16,23 @@ zero-order-hold transition
 one small matrix-vector product per sample; the records are taken at the middle
 of each hold (exact half-step transition), like the shaped noise.
 
+**Continuous-time mean squares.**  The RMS a verification prints is the RMS of the
+continuous signal, not of the samples: for a record ``y = h [z; u]`` the mean square
+over a hold from ``[z; u]`` at its start is
+
+.. math::
+
+    \frac{1}{T_s}\int_0^{T_s} y^2\,d\tau = [z; u]^T W [z; u], \qquad
+    W = \frac{1}{T_s}\int_0^{T_s} \Psi(\tau)^T h^T h\, \Psi(\tau)\,d\tau,
+    \quad \Psi(\tau) = \exp\!\left(\begin{bmatrix}A & B\\ 0 & 0\end{bmatrix}\tau\right),
+
+(Van Loan's integral).  lvctrl factors it, ``W = C C^T`` with ``C`` the first
+:data:`MEAN_SQUARE_TERMS` coefficients of ``h Psi(tau)`` in the Legendre polynomials
+orthonormal on the hold (:func:`mean_square_rows`), so that the compiled recursion
+takes ``[z; u] C`` as extra record columns and the hold's mean square is their sum
+of squares: equal to Van Loan's closed form to about 1e-7 relative
+(``tests/test_loads.py``), at the cost of those few columns per hold.
+
 **What is exact.** For frozen coefficients the result is the exact response to
 the held noise, the held thrust, drag and gust and the 50 Hz resonant burn (an
 oscillator state): no integration error at all, whatever the frequency.
@@ -88,9 +105,11 @@ class SimulationRecord:
     #: ``j T / K``, j = 0 .. K, of every hold (n, K + 1, len(names)); j = 0 just after the
     #: hold's start, j = K just before its end (the same held input)
     nodes: np.ndarray | None = None
-    #: each hold's continuous-time mean square of every record (n, len(names)), when known:
-    #: Romberg's rule on the ``nodes`` here, Gauss-Legendre on the reference's dense output
+    #: each hold's continuous-time mean square (n, len(mean_square_names)) of the records
+    #: ``mean_square_names``: the engine's exact hold integrals (:func:`mean_square_rows`),
+    #: Gauss-Legendre on the reference's dense output
     hold_mean_square: np.ndarray | None = None
+    mean_square_names: tuple = ()
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.record[:, self.names.index(name)]
@@ -110,14 +129,20 @@ class SimulationRecord:
         t = (self.t_s[:, None] - 0.5 * ts + ts * np.arange(k)[None, :] / k).ravel()
         return t, self.nodes[:, :k, col].ravel()
 
+    def continuous(self, name: str, other: str | None = None) -> bool:
+        """Is :meth:`mean_square` of ``name`` (times ``other``) the continuous signal's?"""
+        return (other is None and name in self.mean_square_names and self.hold_mean_square is not None) \
+            or self.nodes is not None
+
     def mean_square(self, name: str, other: str | None = None) -> float:
         """The mean over the run of ``name``'s square (of ``name`` times ``other`` squared
-        with ``other``): with several points per hold the continuous-time mean, each hold
-        integrated by Romberg's rule on its K + 1 points (:func:`romberg_weights`); with
-        one, the mean over the mid-hold samples.  NaN for no samples."""
+        with ``other``): the continuous signal's, from the exact hold integrals where they
+        were taken (``mean_square_names``), else with several points per hold each hold
+        integrated by Romberg's rule on its K + 1 points (:func:`romberg_weights`), else the
+        mean over the mid-hold samples.  NaN for no samples."""
         col = self.names.index(name)
-        if other is None and self.hold_mean_square is not None:
-            v = self.hold_mean_square[:, col]
+        if other is None and name in self.mean_square_names and self.hold_mean_square is not None:
+            v = self.hold_mean_square[:, self.mean_square_names.index(name)]
             return float(np.mean(v)) if v.size else float("nan")
         if self.nodes is None:
             v = self.record[:, col] if other is None else self.record[:, col] * self[other]
@@ -181,12 +206,18 @@ def zoh(a: np.ndarray, b: np.ndarray, ts: float):
     return tuple(x[0] for x in zoh_many(a[None], b[None], ts))
 
 
-def zoh_many(a: np.ndarray, b: np.ndarray, ts: float):
+def zoh_many(a: np.ndarray, b: np.ndarray, ts: float, step: np.ndarray | None = None):
     """Exact held-input transitions of stacks ``a`` (E, n, n), ``b`` (E, n, m) over half a
-    sample and a whole one: one stacked matrix exponential over ``ts / 2``; the whole step
-    is its square, ``Phi = Phi_h^2``, ``Gamma = Gamma_h + Phi_h Gamma_h``."""
+    sample and a whole one: one stacked matrix exponential over ``ts / 2`` (or, given
+    ``step``, the held-input exponential over ``ts / 2^k``, its k - 1 squares); the whole
+    step is its square, ``Phi = Phi_h^2``, ``Gamma = Gamma_h + Phi_h Gamma_h``."""
     n = a.shape[1]
-    ex = _held_input_exp(a, b, 0.5 * ts)
+    if step is None:
+        ex = _held_input_exp(a, b, 0.5 * ts)
+    else:
+        ex = step
+        for _ in range(int(round(np.log2(MEAN_SQUARE_SAMPLES))) - 1):
+            ex = ex @ ex
     phi_h, gam_h = ex[:, :n, :n], ex[:, :n, n:]
     return phi_h @ phi_h, gam_h + phi_h @ gam_h, phi_h, gam_h
 
@@ -201,6 +232,8 @@ def _held_input_exp(a: np.ndarray, b: np.ndarray, dt: float) -> np.ndarray:
 
 
 _NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
+_NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
+_NO_ROWS = np.empty((0, 0))
 
 #: the records' points per hold lvctrl takes (1: the middle; more: powers of two)
 POINTS_PER_HOLD = (1, 2, 4, 8, 16, 32)
@@ -226,6 +259,49 @@ def node_transitions(a: np.ndarray, b: np.ndarray, ts: float, k: int) -> np.ndar
     for j in range(2, k + 1):
         out[:, j] = out[:, j - 1] @ step
     return out
+
+
+#: the samples of ``h Psi(tau)`` over a hold (``j T / K``, j = 0 .. K) the Legendre
+#: coefficients of :func:`mean_square_rows` are fitted to, and how many are kept
+MEAN_SQUARE_SAMPLES = 16
+MEAN_SQUARE_TERMS = 10
+
+
+@functools.lru_cache(maxsize=4)
+def legendre_fit(k: int = MEAN_SQUARE_SAMPLES, terms: int = MEAN_SQUARE_TERMS) -> np.ndarray:
+    """(terms, k + 1): least-squares coefficients, in the Legendre polynomials orthonormal on
+    [0, 1] (``sqrt(2 a + 1) P_a(2 s - 1)``, a = 0 .. terms - 1), of a function sampled at
+    ``j / k``; the mean over [0, 1] of the fitted function's square is the sum of the
+    coefficients' squares."""
+    from numpy.polynomial import legendre
+
+    s = np.arange(k + 1) / k
+    basis = np.stack([np.sqrt(2 * a + 1) * legendre.legval(2 * s - 1, np.eye(terms)[a]) for a in range(terms)],
+                     axis=1)
+    return np.linalg.pinv(basis)
+
+
+def mean_square_step(a: np.ndarray, b: np.ndarray, ts: float) -> np.ndarray:
+    """``Psi(T / K)`` (E, n + m, n + m) of the stacks ``a``, ``b``, K = :data:`MEAN_SQUARE_SAMPLES`:
+    the step of :func:`mean_square_rows` (and, squared, of :func:`zoh_many`)."""
+    return _held_input_exp(a, b, ts / MEAN_SQUARE_SAMPLES)
+
+
+def mean_square_rows(step: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """The factors ``C`` (E, n + m, o * G) of the hold mean squares of the records ``h`` (E, o,
+    n + m) (rows on ``[z; u]``) of held-input systems whose :func:`mean_square_step` is
+    ``step``: the mean square over a hold of record i from ``x = [z; u]`` at the hold's start
+    is ``sum_g (x C[:, i G + g])^2``, G = :data:`MEAN_SQUARE_TERMS` (see the module notes).
+
+    ``h Psi(j T / K)`` at K + 1 points (row-vector products with the step), fitted by
+    :func:`legendre_fit`."""
+    k = MEAN_SQUARE_SAMPLES
+    samples = np.empty((k + 1,) + h.shape)
+    samples[0] = h
+    for j in range(1, k + 1):
+        samples[j] = samples[j - 1] @ step
+    coef = np.tensordot(legendre_fit(k, MEAN_SQUARE_TERMS), samples, axes=(1, 0))  # (G, E, o, N)
+    return np.ascontiguousarray(coef.transpose(1, 3, 2, 0)).reshape(h.shape[0], h.shape[2], -1)
 
 
 @functools.lru_cache(maxsize=8)
@@ -391,12 +467,15 @@ def flight_samples(flight: Flight, t0: float, n: int) -> FlightSamples:
 class Transitions:
     """Exact held-input transitions of the closed loop at one instant (one side of an event)."""
 
-    def __init__(self, mats: dict, transition: tuple, ts: float, make_saturated=None, points: int = 1):
+    def __init__(self, mats: dict, transition: tuple, ts: float, make_saturated=None, points: int = 1,
+                 ms_rows: list | None = None):
         """``transition``: ``zoh(A, B, ts)`` of ``mats``; ``make_saturated``: a callable
         returning the matrices with the ``_sat`` entries, called only if a hold of a block
         that ends here reaches the force limit (None: no limit); ``points``: the records'
-        points per hold (more than one: the saturated hold's :func:`node_transitions` too)."""
-        self.ts, self.points = ts, points
+        points per hold (more than one: the saturated hold's :func:`node_transitions` too);
+        ``ms_rows``: the record rows whose hold mean squares are integrated (the saturated
+        hold's :func:`mean_square_rows` too)."""
+        self.ts, self.points, self.ms_rows = ts, points, ms_rows
         self.phi, self.gam, self.phi_h, self.gam_h = transition
         self.cr, self.dr, self.lz, self.lu = mats["Cr"], mats["Dr"], mats["Lz"], mats["Lu"]
         self._make_saturated = make_saturated
@@ -415,13 +494,18 @@ class Transitions:
             if self.points > 1:
                 self.psi_s = node_transitions(mats["A_sat"][None], mats["B_sat"][None], self.ts, self.points)[0]
                 self.h_s = np.hstack([self.cr_s, self.dr_s])
+            if self.ms_rows:
+                h_s = np.hstack([self.cr_s, self.dr_s])[self.ms_rows]
+                self.ms_s = mean_square_rows(mean_square_step(mats["A_sat"][None], mats["B_sat"][None], self.ts),
+                                             h_s[None])[0]
             self.has_saturation = True
 
 
 def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np.ndarray,
                   sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
                   actuator_col: int, rec: np.ndarray, sat: np.ndarray,
-                  starts: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  starts: np.ndarray | None = None, msc: np.ndarray = None,
+                  mean_square: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
@@ -438,8 +522,10 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     forms each hold's transitions once and applies them to every seed).
 
     Fills ``rec`` (N, holds, rows), the record at mid-hold, ``sat`` (N, holds) bool,
-    the holds the limiter held, and ``starts`` (N, holds, n) if given, the states at the
-    holds' starts.  Returns ``z`` (N, n), the states at the block's end, and
+    the holds the limiter held, ``starts`` (N, holds, n) if given, the states at the
+    holds' starts, and with ``msc`` (2, n + m, o G), the block's mean-square factors at its
+    two ends (:meth:`Edges.ms_packs`), ``mean_square`` (N, holds, o) each hold's
+    continuous-time mean squares.  Returns ``z`` (N, n), the states at the block's end, and
     ``head`` (N, holds), the largest of the first four states (the reduced positions) at
     each hold's start, NaN when not finite.
     """
@@ -448,7 +534,10 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     z0 = np.array(z, dtype=float)
     ua = np.empty((seeds, length))
     head = np.empty((seeds, length))
-    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts)
+    if msc is None:
+        msc, mean_square = _NO_SQUARES, _NO_STATES
+    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
+                     mean_square)
     if limits is None:
         return z, head
     # the unlimited path's mid-hold forces: if none comes near its limit, the limited
@@ -462,7 +551,8 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     for s in np.nonzero(near)[0]:
         zs = np.empty((length, n))
         z[s] = run_limited(pk, z0[s].copy(), zs, w[s], sg, x, np.ascontiguousarray(limits[s], dtype=float),
-                           left.phi_s, left.gam_s, end.phi_s, end.gam_s, rec[s], sat[s])
+                           left.phi_s, left.gam_s, end.phi_s, end.gam_s, rec[s], sat[s], msc,
+                           mean_square[s] if msc.shape[2] else _NO_ROWS)
         if starts is not None:
             starts[s] = zs
         head[s] = np.max(np.abs(zs[:, :4]), axis=1)
@@ -475,6 +565,10 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
                 + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
             rec[s, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) \
                 + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
+            if msc.shape[2]:  # the mean squares of the loop with the limit held
+                x5 = np.column_stack([zs[js], u5])
+                v = a0 * (x5 @ left.ms_s) + a1 * (x5 @ end.ms_s)
+                mean_square[s, js] = np.sum(v.reshape(js.size, mean_square.shape[2], -1) ** 2, axis=2)
     return z, head
 
 
@@ -538,7 +632,8 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
 
 def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
                z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
-               bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None) -> list:
+               bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None,
+               mean_square: np.ndarray | None = None) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
     ``edges`` (:class:`Edges`) holds the transitions at edge k from inside hold k (side +1)
@@ -549,7 +644,9 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     2) the noise draws (held as ``sched.noise_gain`` times them), ``extra`` (holds, q) the
     held inputs every seed shares, ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
     holds) or None; ``nodes`` (N, holds, K + 1, rows) with several points per hold
-    (:meth:`Edges.node_rows`).  Fills ``rec``, ``sat`` (and ``nodes``); returns, per seed, (samples done, the
+    (:meth:`Edges.node_rows`); ``mean_square`` (N, holds, o) the hold mean squares of the
+    edges' ``ms_rows`` (if they have them).  Fills ``rec``, ``sat`` (and ``nodes``,
+    ``mean_square``); returns, per seed, (samples done, the
     time the first of the state's first four entries left ``bound`` or became
     non-finite, or None).  A seed that diverges stops there; the others go on.
     """
@@ -562,18 +659,24 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     lefts = [(0, +1)] + [(sched.starts[bi], +1) if sched.event_after(bi - 1, fs) else ends[bi - 1]
                          for bi in range(1, len(sched.starts))]
     packs = edges.packs(lefts, ends, limits is not None)
+    ms_packs = None if edges.ms is None else edges.ms_packs(lefts, ends)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])
         every = active.size == seeds  # then views, written in place; else copies, put back
         sel = slice(None) if every else active
         rec_b = rec[:, b:e] if every else np.empty((active.size, e - b, rec.shape[2]))
         sat_b = sat[:, b:e] if every else np.zeros((active.size, e - b), dtype=bool)
+        ms_b = None if ms_packs is None else mean_square[:, b:e] if every else \
+            np.empty((active.size, e - b, mean_square.shape[2]))
         starts = None if nodes is None else np.empty((active.size, e - b, z.shape[1]))
         z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                     extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
-                                    actuator_col, rec_b, sat_b, starts)
+                                    actuator_col, rec_b, sat_b, starts,
+                                    None if ms_packs is None else ms_packs[bi], ms_b)
         if not every:
             rec[active, b:e], sat[active, b:e] = rec_b, sat_b
+            if ms_b is not None:
+                mean_square[active, b:e] = ms_b
         if nodes is not None:
             nodes[sel, b:e] = _block_nodes(edges, lefts[bi], ends[bi], left, end, starts,
                                            draws[sel, b:e] * sched.noise_gain[b:e], extra[b:e], sat_b,
@@ -670,13 +773,18 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
                   on_divergence: str = "stop", records: tuple | None = None,
-                  points_per_hold: int = 1) -> list[SimulationRecord]:
+                  points_per_hold: int = 1, mean_squares: tuple = ()) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2).
 
     ``points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
     record also at K + 1 points of every hold, ``j T / K`` (``SimulationRecord.nodes``,
     ``.fine`` at K times the hold rate, ``.mean_square`` the continuous-time mean square
     over each hold by Romberg's rule).
+
+    ``mean_squares``: the record names whose continuous-time mean square over every hold
+    is integrated exactly (``SimulationRecord.hold_mean_square``; see the module notes),
+    whatever K.  A digital controller's loop (:mod:`lvctrl.sim.sampled`) has no such
+    integral here: its records' mean squares are the samples'.
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -720,7 +828,15 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
             raise ValueError(f"records: got {unknown[0]!r}; allowed: {', '.join(names)}")
         names = tuple(r for r in names if r in set(records) | {"actuator_n"})
     rows = [model.record_names.index(r) for r in names]
-    edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points)
+    unknown = sorted(set(mean_squares) - set(names))
+    if unknown:
+        raise ValueError(f"mean_squares: got {unknown[0]!r}; allowed: the records kept, {', '.join(names)}")
+    ms_names = tuple(r for r in names if r in set(mean_squares))
+    edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points,
+                              [names.index(r) for r in ms_names])
+    if edges.ms is None:
+        ms_names = ()
+    hms = np.empty((seeds, n, len(ms_names))) if ms_names else None
     rec = np.empty((seeds, n, len(names)))
     sat = np.zeros((seeds, n), dtype=bool)
     nodes = np.empty((seeds, n, points + 1, len(names))) if points > 1 else None
@@ -732,7 +848,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         sched, fs, edges, draws, extra, z, rec, sat, limits=limits,
         actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
         filters=(model.idx["fm"], model.idx["fa"]),
-        remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes)
+        remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes, mean_square=hms)
     out = []
     for s, (done, diverged) in enumerate(results):
         if diverged is not None and on_divergence == "raise":
@@ -742,9 +858,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                                     diverged_at_s=diverged, n_blocks=len(sched.starts), names=names,
                                     gust=model.gust, fairing_s=model.fairing_s,
                                     nodes=None if nodes is None else nodes[s, :done],
-                                    hold_mean_square=None if nodes is None else
-                                    np.tensordot(nodes[s, :done] ** 2, romberg_weights(points),
-                                                 axes=([1], [0]))))
+                                    hold_mean_square=None if hms is None else hms[s, :done],
+                                    mean_square_names=ms_names))
     return out
 
 
@@ -758,7 +873,7 @@ def _rows(mats: dict, rows: list) -> dict:
 
 
 def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
-                      ts: float, saturation: bool, rows: list, points: int = 1):
+                      ts: float, saturation: bool, rows: list, points: int = 1, ms_rows: list | None = None):
     """The :class:`Edges` of :func:`run_blocks`: every edge's matrices and exact
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
@@ -785,15 +900,18 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
     else:
         mats = dict(zip(keys, (_rows(m, rows) for m in model.matrices_many(list(coefs.values()),
                                                                               scaled=True))))
-        stacked = zoh_many(np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys]),
-                           ts)
+        a, b = np.array([mats[k]["A"] for k in keys]), np.array([mats[k]["B"] for k in keys])
+        # the half-hold transitions are the squares of the mean squares' step: one exponential
+        step = mean_square_step(a, b, ts)
+        stacked = zoh_many(a, b, ts, step)
 
     def make_saturated(key):
         if sampled:
             return _rows(model.saturated_transitions(coefs[key]), rows)
         return _rows(model.matrices(coefs[key], scaled=True, saturation=True), rows)
 
-    return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points)
+    return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points,
+                 None if sampled else ms_rows, None if sampled else step)
 
 
 def _point_rows(h: np.ndarray, psi: np.ndarray) -> np.ndarray:
@@ -816,8 +934,12 @@ class Edges:
     record rows and force rows; ``coefs`` the coefficients of each key ``(k, side)``."""
 
     def __init__(self, keys: list, coefs: dict, mats: dict, stacked: tuple, ts: float, make_saturated,
-                 points: int = 1):
+                 points: int = 1, ms_rows: list | None = None, step: np.ndarray | None = None):
+        """``ms_rows``: the record rows whose hold mean squares are integrated
+        (:func:`mean_square_rows` of every edge from its ``step``, ``ms``; None or empty:
+        none)."""
         self.keys, self.coefs, self.ts, self.points = keys, coefs, ts, points
+        self.ms_rows = list(ms_rows) if ms_rows else None
         self.index = {k: i for i, k in enumerate(keys)}
         self.phi, self.gam, self.phi_h, self.gam_h = stacked
         self.cr = np.stack([mats[k]["Cr"] for k in keys])
@@ -829,6 +951,8 @@ class Edges:
             self.psi = node_transitions(np.stack([mats[k]["A"] for k in keys]),
                                         np.stack([mats[k]["B"] for k in keys]), ts, points)
             self.h = np.concatenate([self.cr, self.dr], axis=2)
+        self.ms = None if self.ms_rows is None else mean_square_rows(
+            step, np.concatenate([self.cr, self.dr], axis=2)[:, self.ms_rows])
         self._own_rows: dict = {}
 
     def transitions(self, k: int, side: int) -> Transitions:
@@ -838,7 +962,8 @@ class Edges:
             i = self.index[key]
             make = (lambda: self._make_saturated(key)) if self._make_saturated else None
             self._trans[key] = Transitions(self._mats[key], (self.phi[i], self.gam[i], self.phi_h[i],
-                                                              self.gam_h[i]), self.ts, make, self.points)
+                                                              self.gam_h[i]), self.ts, make, self.points,
+                                           self.ms_rows)
         return self._trans[key]
 
     def node_rows(self, left: tuple, end: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -879,3 +1004,10 @@ class Edges:
             q0 = q1 = np.zeros((b, m))
         return pack(tr(self.phi[li]), tr(self.phi[ei] - self.phi[li]), tr(self.gam[li]), tr(self.gam[ei]),
                     hl @ cl, he @ cl + hl @ ce, he @ ce, tr(self.dr[li]), tr(self.dr[ei]), lz0, lz1, q0, q1)
+
+    def ms_packs(self, lefts: list, ends: list) -> np.ndarray:
+        """(blocks, 2, n + m, o G): each block's mean-square factors at its two ends
+        (:func:`mean_square_rows`; the recursion interpolates their products linearly)."""
+        li = np.array([self.index[k] for k in lefts])
+        ei = np.array([self.index[k] for k in ends])
+        return np.ascontiguousarray(np.stack([self.ms[li], self.ms[ei]], axis=1))

@@ -80,6 +80,29 @@ def _force(z, u, lz, q):
     return f
 
 
+def _mean_squares(z, u, lam, cl, ce, aw, out):
+    """One seed's continuous-time mean squares over a hold, ``out`` (o,): for each column
+    of the block's end factors ``cl``, ``ce`` ((n + m, c), c = o G;
+    :func:`lvctrl.sim.engine.mean_square_rows`) the product with ``[z, u]``, interpolated
+    at ``lam``, squared and summed over each record's G columns; ``aw`` (2, c) work."""
+    n = z.shape[0]
+    c = cl.shape[1]
+    g = c // out.shape[0]
+    for i in range(c):
+        aw[0, i] = 0.0
+        aw[1, i] = 0.0
+    for k in range(n + u.shape[0]):
+        xk = z[k] if k < n else u[k - n]
+        for i in range(c):
+            aw[0, i] += xk * cl[k, i]
+            aw[1, i] += xk * ce[k, i]
+    for i in range(out.shape[0]):
+        out[i] = 0.0
+    for i in range(c):
+        v = (1.0 - lam) * aw[0, i] + lam * aw[1, i]
+        out[i // g] += v * v
+
+
 def _inputs(w, sg, x, u):
     """``u = [w sg, x]``: one seed's held inputs in a hold, its noise draws ``w`` times the
     channels' gains ``sg`` and the inputs every seed shares ``x`` (thrust, drag, ...)."""
@@ -148,7 +171,7 @@ def _workspace(n, m, r):
     return pg, pg[:n], pg[n:], np.empty((n + m, r)), np.empty(n), np.empty(m), np.empty(n), np.empty(m)
 
 
-def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
+def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
     """Advance every seed over a block and record it.
 
     ``pk`` the block's constants (:func:`pack`); ``zt`` (N, n) the states (updated in
@@ -159,7 +182,9 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
     force (the limiter compares it with its limit) and ``head`` (N, L) the largest
     magnitude of the first four states at the hold's start (NaN if one is not finite);
     and, unless it is empty (shape (0, ...)), ``zs`` (N, L, n) the states at the holds'
-    starts (for the records at several points per hold).
+    starts (for the records at several points per hold); unless ``msc`` (2, n + m, c), the
+    block's mean-square factors at its two ends, has no columns, ``hms`` (N, L, o) each
+    hold's mean squares (:func:`_mean_squares`).
     """
     seeds, n = zt.shape
     length = w.shape[1]
@@ -168,6 +193,8 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
     phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
     pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
     keep = zs.shape[0] > 0
+    squares = msc.shape[2] > 0
+    aw = np.empty((2, msc.shape[2]))
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
@@ -178,20 +205,23 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
                 zs[s, j] = z
             _inputs_c(w[s, j], sg[j], x[j], uj)
             _record_c(z, uj, pr, rec[s, j])
+            if squares:
+                _mean_squares_c(z, uj, lam, msc[0], msc[1], aw, hms[s, j])
             ua[s, j] = _force_c(z, uj, lz, q)
             head[s, j] = _head_c(z)
             _step_c(pg, z, uj, y)
     return zt
 
 
-def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
+def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
     """One seed over a block with the sampled limiter (see
     :func:`lvctrl.sim.engine.advance_block`): the arguments as :func:`_run_free_rec`
     takes them for one seed (``z`` (n,), ``w`` (L, p), ``rec`` (L, r)), and ``zs`` (L, n) the
     states at the holds' starts, ``limits`` (L,) and the saturated-hold transitions
     ``phi_s*`` (n, n), ``gam_s*`` (n, m + 1) (not transposed: the force held as the last
-    input).  A hold whose mid-hold force passes its limit is flagged in ``sat`` and advanced
-    with the limit held; its record (written here as if unlimited) is the caller's to redo."""
+    input), ``msc`` and ``hms`` (L, o) as there.  A hold whose mid-hold force passes its
+    limit is flagged in ``sat`` and advanced with the limit held; its record and mean
+    squares (written here as if unlimited) are the caller's to redo."""
     n = z.shape[0]
     length = w.shape[0]
     m = w.shape[1] + x.shape[1]
@@ -199,6 +229,8 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
     phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
     pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
     u5 = np.empty(m + 1)
+    squares = msc.shape[2] > 0
+    aw = np.empty((2, msc.shape[2]))
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
@@ -206,6 +238,8 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
         _inputs_c(w[j], sg[j], x[j], uj)
         zs[j] = z
         _record_c(z, uj, pr, rec[j])
+        if squares:
+            _mean_squares_c(z, uj, lam, msc[0], msc[1], aw, hms[j])
         f = _force_c(z, uj, lz, q)
         if abs(f) > limits[j]:
             sat[j] = True
@@ -223,14 +257,14 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
 #: the plain-Python recursions (what runs without a compiler; the tests compare them)
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
-_unpack_c, _workspace_c = _unpack, _workspace
+_unpack_c, _workspace_c, _mean_squares_c = _unpack, _workspace, _mean_squares
 
 
 def numba_kernels():
     """``(run_free_rec, run_limited)`` compiled by numba (cached on disk), or None without
     numba.  The fallback when the C extension was not built: numba's first call in a
     process costs about 0.3 s (its compiler and the cached code loaded), the C one nothing."""
-    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c, _workspace_c
+    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c, _workspace_c, _mean_squares_c
     try:
         from numba import njit
     except ImportError:  # pragma: no cover
@@ -238,12 +272,12 @@ def numba_kernels():
     helper = njit(cache=True, inline="always")
     _hold_c, _record_c, _force_c = helper(_hold), helper(_record), helper(_force)
     _inputs_c, _head_c, _step_c = helper(_inputs), helper(_head), helper(_step)
-    _unpack_c, _workspace_c = helper(_unpack), helper(_workspace)
+    _unpack_c, _workspace_c, _mean_squares_c = helper(_unpack), helper(_workspace), helper(_mean_squares)
     return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 4
+_ABI_VERSION = 5
 
 
 def _c_library():
@@ -264,9 +298,9 @@ def _c_library():
             except (OSError, AttributeError):  # pragma: no cover - a broken build: fall back
                 return None
             i, l_, p = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
-            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_]
+            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_, i, i, p, p, l_]
             lib.lv_run_free_rec.restype = i
-            lib.lv_run_limited.argtypes = [i] * 5 + [p] * 13
+            lib.lv_run_limited.argtypes = [i] * 5 + [p] * 13 + [i, i, p, p]
             lib.lv_run_limited.restype = i
             return lib
     return None
@@ -292,7 +326,7 @@ def _c_kernels(lib):
     """``(run_free_rec, run_limited)`` calling the C library: the signatures of
     :func:`_run_free_rec` and :func:`_run_limited`, the same arithmetic."""
 
-    def run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs):
+    def run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
         seeds, n = zt.shape
         length, pw = w.shape[1], w.shape[2]
         if seeds == 0 or length == 0:
@@ -300,16 +334,19 @@ def _c_kernels(lib):
         w_ptr, w_stride = _seed_rows(w, "w")
         rec_ptr, rec_stride = _seed_rows(rec, "rec")
         zs_ptr, zs_stride = _seed_rows(zs, "zs") if zs.shape[0] else (None, 0)
+        cols = msc.shape[2]
+        hms_ptr, hms_stride = _seed_rows(hms, "hms") if cols else (None, 0)
         c = np.ascontiguousarray
         status = lib.lv_run_free_rec(
             seeds, n, pw, x.shape[1], rec.shape[2], length, _ptr(pk, "pack"), _ptr(zt, "zt"), w_ptr,
             w_stride, _ptr(c(sg), "sg"), _ptr(c(x), "x"), rec_ptr, rec_stride, _ptr(ua, "ua"),
-            _ptr(head, "head"), zs_ptr, zs_stride)
+            _ptr(head, "head"), zs_ptr, zs_stride, cols, cols // hms.shape[2] if cols else 0,
+            _ptr(msc, "msc") if cols else None, hms_ptr, hms_stride)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return zt
 
-    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat):
+    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
         length = w.shape[0]
         if length == 0:
             return z
@@ -317,8 +354,11 @@ def _c_kernels(lib):
             raise ValueError("sat: the C recursion needs a C-contiguous bool array")
         c = np.ascontiguousarray
         arrays = [pk, z, zs, c(w), c(sg), c(x), c(limits), c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
+        cols = msc.shape[2]
         status = lib.lv_run_limited(z.shape[0], w.shape[1], x.shape[1], rec.shape[1], length,
-                                    *(_ptr(a, "arrays") for a in arrays), sat.ctypes.data)
+                                    *(_ptr(a, "arrays") for a in arrays), sat.ctypes.data, cols,
+                                    cols // hms.shape[1] if cols else 0, _ptr(msc, "msc") if cols else None,
+                                    _ptr(hms, "hms") if cols else None)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return z

@@ -234,6 +234,9 @@ class RunMetric:
     paired: bool = False
     #: the record names it is computed from (a study records only these)
     uses: tuple = ()
+    #: those of them whose continuous-time mean square over each hold it reads (the engine
+    #: integrates these exactly: ``simulate_many(mean_squares=...)``)
+    integrated: tuple = ()
 
 
 def _peak(x: np.ndarray, empty: float = float("nan")) -> float:
@@ -247,9 +250,10 @@ def _rms_or_nan(x: np.ndarray) -> float:
 
 def _rms(rec, name: str, other: str | None = None) -> float:
     """The RMS of record ``name`` (times ``other``) over a run: continuous-time where the run
-    has several points per hold (:meth:`~lvctrl.sim.engine.SimulationRecord.mean_square`),
-    else ``rmsg`` of the mid-hold samples; NaN for no samples."""
-    if rec.nodes is None and rec.hold_mean_square is None:
+    integrated it or has several points per hold
+    (:meth:`~lvctrl.sim.engine.SimulationRecord.mean_square`), else ``rmsg`` of the
+    mid-hold samples; NaN for no samples."""
+    if not rec.continuous(name, other):
         return _rms_or_nan(rec[name] if other is None else rec[name] * rec[other])
     return float(np.sqrt(rec.mean_square(name, other)))
 
@@ -269,13 +273,13 @@ def _fairing_on(rec) -> np.ndarray:
 #: ``verify``'s JSON (axial), ``compare``'s rows, CSV and table, and the sweeps.
 RUN_METRICS = (
     RunMetric("payload_rms_g", "axial", lambda r, g0: _rms(r, "a_payload_m_s2") / g0,
-              "payload g", paired=True, uses=("a_payload_m_s2",)),
+              "payload g", paired=True, uses=("a_payload_m_s2",), integrated=("a_payload_m_s2",)),
     RunMetric("sub_rms_g", "axial", lambda r, g0: _rms(r, "a_sub_m_s2") / g0,
-              "sub g", paired=True, uses=("a_sub_m_s2",)),
+              "sub g", paired=True, uses=("a_sub_m_s2",), integrated=("a_sub_m_s2",)),
     RunMetric("peak_stroke_m", "axial", lambda r, g0: _peak_of(r, "stroke_m"), "stroke mm", 1e3, ".2f",
               uses=("stroke_m",)),
     RunMetric("actuator_rms_n", "axial", lambda r, g0: _rms(r, "actuator_n"), "force N",
-              fmt=".0f", uses=("actuator_n",)),
+              fmt=".0f", uses=("actuator_n",), integrated=("actuator_n",)),
     RunMetric("actuator_power_rms_w", "axial",
               lambda r, g0: _rms(r, "actuator_n", "stroke_rate_m_s"), "power W",
               fmt=".1f", uses=("actuator_n", "stroke_rate_m_s")),
@@ -286,15 +290,25 @@ RUN_METRICS = (
               lambda r, g0: _peak(_fairing_on(r), empty=0.0),
               "top mm", 1e3, ".2f", uses=("payload_top_m",)),
     RunMetric("payload_lateral_rms_g", "lateral",
-              lambda r, g0: _rms(r, "ay_payload_m_s2") / g0, uses=("ay_payload_m_s2",)),
+              lambda r, g0: _rms(r, "ay_payload_m_s2") / g0, uses=("ay_payload_m_s2",),
+              integrated=("ay_payload_m_s2",)),
     RunMetric("lateral_actuator_rms_n", "lateral", lambda r, g0: _rms(r, "actuator_n"),
-              "lat force N", fmt=".0f", uses=("actuator_n",)),
+              "lat force N", fmt=".0f", uses=("actuator_n",), integrated=("actuator_n",)),
 )
 
 
 def metric_records(axis: str = "axial") -> tuple:
     """The record names :data:`RUN_METRICS` of ``axis`` are computed from."""
     return tuple(sorted({u for m in RUN_METRICS if m.axis == axis for u in m.uses}))
+
+
+def integrated_records(axis: str = "axial", records: tuple | None = None) -> tuple:
+    """The record names of ``axis`` whose hold mean squares :data:`RUN_METRICS` read (of
+    ``records`` only, if given: the force the engine always keeps is integrated only if
+    asked for)."""
+    keep = None if records is None else set(records)
+    return tuple(sorted({u for m in RUN_METRICS if m.axis == axis for u in m.integrated
+                         if keep is None or u in keep}))
 
 
 def run_metrics(rec, g0_m_s2: float, axis: str = "axial") -> dict:

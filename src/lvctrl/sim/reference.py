@@ -180,4 +180,5 @@ def reference_simulation(model: VibrationModel | Design, flight: Flight, draws: 
                                 motor_scale=0.0, aero_scale=0.0, resonant_on=res_on)
     return SimulationRecord(t_s=grid[1::2], record=rec, saturated=sat, diverged_at_s=None,
                             n_blocks=n, names=model.record_names, gust=model.gust,
-                            fairing_s=model.fairing_s, hold_mean_square=hms)
+                            fairing_s=model.fairing_s, hold_mean_square=hms,
+                            mean_square_names=tuple(model.record_names) if gauss_points else ())

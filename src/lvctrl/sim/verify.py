@@ -46,7 +46,16 @@ from .engine import (
 )
 from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_model, lateral_summary
 from .loop import OPEN_LOOP, Coefficients
-from .metrics import RUN_METRICS, psd, run_metrics, sliding_rms, spectrogram, srs, transmission_ratio
+from .metrics import (
+    RUN_METRICS,
+    integrated_records,
+    psd,
+    run_metrics,
+    sliding_rms,
+    spectrogram,
+    srs,
+    transmission_ratio,
+)
 from .sampled import SampledModel
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
@@ -130,9 +139,10 @@ def simulate_designs(
     Builds the axis's model (:class:`~lvctrl.sim.axial.AxialModel` or
     :class:`~lvctrl.sim.lateral.LateralModel`, on ``flight.vehicle``; ``controller``
     overrides the design's, ``gust`` the lateral gust) and runs it through
-    :func:`lvctrl.sim.engine.simulate_many` (``engine_options`` go there).  Axially the
-    design's force limit applies unless ``limits`` ((N, n) or (n,)) is given; laterally
-    only ``limits`` does.
+    :func:`lvctrl.sim.engine.simulate_many` (``engine_options`` go there; its
+    ``mean_squares`` default to the records whose RMS :data:`~lvctrl.sim.metrics.RUN_METRICS`
+    report, so that they are the continuous signals').  Axially the design's force limit
+    applies unless ``limits`` ((N, n) or (n,)) is given; laterally only ``limits`` does.
     """
     veh = flight.vehicle
     if axis == "axial":
@@ -145,6 +155,7 @@ def simulate_designs(
             limits = None
     else:
         raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
+    engine_options.setdefault("mean_squares", integrated_records(axis, engine_options.get("records")))
     return simulate_many(model, flight, draws, t0, limits=limits, **engine_options)
 
 
@@ -233,9 +244,12 @@ class VerificationResult:
     frozen_max_real_rad_s: float = float("-inf")
     #: the share of holds at the force limit above which the loop is not called stable
     max_saturated_fraction: float = MAX_SATURATED_FRACTION
-    #: the records' points per hold: 1, the mid-hold samples (the RMS their ``rmsg``); more,
-    #: the arrays at that many times 400 Hz and every RMS the continuous-time one
+    #: the records' points per hold: 1, the mid-hold samples; more, the arrays at that many
+    #: times 400 Hz (and the power's RMS the continuous-time one too)
     points_per_hold: int = 1
+    #: the RMS of the accelerations and forces are the continuous signals' (the engine's
+    #: exact hold integrals); False for a digital controller's loop: its samples'
+    rms_continuous: bool = True
 
     @property
     def verdict(self) -> str:
@@ -317,7 +331,7 @@ class VerificationResult:
             "frozen_stable": self.frozen_stable, "frozen_max_real_rad_s": self.frozen_max_real_rad_s,
             "max_saturated_fraction": self.max_saturated_fraction,
             "points_per_hold": self.points_per_hold,
-            "rms": "continuous" if self.points_per_hold > 1 else "mid-hold samples",
+            "rms": "continuous" if self.rms_continuous else "mid-hold samples",
             **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
         }
 
@@ -339,7 +353,7 @@ class VerificationResult:
                          f"{100 * self.saturated_fraction:.1f} % of the holds (more than "
                          f"{100 * self.max_saturated_fraction:g} %): the loop is held up by its limit")
         lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}   RMS "
-                     + (f"continuous-time ({self.points_per_hold} points per hold)" if self.points_per_hold > 1
+                     + ("of the continuous signals" if self.rms_continuous
                         else "over the 400 Hz mid-hold samples"))
         for label, v, b, c in (
                 ("payload RMS (g)", self.payload_rms_g, self.baseline_payload_rms_g,
@@ -536,11 +550,13 @@ def verify(
         With a digital ``controller``: its force computed from a sample is applied at the
         next one (a flight computer's one-sample computation delay).
     points_per_hold : int
-        1 (default): the records at the middle of each 1/400 s hold, the RMS over those
-        samples (the thesis's ``rmsg``).  2, 4 .. 32: the records at that many points of
-        every hold (the arrays, PSDs and spectrograms at that many times 400 Hz) and every
-        RMS the continuous-time one, each hold integrated exactly to Romberg's rule on
-        the points (8 is within 1e-5 of the continuous signal's, ``tests/test_loads.py``).
+        1 (default): the records at the middle of each 1/400 s hold.  2, 4 .. 32: the
+        records at that many points of every hold (the arrays, PSDs, spectrograms and SRS
+        at that many times 400 Hz, to 1600 Hz with 8).  Either way the RMS of the
+        accelerations and of the force are those of the continuous signals, each hold's
+        mean square integrated exactly (:mod:`lvctrl.sim.engine`); the actuator power's
+        RMS (a product) is over the mid-hold samples with 1 and by Romberg's rule on the
+        points with more.
     seeds : iterable of int, optional
         Many flights at once: the design, its baseline and the lateral run flown on all
         these seeds together through one set of transitions
@@ -665,4 +681,5 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
         t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs"), stroke_m=rec.fine("stroke_m")[1],
         actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1], baseline_accel_g=bacc,
         sample_rate_hz=k / ts, events=events, lateral=lat, points_per_hold=k,
+        rms_continuous=rec.continuous("a_payload_m_s2"),
     )

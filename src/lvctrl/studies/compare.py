@@ -235,8 +235,9 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         limits (:func:`lvctrl.studies.mpe.environment_limit`; P95/50 by default) as
         ``row.mpe`` and ``row.baseline_mpe``.
     points_per_hold : int
-        The records' points per hold: 1, the RMS over the mid-hold samples; 8 (or 2 .. 32),
-        every RMS the continuous-time one (:func:`lvctrl.sim.verify.verify`).
+        The records' points per hold: 1, the mid-hold samples; 8 (or 2 .. 32), the band
+        spectra from records at that many times 400 Hz (:func:`lvctrl.sim.verify.verify`; the
+        RMS is the continuous signals' whatever it is).
     srs_window : (float, float), optional
         Also each design's and the baseline's shock response spectra over this window
         (s), at quality factor ``srs_q``, over the seeds (``row.srs``, ``row.baseline_srs``:

@@ -306,10 +306,9 @@ def _preamble(s: Studies) -> list[str]:
     pa0 = s.passive.rows[0]["baseline_payload_rms_g"]
     mixed = s.passive_mixed.column("payload_change_vs_baseline_pct")
     cont = s.points_per_hold > 1
-    rms = (f"RMS is the continuous-time RMS of the relative accelerations (each 1/400 s hold's mean "
-           f"square integrated on {s.points_per_hold} + 1 points, `--points-per-hold "
-           f"{s.points_per_hold}`; the spectral claims are from the 400 Hz mid-hold samples)"
-           if cont else "RMS is the thesis's `rmsg` of the relative accelerations (the 400 Hz mid-hold samples)")
+    rms = ("RMS is the continuous-time RMS of the relative accelerations (each 1/400 s hold's mean "
+           "square integrated exactly, not the thesis's `rmsg` of samples); the spectral claims are from "
+           "the 400 Hz mid-hold samples")
     return [
         "# The thesis's chapter 3, reproduced by lvctrl",
         "",
@@ -451,8 +450,9 @@ def reproduce(out_dir: str | Path = "out", *, seeds: int = 4, hybrid_seeds: int 
     ``ode45_window_s`` (the window flown with RK45 at the thesis's tolerances to
     look for its 7 Hz line) exist to make a quick run possible; ``lateral_freqs_hz``
     are the isolators of the lateral sweep (default 10-40 Hz by 2.5 Hz);
-    ``points_per_hold`` (8, say) makes every RMS the continuous-time one
-    (:func:`lvctrl.sim.verify.verify`; the spectral claims stay on the 400 Hz samples).
+    ``points_per_hold`` (8, say) records every run at that many points per hold
+    (:func:`lvctrl.sim.verify.verify`; the RMS is the continuous signal's either way, the
+    spectral claims stay on the 400 Hz samples).
     """
     s = run_studies(seeds=seeds, hybrid_seeds=hybrid_seeds, workers=workers, scheduler=scheduler,
                     progress=progress, span_s=span_s, freqs_hz=freqs_hz,
