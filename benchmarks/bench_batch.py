@@ -5,7 +5,7 @@ Peers, in the same run on the same seeds 0..N-1 (0-90 s, pid_32hz, lateral off):
       seed; the flight and its samples are shared, as in a session),
   (b) the batched path ``lvctrl.studies.runs``: each design's seeds flown together
       through one set of transitions (``lvctrl.sim.engine.simulate_many``), the design
-      and its baseline, split over the workers;
+      and its baseline, split over the workers (best of 3, and the first call);
   (c) ``lvctrl.verify(design, seeds=range(N))`` in this one process (full results);
 and a floor: a bare compiled loop of the same number of 20-state matrix-vector products
 (one per hold, numba, no allocation).  One BLAS thread throughout (printed).
@@ -76,11 +76,14 @@ def main():
     print(f"(a) {args.seeds} separate verifies (design + baseline):       {t_sep:7.2f} s")
     for label, designs in (("design only", [design]), ("design + baseline", [design, baseline_design(veh)])):
         tasks = [r for d in designs for r in batches(d, args.seeds, span, veh, False, args.workers)]
-        t = time.perf_counter()
-        rows = flatten(tasks, execute(tasks, args.workers))
-        t_b = time.perf_counter() - t
+        times = []
+        for _ in range(3):  # fresh worker processes each time; the first call in a session is slower
+            t = time.perf_counter()
+            rows = flatten(tasks, execute(tasks, args.workers))
+            times.append(time.perf_counter() - t)
+        t_b = min(times)
         print(f"(b) batched, {label:18s} on {args.workers} workers:        {t_b:7.2f} s   "
-              f"(a)/(b) = {t_sep / t_b:5.1f}x")
+              f"(a)/(b) = {t_sep / t_b:5.1f}x   (first call {times[0]:.2f} s, {t_sep / times[0]:.1f}x)")
     t = time.perf_counter()
     together = lvctrl.verify(design, span_s=span, seeds=range(args.seeds), lateral=False)
     t_c = time.perf_counter() - t

@@ -8,7 +8,7 @@
  *   Gamma_j = (1 - lam_j) Gamma0 + lam_j Gamma1,   u[j] = [w[j] sg[j], x[j]],
  *
  * with the mid-hold record [z, u] P_j and the unlimited loop's mid-hold force, and each
- * hold's continuous-time mean squares sum_g ([z, u] ((1 - lam_j) C_L + lam_j C_E))_(o g + g')^2
+ * hold's continuous-time mean squares sum_g' ([z, u] ((1 - lam_j) C_L + lam_j C_E))_(o g + g')^2
  * (engine.mean_square_rows: C_L, C_E the factors at the block's ends, G columns per record).
  * Phi0, dPhi, Gamma0, Gamma1 come transposed ([k][i]); every array is C-contiguous
  * except over seeds, where w and rec take a stride (they are views of whole flights).
@@ -115,28 +115,20 @@ static double force(const double *z, const double *u, int n, int m, const double
     return f;
 }
 
-/* a hold's mean squares of one seed (kernels._mean_squares): for each column of the factors
- * C_L, C_E ((n + m, c) row-major, c = o * g) the product with [z, u] at both ends, interpolated
- * at lam, squared and summed over the g columns of each record; aw (2 c) a work space */
+/* the hold's mean-square factors, shared by every seed (kernels._hold_factors):
+ * cm = (1 - lam) C_L + lam C_E, (n + m, c) row-major */
+static void hold_factors(int nm, int c, double lam, const double *restrict cl, const double *restrict ce,
+                         double *restrict cm) {
+    for (size_t k = 0; k < (size_t)nm * c; k++) cm[k] = (1.0 - lam) * cl[k] + lam * ce[k];
+}
+
+/* a hold's mean squares of one seed (kernels._mean_squares): [z, u] cm (record() on the
+ * factors), squared and summed over the g columns of each record; aw (c) a work space */
 static void mean_squares(const double *restrict z, const double *restrict u, int n, int m, int c, int g,
-                         double lam, const double *restrict cl, const double *restrict ce,
-                         double *restrict aw, double *restrict out) {
-    double *restrict a = aw, *restrict b = aw + c;
-    int k, i;
-    for (i = 0; i < c; i++) a[i] = b[i] = 0.0;
-    for (k = 0; k < n + m; k++) {
-        double xk = k < n ? z[k] : u[k - n];
-        const double *restrict rl = cl + (size_t)k * c, *restrict re = ce + (size_t)k * c;
-        for (i = 0; i < c; i++) {
-            a[i] += xk * rl[i];
-            b[i] += xk * re[i];
-        }
-    }
-    for (i = 0; i < c / g; i++) out[i] = 0.0;
-    for (i = 0; i < c; i++) {
-        double v = (1.0 - lam) * a[i] + lam * b[i];
-        out[i / g] += v * v;
-    }
+                         const double *restrict cm, double *restrict aw, double *restrict out) {
+    record(z, u, n, m, c, cm, aw);
+    for (int i = 0; i < c / g; i++) out[i] = 0.0;
+    for (int i = 0; i < c; i++) out[i / g] += aw[i] * aw[i];
 }
 
 /* z <- [z, u] [ph; ga] for one seed: record() on the transition (ph and ga lie one after the
@@ -176,6 +168,25 @@ static void step4(const double *restrict ph, const double *restrict ga, double *
     memcpy(z3, y3, (size_t)n * sizeof(double));
 }
 
+/* mean_squares() of four seeds at once (the factors read once for the four): each seed's sums
+ * are mean_squares()'s, in the same order; aw (4 c) a work space, out_b seed b's (c / g) */
+static void mean_squares4(const double *restrict z0, const double *restrict z1, const double *restrict z2,
+                          const double *restrict z3, const double *restrict u, int n, int m, int c, int g,
+                          const double *restrict cm, double *restrict aw, double *const *out) {
+    double *restrict a0 = aw, *restrict a1 = aw + c, *restrict a2 = aw + 2 * c, *restrict a3 = aw + 3 * c;
+    int k, i, b;
+    for (i = 0; i < 4 * c; i++) aw[i] = 0.0;
+    for (k = 0; k < n; k++) axpy4(cm + (size_t)k * c, z0[k], z1[k], z2[k], z3[k], c, a0, a1, a2, a3);
+    for (k = 0; k < m; k++)
+        axpy4(cm + (size_t)(n + k) * c, u[k], u[m + k], u[2 * m + k], u[3 * m + k], c, a0, a1, a2, a3);
+    for (b = 0; b < 4; b++) {
+        const double *ab = aw + (size_t)b * c;
+        double *ob = out[b];
+        for (i = 0; i < c / g; i++) ob[i] = 0.0;
+        for (i = 0; i < c; i++) ob[i / g] += ab[i] * ab[i];
+    }
+}
+
 /* the largest |z[k]| of the first four, NaN if one is NaN (kernels: the head) */
 static double head_of(const double *z) {
     double top = 0.0;
@@ -197,25 +208,31 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     block_t bk = unpack(pack, n, m, r);
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
-    double *u4 = (double *)malloc(((size_t)4 * (m + n) + 2 * (size_t)c) * sizeof(double));
+    double *u4 = (double *)malloc(((size_t)4 * (m + n) + (size_t)(n + m + 4) * c) * sizeof(double));
     if (u4 == NULL) {
         free(wk.ph);
         return -1;
     }
-    double *y4 = u4 + 4 * m, *aw = y4 + 4 * n;
+    double *y4 = u4 + 4 * m, *aw = y4 + 4 * n, *cm = aw + 4 * (size_t)c;
     const double *ce = msc + (size_t)(n + m) * c;
     int full = seeds - seeds % 4;
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
         hold(1.0 - lam, lam, n, m, r, &bk, &wk);
+        if (c > 0) hold_factors(n + m, c, lam, msc, ce, cm);
         for (int s = 0; s < seeds; s++) {
             double *z = zt + (size_t)s * n;
             double *u = s < full ? u4 + (size_t)(s % 4) * m : wk.u;
             if (zs != NULL) memcpy(zs + (size_t)s * zs_stride + (size_t)j * n, z, (size_t)n * sizeof(double));
             inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, u);
             record(z, u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
-            if (c > 0)
-                mean_squares(z, u, n, m, c, g, lam, msc, ce, aw, hms + (size_t)s * hms_stride + (size_t)j * (c / g));
+            if (c > 0 && s >= full)
+                mean_squares(z, u, n, m, c, g, cm, aw, hms + (size_t)s * hms_stride + (size_t)j * (c / g));
+            else if (c > 0 && s % 4 == 3) {
+                double *out[4];
+                for (int b = 0; b < 4; b++) out[b] = hms + (size_t)(s - 3 + b) * hms_stride + (size_t)j * (c / g);
+                mean_squares4(z - 3 * n, z - 2 * n, z - n, z, u4, n, m, c, g, cm, aw, out);
+            }
             ua[(size_t)s * length + j] = force(z, u, n, m, wk.lz, wk.q);
             head[(size_t)s * length + j] = head_of(z);
             if (s >= full)
@@ -238,8 +255,8 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
     block_t bk = unpack(pack, n, m, r);
     work_t wk;
     if (work_alloc(&wk, n, m, r)) return -1;
-    double *u5 = (double *)malloc(((size_t)(m + 1) + 2 * (size_t)c) * sizeof(double));
-    double *aw = u5 + m + 1;
+    double *u5 = (double *)malloc(((size_t)(m + 1) + (size_t)(n + m + 1) * c) * sizeof(double));
+    double *aw = u5 + m + 1, *cm = aw + c;
     const double *ce = msc + (size_t)(n + m) * c;
     if (u5 == NULL) {
         free(wk.ph);
@@ -251,7 +268,10 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
         inputs(w + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
         memcpy(zs + (size_t)j * n, z, (size_t)n * sizeof(double));
         record(z, wk.u, n, m, r, wk.pr, rec + (size_t)j * r);
-        if (c > 0) mean_squares(z, wk.u, n, m, c, g, lam, msc, ce, aw, hms + (size_t)j * (c / g));
+        if (c > 0) {
+            hold_factors(n + m, c, lam, msc, ce, cm);
+            mean_squares(z, wk.u, n, m, c, g, cm, aw, hms + (size_t)j * (c / g));
+        }
         double f = force(z, wk.u, n, m, wk.lz, wk.q);
         if (fabs(f) > limits[j]) {
             sat[j] = 1;

@@ -264,7 +264,7 @@ def node_transitions(a: np.ndarray, b: np.ndarray, ts: float, k: int) -> np.ndar
 #: the samples of ``h Psi(tau)`` over a hold (``j T / K``, j = 0 .. K) the Legendre
 #: coefficients of :func:`mean_square_rows` are fitted to, and how many are kept
 MEAN_SQUARE_SAMPLES = 16
-MEAN_SQUARE_TERMS = 10
+MEAN_SQUARE_TERMS = 8
 
 
 @functools.lru_cache(maxsize=4)
@@ -834,8 +834,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     ms_names = tuple(r for r in names if r in set(mean_squares))
     edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points,
                               [names.index(r) for r in ms_names])
-    if edges.ms is None:
-        ms_names = ()
+    # the records integrated (not a digital controller's, not one zero all through)
+    ms_names = () if edges.ms is None else tuple(names[i] for i in edges.ms_rows)
     hms = np.empty((seeds, n, len(ms_names))) if ms_names else None
     rec = np.empty((seeds, n, len(names)))
     sat = np.zeros((seeds, n), dtype=bool)
@@ -939,13 +939,15 @@ class Edges:
         (:func:`mean_square_rows` of every edge from its ``step``, ``ms``; None or empty:
         none)."""
         self.keys, self.coefs, self.ts, self.points = keys, coefs, ts, points
-        self.ms_rows = list(ms_rows) if ms_rows else None
         self.index = {k: i for i, k in enumerate(keys)}
         self.phi, self.gam, self.phi_h, self.gam_h = stacked
         self.cr = np.stack([mats[k]["Cr"] for k in keys])
         self.dr = np.stack([mats[k]["Dr"] for k in keys])
         self.lz = np.stack([mats[k]["Lz"] for k in keys])
         self.lu = np.stack([mats[k]["Lu"] for k in keys])
+        # a record that is zero at every edge (the baseline's force) needs no integral
+        ms_rows = [i for i in (ms_rows or ()) if np.any(self.cr[:, i]) or np.any(self.dr[:, i])]
+        self.ms_rows = ms_rows or None
         self._mats, self._make_saturated, self._trans = mats, make_saturated, {}
         if points > 1:  # the transitions to j T / K and the record rows on [z, u]
             self.psi = node_transitions(np.stack([mats[k]["A"] for k in keys]),

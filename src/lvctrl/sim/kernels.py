@@ -80,27 +80,25 @@ def _force(z, u, lz, q):
     return f
 
 
-def _mean_squares(z, u, lam, cl, ce, aw, out):
-    """One seed's continuous-time mean squares over a hold, ``out`` (o,): for each column
-    of the block's end factors ``cl``, ``ce`` ((n + m, c), c = o G;
-    :func:`lvctrl.sim.engine.mean_square_rows`) the product with ``[z, u]``, interpolated
-    at ``lam``, squared and summed over each record's G columns; ``aw`` (2, c) work."""
-    n = z.shape[0]
-    c = cl.shape[1]
-    g = c // out.shape[0]
-    for i in range(c):
-        aw[0, i] = 0.0
-        aw[1, i] = 0.0
-    for k in range(n + u.shape[0]):
-        xk = z[k] if k < n else u[k - n]
-        for i in range(c):
-            aw[0, i] += xk * cl[k, i]
-            aw[1, i] += xk * ce[k, i]
+def _hold_factors(lam, cl, ce, cm):
+    """The hold's mean-square factors, shared by every seed: ``cm = (1 - lam) cl + lam ce``
+    from the block's end factors ``cl``, ``ce`` ((n + m, c), c = o G;
+    :func:`lvctrl.sim.engine.mean_square_rows`)."""
+    for k in range(cm.shape[0]):
+        for i in range(cm.shape[1]):
+            cm[k, i] = (1.0 - lam) * cl[k, i] + lam * ce[k, i]
+
+
+def _mean_squares(z, u, cm, aw, out):
+    """One seed's continuous-time mean squares over a hold, ``out`` (o,): ``[z, u] cm``
+    (:func:`_record` on the factors, into ``aw`` (c,)), squared and summed over each
+    record's G columns."""
+    _record_c(z, u, cm, aw)
+    g = cm.shape[1] // out.shape[0]
     for i in range(out.shape[0]):
         out[i] = 0.0
-    for i in range(c):
-        v = (1.0 - lam) * aw[0, i] + lam * aw[1, i]
-        out[i // g] += v * v
+    for i in range(cm.shape[1]):
+        out[i // g] += aw[i] * aw[i]
 
 
 def _inputs(w, sg, x, u):
@@ -194,11 +192,13 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
     pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
     keep = zs.shape[0] > 0
     squares = msc.shape[2] > 0
-    aw = np.empty((2, msc.shape[2]))
+    aw, cm = np.empty(msc.shape[2]), np.empty(msc.shape[1:])
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
                 q0, q1, ph, ga, pr, lz, q)
+        if squares:
+            _hold_factors_c(lam, msc[0], msc[1], cm)
         for s in range(seeds):
             z = zt[s]
             if keep:
@@ -206,7 +206,7 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
             _inputs_c(w[s, j], sg[j], x[j], uj)
             _record_c(z, uj, pr, rec[s, j])
             if squares:
-                _mean_squares_c(z, uj, lam, msc[0], msc[1], aw, hms[s, j])
+                _mean_squares_c(z, uj, cm, aw, hms[s, j])
             ua[s, j] = _force_c(z, uj, lz, q)
             head[s, j] = _head_c(z)
             _step_c(pg, z, uj, y)
@@ -230,7 +230,7 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
     pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
     u5 = np.empty(m + 1)
     squares = msc.shape[2] > 0
-    aw = np.empty((2, msc.shape[2]))
+    aw, cm = np.empty(msc.shape[2]), np.empty(msc.shape[1:])
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
@@ -239,7 +239,8 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
         zs[j] = z
         _record_c(z, uj, pr, rec[j])
         if squares:
-            _mean_squares_c(z, uj, lam, msc[0], msc[1], aw, hms[j])
+            _hold_factors_c(lam, msc[0], msc[1], cm)
+            _mean_squares_c(z, uj, cm, aw, hms[j])
         f = _force_c(z, uj, lz, q)
         if abs(f) > limits[j]:
             sat[j] = True
@@ -257,14 +258,15 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
 #: the plain-Python recursions (what runs without a compiler; the tests compare them)
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
-_unpack_c, _workspace_c, _mean_squares_c = _unpack, _workspace, _mean_squares
+_unpack_c, _workspace_c, _mean_squares_c, _hold_factors_c = _unpack, _workspace, _mean_squares, _hold_factors
 
 
 def numba_kernels():
     """``(run_free_rec, run_limited)`` compiled by numba (cached on disk), or None without
     numba.  The fallback when the C extension was not built: numba's first call in a
     process costs about 0.3 s (its compiler and the cached code loaded), the C one nothing."""
-    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c, _workspace_c, _mean_squares_c
+    global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c, _workspace_c
+    global _mean_squares_c, _hold_factors_c
     try:
         from numba import njit
     except ImportError:  # pragma: no cover
@@ -272,7 +274,8 @@ def numba_kernels():
     helper = njit(cache=True, inline="always")
     _hold_c, _record_c, _force_c = helper(_hold), helper(_record), helper(_force)
     _inputs_c, _head_c, _step_c = helper(_inputs), helper(_head), helper(_step)
-    _unpack_c, _workspace_c, _mean_squares_c = helper(_unpack), helper(_workspace), helper(_mean_squares)
+    _unpack_c, _workspace_c = helper(_unpack), helper(_workspace)
+    _mean_squares_c, _hold_factors_c = helper(_mean_squares), helper(_hold_factors)
     return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
 
 
