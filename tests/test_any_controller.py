@@ -308,3 +308,71 @@ def test_frozen_tools_take_a_python_control_controller_designed_for_negative_fee
     assert sorted(r.real_rad_s for r in rows) == pytest.approx(sorted(upper.real), rel=1e-6, abs=1e-6)
     rms = analysis.frozen_rms(d, controller=k, feedback="negative")
     assert np.isfinite(rms["a_payload_g"]) and rms["a_payload_g"] > 0
+
+
+def _as_nlsys(kd, clip=None):
+    """A discrete linear controller written as a python-control nlsys (updfcn, outfcn), with
+    its output clipped at +-clip if given (a saturating law: nonlinear)."""
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (kd.A, kd.B, kd.C, kd.D))
+
+    def out(t, x, u, params):
+        v = c @ x + d @ u
+        return v if clip is None else np.clip(v, -clip, clip)
+
+    return control.nlsys(lambda t, x, u, params: a @ x + b @ u, out, dt=kd.dt, inputs=kd.input_labels,
+                         outputs=kd.output_labels, states=a.shape[0], name="law")
+
+
+def test_a_nonlinear_law_that_is_linear_flies_as_the_digital_controller():
+    # the engine's per-hold law (simulate_law) against the digital controller's hold map
+    # (lvctrl.sim.sampled): pid_32hz discretised at 400 Hz, flown as a StateSpace and as
+    # the same equations in an nlsys; its sensor (the payload acceleration) feels the force
+    # directly, so the law's scalar loop is solved (secant) where the hold map solves it
+    # in closed form.  The records (mid-hold samples) agree to 1e-9
+    kd = _discrete_pid(1 / 400)
+    design = _unlimited()
+    lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
+    law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_as_nlsys(kd), feedback="positive")
+    for c in ("payload", "sub"):
+        np.testing.assert_allclose(law.accel_g[c], lin.accel_g[c], rtol=0,
+                                   atol=1e-9 * np.max(np.abs(lin.accel_g[c])))
+    np.testing.assert_allclose(law.actuator_n, lin.actuator_n, rtol=0, atol=1e-9 * np.max(np.abs(lin.actuator_n)))
+    # the law's RMS is the continuous signal's (the hold integrals), the hold map's the samples'
+    assert law.rms_continuous and not lin.rms_continuous
+    assert law.payload_rms_g == pytest.approx(lin.payload_rms_g, rel=2e-2)
+    assert law.frozen_stable and law.stable
+
+
+def test_a_saturating_law_flies_as_the_force_limit():
+    # a genuinely nonlinear law: the digital PID's force clipped at 800 N inside the law,
+    # against the same digital PID with the design's sampled limiter at 800 N (the engine's
+    # saturated holds, lvctrl.sim.sampled): the same force in every hold, and the law's
+    # sensors see the clipped force as the limiter's do
+    import dataclasses
+
+    from lvctrl.design.files import ActuatorSpec
+
+    kd = _discrete_pid(1 / 400)
+    design = _unlimited()
+    limited = dataclasses.replace(design, actuator=ActuatorSpec(force_limit_n=800.0))
+    ref = lvctrl.verify(limited, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
+    law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_as_nlsys(kd, clip=800.0),
+                        feedback="positive")
+    assert ref.saturated_fraction > 0.01
+    assert np.max(np.abs(law.actuator_n)) == pytest.approx(800.0, rel=1e-12)
+    np.testing.assert_allclose(law.actuator_n, ref.actuator_n, rtol=0, atol=1e-7 * 800.0)
+    np.testing.assert_allclose(law.accel_g["payload"], ref.accel_g["payload"], rtol=0,
+                               atol=1e-7 * np.max(np.abs(ref.accel_g["payload"])))
+
+
+def test_nonlinear_law_bad_input():
+    kd = _discrete_pid(1 / 400)
+    with pytest.raises(ValueError, match=r"controller: got a nonlinear system with dt=0.00025; allowed: a "
+                                         r"discrete-time nlsys stepped once per hold, dt=0.0025 s"):
+        lvctrl.verify(PID, span_s=SPAN, lateral=False, controller=_as_nlsys(_discrete_pid(1 / 4000)))
+    bad = control.nlsys(lambda t, x, u, p: x, lambda t, x, u, p: u, dt=1 / 400, inputs=["nope"],
+                        outputs=["actuator_n"], states=1)
+    with pytest.raises(ValueError, match=r"controller: got an input 'nope', which no plant output is"):
+        lvctrl.verify(PID, span_s=SPAN, lateral=False, controller=bad)
+    with pytest.raises(ValueError, match=r"a nonlinear law flies one seed at a time"):
+        lvctrl.verify(PID, span_s=SPAN, lateral=False, controller=_as_nlsys(kd), seeds=[0, 1])

@@ -80,8 +80,8 @@ from ..validation import check_positive
 from .kernels import pack, run_free_rec, run_limited
 from .loop import Coefficients, VibrationModel
 
-__all__ = ["simulate", "simulate_many", "SimulationRecord", "DivergenceError", "FlightSamples", "flight_samples",
-           "span_flight", "span_end_s",
+__all__ = ["simulate", "simulate_many", "simulate_law", "SimulationRecord", "DivergenceError", "FlightSamples",
+           "flight_samples", "span_flight", "span_end_s",
            "span_indices", "noise_draws", "schedule", "Schedule", "Transitions", "zoh"]
 
 
@@ -491,6 +491,8 @@ class Transitions:
             else:
                 self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = zoh(mats["A_sat"], mats["B_sat"], self.ts)
             self.cr_s, self.dr_s = mats["Cr_sat"], mats["Dr_sat"]
+            #: the plant outputs' rows ``y = Yz z + Yu u + Ya f`` (what a law stepped per hold reads)
+            self.y_rows = tuple(mats.get(k) for k in ("Yz", "Yu", "Ya"))
             if self.points > 1:
                 self.psi_s = node_transitions(mats["A_sat"][None], mats["B_sat"][None], self.ts, self.points)[0]
                 self.h_s = np.hstack([self.cr_s, self.dr_s])
@@ -861,6 +863,117 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                                     hold_mean_square=None if hms is None else hms[s, :done],
                                     mean_square_names=ms_names))
     return out
+
+
+def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, law, *,
+                 samples: FlightSamples | None = None, limits: np.ndarray | None = None,
+                 refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
+                 mean_squares: tuple = (), on_divergence: str = "stop") -> SimulationRecord:
+    """Run ``model``'s open loop (built with ``controller=OPEN_LOOP``) closed by ``law``, a
+    digital control law stepped once per hold in Python: any law, nonlinear or adaptive.
+
+    At each hold's start the law reads the plant outputs ``y = Yz z + Yu u + Ya f`` (its
+    ``sensor_index`` rows; the force ``f`` it is about to hold appears in ``y`` through an
+    accelerometer's feed-through, a scalar loop ``law.force`` solves) and returns the
+    force, held over the hold (clamped at ``limits``, N per hold, if given: a saturated
+    hold), then advances its own state (``law.update``).  The plant moves over the hold
+    exactly with the force held: the engine's transitions of the loop opened at the force
+    (:meth:`Transitions.ensure_saturation`), interpolated across each block as the engine
+    interpolates them, the records at mid-hold and the hold mean squares (``mean_squares``)
+    the engine's own.  ``law`` has ``sensor_index``, ``initial_state()``,
+    ``force(t, x, y0, ya, f_guess)`` (``y = y0 + ya f``) and ``update(t, x, y)``
+    (:class:`lvctrl.sim.nonlinear.NonlinearLaw` adapts a python-control ``nlsys``).
+    About 85 us of Python per hold (a 90 s flight in about 3 s; the law itself is called two or
+    three times a hold when its sensor feels the force).
+    """
+    for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
+                        ("scale_tol", scale_tol)):
+        check_positive(name, value)
+    if on_divergence not in ("stop", "raise"):
+        raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
+    draws = np.asarray(draws, dtype=float)
+    if draws.ndim != 2 or draws.shape[1] != 2:
+        raise ValueError(f"draws: got shape {draws.shape}; allowed: (holds, 2)")
+    veh = flight.vehicle
+    ts = veh.environment.sample_time_s
+    n = draws.shape[0]
+    fs = samples if samples is not None else flight_samples(flight, t0, n)
+    sched = schedule(flight, fs, t0, refresh_tol=refresh_tol, scale_tol=scale_tol, max_block_s=max_block_s)
+    extra = np.ascontiguousarray(model.extra_inputs(fs.mid, fs.thrust, fs.drag), dtype=float)
+    if limits is not None:
+        limits = np.broadcast_to(np.asarray(limits, dtype=float), (n,))
+    names = tuple(model.record_names)
+    unknown = sorted(set(mean_squares) - set(names))
+    if unknown:
+        raise ValueError(f"mean_squares: got {unknown[0]!r}; allowed: {', '.join(names)}")
+    rows = list(range(len(names)))
+    edges = _edge_transitions(model, fs, sched, veh, n, ts, True, rows, 1,
+                              [names.index(r) for r in names if r in set(mean_squares)])
+    ms_rows = edges.ms_rows or []
+    sens = list(law.sensor_index)
+    rec = np.empty((n, len(names)))
+    sat = np.zeros(n, dtype=bool)
+    hms = np.empty((n, len(ms_rows))) if ms_rows else None
+    z = model.initial_state(flight, t0)
+    if fs.res_on[0]:
+        z[model.idx["res"]] = model.resonant_state(t0)
+    n0 = z.size
+    x = law.initial_state()
+    f_prev, done, diverged = 0.0, n, None
+    ends = [(e, -1) for e in sched.ends]
+    lefts = [(0, +1)] + [(sched.starts[bi], +1) if sched.event_after(bi - 1, fs) else ends[bi - 1]
+                         for bi in range(1, len(sched.starts))]
+    for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
+        ends_tr = [edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])]
+        for tr in ends_tr:
+            tr.ensure_saturation()
+        step = [np.hstack([tr.phi_s, tr.gam_s]) for tr in ends_tr]
+        half = [np.hstack([tr.phi_hs, tr.gam_hs]) for tr in ends_tr]
+        out = [(tr.cr_s, tr.dr_s) for tr in ends_tr]
+        ys = [(tr.y_rows[0][sens][:, :n0], tr.y_rows[1][sens], tr.y_rows[2][sens]) for tr in ends_tr]
+        facs = [tr.ms_s for tr in ends_tr] if ms_rows else None
+        length = e - b
+        for j in range(length):
+            k = b + j
+            a1 = (j + 0.5) / length
+            a0 = 1.0 - a1
+            u = np.concatenate([draws[k] * sched.noise_gain[k], extra[k]])
+            y_z = a0 * ys[0][0] + a1 * ys[1][0]
+            y0 = y_z @ z + (a0 * ys[0][1] + a1 * ys[1][1]) @ u
+            ya = a0 * ys[0][2] + a1 * ys[1][2]
+            t = float(fs.edges[k])
+            f = float(law.force(t, x, y0, ya, f_prev))
+            if limits is not None and abs(f) > limits[k]:
+                f, sat[k] = float(np.copysign(limits[k], f)), True
+            x5 = np.concatenate([z, u, [f]])
+            zms = a0 * (half[0] @ x5) + a1 * (half[1] @ x5)
+            u5 = x5[n0:]
+            rec[k] = a0 * (out[0][0] @ zms + out[0][1] @ u5) + a1 * (out[1][0] @ zms + out[1][1] @ u5)
+            if facs is not None:
+                v = a0 * (x5 @ facs[0]) + a1 * (x5 @ facs[1])
+                hms[k] = np.sum(v.reshape(len(ms_rows), -1) ** 2, axis=1)
+            z_new = a0 * (step[0] @ x5) + a1 * (step[1] @ x5)
+            x = law.update(t, x, y0 + ya * f)
+            f_prev = f
+            if not (np.max(np.abs(z[:4])) <= model.divergence_bound) or not np.all(np.isfinite(z_new)):
+                done, diverged = k, float(fs.edges[k])
+                break
+            z = z_new
+        if diverged is not None or e == n:
+            break
+        if not sched.event_after(bi, fs):
+            continue
+        if sched.steps[bi + 1]:
+            model.remap(z, edges.coefs[ends[bi]], edges.coefs[lefts[bi + 1]])
+        carry_scaled_filters(z, e, ((model.idx["fm"], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                    (model.idx["fa"], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
+    if diverged is not None and on_divergence == "raise":
+        raise DivergenceError(model.design.name, diverged,
+                              f"{model.divergence_what} passed {model.divergence_bound:g}")
+    return SimulationRecord(t_s=fs.mid[:done], record=rec[:done], saturated=sat[:done], diverged_at_s=diverged,
+                            n_blocks=len(sched.starts), names=names, gust=model.gust, fairing_s=model.fairing_s,
+                            hold_mean_square=None if hms is None else hms[:done],
+                            mean_square_names=tuple(names[i] for i in ms_rows))
 
 
 def _rows(mats: dict, rows: list) -> dict:

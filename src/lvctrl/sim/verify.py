@@ -39,6 +39,7 @@ from .engine import (
     check_points_per_hold,
     flight_samples,
     noise_draws,
+    simulate_law,
     simulate_many,
     span_end_s,
     span_flight,
@@ -56,6 +57,7 @@ from .metrics import (
     srs,
     transmission_ratio,
 )
+from .nonlinear import NonlinearLaw, is_nonlinear_law
 from .sampled import SampledModel
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
@@ -541,7 +543,10 @@ def verify(
         inputs are named after (one or several) to the actuator force, designed for
         ``feedback``: ``"negative"`` (python-control's ``control.feedback(P, K)``, the
         default) or ``"positive"`` (lvctrl's ``u = K y``, what
-        :func:`lvctrl.controllers.build_controller` gives).
+        :func:`lvctrl.controllers.build_controller` gives).  The axial ``controller`` may
+        also be a discrete-time python-control ``nlsys`` with ``dt`` the hold: a nonlinear
+        or adaptive law stepped once per hold (:mod:`lvctrl.sim.nonlinear`; one seed; its
+        frozen stability that of its linearisation at the origin).
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
@@ -578,6 +583,9 @@ def verify(
     t0 = k0 * ts
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
           "points_per_hold": check_points_per_hold(points_per_hold)}
+    if is_nonlinear_law(controller):
+        return _verify_law(design, veh, controller, feedback, k0, k1, seed, white_noise, coupled, kw, lateral,
+                           seeds, computation_delay)
     ctrl = (None if controller is None
             else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
     lat_ctrl = (None if lateral_controller is None
@@ -599,6 +607,47 @@ def verify(
                     shared if lat_ctrl is None else None, lat_ctrl, kw) if lateral else None)
     return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
                    frozen_stability(design, veh, ctrl), flight, lat)
+
+
+def _verify_law(design: Design, veh: Vehicle, sys, feedback: str, k0: int, k1: int, seed, white_noise, coupled,
+                kw: dict, lateral: bool, seeds, delay: bool) -> VerificationResult:
+    """:func:`verify` with a nonlinear law (:mod:`lvctrl.sim.nonlinear`) on the axial loop:
+    the open loop closed by the law stepped once per hold (:func:`~lvctrl.sim.engine.simulate_law`)."""
+    if seeds is not None or kw["points_per_hold"] != 1 or delay:
+        raise ValueError("controller: a nonlinear law flies one seed at a time, its records at mid-hold, "
+                         "with no computation delay; allowed: seeds=None, points_per_hold=1, "
+                         "computation_delay=False")
+    ts = veh.environment.sample_time_s
+    t0 = k0 * ts
+    open_loop = AxialModel(design, veh, OPEN_LOOP)
+    law = NonlinearLaw(sys, open_loop.output_names, ts, feedback)
+    draws = noise_draws(k0, k1, seed, white_noise)
+    flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled, seed if white_noise is None else None, kw)
+    opts = {k: v for k, v in kw.items() if k != "points_per_hold"}
+    limit = design.actuator.limit_n
+    rec = simulate_law(open_loop, flight, draws, t0, law, samples=samples,
+                       limits=None if limit is None else np.full(draws.shape[0], float(limit)),
+                       mean_squares=integrated_records("axial"), **opts)
+    base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
+        baseline_design(veh), flight, draws[None], t0, samples=samples, records=BASELINE_RECORDS, **kw)[0])
+    if rec.t_s.size == 0:
+        raise ValueError(f"design {design.name!r} diverged at the first sample")
+    lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"], shared, None, kw)
+           if lateral else None)
+    return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
+                   frozen_stability(design, veh, linearized_law(sys, feedback)), flight, lat)
+
+
+def linearized_law(sys, feedback: str = "negative"):
+    """The law's linearisation at the origin (``control.linearize``, state and inputs 0) as
+    a digital controller's realization: what the frozen stability check of a nonlinear law
+    looks at."""
+    import control
+
+    lin = control.linearize(sys, np.zeros(sys.nstates), np.zeros(sys.ninputs))
+    lin = control.ss(lin.A, lin.B, lin.C, lin.D, sys.dt, inputs=list(sys.input_labels),
+                     outputs=list(sys.output_labels))
+    return StateSpaceSpec.from_lti(lin, feedback).realization()
 
 
 def check_window(t0: float, t1: float, span_s: tuple, option: str = "--srs") -> None:
