@@ -44,6 +44,7 @@ _PUBLIC = {
     "Vehicle": ("model.vehicle", "Vehicle"), "load_vehicle": ("model.vehicle", "load_vehicle"),
     "VerificationResult": ("sim.verify", "VerificationResult"), "verify": ("sim.verify", "verify"),
     "compare": ("studies.compare", "compare"),
+    "schedule": ("design.analysis", "schedule_design"),
     "FileFormatError": ("validation", "FileFormatError"),
 }
 

@@ -117,7 +117,18 @@ def _cmd_design(args) -> int:
     from .model.vehicle import load_vehicle
 
     veh = load_vehicle(args.vehicle)
+    if (args.schedule is None) != (args.out is None):
+        raise ValueError("--schedule, --out: got one without the other; allowed: both (the instants and the "
+                         "file to write the scheduled design to)")
     d = load_design(args.design, veh)
+    if args.schedule is not None:
+        from .design.files import save_design
+
+        d = analysis.schedule_design(d, _parse_times(args.schedule, "--schedule"), mode=args.schedule_mode,
+                                     vehicle=veh)
+        save_design(d, args.out)
+        print(f"# wrote {args.out}: {d.name}, {len(d.schedule)} points {d.schedule[0].t_s:g}-"
+              f"{d.schedule[-1].t_s:g} s ({d.schedule_mode})")
     print(analysis.design_report(d, vehicle=veh))
     if args.bode or args.rlocus or args.nyquist:
         if not controller_type(d.controller_type).single_loop:
@@ -140,6 +151,18 @@ def _cmd_design(args) -> int:
     if args.robust:
         print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh)))
     return 0
+
+
+def _parse_times(text: str, option: str) -> list[float]:
+    """``START:END:STEP`` (s) as the instants START, START + STEP .. END."""
+    try:
+        a, b, step = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise ValueError(f"{option}: got {text!r}; allowed: START:END:STEP in s (e.g. 0:90:10)") from None
+    if not (step > 0 and b >= a >= 0):
+        raise ValueError(f"{option}: got {text!r}; allowed: 0 <= START <= END and STEP > 0")
+    n = int((b - a) / step + 1e-9)
+    return [a + i * step for i in range(n + 1)]
 
 
 def _parse_span(text: str, option: str = "--span") -> tuple[float, float]:
@@ -389,6 +412,12 @@ def _parser_design(sub) -> None:
     p.add_argument("--nyquist", default=None, help="write the loop's Nyquist diagram (PNG)")
     p.add_argument("--robust", action="store_true",
                    help="stability, mode damping and margins (axial and rocking) at every second 0-90 s")
+    p.add_argument("--schedule", default=None, metavar="START:END:STEP",
+                   help="redesign the controller at these instants (s) as a gain schedule "
+                        "(lvctrl.schedule) and write it with --out")
+    p.add_argument("--schedule-mode", default="interpolate", choices=("interpolate", "hold"),
+                   help="fly the schedule interpolated between its points (default) or held")
+    p.add_argument("--out", default=None, help="the scheduled design file to write (TOML)")
     _add_vehicle(p)
     p.set_defaults(func=_cmd_design)
 
@@ -490,7 +519,7 @@ def build_parser() -> argparse.ArgumentParser:
 OUTPUTS = {
     "modes": {"csv": "file", "plot": "file"},
     "flight": {"csv": "file", "plot": "file"},
-    "design": {"bode": "file", "rlocus": "file", "nyquist": "file"},
+    "design": {"bode": "file", "rlocus": "file", "nyquist": "file", "out": "file"},
     "verify": {"json": "file", "npz": "file", "csv": "file", "plot": "dir", "srs_csv": "file"},
     "compare": {"csv": "file", "mpe_csv": "file", "mpe_plot": "file"},
     "sweep": {"out": "dir"},

@@ -40,7 +40,7 @@ from .registry import PIDSpec, StateSpaceSpec, controller_type
 __all__ = [
     "frozen_rms", "stability_margins", "pole_table", "transmissibility", "tune_pid",
     "robustness", "RobustnessRow", "PoleRow", "loop_margins", "lateral_report", "design_report",
-    "robustness_report", "margins_text",
+    "robustness_report", "margins_text", "schedule_design",
 ]
 
 _FREQ_HZ = np.concatenate([np.linspace(0.5, 120.0, 1200), np.linspace(120.5, 200.0, 160)])
@@ -144,7 +144,7 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
     controller = as_controller(controller, feedback)
-    ctrl = build_controller(design, vehicle=vehicle) if controller is None else controller
+    ctrl = build_controller(design, vehicle=vehicle, t_s=t) if controller is None else controller
     chain = axial_chain(t, isolator_hz=design.isolator.freq_hz,
                         damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
     f_ol, _, shapes = chain_modes(chain)
@@ -265,10 +265,10 @@ class RobustnessRow:
 def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
                min_phase_margin_deg: float = 30.0, vehicle=None, controller=None,
                lateral_controller=None, feedback: str = "negative") -> list[RobustnessRow]:
-    """Stability, damping of each mode and margins of the fixed controller over the flight.
+    """Stability, damping of each mode and margins of the controller over the flight.
 
-    The controller is designed at the design instant and kept; the plant is
-    frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
+    The controller is designed at the design instant and kept (a gain schedule: its
+    controller at each instant); the plant is frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
     flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the given margins).
     ``controller``, ``lateral_controller``: python-control systems (``StateSpace`` or
     ``TransferFunction``) from named plant outputs to the actuator force to use instead
@@ -289,6 +289,8 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
               else ctrl is not None and ctrl.ninputs == 1)
     rows = []
     for t in times:
+        if controller is None and design.schedule:  # a gain schedule: its controller at t
+            ctrl = build_controller(design, vehicle=vehicle, t_s=t)
         cl = closed_loop(design, t, controller=ctrl, vehicle=vehicle)
         poles = cl.poles()
         stable = bool(np.max(poles.real) < 0)
@@ -425,3 +427,59 @@ def robustness_report(design: Design, rows: list[RobustnessRow]) -> str:
         lines.append(f"# stable with margins at all {len(rows)} instants 0-90 s"
                      + (" (axial and lateral loops)" if design.lateral is not None else ""))
     return "\n".join(lines)
+
+
+def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehicle=None,
+                    name: str | None = None) -> Design:
+    """``design`` redesigned at each of ``times_s``: a gain schedule
+    (:mod:`lvctrl.design.schedule`) of its controller over the flight.
+
+    - PPF: each filter follows the mode it was placed on (the tracked ``lv1``, ``lv2``,
+      ``isolator`` or ``sub`` mode nearest its frequency at the design instant): at each
+      instant its frequency is the design's times that mode's frequency ratio to the design
+      instant (the design's own tuning kept); gains and damping kept.
+    - LQR/LQG: the same weights, solved on the plant frozen at each instant.
+    - PID: re-tuned at each instant by :func:`tune_pid` from the design's gains (the
+      frozen payload RMS under the phase-margin and force budget; about 7 s an instant).
+
+    Returns the design with its ``schedule`` (flown as ``mode``) and ``name`` (default
+    ``<name>_scheduled``).
+    """
+    import dataclasses
+
+    from .schedule import SCHEDULE_MODES, SchedulePoint
+
+    design = resolve_design(design, vehicle)
+    veh = resolve_vehicle(vehicle)
+    if mode not in SCHEDULE_MODES:
+        raise ValueError(f"mode: got {mode!r}; allowed: {', '.join(SCHEDULE_MODES)}")
+    times = np.asarray(times_s, dtype=float)
+    if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) <= 0):
+        raise ValueError(f"times_s: got {np.ravel(times).tolist()}; allowed: one or more increasing instants, s")
+    kind = design.controller_type
+    if kind == "ppf":
+        grid = np.union1d(np.arange(0.0, float(times.max()) + 1.0, 1.0), np.append(times, design.design_time_s))
+        grid = grid[grid < veh.end_s]
+        hist = modes(grid, isolator_hz=design.isolator.freq_hz, damping_ratio=design.isolator.damping_ratio,
+                     vehicle=veh)
+        at_design = int(np.argmin(np.abs(grid - design.design_time_s)))
+        labels = [min(hist.labels, key=lambda m: abs(hist[m][at_design] - f.freq_hz))
+                  for f in design.controller.filters]
+        points = []
+        for t in times:
+            k = int(np.argmin(np.abs(grid - t)))
+            filters = tuple(dataclasses.replace(f, freq_hz=float(f.freq_hz * hist[m][k] / hist[m][at_design]))
+                            for f, m in zip(design.controller.filters, labels))
+            points.append(SchedulePoint(float(t), dataclasses.replace(design.controller, filters=filters)))
+    elif kind in ("lqr", "lqg"):
+        points = [SchedulePoint(float(t), design.controller) for t in times]
+    elif kind == "pid":
+        points = [SchedulePoint(float(t), tune_pid(dataclasses.replace(design, design_time_s=float(t)),
+                                                   vehicle=veh)[0]) for t in times]
+    else:
+        raise ValueError(f"design {design.name!r}: got a {kind!r} controller; allowed: ppf, lqr, lqg, pid "
+                         "(a redesign rule for each; a state-space controller's points are given by hand)")
+    return dataclasses.replace(design, name=name or f"{design.name}_scheduled", schedule=tuple(points),
+                               schedule_mode=mode,
+                               description=f"{design.description} (scheduled at {len(points)} instants, "
+                               f"{times.min():g}-{times.max():g} s, {mode})")

@@ -98,10 +98,15 @@ def ring_force_per_rad(design: Design, vehicle=None) -> float:
     return float(chain.stiffness_n_m[2] / chain.forcing[3, 3])
 
 
-def build_controller(design: Design, plant=None, *, axis: str = "axial", vehicle=None):
+def build_controller(design: Design, plant=None, *, axis: str = "axial", vehicle=None,
+                     t_s: float | None = None):
     """The design's controller on one axis as a ``control.StateSpace`` (None if it has none
-    there): :func:`controller_realization` as a python-control system."""
+    there): :func:`controller_realization` as a python-control system; a gain schedule's
+    controller at ``t_s`` (default: the design instant)."""
     ctrl = controller_realization(design, plant, axis=axis, vehicle=vehicle)
+    if ctrl is not None and hasattr(ctrl, "at"):
+        design = resolve_design(design, vehicle)
+        ctrl = ctrl.at(design.design_time_s if t_s is None else float(t_s))
     return None if ctrl is None else ctrl.to_statespace()
 
 
@@ -134,10 +139,39 @@ def controller_realization(design: Design, plant=None, *, axis: str = "axial",
     ctrl = controller_type(ctype).build(spec, ctx)
     if ctrl is None:
         return None
+    if axis == "axial" and design.schedule:
+        return _scheduled(design, veh, ctx)
     if axis == "axial":
         return with_washout(ctrl, design.sensor.washout_hz) if design.sensor.washout_hz else ctrl
     return Realization(ctrl.A, ctrl.B, ctrl.C, ctrl.D, ctrl.input_labels, ctrl.state_labels,
                        f"lateral_{ctrl.name}")
+
+
+def _scheduled(design: Design, veh, ctx: BuildContext):
+    """The design's gain schedule (:class:`lvctrl.design.schedule.ControllerSchedule`): each
+    point's controller built as the fixed one is, an LQR/LQG on the plant at the point's
+    instant; PID and PPF interpolated through their specs."""
+    import dataclasses
+
+    from .schedule import ControllerSchedule, spec_interpolable
+
+    entry = controller_type(design.controller_type)
+    wash = design.sensor.washout_hz
+    asked = []
+
+    def build(spec, t=None):
+        def plant():  # a builder that asks for the plant (LQR/LQG) gets the one at the point
+            asked.append(True)
+            return design_plant(design, t, vehicle=veh)
+
+        r = entry.build(spec, dataclasses.replace(ctx, plant=plant))
+        return with_washout(r, wash) if wash else r
+
+    reals = [build(p.controller, p.t_s) for p in design.schedule]
+    by_spec = not asked and spec_interpolable(design.controller)
+    return ControllerSchedule([p.t_s for p in design.schedule], reals, design.schedule_mode,
+                              [p.controller for p in design.schedule] if by_spec else None,
+                              build if by_spec else None)
 
 
 def as_controller(controller, feedback: str | None):
@@ -165,7 +199,7 @@ def closed_loop(design: Design, t: float | None = None, *, controller=None, vehi
     design = resolve_design(design, vehicle)
     plant = design_plant(design, t, vehicle, axis=axis)
     controller = as_controller(controller, feedback)
-    ctrl = build_controller(design, axis=axis, vehicle=vehicle) if controller is None else controller
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
     suffix = "_closed" if axis == "axial" else "_lateral_closed"
     return close_loop(plant, ctrl, name=f"{design.name}{suffix}")
 
@@ -241,7 +275,7 @@ def loop_transfer(design: Design, t: float | None = None, *, controller=None,
             f"allowed: {', '.join(allowed)}"
         )
     plant = design_plant(design, t, vehicle)
-    ctrl = build_controller(design, vehicle=vehicle)
+    ctrl = build_controller(design, vehicle=vehicle, t_s=t)
     g_yu = plant[plant.output_labels.index(ctrl.input_labels[0]), INPUTS.index("actuator_n")]
     return -control.series(g_yu, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))
 
@@ -281,6 +315,20 @@ def check_design(design: Design, vehicle=None) -> Design:
     except ValueError as err:
         raise FileFormatError(design.source, "design_time_s",
                               str(err).removeprefix("design_time_s: ")) from None
+    ts = veh.environment.sample_time_s
+    for i, point in enumerate(design.schedule):
+        try:
+            check_flight_time("t_s", point.t_s, veh)
+        except ValueError as err:
+            raise FileFormatError(design.source, f"schedule[{i}] t_s", str(err).removeprefix("t_s: ")) from None
+        if abs(round(point.t_s / ts) * ts - point.t_s) > 1e-9:
+            raise FileFormatError(design.source, f"schedule[{i}] t_s",
+                                  f"got {point.t_s:g}; allowed: an instant on the {ts:g} s hold grid")
+    if design.schedule:
+        try:
+            controller_realization(design, vehicle=veh)
+        except ValueError as err:
+            raise FileFormatError(design.source, "schedule", str(err).removeprefix("schedule: ")) from None
     if design.lateral is not None:
         worst = float(closed_loop(design, vehicle=veh, axis="lateral").poles().real.max())
         if worst >= 0:

@@ -68,6 +68,7 @@ N per m for ``stroke`` / ``payload_position``):
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -173,6 +174,11 @@ class Design:
     controller: ControllerSpec = None
     source: str = "<memory>"
     lateral: LateralControl | None = None
+    #: a gain schedule: the controller (of ``controller_type``) at several flight instants,
+    #: :class:`lvctrl.design.schedule.SchedulePoint` s in time order (empty: the fixed
+    #: ``controller``), flown as ``schedule_mode`` says (:mod:`lvctrl.design.schedule`)
+    schedule: tuple = ()
+    schedule_mode: str = "interpolate"
 
     @property
     def is_passive(self) -> bool:
@@ -230,7 +236,7 @@ def parse_design(data: dict, source: str = "<dict>") -> Design:
     :func:`lvctrl.design.controllers.check_design` (run by :func:`lvctrl.load_design`).
     """
     allowed = {"name", "description", "design_time_s", "isolator", "sensor", "actuator",
-               "controller", "lateral"}
+               "controller", "lateral", "schedule", "schedule_mode"}
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise FileFormatError(source, unknown[0],
@@ -252,12 +258,49 @@ def parse_design(data: dict, source: str = "<dict>") -> Design:
                              section="actuator")
     ctype, spec = _controller(data["controller"], source, sensor)
     lateral = _lateral(data["lateral"], source) if "lateral" in data else None
+    points, mode = _schedule(data, source, sensor, ctype)
     design = Design(
         name=data["name"], description=str(data.get("description", "")),
         design_time_s=float(t), isolator=iso, sensor=sensor, actuator=act,
         controller_type=ctype, controller=spec, source=source, lateral=lateral,
+        schedule=points, schedule_mode=mode,
     )
     return design
+
+
+def _schedule(data: dict, source: str, sensor: SensorSpec, ctype: str) -> tuple[tuple, str]:
+    """The ``[[schedule]]`` points and ``schedule_mode`` of a design file, checked."""
+    from .schedule import SCHEDULE_MODES, SchedulePoint
+
+    mode = data.get("schedule_mode", "interpolate")
+    if mode not in SCHEDULE_MODES:
+        raise FileFormatError(source, "schedule_mode", f"got {mode!r}; allowed: {', '.join(SCHEDULE_MODES)}")
+    table = data.get("schedule", [])
+    if not isinstance(table, list) or not all(isinstance(p, dict) for p in table):
+        raise FileFormatError(source, "schedule", f"got {table!r}; expected [[schedule]] tables")
+    if table and ctype == "none":
+        raise FileFormatError(source, "schedule", "given for a passive design; allowed: a controller to schedule")
+    points, last = [], -math.inf
+    for i, point in enumerate(table):
+        where = f"schedule[{i}]"
+        unknown = sorted(set(point) - {"t_s", "controller"})
+        if unknown:
+            raise FileFormatError(source, f"{where} {unknown[0]}", "unknown key; allowed keys are controller, t_s")
+        t = point.get("t_s")
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t) or t < 0:
+            raise FileFormatError(source, f"{where} t_s", f"got {t!r}; allowed: a time >= 0 s")
+        if t <= last:
+            raise FileFormatError(source, f"{where} t_s", f"got {t!r} after {last:g}; allowed: instants in "
+                                  "increasing order")
+        if "controller" not in point:
+            raise FileFormatError(source, f"{where} controller", "missing required key")
+        ptype, pspec = _controller(point["controller"], source, sensor, section=f"{where}.controller")
+        if ptype != ctype:
+            raise FileFormatError(source, f"{where}.controller type",
+                                  f"got {ptype!r}; allowed: {ctype!r}, the design's controller type")
+        points.append(SchedulePoint(float(t), pspec))
+        last = t
+    return tuple(points), mode
 
 
 def read_design(path: str | Path) -> Design:
@@ -310,6 +353,10 @@ def design_to_dict(design: Design) -> dict:
     if lat is not None:
         data["lateral"] = {"sensor": lat.sensor, "controller": _controller_table(
             lat.controller_type, lat.controller, "lateral.controller")}
+    if design.schedule:
+        data["schedule_mode"] = design.schedule_mode
+        data["schedule"] = [{"t_s": float(p.t_s), "controller": _controller_table(
+            design.controller_type, p.controller, "schedule.controller")} for p in design.schedule]
     return data
 
 

@@ -140,7 +140,7 @@ class AxialModel(VibrationModel):
             return cr, np.hstack([dr, d_act[:, None]])
 
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
-                                  rates, record, saturation=saturation)
+                                  rates, record, saturation=saturation, t_s=coef.t_s)
 
     def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
         """:meth:`matrices` (closed loop, no saturation) at many coefficients at once.
@@ -160,11 +160,10 @@ class AxialModel(VibrationModel):
         y_z = dp @ gz
         y_z[:, :, ix["plant"]] += cp
         y_u, y_a = dp @ gu, dp @ e_a
-        lz, lu = loop_force(self.controller, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"],
-                            self.design.name)
+        ctrl = self.controller_at([c.t_s for c in coefs])
+        lz, lu = loop_force(ctrl, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
         a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
-                                     self.omega_burn, self.controller, self.sensor_rows, y_z, y_u,
-                                     y_a, True)
+                                     self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)
         b = b[..., :4]
         cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
         return [{"A": a[i], "B": b[i], "Cr": cr[i], "Dr": dr[i], "Lz": lz[i], "Lu": lu[i]}

@@ -584,12 +584,15 @@ class Schedule:
     starts: list
     ends: list
     steps: list              # per block: it starts at a mass step
+    switches: frozenset = frozenset()  # samples where a held gain schedule switches
 
     def event_after(self, bi: int, fs: FlightSamples) -> bool:
-        """Does block ``bi`` end at an event (mass step, burn or coast switch)?"""
+        """Does block ``bi`` end at an event (mass step, burn or coast switch, a gain
+        schedule's switch)?"""
         e = self.ends[bi]
         return bool(self.steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1]
-                    or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1])
+                    or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1]
+                    or e in self.switches)
 
     def log_rates(self, fs: FlightSamples, k: int, side: int, ts: float) -> tuple[float, float]:
         """d ln s / dt of both scales at edge k, from inside hold k (side +1) or k - 1 (side -1)."""
@@ -601,35 +604,50 @@ class Schedule:
 
 @functools.lru_cache(maxsize=16)
 def _blocks_of(flight: Flight, fs: FlightSamples, t0: float, refresh_tol: float, scale_tol: float,
-               max_block_s: float) -> tuple[list, list]:
+               max_block_s: float, starts_at: tuple = ()) -> tuple[list, list]:
     """:func:`coefficient_blocks` of a flight's samples: they depend on the flight alone (not
-    on the noise or the design), so every run on the same samples shares them."""
+    on the noise or the design; ``starts_at``: samples where a gain schedule needs a block
+    to start), so every run on the same samples shares them."""
     ts = flight.vehicle.environment.sample_time_s
     raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
     ln_m = log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
     ln_a = log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
+    kinks = kink_samples(flight, fs.edges, t0)
+    kinks[list(starts_at)] = True
     starts, steps = coefficient_blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a,
                                        ln_m, ln_a, ts, refresh_tol, scale_tol,
-                                       max(1, int(round(max_block_s / ts))),
-                                       kink_samples(flight, fs.edges, t0))
+                                       max(1, int(round(max_block_s / ts))), kinks)
     return tuple(starts), tuple(steps)  # shared: not to be changed
 
 
 def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
-              refresh_tol: float, scale_tol: float, max_block_s: float) -> Schedule:
+              refresh_tol: float, scale_tol: float, max_block_s: float,
+              controller_changes: tuple = ((), ())) -> Schedule:
     """The held noise's gains (a draw ``w`` is held as ``sqrt(Cov/Ts) w`` times the
     channel's scale), and the blocks (see
     :func:`coefficient_blocks`); the ascent's breakpoints start blocks too, so that no block
-    interpolates across a kink in thrust or flight path."""
+    interpolates across a kink in thrust or flight path, and so do a gain schedule's
+    ``controller_changes`` (kinks, switches; s, on the hold grid: a switch is an event)."""
     env = flight.vehicle.environment
     ts = env.sample_time_s
     n = fs.mid.size
+    idx = []
+    for times in controller_changes:
+        ks = set()
+        for t in times:
+            k = int(round((t - t0) / ts))
+            if abs(t0 + k * ts - t) > 1e-9:
+                raise ValueError(f"schedule t_s: got {t:g} s; allowed: instants on the {ts:g} s hold grid")
+            if 0 < k < n:
+                ks.add(k)
+        idx.append(ks)
     raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
     scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
     gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
-    starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s))
+    starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s),
+                               tuple(sorted(idx[0] | idx[1])))
     return Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
-                    ends=list(starts[1:]) + [n], steps=list(steps))
+                    ends=list(starts[1:]) + [n], steps=list(steps), switches=frozenset(idx[1]))
 
 
 def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
@@ -814,7 +832,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     seeds, n = draws.shape[0], draws.shape[1]
     fs = samples if samples is not None else flight_samples(flight, t0, n)
     sched = schedule(flight, fs, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
-                     max_block_s=max_block_s)
+                     max_block_s=max_block_s, controller_changes=model.controller_changes())
     extra = np.ascontiguousarray(model.extra_inputs(fs.mid, fs.thrust, fs.drag), dtype=float)
     saturation = limits is not None
     if saturation:

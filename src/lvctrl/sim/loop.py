@@ -125,6 +125,19 @@ class VibrationModel:
         self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
                     "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
 
+    def controller_at(self, t_s):
+        """The controller at flight time(s) ``t_s``: the model's own, or a gain schedule's
+        value there (:class:`lvctrl.design.schedule.ControllerSchedule`: matrices stacked
+        over an array of times)."""
+        ctrl = self.controller
+        return ctrl.at(t_s) if ctrl is not None and hasattr(ctrl, "at") else ctrl
+
+    def controller_changes(self) -> tuple[tuple, tuple]:
+        """(kinks, switches), s: where a gain schedule's controller bends (a coefficient
+        block starts there) and where it jumps (an event); none for a fixed controller."""
+        ctrl = self.controller
+        return ctrl.changes_s() if ctrl is not None and hasattr(ctrl, "changes_s") else ((), ())
+
     # -- what the engine asks of a model -------------------------------------------
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
                  saturation: bool = False) -> dict:
@@ -185,7 +198,7 @@ class VibrationModel:
         return gz, gu, e_a, np.array([c.log_rates(scaled) for c in coefs])
 
     def loop_matrices(self, ap, bp, gz, gu, e_a, y_z, y_u, y_a, rates, record, *,
-                      saturation: bool) -> dict:
+                      saturation: bool, t_s: float | None = None) -> dict:
         """Close the loop and build the dictionary :meth:`matrices` returns.
 
         ``ap, bp``: the plant; its input is ``p = gz z + gu u + e_a u_a``; the plant
@@ -194,9 +207,10 @@ class VibrationModel:
         the plant input ``p = Pz z + Pu u``; with the loop open (a saturated hold,
         the force held as the last input) ``Dr`` carries that one more column.  The
         dictionary also carries the output rows ``Yz``, ``Yu``, ``Ya`` themselves (what a
-        digital controller samples, :class:`~lvctrl.sim.sampled.SampledModel`).
+        digital controller samples, :class:`~lvctrl.sim.sampled.SampledModel`).  ``t_s``: the
+        instant, for a gain schedule's controller there.
         """
-        ctrl, rows, ix = self.controller, self.sensor_rows, self.idx
+        ctrl, rows, ix = self.controller_at(t_s), self.sensor_rows, self.idx
         lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
         m = gu.shape[-1]
 
@@ -220,20 +234,25 @@ def loop_force(ctrl, rows, y_z: np.ndarray, y_u: np.ndarray, y_a: np.ndarray, ct
     The sensor rows ``y = y_z z + y_u u + y_a u_a`` (``rows`` of the plant outputs)
     and a controller with direct term ``D_c`` make an algebraic loop, solved
     exactly: :math:`u_a = (1 - D_c y_a)^{-1}(C_c x_c + D_c (y_z z + y_u u))`.
-    Zero without a controller.  On one instant or a stack (leading axes: the instants).
+    Zero without a controller.  On one instant or a stack (leading axes: the instants; the
+    controller's matrices one for all, or stacked the same way: a gain schedule).
     """
     lz = np.zeros(y_z.shape[:-2] + y_z.shape[-1:])
     lu = np.zeros(y_u.shape[:-2] + y_u.shape[-1:])
     if ctrl is None:
         return lz, lu
-    dc = np.asarray(ctrl.D, dtype=float)[0]
-    denom = 1.0 - y_a[..., rows] @ dc
+    dc = np.asarray(ctrl.D, dtype=float)[..., 0, :]
+    if dc.ndim == 1:
+        denom = 1.0 - y_a[..., rows] @ dc
+        lz = np.einsum("p,...pn->...n", dc, y_z[..., rows, :])
+    else:
+        denom = 1.0 - np.einsum("...p,...p->...", y_a[..., rows], dc)
+        lz = np.einsum("...p,...pn->...n", dc, y_z[..., rows, :])
     if np.any(np.abs(denom) < 1e-12):
         raise ValueError(f"design {name!r}: the loop's direct path is singular (1 - Dc Dya = 0)")
-    lz = np.einsum("p,...pn->...n", dc, y_z[..., rows, :])
-    lz[..., ctrl_slice] += np.asarray(ctrl.C, dtype=float)[0]
+    lz[..., ctrl_slice] += np.asarray(ctrl.C, dtype=float)[..., 0, :]
     lz /= np.asarray(denom)[..., None]
-    lu = np.einsum("p,...pm->...m", dc, y_u[..., rows, :]) / np.asarray(denom)[..., None]
+    lu = np.einsum("...p,...pm->...m", dc, y_u[..., rows, :]) / np.asarray(denom)[..., None]
     return lz, lu
 
 
