@@ -206,7 +206,8 @@ def test_digital_controller_bad_input():
     import lvctrl
 
     design = _unlimited()
-    with pytest.raises(ValueError, match=r"dt: got 0.00333333 s; allowed: the 0.0025 s hold or an integer fraction"):
+    with pytest.raises(ValueError, match=r"dt: got 0.00333333 s; allowed: the 0.0025 s hold, an integer fraction "
+                                         r"of it or an integer multiple of it"):
         lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 300),
                       feedback="positive")
     with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit; allowed: the 0.0025 s hold"):
@@ -374,5 +375,40 @@ def test_nonlinear_law_bad_input():
                         outputs=["actuator_n"], states=1)
     with pytest.raises(ValueError, match=r"controller: got an input 'nope', which no plant output is"):
         lvctrl.verify(PID, span_s=SPAN, lateral=False, controller=bad)
-    with pytest.raises(ValueError, match=r"a nonlinear law flies one seed at a time"):
+    with pytest.raises(ValueError, match=r"flies one seed at a time"):
         lvctrl.verify(PID, span_s=SPAN, lateral=False, controller=_as_nlsys(kd), seeds=[0, 1])
+
+
+def test_a_digital_period_of_several_holds_holds_its_force_and_approaches_the_continuous_loop():
+    # dt = the hold (1/400 s) on the per-hold law path (sim.sampled.PeriodLaw) equals the
+    # hold-map path (SampledModel) to 1e-9; at dt = 2 and 4 holds (200 and 100 Hz) the force
+    # is held over each period (the records of one period equal) and the payload RMS moves
+    # away from the continuous controller's, further at 100 Hz than at 200 Hz
+    from lvctrl.design.registry import StateSpaceSpec
+    from lvctrl.sim.axial import AxialModel
+    from lvctrl.sim.engine import noise_draws, simulate_law, span_flight
+    from lvctrl.sim.loop import OPEN_LOOP
+    from lvctrl.sim.sampled import PeriodLaw
+
+    design = _unlimited()
+    veh = lvctrl.load_vehicle()
+    k0, k1 = int(SPAN[0] * 400), int(SPAN[1] * 400)
+    flight, samples = span_flight(veh, k0, k1)
+    draws = noise_draws(k0, k1, 0, None)
+    open_loop = AxialModel(design, veh, OPEN_LOOP)
+    kd = _discrete_pid(1 / 400)
+    real = StateSpaceSpec.from_lti(kd, "positive").realization()
+    one = simulate_law(open_loop, flight, draws, SPAN[0], PeriodLaw(real, open_loop.output_names, 1 / 400),
+                       samples=samples)
+    lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
+    np.testing.assert_allclose(one["actuator_n"], lin.actuator_n, rtol=0, atol=1e-9 * np.max(np.abs(lin.actuator_n)))
+    cont = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0))
+    err = {}
+    for m in (2, 4):
+        r = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(m / 400),
+                          feedback="positive")
+        f = r.actuator_n[: (r.actuator_n.size // m) * m].reshape(-1, m)
+        assert np.allclose(f, f[:, :1], rtol=1e-12, atol=0) and not np.allclose(f[1:, 0], f[:-1, 0])
+        assert r.stable and r.frozen_stable
+        err[m] = abs(r.payload_rms_g / cont.payload_rms_g - 1)
+    assert err[4] > err[2] > 0

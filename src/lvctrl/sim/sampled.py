@@ -1,6 +1,7 @@
 r"""A digital controller on either loop: the continuous plant sampled by a flight computer.
 
-A discrete-time controller of period ``dt`` (the 1/400 s hold ``T``, or ``T / k``) reads
+A discrete-time controller of period ``dt`` (the 1/400 s hold ``T``, or ``T / k``; a period of
+several holds, ``m T``, flies as a :class:`PeriodLaw` on the engine's per-hold law path) reads
 its sensors at each sample, :math:`y_i = Y_z z_i + Y_u u + Y_a f_i` (the plant's output
 rows, the algebraic loop through the sensor's feed-through of the force solved exactly),
 and holds its force until the next one:
@@ -28,16 +29,71 @@ import numpy as np
 from .engine import zoh
 from .loop import Coefficients
 
-__all__ = ["SampledModel", "sub_steps"]
+__all__ = ["SampledModel", "sub_steps", "period_holds", "PeriodLaw"]
+
+_ALLOWED_DT = "the {ts:g} s hold, an integer fraction of it or an integer multiple of it"
 
 
 def sub_steps(dt: float, ts: float) -> int:
-    """How many controller periods ``dt`` make one hold ``ts``, or a ``ValueError``."""
+    """How many controller periods ``dt`` make one hold ``ts`` (1 for a period of several
+    holds: :func:`period_holds`), or a ``ValueError``."""
+    if period_holds(dt, ts) > 1:
+        return 1
     k = int(round(ts / dt)) if dt > 0 else 0
     if k < 1 or abs(k * dt - ts) > 1e-9 * ts:
-        raise ValueError(f"dt: got {dt:g} s; allowed: the {ts:g} s hold or an integer fraction of it "
-                         f"(1/{1 / ts:g} s / k)")
+        raise ValueError(f"dt: got {dt:g} s; allowed: " + _ALLOWED_DT.format(ts=ts))
     return k
+
+
+def period_holds(dt: float, ts: float) -> int:
+    """How many holds ``ts`` make one controller period ``dt`` (1 for a period of a hold or
+    less), or a ``ValueError`` for a period longer than a hold but not a multiple of it."""
+    if not dt > ts * (1 + 1e-9):
+        return 1
+    m = int(round(dt / ts))
+    if abs(m * ts - dt) > 1e-9 * dt:
+        raise ValueError(f"dt: got {dt:g} s; allowed: " + _ALLOWED_DT.format(ts=ts))
+    return m
+
+
+class PeriodLaw:
+    """A linear digital controller whose period is ``m`` holds (``dt = m T``), as the
+    engine's per-hold law (:func:`lvctrl.sim.engine.simulate_law`): at every m-th hold it
+    samples its sensors (the loop through an accelerometer's feed-through of the force
+    solved in closed form), computes its force and updates its state; in between it holds
+    both.  ``ctrl``: a :class:`~lvctrl.design.registry.Realization` in lvctrl's ``u = K y``."""
+
+    def __init__(self, ctrl, outputs, hold_s: float):
+        self.m = period_holds(ctrl.dt, hold_s)
+        if getattr(ctrl, "delay", False):
+            raise ValueError("computation_delay: got True with a period of several holds; allowed: False "
+                             "(the force is computed at its sample and held for the period)")
+        for name in ctrl.input_labels:
+            if name not in outputs:
+                raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
+                                 f"allowed: {', '.join(outputs)}")
+        self.sensor_index = [list(outputs).index(name) for name in ctrl.input_labels]
+        self.a, self.b = np.asarray(ctrl.A, dtype=float), np.asarray(ctrl.B, dtype=float)
+        self.c, self.d = np.asarray(ctrl.C, dtype=float)[0], np.asarray(ctrl.D, dtype=float)[0]
+        self.name = getattr(ctrl, "name", "controller")
+        self.count, self.held = 0, 0.0
+
+    def initial_state(self) -> np.ndarray:
+        self.count, self.held = 0, 0.0
+        return np.zeros(self.a.shape[0])
+
+    def force(self, t: float, x: np.ndarray, y0: np.ndarray, ya: np.ndarray, guess: float) -> float:
+        if self.count % self.m == 0:
+            den = 1.0 - self.d @ ya
+            if abs(den) < 1e-12:
+                raise ValueError(f"controller {self.name!r}: the loop's direct path is singular (1 - Dd Dya = 0)")
+            self.held = float((self.c @ x + self.d @ y0) / den)
+        return self.held
+
+    def update(self, t: float, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        sample = self.count % self.m == 0
+        self.count += 1
+        return self.a @ x + self.b @ y if sample else x
 
 
 class SampledModel:
@@ -52,6 +108,9 @@ class SampledModel:
         self.limit = design.actuator.limit_n
         ts = vehicle.environment.sample_time_s
         self.k = sub_steps(ctrl.dt, ts)
+        #: holds per controller period (more than 1: only :meth:`period_map` is built here;
+        #: the flight runs such a controller as a :class:`PeriodLaw`)
+        self.period_holds = period_holds(ctrl.dt, ts)
         if self.limit is not None and self.k > 1:
             raise ValueError(f"dt: got {ctrl.dt:g} s with a force limit; allowed: the {ts:g} s hold "
                              "(the limiter clamps the force of a whole hold), or no limit")
@@ -177,9 +236,21 @@ class SampledModel:
         cr[:, -1] = mats["Dr_sat"][:, m]
         return cr, mats["Dr_sat"][:, :m]
 
+    def period_map(self, coef: Coefficients) -> np.ndarray:
+        """The state map over one controller period at ``coef`` (the hold map for a period
+        of a hold or less; for ``dt = m T`` one sub-step of ``dt``): its eigenvalues decide
+        the frozen loop's stability."""
+        if self.period_holds == 1:
+            return self._hold(coef)[1]
+        mats, sens, f_xi, f_u, nd = self._pieces(coef)
+        return self._sub_map(mats, sens, f_xi, f_u, nd, self.dctrl.dt)[0][0]
+
     def hold_transitions(self, coefs: list, ts: float) -> tuple[list, tuple]:
         """Per coefficient set the engine's matrices (record rows ``Cr, Dr``, the force
         ``Lz, Lu``) and the stacked hold transitions ``(Phi, Gamma, Phi_h, Gamma_h)``."""
+        if self.period_holds > 1:
+            raise ValueError(f"dt: got {self.dctrl.dt:g} s, {self.period_holds} holds; the hold maps are of "
+                             "one hold: a longer period flies as a PeriodLaw (lvctrl.sim.verify does)")
         out, stacks = [], [[], [], [], []]
         for coef in coefs:
             mats, phi, gam, phi_h, gam_h = self._hold(coef)

@@ -29,6 +29,7 @@ from ..flight.ascent import Flight, fly
 from ..flight.environment import couple
 from ..flight.environment import environment as make_environment
 from ..model.massprops import COMPONENTS, component_masses
+from ..model.plant import OUTPUTS as PLANT_OUTPUTS
 from ..model.vehicle import Vehicle, resolve_vehicle
 from ..outputs import atomic_open
 from .axial import AxialModel
@@ -58,7 +59,7 @@ from .metrics import (
     transmission_ratio,
 )
 from .nonlinear import NonlinearLaw, is_nonlinear_law
-from .sampled import SampledModel
+from .sampled import PeriodLaw, SampledModel, period_holds
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
            "baseline_design", "SimulationRecord"]
@@ -103,11 +104,11 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
     coef = Coefficients(t_s=design.design_time_s, masses_kg=m.as_array(),
                         stage_index=int(m.stage_index), motor_scale=1.0, aero_scale=1.0,
                         resonant_on=False)
-    if isinstance(model, SampledModel):  # the hold map's eigenvalues inside the unit circle
-        _, (phi, _, _, _) = model.hold_transitions([coef], vehicle.environment.sample_time_s)
+    if isinstance(model, SampledModel):  # the period map's eigenvalues inside the unit circle
+        phi = model.period_map(coef)
         keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
-        lam = np.max(np.abs(np.linalg.eigvals(phi[0][np.ix_(keep, keep)])))
-        rate = float(np.log(max(lam, 1e-300)) / vehicle.environment.sample_time_s)
+        lam = np.max(np.abs(np.linalg.eigvals(phi[np.ix_(keep, keep)])))
+        rate = float(np.log(max(lam, 1e-300)) / (model.period_holds * vehicle.environment.sample_time_s))
         return rate < 0.0, rate
     a = model.matrices(coef, scaled=False)["A"]
     keep = np.r_[np.arange(8), np.arange(model.idx["ctrl"].start, model.n)]
@@ -583,11 +584,20 @@ def verify(
     t0 = k0 * ts
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
           "points_per_hold": check_points_per_hold(points_per_hold)}
+    outputs = PLANT_OUTPUTS
     if is_nonlinear_law(controller):
-        return _verify_law(design, veh, controller, feedback, k0, k1, seed, white_noise, coupled, kw, lateral,
-                           seeds, computation_delay)
+        if computation_delay:
+            raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
+        return _verify_law(design, veh, NonlinearLaw(controller, outputs, ts, feedback),
+                           linearized_law(controller, feedback), k0, k1, seed, white_noise, coupled, kw, lateral,
+                           seeds)
     ctrl = (None if controller is None
             else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
+    own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
+        controller_realization(design, vehicle=veh)
+    if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
+        return _verify_law(design, veh, PeriodLaw(own, outputs, ts), own, k0, k1, seed, white_noise, coupled,
+                           kw, lateral, seeds)
     lat_ctrl = (None if lateral_controller is None
                 else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
     if seeds is not None:
@@ -609,18 +619,20 @@ def verify(
                    frozen_stability(design, veh, ctrl), flight, lat)
 
 
-def _verify_law(design: Design, veh: Vehicle, sys, feedback: str, k0: int, k1: int, seed, white_noise, coupled,
-                kw: dict, lateral: bool, seeds, delay: bool) -> VerificationResult:
-    """:func:`verify` with a nonlinear law (:mod:`lvctrl.sim.nonlinear`) on the axial loop:
-    the open loop closed by the law stepped once per hold (:func:`~lvctrl.sim.engine.simulate_law`)."""
-    if seeds is not None or kw["points_per_hold"] != 1 or delay:
-        raise ValueError("controller: a nonlinear law flies one seed at a time, its records at mid-hold, "
-                         "with no computation delay; allowed: seeds=None, points_per_hold=1, "
-                         "computation_delay=False")
+def _verify_law(design: Design, veh: Vehicle, law, frozen_ctrl, k0: int, k1: int, seed, white_noise, coupled,
+                kw: dict, lateral: bool, seeds) -> VerificationResult:
+    """:func:`verify` with a law stepped once per hold on the axial loop (a nonlinear law,
+    :mod:`lvctrl.sim.nonlinear`, or a digital controller of a period of several holds,
+    :class:`~lvctrl.sim.sampled.PeriodLaw`): the open loop closed by it
+    (:func:`~lvctrl.sim.engine.simulate_law`); ``frozen_ctrl`` the linear controller whose
+    frozen loop is checked."""
+    if seeds is not None or kw["points_per_hold"] != 1:
+        raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
+                         "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
+                         "points_per_hold=1")
     ts = veh.environment.sample_time_s
     t0 = k0 * ts
     open_loop = AxialModel(design, veh, OPEN_LOOP)
-    law = NonlinearLaw(sys, open_loop.output_names, ts, feedback)
     draws = noise_draws(k0, k1, seed, white_noise)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled, seed if white_noise is None else None, kw)
     opts = {k: v for k, v in kw.items() if k != "points_per_hold"}
@@ -635,7 +647,7 @@ def _verify_law(design: Design, veh: Vehicle, sys, feedback: str, k0: int, k1: i
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"], shared, None, kw)
            if lateral else None)
     return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
-                   frozen_stability(design, veh, linearized_law(sys, feedback)), flight, lat)
+                   frozen_stability(design, veh, frozen_ctrl), flight, lat)
 
 
 def linearized_law(sys, feedback: str = "negative"):
