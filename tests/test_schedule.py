@@ -144,3 +144,22 @@ def test_bad_schedules_name_the_file_and_key(tmp_path, change, message):
     with pytest.raises(FileFormatError, match=message) as err:
         lvctrl.load_design(path)
     assert str(path) in str(err.value)
+
+
+def test_compare_says_whether_scheduling_helps(capsys):
+    # a scheduled design beside its fixed twin: the change against the twin seed by seed,
+    # as the two designs' verify numbers on each seed give it
+    from lvctrl.cli import main
+    from lvctrl.studies.compare import compare
+
+    span = (25.0, 30.0)
+    files = [ROOT / "designs" / "lqg_32hz.toml", ROOT / "designs" / "lqg_32hz_scheduled.toml"]
+    rows = compare(files, seeds=2, span_s=span, workers=1, lateral=False)
+    assert rows[0].vs_fixed is None and rows[1].fixed_twin == "lqg_32hz"
+    fixed = [lvctrl.verify(files[0], span_s=span, seed=s, lateral=False) for s in range(2)]
+    sched = [lvctrl.verify(files[1], span_s=span, seed=s, lateral=False) for s in range(2)]
+    want = np.mean([100 * (b.sub_rms_g / a.sub_rms_g - 1) for a, b in zip(fixed, sched)])
+    assert rows[1].vs_fixed["sub_rms_g"].mean == pytest.approx(want, rel=1e-9)
+    assert main(["compare", *map(str, files), "--seeds", "2", "--span", "25:30", "--workers", "1", "--no-lateral",
+                 "--quiet"]) == 0
+    assert "# lqg_32hz_scheduled against its fixed twin lqg_32hz (seed by seed): payload" in capsys.readouterr().out

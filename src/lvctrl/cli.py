@@ -239,6 +239,11 @@ def _cmd_compare(args) -> int:
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
     print(format_table(rows, markdown=args.markdown))
+    from .studies.compare import format_schedule_report
+
+    report = format_schedule_report(rows)
+    if report:
+        print(report)
     if args.csv:
         write_csv(rows, args.csv)
         print(f"# wrote {args.csv}")

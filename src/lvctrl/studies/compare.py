@@ -86,6 +86,11 @@ class ComparisonRow:
     #: (:class:`SeedSpectra`)
     srs: object = None
     baseline_srs: object = None
+    #: a gain-scheduled design beside its fixed twin in the same comparison (the same
+    #: design without the schedule): the twin's name and the changes (%) against it, seed
+    #: by seed, of the payload and sub-component RMS and the force RMS (Statistics)
+    fixed_twin: str | None = None
+    vs_fixed: dict | None = None
 
     def __getattr__(self, name: str):
         stats = self.__dict__.get("stats", {})
@@ -299,8 +304,50 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
             frozen_stable_instants=frozen_stability(d, vehicle=veh),
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
             mpe=environment_limit(d.name, mine, span, mpe_p, mpe_confidence) if mpe else None,
-            baseline_mpe=base_mpe, srs=shock(d), baseline_srs=shock(base), **extra))
+            baseline_mpe=base_mpe, srs=shock(d), baseline_srs=shock(base), **extra,
+            **_against_fixed(d, designs, by)))
     return rows
+
+
+#: what a scheduled design is compared with its fixed twin on
+SCHEDULE_METRICS = ("payload_rms_g", "sub_rms_g", "actuator_rms_n")
+
+
+def _fixed_twin(design: Design, designs: list):
+    """The design of ``designs`` that is ``design`` without its gain schedule, or None."""
+    if not design.schedule:
+        return None
+    bare = dataclasses.replace(design, name="", description="", source="", schedule=(),
+                               schedule_mode="interpolate")
+    for other in designs:
+        if not other.schedule and dataclasses.replace(other, name="", description="", source="",
+                                                      schedule_mode="interpolate") == bare:
+            return other
+    return None
+
+
+def _against_fixed(design: Design, designs: list, by: dict) -> dict:
+    """``fixed_twin`` and ``vs_fixed`` of a scheduled design's row (empty if it has no twin here)."""
+    twin = _fixed_twin(design, designs)
+    if twin is None:
+        return {}
+    mine, theirs = by[id(design)], by[id(twin)]
+    return {"fixed_twin": twin.name,
+            "vs_fixed": {m: Statistic.of(percent_change([r[m] for r in mine], [r[m] for r in theirs]))
+                         for m in SCHEDULE_METRICS}}
+
+
+def format_schedule_report(rows: list[ComparisonRow]) -> str:
+    """One line per scheduled design compared with its fixed twin (empty if none): does
+    scheduling help?"""
+    lines = []
+    for r in rows:
+        if r.vs_fixed is None:
+            continue
+        parts = [f"{label} {r.vs_fixed[m].mean:+.1f} ± {r.vs_fixed[m].ci95:.1f} %"
+                 for m, label in zip(SCHEDULE_METRICS, ("payload", "sub-component", "force"))]
+        lines.append(f"# {r.design} against its fixed twin {r.fixed_twin} (seed by seed): " + ", ".join(parts))
+    return "\n".join(lines)
 
 
 def _csv_values(r: ComparisonRow) -> dict:
