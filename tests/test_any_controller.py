@@ -338,9 +338,12 @@ def test_a_nonlinear_law_that_is_linear_flies_as_the_digital_controller():
         np.testing.assert_allclose(law.accel_g[c], lin.accel_g[c], rtol=0,
                                    atol=1e-9 * np.max(np.abs(lin.accel_g[c])))
     np.testing.assert_allclose(law.actuator_n, lin.actuator_n, rtol=0, atol=1e-9 * np.max(np.abs(lin.actuator_n)))
-    # the law's RMS is the continuous signal's (the hold integrals), the hold map's the samples'
-    assert law.rms_continuous and not lin.rms_continuous
-    assert law.payload_rms_g == pytest.approx(lin.payload_rms_g, rel=2e-2)
+    # both RMS are the continuous signals' (the hold integrals): the law path's from the open
+    # loop's factors with its force held, the hold map's from the sampled loop's own
+    # (SampledModel.mean_square_factors): the same to 1e-9
+    assert law.rms_continuous and lin.rms_continuous
+    for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n"):
+        assert getattr(law, key) == pytest.approx(getattr(lin, key), rel=1e-9), key
     assert law.frozen_stable and law.stable
 
 
@@ -364,6 +367,13 @@ def test_a_saturating_law_flies_as_the_force_limit():
     np.testing.assert_allclose(law.actuator_n, ref.actuator_n, rtol=0, atol=1e-7 * 800.0)
     np.testing.assert_allclose(law.accel_g["payload"], ref.accel_g["payload"], rtol=0,
                                atol=1e-7 * np.max(np.abs(ref.accel_g["payload"])))
+    # and the continuous-time RMS through the saturated holds (the limit held as an input)
+    assert law.payload_rms_g == pytest.approx(ref.payload_rms_g, rel=1e-7)
+    assert law.actuator_rms_n == pytest.approx(ref.actuator_rms_n, rel=1e-7)
+    # a controller faster than the hold (4 kHz) keeps the RMS of its samples, and says so
+    fast = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_discrete_pid(1 / 4000),
+                         feedback="positive")
+    assert not fast.rms_continuous and "RMS over the 400 Hz mid-hold samples" in fast.report()
 
 
 def test_nonlinear_law_bad_input():

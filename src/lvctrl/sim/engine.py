@@ -28,10 +28,12 @@ over a hold from ``[z; u]`` at its start is
 
 (Van Loan's integral).  lvctrl factors it, ``W = C C^T`` with ``C`` the first
 :data:`MEAN_SQUARE_TERMS` coefficients of ``h Psi(tau)`` in the Legendre polynomials
-orthonormal on the hold (:func:`mean_square_rows`), so that the compiled recursion
-takes ``[z; u] C`` as extra record columns and the hold's mean square is their sum
-of squares: equal to Van Loan's closed form to about 1e-7 relative
-(``tests/test_loads.py``), at the cost of those few columns per hold.
+orthonormal on the hold (:func:`mean_square_rows`; the coefficients fitted to
+``h Psi`` at :data:`MEAN_SQUARE_SAMPLES` + 1 points), so that the compiled recursion
+forms ``[z; u] ((1 - lam) C_L + lam C_E)`` per hold (the block's two ends interpolated
+as the transitions are) and the hold's mean square is its sum of squares: equal to Van
+Loan's closed form to 2e-5 relative (``tests/test_loads.py``), at the cost of those few
+products per hold.
 
 **What is exact.** For frozen coefficients the result is the exact response to
 the held noise, the held thrust, drag and gust and the 50 Hz resonant burn (an
@@ -496,7 +498,9 @@ class Transitions:
             if self.points > 1:
                 self.psi_s = node_transitions(mats["A_sat"][None], mats["B_sat"][None], self.ts, self.points)[0]
                 self.h_s = np.hstack([self.cr_s, self.dr_s])
-            if self.ms_rows:
+            if "ms_s" in mats:  # a digital controller's loop gives its own
+                self.ms_s = mats["ms_s"]
+            elif self.ms_rows:
                 h_s = np.hstack([self.cr_s, self.dr_s])[self.ms_rows]
                 self.ms_s = mean_square_rows(mean_square_step(mats["A_sat"][None], mats["B_sat"][None], self.ts),
                                              h_s[None])[0]
@@ -1036,13 +1040,22 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
         step = mean_square_step(a, b, ts)
         stacked = zoh_many(a, b, ts, step)
 
-    def make_saturated(key):
+    def make_saturated(key, ms_kept=None):
         if sampled:
-            return _rows(model.saturated_transitions(coefs[key]), rows)
+            out = _rows(model.saturated_transitions(coefs[key]), rows)
+            if ms_kept:  # the sampled loop's own factors, on [xi; u; limit]
+                out["ms_s"] = model.mean_square_factors(coefs[key], [rows[i] for i in ms_kept], held=True)
+            return out
         return _rows(model.matrices(coefs[key], scaled=True, saturation=True), rows)
 
+    def sampled_factors(ms_kept):
+        """A digital controller's hold mean-square factors at every edge, or None where its
+        loop does not give them (:meth:`lvctrl.sim.sampled.SampledModel.mean_square_factors`)."""
+        got = [model.mean_square_factors(coefs[k], [rows[i] for i in ms_kept]) for k in keys]
+        return None if any(g is None for g in got) else np.stack(got)
+
     return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points,
-                 None if sampled else ms_rows, None if sampled else step)
+                 ms_rows, None if sampled else step, sampled_factors if sampled else None)
 
 
 def _point_rows(h: np.ndarray, psi: np.ndarray) -> np.ndarray:
@@ -1065,10 +1078,11 @@ class Edges:
     record rows and force rows; ``coefs`` the coefficients of each key ``(k, side)``."""
 
     def __init__(self, keys: list, coefs: dict, mats: dict, stacked: tuple, ts: float, make_saturated,
-                 points: int = 1, ms_rows: list | None = None, step: np.ndarray | None = None):
+                 points: int = 1, ms_rows: list | None = None, step: np.ndarray | None = None,
+                 factors=None):
         """``ms_rows``: the record rows whose hold mean squares are integrated
-        (:func:`mean_square_rows` of every edge from its ``step``, ``ms``; None or empty:
-        none)."""
+        (:func:`mean_square_rows` of every edge from its ``step``, or ``factors(rows)`` (a
+        digital controller's loop, stacked or None), ``ms``; None or empty: none)."""
         self.keys, self.coefs, self.ts, self.points = keys, coefs, ts, points
         self.index = {k: i for i, k in enumerate(keys)}
         self.phi, self.gam, self.phi_h, self.gam_h = stacked
@@ -1084,8 +1098,14 @@ class Edges:
             self.psi = node_transitions(np.stack([mats[k]["A"] for k in keys]),
                                         np.stack([mats[k]["B"] for k in keys]), ts, points)
             self.h = np.concatenate([self.cr, self.dr], axis=2)
-        self.ms = None if self.ms_rows is None else mean_square_rows(
-            step, np.concatenate([self.cr, self.dr], axis=2)[:, self.ms_rows])
+        if self.ms_rows is None:
+            self.ms = None
+        elif step is not None:
+            self.ms = mean_square_rows(step, np.concatenate([self.cr, self.dr], axis=2)[:, self.ms_rows])
+        else:
+            self.ms = None if factors is None else factors(self.ms_rows)
+            if self.ms is None:
+                self.ms_rows = None
         self._own_rows: dict = {}
 
     def transitions(self, k: int, side: int) -> Transitions:
@@ -1093,7 +1113,7 @@ class Edges:
         key = (k, side)
         if key not in self._trans:
             i = self.index[key]
-            make = (lambda: self._make_saturated(key)) if self._make_saturated else None
+            make = (lambda: self._make_saturated(key, self.ms_rows)) if self._make_saturated else None
             self._trans[key] = Transitions(self._mats[key], (self.phi[i], self.gam[i], self.phi_h[i],
                                                               self.gam_h[i]), self.ts, make, self.points,
                                            self.ms_rows)

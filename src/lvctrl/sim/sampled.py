@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .engine import zoh
+from .engine import mean_square_rows, mean_square_step, zoh
 from .loop import Coefficients
 
 __all__ = ["SampledModel", "sub_steps", "period_holds", "PeriodLaw"]
@@ -235,6 +235,31 @@ class SampledModel:
             return cr, mats["Dr_sat"]
         cr[:, -1] = mats["Dr_sat"][:, m]
         return cr, mats["Dr_sat"][:, :m]
+
+    def mean_square_factors(self, coef: Coefficients, rows: list, held: bool = False) -> np.ndarray | None:
+        """The hold mean-square factors (:func:`lvctrl.sim.engine.mean_square_rows`) of the record
+        rows ``rows`` (of :attr:`record_names`) on ``[xi; u]`` (``held``: ``[xi; u; limit]``, the
+        force held at the limit), or None unless the period is the hold.
+
+        Over the hold the structure moves with the force computed at its start,
+        ``f = F_xi xi + F_u u`` (or the limit), held: the open loop's factors on
+        ``[z; u; f]`` mapped back through that law."""
+        if self.k != 1 or self.period_holds != 1:
+            return None
+        mats, _, f_xi, f_u, _ = self._pieces(coef)
+        a, b = mats["A_sat"], mats["B_sat"]
+        n0, m = self.n0, b.shape[1] - 1
+        h = np.hstack([mats["Cr_sat"], mats["Dr_sat"]])[rows]
+        c_open = mean_square_rows(mean_square_step(a[None], b[None], self.vehicle.environment.sample_time_s),
+                                  h[None])[0]
+        law = np.zeros((n0 + m + 1, self.n + m + (1 if held else 0)))
+        law[:n0, :n0] = np.eye(n0)
+        law[n0:n0 + m, self.n:self.n + m] = np.eye(m)
+        if held:
+            law[n0 + m, self.n + m] = 1.0
+        else:
+            law[n0 + m, :self.n], law[n0 + m, self.n:] = f_xi, f_u
+        return law.T @ c_open
 
     def period_map(self, coef: Coefficients) -> np.ndarray:
         """The state map over one controller period at ``coef`` (the hold map for a period
