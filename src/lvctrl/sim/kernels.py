@@ -169,6 +169,15 @@ def _workspace(n, m, r):
     return pg, pg[:n], pg[n:], np.empty((n + m, r)), np.empty(n), np.empty(m), np.empty(n), np.empty(m)
 
 
+def _block_setup(pk, n, m, r, msc):
+    """A block's constants (:func:`_unpack`) and one hold's work arrays (:func:`_workspace`,
+    and the mean squares' ``aw``, ``cm``), as both recursions start."""
+    phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
+    pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
+    return (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+            pg, ph, ga, pr, lz, q, y, uj, np.empty(msc.shape[2]), np.empty((msc.shape[1], msc.shape[2])))
+
+
 def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
     """Advance every seed over a block and record it.
 
@@ -187,12 +196,10 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
     seeds, n = zt.shape
     length = w.shape[1]
     m = w.shape[2] + x.shape[1]
-    r = rec.shape[2]
-    phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
-    pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
+    (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+     pg, ph, ga, pr, lz, q, y, uj, aw, cm) = _block_setup_c(pk, n, m, rec.shape[2], msc)
     keep = zs.shape[0] > 0
     squares = msc.shape[2] > 0
-    aw, cm = np.empty(msc.shape[2]), np.empty(msc.shape[1:])
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
@@ -225,12 +232,10 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
     n = z.shape[0]
     length = w.shape[0]
     m = w.shape[1] + x.shape[1]
-    r = rec.shape[1]
-    phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
-    pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
+    (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+     pg, ph, ga, pr, lz, q, y, uj, aw, cm) = _block_setup_c(pk, n, m, rec.shape[1], msc)
     u5 = np.empty(m + 1)
     squares = msc.shape[2] > 0
-    aw, cm = np.empty(msc.shape[2]), np.empty(msc.shape[1:])
     for j in range(length):
         lam = (j + 0.5) / length
         _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
@@ -259,6 +264,7 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
 _unpack_c, _workspace_c, _mean_squares_c, _hold_factors_c = _unpack, _workspace, _mean_squares, _hold_factors
+_block_setup_c = _block_setup
 
 
 def numba_kernels():
@@ -266,7 +272,7 @@ def numba_kernels():
     numba.  The fallback when the C extension was not built: numba's first call in a
     process costs about 0.3 s (its compiler and the cached code loaded), the C one nothing."""
     global _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c, _unpack_c, _workspace_c
-    global _mean_squares_c, _hold_factors_c
+    global _mean_squares_c, _hold_factors_c, _block_setup_c
     try:
         from numba import njit
     except ImportError:  # pragma: no cover
@@ -276,6 +282,7 @@ def numba_kernels():
     _inputs_c, _head_c, _step_c = helper(_inputs), helper(_head), helper(_step)
     _unpack_c, _workspace_c = helper(_unpack), helper(_workspace)
     _mean_squares_c, _hold_factors_c = helper(_mean_squares), helper(_hold_factors)
+    _block_setup_c = helper(_block_setup)
     return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
 
 
