@@ -163,3 +163,35 @@ def test_compare_says_whether_scheduling_helps(capsys):
     assert main(["compare", *map(str, files), "--seeds", "2", "--span", "25:30", "--workers", "1", "--no-lateral",
                  "--quiet"]) == 0
     assert "# lqg_32hz_scheduled against its fixed twin lqg_32hz (seed by seed): payload" in capsys.readouterr().out
+
+
+def test_an_interpolated_lqg_takes_the_observer_model_of_the_current_instant():
+    # between two points an LQG flies its interpolated gains K, L on the plant frozen at the
+    # current instant: A - B_u K - L C + L D_u K with that plant (design_plant there), not
+    # an interpolation of the two points' controllers; at a point it is that point's LQG
+    from lvctrl.design.controllers import build_controller, controller_realization, design_plant
+    from lvctrl.design.registry import lqg_gains
+
+    q = lvctrl.load_design(ROOT / "designs" / "lqg_32hz.toml")
+    qs = lvctrl.schedule(q, [20.0, 60.0])
+    sched = controller_realization(qs)
+    k = [lqg_gains(design_plant(q, t), q.controller, q.sensor.output) for t in (20.0, 60.0)]
+    w = 0.25
+    kk = k[0][0] + w * (k[1][0] - k[0][0])
+    ll = k[0][1] + w * (k[1][1] - k[0][1])
+    p = design_plant(q, 30.0)
+    row, u = p.output_labels.index(q.sensor.output), p.input_labels.index("actuator_n")
+    want = p.A - p.B[:, [u]] @ kk - ll @ p.C[[row]] + ll @ p.D[[row]][:, [u]] @ kk
+    got = sched.at(30.0)
+    np.testing.assert_allclose(got.A, want, rtol=1e-12, atol=1e-9 * np.max(np.abs(want)))
+    np.testing.assert_allclose(got.C, -kk, rtol=1e-12)
+    # the engine's own plant at that instant gives the same controller (its reduced chain
+    # is the design plant's, to rounding)
+    from lvctrl.model.massprops import component_masses
+    from lvctrl.sim.axial import AxialModel
+
+    model = AxialModel(qs, lvctrl.load_vehicle())
+    a, b, c, d, _ = model.plant(component_masses(30.0, model.vehicle).as_array())
+    np.testing.assert_allclose(sched.at(30.0, (a, b, c, d)).A, want, rtol=1e-9, atol=1e-9 * np.max(np.abs(want)))
+    np.testing.assert_allclose(build_controller(qs, t_s=60.0).A, build_controller(
+        dataclasses.replace(q, design_time_s=60.0)).A, rtol=1e-12, atol=1e-9)

@@ -169,9 +169,24 @@ def _scheduled(design: Design, veh, ctx: BuildContext):
 
     reals = [build(p.controller, p.t_s) for p in design.schedule]
     by_spec = not asked and spec_interpolable(design.controller)
+    observer = None
+    if design.controller_type == "lqg" and not wash:  # gains interpolated, the observer on the plant of now
+        from .registry import lqg_gains
+
+        gains = [lqg_gains(design_plant(design, p.t_s, vehicle=veh), p.controller, design.sensor.output)
+                 for p in design.schedule]
+        plant0 = design_plant(design, vehicle=veh)
+
+        def plant_at(t):
+            p = design_plant(design, t, vehicle=veh)
+            return p.A, p.B, p.C, p.D
+
+        observer = {"k": np.array([g[0] for g in gains]), "ell": np.array([g[1] for g in gains]),
+                    "row": plant0.output_labels.index(design.sensor.output),
+                    "u": plant0.input_labels.index("actuator_n"), "plant_at": plant_at}
     return ControllerSchedule([p.t_s for p in design.schedule], reals, design.schedule_mode,
                               [p.controller for p in design.schedule] if by_spec else None,
-                              build if by_spec else None)
+                              build if by_spec else None, observer)
 
 
 def as_controller(controller, feedback: str | None):

@@ -24,7 +24,7 @@ from ..validation import FileFormatError, require, require_fields, table_to_data
 __all__ = [
     "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "StateSpaceSpec", "ControllerSpec", "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
-    "lqr_gain", "lqg_controller", "PERFORMANCE", "Realization", "pid_realization",
+    "lqr_gain", "lqg_controller", "lqg_gains", "lqg_observer", "PERFORMANCE", "Realization", "pid_realization",
     "ppf_realization", "SENSORS", "LATERAL_SENSORS", "with_washout",
 ]
 
@@ -367,22 +367,33 @@ def kalman_gain(a: np.ndarray, c: np.ndarray, g: np.ndarray, d_w: np.ndarray, qn
     return (p @ c.T + nn) @ np.linalg.inv(r), p
 
 
-def lqg_controller(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
-    """LQR gain on the exact Kalman estimate from one sensor (:func:`kalman_gain`)."""
+def lqg_gains(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
+    """``(K, L)``: the LQR gain (:func:`lqr_gain`, or ``gain``) and the exact Kalman gain from
+    one sensor (:func:`kalman_gain`) on ``plant``."""
     k = lqr_gain(plant, spec) if gain is None else gain
     row = plant.output_labels.index(sensor_output)
-    u = plant.input_labels.index("actuator_n")
     dist = [plant.input_labels.index(n) for n in ("motor_noise_n", "aero_noise_n")]
-    c = plant.C[[row]]
-    d_u = plant.D[[row]][:, [u]]
-    d_w = plant.D[[row]][:, dist]
     qn = np.diag([spec.motor_noise_psd, spec.aero_noise_psd])
-    g = plant.B[:, dist]
-    ell, _ = kalman_gain(plant.A, c, g, d_w, qn, np.atleast_2d(spec.sensor_noise_psd))
+    ell, _ = kalman_gain(plant.A, plant.C[[row]], plant.B[:, dist], plant.D[[row]][:, dist], qn,
+                         np.atleast_2d(spec.sensor_noise_psd))
+    return np.atleast_2d(k), ell
+
+
+def lqg_observer(a, b_u, c, d_u, k, ell):
+    """The LQG controller's state matrix ``A - B_u K - L C + L D_u K`` on the plant's model
+    ``a`` (n, n), ``b_u`` (n, 1), ``c`` (1, n), ``d_u`` (1, 1) (each may carry leading axes,
+    instants, as may the gains ``k`` (1, n), ``ell`` (n, 1))."""
+    return a - b_u @ k - ell @ c + ell @ d_u @ k
+
+
+def lqg_controller(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
+    """LQR gain on the exact Kalman estimate from one sensor (:func:`lqg_gains`)."""
+    k, ell = lqg_gains(plant, spec, sensor_output, gain)
+    row = plant.output_labels.index(sensor_output)
+    u = plant.input_labels.index("actuator_n")
     import control
 
-    bu = plant.B[:, [u]]
-    a_c = plant.A - bu @ k - ell @ c + ell @ d_u @ k
+    a_c = lqg_observer(plant.A, plant.B[:, [u]], plant.C[[row]], plant.D[[row]][:, [u]], k, ell)
     return control.ss(a_c, ell, -k, [[0.0]], inputs=[sensor_output], outputs=["actuator_n"],
                       name="lqg")
 

@@ -9,10 +9,11 @@ with its ``t_s``), flown
   the instants, the controller's states carried across the switch), or
 - ``mode = "interpolate"``: between two points the controller of the interpolated
   parameters: for PID and PPF their gains and filter frequencies and damping ratios
-  (the spec's numbers, then the controller built from them); for LQR/LQG and
-  state-space controllers their realization's matrices (each point's LQR/LQG solved on
-  the plant at its instant, so the observer's model moves with the flight between the
-  points to second order in their spacing).
+  (the spec's numbers, then the controller built from them); for an LQG its gain
+  matrices (the LQR gain K and the Kalman gain L of each point, solved on the plant at
+  its instant) with the observer's model the plant at the current instant,
+  ``A - B_u K - L C + L D_u K``; for LQR (a state-feedback gain) and state-space
+  controllers their realization's matrices.
 
 Before the first point its controller, after the last the last's.
 :class:`ControllerSchedule` is what the flight simulation flies
@@ -28,7 +29,7 @@ from typing import Callable
 
 import numpy as np
 
-from .registry import Realization
+from .registry import Realization, lqg_observer
 
 __all__ = ["ControllerSchedule", "SchedulePoint", "SCHEDULE_MODES", "interpolate_spec", "spec_interpolable"]
 
@@ -117,10 +118,16 @@ class ControllerSchedule:
         The points' specs and ``build(spec) -> Realization``: with ``mode="interpolate"``
         the controller between two points is built from their interpolated spec
         (:func:`interpolate_spec`) instead of interpolating the matrices.
+    observer : dict, optional
+        An LQG's: ``k`` (points, 1, n) and ``ell`` (points, n, 1) the gains at the points,
+        ``row`` the sensor's plant output, ``u`` the actuator's plant input and
+        ``plant_at(t) -> (A, B, C, D)`` the plant's model: with ``mode="interpolate"`` the
+        gains are interpolated and the observer built on the plant at the current instant
+        (:meth:`at` takes the plant's matrices there, or asks ``plant_at``).
     """
 
     def __init__(self, times_s, realizations, mode: str = "interpolate", specs=None,
-                 build: Callable | None = None):
+                 build: Callable | None = None, observer: dict | None = None):
         if mode not in SCHEDULE_MODES:
             raise ValueError(f"schedule mode: got {mode!r}; allowed: {', '.join(SCHEDULE_MODES)}")
         times = np.asarray(times_s, dtype=float)
@@ -139,7 +146,8 @@ class ControllerSchedule:
             if r.dt or first.dt:
                 raise ValueError("schedule: got a digital controller; allowed: continuous-time points")
         self.times_s, self.realizations, self.mode = times, reals, mode
-        self.specs, self.build = specs, build
+        self.specs, self.build, self.observer = specs, build, observer
+        self.constant = all(_same(first, r) for r in reals[1:])
 
     # what the loop reads of any controller
     @property
@@ -171,20 +179,24 @@ class ControllerSchedule:
                 kinks.append(float(t[i]))
         return tuple(kinks), ()
 
-    def at(self, t_s) -> Realization:
+    def at(self, t_s, plant=None) -> Realization:
         """The controller at ``t_s`` (a number, or an array: then the matrices stacked along
-        a leading axis, unless they are the same at every instant asked for: then one)."""
+        a leading axis, unless they are the same at every instant asked for: then one).
+        ``plant``: the plant's ``(A, B, C, D)`` at those instants (stacked like ``t_s``), for
+        an LQG's observer (else it asks its ``plant_at``)."""
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
-        if self.times_s.size == 1:
+        if self.times_s.size == 1 or self.constant:
             return self.realizations[0]
-        reals = [self._one(float(x)) for x in t]
+        reals = [self._one(float(x), None if plant is None else tuple(np.asarray(p)[i] if np.ndim(p) == 3 else p
+                                                                       for p in plant))
+                 for i, x in enumerate(t)]
         if all(r is reals[0] or _same(r, reals[0]) for r in reals[1:]):
             return reals[0]
         first = reals[0]
         return Realization(*(np.stack([getattr(r, k) for r in reals]) for k in ("A", "B", "C", "D")),
                            first.input_labels, first.state_labels, first.name, first.output_labels)
 
-    def _one(self, t: float) -> Realization:
+    def _one(self, t: float, plant=None) -> Realization:
         times, reals = self.times_s, self.realizations
         i = int(np.searchsorted(times, t, side="right")) - 1
         if i < 0:
@@ -195,6 +207,15 @@ class ControllerSchedule:
         if _same(lo, hi):
             return lo
         w = (t - times[i]) / (times[i + 1] - times[i])
+        if self.observer is not None:  # an LQG: gains interpolated, the model of now
+            obs = self.observer
+            k = obs["k"][i] + w * (obs["k"][i + 1] - obs["k"][i])
+            ell = obs["ell"][i] + w * (obs["ell"][i + 1] - obs["ell"][i])
+            a, b, c, d = obs["plant_at"](t) if plant is None else plant
+            row, u = obs["row"], obs["u"]
+            a_c = lqg_observer(a, b[:, [u]], c[[row]], d[[row]][:, [u]], k, ell)
+            return Realization(a_c, ell, -k, np.zeros((1, 1)), lo.input_labels, lo.state_labels, lo.name,
+                               lo.output_labels)
         if self.build is not None and self.specs is not None:
             return self.build(interpolate_spec(self.specs[i], self.specs[i + 1], w))
         return Realization(*(getattr(lo, k) + w * (getattr(hi, k) - getattr(lo, k)) for k in ("A", "B", "C", "D")),

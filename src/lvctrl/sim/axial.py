@@ -140,7 +140,7 @@ class AxialModel(VibrationModel):
             return cr, np.hstack([dr, d_act[:, None]])
 
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
-                                  rates, record, saturation=saturation, t_s=coef.t_s)
+                                  rates, record, saturation=saturation, t_s=coef.t_s, plant=(ap, bp, cp, dp))
 
     def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
         """:meth:`matrices` (closed loop, no saturation) at many coefficients at once.
@@ -160,7 +160,7 @@ class AxialModel(VibrationModel):
         y_z = dp @ gz
         y_z[:, :, ix["plant"]] += cp
         y_u, y_a = dp @ gu, dp @ e_a
-        ctrl = self.controller_at([c.t_s for c in coefs])
+        ctrl = self.controller_at([c.t_s for c in coefs], (ap, bp, cp, dp))
         lz, lu = loop_force(ctrl, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
         a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
                                      self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)

@@ -125,12 +125,13 @@ class VibrationModel:
         self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
                     "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
 
-    def controller_at(self, t_s):
+    def controller_at(self, t_s, plant=None):
         """The controller at flight time(s) ``t_s``: the model's own, or a gain schedule's
         value there (:class:`lvctrl.design.schedule.ControllerSchedule`: matrices stacked
-        over an array of times)."""
+        over an array of times; ``plant``, the plant's ``(A, B, C, D)`` there, for an LQG's
+        observer)."""
         ctrl = self.controller
-        return ctrl.at(t_s) if ctrl is not None and hasattr(ctrl, "at") else ctrl
+        return ctrl.at(t_s, plant) if ctrl is not None and hasattr(ctrl, "at") else ctrl
 
     def controller_changes(self) -> tuple[tuple, tuple]:
         """(kinks, switches), s: where a gain schedule's controller bends (a coefficient
@@ -198,7 +199,7 @@ class VibrationModel:
         return gz, gu, e_a, np.array([c.log_rates(scaled) for c in coefs])
 
     def loop_matrices(self, ap, bp, gz, gu, e_a, y_z, y_u, y_a, rates, record, *,
-                      saturation: bool, t_s: float | None = None) -> dict:
+                      saturation: bool, t_s: float | None = None, plant=None) -> dict:
         """Close the loop and build the dictionary :meth:`matrices` returns.
 
         ``ap, bp``: the plant; its input is ``p = gz z + gu u + e_a u_a``; the plant
@@ -210,7 +211,7 @@ class VibrationModel:
         digital controller samples, :class:`~lvctrl.sim.sampled.SampledModel`).  ``t_s``: the
         instant, for a gain schedule's controller there.
         """
-        ctrl, rows, ix = self.controller_at(t_s), self.sensor_rows, self.idx
+        ctrl, rows, ix = self.controller_at(t_s, plant), self.sensor_rows, self.idx
         lz, lu = loop_force(ctrl, rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
         m = gu.shape[-1]
 
