@@ -197,11 +197,12 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     for s in range(c["w"].shape[0]):
         alone = _free(_kernels.run_free_rec, c, slice(s, s + 1))
         assert all(np.array_equal(a[0], b[s]) for a, b in zip(alone, fast))
-    # and the recursion is the interpolated matrix one, written out in numpy:
-    # z[j+1] = (Phi0 + lam Phi') z[j] + (w0 Gam0 + w1 Gam1) u[j], u = [w sg, x]; the record at
-    # mid-hold [z, u] (w0^2 P_LL + w0 w1 P_X + w1^2 P_EE) + u (w0 D_L + w1 D_E); the force
+    # and the recursion is the interpolated matrix one, written out in numpy (the pack's
+    # slots: Gam0, dGam, P0, P1, P2, D0, dD, C_L, dC):
+    # z[j+1] = (Phi0 + lam Phi') z[j] + (Gam0 + lam dGam) u[j], u = [w sg, x]; the record at
+    # mid-hold [z, u] (P0 + lam P1 + lam^2 P2) + u (D0 + lam dD); the force
     # (lz0 + lam lz1) z + (w0 q0 + w1 q1) u; head: max |z[:4]| at the hold's start; the mean
-    # squares sum over each record's columns of ([z, u] (w0 C_L + w1 C_E))^2
+    # squares sum over each record's columns of ([z, u] (C_L + lam dC))^2
     z_end, rec, ua, head, hms = fast
     for s in range(c["w"].shape[0]):
         z = c["z0"][s].copy()
@@ -209,15 +210,14 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
             w0, w1 = 1 - lam, lam
             u = np.concatenate([c["w"][s, j] * c["sg"][j], c["x"][j]])
             xz = np.concatenate([z, u])
-            want = xz @ (w0 * w0 * c["p_ll"] + w0 * w1 * c["p_x"] + w1 * w1 * c["p_ee"]) \
-                + u @ (w0 * c["d_l"] + w1 * c["d_e"])
+            want = xz @ (c["p_ll"] + lam * c["p_x"] + lam * lam * c["p_ee"]) + u @ (c["d_l"] + lam * c["d_e"])
             np.testing.assert_allclose(rec[s, j], want, rtol=1e-10, atol=1e-10)
             f = (c["lz0"] + lam * c["lz1"]) @ z + (w0 * c["q0"] + w1 * c["q1"]) @ u
             assert ua[s, j] == pytest.approx(f, rel=1e-10, abs=1e-10)
             assert head[s, j] == pytest.approx(np.max(np.abs(z[:4])), rel=1e-12)
-            v = xz @ (w0 * c["msc"][0] + w1 * c["msc"][1])
+            v = xz @ (c["msc"][0] + lam * c["msc"][1])
             np.testing.assert_allclose(hms[s, j], [np.sum(v[:3] ** 2), np.sum(v[3:] ** 2)], rtol=1e-10)
-            z = (c["phi0"] + lam * c["dphi"]) @ z + (w0 * c["gam0"] + w1 * c["gam1"]) @ u
+            z = (c["phi0"] + lam * c["dphi"]) @ z + (c["gam0"] + lam * c["gam1"]) @ u
         np.testing.assert_allclose(z_end[s], z, rtol=1e-10, atol=1e-10)
 
 
@@ -255,7 +255,7 @@ def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
     for k in range(j):
         lam = c["lam"][k]
         u = np.concatenate([c["w"][0, k] * c["sg"][k], c["x"][k]])
-        z_free = (c["phi0"] + lam * c["dphi"]) @ z_free + ((1 - lam) * c["gam0"] + lam * c["gam1"]) @ u
+        z_free = (c["phi0"] + lam * c["dphi"]) @ z_free + (c["gam0"] + lam * c["gam1"]) @ u
     np.testing.assert_allclose(zs[j], z_free, rtol=1e-10, atol=1e-10)
     assert np.array_equal(fast[2][:j], free_rec[0, :j])
     lam = c["lam"][j]

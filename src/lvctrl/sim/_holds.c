@@ -5,10 +5,10 @@
  * each hold's interpolated transitions are formed once and applied to every seed,
  *
  *   z[j+1] = Phi_j z[j] + Gamma_j u[j],   Phi_j = Phi0 + lam_j dPhi,
- *   Gamma_j = (1 - lam_j) Gamma0 + lam_j Gamma1,   u[j] = [w[j] sg[j], x[j]],
+ *   Gamma_j = Gamma0 + lam_j dGamma,   u[j] = [w[j] sg[j], x[j]],
  *
  * with the mid-hold record [z, u] P_j and the unlimited loop's mid-hold force, and each
- * hold's continuous-time mean squares sum_g' ([z, u] ((1 - lam_j) C_L + lam_j C_E))_(o g + g')^2
+ * hold's continuous-time mean squares sum_g' ([z, u] (C_L + lam_j dC))_(o g + g')^2
  * (engine.mean_square_rows: C_L, C_E the factors at the block's ends, G columns per record).
  * Phi0, dPhi, Gamma0, Gamma1 come transposed ([k][i]); every array is C-contiguous
  * except over seeds, where w and rec take a stride (they are views of whole flights).
@@ -28,7 +28,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 5
+#define LV_ABI_VERSION 6
 
 typedef struct {
     double *ph, *ga, *pr, *lz, *q, *y, *u;
@@ -49,10 +49,10 @@ static int work_alloc(work_t *wk, int n, int m, int r) {
 }
 
 /* the block's constants, packed by kernels.pack in this order: Phi0^T, dPhi^T (n, n),
- * Gamma0^T, Gamma1^T (m, n), P_LL, P_X, P_EE (n + m, r), D_L, D_E (m, r), lz0, lz1 (n), q0, q1 (m);
- * hold j of a block of L sits at lam = (j + 1/2) / L */
+ * Gamma0^T, dGamma^T (m, n), P0, P1, P2 (n + m, r: the record rows P0 + lam (P1 + lam P2)),
+ * D0, dD (m, r), lz0, lz1 (n), q0, q1 (m); hold j of a block of L sits at lam = (j + 1/2) / L */
 typedef struct {
-    const double *phi0, *dphi, *gam0, *gam1, *p_ll, *p_x, *p_ee, *d_l, *d_e, *lz0, *lz1, *q0, *q1;
+    const double *phi0, *dphi, *gam0, *dgam, *p0, *p1, *p2, *d0, *dd, *lz0, *lz1, *q0, *q1;
 } block_t;
 
 static block_t unpack(const double *pack, int n, int m, int r) {
@@ -60,13 +60,13 @@ static block_t unpack(const double *pack, int n, int m, int r) {
     b.phi0 = pack;
     b.dphi = b.phi0 + (size_t)n * n;
     b.gam0 = b.dphi + (size_t)n * n;
-    b.gam1 = b.gam0 + (size_t)m * n;
-    b.p_ll = b.gam1 + (size_t)m * n;
-    b.p_x = b.p_ll + (size_t)(n + m) * r;
-    b.p_ee = b.p_x + (size_t)(n + m) * r;
-    b.d_l = b.p_ee + (size_t)(n + m) * r;
-    b.d_e = b.d_l + (size_t)m * r;
-    b.lz0 = b.d_e + (size_t)m * r;
+    b.dgam = b.gam0 + (size_t)m * n;
+    b.p0 = b.dgam + (size_t)m * n;
+    b.p1 = b.p0 + (size_t)(n + m) * r;
+    b.p2 = b.p1 + (size_t)(n + m) * r;
+    b.d0 = b.p2 + (size_t)(n + m) * r;
+    b.dd = b.d0 + (size_t)m * r;
+    b.lz0 = b.dd + (size_t)m * r;
     b.lz1 = b.lz0 + n;
     b.q0 = b.lz1 + n;
     b.q1 = b.q0 + m;
@@ -75,16 +75,15 @@ static block_t unpack(const double *pack, int n, int m, int r) {
 
 /* the transitions of one hold, shared by every seed (kernels._hold) */
 static void hold(double w0, double w1, int n, int m, int r, const block_t *bk, work_t *wk) {
-    const double *phi0 = bk->phi0, *dphi = bk->dphi, *gam0 = bk->gam0, *gam1 = bk->gam1;
-    const double *p_ll = bk->p_ll, *p_x = bk->p_x, *p_ee = bk->p_ee, *d_l = bk->d_l, *d_e = bk->d_e;
+    const double *phi0 = bk->phi0, *dphi = bk->dphi, *gam0 = bk->gam0, *dgam = bk->dgam;
+    const double *p0 = bk->p0, *p1 = bk->p1, *p2 = bk->p2, *d0 = bk->d0, *dd = bk->dd;
     const double *lz0 = bk->lz0, *lz1 = bk->lz1, *q0 = bk->q0, *q1 = bk->q1;
     int k, i;
     for (k = 0; k < n * n; k++) wk->ph[k] = phi0[k] + w1 * dphi[k];
-    for (k = 0; k < m * n; k++) wk->ga[k] = w0 * gam0[k] + w1 * gam1[k];
-    double a = w0 * w0, b = w0 * w1, c = w1 * w1;
-    for (k = 0; k < (n + m) * r; k++) wk->pr[k] = a * p_ll[k] + b * p_x[k] + c * p_ee[k];
+    for (k = 0; k < m * n; k++) wk->ga[k] = gam0[k] + w1 * dgam[k];
+    for (k = 0; k < (n + m) * r; k++) wk->pr[k] = p0[k] + w1 * (p1[k] + w1 * p2[k]);
     for (k = 0; k < m; k++)
-        for (i = 0; i < r; i++) wk->pr[(n + k) * r + i] += w0 * d_l[k * r + i] + w1 * d_e[k * r + i];
+        for (i = 0; i < r; i++) wk->pr[(n + k) * r + i] += d0[k * r + i] + w1 * dd[k * r + i];
     for (i = 0; i < n; i++) wk->lz[i] = lz0[i] + w1 * lz1[i];
     for (k = 0; k < m; k++) wk->q[k] = w0 * q0[k] + w1 * q1[k];
 }
@@ -116,10 +115,10 @@ static double force(const double *z, const double *u, int n, int m, const double
 }
 
 /* the hold's mean-square factors, shared by every seed (kernels._hold_factors):
- * cm = (1 - lam) C_L + lam C_E, (n + m, c) row-major */
-static void hold_factors(int nm, int c, double lam, const double *restrict cl, const double *restrict ce,
+ * cm = C_L + lam dC, (n + m, c) row-major */
+static void hold_factors(int nm, int c, double lam, const double *restrict cl, const double *restrict dc,
                          double *restrict cm) {
-    for (size_t k = 0; k < (size_t)nm * c; k++) cm[k] = (1.0 - lam) * cl[k] + lam * ce[k];
+    for (size_t k = 0; k < (size_t)nm * c; k++) cm[k] = cl[k] + lam * dc[k];
 }
 
 /* a hold's mean squares of one seed (kernels._mean_squares): [z, u] cm (record() on the

@@ -30,7 +30,7 @@ over a hold from ``[z; u]`` at its start is
 :data:`MEAN_SQUARE_TERMS` coefficients of ``h Psi(tau)`` in the Legendre polynomials
 orthonormal on the hold (:func:`mean_square_rows`; the coefficients fitted to
 ``h Psi`` at :data:`MEAN_SQUARE_SAMPLES` + 1 points), so that the compiled recursion
-forms ``[z; u] ((1 - lam) C_L + lam C_E)`` per hold (the block's two ends interpolated
+forms ``[z; u] (C_L + lam (C_E - C_L))`` per hold (the block's two ends interpolated
 as the transitions are) and the hold's mean square is its sum of squares: equal to Van
 Loan's closed form to 2e-5 relative (``tests/test_loads.py``), at the cost of those few
 products per hold.
@@ -69,6 +69,7 @@ jump of the scale.
 
 from __future__ import annotations
 
+import collections
 import functools
 from dataclasses import dataclass
 
@@ -234,6 +235,11 @@ def _held_input_exp(a: np.ndarray, b: np.ndarray, dt: float) -> np.ndarray:
 
 
 _NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
+
+#: how many models' edge transitions a session keeps (:func:`simulate_many`'s ``cache_key``;
+#: about 10 MB each over 90 s)
+EDGE_CACHE_SIZE = 4
+_EDGE_CACHE: "collections.OrderedDict" = collections.OrderedDict()
 _NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
 _NO_ROWS = np.empty((0, 0))
 
@@ -530,7 +536,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     Fills ``rec`` (N, holds, rows), the record at mid-hold, ``sat`` (N, holds) bool,
     the holds the limiter held, ``starts`` (N, holds, n) if given, the states at the
     holds' starts, and with ``msc`` (2, n + m, o G), the block's mean-square factors at its
-    two ends (:meth:`Edges.ms_packs`), ``mean_square`` (N, holds, o) each hold's
+    start and its change to the end (:meth:`Edges.ms_packs`), ``mean_square`` (N, holds, o) each hold's
     continuous-time mean squares.  Returns ``z`` (N, n), the states at the block's end, and
     ``head`` (N, holds), the largest of the first four states (the reduced positions) at
     each hold's start, NaN when not finite.
@@ -682,8 +688,7 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     ends = [(e, -1) for e in sched.ends]
     lefts = [(0, +1)] + [(sched.starts[bi], +1) if sched.event_after(bi - 1, fs) else ends[bi - 1]
                          for bi in range(1, len(sched.starts))]
-    packs = edges.packs(lefts, ends, limits is not None)
-    ms_packs = None if edges.ms is None else edges.ms_packs(lefts, ends)
+    packs, ms_packs = edges.block_constants(lefts, ends, limits is not None)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])
         every = active.size == seeds  # then views, written in place; else copies, put back
@@ -797,13 +802,18 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
                   on_divergence: str = "stop", records: tuple | None = None,
-                  points_per_hold: int = 1, mean_squares: tuple = ()) -> list[SimulationRecord]:
+                  points_per_hold: int = 1, mean_squares: tuple = (), cache_key=None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2).
 
     ``points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
     record also at K + 1 points of every hold, ``j T / K`` (``SimulationRecord.nodes``,
     ``.fine`` at K times the hold rate, ``.mean_square`` the continuous-time mean square
     over each hold by Romberg's rule).
+
+    ``cache_key``: a hashable naming the model (e.g. its design and axis): the edges'
+    transitions and the blocks' constants, which do not depend on the noise, are kept for
+    the session (:data:`EDGE_CACHE_SIZE` sets) and reused by a later run of the same key on
+    the same ``samples`` (another seed).
 
     ``mean_squares``: the record names whose continuous-time mean square over every hold
     is integrated exactly (``SimulationRecord.hold_mean_square``; see the module notes),
@@ -856,8 +866,23 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     if unknown:
         raise ValueError(f"mean_squares: got {unknown[0]!r}; allowed: the records kept, {', '.join(names)}")
     ms_names = tuple(r for r in names if r in set(mean_squares))
-    edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points,
-                              [names.index(r) for r in ms_names])
+    key = None if cache_key is None or samples is None else (
+        cache_key, float(t0), n, float(refresh_tol), float(scale_tol), float(max_block_s), saturation, names,
+        ms_names, points)
+    try:
+        hit = _EDGE_CACHE.get(key) if key is not None else None
+    except TypeError:  # an unhashable key (a controller given as arrays): not kept
+        hit, key = None, None
+    if hit is not None and hit[0] is fs:
+        _EDGE_CACHE.move_to_end(key)
+        edges = hit[1]
+    else:
+        edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points,
+                                  [names.index(r) for r in ms_names])
+        if key is not None:
+            _EDGE_CACHE[key] = (fs, edges)  # fs kept alive: its identity is part of the key
+            while len(_EDGE_CACHE) > EDGE_CACHE_SIZE:
+                _EDGE_CACHE.popitem(last=False)
     # the records integrated (not a digital controller's, not one zero all through)
     ms_names = () if edges.ms is None else tuple(names[i] for i in edges.ms_rows)
     hms = np.empty((seeds, n, len(ms_names))) if ms_names else None
@@ -1107,6 +1132,7 @@ class Edges:
             if self.ms is None:
                 self.ms_rows = None
         self._own_rows: dict = {}
+        self._constants: dict = {}
 
     def transitions(self, k: int, side: int) -> Transitions:
         """The :class:`Transitions` at edge ``k`` from side ``side`` (for the limiter)."""
@@ -1130,6 +1156,15 @@ class Edges:
                 self._own_rows[j] = _point_rows(self.h[j], self.psi[j])
         return _quadratic_rows(self.h[i], self.h[e], self.psi[i], self.psi[e], self._own_rows[i],
                                self._own_rows[e])
+
+    def block_constants(self, lefts: list, ends: list, limited: bool) -> tuple:
+        """:meth:`packs` and :meth:`ms_packs` (None without mean squares) of the blocks,
+        computed once per set of blocks (an Edges kept for another seed reuses them)."""
+        key = (tuple(lefts), tuple(ends), bool(limited))
+        if key not in self._constants:
+            self._constants[key] = (self.packs(lefts, ends, limited),
+                                    None if self.ms is None else self.ms_packs(lefts, ends))
+        return self._constants[key]
 
     def packs(self, lefts: list, ends: list, limited: bool) -> np.ndarray:
         """The constants of every block (its ends ``lefts[b]``, ``ends[b]``), one
@@ -1155,12 +1190,18 @@ class Edges:
         else:
             lz0 = lz1 = np.zeros((b, n))
             q0 = q1 = np.zeros((b, m))
-        return pack(tr(self.phi[li]), tr(self.phi[ei] - self.phi[li]), tr(self.gam[li]), tr(self.gam[ei]),
-                    hl @ cl, he @ cl + hl @ ce, he @ ce, tr(self.dr[li]), tr(self.dr[ei]), lz0, lz1, q0, q1)
+        # the record rows w0^2 P_LL + w0 w1 P_X + w1^2 P_EE (w0 = 1 - lam, w1 = lam) as
+        # P0 + lam (P1 + lam P2), the inputs' w0 D_L + w1 D_E as D0 + lam dD: fewer products a hold
+        p_ll, p_x, p_ee = hl @ cl, he @ cl + hl @ ce, he @ ce
+        d_l, d_e = tr(self.dr[li]), tr(self.dr[ei])
+        return pack(tr(self.phi[li]), tr(self.phi[ei] - self.phi[li]), tr(self.gam[li]),
+                    tr(self.gam[ei] - self.gam[li]), p_ll, p_x - 2.0 * p_ll, p_ll - p_x + p_ee, d_l, d_e - d_l,
+                    lz0, lz1, q0, q1)
 
     def ms_packs(self, lefts: list, ends: list) -> np.ndarray:
-        """(blocks, 2, n + m, o G): each block's mean-square factors at its two ends
-        (:func:`mean_square_rows`; the recursion interpolates their products linearly)."""
+        """(blocks, 2, n + m, o G): each block's mean-square factors at its start and their
+        change to its end (:func:`mean_square_rows`; the recursion interpolates them
+        linearly, ``C_L + lam dC``)."""
         li = np.array([self.index[k] for k in lefts])
         ei = np.array([self.index[k] for k in ends])
-        return np.ascontiguousarray(np.stack([self.ms[li], self.ms[ei]], axis=1))
+        return np.ascontiguousarray(np.stack([self.ms[li], self.ms[ei] - self.ms[li]], axis=1))

@@ -25,13 +25,13 @@ __all__ = ["run_free_rec", "run_limited", "pack", "COMPILED", "BACKEND", "numba_
            "python_run_limited"]
 
 
-def _hold(w0, w1, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+def _hold(w0, w1, phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1,
           ph, ga, pr, lz, q):
     """The transitions of one hold at its place in the block (``w1`` = lam, ``w0`` = 1 - lam),
-    shared by every seed: ``ph = phi0 + lam dphi`` and ``ga = w0 gam0 + w1 gam1`` (both
-    transposed, ``[k, i]``), the mid-hold record rows ``pr`` ((n + m, r): ``w0^2 P_LL +
-    w0 w1 P_X + w1^2 P_EE``, the inputs' rows plus ``w0 D_L + w1 D_E``), the limiter's
-    mid-hold force rows ``lz = lz0 + lam lz1`` (state) and ``q = w0 q0 + w1 q1`` (inputs)."""
+    shared by every seed: ``ph = phi0 + lam dphi`` and ``ga = gam0 + lam dgam`` (both
+    transposed, ``[k, i]``), the mid-hold record rows ``pr`` ((n + m, r):
+    ``p0 + lam (p1 + lam p2)``, the inputs' rows plus ``d0 + lam dd``), the limiter's mid-hold force rows
+    ``lz = lz0 + lam lz1`` (state) and ``q = w0 q0 + w1 q1`` (inputs)."""
     n = ph.shape[0]
     m = ga.shape[0]
     r = pr.shape[1]
@@ -40,14 +40,13 @@ def _hold(w0, w1, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q
             ph[k, i] = phi0[k, i] + w1 * dphi[k, i]
     for k in range(m):
         for i in range(n):
-            ga[k, i] = w0 * gam0[k, i] + w1 * gam1[k, i]
-    a, b, c = w0 * w0, w0 * w1, w1 * w1
+            ga[k, i] = gam0[k, i] + w1 * dgam[k, i]
     for k in range(n + m):
         for i in range(r):
-            pr[k, i] = a * p_ll[k, i] + b * p_x[k, i] + c * p_ee[k, i]
+            pr[k, i] = p0[k, i] + w1 * (p1[k, i] + w1 * p2[k, i])
     for k in range(m):
         for i in range(r):
-            pr[n + k, i] += w0 * d_l[k, i] + w1 * d_e[k, i]
+            pr[n + k, i] += d0[k, i] + w1 * dd[k, i]
     for i in range(n):
         lz[i] = lz0[i] + w1 * lz1[i]
     for k in range(m):
@@ -80,13 +79,13 @@ def _force(z, u, lz, q):
     return f
 
 
-def _hold_factors(lam, cl, ce, cm):
-    """The hold's mean-square factors, shared by every seed: ``cm = (1 - lam) cl + lam ce``
-    from the block's end factors ``cl``, ``ce`` ((n + m, c), c = o G;
+def _hold_factors(lam, cl, dc, cm):
+    """The hold's mean-square factors, shared by every seed: ``cm = cl + lam dc`` from the
+    block's left factors ``cl`` and their change to its end ``dc`` ((n + m, c), c = o G;
     :func:`lvctrl.sim.engine.mean_square_rows`)."""
     for k in range(cm.shape[0]):
         for i in range(cm.shape[1]):
-            cm[k, i] = (1.0 - lam) * cl[k, i] + lam * ce[k, i]
+            cm[k, i] = cl[k, i] + lam * dc[k, i]
 
 
 def _mean_squares(z, u, cm, aw, out):
@@ -131,14 +130,14 @@ def _step(pg, z, u, y):
         z[i] = y[i]
 
 
-def pack(phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1) -> np.ndarray:
+def pack(phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1) -> np.ndarray:
     """A block's constants in one C-ordered float64 buffer, the layout :func:`_unpack` (and
-    ``_holds.c``) read: ``phi0``, ``dphi`` (n, n) and ``gam0``, ``gam1`` (m, n) transposed
-    (``[k, i]``), the record products ``p_ll``, ``p_x``, ``p_ee`` (n + m, r) and ``d_l``, ``d_e``
-    (m, r), the limiter's force rows ``lz0``, ``lz1`` (n) and ``q0``, ``q1`` (m), as
-    :func:`_hold` takes them.  Each may carry one leading axis, the blocks: then one row per
+    ``_holds.c``) read: ``phi0``, ``dphi`` (n, n) and ``gam0``, ``dgam`` (m, n) transposed
+    (``[k, i]``), the record rows' coefficients in lam ``p0``, ``p1``, ``p2`` (n + m, r) and
+    ``d0``, ``dd`` (m, r), the limiter's force rows ``lz0``, ``lz1`` (n) and ``q0``, ``q1`` (m),
+    as :func:`_hold` takes them.  Each may carry one leading axis, the blocks: then one row per
     block."""
-    arrays = (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1)
+    arrays = (phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1)
     lead = np.shape(lz0)[:-1]
     return np.concatenate([np.reshape(a, lead + (-1,)) for a in arrays], axis=-1).astype(float, copy=False)
 
@@ -172,9 +171,9 @@ def _workspace(n, m, r):
 def _block_setup(pk, n, m, r, msc):
     """A block's constants (:func:`_unpack`) and one hold's work arrays (:func:`_workspace`,
     and the mean squares' ``aw``, ``cm``), as both recursions start."""
-    phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
+    phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
     pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)
-    return (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+    return (phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1,
             pg, ph, ga, pr, lz, q, y, uj, np.empty(msc.shape[2]), np.empty((msc.shape[1], msc.shape[2])))
 
 
@@ -196,13 +195,13 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
     seeds, n = zt.shape
     length = w.shape[1]
     m = w.shape[2] + x.shape[1]
-    (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+    (phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1,
      pg, ph, ga, pr, lz, q, y, uj, aw, cm) = _block_setup_c(pk, n, m, rec.shape[2], msc)
     keep = zs.shape[0] > 0
     squares = msc.shape[2] > 0
     for j in range(length):
         lam = (j + 0.5) / length
-        _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+        _hold_c(1.0 - lam, lam, phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1,
                 q0, q1, ph, ga, pr, lz, q)
         if squares:
             _hold_factors_c(lam, msc[0], msc[1], cm)
@@ -232,13 +231,13 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
     n = z.shape[0]
     length = w.shape[0]
     m = w.shape[1] + x.shape[1]
-    (phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1, q0, q1,
+    (phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1,
      pg, ph, ga, pr, lz, q, y, uj, aw, cm) = _block_setup_c(pk, n, m, rec.shape[1], msc)
     u5 = np.empty(m + 1)
     squares = msc.shape[2] > 0
     for j in range(length):
         lam = (j + 0.5) / length
-        _hold_c(1.0 - lam, lam, phi0, dphi, gam0, gam1, p_ll, p_x, p_ee, d_l, d_e, lz0, lz1,
+        _hold_c(1.0 - lam, lam, phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1,
                 q0, q1, ph, ga, pr, lz, q)
         _inputs_c(w[j], sg[j], x[j], uj)
         zs[j] = z
@@ -287,7 +286,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 5
+_ABI_VERSION = 6
 
 
 def _c_library():

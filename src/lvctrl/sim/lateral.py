@@ -251,6 +251,8 @@ def fly_lateral_many(design: Design, flight: Flight, draws: np.ndarray, t0: floa
     if model.controller is not None and design.actuator.limit_n is not None and axial_forces_n:
         room = np.stack([actuator_headroom(f, design.actuator.limit_n) if np.size(f) == n
                          else np.full(n, np.finfo(float).max) for f in axial_forces_n])
+    if controller is None:  # the design's own loop: its transitions kept for other seeds
+        engine_options.setdefault("cache_key", ("lateral", design))
     return simulate_many(model, flight, draws, t0, samples=samples, limits=room, **engine_options)
 
 

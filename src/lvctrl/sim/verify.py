@@ -159,6 +159,8 @@ def simulate_designs(
     else:
         raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
     engine_options.setdefault("mean_squares", integrated_records(axis, engine_options.get("records")))
+    if controller is None and gust is None:  # the design's own loop: its transitions kept for other seeds
+        engine_options.setdefault("cache_key", ("design", axis, design))
     return simulate_many(model, flight, draws, t0, limits=limits, **engine_options)
 
 
