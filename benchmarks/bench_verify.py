@@ -30,7 +30,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
 from lvctrl.flight.ascent import fly
-from lvctrl.sim.engine import flight_samples
+from lvctrl.sim.engine import clear_edge_cache, flight_samples
 from lvctrl.sim.engine import noise_draws as _draws
 from lvctrl.sim.kernels import BACKEND
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
@@ -76,11 +76,28 @@ def main():
     verify(design, span_s=(t0, t1))  # the first call: kernels loaded, caches filled
     t_verify, result = best_of(lambda: verify(design, span_s=(t0, t1), lateral=False))
     t_verify_lat, _ = best_of(lambda: verify(design, span_s=(t0, t1)))
-    # on a seed not flown before nothing is shared yet: the baseline and the lateral run too
+    # on a seed not flown before the baseline and the lateral run are flown too (their and the
+    # design's transitions kept from the first call); and a design not flown before in the
+    # session: every transition computed as well (the kept ones forgotten first)
     t_new_seed = min(best_of(lambda s=s: verify(design, span_s=(t0, t1), seed=s), repeat=1)[0]
                      for s in (101, 102, 103))
+    t_new_seed_ax = min(best_of(lambda s=s: verify(design, span_s=(t0, t1), seed=s, lateral=False),
+                                repeat=1)[0] for s in (111, 112, 113))
+
+    def cold(s):
+        clear_edge_cache()
+        return verify(design, span_s=(t0, t1), seed=s)
+
+    t_cold = min(best_of(lambda s=s: cold(s), repeat=1)[0] for s in (201, 202, 203))
+    t_cold_ax = min(best_of(lambda s=s: (clear_edge_cache(), verify(design, span_s=(t0, t1), seed=s,
+                                                                    lateral=False)), repeat=1)[0]
+                    for s in (301, 302, 303))
     samples = flight_samples(flight, t0, draws.shape[0])
     t_sim, rec = best_of(lambda: simulate_design(design, flight, draws, t0, samples=samples))
+    clear_edge_cache()
+    t_sim_cold = min(best_of(lambda: (clear_edge_cache(), simulate_design(design, flight, draws, t0,
+                                                                         samples=samples)), repeat=1)[0]
+                     for _ in range(3))
     blas = ", ".join(f"{i['internal_api']} {i['num_threads']} thread(s)" for i in threadpool_info()
                      if i["user_api"] == "blas")
     print(f"design {design.name}, span {t0:g}-{t1:g} s ({draws.shape[0]} holds), seed 0; BLAS: {blas}; "
@@ -97,9 +114,11 @@ def main():
     print(f"lvctrl.verify, warm, lateral on (the default):      {t_verify_lat:8.3f} s")
     print(f"lvctrl.verify, warm, lateral off (design + baseline + flight): {t_verify:5.3f} s")
     print("  (the flight, the baseline and the passive lateral run shared from the first call;")
-    print(f"   on a new seed, lateral on, everything flown: {t_new_seed:.3f} s)")
+    print(f"   on a new seed, design, baseline and lateral run flown: {t_new_seed_ax:.3f} s axial, "
+          f"{t_new_seed:.3f} s lateral on;")
+    print(f"   a design not flown before, new seed: {t_cold_ax:.3f} s axial, {t_cold:.3f} s lateral on)")
     print(f"lvctrl simulate_design (this design only):          {t_sim:8.3f} s "
-          f"({rec.n_blocks} coefficient blocks)")
+          f"({rec.n_blocks} coefficient blocks; {t_sim_cold:.3f} s with its transitions computed)")
 
     t = time.perf_counter()
     ref_a = reference_simulation(design, flight, draws, t0, method="RK45", rtol=1e-3, atol=1e-6)
@@ -113,6 +132,7 @@ def main():
     print("\nratios (peer time / lvctrl time)")
     print(f"  (a) / simulate_design = {t_a / t_sim:7.0f}x    (a) / verify = {t_a / t_verify:7.0f}x")
     print(f"  (b) / simulate_design = {t_b / t_sim:7.0f}x    (b) / verify = {t_b / t_verify:7.0f}x")
+    print(f"  (a) / verify of a design not flown before, new seed = {t_a / t_cold_ax:7.0f}x")
     print("\naccuracy against (b): RMS difference, worst 1/3-octave band 12-180 Hz")
     for name, r in (("lvctrl", rec), ("(a) RK45 thesis tolerances", ref_a)):
         for c, (d_rms, d_band) in compare(r, ref_b).items():

@@ -83,8 +83,8 @@ from ..validation import check_positive
 from .kernels import pack, run_free_rec, run_limited
 from .loop import Coefficients, VibrationModel
 
-__all__ = ["simulate", "simulate_many", "simulate_law", "SimulationRecord", "DivergenceError", "FlightSamples",
-           "flight_samples", "span_flight", "span_end_s",
+__all__ = ["simulate", "simulate_many", "simulate_law", "clear_edge_cache", "SimulationRecord", "DivergenceError",
+           "FlightSamples", "flight_samples", "span_flight", "span_end_s",
            "span_indices", "noise_draws", "schedule", "Schedule", "Transitions", "zoh"]
 
 
@@ -240,6 +240,11 @@ _NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted
 #: about 10 MB each over 90 s)
 EDGE_CACHE_SIZE = 4
 _EDGE_CACHE: "collections.OrderedDict" = collections.OrderedDict()
+
+
+def clear_edge_cache() -> None:
+    """Forget the kept edge transitions (a later run computes them again)."""
+    _EDGE_CACHE.clear()
 _NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
 _NO_ROWS = np.empty((0, 0))
 
