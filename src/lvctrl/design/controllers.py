@@ -42,7 +42,7 @@ from ..model.listings import sscont3ppf_matrices
 from ..model.massprops import check_flight_time
 from ..model.modes import MODE_LABELS
 from ..model.modes import modes as mode_history
-from ..model.plant import STATES, check_axis, plant_at, plant_matrices
+from ..model.plant import OUTPUTS, STATES, check_axis, plant_at, plant_matrices
 from ..model.vehicle import resolve_vehicle
 from ..validation import FileFormatError
 from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path
@@ -171,19 +171,14 @@ def _scheduled(design: Design, veh, ctx: BuildContext):
     by_spec = not asked and spec_interpolable(design.controller)
     observer = None
     if design.controller_type == "lqg" and not wash:  # gains interpolated, the observer on the plant of now
-        from .registry import lqg_gains
-
-        gains = [lqg_gains(design_plant(design, p.t_s, vehicle=veh), p.controller, design.sensor.output)
-                 for p in design.schedule]
-        plant0 = design_plant(design, vehicle=veh)
-
-        def plant_at(t):
+        def plant_matrices_at(t):
             p = design_plant(design, t, vehicle=veh)
             return p.A, p.B, p.C, p.D
 
-        observer = {"k": np.array([g[0] for g in gains]), "ell": np.array([g[1] for g in gains]),
-                    "row": plant0.output_labels.index(design.sensor.output),
-                    "u": plant0.input_labels.index("actuator_n"), "plant_at": plant_at}
+        # each point's LQG is ss(A - B_u K - L C + L D_u K, L, -K, 0): its gains are its B and -C
+        observer = {"k": np.array([-r.C for r in reals]), "ell": np.array([r.B for r in reals]),
+                    "row": OUTPUTS.index(design.sensor.output), "u": INPUTS.index("actuator_n"),
+                    "plant_at": plant_matrices_at}
     return ControllerSchedule([p.t_s for p in design.schedule], reals, design.schedule_mode,
                               [p.controller for p in design.schedule] if by_spec else None,
                               build if by_spec else None, observer)

@@ -235,6 +235,8 @@ def _held_input_exp(a: np.ndarray, b: np.ndarray, dt: float) -> np.ndarray:
 
 
 _NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
+_NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
+_NO_ROWS = np.empty((0, 0))
 
 #: how many models' edge transitions a session keeps (:func:`simulate_many`'s ``cache_key``;
 #: about 10 MB each over 90 s)
@@ -245,8 +247,6 @@ _EDGE_CACHE: "collections.OrderedDict" = collections.OrderedDict()
 def clear_edge_cache() -> None:
     """Forget the kept edge transitions (a later run computes them again)."""
     _EDGE_CACHE.clear()
-_NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
-_NO_ROWS = np.empty((0, 0))
 
 #: the records' points per hold lvctrl takes (1: the middle; more: powers of two)
 POINTS_PER_HOLD = (1, 2, 4, 8, 16, 32)
@@ -609,6 +609,21 @@ class Schedule:
                     or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1]
                     or e in self.switches)
 
+    def block_edges(self, fs: FlightSamples) -> tuple[list, list]:
+        """``(lefts, ends)``: each block's two ends ``(k, side)``, known before a run: a block
+        ends inside its last hold and starts from the previous one's end unless an event
+        lies on that edge."""
+        ends = [(e, -1) for e in self.ends]
+        lefts = [(0, +1)] + [(self.starts[bi], +1) if self.event_after(bi - 1, fs) else ends[bi - 1]
+                             for bi in range(1, len(self.starts))]
+        return lefts, ends
+
+    def carry_filters(self, z: np.ndarray, e: int, fs: FlightSamples, filters: tuple[slice, slice]) -> None:
+        """:func:`carry_scaled_filters` of the motor and aero filters (state slices
+        ``filters``) across edge ``e``."""
+        carry_scaled_filters(z, e, ((filters[0], self.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                    (filters[1], self.raw_a, fs.s_a_lo, fs.s_a_hi)))
+
     def log_rates(self, fs: FlightSamples, k: int, side: int, ts: float) -> tuple[float, float]:
         """d ln s / dt of both scales at edge k, from inside hold k (side +1) or k - 1 (side -1)."""
         j = k if side > 0 else k - 1
@@ -688,11 +703,7 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     seeds, n = draws.shape[0], draws.shape[1]
     out = [(n, None)] * seeds
     active = np.arange(seeds)
-    # each block's two ends, known before the run: a block starts from the previous
-    # one's end unless an event lies on that edge
-    ends = [(e, -1) for e in sched.ends]
-    lefts = [(0, +1)] + [(sched.starts[bi], +1) if sched.event_after(bi - 1, fs) else ends[bi - 1]
-                         for bi in range(1, len(sched.starts))]
+    lefts, ends = sched.block_edges(fs)
     packs, ms_packs = edges.block_constants(lefts, ends, limits is not None)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])
@@ -730,8 +741,7 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
             before, after = edges.coefs[ends[bi]], edges.coefs[lefts[bi + 1]]
             for s in active:
                 remap(e, before, after, z[s])  # z[s]: a view, mapped in place
-        carry_scaled_filters(z, e, ((filters[0], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
-                                    (filters[1], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
+        sched.carry_filters(z, e, fs, filters)
     return out
 
 
@@ -803,6 +813,15 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
                          on_divergence=on_divergence)[0]
 
 
+def _check_options(refresh_tol: float, max_block_s: float, scale_tol: float, on_divergence: str) -> None:
+    """The engine's options checked, or a ``ValueError`` naming the one that is not allowed."""
+    for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
+                        ("scale_tol", scale_tol)):
+        check_positive(name, value)
+    if on_divergence not in ("stop", "raise"):
+        raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
+
+
 def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
@@ -812,8 +831,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
 
     ``points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
     record also at K + 1 points of every hold, ``j T / K`` (``SimulationRecord.nodes``,
-    ``.fine`` at K times the hold rate, ``.mean_square`` the continuous-time mean square
-    over each hold by Romberg's rule).
+    ``.fine`` at K times the hold rate, ``.mean_square`` of a record not integrated the
+    continuous-time mean square over each hold by Romberg's rule).
 
     ``cache_key``: a hashable naming the model (e.g. its design and axis): the edges'
     transitions and the blocks' constants, which do not depend on the noise, are kept for
@@ -822,8 +841,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
 
     ``mean_squares``: the record names whose continuous-time mean square over every hold
     is integrated exactly (``SimulationRecord.hold_mean_square``; see the module notes),
-    whatever K.  A digital controller's loop (:mod:`lvctrl.sim.sampled`) has no such
-    integral here: its records' mean squares are the samples'.
+    whatever K.  A digital controller faster than the hold (:mod:`lvctrl.sim.sampled`) has
+    no such integral here: its records' mean squares are the samples'.
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -834,11 +853,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     (``limits`` (N, n) or (n,)) and its own divergence.  Each record equals the one
     :func:`simulate` gives for that seed alone.
     """
-    for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
-                        ("scale_tol", scale_tol)):
-        check_positive(name, value)
-    if on_divergence not in ("stop", "raise"):
-        raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
+    _check_options(refresh_tol, max_block_s, scale_tol, on_divergence)
     points = check_points_per_hold(points_per_hold)
     if points > 1 and hasattr(model, "hold_transitions"):
         raise ValueError(f"points_per_hold: got {points} with a digital controller; allowed: 1 (its records "
@@ -938,11 +953,7 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
     About 85 us of Python per hold (a 90 s flight in about 3 s; the law itself is called two or
     three times a hold when its sensor feels the force).
     """
-    for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
-                        ("scale_tol", scale_tol)):
-        check_positive(name, value)
-    if on_divergence not in ("stop", "raise"):
-        raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
+    _check_options(refresh_tol, max_block_s, scale_tol, on_divergence)
     draws = np.asarray(draws, dtype=float)
     if draws.ndim != 2 or draws.shape[1] != 2:
         raise ValueError(f"draws: got shape {draws.shape}; allowed: (holds, 2)")
@@ -972,9 +983,7 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
     n0 = z.size
     x = law.initial_state()
     f_prev, done, diverged = 0.0, n, None
-    ends = [(e, -1) for e in sched.ends]
-    lefts = [(0, +1)] + [(sched.starts[bi], +1) if sched.event_after(bi - 1, fs) else ends[bi - 1]
-                         for bi in range(1, len(sched.starts))]
+    lefts, ends = sched.block_edges(fs)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         ends_tr = [edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])]
         for tr in ends_tr:
@@ -1017,8 +1026,7 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
             continue
         if sched.steps[bi + 1]:
             model.remap(z, edges.coefs[ends[bi]], edges.coefs[lefts[bi + 1]])
-        carry_scaled_filters(z, e, ((model.idx["fm"], sched.raw_m, fs.s_m_lo, fs.s_m_hi),
-                                    (model.idx["fa"], sched.raw_a, fs.s_a_lo, fs.s_a_hi)))
+        sched.carry_filters(z, e, fs, (model.idx["fm"], model.idx["fa"]))
     if diverged is not None and on_divergence == "raise":
         raise DivergenceError(model.design.name, diverged,
                               f"{model.divergence_what} passed {model.divergence_bound:g}")

@@ -30,7 +30,7 @@ import numpy as np
 
 from ..flight.environment import filter_state_space
 
-__all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP"]
+__all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP", "sensor_rows"]
 
 #: Pass as a model's ``controller`` for the loop without a controller (``None`` means the
 #: design's own): the open loop a digital controller closes (:mod:`lvctrl.sim.sampled`).
@@ -69,6 +69,17 @@ class Coefficients:
             return 0.0, 0.0
         return (0.0 if self.motor_raw else self.motor_log_rate,
                 0.0 if self.aero_raw else self.aero_log_rate)
+
+
+def sensor_rows(inputs, outputs) -> list[int]:
+    """The rows of ``outputs`` (the plant's output names) a controller's ``inputs`` read, or
+    a ``ValueError`` naming the first input no plant output is."""
+    outputs = list(outputs)
+    for name in inputs:
+        if name not in outputs:
+            raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
+                             f"allowed: {', '.join(outputs)}")
+    return [outputs.index(name) for name in inputs]
 
 
 class VibrationModel:
@@ -116,12 +127,7 @@ class VibrationModel:
         self.sensor_rows = None
         self.output_names = tuple(outputs)
         if controller is not None:
-            outputs = list(outputs)
-            for name in controller.input_labels:
-                if name not in outputs:
-                    raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
-                                     f"allowed: {', '.join(outputs)}")
-            self.sensor_rows = [outputs.index(name) for name in controller.input_labels]
+            self.sensor_rows = sensor_rows(controller.input_labels, outputs)
         self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
                     "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
 

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .loop import sensor_rows
+
 __all__ = ["NonlinearLaw", "is_nonlinear_law"]
 
 
@@ -56,15 +58,11 @@ class NonlinearLaw:
                              f"nlsys stepped once per hold, dt={hold_s:g} s")
         if feedback not in ("negative", "positive"):
             raise ValueError(f"feedback: got {feedback!r}; allowed: 'negative', 'positive'")
-        labels = list(getattr(sys, "input_labels", []))
-        for name in labels:
-            if name not in outputs:
-                raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
-                                 f"allowed: {', '.join(outputs)}")
+        rows = sensor_rows(list(getattr(sys, "input_labels", [])), outputs)
         if getattr(sys, "noutputs", 1) != 1:
             raise ValueError(f"controller: got {sys.noutputs} outputs; allowed: one (the force command)")
         self.sys, self.sign = sys, -1.0 if feedback == "negative" else 1.0
-        self.sensor_index = [list(outputs).index(name) for name in labels]
+        self.sensor_index = rows
         self.params = dict(getattr(sys, "params", {}) or {})
         self.name = getattr(sys, "name", "law")
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .engine import mean_square_rows, mean_square_step, zoh
-from .loop import Coefficients
+from .loop import Coefficients, sensor_rows
 
 __all__ = ["SampledModel", "sub_steps", "period_holds", "PeriodLaw"]
 
@@ -68,11 +68,7 @@ class PeriodLaw:
         if getattr(ctrl, "delay", False):
             raise ValueError("computation_delay: got True with a period of several holds; allowed: False "
                              "(the force is computed at its sample and held for the period)")
-        for name in ctrl.input_labels:
-            if name not in outputs:
-                raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
-                                 f"allowed: {', '.join(outputs)}")
-        self.sensor_index = [list(outputs).index(name) for name in ctrl.input_labels]
+        self.sensor_index = sensor_rows(ctrl.input_labels, outputs)
         self.a, self.b = np.asarray(ctrl.A, dtype=float), np.asarray(ctrl.B, dtype=float)
         self.c, self.d = np.asarray(ctrl.C, dtype=float)[0], np.asarray(ctrl.D, dtype=float)[0]
         self.name = getattr(ctrl, "name", "controller")
@@ -114,13 +110,8 @@ class SampledModel:
         if self.limit is not None and self.k > 1:
             raise ValueError(f"dt: got {ctrl.dt:g} s with a force limit; allowed: the {ts:g} s hold "
                              "(the limiter clamps the force of a whole hold), or no limit")
-        outputs = base.output_names
-        for name in ctrl.input_labels:
-            if name not in outputs:
-                raise ValueError(f"controller: got an input {name!r}, which no plant output is; "
-                                 f"allowed: {', '.join(outputs)}")
+        self.sensor_index = sensor_rows(ctrl.input_labels, base.output_names)
         self.controller = self.dctrl = ctrl
-        self.sensor_index = [outputs.index(name) for name in ctrl.input_labels]
         #: a one-sample computation delay: the force computed from a sample is applied at
         #: the next one (its command kept as a state ``c`` in between)
         self.delay = bool(getattr(ctrl, "delay", False))

@@ -586,20 +586,26 @@ def verify(
     t0 = k0 * ts
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
           "points_per_hold": check_points_per_hold(points_per_hold)}
-    outputs = PLANT_OUTPUTS
+    # a law stepped once per hold (a nonlinear law, a digital period of several holds) flies
+    # on the engine's law path; frozen_ctrl is the linear controller whose frozen loop is checked
+    law = None
     if is_nonlinear_law(controller):
         if computation_delay:
             raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
-        return _verify_law(design, veh, NonlinearLaw(controller, outputs, ts, feedback),
-                           linearized_law(controller, feedback), k0, k1, seed, white_noise, coupled, kw, lateral,
-                           seeds)
-    ctrl = (None if controller is None
-            else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
-    own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
-        controller_realization(design, vehicle=veh)
-    if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
-        return _verify_law(design, veh, PeriodLaw(own, outputs, ts), own, k0, k1, seed, white_noise, coupled,
-                           kw, lateral, seeds)
+        ctrl = None
+        law, frozen_ctrl = NonlinearLaw(controller, PLANT_OUTPUTS, ts, feedback), linearized_law(controller, feedback)
+    else:
+        ctrl = (None if controller is None
+                else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
+        frozen_ctrl = ctrl
+        own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
+            controller_realization(design, vehicle=veh)
+        if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
+            law, frozen_ctrl = PeriodLaw(own, PLANT_OUTPUTS, ts), own
+    if law is not None and (seeds is not None or kw["points_per_hold"] != 1):
+        raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
+                         "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
+                         "points_per_hold=1")
     lat_ctrl = (None if lateral_controller is None
                 else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
     if seeds is not None:
@@ -610,7 +616,8 @@ def verify(
     draws = noise_draws(k0, k1, seed, white_noise)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw)
-    rec = simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
+    rec = (simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw) if law is None
+           else _fly_law(design, flight, draws, t0, samples, law, kw))
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
         baseline_design(veh), flight, draws[None], t0, samples=samples, records=BASELINE_RECORDS, **kw)[0])
     if rec.t_s.size == 0:
@@ -618,38 +625,20 @@ def verify(
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
                     shared if lat_ctrl is None else None, lat_ctrl, kw) if lateral else None)
     return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
-                   frozen_stability(design, veh, ctrl), flight, lat)
-
-
-def _verify_law(design: Design, veh: Vehicle, law, frozen_ctrl, k0: int, k1: int, seed, white_noise, coupled,
-                kw: dict, lateral: bool, seeds) -> VerificationResult:
-    """:func:`verify` with a law stepped once per hold on the axial loop (a nonlinear law,
-    :mod:`lvctrl.sim.nonlinear`, or a digital controller of a period of several holds,
-    :class:`~lvctrl.sim.sampled.PeriodLaw`): the open loop closed by it
-    (:func:`~lvctrl.sim.engine.simulate_law`); ``frozen_ctrl`` the linear controller whose
-    frozen loop is checked."""
-    if seeds is not None or kw["points_per_hold"] != 1:
-        raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
-                         "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
-                         "points_per_hold=1")
-    ts = veh.environment.sample_time_s
-    t0 = k0 * ts
-    open_loop = AxialModel(design, veh, OPEN_LOOP)
-    draws = noise_draws(k0, k1, seed, white_noise)
-    flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled, seed if white_noise is None else None, kw)
-    opts = {k: v for k, v in kw.items() if k != "points_per_hold"}
-    limit = design.actuator.limit_n
-    rec = simulate_law(open_loop, flight, draws, t0, law, samples=samples,
-                       limits=None if limit is None else np.full(draws.shape[0], float(limit)),
-                       mean_squares=integrated_records("axial"), **opts)
-    base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
-        baseline_design(veh), flight, draws[None], t0, samples=samples, records=BASELINE_RECORDS, **kw)[0])
-    if rec.t_s.size == 0:
-        raise ValueError(f"design {design.name!r} diverged at the first sample")
-    lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"], shared, None, kw)
-           if lateral else None)
-    return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
                    frozen_stability(design, veh, frozen_ctrl), flight, lat)
+
+
+def _fly_law(design: Design, flight: Flight, draws: np.ndarray, t0: float, samples, law,
+             kw: dict) -> SimulationRecord:
+    """The axial open loop of ``design`` closed by ``law`` stepped once per hold (a nonlinear
+    law, :mod:`lvctrl.sim.nonlinear`, or a digital controller of a period of several holds,
+    :class:`~lvctrl.sim.sampled.PeriodLaw`; :func:`~lvctrl.sim.engine.simulate_law`), the
+    design's force limit applied."""
+    limit = design.actuator.limit_n
+    return simulate_law(AxialModel(design, flight.vehicle, OPEN_LOOP), flight, draws, t0, law, samples=samples,
+                        limits=None if limit is None else np.full(draws.shape[0], float(limit)),
+                        mean_squares=integrated_records("axial"),
+                        **{k: v for k, v in kw.items() if k != "points_per_hold"})
 
 
 def linearized_law(sys, feedback: str = "negative"):
