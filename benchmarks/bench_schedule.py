@@ -1,7 +1,8 @@
 """What a gain schedule and a large controller cost on the flight.
 
 Warm ``lvctrl.verify`` 0-90 s (lateral off; design + baseline + flight, best of 5 on new
-seeds, so nothing of the design is shared between calls), in the same run:
+seeds, the kept edge transitions forgotten before each call, so that every design computes
+its own as a controller given as ``controller=`` always does), in the same run:
 
   (a) the shipped scheduled designs (10 points 0-90 s, interpolated) against their fixed
       twins (``ppf_thesis_32hz``, ``lqg_32hz``): target at most 1.5x;
@@ -26,6 +27,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
 from lvctrl.design.controllers import build_controller
+from lvctrl.sim.engine import clear_edge_cache
 from lvctrl.sim.kernels import BACKEND
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,12 +57,18 @@ def twenty_state():
 def main():
     blas = ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
                      if i["user_api"] == "blas")
-    print(f"verify 0-90 s, lateral off, best of 5 on new seeds; BLAS threads: {blas}; recursion: {BACKEND}")
+    print(f"verify 0-90 s, lateral off, best of 5 on new seeds, transitions computed each call; BLAS threads: "
+          f"{blas}; recursion: {BACKEND}")
     seeds = iter(range(100, 1000))
 
     def timed(design, **kw):
-        lvctrl.verify(design, lateral=False, seed=next(seeds), **kw)  # warm: built once
-        return best(lambda s: lvctrl.verify(design, lateral=False, seed=s, **kw), [next(seeds) for _ in range(5)])
+        lvctrl.verify(design, lateral=False, seed=next(seeds), **kw)  # warm: kernels loaded, flight cached
+
+        def cold(s):
+            clear_edge_cache()
+            return lvctrl.verify(design, lateral=False, seed=s, **kw)
+
+        return best(cold, [next(seeds) for _ in range(5)])
 
     for fixed_name in ("ppf_thesis_32hz", "lqg_32hz"):
         fixed = lvctrl.load_design(ROOT / "designs" / f"{fixed_name}.toml")
