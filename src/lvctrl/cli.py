@@ -375,7 +375,8 @@ def _add_points(p: argparse.ArgumentParser) -> None:
 
 
 def _add_vehicle(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--vehicle", default=None, help="vehicle TOML file (default: the thesis vehicle)")
+    p.add_argument("--vehicle", default=None,
+                   help="vehicle TOML file, or a shipped one: thesis (default), ndof (an N-DoF example)")
 
 
 def _parser_modes(sub) -> None:

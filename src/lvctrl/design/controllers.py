@@ -42,7 +42,7 @@ from ..model.listings import sscont3ppf_matrices
 from ..model.massprops import check_flight_time
 from ..model.modes import MODE_LABELS
 from ..model.modes import modes as mode_history
-from ..model.plant import OUTPUTS, STATES, check_axis, plant_at, plant_matrices
+from ..model.plant import check_axis, plant_at, plant_matrices
 from ..model.vehicle import resolve_vehicle
 from ..validation import FileFormatError
 from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path
@@ -86,7 +86,7 @@ def design_plant(design: Design, t: float | None = None, vehicle=None, *, axis: 
 def isolator_stiffness(design: Design, vehicle=None) -> float:
     """``k_IP = m_P (2 pi f)^2`` (N/m) of the design's isolator on the vehicle's payload:
     the stiffness an axial PPF gain is normalised to."""
-    m_p = resolve_vehicle(vehicle).payload.component_kg
+    m_p = resolve_vehicle(vehicle).axial_layout.isolator_mass_kg  # thesis: payload.component_kg
     return isolator_stiffness_damping(design.isolator.freq_hz, 0.0, m_p)[0]
 
 
@@ -126,7 +126,7 @@ def controller_realization(design: Design, plant=None, *, axis: str = "axial",
     veh = resolve_vehicle(vehicle)
     if axis == "axial":
         ctype, spec, sensor = design.controller_type, design.controller, design.sensor.output
-        scale, states = (lambda: isolator_stiffness(design, veh)), STATES
+        scale, states = (lambda: isolator_stiffness(design, veh)), veh.axial_layout.state_names
     else:
         if design.lateral is None:
             return None
@@ -177,7 +177,8 @@ def _scheduled(design: Design, veh, ctx: BuildContext):
 
         # each point's LQG is ss(A - B_u K - L C + L D_u K, L, -K, 0): its gains are its B and -C
         observer = {"k": np.array([-r.C for r in reals]), "ell": np.array([r.B for r in reals]),
-                    "row": OUTPUTS.index(design.sensor.output), "u": INPUTS.index("actuator_n"),
+                    "row": veh.axial_layout.output_names.index(design.sensor.output),
+                    "u": INPUTS.index("actuator_n"),
                     "plant_at": plant_matrices_at}
     return ControllerSchedule([p.t_s for p in design.schedule], reals, design.schedule_mode,
                               [p.controller for p in design.schedule] if by_spec else None,
@@ -304,9 +305,7 @@ def ppf_normalised_gain(design: Design, vehicle=None) -> float:
     chain = axial_chain(design.design_time_s, isolator_hz=design.isolator.freq_hz,
                         damping_ratio=design.isolator.damping_ratio, vehicle=veh)
     a, b, c, d = plant_matrices(chain, veh.earth.g0_m_s2)
-    from ..model.plant import OUTPUTS
-
-    row, col = OUTPUTS.index(design.sensor.output), INPUTS.index("actuator_n")
+    row, col = veh.axial_layout.output_names.index(design.sensor.output), INPUTS.index("actuator_n")
     g0 = _dc_gain(a, b[:, [col]], c[[row]], d[[row]][:, [col]])[0, 0]
     return float(_dc_gain(ctrl.A, ctrl.B, ctrl.C, ctrl.D)[0, 0] * g0)
 

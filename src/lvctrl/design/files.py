@@ -12,6 +12,7 @@ sensor, the actuator and the controller::
 
     [sensor]
     kind = "payload_accel"     # payload_accel | payload_accel_meas | stroke | payload_position | state
+                               # | output (with output_name = "a_deck_m_s2": any plant output)
     washout_hz = 0.0           # optional: s / (s + 2 pi f) before the controller
 
     [actuator]                 # force between Inert and Payload
@@ -119,17 +120,24 @@ class SensorSpec:
 
     kind: str
     washout_hz: float = 0.0
+    #: with ``kind = "output"``: the plant output read, by name (any of the vehicle's
+    #: ``axial_layout.output_names``, e.g. an N-DoF payload's ``a_deck_m_s2``)
+    output_name: str = ""
 
     def __post_init__(self):
         require(self.kind in SENSORS, "kind", self.kind, ", ".join(SENSORS))
         require_fields(self, "nonnegative", "washout_hz")
         require(self.washout_hz == 0 or self.kind != "state", "washout_hz", self.washout_hz,
                 "0 with the full-state sensor")
+        require((self.kind == "output") == bool(self.output_name), "output_name", self.output_name,
+                'a plant output\'s name with kind = "output" (and only then)')
+        require(not self.output_name or self.output_name.isidentifier(), "output_name", self.output_name,
+                "a plant output's name (letters, digits, _)")
 
     @property
     def output(self) -> str | None:
         """The plant output this sensor reads (None for full state)."""
-        return SENSORS[self.kind]
+        return self.output_name if self.kind == "output" else SENSORS[self.kind]
 
 
 @dataclass(frozen=True)
@@ -346,7 +354,8 @@ def design_to_dict(design: Design) -> dict:
             "isolator": {"freq_hz": design.isolator.freq_hz,
                          "damping_ratio": design.isolator.damping_ratio},
             "sensor": {"kind": design.sensor.kind,
-                       **({"washout_hz": design.sensor.washout_hz} if design.sensor.washout_hz else {})},
+                       **({"washout_hz": design.sensor.washout_hz} if design.sensor.washout_hz else {}),
+                       **({"output_name": design.sensor.output_name} if design.sensor.output_name else {})},
             "actuator": {"force_limit_n": design.actuator.force_limit_n},
             "controller": _controller_table(design.controller_type, design.controller, "controller")}
     lat = design.lateral

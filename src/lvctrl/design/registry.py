@@ -549,6 +549,9 @@ SENSORS = {
     "payload_accel_meas": "payload_accel_meas_m_s2",
     "stroke": "stroke_m",
     "payload_position": "x_payload_m",
+    # any plant output, named by ``[sensor] output_name`` (an N-DoF vehicle's ``a_deck_m_s2``,
+    # ``x_inert2_m``, ...: the names of ``vehicle.axial_layout.output_names``)
+    "output": "",
     "state": None,
 }
 #: Lateral sensor kinds and the lateral plant output each reads.

@@ -56,12 +56,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..validation import check_damping_ratio, check_frequency
-from .chain import chain_matrix, reduction_for_weights
 from .massprops import component_masses
+from .structure import AxialLayout, five_component_layout, isolator_stiffness_damping, reduction
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = ["AxialChain", "axial_chain", "chain_for_masses", "INPUTS", "SPRINGS", "EXTERNAL_SIGN",
-           "isolator_stiffness_damping", "resolve_isolator"]
+           "isolator_stiffness_damping", "resolve_isolator", "FIVE_COMPONENTS"]
 
 #: Inputs of the axial model, in the column order of the forcing matrix
 #: (the order of the listing's five B columns).
@@ -80,29 +80,42 @@ _INPUT_AT = {
 EXTERNAL_SIGN = np.array([sum(s for _, s in _INPUT_AT[name]) for name in INPUTS])
 
 
+#: The thesis's five-component topology (no numbers), the default of :class:`AxialChain`.
+FIVE_COMPONENTS = five_component_layout()
+
+
 @dataclass(frozen=True, eq=False)
 class AxialChain:
-    """Masses, springs and dampers of the five-component axial chain at one instant.
+    """Masses, springs and dampers of the axial structure at one instant.
 
     Parameters
     ----------
-    masses_kg : array_like, shape (5,)
-        Lower, Upper, Inert, Payload, Sub-component.
-    stiffness_n_m, damping_n_s_m : array_like, shape (4,)
-        The springs and dampers in :data:`SPRINGS` order.
+    masses_kg : array_like, shape (N,) or (N, N)
+        The masses of the layout's coordinates (the thesis's Lower, Upper, Inert, Payload,
+        Sub-component), or the full mass matrix (a payload given by its own matrices).
+    stiffness_n_m, damping_n_s_m : array_like, shape (S,)
+        The springs and dampers in the layout's order (thesis: :data:`SPRINGS`).
+    layout : AxialLayout, optional
+        The topology (:mod:`lvctrl.model.structure`); default the thesis's five components.
     """
 
     masses_kg: np.ndarray
     stiffness_n_m: np.ndarray
     damping_n_s_m: np.ndarray
+    layout: AxialLayout = FIVE_COMPONENTS
 
     def __post_init__(self):
-        for name, size in (("masses_kg", 5), ("stiffness_n_m", 4), ("damping_n_s_m", 4)):
+        n, s = self.layout.n_nodes, len(self.layout.springs)
+        m = np.asarray(self.masses_kg, dtype=float)
+        if m.shape not in ((n,), (n, n)) or not np.all(np.isfinite(m)):
+            raise ValueError(f"masses_kg: got {m!r}; allowed: {n} finite numbers (or an {n} x {n} matrix)")
+        object.__setattr__(self, "masses_kg", m)
+        for name in ("stiffness_n_m", "damping_n_s_m"):
             arr = np.asarray(getattr(self, name), dtype=float)
-            if arr.shape != (size,) or not np.all(np.isfinite(arr)):
-                raise ValueError(f"{name}: got {arr!r}; allowed: {size} finite numbers")
+            if arr.shape != (s,) or not np.all(np.isfinite(arr)):
+                raise ValueError(f"{name}: got {arr!r}; allowed: {s} finite numbers")
             object.__setattr__(self, name, arr)
-        if np.any(self.masses_kg <= 0):
+        if np.any((np.diag(m) if m.ndim == 2 else m) <= 0):
             raise ValueError(f"masses_kg: got {self.masses_kg!r}; allowed: all > 0 kg")
         if np.any(self.stiffness_n_m <= 0):
             raise ValueError(f"stiffness_n_m: got {self.stiffness_n_m!r}; allowed: all > 0 N/m")
@@ -111,37 +124,34 @@ class AxialChain:
 
     @property
     def total_mass_kg(self) -> float:
-        return float(self.masses_kg.sum())
+        """m_G = r^T M r (the sum of the masses), kg."""
+        return float(self.layout.total_mass(self.mass_matrix()))
 
     def mass_matrix(self) -> np.ndarray:
-        """M = diag(m_L, m_U, m_I, m_P, m_1), kg."""
-        return np.diag(self.masses_kg)
+        """M (thesis: diag(m_L, m_U, m_I, m_P, m_1)), kg."""
+        return np.diag(self.masses_kg) if self.masses_kg.ndim == 1 else self.masses_kg
 
     def stiffness_matrix(self) -> np.ndarray:
-        """K of Eq. 9, N/m."""
-        return chain_matrix(self.stiffness_n_m)
+        """K = G^T diag(k) G (Eq. 9's tridiagonal K for the thesis chain), N/m."""
+        return self.layout.spring_matrix(self.stiffness_n_m)
 
     def damping_matrix(self) -> np.ndarray:
-        """C of Eq. 9, N s/m."""
-        return chain_matrix(self.damping_n_s_m)
+        """C = G^T diag(c) G, N s/m."""
+        return self.layout.spring_matrix(self.damping_n_s_m)
 
     def placement_matrix(self) -> np.ndarray:
         """F: where each input of :data:`INPUTS` acts, before the CM correction."""
-        out = np.zeros((5, len(INPUTS)))
-        for col, name in enumerate(INPUTS):
-            for row, sign in _INPUT_AT[name]:
-                out[row, col] += sign
-        return out
+        return self.layout.placement()
 
     def forcing_matrix(self) -> np.ndarray:
-        r"""\tilde F = (I - m 1^T / m_G) F of Eq. 10; every column sums to zero."""
-        m = self.masses_kg
-        proj = np.eye(5) - np.outer(m, np.ones(5)) / m.sum()
+        r"""\tilde F = (I - M r r^T / m_G) F of Eq. 10; no input moves the CM."""
+        lay, mass = self.layout, self.mass_matrix()
+        proj = np.eye(lay.n_nodes) - np.outer(lay.weights(mass), lay.rigid) / lay.total_mass(mass)
         return proj @ self.placement_matrix()
 
     def reduction_matrix(self) -> np.ndarray:
-        """T (5 x 4): full coordinates from (x_L, x_I, x_P, x_1), eliminating x_U."""
-        return reduction_for_weights(self.masses_kg)
+        """T (N x N-1): full coordinates from the kept ones (thesis: x_U eliminated)."""
+        return reduction(self.layout.weights(self.mass_matrix()), self.layout.eliminate)
 
     def reduced(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(Mr, Cr, Kr, Br) = T^T (M, C, K, F~) T of the reduced model."""
@@ -152,14 +162,6 @@ class AxialChain:
             t.T @ self.stiffness_matrix() @ t,
             t.T @ self.forcing_matrix(),
         )
-
-
-def isolator_stiffness_damping(
-    isolator_hz: float, damping_ratio: float, payload_kg: float
-) -> tuple[float, float]:
-    """k_IP = (2 pi f)^2 m_P and c_IP = 2 zeta (2 pi f) m_P for the isolator."""
-    omega = 2.0 * np.pi * isolator_hz
-    return omega**2 * payload_kg, 2.0 * damping_ratio * omega * payload_kg
 
 
 def resolve_isolator(vehicle: Vehicle, isolator_hz: float | None,
@@ -195,32 +197,20 @@ def axial_chain(
     iso_hz, zeta = resolve_isolator(veh, isolator_hz, damping_ratio)
     if np.ndim(t) != 0:
         raise ValueError(f"t: got an array of shape {np.shape(t)}; allowed: a single time in s")
-    return chain_for_masses(component_masses(t, veh).as_array(), isolator_hz=iso_hz,
-                            damping_ratio=zeta, vehicle=veh)
+    m = component_masses(t, veh)
+    return chain_for_masses(m.as_array(), isolator_hz=iso_hz, damping_ratio=zeta, vehicle=veh,
+                            stage_index=int(m.stage_index))
 
 
 def chain_for_masses(masses_kg: np.ndarray, *, isolator_hz: float, damping_ratio: float,
-                     vehicle: Vehicle) -> AxialChain:
-    """The chain for given component masses, with ``vehicle``'s springs and dampers.
-
-    The isolator (``k_IP = (2 pi f)^2 m_P``, ``c_IP = 2 zeta (2 pi f) m_P``) and the
-    sub-component spring are set on the payload-side masses in ``masses_kg``.
-    """
-    masses = np.asarray(masses_kg, dtype=float)
-    k, c = springs_for_masses(masses[None], isolator_hz=isolator_hz, damping_ratio=damping_ratio,
-                              vehicle=vehicle)
-    return AxialChain(masses_kg=masses, stiffness_n_m=k[0], damping_n_s_m=c[0])
-
-
-def springs_for_masses(masses_kg: np.ndarray, *, isolator_hz: float, damping_ratio: float,
-                       vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
-    """The springs and dampers (E, 4) of :func:`chain_for_masses` for each row of
-    ``masses_kg`` (E, 5): the vehicle's structure, the isolator and the sub-component
-    spring on each row's payload-side masses."""
-    pay = vehicle.payload
-    k_ip, c_ip = isolator_stiffness_damping(isolator_hz, damping_ratio, masses_kg[:, 3])
-    k_p1, c_p1 = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, masses_kg[:, 4])
-    st = vehicle.structure
-    ones = np.ones(masses_kg.shape[0])
-    return (np.column_stack([st.k_lower_upper_n_m * ones, st.k_upper_inert_n_m * ones, k_ip, k_p1]),
-            np.column_stack([st.c_lower_upper_n_s_m * ones, st.c_upper_inert_n_s_m * ones, c_ip, c_p1]))
+                     vehicle: Vehicle, stage_index: int = 0) -> AxialChain:
+    """The chain for given component masses (5,) while stage ``stage_index`` operates, with
+    ``vehicle``'s structure (:attr:`~lvctrl.model.vehicle.Vehicle.axial_layout`): the
+    isolator ``k_IP = (2 pi f)^2 m_P``, ``c_IP = 2 zeta (2 pi f) m_P`` on the layout's
+    isolator mass (thesis: the payload without its sub-component)."""
+    lay = vehicle.axial_layout
+    mass = lay.mass_matrices(np.asarray(masses_kg, dtype=float)[None], [stage_index])[0]
+    k, c = lay.spring_values(isolator_hz, damping_ratio)
+    diagonal = not np.any(mass - np.diag(np.diag(mass)))
+    return AxialChain(masses_kg=np.diag(mass).copy() if diagonal else mass, stiffness_n_m=k,
+                      damping_n_s_m=c, layout=lay)

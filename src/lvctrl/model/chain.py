@@ -60,14 +60,16 @@ def chain_matrix(values: np.ndarray) -> np.ndarray:
 
 
 def state_matrices(chain) -> tuple[np.ndarray, np.ndarray]:
-    """(A, B) of the reduced first-order model of a chain (8 states).
+    """(A, B) of the reduced first-order model of a chain (2 (N - 1) states: 8 for the
+    thesis's five components).
 
     ``chain``: an :class:`~lvctrl.model.axial.AxialChain` (5 inputs) or a
     :class:`~lvctrl.model.lateral.LateralChain` (4 inputs); anything with ``reduced()``.
     """
     mr, cr, kr, br = chain.reduced()
+    h = mr.shape[0]
     a21 = -np.linalg.solve(mr, kr)
     a22 = -np.linalg.solve(mr, cr)
-    a = np.block([[np.zeros((4, 4)), np.eye(4)], [a21, a22]])
-    b = np.vstack([np.zeros((4, br.shape[1])), np.linalg.solve(mr, br)])
+    a = np.block([[np.zeros((h, h)), np.eye(h)], [a21, a22]])
+    b = np.vstack([np.zeros((h, br.shape[1])), np.linalg.solve(mr, br)])
     return a, b

@@ -88,7 +88,7 @@ if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
     import control
 
 __all__ = [
-    "LateralChain", "lateral_chain", "chain_arrays", "lateral_plant", "lateral_plant_matrices",
+    "check_lateral", "LateralChain", "lateral_chain", "chain_arrays", "lateral_plant", "lateral_plant_matrices",
     "lateral_plant_matrices_many",
     "ring_rotational_stiffness", "LATERAL_INPUTS", "LATERAL_STATES", "LATERAL_OUTPUTS",
 ]
@@ -210,6 +210,15 @@ def _ring_matrices(props: LateralProperties):
     return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement
 
 
+def check_lateral(vehicle: Vehicle) -> None:
+    """Raise unless the rocking model applies to ``vehicle`` (the five-component layout: an
+    N-DoF ``[chain]`` gives no lengths and inertias per mass)."""
+    if not vehicle.axial_layout.lateral:
+        raise ValueError(f"axis='lateral': vehicle {vehicle.name!r} ({vehicle.source}) has an N-DoF [chain]; "
+                         "allowed: the axial axis only (the rocking model needs the five components' "
+                         "lengths and inertias)")
+
+
 def lateral_chain(
     t: float,
     *,
@@ -232,6 +241,7 @@ def lateral_chain(
         Default the vehicle's ``[lateral] reading``; see the module notes.
     """
     veh = resolve_vehicle(vehicle)
+    check_lateral(veh)
     iso_hz, zeta = resolve_isolator(veh, isolator_hz, damping_ratio)
     if np.ndim(t) != 0:
         raise ValueError(f"t: got an array of shape {np.shape(t)}; allowed: a single time in s")

@@ -34,11 +34,12 @@ from pathlib import Path
 import numpy as np
 
 from ..outputs import atomic_open
-from .axial import AxialChain, resolve_isolator, springs_for_masses
-from .chain import chain_matrix, check_axis, reduction_for_weights
+from .axial import FIVE_COMPONENTS, AxialChain, resolve_isolator
+from .chain import check_axis
 from .inertia import lateral_properties_many
-from .lateral import LateralChain, chain_arrays
+from .lateral import LateralChain, chain_arrays, check_lateral
 from .massprops import check_flight_time, component_masses
+from .structure import AxialLayout, reduction
 from .vehicle import Vehicle, resolve_vehicle
 
 __all__ = [
@@ -54,13 +55,13 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
 
     Returns
     -------
-    freq_hz : ndarray, shape (4,)
-        Undamped natural frequencies ``|lambda| / 2 pi``, Hz.
-    damping_ratio : ndarray, shape (4,)
-    shapes : ndarray, shape (5, 4), complex
-        Mode shapes over all five components (positions, or rotations for a
-        lateral chain), phase-aligned so the largest entry is real and
-        positive, scaled to unit modal mass (inertia).
+    freq_hz : ndarray, shape (N - 1,)
+        Undamped natural frequencies ``|lambda| / 2 pi``, Hz (4 for the thesis's chain).
+    damping_ratio : ndarray, shape (N - 1,)
+    shapes : ndarray, shape (N, N - 1), complex
+        Mode shapes over all N coordinates (positions, or rotations for a lateral
+        chain), phase-aligned so the largest entry is real and positive, scaled to unit
+        modal mass (inertia).
 
     Raises
     ------
@@ -68,39 +69,41 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
         If a mode is not underdamped (no oscillatory pair).
     """
     f, z, shapes = stacked_modes(chain.mass_matrix()[None], chain.stiffness_n_m[None],
-                                 chain.damping_n_s_m[None])
+                                 chain.damping_n_s_m[None], getattr(chain, "layout", FIVE_COMPONENTS))
     return f[0], z[0], shapes[0]
 
 
-def stacked_modes(mass: np.ndarray, stiffness: np.ndarray,
-                  damping: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`chain_modes` of E chains at once: mass (inertia) matrices (E, 5, 5), springs
-    and dampers (E, 4); frequencies and damping ratios (E, 4), shapes (E, 5, 4).
+def stacked_modes(mass: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
+                  layout: AxialLayout = FIVE_COMPONENTS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`chain_modes` of E structures at once: mass (inertia) matrices (E, N, N), spring
+    and damper values (E, S) on ``layout``'s incidence (default the five-component chain,
+    which the lateral chain shares); frequencies and damping ratios (E, N - 1), shapes
+    (E, N, N - 1).
 
-    The reduced state matrix eliminates the second coordinate by ``(M 1) . x = 0``
-    (:func:`~lvctrl.model.chain.reduction_for_weights`) and its eigenvalues come from one
-    stacked ``numpy.linalg.eig``.
+    The reduced state matrix eliminates ``layout.eliminate`` by ``(M r) . x = 0``
+    (:func:`~lvctrl.model.structure.reduction`) and its eigenvalues come from one stacked
+    ``numpy.linalg.eig``.
     """
-    t = reduction_for_weights(mass.sum(axis=2))
+    t = reduction(layout.weights(mass), layout.eliminate)
     tt = np.swapaxes(t, 1, 2)
     mr = tt @ mass @ t
-    e = mass.shape[0]
-    a = np.zeros((e, 8, 8))
-    a[:, :4, 4:] = np.eye(4)
-    a[:, 4:, :4] = -np.linalg.solve(mr, tt @ chain_matrix(stiffness) @ t)
-    a[:, 4:, 4:] = -np.linalg.solve(mr, tt @ chain_matrix(damping) @ t)
+    e, h = mass.shape[0], t.shape[2]
+    a = np.zeros((e, 2 * h, 2 * h))
+    a[:, :h, h:] = np.eye(h)
+    a[:, h:, :h] = -np.linalg.solve(mr, tt @ layout.spring_matrix(stiffness) @ t)
+    a[:, h:, h:] = -np.linalg.solve(mr, tt @ layout.spring_matrix(damping) @ t)
     lam, vec = np.linalg.eig(a)
     osc = lam.imag > 0
     count = osc.sum(axis=1)
-    if np.any(count != 4):
-        i = int(np.argmax(count != 4))
+    if np.any(count != h):
+        i = int(np.argmax(count != h))
         raise ValueError(
-            f"the chain has {int(count[i])} underdamped modes, expected 4 "
+            f"the chain has {int(count[i])} underdamped modes, expected {h} "
             f"(eigenvalues {np.sort_complex(lam[i])!r}); reduce the damping"
         )
-    order = np.argsort(np.where(osc, np.abs(lam), np.inf), axis=1, kind="stable")[:, :4]
+    order = np.argsort(np.where(osc, np.abs(lam), np.inf), axis=1, kind="stable")[:, :h]
     lam = np.take_along_axis(lam, order, axis=1)
-    vec = np.take_along_axis(vec[:, :4, :], order[:, None, :], axis=2)
+    vec = np.take_along_axis(vec[:, :h, :], order[:, None, :], axis=2)
     shapes = t @ vec
     big = np.argmax(np.abs(shapes), axis=1)
     top = np.take_along_axis(shapes, big[:, None, :], axis=1)
@@ -112,9 +115,9 @@ def stacked_modes(mass: np.ndarray, stiffness: np.ndarray,
 
 
 def mac_matrix(a: np.ndarray, b: np.ndarray, masses_kg: np.ndarray) -> np.ndarray:
-    """Mass-weighted MAC between the columns of ``a`` and ``b`` (both 5 x n).
+    """Mass-weighted MAC between the columns of ``a`` and ``b`` (both N x n).
 
-    ``masses_kg``: the five masses, or a full 5 x 5 mass (inertia) matrix.
+    ``masses_kg``: the N masses, or a full N x N mass (inertia) matrix.
     """
     w = np.diag(masses_kg) if np.ndim(masses_kg) == 1 else np.asarray(masses_kg)
     cross = np.abs(a.conj().T @ w @ b) ** 2
@@ -123,44 +126,49 @@ def mac_matrix(a: np.ndarray, b: np.ndarray, masses_kg: np.ndarray) -> np.ndarra
     return cross / np.outer(na, nb)
 
 
-#: The springs (rows of SPRINGS) that characterise each label.
-_OWN_SPRINGS = {"lv1": (0, 1), "lv2": (0, 1), "isolator": (2,), "sub": (3,)}
-
-
 def label_by_energy(
     chain: AxialChain | LateralChain, shapes: np.ndarray, freq_hz: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Order (indices into the given modes) for lv1, lv2, isolator, sub, and purity.
-
-    Purity is the share of each labelled mode's strain energy in its own springs.
-    """
-    order, purity = stacked_labels(chain.stiffness_n_m[None], shapes[None], np.asarray(freq_hz)[None])
+    """Order (indices into the given modes) for the layout's labels (thesis: lv1, lv2,
+    isolator, sub), and purity: the share of each labelled mode's strain energy in its own
+    springs."""
+    order, purity = stacked_labels(chain.stiffness_n_m[None], shapes[None], np.asarray(freq_hz)[None],
+                                   getattr(chain, "layout", FIVE_COMPONENTS))
     return order[0], purity[0]
 
 
-def stacked_labels(stiffness: np.ndarray, shapes: np.ndarray,
-                   freq_hz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`label_by_energy` of E instants at once: springs (E, 4), shapes (E, 5, 4),
-    frequencies (E, 4); the orders and purities (E, 4)."""
-    diff = np.diff(shapes.real, axis=1)  # (E, 4 springs, 4 modes)
+def stacked_labels(stiffness: np.ndarray, shapes: np.ndarray, freq_hz: np.ndarray,
+                   layout: AxialLayout = FIVE_COMPONENTS) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`label_by_energy` of E instants at once: spring values (E, S), shapes
+    (E, N, N - 1), frequencies (E, N - 1); the orders and purities (E, N - 1), columns in
+    ``layout.mode_labels`` order.
+
+    Each payload spring (in order) takes the mode with the largest share of its strain
+    energy there, of the others the isolator takes the one with the largest share in the
+    isolator, and the rest, sorted by frequency, are the launch-vehicle modes lv1 .. lvL.
+    """
+    diff = layout.incidence @ shapes.real  # (E, S springs, modes)
     energy = stiffness[:, :, None] * diff**2
     share = energy / energy.sum(axis=1, keepdims=True)
-    rows = np.arange(share.shape[0])
-    sub = np.argmax(share[:, 3], axis=1)
-    iso_share = share[:, 2].copy()
-    iso_share[rows, sub] = -np.inf
-    iso = np.argmax(iso_share, axis=1)
-    rest = np.ones(share.shape[::2], dtype=bool)
-    rest[rows, sub] = rest[rows, iso] = False
-    # the remaining two, lower and higher frequency
-    pair = np.sort(np.where(rest, np.arange(4), 4), axis=1)[:, :2]
-    f_pair = np.take_along_axis(freq_hz, pair, axis=1)
-    swap = f_pair[:, 1] < f_pair[:, 0]
-    lv1 = np.where(swap, pair[:, 1], pair[:, 0])
-    lv2 = np.where(swap, pair[:, 0], pair[:, 1])
-    order = np.column_stack([lv1, lv2, iso, sub])
-    purity = np.column_stack([share[rows, :, order[:, j]][:, list(_OWN_SPRINGS[label])].sum(axis=1)
-                              for j, label in enumerate(MODE_LABELS)])
+    e, n_modes = share.shape[0], share.shape[2]
+    rows = np.arange(e)
+    taken = np.zeros((e, n_modes), dtype=bool)
+    kinds = layout.kinds
+    payload_rows = [j for j, k in enumerate(kinds) if k == "payload"]
+    picks = []
+    for j in payload_rows + [layout.isolator_row]:
+        s = np.where(taken, -np.inf, share[:, j])
+        pick = np.argmax(s, axis=1)
+        taken[rows, pick] = True
+        picks.append(pick)
+    n_lv = n_modes - len(picks)
+    rest = np.sort(np.where(~taken, np.arange(n_modes), n_modes), axis=1)[:, :n_lv]
+    f_rest = np.take_along_axis(freq_hz, rest, axis=1)
+    lv = np.take_along_axis(rest, np.argsort(f_rest, axis=1, kind="stable"), axis=1)
+    order = np.column_stack([lv, picks[-1], *picks[:-1]]) if picks[:-1] else np.column_stack([lv, picks[-1]])
+    structure = [j for j, k in enumerate(kinds) if k == "structure"]
+    own = [structure] * n_lv + [[layout.isolator_row]] + [[j] for j in payload_rows]
+    purity = np.column_stack([share[rows, :, order[:, m]][:, own[m]].sum(axis=1) for m in range(n_modes)])
     return order, purity
 
 
@@ -288,9 +296,11 @@ def _stacked_chains(t: np.ndarray, iso_hz: float, zeta: float, veh: Vehicle, axi
                            vehicle=veh, reading=reading)
         mass, k, c = arr["inertia_matrix"], arr["stiffness_n_m"], arr["damping_n_s_m"]
     else:
-        masses = component_masses(t, veh).as_array()
-        k, c = springs_for_masses(masses, isolator_hz=iso_hz, damping_ratio=zeta, vehicle=veh)
-        mass = masses[:, :, None] * np.eye(5)
+        lay = veh.axial_layout
+        cm = component_masses(t, veh)
+        mass = lay.mass_matrices(cm.as_array(), cm.stage_index)
+        k1, c1 = lay.spring_values(iso_hz, zeta)
+        k, c = np.broadcast_to(k1, (t.size, k1.size)), np.broadcast_to(c1, (t.size, c1.size))
     if not (np.all(np.isfinite(mass)) and np.all(k > 0) and np.all(c >= 0)):
         raise ValueError(f"vehicle {veh.name!r}: the {axis} chain has a non-finite mass or a spring "
                          "<= 0 (or damper < 0) in the times asked; allowed: finite masses, springs > 0")
@@ -343,9 +353,12 @@ def modes(
         raise ValueError(f"times: got shape {t.shape}; allowed: a non-empty 1-D sequence of times in s")
     if np.any(np.diff(t) <= 0):
         raise ValueError(f"times: got {t!r}; allowed: strictly increasing times")
+    if axis == "lateral":
+        check_lateral(veh)
     mass, k, c = _stacked_chains(t, iso_hz, zeta_iso, veh, axis, reading)
-    sorted_freq, z, s = stacked_modes(mass, k, c)
-    order, purity = stacked_labels(k, s, sorted_freq)
+    layout = veh.axial_layout if axis == "axial" else FIVE_COMPONENTS
+    sorted_freq, z, s = stacked_modes(mass, k, c, layout)
+    order, purity = stacked_labels(k, s, sorted_freq, layout)
     freq = np.take_along_axis(sorted_freq, order, axis=1)
     zeta = np.take_along_axis(z, order, axis=1)
     shapes = np.take_along_axis(s, order[:, None, :], axis=2)
@@ -371,6 +384,6 @@ def modes(
         t_s=t, freq_hz=freq, damping_ratio=zeta, shapes=shapes, sorted_freq_hz=sorted_freq,
         purity=purity, continuity=continuity,
         isolator_hz=iso_hz, isolator_damping_ratio=zeta_iso,
-        reference_hz=reference, event_times_s=events, axis=axis,
+        reference_hz=reference, event_times_s=events, axis=axis, labels=layout.mode_labels,
     )
 

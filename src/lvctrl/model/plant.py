@@ -24,17 +24,18 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .axial import EXTERNAL_SIGN, INPUTS, AxialChain, axial_chain
+from .axial import EXTERNAL_SIGN, FIVE_COMPONENTS, INPUTS, AxialChain, axial_chain
 from .chain import AXES, REDUCED_COMPONENTS, check_axis, state_matrices
-from .lateral import lateral_chain, lateral_plant
+from .lateral import check_lateral, lateral_chain, lateral_plant
 from .massprops import COMPONENTS
+from .structure import AxialLayout
 from .vehicle import Vehicle, resolve_vehicle
 
 if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
     import control
 
 __all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS",
-           "AXES", "check_axis"]
+           "AXES", "check_axis", "check_lateral"]
 
 #: Names of the plant states.
 STATES = tuple(f"x_{c}_m" for c in REDUCED_COMPONENTS) + tuple(f"v_{c}_m_s" for c in REDUCED_COMPONENTS)
@@ -51,22 +52,38 @@ OUTPUTS = (
 def plant_matrices(chain: AxialChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
     """(A, B, C, D) of :func:`axial_plant` as plain arrays (no python-control object)."""
     a, b = state_matrices(chain)
-    c, d = output_matrices(chain.reduction_matrix(), a, b, chain.total_mass_kg, g0_m_s2)
-    return a, b, c, d
+    c, d = output_matrices(chain.reduction_matrix()[None], a[None], b[None],
+                           np.array([chain.total_mass_kg]), g0_m_s2, chain.layout)
+    return a, b, c[0], d[0]
 
 
-def output_matrices(t: np.ndarray, a: np.ndarray, b: np.ndarray, total_mass_kg: float,
-                    g0_m_s2: float) -> tuple[np.ndarray, np.ndarray]:
-    """(C, D) of the outputs :data:`OUTPUTS` from the reduction T and the state matrices."""
-    zero = np.zeros((5, 4))
-    pos = np.hstack([t, zero])
-    vel = np.hstack([zero, t])
-    acc_c = t @ a[4:, :]
-    acc_d = t @ b[4:, :]
-    ext_d = EXTERNAL_SIGN / total_mass_kg
-    c = np.vstack([pos, vel, acc_c, acc_c / g0_m_s2, pos[3] - pos[2], acc_c[3], acc_c[3] / g0_m_s2])
-    d = np.vstack([np.zeros((10, 5)), acc_d, acc_d / g0_m_s2, np.zeros(5), acc_d[3] + ext_d,
-                   (acc_d[3] + ext_d) / g0_m_s2])
+def output_matrices(t: np.ndarray, a: np.ndarray, b: np.ndarray, total_mass_kg: np.ndarray,
+                    g0_m_s2: float, layout: AxialLayout = FIVE_COMPONENTS) -> tuple[np.ndarray, np.ndarray]:
+    """(C, D) of the outputs (``layout.output_names``; thesis :data:`OUTPUTS`) from the
+    reductions T (E, N, N-1), the state matrices (E, ...) and the total masses (E,).
+
+    Each point ``y = O x`` (``layout.recovery``) gives its position, velocity and relative
+    acceleration ``O T q''``; the stroke is the isolator's extension; the payload
+    accelerometer adds the CM's acceleration under the external inputs ``(O r)_P F_e / m_G``.
+    """
+    e, _, h = t.shape
+    ot = layout.recovery @ t
+    n_p = ot.shape[1]
+    zero = np.zeros((e, n_p, h))
+    pos = np.concatenate([ot, zero], axis=2)
+    vel = np.concatenate([zero, ot], axis=2)
+    acc_c = ot @ a[:, h:, :]
+    acc_d = ot @ b[:, h:, :]
+    p = layout.payload_point
+    ext_d = (EXTERNAL_SIGN[None, :] / total_mass_kg[:, None]) * (layout.recovery @ layout.rigid)[p]
+    iso_lo, iso_hi = layout.isolator_nodes
+    stroke = t[:, iso_hi] - t[:, iso_lo]
+    c = np.concatenate([pos, vel, acc_c, acc_c / g0_m_s2,
+                        np.concatenate([stroke, np.zeros((e, h))], axis=1)[:, None],
+                        acc_c[:, p:p + 1], acc_c[:, p:p + 1] / g0_m_s2], axis=1)
+    meas = (acc_d[:, p] + ext_d)[:, None]
+    d = np.concatenate([np.zeros((e, 2 * n_p, 5)), acc_d, acc_d / g0_m_s2, np.zeros((e, 1, 5)), meas,
+                        meas / g0_m_s2], axis=1)
     return c, d
 
 
@@ -91,8 +108,8 @@ def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial"
     a, b, c, d = plant_matrices(chain, g0_m_s2)
     import control
 
-    return control.ss(a, b, c, d, states=list(STATES), inputs=list(INPUTS),
-                      outputs=list(OUTPUTS), name=name)
+    return control.ss(a, b, c, d, states=list(chain.layout.state_names), inputs=list(INPUTS),
+                      outputs=list(chain.layout.output_names), name=name)
 
 
 def plant_at(
@@ -140,6 +157,7 @@ def plant_at(
     check_axis(axis, reading)
     veh = resolve_vehicle(vehicle)
     if axis == "lateral":
+        check_lateral(veh)
         chain = lateral_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio,
                               vehicle=veh, reading=reading)
         return lateral_plant(chain, g0_m_s2=veh.earth.g0_m_s2,

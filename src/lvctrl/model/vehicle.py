@@ -8,6 +8,7 @@ The thesis vehicle (Table 1 and the Simulink masks, see
 from __future__ import annotations
 
 import dataclasses
+import functools
 import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
@@ -15,6 +16,14 @@ from importlib import resources
 from pathlib import Path
 
 from ..validation import FileFormatError, read_toml, require, require_fields, table_to_dataclass
+from .structure import (
+    AxialLayout,
+    ChainSpec,
+    chain_from_dict,
+    five_component_layout,
+    isolator_stiffness_damping,
+    layout_from_spec,
+)
 
 __all__ = [
     "Stage",
@@ -29,10 +38,15 @@ __all__ = [
     "Lateral",
     "Vehicle",
     "load_vehicle",
+    "split_inert",
     "DEFAULT_VEHICLE_NAME",
+    "SHIPPED_VEHICLES",
 ]
 
 DEFAULT_VEHICLE_NAME = "thesis.toml"
+#: The vehicles shipped in ``lvctrl/data/``, by the name ``load_vehicle`` (and ``--vehicle``)
+#: also accepts: the thesis's, and the N-DoF example (Inert in three, a Craig-Bampton payload).
+SHIPPED_VEHICLES = {"thesis": "thesis.toml", "ndof": "ndof_vehicle.toml"}
 
 
 @dataclass(frozen=True)
@@ -298,6 +312,8 @@ class Vehicle:
     environment: Environment
     lateral: Lateral = Lateral()
     source: str = "<memory>"
+    #: the ``[chain]`` section: an N-DoF axial structure (None: the thesis's five components)
+    chain: ChainSpec | None = None
 
     def __post_init__(self):
         if len(self.stages) < 1:
@@ -334,6 +350,20 @@ class Vehicle:
         """Lift-off mass including the payload, kg."""
         return self.stack_mass_kg + self.payload.mass_kg
 
+    @functools.cached_property
+    def axial_layout(self) -> AxialLayout:
+        """The axial structure (:class:`lvctrl.model.structure.AxialLayout`): the ``[chain]``
+        section's, or the thesis's five components with this vehicle's springs."""
+        if self.chain is not None:
+            return layout_from_spec(self.chain, n_stages=len(self.stages))
+        st, pay = self.structure, self.payload
+        k_sub, c_sub = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, pay.sub_mass_kg)
+        return five_component_layout(
+            k_lower_upper_n_m=st.k_lower_upper_n_m, k_upper_inert_n_m=st.k_upper_inert_n_m,
+            c_lower_upper_n_s_m=st.c_lower_upper_n_s_m, c_upper_inert_n_s_m=st.c_upper_inert_n_s_m,
+            payload_kg=pay.component_kg, sub_kg=pay.sub_mass_kg, k_sub_n_m=k_sub, c_sub_n_s_m=c_sub,
+            n_stages=len(self.stages), source=self.source)
+
     def replace(self, **changes) -> "Vehicle":
         """Return a copy with top-level fields replaced (validated again)."""
         return dataclasses.replace(self, **changes)
@@ -360,7 +390,7 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
         Naming ``source``, the offending key, the value given and what is allowed.
     """
     allowed = {"name", "stages", *_SECTIONS}
-    optional = {"lateral"}
+    optional = {"lateral", "chain"}
     unknown = sorted(set(data) - allowed - optional)
     if unknown:
         raise FileFormatError(
@@ -387,6 +417,10 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
     if "lateral" in data:
         sections["lateral"] = table_to_dataclass(Lateral, data["lateral"], source=source,
                                                  section="lateral")
+    if "chain" in data:
+        base = Path(source).parent if Path(source).is_file() else None
+        sections["chain"] = chain_from_dict(data["chain"], source=source, n_stages=len(stages),
+                                            payload_kg=sections["payload"].mass_kg, base_dir=base)
     try:
         return Vehicle(name=data["name"], stages=stages, source=source, **sections)
     except ValueError as err:
@@ -407,7 +441,9 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
     Parameters
     ----------
     path : str or Path, optional
-        A TOML file with the sections of ``lvctrl/data/thesis.toml``.
+        A TOML file with the sections of ``lvctrl/data/thesis.toml`` (and optionally an
+        N-DoF ``[chain]``, :mod:`lvctrl.model.structure`), or the name of a shipped vehicle,
+        :data:`SHIPPED_VEHICLES` (``"thesis"``, ``"ndof"``).
 
     Returns
     -------
@@ -420,8 +456,12 @@ def load_vehicle(path: str | Path | None = None) -> Vehicle:
     FileFormatError
         If the file is not TOML, or a key is missing, unknown or out of range.
     """
-    if path is None:
+    if path is None or path == "thesis":
         return _default_vehicle()
+    if isinstance(path, str) and path in SHIPPED_VEHICLES and not Path(path).exists():
+        ref = resources.files("lvctrl") / "data" / SHIPPED_VEHICLES[path]
+        with resources.as_file(ref) as real:
+            return vehicle_from_dict(read_toml(real, "vehicle"), source=str(real))
     return vehicle_from_dict(read_toml(path, "vehicle"), source=str(path))
 
 
@@ -430,3 +470,53 @@ def resolve_vehicle(vehicle: Vehicle | str | Path | None) -> Vehicle:
     if isinstance(vehicle, Vehicle):
         return vehicle
     return load_vehicle(vehicle)
+
+
+def split_inert(vehicle: Vehicle | str | Path | None = None, n: int = 2, *,
+                stiffness_n_m: float = 5.0e8, damping_n_s_m: float = 4.5e4,
+                payload_masses: int = 1) -> Vehicle:
+    """The vehicle with its Inert component broken into ``n`` equal masses (the thesis's
+    first recommendation): an N-DoF ``[chain]`` of ``N = 4 + n + (payload_masses - 1)``
+    coordinates.
+
+    The Inert's lumps are joined in series by ``n - 1`` springs of ``(n - 1) k``
+    (``k = stiffness_n_m``: the lumps together as stiff as a rod of end-to-end stiffness
+    k) and dampers of ``(n - 1) c``; the thesis's Lower-Upper and Upper-Inert springs, the
+    isolator between the top lump and the payload, drag on the top lump.  The payload is
+    the thesis's (the payload component, its sub-component on the ``[payload]`` frequency),
+    with ``payload_masses - 1`` more 1 kg sub-components in series above it at the same
+    frequency.  ``n = 1`` and ``payload_masses = 1`` give the thesis's five components.
+
+    Examples
+    --------
+    >>> v = split_inert(n=16)
+    >>> v.axial_layout.n_nodes, v.axial_layout.n_states
+    (20, 38)
+    """
+    veh = resolve_vehicle(vehicle)
+    if not isinstance(n, int) or n < 1:
+        raise ValueError(f"n: got {n!r}; allowed: an integer >= 1 (masses in the Inert)")
+    if not isinstance(payload_masses, int) or payload_masses < 1:
+        raise ValueError(f"payload_masses: got {payload_masses!r}; allowed: an integer >= 1")
+    st, pay = veh.structure, veh.payload
+    inert = [f"inert{i + 1}" if n > 1 else "inert" for i in range(n)]
+    subs = ["sub"] + [f"sub{i + 2}" for i in range(payload_masses - 1)]
+    sub_kg = pay.sub_mass_kg
+    masses = ([{"name": "lower", "component": "lower"}, {"name": "upper", "component": "upper"}]
+              + [{"name": name, "component": "inert", "share": 1.0 / n} for name in inert]
+              + [{"name": "payload", "mass_kg": pay.mass_kg - sub_kg * payload_masses}]
+              + [{"name": s, "mass_kg": sub_kg} for s in subs])
+    springs = [{"between": ["lower", "upper"], "name": "lower_upper", "stiffness_n_m": st.k_lower_upper_n_m,
+                "damping_n_s_m": st.c_lower_upper_n_s_m},
+               {"between": ["upper", inert[0]], "name": "upper_inert", "stiffness_n_m": st.k_upper_inert_n_m,
+                "damping_n_s_m": st.c_upper_inert_n_s_m}]
+    springs += [{"between": [a, b], "stiffness_n_m": (n - 1) * stiffness_n_m, "damping_n_s_m": (n - 1) * damping_n_s_m}
+                for a, b in zip(inert[:-1], inert[1:])]
+    springs.append({"between": [inert[-1], "payload"], "isolator": True})
+    springs += [{"between": [a, b], "freq_hz": pay.sub_freq_hz, "damping_ratio": pay.sub_damping_ratio}
+                for a, b in zip(["payload"] + subs[:-1], subs)]
+    table = {"masses": masses, "springs": springs, "thrust_at": "lower", "drag_at": inert[-1],
+             "isolator_mass_kg": pay.component_kg}
+    chain = chain_from_dict(table, source=f"{veh.source} (Inert in {n})", n_stages=len(veh.stages),
+                            payload_kg=pay.mass_kg)
+    return dataclasses.replace(veh, chain=chain, name=f"{veh.name}, Inert in {n}")

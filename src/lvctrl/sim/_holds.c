@@ -28,7 +28,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 6
+#define LV_ABI_VERSION 7
 
 typedef struct {
     double *ph, *ga, *pr, *lz, *q, *y, *u;
@@ -186,10 +186,10 @@ static void mean_squares4(const double *restrict z0, const double *restrict z1, 
     }
 }
 
-/* the largest |z[k]| of the first four, NaN if one is NaN (kernels: the head) */
-static double head_of(const double *z) {
+/* the largest |z[k]| of the first npos (the reduced positions), NaN if one is NaN (kernels: the head) */
+static double head_of(const double *z, int npos) {
     double top = 0.0;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < npos; k++) {
         double a = fabs(z[k]);
         if (!(a <= top)) {
             top = a;
@@ -202,7 +202,8 @@ static double head_of(const double *z) {
 LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length, const double *pack,
                               double *zt, const double *w, long w_stride, const double *sg, const double *x,
                               double *rec, long rec_stride, double *ua, double *head, double *zs,
-                              long zs_stride, int c, int g, const double *msc, double *hms, long hms_stride) {
+                              long zs_stride, int c, int g, const double *msc, double *hms, long hms_stride,
+                              int npos) {
     int m = p + q;
     block_t bk = unpack(pack, n, m, r);
     work_t wk;
@@ -233,7 +234,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
                 mean_squares4(z - 3 * n, z - 2 * n, z - n, z, u4, n, m, c, g, cm, aw, out);
             }
             ua[(size_t)s * length + j] = force(z, u, n, m, wk.lz, wk.q);
-            head[(size_t)s * length + j] = head_of(z);
+            head[(size_t)s * length + j] = head_of(z, npos);
             if (s >= full)
                 step(wk.ph, z, u, n, m, wk.y);
             else if (s % 4 == 3)

@@ -38,23 +38,30 @@ from ..design.files import Design
 from ..model.axial import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
 from ..model.chain import KEPT, reduction_for_weights
 from ..model.massprops import COMPONENTS, component_masses
-from ..model.plant import OUTPUTS, plant_matrices
+from ..model.plant import output_matrices, plant_matrices
+from ..model.structure import AxialLayout, reduction
 from ..model.vehicle import Vehicle
 from .loop import OPEN_LOOP, Coefficients, VibrationModel, assemble_loop, loop_force
 
-__all__ = ["AxialModel", "stage_change_map", "RECORD"]
-
-#: What an axial run records at every sample, in this order.
-RECORD = (
-    tuple(f"a_{c}_m_s2" for c in COMPONENTS)          # relative (CM frame), as rmsg uses
-    + tuple(f"a_{c}_abs_m_s2" for c in COMPONENTS)    # absolute specific force, as sensed
-    + ("stroke_m", "stroke_rate_m_s", "actuator_n")
-)
+__all__ = ["AxialModel", "stage_change_map", "RECORD", "record_names"]
 
 
-def _chain(veh: Vehicle, masses: np.ndarray, design: Design) -> AxialChain:
+def record_names(points) -> tuple:
+    """What an axial run records at every sample, in this order: each point's acceleration
+    relative to the CM (as rmsg uses) and absolute (the specific force, as sensed), the
+    isolator stroke and its rate, the actuator force."""
+    return (tuple(f"a_{c}_m_s2" for c in points) + tuple(f"a_{c}_abs_m_s2" for c in points)
+            + ("stroke_m", "stroke_rate_m_s", "actuator_n"))
+
+
+#: What a run of the thesis's five-component chain records.
+RECORD = record_names(COMPONENTS)
+
+
+def _chain(veh: Vehicle, masses: np.ndarray, design: Design, stage_index: int = 0) -> AxialChain:
     return chain_for_masses(masses, isolator_hz=design.isolator.freq_hz,
-                            damping_ratio=design.isolator.damping_ratio, vehicle=veh)
+                            damping_ratio=design.isolator.damping_ratio, vehicle=veh,
+                            stage_index=stage_index)
 
 
 class AxialModel(VibrationModel):
@@ -78,21 +85,33 @@ class AxialModel(VibrationModel):
     divergence_what = "a component's relative position (m)"
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None):
+        self.layout: AxialLayout = vehicle.axial_layout
+        self.n_plant = self.layout.n_states
+        self.record_names = record_names(self.layout.points)
         super().__init__(design, vehicle,
                          controller_realization(design, vehicle=vehicle) if controller is None
-                         else None if controller is OPEN_LOOP else controller, OUTPUTS)
+                         else None if controller is OPEN_LOOP else controller, self.layout.output_names)
         self.limit = design.actuator.limit_n
+        o = self.layout.output_names.index
+        lo, hi = (self.layout.nodes[i] for i in self.layout.isolator_nodes)
+        rel = [o(f"a_{c}_m_s2") for c in self.layout.points]
+        self._rel = rel
+        self._sel = rel + rel + [o("stroke_m"), o(f"v_{hi}_m_s")]
+        self._v_lower = o(f"v_{lo}_m_s")
+        #: each point's share of the CM's acceleration (1 for a physical point)
+        self._abs = self.layout.recovery @ self.layout.rigid
 
     # -- the plant at some masses -------------------------------------------------
-    def plant(self, masses: np.ndarray):
-        """(A, B, C, D, chain) of the reduced plant, outputs :data:`lvctrl.plant.OUTPUTS`."""
-        chain = _chain(self.vehicle, masses, self.design)
+    def plant(self, masses: np.ndarray, stage_index: int = 0):
+        """(A, B, C, D, chain) of the reduced plant, outputs ``layout.output_names`` (the thesis's
+        :data:`lvctrl.plant.OUTPUTS`)."""
+        chain = _chain(self.vehicle, masses, self.design, stage_index)
         return (*plant_matrices(chain, self.vehicle.earth.g0_m_s2), chain)
 
-    def _fast_plant(self, masses: np.ndarray):
+    def _fast_plant(self, masses: np.ndarray, stage_index: int = 0):
         """:meth:`plant` without building an AxialChain (:meth:`_plants` at one set of
         masses).  Same matrices to rounding (``tests/test_verify.py``)."""
-        a, b, cp, dp, m_g = self._plants(np.asarray(masses, dtype=float)[None],
+        a, b, cp, dp, m_g = self._plants(np.asarray(masses, dtype=float)[None], [stage_index],
                                          self.vehicle.earth.g0_m_s2)
         return a[0], b[0], cp[0], dp[0], float(m_g[0])
 
@@ -100,9 +119,9 @@ class AxialModel(VibrationModel):
     def _kcf(self) -> tuple:
         """K, C and the forcing F: they do not change in flight (the isolator and
         sub-component springs are set on the constant payload masses), only M and T do."""
-        ch = _chain(self.vehicle, component_masses(self.design.design_time_s, self.vehicle).as_array(),
-                    self.design)
-        return ch.stiffness_matrix(), ch.damping_matrix(), ch.placement_matrix()
+        lay, iso = self.layout, self.design.isolator
+        k, c = lay.spring_values(iso.freq_hz, iso.damping_ratio)
+        return lay.spring_matrix(k), lay.spring_matrix(c), lay.placement()
 
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
                  saturation: bool = False) -> dict:
@@ -124,7 +143,7 @@ class AxialModel(VibrationModel):
         ``Lz z + Lu u``) and, with ``saturation``, ``A_sat``, ``B_sat``, ``Cr_sat``,
         ``Dr_sat`` (a fifth input: the actuator force, for saturated holds).
         """
-        ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg)
+        ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg, coef.stage_index)
         n, ix = self.n, self.idx
         gz, gu, e_a, rates = self.input_maps([coef], scaled)
         gz, gu, rates = gz[0], gu[0], rates[0]
@@ -155,7 +174,7 @@ class AxialModel(VibrationModel):
             return []
         ix = self.idx
         masses = np.array([c.masses_kg for c in coefs], dtype=float)
-        ap, bp, cp, dp, m_g = self._plants(masses, self.vehicle.earth.g0_m_s2)
+        ap, bp, cp, dp, m_g = self._plants(masses, [c.stage_index for c in coefs], self.vehicle.earth.g0_m_s2)
         gz, gu, e_a, rates = self.input_maps(coefs, scaled)
         y_z = dp @ gz
         y_z[:, :, ix["plant"]] += cp
@@ -169,52 +188,44 @@ class AxialModel(VibrationModel):
         return [{"A": a[i], "B": b[i], "Cr": cr[i], "Dr": dr[i], "Lz": lz[i], "Lu": lu[i]}
                 for i in range(e)]
 
-    def _plants(self, masses: np.ndarray, g0: float):
-        """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5)."""
+    def _plants(self, masses: np.ndarray, stages, g0: float):
+        """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5), the
+        component masses, while the stages ``stages`` (E,) operate."""
         k, c, f = self._kcf
-        e = masses.shape[0]
-        t = reduction_for_weights(masses)
+        lay = self.layout
+        e, h = masses.shape[0], lay.n_nodes - 1
+        mass = lay.mass_matrices(masses, stages)
+        t = reduction(lay.weights(mass), lay.eliminate)
         tt = np.swapaxes(t, 1, 2)
-        mr_inv = np.linalg.inv(tt @ (masses[:, :, None] * t))
-        ap = np.zeros((e, 8, 8))
-        ap[:, :4, 4:] = np.eye(4)
-        ap[:, 4:, :4] = -mr_inv @ (tt @ k @ t)
-        ap[:, 4:, 4:] = -mr_inv @ (tt @ c @ t)
-        bp = np.zeros((e, 8, 5))
-        bp[:, 4:] = mr_inv @ (tt @ f)
-        m_g = masses.sum(axis=1)
-        acc_c = t @ ap[:, 4:, :]
-        acc_d = t @ bp[:, 4:, :]
-        ext_d = EXTERNAL_SIGN[None, :] / m_g[:, None]
-        pos = np.concatenate([t, np.zeros((e, 5, 4))], axis=2)
-        vel = np.concatenate([np.zeros((e, 5, 4)), t], axis=2)
-        cp = np.concatenate([pos, vel, acc_c, acc_c / g0, (pos[:, 3] - pos[:, 2])[:, None],
-                             acc_c[:, 3:4], acc_c[:, 3:4] / g0], axis=1)
-        meas = (acc_d[:, 3] + ext_d)[:, None]
-        dp = np.concatenate([np.zeros((e, 10, 5)), acc_d, acc_d / g0, np.zeros((e, 1, 5)), meas,
-                             meas / g0], axis=1)
+        mr_inv = np.linalg.inv(tt @ (mass @ t))
+        ap = np.zeros((e, 2 * h, 2 * h))
+        ap[:, :h, h:] = np.eye(h)
+        ap[:, h:, :h] = -mr_inv @ (tt @ k @ t)
+        ap[:, h:, h:] = -mr_inv @ (tt @ c @ t)
+        bp = np.zeros((e, 2 * h, 5))
+        bp[:, h:] = mr_inv @ (tt @ f)
+        m_g = lay.total_mass(mass)
+        cp, dp = output_matrices(t, ap, bp, m_g, g0, lay)
         return ap, bp, cp, dp, m_g
 
     def _records(self, cp, dp, pz, pu, m_g, lz, lu):
         """:meth:`_record` on stacks (leading axis: the edges)."""
-        ix, sel, vi = self.idx, self._SEL, self._V_INERT
-        e = cp.shape[0]
-        cr = np.zeros((e, len(RECORD), self.n))
-        cr[:, :12, ix["plant"]] = cp[:, sel]
-        cr[:, 11, ix["plant"]] -= cp[:, vi]
-        cr[:, :12] += dp[:, sel] @ pz
-        cr[:, 11] -= np.einsum("ep,epn->en", dp[:, vi], pz)
-        dr = np.zeros((e, len(RECORD), pu.shape[2]))
-        dr[:, :12] = dp[:, sel] @ pu
-        dr[:, 11] -= np.einsum("ep,epm->em", dp[:, vi], pu)
-        cr[:, 5:10] += (np.einsum("p,epn->en", EXTERNAL_SIGN, pz) / m_g[:, None])[:, None, :]
-        dr[:, 5:10] += (np.einsum("p,epm->em", EXTERNAL_SIGN, pu) / m_g[:, None])[:, None, :]
-        cr[:, 12], dr[:, 12] = lz, lu
+        ix, sel, vi = self.idx, self._sel, self._v_lower
+        e, n_p = cp.shape[0], len(self._rel)
+        st = 2 * n_p + 1  # the stroke rate's row
+        cr = np.zeros((e, len(self.record_names), self.n))
+        cr[:, :st + 1, ix["plant"]] = cp[:, sel]
+        cr[:, st, ix["plant"]] -= cp[:, vi]
+        cr[:, :st + 1] += dp[:, sel] @ pz
+        cr[:, st] -= np.einsum("ep,epn->en", dp[:, vi], pz)
+        dr = np.zeros((e, len(self.record_names), pu.shape[2]))
+        dr[:, :st + 1] = dp[:, sel] @ pu
+        dr[:, st] -= np.einsum("ep,epm->em", dp[:, vi], pu)
+        ab = self._abs[None, :, None]
+        cr[:, n_p:2 * n_p] += ab * (np.einsum("p,epn->en", EXTERNAL_SIGN, pz) / m_g[:, None])[:, None, :]
+        dr[:, n_p:2 * n_p] += ab * (np.einsum("p,epm->em", EXTERNAL_SIGN, pu) / m_g[:, None])[:, None, :]
+        cr[:, st + 1], dr[:, st + 1] = lz, lu
         return cr, dr
-
-    _REL = [OUTPUTS.index(f"a_{c}_m_s2") for c in COMPONENTS]
-    _SEL = _REL + _REL + [OUTPUTS.index("stroke_m"), OUTPUTS.index("v_payload_m_s")]
-    _V_INERT = OUTPUTS.index("v_inert_m_s")
 
     def _record(self, cp, dp, pz, pu, m_g, lz, lu):
         """:data:`RECORD` rows as (Cr, Dr) on the augmented state and held inputs
@@ -225,10 +236,9 @@ class AxialModel(VibrationModel):
 
     def _record_actuator(self, dp):
         """Record rows' dependence on a held actuator force (saturated samples)."""
-        o = OUTPUTS.index
         d_a = dp[:, INPUTS.index("actuator_n")]
-        rel = d_a[[o(f"a_{c}_m_s2") for c in COMPONENTS]]
-        return np.concatenate([rel, rel, [d_a[o("stroke_m")], 0.0, 1.0]])
+        rel = d_a[self._rel]
+        return np.concatenate([rel, rel, [d_a[self.layout.output_names.index("stroke_m")], 0.0, 1.0]])
 
     # -- what the engine asks besides the matrices ----------------------------------
     def extra_inputs(self, t_s, thrust_n, drag_n) -> np.ndarray:
@@ -236,9 +246,10 @@ class AxialModel(VibrationModel):
         return np.column_stack([thrust_n, drag_n])
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
-        """:func:`stage_change_map` with the masses just before and after the edge."""
-        z[:4], z[4:8] = stage_change_map(before.masses_kg, after.masses_kg, before.stage_index,
-                                         after.stage_index, z[:4], z[4:8])
+        """:func:`stage_change_map` with the masses just before and after the edge (on the
+        layout's coordinates: :func:`layout_stage_map`)."""
+        h = self.n_plant // 2
+        z[:h], z[h:2 * h] = layout_stage_map(self.layout, before, after, z[:h], z[h:2 * h])
 
     def initial_state(self, flight, t0: float) -> np.ndarray:
         """At rest at lift-off (the thesis's integrators start there: the ignition
@@ -248,16 +259,17 @@ class AxialModel(VibrationModel):
             return np.zeros(self.n)
         m = component_masses(t0, flight.vehicle)
         return self.static_state(m.as_array(), float(flight.thrust_n(t0)),
-                                 float(flight.drag_n(t0)))
+                                 float(flight.drag_n(t0)), int(m.stage_index))
 
-    def static_state(self, masses_kg: np.ndarray, thrust_n: float, drag_n: float) -> np.ndarray:
+    def static_state(self, masses_kg: np.ndarray, thrust_n: float, drag_n: float,
+                     stage_index: int = 0) -> np.ndarray:
         """Quasi-static deflection ``q = Kr^-1 T' F~ (T, 0, D, 0, 0)``; rates, filters and
         controller at rest."""
-        _, _, _, _, chain = self.plant(masses_kg)
+        _, _, _, _, chain = self.plant(masses_kg, stage_index)
         _, _, kr, br = chain.reduced()
         p = np.array([thrust_n, 0.0, drag_n, 0.0, 0.0])
         z = np.zeros(self.n)
-        z[:4] = np.linalg.solve(kr, br @ p)
+        z[:self.n_plant // 2] = np.linalg.solve(kr, br @ p)
         return z
 
 
@@ -282,3 +294,24 @@ def stage_change_map(old: np.ndarray, new: np.ndarray, old_stage: int, new_stage
         out.append(x[list(KEPT)])
     return out[0], out[1]
 
+
+
+def layout_stage_map(layout: AxialLayout, before, after, q: np.ndarray,
+                     v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`stage_change_map` on any axial layout: full coordinates rebuilt with the masses
+    before the step (:class:`~lvctrl.sim.loop.Coefficients` ``before``, ``after``), the new
+    operating stage's masses started where the lowest Inert mass was
+    (:meth:`~lvctrl.model.structure.AxialLayout.node_stage_map`), then re-expressed relative
+    to the new centre of mass: ``x - r (M' r . x) / m_G'`` (a Craig-Bampton modal
+    coordinate, relative to the interface, is not moved)."""
+    m_old = layout.mass_matrices(np.asarray(before.masses_kg)[None], [before.stage_index])[0]
+    m_new = layout.mass_matrices(np.asarray(after.masses_kg)[None], [after.stage_index])[0]
+    t_old = reduction(layout.weights(m_old), layout.eliminate)
+    w_new, total = layout.weights(m_new), layout.total_mass(m_new)
+    kept = list(layout.kept)
+    out = []
+    for vec in (q, v):
+        x = layout.node_stage_map(before.stage_index, after.stage_index, t_old @ vec)
+        x = x - layout.rigid * ((w_new @ x) / total)
+        out.append(x[kept])
+    return out[0], out[1]

@@ -522,7 +522,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
                   sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
                   actuator_col: int, rec: np.ndarray, sat: np.ndarray,
                   starts: np.ndarray | None = None, msc: np.ndarray = None,
-                  mean_square: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  mean_square: np.ndarray | None = None, npos: int = 4) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
@@ -543,7 +543,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     holds' starts, and with ``msc`` (2, n + m, o G), the block's mean-square factors at its
     start and its change to the end (:meth:`Edges.ms_packs`), ``mean_square`` (N, holds, o) each hold's
     continuous-time mean squares.  Returns ``z`` (N, n), the states at the block's end, and
-    ``head`` (N, holds), the largest of the first four states (the reduced positions) at
+    ``head`` (N, holds), the largest of the first ``npos`` states (the reduced positions) at
     each hold's start, NaN when not finite.
     """
     seeds, length = w.shape[0], w.shape[1]
@@ -554,7 +554,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     if msc is None:
         msc, mean_square = _NO_SQUARES, _NO_STATES
     z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
-                     mean_square)
+                     mean_square, npos)
     if limits is None:
         return z, head
     # the unlimited path's mid-hold forces: if none comes near its limit, the limited
@@ -572,7 +572,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
                            mean_square[s] if msc.shape[2] else _NO_ROWS)
         if starts is not None:
             starts[s] = zs
-        head[s] = np.max(np.abs(zs[:, :4]), axis=1)
+        head[s] = np.max(np.abs(zs[:, :npos]), axis=1)
         js = np.nonzero(sat[s])[0]
         if js.size:  # the saturated holds: the limit held as an input
             ua_s = np.copysign(limits[s, js], rec[s, js, actuator_col])
@@ -683,7 +683,7 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
 def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
                z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
                bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None,
-               mean_square: np.ndarray | None = None) -> list:
+               mean_square: np.ndarray | None = None, npos: int = 4) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
     ``edges`` (:class:`Edges`) holds the transitions at edge k from inside hold k (side +1)
@@ -697,8 +697,8 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     (:meth:`Edges.node_rows`); ``mean_square`` (N, holds, o) the hold mean squares of the
     edges' ``ms_rows`` (if they have them).  Fills ``rec``, ``sat`` (and ``nodes``,
     ``mean_square``); returns, per seed, (samples done, the
-    time the first of the state's first four entries left ``bound`` or became
-    non-finite, or None).  A seed that diverges stops there; the others go on.
+    time the first of the state's first ``npos`` entries (the reduced positions) left
+    ``bound`` or became non-finite, or None).  A seed that diverges stops there; the others go on.
     """
     seeds, n = draws.shape[0], draws.shape[1]
     out = [(n, None)] * seeds
@@ -717,7 +717,7 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
         z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                     extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
                                     actuator_col, rec_b, sat_b, starts,
-                                    None if ms_packs is None else ms_packs[bi], ms_b)
+                                    None if ms_packs is None else ms_packs[bi], ms_b, npos)
         if not every:
             rec[active, b:e], sat[active, b:e] = rec_b, sat_b
             if ms_b is not None:
@@ -917,7 +917,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         sched, fs, edges, draws, extra, z, rec, sat, limits=limits,
         actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
         filters=(model.idx["fm"], model.idx["fa"]),
-        remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes, mean_square=hms)
+        remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes, mean_square=hms,
+        npos=model.n_plant // 2)
     out = []
     for s, (done, diverged) in enumerate(results):
         if diverged is not None and on_divergence == "raise":
@@ -1016,7 +1017,7 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
             z_new = a0 * (step[0] @ x5) + a1 * (step[1] @ x5)
             x = law.update(t, x, y0 + ya * f)
             f_prev = f
-            if not (np.max(np.abs(z[:4])) <= model.divergence_bound) or not np.all(np.isfinite(z_new)):
+            if not (np.max(np.abs(z[:model.n_plant // 2])) <= model.divergence_bound) or not np.all(np.isfinite(z_new)):
                 done, diverged = k, float(fs.edges[k])
                 break
             z = z_new

@@ -110,10 +110,11 @@ def _inputs(w, sg, x, u):
         u[p + k] = x[k]
 
 
-def _head(z):
-    """The largest magnitude of the first four states, NaN if one of them is NaN."""
+def _head(z, npos):
+    """The largest magnitude of the first ``npos`` states (the reduced positions), NaN if one
+    of them is NaN."""
     top = 0.0
-    for k in range(4):
+    for k in range(npos):
         a = abs(z[k])
         if not a <= top:  # a larger one, or NaN (which then stays)
             top = a
@@ -177,7 +178,7 @@ def _block_setup(pk, n, m, r, msc):
             pg, ph, ga, pr, lz, q, y, uj, np.empty(msc.shape[2]), np.empty((msc.shape[1], msc.shape[2])))
 
 
-def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
+def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms, npos=4):
     """Advance every seed over a block and record it.
 
     ``pk`` the block's constants (:func:`pack`); ``zt`` (N, n) the states (updated in
@@ -186,7 +187,8 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
     hold ``j`` sits at ``lam = (j + 1/2) / L`` in the block.  Fills, per seed and hold,
     ``rec`` (N, L, r) the record at mid-hold, ``ua`` (N, L) the unlimited loop's mid-hold
     force (the limiter compares it with its limit) and ``head`` (N, L) the largest
-    magnitude of the first four states at the hold's start (NaN if one is not finite);
+    magnitude of the first ``npos`` states (the reduced positions: 4 for the thesis's chain)
+    at the hold's start (NaN if one is not finite);
     and, unless it is empty (shape (0, ...)), ``zs`` (N, L, n) the states at the holds'
     starts (for the records at several points per hold); unless ``msc`` (2, n + m, c), the
     block's mean-square factors at its two ends, has no columns, ``hms`` (N, L, o) each
@@ -214,7 +216,7 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
             if squares:
                 _mean_squares_c(z, uj, cm, aw, hms[s, j])
             ua[s, j] = _force_c(z, uj, lz, q)
-            head[s, j] = _head_c(z)
+            head[s, j] = _head_c(z, npos)
             _step_c(pg, z, uj, y)
     return zt
 
@@ -286,7 +288,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 6
+_ABI_VERSION = 7
 
 
 def _c_library():
@@ -307,7 +309,7 @@ def _c_library():
             except (OSError, AttributeError):  # pragma: no cover - a broken build: fall back
                 return None
             i, l_, p = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
-            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_, i, i, p, p, l_]
+            lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_, i, i, p, p, l_, i]
             lib.lv_run_free_rec.restype = i
             lib.lv_run_limited.argtypes = [i] * 5 + [p] * 13 + [i, i, p, p]
             lib.lv_run_limited.restype = i
@@ -335,7 +337,7 @@ def _c_kernels(lib):
     """``(run_free_rec, run_limited)`` calling the C library: the signatures of
     :func:`_run_free_rec` and :func:`_run_limited`, the same arithmetic."""
 
-    def run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms):
+    def run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms, npos=4):
         seeds, n = zt.shape
         length, pw = w.shape[1], w.shape[2]
         if seeds == 0 or length == 0:
@@ -350,7 +352,7 @@ def _c_kernels(lib):
             seeds, n, pw, x.shape[1], rec.shape[2], length, _ptr(pk, "pack"), _ptr(zt, "zt"), w_ptr,
             w_stride, _ptr(c(sg), "sg"), _ptr(c(x), "x"), rec_ptr, rec_stride, _ptr(ua, "ua"),
             _ptr(head, "head"), zs_ptr, zs_stride, cols, cols // hms.shape[2] if cols else 0,
-            _ptr(msc, "msc") if cols else None, hms_ptr, hms_stride)
+            _ptr(msc, "msc") if cols else None, hms_ptr, hms_stride, npos)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return zt

@@ -51,6 +51,7 @@ from ..model.lateral import (
     LateralChain,
     chain_arrays,
     chain_for_properties,
+    check_lateral,
     lateral_plant_matrices_many,
 )
 from ..model.modes import MODE_LABELS, modes
@@ -98,6 +99,7 @@ class LateralModel(VibrationModel):
     divergence_what = "a rotation (rad)"
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
+        check_lateral(vehicle)
         super().__init__(design, vehicle,
                          controller_realization(design, axis="lateral", vehicle=vehicle)
                          if controller is None else None if controller is OPEN_LOOP else controller,

@@ -8,7 +8,8 @@ noise samples, one linear system
 
     \dot z = A z + B u, \qquad z = (q, \dot q, f_M, f_A, r, x_c),
 
-the 8 plant states (4 reduced coordinates and their rates), the two ``noisefilt``
+the plant states (the reduced coordinates and their rates: 8 for the thesis's five
+components, 2 (N - 1) for an N-DoF structure), the two ``noisefilt``
 shaping filters, the 50 Hz resonant-burn oscillator and the controller, with held
 inputs ``u = (w_M, w_A, extra...)`` (the extra held inputs are the model's own:
 thrust and drag axially, the gust laterally).  Its coefficients
@@ -87,8 +88,8 @@ class VibrationModel:
 
     Subclasses set :attr:`record_names` (what :meth:`matrices`' ``Cr``, ``Dr`` rows
     record, with ``actuator_n`` among them), :attr:`plant_inputs` and
-    :attr:`extra_inputs_to` (see :meth:`input_maps`), :attr:`divergence_bound` (a bound on the
-    first four states: the reduced positions, m or rad) and implement
+    :attr:`extra_inputs_to` (see :meth:`input_maps`), :attr:`n_plant`, :attr:`divergence_bound`
+    (a bound on the first ``n_plant / 2`` states: the reduced positions, m or rad) and implement
     :meth:`matrices`, :meth:`remap` and :meth:`extra_inputs`.
 
     Parameters
@@ -110,6 +111,8 @@ class VibrationModel:
     extra_held: bool = False
     divergence_bound: float = np.inf
     divergence_what: str = "a state"
+    #: the plant's states (reduced coordinates, then their rates)
+    n_plant: int = 8
     #: passed to the record: the lateral gust, and when the fairing goes (the envelope)
     gust = None
     fairing_s: float | None = None
@@ -123,13 +126,14 @@ class VibrationModel:
         self.omega_burn = 2 * np.pi * vehicle.environment.resonant_burn_hz
         self.nf = nf = a_f.shape[0]
         self.nc = 0 if controller is None else controller.nstates
-        self.n = 8 + 2 * nf + 2 + self.nc
+        p = self.n_plant
+        self.n = p + 2 * nf + 2 + self.nc
         self.sensor_rows = None
         self.output_names = tuple(outputs)
         if controller is not None:
             self.sensor_rows = sensor_rows(controller.input_labels, outputs)
-        self.idx = {"plant": slice(0, 8), "fm": slice(8, 8 + nf), "fa": slice(8 + nf, 8 + 2 * nf),
-                    "res": slice(8 + 2 * nf, 10 + 2 * nf), "ctrl": slice(10 + 2 * nf, self.n)}
+        self.idx = {"plant": slice(0, p), "fm": slice(p, p + nf), "fa": slice(p + nf, p + 2 * nf),
+                    "res": slice(p + 2 * nf, p + 2 + 2 * nf), "ctrl": slice(p + 2 + 2 * nf, self.n)}
 
     def controller_at(self, t_s, plant=None):
         """The controller at flight time(s) ``t_s``: the model's own, or a gain schedule's

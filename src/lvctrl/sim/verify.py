@@ -28,8 +28,7 @@ from ..design.registry import StateSpaceSpec
 from ..flight.ascent import Flight, fly
 from ..flight.environment import couple
 from ..flight.environment import environment as make_environment
-from ..model.massprops import COMPONENTS, component_masses
-from ..model.plant import OUTPUTS as PLANT_OUTPUTS
+from ..model.massprops import component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
 from ..outputs import atomic_open
 from .axial import AxialModel
@@ -106,12 +105,12 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
                         resonant_on=False)
     if isinstance(model, SampledModel):  # the period map's eigenvalues inside the unit circle
         phi = model.period_map(coef)
-        keep = np.r_[np.arange(8), np.arange(model.n0, model.n)]
+        keep = np.r_[np.arange(model.n_plant), np.arange(model.n0, model.n)]
         lam = np.max(np.abs(np.linalg.eigvals(phi[np.ix_(keep, keep)])))
         rate = float(np.log(max(lam, 1e-300)) / (model.period_holds * vehicle.environment.sample_time_s))
         return rate < 0.0, rate
     a = model.matrices(coef, scaled=False)["A"]
-    keep = np.r_[np.arange(8), np.arange(model.idx["ctrl"].start, model.n)]
+    keep = np.r_[np.arange(model.n_plant), np.arange(model.idx["ctrl"].start, model.n)]
     worst = float(np.max(np.linalg.eigvals(a[np.ix_(keep, keep)]).real))
     return worst < 0.0, worst
 
@@ -255,6 +254,8 @@ class VerificationResult:
     #: the RMS of the accelerations and forces are the continuous signals' (the engine's
     #: exact hold integrals); False for a digital controller's loop: its samples'
     rms_continuous: bool = True
+    #: why the lateral axis was not flown though asked (an N-DoF vehicle), or None
+    lateral_note: str | None = None
 
     @property
     def verdict(self) -> str:
@@ -338,6 +339,7 @@ class VerificationResult:
             "points_per_hold": self.points_per_hold,
             "rms": "continuous" if self.rms_continuous else "mid-hold samples",
             **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
+            **({} if self.lateral_note is None else {"lateral_note": self.lateral_note}),
         }
 
     def report(self) -> str:
@@ -373,6 +375,8 @@ class VerificationResult:
             f"samples), actuator power RMS {self.actuator_power_rms_w:.2f} W")
         if self.lateral is not None:
             lines.append(self.lateral.report(self.span_s))
+        if self.lateral_note:
+            lines.append(f"lateral: {self.lateral_note}")
         return "\n".join(lines)
 
     @property
@@ -396,7 +400,7 @@ class VerificationResult:
     def to_npz(self, path: str | Path) -> None:
         arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
                   "power_w": self.power_w}
-        for c in COMPONENTS:
+        for c in self.accel_g:
             arrays[f"a_{c}_g"] = self.accel_g[c]
             arrays[f"a_{c}_abs_g"] = self.accel_abs_g[c]
             arrays[f"baseline_a_{c}_g"] = self.baseline_accel_g[c]
@@ -404,10 +408,11 @@ class VerificationResult:
             np.savez_compressed(fh, **arrays)
 
     def to_csv(self, path: str | Path) -> None:
-        cols = ["t_s"] + [f"a_{c}_g" for c in COMPONENTS] + [f"a_{c}_abs_g" for c in COMPONENTS] \
+        points = list(self.accel_g)
+        cols = ["t_s"] + [f"a_{c}_g" for c in points] + [f"a_{c}_abs_g" for c in points] \
             + ["stroke_m", "actuator_n", "power_w"]
-        data = np.column_stack([self.t_s] + [self.accel_g[c] for c in COMPONENTS]
-                               + [self.accel_abs_g[c] for c in COMPONENTS]
+        data = np.column_stack([self.t_s] + [self.accel_g[c] for c in points]
+                               + [self.accel_abs_g[c] for c in points]
                                + [self.stroke_m, self.actuator_n, self.power_w])
         with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
@@ -497,9 +502,10 @@ def _head(rec: SimulationRecord, n: int) -> SimulationRecord:
                                else rec.hold_mean_square[:n])
 
 
-def _g(rec: SimulationRecord, g0: float, kind: str) -> dict:
+def _g(rec: SimulationRecord, g0: float, kind: str, points) -> dict:
+    """Each recorded point's acceleration (relative to the CM, or absolute), g."""
     suffix = "_m_s2" if kind == "rel" else "_abs_m_s2"
-    return {c: rec.fine(f"a_{c}{suffix}")[1] / g0 for c in COMPONENTS}
+    return {c: rec.fine(f"a_{c}{suffix}")[1] / g0 for c in points}
 
 
 @one_blas_thread
@@ -553,7 +559,9 @@ def verify(
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
-        fairing envelope, and the isolator modes against the GN&C floor.
+        fairing envelope, and the isolator modes against the GN&C floor.  Not flown for
+        a vehicle with an N-DoF ``[chain]`` (the rocking model needs the five components'
+        lengths and inertias): the result then has no lateral summary.
     computation_delay : bool
         With a digital ``controller``: its force computed from a sample is applied at the
         next one (a flight computer's one-sample computation delay).
@@ -581,6 +589,8 @@ def verify(
     """
     veh = resolve_vehicle(vehicle)
     design = resolve_design(design, veh)
+    note = (NDOF_LATERAL_NOTE if lateral and not veh.axial_layout.lateral else None)
+    lateral = lateral and veh.axial_layout.lateral
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
@@ -593,7 +603,8 @@ def verify(
         if computation_delay:
             raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
         ctrl = None
-        law, frozen_ctrl = NonlinearLaw(controller, PLANT_OUTPUTS, ts, feedback), linearized_law(controller, feedback)
+        law = NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback)
+        frozen_ctrl = linearized_law(controller, feedback)
     else:
         ctrl = (None if controller is None
                 else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
@@ -601,7 +612,7 @@ def verify(
         own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
             controller_realization(design, vehicle=veh)
         if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
-            law, frozen_ctrl = PeriodLaw(own, PLANT_OUTPUTS, ts), own
+            law, frozen_ctrl = PeriodLaw(own, veh.axial_layout.output_names, ts), own
     if law is not None and (seeds is not None or kw["points_per_hold"] != 1):
         raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
                          "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
@@ -612,20 +623,22 @@ def verify(
         if white_noise is not None or coupled or seed != 0:
             raise ValueError("seeds: given with seed, white_noise or coupled; allowed: seeds alone "
                              "(an iterable of integers >= 0)")
-        return _verify_seeds(design, veh, _check_seed_list(seeds), k0, k1, kw, ctrl, lat_ctrl, lateral)
+        return [dataclasses.replace(r, lateral_note=note) for r in
+                _verify_seeds(design, veh, _check_seed_list(seeds), k0, k1, kw, ctrl, lat_ctrl, lateral)]
     draws = noise_draws(k0, k1, seed, white_noise)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw)
     rec = (simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw) if law is None
            else _fly_law(design, flight, draws, t0, samples, law, kw))
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
-        baseline_design(veh), flight, draws[None], t0, samples=samples, records=BASELINE_RECORDS, **kw)[0])
+        baseline_design(veh), flight, draws[None], t0, samples=samples, records=baseline_records(veh), **kw)[0])
     if rec.t_s.size == 0:
         raise ValueError(f"design {design.name!r} diverged at the first sample")
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
                     shared if lat_ctrl is None else None, lat_ctrl, kw) if lateral else None)
-    return _result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
-                   frozen_stability(design, veh, frozen_ctrl), flight, lat)
+    return dataclasses.replace(_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts),
+                                       rec, base, frozen_stability(design, veh, frozen_ctrl), flight, lat),
+                               lateral_note=note)
 
 
 def _fly_law(design: Design, flight: Flight, draws: np.ndarray, t0: float, samples, law,
@@ -665,9 +678,16 @@ def check_window(t0: float, t1: float, span_s: tuple, option: str = "--srs") -> 
 SEED_CHUNK = 32
 
 
-#: what a verification reads of its baseline: the components' relative accelerations (their
-#: RMS and spectra beside the design's); the force is always recorded
-BASELINE_RECORDS = tuple(f"a_{c}_m_s2" for c in COMPONENTS)
+#: what :func:`verify` reports instead of the lateral axis on an N-DoF vehicle
+NDOF_LATERAL_NOTE = ("not flown: the vehicle's N-DoF [chain] gives no lengths and inertias per mass "
+                     "(the rocking model is the five components')")
+
+
+def baseline_records(vehicle: Vehicle) -> tuple:
+    """What a verification reads of its baseline: every point's relative acceleration (their
+    RMS and spectra beside the design's; the thesis's five components); the force is always
+    recorded."""
+    return tuple(f"a_{c}_m_s2" for c in vehicle.axial_layout.points)
 
 
 def _check_seed_list(seeds) -> list[int]:
@@ -696,7 +716,7 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
         draws = np.stack([noise_draws(k0, k1, s, None) for s in chunk])
         recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
         bases = simulate_designs(baseline_design(veh), flight, draws, t0, samples=samples,
-                                 records=BASELINE_RECORDS, **kw)
+                                 records=baseline_records(veh), **kw)
         lrecs = (fly_lateral_many(design, flight, draws, t0, samples=samples,
                                   axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
                  if lateral else [None] * len(chunk))
@@ -716,8 +736,9 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
     g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
     k = rec.points_per_hold
     n = rec.t_s.size
-    acc = _g(rec, g0, "rel")
-    bacc = {c: v[:n * k] for c, v in _g(base, g0, "rel").items()}
+    points = flight.vehicle.axial_layout.points
+    acc = _g(rec, g0, "rel", points)
+    bacc = {c: v[:n * k] for c, v in _g(base, g0, "rel", points).items()}
     t_fine, force = rec.fine("actuator_n")
     events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
     metrics = run_metrics(rec, g0, "axial")
@@ -730,7 +751,7 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
         stable=rec.diverged_at_s is None and frozen[0] and metrics["saturated_fraction"]
         <= MAX_SATURATED_FRACTION, diverged_at_s=rec.diverged_at_s,
         frozen_stable=frozen[0], frozen_max_real_rad_s=frozen[1],
-        t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs"), stroke_m=rec.fine("stroke_m")[1],
+        t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs", points), stroke_m=rec.fine("stroke_m")[1],
         actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1], baseline_accel_g=bacc,
         sample_rate_hz=k / ts, events=events, lateral=lat, points_per_hold=k,
         rms_continuous=rec.continuous("a_payload_m_s2"),

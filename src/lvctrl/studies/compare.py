@@ -254,6 +254,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         raise ValueError("designs: got none; allowed: one or more design files (designs/*.toml)")
     seeds = check_seeds(seeds)
     span = check_span(span_s, veh)
+    lateral = lateral and veh.axial_layout.lateral  # an N-DoF [chain]: the axial axis only
     base = baseline_design(veh)
     twins = {}
     for d in designs:

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..design.controllers import shipped_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSpec
+from ..model.lateral import check_lateral
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
 from ..sim.engine import check_points_per_hold
@@ -174,6 +175,7 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span
     softer axial isolator, more lateral motion), beside the axial payload RMS.
     """
     veh = resolve_vehicle(vehicle)
+    check_lateral(veh)
     span = check_span(span_s, veh)
     n = check_seeds(seeds)
     designs = [passive_design(f, damping_ratio) for f in freqs_hz]
@@ -256,8 +258,12 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
 def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, seeds: int = 1,
               span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False,
               vehicle=None, points_per_hold: int = 1) -> SweepResult:
-    """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount."""
+    """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount
+    (the ``[payload] sub_freq_hz`` of a five-component vehicle)."""
     veh = resolve_vehicle(vehicle)
+    if veh.chain is not None:
+        raise ValueError(f"vehicle {veh.name!r} ({veh.source}) has an N-DoF [chain], whose payload springs are "
+                         "its own; allowed: a five-component vehicle (sweep a [chain] spring by editing the file)")
     pts = []
     for f in freqs_hz:
         v = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, sub_freq_hz=float(f)))
