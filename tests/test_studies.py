@@ -139,6 +139,12 @@ def test_reproduce_writes_every_claim(tmp_path):
         assert claim in text, claim
     assert text.count("**agrees**") + text.count("**disagrees**") >= 12
     assert (tmp_path / "figures" / "passive_sweep_1pct.png").is_file()
+    # the N-DoF section: the four vehicles' rows, the example's extra modes named
+    assert "## More degrees of freedom" in text
+    for v in ("| thesis (5 masses) |", "| Inert in three |", "| Craig-Bampton payload |",
+              "| both (ndof_vehicle.toml) |"):
+        assert v in text, v
+    assert "deck" in text and "lv4" in text
 
 
 def test_crossover_sweep_lies_above_the_isolator():

@@ -212,7 +212,8 @@ def closed_loop(design: Design, t: float | None = None, *, controller=None, vehi
     controller = as_controller(controller, feedback)
     ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
     suffix = "_closed" if axis == "axial" else "_lateral_closed"
-    return close_loop(plant, ctrl, name=f"{design.name}{suffix}")
+    # python-control names may not hold a '.' (a generated design's "passive_30hz_z0.01")
+    return close_loop(plant, ctrl, name=f"{design.name}{suffix}".replace(".", "p"))
 
 
 def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSpace:

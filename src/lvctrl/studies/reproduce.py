@@ -27,6 +27,7 @@ from ..sim.lateral import isolator_floor
 from ..sim.metrics import psd
 from ..sim.reference import reference_simulation
 from ..sim.verify import baseline_design, verify
+from .ndof import ndof_study, render_ndof
 from .sweeps import (
     SweepResult,
     passive_design,
@@ -81,6 +82,7 @@ class Studies:
     gnc_floor_hz: float
     crossover_result: object = None   # the 30 Hz passive verification of seed 0 (figures)
     points_per_hold: int = 1          # the records' points per hold (more: continuous-time RMS)
+    ndof: object = None               # lvctrl.studies.ndof.NDofStudy (on the shipped thesis vehicle only)
 
 
 @dataclass(frozen=True)
@@ -162,7 +164,10 @@ def run_studies(*, seeds: int = 4, hybrid_seeds: int = 2, workers=None, schedule
         lateral_points=_lateral_points(span_s, vehicle),
         crossover=np.array([psd_crossover(r) for r in cross]), crossover_result=cross[0])
     line7, line13, line7_ode45 = _spectral_lines(cross[0], ode45_window_s, vehicle)
-    return Studies(**studies, line7=line7, line13=line13, line7_ode45=line7_ode45,
+    # the thesis's first recommendation: the shipped N-DoF example beside the five masses
+    ndof = (ndof_study(seeds=seeds, span_s=span_s, workers=workers, scheduler=scheduler)
+            if resolve_vehicle(vehicle) is resolve_vehicle(None) else None)
+    return Studies(**studies, line7=line7, line13=line13, line7_ode45=line7_ode45, ndof=ndof,
                    ode45_window_s=tuple(ode45_window_s), seeds=seeds, hybrid_seeds=hybrid_seeds,
                    span_s=tuple(span_s), elapsed_s=time.perf_counter() - t_start,
                    gnc_floor_hz=resolve_vehicle(vehicle).lateral.gnc_floor_hz,
@@ -415,12 +420,40 @@ def _appendix(pa: SweepResult, pb: SweepResult, hybrid: dict, sub: SweepResult,
     return lines
 
 
+#: What the N-DoF section's numbers show (read off them and off the payload PSDs by band;
+#: README "N-DoF vehicles and payloads").
+NDOF_EXPLANATION = [
+    "",
+    "What the extra masses change. The thesis's baseline payload RMS is almost all its hard "
+    "mount's own mode (209 Hz, inside the band of the held noise, whose spectrum reaches past the"
+    " 200 Hz Nyquist frequency): the 100-200 Hz band carries about 1 g of its 1.0 g, and a 30 Hz "
+    "isolator removes it and adds its own resonance at 20-40 Hz (0.7 g). Broken into three "
+    "masses, the Inert puts the payload adapter on the upper stages alone (4355 kg while stage 1 "
+    "burns, on a 3e8 N/m interstage): the hard mount's mode moves to 239 Hz (254 Hz with the "
+    "Craig-Bampton payload), where the held noise is weak, and the baseline payload RMS halves; "
+    "the interstage itself isolates the hard-mounted payload above its 44-54 Hz modes. The 30 Hz "
+    "isolator then has nothing to remove and only adds its resonance: the payload RMS rises "
+    "against the hard mount instead of falling, and the PID (tuned on the thesis's plant) no "
+    "longer reaches the baseline. Two LV modes now sit near the 50 Hz resonant burn through the "
+    "first burn (the fairing's and the interstage's), and the sub-component, on the 38 Hz deck of"
+    " the Craig-Bampton payload, takes several times the thesis's RMS (without the resonant burn "
+    "the Inert-in-three sub-component RMS falls from 6.7 to 2.9 g; the payload's does not move). "
+    "The Craig-Bampton payload on the thesis's Inert changes the passive and PID results little. "
+    "The numbers of the split (interstage and fairing stiffness, shares after staging) are "
+    "lvctrl's choices; the lesson is the thesis's recommendation: a five-mass model's passive "
+    "reductions rest on where its hard-mount mode falls, which the upper stages' own flexibility "
+    "moves.",
+]
+
+
 def render(studies: Studies, rows: list[Claim]) -> str:
     """The report's Markdown: the preamble, one table row per claim, the appendix."""
     s = studies
     lines = _preamble(s)
     lines += [f"| {c.claim} | {c.thesis} | {c.lvctrl} | {c.lvctrl_mask} | {c.verdict} |" for c in rows]
     lines += _appendix(s.passive, s.passive_mask, s.hybrid, s.sub, s.lateral)
+    if s.ndof is not None:
+        lines += render_ndof(s.ndof) + NDOF_EXPLANATION
     return "\n".join(lines)
 
 
