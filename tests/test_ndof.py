@@ -345,3 +345,21 @@ def test_lateral_is_refused_clearly_on_an_n_dof_vehicle(five):
         lvctrl.plant_at(20.0, vehicle=five, axis="lateral")
     with pytest.raises(ValueError, match="N-DoF"):
         lvctrl.modes([10.0, 20.0], vehicle=five, axis="lateral")
+
+
+def test_frozen_analysis_on_an_n_dof_vehicle():
+    # lvctrl design on the example: the pole table names the example's modes, the lateral
+    # loop is said not modelled, the robustness table has a column per mode label
+    from lvctrl.design import analysis
+
+    veh = load_vehicle("ndof")
+    d = load_design("designs/pid_32hz.toml")
+    rows = analysis.pole_table(d, vehicle=veh)
+    labels = {r.label for r in rows} - {"ctrl"}
+    assert labels == set(veh.axial_layout.mode_labels)  # every plant mode found, by its label
+    text = analysis.design_report(d, vehicle=veh)
+    assert "lateral: not modelled" in text and "closed loop at the design instant: stable" in text
+    rob = analysis.robustness(d, [10.0, 60.0], vehicle=veh)
+    assert all(r.stable and r.lateral is None for r in rob)
+    table = analysis.robustness_report(d, rob)
+    assert "z_deck" in table and "rock_hz" not in table

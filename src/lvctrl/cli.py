@@ -348,6 +348,17 @@ def _cmd_masses(args) -> int:
                   + f" {lp.vehicle_cm_m:12.4f} {lp.cm_m[2]:12.4f} {lp.cm_m[3]:12.4f}")
         return 0
     m = component_masses(times, veh)
+    if veh.chain is not None:  # an N-DoF [chain]: its launch-vehicle masses, the payload as a whole
+        lay = veh.axial_layout
+        lv = [i for i, c in enumerate(lay.component) if c >= 0]
+        mass = lay.mass_matrices(m.as_array(), m.stage_index)
+        print(f"# {veh.name}: the [chain]'s launch-vehicle masses (shares of Lower, Upper, Inert), kg")
+        cols = [f"{lay.nodes[i]}_kg" for i in lv] + ["payload_kg", "total_kg"]
+        print(f"{'t_s':>8} " + " ".join(f"{c:>14}" for c in cols))
+        for k, t in enumerate(m.t_s):
+            vals = [mass[k, i, i] for i in lv] + [veh.payload.mass_kg, m.total_kg[k]]
+            print(f"{t:8.2f} " + " ".join(f"{v:14.2f}" for v in vals))
+        return 0
     cols = [f"{c}_kg" for c in COMPONENTS] + ["total_kg"]
     print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
     for k, t in enumerate(m.t_s):

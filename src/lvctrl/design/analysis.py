@@ -151,7 +151,7 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     order, _ = label_by_energy(chain, shapes, f_ol)
     plant_poles = design_plant(design, t, vehicle).poles()
     names = {}
-    for label, m in zip(MODE_LABELS, order):
+    for label, m in zip(chain.layout.mode_labels, order):
         names[label] = f_ol[m]
     lam = list(plant_poles) + (list(ctrl.poles()) if ctrl is not None and ctrl.nstates else [])
     labels = []
@@ -283,8 +283,9 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         return StateSpaceSpec.from_lti(k, feedback).realization().to_statespace()
 
     ctrl = build_controller(design, vehicle=vehicle) if controller is None else given(controller)
-    lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
-                else given(lateral_controller))
+    lateral = resolve_vehicle(vehicle).axial_layout.lateral  # an N-DoF [chain]: the axial loop only
+    lat_ctrl = (None if not lateral else build_controller(design, axis="lateral", vehicle=vehicle)
+                if lateral_controller is None else given(lateral_controller))
     single = (controller_type(design.controller_type).single_loop if controller is None
               else ctrl is not None and ctrl.ninputs == 1)
     rows = []
@@ -306,8 +307,10 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
             gm = pm = np.inf
         flag = "UNSTABLE" if not stable else (
             "LOW MARGIN" if gm < min_gain_margin_db or pm < min_phase_margin_deg else "")
-        lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle)
-        if not lat["stable"]:
+        lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle) if lateral else None
+        if lat is None:
+            pass
+        elif not lat["stable"]:
             flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
         elif lat_ctrl is not None and (lat.get("gain_margin_db", np.inf) < min_gain_margin_db
                                        or lat.get("phase_margin_deg", np.inf) < min_phase_margin_deg):
@@ -373,14 +376,18 @@ def design_report(design: Design, vehicle=None) -> str:
         lines.append(f"PPF normalised gain {gamma:.4g}{sign}: statically "
                      + ("stable (< 1)" if gamma < 1 else "UNSTABLE (>= 1)")
                      + ("" if stable or gamma >= 1 else "; the closed loop is dynamically UNSTABLE"))
-    lat = lateral_report(d, vehicle=vehicle)
-    what = f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None else "passive"
-    lines.append(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
-                 f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
-                 f"{lat['rocking_closed_zeta']:.4f}; closed loop "
-                 f"{'stable' if lat['stable'] else 'UNSTABLE'}")
-    if d.lateral is not None and "gain_margin_db" in lat:
-        lines.append("lateral margins: " + margins_text(lat))
+    if resolve_vehicle(vehicle).axial_layout.lateral:
+        lat = lateral_report(d, vehicle=vehicle)
+        what = f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None else "passive"
+        lines.append(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
+                     f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
+                     f"{lat['rocking_closed_zeta']:.4f}; closed loop "
+                     f"{'stable' if lat['stable'] else 'UNSTABLE'}")
+        if d.lateral is not None and "gain_margin_db" in lat:
+            lines.append("lateral margins: " + margins_text(lat))
+    else:
+        lines.append("lateral: not modelled (the vehicle's N-DoF [chain]; the rocking model is the "
+                     "five components')")
     if not stable:
         lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: none (the closed "
                      "loop is unstable: its response grows without bound)")
@@ -409,16 +416,20 @@ def margins_text(m: dict) -> str:
 
 def robustness_report(design: Design, rows: list[RobustnessRow]) -> str:
     """The table ``lvctrl design --robust`` prints for :func:`robustness`'s rows."""
-    labels = ("lv1", "lv2", "isolator", "sub")
+    seen = {m: None for r in rows for m in r.mode_damping} or dict.fromkeys(MODE_LABELS)
+    labels = sorted(seen, key=lambda m: (0, int(m[2:]), "") if m.startswith("lv") and m[2:].isdigit()
+                    else (1, 0, "") if m == "isolator" else (2, 0, m))
+    lateral = bool(rows) and rows[0].lateral is not None
     lines = ["", f"frozen-time robustness, controller fixed at its {design.design_time_s:g} s design",
              f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(f"{'z_' + m:>10}" for m in labels)
-             + f" {'gm_db':>8} {'pm_deg':>8} {'rock_hz':>8} {'z_rock':>7}  flag"]
+             + f" {'gm_db':>8} {'pm_deg':>8}" + (f" {'rock_hz':>8} {'z_rock':>7}" if lateral else "")
+             + "  flag"]
     for r in rows:
         z = " ".join(f"{r.mode_damping.get(m, float('nan')):10.4f}" for m in labels)
+        rock = (f" {r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
+                if lateral else "")
         lines.append(f"{r.t_s:6.1f} {'yes' if r.stable else 'NO':>6} {r.min_damping_ratio:9.4f} {z} "
-                     f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f} "
-                     f"{r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
-                     f"  {r.flag}")
+                     f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f}{rock}  {r.flag}")
     flagged = [r for r in rows if r.flag]
     if flagged:
         lines.append(f"# {len(flagged)} of {len(rows)} instants flagged: "
