@@ -140,7 +140,13 @@ def pack(phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1) -> np.nda
     block."""
     arrays = (phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1)
     lead = np.shape(lz0)[:-1]
-    return np.concatenate([np.reshape(a, lead + (-1,)) for a in arrays], axis=-1).astype(float, copy=False)
+    sizes = [int(np.prod(np.shape(a)[len(lead):])) for a in arrays]
+    out = np.empty(lead + (sum(sizes),))
+    start = 0
+    for a, size in zip(arrays, sizes):  # each (strided, transposed) array copied once, into place
+        out[..., start:start + size].reshape(np.shape(a))[...] = a
+        start += size
+    return out
 
 
 def _unpack(pk, n, m, r):

@@ -3,7 +3,8 @@
 Every study (comparison table, sweeps, the reproduction) is a list of such runs;
 each returns the :data:`lvctrl.sim.metrics.RUN_METRICS` of its flight (axial, and
 lateral when asked), so the studies only aggregate.  Runs go to every local core
-by default (``concurrent.futures.ProcessPoolExecutor``, one BLAS thread each via
+by default (``concurrent.futures.ProcessPoolExecutor``, kept between calls in a session, one
+BLAS thread each via
 ``threadpoolctl``: the matrices are 30 x 30, so threads only contend), serially
 with ``workers=1``, or to a Dask cluster; the results do not depend on which.
 """
@@ -25,7 +26,7 @@ from ..sim.metrics import SPECTRA_COMPONENTS, band_spectra, metric_records, run_
 from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
-           "format_rows"]
+           "format_rows", "shutdown_workers"]
 
 
 @dataclass(frozen=True)
@@ -210,14 +211,37 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
 
         with threadpool_limits(limits=1):
             return _collect(map(run, tasks), len(tasks), progress)
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_one_blas_thread)
+    pool = _pool(workers)
     try:
-        out = _collect(pool.map(run, tasks), len(tasks), progress)
+        return _collect(pool.map(run, tasks), len(tasks), progress)
     except BaseException:  # Ctrl-C or a failed run: do not wait for the queued runs
+        _POOLS.clear()
         pool.shutdown(wait=False, cancel_futures=True)
         raise
-    pool.shutdown()
-    return out
+
+
+#: the session's worker processes, by count: kept between calls (a notebook's second
+#: ``compare`` does not start and import them again); shut down at exit, or dropped when a
+#: call fails or is interrupted
+_POOLS: dict = {}
+
+
+def _pool(workers: int) -> ProcessPoolExecutor:
+    """The session's pool of ``workers`` processes (one BLAS thread each), started once; a
+    new one if the environment changed since (the workers inherit it when they start:
+    ``LVCTRL_CACHE_DIR``, thread settings)."""
+    key = (workers, tuple(sorted(os.environ.items())))
+    pool = _POOLS.get(key)
+    if pool is None:
+        shutdown_workers()
+        pool = _POOLS[key] = ProcessPoolExecutor(max_workers=workers, initializer=_one_blas_thread)
+    return pool
+
+
+def shutdown_workers() -> None:
+    """Stop the worker processes :func:`execute` keeps between calls (they stop at exit too)."""
+    while _POOLS:
+        _POOLS.popitem()[1].shutdown()
 
 
 def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
