@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .structure import reduction
+
 __all__ = ["AXES", "KEPT", "REDUCED_COMPONENTS", "check_axis", "chain_matrix", "reduction_for_weights",
            "state_matrices"]
 
@@ -39,13 +41,9 @@ def reduction_for_weights(weights: np.ndarray) -> np.ndarray:
     """T (5 x 4) of the rigid-body reduction: the coordinates :data:`KEPT` kept, the
     second eliminated by ``weights . x = 0`` (the masses: the CM fixed; for the lateral
     chain the row sums of the inertia matrix: no angular momentum).  Weights (5,) or a
-    stack (E, 5) of them, giving (E, 5, 4)."""
-    w = np.asarray(weights, dtype=float)
-    t = np.zeros(w.shape[:-1] + (5, 4))
-    for j, i in enumerate(KEPT):
-        t[..., i, j] = 1.0
-    t[..., 1, :] = -w[..., list(KEPT)] / w[..., 1:2]
-    return t
+    stack (E, 5) of them, giving (E, 5, 4): :func:`lvctrl.model.structure.reduction` with
+    Upper eliminated."""
+    return reduction(weights, eliminate=1)
 
 
 def chain_matrix(values: np.ndarray) -> np.ndarray:
