@@ -1,4 +1,4 @@
-"""The design notebook runs headless, start to finish."""
+"""The notebooks run headless, start to finish, and write the design files they say."""
 
 from pathlib import Path
 
@@ -7,14 +7,17 @@ import pytest
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "design_controller.ipynb"
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 
-def test_design_notebook_executes(tmp_path, monkeypatch):
+@pytest.mark.parametrize("name, written", [
+    ("design_controller.ipynb", ["nb_pid_32hz.toml", "nb_ppf_32hz.toml"]),
+    ("ndof_vehicle.ipynb", ["nb_ndof_passive_8hz.toml"]),
+])
+def test_notebook_executes(tmp_path, monkeypatch, name, written):
     monkeypatch.setenv("LVCTRL_NOTEBOOK_OUT", str(tmp_path))
     monkeypatch.setenv("MPLBACKEND", "Agg")
-    nb = nbformat.read(NOTEBOOK, as_version=4)
+    nb = nbformat.read(NOTEBOOKS / name, as_version=4)
     nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
                             resources={"metadata": {"path": str(tmp_path)}}).execute()
-    written = sorted(p.name for p in tmp_path.glob("*.toml"))
-    assert written == ["nb_pid_32hz.toml", "nb_ppf_32hz.toml"]
+    assert sorted(p.name for p in tmp_path.glob("*.toml")) == written
