@@ -2,7 +2,8 @@
 
 Peers, in the same run on the same seeds 0..N-1 (0-90 s, pid_32hz, lateral off):
   (a) N separate ``lvctrl.verify`` calls (each flies the design and its baseline on its
-      seed; the flight and its samples are shared, as in a session),
+      seed, a seed not flown before; the flight and its samples are shared, as in a
+      session; the better of two passes),
   (b) the batched path ``lvctrl.studies.runs``: each design's seeds flown together
       through one set of transitions (``lvctrl.sim.engine.simulate_many``), the design
       and its baseline, split over the workers (best of 3, and the first call);
@@ -70,10 +71,14 @@ def main():
     print(f"{args.seeds} flights of {design.name}, 0-90 s, lateral off; BLAS threads: {blas}; "
           f"recursion: {BACKEND}")
     lvctrl.verify(design, span_s=span, seed=0, lateral=False)  # kernels loaded, flight cached
-    t = time.perf_counter()
+    t_sep = np.inf
+    for rep in range(2):  # the better of two passes over new seeds (this machine is shared)
+        t = time.perf_counter()
+        separate = [lvctrl.verify(design, span_s=span, seed=s + 1000 * rep, lateral=False)
+                    for s in range(args.seeds)]
+        t_sep = min(t_sep, time.perf_counter() - t)
     separate = [lvctrl.verify(design, span_s=span, seed=s, lateral=False) for s in range(args.seeds)]
-    t_sep = time.perf_counter() - t
-    print(f"(a) {args.seeds} separate verifies (design + baseline):       {t_sep:7.2f} s")
+    print(f"(a) {args.seeds} separate verifies (design + baseline):       {t_sep:7.2f} s   (best of 2 passes)")
     for label, designs in (("design only", [design]), ("design + baseline", [design, baseline_design(veh)])):
         tasks = [r for d in designs for r in batches(d, args.seeds, span, veh, False, args.workers)]
         times = []

@@ -167,6 +167,20 @@ static void step4(const double *restrict ph, const double *restrict ga, double *
     memcpy(z3, y3, (size_t)n * sizeof(double));
 }
 
+/* record() of four seeds at once (the rows read once for the four): each seed's sums are
+ * record()'s, in the same order; out the first seed's row, the others ``stride`` apart */
+static void record4(const double *restrict z0, const double *restrict z1, const double *restrict z2,
+                    const double *restrict z3, const double *restrict u, int n, int m, int r,
+                    const double *restrict pr, double *out, long stride) {
+    double *restrict y0 = out, *restrict y1 = out + stride, *restrict y2 = out + 2 * stride,
+                     *restrict y3 = out + 3 * stride;
+    int k, i;
+    for (i = 0; i < r; i++) y0[i] = y1[i] = y2[i] = y3[i] = 0.0;
+    for (k = 0; k < n; k++) axpy4(pr + (size_t)k * r, z0[k], z1[k], z2[k], z3[k], r, y0, y1, y2, y3);
+    for (k = 0; k < m; k++)
+        axpy4(pr + (size_t)(n + k) * r, u[k], u[m + k], u[2 * m + k], u[3 * m + k], r, y0, y1, y2, y3);
+}
+
 /* mean_squares() of four seeds at once (the factors read once for the four): each seed's sums
  * are mean_squares()'s, in the same order; aw (4 c) a work space, out_b seed b's (c / g) */
 static void mean_squares4(const double *restrict z0, const double *restrict z1, const double *restrict z2,
@@ -225,7 +239,11 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
             double *u = s < full ? u4 + (size_t)(s % 4) * m : wk.u;
             if (zs != NULL) memcpy(zs + (size_t)s * zs_stride + (size_t)j * n, z, (size_t)n * sizeof(double));
             inputs(w + (size_t)s * w_stride + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, u);
-            record(z, u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
+            if (s >= full)
+                record(z, u, n, m, r, wk.pr, rec + (size_t)s * rec_stride + (size_t)j * r);
+            else if (s % 4 == 3)
+                record4(z - 3 * n, z - 2 * n, z - n, z, u4, n, m, r, wk.pr,
+                        rec + (size_t)(s - 3) * rec_stride + (size_t)j * r, rec_stride);
             if (c > 0 && s >= full)
                 mean_squares(z, u, n, m, c, g, cm, aw, hms + (size_t)s * hms_stride + (size_t)j * (c / g));
             else if (c > 0 && s % 4 == 3) {
