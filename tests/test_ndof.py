@@ -361,5 +361,5 @@ def test_frozen_analysis_on_an_n_dof_vehicle():
     assert "lateral: not modelled" in text and "closed loop at the design instant: stable" in text
     rob = analysis.robustness(d, [10.0, 60.0], vehicle=veh)
     assert all(r.stable and r.lateral is None for r in rob)
-    table = analysis.robustness_report(d, rob)
+    table = analysis.robustness_report(d, rob, vehicle=veh)
     assert "z_deck" in table and "rock_hz" not in table

@@ -149,7 +149,7 @@ def _cmd_design(args) -> int:
             plot_nyquist(loop, args.nyquist, title=f"{d.name}: Nyquist of L at {d.design_time_s:g} s")
             print(f"# wrote {args.nyquist}")
     if args.robust:
-        print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh)))
+        print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh), vehicle=veh))
     return 0
 
 

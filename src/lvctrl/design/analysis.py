@@ -284,8 +284,10 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
 
     ctrl = build_controller(design, vehicle=vehicle) if controller is None else given(controller)
     lateral = resolve_vehicle(vehicle).axial_layout.lateral  # an N-DoF [chain]: the axial loop only
-    lat_ctrl = (None if not lateral else build_controller(design, axis="lateral", vehicle=vehicle)
-                if lateral_controller is None else given(lateral_controller))
+    lat_ctrl = None
+    if lateral:
+        lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
+                    else given(lateral_controller))
     single = (controller_type(design.controller_type).single_loop if controller is None
               else ctrl is not None and ctrl.ninputs == 1)
     rows = []
@@ -308,13 +310,12 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         flag = "UNSTABLE" if not stable else (
             "LOW MARGIN" if gm < min_gain_margin_db or pm < min_phase_margin_deg else "")
         lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle) if lateral else None
-        if lat is None:
-            pass
-        elif not lat["stable"]:
-            flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
-        elif lat_ctrl is not None and (lat.get("gain_margin_db", np.inf) < min_gain_margin_db
-                                       or lat.get("phase_margin_deg", np.inf) < min_phase_margin_deg):
-            flag = (flag + " " if flag else "") + "LATERAL LOW MARGIN"
+        if lat is not None:
+            if not lat["stable"]:
+                flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
+            elif lat_ctrl is not None and (lat.get("gain_margin_db", np.inf) < min_gain_margin_db
+                                           or lat.get("phase_margin_deg", np.inf) < min_phase_margin_deg):
+                flag = (flag + " " if flag else "") + "LATERAL LOW MARGIN"
         zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
         rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
                                   modes, gm, pm, flag, lat))
@@ -414,11 +415,10 @@ def margins_text(m: dict) -> str:
     return f"{gain}, {phase}"
 
 
-def robustness_report(design: Design, rows: list[RobustnessRow]) -> str:
-    """The table ``lvctrl design --robust`` prints for :func:`robustness`'s rows."""
-    seen = {m: None for r in rows for m in r.mode_damping} or dict.fromkeys(MODE_LABELS)
-    labels = sorted(seen, key=lambda m: (0, int(m[2:]), "") if m.startswith("lv") and m[2:].isdigit()
-                    else (1, 0, "") if m == "isolator" else (2, 0, m))
+def robustness_report(design: Design, rows: list[RobustnessRow], vehicle=None) -> str:
+    """The table ``lvctrl design --robust`` prints for :func:`robustness`'s rows (a column per
+    mode label of ``vehicle``, the one they were computed on)."""
+    labels = resolve_vehicle(vehicle).axial_layout.mode_labels
     lateral = bool(rows) and rows[0].lateral is not None
     lines = ["", f"frozen-time robustness, controller fixed at its {design.design_time_s:g} s design",
              f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(f"{'z_' + m:>10}" for m in labels)

@@ -68,20 +68,12 @@ __all__ = ["AxialChain", "axial_chain", "chain_for_masses", "INPUTS", "SPRINGS",
 INPUTS = ("thrust_n", "motor_noise_n", "drag_n", "aero_noise_n", "actuator_n")
 #: Springs of the chain, bottom to top.
 SPRINGS = ("lower_upper", "upper_inert", "isolator", "sub")
-#: Where each input acts (component index) and with which sign (+ = forward).
-_INPUT_AT = {
-    "thrust_n": ((0, 1.0),),
-    "motor_noise_n": ((0, 1.0),),
-    "drag_n": ((2, -1.0),),
-    "aero_noise_n": ((2, 1.0),),
-    "actuator_n": ((3, 1.0), (2, -1.0)),
-}
-#: Net external force per unit input (what accelerates the CM).
-EXTERNAL_SIGN = np.array([sum(s for _, s in _INPUT_AT[name]) for name in INPUTS])
-
-
 #: The thesis's five-component topology (no numbers), the default of :class:`AxialChain`.
 FIVE_COMPONENTS = five_component_layout()
+#: Net external force per unit input (what accelerates the CM): the columns of the forcing
+#: placement (:meth:`~lvctrl.model.structure.AxialLayout.placement`, the same on every layout)
+#: summed; the actuator's two forces cancel.
+EXTERNAL_SIGN = FIVE_COMPONENTS.placement().sum(axis=0)
 
 
 @dataclass(frozen=True, eq=False)

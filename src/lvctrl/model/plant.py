@@ -26,7 +26,7 @@ import numpy as np
 
 from .axial import EXTERNAL_SIGN, FIVE_COMPONENTS, INPUTS, AxialChain, axial_chain
 from .chain import AXES, REDUCED_COMPONENTS, check_axis, state_matrices
-from .lateral import check_lateral, lateral_chain, lateral_plant
+from .lateral import lateral_chain, lateral_plant
 from .massprops import COMPONENTS
 from .structure import AxialLayout
 from .vehicle import Vehicle, resolve_vehicle
@@ -35,7 +35,7 @@ if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
     import control
 
 __all__ = ["axial_plant", "plant_at", "plant_matrices", "output_matrices", "STATES", "OUTPUTS",
-           "AXES", "check_axis", "check_lateral"]
+           "AXES", "check_axis"]
 
 #: Names of the plant states.
 STATES = tuple(f"x_{c}_m" for c in REDUCED_COMPONENTS) + tuple(f"v_{c}_m_s" for c in REDUCED_COMPONENTS)
@@ -157,7 +157,6 @@ def plant_at(
     check_axis(axis, reading)
     veh = resolve_vehicle(vehicle)
     if axis == "lateral":
-        check_lateral(veh)
         chain = lateral_chain(t, isolator_hz=isolator_hz, damping_ratio=damping_ratio,
                               vehicle=veh, reading=reading)
         return lateral_plant(chain, g0_m_s2=veh.earth.g0_m_s2,

@@ -43,6 +43,7 @@ its first degree of freedom the interface to the isolator:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -231,7 +232,11 @@ class AxialLayout:
 
     def total_mass(self, mass: np.ndarray) -> np.ndarray:
         """``m_G = r^T M r``, kg, (...)."""
-        return self.weights(mass).sum(axis=-1) if self.all_physical else self.weights(mass) @ self.rigid
+        return self.weights_total(self.weights(mass))
+
+    def weights_total(self, w: np.ndarray) -> np.ndarray:
+        """``r . w`` of the weights ``w = M r``: the total mass (their sum when r = 1)."""
+        return w.sum(axis=-1) if self.all_physical else w @ self.rigid
 
     @property
     def all_physical(self) -> bool:
@@ -330,6 +335,8 @@ class ChainSpec:
     isolator_mass_kg: float
     payload: PayloadMatrices | None = None
     source: str = "<memory>"
+    #: the :class:`AxialLayout` it describes (built, and so checked, when the section is read)
+    layout: AxialLayout | None = None
 
 
 def _number(v, where: str, source: str, *, positive: bool = False) -> float:
@@ -477,8 +484,7 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
                               "interface mass (or the matrices' interface coordinate) is called payload")
     spec = ChainSpec(masses=tuple(masses), springs=tuple(springs), thrust_at=thrust_at, drag_at=drag_at,
                      isolator_mass_kg=iso_m, payload=payload, source=source)
-    layout_from_spec(spec, n_stages=n_stages)  # the topology's checks, when the file is read
-    return spec
+    return dataclasses.replace(spec, layout=layout_from_spec(spec, n_stages=n_stages))
 
 
 def _payload_table(t, source: str, base_dir: Path | None) -> PayloadMatrices:

@@ -22,7 +22,6 @@ from .structure import (
     chain_from_dict,
     five_component_layout,
     isolator_stiffness_damping,
-    layout_from_spec,
 )
 
 __all__ = [
@@ -355,7 +354,7 @@ class Vehicle:
         """The axial structure (:class:`lvctrl.model.structure.AxialLayout`): the ``[chain]``
         section's, or the thesis's five components with this vehicle's springs."""
         if self.chain is not None:
-            return layout_from_spec(self.chain, n_stages=len(self.stages))
+            return self.chain.layout
         st, pay = self.structure, self.payload
         k_sub, c_sub = isolator_stiffness_damping(pay.sub_freq_hz, pay.sub_damping_ratio, pay.sub_mass_kg)
         return five_component_layout(
@@ -473,19 +472,16 @@ def resolve_vehicle(vehicle: Vehicle | str | Path | None) -> Vehicle:
 
 
 def split_inert(vehicle: Vehicle | str | Path | None = None, n: int = 2, *,
-                stiffness_n_m: float = 5.0e8, damping_n_s_m: float = 4.5e4,
-                payload_masses: int = 1) -> Vehicle:
+                stiffness_n_m: float = 5.0e8, damping_n_s_m: float = 4.5e4) -> Vehicle:
     """The vehicle with its Inert component broken into ``n`` equal masses (the thesis's
-    first recommendation): an N-DoF ``[chain]`` of ``N = 4 + n + (payload_masses - 1)``
-    coordinates.
+    first recommendation): an N-DoF ``[chain]`` of ``N = 4 + n`` coordinates.
 
     The Inert's lumps are joined in series by ``n - 1`` springs of ``(n - 1) k``
     (``k = stiffness_n_m``: the lumps together as stiff as a rod of end-to-end stiffness
     k) and dampers of ``(n - 1) c``; the thesis's Lower-Upper and Upper-Inert springs, the
     isolator between the top lump and the payload, drag on the top lump.  The payload is
-    the thesis's (the payload component, its sub-component on the ``[payload]`` frequency),
-    with ``payload_masses - 1`` more 1 kg sub-components in series above it at the same
-    frequency.  ``n = 1`` and ``payload_masses = 1`` give the thesis's five components.
+    the thesis's (the payload component, its sub-component on the ``[payload]`` frequency).
+    ``n = 1`` gives the thesis's five components.
 
     Examples
     --------
@@ -496,27 +492,20 @@ def split_inert(vehicle: Vehicle | str | Path | None = None, n: int = 2, *,
     veh = resolve_vehicle(vehicle)
     if not isinstance(n, int) or n < 1:
         raise ValueError(f"n: got {n!r}; allowed: an integer >= 1 (masses in the Inert)")
-    if not isinstance(payload_masses, int) or payload_masses < 1:
-        raise ValueError(f"payload_masses: got {payload_masses!r}; allowed: an integer >= 1")
     st, pay = veh.structure, veh.payload
     inert = [f"inert{i + 1}" if n > 1 else "inert" for i in range(n)]
-    subs = ["sub"] + [f"sub{i + 2}" for i in range(payload_masses - 1)]
-    sub_kg = pay.sub_mass_kg
     masses = ([{"name": "lower", "component": "lower"}, {"name": "upper", "component": "upper"}]
               + [{"name": name, "component": "inert", "share": 1.0 / n} for name in inert]
-              + [{"name": "payload", "mass_kg": pay.mass_kg - sub_kg * payload_masses}]
-              + [{"name": s, "mass_kg": sub_kg} for s in subs])
+              + [{"name": "payload", "mass_kg": pay.component_kg}, {"name": "sub", "mass_kg": pay.sub_mass_kg}])
     springs = [{"between": ["lower", "upper"], "name": "lower_upper", "stiffness_n_m": st.k_lower_upper_n_m,
                 "damping_n_s_m": st.c_lower_upper_n_s_m},
                {"between": ["upper", inert[0]], "name": "upper_inert", "stiffness_n_m": st.k_upper_inert_n_m,
                 "damping_n_s_m": st.c_upper_inert_n_s_m}]
     springs += [{"between": [a, b], "stiffness_n_m": (n - 1) * stiffness_n_m, "damping_n_s_m": (n - 1) * damping_n_s_m}
                 for a, b in zip(inert[:-1], inert[1:])]
-    springs.append({"between": [inert[-1], "payload"], "isolator": True})
-    springs += [{"between": [a, b], "freq_hz": pay.sub_freq_hz, "damping_ratio": pay.sub_damping_ratio}
-                for a, b in zip(["payload"] + subs[:-1], subs)]
-    table = {"masses": masses, "springs": springs, "thrust_at": "lower", "drag_at": inert[-1],
-             "isolator_mass_kg": pay.component_kg}
+    springs += [{"between": [inert[-1], "payload"], "isolator": True},
+                {"between": ["payload", "sub"], "freq_hz": pay.sub_freq_hz, "damping_ratio": pay.sub_damping_ratio}]
+    table = {"masses": masses, "springs": springs, "thrust_at": "lower", "drag_at": inert[-1]}
     chain = chain_from_dict(table, source=f"{veh.source} (Inert in {n})", n_stages=len(veh.stages),
                             payload_kg=pay.mass_kg)
     return dataclasses.replace(veh, chain=chain, name=f"{veh.name}, Inert in {n}")

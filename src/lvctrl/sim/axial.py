@@ -35,8 +35,7 @@ import numpy as np
 
 from ..design.controllers import controller_realization
 from ..design.files import Design
-from ..model.axial import EXTERNAL_SIGN, INPUTS, AxialChain, chain_for_masses
-from ..model.chain import KEPT, reduction_for_weights
+from ..model.axial import EXTERNAL_SIGN, FIVE_COMPONENTS, INPUTS, AxialChain, chain_for_masses
 from ..model.massprops import COMPONENTS, component_masses
 from ..model.plant import output_matrices, plant_matrices
 from ..model.structure import AxialLayout, reduction
@@ -246,10 +245,12 @@ class AxialModel(VibrationModel):
         return np.column_stack([thrust_n, drag_n])
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
-        """:func:`stage_change_map` with the masses just before and after the edge (on the
-        layout's coordinates: :func:`layout_stage_map`)."""
-        h = self.n_plant // 2
-        z[:h], z[h:2 * h] = layout_stage_map(self.layout, before, after, z[:h], z[h:2 * h])
+        """:func:`stage_change_map` on the layout's weights just before and after the edge."""
+        lay, h = self.layout, self.n_plant // 2
+        w_old, w_new = (lay.weights(lay.mass_matrices(np.asarray(c.masses_kg)[None], [c.stage_index])[0])
+                        for c in (before, after))
+        z[:h], z[h:2 * h] = stage_change_map(w_old, w_new, before.stage_index, after.stage_index,
+                                             z[:h], z[h:2 * h], lay)
 
     def initial_state(self, flight, t0: float) -> np.ndarray:
         """At rest at lift-off (the thesis's integrators start there: the ignition
@@ -274,44 +275,25 @@ class AxialModel(VibrationModel):
 
 
 def stage_change_map(old: np.ndarray, new: np.ndarray, old_stage: int, new_stage: int,
-                     q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                     q: np.ndarray, v: np.ndarray,
+                     layout: AxialLayout = FIVE_COMPONENTS) -> tuple[np.ndarray, np.ndarray]:
     """Map reduced positions/velocities across a mass step (separation, jettison).
 
-    ``old``, ``new``: the masses (or, for the lateral chain, the momentum weights
-    ``M 1``) before and after.  Full positions are rebuilt from the reduced ones
-    with the old weights; at a
-    separation the new Lower and Upper are the stage that was inside Inert, so
-    they start where Inert was; then everything is re-expressed relative to the
-    new centre of mass.  Velocities likewise.
+    ``old``, ``new``: the CM constraint's weights ``M r`` before and after (the masses; for
+    the lateral chain the momentum weights ``M 1``) on ``layout``'s coordinates (default the
+    thesis's five components).  Full positions are rebuilt from the reduced ones with the
+    old weights; at a separation the new operating stage was the lowest part of Inert, so
+    its masses start where that was (:meth:`~lvctrl.model.structure.AxialLayout.node_stage_map`);
+    then everything is re-expressed relative to the new centre of mass,
+    ``x - r (w' . x) / (w' . r)`` (a Craig-Bampton modal coordinate, relative to the
+    interface, is not moved).  Velocities likewise.
     """
-    t_old = reduction_for_weights(old)
-    out = []
-    for vec in (q, v):
-        x = t_old @ vec
-        if new_stage != old_stage:
-            x[0] = x[1] = x[2]
-        x = x - (new @ x) / new.sum()
-        out.append(x[list(KEPT)])
-    return out[0], out[1]
-
-
-
-def layout_stage_map(layout: AxialLayout, before, after, q: np.ndarray,
-                     v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`stage_change_map` on any axial layout: full coordinates rebuilt with the masses
-    before the step (:class:`~lvctrl.sim.loop.Coefficients` ``before``, ``after``), the new
-    operating stage's masses started where the lowest Inert mass was
-    (:meth:`~lvctrl.model.structure.AxialLayout.node_stage_map`), then re-expressed relative
-    to the new centre of mass: ``x - r (M' r . x) / m_G'`` (a Craig-Bampton modal
-    coordinate, relative to the interface, is not moved)."""
-    m_old = layout.mass_matrices(np.asarray(before.masses_kg)[None], [before.stage_index])[0]
-    m_new = layout.mass_matrices(np.asarray(after.masses_kg)[None], [after.stage_index])[0]
-    t_old = reduction(layout.weights(m_old), layout.eliminate)
-    w_new, total = layout.weights(m_new), layout.total_mass(m_new)
+    t_old = reduction(old, layout.eliminate)
+    total = layout.weights_total(new)
     kept = list(layout.kept)
     out = []
     for vec in (q, v):
-        x = layout.node_stage_map(before.stage_index, after.stage_index, t_old @ vec)
-        x = x - layout.rigid * ((w_new @ x) / total)
+        x = layout.node_stage_map(old_stage, new_stage, t_old @ vec)
+        x = x - layout.rigid * ((new @ x) / total)
         out.append(x[kept])
     return out[0], out[1]

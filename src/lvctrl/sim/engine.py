@@ -522,7 +522,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
                   sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
                   actuator_col: int, rec: np.ndarray, sat: np.ndarray,
                   starts: np.ndarray | None = None, msc: np.ndarray = None,
-                  mean_square: np.ndarray | None = None, npos: int = 4) -> tuple[np.ndarray, np.ndarray]:
+                  mean_square: np.ndarray | None = None, *, npos: int) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
@@ -683,7 +683,7 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
 def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
                z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
                bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None,
-               mean_square: np.ndarray | None = None, npos: int = 4) -> list:
+               mean_square: np.ndarray | None = None, npos: int) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
     ``edges`` (:class:`Edges`) holds the transitions at edge k from inside hold k (side +1)
@@ -717,7 +717,7 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
         z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                     extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
                                     actuator_col, rec_b, sat_b, starts,
-                                    None if ms_packs is None else ms_packs[bi], ms_b, npos)
+                                    None if ms_packs is None else ms_packs[bi], ms_b, npos=npos)
         if not every:
             rec[active, b:e], sat[active, b:e] = rec_b, sat_b
             if ms_b is not None:

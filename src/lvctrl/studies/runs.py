@@ -220,9 +220,9 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
         raise
 
 
-#: the session's worker processes, by count: kept between calls (a notebook's second
-#: ``compare`` does not start and import them again); shut down at exit, or dropped when a
-#: call fails or is interrupted
+#: the session's worker processes, by (count, environment): kept between calls (a notebook's
+#: second ``compare`` does not start and import them again); shut down at exit, or dropped
+#: when a call fails or is interrupted
 _POOLS: dict = {}
 
 
