@@ -822,6 +822,16 @@ def _check_options(refresh_tol: float, max_block_s: float, scale_tol: float, on_
         raise ValueError(f"on_divergence: got {on_divergence!r}; allowed: 'stop', 'raise'")
 
 
+def _integrated(mean_squares, names: tuple, kept: str = "") -> tuple:
+    """The records of ``names`` whose hold mean squares ``mean_squares`` asks for, in
+    ``names``' order, or a ``ValueError`` naming the first that is not among them."""
+    asked = set(mean_squares)
+    unknown = sorted(asked - set(names))
+    if unknown:
+        raise ValueError(f"mean_squares: got {unknown[0]!r}; allowed: {kept}{', '.join(names)}")
+    return tuple(r for r in names if r in asked)
+
+
 def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
@@ -880,12 +890,10 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         unknown = sorted(set(records) - set(names))
         if unknown:
             raise ValueError(f"records: got {unknown[0]!r}; allowed: {', '.join(names)}")
-        names = tuple(r for r in names if r in set(records) | {"actuator_n"})
+        keep = set(records) | {"actuator_n"}
+        names = tuple(r for r in names if r in keep)
     rows = [model.record_names.index(r) for r in names]
-    unknown = sorted(set(mean_squares) - set(names))
-    if unknown:
-        raise ValueError(f"mean_squares: got {unknown[0]!r}; allowed: the records kept, {', '.join(names)}")
-    ms_names = tuple(r for r in names if r in set(mean_squares))
+    ms_names = _integrated(mean_squares, names, "the records kept, ")
     key = None if cache_key is None or samples is None else (
         cache_key, float(t0), n, float(refresh_tol), float(scale_tol), float(max_block_s), saturation, names,
         ms_names, points)
@@ -967,12 +975,9 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
     if limits is not None:
         limits = np.broadcast_to(np.asarray(limits, dtype=float), (n,))
     names = tuple(model.record_names)
-    unknown = sorted(set(mean_squares) - set(names))
-    if unknown:
-        raise ValueError(f"mean_squares: got {unknown[0]!r}; allowed: {', '.join(names)}")
     rows = list(range(len(names)))
     edges = _edge_transitions(model, fs, sched, veh, n, ts, True, rows, 1,
-                              [names.index(r) for r in names if r in set(mean_squares)])
+                              [names.index(r) for r in _integrated(mean_squares, names)])
     ms_rows = edges.ms_rows or []
     sens = list(law.sensor_index)
     rec = np.empty((n, len(names)))
