@@ -26,7 +26,7 @@ _PUBLIC = {
     "environment": ("flight.environment", None), "orbit": ("flight.orbit", None),
     "reference": ("model.listings", None), "reference_sim": ("sim.reference", None),
     "load_design": ("design.controllers", "load_design"),
-    "Design": ("design.files", "Design"), "save_design": ("design.files", "save_design"),
+    "Design": ("design.files", "Design"), "save_design": ("design.controllers", "save_design"),
     "Flight": ("flight.ascent", "Flight"), "FlightEvent": ("flight.ascent", "FlightEvent"),
     "fly": ("flight.ascent", "fly"),
     "INPUTS": ("model.axial", "INPUTS"), "AxialChain": ("model.axial", "AxialChain"),

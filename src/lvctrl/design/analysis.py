@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment, minimize
 
@@ -23,11 +22,12 @@ from ..flight.environment import force_psd
 from ..model.axial import axial_chain
 from ..model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
 from ..model.vehicle import resolve_vehicle
+from ..outputs import number
 from .controllers import (
     DISTURBANCES,
+    actuator_loop,
     as_controller,
     build_controller,
-    close_loop,
     closed_loop,
     design_plant,
     loop_transfer,
@@ -35,15 +35,22 @@ from .controllers import (
     resolve_design,
 )
 from .files import Design
-from .registry import PIDSpec, StateSpaceSpec, controller_type
+from .margins import BAND_LOW_HZ, loop_margins, loop_poles, margins_text, model_band_top_hz, response
+from .registry import PIDSpec, StateSpaceSpec
 
 __all__ = [
     "frozen_rms", "stability_margins", "pole_table", "transmissibility", "tune_pid",
     "robustness", "RobustnessRow", "PoleRow", "loop_margins", "lateral_report", "design_report",
-    "robustness_report", "margins_text", "schedule_design",
+    "robustness_report", "margins_text", "schedule_design", "TuneError", "closed_loop_poles",
+    "check_schedule_times",
 ]
 
-_FREQ_HZ = np.concatenate([np.linspace(0.5, 120.0, 1200), np.linspace(120.5, 200.0, 160)])
+def frozen_grid_hz(top_hz: float) -> np.ndarray:
+    """The frequencies (Hz) a frozen RMS integrates over: 0.1 Hz steps to 120 Hz, 0.25 Hz steps
+    to ``top_hz`` (the model's band, :func:`lvctrl.design.margins.model_band_top_hz`: the hard
+    mount's 209 Hz mode and the held noise's content above the 200 Hz Nyquist frequency of its
+    samples are in it)."""
+    return np.concatenate([np.linspace(0.5, 120.0, 1196), np.arange(120.25, top_hz + 1e-9, 0.25)])
 
 
 @lru_cache(maxsize=4)
@@ -59,62 +66,56 @@ def _flight_covering(t: float, vehicle):
 def frozen_rms(design: Design, t: float | None = None, *, controller=None,
                outputs=("a_payload_g", "a_sub_g"), vehicle=None, feedback: str | None = None) -> dict:
     """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``
-    (``controller``, ``feedback``: :func:`lvctrl.design.controllers.as_controller`)."""
+    (``controller``, ``feedback``: :func:`lvctrl.design.controllers.as_controller`).
+
+    The environment's force PSDs (:func:`lvctrl.environment.force_psd`, the held noise's
+    ``sinc^2`` included) through the closed loop, integrated over :func:`frozen_grid_hz` up to
+    the top of the model's band (at least 1 kHz), plus the resonant-burn line.  A digital
+    controller has no frozen RMS here (a ``ValueError``): its RMS on the flight is
+    :func:`lvctrl.verify`'s.
+    """
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
     cl = closed_loop(design, t, controller=controller, vehicle=vehicle, feedback=feedback)
     flight = _flight_covering(t, vehicle)
-    psd_m, psd_a, line = force_psd(flight, t, _FREQ_HZ)
-    resp = cl.frequency_response(2 * np.pi * _FREQ_HZ)
-    mag = np.abs(resp.complex)  # (outputs, inputs, freqs)
-    out = {}
+    freq = frozen_grid_hz(model_band_top_hz(design_plant(design, t, vehicle)))
+    psd_m, psd_a, line = force_psd(flight, t, freq)
     im, ia = DISTURBANCES.index("motor_noise_n"), DISTURBANCES.index("aero_noise_n")
-    g50 = cl.frequency_response([2 * np.pi * 50.0]).complex[..., 0]
-    for name in outputs:
-        o = cl.output_labels.index(name)
-        var = np.trapezoid(psd_m * mag[o, im] ** 2 + psd_a * mag[o, ia] ** 2, _FREQ_HZ)
-        var += 0.5 * (abs(g50[o, im]) * line) ** 2
-        out[name] = float(np.sqrt(var))
+    rows = [cl.output_labels.index(name) for name in outputs]
+    cols = [im, ia]
+    a, b, c, d = cl.A, np.asarray(cl.B)[:, cols], np.asarray(cl.C)[rows], np.asarray(cl.D)[rows][:, cols]
+    s = 2j * np.pi * np.append(freq, 50.0)
+    with np.errstate(all="ignore"):
+        h = np.abs(response(a, b, c, d, s))  # (outputs, 2, freqs + the 50 Hz line)
+    out = {}
+    for k, name in enumerate(outputs):
+        var = np.trapezoid(psd_m * h[k, 0, :-1] ** 2 + psd_a * h[k, 1, :-1] ** 2, freq)
+        var += 0.5 * (h[k, 0, -1] * line) ** 2
+        out[name] = float(np.sqrt(var)) if np.isfinite(var) else float("nan")
     return out
 
 
 def stability_margins(design: Design, t: float | None = None, *, controller=None,
-                      vehicle=None, feedback: str | None = None) -> dict:
-    """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop.
+                      vehicle=None, feedback: str | None = None, axis: str = "axial",
+                      disk: bool | None = None) -> dict:
+    """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop broken at
+    the actuator (:func:`lvctrl.design.controllers.loop_transfer`), in the frequencies the model
+    holds (:func:`lvctrl.design.margins.loop_margins`: to twice the plant's highest mode and at
+    least 1 kHz, or a digital loop's Nyquist frequency).
 
-    ``control.stability_margins(L, returnall=True)`` lists every gain and phase
-    crossover; lightly damped modes make several.  The phase margin at a gain
-    crossover is the angle from the -1 point, ``180 - |wrap(angle L)|`` (python-
-    control reports ``180 + angle`` from an unwrapped phase, which reads -64 deg
-    where the loop is 64 deg away from -1); the gain margin at a phase
-    crossover is ``-20 log10 |L|``.  The smallest of each is returned.
+    Any controller: continuous or digital (on the sampled plant), one sensor or several;
+    ``disk`` (default: for a controller of several inputs) adds the disk margins.  Lightly damped
+    modes make several crossovers; the phase margin at a gain crossover is the angle from the -1
+    point, ``180 - |wrap(angle L)|``, the gain margin at a phase crossover ``-20 log10 |L|``; the
+    smallest of each is returned.
     """
-    return loop_margins(loop_transfer(design, t, controller=controller, vehicle=vehicle, feedback=feedback))
-
-
-def loop_margins(loop) -> dict:
-    """Worst gain and phase margins of a loop transfer ``L`` (see :func:`stability_margins`)."""
-    _, _, _, wpc, wgc, _ = control.stability_margins(loop, returnall=True)
-    wgc = np.atleast_1d(wgc)
-    wpc = np.atleast_1d(wpc)
-    # crossovers below 0.01 Hz are the DC end of a leaky integrator / zero, not a loop
-    floor = 2 * np.pi * 0.01
-    wgc = wgc[np.isfinite(wgc) & (wgc > floor)]
-    wpc = wpc[np.isfinite(wpc) & (wpc > floor)]
-    pm, wg = np.inf, np.nan
-    if wgc.size:
-        ang = np.angle(loop.frequency_response(wgc).complex.ravel(), deg=True)
-        margins = 180.0 - np.abs(ang)
-        k = int(np.argmin(margins))
-        pm, wg = float(margins[k]), float(wgc[k])
-    gm, wp = np.inf, np.nan
-    if wpc.size:
-        mag = np.abs(loop.frequency_response(wpc).complex.ravel())
-        gms = -20 * np.log10(mag)
-        k = int(np.argmin(gms))
-        gm, wp = float(gms[k]), float(wpc[k])
-    return {"gain_margin_db": gm, "phase_margin_deg": pm,
-            "phase_crossover_hz": wp / (2 * np.pi), "gain_crossover_hz": wg / (2 * np.pi)}
+    design = resolve_design(design, vehicle)
+    controller = as_controller(controller, feedback)
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
+    plant = design_plant(design, t, vehicle, axis=axis)
+    loop = loop_transfer(design, t, controller=ctrl, vehicle=vehicle, axis=axis)
+    multi = ctrl is not None and len(ctrl.input_labels) > 1
+    return loop_margins(loop, (BAND_LOW_HZ, model_band_top_hz(plant)), disk=multi if disk is None else disk)
 
 
 @dataclass(frozen=True)
@@ -125,10 +126,27 @@ class PoleRow:
     real_rad_s: float
 
 
-def _scaled(ctrl, k: float):
-    return control.ss(ctrl.A, ctrl.B, k * ctrl.C, k * ctrl.D, inputs=list(ctrl.input_labels),
-                      outputs=list(ctrl.output_labels), states=list(ctrl.state_labels),
-                      name=ctrl.name)
+def _s_plane(z: np.ndarray, dt: float) -> np.ndarray:
+    """A digital loop's poles ``z`` as ``s = ln z / dt`` (continuous: as given)."""
+    if not dt:
+        return z
+    with np.errstate(divide="ignore"):
+        return np.log(z.astype(complex)) / dt
+
+
+def closed_loop_poles(design: Design, t: float | None = None, *, controller=None, vehicle=None,
+                      feedback: str | None = None, axis: str = "axial") -> np.ndarray:
+    """The frozen closed loop's poles at ``t`` (s-plane, 1/s: a digital loop's ``ln z / dt``; a
+    pole at ``z = 0`` is ``-inf``): the structure's and the controller's (the plant's alone for
+    a passive design)."""
+    design = resolve_design(design, vehicle)
+    controller = as_controller(controller, feedback)
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
+    plant = design_plant(design, t, vehicle, axis=axis)
+    if ctrl is None:
+        return plant.poles()
+    loop = actuator_loop(plant, ctrl)
+    return _s_plane(loop_poles(loop)[0], float(getattr(ctrl, "dt", 0.0) or 0.0))
 
 
 @one_blas_thread
@@ -136,10 +154,12 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
                steps: int = 24, vehicle=None, feedback: str | None = None) -> list[PoleRow]:
     """Closed-loop poles with frequency, damping and the mode each one belongs to.
 
-    Each closed-loop pole is followed back along the root locus ``u = k K y``,
-    k from 1 to 0 (``steps`` geometric steps, poles paired by nearest distance),
-    to the open-loop pole it starts from: a plant mode (``lv1 lv2 isolator sub``,
-    named by :mod:`lvctrl.modes`) or a controller pole (``ctrl``).
+    Each closed-loop pole is followed back along the root locus ``1 + k L = 0`` of the loop
+    broken at the actuator (:func:`lvctrl.design.controllers.actuator_loop`), k from 1 to 0
+    (``steps`` geometric steps, poles paired by nearest distance), to the open-loop pole it
+    starts from: a plant mode (``lv1 lv2 isolator sub``, named by :mod:`lvctrl.modes`) or a
+    controller pole (``ctrl``).  Any controller; a digital one's poles (z-plane) are shown as
+    ``s = ln z / dt``, its deadbeat poles (``z = 0``) left out.
     """
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
@@ -149,26 +169,35 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
                         damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
     f_ol, _, shapes = chain_modes(chain)
     order, _ = label_by_energy(chain, shapes, f_ol)
-    plant_poles = design_plant(design, t, vehicle).poles()
-    names = {}
-    for label, m in zip(chain.layout.mode_labels, order):
-        names[label] = f_ol[m]
-    lam = list(plant_poles) + (list(ctrl.poles()) if ctrl is not None and ctrl.nstates else [])
+    names = {label: f_ol[m] for label, m in zip(chain.layout.mode_labels, order)}
+    plant = design_plant(design, t, vehicle)
+    dt = float(getattr(ctrl, "dt", 0.0) or 0.0) if ctrl is not None else 0.0
+    if ctrl is None:
+        lam, plant_poles = plant.poles(), plant.poles()
+    else:
+        loop = actuator_loop(plant, ctrl)
+        plant_poles = np.exp(plant.poles() * dt) if dt else plant.poles()
+        gains = np.concatenate([[0.0], np.geomspace(1e-4, 1.0, steps)])
+        branches = loop_poles(loop, gains)
+        for i in range(1, len(gains)):  # pair each gain's poles with the previous gain's
+            rows_, cols = linear_sum_assignment(np.abs(branches[i - 1][:, None] - branches[i][None, :]))
+            branches[i] = branches[i][cols[np.argsort(rows_)]]
+        lam0, lam = branches[0], branches[-1]
+        # the open-loop poles that are the plant's (the loop is the plant in series with the controller)
+        rows_, cols = linear_sum_assignment(np.abs(plant_poles[:, None] - lam0[None, :]))
+        is_plant = np.zeros(lam0.size, dtype=bool)
+        is_plant[cols] = True
     labels = []
-    for p in plant_poles:
+    starts = plant.poles() if ctrl is None else _s_plane(lam0, dt)
+    for i, p in enumerate(starts):
+        if ctrl is not None and not is_plant[i]:
+            labels.append("ctrl")
+            continue
         fp = abs(p) / (2 * np.pi)
         labels.append(min(names, key=lambda n: abs(names[n] - fp)))
-    labels += ["ctrl"] * (len(lam) - len(plant_poles))
-    lam = np.array(lam)
-    if ctrl is not None:
-        for k in np.concatenate([np.geomspace(1e-4, 1.0, steps)]):
-            new = closed_loop(design, t, controller=_scaled(ctrl, k), vehicle=vehicle).poles()
-            cost = np.abs(lam[:, None] - new[None, :])
-            rows_, cols = linear_sum_assignment(cost)
-            lam = new[cols[np.argsort(rows_)]]
     out = []
-    for pole, label in sorted(zip(lam, labels), key=lambda x: abs(x[0])):
-        if pole.imag < 0:
+    for pole, label in sorted(zip(_s_plane(np.asarray(lam), dt), labels), key=lambda x: abs(x[0])):
+        if pole.imag < 0 or not np.isfinite(pole):
             continue
         wn = abs(pole)
         out.append(PoleRow(label, float(wn / (2 * np.pi)), float(-pole.real / wn) if wn else 1.0,
@@ -196,46 +225,91 @@ def transmissibility(design: Design, freq_hz, t: float | None = None, *, control
             np.abs(resp[o("a_sub_m_s2"), i] + ext) / np.abs(a_i))
 
 
+class TuneError(ValueError):
+    """A re-tune that found no acceptable controller (names the instant and what failed)."""
+
+
+#: How far (a factor either way) :func:`tune_pid` searches each gain from its start.
+TUNE_SPAN = 1e3
+
+
 @one_blas_thread
 def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
              max_force_rms_n: float | None = None,
              start: PIDSpec | None = None, vehicle=None) -> tuple[PIDSpec, dict]:
     """PID gains minimising the frozen payload RMS (g) subject to a phase margin.
 
-    Nelder-Mead over log(kp, ki, kd) from ``start`` (default: the design's own
-    gains); an unstable loop, a phase margin below ``min_phase_margin_deg`` or
-    an actuator RMS force above ``max_force_rms_n`` (default: a third of the
-    design's force limit, i.e. the limit at 3 sigma; none if it has none) is
-    penalised.  Without a force budget the optimum is an unbounded sky-hook.
+    Nelder-Mead over log(kp, ki, kd) from ``start`` (default: the design's own gains), each
+    gain kept within :data:`TUNE_SPAN` of its start either way; an unstable loop (or one with a
+    pole beyond the model's frequency band, :func:`lvctrl.design.margins.model_band_top_hz`), a phase
+    margin below ``min_phase_margin_deg`` or an actuator RMS force above ``max_force_rms_n``
+    (default: a third of the design's force limit, i.e. the limit at 3 sigma; none if it has
+    none) is penalised.  Without a force budget the optimum is an unbounded sky-hook.
+
     Returns the gains and ``frozen_rms`` (payload, sub-component, force) of the result.
+
+    Raises
+    ------
+    TuneError
+        If the best gains found do not give a stable loop with the phase margin (1 deg short
+        at most) and the force budget (1 % over at most) at the design instant: the result is
+        reported, never returned.
     """
     design = resolve_design(design, vehicle)
     if design.controller_type != "pid":
-        raise ValueError(f"tune_pid needs a pid design, got {design.controller_type!r}")
+        raise ValueError(f"tune_pid: got a {design.controller_type!r} design; allowed: a pid design")
     start = design.controller if start is None else start
     wf = start.derivative_filter_hz
     if max_force_rms_n is None and design.actuator.limit_n is not None:
         max_force_rms_n = design.actuator.limit_n / 3.0
     x0 = np.log(np.maximum([start.kp, start.ki, start.kd], 1e-6))
+    lo, hi = x0 - np.log(TUNE_SPAN), x0 + np.log(TUNE_SPAN)
 
     def spec_of(x):
+        x = np.clip(x, lo, hi)
         return PIDSpec(kp=float(np.exp(x[0])), ki=float(np.exp(x[1])), kd=float(np.exp(x[2])),
                        derivative_filter_hz=wf, integrator_leak_hz=start.integrator_leak_hz)
 
-    def cost(x):
+    top_hz = model_band_top_hz(design_plant(design, vehicle=vehicle))
+
+    def grade(x):
+        """(payload RMS g, phase margin deg, force RMS N) of the gains, or None if the loop is
+        unstable or has a pole beyond the model's frequency band (it would rely on dynamics
+        the model does not represent)."""
         ctrl = build_controller(_with_controller(design, spec_of(x)), vehicle=vehicle)
-        cl = closed_loop(design, controller=ctrl, vehicle=vehicle)
-        if np.max(cl.poles().real) >= 0:
-            return 1e3
+        poles = closed_loop_poles(design, controller=ctrl, vehicle=vehicle)
+        if not np.max(poles.real) < 0 or np.max(np.abs(poles)) > 2 * np.pi * top_hz:
+            return None
         pm = stability_margins(design, controller=ctrl, vehicle=vehicle)["phase_margin_deg"]
-        rms = frozen_rms(design, controller=ctrl, outputs=("a_payload_g", "actuator_n"),
-                         vehicle=vehicle)
-        over = 0.0 if max_force_rms_n is None else max(0.0, rms["actuator_n"] / max_force_rms_n - 1)
-        return rms["a_payload_g"] * (1.0 + max(0.0, min_phase_margin_deg - pm) + 100 * over)
+        rms = frozen_rms(design, controller=ctrl, outputs=("a_payload_g", "actuator_n"), vehicle=vehicle)
+        if not (np.isfinite(rms["a_payload_g"]) and np.isfinite(rms["actuator_n"])):
+            return None
+        return rms["a_payload_g"], pm, rms["actuator_n"]
+
+    def cost(x):
+        g = grade(x)
+        if g is None:
+            return 1e3
+        payload, pm, force = g
+        over = 0.0 if max_force_rms_n is None else max(0.0, force / max_force_rms_n - 1)
+        outside = float(np.sum(np.maximum(lo - x, 0) + np.maximum(x - hi, 0)))
+        return payload * (1.0 + max(0.0, min_phase_margin_deg - pm) + 100 * over) + 1e3 * outside
 
     res = minimize(cost, x0, method="Nelder-Mead", options={"xatol": 1e-3, "fatol": 1e-7,
                                                             "maxiter": 300})
     best = spec_of(res.x)
+    g = grade(np.log([best.kp, best.ki, best.kd]))
+    where = f"tune_pid at t = {design.design_time_s:g} s"
+    if g is None:
+        raise TuneError(f"{where}: no PID gains within {TUNE_SPAN:g}x of the start give a stable loop with its "
+                        f"poles inside the model's {top_hz:.4g} Hz band; allowed: an instant where the loop can be "
+                        "stabilised (a schedule point elsewhere)")
+    _, pm, force = g
+    if pm < min_phase_margin_deg - 1.0 or (max_force_rms_n is not None and force > 1.01 * max_force_rms_n):
+        raise TuneError(f"{where}: the best PID found (kp {best.kp:.4g}, ki {best.ki:.4g}, kd {best.kd:.4g}) has "
+                        f"a phase margin of {pm:.1f} deg and a frozen force RMS of {force:.0f} N; allowed: at "
+                        f"least {min_phase_margin_deg:g} deg"
+                        + ("" if max_force_rms_n is None else f" and at most {max_force_rms_n:.0f} N"))
     best_ctrl = build_controller(_with_controller(design, best), vehicle=vehicle)
     return best, frozen_rms(design, controller=best_ctrl,
                             outputs=("a_payload_g", "a_sub_g", "actuator_n"), vehicle=vehicle)
@@ -259,6 +333,8 @@ class RobustnessRow:
     flag: str
     #: the lateral loop there (:func:`lateral_report`): rocking mode, stability, margins
     lateral: dict | None = None
+    #: the balanced disk margin of a multi-sensor controller's loop (None: one sensor)
+    disk_margin: float | None = None
 
 
 @one_blas_thread
@@ -268,13 +344,16 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
     """Stability, damping of each mode and margins of the controller over the flight.
 
     The controller is designed at the design instant and kept (a gain schedule: its
-    controller at each instant); the plant is frozen at each of ``times`` (default 0-90 s in 1 s steps).  A row is
-    flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the given margins).
+    controller at each instant); the plant is frozen at each of ``times`` (default 0-90 s in
+    1 s steps).  The margins are those of the loop broken at the actuator
+    (:func:`stability_margins`: any controller, digital ones on the sampled plant, with disk
+    margins for several sensors).  A row is flagged ``UNSTABLE`` or ``LOW MARGIN`` (below the
+    given margins; a multi-sensor controller also by its disk-based margins).
     ``controller``, ``lateral_controller``: python-control systems (``StateSpace`` or
-    ``TransferFunction``) from named plant outputs to the actuator force to use instead
-    of the design's, designed for ``feedback`` (``"negative"``: ``control.feedback(P, K)``,
-    the default, as :func:`lvctrl.sim.verify.verify` takes them; ``"positive"``: lvctrl's
-    ``u = K y``).
+    ``TransferFunction``, continuous or digital) from named plant outputs to the actuator force
+    to use instead of the design's, designed for ``feedback`` (``"negative"``:
+    ``control.feedback(P, K)``, the default, as :func:`lvctrl.sim.verify.verify` takes them;
+    ``"positive"``: lvctrl's ``u = K y``).
     """
     design = resolve_design(design, vehicle)
     times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times, dtype=float)
@@ -288,27 +367,26 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
     if lateral:
         lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
                     else given(lateral_controller))
-    single = (controller_type(design.controller_type).single_loop if controller is None
-              else ctrl is not None and ctrl.ninputs == 1)
     rows = []
     for t in times:
         if controller is None and design.schedule:  # a gain schedule: its controller at t
             ctrl = build_controller(design, vehicle=vehicle, t_s=t)
-        cl = closed_loop(design, t, controller=ctrl, vehicle=vehicle)
-        poles = cl.poles()
+        poles = closed_loop_poles(design, t, controller=ctrl, vehicle=vehicle)
+        poles = poles[np.isfinite(poles)]
         stable = bool(np.max(poles.real) < 0)
         table = pole_table(design, t, controller=ctrl, steps=12, vehicle=vehicle)
         modes = {}
         for r in table:
             if r.label != "ctrl":
                 modes[r.label] = min(modes.get(r.label, 1.0), r.damping_ratio)
-        if single:
+        m = {"gain_margin_db": np.inf, "phase_margin_deg": np.inf}
+        if ctrl is not None:
             m = stability_margins(design, t, controller=ctrl, vehicle=vehicle)
-            gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
-        else:
-            gm = pm = np.inf
-        flag = "UNSTABLE" if not stable else (
-            "LOW MARGIN" if gm < min_gain_margin_db or pm < min_phase_margin_deg else "")
+        gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
+        low = (gm < min_gain_margin_db or pm < min_phase_margin_deg
+               or m.get("disk_gain_margin_db", np.inf) < min_gain_margin_db
+               or m.get("disk_phase_margin_deg", np.inf) < min_phase_margin_deg)
+        flag = "UNSTABLE" if not stable else ("LOW MARGIN" if low else "")
         lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle) if lateral else None
         if lat is not None:
             if not lat["stable"]:
@@ -318,7 +396,7 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
                 flag = (flag + " " if flag else "") + "LATERAL LOW MARGIN"
         zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
         rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
-                                  modes, gm, pm, flag, lat))
+                                  modes, gm, pm, flag, lat, m.get("disk_margin")))
     return rows
 
 
@@ -328,8 +406,8 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None,
 
     Returns the payload rocking mode (frequency, damping) open and closed (the
     closed-loop pole nearest the open-loop mode), whether the lateral closed loop
-    is stable, and, with a lateral controller, the worst margins of
-    ``L = -K G`` on the sensor -> differential-force channel.  ``controller``:
+    is stable, and, with a lateral controller, the worst margins of the loop broken at the
+    differential actuators (:func:`stability_margins` on the lateral axis).  ``controller``:
     the lateral controller to use (default: built from the design).
     """
     t = design.design_time_s if t is None else t
@@ -341,16 +419,14 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None,
     if controller is None:
         controller = build_controller(design, axis="lateral", vehicle=vehicle)
     ctrl = controller
-    plant = design_plant(design, t, vehicle, axis="lateral")
-    poles = close_loop(plant, ctrl, name=f"{design.name}_lateral_closed").poles()
-    s0 = -z * 2 * np.pi * f + 1j * 2 * np.pi * f * np.sqrt(1 - z**2)
+    poles = closed_loop_poles(design, t, controller=ctrl, vehicle=vehicle, axis="lateral")
+    poles = poles[np.isfinite(poles)]
+    s0 = -z * 2 * np.pi * f + 1j * 2 * np.pi * f * np.sqrt(max(1 - z**2, 0.0))
     p = poles[np.argmin(np.abs(poles - s0))]
     out.update(stable=bool(poles.real.max() < 0), rocking_closed_hz=float(abs(p) / (2 * np.pi)),
                rocking_closed_zeta=float(-p.real / abs(p)))
-    if ctrl is not None and design.lateral.output is not None:
-        g = plant[plant.output_labels.index(design.lateral.output),
-                  plant.input_labels.index("actuator_n")]
-        out.update(loop_margins(-control.series(g, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))))
+    if ctrl is not None:
+        out.update(stability_margins(design, t, controller=ctrl, vehicle=vehicle, axis="lateral"))
     return out
 
 
@@ -358,19 +434,26 @@ def design_report(design: Design, vehicle=None) -> str:
     """The text ``lvctrl design`` prints: poles, margins, PPF check, lateral loop, frozen RMS."""
     d = resolve_design(design, vehicle)
     iso = d.isolator
+    ctrl = build_controller(d, vehicle=vehicle)
+    dt = float(getattr(ctrl, "dt", 0.0) or 0.0) if ctrl is not None else 0.0
     lines = [f"# {d.name}: {d.description}",
              f"# isolator {iso.freq_hz:g} Hz, damping ratio {iso.damping_ratio:g}; sensor "
              f"{d.sensor.kind}" + (f" (washout {d.sensor.washout_hz:g} Hz)" if d.sensor.washout_hz else "")
-             + f"; controller {d.controller_type}; frozen at t = {d.design_time_s:g} s"]
-    worst = float(closed_loop(d, vehicle=vehicle).poles().real.max())
+             + f"; controller {d.controller_type}" + (f" (digital, {1 / dt:g} Hz)" if dt else "")
+             + f"; frozen at t = {d.design_time_s:g} s"]
+    poles = closed_loop_poles(d, vehicle=vehicle, controller=ctrl)
+    worst = float(np.max(poles[np.isfinite(poles)].real))
     stable = worst < 0
     lines.append("closed loop at the design instant: "
-                 + ("stable" if stable else f"UNSTABLE (a pole at Re = {worst:.4g} 1/s)"))
+                 + ("stable" if stable else f"UNSTABLE (a pole at Re = {worst:.4g} 1/s)")
+                 + (" (the sampled loop's poles z shown as ln z / dt)" if dt else ""))
     lines.append(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
     lines += [f"{r.label:<9} {r.freq_hz:9.3f} {r.damping_ratio:9.4f}"
-              for r in pole_table(d, vehicle=vehicle)]
-    if controller_type(d.controller_type).single_loop:
-        lines.append("margins: " + margins_text(stability_margins(d, vehicle=vehicle)))
+              for r in pole_table(d, vehicle=vehicle, controller=ctrl)]
+    if ctrl is not None:
+        lines.append("margins (the loop broken at the actuator"
+                     + (", on the plant sampled at the controller's period" if dt else "") + "): "
+                     + margins_text(stability_margins(d, vehicle=vehicle, controller=ctrl)))
     if d.controller_type == "ppf":
         gamma = ppf_normalised_gain(d, vehicle)
         sign = " (the sscont3ppf sign)" if d.controller.convention == "sscont3ppf" else ""
@@ -393,26 +476,15 @@ def design_report(design: Design, vehicle=None) -> str:
         lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: none (the closed "
                      "loop is unstable: its response grows without bound)")
         return "\n".join(lines)
+    if dt:
+        lines.append("frozen RMS under the environment: not computed for a digital controller (its "
+                     "continuous-time RMS on the flight is lvctrl verify's)")
+        return "\n".join(lines)
     rms = frozen_rms(d, outputs=("a_payload_g", "a_sub_g", "actuator_n"), vehicle=vehicle)
     lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: payload "
                  f"{rms['a_payload_g']:.4f} g, sub-component {rms['a_sub_g']:.4f} g, "
                  f"actuator {rms['actuator_n']:.1f} N")
     return "\n".join(lines)
-
-
-def margins_text(m: dict) -> str:
-    """Gain and phase margins as text; a margin with no crossover is said so, not "inf at nan".
-
-    >>> margins_text({"gain_margin_db": float("inf"), "phase_crossover_hz": float("nan"),
-    ...               "phase_margin_deg": 76.23, "gain_crossover_hz": 32.03})
-    'gain infinite (no phase crossover), phase 76.23 deg (at 32.03 Hz)'
-    """
-    gm, pm = m["gain_margin_db"], m["phase_margin_deg"]
-    gain = (f"gain {gm:.2f} dB (at {m['phase_crossover_hz']:.2f} Hz)" if np.isfinite(gm)
-            else "gain infinite (no phase crossover)")
-    phase = (f"phase {pm:.2f} deg (at {m['gain_crossover_hz']:.2f} Hz)" if np.isfinite(pm)
-             else "phase infinite (no gain crossover)")
-    return f"{gain}, {phase}"
 
 
 def robustness_report(design: Design, rows: list[RobustnessRow], vehicle=None) -> str:
@@ -425,11 +497,13 @@ def robustness_report(design: Design, rows: list[RobustnessRow], vehicle=None) -
              + f" {'gm_db':>8} {'pm_deg':>8}" + (f" {'rock_hz':>8} {'z_rock':>7}" if lateral else "")
              + "  flag"]
     for r in rows:
-        z = " ".join(f"{r.mode_damping.get(m, float('nan')):10.4f}" for m in labels)
+        z = " ".join(f"{number(r.mode_damping.get(m), '.4f', '-'):>10}" for m in labels)
         rock = (f" {r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
                 if lateral else "")
+        # an infinite margin: no crossover in the model's band
         lines.append(f"{r.t_s:6.1f} {'yes' if r.stable else 'NO':>6} {r.min_damping_ratio:9.4f} {z} "
-                     f"{r.gain_margin_db:8.2f} {r.phase_margin_deg:8.2f}{rock}  {r.flag}")
+                     f"{number(r.gain_margin_db, '.2f', 'none'):>8} {number(r.phase_margin_deg, '.2f', 'none'):>8}"
+                     f"{rock}  {r.flag}")
     flagged = [r for r in rows if r.flag]
     if flagged:
         lines.append(f"# {len(flagged)} of {len(rows)} instants flagged: "
@@ -438,6 +512,30 @@ def robustness_report(design: Design, rows: list[RobustnessRow], vehicle=None) -
         lines.append(f"# stable with margins at all {len(rows)} instants 0-90 s"
                      + (" (axial and lateral loops)" if design.lateral is not None else ""))
     return "\n".join(lines)
+
+
+#: The most points a gain schedule may have (a 90 s flight at every 0.1 s is 901).
+MAX_SCHEDULE_POINTS = 2000
+
+
+def check_schedule_times(times_s, vehicle) -> np.ndarray:
+    """``times_s`` as a gain schedule's instants: one or more, increasing, inside the flight, on
+    the hold grid and at most :data:`MAX_SCHEDULE_POINTS`, or a ``ValueError`` naming the first
+    that is not (before anything is redesigned or written)."""
+    veh = resolve_vehicle(vehicle)
+    times = np.asarray(times_s, dtype=float)
+    if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) <= 0) or not np.all(np.isfinite(times)):
+        raise ValueError(f"times_s: got {np.ravel(times)[:8].tolist()}; allowed: one or more increasing instants, s")
+    if times.size > MAX_SCHEDULE_POINTS:
+        raise ValueError(f"times_s: got {times.size} instants; allowed: at most {MAX_SCHEDULE_POINTS}")
+    from ..model.massprops import check_flight_time
+
+    check_flight_time("times_s", times, veh)
+    ts = veh.environment.sample_time_s
+    off = np.abs(np.round(times / ts) * ts - times) > 1e-9
+    if np.any(off):
+        raise ValueError(f"times_s: got {times[off][0]:g} s; allowed: instants on the {ts:g} s hold grid")
+    return times
 
 
 def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehicle=None,
@@ -464,9 +562,7 @@ def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehic
     veh = resolve_vehicle(vehicle)
     if mode not in SCHEDULE_MODES:
         raise ValueError(f"mode: got {mode!r}; allowed: {', '.join(SCHEDULE_MODES)}")
-    times = np.asarray(times_s, dtype=float)
-    if times.ndim != 1 or times.size == 0 or np.any(np.diff(times) <= 0):
-        raise ValueError(f"times_s: got {np.ravel(times).tolist()}; allowed: one or more increasing instants, s")
+    times = check_schedule_times(times_s, veh)
     kind = design.controller_type
     if kind == "ppf":
         grid = np.union1d(np.arange(0.0, float(times.max()) + 1.0, 1.0), np.append(times, design.design_time_s))
@@ -485,8 +581,16 @@ def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehic
     elif kind in ("lqr", "lqg"):
         points = [SchedulePoint(float(t), design.controller) for t in times]
     elif kind == "pid":
-        points = [SchedulePoint(float(t), tune_pid(dataclasses.replace(design, design_time_s=float(t)),
-                                                   vehicle=veh)[0]) for t in times]
+        points, failed = [], []
+        for t in times:
+            try:
+                points.append(SchedulePoint(float(t), tune_pid(dataclasses.replace(design, design_time_s=float(t)),
+                                                               vehicle=veh)[0]))
+            except TuneError as err:
+                failed.append(str(err))
+        if failed:
+            raise TuneError(f"schedule: the PID could not be re-tuned at {len(failed)} of {times.size} instants, "
+                            "nothing written (" + "; ".join(failed) + ")")
     else:
         raise ValueError(f"design {design.name!r}: got a {kind!r} controller; allowed: ppf, lqr, lqg, pid "
                          "(a redesign rule for each; a state-space controller's points are given by hand)")

@@ -45,7 +45,7 @@ from ..model.modes import modes as mode_history
 from ..model.plant import check_axis, plant_at, plant_matrices
 from ..model.vehicle import resolve_vehicle
 from ..validation import FileFormatError
-from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path
+from .files import Design, PPFFilter, PPFSpec, parse_design, read_design, shipped_design_path, write_design
 from .registry import (
     BuildContext,
     LQGSpec,
@@ -64,7 +64,7 @@ __all__ = [
     "design_plant", "build_controller", "as_controller", "closed_loop", "loop_transfer", "pid_controller",
     "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain", "listing_closed_loop",
     "place_ppf", "DISTURBANCES", "close_loop", "ring_force_per_rad", "isolator_stiffness",
-    "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design",
+    "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design", "save_design",
     "LQGSpec", "PIDSpec", "PPFSpec", "controller_realization",
 ]
 
@@ -259,37 +259,55 @@ def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSp
 
 
 def loop_transfer(design: Design, t: float | None = None, *, controller=None,
-                  vehicle=None, feedback: str | None = None) -> control.StateSpace:
-    """Loop transfer L = -K G_yu in python-control's negative-feedback convention.
+                  vehicle=None, feedback: str | None = None, axis: str = "axial") -> control.StateSpace:
+    """Loop transfer ``L = -K G_yu`` broken at the actuator, in python-control's
+    negative-feedback convention (the closed loop's characteristic equation is ``1 + L = 0``;
+    margins and root locus use L).
 
-    The closed loop is ``feedback(G, K, sign=+1)`` for ``u = K y``, i.e. the
-    characteristic equation ``1 + L = 0``; margins and root locus use L.
-    Single-sensor designs only (the registry's ``single_loop`` types), or a single-input
-    ``controller`` (:func:`as_controller` for ``feedback``), on the plant output it reads.
+    Any controller lvctrl flies: it drives one actuator, so L is single-input single-output
+    whatever it reads (one sensor, several, or the full state).  A digital controller's loop is
+    on the plant sampled by a zero-order hold at its period, its computation delay a unit delay
+    (:func:`actuator_loop`).  ``controller`` instead of the design's (:func:`as_controller` for
+    ``feedback``); the plant frozen at ``t`` (default the design instant), the controller a gain
+    schedule's there.
     """
-    import control
-
     design = resolve_design(design, vehicle)
     controller = as_controller(controller, feedback)
-    if controller is not None:
-        if controller.ninputs != 1:
-            raise ValueError(f"controller: got {controller.ninputs} inputs; allowed: one sensor for a loop "
-                             "transfer (margins, root locus)")
-        plant = design_plant(design, t, vehicle)
-        g_yu = plant[plant.output_labels.index(controller.input_labels[0]), INPUTS.index("actuator_n")]
-        return -control.series(g_yu, control.ss(controller.A, controller.B, controller.C, controller.D))
-    if not controller_type(design.controller_type).single_loop:
-        from .registry import CONTROLLER_TYPES
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
+    if ctrl is None:
+        raise ValueError(f"design {design.name!r}: got no {axis} controller; allowed: a design with one "
+                         "(a passive isolator has no loop to break)")
+    return actuator_loop(design_plant(design, t, vehicle, axis=axis), ctrl)
 
-        allowed = [n for n, e in CONTROLLER_TYPES.items() if e.single_loop]
-        raise ValueError(
-            f"design {design.name!r} ({design.controller_type}) has no single-channel loop; "
-            f"allowed: {', '.join(allowed)}"
-        )
-    plant = design_plant(design, t, vehicle)
-    ctrl = build_controller(design, vehicle=vehicle, t_s=t)
-    g_yu = plant[plant.output_labels.index(ctrl.input_labels[0]), INPUTS.index("actuator_n")]
-    return -control.series(g_yu, control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+
+def actuator_loop(plant: control.StateSpace, ctrl) -> control.StateSpace:
+    """``L = -K G`` of ``plant`` (input ``actuator_n``) and the controller ``ctrl`` (lvctrl's
+    ``u = K y``, its inputs named after plant outputs or, full-state, plant states): the loop
+    broken at the actuator.  With a digital ``ctrl`` (``dt > 0``) the plant is sampled by a
+    zero-order hold at ``dt`` (``control.c2d``) and a computation delay (``delay``) is a unit
+    delay before the force."""
+    import control
+
+    u = list(plant.input_labels).index("actuator_n")
+    names = list(ctrl.input_labels)
+    outputs, states = list(plant.output_labels), list(plant.state_labels)
+    if all(n in outputs for n in names):
+        rows = [outputs.index(n) for n in names]
+        c, d = np.asarray(plant.C)[rows], np.asarray(plant.D)[rows][:, [u]]
+    elif all(n in states for n in names):
+        c, d = np.eye(plant.nstates)[[states.index(n) for n in names]], np.zeros((len(names), 1))
+    else:
+        bad = next(n for n in names if n not in outputs)
+        raise ValueError(f"controller: got an input {bad!r}, which no plant output is; allowed: "
+                         f"{', '.join(outputs)}")
+    g = control.ss(plant.A, np.asarray(plant.B)[:, [u]], c, d)
+    dt = float(getattr(ctrl, "dt", 0.0) or 0.0)
+    k = control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, *([dt] if dt else []))
+    if dt:
+        g = control.c2d(g, dt, "zoh")
+        if getattr(ctrl, "delay", False):
+            g = control.series(g, control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt))
+    return -control.series(g, k)
 
 
 def _dc_gain(a, b, c, d) -> np.ndarray:
@@ -356,6 +374,13 @@ def check_design(design: Design, vehicle=None) -> Design:
                 "statically stable only below 1)",
             )
     return design
+
+
+def save_design(design: Design, path: str | Path, *, vehicle=None) -> Path:
+    """Write ``design`` as a design file and return the path; what is written is read back and
+    checked first (every check of :func:`load_design` on ``vehicle``, default the thesis vehicle),
+    so a file that would not load is never written (a ``ValueError`` says why)."""
+    return write_design(design, path, check=lambda d: check_design(d, vehicle))
 
 
 def design_from_dict(data: dict, source: str = "<dict>", vehicle=None) -> Design:

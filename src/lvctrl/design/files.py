@@ -90,7 +90,7 @@ from .registry import (
 
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
-    "LQGSpec", "parse_design", "read_design", "save_design", "design_to_toml", "design_to_dict", "SENSORS",
+    "LQGSpec", "parse_design", "read_design", "write_design", "design_to_toml", "design_to_dict", "SENSORS",
     "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
 ]
 
@@ -187,6 +187,39 @@ class Design:
     #: ``controller``), flown as ``schedule_mode`` says (:mod:`lvctrl.design.schedule`)
     schedule: tuple = ()
     schedule_mode: str = "interpolate"
+
+    def __post_init__(self):
+        """The checks that need no plant, so that no Design can be built that its own file would
+        not load as (:func:`write_design` writes only what :func:`read_design` reads back)."""
+        from .schedule import SCHEDULE_MODES
+
+        require(isinstance(self.name, str) and bool(NAME_PATTERN.fullmatch(self.name)) and ".." not in self.name,
+                "name", self.name, "letters, digits and _ - . + @ (it names output files: no path separators)")
+        require(isinstance(self.design_time_s, (int, float)) and not isinstance(self.design_time_s, bool)
+                and math.isfinite(self.design_time_s) and self.design_time_s >= 0, "design_time_s",
+                self.design_time_s, "a time >= 0 s")
+        for field_name, cls in (("isolator", IsolatorSpec), ("sensor", SensorSpec), ("actuator", ActuatorSpec)):
+            require(isinstance(getattr(self, field_name), cls), field_name, getattr(self, field_name),
+                    f"a {cls.__name__}")
+        require(self.controller_type in CONTROLLER_TYPES, "controller_type", self.controller_type,
+                ", ".join(CONTROLLER_TYPES))
+        entry = controller_type(self.controller_type)
+        spec_ok = self.controller is None if entry.spec is None else isinstance(self.controller, entry.spec)
+        require(spec_ok, "controller", type(self.controller).__name__,
+                f"a {entry.spec.__name__} for controller_type {self.controller_type!r}" if entry.spec
+                else f"None for controller_type {self.controller_type!r}")
+        require(self.sensor.kind in entry.sensors, "sensor", self.sensor.kind,
+                f"a sensor a {self.controller_type} controller can use: {', '.join(entry.sensors)}")
+        require(self.schedule_mode in SCHEDULE_MODES, "schedule_mode", self.schedule_mode, ", ".join(SCHEDULE_MODES))
+        require(not self.schedule or entry.spec is not None, "schedule", len(self.schedule),
+                "no points for a passive design")
+        last = -math.inf
+        for i, point in enumerate(self.schedule):
+            require(isinstance(point.controller, type(self.controller)), f"schedule[{i}] controller",
+                    type(point.controller).__name__, f"a {type(self.controller).__name__}, the design's type")
+            require(math.isfinite(point.t_s) and point.t_s > last, f"schedule[{i}] t_s", point.t_s,
+                    "instants in increasing order")
+            last = point.t_s
 
     @property
     def is_passive(self) -> bool:
@@ -380,9 +413,23 @@ def design_to_toml(design: Design) -> str:
     return tomli_w.dumps(design_to_dict(design))
 
 
-def save_design(design: Design, path: str | Path) -> Path:
-    """Write ``design`` as a design file; returns the path."""
+def write_design(design: Design, path: str | Path, *, check=None) -> Path:
+    """Write ``design`` as a design file (:func:`design_to_toml`); returns the path.
+
+    The text is read back first (:func:`parse_design`, then ``check`` of the design read, if
+    given: :func:`lvctrl.save_design` passes the checks that need the frozen plant), so a file
+    that would not load is never written: a ``ValueError`` says why.
+    """
+    import tomllib
+
     path = Path(path)
+    text = design_to_toml(design)
+    try:
+        back = parse_design(tomllib.loads(text), source=str(path))
+        if check is not None:
+            check(back)
+    except ValueError as err:
+        raise ValueError(f"design {design.name!r}: not written to {str(path)!r}, it would not load ({err})") from None
     with atomic_open(path, "w") as fh:
-        fh.write(design_to_toml(design))
+        fh.write(text)
     return path

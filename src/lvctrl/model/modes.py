@@ -63,10 +63,8 @@ def chain_modes(chain: AxialChain | LateralChain) -> tuple[np.ndarray, np.ndarra
         chain), phase-aligned so the largest entry is real and positive, scaled to unit
         modal mass (inertia).
 
-    Raises
-    ------
-    ValueError
-        If a mode is not underdamped (no oscillatory pair).
+    An overdamped mode (a pair of real roots ``l1, l2``) has ``omega = sqrt(l1 l2)`` and a
+    damping ratio ``-(l1 + l2) / (2 omega) >= 1``.
     """
     f, z, shapes = stacked_modes(chain.mass_matrix()[None], chain.stiffness_n_m[None],
                                  chain.damping_n_s_m[None], getattr(chain, "layout", FIVE_COMPONENTS))
@@ -95,23 +93,47 @@ def stacked_modes(mass: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
     lam, vec = np.linalg.eig(a)
     osc = lam.imag > 0
     count = osc.sum(axis=1)
-    if np.any(count != h):
-        i = int(np.argmax(count != h))
-        raise ValueError(
-            f"the chain has {int(count[i])} underdamped modes, expected {h} "
-            f"(eigenvalues {np.sort_complex(lam[i])!r}); reduce the damping"
-        )
     order = np.argsort(np.where(osc, np.abs(lam), np.inf), axis=1, kind="stable")[:, :h]
-    lam = np.take_along_axis(lam, order, axis=1)
     vec = np.take_along_axis(vec[:, :h, :], order[:, None, :], axis=2)
+    lam = np.take_along_axis(lam, order, axis=1)
+    omega = np.abs(lam)
+    zeta = -lam.real / np.where(omega > 0, omega, 1.0)
+    for i in np.nonzero(count != h)[0]:  # overdamped modes: pairs of real roots
+        omega[i], zeta[i], vec[i] = _with_overdamped(*np.linalg.eig(a[i]), h)
     shapes = t @ vec
     big = np.argmax(np.abs(shapes), axis=1)
     top = np.take_along_axis(shapes, big[:, None, :], axis=1)
     shapes = shapes * (np.abs(top) / top)
     modal_mass = np.einsum("eim,eij,ejm->em", shapes.conj(), mass, shapes).real
     shapes = shapes / np.sqrt(modal_mass)[:, None, :]
-    omega = np.abs(lam)
-    return omega / (2 * np.pi), -lam.real / omega, shapes
+    return omega / (2 * np.pi), zeta, shapes
+
+
+def _with_overdamped(lam: np.ndarray, vec: np.ndarray, h: int):
+    """``(omega, zeta, position shapes)`` of one structure (the eigenvalues ``lam`` and vectors
+    ``vec`` of its 2h-state matrix) some of whose modes are overdamped: a pair of real roots
+    ``l1, l2`` is the mode ``omega = sqrt(l1 l2)``, ``zeta = -(l1 + l2) / (2 omega) >= 1``, its
+    shape the slower root's eigenvector; the real roots are paired in order of magnitude.
+    Sorted by ``omega``."""
+    osc = np.nonzero(lam.imag > 0)[0]
+    real = np.nonzero(np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0))[0]
+    real = real[np.argsort(np.abs(lam[real]))]
+    if osc.size + real.size // 2 != h or real.size % 2:
+        raise ValueError(f"the chain has {osc.size} underdamped and {real.size} real roots, expected {h} modes "
+                         f"(eigenvalues {np.sort_complex(lam)!r})")
+    om, ze, shapes = [], [], []
+    for k in osc:
+        om.append(abs(lam[k]))
+        ze.append(-lam[k].real / abs(lam[k]))
+        shapes.append(vec[:h, k])
+    for j in range(0, real.size, 2):
+        l1, l2 = lam[real[j]].real, lam[real[j + 1]].real
+        w = np.sqrt(l1 * l2)
+        om.append(w)
+        ze.append(-(l1 + l2) / (2 * w))
+        shapes.append(vec[:h, real[j]].real.astype(complex))
+    order = np.argsort(om, kind="stable")
+    return np.array(om)[order], np.array(ze)[order], np.array(shapes).T[:, order]
 
 
 def mac_matrix(a: np.ndarray, b: np.ndarray, masses_kg: np.ndarray) -> np.ndarray:

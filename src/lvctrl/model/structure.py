@@ -512,23 +512,36 @@ def _payload_table(t, source: str, base_dir: Path | None) -> PayloadMatrices:
                 arrays[key] = np.loadtxt(path, delimiter=",", ndmin=2)
             except FileNotFoundError:
                 raise FileFormatError(source, f"{w} {name}", f"{str(path)!r} does not exist") from None
+            except OSError as err:
+                raise FileFormatError(source, f"{w} {name}", f"cannot read {str(path)!r} ({err.strerror or err})") \
+                    from None
             except ValueError as err:
                 raise FileFormatError(source, f"{w} {name}", f"{str(path)!r} is not a CSV of numbers ({err})") from None
     else:
         raise FileFormatError(source, w, "give file = \"x.npz\" (keys mass, stiffness, optional damping_ratio, "
                               "names, recovery, recovery_names) or mass_file and stiffness_file (CSV)")
     zeta = t.get("damping_ratio", arrays.get("damping_ratio", 0.0))
-    names = t.get("names", arrays.get("names"))
-    mode_names = t.get("mode_names", arrays.get("mode_names"))
+    names = _name_list(t.get("names", arrays.get("names")), f"{w} names", source)
+    mode_names = _name_list(t.get("mode_names", arrays.get("mode_names")), f"{w} mode_names", source)
+    rec_names = _name_list(arrays.get("recovery_names"), f"{w} file: recovery_names", source)
     try:
         return payload_from_matrices(arrays.get("mass"), arrays.get("stiffness"), form=form,
-                                     damping_ratio=zeta, names=None if names is None else list(map(str, names)),
-                                     recovery=arrays.get("recovery"),
-                                     mode_names=None if mode_names is None else list(map(str, mode_names)),
-                                     recovery_names=None if arrays.get("recovery_names") is None
-                                     else list(map(str, arrays["recovery_names"])), source=source)
-    except ValueError as err:
+                                     damping_ratio=zeta, names=names, recovery=arrays.get("recovery"),
+                                     mode_names=mode_names, recovery_names=rec_names, source=source)
+    except (ValueError, TypeError) as err:
         raise FileFormatError(source, w, str(err)) from None
+
+
+def _name_list(value, where: str, source: str) -> list | None:
+    """A list of names from a file (a TOML list, or an array of strings in the .npz), or a
+    :class:`FileFormatError` naming ``where`` for anything else (a number, one string)."""
+    if value is None:
+        return None
+    items = value.tolist() if isinstance(value, np.ndarray) else value
+    if isinstance(items, (str, bytes)) or not isinstance(items, (list, tuple)) \
+            or not all(isinstance(v, str) for v in items):
+        raise FileFormatError(source, where, f"got {value!r}; allowed: a list of names (strings)")
+    return list(items)
 
 
 def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ratio=0.0, names=None,

@@ -108,34 +108,57 @@ class SimulationRecord:
     #: ``j T / K``, j = 0 .. K, of every hold (n, K + 1, len(names)); j = 0 just after the
     #: hold's start, j = K just before its end (the same held input)
     nodes: np.ndarray | None = None
+    #: the hold the ``nodes`` start at: 0, every hold has them; more, only the holds of a window
+    #: (``simulate_many(node_range=...)``, a shock spectrum's), read with :meth:`window`
+    node_start: int = 0
     #: each hold's continuous-time mean square (n, len(mean_square_names)) of the records
     #: ``mean_square_names``: the engine's exact hold integrals (:func:`mean_square_rows`),
     #: Gauss-Legendre on the reference's dense output
     hold_mean_square: np.ndarray | None = None
     mean_square_names: tuple = ()
+    #: what passed its bound where the run diverged (None: it did not)
+    diverged_what: str | None = None
+    #: the frozen closed loop's stability at every block edge of the span
+    #: (:class:`FrozenCheck`; None for a loop without a controller: the passive structure)
+    frozen: "FrozenCheck | None" = None
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.record[:, self.names.index(name)]
 
     @property
     def points_per_hold(self) -> int:
-        return 1 if self.nodes is None else self.nodes.shape[1] - 1
+        """The records' points per hold over the whole run (1: the mid-hold samples; a run whose
+        nodes cover only a window has 1 here, :meth:`window` for those)."""
+        return 1 if self.nodes is None or self.node_start or self.nodes.shape[0] != self.t_s.size \
+            else self.nodes.shape[1] - 1
 
     def fine(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """``(t_s, values)`` of ``name`` at K points per hold (``j T / K``, j = 0 .. K - 1:
         a uniform grid at K times the hold rate), or at mid-hold with one point."""
         col = self.names.index(name)
-        if self.nodes is None:
+        if self.points_per_hold == 1:
             return self.t_s, self.record[:, col]
-        k = self.points_per_hold
+        return self._nodes_on_grid(self.nodes, 0, col)
+
+    def _nodes_on_grid(self, nodes: np.ndarray, start: int, col: int) -> tuple[np.ndarray, np.ndarray]:
+        k = nodes.shape[1] - 1
         ts = (self.t_s[1] - self.t_s[0]) if self.t_s.size > 1 else 0.0
-        t = (self.t_s[:, None] - 0.5 * ts + ts * np.arange(k)[None, :] / k).ravel()
-        return t, self.nodes[:, :k, col].ravel()
+        mid = self.t_s[start:start + nodes.shape[0]]
+        t = (mid[:, None] - 0.5 * ts + ts * np.arange(k)[None, :] / k).ravel()
+        return t, nodes[:, :k, col].ravel()
+
+    def window(self, name: str) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(t_s, values)`` of ``name`` at the nodes' K points per hold over the holds that have
+        them (the whole run, or a window's: ``node_start`` on), or None without nodes."""
+        if self.nodes is None:
+            return None
+        n = min(self.nodes.shape[0], max(self.t_s.size - self.node_start, 0))
+        return self._nodes_on_grid(self.nodes[:n], self.node_start, self.names.index(name))
 
     def continuous(self, name: str, other: str | None = None) -> bool:
         """Is :meth:`mean_square` of ``name`` (times ``other``) the continuous signal's?"""
         return (other is None and name in self.mean_square_names and self.hold_mean_square is not None) \
-            or self.nodes is not None
+            or self.points_per_hold > 1
 
     def mean_square(self, name: str, other: str | None = None) -> float:
         """The mean over the run of ``name``'s square (of ``name`` times ``other`` squared
@@ -147,7 +170,7 @@ class SimulationRecord:
         if other is None and name in self.mean_square_names and self.hold_mean_square is not None:
             v = self.hold_mean_square[:, self.mean_square_names.index(name)]
             return float(np.mean(v)) if v.size else float("nan")
-        if self.nodes is None:
+        if self.points_per_hold == 1:
             v = self.record[:, col] if other is None else self.record[:, col] * self[other]
             return float(np.mean(v * v)) if v.size else float("nan")
         v = self.nodes[:, :, col]
@@ -164,6 +187,62 @@ class DivergenceError(RuntimeError):
     def __init__(self, design: str, t_s: float, detail: str):
         self.t_s = t_s
         super().__init__(f"design {design!r} diverged at t = {t_s:.4f} s ({detail})")
+
+
+@dataclass(frozen=True, eq=False)
+class FrozenCheck:
+    """The frozen closed loop (the structure and the controller, the shaping filters and the
+    resonant burn left out: they drive the loop but are not driven by it) at every block edge
+    of a flown span, both sides of every event: its largest growth rate there.
+
+    ``rate_rad_s[i]`` is the largest real part of the loop's poles at ``t_s[i]`` (1/s), or for
+    a digital controller ``ln |lambda| / T`` of its hold (or period) map's largest eigenvalue:
+    the loop is frozen-stable at an instant where it is negative.
+    """
+
+    t_s: np.ndarray
+    rate_rad_s: np.ndarray
+
+    @property
+    def stable(self) -> bool:
+        """Frozen-stable at every edge."""
+        return bool(np.all(self.rate_rad_s < 0.0))
+
+    @property
+    def first_unstable_s(self) -> float | None:
+        """The first instant the frozen loop is unstable (None: never)."""
+        bad = np.nonzero(~(self.rate_rad_s < 0.0))[0]
+        return float(self.t_s[bad[0]]) if bad.size else None
+
+    @property
+    def worst_rate_rad_s(self) -> float:
+        """The largest growth rate over the span, 1/s."""
+        return float(np.max(self.rate_rad_s)) if self.rate_rad_s.size else float("-inf")
+
+    @property
+    def worst_t_s(self) -> float | None:
+        return float(self.t_s[int(np.argmax(self.rate_rad_s))]) if self.rate_rad_s.size else None
+
+    def unstable_span_s(self) -> tuple[float, float] | None:
+        """(first, last) instant the frozen loop is unstable, or None."""
+        bad = np.nonzero(~(self.rate_rad_s < 0.0))[0]
+        return (float(self.t_s[bad[0]]), float(self.t_s[bad[-1]])) if bad.size else None
+
+
+def frozen_rates(a: np.ndarray, keep: np.ndarray, hold_s: float | None = None) -> np.ndarray:
+    """The largest growth rate (1/s) of each of the stacked loop matrices ``a`` (E, n, n) on the
+    states ``keep``: the largest real part of the eigenvalues of a continuous ``A``, or with
+    ``hold_s`` (a digital loop's map over that time) ``ln |lambda|_max / hold_s``."""
+    if a.shape[0] == 0:
+        return np.empty(0)
+    sub = a[:, keep][:, :, keep]
+    if not np.all(np.isfinite(sub)):
+        raise ValueError("the closed loop's matrices are not finite: the controller's numbers overflow")
+    lam = np.linalg.eigvals(sub)
+    if hold_s is None:
+        return np.max(lam.real, axis=1)
+    with np.errstate(divide="ignore"):
+        return np.log(np.maximum(np.max(np.abs(lam), axis=1), 1e-300)) / hold_s
 
 
 def span_indices(span_s, veh: Vehicle, ts: float) -> tuple[int, int]:
@@ -683,7 +762,7 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
 def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.ndarray, extra: np.ndarray,
                z: np.ndarray, rec: np.ndarray, sat: np.ndarray, *, limits: np.ndarray | None, actuator_col: int,
                bound: float, filters: tuple[slice, slice], remap, nodes: np.ndarray | None = None,
-               mean_square: np.ndarray | None = None, npos: int) -> list:
+               mean_square: np.ndarray | None = None, npos: int, node_start: int = 0) -> list:
     """Advance a span block by block, every seed through the same transitions.
 
     ``edges`` (:class:`Edges`) holds the transitions at edge k from inside hold k (side +1)
@@ -693,9 +772,9 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     filters keep their unscaled state across a jump of the scale.  ``draws`` (N, holds,
     2) the noise draws (held as ``sched.noise_gain`` times them), ``extra`` (holds, q) the
     held inputs every seed shares, ``z`` (N, n), ``rec`` (N, holds, rows), ``sat`` (N, holds), ``limits`` (N,
-    holds) or None; ``nodes`` (N, holds, K + 1, rows) with several points per hold
-    (:meth:`Edges.node_rows`); ``mean_square`` (N, holds, o) the hold mean squares of the
-    edges' ``ms_rows`` (if they have them).  Fills ``rec``, ``sat`` (and ``nodes``,
+    holds) or None; ``nodes`` (N, holds', K + 1, rows) with several points per hold
+    (:meth:`Edges.node_rows`) of the holds from ``node_start`` on; ``mean_square`` (N, holds, o)
+    the hold mean squares of the edges' ``ms_rows`` (if they have them).  Fills ``rec``, ``sat`` (and ``nodes``,
     ``mean_square``); returns, per seed, (samples done, the
     time the first of the state's first ``npos`` entries (the reduced positions) left
     ``bound`` or became non-finite, or None).  A seed that diverges stops there; the others go on.
@@ -704,7 +783,8 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
     out = [(n, None)] * seeds
     active = np.arange(seeds)
     lefts, ends = sched.block_edges(fs)
-    packs, ms_packs = edges.block_constants(lefts, ends, limits is not None)
+    with np.errstate(over="ignore", invalid="ignore"):
+        packs, ms_packs = edges.block_constants(lefts, ends, limits is not None)
     for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
         left, end = edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])
         every = active.size == seeds  # then views, written in place; else copies, put back
@@ -713,7 +793,8 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
         sat_b = sat[:, b:e] if every else np.zeros((active.size, e - b), dtype=bool)
         ms_b = None if ms_packs is None else mean_square[:, b:e] if every else \
             np.empty((active.size, e - b, mean_square.shape[2]))
-        starts = None if nodes is None else np.empty((active.size, e - b, z.shape[1]))
+        lo, hi = (b, b) if nodes is None else (max(b, node_start), min(e, node_start + nodes.shape[1]))
+        starts = np.empty((active.size, e - b, z.shape[1])) if hi > lo else None
         z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                     extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
                                     actuator_col, rec_b, sat_b, starts,
@@ -722,16 +803,19 @@ def run_blocks(sched: Schedule, fs: FlightSamples, edges: "Edges", draws: np.nda
             rec[active, b:e], sat[active, b:e] = rec_b, sat_b
             if ms_b is not None:
                 mean_square[active, b:e] = ms_b
-        if nodes is not None:
-            nodes[sel, b:e] = _block_nodes(edges, lefts[bi], ends[bi], left, end, starts,
-                                           draws[sel, b:e] * sched.noise_gain[b:e], extra[b:e], sat_b,
-                                           None if limits is None else limits[sel, b:e], rec_b[..., actuator_col])
+        if starts is not None:
+            block = _block_nodes(edges, lefts[bi], ends[bi], left, end, starts,
+                                 draws[sel, b:e] * sched.noise_gain[b:e], extra[b:e], sat_b,
+                                 None if limits is None else limits[sel, b:e], rec_b[..., actuator_col])
+            nodes[sel, lo - node_start:hi - node_start] = block[:, lo - b:hi - b]
         z[sel] = z_new
         bad = ~(head <= bound)  # also NaN
         stopped = np.any(bad, axis=1) | ~np.all(np.isfinite(z_new), axis=1)
         for i in np.nonzero(stopped)[0]:
-            j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b - 1
-            out[active[i]] = (b + j, float(fs.edges[b + j]))
+            # the hold that left the bound (ended outside it) is not kept: the records stop
+            # before it, at the last hold that ended inside the bound
+            j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b
+            out[active[i]] = (max(b + j - 1, 0), float(fs.edges[b + j]))
         active = active[~stopped]
         if e == n or active.size == 0:
             break
@@ -813,6 +897,32 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
                          on_divergence=on_divergence)[0]
 
 
+def memory_budget_bytes() -> float:
+    """What one run's transitions may take: half the machine's memory (8 GB where it is not
+    known)."""
+    import os
+
+    try:
+        return 0.5 * os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return 8e9
+
+
+def check_edge_memory(n: int, m: int, rows: int, edges: int, points: int = 1, name: str = "") -> None:
+    """A ``ValueError`` (before anything is computed) if the transitions and block constants of a
+    loop of ``n`` states, ``m`` held inputs and ``rows`` records at ``edges`` block edges would
+    not fit in :func:`memory_budget_bytes` (an N-DoF chain of hundreds of masses): per edge its
+    matrix, transitions and exponential's stack (about 6 (n + m)^2 numbers), its record rows'
+    polynomials (3 (n + m) rows per point) and its mean-square factors (8 per record)."""
+    per_edge = 8.0 * (6 * (n + m) ** 2 + 3 * (n + m) * rows * max(points, 1) + 8 * (n + m) * rows)
+    need, have = per_edge * edges, memory_budget_bytes()
+    if need > have:
+        n_max = int(np.sqrt(have / (8.0 * 17 * edges)))
+        raise ValueError(f"design {name!r}: got a loop of {n} states, whose transitions at {edges} block edges take "
+                         f"about {need / 1e9:.3g} GB; allowed: about {have / 1e9:.3g} GB here (a loop of at most about "
+                         f"{n_max} states: an N-DoF chain of at most about {max(n_max - 12, 2) // 2} masses)")
+
+
 def _check_options(refresh_tol: float, max_block_s: float, scale_tol: float, on_divergence: str) -> None:
     """The engine's options checked, or a ``ValueError`` naming the one that is not allowed."""
     for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
@@ -836,7 +946,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
                   on_divergence: str = "stop", records: tuple | None = None,
-                  points_per_hold: int = 1, mean_squares: tuple = (), cache_key=None) -> list[SimulationRecord]:
+                  points_per_hold: int = 1, mean_squares: tuple = (), cache_key=None,
+                  node_range: tuple | None = None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2).
 
     ``points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
@@ -853,6 +964,10 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     is integrated exactly (``SimulationRecord.hold_mean_square``; see the module notes),
     whatever K.  A digital controller faster than the hold (:mod:`lvctrl.sim.sampled`) has
     no such integral here: its records' mean squares are the samples'.
+
+    ``node_range``: ``(k_a, k_b)``, the holds whose records at ``points_per_hold`` points are
+    kept (``SimulationRecord.window``; a shock spectrum's window): only those holds' nodes are
+    computed and the records' RMS stay the exact hold integrals' (None: every hold's).
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -905,8 +1020,11 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         _EDGE_CACHE.move_to_end(key)
         edges = hit[1]
     else:
-        edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points,
-                                  [names.index(r) for r in ms_names])
+        check_edge_memory(model.n, 2 + extra.shape[1], len(names), len(sched.starts) + 16, points,
+                          model.design.name)
+        with np.errstate(over="ignore", invalid="ignore"):  # a loop that overflows diverges at once
+            edges = _edge_transitions(model, fs, sched, veh, n, ts, saturation, rows, points,
+                                      [names.index(r) for r in ms_names])
         if key is not None:
             _EDGE_CACHE[key] = (fs, edges)  # fs kept alive: its identity is part of the key
             while len(_EDGE_CACHE) > EDGE_CACHE_SIZE:
@@ -916,35 +1034,78 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     hms = np.empty((seeds, n, len(ms_names))) if ms_names else None
     rec = np.empty((seeds, n, len(names)))
     sat = np.zeros((seeds, n), dtype=bool)
-    nodes = np.empty((seeds, n, points + 1, len(names))) if points > 1 else None
+    k_a, k_b = (0, n) if node_range is None else (max(0, int(node_range[0])), min(n, int(node_range[1])))
+    if points > 1 and k_b <= k_a:
+        raise ValueError(f"node_range: got {node_range!r}; allowed: holds k_a < k_b within 0 .. {n}")
+    nodes = np.empty((seeds, k_b - k_a, points + 1, len(names))) if points > 1 else None
     z = model.initial_state(flight, t0)
     if fs.res_on[0]:
         z[model.idx["res"]] = model.resonant_state(t0)
     z = np.tile(z, (seeds, 1))
-    results = run_blocks(
-        sched, fs, edges, draws, extra, z, rec, sat, limits=limits,
-        actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
-        filters=(model.idx["fm"], model.idx["fa"]),
-        remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes, mean_square=hms,
-        npos=model.n_plant // 2)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverging seed is cut where it diverged
+        results = run_blocks(
+            sched, fs, edges, draws, extra, z, rec, sat, limits=limits,
+            actuator_col=names.index("actuator_n"), bound=model.divergence_bound,
+            filters=(model.idx["fm"], model.idx["fa"]),
+            remap=lambda e, before, after, zz: model.remap(zz, before, after), nodes=nodes, mean_square=hms,
+            npos=model.n_plant // 2, node_start=k_a)
+    frozen = edges.frozen()
     out = []
     for s, (done, diverged) in enumerate(results):
+        what = None if diverged is None else f"{model.divergence_what} passed {model.divergence_bound:g}"
+        done, diverged, what = first_unphysical_hold(
+            rec[s, :done], None if hms is None else hms[s, :done], ms_names,
+            None if limits is None else limits[s, :done], fs.edges, done, diverged, what)
         if diverged is not None and on_divergence == "raise":
-            raise DivergenceError(model.design.name, diverged,
-                                  f"{model.divergence_what} passed {model.divergence_bound:g}")
+            raise DivergenceError(model.design.name, diverged, what)
         out.append(SimulationRecord(t_s=fs.mid[:done], record=rec[s, :done], saturated=sat[s, :done],
                                     diverged_at_s=diverged, n_blocks=len(sched.starts), names=names,
                                     gust=model.gust, fairing_s=model.fairing_s,
-                                    nodes=None if nodes is None else nodes[s, :done],
+                                    nodes=None if nodes is None else nodes[s, :max(done - k_a, 0)], node_start=k_a,
                                     hold_mean_square=None if hms is None else hms[s, :done],
-                                    mean_square_names=ms_names))
+                                    mean_square_names=ms_names, diverged_what=what, frozen=frozen))
     return out
+
+
+#: A hold over which the actuator's RMS force is more than this many times its limit left the
+#: sampled limiter's model: the force of a limited actuator cannot do that.
+FORCE_BOUND_FACTOR = 2.0
+
+
+def first_unphysical_hold(rec: np.ndarray, hms: np.ndarray | None, ms_names: tuple, limits: np.ndarray | None,
+                          edges_s: np.ndarray, done: int, diverged: float | None, what: str | None):
+    """``(done, diverged_at_s, what)`` of one seed's run with the holds it kept (``rec`` (done,
+    rows), ``hms`` their mean squares of the records ``ms_names``) checked: the run is cut
+    before the first hold whose record or mean square is not finite, or (with ``limits``, N per
+    hold) over which the actuator's RMS force passes :data:`FORCE_BOUND_FACTOR` times its limit
+    (the loop grows faster than the 400 Hz limiter holds it: what no limited actuator gives).
+    ``done``, ``diverged``, ``what``: the engine's own verdict (the state bound), kept if earlier."""
+    bad = ~np.all(np.isfinite(rec), axis=1)
+    reason = np.where(bad, 1, 0)
+    if hms is not None and hms.size:
+        nonfinite = ~np.all(np.isfinite(hms), axis=1)
+        reason = np.where(nonfinite & (reason == 0), 1, reason)
+        bad |= nonfinite
+        if limits is not None and "actuator_n" in ms_names:
+            lim = np.asarray(limits, dtype=float)
+            over = hms[:, ms_names.index("actuator_n")] > (FORCE_BOUND_FACTOR * lim) ** 2
+            over &= lim > 0
+            reason = np.where(over & (reason == 0), 2, reason)
+            bad |= over
+    if not np.any(bad):
+        return done, diverged, what
+    k = int(np.argmax(bad))
+    what = ("a record became too large to represent (the loop grew without bound within a hold)"
+            if reason[k] == 1 else
+            f"the actuator's RMS force over a hold passed {FORCE_BOUND_FACTOR:g} times its limit: the loop "
+            "grows faster than the 400 Hz limiter holds it (no limited actuator gives that force)")
+    return k, float(edges_s[k]), what
 
 
 def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, law, *,
                  samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                  refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
-                 mean_squares: tuple = (), on_divergence: str = "stop") -> SimulationRecord:
+                 mean_squares: tuple = (), on_divergence: str = "stop", frozen_model=None) -> SimulationRecord:
     """Run ``model``'s open loop (built with ``controller=OPEN_LOOP``) closed by ``law``, a
     digital control law stepped once per hold in Python: any law, nonlinear or adaptive.
 
@@ -976,8 +1137,9 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
         limits = np.broadcast_to(np.asarray(limits, dtype=float), (n,))
     names = tuple(model.record_names)
     rows = list(range(len(names)))
-    edges = _edge_transitions(model, fs, sched, veh, n, ts, True, rows, 1,
-                              [names.index(r) for r in _integrated(mean_squares, names)])
+    with np.errstate(over="ignore", invalid="ignore"):
+        edges = _edge_transitions(model, fs, sched, veh, n, ts, True, rows, 1,
+                                  [names.index(r) for r in _integrated(mean_squares, names)])
     ms_rows = edges.ms_rows or []
     sens = list(law.sensor_index)
     rec = np.empty((n, len(names)))
@@ -988,58 +1150,86 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
         z[model.idx["res"]] = model.resonant_state(t0)
     n0 = z.size
     x = law.initial_state()
-    f_prev, done, diverged = 0.0, n, None
-    lefts, ends = sched.block_edges(fs)
-    for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
-        ends_tr = [edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])]
-        for tr in ends_tr:
-            tr.ensure_saturation()
-        step = [np.hstack([tr.phi_s, tr.gam_s]) for tr in ends_tr]
-        half = [np.hstack([tr.phi_hs, tr.gam_hs]) for tr in ends_tr]
-        out = [(tr.cr_s, tr.dr_s) for tr in ends_tr]
-        ys = [(tr.y_rows[0][sens][:, :n0], tr.y_rows[1][sens], tr.y_rows[2][sens]) for tr in ends_tr]
-        facs = [tr.ms_s for tr in ends_tr] if ms_rows else None
-        length = e - b
-        for j in range(length):
-            k = b + j
-            a1 = (j + 0.5) / length
-            a0 = 1.0 - a1
-            u = np.concatenate([draws[k] * sched.noise_gain[k], extra[k]])
-            y_z = a0 * ys[0][0] + a1 * ys[1][0]
-            y0 = y_z @ z + (a0 * ys[0][1] + a1 * ys[1][1]) @ u
-            ya = a0 * ys[0][2] + a1 * ys[1][2]
-            t = float(fs.edges[k])
-            f = float(law.force(t, x, y0, ya, f_prev))
-            if limits is not None and abs(f) > limits[k]:
-                f, sat[k] = float(np.copysign(limits[k], f)), True
-            x5 = np.concatenate([z, u, [f]])
-            zms = a0 * (half[0] @ x5) + a1 * (half[1] @ x5)
-            u5 = x5[n0:]
-            rec[k] = a0 * (out[0][0] @ zms + out[0][1] @ u5) + a1 * (out[1][0] @ zms + out[1][1] @ u5)
-            if facs is not None:
-                v = a0 * (x5 @ facs[0]) + a1 * (x5 @ facs[1])
-                hms[k] = np.sum(v.reshape(len(ms_rows), -1) ** 2, axis=1)
-            z_new = a0 * (step[0] @ x5) + a1 * (step[1] @ x5)
-            x = law.update(t, x, y0 + ya * f)
-            f_prev = f
-            if not (np.max(np.abs(z[:model.n_plant // 2])) <= model.divergence_bound) or not np.all(np.isfinite(z_new)):
-                done, diverged = k, float(fs.edges[k])
+    with np.errstate(over="ignore", invalid="ignore"):  # a law that overflows diverges there
+        f_prev, done, diverged = 0.0, n, None
+        lefts, ends = sched.block_edges(fs)
+        for bi, (b, e) in enumerate(zip(sched.starts, sched.ends)):
+            ends_tr = [edges.transitions(*lefts[bi]), edges.transitions(*ends[bi])]
+            for tr in ends_tr:
+                tr.ensure_saturation()
+            step = [np.hstack([tr.phi_s, tr.gam_s]) for tr in ends_tr]
+            half = [np.hstack([tr.phi_hs, tr.gam_hs]) for tr in ends_tr]
+            out = [(tr.cr_s, tr.dr_s) for tr in ends_tr]
+            ys = [(tr.y_rows[0][sens][:, :n0], tr.y_rows[1][sens], tr.y_rows[2][sens]) for tr in ends_tr]
+            facs = [tr.ms_s for tr in ends_tr] if ms_rows else None
+            length = e - b
+            for j in range(length):
+                k = b + j
+                a1 = (j + 0.5) / length
+                a0 = 1.0 - a1
+                u = np.concatenate([draws[k] * sched.noise_gain[k], extra[k]])
+                y_z = a0 * ys[0][0] + a1 * ys[1][0]
+                y0 = y_z @ z + (a0 * ys[0][1] + a1 * ys[1][1]) @ u
+                ya = a0 * ys[0][2] + a1 * ys[1][2]
+                t = float(fs.edges[k])
+                f = float(law.force(t, x, y0, ya, f_prev))
+                if limits is not None and abs(f) > limits[k]:
+                    f, sat[k] = float(np.copysign(limits[k], f)), True
+                x5 = np.concatenate([z, u, [f]])
+                zms = a0 * (half[0] @ x5) + a1 * (half[1] @ x5)
+                u5 = x5[n0:]
+                rec[k] = a0 * (out[0][0] @ zms + out[0][1] @ u5) + a1 * (out[1][0] @ zms + out[1][1] @ u5)
+                if facs is not None:
+                    v = a0 * (x5 @ facs[0]) + a1 * (x5 @ facs[1])
+                    hms[k] = np.sum(v.reshape(len(ms_rows), -1) ** 2, axis=1)
+                z_new = a0 * (step[0] @ x5) + a1 * (step[1] @ x5)
+                x = law.update(t, x, y0 + ya * f)
+                f_prev = f
+                if not (np.max(np.abs(z[:model.n_plant // 2])) <= model.divergence_bound):
+                    # the hold before left the bound: the records stop before it
+                    done, diverged = max(k - 1, 0), float(fs.edges[k])
+                    break
+                if not np.all(np.isfinite(z_new)):
+                    done, diverged = k, float(fs.edges[k + 1])
+                    break
+                z = z_new
+            if diverged is not None or e == n:
                 break
-            z = z_new
-        if diverged is not None or e == n:
-            break
-        if not sched.event_after(bi, fs):
-            continue
-        if sched.steps[bi + 1]:
-            model.remap(z, edges.coefs[ends[bi]], edges.coefs[lefts[bi + 1]])
-        sched.carry_filters(z, e, fs, (model.idx["fm"], model.idx["fa"]))
+            if not sched.event_after(bi, fs):
+                continue
+            if sched.steps[bi + 1]:
+                model.remap(z, edges.coefs[ends[bi]], edges.coefs[lefts[bi + 1]])
+            sched.carry_filters(z, e, fs, (model.idx["fm"], model.idx["fa"]))
+    ms_names = tuple(names[i] for i in ms_rows)
+    what = None if diverged is None else f"{model.divergence_what} passed {model.divergence_bound:g}"
+    done, diverged, what = first_unphysical_hold(rec[:done], None if hms is None else hms[:done], ms_names,
+                                                 None if limits is None else limits[:done], fs.edges, done,
+                                                 diverged, what)
     if diverged is not None and on_divergence == "raise":
-        raise DivergenceError(model.design.name, diverged,
-                              f"{model.divergence_what} passed {model.divergence_bound:g}")
+        raise DivergenceError(model.design.name, diverged, what)
+    frozen = None
+    if frozen_model is not None:  # the law's linearisation closing the same open loop, at every edge
+        frozen = frozen_check(frozen_model, [edges.coefs[key] for key in edges.keys], ts)
     return SimulationRecord(t_s=fs.mid[:done], record=rec[:done], saturated=sat[:done], diverged_at_s=diverged,
                             n_blocks=len(sched.starts), names=names, gust=model.gust, fairing_s=model.fairing_s,
                             hold_mean_square=None if hms is None else hms[:done],
-                            mean_square_names=tuple(names[i] for i in ms_rows))
+                            mean_square_names=ms_names, diverged_what=what, frozen=frozen)
+
+
+def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
+    """:class:`FrozenCheck` of ``model``'s loop at each of ``coefs``: a continuous loop's
+    matrices, or a digital controller's (:class:`lvctrl.sim.sampled.SampledModel`) map over
+    its period (several holds: ``period_holds``)."""
+    t = np.round([c.t_s for c in coefs], 6)
+    order = np.argsort(t, kind="stable")
+    coefs = [coefs[i] for i in order]
+    keep = model.loop_states()
+    if hasattr(model, "period_map"):
+        maps = np.array([model.period_map(c) for c in coefs])
+        rates = frozen_rates(maps, keep, hold_s * model.period_holds)
+    else:
+        rates = frozen_rates(np.array([m["A"] for m in model.matrices_many(coefs, scaled=True)]), keep)
+    return FrozenCheck(t[order], rates)
 
 
 def _rows(mats: dict, rows: list) -> dict:
@@ -1098,8 +1288,11 @@ def _edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule,
         got = [model.mean_square_factors(coefs[k], [rows[i] for i in ms_kept]) for k in keys]
         return None if any(g is None for g in got) else np.stack(got)
 
-    return Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points,
-                 ms_rows, None if sampled else step, sampled_factors if sampled else None)
+    edges = Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points,
+                  ms_rows, None if sampled else step, sampled_factors if sampled else None)
+    if model.controller is not None:  # the frozen loop's stability at every edge (the passive structure is)
+        edges.frozen_source = (stacked[0], model.loop_states(), ts) if sampled else (a, model.loop_states(), None)
+    return edges
 
 
 def _point_rows(h: np.ndarray, psi: np.ndarray) -> np.ndarray:
@@ -1152,6 +1345,20 @@ class Edges:
                 self.ms_rows = None
         self._own_rows: dict = {}
         self._constants: dict = {}
+        #: (stacked loop matrices, the loop's own states, the hold for a digital loop's maps or
+        #: None): what :meth:`frozen` checks; None for a loop without a controller
+        self.frozen_source = None
+        self._frozen = None
+
+    def frozen(self) -> "FrozenCheck | None":
+        """:class:`FrozenCheck` of the loop at every edge (computed once), or None without a
+        controller."""
+        if self._frozen is None and self.frozen_source is not None:
+            mats, keep, hold_s = self.frozen_source
+            t = np.round([self.coefs[k].t_s for k in self.keys], 6)  # the edge, not a side's epsilon
+            order = np.argsort(t, kind="stable")
+            self._frozen = FrozenCheck(t[order], frozen_rates(mats, keep, hold_s)[order])
+        return self._frozen
 
     def transitions(self, k: int, side: int) -> Transitions:
         """The :class:`Transitions` at edge ``k`` from side ``side`` (for the limiter)."""

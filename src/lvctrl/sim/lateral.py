@@ -56,6 +56,7 @@ from ..model.lateral import (
 )
 from ..model.modes import MODE_LABELS, modes
 from ..model.vehicle import Vehicle
+from ..outputs import number
 from .axial import stage_change_map
 from .engine import FlightSamples, SimulationRecord, simulate_many
 from .loop import OPEN_LOOP, Coefficients, VibrationModel
@@ -351,6 +352,9 @@ class LateralSummary:
     def report(self, span_s: tuple) -> str:
         """The lateral lines of ``lvctrl verify`` for a run over ``span_s``."""
         fl, g = self.floor, self.gust
+        if self.record.t_s.size == 0:
+            return (f"lateral DIVERGED at t = {self.diverged_at_s:.4f} s, in its first hold: no statistics"
+                    if self.diverged_at_s is not None else "lateral: no holds flown")
         lines = [
             f"lateral: peak payload-top displacement {1e3 * self.peak_payload_top_m:.3f} mm "
             f"(peak-to-peak {1e3 * self.payload_top_peak_to_peak_m:.3f} mm, RMS "
@@ -358,7 +362,7 @@ class LateralSummary:
             f"envelope: {'HOLDS' if self.envelope_ok else 'VIOLATED'}"
             + ("" if self.fairing_in_span else " (the fairing is jettisoned before the span: no envelope)")
             + f"; peak rocking {np.degrees(self.peak_rocking_rad):.4f} deg, payload lateral RMS "
-            f"{self.payload_lateral_rms_g:.4f} g"
+            f"{number(self.payload_lateral_rms_g, '.4f')} g"
             + (f", differential force RMS {self.actuator_rms_n:.1f} N" if self.actuator_rms_n > 0 else "")
             + f"; gust {g.force_n:g} N at {g.t_start_s:g} s for "
             f"{1e3 * g.duration_s:.1f} ms (half a period of {self.gust_excite_hz:.2f} Hz)"
@@ -430,7 +434,8 @@ def lateral_summary(rec: SimulationRecord, floor: FloorCheck, vehicle: Vehicle, 
     return LateralSummary(
         peak_payload_top_m=metrics["peak_payload_top_m"],
         payload_top_peak_to_peak_m=float(np.ptp(top_on)),
-        payload_top_rms_m=rmsg(top), peak_rocking_rad=float(np.max(np.abs(rec["rocking_rad"]))),
+        payload_top_rms_m=rmsg(top) if top.size else 0.0,
+        peak_rocking_rad=float(np.max(np.abs(rec["rocking_rad"]))) if top.size else 0.0,
         payload_lateral_rms_g=metrics["payload_lateral_rms_g"],
         actuator_rms_n=metrics["lateral_actuator_rms_n"],
         envelope_m=vehicle.lateral.envelope_m, gust=rec.gust,

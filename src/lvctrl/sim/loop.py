@@ -149,6 +149,12 @@ class VibrationModel:
         ctrl = self.controller
         return ctrl.changes_s() if ctrl is not None and hasattr(ctrl, "changes_s") else ((), ())
 
+    def loop_states(self) -> np.ndarray:
+        """The loop's own states (the structure's and the controller's): the shaping filters
+        and the resonant burn drive the loop but are not driven by it, so the closed loop's
+        poles are the eigenvalues of this block of its matrix."""
+        return np.r_[np.arange(self.n_plant), np.arange(self.idx["ctrl"].start, self.n)]
+
     # -- what the engine asks of a model -------------------------------------------
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
                  saturation: bool = False) -> dict:

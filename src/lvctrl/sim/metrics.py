@@ -69,17 +69,45 @@ def sliding_rms(x: np.ndarray, fs: float, window_s: float = 1.0) -> tuple[np.nda
     return (np.arange(k) + 0.5) * n / fs, np.sqrt(np.mean(blocks**2, axis=1))
 
 
-def srs_frequencies(fs: float, f_lo_hz: float = 5.0, per_octave: int = 12) -> np.ndarray:
+def srs_frequencies(fs: float, f_lo_hz: float = 5.0, per_octave: int = 12, f_hi_hz: float | None = None) -> np.ndarray:
     """Log-spaced SRS natural frequencies, Hz: ``per_octave`` per octave from ``f_lo_hz`` up
-    to the record's Nyquist frequency ``fs / 2`` (excluded)."""
+    to ``f_hi_hz`` (default: the record's Nyquist frequency ``fs / 2``, excluded)."""
     from ..validation import check_positive
 
     check_positive("f_lo_hz", f_lo_hz, "Hz")
     check_positive("fs", fs, "Hz")
-    if f_lo_hz >= fs / 2:
-        raise ValueError(f"f_lo_hz: got {f_lo_hz:g} Hz; allowed: below the Nyquist frequency {fs / 2:g} Hz")
-    k = np.arange(int(np.ceil(per_octave * np.log2(fs / 2 / f_lo_hz))))
+    top = fs / 2 if f_hi_hz is None else min(float(f_hi_hz) * (1 + 1e-9), fs / 2)
+    if f_lo_hz >= top:
+        raise ValueError(f"f_lo_hz: got {f_lo_hz:g} Hz; allowed: below {top:g} Hz")
+    k = np.arange(int(np.ceil(per_octave * np.log2(top / f_lo_hz) - 1e-9)))
     return f_lo_hz * 2.0 ** (k / per_octave)
+
+
+#: The records' points per hold a shock spectrum is computed from (over its window and lead-in):
+#: 6400 Hz; against 32 points per hold its SRS agrees to 0.5 % at every default frequency
+#: (``tests/test_loads.py``), the 400 Hz mid-hold samples do not (aliasing: 30 % low at 180 Hz).
+SRS_POINTS_PER_HOLD = 16
+#: The default SRS natural frequencies: 12 per octave from 5 Hz to this (Hz), a tenth of the
+#: records' 6400 Hz (the peak between samples is then within 0.5 %).
+SRS_TOP_HZ = 640.0
+#: How many of the slowest oscillator's time constants (``Q / (pi f_lo)``) of input each
+#: oscillator is given before its window: its memory of what came before is below e^-8.
+SRS_LEAD_TIME_CONSTANTS = 8.0
+
+
+def srs_lead_s(q: float = 10.0, f_lo_hz: float = 5.0) -> float:
+    """The lead-in (s) a shock spectrum's oscillators run before its window, from rest:
+    :data:`SRS_LEAD_TIME_CONSTANTS` of the slowest one's decay time ``Q / (pi f_lo)``."""
+    return SRS_LEAD_TIME_CONSTANTS * float(q) / (np.pi * float(f_lo_hz))
+
+
+def srs_node_range(window_s: tuple, t0_s: float, hold_s: float, n: int, q: float = 10.0,
+                   f_lo_hz: float = 5.0) -> tuple[int, int]:
+    """The holds (of a run of ``n`` holds from ``t0_s``) whose dense records a shock spectrum of
+    ``window_s`` needs: from :func:`srs_lead_s` before the window (or the run's start) to its end."""
+    a = int(np.floor((float(window_s[0]) - srs_lead_s(q, f_lo_hz) - t0_s) / hold_s))
+    b = int(np.ceil((float(window_s[1]) - t0_s) / hold_s)) + 1
+    return max(a, 0), min(b, n)
 
 
 def srs(x: np.ndarray, fs: float, freq_hz: np.ndarray | None = None, q: float = 10.0, *,
@@ -169,6 +197,14 @@ def third_octave_bands(f_lo: float = 12.0, f_hi: float = 180.0) -> np.ndarray:
     return centres[(centres >= f_lo * 0.999) & (centres <= f_hi * 1.001)]
 
 
+def resolved_bands(fs: float, f_lo: float = 12.0) -> np.ndarray:
+    """The 1/3-octave band centres (:func:`third_octave_bands`) from ``f_lo`` whose bands lie
+    wholly below the Nyquist frequency of records at ``fs`` (Hz): 12.5-160 Hz at 400 Hz,
+    to 315 Hz at 800 Hz."""
+    centres = third_octave_bands(f_lo, fs / 2)
+    return centres[centres * 2 ** (1 / 6) < fs / 2]
+
+
 def band_average(f: np.ndarray, p: np.ndarray, centres: np.ndarray) -> np.ndarray:
     """Mean of ``p`` over each 1/3-octave band around ``centres``."""
     out = []
@@ -189,12 +225,13 @@ def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
     :data:`SPECTRA_COMPONENTS`' relative acceleration over the record, and of its
     :func:`maximax_psd` over sliding ``window_s`` windows (50 % overlap); keys
     ``<component>_band_g2_hz`` and ``<component>_maximax_g2_hz``, lists over ``bands_hz``
-    (default :func:`third_octave_bands`, 12.5-160 Hz); at the record's points per hold."""
-    bands = third_octave_bands() if bands_hz is None else np.asarray(bands_hz, dtype=float)
-    out = {}
+    (default :func:`resolved_bands` of the records' rate: 12.5-160 Hz at 400 Hz, to 315 Hz at
+    800 Hz); at the record's points per hold."""
     ts = float(rec.t_s[1] - rec.t_s[0]) if rec.t_s.size > 1 else 1 / 400.0
     k = rec.points_per_hold
     fs = k / ts
+    bands = resolved_bands(fs) if bands_hz is None else np.asarray(bands_hz, dtype=float)
+    out = {"bands_hz": bands.tolist()}
     for c in SPECTRA_COMPONENTS:
         x = rec.fine(f"a_{c}_m_s2")[1] / g0_m_s2
         f, p = psd(x, fs, 1024 * k)  # the same resolution (0.39 Hz) at any points per hold
@@ -260,7 +297,7 @@ def _rms(rec, name: str, other: str | None = None) -> float:
 
 def _peak_of(rec, name: str) -> float:
     """The largest magnitude of record ``name`` over a run, at all its points per hold."""
-    return _peak(rec[name] if rec.nodes is None else rec.nodes[:, :, rec.names.index(name)])
+    return _peak(rec[name] if rec.points_per_hold == 1 else rec.nodes[:, :, rec.names.index(name)])
 
 
 def _fairing_on(rec) -> np.ndarray:

@@ -34,12 +34,21 @@ __all__ = ["SampledModel", "sub_steps", "period_holds", "PeriodLaw"]
 _ALLOWED_DT = "the {ts:g} s hold, an integer fraction of it or an integer multiple of it"
 
 
+#: The most controller periods a hold may hold: the hold map is composed of one product per
+#: period at every block edge (about 300 over 90 s), so a 1 ns period would be 2.5 million.
+MAX_SUB_STEPS = 256
+
+
 def sub_steps(dt: float, ts: float) -> int:
     """How many controller periods ``dt`` make one hold ``ts`` (1 for a period of several
     holds: :func:`period_holds`), or a ``ValueError``."""
     if period_holds(dt, ts) > 1:
         return 1
     k = int(round(ts / dt)) if dt > 0 else 0
+    if k > MAX_SUB_STEPS:
+        raise ValueError(f"dt: got {dt:g} s, {ts / dt:.3g} controller periods per {ts:g} s hold (a hold map of as "
+                         f"many products at each of about 300 block edges); allowed: at least {ts / MAX_SUB_STEPS:.3g} "
+                         f"s ({MAX_SUB_STEPS} periods a hold, {MAX_SUB_STEPS / ts:g} Hz)")
     if k < 1 or abs(k * dt - ts) > 1e-9 * ts:
         raise ValueError(f"dt: got {dt:g} s; allowed: " + _ALLOWED_DT.format(ts=ts))
     return k
@@ -126,6 +135,11 @@ class SampledModel:
 
     def initial_state(self, flight, t0: float) -> np.ndarray:
         return np.concatenate([self.base.initial_state(flight, t0), np.zeros(self.n - self.n0)])
+
+    def loop_states(self) -> np.ndarray:
+        """The structure's states, the controller's and the held force (and command): the
+        block of the hold map whose eigenvalues decide the loop's stability."""
+        return np.r_[np.arange(self.n_plant), np.arange(self.n0, self.n)]
 
     def _pieces(self, coef: Coefficients):
         """The open loop at ``coef`` with the force held, the sensor rows and the force law

@@ -30,11 +30,13 @@ from ..flight.environment import couple
 from ..flight.environment import environment as make_environment
 from ..model.massprops import component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
-from ..outputs import atomic_open
+from ..outputs import atomic_open, finite_or_none
+from ..validation import check_positive
 from .axial import AxialModel
 from .engine import (
     DivergenceError,
     FlightSamples,
+    FrozenCheck,
     SimulationRecord,
     check_points_per_hold,
     flight_samples,
@@ -49,16 +51,22 @@ from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_mode
 from .loop import OPEN_LOOP, Coefficients
 from .metrics import (
     RUN_METRICS,
+    SRS_POINTS_PER_HOLD,
+    SRS_TOP_HZ,
     integrated_records,
     psd,
     run_metrics,
     sliding_rms,
     spectrogram,
     srs,
+    srs_frequencies,
+    srs_lead_s,
+    srs_node_range,
     transmission_ratio,
 )
 from .nonlinear import NonlinearLaw, is_nonlinear_law
 from .sampled import PeriodLaw, SampledModel, period_holds
+from .verdict import MAX_SATURATED_FRACTION, Verdict, loop_findings
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
            "baseline_design", "SimulationRecord"]
@@ -74,8 +82,6 @@ def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None 
                   controller_type="none", controller=None, source="<baseline>")
 
 
-#: A loop at its force limit in more than this share of the holds is not called stable.
-MAX_SATURATED_FRACTION = 0.05
 #: A baseline RMS below this (g) is numerically zero (a coast): no change is reported.
 BASELINE_FLOOR_G = 1e-9
 
@@ -120,6 +126,7 @@ def simulate_design(
     controller=None, gust=None, limits: np.ndarray | None = None,
     samples: FlightSamples | None = None, refresh_tol: float = 1e-2, max_block_s: float = 1.0,
     scale_tol: float = 1e-2, on_divergence: str = "stop", points_per_hold: int = 1,
+    node_range: tuple | None = None,
 ) -> SimulationRecord:
     """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s):
     :func:`simulate_designs` of one seed (``limits`` one per hold, N)."""
@@ -128,7 +135,7 @@ def simulate_design(
                             gust=gust, limits=None if limits is None else np.asarray(limits)[None],
                             samples=samples, refresh_tol=refresh_tol, max_block_s=max_block_s,
                             scale_tol=scale_tol, on_divergence=on_divergence,
-                            points_per_hold=points_per_hold)[0]
+                            points_per_hold=points_per_hold, node_range=node_range)[0]
 
 
 @one_blas_thread
@@ -170,9 +177,13 @@ class ShockSpectrum:
 
     ``srs_g`` maps ``<component>`` and ``baseline_<component>`` to the SRS in g at
     ``freq_hz``; the input is each component's acceleration relative to the vehicle's
-    centre of mass (the vibration, without the quasi-static thrust acceleration); each
-    oscillator starts at rest with the flown span (as the verifier's structure does) and
-    its peak is taken over the window.
+    centre of mass (the vibration, without the quasi-static thrust acceleration), recorded at
+    :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over the window and a
+    lead-in before it (``verify(srs_window=...)``); each oscillator starts at rest at the
+    lead-in's start (:func:`~lvctrl.sim.metrics.srs_lead_s`: its memory of earlier input below
+    e^-8) and its peak is taken over the window.  ``resolved`` is False for a spectrum of records
+    not dense enough for it (the 400 Hz mid-hold samples alias the content above 200 Hz into
+    every natural frequency): ``note`` says so.
     """
 
     design: str
@@ -180,16 +191,23 @@ class ShockSpectrum:
     q: float
     freq_hz: np.ndarray
     srs_g: dict
+    resolved: bool = True
+    note: str = ""
+    records_hz: float = 0.0
 
     def summary(self) -> dict:
         """The JSON fields."""
         return {"window_s": list(self.window_s), "q": self.q, "freq_hz": self.freq_hz.tolist(),
+                "records_hz": self.records_hz, "resolved": self.resolved, "note": self.note,
                 **{f"{k}_g": v.tolist() for k, v in self.srs_g.items()}}
 
     def report(self) -> str:
         """Each spectrum's peak and where it is, design against baseline."""
         lines = [f"SRS {self.window_s[0]:g}-{self.window_s[1]:g} s (Q = {self.q:g}, absolute "
-                 f"acceleration, {self.freq_hz[0]:.3g}-{self.freq_hz[-1]:.3g} Hz): peak g at Hz"]
+                 f"acceleration, {self.freq_hz[0]:.3g}-{self.freq_hz[-1]:.3g} Hz, from records at "
+                 f"{self.records_hz:g} Hz): peak g at Hz"]
+        if self.note:
+            lines.append(f"  note: {self.note}")
         for name, v in self.srs_g.items():
             i = int(np.argmax(v))
             lines.append(f"  {name:24} {v[i]:8.3f} g at {self.freq_hz[i]:7.2f} Hz")
@@ -230,7 +248,9 @@ class VerificationResult:
     actuator_peak_n: float
     actuator_power_rms_w: float
     saturated_fraction: float
-    stable: bool   # flew without diverging, frozen-stable at the design instant, not held by its limit
+    #: what failed on the flight, axial and lateral (:class:`~lvctrl.sim.verdict.Verdict`;
+    #: ``str(verdict)`` is ``stable`` or the codes)
+    verdict: Verdict
     diverged_at_s: float | None
     t_s: np.ndarray = field(repr=False)
     accel_g: dict = field(repr=False)        # relative, by component
@@ -243,9 +263,9 @@ class VerificationResult:
     events: tuple = ()
     #: the lateral axis (:class:`lvctrl.sim.lateral.LateralSummary`), unless verify(lateral=False)
     lateral: object = field(default=None, repr=False)
-    #: the frozen closed loop (plant + controller) at the design instant is stable
-    frozen_stable: bool = True
-    frozen_max_real_rad_s: float = float("-inf")
+    #: the frozen closed loop (plant + controller) at every block edge of the span
+    #: (:class:`~lvctrl.sim.engine.FrozenCheck`; None: passive)
+    frozen: FrozenCheck | None = None
     #: the share of holds at the force limit above which the loop is not called stable
     max_saturated_fraction: float = MAX_SATURATED_FRACTION
     #: the records' points per hold: 1, the mid-hold samples; more, the arrays at that many
@@ -256,19 +276,28 @@ class VerificationResult:
     rms_continuous: bool = True
     #: why the lateral axis was not flown though asked (an N-DoF vehicle), or None
     lateral_note: str | None = None
+    #: the shock-spectrum window asked for (``verify(srs_window=...)``) and the accelerations
+    #: recorded densely over it and its lead-in: ``<component>`` and ``baseline_<component>``
+    #: -> (t_s, g) at :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold
+    srs_window_s: tuple | None = None
+    shock_records: dict | None = field(default=None, repr=False)
+    shock_records_hz: float = 0.0
 
     @property
-    def verdict(self) -> str:
-        """``stable``, or why not: ``DIVERGED``, ``UNSTABLE`` (frozen at the design instant),
-        ``SATURATED`` (held up by its force limit)."""
-        reasons = []
-        if self.diverged_at_s is not None:
-            reasons.append("DIVERGED")
-        if not self.frozen_stable:
-            reasons.append("UNSTABLE")
-        if self.saturated_fraction > self.max_saturated_fraction:
-            reasons.append("SATURATED")
-        return " ".join(reasons) or "stable"
+    def stable(self) -> bool:
+        """No divergence, frozen-stable at every instant of the span, not held up by a force
+        limit, on both loops (:mod:`lvctrl.sim.verdict`)."""
+        return self.verdict.stable
+
+    @property
+    def frozen_stable(self) -> bool:
+        """The axial frozen closed loop is stable at every block edge of the span."""
+        return self.frozen is None or self.frozen.stable
+
+    @property
+    def frozen_max_real_rad_s(self) -> float:
+        """The largest growth rate of the axial frozen loop over the span, 1/s."""
+        return float("-inf") if self.frozen is None else self.frozen.worst_rate_rad_s
 
     @property
     def payload_change_vs_baseline_pct(self) -> float:
@@ -297,22 +326,54 @@ class VerificationResult:
     def srs(self, window_s: tuple | None = None, *, components=("payload", "sub"), q: float = 10.0,
             freq_hz=None) -> ShockSpectrum:
         """:class:`ShockSpectrum` of ``components`` (and the baseline's) over ``window_s``
-        (flight time, s; default the whole span), quality factor ``q``, natural frequencies
-        ``freq_hz`` (default 12 per octave from 5 Hz to the 200 Hz Nyquist frequency)."""
-        t0, t1 = self.span_s if window_s is None else (float(window_s[0]), float(window_s[1]))
+        (flight time, s; default the one the result was verified for, ``verify(srs_window=...)``,
+        else the whole span), quality factor ``q``, natural frequencies ``freq_hz`` (default 12
+        per octave from 5 Hz to :data:`~lvctrl.sim.metrics.SRS_TOP_HZ`).
+
+        From the dense records ``verify(srs_window=...)`` kept over the window and its lead-in
+        when they cover them; else from the result's own records (the mid-hold samples unless
+        ``points_per_hold``), which is said (``resolved`` False) unless they have at least
+        :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold.
+        """
+        if window_s is None:
+            window_s = self.srs_window_s if self.srs_window_s is not None else self.span_s
+        t0, t1 = float(window_s[0]), float(window_s[1])
         check_window(t0, t1, self.span_s)
-        first = int(np.searchsorted(self.t_s, t0))
-        end = int(np.searchsorted(self.t_s, t1, side="right"))
-        if end - first < 2:
-            raise ValueError(f"--srs: got {t0:g}:{t1:g} s; allowed: a window of at least two samples")
-        out, f = {}, None
-        for c in components:
-            if c not in self.accel_g:
-                raise ValueError(f"components: got {c!r}; allowed: {', '.join(self.accel_g)}")
-            for key, src in ((c, self.accel_g), (f"baseline_{c}", self.baseline_accel_g)):
-                f, out[key] = srs(src[c][:end], self.sample_rate_hz, freq_hz, q, from_rest=True,
-                                  peak_from=first)
-        return ShockSpectrum(self.design, (t0, t1), float(q), f, out)
+        q = check_positive("q", q)
+        lead = srs_lead_s(q, 5.0 if freq_hz is None else float(np.min(freq_hz)))
+        dense = self.shock_records
+        if dense and all(c in dense for c in components):
+            t = dense[components[0]][0]
+            covered = t.size > 1 and t[0] <= max(t0 - lead, self.span_s[0]) + 1e-9 and t[-1] >= t1 - 1e-3
+        else:
+            covered = False
+        if covered:
+            fs = self.shock_records_hz
+            series = {key: dense[key][1] for c in components for key in (c, f"baseline_{c}")}
+            resolved, note = True, ""
+        else:
+            for c in components:
+                if c not in self.accel_g:
+                    raise ValueError(f"components: got {c!r}; allowed: {', '.join(self.accel_g)}")
+            t, fs = self.t_s, self.sample_rate_hz
+            series = {key: src[c] for c in components for key, src in
+                      ((c, self.accel_g), (f"baseline_{c}", self.baseline_accel_g))}
+            resolved = self.points_per_hold >= SRS_POINTS_PER_HOLD
+            note = "" if resolved else (
+                f"from records at {fs:g} Hz: their aliasing and sampled peaks put this SRS off the flight's by up "
+                "to 30 % (verify(srs_window=...) records a continuous loop densely over the window; a digital "
+                "controller's loop is recorded at its hold's samples only)")
+        # from rest at the lead-in's start (the span's if later), whatever records: one answer
+        begin = int(np.searchsorted(t, t0 - lead - 1e-9)) if covered else 0
+        first = int(np.searchsorted(t, t0)) - begin
+        end = int(np.searchsorted(t, t1, side="right"))
+        if end - begin - first < 2:
+            raise ValueError(f"srs window: got {t0:g}:{t1:g} s; allowed: a window of at least two samples")
+        f = srs_frequencies(fs, f_hi_hz=SRS_TOP_HZ) if freq_hz is None else freq_hz
+        out = {}
+        for key, x in series.items():
+            f, out[key] = srs(x[begin:end], fs, f, q, from_rest=True, peak_from=first)
+        return ShockSpectrum(self.design, (t0, t1), float(q), f, out, resolved, note, float(fs))
 
     def sliding_rms(self, component: str = "payload", window_s: float = 1.0):
         """(flight time s, RMS g) over consecutive windows."""
@@ -333,8 +394,10 @@ class VerificationResult:
             "actuator_peak_n": self.actuator_peak_n,
             "actuator_power_rms_w": self.actuator_power_rms_w,
             "saturated_fraction": self.saturated_fraction,
-            "stable": self.stable, "verdict": self.verdict, "diverged_at_s": self.diverged_at_s,
+            "stable": self.stable, "verdict": self.verdict.text, "verdict_first_s": self.verdict.first_s,
+            "findings": self.verdict.summary(), "diverged_at_s": self.diverged_at_s,
             "frozen_stable": self.frozen_stable, "frozen_max_real_rad_s": self.frozen_max_real_rad_s,
+            "frozen_unstable_from_s": None if self.frozen is None else self.frozen.first_unstable_s,
             "max_saturated_fraction": self.max_saturated_fraction,
             "points_per_hold": self.points_per_hold,
             "rms": "continuous" if self.rms_continuous else "mid-hold samples",
@@ -348,17 +411,11 @@ class VerificationResult:
         seed = self.seed if not isinstance(self.seed, np.random.Generator) else "generator"
         lines = [f"# {self.design}: verified on the flight {self.span_s[0]:g}-{self.span_s[1]:g} s, "
                  f"seed {seed}"]
-        if self.diverged_at_s is not None:
-            lines.append(f"DIVERGED at t = {self.diverged_at_s:.4f} s: the closed loop is unstable "
-                         "on the flight; statistics below cover the samples before that")
-        if not self.frozen_stable:
-            lines.append(f"UNSTABLE: the frozen closed loop at the design instant has a pole at "
-                         f"Re = {self.frozen_max_real_rad_s:.4g} 1/s; whatever the flight shows is held "
-                         "up by the force limit, not by the controller")
-        if self.saturated_fraction > self.max_saturated_fraction:
-            lines.append(f"SATURATED: the actuator is at its force limit in "
-                         f"{100 * self.saturated_fraction:.1f} % of the holds (more than "
-                         f"{100 * self.max_saturated_fraction:g} %): the loop is held up by its limit")
+        lines += self.verdict.lines() or [f"stable: frozen-stable at every instant {self.span_s[0]:g}-"
+                                          f"{self.span_s[1]:g} s, no divergence, not held up by a force limit"]
+        if self.t_s.size == 0:
+            lines.append("no statistics: the design diverged in its first hold")
+            return "\n".join(lines)
         lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}   RMS "
                      + ("of the continuous signals" if self.rms_continuous
                         else "over the 400 Hz mid-hold samples"))
@@ -381,8 +438,8 @@ class VerificationResult:
 
     @property
     def ok(self) -> bool:
-        """Both axes flew without diverging (``lvctrl verify`` exits 3 otherwise)."""
-        return self.stable and (self.lateral is None or self.lateral.diverged_at_s is None)
+        """The verdict is ``stable`` on both loops (``lvctrl verify`` exits 3 otherwise)."""
+        return self.stable
 
     def _change(self, value: float, base: float) -> float:
         """% change vs the baseline; NaN where the baseline is numerically zero (a coast)."""
@@ -395,7 +452,7 @@ class VerificationResult:
         not at all."""
         data = self.summary() if shock is None else {**self.summary(), "srs": shock.summary()}
         with atomic_open(path, "w") as fh:  # NaN (no baseline to compare with) as null
-            fh.write(json.dumps(_nan_to_none(data), indent=2, allow_nan=False) + "\n")
+            fh.write(json.dumps(finite_or_none(data), indent=2, allow_nan=False) + "\n")
 
     def to_npz(self, path: str | Path) -> None:
         arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
@@ -419,11 +476,13 @@ class VerificationResult:
             w.writerow(cols)
             w.writerows([[f"{v:.9g}" for v in row] for row in data])
 
-    def plot(self, directory: str | Path) -> list[Path]:
-        """PSD, spectrogram, transmission-ratio and time-history figures; returns the paths."""
-        from ..plotting import plot_verification
+    def plot(self, directory: str | Path | None = None) -> dict:
+        """The PSD, spectrogram, transmission-ratio, time-history (and lateral) figures, by name
+        (:func:`lvctrl.plotting.verification_figures`): open matplotlib figures (a notebook shows
+        them), or with ``directory`` written there and their paths."""
+        from ..plotting import verification_figures
 
-        return plot_verification(self, directory)
+        return verification_figures(self, directory)
 
 
 def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: float, samples,
@@ -485,15 +544,6 @@ def _shared_run(key, run):
     return out
 
 
-def _nan_to_none(value):
-    """JSON has no NaN: a missing number (no baseline to compare with) is null."""
-    if isinstance(value, dict):
-        return {k: _nan_to_none(v) for k, v in value.items()}
-    if isinstance(value, float) and not np.isfinite(value):
-        return None
-    return value
-
-
 def _head(rec: SimulationRecord, n: int) -> SimulationRecord:
     """The first ``n`` holds of a record."""
     return dataclasses.replace(rec, t_s=rec.t_s[:n], record=rec.record[:n], saturated=rec.saturated[:n],
@@ -527,6 +577,7 @@ def verify(
     seeds=None,
     points_per_hold: int = 1,
     computation_delay: bool = False,
+    srs_window: tuple | None = None,
 ) -> VerificationResult | list[VerificationResult]:
     """Fly ``design`` through the flight and measure what the payload sees.
 
@@ -573,6 +624,11 @@ def verify(
         mean square integrated exactly (:mod:`lvctrl.sim.engine`); the actuator power's
         RMS (a product) is over the mid-hold samples with 1 and by Romberg's rule on the
         points with more.
+    srs_window : (float, float), optional
+        A shock-spectrum window (s, inside the span): the accelerations are also recorded at
+        :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over it and its lead-in,
+        so that :meth:`VerificationResult.srs` is the flight's (within 0.5 % of 32 points per
+        hold), not the aliased mid-hold samples'.
     seeds : iterable of int, optional
         Many flights at once: the design, its baseline and the lateral run flown on all
         these seeds together through one set of transitions
@@ -596,13 +652,16 @@ def verify(
     t0 = k0 * ts
     kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
           "points_per_hold": check_points_per_hold(points_per_hold)}
+    if srs_window is not None:
+        srs_window = (float(srs_window[0]), float(srs_window[1]))
+        check_window(*srs_window, (t0, k1 * ts), "srs_window")
     # a law stepped once per hold (a nonlinear law, a digital period of several holds) flies
     # on the engine's law path; frozen_ctrl is the linear controller whose frozen loop is checked
     law = None
     if is_nonlinear_law(controller):
         if computation_delay:
             raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
-        ctrl = None
+        ctrl = own = None
         law = NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback)
         frozen_ctrl = linearized_law(controller, feedback)
     else:
@@ -613,10 +672,10 @@ def verify(
             controller_realization(design, vehicle=veh)
         if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
             law, frozen_ctrl = PeriodLaw(own, veh.axial_layout.output_names, ts), own
-    if law is not None and (seeds is not None or kw["points_per_hold"] != 1):
+    if law is not None and (seeds is not None or kw["points_per_hold"] != 1 or srs_window is not None):
         raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
                          "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
-                         "points_per_hold=1")
+                         "points_per_hold=1, srs_window=None")
     lat_ctrl = (None if lateral_controller is None
                 else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
     if seeds is not None:
@@ -624,33 +683,61 @@ def verify(
             raise ValueError("seeds: given with seed, white_noise or coupled; allowed: seeds alone "
                              "(an iterable of integers >= 0)")
         return [dataclasses.replace(r, lateral_note=note) for r in
-                _verify_seeds(design, veh, _check_seed_list(seeds), k0, k1, kw, ctrl, lat_ctrl, lateral)]
+                _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, kw["points_per_hold"]), k0, k1, kw,
+                              ctrl, lat_ctrl, lateral,
+                              srs_window)]
     draws = noise_draws(k0, k1, seed, white_noise)
+    digital = own is not None and getattr(own, "dt", 0.0) > 0  # its records are the hold's samples only
+    kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
-                                           seed if white_noise is None else None, kw)
-    rec = (simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw) if law is None
-           else _fly_law(design, flight, draws, t0, samples, law, kw))
+                                           seed if white_noise is None else None, kw_axial)
+    rec = (simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw_axial)
+           if law is None else _fly_law(design, flight, draws, t0, samples, law, kw, frozen_ctrl))
     base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
-        baseline_design(veh), flight, draws[None], t0, samples=samples, records=baseline_records(veh), **kw)[0])
-    if rec.t_s.size == 0:
-        raise ValueError(f"design {design.name!r} diverged at the first sample")
+        baseline_design(veh), flight, draws[None], t0, samples=samples, records=baseline_records(veh),
+        **kw_axial)[0])
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
-                    shared if lat_ctrl is None else None, lat_ctrl, kw) if lateral else None)
+                    shared[:-1] + (tuple(sorted(kw.items())),) if shared and lat_ctrl is None else None,
+                    lat_ctrl, kw) if lateral else None)
+    name = design.name if controller is None else flown_name(design, controller)
     return dataclasses.replace(_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts),
-                                       rec, base, frozen_stability(design, veh, frozen_ctrl), flight, lat),
+                                       rec, base, flight, lat, name=name, srs_window=srs_window),
                                lateral_note=note)
 
 
+def _with_srs_nodes(kw: dict, srs_window, t0: float, ts: float, n: int) -> dict:
+    """The engine options of the axial runs: ``kw``, and with a shock-spectrum window the
+    records at :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over it and its
+    lead-in (the whole span if the records have several points per hold already)."""
+    if srs_window is None or kw["points_per_hold"] >= SRS_POINTS_PER_HOLD:
+        return kw
+    if kw["points_per_hold"] > 1:
+        return dict(kw, points_per_hold=SRS_POINTS_PER_HOLD)
+    return dict(kw, points_per_hold=SRS_POINTS_PER_HOLD, node_range=srs_node_range(srs_window, t0, ts, n))
+
+
+def flown_name(design: Design, controller) -> str:
+    """The name of a run of ``controller`` in ``design``'s loop: ``<design>+<controller>`` (the
+    controller's python-control name, made fit for a file name)."""
+    import re
+
+    raw = str(getattr(controller, "name", "") or "controller")
+    tag = re.sub(r"[^A-Za-z0-9_.@-]+", "_", raw).strip("_.") or "controller"
+    return f"{design.name}+{tag}"[:100]
+
+
 def _fly_law(design: Design, flight: Flight, draws: np.ndarray, t0: float, samples, law,
-             kw: dict) -> SimulationRecord:
+             kw: dict, frozen_ctrl) -> SimulationRecord:
     """The axial open loop of ``design`` closed by ``law`` stepped once per hold (a nonlinear
     law, :mod:`lvctrl.sim.nonlinear`, or a digital controller of a period of several holds,
     :class:`~lvctrl.sim.sampled.PeriodLaw`; :func:`~lvctrl.sim.engine.simulate_law`), the
-    design's force limit applied."""
+    design's force limit applied; its frozen check that of ``frozen_ctrl`` (the law's
+    linearisation, a digital realization) closing the same open loop."""
     limit = design.actuator.limit_n
-    return simulate_law(AxialModel(design, flight.vehicle, OPEN_LOOP), flight, draws, t0, law, samples=samples,
+    open_loop = AxialModel(design, flight.vehicle, OPEN_LOOP)
+    return simulate_law(open_loop, flight, draws, t0, law, samples=samples,
                         limits=None if limit is None else np.full(draws.shape[0], float(limit)),
-                        mean_squares=integrated_records("axial"),
+                        mean_squares=integrated_records("axial"), frozen_model=SampledModel(open_loop, frozen_ctrl),
                         **{k: v for k, v in kw.items() if k != "points_per_hold"})
 
 
@@ -690,8 +777,23 @@ def baseline_records(vehicle: Vehicle) -> tuple:
     return tuple(f"a_{c}_m_s2" for c in vehicle.axial_layout.points)
 
 
-def _check_seed_list(seeds) -> list[int]:
-    """``seeds`` as a non-empty list of integers >= 0, or a ``ValueError`` naming it."""
+#: The most memory (bytes) ``verify(seeds=...)``'s results may take: they keep every seed's
+#: records (``lvctrl.compare`` keeps only the metrics of many flights).
+MAX_RESULT_BYTES = 8e9
+
+
+def _check_seed_list(seeds, holds: int = 36000, points: int = 1) -> list[int]:
+    """``seeds`` as a non-empty list of integers >= 0 whose results fit in
+    :data:`MAX_RESULT_BYTES`, or a ``ValueError`` naming it (with the estimate)."""
+    try:
+        n = len(seeds)
+    except TypeError:
+        n = None
+    per_seed = holds * points * 30 * 8.0  # the design's and the baseline's records and arrays, float64
+    if n is not None and n * per_seed > MAX_RESULT_BYTES:
+        raise ValueError(f"seeds: got {n} seeds, whose results keep about {n * per_seed / 1e9:.3g} GB of records; "
+                         f"allowed: at most {int(MAX_RESULT_BYTES // per_seed)} (lvctrl.compare flies many seeds "
+                         "and keeps only their metrics)")
     try:
         out = list(seeds)
     except TypeError:
@@ -703,35 +805,51 @@ def _check_seed_list(seeds) -> list[int]:
 
 
 def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: int, kw: dict, ctrl,
-                  lat_ctrl, lateral: bool) -> list[VerificationResult]:
+                  lat_ctrl, lateral: bool, srs_window=None) -> list[VerificationResult]:
     """:func:`verify` on many seeds: each chunk of seeds flown together, design, baseline and
     lateral run; per seed the result ``verify(design, seed=s)`` gives."""
     ts = veh.environment.sample_time_s
     t0, t1 = k0 * ts, k1 * ts
     flight, samples = span_flight(veh, k0, k1)
-    frozen = frozen_stability(design, veh, ctrl)
+    own = ctrl if ctrl is not None else controller_realization(design, vehicle=veh)
+    digital = own is not None and getattr(own, "dt", 0.0) > 0
     out = []
     for c in range(0, len(seeds), SEED_CHUNK):
         chunk = seeds[c:c + SEED_CHUNK]
         draws = np.stack([noise_draws(k0, k1, s, None) for s in chunk])
-        recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw)
+        kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
+        recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw_axial)
         bases = simulate_designs(baseline_design(veh), flight, draws, t0, samples=samples,
-                                 records=baseline_records(veh), **kw)
+                                 records=baseline_records(veh), **kw_axial)
         lrecs = (fly_lateral_many(design, flight, draws, t0, samples=samples,
                                   axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
                  if lateral else [None] * len(chunk))
         for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):
-            if rec.t_s.size == 0:
-                raise ValueError(f"design {design.name!r} diverged at the first sample (seed {s})")
             lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh,
                                                              rec["actuator_n"])
-            out.append(_result(design, s, (t0, t1), rec, base, frozen, flight, lat))
+            out.append(_result(design, s, (t0, t1), rec, base, flight, lat,
+                               name=design.name if ctrl is None else flown_name(design, ctrl), srs_window=srs_window))
+    return out
+
+
+def _shock_records(rec: SimulationRecord, base: SimulationRecord, g0: float, points) -> dict | None:
+    """Each point's relative acceleration (g) at the records' dense nodes, the design's and the
+    baseline's over the same holds (None without nodes)."""
+    if rec.nodes is None or base.nodes is None:
+        return None
+    out = {}
+    for c in points:
+        t, x = rec.window(f"a_{c}_m_s2")
+        tb, xb = base.window(f"a_{c}_m_s2")
+        n = min(x.size, xb.size)
+        out[c], out[f"baseline_{c}"] = (t[:n], x[:n] / g0), (tb[:n], xb[:n] / g0)
     return out
 
 
 def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: SimulationRecord,
-            frozen: tuple, flight: Flight, lat) -> VerificationResult:
-    """The :class:`VerificationResult` of a design's record and its baseline's."""
+            flight: Flight, lat, *, name: str | None = None, srs_window=None) -> VerificationResult:
+    """The :class:`VerificationResult` of a design's record and its baseline's (``name``: the
+    result's, default the design's)."""
     veh = flight.vehicle
     g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
     k = rec.points_per_hold
@@ -743,16 +861,20 @@ def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: Simu
     events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
     metrics = run_metrics(rec, g0, "axial")
     base_head = _head(base, n)
+    findings = loop_findings(rec, limited=design.actuator.limit_n is not None)
+    if lat is not None:
+        findings += loop_findings(lat.record, lateral=True, limited=design.actuator.limit_n is not None)
+    findings.sort(key=lambda f: np.inf if f.t_s is None else f.t_s)
     return VerificationResult(
-        design=design.name, seed=seed, span_s=span, **metrics,
+        design=name or design.name, seed=seed, span_s=span, **metrics,
         # the baseline on the design's samples, by the same formula as the design's metrics
         **{f"baseline_{m.name}": m.of(base_head, g0) for m in RUN_METRICS
            if m.name in ("payload_rms_g", "sub_rms_g")},
-        stable=rec.diverged_at_s is None and frozen[0] and metrics["saturated_fraction"]
-        <= MAX_SATURATED_FRACTION, diverged_at_s=rec.diverged_at_s,
-        frozen_stable=frozen[0], frozen_max_real_rad_s=frozen[1],
+        verdict=Verdict(tuple(findings)), diverged_at_s=rec.diverged_at_s, frozen=rec.frozen,
         t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs", points), stroke_m=rec.fine("stroke_m")[1],
         actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1], baseline_accel_g=bacc,
         sample_rate_hz=k / ts, events=events, lateral=lat, points_per_hold=k,
-        rms_continuous=rec.continuous("a_payload_m_s2"),
+        rms_continuous=rec.continuous("a_payload_m_s2"), srs_window_s=srs_window,
+        shock_records=_shock_records(rec, base, g0, points) if srs_window is not None else None,
+        shock_records_hz=0.0 if rec.nodes is None else (rec.nodes.shape[1] - 1) / ts,
     )

@@ -5,7 +5,7 @@ Imports the sim wing and those below it.  ``runs`` flies independent
 aggregate them; ``reproduce`` writes the chapter-3 report.
 """
 
-from .compare import ComparisonRow, Statistic, compare, format_table, frozen_stability, write_csv
+from .compare import ComparisonRow, Statistic, compare, format_table, seed_verdict, write_csv
 from .sweeps import (
                      SweepResult,
                      passive_design,
@@ -18,6 +18,6 @@ from .sweeps import (
                      sweep_sub,
 )
 
-__all__ = ["compare", "ComparisonRow", "Statistic", "format_table", "frozen_stability",
+__all__ = ["compare", "ComparisonRow", "Statistic", "format_table", "seed_verdict",
            "write_csv", "SweepResult", "passive_design", "psd_crossover", "retuned",
            "sweep_crossover", "sweep_hybrid", "sweep_lateral", "sweep_passive", "sweep_sub"]

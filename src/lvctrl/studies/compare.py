@@ -18,18 +18,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ..design.controllers import build_controller, closed_loop, resolve_design
+from ..design.controllers import resolve_design
 from ..design.files import ActuatorSpec, Design
 from ..model.vehicle import resolve_vehicle
-from ..outputs import atomic_open
+from ..outputs import atomic_open, number
 from ..sim.engine import check_points_per_hold
 from ..sim.lateral import FloorCheck, isolator_floor
-from ..sim.metrics import RUN_METRICS, change_key, percent_change
+from ..sim.metrics import RUN_METRICS, SRS_POINTS_PER_HOLD, change_key, percent_change
 from ..sim.verify import baseline_design
 from .mpe import EnvironmentLimit, environment_limit
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows
 
-__all__ = ["compare", "ComparisonRow", "Statistic", "frozen_stability", "write_csv",
+__all__ = ["compare", "ComparisonRow", "Statistic", "seed_verdict", "write_csv",
            "format_table", "CSV_COLUMNS", "change_key", "passive_twin"]
 
 
@@ -54,7 +54,7 @@ def _stat_columns(axis: str) -> list[str]:
 #: Columns of ``lvctrl compare --csv``.
 CSV_COLUMNS = tuple(
     ["design", "controller", "isolator_hz", "seeds"] + _stat_columns("axial")
-    + ["frozen_stable_instants", "diverged_runs"] + _stat_columns("lateral")
+    + ["verdict", "frozen_unstable_from_s", "diverged_runs"] + _stat_columns("lateral")
     + ["envelope_m", "envelope_ok", "axial_isolator_min_hz", "lateral_isolator_min_hz",
        "gnc_floor_hz", "floor_ok"])
 
@@ -74,7 +74,11 @@ class ComparisonRow:
     isolator_hz: float
     seeds: int
     stats: dict = field(repr=False)
-    frozen_stable_instants: str = ""
+    #: over the seeds (:func:`seed_verdict`): ``stable``, or each finding's code with how many
+    #: seeds have it, e.g. ``UNSTABLE 4/4 from 81.5 s, SATURATED 1/4``
+    verdict: str = "stable"
+    #: the first instant the frozen loop (axial or lateral) is unstable on the span (None: never)
+    frozen_unstable_from_s: float | None = None
     diverged_runs: int = 0
     envelope_m: float | None = None
     envelope_ok: bool | None = None
@@ -117,14 +121,14 @@ class SeedSpectra:
 
     @classmethod
     def of(cls, design: str, flights: list[dict], window_s, q: float, fs: float) -> "SeedSpectra":
-        from ..sim.metrics import SPECTRA_COMPONENTS, srs_frequencies
+        from ..sim.metrics import SPECTRA_COMPONENTS, SRS_TOP_HZ, srs_frequencies
 
         ok = [f for f in flights if f"{SPECTRA_COMPONENTS[0]}_srs_g" in f]
         mean, peak = {}, {}
         for c in SPECTRA_COMPONENTS:
             v = np.array([f[f"{c}_srs_g"] for f in ok])
             mean[c], peak[c] = v.mean(axis=0), Statistic.of(v.max(axis=1))
-        return cls(design, tuple(window_s), q, srs_frequencies(fs), mean, peak)
+        return cls(design, tuple(window_s), q, srs_frequencies(fs, f_hi_hz=SRS_TOP_HZ), mean, peak)
 
 
 def format_srs(spectra: list, markdown: bool = False) -> str:
@@ -145,28 +149,28 @@ def format_srs(spectra: list, markdown: bool = False) -> str:
 def passive_twin(design: Design) -> Design:
     """The same isolator with no controller."""
     return dataclasses.replace(design, name=f"passive@{design.isolator.freq_hz:g}Hz",
-                               controller_type="none", controller=None, lateral=None,
+                               controller_type="none", controller=None, lateral=None, schedule=(),
                                actuator=ActuatorSpec(), source="<passive twin>")
 
 
-def frozen_stability(design: Design, times=None, vehicle=None) -> str:
-    """``"k/n"``: at how many frozen instants 0-90 s (1 s) the closed loop is stable.
-
-    With a ``[lateral]`` controller, an instant counts only if the lateral loop is
-    stable there too.
-    """
-    times = np.arange(0.0, 91.0, 1.0) if times is None else np.asarray(times)
-    ctrl = build_controller(design, vehicle=vehicle)
-    lat = build_controller(design, axis="lateral", vehicle=vehicle)
-
-    def stable(t: float) -> bool:
-        if np.max(closed_loop(design, t, controller=ctrl, vehicle=vehicle).poles().real) >= 0:
-            return False
-        return lat is None or bool(np.max(closed_loop(design, t, controller=lat, vehicle=vehicle,
-                                                      axis="lateral").poles().real) < 0)
-
-    ok = sum(stable(float(t)) for t in times)
-    return f"{ok}/{len(times)}"
+def seed_verdict(flights: list[dict]) -> tuple[str, float | None]:
+    """(verdict, first frozen-unstable instant) of a design over its flights (each a
+    :func:`~lvctrl.studies.runs.run` result): ``stable`` when every flight is, else each
+    finding's code with the number of flights that have it (the frozen loop's from its first
+    unstable instant, the same for every flight)."""
+    counts, first = {}, {}
+    for f in flights:
+        for code, t in list(f.get("findings", ())) + list(f.get("lateral_findings", ())):
+            counts[code] = counts.get(code, 0) + 1
+            if t is not None:
+                first[code] = min(first.get(code, t), t)
+    if not counts:
+        return "stable", None
+    n = len(flights)
+    parts = [f"{code} {k}/{n}" + (f" from {first[code]:.2f} s" if code.endswith("UNSTABLE") else "")
+             for code, k in counts.items()]
+    unstable = [first[c] for c in counts if c.endswith("UNSTABLE") and c in first]
+    return ", ".join(parts), (min(unstable) if unstable else None)
 
 
 def _row_stats(mine: list, base: list, twin: list, lateral: bool) -> dict:
@@ -252,8 +256,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     designs = [resolve_design(d, veh) for d in designs]
     if not designs:
         raise ValueError("designs: got none; allowed: one or more design files (designs/*.toml)")
-    seeds = check_seeds(seeds)
     span = check_span(span_s, veh)
+    seeds = check_seeds(seeds, 1 + len({d.isolator for d in designs}) + len(designs), span)
     lateral = lateral and veh.axial_layout.lateral  # an N-DoF [chain]: the axial axis only
     base = baseline_design(veh)
     twins = {}
@@ -282,10 +286,10 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         if source is not d:
             for mine, theirs in zip(by[id(d)], by[id(source)]):
                 mine.update({k: v for k, v in theirs.items()
-                             if k in _LATERAL_KEYS or k == "lateral_diverged"})
+                             if k in _LATERAL_KEYS or k in ("lateral_diverged", "lateral_findings")})
     rows = []
     base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
-    fs = points / veh.environment.sample_time_s
+    fs = max(points, SRS_POINTS_PER_HOLD) / veh.environment.sample_time_s  # the shock spectra's records
 
     def shock(d):
         return None if srs_window is None else SeedSpectra.of(d.name, by[id(d)], srs_window, srs_q, fs)
@@ -299,10 +303,11 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
                      for r in mine)
             extra = {"envelope_m": veh.lateral.envelope_m, "envelope_ok": ok,
                      "floor": isolator_floor(d, span, veh)}
+        verdict, unstable_from = seed_verdict(mine)
         rows.append(ComparisonRow(
             design=d.name, controller=ctrl, isolator_hz=d.isolator.freq_hz, seeds=seeds,
             stats=_row_stats(mine, by[id(base)], twin, lateral),
-            frozen_stable_instants=frozen_stability(d, vehicle=veh),
+            verdict=verdict, frozen_unstable_from_s=unstable_from,
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
             mpe=environment_limit(d.name, mine, span, mpe_p, mpe_confidence) if mpe else None,
             baseline_mpe=base_mpe, srs=shock(d), baseline_srs=shock(base), **extra,
@@ -318,11 +323,12 @@ def _fixed_twin(design: Design, designs: list):
     """The design of ``designs`` that is ``design`` without its gain schedule, or None."""
     if not design.schedule:
         return None
-    bare = dataclasses.replace(design, name="", description="", source="", schedule=(),
-                               schedule_mode="interpolate")
+
+    def body(d: Design) -> tuple:  # what makes the design, but for its name, words and schedule
+        return (d.design_time_s, d.isolator, d.sensor, d.actuator, d.controller_type, d.controller, d.lateral)
+
     for other in designs:
-        if not other.schedule and dataclasses.replace(other, name="", description="", source="",
-                                                      schedule_mode="interpolate") == bare:
+        if not other.schedule and body(other) == body(design):
             return other
     return None
 
@@ -353,7 +359,8 @@ def format_schedule_report(rows: list[ComparisonRow]) -> str:
 
 def _csv_values(r: ComparisonRow) -> dict:
     vals = {"design": r.design, "controller": r.controller, "isolator_hz": r.isolator_hz,
-            "seeds": r.seeds, "frozen_stable_instants": r.frozen_stable_instants,
+            "seeds": r.seeds, "verdict": r.verdict,
+            "frozen_unstable_from_s": "" if r.frozen_unstable_from_s is None else r.frozen_unstable_from_s,
             "diverged_runs": r.diverged_runs}
     for name in _metric_columns("axial") + _metric_columns("lateral"):
         st = r.stats.get(name)
@@ -374,7 +381,7 @@ def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
         w.writerow(CSV_COLUMNS)
         for r in rows:
             vals = _csv_values(r)
-            w.writerow([vals[c] if not isinstance(vals[c], float) else f"{vals[c]:.6g}"
+            w.writerow([vals[c] if not isinstance(vals[c], float) else number(vals[c], ".6g", "")
                         for c in CSV_COLUMNS])
 
 
@@ -398,9 +405,8 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
     head, body = [], []
     for r in rows:
         h_ax, c_ax = _cells(r, "axial")
-        head = ["design", "ctrl", "iso Hz"] + h_ax + ["frozen stable"]
-        row = [r.design, r.controller, f"{r.isolator_hz:g}"] + c_ax + [
-            r.frozen_stable_instants + (f" ({r.diverged_runs} diverged)" if r.diverged_runs else "")]
+        head = ["design", "ctrl", "iso Hz"] + h_ax + ["verdict"]
+        row = [r.design, r.controller, f"{r.isolator_hz:g}"] + c_ax + [r.verdict]
         if lateral:
             h_lat, c_lat = _cells(r, "lateral")
             fl = r.floor

@@ -31,7 +31,7 @@ import numpy as np
 from scipy import stats
 
 from ..outputs import atomic_open
-from ..sim.metrics import SPECTRA_COMPONENTS, third_octave_bands
+from ..sim.metrics import SPECTRA_COMPONENTS
 from .runs import format_rows
 
 __all__ = ["tolerance_factor", "tolerance_limit", "EnvironmentLimit", "environment_limit", "format_mpe",
@@ -104,7 +104,7 @@ def environment_limit(design: str, flights: list[dict], span_s, p: float = 0.95,
         lim["band_g2_hz"][c] = tolerance_limit([f[f"{c}_band_g2_hz"] for f in ok], p, confidence)
         lim["maximax_g2_hz"][c] = tolerance_limit([f[f"{c}_maximax_g2_hz"] for f in ok], p, confidence)
     return EnvironmentLimit(design=design, flights=len(ok), span_s=tuple(span_s), p=p,
-                            confidence=confidence, bands_hz=third_octave_bands(), **lim)
+                            confidence=confidence, bands_hz=np.asarray(ok[0]["bands_hz"], dtype=float), **lim)
 
 
 def format_mpe(limits: list[EnvironmentLimit], component: str = "payload", markdown: bool = False) -> str:

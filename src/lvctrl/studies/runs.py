@@ -3,8 +3,8 @@
 Every study (comparison table, sweeps, the reproduction) is a list of such runs;
 each returns the :data:`lvctrl.sim.metrics.RUN_METRICS` of its flight (axial, and
 lateral when asked), so the studies only aggregate.  Runs go to every local core
-by default (``concurrent.futures.ProcessPoolExecutor``, kept between calls in a session, one
-BLAS thread each via
+by default (a ``multiprocessing.Pool``, kept between calls in a session and terminated at
+once on Ctrl-C, one BLAS thread each via
 ``threadpoolctl``: the matrices are 30 x 30, so threads only contend), serially
 with ``workers=1``, or to a Dask cluster; the results do not depend on which.
 """
@@ -13,20 +13,32 @@ from __future__ import annotations
 
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats
 
 from ..model.vehicle import resolve_vehicle
+from ..outputs import number
 from ..sim.engine import noise_draws, span_flight, span_indices
 from ..sim.lateral import fly_lateral_many
-from ..sim.metrics import SPECTRA_COMPONENTS, band_spectra, metric_records, run_metrics, srs
+from ..sim.metrics import (
+    SPECTRA_COMPONENTS,
+    SRS_POINTS_PER_HOLD,
+    SRS_TOP_HZ,
+    band_spectra,
+    metric_records,
+    run_metrics,
+    srs,
+    srs_frequencies,
+    srs_lead_s,
+    srs_node_range,
+)
+from ..sim.verdict import loop_findings
 from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
-           "format_rows", "shutdown_workers"]
+           "format_rows", "shutdown_workers", "terminate_workers"]
 
 
 @dataclass(frozen=True)
@@ -57,9 +69,10 @@ class Statistic:
         return Statistic(k * self.mean, k * self.ci95)
 
     def text(self, fmt: str = ".4f") -> str:
-        if np.isnan(self.ci95):
-            return f"{self.mean:{fmt}}"
-        return f"{self.mean:{fmt}} ± {self.ci95:{fmt}}"
+        """``mean ± ci95`` (the mean alone for one seed; ``n/a`` for no finite value)."""
+        if not np.isfinite(self.ci95):
+            return number(self.mean, fmt)
+        return f"{number(self.mean, fmt)} ± {number(self.ci95, fmt)}"
 
 
 @dataclass(frozen=True)
@@ -86,14 +99,28 @@ class Run:
         return tuple(self.seed) if isinstance(self.seed, (tuple, list, range)) else (self.seed,)
 
 
-def check_seeds(seeds) -> int:
-    """The number of seeds as an int >= 1, or a ``ValueError`` naming ``--seeds``."""
+#: The most noise seeds a study flies (each design, its baseline and passive twin on every one).
+MAX_SEEDS = 100_000
+#: What one 90 s flight (axial and lateral) costs a core on the batched path, s: measured by
+#: ``lvctrl compare designs/pid_32hz.toml --seeds 200 --mpe`` (600 flights in 11.1 s on 2 cores).
+FLIGHT_CORE_S = 0.037
+
+
+def check_seeds(seeds, flights_per_seed: int = 1, span_s=(0.0, 90.0)) -> int:
+    """The number of seeds as an int from 1 to :data:`MAX_SEEDS`, or a ``ValueError`` naming
+    ``seeds`` (with more, what the study would cost: ``flights_per_seed`` flights of ``span_s``
+    per seed at :data:`FLIGHT_CORE_S` a core)."""
     try:
         n = int(seeds)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         n = 0
     if n < 1 or n != seeds:
-        raise ValueError(f"--seeds: got {seeds!r}; allowed: an integer >= 1")
+        raise ValueError(f"seeds: got {seeds!r}; allowed: an integer >= 1")
+    if n > MAX_SEEDS:
+        span = float(span_s[1]) - float(span_s[0])
+        cost = n * flights_per_seed * FLIGHT_CORE_S * span / 90.0 / (os.cpu_count() or 1)
+        raise ValueError(f"seeds: got {n}: {n * flights_per_seed:.3g} flights, about {cost / 86400:.3g} days on "
+                         f"this machine's {os.cpu_count() or 1} cores; allowed: at most {MAX_SEEDS}")
     return n
 
 
@@ -114,10 +141,19 @@ def run(task: Run):
     t0 = k0 * ts
     flight, samples = span_flight(veh, k0, k1)
     draws = np.stack([noise_draws(k0, k1, s, None) for s in task.seeds])
+    engine = {"points_per_hold": task.points_per_hold}
+    if task.srs_window is not None and task.points_per_hold < SRS_POINTS_PER_HOLD:
+        # the shock spectra's window and lead-in recorded densely (the flight's SRS, not the
+        # aliased mid-hold samples'); the records elsewhere as asked
+        engine = ({"points_per_hold": SRS_POINTS_PER_HOLD} if task.points_per_hold > 1 else
+                  {"points_per_hold": SRS_POINTS_PER_HOLD,
+                   "node_range": srs_node_range(task.srs_window, t0, ts, k1 - k0, task.srs_q)})
     recs = simulate_designs(task.design, flight, draws, t0, samples=samples,
-                            records=metric_records("axial"), points_per_hold=task.points_per_hold)
+                            records=metric_records("axial"), **engine)
     g0 = veh.earth.g0_m_s2
-    out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None} for r in recs]
+    limited = task.design.actuator.limit_n is not None
+    out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None,
+            "findings": [(f.code, f.t_s) for f in loop_findings(r, limited=limited)]} for r in recs]
     if task.spectra:
         for o, r in zip(out, recs):
             o.update(band_spectra(r, g0) if r.diverged_at_s is None else {})
@@ -130,21 +166,25 @@ def run(task: Run):
                                  axial_forces_n=[r["actuator_n"] for r in recs],
                                  records=metric_records("lateral"), points_per_hold=task.points_per_hold)
         for o, lrec in zip(out, lrecs):
-            o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None)
+            o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None,
+                     lateral_findings=[(f.code, f.t_s) for f in loop_findings(lrec, lateral=True, limited=limited)])
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
 
 
 def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
     """One flight's absolute-acceleration SRS (g) of :data:`~lvctrl.sim.metrics.SPECTRA_COMPONENTS`'
     relative accelerations over ``window_s``, as :meth:`lvctrl.sim.verify.VerificationResult.srs`
-    takes them (from rest at the span's start, the peak over the window): ``<component>_srs_g``
-    lists over :func:`~lvctrl.sim.metrics.srs_frequencies` of the record's rate."""
-    fs = rec.points_per_hold / float(rec.t_s[1] - rec.t_s[0])
+    takes them (the dense records over the window and its lead-in, from rest at their start,
+    the peak over the window): ``<component>_srs_g`` lists over
+    :func:`~lvctrl.sim.metrics.srs_frequencies` to :data:`~lvctrl.sim.metrics.SRS_TOP_HZ`."""
     out = {}
     for c in SPECTRA_COMPONENTS:
-        t, x = rec.fine(f"a_{c}_m_s2")
-        first, end = int(np.searchsorted(t, window_s[0])), int(np.searchsorted(t, window_s[1], side="right"))
-        out[f"{c}_srs_g"] = (srs(x[:end] / g0_m_s2, fs, None, q, from_rest=True, peak_from=first)[1]).tolist()
+        t, x = rec.window(f"a_{c}_m_s2")
+        fs = (rec.nodes.shape[1] - 1) / float(rec.t_s[1] - rec.t_s[0])
+        begin = int(np.searchsorted(t, window_s[0] - srs_lead_s(q) - 1e-9))
+        first, end = int(np.searchsorted(t, window_s[0])) - begin, int(np.searchsorted(t, window_s[1], side="right"))
+        f = srs_frequencies(fs, f_hi_hz=SRS_TOP_HZ)
+        out[f"{c}_srs_g"] = (srs(x[begin:end] / g0_m_s2, fs, f, q, from_rest=True, peak_from=first)[1]).tolist()
     return out
 
 
@@ -213,35 +253,47 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
             return _collect(map(run, tasks), len(tasks), progress)
     pool = _pool(workers)
     try:
-        return _collect(pool.map(run, tasks), len(tasks), progress)
-    except BaseException:  # Ctrl-C or a failed run: do not wait for the queued runs
-        _POOLS.clear()
-        pool.shutdown(wait=False, cancel_futures=True)
+        return _collect(pool.imap(run, tasks), len(tasks), progress)
+    except BaseException:  # Ctrl-C or a failed run: stop the workers, do not wait for their runs
+        terminate_workers()
         raise
 
 
 #: the session's worker processes, by (count, environment): kept between calls (a notebook's
-#: second ``compare`` does not start and import them again); shut down at exit, or dropped
+#: second ``compare`` does not start and import them again); stopped at exit, or terminated
 #: when a call fails or is interrupted
 _POOLS: dict = {}
 
 
-def _pool(workers: int) -> ProcessPoolExecutor:
-    """The session's pool of ``workers`` processes (one BLAS thread each), started once; a
-    new one if the environment changed since (the workers inherit it when they start:
-    ``LVCTRL_CACHE_DIR``, thread settings)."""
+def _pool(workers: int):
+    """The session's pool of ``workers`` processes (``multiprocessing.Pool``, one BLAS thread
+    each), started once; a new one if the environment changed since (the workers inherit it
+    when they start: ``LVCTRL_CACHE_DIR``, thread settings)."""
+    import multiprocessing
+
     key = (workers, tuple(sorted(os.environ.items())))
     pool = _POOLS.get(key)
     if pool is None:
         shutdown_workers()
-        pool = _POOLS[key] = ProcessPoolExecutor(max_workers=workers, initializer=_one_blas_thread)
+        pool = _POOLS[key] = multiprocessing.Pool(workers, initializer=_one_blas_thread)
     return pool
 
 
 def shutdown_workers() -> None:
-    """Stop the worker processes :func:`execute` keeps between calls (they stop at exit too)."""
+    """Stop the worker processes :func:`execute` keeps between calls, after their runs (they
+    stop at exit too)."""
     while _POOLS:
-        _POOLS.popitem()[1].shutdown()
+        pool = _POOLS.popitem()[1]
+        pool.close()
+        pool.join()
+
+
+def terminate_workers() -> None:
+    """Stop the worker processes at once, their runs abandoned (Ctrl-C, a failed run)."""
+    while _POOLS:
+        pool = _POOLS.popitem()[1]
+        pool.terminate()
+        pool.join()
 
 
 def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None,

@@ -19,7 +19,7 @@ from ..design.controllers import shipped_design
 from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSpec
 from ..model.lateral import check_lateral
 from ..model.vehicle import resolve_vehicle
-from ..outputs import atomic_open
+from ..outputs import atomic_open, number
 from ..sim.engine import check_points_per_hold
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import change_key, percent_change
@@ -55,7 +55,7 @@ class SweepResult:
             w = csv.writer(fh)
             w.writerow(keys)
             for r in self.rows:
-                w.writerow([f"{r[k]:.6g}" if isinstance(r[k], float) else r[k] for k in keys])
+                w.writerow([number(r[k], ".6g", "") if isinstance(r[k], float) else r[k] for k in keys])
 
     def table(self) -> str:
         keys = [k for k in self.rows[0] if not k.endswith("_ci95")]
@@ -66,8 +66,8 @@ class SweepResult:
             for k in keys:
                 v = r[k]
                 ci = r.get(f"{k}_ci95")
-                text = f"{v:.4g}" if isinstance(v, float) else str(v)
-                if isinstance(ci, float) and np.isfinite(ci):
+                text = number(v, ".4g") if isinstance(v, float) else str(v)
+                if isinstance(ci, float) and np.isfinite(ci) and np.isfinite(v):
                     text += f"±{ci:.2g}"
                 cells.append(f"{text:>14}")
             lines.append("  ".join(cells))
