@@ -7,24 +7,27 @@ import sys
 from pathlib import Path
 
 from . import __version__
-from .outputs import OutputError, check_output_dir, check_output_file
+from .outputs import OutputError, WriteError, check_output_dir, check_output_file
 
 # Each command imports what it uses when it runs (inside main's error handling), so
 # `lvctrl --help` starts at once and Ctrl-C during the imports is handled too.
 
-#: The most instants a time grid of the CLI may have (a 90 s flight at 1 ms is 90 001).
+#: The most instants a time grid of the CLI may have: a flight's CSV rows (763 s at 1 ms is
+#: 763 001), and the instants modes or masses are computed at (90 s at 1 ms is 90 001; 100 000
+#: instants of modes take about 4 s and 0.3 GB).
 MAX_GRID_POINTS = 1_000_000
+MAX_MODE_INSTANTS = 100_000
 
 
-def _time_grid(start: float, stop: float, step: float, end_s: float):
-    """``--from --to --step`` as a time grid, each checked, at most :data:`MAX_GRID_POINTS`."""
+def _time_grid(start: float, stop: float, step: float, end_s: float, max_points: int = MAX_MODE_INSTANTS):
+    """``--from --to --step`` as a time grid, each checked, at most ``max_points``."""
     from .validation import check_grid
 
     if not 0.0 <= start < end_s:
         raise ValueError(f"--from: got {start!r}; allowed: 0 <= --from < {end_s:g} s (the flight)")
     if not 0.0 <= stop < end_s:
         raise ValueError(f"--to: got {stop!r}; allowed: 0 <= --to < {end_s:g} s (the flight)")
-    return check_grid(start, stop, step, unit="s", what="instants", max_points=MAX_GRID_POINTS)
+    return check_grid(start, stop, step, unit="s", what="instants", max_points=max_points)
 
 
 def _add_span(p: argparse.ArgumentParser) -> None:
@@ -86,7 +89,7 @@ def _cmd_flight(args) -> int:
         print(f"{ev.name:<30} {ev.t_s:8.2f} {ev.altitude_m / 1e3:9.3f} {ev.speed_m_s:10.1f} "
               f"{ev.mach:6.2f} {ev.q_pa / 1e3:7.2f} {ev.axial_g:8.3f}")
     if args.csv:
-        t = _time_grid(0.0, flight.t_end_s, args.step, np.inf)
+        t = _time_grid(0.0, flight.t_end_s, args.step, np.inf, MAX_GRID_POINTS)
         write_flight_csv(flight, t, args.csv)
         print(f"# wrote {args.csv}")
     if args.plot:
@@ -113,7 +116,6 @@ def _cmd_flight(args) -> int:
 def _cmd_design(args) -> int:
     from .design import analysis
     from .design.controllers import load_design, loop_transfer
-    from .design.registry import controller_type
     from .model.vehicle import load_vehicle
 
     veh = load_vehicle(args.vehicle)
@@ -122,18 +124,22 @@ def _cmd_design(args) -> int:
                          "file to write the scheduled design to)")
     d = load_design(args.design, veh)
     if args.schedule is not None:
-        from .design.files import save_design
+        from .design.controllers import save_design
 
-        d = analysis.schedule_design(d, _parse_times(args.schedule, "--schedule"), mode=args.schedule_mode,
-                                     vehicle=veh)
-        save_design(d, args.out)
+        times = _parse_times(args.schedule, "--schedule", analysis.MAX_SCHEDULE_POINTS)
+        try:
+            analysis.check_schedule_times(times, veh)
+        except ValueError as err:
+            raise ValueError(f"--schedule: {str(err).removeprefix('times_s: ')}") from None
+        d = analysis.schedule_design(d, times, mode=args.schedule_mode, vehicle=veh)
+        save_design(d, args.out, vehicle=veh)
         print(f"# wrote {args.out}: {d.name}, {len(d.schedule)} points {d.schedule[0].t_s:g}-"
               f"{d.schedule[-1].t_s:g} s ({d.schedule_mode})")
     print(analysis.design_report(d, vehicle=veh))
     if args.bode or args.rlocus or args.nyquist:
-        if not controller_type(d.controller_type).single_loop:
-            raise ValueError(f"--bode/--rlocus/--nyquist need a single-sensor loop; {d.name} is "
-                             f"{d.controller_type}")
+        if d.controller_type == "none":
+            raise ValueError(f"--bode/--rlocus/--nyquist: got the passive design {d.name!r}; allowed: a design "
+                             "with a controller (the loop is broken at its actuator)")
         from .plotting import plot_bode, plot_nyquist, plot_root_locus
 
         loop = loop_transfer(d, vehicle=veh)
@@ -153,16 +159,21 @@ def _cmd_design(args) -> int:
     return 0
 
 
-def _parse_times(text: str, option: str) -> list[float]:
-    """``START:END:STEP`` (s) as the instants START, START + STEP .. END."""
+def _parse_times(text: str, option: str, max_points: int) -> list[float]:
+    """``START:END:STEP`` (s) as the instants START, START + STEP .. END (at most ``max_points``,
+    counted before any is made)."""
+    import math
+
     try:
         a, b, step = (float(v) for v in text.split(":"))
     except ValueError:
         raise ValueError(f"{option}: got {text!r}; allowed: START:END:STEP in s (e.g. 0:90:10)") from None
-    if not (step > 0 and b >= a >= 0):
-        raise ValueError(f"{option}: got {text!r}; allowed: 0 <= START <= END and STEP > 0")
-    n = int((b - a) / step + 1e-9)
-    return [a + i * step for i in range(n + 1)]
+    if not (all(math.isfinite(v) for v in (a, b, step)) and step > 0 and b >= a >= 0):
+        raise ValueError(f"{option}: got {text!r}; allowed: finite 0 <= START <= END and STEP > 0")
+    n = math.floor((b - a) / step + 1e-9) + 1
+    if n > max_points:
+        raise ValueError(f"{option}: got {text!r}, {n:.3g} instants; allowed: at most {max_points} (a larger STEP)")
+    return [a + i * step for i in range(n)]
 
 
 def _parse_span(text: str, option: str = "--span") -> tuple[float, float]:
@@ -185,10 +196,11 @@ def _cmd_verify(args) -> int:
     if args.srs_csv and window is None:
         raise ValueError(f"--srs-csv: got {args.srs_csv!r} without --srs; allowed: with --srs START:END")
     check_positive("--srs-q", args.srs_q)
-    check_points_per_hold(args.points_per_hold, "--points-per-hold")
+    points = check_points_per_hold(_points(args, FIGURE_POINTS_PER_HOLD if args.plot else 1), "--points-per-hold")
     result = verify(args.design, span_s=_parse_span(args.span), seed=args.seed,
                     coupled=args.coupled, lateral=not args.no_lateral,
-                    vehicle=load_vehicle(args.vehicle), points_per_hold=args.points_per_hold)
+                    vehicle=load_vehicle(args.vehicle), points_per_hold=points,
+                    srs_window=window)
     print(result.report())
     shock = None
     if window is not None:
@@ -207,7 +219,7 @@ def _cmd_verify(args) -> int:
         result.to_csv(args.csv)
         print(f"# wrote {args.csv}")
     if args.plot:
-        for p in result.plot(args.plot):
+        for p in result.plot(args.plot).values():
             print(f"# wrote {p}")
         if shock is not None:
             print(f"# wrote {shock.plot(Path(args.plot) / f'{result.design}_srs.png')}")
@@ -231,10 +243,10 @@ def _cmd_compare(args) -> int:
         raise ValueError("--mpe-csv, --mpe-plot: given without --mpe; allowed: with --mpe")
     from .sim.engine import check_points_per_hold
 
-    check_points_per_hold(args.points_per_hold, "--points-per-hold")
+    points = check_points_per_hold(_points(args, FIGURE_POINTS_PER_HOLD if args.mpe else 1), "--points-per-hold")
     rows = compare(paths, seeds=args.seeds, span_s=_parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
-                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=args.points_per_hold,
+                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=points,
                    srs_window=None if args.srs is None else _parse_span(args.srs, "--srs"), srs_q=args.srs_q)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
@@ -320,10 +332,10 @@ def _cmd_reproduce(args) -> int:
     from .sim.engine import check_points_per_hold
     from .studies.reproduce import reproduce
 
-    check_points_per_hold(args.points_per_hold, "--points-per-hold")
+    points = check_points_per_hold(_points(args, 1), "--points-per-hold")
     path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
                      progress=not args.quiet, vehicle=load_vehicle(args.vehicle),
-                     points_per_hold=args.points_per_hold)
+                     points_per_hold=points)
     print(f"# wrote {path} and its figures")
     return 0
 
@@ -378,11 +390,22 @@ def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = Tru
     _add_vehicle(p)
 
 
-def _add_points(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--points-per-hold", type=int, default=1, metavar="K",
-                   help="records at K points of every 1/400 s hold (2, 4, 8, 16, 32): arrays, PSDs and "
-                        "SRS at K x 400 Hz (the RMS is the continuous signals' whatever K); default 1, "
-                        "the mid-hold samples")
+#: The records' points per hold of figures and environment limits unless --points-per-hold says:
+#: 800 Hz, whose 400 Hz Nyquist frequency shows the hard mount's 209 Hz mode (the mid-hold
+#: samples fold it to 191 Hz)
+FIGURE_POINTS_PER_HOLD = 2
+
+
+def _points(args, default: int):
+    """``--points-per-hold`` as given, else ``default``."""
+    return default if args.points_per_hold is None else args.points_per_hold
+
+
+def _add_points(p: argparse.ArgumentParser, default_text: str = "1, the mid-hold samples") -> None:
+    p.add_argument("--points-per-hold", type=int, default=None, metavar="K",
+                   help="records at K points of every 1/400 s hold (1, 2, 4, 8, 16, 32): arrays, PSDs and "
+                        "spectrograms at K x 400 Hz (the RMS is the continuous signals' whatever K); default "
+                        + default_text)
 
 
 def _add_vehicle(p: argparse.ArgumentParser) -> None:
@@ -457,7 +480,8 @@ def _parser_verify(sub) -> None:
                         "(e.g. 80:83 for staging), in the report, the JSON and --plot")
     p.add_argument("--srs-q", type=float, default=10.0, help="SRS quality factor (10)")
     p.add_argument("--srs-csv", default=None, help="write the SRS table (.csv); needs --srs")
-    _add_points(p)
+    _add_points(p, f"1, the mid-hold samples ({FIGURE_POINTS_PER_HOLD} with --plot: figures to "
+                f"{FIGURE_POINTS_PER_HOLD * 200} Hz)")
     _add_vehicle(p)
     p.set_defaults(func=_cmd_verify)
 
@@ -477,9 +501,10 @@ def _parser_compare(sub) -> None:
     p.add_argument("--mpe-plot", default=None, help="figure of the P95/50 envelopes (.png); needs --mpe")
     p.add_argument("--srs", default=None, metavar="START:END",
                    help="also each design's and the baseline's shock response spectra over this window, s "
-                        "(e.g. 80:83): each seed's peak, mean ± 95 % interval")
+                        "(e.g. 80:83): each seed's peak, mean ± 95 %% interval")
     p.add_argument("--srs-q", type=float, default=10.0, help="SRS quality factor (10)")
-    _add_points(p)
+    _add_points(p, f"1, the mid-hold samples ({FIGURE_POINTS_PER_HOLD} with --mpe: bands to "
+                f"{FIGURE_POINTS_PER_HOLD * 200} Hz)")
     p.set_defaults(func=_cmd_compare)
 
 
@@ -514,8 +539,24 @@ def _parser_masses(sub) -> None:
     p.set_defaults(func=_cmd_masses)
 
 
+class UsageError(ValueError):
+    """A command line argparse refused: one line, naming the command and how to get help."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with no abbreviations (``--seed`` is not ``--seeds``) and its errors as one
+    line (:class:`UsageError`) instead of a usage block."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message: str):
+        raise UsageError(f"{message} (see {self.prog} --help)")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="lvctrl",
         description="Whole-spacecraft launch vibration isolation: plants, modes, designs, verification.",
     )
@@ -566,12 +607,59 @@ def _interrupted(err: BaseException) -> bool:
     return False
 
 
+class _Stdout:
+    """``sys.stdout`` that survives its reader going away (``lvctrl verify ... | head``): after a
+    closed pipe the rest of the output is dropped, the command goes on (its files are written)
+    and keeps its exit status; :attr:`broken` says it happened."""
+
+    def __init__(self, stream):
+        self._stream, self.broken = stream, False
+
+    def write(self, text: str) -> int:
+        if not self.broken:
+            try:
+                return self._stream.write(text)
+            except BrokenPipeError:
+                self._drop()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.broken:
+            try:
+                self._stream.flush()
+            except BrokenPipeError:
+                self._drop()
+
+    def _drop(self) -> None:
+        self.broken = True
+        _quiet_stdout()
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one ``lvctrl`` command; exit status 0 ok, 2 bad input or output location,
     3 a design that diverged or is not stable, 1 a file-system failure while writing,
-    130 interrupted.  Every error is one line on stderr, never a traceback."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    130 interrupted.  Every error is one line on stderr, never a traceback; a closed output
+    pipe drops the rest of the output, not the files or the status."""
+    out = _Stdout(sys.stdout)
+    sys.stdout = out
+    try:
+        return _main(argv)
+    finally:
+        out.flush()
+        sys.stdout = out._stream
+        if out.broken:
+            print("lvctrl: output pipe closed; the files asked for were written", file=sys.stderr)
+
+
+def _main(argv) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+    except UsageError as err:
+        print(f"lvctrl: error: {err}", file=sys.stderr)
+        return 2
     where = f"lvctrl {args.command}"
     try:
         check_outputs(args)
@@ -580,27 +668,38 @@ def main(argv: list[str] | None = None) -> int:
         with threadpool_limits(limits=1):  # small dense matrices: BLAS threads only contend
             return args.func(args)
     except KeyboardInterrupt:
-        print(f"{where}: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        _quiet_stdout()
-        print(f"{where}: output pipe closed", file=sys.stderr)
-        return 0
+        return _interrupted_exit(where)
     except OutputError as err:
         print(f"{where}: error: {err}", file=sys.stderr)
         return 2
-    except (ValueError, FileNotFoundError, OverflowError, FloatingPointError) as err:
-        print(f"{where}: error: {err}", file=sys.stderr)
+    except (ValueError, FileNotFoundError, OverflowError, FloatingPointError, MemoryError) as err:
+        print(f"{where}: error: {err or type(err).__name__}", file=sys.stderr)
         return 2
-    except OSError as err:
+    except WriteError as err:
         name = f" {err.filename!r}" if getattr(err, "filename", None) else ""
         print(f"{where}: error: cannot write{name}: {err.strerror or err}", file=sys.stderr)
         return 1
+    except OSError as err:
+        name = f" on {err.filename!r}" if getattr(err, "filename", None) else ""
+        print(f"{where}: error: file-system error{name}: {err.strerror or err}", file=sys.stderr)
+        return 1
     except SystemError as err:
         if _interrupted(err):
-            print(f"{where}: interrupted", file=sys.stderr)
-            return 130
+            return _interrupted_exit(where)
         raise
+
+
+def _interrupted_exit(where: str) -> int:
+    """Ctrl-C: further ones ignored while the worker processes are stopped (not waited for),
+    one line, status 130."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    from .studies.runs import terminate_workers
+
+    terminate_workers()
+    print(f"{where}: interrupted", file=sys.stderr)
+    return 130
 
 
 def _quiet_stdout() -> None:
@@ -620,6 +719,9 @@ def run() -> int:
     try:
         return main()
     except KeyboardInterrupt:
+        import signal
+
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         print("lvctrl: interrupted", file=sys.stderr)
         return 130
 

@@ -27,11 +27,58 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_open", "atomic_path", "check_output_file", "check_output_dir", "OutputError"]
+__all__ = ["atomic_open", "atomic_path", "check_output_file", "check_output_dir", "OutputError", "WriteError",
+           "number", "finite_or_none"]
+
+
+def number(value, fmt: str = "g", missing: str = "n/a") -> str:
+    """``value`` formatted with ``fmt``, or ``missing`` for a value that is not a finite number
+    (None, NaN, an infinity): no ``nan`` or ``inf`` in a table or report lvctrl prints.
+
+    >>> number(0.5, ".2f"), number(float("nan")), number(float("inf"), ".1f", "none")
+    ('0.50', 'n/a', 'none')
+    """
+    import math
+
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return missing
+    return f"{v:{fmt}}" if math.isfinite(v) else missing
+
+
+def finite_or_none(value):
+    """``value`` with every float that is not finite (in dicts, lists and tuples) as None: what
+    JSON (which has no NaN) writes as null."""
+    import math
+
+    if isinstance(value, dict):
+        return {k: finite_or_none(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [finite_or_none(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
 class OutputError(OSError):
     """An output location that cannot be written: names the option, the path and why."""
+
+
+class WriteError(OSError):
+    """A file-system failure while an output was being written (a full disk, a device): the
+    file keeps its previous content, if any."""
+
+
+def _file_mode(target: Path) -> int:
+    """The mode a new output gets: the existing file's, else ``0o666`` less the umask (what
+    ``open`` would give; ``mkstemp``'s own 0o600 is not kept)."""
+    try:
+        return target.stat().st_mode & 0o7777
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
 
 
 @contextlib.contextmanager
@@ -56,6 +103,7 @@ def atomic_path(path: str | Path, suffix: str | None = None):
     try:
         yield Path(tmp)
         _fsync(tmp)
+        os.chmod(tmp, _file_mode(target))
         os.replace(tmp, target)
     except BaseException:
         with contextlib.suppress(OSError):
@@ -73,10 +121,10 @@ def atomic_open(path: str | Path, mode: str = "w", **kwargs):
             with open(tmp, mode, **kwargs) as fh:
                 yield fh
                 fh.flush()
-    except OSError as err:
-        if err.filename is None and err.errno is not None:  # name the file being written
-            raise OSError(err.errno, err.strerror, str(path)) from None
+    except WriteError:
         raise
+    except OSError as err:  # name the file being written, and say it was being written
+        raise WriteError(err.errno, err.strerror, str(path) if err.filename is None else err.filename) from None
 
 
 def _fsync(path: str | Path) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .outputs import atomic_path
+from .outputs import atomic_open
 
 
 def _pyplot():
@@ -14,10 +14,17 @@ def _pyplot():
 
 
 def _finish(fig, path: str | Path | None):
+    """Write ``fig`` to ``path`` (its format by the suffix, PNG without one), whole or not at
+    all, and close it; None: return it open (a notebook shows it)."""
     if path is not None:
+        import io
+
         try:
-            with atomic_path(path) as tmp:  # the whole figure or none of it
-                fig.savefig(tmp, dpi=120, bbox_inches="tight")
+            fmt = Path(path).suffix.lstrip(".").lower() or "png"
+            buf = io.BytesIO()  # drawn in memory, then written through one checked file write
+            fig.savefig(buf, format=fmt, dpi=120, bbox_inches="tight")
+            with atomic_open(path, "wb") as fh:  # a full disk or device raises here, named
+                fh.write(buf.getvalue())
         finally:
             _pyplot().close(fig)
     return fig
@@ -111,6 +118,12 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
     return _finish(fig, path)
 
 
+def _top_hz(loop, top_hz: float) -> float:
+    """``top_hz``, or a digital loop's Nyquist frequency if that is lower."""
+    dt = getattr(loop, "dt", 0) or 0
+    return min(top_hz, 0.5 / float(dt) * 0.999) if dt and dt is not True else top_hz
+
+
 def root_locus_branches(loop, gains):
     """Closed-loop poles of ``1 + k L(s) = 0`` for each gain in ``gains``: (len(gains), n).
 
@@ -155,17 +168,28 @@ def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: 
     for col in range(branches.shape[1]):
         ax.plot(branches[:, col].real, branches[:, col].imag, lw=1.0, color="C0", alpha=0.8)
     zeros = np.asarray(loop.zeros())
+    zeros = zeros[np.isfinite(zeros)]
     ax.plot(zeros.real, zeros.imag, "o", mfc="none", color="C2", ms=7, label="open-loop zeros")
     ax.plot(design.real, design.imag, "s", mfc="none", color="k", ms=8, mew=1.3,
             label="closed loop, k = 1 (the design)")
     poles = branches[0]
     ax.plot(poles.real, poles.imag, "x", color="C3", ms=8, mew=1.6, zorder=5, label="open-loop poles")
-    top = max(float(np.max(np.abs(poles.imag))) * 1.15, 1.0)
-    ax.set_ylim(-top, top)
-    ax.set_xlim(-min(0.3 * top, 2 * float(np.max(np.abs(poles.real))) + 50.0), 0.05 * top)
-    ax.axvline(0.0, color="0.5", lw=0.7)
-    ax.set_xlabel("real part (1/s)")
-    ax.set_ylabel("imaginary part (rad/s; divide by 2\u03c0 for Hz)")
+    dt = getattr(loop, "dt", 0) or 0
+    if dt:  # a digital loop: the z-plane, stable inside the unit circle
+        theta = np.linspace(0.0, 2 * np.pi, 400)
+        ax.plot(np.cos(theta), np.sin(theta), color="0.5", lw=0.7)
+        ax.set_xlim(-1.2, 1.2)
+        ax.set_ylim(-1.2, 1.2)
+        ax.set_aspect("equal")
+        ax.set_xlabel("real part of z")
+        ax.set_ylabel(f"imaginary part of z (sample period {float(dt):g} s)")
+    else:
+        top = max(float(np.max(np.abs(poles.imag))) * 1.15, 1.0)
+        ax.set_ylim(-top, top)
+        ax.set_xlim(-min(0.3 * top, 2 * float(np.max(np.abs(poles.real))) + 50.0), 0.05 * top)
+        ax.axvline(0.0, color="0.5", lw=0.7)
+        ax.set_xlabel("real part (1/s)")
+        ax.set_ylabel("imaginary part (rad/s; divide by 2\u03c0 for Hz)")
     ax.set_title(title or "root locus of 1 + k L, k from 0 to 100")
     ax.legend(fontsize=8, loc="lower left")
     ax.grid(alpha=0.3)
@@ -184,7 +208,7 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins:
     import numpy as np
 
     plt = _pyplot()
-    omega = 2 * np.pi * np.logspace(-1, np.log10(300.0), 1500)
+    omega = 2 * np.pi * np.logspace(-1, np.log10(_top_hz(loop, 300.0)), 1500)
     control.bode_plot(loop, omega, Hz=True, dB=True, wrap_phase=True, title=title or None)
     fig = plt.gcf()
     fig.set_size_inches(8, 6)
@@ -224,30 +248,36 @@ def _mark_events(ax, events, t_lo, t_hi, color="w", label=True):
                             xytext=(-2, -3), textcoords="offset points")
 
 
-def _psd_figure(result, path: Path) -> None:
+def _psd_figure(result, path: Path | None = None):
     import numpy as np
 
     plt = _pyplot()
     name = result.design
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    nyquist = result.sample_rate_hz / 2
     for ax, comp in zip(axes, ("payload", "sub")):
         f, p = result.psd(comp)
         fb, pb = result.psd(comp, baseline=True)
-        rms = float(np.sqrt(np.mean(result.accel_g[comp] ** 2)))
-        rms_b = float(np.sqrt(np.mean(result.baseline_accel_g[comp] ** 2)))
-        ax.semilogy(fb, pb, color="0.5", lw=1.0, label=f"baseline (hard mount), RMS {rms_b:.3f} g")
-        ax.semilogy(f, p, lw=1.2, label=f"{name}, RMS {rms:.3f} g")
-        ax.set_xlim(0, 200)
+        # the report's RMS (the continuous signal's, the engine's exact hold integrals)
+        rms = getattr(result, f"{comp}_rms_g", None)
+        rms_b = getattr(result, f"baseline_{comp}_rms_g", None)
+        if rms is None or rms_b is None:  # a point the report has no RMS for: its samples'
+            rms = float(np.sqrt(np.mean(result.accel_g[comp] ** 2)))
+            rms_b = float(np.sqrt(np.mean(result.baseline_accel_g[comp] ** 2)))
+        ax.semilogy(fb, pb, color="0.5", lw=1.0, label=f"baseline (hard mount), RMS {rms_b:.4f} g")
+        ax.semilogy(f, p, lw=1.2, label=f"{name}, RMS {rms:.4f} g")
+        ax.set_xlim(0, nyquist)
         ax.set_xlabel("frequency (Hz)")
         ax.set_ylabel(f"{comp} acceleration PSD (g$^2$/Hz)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(f"{name}: Welch PSD over {result.span_s[0]:g}-{result.span_s[1]:g} s")
+    fig.suptitle(f"{name}: Welch PSD over {result.span_s[0]:g}-{result.span_s[1]:g} s, records at "
+                 f"{result.sample_rate_hz:g} Hz (content above {nyquist:g} Hz folds below it)")
     fig.tight_layout()
-    _finish(fig, path)
+    return _finish(fig, path)
 
 
-def _spectrogram_figure(result, path: Path) -> None:
+def _spectrogram_figure(result, path: Path | None = None):
     import numpy as np
 
     plt = _pyplot()
@@ -262,7 +292,7 @@ def _spectrogram_figure(result, path: Path) -> None:
             mesh = ax.pcolormesh(t, f, db, shading="auto", cmap="viridis", vmin=top - 70,
                                  vmax=top)
             _mark_events(ax, result.events, t[0], t[-1])
-            ax.set_ylim(0, 120)
+            ax.set_ylim(0, result.sample_rate_hz / 2)
             ax.set_title(f"{comp}, {'baseline' if base else name}", fontsize=9)
             if col == 0:
                 ax.set_ylabel("frequency (Hz)")
@@ -270,26 +300,26 @@ def _spectrogram_figure(result, path: Path) -> None:
                 ax.set_xlabel("flight time (s)")
     fig.colorbar(mesh, ax=axes, label="dB re 1 g$^2$/Hz")
     fig.suptitle(f"{name}: spectrograms (dashed: flight events)")
-    _finish(fig, path)
+    return _finish(fig, path)
 
 
-def _transmission_figure(result, path: Path) -> None:
+def _transmission_figure(result, path: Path | None = None):
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     for comp in ("payload", "sub"):
         f, tr = result.transmission_ratio(comp)
         ax.semilogy(f, tr, lw=1.2, label=comp)
     ax.axhline(1.0, color="k", lw=0.7)
-    ax.set_xlim(0, 200)
+    ax.set_xlim(0, result.sample_rate_hz / 2)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("PSD ratio to baseline")
     ax.set_title(f"{result.design}: transmission ratio to the hard mount, same noise")
     ax.grid(alpha=0.3)
     ax.legend()
-    _finish(fig, path)
+    return _finish(fig, path)
 
 
-def _history_figure(result, path: Path) -> None:
+def _history_figure(result, path: Path | None = None):
     plt = _pyplot()
     name = result.design
     fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
@@ -313,29 +343,40 @@ def _history_figure(result, path: Path) -> None:
         _mark_events(ax, result.events, t[0], t[-1], color="0.3", label=i == 0)
     fig.suptitle(f"{name}: time histories (dashed: flight events)")
     fig.tight_layout()
-    _finish(fig, path)
+    return _finish(fig, path)
+
+
+#: A verification's figures, by name: what :func:`verification_figures` draws.
+VERIFICATION_FIGURES = {"psd": _psd_figure, "spectrogram": _spectrogram_figure,
+                        "transmission": _transmission_figure, "history": _history_figure}
+
+
+def verification_figures(result, directory: str | Path | None = None) -> dict:
+    """The figures of a verification, by name: ``psd`` (payload and sub-component, the report's
+    RMS in the legends, to the records' Nyquist frequency), ``spectrogram`` (thesis Figs 13-18),
+    ``transmission`` (Figs 29, 31), ``history`` (accelerations, stroke, force, sliding RMS, the
+    flight events marked) and ``lateral`` (with the lateral axis).
+
+    With ``directory`` each is written there as ``<design>_<name>.png`` (and closed) and the
+    paths are returned instead; without, the open figures (a notebook shows them inline).
+    """
+    draws = dict(VERIFICATION_FIGURES)
+    if getattr(result, "lateral", None) is not None:
+        draws["lateral"] = lambda r, path=None: plot_lateral(r.lateral, path, title=r.design)
+    if directory is None:
+        return {name: draw(result) for name, draw in draws.items()}
+    out_dir = Path(directory)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    for name, draw in draws.items():
+        paths[name] = out_dir / f"{result.design}_{name}.png"
+        draw(result, paths[name])
+    return paths
 
 
 def plot_verification(result, directory: str | Path) -> list[Path]:
-    """PSD, spectrogram, transmission-ratio and time-history figures of a verification.
-
-    Writes ``<design>_psd.png``, ``<design>_spectrogram.png`` (payload and
-    sub-component, thesis Figs 13-18), ``<design>_transmission.png`` (Figs 29, 31) and
-    ``<design>_history.png`` (accelerations, stroke, force, sliding RMS) with the
-    flight events marked; returns their paths.
-    """
-    out_dir = Path(directory)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    name = result.design
-    paths = []
-    for suffix, draw in (("psd", _psd_figure), ("spectrogram", _spectrogram_figure),
-                         ("transmission", _transmission_figure), ("history", _history_figure)):
-        paths.append(out_dir / f"{name}_{suffix}.png")
-        draw(result, paths[-1])
-    if getattr(result, "lateral", None) is not None:
-        paths.append(out_dir / f"{name}_lateral.png")
-        plot_lateral(result.lateral, paths[-1], title=name)
-    return paths
+    """:func:`verification_figures` written to ``directory``: their paths."""
+    return list(verification_figures(result, directory).values())
 
 
 def plot_mpe(limits, path: str | Path | None = None):
@@ -351,7 +392,7 @@ def plot_mpe(limits, path: str | Path | None = None):
                       label=f"{e.design} maximax")
         ax.set_title(f"{c}: {limits[0].label} over {limits[0].flights} flights")
         ax.set_xlabel("1/3-octave band centre (Hz)")
-        ticks = [12.5, 25, 50, 100, 160]
+        ticks = [t for t in (12.5, 25, 50, 100, 200, 400, 800) if t <= 1.1 * float(limits[0].bands_hz[-1])]
         ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
         ax.minorticks_off()
         ax.grid(True, which="both", alpha=0.3)
@@ -416,7 +457,7 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
 
     plt = _pyplot()
     fig = plt.figure(figsize=(6.5, 6))
-    omega = 2 * np.pi * np.logspace(-2, np.log10(500.0), 4000)
+    omega = 2 * np.pi * np.logspace(-2, np.log10(_top_hz(loop, 500.0)), 4000)
     control.nyquist_plot(loop, omega, ax=fig.gca())
     ax = fig.gca()
     ax.set_title(title or "Nyquist diagram of L(j\u03c9) (+: the -1 point)")

@@ -218,6 +218,8 @@ def read_toml(path: str | Path, what: str) -> dict:
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
+    except OSError as err:  # a read error, named as one (not "cannot write")
+        raise FileFormatError(path, "file", f"cannot read it ({err.strerror or err})") from None
     except tomllib.TOMLDecodeError as err:
         raise FileFormatError(path, "toml", f"not valid TOML ({err})") from None
     except UnicodeDecodeError as err:
