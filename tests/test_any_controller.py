@@ -220,13 +220,14 @@ def test_digital_controller_bad_input():
 
 def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
     # a discrete StateSpace saved as a design file (type = "statespace", dt) flies exactly as
-    # the in-memory controller; the frozen-time tools say they need a continuous one
+    # the in-memory controller; the frozen-time tools take it on the sampled plant
     import dataclasses
 
     import lvctrl
     from lvctrl.cli import main
-    from lvctrl.design.files import save_design
     from lvctrl.design.registry import StateSpaceSpec
+
+    save_design = lvctrl.save_design
 
     design = _unlimited()
     kd = _discrete_pid(1 / 400)
@@ -237,8 +238,11 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
                                            name="pid_400hz"), tmp_path / "pid_400hz.toml")
     from_file = lvctrl.verify(path, lateral=False, span_s=(20.0, 24.0))
     assert from_file.payload_rms_g == mem.payload_rms_g and from_file.sub_rms_g == mem.sub_rms_g
-    assert main(["design", str(path)]) == 2
-    assert "got a digital controller (dt = 0.0025 s)" in capsys.readouterr().err
+    assert main(["design", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "controller statespace (digital, 400 Hz)" in out
+    assert "margins (the loop broken at the actuator, on the plant sampled at the controller's period)" in out
+    assert "frozen RMS under the environment: not computed for a digital controller" in out
 
 
 def test_computation_delay_flies():

@@ -81,7 +81,8 @@ def test_design_command_prints_poles_margins_ppf_check_and_robustness(tmp_path, 
     out = capsys.readouterr().out
     assert "closed loop at the design instant: stable" in out
     assert "PPF normalised gain -0.005815 (the sscont3ppf sign): statically stable (< 1)" in out
-    assert "margins: gain" in out and "# stable with margins at all 91 instants 0-90 s" in out
+    assert "margins (the loop broken at the actuator): gain" in out
+    assert "# stable with margins at all 91 instants 0-90 s" in out
     rows = [ln for ln in out.splitlines() if ln[:6].strip().replace(".", "").isdigit()]
     assert len(rows) == 91
     for png in (bode, rl, nyq):
@@ -93,7 +94,7 @@ def test_design_command_errors(tmp_path, capsys):
     assert main(["design", str(tmp_path / "none.toml")]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert main(["design", str(root / "designs" / "baseline.toml"), "--bode", "x.png"]) == 2
-    assert "--bode/--rlocus/--nyquist need a single-sensor loop" in capsys.readouterr().err
+    assert "--bode/--rlocus/--nyquist: got the passive design 'baseline'" in capsys.readouterr().err
 
 
 def test_verify_command_writes_figures_and_json(tmp_path, capsys):

@@ -216,9 +216,11 @@ def test_a_saturated_unstable_loop_is_reported_unstable(tmp_path, capsys):
     out_json = tmp_path / "r.json"
     code, out, _ = _run(["verify", path, "--no-lateral", "--json", out_json], capsys)
     assert code == 3
-    assert "UNSTABLE: the frozen closed loop" in out and "SATURATED" in out
+    assert "UNSTABLE at t = 0.0000 s: the frozen closed loop is unstable" in out and "SATURATED" in out
     summary = json.loads(out_json.read_text())
-    assert summary["stable"] is False and summary["verdict"] == "UNSTABLE SATURATED"
+    # unstable from the start, at its limit in most holds, and at 0.5 s its force over a hold
+    # passes twice the limit: the loop outruns the 400 Hz limiter (DIVERGED, the flight cut there)
+    assert summary["stable"] is False and summary["verdict"] == "UNSTABLE SATURATED DIVERGED"
     # its frozen closed loop has a pole in the right half plane (python-control's own poles)
     assert lvctrl.controllers.closed_loop(lvctrl.load_design(path)).poles().real.max() > 0
     assert summary["frozen_max_real_rad_s"] > 0 and summary["saturated_fraction"] > 0.5
@@ -236,7 +238,7 @@ def test_design_report_of_an_unstable_loop_gives_no_frozen_rms(tmp_path, capsys)
 def test_shipped_designs_stay_stable_under_the_rule():
     for name in ("pid_32hz", "lqg_32hz", "ppf_thesis_32hz"):
         r = lvctrl.verify(DESIGNS / f"{name}.toml", span_s=(25.0, 27.0), lateral=False)
-        assert r.stable and r.verdict == "stable" and r.frozen_stable, name
+        assert r.stable and r.verdict.text == "stable" and r.frozen_stable, name
 
 
 # -- a vehicle that cannot fly, names that escape, numbers out of range ------------------
@@ -378,3 +380,142 @@ def test_modules_the_readme_names_are_reachable_after_import():
     for name in ("orbit", "studies", "reference_sim", "environment", "controllers", "analysis"):
         assert getattr(lvctrl, name) is not None
     assert callable(lvctrl.orbit.search_orbit) and callable(lvctrl.studies.retuned)
+
+
+# -- the command line itself ---------------------------------------------------------------
+def test_every_help_prints_and_exits_0(capsys):
+    # argparse formats each help string with %-interpolation: an unescaped % crashes --help
+    parser = build_parser()
+    commands = next(a for a in parser._actions if a.dest == "command").choices
+    for argv in [["--help"]] + [[name, "--help"] for name in commands]:
+        with pytest.raises(SystemExit) as stop:
+            parser.parse_args(argv)
+        out, err = capsys.readouterr()
+        assert stop.value.code == 0 and "usage: lvctrl" in out and err == "", argv
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["compare", str(DESIGNS / "pid_32hz.toml"), "--seed", "3"], "unrecognized arguments: --seed 3"),
+    (["verify"], "the following arguments are required: design"),
+    (["nope"], "invalid choice: 'nope'"),
+])
+def test_argument_errors_are_one_line_and_no_prefix_matching(argv, needle, capsys):
+    # `--seed` is not `--seeds`: a prefix is refused, not silently taken for another option
+    code, out, err = _run(argv, capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, needle)
+
+
+def test_files_are_written_with_the_umask_mode(tmp_path, capsys):
+    # a temporary file renamed into place keeps mkstemp's 0600 unless the mode is set: a
+    # report another user in the group cannot read is a loss too
+    old = os.umask(0o022)
+    try:
+        code, _, _ = _run(["flight", "--csv", tmp_path / "f.csv"], capsys)
+    finally:
+        os.umask(old)
+    assert code == 0
+    assert (tmp_path / "f.csv").stat().st_mode & 0o777 == 0o644
+
+
+def test_a_closed_pipe_keeps_the_files_and_the_status(tmp_path):
+    # `lvctrl verify unstable.toml --json r.json | head -1`: the JSON is written and the
+    # status is the verdict's (3, not stable), not 0 and not a traceback
+    design = tmp_path / "unstable.toml"
+    design.write_text(UNSTABLE_PID.format(limit=6000.0))
+    report = tmp_path / "r.json"
+    proc = subprocess.Popen(LVCTRL + ["verify", str(design), "--span", "20:21", "--no-lateral",
+                                      "--json", str(report)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 3
+    assert first and json.loads(report.read_text())["stable"] is False
+    _one_line_error(err, "output pipe closed", "written")
+
+
+def test_a_file_that_cannot_be_read_is_named(tmp_path, monkeypatch, capsys):
+    # permission denied on a design file is a file error naming it, not a traceback
+    path = tmp_path / "locked.toml"
+    path.write_text((DESIGNS / "passive_30hz.toml").read_text())
+    real_open = Path.open
+
+    def refuse(self, *args, **kwargs):
+        if self == path:
+            raise PermissionError(errno.EACCES, "Permission denied", str(self))
+        return real_open(self, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "open", refuse)
+    code, _, err = _run(["design", path], capsys)
+    assert code == 2
+    _one_line_error(err, str(path), "cannot read it", "Permission denied")
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
+def test_a_figure_onto_a_full_disk_is_one_line_and_status_1(tmp_path, capsys):
+    # a figure is rendered to memory and written through atomic_open like every file
+    folder = tmp_path / "figs"
+    folder.mkdir()
+    (folder / "flight.png").symlink_to("/dev/full")
+    code, _, err = _run(["flight", "--plot", folder / "flight.png"], capsys)
+    assert code == 1
+    _one_line_error(err, "No space left on device")
+
+
+def test_a_second_ctrl_c_while_workers_stop_is_still_one_line():
+    # an impatient user presses Ctrl-C twice: the second must not interrupt the clean-up
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "60",
+                                      "--workers", "2", "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    time.sleep(2.5)
+    os.killpg(proc.pid, signal.SIGINT)
+    time.sleep(0.05)
+    try:
+        os.killpg(proc.pid, signal.SIGINT)
+    except ProcessLookupError:
+        pass
+    out, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the comparison finished before the signal arrived")
+    assert proc.returncode == 130, err
+    _one_line_error(err, "interrupted")
+
+
+# -- work that cannot be done is refused before it starts ---------------------------------
+def test_a_hundred_million_seeds_are_refused_at_once(capsys):
+    start = time.perf_counter()
+    code, out, err = _run(["compare", DESIGNS / "pid_32hz.toml", "--seeds", "100000000"], capsys)
+    assert code == 2 and out == ""
+    _one_line_error(err, "seeds: got 100000000", "days", "allowed: at most 100000")
+    assert time.perf_counter() - start < 10.0  # refused, not started
+
+
+def test_a_controller_sampled_far_faster_than_the_holds_is_refused(tmp_path, capsys):
+    import control
+
+    d = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    k = control.c2d(lvctrl.controllers.build_controller(d), 1e-9, "tustin")
+    spec = lvctrl.design.registry.StateSpaceSpec.from_lti(k, "positive")
+    import dataclasses
+
+    path = lvctrl.save_design(dataclasses.replace(d, name="pid_1ghz", controller_type="statespace",
+                                                  controller=spec), tmp_path / "fast.toml")
+    start = time.perf_counter()
+    code, out, err = _run(["verify", path, "--no-lateral"], capsys)
+    # 2.5e-3 s holds / 1e-9 s = 2.5 million periods a hold, against 256 allowed
+    assert code == 2
+    _one_line_error(err, "dt: got 1e-09 s", "allowed: at least")
+    assert time.perf_counter() - start < 20.0
+
+
+def test_a_chain_too_large_for_memory_is_refused_before_the_flight():
+    from lvctrl.model.vehicle import split_inert
+
+    vehicle = split_inert(n=480)  # 484 masses: 978 loop states with the PID
+    design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match=r"design 'pid_32hz': got a loop of 978 states.*GB; allowed: about"):
+        lvctrl.verify(design, vehicle=vehicle, lateral=False)
+    assert time.perf_counter() - start < 30.0

@@ -86,37 +86,47 @@ def test_maximax_psd_is_the_largest_window():
 
 
 def test_verify_srs_over_a_window_and_the_command(tmp_path):
-    # the spectra of a verification: each oscillator run from the span's start (at rest, as
-    # the structure is) and its peak taken over the window; the same number from srs()
-    # applied to the record by hand; the command writes them to the JSON, a CSV and a figure
+    # the spectra of a verification: the accelerations recorded at 16 points per hold over the
+    # window and a lead-in of 8 time constants of the slowest oscillator before it, each
+    # oscillator from rest at the lead-in's start and its peak taken over the window; the same
+    # number from srs() applied to those records by hand; the command writes them to the JSON, a
+    # CSV and a figure
     import json
 
     import lvctrl
     from lvctrl.cli import main
+    from lvctrl.sim.metrics import SRS_TOP_HZ, srs_lead_s
 
-    r = lvctrl.verify("designs/pid_32hz.toml", span_s=(78.0, 84.0), lateral=False)
-    shock = r.srs((80.0, 83.0), q=10.0)
-    i0, i1 = np.searchsorted(r.t_s, 80.0), np.searchsorted(r.t_s, 83.0, side="right")
-    for key, src in (("payload", r.accel_g), ("baseline_sub", r.baseline_accel_g)):
-        comp = key.replace("baseline_", "")
-        f, want = srs(src[comp][:i1], 400.0, shock.freq_hz, 10.0, from_rest=True, peak_from=int(i0))
+    r = lvctrl.verify("designs/pid_32hz.toml", span_s=(70.0, 84.0), lateral=False, srs_window=(80.0, 83.0))
+    shock = r.srs(q=10.0)
+    assert shock.resolved and shock.records_hz == 6400.0 and shock.window_s == (80.0, 83.0)
+    t, _ = r.shock_records["payload"]
+    assert t[0] <= 80.0 - srs_lead_s(10.0, 5.0) and t[-1] >= 83.0 - 1e-3  # 5.09 s of lead-in
+    a = np.searchsorted(t, 80.0 - srs_lead_s(10.0, 5.0) - 1e-9)
+    i0, i1 = np.searchsorted(t, 80.0), np.searchsorted(t, 83.0, side="right")
+    for key in ("payload", "baseline_sub"):
+        f, want = srs(r.shock_records[key][1][a:i1], 6400.0, shock.freq_hz, 10.0, from_rest=True,
+                      peak_from=int(i0 - a))
         np.testing.assert_array_equal(shock.srs_g[key], want)
     # a lead-in matters: the window alone, started at rest, is another (lower-bound) answer
-    _, alone = srs(r.accel_g["payload"][i0:i1], 400.0, shock.freq_hz, 10.0, from_rest=True)
+    _, alone = srs(r.shock_records["payload"][1][i0:i1], 6400.0, shock.freq_hz, 10.0, from_rest=True)
     assert not np.allclose(alone, shock.srs_g["payload"])
-    assert shock.freq_hz[0] == 5.0 and shock.freq_hz[-1] < 200.0
-    rc = main(["verify", "designs/pid_32hz.toml", "--span", "78:84", "--no-lateral", "--srs", "80:83",
+    assert shock.freq_hz[0] == 5.0 and SRS_TOP_HZ / 2 ** (1 / 12) < shock.freq_hz[-1] <= SRS_TOP_HZ
+    # without dense records the spectrum of the mid-hold samples says it is not the flight's
+    plain = lvctrl.verify("designs/pid_32hz.toml", span_s=(70.0, 84.0), lateral=False).srs((80.0, 83.0))
+    assert not plain.resolved and "off the flight's by up to 30 %" in plain.note
+    rc = main(["verify", "designs/pid_32hz.toml", "--span", "70:84", "--no-lateral", "--srs", "80:83",
                "--json", str(tmp_path / "r.json"), "--srs-csv", str(tmp_path / "s.csv"),
                "--plot", str(tmp_path / "fig")])
     assert rc == 0
     data = json.loads((tmp_path / "r.json").read_text())["srs"]
-    assert data["window_s"] == [80.0, 83.0] and data["q"] == 10.0
+    assert data["window_s"] == [80.0, 83.0] and data["q"] == 10.0 and data["resolved"] is True
     np.testing.assert_allclose(data["payload_g"], shock.srs_g["payload"], rtol=1e-12)
     rows = (tmp_path / "s.csv").read_text().splitlines()
     assert rows[0] == "freq_hz,payload_g,baseline_payload_g,sub_g,baseline_sub_g"
     assert len(rows) == shock.freq_hz.size + 1
     assert (tmp_path / "fig" / "pid_32hz_srs.png").stat().st_size > 0
-    with pytest.raises(ValueError, match=r"--srs: got 83:85 s; allowed: START < END inside the verified span"):
+    with pytest.raises(ValueError, match=r"srs: got 83:85 s; allowed: START < END inside the verified span"):
         r.srs((83.0, 85.0))
 
 
@@ -277,7 +287,7 @@ def test_compare_srs_is_each_seeds_verify_srs(capsys):
     span, window = (78.0, 84.0), (80.0, 83.0)
     rows = compare(["designs/pid_32hz.toml"], seeds=2, span_s=span, workers=1, lateral=False,
                    srs_window=window)
-    each = [lvctrl.verify("designs/pid_32hz.toml", span_s=span, seed=s, lateral=False).srs(window)
+    each = [lvctrl.verify("designs/pid_32hz.toml", span_s=span, seed=s, lateral=False, srs_window=window).srs()
             for s in range(2)]
     got = rows[0].srs
     np.testing.assert_allclose(got.freq_hz, each[0].freq_hz)
@@ -304,10 +314,16 @@ def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
     kw = dict(seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False, mpe=True)
     fine = compare(["designs/passive_30hz.toml"], points_per_hold=8, **kw)[0].mpe
     mid = compare(["designs/passive_30hz.toml"], **kw)[0].mpe
-    f, lo = fine.bands_hz, fine.bands_hz < 100
+    # the mid-hold samples' bands stop at the 160 Hz band (its upper edge below 200 Hz); the
+    # 3200 Hz records' reach the 1250 Hz band
+    assert mid.bands_hz[-1] == pytest.approx(157.5, abs=0.1) and fine.bands_hz[-1] == pytest.approx(1260, abs=1)
+    f = mid.bands_hz
+    lo = f < 100
+    common = fine.band_g2_hz["payload"][:f.size]
+    np.testing.assert_array_equal(fine.bands_hz[:f.size], f)
     assert np.all(np.isfinite(fine.band_g2_hz["payload"]))
-    np.testing.assert_allclose(fine.band_g2_hz["payload"][lo], mid.band_g2_hz["payload"][lo], rtol=0.1)
-    assert np.all(mid.band_g2_hz["payload"][f > 120] > 1.2 * fine.band_g2_hz["payload"][f > 120])
+    np.testing.assert_allclose(common[lo], mid.band_g2_hz["payload"][lo], rtol=0.1)
+    assert np.all(mid.band_g2_hz["payload"][f > 120] > 1.2 * common[f > 120])
 
 
 def test_points_in_a_saturated_hold_are_the_saturated_loops():

@@ -8,7 +8,7 @@ import pytest
 
 import lvctrl
 from lvctrl.design.controllers import build_controller, controller_realization, load_design
-from lvctrl.design.files import SensorSpec, read_design, save_design
+from lvctrl.design.files import SensorSpec, read_design, write_design
 from lvctrl.design.registry import with_washout
 
 
@@ -54,6 +54,6 @@ def test_sensor_table_validation_and_round_trip(tmp_path):
         with pytest.raises(ValueError, match=msg):
             SensorSpec(**table)
     d = load_design("designs/pid_32hz_accelerometer.toml")
-    save_design(d, tmp_path / "d.toml")
+    write_design(d, tmp_path / "d.toml")
     again = read_design(tmp_path / "d.toml")
     assert again.sensor == d.sensor and again.controller == d.controller

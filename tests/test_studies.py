@@ -43,7 +43,7 @@ def test_compare_pairs_runs_on_the_same_noise_and_parallel_equals_serial():
         stats.t.ppf(0.975, 1) * np.std(change, ddof=1) / np.sqrt(2), rel=1e-9)
     # a passive design is its own passive twin
     assert row.payload_change_vs_passive_pct.mean == 0.0
-    assert {r.design: r for r in serial}["pid_32hz"].frozen_stable_instants == "91/91"
+    assert {r.design: r for r in serial}["pid_32hz"].verdict == "stable"
 
 
 def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
@@ -63,7 +63,7 @@ def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
 def test_compare_bad_input(tmp_path, capsys):
     assert main(["compare", str(tmp_path / "*.toml")]) == 2
     assert "which matches no design file" in capsys.readouterr().err
-    with pytest.raises(ValueError, match="--seeds: got 0; allowed: an integer >= 1"):
+    with pytest.raises(ValueError, match="seeds: got 0; allowed: an integer >= 1"):
         compare(DESIGNS[:1], seeds=0)
     with pytest.raises(ValueError, match="designs: got none; allowed: one or more design files"):
         compare([])
