@@ -453,14 +453,12 @@ def test_a_file_that_cannot_be_read_is_named(tmp_path, monkeypatch, capsys):
 
 
 @pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
-def test_a_figure_onto_a_full_disk_is_one_line_and_status_1(tmp_path, capsys):
-    # a figure is rendered to memory and written through atomic_open like every file
-    folder = tmp_path / "figs"
-    folder.mkdir()
-    (folder / "flight.png").symlink_to("/dev/full")
-    code, _, err = _run(["flight", "--plot", folder / "flight.png"], capsys)
-    assert code == 1
-    _one_line_error(err, "No space left on device")
+def test_a_figure_onto_a_full_disk_is_one_line_and_status_1(capsys):
+    # a figure is rendered to memory and written through atomic_open like every file: on a
+    # full device it is exit 1 (it was "# wrote /dev/full", status 0)
+    code, out, err = _run(["flight", "--plot", "/dev/full"], capsys)
+    assert code == 1 and "# wrote" not in out
+    _one_line_error(err, "cannot write '/dev/full'", "No space left on device")
 
 
 def test_a_second_ctrl_c_while_workers_stop_is_still_one_line():

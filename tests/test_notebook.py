@@ -21,3 +21,10 @@ def test_notebook_executes(tmp_path, monkeypatch, name, written):
     nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
                             resources={"metadata": {"path": str(tmp_path)}}).execute()
     assert sorted(p.name for p in tmp_path.glob("*.toml")) == written
+    # the lines the README and the guide quote from this notebook are what it printed now
+    from test_docs import notebook_lines
+
+    printed = {line.rstrip() for cell in nb.cells if cell.cell_type == "code"
+               for out in cell.get("outputs", []) for line in out.get("text", "").splitlines()}
+    missing = [line for line in notebook_lines(name) if line not in printed]
+    assert not missing, f"lines the docs quote that {name} no longer prints: {missing}"

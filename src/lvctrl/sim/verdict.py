@@ -69,6 +69,9 @@ class Verdict:
         """``stable``, or the codes that failed, e.g. ``UNSTABLE SATURATED``."""
         return " ".join(f.code for f in self.findings) or "stable"
 
+    def __str__(self) -> str:
+        return self.text
+
     @property
     def first_s(self) -> float | None:
         """The first instant anything failed (None: stable, or failed with no instant)."""
