@@ -73,6 +73,7 @@ def test_flight_bad_end(capsys):
     assert "t_end: got 900 s, outside the flight" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_design_command_prints_poles_margins_ppf_check_and_robustness(tmp_path, capsys):
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     bode, rl, nyq = tmp_path / "b.png", tmp_path / "r.png", tmp_path / "n.png"
@@ -97,6 +98,7 @@ def test_design_command_errors(tmp_path, capsys):
     assert "--bode/--rlocus/--nyquist: got the passive design 'baseline'" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_verify_command_writes_figures_and_json(tmp_path, capsys):
     import json
 

@@ -101,6 +101,7 @@ def _expand(args: str) -> list[str]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", [c for c in ALL if c[1] == "lvctrl"], ids=_id)
 def test_printed_blocks_are_what_the_commands_print(case, capsys, monkeypatch):
     page, _, args, expected, line = case
@@ -140,6 +141,7 @@ def _lateral_designs_table() -> str:
 TABLES = {"lateral_modes": _lateral_modes_table, "lateral_designs": _lateral_designs_table}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", [c for c in ALL if c[1] in ("python", "table")], ids=_id)
 def test_computed_blocks_are_what_the_code_gives(case):
     page, kind, arg, expected, line = case

@@ -96,6 +96,7 @@ def test_force_scales(flight90):
     np.testing.assert_allclose(e.aero_noise_n, e.shaped[:, 1] * flight90.aero_scale(tm))
 
 
+@pytest.mark.slow
 def test_vibes_coupling_switch():
     f_off = fly(t_end=30.0)
     f_on, env = fly_with_vibes(t_end=30.0, rng=np.random.default_rng(1))

@@ -122,6 +122,7 @@ def test_disk_full_mid_write_leaves_the_old_file(tmp_path, monkeypatch, capsys):
     assert _leftovers(tmp_path) == []
 
 
+@pytest.mark.slow
 def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
     good = tmp_path / "good.csv"
     good.write_text("t_s,a\n0,1\n")
@@ -140,6 +141,7 @@ def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
     assert _leftovers(tmp_path) == []
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("workers", ["1", "2"])
 def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
     # a terminal's Ctrl-C reaches the whole process group: the parent and its workers
@@ -168,6 +170,7 @@ def test_a_pipe_closed_early_is_not_a_traceback():
     _one_line_error(err, "output pipe closed")
 
 
+@pytest.mark.slow
 def test_concurrent_writers_leave_one_complete_file(tmp_path):
     target = tmp_path / "same.csv"
     argv = LVCTRL + ["verify", str(DESIGNS / "passive_30hz.toml"), "--span", "20:22", "--no-lateral",
@@ -461,6 +464,7 @@ def test_a_figure_onto_a_full_disk_is_one_line_and_status_1(capsys):
     _one_line_error(err, "cannot write '/dev/full'", "No space left on device")
 
 
+@pytest.mark.slow
 def test_a_second_ctrl_c_while_workers_stop_is_still_one_line():
     # an impatient user presses Ctrl-C twice: the second must not interrupt the clean-up
     proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "60",

@@ -177,6 +177,7 @@ def _hinf_controller(output: str):
     return d, k, gp
 
 
+@pytest.mark.slow
 def test_an_h_infinity_controllers_margins_are_the_loops(tmp_path, capsys):
     import control
 
@@ -230,6 +231,7 @@ def test_margins_are_looked_for_where_the_model_holds():
     assert np.all(np.isfinite([m["gain_margin_db"], m["phase_margin_deg"]]))
 
 
+@pytest.mark.slow
 def test_the_loop_figures_and_robustness_take_statespace_and_digital_designs(tmp_path, capsys):
     for twin in (_statespace_twin("pid_32hz", tmp_path / "ss.toml"),
                  _statespace_twin("pid_32hz", tmp_path / "d400.toml", digital_hz=400.0)):

@@ -30,6 +30,7 @@ def _rms(x):
     return float(np.sqrt(np.mean(x**2)))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, t0, t1, gust_at", [
     ("passive_30hz", 25.0, 26.0, 25.4),       # transonic, with a gust inside the window
     ("pid_32hz_rocking", 81.0, 82.0, 81.2),   # separation at 81.5 s, lateral control on

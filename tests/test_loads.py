@@ -85,6 +85,7 @@ def test_maximax_psd_is_the_largest_window():
     assert np.all(p_max >= p_all)
 
 
+@pytest.mark.slow
 def test_verify_srs_over_a_window_and_the_command(tmp_path):
     # the spectra of a verification: the accelerations recorded at 16 points per hold over the
     # window and a lead-in of 8 time constants of the slowest oscillator before it, each
@@ -193,6 +194,7 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
         compare(["designs/pid_32hz.toml"], seeds=1, span_s=span, workers=1, lateral=False, mpe=True)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, window", [("baseline", (25.0, 27.0)), ("passive_30hz", (25.0, 27.0)),
                                           ("baseline", (80.0, 82.0)), ("passive_30hz", (80.5, 82.5))],
                          ids=["baseline-transonic", "passive-transonic", "baseline-staging", "passive-staging"])

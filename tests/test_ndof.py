@@ -211,6 +211,7 @@ def transonic():
     return (25.0, 25.5)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n_dof", [10, 20, 50])
 def test_verify_on_n_dof_vehicles_agrees_with_solve_ivp(n_dof, transonic):
     # acceptance: the exact-ZOH engine on 10-, 20- and 50-DoF vehicles against a DOP853
@@ -227,6 +228,7 @@ def test_verify_on_n_dof_vehicles_agrees_with_solve_ivp(n_dof, transonic):
         assert rmsg(fast[name]) == pytest.approx(rmsg(ref[name]), rel=1e-3), name
 
 
+@pytest.mark.slow
 def test_craig_bampton_example_agrees_with_solve_ivp():
     # the shipped example (a Craig-Bampton payload, modal coordinates in the state, a branch)
     # across the first staging at 81.5 s, passive and PID, within 0.1 % of DOP853

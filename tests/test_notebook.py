@@ -10,6 +10,7 @@ nbclient = pytest.importorskip("nbclient")
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, written", [
     ("design_controller.ipynb", ["nb_pid_32hz.toml", "nb_ppf_32hz.toml"]),
     ("ndof_vehicle.ipynb", ["nb_ndof_passive_8hz.toml"]),

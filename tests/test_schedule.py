@@ -43,6 +43,7 @@ def test_a_constant_schedule_flies_as_the_fixed_design_exactly():
                 assert getattr(r, f) == getattr(fixed, f), (len(points), mode, f)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode, points", [("interpolate", ((20.0, 13.1), (30.0, 22.0))),
                                           ("hold", ((0.0, 13.1), (25.0, 22.0)))])
 def test_a_schedule_flies_as_solve_ivp_of_the_same_time_varying_loop(mode, points):

@@ -69,6 +69,7 @@ def test_compare_bad_input(tmp_path, capsys):
         compare([])
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_serial_results():
     distributed = pytest.importorskip("dask.distributed")
     span = (24.0, 26.0)
@@ -81,6 +82,7 @@ def test_dask_local_cluster_gives_the_serial_results():
     assert on_cluster == serial
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler():
     pytest.importorskip("dask.distributed")
     with pytest.raises(ValueError, match=r"--scheduler 'tcp://127.0.0.1:9': cannot reach the Dask"):
@@ -110,6 +112,7 @@ def test_sweeps_tables_and_figures(tmp_path):
         assert (tmp_path / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
 
 
+@pytest.mark.slow
 def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
     out = tmp_path / "sw"
     assert main(["sweep", "passive", "--from", "29", "--to", "31", "--step", "1", "--span", "24:25",
@@ -127,6 +130,7 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
     assert not bad.exists()
 
 
+@pytest.mark.slow
 def test_reproduce_writes_every_claim(tmp_path):
     from lvctrl.studies.reproduce import reproduce
 

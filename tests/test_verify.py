@@ -26,6 +26,7 @@ def flight():
     return fly(t_end=90.0025)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("window", [(25.0, 29.0), (80.0, 83.0)], ids=["transonic", "staging"])
 @pytest.mark.parametrize("name", ["baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz"])
 def test_agrees_with_tight_solve_ivp(flight, name, window):
@@ -268,6 +269,7 @@ def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
     assert np.array_equal(free[4], free_hms[0])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("window", [(153.5, 156.0), (166.0, 170.5)],
                          ids=["stage2-burnout-coast", "stage3-ignition-jettison"])
 def test_coast_ignition_and_jettison_agree_with_solve_ivp(window):
