@@ -45,14 +45,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..validation import FILE_NUMBER_MAX, FileFormatError, check_damping_ratio, check_frequency
 
-__all__ = ["AxialLayout", "ChainSpec", "MassSpec", "SpringSpec", "PayloadMatrices", "chain_from_dict",
+__all__ = ["AxialLayout", "ChainSpec", "MassSpec", "SpringSpec", "PayloadMatrices", "PayloadChecks",
+           "payload_checks", "chain_from_dict",
            "five_component_layout", "layout_from_spec", "payload_from_matrices", "reduction",
            "isolator_stiffness_damping", "LV_COMPONENTS", "PAYLOAD_FORMS"]
 
@@ -322,6 +323,9 @@ class PayloadMatrices:
     points: tuple
     recovery: np.ndarray
     source: str
+    #: the largest entry of the given stiffness matrix times the rigid-body vector, N/m
+    #: (checked against :data:`MATRIX_RTOL` of the largest stiffness when read)
+    rigid_residual_n_m: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -490,13 +494,15 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
 def _payload_table(t, source: str, base_dir: Path | None) -> PayloadMatrices:
     w = "[chain.payload_matrices]"
     _table(t, w, source, {"file", "mass_file", "stiffness_file", "form", "damping_ratio", "names",
-                          "mode_names"})
+                          "mode_names", "mass", "stiffness", "recovery", "recovery_names"})
     form = t.get("form", "physical")
     if form not in PAYLOAD_FORMS:
         raise FileFormatError(source, f"{w} form", f"got {form!r}; allowed: {', '.join(map(repr, PAYLOAD_FORMS))}")
     base = base_dir or Path(".")
     arrays = {}
-    if "file" in t:
+    if "file" in t and str(t["file"]).lower().endswith(".op4"):
+        arrays = _op4_arrays(base / str(t["file"]), t, source, w)
+    elif "file" in t:
         path = base / str(t["file"])
         try:
             with np.load(path, allow_pickle=False) as z:
@@ -523,13 +529,47 @@ def _payload_table(t, source: str, base_dir: Path | None) -> PayloadMatrices:
     zeta = t.get("damping_ratio", arrays.get("damping_ratio", 0.0))
     names = _name_list(t.get("names", arrays.get("names")), f"{w} names", source)
     mode_names = _name_list(t.get("mode_names", arrays.get("mode_names")), f"{w} mode_names", source)
-    rec_names = _name_list(arrays.get("recovery_names"), f"{w} file: recovery_names", source)
+    rec_names = _name_list(t.get("recovery_names", arrays.get("recovery_names")), f"{w} recovery_names", source)
     try:
         return payload_from_matrices(arrays.get("mass"), arrays.get("stiffness"), form=form,
                                      damping_ratio=zeta, names=names, recovery=arrays.get("recovery"),
                                      mode_names=mode_names, recovery_names=rec_names, source=source)
     except (ValueError, TypeError) as err:
         raise FileFormatError(source, w, str(err)) from None
+
+
+#: the matrix names a Nastran OP4 payload is read under by default (``[chain.payload_matrices]``
+#: ``mass``, ``stiffness``, ``recovery`` name others)
+OP4_DEFAULT_NAMES = {"mass": "MAA", "stiffness": "KAA"}
+
+
+def _op4_arrays(path: Path, t: dict, source: str, w: str) -> dict:
+    """The mass, stiffness (and recovery) matrices of a Nastran OP4 file, by the names the
+    table gives (default :data:`OP4_DEFAULT_NAMES`), read by pyyeti's OP4 reader
+    (``pyyeti.nastran.op4``: text or binary, either endianness, dense or sparse)."""
+    from ..external import pyyeti
+
+    op4 = pyyeti("nastran.op4")
+    if not path.is_file():
+        raise FileFormatError(source, f"{w} file", f"{str(path)!r} does not exist")
+    wanted = {key: t.get(key, OP4_DEFAULT_NAMES.get(key)) for key in ("mass", "stiffness", "recovery")}
+    for key, name in wanted.items():
+        if name is not None and not (isinstance(name, str) and name):
+            raise FileFormatError(source, f"{w} {key}", f"got {name!r}; allowed: the name of a matrix in the OP4 file")
+    try:
+        found = op4.load(str(path), justmatrix=True, sparse=False)
+    except Exception as err:  # pyyeti raises plain errors (struct, ValueError) on a damaged file
+        raise FileFormatError(source, f"{w} file", f"{str(path)!r} is not a readable OP4 file ({err})") from None
+    found = {k.lower(): v for k, v in found.items()}
+    arrays = {}
+    for key, name in wanted.items():
+        if name is None:
+            continue
+        if name.lower() not in found:
+            raise FileFormatError(source, f"{w} {key}", f"got {name!r}, which {str(path)!r} does not hold; allowed: "
+                                  + ", ".join(sorted(n.upper() for n in found)))
+        arrays[key] = np.asarray(found[name.lower()], dtype=float)
+    return arrays
 
 
 def _name_list(value, where: str, source: str) -> list | None:
@@ -633,6 +673,67 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
                            mode_names=tuple(modes),
                            damping=2.0 * z * omega, mode_hz=omega / (2 * np.pi), points=points,
                            recovery=rec, source=source)
+
+
+@dataclass(frozen=True)
+class PayloadChecks:
+    """What a loads engineer checks on a delivered payload model (:func:`payload_checks`).
+
+    Attributes
+    ----------
+    mass_kg : float
+        The rigid-body mass ``r^T M r``.
+    rigid_residual_n_m : float
+        The largest entry of ``K r`` (zero for a free payload: no grounding spring).
+    mode_hz : ndarray
+        The fixed-interface (interface held) frequencies, ascending.
+    effective_mass_kg : ndarray
+        Each fixed-interface mode's modal effective mass ``L_j^2``, ``L_j = phi_j^T M_yx r``
+        (``phi`` mass-normalised): the share of the interface force it carries.
+    residual_mass_kg : float
+        ``mass_kg`` less the modes' effective masses: the mass that moves rigidly with the
+        interface at every frequency (the interface DoF's own, for a Craig-Bampton model).
+    """
+
+    mass_kg: float
+    rigid_residual_n_m: float
+    mode_hz: np.ndarray
+    effective_mass_kg: np.ndarray
+    residual_mass_kg: float
+    names: tuple = ()
+    #: each mode's ``2 zeta_j w_j``, rad/s
+    modal_damping_rad_s: np.ndarray = field(default=None, repr=False)
+
+    def fundamental_hz(self, min_share: float = 0.05) -> float | None:
+        """The lowest fixed-interface mode carrying at least ``min_share`` of the mass as
+        effective mass (the payload's fundamental in the axis, for a force limit), or None."""
+        big = np.flatnonzero(self.effective_mass_kg >= min_share * self.mass_kg)
+        return float(self.mode_hz[big[0]]) if big.size else None
+
+    def apparent_mass_kg(self, freq_hz) -> np.ndarray:
+        """The interface's apparent mass ``F / a`` (complex, kg) with the interface driven:
+        ``m + sum_j m_j w^2 / (w_j^2 - w^2 + 2 i zeta_j w_j w)``."""
+        w = 2 * np.pi * np.asarray(freq_hz, dtype=float)[..., None]
+        wj = 2 * np.pi * self.mode_hz
+        return self.mass_kg + np.sum(self.effective_mass_kg * w ** 2
+                                     / (wj ** 2 - w ** 2 + 1j * self.modal_damping_rad_s * w), axis=-1)
+
+
+def payload_checks(pm: PayloadMatrices) -> PayloadChecks:
+    """Mass properties, rigid-body check and modal effective masses of a payload's
+    matrices (:class:`PayloadMatrices`).
+
+    The effective masses sum to at most the rigid mass; for the thesis's payload written
+    as matrices the sub-component's mode carries its 1 kg (``tests/test_deliverables.py``)."""
+    m = pm.mass
+    r = pm.rigid
+    mass = float(r @ m @ r)
+    # L = phi^T M[1:, :] r; rows[:, 1:] = phi^T M_yy (rel[:, 1:] = I in both forms)
+    m_yy = m[1:, 1:]
+    gam = pm.rows[:, 1:] @ np.linalg.solve(m_yy, m[1:, :] @ r)
+    eff = gam ** 2
+    return PayloadChecks(mass, pm.rigid_residual_n_m, pm.mode_hz.copy(), eff, mass - float(eff.sum()),
+                         tuple(pm.mode_names), modal_damping_rad_s=np.asarray(pm.damping, dtype=float))
 
 
 def _generalized_eigh(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

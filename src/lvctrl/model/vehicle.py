@@ -40,6 +40,8 @@ __all__ = [
     "split_inert",
     "DEFAULT_VEHICLE_NAME",
     "SHIPPED_VEHICLES",
+    "merge_tables",
+    "resolve_extends",
 ]
 
 DEFAULT_VEHICLE_NAME = "thesis.toml"
@@ -380,14 +382,82 @@ _SECTIONS = {
 }
 
 
+#: how deep ``extends`` may chain (a file extending one that extends ...)
+MAX_EXTENDS_DEPTH = 8
+#: the keys of ``[chain.payload_matrices]`` that name files, relative to the file naming them
+_PAYLOAD_FILE_KEYS = ("file", "mass_file", "stiffness_file")
+
+
+def merge_tables(parent: dict, child: dict) -> dict:
+    """``child`` over ``parent``, table by table: a table (dict) in both is merged key by key,
+    anything else (a number, a string, an array such as ``[[stages]]`` or
+    ``[[chain.masses]]``) is the child's when the child has it.
+
+    >>> merge_tables({"a": {"x": 1, "y": 2}, "s": [1, 2]}, {"a": {"y": 3}, "s": [9]})
+    {'a': {'x': 1, 'y': 3}, 's': [9]}
+    """
+    out = dict(parent)
+    for key, value in child.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_tables(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _raw_vehicle(name_or_path, relative_to: Path | None) -> tuple[dict, str]:
+    """The parsed TOML of a shipped vehicle (``"thesis"``, ``"ndof"``) or a vehicle file
+    (relative to ``relative_to``), its payload-matrix files made absolute."""
+    if isinstance(name_or_path, str) and name_or_path in SHIPPED_VEHICLES:
+        ref = resources.files("lvctrl") / "data" / SHIPPED_VEHICLES[name_or_path]
+        with resources.as_file(ref) as real:
+            return read_toml(real, "vehicle"), str(real)
+    path = Path(name_or_path)
+    if not path.is_absolute() and relative_to is not None:
+        path = relative_to / path
+    return read_toml(path, "vehicle"), str(path)
+
+
+def resolve_extends(data: dict, source: str = "<dict>", _depth: int = 0) -> dict:
+    """A vehicle document with its ``extends`` resolved: ``extends = "thesis"`` (a shipped
+    vehicle, :data:`SHIPPED_VEHICLES`) or a path (relative to the file) names the vehicle it
+    starts from, and the document gives only what differs, merged table by table
+    (:func:`merge_tables`).  The parent's payload-matrix files keep pointing where the parent
+    found them; a parent may extend another (at most :data:`MAX_EXTENDS_DEPTH` deep)."""
+    if "extends" not in data:
+        return data
+    parent_name = data["extends"]
+    if not isinstance(parent_name, str) or not parent_name:
+        raise FileFormatError(source, "extends", f"got {parent_name!r}; allowed: a shipped vehicle "
+                              f"({', '.join(map(repr, SHIPPED_VEHICLES))}) or a vehicle file's path")
+    if _depth >= MAX_EXTENDS_DEPTH:
+        raise FileFormatError(source, "extends", f"got a chain of more than {MAX_EXTENDS_DEPTH} files "
+                              "extending one another (a loop?); allowed: at most that many")
+    here = Path(source).parent if Path(source).is_file() else Path.cwd()
+    try:
+        parent, parent_source = _raw_vehicle(parent_name, here)
+    except FileNotFoundError as err:
+        raise FileFormatError(source, "extends", f"got {parent_name!r}: {err}") from None
+    parent = resolve_extends(parent, parent_source, _depth + 1)
+    pm = parent.get("chain", {}).get("payload_matrices")
+    if isinstance(pm, dict):
+        base = Path(parent_source).parent
+        pm = {k: (str(base / v) if k in _PAYLOAD_FILE_KEYS and isinstance(v, str) else v) for k, v in pm.items()}
+        parent = merge_tables(parent, {"chain": {"payload_matrices": pm}})
+    child = {k: v for k, v in data.items() if k != "extends"}
+    return merge_tables(parent, child)
+
+
 def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
-    """Build a :class:`Vehicle` from a parsed TOML document.
+    """Build a :class:`Vehicle` from a parsed TOML document (its ``extends`` resolved first,
+    :func:`resolve_extends`).
 
     Raises
     ------
     FileFormatError
         Naming ``source``, the offending key, the value given and what is allowed.
     """
+    data = resolve_extends(data, source)
     allowed = {"name", "stages", *_SECTIONS}
     optional = {"lateral", "chain"}
     unknown = sorted(set(data) - allowed - optional)

@@ -1,0 +1,32 @@
+"""Well-kept libraries lvctrl leans on, imported without their side effects.
+
+pyyeti's modules call ``numpy.set_printoptions(legacy="1.13")`` when they are imported,
+which would change how every array prints in the user's session; :func:`pyyeti` imports one
+and puts numpy's print options back as they were.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import numpy as np
+
+__all__ = ["pyyeti"]
+
+
+def pyyeti(module: str):
+    """``pyyeti.<module>`` (e.g. ``"frclim"``, ``"nastran.op4"``), imported with numpy's print
+    options left as they were.
+
+    >>> import numpy as np
+    >>> before = np.get_printoptions()
+    >>> pyyeti("frclim").sefl(1.5, 75, 40) < 1.5
+    True
+    >>> np.get_printoptions() == before
+    True
+    """
+    saved = np.get_printoptions()
+    try:
+        return importlib.import_module(f"pyyeti.{module}")
+    finally:
+        np.set_printoptions(**saved)
