@@ -370,6 +370,8 @@ def _cmd_masses(args) -> int:
         for k, t in enumerate(m.t_s):
             vals = [mass[k, i, i] for i in lv] + [veh.payload.mass_kg, m.total_kg[k]]
             print(f"{t:8.2f} " + " ".join(f"{v:14.2f}" for v in vals))
+        if veh.chain.payload is not None:
+            _print_payload_checks(veh.chain.payload)
         return 0
     cols = [f"{c}_kg" for c in COMPONENTS] + ["total_kg"]
     print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
@@ -377,6 +379,79 @@ def _cmd_masses(args) -> int:
         vals = list(m.as_array()[k]) + [m.total_kg[k]]
         print(f"{t:8.2f} " + " ".join(f"{v:12.2f}" for v in vals))
     return 0
+
+
+def _print_payload_checks(pm) -> None:
+    """The checks of a delivered payload model: mass, rigid body, modal effective masses."""
+    from .model.structure import payload_checks
+
+    c = payload_checks(pm)
+    print(f"# the payload's matrices ({pm.source}): {len(pm.names)} DoF, interface first; mass properties, "
+          "and the modes with the interface held")
+    print(f"rigid-body mass r^T M r {c.mass_kg:.4f} kg; rigid-body check max |K r| {c.rigid_residual_n_m:.3g} N/m")
+    print(f"{'mode':>14} {'freq_hz':>10} {'eff_mass_kg':>12} {'share_%':>8} {'cum_%':>7}")
+    cum = 0.0
+    for name, f, m in zip(c.names, c.mode_hz, c.effective_mass_kg):
+        cum += m
+        print(f"{name:>14} {f:10.4f} {m:12.4f} {100 * m / c.mass_kg:8.2f} {100 * cum / c.mass_kg:7.2f}")
+    print(f"{'residual':>14} {'':>10} {c.residual_mass_kg:12.4f} {100 * c.residual_mass_kg / c.mass_kg:8.2f} "
+          f"{'100.00':>7}")
+
+
+def _cmd_export(args) -> int:
+    from .design.controllers import load_design
+    from .design.export import export_c
+    from .model.vehicle import load_vehicle
+
+    veh = load_vehicle(args.vehicle)
+    design = load_design(args.design, veh)
+    for path in export_c(design, args.c, dt_s=args.dt, method=args.method, vehicle=veh):
+        print(f"# wrote {path}")
+    return 0
+
+
+def _parser_export(sub) -> None:
+    from .design.export import C_METHODS
+
+    p = sub.add_parser("export", help="the design's controller as a C99 module for the flight computer")
+    p.add_argument("design", help="design file (TOML) with a controller")
+    p.add_argument("--c", required=True, help="folder for <name>.h and <name>.c")
+    p.add_argument("--dt", type=float, default=None,
+                   help="period of a continuous controller's discretisation, s (default the 1/400 s hold)")
+    p.add_argument("--method", choices=C_METHODS, default="tustin", help="discretisation (tustin)")
+    _add_vehicle(p)
+    p.set_defaults(func=_cmd_export)
+
+
+def _cmd_specs(args) -> int:
+    from .design.controllers import load_design
+    from .model.vehicle import load_vehicle
+    from .plotting import spec_figures
+    from .studies.specs import specs, write_specs
+
+    veh = load_vehicle(args.vehicle)
+    design = load_design(args.design, veh)
+    window = _parse_span(args.srs, "--srs")
+    s = specs(design, seeds=args.seeds, span_s=_parse_span(args.span, "--span"), srs_window=window,
+              srs_q=args.srs_q, shock_margin_db=args.shock_margin_db, c2=args.c2, rolloff_n=args.rolloff_n,
+              workers=args.workers, scheduler=args.scheduler, vehicle=veh, progress=not args.quiet)
+    print("\n".join(s.report()))
+    for path in write_specs(s, args.out) + list(spec_figures(s, args.out).values()):
+        print(f"# wrote {path}")
+    return 0
+
+
+def _parser_specs(sub) -> None:
+    p = sub.add_parser("specs", help="random-vibration, shock and force-limit test specifications from the flights")
+    p.add_argument("design", help="design file (TOML)")
+    _add_run_options(p, seeds=20)
+    p.add_argument("--srs", default="80:83", help="shock window START:END, s (80:83, staging)")
+    p.add_argument("--srs-q", type=float, default=10.0, help="shock spectrum quality factor (10)")
+    p.add_argument("--shock-margin-db", type=float, default=3.0, help="margin over the P95/50 SRS, dB (3)")
+    p.add_argument("--c2", type=float, default=2.0, help="semi-empirical force limit C^2 (2)")
+    p.add_argument("--rolloff-n", type=float, default=1.0, help="force limit roll-off exponent n (1)")
+    p.add_argument("--out", default="out", help="folder for the CSV tables and figures (out/)")
+    p.set_defaults(func=_cmd_specs)
 
 
 def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = True) -> None:
@@ -570,6 +645,8 @@ def build_parser() -> argparse.ArgumentParser:
     _parser_sweep(sub)
     _parser_reproduce(sub)
     _parser_masses(sub)
+    _parser_export(sub)
+    _parser_specs(sub)
     return parser
 
 
@@ -582,6 +659,8 @@ OUTPUTS = {
     "compare": {"csv": "file", "mpe_csv": "file", "mpe_plot": "file"},
     "sweep": {"out": "dir"},
     "reproduce": {"out": "dir"},
+    "export": {"c": "dir"},
+    "specs": {"out": "dir"},
 }
 
 

@@ -560,3 +560,80 @@ def plot_crossover(result, crossover, path: str | Path | None = None):
     ax.legend()
     ax.grid(alpha=0.3)
     return _finish(fig, path)
+
+
+def spec_figures(specs, directory: str | Path | None = None) -> dict:
+    """The figures of :class:`lvctrl.studies.specs.Specs`: the random-vibration levels over
+    the MPE bands, the shock specification with its sine equivalent, and the force limit
+    with the notched input and the flight's interface force; design beside the hard mount.
+    With ``directory`` each is written there (``<design>_random_spec.png`` ...) and the
+    paths are returned, else the open figures (a notebook shows them)."""
+    import numpy as np
+
+    plt = _pyplot()
+    figs = {}
+    r, b = specs.random, specs.baseline_random
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.loglog(r.bands_hz, r.mpe_g2_hz, "o", label=f"{r.design} MPE (P95/50, {r.flights} flights)")
+    ax.loglog(b.bands_hz, b.mpe_g2_hz, "s", mfc="none", label="baseline MPE")
+    ax.loglog(r.envelope.freq_hz, r.envelope.level, "-", lw=1, label=f"{r.design} MPE envelope "
+              f"({r.envelope.grms():.2f} Grms)")
+    for level, style in (("acceptance", "-"), ("qualification", "--")):
+        ll = getattr(r, level)
+        ax.loglog(ll.freq_hz, ll.level, style, lw=2, label=f"{level} ({ll.grms():.2f} Grms)")
+    ax.axvline(r.resolved_to_hz, color="grey", lw=0.8, ls=":")
+    ax.text(r.resolved_to_hz, ax.get_ylim()[0], " flight model resolves to here", rotation=90, va="bottom",
+            fontsize=7, color="grey")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("PSD (g^2/Hz)")
+    ax.set_title(f"{r.design}: random vibration, payload interface (NASA-STD-7001A)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    figs["random_spec"] = fig
+    sh, bsh = specs.shock, specs.baseline_shock
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.loglog(sh.freq_hz, sh.p95_50_g, "-", lw=1, label=f"{sh.design} SRS P95/50")
+    ax.loglog(bsh.freq_hz, bsh.p95_50_g, "--", lw=1, label="baseline SRS P95/50")
+    ax.loglog(sh.spec.freq_hz, sh.spec.level, "-", lw=2, label=f"{sh.design} spec (+{sh.margin_db:g} dB)")
+    ax.loglog(bsh.spec.freq_hz, bsh.spec.level, "--", lw=2, label=f"baseline spec (+{bsh.margin_db:g} dB)")
+    eq = sh.sine_equivalent
+    ax.loglog(eq.freq_hz, eq.level, ":", lw=2, label=f"{sh.design} sine equivalent (SRS/Q)")
+    ax.set_xlabel("natural frequency (Hz)")
+    ax.set_ylabel("SRS, absolute acceleration (g)")
+    ax.set_title(f"shock {sh.window_s[0]:g}-{sh.window_s[1]:g} s, Q = {sh.q:g}")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    figs["shock_spec"] = fig
+    fl = specs.force
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    ax1.loglog(fl.freq_hz, fl.limit_n2_hz, "-", lw=2, label=f"force limit (C^2 = {fl.c2:g})")
+    ax1.loglog(fl.freq_hz, np.abs(fl.apparent_mass_kg) ** 2 * fl.input_g2_hz * 9.80665 ** 2, "--",
+               label="unnotched test force |M|^2 S_AA")
+    if fl.flight_interface_n2_hz is not None:
+        ax1.loglog(fl.flight_bands_hz, fl.flight_interface_n2_hz, "o", label=f"{specs.design} flight interface "
+                   "force P95/50")
+        bfi = specs.baseline_force.flight_interface_n2_hz
+        if bfi is not None:
+            ax1.loglog(specs.baseline_force.flight_bands_hz, bfi, "s", mfc="none",
+                       label="baseline flight interface force P95/50")
+    ax1.set_ylabel("force PSD (N^2/Hz)")
+    ax1.grid(True, which="both", alpha=0.3)
+    ax1.legend(fontsize=8)
+    ax2.loglog(fl.freq_hz, fl.input_g2_hz, "-", label="qualification input")
+    ax2.loglog(fl.freq_hz, fl.notched_g2_hz, "-", lw=2, label="notched input")
+    ax2.set_xlabel("frequency (Hz)")
+    ax2.set_ylabel("PSD (g^2/Hz)")
+    ax2.grid(True, which="both", alpha=0.3)
+    ax2.legend(fontsize=8)
+    f0 = "rigid (no mode with 5 % effective mass)" if fl.f0_hz is None else f"f0 = {fl.f0_hz:.1f} Hz"
+    ax1.set_title(f"{specs.design}: semi-empirical force limit, payload {fl.mass_kg:.0f} kg, {f0}")
+    figs["force_limit"] = fig
+    if directory is None:
+        return figs
+    folder = Path(directory)
+    folder.mkdir(parents=True, exist_ok=True)
+    out = {}
+    for key, fig in figs.items():
+        out[key] = folder / f"{specs.design}_{key}.png"
+        _finish(fig, out[key])
+    return out

@@ -15,7 +15,7 @@ import numpy as np
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
            "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd", "band_spectra",
            "SPECTRA_COMPONENTS",
-           "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key",
+           "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key", "interface_masses",
            "percent_change"]
 
 
@@ -218,8 +218,20 @@ def band_average(f: np.ndarray, p: np.ndarray, centres: np.ndarray) -> np.ndarra
 SPECTRA_COMPONENTS = ("payload", "sub")
 
 
+def interface_masses(vehicle) -> dict | None:
+    """The payload's masses by the record of their acceleration, for the isolator's interface
+    force ``F = sum m a`` (Newton on the payload side; the accelerations relative to the
+    vehicle's centre of mass, so the force of the vibration): the payload component and its
+    sub-component on the thesis's layout; None on an N-DoF ``[chain]`` (its payload's
+    accelerations are not all recorded as physical ones)."""
+    if vehicle.chain is not None:
+        return None
+    pay = vehicle.payload
+    return {"a_payload_m_s2": pay.component_kg, "a_sub_m_s2": pay.sub_mass_kg}
+
+
 def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
-                 window_s: float = 1.0) -> dict:
+                 window_s: float = 1.0, interface_kg: dict | None = None) -> dict:
     """Per flight, for the MPE (:mod:`lvctrl.studies.mpe`): the 1/3-octave band levels
     (g^2/Hz, :func:`band_average` of the Welch :func:`psd`) of each of
     :data:`SPECTRA_COMPONENTS`' relative acceleration over the record, and of its
@@ -238,6 +250,10 @@ def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
         out[f"{c}_band_g2_hz"] = band_average(f, p, bands).tolist()
         f, p = maximax_psd(x, fs, window_s, nperseg=256 * k)
         out[f"{c}_maximax_g2_hz"] = band_average(f, p, bands).tolist()
+    if interface_kg:  # the isolator's interface force, N^2/Hz (interface_masses)
+        force = sum(m * rec.fine(name)[1] for name, m in interface_kg.items())
+        f, p = psd(force, fs, 1024 * k)
+        out["interface_band_n2_hz"] = band_average(f, p, bands).tolist()
     return out
 
 

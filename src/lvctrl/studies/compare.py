@@ -118,17 +118,19 @@ class SeedSpectra:
     freq_hz: np.ndarray = field(repr=False)
     mean_g: dict = field(repr=False)
     peak_g: dict = field(repr=False)
+    #: per component every seed's spectrum (seeds x frequencies, g): for limits over flights
+    seeds_g: dict = field(default=None, repr=False)
 
     @classmethod
     def of(cls, design: str, flights: list[dict], window_s, q: float, fs: float) -> "SeedSpectra":
         from ..sim.metrics import SPECTRA_COMPONENTS, SRS_TOP_HZ, srs_frequencies
 
         ok = [f for f in flights if f"{SPECTRA_COMPONENTS[0]}_srs_g" in f]
-        mean, peak = {}, {}
+        mean, peak, every = {}, {}, {}
         for c in SPECTRA_COMPONENTS:
             v = np.array([f[f"{c}_srs_g"] for f in ok])
-            mean[c], peak[c] = v.mean(axis=0), Statistic.of(v.max(axis=1))
-        return cls(design, tuple(window_s), q, srs_frequencies(fs, f_hi_hz=SRS_TOP_HZ), mean, peak)
+            mean[c], peak[c], every[c] = v.mean(axis=0), Statistic.of(v.max(axis=1)), v
+        return cls(design, tuple(window_s), q, srs_frequencies(fs, f_hi_hz=SRS_TOP_HZ), mean, peak, every)
 
 
 def format_srs(spectra: list, markdown: bool = False) -> str:

@@ -82,6 +82,9 @@ class EnvironmentLimit:
     rms_g: dict = field(repr=False)
     band_g2_hz: dict = field(repr=False)
     maximax_g2_hz: dict = field(repr=False)
+    #: the limit in each band of the isolator's interface force PSD, N^2/Hz
+    #: (:func:`lvctrl.sim.metrics.interface_masses`; None where it is not recorded)
+    interface_n2_hz: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def label(self) -> str:
@@ -103,6 +106,8 @@ def environment_limit(design: str, flights: list[dict], span_s, p: float = 0.95,
         lim["rms_g"][c] = float(tolerance_limit([f[f"{c}_rms_g"] for f in ok], p, confidence))
         lim["band_g2_hz"][c] = tolerance_limit([f[f"{c}_band_g2_hz"] for f in ok], p, confidence)
         lim["maximax_g2_hz"][c] = tolerance_limit([f[f"{c}_maximax_g2_hz"] for f in ok], p, confidence)
+    if all("interface_band_n2_hz" in f for f in ok):
+        lim["interface_n2_hz"] = tolerance_limit([f["interface_band_n2_hz"] for f in ok], p, confidence)
     return EnvironmentLimit(design=design, flights=len(ok), span_s=tuple(span_s), p=p,
                             confidence=confidence, bands_hz=np.asarray(ok[0]["bands_hz"], dtype=float), **lim)
 

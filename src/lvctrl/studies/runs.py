@@ -27,6 +27,7 @@ from ..sim.metrics import (
     SRS_POINTS_PER_HOLD,
     SRS_TOP_HZ,
     band_spectra,
+    interface_masses,
     metric_records,
     run_metrics,
     srs,
@@ -156,7 +157,7 @@ def run(task: Run):
             "findings": [(f.code, f.t_s) for f in loop_findings(r, limited=limited)]} for r in recs]
     if task.spectra:
         for o, r in zip(out, recs):
-            o.update(band_spectra(r, g0) if r.diverged_at_s is None else {})
+            o.update(band_spectra(r, g0, interface_kg=interface_masses(veh)) if r.diverged_at_s is None else {})
     if task.srs_window is not None:
         for o, r in zip(out, recs):
             o.update(flight_srs(r, g0, task.srs_window, task.srs_q) if r.diverged_at_s is None else {})

@@ -1,0 +1,512 @@
+r"""Test specifications from the flights: random vibration, shock, force limits (issue 25).
+
+What a loads engineer hands on is the levels the spacecraft is tested to.  From a design's
+flights and the hard mount's on the same noise (:func:`lvctrl.studies.compare.compare` with
+the P95/50 environments and the staging window's shock spectra), :func:`specs` derives:
+
+**Random vibration** (NASA-STD-7001A).  The maximum predicted environment (MPE, P95/50 over
+the flights, :mod:`lvctrl.studies.mpe`) of the payload's acceleration in each 1/3-octave
+band is enveloped by straight lines in log-log (:func:`envelope`: breakpoints and dB/octave
+slopes, the form a specification is written in, never below the MPE in any band).  The
+**acceptance** level is that envelope but nowhere below the standard's workmanship minimum
+(:data:`WORKMANSHIP`: 0.01 g^2/Hz at 20 Hz, +3 dB/oct to 0.04 g^2/Hz at 80-500 Hz, -3 dB/oct
+to 0.01 g^2/Hz at 2000 Hz; 6.8 Grms); the **qualification** level is the acceptance +3 dB
+for 2 minutes per axis, **protoflight** the acceptance +3 dB for 1 minute (acceptance: 1
+minute).  The flight model defines its environment to 200 Hz (the thesis's noise is held at
+400 Hz: above its Nyquist frequency the spectrum is the hold's images), so the bands from
+20 Hz whose upper edge is below 200 Hz are enveloped (20-160 Hz); above them the
+workmanship floor governs, and the specification says so.
+
+**Shock.**  The P95/50 over the flights of the staging window's absolute-acceleration SRS
+(Q = 10, Smallwood's recursion, which equals ``pyyeti.srs.srs`` to 1e-14 on the same
+signal), plus the margin (+3 or +6 dB), enveloped; its **sine equivalent** ``SRS / Q``
+(``pyyeti.srs.srs(..., eqsine=True)``) for the low-frequency sine test.
+
+**Force limit** (NASA-HDBK-7004, Scharton's RP-1403 semi-empirical method).  The shaker
+test's interface force limit ``S_FF = (M_0 C_n(f))^2 S_AA`` with ``C_n`` pyyeti's
+``frclim.sefl`` (``C`` up to the payload's fundamental ``f_0``, ``C (f_0/f)^n`` above),
+``M_0`` the payload's mass and ``S_AA`` the qualification input; the payload's fundamental
+is the lowest fixed-interface mode that carries at least 5 % of its mass as modal effective
+mass (:func:`lvctrl.model.structure.payload_checks`; a payload without one is rigid in the
+sense of the method and its limit never rolls off).  The notched input is the specification
+where the force it drives through the payload's apparent mass stays below the limit,
+``min(S_AA, S_FF / |M(f)|^2)``, and the flight's own interface force (P95/50, the isolator's
+force on the payload, ``sum m a``) is given beside the limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model.vehicle import resolve_vehicle
+from .mpe import tolerance_limit
+
+__all__ = ["LogLogSpec", "envelope", "spec_max", "WORKMANSHIP", "DURATIONS_S", "RandomSpec", "ShockSpec",
+           "ForceLimit", "Specs", "specs", "random_spec", "shock_spec", "force_limit", "payload_model", "write_specs"]
+
+#: how far above the data (dB) :func:`envelope` lets a straight line run before it breaks it
+ENVELOPE_TOLERANCE_DB = 3.0
+#: :func:`envelope` breaks its lines further only while it has fewer breakpoints than this
+ENVELOPE_MAX_BREAKPOINTS = 8
+#: test durations per axis, s (NASA-STD-7001A)
+DURATIONS_S = {"acceptance": 60.0, "protoflight": 60.0, "qualification": 120.0}
+#: the qualification and protoflight margin over the acceptance level, dB
+TEST_MARGIN_DB = 3.0
+
+
+@dataclass(frozen=True)
+class LogLogSpec:
+    """A specification of straight lines in log-log: ``level`` (g^2/Hz for a PSD, g for a
+    shock spectrum) at the breakpoints ``freq_hz``, log-log linear between them, nothing
+    outside them."""
+
+    freq_hz: np.ndarray
+    level: np.ndarray
+    unit: str = "g^2/Hz"
+
+    def __post_init__(self):
+        f, v = np.asarray(self.freq_hz, dtype=float), np.asarray(self.level, dtype=float)
+        if f.ndim != 1 or f.shape != v.shape or f.size < 1 or np.any(np.diff(f) <= 0) or np.any(~(v > 0)):
+            raise ValueError("breakpoints: got frequencies not increasing or levels not positive; allowed: "
+                             "increasing frequencies with positive levels")
+        object.__setattr__(self, "freq_hz", f)
+        object.__setattr__(self, "level", v)
+
+    @property
+    def power(self) -> bool:
+        """A PSD (a power quantity: 10 log10 dB) rather than an amplitude (20 log10)."""
+        return self.unit.endswith("/Hz")
+
+    def at(self, freq_hz) -> np.ndarray:
+        """The level at ``freq_hz`` (NaN outside the breakpoints)."""
+        f = np.asarray(freq_hz, dtype=float)
+        with np.errstate(divide="ignore"):
+            y = np.interp(np.log(f), np.log(self.freq_hz), np.log(self.level), left=np.nan, right=np.nan)
+        return np.exp(y)
+
+    def slopes_db_oct(self) -> np.ndarray:
+        """The slope of each segment, dB per octave."""
+        k = 10.0 if self.power else 20.0
+        return k * np.log10(self.level[1:] / self.level[:-1]) / np.log2(self.freq_hz[1:] / self.freq_hz[:-1])
+
+    def clipped(self, lo_hz: float, hi_hz: float) -> "LogLogSpec":
+        """The specification between ``lo_hz`` and ``hi_hz`` only (new end breakpoints on
+        its lines)."""
+        lo, hi = max(lo_hz, self.freq_hz[0]), min(hi_hz, self.freq_hz[-1])
+        inside = (self.freq_hz > lo) & (self.freq_hz < hi)
+        f = np.concatenate([[lo], self.freq_hz[inside], [hi]])
+        return LogLogSpec(f, self.at(f), self.unit)
+
+    def scaled_db(self, db: float) -> "LogLogSpec":
+        """The same shape ``db`` higher."""
+        return LogLogSpec(self.freq_hz, self.level * 10.0 ** (db / (10.0 if self.power else 20.0)), self.unit)
+
+    def grms(self) -> float:
+        """The RMS of a PSD specification over its breakpoints (the exact integral of each
+        power-law segment)."""
+        if not self.power:
+            raise ValueError("grms: the specification is not a PSD")
+        total = 0.0
+        for f1, f2, a1, a2 in zip(self.freq_hz[:-1], self.freq_hz[1:], self.level[:-1], self.level[1:]):
+            b = math.log(a2 / a1) / math.log(f2 / f1)
+            total += a1 * f1 * (math.log(f2 / f1) if abs(b + 1) < 1e-12 else ((f2 / f1) ** (b + 1) - 1) / (b + 1))
+        return math.sqrt(total)
+
+    def rows(self) -> list[list[str]]:
+        """The specification as a test engineer writes it: each breakpoint, its level and the
+        slope to the next."""
+        slopes = list(self.slopes_db_oct()) + [math.nan]
+        return [[f"{f:.1f}", f"{v:.4g}", "" if math.isnan(s) else f"{s:+.2f}"]
+                for f, v, s in zip(self.freq_hz, self.level, slopes)]
+
+
+#: NASA-STD-7001A's minimum workmanship random vibration, 20-2000 Hz (6.8 Grms)
+WORKMANSHIP = LogLogSpec(np.array([20.0, 80.0, 500.0, 2000.0]), np.array([0.01, 0.04, 0.04, 0.01]))
+
+
+def _hull_between(x, y, i, j) -> list[int]:
+    """Indices of the upper concave hull of points i..j (both kept)."""
+    hull = []
+    for k in range(i, j + 1):
+        while len(hull) >= 2:
+            a, b = hull[-2], hull[-1]
+            # drop b if it lies on or below the chord a-k
+            if (y[b] - y[a]) * (x[k] - x[a]) <= (y[k] - y[a]) * (x[b] - x[a]):
+                hull.pop()
+            else:
+                break
+        hull.append(k)
+    return hull
+
+
+def envelope(freq_hz, level, *, unit: str = "g^2/Hz", tolerance_db: float = ENVELOPE_TOLERANCE_DB,
+             max_breakpoints: int = ENVELOPE_MAX_BREAKPOINTS) -> LogLogSpec:
+    """Straight lines in log-log over the points ``(freq_hz, level)``, never below any of them.
+
+    Starts from their upper concave hull (the fewest lines that cover them) and, while a
+    point lies more than ``tolerance_db`` below the lines and fewer than
+    ``max_breakpoints`` are used, breaks the lines at the point furthest below (each piece
+    the concave hull of its points again); every breakpoint is a data point, so the
+    envelope touches the data there and covers it everywhere.
+
+    >>> e = envelope([10.0, 20.0, 40.0], [1.0, 4.0, 1.0])
+    >>> e.freq_hz.tolist(), e.level.tolist()
+    ([10.0, 20.0, 40.0], [1.0, 4.0, 1.0])
+    """
+    f, v = np.asarray(freq_hz, dtype=float), np.asarray(level, dtype=float)
+    keep = np.isfinite(v) & (v > 0)
+    f, v = f[keep], v[keep]
+    if f.size < 2:
+        raise ValueError("level: got fewer than two positive levels; allowed: a spectrum to envelope")
+    x, y = np.log(f), np.log(v)
+    k = 10.0 if unit.endswith("/Hz") else 20.0
+    breaks = _hull_between(x, y, 0, x.size - 1)
+    while len(breaks) < max_breakpoints:
+        line = np.interp(x, x[breaks], y[breaks])
+        below_db = k * (line - y) / math.log(10)
+        worst = int(np.argmax(below_db))
+        if below_db[worst] <= tolerance_db:
+            break
+        at = int(np.searchsorted(breaks, worst))
+        lo, hi = breaks[at - 1], breaks[at]
+        left, right = _hull_between(x, y, lo, worst), _hull_between(x, y, worst, hi)
+        breaks = breaks[:at - 1] + left[:-1] + right + breaks[at + 1:]
+    return LogLogSpec(f[breaks], v[breaks], unit)
+
+
+def spec_max(a: LogLogSpec, b: LogLogSpec) -> LogLogSpec:
+    """The larger of two specifications at every frequency (over the union of their spans;
+    where only one is defined, that one): breakpoints at both's and where they cross."""
+    grid = np.union1d(a.freq_hz, b.freq_hz)
+    pts = [grid[0]]
+    for f1, f2 in zip(grid[:-1], grid[1:]):
+        da = a.at([f1, f2]) if a.freq_hz[0] <= f1 and f2 <= a.freq_hz[-1] else None
+        db = b.at([f1, f2]) if b.freq_hz[0] <= f1 and f2 <= b.freq_hz[-1] else None
+        if da is not None and db is not None:
+            s1, s2 = math.log(da[0] / db[0]), math.log(da[1] / db[1])
+            if s1 * s2 < 0:  # they cross inside: a breakpoint there
+                w = s1 / (s1 - s2)
+                pts.append(math.exp(math.log(f1) + w * (math.log(f2) - math.log(f1))))
+        pts.append(f2)
+    pts = np.array(pts)
+    lv = np.fmax(a.at(pts), b.at(pts))
+    # a gap between the two spans (neither defined) has no level: the spans must touch
+    if np.any(~np.isfinite(lv)):
+        raise ValueError("spec_max: the two specifications leave a gap between their spans")
+    # drop breakpoints on a straight line
+    x, y = np.log(pts), np.log(lv)
+    keep = [0]
+    for i in range(1, x.size - 1):
+        j = keep[-1]
+        if abs(y[i] - (y[j] + (y[i + 1] - y[j]) * (x[i] - x[j]) / (x[i + 1] - x[j]))) > 1e-12:
+            keep.append(i)
+    keep.append(x.size - 1)
+    return LogLogSpec(pts[keep], lv[keep], a.unit)
+
+
+@dataclass(frozen=True)
+class RandomSpec:
+    """A random-vibration specification of one configuration (module notes)."""
+
+    design: str
+    bands_hz: np.ndarray
+    mpe_g2_hz: np.ndarray
+    envelope: LogLogSpec
+    acceptance: LogLogSpec
+    qualification: LogLogSpec
+    protoflight: LogLogSpec
+    resolved_to_hz: float
+    flights: int
+
+    def grms(self) -> dict:
+        return {"mpe_envelope": self.envelope.grms(), "acceptance": self.acceptance.grms(),
+                "qualification": self.qualification.grms(), "protoflight": self.protoflight.grms()}
+
+
+def random_spec(design: str, bands_hz, mpe_g2_hz, flights: int, *, resolved_to_hz: float,
+                margin_db: float = TEST_MARGIN_DB) -> RandomSpec:
+    """:class:`RandomSpec` from a P95/50 band spectrum (g^2/Hz per 1/3-octave band): the
+    bands of the standard's range (from 20 Hz) whose upper edge the flight model resolves
+    (``resolved_to_hz``: the environment's noise is held at 400 Hz, so it is defined to its
+    200 Hz Nyquist frequency) are enveloped; above, the workmanship minimum governs."""
+    bands, mpe = np.asarray(bands_hz, dtype=float), np.asarray(mpe_g2_hz, dtype=float)
+    use = (bands >= WORKMANSHIP.freq_hz[0] * 2 ** (-1 / 6)) & (bands * 2 ** (1 / 6) <= resolved_to_hz * (1 + 1e-9))
+    if np.count_nonzero(use) < 2:
+        raise ValueError(f"bands_hz: got {np.count_nonzero(use)} bands from 20 Hz to {resolved_to_hz:g} Hz; "
+                         "allowed: at least two (a spectrum to envelope)")
+    bands, mpe = bands[use], mpe[use]
+    env = envelope(bands, mpe)
+    acc = spec_max(env.clipped(WORKMANSHIP.freq_hz[0], WORKMANSHIP.freq_hz[-1]), WORKMANSHIP)
+    return RandomSpec(design, bands, mpe, env, acc, acc.scaled_db(margin_db), acc.scaled_db(margin_db),
+                      float(resolved_to_hz), flights)
+
+
+@dataclass(frozen=True)
+class ShockSpec:
+    """A shock specification of one configuration: the flights' P95/50 SRS plus the margin,
+    enveloped, and its sine equivalent."""
+
+    design: str
+    window_s: tuple
+    q: float
+    freq_hz: np.ndarray
+    p95_50_g: np.ndarray
+    margin_db: float
+    spec: LogLogSpec
+    flights: int
+
+    @property
+    def sine_equivalent(self) -> LogLogSpec:
+        """``SRS / Q`` of the specification (``pyyeti.srs.srs(..., eqsine=True)``), g."""
+        return LogLogSpec(self.spec.freq_hz, self.spec.level / self.q, "g")
+
+
+def shock_spec(design: str, window_s, q: float, freq_hz, seeds_g, *, margin_db: float = 3.0,
+               p: float = 0.95, confidence: float = 0.5) -> ShockSpec:
+    """:class:`ShockSpec` from every flight's SRS (flights x frequencies, g)."""
+    lim = tolerance_limit(np.asarray(seeds_g, dtype=float), p, confidence)
+    spec = envelope(freq_hz, lim * 10.0 ** (margin_db / 20.0), unit="g")
+    return ShockSpec(design, tuple(window_s), float(q), np.asarray(freq_hz, dtype=float), lim, float(margin_db),
+                     spec, int(np.shape(seeds_g)[0]))
+
+
+@dataclass(frozen=True)
+class ForceLimit:
+    """The semi-empirical force limit of the payload's shaker test (module notes)."""
+
+    c2: float
+    rolloff_n: float
+    mass_kg: float
+    f0_hz: float | None
+    freq_hz: np.ndarray = field(repr=False)
+    input_g2_hz: np.ndarray = field(repr=False)
+    limit_n2_hz: np.ndarray = field(repr=False)
+    apparent_mass_kg: np.ndarray = field(repr=False)
+    notched_g2_hz: np.ndarray = field(repr=False)
+    flight_bands_hz: np.ndarray | None = field(default=None, repr=False)
+    flight_interface_n2_hz: np.ndarray | None = field(default=None, repr=False)
+
+    def notch_depth_db(self) -> float:
+        """The deepest notch of the input, dB."""
+        return float(np.max(10 * np.log10(self.input_g2_hz / self.notched_g2_hz)))
+
+
+def payload_model(vehicle=None):
+    """The payload as a model on the shaker (:class:`lvctrl.model.structure.PayloadChecks`):
+    its own matrices on an N-DoF vehicle, else the thesis's payload component with its
+    sub-component on its spring."""
+    from ..model.structure import payload_checks, payload_from_matrices
+
+    veh = resolve_vehicle(vehicle)
+    if veh.chain is not None and veh.chain.payload is not None:
+        return payload_checks(veh.chain.payload)
+    pay = veh.payload
+    ks = (2 * math.pi * pay.sub_freq_hz) ** 2 * pay.sub_mass_kg
+    return payload_checks(payload_from_matrices(np.diag([pay.component_kg, pay.sub_mass_kg]),
+                                                [[ks, -ks], [-ks, ks]], damping_ratio=pay.sub_damping_ratio,
+                                                mode_names=["sub"]))
+
+
+def force_limit(input_spec: LogLogSpec, model, *, c2: float = 2.0, rolloff_n: float = 1.0,
+                min_share: float = 0.05, points: int = 400, flight_bands_hz=None,
+                flight_interface_n2_hz=None) -> ForceLimit:
+    """:class:`ForceLimit` of a payload ``model`` (:func:`payload_model`) under ``input_spec``
+    (g^2/Hz), by pyyeti's ``frclim.sefl`` with ``C = sqrt(c2)``.  The input is converted to
+    (m/s^2)^2/Hz with the standard gravity for the force."""
+    from ..external import pyyeti
+    from ..validation import check_positive
+
+    frclim = pyyeti("frclim")
+
+    c2 = check_positive("c2", c2)
+    rolloff_n = check_positive("rolloff_n", rolloff_n)
+    f = np.geomspace(input_spec.freq_hz[0], input_spec.freq_hz[-1], points)
+    s_aa = input_spec.at(f)
+    f0 = model.fundamental_hz(min_share)
+    c = math.sqrt(c2)
+    nfl = np.array([frclim.sefl(c, fi, math.inf if f0 is None else f0, rolloff_n) for fi in f])
+    g = 9.80665
+    limit = (model.mass_kg * nfl) ** 2 * s_aa * g ** 2
+    app = model.apparent_mass_kg(f)
+    notched = np.minimum(s_aa, limit / (np.abs(app) ** 2 * g ** 2))
+    return ForceLimit(c2, rolloff_n, model.mass_kg, f0, f, s_aa, limit, app, notched,
+                      None if flight_bands_hz is None else np.asarray(flight_bands_hz, dtype=float),
+                      None if flight_interface_n2_hz is None else np.asarray(flight_interface_n2_hz, dtype=float))
+
+
+@dataclass(frozen=True)
+class Specs:
+    """The specifications of a design and of the hard mount on the same flights."""
+
+    design: str
+    seeds: int
+    span_s: tuple
+    random: RandomSpec
+    baseline_random: RandomSpec
+    shock: ShockSpec
+    baseline_shock: ShockSpec
+    force: ForceLimit
+    baseline_force: ForceLimit
+
+    def report(self) -> list[str]:
+        """The specifications as text (what ``lvctrl specs`` prints)."""
+        lines = [f"# {self.design}: test specifications from {self.seeds} flights {self.span_s[0]:g}-"
+                 f"{self.span_s[1]:g} s (P95/50)" + ("" if self.design == "baseline" else
+                                                    ", beside the hard mount (baseline) on the same noise"),
+                 f"random vibration (NASA-STD-7001A), payload interface; the flight model resolves to "
+                 f"{self.random.resolved_to_hz:.0f} Hz, above it the workmanship minimum governs"]
+        alone = self.design == "baseline"  # the hard mount's own: one configuration
+        for r in (self.random,) + (() if alone else (self.baseline_random,)):
+            g = r.grms()
+            lines.append(f"  {r.design:<24} MPE envelope {g['mpe_envelope']:.3f} Grms; acceptance "
+                         f"{g['acceptance']:.3f} Grms (1 min/axis); qualification {g['qualification']:.3f} "
+                         f"Grms (2 min/axis); protoflight {g['protoflight']:.3f} Grms (1 min/axis)")
+        lines.append(f"  workmanship minimum {WORKMANSHIP.grms():.3f} Grms (20-2000 Hz)")
+        lines.append(f"  {self.design} acceptance breakpoints (Hz, g^2/Hz, dB/oct to the next):")
+        lines += [f"    {a:>8} {b:>10} {c:>8}" for a, b, c in self.random.acceptance.rows()]
+        lines.append(f"shock, {self.shock.window_s[0]:g}-{self.shock.window_s[1]:g} s (Q = {self.shock.q:g}, "
+                     f"P95/50 + {self.shock.margin_db:g} dB, enveloped): peak g at Hz, and the sine equivalent SRS/Q")
+        for s in (self.shock,) + (() if alone else (self.baseline_shock,)):
+            i = int(np.argmax(s.spec.level))
+            lines.append(f"  {s.design:<24} {s.spec.level[i]:9.3f} g at {s.spec.freq_hz[i]:8.2f} Hz; sine equivalent "
+                         f"{s.spec.level[i] / s.q:.3f} g; {s.spec.freq_hz.size} breakpoints")
+        fl = self.force
+        f0 = "none carrying 5 % of the mass (rigid: no roll-off)" if fl.f0_hz is None else f"{fl.f0_hz:.2f} Hz"
+        lines.append(f"force limit (semi-empirical, C^2 = {fl.c2:g}, n = {fl.rolloff_n:g}): payload "
+                     f"{fl.mass_kg:.1f} kg, fundamental {f0}")
+        for name, x in ((self.design, self.force),) + (() if alone else (("baseline", self.baseline_force),)):
+            fmax = float(np.sqrt(np.trapezoid(x.limit_n2_hz, x.freq_hz)))
+            if x.flight_interface_n2_hz is None:
+                flight = "; the flight's interface force is not recorded on an N-DoF payload"
+            else:
+                rms = np.sqrt(np.sum(_band_widths(x.flight_bands_hz) * x.flight_interface_n2_hz))
+                flight = f"; the flight's interface force P95/50 {rms:.0f} N RMS (to 200 Hz)"
+            lines.append(f"  {name:<24} limit {fmax:.0f} N RMS under the qualification input, deepest notch "
+                         f"{x.notch_depth_db():.1f} dB{flight}")
+        return lines
+
+
+def _band_widths(centres_hz) -> np.ndarray:
+    """The widths of 1/3-octave bands about their centres (base 2)."""
+    c = np.asarray(centres_hz, dtype=float)
+    return c * (2 ** (1 / 6) - 2 ** (-1 / 6))
+
+
+def specs(design, *, seeds: int = 20, span_s=(0.0, 90.0), srs_window=(80.0, 83.0), srs_q: float = 10.0,
+          shock_margin_db: float = 3.0, c2: float = 2.0, rolloff_n: float = 1.0, workers=None,
+          scheduler=None, vehicle=None, progress: bool = False) -> Specs:
+    """:class:`Specs` of ``design`` from ``seeds`` flights (and the hard mount's on the same noise).
+
+    Parameters
+    ----------
+    design : Design or path
+    seeds : int
+        Flights (noise seeds 0 .. seeds-1), at least 2.
+    span_s : (float, float)
+        The span flown, s; the random environment is taken over it.
+    srs_window : (float, float)
+        The shock window, s (staging at 81.5 s by default).
+    srs_q : float
+        The shock spectrum's quality factor.
+    shock_margin_db : float
+        The margin added to the P95/50 SRS (3 or 6 dB).
+    c2, rolloff_n : float
+        The semi-empirical force limit's ``C^2`` and roll-off exponent ``n``.
+    workers, scheduler, vehicle, progress
+        As :func:`lvctrl.studies.compare.compare`.
+    """
+    from .compare import compare
+
+    veh = resolve_vehicle(vehicle)
+    (row,) = compare([design], seeds=seeds, span_s=span_s, workers=workers, scheduler=scheduler, lateral=False,
+                     vehicle=veh,
+                     mpe=True, points_per_hold=2, srs_window=srs_window, srs_q=srs_q, progress=progress)
+    mine, base = row.mpe, row.baseline_mpe
+    top = 0.5 / veh.environment.sample_time_s  # the held noise's Nyquist frequency
+    rnd = random_spec(mine.design, mine.bands_hz, mine.band_g2_hz["payload"], mine.flights, resolved_to_hz=top)
+    brnd = random_spec("baseline", base.bands_hz, base.band_g2_hz["payload"], base.flights, resolved_to_hz=top)
+    sh = shock_spec(row.design, srs_window, srs_q, row.srs.freq_hz, row.srs.seeds_g["payload"],
+                    margin_db=shock_margin_db)
+    bsh = shock_spec("baseline", srs_window, srs_q, row.baseline_srs.freq_hz, row.baseline_srs.seeds_g["payload"],
+                     margin_db=shock_margin_db)
+    model = payload_model(veh)
+    resolved = mine.bands_hz * 2 ** (1 / 6) <= top * (1 + 1e-9)  # the flight's force where it is defined
+
+    def flight_force(e):
+        return None if e.interface_n2_hz is None else e.interface_n2_hz[resolved]
+
+    fl = force_limit(rnd.qualification, model, c2=c2, rolloff_n=rolloff_n, flight_bands_hz=mine.bands_hz[resolved],
+                     flight_interface_n2_hz=flight_force(mine))
+    bfl = force_limit(brnd.qualification, model, c2=c2, rolloff_n=rolloff_n, flight_bands_hz=base.bands_hz[resolved],
+                      flight_interface_n2_hz=flight_force(base))
+    return Specs(row.design, mine.flights, tuple(span_s), rnd, brnd, sh, bsh, fl, bfl)
+
+
+def _write_csv(path, header: list[str], rows) -> None:
+    import csv
+
+    from ..outputs import atomic_open
+
+    with atomic_open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([f"{v:.9g}" if isinstance(v, float) else v for v in row])
+
+
+def write_specs(s: Specs, directory) -> list:
+    """The specifications' tables as CSV files in ``directory`` (created if missing), each
+    written whole or not at all; their paths:
+
+    - ``<design>_random_bands.csv``: per 1/3-octave band the design's and the baseline's
+      MPE and the design's envelope, acceptance and qualification levels (g^2/Hz);
+    - ``<design>_random_spec.csv``: the breakpoints (Hz, g^2/Hz, dB/oct to the next) of each
+      level of the design and of the baseline;
+    - ``<design>_shock_spec.csv``: per natural frequency the P95/50 SRS and the enveloped
+      specification with its sine equivalent (g), design and baseline;
+    - ``<design>_force_limit.csv``: per frequency the qualification input, the force limit,
+      the payload's apparent mass and the notched input, design and baseline.
+    """
+    from pathlib import Path
+
+    folder = Path(directory)
+    folder.mkdir(parents=True, exist_ok=True)
+    name = s.design
+    out = []
+    r, b = s.random, s.baseline_random
+    path = folder / f"{name}_random_bands.csv"
+    _write_csv(path, ["band_hz", "mpe_g2_hz", "baseline_mpe_g2_hz", "envelope_g2_hz", "acceptance_g2_hz",
+                      "qualification_g2_hz"],
+               [[float(f), float(m), float(bm), float(r.envelope.at(f)), float(r.acceptance.at(f)),
+                 float(r.qualification.at(f))] for f, m, bm in zip(r.bands_hz, r.mpe_g2_hz, b.mpe_g2_hz)])
+    out.append(path)
+    path = folder / f"{name}_random_spec.csv"
+    rows = []
+    for spec in (r, b):
+        for level in ("envelope", "acceptance", "qualification", "protoflight"):
+            ll = getattr(spec, level)
+            slopes = list(ll.slopes_db_oct()) + [float("nan")]
+            rows += [[spec.design, level, float(f), float(v), float(sl), DURATIONS_S.get(level, "")]
+                     for f, v, sl in zip(ll.freq_hz, ll.level, slopes)]
+    _write_csv(path, ["configuration", "level", "freq_hz", "g2_hz", "slope_db_oct_to_next", "duration_s_per_axis"],
+               rows)
+    out.append(path)
+    path = folder / f"{name}_shock_spec.csv"
+    sh, bsh = s.shock, s.baseline_shock
+    _write_csv(path, ["freq_hz", "p95_50_g", "spec_g", "sine_equivalent_g", "baseline_p95_50_g", "baseline_spec_g"],
+               [[float(f), float(p), float(sh.spec.at(f)), float(sh.spec.at(f) / sh.q), float(bp),
+                 float(bsh.spec.at(f))] for f, p, bp in zip(sh.freq_hz, sh.p95_50_g, bsh.p95_50_g)])
+    out.append(path)
+    path = folder / f"{name}_force_limit.csv"
+    fl, bfl = s.force, s.baseline_force
+    _write_csv(path, ["freq_hz", "input_g2_hz", "limit_n2_hz", "apparent_mass_kg", "notched_g2_hz",
+                      "baseline_input_g2_hz", "baseline_limit_n2_hz", "baseline_notched_g2_hz"],
+               [[float(f), float(a), float(lim), float(abs(m)), float(n), float(ba), float(bl), float(bn)]
+                for f, a, lim, m, n, ba, bl, bn in zip(fl.freq_hz, fl.input_g2_hz, fl.limit_n2_hz,
+                                                       fl.apparent_mass_kg, fl.notched_g2_hz, bfl.input_g2_hz,
+                                                       bfl.limit_n2_hz, bfl.notched_g2_hz)])
+    out.append(path)
+    return out
