@@ -5,8 +5,8 @@ Each fenced block of output and each table of numbers in ``README.md``, ``docs/i
 it comes from, and this file re-runs it:
 
 - ``<!-- lvctrl: ARGS -->``: the command ``lvctrl ARGS`` (run in the repository, globs
-  expanded); every line of the block must be a line it prints (a block may leave lines
-  out, not change them);
+  expanded, ``{tmp}`` a temporary folder for the files it writes); every line of the block
+  must be a line it prints (a block may leave lines out, not change them);
 - ``<!-- python: EXPR -->`` and ``<!-- table: NAME -->``: an expression or a generator
   below whose text must contain every line;
 - ``<!-- verify-table: ... -->``: the verification table, cell by cell against
@@ -103,11 +103,12 @@ def _expand(args: str) -> list[str]:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("case", [c for c in ALL if c[1] == "lvctrl"], ids=_id)
-def test_printed_blocks_are_what_the_commands_print(case, capsys, monkeypatch):
+def test_printed_blocks_are_what_the_commands_print(case, capsys, monkeypatch, tmp_path):
     page, _, args, expected, line = case
     monkeypatch.chdir(ROOT)
     assert expected, f"{page.name}:{line}: an empty block"
-    assert main(_expand(args)) == 0
+    # {tmp}: where a command that writes files writes them here (the page shows out/)
+    assert main(_expand(args.replace("{tmp}", str(tmp_path)))) == 0
     out = {row.rstrip() for row in capsys.readouterr().out.splitlines()}
     missing = [row for row in expected if row not in out]
     assert not missing, f"{page.name}:{line}: lines lvctrl {args} does not print: {missing}"

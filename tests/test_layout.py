@@ -125,8 +125,9 @@ def test_no_import_circles_and_no_private_names_across_modules():
 
 
 def test_wings_import_only_downwards():
-    # model < flight < design < sim < studies < cli; validation and plotting are leaves
-    order = ["validation", "outputs", "blas", "plotting", "model", "flight", "design", "sim", "studies", "cli"]
+    # model < flight < design < sim < studies < cli; validation, external and plotting are leaves
+    order = ["validation", "outputs", "blas", "external", "plotting", "model", "flight", "design", "sim", "studies",
+             "cli"]
     src = ROOT / "src" / "lvctrl"
     import re
 
@@ -147,5 +148,5 @@ def test_wings_import_only_downwards():
             if target in ("", "__init__"):
                 continue
             assert order.index(target) <= order.index(wing), f"{rel} imports {target}"
-            if wing in ("validation", "outputs", "blas", "plotting"):
+            if wing in ("validation", "outputs", "blas", "external", "plotting"):
                 assert target in (wing, "outputs"), f"{rel} is a leaf but imports {target}"
