@@ -44,6 +44,8 @@ _PUBLIC = {
     "Vehicle": ("model.vehicle", "Vehicle"), "load_vehicle": ("model.vehicle", "load_vehicle"),
     "VerificationResult": ("sim.verify", "VerificationResult"), "verify": ("sim.verify", "verify"),
     "compare": ("studies.compare", "compare"),
+    "designer": ("designer", "designer"), "Designer": ("designer", "Designer"),
+    "specs": ("studies.specs", "specs"),
     "schedule": ("design.analysis", "schedule_design"),
     "FileFormatError": ("validation", "FileFormatError"),
 }

@@ -637,3 +637,30 @@ def spec_figures(specs, directory: str | Path | None = None) -> dict:
         out[key] = folder / f"{specs.design}_{key}.png"
         _finish(fig, out[key])
     return out
+
+
+def plot_comparison(rows, path: str | Path | None = None):
+    """A comparison (:func:`lvctrl.compare`'s rows) as bars: each design's payload and
+    sub-component RMS with their 95 % intervals over the seeds, the baseline's as a line."""
+    import numpy as np
+
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    names = [r.design for r in rows]
+    x = np.arange(len(rows))
+    base = next((r for r in rows if r.design == "baseline"), None)
+    for ax, key, label in ((axes[0], "payload_rms_g", "payload RMS (g)"),
+                           (axes[1], "sub_rms_g", "sub-component RMS (g)")):
+        mean = [r.stats[key].mean for r in rows]
+        half = [0.0 if not np.isfinite(r.stats[key].ci95) else r.stats[key].ci95 for r in rows]
+        ax.bar(x, mean, yerr=half, capsize=3, color=["C3" if r.verdict != "stable" else "C0" for r in rows])
+        if base is not None:
+            ax.axhline(base.stats[key].mean, color="k", lw=1, ls="--", label="baseline")
+            ax.legend(fontsize=8)
+        ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
+        ax.set_ylabel(label)
+        ax.grid(axis="y", alpha=0.3)
+    seeds = rows[0].seeds if rows else 0
+    fig.suptitle(f"{len(rows)} designs over {seeds} noise seeds (mean and 95 % interval; red: not stable)")
+    fig.tight_layout()
+    return _finish(fig, path)

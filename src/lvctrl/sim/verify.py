@@ -221,11 +221,13 @@ class ShockSpectrum:
             for i, f in enumerate(self.freq_hz):
                 w.writerow([f"{f:.9g}"] + [f"{v[i]:.9g}" for v in self.srs_g.values()])
 
-    def plot(self, path: str | Path) -> Path:
+    def plot(self, path: str | Path | None = None):
+        """The spectra as a figure (:func:`lvctrl.plotting.plot_srs`): returned open without a
+        ``path`` (a notebook shows it), else written there and the path returned."""
         from ..plotting import plot_srs
 
-        plot_srs(self, path)
-        return Path(path)
+        fig = plot_srs(self, path)
+        return fig if path is None else Path(path)
 
 
 @dataclass(frozen=True, eq=False)

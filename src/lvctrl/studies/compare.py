@@ -30,7 +30,7 @@ from .mpe import EnvironmentLimit, environment_limit
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "seed_verdict", "write_csv",
-           "format_table", "CSV_COLUMNS", "change_key", "passive_twin"]
+           "format_table", "CSV_COLUMNS", "change_key", "passive_twin", "plot_comparison"]
 
 
 #: The metrics a lateral run gives (what a design without a lateral controller shares).
@@ -418,3 +418,11 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
                             f"{'ok' if fl.ok else 'VIOLATED'} ({fl.floor_hz:g})"]
         body.append(row)
     return "\n".join(format_rows(head, body, markdown=markdown))
+
+
+def plot_comparison(rows: list[ComparisonRow], path=None):
+    """The comparison as a figure (:func:`lvctrl.plotting.plot_comparison`): returned open
+    without a ``path`` (a notebook shows it), else written there."""
+    from ..plotting import plot_comparison as draw
+
+    return draw(rows, path)

@@ -91,6 +91,13 @@ class EnvironmentLimit:
         """``P95/50`` and the like."""
         return f"P{100 * self.p:g}/{100 * self.confidence:g}"
 
+    def plot(self, path: str | Path | None = None, *, beside: list | None = None):
+        """The band limits as a figure (:func:`lvctrl.plotting.plot_mpe`), with the limits in
+        ``beside`` (e.g. the baseline's); returned open without a ``path``."""
+        from ..plotting import plot_mpe
+
+        return plot_mpe([self] + list(beside or ()), path)
+
 
 def environment_limit(design: str, flights: list[dict], span_s, p: float = 0.95,
                       confidence: float = 0.5) -> EnvironmentLimit:
