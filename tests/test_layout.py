@@ -127,7 +127,7 @@ def test_no_import_circles_and_no_private_names_across_modules():
 def test_wings_import_only_downwards():
     # model < flight < design < sim < studies < cli; validation, external and plotting are leaves
     order = ["validation", "outputs", "blas", "external", "plotting", "model", "flight", "design", "sim", "studies",
-             "cli"]
+             "designer_widget", "designer", "cli"]
     src = ROOT / "src" / "lvctrl"
     import re
 

@@ -11,17 +11,24 @@ NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name, written", [
-    ("design_controller.ipynb", ["nb_pid_32hz.toml", "nb_ppf_32hz.toml"]),
-    ("ndof_vehicle.ipynb", ["nb_ndof_passive_8hz.toml"]),
+@pytest.mark.parametrize("name, written, figures", [
+    # figures: root locus and Bode of the PPF and the PID, the lead-notch Bode, the flown
+    # designer result's five (PSD, spectrogram, transmission, history, lateral)
+    ("design_controller.ipynb", ["nb_pid_32hz.toml", "nb_ppf_32hz.toml"], 10),
+    # the modes over the flight, the comparison, the verification's five
+    ("ndof_vehicle.ipynb", ["nb_ndof_passive_8hz.toml"], 6),
 ])
-def test_notebook_executes(tmp_path, monkeypatch, name, written):
+def test_notebook_executes(tmp_path, monkeypatch, name, written, figures):
     monkeypatch.setenv("LVCTRL_NOTEBOOK_OUT", str(tmp_path))
     monkeypatch.setenv("MPLBACKEND", "Agg")
     nb = nbformat.read(NOTEBOOKS / name, as_version=4)
     nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
                             resources={"metadata": {"path": str(tmp_path)}}).execute()
     assert sorted(p.name for p in tmp_path.glob("*.toml")) == written
+    # every result shows itself inline: the figures are in the executed notebook
+    shown = sum("image/png" in out.get("data", {}) for cell in nb.cells if cell.cell_type == "code"
+                for out in cell.get("outputs", []))
+    assert shown >= figures, f"{name}: {shown} inline figures, expected at least {figures}"
     # the lines the README and the guide quote from this notebook are what it printed now
     from test_docs import notebook_lines
 
