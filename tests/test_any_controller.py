@@ -15,6 +15,8 @@ from lvctrl.design.controllers import build_controller, closed_loop, design_plan
 from lvctrl.design.files import design_to_toml, parse_design
 from lvctrl.design.registry import StateSpaceSpec
 
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
+
 ROOT = Path(__file__).resolve().parents[1]
 PID = ROOT / "designs" / "pid_32hz.toml"
 SPAN = (24.0, 28.0)
@@ -99,7 +101,7 @@ def test_robustness_takes_a_python_control_controller():
     from lvctrl.design import analysis
     from lvctrl.design.controllers import build_controller, load_design
 
-    d = load_design("designs/pid_32hz.toml")
+    d = load_design(str(DESIGNS / "pid_32hz.toml"))
     times = [0.0, 27.0, 80.0]
     own = analysis.robustness(d, times)
     import control
@@ -121,7 +123,7 @@ def _discrete_pid(dt, method="tustin"):
 
     from lvctrl.design.controllers import build_controller, load_design
 
-    k = build_controller(load_design("designs/pid_32hz.toml"))  # lvctrl's u = +K y
+    k = build_controller(load_design(str(DESIGNS / "pid_32hz.toml")))  # lvctrl's u = +K y
     kd = control.c2d(k, dt, method=method)
     return control.ss(kd.A, kd.B, kd.C, kd.D, dt, inputs=k.input_labels, outputs=k.output_labels)
 
@@ -132,7 +134,7 @@ def _unlimited(name="pid_32hz"):
     from lvctrl.design.controllers import load_design
     from lvctrl.design.files import ActuatorSpec
 
-    return dataclasses.replace(load_design(f"designs/{name}.toml"), actuator=ActuatorSpec(), name=f"{name}_free")
+    return dataclasses.replace(load_design(str(DESIGNS / f"{name}.toml")), actuator=ActuatorSpec(), name=f"{name}_free")
 
 
 def _hold_map_against_python_control(k: int, delay: bool):
@@ -211,7 +213,7 @@ def test_digital_controller_bad_input():
         lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 300),
                       feedback="positive")
     with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit; allowed: the 0.0025 s hold"):
-        lvctrl.verify("designs/pid_32hz.toml", lateral=False, span_s=(20.0, 21.0),
+        lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), lateral=False, span_s=(20.0, 21.0),
                       controller=_discrete_pid(1 / 4000), feedback="positive")
     with pytest.raises(ValueError, match=r"points_per_hold: got 8 with a digital controller"):
         lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 400),
@@ -267,7 +269,7 @@ def test_digital_lateral_controller_flies():
     import lvctrl
     from lvctrl.design.controllers import build_controller, load_design
 
-    d = load_design("designs/pid_32hz_rocking.toml")
+    d = load_design(str(DESIGNS / "pid_32hz_rocking.toml"))
     kl = build_controller(d, axis="lateral")
 
     def digital(dt):
@@ -294,7 +296,7 @@ def test_frozen_tools_take_a_python_control_controller_designed_for_negative_fee
     from lvctrl.design import analysis
     from lvctrl.design.controllers import closed_loop, design_plant, load_design, loop_transfer
 
-    d = load_design("designs/pid_32hz.toml")
+    d = load_design(str(DESIGNS / "pid_32hz.toml"))
     # a lead-lag compensator, negative-feedback convention, on the CM-relative accelerometer
     k = control.tf([2.0e-2 * 40.0, 2.0e-2 * 40.0 * 2 * np.pi * 10], [1.0, 2 * np.pi * 200])
     k = control.ss(k)

@@ -31,10 +31,11 @@ FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "-
 def _missing() -> str | None:
     if CHROMIUM is None:
         return "no chromium (apt-get install chromium)"
+    import importlib.util
+
     for module in ("voila", "playwright", "ipympl", "ipywidgets"):
-        try:
-            __import__(module)
-        except ImportError:
+        # found, not imported: importing ipympl would switch this process's pyplot backend
+        if importlib.util.find_spec(module) is None:
             return f"no {module}"
     return None
 

@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +17,8 @@ from lvctrl.sim.engine import noise_draws as _draws
 from lvctrl.sim.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.verify import simulate_design, verify
+
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
 VEH = lvctrl.load_vehicle()
 TS = VEH.environment.sample_time_s
@@ -36,7 +39,7 @@ def _rms(x):
     ("pid_32hz_rocking", 81.0, 82.0, 81.2),   # separation at 81.5 s, lateral control on
 ])
 def test_lateral_response_matches_solve_ivp(flight, name, t0, t1, gust_at):
-    design = lvctrl.load_design(f"designs/{name}.toml")
+    design = lvctrl.load_design(str(DESIGNS / f"{name}.toml"))
     k0, k1 = int(round(t0 / TS)), int(round(t1 / TS))
     draws = _draws(k0, k1, 0, None)
     gust = gust_for(13.0, 2.0e4, gust_at)
@@ -71,7 +74,7 @@ def test_separation_remap_keeps_zero_angular_momentum():
 
 @pytest.fixture(scope="module")
 def passive_result():
-    return verify("designs/passive_30hz.toml", span_s=(0.0, 90.0), seed=0)
+    return verify(str(DESIGNS / "passive_30hz.toml"), span_s=(0.0, 90.0), seed=0)
 
 
 def test_verify_passive_30hz_reports_envelope_and_floor(passive_result):
@@ -98,7 +101,7 @@ def test_verify_passive_30hz_reports_envelope_and_floor(passive_result):
 
 
 def test_cli_verify_prints_the_lateral_checks(capsys):
-    assert cli_main(["verify", "designs/passive_30hz.toml", "--span", "40:55"]) == 0
+    assert cli_main(["verify", str(DESIGNS / "passive_30hz.toml"), "--span", "40:55"]) == 0
     out = capsys.readouterr().out
     assert "peak payload-top displacement" in out and "25.4 mm fairing envelope: HOLDS" in out
     assert "6 Hz GN&C floor: HOLDS" in out
@@ -107,7 +110,7 @@ def test_cli_verify_prints_the_lateral_checks(capsys):
 def test_soft_isolator_violates_the_gnc_floor(tmp_path, capsys):
     # the thesis's reason for starting at 25 Hz: a 13.2 Hz axial isolator (the first LV mode)
     # puts the payload's rocking on its ring below 6 Hz
-    text = open("designs/passive_30hz.toml").read().replace("freq_hz = 30.0", "freq_hz = 13.2")
+    text = open(str(DESIGNS / "passive_30hz.toml")).read().replace("freq_hz = 30.0", "freq_hz = 13.2")
     path = tmp_path / "soft.toml"
     path.write_text(text)
     fl = isolator_floor(lvctrl.load_design(path), (0.0, 30.0), VEH)
@@ -118,7 +121,7 @@ def test_soft_isolator_violates_the_gnc_floor(tmp_path, capsys):
 
 def test_envelope_violation_is_reported():
     tight = VEH.replace(lateral=dataclasses.replace(VEH.lateral, envelope_m=1e-6))
-    res = verify("designs/passive_30hz.toml", span_s=(26.0, 28.0), vehicle=tight)
+    res = verify(str(DESIGNS / "passive_30hz.toml"), span_s=(26.0, 28.0), vehicle=tight)
     assert res.lateral.peak_payload_top_m > 1e-6 and not res.lateral.envelope_ok
 
 
@@ -126,16 +129,17 @@ def test_rocking_control_reduces_the_payload_top_motion(flight):
     k0, k1 = int(round(20.0 / TS)), int(round(30.0 / TS))
     draws = _draws(k0, k1, 5, None)
     gust = gust_for(14.0, 2.0e4, 27.0)
-    plain = simulate_design(lvctrl.load_design("designs/pid_32hz.toml"), flight, draws, 20.0, axis='lateral', gust=gust)
-    damped = simulate_design(lvctrl.load_design("designs/pid_32hz_rocking.toml"), flight, draws, 20.0, axis='lateral',
-                              gust=gust)
+    plain = simulate_design(lvctrl.load_design(str(DESIGNS / "pid_32hz.toml")), flight, draws, 20.0,
+                            axis='lateral', gust=gust)
+    damped = simulate_design(lvctrl.load_design(str(DESIGNS / "pid_32hz_rocking.toml")), flight, draws, 20.0,
+                             axis='lateral', gust=gust)
     assert _rms(damped["payload_top_m"]) < 0.6 * _rms(plain["payload_top_m"])
     assert np.max(np.abs(damped["payload_top_m"])) < np.max(np.abs(plain["payload_top_m"]))
     assert _rms(plain["actuator_n"]) == 0.0 < _rms(damped["actuator_n"])
 
 
 def test_same_seed_same_numbers(flight):
-    d = lvctrl.load_design("designs/passive_30hz.toml")
+    d = lvctrl.load_design(str(DESIGNS / "passive_30hz.toml"))
     draws = _draws(0, 800, 7, None)
     a = simulate_design(d, flight, draws, 0.0, axis='lateral')
     b = simulate_design(d, flight, _draws(0, 800, 7, None), 0.0, axis='lateral')
@@ -143,7 +147,7 @@ def test_same_seed_same_numbers(flight):
 
 
 def test_gust_lasts_half_a_period_of_the_rocking_mode():
-    d = lvctrl.load_design("designs/passive_30hz.toml")
+    d = lvctrl.load_design(str(DESIGNS / "passive_30hz.toml"))
     g = design_gust(d, VEH)
     f = lvctrl.modes([VEH.lateral.gust_start_s], isolator_hz=30.0, axis="lateral")["isolator"][0]
     assert g.duration_s == pytest.approx(0.5 / f)
@@ -151,7 +155,7 @@ def test_gust_lasts_half_a_period_of_the_rocking_mode():
 
 
 def test_unstable_lateral_loop_reports_when_it_diverged():
-    d = lvctrl.load_design("designs/passive_30hz.toml")
+    d = lvctrl.load_design(str(DESIGNS / "passive_30hz.toml"))
     # a PPF on the rocking angle with a normalised gain of 3: statically unstable
     bad = dataclasses.replace(d, lateral=LateralControl(
         sensor="rocking", controller_type="ppf",
@@ -165,7 +169,7 @@ def test_unstable_lateral_loop_reports_when_it_diverged():
 
 def test_lateral_limiter_holds_the_headroom(flight):
     # a 60 N headroom (far below the loop's demand): the sampled limiter holds |u| at it
-    d = lvctrl.load_design("designs/pid_32hz_rocking.toml")
+    d = lvctrl.load_design(str(DESIGNS / "pid_32hz_rocking.toml"))
     k0, k1 = int(round(26.0 / TS)), int(round(27.0 / TS))
     draws = _draws(k0, k1, 2, None)
     gust = gust_for(14.0, 2.0e4, 26.5)
@@ -190,7 +194,7 @@ def test_verify_keeps_each_actuator_within_half_the_limit():
     np.testing.assert_allclose(actuator_headroom(np.array([0.0, 2000.0, -6000.0, 7000.0]), 6000.0),
                                [3000.0, 2000.0, 0.0, 0.0])
     assert actuator_headroom(np.zeros(3), None) is None
-    res = verify("designs/pid_32hz_rocking.toml", span_s=(25.0, 35.0))
+    res = verify(str(DESIGNS / "pid_32hz_rocking.toml"), span_s=(25.0, 35.0))
     lat = res.lateral
     half = 0.5 * np.asarray(res.actuator_n)
     u = lat.record["actuator_n"]

@@ -124,29 +124,87 @@ def test_no_import_circles_and_no_private_names_across_modules():
     assert "underscore names taken from another module: 0" in out
 
 
-def test_wings_import_only_downwards():
-    # model < flight < design < sim < studies < cli; validation, external and plotting are leaves
-    order = ["validation", "outputs", "blas", "external", "plotting", "model", "flight", "design", "sim", "studies",
-             "designer_widget", "designer", "cli"]
-    src = ROOT / "src" / "lvctrl"
-    import re
+#: the wings in the order they may import: each only those before it (or itself); the
+#: leaves (validation, outputs, blas, external, plotting) import none of the wings
+WING_ORDER = ["validation", "outputs", "blas", "external", "plotting", "model", "flight", "design", "sim", "studies",
+              "designer_widget", "designer", "caches", "cli"]
+LEAVES = ("validation", "outputs", "blas", "external", "plotting")
 
+
+def _lvctrl_imports(path: Path, package_root: Path) -> list[tuple[int, str]]:
+    """(line, lvctrl module) of every import in ``path``, read from its syntax tree: relative
+    imports resolved against the file's package (``from .. import x``, ``from .m import y``,
+    inside functions too), absolute ``lvctrl.`` ones as written."""
+    import ast
+
+    rel = path.relative_to(package_root)
+    package = ["lvctrl", *rel.parts[:-1]]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+                names = [mod] if node.module else [f"{mod}.{a.name}" for a in node.names]
+            else:
+                names = [node.module or ""]
+            out += [(node.lineno, n) for n in names if n == "lvctrl" or n.startswith("lvctrl.")]
+        elif isinstance(node, ast.Import):
+            out += [(node.lineno, a.name) for a in node.names if a.name.startswith("lvctrl.")]
+    return out
+
+
+def _wing(module: str) -> str | None:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else None
+
+
+def test_the_import_reader_resolves_relative_imports(tmp_path):
+    # the cases a regex misses: "from .. import x", a bare "from . import y", imports in functions
+    pkg = tmp_path / "lvctrl" / "sim"
+    pkg.mkdir(parents=True)
+    (pkg / "m.py").write_text("from .. import plotting\nfrom . import engine\n\n\ndef f():\n"
+                              "    from ..studies import runs\n")
+    got = sorted(m for _, m in _lvctrl_imports(pkg / "m.py", tmp_path / "lvctrl"))
+    assert got == ["lvctrl.plotting", "lvctrl.sim.engine", "lvctrl.studies"]
+
+
+def test_wings_import_only_downwards():
+    # model < flight < design < sim < studies < designer < cli; validation, outputs, blas,
+    # external and plotting are leaves
+    src = ROOT / "src" / "lvctrl"
     for path in src.rglob("*.py"):
         rel = path.relative_to(src)
         wing = rel.parts[0].removesuffix(".py")
-        if wing == "__init__" or wing == "data":
+        if wing in ("__init__", "data"):
             continue
-        text = path.read_text()
-        for m in re.finditer(r"^\s*from (\.+)([a-z_]*)", text, flags=re.M):
-            dots, name = len(m.group(1)), m.group(2)
-            if len(rel.parts) == 1:  # a top-level module
-                target = name.split(".")[0]
-            elif dots == 1:
-                target = wing
-            else:
-                target = name.split(".")[0]
-            if target in ("", "__init__"):
+        for line, module in _lvctrl_imports(path, src):
+            target = _wing(module)
+            if target in (None, "__init__"):
                 continue
-            assert order.index(target) <= order.index(wing), f"{rel} imports {target}"
-            if wing in ("validation", "outputs", "blas", "external", "plotting"):
-                assert target in (wing, "outputs"), f"{rel} is a leaf but imports {target}"
+            if not ((src / target).is_dir() or (src / f"{target}.py").is_file()):
+                continue  # "from . import __version__": a name of the package, not a wing
+            assert target in WING_ORDER, f"{rel}:{line} imports {module}, a wing the order does not know"
+            assert WING_ORDER.index(target) <= WING_ORDER.index(wing), f"{rel}:{line} imports {target}"
+            if wing in LEAVES:
+                assert target in (wing, "outputs"), f"{rel}:{line} is a leaf but imports {target}"
+
+
+def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):
+    from lvctrl.flight import ascent
+    from lvctrl.sim import engine, verify
+
+    monkeypatch.setenv("LVCTRL_CACHE_DIR", str(tmp_path))
+    design = ROOT / "designs" / "pid_32hz.toml"
+    warm = lvctrl.verify(design, span_s=(20.0, 21.0))
+    assert engine._EDGE_CACHE and verify._SHARED  # noqa: SLF001 - reading what the call must clear
+    lvctrl.flight.ascent.fly(t_end=30.0)  # a flight into the (temporary) disk cache
+    assert list(tmp_path.glob("flight-*.npz"))
+    n = lvctrl.clear_caches(disk=True)
+    assert n > 5 and not engine._EDGE_CACHE and not verify._SHARED  # noqa: SLF001
+    assert not list(tmp_path.glob("flight-*.npz"))
+    assert ascent.fly.__module__ == "lvctrl.flight.ascent"
+    cold = lvctrl.verify(design, span_s=(20.0, 21.0))
+    for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n"):
+        assert getattr(cold, key) == getattr(warm, key), key
+    assert cold.lateral.peak_payload_top_m == warm.lateral.peak_payload_top_m

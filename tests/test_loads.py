@@ -1,10 +1,14 @@
 """Launch-loads statistics: the shock response spectrum and the maximax PSD (issue 14)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import scipy.signal
 
 from lvctrl.sim.metrics import maximax_psd, psd, srs, srs_filter, srs_frequencies
+
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
 
 def test_srs_filter_is_the_oscillator_for_an_input_linear_between_samples():
@@ -98,7 +102,7 @@ def test_verify_srs_over_a_window_and_the_command(tmp_path):
     from lvctrl.cli import main
     from lvctrl.sim.metrics import SRS_TOP_HZ, srs_lead_s
 
-    r = lvctrl.verify("designs/pid_32hz.toml", span_s=(70.0, 84.0), lateral=False, srs_window=(80.0, 83.0))
+    r = lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=(70.0, 84.0), lateral=False, srs_window=(80.0, 83.0))
     shock = r.srs(q=10.0)
     assert shock.resolved and shock.records_hz == 6400.0 and shock.window_s == (80.0, 83.0)
     t, _ = r.shock_records["payload"]
@@ -114,9 +118,9 @@ def test_verify_srs_over_a_window_and_the_command(tmp_path):
     assert not np.allclose(alone, shock.srs_g["payload"])
     assert shock.freq_hz[0] == 5.0 and SRS_TOP_HZ / 2 ** (1 / 12) < shock.freq_hz[-1] <= SRS_TOP_HZ
     # without dense records the spectrum of the mid-hold samples says it is not the flight's
-    plain = lvctrl.verify("designs/pid_32hz.toml", span_s=(70.0, 84.0), lateral=False).srs((80.0, 83.0))
+    plain = lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=(70.0, 84.0), lateral=False).srs((80.0, 83.0))
     assert not plain.resolved and "off the flight's by up to 30 %" in plain.note
-    rc = main(["verify", "designs/pid_32hz.toml", "--span", "70:84", "--no-lateral", "--srs", "80:83",
+    rc = main(["verify", str(DESIGNS / "pid_32hz.toml"), "--span", "70:84", "--no-lateral", "--srs", "80:83",
                "--json", str(tmp_path / "r.json"), "--srs-csv", str(tmp_path / "s.csv"),
                "--plot", str(tmp_path / "fig")])
     assert rc == 0
@@ -171,12 +175,12 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     from lvctrl.studies.mpe import tolerance_limit
 
     span = (25.0, 40.0)
-    rows = compare(["designs/pid_32hz.toml"], seeds=3, span_s=span, workers=1, lateral=False, mpe=True)
+    rows = compare([str(DESIGNS / "pid_32hz.toml")], seeds=3, span_s=span, workers=1, lateral=False, mpe=True)
     lim = rows[0].mpe
     assert lim.flights == 3 and lim.label == "P95/50" and rows[0].baseline_mpe.design == "baseline"
     levels, rms = [], []
     for s in range(3):
-        r = lvctrl.verify("designs/pid_32hz.toml", span_s=span, seed=s, lateral=False)
+        r = lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=span, seed=s, lateral=False)
         f, p = r.psd("payload")
         levels.append(band_average(f, p, third_octave_bands()))
         rms.append(r.payload_rms_g)
@@ -184,14 +188,14 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     assert lim.rms_g["payload"] == pytest.approx(float(tolerance_limit(rms)), rel=1e-9)
     assert np.all(lim.maximax_g2_hz["payload"] > lim.band_g2_hz["payload"])
     out = tmp_path / "mpe.csv"
-    assert main(["compare", "designs/pid_32hz.toml", "--seeds", "2", "--span", "25:30", "--workers", "1",
+    assert main(["compare", str(DESIGNS / "pid_32hz.toml"), "--seeds", "2", "--span", "25:30", "--workers", "1",
                  "--no-lateral", "--quiet", "--mpe", "--mpe-csv", str(out)]) == 0
     assert out.read_text().splitlines()[0].startswith("design,component,band_hz,limit,flights")
     capsys.readouterr()
-    assert main(["compare", "designs/pid_32hz.toml", "--mpe-csv", str(out)]) == 2
+    assert main(["compare", str(DESIGNS / "pid_32hz.toml"), "--mpe-csv", str(out)]) == 2
     assert "--mpe-csv, --mpe-plot: given without --mpe" in capsys.readouterr().err
     with pytest.raises(ValueError, match=r"--seeds: got 1; allowed: at least 2 with --mpe"):
-        compare(["designs/pid_32hz.toml"], seeds=1, span_s=span, workers=1, lateral=False, mpe=True)
+        compare([str(DESIGNS / "pid_32hz.toml")], seeds=1, span_s=span, workers=1, lateral=False, mpe=True)
 
 
 @pytest.mark.slow
@@ -213,7 +217,7 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
     from lvctrl.sim.verify import simulate_designs
 
     veh = lvctrl.load_vehicle()
-    design = lvctrl.load_design(f"designs/{name}.toml")
+    design = lvctrl.load_design(str(DESIGNS / f"{name}.toml"))
     k0, k1 = int(round(window[0] * 400)), int(round(window[1] * 400))
     flight, samples = span_flight(veh, k0, k1)
     draws = noise_draws(k0, k1, 0, None)
@@ -250,14 +254,14 @@ def test_romberg_weights_and_the_fine_records():
     # above the 200 Hz the mid-hold samples reach
     import lvctrl
 
-    r = lvctrl.verify("designs/baseline.toml", span_s=(10.0, 20.0), lateral=False, points_per_hold=8)
+    r = lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 20.0), lateral=False, points_per_hold=8)
     assert r.sample_rate_hz == 3200.0 and r.accel_g["payload"].size == 8 * 4000
     np.testing.assert_allclose(np.diff(r.t_s), 1 / 3200.0, rtol=1e-9)
     f, p = r.psd("payload", nperseg=4096)
     band = (f > 150) & (f < 400)
     assert 195.0 < f[band][np.argmax(p[band])] < 230.0
     with pytest.raises(ValueError, match=r"points_per_hold: got 3; allowed: 1, 2, 4, 8, 16, 32"):
-        lvctrl.verify("designs/baseline.toml", span_s=(10.0, 11.0), points_per_hold=3)
+        lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 11.0), points_per_hold=3)
 
 
 def test_studies_take_the_continuous_rms_too():
@@ -267,9 +271,9 @@ def test_studies_take_the_continuous_rms_too():
     from lvctrl.studies.compare import compare
 
     span = (25.0, 30.0)
-    rows = compare(["designs/passive_30hz.toml"], seeds=2, span_s=span, workers=1, lateral=False,
+    rows = compare([str(DESIGNS / "passive_30hz.toml")], seeds=2, span_s=span, workers=1, lateral=False,
                    points_per_hold=8)
-    each = [lvctrl.verify("designs/passive_30hz.toml", span_s=span, seed=s, lateral=False, points_per_hold=8)
+    each = [lvctrl.verify(str(DESIGNS / "passive_30hz.toml"), span_s=span, seed=s, lateral=False, points_per_hold=8)
             for s in range(2)]
     assert rows[0].payload_rms_g.mean == pytest.approx(np.mean([r.payload_rms_g for r in each]), rel=1e-12)
     base = np.array([r.baseline_payload_rms_g for r in each])
@@ -287,9 +291,9 @@ def test_compare_srs_is_each_seeds_verify_srs(capsys):
     from lvctrl.studies.compare import compare
 
     span, window = (78.0, 84.0), (80.0, 83.0)
-    rows = compare(["designs/pid_32hz.toml"], seeds=2, span_s=span, workers=1, lateral=False,
+    rows = compare([str(DESIGNS / "pid_32hz.toml")], seeds=2, span_s=span, workers=1, lateral=False,
                    srs_window=window)
-    each = [lvctrl.verify("designs/pid_32hz.toml", span_s=span, seed=s, lateral=False, srs_window=window).srs()
+    each = [lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=span, seed=s, lateral=False, srs_window=window).srs()
             for s in range(2)]
     got = rows[0].srs
     np.testing.assert_allclose(got.freq_hz, each[0].freq_hz)
@@ -299,10 +303,10 @@ def test_compare_srs_is_each_seeds_verify_srs(capsys):
     base = rows[0].baseline_srs
     np.testing.assert_allclose(base.mean_g["payload"],
                                np.mean([e.srs_g["baseline_payload"] for e in each], axis=0), rtol=1e-9)
-    assert main(["compare", "designs/pid_32hz.toml", "--seeds", "2", "--span", "78:84", "--workers", "1",
+    assert main(["compare", str(DESIGNS / "pid_32hz.toml"), "--seeds", "2", "--span", "78:84", "--workers", "1",
                  "--no-lateral", "--quiet", "--srs", "80:83"]) == 0
     assert "payload SRS peak g" in capsys.readouterr().out
-    assert main(["compare", "designs/pid_32hz.toml", "--span", "78:84", "--srs", "70:83"]) == 2
+    assert main(["compare", str(DESIGNS / "pid_32hz.toml"), "--span", "78:84", "--srs", "70:83"]) == 2
     assert "--srs: got 70:83 s; allowed: START < END inside the verified span 78:84 s" in capsys.readouterr().err
 
 
@@ -314,8 +318,8 @@ def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
     from lvctrl.studies.compare import compare
 
     kw = dict(seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False, mpe=True)
-    fine = compare(["designs/passive_30hz.toml"], points_per_hold=8, **kw)[0].mpe
-    mid = compare(["designs/passive_30hz.toml"], **kw)[0].mpe
+    fine = compare([str(DESIGNS / "passive_30hz.toml")], points_per_hold=8, **kw)[0].mpe
+    mid = compare([str(DESIGNS / "passive_30hz.toml")], **kw)[0].mpe
     # the mid-hold samples' bands stop at the 160 Hz band (its upper edge below 200 Hz); the
     # 3200 Hz records' reach the 1250 Hz band
     assert mid.bands_hz[-1] == pytest.approx(157.5, abs=0.1) and fine.bands_hz[-1] == pytest.approx(1260, abs=1)
@@ -337,7 +341,7 @@ def test_points_in_a_saturated_hold_are_the_saturated_loops():
     from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
 
     veh = lvctrl.load_vehicle()
-    design = lvctrl.load_design("designs/pid_32hz.toml")
+    design = lvctrl.load_design(str(DESIGNS / "pid_32hz.toml"))
     k0, k1 = int(80.0 * 400), int(84.0 * 400)
     flight, samples = span_flight(veh, k0, k1)
     model = AxialModel(design, veh)

@@ -1,6 +1,8 @@
 """The LQG's Kalman filter with the sensor/process-noise cross-covariance solved exactly
 (issue 13, item 7)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import scipy.linalg
@@ -8,9 +10,11 @@ import scipy.linalg
 from lvctrl.design.controllers import design_plant, load_design
 from lvctrl.design.registry import kalman_gain
 
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
+
 
 def _filter_problem():
-    design = load_design("designs/lqg_32hz.toml")
+    design = load_design(str(DESIGNS / "lqg_32hz.toml"))
     plant = design_plant(design)
     spec = design.controller
     row = plant.output_labels.index("payload_accel_m_s2" if "payload_accel_m_s2" in plant.output_labels
@@ -55,7 +59,7 @@ def test_lqg_controller_is_built_on_the_exact_gain():
     import lvctrl
     from lvctrl.design.controllers import build_controller
 
-    design = load_design("designs/lqg_32hz.toml")
+    design = load_design(str(DESIGNS / "lqg_32hz.toml"))
     k = build_controller(design)
     a, c, g, d_w, qn, rn = _filter_problem()
     ell, _ = kalman_gain(a, c, g, d_w, qn, rn)

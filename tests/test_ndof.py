@@ -5,6 +5,7 @@ payload from its own matrices, the verifier against solve_ivp, and the file's er
 import copy
 import tomllib
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,6 +23,8 @@ from lvctrl.sim.metrics import rmsg
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.verify import simulate_design
 from lvctrl.validation import FileFormatError
+
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
 THESIS = tomllib.loads((resources.files("lvctrl") / "data" / "thesis.toml").read_text())
 
@@ -69,7 +72,7 @@ def test_thesis_as_five_dof_file_gives_the_five_dof_numbers(five):
     m5 = lvctrl.modes(t, isolator_hz=29.0, vehicle=five)
     assert m5.labels == m0.labels == ("lv1", "lv2", "isolator", "sub")
     assert _rel(m0.freq_hz, m5.freq_hz) <= 1e-12
-    d = load_design("designs/pid_32hz.toml")
+    d = load_design(str(DESIGNS / "pid_32hz.toml"))
     r0 = lvctrl.verify(d, span_s=(20.0, 30.0), seed=2, lateral=False)
     r5 = lvctrl.verify(d, span_s=(20.0, 30.0), seed=2, vehicle=five)
     for key in ("payload_rms_g", "sub_rms_g", "baseline_payload_rms_g", "peak_stroke_m", "actuator_rms_n"):
@@ -221,7 +224,7 @@ def test_verify_on_n_dof_vehicles_agrees_with_solve_ivp(n_dof, transonic):
     flight = fly(veh, t_end=transonic[1] + 0.01)
     k0, k1 = int(round(transonic[0] * 400)), int(round(transonic[1] * 400))
     draws = noise_draws(k0, k1, 0, None)
-    design = load_design("designs/pid_32hz.toml")
+    design = load_design(str(DESIGNS / "pid_32hz.toml"))
     fast = simulate_design(design, flight, draws, transonic[0])
     ref = reference_simulation(design, flight, draws, transonic[0], rtol=1e-10, atol=1e-12)
     for name in ("a_payload_m_s2", "a_sub_m_s2", "a_inert1_m_s2", "stroke_m", "actuator_n"):
@@ -237,7 +240,7 @@ def test_craig_bampton_example_agrees_with_solve_ivp():
     flight = fly(veh, t_end=window[1] + 0.01)
     draws = noise_draws(int(window[0] * 400), int(window[1] * 400), 1, None)
     for name in ("passive_30hz", "pid_32hz"):
-        design = load_design(f"designs/{name}.toml")
+        design = load_design(str(DESIGNS / f"{name}.toml"))
         fast = simulate_design(design, flight, draws, window[0])
         ref = reference_simulation(design, flight, draws, window[0], rtol=1e-10, atol=1e-12)
         for rec in ("a_payload_m_s2", "a_deck_m_s2", "a_sub_m_s2", "a_fairing_m_s2", "stroke_m"):
@@ -249,7 +252,7 @@ def test_a_sensor_on_any_output():
     import dataclasses
 
     veh = load_vehicle("ndof")
-    d = load_design("designs/pid_32hz.toml")
+    d = load_design(str(DESIGNS / "pid_32hz.toml"))
     deck = dataclasses.replace(d, sensor=dataclasses.replace(d.sensor, kind="output", output_name="a_deck_m_s2"))
     r = lvctrl.verify(deck, span_s=(20.0, 22.0), seed=1, vehicle=veh)
     own = lvctrl.verify(d, span_s=(20.0, 22.0), seed=1, vehicle=veh)
@@ -355,7 +358,7 @@ def test_frozen_analysis_on_an_n_dof_vehicle():
     from lvctrl.design import analysis
 
     veh = load_vehicle("ndof")
-    d = load_design("designs/pid_32hz.toml")
+    d = load_design(str(DESIGNS / "pid_32hz.toml"))
     rows = analysis.pole_table(d, vehicle=veh)
     labels = {r.label for r in rows} - {"ctrl"}
     assert labels == set(veh.axial_layout.mode_labels)  # every plant mode found, by its label

@@ -45,7 +45,7 @@ _PUBLIC = {
     "VerificationResult": ("sim.verify", "VerificationResult"), "verify": ("sim.verify", "verify"),
     "compare": ("studies.compare", "compare"),
     "designer": ("designer", "designer"), "Designer": ("designer", "Designer"),
-    "specs": ("studies.specs", "specs"),
+    "specs": ("studies.specs", "specs"), "clear_caches": ("caches", "clear_caches"),
     "schedule": ("design.analysis", "schedule_design"),
     "FileFormatError": ("validation", "FileFormatError"),
 }

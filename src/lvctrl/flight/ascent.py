@@ -482,6 +482,22 @@ def _cache_dir() -> Path | None:
     return (Path(base) if base else Path.home() / ".cache") / "lvctrl"
 
 
+def clear_flight_cache() -> int:
+    """Delete the flights kept in the user's cache (:func:`_cache_dir`'s ``flight-*.npz``);
+    the number of files deleted."""
+    folder = _cache_dir()
+    if folder is None or not folder.is_dir():
+        return 0
+    n = 0
+    for path in folder.glob("flight-*.npz"):
+        try:
+            path.unlink()
+            n += 1
+        except FileNotFoundError:  # another process removed it first
+            pass
+    return n
+
+
 def _cache_key(veh: Vehicle, t_end: float, rtol: float, atol: float) -> str:
     """A digest of everything a flight depends on: the vehicle (not where it was read
     from), ``t_end`` and the tolerances, the code of :data:`_FLIGHT_CODE`, numpy's and

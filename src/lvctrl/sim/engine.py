@@ -327,6 +327,10 @@ def clear_edge_cache() -> None:
     """Forget the kept edge transitions (a later run computes them again)."""
     _EDGE_CACHE.clear()
 
+
+#: what :func:`lvctrl.caches.clear_caches` calls in this module (besides its lru caches)
+clear_module_caches = clear_edge_cache
+
 #: the records' points per hold lvctrl takes (1: the middle; more: powers of two)
 POINTS_PER_HOLD = (1, 2, 4, 8, 16, 32)
 

@@ -530,6 +530,12 @@ _SHARED: collections.OrderedDict = collections.OrderedDict()
 _SHARED_MAX = 32
 
 
+def clear_module_caches() -> None:
+    """Forget the runs shared across verifications (the baselines, the lateral runs);
+    :func:`lvctrl.caches.clear_caches` calls it."""
+    _SHARED.clear()
+
+
 def _shared_run(key, run):
     """``run()``, remembered under ``key`` (None: not shared) for the rest of the session:
     the baseline on a seed and vehicle, a lateral run that depends on the isolator only."""
