@@ -21,8 +21,9 @@ from threadpoolctl import threadpool_limits
 
 import lvctrl
 from lvctrl.sim.axial import AxialModel
-from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
+from lvctrl.sim.engine import simulate_many
 from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.samples import noise_draws, span_flight
 
 ROOT = Path(__file__).resolve().parents[1]
 

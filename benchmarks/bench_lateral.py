@@ -20,10 +20,10 @@ import numpy as np
 
 import lvctrl
 from lvctrl.flight.ascent import fly
-from lvctrl.sim.engine import flight_samples
-from lvctrl.sim.engine import noise_draws as _draws
 from lvctrl.sim.lateral import LateralModel, design_gust
 from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.samples import flight_samples
+from lvctrl.sim.samples import noise_draws as _draws
 from lvctrl.sim.verify import simulate_design
 
 ROOT = Path(__file__).resolve().parents[1]

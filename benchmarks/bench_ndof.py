@@ -26,7 +26,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
 from lvctrl.model.vehicle import split_inert
-from lvctrl.sim.engine import clear_edge_cache
+from lvctrl.sim.edges import clear_edge_cache
 from lvctrl.sim.kernels import BACKEND
 
 ROOT = Path(__file__).resolve().parents[1]

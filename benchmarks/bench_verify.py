@@ -30,11 +30,12 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
 from lvctrl.flight.ascent import fly
-from lvctrl.sim.engine import clear_edge_cache, flight_samples
-from lvctrl.sim.engine import noise_draws as _draws
+from lvctrl.sim.edges import clear_edge_cache
 from lvctrl.sim.kernels import BACKEND
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
 from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.samples import flight_samples
+from lvctrl.sim.samples import noise_draws as _draws
 from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -402,9 +402,10 @@ def test_a_digital_period_of_several_holds_holds_its_force_and_approaches_the_co
     # away from the continuous controller's, further at 100 Hz than at 200 Hz
     from lvctrl.design.registry import StateSpaceSpec
     from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import noise_draws, simulate_law, span_flight
+    from lvctrl.sim.engine import simulate_law
     from lvctrl.sim.loop import OPEN_LOOP
     from lvctrl.sim.sampled import PeriodLaw
+    from lvctrl.sim.samples import noise_draws, span_flight
 
     design = _unlimited()
     veh = lvctrl.load_vehicle()

@@ -212,8 +212,9 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
     # payload RMS is 2 % high
     import lvctrl
     from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
+    from lvctrl.sim.engine import simulate_many
     from lvctrl.sim.reference import reference_simulation
+    from lvctrl.sim.samples import noise_draws, span_flight
     from lvctrl.sim.verify import simulate_designs
 
     veh = lvctrl.load_vehicle()
@@ -243,7 +244,7 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
 
 
 def test_romberg_weights_and_the_fine_records():
-    from lvctrl.sim.engine import romberg_weights
+    from lvctrl.sim.hold import romberg_weights
 
     # exact for polynomials to degree 2 log2(K) + 1 on [0, 1]
     for k in (2, 4, 8, 16):
@@ -338,7 +339,8 @@ def test_points_in_a_saturated_hold_are_the_saturated_loops():
     # j T / K); the point at T/2 must be the engine's saturated mid-hold record
     import lvctrl
     from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import noise_draws, simulate_many, span_flight
+    from lvctrl.sim.engine import simulate_many
+    from lvctrl.sim.samples import noise_draws, span_flight
 
     veh = lvctrl.load_vehicle()
     design = lvctrl.load_design(str(DESIGNS / "pid_32hz.toml"))
@@ -363,7 +365,7 @@ def test_hold_mean_square_rows_are_van_loans_integral():
     # stable systems with modes to 250 Hz (above the hard mount's 209 Hz) and a feedthrough
     import scipy.linalg
 
-    from lvctrl.sim.engine import mean_square_rows, mean_square_step
+    from lvctrl.sim.hold import mean_square_rows, mean_square_step
 
     rng = np.random.default_rng(3)
     ts, n, m = 1 / 400, 8, 3

@@ -18,9 +18,9 @@ from lvctrl.model.axial import AxialChain
 from lvctrl.model.modes import chain_modes
 from lvctrl.model.structure import chain_from_dict, layout_from_spec, payload_from_matrices
 from lvctrl.model.vehicle import load_vehicle, split_inert, vehicle_from_dict
-from lvctrl.sim.engine import noise_draws
 from lvctrl.sim.metrics import rmsg
 from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.samples import noise_draws
 from lvctrl.sim.verify import simulate_design
 from lvctrl.validation import FileFormatError
 

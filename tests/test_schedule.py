@@ -53,8 +53,9 @@ def test_a_schedule_flies_as_solve_ivp_of_the_same_time_varying_loop(mode, point
     # (rtol 1e-10) with the controller taken at every instant it asks for; the RMS within
     # 0.1 %
     from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import noise_draws, simulate, span_flight
+    from lvctrl.sim.engine import simulate
     from lvctrl.sim.reference import reference_simulation
+    from lvctrl.sim.samples import noise_draws, span_flight
 
     d = lvctrl.load_design(PPF)
     sched = dataclasses.replace(d, schedule=tuple(SchedulePoint(t, _moved(d, f)) for t, f in points),

@@ -11,9 +11,9 @@ import lvctrl
 from lvctrl.design.controllers import load_design
 from lvctrl.flight.ascent import fly
 from lvctrl.sim.axial import AxialModel
-from lvctrl.sim.engine import noise_draws as _draws
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
 from lvctrl.sim.reference import reference_simulation
+from lvctrl.sim.samples import noise_draws as _draws
 from lvctrl.sim.verify import simulate_design, verify
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -40,7 +40,7 @@ from ..model.massprops import COMPONENTS, component_masses
 from ..model.plant import output_matrices, plant_matrices
 from ..model.structure import AxialLayout, reduction
 from ..model.vehicle import Vehicle
-from .loop import OPEN_LOOP, Coefficients, VibrationModel, assemble_loop, loop_force
+from .loop import OPEN_LOOP, Coefficients, LoopMatrices, VibrationModel, assemble_loop, loop_force
 
 __all__ = ["AxialModel", "stage_change_map", "RECORD", "record_names"]
 
@@ -123,7 +123,7 @@ class AxialModel(VibrationModel):
         return lay.spring_matrix(k), lay.spring_matrix(c), lay.placement()
 
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
-                 saturation: bool = False) -> dict:
+                 saturation: bool = False) -> LoopMatrices:
         """Closed-loop (A, B) and the record matrices (Cr, Dr) for ``coef``.
 
         Two exact forms of the same equations.  Direct (``scaled=False``): the
@@ -137,10 +137,11 @@ class AxialModel(VibrationModel):
 
         Returns
         -------
-        dict with ``A``, ``B`` (inputs w_M, w_A, T, D), ``Cr``, ``Dr`` (the
-        :data:`RECORD` rows), ``Lz``, ``Lu`` (the unsaturated actuator force
-        ``Lz z + Lu u``) and, with ``saturation``, ``A_sat``, ``B_sat``, ``Cr_sat``,
-        ``Dr_sat`` (a fifth input: the actuator force, for saturated holds).
+        LoopMatrices
+            ``a``, ``b`` (inputs w_M, w_A, T, D), ``cr``, ``dr`` (the :data:`RECORD` rows),
+            ``lz``, ``lu`` (the unsaturated actuator force ``lz z + lu u``) and, with
+            ``saturation``, ``a_sat``, ``b_sat``, ``cr_sat``, ``dr_sat`` (a fifth input: the
+            actuator force, for saturated holds).
         """
         ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg, coef.stage_index)
         n, ix = self.n, self.idx
@@ -160,7 +161,7 @@ class AxialModel(VibrationModel):
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
                                   rates, record, saturation=saturation, t_s=coef.t_s, plant=(ap, bp, cp, dp))
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
+    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[LoopMatrices]:
         """:meth:`matrices` (closed loop, no saturation) at many coefficients at once.
 
         The same loop algebra (:func:`lvctrl.sim.loop.loop_force`,
@@ -184,8 +185,7 @@ class AxialModel(VibrationModel):
                                      self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)
         b = b[..., :4]
         cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
-        return [{"A": a[i], "B": b[i], "Cr": cr[i], "Dr": dr[i], "Lz": lz[i], "Lu": lu[i]}
-                for i in range(e)]
+        return [LoopMatrices(a[i], b[i], cr[i], dr[i], lz[i], lu[i]) for i in range(e)]
 
     def _plants(self, masses: np.ndarray, stages, g0: float):
         """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5), the

@@ -82,7 +82,7 @@ def _force(z, u, lz, q):
 def _hold_factors(lam, cl, dc, cm):
     """The hold's mean-square factors, shared by every seed: ``cm = cl + lam dc`` from the
     block's left factors ``cl`` and their change to its end ``dc`` ((n + m, c), c = o G;
-    :func:`lvctrl.sim.engine.mean_square_rows`)."""
+    :func:`lvctrl.sim.hold.mean_square_rows`)."""
     for k in range(cm.shape[0]):
         for i in range(cm.shape[1]):
             cm[k, i] = cl[k, i] + lam * dc[k, i]

@@ -58,10 +58,12 @@ from ..model.modes import MODE_LABELS, modes
 from ..model.vehicle import Vehicle
 from ..outputs import number
 from .axial import stage_change_map
-from .engine import FlightSamples, SimulationRecord, simulate_many
-from .loop import OPEN_LOOP, Coefficients, VibrationModel
+from .engine import simulate_many
+from .loop import OPEN_LOOP, Coefficients, LoopMatrices, VibrationModel
 from .metrics import rmsg, run_metrics
+from .records import SimulationRecord
 from .sampled import SampledModel
+from .samples import FlightSamples
 
 __all__ = ["LateralModel", "lateral_model", "design_gust", "LATERAL_RECORD", "actuator_headroom", "fly_lateral",
            "fly_lateral_many",
@@ -117,8 +119,9 @@ class LateralModel(VibrationModel):
                                     vehicle=self.vehicle)
 
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
-                 saturation: bool = False) -> dict:
-        """Closed-loop ``A``, ``B``, the record rows ``Cr``, ``Dr`` and the force ``Lz z + Lu u``.
+                 saturation: bool = False) -> LoopMatrices:
+        """Closed-loop ``A``, ``B``, the record rows ``Cr``, ``Dr`` and the force ``Lz z + Lu u``
+        (:class:`~lvctrl.sim.loop.LoopMatrices`).
 
         The chain is taken at ``coef.t_s``.  With ``saturation``, also ``A_sat``,
         ``B_sat``, ``Cr_sat``, ``Dr_sat``: the same with the differential force held
@@ -127,18 +130,18 @@ class LateralModel(VibrationModel):
         the scales multiplying their outputs, held inputs ``w`` (what
         :mod:`lvctrl.sim.reference` integrates).
         """
-        return {k: v[0] for k, v in self._stacked([coef], scaled, saturation).items()}
+        return self._stacked([coef], scaled, saturation).at(0)
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
+    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[LoopMatrices]:
         """:meth:`matrices` at every edge at once: the mass properties, chains and plants of
         all the instants stacked (:func:`~lvctrl.model.inertia.lateral_properties_many`,
         :func:`~lvctrl.model.lateral.chain_arrays`), then the shared loop algebra."""
         if not coefs:
             return []
         out = self._stacked(coefs, scaled, False)
-        return [{k: v[i] for k, v in out.items()} for i in range(len(coefs))]
+        return [out.at(i) for i in range(len(coefs))]
 
-    def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> dict:
+    def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> LoopMatrices:
         """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
         props = lateral_properties_many([c.t_s for c in coefs], self.vehicle)
         chains = chain_arrays(props, isolator_hz=self.design.isolator.freq_hz,

@@ -25,13 +25,14 @@ names of what it records.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from ..flight.environment import filter_state_space
 
-__all__ = ["Coefficients", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP", "sensor_rows"]
+__all__ = ["Coefficients", "LoopMatrices", "HoldMaps", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP",
+           "sensor_rows"]
 
 #: Pass as a model's ``controller`` for the loop without a controller (``None`` means the
 #: design's own): the open loop a digital controller closes (:mod:`lvctrl.sim.sampled`).
@@ -70,6 +71,65 @@ class Coefficients:
             return 0.0, 0.0
         return (0.0 if self.motor_raw else self.motor_log_rate,
                 0.0 if self.aero_raw else self.aero_log_rate)
+
+
+@dataclass(frozen=True, eq=False)
+class LoopMatrices:
+    """The closed loop of one axis at one instant, as a model gives it to the engine (or a stack
+    of them, the leading axis the instants: :meth:`at` takes one).
+
+    ``z' = a z + b u`` with the held inputs ``u = (w_M, w_A, extras...)``; the records
+    ``cr z + dr u`` (rows: the model's :attr:`~VibrationModel.record_names`); the actuator force
+    ``lz z + lu u``; the plant outputs ``y = yz z + yu u + ya f`` (what a digital controller or
+    a law samples).  With the loop opened at the force (a saturated hold, the force held as one
+    more input, the last column of ``b_sat`` and ``dr_sat``): ``a_sat``, ``b_sat``, ``cr_sat``,
+    ``dr_sat``, or None where not asked for.  A digital controller's loop
+    (:class:`lvctrl.sim.sampled.SampledModel`) has hold maps instead of ``a``, ``b`` (None).
+    """
+
+    a: np.ndarray | None
+    b: np.ndarray | None
+    cr: np.ndarray
+    dr: np.ndarray
+    lz: np.ndarray
+    lu: np.ndarray
+    yz: np.ndarray | None = None
+    yu: np.ndarray | None = None
+    ya: np.ndarray | None = None
+    a_sat: np.ndarray | None = None
+    b_sat: np.ndarray | None = None
+    cr_sat: np.ndarray | None = None
+    dr_sat: np.ndarray | None = None
+
+    def at(self, i: int) -> "LoopMatrices":
+        """Instant ``i`` of a stack."""
+        return LoopMatrices(**{f.name: None if (v := getattr(self, f.name)) is None else v[i] for f in fields(self)})
+
+    def keep_rows(self, rows: list) -> "LoopMatrices":
+        """The same loop recording only the record rows ``rows``."""
+        return replace(self, cr=self.cr[rows], dr=self.dr[rows],
+                       cr_sat=None if self.cr_sat is None else self.cr_sat[rows],
+                       dr_sat=None if self.dr_sat is None else self.dr_sat[rows])
+
+
+@dataclass(frozen=True, eq=False)
+class HoldMaps:
+    """The exact maps over one hold with the actuator force held (a saturated hold): the state
+    after the hold ``phi [z] + gam [u; f]``, at mid-hold ``phi_h``, ``gam_h``, the mid-hold
+    records ``cr zmid + dr [u; f]``, and ``ms`` the hold mean-square factors of the integrated
+    records (:func:`lvctrl.sim.hold.mean_square_rows`; None: none)."""
+
+    phi: np.ndarray
+    gam: np.ndarray
+    phi_h: np.ndarray
+    gam_h: np.ndarray
+    cr: np.ndarray
+    dr: np.ndarray
+    ms: np.ndarray | None = None
+
+    def keep_rows(self, rows: list) -> "HoldMaps":
+        """The same maps recording only the record rows ``rows``."""
+        return replace(self, cr=self.cr[rows], dr=self.dr[rows])
 
 
 def sensor_rows(inputs, outputs) -> list[int]:
@@ -116,6 +176,9 @@ class VibrationModel:
     #: passed to the record: the lateral gust, and when the fairing goes (the envelope)
     gust = None
     fairing_s: float | None = None
+    #: a digital controller's loop (:class:`lvctrl.sim.sampled.SampledModel`): the engine asks
+    #: it for hold maps (``hold_transitions``, ``period_map``) instead of continuous matrices
+    is_sampled: bool = False
 
     def __init__(self, design, vehicle, controller, outputs):
         self.design = design
@@ -157,13 +220,12 @@ class VibrationModel:
 
     # -- what the engine asks of a model -------------------------------------------
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
-                 saturation: bool = False) -> dict:
-        """Closed-loop ``A``, ``B``, record rows ``Cr``, ``Dr`` and the actuator force
-        ``Lz z + Lu u`` at ``coef``; with ``saturation`` also ``A_sat``, ``B_sat``,
-        ``Cr_sat``, ``Dr_sat`` (the force held as one more input)."""
+                 saturation: bool = False) -> LoopMatrices:
+        """The closed loop's :class:`LoopMatrices` at ``coef`` (with ``saturation`` also the
+        loop opened at the force, held as one more input)."""
         raise NotImplementedError
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[dict]:
+    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[LoopMatrices]:
         """:meth:`matrices` (closed loop, no saturation) at each of ``coefs``; a model may
         compute them all at once (the axial one does)."""
         return [self.matrices(c, scaled=scaled) for c in coefs]
@@ -215,16 +277,16 @@ class VibrationModel:
         return gz, gu, e_a, np.array([c.log_rates(scaled) for c in coefs])
 
     def loop_matrices(self, ap, bp, gz, gu, e_a, y_z, y_u, y_a, rates, record, *,
-                      saturation: bool, t_s: float | None = None, plant=None) -> dict:
-        """Close the loop and build the dictionary :meth:`matrices` returns.
+                      saturation: bool, t_s: float | None = None, plant=None) -> LoopMatrices:
+        """Close the loop and build the :class:`LoopMatrices` :meth:`matrices` returns.
 
         ``ap, bp``: the plant; its input is ``p = gz z + gu u + e_a u_a``; the plant
         outputs are ``y = y_z z + y_u u + y_a u_a``; ``rates`` the filters' log-rates.
         ``record(pz, pu, lz, lu, with_loop)`` gives the record rows ``(Cr, Dr)`` for
         the plant input ``p = Pz z + Pu u``; with the loop open (a saturated hold,
-        the force held as the last input) ``Dr`` carries that one more column.  The
-        dictionary also carries the output rows ``Yz``, ``Yu``, ``Ya`` themselves (what a
-        digital controller samples, :class:`~lvctrl.sim.sampled.SampledModel`).  ``t_s``: the
+        the force held as the last input) ``Dr`` carries that one more column.  The result
+        also carries the output rows ``yz``, ``yu``, ``ya`` themselves (what a digital
+        controller samples, :class:`~lvctrl.sim.sampled.SampledModel`).  ``t_s``: the
         instant, for a gain schedule's controller there.
         """
         ctrl, rows, ix = self.controller_at(t_s, plant), self.sensor_rows, self.idx
@@ -237,11 +299,8 @@ class VibrationModel:
             return (a, b[..., :m] if with_loop else b, *record(pz, pu, lz, lu, with_loop))
 
         a_cl, b_cl, cr, dr = assemble(True)
-        out = {"A": a_cl, "B": b_cl, "Cr": cr, "Dr": dr, "Lz": lz, "Lu": lu,
-               "Yz": y_z, "Yu": y_u, "Ya": y_a}
-        if saturation:
-            out["A_sat"], out["B_sat"], out["Cr_sat"], out["Dr_sat"] = assemble(False)
-        return out
+        opened = assemble(False) if saturation else (None,) * 4
+        return LoopMatrices(a_cl, b_cl, cr, dr, lz, lu, y_z, y_u, y_a, *opened)
 
 
 def loop_force(ctrl, rows, y_z: np.ndarray, y_u: np.ndarray, y_a: np.ndarray, ctrl_slice: slice,

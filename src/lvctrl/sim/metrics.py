@@ -269,7 +269,7 @@ class RunMetric:
     axis : {"axial", "lateral"}
         Which run it is computed from.
     of : callable
-        ``of(rec, g0)`` -> float from that axis's :class:`~lvctrl.sim.engine.SimulationRecord`.
+        ``of(rec, g0)`` -> float from that axis's :class:`~lvctrl.sim.records.SimulationRecord`.
     header : str or None
         Column header in ``lvctrl compare``'s table (None: not in the table).
     scale, fmt : float, str
@@ -304,7 +304,7 @@ def _rms_or_nan(x: np.ndarray) -> float:
 def _rms(rec, name: str, other: str | None = None) -> float:
     """The RMS of record ``name`` (times ``other``) over a run: continuous-time where the run
     integrated it or has several points per hold
-    (:meth:`~lvctrl.sim.engine.SimulationRecord.mean_square`), else ``rmsg`` of the
+    (:meth:`~lvctrl.sim.records.SimulationRecord.mean_square`), else ``rmsg`` of the
     mid-hold samples; NaN for no samples."""
     if not rec.continuous(name, other):
         return _rms_or_nan(rec[name] if other is None else rec[name] * rec[other])

@@ -28,8 +28,9 @@ from ..design.files import Design
 from ..flight.ascent import Flight
 from ..model.massprops import component_masses
 from .axial import AxialModel
-from .engine import SimulationRecord, zoh
-from .loop import Coefficients, VibrationModel
+from .hold import zoh
+from .loop import Coefficients, LoopMatrices, VibrationModel
+from .records import SimulationRecord
 
 __all__ = ["reference_simulation"]
 
@@ -58,12 +59,12 @@ def _hold_inputs(model: VibrationModel, flight: Flight, t3: np.ndarray) -> np.nd
     return extra.reshape(t3.shape + (extra.shape[1],))
 
 
-def _limited_force(mid: dict, z: np.ndarray, u_mid: np.ndarray, ts: float) -> float:
+def _limited_force(mid: LoopMatrices, z: np.ndarray, u_mid: np.ndarray, ts: float) -> float:
     """The unsaturated loop's force at mid-hold, from the exact half-step transition of
     the mid-hold matrices (the model's sampled limiter)."""
-    _, _, phi_h, gam_h = zoh(mid["A"], mid["B"], ts)
+    _, _, phi_h, gam_h = zoh(mid.a, mid.b, ts)
     z_pred = phi_h @ z + gam_h @ u_mid
-    return float(mid["Lz"] @ z_pred + mid["Lu"] @ u_mid)
+    return float(mid.lz @ z_pred + mid.lu @ u_mid)
 
 
 def _integrate_hold(mats: list, z: np.ndarray, t3: tuple, w: np.ndarray, ex: np.ndarray,
@@ -85,23 +86,23 @@ def _integrate_hold(mats: list, z: np.ndarray, t3: tuple, w: np.ndarray, ex: np.
         ua_mid = _limited_force(mats[1], z, u_mid, ts)
         if abs(ua_mid) > limit:
             held = np.copysign(limit, ua_mid)
-    key_a, key_b = ("A_sat", "B_sat") if held is not None else ("A", "B")
+    key_a, key_b = ("a_sat", "b_sat") if held is not None else ("a", "b")
 
     def rhs(tt, y):
         l0, l1, l2 = _lagrange3(tt, t_a, t_b)
         u = inputs(tt) if held is None else np.append(inputs(tt), held)
-        a = l0 * mats[0][key_a] + l1 * mats[1][key_a] + l2 * mats[2][key_a]
-        b = l0 * mats[0][key_b] + l1 * mats[1][key_b] + l2 * mats[2][key_b]
+        a = l0 * getattr(mats[0], key_a) + l1 * getattr(mats[1], key_a) + l2 * getattr(mats[2], key_a)
+        b = l0 * getattr(mats[0], key_b) + l1 * getattr(mats[1], key_b) + l2 * getattr(mats[2], key_b)
         return a @ y + b @ u
 
     sol = _solve_hold(rhs, t_a, t_b, z, *solver)
-    key_c, key_d = ("Cr_sat", "Dr_sat") if held is not None else ("Cr", "Dr")
+    key_c, key_d = ("cr_sat", "dr_sat") if held is not None else ("cr", "dr")
 
     def record(tt, lagrange):
         zz = sol.sol(tt)
         u = inputs(tt) if held is None else np.append(inputs(tt), held)
-        c = sum(li * m[key_c] for li, m in zip(lagrange, mats))
-        d = sum(li * m[key_d] for li, m in zip(lagrange, mats))
+        c = sum(li * getattr(m, key_c) for li, m in zip(lagrange, mats))
+        d = sum(li * getattr(m, key_d) for li, m in zip(lagrange, mats))
         return c @ zz + d @ u
 
     row = record(t_m, (0.0, 1.0, 0.0))

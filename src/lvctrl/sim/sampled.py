@@ -26,8 +26,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .engine import mean_square_rows, mean_square_step, zoh
-from .loop import Coefficients, sensor_rows
+from .hold import mean_square_rows, mean_square_step, zoh
+from .loop import Coefficients, HoldMaps, LoopMatrices, sensor_rows
 
 __all__ = ["SampledModel", "sub_steps", "period_holds", "PeriodLaw"]
 
@@ -107,6 +107,9 @@ class SampledModel:
     :class:`~lvctrl.design.registry.Realization` with ``dt > 0``, lvctrl's ``u = K y``).
     Everything but the state layout and the transitions is the open loop's."""
 
+    #: the engine asks for hold maps, not continuous matrices (:attr:`VibrationModel.is_sampled`)
+    is_sampled = True
+
     def __init__(self, base, ctrl):
         self.base = base
         design, vehicle = base.design, base.vehicle
@@ -146,7 +149,7 @@ class SampledModel:
         ``f = F_xi xi + F_u u`` on ``xi = [z; x; f]``."""
         mats = self.base.matrices(coef, scaled=True, saturation=True)
         rows = self.sensor_index
-        ys_z, ys_u, ys_a = mats["Yz"][rows][:, : self.n0], mats["Yu"][rows], mats["Ya"][rows]
+        ys_z, ys_u, ys_a = mats.yz[rows][:, : self.n0], mats.yu[rows], mats.ya[rows]
         c = self.dctrl
         cd, dd = np.asarray(c.C, dtype=float)[0], np.asarray(c.D, dtype=float)[0]
         nd = c.nstates
@@ -165,8 +168,8 @@ class SampledModel:
         """One controller period: ``xi' = M xi + N u`` (``held``: the force fixed at that
         value, a saturated hold: ``N`` then acts on ``[u, f]``) and the half-period's
         ``[z; x; f]`` maps (the same form)."""
-        n0, m = self.n0, mats["B_sat"].shape[1] - 1
-        phi, gam, phi_h, gam_h = zoh(mats["A_sat"], mats["B_sat"], dt)
+        n0, m = self.n0, mats.b_sat.shape[1] - 1
+        phi, gam, phi_h, gam_h = zoh(mats.a_sat, mats.b_sat, dt)
         ys_z, ys_u, ys_a = sens
         ad, bd = np.asarray(self.dctrl.A, dtype=float), np.asarray(self.dctrl.B, dtype=float)
         cd, dd = np.asarray(self.dctrl.C, dtype=float)[0], np.asarray(self.dctrl.D, dtype=float)[0]
@@ -233,16 +236,16 @@ class SampledModel:
 
     def _rows(self, mats, held: bool) -> tuple[np.ndarray, np.ndarray]:
         """Record rows on ``[z; x; f]`` at mid-hold (``f`` the force held then)."""
-        m = mats["B_sat"].shape[1] - 1
-        cr = np.zeros((mats["Cr_sat"].shape[0], self.n))
-        cr[:, : self.n0] = mats["Cr_sat"]
+        m = mats.b_sat.shape[1] - 1
+        cr = np.zeros((mats.cr_sat.shape[0], self.n))
+        cr[:, : self.n0] = mats.cr_sat
         if held:
-            return cr, mats["Dr_sat"]
-        cr[:, -1] = mats["Dr_sat"][:, m]
-        return cr, mats["Dr_sat"][:, :m]
+            return cr, mats.dr_sat
+        cr[:, -1] = mats.dr_sat[:, m]
+        return cr, mats.dr_sat[:, :m]
 
     def mean_square_factors(self, coef: Coefficients, rows: list, held: bool = False) -> np.ndarray | None:
-        """The hold mean-square factors (:func:`lvctrl.sim.engine.mean_square_rows`) of the record
+        """The hold mean-square factors (:func:`lvctrl.sim.hold.mean_square_rows`) of the record
         rows ``rows`` (of :attr:`record_names`) on ``[xi; u]`` (``held``: ``[xi; u; limit]``, the
         force held at the limit), or None unless the period is the hold.
 
@@ -252,9 +255,9 @@ class SampledModel:
         if self.k != 1 or self.period_holds != 1:
             return None
         mats, _, f_xi, f_u, _ = self._pieces(coef)
-        a, b = mats["A_sat"], mats["B_sat"]
+        a, b = mats.a_sat, mats.b_sat
         n0, m = self.n0, b.shape[1] - 1
-        h = np.hstack([mats["Cr_sat"], mats["Dr_sat"]])[rows]
+        h = np.hstack([mats.cr_sat, mats.dr_sat])[rows]
         c_open = mean_square_rows(mean_square_step(a[None], b[None], self.vehicle.environment.sample_time_s),
                                   h[None])[0]
         law = np.zeros((n0 + m + 1, self.n + m + (1 if held else 0)))
@@ -276,8 +279,9 @@ class SampledModel:
         return self._sub_map(mats, sens, f_xi, f_u, nd, self.dctrl.dt)[0][0]
 
     def hold_transitions(self, coefs: list, ts: float) -> tuple[list, tuple]:
-        """Per coefficient set the engine's matrices (record rows ``Cr, Dr``, the force
-        ``Lz, Lu``) and the stacked hold transitions ``(Phi, Gamma, Phi_h, Gamma_h)``."""
+        """Per coefficient set the engine's :class:`~lvctrl.sim.loop.LoopMatrices` (record rows
+        ``cr, dr`` on ``[z; x; f]``, the force ``lz, lu``; no continuous ``a``, ``b``) and the
+        stacked hold transitions ``(Phi, Gamma, Phi_h, Gamma_h)``."""
         if self.period_holds > 1:
             raise ValueError(f"dt: got {self.dctrl.dt:g} s, {self.period_holds} holds; the hold maps are of "
                              "one hold: a longer period flies as a PeriodLaw (lvctrl.sim.verify does)")
@@ -287,18 +291,18 @@ class SampledModel:
             cr, dr = self._rows(mats, False)
             lz = np.zeros(self.n)
             lz[-1] = 1.0
-            out.append({"Cr": cr, "Dr": dr, "Lz": lz, "Lu": np.zeros(dr.shape[1])})
+            out.append(LoopMatrices(None, None, cr, dr, lz, np.zeros(dr.shape[1])))
             for s, v in zip(stacks, (phi, gam, phi_h, gam_h)):
                 s.append(v)
         return out, tuple(np.array(s) for s in stacks)
 
-    def saturated_transitions(self, coef: Coefficients) -> dict:
-        """A hold at the force limit: the force held as the last input (``phi_s``, ``gam_s``,
-        ``phi_hs``, ``gam_hs``, ``Cr_sat``, ``Dr_sat`` on ``[u, f]``)."""
+    def saturated_transitions(self, coef: Coefficients) -> HoldMaps:
+        """A hold at the force limit: the force held as the last input (the maps and record rows
+        on ``[u, f]``)."""
         mats, phi, gam, phi_h, gam_h = self._hold(coef, held=True)
         cr, dr = self._rows(mats, True)
-        return {"phi_s": phi, "gam_s": gam, "phi_hs": phi_h, "gam_hs": gam_h, "Cr_sat": cr, "Dr_sat": dr}
+        return HoldMaps(phi, gam, phi_h, gam_h, cr, dr)
 
-    def matrices(self, coef: Coefficients, *, scaled: bool = True, saturation: bool = False) -> dict:
+    def matrices(self, coef: Coefficients, *, scaled: bool = True, saturation: bool = False) -> LoopMatrices:
         raise NotImplementedError("a sampled loop has hold maps, not continuous matrices: "
                                   "SampledModel.hold_transitions")

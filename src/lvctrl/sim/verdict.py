@@ -5,10 +5,10 @@ on the differential actuators when it is flown):
 
 - **no divergence**: the flight never left its bounds (a reduced position, a record too large
   to represent, or, with a force limit, an actuator force over a hold beyond what the limited
-  actuator can give: :func:`lvctrl.sim.engine.first_unphysical_hold`);
+  actuator can give: :func:`lvctrl.sim.records.first_unphysical_hold`);
 - **frozen-stable at every instant of the span**: the frozen closed loop (structure and
   controller) at every block edge of the flight, both sides of every event
-  (:class:`lvctrl.sim.engine.FrozenCheck`; a gain schedule's controller there, a digital
+  (:class:`lvctrl.sim.records.FrozenCheck`; a gain schedule's controller there, a digital
   controller's hold map, a nonlinear law's linearisation);
 - **not held up by its force limit**: at the limit in at most :data:`MAX_SATURATED_FRACTION`
   of the holds (a loop held up only by its limit is not called stable).
@@ -87,7 +87,7 @@ class Verdict:
 
 def loop_findings(rec, *, lateral: bool = False, limited: bool = True,
                   max_saturated_fraction: float = MAX_SATURATED_FRACTION) -> list[Finding]:
-    """The findings of one loop's run (a :class:`~lvctrl.sim.engine.SimulationRecord` with its
+    """The findings of one loop's run (a :class:`~lvctrl.sim.records.SimulationRecord` with its
     ``frozen`` check and ``saturated`` holds): diverged, frozen-unstable somewhere in the span,
     held up by its force limit (``limited``: the loop has one)."""
     pre = "LATERAL " if lateral else ""

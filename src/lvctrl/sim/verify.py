@@ -33,20 +33,8 @@ from ..model.vehicle import Vehicle, resolve_vehicle
 from ..outputs import atomic_open, finite_or_none
 from ..validation import check_positive
 from .axial import AxialModel
-from .engine import (
-    DivergenceError,
-    FlightSamples,
-    FrozenCheck,
-    SimulationRecord,
-    check_points_per_hold,
-    flight_samples,
-    noise_draws,
-    simulate_law,
-    simulate_many,
-    span_end_s,
-    span_flight,
-    span_indices,
-)
+from .engine import simulate_law, simulate_many
+from .hold import check_points_per_hold
 from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_model, lateral_summary
 from .loop import OPEN_LOOP, Coefficients
 from .metrics import (
@@ -65,7 +53,9 @@ from .metrics import (
     transmission_ratio,
 )
 from .nonlinear import NonlinearLaw, is_nonlinear_law
+from .records import DivergenceError, FrozenCheck, SimulationRecord
 from .sampled import PeriodLaw, SampledModel, period_holds
+from .samples import FlightSamples, flight_samples, noise_draws, span_end_s, span_flight, span_indices
 from .verdict import MAX_SATURATED_FRACTION, Verdict, loop_findings
 
 __all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
@@ -115,7 +105,7 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
         lam = np.max(np.abs(np.linalg.eigvals(phi[np.ix_(keep, keep)])))
         rate = float(np.log(max(lam, 1e-300)) / (model.period_holds * vehicle.environment.sample_time_s))
         return rate < 0.0, rate
-    a = model.matrices(coef, scaled=False)["A"]
+    a = model.matrices(coef, scaled=False).a
     keep = np.r_[np.arange(model.n_plant), np.arange(model.idx["ctrl"].start, model.n)]
     worst = float(np.max(np.linalg.eigvals(a[np.ix_(keep, keep)]).real))
     return worst < 0.0, worst
@@ -266,7 +256,7 @@ class VerificationResult:
     #: the lateral axis (:class:`lvctrl.sim.lateral.LateralSummary`), unless verify(lateral=False)
     lateral: object = field(default=None, repr=False)
     #: the frozen closed loop (plant + controller) at every block edge of the span
-    #: (:class:`~lvctrl.sim.engine.FrozenCheck`; None: passive)
+    #: (:class:`~lvctrl.sim.records.FrozenCheck`; None: passive)
     frozen: FrozenCheck | None = None
     #: the share of holds at the force limit above which the loop is not called stable
     max_saturated_fraction: float = MAX_SATURATED_FRACTION
@@ -509,7 +499,7 @@ def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: boo
     """(flight, its samples on the span, the key of the runs shared on this seed or None).
 
     What does not depend on the design is computed once per session: the flight and its
-    samples (:func:`lvctrl.sim.engine.span_flight`, shared with the studies) and, for an
+    samples (:func:`lvctrl.sim.samples.span_flight`, shared with the studies) and, for an
     integer seed, the baseline and a passive lateral run.  A coupled flight ("Vibes")
     depends on the noise and is flown each time.
     """

@@ -22,7 +22,7 @@ from ..design.controllers import resolve_design
 from ..design.files import ActuatorSpec, Design
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
-from ..sim.engine import check_points_per_hold
+from ..sim.hold import check_points_per_hold
 from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, SRS_POINTS_PER_HOLD, change_key, percent_change
 from ..sim.verify import baseline_design

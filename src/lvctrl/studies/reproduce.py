@@ -22,10 +22,10 @@ import numpy as np
 from ..flight.ascent import fly
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
-from ..sim.engine import noise_draws, span_indices
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import psd
 from ..sim.reference import reference_simulation
+from ..sim.samples import noise_draws, span_indices
 from ..sim.verify import baseline_design, verify
 from .ndof import ndof_study, render_ndof
 from .sweeps import (

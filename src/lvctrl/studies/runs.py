@@ -20,7 +20,6 @@ from scipy import stats
 
 from ..model.vehicle import resolve_vehicle
 from ..outputs import number
-from ..sim.engine import noise_draws, span_flight, span_indices
 from ..sim.lateral import fly_lateral_many
 from ..sim.metrics import (
     SPECTRA_COMPONENTS,
@@ -35,6 +34,7 @@ from ..sim.metrics import (
     srs_lead_s,
     srs_node_range,
 )
+from ..sim.samples import noise_draws, span_flight, span_indices
 from ..sim.verdict import loop_findings
 from ..sim.verify import simulate_designs
 

@@ -20,7 +20,7 @@ from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSp
 from ..model.lateral import check_lateral
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
-from ..sim.engine import check_points_per_hold
+from ..sim.hold import check_points_per_hold
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import change_key, percent_change
 from ..sim.verify import baseline_design, verify

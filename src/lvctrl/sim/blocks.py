@@ -1,0 +1,227 @@
+"""The coefficient blocks of a span: where the slowly varying coefficients are refreshed, the
+held noise's gains, and what happens at a block's edge.
+
+**The varying coefficients.**  The force scales (``100 T / 1.65e6``, Eq. 19's S) are taken out
+of the matrices by scaling the filter states (``f = s x``): they then enter through the held
+input ``s w``, exact per sample, and through their slowly varying log-rate.  What remains
+slowly varying (masses, inertias, log-rates) is evaluated at the ends of blocks of samples
+(:func:`coefficient_blocks`) and the transition matrices are interpolated linearly across
+each block (second order in the block length, continuous from block to block).  A block ends
+at every event and kink of the ascent (separations, ignitions, tail-off starts, pitch corners,
+the end of the resonant burn, coasts), where any mass has moved by ``refresh_tol`` (1 %), where
+a log-scale leaves its tangent by ``scale_tol`` (1 %), or after ``max_block_s`` (1 s): about
+300 blocks over 0-90 s.
+
+**Mass steps.**  At a separation or jettison the model maps its states
+(:meth:`lvctrl.sim.loop.VibrationModel.remap`, with the coefficients just before and just
+after the edge); the scaled filters keep their unscaled state across a jump of the scale
+(:func:`carry_scaled_filters`).
+
+>>> import numpy as np
+>>> log_scale(np.array([1.0, 0.0])).tolist()
+[0.0, -inf]
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..flight.ascent import Flight, breakpoints
+from .loop import Coefficients
+from .samples import FlightSamples
+
+__all__ = ["Schedule", "schedule", "coefficient_blocks", "kink_samples", "carry_scaled_filters",
+           "edge_coefficients", "log_scale", "cross_edge"]
+
+
+def log_scale(s_edge: np.ndarray) -> np.ndarray:
+    with np.errstate(divide="ignore"):
+        return np.where(s_edge > 0, np.log(np.maximum(s_edge, 1e-300)), -np.inf)
+
+
+def coefficient_blocks(masses, stage, fairing_on, res_on, raw_m, raw_a, ln_m, ln_a, ts, tol, scale_tol,
+                       max_len, kinks=None):
+    """Start indices of coefficient blocks on the sample grid, and which starts are mass steps.
+
+    A block ends before the first sample where a mass step, a resonant-burn
+    switch or a coast boundary (a force scale becoming zero or non-zero)
+    happens; where any mass has moved by ``tol`` (relative); where the log of a
+    force scale has left its tangent at the block start by ``scale_tol`` (the
+    scaled-state form takes the log-scale linear over a block); or after
+    ``max_len`` samples.  ``ln_m``, ``ln_a`` are the log-scales at the sample
+    edges (length n + 1).
+    """
+    n = masses.shape[0]
+    change = np.zeros(n, dtype=bool)
+    change[1:] = (stage[1:] != stage[:-1]) | (fairing_on[1:] != fairing_on[:-1])
+    switch = change.copy()
+    switch[1:] |= (res_on[1:] != res_on[:-1]) | (raw_m[1:] != raw_m[:-1]) | (raw_a[1:] != raw_a[:-1])
+    if kinks is not None:
+        switch |= kinks
+    starts, steps = [], []
+    b = 0
+    while b < n:
+        starts.append(b)
+        steps.append(bool(change[b]))
+        e = min(n, b + max_len)
+        w = slice(b + 1, e)
+        bad = switch[w].copy()
+        bad |= np.max(np.abs(masses[w] - masses[b]) / masses[b], axis=1) > tol
+        k = np.arange(1, e - b)
+        for ln, raw in ((ln_m, raw_m), (ln_a, raw_a)):
+            if not raw[b]:
+                slope = ln[b + 1] - ln[b]
+                dev = np.abs(ln[b + 1:e] - ln[b] - slope * k)
+                bad |= ~np.isfinite(dev) | (dev > scale_tol)
+        j = int(np.argmax(bad)) if np.any(bad) else None
+        b = b + 1 + j if j is not None else e
+    return starts, steps
+
+
+def kink_samples(flight: Flight, edges: np.ndarray, t0: float) -> np.ndarray:
+    """Samples at which one of the ascent's breakpoints (tail-off starts, pitch corners,
+    ...) falls on a hold edge: blocks start there, so none interpolates across a kink."""
+    n = edges.size - 1
+    ts = edges[1] - edges[0] if n else 1.0
+    kinks = np.zeros(n, dtype=bool)
+    for tb in breakpoints(flight.vehicle, flight.t_end_s):
+        k = int(round((tb - t0) / ts))
+        if 0 < k < n and abs(edges[k] - tb) < 1e-9:
+            kinks[k] = True
+    return kinks
+
+
+def carry_scaled_filters(z: np.ndarray, e: int, channels) -> None:
+    """Scaled filter states ``f = s x``: keep ``x`` across a jump of the scale at edge ``e``.
+
+    ``channels``: (state slice, raw flags, scale just after each hold start, just
+    before each hold end) per channel; a raw (zero-scale) hold counts as scale 1.
+    """
+    for sl, raw, lo, hi in channels:
+        old = 1.0 if raw[e - 1] else hi[e - 1]
+        new = 1.0 if raw[e] else lo[e]
+        if old != new:
+            z[..., sl] *= new / old
+
+
+@dataclass(frozen=True, eq=False)
+class Schedule:
+    """The noise inputs' gains and the coefficient blocks of one span (axial and lateral)."""
+
+    raw_m: np.ndarray        # (n,) bool: the motor scale is zero (a coast)
+    raw_a: np.ndarray
+    noise_gain: np.ndarray   # (n, 2): the held noise input per unit draw, sqrt(Cov/Ts) s (raw: s = 1)
+    starts: list
+    ends: list
+    steps: list              # per block: it starts at a mass step
+    switches: frozenset = frozenset()  # samples where a held gain schedule switches
+
+    def event_after(self, bi: int, fs: FlightSamples) -> bool:
+        """Does block ``bi`` end at an event (mass step, burn or coast switch, a gain
+        schedule's switch)?"""
+        e = self.ends[bi]
+        return bool(self.steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1]
+                    or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1]
+                    or e in self.switches)
+
+    def block_edges(self, fs: FlightSamples) -> tuple[list, list]:
+        """``(lefts, ends)``: each block's two ends ``(k, side)``, known before a run: a block
+        ends inside its last hold and starts from the previous one's end unless an event
+        lies on that edge."""
+        ends = [(e, -1) for e in self.ends]
+        lefts = [(0, +1)] + [(self.starts[bi], +1) if self.event_after(bi - 1, fs) else ends[bi - 1]
+                             for bi in range(1, len(self.starts))]
+        return lefts, ends
+
+    def carry_filters(self, z: np.ndarray, e: int, fs: FlightSamples, filters: tuple[slice, slice]) -> None:
+        """:func:`carry_scaled_filters` of the motor and aero filters (state slices
+        ``filters``) across edge ``e``."""
+        carry_scaled_filters(z, e, ((filters[0], self.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                    (filters[1], self.raw_a, fs.s_a_lo, fs.s_a_hi)))
+
+    def log_rates(self, fs: FlightSamples, k: int, side: int, ts: float) -> tuple[float, float]:
+        """d ln s / dt of both scales at edge k, from inside hold k (side +1) or k - 1 (side -1)."""
+        j = k if side > 0 else k - 1
+        return tuple(0.0 if raw[j] else float(np.log(hi[j] / lo[j]) / ts)
+                     for raw, lo, hi in ((self.raw_m, fs.s_m_lo, fs.s_m_hi),
+                                         (self.raw_a, fs.s_a_lo, fs.s_a_hi)))
+
+
+@functools.lru_cache(maxsize=16)
+def _blocks_of(flight: Flight, fs: FlightSamples, t0: float, refresh_tol: float, scale_tol: float,
+               max_block_s: float, starts_at: tuple = ()) -> tuple[list, list]:
+    """:func:`coefficient_blocks` of a flight's samples: they depend on the flight alone (not
+    on the noise or the design; ``starts_at``: samples where a gain schedule needs a block
+    to start), so every run on the same samples shares them."""
+    ts = flight.vehicle.environment.sample_time_s
+    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
+    ln_m = log_scale(np.append(fs.s_m_lo, fs.s_m_hi[-1]))
+    ln_a = log_scale(np.append(fs.s_a_lo, fs.s_a_hi[-1]))
+    kinks = kink_samples(flight, fs.edges, t0)
+    kinks[list(starts_at)] = True
+    starts, steps = coefficient_blocks(fs.masses, fs.stage, fs.fairing_on, fs.res_on, raw_m, raw_a,
+                                       ln_m, ln_a, ts, refresh_tol, scale_tol,
+                                       max(1, int(round(max_block_s / ts))), kinks)
+    return tuple(starts), tuple(steps)  # shared: not to be changed
+
+
+def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
+              refresh_tol: float, scale_tol: float, max_block_s: float,
+              controller_changes: tuple = ((), ())) -> Schedule:
+    """The held noise's gains (a draw ``w`` is held as ``sqrt(Cov/Ts) w`` times the
+    channel's scale), and the blocks (see
+    :func:`coefficient_blocks`); the ascent's breakpoints start blocks too, so that no block
+    interpolates across a kink in thrust or flight path, and so do a gain schedule's
+    ``controller_changes`` (kinks, switches; s, on the hold grid: a switch is an event)."""
+    env = flight.vehicle.environment
+    ts = env.sample_time_s
+    n = fs.mid.size
+    idx = []
+    for times in controller_changes:
+        ks = set()
+        for t in times:
+            k = int(round((t - t0) / ts))
+            if abs(t0 + k * ts - t) > 1e-9:
+                raise ValueError(f"schedule t_s: got {t:g} s; allowed: instants on the {ts:g} s hold grid")
+            if 0 < k < n:
+                ks.add(k)
+        idx.append(ks)
+    raw_m, raw_a = fs.s_m <= 0.0, fs.s_a <= 0.0
+    scale = np.sqrt(np.array([env.motor_covariance, env.aero_covariance]) / ts)
+    gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
+    starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s),
+                               tuple(sorted(idx[0] | idx[1])))
+    return Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
+                    ends=list(starts[1:]) + [n], steps=list(steps), switches=frozenset(idx[1]))
+
+
+def edge_coefficients(fs: FlightSamples, sched: Schedule, k: int, side: int, masses, stage,
+                      end_m: float, eps: float = 1e-9) -> Coefficients:
+    """The coefficients at edge ``k`` from inside hold k (side +1) or hold k - 1 (side -1)."""
+    ts = fs.edges[1] - fs.edges[0]
+    j = k if side > 0 else k - 1
+    rate_m, rate_a = sched.log_rates(fs, k, side, ts)
+    return Coefficients(
+        t_s=float(np.clip(fs.edges[k] + side * eps, 0.0, end_m)), masses_kg=masses,
+        stage_index=int(stage), motor_scale=float(fs.s_m[j]), aero_scale=float(fs.s_a[j]),
+        resonant_on=bool(fs.res_on[j]), motor_log_rate=rate_m, aero_log_rate=rate_a,
+        motor_raw=bool(sched.raw_m[j]), aero_raw=bool(sched.raw_a[j]))
+
+
+def cross_edge(sched: Schedule, fs: FlightSamples, coefs: dict, bi: int, lefts: list, ends: list, z: np.ndarray,
+               remap, filters: tuple[slice, slice]) -> None:
+    """Carry the states ``z`` (seeds, n) or (n,) across the end of block ``bi`` if an event
+    lies there: at a mass step ``remap(z_one, coefficients_before, coefficients_after)`` maps
+    each seed's structure states in place (``coefs``: the edges' coefficients by ``(k,
+    side)``), and the scaled filters (state slices ``filters``) keep their unscaled state."""
+    e = sched.ends[bi]
+    if not sched.event_after(bi, fs):
+        return
+    if sched.steps[bi + 1]:
+        before, after = coefs[ends[bi]], coefs[lefts[bi + 1]]
+        for zs in (z if z.ndim == 2 else z[None]):
+            remap(zs, before, after)  # a view, mapped in place
+    sched.carry_filters(z, e, fs, filters)

@@ -1,0 +1,88 @@
+"""The engine's rooms and its stepper: one precomputation run for many seeds, the typed loop
+matrices, and the engine's size (the house: no room over about 600 lines)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lvctrl
+from lvctrl.sim.axial import AxialModel
+from lvctrl.sim.engine import Stepper, simulate, simulate_many
+from lvctrl.sim.hold import zoh
+from lvctrl.sim.loop import LoopMatrices
+from lvctrl.sim.samples import noise_draws, span_flight
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGNS = ROOT / "designs"
+K0, K1 = 8000, 8400  # 20-21 s: the sample grid's holds
+
+
+def _model_and_span(name="pid_32hz"):
+    veh = lvctrl.load_vehicle()
+    design = lvctrl.load_design(DESIGNS / f"{name}.toml")
+    flight, fs = span_flight(veh, K0, K1)
+    return AxialModel(design, veh), design, flight, fs
+
+
+def test_a_stepper_runs_many_seeds_as_each_seed_alone():
+    # one precomputation (blocks, edges) run for two seeds, then again for a third: each record
+    # bit-equal to simulate() of that seed alone (independent call, its own precomputation)
+    model, design, flight, fs = _model_and_span()
+    st = Stepper(model, flight, 20.0, K1 - K0, samples=fs, saturation=True)
+    lim = np.full(K1 - K0, design.actuator.limit_n)
+    draws = np.stack([noise_draws(K0, K1, s, None) for s in (1, 2)])
+    edges = st.edges
+    recs = st.run(draws, lim) + st.run(noise_draws(K0, K1, 3, None)[None], lim)
+    assert st.edges is edges
+    for seed, rec in zip((1, 2, 3), recs):
+        alone = simulate(model, flight, noise_draws(K0, K1, seed, None), 20.0, limits=lim)
+        np.testing.assert_array_equal(rec.record, alone.record)
+        np.testing.assert_array_equal(rec.saturated, alone.saturated)
+    many = simulate_many(model, flight, draws, 20.0, samples=fs, limits=lim)
+    np.testing.assert_array_equal(many[1].record, recs[1].record)
+
+
+def test_the_stepper_refuses_what_it_was_not_built_for():
+    model, design, flight, fs = _model_and_span()
+    st = Stepper(model, flight, 20.0, K1 - K0, samples=fs)
+    with pytest.raises(ValueError, match=r"limits: got a force limit for a stepper built with saturation=False"):
+        st.run(noise_draws(K0, K1, 0, None)[None], np.full(K1 - K0, 100.0))
+    with pytest.raises(ValueError, match=r"draws: got shape \(1, 10, 2\); allowed: \(seeds, 400, 2\)"):
+        st.run(np.zeros((1, 10, 2)))
+    with pytest.raises(ValueError, match="refresh_tol: got 0"):
+        Stepper(model, flight, 20.0, K1 - K0, samples=fs, refresh_tol=0.0)
+
+
+def test_loop_matrices_are_typed_and_their_hold_is_exact():
+    # the model hands the engine a LoopMatrices; its held-input transition over a hold equals
+    # scipy's expm of the augmented matrix (Van Loan's construction written out here)
+    import scipy.linalg
+
+    model, _, flight, fs = _model_and_span()
+    st = Stepper(model, flight, 20.0, K1 - K0, samples=fs)
+    coef = st.edges.coefs[(0, +1)]
+    m = model.matrices(coef, scaled=True, saturation=True)
+    assert isinstance(m, LoopMatrices)
+    assert m.a_sat.shape[0] == m.a.shape[0] and m.b_sat.shape[1] == m.b.shape[1] + 1
+    ts = 1 / 400
+    n, k = m.b.shape
+    big = np.zeros((n + k, n + k))
+    big[:n, :n], big[:n, n:] = m.a, m.b
+    ex = scipy.linalg.expm(big * ts)
+    phi, gam, _, _ = zoh(m.a, m.b, ts)
+    np.testing.assert_allclose(phi, ex[:n, :n], rtol=0, atol=1e-12 * np.max(np.abs(ex[:n, :n])))
+    np.testing.assert_allclose(gam, ex[:n, n:], rtol=0, atol=1e-12 * np.max(np.abs(ex[:n, n:])))
+    kept = m.keep_rows([0, 2])
+    np.testing.assert_array_equal(kept.cr, m.cr[[0, 2]])
+    np.testing.assert_array_equal(kept.dr_sat, m.dr_sat[[0, 2]])
+    assert kept.a is m.a
+
+
+def test_no_engine_room_over_600_lines():
+    # the house: sim/engine.py was 1437 lines of six concerns; its rooms stay readable
+    for room in ("engine", "hold", "records", "samples", "blocks", "edges"):
+        n = (ROOT / "src" / "lvctrl" / "sim" / f"{room}.py").read_text().count("\n")
+        assert n <= 600, f"sim/{room}.py has {n} lines"
