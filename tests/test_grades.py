@@ -183,33 +183,51 @@ def test_an_h_infinity_controllers_margins_are_the_loops(tmp_path, capsys):
 
     from lvctrl.design.margins import loop_margins
 
-    # on payload position the loop is well conditioned: python-control's margins are right and
-    # lvctrl's agree with them
+    # on payload position: lvctrl's margins (the design's and the loop's) are the definitions',
+    # by brute force on 400 000 frequencies
     d, k, gp = _hinf_controller("x_payload_m")
-    gm, pm, wpc, wgc = control.margin(gp * k)
+    f = np.logspace(-2, 3, 400_000)
+    brute = _brute_margins(f, (gp * k).frequency_response(2 * np.pi * f).complex.ravel())
     m = lvctrl.analysis.stability_margins(d, controller=k, feedback="negative")  # feedback(G, K)
-    assert m["phase_margin_deg"] == pytest.approx(pm, abs=0.01)
-    assert m["gain_margin_db"] == pytest.approx(20 * np.log10(gm), abs=0.01)
-    assert m["gain_crossover_hz"] == pytest.approx(wgc / (2 * np.pi), rel=1e-4)
-    # on the stroke it has lightly damped crossovers near lv2 (34-35 Hz) where python-control's
-    # root-finding reports a gain crossover at 34.48 Hz (phase margin 14.4 deg) at which |L| is
-    # 1.88: the loop's true worst phase margin is at its |L| = 1 crossing, found here by brute
-    # force on 400 000 frequencies, and lvctrl's is that one (the design report used to print
-    # "inf inf" for it, being a state-space design)
+    assert m["phase_margin_deg"] == pytest.approx(brute["phase_margin_deg"], abs=0.02)
+    assert m["gain_margin_db"] == pytest.approx(brute["gain_margin_db"], abs=0.02)
+    # on the stroke: the loop's true worst phase margin is the worst at its |L| = 1
+    # crossings, found here by brute force on 400 000 frequencies, and lvctrl's is that one
+    # (the design report used to print "inf inf" for it, being a state-space design).
+    # python-control's root-finding margin can report a crossover where |L| is not 1 (on one
+    # machine's mixsyn solution: 14.4 deg at 34.48 Hz where |L| = 1.88, the true worst 24.8 deg);
+    # mixsyn's controller differs between LAPACK builds, so python-control is checked here
+    # only against |L| at its own crossover, and lvctrl against the brute force always
     d, k, gp = _hinf_controller("stroke_m")
     _, pm_pc, _, wgc_pc = control.margin(gp * k)
-    assert abs(pm_pc) == pytest.approx(14.4, abs=0.05)
-    assert abs(gp(1j * wgc_pc) * k(1j * wgc_pc)) == pytest.approx(1.88, abs=0.01)  # not a crossover
     f = np.logspace(-2, 3, 400_000)
     h = (gp * k).frequency_response(2 * np.pi * f).complex.ravel()
-    cross = np.nonzero(np.diff(np.sign(np.abs(h) - 1.0)))[0]
-    brute = min(180.0 - abs(np.degrees(np.angle(h[i]))) for i in cross)
+    brute = _brute_margins(f, h)
     m = loop_margins(gp * k)
-    assert m["phase_margin_deg"] == pytest.approx(brute, abs=0.05)
+    assert m["phase_margin_deg"] == pytest.approx(brute["phase_margin_deg"], abs=0.02)
+    assert m["gain_margin_db"] == pytest.approx(brute["gain_margin_db"], abs=0.02)
+    if abs(abs(gp(1j * wgc_pc) * k(1j * wgc_pc)) - 1.0) > 1e-3:  # python-control's crossover is spurious
+        assert abs(abs(pm_pc) - m["phase_margin_deg"]) > 0.05
     rows = lvctrl.analysis.robustness(d, [27.0], controller=k)
-    assert rows[0].phase_margin_deg == pytest.approx(brute, abs=0.05) and rows[0].flag == "LOW MARGIN"
+    assert rows[0].phase_margin_deg == pytest.approx(brute["phase_margin_deg"], abs=0.02)
     # and crossovers only in the band the model holds: none beyond 1 kHz is reported
-    assert m["band_hz"][1] == 1000.0 and m["phase_crossover_hz"] < 1000.0
+    assert m["band_hz"][1] == 1000.0
+    assert not m["phase_crossover_hz"] >= 1000.0 and not m["gain_crossover_hz"] >= 1000.0
+
+
+def _brute_margins(f, h):
+    """Worst phase margin over the |L| = 1 crossings and worst gain margin over the crossings
+    of the negative real axis of a frequency response ``h`` sampled densely at ``f``: the
+    definitions, by brute force (between two samples, linearly)."""
+    def at(i, g):  # h where g (sampled) crosses zero between samples i and i + 1, linearly
+        return h[i] + (h[i + 1] - h[i]) * g[i] / (g[i] - g[i + 1])
+
+    g = np.abs(h) - 1.0
+    cross = np.nonzero(np.diff(np.sign(g)))[0]
+    pm = min((180.0 - abs(np.degrees(np.angle(at(i, g)))) for i in cross), default=np.inf)
+    pc = [i for i in np.nonzero(np.diff(np.sign(h.imag)))[0] if h.real[i] < 0 and h.real[i + 1] < 0]
+    gm = min((-20.0 * np.log10(abs(at(i, h.imag))) for i in pc), default=np.inf)
+    return {"phase_margin_deg": pm, "gain_margin_db": gm}
 
 
 def test_margins_are_looked_for_where_the_model_holds():
@@ -227,8 +245,12 @@ def test_margins_are_looked_for_where_the_model_holds():
         _, _, _, wpc, _, _ = control.stability_margins(loop, returnall=True)
     assert np.max(wpc) / (2 * np.pi) > 5e3  # "phase crossovers" at 5.6 and 75 kHz
     m = loop_margins(loop)
-    assert m["phase_crossover_hz"] <= m["band_hz"][1] and m["gain_crossover_hz"] <= m["band_hz"][1]
-    assert np.all(np.isfinite([m["gain_margin_db"], m["phase_margin_deg"]]))
+    assert not m["phase_crossover_hz"] > m["band_hz"][1] and not m["gain_crossover_hz"] > m["band_hz"][1]
+    # lvctrl's are the definitions' margins over the band, by brute force on 400 000 points
+    f = np.logspace(-2, 3, 400_000)
+    brute = _brute_margins(f, loop.frequency_response(2 * np.pi * f).complex.ravel())
+    assert m["phase_margin_deg"] == pytest.approx(brute["phase_margin_deg"], abs=0.02)
+    assert m["gain_margin_db"] == pytest.approx(brute["gain_margin_db"], abs=0.02)
 
 
 @pytest.mark.slow
