@@ -42,7 +42,7 @@ _PUBLIC = {
     "OUTPUTS": ("model.plant", "OUTPUTS"), "STATES": ("model.plant", "STATES"),
     "axial_plant": ("model.plant", "axial_plant"), "plant_at": ("model.plant", "plant_at"),
     "Vehicle": ("model.vehicle", "Vehicle"), "load_vehicle": ("model.vehicle", "load_vehicle"),
-    "VerificationResult": ("sim.verify", "VerificationResult"), "verify": ("sim.verify", "verify"),
+    "VerificationResult": ("sim.results", "VerificationResult"), "verify": ("sim.verify", "verify"),
     "compare": ("studies.compare", "compare"),
     "designer": ("designer", "designer"), "Designer": ("designer", "Designer"),
     "specs": ("studies.specs", "specs"), "clear_caches": ("caches", "clear_caches"),

@@ -187,7 +187,8 @@ def _parse_span(text: str, option: str = "--span") -> tuple[float, float]:
 def _cmd_verify(args) -> int:
     from .model.vehicle import load_vehicle
     from .sim.engine import check_points_per_hold
-    from .sim.verify import check_window, verify
+    from .sim.results import check_window
+    from .sim.verify import verify
     from .validation import check_positive
 
     window = None if args.srs is None else _parse_span(args.srs, "--srs")

@@ -402,7 +402,7 @@ def plot_mpe(limits, path: str | Path | None = None):
 
 
 def plot_srs(shock, path: str | Path | None = None):
-    """Shock response spectra of a :class:`lvctrl.sim.verify.ShockSpectrum`, the design's
+    """Shock response spectra of a :class:`lvctrl.sim.results.ShockSpectrum`, the design's
     solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))

@@ -13,10 +13,7 @@ starts at rest, as the thesis's Simulink integrators do (the ignition transient)
 from __future__ import annotations
 
 import collections
-import csv
 import dataclasses
-import json
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -30,36 +27,23 @@ from ..flight.environment import couple
 from ..flight.environment import environment as make_environment
 from ..model.massprops import component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
-from ..outputs import atomic_open, finite_or_none
-from ..validation import check_positive
 from .axial import AxialModel
 from .engine import simulate_law, simulate_many
 from .hold import check_points_per_hold
 from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_model, lateral_summary
 from .loop import OPEN_LOOP, Coefficients
 from .metrics import (
-    RUN_METRICS,
     SRS_POINTS_PER_HOLD,
-    SRS_TOP_HZ,
     integrated_records,
-    psd,
-    run_metrics,
-    sliding_rms,
-    spectrogram,
-    srs,
-    srs_frequencies,
-    srs_lead_s,
     srs_node_range,
-    transmission_ratio,
 )
 from .nonlinear import NonlinearLaw, is_nonlinear_law
-from .records import DivergenceError, FrozenCheck, SimulationRecord
+from .records import SimulationRecord
+from .results import VerificationResult, check_window, verification_result
 from .sampled import PeriodLaw, SampledModel, period_holds
 from .samples import FlightSamples, flight_samples, noise_draws, span_end_s, span_flight, span_indices
-from .verdict import MAX_SATURATED_FRACTION, Verdict, loop_findings
 
-__all__ = ["verify", "VerificationResult", "DivergenceError", "simulate_design", "simulate_designs",
-           "baseline_design", "SimulationRecord"]
+__all__ = ["verify", "simulate_design", "simulate_designs", "baseline_design", "frozen_stability", "flown_name"]
 
 
 def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None = None) -> Design:
@@ -70,10 +54,6 @@ def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None 
                   isolator=IsolatorSpec(veh.isolator.baseline_freq_hz, zeta),
                   sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
                   controller_type="none", controller=None, source="<baseline>")
-
-
-#: A baseline RMS below this (g) is numerically zero (a coast): no change is reported.
-BASELINE_FLOOR_G = 1e-9
 
 
 def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel:
@@ -160,323 +140,6 @@ def simulate_designs(
     return simulate_many(model, flight, draws, t0, limits=limits, **engine_options)
 
 
-@dataclass(frozen=True, eq=False)
-class ShockSpectrum:
-    """Shock response spectra (absolute acceleration, maximax, :func:`lvctrl.sim.metrics.srs`)
-    of a verification's accelerations over a window, the design's and the baseline's.
-
-    ``srs_g`` maps ``<component>`` and ``baseline_<component>`` to the SRS in g at
-    ``freq_hz``; the input is each component's acceleration relative to the vehicle's
-    centre of mass (the vibration, without the quasi-static thrust acceleration), recorded at
-    :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over the window and a
-    lead-in before it (``verify(srs_window=...)``); each oscillator starts at rest at the
-    lead-in's start (:func:`~lvctrl.sim.metrics.srs_lead_s`: its memory of earlier input below
-    e^-8) and its peak is taken over the window.  ``resolved`` is False for a spectrum of records
-    not dense enough for it (the 400 Hz mid-hold samples alias the content above 200 Hz into
-    every natural frequency): ``note`` says so.
-    """
-
-    design: str
-    window_s: tuple
-    q: float
-    freq_hz: np.ndarray
-    srs_g: dict
-    resolved: bool = True
-    note: str = ""
-    records_hz: float = 0.0
-
-    def summary(self) -> dict:
-        """The JSON fields."""
-        return {"window_s": list(self.window_s), "q": self.q, "freq_hz": self.freq_hz.tolist(),
-                "records_hz": self.records_hz, "resolved": self.resolved, "note": self.note,
-                **{f"{k}_g": v.tolist() for k, v in self.srs_g.items()}}
-
-    def report(self) -> str:
-        """Each spectrum's peak and where it is, design against baseline."""
-        lines = [f"SRS {self.window_s[0]:g}-{self.window_s[1]:g} s (Q = {self.q:g}, absolute "
-                 f"acceleration, {self.freq_hz[0]:.3g}-{self.freq_hz[-1]:.3g} Hz, from records at "
-                 f"{self.records_hz:g} Hz): peak g at Hz"]
-        if self.note:
-            lines.append(f"  note: {self.note}")
-        for name, v in self.srs_g.items():
-            i = int(np.argmax(v))
-            lines.append(f"  {name:24} {v[i]:8.3f} g at {self.freq_hz[i]:7.2f} Hz")
-        return "\n".join(lines)
-
-    def to_csv(self, path: str | Path) -> None:
-        """One row per natural frequency: ``freq_hz`` and each spectrum in g."""
-        with atomic_open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["freq_hz"] + [f"{k}_g" for k in self.srs_g])
-            for i, f in enumerate(self.freq_hz):
-                w.writerow([f"{f:.9g}"] + [f"{v[i]:.9g}" for v in self.srs_g.values()])
-
-    def plot(self, path: str | Path | None = None):
-        """The spectra as a figure (:func:`lvctrl.plotting.plot_srs`): returned open without a
-        ``path`` (a notebook shows it), else written there and the path returned."""
-        from ..plotting import plot_srs
-
-        fig = plot_srs(self, path)
-        return fig if path is None else Path(path)
-
-
-@dataclass(frozen=True, eq=False)
-class VerificationResult:
-    """A design verified on the flight, with the baseline on the same noise.
-
-    The scalar fields are those of the JSON report; arrays are over the
-    samples (mid-hold instants ``t_s``, 400 Hz).
-    """
-
-    design: str
-    seed: object
-    span_s: tuple
-    payload_rms_g: float
-    sub_rms_g: float
-    baseline_payload_rms_g: float
-    baseline_sub_rms_g: float
-    peak_stroke_m: float
-    actuator_rms_n: float
-    actuator_peak_n: float
-    actuator_power_rms_w: float
-    saturated_fraction: float
-    #: what failed on the flight, axial and lateral (:class:`~lvctrl.sim.verdict.Verdict`;
-    #: ``str(verdict)`` is ``stable`` or the codes)
-    verdict: Verdict
-    diverged_at_s: float | None
-    t_s: np.ndarray = field(repr=False)
-    accel_g: dict = field(repr=False)        # relative, by component
-    accel_abs_g: dict = field(repr=False)    # absolute specific force, by component
-    stroke_m: np.ndarray = field(repr=False)
-    actuator_n: np.ndarray = field(repr=False)
-    power_w: np.ndarray = field(repr=False)
-    baseline_accel_g: dict = field(repr=False)
-    sample_rate_hz: float = 400.0
-    events: tuple = ()
-    #: the lateral axis (:class:`lvctrl.sim.lateral.LateralSummary`), unless verify(lateral=False)
-    lateral: object = field(default=None, repr=False)
-    #: the frozen closed loop (plant + controller) at every block edge of the span
-    #: (:class:`~lvctrl.sim.records.FrozenCheck`; None: passive)
-    frozen: FrozenCheck | None = None
-    #: the share of holds at the force limit above which the loop is not called stable
-    max_saturated_fraction: float = MAX_SATURATED_FRACTION
-    #: the records' points per hold: 1, the mid-hold samples; more, the arrays at that many
-    #: times 400 Hz (and the power's RMS the continuous-time one too)
-    points_per_hold: int = 1
-    #: the RMS of the accelerations and forces are the continuous signals' (the engine's
-    #: exact hold integrals); False for a digital controller's loop: its samples'
-    rms_continuous: bool = True
-    #: why the lateral axis was not flown though asked (an N-DoF vehicle), or None
-    lateral_note: str | None = None
-    #: the shock-spectrum window asked for (``verify(srs_window=...)``) and the accelerations
-    #: recorded densely over it and its lead-in: ``<component>`` and ``baseline_<component>``
-    #: -> (t_s, g) at :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold
-    srs_window_s: tuple | None = None
-    shock_records: dict | None = field(default=None, repr=False)
-    shock_records_hz: float = 0.0
-
-    @property
-    def stable(self) -> bool:
-        """No divergence, frozen-stable at every instant of the span, not held up by a force
-        limit, on both loops (:mod:`lvctrl.sim.verdict`)."""
-        return self.verdict.stable
-
-    @property
-    def frozen_stable(self) -> bool:
-        """The axial frozen closed loop is stable at every block edge of the span."""
-        return self.frozen is None or self.frozen.stable
-
-    @property
-    def frozen_max_real_rad_s(self) -> float:
-        """The largest growth rate of the axial frozen loop over the span, 1/s."""
-        return float("-inf") if self.frozen is None else self.frozen.worst_rate_rad_s
-
-    @property
-    def payload_change_vs_baseline_pct(self) -> float:
-        return self._change(self.payload_rms_g, self.baseline_payload_rms_g)
-
-    @property
-    def sub_change_vs_baseline_pct(self) -> float:
-        return self._change(self.sub_rms_g, self.baseline_sub_rms_g)
-
-    def psd(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 1024):
-        """Welch PSD (g^2/Hz) of a component's relative acceleration."""
-        src = self.baseline_accel_g if baseline else self.accel_g
-        return psd(src[component], self.sample_rate_hz, nperseg)
-
-    def spectrogram(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 256):
-        """(f Hz, t s, Sxx g^2/Hz); t is flight time."""
-        src = self.baseline_accel_g if baseline else self.accel_g
-        f, tt, sxx = spectrogram(src[component], self.sample_rate_hz, nperseg)
-        return f, tt + self.t_s[0] - 0.5 / self.sample_rate_hz, sxx
-
-    def transmission_ratio(self, component: str = "payload", nperseg: int = 1024):
-        """PSD ratio to the baseline on the same noise (thesis Figs 29, 31)."""
-        return transmission_ratio(self.accel_g[component], self.baseline_accel_g[component],
-                                  self.sample_rate_hz, nperseg)
-
-    def srs(self, window_s: tuple | None = None, *, components=("payload", "sub"), q: float = 10.0,
-            freq_hz=None) -> ShockSpectrum:
-        """:class:`ShockSpectrum` of ``components`` (and the baseline's) over ``window_s``
-        (flight time, s; default the one the result was verified for, ``verify(srs_window=...)``,
-        else the whole span), quality factor ``q``, natural frequencies ``freq_hz`` (default 12
-        per octave from 5 Hz to :data:`~lvctrl.sim.metrics.SRS_TOP_HZ`).
-
-        From the dense records ``verify(srs_window=...)`` kept over the window and its lead-in
-        when they cover them; else from the result's own records (the mid-hold samples unless
-        ``points_per_hold``), which is said (``resolved`` False) unless they have at least
-        :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold.
-        """
-        if window_s is None:
-            window_s = self.srs_window_s if self.srs_window_s is not None else self.span_s
-        t0, t1 = float(window_s[0]), float(window_s[1])
-        check_window(t0, t1, self.span_s)
-        q = check_positive("q", q)
-        lead = srs_lead_s(q, 5.0 if freq_hz is None else float(np.min(freq_hz)))
-        dense = self.shock_records
-        if dense and all(c in dense for c in components):
-            t = dense[components[0]][0]
-            covered = t.size > 1 and t[0] <= max(t0 - lead, self.span_s[0]) + 1e-9 and t[-1] >= t1 - 1e-3
-        else:
-            covered = False
-        if covered:
-            fs = self.shock_records_hz
-            series = {key: dense[key][1] for c in components for key in (c, f"baseline_{c}")}
-            resolved, note = True, ""
-        else:
-            for c in components:
-                if c not in self.accel_g:
-                    raise ValueError(f"components: got {c!r}; allowed: {', '.join(self.accel_g)}")
-            t, fs = self.t_s, self.sample_rate_hz
-            series = {key: src[c] for c in components for key, src in
-                      ((c, self.accel_g), (f"baseline_{c}", self.baseline_accel_g))}
-            resolved = self.points_per_hold >= SRS_POINTS_PER_HOLD
-            note = "" if resolved else (
-                f"from records at {fs:g} Hz: their aliasing and sampled peaks put this SRS off the flight's by up "
-                "to 30 % (verify(srs_window=...) records a continuous loop densely over the window; a digital "
-                "controller's loop is recorded at its hold's samples only)")
-        # from rest at the lead-in's start (the span's if later), whatever records: one answer
-        begin = int(np.searchsorted(t, t0 - lead - 1e-9)) if covered else 0
-        first = int(np.searchsorted(t, t0)) - begin
-        end = int(np.searchsorted(t, t1, side="right"))
-        if end - begin - first < 2:
-            raise ValueError(f"srs window: got {t0:g}:{t1:g} s; allowed: a window of at least two samples")
-        f = srs_frequencies(fs, f_hi_hz=SRS_TOP_HZ) if freq_hz is None else freq_hz
-        out = {}
-        for key, x in series.items():
-            f, out[key] = srs(x[begin:end], fs, f, q, from_rest=True, peak_from=first)
-        return ShockSpectrum(self.design, (t0, t1), float(q), f, out, resolved, note, float(fs))
-
-    def sliding_rms(self, component: str = "payload", window_s: float = 1.0):
-        """(flight time s, RMS g) over consecutive windows."""
-        tt, r = sliding_rms(self.accel_g[component], self.sample_rate_hz, window_s)
-        return tt + self.t_s[0] - 0.5 / self.sample_rate_hz, r
-
-    def summary(self) -> dict:
-        """The JSON fields."""
-        return {
-            "design": self.design, "seed": self.seed if not isinstance(self.seed, np.random.Generator)
-            else "generator", "span_s": list(self.span_s),
-            "payload_rms_g": self.payload_rms_g, "sub_rms_g": self.sub_rms_g,
-            "baseline_payload_rms_g": self.baseline_payload_rms_g,
-            "baseline_sub_rms_g": self.baseline_sub_rms_g,
-            "payload_change_vs_baseline_pct": self.payload_change_vs_baseline_pct,
-            "sub_change_vs_baseline_pct": self.sub_change_vs_baseline_pct,
-            "peak_stroke_m": self.peak_stroke_m, "actuator_rms_n": self.actuator_rms_n,
-            "actuator_peak_n": self.actuator_peak_n,
-            "actuator_power_rms_w": self.actuator_power_rms_w,
-            "saturated_fraction": self.saturated_fraction,
-            "stable": self.stable, "verdict": self.verdict.text, "verdict_first_s": self.verdict.first_s,
-            "findings": self.verdict.summary(), "diverged_at_s": self.diverged_at_s,
-            "frozen_stable": self.frozen_stable, "frozen_max_real_rad_s": self.frozen_max_real_rad_s,
-            "frozen_unstable_from_s": None if self.frozen is None else self.frozen.first_unstable_s,
-            "max_saturated_fraction": self.max_saturated_fraction,
-            "points_per_hold": self.points_per_hold,
-            "rms": "continuous" if self.rms_continuous else "mid-hold samples",
-            **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
-            **({} if self.lateral_note is None else {"lateral_note": self.lateral_note}),
-        }
-
-    def report(self) -> str:
-        """The text ``lvctrl verify`` prints: axial RMS against the baseline, stroke and
-        force, and the lateral summary (:meth:`lvctrl.sim.lateral.LateralSummary.report`)."""
-        seed = self.seed if not isinstance(self.seed, np.random.Generator) else "generator"
-        lines = [f"# {self.design}: verified on the flight {self.span_s[0]:g}-{self.span_s[1]:g} s, "
-                 f"seed {seed}"]
-        lines += self.verdict.lines() or [f"stable: frozen-stable at every instant {self.span_s[0]:g}-"
-                                          f"{self.span_s[1]:g} s, no divergence, not held up by a force limit"]
-        if self.t_s.size == 0:
-            lines.append("no statistics: the design diverged in its first hold")
-            return "\n".join(lines)
-        lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}   RMS "
-                     + ("of the continuous signals" if self.rms_continuous
-                        else "over the 400 Hz mid-hold samples"))
-        for label, v, b, c in (
-                ("payload RMS (g)", self.payload_rms_g, self.baseline_payload_rms_g,
-                 self.payload_change_vs_baseline_pct),
-                ("sub-component RMS (g)", self.sub_rms_g, self.baseline_sub_rms_g,
-                 self.sub_change_vs_baseline_pct)):
-            change = f"{c:9.1f}" if np.isfinite(c) else f"{'n/a':>9}"
-            lines.append(f"{label:24} {v:10.4f} {b:10.4f} {change}")
-        lines.append(
-            f"peak stroke {1e3 * self.peak_stroke_m:.3f} mm, actuator RMS {self.actuator_rms_n:.1f} N "
-            f"(peak {self.actuator_peak_n:.1f} N, saturated {100 * self.saturated_fraction:.2f} % of "
-            f"samples), actuator power RMS {self.actuator_power_rms_w:.2f} W")
-        if self.lateral is not None:
-            lines.append(self.lateral.report(self.span_s))
-        if self.lateral_note:
-            lines.append(f"lateral: {self.lateral_note}")
-        return "\n".join(lines)
-
-    @property
-    def ok(self) -> bool:
-        """The verdict is ``stable`` on both loops (``lvctrl verify`` exits 3 otherwise)."""
-        return self.stable
-
-    def _change(self, value: float, base: float) -> float:
-        """% change vs the baseline; NaN where the baseline is numerically zero (a coast)."""
-        if not base > BASELINE_FLOOR_G:
-            return float("nan")
-        return 100.0 * (value / base - 1.0)
-
-    def to_json(self, path: str | Path, *, shock: ShockSpectrum | None = None) -> None:
-        """Write :meth:`summary` (and a :class:`ShockSpectrum` as ``"srs"``) as JSON, whole or
-        not at all."""
-        data = self.summary() if shock is None else {**self.summary(), "srs": shock.summary()}
-        with atomic_open(path, "w") as fh:  # NaN (no baseline to compare with) as null
-            fh.write(json.dumps(finite_or_none(data), indent=2, allow_nan=False) + "\n")
-
-    def to_npz(self, path: str | Path) -> None:
-        arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
-                  "power_w": self.power_w}
-        for c in self.accel_g:
-            arrays[f"a_{c}_g"] = self.accel_g[c]
-            arrays[f"a_{c}_abs_g"] = self.accel_abs_g[c]
-            arrays[f"baseline_a_{c}_g"] = self.baseline_accel_g[c]
-        with atomic_open(path, "wb") as fh:  # exactly ``path``: no ".npz" appended
-            np.savez_compressed(fh, **arrays)
-
-    def to_csv(self, path: str | Path) -> None:
-        points = list(self.accel_g)
-        cols = ["t_s"] + [f"a_{c}_g" for c in points] + [f"a_{c}_abs_g" for c in points] \
-            + ["stroke_m", "actuator_n", "power_w"]
-        data = np.column_stack([self.t_s] + [self.accel_g[c] for c in points]
-                               + [self.accel_abs_g[c] for c in points]
-                               + [self.stroke_m, self.actuator_n, self.power_w])
-        with atomic_open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(cols)
-            w.writerows([[f"{v:.9g}" for v in row] for row in data])
-
-    def plot(self, directory: str | Path | None = None) -> dict:
-        """The PSD, spectrogram, transmission-ratio, time-history (and lateral) figures, by name
-        (:func:`lvctrl.plotting.verification_figures`): open matplotlib figures (a notebook shows
-        them), or with ``directory`` written there and their paths."""
-        from ..plotting import verification_figures
-
-        return verification_figures(self, directory)
-
-
 def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: float, samples,
              force: np.ndarray, shared, controller=None, kw: dict | None = None):
     """The lateral run beside the axial one and its summary (fairing envelope, GN&C floor).
@@ -540,20 +203,6 @@ def _shared_run(key, run):
     while len(_SHARED) > _SHARED_MAX:
         _SHARED.popitem(last=False)
     return out
-
-
-def _head(rec: SimulationRecord, n: int) -> SimulationRecord:
-    """The first ``n`` holds of a record."""
-    return dataclasses.replace(rec, t_s=rec.t_s[:n], record=rec.record[:n], saturated=rec.saturated[:n],
-                               nodes=None if rec.nodes is None else rec.nodes[:n],
-                               hold_mean_square=None if rec.hold_mean_square is None
-                               else rec.hold_mean_square[:n])
-
-
-def _g(rec: SimulationRecord, g0: float, kind: str, points) -> dict:
-    """Each recorded point's acceleration (relative to the CM, or absolute), g."""
-    suffix = "_m_s2" if kind == "rel" else "_abs_m_s2"
-    return {c: rec.fine(f"a_{c}{suffix}")[1] / g0 for c in points}
 
 
 @one_blas_thread
@@ -653,23 +302,7 @@ def verify(
     if srs_window is not None:
         srs_window = (float(srs_window[0]), float(srs_window[1]))
         check_window(*srs_window, (t0, k1 * ts), "srs_window")
-    # a law stepped once per hold (a nonlinear law, a digital period of several holds) flies
-    # on the engine's law path; frozen_ctrl is the linear controller whose frozen loop is checked
-    law = None
-    if is_nonlinear_law(controller):
-        if computation_delay:
-            raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
-        ctrl = own = None
-        law = NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback)
-        frozen_ctrl = linearized_law(controller, feedback)
-    else:
-        ctrl = (None if controller is None
-                else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
-        frozen_ctrl = ctrl
-        own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
-            controller_realization(design, vehicle=veh)
-        if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
-            law, frozen_ctrl = PeriodLaw(own, veh.axial_layout.output_names, ts), own
+    ctrl, own, law, frozen_ctrl = _axial_controllers(design, veh, controller, feedback, computation_delay)
     if law is not None and (seeds is not None or kw["points_per_hold"] != 1 or srs_window is not None):
         raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
                          "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
@@ -698,9 +331,30 @@ def verify(
                     shared[:-1] + (tuple(sorted(kw.items())),) if shared and lat_ctrl is None else None,
                     lat_ctrl, kw) if lateral else None)
     name = design.name if controller is None else flown_name(design, controller)
-    return dataclasses.replace(_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts),
-                                       rec, base, flight, lat, name=name, srs_window=srs_window),
-                               lateral_note=note)
+    result = verification_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
+                                 flight, lat, name=name, srs_window=srs_window)
+    return dataclasses.replace(result, lateral_note=note)
+
+
+def _axial_controllers(design: Design, veh: Vehicle, controller, feedback: str, computation_delay: bool):
+    """``(ctrl, own, law, frozen_ctrl)`` of a verification: the controller flown instead of the
+    design's (a realization, or None), the one the loop has (``ctrl`` or the design's), the law
+    stepped once per hold that flies it on the engine's law path (a nonlinear law, a digital
+    period of several holds; None: the linear path) and the linear controller whose frozen
+    loop is checked."""
+    ts = veh.environment.sample_time_s
+    if is_nonlinear_law(controller):
+        if computation_delay:
+            raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
+        law = NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback)
+        return None, None, law, linearized_law(controller, feedback)
+    ctrl = (None if controller is None
+            else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
+    own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
+        controller_realization(design, vehicle=veh)
+    if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
+        return ctrl, own, PeriodLaw(own, veh.axial_layout.output_names, ts), own
+    return ctrl, own, None, ctrl
 
 
 def _with_srs_nodes(kw: dict, srs_window, t0: float, ts: float, n: int) -> dict:
@@ -749,13 +403,6 @@ def linearized_law(sys, feedback: str = "negative"):
     lin = control.ss(lin.A, lin.B, lin.C, lin.D, sys.dt, inputs=list(sys.input_labels),
                      outputs=list(sys.output_labels))
     return StateSpaceSpec.from_lti(lin, feedback).realization()
-
-
-def check_window(t0: float, t1: float, span_s: tuple, option: str = "--srs") -> None:
-    """A ``ValueError`` naming ``option`` unless ``span_s[0] <= t0 < t1 <= span_s[1]``."""
-    if not (span_s[0] <= t0 < t1 <= span_s[1]):
-        raise ValueError(f"{option}: got {t0:g}:{t1:g} s; allowed: START < END inside the verified span "
-                         f"{span_s[0]:g}:{span_s[1]:g} s")
 
 
 #: how many seeds :func:`verify` flies together with ``seeds=`` (the records of a chunk are
@@ -825,54 +472,8 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
         for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):
             lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh,
                                                              rec["actuator_n"])
-            out.append(_result(design, s, (t0, t1), rec, base, flight, lat,
+            out.append(verification_result(design, s, (t0, t1), rec, base, flight, lat,
                                name=design.name if ctrl is None else flown_name(design, ctrl), srs_window=srs_window))
     return out
 
 
-def _shock_records(rec: SimulationRecord, base: SimulationRecord, g0: float, points) -> dict | None:
-    """Each point's relative acceleration (g) at the records' dense nodes, the design's and the
-    baseline's over the same holds (None without nodes)."""
-    if rec.nodes is None or base.nodes is None:
-        return None
-    out = {}
-    for c in points:
-        t, x = rec.window(f"a_{c}_m_s2")
-        tb, xb = base.window(f"a_{c}_m_s2")
-        n = min(x.size, xb.size)
-        out[c], out[f"baseline_{c}"] = (t[:n], x[:n] / g0), (tb[:n], xb[:n] / g0)
-    return out
-
-
-def _result(design: Design, seed, span: tuple, rec: SimulationRecord, base: SimulationRecord,
-            flight: Flight, lat, *, name: str | None = None, srs_window=None) -> VerificationResult:
-    """The :class:`VerificationResult` of a design's record and its baseline's (``name``: the
-    result's, default the design's)."""
-    veh = flight.vehicle
-    g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
-    k = rec.points_per_hold
-    n = rec.t_s.size
-    points = flight.vehicle.axial_layout.points
-    acc = _g(rec, g0, "rel", points)
-    bacc = {c: v[:n * k] for c, v in _g(base, g0, "rel", points).items()}
-    t_fine, force = rec.fine("actuator_n")
-    events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
-    metrics = run_metrics(rec, g0, "axial")
-    base_head = _head(base, n)
-    findings = loop_findings(rec, limited=design.actuator.limit_n is not None)
-    if lat is not None:
-        findings += loop_findings(lat.record, lateral=True, limited=design.actuator.limit_n is not None)
-    findings.sort(key=lambda f: np.inf if f.t_s is None else f.t_s)
-    return VerificationResult(
-        design=name or design.name, seed=seed, span_s=span, **metrics,
-        # the baseline on the design's samples, by the same formula as the design's metrics
-        **{f"baseline_{m.name}": m.of(base_head, g0) for m in RUN_METRICS
-           if m.name in ("payload_rms_g", "sub_rms_g")},
-        verdict=Verdict(tuple(findings)), diverged_at_s=rec.diverged_at_s, frozen=rec.frozen,
-        t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs", points), stroke_m=rec.fine("stroke_m")[1],
-        actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1], baseline_accel_g=bacc,
-        sample_rate_hz=k / ts, events=events, lateral=lat, points_per_hold=k,
-        rms_continuous=rec.continuous("a_payload_m_s2"), srs_window_s=srs_window,
-        shock_records=_shock_records(rec, base, g0, points) if srs_window is not None else None,
-        shock_records_hz=0.0 if rec.nodes is None else (rec.nodes.shape[1] - 1) / ts,
-    )

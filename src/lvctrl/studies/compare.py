@@ -205,7 +205,7 @@ def _check_extras(seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confiden
             raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
     if srs_window is None:
         return None
-    from ..sim.verify import check_window
+    from ..sim.results import check_window
     from ..validation import check_positive
 
     window = (float(srs_window[0]), float(srs_window[1]))

@@ -174,7 +174,7 @@ def run(task: Run):
 
 def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
     """One flight's absolute-acceleration SRS (g) of :data:`~lvctrl.sim.metrics.SPECTRA_COMPONENTS`'
-    relative accelerations over ``window_s``, as :meth:`lvctrl.sim.verify.VerificationResult.srs`
+    relative accelerations over ``window_s``, as :meth:`lvctrl.sim.results.VerificationResult.srs`
     takes them (the dense records over the window and its lead-in, from rest at their start,
     the peak over the window): ``<component>_srs_g`` lists over
     :func:`~lvctrl.sim.metrics.srs_frequencies` to :data:`~lvctrl.sim.metrics.SRS_TOP_HZ`."""
