@@ -455,3 +455,29 @@ def test_shipped_designs_fly_stable_over_the_whole_flight():
     for path in sorted(DESIGNS.glob("*.toml")):
         r = lvctrl.verify(path)
         assert r.stable, (path.name, r.verdict.lines())
+
+
+def test_a_pole_at_the_origin_within_rounding_is_not_growth():
+    # an integral on the payload acceleration (the notebook's lead + integral + notch
+    # controller): the plant's zero at s = 0 cancels the integrator, so the closed loop has a
+    # pole at the origin whose computed real part is +-1e-14 1/s depending on the machine's
+    # LAPACK (it was reported UNSTABLE from 17 s to 81 s on x86_64 OpenBLAS, stable elsewhere)
+    import control
+
+    from lvctrl.design.files import ActuatorSpec, SensorSpec
+    from lvctrl.design.margins import growth_rates
+
+    s = control.tf("s")
+    w = 2 * np.pi * 50.0
+    notch = control.tf([1, 0.04 * w, w * w], [1, w, w * w])
+    k = control.ss(200.0 * (1 + 2 * np.pi * 8 / s) * (s / (2 * np.pi * 60) + 1) / (s / (2 * np.pi * 300) + 1)
+                   * notch)
+    k = control.ss(k.A, k.B, k.C, k.D, inputs=["a_payload_m_s2"], outputs=["actuator_n"])
+    passive = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
+    host = dataclasses.replace(passive, name="lead_integral", sensor=SensorSpec("payload_accel"),
+                               actuator=ActuatorSpec(6000.0))
+    r = lvctrl.verify(host, controller=k, feedback="negative", lateral=False, span_s=(10.0, 30.0))
+    assert r.frozen.worst_rate_rad_s == 0.0 and r.stable  # the origin pole, snapped to 0
+    # and the rule leaves growth that is not rounding alone: 1e-6 1/s on poles of modulus 1
+    assert growth_rates(np.array([[-1.0, 1e-6 + 1j]]))[0] == 1e-6
+    assert growth_rates(np.array([[-1.0, 1e-6 + 2000j]]))[0] == 0.0  # below 1e-9 x 2000 rad/s

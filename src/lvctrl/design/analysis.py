@@ -35,7 +35,7 @@ from .controllers import (
     resolve_design,
 )
 from .files import Design
-from .margins import BAND_LOW_HZ, loop_margins, loop_poles, margins_text, model_band_top_hz, response
+from .margins import BAND_LOW_HZ, growth_rate, loop_margins, loop_poles, margins_text, model_band_top_hz, response
 from .registry import PIDSpec, StateSpaceSpec
 
 __all__ = [
@@ -278,7 +278,7 @@ def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
         the model does not represent)."""
         ctrl = build_controller(_with_controller(design, spec_of(x)), vehicle=vehicle)
         poles = closed_loop_poles(design, controller=ctrl, vehicle=vehicle)
-        if not np.max(poles.real) < 0 or np.max(np.abs(poles)) > 2 * np.pi * top_hz:
+        if not growth_rate(poles) < 0 or np.max(np.abs(poles)) > 2 * np.pi * top_hz:
             return None
         pm = stability_margins(design, controller=ctrl, vehicle=vehicle)["phase_margin_deg"]
         rms = frozen_rms(design, controller=ctrl, outputs=("a_payload_g", "actuator_n"), vehicle=vehicle)
@@ -373,7 +373,7 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
             ctrl = build_controller(design, vehicle=vehicle, t_s=t)
         poles = closed_loop_poles(design, t, controller=ctrl, vehicle=vehicle)
         poles = poles[np.isfinite(poles)]
-        stable = bool(np.max(poles.real) < 0)
+        stable = bool(growth_rate(poles) <= 0)
         table = pole_table(design, t, controller=ctrl, steps=12, vehicle=vehicle)
         modes = {}
         for r in table:
@@ -395,7 +395,7 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
                                            or lat.get("phase_margin_deg", np.inf) < min_phase_margin_deg):
                 flag = (flag + " " if flag else "") + "LATERAL LOW MARGIN"
         zeta = -poles.real / np.maximum(np.abs(poles), 1e-300)
-        rows.append(RobustnessRow(float(t), stable, float(np.max(poles.real)), float(zeta.min()),
+        rows.append(RobustnessRow(float(t), stable, growth_rate(poles), float(zeta.min()),
                                   modes, gm, pm, flag, lat, m.get("disk_margin")))
     return rows
 
@@ -442,10 +442,11 @@ def design_report(design: Design, vehicle=None) -> str:
              + f"; controller {d.controller_type}" + (f" (digital, {1 / dt:g} Hz)" if dt else "")
              + f"; frozen at t = {d.design_time_s:g} s"]
     poles = closed_loop_poles(d, vehicle=vehicle, controller=ctrl)
-    worst = float(np.max(poles[np.isfinite(poles)].real))
-    stable = worst < 0
+    worst = growth_rate(poles)
+    stable = worst <= 0
     lines.append("closed loop at the design instant: "
-                 + ("stable" if stable else f"UNSTABLE (a pole at Re = {worst:.4g} 1/s)")
+                 + (("stable" if worst < 0 else "stable (a pole on the boundary within rounding: an "
+                     "integrator the plant cancels)") if stable else f"UNSTABLE (a pole at Re = {worst:.4g} 1/s)")
                  + (" (the sampled loop's poles z shown as ln z / dt)" if dt else ""))
     lines.append(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
     lines += [f"{r.label:<9} {r.freq_hz:9.3f} {r.damping_ratio:9.4f}"

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["loop_margins", "margins_text", "model_band_top_hz", "BAND_LOW_HZ", "BAND_TOP_HZ", "GRID_POINTS",
-           "loop_poles", "loop_matrices", "response"]
+           "loop_poles", "loop_matrices", "response", "ROUNDING_RATE", "growth_rates", "growth_rate"]
 
 #: Below this a crossover is the DC end of a leaky integrator or a washout, not a loop (Hz).
 BAND_LOW_HZ = 0.01
@@ -36,6 +36,35 @@ BAND_LOW_HZ = 0.01
 BAND_TOP_HZ = 1000.0
 #: Points of the frequency grid the crossovers are bracketed on (then refined).
 GRID_POINTS = 4000
+
+
+#: A pole whose real part is within this much of zero, relative to the largest pole's modulus
+#: (at least 1 rad/s), is on the stability boundary within rounding: an integrator the plant
+#: cancels (a pole at the origin) computes at Re = +-1e-14 1/s, "unstable" on one machine and
+#: stable on another; its growth rate is 0.
+ROUNDING_RATE = 1e-9
+
+
+def growth_rates(poles) -> np.ndarray:
+    """The largest real part (1/s) of each row of ``poles`` (..., n) (continuous-time poles, or
+    a digital loop's as ``ln z / T``), 0 where within rounding of zero (:data:`ROUNDING_RATE`);
+    a loop is stable where its rate is negative, on the boundary where 0.
+
+    >>> growth_rates(np.array([[-1.0, 1e-14 + 2j], [-1.0, -2.0]])).tolist()
+    [0.0, -1.0]
+    """
+    p = np.asarray(poles, dtype=complex)
+    if p.shape[-1] == 0:
+        return np.full(p.shape[:-1], -np.inf)
+    rate = np.max(p.real, axis=-1)
+    tol = ROUNDING_RATE * np.maximum(np.max(np.abs(p), axis=-1), 1.0)
+    return np.where(np.abs(rate) <= tol, 0.0, rate)
+
+
+def growth_rate(poles) -> float:
+    """:func:`growth_rates` of one set of poles (the non-finite ones left out)."""
+    p = np.asarray(poles, dtype=complex).ravel()
+    return float(growth_rates(p[np.isfinite(p)]))
 
 
 def model_band_top_hz(plant) -> float:

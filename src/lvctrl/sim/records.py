@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..design.margins import growth_rates
 from .hold import romberg_weights
 
 __all__ = ["SimulationRecord", "DivergenceError", "FrozenCheck", "frozen_rates", "first_unphysical_hold",
@@ -128,7 +129,9 @@ class FrozenCheck:
 
     ``rate_rad_s[i]`` is the largest real part of the loop's poles at ``t_s[i]`` (1/s), or for
     a digital controller ``ln |lambda| / T`` of its hold (or period) map's largest eigenvalue:
-    the loop is frozen-stable at an instant where it is negative.
+    the loop is frozen-stable at an instant where it is not positive (0: a pole on the stability
+    boundary within rounding, :data:`lvctrl.design.margins.ROUNDING_RATE`, such as an integrator
+    the plant cancels).
     """
 
     t_s: np.ndarray
@@ -137,12 +140,12 @@ class FrozenCheck:
     @property
     def stable(self) -> bool:
         """Frozen-stable at every edge."""
-        return bool(np.all(self.rate_rad_s < 0.0))
+        return bool(np.all(self.rate_rad_s <= 0.0))
 
     @property
     def first_unstable_s(self) -> float | None:
         """The first instant the frozen loop is unstable (None: never)."""
-        bad = np.nonzero(~(self.rate_rad_s < 0.0))[0]
+        bad = np.nonzero(~(self.rate_rad_s <= 0.0))[0]
         return float(self.t_s[bad[0]]) if bad.size else None
 
     @property
@@ -156,24 +159,25 @@ class FrozenCheck:
 
     def unstable_span_s(self) -> tuple[float, float] | None:
         """(first, last) instant the frozen loop is unstable, or None."""
-        bad = np.nonzero(~(self.rate_rad_s < 0.0))[0]
+        bad = np.nonzero(~(self.rate_rad_s <= 0.0))[0]
         return (float(self.t_s[bad[0]]), float(self.t_s[bad[-1]])) if bad.size else None
 
 
 def frozen_rates(a: np.ndarray, keep: np.ndarray, hold_s: float | None = None) -> np.ndarray:
     """The largest growth rate (1/s) of each of the stacked loop matrices ``a`` (E, n, n) on the
     states ``keep``: the largest real part of the eigenvalues of a continuous ``A``, or with
-    ``hold_s`` (a digital loop's map over that time) ``ln |lambda|_max / hold_s``."""
+    ``hold_s`` (a digital loop's map over that time) ``ln |lambda|_max / hold_s``; a rate within
+    rounding of zero is 0 (:func:`lvctrl.design.margins.growth_rates`)."""
     if a.shape[0] == 0:
         return np.empty(0)
     sub = a[:, keep][:, :, keep]
     if not np.all(np.isfinite(sub)):
         raise ValueError("the closed loop's matrices are not finite: the controller's numbers overflow")
     lam = np.linalg.eigvals(sub)
-    if hold_s is None:
-        return np.max(lam.real, axis=1)
-    with np.errstate(divide="ignore"):
-        return np.log(np.maximum(np.max(np.abs(lam), axis=1), 1e-300)) / hold_s
+    if hold_s is not None:  # the map's eigenvalues as continuous-time poles, ln z / T
+        with np.errstate(divide="ignore"):
+            lam = np.log(np.where(lam == 0, 1e-300, lam)) / hold_s
+    return growth_rates(lam)
 
 
 #: A hold over which the actuator's RMS force is more than this many times its limit left the

@@ -38,7 +38,7 @@ from .metrics import (
     srs_node_range,
 )
 from .nonlinear import NonlinearLaw, is_nonlinear_law
-from .records import SimulationRecord
+from .records import SimulationRecord, frozen_rates
 from .results import VerificationResult, check_window, verification_result
 from .sampled import PeriodLaw, SampledModel, period_holds
 from .samples import FlightSamples, flight_samples, noise_draws, span_end_s, span_flight, span_indices
@@ -82,13 +82,12 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
     if isinstance(model, SampledModel):  # the period map's eigenvalues inside the unit circle
         phi = model.period_map(coef)
         keep = np.r_[np.arange(model.n_plant), np.arange(model.n0, model.n)]
-        lam = np.max(np.abs(np.linalg.eigvals(phi[np.ix_(keep, keep)])))
-        rate = float(np.log(max(lam, 1e-300)) / (model.period_holds * vehicle.environment.sample_time_s))
-        return rate < 0.0, rate
+        rate = float(frozen_rates(phi[None], keep, model.period_holds * vehicle.environment.sample_time_s)[0])
+        return rate <= 0.0, rate
     a = model.matrices(coef, scaled=False).a
     keep = np.r_[np.arange(model.n_plant), np.arange(model.idx["ctrl"].start, model.n)]
-    worst = float(np.max(np.linalg.eigvals(a[np.ix_(keep, keep)]).real))
-    return worst < 0.0, worst
+    worst = float(frozen_rates(a[None], keep)[0])
+    return worst <= 0.0, worst
 
 
 def simulate_design(
@@ -181,6 +180,8 @@ def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: boo
 
 _SHARED: collections.OrderedDict = collections.OrderedDict()
 _SHARED_MAX = 32
+#: the shared runs kept at most take this many bytes (the oldest are forgotten first)
+_SHARED_MAX_BYTES = 768 * 2**20
 
 
 def clear_module_caches() -> None:
@@ -189,18 +190,29 @@ def clear_module_caches() -> None:
     _SHARED.clear()
 
 
+def _record_bytes(rec) -> int:
+    return sum(a.nbytes for a in vars(rec).values() if isinstance(a, np.ndarray))
+
+
 def _shared_run(key, run):
-    """``run()``, remembered under ``key`` (None: not shared) for the rest of the session:
-    the baseline on a seed and vehicle, a lateral run that depends on the isolator only."""
+    """``run()`` (a record, or a list of records), remembered under ``key`` (None: not shared)
+    for the rest of the session: the baselines on a seed or a chunk of seeds and a vehicle,
+    a lateral run that depends on the isolator only.  At most :data:`_SHARED_MAX` runs and
+    :data:`_SHARED_MAX_BYTES` are kept, the least recently used forgotten first."""
     if key is None:
         return run()
     if key in _SHARED:
         _SHARED.move_to_end(key)
-        return _SHARED[key]
-    out = _SHARED[key] = run()
-    for arr in (out.t_s, out.record, out.saturated):  # shared: nobody may change it
-        arr.flags.writeable = False
-    while len(_SHARED) > _SHARED_MAX:
+        return _SHARED[key][0]
+    out = run()
+    recs = out if isinstance(out, list) else [out]
+    for rec in recs:
+        for arr in vars(rec).values():  # shared: nobody may change it
+            if isinstance(arr, np.ndarray):
+                arr.flags.writeable = False
+    _SHARED[key] = (out, sum(_record_bytes(r) for r in recs))
+    while len(_SHARED) > _SHARED_MAX or (len(_SHARED) > 1
+                                          and sum(b for _, b in _SHARED.values()) > _SHARED_MAX_BYTES):
         _SHARED.popitem(last=False)
     return out
 
@@ -464,11 +476,21 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
         draws = np.stack([noise_draws(k0, k1, s, None) for s in chunk])
         kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
         recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw_axial)
-        bases = simulate_designs(baseline_design(veh), flight, draws, t0, samples=samples,
-                                 records=baseline_records(veh), **kw_axial)
-        lrecs = (fly_lateral_many(design, flight, draws, t0, samples=samples,
-                                  axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
-                 if lateral else [None] * len(chunk))
+        # what does not depend on the design's controller is flown once per session: the
+        # baseline on these seeds, and a lateral run without a lateral controller (the isolator's)
+        shared = (veh, k0, k1, tuple(chunk), tuple(sorted(kw.items())),
+                  None if digital else srs_window)
+        bases = _shared_run(("baselines",) + shared, lambda draws=draws, kw_axial=kw_axial: simulate_designs(
+            baseline_design(veh), flight, draws, t0, samples=samples, records=baseline_records(veh),
+            **kw_axial))
+
+        def fly_lat(draws=draws, recs=recs):
+            return fly_lateral_many(design, flight, draws, t0, samples=samples,
+                                    axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
+
+        lat_key = (("laterals", design.isolator) + shared[:-1]
+                   if design.lateral is None and lat_ctrl is None else None)
+        lrecs = _shared_run(lat_key, fly_lat) if lateral else [None] * len(chunk)
         for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):
             lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh,
                                                              rec["actuator_n"])
