@@ -45,7 +45,8 @@ _PUBLIC = {
     "VerificationResult": ("sim.results", "VerificationResult"), "verify": ("sim.verify", "verify"),
     "compare": ("studies.compare", "compare"),
     "designer": ("designer", "designer"), "Designer": ("designer", "Designer"),
-    "specs": ("studies.specs", "specs"), "clear_caches": ("caches", "clear_caches"),
+    "specs": ("studies.specs", "specs"), "tune": ("studies.tune", "tune"),
+    "TuneResult": ("studies.tune", "TuneResult"), "clear_caches": ("caches", "clear_caches"),
     "schedule": ("design.analysis", "schedule_design"),
     "FileFormatError": ("validation", "FileFormatError"),
 }

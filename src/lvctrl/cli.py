@@ -328,6 +328,87 @@ def _cmd_sweep(args) -> int:
     return 0
 
 
+def _free_arg(text: str):
+    """``--free kp,ki,isolator_hz=20:40``: names, each with optional ``=LO:HI`` bounds."""
+    free = {}
+    for item in (x.strip() for x in text.split(",")):
+        if not item:
+            continue
+        name, eq, bounds = item.partition("=")
+        if not eq:
+            free[name] = None
+            continue
+        try:
+            lo, hi = (float(b) for b in bounds.split(":"))
+        except ValueError:
+            raise ValueError(f"--free: got {item!r}; allowed: NAME or NAME=LO:HI (numbers)") from None
+        free[name] = (lo, hi)
+    return free
+
+
+def _masses_arg(text: str | None):
+    """``--payload-mass LO:HI:N`` (N masses, evenly spaced) or ``M1,M2,...``, kg."""
+    if text is None:
+        return None
+    try:
+        if ":" in text:
+            lo, hi, count = text.split(":")
+            n = int(count)
+            if n < 1:
+                raise ValueError
+            return [float(lo)] if n == 1 else [float(lo) + i * (float(hi) - float(lo)) / (n - 1) for i in range(n)]
+        return [float(m) for m in text.split(",")]
+    except ValueError:
+        raise ValueError(f"--payload-mass: got {text!r}; allowed: LO:HI:N (N >= 1 masses) or M1,M2,..., "
+                         "kg") from None
+
+
+#: the constraint options of ``lvctrl tune``: option attribute -> (constraint, scale to SI)
+TUNE_LIMITS = {"max_force_rms_n": ("actuator_rms_n", 1.0), "max_force_peak_n": ("actuator_peak_n", 1.0),
+               "max_stroke_mm": ("peak_stroke_m", 1e-3), "max_power_w": ("actuator_power_rms_w", 1.0),
+               "max_sub_g": ("sub_rms_g", 1.0), "min_phase_margin_deg": ("min_phase_margin_deg", 1.0),
+               "min_gain_margin_db": ("min_gain_margin_db", 1.0),
+               "min_disk_gain_margin_db": ("min_disk_gain_margin_db", 1.0),
+               "min_disk_phase_margin_deg": ("min_disk_phase_margin_deg", 1.0)}
+
+
+def _cmd_tune(args) -> int:
+    import os
+
+    from .model.vehicle import load_vehicle
+    from .studies.tune import tune
+    from .validation import check_positive
+
+    limits = {}
+    for attr, (name, scale) in TUNE_LIMITS.items():
+        value = getattr(args, attr)
+        if value is not None:
+            option = "--" + attr.replace("_", "-")
+            limits[name] = (value if name.startswith("min_") else check_positive(option, value)) * scale
+    vehicles = [load_vehicle(v) for v in args.vehicle] if args.vehicle else None
+    result = tune(args.design, _free_arg(args.free), objective=args.objective, constraints=limits,
+                  seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
+                  vehicles=vehicles, span_s=_parse_span(args.span), checkpoint=args.checkpoint,
+                  payload_masses_kg=_masses_arg(args.payload_mass),
+                  workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
+    print(result.report())
+    if args.history:
+        result.to_csv(args.history)
+        print(f"# wrote {args.history}")
+    if args.convergence:
+        result.plot_convergence(args.convergence)
+        print(f"# wrote {args.convergence}")
+    if args.pareto:
+        result.plot_pareto(args.pareto, against=args.pareto_against)
+        print(f"# wrote {args.pareto}")
+    if not result.feasible:
+        print(f"# no feasible candidate: {args.out} not written", file=sys.stderr)
+        return 3
+    result.save(args.out)
+    print(f"# wrote {args.out}")
+    return 0
+
+
 def _cmd_reproduce(args) -> int:
     from .model.vehicle import load_vehicle
     from .sim.engine import check_points_per_hold
@@ -453,6 +534,53 @@ def _parser_specs(sub) -> None:
     p.add_argument("--rolloff-n", type=float, default=1.0, help="force limit roll-off exponent n (1)")
     p.add_argument("--out", default="out", help="folder for the CSV tables and figures (out/)")
     p.set_defaults(func=_cmd_specs)
+
+
+def _parser_tune(sub) -> None:
+    p = sub.add_parser("tune", help="tune a design's free numbers on the full flight (P95/50 over seeds)")
+    p.add_argument("design", help="the start design file (TOML)")
+    p.add_argument("--free", required=True,
+                   help="free parameters, comma-separated, each NAME or NAME=LO:HI (e.g. "
+                        "kp,ki,kd,isolator_hz=20:40,isolator_damping); default bounds: gains x/÷10, "
+                        "frequencies x/÷3, isolator damping 0.005-0.7")
+    p.add_argument("--objective", default="payload_p95",
+                   help="what is minimised: [W*]<metric>_<mean|p95> joined by + (payload_p95); metrics "
+                        "payload, sub, force, stroke, power or a run metric's name")
+    p.add_argument("--seeds", type=int, default=8, help="search seeds 0..N-1, the same for every candidate (8)")
+    p.add_argument("--held-out", type=int, default=32,
+                   help="held-out seeds the result and the start are flown on afterwards (32; 0 none)")
+    p.add_argument("--budget", type=int, default=400, help="candidates evaluated (400)")
+    p.add_argument("--max-force-rms-n", type=float, default=None, help="actuator RMS force limit, N (P95/50)")
+    p.add_argument("--max-force-peak-n", type=float, default=None, help="actuator peak force limit, N (P95/50)")
+    p.add_argument("--max-stroke-mm", type=float, default=None, help="peak isolator stroke limit, mm (P95/50)")
+    p.add_argument("--max-power-w", type=float, default=None, help="actuator RMS power limit, W (P95/50)")
+    p.add_argument("--max-sub-g", type=float, default=None, help="sub-component RMS limit, g (P95/50)")
+    p.add_argument("--min-phase-margin-deg", type=float, default=None,
+                   help="least frozen phase margin at 0, 10, ... 90 s, deg")
+    p.add_argument("--min-gain-margin-db", type=float, default=None,
+                   help="least frozen gain margin at 0, 10, ... 90 s, dB")
+    p.add_argument("--min-disk-gain-margin-db", type=float, default=None,
+                   help="least symmetric disk margin's gain margin at 0, 10, ... 90 s, dB")
+    p.add_argument("--min-disk-phase-margin-deg", type=float, default=None,
+                   help="least symmetric disk margin's phase margin at 0, 10, ... 90 s, deg")
+    p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
+    p.add_argument("--vehicle", action="append", default=None,
+                   help="vehicle TOML file or shipped name (thesis, ndof); several times: the worst counts")
+    p.add_argument("--payload-mass", default=None, metavar="LO:HI:N",
+                   help="score each vehicle with its payload at N masses LO..HI kg (or M1,M2,...), the "
+                        "isolator the same spring and damper on each; the worst counts")
+    p.add_argument("--seed", type=int, default=0, help="the search's random seed (0)")
+    p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--checkpoint", default=None, help="file the candidates are kept in; a tune resumes from it")
+    p.add_argument("--out", default="tuned.toml", help="the tuned design file (tuned.toml)")
+    p.add_argument("--name", default=None, help="the tuned design's name (<start>_tuned)")
+    p.add_argument("--history", default=None, help="CSV file of every candidate evaluated")
+    p.add_argument("--convergence", default=None, help="figure of the best objective against candidates")
+    p.add_argument("--pareto", default=None, help="figure of the objective against --pareto-against")
+    p.add_argument("--pareto-against", choices=("force", "stroke", "power"), default="force",
+                   help="the Pareto figure's other axis (force)")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.set_defaults(func=_cmd_tune)
 
 
 def _add_run_options(p: argparse.ArgumentParser, *, seeds: int, span: bool = True) -> None:
@@ -648,6 +776,7 @@ def build_parser() -> argparse.ArgumentParser:
     _parser_masses(sub)
     _parser_export(sub)
     _parser_specs(sub)
+    _parser_tune(sub)
     return parser
 
 
@@ -662,6 +791,8 @@ OUTPUTS = {
     "reproduce": {"out": "dir"},
     "export": {"c": "dir"},
     "specs": {"out": "dir"},
+    "tune": {"out": "file", "history": "file", "convergence": "file", "pareto": "file",
+             "checkpoint": "file"},
 }
 
 

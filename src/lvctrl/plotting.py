@@ -664,3 +664,54 @@ def plot_comparison(rows, path: str | Path | None = None):
     fig.suptitle(f"{len(rows)} designs over {seeds} noise seeds (mean and 95 % interval; red: not stable)")
     fig.tight_layout()
     return _finish(fig, path)
+
+
+def plot_tune_convergence(result, path: str | Path | None = None):
+    """A tune (:class:`lvctrl.studies.tune.TuneResult`): every candidate's objective (grey:
+    infeasible, not drawn to scale) and the best feasible one so far against the candidates
+    evaluated."""
+    import numpy as np
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    scores = np.array([c.score if c.feasible else np.nan for c in result.history])
+    n = np.arange(1, scores.size + 1)
+    best = np.fmin.accumulate(np.where(np.isnan(scores), np.inf, scores))
+    ax.plot(n, scores, ".", color="C0", ms=3, label="feasible candidate")
+    bad = np.array([not c.feasible for c in result.history])
+    if bad.any():
+        top = np.nanmax(scores) if np.isfinite(np.nanmax(scores, initial=-np.inf)) else 1.0
+        ax.plot(n[bad], np.full(bad.sum(), top), "x", color="0.6", ms=3, label="infeasible (at the top)")
+    ax.plot(n, np.where(np.isfinite(best), best, np.nan), "-", color="C3", lw=1.5, label="best feasible")
+    if result.held_out and result.feasible:
+        ax.axhline(result.objective.of(result.held_out), color="C2", ls="--", lw=1, label="tuned, held-out seeds")
+    ax.set_xlabel("candidates evaluated")
+    ax.set_ylabel(result.objective.text)
+    ax.set_title(f"tune of {result.start.name}: {len(result.search_seeds)} search seeds")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _finish(fig, path)
+
+
+def plot_tune_pareto(result, path: str | Path | None = None, *, against: str = "actuator_rms_n"):
+    """A tune's feasible candidates: the objective against ``against``'s P95/50, with the
+    non-dominated front (:meth:`lvctrl.studies.tune.TuneResult.pareto_front`)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    feas = [c for c in result.history if c.feasible and f"{against}_p95" in c.stats]
+    ax.plot([c.stats[f"{against}_p95"] for c in feas], [c.score for c in feas], ".", color="0.6", ms=4,
+            label="feasible candidates")
+    front = result.pareto_front(against)
+    ax.plot([c.stats[f"{against}_p95"] for c in front], [c.score for c in front], "o-", color="C3", ms=4,
+            label="front")
+    for c, label, color in ((result.start_candidate, "start", "C0"), (result.best, "tuned", "C2")):
+        if c is not None and c.feasible and f"{against}_p95" in c.stats:
+            ax.plot(c.stats[f"{against}_p95"], c.score, "*", color=color, ms=12, label=label)
+    ax.set_xlabel(f"{against} P95/50")
+    ax.set_ylabel(result.objective.text)
+    ax.set_title(f"tune of {result.start.name}: the objective against {against}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return _finish(fig, path)

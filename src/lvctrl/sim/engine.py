@@ -258,9 +258,11 @@ class Stepper:
                                 mean_square_names=self.ms_names, diverged_what=what, **extra)
 
     def run(self, draws: np.ndarray, limits: np.ndarray | None = None, *, on_divergence: str = "stop",
-            node_range: tuple | None = None) -> list[SimulationRecord]:
+            node_range: tuple | None = None, stop_saturated: int | None = None) -> list[SimulationRecord]:
         """The span flown for each of the noise realisations ``draws`` (N, n, 2) with the force
         limits ``limits`` (N, n) or (n,), N per hold (None: none); see :func:`simulate_many`."""
+        if stop_saturated is not None and not (isinstance(stop_saturated, (int, np.integer)) and stop_saturated >= 0):
+            raise ValueError(f"stop_saturated: got {stop_saturated!r}; allowed: None or a count of holds >= 0")
         _check_divergence(on_divergence)
         draws = np.asarray(draws, dtype=float)
         if draws.ndim != 3 or draws.shape[1:] != (self.n, 2):
@@ -276,24 +278,27 @@ class Stepper:
         nodes = np.empty((seeds, k_b - k_a, points + 1, len(self.names))) if points > 1 else None
         z = np.tile(self.initial_state(), (seeds, 1))
         with np.errstate(over="ignore", invalid="ignore"):  # a diverging seed is cut where it diverged
-            results = self._run_blocks(draws, z, rec, sat, limits, nodes, hms, k_a)
+            results, settled = self._run_blocks(draws, z, rec, sat, limits, nodes, hms, k_a,
+                                                None if limits is None else stop_saturated)
         frozen = self.edges.frozen()
         return [self._record(rec[s], sat[s], None if hms is None else hms[s], None if limits is None else limits[s],
                              done, diverged, on_divergence, frozen=frozen,
-                             nodes=None if nodes is None else nodes[s], node_start=k_a)
+                             nodes=None if nodes is None else nodes[s], node_start=k_a, settled_at_s=settled[s])
                 for s, (done, diverged) in enumerate(results)]
 
-    def _run_blocks(self, draws, z, rec, sat, limits, nodes, mean_square, node_start) -> list:
+    def _run_blocks(self, draws, z, rec, sat, limits, nodes, mean_square, node_start, stop_saturated=None):
         """Advance the span block by block, every seed through the same transitions; fills
         ``rec`` (N, holds, rows), ``sat`` (N, holds) (and ``nodes`` (N, holds', K + 1, rows) of
         the holds from ``node_start`` on, ``mean_square`` (N, holds, o)); returns, per seed,
         (holds done, the time the first of the reduced positions left the model's bound or
-        became non-finite, or None).  A seed that diverges stops there; the others go on."""
+        became non-finite, or None), and per seed the time it was stopped at because more than
+        ``stop_saturated`` of its holds were at the limit (None: not).  A seed that diverges or
+        is stopped stops there; the others go on."""
         sched, fs, edges, extra = self.sched, self.fs, self.edges, self.extra
         seeds, n = draws.shape[0], draws.shape[1]
         bound, npos = self.model.divergence_bound, self.model.n_plant // 2
         actuator_col = self.names.index("actuator_n")
-        out = [(n, None)] * seeds
+        out, settled = [(n, None)] * seeds, [None] * seeds
         active = np.arange(seeds)
         with np.errstate(over="ignore", invalid="ignore"):
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
@@ -327,11 +332,16 @@ class Stepper:
                 # before it, at the last hold that ended inside the bound
                 j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b
                 out[active[i]] = (max(b + j - 1, 0), float(fs.edges[b + j]))
+            if stop_saturated is not None:
+                held = ~stopped & (np.count_nonzero(sat[active, :e], axis=1) > stop_saturated)
+                for i in np.nonzero(held)[0]:
+                    out[active[i]], settled[active[i]] = (e, None), float(fs.edges[e])
+                stopped |= held
             active = active[~stopped]
             if e == n or active.size == 0:
                 break
             self._cross_active(bi, z, active, seeds)
-        return out
+        return out, settled
 
     def _cross_active(self, bi: int, z: np.ndarray, active: np.ndarray, seeds: int) -> None:
         if active.size == seeds:
@@ -508,7 +518,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                   refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
                   on_divergence: str = "stop", records: tuple | None = None,
                   points_per_hold: int = 1, mean_squares: tuple = (), cache_key=None,
-                  node_range: tuple | None = None) -> list[SimulationRecord]:
+                  node_range: tuple | None = None, stop_saturated: int | None = None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2) (a
     :class:`Stepper` built and run).
 
@@ -532,6 +542,9 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     kept (``SimulationRecord.window``; a shock spectrum's window): only those holds' nodes are
     computed and the records' RMS stay the exact hold integrals' (None: every hold's).
 
+    ``stop_saturated``: with ``limits``, a seed stops once more than this many of its holds
+    were at the limit (``SimulationRecord.settled_at_s``; a search's "held up by its limit").
+
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
     metrics of many flights records only what they are made of.
@@ -550,7 +563,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     stepper = Stepper(model, flight, t0, draws.shape[1], samples=samples, saturation=limits is not None,
                       refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol, records=records,
                       points_per_hold=points_per_hold, mean_squares=mean_squares, cache_key=cache_key)
-    return stepper.run(draws, limits, on_divergence=on_divergence, node_range=node_range)
+    return stepper.run(draws, limits, on_divergence=on_divergence, node_range=node_range,
+                       stop_saturated=stop_saturated)
 
 
 def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, law, *,

@@ -53,6 +53,10 @@ class SimulationRecord:
     #: the frozen closed loop's stability at every block edge of the span
     #: (:class:`FrozenCheck`; None for a loop without a controller: the passive structure)
     frozen: "FrozenCheck | None" = None
+    #: the run was stopped here, its verdict settled: more of the span's holds at the force limit
+    #: than the verdict allows (``simulate_many(stop_saturated=...)``, what a search asks for);
+    #: its statistics cover the holds before and are not a result of the design (None: not stopped)
+    settled_at_s: float | None = None
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.record[:, self.names.index(name)]

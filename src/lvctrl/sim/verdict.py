@@ -106,7 +106,12 @@ def loop_findings(rec, *, lateral: bool = False, limited: bool = True,
                            f"{frozen.worst_t_s:.2f} s)"))
     sat = np.asarray(rec.saturated, dtype=bool)
     share = float(np.mean(sat)) if sat.size else 0.0
-    if limited and share > max_saturated_fraction:
+    if getattr(rec, "settled_at_s", None) is not None:  # stopped once the share was certain
+        out.append(Finding(pre + "SATURATED", float(rec.t_s[int(np.argmax(sat))]),
+                           f"at its force limit in more than {100 * max_saturated_fraction:g} % of the span's "
+                           f"holds by {rec.settled_at_s:.2f} s (the flight stopped there, its verdict settled): "
+                           "the loop is held up by its limit"))
+    elif limited and share > max_saturated_fraction:
         first = float(rec.t_s[int(np.argmax(sat))])
         out.append(Finding(pre + "SATURATED", first,
                            f"at its force limit in {100 * share:.1f} % of the holds (more than "

@@ -35,11 +35,11 @@ from ..sim.metrics import (
     srs_node_range,
 )
 from ..sim.samples import noise_draws, span_flight, span_indices
-from ..sim.verdict import loop_findings
+from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
-           "format_rows", "shutdown_workers", "terminate_workers"]
+           "format_rows", "shutdown_workers", "terminate_workers", "worker_pool"]
 
 
 @dataclass(frozen=True)
@@ -94,6 +94,10 @@ class Run:
     #: ``srs_q``: ``<component>_srs_g`` (:func:`flight_srs`)
     srs_window: tuple | None = None
     srs_q: float = 10.0
+    #: stop a seed's flight once more than :data:`~lvctrl.sim.verdict.MAX_SATURATED_FRACTION` of
+    #: the span's holds were at the force limit (its verdict SATURATED settled; its metrics are
+    #: then not results, and no seed's lateral run is flown): what a search needs
+    stop_saturated: bool = False
 
     @property
     def seeds(self) -> tuple:
@@ -149,19 +153,22 @@ def run(task: Run):
         engine = ({"points_per_hold": SRS_POINTS_PER_HOLD} if task.points_per_hold > 1 else
                   {"points_per_hold": SRS_POINTS_PER_HOLD,
                    "node_range": srs_node_range(task.srs_window, t0, ts, k1 - k0, task.srs_q)})
+    if task.stop_saturated:
+        engine["stop_saturated"] = int(MAX_SATURATED_FRACTION * (k1 - k0))
     recs = simulate_designs(task.design, flight, draws, t0, samples=samples,
                             records=metric_records("axial"), **engine)
     g0 = veh.earth.g0_m_s2
     limited = task.design.actuator.limit_n is not None
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None,
-            "findings": [(f.code, f.t_s) for f in loop_findings(r, limited=limited)]} for r in recs]
+            "findings": [(f.code, f.t_s) for f in loop_findings(r, limited=limited)],
+            **({"settled_at_s": r.settled_at_s} if task.stop_saturated else {})} for r in recs]
     if task.spectra:
         for o, r in zip(out, recs):
             o.update(band_spectra(r, g0, interface_kg=interface_masses(veh)) if r.diverged_at_s is None else {})
     if task.srs_window is not None:
         for o, r in zip(out, recs):
             o.update(flight_srs(r, g0, task.srs_window, task.srs_q) if r.diverged_at_s is None else {})
-    if task.lateral:
+    if task.lateral and not any(r.settled_at_s is not None for r in recs):
         # each seed's lateral loop in the headroom its axial force leaves (as verify does)
         lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,
                                  axial_forces_n=[r["actuator_n"] for r in recs],
@@ -252,7 +259,7 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
 
         with threadpool_limits(limits=1):
             return _collect(map(run, tasks), len(tasks), progress)
-    pool = _pool(workers)
+    pool = worker_pool(workers)
     try:
         return _collect(pool.imap(run, tasks), len(tasks), progress)
     except BaseException:  # Ctrl-C or a failed run: stop the workers, do not wait for their runs
@@ -266,7 +273,7 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
 _POOLS: dict = {}
 
 
-def _pool(workers: int):
+def worker_pool(workers: int):
     """The session's pool of ``workers`` processes (``multiprocessing.Pool``, one BLAS thread
     each), started once; a new one if the environment changed since (the workers inherit it
     when they start: ``LVCTRL_CACHE_DIR``, thread settings)."""

@@ -1,0 +1,665 @@
+r"""Design on the flight: tune a design's free numbers against the full time-varying flight.
+
+:func:`tune` searches the free parameters (:mod:`lvctrl.studies.space`) of a design for the
+least objective over the same search seeds for every candidate (common random numbers), each
+candidate flown 0-90 s by :func:`lvctrl.sim.verify.verify` (the exact time-varying loop, the
+honest verdict), under hard constraints: a candidate that diverges, is unstable or held up by
+its force limit on any seed, breaks the fairing envelope or the GN&C floor, exceeds a metric
+limit or falls below a margin is *infeasible*; it is never the answer, and the search sees
+it as worse than every feasible candidate (a penalty growing with the violation, so that the
+search is led back).  The result is re-flown on held-out seeds that the search never saw,
+beside the start design on the same seeds, so over-fitting to the search seeds shows.
+
+**Search.** scipy's differential evolution (:func:`scipy.optimize.differential_evolution`):
+global, derivative-free, bounded, indifferent to the objective's steps where a verdict
+flips, parallel over a generation's candidates and reproducible from a seeded
+``numpy.random.Generator``; it ships with scipy, a core dependency.  The population is the
+start design and a Latin hypercube around it (:class:`scipy.stats.qmc.LatinHypercube`), so the
+tuned design is never worse than a feasible start; its size is ``min(10 d, budget / 5)``
+(at least 5) for ``d`` free parameters and the generations fill the budget.
+
+**Cheap candidates.** What does not depend on the free parameters is flown once: the flight
+and its samples, the baseline on the search seeds and, when neither the isolator nor a
+lateral controller is free, the lateral run (the fairing envelope and the GN&C floor are the
+start design's); a generation's candidates go to worker processes kept warm between
+generations (:func:`lvctrl.studies.runs.worker_pool`).
+
+**Checkpoint.** With ``checkpoint=PATH`` every evaluated candidate is written there (atomically,
+after each generation); a tune started again with the same arguments replays the search from
+it (the same seeded search asks for the same candidates) and goes on where it stopped.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..design.controllers import resolve_design
+from ..design.files import Design, design_to_toml
+from ..model.vehicle import resolve_vehicle
+from ..outputs import atomic_open, number
+from ..sim.lateral import isolator_floor
+from .compare import seed_verdict
+from .mpe import tolerance_limit
+from .runs import Run, format_rows, run
+from .space import (
+    CONSTRAINT_MARGINS,
+    FreeParameter,
+    Objective,
+    apply_values,
+    free_parameters,
+    metric_name,
+    parse_constraints,
+    parse_objective,
+    tunable_names,
+)
+
+__all__ = ["tune", "TuneResult", "Candidate", "Grader", "evaluate", "search", "with_controller", "lateral_verdict",
+           "VehicleCase", "payload_variants",
+           "SEARCH_SEED_BASE", "HELD_OUT_SEED_BASE",
+           "MARGIN_TIMES_S", "INFEASIBLE"]
+
+#: the search seeds are ``SEARCH_SEED_BASE + i``; the held-out ones ``HELD_OUT_SEED_BASE + i``
+SEARCH_SEED_BASE = 0
+HELD_OUT_SEED_BASE = 100_000
+#: the flight instants the margin constraints are checked at (inside the span)
+MARGIN_TIMES_S = tuple(float(t) for t in range(0, 91, 10))
+#: an infeasible candidate's score starts here (every feasible objective is far below): one
+#: that broke a limit scores ``INFEASIBLE * (1 + relative excess)`` (the excess capped at
+#: :data:`MAX_EXCESS`), one not stable on a seed ``INFEASIBLE * (2 + MAX_EXCESS)``, one the loop
+#: cannot take ``INFEASIBLE * (3 + MAX_EXCESS)``: the search is led back to the feasible ones
+INFEASIBLE = 1e6
+MAX_EXCESS = 1e3
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One evaluated candidate: its parameter ``values``, the statistics over the seeds
+    (``<metric>_mean``, ``<metric>_p95``, the margins), whether it is ``feasible``, why not
+    (``violations``) and its ``score`` (the objective, or :data:`INFEASIBLE` and more)."""
+
+    values: dict
+    stats: dict
+    feasible: bool
+    violations: tuple
+    score: float
+
+    def summary(self) -> dict:
+        return {"values": self.values, "stats": self.stats, "feasible": self.feasible,
+                "violations": list(self.violations), "score": self.score}
+
+    @classmethod
+    def from_summary(cls, d: dict) -> "Candidate":
+        return cls(dict(d["values"]), dict(d["stats"]), bool(d["feasible"]), tuple(d["violations"]),
+                   float(d["score"]))
+
+
+def _statistics(flights: list[dict], metrics) -> dict:
+    """``<metric>_mean`` and ``<metric>_p95`` (log-normal P95/50) over the seeds' flights
+    (:func:`lvctrl.studies.runs.run` results)."""
+    out = {}
+    for m in metrics:
+        v = np.array([float(f[m]) for f in flights])
+        out[f"{m}_mean"] = float(np.mean(v))
+        out[f"{m}_p95"] = (float(tolerance_limit(v)) if np.all(v > 0) and v.size >= 2
+                           else float(np.max(v)) if v.size else float("nan"))
+    return out
+
+
+def _margins(design: Design, vehicle, span_s, disk: bool = False) -> dict:
+    """The worst frozen gain and phase margins (and with ``disk`` the symmetric disk margin's
+    gain and phase) at :data:`MARGIN_TIMES_S` inside the span
+    (:func:`lvctrl.design.analysis.stability_margins`)."""
+    from ..design.analysis import stability_margins
+
+    keys = {"min_gain_margin_db": "gain_margin_db", "min_phase_margin_deg": "phase_margin_deg"}
+    if disk:
+        keys.update(min_disk_gain_margin_db="disk_gain_margin_db", min_disk_phase_margin_deg="disk_phase_margin_deg")
+    out = dict.fromkeys(keys, math.inf)
+    for t in MARGIN_TIMES_S:
+        if span_s[0] <= t <= span_s[1]:
+            m = stability_margins(design, t, vehicle=vehicle, disk=disk)
+            out = {k: min(out[k], float(m[v])) for k, v in keys.items()}
+    return out
+
+
+def with_controller(design: Design, controller) -> Design:
+    """``design`` flying ``controller`` (a python-control system from plant outputs to the
+    force, ``control.feedback(P, K)`` convention) as its own: a ``statespace`` design, so the
+    tuned file holds the user's controller."""
+    from ..design.registry import StateSpaceSpec
+
+    return dataclasses.replace(design, controller_type="statespace",
+                               controller=StateSpaceSpec.from_lti(controller, "negative"))
+
+
+def lateral_verdict(design: Design, seeds, span_s, vehicle) -> tuple[bool, bool] | None:
+    """(inside the fairing envelope on every seed, isolator above the GN&C floor) of
+    ``design``'s lateral run, or None for a vehicle without the rocking model."""
+    veh = resolve_vehicle(vehicle)
+    if not veh.axial_layout.lateral:
+        return None
+    flights = run(Run(design, tuple(seeds), tuple(span_s), veh, lateral=True))
+    return (all(f["peak_payload_top_m"] <= veh.lateral.envelope_m and not f["lateral_diverged"] for f in flights),
+            bool(isolator_floor(design, span_s, veh).ok))
+
+
+def evaluate(design: Design, values: dict, *, objective: Objective, constraints: dict, seeds: list,
+             span_s=(0.0, 90.0), vehicles=(None,), lateral: bool = True, controller=None,
+             lateral_ok: tuple | None = None) -> Candidate:
+    """Fly ``design`` with the free ``values`` on ``seeds`` on each of ``vehicles`` and grade it
+    (:class:`Candidate`; the worst vehicle counts).
+
+    What needs no flight is checked first, and a candidate that fails it is not flown: the
+    GN&C floor (the isolator's frozen modes, as ``compare`` checks them) and the frozen margin
+    constraints.  The flights are :func:`lvctrl.studies.runs.run`'s (what ``compare`` and the
+    sweeps fly: the records the metrics need, the verifier's verdict on each seed), the fairing
+    envelope as ``compare`` checks it.  ``controller``: a user's function of the values
+    returning a python-control system (:func:`with_controller`).  ``lateral_ok``: the
+    (envelope, floor) verdict already known (the lateral run does not depend on the values),
+    or None to check it."""
+    try:
+        cand = apply_values(design, values)
+        if controller is not None:
+            own = set(tunable_names(design))
+            cand = with_controller(cand, controller(**{k: v for k, v in values.items() if k not in own}))
+        cases = [(resolve_vehicle(c.vehicle), c.design(cand))
+                 for c in (c if isinstance(c, VehicleCase) else VehicleCase(c) for c in vehicles)]
+    except ValueError as err:
+        return Candidate(dict(values), {}, False, (f"not a design: {err}",), INFEASIBLE * (3 + MAX_EXCESS))
+    if lateral_ok is not None and not all(lateral_ok):
+        return Candidate(dict(values), {}, False, tuple(
+            f"{w} (the start's lateral run: it does not depend on the free parameters)"
+            for w, ok in zip(("fairing envelope", "GN&C floor"), lateral_ok) if not ok), INFEASIBLE * 3)
+    stats, violations, excess = _before_flight(cases, constraints, span_s, lateral and lateral_ok is None)
+    if violations:  # not flown
+        return Candidate(dict(values), stats, False, tuple(violations), INFEASIBLE * (1.0 + min(excess, MAX_EXCESS)))
+    metrics = tuple(dict.fromkeys(objective.metrics + tuple(k for k in constraints if k not in CONSTRAINT_MARGINS)
+                                  + ("payload_rms_g", "sub_rms_g", "actuator_rms_n", "peak_stroke_m")))
+    unstable = False
+    for veh, mine in cases:
+        fly_lateral = bool(lateral and lateral_ok is None and veh.axial_layout.lateral)
+        try:
+            flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral, stop_saturated=True))
+        except ValueError as err:  # a controller the loop cannot take (overflowing numbers, ...)
+            return Candidate(dict(values), {}, False, (f"refused: {err}",), INFEASIBLE * (3 + MAX_EXCESS))
+        verdict, _ = seed_verdict(flights)
+        if verdict != "stable":
+            violations.append(f"{verdict} (of {len(flights)} seeds)" + _vehicle_note(veh, cases))
+            unstable = True
+            continue
+        if fly_lateral and not all(f["peak_payload_top_m"] <= veh.lateral.envelope_m and not f["lateral_diverged"]
+                                   for f in flights):
+            violations.append("fairing envelope" + _vehicle_note(veh, cases))
+            excess += 1.0
+        for k, v in _statistics(flights, metrics).items():
+            stats[k] = max(stats.get(k, -math.inf), v)
+    if unstable:
+        return Candidate(dict(values), {}, False, tuple(violations), INFEASIBLE * (2.0 + MAX_EXCESS))
+    for k, limit in constraints.items():
+        if k not in CONSTRAINT_MARGINS and not stats[f"{k}_p95"] <= limit:
+            violations.append(f"{k} P95/50 {stats[f'{k}_p95']:.4g} > {limit:g}")
+            excess += stats[f"{k}_p95"] / limit - 1.0
+    if violations:
+        return Candidate(dict(values), stats, False, tuple(violations), INFEASIBLE * (1.0 + min(excess, MAX_EXCESS)))
+    return Candidate(dict(values), stats, True, (), objective.of(stats))
+
+
+def _before_flight(cases, constraints: dict, span_s, floor: bool) -> tuple[dict, list, float]:
+    """(the frozen margins, the violations, their excess) of what is known before a flight:
+    the GN&C floor (with ``floor``) and the margin constraints, on every vehicle."""
+    stats, violations, excess = {}, [], 0.0
+    margins = [k for k in constraints if k in CONSTRAINT_MARGINS]
+    for veh, mine in cases:
+        if floor and veh.axial_layout.lateral:
+            fl = isolator_floor(mine, span_s, veh)
+            if not fl.ok:
+                low = min(fl.axial_min_hz, fl.lateral_min_hz)
+                violations.append(f"GN&C floor: isolator mode {low:.3g} Hz < {fl.floor_hz:g} Hz"
+                                  + _vehicle_note(veh, cases))
+                excess += 1.0 + (fl.floor_hz - low) / fl.floor_hz
+        if margins and mine.controller_type != "none":
+            for k, v in _margins(mine, veh, span_s, disk=any("disk" in k for k in margins)).items():
+                stats[k] = min(stats.get(k, math.inf), v)
+    for k in margins:
+        if k in stats and not stats[k] >= constraints[k]:
+            violations.append(f"{k} {stats[k]:.4g} < {constraints[k]:g}")
+            excess += 1.0 + (constraints[k] - stats[k]) / max(abs(constraints[k]), 1.0)
+    return stats, violations, excess
+
+
+def _vehicle_note(veh, cases) -> str:
+    return f" on vehicle {veh.name!r}" if len(cases) > 1 else ""
+
+
+@dataclass(frozen=True)
+class VehicleCase:
+    """A vehicle a candidate is scored on: ``vehicle`` (a :class:`~lvctrl.model.vehicle.Vehicle`,
+    a name or path, None the thesis's) and ``isolator_scale``, the factor on the design's
+    isolator frequency and damping ratio there: 1 for a vehicle of its own (the design file's
+    isolator is at its frequency on each vehicle's payload), ``sqrt(m0 / m)`` for a payload
+    mass variant (:func:`payload_variants`: the same isolator, stiffness and damping
+    coefficient, on a heavier or lighter payload)."""
+
+    vehicle: object = None
+    isolator_scale: float = 1.0
+
+    def design(self, design: Design) -> Design:
+        """``design`` as it flies on this vehicle (its isolator scaled)."""
+        if self.isolator_scale == 1.0:
+            return design
+        iso = design.isolator
+        return dataclasses.replace(design, isolator=dataclasses.replace(
+            iso, freq_hz=iso.freq_hz * self.isolator_scale, damping_ratio=iso.damping_ratio * self.isolator_scale))
+
+    @property
+    def label(self) -> str:
+        return resolve_vehicle(self.vehicle).name
+
+
+def payload_variants(vehicle, masses_kg) -> tuple[VehicleCase, ...]:
+    """``vehicle`` with its payload at each of ``masses_kg`` (the sub-component kept), each with
+    the design's isolator as the same spring and damper: its frequency and damping ratio on the
+    variant scaled by ``sqrt(m0 / m)`` (``m0``, ``m``: the mass on the isolator, nominal and
+    variant).  Five-component vehicles only (an N-DoF payload's mass is its matrices')."""
+    veh = resolve_vehicle(vehicle)
+    if veh.chain is not None:
+        raise ValueError(f"payload_masses_kg: vehicle {veh.name!r} has an N-DoF [chain] (its payload's mass is "
+                         "its matrices'); allowed: a five-component vehicle, or vehicle files of their own")
+    masses = list(masses_kg)
+    if not masses:
+        raise ValueError("payload_masses_kg: got none; allowed: one or more masses > the sub-component's, kg")
+    m0 = veh.axial_layout.isolator_mass_kg
+    out = []
+    for m in masses:
+        if not (isinstance(m, (int, float)) and math.isfinite(m) and m > veh.payload.sub_mass_kg):
+            raise ValueError(f"payload_masses_kg: got {m!r}; allowed: masses > the sub-component's "
+                             f"{veh.payload.sub_mass_kg:g} kg")
+        v = dataclasses.replace(veh, name=f"{veh.name} payload {m:g} kg",
+                                payload=dataclasses.replace(veh.payload, mass_kg=float(m)))
+        out.append(VehicleCase(v, math.sqrt(m0 / v.axial_layout.isolator_mass_kg)))
+    return tuple(out)
+
+
+# -- the search ------------------------------------------------------------------------------
+class _Evaluations:
+    """The candidates asked for, by their unit-cube point: evaluated once (a checkpoint's are
+    read back), a generation at a time on the workers."""
+
+    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget):
+        self.params, self.grade, self.workers = params, grade, workers
+        self.checkpoint, self.fingerprint, self.progress, self.budget = checkpoint, fingerprint, progress, budget
+        self.done: dict = {}
+        self.order: list = []   # the candidates in the order the search asked for them
+        self.t0 = time.perf_counter()
+        if checkpoint is not None and Path(checkpoint).exists():
+            self._read()
+
+    def _read(self):
+        try:
+            data = json.loads(Path(self.checkpoint).read_text())
+            ok = data.get("fingerprint") == self.fingerprint
+            entries = data["evaluations"] if ok else None
+        except (OSError, ValueError, KeyError, TypeError) as err:
+            raise ValueError(f"checkpoint {str(self.checkpoint)!r}: not a tune checkpoint ({err}); allowed: "
+                             "a file an earlier tune wrote, or a new path") from None
+        if entries is None:
+            raise ValueError(f"checkpoint {str(self.checkpoint)!r}: written by a different tune (design, free "
+                             "parameters, objective, constraints, seeds, budget or seed differ); allowed: the "
+                             "same arguments to resume, or a new path")
+        for e in entries:
+            self.done[tuple(e["u"])] = Candidate.from_summary(e["candidate"])
+
+    def _write(self):
+        if self.checkpoint is None:
+            return
+        entries = [{"u": list(k), "candidate": c.summary()} for k, c in self.done.items()]
+        with atomic_open(self.checkpoint, "w") as fh:
+            json.dump({"fingerprint": self.fingerprint, "evaluations": entries}, fh, allow_nan=True)
+
+    def values(self, u) -> dict:
+        return {p.name: p.value(x) for p, x in zip(self.params, u)}
+
+    def map(self, _func, points):
+        """What ``differential_evolution(workers=...)`` calls: the scores of a generation."""
+        keys = [tuple(float(x) for x in u) for u in points]
+        todo = [k for k in dict.fromkeys(keys) if k not in self.done]
+        if todo:
+            jobs = [self.values(k) for k in todo]
+            if self.workers > 1 and len(jobs) > 1:
+                from .runs import worker_pool
+
+                pool = worker_pool(self.workers)
+                try:
+                    got = pool.map(self.grade, jobs, chunksize=max(1, len(jobs) // (4 * self.workers)))
+                except BaseException:
+                    from .runs import terminate_workers
+
+                    terminate_workers()
+                    raise
+            else:
+                got = [self.grade(v) for v in jobs]
+            self.done.update(zip(todo, got))
+            self._write()
+        self.order += [self.done[k] for k in keys]
+        if self.progress:
+            self._report()
+        return [self.done[k].score for k in keys]
+
+    def _report(self):
+        feas = [c for c in self.order if c.feasible]
+        best = min((c.score for c in feas), default=None)
+        line = (f"tune: {len(self.order)}/{self.budget} candidates, {len(feas)} feasible, best "
+                + (f"{best:.5g}" if best is not None else "none yet") + f", {time.perf_counter() - self.t0:.1f} s")
+        end = "\r" if sys.stderr.isatty() else "\n"
+        print(line, file=sys.stderr, end=end, flush=True)
+
+
+def population_size(n_free: int, budget: int) -> int:
+    """The search's population: ``min(10 d, budget // 5)``, at least 5 and at most the budget."""
+    return int(min(budget, max(5, min(10 * n_free, budget // 5))))
+
+
+def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.random.Generator,
+           workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False) -> list[Candidate]:
+    """Differential evolution of ``grade(values) -> Candidate`` over ``params`` (module notes):
+    the candidates in the order evaluated, the start first."""
+    from scipy.optimize import differential_evolution
+    from scipy.stats import qmc
+
+    d = len(params)
+    n = population_size(d, budget)
+    generations = max(0, budget // n - 1)
+    start = np.array([p.unit(p.start) for p in params])
+    init = np.vstack([start, qmc.LatinHypercube(d=d, seed=rng).random(n - 1)]) if n > 1 else start[None]
+    evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1))
+    if generations == 0:  # the budget is one population: no evolution
+        evals.map(None, init)
+    else:
+        differential_evolution(lambda u: 0.0, [(0.0, 1.0)] * d, init=init, maxiter=generations, polish=False,
+                               tol=0.0, atol=0.0, rng=rng, workers=evals.map, updating="deferred",
+                               mutation=(0.5, 1.0), recombination=0.7)
+    if progress and sys.stderr.isatty():
+        print(file=sys.stderr)
+    return evals.order
+
+
+# -- the result ------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class TuneResult:
+    """What :func:`tune` found.
+
+    ``design``: the tuned design (the best feasible candidate; the start if none is better);
+    ``start``: the design it started from; ``best``: its :class:`Candidate` on the search seeds;
+    ``history``: every candidate in the order evaluated; ``held_out`` and ``start_held_out``:
+    the statistics of the tuned and the start design on the held-out seeds (empty with none).
+    """
+
+    design: Design
+    start: Design
+    parameters: tuple
+    objective: Objective
+    constraints: dict
+    search_seeds: tuple
+    held_out_seeds: tuple
+    best: Candidate
+    history: tuple = field(repr=False)
+    held_out: dict = field(default_factory=dict)
+    start_held_out: dict = field(default_factory=dict)
+    start_candidate: Candidate | None = None
+    elapsed_s: float = 0.0
+
+    @property
+    def feasible(self) -> bool:
+        return self.best.feasible
+
+    def provenance(self) -> list[str]:
+        """The lines the tuned design file opens with (TOML comments): how it was found."""
+        free = ", ".join(f"{p.name} {p.lo:g}:{p.hi:g}" + (" log" if p.log else "") for p in self.parameters)
+        lims = ", ".join(f"{k} {'>=' if k in CONSTRAINT_MARGINS else '<='} {v:g}" for k, v in self.constraints.items())
+        return [f"# tuned on the flight by lvctrl.tune from design {self.start.name!r} ({self.start.source})",
+                f"# objective {self.objective.text}; constraints: stable on every seed, fairing envelope, "
+                f"GN&C floor" + (f", {lims}" if lims else ""),
+                f"# free: {free}",
+                f"# search: differential evolution, {len(self.history)} candidates on "
+                f"{len(self.search_seeds)} seeds ({self.search_seeds[0]}..{self.search_seeds[-1]})",
+                f"# search objective {self.best.score:.6g} (start {self.start_candidate.score:.6g})"
+                if self.start_candidate is not None else "# search objective "
+                f"{self.best.score:.6g}"] + (
+               [f"# held out ({len(self.held_out_seeds)} seeds): objective {self.objective.of(self.held_out):.6g}, "
+                f"start {self.objective.of(self.start_held_out):.6g}"] if self.held_out and self.start_held_out else [])
+
+    def save(self, path) -> Path:
+        """Write the tuned design file (with :meth:`provenance` above it), atomically."""
+        import tomllib
+
+        from ..design.files import parse_design
+
+        text = "\n".join(self.provenance()) + "\n" + design_to_toml(self.design)
+        parse_design(tomllib.loads(text), source=str(path))  # it loads back, or a ValueError
+        with atomic_open(path, "w") as fh:
+            fh.write(text)
+        return Path(path)
+
+    def report(self) -> str:
+        """The tune as text: the parameters found and the numbers, search and held-out seeds."""
+        lines = [f"tuned {self.start.name} -> {self.design.name}: objective {self.objective.text}, "
+                 f"{len(self.history)} candidates, {sum(c.feasible for c in self.history)} feasible, "
+                 f"{self.elapsed_s:.1f} s"]
+        if not self.feasible:
+            lines.append("NO FEASIBLE CANDIDATE (the start design is returned): the least violated one, "
+                         "below, broke " + "; ".join(self.best.violations))
+        for p in self.parameters:
+            lines.append(f"  {p.name:<24} {p.start:>12.6g} -> {self.best.values.get(p.name, p.start):>12.6g}"
+                         f"   ({p.lo:g}:{p.hi:g}{', log' if p.log else ''})")
+        cols = (("payload g", "payload_rms_g", "mean", 1.0, ".4f"),
+                ("P95/50", "payload_rms_g", "p95", 1.0, ".4f"),
+                ("sub g P95/50", "sub_rms_g", "p95", 1.0, ".4f"),
+                ("force N P95/50", "actuator_rms_n", "p95", 1.0, ".0f"),
+                ("stroke mm P95/50", "peak_stroke_m", "p95", 1e3, ".3f"))
+        body = []
+        for label, stats in (("start, search seeds", self.start_candidate.stats if self.start_candidate else {}),
+                             ("tuned, search seeds", self.best.stats), ("start, held out", self.start_held_out),
+                             ("tuned, held out", self.held_out)):
+            if stats:
+                body.append([label] + [number(stats.get(f"{k}_{s}", float("nan")) * scale, fmt)
+                                       for _, k, s, scale, fmt in cols]
+                            + [number(self.objective.of(stats), ".5g") if all(
+                                f"{m}_{s}" in stats for _, m, s in self.objective.terms) else "n/a"])
+        lines += ["  " + x for x in format_rows(["", *(c[0] for c in cols), "objective"], body)]
+        for label, held in (("start", self.start_held_out), ("tuned", self.held_out)):
+            if held:
+                lines.append(f"  {label} on the {len(self.held_out_seeds)} held-out seeds: "
+                             + ("feasible (stable on every seed, every constraint met)" if held.get("feasible")
+                                else "INFEASIBLE: " + "; ".join(held.get("violations", ()))))
+        return "\n".join(lines)
+
+    def plot_convergence(self, path=None):
+        """The best feasible objective against the candidates evaluated (a figure; written to
+        ``path`` if given)."""
+        from ..plotting import plot_tune_convergence
+
+        return plot_tune_convergence(self, path)
+
+    def plot_pareto(self, path=None, *, against: str = "actuator_rms_n"):
+        """Every feasible candidate's objective against ``against``'s P95/50 (a run metric or
+        ``force``, ``stroke``, ``power``), the non-dominated front drawn through them (a
+        figure; written to ``path`` if given)."""
+        from ..plotting import plot_tune_pareto
+
+        return plot_tune_pareto(self, path, against=metric_name(against, "against"))
+
+    def pareto_front(self, against: str = "actuator_rms_n") -> list[Candidate]:
+        """The feasible candidates no other beats on both the objective and ``against``."""
+        against = metric_name(against, "against")
+        feas = sorted((c for c in self.history if c.feasible and f"{against}_p95" in c.stats),
+                      key=lambda c: (c.stats[f"{against}_p95"], c.score))
+        front, best = [], math.inf
+        for c in feas:
+            if c.score < best:
+                front.append(c)
+                best = c.score
+        return front
+
+
+    def to_csv(self, path) -> Path:
+        """Every candidate evaluated, in order: its values, feasibility, score, violations and
+        the statistics over the search seeds (written atomically)."""
+        import csv
+
+        stats = sorted({k for c in self.history for k in c.stats})
+        names = [p.name for p in self.parameters]
+        with atomic_open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["candidate", *names, "feasible", "score", *stats, "violations"])
+            for i, c in enumerate(self.history, 1):
+                w.writerow([i, *(repr(float(c.values.get(n, math.nan))) for n in names), int(c.feasible),
+                            repr(c.score), *(repr(c.stats.get(k, math.nan)) for k in stats),
+                            "; ".join(c.violations)])
+        return Path(path)
+
+
+def _fingerprint(*parts) -> str:
+    return hashlib.sha256(repr(parts).encode()).hexdigest()[:32]
+
+
+def _check_count(value, name: str, least: int) -> int:
+    if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= least):
+        raise ValueError(f"{name}: got {value!r}; allowed: an integer >= {least}")
+    return int(value)
+
+
+def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, seeds: int = 8,
+         held_out: int = 32, budget: int = 400, rng: np.random.Generator | int = 0, vehicles=None,
+         span_s=(0.0, 90.0), payload_masses_kg=None, controller=None, workers: int = 1, checkpoint=None,
+         progress: bool = False, name: str | None = None) -> TuneResult:
+    """Tune ``design``'s ``free`` parameters on the flight (module notes).
+
+    Parameters
+    ----------
+    design : Design or path
+        The start: its values are the search's first candidate.
+    free : str, list or dict
+        The free parameters (:func:`lvctrl.studies.space.free_parameters`).
+    objective : str or dict
+        What is minimised (:func:`lvctrl.studies.space.parse_objective`), e.g. ``"payload_p95"``.
+    constraints : dict, optional
+        Upper limits on the P95/50 of run metrics and lower limits on the margins
+        (:func:`lvctrl.studies.space.parse_constraints`); stability on every seed, the fairing
+        envelope and the GN&C floor always hold.
+    seeds, held_out : int
+        The number of search seeds (the same for every candidate) and of held-out seeds the
+        result and the start are flown on afterwards (0: none).
+    budget : int
+        The number of candidates evaluated (at least 5).
+    rng : numpy.random.Generator or int
+        The search's randomness (an int seeds a new Generator).
+    vehicles : list, optional
+        Vehicles (or names/paths, or :class:`VehicleCase` s) the candidate is scored on, the
+        worst counting (each with the design's isolator at its frequency on that vehicle's
+        payload); default the thesis vehicle.
+    span_s : (float, float)
+        The flight span, s.
+    payload_masses_kg : list of float, optional
+        Score each vehicle with its payload at each of these masses, the design's isolator the
+        same spring and damper on each (:func:`payload_variants`); the worst counts.
+    controller : callable, optional
+        ``controller(**values)`` -> a python-control system from the design's sensor to the
+        force (``control.feedback(P, K)`` convention), for parameters that are not the design's.
+    workers : int
+        Processes a generation is spread over (1: this one).
+    checkpoint : path, optional
+        Where evaluated candidates are kept, and a tune resumed from.
+    progress : bool
+        A progress line on stderr after each generation.
+
+    Returns
+    -------
+    TuneResult
+    """
+    t_start = time.perf_counter()
+    design = resolve_design(design)
+    params = free_parameters(design, free, own=controller is not None)
+    objective = parse_objective(objective)
+    limits = parse_constraints(constraints)
+    n_seeds = _check_count(seeds, "seeds", 2)
+    n_held = _check_count(held_out, "held_out", 0)
+    if n_held == 1:
+        raise ValueError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
+    budget = _check_count(budget, "budget", 5)
+    workers = _check_count(workers, "workers", 1)
+    if controller is not None and not callable(controller):
+        raise ValueError(f"controller: got {controller!r}; allowed: a function of the free values "
+                         "returning a python-control system")
+    rng = np.random.default_rng(rng) if not isinstance(rng, np.random.Generator) else rng
+    vehs = tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
+    if payload_masses_kg is not None:
+        vehs = tuple(v for c in vehs for v in payload_variants(c.vehicle, payload_masses_kg))
+    span_s = (float(span_s[0]), float(span_s[1]))
+    search_seeds = [SEARCH_SEED_BASE + i for i in range(n_seeds)]
+    lateral_free = any(p.name.startswith("isolator_") for p in params) or design.lateral is not None
+    lateral_ok = None
+    if not lateral_free:  # the lateral run is the start's for every candidate: flown once
+        oks = [ok for ok in (lateral_verdict(c.design(design), search_seeds, span_s, c.vehicle) for c in vehs)
+               if ok is not None]
+        lateral_ok = (all(o[0] for o in oks), all(o[1] for o in oks))
+    grade = Grader(design, objective, limits, search_seeds, span_s, vehs, controller, lateral_ok)
+    fingerprint = _fingerprint(design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
+                               objective.text, sorted(limits.items()), search_seeds, span_s, budget,
+                               rng.bit_generator.state, [(c.label, c.isolator_scale) for c in vehs])
+    history = search(params, grade, budget=budget, rng=rng, workers=workers, checkpoint=checkpoint,
+                     fingerprint=fingerprint, progress=progress)
+    start_c = history[0]
+    feas = [c for c in history if c.feasible]
+    best = min(feas, key=lambda c: c.score) if feas else min(history, key=lambda c: c.score)
+    values = best.values if feas else {p.name: p.start for p in params}
+    tuned = apply_values(design, values)
+    if controller is not None:
+        own = set(tunable_names(design))
+        tuned = with_controller(tuned, controller(**{k: v for k, v in values.items() if k not in own}))
+    found = ", ".join(f"{k} {v:.6g}" for k, v in values.items())
+    tuned = dataclasses.replace(tuned, name=name or f"{design.name}_tuned"[:100],
+                                description=f"{design.name} tuned on the flight ({objective.text}): {found}",
+                                source="<tune>")
+    held, start_held = {}, {}
+    if n_held:
+        held_seeds = [HELD_OUT_SEED_BASE + i for i in range(n_held)]
+        held = Grader(tuned, objective, limits, held_seeds, span_s, vehs, controller, None)(values)
+        start_held = Grader(design, objective, limits, held_seeds, span_s, vehs, controller, None)(
+            {p.name: p.start for p in params})
+        held, start_held = _with_verdict(held), _with_verdict(start_held)
+    return TuneResult(tuned, design, params, objective, limits, tuple(search_seeds),
+                      tuple(HELD_OUT_SEED_BASE + i for i in range(n_held)), best, tuple(history), held, start_held,
+                      start_c, time.perf_counter() - t_start)
+
+
+def _with_verdict(c: Candidate) -> dict:
+    return dict(c.stats, feasible=c.feasible, violations=list(c.violations))
+
+
+@dataclass(frozen=True)
+class Grader:
+    """:func:`evaluate` with the tune's fixed arguments (picklable: it goes to the workers)."""
+
+    design: Design
+    objective: Objective
+    constraints: dict
+    seeds: list
+    span_s: tuple
+    vehicles: tuple
+    controller: object
+    lateral_ok: tuple | None
+
+    def __call__(self, values: dict) -> Candidate:
+        return evaluate(self.design, values, objective=self.objective, constraints=self.constraints,
+                        seeds=self.seeds, span_s=self.span_s, vehicles=self.vehicles, controller=self.controller,
+                        lateral_ok=self.lateral_ok)
+

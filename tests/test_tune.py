@@ -1,0 +1,238 @@
+"""lvctrl.tune: the search finds known optima, keeps its constraints hard, resumes from its
+checkpoint, is reproducible, grades candidates as the verifier does, and refuses bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import control
+import numpy as np
+import pytest
+import scipy.linalg
+
+from lvctrl.cli import main
+from lvctrl.design.controllers import build_controller, load_design
+from lvctrl.sim.verify import verify
+from lvctrl.studies.mpe import tolerance_limit
+from lvctrl.studies.space import FreeParameter, free_parameters, parse_constraints, parse_objective
+from lvctrl.studies.tune import Candidate, search, tune
+
+DESIGNS = Path(__file__).resolve().parent.parent / "designs"
+OMEGA = 2 * math.pi * 30.0   # rad/s: any natural frequency; the optimum damping does not depend on it
+
+
+def sdof_variance(zeta: float) -> float:
+    """Absolute-acceleration variance of a single-degree-of-freedom isolator under unit white
+    base acceleration, from the Lyapunov equation of a state space (scipy), not the closed
+    form: the transmissibility H = (2 zeta w s + w^2) / (s^2 + 2 zeta w s + w^2) (base
+    acceleration to the mass's absolute acceleration, strictly proper) in controllable form."""
+    a = np.array([[0.0, 1.0], [-OMEGA**2, -2 * zeta * OMEGA]])
+    b = np.array([[0.0], [1.0]])
+    c = np.array([[OMEGA**2, 2 * zeta * OMEGA]])
+    p = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
+    return float((c @ p @ c.T)[0, 0])
+
+
+def sdof_grade(values: dict) -> Candidate:
+    v = sdof_variance(values["zeta"])
+    return Candidate(dict(values), {"variance_mean": v}, True, (), v)
+
+
+def test_the_sdof_objective_is_the_closed_form():
+    # closed form of int |H|^2 dw / (2 pi) for H = (2 z w s + w^2)/(s^2 + 2 z w s + w^2):
+    # w (1 + 4 z^2) / (4 z), least at z = 1/2 (d/dz: 4 - 1/z^2 = 0)
+    for z in (0.05, 0.3, 0.5, 0.8):
+        assert sdof_variance(z) == pytest.approx(OMEGA * (1 + 4 * z * z) / (4 * z), rel=1e-9)
+
+
+@pytest.mark.parametrize("lo,hi,start", [(0.02, 0.95, 0.05), (0.05, 0.9, 0.8)])
+def test_search_finds_the_sdof_optimum_damping_to_one_percent(lo, hi, start):
+    params = (FreeParameter("zeta", lo, hi, start, log=hi / lo >= 10),)
+    history = search(params, sdof_grade, budget=200, rng=np.random.default_rng(1))
+    assert len(history) == 200
+    assert history[0].values["zeta"] == pytest.approx(start)   # the start is the first candidate
+    best = min(history, key=lambda c: c.score)
+    assert best.values["zeta"] == pytest.approx(0.5, rel=0.01)
+
+
+def test_search_on_two_parameters_finds_a_known_minimum():
+    # a shifted quadratic in log space and a linear one: the minimum (3, 0.25) is known
+    params = (FreeParameter("a", 0.1, 100.0, 1.0, log=True), FreeParameter("b", -1.0, 1.0, 0.0, log=False))
+
+    def grade(v):
+        s = (math.log(v["a"] / 3.0)) ** 2 + (v["b"] - 0.25) ** 2
+        return Candidate(dict(v), {}, True, (), s)
+
+    best = min(search(params, grade, budget=300, rng=np.random.default_rng(0)), key=lambda c: c.score)
+    assert best.values["a"] == pytest.approx(3.0, rel=0.01)
+    assert best.values["b"] == pytest.approx(0.25, abs=0.01)
+
+
+def test_the_same_seed_gives_the_same_search_and_another_seed_another():
+    params = (FreeParameter("zeta", 0.02, 0.95, 0.05, log=True),)
+    one = [c.values["zeta"] for c in search(params, sdof_grade, budget=40, rng=np.random.default_rng(7))]
+    two = [c.values["zeta"] for c in search(params, sdof_grade, budget=40, rng=np.random.default_rng(7))]
+    three = [c.values["zeta"] for c in search(params, sdof_grade, budget=40, rng=np.random.default_rng(8))]
+    assert one == two
+    assert one[1:] != three[1:]
+
+
+def test_an_infeasible_candidate_is_never_the_best():
+    # the objective falls with zeta, but zeta < 0.4 breaks a (made-up) constraint: the best
+    # feasible candidate is just above 0.4, and every candidate below is graded worse than it
+    def grade(v):
+        z = v["zeta"]
+        if z < 0.4:
+            return Candidate(dict(v), {}, False, ("zeta < 0.4",), 1e6 * (1 + 0.4 - z))
+        return Candidate(dict(v), {}, True, (), z)
+
+    history = search((FreeParameter("zeta", 0.02, 0.95, 0.8, log=True),), grade, budget=150,
+                     rng=np.random.default_rng(3))
+    assert any(not c.feasible for c in history)          # the search did go there
+    best = min(history, key=lambda c: c.score)
+    assert best.feasible and best.values["zeta"] == pytest.approx(0.4, rel=0.02)
+
+
+def test_an_interrupted_search_resumes_from_its_checkpoint(tmp_path):
+    params = (FreeParameter("zeta", 0.02, 0.95, 0.05, log=True),)
+    full = search(params, sdof_grade, budget=60, rng=np.random.default_rng(5))
+    calls = {"n": 0}
+
+    def dies(values):
+        calls["n"] += 1
+        if calls["n"] > 25:
+            raise KeyboardInterrupt
+        return sdof_grade(values)
+
+    ck = tmp_path / "ck.json"
+    with pytest.raises(KeyboardInterrupt):
+        search(params, dies, budget=60, rng=np.random.default_rng(5), checkpoint=ck, fingerprint="f")
+    kept = len(json.loads(ck.read_text())["evaluations"])
+    assert 0 < kept < 60                                   # whole generations kept, not the rest
+    calls["n"] = -10**9
+    counted = {"n": 0}
+
+    def counts(values):
+        counted["n"] += 1
+        return sdof_grade(values)
+
+    resumed = search(params, counts, budget=60, rng=np.random.default_rng(5), checkpoint=ck, fingerprint="f")
+    assert [c.values for c in resumed] == [c.values for c in full]
+    assert [c.score for c in resumed] == [c.score for c in full]
+    assert counted["n"] == len({tuple(c.values.values()) for c in full}) - kept  # only the missing ones
+    with pytest.raises(ValueError, match="checkpoint .*written by a different tune"):
+        search(params, counts, budget=60, rng=np.random.default_rng(5), checkpoint=ck, fingerprint="other")
+
+
+# -- on the flight --------------------------------------------------------------------------
+def test_a_tune_on_the_flight_grades_as_verify_and_never_loses_to_its_start(tmp_path):
+    res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", seeds=2, held_out=0, budget=10,
+               constraints={"actuator_rms_n": 1300.0})
+    assert res.feasible and len(res.history) == 10
+    # the limit is hard: every candidate over it (P95/50 actuator RMS) is infeasible, and some were
+    over = [c for c in res.history if c.stats.get("actuator_rms_n_p95", 0.0) > 1300.0]
+    assert over and not any(c.feasible for c in over)
+    assert all(c.stats["actuator_rms_n_p95"] <= 1300.0 for c in res.history if c.feasible)
+    assert res.best.score <= res.start_candidate.score
+    # the start is graded as verify flies it: P95/50 of the payload RMS over seeds 0 and 1
+    start = verify(DESIGNS / "pid_32hz.toml", seeds=[0, 1], lateral=False)
+    assert res.start_candidate.stats["payload_rms_g_p95"] == pytest.approx(
+        tolerance_limit(np.array([r.payload_rms_g for r in start])), rel=1e-12)
+    # the tuned file loads back and flies to the numbers the search saw
+    path = res.save(tmp_path / "t.toml")
+    assert path.read_text().startswith("# tuned on the flight by lvctrl.tune")
+    again = verify(load_design(path), seeds=[0, 1], lateral=False)
+    assert tolerance_limit(np.array([r.payload_rms_g for r in again])) == pytest.approx(
+        res.best.stats["payload_rms_g_p95"], rel=1e-9)
+
+
+def test_a_users_own_controller_is_tuned_through_its_function():
+    # the user's controller is pid_32hz's own, scaled by g (negative-feedback convention):
+    # at g = 1 the candidate is pid_32hz itself, so the start equals verify of the design
+    design = load_design(DESIGNS / "pid_32hz.toml")
+    k = build_controller(design)
+
+    def controller(g):
+        return control.ss(k.A, k.B, -g * k.C, -g * k.D, inputs=k.input_labels, outputs=k.output_labels)
+
+    res = tune(design, {"g": (0.5, 2.0, 1.0)}, controller=controller, seeds=2, held_out=0, budget=5)
+    ref = verify(design, seeds=[0, 1], lateral=False)
+    assert res.start_candidate.stats["payload_rms_g_mean"] == pytest.approx(
+        np.mean([r.payload_rms_g for r in ref]), rel=1e-9)
+    assert res.parameters[0].name == "g" and res.feasible
+
+
+def test_a_constraint_no_candidate_meets_is_reported_not_hidden(tmp_path, capsys):
+    out = tmp_path / "t.toml"
+    rc = main(["tune", str(DESIGNS / "pid_32hz.toml"), "--free", "kp", "--seeds", "2", "--held-out", "0",
+               "--budget", "5", "--max-force-rms-n", "1", "--workers", "1", "--quiet", "--out", str(out)])
+    assert rc == 3 and not out.exists()
+    text = capsys.readouterr()
+    assert "NO FEASIBLE CANDIDATE" in text.out and "actuator_rms_n P95/50" in text.out
+
+
+# -- bad input ------------------------------------------------------------------------------
+@pytest.mark.parametrize("kwargs,message", [
+    ({"free": "kq"}, r"free 'kq': not a parameter of design 'pid_32hz'; allowed: .*kp"),
+    ({"free": {"kp": (100.0, 200.0)}}, r"free 'kp': bounds 100:200 exclude the start 77.79"),
+    ({"free": {"isolator_damping": (0.005, 1.5)}}, r"free 'isolator_damping': bounds"),
+    ({"free": "kp", "objective": "thrust_p95"}, r"objective: 'thrust' is not a run metric; allowed: payload"),
+    ({"free": "kp", "objective": "payload_max"}, r"objective: 'payload_max'; allowed: <metric>_mean or"),
+    ({"free": "kp", "constraints": {"speed": 3.0}}, r"constraints: 'speed' is not a run metric"),
+    ({"free": "kp", "budget": 0}, r"budget: got 0; allowed: an integer >= 5"),
+    ({"free": "kp", "seeds": 1}, r"seeds: got 1; allowed: an integer >= 2"),
+    ({"free": "kp", "held_out": 1}, r"held_out: got 1; allowed: 0 \(none\) or at least 2"),
+    ({"free": {"g": None}, "controller": lambda g: g}, r"free 'g': a user controller's parameter needs bounds"),
+])
+def test_bad_tune_input_is_one_clear_error(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        tune(DESIGNS / "pid_32hz.toml", **kwargs)
+
+
+def test_the_command_refuses_bad_input_in_one_line(tmp_path, capsys):
+    design = str(DESIGNS / "pid_32hz.toml")
+    for argv, text in ((["--free", "kp", "--budget", "0"], "budget: got 0"),
+                       (["--free", "kp=1:x"], "--free: got 'kp=1:x'; allowed: NAME or NAME=LO:HI"),
+                       (["--free", "kp", "--max-stroke-mm", "-2"], "--max-stroke-mm"),
+                       (["--free", "kp", "--out", str(tmp_path)], "--out: got")):
+        assert main(["tune", design, *argv]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and text in err[0], err
+
+
+def test_default_bounds_and_constraint_names():
+    d = load_design(DESIGNS / "passive_30hz.toml")
+    (f, z) = free_parameters(d, "isolator_hz,isolator_damping")
+    assert (f.lo, f.hi, f.log) == (10.0, 90.0, False)      # a factor 3 either way: not a decade
+    assert (z.lo, z.hi, z.log) == (0.005, 0.7, True)
+    assert parse_constraints({"stroke": 0.01, "min_phase_margin_deg": 30}) == {
+        "peak_stroke_m": 0.01, "min_phase_margin_deg": 30.0}
+    assert parse_objective("0.5*payload_p95+sub_mean").of(
+        {"payload_rms_g_p95": 2.0, "sub_rms_g_mean": 3.0}) == pytest.approx(4.0)
+
+
+def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
+    # a PID at ten times pid_32hz's gains rides its 6 kN limit: flown to the end it is
+    # SATURATED (more than MAX_SATURATED_FRACTION of the holds at the limit); stopped once that
+    # share is certain, the verdict is the same, it stops before the end, and its first
+    # saturated hold is the full flight's
+    from lvctrl.sim.verdict import MAX_SATURATED_FRACTION
+    from lvctrl.studies.compare import seed_verdict
+    from lvctrl.studies.runs import Run, run
+    from lvctrl.studies.space import apply_values
+
+    d = apply_values(load_design(DESIGNS / "pid_32hz.toml"), {"kp": 777.9, "ki": 374699.0})
+    full = run(Run(d, (0, 1), (0.0, 90.0)))
+    quick = run(Run(d, (0, 1), (0.0, 90.0), stop_saturated=True))
+    assert [c for c, _ in full[0]["findings"]] == ["SATURATED"]
+    assert full[0]["saturated_fraction"] > MAX_SATURATED_FRACTION
+    assert seed_verdict(full)[0].split()[0] == seed_verdict(quick)[0].split()[0] == "SATURATED"
+    assert [t for _, t in full[0]["findings"]] == [t for _, t in quick[0]["findings"]]
+    assert all(q["settled_at_s"] is not None and q["settled_at_s"] < 90.0 for q in quick)
+    # a loop that never reaches its limit flies the whole span either way, to the same numbers
+    ok = load_design(DESIGNS / "pid_32hz.toml")
+    a, b = run(Run(ok, (0,), (0.0, 90.0))), run(Run(ok, (0,), (0.0, 90.0), stop_saturated=True))
+    assert a[0]["payload_rms_g"] == b[0]["payload_rms_g"] and not a[0]["findings"]
+    assert b[0]["settled_at_s"] is None
