@@ -101,7 +101,8 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             subprocess.run(cmd + ["--out", str(Path(tmp) / "t.toml")], check=True, stdout=subprocess.DEVNULL)
-            print(f"# whole process: {' '.join(cmd[1:3])} ... --budget {args.budget} --workers {args.workers}: "
+            print(f"# whole process: lvctrl tune {DESIGN.relative_to(ROOT)} --free {CASES['B gains+isolator']} "
+                  f"--budget {args.budget} --workers {args.workers}: "
                   f"{time.perf_counter() - t0:.1f} s")
 
 

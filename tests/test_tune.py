@@ -16,8 +16,10 @@ from lvctrl.cli import main
 from lvctrl.design.controllers import build_controller, load_design
 from lvctrl.sim.verify import verify
 from lvctrl.studies.mpe import tolerance_limit
+from lvctrl.studies.search import search
 from lvctrl.studies.space import FreeParameter, free_parameters, parse_constraints, parse_objective
-from lvctrl.studies.tune import Candidate, search, tune
+from lvctrl.studies.tune import tune
+from lvctrl.studies.tuned import Candidate
 
 DESIGNS = Path(__file__).resolve().parent.parent / "designs"
 OMEGA = 2 * math.pi * 30.0   # rad/s: any natural frequency; the optimum damping does not depend on it
@@ -185,6 +187,8 @@ def test_a_constraint_no_candidate_meets_is_reported_not_hidden(tmp_path, capsys
     ({"free": "kp", "seeds": 1}, r"seeds: got 1; allowed: an integer >= 2"),
     ({"free": "kp", "held_out": 1}, r"held_out: got 1; allowed: 0 \(none\) or at least 2"),
     ({"free": {"g": None}, "controller": lambda g: g}, r"free 'g': a user controller's parameter needs bounds"),
+    ({"free": {"g": (0.5, 2.0)}, "controller": lambda g: g, "workers": 2},
+     r"controller: .* cannot go to worker processes .*; allowed: a function defined at a module's top level"),
 ])
 def test_bad_tune_input_is_one_clear_error(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -236,3 +240,41 @@ def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
     a, b = run(Run(ok, (0,), (0.0, 90.0))), run(Run(ok, (0,), (0.0, 90.0), stop_saturated=True))
     assert a[0]["payload_rms_g"] == b[0]["payload_rms_g"] and not a[0]["findings"]
     assert b[0]["settled_at_s"] is None
+
+
+def test_a_schedule_is_tuned_through_its_points_not_its_base_controller():
+    # a scheduled design flies its points (lvctrl.design.schedule); its base [controller] does
+    # not, so freeing it would search a parameter that changes nothing
+    from lvctrl.design.controllers import shipped_design
+    from lvctrl.studies.space import tunable_names
+
+    d = shipped_design("lqg_32hz_scheduled")
+    names = tunable_names(d)
+    assert "w_force" not in names and "w_force@0" in names and "w_force@90" in names
+    with pytest.raises(ValueError, match=r"free 'w_force': not a parameter of design 'lqg_32hz_scheduled'"):
+        free_parameters(d, "w_force")
+    (p,) = free_parameters(d, "w_force@60")
+    assert p.start == d.schedule[[q.t_s for q in d.schedule].index(60.0)].controller.w_force
+
+
+def test_a_start_infeasible_before_its_flight_is_reported_and_the_file_saved(tmp_path):
+    # a robust tune's start may break the GN&C floor on a heavier payload: it is not flown, has
+    # no statistics, and the report and the tuned file's provenance say so instead of a number
+    from lvctrl.studies.tuned import TuneResult
+
+    d = load_design(DESIGNS / "passive_30hz.toml")
+    (p,) = free_parameters(d, "isolator_damping")
+    why = ("GN&C floor: isolator mode 4.55 Hz < 6 Hz",)
+    start = Candidate({"isolator_damping": 0.01}, {}, False, why, 2.4e6)
+    stats = {"payload_rms_g_mean": 0.3, "payload_rms_g_p95": 0.32}
+    best = Candidate({"isolator_damping": 0.2}, stats, True, (), 0.32)
+    res = TuneResult(d, d, (p,), parse_objective("payload_p95"), {}, (0, 1), (100000, 100001), best,
+                     (start, best), dict(stats, feasible=True, violations=[]),
+                     {"feasible": False, "violations": list(why)}, start, 1.0)
+    text = res.report()
+    assert "start on the search seeds: INFEASIBLE: GN&C floor" in text
+    assert "start on the 2 held-out seeds: INFEASIBLE: GN&C floor" in text
+    assert "tuned on the 2 held-out seeds: feasible" in text
+    saved = res.save(tmp_path / "t.toml").read_text()
+    assert "# search objective 0.32 (start none (not flown to the end: infeasible))" in saved
+    assert load_design(tmp_path / "t.toml").isolator.damping_ratio == d.isolator.damping_ratio

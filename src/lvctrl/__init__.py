@@ -46,7 +46,7 @@ _PUBLIC = {
     "compare": ("studies.compare", "compare"),
     "designer": ("designer", "designer"), "Designer": ("designer", "Designer"),
     "specs": ("studies.specs", "specs"), "tune": ("studies.tune", "tune"),
-    "TuneResult": ("studies.tune", "TuneResult"), "clear_caches": ("caches", "clear_caches"),
+    "TuneResult": ("studies.tuned", "TuneResult"), "clear_caches": ("caches", "clear_caches"),
     "schedule": ("design.analysis", "schedule_design"),
     "FileFormatError": ("validation", "FileFormatError"),
 }

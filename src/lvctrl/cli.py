@@ -65,13 +65,16 @@ def _cmd_modes(args) -> int:
             print("(no crossings in the span)")
     else:
         print(hist.table())
-    if args.csv:
-        hist.to_csv(args.csv)
-        print(f"# wrote {args.csv}")
-    if args.plot:
-        hist.plot(args.plot)
-        print(f"# wrote {args.plot}")
+    _write_outputs((args.csv, hist.to_csv), (args.plot, hist.plot))
     return 0
+
+
+def _write_outputs(*outputs) -> None:
+    """Each ``(path, write)`` whose path was given: ``write(path)``, then ``# wrote PATH``."""
+    for path, write in outputs:
+        if path:
+            write(path)
+            print(f"# wrote {path}")
 
 
 def _cmd_flight(args) -> int:
@@ -392,15 +395,8 @@ def _cmd_tune(args) -> int:
                   payload_masses_kg=_masses_arg(args.payload_mass),
                   workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
     print(result.report())
-    if args.history:
-        result.to_csv(args.history)
-        print(f"# wrote {args.history}")
-    if args.convergence:
-        result.plot_convergence(args.convergence)
-        print(f"# wrote {args.convergence}")
-    if args.pareto:
-        result.plot_pareto(args.pareto, against=args.pareto_against)
-        print(f"# wrote {args.pareto}")
+    _write_outputs((args.history, result.to_csv), (args.convergence, result.plot_convergence),
+                   (args.pareto, lambda path: result.plot_pareto(path, against=args.pareto_against)))
     if not result.feasible:
         print(f"# no feasible candidate: {args.out} not written", file=sys.stderr)
         return 3
@@ -549,7 +545,7 @@ def _parser_tune(sub) -> None:
     p.add_argument("--seeds", type=int, default=8, help="search seeds 0..N-1, the same for every candidate (8)")
     p.add_argument("--held-out", type=int, default=32,
                    help="held-out seeds the result and the start are flown on afterwards (32; 0 none)")
-    p.add_argument("--budget", type=int, default=400, help="candidates evaluated (400)")
+    p.add_argument("--budget", type=int, default=400, help="the most candidates evaluated, in whole generations (400)")
     p.add_argument("--max-force-rms-n", type=float, default=None, help="actuator RMS force limit, N (P95/50)")
     p.add_argument("--max-force-peak-n", type=float, default=None, help="actuator peak force limit, N (P95/50)")
     p.add_argument("--max-stroke-mm", type=float, default=None, help="peak isolator stroke limit, mm (P95/50)")

@@ -685,9 +685,15 @@ def plot_tune_convergence(result, path: str | Path | None = None):
     ax.plot(n, np.where(np.isfinite(best), best, np.nan), "-", color="C3", lw=1.5, label="best feasible")
     if result.held_out and result.feasible:
         ax.axhline(result.objective.of(result.held_out), color="C2", ls="--", lw=1, label="tuned, held-out seeds")
-    ax.set_xlabel("candidates evaluated")
+    return _tune_figure(fig, ax, result, "candidates evaluated",
+                        f"tune of {result.start.name}: {len(result.search_seeds)} search seeds", path)
+
+
+def _tune_figure(fig, ax, result, xlabel: str, title: str, path):
+    """A tune figure's labels (the objective up the side), grid and legend; written to ``path``."""
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(result.objective.text)
-    ax.set_title(f"tune of {result.start.name}: {len(result.search_seeds)} search seeds")
+    ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -708,10 +714,5 @@ def plot_tune_pareto(result, path: str | Path | None = None, *, against: str = "
     for c, label, color in ((result.start_candidate, "start", "C0"), (result.best, "tuned", "C2")):
         if c is not None and c.feasible and f"{against}_p95" in c.stats:
             ax.plot(c.stats[f"{against}_p95"], c.score, "*", color=color, ms=12, label=label)
-    ax.set_xlabel(f"{against} P95/50")
-    ax.set_ylabel(result.objective.text)
-    ax.set_title(f"tune of {result.start.name}: the objective against {against}")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return _finish(fig, path)
+    return _tune_figure(fig, ax, result, f"{against} P95/50",
+                        f"tune of {result.start.name}: the objective against {against}", path)

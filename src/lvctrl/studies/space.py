@@ -112,8 +112,9 @@ def _spec_fields(spec) -> list[str]:
 
 
 def tunable_names(design: Design) -> list[str]:
-    """Every free parameter name ``design`` has (not counting a user controller's)."""
-    names = list(_DESIGN_FIELDS) + _spec_fields(design.controller)
+    """Every free parameter name ``design`` has (not counting a user controller's); a gain
+    schedule's points, not its base ``[controller]`` (which does not fly)."""
+    names = list(_DESIGN_FIELDS) + ([] if design.schedule else _spec_fields(design.controller))
     for p in design.schedule:
         names += [f"{n}@{p.t_s:g}" for n in _spec_fields(p.controller)]
     return names

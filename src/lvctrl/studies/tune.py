@@ -2,70 +2,61 @@ r"""Design on the flight: tune a design's free numbers against the full time-var
 
 :func:`tune` searches the free parameters (:mod:`lvctrl.studies.space`) of a design for the
 least objective over the same search seeds for every candidate (common random numbers), each
-candidate flown 0-90 s by :func:`lvctrl.sim.verify.verify` (the exact time-varying loop, the
-honest verdict), under hard constraints: a candidate that diverges, is unstable or held up by
-its force limit on any seed, breaks the fairing envelope or the GN&C floor, exceeds a metric
-limit or falls below a margin is *infeasible*; it is never the answer, and the search sees
-it as worse than every feasible candidate (a penalty growing with the violation, so that the
-search is led back).  The result is re-flown on held-out seeds that the search never saw,
-beside the start design on the same seeds, so over-fitting to the search seeds shows.
+candidate flown 0-90 s as ``compare`` flies a design (:func:`lvctrl.studies.runs.run`: the
+exact time-varying loop, the verifier's verdict), under hard constraints: a candidate that
+diverges, is unstable or held up by its force limit on any seed, breaks the fairing envelope
+or the GN&C floor, exceeds a metric limit or falls below a margin is *infeasible*; it is never
+the answer, and the search sees it as worse than every feasible candidate (a penalty growing
+with the violation, so that the search is led back).  The result is re-flown on held-out
+seeds that the search never saw, beside the start design on the same seeds, so over-fitting
+to the search seeds shows.
 
-**Search.** scipy's differential evolution (:func:`scipy.optimize.differential_evolution`):
-global, derivative-free, bounded, indifferent to the objective's steps where a verdict
-flips, parallel over a generation's candidates and reproducible from a seeded
-``numpy.random.Generator``; it ships with scipy, a core dependency.  The population is the
-start design and a Latin hypercube around it (:class:`scipy.stats.qmc.LatinHypercube`), so the
-tuned design is never worse than a feasible start; its size is ``min(10 d, budget / 5)``
-(at least 5) for ``d`` free parameters and the generations fill the budget.
+**Search.** scipy's differential evolution, the start design in its first population
+(:func:`lvctrl.studies.search.search`: checkpointed, parallel over a generation).
 
-**Cheap candidates.** What does not depend on the free parameters is flown once: the flight
-and its samples, the baseline on the search seeds and, when neither the isolator nor a
-lateral controller is free, the lateral run (the fairing envelope and the GN&C floor are the
-start design's); a generation's candidates go to worker processes kept warm between
-generations (:func:`lvctrl.studies.runs.worker_pool`).
+**Cheap candidates.** What does not depend on the free parameters is flown once: the flight,
+its samples and noise and, when neither the isolator nor a lateral controller is free, the
+lateral run (the fairing envelope and the GN&C floor are the start design's); the GN&C floor
+and the margins are checked before a flight and a candidate that fails them is not flown; a
+seed held up by its force limit stops once that is certain
+(``lvctrl.sim.engine.simulate_many(stop_saturated=...)``); a generation's candidates go to
+worker processes kept warm between generations (:func:`lvctrl.studies.runs.worker_pool`).
 
-**Checkpoint.** With ``checkpoint=PATH`` every evaluated candidate is written there (atomically,
-after each generation); a tune started again with the same arguments replays the search from
-it (the same seeded search asks for the same candidates) and goes on where it stopped.
+The candidates and the result: :mod:`lvctrl.studies.tuned`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import hashlib
-import json
 import math
-import sys
 import time
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 
+from .. import __version__
 from ..design.controllers import resolve_design
 from ..design.files import Design, design_to_toml
 from ..model.vehicle import resolve_vehicle
-from ..outputs import atomic_open, number
 from ..sim.lateral import isolator_floor
 from .compare import seed_verdict
 from .mpe import tolerance_limit
-from .runs import Run, format_rows, run
+from .runs import Run, run
+from .search import search
 from .space import (
     CONSTRAINT_MARGINS,
-    FreeParameter,
     Objective,
     apply_values,
     free_parameters,
-    metric_name,
     parse_constraints,
     parse_objective,
     tunable_names,
 )
+from .tuned import Candidate, TuneResult, candidate_verdict
 
-__all__ = ["tune", "TuneResult", "Candidate", "Grader", "evaluate", "search", "with_controller", "lateral_verdict",
-           "VehicleCase", "payload_variants",
-           "SEARCH_SEED_BASE", "HELD_OUT_SEED_BASE",
-           "MARGIN_TIMES_S", "INFEASIBLE"]
+__all__ = ["tune", "Grader", "evaluate", "with_controller", "lateral_verdict", "VehicleCase", "payload_variants",
+           "SEARCH_SEED_BASE", "HELD_OUT_SEED_BASE", "MARGIN_TIMES_S", "INFEASIBLE", "MAX_EXCESS"]
 
 #: the search seeds are ``SEARCH_SEED_BASE + i``; the held-out ones ``HELD_OUT_SEED_BASE + i``
 SEARCH_SEED_BASE = 0
@@ -78,28 +69,6 @@ MARGIN_TIMES_S = tuple(float(t) for t in range(0, 91, 10))
 #: cannot take ``INFEASIBLE * (3 + MAX_EXCESS)``: the search is led back to the feasible ones
 INFEASIBLE = 1e6
 MAX_EXCESS = 1e3
-
-
-@dataclass(frozen=True)
-class Candidate:
-    """One evaluated candidate: its parameter ``values``, the statistics over the seeds
-    (``<metric>_mean``, ``<metric>_p95``, the margins), whether it is ``feasible``, why not
-    (``violations``) and its ``score`` (the objective, or :data:`INFEASIBLE` and more)."""
-
-    values: dict
-    stats: dict
-    feasible: bool
-    violations: tuple
-    score: float
-
-    def summary(self) -> dict:
-        return {"values": self.values, "stats": self.stats, "feasible": self.feasible,
-                "violations": list(self.violations), "score": self.score}
-
-    @classmethod
-    def from_summary(cls, d: dict) -> "Candidate":
-        return cls(dict(d["values"]), dict(d["stats"]), bool(d["feasible"]), tuple(d["violations"]),
-                   float(d["score"]))
 
 
 def _statistics(flights: list[dict], metrics) -> dict:
@@ -290,243 +259,7 @@ def payload_variants(vehicle, masses_kg) -> tuple[VehicleCase, ...]:
 
 
 # -- the search ------------------------------------------------------------------------------
-class _Evaluations:
-    """The candidates asked for, by their unit-cube point: evaluated once (a checkpoint's are
-    read back), a generation at a time on the workers."""
-
-    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget):
-        self.params, self.grade, self.workers = params, grade, workers
-        self.checkpoint, self.fingerprint, self.progress, self.budget = checkpoint, fingerprint, progress, budget
-        self.done: dict = {}
-        self.order: list = []   # the candidates in the order the search asked for them
-        self.t0 = time.perf_counter()
-        if checkpoint is not None and Path(checkpoint).exists():
-            self._read()
-
-    def _read(self):
-        try:
-            data = json.loads(Path(self.checkpoint).read_text())
-            ok = data.get("fingerprint") == self.fingerprint
-            entries = data["evaluations"] if ok else None
-        except (OSError, ValueError, KeyError, TypeError) as err:
-            raise ValueError(f"checkpoint {str(self.checkpoint)!r}: not a tune checkpoint ({err}); allowed: "
-                             "a file an earlier tune wrote, or a new path") from None
-        if entries is None:
-            raise ValueError(f"checkpoint {str(self.checkpoint)!r}: written by a different tune (design, free "
-                             "parameters, objective, constraints, seeds, budget or seed differ); allowed: the "
-                             "same arguments to resume, or a new path")
-        for e in entries:
-            self.done[tuple(e["u"])] = Candidate.from_summary(e["candidate"])
-
-    def _write(self):
-        if self.checkpoint is None:
-            return
-        entries = [{"u": list(k), "candidate": c.summary()} for k, c in self.done.items()]
-        with atomic_open(self.checkpoint, "w") as fh:
-            json.dump({"fingerprint": self.fingerprint, "evaluations": entries}, fh, allow_nan=True)
-
-    def values(self, u) -> dict:
-        return {p.name: p.value(x) for p, x in zip(self.params, u)}
-
-    def map(self, _func, points):
-        """What ``differential_evolution(workers=...)`` calls: the scores of a generation."""
-        keys = [tuple(float(x) for x in u) for u in points]
-        todo = [k for k in dict.fromkeys(keys) if k not in self.done]
-        if todo:
-            jobs = [self.values(k) for k in todo]
-            if self.workers > 1 and len(jobs) > 1:
-                from .runs import worker_pool
-
-                pool = worker_pool(self.workers)
-                try:
-                    got = pool.map(self.grade, jobs, chunksize=max(1, len(jobs) // (4 * self.workers)))
-                except BaseException:
-                    from .runs import terminate_workers
-
-                    terminate_workers()
-                    raise
-            else:
-                got = [self.grade(v) for v in jobs]
-            self.done.update(zip(todo, got))
-            self._write()
-        self.order += [self.done[k] for k in keys]
-        if self.progress:
-            self._report()
-        return [self.done[k].score for k in keys]
-
-    def _report(self):
-        feas = [c for c in self.order if c.feasible]
-        best = min((c.score for c in feas), default=None)
-        line = (f"tune: {len(self.order)}/{self.budget} candidates, {len(feas)} feasible, best "
-                + (f"{best:.5g}" if best is not None else "none yet") + f", {time.perf_counter() - self.t0:.1f} s")
-        end = "\r" if sys.stderr.isatty() else "\n"
-        print(line, file=sys.stderr, end=end, flush=True)
-
-
-def population_size(n_free: int, budget: int) -> int:
-    """The search's population: ``min(10 d, budget // 5)``, at least 5 and at most the budget."""
-    return int(min(budget, max(5, min(10 * n_free, budget // 5))))
-
-
-def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.random.Generator,
-           workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False) -> list[Candidate]:
-    """Differential evolution of ``grade(values) -> Candidate`` over ``params`` (module notes):
-    the candidates in the order evaluated, the start first."""
-    from scipy.optimize import differential_evolution
-    from scipy.stats import qmc
-
-    d = len(params)
-    n = population_size(d, budget)
-    generations = max(0, budget // n - 1)
-    start = np.array([p.unit(p.start) for p in params])
-    init = np.vstack([start, qmc.LatinHypercube(d=d, seed=rng).random(n - 1)]) if n > 1 else start[None]
-    evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1))
-    if generations == 0:  # the budget is one population: no evolution
-        evals.map(None, init)
-    else:
-        differential_evolution(lambda u: 0.0, [(0.0, 1.0)] * d, init=init, maxiter=generations, polish=False,
-                               tol=0.0, atol=0.0, rng=rng, workers=evals.map, updating="deferred",
-                               mutation=(0.5, 1.0), recombination=0.7)
-    if progress and sys.stderr.isatty():
-        print(file=sys.stderr)
-    return evals.order
-
-
 # -- the result ------------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
-class TuneResult:
-    """What :func:`tune` found.
-
-    ``design``: the tuned design (the best feasible candidate; the start if none is better);
-    ``start``: the design it started from; ``best``: its :class:`Candidate` on the search seeds;
-    ``history``: every candidate in the order evaluated; ``held_out`` and ``start_held_out``:
-    the statistics of the tuned and the start design on the held-out seeds (empty with none).
-    """
-
-    design: Design
-    start: Design
-    parameters: tuple
-    objective: Objective
-    constraints: dict
-    search_seeds: tuple
-    held_out_seeds: tuple
-    best: Candidate
-    history: tuple = field(repr=False)
-    held_out: dict = field(default_factory=dict)
-    start_held_out: dict = field(default_factory=dict)
-    start_candidate: Candidate | None = None
-    elapsed_s: float = 0.0
-
-    @property
-    def feasible(self) -> bool:
-        return self.best.feasible
-
-    def provenance(self) -> list[str]:
-        """The lines the tuned design file opens with (TOML comments): how it was found."""
-        free = ", ".join(f"{p.name} {p.lo:g}:{p.hi:g}" + (" log" if p.log else "") for p in self.parameters)
-        lims = ", ".join(f"{k} {'>=' if k in CONSTRAINT_MARGINS else '<='} {v:g}" for k, v in self.constraints.items())
-        return [f"# tuned on the flight by lvctrl.tune from design {self.start.name!r} ({self.start.source})",
-                f"# objective {self.objective.text}; constraints: stable on every seed, fairing envelope, "
-                f"GN&C floor" + (f", {lims}" if lims else ""),
-                f"# free: {free}",
-                f"# search: differential evolution, {len(self.history)} candidates on "
-                f"{len(self.search_seeds)} seeds ({self.search_seeds[0]}..{self.search_seeds[-1]})",
-                f"# search objective {self.best.score:.6g} (start {self.start_candidate.score:.6g})"
-                if self.start_candidate is not None else "# search objective "
-                f"{self.best.score:.6g}"] + (
-               [f"# held out ({len(self.held_out_seeds)} seeds): objective {self.objective.of(self.held_out):.6g}, "
-                f"start {self.objective.of(self.start_held_out):.6g}"] if self.held_out and self.start_held_out else [])
-
-    def save(self, path) -> Path:
-        """Write the tuned design file (with :meth:`provenance` above it), atomically."""
-        import tomllib
-
-        from ..design.files import parse_design
-
-        text = "\n".join(self.provenance()) + "\n" + design_to_toml(self.design)
-        parse_design(tomllib.loads(text), source=str(path))  # it loads back, or a ValueError
-        with atomic_open(path, "w") as fh:
-            fh.write(text)
-        return Path(path)
-
-    def report(self) -> str:
-        """The tune as text: the parameters found and the numbers, search and held-out seeds."""
-        lines = [f"tuned {self.start.name} -> {self.design.name}: objective {self.objective.text}, "
-                 f"{len(self.history)} candidates, {sum(c.feasible for c in self.history)} feasible, "
-                 f"{self.elapsed_s:.1f} s"]
-        if not self.feasible:
-            lines.append("NO FEASIBLE CANDIDATE (the start design is returned): the least violated one, "
-                         "below, broke " + "; ".join(self.best.violations))
-        for p in self.parameters:
-            lines.append(f"  {p.name:<24} {p.start:>12.6g} -> {self.best.values.get(p.name, p.start):>12.6g}"
-                         f"   ({p.lo:g}:{p.hi:g}{', log' if p.log else ''})")
-        cols = (("payload g", "payload_rms_g", "mean", 1.0, ".4f"),
-                ("P95/50", "payload_rms_g", "p95", 1.0, ".4f"),
-                ("sub g P95/50", "sub_rms_g", "p95", 1.0, ".4f"),
-                ("force N P95/50", "actuator_rms_n", "p95", 1.0, ".0f"),
-                ("stroke mm P95/50", "peak_stroke_m", "p95", 1e3, ".3f"))
-        body = []
-        for label, stats in (("start, search seeds", self.start_candidate.stats if self.start_candidate else {}),
-                             ("tuned, search seeds", self.best.stats), ("start, held out", self.start_held_out),
-                             ("tuned, held out", self.held_out)):
-            if stats:
-                body.append([label] + [number(stats.get(f"{k}_{s}", float("nan")) * scale, fmt)
-                                       for _, k, s, scale, fmt in cols]
-                            + [number(self.objective.of(stats), ".5g") if all(
-                                f"{m}_{s}" in stats for _, m, s in self.objective.terms) else "n/a"])
-        lines += ["  " + x for x in format_rows(["", *(c[0] for c in cols), "objective"], body)]
-        for label, held in (("start", self.start_held_out), ("tuned", self.held_out)):
-            if held:
-                lines.append(f"  {label} on the {len(self.held_out_seeds)} held-out seeds: "
-                             + ("feasible (stable on every seed, every constraint met)" if held.get("feasible")
-                                else "INFEASIBLE: " + "; ".join(held.get("violations", ()))))
-        return "\n".join(lines)
-
-    def plot_convergence(self, path=None):
-        """The best feasible objective against the candidates evaluated (a figure; written to
-        ``path`` if given)."""
-        from ..plotting import plot_tune_convergence
-
-        return plot_tune_convergence(self, path)
-
-    def plot_pareto(self, path=None, *, against: str = "actuator_rms_n"):
-        """Every feasible candidate's objective against ``against``'s P95/50 (a run metric or
-        ``force``, ``stroke``, ``power``), the non-dominated front drawn through them (a
-        figure; written to ``path`` if given)."""
-        from ..plotting import plot_tune_pareto
-
-        return plot_tune_pareto(self, path, against=metric_name(against, "against"))
-
-    def pareto_front(self, against: str = "actuator_rms_n") -> list[Candidate]:
-        """The feasible candidates no other beats on both the objective and ``against``."""
-        against = metric_name(against, "against")
-        feas = sorted((c for c in self.history if c.feasible and f"{against}_p95" in c.stats),
-                      key=lambda c: (c.stats[f"{against}_p95"], c.score))
-        front, best = [], math.inf
-        for c in feas:
-            if c.score < best:
-                front.append(c)
-                best = c.score
-        return front
-
-
-    def to_csv(self, path) -> Path:
-        """Every candidate evaluated, in order: its values, feasibility, score, violations and
-        the statistics over the search seeds (written atomically)."""
-        import csv
-
-        stats = sorted({k for c in self.history for k in c.stats})
-        names = [p.name for p in self.parameters]
-        with atomic_open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["candidate", *names, "feasible", "score", *stats, "violations"])
-            for i, c in enumerate(self.history, 1):
-                w.writerow([i, *(repr(float(c.values.get(n, math.nan))) for n in names), int(c.feasible),
-                            repr(c.score), *(repr(c.stats.get(k, math.nan)) for k in stats),
-                            "; ".join(c.violations)])
-        return Path(path)
-
-
 def _fingerprint(*parts) -> str:
     return hashlib.sha256(repr(parts).encode()).hexdigest()[:32]
 
@@ -559,7 +292,8 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         The number of search seeds (the same for every candidate) and of held-out seeds the
         result and the start are flown on afterwards (0: none).
     budget : int
-        The number of candidates evaluated (at least 5).
+        The most candidates evaluated (at least 5): whole generations of the population, so
+        ``population * (budget // population)`` of them.
     rng : numpy.random.Generator or int
         The search's randomness (an int seeds a new Generator).
     vehicles : list, optional
@@ -599,6 +333,14 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     if controller is not None and not callable(controller):
         raise ValueError(f"controller: got {controller!r}; allowed: a function of the free values "
                          "returning a python-control system")
+    if controller is not None and workers > 1:
+        import pickle
+
+        try:
+            pickle.dumps(controller)
+        except (pickle.PicklingError, AttributeError, TypeError) as err:
+            raise ValueError(f"controller: {controller!r} cannot go to worker processes ({err}); allowed: a "
+                             "function defined at a module's top level, or workers=1") from None
     rng = np.random.default_rng(rng) if not isinstance(rng, np.random.Generator) else rng
     vehs = tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
     if payload_masses_kg is not None:
@@ -612,7 +354,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
                if ok is not None]
         lateral_ok = (all(o[0] for o in oks), all(o[1] for o in oks))
     grade = Grader(design, objective, limits, search_seeds, span_s, vehs, controller, lateral_ok)
-    fingerprint = _fingerprint(design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
+    fingerprint = _fingerprint(__version__, design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
                                objective.text, sorted(limits.items()), search_seeds, span_s, budget,
                                rng.bit_generator.state, [(c.label, c.isolator_scale) for c in vehs])
     history = search(params, grade, budget=budget, rng=rng, workers=workers, checkpoint=checkpoint,
@@ -635,14 +377,10 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         held = Grader(tuned, objective, limits, held_seeds, span_s, vehs, controller, None)(values)
         start_held = Grader(design, objective, limits, held_seeds, span_s, vehs, controller, None)(
             {p.name: p.start for p in params})
-        held, start_held = _with_verdict(held), _with_verdict(start_held)
+        held, start_held = candidate_verdict(held), candidate_verdict(start_held)
     return TuneResult(tuned, design, params, objective, limits, tuple(search_seeds),
                       tuple(HELD_OUT_SEED_BASE + i for i in range(n_held)), best, tuple(history), held, start_held,
                       start_c, time.perf_counter() - t_start)
-
-
-def _with_verdict(c: Candidate) -> dict:
-    return dict(c.stats, feasible=c.feasible, violations=list(c.violations))
 
 
 @dataclass(frozen=True)

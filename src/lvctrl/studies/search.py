@@ -1,0 +1,134 @@
+r"""The search of a tune: scipy's differential evolution over :class:`~lvctrl.studies.space.FreeParameter` s,
+checkpointed and parallel over a generation.
+
+:func:`scipy.optimize.differential_evolution`: global, derivative-free, bounded, indifferent
+to the objective's steps where a verdict flips, parallel over a generation's candidates
+(``workers=``, ``updating="deferred"``) and reproducible from a seeded
+``numpy.random.Generator``; it ships with scipy, a core dependency.  The first population is
+the start and a Latin hypercube around it (:class:`scipy.stats.qmc.LatinHypercube`), so the
+result is never worse than a feasible start; its size is ``min(10 d, budget / 5)`` (at least
+5) for ``d`` free parameters, and whole generations fill the budget.  The search runs on the
+unit cube (a parameter's :meth:`~lvctrl.studies.space.FreeParameter.value` maps it, on the
+logarithm where its bounds span a decade).
+
+**Checkpoint.** With ``checkpoint=PATH`` every evaluated candidate is written there (atomically,
+after each generation); a search started again with the same arguments replays itself from
+it (the same seeded search asks for the same candidates) and goes on where it stopped.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..outputs import atomic_open
+from .space import FreeParameter
+from .tuned import Candidate
+
+__all__ = ["search", "population_size"]
+
+
+class _Evaluations:
+    """The candidates asked for, by their unit-cube point: evaluated once (a checkpoint's are
+    read back), a generation at a time on the workers."""
+
+    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget):
+        self.params, self.grade, self.workers = params, grade, workers
+        self.checkpoint, self.fingerprint, self.progress, self.budget = checkpoint, fingerprint, progress, budget
+        self.done: dict = {}
+        self.order: list = []   # the candidates in the order the search asked for them
+        self.t0 = time.perf_counter()
+        if checkpoint is not None and Path(checkpoint).exists():
+            self._read()
+
+    def _read(self):
+        try:
+            data = json.loads(Path(self.checkpoint).read_text())
+            ok = data.get("fingerprint") == self.fingerprint
+            entries = data["evaluations"] if ok else None
+        except (OSError, ValueError, KeyError, TypeError) as err:
+            raise ValueError(f"checkpoint {str(self.checkpoint)!r}: not a tune checkpoint ({err}); allowed: "
+                             "a file an earlier tune wrote, or a new path") from None
+        if entries is None:
+            raise ValueError(f"checkpoint {str(self.checkpoint)!r}: written by a different tune (design, free "
+                             "parameters, objective, constraints, seeds, budget or seed differ); allowed: the "
+                             "same arguments to resume, or a new path")
+        for e in entries:
+            self.done[tuple(e["u"])] = Candidate.from_summary(e["candidate"])
+
+    def _write(self):
+        if self.checkpoint is None:
+            return
+        entries = [{"u": list(k), "candidate": c.summary()} for k, c in self.done.items()]
+        with atomic_open(self.checkpoint, "w") as fh:
+            json.dump({"fingerprint": self.fingerprint, "evaluations": entries}, fh, allow_nan=True)
+
+    def values(self, u) -> dict:
+        return {p.name: p.value(x) for p, x in zip(self.params, u)}
+
+    def map(self, _func, points):
+        """What ``differential_evolution(workers=...)`` calls: the scores of a generation."""
+        keys = [tuple(float(x) for x in u) for u in points]
+        todo = [k for k in dict.fromkeys(keys) if k not in self.done]
+        if todo:
+            jobs = [self.values(k) for k in todo]
+            if self.workers > 1 and len(jobs) > 1:
+                from .runs import worker_pool
+
+                pool = worker_pool(self.workers)
+                try:
+                    got = pool.map(self.grade, jobs, chunksize=max(1, len(jobs) // (4 * self.workers)))
+                except BaseException:
+                    from .runs import terminate_workers
+
+                    terminate_workers()
+                    raise
+            else:
+                got = [self.grade(v) for v in jobs]
+            self.done.update(zip(todo, got))
+            self._write()
+        self.order += [self.done[k] for k in keys]
+        if self.progress:
+            self._report()
+        return [self.done[k].score for k in keys]
+
+    def _report(self):
+        feas = [c for c in self.order if c.feasible]
+        best = min((c.score for c in feas), default=None)
+        line = (f"tune: {len(self.order)}/{self.budget} candidates, {len(feas)} feasible, best "
+                + (f"{best:.5g}" if best is not None else "none yet") + f", {time.perf_counter() - self.t0:.1f} s")
+        end = "\r" if sys.stderr.isatty() else "\n"
+        print(line, file=sys.stderr, end=end, flush=True)
+
+
+def population_size(n_free: int, budget: int) -> int:
+    """The search's population: ``min(10 d, budget // 5)``, at least 5 and at most the budget."""
+    return int(min(budget, max(5, min(10 * n_free, budget // 5))))
+
+
+def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.random.Generator,
+           workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False) -> list[Candidate]:
+    """Differential evolution of ``grade(values) -> Candidate`` over ``params`` (module notes):
+    the candidates in the order evaluated, the start first."""
+    from scipy.optimize import differential_evolution
+    from scipy.stats import qmc
+
+    d = len(params)
+    n = population_size(d, budget)
+    generations = max(0, budget // n - 1)
+    start = np.array([p.unit(p.start) for p in params])
+    init = np.vstack([start, qmc.LatinHypercube(d=d, seed=rng).random(n - 1)]) if n > 1 else start[None]
+    evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1))
+    if generations == 0:  # the budget is one population: no evolution
+        evals.map(None, init)
+    else:
+        differential_evolution(lambda u: 0.0, [(0.0, 1.0)] * d, init=init, maxiter=generations, polish=False,
+                               tol=0.0, atol=0.0, rng=rng, workers=evals.map, updating="deferred",
+                               mutation=(0.5, 1.0), recombination=0.7)
+    if progress and sys.stderr.isatty():
+        print(file=sys.stderr)
+    return evals.order

@@ -1,0 +1,188 @@
+"""What a tune evaluates and finds: :class:`Candidate` (one evaluated candidate) and
+:class:`TuneResult` (the tuned design, the search history, the held-out numbers; its report,
+tuned file with provenance, CSV history and figures) of :func:`lvctrl.studies.tune.tune`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..design.files import Design, design_to_toml
+from ..outputs import atomic_open, number
+from .runs import format_rows
+from .space import CONSTRAINT_MARGINS, Objective, metric_name
+
+__all__ = ["Candidate", "TuneResult", "candidate_verdict"]
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One evaluated candidate: its parameter ``values``, the statistics over the seeds
+    (``<metric>_mean``, ``<metric>_p95``, the margins), whether it is ``feasible``, why not
+    (``violations``) and its ``score`` (the objective, or :data:`INFEASIBLE` and more)."""
+
+    values: dict
+    stats: dict
+    feasible: bool
+    violations: tuple
+    score: float
+
+    def summary(self) -> dict:
+        return {"values": self.values, "stats": self.stats, "feasible": self.feasible,
+                "violations": list(self.violations), "score": self.score}
+
+    @classmethod
+    def from_summary(cls, d: dict) -> "Candidate":
+        return cls(dict(d["values"]), dict(d["stats"]), bool(d["feasible"]), tuple(d["violations"]),
+                   float(d["score"]))
+
+
+def candidate_verdict(c: Candidate) -> dict:
+    """A candidate's statistics with its verdict (``feasible``, ``violations``)."""
+    return dict(c.stats, feasible=c.feasible, violations=list(c.violations))
+
+
+
+@dataclass(frozen=True, eq=False)
+class TuneResult:
+    """What :func:`tune` found.
+
+    ``design``: the tuned design (the best feasible candidate; the start if none is better);
+    ``start``: the design it started from; ``best``: its :class:`Candidate` on the search seeds;
+    ``history``: every candidate in the order evaluated; ``held_out`` and ``start_held_out``:
+    the statistics of the tuned and the start design on the held-out seeds (empty with none).
+    """
+
+    design: Design
+    start: Design
+    parameters: tuple
+    objective: Objective
+    constraints: dict
+    search_seeds: tuple
+    held_out_seeds: tuple
+    best: Candidate
+    history: tuple = field(repr=False)
+    held_out: dict = field(default_factory=dict)
+    start_held_out: dict = field(default_factory=dict)
+    start_candidate: Candidate | None = None
+    elapsed_s: float = 0.0
+
+    @property
+    def feasible(self) -> bool:
+        return self.best.feasible
+
+    def provenance(self) -> list[str]:
+        """The lines the tuned design file opens with (TOML comments): how it was found."""
+        free = ", ".join(f"{p.name} {p.lo:g}:{p.hi:g}" + (" log" if p.log else "") for p in self.parameters)
+        lims = ", ".join(f"{k} {'>=' if k in CONSTRAINT_MARGINS else '<='} {v:g}" for k, v in self.constraints.items())
+        return [f"# tuned on the flight by lvctrl.tune from design {self.start.name!r} ({self.start.source})",
+                f"# objective {self.objective.text}; constraints: stable on every seed, fairing envelope, "
+                f"GN&C floor" + (f", {lims}" if lims else ""),
+                f"# free: {free}",
+                f"# search: differential evolution, {len(self.history)} candidates on "
+                f"{len(self.search_seeds)} seeds ({self.search_seeds[0]}..{self.search_seeds[-1]})",
+                f"# search objective {self._objective(self.best.stats)} (start "
+                f"{self._objective(self.start_candidate.stats if self.start_candidate else {})})"] + (
+               [f"# held out ({len(self.held_out_seeds)} seeds): objective {self._objective(self.held_out)}, "
+                f"start {self._objective(self.start_held_out)}"] if self.held_out_seeds else [])
+
+    def _objective(self, stats: dict) -> str:
+        """The objective of ``stats`` as text, or why there is none (a candidate not flown to
+        the end: unstable, or infeasible before its flight)."""
+        if stats and all(f"{m}_{s}" in stats for _, m, s in self.objective.terms):
+            return f"{self.objective.of(stats):.6g}"
+        return "none (not flown to the end: infeasible)"
+
+    def save(self, path) -> Path:
+        """Write the tuned design file (with :meth:`provenance` above it), atomically."""
+        import tomllib
+
+        from ..design.files import parse_design
+
+        text = "\n".join(self.provenance()) + "\n" + design_to_toml(self.design)
+        parse_design(tomllib.loads(text), source=str(path))  # it loads back, or a ValueError
+        with atomic_open(path, "w") as fh:
+            fh.write(text)
+        return Path(path)
+
+    def report(self) -> str:
+        """The tune as text: the parameters found and the numbers, search and held-out seeds."""
+        lines = [f"tuned {self.start.name} -> {self.design.name}: objective {self.objective.text}, "
+                 f"{len(self.history)} candidates, {sum(c.feasible for c in self.history)} feasible, "
+                 f"{self.elapsed_s:.1f} s"]
+        if not self.feasible:
+            lines.append("NO FEASIBLE CANDIDATE (the start design is returned): the least violated one, "
+                         "below, broke " + "; ".join(self.best.violations))
+        for p in self.parameters:
+            lines.append(f"  {p.name:<24} {p.start:>12.6g} -> {self.best.values.get(p.name, p.start):>12.6g}"
+                         f"   ({p.lo:g}:{p.hi:g}{', log' if p.log else ''})")
+        cols = (("payload g", "payload_rms_g", "mean", 1.0, ".4f"),
+                ("P95/50", "payload_rms_g", "p95", 1.0, ".4f"),
+                ("sub g P95/50", "sub_rms_g", "p95", 1.0, ".4f"),
+                ("force N P95/50", "actuator_rms_n", "p95", 1.0, ".0f"),
+                ("stroke mm P95/50", "peak_stroke_m", "p95", 1e3, ".3f"))
+        body = []
+        for label, stats in (("start, search seeds", self.start_candidate.stats if self.start_candidate else {}),
+                             ("tuned, search seeds", self.best.stats), ("start, held out", self.start_held_out),
+                             ("tuned, held out", self.held_out)):
+            if stats and "payload_rms_g_mean" in stats:  # flown to the end
+                body.append([label] + [number(stats.get(f"{k}_{s}", float("nan")) * scale, fmt)
+                                       for _, k, s, scale, fmt in cols]
+                            + [number(self.objective.of(stats), ".5g") if all(
+                                f"{m}_{s}" in stats for _, m, s in self.objective.terms) else "n/a"])
+        lines += ["  " + x for x in format_rows(["", *(c[0] for c in cols), "objective"], body)]
+        start = self.start_candidate
+        verdicts = [("start", "search", None if start is None else candidate_verdict(start))]
+        verdicts += [(label, f"{len(self.held_out_seeds)} held-out", held)
+                     for label, held in (("start", self.start_held_out), ("tuned", self.held_out))]
+        for label, seeds, held in verdicts:
+            if held and (seeds != "search" or not held.get("feasible")):
+                lines.append(f"  {label} on the {seeds} seeds: "
+                             + ("feasible (stable on every seed, every constraint met)" if held.get("feasible")
+                                else "INFEASIBLE: " + "; ".join(held.get("violations", ()))))
+        return "\n".join(lines)
+
+    def plot_convergence(self, path=None):
+        """The best feasible objective against the candidates evaluated (a figure; written to
+        ``path`` if given)."""
+        from ..plotting import plot_tune_convergence
+
+        return plot_tune_convergence(self, path)
+
+    def plot_pareto(self, path=None, *, against: str = "actuator_rms_n"):
+        """Every feasible candidate's objective against ``against``'s P95/50 (a run metric or
+        ``force``, ``stroke``, ``power``), the non-dominated front drawn through them (a
+        figure; written to ``path`` if given)."""
+        from ..plotting import plot_tune_pareto
+
+        return plot_tune_pareto(self, path, against=metric_name(against, "against"))
+
+    def pareto_front(self, against: str = "actuator_rms_n") -> list[Candidate]:
+        """The feasible candidates no other beats on both the objective and ``against``."""
+        against = metric_name(against, "against")
+        feas = sorted((c for c in self.history if c.feasible and f"{against}_p95" in c.stats),
+                      key=lambda c: (c.stats[f"{against}_p95"], c.score))
+        front, best = [], math.inf
+        for c in feas:
+            if c.score < best:
+                front.append(c)
+                best = c.score
+        return front
+
+
+    def to_csv(self, path) -> Path:
+        """Every candidate evaluated, in order: its values, feasibility, score, violations and
+        the statistics over the search seeds (written atomically)."""
+        import csv
+
+        stats = sorted({k for c in self.history for k in c.stats})
+        names = [p.name for p in self.parameters]
+        with atomic_open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["candidate", *names, "feasible", "score", *stats, "violations"])
+            for i, c in enumerate(self.history, 1):
+                w.writerow([i, *(repr(float(c.values.get(n, math.nan))) for n in names), int(c.feasible),
+                            repr(c.score), *(repr(c.stats.get(k, math.nan)) for k in stats),
+                            "; ".join(c.violations)])
+        return Path(path)
