@@ -278,3 +278,32 @@ def test_a_start_infeasible_before_its_flight_is_reported_and_the_file_saved(tmp
     saved = res.save(tmp_path / "t.toml").read_text()
     assert "# search objective 0.32 (start none (not flown to the end: infeasible))" in saved
     assert load_design(tmp_path / "t.toml").isolator.damping_ratio == d.isolator.damping_ratio
+
+
+@pytest.mark.slow
+def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
+    # objective payload_srs_p95: each flight's peak payload SRS in 10-100 Hz over the staging
+    # window, P95/50 over the seeds; independently, VerificationResult.srs of verify's own
+    # dense records over the same window (lvctrl.sim.results), peak in the band
+    from lvctrl.studies.space import ShockBand
+
+    band = ShockBand((80.0, 83.0), (10.0, 100.0))
+    res = tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", seeds=2,
+               held_out=0, budget=5, srs_window_s=band.window_s, srs_band_hz=band.band_hz)
+    peaks = []
+    for r in verify(DESIGNS / "passive_30hz.toml", seeds=[0, 1], lateral=False, srs_window=band.window_s):
+        shock = r.srs(band.window_s)
+        peaks.append(band.peak_g(shock.freq_hz, shock.srs_g["payload"]))
+    assert res.start_candidate.stats["payload_srs_g_p95"] == pytest.approx(tolerance_limit(np.array(peaks)),
+                                                                          rel=1e-6)
+    assert res.best.score <= res.start_candidate.score
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    ({"srs_band_hz": (0.0, 10.0)}, r"srs_band_hz: got \(0.0, 10.0\); allowed: \(lo, hi\) Hz, 0 < lo < hi"),
+    ({"srs_window_s": (85.0, 95.0)}, r"srs_window_s: got 85:95 s; allowed: START < END inside the verified span"),
+    ({"srs_q": 0.1}, r"srs_q: got 0.1; allowed: a quality factor > 0.5"),
+])
+def test_a_bad_shock_band_is_one_clear_error(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", **kwargs)

@@ -392,7 +392,8 @@ def _cmd_tune(args) -> int:
     result = tune(args.design, _free_arg(args.free), objective=args.objective, constraints=limits,
                   seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
                   vehicles=vehicles, span_s=_parse_span(args.span), checkpoint=args.checkpoint,
-                  payload_masses_kg=_masses_arg(args.payload_mass),
+                  payload_masses_kg=_masses_arg(args.payload_mass), srs_window_s=_parse_span(args.srs, "--srs"),
+                  srs_band_hz=_parse_span(args.srs_band, "--srs-band"), srs_q=args.srs_q,
                   workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
     print(result.report())
     _write_outputs((args.history, result.to_csv), (args.convergence, result.plot_convergence),
@@ -541,7 +542,8 @@ def _parser_tune(sub) -> None:
                         "frequencies x/÷3, isolator damping 0.005-0.7")
     p.add_argument("--objective", default="payload_p95",
                    help="what is minimised: [W*]<metric>_<mean|p95> joined by + (payload_p95); metrics "
-                        "payload, sub, force, stroke, power or a run metric's name")
+                        "payload, sub, force, stroke, power, a run metric's name, or payload_srs, sub_srs (the "
+                        "peak SRS over --srs-band in the --srs window)")
     p.add_argument("--seeds", type=int, default=8, help="search seeds 0..N-1, the same for every candidate (8)")
     p.add_argument("--held-out", type=int, default=32,
                    help="held-out seeds the result and the start are flown on afterwards (32; 0 none)")
@@ -560,6 +562,9 @@ def _parser_tune(sub) -> None:
     p.add_argument("--min-disk-phase-margin-deg", type=float, default=None,
                    help="least symmetric disk margin's phase margin at 0, 10, ... 90 s, deg")
     p.add_argument("--span", default="0:90", help="START:END in s (0:90)")
+    p.add_argument("--srs", default="80:83", help="the shock metrics' window START:END, s (80:83, staging)")
+    p.add_argument("--srs-band", default="5:640", help="the shock metrics' band LO:HI, Hz (5:640)")
+    p.add_argument("--srs-q", type=float, default=10.0, help="the shock metrics' quality factor (10)")
     p.add_argument("--vehicle", action="append", default=None,
                    help="vehicle TOML file or shipped name (thesis, ndof); several times: the worst counts")
     p.add_argument("--payload-mass", default=None, metavar="LO:HI:N",

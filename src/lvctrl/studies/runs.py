@@ -167,7 +167,8 @@ def run(task: Run):
             o.update(band_spectra(r, g0, interface_kg=interface_masses(veh)) if r.diverged_at_s is None else {})
     if task.srs_window is not None:
         for o, r in zip(out, recs):
-            o.update(flight_srs(r, g0, task.srs_window, task.srs_q) if r.diverged_at_s is None else {})
+            o.update(flight_srs(r, g0, task.srs_window, task.srs_q)
+                     if r.diverged_at_s is None and r.settled_at_s is None else {})
     if task.lateral and not any(r.settled_at_s is not None for r in recs):
         # each seed's lateral loop in the headroom its axial force leaves (as verify does)
         lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,

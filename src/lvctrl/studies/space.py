@@ -19,7 +19,9 @@ needs bounds given.
 **Objectives** (:func:`parse_objective`) are run metrics (:data:`lvctrl.sim.metrics.RUN_METRICS`,
 the axial ones, or the short names ``payload``, ``sub``, ``force``, ``stroke``, ``power``) as
 ``<metric>_mean`` or ``<metric>_p95`` (the log-normal P95/50 over the seeds,
-:func:`lvctrl.studies.mpe.tolerance_limit`), or a weighted sum ``0.7*payload_p95+0.3*sub_p95``.
+:func:`lvctrl.studies.mpe.tolerance_limit`), or a weighted sum ``0.7*payload_p95+0.3*sub_p95``;
+``payload_srs`` and ``sub_srs`` are the peak shock response over a band of a window
+(:class:`ShockBand`, the staging window 80-83 s by default).
 
 **Constraints** (:func:`parse_constraints`) are upper limits on the P95/50 of run metrics
 (``actuator_rms_n``, ``peak_stroke_m``, ``actuator_peak_n``, ``actuator_power_rms_w``,
@@ -44,11 +46,14 @@ from ..design.schedule import SchedulePoint
 from ..sim.metrics import RUN_METRICS
 
 __all__ = ["FreeParameter", "free_parameters", "apply_values", "Objective", "parse_objective",
-           "parse_constraints", "metric_name", "METRIC_ALIASES", "STATISTICS", "CONSTRAINT_MARGINS", "tunable_names"]
+           "parse_constraints", "metric_name", "METRIC_ALIASES", "SRS_METRICS", "ShockBand", "STATISTICS",
+           "CONSTRAINT_MARGINS", "tunable_names"]
 
 #: short names of the run metrics an objective may use
 METRIC_ALIASES = {"payload": "payload_rms_g", "sub": "sub_rms_g", "force": "actuator_rms_n",
                   "stroke": "peak_stroke_m", "power": "actuator_power_rms_w"}
+#: the shock metrics: a component's peak SRS over a band of natural frequencies (:class:`ShockBand`)
+SRS_METRICS = {"payload_srs": "payload_srs_g", "sub_srs": "sub_srs_g"}
 #: how an objective term reduces a metric over the seeds
 STATISTICS = ("mean", "p95")
 #: the constraints on the frozen loop's margins over the flight (lower limits)
@@ -285,13 +290,42 @@ class Objective:
 
 
 def metric_name(name: str, what: str) -> str:
-    """The run metric ``name`` stands for (a short name of :data:`METRIC_ALIASES` or a run
-    metric's own), or a ValueError naming ``what``."""
-    metric = METRIC_ALIASES.get(name, name)
-    if metric not in _axial_metrics():
+    """The run metric ``name`` stands for (a short name of :data:`METRIC_ALIASES`, a run
+    metric's own, or a shock band's :data:`SRS_METRICS`), or a ValueError naming ``what``."""
+    metric = METRIC_ALIASES.get(name, SRS_METRICS.get(name, name))
+    if metric not in _axial_metrics() and metric not in SRS_METRICS.values():
         raise ValueError(f"{what}: {name!r} is not a run metric; allowed: "
-                         + ", ".join(list(METRIC_ALIASES) + list(_axial_metrics())))
+                         + ", ".join(list(METRIC_ALIASES) + list(SRS_METRICS) + list(_axial_metrics())))
     return metric
+
+
+@dataclass(frozen=True)
+class ShockBand:
+    """What the shock metrics (:data:`SRS_METRICS`) of a flight are: the peak of the
+    component's absolute-acceleration SRS (g, quality factor ``q``) over the natural
+    frequencies in ``band_hz`` (Hz), from the flight's dense records over ``window_s`` (s,
+    :func:`lvctrl.studies.runs.flight_srs`); default the staging window 80-83 s, 5-640 Hz."""
+
+    window_s: tuple = (80.0, 83.0)
+    band_hz: tuple = (5.0, 640.0)
+    q: float = 10.0
+
+    def __post_init__(self):
+        from ..sim.metrics import SRS_TOP_HZ
+
+        w, b = self.window_s, self.band_hz
+        if not (len(w) == 2 and all(np.isfinite(w)) and w[0] < w[1]):
+            raise ValueError(f"srs_window_s: got {w!r}; allowed: (start, end) s, start < end")
+        if not (len(b) == 2 and all(np.isfinite(b)) and 0 < b[0] < b[1] and b[0] < SRS_TOP_HZ):
+            raise ValueError(f"srs_band_hz: got {b!r}; allowed: (lo, hi) Hz, 0 < lo < hi, lo < {SRS_TOP_HZ:g}")
+        if not (np.isfinite(self.q) and self.q > 0.5):
+            raise ValueError(f"srs_q: got {self.q!r}; allowed: a quality factor > 0.5")
+
+    def peak_g(self, freq_hz, srs_g) -> float:
+        """The largest of ``srs_g`` at the ``freq_hz`` inside the band."""
+        f, v = np.asarray(freq_hz), np.asarray(srs_g)
+        inside = (f >= self.band_hz[0]) & (f <= self.band_hz[1])
+        return float(np.max(v[inside])) if np.any(inside) else float("nan")
 
 
 def parse_objective(objective) -> Objective:

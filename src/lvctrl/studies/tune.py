@@ -40,13 +40,17 @@ from ..design.controllers import resolve_design
 from ..design.files import Design, design_to_toml
 from ..model.vehicle import resolve_vehicle
 from ..sim.lateral import isolator_floor
+from ..sim.metrics import SRS_POINTS_PER_HOLD, SRS_TOP_HZ, srs_frequencies
+from ..sim.results import check_window
 from .compare import seed_verdict
 from .mpe import tolerance_limit
 from .runs import Run, run
 from .search import search
 from .space import (
     CONSTRAINT_MARGINS,
+    SRS_METRICS,
     Objective,
+    ShockBand,
     apply_values,
     free_parameters,
     parse_constraints,
@@ -123,7 +127,7 @@ def lateral_verdict(design: Design, seeds, span_s, vehicle) -> tuple[bool, bool]
 
 def evaluate(design: Design, values: dict, *, objective: Objective, constraints: dict, seeds: list,
              span_s=(0.0, 90.0), vehicles=(None,), lateral: bool = True, controller=None,
-             lateral_ok: tuple | None = None) -> Candidate:
+             lateral_ok: tuple | None = None, shock: ShockBand | None = None) -> Candidate:
     """Fly ``design`` with the free ``values`` on ``seeds`` on each of ``vehicles`` and grade it
     (:class:`Candidate`; the worst vehicle counts).
 
@@ -134,7 +138,8 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
     envelope as ``compare`` checks it.  ``controller``: a user's function of the values
     returning a python-control system (:func:`with_controller`).  ``lateral_ok``: the
     (envelope, floor) verdict already known (the lateral run does not depend on the values),
-    or None to check it."""
+    or None to check it.  ``shock``: what the shock metrics (``payload_srs_g``, ``sub_srs_g``)
+    are (:class:`~lvctrl.studies.space.ShockBand`; default the staging window, 5-640 Hz)."""
     try:
         cand = apply_values(design, values)
         if controller is not None:
@@ -153,11 +158,14 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
         return Candidate(dict(values), stats, False, tuple(violations), INFEASIBLE * (1.0 + min(excess, MAX_EXCESS)))
     metrics = tuple(dict.fromkeys(objective.metrics + tuple(k for k in constraints if k not in CONSTRAINT_MARGINS)
                                   + ("payload_rms_g", "sub_rms_g", "actuator_rms_n", "peak_stroke_m")))
+    band = (shock or ShockBand()) if any(m in SRS_METRICS.values() for m in metrics) else None
     unstable = False
     for veh, mine in cases:
         fly_lateral = bool(lateral and lateral_ok is None and veh.axial_layout.lateral)
         try:
-            flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral, stop_saturated=True))
+            flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral, stop_saturated=True,
+                              srs_window=None if band is None else tuple(band.window_s),
+                              srs_q=10.0 if band is None else band.q))
         except ValueError as err:  # a controller the loop cannot take (overflowing numbers, ...)
             return Candidate(dict(values), {}, False, (f"refused: {err}",), INFEASIBLE * (3 + MAX_EXCESS))
         verdict, _ = seed_verdict(flights)
@@ -169,6 +177,10 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
                                    for f in flights):
             violations.append("fairing envelope" + _vehicle_note(veh, cases))
             excess += 1.0
+        if band is not None:  # each flight's peak shock response in the band
+            freq_hz = srs_frequencies(SRS_POINTS_PER_HOLD / veh.environment.sample_time_s, f_hi_hz=SRS_TOP_HZ)
+            for f in flights:
+                f.update({m: band.peak_g(freq_hz, f[m]) for m in SRS_METRICS.values()})
         for k, v in _statistics(flights, metrics).items():
             stats[k] = max(stats.get(k, -math.inf), v)
     if unstable:
@@ -273,7 +285,8 @@ def _check_count(value, name: str, least: int) -> int:
 def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, seeds: int = 8,
          held_out: int = 32, budget: int = 400, rng: np.random.Generator | int = 0, vehicles=None,
          span_s=(0.0, 90.0), payload_masses_kg=None, controller=None, workers: int = 1, checkpoint=None,
-         progress: bool = False, name: str | None = None) -> TuneResult:
+         progress: bool = False, name: str | None = None, srs_window_s=(80.0, 83.0), srs_band_hz=(5.0, 640.0),
+         srs_q: float = 10.0) -> TuneResult:
     """Tune ``design``'s ``free`` parameters on the flight (module notes).
 
     Parameters
@@ -314,6 +327,10 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         Where evaluated candidates are kept, and a tune resumed from.
     progress : bool
         A progress line on stderr after each generation.
+    srs_window_s, srs_band_hz, srs_q
+        What the shock metrics ``payload_srs`` and ``sub_srs`` (in the objective or the
+        constraints) are: the peak SRS over the band (Hz) from the window (s, inside the span),
+        quality factor ``srs_q`` (:class:`~lvctrl.studies.space.ShockBand`).
 
     Returns
     -------
@@ -346,6 +363,9 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     if payload_masses_kg is not None:
         vehs = tuple(v for c in vehs for v in payload_variants(c.vehicle, payload_masses_kg))
     span_s = (float(span_s[0]), float(span_s[1]))
+    shock = ShockBand(tuple(float(t) for t in srs_window_s), tuple(float(f) for f in srs_band_hz), float(srs_q))
+    if any(m in SRS_METRICS.values() for m in objective.metrics + tuple(limits)):
+        check_window(*shock.window_s, span_s, "srs_window_s")
     search_seeds = [SEARCH_SEED_BASE + i for i in range(n_seeds)]
     lateral_free = any(p.name.startswith("isolator_") for p in params) or design.lateral is not None
     lateral_ok = None
@@ -353,10 +373,10 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         oks = [ok for ok in (lateral_verdict(c.design(design), search_seeds, span_s, c.vehicle) for c in vehs)
                if ok is not None]
         lateral_ok = (all(o[0] for o in oks), all(o[1] for o in oks))
-    grade = Grader(design, objective, limits, search_seeds, span_s, vehs, controller, lateral_ok)
+    grade = Grader(design, objective, limits, search_seeds, span_s, vehs, controller, lateral_ok, shock)
     fingerprint = _fingerprint(__version__, design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
                                objective.text, sorted(limits.items()), search_seeds, span_s, budget,
-                               rng.bit_generator.state, [(c.label, c.isolator_scale) for c in vehs])
+                               rng.bit_generator.state, [(c.label, c.isolator_scale) for c in vehs], shock)
     history = search(params, grade, budget=budget, rng=rng, workers=workers, checkpoint=checkpoint,
                      fingerprint=fingerprint, progress=progress)
     start_c = history[0]
@@ -374,8 +394,8 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     held, start_held = {}, {}
     if n_held:
         held_seeds = [HELD_OUT_SEED_BASE + i for i in range(n_held)]
-        held = Grader(tuned, objective, limits, held_seeds, span_s, vehs, controller, None)(values)
-        start_held = Grader(design, objective, limits, held_seeds, span_s, vehs, controller, None)(
+        held = Grader(tuned, objective, limits, held_seeds, span_s, vehs, controller, None, shock)(values)
+        start_held = Grader(design, objective, limits, held_seeds, span_s, vehs, controller, None, shock)(
             {p.name: p.start for p in params})
         held, start_held = candidate_verdict(held), candidate_verdict(start_held)
     return TuneResult(tuned, design, params, objective, limits, tuple(search_seeds),
@@ -395,9 +415,10 @@ class Grader:
     vehicles: tuple
     controller: object
     lateral_ok: tuple | None
+    shock: ShockBand | None = None
 
     def __call__(self, values: dict) -> Candidate:
         return evaluate(self.design, values, objective=self.objective, constraints=self.constraints,
                         seeds=self.seeds, span_s=self.span_s, vehicles=self.vehicles, controller=self.controller,
-                        lateral_ok=self.lateral_ok)
+                        lateral_ok=self.lateral_ok, shock=self.shock)
 
