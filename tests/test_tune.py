@@ -307,3 +307,17 @@ def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
 def test_a_bad_shock_band_is_one_clear_error(kwargs, message):
     with pytest.raises(ValueError, match=message):
         tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", **kwargs)
+
+
+@pytest.mark.slow
+def test_a_tune_on_a_dask_cluster_is_the_serial_tune():
+    # the same seeded search asks for the same candidates wherever they are flown
+    distributed = pytest.importorskip("dask.distributed")
+    kw = {"seeds": 2, "held_out": 0, "budget": 5, "span_s": (20.0, 30.0)}
+    serial = tune(DESIGNS / "pid_32hz.toml", "kp", **kw)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        on_cluster = tune(DESIGNS / "pid_32hz.toml", "kp", scheduler=client, **kw)
+    assert [c.summary() for c in on_cluster.history] == [c.summary() for c in serial.history]
+    with pytest.raises(ValueError, match=r"--scheduler 'tcp://127.0.0.1:9': cannot reach the Dask"):
+        tune(DESIGNS / "pid_32hz.toml", "kp", scheduler="tcp://127.0.0.1:9", **kw)

@@ -393,7 +393,7 @@ def _cmd_tune(args) -> int:
                   seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
                   vehicles=vehicles, span_s=_parse_span(args.span), checkpoint=args.checkpoint,
                   payload_masses_kg=_masses_arg(args.payload_mass), srs_window_s=_parse_span(args.srs, "--srs"),
-                  srs_band_hz=_parse_span(args.srs_band, "--srs-band"), srs_q=args.srs_q,
+                  srs_band_hz=_parse_span(args.srs_band, "--srs-band"), srs_q=args.srs_q, scheduler=args.scheduler,
                   workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
     print(result.report())
     _write_outputs((args.history, result.to_csv), (args.convergence, result.plot_convergence),
@@ -572,6 +572,7 @@ def _parser_tune(sub) -> None:
                         "isolator the same spring and damper on each; the worst counts")
     p.add_argument("--seed", type=int, default=0, help="the search's random seed (0)")
     p.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, help="Dask scheduler address (tcp://host:port)")
     p.add_argument("--checkpoint", default=None, help="file the candidates are kept in; a tune resumes from it")
     p.add_argument("--out", default="tuned.toml", help="the tuned design file (tuned.toml)")
     p.add_argument("--name", default=None, help="the tuned design's name (<start>_tuned)")

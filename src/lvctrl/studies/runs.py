@@ -39,7 +39,7 @@ from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
-           "format_rows", "shutdown_workers", "terminate_workers", "worker_pool"]
+           "format_rows", "shutdown_workers", "terminate_workers", "worker_pool", "dask_client"]
 
 
 @dataclass(frozen=True)
@@ -228,8 +228,9 @@ def _one_blas_thread():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _dask_client(scheduler):
-    """A ``dask.distributed.Client``: given one, or connected to an address."""
+def dask_client(scheduler):
+    """``(client, own)``: a ``dask.distributed.Client`` given (``own`` False), or one connected
+    to the address ``scheduler`` (``own`` True: the caller closes it)."""
     try:
         from dask.distributed import Client
     except ImportError:  # pragma: no cover - the cluster extra is not installed
@@ -247,7 +248,7 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
     """:func:`run` every task, in order: on ``scheduler`` (Dask), serially
     (``workers=1``), or on ``workers`` local processes (default: every core)."""
     if scheduler is not None:
-        client, own = _dask_client(scheduler)
+        client, own = dask_client(scheduler)
         try:
             futures = client.map(run, tasks, pure=False)
             return client.gather(futures)

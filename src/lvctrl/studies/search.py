@@ -36,8 +36,8 @@ class _Evaluations:
     """The candidates asked for, by their unit-cube point: evaluated once (a checkpoint's are
     read back), a generation at a time on the workers."""
 
-    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget):
-        self.params, self.grade, self.workers = params, grade, workers
+    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget, client=None):
+        self.params, self.grade, self.workers, self.client = params, grade, workers, client
         self.checkpoint, self.fingerprint, self.progress, self.budget = checkpoint, fingerprint, progress, budget
         self.done: dict = {}
         self.order: list = []   # the candidates in the order the search asked for them
@@ -76,7 +76,9 @@ class _Evaluations:
         todo = [k for k in dict.fromkeys(keys) if k not in self.done]
         if todo:
             jobs = [self.values(k) for k in todo]
-            if self.workers > 1 and len(jobs) > 1:
+            if self.client is not None:  # a Dask cluster
+                got = self.client.gather(self.client.map(self.grade, jobs, pure=False))
+            elif self.workers > 1 and len(jobs) > 1:
                 from .runs import worker_pool
 
                 pool = worker_pool(self.workers)
@@ -111,9 +113,12 @@ def population_size(n_free: int, budget: int) -> int:
 
 
 def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.random.Generator,
-           workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False) -> list[Candidate]:
+           workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False,
+           client=None) -> list[Candidate]:
     """Differential evolution of ``grade(values) -> Candidate`` over ``params`` (module notes):
-    the candidates in the order evaluated, the start first."""
+    the candidates in the order evaluated, the start first.  A generation's candidates go to
+    ``workers`` local processes, or to the Dask cluster of ``client`` (a
+    ``dask.distributed.Client``)."""
     from scipy.optimize import differential_evolution
     from scipy.stats import qmc
 
@@ -122,7 +127,8 @@ def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.ran
     generations = max(0, budget // n - 1)
     start = np.array([p.unit(p.start) for p in params])
     init = np.vstack([start, qmc.LatinHypercube(d=d, seed=rng).random(n - 1)]) if n > 1 else start[None]
-    evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1))
+    evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1),
+                         client)
     if generations == 0:  # the budget is one population: no evolution
         evals.map(None, init)
     else:

@@ -44,7 +44,7 @@ from ..sim.metrics import SRS_POINTS_PER_HOLD, SRS_TOP_HZ, srs_frequencies
 from ..sim.results import check_window
 from .compare import seed_verdict
 from .mpe import tolerance_limit
-from .runs import Run, run
+from .runs import Run, dask_client, run
 from .search import search
 from .space import (
     CONSTRAINT_MARGINS,
@@ -286,7 +286,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
          held_out: int = 32, budget: int = 400, rng: np.random.Generator | int = 0, vehicles=None,
          span_s=(0.0, 90.0), payload_masses_kg=None, controller=None, workers: int = 1, checkpoint=None,
          progress: bool = False, name: str | None = None, srs_window_s=(80.0, 83.0), srs_band_hz=(5.0, 640.0),
-         srs_q: float = 10.0) -> TuneResult:
+         srs_q: float = 10.0, scheduler=None) -> TuneResult:
     """Tune ``design``'s ``free`` parameters on the flight (module notes).
 
     Parameters
@@ -323,6 +323,8 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         force (``control.feedback(P, K)`` convention), for parameters that are not the design's.
     workers : int
         Processes a generation is spread over (1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster (its address, or a client) the candidates go to instead.
     checkpoint : path, optional
         Where evaluated candidates are kept, and a tune resumed from.
     progress : bool
@@ -377,8 +379,13 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     fingerprint = _fingerprint(__version__, design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
                                objective.text, sorted(limits.items()), search_seeds, span_s, budget,
                                rng.bit_generator.state, [(c.label, c.isolator_scale) for c in vehs], shock)
-    history = search(params, grade, budget=budget, rng=rng, workers=workers, checkpoint=checkpoint,
-                     fingerprint=fingerprint, progress=progress)
+    client, own = dask_client(scheduler) if scheduler is not None else (None, False)
+    try:
+        history = search(params, grade, budget=budget, rng=rng, workers=workers, checkpoint=checkpoint,
+                         fingerprint=fingerprint, progress=progress, client=client)
+    finally:
+        if own:
+            client.close()
     start_c = history[0]
     feas = [c for c in history if c.feasible]
     best = min(feas, key=lambda c: c.score) if feas else min(history, key=lambda c: c.score)
