@@ -291,14 +291,13 @@ class Stepper:
         ``rec`` (N, holds, rows), ``sat`` (N, holds) (and ``nodes`` (N, holds', K + 1, rows) of
         the holds from ``node_start`` on, ``mean_square`` (N, holds, o)); returns, per seed,
         (holds done, the time the first of the reduced positions left the model's bound or
-        became non-finite, or None), and per seed the time it was stopped at because more than
-        ``stop_saturated`` of its holds were at the limit (None: not).  A seed that diverges or
-        is stopped stops there; the others go on."""
+        became non-finite, or None), and per seed the time it stopped at with more than
+        ``stop_saturated`` holds at the limit (or None).  The other seeds go on."""
         sched, fs, edges, extra = self.sched, self.fs, self.edges, self.extra
         seeds, n = draws.shape[0], draws.shape[1]
         bound, npos = self.model.divergence_bound, self.model.n_plant // 2
         actuator_col = self.names.index("actuator_n")
-        out, settled = [(n, None)] * seeds, [None] * seeds
+        out, settled, n_sat = [(n, None)] * seeds, [None] * seeds, np.zeros(seeds, dtype=int)
         active = np.arange(seeds)
         with np.errstate(over="ignore", invalid="ignore"):
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
@@ -333,7 +332,8 @@ class Stepper:
                 j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b
                 out[active[i]] = (max(b + j - 1, 0), float(fs.edges[b + j]))
             if stop_saturated is not None:
-                held = ~stopped & (np.count_nonzero(sat[active, :e], axis=1) > stop_saturated)
+                n_sat[active] += np.count_nonzero(sat_b, axis=1)  # this block's, each active seed
+                held = ~stopped & (n_sat[active] > stop_saturated)
                 for i in np.nonzero(held)[0]:
                     out[active[i]], settled[active[i]] = (e, None), float(fs.edges[e])
                 stopped |= held
