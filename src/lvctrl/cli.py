@@ -179,12 +179,12 @@ def _parse_times(text: str, option: str, max_points: int) -> list[float]:
     return [a + i * step for i in range(n)]
 
 
-def _parse_span(text: str, option: str = "--span") -> tuple[float, float]:
+def _parse_span(text: str, option: str = "--span", what: str = "START:END in s (e.g. 0:90)") -> tuple[float, float]:
     try:
         a, b = text.split(":")
         return float(a), float(b)
     except ValueError:
-        raise ValueError(f"{option}: got {text!r}; allowed: START:END in s (e.g. 0:90)") from None
+        raise ValueError(f"{option}: got {text!r}; allowed: {what}") from None
 
 
 def _cmd_verify(args) -> int:
@@ -393,7 +393,8 @@ def _cmd_tune(args) -> int:
                   seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
                   vehicles=vehicles, span_s=_parse_span(args.span), checkpoint=args.checkpoint,
                   payload_masses_kg=_masses_arg(args.payload_mass), srs_window_s=_parse_span(args.srs, "--srs"),
-                  srs_band_hz=_parse_span(args.srs_band, "--srs-band"), srs_q=args.srs_q, scheduler=args.scheduler,
+                  srs_band_hz=_parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"),
+                  srs_q=args.srs_q, scheduler=args.scheduler,
                   workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
     print(result.report())
     _write_outputs((args.history, result.to_csv), (args.convergence, result.plot_convergence),

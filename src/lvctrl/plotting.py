@@ -680,7 +680,7 @@ def plot_tune_convergence(result, path: str | Path | None = None):
     ax.plot(n, scores, ".", color="C0", ms=3, label="feasible candidate")
     bad = np.array([not c.feasible for c in result.history])
     if bad.any():
-        top = np.nanmax(scores) if np.isfinite(np.nanmax(scores, initial=-np.inf)) else 1.0
+        top = np.max(scores[~bad]) if not bad.all() else 1.0
         ax.plot(n[bad], np.full(bad.sum(), top), "x", color="0.6", ms=3, label="infeasible (at the top)")
     ax.plot(n, np.where(np.isfinite(best), best, np.nan), "-", color="C3", lw=1.5, label="best feasible")
     if result.held_out and result.feasible:

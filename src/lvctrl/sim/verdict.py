@@ -106,14 +106,10 @@ def loop_findings(rec, *, lateral: bool = False, limited: bool = True,
                            f"{frozen.worst_t_s:.2f} s)"))
     sat = np.asarray(rec.saturated, dtype=bool)
     share = float(np.mean(sat)) if sat.size else 0.0
-    if getattr(rec, "settled_at_s", None) is not None:  # stopped once the share was certain
+    if rec.settled_at_s is not None or (limited and share > max_saturated_fraction):
+        share_text = (f"more than {100 * max_saturated_fraction:g} % of the span's holds by {rec.settled_at_s:.2f} s "
+                      "(the flight stopped there, its verdict settled)" if rec.settled_at_s is not None else
+                      f"{100 * share:.1f} % of the holds (more than {100 * max_saturated_fraction:g} %)")
         out.append(Finding(pre + "SATURATED", float(rec.t_s[int(np.argmax(sat))]),
-                           f"at its force limit in more than {100 * max_saturated_fraction:g} % of the span's "
-                           f"holds by {rec.settled_at_s:.2f} s (the flight stopped there, its verdict settled): "
-                           "the loop is held up by its limit"))
-    elif limited and share > max_saturated_fraction:
-        first = float(rec.t_s[int(np.argmax(sat))])
-        out.append(Finding(pre + "SATURATED", first,
-                           f"at its force limit in {100 * share:.1f} % of the holds (more than "
-                           f"{100 * max_saturated_fraction:g} %): the loop is held up by its limit"))
+                           f"at its force limit in {share_text}: the loop is held up by its limit"))
     return out

@@ -27,7 +27,7 @@ from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import RUN_METRICS, SRS_POINTS_PER_HOLD, change_key, percent_change
 from ..sim.verify import baseline_design
 from .mpe import EnvironmentLimit, environment_limit
-from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows
+from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows, inside_envelope
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "seed_verdict", "write_csv",
            "format_table", "CSV_COLUMNS", "change_key", "passive_twin", "plot_comparison"]
@@ -301,9 +301,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         ctrl = d.controller_type + (f" + lateral {d.lateral.controller_type}" if d.lateral else "")
         extra = {}
         if lateral:
-            ok = all(r["peak_payload_top_m"] <= veh.lateral.envelope_m and not r["lateral_diverged"]
-                     for r in mine)
-            extra = {"envelope_m": veh.lateral.envelope_m, "envelope_ok": ok,
+            extra = {"envelope_m": veh.lateral.envelope_m, "envelope_ok": inside_envelope(mine, veh),
                      "floor": isolator_floor(d, span, veh)}
         verdict, unstable_from = seed_verdict(mine)
         rows.append(ComparisonRow(

@@ -39,7 +39,8 @@ from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
-           "format_rows", "shutdown_workers", "terminate_workers", "worker_pool", "dask_client"]
+           "format_rows", "shutdown_workers", "terminate_workers", "worker_pool", "dask_client", "parallel_map",
+           "inside_envelope", "flight_srs_frequencies"]
 
 
 @dataclass(frozen=True)
@@ -180,6 +181,20 @@ def run(task: Run):
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
 
 
+def inside_envelope(flights: list[dict], vehicle) -> bool:
+    """Whether every one of the flights (:func:`run` results with their lateral run) kept the
+    payload top inside the vehicle's fairing envelope and did not diverge laterally."""
+    env = vehicle.lateral.envelope_m
+    return all(f["peak_payload_top_m"] <= env and not f["lateral_diverged"] for f in flights)
+
+
+def flight_srs_frequencies(sample_time_s: float, points_per_hold: int = 1):
+    """The natural frequencies (Hz) of :func:`flight_srs`'s spectra of a :class:`Run` at
+    ``points_per_hold``: its shock records are at least :data:`SRS_POINTS_PER_HOLD` points a
+    hold."""
+    return srs_frequencies(max(points_per_hold, SRS_POINTS_PER_HOLD) / sample_time_s, f_hi_hz=SRS_TOP_HZ)
+
+
 def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
     """One flight's absolute-acceleration SRS (g) of :data:`~lvctrl.sim.metrics.SPECTRA_COMPONENTS`'
     relative accelerations over ``window_s``, as :meth:`lvctrl.sim.results.VerificationResult.srs`
@@ -250,8 +265,7 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
     if scheduler is not None:
         client, own = dask_client(scheduler)
         try:
-            futures = client.map(run, tasks, pure=False)
-            return client.gather(futures)
+            return parallel_map(run, tasks, client=client)
         finally:
             if own:
                 client.close()
@@ -265,6 +279,22 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
     try:
         return _collect(pool.imap(run, tasks), len(tasks), progress)
     except BaseException:  # Ctrl-C or a failed run: stop the workers, do not wait for their runs
+        terminate_workers()
+        raise
+
+
+def parallel_map(func, items: list, *, workers: int = 1, client=None) -> list:
+    """``[func(x) for x in items]``, in order: on the Dask cluster of ``client``, on ``workers``
+    of the session's processes (:func:`worker_pool`; a failure or Ctrl-C stops them without
+    waiting for their runs), or here (one worker or one item)."""
+    if client is not None:
+        return client.gather(client.map(func, items, pure=False))
+    if workers <= 1 or len(items) <= 1:
+        return [func(x) for x in items]
+    pool = worker_pool(workers)
+    try:
+        return pool.map(func, items, chunksize=max(1, len(items) // (4 * workers)))
+    except BaseException:
         terminate_workers()
         raise
 

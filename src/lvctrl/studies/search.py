@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..outputs import atomic_open
+from .runs import parallel_map
 from .space import FreeParameter
 from .tuned import Candidate
 
@@ -75,22 +76,8 @@ class _Evaluations:
         keys = [tuple(float(x) for x in u) for u in points]
         todo = [k for k in dict.fromkeys(keys) if k not in self.done]
         if todo:
-            jobs = [self.values(k) for k in todo]
-            if self.client is not None:  # a Dask cluster
-                got = self.client.gather(self.client.map(self.grade, jobs, pure=False))
-            elif self.workers > 1 and len(jobs) > 1:
-                from .runs import worker_pool
-
-                pool = worker_pool(self.workers)
-                try:
-                    got = pool.map(self.grade, jobs, chunksize=max(1, len(jobs) // (4 * self.workers)))
-                except BaseException:
-                    from .runs import terminate_workers
-
-                    terminate_workers()
-                    raise
-            else:
-                got = [self.grade(v) for v in jobs]
+            got = parallel_map(self.grade, [self.values(k) for k in todo], workers=self.workers,
+                               client=self.client)
             self.done.update(zip(todo, got))
             self._write()
         self.order += [self.done[k] for k in keys]

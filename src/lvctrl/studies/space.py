@@ -284,6 +284,10 @@ class Objective:
     def metrics(self) -> tuple:
         return tuple(dict.fromkeys(m for _, m, _ in self.terms))
 
+    def covers(self, stats: dict) -> bool:
+        """Whether ``stats`` hold every term (a candidate not flown to the end has none)."""
+        return all(f"{m}_{s}" in stats for _, m, s in self.terms)
+
     def of(self, stats: dict) -> float:
         """The objective's value from ``stats`` (``<metric>_<statistic>`` -> value)."""
         return float(sum(w * stats[f"{m}_{s}"] for w, m, s in self.terms))

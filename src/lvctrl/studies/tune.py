@@ -40,11 +40,10 @@ from ..design.controllers import resolve_design
 from ..design.files import Design, design_to_toml
 from ..model.vehicle import resolve_vehicle
 from ..sim.lateral import isolator_floor
-from ..sim.metrics import SRS_POINTS_PER_HOLD, SRS_TOP_HZ, srs_frequencies
 from ..sim.results import check_window
 from .compare import seed_verdict
 from .mpe import tolerance_limit
-from .runs import Run, dask_client, run
+from .runs import Run, dask_client, flight_srs_frequencies, inside_envelope, run
 from .search import search
 from .space import (
     CONSTRAINT_MARGINS,
@@ -59,8 +58,8 @@ from .space import (
 )
 from .tuned import Candidate, TuneResult, candidate_verdict
 
-__all__ = ["tune", "Grader", "evaluate", "with_controller", "lateral_verdict", "VehicleCase", "payload_variants",
-           "SEARCH_SEED_BASE", "HELD_OUT_SEED_BASE", "MARGIN_TIMES_S", "INFEASIBLE", "MAX_EXCESS"]
+__all__ = ["tune", "Grader", "evaluate", "candidate_design", "with_controller", "lateral_verdict", "VehicleCase",
+           "payload_variants", "SEARCH_SEED_BASE", "HELD_OUT_SEED_BASE", "MARGIN_TIMES_S", "INFEASIBLE", "MAX_EXCESS"]
 
 #: the search seeds are ``SEARCH_SEED_BASE + i``; the held-out ones ``HELD_OUT_SEED_BASE + i``
 SEARCH_SEED_BASE = 0
@@ -114,6 +113,17 @@ def with_controller(design: Design, controller) -> Design:
                                controller=StateSpaceSpec.from_lti(controller, "negative"))
 
 
+def candidate_design(design: Design, values: dict, controller=None) -> Design:
+    """``design`` with the free ``values`` set (:func:`~lvctrl.studies.space.apply_values`)
+    and, with a user's ``controller`` function, flying ``controller(**its values)``
+    (:func:`with_controller`; its values are those that are not the design's)."""
+    cand = apply_values(design, values)
+    if controller is None:
+        return cand
+    mine = set(tunable_names(design))
+    return with_controller(cand, controller(**{k: v for k, v in values.items() if k not in mine}))
+
+
 def lateral_verdict(design: Design, seeds, span_s, vehicle) -> tuple[bool, bool] | None:
     """(inside the fairing envelope on every seed, isolator above the GN&C floor) of
     ``design``'s lateral run, or None for a vehicle without the rocking model."""
@@ -121,8 +131,7 @@ def lateral_verdict(design: Design, seeds, span_s, vehicle) -> tuple[bool, bool]
     if not veh.axial_layout.lateral:
         return None
     flights = run(Run(design, tuple(seeds), tuple(span_s), veh, lateral=True))
-    return (all(f["peak_payload_top_m"] <= veh.lateral.envelope_m and not f["lateral_diverged"] for f in flights),
-            bool(isolator_floor(design, span_s, veh).ok))
+    return inside_envelope(flights, veh), bool(isolator_floor(design, span_s, veh).ok)
 
 
 def evaluate(design: Design, values: dict, *, objective: Objective, constraints: dict, seeds: list,
@@ -141,10 +150,7 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
     or None to check it.  ``shock``: what the shock metrics (``payload_srs_g``, ``sub_srs_g``)
     are (:class:`~lvctrl.studies.space.ShockBand`; default the staging window, 5-640 Hz)."""
     try:
-        cand = apply_values(design, values)
-        if controller is not None:
-            own = set(tunable_names(design))
-            cand = with_controller(cand, controller(**{k: v for k, v in values.items() if k not in own}))
+        cand = candidate_design(design, values, controller)
         cases = [(resolve_vehicle(c.vehicle), c.design(cand))
                  for c in (c if isinstance(c, VehicleCase) else VehicleCase(c) for c in vehicles)]
     except ValueError as err:
@@ -173,12 +179,11 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
             violations.append(f"{verdict} (of {len(flights)} seeds)" + _vehicle_note(veh, cases))
             unstable = True
             continue
-        if fly_lateral and not all(f["peak_payload_top_m"] <= veh.lateral.envelope_m and not f["lateral_diverged"]
-                                   for f in flights):
+        if fly_lateral and not inside_envelope(flights, veh):
             violations.append("fairing envelope" + _vehicle_note(veh, cases))
             excess += 1.0
         if band is not None:  # each flight's peak shock response in the band
-            freq_hz = srs_frequencies(SRS_POINTS_PER_HOLD / veh.environment.sample_time_s, f_hi_hz=SRS_TOP_HZ)
+            freq_hz = flight_srs_frequencies(veh.environment.sample_time_s)
             for f in flights:
                 f.update({m: band.peak_g(freq_hz, f[m]) for m in SRS_METRICS.values()})
         for k, v in _statistics(flights, metrics).items():
@@ -388,26 +393,20 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
             client.close()
     start_c = history[0]
     feas = [c for c in history if c.feasible]
-    best = min(feas, key=lambda c: c.score) if feas else min(history, key=lambda c: c.score)
+    best = min(feas or history, key=lambda c: c.score)
     values = best.values if feas else {p.name: p.start for p in params}
-    tuned = apply_values(design, values)
-    if controller is not None:
-        own = set(tunable_names(design))
-        tuned = with_controller(tuned, controller(**{k: v for k, v in values.items() if k not in own}))
+    tuned = candidate_design(design, values, controller)
     found = ", ".join(f"{k} {v:.6g}" for k, v in values.items())
     tuned = dataclasses.replace(tuned, name=name or f"{design.name}_tuned"[:100],
                                 description=f"{design.name} tuned on the flight ({objective.text}): {found}",
                                 source="<tune>")
+    held_seeds = [HELD_OUT_SEED_BASE + i for i in range(n_held)]
     held, start_held = {}, {}
-    if n_held:
-        held_seeds = [HELD_OUT_SEED_BASE + i for i in range(n_held)]
-        held = Grader(tuned, objective, limits, held_seeds, span_s, vehs, controller, None, shock)(values)
-        start_held = Grader(design, objective, limits, held_seeds, span_s, vehs, controller, None, shock)(
-            {p.name: p.start for p in params})
-        held, start_held = candidate_verdict(held), candidate_verdict(start_held)
-    return TuneResult(tuned, design, params, objective, limits, tuple(search_seeds),
-                      tuple(HELD_OUT_SEED_BASE + i for i in range(n_held)), best, tuple(history), held, start_held,
-                      start_c, time.perf_counter() - t_start)
+    if n_held:  # the tuned values and the start's, the lateral run flown on these seeds too
+        again = Grader(design, objective, limits, held_seeds, span_s, vehs, controller, None, shock)
+        held, start_held = candidate_verdict(again(values)), candidate_verdict(again({p.name: p.start for p in params}))
+    return TuneResult(tuned, design, params, objective, limits, tuple(search_seeds), tuple(held_seeds), best,
+                      tuple(history), held, start_held, start_c, time.perf_counter() - t_start)
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,10 @@ def candidate_verdict(c: Candidate) -> dict:
     return dict(c.stats, feasible=c.feasible, violations=list(c.violations))
 
 
+def _verdict_text(feasible: bool, violations) -> str:
+    return "feasible (stable on every seed, every constraint met)" if feasible else \
+        "INFEASIBLE: " + "; ".join(violations)
+
 
 @dataclass(frozen=True, eq=False)
 class TuneResult:
@@ -90,7 +94,7 @@ class TuneResult:
     def _objective(self, stats: dict) -> str:
         """The objective of ``stats`` as text, or why there is none (a candidate not flown to
         the end: unstable, or infeasible before its flight)."""
-        if stats and all(f"{m}_{s}" in stats for _, m, s in self.objective.terms):
+        if self.objective.covers(stats):
             return f"{self.objective.of(stats):.6g}"
         return "none (not flown to the end: infeasible)"
 
@@ -129,18 +133,15 @@ class TuneResult:
             if stats and "payload_rms_g_mean" in stats:  # flown to the end
                 body.append([label] + [number(stats.get(f"{k}_{s}", float("nan")) * scale, fmt)
                                        for _, k, s, scale, fmt in cols]
-                            + [number(self.objective.of(stats), ".5g") if all(
-                                f"{m}_{s}" in stats for _, m, s in self.objective.terms) else "n/a"])
+                            + [number(self.objective.of(stats), ".5g") if self.objective.covers(stats) else "n/a"])
         lines += ["  " + x for x in format_rows(["", *(c[0] for c in cols), "objective"], body)]
         start = self.start_candidate
-        verdicts = [("start", "search", None if start is None else candidate_verdict(start))]
-        verdicts += [(label, f"{len(self.held_out_seeds)} held-out", held)
-                     for label, held in (("start", self.start_held_out), ("tuned", self.held_out))]
-        for label, seeds, held in verdicts:
-            if held and (seeds != "search" or not held.get("feasible")):
-                lines.append(f"  {label} on the {seeds} seeds: "
-                             + ("feasible (stable on every seed, every constraint met)" if held.get("feasible")
-                                else "INFEASIBLE: " + "; ".join(held.get("violations", ()))))
+        if start is not None and not start.feasible:
+            lines.append("  start on the search seeds: " + _verdict_text(False, start.violations))
+        for label, held in (("start", self.start_held_out), ("tuned", self.held_out)):
+            if held:
+                lines.append(f"  {label} on the {len(self.held_out_seeds)} held-out seeds: "
+                             + _verdict_text(held.get("feasible"), held.get("violations", ())))
         return "\n".join(lines)
 
     def plot_convergence(self, path=None):
@@ -169,7 +170,6 @@ class TuneResult:
                 front.append(c)
                 best = c.score
         return front
-
 
     def to_csv(self, path) -> Path:
         """Every candidate evaluated, in order: its values, feasibility, score, violations and
