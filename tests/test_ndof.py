@@ -77,7 +77,8 @@ def test_thesis_as_five_dof_file_gives_the_five_dof_numbers(five):
     r5 = lvctrl.verify(d, span_s=(20.0, 30.0), seed=2, vehicle=five)
     for key in ("payload_rms_g", "sub_rms_g", "baseline_payload_rms_g", "peak_stroke_m", "actuator_rms_n"):
         assert getattr(r5, key) == pytest.approx(getattr(r0, key), rel=1e-12)
-    assert r5.lateral is None and "not flown" in r5.report()
+    # the lateral axis flies on the chain too (tests/test_lateral_ndof.py has the 1e-12 checks)
+    assert r5.lateral is not None and "fairing envelope" in r5.report()
 
 
 def _unreduced(chain):
@@ -345,16 +346,9 @@ def test_payload_files(tmp_path):
         load_vehicle(tmp_path / "y.toml")
 
 
-def test_lateral_is_refused_clearly_on_an_n_dof_vehicle(five):
-    with pytest.raises(ValueError, match="N-DoF"):
-        lvctrl.plant_at(20.0, vehicle=five, axis="lateral")
-    with pytest.raises(ValueError, match="N-DoF"):
-        lvctrl.modes([10.0, 20.0], vehicle=five, axis="lateral")
-
-
 def test_frozen_analysis_on_an_n_dof_vehicle():
     # lvctrl design on the example: the pole table names the example's modes, the lateral
-    # loop is said not modelled, the robustness table has a column per mode label
+    # loop is reported (its rocking bodies), the robustness table has a column per mode label
     from lvctrl.design import analysis
 
     veh = load_vehicle("ndof")
@@ -363,8 +357,8 @@ def test_frozen_analysis_on_an_n_dof_vehicle():
     labels = {r.label for r in rows} - {"ctrl"}
     assert labels == set(veh.axial_layout.mode_labels)  # every plant mode found, by its label
     text = analysis.design_report(d, vehicle=veh)
-    assert "lateral: not modelled" in text and "closed loop at the design instant: stable" in text
+    assert "lateral (passive): rocking mode" in text and "closed loop at the design instant: stable" in text
     rob = analysis.robustness(d, [10.0, 60.0], vehicle=veh)
-    assert all(r.stable and r.lateral is None for r in rob)
+    assert all(r.stable and r.lateral is not None and r.lateral["stable"] for r in rob)
     table = analysis.robustness_report(d, rob, vehicle=veh)
-    assert "z_deck" in table and "rock_hz" not in table
+    assert "z_deck" in table and "rock_hz" in table

@@ -52,6 +52,9 @@ def _cmd_modes(args) -> int:
         print(f"# {veh.name}: lateral (rocking) modes, '{reading}' ring reading; isolator_hz = the "
               f"payload rocking on its ring ({hist.isolator_hz:g} Hz axial isolator, damping ratio "
               f"{hist.isolator_damping_ratio:g}); GN&C floor {veh.lateral.gnc_floor_hz:g} Hz")
+        if veh.rocking.defaults:
+            print("# [chain] lateral geometry not given, defaults taken (lvctrl.model.rocking):")
+            print("\n".join(f"#   {line}" for line in veh.rocking.defaults))
     else:
         print(f"# {veh.name}: axial modes, isolator {hist.isolator_hz:g} Hz, "
               f"damping ratio {hist.isolator_damping_ratio:g}")

@@ -20,7 +20,7 @@ from ..blas import one_blas_thread
 from ..flight.ascent import fly
 from ..flight.environment import force_psd
 from ..model.axial import axial_chain
-from ..model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
+from ..model.modes import chain_modes, label_by_energy, modes
 from ..model.vehicle import resolve_vehicle
 from ..outputs import number
 from .controllers import (
@@ -362,11 +362,8 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         return StateSpaceSpec.from_lti(k, feedback).realization().to_statespace()
 
     ctrl = build_controller(design, vehicle=vehicle) if controller is None else given(controller)
-    lateral = resolve_vehicle(vehicle).axial_layout.lateral  # an N-DoF [chain]: the axial loop only
-    lat_ctrl = None
-    if lateral:
-        lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
-                    else given(lateral_controller))
+    lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
+                else given(lateral_controller))
     rows = []
     for t in times:
         if controller is None and design.schedule:  # a gain schedule: its controller at t
@@ -387,7 +384,7 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
                or m.get("disk_gain_margin_db", np.inf) < min_gain_margin_db
                or m.get("disk_phase_margin_deg", np.inf) < min_phase_margin_deg)
         flag = "UNSTABLE" if not stable else ("LOW MARGIN" if low else "")
-        lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle) if lateral else None
+        lat = lateral_report(design, float(t), controller=lat_ctrl, vehicle=vehicle)
         if lat is not None:
             if not lat["stable"]:
                 flag = (flag + " " if flag else "") + "LATERAL UNSTABLE"
@@ -413,7 +410,7 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None,
     t = design.design_time_s if t is None else t
     hist = modes([t], isolator_hz=design.isolator.freq_hz,
                  damping_ratio=design.isolator.damping_ratio, axis="lateral", vehicle=vehicle)
-    k = MODE_LABELS.index("isolator")
+    k = hist.labels.index("isolator")
     f, z = float(hist.freq_hz[0, k]), float(hist.damping_ratio[0, k])
     out = {"rocking_open_hz": f, "rocking_open_zeta": z}
     if controller is None:
@@ -461,18 +458,14 @@ def design_report(design: Design, vehicle=None) -> str:
         lines.append(f"PPF normalised gain {gamma:.4g}{sign}: statically "
                      + ("stable (< 1)" if gamma < 1 else "UNSTABLE (>= 1)")
                      + ("" if stable or gamma >= 1 else "; the closed loop is dynamically UNSTABLE"))
-    if resolve_vehicle(vehicle).axial_layout.lateral:
-        lat = lateral_report(d, vehicle=vehicle)
-        what = f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None else "passive"
-        lines.append(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
-                     f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
-                     f"{lat['rocking_closed_zeta']:.4f}; closed loop "
-                     f"{'stable' if lat['stable'] else 'UNSTABLE'}")
-        if d.lateral is not None and "gain_margin_db" in lat:
-            lines.append("lateral margins: " + margins_text(lat))
-    else:
-        lines.append("lateral: not modelled (the vehicle's N-DoF [chain]; the rocking model is the "
-                     "five components')")
+    lat = lateral_report(d, vehicle=vehicle)
+    what = f"{d.lateral.controller_type} on {d.lateral.sensor}" if d.lateral is not None else "passive"
+    lines.append(f"lateral ({what}): rocking mode {lat['rocking_open_hz']:.3f} Hz, damping "
+                 f"{lat['rocking_open_zeta']:.4f} open; closed {lat['rocking_closed_hz']:.3f} Hz, "
+                 f"{lat['rocking_closed_zeta']:.4f}; closed loop "
+                 f"{'stable' if lat['stable'] else 'UNSTABLE'}")
+    if d.lateral is not None and "gain_margin_db" in lat:
+        lines.append("lateral margins: " + margins_text(lat))
     if not stable:
         lines.append(f"frozen RMS under the environment at {d.design_time_s:g} s: none (the closed "
                      "loop is unstable: its response grows without bound)")

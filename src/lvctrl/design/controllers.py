@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..model.axial import INPUTS, axial_chain, isolator_stiffness_damping
-from ..model.lateral import LATERAL_STATES, lateral_chain
+from ..model.lateral import lateral_chain
 from ..model.listings import sscont3ppf_matrices
 from ..model.massprops import check_flight_time
 from ..model.modes import MODE_LABELS
@@ -95,7 +95,7 @@ def ring_force_per_rad(design: Design, vehicle=None) -> float:
     restoring torque per radian; the scale of a lateral PPF gain."""
     chain = lateral_chain(design.design_time_s, isolator_hz=design.isolator.freq_hz,
                           damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
-    return float(chain.stiffness_n_m[2] / chain.forcing[3, 3])
+    return float(chain.stiffness_n_m[chain.layout.isolator_row] / chain.forcing[chain.rocking.payload, 3])
 
 
 def build_controller(design: Design, plant=None, *, axis: str = "axial", vehicle=None,
@@ -132,7 +132,7 @@ def controller_realization(design: Design, plant=None, *, axis: str = "axial",
             return None
         lat = design.lateral
         ctype, spec, sensor = lat.controller_type, lat.controller, lat.output
-        scale, states = (lambda: ring_force_per_rad(design, veh)), LATERAL_STATES
+        scale, states = (lambda: ring_force_per_rad(design, veh)), veh.rocking.state_names
     ctx = BuildContext(sensor_output=sensor, ppf_scale=scale, states=states,
                        plant=lambda: design_plant(design, vehicle=veh, axis=axis)
                        if plant is None else plant)

@@ -121,6 +121,8 @@ class LateralProperties:
     #: radius of the operating stage and of the payload interface ring
     stage_radius_m: float = 0.0
     interface_radius_m: float = 0.0
+    #: the operating stage (index into the vehicle's stages)
+    stage_index: int = 0
 
     @property
     def inertia_about_vehicle_cm_kg_m2(self) -> np.ndarray:
@@ -139,7 +141,7 @@ class LateralProperties:
             inertia_kg_m2=self.inertia_kg_m2[i], vehicle_cm_m=float(self.vehicle_cm_m[i]),
             joint_m=self.joint_m[i], nozzle_m=float(self.nozzle_m[i]),
             payload_top_m=float(self.payload_top_m[i]), stage_radius_m=float(self.stage_radius_m[i]),
-            interface_radius_m=float(self.interface_radius_m[i]))
+            interface_radius_m=float(self.interface_radius_m[i]), stage_index=int(self.stage_index[i]))
 
 
 def lateral_properties(t: float, vehicle: Vehicle | str | None = None) -> LateralProperties:
@@ -207,4 +209,4 @@ def lateral_properties_many(times, vehicle: Vehicle | str | None = None) -> Late
     return LateralProperties(t_s=t, mass_kg=mass, cm_m=centre, inertia_kg_m2=inertia,
                              vehicle_cm_m=z_cm, joint_m=joints, nozzle_m=z[s_all],
                              payload_top_m=np.full(e, top_stage + p_len),
-                             stage_radius_m=op_radius, interface_radius_m=np.full(e, r_p))
+                             stage_radius_m=op_radius, interface_radius_m=np.full(e, r_p), stage_index=s_all)

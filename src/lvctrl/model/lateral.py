@@ -73,15 +73,18 @@ exerts no torque about the CM and deforms nothing in free flight.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .axial import resolve_isolator
-from .chain import REDUCED_COMPONENTS, chain_matrix, reduction_for_weights
+from .axial import FIVE_COMPONENTS, resolve_isolator
+from .chain import REDUCED_COMPONENTS
 from .inertia import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
+from .rocking import RockingLayout, five_component_rocking
+from .structure import AxialLayout, reduction
 from .vehicle import LATERAL_READINGS, Vehicle, resolve_vehicle
 
 if TYPE_CHECKING:  # python-control is imported where a StateSpace is built
@@ -108,6 +111,11 @@ LATERAL_OUTPUTS = (
 )
 
 
+#: The thesis's five bodies (the topology; :attr:`lvctrl.model.vehicle.Vehicle.rocking`
+#: carries a vehicle's own sub-component frequency).
+FIVE_ROCKING = five_component_rocking(FIVE_COMPONENTS, math.nan, math.nan)
+
+
 def ring_rotational_stiffness(axial_n_m: float, radius_m: float, reading: str = "ring") -> float:
     """Rotational stiffness (N m/rad) of a ring of axial springs totalling ``axial_n_m``.
 
@@ -124,17 +132,22 @@ class LateralChain:
 
     Parameters
     ----------
-    inertia_matrix : array_like, shape (5, 5)
-        Symmetric positive definite, kg m^2 (diagonal under the ``"thesis"`` reading).
-    stiffness_n_m : array_like, shape (4,)
-        Rotational springs K_MLU, K_MUI, K_rot (isolator ring), K_P2, N m/rad.
-    damping_n_s_m : array_like, shape (4,)
+    inertia_matrix : array_like, shape (N, N)
+        Symmetric positive definite, kg m^2 (diagonal under the ``"thesis"`` reading); N
+        bodies (5 on the thesis's components).
+    stiffness_n_m : array_like, shape (N - 1,)
+        Rotational springs (the thesis's K_MLU, K_MUI, K_rot of the isolator ring, K_P2),
+        N m/rad, in the order of ``rocking.layout.springs``.
+    damping_n_s_m : array_like, shape (N - 1,)
         Rotational dampers, N m s/rad.
-    forcing : array_like, shape (5, 4)
+    forcing : array_like, shape (N, 4)
         Generalized torque per unit input of :data:`LATERAL_INPUTS` (N m per N).
     outputs : dict
-        Rows (5-vectors on the rotations) of the lateral displacements ``y_<c>``,
-        ``payload_top`` and ``payload_top_abs``, m per rad.
+        Rows (N-vectors on the rotations) of the lateral displacements ``y_<body>_m``,
+        ``payload_top_m`` and ``payload_top_abs_m``, m per rad.
+    reading : {"ring", "thesis"}
+    rocking : RockingLayout, optional
+        The bodies and springs (:mod:`lvctrl.model.rocking`); default the thesis's five.
     """
 
     inertia_matrix: np.ndarray
@@ -143,10 +156,14 @@ class LateralChain:
     forcing: np.ndarray
     outputs: dict
     reading: str = "ring"
+    rocking: RockingLayout | None = None
 
     def __post_init__(self):
-        for name, shape in (("inertia_matrix", (5, 5)), ("stiffness_n_m", (4,)),
-                            ("damping_n_s_m", (4,)), ("forcing", (5, len(LATERAL_INPUTS)))):
+        if self.rocking is None:
+            object.__setattr__(self, "rocking", FIVE_ROCKING)
+        n = self.rocking.n_bodies
+        for name, shape in (("inertia_matrix", (n, n)), ("stiffness_n_m", (n - 1,)),
+                            ("damping_n_s_m", (n - 1,)), ("forcing", (n, len(LATERAL_INPUTS)))):
             arr = np.asarray(getattr(self, name), dtype=float)
             if arr.shape != shape or not np.all(np.isfinite(arr)):
                 raise ValueError(f"{name}: got shape {arr.shape}; allowed: finite with shape {shape}")
@@ -159,22 +176,27 @@ class LateralChain:
             raise ValueError(f"stiffness_n_m, damping_n_s_m: got {self.stiffness_n_m!r}, "
                              f"{self.damping_n_s_m!r}; allowed: stiffnesses > 0, dampings >= 0")
 
+    @property
+    def layout(self) -> AxialLayout:
+        """The bodies as coordinates (what :mod:`lvctrl.model.modes` labels the modes by)."""
+        return self.rocking.layout
+
     def mass_matrix(self) -> np.ndarray:
         return self.inertia_matrix
 
     def stiffness_matrix(self) -> np.ndarray:
-        return chain_matrix(self.stiffness_n_m)
+        return self.layout.spring_matrix(self.stiffness_n_m)
 
     def damping_matrix(self) -> np.ndarray:
-        return chain_matrix(self.damping_n_s_m)
+        return self.layout.spring_matrix(self.damping_n_s_m)
 
     def momentum_weights(self) -> np.ndarray:
         """w = M 1: the angular momentum about the CM is w^T dTheta/dt."""
         return self.inertia_matrix.sum(axis=1)
 
     def reduction_matrix(self) -> np.ndarray:
-        """T (5 x 4): rotations from (Theta_L, Theta_I, Theta_P, Theta_2), eliminating Theta_U."""
-        return reduction_for_weights(self.momentum_weights())
+        """T (N x N-1): rotations from the kept ones, eliminating Upper's (the thesis's Theta_U)."""
+        return reduction(self.momentum_weights(), self.layout.eliminate)
 
     def reduced(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(Mr, Cr, Kr, Br) = T^T (M, C, K, Q) T of the reduced model."""
@@ -183,40 +205,43 @@ class LateralChain:
                 t.T @ self.stiffness_matrix() @ t, t.T @ self.forcing)
 
 
-def _point_rows(b: int, z: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """Lateral displacement of height ``z`` on component ``b`` per rotation (y_0 aside), at
-    each instant: ``h`` (E, 5) the reference heights (Lower's centre, then the joints)."""
+def _point_rows(rock: RockingLayout, b: int, z: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """Lateral displacement of height ``z`` on body ``b`` per rotation (y_0 aside), at each
+    instant: ``h`` (E, N) the bodies' reference heights (the first body's centre, the others'
+    hinges), summed along the path to ``b`` (:mod:`lvctrl.model.rocking`)."""
     rows = np.zeros(h.shape)
-    rows[:, :b] = h[:, 1:b + 1] - h[:, :b]
+    path = rock.path(b)
+    if path == list(range(b + 1)):  # a chain (the thesis's five components)
+        rows[:, :b] = h[:, 1:b + 1] - h[:, :b]
+    else:
+        for j, c in zip(path[:-1], path[1:]):
+            rows[:, j] = h[:, c] - h[:, j]
     rows[:, b] = z - h[:, b]
     return rows
 
 
-def _ring_matrices(props: LateralProperties):
-    """Hinged-chain inertia matrices (E, 5, 5) and the map from rotations to CM-frame
-    displacements, on stacked properties."""
-    m = props.mass_kg
-    h = np.concatenate([props.cm_m[:, :1], props.joint_m], axis=1)  # Lower's reference: its centre
-    a = np.stack([_point_rows(i, props.cm_m[:, i], h) for i in range(5)], axis=1)
+def _ring_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: np.ndarray, h: np.ndarray):
+    """Hinged-chain inertia matrices (E, N, N) and the map from rotations to CM-frame
+    displacements, on stacked bodies (masses, centres, own inertias, reference heights)."""
+    n = m.shape[1]
+    a = np.stack([_point_rows(rock, i, centre[:, i], h) for i in range(n)], axis=1)
     total = m.sum(axis=1)
-    proj = np.eye(5) - np.ones(5)[None, :, None] * m[:, None, :] / total[:, None, None]
+    proj = np.eye(n) - np.ones(n)[None, :, None] * m[:, None, :] / total[:, None, None]
     pa = proj @ a
-    inertia = np.swapaxes(pa, 1, 2) @ (m[:, :, None] * pa) + props.inertia_kg_m2[:, :, None] * np.eye(5)
+    inertia = np.swapaxes(pa, 1, 2) @ (m[:, :, None] * pa) + own[:, :, None] * np.eye(n)
     corr = np.einsum("ei,eij->ej", m, a) / total[:, None]  # y_0 = -corr . Theta
 
     def displacement(b: int, z: np.ndarray) -> np.ndarray:
-        return _point_rows(b, z, h) - corr
+        return _point_rows(rock, b, z, h) - corr
 
     return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement
 
 
 def check_lateral(vehicle: Vehicle) -> None:
-    """Raise unless the rocking model applies to ``vehicle`` (the five-component layout: an
-    N-DoF ``[chain]`` gives no lengths and inertias per mass)."""
-    if not vehicle.axial_layout.lateral:
-        raise ValueError(f"axis='lateral': vehicle {vehicle.name!r} ({vehicle.source}) has an N-DoF [chain]; "
-                         "allowed: the axial axis only (the rocking model needs the five components' "
-                         "lengths and inertias)")
+    """Raise unless the rocking model applies to ``vehicle`` (every vehicle has its rocking
+    bodies, :attr:`~lvctrl.model.vehicle.Vehicle.rocking`; kept for callers that ask)."""
+    if vehicle.rocking is None:  # pragma: no cover - every vehicle reader builds one
+        raise ValueError(f"axis='lateral': vehicle {vehicle.name!r} ({vehicle.source}) has no rocking bodies")
 
 
 def lateral_chain(
@@ -237,8 +262,13 @@ def lateral_chain(
         The axial isolator (``K_IP = (2 pi f)^2 m_P``, ``C_IP = 2 zeta (2 pi f) m_P``)
         whose ring gives the rocking stiffness; default the hard mount.
     vehicle : Vehicle or path, optional
+        The thesis's five components, or an N-DoF ``[chain]`` (:mod:`lvctrl.model.rocking`).
     reading : {"ring", "thesis"}, optional
         Default the vehicle's ``[lateral] reading``; see the module notes.
+
+    Returns
+    -------
+    LateralChain
     """
     veh = resolve_vehicle(vehicle)
     check_lateral(veh)
@@ -259,122 +289,238 @@ def chain_for_properties(props: LateralProperties, *, isolator_hz: float, dampin
                        reading=reading)
     return LateralChain(inertia_matrix=arr["inertia_matrix"][0], stiffness_n_m=arr["stiffness_n_m"][0],
                         damping_n_s_m=arr["damping_n_s_m"][0], forcing=arr["forcing"][0],
-                        outputs={k: v[0] for k, v in arr["outputs"].items()}, reading=arr["reading"])
+                        outputs={k: v[0] for k, v in arr["outputs"].items()}, reading=arr["reading"],
+                        rocking=arr["rocking"])
+
+
+def _per_stage(value, stage: np.ndarray) -> np.ndarray:
+    """A station per stage (a tuple) at each instant's operating stage."""
+    return np.asarray(value, dtype=float)[stage]
+
+
+def body_arrays(props: LateralProperties, vehicle: Vehicle) -> dict:
+    """The rocking bodies at stacked instants: ``mass_kg``, ``centre_m``, ``own_kg_m2`` (pitch
+    inertia about the centre) and ``reference_m`` (the first body's centre, the others'
+    hinges), each (E, N); what the ``[chain]`` gives, or the defaults of
+    :mod:`lvctrl.model.rocking` (the thesis's five: ``props`` as they are)."""
+    rock = vehicle.rocking
+    if rock.five:
+        return {"mass_kg": props.mass_kg, "centre_m": props.cm_m, "own_kg_m2": props.inertia_kg_m2,
+                "reference_m": np.concatenate([props.cm_m[:, :1], props.joint_m], axis=1)}
+    lay = rock.layout
+    e, n = props.mass_kg.shape[0], rock.n_bodies
+    stage = np.asarray(props.stage_index, dtype=int).reshape(e)
+    pay = vehicle.payload
+    mass, centre, own = np.zeros((e, n)), np.zeros((e, n)), np.zeros((e, n))
+    for b in range(n):
+        g, c = rock.geometry[b], lay.component[b]
+        if c >= 0:
+            share = lay.shares[stage, b]
+            mass[:, b] = share * props.mass_kg[:, c]
+            own[:, b] = share * props.inertia_kg_m2[:, c]
+            centre[:, b] = props.cm_m[:, c]
+        else:
+            mass[:, b] = lay.isolator_mass_kg if vehicle.chain.payload is not None else lay.payload_mass[b, b]
+            centre[:, b] = props.cm_m[:, 3]
+            own[:, b] = (mass[:, b] * (3 * (pay.diameter_m / 2) ** 2 + pay.length_m ** 2) / 12
+                         if lay.nodes[b] == "payload" else 0.0)
+        if "station_m" in g:
+            centre[:, b] = _per_stage(g["station_m"], stage)
+        if "pitch_inertia_kg_m2" in g:
+            own[:, b] = _per_stage(g["pitch_inertia_kg_m2"], stage)
+        elif "length_m" in g:
+            r, length = _per_stage(g["diameter_m"], stage) / 2, _per_stage(g["length_m"], stage)
+            own[:, b] = mass[:, b] * (3 * r**2 + length**2) / 12
+    ref = centre[:, :1].repeat(n, axis=1)
+    for b in range(1, n):
+        s, a = rock.hinge[b], rock.parent[b]
+        j = rock.joints[s]
+        ca, cb = lay.component[a], lay.component[b]
+        if "station_m" in j:
+            ref[:, b] = _per_stage(j["station_m"], stage)
+        elif lay.kinds[s] == "isolator":
+            ref[:, b] = props.joint_m[:, 2]
+        elif ca >= 0 and cb >= 0 and ca != cb:
+            ref[:, b] = props.joint_m[:, 0] if {ca, cb} == {0, 1} else props.joint_m[:, 1]
+        elif lay.kinds[s] == "payload":
+            ref[:, b] = centre[:, b] - vehicle.lateral.sub_arm_m
+        else:
+            ref[:, b] = 0.5 * (centre[:, a] + centre[:, b])
+    return {"mass_kg": mass, "centre_m": centre, "own_kg_m2": own, "reference_m": ref}
+
+
+def _springs(rock: RockingLayout, bodies: dict, props: LateralProperties, i_hinge: np.ndarray, *,
+             isolator_hz: float, damping_ratio: float, vehicle: Vehicle, reading: str):
+    """Rotational springs and dampers (E, N - 1): structure and isolator springs as rings of
+    their axial ones (Eq. 15-16), a payload spring rocking at its frequency on the inertia
+    ``i_hinge`` (E, N) of its upper body about the hinge."""
+    lay = rock.layout
+    e = props.mass_kg.shape[0]
+    stage = np.asarray(props.stage_index, dtype=int).reshape(e)
+    ring = lambda k, r: ring_rotational_stiffness(k, r, reading)  # noqa: E731
+    m_p = bodies["mass_kg"][:, rock.payload]
+    omega_iso = 2 * np.pi * isolator_hz
+    k_ip, c_ip = omega_iso**2 * m_p, 2 * damping_ratio * omega_iso * m_p
+    if rock.five:
+        st = vehicle.structure
+        axial_k = (st.k_lower_upper_n_m, st.k_upper_inert_n_m)
+        axial_c = (st.c_lower_upper_n_s_m, st.c_upper_inert_n_s_m)
+    else:
+        axial_k, axial_c = lay.stiffness_n_m, lay.damping_n_s_m
+    ks, cs = np.zeros((e, len(lay.springs))), np.zeros((e, len(lay.springs)))
+    ones = np.ones(e)
+    for s, kind in enumerate(lay.kinds):
+        j = rock.joints[s]
+        child = int(np.flatnonzero(lay.incidence[s] > 0)[0])
+        if "rotational_stiffness_n_m_rad" in j:
+            ks[:, s] = _per_stage(j["rotational_stiffness_n_m_rad"], stage)
+            cs[:, s] = _per_stage(j.get("rotational_damping_n_m_s_rad", (0.0,) * len(vehicle.stages)), stage)
+        elif kind == "structure":
+            r = _per_stage(j["radius_m"], stage) if "radius_m" in j else props.stage_radius_m
+            ks[:, s], cs[:, s] = ring(axial_k[s], r), ring(axial_c[s], r)
+        elif kind == "isolator":
+            r = _per_stage(j["radius_m"], stage) if "radius_m" in j else props.interface_radius_m
+            ks[:, s], cs[:, s] = ring(k_ip, r), ring(c_ip, r)
+        else:
+            omega = 2 * np.pi * rock.freq_hz[s]
+            i_h = i_hinge[:, child]
+            ks[:, s] = i_h * omega**2 * ones
+            cs[:, s] = 2 * rock.damping_ratio[s] * omega * i_h * ones
+    return ks, cs
 
 
 def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio: float,
                  vehicle: Vehicle, reading: str | None = None) -> dict:
     """The fields of :class:`LateralChain` at each instant of stacked properties
-    (:func:`lvctrl.model.inertia.lateral_properties_many`): ``inertia_matrix`` (E, 5, 5),
-    ``stiffness_n_m`` and ``damping_n_s_m`` (E, 4), ``forcing`` (E, 5, 4), ``outputs`` (a
-    dict of (E, 5) rows) and ``reading``; unvalidated (:class:`LateralChain` checks one)."""
+    (:func:`lvctrl.model.inertia.lateral_properties_many`): ``inertia_matrix`` (E, N, N),
+    ``stiffness_n_m`` and ``damping_n_s_m`` (E, N - 1), ``forcing`` (E, N, 4), ``outputs`` (a
+    dict of (E, N) rows), ``reading`` and ``rocking`` (the bodies, N of them); unvalidated
+    (:class:`LateralChain` checks one)."""
     lat = vehicle.lateral
     reading = lat.reading if reading is None else reading
     if reading not in LATERAL_READINGS:
         raise ValueError(f"reading: got {reading!r}; allowed: {', '.join(map(repr, LATERAL_READINGS))}")
-    m = props.mass_kg
-    e = m.shape[0]
-    z_g = props.vehicle_cm_m
-    m_p = m[:, 3]
-    omega_iso = 2 * np.pi * isolator_hz
-    k_ip, c_ip = omega_iso**2 * m_p, 2 * damping_ratio * omega_iso * m_p
-    st = vehicle.structure
-    r_s, r_i = props.stage_radius_m, props.interface_radius_m
-    ring = lambda k, r: ring_rotational_stiffness(k, r, reading)  # noqa: E731
-    z_top = props.payload_top_m
-    z_n, z_if = props.nozzle_m, props.joint_m[:, 2]
-    top = np.zeros((e, 5))
+    rock = vehicle.rocking
+    bodies = body_arrays(props, vehicle)
+    m, cm, h = bodies["mass_kg"], bodies["centre_m"], bodies["reference_m"]
+    e, n = m.shape
+    p, f, lo = rock.payload, rock.fairing, rock.layout.isolator_nodes[0]
+    tb = rock.layout.thrust_node
+    z_g = (m * cm).sum(axis=1) / m.sum(axis=1) if not rock.five else props.vehicle_cm_m
+    r_i = props.interface_radius_m
+    z_if = h[:, p]
+    z_top = (props.payload_top_m if "station_m" not in rock.joints[rock.hinge[p]]
+             else z_if + vehicle.payload.length_m)
+    z_n = props.nozzle_m
+    top = np.zeros((e, n))
     if reading == "ring":
-        inertia, disp = _ring_matrices(props)
-        i_sub = m[:, 4] * vehicle.lateral.sub_arm_m**2  # on a fixed payload, about its hinge
+        inertia, disp = _ring_matrices(rock, m, cm, bodies["own_kg_m2"], h)
+        if rock.five:
+            i_hinge = np.zeros((e, n))
+            i_hinge[:, 4] = m[:, 4] * vehicle.lateral.sub_arm_m**2  # on a fixed payload, about its hinge
+        else:
+            i_hinge = bodies["own_kg_m2"] + m * (cm - h) ** 2
         couple = 2 * r_i
-        rows = {f"y_{c}_m": disp(i, props.cm_m[:, i]) for i, c in enumerate(COMPONENTS)}
-        rows["payload_top_abs_m"] = disp(3, z_top)
-        top[:, 3], top[:, 2] = z_top - z_if, -(z_top - z_if)
+        rows = {f"y_{c}_m": disp(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
+        rows["payload_top_abs_m"] = disp(p, z_top)
+        if f == rock.parent[p]:
+            top[:, p], top[:, f] = z_top - z_if, -(z_top - z_if)
+        else:
+            top = _point_rows(rock, p, z_top, h) - _point_rows(rock, f, z_top, h)
         rows["payload_top_m"] = top
 
         def force_at(b: int, z: np.ndarray) -> np.ndarray:
             return disp(b, z)
     else:
-        i_cm = props.inertia_kg_m2 + m * (props.cm_m - z_g[:, None]) ** 2
-        inertia = i_cm[:, :, None] * np.eye(5)
-        i_sub = i_cm[:, 4]
+        i_cm = bodies["own_kg_m2"] + m * (cm - z_g[:, None]) ** 2
+        inertia = i_cm[:, :, None] * np.eye(n)
+        i_hinge = i_cm
         couple = r_i
         rows = {}
 
         def unit(b: int, z: np.ndarray) -> np.ndarray:
-            out = np.zeros((e, 5))
+            out = np.zeros((e, n))
             out[:, b] = z - z_g
             return out
 
-        for i, c in enumerate(COMPONENTS):
-            rows[f"y_{c}_m"] = unit(i, props.cm_m[:, i])
-        rows["payload_top_abs_m"] = unit(3, z_top)
-        top[:, 3], top[:, 2] = z_top - z_g, -(z_top - z_g)
+        for i, c in enumerate(rock.bodies):
+            rows[f"y_{c}_m"] = unit(i, cm[:, i])
+        rows["payload_top_abs_m"] = unit(p, z_top)
+        top[:, p], top[:, f] = z_top - z_g, -(z_top - z_g)
         rows["payload_top_m"] = top
 
         def force_at(b: int, z: np.ndarray) -> np.ndarray:
             u = unit(b, z)  # Eq. 14: less the I_i / I_V share
             return u - i_cm * (u.sum(axis=1) / i_cm.sum(axis=1))[:, None]
-    omega_sub = 2 * np.pi * vehicle.payload.sub_freq_hz
-    k_sub = i_sub * omega_sub**2
-    c_sub = 2 * vehicle.payload.sub_damping_ratio * omega_sub * i_sub
-    forcing = np.zeros((e, 5, len(LATERAL_INPUTS)))
-    forcing[:, :, 0] = force_at(0, z_n)
-    forcing[:, :, 1] = lat.motor_transmission * force_at(0, z_n)
-    forcing[:, :, 2] = lat.aero_transmission * force_at(2, z_if)
-    forcing[:, 3, 3], forcing[:, 2, 3] = couple, -couple
-    ones = np.ones(e)
-    return {
-        "inertia_matrix": inertia,
-        "stiffness_n_m": np.column_stack([ring(st.k_lower_upper_n_m, r_s), ring(st.k_upper_inert_n_m, r_s),
-                                          ring(k_ip, r_i), k_sub * ones]),
-        "damping_n_s_m": np.column_stack([ring(st.c_lower_upper_n_s_m, r_s), ring(st.c_upper_inert_n_s_m, r_s),
-                                          ring(c_ip, r_i), c_sub * ones]),
-        "forcing": forcing, "outputs": rows, "reading": reading,
-    }
+    if np.any(np.linalg.eigvalsh(inertia)[:, 0] <= 0):
+        raise ValueError(_no_inertia(vehicle, inertia))
+    ks, cs = _springs(rock, bodies, props, i_hinge, isolator_hz=isolator_hz, damping_ratio=damping_ratio,
+                      vehicle=vehicle, reading=reading)
+    forcing = np.zeros((e, n, len(LATERAL_INPUTS)))
+    forcing[:, :, 0] = force_at(tb, z_n)
+    forcing[:, :, 1] = lat.motor_transmission * force_at(tb, z_n)
+    forcing[:, :, 2] = lat.aero_transmission * force_at(lo, z_if)
+    forcing[:, p, 3], forcing[:, lo, 3] = couple, -couple
+    return {"inertia_matrix": inertia, "stiffness_n_m": ks, "damping_n_s_m": cs,
+            "forcing": forcing, "outputs": rows, "reading": reading, "rocking": rock}
+
+
+def _no_inertia(vehicle: Vehicle, inertia: np.ndarray) -> str:
+    """The error for a rotation without inertia: the body whose rotation the smallest
+    eigenvector of the first singular inertia matrix holds."""
+    k = int(np.flatnonzero(np.linalg.eigvalsh(inertia)[:, 0] <= 0)[0])
+    vec = np.linalg.eigh(inertia[k])[1][:, 0]
+    b = int(np.argmax(np.abs(vec)))
+    name = vehicle.rocking.bodies[b]
+    return (f"{vehicle.source}: [chain.masses] {name!r}: its rotation has no inertia (a point mass hinged "
+            "at its own centre); allowed: pitch_inertia_kg_m2 > 0, length_m and diameter_m, or a joint "
+            "station away from its centre")
 
 
 def lateral_plant_matrices(chain: LateralChain, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
-    """(A, B, C, D) of :func:`lateral_plant` as arrays; outputs :data:`LATERAL_OUTPUTS`."""
+    """(A, B, C, D) of :func:`lateral_plant` as arrays; outputs ``chain.rocking.output_names``."""
     arr = {"inertia_matrix": chain.inertia_matrix[None], "stiffness_n_m": chain.stiffness_n_m[None],
            "damping_n_s_m": chain.damping_n_s_m[None], "forcing": chain.forcing[None],
-           "outputs": {k: np.asarray(v)[None] for k, v in chain.outputs.items()}}
+           "outputs": {k: np.asarray(v)[None] for k, v in chain.outputs.items()}, "rocking": chain.rocking}
     return tuple(x[0] for x in lateral_plant_matrices_many(arr, g0_m_s2))
 
 
 def lateral_plant_matrices_many(chains: dict, g0_m_s2: float = 9.81) -> tuple[np.ndarray, ...]:
     """:func:`lateral_plant_matrices` of stacked chains (:func:`chain_arrays`): (A, B, C, D)
     with a leading axis, the instants."""
+    rock = chains.get("rocking") or FIVE_ROCKING
+    lay = rock.layout
     inertia = chains["inertia_matrix"]
-    e = inertia.shape[0]
-    t = reduction_for_weights(inertia.sum(axis=2))  # the momentum weights M 1
+    e, n = inertia.shape[:2]
+    h = n - 1
+    t = reduction(inertia.sum(axis=2), lay.eliminate)  # the momentum weights M 1
     tt = np.swapaxes(t, 1, 2)
     mr = tt @ inertia @ t
-    kr = tt @ chain_matrix(chains["stiffness_n_m"]) @ t
-    cr = tt @ chain_matrix(chains["damping_n_s_m"]) @ t
+    kr = tt @ lay.spring_matrix(chains["stiffness_n_m"]) @ t
+    cr = tt @ lay.spring_matrix(chains["damping_n_s_m"]) @ t
     br = tt @ chains["forcing"]
     m_in = br.shape[2]
-    a = np.zeros((e, 8, 8))
-    a[:, :4, 4:] = np.eye(4)
-    a[:, 4:, :4] = -np.linalg.solve(mr, kr)
-    a[:, 4:, 4:] = -np.linalg.solve(mr, cr)
-    b = np.zeros((e, 8, m_in))
-    b[:, 4:] = np.linalg.solve(mr, br)
-    zero = np.zeros((e, 5, 4))
+    a = np.zeros((e, 2 * h, 2 * h))
+    a[:, :h, h:] = np.eye(h)
+    a[:, h:, :h] = -np.linalg.solve(mr, kr)
+    a[:, h:, h:] = -np.linalg.solve(mr, cr)
+    b = np.zeros((e, 2 * h, m_in))
+    b[:, h:] = np.linalg.solve(mr, br)
+    zero = np.zeros((e, n, h))
     pos = np.concatenate([t, zero], axis=2)
     vel = np.concatenate([zero, t], axis=2)
-    acc_c, acc_d = t @ a[:, 4:], t @ b[:, 4:]
-    disp = np.stack([chains["outputs"][f"y_{c}_m"] for c in COMPONENTS], axis=1)
-    rock = np.zeros(5)
-    rock[3], rock[2] = 1.0, -1.0
+    acc_c, acc_d = t @ a[:, h:], t @ b[:, h:]
+    disp = np.stack([chains["outputs"][f"y_{c}_m"] for c in rock.bodies], axis=1)
+    p = rock.payload
+    rock_row = np.zeros(n)
+    rock_row[p], rock_row[rock.parent[p]] = 1.0, -1.0
     out = chains["outputs"]
-    extra_c = [(disp[:, 3, None, :] @ acc_c) / g0_m_s2, rock @ pos, rock @ vel,
+    extra_c = [(disp[:, p, None, :] @ acc_c) / g0_m_s2, rock_row @ pos, rock_row @ vel,
                out["payload_top_m"][:, None, :] @ pos, out["payload_top_abs_m"][:, None, :] @ pos]
-    extra_c = [x.reshape(e, 1, 8) for x in extra_c]
-    none = np.zeros((e, 5, m_in))
+    extra_c = [x.reshape(e, 1, 2 * h) for x in extra_c]
+    none = np.zeros((e, n, m_in))
     c = np.concatenate([pos, vel, disp @ pos, disp @ acc_c] + extra_c, axis=1)
-    d = np.concatenate([none, none, none, disp @ acc_d, (disp[:, 3, None, :] @ acc_d) / g0_m_s2,
+    d = np.concatenate([none, none, none, disp @ acc_d, (disp[:, p, None, :] @ acc_d) / g0_m_s2,
                         np.zeros((e, 4, m_in))], axis=1)
     return a, b, c, d
 
@@ -394,5 +540,5 @@ def lateral_plant(chain: LateralChain, *, g0_m_s2: float = 9.81,
     a, b, c, d = lateral_plant_matrices(chain, g0_m_s2)
     import control
 
-    return control.ss(a, b, c, d, states=list(LATERAL_STATES), inputs=list(LATERAL_INPUTS),
-                      outputs=list(LATERAL_OUTPUTS), name=name)
+    return control.ss(a, b, c, d, states=list(chain.rocking.state_names), inputs=list(LATERAL_INPUTS),
+                      outputs=list(chain.rocking.output_names), name=name)

@@ -378,7 +378,7 @@ def modes(
     if axis == "lateral":
         check_lateral(veh)
     mass, k, c = _stacked_chains(t, iso_hz, zeta_iso, veh, axis, reading)
-    layout = veh.axial_layout if axis == "axial" else FIVE_COMPONENTS
+    layout = veh.axial_layout if axis == "axial" else veh.rocking.layout
     sorted_freq, z, s = stacked_modes(mass, k, c, layout)
     order, purity = stacked_labels(k, s, sorted_freq, layout)
     freq = np.take_along_axis(sorted_freq, order, axis=1)
@@ -397,7 +397,7 @@ def modes(
         "resonant_burn": (env.resonant_burn_hz, env.resonant_burn_end_s),
         # the isolator: the axial isolator frequency, or, laterally, the payload's own
         # rocking on its ring (the mode labelled isolator) at each instant
-        "isolator": (iso_hz if axis == "axial" else freq[:, MODE_LABELS.index("isolator")].copy(),
+        "isolator": (iso_hz if axis == "axial" else freq[:, layout.mode_labels.index("isolator")].copy(),
                      np.inf),
         "gnc_floor": (veh.lateral.gnc_floor_hz, np.inf),
     }

@@ -55,12 +55,17 @@ from ..validation import FILE_NUMBER_MAX, FileFormatError, check_damping_ratio, 
 __all__ = ["AxialLayout", "ChainSpec", "MassSpec", "SpringSpec", "PayloadMatrices", "PayloadChecks",
            "payload_checks", "chain_from_dict",
            "five_component_layout", "layout_from_spec", "payload_from_matrices", "reduction",
-           "isolator_stiffness_damping", "LV_COMPONENTS", "PAYLOAD_FORMS"]
+           "isolator_stiffness_damping", "LV_COMPONENTS", "PAYLOAD_FORMS", "LATERAL_MASS_KEYS",
+           "LATERAL_SPRING_KEYS"]
 
 #: The time-varying components a launch-vehicle mass takes a share of.
 LV_COMPONENTS = ("lower", "upper", "inert")
 #: The forms a payload's own matrices may come in.
 PAYLOAD_FORMS = ("physical", "craig-bampton")
+#: The lateral keys of a ``[[chain.masses]]`` and a ``[[chain.springs]]`` entry (read by
+#: :mod:`lvctrl.model.rocking`).
+LATERAL_MASS_KEYS = ("station_m", "pitch_inertia_kg_m2", "length_m", "diameter_m")
+LATERAL_SPRING_KEYS = ("station_m", "radius_m", "rotational_stiffness_n_m_rad", "rotational_damping_n_m_s_rad")
 #: Relative tolerance of the checks on a payload's matrices (symmetry, K r = 0).
 MATRIX_RTOL = 1e-8
 
@@ -120,8 +125,6 @@ class AxialLayout:
         isolator's lower and upper coordinates (the actuator pushes them apart).
     points : tuple of str
         Recorded points; ``recovery`` (P, N) gives their motion from the coordinates.
-    lateral : bool
-        The rocking model of :mod:`lvctrl.model.lateral` applies (the five-component layout).
     """
 
     nodes: tuple
@@ -141,7 +144,6 @@ class AxialLayout:
     isolator_nodes: tuple
     points: tuple
     recovery: np.ndarray
-    lateral: bool = False
     source: str = "<memory>"
 
     # -- sizes and names ------------------------------------------------------------------
@@ -276,7 +278,7 @@ def five_component_layout(*, k_lower_upper_n_m: float = math.nan, k_upper_inert_
         stiffness_n_m=np.array([k_lower_upper_n_m, k_upper_inert_n_m, math.nan, k_sub_n_m]),
         damping_n_s_m=np.array([c_lower_upper_n_s_m, c_upper_inert_n_s_m, math.nan, c_sub_n_s_m]),
         isolator_mass_kg=payload_kg, thrust_node=0, drag_node=2, isolator_nodes=(2, 3),
-        points=nodes, recovery=np.eye(5), lateral=True, source=source)
+        points=nodes, recovery=np.eye(5), source=source)
 
 
 # -- the vehicle file's [chain] section --------------------------------------------------
@@ -341,6 +343,8 @@ class ChainSpec:
     source: str = "<memory>"
     #: the :class:`AxialLayout` it describes (built, and so checked, when the section is read)
     layout: AxialLayout | None = None
+    #: its rocking bodies (:class:`lvctrl.model.rocking.RockingLayout`), set by the vehicle reader
+    rocking: object = None
 
 
 def _number(v, where: str, source: str, *, positive: bool = False) -> float:
@@ -370,7 +374,7 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
     FileFormatError
         Naming the file, the entry (``[chain.masses][2] share``) and what is allowed.
     """
-    top = _table(data, "[chain]", source, {"masses", "springs", "thrust_at", "drag_at",
+    top = _table(data, "[chain]", source, {"masses", "springs", "thrust_at", "drag_at", "fairing_at",
                                            "isolator_mass_kg", "payload_matrices"})
     masses_in = top.get("masses", [])
     if not isinstance(masses_in, list) or not masses_in:
@@ -378,7 +382,7 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
     masses = []
     for i, t in enumerate(masses_in):
         w = f"[chain.masses][{i}]"
-        _table(t, w, source, {"name", "component", "share", "mass_kg"})
+        _table(t, w, source, {"name", "component", "share", "mass_kg", *LATERAL_MASS_KEYS})
         name = t.get("name")
         if not isinstance(name, str) or not name.isidentifier():
             raise FileFormatError(source, f"{w} name", f"got {name!r}; expected a name (letters, digits, _)")
@@ -429,7 +433,7 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
     for i, t in enumerate(top.get("springs", [])):
         w = f"[chain.springs][{i}]"
         _table(t, w, source, {"between", "name", "stiffness_n_m", "damping_n_s_m", "freq_hz",
-                              "damping_ratio", "isolator"})
+                              "damping_ratio", "isolator", *LATERAL_SPRING_KEYS})
         bt = t.get("between")
         if not (isinstance(bt, list) and len(bt) == 2 and all(b in all_names for b in bt) and bt[0] != bt[1]):
             raise FileFormatError(source, f"{w} between", f"got {bt!r}; allowed: two different masses of "
@@ -828,4 +832,4 @@ def layout_from_spec(spec: ChainSpec, *, n_stages: int) -> AxialLayout:
         stiffness_n_m=np.array(ks, dtype=float), damping_n_s_m=np.array(cs, dtype=float),
         isolator_mass_kg=spec.isolator_mass_kg, thrust_node=idx[spec.thrust_at], drag_node=idx[spec.drag_at],
         isolator_nodes=(idx[iso.between[0]], idx[iso.between[1]]), points=tuple(points), recovery=rec,
-        lateral=False, source=spec.source)
+        source=spec.source)

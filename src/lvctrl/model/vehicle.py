@@ -16,6 +16,7 @@ from importlib import resources
 from pathlib import Path
 
 from ..validation import FileFormatError, read_toml, require, require_fields, table_to_dataclass
+from .rocking import RockingLayout, five_component_rocking, rocking_from_chain
 from .structure import (
     AxialLayout,
     ChainSpec,
@@ -365,6 +366,14 @@ class Vehicle:
             payload_kg=pay.component_kg, sub_kg=pay.sub_mass_kg, k_sub_n_m=k_sub, c_sub_n_s_m=c_sub,
             n_stages=len(self.stages), source=self.source)
 
+    @functools.cached_property
+    def rocking(self) -> RockingLayout:
+        """The lateral model's bodies (:class:`lvctrl.model.rocking.RockingLayout`): the
+        ``[chain]``'s, or the thesis's five components."""
+        if self.chain is not None:
+            return self.chain.rocking
+        return five_component_rocking(self.axial_layout, self.payload.sub_freq_hz, self.payload.sub_damping_ratio)
+
     def replace(self, **changes) -> "Vehicle":
         """Return a copy with top-level fields replaced (validated again)."""
         return dataclasses.replace(self, **changes)
@@ -488,12 +497,20 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
                                                  section="lateral")
     if "chain" in data:
         base = Path(source).parent if Path(source).is_file() else None
-        sections["chain"] = chain_from_dict(data["chain"], source=source, n_stages=len(stages),
-                                            payload_kg=sections["payload"].mass_kg, base_dir=base)
+        sections["chain"] = chain_with_rocking(data["chain"], source=source, n_stages=len(stages),
+                                               payload_kg=sections["payload"].mass_kg, base_dir=base)
     try:
         return Vehicle(name=data["name"], stages=stages, source=source, **sections)
     except ValueError as err:
         raise FileFormatError(source, "vehicle", str(err)) from None
+
+
+def chain_with_rocking(table: dict, *, source: str, n_stages: int, payload_kg: float,
+                       base_dir: Path | None = None) -> ChainSpec:
+    """:func:`~lvctrl.model.structure.chain_from_dict` and its rocking bodies
+    (:func:`~lvctrl.model.rocking.rocking_from_chain`), both checked."""
+    chain = chain_from_dict(table, source=source, n_stages=n_stages, payload_kg=payload_kg, base_dir=base_dir)
+    return dataclasses.replace(chain, rocking=rocking_from_chain(chain, table, n_stages=n_stages, source=source))
 
 
 @lru_cache(maxsize=1)
@@ -576,6 +593,6 @@ def split_inert(vehicle: Vehicle | str | Path | None = None, n: int = 2, *,
     springs += [{"between": [inert[-1], "payload"], "isolator": True},
                 {"between": ["payload", "sub"], "freq_hz": pay.sub_freq_hz, "damping_ratio": pay.sub_damping_ratio}]
     table = {"masses": masses, "springs": springs, "thrust_at": "lower", "drag_at": inert[-1]}
-    chain = chain_from_dict(table, source=f"{veh.source} (Inert in {n})", n_stages=len(veh.stages),
-                            payload_kg=pay.mass_kg)
+    chain = chain_with_rocking(table, source=f"{veh.source} (Inert in {n})", n_stages=len(veh.stages),
+                               payload_kg=pay.mass_kg)
     return dataclasses.replace(veh, chain=chain, name=f"{veh.name}, Inert in {n}")

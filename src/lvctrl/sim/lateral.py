@@ -47,14 +47,13 @@ from ..flight.environment import Gust, gust_for
 from ..model.inertia import lateral_properties, lateral_properties_many
 from ..model.lateral import (
     LATERAL_INPUTS,
-    LATERAL_OUTPUTS,
     LateralChain,
     chain_arrays,
     chain_for_properties,
     check_lateral,
     lateral_plant_matrices_many,
 )
-from ..model.modes import MODE_LABELS, modes
+from ..model.modes import modes
 from ..model.vehicle import Vehicle
 from ..outputs import number
 from .axial import stage_change_map
@@ -103,11 +102,12 @@ class LateralModel(VibrationModel):
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
         check_lateral(vehicle)
+        self.n_plant = 2 * (vehicle.rocking.n_bodies - 1)
         super().__init__(design, vehicle,
                          controller_realization(design, axis="lateral", vehicle=vehicle)
                          if controller is None else None if controller is OPEN_LOOP else controller,
-                         LATERAL_OUTPUTS)
-        self._rec_rows = [LATERAL_OUTPUTS.index(n) for n in LATERAL_RECORD[:-1]]
+                         vehicle.rocking.output_names)
+        self._rec_rows = [vehicle.rocking.output_names.index(n) for n in LATERAL_RECORD[:-1]]
         self.gust = design_gust(design, vehicle) if gust is None else gust
         self.fairing_s = vehicle.fairing.jettison_s
 
@@ -172,8 +172,9 @@ class LateralModel(VibrationModel):
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
         """:func:`remap_rotations` between the chains just before and after the edge."""
-        z[:4], z[4:8] = remap_rotations(self.chain(before.t_s), self.chain(after.t_s),
-                                        after.stage_index != before.stage_index, z[:4], z[4:8])
+        h = self.n_plant // 2
+        z[:h], z[h:2 * h] = remap_rotations(self.chain(before.t_s), self.chain(after.t_s),
+                                            after.stage_index != before.stage_index, z[:h], z[h:2 * h])
 
 
 def lateral_model(design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
@@ -203,7 +204,7 @@ def _rocking_hz(freq_hz: float, damping_ratio: float, t_s: float, vehicle: Vehic
     """The payload's rocking mode on its ring at ``t_s`` (the gust's tuning)."""
     hist = modes([t_s], isolator_hz=freq_hz, damping_ratio=damping_ratio, vehicle=vehicle,
                  axis="lateral")
-    return float(hist.freq_hz[0, MODE_LABELS.index("isolator")])
+    return float(hist.freq_hz[0, hist.labels.index("isolator")])
 
 
 def actuator_headroom(axial_force_n: np.ndarray, limit_n: float | None) -> np.ndarray | None:
@@ -228,7 +229,7 @@ def remap_rotations(old: LateralChain, new: LateralChain, stage_changed: bool,
     rotation; the rigid pitch is then removed with the new inertias (``w^T Theta = 0``).
     """
     return stage_change_map(old.momentum_weights(), new.momentum_weights(), 0,
-                            1 if stage_changed else 0, q, v)
+                            1 if stage_changed else 0, q, v, new.layout)
 
 
 def fly_lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
@@ -307,11 +308,10 @@ def _floor(freq_hz: float, damping_ratio: float, span_s: tuple, vehicle: Vehicle
         if t0 < te < end:
             times |= {float(np.nextafter(te, 0)), te}
     times = np.array(sorted(times))
-    k = MODE_LABELS.index("isolator")
     out = []
     for axis in ("axial", "lateral"):
-        f = modes(times, isolator_hz=freq_hz, damping_ratio=damping_ratio, vehicle=vehicle,
-                  axis=axis).freq_hz[:, k]
+        hist = modes(times, isolator_hz=freq_hz, damping_ratio=damping_ratio, vehicle=vehicle, axis=axis)
+        f = hist.freq_hz[:, hist.labels.index("isolator")]
         i = int(np.argmin(f))
         out += [float(f[i]), float(times[i])]
     return FloorCheck(vehicle.lateral.gnc_floor_hz, *out)

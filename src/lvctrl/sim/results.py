@@ -150,8 +150,6 @@ class VerificationResult:
     #: the RMS of the accelerations and forces are the continuous signals' (the engine's
     #: exact hold integrals); False for a digital controller's loop: its samples'
     rms_continuous: bool = True
-    #: why the lateral axis was not flown though asked (an N-DoF vehicle), or None
-    lateral_note: str | None = None
     #: the shock-spectrum window asked for (``verify(srs_window=...)``) and the accelerations
     #: recorded densely over it and its lead-in: ``<component>`` and ``baseline_<component>``
     #: -> (t_s, g) at :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold
@@ -278,7 +276,6 @@ class VerificationResult:
             "points_per_hold": self.points_per_hold,
             "rms": "continuous" if self.rms_continuous else "mid-hold samples",
             **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
-            **({} if self.lateral_note is None else {"lateral_note": self.lateral_note}),
         }
 
     def report(self) -> str:
@@ -308,8 +305,6 @@ class VerificationResult:
             f"samples), actuator power RMS {self.actuator_power_rms_w:.2f} W")
         if self.lateral is not None:
             lines.append(self.lateral.report(self.span_s))
-        if self.lateral_note:
-            lines.append(f"lateral: {self.lateral_note}")
         return "\n".join(lines)
 
     @property

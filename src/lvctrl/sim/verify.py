@@ -13,7 +13,6 @@ starts at rest, as the thesis's Simulink integrators do (the ignition transient)
 from __future__ import annotations
 
 import collections
-import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -304,8 +303,6 @@ def verify(
     """
     veh = resolve_vehicle(vehicle)
     design = resolve_design(design, veh)
-    note = (NDOF_LATERAL_NOTE if lateral and not veh.axial_layout.lateral else None)
-    lateral = lateral and veh.axial_layout.lateral
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
@@ -325,10 +322,8 @@ def verify(
         if white_noise is not None or coupled or seed != 0:
             raise ValueError("seeds: given with seed, white_noise or coupled; allowed: seeds alone "
                              "(an iterable of integers >= 0)")
-        return [dataclasses.replace(r, lateral_note=note) for r in
-                _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, kw["points_per_hold"]), k0, k1, kw,
-                              ctrl, lat_ctrl, lateral,
-                              srs_window)]
+        return _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, kw["points_per_hold"]), k0, k1, kw,
+                             ctrl, lat_ctrl, lateral, srs_window)
     draws = noise_draws(k0, k1, seed, white_noise)
     digital = own is not None and getattr(own, "dt", 0.0) > 0  # its records are the hold's samples only
     kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
@@ -345,7 +340,7 @@ def verify(
     name = design.name if controller is None else flown_name(design, controller)
     result = verification_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
                                  flight, lat, name=name, srs_window=srs_window)
-    return dataclasses.replace(result, lateral_note=note)
+    return result
 
 
 def _axial_controllers(design: Design, veh: Vehicle, controller, feedback: str, computation_delay: bool):
@@ -420,11 +415,6 @@ def linearized_law(sys, feedback: str = "negative"):
 #: how many seeds :func:`verify` flies together with ``seeds=`` (the records of a chunk are
 #: in memory at once: about 6 MB per seed and run over 90 s)
 SEED_CHUNK = 32
-
-
-#: what :func:`verify` reports instead of the lateral axis on an N-DoF vehicle
-NDOF_LATERAL_NOTE = ("not flown: the vehicle's N-DoF [chain] gives no lengths and inertias per mass "
-                     "(the rocking model is the five components')")
 
 
 def baseline_records(vehicle: Vehicle) -> tuple:

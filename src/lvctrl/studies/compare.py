@@ -260,7 +260,6 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         raise ValueError("designs: got none; allowed: one or more design files (designs/*.toml)")
     span = check_span(span_s, veh)
     seeds = check_seeds(seeds, 1 + len({d.isolator for d in designs}) + len(designs), span)
-    lateral = lateral and veh.axial_layout.lateral  # an N-DoF [chain]: the axial axis only
     base = baseline_design(veh)
     twins = {}
     for d in designs:

@@ -126,10 +126,8 @@ def candidate_design(design: Design, values: dict, controller=None) -> Design:
 
 def lateral_verdict(design: Design, seeds, span_s, vehicle) -> tuple[bool, bool] | None:
     """(inside the fairing envelope on every seed, isolator above the GN&C floor) of
-    ``design``'s lateral run, or None for a vehicle without the rocking model."""
+    ``design``'s lateral run."""
     veh = resolve_vehicle(vehicle)
-    if not veh.axial_layout.lateral:
-        return None
     flights = run(Run(design, tuple(seeds), tuple(span_s), veh, lateral=True))
     return inside_envelope(flights, veh), bool(isolator_floor(design, span_s, veh).ok)
 
@@ -167,7 +165,7 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
     band = (shock or ShockBand()) if any(m in SRS_METRICS.values() for m in metrics) else None
     unstable = False
     for veh, mine in cases:
-        fly_lateral = bool(lateral and lateral_ok is None and veh.axial_layout.lateral)
+        fly_lateral = bool(lateral and lateral_ok is None)
         try:
             flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral, stop_saturated=True,
                               srs_window=None if band is None else tuple(band.window_s),
@@ -205,7 +203,7 @@ def _before_flight(cases, constraints: dict, span_s, floor: bool) -> tuple[dict,
     stats, violations, excess = {}, [], 0.0
     margins = [k for k in constraints if k in CONSTRAINT_MARGINS]
     for veh, mine in cases:
-        if floor and veh.axial_layout.lateral:
+        if floor:
             fl = isolator_floor(mine, span_s, veh)
             if not fl.ok:
                 low = min(fl.axial_min_hz, fl.lateral_min_hz)

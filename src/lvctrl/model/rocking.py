@@ -1,0 +1,304 @@
+r"""The rocking bodies of any vehicle: the lateral model's topology and geometry.
+
+The lateral model (:mod:`lvctrl.model.lateral`) treats the vehicle as rigid bodies hinged
+at their joints, each pitching by :math:`\Theta_b`, joined by rotational springs.  For the
+thesis's five components the bodies are Lower, Upper, Inert, Payload and the
+sub-component, their geometry from :mod:`lvctrl.model.inertia`.  For an N-DoF ``[chain]``
+the bodies are its launch-vehicle masses and its lumped payload masses (a payload given
+by its own axial matrices is one rigid body, ``payload``), joined by the chain's springs,
+which form a tree (:func:`lvctrl.model.structure.layout_from_spec` checks it): the body
+joined to the first mass through spring ``s`` is hinged at ``s``'s station.
+
+A point at height ``z`` on body ``b`` moves laterally by
+:math:`y = y_0 + \sum_{j} \Theta_j (h_{c(j)} - h_j) + \Theta_b (z - h_b)`, the sum over the
+bodies ``j`` on the path from the first body to ``b`` (``c(j)`` the next one on it, ``h_j``
+the hinge of ``j``; the first body's reference is its own centre): with the bodies in one
+chain it is the five-component formula of :mod:`lvctrl.model.lateral`.
+
+Each entry may give its geometry (m from the base of stage 1; each key one number or one per
+stage, as ``share``):
+
+* ``[[chain.masses]]``: ``station_m`` (the centre), ``pitch_inertia_kg_m2`` (about the
+  centre), or ``length_m`` and ``diameter_m`` (a solid cylinder of the mass's mass,
+  Eq. 17: :math:`m (3 r^2 + l^2) / 12`);
+* ``[[chain.springs]]``: ``station_m`` (the joint), ``radius_m`` (the ring whose axial
+  springs give the rotational one, :math:`r^2 k / 2`), or ``rotational_stiffness_n_m_rad``
+  with ``rotational_damping_n_m_s_rad``;
+* ``[chain] fairing_at``: the mass the payload-top clearance is measured from (default the
+  isolator's lower mass, the thesis's Inert).
+
+What is not given is a split of the component the mass takes a share of: the component's
+centre and its share of the component's inertia (so a component split into several masses
+keeps its mass, centre and inertia); a joint between two components at their joint of
+:class:`~lvctrl.model.inertia.LateralProperties`, within one component half-way between
+the two centres, the isolator at the interface ring; structure rings of the operating
+stage's radius; a payload mass called ``payload`` the ``[payload]`` cylinder, another one a
+point mass at the payload's centre hinged ``[lateral] sub_arm_m`` below it, rocking at
+its axial spring's frequency as the thesis's sub-component does.  :attr:`RockingLayout.defaults`
+says which defaults were taken.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..validation import FileFormatError
+from .structure import LATERAL_MASS_KEYS, LATERAL_SPRING_KEYS, LV_COMPONENTS, AxialLayout, ChainSpec
+
+__all__ = ["RockingLayout", "rocking_from_chain", "five_component_rocking"]
+
+
+@dataclass(frozen=True, eq=False)
+class RockingLayout:
+    """The rocking model's bodies and springs (see the module notes).
+
+    Attributes
+    ----------
+    layout : AxialLayout
+        The bodies as coordinates (all physical, ``rigid = 1``): springs, kinds, incidence,
+        the coordinate the angular-momentum constraint removes, the mode labels.
+    parent, hinge : tuple of int
+        Each body's parent and the spring joining them (-1 for the first body).
+    payload, fairing : int
+        The body on the isolator ring, and the body the payload-top clearance is measured from.
+    geometry : tuple of dict
+        Per body the lateral keys given (``station_m`` a tuple per stage).
+    joints : tuple of dict
+        Per spring the lateral keys given.
+    freq_hz, damping_ratio : tuple of float
+        Per spring: the rocking frequency and damping of a payload spring on a fixed parent
+        (NaN for the others).
+    defaults : tuple of str
+        The defaults taken, one line each.
+    five : bool
+        The thesis's five components (geometry straight from
+        :class:`~lvctrl.model.inertia.LateralProperties`).
+    """
+
+    layout: AxialLayout
+    parent: tuple
+    hinge: tuple
+    payload: int
+    fairing: int
+    geometry: tuple
+    joints: tuple
+    freq_hz: tuple
+    damping_ratio: tuple
+    defaults: tuple = ()
+    five: bool = False
+
+    @property
+    def bodies(self) -> tuple:
+        return self.layout.nodes
+
+    @property
+    def n_bodies(self) -> int:
+        return len(self.layout.nodes)
+
+    @property
+    def state_names(self) -> tuple:
+        """The lateral plant's states: the kept rotations and their rates."""
+        kept = [self.bodies[i] for i in self.layout.kept]
+        return tuple(f"theta_{c}_rad" for c in kept) + tuple(f"omega_{c}_rad_s" for c in kept)
+
+    @property
+    def output_names(self) -> tuple:
+        """The lateral plant's outputs (:data:`lvctrl.model.lateral.LATERAL_OUTPUTS` on the
+        thesis's five components)."""
+        b = self.bodies
+        return (tuple(f"theta_{c}_rad" for c in b) + tuple(f"omega_{c}_rad_s" for c in b)
+                + tuple(f"y_{c}_m" for c in b) + tuple(f"ay_{c}_m_s2" for c in b)
+                + ("ay_payload_g", "rocking_rad", "rocking_rate_rad_s", "payload_top_m", "payload_top_abs_m"))
+
+    def path(self, b: int) -> list:
+        """The bodies from the first one to ``b``, in order."""
+        out = [b]
+        while self.parent[out[-1]] >= 0:
+            out.append(self.parent[out[-1]])
+        return out[::-1]
+
+
+def _tree(layout: AxialLayout) -> tuple[tuple, tuple]:
+    """(parent, hinge spring) of each coordinate of a tree layout, from coordinate 0."""
+    n = layout.n_nodes
+    parent, hinge = [-2] * n, [-1] * n
+    parent[0] = -1
+    todo = [0]
+    g = layout.incidence
+    while todo:
+        a = todo.pop(0)
+        for s in np.flatnonzero(g[:, a]):
+            b = int(np.flatnonzero((g[s] != 0) & (np.arange(n) != a))[0])
+            if parent[b] == -2:
+                parent[b], hinge[b] = a, int(s)
+                todo.append(b)
+    return tuple(parent), tuple(hinge)
+
+
+def five_component_rocking(layout: AxialLayout, sub_freq_hz: float, sub_damping_ratio: float) -> RockingLayout:
+    """The thesis's five bodies (Lower, Upper, Inert, Payload, sub-component) in one chain."""
+    parent, hinge = _tree(layout)
+    n = layout.n_nodes
+    return RockingLayout(layout=layout, parent=parent, hinge=hinge, payload=3, fairing=2,
+                         geometry=({},) * n, joints=({},) * (n - 1),
+                         freq_hz=(math.nan, math.nan, math.nan, sub_freq_hz),
+                         damping_ratio=(math.nan, math.nan, math.nan, sub_damping_ratio), five=True)
+
+
+def _value(v, where: str, source: str, n_stages: int | None, *, positive: bool) -> tuple | float:
+    """One finite number (> 0 where asked), or with ``n_stages`` one per stage (a tuple)."""
+    vals = v if isinstance(v, list) and n_stages is not None else [v]
+    if n_stages is not None and isinstance(v, list) and len(v) != n_stages:
+        raise FileFormatError(source, where, f"got {len(v)} values; allowed: one number, or one per "
+                              f"stage ({n_stages})")
+    out = []
+    for x in vals:
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)) \
+                or (positive and x <= 0) or (not positive and x < 0):
+            raise FileFormatError(source, where, f"got {x!r}; allowed: a finite number "
+                                  + ("> 0" if positive else ">= 0") + (" (or one per stage)" if n_stages else ""))
+        out.append(float(x))
+    if n_stages is None:
+        return out[0]
+    return tuple(out) * (n_stages if len(out) == 1 else 1)
+
+
+def _entries(raw: list, keys: tuple, per_stage: set, positive: set, what: str, source: str,
+             n_stages: int) -> list:
+    out = []
+    for i, t in enumerate(raw):
+        got = {}
+        for k in keys:
+            if k in t:
+                got[k] = _value(t[k], f"[chain.{what}][{i}] {k}", source, n_stages if k in per_stage else None,
+                                positive=k in positive)
+        out.append(got)
+    return out
+
+
+def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str) -> RockingLayout:
+    """Check a ``[chain]`` section's lateral keys (``raw``, the parsed table) and build its
+    :class:`RockingLayout` on the checked ``spec``.
+
+    Raises
+    ------
+    FileFormatError
+        Naming the file and the entry: a station that is not a number per stage, an inertia
+        or a length <= 0, a cylinder given without its diameter, a rotation without inertia
+        (a point mass hinged at its own centre), a rotational damping without its stiffness.
+    """
+    lay = spec.layout
+    masses = _entries(raw.get("masses", []), LATERAL_MASS_KEYS, set(LATERAL_MASS_KEYS),
+                      {"pitch_inertia_kg_m2", "length_m", "diameter_m"}, "masses", source, n_stages)
+    springs = _entries(raw.get("springs", []), LATERAL_SPRING_KEYS, set(LATERAL_SPRING_KEYS),
+                       {"radius_m", "rotational_stiffness_n_m_rad"}, "springs", source, n_stages)
+    for i, g in enumerate(masses):
+        w = f"[chain.masses][{i}]"
+        if ("length_m" in g) != ("diameter_m" in g):
+            raise FileFormatError(source, w, "length_m and diameter_m go together (a solid cylinder); "
+                                  "allowed: both, or pitch_inertia_kg_m2")
+        if "pitch_inertia_kg_m2" in g and "length_m" in g:
+            raise FileFormatError(source, w, "give pitch_inertia_kg_m2 or length_m and diameter_m, not both")
+    for i, g in enumerate(springs):
+        if "rotational_damping_n_m_s_rad" in g and "rotational_stiffness_n_m_rad" not in g:
+            raise FileFormatError(source, f"[chain.springs][{i}]", "rotational_damping_n_m_s_rad needs "
+                                  "rotational_stiffness_n_m_rad")
+        if "rotational_stiffness_n_m_rad" in g and "radius_m" in g:
+            raise FileFormatError(source, f"[chain.springs][{i}]", "give radius_m or "
+                                  "rotational_stiffness_n_m_rad, not both")
+    pay = spec.payload
+    n_lump = len(spec.masses)
+    if pay is None:
+        body_lay = lay
+        spring_of = list(range(len(spec.springs)))
+    else:  # the payload's own (axial) matrices: one rigid body called payload
+        n = n_lump + 1
+        keep, ends = [], []
+        for s in range(len(spec.springs)):
+            row = lay.incidence[s]
+            a, b = (min(int(np.flatnonzero(row < 0)[0]), n_lump), min(int(np.flatnonzero(row > 0)[0]), n_lump))
+            if a != b:
+                keep.append(s)
+                ends.append((a, b))
+        g = np.zeros((len(keep), n))
+        for j, (a, b) in enumerate(ends):
+            g[j, a], g[j, b] = -1.0, 1.0
+        body_lay = replace(
+            lay, nodes=tuple(m.name for m in spec.masses) + ("payload",), component=lay.component[:n],
+            shares=lay.shares[:, :n], payload_mass=np.zeros((n, n)), rigid=np.ones(n),
+            springs=tuple(lay.springs[s] for s in keep), kinds=tuple(lay.kinds[s] for s in keep), incidence=g,
+            stiffness_n_m=lay.stiffness_n_m[keep], damping_n_s_m=lay.damping_n_s_m[keep],
+            isolator_nodes=(lay.isolator_nodes[0], n_lump), points=tuple(m.name for m in spec.masses) + ("payload",),
+            recovery=np.eye(n))
+        spring_of = keep
+    parent, hinge = _tree(body_lay)
+    nb = body_lay.n_nodes
+    geometry = [masses[i] if i < len(masses) else {} for i in range(nb)]
+    joints = [springs[s] if s < len(springs) else {} for s in spring_of]
+    freq, zeta = [], []
+    for j, s in enumerate(spring_of):
+        spec_s = spec.springs[s] if s < len(spec.springs) else None
+        if body_lay.kinds[j] != "payload" or spec_s is None:
+            freq.append(math.nan)
+            zeta.append(math.nan)
+            continue
+        child = int(np.flatnonzero(body_lay.incidence[j] > 0)[0])
+        m_c = body_lay.payload_mass[child, child] if pay is None else math.nan
+        if math.isfinite(spec_s.freq_hz):
+            freq.append(spec_s.freq_hz)
+            zeta.append(spec_s.damping_ratio)
+        else:
+            w = math.sqrt(spec_s.stiffness_n_m / m_c)
+            freq.append(w / (2 * math.pi))
+            zeta.append(spec_s.damping_n_s_m / (2 * m_c * w))
+    fairing_at = raw.get("fairing_at")
+    if fairing_at is None:
+        fairing = body_lay.isolator_nodes[0]
+    elif fairing_at in body_lay.nodes and body_lay.component[body_lay.nodes.index(fairing_at)] >= 0:
+        fairing = body_lay.nodes.index(fairing_at)
+    else:
+        lv = [c for c, k in zip(body_lay.nodes, body_lay.component) if k >= 0]
+        raise FileFormatError(source, "[chain] fairing_at", f"got {fairing_at!r}; allowed: a launch-vehicle "
+                              f"mass ({', '.join(lv)})")
+    defaults = _defaults(body_lay, geometry, joints, parent, hinge, spec)
+    return RockingLayout(layout=body_lay, parent=parent, hinge=hinge,
+                         payload=body_lay.isolator_nodes[1], fairing=fairing, geometry=tuple(geometry),
+                         joints=tuple(joints), freq_hz=tuple(freq), damping_ratio=tuple(zeta),
+                         defaults=tuple(defaults))
+
+
+def _defaults(lay: AxialLayout, geometry, joints, parent, hinge, spec: ChainSpec) -> list:
+    """One line per default taken (the module notes)."""
+    out = []
+    for b, name in enumerate(lay.nodes):
+        g = geometry[b]
+        comp = lay.component[b]
+        where = LV_COMPONENTS[comp] if comp >= 0 else "the payload"
+        if "station_m" not in g:
+            out.append(f"{name}: centre at {where}'s" + ("" if comp >= 0 or name == "payload" else " centre"))
+        if "pitch_inertia_kg_m2" not in g and "length_m" not in g:
+            what = (f"its share of {where}'s inertia" if comp >= 0 else
+                    "the [payload] cylinder" if name == "payload" else "none (a point mass)")
+            out.append(f"{name}: pitch inertia {what}")
+    for b in range(lay.n_nodes):
+        s = hinge[b]
+        if s < 0:
+            continue
+        j = joints[s]
+        if "station_m" not in j:
+            a = parent[b]
+            if lay.kinds[s] == "isolator":
+                where = "the interface ring"
+            elif lay.component[a] >= 0 and lay.component[b] >= 0 and lay.component[a] != lay.component[b]:
+                where = f"the {LV_COMPONENTS[lay.component[a]]}-{LV_COMPONENTS[lay.component[b]]} joint"
+            elif lay.kinds[s] == "payload":
+                where = "[lateral] sub_arm_m below its upper mass's centre"
+            else:
+                where = "half-way between the two centres"
+            out.append(f"spring {lay.springs[s]}: joint at {where}")
+        if lay.kinds[s] == "structure" and "radius_m" not in j and "rotational_stiffness_n_m_rad" not in j:
+            out.append(f"spring {lay.springs[s]}: a ring of the operating stage's radius")
+    return out

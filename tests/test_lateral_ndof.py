@@ -1,0 +1,172 @@
+"""The lateral (rocking) model on N-DoF ``[chain]`` vehicles (:mod:`lvctrl.model.rocking`):
+the thesis written as a five-mass chain against the five-component model, the rocking
+modes against an independent constrained eigen-solution, the shipped example's lateral
+verification, and the lateral keys' errors."""
+
+import copy
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+import lvctrl
+from lvctrl.cli import main
+from lvctrl.design.controllers import load_design
+from lvctrl.model.inertia import lateral_properties_many
+from lvctrl.model.lateral import body_arrays, lateral_chain
+from lvctrl.model.vehicle import load_vehicle, split_inert, vehicle_from_dict
+from lvctrl.validation import FileFormatError
+
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"
+THESIS = tomllib.loads((resources.files("lvctrl") / "data" / "thesis.toml").read_text())
+NDOF = tomllib.loads((resources.files("lvctrl") / "data" / "ndof_vehicle.toml").read_text())
+
+
+def _rel(a, b):
+    return np.max(np.abs(np.asarray(a) - np.asarray(b))) / max(np.max(np.abs(a)), 1e-300)
+
+
+@pytest.fixture(scope="module")
+def five():
+    # the thesis's five components as a [chain] (lvctrl.model.vehicle.split_inert with n = 1):
+    # no lateral keys, so every body takes its component's geometry
+    return split_inert(n=1)
+
+
+@pytest.mark.parametrize("reading", ["ring", "thesis"])
+def test_thesis_as_a_five_mass_chain_gives_the_five_component_lateral_plants(five, reading):
+    # acceptance: the lateral plants of the chain equal the five-component model's to 1e-12,
+    # before and after each separation and the fairing's jettison, hard mount and 29 Hz
+    for t in (0.0, 27.0, 81.4, 81.5, 100.0, 169.8, 170.0, 640.0):
+        for iso in (None, 29.0):
+            a = lvctrl.plant_at(t, isolator_hz=iso, axis="lateral", reading=reading)
+            b = lvctrl.plant_at(t, isolator_hz=iso, axis="lateral", reading=reading, vehicle=five)
+            assert a.output_labels == b.output_labels and a.state_labels == b.state_labels
+            for x, y in ((a.A, b.A), (a.B, b.B), (a.C, b.C), (a.D, b.D)):
+                assert _rel(x, y) <= 1e-12
+
+
+def test_thesis_as_a_five_mass_chain_gives_the_five_component_lateral_modes_and_verification(five):
+    t = np.arange(0.0, 200.0, 2.0)
+    m0 = lvctrl.modes(t, isolator_hz=29.0, axis="lateral")
+    m5 = lvctrl.modes(t, isolator_hz=29.0, axis="lateral", vehicle=five)
+    assert m5.labels == m0.labels == ("lv1", "lv2", "isolator", "sub")
+    assert _rel(m0.freq_hz, m5.freq_hz) <= 1e-12
+    d = load_design(str(DESIGNS / "pid_32hz_rocking.toml"))  # a lateral PID on the ring actuators
+    r0 = lvctrl.verify(d, span_s=(45.0, 60.0), seed=3)
+    r5 = lvctrl.verify(d, span_s=(45.0, 60.0), seed=3, vehicle=five)
+    s0, s5 = r0.lateral.summary(), r5.lateral.summary()
+    for key in ("peak_payload_top_m", "payload_top_rms_m", "peak_rocking_deg", "payload_lateral_rms_g",
+                "lateral_actuator_rms_n", "lateral_isolator_min_hz"):
+        assert s5[key] == pytest.approx(s0[key], rel=1e-12), key
+
+
+def _constrained_modes(veh, t, isolator_hz):
+    """Rocking frequencies from an independent formulation: every body free in the plane
+    (lateral translation y_b and pitch theta_b of its centre, mass m_b and inertia J_b), the
+    hinges as constraints y_a + theta_a (h - c_a) = y_b + theta_b (h - c_b) solved by
+    scipy.linalg.null_space, the rotational springs on theta_b - theta_a; the three zero
+    eigenvalue pairs (translation and pitch of the whole vehicle) dropped."""
+    rock = veh.rocking
+    chain = lateral_chain(t, isolator_hz=isolator_hz, vehicle=veh, reading="ring")
+    bodies = body_arrays(lateral_properties_many([t], veh), veh)
+    m, c, j, h = (bodies[k][0] for k in ("mass_kg", "centre_m", "own_kg_m2", "reference_m"))
+    n = m.size
+    rows = []
+    for b in range(1, n):
+        a = rock.parent[b]
+        row = np.zeros(2 * n)
+        row[2 * a], row[2 * a + 1] = 1.0, h[b] - c[a]
+        row[2 * b], row[2 * b + 1] = -1.0, -(h[b] - c[b])
+        rows.append(row)
+    null = scipy.linalg.null_space(np.array(rows))
+    mass = np.diag(np.ravel(np.column_stack([m, j])))
+    g = np.zeros((n - 1, 2 * n))
+    g[:, 1::2] = rock.layout.incidence
+    k = g.T @ np.diag(chain.stiffness_n_m) @ g
+    cd = g.T @ np.diag(chain.damping_n_s_m) @ g
+    mr, kr, cr = (null.T @ x @ null for x in (mass, k, cd))
+    q = null.shape[1]
+    a = np.block([[np.zeros((q, q)), np.eye(q)], [-np.linalg.solve(mr, kr), -np.linalg.solve(mr, cr)]])
+    lam = scipy.linalg.eigvals(a)
+    osc = lam[np.abs(lam) > 1e-6 * np.abs(lam).max()]
+    osc = osc[osc.imag > 0]
+    return np.sort(np.abs(osc)) / (2 * np.pi)
+
+
+@pytest.mark.parametrize("name", ["ndof", "split16"])
+def test_rocking_modes_equal_an_independent_constrained_eigensolution(name):
+    # acceptance: the chain's rocking modes (momentum-reduced, path kinematics) against
+    # scipy.linalg.eig of the planar bodies with the hinges as constraints, to 1e-8: the
+    # shipped example (a tree: the fairing on the interstage beside the upper stages, its own
+    # stations and cylinders) and a 20-body chain (Inert in 16)
+    veh = load_vehicle("ndof") if name == "ndof" else split_inert(n=16)
+    for t in (0.0, 60.0, 100.0, 170.0):
+        ref = _constrained_modes(veh, t, 32.0)
+        got = lvctrl.modes([t], isolator_hz=32.0, axis="lateral", vehicle=veh).sorted_freq_hz[0]
+        assert got.size == ref.size == veh.rocking.n_bodies - 1
+        assert _rel(ref, got) <= 1e-8
+
+
+def test_the_shipped_example_is_verified_laterally_from_the_command_line(capsys):
+    # acceptance: `lvctrl verify designs/pid_32hz.toml --vehicle ndof` prints the lateral section
+    assert main(["verify", str(DESIGNS / "pid_32hz.toml"), "--vehicle", "ndof", "--span", "40:60"]) == 0
+    out = capsys.readouterr().out
+    assert "fairing envelope: HOLDS" in out and "GN&C floor: HOLDS" in out
+    assert "lateral rocking min" in out
+
+
+def test_the_example_names_its_lateral_defaults_and_modes():
+    veh = load_vehicle("ndof")
+    assert veh.rocking.bodies == ("lower", "upper", "inert_low", "inert_high", "fairing", "payload")
+    assert veh.rocking.parent == (-1, 0, 1, 2, 2, 3)  # the fairing on inert_low, beside inert_high
+    assert veh.rocking.fairing == 4
+    # what the file gives is not a default; what it leaves out is
+    assert not any(line.startswith(("inert_low", "inert_high", "fairing:")) for line in veh.rocking.defaults)
+    assert "spring isolator: joint at the interface ring" in veh.rocking.defaults
+    hist = lvctrl.modes([30.0], isolator_hz=32.0, axis="lateral", vehicle=veh)
+    assert hist.labels == ("lv1", "lv2", "lv3", "lv4", "isolator")
+
+
+def _with(chain_edit, source="bad.toml"):
+    data = copy.deepcopy(NDOF)
+    data.pop("extends")
+    data = {**copy.deepcopy(THESIS), **data}
+    data["chain"]["payload_matrices"]["file"] = str(resources.files("lvctrl") / "data" / "ndof_payload.npz")
+    chain_edit(data["chain"])
+    return vehicle_from_dict(data, source)
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda c: c["masses"][2].update(station_m=[1.0, 2.0]),
+     r"bad\.toml: \[chain\.masses\]\[2\] station_m: got 2 values; allowed: one number, or one per stage \(4\)"),
+    (lambda c: c["masses"][3].update(station_m="high"), r"\[chain\.masses\]\[3\] station_m: got 'high'"),
+    (lambda c: c["masses"][4].pop("diameter_m"), r"\[chain\.masses\]\[4\]: length_m and diameter_m go together"),
+    (lambda c: c["masses"][4].update(pitch_inertia_kg_m2=-5.0), r"pitch_inertia_kg_m2: got -5.0; allowed: .*> 0"),
+    (lambda c: c["springs"][2].update(rotational_damping_n_m_s_rad=1.0),
+     r"\[chain\.springs\]\[2\]: rotational_damping_n_m_s_rad needs rotational_stiffness_n_m_rad"),
+    (lambda c: c.update(fairing_at="payload"), r"\[chain\] fairing_at: got 'payload'; allowed: a launch-vehicle"),
+])
+def test_bad_lateral_keys_name_the_file_and_entry(edit, match):
+    with pytest.raises(FileFormatError, match=match):
+        _with(edit)
+
+
+def test_a_rotation_without_inertia_is_refused_naming_the_mass():
+    # a lumped payload point mass hinged at its own centre has no rotational inertia
+    data = copy.deepcopy(THESIS)
+    data["chain"] = {
+        "masses": [{"name": "lower", "component": "lower"}, {"name": "upper", "component": "upper"},
+                   {"name": "inert", "component": "inert"}, {"name": "payload", "mass_kg": 1779.0},
+                   {"name": "box", "mass_kg": 1.0, "station_m": 22.9}],
+        "springs": [{"between": ["lower", "upper"], "stiffness_n_m": 4e8},
+                    {"between": ["upper", "inert"], "stiffness_n_m": 1e8},
+                    {"between": ["inert", "payload"], "isolator": True},
+                    {"between": ["payload", "box"], "freq_hz": 50.0, "station_m": 22.9}]}
+    veh = vehicle_from_dict(data, "pointmass.toml")
+    with pytest.raises(ValueError, match=r"pointmass\.toml: \[chain\.masses\] 'box': its rotation has no inertia"):
+        lvctrl.plant_at(10.0, vehicle=veh, axis="lateral")
+    assert lvctrl.plant_at(10.0, vehicle=veh).nstates == 8  # the axial model does not need it
