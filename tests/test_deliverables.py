@@ -48,6 +48,7 @@ def test_the_shipped_ndof_vehicle_extends_the_thesis_as_its_full_file_did(tmp_pa
     mine = tomllib.loads(short)
     full["name"], full["chain"] = mine["name"], mine["chain"]
     full["chain"]["payload_matrices"]["file"] = str(DATA / "ndof_payload.npz")
+    full["chain"]["payload_lateral"]["file"] = str(DATA / "ndof_payload_lateral.npz")
     a = lvctrl.load_vehicle("ndof")
     b = vehicle_from_dict(full, source=str(tmp_path / "full.toml"))
     assert a.name == b.name and a.stages == b.stages and a.environment == b.environment

@@ -16,7 +16,8 @@ import lvctrl
 from lvctrl.cli import main
 from lvctrl.design.controllers import load_design
 from lvctrl.model.inertia import lateral_properties_many
-from lvctrl.model.lateral import body_arrays, lateral_chain
+from lvctrl.model.lateral import LateralChain, body_arrays, lateral_chain
+from lvctrl.model.modes import chain_modes
 from lvctrl.model.vehicle import load_vehicle, split_inert, vehicle_from_dict
 from lvctrl.validation import FileFormatError
 
@@ -101,9 +102,10 @@ def _constrained_modes(veh, t, isolator_hz):
 def test_rocking_modes_equal_an_independent_constrained_eigensolution(name):
     # acceptance: the chain's rocking modes (momentum-reduced, path kinematics) against
     # scipy.linalg.eig of the planar bodies with the hinges as constraints, to 1e-8: the
-    # shipped example (a tree: the fairing on the interstage beside the upper stages, its own
-    # stations and cylinders) and a 20-body chain (Inert in 16)
-    veh = load_vehicle("ndof") if name == "ndof" else split_inert(n=16)
+    # shipped example's launch vehicle (a tree: the fairing on the interstage beside the upper
+    # stages, its own stations and cylinders; its payload the rigid [payload] cylinder here)
+    # and a 20-body chain (Inert in 16)
+    veh = _with(lambda c: c.pop("payload_lateral")) if name == "ndof" else split_inert(n=16)
     for t in (0.0, 60.0, 100.0, 170.0):
         ref = _constrained_modes(veh, t, 32.0)
         got = lvctrl.modes([t], isolator_hz=32.0, axis="lateral", vehicle=veh).sorted_freq_hz[0]
@@ -128,7 +130,7 @@ def test_the_example_names_its_lateral_defaults_and_modes():
     assert not any(line.startswith(("inert_low", "inert_high", "fairing:")) for line in veh.rocking.defaults)
     assert "spring isolator: joint at the interface ring" in veh.rocking.defaults
     hist = lvctrl.modes([30.0], isolator_hz=32.0, axis="lateral", vehicle=veh)
-    assert hist.labels == ("lv1", "lv2", "lv3", "lv4", "isolator")
+    assert hist.labels[:5] == ("lv1", "lv2", "lv3", "lv4", "isolator")
 
 
 def _with(chain_edit, source="bad.toml"):
@@ -136,6 +138,7 @@ def _with(chain_edit, source="bad.toml"):
     data.pop("extends")
     data = {**copy.deepcopy(THESIS), **data}
     data["chain"]["payload_matrices"]["file"] = str(resources.files("lvctrl") / "data" / "ndof_payload.npz")
+    data["chain"]["payload_lateral"]["file"] = str(resources.files("lvctrl") / "data" / "ndof_payload_lateral.npz")
     chain_edit(data["chain"])
     return vehicle_from_dict(data, source)
 
@@ -170,3 +173,174 @@ def test_a_rotation_without_inertia_is_refused_naming_the_mass():
     with pytest.raises(ValueError, match=r"pointmass\.toml: \[chain\.masses\] 'box': its rotation has no inertia"):
         lvctrl.plant_at(10.0, vehicle=veh, axis="lateral")
     assert lvctrl.plant_at(10.0, vehicle=veh).nstates == 8  # the axial model does not need it
+
+
+# -- a payload's own planar matrices (lvctrl.model.planar) ---------------------------------
+HEIGHTS = np.array([0.0, 1.0, 2.0])
+
+
+def _planar_physical():
+    """A planar beam payload: nodes at 0, 1, 2 m with (y, theta), two Euler-Bernoulli
+    elements (EI 1.5e7 N m^2), 700 / 879 / 201 kg and slice pitch inertias (1780 kg in all)."""
+    kg = np.array([700.0, 879.0, 201.0])
+    seg = np.array([0.5, 1.0, 0.5])
+    m = np.diag(np.ravel(np.column_stack([kg, kg * (3 * 0.65**2 + seg**2) / 12])))
+    k = np.zeros((6, 6))
+    for i in range(2):
+        c = 1.5e7
+        ke = c * np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], dtype=float)
+        k[2 * i:2 * i + 4, 2 * i:2 * i + 4] += ke
+    return m, k
+
+
+def _planar_cb(m, k):
+    """The same payload in Craig-Bampton form, computed here with scipy (constraint modes and
+    scipy.linalg.eigh's fixed-interface modes), every node's translation recovered."""
+    lam, phi = scipy.linalg.eigh(k[2:, 2:], m[2:, 2:])
+    t = np.zeros((6, 6))
+    t[:2, :2] = np.eye(2)
+    t[2:, :2] = -np.linalg.solve(k[2:, 2:], k[2:, :2])
+    t[2:, 2:] = phi
+    kcb = t.T @ k @ t
+    kcb[:2, :] = kcb[:, :2] = 0.0
+    return t.T @ m @ t, kcb, t[0::2]
+
+
+def _planar_vehicle(table, source="planar.toml"):
+    def edit(chain):
+        chain["payload_lateral"] = table
+    return _with(edit, source)
+
+
+@pytest.fixture(scope="module")
+def planar_pair():
+    m, k = _planar_physical()
+    phys = _planar_vehicle({"form": "physical", "mass": m.tolist(), "stiffness": k.tolist(),
+                            "heights_m": HEIGHTS.tolist(), "names": ["interface", "deck", "top"],
+                            "damping_ratio": 0.02, "top_point": "top"})
+    mcb, kcb, rec = _planar_cb(m, k)
+    cb = _planar_vehicle({"form": "craig-bampton", "mass": mcb.tolist(), "stiffness": kcb.tolist(),
+                          "recovery": rec.tolist(), "recovery_names": ["interface", "deck", "top"],
+                          "damping_ratio": 0.02, "top_point": "top", "top_height_m": 2.0,
+                          "mode_names": list(phys_modes(m, k))})
+    return phys, cb, (m, k)
+
+
+def phys_modes(m, k):
+    """The mode names lvctrl gives the physical form: the interior degree of freedom holding
+    most of the mode's kinetic energy."""
+    _, phi = scipy.linalg.eigh(k[2:, 2:], m[2:, 2:])
+    energy = phi * (m[2:, 2:] @ phi)
+    dofs = ["deck_lateral", "deck_pitch", "top_lateral", "top_pitch"]
+    return [dofs[int(np.argmax(energy[:, j]))] for j in range(4)]
+
+
+def _response(sys, outputs, freq_hz):
+    """The frequency response of the named outputs to every input (independent of the states'
+    coordinates)."""
+    rows = [sys.output_labels.index(o) for o in outputs]
+    out = []
+    for f in freq_hz:
+        s = 2j * np.pi * f
+        h = sys.C @ np.linalg.solve(s * np.eye(sys.nstates) - sys.A, sys.B) + sys.D
+        out.append(h[rows])
+    return np.array(out)
+
+
+def test_a_craig_bampton_payload_with_rotations_equals_its_physical_matrices(planar_pair):
+    # acceptance: the payload as physical (y, theta) matrices and the same payload as scipy's
+    # Craig-Bampton matrices give the same lateral modes and responses to 1e-9
+    phys, cb, _ = planar_pair
+    assert phys.rocking.layout.mode_labels == cb.rocking.layout.mode_labels
+    for t in (0.0, 60.0, 100.0, 170.0):
+        a = lvctrl.modes([t], isolator_hz=32.0, axis="lateral", vehicle=phys)
+        b = lvctrl.modes([t], isolator_hz=32.0, axis="lateral", vehicle=cb)
+        assert _rel(a.sorted_freq_hz, b.sorted_freq_hz) <= 1e-9
+        assert _rel(a.freq_hz, b.freq_hz) <= 1e-9  # the same labels on the same modes
+        pa = lvctrl.plant_at(t, isolator_hz=32.0, axis="lateral", vehicle=phys)
+        pb = lvctrl.plant_at(t, isolator_hz=32.0, axis="lateral", vehicle=cb)
+        outs = ["payload_top_m", "rocking_rad", "y_deck_m", "ay_top_m_s2", "ay_payload_g"]
+        freqs = [0.5, 5.0, 20.0, 60.0]
+        assert _rel(_response(pa, outs, freqs), _response(pb, outs, freqs)) <= 1e-9
+
+
+def test_planar_payload_modes_equal_the_constrained_physical_eigensolution(planar_pair):
+    # the whole vehicle with the payload's physical matrices assembled directly: every launch-
+    # vehicle body free in the plane, the payload's nodes with their own (y, theta), the hinges
+    # and the ring (the interface node's y on the body below it) as constraints, the rotational
+    # springs (the isolator between the ring's body and the interface rotation) and the
+    # payload's K; scipy.linalg.eig, the rigid pairs dropped; against lvctrl to 1e-8
+    phys, _, (mp, kp) = planar_pair
+    rock = phys.rocking
+    for t in (0.0, 100.0):
+        chain = lateral_chain(t, isolator_hz=32.0, vehicle=phys)
+        bodies = body_arrays(lateral_properties_many([t], phys), phys)
+        m, c, j, h = (bodies[k][0] for k in ("mass_kg", "centre_m", "own_kg_m2", "reference_m"))
+        nb, p = rock.n_bodies, rock.payload
+        lv = [b for b in range(nb) if b != p]
+        dof = 2 * len(lv) + 6
+        col = {b: 2 * i for i, b in enumerate(lv)}
+        col[p] = 2 * len(lv)  # the payload's interface node (y, theta), then its other nodes
+        mass = np.zeros((dof, dof))
+        for b in lv:
+            mass[col[b], col[b]], mass[col[b] + 1, col[b] + 1] = m[b], j[b]
+        mass[col[p]:, col[p]:] = mp
+        k = np.zeros((dof, dof))
+        k[col[p]:, col[p]:] = kp
+        for s in range(nb - 1):  # the body springs on the rotations (the isolator's on theta_b)
+            g = np.zeros(dof)
+            a_, b_ = (int(np.flatnonzero(rock.layout.incidence[s][:nb] < 0)[0]),
+                      int(np.flatnonzero(rock.layout.incidence[s][:nb] > 0)[0]))
+            g[col[a_] + 1], g[col[b_] + 1] = -1.0, 1.0
+            k += chain.stiffness_n_m[s] * np.outer(g, g)
+        rows = []
+        for b in range(1, nb):
+            a_ = rock.parent[b]
+            row = np.zeros(dof)
+            row[col[a_]], row[col[a_] + 1] = 1.0, h[b] - c[a_]
+            row[col[b]] = -1.0
+            if b != p:  # a body's centre; the payload's interface node sits at the hinge itself
+                row[col[b] + 1] = -(h[b] - c[b])
+            rows.append(row)
+        null = scipy.linalg.null_space(np.array(rows))
+        mr, kr = null.T @ mass @ null, null.T @ k @ null
+        lam = np.sort(np.sqrt(np.abs(scipy.linalg.eigh(kr, mr, eigvals_only=True))))
+        ref = lam[lam > 1e-6 * lam.max()] / (2 * np.pi)
+        # undamped on both sides: lvctrl's chain with its dampers removed
+        free = LateralChain(chain.inertia_matrix, chain.stiffness_n_m, 0 * chain.damping_n_s_m, chain.forcing,
+                            chain.outputs, chain.reading, chain.rocking)
+        got, _, _ = chain_modes(free)
+        assert got.size == ref.size == dof - 2 - (nb - 1)
+        assert _rel(ref, np.sort(got)) <= 1e-8
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda t: t["mass"][1].__setitem__(1, 0.0), r"planar\.toml: \[chain\.payload_lateral\]: mass: the rotational "
+                                                 r"block \(every theta\) is not positive definite"),
+    (lambda t: t.update(heights_m=[0.0, 1.0]), r"\[chain\.payload_lateral\]: heights_m: got \[0\.0, 1\.0\]; "
+                                               r"allowed: 3 heights"),
+    (lambda t: t["stiffness"][0].__setitem__(0, 1e9), r"stiffness: K R = .* allowed: 0 \(a free payload\)"),
+    (lambda t: t.update(top_point="nose"),
+     r"top_point: got 'nose'; allowed: a recovered point \(interface, deck, top\)"),
+    (lambda t: t["mass"][0].__setitem__(0, 800.0),  # 1880 kg: not the 1780 kg the trajectory flies
+     r"\[chain\.payload_lateral\] mass: the translational mass M\[0, 0\] is 1880 kg"),
+])
+def test_bad_planar_payloads_name_the_file_and_entry(edit, match):
+    m, k = _planar_physical()
+    table = {"form": "physical", "mass": m.tolist(), "stiffness": k.tolist(), "heights_m": HEIGHTS.tolist(),
+             "names": ["interface", "deck", "top"], "top_point": "top"}
+    edit(table)
+    with pytest.raises(FileFormatError, match=match):
+        _planar_vehicle(table)
+
+
+def test_the_shipped_example_flies_its_planar_payload():
+    veh = load_vehicle("ndof")
+    assert veh.rocking.planar is not None and veh.rocking.planar.points == ("interface", "deck", "top")
+    hist = lvctrl.modes([30.0], isolator_hz=32.0, axis="lateral", vehicle=veh)
+    assert hist.labels[:5] == ("lv1", "lv2", "lv3", "lv4", "isolator")
+    assert set(hist.labels[5:]) == {"top_lateral", "deck_lateral", "deck_pitch", "top_pitch"}
+    sys = lvctrl.plant_at(30.0, isolator_hz=32.0, axis="lateral", vehicle=veh)
+    assert "ay_top_m_s2" in sys.output_labels and "q_lq1" in sys.state_labels
+    with pytest.raises(ValueError, match="allowed: 'ring'"):
+        lvctrl.plant_at(30.0, axis="lateral", vehicle=veh, reading="thesis")

@@ -168,6 +168,7 @@ def test_shipped_example_payload_is_its_physical_model():
     data = tomllib.loads((resources.files("lvctrl") / "data" / "ndof_vehicle.toml").read_text())
     chain = data["chain"]
     chain.pop("payload_matrices")
+    chain.pop("payload_lateral")  # the axial structure only
     # the same payload as lumped masses and springs: primary, deck, sub-component
     chain["masses"] += [{"name": "payload", "mass_kg": 1500.0}, {"name": "deck", "mass_kg": 279.0},
                         {"name": "sub", "mass_kg": 1.0}]

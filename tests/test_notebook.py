@@ -16,7 +16,7 @@ NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
     # designer result's five (PSD, spectrogram, transmission, history, lateral)
     ("design_controller.ipynb", ["nb_pid_32hz.toml", "nb_ppf_32hz.toml"], 10),
     # the modes over the flight, the comparison, the verification's five
-    ("ndof_vehicle.ipynb", ["nb_ndof_passive_8hz.toml"], 6),
+    ("ndof_vehicle.ipynb", ["nb_ndof_passive_18hz.toml"], 6),
 ])
 def test_notebook_executes(tmp_path, monkeypatch, name, written, figures):
     monkeypatch.setenv("LVCTRL_NOTEBOOK_OUT", str(tmp_path))

@@ -8,6 +8,16 @@ fixed-interface modes (the interface held) are mass-normalised, the constraint m
 rigid translation, and the recovery rows give the deck's and the sub-component's physical
 motion from the Craig-Bampton coordinates: ``x = [1, 0; 1, Phi] [x_b; q]``.
 
+Laterally (``src/lvctrl/data/ndof_payload_lateral.npz``, ``[chain.payload_lateral]``) the same
+payload is a planar beam: nodes at the interface, the deck's height (1.0 m) and the top
+(2.0 m), each with a lateral translation and a pitch rotation, joined by two Euler-Bernoulli
+beam elements (EI = 1.5e7 N m^2: the cantilever's first mode 19.9 Hz), the
+1500 kg primary structure lumped 700 / 600 / 200 kg over the nodes with the deck's 279 kg at
+1.0 m and the 1 kg sub-component at the top; each node's pitch inertia that of its slice of a
+1.3 m-diameter cylinder.  Written in Craig-Bampton form (constraint modes and fixed-interface
+modes, every one kept) with every node recovered; each mode is named after the degree of
+freedom holding most of its kinetic energy (``deck_lateral``, ``top_pitch``, ...).
+
 Run from the repository root: ``python tools/make_example_payload.py``.
 """
 
@@ -36,6 +46,52 @@ def craig_bampton(m, k):
     return t.T @ m @ t, t.T @ k @ t, t[1:]
 
 
+HEIGHTS_M = np.array([0.0, 1.0, 2.0])
+NODE_KG = np.array([700.0, 600.0 + M_DECK, 200.0 + M_SUB])
+EI_N_M2 = 1.5e7
+RADIUS_M = 0.65
+
+
+def planar():
+    """Mass and stiffness over ``[y_0, theta_0, y_1, theta_1, y_2, theta_2]`` of the beam."""
+    n = HEIGHTS_M.size
+    m = np.zeros((2 * n, 2 * n))
+    slices = np.diff(HEIGHTS_M)
+    seg = np.r_[slices[0] / 2, (slices[:-1] + slices[1:]) / 2, slices[-1] / 2]
+    for i in range(n):
+        m[2 * i, 2 * i] = NODE_KG[i]
+        m[2 * i + 1, 2 * i + 1] = NODE_KG[i] * (3 * RADIUS_M**2 + seg[i] ** 2) / 12
+    k = np.zeros((2 * n, 2 * n))
+    for i, length in enumerate(slices):
+        c = EI_N_M2 / length**3
+        ke = c * np.array([[12, 6 * length, -12, 6 * length],
+                           [6 * length, 4 * length**2, -6 * length, 2 * length**2],
+                           [-12, -6 * length, 12, -6 * length],
+                           [6 * length, 2 * length**2, -6 * length, 4 * length**2]])
+        k[2 * i:2 * i + 4, 2 * i:2 * i + 4] += ke
+    return m, k
+
+
+def planar_craig_bampton(m, k):
+    """(M_cb, K_cb, recovery of every node's translation) with the interface's (y, theta) first."""
+    k_ii, k_ib = k[2:, 2:], k[2:, :2]
+    lam, phi = scipy.linalg.eigh(k_ii, m[2:, 2:])
+    t = np.zeros(m.shape)
+    t[:2, :2] = np.eye(2)
+    t[2:, :2] = -np.linalg.solve(k_ii, k_ib)
+    t[2:, 2:] = phi
+    return t.T @ m @ t, t.T @ k @ t, t[0::2]
+
+
+def mode_names(m, k):
+    """Each fixed-interface mode after the interior degree of freedom with most of its kinetic
+    energy (``phi * (M phi)``)."""
+    lam, phi = scipy.linalg.eigh(k[2:, 2:], m[2:, 2:])
+    dofs = [f"{node}_{kind}" for node in ("deck", "top") for kind in ("lateral", "pitch")]
+    energy = phi * (m[2:, 2:] @ phi)
+    return [dofs[int(np.argmax(energy[:, j]))] for j in range(lam.size)]
+
+
 if __name__ == "__main__":
     m, k = physical()
     m_cb, k_cb, rec = craig_bampton(m, k)
@@ -44,3 +100,11 @@ if __name__ == "__main__":
              recovery_names=np.array(["deck", "sub"]), damping_ratio=np.array([0.02, 0.01]),
              mode_names=np.array(["deck", "sub"]))
     print("fixed-interface modes, Hz:", np.sqrt(np.diag(k_cb)[1:]) / 2 / np.pi)
+    m, k = planar()
+    m_cb, k_cb, rec = planar_craig_bampton(m, k)
+    k_cb[:2, :] = k_cb[:, :2] = 0.0  # zero to rounding: the rigid motions store no energy
+    np.savez("src/lvctrl/data/ndof_payload_lateral.npz", mass=m_cb, stiffness=k_cb, recovery=rec,
+             recovery_names=np.array(["interface", "deck", "top"]), damping_ratio=np.array([0.02, 0.02, 0.02, 0.02]),
+             mode_names=np.array(mode_names(m, k)))
+    print("lateral fixed-interface modes, Hz:", np.sqrt(np.clip(np.diag(k_cb)[2:], 0, None)) / 2 / np.pi,
+          mode_names(m, k))

@@ -60,10 +60,11 @@ def _cmd_modes(args) -> int:
               f"damping ratio {hist.isolator_damping_ratio:g}")
     if args.crossings:
         rows = hist.crossings()
-        print(f"{'t_s':>9}  {'mode':<9} {'dir':<5} {'crosses':<14} {'at_hz':>7}  note")
+        wm = max([9] + [len(m) for m in hist.labels])
+        print(f"{'t_s':>9}  {'mode':<{wm}} {'dir':<5} {'crosses':<14} {'at_hz':>7}  note")
         for c in rows:
             note = "across a mass step (staging/jettison)" if c.at_event else ""
-            print(f"{c.t_s:9.2f}  {c.mode:<9} {c.direction:<5} {c.target:<14} {c.target_hz:7.2f}  {note}")
+            print(f"{c.t_s:9.2f}  {c.mode:<{wm}} {c.direction:<5} {c.target:<14} {c.target_hz:7.2f}  {note}")
         if not rows:
             print("(no crossings in the span)")
     else:

@@ -445,9 +445,10 @@ def design_report(design: Design, vehicle=None) -> str:
                  + (("stable" if worst < 0 else "stable (a pole on the boundary within rounding: an "
                      "integrator the plant cancels)") if stable else f"UNSTABLE (a pole at Re = {worst:.4g} 1/s)")
                  + (" (the sampled loop's poles z shown as ln z / dt)" if dt else ""))
-    lines.append(f"{'mode':<9} {'freq_hz':>9} {'damping':>9}")
-    lines += [f"{r.label:<9} {r.freq_hz:9.3f} {r.damping_ratio:9.4f}"
-              for r in pole_table(d, vehicle=vehicle, controller=ctrl)]
+    table = pole_table(d, vehicle=vehicle, controller=ctrl)
+    wl = max([9] + [len(r.label) for r in table])
+    lines.append(f"{'mode':<{wl}} {'freq_hz':>9} {'damping':>9}")
+    lines += [f"{r.label:<{wl}} {r.freq_hz:9.3f} {r.damping_ratio:9.4f}" for r in table]
     if ctrl is not None:
         lines.append("margins (the loop broken at the actuator"
                      + (", on the plant sampled at the controller's period" if dt else "") + "): "
@@ -485,13 +486,14 @@ def robustness_report(design: Design, rows: list[RobustnessRow], vehicle=None) -
     """The table ``lvctrl design --robust`` prints for :func:`robustness`'s rows (a column per
     mode label of ``vehicle``, the one they were computed on)."""
     labels = resolve_vehicle(vehicle).axial_layout.mode_labels
+    width = [max(10, len(m) + 2) for m in labels]  # aligned whatever the labels' lengths
     lateral = bool(rows) and rows[0].lateral is not None
     lines = ["", f"frozen-time robustness, controller fixed at its {design.design_time_s:g} s design",
-             f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(f"{'z_' + m:>10}" for m in labels)
+             f"{'t_s':>6} {'stable':>6} {'min_zeta':>9} " + " ".join(f"{'z_' + m:>{w}}" for m, w in zip(labels, width))
              + f" {'gm_db':>8} {'pm_deg':>8}" + (f" {'rock_hz':>8} {'z_rock':>7}" if lateral else "")
              + "  flag"]
     for r in rows:
-        z = " ".join(f"{number(r.mode_damping.get(m), '.4f', '-'):>10}" for m in labels)
+        z = " ".join(f"{number(r.mode_damping.get(m), '.4f', '-'):>{w}}" for m, w in zip(labels, width))
         rock = (f" {r.lateral['rocking_closed_hz']:8.3f} {r.lateral['rocking_closed_zeta']:7.4f}"
                 if lateral else "")
         # an infinite margin: no crossover in the model's band

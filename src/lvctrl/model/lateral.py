@@ -161,7 +161,7 @@ class LateralChain:
     def __post_init__(self):
         if self.rocking is None:
             object.__setattr__(self, "rocking", FIVE_ROCKING)
-        n = self.rocking.n_bodies
+        n = self.rocking.layout.n_nodes
         for name, shape in (("inertia_matrix", (n, n)), ("stiffness_n_m", (n - 1,)),
                             ("damping_n_s_m", (n - 1,)), ("forcing", (n, len(LATERAL_INPUTS)))):
             arr = np.asarray(getattr(self, name), dtype=float)
@@ -191,8 +191,9 @@ class LateralChain:
         return self.layout.spring_matrix(self.damping_n_s_m)
 
     def momentum_weights(self) -> np.ndarray:
-        """w = M 1: the angular momentum about the CM is w^T dTheta/dt."""
-        return self.inertia_matrix.sum(axis=1)
+        """w = M r: the angular momentum about the CM is w^T dTheta/dt (``r = 1`` on the
+        rotations, 0 on a planar payload's modal coordinates)."""
+        return self.layout.weights(self.inertia_matrix)
 
     def reduction_matrix(self) -> np.ndarray:
         """T (N x N-1): rotations from the kept ones, eliminating Upper's (the thesis's Theta_U)."""
@@ -235,6 +236,51 @@ def _ring_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: 
         return _point_rows(rock, b, z, h) - corr
 
     return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement
+
+
+def _planar_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: np.ndarray, h: np.ndarray):
+    r""":func:`_ring_matrices` with a payload given by its planar Craig-Bampton matrices
+    (:mod:`lvctrl.model.planar`): the full coordinates ``Z = (y_0, Theta, q)``, the payload's
+    ``[y_b, theta_b, q] = S Z`` (``y_b`` the ring's lateral motion, ``theta_b`` its rotation),
+
+    .. math:: M_Z = \sum_b m_b a_b a_b^T + J_b e_b e_b^T + S^T M_{cb} S,
+
+    the launch-vehicle bodies' centres ``a_b = (1, rows)``; ``y_0`` is solved from the zero
+    linear momentum (``M_Z[0] Z = 0``) as for lumped bodies.  Returns the inertia matrices
+    (E, N, N), the displacement of a point on a body, and of a recovered payload point from
+    its row over ``[y_b, theta_b, q]``."""
+    planar, p, nb = rock.planar, rock.payload, rock.n_bodies
+    n = rock.layout.n_nodes
+    e = m.shape[0]
+    az = np.zeros((e, nb, 1 + n))
+    az[:, :, 0] = 1.0
+    for i in range(nb):
+        az[:, i, 1:nb + 1] = _point_rows(rock, i, centre[:, i], h)
+    w = m.copy()
+    w[:, p] = 0.0  # the payload's mass acts through its own matrices
+    s = np.zeros((e, 2 + n - nb, 1 + n))
+    s[:, 0, 0] = 1.0
+    s[:, 0, 1:nb + 1] = _point_rows(rock, p, h[:, p], h)
+    s[:, 1, 1 + p] = 1.0
+    s[:, 2:, 1 + nb:] = np.eye(n - nb)
+    mz = np.einsum("ei,eia,eib->eab", w, az, az) + np.swapaxes(s, 1, 2) @ planar.mass @ s
+    j = np.zeros((e, 1 + n))
+    j[:, 1:nb + 1] = own
+    j[:, 1 + p] = 0.0
+    mz = mz + j[:, :, None] * np.eye(1 + n)
+    corr = mz[:, 0, 1:] / mz[:, :1, 0]
+    inertia = mz[:, 1:, 1:] - mz[:, 1:, 0, None] * corr[:, None, :]
+
+    def displacement(b: int, z: np.ndarray) -> np.ndarray:
+        rows = np.zeros((e, n))
+        rows[:, :nb] = _point_rows(rock, b, z, h)
+        return rows - corr
+
+    def recovered(row: np.ndarray) -> np.ndarray:
+        rz = np.asarray(row, dtype=float) @ s
+        return rz[:, 1:] - rz[:, :1] * corr
+
+    return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement, recovered
 
 
 def check_lateral(vehicle: Vehicle) -> None:
@@ -310,6 +356,7 @@ def body_arrays(props: LateralProperties, vehicle: Vehicle) -> dict:
     lay = rock.layout
     e, n = props.mass_kg.shape[0], rock.n_bodies
     stage = np.asarray(props.stage_index, dtype=int).reshape(e)
+    planar = rock.planar
     pay = vehicle.payload
     mass, centre, own = np.zeros((e, n)), np.zeros((e, n)), np.zeros((e, n))
     for b in range(n):
@@ -319,6 +366,9 @@ def body_arrays(props: LateralProperties, vehicle: Vehicle) -> dict:
             mass[:, b] = share * props.mass_kg[:, c]
             own[:, b] = share * props.inertia_kg_m2[:, c]
             centre[:, b] = props.cm_m[:, c]
+        elif planar is not None:  # the payload's matrices carry its inertia (_planar_matrices)
+            mass[:, b] = planar.mass_kg
+            centre[:, b] = props.joint_m[:, 2] + planar.mass[0, 1] / planar.mass[0, 0]
         else:
             mass[:, b] = lay.isolator_mass_kg if vehicle.chain.payload is not None else lay.payload_mass[b, b]
             centre[:, b] = props.cm_m[:, 3]
@@ -401,19 +451,35 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
     if reading not in LATERAL_READINGS:
         raise ValueError(f"reading: got {reading!r}; allowed: {', '.join(map(repr, LATERAL_READINGS))}")
     rock = vehicle.rocking
+    planar = rock.planar
+    if planar is not None and reading != "ring":
+        raise ValueError(f"reading: got {reading!r} on {vehicle.source}, whose payload has its own planar "
+                         "matrices ([chain.payload_lateral]); allowed: 'ring' (the hinged bodies)")
     bodies = body_arrays(props, vehicle)
     m, cm, h = bodies["mass_kg"], bodies["centre_m"], bodies["reference_m"]
-    e, n = m.shape
+    e, n = m.shape[0], rock.layout.n_nodes
     p, f, lo = rock.payload, rock.fairing, rock.layout.isolator_nodes[0]
     tb = rock.layout.thrust_node
     z_g = (m * cm).sum(axis=1) / m.sum(axis=1) if not rock.five else props.vehicle_cm_m
     r_i = props.interface_radius_m
     z_if = h[:, p]
-    z_top = (props.payload_top_m if "station_m" not in rock.joints[rock.hinge[p]]
-             else z_if + vehicle.payload.length_m)
+    z_top = (z_if + planar.top_height_m if planar is not None else
+             props.payload_top_m if "station_m" not in rock.joints[rock.hinge[p]] else z_if + vehicle.payload.length_m)
     z_n = props.nozzle_m
     top = np.zeros((e, n))
-    if reading == "ring":
+    if planar is not None:
+        inertia, disp, recovered = _planar_matrices(rock, m, cm, bodies["own_kg_m2"], h)
+        i_hinge = bodies["own_kg_m2"] + m * (cm - h) ** 2
+        couple = 2 * r_i
+        rows = {f"y_{c}_m": disp(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
+        rows["y_payload_m"] = recovered(planar.mass[0] / planar.mass[0, 0])  # its centre of mass
+        rows.update({f"y_{c}_m": recovered(r) for c, r in zip(planar.points, planar.recovery)})
+        rows["payload_top_abs_m"] = recovered(planar.top)
+        rows["payload_top_m"] = rows["payload_top_abs_m"] - disp(f, z_top)
+
+        def force_at(b: int, z: np.ndarray) -> np.ndarray:
+            return disp(b, z)
+    elif reading == "ring":
         inertia, disp = _ring_matrices(rock, m, cm, bodies["own_kg_m2"], h)
         if rock.five:
             i_hinge = np.zeros((e, n))
@@ -471,7 +537,7 @@ def _no_inertia(vehicle: Vehicle, inertia: np.ndarray) -> str:
     k = int(np.flatnonzero(np.linalg.eigvalsh(inertia)[:, 0] <= 0)[0])
     vec = np.linalg.eigh(inertia[k])[1][:, 0]
     b = int(np.argmax(np.abs(vec)))
-    name = vehicle.rocking.bodies[b]
+    name = vehicle.rocking.layout.nodes[b]
     return (f"{vehicle.source}: [chain.masses] {name!r}: its rotation has no inertia (a point mass hinged "
             "at its own centre); allowed: pitch_inertia_kg_m2 > 0, length_m and diameter_m, or a joint "
             "station away from its centre")
@@ -493,7 +559,7 @@ def lateral_plant_matrices_many(chains: dict, g0_m_s2: float = 9.81) -> tuple[np
     inertia = chains["inertia_matrix"]
     e, n = inertia.shape[:2]
     h = n - 1
-    t = reduction(inertia.sum(axis=2), lay.eliminate)  # the momentum weights M 1
+    t = reduction(lay.weights(inertia), lay.eliminate)  # the momentum weights M r
     tt = np.swapaxes(t, 1, 2)
     mr = tt @ inertia @ t
     kr = tt @ lay.spring_matrix(chains["stiffness_n_m"]) @ t
@@ -510,7 +576,7 @@ def lateral_plant_matrices_many(chains: dict, g0_m_s2: float = 9.81) -> tuple[np
     pos = np.concatenate([t, zero], axis=2)
     vel = np.concatenate([zero, t], axis=2)
     acc_c, acc_d = t @ a[:, h:], t @ b[:, h:]
-    disp = np.stack([chains["outputs"][f"y_{c}_m"] for c in rock.bodies], axis=1)
+    disp = np.stack([chains["outputs"][f"y_{c}_m"] for c in rock.points], axis=1)
     p = rock.payload
     rock_row = np.zeros(n)
     rock_row[p], rock_row[rock.parent[p]] = 1.0, -1.0
@@ -518,9 +584,9 @@ def lateral_plant_matrices_many(chains: dict, g0_m_s2: float = 9.81) -> tuple[np
     extra_c = [(disp[:, p, None, :] @ acc_c) / g0_m_s2, rock_row @ pos, rock_row @ vel,
                out["payload_top_m"][:, None, :] @ pos, out["payload_top_abs_m"][:, None, :] @ pos]
     extra_c = [x.reshape(e, 1, 2 * h) for x in extra_c]
-    none = np.zeros((e, n, m_in))
+    none, none_p = np.zeros((e, n, m_in)), np.zeros((e, len(rock.points), m_in))
     c = np.concatenate([pos, vel, disp @ pos, disp @ acc_c] + extra_c, axis=1)
-    d = np.concatenate([none, none, none, disp @ acc_d, (disp[:, p, None, :] @ acc_d) / g0_m_s2,
+    d = np.concatenate([none, none, none_p, disp @ acc_d, (disp[:, p, None, :] @ acc_d) / g0_m_s2,
                         np.zeros((e, 4, m_in))], axis=1)
     return a, b, c, d
 

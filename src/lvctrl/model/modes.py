@@ -294,11 +294,13 @@ class ModeHistory:
                             *(f"{z:.6g}" for z in self.damping_ratio[k])])
 
     def table(self) -> str:
-        """A fixed-width text table of the tracked frequencies."""
-        head = f"{'t_s':>8} " + " ".join(f"{m + '_hz':>12}" for m in self.labels)
+        """A fixed-width text table of the tracked frequencies (each column as wide as its
+        label, at least 12 characters)."""
+        width = [max(12, len(m) + 3) for m in self.labels]
+        head = f"{'t_s':>8} " + " ".join(f"{m + '_hz':>{w}}" for m, w in zip(self.labels, width))
         rows = [head, "-" * len(head)]
         for k, t in enumerate(self.t_s):
-            rows.append(f"{t:8.2f} " + " ".join(f"{f:12.4f}" for f in self.freq_hz[k]))
+            rows.append(f"{t:8.2f} " + " ".join(f"{f:{w}.4f}" for f, w in zip(self.freq_hz[k], width)))
         return "\n".join(rows)
 
     def plot(self, path: str | Path | None = None):

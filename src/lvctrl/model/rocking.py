@@ -36,16 +36,25 @@ stage's radius; a payload mass called ``payload`` the ``[payload]`` cylinder, an
 point mass at the payload's centre hinged ``[lateral] sub_arm_m`` below it, rocking at
 its axial spring's frequency as the thesis's sub-component does.  :attr:`RockingLayout.defaults`
 says which defaults were taken.
+
+>>> from lvctrl.model.vehicle import load_vehicle
+>>> r = load_vehicle("ndof").rocking
+>>> r.bodies, r.parent  # the fairing hinged to inert_low beside inert_high
+(('lower', 'upper', 'inert_low', 'inert_high', 'fairing', 'payload'), (-1, 0, 1, 2, 2, 3))
+>>> r.planar.points
+('interface', 'deck', 'top')
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
 from ..validation import FileFormatError
+from .planar import LateralPayload, lateral_payload_table
 from .structure import LATERAL_MASS_KEYS, LATERAL_SPRING_KEYS, LV_COMPONENTS, AxialLayout, ChainSpec
 
 __all__ = ["RockingLayout", "rocking_from_chain", "five_component_rocking"]
@@ -76,6 +85,9 @@ class RockingLayout:
     five : bool
         The thesis's five components (geometry straight from
         :class:`~lvctrl.model.inertia.LateralProperties`).
+    planar : LateralPayload or None
+        The payload's own planar matrices (:mod:`lvctrl.model.planar`): its fixed-interface
+        modal coordinates follow the bodies in ``layout`` (``rigid = 0`` there).
     """
 
     layout: AxialLayout
@@ -89,28 +101,42 @@ class RockingLayout:
     damping_ratio: tuple
     defaults: tuple = ()
     five: bool = False
-
-    @property
-    def bodies(self) -> tuple:
-        return self.layout.nodes
+    planar: LateralPayload | None = None
 
     @property
     def n_bodies(self) -> int:
-        return len(self.layout.nodes)
+        return len(self.parent)
+
+    @property
+    def bodies(self) -> tuple:
+        return self.layout.nodes[:self.n_bodies]
+
+    @property
+    def points(self) -> tuple:
+        """Where the lateral displacement is an output: the bodies' centres, then a planar
+        payload's recovered points."""
+        return self.bodies + (self.planar.points if self.planar is not None else ())
+
+    def _coordinates(self, kept: bool) -> tuple:
+        idx = self.layout.kept if kept else range(self.layout.n_nodes)
+        pos = [f"theta_{self.layout.nodes[i]}_rad" if i < self.n_bodies else f"q_{self.layout.nodes[i]}"
+               for i in idx]
+        vel = [f"omega_{self.layout.nodes[i]}_rad_s" if i < self.n_bodies else f"dq_{self.layout.nodes[i]}_s"
+               for i in idx]
+        return tuple(pos) + tuple(vel)
 
     @property
     def state_names(self) -> tuple:
-        """The lateral plant's states: the kept rotations and their rates."""
-        kept = [self.bodies[i] for i in self.layout.kept]
-        return tuple(f"theta_{c}_rad" for c in kept) + tuple(f"omega_{c}_rad_s" for c in kept)
+        """The lateral plant's states: the kept rotations (and a planar payload's modal
+        coordinates ``q_<name>``) and their rates."""
+        return self._coordinates(kept=True)
 
     @property
     def output_names(self) -> tuple:
         """The lateral plant's outputs (:data:`lvctrl.model.lateral.LATERAL_OUTPUTS` on the
         thesis's five components)."""
-        b = self.bodies
-        return (tuple(f"theta_{c}_rad" for c in b) + tuple(f"omega_{c}_rad_s" for c in b)
-                + tuple(f"y_{c}_m" for c in b) + tuple(f"ay_{c}_m_s2" for c in b)
+        p = self.points
+        return (self._coordinates(kept=False) + tuple(f"y_{c}_m" for c in p) + tuple(f"ay_{c}_m_s2" for c in p)
                 + ("ay_payload_g", "rocking_rad", "rocking_rate_rad_s", "payload_top_m", "payload_top_abs_m"))
 
     def path(self, b: int) -> list:
@@ -179,9 +205,11 @@ def _entries(raw: list, keys: tuple, per_stage: set, positive: set, what: str, s
     return out
 
 
-def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str) -> RockingLayout:
-    """Check a ``[chain]`` section's lateral keys (``raw``, the parsed table) and build its
-    :class:`RockingLayout` on the checked ``spec``.
+def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str, payload,
+                       base_dir: Path | None = None) -> RockingLayout:
+    """Check a ``[chain]`` section's lateral keys (``raw``, the parsed table; ``payload`` the
+    vehicle's ``[payload]``, ``base_dir`` where a ``[chain.payload_lateral] file`` is) and build
+    its :class:`RockingLayout` on the checked ``spec``.
 
     Raises
     ------
@@ -209,30 +237,32 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
         if "rotational_stiffness_n_m_rad" in g and "radius_m" in g:
             raise FileFormatError(source, f"[chain.springs][{i}]", "give radius_m or "
                                   "rotational_stiffness_n_m_rad, not both")
-    pay = spec.payload
-    n_lump = len(spec.masses)
-    if pay is None:
+    planar = None
+    if raw.get("payload_lateral") is not None:
+        planar = lateral_payload_table(raw["payload_lateral"], source=source, base_dir=base_dir,
+                                       payload_kg=payload.mass_kg, payload_length_m=payload.length_m)
+    n_lv = int(np.sum(lay.component >= 0))
+    if spec.payload is None and planar is None:
         body_lay = lay
         spring_of = list(range(len(spec.springs)))
-    else:  # the payload's own (axial) matrices: one rigid body called payload
-        n = n_lump + 1
+    else:  # the payload's own matrices: laterally one body called payload (and its planar modes)
+        n = n_lv + 1
         keep, ends = [], []
         for s in range(len(spec.springs)):
             row = lay.incidence[s]
-            a, b = (min(int(np.flatnonzero(row < 0)[0]), n_lump), min(int(np.flatnonzero(row > 0)[0]), n_lump))
+            a, b = (min(int(np.flatnonzero(row < 0)[0]), n_lv), min(int(np.flatnonzero(row > 0)[0]), n_lv))
             if a != b:
                 keep.append(s)
                 ends.append((a, b))
         g = np.zeros((len(keep), n))
         for j, (a, b) in enumerate(ends):
             g[j, a], g[j, b] = -1.0, 1.0
+        names = tuple(lay.nodes[:n_lv]) + ("payload",)
         body_lay = replace(
-            lay, nodes=tuple(m.name for m in spec.masses) + ("payload",), component=lay.component[:n],
-            shares=lay.shares[:, :n], payload_mass=np.zeros((n, n)), rigid=np.ones(n),
-            springs=tuple(lay.springs[s] for s in keep), kinds=tuple(lay.kinds[s] for s in keep), incidence=g,
-            stiffness_n_m=lay.stiffness_n_m[keep], damping_n_s_m=lay.damping_n_s_m[keep],
-            isolator_nodes=(lay.isolator_nodes[0], n_lump), points=tuple(m.name for m in spec.masses) + ("payload",),
-            recovery=np.eye(n))
+            lay, nodes=names, component=lay.component[:n], shares=lay.shares[:, :n], payload_mass=np.zeros((n, n)),
+            rigid=np.ones(n), springs=tuple(lay.springs[s] for s in keep), kinds=tuple(lay.kinds[s] for s in keep),
+            incidence=g, stiffness_n_m=lay.stiffness_n_m[keep], damping_n_s_m=lay.damping_n_s_m[keep],
+            isolator_nodes=(lay.isolator_nodes[0], n_lv), points=names, recovery=np.eye(n))
         spring_of = keep
     parent, hinge = _tree(body_lay)
     nb = body_lay.n_nodes
@@ -246,7 +276,7 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
             zeta.append(math.nan)
             continue
         child = int(np.flatnonzero(body_lay.incidence[j] > 0)[0])
-        m_c = body_lay.payload_mass[child, child] if pay is None else math.nan
+        m_c = body_lay.payload_mass[child, child]
         if math.isfinite(spec_s.freq_hz):
             freq.append(spec_s.freq_hz)
             zeta.append(spec_s.damping_ratio)
@@ -264,10 +294,38 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
         raise FileFormatError(source, "[chain] fairing_at", f"got {fairing_at!r}; allowed: a launch-vehicle "
                               f"mass ({', '.join(lv)})")
     defaults = _defaults(body_lay, geometry, joints, parent, hinge, spec)
+    if planar is not None:
+        clash = sorted(set(planar.points + planar.modal) & set(body_lay.nodes))
+        if clash:
+            raise FileFormatError(source, "[chain.payload_lateral]", f"{clash[0]!r} is also a [[chain.masses]] "
+                                  "name; allowed: unique names")
+        body_lay, joints, freq, zeta = _with_planar(body_lay, planar, joints, freq, zeta, n_stages)
     return RockingLayout(layout=body_lay, parent=parent, hinge=hinge,
                          payload=body_lay.isolator_nodes[1], fairing=fairing, geometry=tuple(geometry),
                          joints=tuple(joints), freq_hz=tuple(freq), damping_ratio=tuple(zeta),
-                         defaults=tuple(defaults))
+                         defaults=tuple(defaults), planar=planar)
+
+
+def _with_planar(lay: AxialLayout, planar: LateralPayload, joints: list, freq: list, zeta: list, n_stages: int):
+    """The bodies' layout extended by a planar payload's modal coordinates (``rigid = 0``) and
+    its fixed-interface modes as spring rows over them (constant values)."""
+    nb, nq = lay.n_nodes, planar.n_modal
+    n = nb + nq
+    g = np.zeros((len(lay.springs) + nq, n))
+    g[:len(lay.springs), :nb] = lay.incidence
+    g[len(lay.springs):, nb:] = planar.rows
+    out = replace(
+        lay, nodes=lay.nodes + planar.modal, component=np.concatenate([lay.component, -np.ones(nq, dtype=int)]),
+        shares=np.concatenate([lay.shares, np.zeros((lay.shares.shape[0], nq))], axis=1),
+        payload_mass=np.zeros((n, n)), rigid=np.concatenate([np.ones(nb), np.zeros(nq)]),
+        springs=lay.springs + planar.mode_names, kinds=lay.kinds + ("payload",) * nq, incidence=g,
+        stiffness_n_m=np.concatenate([lay.stiffness_n_m, planar.stiffness]),
+        damping_n_s_m=np.concatenate([lay.damping_n_s_m, planar.damping]),
+        points=lay.nodes + planar.modal, recovery=np.eye(n))
+    joints = list(joints) + [{"rotational_stiffness_n_m_rad": (float(k),) * n_stages,
+                              "rotational_damping_n_m_s_rad": (float(c),) * n_stages}
+                             for k, c in zip(planar.stiffness, planar.damping)]
+    return out, joints, list(freq) + [math.nan] * nq, list(zeta) + [math.nan] * nq
 
 
 def _defaults(lay: AxialLayout, geometry, joints, parent, hinge, spec: ChainSpec) -> list:

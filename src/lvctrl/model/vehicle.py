@@ -393,7 +393,8 @@ _SECTIONS = {
 
 #: how deep ``extends`` may chain (a file extending one that extends ...)
 MAX_EXTENDS_DEPTH = 8
-#: the keys of ``[chain.payload_matrices]`` that name files, relative to the file naming them
+#: the keys of ``[chain.payload_matrices]`` (and ``payload_lateral``) that name files, relative to
+#: the file naming them
 _PAYLOAD_FILE_KEYS = ("file", "mass_file", "stiffness_file")
 
 
@@ -448,11 +449,12 @@ def resolve_extends(data: dict, source: str = "<dict>", _depth: int = 0) -> dict
     except FileNotFoundError as err:
         raise FileFormatError(source, "extends", f"got {parent_name!r}: {err}") from None
     parent = resolve_extends(parent, parent_source, _depth + 1)
-    pm = parent.get("chain", {}).get("payload_matrices")
-    if isinstance(pm, dict):
-        base = Path(parent_source).parent
-        pm = {k: (str(base / v) if k in _PAYLOAD_FILE_KEYS and isinstance(v, str) else v) for k, v in pm.items()}
-        parent = merge_tables(parent, {"chain": {"payload_matrices": pm}})
+    for table in ("payload_matrices", "payload_lateral"):
+        pm = parent.get("chain", {}).get(table)
+        if isinstance(pm, dict):
+            base = Path(parent_source).parent
+            pm = {k: (str(base / v) if k in _PAYLOAD_FILE_KEYS and isinstance(v, str) else v) for k, v in pm.items()}
+            parent = merge_tables(parent, {"chain": {table: pm}})
     child = {k: v for k, v in data.items() if k != "extends"}
     return merge_tables(parent, child)
 
@@ -498,19 +500,21 @@ def vehicle_from_dict(data: dict, source: str = "<dict>") -> Vehicle:
     if "chain" in data:
         base = Path(source).parent if Path(source).is_file() else None
         sections["chain"] = chain_with_rocking(data["chain"], source=source, n_stages=len(stages),
-                                               payload_kg=sections["payload"].mass_kg, base_dir=base)
+                                               payload=sections["payload"], base_dir=base)
     try:
         return Vehicle(name=data["name"], stages=stages, source=source, **sections)
     except ValueError as err:
         raise FileFormatError(source, "vehicle", str(err)) from None
 
 
-def chain_with_rocking(table: dict, *, source: str, n_stages: int, payload_kg: float,
+def chain_with_rocking(table: dict, *, source: str, n_stages: int, payload: Payload,
                        base_dir: Path | None = None) -> ChainSpec:
     """:func:`~lvctrl.model.structure.chain_from_dict` and its rocking bodies
     (:func:`~lvctrl.model.rocking.rocking_from_chain`), both checked."""
-    chain = chain_from_dict(table, source=source, n_stages=n_stages, payload_kg=payload_kg, base_dir=base_dir)
-    return dataclasses.replace(chain, rocking=rocking_from_chain(chain, table, n_stages=n_stages, source=source))
+    chain = chain_from_dict({k: v for k, v in table.items() if k != "payload_lateral"}, source=source,
+                            n_stages=n_stages, payload_kg=payload.mass_kg, base_dir=base_dir)
+    return dataclasses.replace(chain, rocking=rocking_from_chain(chain, table, n_stages=n_stages, source=source,
+                                                                  payload=payload, base_dir=base_dir))
 
 
 @lru_cache(maxsize=1)
@@ -594,5 +598,5 @@ def split_inert(vehicle: Vehicle | str | Path | None = None, n: int = 2, *,
                 {"between": ["payload", "sub"], "freq_hz": pay.sub_freq_hz, "damping_ratio": pay.sub_damping_ratio}]
     table = {"masses": masses, "springs": springs, "thrust_at": "lower", "drag_at": inert[-1]}
     chain = chain_with_rocking(table, source=f"{veh.source} (Inert in {n})", n_stages=len(veh.stages),
-                               payload_kg=pay.mass_kg)
+                               payload=pay)
     return dataclasses.replace(veh, chain=chain, name=f"{veh.name}, Inert in {n}")

@@ -102,7 +102,7 @@ class LateralModel(VibrationModel):
 
     def __init__(self, design: Design, vehicle: Vehicle, controller=None, gust: Gust | None = None):
         check_lateral(vehicle)
-        self.n_plant = 2 * (vehicle.rocking.n_bodies - 1)
+        self.n_plant = 2 * (vehicle.rocking.layout.n_nodes - 1)
         super().__init__(design, vehicle,
                          controller_realization(design, axis="lateral", vehicle=vehicle)
                          if controller is None else None if controller is OPEN_LOOP else controller,

@@ -36,7 +36,7 @@ VARIANTS = ("thesis (5 masses)", "Inert in three", "Craig-Bampton payload", "bot
 def ndof_variants() -> dict[str, Vehicle]:
     """The thesis vehicle, the shipped N-DoF example and the example's two changes on their
     own (built from the example's ``[chain]``: its launch vehicle with the thesis's 1779 + 1 kg
-    payload, and the thesis's Inert with its Craig-Bampton payload)."""
+    payload, and the thesis's Inert with its Craig-Bampton payloads, axial and planar)."""
     ref = resources.files("lvctrl") / "data" / SHIPPED_VEHICLES["ndof"]
     with resources.as_file(ref) as path:
         data = tomllib.loads(path.read_text())
@@ -55,9 +55,11 @@ def ndof_variants() -> dict[str, Vehicle]:
                      both.structure.k_upper_inert_n_m, "damping_n_s_m": both.structure.c_upper_inert_n_s_m},
                     {"between": ["inert", "payload"], "isolator": True}]
                 ch["drag_at"] = "inert"
+                ch.pop("fairing_at", None)  # the fairing is in the Inert again
             if not matrices:  # the thesis's payload: 1779 kg and the 1 kg sub-component at 50 Hz
                 pay = both.payload
                 ch.pop("payload_matrices")
+                ch.pop("payload_lateral", None)  # and laterally the rigid [payload] cylinder
                 ch["masses"] += [{"name": "payload", "mass_kg": pay.component_kg},
                                  {"name": "sub", "mass_kg": pay.sub_mass_kg}]
                 ch["springs"] += [{"between": ["payload", "sub"], "freq_hz": pay.sub_freq_hz,
