@@ -344,3 +344,20 @@ def test_the_shipped_example_flies_its_planar_payload():
     assert "ay_top_m_s2" in sys.output_labels and "q_lq1" in sys.state_labels
     with pytest.raises(ValueError, match="allowed: 'ring'"):
         lvctrl.plant_at(30.0, axis="lateral", vehicle=veh, reading="thesis")
+
+
+def test_compare_and_its_lateral_mpe_on_the_example_are_verify_s_flights():
+    # compare on the N-DoF example flies the lateral axis as verify does: the same seeds give
+    # the same payload-top peaks, and the lateral MPE's RMS limit is the log-normal tolerance
+    # limit (lvctrl.studies.mpe.tolerance_limit) of verify's per-seed lateral RMS
+    from lvctrl.studies import compare
+    from lvctrl.studies.mpe import tolerance_limit
+
+    veh = load_vehicle("ndof")
+    d = load_design(str(DESIGNS / "pid_32hz_rocking.toml"))
+    (row,) = compare([d], seeds=3, span_s=(40.0, 60.0), vehicle=veh, mpe=True, workers=1, progress=False)
+    flown = [lvctrl.verify(d, seed=s, span_s=(40.0, 60.0), vehicle=veh).lateral for s in range(3)]
+    assert row.peak_payload_top_m.mean == pytest.approx(np.mean([f.peak_payload_top_m for f in flown]), rel=1e-9)
+    lim = tolerance_limit([f.payload_lateral_rms_g for f in flown])
+    assert row.mpe.rms_g["payload_lateral"] == pytest.approx(float(lim), rel=1e-9)
+    assert "payload_lateral" in row.baseline_mpe.band_g2_hz  # the hard mount's beside it

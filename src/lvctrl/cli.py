@@ -275,7 +275,7 @@ def _cmd_compare(args) -> int:
         from .studies.mpe import format_mpe, write_mpe_csv
 
         limits = [rows[0].baseline_mpe] + [r.mpe for r in rows]
-        for component in ("payload", "sub"):
+        for component in limits[0].band_g2_hz:  # payload, sub and, flown laterally, payload_lateral
             print(format_mpe(limits, component, markdown=args.markdown))
         if args.mpe_csv:
             write_mpe_csv(limits, args.mpe_csv)
@@ -430,6 +430,21 @@ def _cmd_masses(args) -> int:
 
     veh = load_vehicle(args.vehicle)
     times = _time_grid(args.t_from, args.t_to, args.step, veh.end_s)
+    if args.lateral and veh.chain is not None:  # the rocking bodies of an N-DoF [chain]
+        from .model.inertia import lateral_properties_many
+        from .model.lateral import body_arrays
+
+        b = body_arrays(lateral_properties_many(times, veh), veh)
+        rock = veh.rocking
+        print("# rocking bodies (lvctrl.model.rocking): mass, centre and hinge height from the base of stage 1, "
+              "pitch inertia about the centre" + (" (the payload's in its planar matrices)" if rock.planar else ""))
+        wb = max(8, *(len(n) for n in rock.bodies))
+        print(f"{'t_s':>8} {'body':<{wb}} {'mass_kg':>12} {'centre_m':>9} {'hinge_m':>9} {'J_kg_m2':>12}")
+        for k, t in enumerate(times):
+            for i, name in enumerate(rock.bodies):
+                print(f"{t:8.2f} {name:<{wb}} {b['mass_kg'][k, i]:12.2f} {b['centre_m'][k, i]:9.3f} "
+                      f"{b['reference_m'][k, i]:9.3f} {b['own_kg_m2'][k, i]:12.5g}")
+        return 0
     if args.lateral:
         from .model.inertia import lateral_properties
 

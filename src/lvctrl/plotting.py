@@ -384,8 +384,9 @@ def plot_mpe(limits, path: str | Path | None = None):
     1/3-octave band limits of the PSD (solid) and the maximax PSD (dashed), each design
     beside the baseline (``lvctrl compare --mpe --mpe-plot``)."""
     plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
-    for ax, c in zip(axes, ("payload", "sub")):
+    comps = list(limits[0].band_g2_hz)  # payload, sub (and payload_lateral)
+    fig, axes = plt.subplots(1, len(comps), figsize=(6 * len(comps), 5), sharey=True)
+    for ax, c in zip(axes, comps):
         for e in limits:
             line, = ax.loglog(e.bands_hz, e.band_g2_hz[c], "o-", label=f"{e.design} PSD")
             ax.loglog(e.bands_hz, e.maximax_g2_hz[c], "s--", color=line.get_color(),
@@ -397,7 +398,7 @@ def plot_mpe(limits, path: str | Path | None = None):
         ax.minorticks_off()
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("PSD limit (g^2/Hz)")
-    axes[1].legend(fontsize=8)
+    axes[-1].legend(fontsize=8)
     return _finish(fig, path)
 
 

@@ -14,7 +14,7 @@ import numpy as np
 
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
            "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd", "band_spectra",
-           "SPECTRA_COMPONENTS",
+           "SPECTRA_COMPONENTS", "LATERAL_SPECTRA",
            "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key", "interface_masses",
            "percent_change"]
 
@@ -216,6 +216,8 @@ def band_average(f: np.ndarray, p: np.ndarray, centres: np.ndarray) -> np.ndarra
 
 #: the components whose spectra a study keeps per flight (:func:`band_spectra`)
 SPECTRA_COMPONENTS = ("payload", "sub")
+#: The lateral run's component the MPE takes (with the lateral axis flown): its record.
+LATERAL_SPECTRA = {"payload_lateral": "ay_payload_m_s2"}
 
 
 def interface_masses(vehicle) -> dict | None:
@@ -231,21 +233,22 @@ def interface_masses(vehicle) -> dict | None:
 
 
 def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
-                 window_s: float = 1.0, interface_kg: dict | None = None) -> dict:
+                 window_s: float = 1.0, interface_kg: dict | None = None, components: dict | None = None) -> dict:
     """Per flight, for the MPE (:mod:`lvctrl.studies.mpe`): the 1/3-octave band levels
     (g^2/Hz, :func:`band_average` of the Welch :func:`psd`) of each of
     :data:`SPECTRA_COMPONENTS`' relative acceleration over the record, and of its
     :func:`maximax_psd` over sliding ``window_s`` windows (50 % overlap); keys
     ``<component>_band_g2_hz`` and ``<component>_maximax_g2_hz``, lists over ``bands_hz``
     (default :func:`resolved_bands` of the records' rate: 12.5-160 Hz at 400 Hz, to 315 Hz at
-    800 Hz); at the record's points per hold."""
+    800 Hz); at the record's points per hold.  ``components``: ``{name: record}`` instead
+    (a lateral run's :data:`LATERAL_SPECTRA`)."""
     ts = float(rec.t_s[1] - rec.t_s[0]) if rec.t_s.size > 1 else 1 / 400.0
     k = rec.points_per_hold
     fs = k / ts
     bands = resolved_bands(fs) if bands_hz is None else np.asarray(bands_hz, dtype=float)
     out = {"bands_hz": bands.tolist()}
-    for c in SPECTRA_COMPONENTS:
-        x = rec.fine(f"a_{c}_m_s2")[1] / g0_m_s2
+    for c, name in (components or {c: f"a_{c}_m_s2" for c in SPECTRA_COMPONENTS}).items():
+        x = rec.fine(name)[1] / g0_m_s2
         f, p = psd(x, fs, 1024 * k)  # the same resolution (0.39 Hz) at any points per hold
         out[f"{c}_band_g2_hz"] = band_average(f, p, bands).tolist()
         f, p = maximax_psd(x, fs, window_s, nperseg=256 * k)

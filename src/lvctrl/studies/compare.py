@@ -24,7 +24,7 @@ from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
 from ..sim.hold import check_points_per_hold
 from ..sim.lateral import FloorCheck, isolator_floor
-from ..sim.metrics import RUN_METRICS, SRS_POINTS_PER_HOLD, change_key, percent_change
+from ..sim.metrics import LATERAL_SPECTRA, RUN_METRICS, SRS_POINTS_PER_HOLD, change_key, percent_change
 from ..sim.verify import baseline_design
 from .mpe import EnvironmentLimit, environment_limit
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows, inside_envelope
@@ -271,6 +271,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     for d in designs:
         lateral_of.setdefault(_lateral_key(d), d)
     flies_lateral = {id(d) for d in lateral_of.values()} if lateral else set()
+    if lateral and mpe:  # the lateral MPE (payload_lateral) beside the baseline's
+        flies_lateral.add(id(base))
     srs_window = _check_extras(seeds, span, mpe, mpe_p, mpe_confidence, srs_window, srs_q)
     points = check_points_per_hold(points_per_hold)
     # the design and the baseline keep their spectra (MPE, SRS); the passive twins do not
@@ -287,7 +289,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         if source is not d:
             for mine, theirs in zip(by[id(d)], by[id(source)]):
                 mine.update({k: v for k, v in theirs.items()
-                             if k in _LATERAL_KEYS or k in ("lateral_diverged", "lateral_findings")})
+                             if k in _LATERAL_KEYS or k in ("lateral_diverged", "lateral_findings")
+                             or k.startswith(tuple(LATERAL_SPECTRA))})
     rows = []
     base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
     fs = max(points, SRS_POINTS_PER_HOLD) / veh.environment.sample_time_s  # the shock spectra's records

@@ -31,7 +31,7 @@ import numpy as np
 from scipy import stats
 
 from ..outputs import atomic_open
-from ..sim.metrics import SPECTRA_COMPONENTS
+from ..sim.metrics import LATERAL_SPECTRA, SPECTRA_COMPONENTS
 from .runs import format_rows
 
 __all__ = ["tolerance_factor", "tolerance_limit", "EnvironmentLimit", "environment_limit", "format_mpe",
@@ -70,7 +70,9 @@ class EnvironmentLimit:
 
     ``rms_g``: per component the limit of the flights' RMS (g); ``band_g2_hz`` and
     ``maximax_g2_hz``: per component the limit in each 1/3-octave band of ``bands_hz`` of
-    the flights' band PSD levels and of their maximax PSD levels (g^2/Hz).
+    the flights' band PSD levels and of their maximax PSD levels (g^2/Hz).  The components:
+    ``payload`` and ``sub`` (axial), and ``payload_lateral`` when every flight flew its
+    lateral axis (the payload's lateral acceleration).
     """
 
     design: str
@@ -109,7 +111,8 @@ def environment_limit(design: str, flights: list[dict], span_s, p: float = 0.95,
         raise ValueError(f"design {design!r}: {len(ok)} flights did not diverge; allowed: at least 2 "
                          "for an environment limit (--seeds)")
     lim = {"rms_g": {}, "band_g2_hz": {}, "maximax_g2_hz": {}}
-    for c in SPECTRA_COMPONENTS:
+    lateral = tuple(c for c in LATERAL_SPECTRA if all(f"{c}_band_g2_hz" in f for f in ok))
+    for c in SPECTRA_COMPONENTS + lateral:
         lim["rms_g"][c] = float(tolerance_limit([f[f"{c}_rms_g"] for f in ok], p, confidence))
         lim["band_g2_hz"][c] = tolerance_limit([f[f"{c}_band_g2_hz"] for f in ok], p, confidence)
         lim["maximax_g2_hz"][c] = tolerance_limit([f[f"{c}_maximax_g2_hz"] for f in ok], p, confidence)
@@ -148,7 +151,7 @@ def write_mpe_csv(limits: list[EnvironmentLimit], path: str | Path) -> None:
         w = csv.writer(fh)
         w.writerow(["design", "component", "band_hz", "limit", "flights", "psd_g2_hz", "maximax_g2_hz", "rms_g"])
         for e in limits:
-            for c in SPECTRA_COMPONENTS:
+            for c in e.band_g2_hz:
                 for i, fc in enumerate(e.bands_hz):
                     w.writerow([e.design, c, f"{fc:.6g}", e.label, e.flights, f"{e.band_g2_hz[c][i]:.9g}",
                                 f"{e.maximax_g2_hz[c][i]:.9g}", f"{e.rms_g[c]:.9g}"])

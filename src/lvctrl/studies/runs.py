@@ -22,6 +22,7 @@ from ..model.vehicle import resolve_vehicle
 from ..outputs import number
 from ..sim.lateral import fly_lateral_many
 from ..sim.metrics import (
+    LATERAL_SPECTRA,
     SPECTRA_COMPONENTS,
     SRS_POINTS_PER_HOLD,
     SRS_TOP_HZ,
@@ -178,6 +179,9 @@ def run(task: Run):
         for o, lrec in zip(out, lrecs):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None,
                      lateral_findings=[(f.code, f.t_s) for f in loop_findings(lrec, lateral=True, limited=limited)])
+            if task.spectra and lrec.diverged_at_s is None and "bands_hz" in o:  # the lateral MPE's
+                o.update({k: v for k, v in band_spectra(lrec, g0, np.asarray(o["bands_hz"]),
+                                                        components=LATERAL_SPECTRA).items() if k != "bands_hz"})
     return out if isinstance(task.seed, (tuple, list, range)) else out[0]
 
 
