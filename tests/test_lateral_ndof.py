@@ -361,3 +361,75 @@ def test_compare_and_its_lateral_mpe_on_the_example_are_verify_s_flights():
     lim = tolerance_limit([f.payload_lateral_rms_g for f in flown])
     assert row.mpe.rms_g["payload_lateral"] == pytest.approx(float(lim), rel=1e-9)
     assert "payload_lateral" in row.baseline_mpe.band_g2_hz  # the hard mount's beside it
+
+
+def test_a_physical_payload_names_its_modes_after_the_users_nodes():
+    # the axial payload's fixed-interface modes are named after the coordinate holding most of
+    # their kinetic energy: the 38 Hz deck mode "deck", the 50 Hz one "sub" (tools/
+    # make_example_payload.py's payload); a Craig-Bampton model's stay payload_mode1, ...
+    from lvctrl.model.structure import payload_from_matrices
+
+    m = np.diag([1500.0, 279.0, 1.0])
+    kd, ks = (2 * np.pi * 38.0) ** 2 * 279.0, (2 * np.pi * 50.0) ** 2 * 1.0
+    k = np.array([[kd, -kd, 0.0], [-kd, kd + ks, -ks], [0.0, -ks, ks]])
+    phys = payload_from_matrices(m, k, names=["payload", "deck", "sub"])
+    assert phys.mode_names == ("deck", "sub")
+    lam, phi = scipy.linalg.eigh(k[1:, 1:], m[1:, 1:])
+    t = np.zeros((3, 3))
+    t[:, 0], t[1:, 1:] = 1.0, phi
+    cb = payload_from_matrices(t.T @ m @ t, np.diag([0.0, *lam]), form="craig-bampton", recovery=t[1:],
+                               recovery_names=["deck", "sub"])
+    assert cb.mode_names == ("payload_mode1", "payload_mode2")
+    # and a mode table keeps its columns aligned with long labels
+    veh = load_vehicle("ndof")
+    lines = lvctrl.modes([0.0, 30.0], isolator_hz=30.0, axis="lateral", vehicle=veh).table().splitlines()
+    assert len({len(line) for line in lines}) == 1
+
+
+def test_a_six_dof_interface_craig_bampton_model_gives_its_pitch_plane(planar_pair):
+    # a coupled-loads model's 6-DoF interface: the planar model embedded twice, in the
+    # (T1, R2) plane and, turned over as a rotation about the first axis moves points above
+    # the interface the other way, in (T2, R1); either plane gives the planar model's modes
+    # (1e-12: the same numbers selected), the second after lvctrl turns its rotation over
+    _, cb, (m, k) = planar_pair
+    mcb, kcb, rec = _planar_cb(m, k)
+    nq = mcb.shape[0] - 2
+    for plane, sign in (([0, 4], 1.0), ([1, 3], -1.0)):
+        m6, k6 = np.zeros((6 + nq, 6 + nq)), np.zeros((6 + nq, 6 + nq))
+        idx = plane + list(range(6, 6 + nq))
+        s = np.r_[1.0, sign, np.ones(nq)]
+        m6[np.ix_(idx, idx)] = mcb * np.outer(s, s)
+        k6[np.ix_(idx, idx)] = kcb * np.outer(s, s)
+        others = [i for i in range(6) if i not in plane]
+        m6[others, others] = [1780.0, 1780.0, 600.0, 600.0][:len(others)]  # held: any positive masses
+        r6 = np.zeros((3, 6 + nq))
+        r6[:, idx] = rec * s
+        veh = _planar_vehicle({"form": "craig-bampton", "interface_dofs": 6, "plane_dofs": plane,
+                               "mass": m6.tolist(), "stiffness": k6.tolist(), "recovery": r6.tolist(),
+                               "recovery_names": ["interface", "deck", "top"], "damping_ratio": 0.02,
+                               "top_point": "top", "top_height_m": 2.0,
+                               "mode_names": list(cb.rocking.planar.mode_names)})
+        a = lvctrl.modes([0.0, 100.0], isolator_hz=32.0, axis="lateral", vehicle=veh)
+        b = lvctrl.modes([0.0, 100.0], isolator_hz=32.0, axis="lateral", vehicle=cb)
+        assert _rel(a.freq_hz, b.freq_hz) <= 1e-12
+    with pytest.raises(FileFormatError, match=r"plane_dofs: got \[2, 2\]"):
+        _planar_vehicle({"form": "craig-bampton", "interface_dofs": 6, "plane_dofs": [2, 2],
+                         "mass": m6.tolist(), "stiffness": k6.tolist()})
+
+
+def test_the_lateral_sweep_runs_on_the_example():
+    # lvctrl sweep lateral --vehicle ndof: per isolator the lowest rocking mode over the span
+    # (modes() at every second of it and its last instant) and the flights' payload-top peaks
+    # (verify's, the same seeds)
+    from lvctrl.studies.sweeps import sweep_lateral
+
+    veh = load_vehicle("ndof")
+    out = sweep_lateral([12.0, 30.0], seeds=1, span_s=(40.0, 45.0), vehicle=veh, workers=1)
+    for row in out.rows:
+        t = np.r_[np.arange(40.0, 45.0), np.nextafter(45.0, 0)]
+        h = lvctrl.modes(t, isolator_hz=row["isolator_hz"], damping_ratio=0.01, axis="lateral", vehicle=veh)
+        assert row["rocking_min_hz"] == pytest.approx(h.freq_hz[:, h.labels.index("isolator")].min(), rel=1e-12)
+        d = lvctrl.studies.passive_design(row["isolator_hz"], 0.01)
+        lat = lvctrl.verify(d, seed=0, span_s=(40.0, 45.0), vehicle=veh).lateral
+        assert row["peak_payload_top_m"] == pytest.approx(lat.peak_payload_top_m, rel=1e-9)
+    assert not out.rows[0]["floor_ok"] and out.rows[1]["floor_ok"]  # 12 Hz rocks below 6 Hz here

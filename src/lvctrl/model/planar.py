@@ -8,7 +8,13 @@ its first two degrees of freedom, in one of two forms (``[chain.payload_lateral]
   ``q`` relative to the interface, ``M = [[M_bb, L^T], [L, M_qq]]`` and ``K = diag(0, K_qq)``;
   the rigid-body motions are the boundary's (translation ``e_1``, rotation about the interface
   ``e_2``); an optional recovery matrix gives recovered points' lateral displacement
-  ``y = R [y_b, theta_b, q]``;
+  ``y = R [y_b, theta_b, q]``.  A model with a 6-DoF interface (``interface_dofs = 6``, the
+  form a coupled-loads analysis takes) gives its lateral translation and pitch rotation by
+  ``plane_dofs`` (default ``[0, 4]``: T1 and R2, the rotation about the second axis that moves
+  points above the interface along the first); the other four boundary motions are held, which
+  is the Craig-Bampton model of the payload moving in that plane, exactly.  A pitch whose
+  coupling to the translation is negative (the first moment ``M[y, theta]``: its axis the other
+  way round) is turned over;
 * ``"physical"``: nodes at heights ``heights_m`` above the interface (the first one the
   interface, height 0), each with ``(y_i, theta_i)``: ``[y_0, theta_0, y_1, theta_1, ...]``.
   Its rigid-body motions are the translation (``y_i = 1``) and the rotation about the
@@ -129,6 +135,7 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
                                   damping_ratio=0.0, names=None, recovery=None, recovery_names=None,
                                   mode_names=None, top_point: str | None = None,
                                   top_height_m: float | None = None, payload_length_m: float = math.nan,
+                                  interface_dofs: int = 2, plane_dofs=(0, 4),
                                   source: str = "<memory>") -> LateralPayload:
     """Check a payload's planar matrices and give them in Craig-Bampton form (module notes).
 
@@ -154,6 +161,10 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
         interface (default ``payload_length_m``, the rigid payload's top).
     payload_length_m : float
         The ``[payload]`` length: the default top.
+    interface_dofs : {2, 6}
+        Craig-Bampton: the boundary's size; with 6, ``plane_dofs`` (two of 0..5) are the lateral
+        translation and the pitch rotation.
+    plane_dofs : pair of int
     source : str
 
     Returns
@@ -172,6 +183,10 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
     m, k = _square("mass", mass), _square("stiffness", stiffness)
     if k.shape != m.shape:
         raise ValueError(f"stiffness: got shape {k.shape}; allowed: the mass matrix's {m.shape}")
+    if interface_dofs not in (2, 6) or (interface_dofs == 6 and form != "craig-bampton"):
+        raise ValueError(f"interface_dofs: got {interface_dofs!r}; allowed: 2, or 6 with form 'craig-bampton'")
+    if interface_dofs == 6:
+        m, k, recovery = _plane(m, k, recovery, plane_dofs)
     n = m.shape[0]
     kscale = np.max(np.abs(k)) or 1.0
     if form == "physical":
@@ -256,6 +271,23 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
                           recovery=rec, top=np.asarray(top, dtype=float), top_height_m=float(top_h), source=source)
 
 
+def _plane(m: np.ndarray, k: np.ndarray, recovery, plane_dofs):
+    """The planar Craig-Bampton model of a 6-DoF-interface one: the boundary's ``plane_dofs``
+    (translation, rotation) and every modal coordinate, the other boundary motions held; the
+    rotation turned over when its first moment with the translation is negative."""
+    pd = [int(v) for v in np.ravel(plane_dofs)] if np.size(plane_dofs) == 2 else None
+    if pd is None or not all(0 <= v < 6 for v in pd) or pd[0] == pd[1] or m.shape[0] < 7:
+        raise ValueError(f"plane_dofs: got {plane_dofs!r} for a {m.shape[0]}-coordinate model; allowed: two "
+                         "different boundary indices 0..5 (translation, rotation) and a model of 6 + n coordinates")
+    keep = pd + list(range(6, m.shape[0]))
+    sign = np.ones(len(keep))
+    if m[pd[0], pd[1]] < 0:
+        sign[1] = -1.0
+    m2, k2 = m[np.ix_(keep, keep)] * np.outer(sign, sign), k[np.ix_(keep, keep)] * np.outer(sign, sign)
+    rec = None if recovery is None else np.asarray(recovery, dtype=float)[:, keep] * sign
+    return m2, k2, rec
+
+
 def _eigh(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``K phi = M phi lam``, ``phi^T M phi = I`` (Cholesky of M)."""
     ell = np.linalg.cholesky(m)
@@ -266,7 +298,7 @@ def _eigh(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 #: the keys of ``[chain.payload_lateral]``
 TABLE_KEYS = ("file", "form", "mass", "stiffness", "heights_m", "damping_ratio", "names", "recovery",
-              "recovery_names", "mode_names", "top_point", "top_height_m")
+              "recovery_names", "mode_names", "top_point", "top_height_m", "interface_dofs", "plane_dofs")
 
 
 def lateral_payload_table(t, *, source: str, base_dir: Path | None, payload_kg: float,
@@ -310,7 +342,8 @@ def lateral_payload_table(t, *, source: str, base_dir: Path | None, payload_kg: 
             damping_ratio=0.0 if get["damping_ratio"] is None else get["damping_ratio"], names=get["names"],
             recovery=get["recovery"], recovery_names=get["recovery_names"], mode_names=get["mode_names"],
             top_point=get["top_point"], top_height_m=get["top_height_m"], payload_length_m=payload_length_m,
-            source=source)
+            interface_dofs=2 if get["interface_dofs"] is None else int(get["interface_dofs"]),
+            plane_dofs=(0, 4) if get["plane_dofs"] is None else get["plane_dofs"], source=source)
     except (ValueError, TypeError) as err:
         raise FileFormatError(source, w, str(err)) from None
     if abs(pay.mass_kg - payload_kg) > 1e-6 * payload_kg:

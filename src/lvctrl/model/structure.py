@@ -595,7 +595,10 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
     fixed-interface modes (module docstring).  Coordinate 0 is the interface; it is called
     ``payload``, the others ``names[1:]`` (default ``p1, p2, ...``; Craig-Bampton modal
     coordinates ``q1, q2, ...``).  The fixed-interface modes, in ascending frequency, are
-    the springs ``mode_names`` (default ``payload_mode1, ...``): the labels
+    the springs ``mode_names`` (default: physically, each after the interior coordinate holding
+    most of its kinetic energy, ``phi_j * (M_yy phi_j)``, a suffix ``_2`` when two share one;
+    Craig-Bampton ``payload_mode1, ...``, its modal coordinates having no masses of their own to
+    share the energy by): the labels
     :func:`lvctrl.model.modes.modes` gives the modes whose strain energy sits there.
 
     Raises
@@ -668,7 +671,7 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
             raise ValueError(f"recovery_names: got {pn!r}; allowed: {rec.shape[0]} different names, not 'payload'")
         points = ("payload", *pn)
         rec = np.vstack([np.eye(n)[0], rec])
-    modes = [f"payload_mode{j + 1}" for j in range(omega.size)] if mode_names is None else list(mode_names)
+    modes = _default_mode_names(form, names, phi, m_yy) if mode_names is None else list(mode_names)
     if len(modes) != omega.size or len(set(modes)) != omega.size or not all(
             isinstance(s, str) and s.isidentifier() for s in modes):
         raise ValueError(f"mode_names: got {modes!r}; allowed: {omega.size} different names (one per "
@@ -677,6 +680,17 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
                            mode_names=tuple(modes),
                            damping=2.0 * z * omega, mode_hz=omega / (2 * np.pi), points=points,
                            recovery=rec, source=source)
+
+
+def _default_mode_names(form: str, names: list, phi: np.ndarray, m_yy: np.ndarray) -> list:
+    """Each fixed-interface mode of a physical payload named after the user's coordinate that
+    holds most of its kinetic energy; a Craig-Bampton one's ``payload_mode1, ...``."""
+    n_modes = phi.shape[1]
+    if form != "physical":
+        return [f"payload_mode{j + 1}" for j in range(n_modes)]
+    energy = phi * (m_yy @ phi)
+    dominant = [names[1 + int(np.argmax(energy[:, j]))] for j in range(n_modes)]
+    return [d if dominant.count(d) == 1 else f"{d}_{dominant[:j + 1].count(d)}" for j, d in enumerate(dominant)]
 
 
 @dataclass(frozen=True)
