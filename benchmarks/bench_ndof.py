@@ -4,7 +4,7 @@
 (N = 5, the peer) and on the thesis vehicle with its Inert broken into more masses
 (:func:`lvctrl.model.vehicle.split_inert`: N = 10, 20, 50 coordinates, 2 (N - 1) plant states
 on each axis), axial only and with the lateral (rocking) model on, as ``verify`` defaults to,
-best of 3 on new seeds, each in two ways:
+best of 5 on new seeds, each in two ways:
 
 * **cold**: the kept edge transitions forgotten before each call (every flight computes its
   own matrix exponentials, as a new design or vehicle does);
@@ -58,9 +58,9 @@ def table(design, lateral: bool) -> list:
         def run(s, veh=veh):
             return lvctrl.verify(design, seed=s, vehicle=veh, lateral=lateral)
 
-        cold = timed(run, range(100 + 10 * n, 103 + 10 * n), cold=True)
+        cold = timed(run, range(100 + 10 * n, 105 + 10 * n), cold=True)
         run(5000 + n)  # keep this seed's transitions
-        warm = timed(run, range(200 + 10 * n, 203 + 10 * n), cold=False)
+        warm = timed(run, range(200 + 10 * n, 205 + 10 * n), cold=False)
         r = run(7)
         rows.append((n, veh.axial_layout.n_states, cold, warm, r.payload_rms_g))
     return rows
@@ -93,7 +93,7 @@ def whole_process(*args: str) -> float:
 def main():
     blas = ", ".join(f"{i['internal_api']} {i['num_threads']}" for i in threadpool_info()
                      if i["user_api"] == "blas")
-    print(f"verify pid_32hz 0-90 s (design + baseline + flight), best of 3 new seeds; "
+    print(f"verify pid_32hz 0-90 s (design + baseline + flight), best of 5 new seeds; "
           f"BLAS threads: {blas}; recursion: {BACKEND}")
     design = lvctrl.load_design(ROOT / "designs" / "pid_32hz.toml")
     report(table(design, lateral=True), "lateral on (the default)")

@@ -15,8 +15,9 @@ import scipy.linalg
 import lvctrl
 from lvctrl.cli import main
 from lvctrl.design.controllers import load_design
+from lvctrl.model.bodies import body_arrays
 from lvctrl.model.inertia import lateral_properties_many
-from lvctrl.model.lateral import LateralChain, body_arrays, lateral_chain
+from lvctrl.model.lateral import LateralChain, lateral_chain
 from lvctrl.model.modes import chain_modes
 from lvctrl.model.vehicle import load_vehicle, split_inert, vehicle_from_dict
 from lvctrl.validation import FileFormatError

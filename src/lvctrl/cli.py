@@ -431,8 +431,8 @@ def _cmd_masses(args) -> int:
     veh = load_vehicle(args.vehicle)
     times = _time_grid(args.t_from, args.t_to, args.step, veh.end_s)
     if args.lateral and veh.chain is not None:  # the rocking bodies of an N-DoF [chain]
+        from .model.bodies import body_arrays
         from .model.inertia import lateral_properties_many
-        from .model.lateral import body_arrays
 
         b = body_arrays(lateral_properties_many(times, veh), veh)
         rock = veh.rocking

@@ -22,6 +22,7 @@ import numpy as np
 
 __all__ = [
     "FileFormatError",
+    "read_npz",
     "check_positive",
     "check_damping_ratio",
     "check_finite",
@@ -257,3 +258,15 @@ def check_grid(start: float, stop: float, step: float, *, unit: str, what: str,
         raise ValueError(f"--step: got {step!r} {unit}, {n} {what} from {start:g} to {stop:g} {unit}; "
                          f"allowed: at most {max_points} {what} (a larger --step)")
     return start + step * np.arange(n)
+
+
+def read_npz(path: str | Path, source: str, where: str) -> dict:
+    """The arrays of an ``.npz`` file a vehicle file names (``source``, at entry ``where``),
+    or a :class:`FileFormatError` saying the file is missing or unreadable."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            return {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise FileFormatError(source, where, f"{str(path)!r} does not exist") from None
+    except (OSError, ValueError) as err:
+        raise FileFormatError(source, where, f"{str(path)!r} is not a readable .npz ({err})") from None

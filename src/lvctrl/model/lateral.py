@@ -80,6 +80,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .axial import FIVE_COMPONENTS, resolve_isolator
+from .bodies import body_arrays, per_stage, planar_matrices, point_rows, ring_matrices
 from .chain import REDUCED_COMPONENTS
 from .inertia import LateralProperties, lateral_properties
 from .massprops import COMPONENTS
@@ -206,83 +207,6 @@ class LateralChain:
                 t.T @ self.stiffness_matrix() @ t, t.T @ self.forcing)
 
 
-def _point_rows(rock: RockingLayout, b: int, z: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """Lateral displacement of height ``z`` on body ``b`` per rotation (y_0 aside), at each
-    instant: ``h`` (E, N) the bodies' reference heights (the first body's centre, the others'
-    hinges), summed along the path to ``b`` (:mod:`lvctrl.model.rocking`)."""
-    rows = np.zeros(h.shape)
-    path = rock.path(b)
-    if path == list(range(b + 1)):  # a chain (the thesis's five components)
-        rows[:, :b] = h[:, 1:b + 1] - h[:, :b]
-    else:
-        for j, c in zip(path[:-1], path[1:]):
-            rows[:, j] = h[:, c] - h[:, j]
-    rows[:, b] = z - h[:, b]
-    return rows
-
-
-def _ring_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: np.ndarray, h: np.ndarray):
-    """Hinged-chain inertia matrices (E, N, N) and the map from rotations to CM-frame
-    displacements, on stacked bodies (masses, centres, own inertias, reference heights)."""
-    n = m.shape[1]
-    a = np.stack([_point_rows(rock, i, centre[:, i], h) for i in range(n)], axis=1)
-    total = m.sum(axis=1)
-    proj = np.eye(n) - np.ones(n)[None, :, None] * m[:, None, :] / total[:, None, None]
-    pa = proj @ a
-    inertia = np.swapaxes(pa, 1, 2) @ (m[:, :, None] * pa) + own[:, :, None] * np.eye(n)
-    corr = np.einsum("ei,eij->ej", m, a) / total[:, None]  # y_0 = -corr . Theta
-
-    def displacement(b: int, z: np.ndarray) -> np.ndarray:
-        return _point_rows(rock, b, z, h) - corr
-
-    return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement
-
-
-def _planar_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: np.ndarray, h: np.ndarray):
-    r""":func:`_ring_matrices` with a payload given by its planar Craig-Bampton matrices
-    (:mod:`lvctrl.model.planar`): the full coordinates ``Z = (y_0, Theta, q)``, the payload's
-    ``[y_b, theta_b, q] = S Z`` (``y_b`` the ring's lateral motion, ``theta_b`` its rotation),
-
-    .. math:: M_Z = \sum_b m_b a_b a_b^T + J_b e_b e_b^T + S^T M_{cb} S,
-
-    the launch-vehicle bodies' centres ``a_b = (1, rows)``; ``y_0`` is solved from the zero
-    linear momentum (``M_Z[0] Z = 0``) as for lumped bodies.  Returns the inertia matrices
-    (E, N, N), the displacement of a point on a body, and of a recovered payload point from
-    its row over ``[y_b, theta_b, q]``."""
-    planar, p, nb = rock.planar, rock.payload, rock.n_bodies
-    n = rock.layout.n_nodes
-    e = m.shape[0]
-    az = np.zeros((e, nb, 1 + n))
-    az[:, :, 0] = 1.0
-    for i in range(nb):
-        az[:, i, 1:nb + 1] = _point_rows(rock, i, centre[:, i], h)
-    w = m.copy()
-    w[:, p] = 0.0  # the payload's mass acts through its own matrices
-    s = np.zeros((e, 2 + n - nb, 1 + n))
-    s[:, 0, 0] = 1.0
-    s[:, 0, 1:nb + 1] = _point_rows(rock, p, h[:, p], h)
-    s[:, 1, 1 + p] = 1.0
-    s[:, 2:, 1 + nb:] = np.eye(n - nb)
-    mz = np.einsum("ei,eia,eib->eab", w, az, az) + np.swapaxes(s, 1, 2) @ planar.mass @ s
-    j = np.zeros((e, 1 + n))
-    j[:, 1:nb + 1] = own
-    j[:, 1 + p] = 0.0
-    mz = mz + j[:, :, None] * np.eye(1 + n)
-    corr = mz[:, 0, 1:] / mz[:, :1, 0]
-    inertia = mz[:, 1:, 1:] - mz[:, 1:, 0, None] * corr[:, None, :]
-
-    def displacement(b: int, z: np.ndarray) -> np.ndarray:
-        rows = np.zeros((e, n))
-        rows[:, :nb] = _point_rows(rock, b, z, h)
-        return rows - corr
-
-    def recovered(row: np.ndarray) -> np.ndarray:
-        rz = np.asarray(row, dtype=float) @ s
-        return rz[:, 1:] - rz[:, :1] * corr
-
-    return 0.5 * (inertia + np.swapaxes(inertia, 1, 2)), displacement, recovered
-
-
 def check_lateral(vehicle: Vehicle) -> None:
     """Raise unless the rocking model applies to ``vehicle`` (every vehicle has its rocking
     bodies, :attr:`~lvctrl.model.vehicle.Vehicle.rocking`; kept for callers that ask)."""
@@ -339,66 +263,6 @@ def chain_for_properties(props: LateralProperties, *, isolator_hz: float, dampin
                         rocking=arr["rocking"])
 
 
-def _per_stage(value, stage: np.ndarray) -> np.ndarray:
-    """A station per stage (a tuple) at each instant's operating stage."""
-    return np.asarray(value, dtype=float)[stage]
-
-
-def body_arrays(props: LateralProperties, vehicle: Vehicle) -> dict:
-    """The rocking bodies at stacked instants: ``mass_kg``, ``centre_m``, ``own_kg_m2`` (pitch
-    inertia about the centre) and ``reference_m`` (the first body's centre, the others'
-    hinges), each (E, N); what the ``[chain]`` gives, or the defaults of
-    :mod:`lvctrl.model.rocking` (the thesis's five: ``props`` as they are)."""
-    rock = vehicle.rocking
-    if rock.five:
-        return {"mass_kg": props.mass_kg, "centre_m": props.cm_m, "own_kg_m2": props.inertia_kg_m2,
-                "reference_m": np.concatenate([props.cm_m[:, :1], props.joint_m], axis=1)}
-    lay = rock.layout
-    e, n = props.mass_kg.shape[0], rock.n_bodies
-    stage = np.asarray(props.stage_index, dtype=int).reshape(e)
-    planar = rock.planar
-    pay = vehicle.payload
-    mass, centre, own = np.zeros((e, n)), np.zeros((e, n)), np.zeros((e, n))
-    for b in range(n):
-        g, c = rock.geometry[b], lay.component[b]
-        if c >= 0:
-            share = lay.shares[stage, b]
-            mass[:, b] = share * props.mass_kg[:, c]
-            own[:, b] = share * props.inertia_kg_m2[:, c]
-            centre[:, b] = props.cm_m[:, c]
-        elif planar is not None:  # the payload's matrices carry its inertia (_planar_matrices)
-            mass[:, b] = planar.mass_kg
-            centre[:, b] = props.joint_m[:, 2] + planar.mass[0, 1] / planar.mass[0, 0]
-        else:
-            mass[:, b] = lay.isolator_mass_kg if vehicle.chain.payload is not None else lay.payload_mass[b, b]
-            centre[:, b] = props.cm_m[:, 3]
-            own[:, b] = (mass[:, b] * (3 * (pay.diameter_m / 2) ** 2 + pay.length_m ** 2) / 12
-                         if lay.nodes[b] == "payload" else 0.0)
-        if "station_m" in g:
-            centre[:, b] = _per_stage(g["station_m"], stage)
-        if "pitch_inertia_kg_m2" in g:
-            own[:, b] = _per_stage(g["pitch_inertia_kg_m2"], stage)
-        elif "length_m" in g:
-            r, length = _per_stage(g["diameter_m"], stage) / 2, _per_stage(g["length_m"], stage)
-            own[:, b] = mass[:, b] * (3 * r**2 + length**2) / 12
-    ref = centre[:, :1].repeat(n, axis=1)
-    for b in range(1, n):
-        s, a = rock.hinge[b], rock.parent[b]
-        j = rock.joints[s]
-        ca, cb = lay.component[a], lay.component[b]
-        if "station_m" in j:
-            ref[:, b] = _per_stage(j["station_m"], stage)
-        elif lay.kinds[s] == "isolator":
-            ref[:, b] = props.joint_m[:, 2]
-        elif ca >= 0 and cb >= 0 and ca != cb:
-            ref[:, b] = props.joint_m[:, 0] if {ca, cb} == {0, 1} else props.joint_m[:, 1]
-        elif lay.kinds[s] == "payload":
-            ref[:, b] = centre[:, b] - vehicle.lateral.sub_arm_m
-        else:
-            ref[:, b] = 0.5 * (centre[:, a] + centre[:, b])
-    return {"mass_kg": mass, "centre_m": centre, "own_kg_m2": own, "reference_m": ref}
-
-
 def _springs(rock: RockingLayout, bodies: dict, props: LateralProperties, i_hinge: np.ndarray, *,
              isolator_hz: float, damping_ratio: float, vehicle: Vehicle, reading: str):
     """Rotational springs and dampers (E, N - 1): structure and isolator springs as rings of
@@ -423,13 +287,13 @@ def _springs(rock: RockingLayout, bodies: dict, props: LateralProperties, i_hing
         j = rock.joints[s]
         child = int(np.flatnonzero(lay.incidence[s] > 0)[0])
         if "rotational_stiffness_n_m_rad" in j:
-            ks[:, s] = _per_stage(j["rotational_stiffness_n_m_rad"], stage)
-            cs[:, s] = _per_stage(j.get("rotational_damping_n_m_s_rad", (0.0,) * len(vehicle.stages)), stage)
+            ks[:, s] = per_stage(j["rotational_stiffness_n_m_rad"], stage)
+            cs[:, s] = per_stage(j.get("rotational_damping_n_m_s_rad", (0.0,) * len(vehicle.stages)), stage)
         elif kind == "structure":
-            r = _per_stage(j["radius_m"], stage) if "radius_m" in j else props.stage_radius_m
+            r = per_stage(j["radius_m"], stage) if "radius_m" in j else props.stage_radius_m
             ks[:, s], cs[:, s] = ring(axial_k[s], r), ring(axial_c[s], r)
         elif kind == "isolator":
-            r = _per_stage(j["radius_m"], stage) if "radius_m" in j else props.interface_radius_m
+            r = per_stage(j["radius_m"], stage) if "radius_m" in j else props.interface_radius_m
             ks[:, s], cs[:, s] = ring(k_ip, r), ring(c_ip, r)
         else:
             omega = 2 * np.pi * rock.freq_hz[s]
@@ -468,7 +332,7 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
     z_n = props.nozzle_m
     top = np.zeros((e, n))
     if planar is not None:
-        inertia, disp, recovered = _planar_matrices(rock, m, cm, bodies["own_kg_m2"], h)
+        inertia, disp, recovered = planar_matrices(rock, m, cm, bodies["own_kg_m2"], h)
         i_hinge = bodies["own_kg_m2"] + m * (cm - h) ** 2
         couple = 2 * r_i
         rows = {f"y_{c}_m": disp(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
@@ -480,7 +344,7 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
         def force_at(b: int, z: np.ndarray) -> np.ndarray:
             return disp(b, z)
     elif reading == "ring":
-        inertia, disp = _ring_matrices(rock, m, cm, bodies["own_kg_m2"], h)
+        inertia, disp = ring_matrices(rock, m, cm, bodies["own_kg_m2"], h)
         if rock.five:
             i_hinge = np.zeros((e, n))
             i_hinge[:, 4] = m[:, 4] * vehicle.lateral.sub_arm_m**2  # on a fixed payload, about its hinge
@@ -492,7 +356,7 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
         if f == rock.parent[p]:
             top[:, p], top[:, f] = z_top - z_if, -(z_top - z_if)
         else:
-            top = _point_rows(rock, p, z_top, h) - _point_rows(rock, f, z_top, h)
+            top = point_rows(rock, p, z_top, h) - point_rows(rock, f, z_top, h)
         rows["payload_top_m"] = top
 
         def force_at(b: int, z: np.ndarray) -> np.ndarray:

@@ -50,7 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..validation import FileFormatError
+from ..validation import FileFormatError, read_npz
 
 __all__ = ["LateralPayload", "lateral_payload_from_matrices", "lateral_payload_table", "PLANAR_FORMS"]
 
@@ -321,14 +321,7 @@ def lateral_payload_table(t, *, source: str, base_dir: Path | None, payload_kg: 
         raise FileFormatError(source, f"{w} {unknown[0]}", f"unknown key; allowed keys are {', '.join(TABLE_KEYS)}")
     arrays = {}
     if "file" in t:
-        path = (base_dir or Path(".")) / str(t["file"])
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                arrays = {k: z[k] for k in z.files}
-        except FileNotFoundError:
-            raise FileFormatError(source, f"{w} file", f"{str(path)!r} does not exist") from None
-        except (OSError, ValueError) as err:
-            raise FileFormatError(source, f"{w} file", f"{str(path)!r} is not a readable .npz ({err})") from None
+        arrays = read_npz((base_dir or Path(".")) / str(t["file"]), source, f"{w} file")
     get = {k: t.get(k, arrays.get(k)) for k in TABLE_KEYS if k != "file"}
     for k in ("names", "recovery_names", "mode_names"):
         if isinstance(get[k], np.ndarray):

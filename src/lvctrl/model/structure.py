@@ -50,7 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..validation import FILE_NUMBER_MAX, FileFormatError, check_damping_ratio, check_frequency
+from ..validation import FILE_NUMBER_MAX, FileFormatError, check_damping_ratio, check_frequency, read_npz
 
 __all__ = ["AxialLayout", "ChainSpec", "MassSpec", "SpringSpec", "PayloadMatrices", "PayloadChecks",
            "payload_checks", "chain_from_dict",
@@ -507,14 +507,7 @@ def _payload_table(t, source: str, base_dir: Path | None) -> PayloadMatrices:
     if "file" in t and str(t["file"]).lower().endswith(".op4"):
         arrays = _op4_arrays(base / str(t["file"]), t, source, w)
     elif "file" in t:
-        path = base / str(t["file"])
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                arrays = {k: z[k] for k in z.files}
-        except FileNotFoundError:
-            raise FileFormatError(source, f"{w} file", f"{str(path)!r} does not exist") from None
-        except (OSError, ValueError) as err:
-            raise FileFormatError(source, f"{w} file", f"{str(path)!r} is not a readable .npz ({err})") from None
+        arrays = read_npz(base / str(t["file"]), source, f"{w} file")
     elif "mass_file" in t and "stiffness_file" in t:
         for key, name in (("mass", "mass_file"), ("stiffness", "stiffness_file")):
             path = base / str(t[name])
