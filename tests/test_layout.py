@@ -17,7 +17,7 @@ from lvctrl.design.controllers import build_controller, design_plant, isolator_s
 from lvctrl.design.files import design_to_toml, parse_design
 from lvctrl.sim.axial import AxialModel
 from lvctrl.sim.metrics import RUN_METRICS
-from lvctrl.studies.compare import CSV_COLUMNS, change_key
+from lvctrl.studies.compare import change_key, csv_columns
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -84,15 +84,15 @@ def test_every_controller_type_round_trips_through_its_registry_entry():
 
 
 def test_run_metrics_make_the_result_the_table_and_the_csv():
-    fields = {f.name for f in dataclasses.fields(lvctrl.VerificationResult)}
+    res = lvctrl.verify(ROOT / "designs" / "passive_30hz.toml", span_s=(50.0, 51.0))
+    columns = csv_columns()
     for m in RUN_METRICS:
         if m.axis == "axial":
-            assert m.name in fields, m.name
-        assert m.name in CSV_COLUMNS and f"{m.name}_ci95" in CSV_COLUMNS
+            assert getattr(res, m.name) == res.metrics[m.name], m.name
+        assert m.name in columns and f"{m.name}_ci95" in columns
         if m.paired:
-            assert change_key(m, "baseline") in CSV_COLUMNS
+            assert change_key(m, "baseline") in columns
     # the lateral summary's numbers come from the same list
-    res = lvctrl.verify(ROOT / "designs" / "passive_30hz.toml", span_s=(50.0, 51.0))
     from lvctrl.sim.metrics import run_metrics
 
     lat = run_metrics(res.lateral.record, 9.81, "lateral")
@@ -127,7 +127,7 @@ def test_no_import_circles_and_no_private_names_across_modules():
 #: the wings in the order they may import: each only those before it (or itself); the
 #: leaves (validation, outputs, blas, external, plotting) import none of the wings
 WING_ORDER = ["validation", "outputs", "blas", "external", "plotting", "model", "flight", "design", "sim", "studies",
-              "designer_widget", "designer", "caches", "cli"]
+              "designer_widget", "designer", "caches", "commands", "cli"]
 LEAVES = ("validation", "outputs", "blas", "external", "plotting")
 
 

@@ -11,7 +11,7 @@ from scipy import stats
 import lvctrl
 from lvctrl.cli import main
 from lvctrl.sim.verify import verify
-from lvctrl.studies.compare import CSV_COLUMNS, Statistic, compare
+from lvctrl.studies.compare import Statistic, compare, csv_columns
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = sorted(glob.glob(str(ROOT / "designs" / "*.toml")))
@@ -52,7 +52,7 @@ def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
                  "--csv", str(out), "--quiet"]) == 0
     with out.open() as fh:
         rows = list(csv.DictReader(fh))
-    assert tuple(rows[0].keys()) == CSV_COLUMNS
+    assert tuple(rows[0].keys()) == csv_columns()
     assert {r["design"] for r in rows} == {Path(p).stem for p in DESIGNS}
     assert "mean ± 95 % interval" in capsys.readouterr().out
     assert main(["compare", str(ROOT / "designs" / "*.toml"), "--seeds", "1", "--span", "25:26",
@@ -234,3 +234,37 @@ def test_reproduction_verdicts_follow_the_tolerances():
     assert TOLERANCES["reduction_points"] == 10.0
     text = render(s, claims(s))
     assert text.count("\n| ") == len(claims(s)) + 1  # one table row per claim, after the header
+
+
+def test_a_run_metric_added_in_one_place_appears_everywhere(tmp_path):
+    # one RUN_METRICS entry (register_metric) and nothing else: verify's result, JSON and
+    # report, compare's rows, CSV and table, and the sweeps all carry it
+    from lvctrl.sim.metrics import RUN_METRICS, RunMetric, register_metric
+    from lvctrl.studies.compare import format_table, write_csv
+    from lvctrl.studies.sweeps import sweep_passive
+
+    def sub_peak(rec, g0):  # the sub-component's peak relative acceleration over the samples, g
+        return float(np.max(np.abs(rec["a_sub_m_s2"]))) / g0
+
+    m = register_metric(RunMetric("sub_peak_g", "axial", sub_peak, "sub peak g", fmt=".3f", uses=("a_sub_m_s2",)))
+    try:
+        design = str(ROOT / "designs" / "pid_32hz.toml")
+        runs = [verify(design, span_s=(20.0, 22.0), seed=s) for s in (0, 1)]
+        r = runs[0]
+        # the value is the flight's own: the peak of the recorded sub-component acceleration
+        assert r.sub_peak_g == pytest.approx(np.max(np.abs(r.accel_g["sub"])), rel=1e-12)
+        assert r.summary()["sub_peak_g"] == r.sub_peak_g
+        assert f"sub peak g {r.sub_peak_g:.3f}" in r.report()
+        rows = compare([design], seeds=2, span_s=(20.0, 22.0), workers=1, lateral=False)
+        assert rows[0].stats["sub_peak_g"].mean == pytest.approx(np.mean([x.sub_peak_g for x in runs]), rel=1e-12)
+        write_csv(rows, tmp_path / "c.csv")
+        with open(tmp_path / "c.csv") as fh:
+            head = next(csv.reader(fh))
+        assert "sub_peak_g" in head and "sub_peak_g_ci95" in head
+        assert "sub peak g" in format_table(rows)
+        sweep = sweep_passive([30.0], (0.01,), seeds=1, span_s=(20.0, 22.0), workers=1)
+        assert sweep.rows[0]["sub_peak_g"] > 0 and "sub_peak_g" in sweep.table()
+    finally:
+        RUN_METRICS.remove(m)
+    with pytest.raises(ValueError, match="metric.name: got 'payload_rms_g', which RUN_METRICS has"):
+        register_metric(RunMetric("payload_rms_g", "axial", sub_peak))

@@ -15,8 +15,8 @@ import numpy as np
 __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "third_octave_bands",
            "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd", "band_spectra",
            "SPECTRA_COMPONENTS", "LATERAL_SPECTRA",
-           "RunMetric", "RUN_METRICS", "run_metrics", "metric_records", "change_key", "interface_masses",
-           "percent_change"]
+           "RunMetric", "RUN_METRICS", "register_metric", "run_metrics", "metric_records", "change_key",
+           "interface_masses", "percent_change"]
 
 
 def rmsg(x: np.ndarray) -> float:
@@ -293,6 +293,8 @@ class RunMetric:
     #: those of them whose continuous-time mean square over each hold it reads (the engine
     #: integrates these exactly: ``simulate_many(mean_squares=...)``)
     integrated: tuple = ()
+    #: an axial metric the passive, hybrid and sub-component sweeps tabulate
+    sweep: bool = True
 
 
 def _peak(x: np.ndarray, empty: float = float("nan")) -> float:
@@ -325,9 +327,10 @@ def _fairing_on(rec) -> np.ndarray:
         else rec["payload_top_m"]
 
 
-#: The run metrics, in table and CSV order; add a metric here and it appears in
-#: ``verify``'s JSON (axial), ``compare``'s rows, CSV and table, and the sweeps.
-RUN_METRICS = (
+#: The run metrics, in table and CSV order (a list: :func:`register_metric` adds one, and it
+#: appears in ``verify``'s result, JSON and report (axial), ``compare``'s rows, CSV and table
+#: (with a ``header``) and the sweeps (axial, ``sweep``); every reader iterates this list).
+RUN_METRICS = [
     RunMetric("payload_rms_g", "axial", lambda r, g0: _rms(r, "a_payload_m_s2") / g0,
               "payload g", paired=True, uses=("a_payload_m_s2",), integrated=("a_payload_m_s2",)),
     RunMetric("sub_rms_g", "axial", lambda r, g0: _rms(r, "a_sub_m_s2") / g0,
@@ -338,10 +341,11 @@ RUN_METRICS = (
               fmt=".0f", uses=("actuator_n",), integrated=("actuator_n",)),
     RunMetric("actuator_power_rms_w", "axial",
               lambda r, g0: _rms(r, "actuator_n", "stroke_rate_m_s"), "power W",
-              fmt=".1f", uses=("actuator_n", "stroke_rate_m_s")),
-    RunMetric("actuator_peak_n", "axial", lambda r, g0: _peak_of(r, "actuator_n"), uses=("actuator_n",)),
+              fmt=".1f", uses=("actuator_n", "stroke_rate_m_s"), sweep=False),
+    RunMetric("actuator_peak_n", "axial", lambda r, g0: _peak_of(r, "actuator_n"), uses=("actuator_n",),
+              sweep=False),
     RunMetric("saturated_fraction", "axial",
-              lambda r, g0: float(np.mean(r.saturated)) if r.saturated.size else 0.0),
+              lambda r, g0: float(np.mean(r.saturated)) if r.saturated.size else 0.0, sweep=False),
     RunMetric("peak_payload_top_m", "lateral",
               lambda r, g0: _peak(_fairing_on(r), empty=0.0),
               "top mm", 1e3, ".2f", uses=("payload_top_m",)),
@@ -350,7 +354,26 @@ RUN_METRICS = (
               integrated=("ay_payload_m_s2",)),
     RunMetric("lateral_actuator_rms_n", "lateral", lambda r, g0: _rms(r, "actuator_n"),
               "lat force N", fmt=".0f", uses=("actuator_n",), integrated=("actuator_n",)),
-)
+]
+
+
+def register_metric(metric: RunMetric) -> RunMetric:
+    """Add ``metric`` to :data:`RUN_METRICS` (and so to every table, file and report that
+    lists the run metrics); returned for ``RUN_METRICS.remove``.
+
+    Raises
+    ------
+    ValueError
+        A name already taken, or an axis other than ``"axial"`` or ``"lateral"``.
+    """
+    if not isinstance(metric, RunMetric):
+        raise ValueError(f"metric: got {type(metric).__name__}; allowed: a RunMetric")
+    if metric.axis not in ("axial", "lateral"):
+        raise ValueError(f"metric.axis: got {metric.axis!r}; allowed: 'axial', 'lateral'")
+    if any(m.name == metric.name for m in RUN_METRICS):
+        raise ValueError(f"metric.name: got {metric.name!r}, which RUN_METRICS has; allowed: a new name")
+    RUN_METRICS.append(metric)
+    return metric
 
 
 def metric_records(axis: str = "axial") -> tuple:

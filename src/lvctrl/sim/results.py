@@ -104,6 +104,11 @@ class ShockSpectrum:
         return fig if path is None else Path(path)
 
 
+#: the axial run metrics the report's lines and the JSON's fields name one by one
+_REPORTED = frozenset({"payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n", "actuator_peak_n",
+                       "actuator_power_rms_w", "saturated_fraction"})
+
+
 @dataclass(frozen=True, eq=False)
 class VerificationResult:
     """A design verified on the flight, with the baseline on the same noise.
@@ -156,6 +161,15 @@ class VerificationResult:
     srs_window_s: tuple | None = None
     shock_records: dict | None = field(default=None, repr=False)
     shock_records_hz: float = 0.0
+    #: every axial run metric of :data:`~lvctrl.sim.metrics.RUN_METRICS` by name (those
+    #: without a field of their own are attributes too: ``result.<name>``)
+    metrics: dict = field(default_factory=dict, repr=False)
+
+    def __getattr__(self, name: str):
+        metrics = self.__dict__.get("metrics")
+        if metrics is not None and name in metrics:
+            return metrics[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     @property
     def stable(self) -> bool:
@@ -275,6 +289,8 @@ class VerificationResult:
             "max_saturated_fraction": self.max_saturated_fraction,
             "points_per_hold": self.points_per_hold,
             "rms": "continuous" if self.rms_continuous else "mid-hold samples",
+            # a run metric registered beyond the fields above (RUN_METRICS)
+            **{k: v for k, v in self.metrics.items() if k not in _REPORTED},
             **({} if self.lateral is None else {"lateral": self.lateral.summary()}),
         }
 
@@ -303,6 +319,9 @@ class VerificationResult:
             f"peak stroke {1e3 * self.peak_stroke_m:.3f} mm, actuator RMS {self.actuator_rms_n:.1f} N "
             f"(peak {self.actuator_peak_n:.1f} N, saturated {100 * self.saturated_fraction:.2f} % of "
             f"samples), actuator power RMS {self.actuator_power_rms_w:.2f} W")
+        more = [m for m in RUN_METRICS if m.axis == "axial" and m.name not in _REPORTED and m.name in self.metrics]
+        if more:  # a run metric registered beyond these (RUN_METRICS)
+            lines.append(", ".join(f"{m.header or m.name} {m.scale * self.metrics[m.name]:{m.fmt}}" for m in more))
         if self.lateral is not None:
             lines.append(self.lateral.report(self.span_s))
         return "\n".join(lines)
@@ -410,8 +429,10 @@ def verification_result(design: Design, seed, span: tuple, rec: SimulationRecord
     if lat is not None:
         findings += loop_findings(lat.record, lateral=True, limited=design.actuator.limit_n is not None)
     findings.sort(key=lambda f: np.inf if f.t_s is None else f.t_s)
+    own = {f.name for f in dataclasses.fields(VerificationResult)}
     return VerificationResult(
-        design=name or design.name, seed=seed, span_s=span, **metrics,
+        design=name or design.name, seed=seed, span_s=span, metrics=metrics,
+        **{k: v for k, v in metrics.items() if k in own},
         # the baseline on the design's samples, by the same formula as the design's metrics
         **{f"baseline_{m.name}": m.of(base_head, g0) for m in RUN_METRICS
            if m.name in ("payload_rms_g", "sub_rms_g")},

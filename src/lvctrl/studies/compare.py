@@ -30,11 +30,12 @@ from .mpe import EnvironmentLimit, environment_limit
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows, inside_envelope
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "seed_verdict", "write_csv",
-           "format_table", "CSV_COLUMNS", "change_key", "passive_twin", "plot_comparison"]
+           "format_table", "csv_columns", "change_key", "passive_twin", "plot_comparison"]
 
 
 #: The metrics a lateral run gives (what a design without a lateral controller shares).
-_LATERAL_KEYS = frozenset(m.name for m in RUN_METRICS if m.axis == "lateral")
+def _lateral_keys() -> frozenset:
+    return frozenset(m.name for m in RUN_METRICS if m.axis == "lateral")
 
 
 def _metric_columns(axis: str) -> list[str]:
@@ -51,12 +52,13 @@ def _stat_columns(axis: str) -> list[str]:
     return [c for name in _metric_columns(axis) for c in (name, f"{name}_ci95")]
 
 
-#: Columns of ``lvctrl compare --csv``.
-CSV_COLUMNS = tuple(
-    ["design", "controller", "isolator_hz", "seeds"] + _stat_columns("axial")
-    + ["verdict", "frozen_unstable_from_s", "diverged_runs"] + _stat_columns("lateral")
-    + ["envelope_m", "envelope_ok", "axial_isolator_min_hz", "lateral_isolator_min_hz",
-       "gnc_floor_hz", "floor_ok"])
+def csv_columns() -> tuple:
+    """Columns of ``lvctrl compare --csv`` (the run metrics of :data:`RUN_METRICS` as it is now)."""
+    return tuple(
+        ["design", "controller", "isolator_hz", "seeds"] + _stat_columns("axial")
+        + ["verdict", "frozen_unstable_from_s", "diverged_runs"] + _stat_columns("lateral")
+        + ["envelope_m", "envelope_ok", "axial_isolator_min_hz", "lateral_isolator_min_hz",
+           "gnc_floor_hz", "floor_ok"])
 
 
 @dataclass(frozen=True)
@@ -284,12 +286,13 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
+    lateral_keys = _lateral_keys()
     for d in designs if lateral else ():
         source = lateral_of[_lateral_key(d)]
         if source is not d:
             for mine, theirs in zip(by[id(d)], by[id(source)]):
                 mine.update({k: v for k, v in theirs.items()
-                             if k in _LATERAL_KEYS or k in ("lateral_diverged", "lateral_findings")
+                             if k in lateral_keys or k in ("lateral_diverged", "lateral_findings")
                              or k.startswith(tuple(LATERAL_SPECTRA))})
     rows = []
     base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
@@ -377,14 +380,15 @@ def _csv_values(r: ComparisonRow) -> dict:
 
 
 def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
-    """Write the table with :data:`CSV_COLUMNS` (means and 95 % half-widths)."""
+    """Write the table with :func:`csv_columns` (means and 95 % half-widths)."""
+    columns = csv_columns()
     with atomic_open(path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(CSV_COLUMNS)
+        w.writerow(columns)
         for r in rows:
             vals = _csv_values(r)
             w.writerow([vals[c] if not isinstance(vals[c], float) else number(vals[c], ".6g", "")
-                        for c in CSV_COLUMNS])
+                        for c in columns])
 
 
 def _cells(r: ComparisonRow, axis: str) -> tuple[list[str], list[str]]:

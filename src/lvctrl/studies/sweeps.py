@@ -22,14 +22,14 @@ from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
 from ..sim.hold import check_points_per_hold
 from ..sim.lateral import isolator_floor
-from ..sim.metrics import change_key, percent_change
+from ..sim.metrics import RUN_METRICS, change_key, percent_change
 from ..sim.verify import baseline_design, verify
 from ..validation import check_frequency, check_grid
 from .runs import Run, Statistic, check_seeds, check_span, execute
 
 __all__ = ["SweepResult", "sweep_passive", "sweep_hybrid", "sweep_sub", "sweep_lateral",
            "sweep_crossover", "retuned", "passive_design", "psd_crossover", "frequency_grid",
-           "SWEEP_METRICS"]
+           "sweep_metrics"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,8 +79,10 @@ class SweepResult:
         return plot_sweep(self, path)
 
 
-#: The :data:`~lvctrl.sim.metrics.RUN_METRICS` a passive/hybrid/sub sweep tabulates.
-SWEEP_METRICS = ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n")
+def sweep_metrics() -> tuple:
+    """The :data:`~lvctrl.sim.metrics.RUN_METRICS` a passive/hybrid/sub sweep tabulates: the
+    axial ones marked ``sweep`` (payload and sub-component RMS, stroke, actuator RMS)."""
+    return tuple(m.name for m in RUN_METRICS if m.axis == "axial" and m.sweep)
 
 
 def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None,
@@ -106,7 +108,7 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
     for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
         b = chunks[vehicles.index(v)]
         row = dict(label)
-        for m in SWEEP_METRICS:
+        for m in sweep_metrics():
             st = Statistic.of([r[m] for r in mine])
             row[m], row[f"{m}_ci95"] = st.mean, st.ci95
         for m in ("payload_rms_g", "sub_rms_g"):

@@ -1,0 +1,531 @@
+"""The ``lvctrl`` commands: each ``cmd_<name>(args)`` takes the arguments
+:func:`lvctrl.cli.build_parser` parsed and calls the library; the helpers read the options
+the commands share (time grids, spans, free parameters, payload masses)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+# Each command imports what it uses when it runs (inside main's error handling), so
+# `lvctrl --help` starts at once and Ctrl-C during the imports is handled too.
+
+#: The most instants a time grid of the CLI may have: a flight's CSV rows (763 s at 1 ms is
+#: 763 001), and the instants modes or masses are computed at (90 s at 1 ms is 90 001; 100 000
+#: instants of modes take about 4 s and 0.3 GB).
+MAX_GRID_POINTS = 1_000_000
+
+
+MAX_MODE_INSTANTS = 100_000
+
+
+def time_grid(start: float, stop: float, step: float, end_s: float, max_points: int = MAX_MODE_INSTANTS):
+    """``--from --to --step`` as a time grid, each checked, at most ``max_points``."""
+    from .validation import check_grid
+
+    if not 0.0 <= start < end_s:
+        raise ValueError(f"--from: got {start!r}; allowed: 0 <= --from < {end_s:g} s (the flight)")
+    if not 0.0 <= stop < end_s:
+        raise ValueError(f"--to: got {stop!r}; allowed: 0 <= --to < {end_s:g} s (the flight)")
+    return check_grid(start, stop, step, unit="s", what="instants", max_points=max_points)
+
+
+def cmd_modes(args) -> int:
+    from .model.modes import modes
+    from .model.vehicle import load_vehicle
+
+    veh = load_vehicle(args.vehicle)
+    hist = modes(
+        time_grid(args.t_from, args.t_to, args.step, veh.end_s),
+        isolator_hz=args.isolator_hz, damping_ratio=args.damping, vehicle=veh,
+        axis="lateral" if args.lateral else "axial", reading=args.reading,
+    )
+    if args.lateral:
+        reading = args.reading or veh.lateral.reading
+        print(f"# {veh.name}: lateral (rocking) modes, '{reading}' ring reading; isolator_hz = the "
+              f"payload rocking on its ring ({hist.isolator_hz:g} Hz axial isolator, damping ratio "
+              f"{hist.isolator_damping_ratio:g}); GN&C floor {veh.lateral.gnc_floor_hz:g} Hz")
+        if veh.rocking.defaults:
+            print("# [chain] lateral geometry not given, defaults taken (lvctrl.model.rocking):")
+            print("\n".join(f"#   {line}" for line in veh.rocking.defaults))
+    else:
+        print(f"# {veh.name}: axial modes, isolator {hist.isolator_hz:g} Hz, "
+              f"damping ratio {hist.isolator_damping_ratio:g}")
+    if args.crossings:
+        rows = hist.crossings()
+        wm = max([9] + [len(m) for m in hist.labels])
+        print(f"{'t_s':>9}  {'mode':<{wm}} {'dir':<5} {'crosses':<14} {'at_hz':>7}  note")
+        for c in rows:
+            note = "across a mass step (staging/jettison)" if c.at_event else ""
+            print(f"{c.t_s:9.2f}  {c.mode:<{wm}} {c.direction:<5} {c.target:<14} {c.target_hz:7.2f}  {note}")
+        if not rows:
+            print("(no crossings in the span)")
+    else:
+        print(hist.table())
+    write_outputs((args.csv, hist.to_csv), (args.plot, hist.plot))
+    return 0
+
+
+def write_outputs(*outputs) -> None:
+    """Each ``(path, write)`` whose path was given: ``write(path)``, then ``# wrote PATH``."""
+    for path, write in outputs:
+        if path:
+            write(path)
+            print(f"# wrote {path}")
+
+
+def cmd_flight(args) -> int:
+    import numpy as np
+
+    from .flight.ascent import fly, write_flight_csv
+    from .flight.orbit import final_orbit, search_orbit
+    from .model.vehicle import load_vehicle
+
+    veh = load_vehicle(args.vehicle)
+    flight = fly(veh, t_end=args.t_to)
+    print(f"# {veh.name}: gravity-turn ascent 0-{flight.t_end_s:g} s")
+    print(f"{'event':<30} {'t_s':>8} {'alt_km':>9} {'speed_m_s':>10} {'mach':>6} {'q_kpa':>7} {'axial_g':>8}")
+    for ev in flight.events():
+        print(f"{ev.name:<30} {ev.t_s:8.2f} {ev.altitude_m / 1e3:9.3f} {ev.speed_m_s:10.1f} "
+              f"{ev.mach:6.2f} {ev.q_pa / 1e3:7.2f} {ev.axial_g:8.3f}")
+    if args.csv:
+        t = time_grid(0.0, flight.t_end_s, args.step, np.inf, MAX_GRID_POINTS)
+        write_flight_csv(flight, t, args.csv)
+        print(f"# wrote {args.csv}")
+    if args.plot:
+        from .plotting import plot_flight
+
+        plot_flight(flight, args.plot)
+        print(f"# wrote {args.plot}")
+    if flight.impact_s is not None:
+        print(f"# the vehicle falls back and hits the ground at t = {flight.impact_s:.2f} s")
+        return 3
+    if args.orbit:
+        el, _ = final_orbit(veh)
+        print(f"# end of the last burn: {el.summary()}")
+        if not el.in_orbit:
+            best, el2 = search_orbit(veh)
+            print(f"# highest orbit by pitch gain and last-stage ignition: pitch gain "
+                  f"{best.ascent.pitch_gain_rad:.6f} rad (file: {veh.ascent.pitch_gain_rad:g}), "
+                  f"{best.stages[-1].name} ignition {best.stages[-1].ignition_s:.2f} s "
+                  f"(file: {veh.stages[-1].ignition_s:g} s)")
+            print(f"#   {el2.summary()}")
+    return 0
+
+
+def cmd_design(args) -> int:
+    from .design import analysis
+    from .design.controllers import load_design, loop_transfer
+    from .model.vehicle import load_vehicle
+
+    veh = load_vehicle(args.vehicle)
+    if (args.schedule is None) != (args.out is None):
+        raise ValueError("--schedule, --out: got one without the other; allowed: both (the instants and the "
+                         "file to write the scheduled design to)")
+    d = load_design(args.design, veh)
+    if args.schedule is not None:
+        from .design.controllers import save_design
+
+        times = parse_times(args.schedule, "--schedule", analysis.MAX_SCHEDULE_POINTS)
+        try:
+            analysis.check_schedule_times(times, veh)
+        except ValueError as err:
+            raise ValueError(f"--schedule: {str(err).removeprefix('times_s: ')}") from None
+        d = analysis.schedule_design(d, times, mode=args.schedule_mode, vehicle=veh)
+        save_design(d, args.out, vehicle=veh)
+        print(f"# wrote {args.out}: {d.name}, {len(d.schedule)} points {d.schedule[0].t_s:g}-"
+              f"{d.schedule[-1].t_s:g} s ({d.schedule_mode})")
+    print(analysis.design_report(d, vehicle=veh))
+    if args.bode or args.rlocus or args.nyquist:
+        if d.controller_type == "none":
+            raise ValueError(f"--bode/--rlocus/--nyquist: got the passive design {d.name!r}; allowed: a design "
+                             "with a controller (the loop is broken at its actuator)")
+        from .plotting import plot_bode, plot_nyquist, plot_root_locus
+
+        loop = loop_transfer(d, vehicle=veh)
+        if args.bode:
+            plot_bode(loop, args.bode, title=f"{d.name}: loop -K G at {d.design_time_s:g} s",
+                      margins=analysis.stability_margins(d, vehicle=veh))
+            print(f"# wrote {args.bode}")
+        if args.rlocus:
+            plot_root_locus(loop, args.rlocus,
+                            title=f"{d.name}: root locus of 1 + k L, k from 0 to 100 (k = 1: the design)")
+            print(f"# wrote {args.rlocus}")
+        if args.nyquist:
+            plot_nyquist(loop, args.nyquist, title=f"{d.name}: Nyquist of L at {d.design_time_s:g} s")
+            print(f"# wrote {args.nyquist}")
+    if args.robust:
+        print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh), vehicle=veh))
+    return 0
+
+
+def parse_times(text: str, option: str, max_points: int) -> list[float]:
+    """``START:END:STEP`` (s) as the instants START, START + STEP .. END (at most ``max_points``,
+    counted before any is made)."""
+    import math
+
+    try:
+        a, b, step = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise ValueError(f"{option}: got {text!r}; allowed: START:END:STEP in s (e.g. 0:90:10)") from None
+    if not (all(math.isfinite(v) for v in (a, b, step)) and step > 0 and b >= a >= 0):
+        raise ValueError(f"{option}: got {text!r}; allowed: finite 0 <= START <= END and STEP > 0")
+    n = math.floor((b - a) / step + 1e-9) + 1
+    if n > max_points:
+        raise ValueError(f"{option}: got {text!r}, {n:.3g} instants; allowed: at most {max_points} (a larger STEP)")
+    return [a + i * step for i in range(n)]
+
+
+def parse_span(text: str, option: str = "--span", what: str = "START:END in s (e.g. 0:90)") -> tuple[float, float]:
+    try:
+        a, b = text.split(":")
+        return float(a), float(b)
+    except ValueError:
+        raise ValueError(f"{option}: got {text!r}; allowed: {what}") from None
+
+
+def cmd_verify(args) -> int:
+    from .model.vehicle import load_vehicle
+    from .sim.engine import check_points_per_hold
+    from .sim.results import check_window
+    from .sim.verify import verify
+    from .validation import check_positive
+
+    window = None if args.srs is None else parse_span(args.srs, "--srs")
+    if window is not None:
+        check_window(*window, parse_span(args.span))
+    if args.srs_csv and window is None:
+        raise ValueError(f"--srs-csv: got {args.srs_csv!r} without --srs; allowed: with --srs START:END")
+    check_positive("--srs-q", args.srs_q)
+    points = check_points_per_hold(points_option(args, FIGURE_POINTS_PER_HOLD if args.plot else 1), "--points-per-hold")
+    result = verify(args.design, span_s=parse_span(args.span), seed=args.seed,
+                    coupled=args.coupled, lateral=not args.no_lateral,
+                    vehicle=load_vehicle(args.vehicle), points_per_hold=points,
+                    srs_window=window)
+    print(result.report())
+    shock = None
+    if window is not None:
+        shock = result.srs(window, q=args.srs_q)
+        print(shock.report())
+    if args.json:
+        result.to_json(args.json, shock=shock)
+        print(f"# wrote {args.json}")
+    if args.srs_csv:
+        shock.to_csv(args.srs_csv)
+        print(f"# wrote {args.srs_csv}")
+    if args.npz:
+        result.to_npz(args.npz)
+        print(f"# wrote {args.npz}")
+    if args.csv:
+        result.to_csv(args.csv)
+        print(f"# wrote {args.csv}")
+    if args.plot:
+        for p in result.plot(args.plot).values():
+            print(f"# wrote {p}")
+        if shock is not None:
+            print(f"# wrote {shock.plot(Path(args.plot) / f'{result.design}_srs.png')}")
+    return 0 if result.ok else 3
+
+
+def cmd_compare(args) -> int:
+    import glob
+
+    from .model.vehicle import load_vehicle
+    from .studies.compare import compare, format_table, write_csv
+
+    paths = []
+    for pattern in args.designs:
+        hits = sorted(glob.glob(pattern))
+        if not hits and not Path(pattern).is_file():
+            raise ValueError(f"designs: got {pattern!r}, which matches no design file; allowed: "
+                             "design files (TOML) or globs that match some")
+        paths += hits if hits else [pattern]
+    if (args.mpe_csv or args.mpe_plot) and not args.mpe:
+        raise ValueError("--mpe-csv, --mpe-plot: given without --mpe; allowed: with --mpe")
+    from .sim.engine import check_points_per_hold
+
+    points = check_points_per_hold(points_option(args, FIGURE_POINTS_PER_HOLD if args.mpe else 1), "--points-per-hold")
+    rows = compare(paths, seeds=args.seeds, span_s=parse_span(args.span), workers=args.workers,
+                   progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
+                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=points,
+                   srs_window=None if args.srs is None else parse_span(args.srs, "--srs"), srs_q=args.srs_q)
+    print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
+          f"{args.span} s; mean ± 95 % interval")
+    print(format_table(rows, markdown=args.markdown))
+    from .studies.compare import format_schedule_report
+
+    report = format_schedule_report(rows)
+    if report:
+        print(report)
+    if args.csv:
+        write_csv(rows, args.csv)
+        print(f"# wrote {args.csv}")
+    if args.srs is not None:
+        from .studies.compare import format_srs
+
+        print(format_srs([rows[0].baseline_srs] + [r.srs for r in rows], markdown=args.markdown))
+    if args.mpe:
+        from .studies.mpe import format_mpe, write_mpe_csv
+
+        limits = [rows[0].baseline_mpe] + [r.mpe for r in rows]
+        for component in limits[0].band_g2_hz:  # payload, sub and, flown laterally, payload_lateral
+            print(format_mpe(limits, component, markdown=args.markdown))
+        if args.mpe_csv:
+            write_mpe_csv(limits, args.mpe_csv)
+            print(f"# wrote {args.mpe_csv}")
+        if args.mpe_plot:
+            from .plotting import plot_mpe
+
+            plot_mpe(limits, args.mpe_plot)
+            print(f"# wrote {args.mpe_plot}")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .model.vehicle import load_vehicle
+    from .studies.sweeps import (
+        frequency_grid,
+        sweep_crossover,
+        sweep_hybrid,
+        sweep_lateral,
+        sweep_passive,
+        sweep_sub,
+    )
+    from .validation import check_damping_ratio
+
+    common = {"seeds": args.seeds, "span_s": parse_span(args.span), "workers": args.workers,
+              "scheduler": args.scheduler, "progress": not args.quiet,
+              "vehicle": load_vehicle(args.vehicle)}
+    freqs = frequency_grid(args.t_from, args.t_to, args.step)
+    if args.kind == "passive":
+        try:
+            dampings = [float(v) for v in args.damping.split(",")]
+        except ValueError:
+            raise ValueError(f"--damping: got {args.damping!r}; allowed: a comma-separated list of "
+                             "damping ratios") from None
+        result = sweep_passive(freqs, [check_damping_ratio("--damping", z) for z in dampings], **common)
+    elif args.kind == "hybrid":
+        result = sweep_hybrid(args.controller, freqs, **common)
+    elif args.kind == "crossover":
+        result = sweep_crossover(freqs, seeds=args.seeds, span_s=common["span_s"],
+                                 vehicle=common["vehicle"])
+    elif args.kind == "lateral":
+        try:
+            zeta = float(args.damping)
+        except ValueError:
+            raise ValueError(f"--damping: got {args.damping!r}; allowed: one damping ratio for a "
+                             "lateral sweep") from None
+        result = sweep_lateral(freqs, damping_ratio=check_damping_ratio("--damping", zeta), **common)
+    else:
+        result = sweep_sub(freqs, isolator_hz=args.isolator_hz, **common)
+    print(result.table())
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = f"sweep_{args.kind}" + (f"_{args.controller}" if args.kind == "hybrid" else "")
+    result.to_csv(out / f"{stem}.csv")
+    result.plot(out / f"{stem}.png")
+    print(f"# wrote {out / (stem + '.csv')} and {out / (stem + '.png')}")
+    return 0
+
+
+def free_arg(text: str):
+    """``--free kp,ki,isolator_hz=20:40``: names, each with optional ``=LO:HI`` bounds."""
+    free = {}
+    for item in (x.strip() for x in text.split(",")):
+        if not item:
+            continue
+        name, eq, bounds = item.partition("=")
+        if not eq:
+            free[name] = None
+            continue
+        try:
+            lo, hi = (float(b) for b in bounds.split(":"))
+        except ValueError:
+            raise ValueError(f"--free: got {item!r}; allowed: NAME or NAME=LO:HI (numbers)") from None
+        free[name] = (lo, hi)
+    return free
+
+
+def masses_arg(text: str | None):
+    """``--payload-mass LO:HI:N`` (N masses, evenly spaced) or ``M1,M2,...``, kg."""
+    if text is None:
+        return None
+    try:
+        if ":" in text:
+            lo, hi, count = text.split(":")
+            n = int(count)
+            if n < 1:
+                raise ValueError
+            return [float(lo)] if n == 1 else [float(lo) + i * (float(hi) - float(lo)) / (n - 1) for i in range(n)]
+        return [float(m) for m in text.split(",")]
+    except ValueError:
+        raise ValueError(f"--payload-mass: got {text!r}; allowed: LO:HI:N (N >= 1 masses) or M1,M2,..., "
+                         "kg") from None
+
+
+#: the constraint options of ``lvctrl tune``: option attribute -> (constraint, scale to SI)
+TUNE_LIMITS = {"max_force_rms_n": ("actuator_rms_n", 1.0), "max_force_peak_n": ("actuator_peak_n", 1.0),
+               "max_stroke_mm": ("peak_stroke_m", 1e-3), "max_power_w": ("actuator_power_rms_w", 1.0),
+               "max_sub_g": ("sub_rms_g", 1.0), "min_phase_margin_deg": ("min_phase_margin_deg", 1.0),
+               "min_gain_margin_db": ("min_gain_margin_db", 1.0),
+               "min_disk_gain_margin_db": ("min_disk_gain_margin_db", 1.0),
+               "min_disk_phase_margin_deg": ("min_disk_phase_margin_deg", 1.0)}
+
+
+def cmd_tune(args) -> int:
+    import os
+
+    from .model.vehicle import load_vehicle
+    from .studies.tune import tune
+    from .validation import check_positive
+
+    limits = {}
+    for attr, (name, scale) in TUNE_LIMITS.items():
+        value = getattr(args, attr)
+        if value is not None:
+            option = "--" + attr.replace("_", "-")
+            limits[name] = (value if name.startswith("min_") else check_positive(option, value)) * scale
+    vehicles = [load_vehicle(v) for v in args.vehicle] if args.vehicle else None
+    result = tune(args.design, free_arg(args.free), objective=args.objective, constraints=limits,
+                  seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
+                  vehicles=vehicles, span_s=parse_span(args.span), checkpoint=args.checkpoint,
+                  payload_masses_kg=masses_arg(args.payload_mass), srs_window_s=parse_span(args.srs, "--srs"),
+                  srs_band_hz=parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"),
+                  srs_q=args.srs_q, scheduler=args.scheduler,
+                  workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
+    print(result.report())
+    write_outputs((args.history, result.to_csv), (args.convergence, result.plot_convergence),
+                   (args.pareto, lambda path: result.plot_pareto(path, against=args.pareto_against)))
+    if not result.feasible:
+        print(f"# no feasible candidate: {args.out} not written", file=sys.stderr)
+        return 3
+    result.save(args.out)
+    print(f"# wrote {args.out}")
+    return 0
+
+
+def cmd_reproduce(args) -> int:
+    from .model.vehicle import load_vehicle
+    from .sim.engine import check_points_per_hold
+    from .studies.reproduce import reproduce
+
+    points = check_points_per_hold(points_option(args, 1), "--points-per-hold")
+    path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
+                     progress=not args.quiet, vehicle=load_vehicle(args.vehicle),
+                     points_per_hold=points)
+    print(f"# wrote {path} and its figures")
+    return 0
+
+
+def cmd_masses(args) -> int:
+    from .model.massprops import COMPONENTS, component_masses
+    from .model.vehicle import load_vehicle
+
+    veh = load_vehicle(args.vehicle)
+    times = time_grid(args.t_from, args.t_to, args.step, veh.end_s)
+    if args.lateral and veh.chain is not None:  # the rocking bodies of an N-DoF [chain]
+        from .model.bodies import body_arrays
+        from .model.inertia import lateral_properties_many
+
+        b = body_arrays(lateral_properties_many(times, veh), veh)
+        rock = veh.rocking
+        print("# rocking bodies (lvctrl.model.rocking): mass, centre and hinge height from the base of stage 1, "
+              "pitch inertia about the centre" + (" (the payload's in its planar matrices)" if rock.planar else ""))
+        wb = max(8, *(len(n) for n in rock.bodies))
+        print(f"{'t_s':>8} {'body':<{wb}} {'mass_kg':>12} {'centre_m':>9} {'hinge_m':>9} {'J_kg_m2':>12}")
+        for k, t in enumerate(times):
+            for i, name in enumerate(rock.bodies):
+                print(f"{t:8.2f} {name:<{wb}} {b['mass_kg'][k, i]:12.2f} {b['centre_m'][k, i]:9.3f} "
+                      f"{b['reference_m'][k, i]:9.3f} {b['own_kg_m2'][k, i]:12.5g}")
+        return 0
+    if args.lateral:
+        from .model.inertia import lateral_properties
+
+        print("# pitch inertias about the vehicle CM (Eq. 17-18, parallel axes), kg m^2; "
+              "heights from the base of stage 1, m")
+        cols = [f"I_{c}" for c in COMPONENTS] + ["I_V", "z_cm_m", "z_inert_m", "z_payload_m"]
+        print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
+        for t in times:
+            lp = lateral_properties(float(t), veh)
+            vals = list(lp.inertia_about_vehicle_cm_kg_m2) + [lp.vehicle_inertia_kg_m2]
+            print(f"{t:8.2f} " + " ".join(f"{v:12.5g}" for v in vals)
+                  + f" {lp.vehicle_cm_m:12.4f} {lp.cm_m[2]:12.4f} {lp.cm_m[3]:12.4f}")
+        return 0
+    m = component_masses(times, veh)
+    if veh.chain is not None:  # an N-DoF [chain]: its launch-vehicle masses, the payload as a whole
+        lay = veh.axial_layout
+        lv = [i for i, c in enumerate(lay.component) if c >= 0]
+        mass = lay.mass_matrices(m.as_array(), m.stage_index)
+        print(f"# {veh.name}: the [chain]'s launch-vehicle masses (shares of Lower, Upper, Inert), kg")
+        cols = [f"{lay.nodes[i]}_kg" for i in lv] + ["payload_kg", "total_kg"]
+        print(f"{'t_s':>8} " + " ".join(f"{c:>14}" for c in cols))
+        for k, t in enumerate(m.t_s):
+            vals = [mass[k, i, i] for i in lv] + [veh.payload.mass_kg, m.total_kg[k]]
+            print(f"{t:8.2f} " + " ".join(f"{v:14.2f}" for v in vals))
+        if veh.chain.payload is not None:
+            print_payload_checks(veh.chain.payload)
+        return 0
+    cols = [f"{c}_kg" for c in COMPONENTS] + ["total_kg"]
+    print(f"{'t_s':>8} " + " ".join(f"{c:>12}" for c in cols))
+    for k, t in enumerate(m.t_s):
+        vals = list(m.as_array()[k]) + [m.total_kg[k]]
+        print(f"{t:8.2f} " + " ".join(f"{v:12.2f}" for v in vals))
+    return 0
+
+
+def print_payload_checks(pm) -> None:
+    """The checks of a delivered payload model: mass, rigid body, modal effective masses."""
+    from .model.structure import payload_checks
+
+    c = payload_checks(pm)
+    print(f"# the payload's matrices ({pm.source}): {len(pm.names)} DoF, interface first; mass properties, "
+          "and the modes with the interface held")
+    print(f"rigid-body mass r^T M r {c.mass_kg:.4f} kg; rigid-body check max |K r| {c.rigid_residual_n_m:.3g} N/m")
+    print(f"{'mode':>14} {'freq_hz':>10} {'eff_mass_kg':>12} {'share_%':>8} {'cum_%':>7}")
+    cum = 0.0
+    for name, f, m in zip(c.names, c.mode_hz, c.effective_mass_kg):
+        cum += m
+        print(f"{name:>14} {f:10.4f} {m:12.4f} {100 * m / c.mass_kg:8.2f} {100 * cum / c.mass_kg:7.2f}")
+    print(f"{'residual':>14} {'':>10} {c.residual_mass_kg:12.4f} {100 * c.residual_mass_kg / c.mass_kg:8.2f} "
+          f"{'100.00':>7}")
+
+
+def cmd_export(args) -> int:
+    from .design.controllers import load_design
+    from .design.export import export_c
+    from .model.vehicle import load_vehicle
+
+    veh = load_vehicle(args.vehicle)
+    design = load_design(args.design, veh)
+    for path in export_c(design, args.c, dt_s=args.dt, method=args.method, vehicle=veh):
+        print(f"# wrote {path}")
+    return 0
+
+
+def cmd_specs(args) -> int:
+    from .design.controllers import load_design
+    from .model.vehicle import load_vehicle
+    from .plotting import spec_figures
+    from .studies.specs import specs, write_specs
+
+    veh = load_vehicle(args.vehicle)
+    design = load_design(args.design, veh)
+    window = parse_span(args.srs, "--srs")
+    s = specs(design, seeds=args.seeds, span_s=parse_span(args.span, "--span"), srs_window=window,
+              srs_q=args.srs_q, shock_margin_db=args.shock_margin_db, c2=args.c2, rolloff_n=args.rolloff_n,
+              workers=args.workers, scheduler=args.scheduler, vehicle=veh, progress=not args.quiet)
+    print("\n".join(s.report()))
+    for path in write_specs(s, args.out) + list(spec_figures(s, args.out).values()):
+        print(f"# wrote {path}")
+    return 0
+
+
+#: The records' points per hold of figures and environment limits unless --points-per-hold says:
+#: 800 Hz, whose 400 Hz Nyquist frequency shows the hard mount's 209 Hz mode (the mid-hold
+#: samples fold it to 191 Hz)
+FIGURE_POINTS_PER_HOLD = 2
+
+
+def points_option(args, default: int):
+    """``--points-per-hold`` as given, else ``default``."""
+    return default if args.points_per_hold is None else args.points_per_hold
