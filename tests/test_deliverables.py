@@ -146,7 +146,7 @@ def test_a_damaged_op4_file_is_named(tmp_path, capsys):
 
 
 def test_payload_checks_are_the_interiors_modes_and_effective_masses():
-    from lvctrl.model.structure import payload_checks, payload_from_matrices
+    from lvctrl.model.payload import payload_checks, payload_from_matrices
 
     # independent: the interior's modes by scipy with the interface held, and the effective
     # mass L_j^2 of each with L = phi^T M_yx r
@@ -361,11 +361,11 @@ def test_the_sine_equivalent_is_pyyetis_eqsine():
 
 def test_the_force_limit_is_pyyetis_semi_empirical_limit():
     frclim = pyyeti("frclim")
-    from lvctrl.model.structure import payload_checks
+    from lvctrl.model.payload import payload_checks
     from lvctrl.studies.specs import LogLogSpec, force_limit
 
     with np.load(DATA / "ndof_payload.npz") as z:
-        from lvctrl.model.structure import payload_from_matrices
+        from lvctrl.model.payload import payload_from_matrices
 
         model = payload_checks(payload_from_matrices(z["mass"], z["stiffness"], form="craig-bampton",
                                                      damping_ratio=z["damping_ratio"]))

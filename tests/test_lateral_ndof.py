@@ -368,7 +368,7 @@ def test_a_physical_payload_names_its_modes_after_the_users_nodes():
     # the axial payload's fixed-interface modes are named after the coordinate holding most of
     # their kinetic energy: the 38 Hz deck mode "deck", the 50 Hz one "sub" (tools/
     # make_example_payload.py's payload); a Craig-Bampton model's stay payload_mode1, ...
-    from lvctrl.model.structure import payload_from_matrices
+    from lvctrl.model.payload import payload_from_matrices
 
     m = np.diag([1500.0, 279.0, 1.0])
     kd, ks = (2 * np.pi * 38.0) ** 2 * 279.0, (2 * np.pi * 50.0) ** 2 * 1.0

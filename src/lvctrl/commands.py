@@ -475,7 +475,7 @@ def cmd_masses(args) -> int:
 
 def print_payload_checks(pm) -> None:
     """The checks of a delivered payload model: mass, rigid body, modal effective masses."""
-    from .model.structure import payload_checks
+    from .model.payload import payload_checks
 
     c = payload_checks(pm)
     print(f"# the payload's matrices ({pm.source}): {len(pm.names)} DoF, interface first; mass properties, "

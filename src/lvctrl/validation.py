@@ -23,6 +23,7 @@ import numpy as np
 __all__ = [
     "FileFormatError",
     "read_npz",
+    "check_table",
     "check_positive",
     "check_damping_ratio",
     "check_finite",
@@ -270,3 +271,15 @@ def read_npz(path: str | Path, source: str, where: str) -> dict:
         raise FileFormatError(source, where, f"{str(path)!r} does not exist") from None
     except (OSError, ValueError) as err:
         raise FileFormatError(source, where, f"{str(path)!r} is not a readable .npz ({err})") from None
+
+
+def check_table(t, where: str, source: str, allowed: set) -> dict:
+    """``t`` if it is a table (dict) of the ``allowed`` keys only, else a
+    :class:`FileFormatError` naming ``source``, the entry and the keys allowed."""
+    if not isinstance(t, dict):
+        raise FileFormatError(source, where, f"got {t!r}; expected a table")
+    unknown = sorted(set(t) - set(allowed))
+    if unknown:
+        raise FileFormatError(source, f"{where} {unknown[0]}",
+                              f"unknown key; allowed keys are {', '.join(sorted(allowed))}")
+    return t

@@ -50,7 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..validation import FileFormatError, read_npz
+from ..validation import FileFormatError, check_table, read_npz
 
 __all__ = ["LateralPayload", "lateral_payload_from_matrices", "lateral_payload_table", "PLANAR_FORMS"]
 
@@ -314,11 +314,7 @@ def lateral_payload_table(t, *, source: str, base_dir: Path | None, payload_kg: 
         Naming the file, ``[chain.payload_lateral]`` and what is wrong.
     """
     w = "[chain.payload_lateral]"
-    if not isinstance(t, dict):
-        raise FileFormatError(source, w, f"got {t!r}; expected a table")
-    unknown = sorted(set(t) - set(TABLE_KEYS))
-    if unknown:
-        raise FileFormatError(source, f"{w} {unknown[0]}", f"unknown key; allowed keys are {', '.join(TABLE_KEYS)}")
+    check_table(t, w, source, set(TABLE_KEYS))
     arrays = {}
     if "file" in t:
         arrays = read_npz((base_dir or Path(".")) / str(t["file"]), source, f"{w} file")

@@ -27,7 +27,7 @@ test's interface force limit ``S_FF = (M_0 C_n(f))^2 S_AA`` with ``C_n`` pyyeti'
 ``frclim.sefl`` (``C`` up to the payload's fundamental ``f_0``, ``C (f_0/f)^n`` above),
 ``M_0`` the payload's mass and ``S_AA`` the qualification input; the payload's fundamental
 is the lowest fixed-interface mode that carries at least 5 % of its mass as modal effective
-mass (:func:`lvctrl.model.structure.payload_checks`; a payload without one is rigid in the
+mass (:func:`lvctrl.model.payload.payload_checks`; a payload without one is rigid in the
 sense of the method and its limit never rolls off).  The notched input is the specification
 where the force it drives through the payload's apparent mass stays below the limit,
 ``min(S_AA, S_FF / |M(f)|^2)``, and the flight's own interface force (P95/50, the isolator's
@@ -295,10 +295,10 @@ class ForceLimit:
 
 
 def payload_model(vehicle=None):
-    """The payload as a model on the shaker (:class:`lvctrl.model.structure.PayloadChecks`):
+    """The payload as a model on the shaker (:class:`lvctrl.model.payload.PayloadChecks`):
     its own matrices on an N-DoF vehicle, else the thesis's payload component with its
     sub-component on its spring."""
-    from ..model.structure import payload_checks, payload_from_matrices
+    from ..model.payload import payload_checks, payload_from_matrices
 
     veh = resolve_vehicle(vehicle)
     if veh.chain is not None and veh.chain.payload is not None:
