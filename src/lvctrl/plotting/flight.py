@@ -1,33 +1,17 @@
-"""Figures.  matplotlib is imported here, lazily, never at package import."""
+"""The figures of a flight and a design: modes over time, the trajectory, root locus, Bode and
+Nyquist of a loop, a verification's spectra and histories, the lateral run, shock spectra."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from .outputs import atomic_open
+from .base import finish, pyplot
 
-
-def _pyplot():
-    import matplotlib.pyplot as plt  # falls back to Agg where there is no display
-
-    return plt
-
-
-def _finish(fig, path: str | Path | None):
-    """Write ``fig`` to ``path`` (its format by the suffix, PNG without one), whole or not at
-    all, and close it; None: return it open (a notebook shows it)."""
-    if path is not None:
-        import io
-
-        try:
-            fmt = Path(path).suffix.lstrip(".").lower() or "png"
-            buf = io.BytesIO()  # drawn in memory, then written through one checked file write
-            fig.savefig(buf, format=fmt, dpi=120, bbox_inches="tight")
-            with atomic_open(path, "wb") as fh:  # a full disk or device raises here, named
-                fh.write(buf.getvalue())
-        finally:
-            _pyplot().close(fig)
-    return fig
+__all__ = [
+    "plot_modes", "plot_flight", "root_locus_branches", "plot_root_locus", "plot_bode",
+    "VERIFICATION_FIGURES", "verification_figures", "plot_verification", "plot_srs", "plot_lateral",
+    "plot_nyquist",
+]
 
 
 def plot_modes(history, path: str | Path | None = None):
@@ -43,7 +27,7 @@ def plot_modes(history, path: str | Path | None = None):
     -------
     matplotlib.figure.Figure
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     import numpy as np
 
@@ -76,7 +60,7 @@ def plot_modes(history, path: str | Path | None = None):
     ax.set_ylim(0, max(top, 60.0))
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
@@ -92,7 +76,7 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
     """
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     t = np.linspace(0.0, flight.t_end_s, n)
     panels = [
         ("altitude (km)", flight.altitude_m(t) / 1e3),
@@ -115,7 +99,7 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
         ax.set_xlabel("flight time (s)")
     fig.suptitle(f"{flight.vehicle.name}: ascent (dashed: Mach 1, max-q, separations)")
     fig.tight_layout()
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def _top_hz(loop, top_hz: float) -> float:
@@ -160,7 +144,7 @@ def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: 
     """
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     gains = np.concatenate([[0.0], np.logspace(-3, 2, 400)]) if gains is None else np.asarray(gains)
     branches = root_locus_branches(loop, gains)
     design = root_locus_branches(loop, [0.0, 1.0])[-1]
@@ -193,7 +177,7 @@ def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: 
     ax.set_title(title or "root locus of 1 + k L, k from 0 to 100")
     ax.legend(fontsize=8, loc="lower left")
     ax.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins: dict | None = None):
@@ -207,7 +191,7 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins:
     import control
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     omega = 2 * np.pi * np.logspace(-1, np.log10(_top_hz(loop, 300.0)), 1500)
     control.bode_plot(loop, omega, Hz=True, dB=True, wrap_phase=True, title=title or None)
     fig = plt.gcf()
@@ -232,7 +216,7 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins:
                             xycoords="axes fraction", fontsize=8, color="C2")
     for ax in fig.axes:
         ax.grid(alpha=0.3)
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def _mark_events(ax, events, t_lo, t_hi, color="w", label=True):
@@ -251,7 +235,7 @@ def _mark_events(ax, events, t_lo, t_hi, color="w", label=True):
 def _psd_figure(result, path: Path | None = None):
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     name = result.design
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     nyquist = result.sample_rate_hz / 2
@@ -274,13 +258,13 @@ def _psd_figure(result, path: Path | None = None):
     fig.suptitle(f"{name}: Welch PSD over {result.span_s[0]:g}-{result.span_s[1]:g} s, records at "
                  f"{result.sample_rate_hz:g} Hz (content above {nyquist:g} Hz folds below it)")
     fig.tight_layout()
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def _spectrogram_figure(result, path: Path | None = None):
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     name = result.design
     fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True, sharey=True)
     for row, comp in enumerate(("payload", "sub")):
@@ -300,11 +284,11 @@ def _spectrogram_figure(result, path: Path | None = None):
                 ax.set_xlabel("flight time (s)")
     fig.colorbar(mesh, ax=axes, label="dB re 1 g$^2$/Hz")
     fig.suptitle(f"{name}: spectrograms (dashed: flight events)")
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def _transmission_figure(result, path: Path | None = None):
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     for comp in ("payload", "sub"):
         f, tr = result.transmission_ratio(comp)
@@ -316,11 +300,11 @@ def _transmission_figure(result, path: Path | None = None):
     ax.set_title(f"{result.design}: transmission ratio to the hard mount, same noise")
     ax.grid(alpha=0.3)
     ax.legend()
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def _history_figure(result, path: Path | None = None):
-    plt = _pyplot()
+    plt = pyplot()
     name = result.design
     fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
     t = result.t_s
@@ -343,7 +327,7 @@ def _history_figure(result, path: Path | None = None):
         _mark_events(ax, result.events, t[0], t[-1], color="0.3", label=i == 0)
     fig.suptitle(f"{name}: time histories (dashed: flight events)")
     fig.tight_layout()
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 #: A verification's figures, by name: what :func:`verification_figures` draws.
@@ -379,33 +363,10 @@ def plot_verification(result, directory: str | Path) -> list[Path]:
     return list(verification_figures(result, directory).values())
 
 
-def plot_mpe(limits, path: str | Path | None = None):
-    """P95/50 envelopes (:class:`lvctrl.studies.mpe.EnvironmentLimit`): per component the
-    1/3-octave band limits of the PSD (solid) and the maximax PSD (dashed), each design
-    beside the baseline (``lvctrl compare --mpe --mpe-plot``)."""
-    plt = _pyplot()
-    comps = list(limits[0].band_g2_hz)  # payload, sub (and payload_lateral)
-    fig, axes = plt.subplots(1, len(comps), figsize=(6 * len(comps), 5), sharey=True)
-    for ax, c in zip(axes, comps):
-        for e in limits:
-            line, = ax.loglog(e.bands_hz, e.band_g2_hz[c], "o-", label=f"{e.design} PSD")
-            ax.loglog(e.bands_hz, e.maximax_g2_hz[c], "s--", color=line.get_color(),
-                      label=f"{e.design} maximax")
-        ax.set_title(f"{c}: {limits[0].label} over {limits[0].flights} flights")
-        ax.set_xlabel("1/3-octave band centre (Hz)")
-        ticks = [t for t in (12.5, 25, 50, 100, 200, 400, 800) if t <= 1.1 * float(limits[0].bands_hz[-1])]
-        ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
-        ax.minorticks_off()
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("PSD limit (g^2/Hz)")
-    axes[-1].legend(fontsize=8)
-    return _finish(fig, path)
-
-
 def plot_srs(shock, path: str | Path | None = None):
     """Shock response spectra of a :class:`lvctrl.sim.results.ShockSpectrum`, the design's
     solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     for name, v in shock.srs_g.items():
         base = name.startswith("baseline_")
@@ -415,7 +376,7 @@ def plot_srs(shock, path: str | Path | None = None):
     ax.set_title(f"{shock.design}: SRS {shock.window_s[0]:g}-{shock.window_s[1]:g} s, Q = {shock.q:g}")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_lateral(lateral, path: str | Path | None = None, *, title: str = ""):
@@ -423,7 +384,7 @@ def plot_lateral(lateral, path: str | Path | None = None, *, title: str = ""):
     acceleration over the flight, the gust marked (``lvctrl verify --plot``)."""
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     rec = lateral.record
     t = rec.t_s
     fig, axes = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True)
@@ -448,7 +409,7 @@ def plot_lateral(lateral, path: str | Path | None = None, *, title: str = ""):
             ax.axvspan(g.t_start_s, g.t_start_s + g.duration_s, color="orange", alpha=0.4)
     fig.suptitle(f"{title}: lateral (rocking) response, gust shaded")
     fig.tight_layout()
-    return _finish(fig, path)
+    return finish(fig, path)
 
 
 def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
@@ -456,7 +417,7 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
     import control
     import numpy as np
 
-    plt = _pyplot()
+    plt = pyplot()
     fig = plt.figure(figsize=(6.5, 6))
     omega = 2 * np.pi * np.logspace(-2, np.log10(_top_hz(loop, 500.0)), 4000)
     control.nyquist_plot(loop, omega, ax=fig.gca())
@@ -465,255 +426,4 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = ""):
     ax.set_xlabel("real part of L")
     ax.set_ylabel("imaginary part of L")
     ax.grid(alpha=0.3)
-    return _finish(fig, path)
-
-
-def plot_sweep(result, path: str | Path | None = None):
-    """Payload and sub-component RMS change vs the swept parameter (thesis Figs 19-20, 26-28).
-
-    A crossover sweep plots the crossover frequency against the isolator's instead.
-    """
-    import numpy as np
-
-    plt = _pyplot()
-    if result.kind == "crossover":
-        fig, ax = plt.subplots(figsize=(7, 4))
-        x = result.column("isolator_hz")
-        ax.plot(x, result.column("crossover_hz"), "o-", label="payload PSD crossover")
-        ax.plot(x, np.sqrt(2) * x, "k:", label="sqrt(2) x isolator (SDOF)")
-        ax.set_xlabel("isolator frequency (Hz)")
-        ax.set_ylabel("crossover frequency (Hz)")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        ax.set_title("where the passive payload PSD falls below the baseline's (Fig 21)")
-        return _finish(fig, path)
-    if result.kind == "lateral":
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-        x = result.column("isolator_hz")
-        floor = result.rows[0].get("gnc_floor_hz", 6.0)
-        axes[0].plot(x, result.column("rocking_min_hz"), "o-", ms=3, label="rocking (lowest over span)")
-        axes[0].plot(x, result.column("axial_isolator_min_hz"), "s-", ms=3, label="axial isolator")
-        axes[0].axhline(floor, color="r", ls="--", lw=0.8, label=f"GN&C floor {floor:g} Hz")
-        axes[0].set_ylabel("isolator mode (Hz)")
-        top = 1e3 * result.column("peak_payload_top_m")
-        axes[1].plot(x, top, "o-", ms=3, label="peak payload-top displacement (mm)")
-        ax2 = axes[1].twinx()
-        ax2.plot(x, result.column("payload_lateral_rms_g"), "s--", ms=3, color="C1",
-                 label="payload lateral RMS (g)")
-        ax2.set_ylabel("payload lateral RMS (g)")
-        axes[1].set_ylabel("peak payload-top displacement (mm)")
-        for ax in axes:
-            ax.set_xlabel("axial isolator frequency (Hz)")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8, loc="upper left")
-        ax2.legend(fontsize=8, loc="upper right")
-        fig.suptitle(f"lateral sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
-        fig.tight_layout()
-        return _finish(fig, path)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    rows = result.rows
-    groups = {}
-    for r in rows:
-        key = r.get("damping_ratio", r.get("controller", ""))
-        groups.setdefault(key, []).append(r)
-    for ax, metric, label in ((axes[0], "payload_change_vs_baseline_pct", "payload"),
-                              (axes[1], "sub_change_vs_baseline_pct", "sub-component")):
-        for key, rs in groups.items():
-            x = np.array([r[result.parameter] for r in rs])
-            y = np.array([r[metric] for r in rs])
-            ci = np.array([r.get(f"{metric}_ci95", np.nan) for r in rs])
-            name = f"zeta {key:g}" if isinstance(key, float) else (str(key) or result.kind)
-            ax.plot(x, y, "o-", ms=3, label=name)
-            if np.all(np.isfinite(ci)):
-                ax.fill_between(x, y - ci, y + ci, alpha=0.2)
-            if "passive_payload_rms_g" in rs[0]:
-                base = np.array([r[f"baseline_{'payload' if label == 'payload' else 'sub'}_rms_g"]
-                                 for r in rs])
-                pas = np.array([r[f"passive_{'payload' if label == 'payload' else 'sub'}_rms_g"]
-                                for r in rs])
-                ax.plot(x, 100 * (pas / base - 1), "s--", ms=3, color="0.5", label="passive")
-        ax.axhline(0.0, color="k", lw=0.7)
-        ax.set_xlabel(result.parameter.replace("_", " "))
-        ax.set_ylabel(f"{label} RMS change vs baseline (%)")
-        ax.grid(alpha=0.3)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
-    fig.suptitle(f"{result.kind} sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
-    fig.tight_layout()
-    return _finish(fig, path)
-
-
-def plot_crossover(result, crossover, path: str | Path | None = None):
-    """Baseline and passive payload PSDs with their mean crossover (thesis Fig 21)."""
-    import numpy as np
-
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4))
-    f, p = result.psd("payload")
-    _, pb = result.psd("payload", baseline=True)
-    ax.semilogy(f, pb, color="0.5", label="baseline (hard mount)")
-    ax.semilogy(f, p, label="passive 30 Hz, 1 %")
-    ax.axvline(float(np.nanmean(crossover)), color="k", ls="--", lw=0.8,
-               label=f"crossover {np.nanmean(crossover):.1f} Hz")
-    ax.set_xlim(0, 150)
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("payload PSD (g$^2$/Hz)")
-    ax.legend()
-    ax.grid(alpha=0.3)
-    return _finish(fig, path)
-
-
-def spec_figures(specs, directory: str | Path | None = None) -> dict:
-    """The figures of :class:`lvctrl.studies.specs.Specs`: the random-vibration levels over
-    the MPE bands, the shock specification with its sine equivalent, and the force limit
-    with the notched input and the flight's interface force; design beside the hard mount.
-    With ``directory`` each is written there (``<design>_random_spec.png`` ...) and the
-    paths are returned, else the open figures (a notebook shows them)."""
-    import numpy as np
-
-    plt = _pyplot()
-    figs = {}
-    r, b = specs.random, specs.baseline_random
-    fig, ax = plt.subplots(figsize=(8, 5))
-    ax.loglog(r.bands_hz, r.mpe_g2_hz, "o", label=f"{r.design} MPE (P95/50, {r.flights} flights)")
-    ax.loglog(b.bands_hz, b.mpe_g2_hz, "s", mfc="none", label="baseline MPE")
-    ax.loglog(r.envelope.freq_hz, r.envelope.level, "-", lw=1, label=f"{r.design} MPE envelope "
-              f"({r.envelope.grms():.2f} Grms)")
-    for level, style in (("acceptance", "-"), ("qualification", "--")):
-        ll = getattr(r, level)
-        ax.loglog(ll.freq_hz, ll.level, style, lw=2, label=f"{level} ({ll.grms():.2f} Grms)")
-    ax.axvline(r.resolved_to_hz, color="grey", lw=0.8, ls=":")
-    ax.text(r.resolved_to_hz, ax.get_ylim()[0], " flight model resolves to here", rotation=90, va="bottom",
-            fontsize=7, color="grey")
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("PSD (g^2/Hz)")
-    ax.set_title(f"{r.design}: random vibration, payload interface (NASA-STD-7001A)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    figs["random_spec"] = fig
-    sh, bsh = specs.shock, specs.baseline_shock
-    fig, ax = plt.subplots(figsize=(8, 5))
-    ax.loglog(sh.freq_hz, sh.p95_50_g, "-", lw=1, label=f"{sh.design} SRS P95/50")
-    ax.loglog(bsh.freq_hz, bsh.p95_50_g, "--", lw=1, label="baseline SRS P95/50")
-    ax.loglog(sh.spec.freq_hz, sh.spec.level, "-", lw=2, label=f"{sh.design} spec (+{sh.margin_db:g} dB)")
-    ax.loglog(bsh.spec.freq_hz, bsh.spec.level, "--", lw=2, label=f"baseline spec (+{bsh.margin_db:g} dB)")
-    eq = sh.sine_equivalent
-    ax.loglog(eq.freq_hz, eq.level, ":", lw=2, label=f"{sh.design} sine equivalent (SRS/Q)")
-    ax.set_xlabel("natural frequency (Hz)")
-    ax.set_ylabel("SRS, absolute acceleration (g)")
-    ax.set_title(f"shock {sh.window_s[0]:g}-{sh.window_s[1]:g} s, Q = {sh.q:g}")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    figs["shock_spec"] = fig
-    fl = specs.force
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    ax1.loglog(fl.freq_hz, fl.limit_n2_hz, "-", lw=2, label=f"force limit (C^2 = {fl.c2:g})")
-    ax1.loglog(fl.freq_hz, np.abs(fl.apparent_mass_kg) ** 2 * fl.input_g2_hz * 9.80665 ** 2, "--",
-               label="unnotched test force |M|^2 S_AA")
-    if fl.flight_interface_n2_hz is not None:
-        ax1.loglog(fl.flight_bands_hz, fl.flight_interface_n2_hz, "o", label=f"{specs.design} flight interface "
-                   "force P95/50")
-        bfi = specs.baseline_force.flight_interface_n2_hz
-        if bfi is not None:
-            ax1.loglog(specs.baseline_force.flight_bands_hz, bfi, "s", mfc="none",
-                       label="baseline flight interface force P95/50")
-    ax1.set_ylabel("force PSD (N^2/Hz)")
-    ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(fontsize=8)
-    ax2.loglog(fl.freq_hz, fl.input_g2_hz, "-", label="qualification input")
-    ax2.loglog(fl.freq_hz, fl.notched_g2_hz, "-", lw=2, label="notched input")
-    ax2.set_xlabel("frequency (Hz)")
-    ax2.set_ylabel("PSD (g^2/Hz)")
-    ax2.grid(True, which="both", alpha=0.3)
-    ax2.legend(fontsize=8)
-    f0 = "rigid (no mode with 5 % effective mass)" if fl.f0_hz is None else f"f0 = {fl.f0_hz:.1f} Hz"
-    ax1.set_title(f"{specs.design}: semi-empirical force limit, payload {fl.mass_kg:.0f} kg, {f0}")
-    figs["force_limit"] = fig
-    if directory is None:
-        return figs
-    folder = Path(directory)
-    folder.mkdir(parents=True, exist_ok=True)
-    out = {}
-    for key, fig in figs.items():
-        out[key] = folder / f"{specs.design}_{key}.png"
-        _finish(fig, out[key])
-    return out
-
-
-def plot_comparison(rows, path: str | Path | None = None):
-    """A comparison (:func:`lvctrl.compare`'s rows) as bars: each design's payload and
-    sub-component RMS with their 95 % intervals over the seeds, the baseline's as a line."""
-    import numpy as np
-
-    plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    names = [r.design for r in rows]
-    x = np.arange(len(rows))
-    base = next((r for r in rows if r.design == "baseline"), None)
-    for ax, key, label in ((axes[0], "payload_rms_g", "payload RMS (g)"),
-                           (axes[1], "sub_rms_g", "sub-component RMS (g)")):
-        mean = [r.stats[key].mean for r in rows]
-        half = [0.0 if not np.isfinite(r.stats[key].ci95) else r.stats[key].ci95 for r in rows]
-        ax.bar(x, mean, yerr=half, capsize=3, color=["C3" if r.verdict != "stable" else "C0" for r in rows])
-        if base is not None:
-            ax.axhline(base.stats[key].mean, color="k", lw=1, ls="--", label="baseline")
-            ax.legend(fontsize=8)
-        ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
-        ax.set_ylabel(label)
-        ax.grid(axis="y", alpha=0.3)
-    seeds = rows[0].seeds if rows else 0
-    fig.suptitle(f"{len(rows)} designs over {seeds} noise seeds (mean and 95 % interval; red: not stable)")
-    fig.tight_layout()
-    return _finish(fig, path)
-
-
-def plot_tune_convergence(result, path: str | Path | None = None):
-    """A tune (:class:`lvctrl.studies.tune.TuneResult`): every candidate's objective (grey:
-    infeasible, not drawn to scale) and the best feasible one so far against the candidates
-    evaluated."""
-    import numpy as np
-
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4))
-    scores = np.array([c.score if c.feasible else np.nan for c in result.history])
-    n = np.arange(1, scores.size + 1)
-    best = np.fmin.accumulate(np.where(np.isnan(scores), np.inf, scores))
-    ax.plot(n, scores, ".", color="C0", ms=3, label="feasible candidate")
-    bad = np.array([not c.feasible for c in result.history])
-    if bad.any():
-        top = np.max(scores[~bad]) if not bad.all() else 1.0
-        ax.plot(n[bad], np.full(bad.sum(), top), "x", color="0.6", ms=3, label="infeasible (at the top)")
-    ax.plot(n, np.where(np.isfinite(best), best, np.nan), "-", color="C3", lw=1.5, label="best feasible")
-    if result.held_out and result.feasible:
-        ax.axhline(result.objective.of(result.held_out), color="C2", ls="--", lw=1, label="tuned, held-out seeds")
-    return _tune_figure(fig, ax, result, "candidates evaluated",
-                        f"tune of {result.start.name}: {len(result.search_seeds)} search seeds", path)
-
-
-def _tune_figure(fig, ax, result, xlabel: str, title: str, path):
-    """A tune figure's labels (the objective up the side), grid and legend; written to ``path``."""
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(result.objective.text)
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    return _finish(fig, path)
-
-
-def plot_tune_pareto(result, path: str | Path | None = None, *, against: str = "actuator_rms_n"):
-    """A tune's feasible candidates: the objective against ``against``'s P95/50, with the
-    non-dominated front (:meth:`lvctrl.studies.tune.TuneResult.pareto_front`)."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    feas = [c for c in result.history if c.feasible and f"{against}_p95" in c.stats]
-    ax.plot([c.stats[f"{against}_p95"] for c in feas], [c.score for c in feas], ".", color="0.6", ms=4,
-            label="feasible candidates")
-    front = result.pareto_front(against)
-    ax.plot([c.stats[f"{against}_p95"] for c in front], [c.score for c in front], "o-", color="C3", ms=4,
-            label="front")
-    for c, label, color in ((result.start_candidate, "start", "C0"), (result.best, "tuned", "C2")):
-        if c is not None and c.feasible and f"{against}_p95" in c.stats:
-            ax.plot(c.stats[f"{against}_p95"], c.score, "*", color=color, ms=12, label=label)
-    return _tune_figure(fig, ax, result, f"{against} P95/50",
-                        f"tune of {result.start.name}: the objective against {against}", path)
+    return finish(fig, path)

@@ -1,0 +1,33 @@
+"""Figures.  matplotlib is imported in each function, lazily, never at package import:
+:mod:`~lvctrl.plotting.flight` (a flight and a design) and :mod:`~lvctrl.plotting.studies`
+(the studies), on :mod:`~lvctrl.plotting.base`."""
+
+from .flight import (
+    VERIFICATION_FIGURES,
+    plot_bode,
+    plot_flight,
+    plot_lateral,
+    plot_modes,
+    plot_nyquist,
+    plot_root_locus,
+    plot_srs,
+    plot_verification,
+    root_locus_branches,
+    verification_figures,
+)
+from .studies import (
+    plot_comparison,
+    plot_crossover,
+    plot_mpe,
+    plot_sweep,
+    plot_tune_convergence,
+    plot_tune_pareto,
+    spec_figures,
+)
+
+__all__ = [
+    "plot_modes", "plot_flight", "root_locus_branches", "plot_root_locus", "plot_bode",
+    "VERIFICATION_FIGURES", "verification_figures", "plot_verification", "plot_srs", "plot_lateral",
+    "plot_nyquist", "plot_mpe", "plot_sweep", "plot_crossover", "spec_figures", "plot_comparison",
+    "plot_tune_convergence", "plot_tune_pareto",
+]

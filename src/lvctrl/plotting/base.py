@@ -1,0 +1,32 @@
+"""What every figure shares: matplotlib imported lazily, and a figure written whole or not at all."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..outputs import atomic_open
+
+__all__ = ["pyplot", "finish"]
+
+
+def pyplot():
+    import matplotlib.pyplot as plt  # falls back to Agg where there is no display
+
+    return plt
+
+
+def finish(fig, path: str | Path | None):
+    """Write ``fig`` to ``path`` (its format by the suffix, PNG without one), whole or not at
+    all, and close it; None: return it open (a notebook shows it)."""
+    if path is not None:
+        import io
+
+        try:
+            fmt = Path(path).suffix.lstrip(".").lower() or "png"
+            buf = io.BytesIO()  # drawn in memory, then written through one checked file write
+            fig.savefig(buf, format=fmt, dpi=120, bbox_inches="tight")
+            with atomic_open(path, "wb") as fh:  # a full disk or device raises here, named
+                fh.write(buf.getvalue())
+        finally:
+            pyplot().close(fig)
+    return fig
