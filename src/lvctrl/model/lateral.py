@@ -303,6 +303,46 @@ def _springs(rock: RockingLayout, bodies: dict, props: LateralProperties, i_hing
     return ks, cs
 
 
+def _planar_reading(rock: RockingLayout, bodies: dict, z_top: np.ndarray):
+    """(inertia matrices, inertias about the hinges, output rows, the generalized force of a
+    unit lateral force at a point) with a payload's planar matrices (:func:`planar_matrices`)."""
+    planar, f = rock.planar, rock.fairing
+    m, cm, h = bodies["mass_kg"], bodies["centre_m"], bodies["reference_m"]
+    inertia, disp, recovered = planar_matrices(rock, m, cm, bodies["own_kg_m2"], h)
+    rows = {f"y_{c}_m": disp(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
+    rows["y_payload_m"] = recovered(planar.mass[0] / planar.mass[0, 0])  # its centre of mass
+    rows.update({f"y_{c}_m": recovered(r) for c, r in zip(planar.points, planar.recovery)})
+    rows["payload_top_abs_m"] = recovered(planar.top)
+    rows["payload_top_m"] = rows["payload_top_abs_m"] - disp(f, z_top)
+    return inertia, bodies["own_kg_m2"] + m * (cm - h) ** 2, rows, disp
+
+
+def _thesis_reading(rock: RockingLayout, bodies: dict, z_g: np.ndarray, z_top: np.ndarray):
+    """:func:`_planar_reading`'s four under the ``"thesis"`` reading (Eq. 13-14 as printed:
+    every inertia about the vehicle CM, a force's torque less the ``I_i / I_V`` share)."""
+    m, cm = bodies["mass_kg"], bodies["centre_m"]
+    e, n = m.shape
+    p, f = rock.payload, rock.fairing
+    i_cm = bodies["own_kg_m2"] + m * (cm - z_g[:, None]) ** 2
+
+    def unit(b: int, z: np.ndarray) -> np.ndarray:
+        out = np.zeros((e, n))
+        out[:, b] = z - z_g
+        return out
+
+    rows = {f"y_{c}_m": unit(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
+    rows["payload_top_abs_m"] = unit(p, z_top)
+    top = np.zeros((e, n))
+    top[:, p], top[:, f] = z_top - z_g, -(z_top - z_g)
+    rows["payload_top_m"] = top
+
+    def force_at(b: int, z: np.ndarray) -> np.ndarray:
+        u = unit(b, z)  # Eq. 14: less the I_i / I_V share
+        return u - i_cm * (u.sum(axis=1) / i_cm.sum(axis=1))[:, None]
+
+    return i_cm[:, :, None] * np.eye(n), i_cm, rows, force_at
+
+
 def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio: float,
                  vehicle: Vehicle, reading: str | None = None) -> dict:
     """The fields of :class:`LateralChain` at each instant of stacked properties
@@ -332,17 +372,8 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
     z_n = props.nozzle_m
     top = np.zeros((e, n))
     if planar is not None:
-        inertia, disp, recovered = planar_matrices(rock, m, cm, bodies["own_kg_m2"], h)
-        i_hinge = bodies["own_kg_m2"] + m * (cm - h) ** 2
+        inertia, i_hinge, rows, force_at = _planar_reading(rock, bodies, z_top)
         couple = 2 * r_i
-        rows = {f"y_{c}_m": disp(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
-        rows["y_payload_m"] = recovered(planar.mass[0] / planar.mass[0, 0])  # its centre of mass
-        rows.update({f"y_{c}_m": recovered(r) for c, r in zip(planar.points, planar.recovery)})
-        rows["payload_top_abs_m"] = recovered(planar.top)
-        rows["payload_top_m"] = rows["payload_top_abs_m"] - disp(f, z_top)
-
-        def force_at(b: int, z: np.ndarray) -> np.ndarray:
-            return disp(b, z)
     elif reading == "ring":
         inertia, disp = ring_matrices(rock, m, cm, bodies["own_kg_m2"], h)
         if rock.five:
@@ -362,26 +393,8 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
         def force_at(b: int, z: np.ndarray) -> np.ndarray:
             return disp(b, z)
     else:
-        i_cm = bodies["own_kg_m2"] + m * (cm - z_g[:, None]) ** 2
-        inertia = i_cm[:, :, None] * np.eye(n)
-        i_hinge = i_cm
+        inertia, i_hinge, rows, force_at = _thesis_reading(rock, bodies, z_g, z_top)
         couple = r_i
-        rows = {}
-
-        def unit(b: int, z: np.ndarray) -> np.ndarray:
-            out = np.zeros((e, n))
-            out[:, b] = z - z_g
-            return out
-
-        for i, c in enumerate(rock.bodies):
-            rows[f"y_{c}_m"] = unit(i, cm[:, i])
-        rows["payload_top_abs_m"] = unit(p, z_top)
-        top[:, p], top[:, f] = z_top - z_g, -(z_top - z_g)
-        rows["payload_top_m"] = top
-
-        def force_at(b: int, z: np.ndarray) -> np.ndarray:
-            u = unit(b, z)  # Eq. 14: less the I_i / I_V share
-            return u - i_cm * (u.sum(axis=1) / i_cm.sum(axis=1))[:, None]
     if np.any(np.linalg.eigvalsh(inertia)[:, 0] <= 0):
         raise ValueError(_no_inertia(vehicle, inertia))
     ks, cs = _springs(rock, bodies, props, i_hinge, isolator_hz=isolator_hz, damping_ratio=damping_ratio,

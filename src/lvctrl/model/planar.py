@@ -188,64 +188,11 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
     if interface_dofs == 6:
         m, k, recovery = _plane(m, k, recovery, plane_dofs)
     n = m.shape[0]
-    kscale = np.max(np.abs(k)) or 1.0
     if form == "physical":
-        if n % 2:
-            raise ValueError(f"mass: got size {n}; allowed: an even size, (y, theta) of each node")
-        h = np.asarray(heights_m if heights_m is not None else [], dtype=float).ravel()
-        if h.size != n // 2 or not np.all(np.isfinite(h)) or h[0] != 0.0:
-            raise ValueError(f"heights_m: got {h.tolist()!r}; allowed: {n // 2} heights above the interface, m, "
-                             "the first 0")
-        _positive_definite("mass", m[1::2, 1::2], "the rotational block (every theta)")
-        _positive_definite("mass", m, "the matrix")
-        rigid = np.zeros((n, 2))
-        rigid[0::2, 0] = 1.0
-        rigid[0::2, 1], rigid[1::2, 1] = h, 1.0
-        if np.max(np.abs(k @ rigid)) > RTOL * kscale * n * max(1.0, np.max(np.abs(h))):
-            raise ValueError(f"stiffness: K R = {np.max(np.abs(k @ rigid)):.3g} (largest entry) for the rigid "
-                             "translation and rotation about the interface; allowed: 0 (a free payload)")
-        k_ii, k_ib, m_ii = k[2:, 2:], k[2:, :2], m[2:, 2:]
-        _positive_definite("stiffness", k_ii, "the interior with the interface held")
-        lam, phi = _eigh(k_ii, m_ii)
-        t = np.zeros((n, n))
-        t[:2, :2] = np.eye(2)
-        t[2:, :2] = -np.linalg.solve(k_ii, k_ib)
-        t[2:, 2:] = phi
-        m_cb = t.T @ m @ t
-        m_cb = 0.5 * (m_cb + m_cb.T)
-        node_names = _names(names, n // 2, ["interface"] + [f"lp{i}" for i in range(1, n // 2)], "names")
-        node_names[0] = "interface"  # the body "payload" is the payload as a whole (its centre of mass)
-        points, rec = tuple(node_names), t[0::2]
-        heights = dict(zip(node_names, h.tolist()))
-        # each mode after the interior degree of freedom holding most of its kinetic energy,
-        # phi * (M phi) (a suffix when two share one)
-        energy = phi * (m_ii @ phi)
-        dofs = [f"{node}_{kind}" for node in node_names[1:] for kind in ("lateral", "pitch")]
-        dominant = [dofs[int(np.argmax(energy[:, j]))] for j in range(n - 2)]
-        default_modes = [d if dominant.count(d) == 1 else f"{d}_{dominant[:j + 1].count(d)}"
-                         for j, d in enumerate(dominant)]
-        modal = [f"lq{j + 1}" for j in range(n - 2)]
-        lam_qq, phi_qq = lam, np.eye(n - 2)
+        m_cb, lam_qq, phi_qq, modal, default_modes, points, rec, heights = _physical(m, k, heights_m, names)
     else:
-        _positive_definite("mass", m[:2, :2], "the interface block (y_b, theta_b)")
-        _positive_definite("mass", m, "the matrix")
-        if np.max(np.abs(k[:2])) > RTOL * kscale * n:
-            raise ValueError(f"stiffness: the interface rows hold {np.max(np.abs(k[:2])):.3g}; allowed: 0 (a "
-                             "Craig-Bampton K is diag(0, K_qq): the interface's motions are rigid)")
-        _positive_definite("stiffness", k[2:, 2:], "K_qq (the interior with the interface held)")
-        m_cb = m
-        lam_qq, phi_qq = _eigh(k[2:, 2:], m[2:, 2:])
-        modal = _names(names, n - 2, [f"lq{j + 1}" for j in range(n - 2)], "names")
-        default_modes = [f"payload_lateral_mode{j + 1}" for j in range(n - 2)]
-        heights = {}
-        if recovery is None:
-            points, rec = (), np.zeros((0, n))
-        else:
-            rec = np.asarray(recovery, dtype=float)
-            if rec.ndim != 2 or rec.shape[1] != n or not np.all(np.isfinite(rec)):
-                raise ValueError(f"recovery: got shape {rec.shape}; allowed: (points, {n})")
-            points = tuple(_names(recovery_names, rec.shape[0], [f"r{i + 1}" for i in range(rec.shape[0])],
-                                  "recovery_names"))
+        m_cb, lam_qq, phi_qq, modal, default_modes, points, rec, heights = _craig_bampton(
+            m, k, names, recovery, recovery_names)
     omega = np.sqrt(lam_qq)
     z = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
     if z.shape != omega.shape or np.any(~((z >= 0) & (z < 1))):
@@ -253,6 +200,87 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
                          f"one per fixed-interface mode ({omega.size}), each in [0, 1)")
     modes = _names(mode_names, omega.size, default_modes, "mode_names")
     rows = (m_cb[2:, 2:] @ phi_qq).T
+    top, top_h = _top(top_point, top_height_m, payload_length_m, points, rec, heights, n)
+    return LateralPayload(mass=m_cb, modal=tuple(modal), rows=rows, stiffness=lam_qq, damping=2.0 * z * omega,
+                          mode_names=tuple(modes), mode_hz=omega / (2 * np.pi), points=tuple(points),
+                          recovery=rec, top=np.asarray(top, dtype=float), top_height_m=float(top_h), source=source)
+
+
+def _physical(m: np.ndarray, k: np.ndarray, heights_m, names) -> tuple:
+    """A physical ``(y, theta)`` payload checked and turned into Craig-Bampton form (module
+    notes): ``(M_cb, omega^2, the modes over q, modal names, default mode names, points,
+    recovery, the points' heights)``."""
+    n = m.shape[0]
+    kscale = np.max(np.abs(k)) or 1.0
+    if n % 2:
+        raise ValueError(f"mass: got size {n}; allowed: an even size, (y, theta) of each node")
+    h = np.asarray(heights_m if heights_m is not None else [], dtype=float).ravel()
+    if h.size != n // 2 or not np.all(np.isfinite(h)) or h[0] != 0.0:
+        raise ValueError(f"heights_m: got {h.tolist()!r}; allowed: {n // 2} heights above the interface, m, "
+                         "the first 0")
+    _positive_definite("mass", m[1::2, 1::2], "the rotational block (every theta)")
+    _positive_definite("mass", m, "the matrix")
+    rigid = np.zeros((n, 2))
+    rigid[0::2, 0] = 1.0
+    rigid[0::2, 1], rigid[1::2, 1] = h, 1.0
+    if np.max(np.abs(k @ rigid)) > RTOL * kscale * n * max(1.0, np.max(np.abs(h))):
+        raise ValueError(f"stiffness: K R = {np.max(np.abs(k @ rigid)):.3g} (largest entry) for the rigid "
+                         "translation and rotation about the interface; allowed: 0 (a free payload)")
+    k_ii, k_ib, m_ii = k[2:, 2:], k[2:, :2], m[2:, 2:]
+    _positive_definite("stiffness", k_ii, "the interior with the interface held")
+    lam, phi = _eigh(k_ii, m_ii)
+    t = np.zeros((n, n))
+    t[:2, :2] = np.eye(2)
+    t[2:, :2] = -np.linalg.solve(k_ii, k_ib)
+    t[2:, 2:] = phi
+    m_cb = t.T @ m @ t
+    m_cb = 0.5 * (m_cb + m_cb.T)
+    node_names = _names(names, n // 2, ["interface"] + [f"lp{i}" for i in range(1, n // 2)], "names")
+    node_names[0] = "interface"  # the body "payload" is the payload as a whole (its centre of mass)
+    points, rec = tuple(node_names), t[0::2]
+    heights = dict(zip(node_names, h.tolist()))
+    # each mode after the interior degree of freedom holding most of its kinetic energy,
+    # phi * (M phi) (a suffix when two share one)
+    energy = phi * (m_ii @ phi)
+    dofs = [f"{node}_{kind}" for node in node_names[1:] for kind in ("lateral", "pitch")]
+    dominant = [dofs[int(np.argmax(energy[:, j]))] for j in range(n - 2)]
+    default_modes = [d if dominant.count(d) == 1 else f"{d}_{dominant[:j + 1].count(d)}"
+                     for j, d in enumerate(dominant)]
+    modal = [f"lq{j + 1}" for j in range(n - 2)]
+    lam_qq, phi_qq = lam, np.eye(n - 2)
+    return m_cb, lam_qq, phi_qq, modal, default_modes, points, rec, heights
+
+
+def _craig_bampton(m: np.ndarray, k: np.ndarray, names, recovery, recovery_names) -> tuple:
+    """A Craig-Bampton payload checked: the same tuple as :func:`_physical`."""
+    n = m.shape[0]
+    kscale = np.max(np.abs(k)) or 1.0
+    _positive_definite("mass", m[:2, :2], "the interface block (y_b, theta_b)")
+    _positive_definite("mass", m, "the matrix")
+    if np.max(np.abs(k[:2])) > RTOL * kscale * n:
+        raise ValueError(f"stiffness: the interface rows hold {np.max(np.abs(k[:2])):.3g}; allowed: 0 (a "
+                         "Craig-Bampton K is diag(0, K_qq): the interface's motions are rigid)")
+    _positive_definite("stiffness", k[2:, 2:], "K_qq (the interior with the interface held)")
+    m_cb = m
+    lam_qq, phi_qq = _eigh(k[2:, 2:], m[2:, 2:])
+    modal = _names(names, n - 2, [f"lq{j + 1}" for j in range(n - 2)], "names")
+    default_modes = [f"payload_lateral_mode{j + 1}" for j in range(n - 2)]
+    heights = {}
+    if recovery is None:
+        points, rec = (), np.zeros((0, n))
+    else:
+        rec = np.asarray(recovery, dtype=float)
+        if rec.ndim != 2 or rec.shape[1] != n or not np.all(np.isfinite(rec)):
+            raise ValueError(f"recovery: got shape {rec.shape}; allowed: (points, {n})")
+        points = tuple(_names(recovery_names, rec.shape[0], [f"r{i + 1}" for i in range(rec.shape[0])],
+                              "recovery_names"))
+    return m_cb, lam_qq, phi_qq, modal, default_modes, points, rec, heights
+
+
+def _top(top_point, top_height_m, payload_length_m: float, points: tuple, rec: np.ndarray, heights: dict,
+         n: int) -> tuple[np.ndarray, float]:
+    """The payload top's row over ``[y_b, theta_b, q]`` and its height above the interface: a
+    recovered point, or the rigid ``[payload]`` top."""
     if top_point is None:
         top = np.zeros(n)
         top[0], top[1] = 1.0, payload_length_m
@@ -266,9 +294,7 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
         if top_h is None or not math.isfinite(float(top_h)) or float(top_h) <= 0:
             raise ValueError(f"top_height_m: got {top_height_m!r}; allowed: the top point's height above the "
                              "interface, m (> 0)")
-    return LateralPayload(mass=m_cb, modal=tuple(modal), rows=rows, stiffness=lam_qq, damping=2.0 * z * omega,
-                          mode_names=tuple(modes), mode_hz=omega / (2 * np.pi), points=tuple(points),
-                          recovery=rec, top=np.asarray(top, dtype=float), top_height_m=float(top_h), source=source)
+    return top, top_h
 
 
 def _plane(m: np.ndarray, k: np.ndarray, recovery, plane_dofs):

@@ -223,6 +223,39 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
                       {"pitch_inertia_kg_m2", "length_m", "diameter_m"}, "masses", source, n_stages)
     springs = _entries(raw.get("springs", []), LATERAL_SPRING_KEYS, set(LATERAL_SPRING_KEYS),
                        {"radius_m", "rotational_stiffness_n_m_rad"}, "springs", source, n_stages)
+    _check_entries(masses, springs, source)
+    planar = None
+    if raw.get("payload_lateral") is not None:
+        planar = lateral_payload_table(raw["payload_lateral"], source=source, base_dir=base_dir,
+                                       payload_kg=payload.mass_kg, payload_length_m=payload.length_m)
+    n_lv = int(np.sum(lay.component >= 0))
+    if spec.payload is None and planar is None:
+        body_lay, spring_of = lay, list(range(len(spec.springs)))
+    else:  # the payload's own matrices: laterally one body called payload (and its planar modes)
+        body_lay, spring_of = _one_payload_body(lay, len(spec.springs), n_lv)
+    parent, hinge = _tree(body_lay)
+    nb = body_lay.n_nodes
+    geometry = [masses[i] if i < len(masses) else {} for i in range(nb)]
+    joints = [springs[s] if s < len(springs) else {} for s in spring_of]
+    freq, zeta = _payload_rocking(body_lay, spring_of, spec)
+    fairing = _fairing_body(raw.get("fairing_at"), body_lay, source)
+    defaults = _defaults(body_lay, geometry, joints, parent, hinge, spec)
+    if planar is not None:
+        clash = sorted(set(planar.points + planar.modal) & set(body_lay.nodes))
+        if clash:
+            raise FileFormatError(source, "[chain.payload_lateral]", f"{clash[0]!r} is also a [[chain.masses]] "
+                                  "name; allowed: unique names")
+        body_lay, joints, freq, zeta = _with_planar(body_lay, planar, joints, freq, zeta, n_stages)
+    return RockingLayout(layout=body_lay, parent=parent, hinge=hinge,
+                         payload=body_lay.isolator_nodes[1], fairing=fairing, geometry=tuple(geometry),
+                         joints=tuple(joints), freq_hz=tuple(freq), damping_ratio=tuple(zeta),
+                         defaults=tuple(defaults), planar=planar)
+
+
+
+def _check_entries(masses: list, springs: list, source: str) -> None:
+    """The lateral keys' combinations: a cylinder needs both its numbers, an inertia or a
+    cylinder, a rotational damping its stiffness, a ring radius or a rotational stiffness."""
     for i, g in enumerate(masses):
         w = f"[chain.masses][{i}]"
         if ("length_m" in g) != ("diameter_m" in g):
@@ -237,46 +270,43 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
         if "rotational_stiffness_n_m_rad" in g and "radius_m" in g:
             raise FileFormatError(source, f"[chain.springs][{i}]", "give radius_m or "
                                   "rotational_stiffness_n_m_rad, not both")
-    planar = None
-    if raw.get("payload_lateral") is not None:
-        planar = lateral_payload_table(raw["payload_lateral"], source=source, base_dir=base_dir,
-                                       payload_kg=payload.mass_kg, payload_length_m=payload.length_m)
-    n_lv = int(np.sum(lay.component >= 0))
-    if spec.payload is None and planar is None:
-        body_lay = lay
-        spring_of = list(range(len(spec.springs)))
-    else:  # the payload's own matrices: laterally one body called payload (and its planar modes)
-        n = n_lv + 1
-        keep, ends = [], []
-        for s in range(len(spec.springs)):
-            row = lay.incidence[s]
-            a, b = (min(int(np.flatnonzero(row < 0)[0]), n_lv), min(int(np.flatnonzero(row > 0)[0]), n_lv))
-            if a != b:
-                keep.append(s)
-                ends.append((a, b))
-        g = np.zeros((len(keep), n))
-        for j, (a, b) in enumerate(ends):
-            g[j, a], g[j, b] = -1.0, 1.0
-        names = tuple(lay.nodes[:n_lv]) + ("payload",)
-        body_lay = replace(
-            lay, nodes=names, component=lay.component[:n], shares=lay.shares[:, :n], payload_mass=np.zeros((n, n)),
-            rigid=np.ones(n), springs=tuple(lay.springs[s] for s in keep), kinds=tuple(lay.kinds[s] for s in keep),
-            incidence=g, stiffness_n_m=lay.stiffness_n_m[keep], damping_n_s_m=lay.damping_n_s_m[keep],
-            isolator_nodes=(lay.isolator_nodes[0], n_lv), points=names, recovery=np.eye(n))
-        spring_of = keep
-    parent, hinge = _tree(body_lay)
-    nb = body_lay.n_nodes
-    geometry = [masses[i] if i < len(masses) else {} for i in range(nb)]
-    joints = [springs[s] if s < len(springs) else {} for s in spring_of]
+
+
+def _one_payload_body(lay: AxialLayout, n_springs: int, n_lv: int) -> tuple[AxialLayout, list]:
+    """The layout with the payload's coordinates one body called ``payload`` (a payload given by
+    its own matrices), and the chain springs kept (those between two different bodies)."""
+    n = n_lv + 1
+    keep, ends = [], []
+    for s in range(n_springs):
+        row = lay.incidence[s]
+        a, b = (min(int(np.flatnonzero(row < 0)[0]), n_lv), min(int(np.flatnonzero(row > 0)[0]), n_lv))
+        if a != b:
+            keep.append(s)
+            ends.append((a, b))
+    g = np.zeros((len(keep), n))
+    for j, (a, b) in enumerate(ends):
+        g[j, a], g[j, b] = -1.0, 1.0
+    names = tuple(lay.nodes[:n_lv]) + ("payload",)
+    body_lay = replace(
+        lay, nodes=names, component=lay.component[:n], shares=lay.shares[:, :n], payload_mass=np.zeros((n, n)),
+        rigid=np.ones(n), springs=tuple(lay.springs[s] for s in keep), kinds=tuple(lay.kinds[s] for s in keep),
+        incidence=g, stiffness_n_m=lay.stiffness_n_m[keep], damping_n_s_m=lay.damping_n_s_m[keep],
+        isolator_nodes=(lay.isolator_nodes[0], n_lv), points=names, recovery=np.eye(n))
+    return body_lay, keep
+
+
+def _payload_rocking(lay: AxialLayout, spring_of: list, spec: ChainSpec) -> tuple[list, list]:
+    """Per kept spring the rocking frequency and damping ratio a payload spring gives its upper
+    body (its ``freq_hz``, or its axial stiffness on that body's mass); NaN for the others."""
     freq, zeta = [], []
     for j, s in enumerate(spring_of):
         spec_s = spec.springs[s] if s < len(spec.springs) else None
-        if body_lay.kinds[j] != "payload" or spec_s is None:
+        if lay.kinds[j] != "payload" or spec_s is None:
             freq.append(math.nan)
             zeta.append(math.nan)
             continue
-        child = int(np.flatnonzero(body_lay.incidence[j] > 0)[0])
-        m_c = body_lay.payload_mass[child, child]
+        child = int(np.flatnonzero(lay.incidence[j] > 0)[0])
+        m_c = lay.payload_mass[child, child]
         if math.isfinite(spec_s.freq_hz):
             freq.append(spec_s.freq_hz)
             zeta.append(spec_s.damping_ratio)
@@ -284,26 +314,20 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
             w = math.sqrt(spec_s.stiffness_n_m / m_c)
             freq.append(w / (2 * math.pi))
             zeta.append(spec_s.damping_n_s_m / (2 * m_c * w))
-    fairing_at = raw.get("fairing_at")
+    return freq, zeta
+
+
+def _fairing_body(fairing_at, lay: AxialLayout, source: str) -> int:
+    """The body the payload-top clearance is measured from: ``[chain] fairing_at`` (a
+    launch-vehicle mass), default the isolator's lower one."""
     if fairing_at is None:
-        fairing = body_lay.isolator_nodes[0]
-    elif fairing_at in body_lay.nodes and body_lay.component[body_lay.nodes.index(fairing_at)] >= 0:
-        fairing = body_lay.nodes.index(fairing_at)
+        return lay.isolator_nodes[0]
+    elif fairing_at in lay.nodes and lay.component[lay.nodes.index(fairing_at)] >= 0:
+        return lay.nodes.index(fairing_at)
     else:
-        lv = [c for c, k in zip(body_lay.nodes, body_lay.component) if k >= 0]
+        lv = [c for c, k in zip(lay.nodes, lay.component) if k >= 0]
         raise FileFormatError(source, "[chain] fairing_at", f"got {fairing_at!r}; allowed: a launch-vehicle "
                               f"mass ({', '.join(lv)})")
-    defaults = _defaults(body_lay, geometry, joints, parent, hinge, spec)
-    if planar is not None:
-        clash = sorted(set(planar.points + planar.modal) & set(body_lay.nodes))
-        if clash:
-            raise FileFormatError(source, "[chain.payload_lateral]", f"{clash[0]!r} is also a [[chain.masses]] "
-                                  "name; allowed: unique names")
-        body_lay, joints, freq, zeta = _with_planar(body_lay, planar, joints, freq, zeta, n_stages)
-    return RockingLayout(layout=body_lay, parent=parent, hinge=hinge,
-                         payload=body_lay.isolator_nodes[1], fairing=fairing, geometry=tuple(geometry),
-                         joints=tuple(joints), freq_hz=tuple(freq), damping_ratio=tuple(zeta),
-                         defaults=tuple(defaults), planar=planar)
 
 
 def _with_planar(lay: AxialLayout, planar: LateralPayload, joints: list, freq: list, zeta: list, n_stages: int):
