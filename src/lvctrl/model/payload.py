@@ -24,8 +24,8 @@ import numpy as np
 
 from ..validation import FileFormatError, check_table, read_npz
 
-__all__ = ["PayloadMatrices", "payload_from_matrices", "payload_table", "PayloadChecks", "payload_checks",
-           "PAYLOAD_FORMS", "MATRIX_RTOL", "OP4_DEFAULT_NAMES"]
+__all__ = ["PayloadMatrices", "payload_from_matrices", "symmetric_matrix", "payload_table", "PayloadChecks",
+           "payload_checks", "PAYLOAD_FORMS", "MATRIX_RTOL", "OP4_DEFAULT_NAMES"]
 
 #: The forms a payload's own matrices may come in.
 PAYLOAD_FORMS = ("physical", "craig-bampton")
@@ -143,6 +143,23 @@ def _name_list(value, where: str, source: str) -> list | None:
     return list(items)
 
 
+def symmetric_matrix(name: str, a, min_size: int = 2, what: str = "") -> np.ndarray:
+    """``a`` as a finite, square, symmetric (to :data:`MATRIX_RTOL` of its largest entry) float
+    matrix of at least ``min_size`` rows, symmetrised; else a ``ValueError`` naming ``name``
+    (``what``: what its coordinates are, for the message)."""
+    allowed = f"a finite n x n matrix, n >= {min_size}" + (f" ({what})" if what else "")
+    if a is None:
+        raise ValueError(f"{name}: missing; allowed: {allowed}, SI units")
+    a = np.asarray(a, dtype=float)
+    if a.ndim != 2 or a.shape[0] != a.shape[1] or a.shape[0] < min_size or not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: got shape {a.shape}; allowed: {allowed}")
+    scale = np.max(np.abs(a)) or 1.0
+    if np.max(np.abs(a - a.T)) > MATRIX_RTOL * scale:
+        raise ValueError(f"{name}: not symmetric (largest |A - A^T| = {np.max(np.abs(a - a.T)):.3g}); "
+                         f"allowed: symmetric to {MATRIX_RTOL:g} of its largest entry")
+    return 0.5 * (a + a.T)
+
+
 def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ratio=0.0, names=None,
                           recovery=None, recovery_names=None, mode_names=None,
                           source: str = "<memory>") -> PayloadMatrices:
@@ -164,19 +181,7 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
     """
     if form not in PAYLOAD_FORMS:
         raise ValueError(f"form: got {form!r}; allowed: {', '.join(map(repr, PAYLOAD_FORMS))}")
-    mats = {}
-    for key, m in (("mass", mass), ("stiffness", stiffness)):
-        if m is None:
-            raise ValueError(f"{key}: missing; allowed: an n x n matrix (n >= 2, SI units)")
-        a = np.asarray(m, dtype=float)
-        if a.ndim != 2 or a.shape[0] != a.shape[1] or a.shape[0] < 2 or not np.all(np.isfinite(a)):
-            raise ValueError(f"{key}: got shape {a.shape}; allowed: a finite n x n matrix, n >= 2")
-        scale = np.max(np.abs(a)) or 1.0
-        if np.max(np.abs(a - a.T)) > MATRIX_RTOL * scale:
-            raise ValueError(f"{key}: not symmetric (largest |A - A^T| = {np.max(np.abs(a - a.T)):.3g}); "
-                             f"allowed: symmetric to {MATRIX_RTOL:g} of its largest entry")
-        mats[key] = 0.5 * (a + a.T)
-    m, k = mats["mass"], mats["stiffness"]
+    m, k = symmetric_matrix("mass", mass), symmetric_matrix("stiffness", stiffness)
     n = m.shape[0]
     if k.shape != m.shape:
         raise ValueError(f"stiffness: got shape {k.shape}; allowed: the mass matrix's {m.shape}")

@@ -51,12 +51,13 @@ from pathlib import Path
 import numpy as np
 
 from ..validation import FileFormatError, check_table, read_npz
+from .payload import symmetric_matrix
 
 __all__ = ["LateralPayload", "lateral_payload_from_matrices", "lateral_payload_table", "PLANAR_FORMS"]
 
 #: The forms a payload's planar matrices may come in.
 PLANAR_FORMS = ("craig-bampton", "physical")
-#: Relative tolerance of the symmetry and rigid-body checks.
+#: Relative tolerance of the rigid-body checks (the symmetry's is :data:`lvctrl.model.payload.MATRIX_RTOL`).
 RTOL = 1e-8
 
 
@@ -101,20 +102,6 @@ class LateralPayload:
     @property
     def n_modal(self) -> int:
         return len(self.modal)
-
-
-def _square(name: str, a) -> np.ndarray:
-    if a is None:
-        raise ValueError(f"{name}: missing; allowed: a (2 + n) x (2 + n) matrix, SI units")
-    a = np.asarray(a, dtype=float)
-    if a.ndim != 2 or a.shape[0] != a.shape[1] or a.shape[0] < 3 or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: got shape {a.shape}; allowed: a finite square matrix of size >= 3 "
-                         "(the interface's y and theta, then the interior)")
-    scale = np.max(np.abs(a)) or 1.0
-    if np.max(np.abs(a - a.T)) > RTOL * scale:
-        raise ValueError(f"{name}: not symmetric (largest |A - A^T| = {np.max(np.abs(a - a.T)):.3g}); "
-                         f"allowed: symmetric to {RTOL:g} of its largest entry")
-    return 0.5 * (a + a.T)
 
 
 def _positive_definite(name: str, a: np.ndarray, what: str) -> None:
@@ -180,7 +167,8 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
     """
     if form not in PLANAR_FORMS:
         raise ValueError(f"form: got {form!r}; allowed: {', '.join(map(repr, PLANAR_FORMS))}")
-    m, k = _square("mass", mass), _square("stiffness", stiffness)
+    what = "the interface's y and theta, then the interior"
+    m, k = symmetric_matrix("mass", mass, 3, what), symmetric_matrix("stiffness", stiffness, 3, what)
     if k.shape != m.shape:
         raise ValueError(f"stiffness: got shape {k.shape}; allowed: the mass matrix's {m.shape}")
     if interface_dofs not in (2, 6) or (interface_dofs == 6 and form != "craig-bampton"):

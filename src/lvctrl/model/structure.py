@@ -317,44 +317,34 @@ def _number(v, where: str, source: str, *, positive: bool = False) -> float:
     return float(v)
 
 
-def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float,
-                    base_dir: Path | None = None) -> ChainSpec:
-    """Parse and check a vehicle file's ``[chain]`` table.
+def _mass_entry(t, i: int, source: str, n_stages: int) -> MassSpec:
+    """One ``[[chain.masses]]`` entry, checked."""
+    w = f"[chain.masses][{i}]"
+    check_table(t, w, source, {"name", "component", "share", "mass_kg", *LATERAL_MASS_KEYS})
+    name = t.get("name")
+    if not isinstance(name, str) or not name.isidentifier():
+        raise FileFormatError(source, f"{w} name", f"got {name!r}; expected a name (letters, digits, _)")
+    if "mass_kg" in t:
+        if "component" in t or "share" in t:
+            raise FileFormatError(source, w, "give mass_kg (a payload mass) or component and "
+                                  "share (a launch-vehicle mass), not both")
+        return MassSpec(name, mass_kg=_number(t["mass_kg"], f"{w} mass_kg", source, positive=True))
+    comp = t.get("component")
+    if comp not in LV_COMPONENTS:
+        raise FileFormatError(source, f"{w} component", f"got {comp!r}; allowed: "
+                              f"{', '.join(map(repr, LV_COMPONENTS))} (or mass_kg for a payload mass)")
+    share = t.get("share", 1.0)
+    share = [share] * n_stages if not isinstance(share, list) else share
+    if len(share) != n_stages:
+        raise FileFormatError(source, f"{w} share", f"got {len(share)} shares; allowed: one number, "
+                              f"or one per stage ({n_stages})")
+    share = tuple(_number(s, f"{w} share", source, positive=True) for s in share)
+    return MassSpec(name, component=comp, share=share)
 
-    Raises
-    ------
-    FileFormatError
-        Naming the file, the entry (``[chain.masses][2] share``) and what is allowed.
-    """
-    top = check_table(data, "[chain]", source, {"masses", "springs", "thrust_at", "drag_at", "fairing_at",
-                                           "isolator_mass_kg", "payload_matrices"})
-    masses_in = top.get("masses", [])
-    if not isinstance(masses_in, list) or not masses_in:
-        raise FileFormatError(source, "[chain] masses", f"got {masses_in!r}; expected [[chain.masses]] tables")
-    masses = []
-    for i, t in enumerate(masses_in):
-        w = f"[chain.masses][{i}]"
-        check_table(t, w, source, {"name", "component", "share", "mass_kg", *LATERAL_MASS_KEYS})
-        name = t.get("name")
-        if not isinstance(name, str) or not name.isidentifier():
-            raise FileFormatError(source, f"{w} name", f"got {name!r}; expected a name (letters, digits, _)")
-        if "mass_kg" in t:
-            if "component" in t or "share" in t:
-                raise FileFormatError(source, w, "give mass_kg (a payload mass) or component and "
-                                      "share (a launch-vehicle mass), not both")
-            masses.append(MassSpec(name, mass_kg=_number(t["mass_kg"], f"{w} mass_kg", source, positive=True)))
-            continue
-        comp = t.get("component")
-        if comp not in LV_COMPONENTS:
-            raise FileFormatError(source, f"{w} component", f"got {comp!r}; allowed: "
-                                  f"{', '.join(map(repr, LV_COMPONENTS))} (or mass_kg for a payload mass)")
-        share = t.get("share", 1.0)
-        share = [share] * n_stages if not isinstance(share, list) else share
-        if len(share) != n_stages:
-            raise FileFormatError(source, f"{w} share", f"got {len(share)} shares; allowed: one number, "
-                                  f"or one per stage ({n_stages})")
-        share = tuple(_number(s, f"{w} share", source, positive=True) for s in share)
-        masses.append(MassSpec(name, component=comp, share=share))
+
+def _check_masses(masses: list, source: str) -> tuple[list, list]:
+    """Unique names, every launch-vehicle component's shares summing to 1 per stage, the
+    launch-vehicle masses first; returns (the names, the launch-vehicle masses)."""
     names = [m.name for m in masses]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -372,6 +362,59 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
     if masses.index(lv[-1]) != len(lv) - 1:
         raise FileFormatError(source, "[chain] masses", "launch-vehicle masses (component = ...) "
                               "must come before the payload masses (mass_kg = ...)")
+    return names, lv
+
+
+def _spring_entry(t, i: int, source: str, all_names: list) -> SpringSpec:
+    """One ``[[chain.springs]]`` entry, checked (its two masses among ``all_names``)."""
+    w = f"[chain.springs][{i}]"
+    check_table(t, w, source, {"between", "name", "stiffness_n_m", "damping_n_s_m", "freq_hz",
+                          "damping_ratio", "isolator", *LATERAL_SPRING_KEYS})
+    bt = t.get("between")
+    if not (isinstance(bt, list) and len(bt) == 2 and all(b in all_names for b in bt) and bt[0] != bt[1]):
+        raise FileFormatError(source, f"{w} between", f"got {bt!r}; allowed: two different masses of "
+                              f"{', '.join(all_names)}")
+    iso = t.get("isolator", False)
+    if not isinstance(iso, bool):
+        raise FileFormatError(source, f"{w} isolator", f"got {iso!r}; expected true or false")
+    has_k, has_f = "stiffness_n_m" in t, "freq_hz" in t
+    if iso + has_k + has_f != 1:
+        raise FileFormatError(source, w, "give exactly one of stiffness_n_m (+ damping_n_s_m), "
+                              "freq_hz (+ damping_ratio) or isolator = true")
+    name = t.get("name", bt[1] if not iso else "isolator")
+    if not isinstance(name, str) or not name.isidentifier():
+        raise FileFormatError(source, f"{w} name", f"got {name!r}; expected a name")
+    kw = {}
+    if has_k:
+        kw["stiffness_n_m"] = _number(t["stiffness_n_m"], f"{w} stiffness_n_m", source, positive=True)
+        kw["damping_n_s_m"] = _number(t.get("damping_n_s_m", 0.0), f"{w} damping_n_s_m", source)
+        if kw["damping_n_s_m"] < 0:
+            raise FileFormatError(source, f"{w} damping_n_s_m", f"got {kw['damping_n_s_m']!r}; allowed: >= 0")
+    if has_f:
+        try:
+            kw["freq_hz"] = check_frequency("freq_hz", _number(t["freq_hz"], f"{w} freq_hz", source))
+            kw["damping_ratio"] = check_damping_ratio("damping_ratio", t.get("damping_ratio", 0.0))
+        except ValueError as err:
+            raise FileFormatError(source, w, str(err)) from None
+    return SpringSpec(tuple(bt), name=name, isolator=iso, **kw)
+
+
+def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float,
+                    base_dir: Path | None = None) -> ChainSpec:
+    """Parse and check a vehicle file's ``[chain]`` table.
+
+    Raises
+    ------
+    FileFormatError
+        Naming the file, the entry (``[chain.masses][2] share``) and what is allowed.
+    """
+    top = check_table(data, "[chain]", source, {"masses", "springs", "thrust_at", "drag_at", "fairing_at",
+                                           "isolator_mass_kg", "payload_matrices"})
+    masses_in = top.get("masses", [])
+    if not isinstance(masses_in, list) or not masses_in:
+        raise FileFormatError(source, "[chain] masses", f"got {masses_in!r}; expected [[chain.masses]] tables")
+    masses = [_mass_entry(t, i, source, n_stages) for i, t in enumerate(masses_in)]
+    names, lv = _check_masses(masses, source)
     pay_in = top.get("payload_matrices")
     payload = None
     if pay_in is not None:
@@ -381,38 +424,7 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
             raise FileFormatError(source, "[chain.payload_matrices]", f"coordinate {clash[0]!r} is also "
                                   "a [[chain.masses]] name; allowed: unique names")
     all_names = names + (list(payload.names) if payload else [])
-    springs = []
-    for i, t in enumerate(top.get("springs", [])):
-        w = f"[chain.springs][{i}]"
-        check_table(t, w, source, {"between", "name", "stiffness_n_m", "damping_n_s_m", "freq_hz",
-                              "damping_ratio", "isolator", *LATERAL_SPRING_KEYS})
-        bt = t.get("between")
-        if not (isinstance(bt, list) and len(bt) == 2 and all(b in all_names for b in bt) and bt[0] != bt[1]):
-            raise FileFormatError(source, f"{w} between", f"got {bt!r}; allowed: two different masses of "
-                                  f"{', '.join(all_names)}")
-        iso = t.get("isolator", False)
-        if not isinstance(iso, bool):
-            raise FileFormatError(source, f"{w} isolator", f"got {iso!r}; expected true or false")
-        has_k, has_f = "stiffness_n_m" in t, "freq_hz" in t
-        if iso + has_k + has_f != 1:
-            raise FileFormatError(source, w, "give exactly one of stiffness_n_m (+ damping_n_s_m), "
-                                  "freq_hz (+ damping_ratio) or isolator = true")
-        name = t.get("name", bt[1] if not iso else "isolator")
-        if not isinstance(name, str) or not name.isidentifier():
-            raise FileFormatError(source, f"{w} name", f"got {name!r}; expected a name")
-        kw = {}
-        if has_k:
-            kw["stiffness_n_m"] = _number(t["stiffness_n_m"], f"{w} stiffness_n_m", source, positive=True)
-            kw["damping_n_s_m"] = _number(t.get("damping_n_s_m", 0.0), f"{w} damping_n_s_m", source)
-            if kw["damping_n_s_m"] < 0:
-                raise FileFormatError(source, f"{w} damping_n_s_m", f"got {kw['damping_n_s_m']!r}; allowed: >= 0")
-        if has_f:
-            try:
-                kw["freq_hz"] = check_frequency("freq_hz", _number(t["freq_hz"], f"{w} freq_hz", source))
-                kw["damping_ratio"] = check_damping_ratio("damping_ratio", t.get("damping_ratio", 0.0))
-            except ValueError as err:
-                raise FileFormatError(source, w, str(err)) from None
-        springs.append(SpringSpec(tuple(bt), name=name, isolator=iso, **kw))
+    springs = [_spring_entry(t, i, source, all_names) for i, t in enumerate(top.get("springs", []))]
     n_iso = sum(s.isolator for s in springs)
     if n_iso != 1:
         raise FileFormatError(source, "[chain] springs", f"got {n_iso} isolator springs; allowed: exactly "
@@ -447,6 +459,28 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
     return dataclasses.replace(spec, layout=layout_from_spec(spec, n_stages=n_stages))
 
 
+def _spring_row(s: SpringSpec, idx: dict, comp: np.ndarray, pmass: np.ndarray, source: str) -> tuple:
+    """(kind, incidence row, stiffness, damping) of one chain spring (the isolator's NaN)."""
+    n = len(comp)
+    a, b = idx[s.between[0]], idx[s.between[1]]
+    g = np.zeros(n)
+    g[a], g[b] = -1.0, 1.0
+    if s.isolator:
+        kind, k, c = "isolator", math.nan, math.nan
+    else:
+        kind = "structure" if comp[a] >= 0 and comp[b] >= 0 else "payload"
+        if math.isfinite(s.freq_hz):
+            m_top = pmass[b, b] if comp[b] < 0 else math.nan
+            if not math.isfinite(m_top) or m_top <= 0:
+                raise FileFormatError(source, f"[chain.springs] {s.name}", "freq_hz sets k on the "
+                                      "upper mass, which must be a payload mass (mass_kg); give "
+                                      "stiffness_n_m for a launch-vehicle spring")
+            k, c = isolator_stiffness_damping(s.freq_hz, s.damping_ratio, m_top)
+        else:
+            k, c = s.stiffness_n_m, s.damping_n_s_m
+    return kind, g, k, c
+
+
 def layout_from_spec(spec: ChainSpec, *, n_stages: int) -> AxialLayout:
     """The :class:`AxialLayout` of a checked ``[chain]`` section."""
     lumped = list(spec.masses)
@@ -470,22 +504,7 @@ def layout_from_spec(spec: ChainSpec, *, n_stages: int) -> AxialLayout:
         rigid[off:] = pay.rigid
     names, kinds, rows, ks, cs = [], [], [], [], []
     for s in spec.springs:
-        a, b = idx[s.between[0]], idx[s.between[1]]
-        g = np.zeros(n)
-        g[a], g[b] = -1.0, 1.0
-        if s.isolator:
-            kind, k, c = "isolator", math.nan, math.nan
-        else:
-            kind = "structure" if comp[a] >= 0 and comp[b] >= 0 else "payload"
-            if math.isfinite(s.freq_hz):
-                m_top = pmass[b, b] if comp[b] < 0 else math.nan
-                if not math.isfinite(m_top) or m_top <= 0:
-                    raise FileFormatError(spec.source, f"[chain.springs] {s.name}", "freq_hz sets k on the "
-                                          "upper mass, which must be a payload mass (mass_kg); give "
-                                          "stiffness_n_m for a launch-vehicle spring")
-                k, c = isolator_stiffness_damping(s.freq_hz, s.damping_ratio, m_top)
-            else:
-                k, c = s.stiffness_n_m, s.damping_n_s_m
+        kind, g, k, c = _spring_row(s, idx, comp, pmass, spec.source)
         names.append(s.name)
         kinds.append(kind)
         rows.append(g)

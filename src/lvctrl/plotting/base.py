@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..outputs import atomic_open
 
-__all__ = ["pyplot", "finish"]
+__all__ = ["pyplot", "finish", "figure_paths"]
 
 
 def pyplot():
@@ -30,3 +30,10 @@ def finish(fig, path: str | Path | None):
         finally:
             pyplot().close(fig)
     return fig
+
+
+def figure_paths(directory: str | Path, stem: str, names) -> dict:
+    """``{name: directory/<stem>_<name>.png}`` for a set of figures, the folder made."""
+    folder = Path(directory)
+    folder.mkdir(parents=True, exist_ok=True)
+    return {name: folder / f"{stem}_{name}.png" for name in names}

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .base import finish, pyplot
+from .base import figure_paths, finish, pyplot
 
 __all__ = [
     "plot_modes", "plot_flight", "root_locus_branches", "plot_root_locus", "plot_bode",
@@ -349,11 +349,8 @@ def verification_figures(result, directory: str | Path | None = None) -> dict:
         draws["lateral"] = lambda r, path=None: plot_lateral(r.lateral, path, title=r.design)
     if directory is None:
         return {name: draw(result) for name, draw in draws.items()}
-    out_dir = Path(directory)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = {}
+    paths = figure_paths(directory, result.design, draws)
     for name, draw in draws.items():
-        paths[name] = out_dir / f"{result.design}_{name}.png"
         draw(result, paths[name])
     return paths
 

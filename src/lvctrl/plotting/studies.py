@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .base import finish, pyplot
+from .base import figure_paths, finish, pyplot
 
 __all__ = [
     "plot_mpe", "plot_sweep", "plot_crossover", "spec_figures", "plot_comparison",
@@ -199,11 +199,8 @@ def spec_figures(specs, directory: str | Path | None = None) -> dict:
     figs["force_limit"] = fig
     if directory is None:
         return figs
-    folder = Path(directory)
-    folder.mkdir(parents=True, exist_ok=True)
-    out = {}
+    out = figure_paths(directory, specs.design, figs)
     for key, fig in figs.items():
-        out[key] = folder / f"{specs.design}_{key}.png"
         finish(fig, out[key])
     return out
 
