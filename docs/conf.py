@@ -18,7 +18,13 @@ autodoc_default_options = {"members": True, "undoc-members": False, "show-inheri
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
 numpydoc_xref_param_type = False
-nitpicky = False
+nitpicky = True
+# types of the libraries lvctrl uses, named in signatures and docstrings (no intersphinx: the
+# build runs offline); every reference to lvctrl's own objects must resolve
+nitpick_ignore = [("py:class", name) for name in (
+    "numpy.ndarray", "pathlib.Path", "control.StateSpace", "control.TransferFunction",
+    "numpy.random._generator.Generator", "numpy.random.Generator", "argparse.ArgumentParser",
+    "argparse.Namespace", "matplotlib.figure.Figure")]
 html_theme = "alabaster"
 exclude_patterns = ["_build", "figures/*.md"]
 # the guide names files of the repository (designs/, benchmarks/, src/) as code, and links

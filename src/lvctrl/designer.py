@@ -6,14 +6,14 @@ numbers and recomputes :class:`DesignerViews` (the root locus with the closed-lo
 labelled by mode, the Bode diagram with the margins on the band where the model holds, the
 frozen RMS of payload, sub-component and actuator, the transmissibility, and the
 closed loop's poles over the flight); ``.fly()`` verifies the current design on the full
-flight (:func:`lvctrl.verify`, lateral included) and ``.save(path)`` writes its design file.
+flight (:func:`~lvctrl.sim.verify.verify`, lateral included) and ``.save(path)`` writes its design file.
 :meth:`Designer.widget` puts it on screen in Jupyter (ipywidgets, with ipympl's interactive
 figures where installed): a slider for every parameter, a click on the root locus sets the
 loop gain (as python-control's ``sisotool``), buttons that fly and save.
 
 The parameters come from the design, not from code written per controller type: the
 isolator's frequency and damping, the design instant, and every number of the controller's
-spec (:data:`lvctrl.design.registry.CONTROLLER_TYPES`; a PPF's filters as ``filter1_freq_hz``,
+spec (``lvctrl.design.registry.CONTROLLER_TYPES``; a PPF's filters as ``filter1_freq_hz``,
 ``filter1_gain`` ...), plus ``loop_gain``, a factor on the controller's output.  A loop gain
 other than 1 is folded into the spec where the spec has gains (a PID's ``kp, ki, kd``, a
 PPF's filter gains, a state-space controller's ``C, D``); an LQR/LQG's gains come from its
@@ -182,7 +182,7 @@ class Designer:
         return with_loop_gain(with_parameters(self.base, **p), self.params["loop_gain"], self.vehicle)
 
     def set(self, **params) -> DesignerViews:
-        """Change the named parameters (:attr:`params`; ``loop_gain`` too), recompute and
+        """Change the named parameters (``params``; ``loop_gain`` too), recompute and
         return the views; a bad value is refused with the design's own message and the
         state left as it was."""
         new = dict(self.params, **{k: float(v) for k, v in params.items()})
@@ -217,15 +217,15 @@ class Designer:
         return self.set(loop_gain=self.params["loop_gain"] * self.gain_at(s_point))
 
     def fly(self, **verify_options):
-        """:func:`lvctrl.verify` of the current design (lateral on unless told), kept as
-        :attr:`last_result`."""
+        """:func:`~lvctrl.sim.verify.verify` of the current design (lateral on unless told), kept as
+        ``last_result``."""
         from .sim.verify import verify
 
         self.last_result = verify(self.design, vehicle=self.vehicle, **verify_options)
         return self.last_result
 
     def save(self, path) -> Path:
-        """Write the current design file (:func:`lvctrl.save_design`, read back and checked)."""
+        """Write the current design file (:func:`~lvctrl.design.controllers.save_design`, read back and checked)."""
         return save_design(self.design, path, vehicle=self.vehicle)
 
     # -- the views -----------------------------------------------------------------------------

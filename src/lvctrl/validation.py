@@ -60,7 +60,7 @@ def require(cond: bool, name: str, value: Any, allowed: str) -> None:
 
 
 def require_fields(obj: Any, rule: str, *names: str) -> None:
-    """Check the fields ``names`` of a dataclass against one of :data:`RULES`.
+    """Check the fields ``names`` of a dataclass against one of ``RULES``.
 
     >>> from dataclasses import dataclass
     >>> @dataclass
@@ -111,7 +111,7 @@ def check_positive(name: str, value: Any, unit: str = "") -> float:
 
 
 def check_frequency(name: str, value: Any) -> float:
-    """Return a frequency in Hz, or raise unless it lies in :data:`FREQUENCY_RANGE_HZ`.
+    """Return a frequency in Hz, or raise unless it lies in ``FREQUENCY_RANGE_HZ``.
 
     >>> check_frequency("isolator_hz", 1e300)
     Traceback (most recent call last):

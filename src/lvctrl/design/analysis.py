@@ -3,7 +3,7 @@ transmissibility, PID tuning and robustness over the flight.
 
 The RMS here is the frequency-domain one of the frozen closed loop,
 :math:`\\sigma^2 = \\int_0^{f_{max}} \\sum_j S_j(f) |G_j(j 2\\pi f)|^2 df + \\tfrac12 |G_M(j 2\\pi 50)|^2 A^2`,
-with the environment's force PSDs at the instant (:func:`lvctrl.environment.force_psd`)
+with the environment's force PSDs at the instant (:func:`~lvctrl.flight.environment.force_psd`)
 and the resonant-burn line of amplitude A; it is what the time-domain RMS of a
 long stationary record at that instant would converge to.
 """
@@ -68,11 +68,11 @@ def frozen_rms(design: Design, t: float | None = None, *, controller=None,
     """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``
     (``controller``, ``feedback``: :func:`lvctrl.design.controllers.as_controller`).
 
-    The environment's force PSDs (:func:`lvctrl.environment.force_psd`, the held noise's
-    ``sinc^2`` included) through the closed loop, integrated over :func:`frozen_grid_hz` up to
+    The environment's force PSDs (:func:`~lvctrl.flight.environment.force_psd`, the held noise's
+    ``sinc^2`` included) through the closed loop, integrated over ``frozen_grid_hz`` up to
     the top of the model's band (at least 1 kHz), plus the resonant-burn line.  A digital
     controller has no frozen RMS here (a ``ValueError``): its RMS on the flight is
-    :func:`lvctrl.verify`'s.
+    :func:`~lvctrl.sim.verify.verify`'s.
     """
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
@@ -155,9 +155,9 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     """Closed-loop poles with frequency, damping and the mode each one belongs to.
 
     Each closed-loop pole is followed back along the root locus ``1 + k L = 0`` of the loop
-    broken at the actuator (:func:`lvctrl.design.controllers.actuator_loop`), k from 1 to 0
+    broken at the actuator (``lvctrl.design.controllers.actuator_loop``), k from 1 to 0
     (``steps`` geometric steps, poles paired by nearest distance), to the open-loop pole it
-    starts from: a plant mode (``lv1 lv2 isolator sub``, named by :mod:`lvctrl.modes`) or a
+    starts from: a plant mode (``lv1 lv2 isolator sub``, named by :mod:`~lvctrl.model.modes`) or a
     controller pole (``ctrl``).  Any controller; a digital one's poles (z-plane) are shown as
     ``s = ln z / dt``, its deadbeat poles (``z = 0``) left out.
     """
@@ -240,7 +240,7 @@ def tune_pid(design: Design, *, min_phase_margin_deg: float = 45.0,
     """PID gains minimising the frozen payload RMS (g) subject to a phase margin.
 
     Nelder-Mead over log(kp, ki, kd) from ``start`` (default: the design's own gains), each
-    gain kept within :data:`TUNE_SPAN` of its start either way; an unstable loop (or one with a
+    gain kept within ``TUNE_SPAN`` of its start either way; an unstable loop (or one with a
     pole beyond the model's frequency band, :func:`lvctrl.design.margins.model_band_top_hz`), a phase
     margin below ``min_phase_margin_deg`` or an actuator RMS force above ``max_force_rms_n``
     (default: a third of the design's force limit, i.e. the limit at 3 sigma; none if it has
@@ -516,7 +516,7 @@ MAX_SCHEDULE_POINTS = 2000
 
 def check_schedule_times(times_s, vehicle) -> np.ndarray:
     """``times_s`` as a gain schedule's instants: one or more, increasing, inside the flight, on
-    the hold grid and at most :data:`MAX_SCHEDULE_POINTS`, or a ``ValueError`` naming the first
+    the hold grid and at most ``MAX_SCHEDULE_POINTS``, or a ``ValueError`` naming the first
     that is not (before anything is redesigned or written)."""
     veh = resolve_vehicle(vehicle)
     times = np.asarray(times_s, dtype=float)

@@ -24,7 +24,7 @@ runs the design-file checks that need the frozen plant (:func:`check_design`,
   motor and aero channels, the chosen sensor with white noise):
   :math:`\dot{\hat x} = (A - BK - LC + LDK)\hat x + L y`, :math:`u = -K\hat x`; the
   cross-covariance that a sensor with direct feed-through of the disturbances has
-  with the process noise is solved exactly (:func:`lvctrl.design.registry.kalman_gain`;
+  with the process noise is solved exactly (``lvctrl.design.registry.kalman_gain``;
   python-control 0.10's ``lqe`` raises on it, and lvctrl had folded it into the sensor
   noise, a conservative filter).
 """
@@ -267,7 +267,7 @@ def loop_transfer(design: Design, t: float | None = None, *, controller=None,
     Any controller lvctrl flies: it drives one actuator, so L is single-input single-output
     whatever it reads (one sensor, several, or the full state).  A digital controller's loop is
     on the plant sampled by a zero-order hold at its period, its computation delay a unit delay
-    (:func:`actuator_loop`).  ``controller`` instead of the design's (:func:`as_controller` for
+    (``actuator_loop``).  ``controller`` instead of the design's (:func:`as_controller` for
     ``feedback``); the plant frozen at ``t`` (default the design instant), the controller a gain
     schedule's there.
     """
@@ -402,7 +402,7 @@ def load_design(path: str | Path, vehicle=None) -> Design:
 
 
 def resolve_design(design: Design | str | Path, vehicle=None) -> Design:
-    """Accept a loaded :class:`Design` or a path to a design file (loaded for ``vehicle``)."""
+    """Accept a loaded :class:`~lvctrl.design.files.Design` or a path to a design file (loaded for ``vehicle``)."""
     return design if isinstance(design, Design) else load_design(design, vehicle)
 
 

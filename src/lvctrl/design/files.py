@@ -41,7 +41,7 @@ The controller types, their sensors and tables are registered in
 :mod:`lvctrl.design.registry`.  This module reads and writes the files; the
 checks that need the frozen plant (design instant inside the flight, PPF static
 stability, a stabilising lateral loop) are :func:`lvctrl.design.controllers.check_design`,
-which :func:`lvctrl.load_design` runs.
+which :func:`~lvctrl.design.controllers.load_design` runs.
 
 Controller tables (units follow the sensor: N per m/s^2 for ``payload_accel``,
 N per m for ``stroke`` / ``payload_position``):
@@ -274,7 +274,7 @@ def parse_design(data: dict, source: str = "<dict>") -> Design:
     """Build and validate a :class:`Design` from a parsed design file.
 
     Checks the file's keys and values; the checks that need the frozen plant are
-    :func:`lvctrl.design.controllers.check_design` (run by :func:`lvctrl.load_design`).
+    :func:`lvctrl.design.controllers.check_design` (run by :func:`~lvctrl.design.controllers.load_design`).
     """
     allowed = {"name", "description", "design_time_s", "isolator", "sensor", "actuator",
                "controller", "lateral", "schedule", "schedule_mode"}
@@ -403,7 +403,7 @@ def design_to_dict(design: Design) -> dict:
 
 
 def design_to_toml(design: Design) -> str:
-    """The design file text of ``design`` (round-trips through :func:`load_design`).
+    """The design file text of ``design`` (round-trips through :func:`~lvctrl.design.controllers.load_design`).
 
     Written by ``tomli-w``, so any text (a description with newlines or quotes) and any
     number is valid TOML.
@@ -417,7 +417,7 @@ def write_design(design: Design, path: str | Path, *, check=None) -> Path:
     """Write ``design`` as a design file (:func:`design_to_toml`); returns the path.
 
     The text is read back first (:func:`parse_design`, then ``check`` of the design read, if
-    given: :func:`lvctrl.save_design` passes the checks that need the frozen plant), so a file
+    given: :func:`~lvctrl.design.controllers.save_design` passes the checks that need the frozen plant), so a file
     that would not load is never written: a ``ValueError`` says why.
     """
     import tomllib

@@ -7,14 +7,14 @@ force, ``G_{yu}`` from the force to those sensors; :func:`lvctrl.design.controll
 with the closed loop's characteristic equation :math:`1 + L = 0`.  Its classical margins are
 the gain and phase margins at the plant input; a multi-sensor controller (an LQG on several
 outputs, a full-state LQR, a state-space design) gets them too, and its disk margins
-(python-control's :func:`control.disk_margins`, the balanced ``skew = 0`` disk) say how much
+(python-control's ``control.disk_margins``, the balanced ``skew = 0`` disk) say how much
 simultaneous gain and phase change the loop takes.  A digital controller's loop is the plant
 sampled by a zero-order hold at its period (:math:`L(z)`, to the Nyquist frequency).
 
 **Where the margins are looked for.**  The crossovers are found on a dense logarithmic grid
 of :data:`GRID_POINTS` frequencies and refined by Brent's method on the frequency response
-itself, inside the *band* the model holds: from :data:`BAND_LOW_HZ` up to
-:func:`model_band_top_hz` (the larger of :data:`BAND_TOP_HZ` and twice the plant's highest
+itself, inside the *band* the model holds: from ``BAND_LOW_HZ`` up to
+:func:`model_band_top_hz` (the larger of ``BAND_TOP_HZ`` and twice the plant's highest
 mode) or a digital loop's Nyquist frequency.  python-control's ``stability_margins``
 solves polynomial equations in :math:`\omega`, which for a loop of 20 or more states finds
 "crossovers" at 100 MHz from rounding alone (a 424 dB gain margin); a crossover outside the
@@ -68,7 +68,7 @@ def growth_rate(poles) -> float:
 
 
 def model_band_top_hz(plant) -> float:
-    """The top of the frequencies a plant's model holds: :data:`BAND_TOP_HZ`, or twice its
+    """The top of the frequencies a plant's model holds: ``BAND_TOP_HZ``, or twice its
     highest mode if that is higher (an N-DoF vehicle's stiff interstage)."""
     poles = np.linalg.eigvals(np.asarray(plant.A, dtype=float)) if np.size(plant.A) else np.zeros(1)
     return float(max(BAND_TOP_HZ, 2.0 * np.max(np.abs(poles)) / (2 * np.pi)))
@@ -125,7 +125,7 @@ def _refine(fun, lo: float, hi: float) -> float:
 
 def loop_margins(loop, band_hz: tuple | None = None, *, disk: bool = False) -> dict:
     """Worst gain and phase margins of a SISO loop ``L`` (``1 + L = 0``) over every crossover
-    in ``band_hz`` (default :data:`BAND_LOW_HZ` to :data:`BAND_TOP_HZ`, or a digital loop's
+    in ``band_hz`` (default ``BAND_LOW_HZ`` to ``BAND_TOP_HZ``, or a digital loop's
     Nyquist frequency), and with ``disk`` its balanced disk margins.
 
     The phase margin at a gain crossover (``|L| = 1``) is the angle from the -1 point,

@@ -1,6 +1,6 @@
 """The one registry of controller types: spec, sensors, loop shape, builder, TOML reader/writer.
 
-A controller type is one :class:`ControllerType` entry in :data:`CONTROLLER_TYPES`;
+A controller type is one :class:`ControllerType` entry in ``lvctrl.design.registry.CONTROLLER_TYPES``;
 adding a type means adding its spec dataclass, its builder and its entry here (and
 its tests): the design-file reader and writer (:mod:`lvctrl.design.files`), the
 controller construction (:mod:`lvctrl.design.controllers`), the frozen analysis
@@ -87,7 +87,8 @@ class Realization:
 # -- the specs ---------------------------------------------------------------------------
 @dataclass(frozen=True)
 class PIDSpec:
-    """PID with a filtered derivative and an optional leaky integral (see :func:`pid_controller`)."""
+    """PID with a filtered derivative and an optional leaky integral (see
+    :func:`~lvctrl.design.registry.pid_controller`)."""
 
     kp: float
     ki: float
@@ -118,7 +119,7 @@ PPF_CONVENTIONS = ("physical", "sscont3ppf")
 
 @dataclass(frozen=True)
 class PPFSpec:
-    """A sum of PPF filters in one of :data:`PPF_CONVENTIONS` (see :func:`ppf_controller`)."""
+    """A sum of PPF filters in one of ``PPF_CONVENTIONS`` (see :func:`~lvctrl.design.registry.ppf_controller`)."""
 
     filters: tuple
     convention: str = "physical"
@@ -249,7 +250,7 @@ def with_washout(ctrl: Realization, washout_hz: float) -> Realization:
 
 
 def pid_controller(spec: PIDSpec, sensor_output: str):
-    """:func:`pid_realization` as a ``control.StateSpace``."""
+    """``pid_realization`` as a ``control.StateSpace``."""
     return pid_realization(spec, sensor_output).to_statespace()
 
 
@@ -275,7 +276,7 @@ def pid_realization(spec: PIDSpec, sensor_output: str) -> Realization:
 
 
 def ppf_controller(spec: PPFSpec, k_ip_n_m: float, sensor_output: str):
-    """:func:`ppf_realization` as a ``control.StateSpace``."""
+    """``ppf_realization`` as a ``control.StateSpace``."""
     return ppf_realization(spec, k_ip_n_m, sensor_output).to_statespace()
 
 
@@ -327,7 +328,7 @@ def lqr_gain(plant, spec: LQGSpec) -> np.ndarray:
     """``control.lqr`` gain K (1 x n) for the design's weights on this plant.
 
     Minimises the integral of ``z' W z + w_force u^2`` with ``z`` the
-    :data:`PERFORMANCE` outputs (cross term from their feed-through of ``u``).
+    ``PERFORMANCE`` outputs (cross term from their feed-through of ``u``).
     """
     cz, dz, bu = _performance(plant)
     w = np.diag([spec.w_payload_accel, spec.w_sub_accel, spec.w_stroke])
@@ -369,7 +370,7 @@ def kalman_gain(a: np.ndarray, c: np.ndarray, g: np.ndarray, d_w: np.ndarray, qn
 
 def lqg_gains(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
     """``(K, L)``: the LQR gain (:func:`lqr_gain`, or ``gain``) and the exact Kalman gain from
-    one sensor (:func:`kalman_gain`) on ``plant``."""
+    one sensor (``kalman_gain``) on ``plant``."""
     k = lqr_gain(plant, spec) if gain is None else gain
     row = plant.output_labels.index(sensor_output)
     dist = [plant.input_labels.index(n) for n in ("motor_noise_n", "aero_noise_n")]
@@ -387,7 +388,7 @@ def lqg_observer(a, b_u, c, d_u, k, ell):
 
 
 def lqg_controller(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
-    """LQR gain on the exact Kalman estimate from one sensor (:func:`lqg_gains`)."""
+    """LQR gain on the exact Kalman estimate from one sensor (``lqg_gains``)."""
     k, ell = lqg_gains(plant, spec, sensor_output, gain)
     row = plant.output_labels.index(sensor_output)
     u = plant.input_labels.index("actuator_n")

@@ -18,7 +18,7 @@ with its ``t_s``), flown
 Before the first point its controller, after the last the last's.
 :class:`ControllerSchedule` is what the flight simulation flies
 (:class:`lvctrl.sim.loop.VibrationModel` asks it for the controller at each block edge);
-:func:`schedule_design` redesigns a shipped design at a list of instants.
+:func:`~lvctrl.design.analysis.schedule_design` redesigns a shipped design at a list of instants.
 """
 
 from __future__ import annotations

@@ -36,7 +36,7 @@ a triangle 0 -> 1 -> 0 over 2-5-8 s, times the pitch gain, is *subtracted* from
 
 Thrust of the burning stage: ``T_sl + (1 - P/P0) T_bp``, times
 ``exp(-(t - t_to))`` over the last ``tailoff_s`` (``t_to = burn-out - tailoff_s``);
-zero in coasts.  Mass: the Simulink "Tot Mass" of :mod:`lvctrl.massprops`.
+zero in coasts.  Mass: the Simulink "Tot Mass" of :mod:`~lvctrl.model.massprops`.
 
 Integration
 -----------
@@ -46,7 +46,7 @@ burn-out and separation, and the fairing jettison.  The ascent is integrated
 segment by segment between them (DOP853), never across one; ground impact in a
 coast ends the flight (a terminal event).
 
-Each segment's dense output is kept as arrays (:class:`DenseSolution`: DOP853's
+Each segment's dense output is kept as arrays (``DenseSolution``: DOP853's
 interpolating polynomial per step, evaluated exactly as ``scipy``'s ``OdeSolution``
 does, for all instants at once) and, for a flight without the "Vibes" input, saved in
 the user's cache (``$LVCTRL_CACHE_DIR``, else ``$XDG_CACHE_HOME/lvctrl`` or
@@ -413,7 +413,7 @@ def fly(
         ``vehicle.stages[-1].burnout_s`` (704 s).
     vibes : optional
         An object with ``speed_offset(t)`` (m/s): the integral of the vibration
-        forces over mass (see :func:`lvctrl.environment.couple`), added to V.
+        forces over mass (see :func:`~lvctrl.flight.environment.couple`), added to V.
         None (default) flies without the "Vibes" input.
     rtol, atol : float
         DOP853 tolerances within each smooth segment.

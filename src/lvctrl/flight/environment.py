@@ -54,6 +54,7 @@ from .ascent import Flight, fly
 
 __all__ = [
     "noisefilt",
+    "HeldFilter",
     "shaping_filter_zoh",
     "white_noise",
     "shape_noise",

@@ -120,7 +120,7 @@ def ring_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: n
 
 
 def planar_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: np.ndarray, h: np.ndarray):
-    r""":func:`_ring_matrices` with a payload given by its planar Craig-Bampton matrices
+    r"""``_ring_matrices`` with a payload given by its planar Craig-Bampton matrices
     (:mod:`lvctrl.model.planar`): the full coordinates ``Z = (y_0, Theta, q)``, the payload's
     ``[y_b, theta_b, q] = S Z`` (``y_b`` the ring's lateral motion, ``theta_b`` its rotation),
 

@@ -30,7 +30,7 @@ REDUCED_COMPONENTS = ("lower", "inert", "payload", "sub")
 
 
 def check_axis(axis: str, reading: str | None = None) -> None:
-    """``axis`` is one of :data:`AXES`; a ring ``reading`` is given for the lateral one only."""
+    """``axis`` is one of ``AXES``; a ring ``reading`` is given for the lateral one only."""
     if axis not in AXES:
         raise ValueError(f"axis: got {axis!r}; allowed: {', '.join(map(repr, AXES))}")
     if reading is not None and axis != "lateral":

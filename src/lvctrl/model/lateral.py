@@ -3,7 +3,7 @@ r"""The lateral (rocking) five-degree-of-freedom model (thesis Eq. 11-16) and it
 Degrees of freedom
 ------------------
 The pitch rotations :math:`\Theta_L, \Theta_U, \Theta_I, \Theta_P, \Theta_2` of the five
-components of :mod:`lvctrl.structure` (Lower, Upper, Inert, Payload and the
+components of :mod:`~lvctrl.model.structure` (Lower, Upper, Inert, Payload and the
 sub-component), joined in a chain by rotational springs and dampers (Eq. 13):
 ``K_MLU`` (Lower-Upper), ``K_MUI`` (Upper-Inert), the isolator ring
 ``K_rot`` and the sub-component's ``K_P2``; so ``K = chain(K_MLU, K_MUI, K_rot, K_P2)``
@@ -31,7 +31,7 @@ on a fixed payload, as its axial spring does.
 Inertia and kinematics: the two readings
 ----------------------------------------
 ``"thesis"`` — Eq. 13-14 as printed: every :math:`I_i` about the vehicle CM
-(:mod:`lvctrl.lateral_massprops`, parallel axes), a diagonal inertia matrix; an
+(``lvctrl.lateral_massprops``, parallel axes), a diagonal inertia matrix; an
 external lateral force ``f`` at height ``z`` is the torque ``f (z - z_G)`` on its
 component, less the share :math:`I_i / I_V` of the total (Eq. 14).  It treats
 each component as swinging about the vehicle CM, so the payload's inertia on
@@ -39,7 +39,7 @@ its ring is :math:`m_P (z_P - z_G)^2 \approx 4 \times 10^5` kg m²: a 30 Hz axia
 isolator gives a ~1 Hz rocking mode.
 
 ``"ring"`` (default) — the components are rigid bodies hinged at their joints
-(the heights in :class:`~lvctrl.lateral_massprops.LateralProperties`; the isolator is
+(the heights in :class:`~lvctrl.model.inertia.LateralProperties`; the isolator is
 stiff laterally, as GFO's was, so the payload tilts about the interface ring).
 A point at height ``z`` on component ``b`` moves laterally by
 :math:`y = y_0 + \sum_{j<b} \Theta_j \ell_j + \Theta_b (z - h_b)` (``h_b`` the joint

@@ -1,12 +1,12 @@
 r"""The thesis listings ``freqflux2.m`` and ``sscont3ppf.m`` as printed (Appendix B).
 
 These reproduce the listings' numbers, including where they depart from the
-physically consistent model of :mod:`lvctrl.structure` / :mod:`lvctrl.plant`.
+physically consistent model of :mod:`~lvctrl.model.structure` / :mod:`~lvctrl.model.plant`.
 The departures, each checked in ``tests/test_reference.py``:
 
 ``sscont3ppf``
   1. *Its "27 s" masses.*  ``M = diag(19120, 18330, 18580, 1779, 1)``: Lower +
-     Upper = 37450 kg, which :func:`lvctrl.component_masses` reaches at 26.0 s
+     Upper = 37450 kg, which :func:`~lvctrl.model.massprops.component_masses` reaches at 26.0 s
      (15570 kg of stage-1 propellant burned), not 27 s.
   2. *Isolator damping.*  ``c_IP = 9838.7 N s/m`` whatever ``f`` is; at 32 Hz on
      1779 kg that is a damping ratio of 1.375 %.  The diagonal entries are
@@ -32,7 +32,7 @@ The departures, each checked in ``tests/test_reference.py``:
   7. It uses the undamped chain (no C) and sorts the frequencies per row.
   8. Its stage-2 start masses come from Table 1's parts (14019.3 kg, not the
      14020 kg total) and its stage-4 Inert (985 kg) counts stage 4 twice; see
-     :mod:`lvctrl.massprops`.
+     :mod:`~lvctrl.model.massprops`.
 """
 
 from __future__ import annotations

@@ -304,7 +304,7 @@ class ModeHistory:
         return "\n".join(rows)
 
     def plot(self, path: str | Path | None = None):
-        """Frequency vs time of each tracked mode; see :func:`lvctrl.plotting.plot_modes`."""
+        """Frequency vs time of each tracked mode; see :func:`~lvctrl.plotting.flight.plot_modes`."""
         from ..plotting import plot_modes
 
         return plot_modes(self, path)
@@ -359,7 +359,7 @@ def modes(
         Isolator damping ratio in [0, 1).
     vehicle : Vehicle or path, optional
     axis : {"axial", "lateral"}
-        ``"lateral"``: the rocking chain of :mod:`lvctrl.lateral` (the vehicle's
+        ``"lateral"``: the rocking chain of ``lvctrl.lateral`` (the vehicle's
         ``[lateral] reading``), labelled the same way by where each mode stores
         its strain energy (``isolator``: the payload rocking on its ring).
     reading : {"ring", "thesis"}, optional

@@ -88,7 +88,7 @@ def output_matrices(t: np.ndarray, a: np.ndarray, b: np.ndarray, total_mass_kg: 
 
 
 def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial") -> control.StateSpace:
-    """The frozen-time plant of one :class:`~lvctrl.structure.AxialChain`.
+    """The frozen-time plant of one :class:`~lvctrl.model.axial.AxialChain`.
 
     Parameters
     ----------
@@ -102,7 +102,7 @@ def axial_plant(chain: AxialChain, *, g0_m_s2: float = 9.81, name: str = "axial"
     Returns
     -------
     control.StateSpace
-        Named states :data:`STATES`, inputs :data:`~lvctrl.structure.INPUTS`,
+        Named states :data:`STATES`, inputs :data:`~lvctrl.model.axial.INPUTS`,
         outputs :data:`OUTPUTS`.
     """
     a, b, c, d = plant_matrices(chain, g0_m_s2)
@@ -134,8 +134,8 @@ def plant_at(
     vehicle : Vehicle or path, optional
         Defaults to the thesis vehicle.
     axis : {"axial", "lateral"}
-        ``"lateral"``: the rocking model of :mod:`lvctrl.lateral`
-        (:func:`lvctrl.lateral.lateral_plant`; inputs ``gust_n, motor_noise_n,
+        ``"lateral"``: the rocking model of ``lvctrl.lateral``
+        (:func:`~lvctrl.model.lateral.lateral_plant`; inputs ``gust_n, motor_noise_n,
         aero_noise_n, actuator_n``, the last the differential actuator force).
     reading : {"ring", "thesis"}, optional
         Lateral only: the interface ring law (default the vehicle's).
@@ -145,7 +145,7 @@ def plant_at(
     control.StateSpace
         Axial: inputs ``thrust_n, motor_noise_n, drag_n, aero_noise_n, actuator_n`` (N);
         the outputs listed in :data:`OUTPUTS`.  Lateral: see
-        :data:`lvctrl.lateral.LATERAL_OUTPUTS`.
+        :data:`~lvctrl.model.lateral.LATERAL_OUTPUTS`.
 
     Examples
     --------

@@ -433,7 +433,7 @@ def resolve_extends(data: dict, source: str = "<dict>", _depth: int = 0) -> dict
     vehicle, :data:`SHIPPED_VEHICLES`) or a path (relative to the file) names the vehicle it
     starts from, and the document gives only what differs, merged table by table
     (:func:`merge_tables`).  The parent's payload-matrix files keep pointing where the parent
-    found them; a parent may extend another (at most :data:`MAX_EXTENDS_DEPTH` deep)."""
+    found them; a parent may extend another (at most ``MAX_EXTENDS_DEPTH`` deep)."""
     if "extends" not in data:
         return data
     parent_name = data["extends"]

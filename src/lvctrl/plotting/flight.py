@@ -137,7 +137,7 @@ def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: 
     ----------
     loop : control.StateSpace
         SISO loop transfer in the negative-feedback convention
-        (:func:`lvctrl.controllers.loop_transfer`).
+        (:func:`~lvctrl.design.controllers.loop_transfer`).
     gains : array_like, optional
         Gain multipliers k (default: 0, then 1e-3 to 100 on a log grid), so that a nearly
         inert design (the thesis's PPF) still shows where its branches go.

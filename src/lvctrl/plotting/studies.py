@@ -206,7 +206,7 @@ def spec_figures(specs, directory: str | Path | None = None) -> dict:
 
 
 def plot_comparison(rows, path: str | Path | None = None):
-    """A comparison (:func:`lvctrl.compare`'s rows) as bars: each design's payload and
+    """A comparison (:func:`~lvctrl.studies.compare.compare`'s rows) as bars: each design's payload and
     sub-component RMS with their 95 % intervals over the seeds, the baseline's as a line."""
     import numpy as np
 
@@ -233,7 +233,7 @@ def plot_comparison(rows, path: str | Path | None = None):
 
 
 def plot_tune_convergence(result, path: str | Path | None = None):
-    """A tune (:class:`lvctrl.studies.tune.TuneResult`): every candidate's objective (grey:
+    """A tune (:class:`~lvctrl.studies.tuned.TuneResult`): every candidate's objective (grey:
     infeasible, not drawn to scale) and the best feasible one so far against the candidates
     evaluated."""
     import numpy as np
@@ -268,7 +268,7 @@ def _tune_figure(fig, ax, result, xlabel: str, title: str, path):
 
 def plot_tune_pareto(result, path: str | Path | None = None, *, against: str = "actuator_rms_n"):
     """A tune's feasible candidates: the objective against ``against``'s P95/50, with the
-    non-dominated front (:meth:`lvctrl.studies.tune.TuneResult.pareto_front`)."""
+    non-dominated front (:meth:`~lvctrl.studies.tuned.TuneResult.pareto_front`)."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     feas = [c for c in result.history if c.feasible and f"{against}_p95" in c.stats]

@@ -1,7 +1,7 @@
 r"""The closed-loop, time-varying axial vibration model as one linear system per instant.
 
 Between two samples of the white noise (1/400 s) everything the vibration model
-contains is linear: the reduced 5-DoF chain (:mod:`lvctrl.plant`), the two
+contains is linear: the reduced 5-DoF chain (:mod:`~lvctrl.model.plant`), the two
 ``noisefilt`` high-pass filters, the 50 Hz resonant burn (an undamped
 oscillator state, so the sine is exact), and the controller.  Its inputs, held
 over the sample, are the two white-noise values, the thrust and the drag.  Its
@@ -103,7 +103,7 @@ class AxialModel(VibrationModel):
     # -- the plant at some masses -------------------------------------------------
     def plant(self, masses: np.ndarray, stage_index: int = 0):
         """(A, B, C, D, chain) of the reduced plant, outputs ``layout.output_names`` (the thesis's
-        :data:`lvctrl.plant.OUTPUTS`)."""
+        ``lvctrl.plant.OUTPUTS``)."""
         chain = _chain(self.vehicle, masses, self.design, stage_index)
         return (*plant_matrices(chain, self.vehicle.earth.g0_m_s2), chain)
 

@@ -31,7 +31,7 @@ __all__ = ["Edges", "Transitions", "edge_transitions", "frozen_check", "check_ed
            "cached_edges", "keep_edges", "clear_edge_cache", "EDGE_CACHE_SIZE"]
 
 
-#: how many models' edge transitions a session keeps (:func:`simulate_many`'s ``cache_key``;
+#: how many models' edge transitions a session keeps (:func:`~lvctrl.sim.engine.simulate_many`'s ``cache_key``;
 #: about 10 MB each over 90 s)
 EDGE_CACHE_SIZE = 4
 
@@ -110,7 +110,7 @@ class Transitions:
         if a hold of a block that ends here reaches the force limit (None: no limit);
         ``points``: the records' points per hold (more than one: the saturated hold's
         :func:`node_transitions` too); ``ms_rows``: the record rows whose hold mean squares are
-        integrated (the saturated hold's :func:`mean_square_rows` too)."""
+        integrated (the saturated hold's :func:`~lvctrl.sim.hold.mean_square_rows` too)."""
         self.ts, self.points, self.ms_rows = ts, points, ms_rows
         self.phi, self.gam, self.phi_h, self.gam_h = transition
         self.cr, self.dr, self.lz, self.lu = mats.cr, mats.dr, mats.lz, mats.lu
@@ -143,7 +143,7 @@ class Transitions:
 
 
 def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
-    """:class:`FrozenCheck` of ``model``'s loop at each of ``coefs``: a continuous loop's
+    """:class:`~lvctrl.sim.records.FrozenCheck` of ``model``'s loop at each of ``coefs``: a continuous loop's
     matrices, or a digital controller's (:class:`lvctrl.sim.sampled.SampledModel`) map over
     its period (several holds: ``period_holds``)."""
     t = np.round([c.t_s for c in coefs], 6)
@@ -160,7 +160,7 @@ def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
 
 def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
                       ts: float, saturation: bool, rows: list, points: int = 1, ms_rows: list | None = None):
-    """The :class:`Edges` of :func:`run_blocks`: every edge's matrices and exact
+    """The :class:`Edges` of ``run_blocks``: every edge's matrices and exact
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
     eps = 1e-9
@@ -220,7 +220,7 @@ class Edges:
                  points: int = 1, ms_rows: list | None = None, step: np.ndarray | None = None,
                  factors=None):
         """``ms_rows``: the record rows whose hold mean squares are integrated
-        (:func:`mean_square_rows` of every edge from its ``step``, or ``factors(rows)`` (a
+        (:func:`~lvctrl.sim.hold.mean_square_rows` of every edge from its ``step``, or ``factors(rows)`` (a
         digital controller's loop, stacked or None), ``ms``; None or empty: none)."""
         self.keys, self.coefs, self.ts, self.points = keys, coefs, ts, points
         self.index = {k: i for i, k in enumerate(keys)}
@@ -253,7 +253,7 @@ class Edges:
         self._frozen = None
 
     def frozen(self) -> "FrozenCheck | None":
-        """:class:`FrozenCheck` of the loop at every edge (computed once), or None without a
+        """:class:`~lvctrl.sim.records.FrozenCheck` of the loop at every edge (computed once), or None without a
         controller."""
         if self._frozen is None and self.frozen_source is not None:
             mats, keep, hold_s = self.frozen_source
@@ -328,7 +328,7 @@ class Edges:
 
     def ms_packs(self, lefts: list, ends: list) -> np.ndarray:
         """(blocks, 2, n + m, o G): each block's mean-square factors at its start and their
-        change to its end (:func:`mean_square_rows`; the recursion interpolates them
+        change to its end (:func:`~lvctrl.sim.hold.mean_square_rows`; the recursion interpolates them
         linearly, ``C_L + lam dC``)."""
         li = np.array([self.index[k] for k in lefts])
         ei = np.array([self.index[k] for k in ends])

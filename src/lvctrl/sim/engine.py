@@ -70,7 +70,7 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     The transitions are interpolated linearly between the block's ends
     (``left``, ``end``; second order in the block length), whose constants ``pk``
     (:func:`lvctrl.sim.kernels.pack`, made for every block at once by
-    :meth:`Edges.packs`) the compiled recursion reads.  With ``limits`` (one per seed and
+    :meth:`~lvctrl.sim.edges.Edges.packs`) the compiled recursion reads.  With ``limits`` (one per seed and
     hold) the sampled limiter acts on the force at the middle of each hold: it is
     predicted with the unsaturated half-step transition, and where it passes the limit
     the limit is held over that hold.
@@ -83,10 +83,10 @@ def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np
     Fills ``rec`` (N, holds, rows), the record at mid-hold, ``sat`` (N, holds) bool,
     the holds the limiter held, ``starts`` (N, holds, n) if given, the states at the
     holds' starts, and with ``msc`` (2, n + m, o G), the block's mean-square factors at its
-    start and its change to the end (:meth:`Edges.ms_packs`), ``mean_square`` (N, holds, o) each hold's
-    continuous-time mean squares.  Returns ``z`` (N, n), the states at the block's end, and
-    ``head`` (N, holds), the largest of the first ``npos`` states (the reduced positions) at
-    each hold's start, NaN when not finite.
+    start and its change to the end (:meth:`~lvctrl.sim.edges.Edges.ms_packs`), ``mean_square``
+    (N, holds, o) each hold's continuous-time mean squares.  Returns ``z`` (N, n), the states at
+    the block's end, and ``head`` (N, holds), the largest of the first ``npos`` states (the
+    reduced positions) at each hold's start, NaN when not finite.
     """
     seeds, length = w.shape[0], w.shape[1]
     n = z.shape[1]
@@ -478,10 +478,10 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
     limits : ndarray, shape (n,), optional
         The sampled limiter's force limit in each hold, N; None: no limit.
     refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed (:func:`coefficient_blocks`).
+        When the frozen coefficients are refreshed (:func:`~lvctrl.sim.blocks.coefficient_blocks`).
     on_divergence : {"stop", "raise"}
         A run whose first four states leave ``model.divergence_bound`` stops there
-        (``diverged_at_s`` set) or raises :class:`DivergenceError`.
+        (``diverged_at_s`` set) or raises :class:`~lvctrl.sim.records.DivergenceError`.
     """
     draws = np.asarray(draws, dtype=float)
     return simulate_many(model, flight, draws[None], t0, samples=samples,

@@ -25,7 +25,7 @@ hold from ``[z; u]`` at its start is
     \quad \Psi(\tau) = \exp\!\left(\begin{bmatrix}A & B\\ 0 & 0\end{bmatrix}\tau\right),
 
 (Van Loan's integral).  lvctrl factors it, ``W = C C^T`` with ``C`` the first
-:data:`MEAN_SQUARE_TERMS` coefficients of ``h Psi(tau)`` in the Legendre polynomials
+``lvctrl.sim.hold.MEAN_SQUARE_TERMS`` coefficients of ``h Psi(tau)`` in the Legendre polynomials
 orthonormal on the hold (:func:`mean_square_rows`; the coefficients fitted to ``h Psi`` at
 :data:`MEAN_SQUARE_SAMPLES` + 1 points), so that the compiled recursion forms ``[z; u] (C_L +
 lam (C_E - C_L))`` per hold (the block's two ends interpolated as the transitions are) and the
@@ -139,7 +139,7 @@ def mean_square_rows(step: np.ndarray, h: np.ndarray) -> np.ndarray:
     """The factors ``C`` (E, n + m, o * G) of the hold mean squares of the records ``h`` (E, o,
     n + m) (rows on ``[z; u]``) of held-input systems whose :func:`mean_square_step` is
     ``step``: the mean square over a hold of record i from ``x = [z; u]`` at the hold's start
-    is ``sum_g (x C[:, i G + g])^2``, G = :data:`MEAN_SQUARE_TERMS` (see the module notes).
+    is ``sum_g (x C[:, i G + g])^2``, G = ``lvctrl.sim.hold.MEAN_SQUARE_TERMS`` (see the module notes).
 
     ``h Psi(j T / K)`` at K + 1 points (row-vector products with the step), fitted by
     :func:`legendre_fit`."""

@@ -4,14 +4,14 @@
 (Phi1 - Phi0)`` and ``Gamma_j`` likewise (the block's end transitions interpolated, see
 :func:`lvctrl.sim.engine.advance_block`), for many noise realisations (seeds) in one call,
 and the same with the sampled force limiter (a limit per hold) for one seed.  Each hold's
-interpolated matrices are formed once and shared by every seed (:func:`_hold`), so a
+interpolated matrices are formed once and shared by every seed (``_hold``), so a
 seed costs one state product and one record product per hold.  They are the one
 Python-level loop of a verification (36 000 holds per design over 90 s).  They run as C
 (``_holds.c``, an optional extension ``setup.py`` builds at install and this module loads
 with ctypes: nothing to compile or load at run time), else compiled by numba (about 0.45 s
 of import and first call per process, the compiled code cached on disk), else as the
 plain-Python functions below, which are the reference the other two are tested against
-(``tests/test_verify.py``); :data:`BACKEND` says which runs.  Both
+(``tests/test_verify.py``); ``lvctrl.sim.kernels.BACKEND`` says which runs.  Both
 recursions take the same products in the same order, so a hold the limiter leaves alone
 is advanced and recorded exactly as the free recursion does it, and a seed of a batch is
 what it is alone, to the last bit.
@@ -132,11 +132,11 @@ def _step(pg, z, u, y):
 
 
 def pack(phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1) -> np.ndarray:
-    """A block's constants in one C-ordered float64 buffer, the layout :func:`_unpack` (and
+    """A block's constants in one C-ordered float64 buffer, the layout ``_unpack`` (and
     ``_holds.c``) read: ``phi0``, ``dphi`` (n, n) and ``gam0``, ``dgam`` (m, n) transposed
     (``[k, i]``), the record rows' coefficients in lam ``p0``, ``p1``, ``p2`` (n + m, r) and
     ``d0``, ``dd`` (m, r), the limiter's force rows ``lz0``, ``lz1`` (n) and ``q0``, ``q1`` (m),
-    as :func:`_hold` takes them.  Each may carry one leading axis, the blocks: then one row per
+    as ``_hold`` takes them.  Each may carry one leading axis, the blocks: then one row per
     block."""
     arrays = (phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1)
     lead = np.shape(lz0)[:-1]
@@ -169,14 +169,14 @@ def _unpack(pk, n, m, r):
 
 def _workspace(n, m, r):
     """One hold's work arrays: the transposed transitions ``pg = [ph; ga]`` (one (n + m, n)
-    array, :func:`_hold` fills its two parts), the record rows, the force rows, the step's
+    array, ``_hold`` fills its two parts), the record rows, the force rows, the step's
     and the inputs' vectors."""
     pg = np.empty((n + m, n))
     return pg, pg[:n], pg[n:], np.empty((n + m, r)), np.empty(n), np.empty(m), np.empty(n), np.empty(m)
 
 
 def _block_setup(pk, n, m, r, msc):
-    """A block's constants (:func:`_unpack`) and one hold's work arrays (:func:`_workspace`,
+    """A block's constants (``_unpack``) and one hold's work arrays (:func:`_workspace`,
     and the mean squares' ``aw``, ``cm``), as both recursions start."""
     phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1 = _unpack_c(pk, n, m, r)
     pg, ph, ga, pr, lz, q, y, uj = _workspace_c(n, m, r)

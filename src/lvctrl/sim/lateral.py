@@ -353,7 +353,7 @@ class LateralSummary:
         return self.diverged_at_s is None and self.peak_payload_top_m <= self.envelope_m
 
     def report(self, span_s: tuple) -> str:
-        """The lateral lines of ``lvctrl verify`` for a run over ``span_s``."""
+        """The lateral lines of :func:`~lvctrl.sim.verify.verify` for a run over ``span_s``."""
         fl, g = self.floor, self.gust
         if self.record.t_s.size == 0:
             return (f"lateral DIVERGED at t = {self.diverged_at_s:.4f} s, in its first hold: no statistics"

@@ -44,7 +44,7 @@ class Coefficients:
     """The slowly varying coefficients of a vibration model at one instant.
 
     ``t_s`` is the instant (just inside a hold when taken at a hold edge), the
-    masses and stage those of :func:`lvctrl.component_masses` there.
+    masses and stage those of :func:`~lvctrl.model.massprops.component_masses` there.
     """
 
     t_s: float

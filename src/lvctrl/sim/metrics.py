@@ -239,7 +239,7 @@ def band_spectra(rec, g0_m_s2: float, bands_hz: np.ndarray | None = None, *,
     :data:`SPECTRA_COMPONENTS`' relative acceleration over the record, and of its
     :func:`maximax_psd` over sliding ``window_s`` windows (50 % overlap); keys
     ``<component>_band_g2_hz`` and ``<component>_maximax_g2_hz``, lists over ``bands_hz``
-    (default :func:`resolved_bands` of the records' rate: 12.5-160 Hz at 400 Hz, to 315 Hz at
+    (default ``resolved_bands`` of the records' rate: 12.5-160 Hz at 400 Hz, to 315 Hz at
     800 Hz); at the record's points per hold.  ``components``: ``{name: record}`` instead
     (a lateral run's :data:`LATERAL_SPECTRA`)."""
     ts = float(rec.t_s[1] - rec.t_s[0]) if rec.t_s.size > 1 else 1 / 400.0

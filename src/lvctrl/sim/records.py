@@ -24,7 +24,7 @@ __all__ = ["SimulationRecord", "DivergenceError", "FrozenCheck", "frozen_rates",
 class SimulationRecord:
     """What one run of a model records: arrays over the samples that ran (mid-hold).
 
-    ``record[:, i]`` is ``names[i]`` (a model's :attr:`record_names`); ``rec[name]``
+    ``record[:, i]`` is ``names[i]`` (a model's ``record_names``); ``rec[name]``
     gives one column.  ``gust`` is the lateral model's gust pulse (None axially).
     """
 
@@ -44,7 +44,7 @@ class SimulationRecord:
     #: (``simulate_many(node_range=...)``, a shock spectrum's), read with :meth:`window`
     node_start: int = 0
     #: each hold's continuous-time mean square (n, len(mean_square_names)) of the records
-    #: ``mean_square_names``: the engine's exact hold integrals (:func:`mean_square_rows`),
+    #: ``mean_square_names``: the engine's exact hold integrals (:func:`~lvctrl.sim.hold.mean_square_rows`),
     #: Gauss-Legendre on the reference's dense output
     hold_mean_square: np.ndarray | None = None
     mean_square_names: tuple = ()
@@ -100,7 +100,7 @@ class SimulationRecord:
         """The mean over the run of ``name``'s square (of ``name`` times ``other`` squared
         with ``other``): the continuous signal's, from the exact hold integrals where they
         were taken (``mean_square_names``), else with several points per hold each hold
-        integrated by Romberg's rule on its K + 1 points (:func:`romberg_weights`), else the
+        integrated by Romberg's rule on its K + 1 points (:func:`~lvctrl.sim.hold.romberg_weights`), else the
         mean over the mid-hold samples.  NaN for no samples."""
         col = self.names.index(name)
         if other is None and name in self.mean_square_names and self.hold_mean_square is not None:
@@ -118,7 +118,7 @@ class SimulationRecord:
 
 
 class DivergenceError(RuntimeError):
-    """Raised by :func:`simulate_design` with ``on_divergence="raise"``."""
+    """Raised by :func:`~lvctrl.sim.verify.simulate_design` with ``on_divergence="raise"``."""
 
     def __init__(self, design: str, t_s: float, detail: str):
         self.t_s = t_s

@@ -52,9 +52,9 @@ class ShockSpectrum:
     ``srs_g`` maps ``<component>`` and ``baseline_<component>`` to the SRS in g at
     ``freq_hz``; the input is each component's acceleration relative to the vehicle's
     centre of mass (the vibration, without the quasi-static thrust acceleration), recorded at
-    :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over the window and a
+    ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold over the window and a
     lead-in before it (``verify(srs_window=...)``); each oscillator starts at rest at the
-    lead-in's start (:func:`~lvctrl.sim.metrics.srs_lead_s`: its memory of earlier input below
+    lead-in's start (``lvctrl.sim.metrics.srs_lead_s``: its memory of earlier input below
     e^-8) and its peak is taken over the window.  ``resolved`` is False for a spectrum of records
     not dense enough for it (the 400 Hz mid-hold samples alias the content above 200 Hz into
     every natural frequency): ``note`` says so.
@@ -96,7 +96,7 @@ class ShockSpectrum:
                 w.writerow([f"{f:.9g}"] + [f"{v[i]:.9g}" for v in self.srs_g.values()])
 
     def plot(self, path: str | Path | None = None):
-        """The spectra as a figure (:func:`lvctrl.plotting.plot_srs`): returned open without a
+        """The spectra as a figure (:func:`~lvctrl.plotting.flight.plot_srs`): returned open without a
         ``path`` (a notebook shows it), else written there and the path returned."""
         from ..plotting import plot_srs
 
@@ -157,7 +157,7 @@ class VerificationResult:
     rms_continuous: bool = True
     #: the shock-spectrum window asked for (``verify(srs_window=...)``) and the accelerations
     #: recorded densely over it and its lead-in: ``<component>`` and ``baseline_<component>``
-    #: -> (t_s, g) at :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold
+    #: -> (t_s, g) at ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold
     srs_window_s: tuple | None = None
     shock_records: dict | None = field(default=None, repr=False)
     shock_records_hz: float = 0.0
@@ -216,12 +216,12 @@ class VerificationResult:
         """:class:`ShockSpectrum` of ``components`` (and the baseline's) over ``window_s``
         (flight time, s; default the one the result was verified for, ``verify(srs_window=...)``,
         else the whole span), quality factor ``q``, natural frequencies ``freq_hz`` (default 12
-        per octave from 5 Hz to :data:`~lvctrl.sim.metrics.SRS_TOP_HZ`).
+        per octave from 5 Hz to ``lvctrl.sim.metrics.SRS_TOP_HZ``).
 
         From the dense records ``verify(srs_window=...)`` kept over the window and its lead-in
         when they cover them; else from the result's own records (the mid-hold samples unless
         ``points_per_hold``), which is said (``resolved`` False) unless they have at least
-        :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold.
+        ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold.
         """
         if window_s is None:
             window_s = self.srs_window_s if self.srs_window_s is not None else self.span_s
@@ -295,7 +295,7 @@ class VerificationResult:
         }
 
     def report(self) -> str:
-        """The text ``lvctrl verify`` prints: axial RMS against the baseline, stroke and
+        """The text :func:`~lvctrl.sim.verify.verify` prints: axial RMS against the baseline, stroke and
         force, and the lateral summary (:meth:`lvctrl.sim.lateral.LateralSummary.report`)."""
         seed = self.seed if not isinstance(self.seed, np.random.Generator) else "generator"
         lines = [f"# {self.design}: verified on the flight {self.span_s[0]:g}-{self.span_s[1]:g} s, "
@@ -328,7 +328,7 @@ class VerificationResult:
 
     @property
     def ok(self) -> bool:
-        """The verdict is ``stable`` on both loops (``lvctrl verify`` exits 3 otherwise)."""
+        """The verdict is ``stable`` on both loops (:func:`~lvctrl.sim.verify.verify` exits 3 otherwise)."""
         return self.stable
 
     def _change(self, value: float, base: float) -> float:
@@ -368,7 +368,7 @@ class VerificationResult:
 
     def plot(self, directory: str | Path | None = None) -> dict:
         """The PSD, spectrogram, transmission-ratio, time-history (and lateral) figures, by name
-        (:func:`lvctrl.plotting.verification_figures`): open matplotlib figures (a notebook shows
+        (:func:`~lvctrl.plotting.flight.verification_figures`): open matplotlib figures (a notebook shows
         them), or with ``directory`` written there and their paths."""
         from ..plotting import verification_figures
 

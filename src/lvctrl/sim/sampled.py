@@ -107,7 +107,7 @@ class SampledModel:
     :class:`~lvctrl.design.registry.Realization` with ``dt > 0``, lvctrl's ``u = K y``).
     Everything but the state layout and the transitions is the open loop's."""
 
-    #: the engine asks for hold maps, not continuous matrices (:attr:`VibrationModel.is_sampled`)
+    #: the engine asks for hold maps, not continuous matrices (:attr:`~lvctrl.sim.loop.VibrationModel.is_sampled`)
     is_sampled = True
 
     def __init__(self, base, ctrl):
@@ -246,7 +246,7 @@ class SampledModel:
 
     def mean_square_factors(self, coef: Coefficients, rows: list, held: bool = False) -> np.ndarray | None:
         """The hold mean-square factors (:func:`lvctrl.sim.hold.mean_square_rows`) of the record
-        rows ``rows`` (of :attr:`record_names`) on ``[xi; u]`` (``held``: ``[xi; u; limit]``, the
+        rows ``rows`` (of ``record_names``) on ``[xi; u]`` (``held``: ``[xi; u; limit]``, the
         force held at the limit), or None unless the period is the hold.
 
         Over the hold the structure moves with the force computed at its start,

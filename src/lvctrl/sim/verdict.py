@@ -14,7 +14,7 @@ on the differential actuators when it is flown):
   of the holds (a loop held up only by its limit is not called stable).
 
 :class:`Verdict` lists what failed, each with the first instant it did and a sentence; the
-report, the JSON, the comparison table and the exit status of ``lvctrl verify`` (3) read it.
+report, the JSON, the comparison table and the exit status of :func:`~lvctrl.sim.verify.verify` (3) read it.
 
 >>> v = Verdict((Finding("SATURATED", 12.5, "at its force limit in 40.0 % of the holds"),))
 >>> v.stable, v.text, v.first_s

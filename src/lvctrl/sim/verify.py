@@ -1,9 +1,9 @@
 """Verify a design on the full nonlinear, time-varying flight: run, summarise, report.
 
 :func:`verify` flies the design and the baseline hard mount on the same noise
-through the ascent (:func:`lvctrl.fly`), both axes by the one engine
+through the ascent (``lvctrl.fly``), both axes by the one engine
 (:func:`lvctrl.sim.engine.simulate`, whose notes say what is exact and what is
-approximated), and returns a :class:`VerificationResult`.  The vibration forces'
+approximated), and returns a :class:`~lvctrl.sim.results.VerificationResult`.  The vibration forces'
 effect on the trajectory (cm/s, see :mod:`lvctrl.flight.environment`) is left
 out unless ``coupled=True``.  A span that starts after lift-off starts from the
 quasi-static deflection under the thrust and drag at its start; a span from 0
@@ -261,13 +261,13 @@ def verify(
         inputs are named after (one or several) to the actuator force, designed for
         ``feedback``: ``"negative"`` (python-control's ``control.feedback(P, K)``, the
         default) or ``"positive"`` (lvctrl's ``u = K y``, what
-        :func:`lvctrl.controllers.build_controller` gives).  The axial ``controller`` may
+        :func:`~lvctrl.design.controllers.build_controller` gives).  The axial ``controller`` may
         also be a discrete-time python-control ``nlsys`` with ``dt`` the hold: a nonlinear
         or adaptive law stepped once per hold (:mod:`lvctrl.sim.nonlinear`; one seed; its
         frozen stability that of its linearisation at the origin).
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
-        (:mod:`lvctrl.lateral_sim`): peak payload-top displacement against the
+        (``lvctrl.lateral_sim``): peak payload-top displacement against the
         fairing envelope, and the isolator modes against the GN&C floor.  Not flown for
         a vehicle with an N-DoF ``[chain]`` (the rocking model needs the five components'
         lengths and inertias): the result then has no lateral summary.
@@ -284,13 +284,13 @@ def verify(
         points with more.
     srs_window : (float, float), optional
         A shock-spectrum window (s, inside the span): the accelerations are also recorded at
-        :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over it and its lead-in,
-        so that :meth:`VerificationResult.srs` is the flight's (within 0.5 % of 32 points per
+        ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold over it and its lead-in,
+        so that :meth:`~lvctrl.sim.results.VerificationResult.srs` is the flight's (within 0.5 % of 32 points per
         hold), not the aliased mid-hold samples'.
     seeds : iterable of int, optional
         Many flights at once: the design, its baseline and the lateral run flown on all
         these seeds together through one set of transitions
-        (:func:`lvctrl.sim.engine.simulate_many`; :data:`SEED_CHUNK` seeds at a time),
+        (:func:`lvctrl.sim.engine.simulate_many`; ``SEED_CHUNK`` seeds at a time),
         a list of results in the seeds' order, each equal to ``verify(design,
         seed=s)``'s.  Not with ``seed``, ``white_noise`` or ``coupled``.
 
@@ -366,7 +366,7 @@ def _axial_controllers(design: Design, veh: Vehicle, controller, feedback: str, 
 
 def _with_srs_nodes(kw: dict, srs_window, t0: float, ts: float, n: int) -> dict:
     """The engine options of the axial runs: ``kw``, and with a shock-spectrum window the
-    records at :data:`~lvctrl.sim.metrics.SRS_POINTS_PER_HOLD` points per hold over it and its
+    records at ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold over it and its
     lead-in (the whole span if the records have several points per hold already)."""
     if srs_window is None or kw["points_per_hold"] >= SRS_POINTS_PER_HOLD:
         return kw

@@ -53,7 +53,7 @@ def _stat_columns(axis: str) -> list[str]:
 
 
 def csv_columns() -> tuple:
-    """Columns of ``lvctrl compare --csv`` (the run metrics of :data:`RUN_METRICS` as it is now)."""
+    """Columns of ``lvctrl compare --csv`` (the run metrics of :data:`~lvctrl.sim.metrics.RUN_METRICS` as it is now)."""
     return tuple(
         ["design", "controller", "isolator_hz", "seeds"] + _stat_columns("axial")
         + ["verdict", "frozen_unstable_from_s", "diverged_runs"] + _stat_columns("lateral")
@@ -89,7 +89,7 @@ class ComparisonRow:
     mpe: EnvironmentLimit | None = None
     baseline_mpe: EnvironmentLimit | None = None
     #: with ``compare(srs_window=...)``: the design's and the baseline's shock spectra
-    #: (:class:`SeedSpectra`)
+    #: (``SeedSpectra``)
     srs: object = None
     baseline_srs: object = None
     #: a gain-scheduled design beside its fixed twin in the same comparison (the same
@@ -254,7 +254,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     srs_window : (float, float), optional
         Also each design's and the baseline's shock response spectra over this window
         (s), at quality factor ``srs_q``, over the seeds (``row.srs``, ``row.baseline_srs``:
-        :class:`SeedSpectra`).
+        ``SeedSpectra``).
     """
     veh = resolve_vehicle(vehicle)
     designs = [resolve_design(d, veh) for d in designs]
@@ -425,7 +425,7 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
 
 
 def plot_comparison(rows: list[ComparisonRow], path=None):
-    """The comparison as a figure (:func:`lvctrl.plotting.plot_comparison`): returned open
+    """The comparison as a figure (:func:`~lvctrl.studies.compare.plot_comparison`): returned open
     without a ``path`` (a notebook shows it), else written there."""
     from ..plotting import plot_comparison as draw
 

@@ -94,7 +94,7 @@ class EnvironmentLimit:
         return f"P{100 * self.p:g}/{100 * self.confidence:g}"
 
     def plot(self, path: str | Path | None = None, *, beside: list | None = None):
-        """The band limits as a figure (:func:`lvctrl.plotting.plot_mpe`), with the limits in
+        """The band limits as a figure (:func:`~lvctrl.plotting.studies.plot_mpe`), with the limits in
         ``beside`` (e.g. the baseline's); returned open without a ``path``."""
         from ..plotting import plot_mpe
 

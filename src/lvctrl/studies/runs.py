@@ -90,7 +90,7 @@ class Run:
     lateral: bool = False
     #: also each flight's band spectra (:func:`lvctrl.sim.metrics.band_spectra`, for the MPE)
     spectra: bool = False
-    #: the records' points per hold (more than one: continuous-time RMS, see ``lvctrl.verify``)
+    #: the records' points per hold (more than one: continuous-time RMS, see :func:`~lvctrl.sim.verify.verify`)
     points_per_hold: int = 1
     #: also each flight's shock response spectra over this window (s) at quality factor
     #: ``srs_q``: ``<component>_srs_g`` (:func:`flight_srs`)
@@ -114,9 +114,9 @@ FLIGHT_CORE_S = 0.037
 
 
 def check_seeds(seeds, flights_per_seed: int = 1, span_s=(0.0, 90.0)) -> int:
-    """The number of seeds as an int from 1 to :data:`MAX_SEEDS`, or a ``ValueError`` naming
+    """The number of seeds as an int from 1 to ``MAX_SEEDS``, or a ``ValueError`` naming
     ``seeds`` (with more, what the study would cost: ``flights_per_seed`` flights of ``span_s``
-    per seed at :data:`FLIGHT_CORE_S` a core)."""
+    per seed at ``FLIGHT_CORE_S`` a core)."""
     try:
         n = int(seeds)
     except (TypeError, ValueError, OverflowError):
@@ -194,7 +194,7 @@ def inside_envelope(flights: list[dict], vehicle) -> bool:
 
 def flight_srs_frequencies(sample_time_s: float, points_per_hold: int = 1):
     """The natural frequencies (Hz) of :func:`flight_srs`'s spectra of a :class:`Run` at
-    ``points_per_hold``: its shock records are at least :data:`SRS_POINTS_PER_HOLD` points a
+    ``points_per_hold``: its shock records are at least ``SRS_POINTS_PER_HOLD`` points a
     hold."""
     return srs_frequencies(max(points_per_hold, SRS_POINTS_PER_HOLD) / sample_time_s, f_hi_hz=SRS_TOP_HZ)
 
@@ -204,7 +204,7 @@ def flight_srs(rec, g0_m_s2: float, window_s: tuple, q: float = 10.0) -> dict:
     relative accelerations over ``window_s``, as :meth:`lvctrl.sim.results.VerificationResult.srs`
     takes them (the dense records over the window and its lead-in, from rest at their start,
     the peak over the window): ``<component>_srs_g`` lists over
-    :func:`~lvctrl.sim.metrics.srs_frequencies` to :data:`~lvctrl.sim.metrics.SRS_TOP_HZ`."""
+    :func:`~lvctrl.sim.metrics.srs_frequencies` to ``lvctrl.sim.metrics.SRS_TOP_HZ``."""
     out = {}
     for c in SPECTRA_COMPONENTS:
         t, x = rec.window(f"a_{c}_m_s2")

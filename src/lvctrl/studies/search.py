@@ -1,11 +1,11 @@
 r"""The search of a tune: scipy's differential evolution over :class:`~lvctrl.studies.space.FreeParameter` s,
 checkpointed and parallel over a generation.
 
-:func:`scipy.optimize.differential_evolution`: global, derivative-free, bounded, indifferent
+``scipy.optimize.differential_evolution``: global, derivative-free, bounded, indifferent
 to the objective's steps where a verdict flips, parallel over a generation's candidates
 (``workers=``, ``updating="deferred"``) and reproducible from a seeded
 ``numpy.random.Generator``; it ships with scipy, a core dependency.  The first population is
-the start and a Latin hypercube around it (:class:`scipy.stats.qmc.LatinHypercube`), so the
+the start and a Latin hypercube around it (``scipy.stats.qmc.LatinHypercube``), so the
 result is never worse than a feasible start; its size is ``min(10 d, budget / 5)`` (at least
 5) for ``d`` free parameters, and whole generations fill the budget.  The search runs on the
 unit cube (a parameter's :meth:`~lvctrl.studies.space.FreeParameter.value` maps it, on the

@@ -9,7 +9,7 @@ r"""What a tune may change and what it is scored on: free parameters, objectives
 - a gain schedule's points as ``<field>@<t_s>`` (``kp@60`` is the point at 60 s's ``kp``);
 - the isolator's ``isolator_hz`` and ``isolator_damping``, and the sensor's ``washout_hz``;
 - the parameters of a user's own controller: any other name, with ``controller=f`` where
-  ``f(**values)`` returns a python-control system (:func:`lvctrl.tune`).
+  ``f(**values)`` returns a python-control system (:func:`~lvctrl.studies.tune.tune`).
 
 Each has bounds; where they span a decade or more and are positive the search runs on the
 logarithm.  Default bounds around a positive start: a decade either way for gains and

@@ -68,7 +68,7 @@ HELD_OUT_SEED_BASE = 100_000
 MARGIN_TIMES_S = tuple(float(t) for t in range(0, 91, 10))
 #: an infeasible candidate's score starts here (every feasible objective is far below): one
 #: that broke a limit scores ``INFEASIBLE * (1 + relative excess)`` (the excess capped at
-#: :data:`MAX_EXCESS`), one not stable on a seed ``INFEASIBLE * (2 + MAX_EXCESS)``, one the loop
+#: ``lvctrl.studies.tune.MAX_EXCESS``), one not stable on a seed ``INFEASIBLE * (2 + MAX_EXCESS)``, one the loop
 #: cannot take ``INFEASIBLE * (3 + MAX_EXCESS)``: the search is led back to the feasible ones
 INFEASIBLE = 1e6
 MAX_EXCESS = 1e3
@@ -136,7 +136,7 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
              span_s=(0.0, 90.0), vehicles=(None,), lateral: bool = True, controller=None,
              lateral_ok: tuple | None = None, shock: ShockBand | None = None) -> Candidate:
     """Fly ``design`` with the free ``values`` on ``seeds`` on each of ``vehicles`` and grade it
-    (:class:`Candidate`; the worst vehicle counts).
+    (:class:`~lvctrl.studies.tuned.Candidate`; the worst vehicle counts).
 
     What needs no flight is checked first, and a candidate that fails it is not flown: the
     GN&C floor (the isolator's frozen modes, as ``compare`` checks them) and the frozen margin

@@ -20,7 +20,7 @@ __all__ = ["Candidate", "TuneResult", "candidate_verdict"]
 class Candidate:
     """One evaluated candidate: its parameter ``values``, the statistics over the seeds
     (``<metric>_mean``, ``<metric>_p95``, the margins), whether it is ``feasible``, why not
-    (``violations``) and its ``score`` (the objective, or :data:`INFEASIBLE` and more)."""
+    (``violations``) and its ``score`` (the objective, or :data:`~lvctrl.studies.tune.INFEASIBLE` and more)."""
 
     values: dict
     stats: dict
@@ -50,7 +50,7 @@ def _verdict_text(feasible: bool, violations) -> str:
 
 @dataclass(frozen=True, eq=False)
 class TuneResult:
-    """What :func:`tune` found.
+    """What :func:`~lvctrl.studies.tune.tune` found.
 
     ``design``: the tuned design (the best feasible candidate; the start if none is better);
     ``start``: the design it started from; ``best``: its :class:`Candidate` on the search seeds;
