@@ -65,6 +65,7 @@ __all__ = [
     "fly_with_vibes",
     "Gust",
     "gust_for",
+    "force_psd",
 ]
 
 
