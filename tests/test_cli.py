@@ -10,7 +10,7 @@ from lvctrl.cli import main
 
 
 def test_modes_table(capsys):
-    assert main(["modes", "--from", "0", "--to", "90", "--step", "10", "--isolator-hz", "30"]) == 0
+    assert main(["modes", "--span", "0:90", "--step", "10", "--isolator-hz", "30"]) == 0
     out = capsys.readouterr().out
     assert "lv1_hz" in out and "isolator 30 Hz" in out
     assert len([ln for ln in out.splitlines() if ln.strip().startswith(("0.00", "90.00"))]) == 2
@@ -38,7 +38,7 @@ def test_modes_csv_and_plot(tmp_path, capsys):
     [
         (["modes", "--isolator-hz", "-1"], "isolator_hz: got -1.0; allowed: a frequency 0.1 <= f <= 10000 Hz"),
         (["modes", "--damping", "1.5"], r"damping_ratio: got 1.5; allowed: [0, 1)"),
-        (["modes", "--to", "800"], "--to: got 800.0; allowed: 0 <= --to < 764 s"),
+        (["modes", "--span", "0:800"], "--span: got END 800.0; allowed: 0 <= END < 764 s"),
         (["modes", "--step", "0"], "--step: got 0.0; allowed: a finite number > 0 s"),
         (["modes", "--vehicle", "/no/such.toml"], "vehicle file '/no/such.toml' does not exist"),
     ],
@@ -49,13 +49,13 @@ def test_errors_exit_2_with_a_message(argv, message, capsys):
 
 
 def test_masses(capsys):
-    assert main(["masses", "--to", "0"]) == 0
+    assert main(["masses", "--span", "0:0"]) == 0
     assert "73380.00" in capsys.readouterr().out
 
 
 def test_flight_event_table_csv_and_plot(tmp_path, capsys):
     path, png = tmp_path / "f.csv", tmp_path / "f.png"
-    assert main(["flight", "--to", "90", "--csv", str(path), "--plot", str(png)]) == 0
+    assert main(["flight", "--end", "90", "--csv", str(path), "--plot", str(png)]) == 0
     out = capsys.readouterr().out
     mach1 = [ln.split() for ln in out.splitlines() if ln.startswith("Mach 1")]
     assert len(mach1) == 1 and 26.0 < float(mach1[0][2]) < 28.0
@@ -69,7 +69,7 @@ def test_flight_event_table_csv_and_plot(tmp_path, capsys):
 
 
 def test_flight_bad_end(capsys):
-    assert main(["flight", "--to", "900"]) == 2
+    assert main(["flight", "--end", "900"]) == 2
     assert "t_end: got 900 s, outside the flight" in capsys.readouterr().err
 
 
@@ -126,7 +126,7 @@ def test_verify_command_bad_span(capsys):
 
 
 def test_modes_lateral_table_and_floor_crossing(capsys):
-    assert main(["modes", "--lateral", "--isolator-hz", "30", "--to", "10", "--step", "5"]) == 0
+    assert main(["modes", "--lateral", "--isolator-hz", "30", "--span", "0:10", "--step", "5"]) == 0
     out = capsys.readouterr().out
     assert "lateral (rocking) modes, 'ring' ring reading" in out
     rows = [line.split() for line in out.splitlines() if line.strip()[:1].isdigit()]
@@ -134,17 +134,17 @@ def test_modes_lateral_table_and_floor_crossing(capsys):
     ref = lvctrl.modes([0.0, 5.0, 10.0], isolator_hz=30.0, axis="lateral")["isolator"]
     np.testing.assert_allclose([float(r[3]) for r in rows], ref, atol=1e-4)
     # a 13.2 Hz axial isolator rocks below the 6 Hz floor at lift-off and rises through it
-    assert main(["modes", "--lateral", "--isolator-hz", "13.2", "--to", "80", "--step", "1",
+    assert main(["modes", "--lateral", "--isolator-hz", "13.2", "--span", "0:80", "--step", "1",
                  "--crossings"]) == 0
     out = capsys.readouterr().out
     assert any("isolator" in line and "gnc_floor" in line and " up " in line
                for line in out.splitlines())
-    assert main(["modes", "--reading", "thesis", "--to", "1"]) == 2
+    assert main(["modes", "--reading", "thesis", "--span", "0:1"]) == 2
     assert "applies to axis='lateral' only" in capsys.readouterr().err
 
 
 def test_masses_lateral_prints_inertias_about_the_cm(capsys):
-    assert main(["masses", "--lateral", "--to", "100", "--step", "50"]) == 0
+    assert main(["masses", "--lateral", "--span", "0:100", "--step", "50"]) == 0
     rows = [line.split() for line in capsys.readouterr().out.splitlines()
             if line.strip()[:1].isdigit()]
     assert [float(r[0]) for r in rows] == [0.0, 50.0, 100.0]

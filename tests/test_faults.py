@@ -159,7 +159,7 @@ def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
 
 
 def test_a_pipe_closed_early_is_not_a_traceback():
-    proc = subprocess.Popen(LVCTRL + ["modes", "--step", "0.01", "--to", "90"], stdout=subprocess.PIPE,
+    proc = subprocess.Popen(LVCTRL + ["modes", "--step", "0.01", "--span", "0:90"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE)
     first = proc.stdout.readline()
     proc.stdout.close()  # as `| head -1` does
@@ -269,7 +269,7 @@ def test_a_design_name_cannot_escape_the_output_folder(tmp_path, capsys):
     (["modes", "--isolator-hz", "1e-300"], "isolator_hz: got 1e-300; allowed: a frequency"),
     (["modes", "--step", "1e-9"], "--step: got 1e-09 s"),
     (["modes", "--step", "inf"], "--step: got inf"),
-    (["sweep", "passive", "--to", "inf"], "--to: got inf"),
+    (["sweep", "passive", "--to-hz", "inf"], "--to-hz: got inf"),
     (["verify", str(DESIGNS / "pid_32hz.toml"), "--seed", "-1"], "seed: got -1"),
     (["compare", "nope/*.toml"], "designs: got 'nope/*.toml'"),
     (["verify", str(DESIGNS)], "got a directory; allowed: a design file"),

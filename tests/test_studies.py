@@ -115,7 +115,7 @@ def test_sweeps_tables_and_figures(tmp_path):
 @pytest.mark.slow
 def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
     out = tmp_path / "sw"
-    assert main(["sweep", "passive", "--from", "29", "--to", "31", "--step", "1", "--span", "24:25",
+    assert main(["sweep", "passive", "--from-hz", "29", "--to-hz", "31", "--step-hz", "1", "--span", "24:25",
                  "--out", str(out), "--quiet", "--workers", "1"]) == 0
     assert (out / "sweep_passive.csv").is_file() and (out / "sweep_passive.png").is_file()
     bad = tmp_path / "bad"
@@ -125,7 +125,7 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
     assert main(["sweep", "passive", "--damping", "0.01,1.5", "--out", str(bad)]) == 2
     assert "--damping: got 1.5; allowed: [0, 1)" in capsys.readouterr().err
     assert main(["sweep", "hybrid", "--controller", "pid", "--scheduler", "tcp://127.0.0.1:9",
-                 "--span", "24:25", "--from", "30", "--to", "30", "--out", str(bad)]) == 2
+                 "--span", "24:25", "--from-hz", "30", "--to-hz", "30", "--out", str(bad)]) == 2
     assert "cannot reach the Dask scheduler" in capsys.readouterr().err
     assert not bad.exists()
 
@@ -174,7 +174,7 @@ def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys)
     assert [row["floor_ok"] for row in res.rows] == [False, True]
     top = res.column("peak_payload_top_m")
     assert top[0] > top[1] > 0
-    assert main(["sweep", "lateral", "--from", "30", "--to", "30", "--span", "24:25",
+    assert main(["sweep", "lateral", "--from-hz", "30", "--to-hz", "30", "--span", "24:25",
                  "--out", str(tmp_path), "--quiet", "--workers", "1"]) == 0
     assert (tmp_path / "sweep_lateral.png").is_file() and (tmp_path / "sweep_lateral.csv").is_file()
 

@@ -27,8 +27,7 @@ from .outputs import OutputError, WriteError, check_output_dir, check_output_fil
 
 
 def _add_span(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--from", dest="t_from", type=float, default=0.0, help="first time, s (0)")
-    p.add_argument("--to", dest="t_to", type=float, default=90.0, help="last time, s (90)")
+    p.add_argument("--span", default="0:90", help="START:END in s, the first and last instant (0:90)")
     p.add_argument("--step", type=float, default=1.0, help="time step, s (1)")
     _add_vehicle(p)
 
@@ -154,7 +153,7 @@ def _parser_modes(sub) -> None:
 
 def _parser_flight(sub) -> None:
     p = sub.add_parser("flight", help="gravity-turn ascent: event table, CSV, figure, orbit check")
-    p.add_argument("--to", dest="t_to", type=float, default=90.0, help="end time, s (90)")
+    p.add_argument("--end", type=float, default=90.0, help="end of the flight flown, s (90)")
     p.add_argument("--step", type=float, default=0.1, help="CSV time step, s (0.1)")
     _add_vehicle(p)
     p.add_argument("--csv", default=None,
@@ -232,9 +231,9 @@ def _parser_compare(sub) -> None:
 def _parser_sweep(sub) -> None:
     p = sub.add_parser("sweep", help="passive, hybrid, sub-component, PSD-crossover or lateral sweeps")
     p.add_argument("kind", choices=("passive", "hybrid", "sub", "crossover", "lateral"))
-    p.add_argument("--from", dest="t_from", type=float, default=25.0, help="first frequency, Hz")
-    p.add_argument("--to", dest="t_to", type=float, default=40.0, help="last frequency, Hz")
-    p.add_argument("--step", type=float, default=1.0, help="frequency step, Hz")
+    p.add_argument("--from-hz", type=float, default=25.0, help="first frequency, Hz (25)")
+    p.add_argument("--to-hz", type=float, default=40.0, help="last frequency, Hz (40)")
+    p.add_argument("--step-hz", type=float, default=1.0, help="frequency step, Hz (1)")
     p.add_argument("--damping", default="0.01", help="passive: isolator damping ratio(s), comma-separated")
     p.add_argument("--controller", default="pid", choices=("pid", "ppf", "lqg"), help="hybrid: controller")
     p.add_argument("--isolator-hz", type=float, default=30.0, help="sub: the passive isolator, Hz")

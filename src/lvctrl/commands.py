@@ -20,14 +20,15 @@ MAX_MODE_INSTANTS = 100_000
 
 
 def time_grid(start: float, stop: float, step: float, end_s: float, max_points: int = MAX_MODE_INSTANTS):
-    """``--from --to --step`` as a time grid, each checked, at most ``max_points``."""
+    """``--span START:END --step`` as a time grid, each checked, at most ``max_points``."""
     from .validation import check_grid
 
     if not 0.0 <= start < end_s:
-        raise ValueError(f"--from: got {start!r}; allowed: 0 <= --from < {end_s:g} s (the flight)")
+        raise ValueError(f"--span: got START {start!r}; allowed: 0 <= START < {end_s:g} s (the flight)")
     if not 0.0 <= stop < end_s:
-        raise ValueError(f"--to: got {stop!r}; allowed: 0 <= --to < {end_s:g} s (the flight)")
-    return check_grid(start, stop, step, unit="s", what="instants", max_points=max_points)
+        raise ValueError(f"--span: got END {stop!r}; allowed: 0 <= END < {end_s:g} s (the flight)")
+    return check_grid(start, stop, step, unit="s", what="instants", max_points=max_points,
+                      names=("--span START", "--span END", "--step"))
 
 
 def cmd_modes(args) -> int:
@@ -36,7 +37,7 @@ def cmd_modes(args) -> int:
 
     veh = load_vehicle(args.vehicle)
     hist = modes(
-        time_grid(args.t_from, args.t_to, args.step, veh.end_s),
+        time_grid(*parse_span(args.span), args.step, veh.end_s),
         isolator_hz=args.isolator_hz, damping_ratio=args.damping, vehicle=veh,
         axis="lateral" if args.lateral else "axial", reading=args.reading,
     )
@@ -82,7 +83,7 @@ def cmd_flight(args) -> int:
     from .model.vehicle import load_vehicle
 
     veh = load_vehicle(args.vehicle)
-    flight = fly(veh, t_end=args.t_to)
+    flight = fly(veh, t_end=args.end)
     print(f"# {veh.name}: gravity-turn ascent 0-{flight.t_end_s:g} s")
     print(f"{'event':<30} {'t_s':>8} {'alt_km':>9} {'speed_m_s':>10} {'mach':>6} {'q_kpa':>7} {'axial_g':>8}")
     for ev in flight.events():
@@ -296,7 +297,7 @@ def cmd_sweep(args) -> int:
     common = {"seeds": args.seeds, "span_s": parse_span(args.span), "workers": args.workers,
               "scheduler": args.scheduler, "progress": not args.quiet,
               "vehicle": load_vehicle(args.vehicle)}
-    freqs = frequency_grid(args.t_from, args.t_to, args.step)
+    freqs = frequency_grid(args.from_hz, args.to_hz, args.step_hz)
     if args.kind == "passive":
         try:
             dampings = [float(v) for v in args.damping.split(",")]
@@ -422,7 +423,7 @@ def cmd_masses(args) -> int:
     from .model.vehicle import load_vehicle
 
     veh = load_vehicle(args.vehicle)
-    times = time_grid(args.t_from, args.t_to, args.step, veh.end_s)
+    times = time_grid(*parse_span(args.span), args.step, veh.end_s)
     if args.lateral and veh.chain is not None:  # the rocking bodies of an N-DoF [chain]
         from .model.bodies import body_arrays
         from .model.inertia import lateral_properties_many

@@ -239,10 +239,10 @@ def as_time_array(name: str, t: Any) -> np.ndarray:
 
 
 def check_grid(start: float, stop: float, step: float, *, unit: str, what: str,
-               max_points: int) -> np.ndarray:
-    """``start, start + step, ...`` up to ``stop``: a command's ``--from --to --step``, with
-    ``step`` checked, ``stop >= start`` and at most ``max_points`` ``what`` (instants,
-    frequencies) in ``unit``.
+               max_points: int, names: tuple = ("--from", "--to", "--step")) -> np.ndarray:
+    """``start, start + step, ...`` up to ``stop``: a command's first, last and step (their
+    option ``names`` in the messages), with ``step`` checked, ``stop >= start`` and at most
+    ``max_points`` ``what`` (instants, frequencies) in ``unit``.
 
     >>> check_grid(0.0, 1.0, 0.5, unit="s", what="instants", max_points=10)
     array([0. , 0.5, 1. ])
@@ -251,13 +251,14 @@ def check_grid(start: float, stop: float, step: float, *, unit: str, what: str,
     ...
     ValueError: --step: got 0.01 s, 101 instants from 0 to 1 s; allowed: at most 10 instants (a larger --step)
     """
-    check_positive("--step", step, unit)
+    first, last, by = names
+    check_positive(by, step, unit)
     if stop < start:
-        raise ValueError(f"--to: got {stop!r} {unit}; allowed: >= --from ({start!r} {unit})")
+        raise ValueError(f"{last}: got {stop!r} {unit}; allowed: >= {first} ({start!r} {unit})")
     n = int(np.floor((stop - start) / step + 1e-9)) + 1
     if n > max_points:
-        raise ValueError(f"--step: got {step!r} {unit}, {n} {what} from {start:g} to {stop:g} {unit}; "
-                         f"allowed: at most {max_points} {what} (a larger --step)")
+        raise ValueError(f"{by}: got {step!r} {unit}, {n} {what} from {start:g} to {stop:g} {unit}; "
+                         f"allowed: at most {max_points} {what} (a larger {by})")
     return start + step * np.arange(n)
 
 

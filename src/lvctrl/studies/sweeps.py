@@ -122,20 +122,22 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
     return out
 
 
-#: The most frequencies a sweep's ``--from --to --step`` may give.
+#: The most frequencies a sweep's ``--from-hz --to-hz --step-hz`` may give.
 MAX_FREQUENCIES = 10_000
 
 
 def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
-    """``start, start + step, ...`` up to ``stop`` (Hz), for the sweeps' ``--from --to --step``.
+    """``start, start + step, ...`` up to ``stop`` (Hz), for the sweeps' ``--from-hz --to-hz
+    --step-hz``.
 
     >>> frequency_grid(25, 40, 5)
     array([25., 30., 35., 40.])
     """
     start, stop, step = float(start), float(stop), float(step)
-    check_frequency("--from", start)
-    check_frequency("--to", stop)
-    return check_grid(start, stop, step, unit="Hz", what="frequencies", max_points=MAX_FREQUENCIES)
+    check_frequency("--from-hz", start)
+    check_frequency("--to-hz", stop)
+    return check_grid(start, stop, step, unit="Hz", what="frequencies", max_points=MAX_FREQUENCIES,
+                      names=("--from-hz", "--to-hz", "--step-hz"))
 
 
 def passive_design(freq_hz: float, damping_ratio: float) -> Design:
