@@ -119,8 +119,8 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
                  "--out", str(out), "--quiet", "--workers", "1"]) == 0
     assert (out / "sweep_passive.csv").is_file() and (out / "sweep_passive.png").is_file()
     bad = tmp_path / "bad"
-    assert main(["sweep", "passive", "--step", "0", "--out", str(bad)]) == 2
-    assert "--step: got 0.0; allowed: a finite number > 0 Hz" in capsys.readouterr().err
+    assert main(["sweep", "passive", "--step-hz", "0", "--out", str(bad)]) == 2
+    assert "--step-hz: got 0.0; allowed: a finite number > 0 Hz" in capsys.readouterr().err
     assert not bad.exists()  # no partial output
     assert main(["sweep", "passive", "--damping", "0.01,1.5", "--out", str(bad)]) == 2
     assert "--damping: got 1.5; allowed: [0, 1)" in capsys.readouterr().err
