@@ -170,10 +170,13 @@ def test_a_rotation_without_inertia_is_refused_naming_the_mass():
                     {"between": ["upper", "inert"], "stiffness_n_m": 1e8},
                     {"between": ["inert", "payload"], "isolator": True},
                     {"between": ["payload", "box"], "freq_hz": 50.0, "station_m": 22.9}]}
+    with pytest.raises(FileFormatError, match=r"pointmass\.toml: \[chain\.masses\]\[4\]: 'box' is a point "
+                                              r"mass hinged at its own centre: its rotation has no inertia"):
+        vehicle_from_dict(data, "pointmass.toml")  # refused when the file is read
+    # the same mass with an inertia of its own is a body like any other
+    data["chain"]["masses"][4]["pitch_inertia_kg_m2"] = 0.01
     veh = vehicle_from_dict(data, "pointmass.toml")
-    with pytest.raises(ValueError, match=r"pointmass\.toml: \[chain\.masses\] 'box': its rotation has no inertia"):
-        lvctrl.plant_at(10.0, vehicle=veh, axis="lateral")
-    assert lvctrl.plant_at(10.0, vehicle=veh).nstates == 8  # the axial model does not need it
+    assert lvctrl.plant_at(10.0, vehicle=veh, axis="lateral").nstates == 8
 
 
 # -- a payload's own planar matrices (lvctrl.model.planar) ---------------------------------

@@ -239,6 +239,7 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
     joints = [springs[s] if s < len(springs) else {} for s in spring_of]
     freq, zeta = _payload_rocking(body_lay, spring_of, spec)
     fairing = _fairing_body(raw.get("fairing_at"), body_lay, source)
+    _check_rotations(body_lay, geometry, joints, hinge, source)
     defaults = _defaults(body_lay, geometry, joints, parent, hinge, spec)
     if planar is not None:
         clash = sorted(set(planar.points + planar.modal) & set(body_lay.nodes))
@@ -315,6 +316,21 @@ def _payload_rocking(lay: AxialLayout, spring_of: list, spec: ChainSpec) -> tupl
             freq.append(w / (2 * math.pi))
             zeta.append(spec_s.damping_n_s_m / (2 * m_c * w))
     return freq, zeta
+
+
+def _check_rotations(lay: AxialLayout, geometry: list, joints: list, hinge: tuple, source: str) -> None:
+    """Refuse a rotation without inertia: a payload point mass (no ``pitch_inertia_kg_m2``, no
+    cylinder) whose file puts its centre and its hinge at the same station (in some stage).
+    Every other body has an inertia of its own or sits away from its hinge."""
+    for b, name in enumerate(lay.nodes):
+        g, s = geometry[b], hinge[b]
+        if lay.component[b] >= 0 or name == "payload" or s < 0 or "pitch_inertia_kg_m2" in g or "length_m" in g:
+            continue
+        if "station_m" in g and "station_m" in joints[s] and any(
+                abs(a - h) <= 1e-12 * max(1.0, abs(a)) for a, h in zip(g["station_m"], joints[s]["station_m"])):
+            raise FileFormatError(source, f"[chain.masses][{b}]", f"{name!r} is a point mass hinged at its own "
+                                  "centre: its rotation has no inertia; allowed: pitch_inertia_kg_m2 > 0, length_m "
+                                  "and diameter_m, or its spring's station_m away from its own")
 
 
 def _fairing_body(fairing_at, lay: AxialLayout, source: str) -> int:
