@@ -28,7 +28,7 @@ __all__ = ["per_stage", "body_arrays", "point_rows", "ring_matrices", "planar_ma
 
 
 def per_stage(value, stage: np.ndarray) -> np.ndarray:
-    """A station per stage (a tuple) at each instant's operating stage."""
+    """A lateral key's value per stage (a tuple) at each instant's operating stage."""
     return np.asarray(value, dtype=float)[stage]
 
 
@@ -54,7 +54,7 @@ def body_arrays(props: LateralProperties, vehicle: Vehicle) -> dict:
             mass[:, b] = share * props.mass_kg[:, c]
             own[:, b] = share * props.inertia_kg_m2[:, c]
             centre[:, b] = props.cm_m[:, c]
-        elif planar is not None:  # the payload's matrices carry its inertia (_planar_matrices)
+        elif planar is not None:  # the payload's matrices carry its inertia (planar_matrices)
             mass[:, b] = planar.mass_kg
             centre[:, b] = props.joint_m[:, 2] + planar.mass[0, 1] / planar.mass[0, 0]
         else:
@@ -120,7 +120,7 @@ def ring_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: n
 
 
 def planar_matrices(rock: RockingLayout, m: np.ndarray, centre: np.ndarray, own: np.ndarray, h: np.ndarray):
-    r"""``_ring_matrices`` with a payload given by its planar Craig-Bampton matrices
+    r""":func:`ring_matrices` with a payload given by its planar Craig-Bampton matrices
     (:mod:`lvctrl.model.planar`): the full coordinates ``Z = (y_0, Theta, q)``, the payload's
     ``[y_b, theta_b, q] = S Z`` (``y_b`` the ring's lateral motion, ``theta_b`` its rotation),
 

@@ -281,12 +281,13 @@ def _springs(rock: RockingLayout, bodies: dict, props: LateralProperties, i_hing
         axial_c = (st.c_lower_upper_n_s_m, st.c_upper_inert_n_s_m)
     else:
         axial_k, axial_c = lay.stiffness_n_m, lay.damping_n_s_m
-    ks, cs = np.zeros((e, len(lay.springs))), np.zeros((e, len(lay.springs)))
-    ones = np.ones(e)
+    n_springs = len(lay.springs)
+    ks, cs = np.zeros((e, n_springs)), np.zeros((e, n_springs))
     for s, kind in enumerate(lay.kinds):
         j = rock.joints[s]
-        child = int(np.flatnonzero(lay.incidence[s] > 0)[0])
-        if "rotational_stiffness_n_m_rad" in j:
+        if s >= n_springs - rock.n_modal:  # a planar payload's fixed-interface mode: its own values
+            ks[:, s], cs[:, s] = lay.stiffness_n_m[s], lay.damping_n_s_m[s]
+        elif "rotational_stiffness_n_m_rad" in j:
             ks[:, s] = per_stage(j["rotational_stiffness_n_m_rad"], stage)
             cs[:, s] = per_stage(j.get("rotational_damping_n_m_s_rad", (0.0,) * len(vehicle.stages)), stage)
         elif kind == "structure":
@@ -295,11 +296,11 @@ def _springs(rock: RockingLayout, bodies: dict, props: LateralProperties, i_hing
         elif kind == "isolator":
             r = per_stage(j["radius_m"], stage) if "radius_m" in j else props.interface_radius_m
             ks[:, s], cs[:, s] = ring(k_ip, r), ring(c_ip, r)
-        else:
+        else:  # a payload spring: its upper body rocking at its frequency about the hinge
             omega = 2 * np.pi * rock.freq_hz[s]
-            i_h = i_hinge[:, child]
-            ks[:, s] = i_h * omega**2 * ones
-            cs[:, s] = 2 * rock.damping_ratio[s] * omega * i_h * ones
+            i_h = i_hinge[:, int(np.flatnonzero(lay.incidence[s] > 0)[0])]
+            ks[:, s] = i_h * omega**2
+            cs[:, s] = 2 * rock.damping_ratio[s] * omega * i_h
     return ks, cs
 
 
@@ -364,13 +365,11 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
     e, n = m.shape[0], rock.layout.n_nodes
     p, f, lo = rock.payload, rock.fairing, rock.layout.isolator_nodes[0]
     tb = rock.layout.thrust_node
-    z_g = (m * cm).sum(axis=1) / m.sum(axis=1) if not rock.five else props.vehicle_cm_m
     r_i = props.interface_radius_m
     z_if = h[:, p]
     z_top = (z_if + planar.top_height_m if planar is not None else
              props.payload_top_m if "station_m" not in rock.joints[rock.hinge[p]] else z_if + vehicle.payload.length_m)
     z_n = props.nozzle_m
-    top = np.zeros((e, n))
     if planar is not None:
         inertia, i_hinge, rows, force_at = _planar_reading(rock, bodies, z_top)
         couple = 2 * r_i
@@ -385,14 +384,14 @@ def chain_arrays(props: LateralProperties, *, isolator_hz: float, damping_ratio:
         rows = {f"y_{c}_m": disp(i, cm[:, i]) for i, c in enumerate(rock.bodies)}
         rows["payload_top_abs_m"] = disp(p, z_top)
         if f == rock.parent[p]:
+            top = np.zeros((e, n))
             top[:, p], top[:, f] = z_top - z_if, -(z_top - z_if)
         else:
             top = point_rows(rock, p, z_top, h) - point_rows(rock, f, z_top, h)
         rows["payload_top_m"] = top
-
-        def force_at(b: int, z: np.ndarray) -> np.ndarray:
-            return disp(b, z)
+        force_at = disp
     else:
+        z_g = props.vehicle_cm_m if rock.five else (m * cm).sum(axis=1) / m.sum(axis=1)
         inertia, i_hinge, rows, force_at = _thesis_reading(rock, bodies, z_g, z_top)
         couple = r_i
     if np.any(np.linalg.eigvalsh(inertia)[:, 0] <= 0):

@@ -24,8 +24,9 @@ import numpy as np
 
 from ..validation import FileFormatError, check_table, read_npz
 
-__all__ = ["PayloadMatrices", "payload_from_matrices", "symmetric_matrix", "payload_table", "PayloadChecks",
-           "payload_checks", "PAYLOAD_FORMS", "MATRIX_RTOL", "OP4_DEFAULT_NAMES"]
+__all__ = ["PayloadMatrices", "payload_from_matrices", "symmetric_matrix", "modal_damping_ratios",
+           "generalized_eigh", "payload_table", "PayloadChecks", "payload_checks", "PAYLOAD_FORMS", "MATRIX_RTOL",
+           "OP4_DEFAULT_NAMES"]
 
 #: The forms a payload's own matrices may come in.
 PAYLOAD_FORMS = ("physical", "craig-bampton")
@@ -206,15 +207,12 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
     # the interior with the interface held (x_b = 0): y = x_i (physical) or q (modal), whose
     # modes are the fixed-interface ones; K = R^T K_yy R exactly because K r = 0
     m_yy, k_yy = m[1:, 1:], k[1:, 1:]
-    lam, phi = _generalized_eigh(k_yy, m_yy)
+    lam, phi = generalized_eigh(k_yy, m_yy)
     if np.min(lam) <= 0:
         raise ValueError(f"stiffness: a fixed-interface mode at {np.sqrt(max(np.min(lam), 0)) / 2 / np.pi:.3g} Hz; "
                          "allowed: positive definite with the interface fixed (every interior DoF held)")
     omega = np.sqrt(lam)
-    z = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
-    if z.shape != omega.shape or np.any(~((z >= 0) & (z < 1))):
-        raise ValueError(f"damping_ratio: got {np.asarray(damping_ratio).tolist()!r}; allowed: one number or "
-                         f"one per fixed-interface mode ({omega.size}), each in [0, 1)")
+    z = modal_damping_ratios(damping_ratio, omega.size)
     rows = (m_yy @ phi).T @ rel  # g_j = phi_j^T M_yy y(x)
     names = default if names is None else list(names)
     if len(names) != n or len(set(names)) != n or not all(isinstance(s, str) and s.isidentifier() for s in names):
@@ -314,7 +312,17 @@ def payload_checks(pm: PayloadMatrices) -> PayloadChecks:
                          tuple(pm.mode_names), modal_damping_rad_s=np.asarray(pm.damping, dtype=float))
 
 
-def _generalized_eigh(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def modal_damping_ratios(damping_ratio, n_modes: int) -> np.ndarray:
+    """``damping_ratio`` as one ratio per fixed-interface mode (one number, or ``n_modes``),
+    each in [0, 1), or a ``ValueError`` saying so."""
+    z = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (n_modes,))
+    if z.shape != (n_modes,) or np.any(~((z >= 0) & (z < 1))):
+        raise ValueError(f"damping_ratio: got {np.asarray(damping_ratio).tolist()!r}; allowed: one number or "
+                         f"one per fixed-interface mode ({n_modes}), each in [0, 1)")
+    return z
+
+
+def generalized_eigh(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``K phi = M phi lam`` with ``phi^T M phi = I`` (Cholesky of M; numpy only)."""
     ell = np.linalg.cholesky(m)
     li = np.linalg.inv(ell)

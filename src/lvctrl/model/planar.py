@@ -51,7 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from ..validation import FileFormatError, check_table, read_npz
-from .payload import symmetric_matrix
+from .payload import generalized_eigh, modal_damping_ratios, symmetric_matrix
 
 __all__ = ["LateralPayload", "lateral_payload_from_matrices", "lateral_payload_table", "PLANAR_FORMS"]
 
@@ -182,10 +182,7 @@ def lateral_payload_from_matrices(mass, stiffness, *, form: str = "craig-bampton
         m_cb, lam_qq, phi_qq, modal, default_modes, points, rec, heights = _craig_bampton(
             m, k, names, recovery, recovery_names)
     omega = np.sqrt(lam_qq)
-    z = np.broadcast_to(np.asarray(damping_ratio, dtype=float), omega.shape)
-    if z.shape != omega.shape or np.any(~((z >= 0) & (z < 1))):
-        raise ValueError(f"damping_ratio: got {np.asarray(damping_ratio).tolist()!r}; allowed: one number or "
-                         f"one per fixed-interface mode ({omega.size}), each in [0, 1)")
+    z = modal_damping_ratios(damping_ratio, omega.size)
     modes = _names(mode_names, omega.size, default_modes, "mode_names")
     rows = (m_cb[2:, 2:] @ phi_qq).T
     top, top_h = _top(top_point, top_height_m, payload_length_m, points, rec, heights, n)
@@ -216,7 +213,7 @@ def _physical(m: np.ndarray, k: np.ndarray, heights_m, names) -> tuple:
                          "translation and rotation about the interface; allowed: 0 (a free payload)")
     k_ii, k_ib, m_ii = k[2:, 2:], k[2:, :2], m[2:, 2:]
     _positive_definite("stiffness", k_ii, "the interior with the interface held")
-    lam, phi = _eigh(k_ii, m_ii)
+    lam, phi = generalized_eigh(k_ii, m_ii)
     t = np.zeros((n, n))
     t[:2, :2] = np.eye(2)
     t[2:, :2] = -np.linalg.solve(k_ii, k_ib)
@@ -250,7 +247,7 @@ def _craig_bampton(m: np.ndarray, k: np.ndarray, names, recovery, recovery_names
                          "Craig-Bampton K is diag(0, K_qq): the interface's motions are rigid)")
     _positive_definite("stiffness", k[2:, 2:], "K_qq (the interior with the interface held)")
     m_cb = m
-    lam_qq, phi_qq = _eigh(k[2:, 2:], m[2:, 2:])
+    lam_qq, phi_qq = generalized_eigh(k[2:, 2:], m[2:, 2:])
     modal = _names(names, n - 2, [f"lq{j + 1}" for j in range(n - 2)], "names")
     default_modes = [f"payload_lateral_mode{j + 1}" for j in range(n - 2)]
     heights = {}
@@ -300,14 +297,6 @@ def _plane(m: np.ndarray, k: np.ndarray, recovery, plane_dofs):
     m2, k2 = m[np.ix_(keep, keep)] * np.outer(sign, sign), k[np.ix_(keep, keep)] * np.outer(sign, sign)
     rec = None if recovery is None else np.asarray(recovery, dtype=float)[:, keep] * sign
     return m2, k2, rec
-
-
-def _eigh(k: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``K phi = M phi lam``, ``phi^T M phi = I`` (Cholesky of M)."""
-    ell = np.linalg.cholesky(m)
-    li = np.linalg.inv(ell)
-    lam, v = np.linalg.eigh(li @ k @ li.T)
-    return lam, li.T @ v
 
 
 #: the keys of ``[chain.payload_lateral]``

@@ -108,6 +108,11 @@ class RockingLayout:
         return len(self.parent)
 
     @property
+    def n_modal(self) -> int:
+        """A planar payload's modal coordinates (and spring rows): the layout's last ones."""
+        return 0 if self.planar is None else self.planar.n_modal
+
+    @property
     def bodies(self) -> tuple:
         return self.layout.nodes[:self.n_bodies]
 
@@ -174,10 +179,10 @@ def five_component_rocking(layout: AxialLayout, sub_freq_hz: float, sub_damping_
                          damping_ratio=(math.nan, math.nan, math.nan, sub_damping_ratio), five=True)
 
 
-def _value(v, where: str, source: str, n_stages: int | None, *, positive: bool) -> tuple | float:
-    """One finite number (> 0 where asked), or with ``n_stages`` one per stage (a tuple)."""
-    vals = v if isinstance(v, list) and n_stages is not None else [v]
-    if n_stages is not None and isinstance(v, list) and len(v) != n_stages:
+def _value(v, where: str, source: str, n_stages: int, *, positive: bool) -> tuple:
+    """One finite number (> 0 where asked, else >= 0) or one per stage: a tuple per stage."""
+    vals = v if isinstance(v, list) else [v]
+    if isinstance(v, list) and len(v) != n_stages:
         raise FileFormatError(source, where, f"got {len(v)} values; allowed: one number, or one per "
                               f"stage ({n_stages})")
     out = []
@@ -185,24 +190,15 @@ def _value(v, where: str, source: str, n_stages: int | None, *, positive: bool) 
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)) \
                 or (positive and x <= 0) or (not positive and x < 0):
             raise FileFormatError(source, where, f"got {x!r}; allowed: a finite number "
-                                  + ("> 0" if positive else ">= 0") + (" (or one per stage)" if n_stages else ""))
+                                  + ("> 0" if positive else ">= 0") + " (or one per stage)")
         out.append(float(x))
-    if n_stages is None:
-        return out[0]
     return tuple(out) * (n_stages if len(out) == 1 else 1)
 
 
-def _entries(raw: list, keys: tuple, per_stage: set, positive: set, what: str, source: str,
-             n_stages: int) -> list:
-    out = []
-    for i, t in enumerate(raw):
-        got = {}
-        for k in keys:
-            if k in t:
-                got[k] = _value(t[k], f"[chain.{what}][{i}] {k}", source, n_stages if k in per_stage else None,
-                                positive=k in positive)
-        out.append(got)
-    return out
+def _entries(raw: list, keys: tuple, positive: set, what: str, source: str, n_stages: int) -> list:
+    """Each entry's lateral keys, a tuple per stage each (:func:`_value`)."""
+    return [{k: _value(t[k], f"[chain.{what}][{i}] {k}", source, n_stages, positive=k in positive)
+             for k in keys if k in t} for i, t in enumerate(raw)]
 
 
 def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str, payload,
@@ -219,10 +215,10 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
         (a point mass hinged at its own centre), a rotational damping without its stiffness.
     """
     lay = spec.layout
-    masses = _entries(raw.get("masses", []), LATERAL_MASS_KEYS, set(LATERAL_MASS_KEYS),
-                      {"pitch_inertia_kg_m2", "length_m", "diameter_m"}, "masses", source, n_stages)
-    springs = _entries(raw.get("springs", []), LATERAL_SPRING_KEYS, set(LATERAL_SPRING_KEYS),
-                       {"radius_m", "rotational_stiffness_n_m_rad"}, "springs", source, n_stages)
+    masses = _entries(raw.get("masses", []), LATERAL_MASS_KEYS, {"pitch_inertia_kg_m2", "length_m", "diameter_m"},
+                      "masses", source, n_stages)
+    springs = _entries(raw.get("springs", []), LATERAL_SPRING_KEYS, {"radius_m", "rotational_stiffness_n_m_rad"},
+                       "springs", source, n_stages)
     _check_entries(masses, springs, source)
     planar = None
     if raw.get("payload_lateral") is not None:
@@ -234,8 +230,9 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
     else:  # the payload's own matrices: laterally one body called payload (and its planar modes)
         body_lay, spring_of = _one_payload_body(lay, len(spec.springs), n_lv)
     parent, hinge = _tree(body_lay)
-    nb = body_lay.n_nodes
-    geometry = [masses[i] if i < len(masses) else {} for i in range(nb)]
+    # each body's entry by name (a payload collapsed to one body takes the mass called payload's)
+    by_name = {m.name: g for m, g in zip(spec.masses, masses)}
+    geometry = [by_name.get(name, {}) for name in body_lay.nodes]
     joints = [springs[s] if s < len(springs) else {} for s in spring_of]
     freq, zeta = _payload_rocking(body_lay, spring_of, spec)
     fairing = _fairing_body(raw.get("fairing_at"), body_lay, source)
@@ -246,7 +243,7 @@ def rocking_from_chain(spec: ChainSpec, raw: dict, *, n_stages: int, source: str
         if clash:
             raise FileFormatError(source, "[chain.payload_lateral]", f"{clash[0]!r} is also a [[chain.masses]] "
                                   "name; allowed: unique names")
-        body_lay, joints, freq, zeta = _with_planar(body_lay, planar, joints, freq, zeta, n_stages)
+        body_lay, joints, freq, zeta = _with_planar(body_lay, planar, joints, freq, zeta)
     return RockingLayout(layout=body_lay, parent=parent, hinge=hinge,
                          payload=body_lay.isolator_nodes[1], fairing=fairing, geometry=tuple(geometry),
                          joints=tuple(joints), freq_hz=tuple(freq), damping_ratio=tuple(zeta),
@@ -301,8 +298,8 @@ def _payload_rocking(lay: AxialLayout, spring_of: list, spec: ChainSpec) -> tupl
     body (its ``freq_hz``, or its axial stiffness on that body's mass); NaN for the others."""
     freq, zeta = [], []
     for j, s in enumerate(spring_of):
-        spec_s = spec.springs[s] if s < len(spec.springs) else None
-        if lay.kinds[j] != "payload" or spec_s is None:
+        spec_s = spec.springs[s]
+        if lay.kinds[j] != "payload":
             freq.append(math.nan)
             zeta.append(math.nan)
             continue
@@ -346,9 +343,10 @@ def _fairing_body(fairing_at, lay: AxialLayout, source: str) -> int:
                               f"mass ({', '.join(lv)})")
 
 
-def _with_planar(lay: AxialLayout, planar: LateralPayload, joints: list, freq: list, zeta: list, n_stages: int):
+def _with_planar(lay: AxialLayout, planar: LateralPayload, joints: list, freq: list, zeta: list):
     """The bodies' layout extended by a planar payload's modal coordinates (``rigid = 0``) and
-    its fixed-interface modes as spring rows over them (constant values)."""
+    its fixed-interface modes as spring rows over them (their constant values in the layout's
+    ``stiffness_n_m``, ``damping_n_s_m``; no lateral keys)."""
     nb, nq = lay.n_nodes, planar.n_modal
     n = nb + nq
     g = np.zeros((len(lay.springs) + nq, n))
@@ -362,10 +360,7 @@ def _with_planar(lay: AxialLayout, planar: LateralPayload, joints: list, freq: l
         stiffness_n_m=np.concatenate([lay.stiffness_n_m, planar.stiffness]),
         damping_n_s_m=np.concatenate([lay.damping_n_s_m, planar.damping]),
         points=lay.nodes + planar.modal, recovery=np.eye(n))
-    joints = list(joints) + [{"rotational_stiffness_n_m_rad": (float(k),) * n_stages,
-                              "rotational_damping_n_m_s_rad": (float(c),) * n_stages}
-                             for k, c in zip(planar.stiffness, planar.damping)]
-    return out, joints, list(freq) + [math.nan] * nq, list(zeta) + [math.nan] * nq
+    return out, list(joints) + [{}] * nq, list(freq) + [math.nan] * nq, list(zeta) + [math.nan] * nq
 
 
 def _defaults(lay: AxialLayout, geometry, joints, parent, hinge, spec: ChainSpec) -> list:

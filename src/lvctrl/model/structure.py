@@ -408,8 +408,9 @@ def chain_from_dict(data: dict, *, source: str, n_stages: int, payload_kg: float
     FileFormatError
         Naming the file, the entry (``[chain.masses][2] share``) and what is allowed.
     """
+    # fairing_at and payload_lateral are the rocking model's (lvctrl.model.rocking reads them)
     top = check_table(data, "[chain]", source, {"masses", "springs", "thrust_at", "drag_at", "fairing_at",
-                                           "isolator_mass_kg", "payload_matrices"})
+                                           "isolator_mass_kg", "payload_matrices", "payload_lateral"})
     masses_in = top.get("masses", [])
     if not isinstance(masses_in, list) or not masses_in:
         raise FileFormatError(source, "[chain] masses", f"got {masses_in!r}; expected [[chain.masses]] tables")

@@ -511,8 +511,7 @@ def chain_with_rocking(table: dict, *, source: str, n_stages: int, payload: Payl
                        base_dir: Path | None = None) -> ChainSpec:
     """:func:`~lvctrl.model.structure.chain_from_dict` and its rocking bodies
     (:func:`~lvctrl.model.rocking.rocking_from_chain`), both checked."""
-    chain = chain_from_dict({k: v for k, v in table.items() if k != "payload_lateral"}, source=source,
-                            n_stages=n_stages, payload_kg=payload.mass_kg, base_dir=base_dir)
+    chain = chain_from_dict(table, source=source, n_stages=n_stages, payload_kg=payload.mass_kg, base_dir=base_dir)
     return dataclasses.replace(chain, rocking=rocking_from_chain(chain, table, n_stages=n_stages, source=source,
                                                                   payload=payload, base_dir=base_dir))
 

@@ -425,7 +425,7 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
 
 
 def plot_comparison(rows: list[ComparisonRow], path=None):
-    """The comparison as a figure (:func:`~lvctrl.studies.compare.plot_comparison`): returned open
+    """The comparison as a figure (:func:`~lvctrl.plotting.studies.plot_comparison`): returned open
     without a ``path`` (a notebook shows it), else written there."""
     from ..plotting import plot_comparison as draw
 
