@@ -222,13 +222,30 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
         np.testing.assert_allclose(z_end[s], z, rtol=1e-10, atol=1e-10)
 
 
-def _limited(kernel, c, limits, sat_mats):
+def _limited(kernel, c, limits, sat_mats, seeds=(0,)):
+    """The limiter over the block for ``seeds`` of the case: ``kernel`` takes the seeds first
+    (``lvctrl.sim.kernels.run_limited``), or one seed (``python_run_limited``), called per seed;
+    a single seed's arrays returned without their seed axis."""
     length, n = c["w"].shape[1], c["z0"].shape[1]
-    zs, rec = np.empty((length, n)), np.empty((length, c["p_ll"].shape[1]))
-    sat, hms = np.zeros(length, dtype=bool), np.empty((length, 2))
-    z = kernel(_pack(c), c["z0"][0].copy(), zs, c["w"][0], c["sg"], c["x"], limits, *sat_mats, rec, sat,
-               c["msc"], hms)
-    return z, zs, rec, sat, hms
+    k, r = len(seeds), c["p_ll"].shape[1]
+    z, zs, rec = c["z0"][list(seeds)].copy(), np.empty((k, length, n)), np.empty((k, length, r))
+    sat, hms = np.zeros((k, length), dtype=bool), np.empty((k, length, 2))
+    lim = np.ascontiguousarray(np.broadcast_to(limits, (k, length)))
+    if kernel is _python_limited():
+        for i, s in enumerate(seeds):
+            z[i] = kernel(_pack(c), z[i], zs[i], c["w"][s], c["sg"], c["x"], lim[i], *sat_mats, rec[i], sat[i],
+                          c["msc"], hms[i])
+    else:
+        kernel(_pack(c), z, zs, np.ascontiguousarray(c["w"][list(seeds)]), c["sg"], c["x"], lim, *sat_mats, rec,
+               sat, c["msc"], hms)
+    out = (z, zs, rec, sat, hms)
+    return tuple(a[0] for a in out) if len(seeds) == 1 else out
+
+
+def _python_limited():
+    from lvctrl.sim import kernels as _kernels
+
+    return _kernels.python_run_limited
 
 
 def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
@@ -267,6 +284,34 @@ def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
     free = _limited(_kernels.run_limited, c, np.full(length, np.inf), sat_mats)
     assert not free[3].any() and np.array_equal(free[0], free_z[0]) and np.array_equal(free[2], free_rec[0])
     assert np.array_equal(free[4], free_hms[0])
+
+
+def test_limited_kernel_flies_several_seeds_each_as_alone():
+    """The limiter over a block for several seeds at once (what ``advance_block`` asks for
+    the seeds that come near their limit): each seed's states, records, saturated holds and
+    mean squares are what it gives alone, to the last bit, and the plain-Python reference's."""
+    from lvctrl.sim import kernels as _kernels
+
+    c = _kernel_case(seeds=6)
+    n, length, m = c["z0"].shape[1], c["w"].shape[1], c["gam0"].shape[1]
+    rng = np.random.default_rng(11)
+    sat_mats = (c["phi0"], rng.standard_normal((n, m + 1)), c["phi0"] + c["dphi"],
+                rng.standard_normal((n, m + 1)))
+    _, _, ua, _, _ = _free(_kernels.run_free_rec, c)
+    limits = np.full(length, np.median(np.abs(ua)))
+    seeds = (4, 0, 5, 2)  # not in order: the kernel takes the rows it is given
+    many = _limited(_kernels.run_limited, c, limits, sat_mats, seeds)
+    assert many[3].any() and not many[3].all()
+    for i, s in enumerate(seeds):
+        alone = _limited(_kernels.run_limited, c, limits, sat_mats, (s,))
+        ref = _limited(_kernels.python_run_limited, c, limits, sat_mats, (s,))
+        assert all(np.array_equal(a[i], b) for a, b in zip(many, alone))
+        for a, b in zip(alone, ref):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    compiled = _kernels.numba_kernels()  # the fallback without the C extension: the same numbers
+    if compiled is not None:
+        for a, b in zip(_limited(compiled[1], c, limits, sat_mats, seeds), many):
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.slow

@@ -28,7 +28,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 7
+#define LV_ABI_VERSION 8
 
 typedef struct {
     double *ph, *ga, *pr, *lz, *q, *y, *u;
@@ -264,8 +264,12 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     return 0;
 }
 
-LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const double *pack, double *z, double *zs,
-                             const double *w, const double *sg, const double *x, const double *limits,
+/* the sampled limiter over a block for the seeds that reach their limit (kernels._run_limited of
+ * each): every array has the seeds first and is C-contiguous, z (seeds, n), zs (seeds, L, n),
+ * w (seeds, L, p), limits and sat (seeds, L), rec (seeds, L, r), hms (seeds, L, c / g); each
+ * hold's transitions are formed once for all of them, each seed's sums in _run_limited's order */
+LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, const double *pack, double *z,
+                             double *zs, const double *w, const double *sg, const double *x, const double *limits,
                              const double *phi_s0, const double *gam_s0, const double *phi_s1,
                              const double *gam_s1, double *rec, unsigned char *sat, int c, int g,
                              const double *msc, double *hms) {
@@ -280,37 +284,40 @@ LV_EXPORT int lv_run_limited(int n, int p, int q, int r, int length, const doubl
         free(wk.ph);
         return -1;
     }
+    int o = c > 0 ? c / g : 0;
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
         hold(1.0 - lam, lam, n, m, r, &bk, &wk);
-        inputs(w + (size_t)j * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
-        memcpy(zs + (size_t)j * n, z, (size_t)n * sizeof(double));
-        record(z, wk.u, n, m, r, wk.pr, rec + (size_t)j * r);
-        if (c > 0) {
-            hold_factors(n + m, c, lam, msc, ce, cm);
-            mean_squares(z, wk.u, n, m, c, g, cm, aw, hms + (size_t)j * (c / g));
-        }
-        double f = force(z, wk.u, n, m, wk.lz, wk.q);
-        if (fabs(f) > limits[j]) {
-            sat[j] = 1;
-            memcpy(u5, wk.u, (size_t)m * sizeof(double));
-            u5[m] = f > 0 ? limits[j] : -limits[j];
-            double w0 = 1.0 - lam, w1 = lam;
-            for (int i = 0; i < n; i++) {  /* (1 - lam)(Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5) */
-                double a = 0.0, b = 0.0;
-                for (int k = 0; k < n; k++) {
-                    a += phi_s0[(size_t)i * n + k] * z[k];
-                    b += phi_s1[(size_t)i * n + k] * z[k];
+        if (c > 0) hold_factors(n + m, c, lam, msc, ce, cm);
+        for (int s = 0; s < seeds; s++) {
+            double *zz = z + (size_t)s * n;
+            size_t sj = (size_t)s * length + j;
+            inputs(w + sj * p, sg + (size_t)j * p, x + (size_t)j * q, p, q, wk.u);
+            memcpy(zs + sj * n, zz, (size_t)n * sizeof(double));
+            record(zz, wk.u, n, m, r, wk.pr, rec + sj * r);
+            if (c > 0) mean_squares(zz, wk.u, n, m, c, g, cm, aw, hms + sj * o);
+            double f = force(zz, wk.u, n, m, wk.lz, wk.q);
+            if (fabs(f) > limits[sj]) {
+                sat[sj] = 1;
+                memcpy(u5, wk.u, (size_t)m * sizeof(double));
+                u5[m] = f > 0 ? limits[sj] : -limits[sj];
+                double w0 = 1.0 - lam, w1 = lam;
+                for (int i = 0; i < n; i++) {  /* (1 - lam)(Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5) */
+                    double a = 0.0, b = 0.0;
+                    for (int k = 0; k < n; k++) {
+                        a += phi_s0[(size_t)i * n + k] * zz[k];
+                        b += phi_s1[(size_t)i * n + k] * zz[k];
+                    }
+                    for (int k = 0; k <= m; k++) {
+                        a += gam_s0[(size_t)i * (m + 1) + k] * u5[k];
+                        b += gam_s1[(size_t)i * (m + 1) + k] * u5[k];
+                    }
+                    wk.y[i] = w0 * a + w1 * b;
                 }
-                for (int k = 0; k <= m; k++) {
-                    a += gam_s0[(size_t)i * (m + 1) + k] * u5[k];
-                    b += gam_s1[(size_t)i * (m + 1) + k] * u5[k];
-                }
-                wk.y[i] = w0 * a + w1 * b;
+                memcpy(zz, wk.y, (size_t)n * sizeof(double));
+            } else {
+                step(wk.ph, zz, wk.u, n, m, wk.y);
             }
-            memcpy(z, wk.y, (size_t)n * sizeof(double));
-        } else {
-            step(wk.ph, z, wk.u, n, m, wk.y);
         }
     }
     free(u5);

@@ -161,13 +161,14 @@ class AxialModel(VibrationModel):
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
                                   rates, record, saturation=saturation, t_s=coef.t_s, plant=(ap, bp, cp, dp))
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[LoopMatrices]:
-        """:meth:`matrices` (closed loop, no saturation) at many coefficients at once.
+    def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
+        """:meth:`matrices` at many coefficients at once.
 
         The same loop algebra (:func:`lvctrl.sim.loop.loop_force`,
         :func:`lvctrl.sim.loop.assemble_loop`) on stacks of matrices: one numpy call per
         step for all the block edges of a flight instead of one per edge; equal to
-        :meth:`matrices` to rounding (``tests/test_verify.py``).
+        :meth:`matrices` to rounding (``tests/test_verify.py``), the loop opened at the force
+        (``saturation``) to the last bit.
         """
         e = len(coefs)
         if e == 0:
@@ -185,7 +186,15 @@ class AxialModel(VibrationModel):
                                      self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)
         b = b[..., :4]
         cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
-        return [LoopMatrices(a[i], b[i], cr[i], dr[i], lz[i], lu[i]) for i in range(e)]
+        if not saturation:
+            return [LoopMatrices(a[i], b[i], cr[i], dr[i], lz[i], lu[i]) for i in range(e)]
+        a_s, b_s, pz_s, pu_s = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
+                                             self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, False)
+        cr_s, dr_s = self._records(cp, dp, pz_s, pu_s, m_g, np.zeros_like(lz), np.zeros_like(lu))
+        d_act = np.stack([self._record_actuator(d) for d in dp])
+        dr_s = np.concatenate([dr_s, d_act[:, :, None]], axis=2)
+        return [LoopMatrices(a[i], b[i], cr[i], dr[i], lz[i], lu[i], y_z[i], y_u[i], y_a[i], a_s[i], b_s[i],
+                             cr_s[i], dr_s[i]) for i in range(e)]
 
     def _plants(self, masses: np.ndarray, stages, g0: float):
         """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5), the

@@ -1,5 +1,6 @@
 """The coefficient blocks of a span: where the slowly varying coefficients are refreshed, the
-held noise's gains, and what happens at a block's edge.
+held noise's gains, what happens at a block's edge, and one block advanced for every seed
+(:func:`advance_block`, over the compiled recursions of :mod:`lvctrl.sim.kernels`).
 
 **The varying coefficients.**  The force scales (``100 T / 1.65e6``, Eq. 19's S) are taken out
 of the matrices by scaling the filter states (``f = s x``): they then enter through the held
@@ -25,16 +26,17 @@ after the edge); the scaled filters keep their unscaled state across a jump of t
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..flight.ascent import Flight, breakpoints
+from .kernels import run_free_rec, run_limited
 from .loop import Coefficients
 from .samples import FlightSamples
 
 __all__ = ["Schedule", "schedule", "coefficient_blocks", "kink_samples", "carry_scaled_filters",
-           "edge_coefficients", "log_scale", "cross_edge"]
+           "edge_coefficients", "log_scale", "cross_edge", "advance_block"]
 
 
 def log_scale(s_edge: np.ndarray) -> np.ndarray:
@@ -118,10 +120,13 @@ class Schedule:
     ends: list
     steps: list              # per block: it starts at a mass step
     switches: frozenset = frozenset()  # samples where a held gain schedule switches
+    events: tuple = ()       # per block but the last: it ends at an event (see event_after)
 
     def event_after(self, bi: int, fs: FlightSamples) -> bool:
         """Does block ``bi`` end at an event (mass step, burn or coast switch, a gain
         schedule's switch)?"""
+        if bi < len(self.events):
+            return self.events[bi]
         e = self.ends[bi]
         return bool(self.steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1]
                     or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1]
@@ -194,8 +199,10 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
     gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
     starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s),
                                tuple(sorted(idx[0] | idx[1])))
-    return Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
-                    ends=list(starts[1:]) + [n], steps=list(steps), switches=frozenset(idx[1]))
+    sched = Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
+                     ends=list(starts[1:]) + [n], steps=list(steps), switches=frozenset(idx[1]))
+    # every inner block end's event, once (each run asks for them block by block)
+    return replace(sched, events=tuple(sched.event_after(bi, fs) for bi in range(len(starts) - 1)))
 
 
 def edge_coefficients(fs: FlightSamples, sched: Schedule, k: int, side: int, masses, stage,
@@ -225,3 +232,86 @@ def cross_edge(sched: Schedule, fs: FlightSamples, coefs: dict, bi: int, lefts: 
         for zs in (z if z.ndim == 2 else z[None]):
             remap(zs, before, after)  # a view, mapped in place
     sched.carry_filters(z, e, fs, filters)
+
+
+_NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
+_NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
+
+
+def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
+                  sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
+                  actuator_col: int, rec: np.ndarray, sat: np.ndarray,
+                  starts: np.ndarray | None = None, msc: np.ndarray = None,
+                  mean_square: np.ndarray | None = None, *, npos: int) -> tuple[np.ndarray, np.ndarray]:
+    """Advance one coefficient block for every seed and record its mid-hold samples.
+
+    The transitions are interpolated linearly between the block's ends
+    (``left``, ``end``: :class:`lvctrl.sim.edges.Transitions`; second order in the block length), whose constants ``pk``
+    (:func:`lvctrl.sim.kernels.pack`, made for every block at once by
+    :meth:`~lvctrl.sim.edges.Edges.packs`) the compiled recursion reads.  With ``limits`` (one per seed and
+    hold) the sampled limiter acts on the force at the middle of each hold: it is
+    predicted with the unsaturated half-step transition, and where it passes the limit
+    the limit is held over that hold.
+
+    The held inputs are ``u = [w sg, x]``: ``w`` (N, holds, p) each seed's noise draws,
+    ``sg`` (holds, p) their gains, ``x`` (holds, q) the inputs all seeds share; ``z`` (N,
+    n): N seeds advanced together through the same transitions (the compiled recursion
+    forms each hold's transitions once and applies them to every seed).
+
+    Fills ``rec`` (N, holds, rows), the record at mid-hold, ``sat`` (N, holds) bool,
+    the holds the limiter held, ``starts`` (N, holds, n) if given, the states at the
+    holds' starts, and with ``msc`` (2, n + m, o G), the block's mean-square factors at its
+    start and its change to the end (:meth:`~lvctrl.sim.edges.Edges.ms_packs`), ``mean_square``
+    (N, holds, o) each hold's continuous-time mean squares.  Returns ``z`` (N, n), the states at
+    the block's end, and ``head`` (N, holds), the largest of the first ``npos`` states (the
+    reduced positions) at each hold's start, NaN when not finite.
+    """
+    seeds, length = w.shape[0], w.shape[1]
+    n = z.shape[1]
+    z0 = np.array(z, dtype=float)
+    ua = np.empty((seeds, length))
+    head = np.empty((seeds, length))
+    if msc is None:
+        msc, mean_square = _NO_SQUARES, _NO_STATES
+    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
+                     mean_square, npos)
+    if limits is None:
+        return z, head
+    # the unlimited path's mid-hold forces: if none comes near its limit, the limited
+    # recursion would take this very path (its arithmetic is the same), so keep it;
+    # otherwise run the limiter over the block from its start
+    near = np.nonzero(np.any(np.abs(ua) > limits * (1.0 - 1e-9), axis=1))[0]
+    if near.size == 0:
+        return z, head
+    left.ensure_saturation()
+    end.ensure_saturation()
+    # the seeds that come near their limit, flown again from the block's start with the
+    # limiter, all at once (each hold's transitions formed once for them)
+    squares = msc.shape[2] > 0
+    zs = np.empty((near.size, length, n))
+    z_k, rec_k, sat_k = z0[near], rec[near], np.zeros((near.size, length), dtype=bool)
+    ms_k = mean_square[near] if squares else _NO_STATES
+    lim_k = np.ascontiguousarray(limits[near], dtype=float)
+    run_limited(pk, z_k, zs, np.ascontiguousarray(w[near]), sg, x, lim_k, left.phi_s, left.gam_s, end.phi_s,
+                end.gam_s, rec_k, sat_k, msc, ms_k)
+    z[near] = z_k
+    if starts is not None:
+        starts[near] = zs
+    head[near] = np.max(np.abs(zs[:, :, :npos]), axis=2)
+    lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
+    ks, js = np.nonzero(sat_k)
+    if js.size:  # the saturated holds: the limit held as an input
+        ua_s = np.copysign(lim_k[ks, js], rec_k[ks, js, actuator_col])
+        u5 = np.column_stack([w[near[ks], js] * sg[js], x[js], ua_s])
+        a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
+        zj = zs[ks, js]
+        zms = a0 * (zj @ left.phi_hs.T + u5 @ left.gam_hs.T) + a1 * (zj @ end.phi_hs.T + u5 @ end.gam_hs.T)
+        rec_k[ks, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
+        if squares:  # the mean squares of the loop with the limit held
+            x5 = np.column_stack([zj, u5])
+            v = a0 * (x5 @ left.ms_s) + a1 * (x5 @ end.ms_s)
+            ms_k[ks, js] = np.sum(v.reshape(js.size, ms_k.shape[2], -1) ** 2, axis=2)
+    rec[near], sat[near] = rec_k, sat_k
+    if squares:
+        mean_square[near] = ms_k
+    return z, head

@@ -7,7 +7,7 @@ samples; the engine's rooms hold the pieces:
 - :mod:`lvctrl.sim.hold`: the exact maths of one hold (zero-order-hold transitions, the
   records inside a hold, the hold's continuous-time mean squares);
 - :mod:`lvctrl.sim.samples`: the flight on the span's hold grid, the span and its noise;
-- :mod:`lvctrl.sim.blocks`: the coefficient blocks and what happens at their edges;
+- :mod:`lvctrl.sim.blocks`: the coefficient blocks, what happens at their edges, one block advanced;
 - :mod:`lvctrl.sim.edges`: the loop's transitions at every block edge, kept for the session;
 - :mod:`lvctrl.sim.records`: what a run records and how it is judged;
 - this module: :class:`Stepper`, which holds the precomputation of one model on one span
@@ -44,91 +44,14 @@ import numpy as np
 
 from ..flight.ascent import Flight
 from ..validation import check_positive
-from .blocks import cross_edge, schedule
+from .blocks import advance_block, cross_edge, schedule
 from .edges import Edges, Transitions, cached_edges, check_edge_memory, edge_transitions, frozen_check, keep_edges
 from .hold import check_points_per_hold, quadratic_rows
-from .kernels import run_free_rec, run_limited
 from .loop import VibrationModel
 from .records import DivergenceError, SimulationRecord, first_unphysical_hold
 from .samples import FlightSamples, flight_samples, noise_draws, span_flight  # noqa: F401 - the doctest's
 
-__all__ = ["Stepper", "simulate", "simulate_many", "simulate_law", "advance_block"]
-
-
-_NO_STATES = np.empty((0, 1, 1))  # the recursion's "no hold-start states wanted"
-_NO_SQUARES = np.empty((2, 1, 0))  # ... and "no mean squares"
-_NO_ROWS = np.empty((0, 0))
-
-
-def advance_block(pk: np.ndarray, left: "Transitions", end: "Transitions", w: np.ndarray,
-                  sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
-                  actuator_col: int, rec: np.ndarray, sat: np.ndarray,
-                  starts: np.ndarray | None = None, msc: np.ndarray = None,
-                  mean_square: np.ndarray | None = None, *, npos: int) -> tuple[np.ndarray, np.ndarray]:
-    """Advance one coefficient block for every seed and record its mid-hold samples.
-
-    The transitions are interpolated linearly between the block's ends
-    (``left``, ``end``; second order in the block length), whose constants ``pk``
-    (:func:`lvctrl.sim.kernels.pack`, made for every block at once by
-    :meth:`~lvctrl.sim.edges.Edges.packs`) the compiled recursion reads.  With ``limits`` (one per seed and
-    hold) the sampled limiter acts on the force at the middle of each hold: it is
-    predicted with the unsaturated half-step transition, and where it passes the limit
-    the limit is held over that hold.
-
-    The held inputs are ``u = [w sg, x]``: ``w`` (N, holds, p) each seed's noise draws,
-    ``sg`` (holds, p) their gains, ``x`` (holds, q) the inputs all seeds share; ``z`` (N,
-    n): N seeds advanced together through the same transitions (the compiled recursion
-    forms each hold's transitions once and applies them to every seed).
-
-    Fills ``rec`` (N, holds, rows), the record at mid-hold, ``sat`` (N, holds) bool,
-    the holds the limiter held, ``starts`` (N, holds, n) if given, the states at the
-    holds' starts, and with ``msc`` (2, n + m, o G), the block's mean-square factors at its
-    start and its change to the end (:meth:`~lvctrl.sim.edges.Edges.ms_packs`), ``mean_square``
-    (N, holds, o) each hold's continuous-time mean squares.  Returns ``z`` (N, n), the states at
-    the block's end, and ``head`` (N, holds), the largest of the first ``npos`` states (the
-    reduced positions) at each hold's start, NaN when not finite.
-    """
-    seeds, length = w.shape[0], w.shape[1]
-    n = z.shape[1]
-    z0 = np.array(z, dtype=float)
-    ua = np.empty((seeds, length))
-    head = np.empty((seeds, length))
-    if msc is None:
-        msc, mean_square = _NO_SQUARES, _NO_STATES
-    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
-                     mean_square, npos)
-    if limits is None:
-        return z, head
-    # the unlimited path's mid-hold forces: if none comes near its limit, the limited
-    # recursion would take this very path (its arithmetic is the same), so keep it;
-    # otherwise run the limiter over the block from its start
-    near = np.any(np.abs(ua) > np.asarray(limits) * (1.0 - 1e-9), axis=1)
-    if np.any(near):
-        left.ensure_saturation()
-        end.ensure_saturation()
-    lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
-    for s in np.nonzero(near)[0]:
-        zs = np.empty((length, n))
-        z[s] = run_limited(pk, z0[s].copy(), zs, w[s], sg, x, np.ascontiguousarray(limits[s], dtype=float),
-                           left.phi_s, left.gam_s, end.phi_s, end.gam_s, rec[s], sat[s], msc,
-                           mean_square[s] if msc.shape[2] else _NO_ROWS)
-        if starts is not None:
-            starts[s] = zs
-        head[s] = np.max(np.abs(zs[:, :npos]), axis=1)
-        js = np.nonzero(sat[s])[0]
-        if js.size:  # the saturated holds: the limit held as an input
-            ua_s = np.copysign(limits[s, js], rec[s, js, actuator_col])
-            u5 = np.column_stack([w[s, js] * sg[js], x[js], ua_s])
-            a0, a1 = (1 - lam[js])[:, None], lam[js][:, None]
-            zms = a0 * (zs[js] @ left.phi_hs.T + u5 @ left.gam_hs.T) \
-                + a1 * (zs[js] @ end.phi_hs.T + u5 @ end.gam_hs.T)
-            rec[s, js] = a0 * (zms @ left.cr_s.T + u5 @ left.dr_s.T) \
-                + a1 * (zms @ end.cr_s.T + u5 @ end.dr_s.T)
-            if msc.shape[2]:  # the mean squares of the loop with the limit held
-                x5 = np.column_stack([zs[js], u5])
-                v = a0 * (x5 @ left.ms_s) + a1 * (x5 @ end.ms_s)
-                mean_square[s, js] = np.sum(v.reshape(js.size, mean_square.shape[2], -1) ** 2, axis=2)
-    return z, head
+__all__ = ["Stepper", "simulate", "simulate_many", "simulate_law"]
 
 
 class Stepper:
@@ -482,6 +405,12 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
     on_divergence : {"stop", "raise"}
         A run whose first four states leave ``model.divergence_bound`` stops there
         (``diverged_at_s`` set) or raises :class:`~lvctrl.sim.records.DivergenceError`.
+
+    Returns
+    -------
+    SimulationRecord
+        The records at every hold's middle (cut where the run diverged), the saturated holds,
+        the hold mean squares and the frozen loop's stability at every block edge.
     """
     draws = np.asarray(draws, dtype=float)
     return simulate_many(model, flight, draws[None], t0, samples=samples,
@@ -553,6 +482,42 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     the state is advanced seed by seed through them; each seed has its own limiter
     (``limits`` (N, n) or (n,)) and its own divergence.  Each record equals the one
     :func:`simulate` gives for that seed alone.
+
+    Parameters
+    ----------
+    model : VibrationModel
+        The closed loop of one axis (axial or lateral).
+    flight : Flight
+        The ascent the coefficients follow.
+    draws : numpy.ndarray, shape (N, n, 2)
+        Each seed's standard-normal draws, one row per hold.
+    t0 : float
+        Start, s, on the hold grid.
+    samples : FlightSamples, optional
+        The flight on this span's grid (computed if not given).
+    limits : numpy.ndarray, shape (N, n) or (n,), optional
+        The sampled limiter's force limit in each hold, N; None: no limit.
+    refresh_tol, max_block_s, scale_tol : float
+        When the frozen coefficients are refreshed (:func:`~lvctrl.sim.blocks.coefficient_blocks`).
+    on_divergence : {"stop", "raise"}
+        As :func:`simulate`.
+    records : tuple of str, optional
+        The record names to keep (above).
+    points_per_hold : int
+        1, 2, 4 .. 32: the records' points per hold (above).
+    mean_squares : tuple of str
+        The records whose hold mean squares are integrated exactly (above).
+    cache_key : hashable, optional
+        Keeps the edges' transitions for the session under this name (above).
+    node_range : (int, int), optional
+        The holds whose records at ``points_per_hold`` points are kept (above).
+    stop_saturated : int, optional
+        With ``limits``: a seed stops after more than this many holds at the limit (above).
+
+    Returns
+    -------
+    list of SimulationRecord
+        One per seed, in the draws' order, each :func:`simulate`'s for that seed alone.
     """
     _check_options(refresh_tol, max_block_s, scale_tol)
     _check_divergence(on_divergence)
@@ -588,6 +553,36 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
     About 85 us of Python per hold (a 90 s flight in about 3 s; the law itself is called two or
     three times a hold when its sensor feels the force).  ``frozen_model``: the law's
     linearisation closing the same open loop, whose frozen stability is checked at every edge.
+
+    Parameters
+    ----------
+    model : VibrationModel
+        The open loop (built with ``controller=OPEN_LOOP``).
+    flight : Flight
+        The ascent the coefficients follow.
+    draws : numpy.ndarray, shape (n, 2)
+        The standard-normal draws, one row per hold.
+    t0 : float
+        Start, s, on the hold grid.
+    law : object
+        The control law (above).
+    samples : FlightSamples, optional
+        The flight on this span's grid (computed if not given).
+    limits : numpy.ndarray, shape (n,), optional
+        The force limit in each hold, N; None: no limit.
+    refresh_tol, max_block_s, scale_tol : float
+        When the frozen coefficients are refreshed (:func:`~lvctrl.sim.blocks.coefficient_blocks`).
+    mean_squares : tuple of str
+        The records whose hold mean squares are integrated exactly.
+    on_divergence : {"stop", "raise"}
+        As :func:`simulate`.
+    frozen_model : VibrationModel, optional
+        The law's linearisation closing the same open loop (its frozen stability checked).
+
+    Returns
+    -------
+    SimulationRecord
+        As :func:`simulate`'s.
     """
     _check_options(refresh_tol, max_block_s, scale_tol)
     _check_divergence(on_divergence)

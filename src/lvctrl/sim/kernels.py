@@ -2,8 +2,8 @@
 
 ``z[j+1] = Phi_j z[j] + Gamma_j u[j]`` over a block of holds, with ``Phi_j = Phi0 + lam_j
 (Phi1 - Phi0)`` and ``Gamma_j`` likewise (the block's end transitions interpolated, see
-:func:`lvctrl.sim.engine.advance_block`), for many noise realisations (seeds) in one call,
-and the same with the sampled force limiter (a limit per hold) for one seed.  Each hold's
+:func:`lvctrl.sim.blocks.advance_block`), for many noise realisations (seeds) in one call,
+and the same with the sampled force limiter (a limit per hold) for the seeds that reach it.  Each hold's
 interpolated matrices are formed once and shared by every seed (``_hold``), so a
 seed costs one state product and one record product per hold.  They are the one
 Python-level loop of a verification (36 000 holds per design over 90 s).  They run as C
@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["run_free_rec", "run_limited", "pack", "COMPILED", "BACKEND", "numba_kernels", "python_run_free_rec",
-           "python_run_limited"]
+           "python_run_limited", "seeds_first"]
 
 
 def _hold(w0, w1, phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1,
@@ -229,7 +229,7 @@ def _run_free_rec(pk, zt, w, sg, x, rec, ua, head, zs, msc, hms, npos=4):
 
 def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
     """One seed over a block with the sampled limiter (see
-    :func:`lvctrl.sim.engine.advance_block`): the arguments as :func:`_run_free_rec`
+    :func:`lvctrl.sim.blocks.advance_block`): the arguments as :func:`_run_free_rec`
     takes them for one seed (``z`` (n,), ``w`` (L, p), ``rec`` (L, r)), and ``zs`` (L, n) the
     states at the holds' starts, ``limits`` (L,) and the saturated-hold transitions
     ``phi_s*`` (n, n), ``gam_s*`` (n, m + 1) (not transposed: the force held as the last
@@ -267,7 +267,22 @@ def _run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, re
     return z
 
 
-#: the plain-Python recursions (what runs without a compiler; the tests compare them)
+def seeds_first(one_seed):
+    """``_run_limited`` (or its compiled twin ``one_seed``) for several seeds: the arrays
+    with the seeds first (``z`` (S, n), ``zs`` (S, L, n), ``w`` (S, L, p), ``limits`` and
+    ``sat`` (S, L), ``rec`` (S, L, r), ``hms`` (S, L, o)), each seed as alone."""
+
+    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
+        for s in range(z.shape[0]):
+            z[s] = one_seed(pk, z[s], zs[s], w[s], sg, x, limits[s], phi_s0, gam_s0, phi_s1, gam_s1, rec[s],
+                            sat[s], msc, hms[s] if msc.shape[2] else hms)
+        return z
+
+    return run_limited
+
+
+#: the plain-Python recursions (what runs without a compiler; the tests compare them):
+#: ``python_run_limited`` one seed, :func:`run_limited` with the seeds first
 python_run_limited, python_run_free_rec = _run_limited, _run_free_rec
 _hold_c, _record_c, _force_c, _inputs_c, _head_c, _step_c = _hold, _record, _force, _inputs, _head, _step
 _unpack_c, _workspace_c, _mean_squares_c, _hold_factors_c = _unpack, _workspace, _mean_squares, _hold_factors
@@ -290,11 +305,11 @@ def numba_kernels():
     _unpack_c, _workspace_c = helper(_unpack), helper(_workspace)
     _mean_squares_c, _hold_factors_c = helper(_mean_squares), helper(_hold_factors)
     _block_setup_c = helper(_block_setup)
-    return njit(cache=True)(_run_free_rec), njit(cache=True)(_run_limited)
+    return njit(cache=True)(_run_free_rec), seeds_first(njit(cache=True)(_run_limited))
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 7
+_ABI_VERSION = 8
 
 
 def _c_library():
@@ -317,7 +332,7 @@ def _c_library():
             i, l_, p = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
             lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_, i, i, p, p, l_, i]
             lib.lv_run_free_rec.restype = i
-            lib.lv_run_limited.argtypes = [i] * 5 + [p] * 13 + [i, i, p, p]
+            lib.lv_run_limited.argtypes = [i] * 6 + [p] * 13 + [i, i, p, p]
             lib.lv_run_limited.restype = i
             return lib
     return None
@@ -364,17 +379,17 @@ def _c_kernels(lib):
         return zt
 
     def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
-        length = w.shape[0]
-        if length == 0:
+        seeds, length = w.shape[0], w.shape[1]
+        if seeds == 0 or length == 0:
             return z
         if sat.dtype != np.bool_ or not sat.flags.c_contiguous:
             raise ValueError("sat: the C recursion needs a C-contiguous bool array")
         c = np.ascontiguousarray
-        arrays = [pk, z, zs, c(w), c(sg), c(x), c(limits), c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
+        arrays = [pk, z, zs, w, c(sg), c(x), limits, c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
         cols = msc.shape[2]
-        status = lib.lv_run_limited(z.shape[0], w.shape[1], x.shape[1], rec.shape[1], length,
+        status = lib.lv_run_limited(seeds, z.shape[1], w.shape[2], x.shape[1], rec.shape[2], length,
                                     *(_ptr(a, "arrays") for a in arrays), sat.ctypes.data, cols,
-                                    cols // hms.shape[1] if cols else 0, _ptr(msc, "msc") if cols else None,
+                                    cols // hms.shape[2] if cols else 0, _ptr(msc, "msc") if cols else None,
                                     _ptr(hms, "hms") if cols else None)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
@@ -393,7 +408,7 @@ else:  # pragma: no cover - exercised whichever way the machine has it
         run_free_rec, run_limited = _compiled
         BACKEND = "numba"
     else:
-        run_free_rec, run_limited = _run_free_rec, _run_limited
+        run_free_rec, run_limited = _run_free_rec, seeds_first(_run_limited)
         BACKEND = "python"
 #: whether the recursions run compiled (C, or numba), not as plain Python
 COMPILED = BACKEND != "python"

@@ -110,13 +110,18 @@ class LateralModel(VibrationModel):
         self._rec_rows = [vehicle.rocking.output_names.index(n) for n in LATERAL_RECORD[:-1]]
         self.gust = design_gust(design, vehicle) if gust is None else gust
         self.fairing_s = vehicle.fairing.jettison_s
+        self._chains: dict = {}
 
     def chain(self, t: float) -> LateralChain:
-        """The lateral chain of the design's isolator at ``t``, s."""
-        props = lateral_properties(t, self.vehicle)
-        return chain_for_properties(props, isolator_hz=self.design.isolator.freq_hz,
-                                    damping_ratio=self.design.isolator.damping_ratio,
-                                    vehicle=self.vehicle)
+        """The lateral chain of the design's isolator at ``t``, s (kept for the model: every
+        seed's states are remapped across a mass step with the same two chains)."""
+        known = self._chains.get(t)
+        if known is None:
+            props = lateral_properties(t, self.vehicle)
+            known = self._chains[t] = chain_for_properties(props, isolator_hz=self.design.isolator.freq_hz,
+                                                           damping_ratio=self.design.isolator.damping_ratio,
+                                                           vehicle=self.vehicle)
+        return known
 
     def matrices(self, coef: Coefficients, *, scaled: bool = True,
                  saturation: bool = False) -> LoopMatrices:
@@ -132,13 +137,13 @@ class LateralModel(VibrationModel):
         """
         return self._stacked([coef], scaled, saturation).at(0)
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[LoopMatrices]:
+    def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
         """:meth:`matrices` at every edge at once: the mass properties, chains and plants of
         all the instants stacked (:func:`~lvctrl.model.inertia.lateral_properties_many`,
         :func:`~lvctrl.model.lateral.chain_arrays`), then the shared loop algebra."""
         if not coefs:
             return []
-        out = self._stacked(coefs, scaled, False)
+        out = self._stacked(coefs, scaled, saturation)
         return [out.at(i) for i in range(len(coefs))]
 
     def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> LoopMatrices:
@@ -293,6 +298,20 @@ def isolator_floor(design: Design, span_s: tuple[float, float], vehicle: Vehicle
 
     It depends on the design's isolator only, and is remembered per isolator, span and
     vehicle for the session.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose isolator (axial and rocking modes) is checked.
+    span_s : (float, float)
+        The flight span, s.
+    vehicle : Vehicle
+        The vehicle, with its GN&C floor (``[lateral] gnc_floor_hz``).
+
+    Returns
+    -------
+    FloorCheck
+        The floor, the lowest axial and rocking isolator frequencies over the span and when.
     """
     return _floor(design.isolator.freq_hz, design.isolator.damping_ratio,
                   tuple(float(v) for v in span_s), vehicle)

@@ -107,9 +107,9 @@ class LoopMatrices:
 
     def keep_rows(self, rows: list) -> "LoopMatrices":
         """The same loop recording only the record rows ``rows``."""
-        return replace(self, cr=self.cr[rows], dr=self.dr[rows],
-                       cr_sat=None if self.cr_sat is None else self.cr_sat[rows],
-                       dr_sat=None if self.dr_sat is None else self.dr_sat[rows])
+        return LoopMatrices(self.a, self.b, self.cr[rows], self.dr[rows], self.lz, self.lu, self.yz, self.yu,
+                            self.ya, self.a_sat, self.b_sat, None if self.cr_sat is None else self.cr_sat[rows],
+                            None if self.dr_sat is None else self.dr_sat[rows])
 
 
 @dataclass(frozen=True, eq=False)
@@ -225,10 +225,10 @@ class VibrationModel:
         loop opened at the force, held as one more input)."""
         raise NotImplementedError
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True) -> list[LoopMatrices]:
-        """:meth:`matrices` (closed loop, no saturation) at each of ``coefs``; a model may
-        compute them all at once (the axial one does)."""
-        return [self.matrices(c, scaled=scaled) for c in coefs]
+    def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
+        """:meth:`matrices` at each of ``coefs``; a model may compute them all at once (the
+        axial and lateral ones do)."""
+        return [self.matrices(c, scaled=scaled, saturation=saturation) for c in coefs]
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
         """Map the structure's states in place across a mass step at one hold edge."""

@@ -197,6 +197,13 @@ def first_unphysical_hold(rec: np.ndarray, hms: np.ndarray | None, ms_names: tup
     hold) over which the actuator's RMS force passes :data:`FORCE_BOUND_FACTOR` times its limit
     (the loop grows faster than the 400 Hz limiter holds it: what no limited actuator gives).
     ``done``, ``diverged``, ``what``: the engine's own verdict (the state bound), kept if earlier."""
+    force_checked = limits is not None and hms is not None and hms.size and "actuator_n" in ms_names
+    if np.isfinite(np.sum(rec)) and (hms is None or np.isfinite(np.sum(hms))):  # every value finite
+        if not force_checked:
+            return done, diverged, what
+        lim = np.asarray(limits, dtype=float)
+        if not np.any((hms[:, ms_names.index("actuator_n")] > (FORCE_BOUND_FACTOR * lim) ** 2) & (lim > 0)):
+            return done, diverged, what
     bad = ~np.all(np.isfinite(rec), axis=1)
     reason = np.where(bad, 1, 0)
     if hms is not None and hms.size:

@@ -18,7 +18,7 @@ from ..flight.ascent import Flight, fly, loads_from_state
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle
 
-__all__ = ["FlightSamples", "flight_samples", "span_flight", "span_end_s", "span_indices", "noise_draws"]
+__all__ = ["FlightSamples", "flight_samples", "span_flight", "span_end_s", "span_indices", "noise_draws", "seed_draws"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,6 +105,22 @@ def span_indices(span_s, veh: Vehicle, ts: float) -> tuple[int, int]:
 
 
 def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
+    """The span's noise draws: from ``seed``, or ``white_noise`` checked.
+
+    Parameters
+    ----------
+    k0, k1 : int
+        The span's first and end holds.
+    seed : int or numpy.random.Generator
+        The seed (the draw of hold k the same whatever the span) or a generator drawn from.
+    white_noise : array_like, shape (n_samples, 2), optional
+        Draws given instead (at least the span's holds).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k1 - k0, 2)
+        Standard-normal draws, motor and aero, one row per hold.
+    """
     n = k1 - k0
     if white_noise is not None:
         if np.iscomplexobj(white_noise):
@@ -124,3 +140,12 @@ def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
     rng = np.random.default_rng(seed)
     # the draw for sample k is the same whatever span it is simulated in
     return rng.standard_normal((k1, 2))[k0:]
+
+
+@functools.lru_cache(maxsize=48)
+def seed_draws(k0: int, k1: int, seed: int) -> np.ndarray:
+    """:func:`noise_draws` of the integer ``seed`` on samples ``k0 .. k1``, kept for the session
+    (read-only): a study or a search flies many designs on the same seeds."""
+    w = noise_draws(k0, k1, seed, None)  # checks the seed (a bool is refused there)
+    w.setflags(write=False)
+    return w

@@ -35,7 +35,7 @@ from ..sim.metrics import (
     srs_lead_s,
     srs_node_range,
 )
-from ..sim.samples import noise_draws, span_flight, span_indices
+from ..sim.samples import noise_draws, seed_draws, span_flight, span_indices
 from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 from ..sim.verify import simulate_designs
 
@@ -141,13 +141,25 @@ def check_span(span_s, vehicle) -> tuple:
 def run(task: Run):
     """Fly one :class:`Run`: per seed, the axial metrics (and the lateral ones with
     ``task.lateral``) and whether each axis diverged; a dict for a single seed, a list of
-    them for several (flown together by :func:`lvctrl.sim.engine.simulate_many`)."""
+    them for several (flown together by :func:`lvctrl.sim.engine.simulate_many`).
+
+    Parameters
+    ----------
+    task : Run
+        The design, seeds, span, vehicle and what to record.
+
+    Returns
+    -------
+    dict or list of dict
+        The run metrics, ``diverged`` and ``findings`` of each seed (one dict for one seed).
+    """
     veh = resolve_vehicle(task.vehicle)
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(task.span_s, veh, ts)
     t0 = k0 * ts
     flight, samples = span_flight(veh, k0, k1)
-    draws = np.stack([noise_draws(k0, k1, s, None) for s in task.seeds])
+    draws = np.stack([seed_draws(k0, k1, s) if isinstance(s, (int, np.integer)) else noise_draws(k0, k1, s, None)
+                      for s in task.seeds])
     engine = {"points_per_hold": task.points_per_hold}
     if task.srs_window is not None and task.points_per_hold < SRS_POINTS_PER_HOLD:
         # the shock spectra's window and lead-in recorded densely (the flight's SRS, not the
@@ -265,7 +277,24 @@ def dask_client(scheduler):
 def execute(tasks: list[Run], workers: int | None = None, progress: bool = False,
             scheduler=None) -> list[dict]:
     """:func:`run` every task, in order: on ``scheduler`` (Dask), serially
-    (``workers=1``), or on ``workers`` local processes (default: every core)."""
+    (``workers=1``), or on ``workers`` local processes (default: every core).
+
+    Parameters
+    ----------
+    tasks : list of Run
+        The runs.
+    workers : int, optional
+        Local processes (default every core; 1: this one).
+    progress : bool
+        A progress bar on stderr.
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+
+    Returns
+    -------
+    list
+        Each task's :func:`run` result, in order.
+    """
     if scheduler is not None:
         client, own = dask_client(scheduler)
         try:
@@ -287,17 +316,18 @@ def execute(tasks: list[Run], workers: int | None = None, progress: bool = False
         raise
 
 
-def parallel_map(func, items: list, *, workers: int = 1, client=None) -> list:
+def parallel_map(func, items: list, *, workers: int = 1, client=None, chunksize: int | None = None) -> list:
     """``[func(x) for x in items]``, in order: on the Dask cluster of ``client``, on ``workers``
     of the session's processes (:func:`worker_pool`; a failure or Ctrl-C stops them without
-    waiting for their runs), or here (one worker or one item)."""
+    waiting for their runs; ``chunksize`` items sent at a time, default a quarter of a worker's
+    share: 1 balances items of unequal cost), or here (one worker or one item)."""
     if client is not None:
         return client.gather(client.map(func, items, pure=False))
     if workers <= 1 or len(items) <= 1:
         return [func(x) for x in items]
     pool = worker_pool(workers)
     try:
-        return pool.map(func, items, chunksize=max(1, len(items) // (4 * workers)))
+        return pool.map(func, items, chunksize=chunksize or max(1, len(items) // (4 * workers)))
     except BaseException:
         terminate_workers()
         raise

@@ -76,8 +76,10 @@ class _Evaluations:
         keys = [tuple(float(x) for x in u) for u in points]
         todo = [k for k in dict.fromkeys(keys) if k not in self.done]
         if todo:
+            # one candidate at a time: their costs differ (one that fails before its flight costs
+            # nothing), so that a generation does not wait on a worker's last long chunk
             got = parallel_map(self.grade, [self.values(k) for k in todo], workers=self.workers,
-                               client=self.client)
+                               client=self.client, chunksize=1)
             self.done.update(zip(todo, got))
             self._write()
         self.order += [self.done[k] for k in keys]
