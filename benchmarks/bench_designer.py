@@ -36,7 +36,7 @@ def python_control_views(design) -> None:
     """The designer's views, python-control's way (the peer): the loop's root locus, Bode and
     margins, the closed loop's frequency responses for the transmissibility and the frozen RMS
     (on lvctrl's grid of the model's band), and its poles at the 19 instants."""
-    from lvctrl.design.analysis import frozen_grid_hz
+    from lvctrl.design.frozen import frozen_grid_hz
 
     k = build_controller(design)
     plant = design_plant(design)

@@ -2,7 +2,7 @@
 
 ``lvctrl.verify`` of ``pid_32hz`` 0-90 s (design + baseline + flight) on the thesis vehicle
 (N = 5, the peer) and on the thesis vehicle with its Inert broken into more masses
-(:func:`lvctrl.model.vehicle.split_inert`: N = 10, 20, 50 coordinates, 2 (N - 1) plant states
+(:func:`lvctrl.model.variants.split_inert`: N = 10, 20, 50 coordinates, 2 (N - 1) plant states
 on each axis), axial only and with the lateral (rocking) model on, as ``verify`` defaults to,
 best of 5 on new seeds, each in two ways:
 
@@ -30,7 +30,7 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
-from lvctrl.model.vehicle import split_inert
+from lvctrl.model.variants import split_inert
 from lvctrl.sim.edges import clear_edge_cache
 from lvctrl.sim.kernels import BACKEND
 

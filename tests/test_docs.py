@@ -203,3 +203,14 @@ def test_the_setup_commands_open_the_readme():
     assert "pip install" in head[0] and "lvctrl verify" in head[0]
     assert "pip install" in head[1] and "pytest" in head[1]
     assert len(text.splitlines()) <= 250
+
+
+def test_each_wing_page_lists_the_wing_vocabulary():
+    # issue 23: the API reference opens each wing with its names (from lvctrl.<wing> import ...)
+    import importlib
+
+    for wing in ("model", "flight", "design", "sim", "studies"):
+        page = (ROOT / "docs" / "api" / f"{wing}.rst").read_text()
+        names = importlib.import_module(f"lvctrl.{wing}").__all__
+        missing = [n for n in names if f"`{n} <lvctrl.{wing}." not in page]
+        assert not missing, f"docs/api/{wing}.rst does not list {missing}"

@@ -81,8 +81,23 @@ def test_loop_matrices_are_typed_and_their_hold_is_exact():
     assert kept.a is m.a
 
 
-def test_no_engine_room_over_600_lines():
-    # the house: sim/engine.py was 1437 lines of six concerns; its rooms stay readable
-    for room in ("engine", "hold", "records", "samples", "blocks", "edges"):
-        n = (ROOT / "src" / "lvctrl" / "sim" / f"{room}.py").read_text().count("\n")
-        assert n <= 600, f"sim/{room}.py has {n} lines"
+def test_no_module_over_about_600_lines_and_no_function_over_80():
+    # the house (issue 23): sim/engine.py was 1437 lines of six concerns and cli.py 943; every
+    # module stays readable in one sitting (at most 610 lines) and every function's code (its
+    # docstring aside: the numpydoc Parameters are wanted) at most 80 lines
+    import ast
+
+    long_modules, long_functions = [], []
+    for path in sorted((ROOT / "src" / "lvctrl").rglob("*.py")):
+        text = path.read_text()
+        if text.count("\n") > 610:
+            long_modules.append(f"{path.relative_to(ROOT)}: {text.count(chr(10))} lines")
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                first = node.body[0]
+                doc = (first.end_lineno - first.lineno + 1 if isinstance(first, ast.Expr)
+                       and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str) else 0)
+                code = node.end_lineno - node.lineno + 1 - doc
+                if code > 80:
+                    long_functions.append(f"{path.relative_to(ROOT)}:{node.name}: {code} lines")
+    assert not long_modules and not long_functions, long_modules + long_functions

@@ -513,7 +513,7 @@ def test_a_controller_sampled_far_faster_than_the_holds_is_refused(tmp_path, cap
 
 
 def test_a_chain_too_large_for_memory_is_refused_before_the_flight():
-    from lvctrl.model.vehicle import split_inert
+    from lvctrl.model.variants import split_inert
 
     vehicle = split_inert(n=480)  # 484 masses: 978 loop states with the PID
     design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")

@@ -19,7 +19,8 @@ from lvctrl.model.bodies import body_arrays
 from lvctrl.model.inertia import lateral_properties_many
 from lvctrl.model.lateral import LateralChain, lateral_chain
 from lvctrl.model.modes import chain_modes
-from lvctrl.model.vehicle import load_vehicle, split_inert, vehicle_from_dict
+from lvctrl.model.variants import split_inert
+from lvctrl.model.vehicle import load_vehicle, vehicle_from_dict
 from lvctrl.validation import FileFormatError
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
@@ -33,7 +34,7 @@ def _rel(a, b):
 
 @pytest.fixture(scope="module")
 def five():
-    # the thesis's five components as a [chain] (lvctrl.model.vehicle.split_inert with n = 1):
+    # the thesis's five components as a [chain] (lvctrl.model.variants.split_inert with n = 1):
     # no lateral keys, so every body takes its component's geometry
     return split_inert(n=1)
 
@@ -354,7 +355,7 @@ def test_compare_and_its_lateral_mpe_on_the_example_are_verify_s_flights():
     # compare on the N-DoF example flies the lateral axis as verify does: the same seeds give
     # the same payload-top peaks, and the lateral MPE's RMS limit is the log-normal tolerance
     # limit (lvctrl.studies.mpe.tolerance_limit) of verify's per-seed lateral RMS
-    from lvctrl.studies import compare
+    from lvctrl import compare
     from lvctrl.studies.mpe import tolerance_limit
 
     veh = load_vehicle("ndof")

@@ -126,9 +126,9 @@ def test_no_import_circles_and_no_private_names_across_modules():
 
 #: the wings in the order they may import: each only those before it (or itself); the
 #: leaves (validation, outputs, blas, external, plotting) import none of the wings
-WING_ORDER = ["validation", "outputs", "blas", "external", "plotting", "model", "flight", "design", "sim", "studies",
+WING_ORDER = ["validation", "outputs", "blas", "external", "lazy", "plotting", "model", "flight", "design", "sim", "studies",
               "designer_widget", "designer", "caches", "commands", "cli"]
-LEAVES = ("validation", "outputs", "blas", "external", "plotting")
+LEAVES = ("validation", "outputs", "blas", "external", "lazy", "plotting")
 
 
 def _lvctrl_imports(path: Path, package_root: Path) -> list[tuple[int, str]]:
@@ -171,7 +171,7 @@ def test_the_import_reader_resolves_relative_imports(tmp_path):
 
 def test_wings_import_only_downwards():
     # model < flight < design < sim < studies < designer < cli; validation, outputs, blas,
-    # external and plotting are leaves
+    # external, lazy and plotting are leaves
     src = ROOT / "src" / "lvctrl"
     for path in src.rglob("*.py"):
         rel = path.relative_to(src)
@@ -208,3 +208,87 @@ def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):
     for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n"):
         assert getattr(cold, key) == getattr(warm, key), key
     assert cold.lateral.peak_payload_top_m == warm.lateral.peak_payload_top_m
+
+
+FACES = ("lvctrl", "lvctrl.model", "lvctrl.flight", "lvctrl.design", "lvctrl.sim", "lvctrl.studies")
+
+
+def _numpydoc_sections(doc: str) -> dict:
+    """A numpydoc docstring's sections: title -> its lines (a title is a line over dashes)."""
+    lines = (doc or "").splitlines()
+    out, title = {}, None
+    for i, line in enumerate(lines):
+        if i + 1 < len(lines) and line.strip() and set(lines[i + 1].strip()) == {"-"} \
+                and len(lines[i + 1].strip()) == len(line.strip()):
+            title = line.strip()
+            out[title] = []
+        elif title is not None and not (set(line.strip()) == {"-"} and out[title] == []):
+            out[title].append(line)
+    return out
+
+
+def _documented_parameters(doc: str) -> set:
+    """The names a numpydoc Parameters section documents (``a, b : float`` documents both)."""
+    names = set()
+    for line in _numpydoc_sections(doc).get("Parameters", []):
+        if line and not line[0].isspace():
+            for part in line.split(" : ")[0].split(","):
+                names.add(part.strip().lstrip("*"))
+    return names
+
+
+def test_the_documented_face_documents_every_parameter():
+    # issue 23: every public function of the documented API (lvctrl's names and each wing's
+    # __all__) has a numpydoc Parameters entry for each of its parameters and a Returns section
+    # (unless it returns None); counted here, and the count printed
+    import importlib
+    import inspect
+
+    functions = {}
+    for face in FACES:
+        mod = importlib.import_module(face)
+        for name in mod.__all__:
+            value = getattr(mod, name)
+            if inspect.isfunction(value):
+                functions[f"{value.__module__}.{value.__qualname__}"] = value
+    assert len(functions) >= 70  # the face as it stands: 75 functions
+    lacking = []
+    for qualname, f in sorted(functions.items()):
+        sig = inspect.signature(f)
+        wanted = [p.name for p in sig.parameters.values()
+                  if p.kind not in (inspect.Parameter.VAR_POSITIONAL, inspect.Parameter.VAR_KEYWORD)]
+        doc = inspect.getdoc(f)
+        missing = [p for p in wanted if p not in _documented_parameters(doc)]
+        if missing:
+            lacking.append(f"{qualname}: no Parameters entry for {', '.join(missing)}")
+        if sig.return_annotation not in ("None", None) and "Returns" not in _numpydoc_sections(doc):
+            lacking.append(f"{qualname}: no Returns section")
+    print(f"{len(functions)} public functions, {sum(len(inspect.signature(f).parameters) for f in functions.values())} "
+          "parameters")
+    assert not lacking, lacking
+
+
+def test_the_sections_reader_finds_what_it_should():
+    # the reader above, on a docstring whose answer is known (so that the face test can fail)
+    doc = "Text.\n\nParameters\n----------\na, b : float\n    Two.\nc\n    One.\n\nReturns\n-------\nint\n"
+    assert _documented_parameters(doc) == {"a", "b", "c"}
+    assert "Returns" in _numpydoc_sections(doc) and _documented_parameters("No sections.") == set()
+
+
+def test_each_wing_offers_its_vocabulary_and_no_name_shadows_a_module():
+    # issue 23: ``from lvctrl.design import Design`` and the like; a wing's name is never one of
+    # its modules (``lvctrl.studies.compare`` is the module, the function is lvctrl.compare)
+    import importlib
+    import pkgutil
+
+    for face in FACES[1:]:
+        mod = importlib.import_module(face)
+        modules = {m.name for m in pkgutil.iter_modules(mod.__path__)}
+        assert mod.__all__ and not set(mod.__all__) & modules, face
+        for name in mod.__all__:
+            assert getattr(mod, name) is not None, f"{face}.{name}"
+    import types
+
+    import lvctrl.studies.compare as comparison
+
+    assert isinstance(comparison, types.ModuleType) and lvctrl.compare is comparison.compare

@@ -18,7 +18,8 @@ from lvctrl.model.axial import AxialChain
 from lvctrl.model.modes import chain_modes
 from lvctrl.model.payload import payload_from_matrices
 from lvctrl.model.structure import chain_from_dict, layout_from_spec
-from lvctrl.model.vehicle import load_vehicle, split_inert, vehicle_from_dict
+from lvctrl.model.variants import split_inert
+from lvctrl.model.vehicle import load_vehicle, vehicle_from_dict
 from lvctrl.sim.metrics import rmsg
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import noise_draws

@@ -9,9 +9,10 @@ the ``lvctrl`` command start quickly and import python-control, scipy.signal and
 matplotlib only when a call needs them.
 """
 
-from importlib import import_module
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _dist_version
+
+from .lazy import lazy_names
 
 try:  # one version string: the one pyproject.toml gives the installed distribution
     __version__ = _dist_version("lvctrl")
@@ -51,20 +52,5 @@ _PUBLIC = {
     "FileFormatError": ("validation", "FileFormatError"),
 }
 
-__all__ = sorted(_PUBLIC) + ["__version__"]
-
-
-def __getattr__(name: str):
-    try:
-        module, attr = _PUBLIC[name]
-    except KeyError:
-        raise AttributeError(f"module 'lvctrl' has no attribute {name!r}") from None
-    value = import_module(f".{module}", __name__)
-    if attr is not None:
-        value = getattr(value, attr)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return __all__
+__getattr__, __dir__, __all__ = lazy_names(__name__, _PUBLIC)
+__all__ = __all__ + ["__version__"]

@@ -21,6 +21,18 @@ def clear_caches(*, disk: bool = False) -> int:
     each module's ``clear_module_caches``), and with ``disk`` the cached flights too; the
     number of caches cleared (and files deleted).
 
+    Parameters
+    ----------
+    disk : bool
+        Also delete the flights cached on disk.
+
+    Returns
+    -------
+    int
+        The number of caches cleared and files deleted.
+
+    Examples
+    --------
     >>> import lvctrl
     >>> passive = lvctrl.controllers.shipped_design("passive_30hz")
     >>> _ = lvctrl.verify(passive, span_s=(20.0, 20.5), lateral=False)

@@ -157,32 +157,14 @@ def build_widget(designer):
     fig = Figure(figsize=(8.0, 6.0), dpi=90)
     views = _Views(fig)
     views.update(designer.views)
-    try:  # ipympl: an interactive canvas, updated in place, clickable
-        import warnings
-
-        new_figure_manager_given_figure = _ipympl_manager()
-        with warnings.catch_warnings():  # ipympl's toolbar passes traitlets an old-style argument
-            warnings.simplefilter("ignore", DeprecationWarning)
-            canvas = new_figure_manager_given_figure(id(fig), fig).canvas
-        canvas.header_visible = False
-        canvas.toolbar_visible = False
-        figure_box = canvas
-
-        def redraw():
-            canvas.draw_idle()
-    except ImportError:  # no ipympl: the figure as an image, redrawn
-        canvas = None
-        figure_box = w.Image(value=_png(fig), format="png")
-
-        def redraw():
-            figure_box.value = _png(fig)
+    canvas, figure_box, redraw = _figure_box(fig)
     summary = w.HTML()
     status = w.HTML()
 
     def show_summary():
         summary.value = "<pre style='font-size:11px'>" + html.escape(designer.summary()) + "</pre>"
     show_summary()
-    t_end = float(designer.vehicle.end_s) if hasattr(designer.vehicle, "end_s") else 90.0
+    t_end = float(designer.vehicle.end_s)
     sliders = {name: slider_for(name, value, t_end_s=min(t_end, 90.0)) for name, value in designer.params.items()}
     busy = {"on": False}
 
@@ -221,6 +203,45 @@ def build_widget(designer):
                     status.value = f"<span style='color:#b00'>{html.escape(str(err))}</span>"
         canvas.mpl_connect("button_press_event", on_click)
     out = w.Output()
+    fly, save, path = _fly_and_save(designer, out, status)
+    controls = w.VBox(list(sliders.values()) + [w.HBox([fly, save, path]), status, summary])
+    box = w.VBox([w.HBox([controls, figure_box]), out])
+    box.designer, box.views, box.sliders, box.fly_button, box.save_button = designer, views, sliders, fly, save
+    box.output, box.status = out, status
+    return box
+
+
+def _figure_box(fig):
+    """``(canvas, box, redraw)`` of the designer's figure: under ipympl an interactive canvas,
+    updated in place and clickable; else (canvas None) the figure as an image, redrawn."""
+    import ipywidgets as w
+
+    try:
+        import warnings
+
+        new_figure_manager_given_figure = _ipympl_manager()
+        with warnings.catch_warnings():  # ipympl's toolbar passes traitlets an old-style argument
+            warnings.simplefilter("ignore", DeprecationWarning)
+            canvas = new_figure_manager_given_figure(id(fig), fig).canvas
+        canvas.header_visible = False
+        canvas.toolbar_visible = False
+        return canvas, canvas, canvas.draw_idle
+    except ImportError:
+        image = w.Image(value=_png(fig), format="png")
+
+        def redraw():
+            image.value = _png(fig)
+        return None, image, redraw
+
+
+def _fly_and_save(designer, out, status):
+    """The designer's "Fly" and "Save design" buttons and the file name box: flying prints
+    the verification report and its figures into ``out``; saving writes the design file and
+    says so (or why not) in ``status``."""
+    import html
+
+    import ipywidgets as w
+
     fly = w.Button(description="Fly (full flight)", button_style="primary")
     path = w.Text(value=f"{designer.design.name}.toml", description="file", layout=w.Layout(width="300px"))
     save = w.Button(description="Save design")
@@ -252,8 +273,4 @@ def build_widget(designer):
         except (OSError, ValueError) as err:
             status.value = f"<span style='color:#b00'>{html.escape(str(err))}</span>"
     save.on_click(on_save)
-    controls = w.VBox(list(sliders.values()) + [w.HBox([fly, save, path]), status, summary])
-    box = w.VBox([w.HBox([controls, figure_box]), out])
-    box.designer, box.views, box.sliders, box.fly_button, box.save_button = designer, views, sliders, fly, save
-    box.output, box.status = out, status
-    return box
+    return fly, save, path

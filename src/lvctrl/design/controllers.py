@@ -77,7 +77,24 @@ DISTURBANCES = tuple(i for i in INPUTS if i != "actuator_n")
 
 def design_plant(design: Design, t: float | None = None, vehicle=None, *, axis: str = "axial"):
     """The frozen plant (axial or lateral) with the design's isolator on ``vehicle``, at
-    ``t`` (default: the design instant)."""
+    ``t`` (default: the design instant).
+
+    Parameters
+    ----------
+    design : Design
+        The design whose isolator the plant carries.
+    t : float, optional
+        The flight instant, s (default the design instant).
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+    axis : {"axial", "lateral"}
+        Which plant.
+
+    Returns
+    -------
+    control.StateSpace
+        The frozen plant, its inputs and outputs named.
+    """
     t = design.design_time_s if t is None else t
     return plant_at(t, isolator_hz=design.isolator.freq_hz,
                     damping_ratio=design.isolator.damping_ratio, vehicle=vehicle, axis=axis)
@@ -85,7 +102,20 @@ def design_plant(design: Design, t: float | None = None, vehicle=None, *, axis: 
 
 def isolator_stiffness(design: Design, vehicle=None) -> float:
     """``k_IP = m_P (2 pi f)^2`` (N/m) of the design's isolator on the vehicle's payload:
-    the stiffness an axial PPF gain is normalised to."""
+    the stiffness an axial PPF gain is normalised to.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose isolator frequency is used.
+    vehicle : Vehicle, str or path, optional
+        The vehicle whose payload mass sits on the isolator (default the thesis vehicle).
+
+    Returns
+    -------
+    float
+        ``k_IP``, N/m.
+    """
     m_p = resolve_vehicle(vehicle).axial_layout.isolator_mass_kg  # thesis: payload.component_kg
     return isolator_stiffness_damping(design.isolator.freq_hz, 0.0, m_p)[0]
 
@@ -102,7 +132,26 @@ def build_controller(design: Design, plant=None, *, axis: str = "axial", vehicle
                      t_s: float | None = None):
     """The design's controller on one axis as a ``control.StateSpace`` (None if it has none
     there): :func:`controller_realization` as a python-control system; a gain schedule's
-    controller at ``t_s`` (default: the design instant)."""
+    controller at ``t_s`` (default: the design instant).
+
+    Parameters
+    ----------
+    design : Design
+        The design whose controller is built.
+    plant : control.StateSpace, optional
+        The plant LQR/LQG gains are computed on (default the design-instant plant).
+    axis : {"axial", "lateral"}
+        Which of the design's controllers.
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+    t_s : float, optional
+        A gain schedule's instant, s (default the design instant).
+
+    Returns
+    -------
+    control.StateSpace or None
+        ``u = K y`` from the named plant outputs to the force; None without a controller.
+    """
     ctrl = controller_realization(design, plant, axis=axis, vehicle=vehicle)
     if ctrl is not None and hasattr(ctrl, "at"):
         design = resolve_design(design, vehicle)
@@ -120,6 +169,22 @@ def controller_realization(design: Design, plant=None, *, axis: str = "axial",
     design-instant plant of that vehicle) and then kept fixed, as they would be in
     flight.  The lateral controller is the design's ``[lateral]`` table, on the
     differential actuators.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose controller is built.
+    plant : control.StateSpace, optional
+        The plant LQR/LQG gains are computed on (default the design-instant plant).
+    axis : {"axial", "lateral"}
+        Which of the design's controllers.
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+
+    Returns
+    -------
+    Realization or None
+        The controller's matrices and its sensor outputs; None without a controller.
     """
     check_axis(axis)
     design = resolve_design(design, vehicle)
@@ -206,6 +271,26 @@ def closed_loop(design: Design, t: float | None = None, *, controller=None, vehi
     acceleration sensor's feed-through and a PID's proportional path make.  On the
     lateral axis, the lateral plant and the ``[lateral]`` controller (open if none).
     ``controller`` instead of the design's: see :func:`as_controller` for ``feedback``.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose loop is closed.
+    t : float, optional
+        The flight instant, s (default: the design instant).
+    controller : control.StateSpace or control.TransferFunction, optional
+        Closed instead of the design's controller (see ``feedback``).
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+    axis : {"axial", "lateral"}
+        The axial loop or the lateral one.
+    feedback : {"negative", "positive"}, optional
+        How ``controller`` was designed (None: already lvctrl's ``u = K y``).
+
+    Returns
+    -------
+    control.StateSpace
+        The closed loop, its inputs and outputs named.
     """
     design = resolve_design(design, vehicle)
     plant = design_plant(design, t, vehicle, axis=axis)
@@ -379,7 +464,22 @@ def check_design(design: Design, vehicle=None) -> Design:
 def save_design(design: Design, path: str | Path, *, vehicle=None) -> Path:
     """Write ``design`` as a design file and return the path; what is written is read back and
     checked first (every check of :func:`load_design` on ``vehicle``, default the thesis vehicle),
-    so a file that would not load is never written (a ``ValueError`` says why)."""
+    so a file that would not load is never written (a ``ValueError`` says why).
+
+    Parameters
+    ----------
+    design : Design
+        The design to write.
+    path : str or path
+        The file to write (its folder must exist).
+    vehicle : Vehicle, str or path, optional
+        The vehicle the written file is checked on (default the thesis vehicle).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     return write_design(design, path, check=lambda d: check_design(d, vehicle))
 
 
@@ -390,6 +490,18 @@ def design_from_dict(data: dict, source: str = "<dict>", vehicle=None) -> Design
 
 def load_design(path: str | Path, vehicle=None) -> Design:
     """Load and validate a design file (TOML) for ``vehicle`` (default: the thesis vehicle).
+
+    Parameters
+    ----------
+    path : str or path
+        The design file (TOML).
+    vehicle : Vehicle, str or path, optional
+        The vehicle its checks are made on (default the thesis vehicle).
+
+    Returns
+    -------
+    Design
+        The validated design.
 
     Raises
     ------
@@ -410,6 +522,18 @@ def shipped_design(name: str, vehicle=None) -> Design:
     """A design shipped with lvctrl (the files of ``designs/``, packaged), by name.
 
     ``baseline``, ``passive_30hz``, ``ppf_thesis_32hz``, ``pid_32hz``, ``lqg_32hz``, ...
+
+    Parameters
+    ----------
+    name : str
+        The design's name (its file's stem in ``designs/``).
+    vehicle : Vehicle, str or path, optional
+        The vehicle it is checked on (default the thesis vehicle).
+
+    Returns
+    -------
+    Design
+        The loaded design.
     """
     from importlib import resources
 

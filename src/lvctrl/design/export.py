@@ -48,7 +48,26 @@ def discrete_controller(design: Design | str | Path, dt_s: float | None = None, 
     """The design's axial controller (``u = K y``) as a discrete-time ``control.StateSpace``:
     its own if it is digital, else ``control.c2d`` at ``dt_s`` (default the vehicle's 1/400 s
     hold) by ``method``; a schedule's at ``t_s``.  A ``ValueError`` for a design with no
-    controller."""
+    controller.
+
+    Parameters
+    ----------
+    design : Design or path
+        A design with an axial controller.
+    dt_s : float, optional
+        The discretisation's period, s (default the vehicle's hold).
+    method : {"tustin", "zoh"}
+        How a continuous controller is discretised.
+    t_s : float, optional
+        A gain schedule's instant, s (default the design instant).
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+
+    Returns
+    -------
+    control.StateSpace
+        The discrete-time controller, ``u = K y``.
+    """
     import control
 
     from ..model.vehicle import resolve_vehicle
@@ -109,6 +128,11 @@ def export_c(design: Design | str | Path, directory: str | Path, *, dt_s: float 
         How a continuous controller is discretised.
     vehicle : Vehicle or path, optional
         The vehicle the controller is built on (a PPF's gain scale, LQR/LQG gains).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The header and the source written.
     """
     design = resolve_design(design, vehicle)
     points = [p.t_s for p in design.schedule] or [design.design_time_s]

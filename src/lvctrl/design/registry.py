@@ -20,68 +20,14 @@ from typing import Callable, Union
 import numpy as np
 
 from ..validation import FileFormatError, require, require_fields, table_to_dataclass
+from .realization import Realization, sample_period
 
 __all__ = [
     "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "StateSpaceSpec", "ControllerSpec", "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
-    "lqr_gain", "lqg_controller", "lqg_gains", "lqg_observer", "PERFORMANCE", "Realization", "pid_realization",
+    "lqr_gain", "lqg_controller", "lqg_gains", "lqg_observer", "PERFORMANCE", "pid_realization",
     "ppf_realization", "SENSORS", "LATERAL_SENSORS", "with_washout",
 ]
-
-
-def _sample_period(dt) -> float:
-    """python-control's ``dt`` as lvctrl's: 0 continuous, else the period in s (a discrete
-    system of unspecified period, ``dt=True``, is refused: lvctrl must know it)."""
-    if dt is True or dt is None:
-        raise ValueError(f"dt: got {dt!r}; allowed: 0 (continuous-time) or a sample period in s")
-    return float(dt or 0.0)
-
-
-@dataclass(frozen=True, eq=False)
-class Realization:
-    """A controller's state-space matrices and signal names, without python-control.
-
-    What the flight simulation needs of a controller (it is built for every run, and
-    importing python-control costs a command most of a second); :meth:`to_statespace`
-    gives the python-control system the design tools use, and :meth:`from_lti` takes
-    any python-control ``StateSpace`` (or anything with ``A, B, C, D`` and labels).
-    """
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    input_labels: tuple
-    state_labels: tuple = ()
-    name: str = "controller"
-    output_labels: tuple = ("actuator_n",)
-    #: the sample period, s, of a discrete-time controller (0: continuous-time)
-    dt: float = 0.0
-    #: a digital controller's one-sample computation delay (its force applied a sample late)
-    delay: bool = False
-
-    @property
-    def nstates(self) -> int:
-        return self.A.shape[0]
-
-    def to_statespace(self):
-        """The same system as a ``control.StateSpace``."""
-        import control
-
-        return control.ss(self.A, self.B, self.C, self.D, *([self.dt] if self.dt else []),
-                          inputs=list(self.input_labels), outputs=list(self.output_labels),
-                          states=list(self.state_labels) or None, name=self.name)
-
-    @classmethod
-    def from_lti(cls, sys, name: str | None = None) -> "Realization":
-        """The matrices and labels of a python-control system (or a Realization)."""
-        if isinstance(sys, cls):
-            return sys
-        return cls(np.asarray(sys.A, dtype=float), np.asarray(sys.B, dtype=float),
-                   np.asarray(sys.C, dtype=float), np.asarray(sys.D, dtype=float),
-                   tuple(sys.input_labels), tuple(getattr(sys, "state_labels", ()) or ()),
-                   name or getattr(sys, "name", "controller"), tuple(sys.output_labels),
-                   _sample_period(getattr(sys, "dt", 0)))
 
 
 # -- the specs ---------------------------------------------------------------------------
@@ -220,7 +166,7 @@ class StateSpaceSpec:
             return tuple(tuple(float(v) for v in row) for row in np.atleast_2d(np.asarray(m, dtype=float)))
         return cls(rows(sys.A) if np.size(sys.A) else (), rows(sys.B) if np.size(sys.B) else (),
                    rows(sys.C) if np.size(sys.C) else (), rows(sys.D), tuple(sys.input_labels),
-                   feedback, _sample_period(getattr(sys, "dt", 0)), delay)
+                   feedback, sample_period(getattr(sys, "dt", 0)), delay)
 
 
 #: What ``Design.controller`` holds: one of the registered specs, or None (passive).
@@ -231,7 +177,20 @@ ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, StateSpaceSpec, None]
 def with_washout(ctrl: Realization, washout_hz: float) -> Realization:
     """``ctrl`` after a first-order washout ``s / (s + w)``, ``w = 2 pi washout_hz``, on its
     (single) sensor input: the sensor's slow part (a quasi-static acceleration) removed.
-    States: the washout's, then the controller's."""
+    States: the washout's, then the controller's.
+
+    Parameters
+    ----------
+    ctrl : Realization
+        A controller of one sensor input.
+    washout_hz : float
+        The washout's corner, Hz (> 0).
+
+    Returns
+    -------
+    Realization
+        The washout and the controller in series.
+    """
     if len(ctrl.input_labels) != 1:
         raise ValueError(f"washout_hz: got a controller of {len(ctrl.input_labels)} inputs; allowed: "
                          "a single-sensor controller")
@@ -260,6 +219,18 @@ def pid_realization(spec: PIDSpec, sensor_output: str) -> Realization:
     ``u = -(kp + ki/(s + w_l) + kd s w_f/(s + w_f)) y``.  States: the integral of y
     (only if ``ki > 0``) and the derivative filter (only if ``kd > 0``):
     ``s w_f / (s + w_f) = w_f - w_f^2 / (s + w_f)``.
+
+    Parameters
+    ----------
+    spec : PIDSpec
+        The gains ``kp``, ``ki``, ``kd``, the derivative filter and the integrator's leak.
+    sensor_output : str
+        The plant output the PID reads.
+
+    Returns
+    -------
+    Realization
+        The controller's matrices.
     """
     wf = 2 * np.pi * spec.derivative_filter_hz
     a, b, c, names = [], [], [], []
@@ -286,6 +257,20 @@ def ppf_realization(spec: PPFSpec, k_ip_n_m: float, sensor_output: str) -> Reali
     ``u = +k sum g_i w_i^2 / (s^2 + 2 z_i w_i s + w_i^2) y`` (``physical``; the
     ``sscont3ppf`` convention flips the sign as the listing's ``Bc < 0`` does).
     States are the filter coordinates then their rates (the listing's layout).
+
+    Parameters
+    ----------
+    spec : PPFSpec
+        The filters (frequency, damping ratio and gain of each) and the sign convention.
+    k_ip_n_m : float
+        The isolator stiffness the gain is normalised to, N/m.
+    sensor_output : str
+        The plant output the filters read.
+
+    Returns
+    -------
+    Realization
+        The controller's matrices.
     """
     w = np.array([2 * np.pi * f.freq_hz for f in spec.filters])
     z = np.array([f.damping_ratio for f in spec.filters])
@@ -527,7 +512,7 @@ class ControllerType:
         TOML table -> spec (``read(rest, source, section)``); spec -> list of
         ``(table header or "", {key: value})`` (``write(spec, section)``).
     build : callable
-        ``build(spec, ctx: BuildContext)`` -> :class:`Realization` or None.
+        ``build(spec, ctx: BuildContext)`` -> :class:`~lvctrl.design.realization.Realization` or None.
     """
 
     name: str
@@ -591,6 +576,17 @@ CONTROLLER_TYPES: dict[str, ControllerType] = {t.name: t for t in (
 
 
 def controller_type(name: str) -> ControllerType:
-    """The registry entry ``name``; a ``ValueError`` names the allowed types."""
+    """The registry entry ``name``; a ``ValueError`` names the allowed types.
+
+    Parameters
+    ----------
+    name : str
+        A registered controller type (``none``, ``pid``, ``ppf``, ``lqr``, ``lqg``, ``statespace``).
+
+    Returns
+    -------
+    ControllerType
+        Its reader, writer and builder.
+    """
     require(name in CONTROLLER_TYPES, "controller type", name, ", ".join(CONTROLLER_TYPES))
     return CONTROLLER_TYPES[name]

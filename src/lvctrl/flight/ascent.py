@@ -78,7 +78,20 @@ __all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state
 
 
 def atmosphere(h_m, vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray, float]:
-    """Isothermal atmosphere: (density kg/m^3, pressure Pa, speed of sound m/s) at altitude."""
+    """Isothermal atmosphere: (density kg/m^3, pressure Pa, speed of sound m/s) at altitude.
+
+    Parameters
+    ----------
+    h_m : float or array_like
+        Altitude, m.
+    vehicle : Vehicle
+        The vehicle whose atmosphere (sea-level density and pressure, decay rate, temperature) is used.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, float)
+        Density, kg/m^3, and pressure, Pa, at ``h_m``; the speed of sound, m/s.
+    """
     atm = vehicle.atmosphere
     decay = np.exp(-atm.scale_per_m * np.asarray(h_m, dtype=float))
     c = float(np.sqrt(atm.gamma * atm.gas_constant_j_kg_k * atm.temperature_k))
@@ -569,7 +582,17 @@ FLIGHT_CSV_COLUMNS = (
 
 
 def write_flight_csv(flight: Flight, t, path) -> None:
-    """Write the flight's quantities at times ``t`` (s) as CSV, columns ``FLIGHT_CSV_COLUMNS``."""
+    """Write the flight's quantities at times ``t`` (s) as CSV, columns ``FLIGHT_CSV_COLUMNS``.
+
+    Parameters
+    ----------
+    flight : Flight
+        A flown ascent (:func:`fly`).
+    t : array_like of float
+        The times, s, inside the flight.
+    path : str or path
+        The CSV file (written to a temporary file and renamed into place).
+    """
     import csv
 
     t = np.asarray(t, dtype=float)

@@ -137,7 +137,18 @@ def _van_loan(a, b, c, d, tau):
 
 
 def shaping_filter_zoh(env: Environment) -> HeldFilter:
-    """Exact held-input discretisation of ``noisefilt``'s :math:`H(s)` (Van Loan)."""
+    """Exact held-input discretisation of ``noisefilt``'s :math:`H(s)` (Van Loan).
+
+    Parameters
+    ----------
+    env : Environment
+        The vehicle's vibration environment (its shaping filter's constants).
+
+    Returns
+    -------
+    HeldFilter
+        The filter's transitions over one hold.
+    """
     a, b, c, d = _filter_ss(env)
     d = float(d[0, 0])
     ts = env.sample_time_s

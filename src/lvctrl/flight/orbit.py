@@ -91,6 +91,16 @@ def final_orbit(vehicle: Vehicle | str | None = None) -> tuple[OrbitElements, Fl
 
     The flight stops early at ground impact if the vehicle falls back during a
     coast; the elements are then those at impact.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+
+    Returns
+    -------
+    (OrbitElements, Flight)
+        The orbit at the end of the last burn (or at impact), and the flight.
     """
     veh = resolve_vehicle(vehicle)
     flight = fly(veh, t_end=veh.stages[-1].burnout_s, rtol=1e-9, atol=1e-6)

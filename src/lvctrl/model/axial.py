@@ -184,6 +184,11 @@ def axial_chain(
         Isolator damping ratio in [0, 1) on the payload mass:
         ``c_IP = 2 zeta (2 pi f) m_P``.  Defaults to the vehicle's.
     vehicle : Vehicle or path, optional
+
+    Returns
+    -------
+    AxialChain
+        The masses, springs and dampers of the chain at ``t``.
     """
     veh = resolve_vehicle(vehicle)
     iso_hz, zeta = resolve_isolator(veh, isolator_hz, damping_ratio)

@@ -145,7 +145,20 @@ class LateralProperties:
 
 
 def lateral_properties(t: float, vehicle: Vehicle | str | None = None) -> LateralProperties:
-    """Component pitch inertias at flight time ``t`` (s); see the module notes."""
+    """Component pitch inertias at flight time ``t`` (s); see the module notes.
+
+    Parameters
+    ----------
+    t : float
+        Flight time, s, inside the flight.
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+
+    Returns
+    -------
+    LateralProperties
+        The components' masses, centres and pitch inertias at ``t``.
+    """
     veh = resolve_vehicle(vehicle)
     t = float(check_flight_time("t", t, veh))
     return lateral_properties_many([t], veh).at(0)

@@ -478,6 +478,20 @@ def lateral_plant(chain: LateralChain, *, g0_m_s2: float = 9.81,
     ``rocking_rad = Theta_P - Theta_I``, the payload top's displacement relative to
     the fairing (Inert) at the same height, ``payload_top_m``, and relative to
     the vehicle's rigid motion, ``payload_top_abs_m``.
+
+    Parameters
+    ----------
+    chain : LateralChain
+        The lateral chain at one instant (:func:`lateral_chain`).
+    g0_m_s2 : float
+        Standard gravity, m/s^2 (the accelerations in g are divided by it).
+    name : str
+        The system's name.
+
+    Returns
+    -------
+    control.StateSpace
+        The plant, its states, inputs and outputs named.
     """
     a, b, c, d = lateral_plant_matrices(chain, g0_m_s2)
     import control

@@ -174,6 +174,31 @@ def payload_from_matrices(mass, stiffness, *, form: str = "physical", damping_ra
     share the energy by): the labels
     :func:`lvctrl.model.modes.modes` gives the modes whose strain energy sits there.
 
+    Parameters
+    ----------
+    mass, stiffness : array_like
+        The payload's mass and stiffness matrices (N x N, symmetric; coordinate 0 the
+        interface).
+    form : {"physical", "craig-bampton"}
+        How the matrices are written (module notes).
+    damping_ratio : float or array_like
+        Modal damping ratio in [0, 1) of every fixed-interface mode, or one per mode.
+    names : sequence of str, optional
+        The coordinates' names (the first is always ``payload``).
+    recovery : array_like, optional
+        Craig-Bampton only: the recovery matrix to physical points ``y = O [x_b; q]``.
+    recovery_names : sequence of str, optional
+        The recovered points' names.
+    mode_names : sequence of str, optional
+        The fixed-interface modes' spring names.
+    source : str
+        Where the matrices come from (named in errors).
+
+    Returns
+    -------
+    PayloadMatrices
+        The checked matrices, the modes' springs and damping, the recovered points.
+
     Raises
     ------
     ValueError
@@ -300,7 +325,18 @@ def payload_checks(pm: PayloadMatrices) -> PayloadChecks:
     matrices (:class:`PayloadMatrices`).
 
     The effective masses sum to at most the rigid mass; for the thesis's payload written
-    as matrices the sub-component's mode carries its 1 kg (``tests/test_deliverables.py``)."""
+    as matrices the sub-component's mode carries its 1 kg (``tests/test_deliverables.py``).
+
+    Parameters
+    ----------
+    pm : PayloadMatrices
+        A payload from its own matrices (:func:`payload_from_matrices`).
+
+    Returns
+    -------
+    PayloadChecks
+        Its rigid mass, centre, the rigid-body residual and each mode's effective mass.
+    """
     m = pm.mass
     r = pm.rigid
     mass = float(r @ m @ r)

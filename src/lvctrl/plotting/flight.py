@@ -184,7 +184,7 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins:
     """Bode diagram of the loop (``control.bode_plot``, Hz, phase wrapped to +-180 deg),
     with the margins marked where they are measured.
 
-    ``margins``: :func:`lvctrl.design.analysis.stability_margins`'s dictionary (the worst
+    ``margins``: :func:`lvctrl.design.frozen.stability_margins`'s dictionary (the worst
     over every crossover, from the -1 point); the gain crossover is marked on both axes
     with the phase margin, the phase crossover with the gain margin.
     """

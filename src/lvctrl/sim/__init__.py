@@ -3,4 +3,39 @@ and lateral vibration models, the verifier built on it, the ``solve_ivp`` refere
 the run metrics.
 
 Imports the design, flight and model wings.
+
+Its vocabulary (``from lvctrl.sim import simulate_many, RUN_METRICS``): the verifier's
+result, the baseline, the engine's entry points and the run metrics;
+:func:`lvctrl.verify <lvctrl.sim.verify.verify>` flies a design.
 """
+
+from ..lazy import lazy_names
+
+#: the wing's vocabulary: name -> (module, attribute), imported on first use
+_NAMES = {
+    "VerificationResult": ("results", "VerificationResult"),
+    "ShockSpectrum": ("results", "ShockSpectrum"),
+    "baseline_design": ("verify", "baseline_design"),
+    "simulate_design": ("verify", "simulate_design"),
+    "simulate_designs": ("verify", "simulate_designs"),
+    "Stepper": ("engine", "Stepper"),
+    "simulate": ("engine", "simulate"),
+    "simulate_many": ("engine", "simulate_many"),
+    "simulate_law": ("engine", "simulate_law"),
+    "SimulationRecord": ("records", "SimulationRecord"),
+    "DivergenceError": ("records", "DivergenceError"),
+    "AxialModel": ("axial", "AxialModel"),
+    "LateralModel": ("lateral", "LateralModel"),
+    "isolator_floor": ("lateral", "isolator_floor"),
+    "RUN_METRICS": ("metrics", "RUN_METRICS"),
+    "RunMetric": ("metrics", "RunMetric"),
+    "register_metric": ("metrics", "register_metric"),
+    "rmsg": ("metrics", "rmsg"),
+    "psd": ("metrics", "psd"),
+    "srs": ("metrics", "srs"),
+    "srs_frequencies": ("metrics", "srs_frequencies"),
+    "span_flight": ("samples", "span_flight"),
+    "noise_draws": ("samples", "noise_draws"),
+}
+
+__getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)

@@ -20,13 +20,39 @@ __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "t
 
 
 def rmsg(x: np.ndarray) -> float:
-    """``rmsg.m``: ``norm(x) / sqrt(N)``, the RMS over the whole record."""
+    """``rmsg.m``: ``norm(x) / sqrt(N)``, the RMS over the whole record.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The record.
+
+    Returns
+    -------
+    float
+        Its RMS.
+    """
     x = np.asarray(x, dtype=float)
     return float(np.linalg.norm(x) / np.sqrt(x.size))
 
 
 def psd(x: np.ndarray, fs: float, nperseg: int = 1024) -> tuple[np.ndarray, np.ndarray]:
-    """One-sided Welch PSD (Hann, 50 % overlap): (f Hz, Pxx in unit^2/Hz)."""
+    """One-sided Welch PSD (Hann, 50 % overlap): (f Hz, Pxx in unit^2/Hz).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The signal.
+    fs : float
+        Its sample rate, Hz.
+    nperseg : int
+        The Welch segments' length (shortened to the signal's).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        The frequencies, Hz, and the PSD, unit^2/Hz.
+    """
     import scipy.signal
 
     x = np.asarray(x, dtype=float)
@@ -71,7 +97,24 @@ def sliding_rms(x: np.ndarray, fs: float, window_s: float = 1.0) -> tuple[np.nda
 
 def srs_frequencies(fs: float, f_lo_hz: float = 5.0, per_octave: int = 12, f_hi_hz: float | None = None) -> np.ndarray:
     """Log-spaced SRS natural frequencies, Hz: ``per_octave`` per octave from ``f_lo_hz`` up
-    to ``f_hi_hz`` (default: the record's Nyquist frequency ``fs / 2``, excluded)."""
+    to ``f_hi_hz`` (default: the record's Nyquist frequency ``fs / 2``, excluded).
+
+    Parameters
+    ----------
+    fs : float
+        The record's sample rate, Hz.
+    f_lo_hz : float
+        The lowest frequency, Hz.
+    per_octave : int
+        Frequencies per octave.
+    f_hi_hz : float, optional
+        The top, Hz (default the Nyquist frequency, excluded).
+
+    Returns
+    -------
+    numpy.ndarray
+        The frequencies, Hz.
+    """
     from ..validation import check_positive
 
     check_positive("f_lo_hz", f_lo_hz, "Hz")
@@ -137,6 +180,21 @@ def srs(x: np.ndarray, fs: float, freq_hz: np.ndarray | None = None, q: float = 
     freq_hz : ndarray
     srs : ndarray
         In the unit of ``x``.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The base acceleration, any unit.
+    fs : float
+        Its sample rate, Hz.
+    freq_hz : numpy.ndarray, optional
+        The oscillators' natural frequencies, Hz (default :func:`srs_frequencies`).
+    q : float
+        The quality factor.
+    from_rest : bool
+        Each oscillator starts at rest (else in equilibrium with the first sample).
+    peak_from : int
+        The sample the peak is taken from (those before it a lead-in).
     """
     import scipy.signal
 
@@ -360,6 +418,16 @@ RUN_METRICS = [
 def register_metric(metric: RunMetric) -> RunMetric:
     """Add ``metric`` to :data:`RUN_METRICS` (and so to every table, file and report that
     lists the run metrics); returned for ``RUN_METRICS.remove``.
+
+    Parameters
+    ----------
+    metric : RunMetric
+        Its name, axis, unit, the records it uses and how it is computed from a run.
+
+    Returns
+    -------
+    RunMetric
+        ``metric``.
 
     Raises
     ------

@@ -70,7 +70,7 @@ class PeriodLaw:
     engine's per-hold law (:func:`lvctrl.sim.engine.simulate_law`): at every m-th hold it
     samples its sensors (the loop through an accelerometer's feed-through of the force
     solved in closed form), computes its force and updates its state; in between it holds
-    both.  ``ctrl``: a :class:`~lvctrl.design.registry.Realization` in lvctrl's ``u = K y``."""
+    both.  ``ctrl``: a :class:`~lvctrl.design.realization.Realization` in lvctrl's ``u = K y``."""
 
     def __init__(self, ctrl, outputs, hold_s: float):
         self.m = period_holds(ctrl.dt, hold_s)
@@ -104,7 +104,7 @@ class PeriodLaw:
 class SampledModel:
     """The loop of ``base`` (an axial or lateral model built open, ``controller=OPEN_LOOP``)
     closed by the discrete-time controller ``ctrl`` (a
-    :class:`~lvctrl.design.registry.Realization` with ``dt > 0``, lvctrl's ``u = K y``).
+    :class:`~lvctrl.design.realization.Realization` with ``dt > 0``, lvctrl's ``u = K y``).
     Everything but the state layout and the transitions is the open loop's."""
 
     #: the engine asks for hold maps, not continuous matrices (:attr:`~lvctrl.sim.loop.VibrationModel.is_sampled`)

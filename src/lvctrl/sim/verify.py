@@ -46,7 +46,20 @@ __all__ = ["verify", "simulate_design", "simulate_designs", "baseline_design", "
 
 
 def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None = None) -> Design:
-    """The thesis baseline: the vehicle's hard mount, passive (its damping unless given)."""
+    """The thesis baseline: the vehicle's hard mount, passive (its damping unless given).
+
+    Parameters
+    ----------
+    vehicle : Vehicle, optional
+        The vehicle whose hard mount it is (default the thesis vehicle).
+    damping_ratio : float, optional
+        The hard mount's damping ratio (default the vehicle's).
+
+    Returns
+    -------
+    Design
+        A passive design named ``baseline``.
+    """
     veh = resolve_vehicle(vehicle)
     zeta = veh.isolator.damping_ratio if damping_ratio is None else float(damping_ratio)
     return Design(name="baseline", description="hard mount", design_time_s=27.0,
@@ -97,7 +110,42 @@ def simulate_design(
     node_range: tuple | None = None,
 ) -> SimulationRecord:
     """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s):
-    :func:`simulate_designs` of one seed (``limits`` one per hold, N)."""
+    :func:`simulate_designs` of one seed (``limits`` one per hold, N).
+
+    Parameters
+    ----------
+    design : Design
+        The design flown.
+    flight : Flight
+        The ascent.
+    draws : numpy.ndarray, shape (n, 2)
+        The standard-normal draws, one row per hold.
+    t0 : float
+        Start, s, on the hold grid.
+    axis : {"axial", "lateral"}
+        Which loop.
+    controller : control.StateSpace, optional
+        Flown instead of the design's (lvctrl's ``u = K y``).
+    gust : Gust, optional
+        The lateral gust (default the design's on the vehicle).
+    limits : numpy.ndarray, shape (n,), optional
+        The force limit in each hold, N (default axially the design's limit).
+    samples : FlightSamples, optional
+        The flight on this span's grid (computed if not given).
+    refresh_tol, max_block_s, scale_tol : float
+        When the frozen coefficients are refreshed.
+    on_divergence : {"stop", "raise"}
+        As :func:`lvctrl.sim.engine.simulate`.
+    points_per_hold : int
+        The records' points per hold.
+    node_range : (int, int), optional
+        The holds whose records at ``points_per_hold`` points are kept.
+
+    Returns
+    -------
+    SimulationRecord
+        The run's records.
+    """
     draws = np.asarray(draws, dtype=float)
     return simulate_designs(design, flight, draws[None], t0, axis=axis, controller=controller,
                             gust=gust, limits=None if limits is None else np.asarray(limits)[None],
@@ -120,6 +168,32 @@ def simulate_designs(
     ``mean_squares`` default to the records whose RMS :data:`~lvctrl.sim.metrics.RUN_METRICS`
     report, so that they are the continuous signals').  Axially the design's force limit
     applies unless ``limits`` ((N, n) or (n,)) is given; laterally only ``limits`` does.
+
+    Parameters
+    ----------
+    design : Design
+        The design flown.
+    flight : Flight
+        The ascent.
+    draws : numpy.ndarray, shape (N, n, 2)
+        Each seed's standard-normal draws, one row per hold.
+    t0 : float
+        Start, s, on the hold grid.
+    axis : {"axial", "lateral"}
+        Which loop.
+    controller : control.StateSpace, optional
+        Flown instead of the design's (lvctrl's ``u = K y``).
+    gust : Gust, optional
+        The lateral gust (default the design's on the vehicle).
+    limits : numpy.ndarray, shape (N, n) or (n,), optional
+        The force limits, N per hold.
+    **engine_options
+        Passed to :func:`lvctrl.sim.engine.simulate_many`.
+
+    Returns
+    -------
+    list of SimulationRecord
+        One per seed.
     """
     veh = flight.vehicle
     if axis == "axial":
@@ -252,8 +326,8 @@ def verify(
         Raw unit-variance draws for the span's samples, overriding ``seed``.
     coupled : bool
         Put the vibration forces into the ascent's speed equation ("Vibes").
-    refresh_tol, max_block_s : float
-        When the frozen coefficients are refreshed (see the module notes).
+    refresh_tol, max_block_s, scale_tol : float
+        When the frozen coefficients are refreshed (:func:`lvctrl.sim.blocks.coefficient_blocks`).
     vehicle : Vehicle or path, optional
     controller, lateral_controller : control.StateSpace or TransferFunction, optional
         Fly these instead of the design's own controllers (axial; lateral, on the
@@ -265,12 +339,13 @@ def verify(
         also be a discrete-time python-control ``nlsys`` with ``dt`` the hold: a nonlinear
         or adaptive law stepped once per hold (:mod:`lvctrl.sim.nonlinear`; one seed; its
         frozen stability that of its linearisation at the origin).
+    feedback : {"negative", "positive"}
+        How ``controller`` and ``lateral_controller`` were designed.
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
-        (``lvctrl.lateral_sim``): peak payload-top displacement against the
-        fairing envelope, and the isolator modes against the GN&C floor.  Not flown for
-        a vehicle with an N-DoF ``[chain]`` (the rocking model needs the five components'
-        lengths and inertias): the result then has no lateral summary.
+        (:mod:`lvctrl.sim.lateral`): peak payload-top displacement against the
+        fairing envelope, and the isolator modes against the GN&C floor (on an N-DoF
+        ``[chain]`` vehicle its bodies' lateral properties, :mod:`lvctrl.model.rocking`).
     computation_delay : bool
         With a digital ``controller``: its force computed from a sample is applied at the
         next one (a flight computer's one-sample computation delay).
@@ -324,6 +399,20 @@ def verify(
                              "(an iterable of integers >= 0)")
         return _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, kw["points_per_hold"]), k0, k1, kw,
                              ctrl, lat_ctrl, lateral, srs_window)
+    name = design.name if controller is None else flown_name(design, controller)
+    return _verify_one(design, veh, seed, white_noise, coupled, (k0, k1), kw, (ctrl, own, law, frozen_ctrl),
+                       lat_ctrl, lateral, srs_window, name)
+
+
+def _verify_one(design, veh, seed, white_noise, coupled, span_k, kw, controllers, lat_ctrl, lateral, srs_window,
+                name) -> VerificationResult:
+    """:func:`verify` of one seed (or given draws), the checks done: the design, its baseline and
+    its lateral run on the span's holds ``span_k``; ``controllers`` what
+    ``_axial_controllers`` gave."""
+    ctrl, own, law, frozen_ctrl = controllers
+    k0, k1 = span_k
+    ts = veh.environment.sample_time_s
+    t0 = k0 * ts
     draws = noise_draws(k0, k1, seed, white_noise)
     digital = own is not None and getattr(own, "dt", 0.0) > 0  # its records are the hold's samples only
     kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
@@ -337,10 +426,8 @@ def verify(
     lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
                     shared[:-1] + (tuple(sorted(kw.items())),) if shared and lat_ctrl is None else None,
                     lat_ctrl, kw) if lateral else None)
-    name = design.name if controller is None else flown_name(design, controller)
-    result = verification_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
-                                 flight, lat, name=name, srs_window=srs_window)
-    return result
+    return verification_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
+                               flight, lat, name=name, srs_window=srs_window)
 
 
 def _axial_controllers(design: Design, veh: Vehicle, controller, feedback: str, computation_delay: bool):

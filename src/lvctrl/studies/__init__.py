@@ -3,21 +3,44 @@
 Imports the sim wing and those below it.  ``runs`` flies independent
 (design, seed, span, vehicle) tasks locally or on Dask; ``compare`` and ``sweeps``
 aggregate them; ``reproduce`` writes the chapter-3 report.
+
+Its vocabulary (``from lvctrl.studies import sweep_passive``): the comparison's rows and
+table, the sweeps, the runs they are made of, the tuner's result and the specifications;
+:func:`lvctrl.compare <lvctrl.studies.compare.compare>`, :func:`lvctrl.tune <lvctrl.studies.tune.tune>` and
+:func:`lvctrl.specs <lvctrl.studies.specs.specs>` are the entry points.
 """
 
-from .compare import ComparisonRow, Statistic, compare, format_table, seed_verdict, write_csv
-from .sweeps import (
-                     SweepResult,
-                     passive_design,
-                     psd_crossover,
-                     retuned,
-                     sweep_crossover,
-                     sweep_hybrid,
-                     sweep_lateral,
-                     sweep_passive,
-                     sweep_sub,
-)
+from ..lazy import lazy_names
 
-__all__ = ["compare", "ComparisonRow", "Statistic", "format_table", "seed_verdict",
-           "write_csv", "SweepResult", "passive_design", "psd_crossover", "retuned",
-           "sweep_crossover", "sweep_hybrid", "sweep_lateral", "sweep_passive", "sweep_sub"]
+#: the wing's vocabulary: name -> (module, attribute), imported on first use
+_NAMES = {
+    "ComparisonRow": ("compare", "ComparisonRow"),
+    "format_table": ("compare", "format_table"),
+    "seed_verdict": ("compare", "seed_verdict"),
+    "write_csv": ("compare", "write_csv"),
+    "plot_comparison": ("compare", "plot_comparison"),
+    "Statistic": ("runs", "Statistic"),
+    "Run": ("runs", "Run"),
+    "run": ("runs", "run"),
+    "execute": ("runs", "execute"),
+    "SweepResult": ("sweeps", "SweepResult"),
+    "passive_design": ("sweeps", "passive_design"),
+    "psd_crossover": ("sweeps", "psd_crossover"),
+    "retuned": ("sweeps", "retuned"),
+    "sweep_crossover": ("sweeps", "sweep_crossover"),
+    "sweep_hybrid": ("sweeps", "sweep_hybrid"),
+    "sweep_lateral": ("sweeps", "sweep_lateral"),
+    "sweep_passive": ("sweeps", "sweep_passive"),
+    "sweep_sub": ("sweeps", "sweep_sub"),
+    "TuneResult": ("tuned", "TuneResult"),
+    "Candidate": ("tuned", "Candidate"),
+    "Specs": ("specs", "Specs"),
+    "RandomSpec": ("specs", "RandomSpec"),
+    "ShockSpec": ("specs", "ShockSpec"),
+    "ForceLimit": ("specs", "ForceLimit"),
+    "write_specs": ("specs", "write_specs"),
+    "run_studies": ("reproduce", "run_studies"),
+    "claims": ("reproduce", "claims"),
+}
+
+__getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)

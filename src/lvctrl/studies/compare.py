@@ -161,7 +161,18 @@ def seed_verdict(flights: list[dict]) -> tuple[str, float | None]:
     """(verdict, first frozen-unstable instant) of a design over its flights (each a
     :func:`~lvctrl.studies.runs.run` result): ``stable`` when every flight is, else each
     finding's code with the number of flights that have it (the frozen loop's from its first
-    unstable instant, the same for every flight)."""
+    unstable instant, the same for every flight).
+
+    Parameters
+    ----------
+    flights : list of dict
+        The :func:`~lvctrl.studies.runs.run` results of one design's seeds.
+
+    Returns
+    -------
+    (str, float or None)
+        ``stable``, or each finding with its count; the first frozen-unstable instant, s.
+    """
     counts, first = {}, {}
     for f in flights:
         for code, t in list(f.get("findings", ())) + list(f.get("lateral_findings", ())):
@@ -175,6 +186,33 @@ def seed_verdict(flights: list[dict]) -> tuple[str, float | None]:
              for code, k in counts.items()]
     unstable = [first[c] for c in counts if c.endswith("UNSTABLE") and c in first]
     return ", ".join(parts), (min(unstable) if unstable else None)
+
+
+def _lateral_plan(designs: list, base, lateral: bool, mpe: bool) -> tuple[dict, set]:
+    """``(lateral_of, flies_lateral)``: a design without a lateral controller flies the same
+    lateral run as any other on its isolator, so one of them (``lateral_of[key]``) flies it and
+    the others take its numbers; ``flies_lateral`` the ids of the designs that fly one (the
+    baseline too with ``mpe``: the lateral MPE, payload_lateral, beside its own)."""
+    lateral_of = {}
+    for d in designs:
+        lateral_of.setdefault(_lateral_key(d), d)
+    flies = {id(d) for d in lateral_of.values()} if lateral else set()
+    if lateral and mpe:
+        flies.add(id(base))
+    return lateral_of, flies
+
+
+def _copy_shared_lateral(designs: list, by: dict, lateral_of: dict) -> None:
+    """Give each design that did not fly its lateral run the numbers of the one that did
+    (:func:`_lateral_plan`), seed by seed."""
+    lateral_keys = _lateral_keys()
+    for d in designs:
+        source = lateral_of[_lateral_key(d)]
+        if source is not d:
+            for mine, theirs in zip(by[id(d)], by[id(source)]):
+                mine.update({k: v for k, v in theirs.items()
+                             if k in lateral_keys or k in ("lateral_diverged", "lateral_findings")
+                             or k.startswith(tuple(LATERAL_SPECTRA))})
 
 
 def _row_stats(mine: list, base: list, twin: list, lateral: bool) -> dict:
@@ -247,6 +285,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         flights keep their band spectra and every row gets the P``mpe_p``/``mpe_confidence``
         limits (:func:`lvctrl.studies.mpe.environment_limit`; P95/50 by default) as
         ``row.mpe`` and ``row.baseline_mpe``.
+    mpe_p, mpe_confidence : float
+        The MPE's probability and confidence, each in (0, 1).
     points_per_hold : int
         The records' points per hold: 1, the mid-hold samples; 8 (or 2 .. 32), the band
         spectra from records at that many times 400 Hz (:func:`lvctrl.sim.verify.verify`; the
@@ -255,6 +295,15 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
         Also each design's and the baseline's shock response spectra over this window
         (s), at quality factor ``srs_q``, over the seeds (``row.srs``, ``row.baseline_srs``:
         ``SeedSpectra``).
+    srs_q : float
+        The shock spectra's quality factor.
+
+    Returns
+    -------
+    list of ComparisonRow
+        One row per design, in order: each run metric's mean and 95 % half-width over the
+        seeds, its change against the baseline and the passive twin, the verdict, and with
+        ``lateral`` the envelope and GN&C floor checks.
     """
     veh = resolve_vehicle(vehicle)
     designs = [resolve_design(d, veh) for d in designs]
@@ -267,14 +316,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     for d in designs:
         twins.setdefault(d.isolator, passive_twin(d))
     runs = [base] + list(twins.values()) + designs
-    # a design without a lateral controller flies the same lateral run as any other on its
-    # isolator: one of them flies it, the others take its numbers
-    lateral_of = {}
-    for d in designs:
-        lateral_of.setdefault(_lateral_key(d), d)
-    flies_lateral = {id(d) for d in lateral_of.values()} if lateral else set()
-    if lateral and mpe:  # the lateral MPE (payload_lateral) beside the baseline's
-        flies_lateral.add(id(base))
+    lateral_of, flies_lateral = _lateral_plan(designs, base, lateral, mpe)
     srs_window = _check_extras(seeds, span, mpe, mpe_p, mpe_confidence, srs_window, srs_q)
     points = check_points_per_hold(points_per_hold)
     # the design and the baseline keep their spectra (MPE, SRS); the passive twins do not
@@ -286,14 +328,8 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
         by.setdefault(id(task.design), []).append(r)
-    lateral_keys = _lateral_keys()
-    for d in designs if lateral else ():
-        source = lateral_of[_lateral_key(d)]
-        if source is not d:
-            for mine, theirs in zip(by[id(d)], by[id(source)]):
-                mine.update({k: v for k, v in theirs.items()
-                             if k in lateral_keys or k in ("lateral_diverged", "lateral_findings")
-                             or k.startswith(tuple(LATERAL_SPECTRA))})
+    if lateral:
+        _copy_shared_lateral(designs, by, lateral_of)
     rows = []
     base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
     fs = max(points, SRS_POINTS_PER_HOLD) / veh.environment.sample_time_s  # the shock spectra's records
@@ -380,7 +416,15 @@ def _csv_values(r: ComparisonRow) -> dict:
 
 
 def write_csv(rows: list[ComparisonRow], path: str | Path) -> None:
-    """Write the table with :func:`csv_columns` (means and 95 % half-widths)."""
+    """Write the table with :func:`csv_columns` (means and 95 % half-widths).
+
+    Parameters
+    ----------
+    rows : list of ComparisonRow
+        What :func:`lvctrl.compare <lvctrl.studies.compare.compare>` gave.
+    path : str or path
+        The CSV file (written to a temporary file and renamed into place).
+    """
     columns = csv_columns()
     with atomic_open(path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -406,7 +450,20 @@ def _cells(r: ComparisonRow, axis: str) -> tuple[list[str], list[str]]:
 
 
 def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
-    """The table as fixed-width text or GitHub Markdown (mean ± 95 % half-width)."""
+    """The table as fixed-width text or GitHub Markdown (mean ± 95 % half-width).
+
+    Parameters
+    ----------
+    rows : list of ComparisonRow
+        What :func:`lvctrl.compare <lvctrl.studies.compare.compare>` gave.
+    markdown : bool
+        GitHub Markdown instead of fixed-width text.
+
+    Returns
+    -------
+    str
+        The table.
+    """
     lateral = any(r.lateral for r in rows)
     head, body = [], []
     for r in rows:
@@ -426,7 +483,20 @@ def format_table(rows: list[ComparisonRow], *, markdown: bool = False) -> str:
 
 def plot_comparison(rows: list[ComparisonRow], path=None):
     """The comparison as a figure (:func:`~lvctrl.plotting.studies.plot_comparison`): returned open
-    without a ``path`` (a notebook shows it), else written there."""
+    without a ``path`` (a notebook shows it), else written there.
+
+    Parameters
+    ----------
+    rows : list of ComparisonRow
+        What :func:`lvctrl.compare <lvctrl.studies.compare.compare>` gave.
+    path : str or path, optional
+        The image file to write (else the figure is returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure or pathlib.Path
+        The figure, or the file written.
+    """
     from ..plotting import plot_comparison as draw
 
     return draw(rows, path)

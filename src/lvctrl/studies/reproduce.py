@@ -143,7 +143,36 @@ def run_studies(*, seeds: int = 4, hybrid_seeds: int = 2, workers=None, schedule
                 progress: bool = False, span_s=(0.0, 90.0), freqs_hz=None,
                 ode45_window_s=(30.0, 50.0), lateral_freqs_hz=None, vehicle=None,
                 points_per_hold: int = 1) -> Studies:
-    """Run every chapter-3 study (see :func:`reproduce` for the arguments)."""
+    """Run every chapter-3 study (see :func:`reproduce` for the arguments).
+
+    Parameters
+    ----------
+    seeds, hybrid_seeds : int
+        Noise seeds of the passive studies and of the hybrid sweeps.
+    workers : int, optional
+        Local processes (default every core).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+    progress : bool
+        A progress bar on stderr.
+    span_s : (float, float)
+        The span flown, s.
+    freqs_hz : sequence of float, optional
+        The isolator frequencies of the sweeps, Hz (default 25-40 Hz in 1 Hz steps).
+    ode45_window_s : (float, float)
+        The window of the ``solve_ivp`` cross-check, s.
+    lateral_freqs_hz : sequence of float, optional
+        The lateral sweep's frequencies, Hz.
+    vehicle : Vehicle, str or path, optional
+        The vehicle flown (default the thesis vehicle).
+    points_per_hold : int
+        The records' points per hold.
+
+    Returns
+    -------
+    Studies
+        Every study's results.
+    """
     t_start = time.perf_counter()
     freqs = _FREQS if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
     kw = {"workers": workers, "scheduler": scheduler, "progress": progress, "span_s": span_s,
@@ -300,7 +329,20 @@ def _line_and_lateral_claims(s: Studies, tol: dict) -> list[Claim]:
 
 def claims(studies: Studies, tolerances: dict | None = None) -> list[Claim]:
     """Every chapter-3 claim with lvctrl's numbers and verdicts under ``tolerances``
-    (default :data:`TOLERANCES`)."""
+    (default :data:`TOLERANCES`).
+
+    Parameters
+    ----------
+    studies : Studies
+        What :func:`run_studies` gave.
+    tolerances : dict, optional
+        Claim name -> its tolerance (default :data:`TOLERANCES`).
+
+    Returns
+    -------
+    list of Claim
+        Each claim with the thesis's number, lvctrl's and the verdict.
+    """
     tol = {**TOLERANCES, **(tolerances or {})}
     return (_passive_claims(studies, tol) + _spectrum_claims(studies, tol)
             + _hybrid_claims(studies, tol) + _line_and_lateral_claims(studies, tol))

@@ -417,6 +417,11 @@ def specs(design, *, seeds: int = 20, span_s=(0.0, 90.0), srs_window=(80.0, 83.0
         The semi-empirical force limit's ``C^2`` and roll-off exponent ``n``.
     workers, scheduler, vehicle, progress
         As :func:`lvctrl.studies.compare.compare`.
+
+    Returns
+    -------
+    Specs
+        The random, shock and force-limit specifications of the design and of the hard mount.
     """
     from .compare import compare
 
@@ -469,6 +474,18 @@ def write_specs(s: Specs, directory) -> list:
       specification with its sine equivalent (g), design and baseline;
     - ``<design>_force_limit.csv``: per frequency the qualification input, the force limit,
       the payload's apparent mass and the notched input, design and baseline.
+
+    Parameters
+    ----------
+    s : Specs
+        What :func:`specs` gave.
+    directory : str or path
+        The folder (created if missing).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
     """
     from pathlib import Path
 

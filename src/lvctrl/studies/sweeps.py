@@ -141,7 +141,20 @@ def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
 
 
 def passive_design(freq_hz: float, damping_ratio: float) -> Design:
-    """A passive isolator design at ``freq_hz`` with ``damping_ratio``."""
+    """A passive isolator design at ``freq_hz`` with ``damping_ratio``.
+
+    Parameters
+    ----------
+    freq_hz : float
+        The isolator's frequency, Hz (> 0).
+    damping_ratio : float
+        Its damping ratio, in [0, 1).
+
+    Returns
+    -------
+    Design
+        A passive design named after them.
+    """
     return Design(name=f"passive_{freq_hz:g}hz_z{damping_ratio:g}", description="passive sweep",
                   design_time_s=27.0, isolator=IsolatorSpec(float(freq_hz), float(damping_ratio)),
                   sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
@@ -157,6 +170,34 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90
     ``baseline_damping_ratio`` sets the hard mount's damping (default: the
     vehicle's), e.g. to the mask's reading so that both sides of the comparison
     use it.
+
+    Parameters
+    ----------
+    freqs_hz : sequence of float
+        The isolator frequencies, Hz.
+    dampings : sequence of float
+        The isolator damping ratios, each in [0, 1).
+    seeds : int
+        Noise seeds 0 .. seeds-1, the same for every design.
+    span_s : (float, float)
+        The span flown, s.
+    workers : int, optional
+        Local processes (default every core; 1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+    progress : bool
+        A progress bar on stderr.
+    baseline_damping_ratio : float, optional
+        The hard mount's damping ratio (default the vehicle's).
+    vehicle : Vehicle, str or path, optional
+        The vehicle flown (default the thesis vehicle).
+    points_per_hold : int
+        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+
+    Returns
+    -------
+    SweepResult
+        A row per frequency and damping ratio: the design's, the baseline's and the change.
     """
     pts = [({"isolator_hz": float(f), "damping_ratio": float(z)}, passive_design(f, z), None)
            for z in dampings for f in freqs_hz]
@@ -177,6 +218,32 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span
     seeds' noise with the vehicle's gust, the peak payload-top displacement
     (fairing on) and the payload's lateral RMS acceleration (the GFO trend: a
     softer axial isolator, more lateral motion), beside the axial payload RMS.
+
+    Parameters
+    ----------
+    freqs_hz : sequence of float
+        The isolator frequencies, Hz.
+    damping_ratio : float
+        The isolator damping ratio, in [0, 1).
+    seeds : int
+        Noise seeds 0 .. seeds-1, the same for every design.
+    span_s : (float, float)
+        The span flown, s.
+    workers : int, optional
+        Local processes (default every core; 1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+    progress : bool
+        A progress bar on stderr.
+    vehicle : Vehicle, str or path, optional
+        The vehicle flown (default the thesis vehicle).
+    points_per_hold : int
+        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+
+    Returns
+    -------
+    SweepResult
+        A row per frequency: the rocking floor check, the payload top's peak, the lateral and axial RMS.
     """
     veh = resolve_vehicle(vehicle)
     check_lateral(veh)
@@ -214,6 +281,20 @@ def retuned(controller: str, freq_hz: float, vehicle=None) -> Design:
       at the filter frequency.)
     * ``lqg``: ``lqg_32hz``'s weights, redesigned (``control.lqr``/``lqe``) on
       the plant with the new isolator.
+
+    Parameters
+    ----------
+    controller : {"pid", "ppf", "lqg"}
+        The shipped hybrid.
+    freq_hz : float
+        The new isolator frequency, Hz.
+    vehicle : Vehicle, str or path, optional
+        The vehicle an LQG is redesigned on (default the thesis vehicle).
+
+    Returns
+    -------
+    Design
+        The retuned design.
     """
     names = {"pid": "pid_32hz", "ppf": "ppf_thesis_32hz", "lqg": "lqg_32hz"}
     if controller not in names:
@@ -240,6 +321,32 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
 
     Each row also carries the passive isolator at the same frequency and damping
     on the same noise (``passive_*`` columns, ``change_vs_passive_pct``).
+
+    Parameters
+    ----------
+    controller : {"pid", "ppf", "lqg"}
+        The shipped hybrid retuned at each frequency (:func:`retuned`).
+    freqs_hz : sequence of float
+        The isolator frequencies, Hz.
+    seeds : int
+        Noise seeds 0 .. seeds-1, the same for every design.
+    span_s : (float, float)
+        The span flown, s.
+    workers : int, optional
+        Local processes (default every core; 1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+    progress : bool
+        A progress bar on stderr.
+    vehicle : Vehicle, str or path, optional
+        The vehicle flown (default the thesis vehicle).
+    points_per_hold : int
+        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+
+    Returns
+    -------
+    SweepResult
+        A row per frequency, with the passive isolator's beside it.
     """
     pts = []
     for f in freqs_hz:
@@ -263,7 +370,36 @@ def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.0
               span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False,
               vehicle=None, points_per_hold: int = 1) -> SweepResult:
     """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount
-    (the ``[payload] sub_freq_hz`` of a five-component vehicle)."""
+    (the ``[payload] sub_freq_hz`` of a five-component vehicle).
+
+    Parameters
+    ----------
+    freqs_hz : sequence of float
+        The sub-component's frequencies, Hz.
+    isolator_hz : float
+        The passive isolator's frequency, Hz.
+    damping_ratio : float
+        Its damping ratio, in [0, 1).
+    seeds : int
+        Noise seeds 0 .. seeds-1, the same for every design.
+    span_s : (float, float)
+        The span flown, s.
+    workers : int, optional
+        Local processes (default every core; 1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+    progress : bool
+        A progress bar on stderr.
+    vehicle : Vehicle, str or path, optional
+        The vehicle flown (default the thesis vehicle).
+    points_per_hold : int
+        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+
+    Returns
+    -------
+    SweepResult
+        A row per sub-component frequency: isolated against hard-mounted.
+    """
     veh = resolve_vehicle(vehicle)
     if veh.chain is not None:
         raise ValueError(f"vehicle {veh.name!r} ({veh.source}) has an N-DoF [chain], whose payload springs are "
@@ -282,6 +418,18 @@ def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
 
     The ratio of Welch PSDs (averaged in 1/3-octave-wide moving windows) is
     searched, above the isolator, for its last downward crossing of 1.
+
+    Parameters
+    ----------
+    result : VerificationResult
+        A passive design's verification (its payload PSD against its baseline's).
+    lo_hz, hi_hz : float
+        The band searched, Hz.
+
+    Returns
+    -------
+    float
+        The crossover, Hz (NaN if none in the band).
     """
     f, ratio = result.transmission_ratio("payload", nperseg=1024)
     sel = (f >= lo_hz) & (f <= hi_hz)
@@ -298,7 +446,32 @@ def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
 def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1,
                     span_s=(0.0, 90.0), workers=None, scheduler=None,
                     progress=False, vehicle=None) -> SweepResult:
-    """Where each passive isolator's payload PSD drops below the baseline's (Fig 21), Hz."""
+    """Where each passive isolator's payload PSD drops below the baseline's (Fig 21), Hz.
+
+    Parameters
+    ----------
+    freqs_hz : sequence of float
+        The isolator frequencies, Hz.
+    damping_ratio : float
+        Their damping ratio, in [0, 1).
+    seeds : int
+        Noise seeds 0 .. seeds-1, the same for every design.
+    span_s : (float, float)
+        The span flown, s.
+    workers : int, optional
+        Local processes (default every core; 1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster the runs go to instead.
+    progress : bool
+        A progress bar on stderr.
+    vehicle : Vehicle, str or path, optional
+        The vehicle flown (default the thesis vehicle).
+
+    Returns
+    -------
+    SweepResult
+        A row per frequency with its crossover, Hz.
+    """
     seeds = check_seeds(seeds)
     rows = []
     for f in freqs_hz:

@@ -89,7 +89,7 @@ def _statistics(flights: list[dict], metrics) -> dict:
 def _margins(design: Design, vehicle, span_s, disk: bool = False) -> dict:
     """The worst frozen gain and phase margins (and with ``disk`` the symmetric disk margin's
     gain and phase) at :data:`MARGIN_TIMES_S` inside the span
-    (:func:`lvctrl.design.analysis.stability_margins`)."""
+    (:func:`lvctrl.design.frozen.stability_margins`)."""
     from ..design.analysis import stability_margins
 
     keys = {"min_gain_margin_db": "gain_margin_db", "min_phase_margin_deg": "phase_margin_deg"}
@@ -332,6 +332,8 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         Where evaluated candidates are kept, and a tune resumed from.
     progress : bool
         A progress line on stderr after each generation.
+    name : str, optional
+        The tuned design's name (default ``<name>_tuned``).
     srs_window_s, srs_band_hz, srs_q
         What the shock metrics ``payload_srs`` and ``sub_srs`` (in the objective or the
         constraints) are: the peak SRS over the band (Hz) from the window (s, inside the span),
@@ -352,32 +354,15 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         raise ValueError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
     budget = _check_count(budget, "budget", 5)
     workers = _check_count(workers, "workers", 1)
-    if controller is not None and not callable(controller):
-        raise ValueError(f"controller: got {controller!r}; allowed: a function of the free values "
-                         "returning a python-control system")
-    if controller is not None and workers > 1:
-        import pickle
-
-        try:
-            pickle.dumps(controller)
-        except (pickle.PicklingError, AttributeError, TypeError) as err:
-            raise ValueError(f"controller: {controller!r} cannot go to worker processes ({err}); allowed: a "
-                             "function defined at a module's top level, or workers=1") from None
+    _check_controller(controller, workers)
     rng = np.random.default_rng(rng) if not isinstance(rng, np.random.Generator) else rng
-    vehs = tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
-    if payload_masses_kg is not None:
-        vehs = tuple(v for c in vehs for v in payload_variants(c.vehicle, payload_masses_kg))
+    vehs = _vehicle_cases(vehicles, payload_masses_kg)
     span_s = (float(span_s[0]), float(span_s[1]))
     shock = ShockBand(tuple(float(t) for t in srs_window_s), tuple(float(f) for f in srs_band_hz), float(srs_q))
     if any(m in SRS_METRICS.values() for m in objective.metrics + tuple(limits)):
         check_window(*shock.window_s, span_s, "srs_window_s")
     search_seeds = [SEARCH_SEED_BASE + i for i in range(n_seeds)]
-    lateral_free = any(p.name.startswith("isolator_") for p in params) or design.lateral is not None
-    lateral_ok = None
-    if not lateral_free:  # the lateral run is the start's for every candidate: flown once
-        oks = [ok for ok in (lateral_verdict(c.design(design), search_seeds, span_s, c.vehicle) for c in vehs)
-               if ok is not None]
-        lateral_ok = (all(o[0] for o in oks), all(o[1] for o in oks))
+    lateral_ok = _shared_lateral_verdict(design, params, vehs, search_seeds, span_s)
     grade = Grader(design, objective, limits, search_seeds, span_s, vehs, controller, lateral_ok, shock)
     fingerprint = _fingerprint(__version__, design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
                                objective.text, sorted(limits.items()), search_seeds, span_s, budget,
@@ -393,11 +378,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     feas = [c for c in history if c.feasible]
     best = min(feas or history, key=lambda c: c.score)
     values = best.values if feas else {p.name: p.start for p in params}
-    tuned = candidate_design(design, values, controller)
-    found = ", ".join(f"{k} {v:.6g}" for k, v in values.items())
-    tuned = dataclasses.replace(tuned, name=name or f"{design.name}_tuned"[:100],
-                                description=f"{design.name} tuned on the flight ({objective.text}): {found}",
-                                source="<tune>")
+    tuned = _tuned_design(design, values, controller, name, objective)
     held_seeds = [HELD_OUT_SEED_BASE + i for i in range(n_held)]
     held, start_held = {}, {}
     if n_held:  # the tuned values and the start's, the lateral run flown on these seeds too
@@ -405,6 +386,50 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         held, start_held = candidate_verdict(again(values)), candidate_verdict(again({p.name: p.start for p in params}))
     return TuneResult(tuned, design, params, objective, limits, tuple(search_seeds), tuple(held_seeds), best,
                       tuple(history), held, start_held, start_c, time.perf_counter() - t_start)
+
+
+def _check_controller(controller, workers: int) -> None:
+    """A ``ValueError`` unless ``controller`` is None or a function (one that pickles, with
+    worker processes)."""
+    if controller is not None and not callable(controller):
+        raise ValueError(f"controller: got {controller!r}; allowed: a function of the free values "
+                         "returning a python-control system")
+    if controller is not None and workers > 1:
+        import pickle
+
+        try:
+            pickle.dumps(controller)
+        except (pickle.PicklingError, AttributeError, TypeError) as err:
+            raise ValueError(f"controller: {controller!r} cannot go to worker processes ({err}); allowed: a "
+                             "function defined at a module's top level, or workers=1") from None
+
+
+def _vehicle_cases(vehicles, payload_masses_kg) -> tuple:
+    """The :class:`VehicleCase` s a candidate is scored on (each vehicle, or its payload
+    variants at ``payload_masses_kg``)."""
+    vehs = tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
+    if payload_masses_kg is not None:
+        vehs = tuple(v for c in vehs for v in payload_variants(c.vehicle, payload_masses_kg))
+    return vehs
+
+
+def _shared_lateral_verdict(design: Design, params, vehs, seeds: list, span_s) -> tuple | None:
+    """(envelope, floor) of the start's lateral run on every vehicle, flown once, when no free
+    parameter changes it (neither the isolator nor a lateral controller); else None (each
+    candidate flies its own)."""
+    if any(p.name.startswith("isolator_") for p in params) or design.lateral is not None:
+        return None
+    oks = [ok for ok in (lateral_verdict(c.design(design), seeds, span_s, c.vehicle) for c in vehs) if ok is not None]
+    return all(o[0] for o in oks), all(o[1] for o in oks)
+
+
+def _tuned_design(design: Design, values: dict, controller, name: str | None, objective: Objective) -> Design:
+    """The design the tune found: ``values`` set, named and described for its file."""
+    tuned = candidate_design(design, values, controller)
+    found = ", ".join(f"{k} {v:.6g}" for k, v in values.items())
+    return dataclasses.replace(tuned, name=name or f"{design.name}_tuned"[:100],
+                               description=f"{design.name} tuned on the flight ({objective.text}): {found}",
+                               source="<tune>")
 
 
 @dataclass(frozen=True)

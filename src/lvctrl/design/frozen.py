@@ -1,0 +1,288 @@
+"""The frozen closed loop of a design at one instant: its RMS under the environment, its
+margins, its poles with the modes they belong to, and its transmissibility
+(:mod:`lvctrl.design.analysis` builds the tuning, the robustness over the flight and the
+reports on them).
+
+The RMS here is the frequency-domain one of the frozen closed loop,
+:math:`\\sigma^2 = \\int_0^{f_{max}} \\sum_j S_j(f) |G_j(j 2\\pi f)|^2 df + \\tfrac12 |G_M(j 2\\pi 50)|^2 A^2`,
+with the environment's force PSDs at the instant (:func:`~lvctrl.flight.environment.force_psd`)
+and the resonant-burn line of amplitude A; it is what the time-domain RMS of a
+long stationary record at that instant would converge to.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from ..blas import one_blas_thread
+from ..flight.ascent import fly
+from ..flight.environment import force_psd
+from ..model.axial import axial_chain
+from ..model.modes import chain_modes, label_by_energy
+from ..model.vehicle import resolve_vehicle
+from .controllers import (
+    DISTURBANCES,
+    actuator_loop,
+    as_controller,
+    build_controller,
+    closed_loop,
+    design_plant,
+    loop_transfer,
+    resolve_design,
+)
+from .files import Design
+from .margins import BAND_LOW_HZ, loop_margins, loop_poles, model_band_top_hz, response
+
+__all__ = ["frozen_rms", "stability_margins", "pole_table", "transmissibility", "PoleRow", "closed_loop_poles",
+           "frozen_grid_hz"]
+
+
+def frozen_grid_hz(top_hz: float) -> np.ndarray:
+    """The frequencies (Hz) a frozen RMS integrates over: 0.1 Hz steps to 120 Hz, 0.25 Hz steps
+    to ``top_hz`` (the model's band, :func:`lvctrl.design.margins.model_band_top_hz`: the hard
+    mount's 209 Hz mode and the held noise's content above the 200 Hz Nyquist frequency of its
+    samples are in it)."""
+    return np.concatenate([np.linspace(0.5, 120.0, 1196), np.arange(120.25, top_hz + 1e-9, 0.25)])
+
+
+@lru_cache(maxsize=4)
+def _flight(t_end: float, vehicle):
+    return fly(vehicle, t_end=t_end)
+
+
+def _flight_covering(t: float, vehicle):
+    return _flight(float(max(90.0, np.ceil(t) + 1.0)), resolve_vehicle(vehicle))
+
+
+@one_blas_thread
+def frozen_rms(design: Design, t: float | None = None, *, controller=None,
+               outputs=("a_payload_g", "a_sub_g"), vehicle=None, feedback: str | None = None) -> dict:
+    """RMS of ``outputs`` of the frozen closed loop under the environment at ``t``
+    (``controller``, ``feedback``: :func:`lvctrl.design.controllers.as_controller`).
+
+    The environment's force PSDs (:func:`~lvctrl.flight.environment.force_psd`, the held noise's
+    ``sinc^2`` included) through the closed loop, integrated over ``frozen_grid_hz`` up to
+    the top of the model's band (at least 1 kHz), plus the resonant-burn line.  A digital
+    controller has no frozen RMS here (a ``ValueError``): its RMS on the flight is
+    :func:`~lvctrl.sim.verify.verify`'s.
+    """
+    design = resolve_design(design, vehicle)
+    t = design.design_time_s if t is None else float(t)
+    cl = closed_loop(design, t, controller=controller, vehicle=vehicle, feedback=feedback)
+    flight = _flight_covering(t, vehicle)
+    freq = frozen_grid_hz(model_band_top_hz(design_plant(design, t, vehicle)))
+    psd_m, psd_a, line = force_psd(flight, t, freq)
+    im, ia = DISTURBANCES.index("motor_noise_n"), DISTURBANCES.index("aero_noise_n")
+    rows = [cl.output_labels.index(name) for name in outputs]
+    cols = [im, ia]
+    a, b, c, d = cl.A, np.asarray(cl.B)[:, cols], np.asarray(cl.C)[rows], np.asarray(cl.D)[rows][:, cols]
+    s = 2j * np.pi * np.append(freq, 50.0)
+    with np.errstate(all="ignore"):
+        h = np.abs(response(a, b, c, d, s))  # (outputs, 2, freqs + the 50 Hz line)
+    out = {}
+    for k, name in enumerate(outputs):
+        var = np.trapezoid(psd_m * h[k, 0, :-1] ** 2 + psd_a * h[k, 1, :-1] ** 2, freq)
+        var += 0.5 * (h[k, 0, -1] * line) ** 2
+        out[name] = float(np.sqrt(var)) if np.isfinite(var) else float("nan")
+    return out
+
+
+def stability_margins(design: Design, t: float | None = None, *, controller=None,
+                      vehicle=None, feedback: str | None = None, axis: str = "axial",
+                      disk: bool | None = None) -> dict:
+    """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop broken at
+    the actuator (:func:`lvctrl.design.controllers.loop_transfer`), in the frequencies the model
+    holds (:func:`lvctrl.design.margins.loop_margins`: to twice the plant's highest mode and at
+    least 1 kHz, or a digital loop's Nyquist frequency).
+
+    Any controller: continuous or digital (on the sampled plant), one sensor or several;
+    ``disk`` (default: for a controller of several inputs) adds the disk margins.  Lightly damped
+    modes make several crossovers; the phase margin at a gain crossover is the angle from the -1
+    point, ``180 - |wrap(angle L)|``, the gain margin at a phase crossover ``-20 log10 |L|``; the
+    smallest of each is returned.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose loop is broken at the actuator.
+    t : float, optional
+        The flight instant, s, the plant is frozen at (default: the design instant).
+    controller : control.StateSpace or control.TransferFunction, optional
+        Used instead of the design's controller (see ``feedback``).
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+    feedback : {"negative", "positive"}, optional
+        How ``controller`` was designed (None: already lvctrl's ``u = K y``).
+    axis : {"axial", "lateral"}
+        The loop: the axial actuator, or the lateral controller on the differential actuators.
+    disk : bool, optional
+        Also the symmetric disk margins (default: for a controller of several inputs).
+
+    Returns
+    -------
+    dict
+        ``gain_margin_db`` and ``phase_margin_deg`` (inf where the loop has no crossover) at
+        ``phase_crossover_hz`` and ``gain_crossover_hz``, the band searched ``band_hz`` and
+        ``above_band``, and with ``disk`` ``disk_gain_margin_db``, ``disk_phase_margin_deg``.
+    """
+    design = resolve_design(design, vehicle)
+    controller = as_controller(controller, feedback)
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
+    plant = design_plant(design, t, vehicle, axis=axis)
+    loop = loop_transfer(design, t, controller=ctrl, vehicle=vehicle, axis=axis)
+    multi = ctrl is not None and len(ctrl.input_labels) > 1
+    return loop_margins(loop, (BAND_LOW_HZ, model_band_top_hz(plant)), disk=multi if disk is None else disk)
+
+
+@dataclass(frozen=True)
+class PoleRow:
+    label: str
+    freq_hz: float
+    damping_ratio: float
+    real_rad_s: float
+
+
+def _s_plane(z: np.ndarray, dt: float) -> np.ndarray:
+    """A digital loop's poles ``z`` as ``s = ln z / dt`` (continuous: as given)."""
+    if not dt:
+        return z
+    with np.errstate(divide="ignore"):
+        return np.log(z.astype(complex)) / dt
+
+
+def closed_loop_poles(design: Design, t: float | None = None, *, controller=None, vehicle=None,
+                      feedback: str | None = None, axis: str = "axial") -> np.ndarray:
+    """The frozen closed loop's poles at ``t`` (s-plane, 1/s: a digital loop's ``ln z / dt``; a
+    pole at ``z = 0`` is ``-inf``): the structure's and the controller's (the plant's alone for
+    a passive design)."""
+    design = resolve_design(design, vehicle)
+    controller = as_controller(controller, feedback)
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
+    plant = design_plant(design, t, vehicle, axis=axis)
+    if ctrl is None:
+        return plant.poles()
+    loop = actuator_loop(plant, ctrl)
+    return _s_plane(loop_poles(loop)[0], float(getattr(ctrl, "dt", 0.0) or 0.0))
+
+
+@one_blas_thread
+def pole_table(design: Design, t: float | None = None, *, controller=None,
+               steps: int = 24, vehicle=None, feedback: str | None = None) -> list[PoleRow]:
+    """Closed-loop poles with frequency, damping and the mode each one belongs to.
+
+    Each closed-loop pole is followed back along the root locus ``1 + k L = 0`` of the loop
+    broken at the actuator (``lvctrl.design.controllers.actuator_loop``), k from 1 to 0
+    (``steps`` geometric steps, poles paired by nearest distance), to the open-loop pole it
+    starts from: a plant mode (``lv1 lv2 isolator sub``, named by :mod:`~lvctrl.model.modes`) or a
+    controller pole (``ctrl``).  Any controller; a digital one's poles (z-plane) are shown as
+    ``s = ln z / dt``, its deadbeat poles (``z = 0``) left out.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose loop is closed.
+    t : float, optional
+        The flight instant, s, the plant is frozen at (default: the design instant).
+    controller : control.StateSpace or control.TransferFunction, optional
+        Closed instead of the design's controller (see ``feedback``).
+    steps : int
+        The root locus's geometric steps from k = 1 to 0.
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+    feedback : {"negative", "positive"}, optional
+        How ``controller`` was designed: ``"negative"`` (``control.feedback(P, K)``) or
+        ``"positive"`` (lvctrl's ``u = K y``); None: it is already ``u = K y``
+        (:func:`lvctrl.design.controllers.as_controller`).
+
+    Returns
+    -------
+    list of PoleRow
+        One row per closed-loop pole: its frequency (Hz), damping ratio and the mode it
+        belongs to, by frequency.
+    """
+    design = resolve_design(design, vehicle)
+    t = design.design_time_s if t is None else float(t)
+    controller = as_controller(controller, feedback)
+    ctrl = build_controller(design, vehicle=vehicle, t_s=t) if controller is None else controller
+    chain = axial_chain(t, isolator_hz=design.isolator.freq_hz,
+                        damping_ratio=design.isolator.damping_ratio, vehicle=vehicle)
+    f_ol, _, shapes = chain_modes(chain)
+    order, _ = label_by_energy(chain, shapes, f_ol)
+    names = {label: f_ol[m] for label, m in zip(chain.layout.mode_labels, order)}
+    plant = design_plant(design, t, vehicle)
+    dt = float(getattr(ctrl, "dt", 0.0) or 0.0) if ctrl is not None else 0.0
+    if ctrl is None:
+        lam, plant_poles = plant.poles(), plant.poles()
+    else:
+        loop = actuator_loop(plant, ctrl)
+        plant_poles = np.exp(plant.poles() * dt) if dt else plant.poles()
+        gains = np.concatenate([[0.0], np.geomspace(1e-4, 1.0, steps)])
+        branches = loop_poles(loop, gains)
+        for i in range(1, len(gains)):  # pair each gain's poles with the previous gain's
+            rows_, cols = linear_sum_assignment(np.abs(branches[i - 1][:, None] - branches[i][None, :]))
+            branches[i] = branches[i][cols[np.argsort(rows_)]]
+        lam0, lam = branches[0], branches[-1]
+        # the open-loop poles that are the plant's (the loop is the plant in series with the controller)
+        rows_, cols = linear_sum_assignment(np.abs(plant_poles[:, None] - lam0[None, :]))
+        is_plant = np.zeros(lam0.size, dtype=bool)
+        is_plant[cols] = True
+    labels = []
+    starts = plant.poles() if ctrl is None else _s_plane(lam0, dt)
+    for i, p in enumerate(starts):
+        if ctrl is not None and not is_plant[i]:
+            labels.append("ctrl")
+            continue
+        fp = abs(p) / (2 * np.pi)
+        labels.append(min(names, key=lambda n: abs(names[n] - fp)))
+    out = []
+    for pole, label in sorted(zip(_s_plane(np.asarray(lam), dt), labels), key=lambda x: abs(x[0])):
+        if pole.imag < 0 or not np.isfinite(pole):
+            continue
+        wn = abs(pole)
+        out.append(PoleRow(label, float(wn / (2 * np.pi)), float(-pole.real / wn) if wn else 1.0,
+                           float(pole.real)))
+    return out
+
+
+def transmissibility(design: Design, freq_hz, t: float | None = None, *, controller=None,
+                     vehicle=None, feedback: str | None = None):
+    """``|a_P / a_I|`` and ``|a_1 / a_I|`` (absolute accelerations) vs frequency (Hz).
+
+    The LV-interface (Inert) motion drives the payload side of the isolator
+    whatever moves the Inert, so the ratio is taken on the motor-noise input.
+
+    Parameters
+    ----------
+    design : Design
+        The design whose loop is closed.
+    freq_hz : array_like of float
+        The frequencies, Hz (> 0).
+    t : float, optional
+        The flight instant, s (default: the design instant).
+    controller : control.StateSpace or control.TransferFunction, optional
+        Used instead of the design's controller (see ``feedback``).
+    vehicle : Vehicle, str or path, optional
+        The vehicle (default the thesis vehicle).
+    feedback : {"negative", "positive"}, optional
+        How ``controller`` was designed (None: already lvctrl's ``u = K y``).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        The payload's and the sub-component's transmissibility at ``freq_hz``.
+    """
+    design = resolve_design(design, vehicle)
+    cl = closed_loop(design, t, controller=controller, vehicle=vehicle, feedback=feedback)
+    f = np.asarray(freq_hz, dtype=float)
+    resp = cl.frequency_response(2 * np.pi * f).complex
+    i = DISTURBANCES.index("motor_noise_n")
+    o = cl.output_labels.index
+    # absolute = relative + CM acceleration; the CM term is the same for every component
+    ext = resp[o("payload_accel_meas_m_s2"), i] - resp[o("a_payload_m_s2"), i]
+    a_i = resp[o("a_inert_m_s2"), i] + ext
+    return (np.abs(resp[o("a_payload_m_s2"), i] + ext) / np.abs(a_i),
+            np.abs(resp[o("a_sub_m_s2"), i] + ext) / np.abs(a_i))
