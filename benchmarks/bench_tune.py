@@ -81,7 +81,7 @@ def main() -> None:
         rows = []
         for label, free in CASES.items():
             t0 = time.perf_counter()
-            res = tune(DESIGN, free, seeds=8, held_out=0, budget=args.budget, workers=args.workers)
+            res = tune(DESIGN, free, n_seeds=8, held_out=0, budget=args.budget, workers=args.workers)
             wall = time.perf_counter() - t0
             t_verify, t_eval = peer_times(res, args.peer)
             rows.append((label, wall, len(res.history) / wall, t_verify, t_eval,

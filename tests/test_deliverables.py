@@ -388,7 +388,7 @@ def test_specs_of_a_design_and_the_hard_mount(tmp_path, capsys):
     from lvctrl.plotting import spec_figures
     from lvctrl.studies.specs import WORKMANSHIP, specs, write_specs
 
-    s = specs(DESIGNS / "pid_32hz.toml", seeds=4)
+    s = specs(DESIGNS / "pid_32hz.toml", n_seeds=4)
     for r in (s.random, s.baseline_random):
         # the acceptance criterion: the MPE envelope is never below the MPE in any band
         assert np.all(r.envelope.at(r.bands_hz) >= r.mpe_g2_hz * (1 - 1e-12))

@@ -33,3 +33,15 @@ def test_docstring_examples(name):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE,
                              verbose=False, report=True)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
+
+
+def test_the_documented_face_shows_an_example():
+    # issue 23: lvctrl and each wing open with an example of their vocabulary (run by
+    # test_docstring_examples above, and for lvctrl itself here)
+    finder = doctest.DocTestFinder()
+    for name in ("lvctrl", "lvctrl.model", "lvctrl.flight", "lvctrl.design", "lvctrl.sim", "lvctrl.studies"):
+        module = importlib.import_module(name)
+        own = [t for t in finder.find(module) if t.name == name]
+        assert own and own[0].examples, f"{name}'s docstring has no example"
+    result = doctest.testmod(lvctrl, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 3 and result.failed == 0

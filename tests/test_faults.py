@@ -490,7 +490,7 @@ def test_a_hundred_million_seeds_are_refused_at_once(capsys):
     start = time.perf_counter()
     code, out, err = _run(["compare", DESIGNS / "pid_32hz.toml", "--seeds", "100000000"], capsys)
     assert code == 2 and out == ""
-    _one_line_error(err, "seeds: got 100000000", "days", "allowed: at most 100000")
+    _one_line_error(err, "--seeds: got 100000000", "days", "allowed: at most 100000")
     assert time.perf_counter() - start < 10.0  # refused, not started
 
 

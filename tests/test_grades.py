@@ -123,9 +123,15 @@ def test_a_strongly_unstable_controller_prints_no_nan_no_inf_and_no_warning(tmp_
     _no_nan_or_inf(out)
     assert "NaN" not in text and "Infinity" not in text
     assert json.loads(text)["verdict"] == "UNSTABLE DIVERGED"
-    code, out, err = _run(["design", path, "--robust"], capsys)
+    code, out, err = _run(["design", path, "--robust", "--quiet"], capsys)
     assert code == 0 and err == ""
     _no_nan_or_inf(out)
+    # without --quiet a progress line on stderr (not a terminal here: a line every 10 instants and
+    # at the 91st), the report unchanged on stdout
+    code, out_p, err = _run(["design", path, "--robust"], capsys)
+    lines = err.strip().splitlines()
+    assert code == 0 and out_p == out and lines[-1].startswith("robustness: 91/91 instants")
+    assert len(lines) == 10 and lines[0].startswith("robustness: 10/91 instants")
 
 
 def _statespace_twin(name: str, path: Path, digital_hz: float | None = None) -> Path:
@@ -350,7 +356,7 @@ def test_figures_say_what_the_report_says():
 def test_the_mpe_reaches_the_hard_mount_mode():
     # compare --mpe records at 800 Hz: the 1/3-octave bands to 315 Hz, the 198 Hz band (177-223 Hz)
     # holding the baseline's hard-mount mode and its largest level above 100 Hz
-    rows = lvctrl.compare([DESIGNS / "pid_32hz.toml"], seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False,
+    rows = lvctrl.compare([DESIGNS / "pid_32hz.toml"], n_seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False,
                           mpe=True, points_per_hold=2)
     base = rows[0].baseline_mpe
     bands = base.bands_hz

@@ -125,9 +125,9 @@ def test_no_import_circles_and_no_private_names_across_modules():
 
 
 #: the wings in the order they may import: each only those before it (or itself); the
-#: leaves (validation, outputs, blas, external, plotting) import none of the wings
-WING_ORDER = ["validation", "outputs", "blas", "external", "lazy", "plotting", "model", "flight", "design", "sim", "studies",
-              "designer_widget", "designer", "caches", "commands", "cli"]
+#: leaves (validation, outputs, blas, external, lazy, plotting) import none of the wings
+WING_ORDER = ["validation", "outputs", "blas", "external", "lazy", "plotting", "model", "flight", "design", "sim",
+              "studies", "designer_widget", "designer", "caches", "commands", "cli"]
 LEAVES = ("validation", "outputs", "blas", "external", "lazy", "plotting")
 
 

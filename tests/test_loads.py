@@ -175,7 +175,7 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     from lvctrl.studies.mpe import tolerance_limit
 
     span = (25.0, 40.0)
-    rows = compare([str(DESIGNS / "pid_32hz.toml")], seeds=3, span_s=span, workers=1, lateral=False, mpe=True)
+    rows = compare([str(DESIGNS / "pid_32hz.toml")], n_seeds=3, span_s=span, workers=1, lateral=False, mpe=True)
     lim = rows[0].mpe
     assert lim.flights == 3 and lim.label == "P95/50" and rows[0].baseline_mpe.design == "baseline"
     levels, rms = [], []
@@ -194,8 +194,8 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     capsys.readouterr()
     assert main(["compare", str(DESIGNS / "pid_32hz.toml"), "--mpe-csv", str(out)]) == 2
     assert "--mpe-csv, --mpe-plot: given without --mpe" in capsys.readouterr().err
-    with pytest.raises(ValueError, match=r"--seeds: got 1; allowed: at least 2 with --mpe"):
-        compare([str(DESIGNS / "pid_32hz.toml")], seeds=1, span_s=span, workers=1, lateral=False, mpe=True)
+    with pytest.raises(ValueError, match=r"n_seeds: got 1; allowed: at least 2 with mpe"):
+        compare([str(DESIGNS / "pid_32hz.toml")], n_seeds=1, span_s=span, workers=1, lateral=False, mpe=True)
 
 
 @pytest.mark.slow
@@ -272,7 +272,7 @@ def test_studies_take_the_continuous_rms_too():
     from lvctrl.studies.compare import compare
 
     span = (25.0, 30.0)
-    rows = compare([str(DESIGNS / "passive_30hz.toml")], seeds=2, span_s=span, workers=1, lateral=False,
+    rows = compare([str(DESIGNS / "passive_30hz.toml")], n_seeds=2, span_s=span, workers=1, lateral=False,
                    points_per_hold=8)
     each = [lvctrl.verify(str(DESIGNS / "passive_30hz.toml"), span_s=span, seed=s, lateral=False, points_per_hold=8)
             for s in range(2)]
@@ -292,7 +292,7 @@ def test_compare_srs_is_each_seeds_verify_srs(capsys):
     from lvctrl.studies.compare import compare
 
     span, window = (78.0, 84.0), (80.0, 83.0)
-    rows = compare([str(DESIGNS / "pid_32hz.toml")], seeds=2, span_s=span, workers=1, lateral=False,
+    rows = compare([str(DESIGNS / "pid_32hz.toml")], n_seeds=2, span_s=span, workers=1, lateral=False,
                    srs_window=window)
     each = [lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=span, seed=s, lateral=False, srs_window=window).srs()
             for s in range(2)]
@@ -318,7 +318,7 @@ def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
     # frequency the samples' are higher: what lies above 200 Hz folds back onto them
     from lvctrl.studies.compare import compare
 
-    kw = dict(seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False, mpe=True)
+    kw = dict(n_seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False, mpe=True)
     fine = compare([str(DESIGNS / "passive_30hz.toml")], points_per_hold=8, **kw)[0].mpe
     mid = compare([str(DESIGNS / "passive_30hz.toml")], **kw)[0].mpe
     # the mid-hold samples' bands stop at the 160 Hz band (its upper edge below 200 Hz); the

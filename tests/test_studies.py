@@ -29,8 +29,8 @@ def test_statistic_is_the_student_t_interval():
 def test_compare_pairs_runs_on_the_same_noise_and_parallel_equals_serial():
     span = (24.0, 27.0)
     paths = [p for p in DESIGNS if Path(p).stem in ("passive_30hz", "pid_32hz")]
-    serial = compare(paths, seeds=2, span_s=span, workers=1)
-    parallel = compare(paths, seeds=2, span_s=span, workers=2)
+    serial = compare(paths, n_seeds=2, span_s=span, workers=1)
+    parallel = compare(paths, n_seeds=2, span_s=span, workers=2)
     assert serial == parallel
     # the seed-0 payload RMS and its change against the baseline are those of verify()
     r0 = verify(paths[0], span_s=span, seed=0)
@@ -63,8 +63,8 @@ def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
 def test_compare_bad_input(tmp_path, capsys):
     assert main(["compare", str(tmp_path / "*.toml")]) == 2
     assert "which matches no design file" in capsys.readouterr().err
-    with pytest.raises(ValueError, match="seeds: got 0; allowed: an integer >= 1"):
-        compare(DESIGNS[:1], seeds=0)
+    with pytest.raises(ValueError, match="n_seeds: got 0; allowed: an integer >= 1"):
+        compare(DESIGNS[:1], n_seeds=0)
     with pytest.raises(ValueError, match="designs: got none; allowed: one or more design files"):
         compare([])
 
@@ -74,11 +74,11 @@ def test_dask_local_cluster_gives_the_serial_results():
     distributed = pytest.importorskip("dask.distributed")
     span = (24.0, 26.0)
     paths = [p for p in DESIGNS if Path(p).stem == "passive_30hz"]
-    serial = compare(paths, seeds=2, span_s=span, workers=1)
+    serial = compare(paths, n_seeds=2, span_s=span, workers=1)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        on_cluster = compare(paths, seeds=2, span_s=span, scheduler=client)
+        on_cluster = compare(paths, n_seeds=2, span_s=span, scheduler=client)
     assert on_cluster == serial
 
 
@@ -86,7 +86,7 @@ def test_dask_local_cluster_gives_the_serial_results():
 def test_unreachable_scheduler():
     pytest.importorskip("dask.distributed")
     with pytest.raises(ValueError, match=r"--scheduler 'tcp://127.0.0.1:9': cannot reach the Dask"):
-        compare(DESIGNS[:1], seeds=1, span_s=(25.0, 25.5), scheduler="tcp://127.0.0.1:9")
+        compare(DESIGNS[:1], n_seeds=1, span_s=(25.0, 25.5), scheduler="tcp://127.0.0.1:9")
 
 
 def test_sweeps_tables_and_figures(tmp_path):
@@ -134,7 +134,7 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
 def test_reproduce_writes_every_claim(tmp_path):
     from lvctrl.studies.reproduce import reproduce
 
-    path = reproduce(tmp_path, seeds=1, hybrid_seeds=1, workers=2, span_s=(24.0, 27.0),
+    path = reproduce(tmp_path, n_seeds=1, n_hybrid_seeds=1, workers=2, span_s=(24.0, 27.0),
                      freqs_hz=[28.0, 32.0], ode45_window_s=(24.0, 25.0))
     text = path.read_text()
     for claim in ("best passive isolator frequency", "-87.5 %", "-83.7 %", "-9.8 %",
@@ -164,7 +164,7 @@ def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys)
     from lvctrl.studies.sweeps import passive_design, sweep_lateral
 
     # the span holds the max-q gust (51 s), which a soft ring answers with a large rocking
-    res = sweep_lateral([12.0, 30.0], seeds=1, span_s=(49.0, 53.0), workers=1)
+    res = sweep_lateral([12.0, 30.0], n_seeds=1, span_s=(49.0, 53.0), workers=1)
     rock = res.column("rocking_min_hz")
     # the floor check is the frozen modes' own, independently recomputed here
     for f, r in zip((12.0, 30.0), rock):
@@ -209,7 +209,7 @@ def _studies(best_change_pct, mask_best_pct):
         lateral=lat, lateral_points={(r, f): (0.44 if r == "ring" else 0.04) * f
                                      for r in ("ring", "thesis") for f in (13.2, 25.0, 40.0, 200.0)},
         crossover=np.array([62.0, 64.0]), line7=0.8, line13=200.0, line7_ode45=0.7,
-        ode45_window_s=(30.0, 50.0), seeds=1, hybrid_seeds=1, span_s=(0.0, 90.0), elapsed_s=1.0,
+        ode45_window_s=(30.0, 50.0), n_seeds=1, n_hybrid_seeds=1, span_s=(0.0, 90.0), elapsed_s=1.0,
         gnc_floor_hz=6.0)
 
 
@@ -255,14 +255,14 @@ def test_a_run_metric_added_in_one_place_appears_everywhere(tmp_path):
         assert r.sub_peak_g == pytest.approx(np.max(np.abs(r.accel_g["sub"])), rel=1e-12)
         assert r.summary()["sub_peak_g"] == r.sub_peak_g
         assert f"sub peak g {r.sub_peak_g:.3f}" in r.report()
-        rows = compare([design], seeds=2, span_s=(20.0, 22.0), workers=1, lateral=False)
+        rows = compare([design], n_seeds=2, span_s=(20.0, 22.0), workers=1, lateral=False)
         assert rows[0].stats["sub_peak_g"].mean == pytest.approx(np.mean([x.sub_peak_g for x in runs]), rel=1e-12)
         write_csv(rows, tmp_path / "c.csv")
         with open(tmp_path / "c.csv") as fh:
             head = next(csv.reader(fh))
         assert "sub_peak_g" in head and "sub_peak_g_ci95" in head
         assert "sub peak g" in format_table(rows)
-        sweep = sweep_passive([30.0], (0.01,), seeds=1, span_s=(20.0, 22.0), workers=1)
+        sweep = sweep_passive([30.0], (0.01,), n_seeds=1, span_s=(20.0, 22.0), workers=1)
         assert sweep.rows[0]["sub_peak_g"] > 0 and "sub_peak_g" in sweep.table()
     finally:
         RUN_METRICS.remove(m)

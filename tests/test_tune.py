@@ -130,7 +130,7 @@ def test_an_interrupted_search_resumes_from_its_checkpoint(tmp_path):
 
 # -- on the flight --------------------------------------------------------------------------
 def test_a_tune_on_the_flight_grades_as_verify_and_never_loses_to_its_start(tmp_path):
-    res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", seeds=2, held_out=0, budget=10,
+    res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", n_seeds=2, held_out=0, budget=10,
                constraints={"actuator_rms_n": 1300.0})
     assert res.feasible and len(res.history) == 10
     # the limit is hard: every candidate over it (P95/50 actuator RMS) is infeasible, and some were
@@ -159,7 +159,7 @@ def test_a_users_own_controller_is_tuned_through_its_function():
     def controller(g):
         return control.ss(k.A, k.B, -g * k.C, -g * k.D, inputs=k.input_labels, outputs=k.output_labels)
 
-    res = tune(design, {"g": (0.5, 2.0, 1.0)}, controller=controller, seeds=2, held_out=0, budget=5)
+    res = tune(design, {"g": (0.5, 2.0, 1.0)}, controller=controller, n_seeds=2, held_out=0, budget=5)
     ref = verify(design, seeds=[0, 1], lateral=False)
     assert res.start_candidate.stats["payload_rms_g_mean"] == pytest.approx(
         np.mean([r.payload_rms_g for r in ref]), rel=1e-9)
@@ -184,7 +184,7 @@ def test_a_constraint_no_candidate_meets_is_reported_not_hidden(tmp_path, capsys
     ({"free": "kp", "objective": "payload_max"}, r"objective: 'payload_max'; allowed: <metric>_mean or"),
     ({"free": "kp", "constraints": {"speed": 3.0}}, r"constraints: 'speed' is not a run metric"),
     ({"free": "kp", "budget": 0}, r"budget: got 0; allowed: an integer >= 5"),
-    ({"free": "kp", "seeds": 1}, r"seeds: got 1; allowed: an integer >= 2"),
+    ({"free": "kp", "n_seeds": 1}, r"n_seeds: got 1; allowed: an integer >= 2"),
     ({"free": "kp", "held_out": 1}, r"held_out: got 1; allowed: 0 \(none\) or at least 2"),
     ({"free": {"g": None}, "controller": lambda g: g}, r"free 'g': a user controller's parameter needs bounds"),
     ({"free": {"g": (0.5, 2.0)}, "controller": lambda g: g, "workers": 2},
@@ -288,7 +288,7 @@ def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
     from lvctrl.studies.space import ShockBand
 
     band = ShockBand((80.0, 83.0), (10.0, 100.0))
-    res = tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", seeds=2,
+    res = tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", n_seeds=2,
                held_out=0, budget=5, srs_window_s=band.window_s, srs_band_hz=band.band_hz)
     peaks = []
     for r in verify(DESIGNS / "passive_30hz.toml", seeds=[0, 1], lateral=False, srs_window=band.window_s):
@@ -313,7 +313,7 @@ def test_a_bad_shock_band_is_one_clear_error(kwargs, message):
 def test_a_tune_on_a_dask_cluster_is_the_serial_tune():
     # the same seeded search asks for the same candidates wherever they are flown
     distributed = pytest.importorskip("dask.distributed")
-    kw = {"seeds": 2, "held_out": 0, "budget": 5, "span_s": (20.0, 30.0)}
+    kw = {"n_seeds": 2, "held_out": 0, "budget": 5, "span_s": (20.0, 30.0)}
     serial = tune(DESIGNS / "pid_32hz.toml", "kp", **kw)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:

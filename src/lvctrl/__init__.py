@@ -7,6 +7,11 @@ plants for controller design, and verification on the full flight.
 The public names below are loaded on first use (PEP 562), so ``import lvctrl`` and
 the ``lvctrl`` command start quickly and import python-control, scipy.signal and
 matplotlib only when a call needs them.
+
+>>> import lvctrl
+>>> d = lvctrl.controllers.shipped_design("pid_32hz")
+>>> d.controller_type, d.isolator.freq_hz
+('pid', 32.0)
 """
 
 from importlib.metadata import PackageNotFoundError

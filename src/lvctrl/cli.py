@@ -178,6 +178,7 @@ def _parser_design(sub) -> None:
     p.add_argument("--schedule-mode", default="interpolate", choices=("interpolate", "hold"),
                    help="fly the schedule interpolated between its points (default) or held")
     p.add_argument("--out", default=None, help="the scheduled design file to write (TOML)")
+    p.add_argument("--quiet", action="store_true", help="no progress line (--schedule, --robust)")
     _add_vehicle(p)
     p.set_defaults(func=cmd_design)
 
@@ -400,7 +401,7 @@ def _main(argv) -> int:
         print(f"{where}: error: {err}", file=sys.stderr)
         return 2
     except (ValueError, FileNotFoundError, OverflowError, FloatingPointError, MemoryError) as err:
-        print(f"{where}: error: {err or type(err).__name__}", file=sys.stderr)
+        print(f"{where}: error: {_as_option(str(err)) or type(err).__name__}", file=sys.stderr)
         return 2
     except WriteError as err:
         name = f" {err.filename!r}" if getattr(err, "filename", None) else ""
@@ -439,6 +440,17 @@ def _quiet_stdout() -> None:
         os.dup2(devnull, sys.stdout.fileno())
     except (OSError, ValueError):
         pass
+
+
+#: library parameters that are a command's options under another name: an error the library
+#: raises names its parameter (``n_seeds: got 0``), the command's user reads the option
+OPTION_OF = {"n_seeds": "--seeds", "held_out": "--held-out"}
+
+
+def _as_option(message: str) -> str:
+    """``message`` with a leading library parameter named as the command's option."""
+    name, sep, rest = message.partition(": ")
+    return f"{OPTION_OF[name]}: {rest}" if sep and name in OPTION_OF else message
 
 
 def run() -> int:

@@ -78,7 +78,8 @@ def write_outputs(*outputs) -> None:
 def cmd_flight(args) -> int:
     import numpy as np
 
-    from .flight.ascent import fly, write_flight_csv
+    from .flight.ascent import fly
+    from .flight.export import write_flight_csv
     from .flight.orbit import final_orbit, search_orbit
     from .model.vehicle import load_vehicle
 
@@ -132,7 +133,7 @@ def cmd_design(args) -> int:
             analysis.check_schedule_times(times, veh)
         except ValueError as err:
             raise ValueError(f"--schedule: {str(err).removeprefix('times_s: ')}") from None
-        d = analysis.schedule_design(d, times, mode=args.schedule_mode, vehicle=veh)
+        d = analysis.schedule_design(d, times, mode=args.schedule_mode, vehicle=veh, progress=not args.quiet)
         save_design(d, args.out, vehicle=veh)
         print(f"# wrote {args.out}: {d.name}, {len(d.schedule)} points {d.schedule[0].t_s:g}-"
               f"{d.schedule[-1].t_s:g} s ({d.schedule_mode})")
@@ -156,7 +157,7 @@ def cmd_design(args) -> int:
             plot_nyquist(loop, args.nyquist, title=f"{d.name}: Nyquist of L at {d.design_time_s:g} s")
             print(f"# wrote {args.nyquist}")
     if args.robust:
-        print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh), vehicle=veh))
+        print(analysis.robustness_report(d, analysis.robustness(d, vehicle=veh, progress=not args.quiet), vehicle=veh))
     return 0
 
 
@@ -246,7 +247,7 @@ def cmd_compare(args) -> int:
     from .sim.engine import check_points_per_hold
 
     points = check_points_per_hold(points_option(args, FIGURE_POINTS_PER_HOLD if args.mpe else 1), "--points-per-hold")
-    rows = compare(paths, seeds=args.seeds, span_s=parse_span(args.span), workers=args.workers,
+    rows = compare(paths, n_seeds=args.seeds, span_s=parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
                    vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=points,
                    srs_window=None if args.srs is None else parse_span(args.srs, "--srs"), srs_q=args.srs_q)
@@ -294,7 +295,7 @@ def cmd_sweep(args) -> int:
     )
     from .validation import check_damping_ratio
 
-    common = {"seeds": args.seeds, "span_s": parse_span(args.span), "workers": args.workers,
+    common = {"n_seeds": args.seeds, "span_s": parse_span(args.span), "workers": args.workers,
               "scheduler": args.scheduler, "progress": not args.quiet,
               "vehicle": load_vehicle(args.vehicle)}
     freqs = frequency_grid(args.from_hz, args.to_hz, args.step_hz)
@@ -308,7 +309,7 @@ def cmd_sweep(args) -> int:
     elif args.kind == "hybrid":
         result = sweep_hybrid(args.controller, freqs, **common)
     elif args.kind == "crossover":
-        result = sweep_crossover(freqs, seeds=args.seeds, span_s=common["span_s"],
+        result = sweep_crossover(freqs, n_seeds=args.seeds, span_s=common["span_s"],
                                  vehicle=common["vehicle"])
     elif args.kind == "lateral":
         try:
@@ -388,7 +389,7 @@ def cmd_tune(args) -> int:
             limits[name] = (value if name.startswith("min_") else check_positive(option, value)) * scale
     vehicles = [load_vehicle(v) for v in args.vehicle] if args.vehicle else None
     result = tune(args.design, free_arg(args.free), objective=args.objective, constraints=limits,
-                  seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
+                  n_seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
                   vehicles=vehicles, span_s=parse_span(args.span), checkpoint=args.checkpoint,
                   payload_masses_kg=masses_arg(args.payload_mass), srs_window_s=parse_span(args.srs, "--srs"),
                   srs_band_hz=parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"),
@@ -411,7 +412,7 @@ def cmd_reproduce(args) -> int:
     from .studies.reproduce import reproduce
 
     points = check_points_per_hold(points_option(args, 1), "--points-per-hold")
-    path = reproduce(args.out, seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
+    path = reproduce(args.out, n_seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
                      progress=not args.quiet, vehicle=load_vehicle(args.vehicle),
                      points_per_hold=points)
     print(f"# wrote {path} and its figures")
@@ -512,7 +513,7 @@ def cmd_specs(args) -> int:
     veh = load_vehicle(args.vehicle)
     design = load_design(args.design, veh)
     window = parse_span(args.srs, "--srs")
-    s = specs(design, seeds=args.seeds, span_s=parse_span(args.span, "--span"), srs_window=window,
+    s = specs(design, n_seeds=args.seeds, span_s=parse_span(args.span, "--span"), srs_window=window,
               srs_q=args.srs_q, shock_margin_db=args.shock_margin_db, c2=args.c2, rolloff_n=args.rolloff_n,
               workers=args.workers, scheduler=args.scheduler, vehicle=veh, progress=not args.quiet)
     print("\n".join(s.report()))

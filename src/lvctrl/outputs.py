@@ -28,7 +28,7 @@ import tempfile
 from pathlib import Path
 
 __all__ = ["atomic_open", "atomic_path", "check_output_file", "check_output_dir", "OutputError", "WriteError",
-           "number", "finite_or_none"]
+           "number", "finite_or_none", "Progress"]
 
 
 def number(value, fmt: str = "g", missing: str = "n/a") -> str:
@@ -182,3 +182,33 @@ def _check_dir(target: Path, option: str, given: Path) -> None:
         raise OutputError(f"{option}: got {str(given)!r}, under {str(ancestor)!r}, which is a "
                           "file; allowed: a directory that exists or can be created")
     _writable_dir(ancestor, option, given)
+
+
+class Progress:
+    """A progress line on stderr for a job of ``total`` steps, ``label: i/total what, t s``:
+    rewritten in place on a terminal, else (a log) a line at every tenth of the job and at its
+    end; nothing when not ``on``.
+
+    >>> p = Progress("schedule", 3, "instants", on=False)
+    >>> p.step(), p.done
+    (1, 1)
+    """
+
+    def __init__(self, label: str, total: int, what: str = "", *, on: bool = True):
+        import time
+
+        self.label, self.total, self.what, self.on = label, int(total), what, bool(on)
+        self.done, self._t0, self._clock = 0, time.perf_counter(), time.perf_counter
+
+    def step(self, note: str = "") -> int:
+        """One more step done (``note`` said after it); the steps done."""
+        import sys
+
+        self.done += 1
+        tty = sys.stderr.isatty()
+        if self.on and (tty or self.done == self.total or self.done % max(1, -(-self.total // 10)) == 0):
+            end = "\r" if tty and self.done < self.total else "\n"
+            extra = f", {note}" if note else ""
+            print(f"{self.label}: {self.done}/{self.total} {self.what}{extra}, {self._clock() - self._t0:.1f} s",
+                  file=sys.stderr, end=end, flush=True)
+        return self.done

@@ -6,6 +6,13 @@ Imports the flight and model wings.
 Its vocabulary (``from lvctrl.design import Design, load_design``): the design file's
 parts, loading and saving, the controllers on python-control, frozen-time analysis and the
 controller as C code.
+
+>>> from lvctrl.design import build_controller, shipped_design, stability_margins
+>>> d = shipped_design("pid_32hz")
+>>> build_controller(d).input_labels
+['a_payload_m_s2']
+>>> round(stability_margins(d)["phase_margin_deg"], 1)
+76.2
 """
 
 from ..lazy import lazy_names

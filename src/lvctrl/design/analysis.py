@@ -15,7 +15,7 @@ from scipy.optimize import minimize
 from ..blas import one_blas_thread
 from ..model.modes import modes
 from ..model.vehicle import resolve_vehicle
-from ..outputs import number
+from ..outputs import Progress, number
 from .controllers import build_controller, design_plant, ppf_normalised_gain, resolve_design
 from .files import Design
 
@@ -162,7 +162,7 @@ class RobustnessRow:
 @one_blas_thread
 def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
                min_phase_margin_deg: float = 30.0, vehicle=None, controller=None,
-               lateral_controller=None, feedback: str = "negative") -> list[RobustnessRow]:
+               lateral_controller=None, feedback: str = "negative", progress: bool = False) -> list[RobustnessRow]:
     """Stability, damping of each mode and margins of the controller over the flight.
 
     The controller is designed at the design instant and kept (a gain schedule: its
@@ -191,6 +191,8 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
         Used instead of the design's axial and lateral controllers.
     feedback : {"negative", "positive"}
         How ``controller`` and ``lateral_controller`` were designed.
+    progress : bool
+        A progress line on stderr, instant by instant.
 
     Returns
     -------
@@ -208,7 +210,9 @@ def robustness(design: Design, times=None, *, min_gain_margin_db: float = 6.0,
     lat_ctrl = (build_controller(design, axis="lateral", vehicle=vehicle) if lateral_controller is None
                 else given(lateral_controller))
     rows = []
+    bar = Progress("robustness", len(times), "instants", on=progress)
     for t in times:
+        bar.step()
         if controller is None and design.schedule:  # a gain schedule: its controller at t
             ctrl = build_controller(design, vehicle=vehicle, t_s=t)
         poles = closed_loop_poles(design, t, controller=ctrl, vehicle=vehicle)
@@ -392,7 +396,7 @@ def check_schedule_times(times_s, vehicle) -> np.ndarray:
 
 
 def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehicle=None,
-                    name: str | None = None) -> Design:
+                    name: str | None = None, progress: bool = False) -> Design:
     """``design`` redesigned at each of ``times_s``: a gain schedule
     (:mod:`lvctrl.design.schedule`) of its controller over the flight.
 
@@ -420,6 +424,8 @@ def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehic
         The vehicle the controllers are designed on (default the thesis vehicle).
     name : str, optional
         The new design's name (default ``<name>_scheduled``).
+    progress : bool
+        A progress line on stderr as a PID is re-tuned instant by instant (seconds each).
 
     Returns
     -------
@@ -454,12 +460,14 @@ def schedule_design(design: Design, times_s, *, mode: str = "interpolate", vehic
         points = [SchedulePoint(float(t), design.controller) for t in times]
     elif kind == "pid":
         points, failed = [], []
+        bar = Progress("schedule", times.size, "instants re-tuned", on=progress)
         for t in times:
             try:
                 points.append(SchedulePoint(float(t), tune_pid(dataclasses.replace(design, design_time_s=float(t)),
                                                                vehicle=veh)[0]))
             except TuneError as err:
                 failed.append(str(err))
+            bar.step(f"{t:g} s")
         if failed:
             raise TuneError(f"schedule: the PID could not be re-tuned at {len(failed)} of {times.size} instants, "
                             "nothing written (" + "; ".join(failed) + ")")

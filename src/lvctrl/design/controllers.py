@@ -27,6 +27,9 @@ runs the design-file checks that need the frozen plant (:func:`check_design`,
   with the process noise is solved exactly (``lvctrl.design.registry.kalman_gain``;
   python-control 0.10's ``lqe`` raises on it, and lvctrl had folded it into the sensor
   noise, a conservative filter).
+
+>>> shipped_design("lqg_32hz").controller_type
+'lqg'
 """
 
 from __future__ import annotations

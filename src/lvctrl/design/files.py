@@ -65,6 +65,9 @@ N per m for ``stroke`` / ``payload_position``):
 * ``lqr`` / ``lqg``: weights ``w_payload_accel`` (1/(m/s^2)^2), ``w_sub_accel``,
   ``w_stroke`` (1/m^2), ``w_force`` (1/N^2); ``lqg`` adds the Kalman filter's
   ``motor_noise_psd``, ``aero_noise_psd`` (N^2/Hz) and ``sensor_noise_psd``.
+
+>>> [f for f in Design.__dataclass_fields__][:6]
+['name', 'description', 'design_time_s', 'isolator', 'sensor', 'actuator']
 """
 
 from __future__ import annotations

@@ -8,6 +8,11 @@ The RMS here is the frequency-domain one of the frozen closed loop,
 with the environment's force PSDs at the instant (:func:`~lvctrl.flight.environment.force_psd`)
 and the resonant-burn line of amplitude A; it is what the time-domain RMS of a
 long stationary record at that instant would converge to.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> m = stability_margins(shipped_design("pid_32hz"))
+>>> round(m["phase_margin_deg"], 1), m["gain_margin_db"]  # no phase crossover: no gain margin
+(76.2, inf)
 """
 
 from __future__ import annotations

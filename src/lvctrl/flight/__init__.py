@@ -4,6 +4,10 @@ Imports the model wing and :mod:`lvctrl.validation`.
 
 Its vocabulary (``from lvctrl.flight import fly``): the ascent, its events, the vibration
 environment and the orbit reached.
+
+>>> from lvctrl.flight import fly
+>>> [(e.name, round(e.t_s, 1)) for e in fly(t_end=90.0).events()][:3]
+[('lift-off', 0.0), ('Mach 1', 26.8), ('max-q', 51.0)]
 """
 
 from ..lazy import lazy_names
@@ -13,7 +17,7 @@ _NAMES = {
     "fly": ("ascent", "fly"),
     "Flight": ("ascent", "Flight"),
     "FlightEvent": ("ascent", "FlightEvent"),
-    "write_flight_csv": ("ascent", "write_flight_csv"),
+    "write_flight_csv": ("export", "write_flight_csv"),
     "atmosphere": ("ascent", "atmosphere"),
     "VibrationEnvironment": ("environment", "VibrationEnvironment"),
     "shaping_filter_zoh": ("environment", "shaping_filter_zoh"),

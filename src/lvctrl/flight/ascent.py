@@ -54,6 +54,10 @@ the user's cache (``$LVCTRL_CACHE_DIR``, else ``$XDG_CACHE_HOME/lvctrl`` or
 tolerances, the flight and mass-property code and the numpy and scipy versions: the
 next process reads the same arrays instead of integrating (and importing
 ``scipy.integrate``), so a cached flight is the computed one to the last bit.
+
+>>> f = fly(t_end=90.0)
+>>> [(e.name, round(e.t_s, 1)) for e in f.events()][3]
+('stage1 burn-out + separation', 81.5)
 """
 
 from __future__ import annotations
@@ -70,10 +74,10 @@ import numpy as np
 
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
-from ..outputs import atomic_open, atomic_path
+from ..outputs import atomic_path
 from ..validation import check_positive
 
-__all__ = ["Flight", "FlightEvent", "fly", "write_flight_csv", "loads_from_state", "atmosphere", "thrust_n",
+__all__ = ["Flight", "FlightEvent", "fly", "loads_from_state", "atmosphere", "thrust_n",
            "pitch_rad", "breakpoints"]
 
 
@@ -573,37 +577,3 @@ def _write_cached(key: str | None, flight: Flight) -> None:
             np.savez(tmp, **arrays)
     except OSError:
         pass
-
-
-FLIGHT_CSV_COLUMNS = (
-    "t_s", "altitude_m", "speed_m_s", "mach", "q_pa", "axial_g", "mass_kg", "thrust_n",
-    "drag_n", "range_m", "flight_path_deg", "density_kg_m3", "aero_scale",
-)
-
-
-def write_flight_csv(flight: Flight, t, path) -> None:
-    """Write the flight's quantities at times ``t`` (s) as CSV, columns ``FLIGHT_CSV_COLUMNS``.
-
-    Parameters
-    ----------
-    flight : Flight
-        A flown ascent (:func:`fly`).
-    t : array_like of float
-        The times, s, inside the flight.
-    path : str or path
-        The CSV file (written to a temporary file and renamed into place).
-    """
-    import csv
-
-    t = np.asarray(t, dtype=float)
-    cols = [
-        t, flight.altitude_m(t), flight.speed_m_s(t), flight.mach(t),
-        flight.dynamic_pressure_pa(t), flight.axial_g(t), flight.mass_kg(t), flight.thrust_n(t),
-        flight.drag_n(t), flight.range_m(t), np.degrees(flight.flight_path_rad(t)),
-        flight.density_kg_m3(t), flight.aero_scale(t),
-    ]
-    with atomic_open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(FLIGHT_CSV_COLUMNS)
-        for row in np.column_stack(cols):
-            w.writerow([f"{v:.9g}" for v in row])

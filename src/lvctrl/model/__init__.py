@@ -6,6 +6,13 @@ Imports only :mod:`lvctrl.validation` below it.
 Its vocabulary (``from lvctrl.model import plant_at``): the vehicle, frozen plants, chains,
 mass properties and a payload from its own matrices; the tracked modes are
 :func:`lvctrl.modes <lvctrl.model.modes.modes>`.
+
+>>> from lvctrl.model import component_masses, plant_at
+>>> component_masses(0.0).as_array().round().tolist()  # Lower, Upper, Inert, Payload, Sub, kg
+[26908.0, 26112.0, 18580.0, 1779.0, 1.0]
+>>> p = plant_at(27.0, isolator_hz=30.0)
+>>> p.nstates, p.ninputs, p.noutputs
+(8, 5, 23)
 """
 
 from ..lazy import lazy_names

@@ -23,6 +23,13 @@ its own springs) and ``ModeHistory.continuity`` (the mass-weighted modal
 assurance criterion between a mode's shapes at neighbouring instants,
 :math:`\mathrm{MAC}_{ab} = |\phi_a^H M \phi_b|^2 / (\phi_a^H M \phi_a\,\phi_b^H M \phi_b)`)
 show where that happens: purity near 0.5 and continuity well below 1.
+
+>>> import numpy as np
+>>> h = modes([0.0, 50.0], isolator_hz=30.0)
+>>> h.labels
+('lv1', 'lv2', 'isolator', 'sub')
+>>> np.round(h.freq_hz, 1).tolist()  # Hz, at 0 and 50 s
+[[12.5, 28.7, 31.7, 50.0], [14.6, 43.5, 31.6, 50.0]]
 """
 
 from __future__ import annotations

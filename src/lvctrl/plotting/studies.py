@@ -75,7 +75,7 @@ def plot_sweep(result, path: str | Path | None = None):
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8, loc="upper left")
         ax2.legend(fontsize=8, loc="upper right")
-        fig.suptitle(f"lateral sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
+        fig.suptitle(f"lateral sweep, {result.n_seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
         fig.tight_layout()
         return finish(fig, path)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
@@ -106,7 +106,7 @@ def plot_sweep(result, path: str | Path | None = None):
         ax.grid(alpha=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=8)
-    fig.suptitle(f"{result.kind} sweep, {result.seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
+    fig.suptitle(f"{result.kind} sweep, {result.n_seeds} seed(s), {result.span_s[0]:g}-{result.span_s[1]:g} s")
     fig.tight_layout()
     return finish(fig, path)
 
@@ -226,7 +226,7 @@ def plot_comparison(rows, path: str | Path | None = None):
         ax.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
         ax.set_ylabel(label)
         ax.grid(axis="y", alpha=0.3)
-    seeds = rows[0].seeds if rows else 0
+    seeds = rows[0].n_seeds if rows else 0
     fig.suptitle(f"{len(rows)} designs over {seeds} noise seeds (mean and 95 % interval; red: not stable)")
     fig.tight_layout()
     return finish(fig, path)

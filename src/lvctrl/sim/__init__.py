@@ -7,6 +7,12 @@ Imports the design, flight and model wings.
 Its vocabulary (``from lvctrl.sim import simulate_many, RUN_METRICS``): the verifier's
 result, the baseline, the engine's entry points and the run metrics;
 :func:`lvctrl.verify <lvctrl.sim.verify.verify>` flies a design.
+
+>>> from lvctrl.sim import RUN_METRICS, baseline_design
+>>> baseline_design().isolator.freq_hz  # the hard mount, Hz
+200.0
+>>> [m.name for m in RUN_METRICS][:3]
+['payload_rms_g', 'sub_rms_g', 'peak_stroke_m']
 """
 
 from ..lazy import lazy_names

@@ -8,6 +8,11 @@ effect on the trajectory (cm/s, see :mod:`lvctrl.flight.environment`) is left
 out unless ``coupled=True``.  A span that starts after lift-off starts from the
 quasi-static deflection under the thrust and drag at its start; a span from 0
 starts at rest, as the thesis's Simulink integrators do (the ignition transient).
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> r = verify(shipped_design("passive_30hz"), span_s=(20.0, 21.0), lateral=False)
+>>> r.stable, round(r.payload_rms_g, 3)
+(True, 0.756)
 """
 
 from __future__ import annotations

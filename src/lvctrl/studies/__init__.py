@@ -8,6 +8,10 @@ Its vocabulary (``from lvctrl.studies import sweep_passive``): the comparison's 
 table, the sweeps, the runs they are made of, the tuner's result and the specifications;
 :func:`lvctrl.compare <lvctrl.studies.compare.compare>`, :func:`lvctrl.tune <lvctrl.studies.tune.tune>` and
 :func:`lvctrl.specs <lvctrl.studies.specs.specs>` are the entry points.
+
+>>> from lvctrl.studies import passive_design
+>>> passive_design(30.0, 0.05).name
+'passive_30hz_z0.05'
 """
 
 from ..lazy import lazy_names

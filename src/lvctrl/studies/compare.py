@@ -7,6 +7,11 @@ paired comparison on identical noise.  Each statistic is reported as the mean
 over the seeds with a 95 % confidence interval from Student's t
 (:class:`~lvctrl.studies.runs.Statistic`).  The columns are made from the one list
 of run metrics, :data:`lvctrl.sim.metrics.RUN_METRICS`.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> rows = compare([shipped_design("passive_30hz")], n_seeds=2, span_s=(20.0, 21.0), workers=1, lateral=False)
+>>> rows[0].design, rows[0].verdict
+('passive_30hz', 'stable')
 """
 
 from __future__ import annotations
@@ -74,7 +79,7 @@ class ComparisonRow:
     design: str
     controller: str
     isolator_hz: float
-    seeds: int
+    n_seeds: int
     stats: dict = field(repr=False)
     #: over the seeds (:func:`seed_verdict`): ``stable``, or each finding's code with how many
     #: seeds have it, e.g. ``UNSTABLE 4/4 from 81.5 s, SATURATED 1/4``
@@ -234,15 +239,15 @@ def _lateral_key(design: Design):
     return id(design) if design.lateral is not None else design.isolator
 
 
-def _check_extras(seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confidence: float, srs_window,
+def _check_extras(n_seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confidence: float, srs_window,
                   srs_q: float):
     """Check the MPE and SRS options before anything flies; the SRS window as floats (or None)."""
     if mpe:
         from .mpe import tolerance_factor
 
-        tolerance_factor(max(seeds, 2), mpe_p, mpe_confidence)
-        if seeds < 2:
-            raise ValueError(f"--seeds: got {seeds}; allowed: at least 2 with --mpe (a limit over flights)")
+        tolerance_factor(max(n_seeds, 2), mpe_p, mpe_confidence)
+        if n_seeds < 2:
+            raise ValueError(f"n_seeds: got {n_seeds}; allowed: at least 2 with mpe (a limit over flights)")
     if srs_window is None:
         return None
     from ..sim.results import check_window
@@ -254,18 +259,18 @@ def _check_extras(seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confiden
     return window
 
 
-def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
+def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
             vehicle=None, mpe: bool = False, mpe_p: float = 0.95,
             mpe_confidence: float = 0.5, points_per_hold: int = 1, srs_window=None,
             srs_q: float = 10.0) -> list[ComparisonRow]:
-    """The comparison table of ``designs`` over ``seeds`` noise realisations.
+    """The comparison table of ``designs`` over ``n_seeds`` noise realisations.
 
     Parameters
     ----------
     designs : sequence of Design or paths
-    seeds : int
-        Number of noise seeds (0 .. seeds-1), the same for every design.
+    n_seeds : int
+        Number of noise seeds (0 .. n_seeds-1), the same for every design.
     span_s : (float, float)
     workers : int, optional
         Processes; default every local core, 1 for serial.
@@ -310,20 +315,20 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
     if not designs:
         raise ValueError("designs: got none; allowed: one or more design files (designs/*.toml)")
     span = check_span(span_s, veh)
-    seeds = check_seeds(seeds, 1 + len({d.isolator for d in designs}) + len(designs), span)
+    n_seeds = check_seeds(n_seeds, 1 + len({d.isolator for d in designs}) + len(designs), span)
     base = baseline_design(veh)
     twins = {}
     for d in designs:
         twins.setdefault(d.isolator, passive_twin(d))
     runs = [base] + list(twins.values()) + designs
     lateral_of, flies_lateral = _lateral_plan(designs, base, lateral, mpe)
-    srs_window = _check_extras(seeds, span, mpe, mpe_p, mpe_confidence, srs_window, srs_q)
+    srs_window = _check_extras(n_seeds, span, mpe, mpe_p, mpe_confidence, srs_window, srs_q)
     points = check_points_per_hold(points_per_hold)
     # the design and the baseline keep their spectra (MPE, SRS); the passive twins do not
     kept = {id(base)} | {id(d) for d in designs}
     # each design's seeds fly together (one set of transitions), split over the workers
     tasks = [run for d in runs for run in batches(
-        d, seeds, span, veh, id(d) in flies_lateral, workers, mpe and id(d) in kept, points,
+        d, n_seeds, span, veh, id(d) in flies_lateral, workers, mpe and id(d) in kept, points,
         srs_window if id(d) in kept else None, srs_q)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
@@ -346,7 +351,7 @@ def compare(designs, *, seeds: int = 4, span_s=(0.0, 90.0), workers: int | None 
                      "floor": isolator_floor(d, span, veh)}
         verdict, unstable_from = seed_verdict(mine)
         rows.append(ComparisonRow(
-            design=d.name, controller=ctrl, isolator_hz=d.isolator.freq_hz, seeds=seeds,
+            design=d.name, controller=ctrl, isolator_hz=d.isolator.freq_hz, n_seeds=n_seeds,
             stats=_row_stats(mine, by[id(base)], twin, lateral),
             verdict=verdict, frozen_unstable_from_s=unstable_from,
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
@@ -400,7 +405,7 @@ def format_schedule_report(rows: list[ComparisonRow]) -> str:
 
 def _csv_values(r: ComparisonRow) -> dict:
     vals = {"design": r.design, "controller": r.controller, "isolator_hz": r.isolator_hz,
-            "seeds": r.seeds, "verdict": r.verdict,
+            "seeds": r.n_seeds, "verdict": r.verdict,
             "frozen_unstable_from_s": "" if r.frozen_unstable_from_s is None else r.frozen_unstable_from_s,
             "diverged_runs": r.diverged_runs}
     for name in _metric_columns("axial") + _metric_columns("lateral"):

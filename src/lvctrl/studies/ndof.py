@@ -80,31 +80,31 @@ class NDofStudy:
     mode_table: dict
     isolator_hz: float
     t_modes_s: float
-    seeds: int
+    n_seeds: int
     span_s: tuple
 
 
-def ndof_study(*, seeds: int = 4, span_s=(0.0, 90.0), isolator_hz: float = 30.0, workers=None,
+def ndof_study(*, n_seeds: int = 4, span_s=(0.0, 90.0), isolator_hz: float = 30.0, workers=None,
                scheduler=None, t_modes_s: float = 30.0) -> NDofStudy:
     """Fly the baseline, a passive ``isolator_hz`` isolator (1 % damping) and ``pid_32hz`` on
     each of :func:`ndof_variants` (axial: the rocking model is the five components' only)."""
     designs = [baseline_design(), passive_design(isolator_hz, 0.01), read_design(shipped_design_path("pid_32hz"))]
     rows, cross, table = {}, {}, {}
     for name, veh in ndof_variants().items():
-        rows[name] = compare(designs, seeds=seeds, span_s=span_s, vehicle=veh, lateral=False,
+        rows[name] = compare(designs, n_seeds=n_seeds, span_s=span_s, vehicle=veh, lateral=False,
                              workers=workers, scheduler=scheduler)
         hist = modes(np.arange(0.0, min(span_s[1], veh.end_s - 1.0), 0.5), isolator_hz=isolator_hz, vehicle=veh)
         cross[name] = [c for c in hist.crossings() if c.target in ("sub_component", "resonant_burn")]
         at = modes([t_modes_s], isolator_hz=isolator_hz, vehicle=veh)
         table[name] = dict(zip(at.labels, at.freq_hz[0]))
     return NDofStudy(rows=rows, crossings=cross, mode_table=table, isolator_hz=isolator_hz,
-                     t_modes_s=t_modes_s, seeds=seeds, span_s=tuple(span_s))
+                     t_modes_s=t_modes_s, n_seeds=n_seeds, span_s=tuple(span_s))
 
 
 def render_ndof(s: NDofStudy) -> list[str]:
     """The report's section (Markdown lines)."""
     lines = ["", "## More degrees of freedom (the thesis's first recommendation)", "",
-             f"`lvctrl.studies.ndof`: {s.seeds} seeds, {s.span_s[0]:g}-{s.span_s[1]:g} s, axial; the "
+             f"`lvctrl.studies.ndof`: {s.n_seeds} seeds, {s.span_s[0]:g}-{s.span_s[1]:g} s, axial; the "
              "shipped N-DoF example (`--vehicle ndof`: the Inert in three masses with the fairing in "
              "parallel, a Craig-Bampton payload with a 38 Hz deck and the 50 Hz sub-component) beside "
              "the thesis's five masses and each half of the change alone. RMS means over the seeds "

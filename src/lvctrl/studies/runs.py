@@ -113,20 +113,20 @@ MAX_SEEDS = 100_000
 FLIGHT_CORE_S = 0.037
 
 
-def check_seeds(seeds, flights_per_seed: int = 1, span_s=(0.0, 90.0)) -> int:
+def check_seeds(n_seeds, flights_per_seed: int = 1, span_s=(0.0, 90.0)) -> int:
     """The number of seeds as an int from 1 to ``MAX_SEEDS``, or a ``ValueError`` naming
-    ``seeds`` (with more, what the study would cost: ``flights_per_seed`` flights of ``span_s``
+    ``n_seeds`` (with more, what the study would cost: ``flights_per_seed`` flights of ``span_s``
     per seed at ``FLIGHT_CORE_S`` a core)."""
     try:
-        n = int(seeds)
+        n = int(n_seeds)
     except (TypeError, ValueError, OverflowError):
         n = 0
-    if n < 1 or n != seeds:
-        raise ValueError(f"seeds: got {seeds!r}; allowed: an integer >= 1")
+    if n < 1 or n != n_seeds:
+        raise ValueError(f"n_seeds: got {n_seeds!r}; allowed: an integer >= 1")
     if n > MAX_SEEDS:
         span = float(span_s[1]) - float(span_s[0])
         cost = n * flights_per_seed * FLIGHT_CORE_S * span / 90.0 / (os.cpu_count() or 1)
-        raise ValueError(f"seeds: got {n}: {n * flights_per_seed:.3g} flights, about {cost / 86400:.3g} days on "
+        raise ValueError(f"n_seeds: got {n}: {n * flights_per_seed:.3g} flights, about {cost / 86400:.3g} days on "
                          f"this machine's {os.cpu_count() or 1} cores; allowed: at most {MAX_SEEDS}")
     return n
 
@@ -337,6 +337,7 @@ def parallel_map(func, items: list, *, workers: int = 1, client=None, chunksize:
 #: second ``compare`` does not start and import them again); stopped at exit, or terminated
 #: when a call fails or is interrupted
 _POOLS: dict = {}
+_POOLS_AT_EXIT: list = []  # whether the exit hook is registered
 
 
 def worker_pool(workers: int):
@@ -349,6 +350,13 @@ def worker_pool(workers: int):
     pool = _POOLS.get(key)
     if pool is None:
         shutdown_workers()
+        if not _POOLS_AT_EXIT:
+            # stopped before the interpreter tears its modules down (a pool collected during
+            # the teardown raises from its finaliser)
+            import atexit
+
+            atexit.register(terminate_workers)
+            _POOLS_AT_EXIT.append(True)
         pool = _POOLS[key] = multiprocessing.Pool(workers, initializer=_one_blas_thread)
     return pool
 
@@ -370,13 +378,13 @@ def terminate_workers() -> None:
         pool.join()
 
 
-def batches(design, seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
+def batches(design, n_seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
             spectra: bool = False, points_per_hold: int = 1, srs_window: tuple | None = None,
             srs_q: float = 10.0) -> list[Run]:
-    """The runs of one design over seeds 0 .. seeds-1, in as many batches as there are
+    """The runs of one design over seeds 0 .. n_seeds-1, in as many batches as there are
     workers to share them (a batch is flown through one set of transitions)."""
-    parts = max(1, min(seeds, workers or (os.cpu_count() or 1)))
-    groups = np.array_split(np.arange(seeds), parts)
+    parts = max(1, min(n_seeds, workers or (os.cpu_count() or 1)))
+    groups = np.array_split(np.arange(n_seeds), parts)
     return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, points_per_hold,
                 srs_window, srs_q) for g in groups if g.size]
 

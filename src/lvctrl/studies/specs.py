@@ -342,7 +342,7 @@ class Specs:
     """The specifications of a design and of the hard mount on the same flights."""
 
     design: str
-    seeds: int
+    n_seeds: int
     span_s: tuple
     random: RandomSpec
     baseline_random: RandomSpec
@@ -353,7 +353,7 @@ class Specs:
 
     def report(self) -> list[str]:
         """The specifications as text (what ``lvctrl specs`` prints)."""
-        lines = [f"# {self.design}: test specifications from {self.seeds} flights {self.span_s[0]:g}-"
+        lines = [f"# {self.design}: test specifications from {self.n_seeds} flights {self.span_s[0]:g}-"
                  f"{self.span_s[1]:g} s (P95/50)" + ("" if self.design == "baseline" else
                                                     ", beside the hard mount (baseline) on the same noise"),
                  f"random vibration (NASA-STD-7001A), payload interface; the flight model resolves to "
@@ -395,16 +395,16 @@ def _band_widths(centres_hz) -> np.ndarray:
     return c * (2 ** (1 / 6) - 2 ** (-1 / 6))
 
 
-def specs(design, *, seeds: int = 20, span_s=(0.0, 90.0), srs_window=(80.0, 83.0), srs_q: float = 10.0,
+def specs(design, *, n_seeds: int = 20, span_s=(0.0, 90.0), srs_window=(80.0, 83.0), srs_q: float = 10.0,
           shock_margin_db: float = 3.0, c2: float = 2.0, rolloff_n: float = 1.0, workers=None,
           scheduler=None, vehicle=None, progress: bool = False) -> Specs:
-    """:class:`Specs` of ``design`` from ``seeds`` flights (and the hard mount's on the same noise).
+    """:class:`Specs` of ``design`` from ``n_seeds`` flights (and the hard mount's on the same noise).
 
     Parameters
     ----------
     design : Design or path
-    seeds : int
-        Flights (noise seeds 0 .. seeds-1), at least 2.
+    n_seeds : int
+        Flights (noise seeds 0 .. n_seeds-1), at least 2.
     span_s : (float, float)
         The span flown, s; the random environment is taken over it.
     srs_window : (float, float)
@@ -426,7 +426,7 @@ def specs(design, *, seeds: int = 20, span_s=(0.0, 90.0), srs_window=(80.0, 83.0
     from .compare import compare
 
     veh = resolve_vehicle(vehicle)
-    (row,) = compare([design], seeds=seeds, span_s=span_s, workers=workers, scheduler=scheduler, lateral=False,
+    (row,) = compare([design], n_seeds=n_seeds, span_s=span_s, workers=workers, scheduler=scheduler, lateral=False,
                      vehicle=veh,
                      mpe=True, points_per_hold=2, srs_window=srs_window, srs_q=srs_q, progress=progress)
     mine, base = row.mpe, row.baseline_mpe

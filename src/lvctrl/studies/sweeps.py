@@ -43,7 +43,7 @@ class SweepResult:
     kind: str
     parameter: str
     rows: tuple
-    seeds: int
+    n_seeds: int
     span_s: tuple
 
     def column(self, name: str) -> np.ndarray:
@@ -85,7 +85,7 @@ def sweep_metrics() -> tuple:
     return tuple(m.name for m in RUN_METRICS if m.axis == "axial" and m.sweep)
 
 
-def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None,
+def _grid(points, n_seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None,
           vehicle=None, points_per_hold: int = 1):
     """Run (label, design, vehicle) points with their baselines; return stats per point.
 
@@ -93,7 +93,7 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
     """
     veh0 = resolve_vehicle(vehicle)
     span = check_span(span_s, veh0)
-    seeds = check_seeds(seeds)
+    n_seeds = check_seeds(n_seeds)
     points = [(label, d, veh0 if v is None else v) for label, d, v in points]
     vehicles = []
     for _, _, v in points:
@@ -101,7 +101,7 @@ def _grid(points, seeds, span_s, workers, scheduler, progress, baseline_damping_
             vehicles.append(v)
     bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
-    tasks = [Run(d, tuple(range(seeds)), span, v, points_per_hold=check_points_per_hold(points_per_hold))
+    tasks = [Run(d, tuple(range(n_seeds)), span, v, points_per_hold=check_points_per_hold(points_per_hold))
              for d, v in runs]  # each design's seeds together
     chunks = execute(tasks, workers, progress, scheduler)
     out = []
@@ -161,7 +161,7 @@ def passive_design(freq_hz: float, damping_ratio: float) -> Design:
                   controller_type="none", controller=None, source="<sweep>")
 
 
-def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90.0),
+def sweep_passive(freqs_hz, dampings=(0.01,), *, n_seeds: int = 1, span_s=(0.0, 90.0),
                   workers=None, scheduler=None, progress=False,
                   baseline_damping_ratio: float | None = None, vehicle=None,
                   points_per_hold: int = 1) -> SweepResult:
@@ -177,8 +177,8 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90
         The isolator frequencies, Hz.
     dampings : sequence of float
         The isolator damping ratios, each in [0, 1).
-    seeds : int
-        Noise seeds 0 .. seeds-1, the same for every design.
+    n_seeds : int
+        Noise seeds 0 .. n_seeds-1, the same for every design.
     span_s : (float, float)
         The span flown, s.
     workers : int, optional
@@ -201,14 +201,14 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, seeds: int = 1, span_s=(0.0, 90
     """
     pts = [({"isolator_hz": float(f), "damping_ratio": float(z)}, passive_design(f, z), None)
            for z in dampings for f in freqs_hz]
-    return SweepResult("passive", "isolator_hz", tuple(_grid(pts, seeds, span_s, workers,
+    return SweepResult("passive", "isolator_hz", tuple(_grid(pts, n_seeds, span_s, workers,
                                                              scheduler, progress,
                                                              baseline_damping_ratio, vehicle,
                                                              points_per_hold)),
-                       check_seeds(seeds), tuple(span_s))
+                       check_seeds(n_seeds), tuple(span_s))
 
 
-def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span_s=(0.0, 90.0),
+def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1, span_s=(0.0, 90.0),
                   workers=None, scheduler=None, progress=False, vehicle=None,
                   points_per_hold: int = 1) -> SweepResult:
     """Passive isolators on the lateral axis: what softening the ring does to the rocking.
@@ -225,8 +225,8 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span
         The isolator frequencies, Hz.
     damping_ratio : float
         The isolator damping ratio, in [0, 1).
-    seeds : int
-        Noise seeds 0 .. seeds-1, the same for every design.
+    n_seeds : int
+        Noise seeds 0 .. n_seeds-1, the same for every design.
     span_s : (float, float)
         The span flown, s.
     workers : int, optional
@@ -248,7 +248,7 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1, span
     veh = resolve_vehicle(vehicle)
     check_lateral(veh)
     span = check_span(span_s, veh)
-    n = check_seeds(seeds)
+    n = check_seeds(n_seeds)
     designs = [passive_design(f, damping_ratio) for f in freqs_hz]
     tasks = [Run(d, tuple(range(n)), span, veh, True, points_per_hold=check_points_per_hold(points_per_hold))
              for d in designs]
@@ -314,7 +314,7 @@ def retuned(controller: str, freq_hz: float, vehicle=None) -> Design:
     return d
 
 
-def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0),
+def sweep_hybrid(controller: str, freqs_hz, *, n_seeds: int = 1, span_s=(0.0, 90.0),
                  workers=None, scheduler=None, progress=False, vehicle=None,
                  points_per_hold: int = 1) -> SweepResult:
     """Hybrid isolators retuned at each isolator frequency (thesis Figs 27-28).
@@ -328,8 +328,8 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
         The shipped hybrid retuned at each frequency (:func:`retuned`).
     freqs_hz : sequence of float
         The isolator frequencies, Hz.
-    seeds : int
-        Noise seeds 0 .. seeds-1, the same for every design.
+    n_seeds : int
+        Noise seeds 0 .. n_seeds-1, the same for every design.
     span_s : (float, float)
         The span flown, s.
     workers : int, optional
@@ -354,7 +354,7 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
         pts.append(({"isolator_hz": float(f), "controller": controller}, d, None))
         pts.append(({"isolator_hz": float(f), "controller": "passive"},
                     passive_design(float(f), d.isolator.damping_ratio), None))
-    rows = _grid(pts, seeds, span_s, workers, scheduler, progress, vehicle=vehicle,
+    rows = _grid(pts, n_seeds, span_s, workers, scheduler, progress, vehicle=vehicle,
                  points_per_hold=points_per_hold)
     out = []
     for hyb, pas in zip(rows[0::2], rows[1::2]):
@@ -363,10 +363,10 @@ def sweep_hybrid(controller: str, freqs_hz, *, seeds: int = 1, span_s=(0.0, 90.0
             row[f"passive_{m}"] = pas[m]
             row[m.replace("_rms_g", "_change_vs_passive_pct")] = 100 * (hyb[m] / pas[m] - 1)
         out.append(row)
-    return SweepResult("hybrid", "isolator_hz", tuple(out), check_seeds(seeds), tuple(span_s))
+    return SweepResult("hybrid", "isolator_hz", tuple(out), check_seeds(n_seeds), tuple(span_s))
 
 
-def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, seeds: int = 1,
+def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, n_seeds: int = 1,
               span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False,
               vehicle=None, points_per_hold: int = 1) -> SweepResult:
     """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount
@@ -380,8 +380,8 @@ def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.0
         The passive isolator's frequency, Hz.
     damping_ratio : float
         Its damping ratio, in [0, 1).
-    seeds : int
-        Noise seeds 0 .. seeds-1, the same for every design.
+    n_seeds : int
+        Noise seeds 0 .. n_seeds-1, the same for every design.
     span_s : (float, float)
         The span flown, s.
     workers : int, optional
@@ -408,9 +408,9 @@ def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.0
     for f in freqs_hz:
         v = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, sub_freq_hz=float(f)))
         pts.append(({"sub_hz": float(f)}, passive_design(isolator_hz, damping_ratio), v))
-    return SweepResult("sub", "sub_hz", tuple(_grid(pts, seeds, span_s, workers, scheduler,
+    return SweepResult("sub", "sub_hz", tuple(_grid(pts, n_seeds, span_s, workers, scheduler,
                                                     progress, points_per_hold=points_per_hold)),
-                       check_seeds(seeds), tuple(span_s))
+                       check_seeds(n_seeds), tuple(span_s))
 
 
 def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
@@ -443,7 +443,7 @@ def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
     return float(f[k] + (f[k + 1] - f[k]) * smooth[k] / (smooth[k] - smooth[k + 1]))
 
 
-def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1,
+def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1,
                     span_s=(0.0, 90.0), workers=None, scheduler=None,
                     progress=False, vehicle=None) -> SweepResult:
     """Where each passive isolator's payload PSD drops below the baseline's (Fig 21), Hz.
@@ -454,8 +454,8 @@ def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1,
         The isolator frequencies, Hz.
     damping_ratio : float
         Their damping ratio, in [0, 1).
-    seeds : int
-        Noise seeds 0 .. seeds-1, the same for every design.
+    n_seeds : int
+        Noise seeds 0 .. n_seeds-1, the same for every design.
     span_s : (float, float)
         The span flown, s.
     workers : int, optional
@@ -472,14 +472,14 @@ def sweep_crossover(freqs_hz, *, damping_ratio: float = 0.01, seeds: int = 1,
     SweepResult
         A row per frequency with its crossover, Hz.
     """
-    seeds = check_seeds(seeds)
+    n_seeds = check_seeds(n_seeds)
     rows = []
     for f in freqs_hz:
         values = [psd_crossover(verify(passive_design(float(f), damping_ratio), seed=s,
                                        span_s=span_s, vehicle=vehicle, lateral=False))
-                  for s in range(seeds)]
+                  for s in range(n_seeds)]
         st = Statistic.of(values)
         rows.append({"isolator_hz": float(f), "damping_ratio": float(damping_ratio),
                      "crossover_hz": st.mean, "crossover_hz_ci95": st.ci95,
                      "crossover_over_isolator": st.mean / float(f)})
-    return SweepResult("crossover", "isolator_hz", tuple(rows), check_seeds(seeds), tuple(span_s))
+    return SweepResult("crossover", "isolator_hz", tuple(rows), check_seeds(n_seeds), tuple(span_s))

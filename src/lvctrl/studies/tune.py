@@ -285,7 +285,7 @@ def _check_count(value, name: str, least: int) -> int:
     return int(value)
 
 
-def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, seeds: int = 8,
+def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, n_seeds: int = 8,
          held_out: int = 32, budget: int = 400, rng: np.random.Generator | int = 0, vehicles=None,
          span_s=(0.0, 90.0), payload_masses_kg=None, controller=None, workers: int = 1, checkpoint=None,
          progress: bool = False, name: str | None = None, srs_window_s=(80.0, 83.0), srs_band_hz=(5.0, 640.0),
@@ -304,7 +304,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         Upper limits on the P95/50 of run metrics and lower limits on the margins
         (:func:`lvctrl.studies.space.parse_constraints`); stability on every seed, the fairing
         envelope and the GN&C floor always hold.
-    seeds, held_out : int
+    n_seeds, held_out : int
         The number of search seeds (the same for every candidate) and of held-out seeds the
         result and the start are flown on afterwards (0: none).
     budget : int
@@ -348,7 +348,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     params = free_parameters(design, free, own=controller is not None)
     objective = parse_objective(objective)
     limits = parse_constraints(constraints)
-    n_seeds = _check_count(seeds, "seeds", 2)
+    n_seeds = _check_count(n_seeds, "n_seeds", 2)
     n_held = _check_count(held_out, "held_out", 0)
     if n_held == 1:
         raise ValueError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
