@@ -242,6 +242,20 @@ def _limited(kernel, c, limits, sat_mats, seeds=(0,)):
     return tuple(a[0] for a in out) if len(seeds) == 1 else out
 
 
+def _limited_case(seeds: int, rng_seed: int):
+    """A kernel case, random saturated-hold transitions and a limit about half the holds of
+    the first seed pass (the median of its free mid-hold force)."""
+    from lvctrl.sim import kernels as _kernels
+
+    c = _kernel_case(seeds=seeds)
+    n, length, m = c["z0"].shape[1], c["w"].shape[1], c["gam0"].shape[1]
+    rng = np.random.default_rng(rng_seed)
+    sat_mats = (c["phi0"], rng.standard_normal((n, m + 1)), c["phi0"] + c["dphi"],
+                rng.standard_normal((n, m + 1)))
+    _, _, ua, _, _ = _free(_kernels.run_free_rec, c)
+    return c, sat_mats, np.full(length, np.median(np.abs(ua[0])))
+
+
 def _python_limited():
     from lvctrl.sim import kernels as _kernels
 
@@ -251,13 +265,8 @@ def _python_limited():
 def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
     from lvctrl.sim import kernels as _kernels
 
-    c = _kernel_case(seeds=1)
-    n, length, m = c["z0"].shape[1], c["w"].shape[1], c["gam0"].shape[1]
-    rng = np.random.default_rng(9)
-    sat_mats = (c["phi0"], rng.standard_normal((n, m + 1)), c["phi0"] + c["dphi"],
-                rng.standard_normal((n, m + 1)))
-    _, _, ua, _, _ = _free(_kernels.run_free_rec, c)
-    limits = np.full(length, np.median(np.abs(ua)))  # about half the holds pass it
+    c, sat_mats, limits = _limited_case(1, 9)
+    length = c["w"].shape[1]
     fast = _limited(_kernels.run_limited, c, limits, sat_mats)
     slow = _limited(_kernels.python_run_limited, c, limits, sat_mats)
     for a, b in zip(fast[:3] + fast[4:], slow[:3] + slow[4:]):
@@ -292,13 +301,7 @@ def test_limited_kernel_flies_several_seeds_each_as_alone():
     mean squares are what it gives alone, to the last bit, and the plain-Python reference's."""
     from lvctrl.sim import kernels as _kernels
 
-    c = _kernel_case(seeds=6)
-    n, length, m = c["z0"].shape[1], c["w"].shape[1], c["gam0"].shape[1]
-    rng = np.random.default_rng(11)
-    sat_mats = (c["phi0"], rng.standard_normal((n, m + 1)), c["phi0"] + c["dphi"],
-                rng.standard_normal((n, m + 1)))
-    _, _, ua, _, _ = _free(_kernels.run_free_rec, c)
-    limits = np.full(length, np.median(np.abs(ua)))
+    c, sat_mats, limits = _limited_case(6, 11)
     seeds = (4, 0, 5, 2)  # not in order: the kernel takes the rows it is given
     many = _limited(_kernels.run_limited, c, limits, sat_mats, seeds)
     assert many[3].any() and not many[3].all()
