@@ -1,4 +1,8 @@
-"""The ``lvctrl`` command: argument parsing and calls into the library, nothing more."""
+"""The ``lvctrl`` command: argument parsing and calls into the library, nothing more.
+
+>>> build_parser().parse_args(["verify", "designs/pid_32hz.toml", "--seed", "3"]).seed
+3
+"""
 
 from __future__ import annotations
 

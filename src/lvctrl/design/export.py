@@ -24,6 +24,11 @@ module reproduces the matrices exactly.
 ``tests/test_deliverables.py`` compiles the module with ``-Wall -Wextra -Werror -std=c99``,
 drives it through ``ctypes`` against python-control's discrete-time response (to 1e-12),
 and flies the compiled code in the loop as a law against the digital design.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> k = discrete_controller(shipped_design("pid_32hz"))  # Tustin at the 1/400 s hold
+>>> k.dt, k.nstates
+(0.0025, 2)
 """
 
 from __future__ import annotations

@@ -9,6 +9,9 @@ and the CLI all go through this table.
 The builders make python-control ``StateSpace`` systems from a named plant output
 (the sensor) to ``actuator_n``, in the loop convention ``u = K y``
 (:func:`lvctrl.design.controllers.close_loop` closes ``feedback(G, K, sign=+1)``).
+
+>>> controller_type("ppf").name, sorted(CONTROLLER_TYPES)[:3]
+('ppf', ['lqg', 'lqr', 'none'])
 """
 
 from __future__ import annotations

@@ -47,6 +47,11 @@ Because :math:`m^T T = 0`, :math:`T^T \tilde F = T^T F`, and the reduction is
 exact: the zero-sum subspace is invariant (``1^T K = 1^T C = 0``), so the
 reduced model has the elastic frequencies of the unreduced one and no
 rigid-body mode.
+
+>>> import numpy as np
+>>> c = axial_chain(0.0, isolator_hz=30.0)
+>>> np.round(c.masses_kg).tolist(), round(c.total_mass_kg)  # Lower, Upper, Inert, Payload, Sub
+([26908.0, 26112.0, 18580.0, 1779.0, 1.0], 73380)
 """
 
 from __future__ import annotations

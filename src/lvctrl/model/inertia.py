@@ -18,6 +18,9 @@ with Table 1's initial bore (``grain_diameter_m``) over the length that holds
 Table 1's propellant mass (8.29 m of stage 1's 9 m), centred in the stage; as it
 burns the bore grows, ``r_b^2 = r_i^2 - m_p / (rho_p pi l_p)``.  Lower and Upper
 are the aft and forward halves of the operating stage (the nozzle in Lower).
+
+>>> round(lateral_properties(0.0).vehicle_cm_m, 2)  # the vehicle CM above the base at lift-off, m
+7.54
 """
 
 from __future__ import annotations

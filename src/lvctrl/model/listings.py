@@ -33,6 +33,14 @@ The departures, each checked in ``tests/test_reference.py``:
   8. Its stage-2 start masses come from Table 1's parts (14019.3 kg, not the
      14020 kg total) and its stage-4 Inert (985 kg) counts stage 4 twice; see
      :mod:`~lvctrl.model.massprops`.
+
+>>> import numpy as np
+>>> t, f = freqflux2(29.0)
+>>> np.round(f[0][:4], 2).tolist()  # Hz at lift-off, the listing's 29 Hz isolator
+[12.53, 28.62, 30.71, 50.02]
+>>> closed, opened = sscont3ppf(32.0)
+>>> closed.nstates, opened.nstates
+(8, 14)
 """
 
 from __future__ import annotations

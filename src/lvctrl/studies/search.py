@@ -14,6 +14,9 @@ logarithm where its bounds span a decade).
 **Checkpoint.** With ``checkpoint=PATH`` every evaluated candidate is written there (atomically,
 after each generation); a search started again with the same arguments replays itself from
 it (the same seeded search asks for the same candidates) and goes on where it stopped.
+
+>>> population_size(3, 400), population_size(5, 400), population_size(12, 720)
+(30, 50, 120)
 """
 
 from __future__ import annotations
