@@ -58,4 +58,4 @@ _PUBLIC = {
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _PUBLIC)
-__all__ = __all__ + ["__version__"]
+__all__ += ["__version__"]  # the same list __dir__ gives

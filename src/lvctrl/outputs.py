@@ -25,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+import time
 from pathlib import Path
 
 __all__ = ["atomic_open", "atomic_path", "check_output_file", "check_output_dir", "OutputError", "WriteError",
@@ -195,10 +196,8 @@ class Progress:
     """
 
     def __init__(self, label: str, total: int, what: str = "", *, on: bool = True):
-        import time
-
         self.label, self.total, self.what, self.on = label, int(total), what, bool(on)
-        self.done, self._t0, self._clock = 0, time.perf_counter(), time.perf_counter
+        self.done, self._t0 = 0, time.perf_counter()
 
     def step(self, note: str = "") -> int:
         """One more step done (``note`` said after it); the steps done."""
@@ -209,6 +208,6 @@ class Progress:
         if self.on and (tty or self.done == self.total or self.done % max(1, -(-self.total // 10)) == 0):
             end = "\r" if tty and self.done < self.total else "\n"
             extra = f", {note}" if note else ""
-            print(f"{self.label}: {self.done}/{self.total} {self.what}{extra}, {self._clock() - self._t0:.1f} s",
+            print(f"{self.label}: {self.done}/{self.total} {self.what}{extra}, {time.perf_counter() - self._t0:.1f} s",
                   file=sys.stderr, end=end, flush=True)
         return self.done

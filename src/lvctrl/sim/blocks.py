@@ -26,7 +26,7 @@ after the edge); the scaled filters keep their unscaled state across a jump of t
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -119,25 +119,19 @@ class Schedule:
     starts: list
     ends: list
     steps: list              # per block: it starts at a mass step
-    switches: frozenset = frozenset()  # samples where a held gain schedule switches
-    events: tuple = ()       # per block but the last: it ends at an event (see event_after)
+    events: tuple            # per block but the last: whether it ends at an event (see event_after)
 
-    def event_after(self, bi: int, fs: FlightSamples) -> bool:
-        """Does block ``bi`` end at an event (mass step, burn or coast switch, a gain
-        schedule's switch)?"""
-        if bi < len(self.events):
-            return self.events[bi]
-        e = self.ends[bi]
-        return bool(self.steps[bi + 1] or fs.res_on[e] != fs.res_on[e - 1]
-                    or self.raw_m[e] != self.raw_m[e - 1] or self.raw_a[e] != self.raw_a[e - 1]
-                    or e in self.switches)
+    def event_after(self, bi: int) -> bool:
+        """Does block ``bi`` (not the last) end at an event (mass step, burn or coast switch, a
+        gain schedule's switch)?"""
+        return self.events[bi]
 
-    def block_edges(self, fs: FlightSamples) -> tuple[list, list]:
+    def block_edges(self) -> tuple[list, list]:
         """``(lefts, ends)``: each block's two ends ``(k, side)``, known before a run: a block
         ends inside its last hold and starts from the previous one's end unless an event
         lies on that edge."""
         ends = [(e, -1) for e in self.ends]
-        lefts = [(0, +1)] + [(self.starts[bi], +1) if self.event_after(bi - 1, fs) else ends[bi - 1]
+        lefts = [(0, +1)] + [(self.starts[bi], +1) if self.event_after(bi - 1) else ends[bi - 1]
                              for bi in range(1, len(self.starts))]
         return lefts, ends
 
@@ -199,10 +193,14 @@ def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
     gain = np.column_stack([np.where(raw_m, 1.0, fs.s_m), np.where(raw_a, 1.0, fs.s_a)])
     starts, steps = _blocks_of(flight, fs, t0, float(refresh_tol), float(scale_tol), float(max_block_s),
                                tuple(sorted(idx[0] | idx[1])))
-    sched = Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
-                     ends=list(starts[1:]) + [n], steps=list(steps), switches=frozenset(idx[1]))
-    # every inner block end's event, once (each run asks for them block by block)
-    return replace(sched, events=tuple(sched.event_after(bi, fs) for bi in range(len(starts) - 1)))
+    # the events at every inner block end, once: a mass step, the resonant burn or a coast
+    # switching, a held gain schedule's switch
+    e = np.asarray(starts[1:], dtype=int)
+    events = (np.asarray(steps[1:], dtype=bool) | (fs.res_on[e] != fs.res_on[e - 1]) | (raw_m[e] != raw_m[e - 1])
+              | (raw_a[e] != raw_a[e - 1]) | np.isin(e, np.array(sorted(idx[1]), dtype=int)))
+    return Schedule(raw_m=raw_m, raw_a=raw_a, noise_gain=scale * gain, starts=list(starts),
+                    ends=list(starts[1:]) + [n], steps=list(steps),
+                    events=tuple(bool(v) for v in events))
 
 
 def edge_coefficients(fs: FlightSamples, sched: Schedule, k: int, side: int, masses, stage,
@@ -225,7 +223,7 @@ def cross_edge(sched: Schedule, fs: FlightSamples, coefs: dict, bi: int, lefts: 
     each seed's structure states in place (``coefs``: the edges' coefficients by ``(k,
     side)``), and the scaled filters (state slices ``filters``) keep their unscaled state."""
     e = sched.ends[bi]
-    if not sched.event_after(bi, fs):
+    if not sched.event_after(bi):
         return
     if sched.steps[bi + 1]:
         before, after = coefs[ends[bi]], coefs[lefts[bi + 1]]

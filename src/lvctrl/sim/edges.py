@@ -175,7 +175,7 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
         side_of[(int(k), +1)] = (m_arr[i], m_stage[i])
         side_of[(int(k), -1)] = (m_arr[i + len(edge_idx)], m_stage[i + len(edge_idx)])
     needed = [(0, +1)] + [(e, -1) for e in sched.ends]
-    needed += [(e, +1) for bi, e in enumerate(sched.ends[:-1]) if sched.event_after(bi, fs)]
+    needed += [(e, +1) for bi, e in enumerate(sched.ends[:-1]) if sched.event_after(bi)]
     coefs = {key: edge_coefficients(fs, sched, key[0], key[1], *side_of[(int(key[0]), key[1])],
                                     end_m, eps) for key in needed}
     sampled = model.is_sampled  # a digital controller (lvctrl.sim.sampled)

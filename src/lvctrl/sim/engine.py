@@ -129,7 +129,7 @@ class Stepper:
         self.edges: Edges = edges
         #: the records integrated (not a digital controller's, not one zero all through)
         self.ms_names = () if edges.ms_rows is None else tuple(names[i] for i in edges.ms_rows)
-        self.lefts, self.ends = self.sched.block_edges(fs)
+        self.lefts, self.ends = self.sched.block_edges()
 
     def blocks(self):
         """The span's blocks in order: ``(bi, b, e, left, end)``, the block's holds ``b .. e - 1``

@@ -197,25 +197,23 @@ def first_unphysical_hold(rec: np.ndarray, hms: np.ndarray | None, ms_names: tup
     hold) over which the actuator's RMS force passes :data:`FORCE_BOUND_FACTOR` times its limit
     (the loop grows faster than the 400 Hz limiter holds it: what no limited actuator gives).
     ``done``, ``diverged``, ``what``: the engine's own verdict (the state bound), kept if earlier."""
-    force_checked = limits is not None and hms is not None and hms.size and "actuator_n" in ms_names
-    if np.isfinite(np.sum(rec)) and (hms is None or np.isfinite(np.sum(hms))):  # every value finite
-        if not force_checked:
-            return done, diverged, what
+    squares = hms is not None and hms.size > 0
+    over = None  # the holds over which the limited actuator's RMS force passes its bound
+    if squares and limits is not None and "actuator_n" in ms_names:
         lim = np.asarray(limits, dtype=float)
-        if not np.any((hms[:, ms_names.index("actuator_n")] > (FORCE_BOUND_FACTOR * lim) ** 2) & (lim > 0)):
-            return done, diverged, what
+        over = (hms[:, ms_names.index("actuator_n")] > (FORCE_BOUND_FACTOR * lim) ** 2) & (lim > 0)
+    finite = np.isfinite(np.sum(rec)) and (not squares or np.isfinite(np.sum(hms)))
+    if finite and (over is None or not np.any(over)):  # the common case: nothing to find
+        return done, diverged, what
     bad = ~np.all(np.isfinite(rec), axis=1)
     reason = np.where(bad, 1, 0)
-    if hms is not None and hms.size:
+    if squares:
         nonfinite = ~np.all(np.isfinite(hms), axis=1)
         reason = np.where(nonfinite & (reason == 0), 1, reason)
         bad |= nonfinite
-        if limits is not None and "actuator_n" in ms_names:
-            lim = np.asarray(limits, dtype=float)
-            over = hms[:, ms_names.index("actuator_n")] > (FORCE_BOUND_FACTOR * lim) ** 2
-            over &= lim > 0
-            reason = np.where(over & (reason == 0), 2, reason)
-            bad |= over
+    if over is not None:
+        reason = np.where(over & (reason == 0), 2, reason)
+        bad |= over
     if not np.any(bad):
         return done, diverged, what
     k = int(np.argmax(bad))

@@ -18,7 +18,8 @@ from ..flight.ascent import Flight, fly, loads_from_state
 from ..model.massprops import check_flight_time, component_masses
 from ..model.vehicle import Vehicle
 
-__all__ = ["FlightSamples", "flight_samples", "span_flight", "span_end_s", "span_indices", "noise_draws", "seed_draws"]
+__all__ = ["FlightSamples", "flight_samples", "span_flight", "span_end_s", "span_indices", "noise_draws", "seed_draws",
+           "seeds_draws"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,3 +150,10 @@ def seed_draws(k0: int, k1: int, seed: int) -> np.ndarray:
     w = noise_draws(k0, k1, seed, None)  # checks the seed (a bool is refused there)
     w.setflags(write=False)
     return w
+
+
+def seeds_draws(k0: int, k1: int, seeds) -> np.ndarray:
+    """(N, k1 - k0, 2): the draws of each of ``seeds`` on samples ``k0 .. k1``, stacked (an
+    integer seed's kept for the session, :func:`seed_draws`; a generator drawn from)."""
+    return np.stack([seed_draws(k0, k1, s) if isinstance(s, (int, np.integer)) else noise_draws(k0, k1, s, None)
+                     for s in seeds])

@@ -45,7 +45,7 @@ from .nonlinear import NonlinearLaw, is_nonlinear_law
 from .records import SimulationRecord, frozen_rates
 from .results import VerificationResult, check_window, verification_result
 from .sampled import PeriodLaw, SampledModel, period_holds
-from .samples import FlightSamples, flight_samples, noise_draws, span_end_s, span_flight, span_indices
+from .samples import FlightSamples, flight_samples, noise_draws, seeds_draws, span_end_s, span_flight, span_indices
 
 __all__ = ["verify", "simulate_design", "simulate_designs", "baseline_design", "frozen_stability", "flown_name"]
 
@@ -555,7 +555,7 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
     out = []
     for c in range(0, len(seeds), SEED_CHUNK):
         chunk = seeds[c:c + SEED_CHUNK]
-        draws = np.stack([noise_draws(k0, k1, s, None) for s in chunk])
+        draws = seeds_draws(k0, k1, chunk)
         kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
         recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw_axial)
         # what does not depend on the design's controller is flown once per session: the

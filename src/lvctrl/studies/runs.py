@@ -11,6 +11,7 @@ with ``workers=1``, or to a Dask cluster; the results do not depend on which.
 
 from __future__ import annotations
 
+import atexit
 import os
 import sys
 from dataclasses import dataclass
@@ -35,7 +36,7 @@ from ..sim.metrics import (
     srs_lead_s,
     srs_node_range,
 )
-from ..sim.samples import noise_draws, seed_draws, span_flight, span_indices
+from ..sim.samples import seeds_draws, span_flight, span_indices
 from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 from ..sim.verify import simulate_designs
 
@@ -158,8 +159,7 @@ def run(task: Run):
     k0, k1 = span_indices(task.span_s, veh, ts)
     t0 = k0 * ts
     flight, samples = span_flight(veh, k0, k1)
-    draws = np.stack([seed_draws(k0, k1, s) if isinstance(s, (int, np.integer)) else noise_draws(k0, k1, s, None)
-                      for s in task.seeds])
+    draws = seeds_draws(k0, k1, task.seeds)
     engine = {"points_per_hold": task.points_per_hold}
     if task.srs_window is not None and task.points_per_hold < SRS_POINTS_PER_HOLD:
         # the shock spectra's window and lead-in recorded densely (the flight's SRS, not the
@@ -337,7 +337,6 @@ def parallel_map(func, items: list, *, workers: int = 1, client=None, chunksize:
 #: second ``compare`` does not start and import them again); stopped at exit, or terminated
 #: when a call fails or is interrupted
 _POOLS: dict = {}
-_POOLS_AT_EXIT: list = []  # whether the exit hook is registered
 
 
 def worker_pool(workers: int):
@@ -350,13 +349,6 @@ def worker_pool(workers: int):
     pool = _POOLS.get(key)
     if pool is None:
         shutdown_workers()
-        if not _POOLS_AT_EXIT:
-            # stopped before the interpreter tears its modules down (a pool collected during
-            # the teardown raises from its finaliser)
-            import atexit
-
-            atexit.register(terminate_workers)
-            _POOLS_AT_EXIT.append(True)
         pool = _POOLS[key] = multiprocessing.Pool(workers, initializer=_one_blas_thread)
     return pool
 
@@ -376,6 +368,11 @@ def terminate_workers() -> None:
         pool = _POOLS.popitem()[1]
         pool.terminate()
         pool.join()
+
+
+# the pools are stopped before the interpreter tears its modules down (a pool collected during
+# the teardown raises from its finaliser)
+atexit.register(terminate_workers)
 
 
 def batches(design, n_seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
