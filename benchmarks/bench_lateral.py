@@ -20,11 +20,11 @@ import numpy as np
 
 import lvctrl
 from lvctrl.flight.ascent import fly
+from lvctrl.sim.flying import simulate_design
 from lvctrl.sim.lateral import LateralModel, design_gust
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import flight_samples
 from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import simulate_design
 
 ROOT = Path(__file__).resolve().parents[1]
 KEYS = ("payload_top_m", "rocking_rad", "ay_payload_m_s2")

@@ -31,12 +31,13 @@ from threadpoolctl import threadpool_info, threadpool_limits
 import lvctrl
 from lvctrl.flight.ascent import fly
 from lvctrl.sim.edges import clear_edge_cache
+from lvctrl.sim.flying import simulate_design
 from lvctrl.sim.kernels import BACKEND
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import flight_samples
 from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import simulate_design, verify
+from lvctrl.sim.verify import verify
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -313,7 +313,7 @@ def test_workers_are_capped_at_the_runs_and_cores(capsys):
 # -- silent acceptances ------------------------------------------------------------------
 def test_engine_options_and_noise_are_checked():
     from lvctrl.flight.ascent import fly
-    from lvctrl.sim.verify import simulate_design
+    from lvctrl.sim.flying import simulate_design
 
     d = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
     flight = fly(t_end=21.0)

@@ -13,10 +13,11 @@ from lvctrl.design.files import LateralControl, PPFFilter, PPFSpec
 from lvctrl.flight.environment import gust_for
 from lvctrl.model.lateral import lateral_chain
 from lvctrl.model.modes import MODE_LABELS
+from lvctrl.sim.flying import simulate_design
 from lvctrl.sim.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import simulate_design, verify
+from lvctrl.sim.verify import verify
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 

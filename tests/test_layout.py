@@ -58,8 +58,8 @@ def test_ppf_gain_scales_with_the_vehicle_payload(heavy):
 
 def test_verify_on_a_vehicle_uses_its_controller(heavy):
     from lvctrl.flight.ascent import fly
+    from lvctrl.sim.flying import simulate_design
     from lvctrl.sim.samples import noise_draws
-    from lvctrl.sim.verify import simulate_design
 
     d = lvctrl.load_design(ROOT / "designs" / "lqg_32hz.toml", heavy)
     res = lvctrl.verify(d, span_s=(26.0, 27.0), vehicle=heavy, lateral=False)
@@ -192,16 +192,16 @@ def test_wings_import_only_downwards():
 
 def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):
     from lvctrl.flight import ascent
-    from lvctrl.sim import edges, verify
+    from lvctrl.sim import edges, flying
 
     monkeypatch.setenv("LVCTRL_CACHE_DIR", str(tmp_path))
     design = ROOT / "designs" / "pid_32hz.toml"
     warm = lvctrl.verify(design, span_s=(20.0, 21.0))
-    assert edges._EDGE_CACHE and verify._SHARED  # noqa: SLF001 - reading what the call must clear
+    assert edges._EDGE_CACHE and flying._SHARED  # noqa: SLF001 - reading what the call must clear
     lvctrl.flight.ascent.fly(t_end=30.0)  # a flight into the (temporary) disk cache
     assert list(tmp_path.glob("flight-*.npz"))
     n = lvctrl.clear_caches(disk=True)
-    assert n > 5 and not edges._EDGE_CACHE and not verify._SHARED  # noqa: SLF001
+    assert n > 5 and not edges._EDGE_CACHE and not flying._SHARED  # noqa: SLF001
     assert not list(tmp_path.glob("flight-*.npz"))
     assert ascent.fly.__module__ == "lvctrl.flight.ascent"
     cold = lvctrl.verify(design, span_s=(20.0, 21.0))

@@ -213,9 +213,9 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
     import lvctrl
     from lvctrl.sim.axial import AxialModel
     from lvctrl.sim.engine import simulate_many
+    from lvctrl.sim.flying import simulate_designs
     from lvctrl.sim.reference import reference_simulation
     from lvctrl.sim.samples import noise_draws, span_flight
-    from lvctrl.sim.verify import simulate_designs
 
     veh = lvctrl.load_vehicle()
     design = lvctrl.load_design(str(DESIGNS / f"{name}.toml"))

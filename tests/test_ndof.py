@@ -20,10 +20,10 @@ from lvctrl.model.payload import payload_from_matrices
 from lvctrl.model.structure import chain_from_dict, layout_from_spec
 from lvctrl.model.variants import split_inert
 from lvctrl.model.vehicle import load_vehicle, vehicle_from_dict
+from lvctrl.sim.flying import simulate_design
 from lvctrl.sim.metrics import rmsg
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import noise_draws
-from lvctrl.sim.verify import simulate_design
 from lvctrl.validation import FileFormatError
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder

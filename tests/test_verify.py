@@ -11,10 +11,11 @@ import lvctrl
 from lvctrl.design.controllers import load_design
 from lvctrl.flight.ascent import fly
 from lvctrl.sim.axial import AxialModel
+from lvctrl.sim.flying import simulate_design
 from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import simulate_design, verify
+from lvctrl.sim.verify import verify
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = {n: load_design(ROOT / "designs" / f"{n}.toml")

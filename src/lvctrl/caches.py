@@ -3,7 +3,7 @@
 In a session lvctrl keeps what does not change from call to call: the flights, plants and
 coefficient blocks of a vehicle (``functools.lru_cache`` in the modules that build them), each
 loop's edge transitions (:mod:`lvctrl.sim.engine`), the runs verifications share (the
-baseline on a seed, a lateral run of an isolator, :mod:`lvctrl.sim.verify`), and on disk the
+baseline on a seed, a lateral run of an isolator, :mod:`lvctrl.sim.flying`), and on disk the
 ascents in the user's cache (``lvctrl.flight.ascent.clear_flight_cache``).  Nothing kept
 changes a number (the tests compare warm and cold calls); :func:`clear_caches` frees the
 memory, or makes a benchmark cold.

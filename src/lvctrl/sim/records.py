@@ -118,7 +118,7 @@ class SimulationRecord:
 
 
 class DivergenceError(RuntimeError):
-    """Raised by :func:`~lvctrl.sim.verify.simulate_design` with ``on_divergence="raise"``."""
+    """Raised by :func:`~lvctrl.sim.flying.simulate_design` with ``on_divergence="raise"``."""
 
     def __init__(self, design: str, t_s: float, detail: str):
         self.t_s = t_s

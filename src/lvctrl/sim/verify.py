@@ -17,7 +17,6 @@ starts at rest, as the thesis's Simulink integrators do (the ignition transient)
 
 from __future__ import annotations
 
-import collections
 from pathlib import Path
 
 import numpy as np
@@ -32,22 +31,19 @@ from ..flight.environment import environment as make_environment
 from ..model.massprops import component_masses
 from ..model.vehicle import Vehicle, resolve_vehicle
 from .axial import AxialModel
-from .engine import simulate_law, simulate_many
+from .engine import simulate_law
+from .flying import axial_model, dense_srs_options, fly_laterals, fly_seeds, is_digital, shared_run, simulate_designs
 from .hold import check_points_per_hold
-from .lateral import fly_lateral, fly_lateral_many, isolator_floor, lateral_model, lateral_summary
+from .lateral import isolator_floor, lateral_summary
 from .loop import OPEN_LOOP, Coefficients
-from .metrics import (
-    SRS_POINTS_PER_HOLD,
-    integrated_records,
-    srs_node_range,
-)
+from .metrics import integrated_records
 from .nonlinear import NonlinearLaw, is_nonlinear_law
 from .records import SimulationRecord, frozen_rates
 from .results import VerificationResult, check_window, verification_result
 from .sampled import PeriodLaw, SampledModel, period_holds
-from .samples import FlightSamples, flight_samples, noise_draws, seeds_draws, span_end_s, span_flight, span_indices
+from .samples import flight_samples, noise_draws, seeds_draws, span_end_s, span_flight, span_indices
 
-__all__ = ["verify", "simulate_design", "simulate_designs", "baseline_design", "frozen_stability", "flown_name"]
+__all__ = ["verify", "baseline_design", "frozen_stability", "flown_name"]
 
 
 def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None = None) -> Design:
@@ -73,16 +69,6 @@ def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None 
                   controller_type="none", controller=None, source="<baseline>")
 
 
-def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel:
-    """The axial loop of ``design`` (``controller`` instead of its own): an
-    :class:`~lvctrl.sim.axial.AxialModel`, or with a digital controller (``dt > 0``) its open
-    loop sampled by it (:class:`~lvctrl.sim.sampled.SampledModel`)."""
-    ctrl = controller_realization(design, vehicle=vehicle) if controller is None else controller
-    if ctrl is not None and getattr(ctrl, "dt", 0.0) > 0:
-        return SampledModel(AxialModel(design, vehicle, OPEN_LOOP), ctrl)
-    return AxialModel(design, vehicle, ctrl if ctrl is not None else OPEN_LOOP)
-
-
 def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple[bool, float]:
     """(stable, largest real part 1/s) of the frozen axial closed loop (plant + controller)
     at the design instant.
@@ -105,127 +91,6 @@ def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple
     keep = np.r_[np.arange(model.n_plant), np.arange(model.idx["ctrl"].start, model.n)]
     worst = float(frozen_rates(a[None], keep)[0])
     return worst <= 0.0, worst
-
-
-def simulate_design(
-    design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
-    controller=None, gust=None, limits: np.ndarray | None = None,
-    samples: FlightSamples | None = None, refresh_tol: float = 1e-2, max_block_s: float = 1.0,
-    scale_tol: float = 1e-2, on_divergence: str = "stop", points_per_hold: int = 1,
-    node_range: tuple | None = None,
-) -> SimulationRecord:
-    """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s):
-    :func:`simulate_designs` of one seed (``limits`` one per hold, N).
-
-    Parameters
-    ----------
-    design : Design
-        The design flown.
-    flight : Flight
-        The ascent.
-    draws : numpy.ndarray, shape (n, 2)
-        The standard-normal draws, one row per hold.
-    t0 : float
-        Start, s, on the hold grid.
-    axis : {"axial", "lateral"}
-        Which loop.
-    controller : control.StateSpace, optional
-        Flown instead of the design's (lvctrl's ``u = K y``).
-    gust : Gust, optional
-        The lateral gust (default the design's on the vehicle).
-    limits : numpy.ndarray, shape (n,), optional
-        The force limit in each hold, N (default axially the design's limit).
-    samples : FlightSamples, optional
-        The flight on this span's grid (computed if not given).
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed.
-    on_divergence : {"stop", "raise"}
-        As :func:`lvctrl.sim.engine.simulate`.
-    points_per_hold : int
-        The records' points per hold.
-    node_range : (int, int), optional
-        The holds whose records at ``points_per_hold`` points are kept.
-
-    Returns
-    -------
-    SimulationRecord
-        The run's records.
-    """
-    draws = np.asarray(draws, dtype=float)
-    return simulate_designs(design, flight, draws[None], t0, axis=axis, controller=controller,
-                            gust=gust, limits=None if limits is None else np.asarray(limits)[None],
-                            samples=samples, refresh_tol=refresh_tol, max_block_s=max_block_s,
-                            scale_tol=scale_tol, on_divergence=on_divergence,
-                            points_per_hold=points_per_hold, node_range=node_range)[0]
-
-
-@one_blas_thread
-def simulate_designs(
-    design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
-    controller=None, gust=None, limits: np.ndarray | None = None, **engine_options,
-) -> list[SimulationRecord]:
-    """Run one axis of one design on the draws (N, n, 2) of N seeds from ``t0`` (s).
-
-    Builds the axis's model (:class:`~lvctrl.sim.axial.AxialModel` or
-    :class:`~lvctrl.sim.lateral.LateralModel`, on ``flight.vehicle``; ``controller``
-    overrides the design's, ``gust`` the lateral gust) and runs it through
-    :func:`lvctrl.sim.engine.simulate_many` (``engine_options`` go there; its
-    ``mean_squares`` default to the records whose RMS :data:`~lvctrl.sim.metrics.RUN_METRICS`
-    report, so that they are the continuous signals').  Axially the design's force limit
-    applies unless ``limits`` ((N, n) or (n,)) is given; laterally only ``limits`` does.
-
-    Parameters
-    ----------
-    design : Design
-        The design flown.
-    flight : Flight
-        The ascent.
-    draws : numpy.ndarray, shape (N, n, 2)
-        Each seed's standard-normal draws, one row per hold.
-    t0 : float
-        Start, s, on the hold grid.
-    axis : {"axial", "lateral"}
-        Which loop.
-    controller : control.StateSpace, optional
-        Flown instead of the design's (lvctrl's ``u = K y``).
-    gust : Gust, optional
-        The lateral gust (default the design's on the vehicle).
-    limits : numpy.ndarray, shape (N, n) or (n,), optional
-        The force limits, N per hold.
-    **engine_options
-        Passed to :func:`lvctrl.sim.engine.simulate_many`.
-
-    Returns
-    -------
-    list of SimulationRecord
-        One per seed.
-    """
-    veh = flight.vehicle
-    if axis == "axial":
-        model = axial_model(design, veh, controller)
-        if limits is None and model.limit is not None:
-            limits = np.full(np.shape(draws)[1], float(model.limit))
-    elif axis == "lateral":
-        model = lateral_model(design, veh, controller, gust)
-        if model.controller is None:
-            limits = None
-    else:
-        raise ValueError(f"axis: got {axis!r}; allowed: 'axial', 'lateral'")
-    engine_options.setdefault("mean_squares", integrated_records(axis, engine_options.get("records")))
-    if controller is None and gust is None:  # the design's own loop: its transitions kept for other seeds
-        engine_options.setdefault("cache_key", ("design", axis, design))
-    return simulate_many(model, flight, draws, t0, limits=limits, **engine_options)
-
-
-def _lateral(design: Design, flight: Flight, draws: np.ndarray, t0: float, t1: float, samples,
-             force: np.ndarray, shared, controller=None, kw: dict | None = None):
-    """The lateral run beside the axial one and its summary (fairing envelope, GN&C floor).
-    Without a lateral controller the run depends on the isolator alone and is shared."""
-    veh = flight.vehicle
-    key = ("lateral", design.isolator) + shared if shared and design.lateral is None else None
-    lrec = _shared_run(key, lambda: fly_lateral(design, flight, draws, t0, samples=samples,
-                                                axial_force_n=force, controller=controller, **(kw or {})))
-    return _lateral_summary(design, lrec, (t0, t1), veh, force)
 
 
 def _lateral_summary(design: Design, lrec: SimulationRecord, span: tuple, veh: Vehicle,
@@ -254,45 +119,6 @@ def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: boo
     if isinstance(seed, (int, np.integer)):
         shared = (veh, k0, k1, int(seed), tuple(sorted(kw.items())))
     return (*span_flight(veh, k0, k1), shared)
-
-
-_SHARED: collections.OrderedDict = collections.OrderedDict()
-_SHARED_MAX = 32
-#: the shared runs kept at most take this many bytes (the oldest are forgotten first)
-_SHARED_MAX_BYTES = 768 * 2**20
-
-
-def clear_module_caches() -> None:
-    """Forget the runs shared across verifications (the baselines, the lateral runs);
-    :func:`lvctrl.caches.clear_caches` calls it."""
-    _SHARED.clear()
-
-
-def _record_bytes(rec) -> int:
-    return sum(a.nbytes for a in vars(rec).values() if isinstance(a, np.ndarray))
-
-
-def _shared_run(key, run):
-    """``run()`` (a record, or a list of records), remembered under ``key`` (None: not shared)
-    for the rest of the session: the baselines on a seed or a chunk of seeds and a vehicle,
-    a lateral run that depends on the isolator only.  At most :data:`_SHARED_MAX` runs and
-    :data:`_SHARED_MAX_BYTES` are kept, the least recently used forgotten first."""
-    if key is None:
-        return run()
-    if key in _SHARED:
-        _SHARED.move_to_end(key)
-        return _SHARED[key][0]
-    out = run()
-    recs = out if isinstance(out, list) else [out]
-    for rec in recs:
-        for arr in vars(rec).values():  # shared: nobody may change it
-            if isinstance(arr, np.ndarray):
-                arr.flags.writeable = False
-    _SHARED[key] = (out, sum(_record_bytes(r) for r in recs))
-    while len(_SHARED) > _SHARED_MAX or (len(_SHARED) > 1
-                                          and sum(b for _, b in _SHARED.values()) > _SHARED_MAX_BYTES):
-        _SHARED.popitem(last=False)
-    return out
 
 
 @one_blas_thread
@@ -419,18 +245,25 @@ def _verify_one(design, veh, seed, white_noise, coupled, span_k, kw, controllers
     ts = veh.environment.sample_time_s
     t0 = k0 * ts
     draws = noise_draws(k0, k1, seed, white_noise)
-    digital = own is not None and getattr(own, "dt", 0.0) > 0  # its records are the hold's samples only
-    kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
+    dense = None if law is not None or is_digital(design, veh, ctrl) else srs_window
+    kw_axial = dense_srs_options(kw, dense, t0, ts, k1 - k0)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw_axial)
-    rec = (simulate_design(design, flight, draws, t0, samples=samples, controller=ctrl, **kw_axial)
-           if law is None else _fly_law(design, flight, draws, t0, samples, law, kw, frozen_ctrl))
-    base = _shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
+    # without a lateral controller the lateral run depends on the isolator alone: shared
+    lat_key = (("lateral", design.isolator) + shared[:-1]
+               if shared and lat_ctrl is None and design.lateral is None else None)
+    if law is None:
+        (rec,), (lrec,) = fly_seeds(design, flight, draws[None], t0, samples=samples, controller=ctrl,
+                                    lateral_controller=lat_ctrl, lateral=lateral, srs_window=dense,
+                                    share_lateral=lat_key, **kw)
+    else:
+        rec = _fly_law(design, flight, draws, t0, samples, law, kw, frozen_ctrl)
+        lrec = (fly_laterals(design, flight, draws[None], t0, samples=samples, axial_forces_n=[rec["actuator_n"]],
+                             controller=lat_ctrl, share_key=lat_key, **kw)[0] if lateral else None)
+    base = shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
         baseline_design(veh), flight, draws[None], t0, samples=samples, records=baseline_records(veh),
         **kw_axial)[0])
-    lat = (_lateral(design, flight, draws, t0, k1 * ts, samples, rec["actuator_n"],
-                    shared[:-1] + (tuple(sorted(kw.items())),) if shared and lat_ctrl is None else None,
-                    lat_ctrl, kw) if lateral else None)
+    lat = None if lrec is None else _lateral_summary(design, lrec, (t0, k1 * ts), veh, rec["actuator_n"])
     return verification_result(design, seed if white_noise is None else "white_noise", (t0, k1 * ts), rec, base,
                                flight, lat, name=name, srs_window=srs_window)
 
@@ -454,17 +287,6 @@ def _axial_controllers(design: Design, veh: Vehicle, controller, feedback: str, 
     if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
         return ctrl, own, PeriodLaw(own, veh.axial_layout.output_names, ts), own
     return ctrl, own, None, ctrl
-
-
-def _with_srs_nodes(kw: dict, srs_window, t0: float, ts: float, n: int) -> dict:
-    """The engine options of the axial runs: ``kw``, and with a shock-spectrum window the
-    records at ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold over it and its
-    lead-in (the whole span if the records have several points per hold already)."""
-    if srs_window is None or kw["points_per_hold"] >= SRS_POINTS_PER_HOLD:
-        return kw
-    if kw["points_per_hold"] > 1:
-        return dict(kw, points_per_hold=SRS_POINTS_PER_HOLD)
-    return dict(kw, points_per_hold=SRS_POINTS_PER_HOLD, node_range=srs_node_range(srs_window, t0, ts, n))
 
 
 def flown_name(design: Design, controller) -> str:
@@ -550,34 +372,24 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
     ts = veh.environment.sample_time_s
     t0, t1 = k0 * ts, k1 * ts
     flight, samples = span_flight(veh, k0, k1)
-    own = ctrl if ctrl is not None else controller_realization(design, vehicle=veh)
-    digital = own is not None and getattr(own, "dt", 0.0) > 0
+    dense = None if is_digital(design, veh, ctrl) else srs_window
+    kw_axial = dense_srs_options(kw, dense, t0, ts, k1 - k0)
+    name = design.name if ctrl is None else flown_name(design, ctrl)
     out = []
     for c in range(0, len(seeds), SEED_CHUNK):
         chunk = seeds[c:c + SEED_CHUNK]
         draws = seeds_draws(k0, k1, chunk)
-        kw_axial = _with_srs_nodes(kw, None if digital else srs_window, t0, ts, k1 - k0)
-        recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=ctrl, **kw_axial)
         # what does not depend on the design's controller is flown once per session: the
         # baseline on these seeds, and a lateral run without a lateral controller (the isolator's)
-        shared = (veh, k0, k1, tuple(chunk), tuple(sorted(kw.items())),
-                  None if digital else srs_window)
-        bases = _shared_run(("baselines",) + shared, lambda draws=draws, kw_axial=kw_axial: simulate_designs(
-            baseline_design(veh), flight, draws, t0, samples=samples, records=baseline_records(veh),
-            **kw_axial))
-
-        def fly_lat(draws=draws, recs=recs):
-            return fly_lateral_many(design, flight, draws, t0, samples=samples,
-                                    axial_forces_n=[r["actuator_n"] for r in recs], controller=lat_ctrl, **kw)
-
-        lat_key = (("laterals", design.isolator) + shared[:-1]
-                   if design.lateral is None and lat_ctrl is None else None)
-        lrecs = _shared_run(lat_key, fly_lat) if lateral else [None] * len(chunk)
+        shared = (veh, k0, k1, tuple(chunk), tuple(sorted(kw.items())), dense)
+        lat_key = (design.isolator,) + shared[:-1] if design.lateral is None and lat_ctrl is None else None
+        recs, lrecs = fly_seeds(design, flight, draws, t0, samples=samples, controller=ctrl,
+                                lateral_controller=lat_ctrl, lateral=lateral, srs_window=dense,
+                                share_lateral=lat_key, **kw)
+        bases = shared_run(("baselines",) + shared, lambda draws=draws: simulate_designs(
+            baseline_design(veh), flight, draws, t0, samples=samples, records=baseline_records(veh), **kw_axial))
         for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):
-            lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh,
-                                                             rec["actuator_n"])
-            out.append(verification_result(design, s, (t0, t1), rec, base, flight, lat,
-                               name=design.name if ctrl is None else flown_name(design, ctrl), srs_window=srs_window))
+            lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh, rec["actuator_n"])
+            out.append(verification_result(design, s, (t0, t1), rec, base, flight, lat, name=name,
+                                           srs_window=srs_window))
     return out
-
-

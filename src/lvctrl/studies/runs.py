@@ -21,7 +21,7 @@ from scipy import stats
 
 from ..model.vehicle import resolve_vehicle
 from ..outputs import number
-from ..sim.lateral import fly_lateral_many
+from ..sim.flying import fly_seeds
 from ..sim.metrics import (
     LATERAL_SPECTRA,
     SPECTRA_COMPONENTS,
@@ -34,11 +34,9 @@ from ..sim.metrics import (
     srs,
     srs_frequencies,
     srs_lead_s,
-    srs_node_range,
 )
 from ..sim.samples import seeds_draws, span_flight, span_indices
 from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
-from ..sim.verify import simulate_designs
 
 __all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
            "format_rows", "shutdown_workers", "terminate_workers", "worker_pool", "dask_client", "parallel_map",
@@ -160,17 +158,11 @@ def run(task: Run):
     t0 = k0 * ts
     flight, samples = span_flight(veh, k0, k1)
     draws = seeds_draws(k0, k1, task.seeds)
-    engine = {"points_per_hold": task.points_per_hold}
-    if task.srs_window is not None and task.points_per_hold < SRS_POINTS_PER_HOLD:
-        # the shock spectra's window and lead-in recorded densely (the flight's SRS, not the
-        # aliased mid-hold samples'); the records elsewhere as asked
-        engine = ({"points_per_hold": SRS_POINTS_PER_HOLD} if task.points_per_hold > 1 else
-                  {"points_per_hold": SRS_POINTS_PER_HOLD,
-                   "node_range": srs_node_range(task.srs_window, t0, ts, k1 - k0, task.srs_q)})
-    if task.stop_saturated:
-        engine["stop_saturated"] = int(MAX_SATURATED_FRACTION * (k1 - k0))
-    recs = simulate_designs(task.design, flight, draws, t0, samples=samples,
-                            records=metric_records("axial"), **engine)
+    recs, lrecs = fly_seeds(task.design, flight, draws, t0, samples=samples, lateral=task.lateral,
+                            records=metric_records("axial"), lateral_records=metric_records("lateral"),
+                            srs_window=task.srs_window, srs_q=task.srs_q,
+                            stop_saturated=int(MAX_SATURATED_FRACTION * (k1 - k0)) if task.stop_saturated else None,
+                            points_per_hold=task.points_per_hold)
     g0 = veh.earth.g0_m_s2
     limited = task.design.actuator.limit_n is not None
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None,
@@ -183,11 +175,7 @@ def run(task: Run):
         for o, r in zip(out, recs):
             o.update(flight_srs(r, g0, task.srs_window, task.srs_q)
                      if r.diverged_at_s is None and r.settled_at_s is None else {})
-    if task.lateral and not any(r.settled_at_s is not None for r in recs):
-        # each seed's lateral loop in the headroom its axial force leaves (as verify does)
-        lrecs = fly_lateral_many(task.design, flight, draws, t0, samples=samples,
-                                 axial_forces_n=[r["actuator_n"] for r in recs],
-                                 records=metric_records("lateral"), points_per_hold=task.points_per_hold)
+    if lrecs[0] is not None:
         for o, lrec in zip(out, lrecs):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None,
                      lateral_findings=[(f.code, f.t_s) for f in loop_findings(lrec, lateral=True, limited=limited)])
