@@ -2,7 +2,7 @@
 
 For the hard mount (baseline) and the passive 30 Hz isolator, 0-90 s, seed 0: lvctrl's RMS
 as verify reports it (each hold's mean square integrated exactly, the default), by
-Romberg's rule on 8 points per hold (``points_per_hold=8``) and over the mid-hold samples
+Romberg's rule on 8 points per hold (``EngineOptions(points_per_hold=8)``) and over the mid-hold samples
 alone (no integral: the thesis's ``rmsg``), against ``lvctrl.sim.reference`` (one
 ``solve_ivp`` DOP853 per hold, rtol 1e-10) whose every hold's mean square is taken by
 10-point Gauss-Legendre on its dense output; the times, one BLAS thread.
@@ -22,6 +22,7 @@ from threadpoolctl import threadpool_limits
 import lvctrl
 from lvctrl.sim.axial import AxialModel
 from lvctrl.sim.engine import simulate_many
+from lvctrl.sim.options import EngineOptions
 from lvctrl.sim.reference import reference_simulation
 from lvctrl.sim.samples import noise_draws, span_flight
 
@@ -48,7 +49,7 @@ def main():
 
         run(mean_squares=names)  # warm
         exact, t_exact = run(mean_squares=names)
-        fine, t_fine = run(points_per_hold=8)
+        fine, t_fine = run(engine=EngineOptions(points_per_hold=8))
         mid, t_mid = run()
         t = time.perf_counter()
         ref = reference_simulation(model, flight, draws, t0, gauss_points=10)

@@ -33,6 +33,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 from lvctrl.design.controllers import load_design
 from lvctrl.sim.kernels import BACKEND
 from lvctrl.sim.verify import verify
+from lvctrl.studies.search import SearchOptions
 from lvctrl.studies.space import apply_values
 from lvctrl.studies.tune import Grader, tune
 
@@ -81,7 +82,8 @@ def main() -> None:
         rows = []
         for label, free in CASES.items():
             t0 = time.perf_counter()
-            res = tune(DESIGN, free, n_seeds=8, held_out=0, budget=args.budget, workers=args.workers)
+            res = tune(DESIGN, free, n_seeds=8, held_out=0, budget=args.budget,
+                       search=SearchOptions(workers=args.workers))
             wall = time.perf_counter() - t0
             t_verify, t_eval = peer_times(res, args.peer)
             rows.append((label, wall, len(res.history) / wall, t_verify, t_eval,

@@ -14,6 +14,7 @@ import lvctrl
 from lvctrl.design.controllers import build_controller, closed_loop, design_plant
 from lvctrl.design.files import design_to_toml, parse_design
 from lvctrl.design.registry import StateSpaceSpec
+from lvctrl.sim.options import Controllers, EngineOptions
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
@@ -25,6 +26,17 @@ SPAN = (24.0, 28.0)
 def _same(a, b, rtol=1e-9):
     for key in ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n", "actuator_peak_n"):
         assert getattr(a, key) == pytest.approx(getattr(b, key), rel=rtol), key
+
+
+def test_a_controller_flown_on_many_seeds_is_the_one_seed_flight():
+    # verify(seeds=[s])[0] is verify(seed=s) with an overriding controller too: its numbers and
+    # the run's name (<design>+<controller's python-control name>)
+    d = lvctrl.load_design(PID)
+    k = build_controller(d)
+    one = lvctrl.verify(d, span_s=(20.0, 21.0), lateral=False, controller=k, feedback="positive", seed=3)
+    (many,) = lvctrl.verify(d, span_s=(20.0, 21.0), lateral=False, controller=k, feedback="positive", seeds=[3])
+    assert many.design == one.design == f"pid_32hz+{k.name}"
+    assert many.payload_rms_g == one.payload_rms_g and many.actuator_rms_n == one.actuator_rms_n
 
 
 def test_a_statespace_equal_to_the_pid_flies_as_the_pid():
@@ -217,7 +229,7 @@ def test_digital_controller_bad_input():
                       controller=_discrete_pid(1 / 4000), feedback="positive")
     with pytest.raises(ValueError, match=r"points_per_hold: got 8 with a digital controller"):
         lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 400),
-                      feedback="positive", points_per_hold=8)
+                      feedback="positive", engine=EngineOptions(points_per_hold=8))
 
 
 def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
@@ -253,8 +265,8 @@ def test_computation_delay_flies():
     # a one-sample computation delay at 400 Hz costs phase: the payload RMS rises
     design = _unlimited()
     span = (20.0, 30.0)
-    late = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400),
-                         feedback="positive", computation_delay=True)
+    late = lvctrl.verify(design, lateral=False, span_s=span, feedback="positive",
+                         controller=Controllers(_discrete_pid(1 / 400), computation_delay=True))
     now = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400), feedback="positive")
     assert late.stable and late.payload_rms_g > now.payload_rms_g
 
@@ -278,12 +290,12 @@ def test_digital_lateral_controller_flies():
 
     span = (40.0, 60.0)
     cont = lvctrl.verify(d, span_s=span).lateral
-    dig = lvctrl.verify(d, span_s=span, lateral_controller=digital(1 / 400), feedback="positive").lateral
+    dig = lvctrl.verify(d, span_s=span, controller=Controllers(lateral=digital(1 / 400)), feedback="positive").lateral
     assert dig.diverged_at_s is None
     assert dig.peak_payload_top_m == pytest.approx(cont.peak_payload_top_m, rel=0.02)
     assert dig.peak_payload_top_m != cont.peak_payload_top_m
     with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit"):
-        lvctrl.verify(d, span_s=span, lateral_controller=digital(1 / 4000), feedback="positive")
+        lvctrl.verify(d, span_s=span, controller=Controllers(lateral=digital(1 / 4000)), feedback="positive")
 
 
 def test_frozen_tools_take_a_python_control_controller_designed_for_negative_feedback():

@@ -13,6 +13,7 @@ from lvctrl.sim.axial import AxialModel
 from lvctrl.sim.engine import Stepper, simulate, simulate_many
 from lvctrl.sim.hold import zoh
 from lvctrl.sim.loop import LoopMatrices
+from lvctrl.sim.options import EngineOptions
 from lvctrl.sim.samples import noise_draws, span_flight
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,7 +54,7 @@ def test_the_stepper_refuses_what_it_was_not_built_for():
     with pytest.raises(ValueError, match=r"draws: got shape \(1, 10, 2\); allowed: \(seeds, 400, 2\)"):
         st.run(np.zeros((1, 10, 2)))
     with pytest.raises(ValueError, match="refresh_tol: got 0"):
-        Stepper(model, flight, 20.0, K1 - K0, samples=fs, refresh_tol=0.0)
+        Stepper(model, flight, 20.0, K1 - K0, samples=fs, engine=EngineOptions(refresh_tol=0.0))
 
 
 def test_loop_matrices_are_typed_and_their_hold_is_exact():

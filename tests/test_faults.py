@@ -24,6 +24,7 @@ import pytest
 import lvctrl
 from lvctrl.cli import build_parser, main
 from lvctrl.outputs import atomic_open
+from lvctrl.sim.options import EngineOptions
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
@@ -321,7 +322,7 @@ def test_engine_options_and_noise_are_checked():
     for bad in ({"max_block_s": 0.0}, {"max_block_s": -1.0}, {"refresh_tol": float("nan")}):
         name = next(iter(bad))
         with pytest.raises(ValueError, match=f"{name}: got"):
-            simulate_design(d, flight, draws, 20.0, **bad)
+            simulate_design(d, flight, draws, 20.0, engine=EngineOptions(**bad))
     with pytest.raises(ValueError, match="white_noise: got complex values"):
         lvctrl.verify(d, span_s=(20.0, 20.1), white_noise=np.ones((40, 2)) * (1 + 1j))
 

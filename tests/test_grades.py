@@ -19,6 +19,7 @@ import pytest
 
 import lvctrl
 from lvctrl.cli import main
+from lvctrl.sim.options import EngineOptions
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
@@ -330,7 +331,7 @@ def test_default_shock_spectra_are_the_flights(capsys, tmp_path):
     assert code == 0
     got = json.loads((tmp_path / "r.json").read_text())["srs"]
     ref = lvctrl.verify(DESIGNS / "pid_32hz.toml", span_s=(70.0, 84.0), lateral=False,
-                        points_per_hold=16).srs((80.0, 83.0), freq_hz=np.array(got["freq_hz"]))
+                        engine=EngineOptions(points_per_hold=16)).srs((80.0, 83.0), freq_hz=np.array(got["freq_hz"]))
     for key in ("payload", "baseline_payload", "sub", "baseline_sub"):
         np.testing.assert_allclose(got[f"{key}_g"], ref.srs_g[key], rtol=0.03)
     assert got["freq_hz"][-1] > 600.0 and got["records_hz"] == 6400.0
@@ -340,7 +341,7 @@ def test_figures_say_what_the_report_says():
     # the PSD legends carry the report's (continuous-time) RMS, not the samples'; the spectra and
     # spectrograms reach the records' Nyquist frequency (400 Hz at the figures' 800 Hz records),
     # where the hard mount's 209 Hz mode that carries most of the baseline's RMS shows
-    r = lvctrl.verify(DESIGNS / "baseline.toml", lateral=False, points_per_hold=2)
+    r = lvctrl.verify(DESIGNS / "baseline.toml", lateral=False, engine=EngineOptions(points_per_hold=2))
     figs = r.plot()
     labels = [t.get_text() for t in figs["psd"].axes[0].get_legend().get_texts()]
     assert any(f"RMS {r.payload_rms_g:.4f} g" in t for t in labels), labels
@@ -357,7 +358,7 @@ def test_the_mpe_reaches_the_hard_mount_mode():
     # compare --mpe records at 800 Hz: the 1/3-octave bands to 315 Hz, the 198 Hz band (177-223 Hz)
     # holding the baseline's hard-mount mode and its largest level above 100 Hz
     rows = lvctrl.compare([DESIGNS / "pid_32hz.toml"], n_seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False,
-                          mpe=True, points_per_hold=2)
+                          mpe=True, engine=EngineOptions(points_per_hold=2))
     base = rows[0].baseline_mpe
     bands = base.bands_hz
     assert bands[-1] == pytest.approx(315.0, abs=0.5)

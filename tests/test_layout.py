@@ -268,6 +268,46 @@ def test_the_documented_face_documents_every_parameter():
     assert not lacking, lacking
 
 
+#: the most keyword parameters a public entry point takes (issue 23: "about ten"; the engine's,
+#: the search's and the shock band's options are grouped in EngineOptions, SearchOptions, ShockBand)
+MAX_KEYWORDS = 11
+
+
+def test_no_public_entry_point_takes_more_than_about_ten_keywords():
+    import importlib
+    import inspect
+
+    counts = {}
+    for face in FACES:
+        mod = importlib.import_module(face)
+        for name in mod.__all__:
+            value = getattr(mod, name)
+            if inspect.isfunction(value):
+                params = inspect.signature(value).parameters.values()
+                counts[f"{face}.{name}"] = sum(p.kind == p.KEYWORD_ONLY or p.default is not p.empty for p in params)
+    assert counts["lvctrl.verify"] >= 5 and counts["lvctrl.tune"] >= 5  # the counter counts
+    over = {k: n for k, n in counts.items() if n > MAX_KEYWORDS}
+    assert not over, over
+
+
+def test_grouped_options_are_checked_where_they_are_made():
+    from lvctrl.sim.options import Controllers, EngineOptions, engine_options
+    from lvctrl.studies.search import SearchOptions
+
+    assert engine_options({"points_per_hold": 8}) == EngineOptions(points_per_hold=8)
+    for make, message in ((lambda: EngineOptions(max_block_s=-1.0), r"max_block_s: got -1.0; allowed: a finite"),
+                          (lambda: EngineOptions(points_per_hold=3), r"points_per_hold: got 3; allowed: 1, 2, 4"),
+                          (lambda: engine_options({"tol": 1.0}), r"engine: got the field 'tol'; allowed: refresh_tol"),
+                          (lambda: engine_options(8), r"engine: got 8; allowed: an EngineOptions"),
+                          (lambda: Controllers(computation_delay=1), r"computation_delay: got 1; allowed: True"),
+                          (lambda: SearchOptions(workers=0), r"workers: got 0; allowed: an integer >= 1"),
+                          (lambda: SearchOptions(rng=-1), r"rng: got -1; allowed: a numpy.random.Generator")):
+        with pytest.raises(ValueError, match=message):
+            make()
+    with pytest.raises(ValueError, match=r"controller: got 'pid'; allowed: a python-control system, a Controllers"):
+        lvctrl.verify(ROOT / "designs" / "pid_32hz.toml", controller="pid", span_s=(20.0, 20.5))
+
+
 def test_the_sections_reader_finds_what_it_should():
     # the reader above, on a docstring whose answer is known (so that the face test can fail)
     doc = "Text.\n\nParameters\n----------\na, b : float\n    Two.\nc\n    One.\n\nReturns\n-------\nint\n"

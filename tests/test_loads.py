@@ -7,6 +7,7 @@ import pytest
 import scipy.signal
 
 from lvctrl.sim.metrics import maximax_psd, psd, srs, srs_filter, srs_frequencies
+from lvctrl.sim.options import EngineOptions
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
@@ -223,7 +224,8 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
     flight, samples = span_flight(veh, k0, k1)
     draws = noise_draws(k0, k1, 0, None)
     model = AxialModel(design, veh)
-    fine = simulate_many(model, flight, draws[None], window[0], samples=samples, points_per_hold=8)[0]
+    fine = simulate_many(model, flight, draws[None], window[0], samples=samples,
+                         engine=EngineOptions(points_per_hold=8))[0]
     mid = simulate_many(model, flight, draws[None], window[0], samples=samples)[0]
     exact = simulate_designs(design, flight, draws[None], window[0], samples=samples)[0]
     # the force of these passive mounts is zero all through: only the accelerations integrated
@@ -255,27 +257,28 @@ def test_romberg_weights_and_the_fine_records():
     # above the 200 Hz the mid-hold samples reach
     import lvctrl
 
-    r = lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 20.0), lateral=False, points_per_hold=8)
+    r = lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 20.0), lateral=False,
+                      engine=EngineOptions(points_per_hold=8))
     assert r.sample_rate_hz == 3200.0 and r.accel_g["payload"].size == 8 * 4000
     np.testing.assert_allclose(np.diff(r.t_s), 1 / 3200.0, rtol=1e-9)
     f, p = r.psd("payload", nperseg=4096)
     band = (f > 150) & (f < 400)
     assert 195.0 < f[band][np.argmax(p[band])] < 230.0
     with pytest.raises(ValueError, match=r"points_per_hold: got 3; allowed: 1, 2, 4, 8, 16, 32"):
-        lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 11.0), points_per_hold=3)
+        lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 11.0), engine=EngineOptions(points_per_hold=3))
 
 
 def test_studies_take_the_continuous_rms_too():
-    # compare(points_per_hold=8) flies the seeds on the batched path with only the records
-    # its metrics need; its payload RMS must be verify(points_per_hold=8)'s of each seed
+    # compare(engine=EngineOptions(points_per_hold=8)) flies the seeds on the batched path with only the records
+    # its metrics need; its payload RMS must be verify's of each seed
     import lvctrl
     from lvctrl.studies.compare import compare
 
     span = (25.0, 30.0)
     rows = compare([str(DESIGNS / "passive_30hz.toml")], n_seeds=2, span_s=span, workers=1, lateral=False,
-                   points_per_hold=8)
-    each = [lvctrl.verify(str(DESIGNS / "passive_30hz.toml"), span_s=span, seed=s, lateral=False, points_per_hold=8)
-            for s in range(2)]
+                   engine=EngineOptions(points_per_hold=8))
+    each = [lvctrl.verify(str(DESIGNS / "passive_30hz.toml"), span_s=span, seed=s, lateral=False,
+                          engine=EngineOptions(points_per_hold=8)) for s in range(2)]
     assert rows[0].payload_rms_g.mean == pytest.approx(np.mean([r.payload_rms_g for r in each]), rel=1e-12)
     base = np.array([r.baseline_payload_rms_g for r in each])
     want = np.mean(100 * (np.array([r.payload_rms_g for r in each]) / base - 1))
@@ -319,7 +322,7 @@ def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
     from lvctrl.studies.compare import compare
 
     kw = dict(n_seeds=2, span_s=(20.0, 30.0), workers=1, lateral=False, mpe=True)
-    fine = compare([str(DESIGNS / "passive_30hz.toml")], points_per_hold=8, **kw)[0].mpe
+    fine = compare([str(DESIGNS / "passive_30hz.toml")], engine=EngineOptions(points_per_hold=8), **kw)[0].mpe
     mid = compare([str(DESIGNS / "passive_30hz.toml")], **kw)[0].mpe
     # the mid-hold samples' bands stop at the 160 Hz band (its upper edge below 200 Hz); the
     # 3200 Hz records' reach the 1250 Hz band
@@ -349,7 +352,7 @@ def test_points_in_a_saturated_hold_are_the_saturated_loops():
     model = AxialModel(design, veh)
     limits = np.full((1, k1 - k0), float(model.limit))
     rec = simulate_many(model, flight, noise_draws(k0, k1, 0, None)[None], 80.0, samples=samples,
-                        limits=limits, points_per_hold=4)[0]
+                        limits=limits, engine=EngineOptions(points_per_hold=4))[0]
     assert rec.saturated.sum() > 5
     col = rec.names.index("actuator_n")
     scale = np.max(np.abs(rec.record), axis=0)

@@ -16,7 +16,7 @@ from lvctrl.cli import main
 from lvctrl.design.controllers import build_controller, load_design
 from lvctrl.sim.verify import verify
 from lvctrl.studies.mpe import tolerance_limit
-from lvctrl.studies.search import search
+from lvctrl.studies.search import SearchOptions, search
 from lvctrl.studies.space import FreeParameter, free_parameters, parse_constraints, parse_objective
 from lvctrl.studies.tune import tune
 from lvctrl.studies.tuned import Candidate
@@ -187,7 +187,8 @@ def test_a_constraint_no_candidate_meets_is_reported_not_hidden(tmp_path, capsys
     ({"free": "kp", "n_seeds": 1}, r"n_seeds: got 1; allowed: an integer >= 2"),
     ({"free": "kp", "held_out": 1}, r"held_out: got 1; allowed: 0 \(none\) or at least 2"),
     ({"free": {"g": None}, "controller": lambda g: g}, r"free 'g': a user controller's parameter needs bounds"),
-    ({"free": {"g": (0.5, 2.0)}, "controller": lambda g: g, "workers": 2},
+    ({"free": "kp", "search": {"workers": 2}}, r"search: got \{'workers': 2\}; allowed: a SearchOptions or None"),
+    ({"free": {"g": (0.5, 2.0)}, "controller": lambda g: g, "search": SearchOptions(workers=2)},
      r"controller: .* cannot go to worker processes .*; allowed: a function defined at a module's top level"),
 ])
 def test_bad_tune_input_is_one_clear_error(kwargs, message):
@@ -289,7 +290,7 @@ def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
 
     band = ShockBand((80.0, 83.0), (10.0, 100.0))
     res = tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", n_seeds=2,
-               held_out=0, budget=5, srs_window_s=band.window_s, srs_band_hz=band.band_hz)
+               held_out=0, budget=5, shock=band)
     peaks = []
     for r in verify(DESIGNS / "passive_30hz.toml", seeds=[0, 1], lateral=False, srs_window=band.window_s):
         shock = r.srs(band.window_s)
@@ -300,13 +301,19 @@ def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
 
 
 @pytest.mark.parametrize("kwargs,message", [
-    ({"srs_band_hz": (0.0, 10.0)}, r"srs_band_hz: got \(0.0, 10.0\); allowed: \(lo, hi\) Hz, 0 < lo < hi"),
-    ({"srs_window_s": (85.0, 95.0)}, r"srs_window_s: got 85:95 s; allowed: START < END inside the verified span"),
-    ({"srs_q": 0.1}, r"srs_q: got 0.1; allowed: a quality factor > 0.5"),
+    ({"band_hz": (0.0, 10.0)}, r"band_hz: got \(0.0, 10.0\); allowed: \(lo, hi\) Hz, 0 < lo < hi"),
+    ({"window_s": "80:83"}, r"window_s: got '80:83'; allowed: two numbers"),
+    ({"q": 0.1}, r"q: got 0.1; allowed: a quality factor > 0.5"),
 ])
 def test_a_bad_shock_band_is_one_clear_error(kwargs, message):
+    from lvctrl.studies.space import ShockBand
+
     with pytest.raises(ValueError, match=message):
-        tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", **kwargs)
+        ShockBand(**kwargs)
+    # a window outside the span is refused by the tune, which knows the span
+    with pytest.raises(ValueError, match=r"shock.window_s: got 85:95 s; allowed: START < END inside the verified"):
+        tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95",
+             shock=ShockBand(window_s=(85.0, 95.0)))
 
 
 @pytest.mark.slow
@@ -317,7 +324,7 @@ def test_a_tune_on_a_dask_cluster_is_the_serial_tune():
     serial = tune(DESIGNS / "pid_32hz.toml", "kp", **kw)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-        on_cluster = tune(DESIGNS / "pid_32hz.toml", "kp", scheduler=client, **kw)
+        on_cluster = tune(DESIGNS / "pid_32hz.toml", "kp", search=SearchOptions(scheduler=client), **kw)
     assert [c.summary() for c in on_cluster.history] == [c.summary() for c in serial.history]
     with pytest.raises(ValueError, match=r"--scheduler 'tcp://127.0.0.1:9': cannot reach the Dask"):
-        tune(DESIGNS / "pid_32hz.toml", "kp", scheduler="tcp://127.0.0.1:9", **kw)
+        tune(DESIGNS / "pid_32hz.toml", "kp", search=SearchOptions(scheduler="tcp://127.0.0.1:9"), **kw)

@@ -49,10 +49,12 @@ _PUBLIC = {
     "axial_plant": ("model.plant", "axial_plant"), "plant_at": ("model.plant", "plant_at"),
     "Vehicle": ("model.vehicle", "Vehicle"), "load_vehicle": ("model.vehicle", "load_vehicle"),
     "VerificationResult": ("sim.results", "VerificationResult"), "verify": ("sim.verify", "verify"),
+    "EngineOptions": ("sim.options", "EngineOptions"), "Controllers": ("sim.options", "Controllers"),
     "compare": ("studies.compare", "compare"),
     "designer": ("designer", "designer"), "Designer": ("designer", "Designer"),
     "specs": ("studies.specs", "specs"), "tune": ("studies.tune", "tune"),
     "TuneResult": ("studies.tuned", "TuneResult"), "clear_caches": ("caches", "clear_caches"),
+    "SearchOptions": ("studies.search", "SearchOptions"), "ShockBand": ("studies.space", "ShockBand"),
     "schedule": ("design.analysis", "schedule_design"),
     "FileFormatError": ("validation", "FileFormatError"),
 }

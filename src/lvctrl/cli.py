@@ -448,7 +448,9 @@ def _quiet_stdout() -> None:
 
 #: library parameters that are a command's options under another name: an error the library
 #: raises names its parameter (``n_seeds: got 0``), the command's user reads the option
-OPTION_OF = {"n_seeds": "--seeds", "held_out": "--held-out"}
+OPTION_OF = {"n_seeds": "--seeds", "held_out": "--held-out", "masses_kg": "--payload-mass", "window_s": "--srs",
+             "shock.window_s": "--srs", "band_hz": "--srs-band", "q": "--srs-q", "workers": "--workers",
+             "rng": "--seed"}
 
 
 def _as_option(message: str) -> str:

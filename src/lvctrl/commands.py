@@ -188,7 +188,6 @@ def parse_span(text: str, option: str = "--span", what: str = "START:END in s (e
 
 def cmd_verify(args) -> int:
     from .model.vehicle import load_vehicle
-    from .sim.engine import check_points_per_hold
     from .sim.results import check_window
     from .sim.verify import verify
     from .validation import check_positive
@@ -199,10 +198,10 @@ def cmd_verify(args) -> int:
     if args.srs_csv and window is None:
         raise ValueError(f"--srs-csv: got {args.srs_csv!r} without --srs; allowed: with --srs START:END")
     check_positive("--srs-q", args.srs_q)
-    points = check_points_per_hold(points_option(args, FIGURE_POINTS_PER_HOLD if args.plot else 1), "--points-per-hold")
+    engine = engine_option(args, FIGURE_POINTS_PER_HOLD if args.plot else 1)
     result = verify(args.design, span_s=parse_span(args.span), seed=args.seed,
                     coupled=args.coupled, lateral=not args.no_lateral,
-                    vehicle=load_vehicle(args.vehicle), points_per_hold=points,
+                    vehicle=load_vehicle(args.vehicle), engine=engine,
                     srs_window=window)
     print(result.report())
     shock = None
@@ -244,12 +243,10 @@ def cmd_compare(args) -> int:
         paths += hits if hits else [pattern]
     if (args.mpe_csv or args.mpe_plot) and not args.mpe:
         raise ValueError("--mpe-csv, --mpe-plot: given without --mpe; allowed: with --mpe")
-    from .sim.engine import check_points_per_hold
-
-    points = check_points_per_hold(points_option(args, FIGURE_POINTS_PER_HOLD if args.mpe else 1), "--points-per-hold")
+    engine = engine_option(args, FIGURE_POINTS_PER_HOLD if args.mpe else 1)
     rows = compare(paths, n_seeds=args.seeds, span_s=parse_span(args.span), workers=args.workers,
                    progress=not args.quiet, scheduler=args.scheduler, lateral=not args.no_lateral,
-                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, points_per_hold=points,
+                   vehicle=load_vehicle(args.vehicle), mpe=args.mpe, engine=engine,
                    srs_window=None if args.srs is None else parse_span(args.srs, "--srs"), srs_q=args.srs_q)
     print(f"# {len(rows)} designs, {args.seeds} noise seeds (the same for every design), span "
           f"{args.span} s; mean ± 95 % interval")
@@ -375,10 +372,13 @@ TUNE_LIMITS = {"max_force_rms_n": ("actuator_rms_n", 1.0), "max_force_peak_n": (
 
 
 def cmd_tune(args) -> int:
+    import dataclasses
     import os
 
     from .model.vehicle import load_vehicle
-    from .studies.tune import tune
+    from .studies.search import SearchOptions
+    from .studies.space import ShockBand
+    from .studies.tune import payload_variants, tune
     from .validation import check_positive
 
     limits = {}
@@ -387,14 +387,19 @@ def cmd_tune(args) -> int:
         if value is not None:
             option = "--" + attr.replace("_", "-")
             limits[name] = (value if name.startswith("min_") else check_positive(option, value)) * scale
-    vehicles = [load_vehicle(v) for v in args.vehicle] if args.vehicle else None
+    vehicles = [load_vehicle(v) for v in args.vehicle] if args.vehicle else [None]
+    masses = masses_arg(args.payload_mass)
+    if masses is not None:
+        vehicles = [case for v in vehicles for case in payload_variants(v, masses)]
+    shock = ShockBand(parse_span(args.srs, "--srs"),
+                      parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"), args.srs_q)
+    search = SearchOptions(rng=args.seed, workers=args.workers or os.cpu_count() or 1, scheduler=args.scheduler,
+                           checkpoint=args.checkpoint, progress=not args.quiet)
     result = tune(args.design, free_arg(args.free), objective=args.objective, constraints=limits,
-                  n_seeds=args.seeds, held_out=args.held_out, budget=args.budget, rng=args.seed,
-                  vehicles=vehicles, span_s=parse_span(args.span), checkpoint=args.checkpoint,
-                  payload_masses_kg=masses_arg(args.payload_mass), srs_window_s=parse_span(args.srs, "--srs"),
-                  srs_band_hz=parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"),
-                  srs_q=args.srs_q, scheduler=args.scheduler,
-                  workers=args.workers or os.cpu_count() or 1, progress=not args.quiet, name=args.name)
+                  n_seeds=args.seeds, held_out=args.held_out, budget=args.budget, vehicles=vehicles,
+                  span_s=parse_span(args.span), shock=shock, search=search)
+    if args.name:
+        result = dataclasses.replace(result, design=dataclasses.replace(result.design, name=args.name))
     print(result.report())
     write_outputs((args.history, result.to_csv), (args.convergence, result.plot_convergence),
                    (args.pareto, lambda path: result.plot_pareto(path, against=args.pareto_against)))
@@ -408,13 +413,12 @@ def cmd_tune(args) -> int:
 
 def cmd_reproduce(args) -> int:
     from .model.vehicle import load_vehicle
-    from .sim.engine import check_points_per_hold
     from .studies.reproduce import reproduce
 
-    points = check_points_per_hold(points_option(args, 1), "--points-per-hold")
+    engine = engine_option(args, 1)
     path = reproduce(args.out, n_seeds=args.seeds, workers=args.workers, scheduler=args.scheduler,
                      progress=not args.quiet, vehicle=load_vehicle(args.vehicle),
-                     points_per_hold=points)
+                     engine=engine)
     print(f"# wrote {path} and its figures")
     return 0
 
@@ -528,6 +532,10 @@ def cmd_specs(args) -> int:
 FIGURE_POINTS_PER_HOLD = 2
 
 
-def points_option(args, default: int):
-    """``--points-per-hold`` as given, else ``default``."""
-    return default if args.points_per_hold is None else args.points_per_hold
+def engine_option(args, default_points: int):
+    """The engine options of a command: ``--points-per-hold`` as given, else ``default_points``."""
+    from .sim.hold import check_points_per_hold
+    from .sim.options import EngineOptions
+
+    points = default_points if args.points_per_hold is None else args.points_per_hold
+    return EngineOptions(points_per_hold=check_points_per_hold(points, "--points-per-hold"))

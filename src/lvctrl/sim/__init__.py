@@ -25,6 +25,8 @@ _NAMES = {
     "fly_seeds": ("flying", "fly_seeds"),
     "simulate_design": ("flying", "simulate_design"),
     "simulate_designs": ("flying", "simulate_designs"),
+    "EngineOptions": ("options", "EngineOptions"),
+    "Controllers": ("options", "Controllers"),
     "Stepper": ("engine", "Stepper"),
     "simulate": ("engine", "simulate"),
     "simulate_many": ("engine", "simulate_many"),

@@ -43,11 +43,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..flight.ascent import Flight
-from ..validation import check_positive
 from .blocks import advance_block, cross_edge, schedule
 from .edges import Edges, Transitions, cached_edges, check_edge_memory, edge_transitions, frozen_check, keep_edges
-from .hold import check_points_per_hold, quadratic_rows
+from .hold import quadratic_rows
 from .loop import VibrationModel
+from .options import EngineOptions, engine_options
 from .records import DivergenceError, SimulationRecord, first_unphysical_hold
 from .samples import FlightSamples, flight_samples, noise_draws, span_flight  # noqa: F401 - the doctest's
 
@@ -74,13 +74,12 @@ class Stepper:
     saturation : bool
         Whether a run will have a force limit (the saturated holds' transitions are then
         built where a limit is reached).
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed (:func:`lvctrl.sim.blocks.coefficient_blocks`).
+    engine : EngineOptions, optional
+        When the frozen coefficients are refreshed and the records' points per hold
+        (:class:`lvctrl.sim.options.EngineOptions`; default its defaults).
     records : tuple of str, optional
         The record names to keep (default all of ``model.record_names``; ``actuator_n`` is
         always kept, the limiter needs it).
-    points_per_hold : int
-        The records' points per hold (1, 2, 4 .. 32; see :func:`simulate_many`).
     mean_squares : tuple of str
         The records whose continuous-time mean square over every hold is integrated exactly.
     cache_key : hashable, optional
@@ -90,19 +89,19 @@ class Stepper:
     """
 
     def __init__(self, model: VibrationModel, flight: Flight, t0: float, n: int, *,
-                 samples: FlightSamples | None = None, saturation: bool = False, refresh_tol: float = 1e-2,
-                 max_block_s: float = 1.0, scale_tol: float = 1e-2, records: tuple | None = None,
-                 points_per_hold: int = 1, mean_squares: tuple = (), cache_key=None):
-        _check_options(refresh_tol, max_block_s, scale_tol)
-        self.points = points = check_points_per_hold(points_per_hold)
+                 samples: FlightSamples | None = None, saturation: bool = False,
+                 engine: EngineOptions | None = None, records: tuple | None = None, mean_squares: tuple = (),
+                 cache_key=None):
+        opts = engine_options(engine)
+        self.points = points = opts.points_per_hold
         if points > 1 and model.is_sampled:
             raise ValueError(f"points_per_hold: got {points} with a digital controller; allowed: 1 (its records "
                              "at several points per hold are not built)")
         self.model, self.flight, self.t0, self.n = model, flight, float(t0), n
         self.saturation = bool(saturation)
         self.fs = fs = samples if samples is not None else flight_samples(flight, t0, n)
-        self.sched = schedule(flight, fs, t0, refresh_tol=refresh_tol, scale_tol=scale_tol,
-                              max_block_s=max_block_s, controller_changes=model.controller_changes())
+        self.sched = schedule(flight, fs, t0, refresh_tol=opts.refresh_tol, scale_tol=opts.scale_tol,
+                              max_block_s=opts.max_block_s, controller_changes=model.controller_changes())
         self.extra = np.ascontiguousarray(model.extra_inputs(fs.mid, fs.thrust, fs.drag), dtype=float)
         names = tuple(model.record_names)
         if records is not None:
@@ -115,7 +114,7 @@ class Stepper:
         rows = [model.record_names.index(r) for r in names]
         asked = _integrated(mean_squares, names, "the records kept, " if records is not None else "")
         key = None if cache_key is None or samples is None else (
-            cache_key, self.t0, n, float(refresh_tol), float(scale_tol), float(max_block_s), self.saturation, names,
+            cache_key, self.t0, n, opts.refresh_tol, opts.scale_tol, opts.max_block_s, self.saturation, names,
             asked, points)
         edges = cached_edges(key, fs)
         if edges is None:
@@ -383,8 +382,7 @@ def _block_nodes(edges: "Edges", left_key, end_key, left: Transitions, end: Tran
 
 def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
              samples: FlightSamples | None = None, limits: np.ndarray | None = None,
-             refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
-             on_divergence: str = "stop") -> SimulationRecord:
+             engine: EngineOptions | None = None, on_divergence: str = "stop") -> SimulationRecord:
     """Run ``model`` over ``len(draws)`` holds from ``t0`` (s); see the module notes.
 
     Parameters
@@ -400,8 +398,8 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
         The flight on this span's grid (computed if not given; share it between runs).
     limits : ndarray, shape (n,), optional
         The sampled limiter's force limit in each hold, N; None: no limit.
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed (:func:`~lvctrl.sim.blocks.coefficient_blocks`).
+    engine : EngineOptions, optional
+        When the frozen coefficients are refreshed (:class:`~lvctrl.sim.options.EngineOptions`).
     on_divergence : {"stop", "raise"}
         A run whose first four states leave ``model.divergence_bound`` stops there
         (``diverged_at_s`` set) or raises :class:`~lvctrl.sim.records.DivergenceError`.
@@ -415,15 +413,7 @@ def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float
     draws = np.asarray(draws, dtype=float)
     return simulate_many(model, flight, draws[None], t0, samples=samples,
                          limits=None if limits is None else np.asarray(limits, dtype=float)[None],
-                         refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol,
-                         on_divergence=on_divergence)[0]
-
-
-def _check_options(refresh_tol: float, max_block_s: float, scale_tol: float) -> None:
-    """The engine's options checked, or a ``ValueError`` naming the one that is not allowed."""
-    for name, value in (("refresh_tol", refresh_tol), ("max_block_s", max_block_s),
-                        ("scale_tol", scale_tol)):
-        check_positive(name, value)
+                         engine=engine, on_divergence=on_divergence)[0]
 
 
 def _check_divergence(on_divergence: str) -> None:
@@ -444,14 +434,13 @@ def _integrated(mean_squares, names: tuple, kept: str = "") -> tuple:
 
 def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
-                  refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
-                  on_divergence: str = "stop", records: tuple | None = None,
-                  points_per_hold: int = 1, mean_squares: tuple = (), cache_key=None,
+                  engine: EngineOptions | None = None, on_divergence: str = "stop",
+                  records: tuple | None = None, mean_squares: tuple = (), cache_key=None,
                   node_range: tuple | None = None, stop_saturated: int | None = None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2) (a
     :class:`Stepper` built and run).
 
-    ``points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
+    ``engine.points_per_hold`` (K, a power of two; default 1, the middle of each hold): each
     record also at K + 1 points of every hold, ``j T / K`` (``SimulationRecord.nodes``,
     ``.fine`` at K times the hold rate, ``.mean_square`` of a record not integrated the
     continuous-time mean square over each hold by Romberg's rule).
@@ -467,7 +456,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     (:mod:`lvctrl.sim.sampled`) has no such integral here: its records' mean squares are the
     samples'.
 
-    ``node_range``: ``(k_a, k_b)``, the holds whose records at ``points_per_hold`` points are
+    ``node_range``: ``(k_a, k_b)``, the holds whose records at K points are
     kept (``SimulationRecord.window``; a shock spectrum's window): only those holds' nodes are
     computed and the records' RMS stay the exact hold integrals' (None: every hold's).
 
@@ -497,20 +486,19 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         The flight on this span's grid (computed if not given).
     limits : numpy.ndarray, shape (N, n) or (n,), optional
         The sampled limiter's force limit in each hold, N; None: no limit.
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed (:func:`~lvctrl.sim.blocks.coefficient_blocks`).
+    engine : EngineOptions, optional
+        When the frozen coefficients are refreshed, and the records' points per hold K (above;
+        :class:`~lvctrl.sim.options.EngineOptions`).
     on_divergence : {"stop", "raise"}
         As :func:`simulate`.
     records : tuple of str, optional
         The record names to keep (above).
-    points_per_hold : int
-        1, 2, 4 .. 32: the records' points per hold (above).
     mean_squares : tuple of str
         The records whose hold mean squares are integrated exactly (above).
     cache_key : hashable, optional
         Keeps the edges' transitions for the session under this name (above).
     node_range : (int, int), optional
-        The holds whose records at ``points_per_hold`` points are kept (above).
+        The holds whose records at K points are kept (above).
     stop_saturated : int, optional
         With ``limits``: a seed stops after more than this many holds at the limit (above).
 
@@ -519,23 +507,21 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     list of SimulationRecord
         One per seed, in the draws' order, each :func:`simulate`'s for that seed alone.
     """
-    _check_options(refresh_tol, max_block_s, scale_tol)
+    engine = engine_options(engine)
     _check_divergence(on_divergence)
-    check_points_per_hold(points_per_hold)
     draws = np.asarray(draws, dtype=float)
     if draws.ndim != 3 or draws.shape[2] != 2:
         raise ValueError(f"draws: got shape {draws.shape}; allowed: (seeds, holds, 2)")
     stepper = Stepper(model, flight, t0, draws.shape[1], samples=samples, saturation=limits is not None,
-                      refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol, records=records,
-                      points_per_hold=points_per_hold, mean_squares=mean_squares, cache_key=cache_key)
+                      engine=engine, records=records, mean_squares=mean_squares, cache_key=cache_key)
     return stepper.run(draws, limits, on_divergence=on_divergence, node_range=node_range,
                        stop_saturated=stop_saturated)
 
 
 def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, law, *,
                  samples: FlightSamples | None = None, limits: np.ndarray | None = None,
-                 refresh_tol: float = 1e-2, max_block_s: float = 1.0, scale_tol: float = 1e-2,
-                 mean_squares: tuple = (), on_divergence: str = "stop", frozen_model=None) -> SimulationRecord:
+                 engine: EngineOptions | None = None, mean_squares: tuple = (), on_divergence: str = "stop",
+                 frozen_model=None) -> SimulationRecord:
     """Run ``model``'s open loop (built with ``controller=OPEN_LOOP``) closed by ``law``, a
     digital control law stepped once per hold in Python: any law, nonlinear or adaptive.
 
@@ -570,8 +556,9 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
         The flight on this span's grid (computed if not given).
     limits : numpy.ndarray, shape (n,), optional
         The force limit in each hold, N; None: no limit.
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed (:func:`~lvctrl.sim.blocks.coefficient_blocks`).
+    engine : EngineOptions, optional
+        When the frozen coefficients are refreshed (its ``points_per_hold`` 1: a law's records
+        are at mid-hold).
     mean_squares : tuple of str
         The records whose hold mean squares are integrated exactly.
     on_divergence : {"stop", "raise"}
@@ -584,12 +571,14 @@ def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: f
     SimulationRecord
         As :func:`simulate`'s.
     """
-    _check_options(refresh_tol, max_block_s, scale_tol)
+    engine = engine_options(engine)
+    if engine.points_per_hold != 1:
+        raise ValueError(f"engine: got points_per_hold={engine.points_per_hold} for a law stepped per hold; "
+                         "allowed: 1 (its records are at mid-hold)")
     _check_divergence(on_divergence)
     draws = np.asarray(draws, dtype=float)
     if draws.ndim != 2 or draws.shape[1] != 2:
         raise ValueError(f"draws: got shape {draws.shape}; allowed: (holds, 2)")
     stepper = Stepper(model, flight, t0, draws.shape[0], samples=samples, saturation=True,
-                      refresh_tol=refresh_tol, max_block_s=max_block_s, scale_tol=scale_tol,
-                      mean_squares=mean_squares)
+                      engine=engine, mean_squares=mean_squares)
     return stepper.run_law(draws, law, limits, on_divergence=on_divergence, frozen_model=frozen_model)

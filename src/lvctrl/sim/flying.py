@@ -34,6 +34,7 @@ from .engine import simulate_many
 from .lateral import fly_lateral_many, lateral_model
 from .loop import OPEN_LOOP
 from .metrics import SRS_POINTS_PER_HOLD, integrated_records, srs_node_range
+from .options import EngineOptions, engine_options
 from .records import SimulationRecord
 from .sampled import SampledModel
 from .samples import FlightSamples
@@ -56,9 +57,8 @@ def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel
 def simulate_design(
     design: Design, flight: Flight, draws: np.ndarray, t0: float, *, axis: str = "axial",
     controller=None, gust=None, limits: np.ndarray | None = None,
-    samples: FlightSamples | None = None, refresh_tol: float = 1e-2, max_block_s: float = 1.0,
-    scale_tol: float = 1e-2, on_divergence: str = "stop", points_per_hold: int = 1,
-    node_range: tuple | None = None,
+    samples: FlightSamples | None = None, engine: EngineOptions | None = None,
+    on_divergence: str = "stop", node_range: tuple | None = None,
 ) -> SimulationRecord:
     """Run one axis of one design over ``len(draws)`` holds from ``t0`` (s):
     :func:`simulate_designs` of one seed (``limits`` one per hold, N).
@@ -83,14 +83,12 @@ def simulate_design(
         The force limit in each hold, N (default axially the design's limit).
     samples : FlightSamples, optional
         The flight on this span's grid (computed if not given).
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed.
+    engine : EngineOptions, optional
+        How the engine steps the flight (:class:`~lvctrl.sim.options.EngineOptions`).
     on_divergence : {"stop", "raise"}
         As :func:`lvctrl.sim.engine.simulate`.
-    points_per_hold : int
-        The records' points per hold.
     node_range : (int, int), optional
-        The holds whose records at ``points_per_hold`` points are kept.
+        The holds whose records at ``engine.points_per_hold`` points are kept.
 
     Returns
     -------
@@ -100,9 +98,8 @@ def simulate_design(
     draws = np.asarray(draws, dtype=float)
     return simulate_designs(design, flight, draws[None], t0, axis=axis, controller=controller,
                             gust=gust, limits=None if limits is None else np.asarray(limits)[None],
-                            samples=samples, refresh_tol=refresh_tol, max_block_s=max_block_s,
-                            scale_tol=scale_tol, on_divergence=on_divergence,
-                            points_per_hold=points_per_hold, node_range=node_range)[0]
+                            samples=samples, engine=engine, on_divergence=on_divergence,
+                            node_range=node_range)[0]
 
 
 
@@ -210,23 +207,26 @@ def is_digital(design: Design, vehicle: Vehicle, controller=None) -> bool:
     return ctrl is not None and getattr(ctrl, "dt", 0.0) > 0
 
 
-def dense_srs_options(engine: dict, srs_window, t0: float, hold_s: float, n: int, q: float = 10.0) -> dict:
-    """The engine options of a run whose shock spectra over ``srs_window`` (s; None: none) are
-    wanted: ``engine``, and the records at ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points
-    per hold over the window and its lead-in at quality factor ``q`` (the whole span if the
-    records have several points per hold already): the flight's SRS, not the aliased mid-hold
-    samples' (within 0.5 % of 32 points per hold)."""
-    points = engine.get("points_per_hold", 1)
+def dense_srs_options(engine: EngineOptions, srs_window, t0: float, hold_s: float, n: int,
+                      q: float = 10.0) -> dict:
+    """The engine keywords of a run whose shock spectra over ``srs_window`` (s; None: none) are
+    wanted: ``{"engine": engine}``, and the records at ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD``
+    points per hold over the window and its lead-in at quality factor ``q`` (``node_range``; the
+    whole span if the records have several points per hold already): the flight's SRS, not the
+    aliased mid-hold samples' (within 0.5 % of 32 points per hold)."""
+    points = engine.points_per_hold
     if srs_window is None or points >= SRS_POINTS_PER_HOLD:
-        return engine
+        return {"engine": engine}
+    dense = engine.replace(points_per_hold=SRS_POINTS_PER_HOLD)
     if points > 1:
-        return dict(engine, points_per_hold=SRS_POINTS_PER_HOLD)
-    return dict(engine, points_per_hold=SRS_POINTS_PER_HOLD, node_range=srs_node_range(srs_window, t0, hold_s, n, q))
+        return {"engine": dense}
+    return {"engine": dense, "node_range": srs_node_range(srs_window, t0, hold_s, n, q)}
 
 
 def fly_laterals(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
                  samples: FlightSamples | None = None, axial_forces_n: list | None = None,
-                 controller=None, share_key=None, **engine) -> list[SimulationRecord]:
+                 controller=None, share_key=None, engine: EngineOptions | None = None,
+                 records: tuple | None = None) -> list[SimulationRecord]:
     """The lateral runs of ``design`` beside N axial ones (:func:`lvctrl.sim.lateral.fly_lateral_many`),
     kept for the session under ``share_key`` (None: not kept; a run without a lateral
     controller depends on the isolator alone).
@@ -248,26 +248,29 @@ def fly_laterals(design: Design, flight: Flight, draws: np.ndarray, t0: float, *
     controller : StateSpaceRealization, optional
         Flown instead of the design's lateral controller.
     share_key : hashable, optional
-        The key the runs are kept under (with the engine options).
-    **engine
-        Passed to :func:`lvctrl.sim.engine.simulate_many`.
+        The key the runs are kept under (with the engine options and the records).
+    engine : EngineOptions, optional
+        How the engine steps the flight (:class:`~lvctrl.sim.options.EngineOptions`).
+    records : tuple of str, optional
+        The records kept (default all).
 
     Returns
     -------
     list of SimulationRecord
         One per seed.
     """
-    key = None if share_key is None else ("laterals", share_key, tuple(sorted(engine.items())))
+    engine = engine_options(engine)
+    key = None if share_key is None else ("laterals", share_key, engine, records)
     return shared_run(key, lambda: fly_lateral_many(design, flight, draws, t0, samples=samples,
                                                     axial_forces_n=axial_forces_n, controller=controller,
-                                                    **engine))
+                                                    engine=engine, records=records))
 
 
 def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
               samples: FlightSamples | None = None, controller=None, lateral_controller=None,
               lateral: bool = False, records: tuple | None = None, lateral_records: tuple | None = None,
               srs_window: tuple | None = None, srs_q: float = 10.0, stop_saturated: int | None = None,
-              share_lateral=None, **engine) -> tuple[list, list]:
+              share_lateral=None, engine: EngineOptions | None = None) -> tuple[list, list]:
     """Fly ``design`` on the draws of N seeds: the axial loop, then (with ``lateral``) the
     lateral one in the headroom each seed's axial force leaves; what every verification and
     study flies.
@@ -301,9 +304,8 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
         (:func:`lvctrl.sim.engine.simulate_many`).
     share_lateral : hashable, optional
         Keep the lateral runs for the session under this key (:func:`fly_laterals`).
-    **engine
-        ``refresh_tol``, ``max_block_s``, ``scale_tol``, ``points_per_hold``: passed to
-        :func:`lvctrl.sim.engine.simulate_many`.
+    engine : EngineOptions, optional
+        How the engine steps the flight (:class:`~lvctrl.sim.options.EngineOptions`).
 
     Returns
     -------
@@ -311,6 +313,7 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
         The axial records, one per seed, and the lateral ones (None without ``lateral``).
     """
     n_seeds, n = np.shape(draws)[:2]
+    engine = engine_options(engine)
     hold_s = flight.vehicle.environment.sample_time_s
     axial = dense_srs_options(engine, None if is_digital(design, flight.vehicle, controller) else srs_window,
                               t0, hold_s, n, srs_q)
@@ -320,8 +323,7 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
     recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=controller, **axial, **extra)
     if not lateral or any(r.settled_at_s is not None for r in recs):
         return recs, [None] * n_seeds
-    extra = {} if lateral_records is None else {"records": lateral_records}
     lrecs = fly_laterals(design, flight, draws, t0, samples=samples,
                          axial_forces_n=[r["actuator_n"] for r in recs], controller=lateral_controller,
-                         share_key=share_lateral, **engine, **extra)
+                         share_key=share_lateral, engine=engine, records=lateral_records)
     return recs, lrecs

@@ -33,11 +33,11 @@ from ..model.vehicle import Vehicle, resolve_vehicle
 from .axial import AxialModel
 from .engine import simulate_law
 from .flying import axial_model, dense_srs_options, fly_laterals, fly_seeds, is_digital, shared_run, simulate_designs
-from .hold import check_points_per_hold
 from .lateral import isolator_floor, lateral_summary
 from .loop import OPEN_LOOP, Coefficients
 from .metrics import integrated_records
 from .nonlinear import NonlinearLaw, is_nonlinear_law
+from .options import Controllers, EngineOptions, as_controllers, engine_options
 from .records import SimulationRecord, frozen_rates
 from .results import VerificationResult, check_window, verification_result
 from .sampled import PeriodLaw, SampledModel, period_holds
@@ -100,7 +100,7 @@ def _lateral_summary(design: Design, lrec: SimulationRecord, span: tuple, veh: V
                            axial_limit_n=design.actuator.limit_n)
 
 
-def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: bool, seed, kw: dict):
+def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: bool, seed, axial: dict):
     """(flight, its samples on the span, the key of the runs shared on this seed or None).
 
     What does not depend on the design is computed once per session: the flight and its
@@ -117,7 +117,7 @@ def _span_flight(veh: Vehicle, k0: int, k1: int, draws: np.ndarray, coupled: boo
         return flight, flight_samples(flight, t0, n), None
     shared = None
     if isinstance(seed, (int, np.integer)):
-        shared = (veh, k0, k1, int(seed), tuple(sorted(kw.items())))
+        shared = (veh, k0, k1, int(seed), tuple(sorted(axial.items())))
     return (*span_flight(veh, k0, k1), shared)
 
 
@@ -127,20 +127,15 @@ def verify(
     *,
     span_s: tuple[float, float] = (0.0, 90.0),
     seed=0,
+    seeds=None,
     white_noise: np.ndarray | None = None,
     coupled: bool = False,
-    refresh_tol: float = 1e-2,
-    max_block_s: float = 1.0,
-    scale_tol: float = 1e-2,
     vehicle: Vehicle | str | None = None,
     lateral: bool = True,
     controller=None,
-    lateral_controller=None,
     feedback: str = "negative",
-    seeds=None,
-    points_per_hold: int = 1,
-    computation_delay: bool = False,
     srs_window: tuple | None = None,
+    engine: EngineOptions | None = None,
 ) -> VerificationResult | list[VerificationResult]:
     """Fly ``design`` through the flight and measure what the payload sees.
 
@@ -157,37 +152,36 @@ def verify(
         Raw unit-variance draws for the span's samples, overriding ``seed``.
     coupled : bool
         Put the vibration forces into the ascent's speed equation ("Vibes").
-    refresh_tol, max_block_s, scale_tol : float
-        When the frozen coefficients are refreshed (:func:`lvctrl.sim.blocks.coefficient_blocks`).
     vehicle : Vehicle or path, optional
-    controller, lateral_controller : control.StateSpace or TransferFunction, optional
-        Fly these instead of the design's own controllers (axial; lateral, on the
-        differential actuators): continuous-time systems from the plant outputs their
-        inputs are named after (one or several) to the actuator force, designed for
-        ``feedback``: ``"negative"`` (python-control's ``control.feedback(P, K)``, the
-        default) or ``"positive"`` (lvctrl's ``u = K y``, what
-        :func:`~lvctrl.design.controllers.build_controller` gives).  The axial ``controller`` may
-        also be a discrete-time python-control ``nlsys`` with ``dt`` the hold: a nonlinear
-        or adaptive law stepped once per hold (:mod:`lvctrl.sim.nonlinear`; one seed; its
-        frozen stability that of its linearisation at the origin).
+        The vehicle flown (default the thesis's).
+    controller : python-control system or Controllers, optional
+        Fly this instead of the design's own axial controller, or with a
+        :class:`~lvctrl.sim.options.Controllers` the axial and the lateral ones (on the
+        differential actuators) and a computation delay: continuous or digital systems from
+        the plant outputs their inputs are named after (one or several) to the actuator force,
+        designed for ``feedback``.  The axial one may also be a discrete-time
+        python-control ``nlsys`` with ``dt`` the hold: a nonlinear or adaptive law stepped
+        once per hold (:mod:`lvctrl.sim.nonlinear`; one seed; its frozen stability that of its
+        linearisation at the origin).
     feedback : {"negative", "positive"}
-        How ``controller`` and ``lateral_controller`` were designed.
+        How ``controller`` was designed: ``"negative"`` (python-control's
+        ``control.feedback(P, K)``, the default) or ``"positive"`` (lvctrl's ``u = K y``, what
+        :func:`~lvctrl.design.controllers.build_controller` gives), as the frozen-time tools
+        take it (:func:`lvctrl.design.controllers.closed_loop`).
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.sim.lateral`): peak payload-top displacement against the
         fairing envelope, and the isolator modes against the GN&C floor (on an N-DoF
         ``[chain]`` vehicle its bodies' lateral properties, :mod:`lvctrl.model.rocking`).
-    computation_delay : bool
-        With a digital ``controller``: its force computed from a sample is applied at the
-        next one (a flight computer's one-sample computation delay).
-    points_per_hold : int
-        1 (default): the records at the middle of each 1/400 s hold.  2, 4 .. 32: the
-        records at that many points of every hold (the arrays, PSDs, spectrograms and SRS
-        at that many times 400 Hz, to 1600 Hz with 8).  Either way the RMS of the
-        accelerations and of the force are those of the continuous signals, each hold's
-        mean square integrated exactly (:mod:`lvctrl.sim.engine`); the actuator power's
-        RMS (a product) is over the mid-hold samples with 1 and by Romberg's rule on the
-        points with more.
+    engine : EngineOptions, optional
+        How the engine steps the flight (:class:`~lvctrl.sim.options.EngineOptions`): when the
+        frozen coefficients are refreshed, and the records' points per hold: 1 (default) at
+        the middle of each 1/400 s hold; 2, 4 .. 32 at that many points of every hold (the
+        arrays, PSDs, spectrograms and SRS at that many times 400 Hz, to 1600 Hz with 8).
+        Either way the RMS of the accelerations and of the force are those of the continuous
+        signals, each hold's mean square integrated exactly (:mod:`lvctrl.sim.engine`); the
+        actuator power's RMS (a product) is over the mid-hold samples with 1 and by Romberg's
+        rule on the points with more.
     srs_window : (float, float), optional
         A shock-spectrum window (s, inside the span): the accelerations are also recorded at
         ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold over it and its lead-in,
@@ -212,30 +206,30 @@ def verify(
     ts = veh.environment.sample_time_s
     k0, k1 = span_indices(span_s, veh, ts)
     t0 = k0 * ts
-    kw = {"refresh_tol": refresh_tol, "max_block_s": max_block_s, "scale_tol": scale_tol,
-          "points_per_hold": check_points_per_hold(points_per_hold)}
+    engine = engine_options(engine)
     if srs_window is not None:
         srs_window = (float(srs_window[0]), float(srs_window[1]))
         check_window(*srs_window, (t0, k1 * ts), "srs_window")
-    ctrl, own, law, frozen_ctrl = _axial_controllers(design, veh, controller, feedback, computation_delay)
-    if law is not None and (seeds is not None or kw["points_per_hold"] != 1 or srs_window is not None):
+    flown = as_controllers(controller)
+    ctrl, own, law, frozen_ctrl = _axial_controllers(design, veh, flown, feedback)
+    if law is not None and (seeds is not None or engine.points_per_hold != 1 or srs_window is not None):
         raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
                          "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
-                         "points_per_hold=1, srs_window=None")
-    lat_ctrl = (None if lateral_controller is None
-                else StateSpaceSpec.from_lti(lateral_controller, feedback).realization())
+                         "engine.points_per_hold=1, srs_window=None")
+    lat_ctrl = (None if flown.lateral is None
+                else StateSpaceSpec.from_lti(flown.lateral, feedback).realization())
+    name = design.name if flown.axial is None else flown_name(design, flown.axial)
     if seeds is not None:
         if white_noise is not None or coupled or seed != 0:
             raise ValueError("seeds: given with seed, white_noise or coupled; allowed: seeds alone "
                              "(an iterable of integers >= 0)")
-        return _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, kw["points_per_hold"]), k0, k1, kw,
-                             ctrl, lat_ctrl, lateral, srs_window)
-    name = design.name if controller is None else flown_name(design, controller)
-    return _verify_one(design, veh, seed, white_noise, coupled, (k0, k1), kw, (ctrl, own, law, frozen_ctrl),
+        return _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, engine.points_per_hold), k0, k1, engine,
+                             ctrl, lat_ctrl, lateral, srs_window, name)
+    return _verify_one(design, veh, seed, white_noise, coupled, (k0, k1), engine, (ctrl, own, law, frozen_ctrl),
                        lat_ctrl, lateral, srs_window, name)
 
 
-def _verify_one(design, veh, seed, white_noise, coupled, span_k, kw, controllers, lat_ctrl, lateral, srs_window,
+def _verify_one(design, veh, seed, white_noise, coupled, span_k, engine, controllers, lat_ctrl, lateral, srs_window,
                 name) -> VerificationResult:
     """:func:`verify` of one seed (or given draws), the checks done: the design, its baseline and
     its lateral run on the span's holds ``span_k``; ``controllers`` what
@@ -246,7 +240,7 @@ def _verify_one(design, veh, seed, white_noise, coupled, span_k, kw, controllers
     t0 = k0 * ts
     draws = noise_draws(k0, k1, seed, white_noise)
     dense = None if law is not None or is_digital(design, veh, ctrl) else srs_window
-    kw_axial = dense_srs_options(kw, dense, t0, ts, k1 - k0)
+    kw_axial = dense_srs_options(engine, dense, t0, ts, k1 - k0)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw_axial)
     # without a lateral controller the lateral run depends on the isolator alone: shared
@@ -255,11 +249,11 @@ def _verify_one(design, veh, seed, white_noise, coupled, span_k, kw, controllers
     if law is None:
         (rec,), (lrec,) = fly_seeds(design, flight, draws[None], t0, samples=samples, controller=ctrl,
                                     lateral_controller=lat_ctrl, lateral=lateral, srs_window=dense,
-                                    share_lateral=lat_key, **kw)
+                                    share_lateral=lat_key, engine=engine)
     else:
-        rec = _fly_law(design, flight, draws, t0, samples, law, kw, frozen_ctrl)
+        rec = _fly_law(design, flight, draws, t0, samples, law, engine, frozen_ctrl)
         lrec = (fly_laterals(design, flight, draws[None], t0, samples=samples, axial_forces_n=[rec["actuator_n"]],
-                             controller=lat_ctrl, share_key=lat_key, **kw)[0] if lateral else None)
+                             controller=lat_ctrl, share_key=lat_key, engine=engine)[0] if lateral else None)
     base = shared_run(("baseline",) + shared if shared else None, lambda: simulate_designs(
         baseline_design(veh), flight, draws[None], t0, samples=samples, records=baseline_records(veh),
         **kw_axial)[0])
@@ -268,20 +262,21 @@ def _verify_one(design, veh, seed, white_noise, coupled, span_k, kw, controllers
                                flight, lat, name=name, srs_window=srs_window)
 
 
-def _axial_controllers(design: Design, veh: Vehicle, controller, feedback: str, computation_delay: bool):
+def _axial_controllers(design: Design, veh: Vehicle, flown: Controllers, feedback: str):
     """``(ctrl, own, law, frozen_ctrl)`` of a verification: the controller flown instead of the
     design's (a realization, or None), the one the loop has (``ctrl`` or the design's), the law
     stepped once per hold that flies it on the engine's law path (a nonlinear law, a digital
     period of several holds; None: the linear path) and the linear controller whose frozen
     loop is checked."""
     ts = veh.environment.sample_time_s
+    controller = flown.axial
     if is_nonlinear_law(controller):
-        if computation_delay:
+        if flown.computation_delay:
             raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
         law = NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback)
         return None, None, law, linearized_law(controller, feedback)
     ctrl = (None if controller is None
-            else StateSpaceSpec.from_lti(controller, feedback, computation_delay).realization())
+            else StateSpaceSpec.from_lti(controller, feedback, flown.computation_delay).realization())
     own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
         controller_realization(design, vehicle=veh)
     if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
@@ -300,7 +295,7 @@ def flown_name(design: Design, controller) -> str:
 
 
 def _fly_law(design: Design, flight: Flight, draws: np.ndarray, t0: float, samples, law,
-             kw: dict, frozen_ctrl) -> SimulationRecord:
+             engine: EngineOptions, frozen_ctrl) -> SimulationRecord:
     """The axial open loop of ``design`` closed by ``law`` stepped once per hold (a nonlinear
     law, :mod:`lvctrl.sim.nonlinear`, or a digital controller of a period of several holds,
     :class:`~lvctrl.sim.sampled.PeriodLaw`; :func:`~lvctrl.sim.engine.simulate_law`), the
@@ -311,7 +306,7 @@ def _fly_law(design: Design, flight: Flight, draws: np.ndarray, t0: float, sampl
     return simulate_law(open_loop, flight, draws, t0, law, samples=samples,
                         limits=None if limit is None else np.full(draws.shape[0], float(limit)),
                         mean_squares=integrated_records("axial"), frozen_model=SampledModel(open_loop, frozen_ctrl),
-                        **{k: v for k, v in kw.items() if k != "points_per_hold"})
+                        engine=engine)
 
 
 def linearized_law(sys, feedback: str = "negative"):
@@ -365,27 +360,26 @@ def _check_seed_list(seeds, holds: int = 36000, points: int = 1) -> list[int]:
     return [int(s) for s in out]
 
 
-def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: int, kw: dict, ctrl,
-                  lat_ctrl, lateral: bool, srs_window=None) -> list[VerificationResult]:
+def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: int, engine: EngineOptions, ctrl,
+                  lat_ctrl, lateral: bool, srs_window, name: str) -> list[VerificationResult]:
     """:func:`verify` on many seeds: each chunk of seeds flown together, design, baseline and
     lateral run; per seed the result ``verify(design, seed=s)`` gives."""
     ts = veh.environment.sample_time_s
     t0, t1 = k0 * ts, k1 * ts
     flight, samples = span_flight(veh, k0, k1)
     dense = None if is_digital(design, veh, ctrl) else srs_window
-    kw_axial = dense_srs_options(kw, dense, t0, ts, k1 - k0)
-    name = design.name if ctrl is None else flown_name(design, ctrl)
+    kw_axial = dense_srs_options(engine, dense, t0, ts, k1 - k0)
     out = []
     for c in range(0, len(seeds), SEED_CHUNK):
         chunk = seeds[c:c + SEED_CHUNK]
         draws = seeds_draws(k0, k1, chunk)
         # what does not depend on the design's controller is flown once per session: the
         # baseline on these seeds, and a lateral run without a lateral controller (the isolator's)
-        shared = (veh, k0, k1, tuple(chunk), tuple(sorted(kw.items())), dense)
+        shared = (veh, k0, k1, tuple(chunk), engine, dense)
         lat_key = (design.isolator,) + shared[:-1] if design.lateral is None and lat_ctrl is None else None
         recs, lrecs = fly_seeds(design, flight, draws, t0, samples=samples, controller=ctrl,
                                 lateral_controller=lat_ctrl, lateral=lateral, srs_window=dense,
-                                share_lateral=lat_key, **kw)
+                                share_lateral=lat_key, engine=engine)
         bases = shared_run(("baselines",) + shared, lambda draws=draws: simulate_designs(
             baseline_design(veh), flight, draws, t0, samples=samples, records=baseline_records(veh), **kw_axial))
         for s, rec, base, lrec in zip(chunk, recs, bases, lrecs):

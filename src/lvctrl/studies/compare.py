@@ -27,9 +27,9 @@ from ..design.controllers import resolve_design
 from ..design.files import ActuatorSpec, Design
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
-from ..sim.hold import check_points_per_hold
 from ..sim.lateral import FloorCheck, isolator_floor
 from ..sim.metrics import LATERAL_SPECTRA, RUN_METRICS, SRS_POINTS_PER_HOLD, change_key, percent_change
+from ..sim.options import EngineOptions, engine_options
 from ..sim.verify import baseline_design
 from .mpe import EnvironmentLimit, environment_limit
 from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows, inside_envelope
@@ -239,13 +239,30 @@ def _lateral_key(design: Design):
     return id(design) if design.lateral is not None else design.isolator
 
 
-def _check_extras(n_seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confidence: float, srs_window,
-                  srs_q: float):
+def _check_mpe(mpe) -> tuple | None:
+    """``compare``'s ``mpe`` as (probability, confidence), or None (False)."""
+    if mpe is False or mpe is None:
+        return None
+    if mpe is True:
+        return MPE_LEVEL
+    try:
+        p, c = (float(v) for v in mpe)
+    except (TypeError, ValueError):
+        raise ValueError(f"mpe: got {mpe!r}; allowed: False, True (P95/50) or (probability, confidence), "
+                         "each in (0, 1)") from None
+    return p, c
+
+
+#: the maximum predicted environment ``compare(mpe=True)`` gives: P95/50 (NASA-HDBK-7005)
+MPE_LEVEL = (0.95, 0.5)
+
+
+def _check_extras(n_seeds: int, span: tuple, mpe: tuple | None, srs_window, srs_q: float):
     """Check the MPE and SRS options before anything flies; the SRS window as floats (or None)."""
-    if mpe:
+    if mpe is not None:
         from .mpe import tolerance_factor
 
-        tolerance_factor(max(n_seeds, 2), mpe_p, mpe_confidence)
+        tolerance_factor(max(n_seeds, 2), *mpe)
         if n_seeds < 2:
             raise ValueError(f"n_seeds: got {n_seeds}; allowed: at least 2 with mpe (a limit over flights)")
     if srs_window is None:
@@ -261,9 +278,8 @@ def _check_extras(n_seeds: int, span: tuple, mpe: bool, mpe_p: float, mpe_confid
 
 def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | None = None,
             progress: bool = False, scheduler=None, lateral: bool = True,
-            vehicle=None, mpe: bool = False, mpe_p: float = 0.95,
-            mpe_confidence: float = 0.5, points_per_hold: int = 1, srs_window=None,
-            srs_q: float = 10.0) -> list[ComparisonRow]:
+            vehicle=None, mpe: bool | tuple = False, srs_window=None, srs_q: float = 10.0,
+            engine: EngineOptions | None = None) -> list[ComparisonRow]:
     """The comparison table of ``designs`` over ``n_seeds`` noise realisations.
 
     Parameters
@@ -285,23 +301,21 @@ def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | Non
     vehicle : Vehicle or path, optional
         The vehicle every design, its controller and the baseline are built and
         flown on (default: the thesis vehicle).
-    mpe : bool
+    mpe : bool or (float, float)
         Also the maximum predicted environments: each design's and the baseline's
-        flights keep their band spectra and every row gets the P``mpe_p``/``mpe_confidence``
-        limits (:func:`lvctrl.studies.mpe.environment_limit`; P95/50 by default) as
-        ``row.mpe`` and ``row.baseline_mpe``.
-    mpe_p, mpe_confidence : float
-        The MPE's probability and confidence, each in (0, 1).
-    points_per_hold : int
-        The records' points per hold: 1, the mid-hold samples; 8 (or 2 .. 32), the band
-        spectra from records at that many times 400 Hz (:func:`lvctrl.sim.verify.verify`; the
-        RMS is the continuous signals' whatever it is).
+        flights keep their band spectra and every row gets the P95/50 limits (True), or those
+        of ``(probability, confidence)``, each in (0, 1)
+        (:func:`lvctrl.studies.mpe.environment_limit`), as ``row.mpe`` and ``row.baseline_mpe``.
     srs_window : (float, float), optional
         Also each design's and the baseline's shock response spectra over this window
         (s), at quality factor ``srs_q``, over the seeds (``row.srs``, ``row.baseline_srs``:
         ``SeedSpectra``).
     srs_q : float
         The shock spectra's quality factor.
+    engine : EngineOptions, optional
+        How the engine steps the flights (:class:`~lvctrl.sim.options.EngineOptions`): with
+        ``points_per_hold`` 8 (or 2 .. 32) the band spectra come from records at that many times
+        400 Hz (the RMS is the continuous signals' whatever it is).
 
     Returns
     -------
@@ -322,13 +336,15 @@ def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | Non
         twins.setdefault(d.isolator, passive_twin(d))
     runs = [base] + list(twins.values()) + designs
     lateral_of, flies_lateral = _lateral_plan(designs, base, lateral, mpe)
-    srs_window = _check_extras(n_seeds, span, mpe, mpe_p, mpe_confidence, srs_window, srs_q)
-    points = check_points_per_hold(points_per_hold)
+    level = _check_mpe(mpe)
+    srs_window = _check_extras(n_seeds, span, level, srs_window, srs_q)
+    engine = engine_options(engine)
+    mpe = level is not None
     # the design and the baseline keep their spectra (MPE, SRS); the passive twins do not
     kept = {id(base)} | {id(d) for d in designs}
     # each design's seeds fly together (one set of transitions), split over the workers
     tasks = [run for d in runs for run in batches(
-        d, n_seeds, span, veh, id(d) in flies_lateral, workers, mpe and id(d) in kept, points,
+        d, n_seeds, span, veh, id(d) in flies_lateral, workers, mpe and id(d) in kept, engine,
         srs_window if id(d) in kept else None, srs_q)]
     by = {}
     for task, _, r in flatten(tasks, execute(tasks, workers, progress, scheduler)):
@@ -336,8 +352,8 @@ def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | Non
     if lateral:
         _copy_shared_lateral(designs, by, lateral_of)
     rows = []
-    base_mpe = (environment_limit(base.name, by[id(base)], span, mpe_p, mpe_confidence) if mpe else None)
-    fs = max(points, SRS_POINTS_PER_HOLD) / veh.environment.sample_time_s  # the shock spectra's records
+    base_mpe = (environment_limit(base.name, by[id(base)], span, *level) if mpe else None)
+    fs = max(engine.points_per_hold, SRS_POINTS_PER_HOLD) / veh.environment.sample_time_s  # the shock spectra's records
 
     def shock(d):
         return None if srs_window is None else SeedSpectra.of(d.name, by[id(d)], srs_window, srs_q, fs)
@@ -355,7 +371,7 @@ def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | Non
             stats=_row_stats(mine, by[id(base)], twin, lateral),
             verdict=verdict, frozen_unstable_from_s=unstable_from,
             diverged_runs=int(sum(r["diverged"] or r.get("lateral_diverged", False) for r in mine)),
-            mpe=environment_limit(d.name, mine, span, mpe_p, mpe_confidence) if mpe else None,
+            mpe=environment_limit(d.name, mine, span, *level) if mpe else None,
             baseline_mpe=base_mpe, srs=shock(d), baseline_srs=shock(base), **extra,
             **_against_fixed(d, designs, by)))
     return rows

@@ -24,6 +24,7 @@ from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import psd
+from ..sim.options import engine_options
 from ..sim.reference import reference_simulation
 from ..sim.samples import noise_draws, span_indices
 from ..sim.verify import baseline_design, verify
@@ -142,7 +143,7 @@ def _spectral_lines(cross0, ode45_window_s, vehicle) -> tuple[float, float, floa
 def run_studies(*, n_seeds: int = 4, n_hybrid_seeds: int = 2, workers=None, scheduler=None,
                 progress: bool = False, span_s=(0.0, 90.0), freqs_hz=None,
                 ode45_window_s=(30.0, 50.0), lateral_freqs_hz=None, vehicle=None,
-                points_per_hold: int = 1) -> Studies:
+                engine=None) -> Studies:
     """Run every chapter-3 study (see :func:`reproduce` for the arguments).
 
     Parameters
@@ -165,8 +166,9 @@ def run_studies(*, n_seeds: int = 4, n_hybrid_seeds: int = 2, workers=None, sche
         The lateral sweep's frequencies, Hz.
     vehicle : Vehicle, str or path, optional
         The vehicle flown (default the thesis vehicle).
-    points_per_hold : int
-        The records' points per hold.
+    engine : EngineOptions, optional
+        How the engine steps the flights (:class:`~lvctrl.sim.options.EngineOptions`; its
+        ``points_per_hold`` the records').
 
     Returns
     -------
@@ -175,8 +177,9 @@ def run_studies(*, n_seeds: int = 4, n_hybrid_seeds: int = 2, workers=None, sche
     """
     t_start = time.perf_counter()
     freqs = _FREQS if freqs_hz is None else np.asarray(freqs_hz, dtype=float)
+    engine = engine_options(engine)
     kw = {"workers": workers, "scheduler": scheduler, "progress": progress, "span_s": span_s,
-          "vehicle": vehicle, "points_per_hold": points_per_hold}
+          "vehicle": vehicle, "engine": engine}
     mask = MASK_DAMPING_RATIO
     lat_f = np.arange(10.0, 40.01, 2.5) if lateral_freqs_hz is None else np.asarray(lateral_freqs_hz)
     cross = [verify(passive_design(30.0, 0.01), seed=s, span_s=span_s, vehicle=vehicle)
@@ -200,7 +203,7 @@ def run_studies(*, n_seeds: int = 4, n_hybrid_seeds: int = 2, workers=None, sche
                    ode45_window_s=tuple(ode45_window_s), n_seeds=n_seeds, n_hybrid_seeds=n_hybrid_seeds,
                    span_s=tuple(span_s), elapsed_s=time.perf_counter() - t_start,
                    gnc_floor_hz=resolve_vehicle(vehicle).lateral.gnc_floor_hz,
-                   points_per_hold=points_per_hold)
+                   points_per_hold=engine.points_per_hold)
 
 
 def _verdict(ok: bool) -> str:
@@ -517,7 +520,7 @@ def _figures(s: Studies, fig_dir: Path) -> None:
 def reproduce(out_dir: str | Path = "out", *, n_seeds: int = 4, n_hybrid_seeds: int = 2,
               workers=None, scheduler=None, progress: bool = False, span_s=(0.0, 90.0),
               freqs_hz=None, ode45_window_s=(30.0, 50.0), lateral_freqs_hz=None,
-              vehicle=None, points_per_hold: int = 1) -> Path:
+              vehicle=None, engine=None) -> Path:
     """Run the chapter-3 studies and write ``<out_dir>/reproduction.md`` with figures.
 
     All results are computed before anything is written, so a failure leaves no
@@ -525,14 +528,14 @@ def reproduce(out_dir: str | Path = "out", *, n_seeds: int = 4, n_hybrid_seeds: 
     ``ode45_window_s`` (the window flown with RK45 at the thesis's tolerances to
     look for its 7 Hz line) exist to make a quick run possible; ``lateral_freqs_hz``
     are the isolators of the lateral sweep (default 10-40 Hz by 2.5 Hz);
-    ``points_per_hold`` (8, say) records every run at that many points per hold
-    (:func:`lvctrl.sim.verify.verify`; the RMS is the continuous signal's either way, the
+    ``engine=EngineOptions(points_per_hold=8)`` records every run at that many points per hold
+    (:class:`~lvctrl.sim.options.EngineOptions`; the RMS is the continuous signal's either way, the
     spectral claims stay on the 400 Hz samples).
     """
     s = run_studies(n_seeds=n_seeds, n_hybrid_seeds=n_hybrid_seeds, workers=workers, scheduler=scheduler,
                     progress=progress, span_s=span_s, freqs_hz=freqs_hz,
                     ode45_window_s=ode45_window_s, lateral_freqs_hz=lateral_freqs_hz,
-                    vehicle=vehicle, points_per_hold=points_per_hold)
+                    vehicle=vehicle, engine=engine)
     out = Path(out_dir)
     fig_dir = out / "figures"
     fig_dir.mkdir(parents=True, exist_ok=True)

@@ -35,6 +35,7 @@ from ..sim.metrics import (
     srs_frequencies,
     srs_lead_s,
 )
+from ..sim.options import EngineOptions, engine_options
 from ..sim.samples import seeds_draws, span_flight, span_indices
 from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 
@@ -89,8 +90,9 @@ class Run:
     lateral: bool = False
     #: also each flight's band spectra (:func:`lvctrl.sim.metrics.band_spectra`, for the MPE)
     spectra: bool = False
-    #: the records' points per hold (more than one: continuous-time RMS, see :func:`~lvctrl.sim.verify.verify`)
-    points_per_hold: int = 1
+    #: how the engine steps the flight (:class:`~lvctrl.sim.options.EngineOptions`: the records'
+    #: points per hold, the coefficient refresh)
+    engine: EngineOptions = EngineOptions()
     #: also each flight's shock response spectra over this window (s) at quality factor
     #: ``srs_q``: ``<component>_srs_g`` (:func:`flight_srs`)
     srs_window: tuple | None = None
@@ -162,7 +164,7 @@ def run(task: Run):
                             records=metric_records("axial"), lateral_records=metric_records("lateral"),
                             srs_window=task.srs_window, srs_q=task.srs_q,
                             stop_saturated=int(MAX_SATURATED_FRACTION * (k1 - k0)) if task.stop_saturated else None,
-                            points_per_hold=task.points_per_hold)
+                            engine=task.engine)
     g0 = veh.earth.g0_m_s2
     limited = task.design.actuator.limit_n is not None
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None,
@@ -364,13 +366,13 @@ atexit.register(terminate_workers)
 
 
 def batches(design, n_seeds: int, span_s, vehicle, lateral: bool, workers: int | None,
-            spectra: bool = False, points_per_hold: int = 1, srs_window: tuple | None = None,
+            spectra: bool = False, engine: EngineOptions | None = None, srs_window: tuple | None = None,
             srs_q: float = 10.0) -> list[Run]:
     """The runs of one design over seeds 0 .. n_seeds-1, in as many batches as there are
     workers to share them (a batch is flown through one set of transitions)."""
     parts = max(1, min(n_seeds, workers or (os.cpu_count() or 1)))
     groups = np.array_split(np.arange(n_seeds), parts)
-    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, points_per_hold,
+    return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, engine_options(engine),
                 srs_window, srs_q) for g in groups if g.size]
 
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +34,45 @@ from .runs import parallel_map
 from .space import FreeParameter
 from .tuned import Candidate
 
-__all__ = ["search", "population_size"]
+__all__ = ["search", "population_size", "SearchOptions"]
+
+
+@dataclass(frozen=True)
+class SearchOptions:
+    """How :func:`lvctrl.tune <lvctrl.studies.tune.tune>` searches: its randomness and where it runs.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator or int
+        The search's randomness (an int seeds a new Generator; default 0): the same seed gives
+        the same candidates.
+    workers : int
+        Local processes a generation is spread over (1: this one).
+    scheduler : str or dask.distributed.Client, optional
+        A Dask cluster (its address, or a client) the candidates go to instead.
+    checkpoint : path, optional
+        Where evaluated candidates are kept, and a tune resumed from.
+    progress : bool
+        A progress line on stderr after each generation.
+    """
+
+    rng: object = 0
+    workers: int = 1
+    scheduler: object = None
+    checkpoint: object = None
+    progress: bool = False
+
+    def __post_init__(self):
+        w = self.workers
+        if not (isinstance(w, (int, np.integer)) and not isinstance(w, bool) and w >= 1):
+            raise ValueError(f"workers: got {w!r}; allowed: an integer >= 1")
+        if not (isinstance(self.rng, np.random.Generator)
+                or isinstance(self.rng, (int, np.integer)) and not isinstance(self.rng, bool) and self.rng >= 0):
+            raise ValueError(f"rng: got {self.rng!r}; allowed: a numpy.random.Generator or an integer >= 0")
+
+    def generator(self) -> np.random.Generator:
+        """The search's Generator (a new one seeded by an int)."""
+        return self.rng if isinstance(self.rng, np.random.Generator) else np.random.default_rng(self.rng)
 
 
 class _Evaluations:

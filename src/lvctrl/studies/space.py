@@ -308,7 +308,17 @@ class ShockBand:
     """What the shock metrics (:data:`SRS_METRICS`) of a flight are: the peak of the
     component's absolute-acceleration SRS (g, quality factor ``q``) over the natural
     frequencies in ``band_hz`` (Hz), from the flight's dense records over ``window_s`` (s,
-    :func:`lvctrl.studies.runs.flight_srs`); default the staging window 80-83 s, 5-640 Hz."""
+    :func:`lvctrl.studies.runs.flight_srs`); default the staging window 80-83 s, 5-640 Hz.
+
+    Parameters
+    ----------
+    window_s : (float, float)
+        The window the spectra are taken over, s (inside the span flown).
+    band_hz : (float, float)
+        The natural frequencies whose peak counts, Hz.
+    q : float
+        The quality factor (> 0.5; 10 by custom).
+    """
 
     window_s: tuple = (80.0, 83.0)
     band_hz: tuple = (5.0, 640.0)
@@ -317,13 +327,18 @@ class ShockBand:
     def __post_init__(self):
         from ..sim.metrics import SRS_TOP_HZ
 
+        for name in ("window_s", "band_hz"):
+            try:
+                object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+            except (TypeError, ValueError):
+                raise ValueError(f"{name}: got {getattr(self, name)!r}; allowed: two numbers") from None
         w, b = self.window_s, self.band_hz
         if not (len(w) == 2 and all(np.isfinite(w)) and w[0] < w[1]):
-            raise ValueError(f"srs_window_s: got {w!r}; allowed: (start, end) s, start < end")
+            raise ValueError(f"window_s: got {w!r}; allowed: (start, end) s, start < end")
         if not (len(b) == 2 and all(np.isfinite(b)) and 0 < b[0] < b[1] and b[0] < SRS_TOP_HZ):
-            raise ValueError(f"srs_band_hz: got {b!r}; allowed: (lo, hi) Hz, 0 < lo < hi, lo < {SRS_TOP_HZ:g}")
+            raise ValueError(f"band_hz: got {b!r}; allowed: (lo, hi) Hz, 0 < lo < hi, lo < {SRS_TOP_HZ:g}")
         if not (np.isfinite(self.q) and self.q > 0.5):
-            raise ValueError(f"srs_q: got {self.q!r}; allowed: a quality factor > 0.5")
+            raise ValueError(f"q: got {self.q!r}; allowed: a quality factor > 0.5")
 
     def peak_g(self, freq_hz, srs_g) -> float:
         """The largest of ``srs_g`` at the ``freq_hz`` inside the band."""

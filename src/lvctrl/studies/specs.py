@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..model.vehicle import resolve_vehicle
+from ..sim.options import EngineOptions
 from .mpe import tolerance_limit
 
 __all__ = ["LogLogSpec", "envelope", "spec_max", "WORKMANSHIP", "DURATIONS_S", "RandomSpec", "ShockSpec",
@@ -428,7 +429,8 @@ def specs(design, *, n_seeds: int = 20, span_s=(0.0, 90.0), srs_window=(80.0, 83
     veh = resolve_vehicle(vehicle)
     (row,) = compare([design], n_seeds=n_seeds, span_s=span_s, workers=workers, scheduler=scheduler, lateral=False,
                      vehicle=veh,
-                     mpe=True, points_per_hold=2, srs_window=srs_window, srs_q=srs_q, progress=progress)
+                     mpe=True, engine=EngineOptions(points_per_hold=2), srs_window=srs_window, srs_q=srs_q,
+                     progress=progress)
     mine, base = row.mpe, row.baseline_mpe
     top = 0.5 / veh.environment.sample_time_s  # the held noise's Nyquist frequency
     rnd = random_spec(mine.design, mine.bands_hz, mine.band_g2_hz["payload"], mine.flights, resolved_to_hz=top)

@@ -20,9 +20,9 @@ from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSp
 from ..model.lateral import check_lateral
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
-from ..sim.hold import check_points_per_hold
 from ..sim.lateral import isolator_floor
 from ..sim.metrics import RUN_METRICS, change_key, percent_change
+from ..sim.options import EngineOptions, engine_options
 from ..sim.verify import baseline_design, verify
 from ..validation import check_frequency, check_grid
 from .runs import Run, Statistic, check_seeds, check_span, execute
@@ -86,7 +86,7 @@ def sweep_metrics() -> tuple:
 
 
 def _grid(points, n_seeds, span_s, workers, scheduler, progress, baseline_damping_ratio=None,
-          vehicle=None, points_per_hold: int = 1):
+          vehicle=None, engine=None):
     """Run (label, design, vehicle) points with their baselines; return stats per point.
 
     A point's vehicle None means ``vehicle`` (default: the thesis vehicle).
@@ -101,7 +101,7 @@ def _grid(points, n_seeds, span_s, workers, scheduler, progress, baseline_dampin
             vehicles.append(v)
     bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
-    tasks = [Run(d, tuple(range(n_seeds)), span, v, points_per_hold=check_points_per_hold(points_per_hold))
+    tasks = [Run(d, tuple(range(n_seeds)), span, v, engine=engine_options(engine))
              for d, v in runs]  # each design's seeds together
     chunks = execute(tasks, workers, progress, scheduler)
     out = []
@@ -164,7 +164,7 @@ def passive_design(freq_hz: float, damping_ratio: float) -> Design:
 def sweep_passive(freqs_hz, dampings=(0.01,), *, n_seeds: int = 1, span_s=(0.0, 90.0),
                   workers=None, scheduler=None, progress=False,
                   baseline_damping_ratio: float | None = None, vehicle=None,
-                  points_per_hold: int = 1) -> SweepResult:
+                  engine: EngineOptions | None = None) -> SweepResult:
     """Passive isolators over frequencies (thesis Figs 19-20) and damping ratios (Fig 26).
 
     ``baseline_damping_ratio`` sets the hard mount's damping (default: the
@@ -191,8 +191,9 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, n_seeds: int = 1, span_s=(0.0, 
         The hard mount's damping ratio (default the vehicle's).
     vehicle : Vehicle, str or path, optional
         The vehicle flown (default the thesis vehicle).
-    points_per_hold : int
-        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+    engine : EngineOptions, optional
+        How the engine steps the flights (:class:`~lvctrl.sim.options.EngineOptions`; its
+        ``points_per_hold`` the records').
 
     Returns
     -------
@@ -204,13 +205,13 @@ def sweep_passive(freqs_hz, dampings=(0.01,), *, n_seeds: int = 1, span_s=(0.0, 
     return SweepResult("passive", "isolator_hz", tuple(_grid(pts, n_seeds, span_s, workers,
                                                              scheduler, progress,
                                                              baseline_damping_ratio, vehicle,
-                                                             points_per_hold)),
+                                                             engine)),
                        check_seeds(n_seeds), tuple(span_s))
 
 
 def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1, span_s=(0.0, 90.0),
                   workers=None, scheduler=None, progress=False, vehicle=None,
-                  points_per_hold: int = 1) -> SweepResult:
+                  engine: EngineOptions | None = None) -> SweepResult:
     """Passive isolators on the lateral axis: what softening the ring does to the rocking.
 
     Per isolator frequency: the lowest frozen rocking mode over the span against
@@ -237,8 +238,9 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1, sp
         A progress bar on stderr.
     vehicle : Vehicle, str or path, optional
         The vehicle flown (default the thesis vehicle).
-    points_per_hold : int
-        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+    engine : EngineOptions, optional
+        How the engine steps the flights (:class:`~lvctrl.sim.options.EngineOptions`; its
+        ``points_per_hold`` the records').
 
     Returns
     -------
@@ -250,7 +252,7 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1, sp
     span = check_span(span_s, veh)
     n = check_seeds(n_seeds)
     designs = [passive_design(f, damping_ratio) for f in freqs_hz]
-    tasks = [Run(d, tuple(range(n)), span, veh, True, points_per_hold=check_points_per_hold(points_per_hold))
+    tasks = [Run(d, tuple(range(n)), span, veh, True, engine=engine_options(engine))
              for d in designs]
     results = [r for batch in execute(tasks, workers, progress, scheduler) for r in batch]
     rows = []
@@ -316,7 +318,7 @@ def retuned(controller: str, freq_hz: float, vehicle=None) -> Design:
 
 def sweep_hybrid(controller: str, freqs_hz, *, n_seeds: int = 1, span_s=(0.0, 90.0),
                  workers=None, scheduler=None, progress=False, vehicle=None,
-                 points_per_hold: int = 1) -> SweepResult:
+                 engine: EngineOptions | None = None) -> SweepResult:
     """Hybrid isolators retuned at each isolator frequency (thesis Figs 27-28).
 
     Each row also carries the passive isolator at the same frequency and damping
@@ -340,8 +342,9 @@ def sweep_hybrid(controller: str, freqs_hz, *, n_seeds: int = 1, span_s=(0.0, 90
         A progress bar on stderr.
     vehicle : Vehicle, str or path, optional
         The vehicle flown (default the thesis vehicle).
-    points_per_hold : int
-        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+    engine : EngineOptions, optional
+        How the engine steps the flights (:class:`~lvctrl.sim.options.EngineOptions`; its
+        ``points_per_hold`` the records').
 
     Returns
     -------
@@ -354,8 +357,7 @@ def sweep_hybrid(controller: str, freqs_hz, *, n_seeds: int = 1, span_s=(0.0, 90
         pts.append(({"isolator_hz": float(f), "controller": controller}, d, None))
         pts.append(({"isolator_hz": float(f), "controller": "passive"},
                     passive_design(float(f), d.isolator.damping_ratio), None))
-    rows = _grid(pts, n_seeds, span_s, workers, scheduler, progress, vehicle=vehicle,
-                 points_per_hold=points_per_hold)
+    rows = _grid(pts, n_seeds, span_s, workers, scheduler, progress, vehicle=vehicle, engine=engine)
     out = []
     for hyb, pas in zip(rows[0::2], rows[1::2]):
         row = dict(hyb)
@@ -368,7 +370,7 @@ def sweep_hybrid(controller: str, freqs_hz, *, n_seeds: int = 1, span_s=(0.0, 90
 
 def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.01, n_seeds: int = 1,
               span_s=(0.0, 90.0), workers=None, scheduler=None, progress=False,
-              vehicle=None, points_per_hold: int = 1) -> SweepResult:
+              vehicle=None, engine: EngineOptions | None = None) -> SweepResult:
     """The sub-component's own frequency swept (to 70 Hz): passive isolator vs hard mount
     (the ``[payload] sub_freq_hz`` of a five-component vehicle).
 
@@ -392,8 +394,9 @@ def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.0
         A progress bar on stderr.
     vehicle : Vehicle, str or path, optional
         The vehicle flown (default the thesis vehicle).
-    points_per_hold : int
-        The records' points per hold (:func:`lvctrl.verify <lvctrl.sim.verify.verify>`).
+    engine : EngineOptions, optional
+        How the engine steps the flights (:class:`~lvctrl.sim.options.EngineOptions`; its
+        ``points_per_hold`` the records').
 
     Returns
     -------
@@ -409,7 +412,7 @@ def sweep_sub(freqs_hz, *, isolator_hz: float = 30.0, damping_ratio: float = 0.0
         v = dataclasses.replace(veh, payload=dataclasses.replace(veh.payload, sub_freq_hz=float(f)))
         pts.append(({"sub_hz": float(f)}, passive_design(isolator_hz, damping_ratio), v))
     return SweepResult("sub", "sub_hz", tuple(_grid(pts, n_seeds, span_s, workers, scheduler,
-                                                    progress, points_per_hold=points_per_hold)),
+                                                    progress, engine=engine)),
                        check_seeds(n_seeds), tuple(span_s))
 
 

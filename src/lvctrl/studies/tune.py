@@ -44,7 +44,8 @@ from ..sim.results import check_window
 from .compare import seed_verdict
 from .mpe import tolerance_limit
 from .runs import Run, dask_client, flight_srs_frequencies, inside_envelope, run
-from .search import search
+from .search import SearchOptions
+from .search import search as run_search
 from .space import (
     CONSTRAINT_MARGINS,
     SRS_METRICS,
@@ -253,19 +254,38 @@ def payload_variants(vehicle, masses_kg) -> tuple[VehicleCase, ...]:
     """``vehicle`` with its payload at each of ``masses_kg`` (the sub-component kept), each with
     the design's isolator as the same spring and damper: its frequency and damping ratio on the
     variant scaled by ``sqrt(m0 / m)`` (``m0``, ``m``: the mass on the isolator, nominal and
-    variant).  Five-component vehicles only (an N-DoF payload's mass is its matrices')."""
+    variant).  Five-component vehicles only (an N-DoF payload's mass is its matrices').
+
+    Parameters
+    ----------
+    vehicle : Vehicle, str or path
+        The vehicle (None: the thesis's).
+    masses_kg : sequence of float
+        The payload's masses, kg, each above the sub-component's.
+
+    Returns
+    -------
+    tuple of VehicleCase
+        One per mass, to pass as :func:`tune`'s ``vehicles``.
+
+    Examples
+    --------
+    >>> # the thesis payload is 1780 kg with a 1 kg sub-component: sqrt(1779 / 1199), sqrt(1779 / 2399)
+    >>> [round(c.isolator_scale, 3) for c in payload_variants(None, [1200.0, 2400.0])]
+    [1.218, 0.861]
+    """
     veh = resolve_vehicle(vehicle)
     if veh.chain is not None:
-        raise ValueError(f"payload_masses_kg: vehicle {veh.name!r} has an N-DoF [chain] (its payload's mass is "
+        raise ValueError(f"masses_kg: vehicle {veh.name!r} has an N-DoF [chain] (its payload's mass is "
                          "its matrices'); allowed: a five-component vehicle, or vehicle files of their own")
     masses = list(masses_kg)
     if not masses:
-        raise ValueError("payload_masses_kg: got none; allowed: one or more masses > the sub-component's, kg")
+        raise ValueError("masses_kg: got none; allowed: one or more masses > the sub-component's, kg")
     m0 = veh.axial_layout.isolator_mass_kg
     out = []
     for m in masses:
         if not (isinstance(m, (int, float)) and math.isfinite(m) and m > veh.payload.sub_mass_kg):
-            raise ValueError(f"payload_masses_kg: got {m!r}; allowed: masses > the sub-component's "
+            raise ValueError(f"masses_kg: got {m!r}; allowed: masses > the sub-component's "
                              f"{veh.payload.sub_mass_kg:g} kg")
         v = dataclasses.replace(veh, name=f"{veh.name} payload {m:g} kg",
                                 payload=dataclasses.replace(veh.payload, mass_kg=float(m)))
@@ -286,10 +306,8 @@ def _check_count(value, name: str, least: int) -> int:
 
 
 def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, n_seeds: int = 8,
-         held_out: int = 32, budget: int = 400, rng: np.random.Generator | int = 0, vehicles=None,
-         span_s=(0.0, 90.0), payload_masses_kg=None, controller=None, workers: int = 1, checkpoint=None,
-         progress: bool = False, name: str | None = None, srs_window_s=(80.0, 83.0), srs_band_hz=(5.0, 640.0),
-         srs_q: float = 10.0, scheduler=None) -> TuneResult:
+         held_out: int = 32, budget: int = 400, vehicles=None, span_s=(0.0, 90.0), controller=None,
+         shock: ShockBand | None = None, search: SearchOptions | None = None) -> TuneResult:
     """Tune ``design``'s ``free`` parameters on the flight (module notes).
 
     Parameters
@@ -310,38 +328,32 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     budget : int
         The most candidates evaluated (at least 5): whole generations of the population, so
         ``population * (budget // population)`` of them.
-    rng : numpy.random.Generator or int
-        The search's randomness (an int seeds a new Generator).
     vehicles : list, optional
         Vehicles (or names/paths, or :class:`VehicleCase` s) the candidate is scored on, the
         worst counting (each with the design's isolator at its frequency on that vehicle's
-        payload); default the thesis vehicle.
+        payload); default the thesis vehicle.  ``payload_variants(vehicle, masses_kg)`` gives a
+        vehicle with its payload at several masses, the design's isolator the same spring and
+        damper on each (:func:`payload_variants`).
     span_s : (float, float)
         The flight span, s.
-    payload_masses_kg : list of float, optional
-        Score each vehicle with its payload at each of these masses, the design's isolator the
-        same spring and damper on each (:func:`payload_variants`); the worst counts.
     controller : callable, optional
         ``controller(**values)`` -> a python-control system from the design's sensor to the
         force (``control.feedback(P, K)`` convention), for parameters that are not the design's.
-    workers : int
-        Processes a generation is spread over (1: this one).
-    scheduler : str or dask.distributed.Client, optional
-        A Dask cluster (its address, or a client) the candidates go to instead.
-    checkpoint : path, optional
-        Where evaluated candidates are kept, and a tune resumed from.
-    progress : bool
-        A progress line on stderr after each generation.
-    name : str, optional
-        The tuned design's name (default ``<name>_tuned``).
-    srs_window_s, srs_band_hz, srs_q
+    shock : ShockBand, optional
         What the shock metrics ``payload_srs`` and ``sub_srs`` (in the objective or the
-        constraints) are: the peak SRS over the band (Hz) from the window (s, inside the span),
-        quality factor ``srs_q`` (:class:`~lvctrl.studies.space.ShockBand`).
+        constraints) are: the peak SRS over a band (Hz) from a window (s, inside the span) at a
+        quality factor (:class:`~lvctrl.studies.space.ShockBand`; default 5-640 Hz over
+        80-83 s, Q = 10).
+    search : SearchOptions, optional
+        The search's randomness (a seed), its workers or Dask cluster, its checkpoint and
+        progress line (:class:`~lvctrl.studies.search.SearchOptions`; default seed 0, this
+        process, no checkpoint).
 
     Returns
     -------
     TuneResult
+        The tuned design (named ``<name>_tuned``), the search's history and the held-out
+        flights of the tuned design and of the start.
     """
     t_start = time.perf_counter()
     design = resolve_design(design)
@@ -353,24 +365,25 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     if n_held == 1:
         raise ValueError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
     budget = _check_count(budget, "budget", 5)
-    workers = _check_count(workers, "workers", 1)
-    _check_controller(controller, workers)
-    rng = np.random.default_rng(rng) if not isinstance(rng, np.random.Generator) else rng
-    vehs = _vehicle_cases(vehicles, payload_masses_kg)
+    opts = _search_options(search)
+    _check_controller(controller, opts.workers)
+    rng = opts.generator()
+    vehs = _vehicle_cases(vehicles)
     span_s = (float(span_s[0]), float(span_s[1]))
-    shock = ShockBand(tuple(float(t) for t in srs_window_s), tuple(float(f) for f in srs_band_hz), float(srs_q))
+    shock = _shock_band(shock)
     if any(m in SRS_METRICS.values() for m in objective.metrics + tuple(limits)):
-        check_window(*shock.window_s, span_s, "srs_window_s")
+        check_window(*shock.window_s, span_s, "shock.window_s")
     search_seeds = [SEARCH_SEED_BASE + i for i in range(n_seeds)]
     lateral_ok = _shared_lateral_verdict(design, params, vehs, search_seeds, span_s)
     grade = Grader(design, objective, limits, search_seeds, span_s, vehs, controller, lateral_ok, shock)
     fingerprint = _fingerprint(__version__, design_to_toml(design), [(p.name, p.lo, p.hi, p.log) for p in params],
                                objective.text, sorted(limits.items()), search_seeds, span_s, budget,
                                rng.bit_generator.state, [(c.label, c.isolator_scale) for c in vehs], shock)
-    client, own = dask_client(scheduler) if scheduler is not None else (None, False)
+    client, own = dask_client(opts.scheduler) if opts.scheduler is not None else (None, False)
     try:
-        history = search(params, grade, budget=budget, rng=rng, workers=workers, checkpoint=checkpoint,
-                         fingerprint=fingerprint, progress=progress, client=client)
+        history = run_search(params, grade, budget=budget, rng=rng, workers=int(opts.workers),
+                             checkpoint=opts.checkpoint, fingerprint=fingerprint, progress=opts.progress,
+                             client=client)
     finally:
         if own:
             client.close()
@@ -378,7 +391,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     feas = [c for c in history if c.feasible]
     best = min(feas or history, key=lambda c: c.score)
     values = best.values if feas else {p.name: p.start for p in params}
-    tuned = _tuned_design(design, values, controller, name, objective)
+    tuned = _tuned_design(design, values, controller, objective)
     held_seeds = [HELD_OUT_SEED_BASE + i for i in range(n_held)]
     held, start_held = {}, {}
     if n_held:  # the tuned values and the start's, the lateral run flown on these seeds too
@@ -404,13 +417,27 @@ def _check_controller(controller, workers: int) -> None:
                              "function defined at a module's top level, or workers=1") from None
 
 
-def _vehicle_cases(vehicles, payload_masses_kg) -> tuple:
-    """The :class:`VehicleCase` s a candidate is scored on (each vehicle, or its payload
-    variants at ``payload_masses_kg``)."""
-    vehs = tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
-    if payload_masses_kg is not None:
-        vehs = tuple(v for c in vehs for v in payload_variants(c.vehicle, payload_masses_kg))
-    return vehs
+def _vehicle_cases(vehicles) -> tuple:
+    """The :class:`VehicleCase` s a candidate is scored on (each vehicle as it is, a case as given)."""
+    return tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
+
+
+def _search_options(search) -> SearchOptions:
+    """``tune``'s ``search`` as :class:`SearchOptions`, or a ``ValueError`` naming it."""
+    if search is None:
+        return SearchOptions()
+    if not isinstance(search, SearchOptions):
+        raise ValueError(f"search: got {search!r}; allowed: a SearchOptions or None")
+    return search
+
+
+def _shock_band(shock) -> ShockBand:
+    """``tune``'s ``shock`` as :class:`ShockBand`, or a ``ValueError`` naming it."""
+    if shock is None:
+        return ShockBand()
+    if not isinstance(shock, ShockBand):
+        raise ValueError(f"shock: got {shock!r}; allowed: a ShockBand or None")
+    return shock
 
 
 def _shared_lateral_verdict(design: Design, params, vehs, seeds: list, span_s) -> tuple | None:
@@ -423,11 +450,11 @@ def _shared_lateral_verdict(design: Design, params, vehs, seeds: list, span_s) -
     return all(o[0] for o in oks), all(o[1] for o in oks)
 
 
-def _tuned_design(design: Design, values: dict, controller, name: str | None, objective: Objective) -> Design:
+def _tuned_design(design: Design, values: dict, controller, objective: Objective) -> Design:
     """The design the tune found: ``values`` set, named and described for its file."""
     tuned = candidate_design(design, values, controller)
     found = ", ".join(f"{k} {v:.6g}" for k, v in values.items())
-    return dataclasses.replace(tuned, name=name or f"{design.name}_tuned"[:100],
+    return dataclasses.replace(tuned, name=f"{design.name}_tuned"[:100],
                                description=f"{design.name} tuned on the flight ({objective.text}): {found}",
                                source="<tune>")
 
