@@ -33,6 +33,10 @@ def test_docstring_examples(name):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE,
                              verbose=False, report=True)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
+    # issue 23: every Python module shows how it is used (none passes vacuously; the compiled
+    # recursion, lvctrl.sim._holds, is shown through lvctrl.sim.kernels)
+    if str(getattr(module, "__file__", "")).endswith(".py"):
+        assert result.attempted > 0, f"{name} has no docstring example"
 
 
 def test_the_documented_face_shows_an_example():

@@ -1,6 +1,12 @@
 """The ``lvctrl`` commands: each ``cmd_<name>(args)`` takes the arguments
 :func:`lvctrl.cli.build_parser` parsed and calls the library; the helpers read the options
-the commands share (time grids, spans, free parameters, payload masses)."""
+the commands share (time grids, spans, free parameters, payload masses).
+
+>>> parse_span("20:30.5")
+(20.0, 30.5)
+>>> masses_arg("1200:2400:3")          # --payload-mass LO:HI:N, kg
+[1200.0, 1800.0, 2400.0]
+"""
 
 from __future__ import annotations
 

@@ -18,6 +18,11 @@ spec (``lvctrl.design.registry.CONTROLLER_TYPES``; a PPF's filters as ``filter1_
 other than 1 is folded into the spec where the spec has gains (a PID's ``kp, ki, kd``, a
 PPF's filter gains, a state-space controller's ``C, D``); an LQR/LQG's gains come from its
 weights, so with a loop gain it is saved as the state-space controller it has become.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> d = with_parameters(shipped_design("pid_32hz"), kp=80.0)
+>>> design_parameters(d)["kp"], design_parameters(d)["isolator_hz"]
+(80.0, 32.0)
 """
 
 from __future__ import annotations

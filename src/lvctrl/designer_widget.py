@@ -7,6 +7,10 @@ interactive canvas where ipympl is installed (a click on the root locus sets the
 gain), else redrawn as an image; a slider for every parameter; the stability, margins,
 frozen RMS and poles as text; "Fly" verifies the design on the full flight and shows the
 result inline beside the baseline; "Save" writes the design file.
+
+>>> s = slider_for("kp", 77.79)     # a positive gain: a log slider
+>>> type(s).__name__, s.description
+('FloatLogSlider', 'kp')
 """
 
 from __future__ import annotations

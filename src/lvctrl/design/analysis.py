@@ -3,6 +3,11 @@ schedule redesigned from a fixed design, and the reports ``lvctrl design`` print
 
 The frozen loop at one instant (its RMS, margins, poles and transmissibility) is
 :mod:`lvctrl.design.frozen`; its names are offered here too.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> (row,) = robustness(shipped_design("pid_32hz"), times=[27.0])   # the design instant
+>>> row.stable, round(row.phase_margin_deg, 1)
+(True, 76.2)
 """
 
 from __future__ import annotations

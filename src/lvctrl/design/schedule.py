@@ -19,6 +19,10 @@ Before the first point its controller, after the last the last's.
 :class:`ControllerSchedule` is what the flight simulation flies
 (:class:`lvctrl.sim.loop.VibrationModel` asks it for the controller at each block edge);
 :func:`~lvctrl.design.analysis.schedule_design` redesigns a shipped design at a list of instants.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> SCHEDULE_MODES, spec_interpolable(shipped_design("pid_32hz").controller)
+(('interpolate', 'hold'), True)
 """
 
 from __future__ import annotations

@@ -39,6 +39,13 @@ forces depend on thrust, density and Mach, which the centimetre-per-second
 change does not move measurably).  Eq. 5c prints :math:`-N_A`; Eq. 10c
 applies :math:`+N_A` to Inert; lvctrl uses the component equations' sign in
 both places, so the ascent and the structure see the same force.
+
+>>> import numpy as np
+>>> white_noise(3, np.random.default_rng(0)).shape      # three holds, two channels
+(3, 2)
+>>> num, den = noisefilt()
+>>> len(den) - 1                                          # the shaping filter's order
+4
 """
 
 from __future__ import annotations

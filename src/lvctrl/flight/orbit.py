@@ -16,6 +16,14 @@ means the payload comes back down; the flight is then continued ballistically to
 the impact.  :func:`search_orbit` looks for the pitch-program gain and the
 stage-4 ignition time (the mask's "Vary final orbit altitude by adjusting ...
 Pitch Program Gain and Fourth Stage Ignition Time") that make the orbit circular.
+
+>>> from lvctrl.model.vehicle import resolve_vehicle
+>>> veh = resolve_vehicle(None)
+>>> r = veh.earth.radius_m + 200e3
+>>> v = (veh.earth.g0_m_s2 * veh.earth.radius_m**2 / r) ** 0.5   # the circular speed at 200 km
+>>> e = elements_from_state(veh, 0.0, 200e3, v, 0.0)
+>>> round(e.eccentricity, 9), round(e.apoapsis_alt_m / 1e3, 3)
+(0.0, 200.0)
 """
 
 from __future__ import annotations

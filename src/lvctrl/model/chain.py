@@ -10,6 +10,10 @@ first-order model of the reduced chain,
 
     \dot{\mathbf x} = \begin{bmatrix} 0 & I \\ -M_r^{-1} K_r & -M_r^{-1} C_r
     \end{bmatrix} \mathbf x + \begin{bmatrix} 0 \\ M_r^{-1} T^T F \end{bmatrix} u .
+
+>>> import numpy as np
+>>> chain_matrix(np.array([1.0, 2.0])).tolist()     # two springs, three masses
+[[1.0, -1.0, 0.0], [-1.0, 3.0, -2.0], [0.0, -2.0, 2.0]]
 """
 
 from __future__ import annotations

@@ -69,6 +69,9 @@ interface; ``actuator_n``, the differential actuator force ``u`` (``I_R = +u``,
 payload and ``-2 r u`` on Inert (``(d/4)(I_R - I_L) = r u`` under ``"thesis"``).
 Eq. 14's gravity terms :math:`m_i g l_i \cos\alpha` are left out: a uniform field
 exerts no torque about the CM and deforms nothing in free flight.
+
+>>> ring_rotational_stiffness(2.0e8, 0.5)     # r^2 K / 2, N m/rad
+25000000.0
 """
 
 from __future__ import annotations

@@ -13,6 +13,11 @@ its first degree of freedom the interface to the isolator:
   first, ``M = [[m_bb, L^T], [L, M_qq]]``, ``K = diag(0, K_qq)``, the modal coordinates
   relative to the interface (``r = e_b``), with an optional recovery matrix (physical
   points ``y = O [x_b; q]``); the same rows ``g_j`` from ``K_qq``'s modes.
+
+>>> import numpy as np
+>>> w, v = generalized_eigh(np.array([[2.0, -1.0], [-1.0, 2.0]]), np.eye(2))
+>>> np.round(w, 12).tolist()                  # the closed form: 2 - 1 and 2 + 1
+[1.0, 3.0]
 """
 
 from __future__ import annotations

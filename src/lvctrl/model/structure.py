@@ -28,6 +28,10 @@ With the thesis's layout (five masses in a chain, ``r = 1``, ``M`` diagonal, Upp
 eliminated) every formula reduces to :mod:`lvctrl.model.axial`'s operation for operation.
 
 A payload from its own matrices is :mod:`lvctrl.model.payload`'s.
+
+>>> k, c = isolator_stiffness_damping(30.0, 0.01, 1779.0)  # (2 pi 30)^2 m and 2 zeta (2 pi 30) m
+>>> round(k), round(c, 2)
+(63208894, 6706.67)
 """
 
 from __future__ import annotations

@@ -1,6 +1,11 @@
 """Figures.  matplotlib is imported in each function, lazily, never at package import:
 :mod:`~lvctrl.plotting.flight` (a flight and a design) and :mod:`~lvctrl.plotting.studies`
-(the studies), on :mod:`~lvctrl.plotting.base`."""
+(the studies), on :mod:`~lvctrl.plotting.base`.
+
+>>> import lvctrl.plotting as plotting
+>>> sorted(plotting.VERIFICATION_FIGURES)     # the figures lvctrl verify --plot writes
+['history', 'psd', 'spectrogram', 'transmission']
+"""
 
 from .flight import (
     VERIFICATION_FIGURES,

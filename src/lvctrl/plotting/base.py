@@ -1,4 +1,8 @@
-"""What every figure shares: matplotlib imported lazily, and a figure written whole or not at all."""
+"""What every figure shares: matplotlib imported lazily, and a figure written whole or not at all.
+
+>>> {k: str(p) for k, p in figure_paths("out", "pid_32hz", ["psd", "srs"]).items()}
+{'psd': 'out/pid_32hz_psd.png', 'srs': 'out/pid_32hz_srs.png'}
+"""
 
 from __future__ import annotations
 

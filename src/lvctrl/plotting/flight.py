@@ -1,5 +1,11 @@
 """The figures of a flight and a design: modes over time, the trajectory, root locus, Bode and
-Nyquist of a loop, a verification's spectra and histories, the lateral run, shock spectra."""
+Nyquist of a loop, a verification's spectra and histories, the lateral run, shock spectra.
+
+>>> import control
+>>> fig = plot_bode(control.tf([1.0], [1.0, 2.0, 0.0]))   # no path: the figure is returned
+>>> len(fig.axes)                                          # magnitude and phase
+2
+"""
 
 from __future__ import annotations
 

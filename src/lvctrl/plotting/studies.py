@@ -1,5 +1,13 @@
 """The figures of the studies: MPE envelopes, sweeps, the crossover, test specifications, a
-comparison, a tune's convergence and Pareto front."""
+comparison, a tune's convergence and Pareto front.
+
+>>> from lvctrl.studies.sweeps import SweepResult
+>>> row = {"isolator_hz": 25.0, "damping_ratio": 0.01, "payload_rms_g": 0.4, "sub_rms_g": 2.0,
+...        "payload_change_vs_baseline_pct": -60.0, "sub_change_vs_baseline_pct": -10.0}
+>>> fig = plot_sweep(SweepResult("passive", "isolator_hz", (row,), 1, (0.0, 90.0)))
+>>> len(fig.axes)
+2
+"""
 
 from __future__ import annotations
 

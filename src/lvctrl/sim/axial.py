@@ -25,6 +25,12 @@ the actuator force and a controller's direct term is solved exactly:
 :func:`lvctrl.sim.engine.simulate` discretises its matrices exactly (zero-order
 hold) and :func:`lvctrl.sim.reference.reference_simulation` integrates them with
 ``solve_ivp`` as a reference.
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> from lvctrl.model.vehicle import resolve_vehicle
+>>> model = AxialModel(shipped_design("passive_30hz"), resolve_vehicle(None))
+>>> model.n, RECORD[:2]          # its states (plant, filters, burn), the first records
+(18, ('a_lower_m_s2', 'a_upper_m_s2'))
 """
 
 from __future__ import annotations

@@ -15,6 +15,9 @@ plain-Python functions below, which are the reference the other two are tested a
 recursions take the same products in the same order, so a hold the limiter leaves alone
 is advanced and recorded exactly as the free recursion does it, and a seed of a batch is
 what it is alone, to the last bit.
+
+>>> BACKEND in ("c", "numba", "python")      # the compiled extension, numba, or numpy
+True
 """
 
 from __future__ import annotations

@@ -31,6 +31,12 @@ axial command (``F/2 + u`` and ``F/2 - u``), each good for half the design's
 sampled limiter at the headroom the axial force leaves in each hold
 (:func:`actuator_headroom`), like the axial limiter (decided on the force the
 unsaturated loop would have at mid-hold, then held).
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> from lvctrl.model.vehicle import resolve_vehicle
+>>> floor = isolator_floor(shipped_design("passive_30hz"), (0.0, 90.0), resolve_vehicle(None))
+>>> floor.ok, floor.floor_hz, round(floor.lateral_min_hz, 2)   # rocking above the 6 Hz floor
+(True, 6.0, 12.9)
 """
 
 from __future__ import annotations

@@ -21,6 +21,11 @@ reference) need of a model: the closed-loop matrices for given coefficients
 (:meth:`VibrationModel.matrices`), the map across a mass step
 (:meth:`VibrationModel.remap`), the extra held inputs, the start state and the
 names of what it records.
+
+>>> OPEN_LOOP
+'open loop'
+>>> sensor_rows(["a_payload_m_s2"], ("x_lower_m", "a_payload_m_s2"))  # where a sensor reads
+[1]
 """
 
 from __future__ import annotations

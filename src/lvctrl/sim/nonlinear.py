@@ -17,6 +17,12 @@ outputs at the hold's start and the force it returns is held over the hold
 (:func:`lvctrl.sim.engine.simulate_law`).  The sign convention is python-control's
 ``feedback(P, K)``: the force is ``-v`` (``feedback="positive"``: ``+v``), as for a linear
 ``controller=``.  ``t`` is the flight time, s.
+
+>>> import control
+>>> law = control.nlsys(lambda t, x, u, p: -x, lambda t, x, u, p: x, states=1, inputs=1, outputs=1,
+...                     dt=1 / 400)
+>>> is_nonlinear_law(law), is_nonlinear_law(control.tf(1, [1, 1]))
+(True, False)
 """
 
 from __future__ import annotations

@@ -17,6 +17,14 @@ same equations.
 
 Used by the tests (short windows, DOP853 at rtol 1e-10) and by the benchmarks
 (90 s, also RK45 at the thesis's ode45 tolerances rtol 1e-3, atol 1e-6).
+
+>>> from lvctrl.design.controllers import shipped_design
+>>> from lvctrl.flight.ascent import fly
+>>> from lvctrl.sim.samples import noise_draws
+>>> rec = reference_simulation(shipped_design("passive_30hz"), fly(t_end=21.0),
+...                            noise_draws(8000, 8040, 0, None), 20.0)    # 40 holds from 20 s
+>>> rec["a_payload_m_s2"].shape
+(40,)
 """
 
 from __future__ import annotations

@@ -20,6 +20,9 @@ continuous loop.  The record at mid-hold takes the force held just before ``T / 
 With a force limit the controller's period must be the hold (the limiter clamps the
 hold's force); ``tests/test_any_controller.py`` checks the hold map against
 python-control's own ``c2d`` and discrete ``feedback``.
+
+>>> period_holds(1 / 200, 1 / 400), sub_steps(1 / 1600, 1 / 400)   # 200 Hz: 2 holds; 1.6 kHz: 4 a hold
+(2, 4)
 """
 
 from __future__ import annotations

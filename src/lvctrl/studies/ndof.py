@@ -9,6 +9,9 @@ Inert with the Craig-Bampton payload), with the baseline hard mount, a 30 Hz pas
 isolator and ``pid_32hz`` on the same noise, and lists the modes that cross the 50 Hz
 resonant burn and sub-component (:meth:`lvctrl.model.modes.ModeHistory.crossings`).
 ``lvctrl reproduce`` puts it in the report (:func:`render_ndof`).
+
+>>> VARIANTS[0], sorted(ndof_variants()) == sorted(VARIANTS)
+('thesis (5 masses)', True)
 """
 
 from __future__ import annotations

@@ -8,6 +8,9 @@ readings are run: the isolator damping is the one that matters.  lvctrl's readin
 puts 1 % of critical damping on the payload mass (``c = 2 zeta w m_P``); the
 Vibration Dynamics mask's ``4*0.01*pi*freq`` has no mass factor, which is a
 damping ratio of ``0.01 / 1779 = 5.6e-6``.
+
+>>> TOLERANCES["reduction_points"], MASK_DAMPING_RATIO * 1779.0   # the mask's reading: 0.01 / 1779
+(10.0, 0.01)
 """
 
 from __future__ import annotations

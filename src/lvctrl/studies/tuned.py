@@ -1,6 +1,11 @@
 """What a tune evaluates and finds: :class:`Candidate` (one evaluated candidate) and
 :class:`TuneResult` (the tuned design, the search history, the held-out numbers; its report,
-tuned file with provenance, CSV history and figures) of :func:`lvctrl.studies.tune.tune`."""
+tuned file with provenance, CSV history and figures) of :func:`lvctrl.studies.tune.tune`.
+
+>>> c = Candidate({"kp": 80.0}, {"payload_rms_g_p95": 0.35}, True, (), 0.35)
+>>> candidate_verdict(c)
+{'payload_rms_g_p95': 0.35, 'feasible': True, 'violations': []}
+"""
 
 from __future__ import annotations
 
