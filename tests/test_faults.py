@@ -522,3 +522,27 @@ def test_a_chain_too_large_for_memory_is_refused_before_the_flight():
     with pytest.raises(ValueError, match=r"design 'pid_32hz': got a loop of 978 states.*GB; allowed: about"):
         lvctrl.verify(design, vehicle=vehicle, lateral=False)
     assert time.perf_counter() - start < 30.0
+
+
+def test_one_progress_line_for_runs_designs_and_tunes(capsys):
+    # every long job (the studies' runs, the design command's instants, the tune's candidates)
+    # reports through lvctrl.outputs.Progress: in a log (not a terminal) a line at each tenth of
+    # the job and at its end, however the steps come
+    from lvctrl.outputs import Progress
+
+    line = Progress("runs", 20, "runs")
+    for _ in range(20):
+        line.step()
+    line.close()
+    lines = capsys.readouterr().err.splitlines()
+    assert [ln.split(",")[0] for ln in lines] == [f"runs: {i}/20 runs" for i in range(2, 21, 2)]
+    tune = Progress("tune", 400, "candidates")
+    for done in (50, 100, 150, 350):  # a generation at a time, stopping short of the budget
+        tune.update(done, "3 feasible")
+    tune.close()
+    got = capsys.readouterr().err.splitlines()
+    assert [ln.split(", ")[0] for ln in got] == ["tune: 50/400 candidates", "tune: 100/400 candidates",
+                                                 "tune: 150/400 candidates", "tune: 350/400 candidates"]
+    assert all(", 3 feasible, " in ln for ln in got)
+    Progress("quiet", 3, on=False).step()
+    assert capsys.readouterr().err == ""

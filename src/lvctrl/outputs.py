@@ -197,17 +197,31 @@ class Progress:
 
     def __init__(self, label: str, total: int, what: str = "", *, on: bool = True):
         self.label, self.total, self.what, self.on = label, int(total), what, bool(on)
-        self.done, self._t0 = 0, time.perf_counter()
+        self.done, self._t0, self._open = 0, time.perf_counter(), False
 
     def step(self, note: str = "") -> int:
         """One more step done (``note`` said after it); the steps done."""
+        return self.update(self.done + 1, note)
+
+    def update(self, done: int, note: str = "") -> int:
+        """``done`` steps done (``note`` said after them); the steps done."""
         import sys
 
-        self.done += 1
+        before, self.done = self.done, int(done)
         tty = sys.stderr.isatty()
-        if self.on and (tty or self.done == self.total or self.done % max(1, -(-self.total // 10)) == 0):
+        tenth = max(1, -(-self.total // 10))
+        if self.on and (tty or self.done >= self.total or self.done // tenth > before // tenth):
             end = "\r" if tty and self.done < self.total else "\n"
+            self._open = end == "\r"
             extra = f", {note}" if note else ""
             print(f"{self.label}: {self.done}/{self.total} {self.what}{extra}, {time.perf_counter() - self._t0:.1f} s",
                   file=sys.stderr, end=end, flush=True)
         return self.done
+
+    def close(self) -> None:
+        """End a line left open on a terminal (a job stopped short of its total)."""
+        import sys
+
+        if self._open:
+            print(file=sys.stderr, flush=True)
+            self._open = False

@@ -20,7 +20,7 @@ import numpy as np
 from scipy import stats
 
 from ..model.vehicle import resolve_vehicle
-from ..outputs import number
+from ..outputs import Progress, number
 from ..sim.flying import fly_seeds
 from ..sim.metrics import (
     LATERAL_SPECTRA,
@@ -402,13 +402,11 @@ def _worker_count(workers, tasks: int) -> int:
 
 def _collect(iterator, total: int, progress: bool) -> list:
     out = []
+    line = Progress("runs", total, "runs", on=progress)
     try:
-        for i, result in enumerate(iterator, 1):
+        for result in iterator:
             out.append(result)
-            if progress:
-                bar = "#" * int(30 * i / total)
-                print(f"\r[{bar:<30}] {i}/{total} runs", end="", file=sys.stderr, flush=True)
+            line.step()
     finally:
-        if progress:
-            print(file=sys.stderr)
+        line.close()
     return out

@@ -22,14 +22,12 @@ it (the same seeded search asks for the same candidates) and goes on where it st
 from __future__ import annotations
 
 import json
-import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..outputs import atomic_open
+from ..outputs import Progress, atomic_open
 from .runs import parallel_map
 from .space import FreeParameter
 from .tuned import Candidate
@@ -84,7 +82,7 @@ class _Evaluations:
         self.checkpoint, self.fingerprint, self.progress, self.budget = checkpoint, fingerprint, progress, budget
         self.done: dict = {}
         self.order: list = []   # the candidates in the order the search asked for them
-        self.t0 = time.perf_counter()
+        self.line = Progress("tune", budget, "candidates", on=progress)
         if checkpoint is not None and Path(checkpoint).exists():
             self._read()
 
@@ -132,10 +130,8 @@ class _Evaluations:
     def _report(self):
         feas = [c for c in self.order if c.feasible]
         best = min((c.score for c in feas), default=None)
-        line = (f"tune: {len(self.order)}/{self.budget} candidates, {len(feas)} feasible, best "
-                + (f"{best:.5g}" if best is not None else "none yet") + f", {time.perf_counter() - self.t0:.1f} s")
-        end = "\r" if sys.stderr.isatty() else "\n"
-        print(line, file=sys.stderr, end=end, flush=True)
+        self.line.update(len(self.order), f"{len(feas)} feasible, best "
+                         + (f"{best:.5g}" if best is not None else "none yet"))
 
 
 def population_size(n_free: int, budget: int) -> int:
@@ -166,6 +162,5 @@ def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.ran
         differential_evolution(lambda u: 0.0, [(0.0, 1.0)] * d, init=init, maxiter=generations, polish=False,
                                tol=0.0, atol=0.0, rng=rng, workers=evals.map, updating="deferred",
                                mutation=(0.5, 1.0), recombination=0.7)
-    if progress and sys.stderr.isatty():
-        print(file=sys.stderr)
+    evals.line.close()
     return evals.order
