@@ -94,7 +94,7 @@ from .registry import (
 __all__ = [
     "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
     "LQGSpec", "parse_design", "read_design", "write_design", "design_to_toml", "design_to_dict", "SENSORS",
-    "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS",
+    "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS", "passive_design",
 ]
 
 #: What a design's name may be: it becomes part of output file names.
@@ -227,6 +227,46 @@ class Design:
     @property
     def is_passive(self) -> bool:
         return self.controller_type == "none"
+
+
+def passive_design(freq_hz: float, damping_ratio: float, *, name: str | None = None,
+                   description: str = "passive isolator", design_time_s: float = 27.0,
+                   source: str = "<passive>") -> Design:
+    """A passive isolator at ``freq_hz`` with ``damping_ratio`` and no controller: the one
+    constructor of a passive design (the sweeps' isolators, the hard-mount baseline
+    :func:`lvctrl.sim.verify.baseline_design`, a design's passive twin in
+    :func:`lvctrl.compare <lvctrl.studies.compare.compare>`).
+
+    Parameters
+    ----------
+    freq_hz : float
+        The isolator's frequency on the payload, Hz (> 0).
+    damping_ratio : float
+        Its damping ratio, in [0, 1).
+    name : str, optional
+        The design's name (default ``passive_<freq>hz_z<damping>``).
+    description : str
+        What it is.
+    design_time_s : float
+        Its design instant, s (a passive loop's numbers do not depend on it).
+    source : str
+        Where it came from (a file's path, or ``<...>``).
+
+    Returns
+    -------
+    Design
+        A design of ``controller_type = "none"``.
+
+    Examples
+    --------
+    >>> d = passive_design(30.0, 0.01)
+    >>> d.name, d.controller_type, d.isolator.freq_hz
+    ('passive_30hz_z0.01', 'none', 30.0)
+    """
+    return Design(name=f"passive_{freq_hz:g}hz_z{damping_ratio:g}" if name is None else name,
+                  description=description, design_time_s=design_time_s,
+                  isolator=IsolatorSpec(float(freq_hz), float(damping_ratio)), sensor=SensorSpec("payload_accel"),
+                  actuator=ActuatorSpec(), controller_type="none", controller=None, source=source)
 
 
 def _lateral(table, source: str) -> LateralControl:

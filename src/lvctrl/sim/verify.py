@@ -23,7 +23,7 @@ import numpy as np
 
 from ..blas import one_blas_thread
 from ..design.controllers import controller_realization, resolve_design
-from ..design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
+from ..design.files import Design, passive_design
 from ..design.registry import StateSpaceSpec
 from ..flight.ascent import Flight, fly
 from ..flight.environment import couple
@@ -63,10 +63,8 @@ def baseline_design(vehicle: Vehicle | None = None, damping_ratio: float | None 
     """
     veh = resolve_vehicle(vehicle)
     zeta = veh.isolator.damping_ratio if damping_ratio is None else float(damping_ratio)
-    return Design(name="baseline", description="hard mount", design_time_s=27.0,
-                  isolator=IsolatorSpec(veh.isolator.baseline_freq_hz, zeta),
-                  sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
-                  controller_type="none", controller=None, source="<baseline>")
+    return passive_design(veh.isolator.baseline_freq_hz, zeta, name="baseline", description="hard mount",
+                          source="<baseline>")
 
 
 def frozen_stability(design: Design, vehicle: Vehicle, controller=None) -> tuple[bool, float]:

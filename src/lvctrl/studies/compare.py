@@ -17,14 +17,13 @@ of run metrics, :data:`lvctrl.sim.metrics.RUN_METRICS`.
 from __future__ import annotations
 
 import csv
-import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..design.controllers import resolve_design
-from ..design.files import ActuatorSpec, Design
+from ..design.files import Design, passive_design
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
 from ..sim.lateral import FloorCheck, isolator_floor
@@ -156,10 +155,11 @@ def format_srs(spectra: list, markdown: bool = False) -> str:
 
 
 def passive_twin(design: Design) -> Design:
-    """The same isolator with no controller."""
-    return dataclasses.replace(design, name=f"passive@{design.isolator.freq_hz:g}Hz",
-                               controller_type="none", controller=None, lateral=None, schedule=(),
-                               actuator=ActuatorSpec(), source="<passive twin>")
+    """The same isolator with no controller (:func:`lvctrl.design.files.passive_design`)."""
+    iso = design.isolator
+    return passive_design(iso.freq_hz, iso.damping_ratio, name=f"passive@{iso.freq_hz:g}Hz",
+                          description=f"{design.name}'s isolator, passive", design_time_s=design.design_time_s,
+                          source="<passive twin>")
 
 
 def seed_verdict(flights: list[dict]) -> tuple[str, float | None]:

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from ..design.controllers import shipped_design
-from ..design.files import ActuatorSpec, Design, IsolatorSpec, PPFSpec, SensorSpec
+from ..design.files import Design, IsolatorSpec, PPFSpec
+from ..design.files import passive_design as make_passive
 from ..model.lateral import check_lateral
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
@@ -141,7 +142,8 @@ def frequency_grid(start: float, stop: float, step: float) -> np.ndarray:
 
 
 def passive_design(freq_hz: float, damping_ratio: float) -> Design:
-    """A passive isolator design at ``freq_hz`` with ``damping_ratio``.
+    """A passive isolator design at ``freq_hz`` with ``damping_ratio``, as the sweeps fly it
+    (:func:`lvctrl.design.files.passive_design`).
 
     Parameters
     ----------
@@ -155,10 +157,7 @@ def passive_design(freq_hz: float, damping_ratio: float) -> Design:
     Design
         A passive design named after them.
     """
-    return Design(name=f"passive_{freq_hz:g}hz_z{damping_ratio:g}", description="passive sweep",
-                  design_time_s=27.0, isolator=IsolatorSpec(float(freq_hz), float(damping_ratio)),
-                  sensor=SensorSpec("payload_accel"), actuator=ActuatorSpec(),
-                  controller_type="none", controller=None, source="<sweep>")
+    return make_passive(freq_hz, damping_ratio, description="passive sweep", source="<sweep>")
 
 
 def sweep_passive(freqs_hz, dampings=(0.01,), *, n_seeds: int = 1, span_s=(0.0, 90.0),
