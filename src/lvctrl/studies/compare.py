@@ -31,7 +31,17 @@ from ..sim.metrics import LATERAL_SPECTRA, RUN_METRICS, SRS_POINTS_PER_HOLD, cha
 from ..sim.options import EngineOptions, engine_options
 from ..sim.verify import baseline_design
 from .mpe import EnvironmentLimit, environment_limit
-from .runs import Statistic, batches, check_seeds, check_span, execute, flatten, format_rows, inside_envelope
+from .runs import (
+    Statistic,
+    batches,
+    check_seeds,
+    check_span,
+    execute,
+    flatten,
+    format_rows,
+    inside_envelope,
+    seed_statistics,
+)
 
 __all__ = ["compare", "ComparisonRow", "Statistic", "seed_verdict", "write_csv",
            "format_table", "csv_columns", "change_key", "passive_twin", "plot_comparison"]
@@ -221,17 +231,8 @@ def _copy_shared_lateral(designs: list, by: dict, lateral_of: dict) -> None:
 
 
 def _row_stats(mine: list, base: list, twin: list, lateral: bool) -> dict:
-    out = {}
-    for m in RUN_METRICS:
-        if m.axis == "lateral" and not lateral:
-            continue
-        v = np.array([r[m.name] for r in mine])
-        out[m.name] = Statistic.of(v)
-        if m.paired:
-            for against, ref in (("baseline", base), ("passive", twin)):
-                r0 = np.array([r[m.name] for r in ref])
-                out[change_key(m, against)] = Statistic.of(percent_change(v, r0))
-    return out
+    return seed_statistics(mine, [m for m in RUN_METRICS if lateral or m.axis != "lateral"],
+                           {"baseline": base, "passive": twin})
 
 
 def _lateral_key(design: Design):

@@ -28,8 +28,10 @@ from ..sim.metrics import (
     SRS_POINTS_PER_HOLD,
     SRS_TOP_HZ,
     band_spectra,
+    change_key,
     interface_masses,
     metric_records,
+    percent_change,
     run_metrics,
     srs,
     srs_frequencies,
@@ -39,9 +41,9 @@ from ..sim.options import EngineOptions, engine_options
 from ..sim.samples import seeds_draws, span_flight, span_indices
 from ..sim.verdict import MAX_SATURATED_FRACTION, loop_findings
 
-__all__ = ["Statistic", "Run", "run", "execute", "check_seeds", "check_span", "batches", "flight_srs",
-           "format_rows", "shutdown_workers", "terminate_workers", "worker_pool", "dask_client", "parallel_map",
-           "inside_envelope", "flight_srs_frequencies"]
+__all__ = ["Statistic", "seed_statistics", "Run", "run", "execute", "check_seeds", "check_span", "batches",
+           "flight_srs", "format_rows", "shutdown_workers", "terminate_workers", "worker_pool", "dask_client",
+           "parallel_map", "inside_envelope", "flight_srs_frequencies"]
 
 
 @dataclass(frozen=True)
@@ -105,6 +107,30 @@ class Run:
     @property
     def seeds(self) -> tuple:
         return tuple(self.seed) if isinstance(self.seed, (tuple, list, range)) else (self.seed,)
+
+
+def seed_statistics(flights: list[dict], metrics, against: dict | None = None) -> dict:
+    """The studies' one aggregator: each run metric's :class:`Statistic` over the seeds'
+    ``flights`` (:func:`run` results), and for each paired one
+    (:attr:`lvctrl.sim.metrics.RunMetric.paired`) its per-seed change, %, against each of
+    ``against`` (label -> the reference's flights on the same seeds), named
+    :func:`~lvctrl.sim.metrics.change_key`.
+
+    >>> from lvctrl.sim.metrics import RUN_METRICS
+    >>> payload = [m for m in RUN_METRICS if m.name == "payload_rms_g"]
+    >>> st = seed_statistics([{"payload_rms_g": 0.5}, {"payload_rms_g": 0.3}], payload,
+    ...                      {"baseline": [{"payload_rms_g": 1.0}, {"payload_rms_g": 1.0}]})
+    >>> round(st["payload_rms_g"].mean, 3), round(st["payload_change_vs_baseline_pct"].mean, 3)
+    (0.4, -60.0)
+    """
+    out = {}
+    for m in metrics:
+        v = np.array([f[m.name] for f in flights])
+        out[m.name] = Statistic.of(v)
+        if m.paired:
+            for label, ref in (against or {}).items():
+                out[change_key(m, label)] = Statistic.of(percent_change(v, np.array([r[m.name] for r in ref])))
+    return out
 
 
 #: The most noise seeds a study flies (each design, its baseline and passive twin on every one).

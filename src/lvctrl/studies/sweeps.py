@@ -22,11 +22,11 @@ from ..model.lateral import check_lateral
 from ..model.vehicle import resolve_vehicle
 from ..outputs import atomic_open, number
 from ..sim.lateral import isolator_floor
-from ..sim.metrics import RUN_METRICS, change_key, percent_change
+from ..sim.metrics import RUN_METRICS, change_key
 from ..sim.options import EngineOptions, engine_options
 from ..sim.verify import baseline_design, verify
 from ..validation import check_frequency, check_grid
-from .runs import Run, Statistic, check_seeds, check_span, execute
+from .runs import Run, Statistic, check_seeds, check_span, execute, seed_statistics
 
 __all__ = ["SweepResult", "sweep_passive", "sweep_hybrid", "sweep_sub", "sweep_lateral",
            "sweep_crossover", "retuned", "passive_design", "psd_crossover", "frequency_grid",
@@ -109,15 +109,14 @@ def _grid(points, n_seeds, span_s, workers, scheduler, progress, baseline_dampin
     for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
         b = chunks[vehicles.index(v)]
         row = dict(label)
-        for m in sweep_metrics():
-            st = Statistic.of([r[m] for r in mine])
-            row[m], row[f"{m}_ci95"] = st.mean, st.ci95
-        for m in ("payload_rms_g", "sub_rms_g"):
-            st = Statistic.of(percent_change([r[m] for r in mine], [rb[m] for rb in b]))
+        metrics = [m for m in RUN_METRICS if m.name in sweep_metrics()]
+        st, base = seed_statistics(mine, metrics, {"baseline": b}), seed_statistics(b, metrics)
+        for m in metrics:
+            row[m.name], row[f"{m.name}_ci95"] = st[m.name].mean, st[m.name].ci95
+        for m in (m for m in metrics if m.paired):
             key = change_key(m, "baseline")
-            row[key], row[f"{key}_ci95"] = st.mean, st.ci95
-            st = Statistic.of([rb[m] for rb in b])
-            row[f"baseline_{m}"] = st.mean
+            row[key], row[f"{key}_ci95"] = st[key].mean, st[key].ci95
+            row[f"baseline_{m.name}"] = base[m.name].mean
         row["diverged_runs"] = int(sum(r["diverged"] for r in mine))
         out.append(row)
     return out
