@@ -353,9 +353,10 @@ def test_a_nonlinear_law_that_is_linear_flies_as_the_digital_controller():
     lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
     law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_as_nlsys(kd), feedback="positive")
     for c in ("payload", "sub"):
-        np.testing.assert_allclose(law.accel_g[c], lin.accel_g[c], rtol=0,
-                                   atol=1e-9 * np.max(np.abs(lin.accel_g[c])))
-    np.testing.assert_allclose(law.actuator_n, lin.actuator_n, rtol=0, atol=1e-9 * np.max(np.abs(lin.actuator_n)))
+        np.testing.assert_allclose(law.records.accel_g[c], lin.records.accel_g[c], rtol=0,
+                                   atol=1e-9 * np.max(np.abs(lin.records.accel_g[c])))
+    np.testing.assert_allclose(law.records.actuator_n, lin.records.actuator_n, rtol=0,
+                               atol=1e-9 * np.max(np.abs(lin.records.actuator_n)))
     # both RMS are the continuous signals' (the hold integrals): the law path's from the open
     # loop's factors with its force held, the hold map's from the sampled loop's own
     # (SampledModel.mean_square_factors): the same to 1e-9
@@ -381,10 +382,10 @@ def test_a_saturating_law_flies_as_the_force_limit():
     law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_as_nlsys(kd, clip=800.0),
                         feedback="positive")
     assert ref.saturated_fraction > 0.01
-    assert np.max(np.abs(law.actuator_n)) == pytest.approx(800.0, rel=1e-12)
-    np.testing.assert_allclose(law.actuator_n, ref.actuator_n, rtol=0, atol=1e-7 * 800.0)
-    np.testing.assert_allclose(law.accel_g["payload"], ref.accel_g["payload"], rtol=0,
-                               atol=1e-7 * np.max(np.abs(ref.accel_g["payload"])))
+    assert np.max(np.abs(law.records.actuator_n)) == pytest.approx(800.0, rel=1e-12)
+    np.testing.assert_allclose(law.records.actuator_n, ref.records.actuator_n, rtol=0, atol=1e-7 * 800.0)
+    np.testing.assert_allclose(law.records.accel_g["payload"], ref.records.accel_g["payload"], rtol=0,
+                               atol=1e-7 * np.max(np.abs(ref.records.accel_g["payload"])))
     # and the continuous-time RMS through the saturated holds (the limit held as an input)
     assert law.payload_rms_g == pytest.approx(ref.payload_rms_g, rel=1e-7)
     assert law.actuator_rms_n == pytest.approx(ref.actuator_rms_n, rel=1e-7)
@@ -430,13 +431,14 @@ def test_a_digital_period_of_several_holds_holds_its_force_and_approaches_the_co
     one = simulate_law(open_loop, flight, draws, SPAN[0], PeriodLaw(real, open_loop.output_names, 1 / 400),
                        samples=samples)
     lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
-    np.testing.assert_allclose(one["actuator_n"], lin.actuator_n, rtol=0, atol=1e-9 * np.max(np.abs(lin.actuator_n)))
+    np.testing.assert_allclose(one["actuator_n"], lin.records.actuator_n, rtol=0,
+                               atol=1e-9 * np.max(np.abs(lin.records.actuator_n)))
     cont = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0))
     err = {}
     for m in (2, 4):
         r = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(m / 400),
                           feedback="positive")
-        f = r.actuator_n[: (r.actuator_n.size // m) * m].reshape(-1, m)
+        f = r.records.actuator_n[: (r.records.actuator_n.size // m) * m].reshape(-1, m)
         assert np.allclose(f, f[:, :1], rtol=1e-12, atol=0) and not np.allclose(f[1:, 0], f[:-1, 0])
         assert r.stable and r.frozen_stable
         err[m] = abs(r.payload_rms_g / cont.payload_rms_g - 1)

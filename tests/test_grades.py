@@ -347,7 +347,7 @@ def test_figures_say_what_the_report_says():
     assert any(f"RMS {r.payload_rms_g:.4f} g" in t for t in labels), labels
     assert figs["psd"].axes[0].get_xlim()[1] == 400.0
     assert figs["spectrogram"].axes[0].get_ylim()[1] == 400.0
-    f, p = r.psd("payload")
+    f, p = r.records.psd("payload")
     assert 205.0 < f[np.argmax(p)] < 213.0  # the hard mount's mode, at its own frequency
     import matplotlib.pyplot as plt
 

@@ -197,7 +197,7 @@ def test_verify_keeps_each_actuator_within_half_the_limit():
     assert actuator_headroom(np.zeros(3), None) is None
     res = verify(str(DESIGNS / "pid_32hz_rocking.toml"), span_s=(25.0, 35.0))
     lat = res.lateral
-    half = 0.5 * np.asarray(res.actuator_n)
+    half = 0.5 * np.asarray(res.records.actuator_n)
     u = lat.record["actuator_n"]
     per = np.max(np.maximum(np.abs(half + u), np.abs(half - u)))
     assert per == pytest.approx(lat.per_actuator_peak_n)

@@ -66,7 +66,7 @@ def test_verify_on_a_vehicle_uses_its_controller(heavy):
     flight = fly(heavy, t_end=27.1)
     ctrl = registry.lqg_controller(design_plant(d, vehicle=heavy), d.controller, d.sensor.output)
     rec = simulate_design(d, flight, noise_draws(10400, 10800, 0, None), 26.0, controller=ctrl)
-    np.testing.assert_allclose(res.actuator_n, rec["actuator_n"], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(res.records.actuator_n, rec["actuator_n"], rtol=1e-9, atol=1e-9)
 
 
 def test_every_controller_type_round_trips_through_its_registry_entry():

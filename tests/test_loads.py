@@ -106,16 +106,16 @@ def test_verify_srs_over_a_window_and_the_command(tmp_path):
     r = lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=(70.0, 84.0), lateral=False, srs_window=(80.0, 83.0))
     shock = r.srs(q=10.0)
     assert shock.resolved and shock.records_hz == 6400.0 and shock.window_s == (80.0, 83.0)
-    t, _ = r.shock_records["payload"]
+    t, _ = r.records.shock["payload"]
     assert t[0] <= 80.0 - srs_lead_s(10.0, 5.0) and t[-1] >= 83.0 - 1e-3  # 5.09 s of lead-in
     a = np.searchsorted(t, 80.0 - srs_lead_s(10.0, 5.0) - 1e-9)
     i0, i1 = np.searchsorted(t, 80.0), np.searchsorted(t, 83.0, side="right")
     for key in ("payload", "baseline_sub"):
-        f, want = srs(r.shock_records[key][1][a:i1], 6400.0, shock.freq_hz, 10.0, from_rest=True,
+        f, want = srs(r.records.shock[key][1][a:i1], 6400.0, shock.freq_hz, 10.0, from_rest=True,
                       peak_from=int(i0 - a))
         np.testing.assert_array_equal(shock.srs_g[key], want)
     # a lead-in matters: the window alone, started at rest, is another (lower-bound) answer
-    _, alone = srs(r.shock_records["payload"][1][i0:i1], 6400.0, shock.freq_hz, 10.0, from_rest=True)
+    _, alone = srs(r.records.shock["payload"][1][i0:i1], 6400.0, shock.freq_hz, 10.0, from_rest=True)
     assert not np.allclose(alone, shock.srs_g["payload"])
     assert shock.freq_hz[0] == 5.0 and SRS_TOP_HZ / 2 ** (1 / 12) < shock.freq_hz[-1] <= SRS_TOP_HZ
     # without dense records the spectrum of the mid-hold samples says it is not the flight's
@@ -182,7 +182,7 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     levels, rms = [], []
     for s in range(3):
         r = lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=span, seed=s, lateral=False)
-        f, p = r.psd("payload")
+        f, p = r.records.psd("payload")
         levels.append(band_average(f, p, third_octave_bands()))
         rms.append(r.payload_rms_g)
     np.testing.assert_allclose(lim.band_g2_hz["payload"], tolerance_limit(levels), rtol=1e-9)
@@ -259,9 +259,9 @@ def test_romberg_weights_and_the_fine_records():
 
     r = lvctrl.verify(str(DESIGNS / "baseline.toml"), span_s=(10.0, 20.0), lateral=False,
                       engine=EngineOptions(points_per_hold=8))
-    assert r.sample_rate_hz == 3200.0 and r.accel_g["payload"].size == 8 * 4000
-    np.testing.assert_allclose(np.diff(r.t_s), 1 / 3200.0, rtol=1e-9)
-    f, p = r.psd("payload", nperseg=4096)
+    assert r.records.sample_rate_hz == 3200.0 and r.records.accel_g["payload"].size == 8 * 4000
+    np.testing.assert_allclose(np.diff(r.records.t_s), 1 / 3200.0, rtol=1e-9)
+    f, p = r.records.psd("payload", nperseg=4096)
     band = (f > 150) & (f < 400)
     assert 195.0 < f[band][np.argmax(p[band])] < 230.0
     with pytest.raises(ValueError, match=r"points_per_hold: got 3; allowed: 1, 2, 4, 8, 16, 32"):

@@ -252,7 +252,7 @@ def test_a_run_metric_added_in_one_place_appears_everywhere(tmp_path):
         runs = [verify(design, span_s=(20.0, 22.0), seed=s) for s in (0, 1)]
         r = runs[0]
         # the value is the flight's own: the peak of the recorded sub-component acceleration
-        assert r.sub_peak_g == pytest.approx(np.max(np.abs(r.accel_g["sub"])), rel=1e-12)
+        assert r.sub_peak_g == pytest.approx(np.max(np.abs(r.records.accel_g["sub"])), rel=1e-12)
         assert r.summary()["sub_peak_g"] == r.sub_peak_g
         assert f"sub peak g {r.sub_peak_g:.3f}" in r.report()
         rows = compare([design], n_seeds=2, span_s=(20.0, 22.0), workers=1, lateral=False)

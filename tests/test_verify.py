@@ -95,7 +95,7 @@ def test_divergence_reported_with_its_time():
                               controller=PPFSpec((PPFFilter(30.0, 0.1, 1.5),)))
     r = verify(bad, span_s=(20.0, 40.0))
     assert not r.stable and 20.0 < r.diverged_at_s < 40.0
-    assert np.all(np.isfinite(r.accel_g["payload"])) and r.t_s[-1] < r.diverged_at_s + 1e-9
+    assert np.all(np.isfinite(r.records.accel_g["payload"])) and r.records.t_s[-1] < r.diverged_at_s + 1e-9
     assert np.isfinite(r.payload_rms_g)
     assert json.loads(json.dumps(r.summary()))["diverged_at_s"] == r.diverged_at_s
 
@@ -105,7 +105,7 @@ def test_thesis_signature_baseline_vs_passive():
     # the spectrogram; a passive 30 Hz isolator cuts payload RMS well below the baseline
     r = verify(DESIGN["passive_30hz"], span_s=(40.0, 84.0))
     assert r.payload_rms_g < 0.8 * r.baseline_payload_rms_g
-    f, t, sxx = r.spectrogram("sub", baseline=True)
+    f, t, sxx = r.records.spectrogram("sub", baseline=True)
     burn = (t > 45) & (t < 80)
     line = sxx[np.argmin(abs(f - 50.0)), burn].mean()
     nearby = sxx[(abs(f - 42.0) < 2), :][:, burn].mean()
@@ -114,13 +114,13 @@ def test_thesis_signature_baseline_vs_passive():
     after = (t > 82.8) & (t < 83.5)
     assert sxx[np.argmin(abs(f - 50.0)), after].mean() < line / 30
     # staging at 81.5 s: a broadband jump at 80-120 Hz in the payload spectrogram
-    fp, tp, sp = r.spectrogram("payload", baseline=True)
+    fp, tp, sp = r.records.spectrogram("payload", baseline=True)
     hi = (fp > 80) & (fp < 120)
     shock = sp[hi][:, np.argmin(abs(tp - 81.6))].mean()
     quiet = sp[hi][:, (tp > 82.5) & (tp < 83.5)].mean()
     assert shock > 10 * quiet
     # the first LV mode: a peak in the baseline payload PSD near 15-16 Hz over 40-84 s
-    fpsd, ppsd = r.psd("payload", baseline=True)
+    fpsd, ppsd = r.records.psd("payload", baseline=True)
     low = (fpsd > 10) & (fpsd < 25)
     assert 13.5 < fpsd[low][np.argmax(ppsd[low])] < 24.0
 
@@ -132,12 +132,12 @@ def test_outputs_and_bad_input(tmp_path):
     for key in ("design", "seed", "span_s", "payload_rms_g", "sub_rms_g", "baseline_payload_rms_g",
                 "baseline_sub_rms_g", "peak_stroke_m", "actuator_rms_n", "stable"):
         assert key in data
-    r.to_npz(tmp_path / "r.npz")
+    r.records.to_npz(tmp_path / "r.npz")
     assert np.load(tmp_path / "r.npz")["a_payload_g"].size == 400
-    r.to_csv(tmp_path / "r.csv")
+    r.records.to_csv(tmp_path / "r.csv")
     assert (tmp_path / "r.csv").read_text().splitlines()[0].startswith("t_s,a_lower_g")
     # absolute acceleration = relative + the CM's specific force (the quasi-static ~2.5 g)
-    assert 2.0 < np.mean(r.accel_abs_g["payload"]) < 3.0 and abs(np.mean(r.accel_g["payload"])) < 0.05
+    assert 2.0 < np.mean(r.records.accel_abs_g["payload"]) < 3.0 and abs(np.mean(r.records.accel_g["payload"])) < 0.05
     with pytest.raises(ValueError, match=r"span_s end: got 800 s, outside the flight"):
         verify(DESIGN["baseline"], span_s=(0.0, 800.0))
     with pytest.raises(ValueError, match=r"allowed: times on the 0.0025 s noise sample grid"):
@@ -360,3 +360,17 @@ def test_many_seeds_at_once_equal_one_verify_per_seed():
             verify(design, seeds=bad, span_s=(79.0, 84.0))
     with pytest.raises(ValueError, match=r"seeds: given with seed, white_noise or coupled"):
         verify(design, seeds=[1], seed=3, span_s=(79.0, 84.0))
+
+
+def test_the_time_histories_are_a_part_of_their_own():
+    # issue 23: the result's parts: the metrics and grade on the result, the time histories
+    # (and their spectra and files) on result.records; the old names say where they went
+    from lvctrl.sim.histories import FlightRecords
+
+    r = verify(ROOT / "designs" / "passive_30hz.toml", span_s=(20.0, 20.5), lateral=False)
+    assert isinstance(r.records, FlightRecords) and r.records.t_s.size == 200  # 0.5 s of 1/400 s holds
+    assert r.records.sample_rate_hz == 400.0 and set(r.records.accel_g) >= {"payload", "sub"}
+    with pytest.raises(AttributeError, match=r"the time histories are result.records.accel_g"):
+        r.accel_g  # noqa: B018 - the attribute's error is what is tested
+    with pytest.raises(AttributeError, match=r"has no attribute 'nonsense'$"):
+        r.nonsense  # noqa: B018

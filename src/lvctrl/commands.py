@@ -221,10 +221,10 @@ def cmd_verify(args) -> int:
         shock.to_csv(args.srs_csv)
         print(f"# wrote {args.srs_csv}")
     if args.npz:
-        result.to_npz(args.npz)
+        result.records.to_npz(args.npz)
         print(f"# wrote {args.npz}")
     if args.csv:
-        result.to_csv(args.csv)
+        result.records.to_csv(args.csv)
         print(f"# wrote {args.csv}")
     if args.plot:
         for p in result.plot(args.plot).values():

@@ -244,16 +244,16 @@ def _psd_figure(result, path: Path | None = None):
     plt = pyplot()
     name = result.design
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    nyquist = result.sample_rate_hz / 2
+    nyquist = result.records.sample_rate_hz / 2
     for ax, comp in zip(axes, ("payload", "sub")):
-        f, p = result.psd(comp)
-        fb, pb = result.psd(comp, baseline=True)
+        f, p = result.records.psd(comp)
+        fb, pb = result.records.psd(comp, baseline=True)
         # the report's RMS (the continuous signal's, the engine's exact hold integrals)
         rms = getattr(result, f"{comp}_rms_g", None)
         rms_b = getattr(result, f"baseline_{comp}_rms_g", None)
         if rms is None or rms_b is None:  # a point the report has no RMS for: its samples'
-            rms = float(np.sqrt(np.mean(result.accel_g[comp] ** 2)))
-            rms_b = float(np.sqrt(np.mean(result.baseline_accel_g[comp] ** 2)))
+            rms = float(np.sqrt(np.mean(result.records.accel_g[comp] ** 2)))
+            rms_b = float(np.sqrt(np.mean(result.records.baseline_accel_g[comp] ** 2)))
         ax.semilogy(fb, pb, color="0.5", lw=1.0, label=f"baseline (hard mount), RMS {rms_b:.4f} g")
         ax.semilogy(f, p, lw=1.2, label=f"{name}, RMS {rms:.4f} g")
         ax.set_xlim(0, nyquist)
@@ -262,7 +262,7 @@ def _psd_figure(result, path: Path | None = None):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(f"{name}: Welch PSD over {result.span_s[0]:g}-{result.span_s[1]:g} s, records at "
-                 f"{result.sample_rate_hz:g} Hz (content above {nyquist:g} Hz folds below it)")
+                 f"{result.records.sample_rate_hz:g} Hz (content above {nyquist:g} Hz folds below it)")
     fig.tight_layout()
     return finish(fig, path)
 
@@ -276,13 +276,13 @@ def _spectrogram_figure(result, path: Path | None = None):
     for row, comp in enumerate(("payload", "sub")):
         for col, base in enumerate((False, True)):
             ax = axes[row, col]
-            f, t, sxx = result.spectrogram(comp, baseline=base)
+            f, t, sxx = result.records.spectrogram(comp, baseline=base)
             db = 10 * np.log10(np.maximum(sxx, 1e-16))
             top = float(np.max(db))
             mesh = ax.pcolormesh(t, f, db, shading="auto", cmap="viridis", vmin=top - 70,
                                  vmax=top)
             _mark_events(ax, result.events, t[0], t[-1])
-            ax.set_ylim(0, result.sample_rate_hz / 2)
+            ax.set_ylim(0, result.records.sample_rate_hz / 2)
             ax.set_title(f"{comp}, {'baseline' if base else name}", fontsize=9)
             if col == 0:
                 ax.set_ylabel("frequency (Hz)")
@@ -297,10 +297,10 @@ def _transmission_figure(result, path: Path | None = None):
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     for comp in ("payload", "sub"):
-        f, tr = result.transmission_ratio(comp)
+        f, tr = result.records.transmission_ratio(comp)
         ax.semilogy(f, tr, lw=1.2, label=comp)
     ax.axhline(1.0, color="k", lw=0.7)
-    ax.set_xlim(0, result.sample_rate_hz / 2)
+    ax.set_xlim(0, result.records.sample_rate_hz / 2)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("PSD ratio to baseline")
     ax.set_title(f"{result.design}: transmission ratio to the hard mount, same noise")
@@ -313,17 +313,17 @@ def _history_figure(result, path: Path | None = None):
     plt = pyplot()
     name = result.design
     fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
-    t = result.t_s
-    axes[0].plot(t, result.baseline_accel_g["payload"], color="0.6", lw=0.5, label="baseline")
-    axes[0].plot(t, result.accel_g["payload"], lw=0.5, label=name)
+    t = result.records.t_s
+    axes[0].plot(t, result.records.baseline_accel_g["payload"], color="0.6", lw=0.5, label="baseline")
+    axes[0].plot(t, result.records.accel_g["payload"], lw=0.5, label=name)
     axes[0].set_ylabel("payload accel (g)")
     axes[0].legend(fontsize=8, loc="upper right")
-    axes[1].plot(t, 1e3 * result.stroke_m, lw=0.6)
+    axes[1].plot(t, 1e3 * result.records.stroke_m, lw=0.6)
     axes[1].set_ylabel("stroke (mm)")
-    axes[2].plot(t, result.actuator_n, lw=0.6)
+    axes[2].plot(t, result.records.actuator_n, lw=0.6)
     axes[2].set_ylabel("actuator force (N)")
     for comp in ("payload", "sub"):
-        tt, r = result.sliding_rms(comp)
+        tt, r = result.records.sliding_rms(comp)
         axes[3].plot(tt, r, lw=1.2, label=comp)
     axes[3].set_ylabel("RMS over 1 s (g)")
     axes[3].set_xlabel("flight time (s)")

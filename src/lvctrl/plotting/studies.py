@@ -125,8 +125,8 @@ def plot_crossover(result, crossover, path: str | Path | None = None):
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
-    f, p = result.psd("payload")
-    _, pb = result.psd("payload", baseline=True)
+    f, p = result.records.psd("payload")
+    _, pb = result.records.psd("payload", baseline=True)
     ax.semilogy(f, pb, color="0.5", label="baseline (hard mount)")
     ax.semilogy(f, p, label="passive 30 Hz, 1 %")
     ax.axvline(float(np.nanmean(crossover)), color="k", ls="--", lw=0.8,

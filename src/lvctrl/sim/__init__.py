@@ -21,6 +21,7 @@ from ..lazy import lazy_names
 _NAMES = {
     "VerificationResult": ("results", "VerificationResult"),
     "ShockSpectrum": ("results", "ShockSpectrum"),
+    "FlightRecords": ("histories", "FlightRecords"),
     "baseline_design": ("verify", "baseline_design"),
     "fly_seeds": ("flying", "fly_seeds"),
     "simulate_design": ("flying", "simulate_design"),

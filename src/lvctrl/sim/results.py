@@ -20,18 +20,15 @@ from ..design.files import Design
 from ..flight.ascent import Flight
 from ..outputs import atomic_open, finite_or_none
 from ..validation import check_positive
+from .histories import FlightRecords, flight_records
 from .metrics import (
     RUN_METRICS,
     SRS_POINTS_PER_HOLD,
     SRS_TOP_HZ,
-    psd,
     run_metrics,
-    sliding_rms,
-    spectrogram,
     srs,
     srs_frequencies,
     srs_lead_s,
-    transmission_ratio,
 )
 from .records import FrozenCheck, SimulationRecord
 from .verdict import MAX_SATURATED_FRACTION, Verdict, loop_findings
@@ -39,6 +36,10 @@ from .verdict import MAX_SATURATED_FRACTION, Verdict, loop_findings
 __all__ = ["VerificationResult", "ShockSpectrum", "verification_result", "check_window", "head_of",
            "BASELINE_FLOOR_G"]
 
+
+#: what a result's records offer (``result.records.<name>``)
+_RECORDS_NAMES = frozenset(n for n in dir(FlightRecords) if not n.startswith("_")) | frozenset(
+    f.name for f in dataclasses.fields(FlightRecords))
 
 #: A baseline RMS below this (g) is numerically zero (a coast): no change is reported.
 BASELINE_FLOOR_G = 1e-9
@@ -111,10 +112,12 @@ _REPORTED = frozenset({"payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_
 
 @dataclass(frozen=True, eq=False)
 class VerificationResult:
-    """A design verified on the flight, with the baseline on the same noise.
+    """A design verified on the flight, with the baseline on the same noise: its parts are the
+    run metrics (fields and :attr:`metrics`), the grade (:attr:`verdict`, :attr:`frozen`), the
+    time histories (:attr:`records`, :class:`~lvctrl.sim.histories.FlightRecords`: PSDs,
+    spectrograms, CSV and npz) and the lateral axis (:attr:`lateral`).
 
-    The scalar fields are those of the JSON report; arrays are over the
-    samples (mid-hold instants ``t_s``, 400 Hz).
+    The scalar fields are those of the JSON report.
     """
 
     design: str
@@ -133,14 +136,8 @@ class VerificationResult:
     #: ``str(verdict)`` is ``stable`` or the codes)
     verdict: Verdict
     diverged_at_s: float | None
-    t_s: np.ndarray = field(repr=False)
-    accel_g: dict = field(repr=False)        # relative, by component
-    accel_abs_g: dict = field(repr=False)    # absolute specific force, by component
-    stroke_m: np.ndarray = field(repr=False)
-    actuator_n: np.ndarray = field(repr=False)
-    power_w: np.ndarray = field(repr=False)
-    baseline_accel_g: dict = field(repr=False)
-    sample_rate_hz: float = 400.0
+    #: the time histories, the design's and the baseline's (:class:`~lvctrl.sim.histories.FlightRecords`)
+    records: FlightRecords = field(repr=False)
     events: tuple = ()
     #: the lateral axis (:class:`lvctrl.sim.lateral.LateralSummary`), unless verify(lateral=False)
     lateral: object = field(default=None, repr=False)
@@ -149,18 +146,12 @@ class VerificationResult:
     frozen: FrozenCheck | None = None
     #: the share of holds at the force limit above which the loop is not called stable
     max_saturated_fraction: float = MAX_SATURATED_FRACTION
-    #: the records' points per hold: 1, the mid-hold samples; more, the arrays at that many
-    #: times 400 Hz (and the power's RMS the continuous-time one too)
-    points_per_hold: int = 1
     #: the RMS of the accelerations and forces are the continuous signals' (the engine's
     #: exact hold integrals); False for a digital controller's loop: its samples'
     rms_continuous: bool = True
-    #: the shock-spectrum window asked for (``verify(srs_window=...)``) and the accelerations
-    #: recorded densely over it and its lead-in: ``<component>`` and ``baseline_<component>``
-    #: -> (t_s, g) at ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold
+    #: the shock-spectrum window asked for (``verify(srs_window=...)``; the accelerations are
+    #: recorded densely over it and its lead-in: ``records.shock``)
     srs_window_s: tuple | None = None
-    shock_records: dict | None = field(default=None, repr=False)
-    shock_records_hz: float = 0.0
     #: every axial run metric of :data:`~lvctrl.sim.metrics.RUN_METRICS` by name (those
     #: without a field of their own are attributes too: ``result.<name>``)
     metrics: dict = field(default_factory=dict, repr=False)
@@ -169,6 +160,9 @@ class VerificationResult:
         metrics = self.__dict__.get("metrics")
         if metrics is not None and name in metrics:
             return metrics[name]
+        if name in _RECORDS_NAMES:  # the time histories are a part of their own
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}; the time histories "
+                                 f"are result.records.{name} (lvctrl.sim.histories.FlightRecords)")
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     @property
@@ -195,22 +189,6 @@ class VerificationResult:
     def sub_change_vs_baseline_pct(self) -> float:
         return self._change(self.sub_rms_g, self.baseline_sub_rms_g)
 
-    def psd(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 1024):
-        """Welch PSD (g^2/Hz) of a component's relative acceleration."""
-        src = self.baseline_accel_g if baseline else self.accel_g
-        return psd(src[component], self.sample_rate_hz, nperseg)
-
-    def spectrogram(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 256):
-        """(f Hz, t s, Sxx g^2/Hz); t is flight time."""
-        src = self.baseline_accel_g if baseline else self.accel_g
-        f, tt, sxx = spectrogram(src[component], self.sample_rate_hz, nperseg)
-        return f, tt + self.t_s[0] - 0.5 / self.sample_rate_hz, sxx
-
-    def transmission_ratio(self, component: str = "payload", nperseg: int = 1024):
-        """PSD ratio to the baseline on the same noise (thesis Figs 29, 31)."""
-        return transmission_ratio(self.accel_g[component], self.baseline_accel_g[component],
-                                  self.sample_rate_hz, nperseg)
-
     def srs(self, window_s: tuple | None = None, *, components=("payload", "sub"), q: float = 10.0,
             freq_hz=None) -> ShockSpectrum:
         """:class:`ShockSpectrum` of ``components`` (and the baseline's) over ``window_s``
@@ -220,7 +198,7 @@ class VerificationResult:
 
         From the dense records ``verify(srs_window=...)`` kept over the window and its lead-in
         when they cover them; else from the result's own records (the mid-hold samples unless
-        ``points_per_hold``), which is said (``resolved`` False) unless they have at least
+        ``EngineOptions(points_per_hold=...)``), which is said (``resolved`` False) unless they have at least
         ``lvctrl.sim.metrics.SRS_POINTS_PER_HOLD`` points per hold.
         """
         if window_s is None:
@@ -229,24 +207,25 @@ class VerificationResult:
         check_window(t0, t1, self.span_s)
         q = check_positive("q", q)
         lead = srs_lead_s(q, 5.0 if freq_hz is None else float(np.min(freq_hz)))
-        dense = self.shock_records
+        recs = self.records
+        dense = recs.shock
         if dense and all(c in dense for c in components):
             t = dense[components[0]][0]
             covered = t.size > 1 and t[0] <= max(t0 - lead, self.span_s[0]) + 1e-9 and t[-1] >= t1 - 1e-3
         else:
             covered = False
         if covered:
-            fs = self.shock_records_hz
+            fs = recs.shock_hz
             series = {key: dense[key][1] for c in components for key in (c, f"baseline_{c}")}
             resolved, note = True, ""
         else:
             for c in components:
-                if c not in self.accel_g:
-                    raise ValueError(f"components: got {c!r}; allowed: {', '.join(self.accel_g)}")
-            t, fs = self.t_s, self.sample_rate_hz
+                if c not in recs.accel_g:
+                    raise ValueError(f"components: got {c!r}; allowed: {', '.join(recs.accel_g)}")
+            t, fs = recs.t_s, recs.sample_rate_hz
             series = {key: src[c] for c in components for key, src in
-                      ((c, self.accel_g), (f"baseline_{c}", self.baseline_accel_g))}
-            resolved = self.points_per_hold >= SRS_POINTS_PER_HOLD
+                      ((c, recs.accel_g), (f"baseline_{c}", recs.baseline_accel_g))}
+            resolved = recs.points_per_hold >= SRS_POINTS_PER_HOLD
             note = "" if resolved else (
                 f"from records at {fs:g} Hz: their aliasing and sampled peaks put this SRS off the flight's by up "
                 "to 30 % (verify(srs_window=...) records a continuous loop densely over the window; a digital "
@@ -262,11 +241,6 @@ class VerificationResult:
         for key, x in series.items():
             f, out[key] = srs(x[begin:end], fs, f, q, from_rest=True, peak_from=first)
         return ShockSpectrum(self.design, (t0, t1), float(q), f, out, resolved, note, float(fs))
-
-    def sliding_rms(self, component: str = "payload", window_s: float = 1.0):
-        """(flight time s, RMS g) over consecutive windows."""
-        tt, r = sliding_rms(self.accel_g[component], self.sample_rate_hz, window_s)
-        return tt + self.t_s[0] - 0.5 / self.sample_rate_hz, r
 
     def summary(self) -> dict:
         """The JSON fields."""
@@ -287,7 +261,7 @@ class VerificationResult:
             "frozen_stable": self.frozen_stable, "frozen_max_real_rad_s": self.frozen_max_real_rad_s,
             "frozen_unstable_from_s": None if self.frozen is None else self.frozen.first_unstable_s,
             "max_saturated_fraction": self.max_saturated_fraction,
-            "points_per_hold": self.points_per_hold,
+            "points_per_hold": self.records.points_per_hold,
             "rms": "continuous" if self.rms_continuous else "mid-hold samples",
             # a run metric registered beyond the fields above (RUN_METRICS)
             **{k: v for k, v in self.metrics.items() if k not in _REPORTED},
@@ -302,7 +276,7 @@ class VerificationResult:
                  f"seed {seed}"]
         lines += self.verdict.lines() or [f"stable: frozen-stable at every instant {self.span_s[0]:g}-"
                                           f"{self.span_s[1]:g} s, no divergence, not held up by a force limit"]
-        if self.t_s.size == 0:
+        if self.records.t_s.size == 0:
             lines.append("no statistics: the design diverged in its first hold")
             return "\n".join(lines)
         lines.append(f"{'':24} {'design':>10} {'baseline':>10} {'change %':>9}   RMS "
@@ -344,28 +318,6 @@ class VerificationResult:
         with atomic_open(path, "w") as fh:  # NaN (no baseline to compare with) as null
             fh.write(json.dumps(finite_or_none(data), indent=2, allow_nan=False) + "\n")
 
-    def to_npz(self, path: str | Path) -> None:
-        arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
-                  "power_w": self.power_w}
-        for c in self.accel_g:
-            arrays[f"a_{c}_g"] = self.accel_g[c]
-            arrays[f"a_{c}_abs_g"] = self.accel_abs_g[c]
-            arrays[f"baseline_a_{c}_g"] = self.baseline_accel_g[c]
-        with atomic_open(path, "wb") as fh:  # exactly ``path``: no ".npz" appended
-            np.savez_compressed(fh, **arrays)
-
-    def to_csv(self, path: str | Path) -> None:
-        points = list(self.accel_g)
-        cols = ["t_s"] + [f"a_{c}_g" for c in points] + [f"a_{c}_abs_g" for c in points] \
-            + ["stroke_m", "actuator_n", "power_w"]
-        data = np.column_stack([self.t_s] + [self.accel_g[c] for c in points]
-                               + [self.accel_abs_g[c] for c in points]
-                               + [self.stroke_m, self.actuator_n, self.power_w])
-        with atomic_open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(cols)
-            w.writerows([[f"{v:.9g}" for v in row] for row in data])
-
     def plot(self, directory: str | Path | None = None) -> dict:
         """The PSD, spectrogram, transmission-ratio, time-history (and lateral) figures, by name
         (:func:`~lvctrl.plotting.flight.verification_figures`): open matplotlib figures (a notebook shows
@@ -390,38 +342,13 @@ def head_of(rec: SimulationRecord, n: int) -> SimulationRecord:
                                else rec.hold_mean_square[:n])
 
 
-def _g(rec: SimulationRecord, g0: float, kind: str, points) -> dict:
-    """Each recorded point's acceleration (relative to the CM, or absolute), g."""
-    suffix = "_m_s2" if kind == "rel" else "_abs_m_s2"
-    return {c: rec.fine(f"a_{c}{suffix}")[1] / g0 for c in points}
-
-
-def _shock_records(rec: SimulationRecord, base: SimulationRecord, g0: float, points) -> dict | None:
-    """Each point's relative acceleration (g) at the records' dense nodes, the design's and the
-    baseline's over the same holds (None without nodes)."""
-    if rec.nodes is None or base.nodes is None:
-        return None
-    out = {}
-    for c in points:
-        t, x = rec.window(f"a_{c}_m_s2")
-        tb, xb = base.window(f"a_{c}_m_s2")
-        n = min(x.size, xb.size)
-        out[c], out[f"baseline_{c}"] = (t[:n], x[:n] / g0), (tb[:n], xb[:n] / g0)
-    return out
-
-
 def verification_result(design: Design, seed, span: tuple, rec: SimulationRecord, base: SimulationRecord,
             flight: Flight, lat, *, name: str | None = None, srs_window=None) -> VerificationResult:
     """The :class:`VerificationResult` of a design's record and its baseline's (``name``: the
     result's, default the design's)."""
     veh = flight.vehicle
     g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
-    k = rec.points_per_hold
     n = rec.t_s.size
-    points = flight.vehicle.axial_layout.points
-    acc = _g(rec, g0, "rel", points)
-    bacc = {c: v[:n * k] for c, v in _g(base, g0, "rel", points).items()}
-    t_fine, force = rec.fine("actuator_n")
     events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])
     metrics = run_metrics(rec, g0, "axial")
     base_head = head_of(base, n)
@@ -437,10 +364,6 @@ def verification_result(design: Design, seed, span: tuple, rec: SimulationRecord
         **{f"baseline_{m.name}": m.of(base_head, g0) for m in RUN_METRICS
            if m.name in ("payload_rms_g", "sub_rms_g")},
         verdict=Verdict(tuple(findings)), diverged_at_s=rec.diverged_at_s, frozen=rec.frozen,
-        t_s=t_fine, accel_g=acc, accel_abs_g=_g(rec, g0, "abs", points), stroke_m=rec.fine("stroke_m")[1],
-        actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1], baseline_accel_g=bacc,
-        sample_rate_hz=k / ts, events=events, lateral=lat, points_per_hold=k,
-        rms_continuous=rec.continuous("a_payload_m_s2"), srs_window_s=srs_window,
-        shock_records=_shock_records(rec, base, g0, points) if srs_window is not None else None,
-        shock_records_hz=0.0 if rec.nodes is None else (rec.nodes.shape[1] - 1) / ts,
+        records=flight_records(rec, base, g0, ts, veh.axial_layout.points, dense=srs_window is not None),
+        events=events, lateral=lat, rms_continuous=rec.continuous("a_payload_m_s2"), srs_window_s=srs_window,
     )

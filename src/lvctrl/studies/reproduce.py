@@ -129,7 +129,7 @@ def _lateral_points(span_s, vehicle) -> dict:
 def _spectral_lines(cross0, ode45_window_s, vehicle) -> tuple[float, float, float]:
     """The 7 Hz line and the first LV mode in the baseline sub-component PSD, and the 7 Hz
     line from RK45 at rtol 1e-3, atol 1e-6 (the thesis's integrator) over a window."""
-    f7, p7 = psd(cross0.baseline_accel_g["sub"], cross0.sample_rate_hz, 4096)
+    f7, p7 = psd(cross0.records.baseline_accel_g["sub"], cross0.records.sample_rate_hz, 4096)
     band = (f7 > 11) & (f7 < 16)
     line13 = _line_ratio(f7, p7, float(f7[band][np.argmax(p7[band])]), ring=(3.0, 20.0))
     veh = resolve_vehicle(vehicle)

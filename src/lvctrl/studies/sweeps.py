@@ -432,7 +432,7 @@ def psd_crossover(result, lo_hz: float = 35.0, hi_hz: float = 120.0) -> float:
     float
         The crossover, Hz (NaN if none in the band).
     """
-    f, ratio = result.transmission_ratio("payload", nperseg=1024)
+    f, ratio = result.records.transmission_ratio("payload", nperseg=1024)
     sel = (f >= lo_hz) & (f <= hi_hz)
     f, r = f[sel], np.log(ratio[sel])
     width = max(1, int(round(len(f) * 0.04)))
