@@ -214,3 +214,23 @@ def test_each_wing_page_lists_the_wing_vocabulary():
         names = importlib.import_module(f"lvctrl.{wing}").__all__
         missing = [n for n in names if f"`{n} <lvctrl.{wing}." not in page]
         assert not missing, f"docs/api/{wing}.rst does not list {missing}"
+
+
+def test_the_api_documents_the_face_and_the_implementation_reference_the_rest():
+    # issue 23: the documented API is the face (each wing's vocabulary, in full on its page);
+    # every other module is in the implementation reference (docs/internals/), none left out
+    import importlib
+    import pkgutil
+    import re
+
+    for wing in ("model", "flight", "design", "sim", "studies"):
+        page = (ROOT / "docs" / "api" / f"{wing}.rst").read_text()
+        mod = importlib.import_module(f"lvctrl.{wing}")
+        for name in mod.__all__:
+            module, attr = mod._NAMES[name]  # noqa: SLF001 - the wing's own table of its names
+            assert f":: lvctrl.{wing}.{module}.{attr}\n   :no-index:" in page, f"{wing}.rst: {name}"
+        assert "automodule:: lvctrl." + wing + "." not in page  # its modules are internals
+    text = "".join(p.read_text() for p in (ROOT / "docs").rglob("*.rst"))
+    documented = set(re.findall(r"automodule:: (\S+)", text))
+    modules = {m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl.")} - {"lvctrl.sim._holds"}
+    assert len(modules) > 70 and not modules - documented, sorted(modules - documented)

@@ -2,7 +2,7 @@
 
 A writer opens a temporary file in the target's own directory (so the final rename
 stays on one file system), writes it, flushes it to disk and renames it over the
-target (:func:`os.replace`, atomic on POSIX and Windows).  If anything goes wrong
+target (``os.replace``, atomic on POSIX and Windows).  If anything goes wrong
 on the way (a full disk, Ctrl-C, a crash in the computation that feeds it) the
 temporary file is removed and the previous file, if any, is left as it was.  Two
 processes writing the same target each rename a complete file of their own; the
