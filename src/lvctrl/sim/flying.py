@@ -21,6 +21,7 @@ depends on the isolator alone).  :func:`simulate_designs` is one axis of it.
 from __future__ import annotations
 
 import collections
+from functools import lru_cache
 
 import numpy as np
 
@@ -202,8 +203,16 @@ def shared_run(key, run):
 
 def is_digital(design: Design, vehicle: Vehicle, controller=None) -> bool:
     """Whether the axial loop flown (``controller`` instead of the design's) is closed by a
-    digital controller (``dt > 0``): its records are the holds' samples only."""
-    ctrl = controller_realization(design, vehicle=vehicle) if controller is None else controller
+    digital controller (``dt > 0``): its records are the holds' samples only.  The design's own
+    answer is kept (building its controller can mean a Riccati solve)."""
+    if controller is not None:
+        return getattr(controller, "dt", 0.0) > 0
+    return _design_is_digital(design, vehicle)
+
+
+@lru_cache(maxsize=16)
+def _design_is_digital(design: Design, vehicle: Vehicle) -> bool:
+    ctrl = controller_realization(design, vehicle=vehicle)
     return ctrl is not None and getattr(ctrl, "dt", 0.0) > 0
 
 
@@ -315,8 +324,8 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
     n_seeds, n = np.shape(draws)[:2]
     engine = engine_options(engine)
     hold_s = flight.vehicle.environment.sample_time_s
-    axial = dense_srs_options(engine, None if is_digital(design, flight.vehicle, controller) else srs_window,
-                              t0, hold_s, n, srs_q)
+    dense = srs_window if srs_window is not None and not is_digital(design, flight.vehicle, controller) else None
+    axial = dense_srs_options(engine, dense, t0, hold_s, n, srs_q)
     extra = {} if records is None else {"records": records}
     if stop_saturated is not None:
         extra["stop_saturated"] = stop_saturated

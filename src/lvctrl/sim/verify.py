@@ -209,7 +209,7 @@ def verify(
         srs_window = (float(srs_window[0]), float(srs_window[1]))
         check_window(*srs_window, (t0, k1 * ts), "srs_window")
     flown = as_controllers(controller)
-    ctrl, own, law, frozen_ctrl = _axial_controllers(design, veh, flown, feedback)
+    ctrl, law, frozen_ctrl = _axial_controllers(design, veh, flown, feedback)
     if law is not None and (seeds is not None or engine.points_per_hold != 1 or srs_window is not None):
         raise ValueError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
                          "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
@@ -223,7 +223,7 @@ def verify(
                              "(an iterable of integers >= 0)")
         return _verify_seeds(design, veh, _check_seed_list(seeds, k1 - k0, engine.points_per_hold), k0, k1, engine,
                              ctrl, lat_ctrl, lateral, srs_window, name)
-    return _verify_one(design, veh, seed, white_noise, coupled, (k0, k1), engine, (ctrl, own, law, frozen_ctrl),
+    return _verify_one(design, veh, seed, white_noise, coupled, (k0, k1), engine, (ctrl, law, frozen_ctrl),
                        lat_ctrl, lateral, srs_window, name)
 
 
@@ -232,12 +232,12 @@ def _verify_one(design, veh, seed, white_noise, coupled, span_k, engine, control
     """:func:`verify` of one seed (or given draws), the checks done: the design, its baseline and
     its lateral run on the span's holds ``span_k``; ``controllers`` what
     ``_axial_controllers`` gave."""
-    ctrl, own, law, frozen_ctrl = controllers
+    ctrl, law, frozen_ctrl = controllers
     k0, k1 = span_k
     ts = veh.environment.sample_time_s
     t0 = k0 * ts
     draws = noise_draws(k0, k1, seed, white_noise)
-    dense = None if law is not None or is_digital(design, veh, ctrl) else srs_window
+    dense = srs_window if srs_window is not None and law is None and not is_digital(design, veh, ctrl) else None
     kw_axial = dense_srs_options(engine, dense, t0, ts, k1 - k0)
     flight, samples, shared = _span_flight(veh, k0, k1, draws, coupled,
                                            seed if white_noise is None else None, kw_axial)
@@ -261,25 +261,24 @@ def _verify_one(design, veh, seed, white_noise, coupled, span_k, engine, control
 
 
 def _axial_controllers(design: Design, veh: Vehicle, flown: Controllers, feedback: str):
-    """``(ctrl, own, law, frozen_ctrl)`` of a verification: the controller flown instead of the
-    design's (a realization, or None), the one the loop has (``ctrl`` or the design's), the law
-    stepped once per hold that flies it on the engine's law path (a nonlinear law, a digital
-    period of several holds; None: the linear path) and the linear controller whose frozen
-    loop is checked."""
+    """``(ctrl, law, frozen_ctrl)`` of a verification: the controller flown instead of the
+    design's (a realization, or None), the law stepped once per hold that flies the loop's
+    controller on the engine's law path (a nonlinear law, a digital period of several holds;
+    None: the linear path) and the linear controller whose frozen loop is checked."""
     ts = veh.environment.sample_time_s
     controller = flown.axial
     if is_nonlinear_law(controller):
         if flown.computation_delay:
             raise ValueError("computation_delay: got True with a nonlinear law; allowed: False")
         law = NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback)
-        return None, None, law, linearized_law(controller, feedback)
+        return None, law, linearized_law(controller, feedback)
     ctrl = (None if controller is None
             else StateSpaceSpec.from_lti(controller, feedback, flown.computation_delay).realization())
     own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
         controller_realization(design, vehicle=veh)
     if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
-        return ctrl, own, PeriodLaw(own, veh.axial_layout.output_names, ts), own
-    return ctrl, own, None, ctrl
+        return ctrl, PeriodLaw(own, veh.axial_layout.output_names, ts), own
+    return ctrl, None, ctrl
 
 
 def flown_name(design: Design, controller) -> str:
@@ -365,7 +364,7 @@ def _verify_seeds(design: Design, veh: Vehicle, seeds: list[int], k0: int, k1: i
     ts = veh.environment.sample_time_s
     t0, t1 = k0 * ts, k1 * ts
     flight, samples = span_flight(veh, k0, k1)
-    dense = None if is_digital(design, veh, ctrl) else srs_window
+    dense = srs_window if srs_window is not None and not is_digital(design, veh, ctrl) else None
     kw_axial = dense_srs_options(engine, dense, t0, ts, k1 - k0)
     out = []
     for c in range(0, len(seeds), SEED_CHUNK):
