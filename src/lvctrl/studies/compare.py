@@ -336,11 +336,11 @@ def compare(designs, *, n_seeds: int = 4, span_s=(0.0, 90.0), workers: int | Non
     for d in designs:
         twins.setdefault(d.isolator, passive_twin(d))
     runs = [base] + list(twins.values()) + designs
-    lateral_of, flies_lateral = _lateral_plan(designs, base, lateral, mpe)
     level = _check_mpe(mpe)
+    mpe = level is not None
     srs_window = _check_extras(n_seeds, span, level, srs_window, srs_q)
     engine = engine_options(engine)
-    mpe = level is not None
+    lateral_of, flies_lateral = _lateral_plan(designs, base, lateral, mpe)
     # the design and the baseline keep their spectra (MPE, SRS); the passive twins do not
     kept = {id(base)} | {id(d) for d in designs}
     # each design's seeds fly together (one set of transitions), split over the workers
