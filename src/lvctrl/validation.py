@@ -25,6 +25,7 @@ __all__ = [
     "read_npz",
     "check_table",
     "check_positive",
+    "check_count",
     "check_damping_ratio",
     "check_finite",
     "check_frequency",
@@ -125,6 +126,19 @@ def check_frequency(name: str, value: Any) -> float:
         out = math.nan
     require(lo <= out <= hi, name, value, f"a frequency {lo:g} <= f <= {hi:g} Hz")
     return out
+
+
+def check_count(name: str, value: Any, least: int = 0) -> int:
+    """Return ``value`` as an int, or raise unless it is an integer (not a bool) >= ``least``.
+
+    >>> check_count("budget", 0, 5)
+    Traceback (most recent call last):
+    ...
+    ValueError: budget: got 0; allowed: an integer >= 5
+    """
+    require(isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= least, name, value,
+            f"an integer >= {least}")
+    return int(value)
 
 
 def check_damping_ratio(name: str, value: Any) -> float:

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from ..outputs import Progress, atomic_open
+from ..validation import check_count
 from .runs import parallel_map
 from .space import FreeParameter
 from .tuned import Candidate
@@ -61,9 +62,7 @@ class SearchOptions:
     progress: bool = False
 
     def __post_init__(self):
-        w = self.workers
-        if not (isinstance(w, (int, np.integer)) and not isinstance(w, bool) and w >= 1):
-            raise ValueError(f"workers: got {w!r}; allowed: an integer >= 1")
+        check_count("workers", self.workers, 1)
         if not (isinstance(self.rng, np.random.Generator)
                 or isinstance(self.rng, (int, np.integer)) and not isinstance(self.rng, bool) and self.rng >= 0):
             raise ValueError(f"rng: got {self.rng!r}; allowed: a numpy.random.Generator or an integer >= 0")

@@ -41,6 +41,7 @@ from ..design.files import Design, design_to_toml
 from ..model.vehicle import resolve_vehicle
 from ..sim.lateral import isolator_floor
 from ..sim.results import check_window
+from ..validation import check_count
 from .compare import seed_verdict
 from .mpe import tolerance_limit
 from .runs import Run, dask_client, flight_srs_frequencies, inside_envelope, run
@@ -299,12 +300,6 @@ def _fingerprint(*parts) -> str:
     return hashlib.sha256(repr(parts).encode()).hexdigest()[:32]
 
 
-def _check_count(value, name: str, least: int) -> int:
-    if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= least):
-        raise ValueError(f"{name}: got {value!r}; allowed: an integer >= {least}")
-    return int(value)
-
-
 def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, n_seeds: int = 8,
          held_out: int = 32, budget: int = 400, vehicles=None, span_s=(0.0, 90.0), controller=None,
          shock: ShockBand | None = None, search: SearchOptions | None = None) -> TuneResult:
@@ -360,11 +355,11 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     params = free_parameters(design, free, own=controller is not None)
     objective = parse_objective(objective)
     limits = parse_constraints(constraints)
-    n_seeds = _check_count(n_seeds, "n_seeds", 2)
-    n_held = _check_count(held_out, "held_out", 0)
+    n_seeds = check_count("n_seeds", n_seeds, 2)
+    n_held = check_count("held_out", held_out, 0)
     if n_held == 1:
         raise ValueError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
-    budget = _check_count(budget, "budget", 5)
+    budget = check_count("budget", budget, 5)
     opts = _search_options(search)
     _check_controller(controller, opts.workers)
     rng = opts.generator()
