@@ -102,14 +102,14 @@ def _grid(points, n_seeds, span_s, workers, scheduler, progress, baseline_dampin
             vehicles.append(v)
     bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
-    tasks = [Run(d, tuple(range(n_seeds)), span, v, engine=engine_options(engine))
-             for d, v in runs]  # each design's seeds together
+    engine = engine_options(engine)
+    tasks = [Run(d, tuple(range(n_seeds)), span, v, engine=engine) for d, v in runs]  # each design's seeds together
     chunks = execute(tasks, workers, progress, scheduler)
+    metrics = [m for m in RUN_METRICS if m.name in sweep_metrics()]
     out = []
     for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
         b = chunks[vehicles.index(v)]
         row = dict(label)
-        metrics = [m for m in RUN_METRICS if m.name in sweep_metrics()]
         st, base = seed_statistics(mine, metrics, {"baseline": b}), seed_statistics(b, metrics)
         for m in metrics:
             row[m.name], row[f"{m.name}_ci95"] = st[m.name].mean, st[m.name].ci95
@@ -250,8 +250,8 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1, sp
     span = check_span(span_s, veh)
     n = check_seeds(n_seeds)
     designs = [passive_design(f, damping_ratio) for f in freqs_hz]
-    tasks = [Run(d, tuple(range(n)), span, veh, True, engine=engine_options(engine))
-             for d in designs]
+    engine = engine_options(engine)
+    tasks = [Run(d, tuple(range(n)), span, veh, True, engine=engine) for d in designs]
     results = [r for batch in execute(tasks, workers, progress, scheduler) for r in batch]
     rows = []
     for i, d in enumerate(designs):
