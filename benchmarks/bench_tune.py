@@ -7,13 +7,16 @@ default budget of 400 candidates (3200 flights of 0-90 s each), ``--workers`` pr
   (B) the gains and the isolator free (kp, ki, kd, isolator_hz, isolator_damping), the issue's
       command: every candidate's lateral run is flown too.
 
-The peer, measured in the same run in this process: separate ``lvctrl.verify(design,
-seeds=range(8))`` calls (lateral on, as by default; the session's caches warm, as in a notebook)
-of the first ``--peer`` candidates of each tune's own history, one after another; and, for
-scale, the same candidates by ``tune``'s own evaluation in this process (one worker).  The
-ratios printed: the peer's time per candidate x the budget over the tune's wall time.  It also
-times (B) as the command a user types, ``lvctrl tune ... --budget N``, as a whole process.
-One BLAS thread (threadpoolctl; the matrices are at most 30 x 30), which it prints.
+The tune as a user runs it: the default ``SearchOptions`` (trials that certainly lose to the
+member they compete with abandoned, a seed held up by its limit stopping the candidate; the
+same search either way, ``lvctrl.studies.search``).  The peer, measured in the same run in
+this process: separate ``lvctrl.verify(design, seeds=range(8))`` calls (lateral on, as by
+default; the session's caches warm, as in a notebook) of the first ``--peer`` candidates of
+each tune's own history, one after another; and, for scale, the same candidates by
+``tune``'s own evaluation in this process (one worker).  The ratios printed: the peer's time
+per candidate x the budget over the tune's wall time.  It also times (B) as the command a
+user types, ``lvctrl tune ... --budget N``, as a whole process.  One BLAS thread
+(threadpoolctl; the matrices are at most 30 x 30), which it prints.
 
     python benchmarks/bench_tune.py [--budget 400] [--workers 2] [--peer 20] [--no-process]
 """

@@ -102,3 +102,48 @@ def test_no_module_over_about_600_lines_and_no_function_over_80():
                 if code > 80:
                     long_functions.append(f"{path.relative_to(ROOT)}:{node.name}: {code} lines")
     assert not long_modules and not long_functions, long_modules + long_functions
+
+
+def test_a_run_abandoned_by_its_caller_is_the_full_runs_prefix():
+    # simulate_many(abandon=...) asks after every block with each seed's hold mean squares
+    # summed so far; True stops every seed there.  The records kept are the full run's first
+    # holds to the last bit (the same recursion), the sums it was shown are the full run's
+    # (numpy's own sum of the kept holds' mean squares), and it stopped at the first block whose
+    # sums passed the caller's line: half the full run's payload mean square.
+    veh = lvctrl.load_vehicle()
+    design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    k1 = K0 + 4000  # 20-30 s: several blocks
+    flight, fs = span_flight(veh, K0, k1)
+    model = AxialModel(design, veh)
+    lim = np.full(k1 - K0, design.actuator.limit_n)
+    draws = np.stack([noise_draws(K0, k1, s, None) for s in (4, 5)])
+    names = ("a_payload_m_s2", "actuator_n")
+    full = simulate_many(model, flight, draws, 20.0, samples=fs, limits=lim, mean_squares=names)
+    col = full[0].mean_square_names.index("a_payload_m_s2")
+    half = 0.5 * sum(float(r.hold_mean_square[:, col].sum()) for r in full)
+    shown = []
+
+    def abandon(sums, holds):
+        assert holds == k1 - K0 and sums["a_payload_m_s2"].shape == (2,)
+        shown.append({k: v.copy() for k, v in sums.items()})
+        return float(sums["a_payload_m_s2"].sum()) > half
+
+    cut = simulate_many(model, flight, draws, 20.0, samples=fs, limits=lim, mean_squares=names, abandon=abandon)
+    done = cut[0].t_s.size
+    assert 0 < done < k1 - K0 and all(r.t_s.size == done for r in cut)
+    assert all(r.abandoned_at_s == pytest.approx(20.0 + done / 400.0, abs=1e-9) for r in cut)
+    assert all(f.abandoned_at_s is None for f in full)
+    for r, f in zip(cut, full):
+        np.testing.assert_array_equal(r.record, f.record[:done])
+        np.testing.assert_array_equal(r.hold_mean_square, f.hold_mean_square[:done])
+    seen = np.array([r.hold_mean_square[:, col].sum() for r in cut])
+    np.testing.assert_allclose(shown[-1]["a_payload_m_s2"], seen, rtol=1e-12)
+    assert float(shown[-1]["a_payload_m_s2"].sum()) > half >= float(shown[-2]["a_payload_m_s2"].sum())
+    # the payload RMS metric's floor: its value from the whole run's sums, less from a part
+    from lvctrl.sim.metrics import RUN_METRICS
+
+    g0 = lvctrl.load_vehicle().earth.g0_m_s2
+    payload = next(m for m in RUN_METRICS if m.name == "payload_rms_g")
+    whole = float(full[0].hold_mean_square[:, col].sum())
+    assert payload.floor(whole, k1 - K0, g0) == pytest.approx(payload.of(full[0], g0), rel=1e-12)
+    assert payload.floor(float(seen[0]), k1 - K0, g0) < payload.of(full[0], g0)

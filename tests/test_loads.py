@@ -390,3 +390,36 @@ def test_hold_mean_square_rows_are_van_loans_integral():
             exact = np.einsum("si,ij,sj->s", x, wmat, x)
             ci = c[:, i * (c.shape[1] // 2):(i + 1) * (c.shape[1] // 2)]
             np.testing.assert_allclose(np.sum((x @ ci) ** 2, axis=1), exact, rtol=2e-5)
+
+
+def test_the_least_p95_levels_above_their_bounds_allow_is_the_box_minimum():
+    # tolerance_floor(lower): the least log-normal P95/50 of levels each at least its bound,
+    # against an independent minimisation of 10^(mean + k std) of the logs over the same box
+    # (scipy's L-BFGS-B from several starts, and a scan of the common raised level): never
+    # above it (it is a lower bound a search abandons candidates on), and not below it either
+    from scipy.optimize import minimize
+
+    from lvctrl.studies.mpe import tolerance_factor, tolerance_floor, tolerance_limit
+
+    rng = np.random.default_rng(11)
+    for _ in range(60):
+        n = int(rng.integers(2, 12))
+        lower = 10.0 ** rng.normal(-0.7, rng.uniform(0.01, 0.5), n)
+        a, k = np.log10(lower), tolerance_factor(n)
+
+        def f(y, k=k):
+            return float(np.mean(y) + k * np.std(y, ddof=1))
+
+        best = min(minimize(f, a + np.abs(rng.normal(0.0, 0.1, n)) * (s > 0), method="L-BFGS-B",
+                            bounds=[(x, None) for x in a], options={"ftol": 1e-15, "gtol": 1e-12}).fun
+                   for s in range(4))
+        best = min([best] + [f(np.maximum(a, c)) for c in np.linspace(a.min(), a.max(), 400)])
+        floor = float(np.log10(tolerance_floor(lower)))
+        assert floor <= best + 1e-12
+        assert floor == pytest.approx(best, abs=1e-7)
+        assert tolerance_floor(lower) <= float(tolerance_limit(lower)) * (1 + 1e-12)
+    # one level far below the others: raising it narrows the spread, so the floor lies below
+    # the limit of the bounds themselves
+    assert tolerance_floor([0.05, 0.3, 0.31, 0.32]) < 0.9 * float(tolerance_limit([0.05, 0.3, 0.31, 0.32]))
+    with pytest.raises(ValueError, match="lower: got a level <= 0"):
+        tolerance_floor([0.2, 0.0])

@@ -128,6 +128,55 @@ def test_an_interrupted_search_resumes_from_its_checkpoint(tmp_path):
         search(params, counts, budget=60, rng=np.random.default_rng(5), checkpoint=ck, fingerprint="other")
 
 
+def _sdof_against(values: dict, beat: float | None = None) -> Candidate:
+    """sdof_grade, abandoned as a flight would be when its score is above ``beat``: its score
+    then a lower bound between the two (what the flight's floor would give)."""
+    c = sdof_grade(values)
+    if beat is not None and c.score > beat * 1.01:
+        return Candidate(dict(values), {}, False, ("abandoned",), 0.5 * (beat * 1.01 + c.score), 1.0)
+    return c
+
+
+def test_a_pruned_search_asks_for_the_same_candidates_and_ends_at_the_same_best():
+    # differential evolution keeps a trial only if it scores at most the member it competes
+    # with; a trial abandoned above that member's score is dropped as its finished score would
+    # be: the same candidates in the same order, the same best.  The solver's population is
+    # checked against the members the trials were graded against after every generation.
+    params = (FreeParameter("zeta", 0.02, 0.95, 0.05, log=True),)
+    plain = search(params, sdof_grade, budget=60, rng=np.random.default_rng(5))
+    pruned = search(params, _sdof_against, budget=60, rng=np.random.default_rng(5), prune=True)
+    assert [c.values for c in pruned] == [c.values for c in plain]
+    dropped = [(p, q) for p, q in zip(pruned, plain) if p.abandoned_at_s is not None]
+    assert dropped and all(p.score < q.score for p, q in dropped)          # a lower bound, below the score
+    assert all(p.score == q.score for p, q in zip(pruned, plain) if p.abandoned_at_s is None)
+    assert min(c.score for c in pruned) == min(c.score for c in plain)
+    # a bar that lies (an abandoned score below the member it had to beat) is caught, not used
+    def lies(values, beat=None):
+        c = sdof_grade(values)
+        return Candidate(dict(values), {}, False, ("abandoned",), 0.5 * beat, 1.0) if beat is not None else c
+
+    with pytest.raises(RuntimeError, match="abandoned candidate was kept"):
+        search(params, lies, budget=60, rng=np.random.default_rng(5), prune=True)
+    c = dropped[0][0]
+    assert Candidate.from_summary(json.loads(json.dumps(c.summary()))) == c
+
+
+def test_a_pruned_tune_on_the_flight_is_the_full_tune():
+    # the same tune with and without abandoning: the same candidates, the same best; each
+    # abandoned candidate's score a lower bound of its finished one (flown to the end here)
+    kw = dict(n_seeds=4, held_out=0, budget=30, span_s=(20.0, 40.0))
+    full = tune(DESIGNS / "pid_32hz.toml", "kp,ki,kd", search=SearchOptions(prune=False), **kw)
+    cut = tune(DESIGNS / "pid_32hz.toml", "kp,ki,kd", **kw)
+    assert [c.values for c in cut.history] == [c.values for c in full.history]
+    assert cut.best == full.best and full.abandoned == 0 < cut.abandoned
+    for c, f in zip(cut.history, full.history):
+        if c.abandoned_at_s is None:
+            assert c.score == f.score
+        else:
+            assert 20.0 < c.abandoned_at_s < 40.0 and c.score < f.score and "abandoned at" in c.violations[0]
+    assert f"{cut.abandoned} abandoned" in cut.report()
+
+
 # -- on the flight --------------------------------------------------------------------------
 def test_a_tune_on_the_flight_grades_as_verify_and_never_loses_to_its_start(tmp_path):
     res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", n_seeds=2, held_out=0, budget=10,
@@ -234,8 +283,14 @@ def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
     assert [c for c, _ in full[0]["findings"]] == ["SATURATED"]
     assert full[0]["saturated_fraction"] > MAX_SATURATED_FRACTION
     assert seed_verdict(full)[0].split()[0] == seed_verdict(quick)[0].split()[0] == "SATURATED"
-    assert [t for _, t in full[0]["findings"]] == [t for _, t in quick[0]["findings"]]
-    assert all(q["settled_at_s"] is not None and q["settled_at_s"] < 90.0 for q in quick)
+    # the first seed to settle stops every seed there: the design is not stable whatever the
+    # others do (they are stopped, "abandoned", at the same instant, with no verdict of their own)
+    first = min((q for q in quick if q["settled_at_s"] is not None), key=lambda q: q["settled_at_s"])
+    assert first["settled_at_s"] < 90.0
+    assert all(q["settled_at_s"] == first["settled_at_s"] or q["abandoned_at_s"] == first["settled_at_s"]
+               for q in quick)
+    i = quick.index(first)
+    assert [t for _, t in full[i]["findings"]] == [t for _, t in first["findings"]]
     # a loop that never reaches its limit flies the whole span either way, to the same numbers
     ok = load_design(DESIGNS / "pid_32hz.toml")
     a, b = run(Run(ok, (0,), (0.0, 90.0))), run(Run(ok, (0,), (0.0, 90.0), stop_saturated=True))

@@ -107,7 +107,8 @@ def _parser_tune(sub) -> None:
     p.add_argument("--name", default=None, help="the tuned design's name (<start>_tuned)")
     p.add_argument("--history", default=None, help="CSV file of every candidate evaluated")
     p.add_argument("--convergence", default=None, help="figure of the best objective against candidates")
-    p.add_argument("--pareto", default=None, help="figure of the objective against --pareto-against")
+    p.add_argument("--pareto", default=None, help="figure of the objective against --pareto-against (every "
+                   "candidate then flown to the end: none abandoned)")
     p.add_argument("--pareto-against", choices=("force", "stroke", "power"), default="force",
                    help="the Pareto figure's other axis (force)")
     p.add_argument("--quiet", action="store_true", help="no progress line")

@@ -400,7 +400,8 @@ def cmd_tune(args) -> int:
     shock = ShockBand(parse_span(args.srs, "--srs"),
                       parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"), args.srs_q)
     search = SearchOptions(rng=args.seed, workers=args.workers or os.cpu_count() or 1, scheduler=args.scheduler,
-                           checkpoint=args.checkpoint, progress=not args.quiet)
+                           checkpoint=args.checkpoint, progress=not args.quiet,
+                           prune=args.pareto is None)  # a front of every candidate: each flown to the end
     result = tune(args.design, free_arg(args.free), objective=args.objective, constraints=limits,
                   n_seeds=args.seeds, held_out=args.held_out, budget=args.budget, vehicles=vehicles,
                   span_s=parse_span(args.span), shock=shock, search=search)

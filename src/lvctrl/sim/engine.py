@@ -180,7 +180,8 @@ class Stepper:
                                 mean_square_names=self.ms_names, diverged_what=what, **extra)
 
     def run(self, draws: np.ndarray, limits: np.ndarray | None = None, *, on_divergence: str = "stop",
-            node_range: tuple | None = None, stop_saturated: int | None = None) -> list[SimulationRecord]:
+            node_range: tuple | None = None, stop_saturated: int | None = None,
+            abandon=None) -> list[SimulationRecord]:
         """The span flown for each of the noise realisations ``draws`` (N, n, 2) with the force
         limits ``limits`` (N, n) or (n,), N per hold (None: none); see :func:`simulate_many`."""
         if stop_saturated is not None and not (isinstance(stop_saturated, (int, np.integer)) and stop_saturated >= 0):
@@ -200,26 +201,31 @@ class Stepper:
         nodes = np.empty((seeds, k_b - k_a, points + 1, len(self.names))) if points > 1 else None
         z = np.tile(self.initial_state(), (seeds, 1))
         with np.errstate(over="ignore", invalid="ignore"):  # a diverging seed is cut where it diverged
-            results, settled = self._run_blocks(draws, z, rec, sat, limits, nodes, hms, k_a,
-                                                None if limits is None else stop_saturated)
+            results, settled, dropped = self._run_blocks(draws, z, rec, sat, limits, nodes, hms, k_a,
+                                                         None if limits is None else stop_saturated, abandon)
         frozen = self.edges.frozen()
         return [self._record(rec[s], sat[s], None if hms is None else hms[s], None if limits is None else limits[s],
                              done, diverged, on_divergence, frozen=frozen,
-                             nodes=None if nodes is None else nodes[s], node_start=k_a, settled_at_s=settled[s])
+                             nodes=None if nodes is None else nodes[s], node_start=k_a, settled_at_s=settled[s],
+                             abandoned_at_s=dropped[s])
                 for s, (done, diverged) in enumerate(results)]
 
-    def _run_blocks(self, draws, z, rec, sat, limits, nodes, mean_square, node_start, stop_saturated=None):
+    def _run_blocks(self, draws, z, rec, sat, limits, nodes, mean_square, node_start, stop_saturated=None,
+                    abandon=None):
         """Advance the span block by block, every seed through the same transitions; fills
         ``rec`` (N, holds, rows), ``sat`` (N, holds) (and ``nodes`` (N, holds', K + 1, rows) of
         the holds from ``node_start`` on, ``mean_square`` (N, holds, o)); returns, per seed,
         (holds done, the time the first of the reduced positions left the model's bound or
-        became non-finite, or None), and per seed the time it stopped at with more than
-        ``stop_saturated`` holds at the limit (or None).  The other seeds go on."""
+        became non-finite, or None), per seed the time it stopped at with more than
+        ``stop_saturated`` holds at the limit (or None), and per seed the time it was stopped at
+        because ``abandon`` asked for it or (with ``stop_saturated``) another seed settled or
+        diverged (or None)."""
         sched, fs, edges, extra = self.sched, self.fs, self.edges, self.extra
         seeds, n = draws.shape[0], draws.shape[1]
         bound, npos = self.model.divergence_bound, self.model.n_plant // 2
         actuator_col = self.names.index("actuator_n")
         out, settled, n_sat = [(n, None)] * seeds, [None] * seeds, np.zeros(seeds, dtype=int)
+        sums = None if abandon is None or not self.ms_names else np.zeros((seeds, len(self.ms_names)))
         active = np.arange(seeds)
         with np.errstate(over="ignore", invalid="ignore"):
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
@@ -259,11 +265,20 @@ class Stepper:
                 for i in np.nonzero(held)[0]:
                     out[active[i]], settled[active[i]] = (e, None), float(fs.edges[e])
                 stopped |= held
+                if np.any(stopped):  # the design's verdict is settled: not stable, whatever the others do
+                    dropped = [None] * seeds
+                    for i in np.nonzero(~stopped)[0]:
+                        out[active[i]], dropped[active[i]] = (e, None), float(fs.edges[e])
+                    return out, settled, dropped
             active = active[~stopped]
+            if sums is not None and active.size == seeds:  # every seed still flying: may it stop?
+                sums += ms_b.sum(axis=1)
+                if e < n and abandon(dict(zip(self.ms_names, sums.T)), n):
+                    return [(e, None)] * seeds, settled, [float(fs.edges[e])] * seeds
             if e == n or active.size == 0:
                 break
             self._cross_active(bi, z, active, seeds)
-        return out, settled
+        return out, settled, [None] * seeds
 
     def _cross_active(self, bi: int, z: np.ndarray, active: np.ndarray, seeds: int) -> None:
         if active.size == seeds:
@@ -436,7 +451,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   engine: EngineOptions | None = None, on_divergence: str = "stop",
                   records: tuple | None = None, mean_squares: tuple = (), cache_key=None,
-                  node_range: tuple | None = None, stop_saturated: int | None = None) -> list[SimulationRecord]:
+                  node_range: tuple | None = None, stop_saturated: int | None = None,
+                  abandon=None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2) (a
     :class:`Stepper` built and run).
 
@@ -461,7 +477,15 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     computed and the records' RMS stay the exact hold integrals' (None: every hold's).
 
     ``stop_saturated``: with ``limits``, a seed stops once more than this many of its holds
-    were at the limit (``SimulationRecord.settled_at_s``; a search's "held up by its limit").
+    were at the limit (``SimulationRecord.settled_at_s``; a search's "held up by its limit"),
+    and once one seed stopped so or diverged, so does every other (``abandoned_at_s``): the
+    design is then not stable whatever they do.
+
+    ``abandon``: ``abandon(sums, holds) -> bool``, asked after each block while every seed
+    flies, with ``sums`` (record name -> (N,)) each seed's hold mean squares of the
+    ``mean_squares`` records summed over the holds so far and ``holds`` the span's: True
+    stops every seed there (``SimulationRecord.abandoned_at_s``; a search's candidate that
+    can no longer win, :func:`lvctrl.studies.tune.evaluate`).
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -501,6 +525,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         The holds whose records at K points are kept (above).
     stop_saturated : int, optional
         With ``limits``: a seed stops after more than this many holds at the limit (above).
+    abandon : callable, optional
+        Asked after each block whether to stop every seed (above).
 
     Returns
     -------
@@ -515,7 +541,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     stepper = Stepper(model, flight, t0, draws.shape[1], samples=samples, saturation=limits is not None,
                       engine=engine, records=records, mean_squares=mean_squares, cache_key=cache_key)
     return stepper.run(draws, limits, on_divergence=on_divergence, node_range=node_range,
-                       stop_saturated=stop_saturated)
+                       stop_saturated=stop_saturated, abandon=abandon)
 
 
 def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, law, *,

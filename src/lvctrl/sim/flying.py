@@ -21,6 +21,7 @@ depends on the isolator alone).  :func:`simulate_designs` is one axis of it.
 from __future__ import annotations
 
 import collections
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -41,7 +42,25 @@ from .sampled import SampledModel
 from .samples import FlightSamples
 
 __all__ = ["fly_seeds", "fly_laterals", "simulate_design", "simulate_designs", "axial_model", "is_digital",
-           "dense_srs_options", "shared_run", "clear_module_caches"]
+           "dense_srs_options", "shared_run", "clear_module_caches", "EarlyStop"]
+
+
+@dataclass(frozen=True)
+class EarlyStop:
+    """When a search's axial flights stop before the span's end
+    (:func:`lvctrl.sim.engine.simulate_many`'s rules of the same names).
+
+    Parameters
+    ----------
+    saturated_holds : int, optional
+        A seed stops after more than this many holds at its force limit (its verdict
+        SATURATED settled), and every seed with it.
+    abandon : callable, optional
+        ``abandon(sums, holds) -> bool``, asked after each block: True stops every seed.
+    """
+
+    saturated_holds: int | None = None
+    abandon: object = None
 
 
 def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel:
@@ -278,7 +297,7 @@ def fly_laterals(design: Design, flight: Flight, draws: np.ndarray, t0: float, *
 def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
               samples: FlightSamples | None = None, controller=None, lateral_controller=None,
               lateral: bool = False, records: tuple | None = None, lateral_records: tuple | None = None,
-              srs_window: tuple | None = None, srs_q: float = 10.0, stop_saturated: int | None = None,
+              srs_window: tuple | None = None, srs_q: float = 10.0, early: EarlyStop | None = None,
               share_lateral=None, engine: EngineOptions | None = None) -> tuple[list, list]:
     """Fly ``design`` on the draws of N seeds: the axial loop, then (with ``lateral``) the
     lateral one in the headroom each seed's axial force leaves; what every verification and
@@ -300,7 +319,7 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
         Flown instead of the design's (axial; lateral).
     lateral : bool
         Also the lateral loop.  Not when a seed's flight was stopped at its force limit
-        (``stop_saturated``): its metrics are no results then.
+        or abandoned (``early``): its metrics are no results then.
     records, lateral_records : tuple of str, optional
         The records kept (default all).
     srs_window : (float, float), optional
@@ -308,9 +327,8 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
         digital controller, whose records are the holds' samples).
     srs_q : float
         The quality factor whose lead-in the dense records cover.
-    stop_saturated : int, optional
-        Stop a seed's axial flight after this many holds at the force limit
-        (:func:`lvctrl.sim.engine.simulate_many`).
+    early : EarlyStop, optional
+        When a search's axial flights stop before the span's end.
     share_lateral : hashable, optional
         Keep the lateral runs for the session under this key (:func:`fly_laterals`).
     engine : EngineOptions, optional
@@ -327,10 +345,10 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
     dense = srs_window if srs_window is not None and not is_digital(design, flight.vehicle, controller) else None
     axial = dense_srs_options(engine, dense, t0, hold_s, n, srs_q)
     extra = {} if records is None else {"records": records}
-    if stop_saturated is not None:
-        extra["stop_saturated"] = stop_saturated
+    if early is not None:
+        extra.update(stop_saturated=early.saturated_holds, abandon=early.abandon)
     recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=controller, **axial, **extra)
-    if not lateral or any(r.settled_at_s is not None for r in recs):
+    if not lateral or any(r.settled_at_s is not None or r.abandoned_at_s is not None for r in recs):
         return recs, [None] * n_seeds
     lrecs = fly_laterals(design, flight, draws, t0, samples=samples,
                          axial_forces_n=[r["actuator_n"] for r in recs], controller=lateral_controller,

@@ -16,7 +16,7 @@ __all__ = ["rmsg", "psd", "spectrogram", "transmission_ratio", "sliding_rms", "t
            "band_average", "srs", "srs_filter", "srs_frequencies", "maximax_psd", "band_spectra",
            "SPECTRA_COMPONENTS", "LATERAL_SPECTRA",
            "RunMetric", "RUN_METRICS", "register_metric", "run_metrics", "metric_records", "change_key",
-           "interface_masses", "percent_change"]
+           "interface_masses", "percent_change", "rms_floor"]
 
 
 def rmsg(x: np.ndarray) -> float:
@@ -353,6 +353,11 @@ class RunMetric:
     integrated: tuple = ()
     #: an axial metric the passive, hybrid and sub-component sweeps tabulate
     sweep: bool = True
+    #: ``floor(ms_sum, holds, g0)``: a lower bound of the metric over the whole run from the
+    #: sum so far of its ``integrated`` record's hold mean squares (each >= 0) and the run's
+    #: holds, for a metric that can only grow as the run goes on (an RMS:
+    #: :func:`rms_floor`); what a search abandons a candidate on (None: no such bound)
+    floor: Callable | None = None
 
 
 def _peak(x: np.ndarray, empty: float = float("nan")) -> float:
@@ -362,6 +367,16 @@ def _peak(x: np.ndarray, empty: float = float("nan")) -> float:
 
 def _rms_or_nan(x: np.ndarray) -> float:
     return rmsg(x) if x.size else float("nan")
+
+
+def rms_floor(ms_sum, holds: int):
+    """The least RMS over ``holds`` holds of a run whose first holds' mean squares sum to
+    ``ms_sum`` (the holds still to come add squares >= 0): ``sqrt(ms_sum / holds)``.
+
+    >>> float(rms_floor(4.0, 4)), float(rms_floor(4.0, 16))   # all of it; a quarter flown
+    (1.0, 0.5)
+    """
+    return np.sqrt(np.asarray(ms_sum, dtype=float) / holds)
 
 
 def _rms(rec, name: str, other: str | None = None) -> float:
@@ -390,13 +405,16 @@ def _fairing_on(rec) -> np.ndarray:
 #: (with a ``header``) and the sweeps (axial, ``sweep``); every reader iterates this list).
 RUN_METRICS = [
     RunMetric("payload_rms_g", "axial", lambda r, g0: _rms(r, "a_payload_m_s2") / g0,
-              "payload g", paired=True, uses=("a_payload_m_s2",), integrated=("a_payload_m_s2",)),
+              "payload g", paired=True, uses=("a_payload_m_s2",), integrated=("a_payload_m_s2",),
+              floor=lambda ms, holds, g0: rms_floor(ms, holds) / g0),
     RunMetric("sub_rms_g", "axial", lambda r, g0: _rms(r, "a_sub_m_s2") / g0,
-              "sub g", paired=True, uses=("a_sub_m_s2",), integrated=("a_sub_m_s2",)),
+              "sub g", paired=True, uses=("a_sub_m_s2",), integrated=("a_sub_m_s2",),
+              floor=lambda ms, holds, g0: rms_floor(ms, holds) / g0),
     RunMetric("peak_stroke_m", "axial", lambda r, g0: _peak_of(r, "stroke_m"), "stroke mm", 1e3, ".2f",
               uses=("stroke_m",)),
     RunMetric("actuator_rms_n", "axial", lambda r, g0: _rms(r, "actuator_n"), "force N",
-              fmt=".0f", uses=("actuator_n",), integrated=("actuator_n",)),
+              fmt=".0f", uses=("actuator_n",), integrated=("actuator_n",),
+              floor=lambda ms, holds, g0: rms_floor(ms, holds)),
     RunMetric("actuator_power_rms_w", "axial",
               lambda r, g0: _rms(r, "actuator_n", "stroke_rate_m_s"), "power W",
               fmt=".1f", uses=("actuator_n", "stroke_rate_m_s"), sweep=False),

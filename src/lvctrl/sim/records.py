@@ -57,6 +57,10 @@ class SimulationRecord:
     #: than the verdict allows (``simulate_many(stop_saturated=...)``, what a search asks for);
     #: its statistics cover the holds before and are not a result of the design (None: not stopped)
     settled_at_s: float | None = None
+    #: the run was stopped here on every seed because the caller's ``abandon`` asked for it
+    #: (``simulate_many(abandon=...)``: a search's candidate that can no longer win); its
+    #: statistics cover the holds before and are not a result of the design (None: not stopped)
+    abandoned_at_s: float | None = None
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.record[:, self.names.index(name)]

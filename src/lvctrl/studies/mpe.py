@@ -24,6 +24,7 @@ and baseline, on the batched path) and attaches the limits to its rows.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,10 +35,11 @@ from ..outputs import atomic_open
 from ..sim.metrics import LATERAL_SPECTRA, SPECTRA_COMPONENTS
 from .runs import format_rows
 
-__all__ = ["tolerance_factor", "tolerance_limit", "EnvironmentLimit", "environment_limit", "format_mpe",
-           "write_mpe_csv"]
+__all__ = ["tolerance_factor", "tolerance_limit", "tolerance_floor", "EnvironmentLimit", "environment_limit",
+           "format_mpe", "write_mpe_csv"]
 
 
+@functools.lru_cache(maxsize=64)
 def tolerance_factor(n: int, p: float = 0.95, confidence: float = 0.5) -> float:
     """The one-sided normal tolerance factor ``k`` for ``n`` samples (module notes).
 
@@ -62,6 +64,56 @@ def tolerance_limit(values, p: float = 0.95, confidence: float = 0.5, axis: int 
     n = v.shape[axis]
     k = tolerance_factor(int(n), p, confidence)
     return 10.0 ** (y.mean(axis=axis) + k * y.std(axis=axis, ddof=1))
+
+
+def tolerance_floor(lower, p: float = 0.95, confidence: float = 0.5) -> float:
+    r"""The least :func:`tolerance_limit` of N levels, each at least its ``lower`` (> 0):
+    what the P``p``/``confidence`` level of flights not yet flown to the end can still come
+    down to (a search abandons a candidate on it).
+
+    The limit is not monotone in each level (raising the lowest one narrows the spread), so
+    this is the minimum of the convex :math:`f(y) = ar y + k s` over the box
+    :math:`y_i \ge a_i = \log_{10}` ``lower``:sub:`i`.  At the minimum the levels above their
+    bound share one value :math:`c` (the stationarity condition is the same for each), and
+    :math:`c \le` every bound it is not raised to: :math:`y = \max(a, c)`.  With the lowest
+    :math:`j` bounds raised to :math:`c \in [a_{(j)}, a_{(j+1)}]` (the other :math:`m = N - j`
+    summing to :math:`S`, their squares to :math:`Q`), :math:`f' = 0` is
+    :math:`(N - 1)\,SS(c) = k^2 (S - m c)^2` with :math:`S - m c \ge 0`, a quadratic in
+    :math:`c`; the minimum is the least :math:`f` over those roots and the intervals' ends.
+
+    >>> lo = [0.20, 0.21, 0.22, 0.30]
+    >>> bool(tolerance_floor(lo) <= tolerance_limit(lo))        # the bounds themselves are allowed
+    True
+    >>> round(float(tolerance_floor([0.2, 0.2, 0.2])), 6)       # no spread: the common level
+    0.2
+    """
+    v = np.asarray(lower, dtype=float).ravel()
+    if np.any(~(v > 0)):
+        raise ValueError("lower: got a level <= 0 or NaN; allowed: positive levels (a log-normal limit)")
+    n = v.size
+    k = tolerance_factor(int(n), p, confidence)
+    a = np.sort(np.log10(v))
+    shift = float(a.mean())  # f(y + t) = f(y) + t: the sums below on centred values
+    a = a - shift
+
+    def f(c: float) -> float:
+        y = np.maximum(a, c)
+        return float(y.mean() + k * y.std(ddof=1))
+
+    best = f(a[0])
+    for j in range(1, n):
+        rest, m = a[j:], n - j
+        s1, s2 = float(rest.sum()), float(rest @ rest)
+        qa = (n - 1) * j * m / n - k * k * m * m
+        qb = -2.0 * (n - 1) * j * s1 / n + 2.0 * k * k * m * s1
+        qc = (n - 1) * (s2 - s1 * s1 / n) - k * k * s1 * s1
+        roots = [-qc / qb] if qa == 0.0 and qb != 0.0 else []
+        disc = qb * qb - 4.0 * qa * qc
+        if qa != 0.0 and disc >= 0.0:
+            roots = [(-qb + sgn * np.sqrt(disc)) / (2.0 * qa) for sgn in (1.0, -1.0)]
+        for c in [a[j]] + [r for r in roots if a[j - 1] <= r <= a[j] and s1 - m * r >= 0.0]:
+            best = min(best, f(c))
+    return float(10.0 ** (best + shift))
 
 
 @dataclass(frozen=True)

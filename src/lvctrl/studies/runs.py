@@ -21,7 +21,7 @@ from scipy import stats
 
 from ..model.vehicle import resolve_vehicle
 from ..outputs import Progress, number
-from ..sim.flying import fly_seeds
+from ..sim.flying import EarlyStop, fly_seeds
 from ..sim.metrics import (
     LATERAL_SPECTRA,
     SPECTRA_COMPONENTS,
@@ -103,6 +103,10 @@ class Run:
     #: the span's holds were at the force limit (its verdict SATURATED settled; its metrics are
     #: then not results, and no seed's lateral run is flown): what a search needs
     stop_saturated: bool = False
+    #: asked after each axial block whether to stop every seed there
+    #: (:func:`lvctrl.sim.engine.simulate_many`'s ``abandon``: a search's candidate that can no
+    #: longer win; its metrics are then not results, and no lateral run is flown)
+    abandon: object = None
 
     @property
     def seeds(self) -> tuple:
@@ -189,20 +193,23 @@ def run(task: Run):
     recs, lrecs = fly_seeds(task.design, flight, draws, t0, samples=samples, lateral=task.lateral,
                             records=metric_records("axial"), lateral_records=metric_records("lateral"),
                             srs_window=task.srs_window, srs_q=task.srs_q,
-                            stop_saturated=int(MAX_SATURATED_FRACTION * (k1 - k0)) if task.stop_saturated else None,
-                            engine=task.engine)
+                            early=EarlyStop(int(MAX_SATURATED_FRACTION * (k1 - k0)) if task.stop_saturated else None,
+                                            task.abandon), engine=task.engine)
     g0 = veh.earth.g0_m_s2
     limited = task.design.actuator.limit_n is not None
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None,
-            "findings": [(f.code, f.t_s) for f in loop_findings(r, limited=limited)],
-            **({"settled_at_s": r.settled_at_s} if task.stop_saturated else {})} for r in recs]
+            "findings": [] if r.abandoned_at_s is not None else [(f.code, f.t_s) for f in
+                                                                 loop_findings(r, limited=limited)],
+            **({"settled_at_s": r.settled_at_s} if task.stop_saturated else {}),
+            **({"abandoned_at_s": r.abandoned_at_s} if task.abandon is not None or task.stop_saturated else {})}
+           for r in recs]
     if task.spectra:
         for o, r in zip(out, recs):
             o.update(band_spectra(r, g0, interface_kg=interface_masses(veh)) if r.diverged_at_s is None else {})
     if task.srs_window is not None:
         for o, r in zip(out, recs):
             o.update(flight_srs(r, g0, task.srs_window, task.srs_q)
-                     if r.diverged_at_s is None and r.settled_at_s is None else {})
+                     if r.diverged_at_s is None and r.settled_at_s is None and r.abandoned_at_s is None else {})
     if lrecs[0] is not None:
         for o, lrec in zip(out, lrecs):
             o.update(run_metrics(lrec, g0, "lateral"), lateral_diverged=lrec.diverged_at_s is not None,

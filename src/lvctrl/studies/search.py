@@ -11,6 +11,16 @@ result is never worse than a feasible start; its size is ``min(10 d, budget / 5)
 unit cube (a parameter's :meth:`~lvctrl.studies.space.FreeParameter.value` maps it, on the
 logarithm where its bounds span a decade).
 
+**Abandoned candidates.** Differential evolution keeps a trial only if it scores at most the
+population member it competes with (``updating="deferred"``: trial ``i`` of a generation
+against member ``i``, the members as the solver's callback shows them after each generation).
+With ``prune`` each trial is flown against that member's score (``grade(values, beat)``): one
+whose flights show it certainly above is stopped there and scores its lower bound, above the
+member's, so the solver drops it as it would have dropped the finished flight: the search asks
+for the same candidates and ends at the same best.  After each generation the members kept are
+checked against the solver's own; a difference (another scipy) stops the search with an error
+rather than let a bound stand for a score.
+
 **Checkpoint.** With ``checkpoint=PATH`` every evaluated candidate is written there (atomically,
 after each generation); a search started again with the same arguments replays itself from
 it (the same seeded search asks for the same candidates) and goes on where it stopped.
@@ -53,6 +63,10 @@ class SearchOptions:
         Where evaluated candidates are kept, and a tune resumed from.
     progress : bool
         A progress line on stderr after each generation.
+    prune : bool
+        Stop a candidate's flights once it certainly scores worse than the one it competes with
+        (module notes: the same search, the same best; those candidates are then not flown to
+        the end, so a Pareto front of every candidate wants False).
     """
 
     rng: object = 0
@@ -60,6 +74,7 @@ class SearchOptions:
     scheduler: object = None
     checkpoint: object = None
     progress: bool = False
+    prune: bool = True
 
     def __post_init__(self):
         check_count("workers", self.workers, 1)
@@ -72,13 +87,28 @@ class SearchOptions:
         return self.rng if isinstance(self.rng, np.random.Generator) else np.random.default_rng(self.rng)
 
 
+@dataclass(frozen=True)
+class _Against:
+    """``grade(values, beat)`` of one ``(values, beat)`` (what goes to a worker)."""
+
+    grade: object
+
+    def __call__(self, item):
+        values, beat = item
+        return self.grade(values) if beat is None else self.grade(values, beat)
+
+
 class _Evaluations:
     """The candidates asked for, by their unit-cube point: evaluated once (a checkpoint's are
-    read back), a generation at a time on the workers."""
+    read back; an abandoned one again unless it is above the new bar too), a generation at a
+    time on the workers; with ``prune`` each against the member it competes with."""
 
-    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget, client=None):
+    def __init__(self, params, grade, workers, checkpoint, fingerprint, progress, budget, client=None,
+                 prune=False):
         self.params, self.grade, self.workers, self.client = params, grade, workers, client
         self.checkpoint, self.fingerprint, self.progress, self.budget = checkpoint, fingerprint, progress, budget
+        self.prune = prune
+        self.members: list | None = None  # the population as (point, score), the solver's order
         self.done: dict = {}
         self.order: list = []   # the candidates in the order the search asked for them
         self.line = Progress("tune", budget, "candidates", on=progress)
@@ -113,18 +143,53 @@ class _Evaluations:
     def map(self, _func, points):
         """What ``differential_evolution(workers=...)`` calls: the scores of a generation."""
         keys = [tuple(float(x) for x in u) for u in points]
-        todo = [k for k in dict.fromkeys(keys) if k not in self.done]
+        trials = self.members is not None and len(keys) == len(self.members)
+        beats = [m[1] if self.prune and trials else None for m in (self.members if trials else keys)]
+        todo = {}
+        for k, beat in zip(keys, beats):
+            if k in todo:  # twice in a generation: flown against the higher bar
+                todo[k] = None if todo[k] is None or beat is None else max(todo[k], beat)
+                continue
+            c = self.done.get(k)
+            if c is None or c.abandoned_at_s is not None and not (beat is not None and c.score > beat):
+                todo[k] = beat
         if todo:
             # one candidate at a time: their costs differ (one that fails before its flight costs
             # nothing), so that a generation does not wait on a worker's last long chunk
-            got = parallel_map(self.grade, [self.values(k) for k in todo], workers=self.workers,
-                               client=self.client, chunksize=1)
+            got = parallel_map(_Against(self.grade), [(self.values(k), b) for k, b in todo.items()],
+                               workers=self.workers, client=self.client, chunksize=1)
             self.done.update(zip(todo, got))
             self._write()
         self.order += [self.done[k] for k in keys]
         if self.progress:
             self._report()
-        return [self.done[k].score for k in keys]
+        scores = [self.done[k].score for k in keys]
+        self._select(keys, scores, trials)
+        return scores
+
+    def _select(self, keys, scores, trials):
+        """The population after this generation, as the solver makes it: trial ``i`` replaces
+        member ``i`` if it scores at most the same, then the best is swapped to the front."""
+        if trials:
+            self.members = [(k, s) if s <= m[1] else m for k, s, m in zip(keys, scores, self.members)]
+        else:
+            self.members = list(zip(keys, scores))
+        best = int(np.argmin([m[1] for m in self.members]))
+        self.members[0], self.members[best] = self.members[best], self.members[0]
+
+    def check(self, intermediate_result):
+        """The solver's callback: its population must be the one :meth:`_select` made, or the
+        bars the trials were flown against were not the members they competed with."""
+        pop = [tuple(float(x) for x in u) for u in intermediate_result.population]
+        if pop != [m[0] for m in self.members] or list(intermediate_result.population_energies) != [
+                m[1] for m in self.members]:
+            raise RuntimeError("the search's population is not the one its candidates were flown against "
+                               "(scipy's differential evolution pairs trials differently); run with "
+                               "SearchOptions(prune=False)")
+        for k, _ in self.members:
+            if self.done[k].abandoned_at_s is not None:
+                raise RuntimeError("an abandoned candidate was kept by the search; run with "
+                                   "SearchOptions(prune=False)")
 
     def _report(self):
         feas = [c for c in self.order if c.feasible]
@@ -140,11 +205,12 @@ def population_size(n_free: int, budget: int) -> int:
 
 def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.random.Generator,
            workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False,
-           client=None) -> list[Candidate]:
+           client=None, prune: bool = False) -> list[Candidate]:
     """Differential evolution of ``grade(values) -> Candidate`` over ``params`` (module notes):
     the candidates in the order evaluated, the start first.  A generation's candidates go to
     ``workers`` local processes, or to the Dask cluster of ``client`` (a
-    ``dask.distributed.Client``)."""
+    ``dask.distributed.Client``).  With ``prune`` a trial is graded ``grade(values, beat)``
+    against the score of the member it competes with (module notes)."""
     from scipy.optimize import differential_evolution
     from scipy.stats import qmc
 
@@ -154,12 +220,12 @@ def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.ran
     start = np.array([p.unit(p.start) for p in params])
     init = np.vstack([start, qmc.LatinHypercube(d=d, seed=rng).random(n - 1)]) if n > 1 else start[None]
     evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1),
-                         client)
+                         client, prune)
     if generations == 0:  # the budget is one population: no evolution
         evals.map(None, init)
     else:
         differential_evolution(lambda u: 0.0, [(0.0, 1.0)] * d, init=init, maxiter=generations, polish=False,
                                tol=0.0, atol=0.0, rng=rng, workers=evals.map, updating="deferred",
-                               mutation=(0.5, 1.0), recombination=0.7)
+                               mutation=(0.5, 1.0), recombination=0.7, callback=evals.check)
     evals.line.close()
     return evals.order

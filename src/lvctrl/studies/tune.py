@@ -18,9 +18,13 @@ to the search seeds shows.
 its samples and noise and, when neither the isolator nor a lateral controller is free, the
 lateral run (the fairing envelope and the GN&C floor are the start design's); the GN&C floor
 and the margins are checked before a flight and a candidate that fails them is not flown; a
-seed held up by its force limit stops once that is certain
-(``lvctrl.sim.engine.simulate_many(stop_saturated=...)``); a generation's candidates go to
-worker processes kept warm between generations (:func:`lvctrl.studies.runs.worker_pool`).
+seed held up by its force limit stops once that is certain, and with it every seed, the
+candidate's verdict then settled (``lvctrl.sim.engine.simulate_many(stop_saturated=...)``);
+a trial whose flights show it certainly worse than the population member it competes with is
+*abandoned* there (:class:`Bar`, ``SearchOptions(prune=True)``, the default: the search asks
+for the same candidates and ends at the same best, :mod:`lvctrl.studies.search`); a
+generation's candidates go to worker processes kept warm between generations
+(:func:`lvctrl.studies.runs.worker_pool`).
 
 The candidates and the result: :mod:`lvctrl.studies.tuned`.
 """
@@ -40,10 +44,11 @@ from ..design.controllers import resolve_design
 from ..design.files import Design, design_to_toml
 from ..model.vehicle import resolve_vehicle
 from ..sim.lateral import isolator_floor
+from ..sim.metrics import RUN_METRICS
 from ..sim.results import check_window
 from ..validation import check_count
 from .compare import seed_verdict
-from .mpe import tolerance_limit
+from .mpe import tolerance_floor, tolerance_limit
 from .runs import Run, dask_client, flight_srs_frequencies, inside_envelope, run
 from .search import SearchOptions
 from .search import search as run_search
@@ -60,7 +65,7 @@ from .space import (
 )
 from .tuned import Candidate, TuneResult, candidate_verdict
 
-__all__ = ["tune", "Grader", "evaluate", "candidate_design", "with_controller", "lateral_verdict", "VehicleCase",
+__all__ = ["tune", "Grader", "Bar", "evaluate", "candidate_design", "with_controller", "lateral_verdict", "VehicleCase",
            "payload_variants", "SEARCH_SEED_BASE", "HELD_OUT_SEED_BASE", "MARGIN_TIMES_S", "INFEASIBLE", "MAX_EXCESS"]
 
 #: the search seeds are ``SEARCH_SEED_BASE + i``; the held-out ones ``HELD_OUT_SEED_BASE + i``
@@ -136,7 +141,7 @@ def lateral_verdict(design: Design, seeds, span_s, vehicle) -> tuple[bool, bool]
 
 def evaluate(design: Design, values: dict, *, objective: Objective, constraints: dict, seeds: list,
              span_s=(0.0, 90.0), vehicles=(None,), lateral: bool = True, controller=None,
-             lateral_ok: tuple | None = None, shock: ShockBand | None = None) -> Candidate:
+             lateral_ok: tuple | None = None, shock: ShockBand | None = None, beat: float | None = None) -> Candidate:
     """Fly ``design`` with the free ``values`` on ``seeds`` on each of ``vehicles`` and grade it
     (:class:`~lvctrl.studies.tuned.Candidate`; the worst vehicle counts).
 
@@ -148,7 +153,10 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
     returning a python-control system (:func:`with_controller`).  ``lateral_ok``: the
     (envelope, floor) verdict already known (the lateral run does not depend on the values),
     or None to check it.  ``shock``: what the shock metrics (``payload_srs_g``, ``sub_srs_g``)
-    are (:class:`~lvctrl.studies.space.ShockBand`; default the staging window, 5-640 Hz)."""
+    are (:class:`~lvctrl.studies.space.ShockBand`; default the staging window, 5-640 Hz).
+    ``beat``: the score the candidate has to reach to count (the one it competes with), or
+    None: once its flights show its score certainly above (:class:`Bar`), they stop and it is
+    *abandoned*, its score that lower bound (``Candidate.abandoned_at_s``)."""
     try:
         cand = candidate_design(design, values, controller)
         cases = [(resolve_vehicle(c.vehicle), c.design(cand))
@@ -168,17 +176,25 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
     unstable = False
     for veh, mine in cases:
         fly_lateral = bool(lateral and lateral_ok is None)
+        bar = Bar.of(objective, beat, stats, veh.earth.g0_m_s2)
         try:
             flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral, stop_saturated=True,
                               srs_window=None if band is None else tuple(band.window_s),
-                              srs_q=10.0 if band is None else band.q))
+                              srs_q=10.0 if band is None else band.q, abandon=bar))
         except ValueError as err:  # a controller the loop cannot take (overflowing numbers, ...)
             return Candidate(dict(values), {}, False, (f"refused: {err}",), INFEASIBLE * (3 + MAX_EXCESS))
+        dropped = [f["abandoned_at_s"] for f in flights if f.get("abandoned_at_s") is not None]
+        if dropped and bar is not None and bar.floor > beat:  # certainly worse: the search would not keep it
+            return Candidate(dict(values), {}, False, (
+                f"abandoned at {dropped[0]:.2f} s: its objective is at least {bar.floor:.6g}, above the "
+                f"{beat:.6g} it had to beat" + _vehicle_note(veh, cases),), bar.floor, dropped[0])
         verdict, _ = seed_verdict(flights)
         if verdict != "stable":
-            violations.append(f"{verdict} (of {len(flights)} seeds)" + _vehicle_note(veh, cases))
+            violations.append(f"{verdict} (of {len(flights)} seeds" + (
+                f"; the others stopped at {dropped[0]:.2f} s, the verdict settled" if dropped else "") + ")"
+                + _vehicle_note(veh, cases))
             unstable = True
-            continue
+            break  # its score is settled: the other vehicles cannot change it
         if fly_lateral and not inside_envelope(flights, veh):
             violations.append("fairing envelope" + _vehicle_note(veh, cases))
             excess += 1.0
@@ -378,7 +394,7 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     try:
         history = run_search(params, grade, budget=budget, rng=rng, workers=int(opts.workers),
                              checkpoint=opts.checkpoint, fingerprint=fingerprint, progress=opts.progress,
-                             client=client)
+                             client=client, prune=opts.prune)
     finally:
         if own:
             client.close()
@@ -454,6 +470,66 @@ def _tuned_design(design: Design, values: dict, controller, objective: Objective
                                source="<tune>")
 
 
+class Bar:
+    """What a candidate's flights must stay under to count: ``bar(sums, holds)`` (the
+    engine's ``abandon``, :func:`lvctrl.sim.engine.simulate_many`) is True once the
+    objective is certainly above ``beat``.
+
+    Each term's metric is bounded below by its :attr:`~lvctrl.sim.metrics.RunMetric.floor`
+    of each seed's flight so far (an RMS only grows with the holds still to come), its
+    statistic by the mean of those or :func:`~lvctrl.studies.mpe.tolerance_floor` (the least
+    P95/50 they allow), and by what the vehicles flown before gave (the worst counts); the
+    objective, a sum with positive weights, by the weighted sum.  ``floor`` holds the last
+    bound.  The test leaves a relative 1e-9 for rounding.
+    """
+
+    #: the relative margin the bound must clear ``beat`` by (rounding in the sums)
+    MARGIN = 1e-9
+
+    def __init__(self, terms: list, beat: float, known: dict, g0: float):
+        self.terms, self.beat, self.known, self.g0 = terms, float(beat), known, g0
+        self.floor = 0.0
+
+    @classmethod
+    def of(cls, objective: Objective, beat: float | None, known: dict, g0: float) -> "Bar | None":
+        """The bar of ``objective`` against ``beat``, or None where there is none: no
+        ``beat``, one no feasible candidate has (an infeasible one's), or a term without a
+        floor (a peak, a shock spectrum)."""
+        if beat is None or not 0.0 < beat < INFEASIBLE:
+            return None
+        metrics = {m.name: m for m in RUN_METRICS}
+        terms = [(w, metrics.get(name), stat, f"{name}_{stat}") for w, name, stat in objective.terms]
+        if any(m is None or m.floor is None for _, m, _, _ in terms):
+            return None
+        return cls(terms, beat, known, g0)
+
+    def _bound(self, sums: dict, holds: int, exact: bool) -> float:
+        """The objective's lower bound; with ``exact`` False an upper estimate of it (each
+        P95/50 of the floors themselves), cheap, to see whether the bound is worth taking."""
+        total = 0.0
+        for w, metric, stat, key in self.terms:
+            per_seed = metric.floor(sums[metric.integrated[0]], holds, self.g0)
+            if stat == "mean":
+                v = float(np.mean(per_seed))
+            elif per_seed.size < 2:  # as _statistics: the largest
+                v = float(np.max(per_seed))
+            elif not np.all(per_seed > 0):
+                v = 0.0
+            else:
+                v = tolerance_floor(per_seed) if exact else float(tolerance_limit(per_seed))
+            total += w * max(self.known.get(key, -math.inf), v)
+        return total
+
+    def __call__(self, sums: dict, holds: int) -> bool:
+        if any(m.integrated[0] not in sums for _, m, _, _ in self.terms):  # not integrated: no bound
+            return False
+        top = self.beat * (1.0 + self.MARGIN)
+        if self._bound(sums, holds, exact=False) <= top:  # the bound is at most this: not yet
+            return False
+        self.floor = self._bound(sums, holds, exact=True)
+        return self.floor > top
+
+
 @dataclass(frozen=True)
 class Grader:
     """:func:`evaluate` with the tune's fixed arguments (picklable: it goes to the workers)."""
@@ -468,8 +544,8 @@ class Grader:
     lateral_ok: tuple | None
     shock: ShockBand | None = None
 
-    def __call__(self, values: dict) -> Candidate:
+    def __call__(self, values: dict, beat: float | None = None) -> Candidate:
         return evaluate(self.design, values, objective=self.objective, constraints=self.constraints,
                         seeds=self.seeds, span_s=self.span_s, vehicles=self.vehicles, controller=self.controller,
-                        lateral_ok=self.lateral_ok, shock=self.shock)
+                        lateral_ok=self.lateral_ok, shock=self.shock, beat=beat)
 

@@ -25,22 +25,28 @@ __all__ = ["Candidate", "TuneResult", "candidate_verdict"]
 class Candidate:
     """One evaluated candidate: its parameter ``values``, the statistics over the seeds
     (``<metric>_mean``, ``<metric>_p95``, the margins), whether it is ``feasible``, why not
-    (``violations``) and its ``score`` (the objective, or :data:`~lvctrl.studies.tune.INFEASIBLE` and more)."""
+    (``violations``) and its ``score`` (the objective, or :data:`~lvctrl.studies.tune.INFEASIBLE` and more).
+
+    ``abandoned_at_s``: its flights were stopped there, its objective already certainly above
+    the score it competed with (:class:`~lvctrl.studies.tune.Bar`); its ``score`` is then that
+    lower bound, it has no statistics and is not feasible (not shown to be; None: flown to the end)."""
 
     values: dict
     stats: dict
     feasible: bool
     violations: tuple
     score: float
+    abandoned_at_s: float | None = None
 
     def summary(self) -> dict:
         return {"values": self.values, "stats": self.stats, "feasible": self.feasible,
-                "violations": list(self.violations), "score": self.score}
+                "violations": list(self.violations), "score": self.score, "abandoned_at_s": self.abandoned_at_s}
 
     @classmethod
     def from_summary(cls, d: dict) -> "Candidate":
+        t = d.get("abandoned_at_s")
         return cls(dict(d["values"]), dict(d["stats"]), bool(d["feasible"]), tuple(d["violations"]),
-                   float(d["score"]))
+                   float(d["score"]), None if t is None else float(t))
 
 
 def candidate_verdict(c: Candidate) -> dict:
@@ -81,6 +87,12 @@ class TuneResult:
     def feasible(self) -> bool:
         return self.best.feasible
 
+    @property
+    def abandoned(self) -> int:
+        """How many candidates' flights were stopped once they could no longer win
+        (``SearchOptions(prune=True)``): they are not on :meth:`pareto_front`."""
+        return sum(c.abandoned_at_s is not None for c in self.history)
+
     def provenance(self) -> list[str]:
         """The lines the tuned design file opens with (TOML comments): how it was found."""
         free = ", ".join(f"{p.name} {p.lo:g}:{p.hi:g}" + (" log" if p.log else "") for p in self.parameters)
@@ -119,7 +131,8 @@ class TuneResult:
         """The tune as text: the parameters found and the numbers, search and held-out seeds."""
         lines = [f"tuned {self.start.name} -> {self.design.name}: objective {self.objective.text}, "
                  f"{len(self.history)} candidates, {sum(c.feasible for c in self.history)} feasible, "
-                 f"{self.elapsed_s:.1f} s"]
+                 + (f"{self.abandoned} abandoned (certainly worse than the one each competed with), "
+                    if self.abandoned else "") + f"{self.elapsed_s:.1f} s"]
         if not self.feasible:
             lines.append("NO FEASIBLE CANDIDATE (the start design is returned): the least violated one, "
                          "below, broke " + "; ".join(self.best.violations))
@@ -165,7 +178,9 @@ class TuneResult:
         return plot_tune_pareto(self, path, against=metric_name(against, "against"))
 
     def pareto_front(self, against: str = "actuator_rms_n") -> list[Candidate]:
-        """The feasible candidates no other beats on both the objective and ``against``."""
+        """The feasible candidates no other beats on both the objective and ``against`` (of those
+        flown to the end: a tune with ``SearchOptions(prune=False)`` flies every one, as
+        ``lvctrl tune --pareto`` does)."""
         against = metric_name(against, "against")
         feas = sorted((c for c in self.history if c.feasible and f"{against}_p95" in c.stats),
                       key=lambda c: (c.stats[f"{against}_p95"], c.score))
@@ -185,9 +200,9 @@ class TuneResult:
         names = [p.name for p in self.parameters]
         with atomic_open(path, "w", newline="") as fh:
             w = csv.writer(fh)
-            w.writerow(["candidate", *names, "feasible", "score", *stats, "violations"])
+            w.writerow(["candidate", *names, "feasible", "score", "abandoned_at_s", *stats, "violations"])
             for i, c in enumerate(self.history, 1):
                 w.writerow([i, *(repr(float(c.values.get(n, math.nan))) for n in names), int(c.feasible),
-                            repr(c.score), *(repr(c.stats.get(k, math.nan)) for k in stats),
-                            "; ".join(c.violations)])
+                            repr(c.score), "" if c.abandoned_at_s is None else repr(c.abandoned_at_s),
+                            *(repr(c.stats.get(k, math.nan)) for k in stats), "; ".join(c.violations)])
         return Path(path)
