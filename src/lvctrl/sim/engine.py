@@ -265,7 +265,7 @@ class Stepper:
                 for i in np.nonzero(held)[0]:
                     out[active[i]], settled[active[i]] = (e, None), float(fs.edges[e])
                 stopped |= held
-                if np.any(stopped):  # the design's verdict is settled: not stable, whatever the others do
+                if np.any(stopped) and e < n:  # the design's verdict settled: not stable, whatever the rest do
                     dropped = [None] * seeds
                     for i in np.nonzero(~stopped)[0]:
                         out[active[i]], dropped[active[i]] = (e, None), float(fs.edges[e])
@@ -481,11 +481,6 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     and once one seed stopped so or diverged, so does every other (``abandoned_at_s``): the
     design is then not stable whatever they do.
 
-    ``abandon``: ``abandon(sums, holds) -> bool``, asked after each block while every seed
-    flies, with ``sums`` (record name -> (N,)) each seed's hold mean squares of the
-    ``mean_squares`` records summed over the holds so far and ``holds`` the span's: True
-    stops every seed there (``SimulationRecord.abandoned_at_s``; a search's candidate that
-    can no longer win, :func:`lvctrl.studies.tune.evaluate`).
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -526,7 +521,10 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     stop_saturated : int, optional
         With ``limits``: a seed stops after more than this many holds at the limit (above).
     abandon : callable, optional
-        Asked after each block whether to stop every seed (above).
+        ``abandon(sums, holds) -> bool``, asked after each block while every seed flies:
+        ``sums`` (record name -> (N,)) each seed's hold mean squares of the ``mean_squares``
+        records summed so far, ``holds`` the span's.  True stops every seed there
+        (``SimulationRecord.abandoned_at_s``; a search's trial that can no longer win).
 
     Returns
     -------
