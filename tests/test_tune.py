@@ -175,6 +175,11 @@ def test_a_pruned_tune_on_the_flight_is_the_full_tune():
         else:
             assert 20.0 < c.abandoned_at_s < 40.0 and c.score < f.score and "abandoned at" in c.violations[0]
     assert f"{cut.abandoned} abandoned" in cut.report()
+    # a front of the candidates flown to the end says what it leaves out; the full tune's has them all
+    with pytest.warns(RuntimeWarning, match=f"{cut.abandoned} of the 30 candidates were abandoned"):
+        front = cut.pareto_front()
+    assert set(id(c) for c in front) <= set(id(c) for c in cut.history if c.abandoned_at_s is None)
+    assert full.pareto_front()
 
 
 # -- on the flight --------------------------------------------------------------------------

@@ -182,6 +182,12 @@ class TuneResult:
         flown to the end: a tune with ``SearchOptions(prune=False)`` flies every one, as
         ``lvctrl tune --pareto`` does)."""
         against = metric_name(against, "against")
+        if self.abandoned:
+            import warnings
+
+            warnings.warn(f"pareto_front: {self.abandoned} of the {len(self.history)} candidates were abandoned "
+                          "(not flown to the end) and are not on it; tune with SearchOptions(prune=False) for "
+                          "the front of every candidate", RuntimeWarning, stacklevel=2)
         feas = sorted((c for c in self.history if c.feasible and f"{against}_p95" in c.stats),
                       key=lambda c: (c.stats[f"{against}_p95"], c.score))
         front, best = [], math.inf
