@@ -161,6 +161,35 @@ def test_a_pruned_search_asks_for_the_same_candidates_and_ends_at_the_same_best(
     assert Candidate.from_summary(json.loads(json.dumps(c.summary()))) == c
 
 
+def test_an_interrupted_pruned_search_resumes_to_the_same_candidates(tmp_path):
+    # the checkpoint keeps abandoned candidates with their bounds; the resumed search rebuilds
+    # the population from the replayed scores and goes on as the uninterrupted one did.  Resumed
+    # without pruning, an abandoned candidate is flown again to the end (its bound is no score).
+    params = (FreeParameter("zeta", 0.02, 0.95, 0.05, log=True),)
+    whole = search(params, _sdof_against, budget=60, rng=np.random.default_rng(5), prune=True)
+    calls = {"n": 0}
+
+    def dies(values, beat=None):
+        calls["n"] += 1
+        if calls["n"] > 30:
+            raise KeyboardInterrupt
+        return _sdof_against(values, beat)
+
+    ck = tmp_path / "ck.json"
+    with pytest.raises(KeyboardInterrupt):
+        search(params, dies, budget=60, rng=np.random.default_rng(5), checkpoint=ck, fingerprint="f", prune=True)
+    kept = [e["candidate"] for e in json.loads(ck.read_text())["evaluations"]]
+    assert 0 < len(kept) < 60 and any(c["abandoned_at_s"] is not None for c in kept)
+    resumed = search(params, _sdof_against, budget=60, rng=np.random.default_rng(5), checkpoint=ck,
+                     fingerprint="f", prune=True)
+    assert [(c.values, c.score, c.abandoned_at_s) for c in resumed] == [
+        (c.values, c.score, c.abandoned_at_s) for c in whole]
+    plain = search(params, sdof_grade, budget=60, rng=np.random.default_rng(5), checkpoint=ck, fingerprint="f")
+    assert all(c.abandoned_at_s is None for c in plain)
+    assert [c.score for c in plain] == [c.score for c in search(params, sdof_grade, budget=60,
+                                                                 rng=np.random.default_rng(5))]
+
+
 def test_a_pruned_tune_on_the_flight_is_the_full_tune():
     # the same tune with and without abandoning: the same candidates, the same best; each
     # abandoned candidate's score a lower bound of its finished one (flown to the end here)
