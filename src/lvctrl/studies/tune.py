@@ -376,12 +376,12 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     if n_held == 1:
         raise ValueError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
     budget = check_count("budget", budget, 5)
-    opts = _search_options(search)
+    opts = _option("search", search, SearchOptions)
     _check_controller(controller, opts.workers)
     rng = opts.generator()
     vehs = _vehicle_cases(vehicles)
     span_s = (float(span_s[0]), float(span_s[1]))
-    shock = _shock_band(shock)
+    shock = _option("shock", shock, ShockBand)
     if any(m in SRS_METRICS.values() for m in objective.metrics + tuple(limits)):
         check_window(*shock.window_s, span_s, "shock.window_s")
     search_seeds = [SEARCH_SEED_BASE + i for i in range(n_seeds)]
@@ -433,22 +433,13 @@ def _vehicle_cases(vehicles) -> tuple:
     return tuple(c if isinstance(c, VehicleCase) else VehicleCase(resolve_vehicle(c)) for c in (vehicles or (None,)))
 
 
-def _search_options(search) -> SearchOptions:
-    """``tune``'s ``search`` as :class:`SearchOptions`, or a ``ValueError`` naming it."""
-    if search is None:
-        return SearchOptions()
-    if not isinstance(search, SearchOptions):
-        raise ValueError(f"search: got {search!r}; allowed: a SearchOptions or None")
-    return search
-
-
-def _shock_band(shock) -> ShockBand:
-    """``tune``'s ``shock`` as :class:`ShockBand`, or a ``ValueError`` naming it."""
-    if shock is None:
-        return ShockBand()
-    if not isinstance(shock, ShockBand):
-        raise ValueError(f"shock: got {shock!r}; allowed: a ShockBand or None")
-    return shock
+def _option(name: str, value, cls):
+    """``tune``'s option ``name`` as a ``cls`` (None: its defaults), or a ``ValueError`` naming it."""
+    if value is None:
+        return cls()
+    if not isinstance(value, cls):
+        raise ValueError(f"{name}: got {value!r}; allowed: a {cls.__name__} or None")
+    return value
 
 
 def _shared_lateral_verdict(design: Design, params, vehs, seeds: list, span_s) -> tuple | None:
