@@ -106,11 +106,12 @@ def _grid(points, n_seeds, span_s, workers, scheduler, progress, baseline_dampin
     tasks = [Run(d, tuple(range(n_seeds)), span, v, engine=engine) for d, v in runs]  # each design's seeds together
     chunks = execute(tasks, workers, progress, scheduler)
     metrics = [m for m in RUN_METRICS if m.name in sweep_metrics()]
+    base_stats = [seed_statistics(b, metrics) for b in chunks[:len(vehicles)]]  # each vehicle's baseline, once
     out = []
     for (label, _, v), mine in zip(points, chunks[len(vehicles):]):
-        b = chunks[vehicles.index(v)]
+        i = vehicles.index(v)
         row = dict(label)
-        st, base = seed_statistics(mine, metrics, {"baseline": b}), seed_statistics(b, metrics)
+        st, base = seed_statistics(mine, metrics, {"baseline": chunks[i]}), base_stats[i]
         for m in metrics:
             row[m.name], row[f"{m.name}_ci95"] = st[m.name].mean, st[m.name].ci95
         for m in (m for m in metrics if m.paired):
