@@ -481,7 +481,6 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     and once one seed stopped so or diverged, so does every other (``abandoned_at_s``): the
     design is then not stable whatever they do.
 
-
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
     metrics of many flights records only what they are made of.
