@@ -237,20 +237,26 @@ def _documented_parameters(doc: str) -> set:
     return names
 
 
+def _face_functions() -> list:
+    """(face, name, function) of every public function of the documented API (lvctrl's names
+    and each wing's ``__all__``)."""
+    import importlib
+    import inspect
+
+    out = []
+    for face in FACES:
+        mod = importlib.import_module(face)
+        out += [(face, name, getattr(mod, name)) for name in mod.__all__ if inspect.isfunction(getattr(mod, name))]
+    return out
+
+
 def test_the_documented_face_documents_every_parameter():
     # issue 23: every public function of the documented API (lvctrl's names and each wing's
     # __all__) has a numpydoc Parameters entry for each of its parameters and a Returns section
     # (unless it returns None); counted here, and the count printed
-    import importlib
     import inspect
 
-    functions = {}
-    for face in FACES:
-        mod = importlib.import_module(face)
-        for name in mod.__all__:
-            value = getattr(mod, name)
-            if inspect.isfunction(value):
-                functions[f"{value.__module__}.{value.__qualname__}"] = value
+    functions = {f"{f.__module__}.{f.__qualname__}": f for _, _, f in _face_functions()}
     assert len(functions) >= 70  # the face as it stands: 75 functions
     lacking = []
     for qualname, f in sorted(functions.items()):
@@ -274,17 +280,11 @@ MAX_KEYWORDS = 11
 
 
 def test_no_public_entry_point_takes_more_than_about_ten_keywords():
-    import importlib
     import inspect
 
-    counts = {}
-    for face in FACES:
-        mod = importlib.import_module(face)
-        for name in mod.__all__:
-            value = getattr(mod, name)
-            if inspect.isfunction(value):
-                params = inspect.signature(value).parameters.values()
-                counts[f"{face}.{name}"] = sum(p.kind == p.KEYWORD_ONLY or p.default is not p.empty for p in params)
+    counts = {f"{face}.{name}": sum(p.kind == p.KEYWORD_ONLY or p.default is not p.empty
+                                    for p in inspect.signature(f).parameters.values())
+              for face, name, f in _face_functions()}
     assert counts["lvctrl.verify"] >= 5 and counts["lvctrl.tune"] >= 5  # the counter counts
     over = {k: n for k, n in counts.items() if n > MAX_KEYWORDS}
     assert not over, over
