@@ -1,7 +1,7 @@
-"""Build the optional C extension of the per-hold recursions (``lvctrl.sim._holds``).
+"""Build the optional C extension of the per-hold recursions (``lvctrl.sim._engine._holds``).
 
 Everything else is in ``pyproject.toml``.  The extension is optional: where no C compiler
-is found the install goes on and :mod:`lvctrl.sim.kernels` uses numba instead.
+is found the install goes on and :mod:`lvctrl.sim._engine.kernels` uses numba instead.
 
 The recursion's loops are all of the ``y[i] += c[i] * a`` form, so they vectorise without
 reordering a sum, with fused multiply-add contraction off so that the rounding stays the
@@ -46,6 +46,6 @@ class BuildExt(build_ext):
         super().build_extensions()
 
 
-setup(ext_modules=[Extension("lvctrl.sim._holds", ["src/lvctrl/sim/_holds.c"], extra_compile_args=ARGS,
+setup(ext_modules=[Extension("lvctrl.sim._engine._holds", ["src/lvctrl/sim/_engine/_holds.c"], extra_compile_args=ARGS,
                              optional=True)],
       cmdclass={"build_ext": BuildExt})

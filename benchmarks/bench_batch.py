@@ -4,8 +4,8 @@ Peers, in the same run on the same seeds 0..N-1 (0-90 s, pid_32hz, lateral off):
   (a) N separate ``lvctrl.verify`` calls (each flies the design and its baseline on its
       seed, a seed not flown before; the flight and its samples are shared, as in a
       session; the better of two passes),
-  (b) the batched path ``lvctrl.studies.runs``: each design's seeds flown together
-      through one set of transitions (``lvctrl.sim.engine.simulate_many``), the design
+  (b) the batched path ``lvctrl.studies._runs``: each design's seeds flown together
+      through one set of transitions (``lvctrl.sim._engine.engine.simulate_many``), the design
       and its baseline, split over the workers (best of 3, and the first call);
   (c) ``lvctrl.verify(design, seeds=range(N))`` in this one process (full results);
 and a floor: a bare compiled loop of the same number of 20-state matrix-vector products
@@ -24,9 +24,9 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
-from lvctrl.sim.kernels import BACKEND
-from lvctrl.sim.verify import baseline_design
-from lvctrl.studies.runs import batches, execute, flatten
+from lvctrl.sim._engine.kernels import BACKEND
+from lvctrl.sim._verification.verify import baseline_design
+from lvctrl.studies._runs import batches, execute, flatten
 
 ROOT = Path(__file__).resolve().parents[1]
 

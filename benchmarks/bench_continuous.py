@@ -3,7 +3,7 @@
 For the hard mount (baseline) and the passive 30 Hz isolator, 0-90 s, seed 0: lvctrl's RMS
 as verify reports it (each hold's mean square integrated exactly, the default), by
 Romberg's rule on 8 points per hold (``EngineOptions(points_per_hold=8)``) and over the mid-hold samples
-alone (no integral: the thesis's ``rmsg``), against ``lvctrl.sim.reference`` (one
+alone (no integral: the thesis's ``rmsg``), against ``lvctrl.sim._verification.reference`` (one
 ``solve_ivp`` DOP853 per hold, rtol 1e-10) whose every hold's mean square is taken by
 10-point Gauss-Legendre on its dense output; the times, one BLAS thread.
 
@@ -20,11 +20,11 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import lvctrl
-from lvctrl.sim.axial import AxialModel
-from lvctrl.sim.engine import simulate_many
-from lvctrl.sim.options import EngineOptions
-from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.samples import noise_draws, span_flight
+from lvctrl.sim._engine.engine import simulate_many
+from lvctrl.sim._engine.options import EngineOptions
+from lvctrl.sim._engine.samples import noise_draws, span_flight
+from lvctrl.sim._loops.axial import AxialModel
+from lvctrl.sim._verification.reference import reference_simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,7 +1,7 @@
 """How fast the interactive designer answers a control (issue 24: at most 100 ms).
 
 For every shipped design, 20 changes of its parameters (alternately the isolator
-frequency and the first number of its controller), each a :meth:`lvctrl.interactive.Designer.set`
+frequency and the first number of its controller), each a :meth:`lvctrl._interactive.Designer.set`
 that recomputes every view (root locus, closed-loop poles labelled by mode, Bode with the
 margins, frozen RMS, transmissibility, the closed loop's poles at 19 instants of the flight):
 the median update.  The peer, in the same run: the same views by python-control's own calls
@@ -26,8 +26,8 @@ import control
 import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from lvctrl.design.controllers import build_controller, design_plant
-from lvctrl.interactive import FLIGHT_TIMES_S, LOCUS_GAINS, Designer
+from lvctrl._interactive import FLIGHT_TIMES_S, LOCUS_GAINS, Designer
+from lvctrl.design._controllers import build_controller, design_plant
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -36,7 +36,7 @@ def python_control_views(design) -> None:
     """The designer's views, python-control's way (the peer): the loop's root locus, Bode and
     margins, the closed loop's frequency responses for the transmissibility and the frozen RMS
     (on lvctrl's grid of the model's band), and its poles at the 19 instants."""
-    from lvctrl.design.frozen import frozen_grid_hz
+    from lvctrl.design._frozen import frozen_grid_hz
 
     k = build_controller(design)
     plant = design_plant(design)

@@ -3,7 +3,8 @@
 Peers, measured in the same run on the same noise (seed 0) and gust:
   (a) scipy.integrate.solve_ivp RK45 at the thesis's ode45 tolerances (rtol 1e-3, atol 1e-6),
   (b) solve_ivp DOP853 at rtol 1e-9 (the tight reference),
-both through lvctrl.sim.reference.reference_simulation of the same LateralModel (one solve_ivp per 1/400 s hold, the
+both through lvctrl.sim._verification.reference.reference_simulation of the same LateralModel
+(one solve_ivp per 1/400 s hold, the
 direct form with the coefficients varying within each hold).  lvctrl's time is the best of
 three; each peer runs once.
 
@@ -19,12 +20,12 @@ from pathlib import Path
 import numpy as np
 
 import lvctrl
-from lvctrl.flight.ascent import fly
-from lvctrl.sim.flying import simulate_design
-from lvctrl.sim.lateral import LateralModel, design_gust
-from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.samples import flight_samples
-from lvctrl.sim.samples import noise_draws as _draws
+from lvctrl.flight._ascent import fly
+from lvctrl.sim._engine.samples import flight_samples
+from lvctrl.sim._engine.samples import noise_draws as _draws
+from lvctrl.sim._loops.lateral import LateralModel, design_gust
+from lvctrl.sim._verification.flying import simulate_design
+from lvctrl.sim._verification.reference import reference_simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 KEYS = ("payload_top_m", "rocking_rad", "ay_payload_m_s2")

@@ -2,7 +2,7 @@
 
 ``lvctrl.verify`` of ``pid_32hz`` 0-90 s (design + baseline + flight) on the thesis vehicle
 (N = 5, the peer) and on the thesis vehicle with its Inert broken into more masses
-(:func:`lvctrl.model.variants.split_inert`: N = 10, 20, 50 coordinates, 2 (N - 1) plant states
+(:func:`lvctrl.model._variants.split_inert`: N = 10, 20, 50 coordinates, 2 (N - 1) plant states
 on each axis), axial only and with the lateral (rocking) model on, as ``verify`` defaults to,
 best of 5 on new seeds, each in two ways:
 
@@ -30,9 +30,9 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
-from lvctrl.model.variants import split_inert
-from lvctrl.sim.edges import clear_edge_cache
-from lvctrl.sim.kernels import BACKEND
+from lvctrl.model._variants import split_inert
+from lvctrl.sim._engine.edges import clear_edge_cache
+from lvctrl.sim._engine.kernels import BACKEND
 
 ROOT = Path(__file__).resolve().parents[1]
 SIZES = (5, 10, 20, 50)
@@ -84,7 +84,7 @@ def whole_process(*args: str) -> float:
     best = np.inf
     for _ in range(3):
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-c", "from lvctrl.cli import main; raise SystemExit(main())", "verify",
+        subprocess.run([sys.executable, "-c", "from lvctrl._cli import main; raise SystemExit(main())", "verify",
                         str(ROOT / "designs" / "pid_32hz.toml"), *args], check=True, capture_output=True)
         best = min(best, time.perf_counter() - t)
     return best

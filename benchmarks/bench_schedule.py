@@ -26,9 +26,9 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
-from lvctrl.design.controllers import build_controller
-from lvctrl.sim.edges import clear_edge_cache
-from lvctrl.sim.kernels import BACKEND
+from lvctrl.design._controllers import build_controller
+from lvctrl.sim._engine.edges import clear_edge_cache
+from lvctrl.sim._engine.kernels import BACKEND
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -10,8 +10,8 @@ import time
 
 import numpy as np
 
-from lvctrl.studies.runs import Execution
-from lvctrl.studies.sweeps import sweep_passive
+from lvctrl.studies._runs import Execution
+from lvctrl.studies._sweeps import sweep_passive
 
 
 def main():

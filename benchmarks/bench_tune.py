@@ -9,7 +9,7 @@ default budget of 400 candidates (3200 flights of 0-90 s each), ``--workers`` pr
 
 The tune as a user runs it: the default ``SearchOptions`` (trials that certainly lose to the
 member they compete with abandoned, a seed held up by its limit stopping the candidate; the
-same search either way, ``lvctrl.studies.search``).  The peer, measured in the same run in
+same search either way, ``lvctrl.studies._search``).  The peer, measured in the same run in
 this process: separate ``lvctrl.verify(design, seeds=range(8))`` calls (lateral on, as by
 default; the session's caches warm, as in a notebook) of the first ``--peer`` candidates of
 each tune's own history, one after another; and, for scale, the same candidates by
@@ -33,14 +33,14 @@ from pathlib import Path
 
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from lvctrl.design.controllers import load_design
-from lvctrl.sim.kernels import BACKEND
-from lvctrl.sim.verify import verify
-from lvctrl.studies.refine import RefineOptions
-from lvctrl.studies.runs import Execution
-from lvctrl.studies.search import SearchOptions
-from lvctrl.studies.space import apply_values
-from lvctrl.studies.tune import Grader, tune
+from lvctrl.design._controllers import load_design
+from lvctrl.sim._engine.kernels import BACKEND
+from lvctrl.sim._verification.verify import verify
+from lvctrl.studies._refine import RefineOptions
+from lvctrl.studies._runs import Execution
+from lvctrl.studies._search import SearchOptions
+from lvctrl.studies._space import apply_values
+from lvctrl.studies._tune import Grader, tune
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = ROOT / "designs" / "pid_32hz.toml"

@@ -3,7 +3,7 @@
 Peers, measured in the same run on the same noise (seed 0):
   (a) scipy.integrate.solve_ivp RK45 at the thesis's ode45 tolerances (rtol 1e-3, atol 1e-6),
   (b) solve_ivp DOP853 at rtol 1e-10 (the tight reference),
-both through lvctrl.sim.reference (one solve_ivp per 1/400 s hold, the held noise being a step
+both through lvctrl.sim._verification.reference (one solve_ivp per 1/400 s hold, the held noise being a step
 at every sample; coefficients interpolated within each hold). lvctrl's in-process timings
 are the best of three warm calls (the first call made); each peer runs once.  It also
 times the command a user types, `lvctrl verify designs/pid_32hz.toml` (lateral on, as by
@@ -29,15 +29,15 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
-from lvctrl.flight.ascent import fly
-from lvctrl.sim.edges import clear_edge_cache
-from lvctrl.sim.flying import simulate_design
-from lvctrl.sim.kernels import BACKEND
-from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
-from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.samples import flight_samples
-from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import verify
+from lvctrl.flight._ascent import fly
+from lvctrl.sim._engine.edges import clear_edge_cache
+from lvctrl.sim._engine.kernels import BACKEND
+from lvctrl.sim._engine.samples import flight_samples
+from lvctrl.sim._engine.samples import noise_draws as _draws
+from lvctrl.sim._metrics.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.sim._verification.flying import simulate_design
+from lvctrl.sim._verification.reference import reference_simulation
+from lvctrl.sim._verification.verify import verify
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.design.controllers import build_controller, closed_loop, design_plant
-from lvctrl.design.files import design_to_toml, parse_design
-from lvctrl.design.registry import StateSpaceSpec
-from lvctrl.sim.options import Controllers, EngineOptions
+from lvctrl.design._controllers import build_controller, closed_loop, design_plant
+from lvctrl.design._files import design_to_toml, parse_design
+from lvctrl.design._registry import StateSpaceSpec
+from lvctrl.sim._engine.options import Controllers, EngineOptions
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
@@ -110,8 +110,8 @@ def test_robustness_takes_a_python_control_controller():
     # K = -that) gives the design's own rows; the opposite sign destabilises it
     import numpy as np
 
-    from lvctrl.design import analysis
-    from lvctrl.design.controllers import build_controller, load_design
+    from lvctrl.design import _analysis as analysis
+    from lvctrl.design._controllers import build_controller, load_design
 
     d = load_design(str(DESIGNS / "pid_32hz.toml"))
     times = [0.0, 27.0, 80.0]
@@ -133,7 +133,7 @@ def test_robustness_takes_a_python_control_controller():
 def _discrete_pid(dt, method="tustin"):
     import control
 
-    from lvctrl.design.controllers import build_controller, load_design
+    from lvctrl.design._controllers import build_controller, load_design
 
     k = build_controller(load_design(str(DESIGNS / "pid_32hz.toml")))  # lvctrl's u = +K y
     kd = control.c2d(k, dt, method=method)
@@ -143,8 +143,8 @@ def _discrete_pid(dt, method="tustin"):
 def _unlimited(name="pid_32hz"):
     import dataclasses
 
-    from lvctrl.design.controllers import load_design
-    from lvctrl.design.files import ActuatorSpec
+    from lvctrl.design._controllers import load_design
+    from lvctrl.design._files import ActuatorSpec
 
     return dataclasses.replace(load_design(str(DESIGNS / f"{name}.toml")), actuator=ActuatorSpec(), name=f"{name}_free")
 
@@ -159,12 +159,12 @@ def _hold_map_against_python_control(k: int, delay: bool):
     import numpy as np
 
     import lvctrl
-    from lvctrl.design.controllers import design_plant
-    from lvctrl.design.registry import StateSpaceSpec
-    from lvctrl.model.massprops import component_masses
-    from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.loop import OPEN_LOOP, Coefficients
-    from lvctrl.sim.sampled import SampledModel
+    from lvctrl.design._controllers import design_plant
+    from lvctrl.design._registry import StateSpaceSpec
+    from lvctrl.model._massprops import component_masses
+    from lvctrl.sim._engine.loop import OPEN_LOOP, Coefficients
+    from lvctrl.sim._engine.sampled import SampledModel
+    from lvctrl.sim._loops.axial import AxialModel
 
     veh = lvctrl.load_vehicle()
     design = _unlimited()
@@ -238,8 +238,8 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
     import dataclasses
 
     import lvctrl
-    from lvctrl.cli import main
-    from lvctrl.design.registry import StateSpaceSpec
+    from lvctrl._cli import main
+    from lvctrl.design._registry import StateSpaceSpec
 
     save_design = lvctrl.save_design
 
@@ -279,7 +279,7 @@ def test_digital_lateral_controller_flies():
     import control
 
     import lvctrl
-    from lvctrl.design.controllers import build_controller, load_design
+    from lvctrl.design._controllers import build_controller, load_design
 
     d = load_design(str(DESIGNS / "pid_32hz_rocking.toml"))
     kl = build_controller(d, axis="lateral")
@@ -305,8 +305,8 @@ def test_frozen_tools_take_a_python_control_controller_designed_for_negative_fee
     import control
     import numpy as np
 
-    from lvctrl.design import analysis
-    from lvctrl.design.controllers import closed_loop, design_plant, load_design, loop_transfer
+    from lvctrl.design import _analysis as analysis
+    from lvctrl.design._controllers import closed_loop, design_plant, load_design, loop_transfer
 
     d = load_design(str(DESIGNS / "pid_32hz.toml"))
     # a lead-lag compensator, negative-feedback convention, on the CM-relative accelerometer
@@ -344,7 +344,7 @@ def _as_nlsys(kd, clip=None):
 
 def test_a_nonlinear_law_that_is_linear_flies_as_the_digital_controller():
     # the engine's per-hold law (simulate_law) against the digital controller's hold map
-    # (lvctrl.sim.sampled): pid_32hz discretised at 400 Hz, flown as a StateSpace and as
+    # (lvctrl.sim._engine.sampled): pid_32hz discretised at 400 Hz, flown as a StateSpace and as
     # the same equations in an nlsys; its sensor (the payload acceleration) feels the force
     # directly, so the law's scalar loop is solved (secant) where the hold map solves it
     # in closed form.  The records (mid-hold samples) agree to 1e-9
@@ -369,11 +369,11 @@ def test_a_nonlinear_law_that_is_linear_flies_as_the_digital_controller():
 def test_a_saturating_law_flies_as_the_force_limit():
     # a genuinely nonlinear law: the digital PID's force clipped at 800 N inside the law,
     # against the same digital PID with the design's sampled limiter at 800 N (the engine's
-    # saturated holds, lvctrl.sim.sampled): the same force in every hold, and the law's
+    # saturated holds, lvctrl.sim._engine.sampled): the same force in every hold, and the law's
     # sensors see the clipped force as the limiter's do
     import dataclasses
 
-    from lvctrl.design.files import ActuatorSpec
+    from lvctrl.design._files import ActuatorSpec
 
     kd = _discrete_pid(1 / 400)
     design = _unlimited()
@@ -413,12 +413,12 @@ def test_a_digital_period_of_several_holds_holds_its_force_and_approaches_the_co
     # hold-map path (SampledModel) to 1e-9; at dt = 2 and 4 holds (200 and 100 Hz) the force
     # is held over each period (the records of one period equal) and the payload RMS moves
     # away from the continuous controller's, further at 100 Hz than at 200 Hz
-    from lvctrl.design.registry import StateSpaceSpec
-    from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import simulate_law
-    from lvctrl.sim.loop import OPEN_LOOP
-    from lvctrl.sim.sampled import PeriodLaw
-    from lvctrl.sim.samples import noise_draws, span_flight
+    from lvctrl.design._registry import StateSpaceSpec
+    from lvctrl.sim._engine.engine import simulate_law
+    from lvctrl.sim._engine.loop import OPEN_LOOP
+    from lvctrl.sim._engine.sampled import PeriodLaw
+    from lvctrl.sim._engine.samples import noise_draws, span_flight
+    from lvctrl.sim._loops.axial import AxialModel
 
     design = _unlimited()
     veh = lvctrl.load_vehicle()

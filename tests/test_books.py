@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.cli import main
-from lvctrl.design.controllers import shipped_design
-from lvctrl.design.frozen import static_force
+from lvctrl._cli import main
+from lvctrl.design._controllers import shipped_design
+from lvctrl.design._frozen import static_force
 
 
 def test_a_ppf_on_position_books_its_static_push_apart_from_its_vibration(tmp_path, capsys):
@@ -64,7 +64,7 @@ def test_compare_and_the_tuner_take_the_static_and_the_vibration_force_apart(tmp
                  "--quiet"]) == 0
     head = [line for line in capsys.readouterr().out.splitlines() if line.startswith("design")][0]
     assert "static N" in head and "vib N" in head and "total N" in head
-    from lvctrl.commands import TUNE_LIMITS
+    from lvctrl._commands import TUNE_LIMITS
 
     assert TUNE_LIMITS["max_force_rms_n"][0] == "actuator_rms_n"
     assert TUNE_LIMITS["max_force_vibration_rms_n"][0] == "actuator_vibration_rms_n"
@@ -76,7 +76,7 @@ def test_the_random_spec_holds_every_mode_and_ranks_the_hard_mount_above_the_iso
     # MPE's bands reach it, so the hard mount's MPE is above the isolated payload's, as on the
     # flight (its continuous RMS P95/50 ~1.0 g against ~0.4 g), and on each the MPE over every
     # band is the flights' continuous RMS (P95/50) within 5 %: the bands hold the whole spectrum
-    from lvctrl.studies.specs import specs
+    from lvctrl.studies._specs import specs
 
     got = {}
     for name in ("baseline", "pid_32hz"):

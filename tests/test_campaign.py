@@ -7,8 +7,8 @@ import pytest
 
 import lvctrl
 import lvctrl.errors
-from lvctrl.cli import main
-from lvctrl.studies.runs import Execution
+from lvctrl._cli import main
+from lvctrl.studies._runs import Execution
 
 #: the flights in this process (the tests' numbers do not depend on where they run)
 SERIAL = Execution(workers=1)
@@ -65,7 +65,7 @@ def test_export_writes_the_lateral_controller_beside_the_axial_one(tmp_path):
     import control
     import numpy as np
 
-    from lvctrl.design.export import discrete_controller, export_c
+    from lvctrl.design._export import discrete_controller, export_c
 
     cc = shutil.which("cc") or shutil.which("gcc")
     if cc is None:
@@ -130,7 +130,7 @@ def test_search_options_name_a_bad_flag():
 
 
 def test_one_vehicle_given_alone_is_a_list_of_one_not_its_letters():
-    from lvctrl.studies.tune import _vehicle_cases  # noqa: PLC2701 - the argument's reading, directly
+    from lvctrl.studies._tune import _vehicle_cases  # noqa: PLC2701 - the argument's reading, directly
 
     cases = _vehicle_cases("thesis")
     assert len(cases) == 1 and cases[0].vehicle.name == lvctrl.load_vehicle().name
@@ -170,7 +170,7 @@ def _cli(*args, **kw):
     import subprocess
     import sys
 
-    return subprocess.run([sys.executable, "-c", "import sys; from lvctrl.cli import run; sys.exit(run())", *args],
+    return subprocess.run([sys.executable, "-c", "import sys; from lvctrl._cli import run; sys.exit(run())", *args],
                           capture_output=True, text=True, **kw)
 
 
@@ -179,7 +179,7 @@ def test_a_closed_standard_output_is_one_line_and_the_files_are_written(tmp_path
     import sys
 
     csv_path = tmp_path / "m.csv"
-    proc = subprocess.run(f"{sys.executable} -c 'import sys; from lvctrl.cli import run; sys.argv[0] = \"lvctrl\"; "
+    proc = subprocess.run(f"{sys.executable} -c 'import sys; from lvctrl._cli import run; sys.argv[0] = \"lvctrl\"; "
                           f"sys.exit(run())' modes --step 30 --csv {csv_path} >&-", shell=True, capture_output=False,
                           stderr=subprocess.PIPE, text=True)
     assert proc.returncode == 0, proc.stderr
@@ -198,7 +198,7 @@ def test_ctrl_c_twice_at_any_moment_is_one_line_and_130():
     import time
 
     for delay in (0.25, 0.4, 0.6, 0.9, 1.3, 2.0):
-        proc = subprocess.Popen([sys.executable, "-c", "import sys; from lvctrl.cli import run; sys.exit(run())",
+        proc = subprocess.Popen([sys.executable, "-c", "import sys; from lvctrl._cli import run; sys.exit(run())",
                                  "compare", "designs/pid_32hz_rocking.toml", "--seeds", "60", "--workers", "2",
                                  "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 start_new_session=True)
@@ -318,7 +318,7 @@ def test_workers_beyond_the_cores_are_capped_with_a_warning():
     import os
     import warnings
 
-    from lvctrl.studies.runs import usable_workers
+    from lvctrl.studies._runs import usable_workers
 
     cores = os.cpu_count() or 1
     with warnings.catch_warnings(record=True) as seen:
@@ -334,7 +334,7 @@ def test_a_stable_isolator_rocked_past_its_model_by_a_gust_is_not_called_unstabl
 
     v = lvctrl.load_vehicle()
     huge = dataclasses.replace(v, lateral=dataclasses.replace(v.lateral, gust_force_n=5e8))  # 25 000 times the gust
-    r = lvctrl.verify(lvctrl.design.files.passive_design(10.0, 0.2), vehicle=huge, span_s=(50.0, 53.0))
+    r = lvctrl.verify(lvctrl.design._files.passive_design(10.0, 0.2), vehicle=huge, span_s=(50.0, 53.0))
     line = next(x for x in r.report().splitlines() if x.startswith("lateral DIVERGED"))
     assert "a rotation (rad) passed 1" in line and "did not grow from instability" in line
     assert "is unstable" not in line

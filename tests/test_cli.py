@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.cli import main
+from lvctrl._cli import main
 
 
 def test_modes_table(capsys):
@@ -150,7 +150,7 @@ def test_masses_lateral_prints_inertias_about_the_cm(capsys):
     rows = [line.split() for line in capsys.readouterr().out.splitlines()
             if line.strip()[:1].isdigit()]
     assert [float(r[0]) for r in rows] == [0.0, 50.0, 100.0]
-    from lvctrl.model.inertia import lateral_properties
+    from lvctrl.model._inertia import lateral_properties
 
     for r in rows:
         lp = lateral_properties(float(r[0]))
@@ -164,9 +164,9 @@ def test_masses_lateral_prints_inertias_about_the_cm(capsys):
 def test_verify_exits_3_when_the_lateral_loop_diverges(tmp_path, monkeypatch, capsys):
     # a lateral PPF with a normalised gain of 3 is statically unstable; load_design refuses
     # it, so its design-instant check is switched off here to fly it anyway
-    import lvctrl.design.controllers
+    import lvctrl.design._controllers
 
-    monkeypatch.setattr(lvctrl.design.controllers, "check_design", lambda design, vehicle=None: design)
+    monkeypatch.setattr(lvctrl.design._controllers, "check_design", lambda design, vehicle=None: design)
     root = __import__("pathlib").Path(__file__).resolve().parents[1]
     text = (root / "designs" / "passive_30hz.toml").read_text() + (
         '\n[lateral]\nsensor = "rocking"\n\n[lateral.controller]\ntype = "ppf"\n\n'

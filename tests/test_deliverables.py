@@ -20,9 +20,9 @@ import pytest
 import scipy.linalg
 
 import lvctrl
-from lvctrl.cli import main
-from lvctrl.external import pyyeti  # pyyeti's modules, numpy's print options kept
-from lvctrl.model.vehicle import vehicle_from_dict
+from lvctrl._cli import main
+from lvctrl._external import pyyeti  # pyyeti's modules, numpy's print options kept
+from lvctrl.model._vehicle import vehicle_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
@@ -146,7 +146,7 @@ def test_a_damaged_op4_file_is_named(tmp_path, capsys):
 
 
 def test_payload_checks_are_the_interiors_modes_and_effective_masses():
-    from lvctrl.model.payload import payload_checks, payload_from_matrices
+    from lvctrl.model._payload import payload_checks, payload_from_matrices
 
     # independent: the interior's modes by scipy with the interface held, and the effective
     # mass L_j^2 of each with L = phi^T M_yx r
@@ -175,7 +175,7 @@ def test_payload_checks_are_the_interiors_modes_and_effective_masses():
 
 # -- the controller as flight code --------------------------------------------------------------------
 def _compiled(design, tmp_path, **kw):
-    from lvctrl.design.export import export_c
+    from lvctrl.design._export import export_c
 
     if CC is None:
         pytest.skip("no C compiler")
@@ -207,10 +207,10 @@ def _drive(so, name, state_type, u, t):
 def test_exported_c_is_python_controls_discrete_controller(name, tmp_path):
     import control
 
-    from lvctrl.design.export import discrete_controller
+    from lvctrl.design._export import discrete_controller
 
     design = lvctrl.load_design(DESIGNS / f"{name}.toml")
-    free = dataclasses.replace(design, actuator=lvctrl.design.files.ActuatorSpec())  # no limit: linear
+    free = dataclasses.replace(design, actuator=lvctrl.design._files.ActuatorSpec())  # no limit: linear
     so, cname, st, _ = _compiled(free, tmp_path)
     kd = discrete_controller(free)
     rng = np.random.default_rng(7)
@@ -231,10 +231,10 @@ def test_exported_c_limits_the_force_and_resets(tmp_path):
 
 
 def test_an_exported_schedule_interpolates_its_points_in_flight_time(tmp_path):
-    from lvctrl.design.export import discrete_controller
+    from lvctrl.design._export import discrete_controller
 
     design = lvctrl.load_design(DESIGNS / "lqg_32hz_scheduled.toml")
-    so, cname, st, _ = _compiled(dataclasses.replace(design, actuator=lvctrl.design.files.ActuatorSpec()), tmp_path)
+    so, cname, st, _ = _compiled(dataclasses.replace(design, actuator=lvctrl.design._files.ActuatorSpec()), tmp_path)
     pts = [p.t_s for p in design.schedule]
     ks = [discrete_controller(design, t_s=t) for t in pts]
     rng = np.random.default_rng(3)
@@ -259,7 +259,7 @@ def test_the_compiled_controller_flies_as_the_digital_design(tmp_path):
     # lvctrl's hold maps as a digital statespace design: every RMS to 1e-9 relative
     import control
 
-    from lvctrl.design.export import discrete_controller
+    from lvctrl.design._export import discrete_controller
 
     design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
     so, cname, st, _ = _compiled(design, tmp_path)
@@ -280,7 +280,7 @@ def test_the_compiled_controller_flies_as_the_digital_design(tmp_path):
     law = control.nlsys(upd, out, dt=kd.dt, inputs=list(kd.input_labels), outputs=["actuator_n"], states=n)
     span = (24.0, 28.0)
     flown = lvctrl.verify(design, lateral=False, span_s=span, controller=law, feedback="positive")
-    spec = lvctrl.design.registry.StateSpaceSpec.from_lti(kd, "positive")
+    spec = lvctrl.design._registry.StateSpaceSpec.from_lti(kd, "positive")
     digital = dataclasses.replace(design, name="pid_32hz_d400", controller_type="statespace", controller=spec)
     ref = lvctrl.verify(digital, lateral=False, span_s=span)
     for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n", "peak_stroke_m"):
@@ -298,7 +298,7 @@ def test_export_command_writes_the_module_and_refuses_a_passive_design(tmp_path,
 
 # -- test specifications --------------------------------------------------------------------------------
 def test_the_workmanship_minimum_is_the_standards_68_grms():
-    from lvctrl.studies.levels import WORKMANSHIP
+    from lvctrl.studies._levels import WORKMANSHIP
 
     # NASA-STD-7001A: 0.01 g^2/Hz at 20 Hz, +3 dB/oct to 0.04 at 80 Hz, flat to 500 Hz, -3 dB/oct to
     # 0.01 at 2000 Hz. Closed form of the area: 0.01/20 (80^2 - 20^2)/2 + 0.04 (500 - 80) + 20 ln 4
@@ -309,7 +309,7 @@ def test_the_workmanship_minimum_is_the_standards_68_grms():
 
 
 def test_an_envelope_never_lies_below_its_spectrum_and_touches_it_at_its_breakpoints():
-    from lvctrl.studies.levels import envelope
+    from lvctrl.studies._levels import envelope
 
     rng = np.random.default_rng(11)
     bands = 1000.0 * 2.0 ** (np.arange(-20, 1) / 3.0)
@@ -324,7 +324,7 @@ def test_an_envelope_never_lies_below_its_spectrum_and_touches_it_at_its_breakpo
 
 
 def test_acceptance_covers_envelope_and_workmanship_and_qualification_is_3_db_above():
-    from lvctrl.studies.levels import WORKMANSHIP, random_spec
+    from lvctrl.studies._levels import WORKMANSHIP, random_spec
 
     rng = np.random.default_rng(5)
     bands = 2.0 ** (np.arange(13, 22) / 3.0) * 2.0  # 1/3-octave centres from ~40 to ~250 Hz
@@ -343,8 +343,8 @@ def test_acceptance_covers_envelope_and_workmanship_and_qualification_is_3_db_ab
 
 def test_the_sine_equivalent_is_pyyetis_eqsine():
     ysrs = pyyeti("srs")
-    from lvctrl.sim.metrics import srs
-    from lvctrl.studies.levels import shock_spec
+    from lvctrl.sim._metrics.metrics import srs
+    from lvctrl.studies._levels import shock_spec
 
     rng = np.random.default_rng(2)
     fs, q = 6400.0, 10.0
@@ -361,12 +361,12 @@ def test_the_sine_equivalent_is_pyyetis_eqsine():
 
 def test_the_force_limit_is_pyyetis_semi_empirical_limit():
     frclim = pyyeti("frclim")
-    from lvctrl.model.payload import payload_checks
-    from lvctrl.studies.levels import LogLogSpec
-    from lvctrl.studies.specs import force_limit
+    from lvctrl.model._payload import payload_checks
+    from lvctrl.studies._levels import LogLogSpec
+    from lvctrl.studies._specs import force_limit
 
     with np.load(DATA / "ndof_payload.npz") as z:
-        from lvctrl.model.payload import payload_from_matrices
+        from lvctrl.model._payload import payload_from_matrices
 
         model = payload_checks(payload_from_matrices(z["mass"], z["stiffness"], form="craig-bampton",
                                                      damping_ratio=z["damping_ratio"]))
@@ -387,8 +387,8 @@ def test_the_force_limit_is_pyyetis_semi_empirical_limit():
 @pytest.mark.slow
 def test_specs_of_a_design_and_the_hard_mount(tmp_path, capsys):
     from lvctrl.plotting import spec_figures
-    from lvctrl.studies.levels import WORKMANSHIP
-    from lvctrl.studies.specs import specs, write_specs
+    from lvctrl.studies._levels import WORKMANSHIP
+    from lvctrl.studies._specs import specs, write_specs
 
     s = specs(DESIGNS / "pid_32hz.toml", n_seeds=4)
     for r in (s.random, s.baseline_random):
@@ -414,9 +414,9 @@ def test_specs_of_a_design_and_the_hard_mount(tmp_path, capsys):
 
 
 def test_the_mpe_tolerance_factor_is_pyyetis_ksingle():
-    # lvctrl's P95/50 factor (the noncentral t, lvctrl.studies.mpe) against pyyeti.stats.ksingle
+    # lvctrl's P95/50 factor (the noncentral t, lvctrl.studies._mpe) against pyyeti.stats.ksingle
     stats = pyyeti("stats")
-    from lvctrl.studies.mpe import tolerance_factor
+    from lvctrl.studies._mpe import tolerance_factor
 
     for n in (2, 3, 4, 10, 20, 100):
         for p, c in ((0.95, 0.5), (0.95, 0.9), (0.977, 0.5)):

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.design import analysis
-from lvctrl.interactive import Designer, design_parameters, with_loop_gain
+from lvctrl._interactive import Designer, design_parameters, with_loop_gain
+from lvctrl.design import _analysis as analysis
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"

@@ -11,8 +11,8 @@ import pytest
 
 import lvctrl
 import lvctrl.errors
-from lvctrl.design import analysis
-from lvctrl.design.controllers import (
+from lvctrl.design import _analysis as analysis
+from lvctrl.design._controllers import (
     build_controller,
     closed_loop,
     design_from_dict,
@@ -24,9 +24,9 @@ from lvctrl.design.controllers import (
     ppf_controller,
     ppf_normalised_gain,
 )
-from lvctrl.design.files import PIDSpec, PPFFilter, PPFSpec, design_to_toml
-from lvctrl.design.frozen import listing_closed_loop
-from lvctrl.model.listings import sscont3ppf
+from lvctrl.design._files import PIDSpec, PPFFilter, PPFSpec, design_to_toml
+from lvctrl.design._frozen import listing_closed_loop
+from lvctrl.model._listings import sscont3ppf
 
 DESIGNS = sorted(glob.glob(str(Path(__file__).resolve().parents[1] / "designs" / "*.toml")))
 SHIPPED = {"baseline", "passive_30hz", "ppf_thesis_32hz", "pid_32hz", "lqg_32hz", "pid_32hz_rocking"}
@@ -44,7 +44,7 @@ def test_packaged_copies_are_the_design_files(path):
 
     packaged = resources.files("lvctrl") / "data" / "designs" / Path(path).name
     assert packaged.read_text() == Path(path).read_text()
-    from lvctrl.design.controllers import shipped_design
+    from lvctrl.design._controllers import shipped_design
 
     assert shipped_design(Path(path).stem).controller == load_design(path).controller
 
@@ -182,7 +182,7 @@ def test_place_ppf_on_named_modes():
 def test_margins_match_a_dense_frequency_sweep():
     d = load_design([p for p in DESIGNS if p.endswith("lqg_32hz.toml")][0])
     m = analysis.stability_margins(d)
-    from lvctrl.design.controllers import loop_transfer
+    from lvctrl.design._controllers import loop_transfer
 
     loop = loop_transfer(d)
     w = 2 * np.pi * np.geomspace(0.05, 400, 200001)
@@ -255,7 +255,7 @@ PASSIVE = {**BASE, "sensor": {"kind": "payload_accel"}, "controller": {"type": "
 
 
 def test_lateral_table_round_trips_and_damps_the_rocking_mode():
-    from lvctrl.design.analysis import lateral_report
+    from lvctrl.design._analysis import lateral_report
 
     d = design_from_dict({**PASSIVE, "lateral": LATERAL_PID})
     again = design_from_dict(__import__("tomllib").loads(design_to_toml(d)), "x")
@@ -263,7 +263,7 @@ def test_lateral_table_round_trips_and_damps_the_rocking_mode():
     rep = lateral_report(d)
     # rate feedback through the couple 2 r u adds the rotational damper c = 2 r kp:
     # zeta = c / (2 sqrt(K_rot J)) with J = K_rot / omega^2 -> c omega / (2 K_rot)
-    from lvctrl.model.lateral import lateral_chain
+    from lvctrl.model._lateral import lateral_chain
 
     chain = lateral_chain(27.0, isolator_hz=32.0, damping_ratio=0.01)
     k_rot = chain.stiffness_n_m[2]
@@ -275,7 +275,7 @@ def test_lateral_table_round_trips_and_damps_the_rocking_mode():
 
 
 def test_lateral_lqg_and_ppf_build_and_stabilise():
-    from lvctrl.design.controllers import build_controller, closed_loop
+    from lvctrl.design._controllers import build_controller, closed_loop
 
     lqg = design_from_dict({**PASSIVE, "lateral": {
         "sensor": "rocking", "controller": {
@@ -313,7 +313,7 @@ def test_bad_lateral_tables_name_the_key(lateral, key, allowed):
 
 
 def test_lateral_lqr_is_control_lqr_on_the_lateral_plant():
-    from lvctrl.design.controllers import build_controller, closed_loop, design_plant
+    from lvctrl.design._controllers import build_controller, closed_loop, design_plant
 
     weights = {"w_payload_accel": 1.0, "w_sub_accel": 0.0, "w_stroke": 1e6, "w_force": 1e-7}
     d = design_from_dict({**PASSIVE, "lateral": {"sensor": "state",

@@ -32,7 +32,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.cli import main
+from lvctrl._cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", ROOT / "docs" / "index.md", ROOT / "docs" / "lateral.md",
@@ -168,7 +168,7 @@ def test_computed_blocks_are_what_the_code_gives(case):
     if kind == "table":
         text = TABLES[arg]()
     else:
-        from lvctrl.studies.ndof import ndof_study, render_ndof
+        from lvctrl.studies._ndof import ndof_study, render_ndof
 
         text = eval(arg, {"lvctrl": lvctrl, "ndof_study": ndof_study, "render_ndof": render_ndof})
     got = {row.rstrip() for row in text.splitlines()}
@@ -253,5 +253,5 @@ def test_the_api_documents_the_face_and_the_implementation_reference_the_rest():
         assert "automodule:: lvctrl." + wing + "." not in page  # its modules are internals
     text = "".join(p.read_text() for p in (ROOT / "docs").rglob("*.rst"))
     documented = set(re.findall(r"automodule:: (\S+)", text))
-    modules = {m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl.")} - {"lvctrl.sim._holds"}
+    modules = {m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl.")} - {"lvctrl.sim._engine._holds"}
     assert len(modules) > 70 and not modules - documented, sorted(modules - documented)

@@ -19,8 +19,8 @@ MODULES = sorted(m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl.
 
 def test_every_wing_is_walked():
     # the walk finds the package's modules (not an empty list that would pass vacuously)
-    assert {"lvctrl.validation", "lvctrl.model.plant", "lvctrl.sim.engine",
-            "lvctrl.studies.sweeps", "lvctrl.cli"} <= set(MODULES)
+    assert {"lvctrl._validation", "lvctrl.model._plant", "lvctrl.sim._engine.engine",
+            "lvctrl.studies._sweeps", "lvctrl._cli"} <= set(MODULES)
     finder = doctest.DocTestFinder()
     examples = sum(len(t.examples) for name in MODULES
                    for t in finder.find(importlib.import_module(name)))
@@ -34,7 +34,7 @@ def test_docstring_examples(name):
                              verbose=False, report=True)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
     # issue 23: every Python module shows how it is used (none passes vacuously; the compiled
-    # recursion, lvctrl.sim._holds, is shown through lvctrl.sim.kernels)
+    # recursion, lvctrl.sim._engine._holds, is shown through lvctrl.sim._engine.kernels)
     if str(getattr(module, "__file__", "")).endswith(".py"):
         assert result.attempted > 0, f"{name} has no docstring example"
 

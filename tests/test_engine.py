@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.sim.axial import AxialModel
-from lvctrl.sim.engine import Stepper, simulate, simulate_many
-from lvctrl.sim.hold import zoh
-from lvctrl.sim.loop import LoopMatrices
-from lvctrl.sim.options import EngineOptions
-from lvctrl.sim.samples import noise_draws, span_flight
+from lvctrl.sim._engine.engine import Stepper, simulate, simulate_many
+from lvctrl.sim._engine.hold import zoh
+from lvctrl.sim._engine.loop import LoopMatrices
+from lvctrl.sim._engine.options import EngineOptions
+from lvctrl.sim._engine.samples import noise_draws, span_flight
+from lvctrl.sim._loops.axial import AxialModel
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
@@ -83,7 +83,7 @@ def test_loop_matrices_are_typed_and_their_hold_is_exact():
 
 
 def test_no_module_over_about_600_lines_and_no_function_over_80():
-    # the house (issue 23): sim/engine.py was 1437 lines of six concerns and cli.py 943; every
+    # the house (issue 23): sim/_engine/engine.py was 1437 lines of six concerns and cli.py 943; every
     # module stays readable in one sitting (at most 610 lines) and every function's code (its
     # docstring aside: the numpydoc Parameters are wanted) at most 80 lines
     import ast
@@ -140,7 +140,7 @@ def test_a_run_abandoned_by_its_caller_is_the_full_runs_prefix():
     np.testing.assert_allclose(shown[-1]["a_payload_m_s2"], seen, rtol=1e-12)
     assert float(shown[-1]["a_payload_m_s2"].sum()) > half >= float(shown[-2]["a_payload_m_s2"].sum())
     # the payload RMS metric's floor: its value from the whole run's sums, less from a part
-    from lvctrl.sim.metrics import RUN_METRICS
+    from lvctrl.sim._metrics.metrics import RUN_METRICS
 
     g0 = lvctrl.load_vehicle().earth.g0_m_s2
     payload = next(m for m in RUN_METRICS if m.name == "payload_rms_g")
@@ -156,7 +156,7 @@ def test_an_edges_and_its_transitions_are_freed_without_the_cycle_collector():
     import weakref
 
     import lvctrl
-    from lvctrl.sim import edges
+    from lvctrl.sim._engine import edges
 
     lvctrl.clear_caches()
     gc.collect()

@@ -6,8 +6,8 @@ import scipy.signal
 from scipy.integrate import solve_ivp
 
 import lvctrl
-from lvctrl.flight.ascent import fly
-from lvctrl.flight.environment import (
+from lvctrl.flight._ascent import fly
+from lvctrl.flight._environment import (
     couple,
     environment,
     fly_with_vibes,

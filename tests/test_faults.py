@@ -1,6 +1,6 @@
 """Nothing lost, nothing misreported: bad input, file-system faults, signals and pipes.
 
-Each case runs the command as a user would (in-process through ``lvctrl.cli.main``, or
+Each case runs the command as a user would (in-process through ``lvctrl._cli.main``, or
 as a child process where a signal or a pipe is involved) and checks the exit status,
 that the error is one line naming the culprit (no traceback), and that an existing
 output file is intact or the new one complete.
@@ -22,15 +22,15 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.cli import build_parser, main
-from lvctrl.outputs import atomic_open
-from lvctrl.sim.options import EngineOptions
-from lvctrl.studies.runs import Execution
+from lvctrl._cli import build_parser, main
+from lvctrl._outputs import atomic_open
+from lvctrl.sim._engine.options import EngineOptions
+from lvctrl.studies._runs import Execution
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
 THESIS = ROOT / "src" / "lvctrl" / "data" / "thesis.toml"
-LVCTRL = [sys.executable, "-c", "import sys; from lvctrl.cli import run; sys.exit(run())"]
+LVCTRL = [sys.executable, "-c", "import sys; from lvctrl._cli import run; sys.exit(run())"]
 
 
 def _one_line_error(err: str, *needles: str) -> None:
@@ -305,7 +305,7 @@ def test_extreme_numbers_in_files_name_file_and_key(tmp_path, capsys):
 
 
 def test_workers_are_capped_at_the_runs_and_cores(capsys):
-    from lvctrl.studies.runs import Run, execute
+    from lvctrl.studies._runs import Run, execute
 
     design = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
     with pytest.warns(UserWarning, match="workers: 1000 capped at"):
@@ -315,8 +315,8 @@ def test_workers_are_capped_at_the_runs_and_cores(capsys):
 
 # -- silent acceptances ------------------------------------------------------------------
 def test_engine_options_and_noise_are_checked():
-    from lvctrl.flight.ascent import fly
-    from lvctrl.sim.flying import simulate_design
+    from lvctrl.flight._ascent import fly
+    from lvctrl.sim._verification.flying import simulate_design
 
     d = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
     flight = fly(t_end=21.0)
@@ -522,7 +522,7 @@ def test_a_controller_sampled_far_faster_than_the_holds_is_refused(tmp_path, cap
 
     d = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
     k = control.c2d(lvctrl.design.build_controller(d), 1e-9, "tustin")
-    spec = lvctrl.design.registry.StateSpaceSpec.from_lti(k, "positive")
+    spec = lvctrl.design._registry.StateSpaceSpec.from_lti(k, "positive")
     import dataclasses
 
     path = lvctrl.save_design(dataclasses.replace(d, name="pid_1ghz", controller_type="statespace",
@@ -536,7 +536,7 @@ def test_a_controller_sampled_far_faster_than_the_holds_is_refused(tmp_path, cap
 
 
 def test_a_chain_too_large_for_memory_is_refused_before_the_flight():
-    from lvctrl.model.variants import split_inert
+    from lvctrl.model._variants import split_inert
 
     vehicle = split_inert(n=480)  # 484 masses: 978 loop states with the PID
     design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
@@ -548,9 +548,9 @@ def test_a_chain_too_large_for_memory_is_refused_before_the_flight():
 
 def test_one_progress_line_for_runs_designs_and_tunes(capsys):
     # every long job (the studies' runs, the design command's instants, the tune's candidates)
-    # reports through lvctrl.outputs.Progress: in a log (not a terminal) a line at each tenth of
+    # reports through lvctrl._outputs.Progress: in a log (not a terminal) a line at each tenth of
     # the job and at its end, however the steps come
-    from lvctrl.outputs import Progress
+    from lvctrl._outputs import Progress
 
     line = Progress("runs", 20, "runs")
     for _ in range(20):

@@ -18,10 +18,10 @@ import numpy as np
 import pytest
 
 import lvctrl
-import lvctrl.design.frozen
-from lvctrl.cli import main
-from lvctrl.sim.options import EngineOptions
-from lvctrl.studies.runs import Execution
+import lvctrl.design._frozen
+from lvctrl._cli import main
+from lvctrl.sim._engine.options import EngineOptions
+from lvctrl.studies._runs import Execution
 
 #: the flights in this process (the tests' numbers do not depend on where they run)
 SERIAL = Execution(workers=1)
@@ -85,7 +85,7 @@ def test_a_limited_loop_outrunning_its_limiter_is_diverged_not_saturated(tmp_pat
     # at late instants used to write): through the 6 kN limiter it used to print a payload RMS of
     # millions of g and an actuator RMS of 1e11 N, SATURATED; no limited actuator gives that
     base = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
-    from lvctrl.design.schedule import SchedulePoint
+    from lvctrl.design._schedule import SchedulePoint
 
     hot = dataclasses.replace(base.controller, ki=9.0e15)
     d = dataclasses.replace(base, name="pid_hot", schedule=(SchedulePoint(0.0, base.controller),
@@ -147,7 +147,7 @@ def _statespace_twin(name: str, path: Path, digital_hz: float | None = None) -> 
     k = lvctrl.design.build_controller(d)
     if digital_hz:
         k = control.c2d(k, 1.0 / digital_hz, "tustin")
-    spec = lvctrl.design.registry.StateSpaceSpec.from_lti(k, "positive")
+    spec = lvctrl.design._registry.StateSpaceSpec.from_lti(k, "positive")
     return lvctrl.save_design(dataclasses.replace(d, name=f"{name}_ss", controller_type="statespace",
                                                   controller=spec), path)
 
@@ -193,7 +193,7 @@ def _hinf_controller(output: str):
 def test_an_h_infinity_controllers_margins_are_the_loops(tmp_path, capsys):
     import control
 
-    from lvctrl.design.margins import loop_margins
+    from lvctrl.design._margins import loop_margins
 
     # on payload position: lvctrl's margins (the design's and the loop's) are the definitions',
     # by brute force on 400 000 frequencies
@@ -252,7 +252,7 @@ def test_margins_are_looked_for_where_the_model_holds():
     # far above any frequency the model represents; lvctrl's margins stay in 0.01-1000 Hz
     import control
 
-    from lvctrl.design.margins import loop_margins
+    from lvctrl.design._margins import loop_margins
 
     d, k, gp = _hinf_controller("stroke_m")
     ap = control.tf([1, -2 * np.pi * 2e4], [1, 2 * np.pi * 2e4])
@@ -290,7 +290,7 @@ def test_the_loop_figures_and_robustness_take_statespace_and_digital_designs(tmp
     u, y = p.input_labels.index("actuator_n"), p.output_labels.index("a_payload_m_s2")
     gd = control.c2d(control.ss(p.A, p.B[:, [u]], p.C[[y]], p.D[[y]][:, [u]]), 1 / 400, "zoh")
     poles = control.feedback(gd, -control.ss(k.A, k.B, k.C, k.D, 1 / 400)).poles()
-    ours = lvctrl.design.frozen.closed_loop_poles(d)
+    ours = lvctrl.design._frozen.closed_loop_poles(d)
     got = np.sort_complex(np.exp(ours[np.isfinite(ours)] / 400))
     np.testing.assert_allclose(got, np.sort_complex(poles), rtol=1e-7, atol=1e-9)
     code, out, _ = _run(["compare", tmp_path / "d400.toml", "--seeds", "2", "--span", "20:24", "--quiet",
@@ -379,7 +379,7 @@ def test_the_mpe_reaches_the_hard_mount_mode():
 def test_a_re_tune_that_fails_is_reported_not_written(tmp_path, capsys):
     # the PID re-tuned at 70 s used to come back with ki = 1.2e16 (and a file that would not
     # load); the search is bounded and a result outside the model's band or the budget is refused
-    from lvctrl.design.analysis import TUNE_SPAN, tune_pid
+    from lvctrl.design._analysis import TUNE_SPAN, tune_pid
     from lvctrl.errors import TuneError
 
     d = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
@@ -391,7 +391,7 @@ def test_a_re_tune_that_fails_is_reported_not_written(tmp_path, capsys):
     else:
         for got, start in ((spec.kp, d.controller.kp), (spec.ki, d.controller.ki), (spec.kd, d.controller.kd)):
             assert start / TUNE_SPAN * 0.999 <= got <= start * TUNE_SPAN * 1.001
-        poles = lvctrl.design.frozen.closed_loop_poles(dataclasses.replace(late, controller=spec))
+        poles = lvctrl.design._frozen.closed_loop_poles(dataclasses.replace(late, controller=spec))
         assert np.max(poles.real) < 0 and np.max(np.abs(poles)) <= 2 * np.pi * 1000.0
         assert rms["actuator_n"] <= 1.01 * 2000.0
 
@@ -422,7 +422,7 @@ def test_a_design_cannot_be_built_inconsistent_nor_saved_unloadable(tmp_path):
     with pytest.raises(ValueError, match=r"controller: got 'PIDSpec'; allowed: a PPFSpec"):
         dataclasses.replace(d, controller_type="ppf")
     with pytest.raises(ValueError, match=r"sensor: got 'state'"):
-        dataclasses.replace(d, sensor=lvctrl.design.files.SensorSpec("state"))
+        dataclasses.replace(d, sensor=lvctrl.design._files.SensorSpec("state"))
     # a design whose file would not load (its PPF statically unstable on the plant) is not written
     ppf = lvctrl.load_design(DESIGNS / "ppf_thesis_32hz.toml")
     bad = dataclasses.replace(ppf, controller=dataclasses.replace(ppf.controller, convention="physical", filters=tuple(
@@ -482,8 +482,8 @@ def test_a_pole_at_the_origin_within_rounding_is_not_growth():
     # LAPACK (it was reported UNSTABLE from 17 s to 81 s on x86_64 OpenBLAS, stable elsewhere)
     import control
 
-    from lvctrl.design.files import ActuatorSpec, SensorSpec
-    from lvctrl.design.margins import growth_rates
+    from lvctrl.design._files import ActuatorSpec, SensorSpec
+    from lvctrl.design._margins import growth_rates
 
     s = control.tf("s")
     w = 2 * np.pi * 50.0

@@ -8,8 +8,8 @@ import scipy.linalg
 
 import lvctrl
 import lvctrl.errors
-from lvctrl.model.inertia import lateral_properties
-from lvctrl.model.lateral import (
+from lvctrl.model._inertia import lateral_properties
+from lvctrl.model._lateral import (
     LATERAL_INPUTS,
     LATERAL_OUTPUTS,
     chain_for_properties,
@@ -17,7 +17,7 @@ from lvctrl.model.lateral import (
     lateral_plant_matrices,
     ring_rotational_stiffness,
 )
-from lvctrl.model.modes import MODE_LABELS, chain_modes, label_by_energy, modes
+from lvctrl.model._modes import MODE_LABELS, chain_modes, label_by_energy, modes
 
 VEH = lvctrl.load_vehicle()
 M_P = VEH.payload.component_kg
@@ -104,7 +104,7 @@ def test_rigid_pitch_is_removed_and_the_displacements_are_about_the_cm():
     chain = chain_for_properties(props, isolator_hz=30.0, damping_ratio=0.01, vehicle=VEH)
     # a rigid rotation theta = 1 moves every centre by (z - z_G)
     ones = np.ones(5)
-    for i, c in enumerate(lvctrl.model.massprops.COMPONENTS):
+    for i, c in enumerate(lvctrl.model._massprops.COMPONENTS):
         assert chain.outputs[f"y_{c}_m"] @ ones == pytest.approx(props.cm_m[i] - props.vehicle_cm_m)
     assert np.allclose(chain.stiffness_matrix() @ ones, 0.0)
     # the reduced coordinates carry no angular momentum about the CM
@@ -219,8 +219,8 @@ def test_modes_of_many_instants_are_scipy_eig_at_each(axis):
 
 
 def test_stacked_lateral_plants_equal_the_one_instant_ones():
-    from lvctrl.model.inertia import lateral_properties_many
-    from lvctrl.model.lateral import chain_arrays, lateral_plant_matrices, lateral_plant_matrices_many
+    from lvctrl.model._inertia import lateral_properties_many
+    from lvctrl.model._lateral import chain_arrays, lateral_plant_matrices, lateral_plant_matrices_many
 
     times = np.array([0.0, 12.5, 81.49, 81.5, 150.0, 169.8, 300.0, 650.0])
     for reading in ("ring", "thesis"):

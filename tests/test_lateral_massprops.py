@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.model.inertia import cylinder_inertia, hollow_cylinder_inertia, lateral_properties
+from lvctrl.model._inertia import cylinder_inertia, hollow_cylinder_inertia, lateral_properties
 
 VEH = lvctrl.load_vehicle()
 

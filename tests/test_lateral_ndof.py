@@ -1,4 +1,4 @@
-"""The lateral (rocking) model on N-DoF ``[chain]`` vehicles (:mod:`lvctrl.model.rocking`):
+"""The lateral (rocking) model on N-DoF ``[chain]`` vehicles (:mod:`lvctrl.model._rocking`):
 the thesis written as a five-mass chain against the five-component model, the rocking
 modes against an independent constrained eigen-solution, the shipped example's lateral
 verification, and the lateral keys' errors."""
@@ -13,16 +13,16 @@ import pytest
 import scipy.linalg
 
 import lvctrl
-from lvctrl.cli import main
-from lvctrl.design.controllers import load_design
+from lvctrl._cli import main
+from lvctrl.design._controllers import load_design
 from lvctrl.errors import FileFormatError
-from lvctrl.model.bodies import body_arrays
-from lvctrl.model.inertia import lateral_properties_many
-from lvctrl.model.lateral import LateralChain, lateral_chain
-from lvctrl.model.modes import chain_modes
-from lvctrl.model.variants import split_inert
-from lvctrl.model.vehicle import load_vehicle, vehicle_from_dict
-from lvctrl.studies.runs import Execution
+from lvctrl.model._bodies import body_arrays
+from lvctrl.model._inertia import lateral_properties_many
+from lvctrl.model._lateral import LateralChain, lateral_chain
+from lvctrl.model._modes import chain_modes
+from lvctrl.model._variants import split_inert
+from lvctrl.model._vehicle import load_vehicle, vehicle_from_dict
+from lvctrl.studies._runs import Execution
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 THESIS = tomllib.loads((resources.files("lvctrl") / "data" / "thesis.toml").read_text())
@@ -35,7 +35,7 @@ def _rel(a, b):
 
 @pytest.fixture(scope="module")
 def five():
-    # the thesis's five components as a [chain] (lvctrl.model.variants.split_inert with n = 1):
+    # the thesis's five components as a [chain] (lvctrl.model._variants.split_inert with n = 1):
     # no lateral keys, so every body takes its component's geometry
     return split_inert(n=1)
 
@@ -181,7 +181,7 @@ def test_a_rotation_without_inertia_is_refused_naming_the_mass():
     assert lvctrl.plant_at(10.0, vehicle=veh, axis="lateral").nstates == 8
 
 
-# -- a payload's own planar matrices (lvctrl.model.planar) ---------------------------------
+# -- a payload's own planar matrices (lvctrl.model._planar) ---------------------------------
 HEIGHTS = np.array([0.0, 1.0, 2.0])
 
 
@@ -355,9 +355,9 @@ def test_the_shipped_example_flies_its_planar_payload():
 def test_compare_and_its_lateral_mpe_on_the_example_are_verify_s_flights():
     # compare on the N-DoF example flies the lateral axis as verify does: the same seeds give
     # the same payload-top peaks, and the lateral MPE's RMS limit is the log-normal tolerance
-    # limit (lvctrl.studies.mpe.tolerance_limit) of verify's per-seed lateral RMS
+    # limit (lvctrl.studies._mpe.tolerance_limit) of verify's per-seed lateral RMS
     from lvctrl import compare
-    from lvctrl.studies.mpe import tolerance_limit
+    from lvctrl.studies._mpe import tolerance_limit
 
     veh = load_vehicle("ndof")
     d = load_design(str(DESIGNS / "pid_32hz_rocking.toml"))
@@ -373,7 +373,7 @@ def test_a_physical_payload_names_its_modes_after_the_users_nodes():
     # the axial payload's fixed-interface modes are named after the coordinate holding most of
     # their kinetic energy: the 38 Hz deck mode "deck", the 50 Hz one "sub" (tools/
     # make_example_payload.py's payload); a Craig-Bampton model's stay payload_mode1, ...
-    from lvctrl.model.payload import payload_from_matrices
+    from lvctrl.model._payload import payload_from_matrices
 
     m = np.diag([1500.0, 279.0, 1.0])
     kd, ks = (2 * np.pi * 38.0) ** 2 * 279.0, (2 * np.pi * 50.0) ** 2 * 1.0
@@ -427,7 +427,7 @@ def test_the_lateral_sweep_runs_on_the_example():
     # lvctrl sweep lateral --vehicle ndof: per isolator the lowest rocking mode over the span
     # (modes() at every second of it and its last instant) and the flights' payload-top peaks
     # (verify's, the same seeds)
-    from lvctrl.studies.sweeps import sweep_lateral
+    from lvctrl.studies._sweeps import sweep_lateral
 
     veh = load_vehicle("ndof")
     out = sweep_lateral([12.0, 30.0], n_seeds=1, span_s=(40.0, 45.0), vehicle=veh, execution=Execution(workers=1))

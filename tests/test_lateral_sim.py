@@ -8,16 +8,16 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.cli import main as cli_main
-from lvctrl.design.files import LateralControl, PPFFilter, PPFSpec
-from lvctrl.flight.environment import gust_for
-from lvctrl.model.lateral import lateral_chain
-from lvctrl.model.modes import MODE_LABELS
-from lvctrl.sim.flying import simulate_design
-from lvctrl.sim.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
-from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import verify
+from lvctrl._cli import main as cli_main
+from lvctrl.design._files import LateralControl, PPFFilter, PPFSpec
+from lvctrl.flight._environment import gust_for
+from lvctrl.model._lateral import lateral_chain
+from lvctrl.model._modes import MODE_LABELS
+from lvctrl.sim._engine.samples import noise_draws as _draws
+from lvctrl.sim._loops.lateral import LateralModel, design_gust, isolator_floor, remap_rotations
+from lvctrl.sim._verification.flying import simulate_design
+from lvctrl.sim._verification.reference import reference_simulation
+from lvctrl.sim._verification.verify import verify
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
@@ -189,7 +189,7 @@ def test_lateral_limiter_holds_the_headroom(flight):
 
 
 def test_verify_keeps_each_actuator_within_half_the_limit():
-    from lvctrl.sim.lateral import actuator_headroom
+    from lvctrl.sim._loops.lateral import actuator_headroom
 
     # each ring actuator carries F/2 +- u: the closed form of the headroom
     np.testing.assert_allclose(actuator_headroom(np.array([0.0, 2000.0, -6000.0, 7000.0]), 6000.0),

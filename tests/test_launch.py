@@ -10,17 +10,17 @@ import pytest
 import scipy.integrate
 import scipy.signal
 
-from lvctrl.cli import main
-from lvctrl.design.interface import InterfaceLoop, interface_loop
-from lvctrl.flight.launchers import LoadCase, SineTable, load_launcher, loglog_at, shipped_launchers
-from lvctrl.studies.launch import (
+from lvctrl._cli import main
+from lvctrl.design._interface import InterfaceLoop, interface_loop
+from lvctrl.flight._launchers import LoadCase, SineTable, load_launcher, loglog_at, shipped_launchers
+from lvctrl.studies._launch import (
     RANDOM_FS_HZ,
     launch,
     random_response,
     sine_response,
     static_case,
 )
-from lvctrl.studies.synthesis import random_history, shock_history, sixth_octave
+from lvctrl.studies._synthesis import random_history, shock_history, sixth_octave
 
 G0 = 9.80665
 RIDESHARE_AXIAL = {"freq_hz": [20.0, 50.0, 700.0, 800.0, 925.0, 2000.0],
@@ -159,9 +159,9 @@ def test_the_random_and_the_sine_give_one_transmissibility_the_closed_forms():
 
 
 def test_the_static_sag_under_n_g_is_n_g_over_omega_squared():
-    from lvctrl.design.controllers import shipped_design
-    from lvctrl.model.axial import isolator_stiffness_damping
-    from lvctrl.model.vehicle import resolve_vehicle
+    from lvctrl.design._controllers import shipped_design
+    from lvctrl.model._axial import isolator_stiffness_damping
+    from lvctrl.model._vehicle import resolve_vehicle
 
     lateral = interface_loop("passive_30hz", None, "lateral", quasi_static=True)
     case = LoadCase("test", 6.0, 0.5)
@@ -250,8 +250,8 @@ def test_launch_runs_from_the_command_line_with_its_outputs(tmp_path, capsys):
 
 
 def test_the_isolated_test_levels_cover_the_response_and_the_workmanship_floor(tmp_path, capsys):
-    from lvctrl.studies.launch_specs import launch_levels
-    from lvctrl.studies.levels import WORKMANSHIP
+    from lvctrl.studies._launch_specs import launch_levels
+    from lvctrl.studies._levels import WORKMANSHIP
 
     res = launch("passive_30hz", "falcon9-rideshare", n_seeds=0, sweep=False, loads="falcon9")
     lv = launch_levels(res)
@@ -297,10 +297,10 @@ def test_each_load_table_is_read_in_its_own_sign_convention():
 
 @pytest.mark.slow
 def test_a_launch_tune_meets_its_constraints_and_its_file_flies_to_its_numbers(tmp_path, capsys):
-    from lvctrl.design.controllers import load_design
-    from lvctrl.studies.launch_tune import launch_stats, tune_launch
-    from lvctrl.studies.refine import RefineOptions
-    from lvctrl.studies.search import SearchOptions
+    from lvctrl.design._controllers import load_design
+    from lvctrl.studies._launch_tune import launch_stats, tune_launch
+    from lvctrl.studies._refine import RefineOptions
+    from lvctrl.studies._search import SearchOptions
 
     FREE = {"isolator_hz": (8.0, 60.0), "isolator_damping": (0.01, 0.9)}
     kw = dict(objective="random", constraints={"max_stroke_mm": 12.0}, budget=60, loads="falcon9",

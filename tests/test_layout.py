@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.design import registry
-from lvctrl.design.controllers import build_controller, design_plant, isolator_stiffness
-from lvctrl.design.files import design_to_toml, parse_design
-from lvctrl.sim.axial import AxialModel
-from lvctrl.sim.metrics import RUN_METRICS, change_key
-from lvctrl.studies.comparison import csv_columns
-from lvctrl.studies.runs import Execution
+from lvctrl.design import _registry as registry
+from lvctrl.design._controllers import build_controller, design_plant, isolator_stiffness
+from lvctrl.design._files import design_to_toml, parse_design
+from lvctrl.sim._loops.axial import AxialModel
+from lvctrl.sim._metrics.metrics import RUN_METRICS, change_key
+from lvctrl.studies._comparison import csv_columns
+from lvctrl.studies._runs import Execution
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -58,9 +58,9 @@ def test_ppf_gain_scales_with_the_vehicle_payload(heavy):
 
 
 def test_verify_on_a_vehicle_uses_its_controller(heavy):
-    from lvctrl.flight.ascent import fly
-    from lvctrl.sim.flying import simulate_design
-    from lvctrl.sim.samples import noise_draws
+    from lvctrl.flight._ascent import fly
+    from lvctrl.sim._engine.samples import noise_draws
+    from lvctrl.sim._verification.flying import simulate_design
 
     d = lvctrl.load_design(ROOT / "designs" / "lqg_32hz.toml", heavy)
     res = lvctrl.verify(d, span_s=(26.0, 27.0), vehicle=heavy, lateral=False)
@@ -94,7 +94,7 @@ def test_run_metrics_make_the_result_the_table_and_the_csv():
         if m.paired:
             assert change_key(m, "baseline") in columns
     # the lateral summary's numbers come from the same list
-    from lvctrl.sim.metrics import run_metrics
+    from lvctrl.sim._metrics.metrics import run_metrics
 
     lat = run_metrics(res.lateral.record, 9.81, "lateral")
     assert lat["peak_payload_top_m"] == res.lateral.peak_payload_top_m
@@ -127,9 +127,9 @@ def test_no_import_circles_and_no_private_names_across_modules():
 
 #: the wings in the order they may import: each only those before it (or itself); the
 #: leaves (validation, outputs, blas, external, lazy, provenance, plotting) import none of the wings
-WING_ORDER = ["errors", "validation", "outputs", "blas", "external", "lazy", "provenance", "plotting", "model",
-              "flight", "design", "sim", "studies", "designer_widget", "interactive", "caches", "commands", "cli"]
-LEAVES = ("errors", "validation", "outputs", "blas", "external", "lazy", "provenance", "plotting")
+WING_ORDER = ["errors", "_validation", "_outputs", "_blas", "_external", "_lazy", "_provenance", "plotting", "model",
+              "flight", "design", "sim", "studies", "_designer_widget", "_interactive", "_caches", "_commands", "_cli"]
+LEAVES = ("errors", "_validation", "_outputs", "_blas", "_external", "_lazy", "_provenance", "plotting")
 
 
 def _lvctrl_imports(path: Path, package_root: Path) -> list[tuple[int, str]]:
@@ -188,23 +188,24 @@ def test_wings_import_only_downwards():
             assert target in WING_ORDER, f"{rel}:{line} imports {module}, a wing the order does not know"
             assert WING_ORDER.index(target) <= WING_ORDER.index(wing), f"{rel}:{line} imports {target}"
             if wing in LEAVES:
-                assert target in (wing, "outputs", "errors"), f"{rel}:{line} is a leaf but imports {target}"
+                assert target in (wing, "_outputs", "errors"), f"{rel}:{line} is a leaf but imports {target}"
 
 
 def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):
-    from lvctrl.flight import ascent
-    from lvctrl.sim import edges, flying
+    from lvctrl.flight import _ascent as ascent
+    from lvctrl.sim._engine import edges
+    from lvctrl.sim._verification import flying
 
     monkeypatch.setenv("LVCTRL_CACHE_DIR", str(tmp_path))
     design = ROOT / "designs" / "pid_32hz.toml"
     warm = lvctrl.verify(design, span_s=(20.0, 21.0))
     assert edges._EDGE_CACHE and flying._SHARED  # noqa: SLF001 - reading what the call must clear
-    lvctrl.flight.ascent.fly(t_end=30.0)  # a flight into the (temporary) disk cache
+    lvctrl.flight._ascent.fly(t_end=30.0)  # a flight into the (temporary) disk cache
     assert list(tmp_path.glob("flight-*.npz"))
     n = lvctrl.clear_caches(disk=True)
     assert n > 5 and not edges._EDGE_CACHE and not flying._SHARED  # noqa: SLF001
     assert not list(tmp_path.glob("flight-*.npz"))
-    assert ascent.fly.__module__ == "lvctrl.flight.ascent"
+    assert ascent.fly.__module__ == "lvctrl.flight._ascent"
     cold = lvctrl.verify(design, span_s=(20.0, 21.0))
     for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n"):
         assert getattr(cold, key) == getattr(warm, key), key
@@ -292,8 +293,8 @@ def test_no_public_entry_point_takes_more_than_about_ten_keywords():
 
 
 def test_grouped_options_are_checked_where_they_are_made():
-    from lvctrl.sim.options import Controllers, EngineOptions, engine_options
-    from lvctrl.studies.search import SearchOptions
+    from lvctrl.sim._engine.options import Controllers, EngineOptions, engine_options
+    from lvctrl.studies._search import SearchOptions
 
     assert engine_options({"points_per_hold": 8}) == EngineOptions(points_per_hold=8)
     for make, message in ((lambda: EngineOptions(max_block_s=-1.0), r"max_block_s: got -1.0; allowed: a finite"),
@@ -318,7 +319,7 @@ def test_the_sections_reader_finds_what_it_should():
 
 def test_each_wing_offers_its_vocabulary_and_no_name_shadows_a_module():
     # issue 23: ``from lvctrl.design import Design`` and the like; a wing's name is never one of
-    # its modules (``lvctrl.studies.compare`` is the module, the function is lvctrl.compare)
+    # its modules (``lvctrl.studies._compare`` is the module, the function is lvctrl.compare)
     import importlib
     import pkgutil
 
@@ -330,7 +331,7 @@ def test_each_wing_offers_its_vocabulary_and_no_name_shadows_a_module():
             assert getattr(mod, name) is not None, f"{face}.{name}"
     import types
 
-    import lvctrl.studies.compare as comparison
+    import lvctrl.studies._compare as comparison
 
     assert isinstance(comparison, types.ModuleType) and lvctrl.compare is comparison.compare
 

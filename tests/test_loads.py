@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from lvctrl.sim.metrics import maximax_psd, psd, srs, srs_filter, srs_frequencies
-from lvctrl.sim.options import EngineOptions
-from lvctrl.studies.runs import Execution
+from lvctrl.sim._engine.options import EngineOptions
+from lvctrl.sim._metrics.metrics import maximax_psd, psd, srs, srs_filter, srs_frequencies
+from lvctrl.studies._runs import Execution
 
 #: the flights in this process (the tests' numbers do not depend on where they run)
 SERIAL = Execution(workers=1)
@@ -104,8 +104,8 @@ def test_verify_srs_over_a_window_and_the_command(tmp_path):
     import json
 
     import lvctrl
-    from lvctrl.cli import main
-    from lvctrl.sim.metrics import SRS_TOP_HZ, srs_lead_s
+    from lvctrl._cli import main
+    from lvctrl.sim._metrics.metrics import SRS_TOP_HZ, srs_lead_s
 
     r = lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), span_s=(70.0, 84.0), lateral=False, srs_window=(80.0, 83.0))
     shock = r.srs(q=10.0)
@@ -147,7 +147,7 @@ def test_p95_50_covers_the_95th_percentile_in_half_of_the_sets():
     # them, the P95/90 in about 90 % (binomial 3-sigma bands: 0.034, 0.020)
     from scipy import stats
 
-    from lvctrl.studies.mpe import tolerance_limit
+    from lvctrl.studies._mpe import tolerance_limit
 
     rng = np.random.default_rng(2024)
     mu, sigma = -2.0, 0.3  # log10 of the level
@@ -161,7 +161,7 @@ def test_p95_50_covers_the_95th_percentile_in_half_of_the_sets():
 def test_tolerance_factor_closed_forms():
     from scipy import stats
 
-    from lvctrl.studies.mpe import tolerance_factor
+    from lvctrl.studies._mpe import tolerance_factor
 
     # many flights: k -> z_0.95; the tabulated one-sided factor for n = 10, 95 %/95 %: 2.911
     assert tolerance_factor(100000) == pytest.approx(stats.norm.ppf(0.95), abs=2e-3)
@@ -175,10 +175,10 @@ def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, c
     # compare(mpe=True) flies the seeds on the batched path; its band limits must be the
     # tolerance limits of the band levels of each seed verified on its own
     import lvctrl
-    from lvctrl.cli import main
-    from lvctrl.sim.metrics import band_average, third_octave_bands
-    from lvctrl.studies.compare import compare
-    from lvctrl.studies.mpe import tolerance_limit
+    from lvctrl._cli import main
+    from lvctrl.sim._metrics.metrics import band_average, third_octave_bands
+    from lvctrl.studies._compare import compare
+    from lvctrl.studies._mpe import tolerance_limit
 
     span = (25.0, 40.0)
     rows = compare([str(DESIGNS / "pid_32hz.toml")], n_seeds=3, span_s=span, execution=SERIAL, lateral=False, mpe=True)
@@ -217,11 +217,11 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
     # their 200 Hz Nyquist frequency: over the transonic window the baseline's sampled
     # payload RMS is 2 % high
     import lvctrl
-    from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import simulate_many
-    from lvctrl.sim.flying import simulate_designs
-    from lvctrl.sim.reference import reference_simulation
-    from lvctrl.sim.samples import noise_draws, span_flight
+    from lvctrl.sim._engine.engine import simulate_many
+    from lvctrl.sim._engine.samples import noise_draws, span_flight
+    from lvctrl.sim._loops.axial import AxialModel
+    from lvctrl.sim._verification.flying import simulate_designs
+    from lvctrl.sim._verification.reference import reference_simulation
 
     veh = lvctrl.load_vehicle()
     design = lvctrl.load_design(str(DESIGNS / f"{name}.toml"))
@@ -251,7 +251,7 @@ def test_continuous_rms_is_the_continuous_signals(name, window):
 
 
 def test_romberg_weights_and_the_fine_records():
-    from lvctrl.sim.hold import romberg_weights
+    from lvctrl.sim._engine.hold import romberg_weights
 
     # exact for polynomials to degree 2 log2(K) + 1 on [0, 1]
     for k in (2, 4, 8, 16):
@@ -277,7 +277,7 @@ def test_studies_take_the_continuous_rms_too():
     # compare(engine=EngineOptions(points_per_hold=8)) flies the seeds on the batched path with only the records
     # its metrics need; its payload RMS must be verify's of each seed
     import lvctrl
-    from lvctrl.studies.compare import compare
+    from lvctrl.studies._compare import compare
 
     span = (25.0, 30.0)
     rows = compare([str(DESIGNS / "passive_30hz.toml")], n_seeds=2, span_s=span, execution=SERIAL, lateral=False,
@@ -296,8 +296,8 @@ def test_compare_srs_is_each_seeds_verify_srs(capsys):
     # path keeps fewer record rows, whose products round differently, ~1e-16, and the
     # oscillators' recursions carry that over thousands of samples)
     import lvctrl
-    from lvctrl.cli import main
-    from lvctrl.studies.compare import compare
+    from lvctrl._cli import main
+    from lvctrl.studies._compare import compare
 
     span, window = (78.0, 84.0), (80.0, 83.0)
     rows = compare([str(DESIGNS / "pid_32hz.toml")], n_seeds=2, span_s=span, execution=SERIAL, lateral=False,
@@ -324,7 +324,7 @@ def test_mpe_at_several_points_per_hold_keeps_the_band_resolution():
     # Welch segment, so every 1/3-octave band from 12.4 Hz keeps its bins; below 100 Hz the
     # levels agree with the mid-hold samples' to 10 %, and towards their 200 Hz Nyquist
     # frequency the samples' are higher: what lies above 200 Hz folds back onto them
-    from lvctrl.studies.compare import compare
+    from lvctrl.studies._compare import compare
 
     kw = dict(n_seeds=2, span_s=(20.0, 30.0), execution=SERIAL, lateral=False, mpe=True)
     fine = compare([str(DESIGNS / "passive_30hz.toml")], engine=EngineOptions(points_per_hold=8), **kw)[0].mpe
@@ -346,9 +346,9 @@ def test_points_in_a_saturated_hold_are_the_saturated_loops():
     # hold's points come from the loop with the limit held (the saturated transitions at
     # j T / K); the point at T/2 must be the engine's saturated mid-hold record
     import lvctrl
-    from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import simulate_many
-    from lvctrl.sim.samples import noise_draws, span_flight
+    from lvctrl.sim._engine.engine import simulate_many
+    from lvctrl.sim._engine.samples import noise_draws, span_flight
+    from lvctrl.sim._loops.axial import AxialModel
 
     veh = lvctrl.load_vehicle()
     design = lvctrl.load_design(str(DESIGNS / "pid_32hz.toml"))
@@ -373,7 +373,7 @@ def test_hold_mean_square_rows_are_van_loans_integral():
     # stable systems with modes to 250 Hz (above the hard mount's 209 Hz) and a feedthrough
     import scipy.linalg
 
-    from lvctrl.sim.hold import mean_square_rows, mean_square_step
+    from lvctrl.sim._engine.hold import mean_square_rows, mean_square_step
 
     rng = np.random.default_rng(3)
     ts, n, m = 1 / 400, 8, 3
@@ -404,7 +404,7 @@ def test_the_least_p95_levels_above_their_bounds_allow_is_the_box_minimum():
     # above it (it is a lower bound a search abandons candidates on), and not below it either
     from scipy.optimize import minimize
 
-    from lvctrl.studies.mpe import tolerance_factor, tolerance_floor, tolerance_limit
+    from lvctrl.studies._mpe import tolerance_factor, tolerance_floor, tolerance_limit
 
     rng = np.random.default_rng(11)
     for _ in range(60):

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from lvctrl.design.controllers import design_plant, load_design
-from lvctrl.design.registry import kalman_gain
+from lvctrl.design._controllers import design_plant, load_design
+from lvctrl.design._registry import kalman_gain
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
@@ -57,7 +57,7 @@ def test_exact_filter_solves_its_riccati_equation_and_is_the_best_one():
 
 def test_lqg_controller_is_built_on_the_exact_gain():
     import lvctrl
-    from lvctrl.design.controllers import build_controller
+    from lvctrl.design._controllers import build_controller
 
     design = load_design(str(DESIGNS / "lqg_32hz.toml"))
     k = build_controller(design)
@@ -110,7 +110,7 @@ import json, sys
 from threadpoolctl import threadpool_info
 import lvctrl
 seen = []
-import lvctrl.design.controllers  # not control yet: the limiter sees numpy's OpenBLAS alone
+import lvctrl.design._controllers  # not control yet: the limiter sees numpy's OpenBLAS alone
 assert "slycot" not in sys.modules
 lvctrl.verify("designs/pid_32hz.toml", span_s=(20.0, 20.5), lateral=False)
 import control

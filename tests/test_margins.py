@@ -14,10 +14,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from lvctrl.design.controllers import loop_transfer, place_ppf, shipped_design
-from lvctrl.design.files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
-from lvctrl.design.frozen import stability_margins
-from lvctrl.design.margins import loop_margins, loop_matrices, margins_text
+from lvctrl.design._controllers import loop_transfer, place_ppf, shipped_design
+from lvctrl.design._files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
+from lvctrl.design._frozen import stability_margins
+from lvctrl.design._margins import loop_margins, loop_matrices, margins_text
 
 SHIPPED = ["lqg_32hz", "lqg_32hz_scheduled", "pid_32hz", "pid_32hz_accelerometer", "pid_32hz_rocking",
            "ppf_thesis_32hz", "ppf_thesis_32hz_scheduled"]
@@ -173,10 +173,10 @@ def test_random_loops_margins_are_the_poles():
 
 
 def test_the_ppfs_dc_margin_reaches_the_bode_figure_the_robustness_and_the_tuner(tmp_path):
-    from lvctrl.design.analysis import robustness
+    from lvctrl.design._analysis import robustness
     from lvctrl.plotting import plot_bode
-    from lvctrl.studies.space import parse_objective
-    from lvctrl.studies.tune import evaluate
+    from lvctrl.studies._space import parse_objective
+    from lvctrl.studies._tune import evaluate
 
     d = _nb_ppf()
     m = stability_margins(d)

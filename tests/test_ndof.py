@@ -1,4 +1,4 @@
-"""N-DoF vehicles and payloads (``[chain]``, :mod:`lvctrl.model.structure`): the thesis's chain
+"""N-DoF vehicles and payloads (``[chain]``, :mod:`lvctrl.model._structure`): the thesis's chain
 rewritten as an N-DoF file, frozen modes against the unreduced system and closed forms, a
 payload from its own matrices, the verifier against solve_ivp, and the file's errors."""
 
@@ -12,19 +12,19 @@ import pytest
 import scipy.linalg
 
 import lvctrl
-from lvctrl.design.controllers import load_design
+from lvctrl.design._controllers import load_design
 from lvctrl.errors import FileFormatError
-from lvctrl.flight.ascent import fly
-from lvctrl.model.axial import AxialChain
-from lvctrl.model.modes import chain_modes
-from lvctrl.model.payload import payload_from_matrices
-from lvctrl.model.structure import chain_from_dict, layout_from_spec
-from lvctrl.model.variants import split_inert
-from lvctrl.model.vehicle import load_vehicle, vehicle_from_dict
-from lvctrl.sim.flying import simulate_design
-from lvctrl.sim.metrics import rmsg
-from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.samples import noise_draws
+from lvctrl.flight._ascent import fly
+from lvctrl.model._axial import AxialChain
+from lvctrl.model._modes import chain_modes
+from lvctrl.model._payload import payload_from_matrices
+from lvctrl.model._structure import chain_from_dict, layout_from_spec
+from lvctrl.model._variants import split_inert
+from lvctrl.model._vehicle import load_vehicle, vehicle_from_dict
+from lvctrl.sim._engine.samples import noise_draws
+from lvctrl.sim._metrics.metrics import rmsg
+from lvctrl.sim._verification.flying import simulate_design
+from lvctrl.sim._verification.reference import reference_simulation
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
 
@@ -352,7 +352,7 @@ def test_payload_files(tmp_path):
 def test_frozen_analysis_on_an_n_dof_vehicle():
     # lvctrl design on the example: the pole table names the example's modes, the lateral
     # loop is reported (its rocking bodies), the robustness table has a column per mode label
-    from lvctrl.design import analysis
+    from lvctrl.design import _analysis as analysis
 
     veh = load_vehicle("ndof")
     d = load_design(str(DESIGNS / "pid_32hz.toml"))

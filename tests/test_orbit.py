@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.flight.orbit import elements_from_state, final_orbit, with_timing
+from lvctrl.flight._orbit import elements_from_state, final_orbit, with_timing
 
 VEH = lvctrl.load_vehicle()
 MU = 9.81 * 6378135.0**2
@@ -33,7 +33,7 @@ def test_thesis_numbers_do_not_reach_orbit():
 
 def test_documented_timing_reaches_a_circular_orbit():
     # README: pitch gain 0.14865 rad and stage-4 ignition at 314.09 s (found by
-    # lvctrl.flight.orbit.search_orbit) give a near-circular ~113 km orbit
+    # lvctrl.flight._orbit.search_orbit) give a near-circular ~113 km orbit
     el, _ = final_orbit(with_timing(VEH, pitch_gain_rad=0.14865, last_ignition_s=314.09))
     assert el.in_orbit and el.eccentricity < 2e-3
     assert 100e3 < el.periapsis_alt_m < 120e3

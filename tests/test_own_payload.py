@@ -12,10 +12,10 @@ import pytest
 
 import lvctrl
 import lvctrl.errors
-from lvctrl.cli import main
-from lvctrl.design.controllers import resolve_design, shipped_design
-from lvctrl.model.vehicle import vehicle_from_dict
-from lvctrl.provenance import DefaultsWarning
+from lvctrl._cli import main
+from lvctrl._provenance import DefaultsWarning
+from lvctrl.design._controllers import resolve_design, shipped_design
+from lvctrl.model._vehicle import vehicle_from_dict
 
 THESIS = tomllib.loads((resources.files("lvctrl") / "data" / "thesis.toml").read_text())
 
@@ -30,7 +30,7 @@ def _payload(mass_deck_kg=279.0, mass_base_kg=1500.0):
 
 
 def _write(tmp_path, name, m, k):
-    from lvctrl.external import pyyeti
+    from lvctrl._external import pyyeti
 
     pyyeti("nastran.op4").write(str(tmp_path / f"{name}.op4"), {"MAA": m, "KAA": k})
     path = tmp_path / f"{name}.toml"

@@ -6,8 +6,8 @@ import pytest
 
 import lvctrl
 from lvctrl import AxialChain, axial_plant
-from lvctrl.model.listings import freqflux2, sscont3ppf, sscont3ppf_matrices
-from lvctrl.model.modes import chain_modes
+from lvctrl.model._listings import freqflux2, sscont3ppf, sscont3ppf_matrices
+from lvctrl.model._modes import chain_modes
 
 
 def test_freqflux2_at_liftoff():

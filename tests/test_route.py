@@ -1,5 +1,5 @@
 """One route into the engine: every entry point that flies a design reaches the engine's entry
-points (``simulate_many``, ``simulate_law``) through :func:`lvctrl.sim.flying.fly_seeds`."""
+points (``simulate_many``, ``simulate_law``) through :func:`lvctrl.sim._verification.flying.fly_seeds`."""
 
 import importlib
 import pkgutil
@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.sim import engine, flying
+from lvctrl.sim._engine import engine
+from lvctrl.sim._verification import flying
 from lvctrl.studies import sweep_passive
-from lvctrl.studies.runs import Execution
+from lvctrl.studies._runs import Execution
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 SPAN = (20.0, 21.0)
@@ -25,7 +26,7 @@ def engine_calls(monkeypatch):
     ``fly_seeds`` is on the stack."""
     for info in pkgutil.walk_packages(lvctrl.__path__, "lvctrl."):
         if info.name.endswith("designer_widget"):
-            continue  # needs ipywidgets; it flies through lvctrl.interactive
+            continue  # needs ipywidgets; it flies through lvctrl._interactive
         importlib.import_module(info.name)
     calls = []
     route = flying.fly_seeds.__code__

@@ -1,7 +1,7 @@
 """Gain schedules (issue 13 item 3): a controller given at several flight instants, flown
 held or interpolated, redesigned by lvctrl.schedule_design; checked against the fixed design
 (exactly, where the schedule is constant) and against solve_ivp of the same time-varying
-loop (lvctrl.sim.reference, which evaluates the controller at every instant it needs)."""
+loop (lvctrl.sim._verification.reference, which evaluates the controller at every instant it needs)."""
 
 from __future__ import annotations
 
@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.design.files import design_to_toml, parse_design
-from lvctrl.design.schedule import SchedulePoint
+from lvctrl.design._files import design_to_toml, parse_design
+from lvctrl.design._schedule import SchedulePoint
 from lvctrl.errors import FileFormatError
-from lvctrl.studies.runs import Execution
+from lvctrl.studies._runs import Execution
 
 ROOT = Path(__file__).resolve().parents[1]
 PPF = ROOT / "designs" / "ppf_thesis_32hz.toml"
@@ -53,10 +53,10 @@ def test_a_schedule_flies_as_solve_ivp_of_the_same_time_varying_loop(mode, point
     # or switched at 25 s (an event: the transitions on each side).  Reference: DOP853
     # (rtol 1e-10) with the controller taken at every instant it asks for; the RMS within
     # 0.1 %
-    from lvctrl.sim.axial import AxialModel
-    from lvctrl.sim.engine import simulate
-    from lvctrl.sim.reference import reference_simulation
-    from lvctrl.sim.samples import noise_draws, span_flight
+    from lvctrl.sim._engine.engine import simulate
+    from lvctrl.sim._engine.samples import noise_draws, span_flight
+    from lvctrl.sim._loops.axial import AxialModel
+    from lvctrl.sim._verification.reference import reference_simulation
 
     d = lvctrl.load_design(PPF)
     sched = dataclasses.replace(d, schedule=tuple(SchedulePoint(t, _moved(d, f)) for t, f in points),
@@ -89,8 +89,8 @@ def test_a_scheduled_design_file_round_trips_and_flies_the_same(tmp_path):
 
 
 def test_schedule_redesigns_the_ppf_and_the_lqg():
-    from lvctrl.design import analysis
-    from lvctrl.design.controllers import build_controller, controller_realization
+    from lvctrl.design import _analysis as analysis
+    from lvctrl.design._controllers import build_controller, controller_realization
 
     d = lvctrl.load_design(PPF)
     s = lvctrl.schedule_design(d, [0.0, 26.0, 60.0])
@@ -152,8 +152,8 @@ def test_bad_schedules_name_the_file_and_key(tmp_path, change, message):
 def test_compare_says_whether_scheduling_helps(capsys):
     # a scheduled design beside its fixed twin: the change against the twin seed by seed,
     # as the two designs' verify numbers on each seed give it
-    from lvctrl.cli import main
-    from lvctrl.studies.compare import compare
+    from lvctrl._cli import main
+    from lvctrl.studies._compare import compare
 
     span = (25.0, 30.0)
     files = [ROOT / "designs" / "lqg_32hz.toml", ROOT / "designs" / "lqg_32hz_scheduled.toml"]
@@ -172,8 +172,8 @@ def test_an_interpolated_lqg_takes_the_observer_model_of_the_current_instant():
     # between two points an LQG flies its interpolated gains K, L on the plant frozen at the
     # current instant: A - B_u K - L C + L D_u K with that plant (design_plant there), not
     # an interpolation of the two points' controllers; at a point it is that point's LQG
-    from lvctrl.design.controllers import build_controller, controller_realization, design_plant
-    from lvctrl.design.registry import lqg_gains
+    from lvctrl.design._controllers import build_controller, controller_realization, design_plant
+    from lvctrl.design._registry import lqg_gains
 
     q = lvctrl.load_design(ROOT / "designs" / "lqg_32hz.toml")
     qs = lvctrl.schedule_design(q, [20.0, 60.0])
@@ -190,8 +190,8 @@ def test_an_interpolated_lqg_takes_the_observer_model_of_the_current_instant():
     np.testing.assert_allclose(got.C, -kk, rtol=1e-12)
     # the engine's own plant at that instant gives the same controller (its reduced chain
     # is the design plant's, to rounding)
-    from lvctrl.model.massprops import component_masses
-    from lvctrl.sim.axial import AxialModel
+    from lvctrl.model._massprops import component_masses
+    from lvctrl.sim._loops.axial import AxialModel
 
     model = AxialModel(qs, lvctrl.load_vehicle())
     a, b, c, d, _ = model.plant(component_masses(30.0, model.vehicle).as_array())

@@ -7,7 +7,7 @@ import scipy.linalg
 
 import lvctrl
 from lvctrl import INPUTS, OUTPUTS, AxialChain, axial_chain, axial_plant, plant_at
-from lvctrl.model.modes import chain_modes
+from lvctrl.model._modes import chain_modes
 
 TIMES = [0.0, 27.0, 60.0, 81.0, 100.0, 160.0, 170.0, 300.0, 650.0]
 

@@ -9,11 +9,11 @@ import pytest
 from scipy import stats
 
 import lvctrl
-from lvctrl.cli import main
-from lvctrl.sim.verify import verify
-from lvctrl.studies.compare import compare
-from lvctrl.studies.comparison import ComparisonRow, csv_columns
-from lvctrl.studies.runs import Execution, Statistic
+from lvctrl._cli import main
+from lvctrl.sim._verification.verify import verify
+from lvctrl.studies._compare import compare
+from lvctrl.studies._comparison import ComparisonRow, csv_columns
+from lvctrl.studies._runs import Execution, Statistic
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = sorted(glob.glob(str(ROOT / "designs" / "*.toml")))
@@ -112,8 +112,8 @@ def test_unreachable_scheduler():
 
 
 def test_sweeps_tables_and_figures(tmp_path):
-    from lvctrl.studies.sweeps import frequency_grid as _freqs
-    from lvctrl.studies.sweeps import sweep_hybrid, sweep_passive, sweep_sub
+    from lvctrl.studies._sweeps import frequency_grid as _freqs
+    from lvctrl.studies._sweeps import sweep_hybrid, sweep_passive, sweep_sub
 
     span = (24.0, 26.0)
     p = sweep_passive(_freqs(28, 32, 2), (0.01, 0.02), span_s=span, execution=Execution(workers=1))
@@ -154,7 +154,7 @@ def test_sweep_cli_and_bad_ranges(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_reproduce_writes_every_claim(tmp_path):
-    from lvctrl.studies.reproduce import reproduce
+    from lvctrl.studies._reproduce import reproduce
 
     path = reproduce(tmp_path, n_seeds=1, n_hybrid_seeds=1, execution=Execution(workers=2), span_s=(24.0, 27.0),
                      freqs_hz=[28.0, 32.0], ode45_window_s=(24.0, 25.0))
@@ -174,7 +174,7 @@ def test_reproduce_writes_every_claim(tmp_path):
 
 
 def test_crossover_sweep_lies_above_the_isolator():
-    from lvctrl.studies.sweeps import sweep_crossover
+    from lvctrl.studies._sweeps import sweep_crossover
 
     r = sweep_crossover([30.0], span_s=(40.0, 60.0))
     # a passive isolator only attenuates above sqrt(2) f_n (SDOF transmissibility < 1)
@@ -182,8 +182,8 @@ def test_crossover_sweep_lies_above_the_isolator():
 
 
 def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys):
-    from lvctrl.sim.lateral import isolator_floor
-    from lvctrl.studies.sweeps import passive_sweep_design, sweep_lateral
+    from lvctrl.sim._loops.lateral import isolator_floor
+    from lvctrl.studies._sweeps import passive_sweep_design, sweep_lateral
 
     # the span holds the max-q gust (51 s), which a soft ring answers with a large rocking
     res = sweep_lateral([12.0, 30.0], n_seeds=1, span_s=(49.0, 53.0), execution=Execution(workers=1))
@@ -202,14 +202,14 @@ def test_lateral_sweep_softer_isolators_rock_lower_and_further(tmp_path, capsys)
 
 
 def _sweep(kind, rows):
-    from lvctrl.studies.sweeps import SweepResult
+    from lvctrl.studies._sweeps import SweepResult
 
     return SweepResult(kind, "isolator_hz", tuple(rows), 1, (0.0, 90.0))
 
 
 def _studies(best_change_pct, mask_best_pct):
     """A synthetic chapter-3 result: passive sweeps whose best reduction is given."""
-    from lvctrl.studies.reproduce import Studies
+    from lvctrl.studies._reproduce import Studies
 
     def passive(best):
         return _sweep("passive", [
@@ -237,7 +237,7 @@ def _studies(best_change_pct, mask_best_pct):
 
 def test_reproduction_verdicts_follow_the_tolerances():
     # the verdicts are computed from the numbers and the tolerances (data), not written in
-    from lvctrl.studies.reproduce import TOLERANCES, claims, render
+    from lvctrl.studies._reproduce import TOLERANCES, claims, render
 
     s = _studies(best_change_pct=-80.0, mask_best_pct=-60.0)
     rows = {c.claim: c for c in claims(s)}
@@ -261,8 +261,8 @@ def test_reproduction_verdicts_follow_the_tolerances():
 def test_a_run_metric_added_in_one_place_appears_everywhere(tmp_path):
     # one RUN_METRICS entry (register_metric) and nothing else: verify's result, JSON and
     # report, compare's rows, CSV and table, and the sweeps all carry it
-    from lvctrl.sim.metrics import RUN_METRICS, RunMetric, register_metric
-    from lvctrl.studies.sweeps import sweep_passive
+    from lvctrl.sim._metrics.metrics import RUN_METRICS, RunMetric, register_metric
+    from lvctrl.studies._sweeps import sweep_passive
 
     def sub_peak(rec, g0):  # the sub-component's peak relative acceleration over the samples, g
         return float(np.max(np.abs(rec["a_sub_m_s2"]))) / g0

@@ -12,15 +12,15 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from lvctrl.cli import main
-from lvctrl.design.controllers import build_controller, load_design
-from lvctrl.sim.verify import verify
-from lvctrl.studies.mpe import tolerance_limit
-from lvctrl.studies.runs import Execution
-from lvctrl.studies.search import SearchOptions, search
-from lvctrl.studies.space import FreeParameter, free_parameters, parse_constraints, parse_objective
-from lvctrl.studies.tune import tune
-from lvctrl.studies.tuned import Candidate
+from lvctrl._cli import main
+from lvctrl.design._controllers import build_controller, load_design
+from lvctrl.sim._verification.verify import verify
+from lvctrl.studies._mpe import tolerance_limit
+from lvctrl.studies._runs import Execution
+from lvctrl.studies._search import SearchOptions, search
+from lvctrl.studies._space import FreeParameter, free_parameters, parse_constraints, parse_objective
+from lvctrl.studies._tune import tune
+from lvctrl.studies._tuned import Candidate
 
 DESIGNS = Path(__file__).resolve().parent.parent / "designs"
 OMEGA = 2 * math.pi * 30.0   # rad/s: any natural frequency; the optimum damping does not depend on it
@@ -311,10 +311,10 @@ def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
     # SATURATED (more than MAX_SATURATED_FRACTION of the holds at the limit); stopped once that
     # share is certain, the verdict is the same, it stops before the end, and its first
     # saturated hold is the full flight's
-    from lvctrl.sim.verdict import MAX_SATURATED_FRACTION
-    from lvctrl.studies.compare import seed_verdict
-    from lvctrl.studies.runs import Run, run
-    from lvctrl.studies.space import apply_values
+    from lvctrl.sim._verification.verdict import MAX_SATURATED_FRACTION
+    from lvctrl.studies._compare import seed_verdict
+    from lvctrl.studies._runs import Run, run
+    from lvctrl.studies._space import apply_values
 
     d = apply_values(load_design(DESIGNS / "pid_32hz.toml"), {"kp": 777.9, "ki": 374699.0})
     full = run(Run(d, (0, 1), (0.0, 90.0)))
@@ -338,10 +338,10 @@ def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
 
 
 def test_a_schedule_is_tuned_through_its_points_not_its_base_controller():
-    # a scheduled design flies its points (lvctrl.design.schedule); its base [controller] does
+    # a scheduled design flies its points (lvctrl.design._schedule); its base [controller] does
     # not, so freeing it would search a parameter that changes nothing
-    from lvctrl.design.controllers import shipped_design
-    from lvctrl.studies.space import tunable_names
+    from lvctrl.design._controllers import shipped_design
+    from lvctrl.studies._space import tunable_names
 
     d = shipped_design("lqg_32hz_scheduled")
     names = tunable_names(d)
@@ -355,7 +355,7 @@ def test_a_schedule_is_tuned_through_its_points_not_its_base_controller():
 def test_a_start_infeasible_before_its_flight_is_reported_and_the_file_saved(tmp_path):
     # a robust tune's start may break the GN&C floor on a heavier payload: it is not flown, has
     # no statistics, and the report and the tuned file's provenance say so instead of a number
-    from lvctrl.studies.tuned import TuneResult
+    from lvctrl.studies._tuned import TuneResult
 
     d = load_design(DESIGNS / "passive_30hz.toml")
     (p,) = free_parameters(d, "isolator_damping")
@@ -380,8 +380,8 @@ def test_a_start_infeasible_before_its_flight_is_reported_and_the_file_saved(tmp
 def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
     # objective payload_srs_p95: each flight's peak payload SRS in 10-100 Hz over the staging
     # window, P95/50 over the seeds; independently, VerificationResult.srs of verify's own
-    # dense records over the same window (lvctrl.sim.results), peak in the band
-    from lvctrl.studies.space import ShockBand
+    # dense records over the same window (lvctrl.sim._verification.results), peak in the band
+    from lvctrl.studies._space import ShockBand
 
     band = ShockBand((80.0, 83.0), (10.0, 100.0))
     res = tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", n_seeds=2,
@@ -401,7 +401,7 @@ def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
     ({"q": 0.1}, r"q: got 0.1; allowed: a quality factor > 0.5"),
 ])
 def test_a_bad_shock_band_is_one_clear_error(kwargs, message):
-    from lvctrl.studies.space import ShockBand
+    from lvctrl.studies._space import ShockBand
 
     with pytest.raises(ValueError, match=message):
         ShockBand(**kwargs)
@@ -430,9 +430,9 @@ def test_a_tune_on_a_dask_cluster_is_the_serial_tune():
 def test_the_polish_finds_a_bowls_bottom_and_the_finalists_keep_the_start():
     # Nelder-Mead in the unit cube of two log-searched parameters, on a bowl whose bottom is at
     # kp = 100, ki = 1000 (closed form): within 0.5 % of it in 80 points
-    from lvctrl.studies.refine import finalists, polish
-    from lvctrl.studies.space import FreeParameter
-    from lvctrl.studies.tuned import Candidate
+    from lvctrl.studies._refine import finalists, polish
+    from lvctrl.studies._space import FreeParameter
+    from lvctrl.studies._tuned import Candidate
 
     params = (FreeParameter("kp", 10.0, 1000.0, 30.0, True), FreeParameter("ki", 100.0, 10000.0, 300.0, True))
 

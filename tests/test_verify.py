@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl.design.controllers import load_design
-from lvctrl.flight.ascent import fly
-from lvctrl.sim.axial import AxialModel
-from lvctrl.sim.flying import simulate_design
-from lvctrl.sim.metrics import band_average, psd, rmsg, third_octave_bands
-from lvctrl.sim.reference import reference_simulation
-from lvctrl.sim.samples import noise_draws as _draws
-from lvctrl.sim.verify import verify
+from lvctrl.design._controllers import load_design
+from lvctrl.flight._ascent import fly
+from lvctrl.sim._engine.samples import noise_draws as _draws
+from lvctrl.sim._loops.axial import AxialModel
+from lvctrl.sim._metrics.metrics import band_average, psd, rmsg, third_octave_bands
+from lvctrl.sim._verification.flying import simulate_design
+from lvctrl.sim._verification.reference import reference_simulation
+from lvctrl.sim._verification.verify import verify
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = {n: load_design(ROOT / "designs" / f"{n}.toml")
@@ -67,7 +67,7 @@ def test_resonant_burn_is_exact():
     draws = np.zeros((int(round((t1 - t0) * 400)), 2))
     rec = simulate_design(design, f, draws, t0)
     late = rec.t_s > 31.0  # the start transient of the sub-component (zeta 1 %) has decayed
-    plant = lvctrl.design.controllers.design_plant(design, 31.0)
+    plant = lvctrl.design._controllers.design_plant(design, 31.0)
     g = plant.frequency_response([2 * np.pi * 50.0]).complex[..., 0]
     amp = abs(g[plant.output_labels.index("a_payload_m_s2"), plant.input_labels.index("motor_noise_n")])
     assert rmsg(rec["a_payload_m_s2"][late]) == pytest.approx(amp * 5e4 / np.sqrt(2), rel=0.03)
@@ -88,7 +88,7 @@ def test_same_seed_same_numbers_and_span_independent_noise():
 def test_divergence_reported_with_its_time():
     # a PPF on the stroke with normalised gain 1.5 is statically unstable (gamma > 1):
     # the run stops when it diverges, with no NaN
-    from lvctrl.design.files import PPFFilter, PPFSpec, SensorSpec
+    from lvctrl.design._files import PPFFilter, PPFSpec, SensorSpec
 
     bad = dataclasses.replace(DESIGN["passive_30hz"], name="ppf_gain_1p5",
                               sensor=SensorSpec("stroke"), controller_type="ppf",
@@ -168,7 +168,7 @@ def _kernel_case(seeds=6, n=12, length=40, p=2, q=2, r=5, seed=5):
 
 
 def _pack(c):
-    from lvctrl.sim.kernels import pack
+    from lvctrl.sim._engine.kernels import pack
 
     return pack(c["phi0"].T, c["dphi"].T, c["gam0"].T, c["gam1"].T, c["p_ll"], c["p_x"], c["p_ee"], c["d_l"],
                 c["d_e"], c["lz0"], c["lz1"], c["q0"], c["q1"])
@@ -185,7 +185,7 @@ def _free(kernel, c, sl=slice(None)):
 
 
 def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
-    from lvctrl.sim import kernels as _kernels
+    from lvctrl.sim._engine import kernels as _kernels
 
     c = _kernel_case()
     fast = _free(_kernels.run_free_rec, c)
@@ -227,7 +227,7 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
 
 def _limited(kernel, c, limits, sat_mats, seeds=(0,)):
     """The limiter over the block for ``seeds`` of the case: ``kernel`` takes the seeds first
-    (``lvctrl.sim.kernels.run_limited``), or one seed (``python_run_limited``), called per seed;
+    (``lvctrl.sim._engine.kernels.run_limited``), or one seed (``python_run_limited``), called per seed;
     a single seed's arrays returned without their seed axis."""
     length, n = c["w"].shape[1], c["z0"].shape[1]
     k, r = len(seeds), c["p_ll"].shape[1]
@@ -248,7 +248,7 @@ def _limited(kernel, c, limits, sat_mats, seeds=(0,)):
 def _limited_case(seeds: int, rng_seed: int):
     """A kernel case, random saturated-hold transitions and a limit about half the holds of
     the first seed pass (the median of its free mid-hold force)."""
-    from lvctrl.sim import kernels as _kernels
+    from lvctrl.sim._engine import kernels as _kernels
 
     c = _kernel_case(seeds=seeds)
     n, length, m = c["z0"].shape[1], c["w"].shape[1], c["gam0"].shape[1]
@@ -260,13 +260,13 @@ def _limited_case(seeds: int, rng_seed: int):
 
 
 def _python_limited():
-    from lvctrl.sim import kernels as _kernels
+    from lvctrl.sim._engine import kernels as _kernels
 
     return _kernels.python_run_limited
 
 
 def test_limited_kernel_holds_the_limit_and_otherwise_is_the_free_one():
-    from lvctrl.sim import kernels as _kernels
+    from lvctrl.sim._engine import kernels as _kernels
 
     c, sat_mats, limits = _limited_case(1, 9)
     length = c["w"].shape[1]
@@ -302,7 +302,7 @@ def test_limited_kernel_flies_several_seeds_each_as_alone():
     """The limiter over a block for several seeds at once (what ``advance_block`` asks for
     the seeds that come near their limit): each seed's states, records, saturated holds and
     mean squares are what it gives alone, to the last bit, and the plain-Python reference's."""
-    from lvctrl.sim import kernels as _kernels
+    from lvctrl.sim._engine import kernels as _kernels
 
     c, sat_mats, limits = _limited_case(6, 11)
     seeds = (4, 0, 5, 2)  # not in order: the kernel takes the rows it is given
@@ -368,7 +368,7 @@ def test_the_time_histories_are_a_part_of_their_own():
     # issue 23: the result's parts: the metrics and grade on the result, the time histories
     # (and their spectra and files) on result.records (issue 36: plain attributes, no
     # __getattr__ answering for names the class does not have)
-    from lvctrl.sim.histories import FlightRecords
+    from lvctrl.sim._metrics.histories import FlightRecords
 
     r = verify(ROOT / "designs" / "passive_30hz.toml", span_s=(20.0, 20.5), lateral=False)
     assert isinstance(r.records, FlightRecords) and r.records.t_s.size == 200  # 0.5 s of 1/400 s holds

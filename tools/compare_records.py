@@ -15,9 +15,9 @@ import sys
 import control
 import numpy as np
 
-from lvctrl.design.controllers import shipped_design
-from lvctrl.sim.verify import verify
-from lvctrl.studies.compare import compare
+from lvctrl.design._controllers import shipped_design
+from lvctrl.sim._verification.verify import verify
+from lvctrl.studies._compare import compare
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -35,7 +35,7 @@ def _walk(h, key, value) -> None:
 
 
 def digest(records) -> str:
-    """A sha256 of every array of a result's records (:class:`lvctrl.sim.histories.FlightRecords`)."""
+    """A sha256 of every array of a result's records (:class:`lvctrl.sim._metrics.histories.FlightRecords`)."""
     h = hashlib.sha256()
     fields = vars(records) if hasattr(records, "__dict__") else {
         f: getattr(records, f) for f in records.__dataclass_fields__}

@@ -15,7 +15,7 @@ import shlex
 import tempfile
 from pathlib import Path
 
-from lvctrl.cli import main
+from lvctrl._cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 os.chdir(ROOT)

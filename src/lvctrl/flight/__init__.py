@@ -1,6 +1,6 @@
 """The flight wing: the gravity-turn ascent, the vibration environment and the orbit check.
 
-Imports the model wing and :mod:`lvctrl.validation`.
+Imports the model wing and :mod:`lvctrl._validation`.
 
 Its vocabulary (``from lvctrl.flight import fly``): the ascent, its events, the vibration
 environment and the orbit reached, and the launcher files (a real launcher's published payload
@@ -11,22 +11,22 @@ environments).
 [('lift-off', 0.0), ('Mach 1', 26.8), ('max-q', 51.0)]
 """
 
-from ..lazy import lazy_names
+from .._lazy import lazy_names
 
 #: the wing's vocabulary: name -> (module, attribute), imported on first use
 _NAMES = {
-    "fly": ("ascent", "fly"),
-    "Flight": ("ascent", "Flight"),
-    "FlightEvent": ("ascent", "FlightEvent"),
-    "write_flight_csv": ("export", "write_flight_csv"),
-    "atmosphere": ("ascent", "atmosphere"),
-    "VibrationEnvironment": ("environment", "VibrationEnvironment"),
-    "shaping_filter_zoh": ("environment", "shaping_filter_zoh"),
-    "final_orbit": ("orbit", "final_orbit"),
-    "OrbitElements": ("orbit", "OrbitElements"),
-    "Launcher": ("launchers", "Launcher"),
-    "load_launcher": ("launchers", "load_launcher"),
-    "shipped_launchers": ("launchers", "shipped_launchers"),
+    "fly": ("_ascent", "fly"),
+    "Flight": ("_ascent", "Flight"),
+    "FlightEvent": ("_ascent", "FlightEvent"),
+    "write_flight_csv": ("_export", "write_flight_csv"),
+    "atmosphere": ("_ascent", "atmosphere"),
+    "VibrationEnvironment": ("_environment", "VibrationEnvironment"),
+    "shaping_filter_zoh": ("_environment", "shaping_filter_zoh"),
+    "final_orbit": ("_orbit", "final_orbit"),
+    "OrbitElements": ("_orbit", "OrbitElements"),
+    "Launcher": ("_launchers", "Launcher"),
+    "load_launcher": ("_launchers", "load_launcher"),
+    "shipped_launchers": ("_launchers", "shipped_launchers"),
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)

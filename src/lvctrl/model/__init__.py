@@ -1,11 +1,11 @@
 """The model wing: the vehicle and its payload, mass properties, the axial and lateral
 chains, frozen-time plants and tracked modes, and the thesis listings.
 
-Imports only :mod:`lvctrl.validation` below it.
+Imports only :mod:`lvctrl._validation` below it.
 
 Its vocabulary (``from lvctrl.model import plant_at``): the vehicle, frozen plants, chains,
 mass properties and a payload from its own matrices; the tracked modes are
-:func:`lvctrl.modes <lvctrl.model.modes.modes>`.
+:func:`lvctrl.modes <lvctrl.model._modes.modes>`.
 
 >>> from lvctrl.model import component_masses, plant_at
 >>> component_masses(0.0).as_array().round().tolist()  # Lower, Upper, Inert, Payload, Sub, kg
@@ -15,35 +15,35 @@ mass properties and a payload from its own matrices; the tracked modes are
 (8, 5, 23)
 """
 
-from ..lazy import lazy_names
+from .._lazy import lazy_names
 
 #: the wing's vocabulary: name -> (module, attribute), imported on first use
 _NAMES = {
-    "Vehicle": ("vehicle", "Vehicle"),
-    "load_vehicle": ("vehicle", "load_vehicle"),
-    "resolve_vehicle": ("vehicle", "resolve_vehicle"),
-    "plant_at": ("plant", "plant_at"),
-    "axial_plant": ("plant", "axial_plant"),
-    "OUTPUTS": ("plant", "OUTPUTS"),
-    "STATES": ("plant", "STATES"),
-    "axial_chain": ("axial", "axial_chain"),
-    "AxialChain": ("axial", "AxialChain"),
-    "INPUTS": ("axial", "INPUTS"),
-    "lateral_chain": ("lateral", "lateral_chain"),
-    "lateral_plant": ("lateral", "lateral_plant"),
-    "LateralChain": ("lateral", "LateralChain"),
-    "ModeHistory": ("modes", "ModeHistory"),
-    "Crossing": ("modes", "Crossing"),
-    "MODE_LABELS": ("modes", "MODE_LABELS"),
-    "component_masses": ("massprops", "component_masses"),
-    "ComponentMasses": ("massprops", "ComponentMasses"),
-    "COMPONENTS": ("massprops", "COMPONENTS"),
-    "lateral_properties": ("inertia", "lateral_properties"),
-    "payload_from_matrices": ("payload", "payload_from_matrices"),
-    "PayloadMatrices": ("payload", "PayloadMatrices"),
-    "payload_checks": ("payload", "payload_checks"),
-    "sscont3ppf": ("listings", "sscont3ppf"),
-    "freqflux2": ("listings", "freqflux2"),
+    "Vehicle": ("_vehicle", "Vehicle"),
+    "load_vehicle": ("_vehicle", "load_vehicle"),
+    "resolve_vehicle": ("_vehicle", "resolve_vehicle"),
+    "plant_at": ("_plant", "plant_at"),
+    "axial_plant": ("_plant", "axial_plant"),
+    "OUTPUTS": ("_plant", "OUTPUTS"),
+    "STATES": ("_plant", "STATES"),
+    "axial_chain": ("_axial", "axial_chain"),
+    "AxialChain": ("_axial", "AxialChain"),
+    "INPUTS": ("_axial", "INPUTS"),
+    "lateral_chain": ("_lateral", "lateral_chain"),
+    "lateral_plant": ("_lateral", "lateral_plant"),
+    "LateralChain": ("_lateral", "LateralChain"),
+    "ModeHistory": ("_modes", "ModeHistory"),
+    "Crossing": ("_modes", "Crossing"),
+    "MODE_LABELS": ("_modes", "MODE_LABELS"),
+    "component_masses": ("_massprops", "component_masses"),
+    "ComponentMasses": ("_massprops", "ComponentMasses"),
+    "COMPONENTS": ("_massprops", "COMPONENTS"),
+    "lateral_properties": ("_inertia", "lateral_properties"),
+    "payload_from_matrices": ("_payload", "payload_from_matrices"),
+    "PayloadMatrices": ("_payload", "PayloadMatrices"),
+    "payload_checks": ("_payload", "payload_checks"),
+    "sscont3ppf": ("_listings", "sscont3ppf"),
+    "freqflux2": ("_listings", "freqflux2"),
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)

@@ -1,13 +1,13 @@
 """Figures.  matplotlib is imported in each function, lazily, never at package import:
-:mod:`~lvctrl.plotting.flight` (a flight and a design) and :mod:`~lvctrl.plotting.studies`
-(the studies), :mod:`~lvctrl.plotting.launch` (a launcher's environments), on :mod:`~lvctrl.plotting.base`.
+:mod:`~lvctrl.plotting._flight` (a flight and a design) and :mod:`~lvctrl.plotting._studies`
+(the studies), :mod:`~lvctrl.plotting._launch` (a launcher's environments), on :mod:`~lvctrl.plotting._base`.
 
 >>> import lvctrl.plotting as plotting
 >>> sorted(plotting.VERIFICATION_FIGURES)     # the figures lvctrl verify --plot writes
 ['history', 'psd', 'spectrogram', 'transmission']
 """
 
-from .flight import (
+from ._flight import (
     VERIFICATION_FIGURES,
     plot_bode,
     plot_flight,
@@ -21,8 +21,8 @@ from .flight import (
     root_locus_branches,
     verification_figures,
 )
-from .launch import LAUNCH_FIGURES, launch_figures
-from .studies import (
+from ._launch import LAUNCH_FIGURES, launch_figures
+from ._studies import (
     plot_comparison,
     plot_crossover,
     plot_mpe,

@@ -6,8 +6,8 @@ aggregate them; ``reproduce`` writes the chapter-3 report.
 
 Its vocabulary (``from lvctrl.studies import sweep_passive``): the comparison's rows and
 table, the sweeps, the runs they are made of, the tuner's result and the specifications;
-:func:`lvctrl.compare <lvctrl.studies.compare.compare>`, :func:`lvctrl.tune <lvctrl.studies.tune.tune>` and
-:func:`lvctrl.specs <lvctrl.studies.specs.specs>` and :func:`lvctrl.launch <lvctrl.studies.launch.launch>` (a
+:func:`lvctrl.compare <lvctrl.studies._compare.compare>`, :func:`lvctrl.tune <lvctrl.studies._tune.tune>` and
+:func:`lvctrl.specs <lvctrl.studies._specs.specs>` and :func:`lvctrl.launch <lvctrl.studies._launch.launch>` (a
 launcher's published environments through the isolator) are the entry points.
 
 >>> from lvctrl.studies import passive_sweep_design
@@ -15,46 +15,46 @@ launcher's published environments through the isolator) are the entry points.
 'passive_30hz_z0.05'
 """
 
-from ..lazy import lazy_names
+from .._lazy import lazy_names
 
 #: the wing's vocabulary: name -> (module, attribute), imported on first use
 _NAMES = {
-    "ComparisonRow": ("comparison", "ComparisonRow"),
-    "Comparison": ("comparison", "Comparison"),
-    "seed_verdict": ("compare", "seed_verdict"),
-    "Statistic": ("runs", "Statistic"),
-    "Run": ("runs", "Run"),
-    "Execution": ("runs", "Execution"),
-    "run": ("runs", "run"),
-    "execute": ("runs", "execute"),
-    "SweepResult": ("sweeps", "SweepResult"),
-    "passive_sweep_design": ("sweeps", "passive_sweep_design"),
-    "psd_crossover": ("sweeps", "psd_crossover"),
-    "retuned": ("sweeps", "retuned"),
-    "sweep_crossover": ("sweeps", "sweep_crossover"),
-    "sweep_hybrid": ("sweeps", "sweep_hybrid"),
-    "sweep_lateral": ("sweeps", "sweep_lateral"),
-    "sweep_passive": ("sweeps", "sweep_passive"),
-    "sweep_sub": ("sweeps", "sweep_sub"),
-    "SearchOptions": ("search", "SearchOptions"),
-    "RefineOptions": ("refine", "RefineOptions"),
-    "ShockBand": ("space", "ShockBand"),
-    "payload_variants": ("tune", "payload_variants"),
-    "VehicleCase": ("tune", "VehicleCase"),
-    "TuneResult": ("tuned", "TuneResult"),
-    "Candidate": ("tuned", "Candidate"),
-    "Specs": ("specs", "Specs"),
-    "RandomSpec": ("levels", "RandomSpec"),
-    "ShockSpec": ("levels", "ShockSpec"),
-    "ForceLimit": ("specs", "ForceLimit"),
-    "write_specs": ("specs", "write_specs"),
-    "LaunchResult": ("launch_results", "LaunchResult"),
-    "launch_levels": ("launch_specs", "launch_levels"),
-    "LaunchLevels": ("launch_specs", "LaunchLevels"),
-    "tune_launch": ("launch_tune", "tune_launch"),
-    "LaunchTuneResult": ("launch_tune", "LaunchTuneResult"),
-    "run_studies": ("reproduce", "run_studies"),
-    "claims": ("reproduce", "claims"),
+    "ComparisonRow": ("_comparison", "ComparisonRow"),
+    "Comparison": ("_comparison", "Comparison"),
+    "seed_verdict": ("_compare", "seed_verdict"),
+    "Statistic": ("_runs", "Statistic"),
+    "Run": ("_runs", "Run"),
+    "Execution": ("_runs", "Execution"),
+    "run": ("_runs", "run"),
+    "execute": ("_runs", "execute"),
+    "SweepResult": ("_sweeps", "SweepResult"),
+    "passive_sweep_design": ("_sweeps", "passive_sweep_design"),
+    "psd_crossover": ("_sweeps", "psd_crossover"),
+    "retuned": ("_sweeps", "retuned"),
+    "sweep_crossover": ("_sweeps", "sweep_crossover"),
+    "sweep_hybrid": ("_sweeps", "sweep_hybrid"),
+    "sweep_lateral": ("_sweeps", "sweep_lateral"),
+    "sweep_passive": ("_sweeps", "sweep_passive"),
+    "sweep_sub": ("_sweeps", "sweep_sub"),
+    "SearchOptions": ("_search", "SearchOptions"),
+    "RefineOptions": ("_refine", "RefineOptions"),
+    "ShockBand": ("_space", "ShockBand"),
+    "payload_variants": ("_tune", "payload_variants"),
+    "VehicleCase": ("_tune", "VehicleCase"),
+    "TuneResult": ("_tuned", "TuneResult"),
+    "Candidate": ("_tuned", "Candidate"),
+    "Specs": ("_specs", "Specs"),
+    "RandomSpec": ("_levels", "RandomSpec"),
+    "ShockSpec": ("_levels", "ShockSpec"),
+    "ForceLimit": ("_specs", "ForceLimit"),
+    "write_specs": ("_specs", "write_specs"),
+    "LaunchResult": ("_launch_results", "LaunchResult"),
+    "launch_levels": ("_launch_specs", "launch_levels"),
+    "LaunchLevels": ("_launch_specs", "LaunchLevels"),
+    "tune_launch": ("_launch_tune", "tune_launch"),
+    "LaunchTuneResult": ("_launch_tune", "LaunchTuneResult"),
+    "run_studies": ("_reproduce", "run_studies"),
+    "claims": ("_reproduce", "claims"),
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)

@@ -1,0 +1,123 @@
+"""The grouped options of a flight: how the engine steps it (:class:`EngineOptions`) and which
+controllers fly in place of a design's own (:class:`Controllers`).
+
+Every entry point that flies a design (:func:`lvctrl.verify <lvctrl.sim._verification.verify.verify>`,
+:func:`lvctrl.compare <lvctrl.studies._compare.compare>`, the sweeps,
+:func:`lvctrl.sim._engine.engine.simulate_many` ...) takes ``engine=EngineOptions(...)`` instead of
+four loose keywords; the defaults are what every shipped number was computed with.
+
+>>> EngineOptions(points_per_hold=8).points_per_hold
+8
+>>> EngineOptions(refresh_tol=0.0)
+Traceback (most recent call last):
+    ...
+lvctrl.errors.InputError: refresh_tol: got 0.0; allowed: a finite number > 0
+>>> Controllers(computation_delay="yes")
+Traceback (most recent call last):
+    ...
+lvctrl.errors.InputError: computation_delay: got 'yes'; allowed: True, False
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from ..._validation import check_positive
+from ...errors import InputError
+from .hold import check_points_per_hold
+
+__all__ = ["EngineOptions", "Controllers", "engine_options", "as_controllers"]
+
+
+@dataclass(frozen=True)
+class EngineOptions:
+    """How the engine steps a flight (:mod:`lvctrl.sim._engine.engine`).
+
+    Parameters
+    ----------
+    refresh_tol : float
+        A new coefficient block where any mass has moved by this fraction (default 1 %;
+        :func:`lvctrl.sim._engine.blocks.coefficient_blocks`).
+    max_block_s : float
+        The longest coefficient block, s (default 1 s).
+    scale_tol : float
+        A new block where a log force scale leaves its tangent by this much (default 1 %).
+    points_per_hold : int
+        The records' points per hold: 1 (the middle of each 1/400 s hold), or 2, 4 .. 32 (each
+        record also at that many points of every hold: its PSD and peaks to that many times
+        400 Hz).  The RMS are the continuous signals' either way.
+    """
+
+    refresh_tol: float = 1e-2
+    max_block_s: float = 1.0
+    scale_tol: float = 1e-2
+    points_per_hold: int = 1
+
+    def __post_init__(self):
+        for name in ("refresh_tol", "max_block_s", "scale_tol"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        object.__setattr__(self, "points_per_hold", check_points_per_hold(self.points_per_hold))
+
+    def replace(self, **changes) -> EngineOptions:
+        """A copy with ``changes`` (checked as the constructor checks them)."""
+        return dataclasses.replace(self, **changes)
+
+
+def engine_options(engine=None, name: str = "engine") -> EngineOptions:
+    """``engine`` as :class:`EngineOptions`: None gives the defaults, a dict its fields; else a
+    ``ValueError`` naming ``name``."""
+    if engine is None:
+        return EngineOptions()
+    if isinstance(engine, EngineOptions):
+        return engine
+    if isinstance(engine, dict):
+        fields = [f.name for f in dataclasses.fields(EngineOptions)]
+        unknown = sorted(set(engine) - set(fields))
+        if unknown:
+            raise InputError(f"{name}: got the field {unknown[0]!r}; allowed: {', '.join(fields)}")
+        return EngineOptions(**engine)
+    raise InputError(f"{name}: got {engine!r}; allowed: an EngineOptions, a dict of its fields or None")
+
+
+@dataclass(frozen=True)
+class Controllers:
+    """Controllers flown in a design's loops instead of its own (``lvctrl.verify(design,
+    controller=...)``, with its ``feedback`` convention); a bare python-control system there is
+    ``Controllers(axial=sys)``.
+
+    Parameters
+    ----------
+    axial : control.StateSpace, TransferFunction or NonlinearIOSystem, optional
+        From the design's axial sensor outputs to the force: continuous, digital (``dt`` a
+        multiple of the 1/400 s hold, or its divisor) or a nonlinear law stepped per hold.
+    lateral : control.StateSpace or TransferFunction, optional
+        On the differential actuators, from the lateral outputs.
+    computation_delay : bool
+        A digital axial controller's force one period late (the computation's delay).
+    """
+
+    axial: object = None
+    lateral: object = None
+    computation_delay: bool = False
+
+    def __post_init__(self):
+        if not isinstance(self.computation_delay, bool):
+            raise InputError(f"computation_delay: got {self.computation_delay!r}; allowed: True, False")
+        for name in ("axial", "lateral"):
+            sys = getattr(self, name)
+            if sys is not None and not (hasattr(sys, "ninputs") and hasattr(sys, "noutputs")):
+                raise InputError(f"{name}: got {type(sys).__name__} {sys!r:.40}; allowed: a python-control system "
+                                 "(StateSpace, TransferFunction, or for the axial loop a NonlinearIOSystem) or None")
+
+
+def as_controllers(controller, name: str = "controller") -> Controllers:
+    """``controller`` as :class:`Controllers`: None (the design's own), a :class:`Controllers`, or
+    one python-control system (the axial one); else a ``ValueError`` naming ``name``."""
+    if controller is None:
+        return Controllers()
+    if isinstance(controller, Controllers):
+        return controller
+    if hasattr(controller, "ninputs") and hasattr(controller, "noutputs"):
+        return Controllers(axial=controller)
+    raise InputError(f"{name}: got {controller!r}; allowed: a python-control system, a Controllers or None")

@@ -1,0 +1,2 @@
+"""The loops room: the loops a model offers the engine (axial, lateral, the nonlinear
+force-limited law).  Private: the wing's face (:mod:`lvctrl.sim`) offers its names."""
