@@ -124,9 +124,9 @@ def test_tune_refuses_an_empty_list_of_vehicles():
 
 def test_search_options_name_a_bad_flag():
     with pytest.raises(ValueError, match="prune: got 'no'; allowed: True, False"):
-        lvctrl.SearchOptions(prune="no")
+        lvctrl.studies.SearchOptions(prune="no")
     with pytest.raises(ValueError, match="progress: got 1; allowed: True, False"):
-        lvctrl.Execution(progress=1)
+        lvctrl.studies.Execution(progress=1)
 
 
 def test_one_vehicle_given_alone_is_a_list_of_one_not_its_letters():
@@ -278,7 +278,7 @@ def test_a_file_that_cannot_be_written_is_named_not_its_temporary_twin():
 
 def test_a_controller_that_is_not_a_system_is_named():
     with pytest.raises(ValueError, match="axial: got str 'pid'; allowed: a python-control system"):
-        lvctrl.Controllers(axial="pid")
+        lvctrl.sim.Controllers(axial="pid")
 
 
 def test_a_symlinked_output_stays_a_link_and_a_dangling_folder_link_is_refused_first(tmp_path, capsys):

@@ -255,3 +255,13 @@ def test_the_api_documents_the_face_and_the_implementation_reference_the_rest():
     documented = set(re.findall(r"automodule:: (\S+)", text))
     modules = {m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl.")} - {"lvctrl.sim._engine._holds"}
     assert len(modules) > 70 and not modules - documented, sorted(modules - documented)
+
+
+def test_the_top_level_page_lists_every_top_level_name():
+    # issue 36: the verbs live at the top only; its page lists and documents each of them
+    page = (ROOT / "docs" / "api" / "top.rst").read_text()
+    names = [n for n in lvctrl.__all__ if n != "__version__" and lvctrl._PUBLIC[n][1] is not None]  # noqa: SLF001
+    assert len(names) >= 15
+    for name in names:
+        module, attr = lvctrl._PUBLIC[name]  # noqa: SLF001 - the top level's own table of its names
+        assert f"`{name} <lvctrl.{module}.{attr}>`" in page and f":: lvctrl.{module}.{attr}\n   :no-index:" in page

@@ -376,7 +376,7 @@ def test_lateral_crossings_are_against_the_rocking_mode(capsys):
     assert code == 0
     rows = [line.split() for line in out.splitlines()[2:] if "isolator" in line]
     hist = lvctrl.modes(np.arange(0.0, 91.0, 1.0), isolator_hz=32.0, axis="lateral")
-    rocking = hist.freq_hz[:, lvctrl.MODE_LABELS.index("isolator")]
+    rocking = hist.freq_hz[:, lvctrl.model.MODE_LABELS.index("isolator")]
     for row in rows:
         assert abs(float(row[4]) - 32.0) > 5.0  # not the axial isolator frequency
         assert rocking.min() - 1.0 <= float(row[4]) <= rocking.max() + 1.0

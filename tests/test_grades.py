@@ -453,7 +453,7 @@ def test_an_overdamped_isolator_flies_and_its_modes_say_so(capsys):
     assert z_iso >= 1.0
     # the overdamped mode's frequency is the geometric mean of its two real roots (scipy's eig of
     # the unreduced first-order system, independently)
-    chain = lvctrl.axial_chain(27.0, isolator_hz=30.0, damping_ratio=0.999)
+    chain = lvctrl.model.axial_chain(27.0, isolator_hz=30.0, damping_ratio=0.999)
     import scipy.linalg
 
     m, k, c = chain.mass_matrix(), chain.stiffness_matrix(), chain.damping_matrix()

@@ -212,7 +212,7 @@ def test_modes_of_many_instants_are_scipy_eig_at_each(axis):
     hist = modes(times, isolator_hz=30.0, damping_ratio=0.05, axis=axis)
     for k, t in enumerate(times):
         chain = (lateral_chain(t, isolator_hz=30.0, damping_ratio=0.05) if axis == "lateral"
-                 else lvctrl.axial_chain(t, isolator_hz=30.0, damping_ratio=0.05))
+                 else lvctrl.model.axial_chain(t, isolator_hz=30.0, damping_ratio=0.05))
         lam = scipy.linalg.eig(_full_first_order(chain))[0]
         lam = lam[(lam.imag > 0) & (np.abs(lam) > 1e-3)]
         np.testing.assert_allclose(hist.sorted_freq_hz[k], np.sort(np.abs(lam)) / (2 * np.pi), rtol=1e-8)

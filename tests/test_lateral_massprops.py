@@ -29,7 +29,7 @@ def test_geometry_reproduces_table1_masses():
         assert m_case == pytest.approx(st.case_kg, rel=1e-3)
     for t in (0.0, 40.0, 100.0, 200.0):
         lp = lateral_properties(t)
-        np.testing.assert_allclose(lp.mass_kg, lvctrl.component_masses(t).as_array(), atol=0.8)
+        np.testing.assert_allclose(lp.mass_kg, lvctrl.model.component_masses(t).as_array(), atol=0.8)
 
 
 def test_payload_centre_matches_table3():

@@ -361,3 +361,65 @@ def test_no_documented_parameter_goes_unused():
             unused += [f"{path.relative_to(ROOT)}:{node.lineno} {node.name}({p})" for p in params
                        if p in documented and p not in ("self", "cls") and p not in read]
     assert not unused, unused
+
+
+#: the public modules: the top level, the wings' faces, the errors; everything else is behind an
+#: underscore (issue 36: each public name importable one way, so a module can be renamed)
+PUBLIC_MODULES = ("lvctrl", "lvctrl.model", "lvctrl.flight", "lvctrl.design", "lvctrl.sim", "lvctrl.studies",
+                  "lvctrl.plotting", "lvctrl.errors")
+
+
+def test_every_module_but_the_faces_is_private():
+    import pkgutil
+
+    modules = [m.name for m in pkgutil.walk_packages(lvctrl.__path__, "lvctrl.")]
+    public = [m for m in modules if not any(part.startswith("_") for part in m.split("."))]
+    assert len(modules) > 80 and sorted(public) == sorted(PUBLIC_MODULES[1:]), public
+
+
+def test_each_public_name_is_importable_one_way():
+    # every lvctrl function, class and table a public module offers (dir(), which is what
+    # "from lvctrl.x import name" reaches), counted over all public modules: each object is
+    # reached by one dotted path (the verbs at the top, the nouns in their wing)
+    import importlib
+    import types
+
+    def ours(value):
+        if isinstance(value, types.ModuleType):
+            return False
+        module = getattr(value, "__module__", None) or ""
+        return module.startswith("lvctrl") or isinstance(value, (tuple, dict, list, frozenset))
+
+    paths: dict[int, list[str]] = {}
+    for name in PUBLIC_MODULES:
+        mod = importlib.import_module(name)
+        for attr in dir(mod):
+            value = getattr(mod, attr)
+            if not attr.startswith("_") and ours(value):
+                paths.setdefault(id(value), []).append(f"{name}.{attr}")
+    twice = sorted(p for p in paths.values() if len(p) > 1)
+    assert len(paths) > 150 and not twice, twice
+    # the counter can fail: the same function offered twice is found
+    assert "lvctrl.verify" in {p for ps in paths.values() for p in ps}
+
+
+#: the simulation wing's rooms in the order they may import (issue 36: the engine and its
+#: kernels; the records' metrics; the loops a model offers; verification and its results)
+SIM_ROOMS = ["_engine", "_metrics", "_loops", "_verification"]
+
+
+def test_the_simulation_rooms_import_only_downwards():
+    src = ROOT / "src" / "lvctrl"
+    seen = set()
+    for path in (src / "sim").rglob("*.py"):
+        rel = path.relative_to(src / "sim")
+        if len(rel.parts) == 1:
+            continue  # the face
+        room = rel.parts[0]
+        assert room in SIM_ROOMS, f"sim/{rel} is in no room the order knows"
+        seen.add(room)
+        for line, module in _lvctrl_imports(path, src):
+            parts = module.split(".")
+            if parts[:2] == ["lvctrl", "sim"] and len(parts) > 2:
+                assert SIM_ROOMS.index(parts[2]) <= SIM_ROOMS.index(room), f"sim/{rel}:{line} imports {module}"
+    assert seen == set(SIM_ROOMS)

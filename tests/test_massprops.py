@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from lvctrl import component_masses, load_vehicle
+from lvctrl import load_vehicle
+from lvctrl.model import component_masses
 
 VEH = load_vehicle()
 

@@ -46,7 +46,7 @@ def test_labels_follow_the_energy(hist29):
 
 @pytest.mark.parametrize("t", [5.0, 27.0, 81.0, 120.0])
 def test_frequencies_and_damping_match_scipy_eig_of_unreduced_system(t):
-    chain = lvctrl.axial_chain(t, isolator_hz=31.0, damping_ratio=0.02)
+    chain = lvctrl.model.axial_chain(t, isolator_hz=31.0, damping_ratio=0.02)
     m, k, c = chain.mass_matrix(), chain.stiffness_matrix(), chain.damping_matrix()
     # quadratic eigenproblem of the unreduced 5-DoF system as a 10x10 pencil
     a = np.block([[np.zeros((5, 5)), np.eye(5)], [-k, -c]])
@@ -68,7 +68,7 @@ def test_sub_component_mode_closed_form():
 
 
 def test_mode_shapes_are_mass_normalised(hist29):
-    m = lvctrl.component_masses(hist29.t_s).as_array()
+    m = lvctrl.model.component_masses(hist29.t_s).as_array()
     modal_mass = np.einsum("kim,ki,kim->km", hist29.shapes.conj(), m, hist29.shapes).real
     np.testing.assert_allclose(modal_mass, 1.0, rtol=1e-10)
 

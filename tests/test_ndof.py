@@ -100,7 +100,7 @@ def test_twenty_dof_modes_equal_the_unreduced_eigenvalues():
     veh = split_inert(n=16)
     assert veh.axial_layout.n_nodes == 20
     for t in (0.0, 60.0, 100.0):
-        chain = lvctrl.axial_chain(t, isolator_hz=29.0, vehicle=veh)
+        chain = lvctrl.model.axial_chain(t, isolator_hz=29.0, vehicle=veh)
         f_ref, lam = _unreduced(chain)
         assert np.sum(np.abs(lam) < 1e-6 * np.abs(lam).max()) == 2  # the rigid translation (a Jordan pair)
         f, _, _ = chain_modes(chain)
@@ -179,8 +179,8 @@ def test_shipped_example_payload_is_its_physical_model():
     chain["isolator_mass_kg"] = 1780.0
     lumped = with_chain(chain)
     for t in (10.0, 90.0):
-        a = lvctrl.axial_chain(t, isolator_hz=25.0, damping_ratio=0.0, vehicle=veh)
-        b = lvctrl.axial_chain(t, isolator_hz=25.0, damping_ratio=0.0, vehicle=lumped)
+        a = lvctrl.model.axial_chain(t, isolator_hz=25.0, damping_ratio=0.0, vehicle=veh)
+        b = lvctrl.model.axial_chain(t, isolator_hz=25.0, damping_ratio=0.0, vehicle=lumped)
         # undamped (the CB payload's modal damping is not the lumped one's)
         a = AxialChain(a.masses_kg, a.stiffness_n_m, np.zeros_like(a.damping_n_s_m), a.layout)
         b = AxialChain(b.masses_kg, b.stiffness_n_m, np.zeros_like(b.damping_n_s_m), b.layout)
@@ -196,7 +196,7 @@ def test_frequency_response_equals_the_unreduced_second_order_system():
     veh = load_vehicle("ndof")
     t = 30.0
     sys = lvctrl.plant_at(t, isolator_hz=30.0, vehicle=veh)
-    chain = lvctrl.axial_chain(t, isolator_hz=30.0, vehicle=veh)
+    chain = lvctrl.model.axial_chain(t, isolator_hz=30.0, vehicle=veh)
     lay = chain.layout
     m, k, c, f = chain.mass_matrix(), chain.stiffness_matrix(), chain.damping_matrix(), chain.placement_matrix()
     m_g = float(lay.rigid @ m @ lay.rigid)

@@ -9,7 +9,7 @@ from lvctrl import plant_at
 
 def test_named_signals():
     sys = plant_at(27.0, isolator_hz=29.0)
-    assert sys.nstates == 8 and sys.ninputs == 5 and sys.noutputs == len(lvctrl.OUTPUTS)
+    assert sys.nstates == 8 and sys.ninputs == 5 and sys.noutputs == len(lvctrl.model.OUTPUTS)
     assert sys.input_labels == ["thrust_n", "motor_noise_n", "drag_n", "aero_noise_n", "actuator_n"]
     assert sys.state_labels[:4] == ["x_lower_m", "x_inert_m", "x_payload_m", "x_sub_m"]
     for name in ("x_upper_m", "a_payload_g", "a_sub_g", "stroke_m", "payload_accel_meas_g"):
@@ -27,7 +27,7 @@ def test_first_lv_mode_at_27s():
 def test_plant_after_staging_uses_stage_two():
     before = plant_at(81.4, isolator_hz=30.0)
     after = plant_at(81.5, isolator_hz=30.0)
-    m_after = lvctrl.component_masses(81.5)
+    m_after = lvctrl.model.component_masses(81.5)
     assert float(m_after.inert_kg) == 4560.0  # stages 3 + 4 + fairing
     # the lighter inert stack raises the isolator mode: poles change at the drop
     assert not np.allclose(np.sort(np.abs(before.poles())), np.sort(np.abs(after.poles())))

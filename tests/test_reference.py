@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import lvctrl
-from lvctrl import AxialChain, axial_plant
+from lvctrl.model import AxialChain, axial_plant
 from lvctrl.model._listings import freqflux2, sscont3ppf, sscont3ppf_matrices
 from lvctrl.model._modes import chain_modes
 
@@ -42,7 +42,7 @@ def test_freqflux2_vs_mass_model():
 
 def test_sscont3ppf_masses_are_the_26s_vehicle():
     # the listing says 27 s; Lower + Upper = 19120 + 18330 is reached at 26.0 s
-    m = lvctrl.component_masses(26.0)
+    m = lvctrl.model.component_masses(26.0)
     assert float(m.lower_kg + m.upper_kg) == pytest.approx(19120 + 18330, rel=1e-4)
     assert float(m.inert_kg) == 18580.0
 

@@ -71,7 +71,7 @@ ENTRY_POINTS = {
                                   srs_window=(22.0, 23.0), execution=Execution(workers=1)),
     "sweep": lambda: sweep_passive([25.0], n_seeds=1, span_s=SPAN, execution=Execution(workers=1)),
     "tune": lambda: lvctrl.tune(DESIGNS / "pid_32hz.toml", "kp", n_seeds=2, held_out=0, budget=5, span_s=SPAN,
-                                refine=lvctrl.RefineOptions(finalists=0)),
+                                refine=lvctrl.studies.RefineOptions(finalists=0)),
     "the designer": lambda: lvctrl.designer(DESIGNS / "pid_32hz.toml").fly(span_s=SPAN, seed=6),
 }
 

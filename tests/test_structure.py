@@ -6,7 +6,8 @@ import pytest
 import scipy.linalg
 
 import lvctrl
-from lvctrl import INPUTS, OUTPUTS, AxialChain, axial_chain, axial_plant, plant_at
+from lvctrl import plant_at
+from lvctrl.model import INPUTS, OUTPUTS, AxialChain, axial_chain, axial_plant
 from lvctrl.model._modes import chain_modes
 
 TIMES = [0.0, 27.0, 60.0, 81.0, 100.0, 160.0, 170.0, 300.0, 650.0]
@@ -49,8 +50,8 @@ def test_no_input_moves_the_centre_of_mass(t):
     m = chain.masses_kg
     np.testing.assert_allclose(chain.forcing_matrix().sum(axis=0), 0.0, atol=1e-12)
     sys = axial_plant(chain)
-    acc = [OUTPUTS.index(f"a_{c}_m_s2") for c in lvctrl.COMPONENTS]
-    pos = [OUTPUTS.index(f"x_{c}_m") for c in lvctrl.COMPONENTS]
+    acc = [OUTPUTS.index(f"a_{c}_m_s2") for c in lvctrl.model.COMPONENTS]
+    pos = [OUTPUTS.index(f"x_{c}_m") for c in lvctrl.model.COMPONENTS]
     # sum(m_i x_i'') = 0 for every state and every input, and sum(m_i x_i) = 0
     scale = np.abs(m[:, None] * sys.D[acc]).max()
     assert np.abs(m @ sys.D[acc]).max() < 1e-12 * scale
@@ -63,7 +64,7 @@ def test_reduced_accelerations_solve_the_unreduced_equations():
     rng = np.random.default_rng(7)
     chain = axial_chain(40.0, isolator_hz=32.0)
     sys = axial_plant(chain)
-    acc = [OUTPUTS.index(f"a_{c}_m_s2") for c in lvctrl.COMPONENTS]
+    acc = [OUTPUTS.index(f"a_{c}_m_s2") for c in lvctrl.model.COMPONENTS]
     t = chain.reduction_matrix()
     for _ in range(5):
         x = rng.standard_normal(8) * 1e-4

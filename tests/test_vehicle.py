@@ -94,7 +94,7 @@ def test_user_vehicle_file_round_trip(tmp_path, thesis_text):
     text = thesis_text.replace("mass_kg = 1780.0", "mass_kg = 2780.0", 1)
     veh = load_vehicle(_write(tmp_path, text, "heavy.toml"))
     assert veh.payload.component_kg == 2779.0
-    assert lvctrl.component_masses(0.0, veh).total_kg == pytest.approx(74380.0)
+    assert lvctrl.model.component_masses(0.0, veh).total_kg == pytest.approx(74380.0)
 
 
 def test_negative_thrust(tmp_path, thesis_text):

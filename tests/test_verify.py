@@ -51,7 +51,7 @@ def test_agrees_with_tight_solve_ivp(flight, name, window):
 def test_fast_plant_is_the_plant(flight):
     model = AxialModel(DESIGN["pid_32hz"], lvctrl.load_vehicle())
     for t in (0.0, 50.0, 100.0):
-        m = lvctrl.component_masses(t).as_array()
+        m = lvctrl.model.component_masses(t).as_array()
         slow = model.plant(m)
         fast = model._fast_plant(m)
         for x, y in zip(slow[:4], fast[:4]):

@@ -8,7 +8,7 @@ A wing's name is never one of its modules' names (``lvctrl.studies._compare`` is
 the function is ``lvctrl.compare``), so a name and a module cannot shadow each other.
 
 >>> import lvctrl.model
->>> lvctrl.model.load_vehicle().name
+>>> lvctrl.load_vehicle().name
 'thesis-1999 four-stage solid launcher'
 """
 

@@ -3,9 +3,12 @@ and frozen-time analysis.
 
 Imports the flight and model wings.
 
-Its vocabulary (``from lvctrl.design import Design, load_design``): the design file's
-parts, loading and saving, the controllers on python-control, frozen-time analysis and the
-controller as C code.
+Its vocabulary (``from lvctrl.design import Design, build_controller``): the design file's
+parts, the controllers on python-control, frozen-time analysis and the controller as C code.
+The verbs are at the top, each there only:
+:func:`lvctrl.load_design <lvctrl.design._controllers.load_design>`,
+:func:`lvctrl.save_design <lvctrl.design._controllers.save_design>` and
+:func:`lvctrl.schedule_design <lvctrl.design._analysis.schedule_design>`.
 
 >>> from lvctrl.design import build_controller, shipped_design, stability_margins
 >>> d = shipped_design("pid_32hz")
@@ -33,8 +36,6 @@ _NAMES = {
     "pid_realization": ("_registry", "pid_realization"),
     "ppf_realization": ("_registry", "ppf_realization"),
     "with_washout": ("_registry", "with_washout"),
-    "load_design": ("_controllers", "load_design"),
-    "save_design": ("_controllers", "save_design"),
     "shipped_design": ("_controllers", "shipped_design"),
     "build_controller": ("_controllers", "build_controller"),
     "controller_realization": ("_controllers", "controller_realization"),
@@ -45,7 +46,6 @@ _NAMES = {
     "interface_loop": ("_interface", "interface_loop"),
     "InterfaceLoop": ("_interface", "InterfaceLoop"),
     "tune_pid": ("_analysis", "tune_pid"),
-    "schedule_design": ("_analysis", "schedule_design"),
     "robustness": ("_analysis", "robustness"),
     "pole_table": ("_frozen", "pole_table"),
     "transmissibility": ("_frozen", "transmissibility"),
@@ -57,3 +57,4 @@ _NAMES = {
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)
+del lazy_names  # a face offers its vocabulary, not its tools

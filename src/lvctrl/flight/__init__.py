@@ -2,12 +2,14 @@
 
 Imports the model wing and :mod:`lvctrl._validation`.
 
-Its vocabulary (``from lvctrl.flight import fly``): the ascent, its events, the vibration
-environment and the orbit reached, and the launcher files (a real launcher's published payload
-environments).
+Its vocabulary (``from lvctrl.flight import Flight, Launcher``): the ascent, its events, the
+vibration environment and the orbit reached, and the launcher files (a real launcher's published
+payload environments).  The verbs are at the top, each there only:
+:func:`lvctrl.fly <lvctrl.flight._ascent.fly>` and
+:func:`lvctrl.load_launcher <lvctrl.flight._launchers.load_launcher>`.
 
->>> from lvctrl.flight import fly
->>> [(e.name, round(e.t_s, 1)) for e in fly(t_end=90.0).events()][:3]
+>>> import lvctrl
+>>> [(e.name, round(e.t_s, 1)) for e in lvctrl.fly(t_end=90.0).events()][:3]
 [('lift-off', 0.0), ('Mach 1', 26.8), ('max-q', 51.0)]
 """
 
@@ -15,7 +17,6 @@ from .._lazy import lazy_names
 
 #: the wing's vocabulary: name -> (module, attribute), imported on first use
 _NAMES = {
-    "fly": ("_ascent", "fly"),
     "Flight": ("_ascent", "Flight"),
     "FlightEvent": ("_ascent", "FlightEvent"),
     "write_flight_csv": ("_export", "write_flight_csv"),
@@ -25,8 +26,8 @@ _NAMES = {
     "final_orbit": ("_orbit", "final_orbit"),
     "OrbitElements": ("_orbit", "OrbitElements"),
     "Launcher": ("_launchers", "Launcher"),
-    "load_launcher": ("_launchers", "load_launcher"),
     "shipped_launchers": ("_launchers", "shipped_launchers"),
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)
+del lazy_names  # a face offers its vocabulary, not its tools

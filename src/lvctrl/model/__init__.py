@@ -3,14 +3,16 @@ chains, frozen-time plants and tracked modes, and the thesis listings.
 
 Imports only :mod:`lvctrl._validation` below it.
 
-Its vocabulary (``from lvctrl.model import plant_at``): the vehicle, frozen plants, chains,
-mass properties and a payload from its own matrices; the tracked modes are
-:func:`lvctrl.modes <lvctrl.model._modes.modes>`.
+Its vocabulary (``from lvctrl.model import Vehicle, axial_plant``): the vehicle, frozen
+plants, chains, mass properties and a payload from its own matrices.  The verbs are at the top,
+each there only: :func:`lvctrl.load_vehicle <lvctrl.model._vehicle.load_vehicle>`,
+:func:`lvctrl.plant_at <lvctrl.model._plant.plant_at>` (the frozen plant at any instant) and
+:func:`lvctrl.modes <lvctrl.model._modes.modes>` (the tracked modes).
 
->>> from lvctrl.model import component_masses, plant_at
+>>> from lvctrl.model import axial_chain, axial_plant, component_masses
 >>> component_masses(0.0).as_array().round().tolist()  # Lower, Upper, Inert, Payload, Sub, kg
 [26908.0, 26112.0, 18580.0, 1779.0, 1.0]
->>> p = plant_at(27.0, isolator_hz=30.0)
+>>> p = axial_plant(axial_chain(27.0, isolator_hz=30.0))
 >>> p.nstates, p.ninputs, p.noutputs
 (8, 5, 23)
 """
@@ -20,9 +22,7 @@ from .._lazy import lazy_names
 #: the wing's vocabulary: name -> (module, attribute), imported on first use
 _NAMES = {
     "Vehicle": ("_vehicle", "Vehicle"),
-    "load_vehicle": ("_vehicle", "load_vehicle"),
     "resolve_vehicle": ("_vehicle", "resolve_vehicle"),
-    "plant_at": ("_plant", "plant_at"),
     "axial_plant": ("_plant", "axial_plant"),
     "OUTPUTS": ("_plant", "OUTPUTS"),
     "STATES": ("_plant", "STATES"),
@@ -47,3 +47,4 @@ _NAMES = {
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)
+del lazy_names  # a face offers its vocabulary, not its tools

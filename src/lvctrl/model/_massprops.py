@@ -99,7 +99,7 @@ def component_masses(t, vehicle: Vehicle | str | None = None) -> ComponentMasses
 
     Examples
     --------
-    >>> from lvctrl import component_masses
+    >>> from lvctrl.model import component_masses
     >>> round(float(component_masses(0.0).total_kg), 1)
     73380.0
     """

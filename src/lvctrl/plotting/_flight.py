@@ -25,7 +25,7 @@ def plot_modes(history, path: str | Path | None = None):
 
     Parameters
     ----------
-    history : lvctrl.ModeHistory
+    history : lvctrl.model.ModeHistory
     path : str or Path, optional
         Write the figure there (PNG, PDF, ... by suffix) and close it.
 
@@ -74,7 +74,7 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
 
     Parameters
     ----------
-    flight : lvctrl.Flight
+    flight : lvctrl.flight.Flight
     path : str or Path, optional
         Write the figure there and close it.
     n : int

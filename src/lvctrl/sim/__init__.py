@@ -45,3 +45,4 @@ _NAMES = {
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)
+del lazy_names  # a face offers its vocabulary, not its tools

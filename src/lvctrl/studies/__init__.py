@@ -1,14 +1,16 @@
 """The studies wing: comparisons over seeds, sweeps and the chapter-3 reproduction.
 
-Imports the sim wing and those below it.  ``runs`` flies independent
-(design, seed, span, vehicle) tasks locally or on Dask; ``compare`` and ``sweeps``
-aggregate them; ``reproduce`` writes the chapter-3 report.
+Imports the sim wing and those below it.  Its runs fly independent (design, seed, span,
+vehicle) tasks locally or on Dask; the comparison and the sweeps aggregate them; the
+reproduction writes the chapter-3 report.
 
 Its vocabulary (``from lvctrl.studies import sweep_passive``): the comparison's rows and
 table, the sweeps, the runs they are made of, the tuner's result and the specifications;
 :func:`lvctrl.compare <lvctrl.studies._compare.compare>`, :func:`lvctrl.tune <lvctrl.studies._tune.tune>` and
-:func:`lvctrl.specs <lvctrl.studies._specs.specs>` and :func:`lvctrl.launch <lvctrl.studies._launch.launch>` (a
-launcher's published environments through the isolator) are the entry points.
+:func:`lvctrl.specs <lvctrl.studies._specs.specs>`, :func:`lvctrl.launch <lvctrl.studies._launch.launch>` (a
+launcher's published environments through the isolator) and
+:func:`lvctrl.tune_launch <lvctrl.studies._launch_tune.tune_launch>` are the entry points, each
+at the top only.
 
 >>> from lvctrl.studies import passive_sweep_design
 >>> passive_sweep_design(30.0, 0.05).name
@@ -25,6 +27,7 @@ _NAMES = {
     "Statistic": ("_runs", "Statistic"),
     "Run": ("_runs", "Run"),
     "Execution": ("_runs", "Execution"),
+    "shutdown_workers": ("_runs", "shutdown_workers"),
     "run": ("_runs", "run"),
     "execute": ("_runs", "execute"),
     "SweepResult": ("_sweeps", "SweepResult"),
@@ -51,10 +54,10 @@ _NAMES = {
     "LaunchResult": ("_launch_results", "LaunchResult"),
     "launch_levels": ("_launch_specs", "launch_levels"),
     "LaunchLevels": ("_launch_specs", "LaunchLevels"),
-    "tune_launch": ("_launch_tune", "tune_launch"),
     "LaunchTuneResult": ("_launch_tune", "LaunchTuneResult"),
     "run_studies": ("_reproduce", "run_studies"),
     "claims": ("_reproduce", "claims"),
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _NAMES)
+del lazy_names  # a face offers its vocabulary, not its tools
