@@ -82,7 +82,7 @@ def main():
     print(f"(b) {k20.nstates}-state controller {t_20:.3f} s   pid_32hz (2 states) {t_pid:.3f} s   "
           f"ratio {t_20 / t_pid:.2f}x  (target <= 2x)")
     a = lvctrl.verify(pid, lateral=False)
-    b = lvctrl.verify(pid, lateral=False, controller=k20, feedback="positive")
+    b = lvctrl.verify(pid, lateral=False, controller=lvctrl.sim.Controllers(axial=k20, feedback="positive"))
     print(f"    payload RMS {b.payload_rms_g:.4f} g with the low-passes, {a.payload_rms_g:.4f} g without")
 
 

@@ -23,6 +23,11 @@ PID = ROOT / "designs" / "pid_32hz.toml"
 SPAN = (24.0, 28.0)
 
 
+def _positive(k):
+    """``k`` flown as lvctrl's controllers are designed: ``u = K y`` (positive feedback)."""
+    return Controllers(axial=k, feedback="positive")
+
+
 def _same(a, b, rtol=1e-9):
     for key in ("payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_rms_n", "actuator_peak_n"):
         assert getattr(a, key) == pytest.approx(getattr(b, key), rel=rtol), key
@@ -33,8 +38,8 @@ def test_a_controller_flown_on_many_seeds_is_the_one_seed_flight():
     # the run's name (<design>+<controller's python-control name>)
     d = lvctrl.load_design(PID)
     k = build_controller(d)
-    one = lvctrl.verify(d, span_s=(20.0, 21.0), lateral=False, controller=k, feedback="positive", seed=3)
-    (many,) = lvctrl.verify(d, span_s=(20.0, 21.0), lateral=False, controller=k, feedback="positive", seeds=[3])
+    one = lvctrl.verify(d, span_s=(20.0, 21.0), lateral=False, controller=_positive(k), seed=3)
+    (many,) = lvctrl.verify(d, span_s=(20.0, 21.0), lateral=False, controller=_positive(k), seeds=[3])
     assert many.design == one.design == f"pid_32hz+{k.name}"
     assert many.payload_rms_g == one.payload_rms_g and many.actuator_rms_n == one.actuator_rms_n
 
@@ -43,7 +48,7 @@ def test_a_statespace_equal_to_the_pid_flies_as_the_pid():
     d = lvctrl.load_design(PID)
     ref = lvctrl.verify(d, span_s=SPAN, lateral=False)
     k = build_controller(d)  # lvctrl's convention: u = +K y
-    _same(lvctrl.verify(d, span_s=SPAN, lateral=False, controller=k, feedback="positive"), ref)
+    _same(lvctrl.verify(d, span_s=SPAN, lateral=False, controller=_positive(k)), ref)
     # the same controller designed for control.feedback(P, K) is -K
     kneg = control.ss(k.A, k.B, -k.C, -k.D, inputs=list(k.input_labels), outputs=["actuator_n"])
     _same(lvctrl.verify(d, span_s=SPAN, lateral=False, controller=kneg), ref)
@@ -206,10 +211,8 @@ def test_digital_controllers_fly_and_approach_the_continuous_one():
 
     design = _unlimited()
     cont = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0))
-    fast = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(1 / 4000),
-                         feedback="positive")
-    slow = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(1 / 400),
-                         feedback="positive")
+    fast = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_positive(_discrete_pid(1 / 4000)))
+    slow = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_positive(_discrete_pid(1 / 400)))
     assert fast.stable and slow.stable
     d_fast = abs(fast.payload_rms_g / cont.payload_rms_g - 1)
     d_slow = abs(slow.payload_rms_g / cont.payload_rms_g - 1)
@@ -222,14 +225,13 @@ def test_digital_controller_bad_input():
     design = _unlimited()
     with pytest.raises(ValueError, match=r"dt: got 0.00333333 s; allowed: the 0.0025 s hold, an integer fraction "
                                          r"of it or an integer multiple of it"):
-        lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 300),
-                      feedback="positive")
+        lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_positive(_discrete_pid(1 / 300)))
     with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit; allowed: the 0.0025 s hold"):
         lvctrl.verify(str(DESIGNS / "pid_32hz.toml"), lateral=False, span_s=(20.0, 21.0),
-                      controller=_discrete_pid(1 / 4000), feedback="positive")
+                      controller=_positive(_discrete_pid(1 / 4000)))
     with pytest.raises(ValueError, match=r"points_per_hold: got 8 with a digital controller"):
-        lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_discrete_pid(1 / 400),
-                      feedback="positive", engine=EngineOptions(points_per_hold=8))
+        lvctrl.verify(design, lateral=False, span_s=(20.0, 21.0), controller=_positive(_discrete_pid(1 / 400)),
+                      engine=EngineOptions(points_per_hold=8))
 
 
 def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
@@ -245,7 +247,7 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
 
     design = _unlimited()
     kd = _discrete_pid(1 / 400)
-    mem = lvctrl.verify(design, lateral=False, span_s=(20.0, 24.0), controller=kd, feedback="positive")
+    mem = lvctrl.verify(design, lateral=False, span_s=(20.0, 24.0), controller=_positive(kd))
     spec = StateSpaceSpec.from_lti(kd, "positive")
     assert spec.dt == 1 / 400
     path = save_design(dataclasses.replace(design, controller_type="statespace", controller=spec,
@@ -265,9 +267,9 @@ def test_computation_delay_flies():
     # a one-sample computation delay at 400 Hz costs phase: the payload RMS rises
     design = _unlimited()
     span = (20.0, 30.0)
-    late = lvctrl.verify(design, lateral=False, span_s=span, feedback="positive",
-                         controller=Controllers(_discrete_pid(1 / 400), computation_delay=True))
-    now = lvctrl.verify(design, lateral=False, span_s=span, controller=_discrete_pid(1 / 400), feedback="positive")
+    late = lvctrl.verify(design, lateral=False, span_s=span,
+                         controller=Controllers(_discrete_pid(1 / 400), computation_delay=True, feedback="positive"))
+    now = lvctrl.verify(design, lateral=False, span_s=span, controller=_positive(_discrete_pid(1 / 400)))
     assert late.stable and late.payload_rms_g > now.payload_rms_g
 
 
@@ -290,12 +292,12 @@ def test_digital_lateral_controller_flies():
 
     span = (40.0, 60.0)
     cont = lvctrl.verify(d, span_s=span).lateral
-    dig = lvctrl.verify(d, span_s=span, controller=Controllers(lateral=digital(1 / 400)), feedback="positive").lateral
+    dig = lvctrl.verify(d, span_s=span, controller=Controllers(lateral=digital(1 / 400), feedback="positive")).lateral
     assert dig.diverged_at_s is None
     assert dig.peak_payload_top_m == pytest.approx(cont.peak_payload_top_m, rel=0.02)
     assert dig.peak_payload_top_m != cont.peak_payload_top_m
     with pytest.raises(ValueError, match=r"dt: got 0.00025 s with a force limit"):
-        lvctrl.verify(d, span_s=span, controller=Controllers(lateral=digital(1 / 4000)), feedback="positive")
+        lvctrl.verify(d, span_s=span, controller=Controllers(lateral=digital(1 / 4000), feedback="positive"))
 
 
 def test_frozen_tools_take_a_python_control_controller_designed_for_negative_feedback():
@@ -306,7 +308,8 @@ def test_frozen_tools_take_a_python_control_controller_designed_for_negative_fee
     import numpy as np
 
     from lvctrl.design import _analysis as analysis
-    from lvctrl.design._controllers import closed_loop, design_plant, load_design, loop_transfer
+    from lvctrl.design._controllers import closed_loop, design_plant, load_design
+    from lvctrl.design._frozen import loop_transfer
 
     d = load_design(str(DESIGNS / "pid_32hz.toml"))
     # a lead-lag compensator, negative-feedback convention, on the CM-relative accelerometer
@@ -350,8 +353,8 @@ def test_a_nonlinear_law_that_is_linear_flies_as_the_digital_controller():
     # in closed form.  The records (mid-hold samples) agree to 1e-9
     kd = _discrete_pid(1 / 400)
     design = _unlimited()
-    lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
-    law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_as_nlsys(kd), feedback="positive")
+    lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_positive(kd))
+    law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_positive(_as_nlsys(kd)))
     for c in ("payload", "sub"):
         np.testing.assert_allclose(law.records.accel_g[c], lin.records.accel_g[c], rtol=0,
                                    atol=1e-9 * np.max(np.abs(lin.records.accel_g[c])))
@@ -378,9 +381,8 @@ def test_a_saturating_law_flies_as_the_force_limit():
     kd = _discrete_pid(1 / 400)
     design = _unlimited()
     limited = dataclasses.replace(design, actuator=ActuatorSpec(force_limit_n=800.0))
-    ref = lvctrl.verify(limited, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
-    law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_as_nlsys(kd, clip=800.0),
-                        feedback="positive")
+    ref = lvctrl.verify(limited, lateral=False, span_s=SPAN, controller=_positive(kd))
+    law = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_positive(_as_nlsys(kd, clip=800.0)))
     assert ref.saturated_fraction > 0.01
     assert np.max(np.abs(law.records.actuator_n)) == pytest.approx(800.0, rel=1e-12)
     np.testing.assert_allclose(law.records.actuator_n, ref.records.actuator_n, rtol=0, atol=1e-7 * 800.0)
@@ -390,8 +392,7 @@ def test_a_saturating_law_flies_as_the_force_limit():
     assert law.payload_rms_g == pytest.approx(ref.payload_rms_g, rel=1e-7)
     assert law.actuator_rms_n == pytest.approx(ref.actuator_rms_n, rel=1e-7)
     # a controller faster than the hold (4 kHz) keeps the RMS of its samples, and says so
-    fast = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_discrete_pid(1 / 4000),
-                         feedback="positive")
+    fast = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_positive(_discrete_pid(1 / 4000)))
     assert not fast.rms_continuous and "RMS over the 400 Hz mid-hold samples" in fast.report()
 
 
@@ -430,14 +431,13 @@ def test_a_digital_period_of_several_holds_holds_its_force_and_approaches_the_co
     real = StateSpaceSpec.from_lti(kd, "positive").realization()
     one = simulate_law(open_loop, flight, draws, SPAN[0], PeriodLaw(real, open_loop.output_names, 1 / 400),
                        samples=samples)
-    lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=kd, feedback="positive")
+    lin = lvctrl.verify(design, lateral=False, span_s=SPAN, controller=_positive(kd))
     np.testing.assert_allclose(one["actuator_n"], lin.records.actuator_n, rtol=0,
                                atol=1e-9 * np.max(np.abs(lin.records.actuator_n)))
     cont = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0))
     err = {}
     for m in (2, 4):
-        r = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_discrete_pid(m / 400),
-                          feedback="positive")
+        r = lvctrl.verify(design, lateral=False, span_s=(20.0, 40.0), controller=_positive(_discrete_pid(m / 400)))
         f = r.records.actuator_n[: (r.records.actuator_n.size // m) * m].reshape(-1, m)
         assert np.allclose(f, f[:, :1], rtol=1e-12, atol=0) and not np.allclose(f[1:, 0], f[:-1, 0])
         assert r.stable and r.frozen_stable

@@ -279,7 +279,8 @@ def test_the_compiled_controller_flies_as_the_digital_design(tmp_path):
 
     law = control.nlsys(upd, out, dt=kd.dt, inputs=list(kd.input_labels), outputs=["actuator_n"], states=n)
     span = (24.0, 28.0)
-    flown = lvctrl.verify(design, lateral=False, span_s=span, controller=law, feedback="positive")
+    flown = lvctrl.verify(design, lateral=False, span_s=span,
+                          controller=lvctrl.sim.Controllers(axial=law, feedback="positive"))
     spec = lvctrl.design._registry.StateSpaceSpec.from_lti(kd, "positive")
     digital = dataclasses.replace(design, name="pid_32hz_d400", controller_type="statespace", controller=spec)
     ref = lvctrl.verify(digital, lateral=False, span_s=span)

@@ -309,7 +309,7 @@ def test_workers_are_capped_at_the_runs_and_cores(capsys):
 
     design = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
     with pytest.warns(UserWarning, match="workers: 1000 capped at"):
-        out = execute([Run(design, s, (20.0, 20.5)) for s in range(2)], execution=Execution(workers=1000))
+        out = execute([Run(design, (s,), (20.0, 20.5)) for s in range(2)], execution=Execution(workers=1000))
     assert len(out) == 2
 
 

@@ -494,7 +494,7 @@ def test_a_pole_at_the_origin_within_rounding_is_not_growth():
     passive = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
     host = dataclasses.replace(passive, name="lead_integral", sensor=SensorSpec("payload_accel"),
                                actuator=ActuatorSpec(6000.0))
-    r = lvctrl.verify(host, controller=k, feedback="negative", lateral=False, span_s=(10.0, 30.0))
+    r = lvctrl.verify(host, controller=k, lateral=False, span_s=(10.0, 30.0))
     assert r.frozen.worst_rate_rad_s == 0.0 and r.stable  # the origin pole, snapped to 0
     # and the rule leaves growth that is not rounding alone: 1e-6 1/s on poles of modulus 1
     assert growth_rates(np.array([[-1.0, 1e-6 + 1j]]))[0] == 1e-6

@@ -18,7 +18,7 @@ from lvctrl.design._files import design_to_toml, parse_design
 from lvctrl.sim._loops.axial import AxialModel
 from lvctrl.sim._metrics.metrics import RUN_METRICS, change_key
 from lvctrl.studies._comparison import csv_columns
-from lvctrl.studies._runs import Execution
+from lvctrl.studies._runs import Execution, Run
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -303,6 +303,8 @@ def test_grouped_options_are_checked_where_they_are_made():
                           (lambda: engine_options(8), r"engine: got 8; allowed: an EngineOptions"),
                           (lambda: Controllers(computation_delay=1), r"computation_delay: got 1; allowed: True"),
                           (lambda: Execution(workers=0), r"workers: got 0; allowed: an integer >= 1"),
+                          (lambda: Controllers(feedback="up"), r"feedback: got 'up'; allowed: 'negative', 'positive'"),
+                          (lambda: Run(None, 3, (0.0, 1.0)), r"seeds: got 3; allowed: a non-empty tuple of seed"),
                           (lambda: SearchOptions(rng=-1), r"rng: got -1; allowed: a numpy.random.Generator")):
         with pytest.raises(ValueError, match=message):
             make()

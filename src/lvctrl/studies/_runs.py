@@ -85,11 +85,15 @@ class Statistic:
 
 @dataclass(frozen=True)
 class Run:
-    """Flights to fly: a design on one seed (or several, flown together through one set of
-    transitions) over a span, on a vehicle (None: the thesis's)."""
+    """Flights to fly: a design on its seeds (flown together through one set of transitions)
+    over a span, on a vehicle (None: the thesis's).
+
+    ``seeds`` is a tuple of seed numbers, the one type the seeds have from the command line's
+    count (``--seeds N``: ``range(N)``) to the engine's draws."""
 
     design: object
-    seed: int | tuple
+    #: the seed numbers (:func:`lvctrl.sim._engine.samples.seeds_draws`), flown together
+    seeds: tuple
     span_s: tuple
     vehicle: object = None
     lateral: bool = False
@@ -111,9 +115,10 @@ class Run:
     #: longer win; its metrics are then not results, and no lateral run is flown)
     abandon: object = None
 
-    @property
-    def seeds(self) -> tuple:
-        return tuple(self.seed) if isinstance(self.seed, (tuple, list, range)) else (self.seed,)
+    def __post_init__(self):
+        if not (isinstance(self.seeds, tuple) and self.seeds
+                and all(isinstance(s, (int, np.integer)) and not isinstance(s, bool) and s >= 0 for s in self.seeds)):
+            raise InputError(f"seeds: got {self.seeds!r}; allowed: a non-empty tuple of seed numbers >= 0")
 
 
 def seed_statistics(flights: list[dict], metrics, against: dict | None = None) -> dict:
@@ -174,8 +179,8 @@ def check_span(span_s, vehicle) -> tuple:
 
 def run(task: Run):
     """Fly one :class:`Run`: per seed, the axial metrics (and the lateral ones with
-    ``task.lateral``) and whether each axis diverged; a dict for a single seed, a list of
-    them for several (flown together by :func:`lvctrl.sim._engine.engine.simulate_many`).
+    ``task.lateral``) and whether each axis diverged, the seeds flown together by
+    :func:`lvctrl.sim._engine.engine.simulate_many`.
 
     Parameters
     ----------
@@ -184,8 +189,8 @@ def run(task: Run):
 
     Returns
     -------
-    dict or list of dict
-        The run metrics, ``diverged`` and ``findings`` of each seed (one dict for one seed).
+    list of dict
+        The run metrics, ``diverged`` and ``findings`` of each seed, in the order of ``task.seeds``.
     """
     veh = resolve_vehicle(task.vehicle)
     ts = veh.environment.sample_time_s
@@ -194,7 +199,7 @@ def run(task: Run):
     flight, samples = span_flight(veh, k0, k1)
     draws = seeds_draws(k0, k1, task.seeds)
     recs, lrecs = fly_seeds(task.design, flight, draws, t0, samples=samples, lateral=task.lateral,
-                            records=metric_records("axial"), lateral_records=metric_records("lateral"),
+                            records=metric_records("axial"),
                             srs_window=task.srs_window, srs_q=task.srs_q,
                             early=EarlyStop(int(MAX_SATURATED_FRACTION * (k1 - k0)) if task.stop_saturated else None,
                                             task.abandon), engine=task.engine)
@@ -220,7 +225,7 @@ def run(task: Run):
             if task.spectra and lrec.diverged_at_s is None and "bands_hz" in o:  # the lateral MPE's
                 o.update({k: v for k, v in band_spectra(lrec, g0, np.asarray(o["bands_hz"]),
                                                         components=LATERAL_SPECTRA).items() if k != "bands_hz"})
-    return out if isinstance(task.seed, (tuple, list, range)) else out[0]
+    return out
 
 
 def inside_envelope(flights: list[dict], vehicle) -> bool:
@@ -470,7 +475,6 @@ def flatten(tasks: list[Run], results: list) -> list[tuple]:
     """(task, seed, metrics) for every seed of every run."""
     out = []
     for task, res in zip(tasks, results):
-        res = res if isinstance(res, list) else [res]
         out += [(task, s, r) for s, r in zip(task.seeds, res)]
     return out
 

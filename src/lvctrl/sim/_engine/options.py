@@ -83,8 +83,7 @@ def engine_options(engine=None, name: str = "engine") -> EngineOptions:
 @dataclass(frozen=True)
 class Controllers:
     """Controllers flown in a design's loops instead of its own (``lvctrl.verify(design,
-    controller=...)``, with its ``feedback`` convention); a bare python-control system there is
-    ``Controllers(axial=sys)``.
+    controller=...)``); a bare python-control system there is ``Controllers(axial=sys)``.
 
     Parameters
     ----------
@@ -95,15 +94,23 @@ class Controllers:
         On the differential actuators, from the lateral outputs.
     computation_delay : bool
         A digital axial controller's force one period late (the computation's delay).
+    feedback : {"negative", "positive"}
+        How both were designed: ``"negative"`` (python-control's ``control.feedback(P, K)``,
+        the default) or ``"positive"`` (lvctrl's ``u = K y``, what
+        :func:`~lvctrl.design._controllers.build_controller` gives), as the frozen-time tools
+        take it (:func:`lvctrl.design._controllers.closed_loop`).
     """
 
     axial: object = None
     lateral: object = None
     computation_delay: bool = False
+    feedback: str = "negative"
 
     def __post_init__(self):
         if not isinstance(self.computation_delay, bool):
             raise InputError(f"computation_delay: got {self.computation_delay!r}; allowed: True, False")
+        if self.feedback not in ("negative", "positive"):
+            raise InputError(f"feedback: got {self.feedback!r}; allowed: 'negative', 'positive'")
         for name in ("axial", "lateral"):
             sys = getattr(self, name)
             if sys is not None and not (hasattr(sys, "ninputs") and hasattr(sys, "noutputs")):

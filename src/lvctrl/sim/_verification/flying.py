@@ -40,7 +40,7 @@ from .._engine.samples import FlightSamples
 from .._loops.axial import AxialModel
 from .._loops.lateral import fly_lateral_many, lateral_model
 from .._loops.nonlinear import is_hold_law
-from .._metrics.metrics import SRS_POINTS_PER_HOLD, integrated_records, srs_node_range
+from .._metrics.metrics import SRS_POINTS_PER_HOLD, integrated_records, metric_records, srs_node_range
 
 __all__ = ["fly_seeds", "fly_laterals", "simulate_design", "simulate_designs", "axial_model", "is_digital",
            "dense_srs_options", "shared_run", "clear_module_caches", "EarlyStop"]
@@ -291,7 +291,7 @@ def fly_laterals(design: Design, flight: Flight, draws: np.ndarray, t0: float, *
 
 def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
               samples: FlightSamples | None = None, controller=None, lateral_controller=None,
-              lateral: bool = False, records: tuple | None = None, lateral_records: tuple | None = None,
+              lateral: bool = False, records: tuple | None = None,
               srs_window: tuple | None = None, srs_q: float = 10.0, early: EarlyStop | None = None,
               share_lateral=None, engine: EngineOptions | None = None) -> tuple[list, list]:
     """Fly ``design`` on the draws of N seeds: the axial loop, then (with ``lateral``) the
@@ -317,8 +317,9 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
     lateral : bool
         Also the lateral loop.  Not when a seed's flight was stopped at its force limit
         or abandoned (``early``): its metrics are no results then.
-    records, lateral_records : tuple of str, optional
-        The records kept (default all).
+    records : tuple of str, optional
+        The axial records kept (default all); given, the lateral run keeps what the lateral
+        run metrics read (:func:`lvctrl.sim._metrics.metrics.metric_records`), else all of its.
     srs_window : (float, float), optional
         The axial records dense over this window, s (:func:`dense_srs_options`; not with a
         digital controller, whose records are the holds' samples).
@@ -356,7 +357,8 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
         return recs, [None] * n_seeds
     lrecs = fly_laterals(design, flight, draws, t0, samples=samples,
                          axial_forces_n=[r["actuator_n"] for r in recs], controller=lateral_controller,
-                         share_key=share_lateral, engine=engine, records=lateral_records)
+                         share_key=share_lateral, engine=engine,
+                         records=None if records is None else metric_records("lateral"))
     return recs, lrecs
 
 

@@ -126,7 +126,6 @@ def verify(
     vehicle: Vehicle | str | None = None,
     lateral: bool = True,
     controller=None,
-    feedback: str = "negative",
     srs_window: tuple | None = None,
     engine: EngineOptions | None = None,
 ) -> VerificationResult | VerificationList:
@@ -150,17 +149,14 @@ def verify(
     controller : python-control system or Controllers, optional
         Fly this instead of the design's own axial controller, or with a
         :class:`~lvctrl.sim._engine.options.Controllers` the axial and the lateral ones (on the
-        differential actuators) and a computation delay: continuous or digital systems from
-        the plant outputs their inputs are named after (one or several) to the actuator force,
-        designed for ``feedback``.  The axial one may also be a discrete-time
-        python-control ``nlsys`` with ``dt`` the hold: a nonlinear or adaptive law stepped
-        once per hold (:mod:`lvctrl.sim._loops.nonlinear`; one seed; its frozen stability that of its
-        linearisation at the origin).
-    feedback : {"negative", "positive"}
-        How ``controller`` was designed: ``"negative"`` (python-control's
-        ``control.feedback(P, K)``, the default) or ``"positive"`` (lvctrl's ``u = K y``, what
-        :func:`~lvctrl.design._controllers.build_controller` gives), as the frozen-time tools
-        take it (:func:`lvctrl.design._controllers.closed_loop`).
+        differential actuators), the feedback convention they were designed for and a
+        computation delay: continuous or digital systems from the plant outputs their inputs
+        are named after (one or several) to the actuator force.  A bare system is
+        ``Controllers(axial=sys)``: designed for python-control's ``control.feedback(P, K)``
+        (``Controllers(axial=sys, feedback="positive")`` for lvctrl's ``u = K y``).  The axial
+        one may also be a discrete-time python-control ``nlsys`` with ``dt`` the hold: a
+        nonlinear or adaptive law stepped once per hold (:mod:`lvctrl.sim._loops.nonlinear`;
+        one seed; its frozen stability that of its linearisation at the origin).
     lateral : bool
         Also fly the lateral (rocking) model on the same noise with the gust
         (:mod:`lvctrl.sim._loops.lateral`): peak payload-top displacement against the
@@ -206,13 +202,13 @@ def verify(
         srs_window = (float(srs_window[0]), float(srs_window[1]))
         check_window(*srs_window, (t0, k1 * ts), "srs_window")
     flown = as_controllers(controller)
-    ctrl, law = _axial_controllers(design, veh, flown, feedback)
+    ctrl, law = _axial_controllers(design, veh, flown)
     if law and (seeds is not None or engine.points_per_hold != 1 or srs_window is not None):
         raise InputError("controller: a law stepped per hold (a nonlinear law, a digital period of several holds) "
                          "flies one seed at a time, its records at mid-hold; allowed: seeds=None, "
                          "engine.points_per_hold=1, srs_window=None")
     lat_ctrl = (None if flown.lateral is None
-                else StateSpaceSpec.from_lti(flown.lateral, feedback).realization())
+                else StateSpaceSpec.from_lti(flown.lateral, flown.feedback).realization())
     name = design.name if flown.axial is None else flown_name(design, flown.axial)
     plan = _Plan(design, veh, k0, k1, engine, ctrl, lat_ctrl, lateral, srs_window, name, flown.axial)
     if seeds is not None:
@@ -281,7 +277,7 @@ def _fly_verified(plan: _Plan, flight: Flight, samples, draws: np.ndarray, label
     return out
 
 
-def _axial_controllers(design: Design, veh: Vehicle, flown: Controllers, feedback: str):
+def _axial_controllers(design: Design, veh: Vehicle, flown: Controllers):
     """``(controller, is_law)`` of a verification: the axial controller the engine flies instead
     of the design's own (a realization; a law it steps once per hold, a nonlinear law or a
     digital controller of a period of several holds, even the design's own; None: the design's
@@ -291,9 +287,9 @@ def _axial_controllers(design: Design, veh: Vehicle, flown: Controllers, feedbac
     if is_nonlinear_law(controller):
         if flown.computation_delay:
             raise InputError("computation_delay: got True with a nonlinear law; allowed: False")
-        return NonlinearLaw(controller, veh.axial_layout.output_names, ts, feedback), True
+        return NonlinearLaw(controller, veh.axial_layout.output_names, ts, flown.feedback), True
     ctrl = (None if controller is None
-            else StateSpaceSpec.from_lti(controller, feedback, flown.computation_delay).realization())
+            else StateSpaceSpec.from_lti(controller, flown.feedback, flown.computation_delay).realization())
     own = ctrl if ctrl is not None or design.controller_type != "statespace" else \
         controller_realization(design, vehicle=veh)
     if own is not None and period_holds(own.dt, ts) > 1:  # a digital period of several holds
