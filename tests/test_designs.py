@@ -182,7 +182,7 @@ def test_place_ppf_on_named_modes():
 def test_margins_match_a_dense_frequency_sweep():
     d = load_design([p for p in DESIGNS if p.endswith("lqg_32hz.toml")][0])
     m = analysis.stability_margins(d)
-    from lvctrl.design._controllers import loop_transfer
+    from lvctrl.design._frozen import loop_transfer
 
     loop = loop_transfer(d)
     w = 2 * np.pi * np.geomspace(0.05, 400, 200001)

@@ -25,7 +25,7 @@ import numpy as np
 
 import lvctrl
 from lvctrl.studies import launch_levels
-from lvctrl.studies._refine import RefineOptions
+from lvctrl.studies import RefineOptions
 
 OUT = Path(os.environ.get("LVCTRL_NOTEBOOK_OUT", "out"))
 OUT.mkdir(parents=True, exist_ok=True)

@@ -127,7 +127,8 @@ def cmd_flight(args) -> int:
 
 def cmd_design(args) -> int:
     from .design import _analysis as analysis
-    from .design._controllers import loop_transfer, resolve_design
+    from .design._controllers import resolve_design
+    from .design._frozen import loop_transfer
     from .model._vehicle import load_vehicle
 
     veh = load_vehicle(args.vehicle)
@@ -318,8 +319,7 @@ def cmd_sweep(args) -> int:
     elif args.kind == "hybrid":
         result = sweep_hybrid(args.controller, freqs, **common)
     elif args.kind == "crossover":
-        result = sweep_crossover(freqs, n_seeds=args.seeds, span_s=common["span_s"],
-                                 vehicle=common["vehicle"])
+        result = sweep_crossover(freqs, n_seeds=args.seeds, span_s=common["span_s"], vehicle=common["vehicle"])
     elif args.kind == "lateral":
         try:
             zeta = float(args.damping)

@@ -37,8 +37,9 @@ import numpy as np
 from ._blas import one_blas_thread
 from ._provenance import content_hash
 from .design._analysis import closed_loop_poles, frozen_rms, pole_table, stability_margins, transmissibility
-from .design._controllers import build_controller, loop_transfer, resolve_design, save_design
+from .design._controllers import build_controller, resolve_design, save_design
 from .design._files import Design
+from .design._frozen import loop_transfer
 from .design._registry import StateSpaceSpec
 from .errors import InputError
 from .model._vehicle import resolve_vehicle

@@ -41,7 +41,7 @@ from ._registry import PIDSpec, StateSpaceSpec
 
 __all__ = [
     "tune_pid", "robustness", "RobustnessRow", "lateral_report", "design_report", "robustness_report",
-    "schedule_design", "check_schedule_times",
+    "schedule_design", "check_schedule_times", "static_text",
 ]
 
 #: How far (a factor either way) :func:`tune_pid` searches each gain from its start.
@@ -271,8 +271,24 @@ def lateral_report(design: Design, t: float | None = None, *, controller=None,
     Returns the payload rocking mode (frequency, damping) open and closed (the
     closed-loop pole nearest the open-loop mode), whether the lateral closed loop
     is stable, and, with a lateral controller, the worst margins of the loop broken at the
-    differential actuators (:func:`~lvctrl.design._frozen.stability_margins` on the lateral axis).  ``controller``:
-    the lateral controller to use (default: built from the design).
+    differential actuators (:func:`~lvctrl.design._frozen.stability_margins` on the lateral axis).
+
+    Parameters
+    ----------
+    design : Design or path
+        The design (a file's path, or a loaded one).
+    t : float, optional
+        The frozen instant, s (default the design instant).
+    controller : python-control system, optional
+        The lateral controller flown (default: built from the design).
+    vehicle : Vehicle or path, optional
+        The vehicle (default the thesis's).
+
+    Returns
+    -------
+    dict
+        The rocking mode open and closed (``*_hz``, ``*_zeta``), ``stable`` and, with a
+        lateral controller, the margins.
     """
     t = design.design_time_s if t is None else t
     hist = modes([t], isolator_hz=design.isolator.freq_hz,
@@ -368,6 +384,16 @@ def design_report(design: Design, vehicle=None) -> str:
 
 def static_text(st) -> str:
     """The ``design`` report's line on the static force (:func:`~lvctrl.design._frozen.static_force`).
+
+    Parameters
+    ----------
+    st : StaticForce
+        The static force of a design (:func:`~lvctrl.design._frozen.static_force`).
+
+    Returns
+    -------
+    str
+        One line: the isolator's quasi-static deflection and what the controller holds against it.
 
     >>> from lvctrl.design._frozen import StaticForce
     >>> static_text(StaticForce(27.0, 1.437e6, 6.35e3, -6.19e-4, -44512.0, 0.0))[:56]

@@ -74,7 +74,7 @@ from ._registry import (
 )
 
 __all__ = [
-    "design_plant", "build_controller", "as_controller", "closed_loop", "loop_transfer", "pid_controller",
+    "design_plant", "build_controller", "as_controller", "closed_loop", "pid_controller",
     "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain",
     "place_ppf", "DISTURBANCES", "close_loop", "ring_force_per_rad", "isolator_stiffness",
     "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design", "save_design",
@@ -373,65 +373,26 @@ def close_loop(plant: control.StateSpace, ctrl, *, name: str) -> control.StateSp
                       name=name)
 
 
-def loop_transfer(design: Design, t: float | None = None, *, controller=None,
-                  vehicle=None, feedback: str | None = None, axis: str = "axial") -> control.StateSpace:
-    """Loop transfer ``L = -K G_yu`` broken at the actuator, in python-control's
-    negative-feedback convention (the closed loop's characteristic equation is ``1 + L = 0``;
-    margins and root locus use L).
-
-    Any controller lvctrl flies: it drives one actuator, so L is single-input single-output
-    whatever it reads (one sensor, several, or the full state).  A digital controller's loop is
-    on the plant sampled by a zero-order hold at its period, its computation delay a unit delay
-    (``actuator_loop``).  ``controller`` instead of the design's (:func:`as_controller` for
-    ``feedback``); the plant frozen at ``t`` (default the design instant), the controller a gain
-    schedule's there.
-    """
-    design = resolve_design(design, vehicle)
-    controller = as_controller(controller, feedback)
-    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
-    if ctrl is None:
-        raise InputError(f"design {design.name!r}: got no {axis} controller; allowed: a design with one "
-                         "(a passive isolator has no loop to break)")
-    return actuator_loop(design_plant(design, t, vehicle, axis=axis), ctrl)
-
-
-def actuator_loop(plant: control.StateSpace, ctrl) -> control.StateSpace:
-    """``L = -K G`` of ``plant`` (input ``actuator_n``) and the controller ``ctrl`` (lvctrl's
-    ``u = K y``, its inputs named after plant outputs or, full-state, plant states): the loop
-    broken at the actuator.  With a digital ``ctrl`` (``dt > 0``) the plant is sampled by a
-    zero-order hold at ``dt`` (``control.c2d``) and a computation delay (``delay``) is a unit
-    delay before the force."""
-    import control
-
-    u = list(plant.input_labels).index("actuator_n")
-    names = list(ctrl.input_labels)
-    outputs, states = list(plant.output_labels), list(plant.state_labels)
-    if all(n in outputs for n in names):
-        rows = [outputs.index(n) for n in names]
-        c, d = np.asarray(plant.C)[rows], np.asarray(plant.D)[rows][:, [u]]
-    elif all(n in states for n in names):
-        c, d = np.eye(plant.nstates)[[states.index(n) for n in names]], np.zeros((len(names), 1))
-    else:
-        bad = next(n for n in names if n not in outputs)
-        raise InputError(f"controller: got an input {bad!r}, which no plant output is; allowed: "
-                         f"{', '.join(outputs)}")
-    g = control.ss(plant.A, np.asarray(plant.B)[:, [u]], c, d)
-    dt = float(getattr(ctrl, "dt", 0.0) or 0.0)
-    k = control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, *([dt] if dt else []))
-    if dt:
-        g = control.c2d(g, dt, "zoh")
-        if getattr(ctrl, "delay", False):
-            g = control.series(g, control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt))
-    return -control.series(g, k)
-
-
 def _dc_gain(a, b, c, d) -> np.ndarray:
     """``D - C A^-1 B``: the steady-state gain of a stable state space."""
     return d - c @ np.linalg.solve(a, b) if a.size else d
 
 
 def ppf_normalised_gain(design: Design, vehicle=None) -> float:
-    r"""DC loop gain :math:`\gamma = K(0) G_{yu}(0)` of a PPF design (static stability: < 1)."""
+    r"""DC loop gain :math:`\gamma = K(0) G_{yu}(0)` of a PPF design (static stability: < 1).
+
+    Parameters
+    ----------
+    design : Design
+        A PPF design.
+    vehicle : Vehicle or path, optional
+        The vehicle (default the thesis's).
+
+    Returns
+    -------
+    float
+        The DC loop gain (dimensionless).
+    """
     from ._registry import ppf_realization
 
     veh = resolve_vehicle(vehicle)
@@ -593,6 +554,26 @@ def place_ppf(design: Design, modes=("isolator",), *, gain: float = 0.1,
     One filter per label in ``modes`` (``lv1``, ``lv2``, ``isolator``, ``sub``),
     at that mode's natural frequency at the design instant, each with the given
     normalised ``gain`` and ``damping_ratio``.
+
+    Parameters
+    ----------
+    design : Design or path
+        The design whose frozen plant names the modes.
+    modes : tuple of str
+        The modes a filter is tuned to, each one of ``lvctrl.model.MODE_LABELS``.
+    gain : float
+        Each filter's normalised gain.
+    damping_ratio : float
+        Each filter's damping ratio, in [0, 1).
+    convention : {"physical", "sscont3ppf"}
+        How the PPF gain is normalised (:class:`~lvctrl.design._registry.PPFSpec`).
+    vehicle : Vehicle or path, optional
+        The vehicle (default the thesis's).
+
+    Returns
+    -------
+    PPFSpec
+        The controller spec, one filter per mode.
     """
     design = resolve_design(design, vehicle)
     bad = [m for m in modes if m not in MODE_LABELS]

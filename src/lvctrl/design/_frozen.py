@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -33,19 +34,93 @@ from ..model._modes import chain_modes, label_by_energy
 from ..model._vehicle import resolve_vehicle
 from ._controllers import (
     DISTURBANCES,
-    actuator_loop,
     as_controller,
     build_controller,
     closed_loop,
     design_plant,
-    loop_transfer,
     resolve_design,
 )
 from ._files import Design
 from ._margins import loop_margins, loop_poles, model_band_top_hz, response
 
+if TYPE_CHECKING:  # python-control is imported where a function needs it
+    import control
+
 __all__ = ["frozen_rms", "stability_margins", "pole_table", "transmissibility", "PoleRow", "closed_loop_poles",
-           "frozen_grid_hz", "static_force", "StaticForce", "listing_closed_loop"]
+           "frozen_grid_hz", "static_force", "StaticForce", "listing_closed_loop", "loop_transfer", "actuator_loop"]
+
+
+def loop_transfer(design: Design, t: float | None = None, *, controller=None,
+                  vehicle=None, feedback: str | None = None, axis: str = "axial") -> control.StateSpace:
+    """Loop transfer ``L = -K G_yu`` broken at the actuator, in python-control's
+    negative-feedback convention (the closed loop's characteristic equation is ``1 + L = 0``;
+    margins and root locus use L).
+
+    Any controller lvctrl flies: it drives one actuator, so L is single-input single-output
+    whatever it reads (one sensor, several, or the full state).  A digital controller's loop is
+    on the plant sampled by a zero-order hold at its period, its computation delay a unit delay
+    (``actuator_loop``).  ``controller`` instead of the design's (:func:`~lvctrl.design._controllers.as_controller` for
+    ``feedback``); the plant frozen at ``t`` (default the design instant), the controller a gain
+    schedule's there.
+
+    Parameters
+    ----------
+    design : Design or path
+        The design (a file's path, or a loaded one).
+    t : float, optional
+        The frozen instant, s (default the design instant).
+    controller : python-control system, optional
+        Closed instead of the design's controller (see ``feedback``).
+    vehicle : Vehicle or path, optional
+        The vehicle (default the thesis's).
+    feedback : {"negative", "positive"}, optional
+        How ``controller`` was designed (:func:`~lvctrl.design._controllers.as_controller`).
+    axis : {"axial", "lateral"}
+        The loop broken.
+
+    Returns
+    -------
+    control.StateSpace
+        The loop transfer ``L``, single-input single-output (continuous, or at a digital
+        controller's period).
+    """
+    design = resolve_design(design, vehicle)
+    controller = as_controller(controller, feedback)
+    ctrl = build_controller(design, axis=axis, vehicle=vehicle, t_s=t) if controller is None else controller
+    if ctrl is None:
+        raise InputError(f"design {design.name!r}: got no {axis} controller; allowed: a design with one "
+                         "(a passive isolator has no loop to break)")
+    return actuator_loop(design_plant(design, t, vehicle, axis=axis), ctrl)
+
+
+def actuator_loop(plant: control.StateSpace, ctrl) -> control.StateSpace:
+    """``L = -K G`` of ``plant`` (input ``actuator_n``) and the controller ``ctrl`` (lvctrl's
+    ``u = K y``, its inputs named after plant outputs or, full-state, plant states): the loop
+    broken at the actuator.  With a digital ``ctrl`` (``dt > 0``) the plant is sampled by a
+    zero-order hold at ``dt`` (``control.c2d``) and a computation delay (``delay``) is a unit
+    delay before the force."""
+    import control
+
+    u = list(plant.input_labels).index("actuator_n")
+    names = list(ctrl.input_labels)
+    outputs, states = list(plant.output_labels), list(plant.state_labels)
+    if all(n in outputs for n in names):
+        rows = [outputs.index(n) for n in names]
+        c, d = np.asarray(plant.C)[rows], np.asarray(plant.D)[rows][:, [u]]
+    elif all(n in states for n in names):
+        c, d = np.eye(plant.nstates)[[states.index(n) for n in names]], np.zeros((len(names), 1))
+    else:
+        bad = next(n for n in names if n not in outputs)
+        raise InputError(f"controller: got an input {bad!r}, which no plant output is; allowed: "
+                         f"{', '.join(outputs)}")
+    g = control.ss(plant.A, np.asarray(plant.B)[:, [u]], c, d)
+    dt = float(getattr(ctrl, "dt", 0.0) or 0.0)
+    k = control.ss(ctrl.A, ctrl.B, ctrl.C, ctrl.D, *([dt] if dt else []))
+    if dt:
+        g = control.c2d(g, dt, "zoh")
+        if getattr(ctrl, "delay", False):
+            g = control.series(g, control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt))
+    return -control.series(g, k)
 
 
 def frozen_grid_hz(top_hz: float) -> np.ndarray:
@@ -76,6 +151,26 @@ def frozen_rms(design: Design, t: float | None = None, *, controller=None,
     the top of the model's band (at least 1 kHz), plus the resonant-burn line.  A digital
     controller has no frozen RMS here (a ``ValueError``): its RMS on the flight is
     :func:`~lvctrl.sim._verification.verify.verify`'s.
+
+    Parameters
+    ----------
+    design : Design or path
+        The design (a file's path, or a loaded one).
+    t : float, optional
+        The frozen instant, s (default the design instant).
+    controller : python-control system, optional
+        Closed instead of the design's controller (see ``feedback``).
+    outputs : tuple of str
+        The closed loop's outputs whose RMS is computed (``a_payload_g``, ``actuator_n``, ...).
+    vehicle : Vehicle or path, optional
+        The vehicle (default the thesis's).
+    feedback : {"negative", "positive"}, optional
+        How ``controller`` was designed (:func:`lvctrl.design._controllers.as_controller`).
+
+    Returns
+    -------
+    dict
+        Output name -> its RMS, in the output's unit (g, N, m).
     """
     design = resolve_design(design, vehicle)
     t = design.design_time_s if t is None else float(t)
@@ -102,7 +197,7 @@ def stability_margins(design: Design, t: float | None = None, *, controller=None
                       vehicle=None, feedback: str | None = None, axis: str = "axial",
                       disk: bool | None = None) -> dict:
     """Worst gain margin (dB) and phase margin (deg) over every crossover of the loop broken at
-    the actuator (:func:`lvctrl.design._controllers.loop_transfer`), in the frequencies the model
+    the actuator (:func:`lvctrl.design._frozen.loop_transfer`), in the frequencies the model
     holds (:func:`lvctrl.design._margins.loop_margins`: to twice the plant's highest mode and at
     least 1 kHz, or a digital loop's Nyquist frequency).
 
@@ -285,7 +380,7 @@ def pole_table(design: Design, t: float | None = None, *, controller=None,
     """Closed-loop poles with frequency, damping and the mode each one belongs to.
 
     Each closed-loop pole is followed back along the root locus ``1 + k L = 0`` of the loop
-    broken at the actuator (``lvctrl.design._controllers.actuator_loop``), k from 1 to 0
+    broken at the actuator (``lvctrl.design._frozen.actuator_loop``), k from 1 to 0
     (``steps`` geometric steps, poles paired by nearest distance), to the open-loop pole it
     starts from: a plant mode (``lv1 lv2 isolator sub``, named by :mod:`~lvctrl.model._modes`) or a
     controller pole (``ctrl``).  Any controller; a digital one's poles (z-plane) are shown as

@@ -3,7 +3,7 @@ r"""Stability margins of a loop broken at the actuator, over the frequencies the
 Every controller lvctrl flies drives one actuator (the isolator force, or laterally the
 differential force), so the loop broken at the actuator is single-input single-output
 whatever the controller reads: :math:`L = -K G_{yu}` (``K`` from the sensors ``y`` to the
-force, ``G_{yu}`` from the force to those sensors; :func:`lvctrl.design._controllers.loop_transfer`),
+force, ``G_{yu}`` from the force to those sensors; :func:`lvctrl.design._frozen.loop_transfer`),
 with the closed loop's characteristic equation :math:`1 + L = 0`.  Its classical margins are
 the gain and phase margins at the plant input; a multi-sensor controller (an LQG on several
 outputs, a full-state LQR, a state-space design) gets them too, and its disk margins
@@ -304,6 +304,16 @@ def margins_text(m: dict) -> str:
     """Gain and phase margins as text; a margin with no crossover is said so, not "inf at nan",
     and so is a crossover beyond the model's frequency band; a downward gain margin (a
     conditionally stable loop) is given when there is one.
+
+    Parameters
+    ----------
+    m : dict
+        Margins as :func:`~lvctrl.design._frozen.stability_margins` gives them.
+
+    Returns
+    -------
+    str
+        One line: the gain margin, dB, and the phase margin, deg, each with its crossover, Hz.
 
     >>> margins_text({"gain_margin_db": float("inf"), "phase_crossover_hz": float("nan"),
     ...               "phase_margin_deg": 76.23, "gain_crossover_hz": 32.03})

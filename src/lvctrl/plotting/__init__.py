@@ -23,6 +23,7 @@ from ._flight import (
 )
 from ._launch import LAUNCH_FIGURES, launch_figures
 from ._studies import (
+    comparison_failures,
     plot_comparison,
     plot_crossover,
     plot_mpe,
@@ -36,5 +37,5 @@ __all__ = [
     "plot_modes", "plot_flight", "root_locus_branches", "plot_root_locus", "plot_bode",
     "VERIFICATION_FIGURES", "verification_figures", "plot_verification", "plot_srs", "plot_seeds", "plot_lateral",
     "plot_nyquist", "plot_mpe", "plot_sweep", "plot_crossover", "spec_figures", "plot_comparison",
-    "plot_tune_convergence", "plot_tune_pareto", "LAUNCH_FIGURES", "launch_figures",
+    "plot_tune_convergence", "plot_tune_pareto", "LAUNCH_FIGURES", "launch_figures", "comparison_failures",
 ]

@@ -143,7 +143,7 @@ def plot_root_locus(loop, path: str | Path | None = None, *, gains=None, title: 
     ----------
     loop : control.StateSpace
         SISO loop transfer in the negative-feedback convention
-        (:func:`~lvctrl.design._controllers.loop_transfer`).
+        (:func:`~lvctrl.design._frozen.loop_transfer`).
     path : str or Path, optional
         Where the figure is written (None: returned open).
     gains : array_like, optional
@@ -205,7 +205,7 @@ def plot_bode(loop, path: str | Path | None = None, *, title: str = "", margins:
     Parameters
     ----------
     loop : control.StateSpace or control.TransferFunction
-        The SISO loop (:func:`lvctrl.design._controllers.loop_transfer`).
+        The SISO loop (:func:`lvctrl.design._frozen.loop_transfer`).
     path : str or Path, optional
         Where the figure is written (None: returned, not written).
     title : str
@@ -507,7 +507,7 @@ def plot_nyquist(loop, path: str | Path | None = None, *, title: str = "", prove
     Parameters
     ----------
     loop : control.StateSpace or control.TransferFunction
-        The SISO loop (:func:`lvctrl.design._controllers.loop_transfer`).
+        The SISO loop (:func:`lvctrl.design._frozen.loop_transfer`).
     path : str or Path, optional
         Where the figure is written (None: returned open).
     title : str

@@ -28,6 +28,8 @@ _NAMES = {
     "Run": ("_runs", "Run"),
     "Execution": ("_runs", "Execution"),
     "shutdown_workers": ("_runs", "shutdown_workers"),
+    "tolerance_limit": ("_mpe", "tolerance_limit"),
+    "SEARCH_SEED_BASE": ("_tune", "SEARCH_SEED_BASE"),
     "run": ("_runs", "run"),
     "execute": ("_runs", "execute"),
     "SweepResult": ("_sweeps", "SweepResult"),

@@ -57,7 +57,24 @@ def tolerance_factor(n: int, p: float = 0.95, confidence: float = 0.5) -> float:
 
 def tolerance_limit(values, p: float = 0.95, confidence: float = 0.5, axis: int = 0) -> np.ndarray:
     """The log-normal P``p``/``confidence`` level of positive ``values`` over ``axis``
-    (the flights): ``10 ** (mean + k std)`` of their base-10 logarithms."""
+    (the flights): ``10 ** (mean + k std)`` of their base-10 logarithms.
+
+    Parameters
+    ----------
+    values : array_like
+        Positive levels (g, N, ...), one per flight along ``axis``.
+    p : float
+        The probability level (0.95: P95).
+    confidence : float
+        The confidence (0.5: /50).
+    axis : int
+        The flights' axis.
+
+    Returns
+    -------
+    numpy.ndarray
+        The level, in ``values``' unit (a scalar array for one-dimensional ``values``).
+    """
     v = np.asarray(values, dtype=float)
     if np.any(~(v > 0)):
         raise InputError("values: got a level <= 0 or NaN; allowed: positive levels (a log-normal limit)")

@@ -498,7 +498,7 @@ def check_controller(controller, workers: int, design: Design = None, params=())
             raise InputError(f"controller: {controller!r} cannot go to worker processes ({err}); allowed: a "
                              "function defined at a module's top level, or workers=1") from None
     if design is not None:
-        from ..design._controllers import loop_transfer
+        from ..design._frozen import loop_transfer
 
         start = {p.name: p.start for p in params}
         try:
