@@ -87,8 +87,8 @@ def main() -> None:
         rows = []
         for label, free in CASES.items():
             t0 = time.perf_counter()
-            res = tune(DESIGN, free, n_seeds=8, held_out=0, budget=args.budget,
-                       search=SearchOptions(execution=Execution(workers=args.workers)),
+            res = tune(DESIGN, free, n_seeds=8, held_out=0,
+                       search=SearchOptions(budget=args.budget, execution=Execution(workers=args.workers)),
                        refine=RefineOptions(finalists=0))  # the search itself, its budget on 8 seeds
             wall = time.perf_counter() - t0
             t_verify, t_eval = peer_times(res, args.peer)

@@ -119,7 +119,8 @@ def test_a_parameter_freed_twice_is_refused(capsys):
 
 def test_tune_refuses_an_empty_list_of_vehicles():
     with pytest.raises(ValueError, match="vehicles: got none"):
-        lvctrl.tune("designs/pid_32hz.toml", "kp", n_seeds=2, held_out=0, budget=5, span_s=(26.0, 28.0), vehicles=[])
+        lvctrl.tune("designs/pid_32hz.toml", "kp", n_seeds=2, held_out=0, span_s=(26.0, 28.0), vehicles=[],
+                    search=lvctrl.studies.SearchOptions(budget=5))
 
 
 def test_search_options_name_a_bad_flag():
@@ -151,7 +152,7 @@ def test_the_documented_user_controller_path_tunes():
 
     d = lvctrl.load_design("designs/pid_32hz.toml")
     r = lvctrl.tune(d, {"g": (10.0, 200.0)}, controller=lambda g: control.tf([g], [1]), n_seeds=2, held_out=0,
-                    budget=5, span_s=(26.0, 28.0))
+                    span_s=(26.0, 28.0), search=lvctrl.studies.SearchOptions(budget=5))
     assert r.feasible and r.design.controller_type == "statespace"
     assert r.design.controller.inputs == ("a_payload_m_s2",)  # python-control's u[0] read as the design's sensor
 
@@ -162,7 +163,7 @@ def test_a_user_controller_that_cannot_close_the_loop_is_refused_before_the_sear
     sys = control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["no_such_output"], outputs=["actuator_n"])
     with pytest.raises(ValueError, match=r"controller: at the start values .*'no_such_output'"):
         lvctrl.tune("designs/pid_32hz.toml", {"g": (1.0, 2.0)}, controller=lambda g: sys, n_seeds=2, held_out=0,
-                    budget=5, span_s=(26.0, 27.0))
+                    span_s=(26.0, 27.0), search=lvctrl.studies.SearchOptions(budget=5))
 
 
 # -- closed streams and interrupts: one line, one exit code --------------------------------------

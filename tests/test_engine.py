@@ -12,7 +12,7 @@ import lvctrl
 from lvctrl.sim._engine.engine import Stepper, simulate, simulate_many
 from lvctrl.sim._engine.hold import zoh
 from lvctrl.sim._engine.loop import LoopMatrices
-from lvctrl.sim._engine.options import EngineOptions
+from lvctrl.sim._engine.options import EarlyStop, EngineOptions
 from lvctrl.sim._engine.samples import noise_draws, span_flight
 from lvctrl.sim._loops.axial import AxialModel
 
@@ -128,7 +128,8 @@ def test_a_run_abandoned_by_its_caller_is_the_full_runs_prefix():
         shown.append({k: v.copy() for k, v in sums.items()})
         return float(sums["a_payload_m_s2"].sum()) > half
 
-    cut = simulate_many(model, flight, draws, 20.0, samples=fs, limits=lim, mean_squares=names, abandon=abandon)
+    cut = simulate_many(model, flight, draws, 20.0, samples=fs, limits=lim, mean_squares=names,
+                        early=EarlyStop(abandon=abandon))
     done = cut[0].t_s.size
     assert 0 < done < k1 - K0 and all(r.t_s.size == done for r in cut)
     assert all(r.abandoned_at_s == pytest.approx(20.0 + done / 400.0, abs=1e-9) for r in cut)

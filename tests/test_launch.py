@@ -303,11 +303,11 @@ def test_a_launch_tune_meets_its_constraints_and_its_file_flies_to_its_numbers(t
     from lvctrl.studies._search import SearchOptions
 
     FREE = {"isolator_hz": (8.0, 60.0), "isolator_damping": (0.01, 0.9)}
-    kw = dict(objective="random", constraints={"max_stroke_mm": 12.0}, budget=60, loads="falcon9",
+    kw = dict(objective="random", constraints={"max_stroke_mm": 12.0}, loads="falcon9",
               refine=RefineOptions(polish=30))
-    a = tune_launch("passive_30hz", FREE, "falcon9-rideshare", **kw)
+    a = tune_launch("passive_30hz", FREE, "falcon9-rideshare", search=SearchOptions(budget=60), **kw)
     b = tune_launch("passive_30hz", FREE, "falcon9-rideshare",
-                    search=SearchOptions(rng=7), **kw)
+                    search=SearchOptions(budget=60, rng=7), **kw)
     # the objective is exact (no seeds): two searches from other random starts, each polished,
     # meet within 1 %
     assert a.feasible and b.feasible and a.best.score == pytest.approx(b.best.score, rel=0.01)

@@ -278,7 +278,7 @@ def test_the_documented_face_documents_every_parameter():
 
 #: the most keyword parameters a public entry point takes (issue 23: "about ten"; the engine's,
 #: the search's and the shock band's options are grouped in EngineOptions, SearchOptions, ShockBand)
-MAX_KEYWORDS = 11
+MAX_KEYWORDS = 10
 
 
 def test_no_public_entry_point_takes_more_than_about_ten_keywords():
@@ -293,17 +293,21 @@ def test_no_public_entry_point_takes_more_than_about_ten_keywords():
 
 
 def test_grouped_options_are_checked_where_they_are_made():
-    from lvctrl.sim._engine.options import Controllers, EngineOptions, engine_options
+    from lvctrl.sim._engine.options import Controllers, EarlyStop, EngineOptions, engine_options
     from lvctrl.studies._search import SearchOptions
 
-    assert engine_options({"points_per_hold": 8}) == EngineOptions(points_per_hold=8)
+    assert engine_options(None) == EngineOptions()
+    assert engine_options(EngineOptions(points_per_hold=8)).points_per_hold == 8
     for make, message in ((lambda: EngineOptions(max_block_s=-1.0), r"max_block_s: got -1.0; allowed: a finite"),
                           (lambda: EngineOptions(points_per_hold=3), r"points_per_hold: got 3; allowed: 1, 2, 4"),
-                          (lambda: engine_options({"tol": 1.0}), r"engine: got the field 'tol'; allowed: refresh_tol"),
+                          (lambda: engine_options({"points_per_hold": 8}), r"engine: got \{'points_per_hold': 8\}; "
+                                                                             r"allowed: an EngineOptions or None"),
                           (lambda: engine_options(8), r"engine: got 8; allowed: an EngineOptions"),
                           (lambda: Controllers(computation_delay=1), r"computation_delay: got 1; allowed: True"),
                           (lambda: Execution(workers=0), r"workers: got 0; allowed: an integer >= 1"),
                           (lambda: Controllers(feedback="up"), r"feedback: got 'up'; allowed: 'negative', 'positive'"),
+                          (lambda: EarlyStop(saturated_holds=-1), r"saturated_holds: got -1; allowed: None or a count"),
+                          (lambda: EarlyStop(abandon=3), r"abandon: got 3; allowed: None or a callable"),
                           (lambda: Run(None, 3, (0.0, 1.0)), r"seeds: got 3; allowed: a non-empty tuple of seed"),
                           (lambda: SearchOptions(rng=-1), r"rng: got -1; allowed: a numpy.random.Generator")):
         with pytest.raises(ValueError, match=message):

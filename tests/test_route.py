@@ -70,8 +70,9 @@ ENTRY_POINTS = {
     "specs": lambda: lvctrl.specs(DESIGNS / "pid_32hz.toml", n_seeds=2, span_s=(20.0, 24.0),
                                   srs_window=(22.0, 23.0), execution=Execution(workers=1)),
     "sweep": lambda: sweep_passive([25.0], n_seeds=1, span_s=SPAN, execution=Execution(workers=1)),
-    "tune": lambda: lvctrl.tune(DESIGNS / "pid_32hz.toml", "kp", n_seeds=2, held_out=0, budget=5, span_s=SPAN,
-                                refine=lvctrl.studies.RefineOptions(finalists=0)),
+    "tune": lambda: lvctrl.tune(DESIGNS / "pid_32hz.toml", "kp", n_seeds=2, held_out=0, span_s=SPAN,
+                                refine=lvctrl.studies.RefineOptions(finalists=0),
+                                search=lvctrl.studies.SearchOptions(budget=5)),
     "the designer": lambda: lvctrl.designer(DESIGNS / "pid_32hz.toml").fly(span_s=SPAN, seed=6),
 }
 

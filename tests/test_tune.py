@@ -194,9 +194,9 @@ def test_an_interrupted_pruned_search_resumes_to_the_same_candidates(tmp_path):
 def test_a_pruned_tune_on_the_flight_is_the_full_tune():
     # the same tune with and without abandoning: the same candidates, the same best; each
     # abandoned candidate's score a lower bound of its finished one (flown to the end here)
-    kw = dict(n_seeds=4, held_out=0, budget=30, span_s=(20.0, 40.0))
-    full = tune(DESIGNS / "pid_32hz.toml", "kp,ki,kd", search=SearchOptions(prune=False), **kw)
-    cut = tune(DESIGNS / "pid_32hz.toml", "kp,ki,kd", **kw)
+    kw = dict(n_seeds=4, held_out=0, span_s=(20.0, 40.0))
+    full = tune(DESIGNS / "pid_32hz.toml", "kp,ki,kd", search=SearchOptions(budget=30, prune=False), **kw)
+    cut = tune(DESIGNS / "pid_32hz.toml", "kp,ki,kd", search=SearchOptions(budget=30), **kw)
     assert [c.values for c in cut.history] == [c.values for c in full.history]
     assert cut.best == full.best and full.abandoned == 0 < cut.abandoned
     for c, f in zip(cut.history, full.history):
@@ -214,8 +214,8 @@ def test_a_pruned_tune_on_the_flight_is_the_full_tune():
 
 # -- on the flight --------------------------------------------------------------------------
 def test_a_tune_on_the_flight_grades_as_verify_and_never_loses_to_its_start(tmp_path):
-    res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", n_seeds=2, held_out=0, budget=10,
-               constraints={"actuator_rms_n": 1300.0})
+    res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", n_seeds=2, held_out=0,
+               constraints={"actuator_rms_n": 1300.0}, search=SearchOptions(budget=10))
     # the search's 10, then the polish's 12 per free parameter on the finalist seeds
     assert res.feasible and 10 < len(res.history) <= 10 + 24 and len(res.finalist_seeds) == 4
     # the limit is hard: every candidate over it (P95/50 actuator RMS) is infeasible, and some were
@@ -247,7 +247,8 @@ def test_a_users_own_controller_is_tuned_through_its_function():
     def controller(g):
         return control.ss(k.A, k.B, -g * k.C, -g * k.D, inputs=k.input_labels, outputs=k.output_labels)
 
-    res = tune(design, {"g": (0.5, 2.0, 1.0)}, controller=controller, n_seeds=2, held_out=0, budget=5)
+    res = tune(design, {"g": (0.5, 2.0, 1.0)}, controller=controller, n_seeds=2, held_out=0,
+               search=SearchOptions(budget=5))
     ref = verify(design, seeds=[0, 1], lateral=False)
     assert res.start_candidate.stats["payload_rms_g_mean"] == pytest.approx(
         np.mean([r.payload_rms_g for r in ref]), rel=1e-9)
@@ -281,6 +282,8 @@ def test_a_constraint_no_candidate_meets_is_reported_not_hidden(tmp_path, capsys
 ])
 def test_bad_tune_input_is_one_clear_error(kwargs, message):
     with pytest.raises(ValueError, match=message):
+        if "budget" in kwargs:  # the search's budget, checked where its options are made
+            kwargs = {**kwargs, "search": SearchOptions(budget=kwargs.pop("budget"))}
         tune(DESIGNS / "pid_32hz.toml", **kwargs)
 
 
@@ -311,14 +314,15 @@ def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
     # SATURATED (more than MAX_SATURATED_FRACTION of the holds at the limit); stopped once that
     # share is certain, the verdict is the same, it stops before the end, and its first
     # saturated hold is the full flight's
+    from lvctrl.sim._engine.options import EarlyStop
     from lvctrl.sim._verification.verdict import MAX_SATURATED_FRACTION
     from lvctrl.studies._compare import seed_verdict
-    from lvctrl.studies._runs import Run, run
+    from lvctrl.studies._runs import Run, run, saturation_stop
     from lvctrl.studies._space import apply_values
 
     d = apply_values(load_design(DESIGNS / "pid_32hz.toml"), {"kp": 777.9, "ki": 374699.0})
     full = run(Run(d, (0, 1), (0.0, 90.0)))
-    quick = run(Run(d, (0, 1), (0.0, 90.0), stop_saturated=True))
+    quick = run(Run(d, (0, 1), (0.0, 90.0), early=EarlyStop(saturation_stop((0.0, 90.0)))))
     assert [c for c, _ in full[0]["findings"]] == ["SATURATED"]
     assert full[0]["saturated_fraction"] > MAX_SATURATED_FRACTION
     assert seed_verdict(full)[0].split()[0] == seed_verdict(quick)[0].split()[0] == "SATURATED"
@@ -332,7 +336,8 @@ def test_a_flight_stopped_once_saturated_has_the_full_flights_verdict():
     assert [t for _, t in full[i]["findings"]] == [t for _, t in first["findings"]]
     # a loop that never reaches its limit flies the whole span either way, to the same numbers
     ok = load_design(DESIGNS / "pid_32hz.toml")
-    a, b = run(Run(ok, (0,), (0.0, 90.0))), run(Run(ok, (0,), (0.0, 90.0), stop_saturated=True))
+    stop = EarlyStop(saturation_stop((0.0, 90.0)))
+    a, b = run(Run(ok, (0,), (0.0, 90.0))), run(Run(ok, (0,), (0.0, 90.0), early=stop))
     assert a[0]["payload_rms_g"] == b[0]["payload_rms_g"] and not a[0]["findings"]
     assert b[0]["settled_at_s"] is None
 
@@ -385,7 +390,7 @@ def test_a_shock_band_objective_is_the_verified_flights_srs_peak():
 
     band = ShockBand((80.0, 83.0), (10.0, 100.0))
     res = tune(DESIGNS / "passive_30hz.toml", "isolator_damping", objective="payload_srs_p95", n_seeds=2,
-               held_out=0, budget=5, shock=band)
+               held_out=0, shock=band, search=SearchOptions(budget=5))
     peaks = []
     for r in verify(DESIGNS / "passive_30hz.toml", seeds=[0, 1], lateral=False, srs_window=band.window_s):
         shock = r.srs(band.window_s)
@@ -415,16 +420,16 @@ def test_a_bad_shock_band_is_one_clear_error(kwargs, message):
 def test_a_tune_on_a_dask_cluster_is_the_serial_tune():
     # the same seeded search asks for the same candidates wherever they are flown
     distributed = pytest.importorskip("dask.distributed")
-    kw = {"n_seeds": 2, "held_out": 0, "budget": 5, "span_s": (20.0, 30.0)}
-    serial = tune(DESIGNS / "pid_32hz.toml", "kp", **kw)
+    kw = {"n_seeds": 2, "held_out": 0, "span_s": (20.0, 30.0)}
+    serial = tune(DESIGNS / "pid_32hz.toml", "kp", search=SearchOptions(budget=5), **kw)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
         on_cluster = tune(DESIGNS / "pid_32hz.toml", "kp",
-                          search=SearchOptions(execution=Execution(scheduler=client)), **kw)
+                          search=SearchOptions(budget=5, execution=Execution(scheduler=client)), **kw)
     assert [c.summary() for c in on_cluster.history] == [c.summary() for c in serial.history]
     with pytest.raises(ValueError, match=r"scheduler: got 'tcp://127.0.0.1:9', which does not answer"):
-        tune(DESIGNS / "pid_32hz.toml", "kp", search=SearchOptions(execution=Execution(scheduler="tcp://127.0.0.1:9")),
-             **kw)
+        tune(DESIGNS / "pid_32hz.toml", "kp",
+             search=SearchOptions(budget=5, execution=Execution(scheduler="tcp://127.0.0.1:9")), **kw)
 
 
 def test_the_polish_finds_a_bowls_bottom_and_the_finalists_keep_the_start():

@@ -28,7 +28,8 @@ for wing in ("model", "flight", "design", "sim", "studies"):
     text = page.read_text()
     target = {n: f"lvctrl.{wing}.{table[n][0]}.{table[n][1]}" for n in names}
     vocab = ", ".join(f":{role(getattr(mod, n))[0]}:`{n} <{target[n]}>`" for n in names)
-    text = re.sub(r"(\*\*Its vocabulary\*\* \([^)]*\)): .*\n", lambda m: f"{m.group(1)}: {vocab}.\n", text, count=1)
+    text = re.sub(r"(\*\*Its vocabulary\*\* \([^)]*\)): .*\n", lambda m, v=vocab: f"{m.group(1)}: {v}.\n", text,
+                  count=1)
     head = re.split(r"\n\.\. auto(?:class|function|data):: ", text, maxsplit=1)[0].rstrip()
     entries = "".join(f"\n\n.. {role(getattr(mod, n))[1]}:: {target[n]}\n   :no-index:" for n in names)
     page.write_text(head + entries + "\n")

@@ -25,7 +25,7 @@ import numpy as np
 
 import lvctrl
 from lvctrl.studies import launch_levels
-from lvctrl.studies import RefineOptions
+from lvctrl.studies import RefineOptions, SearchOptions
 
 OUT = Path(os.environ.get("LVCTRL_NOTEBOOK_OUT", "out"))
 OUT.mkdir(parents=True, exist_ok=True)
@@ -74,7 +74,8 @@ factors (the deepest notch the rideshare rules allow the sine test)."""),
 passive = lvctrl.tune_launch(lvctrl.design.shipped_design("passive_30hz"),
                              {"isolator_hz": (4.0, 60.0), "isolator_damping": (0.01, 0.9)}, mission,
                              objective="random", constraints={"max_stroke_mm": 12.0, "cg_within_loads": NOTCH},
-                             loads="falcon9", vehicle=veh, budget=100, refine=RefineOptions(polish=40))
+                             loads="falcon9", vehicle=veh, search=SearchOptions(budget=100),
+                             refine=RefineOptions(polish=40))
 print(passive.report())
 passive.save(OUT / "nb_rideshare_passive.toml")"""),
     ("md", """## A tuned hybrid
@@ -86,7 +87,8 @@ isolator free, the actuator's vibration force within 100 N RMS."""),
                              "isolator_hz": (4.0, 60.0), "isolator_damping": (0.01, 0.9)}, mission,
                             objective="random", constraints={"max_stroke_mm": 12.0, "max_force_rms_n": 100.0,
                                                               "cg_within_loads": NOTCH},
-                            loads="falcon9", vehicle=veh, budget=300, refine=RefineOptions(polish=80))
+                            loads="falcon9", vehicle=veh, search=SearchOptions(budget=300),
+                            refine=RefineOptions(polish=80))
 print(hybrid.report())
 hybrid.save(OUT / "nb_rideshare_hybrid.toml")"""),
     ("md", """## Side by side: each environment's reduction, the rattle space, the fundamental
@@ -134,7 +136,8 @@ for travel in (8.0, 12.0, 16.0, 24.0, 32.0):
     t = lvctrl.tune_launch(lvctrl.design.shipped_design("passive_30hz"),
                            {"isolator_hz": (2.0, 60.0), "isolator_damping": (0.01, 0.9)}, mission, objective="random",
                            constraints={"max_stroke_mm": travel, "cg_within_loads": NOTCH}, loads="falcon9",
-                           vehicle=veh, budget=60, stop_mm=travel, refine=RefineOptions(polish=30))
+                           vehicle=veh, search=SearchOptions(budget=60), stop_mm=travel,
+                           refine=RefineOptions(polish=30))
     st = t.best.stats
     r = lvctrl.launch(t.design, mission, vehicle=veh, loads="falcon9", n_seeds=0, sweep=False)
     print(f"{travel:9.0f} {st['random_grms_exact']:6.3f} {1 / r.random['axial'].reduction[0]['ratio']:6.1f}:1 "

@@ -434,7 +434,7 @@ def cmd_tune(args) -> int:
     shock = ShockBand(parse_span(args.srs, "--srs"),
                       parse_span(args.srs_band, "--srs-band", "LO:HI in Hz (e.g. 5:640)"), args.srs_q)
     result = tune(args.design, free_arg(args.free), objective=args.objective or "payload_p95", constraints=limits,
-                  n_seeds=args.seeds, held_out=args.held_out, budget=args.budget, vehicles=vehicles,
+                  n_seeds=args.seeds, held_out=args.held_out, vehicles=vehicles,
                   span_s=parse_span(args.span), shock=shock, search=search_options(args),
                   refine=RefineOptions(args.finalists, args.finalist_seeds, args.polish))
     return finish_tune(args, result)
@@ -447,8 +447,8 @@ def search_options(args):
     from .studies._search import SearchOptions
 
     workers = os.cpu_count() or 1 if args.workers is None else args.workers
-    return SearchOptions(rng=args.seed, execution=execution_option(args, workers), checkpoint=args.checkpoint,
-                         prune=args.pareto is None)  # a front of every candidate: each flown to the end
+    return SearchOptions(budget=args.budget, rng=args.seed, execution=execution_option(args, workers),
+                         checkpoint=args.checkpoint, prune=args.pareto is None)  # a front: every one flown
 
 
 def tune_to_launcher(args, search) -> int:
@@ -469,7 +469,7 @@ def tune_to_launcher(args, search) -> int:
         limits["cg_within_loads"] = 10.0 ** (db / 20.0)
     vehicle = load_vehicle(args.vehicle[0]) if args.vehicle else None
     result = tune_launch(args.design, free_arg(args.free), args.launcher, objective=args.objective or "random",
-                         constraints=limits, budget=args.budget, loads=args.loads, vehicle=vehicle, search=search,
+                         constraints=limits, loads=args.loads, vehicle=vehicle, search=search,
                          refine=RefineOptions(polish=args.polish), stop_mm=args.stop_mm)
     return finish_tune(args, result)
 

@@ -29,6 +29,7 @@ _NAMES = {
     "fly_seeds": ("_verification.flying", "fly_seeds"),
     "EngineOptions": ("_engine.options", "EngineOptions"),
     "Controllers": ("_engine.options", "Controllers"),
+    "EarlyStop": ("_engine.options", "EarlyStop"),
     "SimulationRecord": ("_engine.records", "SimulationRecord"),
     "AxialModel": ("_loops.axial", "AxialModel"),
     "LateralModel": ("_loops.lateral", "LateralModel"),

@@ -28,6 +28,7 @@ _NAMES = {
     "Run": ("_runs", "Run"),
     "Execution": ("_runs", "Execution"),
     "shutdown_workers": ("_runs", "shutdown_workers"),
+    "saturation_stop": ("_runs", "saturation_stop"),
     "tolerance_limit": ("_mpe", "tolerance_limit"),
     "SEARCH_SEED_BASE": ("_tune", "SEARCH_SEED_BASE"),
     "run": ("_runs", "run"),

@@ -36,7 +36,6 @@ from dataclasses import dataclass
 
 from .._outputs import number
 from .._provenance import provenance
-from .._validation import check_count
 from ..design._controllers import resolve_design
 from ..errors import InputError
 from ..flight._launchers import Launcher, load_launcher
@@ -215,7 +214,7 @@ class LaunchTuneResult(TuneResult):
         return "\n".join(lines)
 
 
-def tune_launch(design, free, launcher, *, objective="random", constraints: dict | None = None, budget: int = 400,
+def tune_launch(design, free, launcher, *, objective="random", constraints: dict | None = None,
                 loads=None, vehicle=None, controller=None, stop_mm: float | None = None,
                 search: SearchOptions | None = None, refine: RefineOptions | None = None) -> LaunchTuneResult:
     """Tune ``design``'s ``free`` parameters to ``launcher``'s environments (module notes).
@@ -232,8 +231,6 @@ def tune_launch(design, free, launcher, *, objective="random", constraints: dict
         A weighted sum of :data:`LAUNCH_METRICS` (:func:`parse_launch_objective`).
     constraints : dict, optional
         :data:`LAUNCH_LIMITS` names to limits (``cg_within_loads``: 1.0).
-    budget : int
-        The most candidates the search evaluates.
     loads : Launcher, str or path, optional
         The design load factors' file (default the launcher's).
     vehicle : Vehicle, str or path, optional
@@ -243,7 +240,7 @@ def tune_launch(design, free, launcher, *, objective="random", constraints: dict
     stop_mm : float, optional
         The isolator's travel to its stops, mm.
     search : SearchOptions, optional
-        The search's seed, workers and progress line.
+        The search's budget (the most candidates; default 400), seed, workers and progress line.
     refine : RefineOptions, optional
         Its ``polish``: the local polish's most candidates from each start (default 40 per free
         parameter; 0: none); the objective being exact, there are no finalists to re-score.
@@ -263,7 +260,6 @@ def tune_launch(design, free, launcher, *, objective="random", constraints: dict
             raise InputError(f"constraints: got {name!r}; allowed: " + ", ".join(LAUNCH_LIMITS))
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
             raise InputError(f"constraints {name}: got {value!r}; allowed: a number > 0")
-    budget = check_count("budget", budget, 5, 1_000_000)
     ref = refine if refine is not None else RefineOptions()
     if not isinstance(ref, RefineOptions):
         raise InputError(f"refine: got {refine!r}; allowed: a RefineOptions or None")
@@ -276,7 +272,7 @@ def tune_launch(design, free, launcher, *, objective="random", constraints: dict
     check_controller(controller, workers, design, params)
     lau, qs = load_launcher(launcher), (None if loads is None else load_launcher(loads))
     grade = LaunchGrader(design, obj, limits, lau, qs, veh, controller, stop_mm)
-    history = run_search(params, grade, budget=budget, rng=opts.generator(), workers=workers,
+    history = run_search(params, grade, budget=opts.budget, rng=opts.generator(), workers=workers,
                          progress=opts.execution.progress)
     feas = [c for c in history if c.feasible]
     best = min(feas or history, key=lambda c: c.score)

@@ -23,7 +23,7 @@ from .._outputs import Progress, number
 from .._validation import check_count
 from ..errors import InputError
 from ..model._vehicle import resolve_vehicle
-from ..sim._engine.options import EngineOptions, engine_options
+from ..sim._engine.options import EarlyStop, EngineOptions, engine_options
 from ..sim._engine.samples import seeds_draws, span_flight, span_indices
 from ..sim._metrics.metrics import (
     LATERAL_SPECTRA,
@@ -40,13 +40,13 @@ from ..sim._metrics.metrics import (
     srs_frequencies,
     srs_lead_s,
 )
-from ..sim._verification.flying import EarlyStop, fly_seeds
+from ..sim._verification.flying import fly_seeds
 from ..sim._verification.verdict import MAX_SATURATED_FRACTION, loop_findings
 
 __all__ = ["Statistic", "seed_statistics", "Run", "run", "Execution", "execution_options", "execute", "check_seeds",
            "check_span", "batches", "MAX_WORKERS",
            "flight_srs", "format_rows", "usable_workers", "shutdown_workers", "terminate_workers", "worker_pool",
-           "dask_client", "parallel_map", "inside_envelope", "flight_srs_frequencies"]
+           "dask_client", "parallel_map", "inside_envelope", "flight_srs_frequencies", "saturation_stop"]
 
 
 @dataclass(frozen=True)
@@ -106,14 +106,10 @@ class Run:
     #: ``srs_q``: ``<component>_srs_g`` (:func:`flight_srs`)
     srs_window: tuple | None = None
     srs_q: float = 10.0
-    #: stop a seed's flight once more than :data:`~lvctrl.sim._verification.verdict.MAX_SATURATED_FRACTION` of
-    #: the span's holds were at the force limit (its verdict SATURATED settled; its metrics are
-    #: then not results, and no seed's lateral run is flown): what a search needs
-    stop_saturated: bool = False
-    #: asked after each axial block whether to stop every seed there
-    #: (:func:`lvctrl.sim._engine.engine.simulate_many`'s ``abandon``: a search's candidate that can no
-    #: longer win; its metrics are then not results, and no lateral run is flown)
-    abandon: object = None
+    #: when the axial flights stop before the span's end (:class:`~lvctrl.sim._engine.options.EarlyStop`;
+    #: a search's: :func:`saturation_stop` holds at the force limit, and its bar): a stopped
+    #: flight's metrics are then not results, and no seed's lateral run is flown
+    early: EarlyStop | None = None
 
     def __post_init__(self):
         if not (isinstance(self.seeds, tuple) and self.seeds
@@ -177,6 +173,32 @@ def check_span(span_s, vehicle) -> tuple:
     return tuple(float(v) for v in span_s)
 
 
+def saturation_stop(span_s, vehicle=None) -> int:
+    """The holds at the force limit after which a flight over ``span_s`` is SATURATED for
+    good: more than :data:`~lvctrl.sim._verification.verdict.MAX_SATURATED_FRACTION` of the
+    span's holds (the verdict's rule), what a search's
+    :class:`~lvctrl.sim._engine.options.EarlyStop` stops at.
+
+    Parameters
+    ----------
+    span_s : (float, float)
+        The span, s, on the hold grid.
+    vehicle : Vehicle, str or path, optional
+        Whose hold (default the thesis's).
+
+    Returns
+    -------
+    int
+        The count of holds (``EarlyStop.saturated_holds``).
+
+    >>> saturation_stop((0.0, 90.0))    # 5 % of 36 000 holds of 1/400 s
+    1800
+    """
+    veh = resolve_vehicle(vehicle)
+    k0, k1 = span_indices(span_s, veh, veh.environment.sample_time_s)
+    return int(MAX_SATURATED_FRACTION * (k1 - k0))
+
+
 def run(task: Run):
     """Fly one :class:`Run`: per seed, the axial metrics (and the lateral ones with
     ``task.lateral``) and whether each axis diverged, the seeds flown together by
@@ -201,15 +223,14 @@ def run(task: Run):
     recs, lrecs = fly_seeds(task.design, flight, draws, t0, samples=samples, lateral=task.lateral,
                             records=metric_records("axial"),
                             srs_window=task.srs_window, srs_q=task.srs_q,
-                            early=EarlyStop(int(MAX_SATURATED_FRACTION * (k1 - k0)) if task.stop_saturated else None,
-                                            task.abandon), engine=task.engine)
+                            early=task.early, engine=task.engine)
     g0 = veh.earth.g0_m_s2
     limited = task.design.actuator.limit_n is not None
     out = [{**run_metrics(r, g0, "axial"), "diverged": r.diverged_at_s is not None,
             "findings": [] if r.abandoned_at_s is not None else [(f.code, f.t_s) for f in
                                                                  loop_findings(r, limited=limited)],
-            **({"settled_at_s": r.settled_at_s} if task.stop_saturated else {}),
-            **({"abandoned_at_s": r.abandoned_at_s} if task.abandon is not None or task.stop_saturated else {})}
+            **({"settled_at_s": r.settled_at_s} if task.early and task.early.saturated_holds is not None else {}),
+            **({"abandoned_at_s": r.abandoned_at_s} if task.early is not None else {})}
            for r in recs]
     if task.spectra:
         for o, r in zip(out, recs):

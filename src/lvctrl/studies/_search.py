@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from .._outputs import Progress, atomic_open
-from .._validation import check_flag
+from .._validation import check_count, check_flag
 from ..errors import InputError
 from ._runs import Execution, execution_options, parallel_map
 from ._space import FreeParameter
@@ -47,12 +47,21 @@ from ._tuned import Candidate
 __all__ = ["search", "population_size", "SearchOptions"]
 
 
+#: the most candidates a search's budget may ask for
+MAX_BUDGET = 1_000_000
+
+
 @dataclass(frozen=True)
 class SearchOptions:
-    """How :func:`lvctrl.tune <lvctrl.studies._tune.tune>` searches: its randomness and where it runs.
+    """How :func:`lvctrl.tune <lvctrl.studies._tune.tune>` and
+    :func:`lvctrl.tune_launch <lvctrl.studies._launch_tune.tune_launch>` search: how many
+    candidates, their randomness and where they run.
 
     Parameters
     ----------
+    budget : int
+        The most candidates evaluated (at least 5; default 400): whole generations of the
+        population, so ``population * (budget // population)`` of them (:func:`population_size`).
     rng : numpy.random.Generator or int
         The search's randomness (an int seeds a new Generator; default 0): the same seed gives
         the same candidates.
@@ -68,12 +77,14 @@ class SearchOptions:
         the end, so a Pareto front of every candidate wants False).
     """
 
+    budget: int = 400
     rng: object = 0
     execution: Execution = Execution(workers=1)
     checkpoint: object = None
     prune: bool = True
 
     def __post_init__(self):
+        object.__setattr__(self, "budget", check_count("budget", self.budget, 5, MAX_BUDGET))
         execution_options(self.execution)
         check_flag("prune", self.prune)
         if not (isinstance(self.rng, np.random.Generator)

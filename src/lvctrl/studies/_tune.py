@@ -19,7 +19,7 @@ its samples and noise and, when neither the isolator nor a lateral controller is
 lateral run (the fairing envelope and the GN&C floor are the start design's); the GN&C floor
 and the margins are checked before a flight and a candidate that fails them is not flown; a
 seed held up by its force limit stops once that is certain, and with it every seed, the
-candidate's verdict then settled (``lvctrl.sim._engine.engine.simulate_many(stop_saturated=...)``);
+candidate's verdict then settled (:class:`lvctrl.sim._engine.options.EarlyStop`);
 a trial whose flights show it certainly worse than the population member it competes with is
 *abandoned* there (:class:`~lvctrl.studies._pruning.Bar`, ``SearchOptions(prune=True)``, the default: the search asks
 for the same candidates and ends at the same best, :mod:`lvctrl.studies._search`); a
@@ -47,14 +47,23 @@ from ..design._controllers import resolve_design
 from ..design._files import Design, design_to_toml
 from ..errors import InputError
 from ..model._vehicle import resolve_vehicle
-from ..sim._engine.options import EngineOptions
+from ..sim._engine.options import EarlyStop, EngineOptions
 from ..sim._loops.lateral import isolator_floor
 from ..sim._verification.results import check_window
 from ._compare import seed_verdict
 from ._mpe import tolerance_limit
 from ._pruning import INFEASIBLE, MAX_EXCESS, Bar
 from ._refine import RefineOptions, finalists, polish
-from ._runs import MAX_SEEDS, Run, dask_client, flight_srs_frequencies, inside_envelope, run, usable_workers
+from ._runs import (
+    MAX_SEEDS,
+    Run,
+    dask_client,
+    flight_srs_frequencies,
+    inside_envelope,
+    run,
+    saturation_stop,
+    usable_workers,
+)
 from ._search import SearchOptions
 from ._search import search as run_search
 from ._space import (
@@ -195,9 +204,10 @@ def evaluate(design: Design, values: dict, *, objective: Objective, constraints:
         fly_lateral = bool(lateral and lateral_ok is None)
         bar = Bar.of(objective, beat, stats, veh.earth.g0_m_s2)
         try:
-            flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral, stop_saturated=True,
+            flights = run(Run(mine, tuple(seeds), tuple(span_s), veh, lateral=fly_lateral,
                               srs_window=None if band is None else tuple(band.window_s),
-                              srs_q=10.0 if band is None else band.q, abandon=bar))
+                              srs_q=10.0 if band is None else band.q,
+                              early=EarlyStop(saturation_stop(span_s, veh), bar)))
         except ValueError as err:  # a controller the loop cannot take (overflowing numbers, ...)
             return Candidate(dict(values), {}, False, (f"refused: {err}",), INFEASIBLE * (3 + MAX_EXCESS))
         dropped = [f["abandoned_at_s"] for f in flights if f.get("abandoned_at_s") is not None]
@@ -337,10 +347,7 @@ def payload_variants(vehicle, masses_kg) -> tuple[VehicleCase, ...]:
     return tuple(out)
 
 
-# -- the search ------------------------------------------------------------------------------
 # -- the result ------------------------------------------------------------------------------
-#: the most candidates a tune's budget may ask for
-MAX_BUDGET = 1_000_000
 #: the most vehicles (and payload-mass variants) a candidate is scored on
 MAX_VEHICLE_CASES = 1000
 
@@ -350,7 +357,7 @@ def _fingerprint(*parts) -> str:
 
 
 def tune(design, free, *, objective="payload_p95", constraints: dict | None = None, n_seeds: int = 8,
-         held_out: int = 32, budget: int = 400, vehicles=None, span_s=(0.0, 90.0), controller=None,
+         held_out: int = 32, vehicles=None, span_s=(0.0, 90.0), controller=None,
          shock: ShockBand | None = None, search: SearchOptions | None = None,
          refine: RefineOptions | None = None) -> TuneResult:
     """Tune ``design``'s ``free`` parameters on the flight (module notes).
@@ -370,9 +377,6 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     n_seeds, held_out : int
         The number of search seeds (the same for every candidate) and of held-out seeds the
         result and the start are flown on afterwards (0: none).
-    budget : int
-        The most candidates evaluated (at least 5): whole generations of the population, so
-        ``population * (budget // population)`` of them.
     vehicles : list, optional
         Vehicles (or names/paths, or :class:`VehicleCase` s) the candidate is scored on, the
         worst counting (each with the design's isolator at its frequency on that vehicle's
@@ -390,9 +394,9 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
         quality factor (:class:`~lvctrl.studies._space.ShockBand`; default 5-640 Hz over
         80-83 s, Q = 10).
     search : SearchOptions, optional
-        The search's randomness (a seed), its workers or Dask cluster, its checkpoint and
-        progress line (:class:`~lvctrl.studies._search.SearchOptions`; default seed 0, this
-        process, no checkpoint).
+        The search's budget (the most candidates), randomness (a seed), its workers or Dask
+        cluster, its checkpoint and progress line (:class:`~lvctrl.studies._search.SearchOptions`;
+        default 400 candidates, seed 0, this process, no checkpoint).
     refine : RefineOptions, optional
         How the search's choice is refined (:class:`~lvctrl.studies._refine.RefineOptions`):
         its best feasible candidates re-flown on finalist seeds (default 5 on twice
@@ -414,8 +418,8 @@ def tune(design, free, *, objective="payload_p95", constraints: dict | None = No
     n_held = check_count("held_out", held_out, 0, MAX_SEEDS)
     if n_held == 1:
         raise InputError("held_out: got 1; allowed: 0 (none) or at least 2 seeds (a P95/50 needs two)")
-    budget = check_count("budget", budget, 5, MAX_BUDGET)
     opts = _option("search", search, SearchOptions)
+    budget = opts.budget
     ex = opts.execution
     workers = usable_workers(ex.workers if ex.workers is not None else (os.cpu_count() or 1))
     check_controller(controller, workers, design, params)

@@ -48,7 +48,7 @@ from .blocks import advance_block, cross_edge, schedule
 from .edges import Edges, Transitions, cached_edges, check_edge_memory, edge_transitions, frozen_check, keep_edges
 from .hold import quadratic_rows
 from .loop import VibrationModel
-from .options import EngineOptions, engine_options
+from .options import EarlyStop, EngineOptions, engine_options
 from .records import SimulationRecord, first_unphysical_hold
 from .samples import FlightSamples, flight_samples, noise_draws, span_flight  # noqa: F401 - the doctest's
 
@@ -181,12 +181,12 @@ class Stepper:
                                 mean_square_names=self.ms_names, diverged_what=what, limiter_cut=limiter, **extra)
 
     def run(self, draws: np.ndarray, limits: np.ndarray | None = None, *, on_divergence: str = "stop",
-            node_range: tuple | None = None, stop_saturated: int | None = None,
-            abandon=None) -> list[SimulationRecord]:
+            node_range: tuple | None = None, early: EarlyStop | None = None) -> list[SimulationRecord]:
         """The span flown for each of the noise realisations ``draws`` (N, n, 2) with the force
         limits ``limits`` (N, n) or (n,), N per hold (None: none); see :func:`simulate_many`."""
-        if stop_saturated is not None and not (isinstance(stop_saturated, (int, np.integer)) and stop_saturated >= 0):
-            raise InputError(f"stop_saturated: got {stop_saturated!r}; allowed: None or a count of holds >= 0")
+        if early is not None and not isinstance(early, EarlyStop):
+            raise InputError(f"early: got {early!r}; allowed: an EarlyStop or None")
+        early = early or EarlyStop()
         _check_divergence(on_divergence)
         draws = np.asarray(draws, dtype=float)
         if draws.ndim != 3 or draws.shape[1:] != (self.n, 2):
@@ -203,7 +203,8 @@ class Stepper:
         z = np.tile(self.initial_state(), (seeds, 1))
         with np.errstate(over="ignore", invalid="ignore"):  # a diverging seed is cut where it diverged
             results, settled, dropped = self._run_blocks(draws, z, rec, sat, limits, nodes, hms, k_a,
-                                                         None if limits is None else stop_saturated, abandon)
+                                                         None if limits is None else early.saturated_holds,
+                                                         early.abandon)
         frozen = self.edges.frozen()
         return [self._record(rec[s], sat[s], None if hms is None else hms[s], None if limits is None else limits[s],
                              done, diverged, on_divergence, frozen=frozen,
@@ -211,15 +212,15 @@ class Stepper:
                              abandoned_at_s=dropped[s])
                 for s, (done, diverged) in enumerate(results)]
 
-    def _run_blocks(self, draws, z, rec, sat, limits, nodes, mean_square, node_start, stop_saturated=None,
+    def _run_blocks(self, draws, z, rec, sat, limits, nodes, mean_square, node_start, saturated_holds=None,
                     abandon=None):
         """Advance the span block by block, every seed through the same transitions; fills
         ``rec`` (N, holds, rows), ``sat`` (N, holds) (and ``nodes`` (N, holds', K + 1, rows) of
         the holds from ``node_start`` on, ``mean_square`` (N, holds, o)); returns, per seed,
         (holds done, the time the first of the reduced positions left the model's bound or
         became non-finite, or None), per seed the time it stopped at with more than
-        ``stop_saturated`` holds at the limit (or None), and per seed the time it was stopped at
-        because ``abandon`` asked for it or (with ``stop_saturated``) another seed settled or
+        ``saturated_holds`` holds at the limit (or None), and per seed the time it was stopped at
+        because ``abandon`` asked for it or (with ``saturated_holds``) another seed settled or
         diverged (or None)."""
         sched, fs, edges, extra = self.sched, self.fs, self.edges, self.extra
         seeds, n = draws.shape[0], draws.shape[1]
@@ -260,9 +261,9 @@ class Stepper:
                 # before it, at the last hold that ended inside the bound
                 j = int(np.argmax(bad[i])) if np.any(bad[i]) else e - b
                 out[active[i]] = (max(b + j - 1, 0), float(fs.edges[b + j]))
-            if stop_saturated is not None:
+            if saturated_holds is not None:
                 n_sat[active] += np.count_nonzero(sat_b, axis=1)  # this block's, each active seed
-                held = ~stopped & (n_sat[active] > stop_saturated)
+                held = ~stopped & (n_sat[active] > saturated_holds)
                 for i in np.nonzero(held)[0]:
                     out[active[i]], settled[active[i]] = (e, None), float(fs.edges[e])
                 stopped |= held
@@ -452,8 +453,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
                   samples: FlightSamples | None = None, limits: np.ndarray | None = None,
                   engine: EngineOptions | None = None, on_divergence: str = "stop",
                   records: tuple | None = None, mean_squares: tuple = (), cache_key=None,
-                  node_range: tuple | None = None, stop_saturated: int | None = None,
-                  abandon=None) -> list[SimulationRecord]:
+                  node_range: tuple | None = None, early: EarlyStop | None = None) -> list[SimulationRecord]:
     """:func:`simulate` of N noise realisations at once: ``draws`` (N, n, 2) (a
     :class:`Stepper` built and run).
 
@@ -477,10 +477,12 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
     kept (``SimulationRecord.window``; a shock spectrum's window): only those holds' nodes are
     computed and the records' RMS stay the exact hold integrals' (None: every hold's).
 
-    ``stop_saturated``: with ``limits``, a seed stops once more than this many of its holds
-    were at the limit (``SimulationRecord.settled_at_s``; a search's "held up by its limit"),
-    and once one seed stopped so or diverged, so does every other (``abandoned_at_s``): the
-    design is then not stable whatever they do.
+    ``early``: when the flights stop before the span's end
+    (:class:`~lvctrl.sim._engine.options.EarlyStop`): with ``limits``, a seed stops once more
+    than ``early.saturated_holds`` of its holds were at the limit
+    (``SimulationRecord.settled_at_s``; a search's "held up by its limit"), and once one seed
+    stopped so or diverged, so does every other (``abandoned_at_s``); ``early.abandon`` stops
+    every seed when it says so.
 
     ``records``: the record names to keep (default all of ``model.record_names``;
     ``actuator_n`` is always kept, the limiter needs it): a study that only wants a few
@@ -518,13 +520,8 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         Keeps the edges' transitions for the session under this name (above).
     node_range : (int, int), optional
         The holds whose records at K points are kept (above).
-    stop_saturated : int, optional
-        With ``limits``: a seed stops after more than this many holds at the limit (above).
-    abandon : callable, optional
-        ``abandon(sums, holds) -> bool``, asked after each block while every seed flies:
-        ``sums`` (record name -> (N,)) each seed's hold mean squares of the ``mean_squares``
-        records summed so far, ``holds`` the span's.  True stops every seed there
-        (``SimulationRecord.abandoned_at_s``; a search's trial that can no longer win).
+    early : EarlyStop, optional
+        When the flights stop before the span's end (above; default never).
 
     Returns
     -------
@@ -538,8 +535,7 @@ def simulate_many(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: 
         raise InputError(f"draws: got shape {draws.shape}; allowed: (seeds, holds, 2)")
     stepper = Stepper(model, flight, t0, draws.shape[1], samples=samples, saturation=limits is not None,
                       engine=engine, records=records, mean_squares=mean_squares, cache_key=cache_key)
-    return stepper.run(draws, limits, on_divergence=on_divergence, node_range=node_range,
-                       stop_saturated=stop_saturated, abandon=abandon)
+    return stepper.run(draws, limits, on_divergence=on_divergence, node_range=node_range, early=early)
 
 
 def simulate_law(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, law, *,

@@ -23,11 +23,13 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..._validation import check_positive
 from ...errors import InputError
 from .hold import check_points_per_hold
 
-__all__ = ["EngineOptions", "Controllers", "engine_options", "as_controllers"]
+__all__ = ["EngineOptions", "EarlyStop", "Controllers", "engine_options", "as_controllers"]
 
 
 @dataclass(frozen=True)
@@ -65,19 +67,44 @@ class EngineOptions:
 
 
 def engine_options(engine=None, name: str = "engine") -> EngineOptions:
-    """``engine`` as :class:`EngineOptions`: None gives the defaults, a dict its fields; else a
-    ``ValueError`` naming ``name``."""
+    """``engine`` as :class:`EngineOptions`: None gives the defaults; an option object, never a
+    dict in its place; else a ``ValueError`` naming ``name``."""
     if engine is None:
         return EngineOptions()
     if isinstance(engine, EngineOptions):
         return engine
-    if isinstance(engine, dict):
-        fields = [f.name for f in dataclasses.fields(EngineOptions)]
-        unknown = sorted(set(engine) - set(fields))
-        if unknown:
-            raise InputError(f"{name}: got the field {unknown[0]!r}; allowed: {', '.join(fields)}")
-        return EngineOptions(**engine)
-    raise InputError(f"{name}: got {engine!r}; allowed: an EngineOptions, a dict of its fields or None")
+    raise InputError(f"{name}: got {engine!r}; allowed: an EngineOptions or None")
+
+
+@dataclass(frozen=True)
+class EarlyStop:
+    """When flights stop before the span's end: the one spelling of an early stop, from
+    :class:`~lvctrl.studies._runs.Run` through :func:`~lvctrl.sim._verification.flying.fly_seeds` to
+    :func:`lvctrl.sim._engine.engine.simulate_many` (a search's trials).
+
+    Parameters
+    ----------
+    saturated_holds : int, optional
+        With force limits: a seed stops after more than this many holds at its limit (its
+        verdict SATURATED settled; ``SimulationRecord.settled_at_s``), and once one seed stopped
+        so or diverged, so does every other (``abandoned_at_s``): the design is then not stable
+        whatever they do.
+    abandon : callable, optional
+        ``abandon(sums, holds) -> bool``, asked after each block while every seed flies:
+        ``sums`` (record name -> (N,)) each seed's hold mean squares of the mean-square records
+        summed so far, ``holds`` the span's.  True stops every seed there
+        (``SimulationRecord.abandoned_at_s``; a search's trial that can no longer win).
+    """
+
+    saturated_holds: int | None = None
+    abandon: object = None
+
+    def __post_init__(self):
+        s = self.saturated_holds
+        if s is not None and (isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 0):
+            raise InputError(f"saturated_holds: got {s!r}; allowed: None or a count of holds >= 0")
+        if self.abandon is not None and not callable(self.abandon):
+            raise InputError(f"abandon: got {self.abandon!r}; allowed: None or a callable (sums, holds) -> bool")
 
 
 @dataclass(frozen=True)

@@ -60,11 +60,11 @@ class SimulationRecord:
     #: (:class:`FrozenCheck`; None for a loop without a controller: the passive structure)
     frozen: "FrozenCheck | None" = None
     #: the run was stopped here, its verdict settled: more of the span's holds at the force limit
-    #: than the verdict allows (``simulate_many(stop_saturated=...)``, what a search asks for);
+    #: than the verdict allows (``EarlyStop.saturated_holds``, what a search asks for);
     #: its statistics cover the holds before and are not a result of the design (None: not stopped)
     settled_at_s: float | None = None
     #: the run was stopped here on every seed because the caller's ``abandon`` asked for it
-    #: (``simulate_many(abandon=...)``: a search's candidate that can no longer win); its
+    #: (``EarlyStop.abandon``: a search's candidate that can no longer win); its
     #: statistics cover the holds before and are not a result of the design (None: not stopped)
     abandoned_at_s: float | None = None
 

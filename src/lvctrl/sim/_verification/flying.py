@@ -21,7 +21,6 @@ depends on the isolator alone).  :func:`simulate_designs` is one axis of it.
 from __future__ import annotations
 
 import collections
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,7 +32,7 @@ from ...flight._ascent import Flight
 from ...model._vehicle import Vehicle
 from .._engine.engine import simulate_law, simulate_many
 from .._engine.loop import OPEN_LOOP
-from .._engine.options import EngineOptions, engine_options
+from .._engine.options import EarlyStop, EngineOptions, engine_options
 from .._engine.records import SimulationRecord
 from .._engine.sampled import SampledModel
 from .._engine.samples import FlightSamples
@@ -43,25 +42,7 @@ from .._loops.nonlinear import is_hold_law
 from .._metrics.metrics import SRS_POINTS_PER_HOLD, integrated_records, metric_records, srs_node_range
 
 __all__ = ["fly_seeds", "fly_laterals", "simulate_design", "simulate_designs", "axial_model", "is_digital",
-           "dense_srs_options", "shared_run", "clear_module_caches", "EarlyStop"]
-
-
-@dataclass(frozen=True)
-class EarlyStop:
-    """When a search's axial flights stop before the span's end
-    (:func:`lvctrl.sim._engine.engine.simulate_many`'s rules of the same names).
-
-    Parameters
-    ----------
-    saturated_holds : int, optional
-        A seed stops after more than this many holds at its force limit (its verdict
-        SATURATED settled), and every seed with it.
-    abandon : callable, optional
-        ``abandon(sums, holds) -> bool``, asked after each block: True stops every seed.
-    """
-
-    saturated_holds: int | None = None
-    abandon: object = None
+           "dense_srs_options", "shared_run", "clear_module_caches"]
 
 
 def axial_model(design: Design, vehicle: Vehicle, controller=None) -> AxialModel:
@@ -351,7 +332,7 @@ def fly_seeds(design: Design, flight: Flight, draws: np.ndarray, t0: float, *,
         axial = dense_srs_options(engine, dense, t0, hold_s, n, srs_q)
         extra = {} if records is None else {"records": records}
         if early is not None:
-            extra.update(stop_saturated=early.saturated_holds, abandon=early.abandon)
+            extra["early"] = early
         recs = simulate_designs(design, flight, draws, t0, samples=samples, controller=controller, **axial, **extra)
     if not lateral or any(r.settled_at_s is not None or r.abandoned_at_s is not None for r in recs):
         return recs, [None] * n_seeds
