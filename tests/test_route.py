@@ -84,3 +84,33 @@ def test_every_entry_point_reaches_the_engine_through_fly_seeds(entry, engine_ca
     # it flew (a test that cannot fail otherwise), and every flight went through the one route
     assert engine_calls, f"{entry} flew nothing"
     assert all(seen for _, seen in engine_calls), f"{entry}: {engine_calls}"
+
+
+def test_a_verify_reads_each_file_once_and_realises_each_controller_once(monkeypatch):
+    # issue 36: a design is resolved once on the way down: its file read once, the vehicle's
+    # once, each loop's controller (the design's axial and lateral, the baseline's) realised
+    # once; a second verify on another seed realises nothing again
+    import collections
+    import tomllib
+
+    from lvctrl.design import _controllers
+
+    lvctrl.clear_caches()
+    reads, realised = collections.Counter(), collections.Counter()
+    load, realise = tomllib.load, _controllers._realization  # noqa: SLF001 - the uncached builder
+
+    def counting_load(fh):
+        reads[Path(fh.name).name] += 1
+        return load(fh)
+
+    def counting_realise(design, plant, axis, veh):
+        realised[(design.name, axis)] += 1
+        return realise(design, plant, axis, veh)
+
+    monkeypatch.setattr(tomllib, "load", counting_load)
+    monkeypatch.setattr(_controllers, "_realization", counting_realise)
+    lvctrl.verify(DESIGNS / "lqg_32hz.toml", span_s=SPAN)
+    assert reads == {"lqg_32hz.toml": 1, "thesis.toml": 1}, reads
+    assert realised == {("lqg_32hz", "axial"): 1, ("lqg_32hz", "lateral"): 1, ("baseline", "axial"): 1}, realised
+    lvctrl.verify(DESIGNS / "lqg_32hz.toml", span_s=SPAN, seed=1)
+    assert sum(realised.values()) == 3 and reads["lqg_32hz.toml"] == 2  # the file is read again, nothing realised
