@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 import lvctrl
-from lvctrl.flight._ascent import fly
+from lvctrl.flight._integrate import fly
 from lvctrl.sim._engine.samples import flight_samples
 from lvctrl.sim._engine.samples import noise_draws as _draws
 from lvctrl.sim._loops.lateral import LateralModel, design_gust

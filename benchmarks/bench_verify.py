@@ -29,7 +29,7 @@ import numpy as np
 from threadpoolctl import threadpool_info, threadpool_limits
 
 import lvctrl
-from lvctrl.flight._ascent import fly
+from lvctrl.flight._integrate import fly
 from lvctrl.sim._engine.edges import clear_edge_cache
 from lvctrl.sim._engine.kernels import BACKEND
 from lvctrl.sim._engine.samples import flight_samples

@@ -13,7 +13,7 @@ import pytest
 import lvctrl
 from lvctrl.design._controllers import build_controller, closed_loop, design_plant
 from lvctrl.design._files import design_to_toml, parse_design
-from lvctrl.design._registry import StateSpaceSpec
+from lvctrl.design._specs import StateSpaceSpec
 from lvctrl.sim._engine.options import Controllers, EngineOptions
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder
@@ -149,7 +149,7 @@ def _unlimited(name="pid_32hz"):
     import dataclasses
 
     from lvctrl.design._controllers import load_design
-    from lvctrl.design._files import ActuatorSpec
+    from lvctrl.design._parts import ActuatorSpec
 
     return dataclasses.replace(load_design(str(DESIGNS / f"{name}.toml")), actuator=ActuatorSpec(), name=f"{name}_free")
 
@@ -165,7 +165,7 @@ def _hold_map_against_python_control(k: int, delay: bool):
 
     import lvctrl
     from lvctrl.design._controllers import design_plant
-    from lvctrl.design._registry import StateSpaceSpec
+    from lvctrl.design._specs import StateSpaceSpec
     from lvctrl.model._massprops import component_masses
     from lvctrl.sim._engine.loop import OPEN_LOOP, Coefficients
     from lvctrl.sim._engine.sampled import SampledModel
@@ -241,7 +241,7 @@ def test_digital_controller_design_file_flies_as_in_memory(tmp_path, capsys):
 
     import lvctrl
     from lvctrl._cli import main
-    from lvctrl.design._registry import StateSpaceSpec
+    from lvctrl.design._specs import StateSpaceSpec
 
     save_design = lvctrl.save_design
 
@@ -376,7 +376,7 @@ def test_a_saturating_law_flies_as_the_force_limit():
     # sensors see the clipped force as the limiter's do
     import dataclasses
 
-    from lvctrl.design._files import ActuatorSpec
+    from lvctrl.design._parts import ActuatorSpec
 
     kd = _discrete_pid(1 / 400)
     design = _unlimited()
@@ -414,7 +414,7 @@ def test_a_digital_period_of_several_holds_holds_its_force_and_approaches_the_co
     # hold-map path (SampledModel) to 1e-9; at dt = 2 and 4 holds (200 and 100 Hz) the force
     # is held over each period (the records of one period equal) and the payload RMS moves
     # away from the continuous controller's, further at 100 Hz than at 200 Hz
-    from lvctrl.design._registry import StateSpaceSpec
+    from lvctrl.design._specs import StateSpaceSpec
     from lvctrl.sim._engine.engine import simulate_law
     from lvctrl.sim._engine.loop import OPEN_LOOP
     from lvctrl.sim._engine.sampled import PeriodLaw

@@ -7,7 +7,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import lvctrl
-from lvctrl.flight._ascent import breakpoints, fly, thrust_n
+from lvctrl.flight._ascent import breakpoints, thrust_n
+from lvctrl.flight._integrate import fly
 
 VEH = lvctrl.load_vehicle()
 
@@ -132,7 +133,7 @@ def test_cached_flight_is_the_integrated_one_to_the_last_bit(tmp_path, monkeypat
     # the flight cache: a flight read back from it must equal the one integrated now
     # (solve_ivp run with the cache off), its states at any instant and its events; a
     # damaged file or an unwritable cache directory only means integrating again
-    from lvctrl.flight import _ascent as ascent
+    from lvctrl.flight import _integrate as ascent
 
     veh = lvctrl.load_vehicle()
     t = np.linspace(0.0, 120.0, 20001)

@@ -210,7 +210,7 @@ def test_exported_c_is_python_controls_discrete_controller(name, tmp_path):
     from lvctrl.design._export import discrete_controller
 
     design = lvctrl.load_design(DESIGNS / f"{name}.toml")
-    free = dataclasses.replace(design, actuator=lvctrl.design._files.ActuatorSpec())  # no limit: linear
+    free = dataclasses.replace(design, actuator=lvctrl.design._parts.ActuatorSpec())  # no limit: linear
     so, cname, st, _ = _compiled(free, tmp_path)
     kd = discrete_controller(free)
     rng = np.random.default_rng(7)
@@ -234,7 +234,7 @@ def test_an_exported_schedule_interpolates_its_points_in_flight_time(tmp_path):
     from lvctrl.design._export import discrete_controller
 
     design = lvctrl.load_design(DESIGNS / "lqg_32hz_scheduled.toml")
-    so, cname, st, _ = _compiled(dataclasses.replace(design, actuator=lvctrl.design._files.ActuatorSpec()), tmp_path)
+    so, cname, st, _ = _compiled(dataclasses.replace(design, actuator=lvctrl.design._parts.ActuatorSpec()), tmp_path)
     pts = [p.t_s for p in design.schedule]
     ks = [discrete_controller(design, t_s=t) for t in pts]
     rng = np.random.default_rng(3)
@@ -281,7 +281,7 @@ def test_the_compiled_controller_flies_as_the_digital_design(tmp_path):
     span = (24.0, 28.0)
     flown = lvctrl.verify(design, lateral=False, span_s=span,
                           controller=lvctrl.sim.Controllers(axial=law, feedback="positive"))
-    spec = lvctrl.design._registry.StateSpaceSpec.from_lti(kd, "positive")
+    spec = lvctrl.design._specs.StateSpaceSpec.from_lti(kd, "positive")
     digital = dataclasses.replace(design, name="pid_32hz_d400", controller_type="statespace", controller=spec)
     ref = lvctrl.verify(digital, lateral=False, span_s=span)
     for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n", "peak_stroke_m"):

@@ -24,8 +24,9 @@ from lvctrl.design._controllers import (
     ppf_controller,
     ppf_normalised_gain,
 )
-from lvctrl.design._files import PIDSpec, PPFFilter, PPFSpec, design_to_toml
+from lvctrl.design._files import design_to_toml
 from lvctrl.design._frozen import listing_closed_loop
+from lvctrl.design._specs import PIDSpec, PPFFilter, PPFSpec
 from lvctrl.model._listings import sscont3ppf
 
 DESIGNS = sorted(glob.glob(str(Path(__file__).resolve().parents[1] / "designs" / "*.toml")))

@@ -6,7 +6,6 @@ import scipy.signal
 from scipy.integrate import solve_ivp
 
 import lvctrl
-from lvctrl.flight._ascent import fly
 from lvctrl.flight._environment import (
     couple,
     environment,
@@ -16,6 +15,7 @@ from lvctrl.flight._environment import (
     shape_noise,
     white_noise,
 )
+from lvctrl.flight._integrate import fly
 
 VEH = lvctrl.load_vehicle()
 ENV = VEH.environment

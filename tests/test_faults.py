@@ -315,7 +315,7 @@ def test_workers_are_capped_at_the_runs_and_cores(capsys):
 
 # -- silent acceptances ------------------------------------------------------------------
 def test_engine_options_and_noise_are_checked():
-    from lvctrl.flight._ascent import fly
+    from lvctrl.flight._integrate import fly
     from lvctrl.sim._verification.flying import simulate_design
 
     d = lvctrl.load_design(DESIGNS / "passive_30hz.toml")
@@ -522,7 +522,7 @@ def test_a_controller_sampled_far_faster_than_the_holds_is_refused(tmp_path, cap
 
     d = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
     k = control.c2d(lvctrl.design.build_controller(d), 1e-9, "tustin")
-    spec = lvctrl.design._registry.StateSpaceSpec.from_lti(k, "positive")
+    spec = lvctrl.design._specs.StateSpaceSpec.from_lti(k, "positive")
     import dataclasses
 
     path = lvctrl.save_design(dataclasses.replace(d, name="pid_1ghz", controller_type="statespace",

@@ -147,7 +147,7 @@ def _statespace_twin(name: str, path: Path, digital_hz: float | None = None) -> 
     k = lvctrl.design.build_controller(d)
     if digital_hz:
         k = control.c2d(k, 1.0 / digital_hz, "tustin")
-    spec = lvctrl.design._registry.StateSpaceSpec.from_lti(k, "positive")
+    spec = lvctrl.design._specs.StateSpaceSpec.from_lti(k, "positive")
     return lvctrl.save_design(dataclasses.replace(d, name=f"{name}_ss", controller_type="statespace",
                                                   controller=spec), path)
 
@@ -422,7 +422,7 @@ def test_a_design_cannot_be_built_inconsistent_nor_saved_unloadable(tmp_path):
     with pytest.raises(ValueError, match=r"controller: got 'PIDSpec'; allowed: a PPFSpec"):
         dataclasses.replace(d, controller_type="ppf")
     with pytest.raises(ValueError, match=r"sensor: got 'state'"):
-        dataclasses.replace(d, sensor=lvctrl.design._files.SensorSpec("state"))
+        dataclasses.replace(d, sensor=lvctrl.design._parts.SensorSpec("state"))
     # a design whose file would not load (its PPF statically unstable on the plant) is not written
     ppf = lvctrl.load_design(DESIGNS / "ppf_thesis_32hz.toml")
     bad = dataclasses.replace(ppf, controller=dataclasses.replace(ppf.controller, convention="physical", filters=tuple(
@@ -482,8 +482,8 @@ def test_a_pole_at_the_origin_within_rounding_is_not_growth():
     # LAPACK (it was reported UNSTABLE from 17 s to 81 s on x86_64 OpenBLAS, stable elsewhere)
     import control
 
-    from lvctrl.design._files import ActuatorSpec, SensorSpec
     from lvctrl.design._margins import growth_rates
+    from lvctrl.design._parts import ActuatorSpec, SensorSpec
 
     s = control.tf("s")
     w = 2 * np.pi * 50.0

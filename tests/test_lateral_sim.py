@@ -9,7 +9,8 @@ import pytest
 
 import lvctrl
 from lvctrl._cli import main as cli_main
-from lvctrl.design._files import LateralControl, PPFFilter, PPFSpec
+from lvctrl.design._parts import LateralControl
+from lvctrl.design._specs import PPFFilter, PPFSpec
 from lvctrl.flight._environment import gust_for
 from lvctrl.model._lateral import lateral_chain
 from lvctrl.model._modes import MODE_LABELS

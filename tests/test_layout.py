@@ -58,7 +58,7 @@ def test_ppf_gain_scales_with_the_vehicle_payload(heavy):
 
 
 def test_verify_on_a_vehicle_uses_its_controller(heavy):
-    from lvctrl.flight._ascent import fly
+    from lvctrl.flight._integrate import fly
     from lvctrl.sim._engine.samples import noise_draws
     from lvctrl.sim._verification.flying import simulate_design
 
@@ -192,7 +192,7 @@ def test_wings_import_only_downwards():
 
 
 def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):
-    from lvctrl.flight import _ascent as ascent
+    from lvctrl.flight import _integrate as integrate
     from lvctrl.sim._engine import edges
     from lvctrl.sim._verification import flying
 
@@ -200,12 +200,12 @@ def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):
     design = ROOT / "designs" / "pid_32hz.toml"
     warm = lvctrl.verify(design, span_s=(20.0, 21.0))
     assert edges._EDGE_CACHE and flying._SHARED  # noqa: SLF001 - reading what the call must clear
-    lvctrl.flight._ascent.fly(t_end=30.0)  # a flight into the (temporary) disk cache
+    integrate.fly(t_end=30.0)  # a flight into the (temporary) disk cache
     assert list(tmp_path.glob("flight-*.npz"))
     n = lvctrl.clear_caches(disk=True)
     assert n > 5 and not edges._EDGE_CACHE and not flying._SHARED  # noqa: SLF001
     assert not list(tmp_path.glob("flight-*.npz"))
-    assert ascent.fly.__module__ == "lvctrl.flight._ascent"
+    assert integrate.fly.__module__ == "lvctrl.flight._integrate"
     cold = lvctrl.verify(design, span_s=(20.0, 21.0))
     for key in ("payload_rms_g", "sub_rms_g", "actuator_rms_n"):
         assert getattr(cold, key) == getattr(warm, key), key
@@ -429,3 +429,96 @@ def test_the_simulation_rooms_import_only_downwards():
             if parts[:2] == ["lvctrl", "sim"] and len(parts) > 2:
                 assert SIM_ROOMS.index(parts[2]) <= SIM_ROOMS.index(room), f"sim/{rel}:{line} imports {module}"
     assert seen == set(SIM_ROOMS)
+
+
+def _documented_fields(cls) -> tuple[list, list]:
+    """(fields, undocumented) of a face dataclass: a field is documented by its class's
+    numpydoc Attributes (or Parameters) section, or by a ``#:`` comment just above it in the
+    class body (fields a subclass inherits are its base's)."""
+    import dataclasses
+    import inspect
+
+    sections = _numpydoc_sections(inspect.getdoc(cls) or "")
+    named = set()
+    for section in ("Attributes", "Parameters"):
+        for line in sections.get(section, []):
+            if line and not line[0].isspace():
+                named |= {part.strip().lstrip("*") for part in line.split(" : ")[0].split(",")}
+    import textwrap
+
+    lines = textwrap.dedent(inspect.getsource(cls)).splitlines()
+    own, missing = [], []
+    for f in dataclasses.fields(cls):
+        at = [i for i, line in enumerate(lines) if line.startswith(f"    {f.name}:")]
+        if not at:
+            continue  # inherited
+        own.append(f.name)
+        if f.name not in named and not lines[at[0] - 1].lstrip().startswith("#:"):
+            missing.append(f.name)
+    return own, missing
+
+
+def test_every_face_class_documents_its_fields_and_methods():
+    # issue 36: every public class of the faces documents each field (with its unit) and each
+    # public method its parameters and what it returns; counted here, and the counts printed
+    import dataclasses
+    import importlib
+    import inspect
+
+    classes = {}
+    for face in FACES + ("lvctrl.plotting",):
+        mod = importlib.import_module(face)
+        for name in mod.__all__:
+            value = getattr(mod, name)
+            if inspect.isclass(value) and value.__module__.startswith("lvctrl"):
+                classes[f"{value.__module__}.{value.__qualname__}"] = value
+    lacking, n_fields, n_methods = [], 0, 0
+    for qualname, cls in sorted(classes.items()):
+        if not inspect.getdoc(cls):
+            lacking.append(f"{qualname}: no docstring")
+        if dataclasses.is_dataclass(cls):
+            own, missing = _documented_fields(cls)
+            n_fields += len(own)
+            lacking += [f"{qualname}.{f}: undocumented field" for f in missing]
+        for mname, method in vars(cls).items():
+            if mname.startswith("_") or not inspect.isfunction(method):
+                continue
+            n_methods += 1
+            sig = inspect.signature(method)
+            doc = method.__doc__ and inspect.cleandoc(method.__doc__)  # its own, not a base's
+            if not doc:
+                lacking.append(f"{qualname}.{mname}: no docstring")
+                continue
+            wanted = [p.name for p in list(sig.parameters.values())[1:]
+                      if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
+            missing = [p for p in wanted if p not in _documented_parameters(doc)]
+            if missing:
+                lacking.append(f"{qualname}.{mname}: no Parameters entry for {', '.join(missing)}")
+            if sig.return_annotation not in ("None", None, sig.empty) and "Returns" not in _numpydoc_sections(doc):
+                lacking.append(f"{qualname}.{mname}: no Returns section")
+    print(f"{len(classes)} public classes, {n_fields} fields, {n_methods} public methods")
+    assert len(classes) >= 50 and n_fields >= 300 and n_methods >= 130  # the face as it stands: 57, 408, 140
+    assert not lacking, lacking
+
+
+def test_the_fields_reader_finds_what_it_should():
+    # the reader above, on a class whose answer is known (so that the face test can fail)
+    import dataclasses
+
+    @dataclasses.dataclass
+    class Known:
+        """Text.
+
+        Attributes
+        ----------
+        a, b : float
+            Two.
+        """
+
+        a: float
+        b: float
+        #: documented here
+        c: float
+        d: float
+
+    assert _documented_fields(Known) == (["a", "b", "c", "d"], ["d"])

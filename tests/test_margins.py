@@ -15,9 +15,10 @@ import numpy as np
 import pytest
 
 from lvctrl.design._controllers import place_ppf, shipped_design
-from lvctrl.design._files import ActuatorSpec, Design, IsolatorSpec, SensorSpec
+from lvctrl.design._files import Design
 from lvctrl.design._frozen import loop_transfer, stability_margins
 from lvctrl.design._margins import loop_margins, loop_matrices, margins_text
+from lvctrl.design._parts import ActuatorSpec, IsolatorSpec, SensorSpec
 
 SHIPPED = ["lqg_32hz", "lqg_32hz_scheduled", "pid_32hz", "pid_32hz_accelerometer", "pid_32hz_rocking",
            "ppf_thesis_32hz", "ppf_thesis_32hz_scheduled"]

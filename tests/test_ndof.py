@@ -14,7 +14,7 @@ import scipy.linalg
 import lvctrl
 from lvctrl.design._controllers import load_design
 from lvctrl.errors import FileFormatError
-from lvctrl.flight._ascent import fly
+from lvctrl.flight._integrate import fly
 from lvctrl.model._axial import AxialChain
 from lvctrl.model._modes import chain_modes
 from lvctrl.model._payload import payload_from_matrices

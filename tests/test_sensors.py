@@ -9,7 +9,8 @@ import pytest
 
 import lvctrl
 from lvctrl.design._controllers import build_controller, controller_realization, load_design
-from lvctrl.design._files import SensorSpec, read_design, write_design
+from lvctrl.design._files import read_design, write_design
+from lvctrl.design._parts import SensorSpec
 from lvctrl.design._registry import with_washout
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"  # the tests run from any folder

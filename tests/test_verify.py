@@ -9,7 +9,7 @@ import pytest
 
 import lvctrl
 from lvctrl.design._controllers import load_design
-from lvctrl.flight._ascent import fly
+from lvctrl.flight._integrate import fly
 from lvctrl.sim._engine.samples import noise_draws as _draws
 from lvctrl.sim._loops.axial import AxialModel
 from lvctrl.sim._metrics.metrics import band_average, psd, rmsg, third_octave_bands
@@ -88,7 +88,8 @@ def test_same_seed_same_numbers_and_span_independent_noise():
 def test_divergence_reported_with_its_time():
     # a PPF on the stroke with normalised gain 1.5 is statically unstable (gamma > 1):
     # the run stops when it diverges, with no NaN
-    from lvctrl.design._files import PPFFilter, PPFSpec, SensorSpec
+    from lvctrl.design._parts import SensorSpec
+    from lvctrl.design._specs import PPFFilter, PPFSpec
 
     bad = dataclasses.replace(DESIGN["passive_30hz"], name="ppf_gain_1p5",
                               sensor=SensorSpec("stroke"), controller_type="ppf",

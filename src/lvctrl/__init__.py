@@ -34,7 +34,7 @@ _PUBLIC = {
     "sim": ("sim", None), "studies": ("studies", None), "plotting": ("plotting", None),
     "load_design": ("design._controllers", "load_design"),
     "save_design": ("design._controllers", "save_design"),
-    "fly": ("flight._ascent", "fly"),
+    "fly": ("flight._integrate", "fly"),
     "modes": ("model._modes", "modes"),
     "plant_at": ("model._plant", "plant_at"),
     "load_vehicle": ("model._vehicle", "load_vehicle"),

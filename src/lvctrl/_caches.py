@@ -4,7 +4,7 @@ In a session lvctrl keeps what does not change from call to call: the flights, p
 coefficient blocks of a vehicle (``functools.lru_cache`` in the modules that build them), each
 loop's edge transitions (:mod:`lvctrl.sim._engine.engine`), the runs verifications share (the
 baseline on a seed, a lateral run of an isolator, :mod:`lvctrl.sim._verification.flying`), and on disk the
-ascents in the user's cache (``lvctrl.flight._ascent.clear_flight_cache``).  Nothing kept
+ascents in the user's cache (``lvctrl.flight._integrate.clear_flight_cache``).  Nothing kept
 changes a number (the tests compare warm and cold calls); :func:`clear_caches` frees the
 memory, or makes a benchmark cold.
 """
@@ -53,7 +53,7 @@ def clear_caches(*, disk: bool = False) -> int:
             hook()
             n += 1
     if disk:
-        from .flight._ascent import clear_flight_cache
+        from .flight._integrate import clear_flight_cache
 
         n += clear_flight_cache()
     return n

@@ -85,8 +85,8 @@ def write_outputs(*outputs) -> None:
 def cmd_flight(args) -> int:
     import numpy as np
 
-    from .flight._ascent import fly
     from .flight._export import write_flight_csv
+    from .flight._integrate import fly
     from .flight._orbit import final_orbit, search_orbit
     from .model._vehicle import load_vehicle
 

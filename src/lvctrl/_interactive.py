@@ -40,7 +40,7 @@ from .design._analysis import closed_loop_poles, frozen_rms, pole_table, stabili
 from .design._controllers import build_controller, resolve_design, save_design
 from .design._files import Design
 from .design._frozen import loop_transfer
-from .design._registry import StateSpaceSpec
+from .design._specs import StateSpaceSpec
 from .errors import InputError
 from .model._vehicle import resolve_vehicle
 
@@ -213,7 +213,18 @@ class Designer:
     def set(self, **params) -> DesignerViews:
         """Change the named parameters (``params``; ``loop_gain`` too), recompute and
         return the views; a bad value is refused with the design's own message and the
-        state left as it was."""
+        state left as it was.
+
+        Parameters
+        ----------
+        **params : float
+            Parameter name -> value (``Designer.params``' names).
+
+        Returns
+        -------
+        DesignerViews
+            The views recomputed (root locus, Bode, poles, margins, frozen RMS).
+        """
         unknown = sorted(set(params) - set(self.params))
         if unknown:
             raise InputError(f"{unknown[0]}: got an unknown parameter; allowed: {', '.join(self.params)}")
@@ -234,7 +245,18 @@ class Designer:
 
     def gain_at(self, s_point: complex) -> float:
         """The loop-gain multiplier whose closed-loop pole is nearest ``s_point`` on the root
-        locus (a click on the figure)."""
+        locus (a click on the figure).
+
+        Parameters
+        ----------
+        s_point : complex
+            A point of the s-plane, rad/s.
+
+        Returns
+        -------
+        float
+            The multiplier (> 0) on the current loop gain.
+        """
         try:
             point = complex(s_point)
         except (TypeError, ValueError):
@@ -249,7 +271,18 @@ class Designer:
 
     def click(self, s_point: complex) -> DesignerViews:
         """Set the loop gain to put a closed-loop pole where the root locus passes nearest
-        ``s_point`` (as ``sisotool``)."""
+        ``s_point`` (as ``sisotool``).
+
+        Parameters
+        ----------
+        s_point : complex
+            A point of the s-plane, rad/s.
+
+        Returns
+        -------
+        DesignerViews
+            The views recomputed (root locus, Bode, poles, margins, frozen RMS).
+        """
         return self.set(loop_gain=self.params["loop_gain"] * self.gain_at(s_point))
 
     def fly(self, **verify_options):
@@ -261,7 +294,18 @@ class Designer:
         return self.last_result
 
     def save(self, path) -> Path:
-        """Write the current design file (:func:`~lvctrl.design._controllers.save_design`, read back and checked)."""
+        """Write the current design file (:func:`~lvctrl.design._controllers.save_design`, read back and checked).
+
+        Parameters
+        ----------
+        path : str or path
+            The design file to write.
+
+        Returns
+        -------
+        Path
+            Where it was written.
+        """
         return save_design(self.design, path, vehicle=self.vehicle)
 
     # -- the views -----------------------------------------------------------------------------
@@ -320,7 +364,13 @@ class Designer:
                              self.flight_times_s, np.array(max_re), np.array(min_z), time.perf_counter() - start)
 
     def summary(self) -> str:
-        """The views as text: stability, margins, frozen RMS, the poles by mode."""
+        """The views as text: stability, margins, frozen RMS, the poles by mode.
+
+        Returns
+        -------
+        str
+            Several lines.
+        """
         from .design._analysis import margins_text
 
         v = self.views
@@ -351,7 +401,13 @@ class Designer:
         display(self.widget())
 
     def on_update(self, fn) -> None:
-        """Call ``fn(views)`` after every update (the widget's figures listen here)."""
+        """Call ``fn(views)`` after every update (the widget's figures listen here).
+
+        Parameters
+        ----------
+        fn : callable
+            Called as ``fn(views)`` with the new DesignerViews.
+        """
         self._listeners.append(fn)
 
 

@@ -152,7 +152,13 @@ class Provenance:
     controller_sha256: str | None = None
 
     def summary(self) -> dict:
-        """The JSON form."""
+        """The JSON form.
+
+        Returns
+        -------
+        dict
+            The fields as JSON values (hashes as hex strings).
+        """
         out = {"lvctrl": self.lvctrl_version, "vehicle": {"name": self.vehicle, "sha256": self.vehicle_sha256,
                                                          "source": self.vehicle_source}}
         if self.design is not None:
@@ -169,7 +175,13 @@ class Provenance:
         return out
 
     def line(self) -> str:
-        """One comment line for a text output (``# lvctrl 0.1.0 | design ... | vehicle ...``)."""
+        """One comment line for a text output (``# lvctrl 0.1.0 | design ... | vehicle ...``).
+
+        Returns
+        -------
+        str
+            The line, starting with ``#``.
+        """
         parts = [f"lvctrl {self.lvctrl_version}"]
         if self.design is not None:
             parts.append(f"design {self.design} sha256:{self.design_sha256[:SHORT_HASH]}"
@@ -186,14 +198,26 @@ class Provenance:
         return "# " + " | ".join(parts)
 
     def warnings(self) -> list[str]:
-        """The lines a report prints about the defaults the vehicle took (none without)."""
+        """The lines a report prints about the defaults the vehicle took (none without).
+
+        Returns
+        -------
+        list of str
+            One line per default taken.
+        """
         if not self.defaults:
             return []
         return [f"warning: vehicle {self.vehicle!r} took {len(self.defaults)} defaults its file does not give: "
                 + "; ".join(self.defaults)]
 
     def columns(self) -> dict:
-        """The CSV columns that name what made a row."""
+        """The CSV columns that name what made a row.
+
+        Returns
+        -------
+        dict
+            Column name -> value.
+        """
         return {"design_sha256": self.design_sha256 or "", "vehicle": self.vehicle,
                 "vehicle_sha256": self.vehicle_sha256, "lvctrl_version": self.lvctrl_version}
 

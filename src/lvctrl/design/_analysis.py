@@ -37,7 +37,7 @@ from ._frozen import (  # noqa: F401
     transmissibility,
 )
 from ._margins import growth_rate, loop_margins, margins_text, model_band_top_hz, worst_gain_margin_db  # noqa: F401
-from ._registry import PIDSpec, StateSpaceSpec
+from ._specs import PIDSpec, StateSpaceSpec
 
 __all__ = [
     "tune_pid", "robustness", "RobustnessRow", "lateral_report", "design_report", "robustness_report",

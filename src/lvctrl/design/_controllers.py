@@ -49,22 +49,10 @@ from ..model._modes import MODE_LABELS
 from ..model._modes import modes as mode_history
 from ..model._plant import check_axis, plant_at, plant_matrices
 from ..model._vehicle import resolve_vehicle
-from ._files import (
-    Design,
-    PPFFilter,
-    PPFSpec,
-    is_shipped_name,
-    parse_design,
-    read_design,
-    shipped_design_path,
-    write_design,
-)
+from ._files import Design, is_shipped_name, parse_design, read_design, shipped_design_path, write_design
 from ._registry import (
     BuildContext,
-    LQGSpec,
-    PIDSpec,
     Realization,
-    StateSpaceSpec,
     controller_type,
     lqg_controller,
     lqr_gain,
@@ -72,6 +60,7 @@ from ._registry import (
     ppf_controller,
     with_washout,
 )
+from ._specs import LQGSpec, PIDSpec, PPFFilter, PPFSpec, StateSpaceSpec
 
 __all__ = [
     "design_plant", "build_controller", "as_controller", "closed_loop", "pid_controller",
@@ -566,7 +555,7 @@ def place_ppf(design: Design, modes=("isolator",), *, gain: float = 0.1,
     damping_ratio : float
         Each filter's damping ratio, in [0, 1).
     convention : {"physical", "sscont3ppf"}
-        How the PPF gain is normalised (:class:`~lvctrl.design._registry.PPFSpec`).
+        How the PPF gain is normalised (:class:`~lvctrl.design._specs.PPFSpec`).
     vehicle : Vehicle or path, optional
         The vehicle (default the thesis's).
 

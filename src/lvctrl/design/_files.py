@@ -60,7 +60,7 @@ N per m for ``stroke`` / ``payload_position``):
 * ``statespace``: any continuous LTI controller by its matrices ``A``, ``B``, ``C``, ``D``
   (lists of rows) from the plant outputs named in ``inputs`` to the force, designed
   for ``feedback = "negative"`` (python-control's ``control.feedback(P, K)``, the
-  default) or ``"positive"`` (``u = +K y``); :meth:`lvctrl.design._registry.StateSpaceSpec.from_lti`
+  default) or ``"positive"`` (``u = +K y``); :meth:`lvctrl.design._specs.StateSpaceSpec.from_lti`
   makes one from a python-control system.
 * ``lqr`` / ``lqg``: weights ``w_payload_accel`` (1/(m/s^2)^2), ``w_sub_accel``,
   ``w_stroke`` (1/m^2), ``w_force`` (1/N^2); ``lqg`` adds the Kalman filter's
@@ -78,24 +78,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .._outputs import atomic_open
-from .._validation import read_toml, require, require_fields, table_to_dataclass
+from .._validation import read_toml, require, table_to_dataclass
 from ..errors import FileFormatError, InputError
-from ._registry import (
-    CONTROLLER_TYPES,
-    LATERAL_SENSORS,
-    SENSORS,
-    ControllerSpec,
-    LQGSpec,
-    PIDSpec,
-    PPFFilter,
-    PPFSpec,
-    controller_type,
-)
+from ._parts import ActuatorSpec, IsolatorSpec, LateralControl, SensorSpec
+from ._registry import CONTROLLER_TYPES, LATERAL_SENSORS, SENSORS, controller_type
+from ._specs import ControllerSpec
 
 __all__ = [
-    "Design", "IsolatorSpec", "SensorSpec", "ActuatorSpec", "PIDSpec", "PPFFilter", "PPFSpec",
-    "LQGSpec", "parse_design", "read_design", "write_design", "design_to_toml", "design_to_dict", "SENSORS",
-    "shipped_design_path", "CONTROLLER_TYPES", "LateralControl", "LATERAL_SENSORS", "passive_design",
+    "Design", "parse_design", "read_design", "write_design", "design_to_toml", "design_to_dict", "SENSORS",
+    "shipped_design_path", "CONTROLLER_TYPES", "LATERAL_SENSORS", "passive_design",
     "is_shipped_name",
 ]
 
@@ -107,134 +98,36 @@ CONTROL_CHARACTERS = re.compile(r"[\x00-\x1f\x7f-\x9f]")
 
 
 @dataclass(frozen=True)
-class IsolatorSpec:
-    """Passive isolator: its frequency on the payload mass and its damping ratio, or a spring
-    and a damper whose frequency and damping ratio are those on a payload's mass.
-
-    A design file gives ``[isolator] freq_hz`` and ``damping_ratio`` (the spring then scales
-    with the payload: ``k = m (2 pi f)^2``), or ``stiffness_n_m`` and ``damping_n_s_m`` (the
-    same hardware on any payload: a heavier one sits lower).
+class Design:
+    """A hybrid isolator design, as loaded from a design file.
 
     Attributes
     ----------
-    freq_hz : float
-        The isolator's frequency on the payload, Hz (for a spring, on ``on_mass_kg``).
-    damping_ratio : float
-        Its damping ratio, in [0, 1).
-    stiffness_n_m, damping_n_s_m : float or None
-        The spring and the damper when the isolator is given as hardware (None: as a frequency).
-    on_mass_kg : float or None
-        The payload mass ``freq_hz`` and ``damping_ratio`` of a spring are for, kg.
+    name : str
+        The design's name (it names output files: letters, digits and ``_ - . + @``).
+    description : str
+        One line heading every report.
+    design_time_s : float
+        The flight instant the controller is designed at, s (the frozen plant's).
+    isolator : IsolatorSpec
+        The passive isolator: its frequency, Hz, and damping ratio.
+    sensor : SensorSpec
+        What the axial controller reads.
+    actuator : ActuatorSpec
+        The force actuator and its limit, N.
+    controller_type : str
+        ``none`` (passive), ``pid``, ``ppf``, ``lqr``, ``lqg`` or ``statespace``.
+    controller : PIDSpec, PPFSpec, LQGSpec, StateSpaceSpec or None
+        The axial controller's parameters.
+    source : str
+        Where it was loaded from (``<memory>``: built in Python).
+    lateral : LateralControl or None
+        A controller on the differential actuators (None: the lateral loop is passive).
+    schedule : tuple of SchedulePoint
+        A gain schedule (below; empty: the fixed ``controller``).
+    schedule_mode : {"interpolate", "hold"}
+        How the schedule's points are flown between their instants.
     """
-
-    freq_hz: float
-    damping_ratio: float
-    stiffness_n_m: float | None = None
-    damping_n_s_m: float | None = None
-    on_mass_kg: float | None = None
-
-    def __post_init__(self):
-        require_fields(self, "frequency", "freq_hz")
-        require_fields(self, "damping", "damping_ratio")
-        given = [self.stiffness_n_m is not None, self.damping_n_s_m is not None, self.on_mass_kg is not None]
-        require(all(given) or not any(given), "stiffness_n_m", self.stiffness_n_m,
-                "with damping_n_s_m and on_mass_kg (a spring), or none of them (a frequency)")
-
-    @classmethod
-    def spring(cls, stiffness_n_m: float, damping_n_s_m: float, mass_kg: float) -> "IsolatorSpec":
-        """The isolator of a spring ``stiffness_n_m`` (N/m, > 0) and a damper ``damping_n_s_m``
-        (N s/m, >= 0) under a payload of ``mass_kg``: ``f = sqrt(k / m) / 2 pi``,
-        ``zeta = c / (2 sqrt(k m))``.
-
-        >>> iso = IsolatorSpec.spring(4.0e7, 1.0e3, 1000.0)
-        >>> round(iso.freq_hz, 4), round(iso.damping_ratio, 6)
-        (31.831, 0.0025)
-        """
-        from .._validation import check_positive
-
-        k = check_positive("stiffness_n_m", stiffness_n_m, "N/m")
-        m = check_positive("mass_kg", mass_kg, "kg")
-        c = float(damping_n_s_m)
-        require(math.isfinite(c) and c >= 0, "damping_n_s_m", damping_n_s_m, "a damper >= 0 N s/m")
-        return cls(math.sqrt(k / m) / (2 * math.pi), c / (2 * math.sqrt(k * m)), k, c, m)
-
-    def on(self, mass_kg: float) -> "IsolatorSpec":
-        """The isolator under a payload of ``mass_kg``: a spring's frequency and damping ratio
-        there; a frequency's unchanged (its spring is what scales)."""
-        if self.stiffness_n_m is None or mass_kg == self.on_mass_kg:
-            return self
-        return IsolatorSpec.spring(self.stiffness_n_m, self.damping_n_s_m, mass_kg)
-
-    def describe(self, mass_kg: float) -> str:
-        """How the isolator is given, for a report: ``32 Hz, damping ratio 0.01 (given as a
-        frequency: k = 7.19e+07 N/m on this vehicle's 1779 kg)``."""
-        k = mass_kg * (2 * math.pi * self.freq_hz) ** 2
-        how = (f"given as a spring, k = {self.stiffness_n_m:.4g} N/m and c = {self.damping_n_s_m:.4g} N s/m, "
-               f"on this vehicle's {mass_kg:g} kg" if self.stiffness_n_m is not None
-               else f"given as a frequency: k = {k:.4g} N/m on this vehicle's {mass_kg:g} kg")
-        return f"{self.freq_hz:g} Hz, damping ratio {self.damping_ratio:g} ({how})"
-
-
-@dataclass(frozen=True)
-class SensorSpec:
-    """The sensor the axial controller reads: ``kind`` (:data:`~lvctrl.design._registry.SENSORS`)
-    and an optional first-order washout ``s / (s + 2 pi washout_hz)`` before the controller
-    (0: none), for the physical accelerometer ``payload_accel_meas`` whose quasi-static part
-    a controller must not act on."""
-
-    kind: str
-    washout_hz: float = 0.0
-    #: with ``kind = "output"``: the plant output read, by name (any of the vehicle's
-    #: ``axial_layout.output_names``, e.g. an N-DoF payload's ``a_deck_m_s2``)
-    output_name: str = ""
-
-    def __post_init__(self):
-        require(self.kind in SENSORS, "kind", self.kind, ", ".join(SENSORS))
-        require_fields(self, "nonnegative", "washout_hz")
-        require(self.washout_hz == 0 or self.kind != "state", "washout_hz", self.washout_hz,
-                "0 with the full-state sensor")
-        require((self.kind == "output") == bool(self.output_name), "output_name", self.output_name,
-                'a plant output\'s name with kind = "output" (and only then)')
-        require(not self.output_name or self.output_name.isidentifier(), "output_name", self.output_name,
-                "a plant output's name (letters, digits, _)")
-
-    @property
-    def output(self) -> str | None:
-        """The plant output this sensor reads (None for full state)."""
-        return self.output_name if self.kind == "output" else SENSORS[self.kind]
-
-
-@dataclass(frozen=True)
-class ActuatorSpec:
-    """Force actuator between Inert and Payload; ``force_limit_n = 0`` means no limit."""
-
-    force_limit_n: float = 0.0
-
-    def __post_init__(self):
-        require_fields(self, "nonnegative", "force_limit_n")
-
-    @property
-    def limit_n(self) -> float | None:
-        return self.force_limit_n if self.force_limit_n > 0 else None
-
-
-@dataclass(frozen=True)
-class LateralControl:
-    """The ``[lateral]`` table: a controller on the differential actuators."""
-
-    sensor: str
-    controller_type: str
-    controller: ControllerSpec
-
-    @property
-    def output(self) -> str | None:
-        """The lateral plant output the sensor reads (None for full state)."""
-        return LATERAL_SENSORS[self.sensor]
-
-
-@dataclass(frozen=True)
-class Design:
-    """A hybrid isolator design, as loaded from a design file."""
 
     name: str
     description: str

@@ -26,8 +26,8 @@ from scipy.optimize import linear_sum_assignment
 
 from .._blas import one_blas_thread
 from ..errors import InputError
-from ..flight._ascent import fly
 from ..flight._environment import force_psd
+from ..flight._integrate import fly
 from ..model._axial import axial_chain
 from ..model._listings import sscont3ppf_matrices
 from ..model._modes import chain_modes, label_by_energy

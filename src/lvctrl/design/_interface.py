@@ -95,18 +95,41 @@ class InterfaceLoop:
 
     def response(self, freq_hz) -> np.ndarray:
         """The frequency response (outputs, len(freq_hz)) from the interface acceleration to each
-        output at ``freq_hz`` (Hz; SI units per m/s^2)."""
+        output at ``freq_hz`` (Hz; SI units per m/s^2).
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies, Hz (> 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, (outputs, len(freq_hz)): each output's unit per m/s^2 of interface acceleration.
+        """
         f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
         with np.errstate(all="ignore"):
             return response(self.a, self.b, self.c, self.d, 2j * np.pi * f)[:, 0, :]
 
     def dc(self) -> np.ndarray:
         """The steady-state gain of each output per m/s^2 of a constant interface acceleration
-        (``D - C A^-1 B``; the loop's states all settle)."""
+        (``D - C A^-1 B``; the loop's states all settle).
+
+        Returns
+        -------
+        numpy.ndarray
+            Each output's steady-state gain, its unit per m/s^2.
+        """
         return (self.d - self.c @ np.linalg.solve(self.a, self.b))[:, 0]
 
     def poles(self) -> np.ndarray:
-        """The closed loop's poles, rad/s."""
+        """The closed loop's poles, rad/s.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, rad/s.
+        """
         return np.linalg.eigvals(self.a) if self.a.size else np.zeros(0)
 
     @property
@@ -118,7 +141,13 @@ class InterfaceLoop:
     def fundamental_hz(self) -> float:
         """The isolated system's fundamental, Hz: the passive isolator's lowest mode carrying at
         least 5 % of the payload's mass (:attr:`passive_fundamental_hz`), followed to the closed
-        loop's pole nearest it (its undamped natural frequency)."""
+        loop's pole nearest it (its undamped natural frequency).
+
+        Returns
+        -------
+        float
+            Hz.
+        """
         f0 = self.passive_fundamental_hz
         p = self.poles()
         if not p.size or not math.isfinite(f0):
@@ -126,7 +155,18 @@ class InterfaceLoop:
         return float(np.abs(p[np.argmin(np.abs(np.abs(p) - 2 * np.pi * f0))]) / (2 * np.pi))
 
     def index(self, name: str) -> int:
-        """The row of output ``name`` (a ``ValueError`` naming the outputs otherwise)."""
+        """The row of output ``name`` (a ``ValueError`` naming the outputs otherwise).
+
+        Parameters
+        ----------
+        name : str
+            An output's name (``a_payload_m_s2``, ``stroke_m``, ...).
+
+        Returns
+        -------
+        int
+            Its row.
+        """
         if name not in self.outputs:
             raise InputError(f"output: got {name!r}; allowed: {', '.join(self.outputs)}")
         return self.outputs.index(name)

@@ -18,165 +18,22 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Callable, Union
+from typing import Callable
 
 import numpy as np
 
 from .._blas import one_thread
-from .._validation import require, require_fields, table_to_dataclass
+from .._validation import require, table_to_dataclass
 from ..errors import FileFormatError, InputError
-from ._realization import Realization, sample_period
+from ._realization import Realization
+from ._specs import LQGSpec, PIDSpec, PPFFilter, PPFSpec, StateSpaceSpec
 
 __all__ = [
-    "PIDSpec", "PPFFilter", "PPFSpec", "LQGSpec", "StateSpaceSpec", "ControllerSpec", "ControllerType",
+    "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
     "lqr_gain", "lqg_controller", "lqg_gains", "lqg_observer", "PERFORMANCE", "pid_realization",
     "ppf_realization", "SENSORS", "LATERAL_SENSORS", "with_washout",
 ]
-
-
-# -- the specs ---------------------------------------------------------------------------
-@dataclass(frozen=True)
-class PIDSpec:
-    """PID with a filtered derivative and an optional leaky integral (see
-    :func:`~lvctrl.design._registry.pid_controller`)."""
-
-    kp: float
-    ki: float
-    kd: float
-    derivative_filter_hz: float
-    integrator_leak_hz: float = 0.0
-
-    def __post_init__(self):
-        require_fields(self, "nonnegative", "kp", "ki", "kd", "integrator_leak_hz")
-        require_fields(self, "positive", "derivative_filter_hz")
-
-
-@dataclass(frozen=True)
-class PPFFilter:
-    """One second-order PPF filter; ``gain`` normalised to the isolator stiffness."""
-
-    freq_hz: float
-    damping_ratio: float
-    gain: float
-
-    def __post_init__(self):
-        require_fields(self, "frequency", "freq_hz")
-        require_fields(self, "damping", "damping_ratio")
-
-
-PPF_CONVENTIONS = ("physical", "sscont3ppf")
-
-
-@dataclass(frozen=True)
-class PPFSpec:
-    """A sum of PPF filters in one of ``PPF_CONVENTIONS`` (see :func:`~lvctrl.design._registry.ppf_controller`)."""
-
-    filters: tuple
-    convention: str = "physical"
-
-    def __post_init__(self):
-        require(self.convention in PPF_CONVENTIONS, "convention", self.convention,
-                ", ".join(PPF_CONVENTIONS))
-        require(bool(self.filters), "filters", self.filters, "one or more [[controller.filters]]")
-
-
-@dataclass(frozen=True)
-class LQGSpec:
-    """LQR weights (and, for LQG, the Kalman filter's noise intensities)."""
-
-    w_payload_accel: float
-    w_sub_accel: float
-    w_stroke: float
-    w_force: float
-    motor_noise_psd: float = 0.0
-    aero_noise_psd: float = 0.0
-    sensor_noise_psd: float = 0.0
-
-    def __post_init__(self):
-        require_fields(self, "nonnegative", "w_payload_accel", "w_sub_accel", "w_stroke",
-                       "motor_noise_psd", "aero_noise_psd", "sensor_noise_psd")
-        require_fields(self, "positive", "w_force")
-
-
-FEEDBACK = ("negative", "positive")
-
-
-@dataclass(frozen=True)
-class StateSpaceSpec:
-    """A controller given by its matrices, from named plant outputs to the actuator force.
-
-    ``x' = A x + B y``, ``v = C x + D y`` with ``y`` the plant outputs named in ``inputs``
-    (one or several).  ``feedback`` says how it was designed: ``"negative"`` (the default,
-    python-control's ``control.feedback(P, K)``: the force is ``u = -v``) or
-    ``"positive"`` (lvctrl's loop convention ``u = +v``).  ``dt``: 0, continuous-time, or
-    the sample period of a digital controller, s (the 1/400 s hold or an integer fraction
-    of it; :mod:`lvctrl.sim._engine.sampled`), ``x[i+1] = A x[i] + B y[i]``.
-    """
-
-    a: tuple
-    b: tuple
-    c: tuple
-    d: tuple
-    inputs: tuple
-    feedback: str = "negative"
-    dt: float = 0.0
-    #: with ``dt > 0``: the force computed from a sample is applied at the next one
-    delay: bool = False
-
-    def __post_init__(self):
-        require(self.feedback in FEEDBACK, "feedback", self.feedback, ", ".join(FEEDBACK))
-        require(isinstance(self.delay, bool) and (not self.delay or self.dt > 0), "delay", self.delay,
-                "false, or true for a digital controller (dt > 0)")
-        require(isinstance(self.dt, (int, float)) and not isinstance(self.dt, bool) and np.isfinite(self.dt)
-                and self.dt >= 0, "dt", self.dt, "0 (continuous-time) or a sample period > 0 s")
-        object.__setattr__(self, "dt", float(self.dt))
-        p = len(self.inputs)
-        require(p >= 1 and all(isinstance(s, str) for s in self.inputs), "inputs", self.inputs,
-                "one or more plant output names")
-        a, b, c, d = self._matrices()
-        n = a.shape[0]
-        for name, m, shape in (("A", a, (n, n)), ("B", b, (n, p)), ("C", c, (1, n)), ("D", d, (1, p))):
-            require(m.shape == shape, name, f"a {m.shape[0]} x {m.shape[1] if m.ndim > 1 else 0} matrix",
-                    f"{shape[0]} x {shape[1]} ({n} states, {p} inputs, one force)")
-            require(bool(np.all(np.isfinite(m))), name, "non-finite values", "finite numbers")
-
-    def _matrices(self):
-        def as2d(m, cols):
-            arr = np.asarray(m, dtype=float)
-            return arr if arr.ndim == 2 else arr.reshape(0, cols)
-        a = as2d(self.a, 0)
-        n = a.shape[0]
-        c = as2d(self.c, n)
-        if n == 0 and c.size == 0:  # a static gain: one force row over no states
-            c = np.zeros((1, 0))
-        return a, as2d(self.b, len(self.inputs)), c, as2d(self.d, len(self.inputs))
-
-    def realization(self) -> "Realization":
-        """The controller in lvctrl's loop convention (``u = +K y``)."""
-        a, b, c, d = self._matrices()
-        if a.shape[0] == 0:
-            b, c = np.zeros((0, len(self.inputs))), np.zeros((1, 0))
-        sign = -1.0 if self.feedback == "negative" else 1.0
-        return Realization(a, b, sign * c, sign * d, tuple(self.inputs), (), "statespace", dt=float(self.dt),
-                           delay=self.delay)
-
-    @classmethod
-    def from_lti(cls, sys, feedback: str = "negative", delay: bool = False) -> "StateSpaceSpec":
-        """The spec of a python-control system (``StateSpace``, ``TransferFunction``)."""
-        if not hasattr(sys, "A"):
-            import control
-
-            sys = control.ss(sys)
-        def rows(m):
-            return tuple(tuple(float(v) for v in row) for row in np.atleast_2d(np.asarray(m, dtype=float)))
-        return cls(rows(sys.A) if np.size(sys.A) else (), rows(sys.B) if np.size(sys.B) else (),
-                   rows(sys.C) if np.size(sys.C) else (), rows(sys.D), tuple(sys.input_labels),
-                   feedback, sample_period(getattr(sys, "dt", 0)), delay)
-
-
-#: What ``Design.controller`` holds: one of the registered specs, or None (passive).
-ControllerSpec = Union[PIDSpec, PPFSpec, LQGSpec, StateSpaceSpec, None]
 
 
 # -- the builders ------------------------------------------------------------------------

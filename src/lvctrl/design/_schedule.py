@@ -34,7 +34,8 @@ from typing import Callable
 import numpy as np
 
 from ..errors import InputError
-from ._registry import Realization, lqg_observer
+from ._realization import Realization
+from ._registry import lqg_observer
 
 __all__ = ["ControllerSchedule", "SchedulePoint", "SCHEDULE_MODES", "interpolate_spec", "spec_interpolable"]
 
@@ -44,7 +45,15 @@ SCHEDULE_MODES = ("interpolate", "hold")
 
 @dataclass(frozen=True)
 class SchedulePoint:
-    """One ``[[schedule]]`` point: the controller (of the design's type) from ``t_s`` on."""
+    """One ``[[schedule]]`` point: the controller (of the design's type) from ``t_s`` on.
+
+    Attributes
+    ----------
+    t_s : float
+        The flight instant, s.
+    controller : PIDSpec, PPFSpec, LQGSpec or StateSpaceSpec
+        The controller there.
+    """
 
     t_s: float
     controller: object
@@ -172,7 +181,13 @@ class ControllerSchedule:
     def changes_s(self) -> tuple[tuple, tuple]:
         """(kinks, switches): the instants where the interpolated controller's slope changes
         (a coefficient block must start there) and where a held one jumps (an event: the
-        transitions on either side differ); none where neighbouring points are equal."""
+        transitions on either side differ); none where neighbouring points are equal.
+
+        Returns
+        -------
+        (tuple of float, tuple of float)
+            The kinks and the switches, s of flight.
+        """
         r, t = self.realizations, self.times_s
         if self.mode == "hold":
             return (), tuple(float(t[i]) for i in range(1, t.size) if not _same(r[i - 1], r[i]))
@@ -188,7 +203,20 @@ class ControllerSchedule:
         """The controller at ``t_s`` (a number, or an array: then the matrices stacked along
         a leading axis, unless they are the same at every instant asked for: then one).
         ``plant``: the plant's ``(A, B, C, D)`` at those instants (stacked like ``t_s``), for
-        an LQG's observer (else it asks its ``plant_at``)."""
+        an LQG's observer (else it asks its ``plant_at``).
+
+        Parameters
+        ----------
+        t_s : float or array_like
+            Flight time(s), s.
+        plant : control.StateSpace, optional
+            The frozen plant a point's controller is built on (its type needs one).
+
+        Returns
+        -------
+        Realization
+            The controller's matrices there (stacked along a first axis for an array of instants).
+        """
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
         if self.times_s.size == 1 or self.constant:
             return self.realizations[0]

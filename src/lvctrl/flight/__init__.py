@@ -5,7 +5,7 @@ Imports the model wing and :mod:`lvctrl._validation`.
 Its vocabulary (``from lvctrl.flight import Flight, Launcher``): the ascent, its events, the
 vibration environment and the orbit reached, and the launcher files (a real launcher's published
 payload environments).  The verbs are at the top, each there only:
-:func:`lvctrl.fly <lvctrl.flight._ascent.fly>` and
+:func:`lvctrl.fly <lvctrl.flight._integrate.fly>` and
 :func:`lvctrl.load_launcher <lvctrl.flight._launchers.load_launcher>`.
 
 >>> import lvctrl

@@ -58,7 +58,8 @@ import scipy.linalg
 from .._validation import check_positive
 from ..errors import InputError
 from ..model._vehicle import Environment, Vehicle, resolve_vehicle
-from ._ascent import Flight, fly
+from ._ascent import Flight
+from ._integrate import fly
 
 __all__ = [
     "noisefilt",
@@ -242,6 +243,10 @@ class VibrationEnvironment:
         N_M without the resonant burn, N_A, and the resonant burn, N.
     thrust_scale, aero_scale : ndarray, shape (n,)
         ``g_M T / T_ref`` and Eq. 19's S at each sample.
+    sample_time_s : float
+        The hold, s (1/400).
+    shaped_mean : ndarray, shape (n, 2)
+        Each shaped channel's mean over its hold (what the exact hold integral reads).
     """
 
     t_s: np.ndarray

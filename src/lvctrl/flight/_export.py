@@ -27,7 +27,7 @@ def write_flight_csv(flight: Flight, t, path) -> None:
     Parameters
     ----------
     flight : Flight
-        A flown ascent (:func:`~lvctrl.flight._ascent.fly`).
+        A flown ascent (:func:`~lvctrl.flight._integrate.fly`).
     t : array_like of float
         The times, s, inside the flight.
     path : str or path

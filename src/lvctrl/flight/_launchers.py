@@ -321,7 +321,13 @@ class Launcher:
     source: str = "<memory>"
 
     def holds(self) -> list[str]:
-        """What the file gives, for ``lvctrl launchers``."""
+        """What the file gives, for ``lvctrl launchers``.
+
+        Returns
+        -------
+        list of str
+            One line per environment table the file gives.
+        """
         out = []
         if self.random:
             out.append("random " + "/".join(f"{a} {t.grms():.2f} Grms" for a, t in self.random.items()))
@@ -340,7 +346,13 @@ class Launcher:
 
 
     def tables(self) -> list[tuple[str, object]]:
-        """``(name, table)`` of every table the file gives (``random.axial``, ``shock`` ...)."""
+        """``(name, table)`` of every table the file gives (``random.axial``, ``shock`` ...).
+
+        Returns
+        -------
+        list of (str, object)
+            Each table's name and its data.
+        """
         out = [(f"random.{a}", t) for a, t in self.random.items()] + [(f"sine.{a}", t) for a, t in self.sine.items()]
         for name in ("shock", "quasi_static", "frequency", "rules"):
             if getattr(self, name) is not None:
@@ -348,7 +360,13 @@ class Launcher:
         return out
 
     def sources(self) -> list[str]:
-        """Each table's source and confidence, then the documents cited: ``lvctrl launchers NAME``."""
+        """Each table's source and confidence, then the documents cited: ``lvctrl launchers NAME``.
+
+        Returns
+        -------
+        list of str
+            The lines, one per table, then one per document.
+        """
         out = [f"{name}: {t.source} [{t.confidence}]" for name, t in self.tables()]
         for key, doc in self.documents.items():
             out.append(f"document {key}: " + "; ".join(f"{k} {v}" for k, v in doc.items()))

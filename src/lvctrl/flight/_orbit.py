@@ -35,14 +35,31 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ..model._vehicle import Vehicle, resolve_vehicle
-from ._ascent import Flight, fly
+from ._ascent import Flight
+from ._integrate import fly
 
 __all__ = ["OrbitElements", "orbit_elements", "elements_from_state", "final_orbit", "with_timing", "search_orbit"]
 
 
 @dataclass(frozen=True)
 class OrbitElements:
-    """Two-body orbit of a flight state."""
+    """Two-body orbit of a flight state.
+
+    Attributes
+    ----------
+    t_s : float
+        The instant, s of flight.
+    altitude_m, speed_m_s : float
+        The altitude, m, and the inertial speed, m/s.
+    flight_path_deg : float
+        The flight-path angle above the local horizontal, deg.
+    circular_speed_m_s : float
+        The circular orbit's speed at that altitude, m/s.
+    semi_major_axis_m, eccentricity : float
+        The orbit's semi-major axis, m, and eccentricity.
+    apoapsis_alt_m, periapsis_alt_m : float
+        Its highest and lowest altitudes above the surface, m.
+    """
 
     t_s: float
     altitude_m: float
@@ -60,6 +77,13 @@ class OrbitElements:
         return self.eccentricity < 1.0 and self.periapsis_alt_m > 0.0
 
     def summary(self) -> str:
+        """The orbit as one line of text (altitude, speed, apoapsis and periapsis).
+
+        Returns
+        -------
+        str
+            The line, saying whether the state is in orbit.
+        """
         state = "orbit" if self.in_orbit else "no orbit (periapsis below the surface)"
         return (
             f"t = {self.t_s:.1f} s: altitude {self.altitude_m / 1e3:.1f} km, speed "

@@ -126,33 +126,75 @@ class AxialChain:
         return float(self.layout.total_mass(self.mass_matrix()))
 
     def mass_matrix(self) -> np.ndarray:
-        """M (thesis: diag(m_L, m_U, m_I, m_P, m_1)), kg."""
+        """M (thesis: diag(m_L, m_U, m_I, m_P, m_1)), kg.
+
+        Returns
+        -------
+        numpy.ndarray
+            The N x N mass matrix, kg.
+        """
         return np.diag(self.masses_kg) if self.masses_kg.ndim == 1 else self.masses_kg
 
     def stiffness_matrix(self) -> np.ndarray:
-        """K = G^T diag(k) G (Eq. 9's tridiagonal K for the thesis chain), N/m."""
+        """K = G^T diag(k) G (Eq. 9's tridiagonal K for the thesis chain), N/m.
+
+        Returns
+        -------
+        numpy.ndarray
+            The N x N stiffness matrix, N/m.
+        """
         return self.layout.spring_matrix(self.stiffness_n_m)
 
     def damping_matrix(self) -> np.ndarray:
-        """C = G^T diag(c) G, N s/m."""
+        """C = G^T diag(c) G, N s/m.
+
+        Returns
+        -------
+        numpy.ndarray
+            The N x N damping matrix, N s/m.
+        """
         return self.layout.spring_matrix(self.damping_n_s_m)
 
     def placement_matrix(self) -> np.ndarray:
-        """F: where each input of :data:`INPUTS` acts, before the CM correction."""
+        """F: where each input of :data:`INPUTS` acts, before the CM correction.
+
+        Returns
+        -------
+        numpy.ndarray
+            N x len(INPUTS): the unit force of each input on each mass.
+        """
         return self.layout.placement()
 
     def forcing_matrix(self) -> np.ndarray:
-        r"""\tilde F = (I - M r r^T / m_G) F of Eq. 10; no input moves the CM."""
+        r"""\tilde F = (I - M r r^T / m_G) F of Eq. 10; no input moves the CM.
+
+        Returns
+        -------
+        numpy.ndarray
+            N x len(INPUTS), dimensionless (forces in N enter through it).
+        """
         lay, mass = self.layout, self.mass_matrix()
         proj = np.eye(lay.n_nodes) - np.outer(lay.weights(mass), lay.rigid) / lay.total_mass(mass)
         return proj @ self.placement_matrix()
 
     def reduction_matrix(self) -> np.ndarray:
-        """T (N x N-1): full coordinates from the kept ones (thesis: x_U eliminated)."""
+        """T (N x N-1): full coordinates from the kept ones (thesis: x_U eliminated).
+
+        Returns
+        -------
+        numpy.ndarray
+            N x (N-1), dimensionless.
+        """
         return reduction(self.layout.weights(self.mass_matrix()), self.layout.eliminate)
 
     def reduced(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(Mr, Cr, Kr, Br) = T^T (M, C, K, F~) T of the reduced model."""
+        """(Mr, Cr, Kr, Br) = T^T (M, C, K, F~) T of the reduced model.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(Mr, Cr, Kr, Br)``: kg, N s/m, N/m and the reduced forcing.
+        """
         t = self.reduction_matrix()
         return (
             t.T @ self.mass_matrix() @ t,

@@ -187,25 +187,64 @@ class LateralChain:
         return self.rocking.layout
 
     def mass_matrix(self) -> np.ndarray:
+        """The bodies' inertia matrix (rotations; a planar payload's modal coordinates), kg m^2.
+
+        Returns
+        -------
+        numpy.ndarray
+            The N x N inertia matrix, kg m^2.
+        """
         return self.inertia_matrix
 
     def stiffness_matrix(self) -> np.ndarray:
+        """The rotational stiffness matrix of the bending springs and the isolator ring, N m/rad.
+
+        Returns
+        -------
+        numpy.ndarray
+            The N x N stiffness matrix, N m/rad.
+        """
         return self.layout.spring_matrix(self.stiffness_n_m)
 
     def damping_matrix(self) -> np.ndarray:
+        """The rotational damping matrix, N m s/rad.
+
+        Returns
+        -------
+        numpy.ndarray
+            The N x N damping matrix, N m s/rad.
+        """
         return self.layout.spring_matrix(self.damping_n_s_m)
 
     def momentum_weights(self) -> np.ndarray:
         """w = M r: the angular momentum about the CM is w^T dTheta/dt (``r = 1`` on the
-        rotations, 0 on a planar payload's modal coordinates)."""
+        rotations, 0 on a planar payload's modal coordinates).
+
+        Returns
+        -------
+        numpy.ndarray
+            The weights ``w``, kg m^2.
+        """
         return self.layout.weights(self.inertia_matrix)
 
     def reduction_matrix(self) -> np.ndarray:
-        """T (N x N-1): rotations from the kept ones, eliminating Upper's (the thesis's Theta_U)."""
+        """T (N x N-1): rotations from the kept ones, eliminating Upper's (the thesis's Theta_U).
+
+        Returns
+        -------
+        numpy.ndarray
+            N x (N-1), dimensionless.
+        """
         return reduction(self.momentum_weights(), self.layout.eliminate)
 
     def reduced(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(Mr, Cr, Kr, Br) = T^T (M, C, K, Q) T of the reduced model."""
+        """(Mr, Cr, Kr, Br) = T^T (M, C, K, Q) T of the reduced model.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(Mr, Cr, Kr, Br)``: kg m^2, N m s/rad, N m/rad and the reduced forcing.
+        """
         t = self.reduction_matrix()
         return (t.T @ self.inertia_matrix @ t, t.T @ self.damping_matrix() @ t,
                 t.T @ self.stiffness_matrix() @ t, t.T @ self.forcing)

@@ -59,7 +59,20 @@ def check_flight_time(name: str, t, vehicle: Vehicle) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ComponentMasses:
-    """Component masses at one or more instants; every field has the shape of ``t_s``."""
+    """Component masses at one or more instants; every field has the shape of ``t_s``.
+
+    Attributes
+    ----------
+    t_s : numpy.ndarray
+        The instants, s of flight.
+    lower_kg, upper_kg, inert_kg, payload_kg, sub_kg : numpy.ndarray
+        The thesis's five components' masses, kg (lower and upper launch-vehicle masses,
+        the inert structure, the payload and its sub-component).
+    total_kg : numpy.ndarray
+        Their sum, kg.
+    stage_index : numpy.ndarray
+        The operating stage at each instant (0: the first).
+    """
 
     t_s: np.ndarray
     lower_kg: np.ndarray
@@ -71,7 +84,13 @@ class ComponentMasses:
     stage_index: np.ndarray
 
     def as_array(self) -> np.ndarray:
-        """Masses stacked on the last axis in :data:`COMPONENTS` order, kg."""
+        """Masses stacked on the last axis in :data:`COMPONENTS` order, kg.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``t_s.shape + (5,)``, kg.
+        """
         return np.stack(
             [self.lower_kg, self.upper_kg, self.inert_kg, self.payload_kg, self.sub_kg], axis=-1
         )

@@ -205,7 +205,23 @@ def stacked_labels(stiffness: np.ndarray, shapes: np.ndarray, freq_hz: np.ndarra
 
 @dataclass(frozen=True)
 class Crossing:
-    """A tracked mode passing a reference frequency."""
+    """A tracked mode passing a reference frequency.
+
+    Attributes
+    ----------
+    mode : str
+        The mode (one of the history's labels).
+    target : str
+        The reference it passes (``isolator``, ``50 Hz``, ...).
+    target_hz : float
+        The reference's frequency, Hz.
+    t_s : float
+        When, s of flight (interpolated between the instants).
+    direction : {"up", "down"}
+        Whether the mode's frequency rises or falls through it.
+    at_event : bool
+        A mass step (staging, jettison) lies inside the interval: a jump, not a sweep.
+    """
 
     mode: str
     target: str
@@ -244,6 +260,10 @@ class ModeHistory:
         Mass steps inside the span (staging, jettison).
     provenance : lvctrl._provenance.Provenance
         What made it: the vehicle by name and content hash, lvctrl's version.
+    labels : tuple of str
+        The modes' names, the columns' order (:data:`MODE_LABELS` for the thesis's vehicle).
+    axis : {"axial", "lateral"}
+        Which model's modes.
     """
 
     t_s: np.ndarray
@@ -273,6 +293,11 @@ class ModeHistory:
         A mode is not checked against its own nominal (``sub`` against the
         sub-component frequency, ``isolator`` against the isolator frequency);
         the resonant-burn line is only checked while it burns.
+
+        Returns
+        -------
+        list of Crossing
+            In time order.
         """
         own = {"sub_component": "sub", "isolator": "isolator"}
         out = []
@@ -297,7 +322,13 @@ class ModeHistory:
 
     def to_csv(self, path: str | Path) -> None:
         """Write ``t_s,lv1_hz,lv2_hz,isolator_hz,sub_hz`` and the damping ratios, after a first
-        ``#`` line naming what made them."""
+        ``#`` line naming what made them.
+
+        Parameters
+        ----------
+        path : str or path
+            Where the CSV is written (through a temporary file renamed into place).
+        """
         with atomic_open(path, "w", newline="") as fh:
             if self.provenance is not None:
                 fh.write(self.provenance.line() + "\n")
@@ -310,7 +341,13 @@ class ModeHistory:
 
     def table(self) -> str:
         """A fixed-width text table of the tracked frequencies (each column as wide as its
-        label, at least 12 characters)."""
+        label, at least 12 characters).
+
+        Returns
+        -------
+        str
+            One row per instant: ``t_s`` and each mode's frequency, Hz.
+        """
         width = [max(12, len(m) + 3) for m in self.labels]
         head = f"{'t_s':>8} " + " ".join(f"{m + '_hz':>{w}}" for m, w in zip(self.labels, width))
         rows = [head, "-" * len(head)]
@@ -319,7 +356,18 @@ class ModeHistory:
         return "\n".join(rows)
 
     def plot(self, path: str | Path | None = None):
-        """Frequency vs time of each tracked mode; see :func:`~lvctrl.plotting._flight.plot_modes`."""
+        """Frequency vs time of each tracked mode; see :func:`~lvctrl.plotting._flight.plot_modes`.
+
+        Parameters
+        ----------
+        path : str or path, optional
+            Where the figure is written (None: returned open).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (written to ``path`` and closed when a path is given).
+        """
         from ..plotting import plot_modes
 
         return plot_modes(self, path)

@@ -44,7 +44,33 @@ MATRIX_RTOL = 1e-8
 class PayloadMatrices:
     """A payload's own matrices, checked (:func:`payload_from_matrices`): the coordinates'
     names (interface first), mass matrix, rigid-body vector, spring rows with their
-    stiffness and damping (one per fixed-interface mode), and the recorded points."""
+    stiffness and damping (one per fixed-interface mode), and the recorded points.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The coordinates' names, the interface first.
+    mass : numpy.ndarray, shape (n, n)
+        The mass matrix, kg.
+    rigid : numpy.ndarray, shape (n,)
+        The rigid-body vector (the interface's unit translation).
+    rows : numpy.ndarray, shape (m, n)
+        One spring row ``g_j`` per fixed-interface mode (module notes).
+    stiffness : numpy.ndarray, shape (m,)
+        Each row's stiffness ``omega_j^2``, N/m per unit of the row.
+    damping : numpy.ndarray, shape (m,)
+        Each row's damping ``2 zeta_j omega_j``, N s/m per unit of the row.
+    mode_hz : numpy.ndarray, shape (m,)
+        The fixed-interface modes' frequencies, Hz.
+    mode_names : tuple of str
+        Their names.
+    points : tuple of str
+        The recorded points' names.
+    recovery : numpy.ndarray
+        The points' displacements from the coordinates (``y = O x``).
+    source : str
+        The file (or ``<dict>``) the matrices came from.
+    """
 
     names: tuple
     mass: np.ndarray

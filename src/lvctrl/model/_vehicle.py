@@ -311,7 +311,37 @@ class Lateral:
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A launch vehicle + satellite: everything the models read from a file."""
+    """A launch vehicle + satellite: everything the models read from a file.
+
+    Attributes
+    ----------
+    name : str
+        The vehicle's name.
+    stages : tuple of Stage
+        The stages in firing order: sizes, m, total, propellant and case masses, kg, motors.
+    fairing : Fairing
+        The fairing: its mass, kg, size, m, and jettison time, s.
+    payload : Payload
+        The satellite: mass, kg, size, m, its sub-component (mass, kg, Hz, damping ratio).
+    structure : Structure
+        The launch vehicle's axial springs, N/m, and dampers, N s/m.
+    isolator : IsolatorDefaults
+        The hard mount's frequency, Hz, and the isolator's default damping ratio.
+    earth : Earth
+        The planet's radius, m, and its gravity.
+    atmosphere : Atmosphere
+        The isothermal atmosphere: temperature, K, scale per m, gamma and gas constant, J/(kg K).
+    ascent : Ascent
+        The gravity turn: drag coefficient, kg/m, vertical hold, s, pitch-over (rad; s).
+    environment : Environment
+        The vibration environment: hold, s, noise, high-pass, Hz, resonant burn (N, Hz, s).
+    lateral : Lateral
+        The rocking model's parameters (arms, m, inertias, kg m^2, the gust).
+    source : str
+        The file it was read from (``<memory>``: built in Python).
+    chain : ChainSpec or None
+        An N-DoF axial structure (None: the thesis's five components).
+    """
 
     name: str
     stages: tuple[Stage, ...]
@@ -401,7 +431,18 @@ class Vehicle:
         return tuple(d for d in self.chain.rocking.defaults if not d.startswith(tuple(own)))
 
     def replace(self, **changes) -> "Vehicle":
-        """Return a copy with top-level fields replaced (validated again)."""
+        """Return a copy with top-level fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes : object
+            Top-level fields and their new values (``payload=...``).
+
+        Returns
+        -------
+        Vehicle
+            The copy, checked as a file's vehicle is.
+        """
         return dataclasses.replace(self, **changes)
 
 

@@ -436,7 +436,7 @@ def plot_seeds(results, path: str | Path | None = None):
 
 
 def plot_srs(shock, path: str | Path | None = None):
-    """Shock response spectra of a :class:`lvctrl.sim._verification.results.ShockSpectrum`, the design's
+    """Shock response spectra of a :class:`lvctrl.sim._verification.shock.ShockSpectrum`, the design's
     solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``)."""
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))

@@ -23,7 +23,7 @@ from .._lazy import lazy_names
 _NAMES = {
     "VerificationResult": ("_verification.results", "VerificationResult"),
     "VerificationList": ("_verification.results", "VerificationList"),
-    "ShockSpectrum": ("_verification.results", "ShockSpectrum"),
+    "ShockSpectrum": ("_verification.shock", "ShockSpectrum"),
     "FlightRecords": ("_metrics.histories", "FlightRecords"),
     "baseline_design": ("_verification.verify", "baseline_design"),
     "fly_seeds": ("_verification.flying", "fly_seeds"),

@@ -81,6 +81,15 @@ class ComparisonRow:
         Whether every seed's payload-top displacement stayed inside it.
     floor : FloorCheck or None
         The isolator modes against the GN&C floor (with the lateral model).
+    diverged_runs : int
+        How many seeds' flights diverged.
+    baseline_mpe : EnvironmentLimit or None
+        With ``compare(mpe=True)``: the baseline's environment limits (``mpe`` the design's).
+    baseline_srs : SeedSpectra or None
+        With ``compare(srs_window=...)``: the baseline's shock spectra (``srs`` the design's).
+    vs_fixed : dict or None
+        A gain-scheduled design's changes (%) against its fixed twin (``fixed_twin``), seed by
+        seed: Statistics of the payload and sub-component RMS and the force RMS.
     """
 
     design: str
@@ -202,7 +211,13 @@ class Comparison(list):
         return "\n".join(format_rows(head, body, markdown=markdown))
 
     def records(self) -> list[dict]:
-        """One dict per row, keyed by :func:`csv_columns` (means and 95 % half-widths)."""
+        """One dict per row, keyed by :func:`csv_columns` (means and 95 % half-widths).
+
+        Returns
+        -------
+        list of dict
+            One per design, in the comparison's order.
+        """
         return [_csv_values(r) for r in self]
 
     def to_csv(self, path: str | Path) -> None:
@@ -268,7 +283,13 @@ class Comparison(list):
 
     def schedule_report(self) -> str:
         """One line per scheduled design compared with its fixed twin (empty if none): does
-        scheduling help?"""
+        scheduling help?
+
+        Returns
+        -------
+        str
+            The lines (empty without a scheduled design).
+        """
         lines = []
         for r in self:
             if r.vs_fixed is None:

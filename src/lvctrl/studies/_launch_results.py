@@ -255,19 +255,37 @@ class LaunchResult:
         return self.design != HARD_MOUNT
 
     def report(self) -> str:
-        """The text ``lvctrl launch`` prints."""
+        """The text ``lvctrl launch`` prints.
+
+        Returns
+        -------
+        str
+            Several lines.
+        """
         from ._launch_report import launch_report
 
         return launch_report(self)
 
     def summary(self) -> dict:
-        """The JSON fields."""
+        """The JSON fields.
+
+        Returns
+        -------
+        dict
+            The fields as JSON values (units in the names).
+        """
         from ._launch_report import launch_summary
 
         return launch_summary(self)
 
     def to_json(self, path) -> None:
-        """Write :meth:`summary` as JSON, whole or not at all."""
+        """Write :meth:`summary` as JSON, whole or not at all.
+
+        Parameters
+        ----------
+        path : str or path
+            Where the JSON is written.
+        """
         import json
 
         from .._outputs import atomic_open, finite_or_none
@@ -277,13 +295,30 @@ class LaunchResult:
 
     def to_csv(self, path) -> None:
         """One row per environment, axis and frequency: input and response, after a first ``#``
-        line naming what made them."""
+        line naming what made them.
+
+        Parameters
+        ----------
+        path : str or path
+            Where the CSV is written (through a temporary file renamed into place).
+        """
         from ._launch_report import write_launch_csv
 
         write_launch_csv(self, path)
 
     def plot(self, directory=None) -> dict:
-        """The input beside the isolated response, per environment (PSD, sine, SRS)."""
+        """The input beside the isolated response, per environment (PSD, sine, SRS).
+
+        Parameters
+        ----------
+        directory : str or path, optional
+            Where the figures are written as PNG files (None: returned open).
+
+        Returns
+        -------
+        dict
+            Figure name -> matplotlib figure (or the path written).
+        """
         from ..plotting import launch_figures
 
         return launch_figures(self, directory)

@@ -97,7 +97,28 @@ class ShockLevels:
 
 @dataclass(frozen=True, eq=False)
 class LaunchLevels:
-    """The test levels of :func:`launch_levels` (module notes)."""
+    """The test levels of :func:`launch_levels` (module notes).
+
+    Attributes
+    ----------
+    design : str
+        The design's name.
+    launcher : str
+        The launcher's name.
+    random : dict
+        Axis -> the random test levels (acceptance, qualification, protoflight: g^2/Hz over
+        Hz, with their Grms).
+    sine : dict
+        Axis -> the sine test levels (g over Hz).
+    shock : dict
+        Axis -> the shock test level (SRS, g over Hz, Q = 10).
+    workmanship : bool
+        Whether the workmanship minimum was applied under the random levels.
+    source : str
+        The launcher file's rules the margins come from.
+    provenance : Provenance or None
+        What made them.
+    """
 
     design: str
     launcher: str
@@ -109,7 +130,13 @@ class LaunchLevels:
     provenance: object = None
 
     def report(self) -> list[str]:
-        """The lines ``lvctrl specs --launcher`` prints."""
+        """The lines ``lvctrl specs --launcher`` prints.
+
+        Returns
+        -------
+        list of str
+            The lines.
+        """
         out = [f"test levels: {self.design} behind its isolator beside hard-mounted, per {self.launcher}'s rules "
                f"({self.source})"]
         for ax, r in self.random.items():
@@ -135,7 +162,18 @@ class LaunchLevels:
     def write(self, directory) -> list:
         """``<design>_<launcher>_random_levels.csv`` (each level's breakpoints, hard and
         isolated, with its Grms, duration and what governs), ``..._sine_levels.csv`` and
-        ``..._shock_levels.csv`` (per frequency) in ``directory``; their paths."""
+        ``..._shock_levels.csv`` (per frequency) in ``directory``; their paths.
+
+        Parameters
+        ----------
+        directory : str or path
+            Where the CSV files are written (each through a temporary file).
+
+        Returns
+        -------
+        list of Path
+            The files written.
+        """
         from pathlib import Path
 
         folder = Path(directory)

@@ -172,12 +172,27 @@ class LaunchGrader:
 @dataclass(frozen=True, eq=False)
 class LaunchTuneResult(TuneResult):
     """A launch tune's result: a :class:`~lvctrl.studies._tuned.TuneResult` whose numbers are the
-    exact launch metrics (no seeds), with the launcher it was tuned to and the polish's gain."""
+    exact launch metrics (no seeds), with the launcher it was tuned to and the polish's gain.
+
+    Attributes
+    ----------
+    launcher : str
+        The launcher tuned to.
+    polished_from : float
+        The search's best score before the polish (NaN: no polish).
+    """
 
     launcher: str = ""
     polished_from: float = math.nan
 
     def file_header(self) -> list[str]:
+        """The lines the tuned design file opens with (TOML comments): how it was found against the launcher.
+
+        Returns
+        -------
+        list of str
+            The comment lines, each starting with ``#``.
+        """
         free = ", ".join(f"{p.name} {p.lo:g}:{p.hi:g}" + (" log" if p.log else "") for p in self.parameters)
         lims = ", ".join(f"{k} {v:g}" for k, v in self.constraints.items())
         return ([self.provenance.line()] if self.provenance is not None else []) + [
@@ -191,6 +206,13 @@ class LaunchTuneResult(TuneResult):
             + f", before the polish {self.polished_from:.6g})"]
 
     def report(self) -> str:
+        """The launch tune as text: the parameters found and the exact launch metrics.
+
+        Returns
+        -------
+        str
+            Several lines.
+        """
         cols = (("random Grms", "random_grms", ".3f"), ("lateral Grms", "random_lateral_grms", ".3f"),
                 ("sine peak g", "sine_peak_g", ".3f"), ("shock SRS g", "shock_srs_g", ".1f"),
                 ("stroke mm", "stroke_mm", ".2f"), ("fundamental Hz", "fundamental_hz", ".2f"),

@@ -221,6 +221,8 @@ class RandomSpec:
     held_noise_hz : float or None
         Above this (Hz) the environment's noise is its hold's images (the thesis's noise is
         held at 400 Hz): part of the model, not of a launcher's measured spectrum.
+    margin_db : float
+        Qualification's and protoflight's margin over acceptance, dB.
     """
 
     design: str
@@ -237,13 +239,32 @@ class RandomSpec:
     margin_db: float = TEST_MARGIN_DB
 
     def grms(self) -> dict:
-        """The Grms of the MPE envelope and of each test level."""
+        """The Grms of the MPE envelope and of each test level.
+
+        Returns
+        -------
+        dict
+            Level name (``envelope``, ``acceptance``, ...) -> its Grms, g.
+        """
         return {"mpe_envelope": self.envelope.grms(), "acceptance": self.acceptance.grms(),
                 "qualification": self.qualification.grms(), "protoflight": self.protoflight.grms()}
 
     def mpe_grms(self, lo_hz: float = 0.0, hi_hz: float = math.inf) -> float:
         """The MPE's Grms over its bands that lie in ``lo_hz``-``hi_hz`` (default all of them:
-        every mode of the model), the sum of each band's level times its width."""
+        every mode of the model), the sum of each band's level times its width.
+
+        Parameters
+        ----------
+        lo_hz : float
+            The lowest band centre counted, Hz.
+        hi_hz : float
+            The highest, Hz.
+
+        Returns
+        -------
+        float
+            The Grms, g.
+        """
         lo_edge, hi_edge = self.bands_hz * 2 ** (-1 / 6), self.bands_hz * 2 ** (1 / 6)
         sel = (lo_edge >= lo_hz * (1 - 1e-9)) & (hi_edge <= hi_hz * (1 + 1e-9))
         return float(np.sqrt(np.sum(band_widths(self.bands_hz[sel]) * self.mpe_g2_hz[sel])))
@@ -251,13 +272,25 @@ class RandomSpec:
     def governs(self) -> list[tuple[float, float, str]]:
         """Where the MPE envelope and where the workmanship minimum sets the levels:
         ``[(f_lo, f_hi, "MPE" | "workmanship")]`` over 20-2000 Hz, from 2000 points.  The same
-        for every level: qualification and protoflight raise both by the one margin."""
+        for every level: qualification and protoflight raise both by the one margin.
+
+        Returns
+        -------
+        list of (float, float, str)
+            Each frequency range, Hz, and what sets the level there.
+        """
         f = governs_grid()
         mpe = self.envelope.at(f)
         return governing_bands(f, np.where(np.isfinite(mpe), mpe, 0.0) > WORKMANSHIP.at(f) * (1 + 1e-12))
 
     def governs_text(self) -> str:
-        """:meth:`governs` as words."""
+        """:meth:`governs` as words.
+
+        Returns
+        -------
+        str
+            One line.
+        """
         parts = self.governs()
         if len(parts) == 1:
             who = "the MPE envelope" if parts[0][2] == "MPE" else "the workmanship minimum"
@@ -267,7 +300,18 @@ class RandomSpec:
 
     def level_grms(self, level: str) -> dict:
         """``level``'s Grms beside the two things it is the larger of: the MPE envelope (+ the
-        margin) and the workmanship minimum (+ the margin), each over 20-2000 Hz."""
+        margin) and the workmanship minimum (+ the margin), each over 20-2000 Hz.
+
+        Parameters
+        ----------
+        level : str
+            ``acceptance``, ``qualification`` or ``protoflight``.
+
+        Returns
+        -------
+        dict
+            The level's Grms and those of the envelope (+ margin) and of the workmanship minimum, g.
+        """
         margin = 0.0 if level == "acceptance" else self.margin_db
         env = self.envelope.clipped(WORKMANSHIP.freq_hz[0], WORKMANSHIP.freq_hz[-1])
         return {"level": getattr(self, level).grms(), "mpe": env.scaled_db(margin).grms(),
@@ -298,7 +342,27 @@ def random_spec(design: str, bands_hz, mpe_g2_hz, flights: int, *, resolved_to_h
 @dataclass(frozen=True)
 class ShockSpec:
     """A shock specification of one configuration: the flights' P95/50 SRS plus the margin,
-    enveloped, and its sine equivalent."""
+    enveloped, and its sine equivalent.
+
+    Attributes
+    ----------
+    design : str
+        The configuration's name.
+    window_s : (float, float)
+        The window the SRS are taken over, s of flight.
+    q : float
+        The oscillators' quality factor.
+    freq_hz : numpy.ndarray
+        Their natural frequencies, Hz.
+    p95_50_g : numpy.ndarray
+        The flights' P95/50 SRS, g.
+    margin_db : float
+        The margin added, dB.
+    spec : LogLogSpec
+        The enveloped specification.
+    flights : int
+        The flights it is from.
+    """
 
     design: str
     window_s: tuple

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .._outputs import atomic_open
-from ..flight._ascent import fly
+from ..flight._integrate import fly
 from ..model._vehicle import resolve_vehicle
 from ..sim._engine.options import engine_options
 from ..sim._engine.samples import noise_draws, span_indices

@@ -55,6 +55,13 @@ class Statistic:
 
     Student's t: ``t_{0.975, N-1} s / sqrt(N)``; no interval (NaN) for one seed.
 
+    Attributes
+    ----------
+    mean : float
+        The mean over the seeds, in the metric's unit.
+    ci95 : float
+        The half-width of its 95 % confidence interval, the same unit.
+
     >>> Statistic.of([1.0, 2.0, 3.0]).text(".2f")
     '2.00 ± 2.48'
     """
@@ -73,11 +80,33 @@ class Statistic:
         return cls(float(v.mean()), float(half))
 
     def scaled(self, k: float) -> "Statistic":
-        """The same statistic of ``k`` times the values."""
+        """The same statistic of ``k`` times the values.
+
+        Parameters
+        ----------
+        k : float
+            The factor (a unit change).
+
+        Returns
+        -------
+        Statistic
+            ``k`` times the mean and the half-width.
+        """
         return Statistic(k * self.mean, k * self.ci95)
 
     def text(self, fmt: str = ".4f") -> str:
-        """``mean ± ci95`` (the mean alone for one seed; ``n/a`` for no finite value)."""
+        """``mean ± ci95`` (the mean alone for one seed; ``n/a`` for no finite value).
+
+        Parameters
+        ----------
+        fmt : str
+            The numbers' format (``.4f``).
+
+        Returns
+        -------
+        str
+            The text.
+        """
         if not np.isfinite(self.ci95):
             return number(self.mean, fmt)
         return f"{number(self.mean, fmt)} ± {number(self.ci95, fmt)}"
@@ -89,7 +118,25 @@ class Run:
     over a span, on a vehicle (None: the thesis's).
 
     ``seeds`` is a tuple of seed numbers, the one type the seeds have from the command line's
-    count (``--seeds N``: ``range(N)``) to the engine's draws."""
+    count (``--seeds N``: ``range(N)``) to the engine's draws.
+
+    Attributes
+    ----------
+    design : Design
+        The design flown.
+    seeds : tuple of int
+        The seed numbers.
+    span_s : (float, float)
+        The span, s of flight.
+    vehicle : Vehicle or None
+        The vehicle (None: the thesis's).
+    lateral : bool
+        Also the lateral loop.
+    spectra, engine, srs_window, early
+        As below.
+    srs_q : float
+        The shock spectra's quality factor.
+    """
 
     design: object
     #: the seed numbers (:func:`lvctrl.sim._engine.samples.seeds_draws`), flown together

@@ -92,7 +92,13 @@ class SearchOptions:
             raise InputError(f"rng: got {self.rng!r}; allowed: a numpy.random.Generator or an integer >= 0")
 
     def generator(self) -> np.random.Generator:
-        """The search's Generator (a new one seeded by an int)."""
+        """The search's Generator (a new one seeded by an int).
+
+        Returns
+        -------
+        numpy.random.Generator
+            The Generator given, or a new one seeded by the int.
+        """
         return self.rng if isinstance(self.rng, np.random.Generator) else np.random.default_rng(self.rng)
 
 

@@ -43,8 +43,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..design._files import Design
-from ..design._registry import PPFSpec
 from ..design._schedule import SchedulePoint
+from ..design._specs import PPFSpec
 from ..errors import InputError
 from ..sim._metrics.metrics import RUN_METRICS
 
@@ -345,7 +345,20 @@ class ShockBand:
             raise InputError(f"q: got {self.q!r}; allowed: a quality factor > 0.5")
 
     def peak_g(self, freq_hz, srs_g) -> float:
-        """The largest of ``srs_g`` at the ``freq_hz`` inside the band."""
+        """The largest of ``srs_g`` at the ``freq_hz`` inside the band.
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            The spectrum's natural frequencies, Hz.
+        srs_g : array_like
+            The spectrum, g.
+
+        Returns
+        -------
+        float
+            The peak inside the band, g.
+        """
         f, v = np.asarray(freq_hz), np.asarray(srs_g)
         inside = (f >= self.band_hz[0]) & (f <= self.band_hz[1])
         return float(np.max(v[inside])) if np.any(inside) else float("nan")

@@ -66,7 +66,33 @@ __all__ = ["ForceLimit", "Specs", "specs", "force_limit", "payload_model", "writ
 
 @dataclass(frozen=True)
 class ForceLimit:
-    """The semi-empirical force limit of the payload's shaker test (module notes)."""
+    """The semi-empirical force limit of the payload's shaker test (module notes).
+
+    Attributes
+    ----------
+    c2 : float
+        The method's ``C^2`` (dimensionless).
+    rolloff_n : float
+        The roll-off exponent ``n`` above the fundamental.
+    mass_kg : float
+        The payload's mass ``M_0``, kg.
+    f0_hz : float or None
+        The payload's fundamental, Hz (None: rigid in the method's sense, no roll-off).
+    freq_hz : numpy.ndarray
+        The frequencies the spectra are at, Hz.
+    input_g2_hz : numpy.ndarray
+        The qualification input ``S_AA``, g^2/Hz.
+    limit_n2_hz : numpy.ndarray
+        The force limit ``S_FF``, N^2/Hz.
+    apparent_mass_kg : numpy.ndarray
+        The payload's apparent mass ``|M(f)|`` at the interface, kg.
+    notched_g2_hz : numpy.ndarray
+        The notched input ``min(S_AA, S_FF / |M|^2)``, g^2/Hz.
+    flight_bands_hz : numpy.ndarray or None
+        The 1/3-octave bands of the flight's own interface force, Hz.
+    flight_interface_n2_hz : numpy.ndarray or None
+        That force's P95/50 in each band, N^2/Hz.
+    """
 
     c2: float
     rolloff_n: float
@@ -81,7 +107,13 @@ class ForceLimit:
     flight_interface_n2_hz: np.ndarray | None = field(default=None, repr=False)
 
     def notch_depth_db(self) -> float:
-        """The deepest notch of the input, dB."""
+        """The deepest notch of the input, dB.
+
+        Returns
+        -------
+        float
+            dB (0: no notch).
+        """
         return float(np.max(10 * np.log10(self.input_g2_hz / self.notched_g2_hz)))
 
 
@@ -130,7 +162,27 @@ def force_limit(input_spec: LogLogSpec, model, *, c2: float = 2.0, rolloff_n: fl
 
 @dataclass(frozen=True)
 class Specs:
-    """The specifications of a design and of the hard mount on the same flights."""
+    """The specifications of a design and of the hard mount on the same flights.
+
+    Attributes
+    ----------
+    design : str
+        The design's name.
+    n_seeds : int
+        The flights (seeds 0 .. n_seeds-1).
+    span_s : (float, float)
+        The span flown, s.
+    random, baseline_random : RandomSpec
+        The random-vibration specifications, the design's and the hard mount's.
+    shock, baseline_shock : ShockSpec
+        The shock specifications.
+    force, baseline_force : ForceLimit
+        The force limits.
+    highest_mode_hz : float
+        The highest modal frequency of the two models over the span, Hz.
+    provenance : Provenance or None
+        What made them.
+    """
 
     design: str
     n_seeds: int
@@ -147,7 +199,13 @@ class Specs:
     provenance: object = None
 
     def report(self) -> list[str]:
-        """The specifications as text (what ``lvctrl specs`` prints)."""
+        """The specifications as text (what ``lvctrl specs`` prints).
+
+        Returns
+        -------
+        list of str
+            The lines.
+        """
         r0 = self.random
         top = r0.bands_hz[-1] * 2 ** (1 / 6)
         lines = [f"# {self.design}: test specifications from {self.n_seeds} flights {self.span_s[0]:g}-"

@@ -19,8 +19,10 @@ from .._outputs import atomic_open, number
 from .._provenance import Provenance, content_hash, provenance
 from .._validation import check_frequency, check_grid
 from ..design._controllers import shipped_design
-from ..design._files import Design, IsolatorSpec, PPFSpec
+from ..design._files import Design
 from ..design._files import passive_design as make_passive
+from ..design._parts import IsolatorSpec
+from ..design._specs import PPFSpec
 from ..errors import InputError
 from ..model._lateral import check_lateral
 from ..model._vehicle import resolve_vehicle
@@ -41,6 +43,21 @@ class SweepResult:
 
     ``rows`` are dicts with the swept parameters and, for each metric,
     ``<metric>`` (mean) and ``<metric>_ci95``.
+
+    Attributes
+    ----------
+    kind : str
+        The sweep (``passive``, ``hybrid``, ``sub``, ``lateral``, ``crossover``).
+    parameter : str
+        What was swept (``isolator_hz``, ...).
+    rows : tuple of dict
+        One per point (above), each metric in the unit its name ends with.
+    n_seeds : int
+        The seeds each point was flown on.
+    span_s : (float, float)
+        The span, s.
+    provenance : Provenance or None
+        What made it.
     """
 
     kind: str
@@ -53,10 +70,28 @@ class SweepResult:
     provenance: Provenance | None = None
 
     def column(self, name: str) -> np.ndarray:
+        """One column of the table over the points (a parameter or a metric).
+
+        Parameters
+        ----------
+        name : str
+            The column's name (``isolator_hz``, ``payload_rms_g``, ``payload_rms_g_ci95``, ...).
+
+        Returns
+        -------
+        numpy.ndarray
+            One value per point, in the column's unit.
+        """
         return np.array([r[name] for r in self.rows], dtype=float)
 
     def to_csv(self, path: str | Path) -> None:
-        """One line per point, every column, after a first ``#`` line naming what made it."""
+        """One line per point, every column, after a first ``#`` line naming what made it.
+
+        Parameters
+        ----------
+        path : str or path
+            Where the CSV is written (through a temporary file renamed into place).
+        """
         keys = list(self.rows[0].keys())
         with atomic_open(path, "w", newline="") as fh:
             if self.provenance is not None:
@@ -67,7 +102,13 @@ class SweepResult:
                 w.writerow([number(r[k], ".6g", "") if isinstance(r[k], float) else r[k] for k in keys])
 
     def table(self) -> str:
-        """The points as text (the design hashes are in the CSV), after the provenance line."""
+        """The points as text (the design hashes are in the CSV), after the provenance line.
+
+        Returns
+        -------
+        str
+            Several lines.
+        """
         keys = [k for k in self.rows[0] if not k.endswith(("_ci95", "_sha256"))]
         head = "  ".join(f"{k:>14}" for k in keys)
         lines = ([self.provenance.line()] if self.provenance is not None else []) + [head, "-" * len(head)]
@@ -84,6 +125,18 @@ class SweepResult:
         return "\n".join(lines)
 
     def plot(self, path: str | Path | None = None):
+        """The sweep as a figure (:func:`~lvctrl.plotting._studies.plot_sweep`).
+
+        Parameters
+        ----------
+        path : str or path, optional
+            Where the figure is written (None: returned open).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (written to ``path`` and closed when a path is given).
+        """
         from ..plotting import plot_sweep
 
         return plot_sweep(self, path)

@@ -132,7 +132,7 @@ def with_controller(design: Design, controller) -> Design:
     default name (``u[0]``: ``control.tf([g], [1])``) reads the design's sensor."""
     import re
 
-    from ..design._registry import StateSpaceSpec
+    from ..design._specs import StateSpaceSpec
 
     names = list(getattr(controller, "input_labels", []) or [])
     if len(names) == 1 and re.fullmatch(r"u\[0\]", names[0]) and design.sensor.output is not None:
@@ -276,14 +276,33 @@ class VehicleCase:
     isolator frequency and damping ratio there: 1 for a vehicle of its own (the design file's
     isolator is at its frequency on each vehicle's payload), ``sqrt(m0 / m)`` for a payload
     mass variant (:func:`payload_variants`: the same isolator, stiffness and damping
-    coefficient, on a heavier or lighter payload)."""
+    coefficient, on a heavier or lighter payload).
+
+    Attributes
+    ----------
+    vehicle : Vehicle, str or None
+        The vehicle (above).
+    isolator_scale : float
+        The factor on the design's isolator frequency and damping ratio (above).
+    """
 
     vehicle: object = None
     isolator_scale: float = 1.0
 
     def design(self, design: Design) -> Design:
         """``design`` as it flies on this vehicle (its isolator scaled; an isolator given as a
-        spring is evaluated on this vehicle's payload instead)."""
+        spring is evaluated on this vehicle's payload instead).
+
+        Parameters
+        ----------
+        design : Design
+            The design as its file gives it.
+
+        Returns
+        -------
+        Design
+            The design flown on this vehicle.
+        """
         if design.isolator.stiffness_n_m is not None:
             return resolve_design(design, resolve_vehicle(self.vehicle))
         if self.isolator_scale == 1.0:

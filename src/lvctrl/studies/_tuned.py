@@ -29,7 +29,23 @@ class Candidate:
 
     ``abandoned_at_s``: its flights were stopped there, its objective already certainly above
     the score it competed with (:class:`~lvctrl.studies._pruning.Bar`); its ``score`` is then that
-    lower bound, it has no statistics and is not feasible (not shown to be; None: flown to the end)."""
+    lower bound, it has no statistics and is not feasible (not shown to be; None: flown to the end).
+
+    Attributes
+    ----------
+    values : dict
+        Free parameter -> its value (in the parameter's unit: Hz, N/(m/s^2), ...).
+    stats : dict
+        ``<metric>_mean``, ``<metric>_p95`` (the metric's unit) and the margins (dB, deg).
+    feasible : bool
+        Whether every constraint held on every seed.
+    violations : tuple of str
+        What did not, one sentence each.
+    score : float
+        The objective (the metric's unit, or a weighted sum), lower is better.
+    abandoned_at_s : float or None
+        Where its flights were stopped (above).
+    """
 
     values: dict
     stats: dict
@@ -39,6 +55,13 @@ class Candidate:
     abandoned_at_s: float | None = None
 
     def summary(self) -> dict:
+        """The candidate as JSON values (a checkpoint's line).
+
+        Returns
+        -------
+        dict
+            ``values``, ``stats``, ``feasible``, ``violations``, ``score`` and ``abandoned_at_s``.
+        """
         return {"values": self.values, "stats": self.stats, "feasible": self.feasible,
                 "violations": list(self.violations), "score": self.score, "abandoned_at_s": self.abandoned_at_s}
 
@@ -71,6 +94,35 @@ class TuneResult:
     statistics of the tuned and the start design on the held-out seeds (empty with none);
     ``finalist_seeds`` and ``finalists``: the seeds and the ``(search, re-flown)`` candidate
     pairs of :func:`lvctrl.studies._refine.finalists`; ``search_best``: the search's own best.
+
+    Attributes
+    ----------
+    design, start : Design
+        The tuned design and the one it started from.
+    parameters : tuple of FreeParameter
+        The free parameters with their bounds.
+    objective : Objective
+        What was minimised.
+    constraints : dict
+        The limits (metric -> its bound, in the metric's unit).
+    search_seeds, held_out_seeds : tuple of int
+        The seeds the search flew every candidate on, and the held-out ones.
+    best : Candidate
+        The chosen candidate (above).
+    history : tuple of Candidate
+        Every candidate in the order evaluated.
+    held_out, start_held_out : dict
+        The tuned and the start design's statistics on the held-out seeds.
+    start_candidate : Candidate or None
+        The start as the search scored it.
+    elapsed_s : float
+        The tune's wall time, s.
+    provenance : Provenance or None
+        What made it.
+    finalist_seeds, finalists : tuple
+        The finalists' seeds and ``(search, re-flown)`` candidate pairs.
+    search_best : Candidate or None
+        The search's own best.
     """
 
     design: Design
@@ -100,7 +152,13 @@ class TuneResult:
 
     def selection_lines(self) -> list[str]:
         """The finalists re-flown, the polish, and the selection bias of the choice (held out
-        against the seeds it was chosen on, and against the search's score)."""
+        against the seeds it was chosen on, and against the search's score).
+
+        Returns
+        -------
+        list of str
+            The lines (empty without finalists).
+        """
         from ._refine import selection_bias
 
         out = []
@@ -131,7 +189,13 @@ class TuneResult:
         return sum(c.abandoned_at_s is not None for c in self.history)
 
     def file_header(self) -> list[str]:
-        """The lines the tuned design file opens with (TOML comments): how it was found."""
+        """The lines the tuned design file opens with (TOML comments): how it was found.
+
+        Returns
+        -------
+        list of str
+            The comment lines, each starting with ``#``.
+        """
         free = ", ".join(f"{p.name} {p.lo:g}:{p.hi:g}" + (" log" if p.log else "") for p in self.parameters)
         lims = ", ".join(f"{k} {'>=' if k in CONSTRAINT_MARGINS else '<='} {v:g}" for k, v in self.constraints.items())
         return ([self.provenance.line()] if self.provenance is not None else []) + [
@@ -156,7 +220,18 @@ class TuneResult:
         return "none (not flown to the end: infeasible)"
 
     def save(self, path) -> Path:
-        """Write the tuned design file (with :meth:`file_header` above it), atomically."""
+        """Write the tuned design file (with :meth:`file_header` above it), atomically.
+
+        Parameters
+        ----------
+        path : str or path
+            The design file to write.
+
+        Returns
+        -------
+        Path
+            Where it was written.
+        """
         import tomllib
 
         from ..design._files import parse_design
@@ -168,7 +243,13 @@ class TuneResult:
         return Path(path)
 
     def report(self) -> str:
-        """The tune as text: the parameters found and the numbers, search and held-out seeds."""
+        """The tune as text: the parameters found and the numbers, search and held-out seeds.
+
+        Returns
+        -------
+        str
+            Several lines.
+        """
         lines = [f"tuned {self.start.name} -> {self.design.name}: objective {self.objective.text}, "
                  f"{len(self.history)} candidates, {sum(c.feasible for c in self.history)} feasible, "
                  + (f"{self.abandoned} abandoned (certainly worse than the one each competed with), "
@@ -208,7 +289,18 @@ class TuneResult:
 
     def plot_convergence(self, path=None):
         """The best feasible objective against the candidates evaluated (a figure; written to
-        ``path`` if given)."""
+        ``path`` if given).
+
+        Parameters
+        ----------
+        path : str or path, optional
+            Where the figure is written (None: returned open).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (written to ``path`` and closed when a path is given).
+        """
         from ..plotting import plot_tune_convergence
 
         return plot_tune_convergence(self, path)
@@ -216,7 +308,20 @@ class TuneResult:
     def plot_pareto(self, path=None, *, against: str = "actuator_rms_n"):
         """Every feasible candidate's objective against ``against``'s P95/50 (a run metric or
         ``force``, ``stroke``, ``power``), the non-dominated front drawn through them (a
-        figure; written to ``path`` if given)."""
+        figure; written to ``path`` if given).
+
+        Parameters
+        ----------
+        path : str or path, optional
+            Where the figure is written (None: returned open).
+        against : str
+            The metric on the horizontal axis (its P95/50).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (written to ``path`` and closed when a path is given).
+        """
         from ..plotting import plot_tune_pareto
 
         return plot_tune_pareto(self, path, against=metric_name(against, "against"))
@@ -224,7 +329,18 @@ class TuneResult:
     def pareto_front(self, against: str = "actuator_rms_n") -> list[Candidate]:
         """The feasible candidates no other beats on both the objective and ``against`` (of those
         flown to the end: a tune with ``SearchOptions(prune=False)`` flies every one, as
-        ``lvctrl tune --pareto`` does)."""
+        ``lvctrl tune --pareto`` does).
+
+        Parameters
+        ----------
+        against : str
+            The second objective: a run metric (its P95/50).
+
+        Returns
+        -------
+        list of Candidate
+            The front, by ``against``.
+        """
         against = metric_name(against, "against")
         if self.abandoned:
             import warnings
@@ -244,7 +360,18 @@ class TuneResult:
     def to_csv(self, path) -> Path:
         """Every candidate evaluated, in order: its values, feasibility, score, violations and
         the statistics over the search seeds (written atomically, after a first ``#`` line
-        naming what made it)."""
+        naming what made it).
+
+        Parameters
+        ----------
+        path : str or path
+            Where the CSV is written (through a temporary file renamed into place).
+
+        Returns
+        -------
+        Path
+            Where it was written.
+        """
         import csv
 
         stats = sorted({k for c in self.history for k in c.stats})

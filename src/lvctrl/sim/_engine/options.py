@@ -62,7 +62,18 @@ class EngineOptions:
         object.__setattr__(self, "points_per_hold", check_points_per_hold(self.points_per_hold))
 
     def replace(self, **changes) -> EngineOptions:
-        """A copy with ``changes`` (checked as the constructor checks them)."""
+        """A copy with ``changes`` (checked as the constructor checks them).
+
+        Parameters
+        ----------
+        **changes : object
+            Field names and their new values.
+
+        Returns
+        -------
+        EngineOptions
+            The copy.
+        """
         return dataclasses.replace(self, **changes)
 
 

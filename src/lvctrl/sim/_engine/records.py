@@ -27,6 +27,27 @@ class SimulationRecord:
 
     ``record[:, i]`` is ``names[i]`` (a model's ``record_names``); ``rec[name]``
     gives one column.  ``gust`` is the lateral model's gust pulse (None axially).
+
+    Attributes
+    ----------
+    t_s : numpy.ndarray, shape (n,)
+        The samples' instants (mid-hold), s of flight.
+    record : numpy.ndarray, shape (n, len(names))
+        The records, each in the unit its name ends with (``_m_s2``, ``_m``, ``_n``, ...).
+    saturated : numpy.ndarray of bool, shape (n,)
+        Whether the force limiter acted in each hold.
+    diverged_at_s : float or None
+        Where the run diverged and was cut, s (None: it did not).
+    n_blocks : int
+        The coefficient blocks the span was flown in.
+    names : tuple of str
+        The records' names.
+    gust : object or None
+        The lateral model's gust pulse (None axially).
+    fairing_s : float or None
+        The fairing's jettison inside the span, s (None: not inside).
+    mean_square_names : tuple of str
+        The records whose hold mean squares ``hold_mean_square`` holds.
     """
 
     t_s: np.ndarray
@@ -80,7 +101,18 @@ class SimulationRecord:
 
     def fine(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """``(t_s, values)`` of ``name`` at K points per hold (``j T / K``, j = 0 .. K - 1:
-        a uniform grid at K times the hold rate), or at mid-hold with one point."""
+        a uniform grid at K times the hold rate), or at mid-hold with one point.
+
+        Parameters
+        ----------
+        name : str
+            A record's name.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The instants, s, and the values, in the record's unit.
+        """
         col = self.names.index(name)
         if self.points_per_hold == 1:
             return self.t_s, self.record[:, col]
@@ -95,14 +127,38 @@ class SimulationRecord:
 
     def window(self, name: str) -> tuple[np.ndarray, np.ndarray] | None:
         """``(t_s, values)`` of ``name`` at the nodes' K points per hold over the holds that have
-        them (the whole run, or a window's: ``node_start`` on), or None without nodes."""
+        them (the whole run, or a window's: ``node_start`` on), or None without nodes.
+
+        Parameters
+        ----------
+        name : str
+            A record's name.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray) or None
+            The instants, s, and the values (None: the run has no nodes).
+        """
         if self.nodes is None:
             return None
         n = min(self.nodes.shape[0], max(self.t_s.size - self.node_start, 0))
         return self._nodes_on_grid(self.nodes[:n], self.node_start, self.names.index(name))
 
     def continuous(self, name: str, other: str | None = None) -> bool:
-        """Is :meth:`mean_square` of ``name`` (times ``other``) the continuous signal's?"""
+        """Is :meth:`mean_square` of ``name`` (times ``other``) the continuous signal's?
+
+        Parameters
+        ----------
+        name : str
+            A record's name.
+        other : str, optional
+            A second record (the product's mean square).
+
+        Returns
+        -------
+        bool
+            Whether the run integrated it over each hold (else: the samples').
+        """
         return (other is None and name in self.mean_square_names and self.hold_mean_square is not None) \
             or self.points_per_hold > 1
 
@@ -111,7 +167,20 @@ class SimulationRecord:
         with ``other``): the continuous signal's, from the exact hold integrals where they
         were taken (``mean_square_names``), else with several points per hold each hold
         integrated by Romberg's rule on its K + 1 points (:func:`~lvctrl.sim._engine.hold.romberg_weights`), else the
-        mean over the mid-hold samples.  NaN for no samples."""
+        mean over the mid-hold samples.  NaN for no samples.
+
+        Parameters
+        ----------
+        name : str
+            A record's name.
+        other : str, optional
+            A second record: the mean of ``(name * other)^2``.
+
+        Returns
+        -------
+        float
+            In the record's unit squared.
+        """
         col = self.names.index(name)
         if other is None and name in self.mean_square_names and self.hold_mean_square is not None:
             v = self.hold_mean_square[:, self.mean_square_names.index(name)]

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import InputError
-from ...flight._ascent import Flight, fly, loads_from_state
+from ...flight._ascent import Flight, loads_from_state
+from ...flight._integrate import fly
 from ...model._massprops import check_flight_time, component_masses
 from ...model._vehicle import Vehicle
 

@@ -109,7 +109,20 @@ class AxialModel(VibrationModel):
     # -- the plant at some masses -------------------------------------------------
     def plant(self, masses: np.ndarray, stage_index: int = 0):
         """(A, B, C, D, chain) of the reduced plant, outputs ``layout.output_names`` (the thesis's
-        ``lvctrl.plant.OUTPUTS``)."""
+        ``lvctrl.plant.OUTPUTS``).
+
+        Parameters
+        ----------
+        masses : numpy.ndarray
+            The components' masses, kg.
+        stage_index : int
+            The operating stage.
+
+        Returns
+        -------
+        tuple
+            ``(A, B, C, D, chain)``: the reduced plant's matrices (SI) and its AxialChain.
+        """
         chain = _chain(self.vehicle, masses, self.design, stage_index)
         return (*plant_matrices(chain, self.vehicle.earth.g0_m_s2), chain)
 
@@ -148,6 +161,15 @@ class AxialModel(VibrationModel):
             ``lz``, ``lu`` (the unsaturated actuator force ``lz z + lu u``) and, with
             ``saturation``, ``a_sat``, ``b_sat``, ``cr_sat``, ``dr_sat`` (a fifth input: the
             actuator force, for saturated holds).
+
+        Parameters
+        ----------
+        coef : Coefficients
+            The frozen coefficients at a block edge (masses, kg, stage, the force scales).
+        scaled : bool
+            The scaled form (the filters' states times their force scale) or the direct one.
+        saturation : bool
+            Also the saturated hold's matrices (the force an input).
         """
         ap, bp, cp, dp, m_g = self._fast_plant(coef.masses_kg, coef.stage_index)
         n, ix = self.n, self.idx
@@ -175,6 +197,20 @@ class AxialModel(VibrationModel):
         step for all the block edges of a flight instead of one per edge; equal to
         :meth:`matrices` to rounding (``tests/test_verify.py``), the loop opened at the force
         (``saturation``) to the last bit.
+
+        Parameters
+        ----------
+        coefs : list of Coefficients
+            The coefficients at every block edge.
+        scaled : bool
+            The scaled form (the filters' states times their force scale) or the direct one.
+        saturation : bool
+            Also the saturated hold's matrices (the force an input).
+
+        Returns
+        -------
+        list of LoopMatrices
+            One per coefficient set, each :meth:`matrices`'.
         """
         e = len(coefs)
         if e == 0:
@@ -256,11 +292,37 @@ class AxialModel(VibrationModel):
 
     # -- what the engine asks besides the matrices ----------------------------------
     def extra_inputs(self, t_s, thrust_n, drag_n) -> np.ndarray:
-        """Thrust and drag, N, held over each hold."""
+        """Thrust and drag, N, held over each hold.
+
+        Parameters
+        ----------
+        t_s : numpy.ndarray
+            The holds' instants, s.
+        thrust_n : numpy.ndarray
+            The thrust at them, N.
+        drag_n : numpy.ndarray
+            The drag at them, N.
+
+        Returns
+        -------
+        numpy.ndarray
+            (holds, 2): thrust and drag, N.
+        """
+        del t_s  # the engine's interface gives it; the axial loop's held inputs are thrust and drag
         return np.column_stack([thrust_n, drag_n])
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
-        """:func:`stage_change_map` on the layout's weights just before and after the edge."""
+        """:func:`stage_change_map` on the layout's weights just before and after the edge.
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            The loop's state, changed in place.
+        before : Coefficients
+            The coefficients just before the edge.
+        after : Coefficients
+            Those just after.
+        """
         lay, h = self.layout, self.n_plant // 2
         w_old, w_new = (lay.weights(lay.mass_matrices(np.asarray(c.masses_kg)[None], [c.stage_index])[0])
                         for c in (before, after))
@@ -270,7 +332,20 @@ class AxialModel(VibrationModel):
     def initial_state(self, flight, t0: float) -> np.ndarray:
         """At rest at lift-off (the thesis's integrators start there: the ignition
         transient); part-way through the flight, the quasi-static deflection under the
-        thrust and drag at ``t0`` (no artificial "thrust switched on" transient)."""
+        thrust and drag at ``t0`` (no artificial "thrust switched on" transient).
+
+        Parameters
+        ----------
+        flight : Flight
+            The ascent.
+        t0 : float
+            The start, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            The loop's state at ``t0`` (m, m/s; filters at rest).
+        """
         if t0 <= 0.0:
             return np.zeros(self.n)
         m = component_masses(t0, flight.vehicle)
@@ -280,7 +355,24 @@ class AxialModel(VibrationModel):
     def static_state(self, masses_kg: np.ndarray, thrust_n: float, drag_n: float,
                      stage_index: int = 0) -> np.ndarray:
         """Quasi-static deflection ``q = Kr^-1 T' F~ (T, 0, D, 0, 0)``; rates, filters and
-        controller at rest."""
+        controller at rest.
+
+        Parameters
+        ----------
+        masses_kg : numpy.ndarray
+            The components' masses, kg.
+        thrust_n : float
+            The thrust, N.
+        drag_n : float
+            The drag, N.
+        stage_index : int
+            The operating stage.
+
+        Returns
+        -------
+        numpy.ndarray
+            The loop's state: the deflections, m; everything else 0.
+        """
         _, _, _, _, chain = self.plant(masses_kg, stage_index)
         _, _, kr, br = chain.reduced()
         p = np.array([thrust_n, 0.0, drag_n, 0.0, 0.0])

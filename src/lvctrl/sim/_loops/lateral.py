@@ -120,7 +120,18 @@ class LateralModel(VibrationModel):
 
     def chain(self, t: float) -> LateralChain:
         """The lateral chain of the design's isolator at ``t``, s (kept for the model: every
-        seed's states are remapped across a mass step with the same two chains)."""
+        seed's states are remapped across a mass step with the same two chains).
+
+        Parameters
+        ----------
+        t : float
+            Flight time, s.
+
+        Returns
+        -------
+        LateralChain
+            The chain (inertias, kg m^2; springs, N m/rad).
+        """
         known = self._chains.get(t)
         if known is None:
             props = lateral_properties(t, self.vehicle)
@@ -140,13 +151,42 @@ class LateralModel(VibrationModel):
         ``s w``), or with ``scaled=False`` the direct form: unscaled filter states,
         the scales multiplying their outputs, held inputs ``w`` (what
         :mod:`lvctrl.sim._verification.reference` integrates).
+
+        Parameters
+        ----------
+        coef : Coefficients
+            The frozen coefficients at a block edge (masses, kg, stage, the force scales).
+        scaled : bool
+            The scaled form (the filters' states times their force scale) or the direct one.
+        saturation : bool
+            Also the saturated hold's matrices (the force an input).
+
+        Returns
+        -------
+        LoopMatrices
+            The loop's matrices at ``coef``.
         """
         return self._stacked([coef], scaled, saturation).at(0)
 
     def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
         """:meth:`matrices` at every edge at once: the mass properties, chains and plants of
         all the instants stacked (:func:`~lvctrl.model._inertia.lateral_properties_many`,
-        :func:`~lvctrl.model._lateral.chain_arrays`), then the shared loop algebra."""
+        :func:`~lvctrl.model._lateral.chain_arrays`), then the shared loop algebra.
+
+        Parameters
+        ----------
+        coefs : list of Coefficients
+            The coefficients at every block edge.
+        scaled : bool
+            The scaled form (the filters' states times their force scale) or the direct one.
+        saturation : bool
+            Also the saturated hold's matrices (the force an input).
+
+        Returns
+        -------
+        list of LoopMatrices
+            One per coefficient set.
+        """
         if not coefs:
             return []
         out = self._stacked(coefs, scaled, saturation)
@@ -178,11 +218,37 @@ class LateralModel(VibrationModel):
                                   rates, record, saturation=saturation)
 
     def extra_inputs(self, t_s, thrust_n, drag_n) -> np.ndarray:
-        """The gust force, N, held over each hold."""
+        """The gust force, N, held over each hold.
+
+        Parameters
+        ----------
+        t_s : numpy.ndarray
+            The holds' instants, s.
+        thrust_n : numpy.ndarray
+            The thrust, N (not read: the lateral loop's held input is the gust).
+        drag_n : numpy.ndarray
+            The drag, N (not read).
+
+        Returns
+        -------
+        numpy.ndarray
+            (holds, 1): the gust force, N.
+        """
+        del thrust_n, drag_n  # the engine's interface gives them; the lateral loop is driven by the gust
         return self.gust.force(np.asarray(t_s))[:, None]
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
-        """:func:`remap_rotations` between the chains just before and after the edge."""
+        """:func:`remap_rotations` between the chains just before and after the edge.
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            The loop's state, changed in place.
+        before : Coefficients
+            The coefficients just before the edge.
+        after : Coefficients
+            Those just after.
+        """
         h = self.n_plant // 2
         z[:h], z[h:2 * h] = remap_rotations(self.chain(before.t_s), self.chain(after.t_s),
                                             after.stage_index != before.stage_index, z[:h], z[h:2 * h])

@@ -119,7 +119,7 @@ def linearized_law(sys, feedback: str = "negative"):
     looks at."""
     import control
 
-    from ...design._registry import StateSpaceSpec
+    from ...design._specs import StateSpaceSpec
 
     lin = control.linearize(sys, np.zeros(sys.nstates), np.zeros(sys.ninputs))
     lin = control.ss(lin.A, lin.B, lin.C, lin.D, sys.dt, inputs=list(sys.input_labels),

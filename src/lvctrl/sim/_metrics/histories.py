@@ -88,28 +88,90 @@ class FlightRecords:
         return src[component]
 
     def psd(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 1024):
-        """Welch PSD (f Hz, g^2/Hz) of a component's relative acceleration."""
+        """Welch PSD (f Hz, g^2/Hz) of a component's relative acceleration.
+
+        Parameters
+        ----------
+        component : str
+            The point: ``payload``, ``sub``, ``inert``, ... (the vehicle's points).
+        baseline : bool
+            The baseline's record instead of the design's.
+        nperseg : int
+            Welch's segment length, samples.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The frequencies, Hz, and the PSD, g^2/Hz.
+        """
         return psd(self._series(component, baseline), self.sample_rate_hz, nperseg)
 
     def spectrogram(self, component: str = "payload", *, baseline: bool = False, nperseg: int = 256):
-        """(f Hz, t s, Sxx g^2/Hz); t is flight time."""
+        """(f Hz, t s, Sxx g^2/Hz); t is flight time.
+
+        Parameters
+        ----------
+        component : str
+            The point: ``payload``, ``sub``, ``inert``, ... (the vehicle's points).
+        baseline : bool
+            The baseline's record instead of the design's.
+        nperseg : int
+            The segment length, samples.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            The frequencies, Hz, the segments' flight times, s, and the PSDs, g^2/Hz.
+        """
         f, tt, sxx = spectrogram(self._series(component, baseline), self.sample_rate_hz, nperseg)
         return f, tt + self.t_s[0] - 0.5 / self.sample_rate_hz, sxx
 
     def transmission_ratio(self, component: str = "payload", nperseg: int = 1024):
-        """(f Hz, PSD ratio) of a component to the baseline's on the same noise (thesis Figs 29, 31)."""
+        """(f Hz, PSD ratio) of a component to the baseline's on the same noise (thesis Figs 29, 31).
+
+        Parameters
+        ----------
+        component : str
+            The point: ``payload``, ``sub``, ``inert``, ... (the vehicle's points).
+        nperseg : int
+            Welch's segment length, samples.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The frequencies, Hz, and the design's PSD over the baseline's (dimensionless).
+        """
         return transmission_ratio(self._series(component, False), self._series(component, True),
                                   self.sample_rate_hz, nperseg)
 
     def sliding_rms(self, component: str = "payload", window_s: float = 1.0):
-        """(flight time s, RMS g) over consecutive windows."""
+        """(flight time s, RMS g) over consecutive windows.
+
+        Parameters
+        ----------
+        component : str
+            The point: ``payload``, ``sub``, ``inert``, ... (the vehicle's points).
+        window_s : float
+            The windows' length, s.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The windows' centres, s of flight, and each window's RMS, g.
+        """
         tt, r = sliding_rms(self._series(component, False), self.sample_rate_hz, window_s)
         return tt + self.t_s[0] - 0.5 / self.sample_rate_hz, r
 
     def to_npz(self, path: str | Path) -> None:
         """Write the arrays (``t_s``, ``a_<point>_g``, ``a_<point>_abs_g``, ``baseline_a_<point>_g``,
         ``stroke_m``, ``actuator_n``, ``power_w``, and ``provenance``: the JSON of what made them)
-        to ``path``, whole or not at all."""
+        to ``path``, whole or not at all.
+
+        Parameters
+        ----------
+        path : str or path
+            Where the arrays are written (through a temporary file renamed into place).
+        """
         arrays = {"t_s": self.t_s, "stroke_m": self.stroke_m, "actuator_n": self.actuator_n,
                   "power_w": self.power_w}
         for c in self.accel_g:
@@ -125,7 +187,13 @@ class FlightRecords:
 
     def to_csv(self, path: str | Path) -> None:
         """Write the design's time histories as CSV columns, whole or not at all, after a first
-        ``#`` line naming what made them (:class:`lvctrl._provenance.Provenance`)."""
+        ``#`` line naming what made them (:class:`lvctrl._provenance.Provenance`).
+
+        Parameters
+        ----------
+        path : str or path
+            Where the CSV is written (through a temporary file renamed into place).
+        """
         points = list(self.accel_g)
         cols = ["t_s"] + [f"a_{c}_g" for c in points] + [f"a_{c}_abs_g" for c in points] \
             + ["stroke_m", "actuator_n", "power_w"]

@@ -19,7 +19,7 @@ Used by the tests (short windows, DOP853 at rtol 1e-10) and by the benchmarks
 (90 s, also RK45 at the thesis's ode45 tolerances rtol 1e-3, atol 1e-6).
 
 >>> from lvctrl.design._controllers import shipped_design
->>> from lvctrl.flight._ascent import fly
+>>> from lvctrl.flight._integrate import fly
 >>> from lvctrl.sim._engine.samples import noise_draws
 >>> rec = reference_simulation(shipped_design("passive_30hz"), fly(t_end=21.0),
 ...                            noise_draws(8000, 8040, 0, None), 20.0)    # 40 holds from 20 s

@@ -1,6 +1,7 @@
 """What a verification reports: :class:`VerificationResult` (the numbers, arrays and verdict of
 a design flown beside the baseline on the same noise, and its writers: JSON, CSV, npz, figures)
-and :class:`ShockSpectrum`, built from the engine's records by :func:`verification_result`.
+and its shock spectra (:class:`~lvctrl.sim._verification.shock.ShockSpectrum`), built from the
+engine's records by :func:`verification_result`.
 
 >>> check_window(80.0, 83.0, (0.0, 90.0)) is None
 True
@@ -38,9 +39,10 @@ from .._metrics.metrics import (
 
 if TYPE_CHECKING:  # for the annotation only: lateral imports this module's neighbours
     from .._loops.lateral import LateralSummary
+from .shock import ShockSpectrum
 from .verdict import MAX_SATURATED_FRACTION, Verdict, held_by_limit, loop_findings
 
-__all__ = ["VerificationResult", "VerificationList", "ShockSpectrum", "verification_result", "check_window",
+__all__ = ["VerificationResult", "VerificationList", "verification_result", "check_window",
            "head_of", "BASELINE_FLOOR_G", "LIST_COLUMNS"]
 
 
@@ -48,72 +50,6 @@ __all__ = ["VerificationResult", "VerificationList", "ShockSpectrum", "verificat
 BASELINE_FLOOR_G = 1e-9
 
 
-@dataclass(frozen=True, eq=False)
-class ShockSpectrum:
-    """Shock response spectra (absolute acceleration, maximax, :func:`lvctrl.sim._metrics.metrics.srs`)
-    of a verification's accelerations over a window, the design's and the baseline's.
-
-    ``srs_g`` maps ``<component>`` and ``baseline_<component>`` to the SRS in g at
-    ``freq_hz``; the input is each component's acceleration relative to the vehicle's
-    centre of mass (the vibration, without the quasi-static thrust acceleration), recorded at
-    ``lvctrl.sim._metrics.metrics.SRS_POINTS_PER_HOLD`` points per hold over the window and a
-    lead-in before it (``verify(srs_window=...)``); each oscillator starts at rest at the
-    lead-in's start (``lvctrl.sim._metrics.metrics.srs_lead_s``: its memory of earlier input below
-    e^-8) and its peak is taken over the window.  ``resolved`` is False for a spectrum of records
-    not dense enough for it (the 400 Hz mid-hold samples alias the content above 200 Hz into
-    every natural frequency): ``note`` says so.
-    """
-
-    design: str
-    window_s: tuple
-    q: float
-    freq_hz: np.ndarray
-    srs_g: dict
-    resolved: bool = True
-    note: str = ""
-    records_hz: float = 0.0
-    #: what made it (:class:`lvctrl._provenance.Provenance`: the result's)
-    provenance: Provenance | None = None
-
-    def summary(self) -> dict:
-        """The JSON fields."""
-        return {"window_s": list(self.window_s), "q": self.q, "freq_hz": self.freq_hz.tolist(),
-                "records_hz": self.records_hz, "resolved": self.resolved, "note": self.note,
-                **{f"{k}_g": v.tolist() for k, v in self.srs_g.items()}}
-
-    def report(self) -> str:
-        """Each spectrum's peak and where it is, design against baseline."""
-        lines = [f"SRS {self.window_s[0]:g}-{self.window_s[1]:g} s (Q = {self.q:g}, absolute "
-                 f"acceleration, {self.freq_hz[0]:.3g}-{self.freq_hz[-1]:.3g} Hz, from records at "
-                 f"{self.records_hz:g} Hz): peak g at Hz"]
-        if self.note:
-            lines.append(f"  note: {self.note}")
-        for name, v in self.srs_g.items():
-            i = int(np.argmax(v))
-            lines.append(f"  {name:24} {v[i]:8.3f} g at {self.freq_hz[i]:7.2f} Hz")
-        return "\n".join(lines)
-
-    def to_csv(self, path: str | Path) -> None:
-        """One row per natural frequency: ``freq_hz`` and each spectrum in g (after a first
-        ``#`` line naming what made it, :class:`lvctrl._provenance.Provenance`)."""
-        with atomic_open(path, "w", newline="") as fh:
-            if self.provenance is not None:
-                fh.write(self.provenance.line() + "\n")
-            w = csv.writer(fh)
-            w.writerow(["freq_hz"] + [f"{k}_g" for k in self.srs_g])
-            for i, f in enumerate(self.freq_hz):
-                w.writerow([f"{f:.9g}"] + [f"{v[i]:.9g}" for v in self.srs_g.values()])
-
-    def plot(self, path: str | Path | None = None):
-        """The spectra as a figure (:func:`~lvctrl.plotting._flight.plot_srs`): returned open without a
-        ``path`` (a notebook shows it), else written there and the path returned."""
-        from ...plotting import plot_srs
-
-        fig = plot_srs(self, path)
-        return fig if path is None else Path(path)
-
-
-#: the axial run metrics the report's lines and the JSON's fields name one by one
 _REPORTED = frozenset({"payload_rms_g", "sub_rms_g", "peak_stroke_m", "actuator_static_n",
                        "actuator_vibration_rms_n", "actuator_rms_n", "actuator_peak_n", "actuator_power_rms_w",
                        "actuator_vibration_power_rms_w", "saturated_fraction"})
@@ -250,8 +186,9 @@ class VerificationResult:
 
     def srs(self, window_s: tuple | None = None, *, components=("payload", "sub"), q: float = 10.0,
             freq_hz=None) -> ShockSpectrum:
-        """:class:`ShockSpectrum` of ``components`` (and the baseline's) over ``window_s``
-        (flight time, s; default the one the result was verified for, ``verify(srs_window=...)``,
+        """:class:`~lvctrl.sim._verification.shock.ShockSpectrum` of ``components`` (and the
+        baseline's) over ``window_s`` (flight time, s; default the one the result was verified
+        for, ``verify(srs_window=...)``,
         else the whole span), quality factor ``q``, natural frequencies ``freq_hz`` (default 12
         per octave from 5 Hz to ``lvctrl.sim._metrics.metrics.SRS_TOP_HZ``).
 
@@ -259,6 +196,22 @@ class VerificationResult:
         when they cover them; else from the result's own records (the mid-hold samples unless
         ``EngineOptions(points_per_hold=...)``), which is said (``resolved`` False) unless they have at least
         ``lvctrl.sim._metrics.metrics.SRS_POINTS_PER_HOLD`` points per hold.
+
+        Parameters
+        ----------
+        window_s : (float, float), optional
+            The window, s of flight (above).
+        components : tuple of str
+            The points whose spectra are computed.
+        q : float
+            The oscillators' quality factor.
+        freq_hz : array_like, optional
+            The natural frequencies, Hz (above).
+
+        Returns
+        -------
+        ShockSpectrum
+            The design's and the baseline's spectra, g.
         """
         if window_s is None:
             window_s = self.srs_window_s if self.srs_window_s is not None else self.span_s
@@ -302,7 +255,13 @@ class VerificationResult:
         return ShockSpectrum(self.design, (t0, t1), float(q), f, out, resolved, note, float(fs), self.provenance)
 
     def summary(self) -> dict:
-        """The JSON fields."""
+        """The JSON fields.
+
+        Returns
+        -------
+        dict
+            The scalar fields and the verdict, as the JSON report holds them (units in the names).
+        """
         return {
             "design": self.design, "seed": self.seed if not isinstance(self.seed, np.random.Generator)
             else "generator", "span_s": list(self.span_s),
@@ -332,7 +291,13 @@ class VerificationResult:
 
     def report(self) -> str:
         """The text :func:`~lvctrl.sim._verification.verify.verify` prints: axial RMS against the baseline, stroke and
-        force, and the lateral summary (:meth:`lvctrl.sim._loops.lateral.LateralSummary.report`)."""
+        force, and the lateral summary (:meth:`lvctrl.sim._loops.lateral.LateralSummary.report`).
+
+        Returns
+        -------
+        str
+            Several lines.
+        """
         seed = self.seed if not isinstance(self.seed, np.random.Generator) else "generator"
         lines = [f"# {self.design}: verified on the flight {self.span_s[0]:g}-{self.span_s[1]:g} s, "
                  f"seed {seed}"]
@@ -380,8 +345,16 @@ class VerificationResult:
         return 100.0 * (value / base - 1.0)
 
     def to_json(self, path: str | Path, *, shock: ShockSpectrum | None = None) -> None:
-        """Write :meth:`summary` (and a :class:`ShockSpectrum` as ``"srs"``) as JSON, whole or
-        not at all."""
+        """Write :meth:`summary` (and a :class:`~lvctrl.sim._verification.shock.ShockSpectrum` as
+        ``"srs"``) as JSON, whole or not at all.
+
+        Parameters
+        ----------
+        path : str or path
+            Where the JSON is written (through a temporary file renamed into place).
+        shock : ShockSpectrum, optional
+            A shock spectrum written with it as ``"srs"``.
+        """
         data = self.summary() if shock is None else {**self.summary(), "srs": shock.summary()}
         with atomic_open(path, "w") as fh:  # NaN (no baseline to compare with) as null
             fh.write(json.dumps(finite_or_none(data), indent=2, allow_nan=False) + "\n")
@@ -389,7 +362,18 @@ class VerificationResult:
     def plot(self, directory: str | Path | None = None) -> dict:
         """The PSD, spectrogram, transmission-ratio, time-history (and lateral) figures, by name
         (:func:`~lvctrl.plotting._flight.verification_figures`): open matplotlib figures (a notebook shows
-        them), or with ``directory`` written there and their paths."""
+        them), or with ``directory`` written there and their paths.
+
+        Parameters
+        ----------
+        directory : str or path, optional
+            Where the figures are written as PNG files (None: returned open).
+
+        Returns
+        -------
+        dict
+            Figure name -> matplotlib figure (or the path written).
+        """
         from ...plotting import verification_figures
 
         return verification_figures(self, directory)
@@ -420,7 +404,13 @@ class VerificationList(list):
     carries its ``plot``."""
 
     def records(self) -> list[dict]:
-        """One dict per seed of :data:`LIST_COLUMNS` (each result's :meth:`~VerificationResult.summary`)."""
+        """One dict per seed of :data:`LIST_COLUMNS` (each result's :meth:`~VerificationResult.summary`).
+
+        Returns
+        -------
+        list of dict
+            One per seed, in the seeds' order.
+        """
         return [{c: r.summary()[c] for c in LIST_COLUMNS} for r in self]
 
     def summary(self) -> str:

@@ -25,11 +25,12 @@ import numpy as np
 from ..._blas import one_blas_thread
 from ...design._controllers import controller_realization, resolve_design
 from ...design._files import Design, passive_design
-from ...design._registry import StateSpaceSpec
+from ...design._specs import StateSpaceSpec
 from ...errors import InputError
-from ...flight._ascent import Flight, fly
+from ...flight._ascent import Flight
 from ...flight._environment import couple
 from ...flight._environment import environment as make_environment
+from ...flight._integrate import fly
 from ...model._massprops import component_masses
 from ...model._vehicle import Vehicle, resolve_vehicle
 from .._engine.loop import Coefficients
