@@ -376,6 +376,7 @@ def test_the_mpe_reaches_the_hard_mount_mode():
     assert bands[above][np.argmax(base.band_g2_hz["payload"][above])] == pytest.approx(198.4, abs=0.1)
 
 
+@pytest.mark.slow  # over 3 s: a re-tune on the flight
 def test_a_re_tune_that_fails_is_reported_not_written(tmp_path, capsys):
     # the PID re-tuned at 70 s used to come back with ki = 1.2e16 (and a file that would not
     # load); the search is bounded and a result outside the model's band or the budget is refused

@@ -152,6 +152,7 @@ def _random_loop(rng, kind):
     return control.ss(a, b, g * c, g * d, *([dt] if dt else []))
 
 
+@pytest.mark.slow  # over 3 s: hundreds of random loops
 def test_random_loops_margins_are_the_poles():
     rng = np.random.default_rng(20261224)
     seen = {"up": 0, "down": 0, "dc": 0, "nyquist": 0}

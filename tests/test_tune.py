@@ -213,6 +213,7 @@ def test_a_pruned_tune_on_the_flight_is_the_full_tune():
 
 
 # -- on the flight --------------------------------------------------------------------------
+@pytest.mark.slow  # over 3 s: a tune on the flight
 def test_a_tune_on_the_flight_grades_as_verify_and_never_loses_to_its_start(tmp_path):
     res = tune(DESIGNS / "pid_32hz.toml", "kp,ki", n_seeds=2, held_out=0,
                constraints={"actuator_rms_n": 1300.0}, search=SearchOptions(budget=10))
@@ -238,6 +239,7 @@ def test_a_tune_on_the_flight_grades_as_verify_and_never_loses_to_its_start(tmp_
         res.best.stats["payload_rms_g_p95"], rel=1e-9)
 
 
+@pytest.mark.slow  # over 3 s: a tune on the flight
 def test_a_users_own_controller_is_tuned_through_its_function():
     # the user's controller is pid_32hz's own, scaled by g (negative-feedback convention):
     # at g = 1 the candidate is pid_32hz itself, so the start equals verify of the design
