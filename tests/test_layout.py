@@ -246,7 +246,7 @@ def _face_functions() -> list:
     import inspect
 
     out = []
-    for face in FACES:
+    for face in FACES + ("lvctrl.plotting",):
         mod = importlib.import_module(face)
         out += [(face, name, getattr(mod, name)) for name in mod.__all__ if inspect.isfunction(getattr(mod, name))]
     return out

@@ -79,6 +79,11 @@ def plot_flight(flight, path: str | Path | None = None, *, n: int = 2000):
         Write the figure there and close it.
     n : int
         Points per curve.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
     """
     import numpy as np
 
@@ -119,6 +124,18 @@ def root_locus_branches(loop, gains):
 
     ``A_k = A - k B (1 + k D)^{-1} C`` of the SISO state-space loop; each gain's poles
     are paired with the previous gain's by nearest distance, so a column is a branch.
+
+    Parameters
+    ----------
+    loop : control.StateSpace
+        The SISO loop transfer (:func:`~lvctrl.design._frozen.loop_transfer`).
+    gains : array_like
+        The loop-gain multipliers k (>= 0), in order.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, (len(gains), n): the closed-loop poles, rad/s, a column a branch.
     """
     import numpy as np
     from scipy.optimize import linear_sum_assignment
@@ -385,6 +402,18 @@ def verification_figures(result, directory: str | Path | None = None) -> dict:
 
     With ``directory`` each is written there as ``<design>_<name>.png`` (and closed) and the
     paths are returned instead; without, the open figures (a notebook shows them inline).
+
+    Parameters
+    ----------
+    result : VerificationResult
+        A verification (:func:`~lvctrl.sim._verification.verify.verify`).
+    directory : str or path, optional
+        Where the figures are written (None: returned open).
+
+    Returns
+    -------
+    dict
+        Name -> the open figure, or with ``directory`` the path written.
     """
     draws = dict(VERIFICATION_FIGURES)
     if getattr(result, "lateral", None) is not None:
@@ -399,7 +428,20 @@ def verification_figures(result, directory: str | Path | None = None) -> dict:
 
 
 def plot_verification(result, directory: str | Path) -> list[Path]:
-    """:func:`verification_figures` written to ``directory``: their paths."""
+    """:func:`verification_figures` written to ``directory``: their paths.
+
+    Parameters
+    ----------
+    result : VerificationResult
+        A verification.
+    directory : str or path
+        Where the figures are written.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
     return list(verification_figures(result, directory).values())
 
 
@@ -437,7 +479,20 @@ def plot_seeds(results, path: str | Path | None = None):
 
 def plot_srs(shock, path: str | Path | None = None):
     """Shock response spectra of a :class:`lvctrl.sim._verification.shock.ShockSpectrum`, the design's
-    solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``)."""
+    solid and the baseline's dashed, log-log (``lvctrl verify --srs --plot``).
+
+    Parameters
+    ----------
+    shock : ShockSpectrum
+        The spectra (:meth:`~lvctrl.sim._verification.results.VerificationResult.srs`).
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
+    """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     for name, v in shock.srs_g.items():

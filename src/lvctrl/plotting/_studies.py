@@ -24,7 +24,20 @@ __all__ = [
 def plot_mpe(limits, path: str | Path | None = None):
     """P95/50 envelopes (:class:`lvctrl.studies._mpe.EnvironmentLimit`): per component the
     1/3-octave band limits of the PSD (solid) and the maximax PSD (dashed), each design
-    beside the baseline (``lvctrl compare --mpe --mpe-plot``)."""
+    beside the baseline (``lvctrl compare --mpe --mpe-plot``).
+
+    Parameters
+    ----------
+    limits : list of EnvironmentLimit
+        The designs' and the baseline's P95/50 limits (g^2/Hz).
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
+    """
     plt = pyplot()
     comps = list(limits[0].band_g2_hz)  # payload, sub (and payload_lateral)
     fig, axes = plt.subplots(1, len(comps), figsize=(6 * len(comps), 5), sharey=True)
@@ -48,6 +61,18 @@ def plot_sweep(result, path: str | Path | None = None):
     """Payload and sub-component RMS change vs the swept parameter (thesis Figs 19-20, 26-28).
 
     A crossover sweep plots the crossover frequency against the isolator's instead.
+
+    Parameters
+    ----------
+    result : SweepResult
+        A sweep (``lvctrl.studies.sweep_*``).
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
     """
     import numpy as np
 
@@ -120,7 +145,22 @@ def plot_sweep(result, path: str | Path | None = None):
 
 
 def plot_crossover(result, crossover, path: str | Path | None = None):
-    """Baseline and passive payload PSDs with their mean crossover (thesis Fig 21)."""
+    """Baseline and passive payload PSDs with their mean crossover (thesis Fig 21).
+
+    Parameters
+    ----------
+    result : VerificationResult
+        The passive design's verification (its records and the baseline's).
+    crossover : float
+        The crossover frequency, Hz (:func:`~lvctrl.studies._sweeps.psd_crossover`).
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
+    """
     import numpy as np
 
     plt = pyplot()
@@ -144,7 +184,20 @@ def spec_figures(specs, directory: str | Path | None = None) -> dict:
     the MPE bands, the shock specification with its sine equivalent, and the force limit
     with the notched input and the flight's interface force; design beside the hard mount.
     With ``directory`` each is written there (``<design>_random_spec.png`` ...) and the
-    paths are returned, else the open figures (a notebook shows them)."""
+    paths are returned, else the open figures (a notebook shows them).
+
+    Parameters
+    ----------
+    specs : Specs
+        A design's specifications (:func:`~lvctrl.studies._specs.specs`).
+    directory : str or path, optional
+        Where the figures are written (None: returned open).
+
+    Returns
+    -------
+    dict
+        Name -> the open figure, or with ``directory`` the path written.
+    """
     import numpy as np
 
     plt = pyplot()
@@ -240,7 +293,20 @@ def plot_comparison(rows, path: str | Path | None = None):
     sub-component RMS with their 95 % intervals over the seeds, the baseline's as a line; a design
     that breaks anything (:func:`comparison_failures`: not stable, the fairing envelope, the
     GN&C floor) red and hatched, what it breaks written on its bar (a low bar that breaks the
-    floor is not the best design)."""
+    floor is not the best design).
+
+    Parameters
+    ----------
+    rows : Comparison or list of ComparisonRow
+        The comparison's rows.
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
+    """
     import numpy as np
 
     plt = pyplot()
@@ -276,7 +342,20 @@ def plot_comparison(rows, path: str | Path | None = None):
 def plot_tune_convergence(result, path: str | Path | None = None):
     """A tune (:class:`~lvctrl.studies._tuned.TuneResult`): every candidate's objective (grey:
     infeasible, not drawn to scale) and the best feasible one so far against the candidates
-    evaluated."""
+    evaluated.
+
+    Parameters
+    ----------
+    result : TuneResult
+        A tune.
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
+    """
     import numpy as np
 
     plt = pyplot()
@@ -309,7 +388,22 @@ def _tune_figure(fig, ax, result, xlabel: str, title: str, path):
 
 def plot_tune_pareto(result, path: str | Path | None = None, *, against: str = "actuator_rms_n"):
     """A tune's feasible candidates: the objective against ``against``'s P95/50, with the
-    non-dominated front (:meth:`~lvctrl.studies._tuned.TuneResult.pareto_front`)."""
+    non-dominated front (:meth:`~lvctrl.studies._tuned.TuneResult.pareto_front`).
+
+    Parameters
+    ----------
+    result : TuneResult
+        A tune (flown with ``prune=False`` for every candidate's numbers).
+    path : str or path, optional
+        Where the figure is written, PNG (None: returned open).
+    against : str
+        The run metric on the horizontal axis (its P95/50).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (written to ``path`` and closed when a path is given).
+    """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
     feas = [c for c in result.history if c.feasible and f"{against}_p95" in c.stats]
