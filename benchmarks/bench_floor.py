@@ -1,0 +1,177 @@
+"""The flights' times beside their arithmetic floor, in one run (issue 37).
+
+Each figure the issue's acceptance names, measured here, beside the floor its arithmetic sets on
+this machine: the multiply-adds the per-hold recursion does (counted from the kernel's loops and
+the model's sizes below), divided by the rate a plain C loop of the same ``y[i] += c[i] * a``
+products reaches here (the peer, compiled and timed in this run with the extension's flags,
+``-O3 -ffp-contract=off -fno-wrapv -march=native``).  The floor is what the recursion alone would
+cost if it ran at that rate; the ratio measured / floor is how far each figure is from it.
+
+Counted per 1/400 s hold, with ``n`` states, ``m`` held inputs, ``r`` records and ``c`` mean-square
+factor columns (``MEAN_SQUARE_TERMS`` Legendre terms per integrated record) of the design's axial loop:
+
+* per seed: the state update ``n (n + m)``, the records ``r (n + m)``, the unlimited force
+  ``n + m``, the continuous-RMS products ``c (n + m)`` (their hold factors applied to the state
+  and input) and ``c`` squares;
+* per hold, shared by a batch: the block's interpolation of the transition, the record rows
+  (two multiply-adds per element, a quadratic in the hold's place), the force row and the
+  mean-square factors: ``n (n + m) + 2 r (n + m) + (n + m) + c (n + m)``.
+
+The figures (medians, one BLAS thread, which it prints; the recursion's backend printed):
+
+1. a warm verify of ``pid_32hz``, one seed, 0-90 s, lateral off (target 20 ms);
+2. the same on 8 seeds batched, per seed-flight (target 8 ms);
+3. a design never flown: ``pid_32hz`` with ``kp`` changed, one seed, lateral off (target 40 ms),
+   and ``lqg_32hz`` with ``w_stroke`` changed (target 60 ms);
+4. ``lvctrl compare designs/pid_32hz.toml --seeds 100 --no-lateral`` as a whole process (target 2 s;
+   its floor: 100 seed-flights and the baseline's 100).
+
+``python benchmarks/bench_tune.py`` times the fifth figure (400 candidates x 8 seeds, target 20 s).
+
+    python benchmarks/bench_floor.py [--repeat 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import dataclasses
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from threadpoolctl import threadpool_info, threadpool_limits
+
+import lvctrl
+from lvctrl.design import shipped_design
+from lvctrl.sim._engine.engine import Stepper
+from lvctrl.sim._engine.hold import MEAN_SQUARE_TERMS
+from lvctrl.sim._engine.kernels import BACKEND
+from lvctrl.sim._engine.samples import span_flight
+from lvctrl.sim._metrics.metrics import integrated_records
+from lvctrl.sim._verification.flying import axial_model
+
+ROOT = Path(__file__).resolve().parents[1]
+SPAN = (0.0, 90.0)
+HOLDS = 36_000  # 0-90 s at 1/400 s
+
+C_LOOP = r"""
+void madd(int reps, int len, double *y, const double *c, double a) {
+    for (int k = 0; k < reps; ++k)
+        for (int i = 0; i < len; ++i)
+            y[i] += c[i] * a;
+}
+"""
+
+
+def c_rate() -> float | None:
+    """Multiply-adds per second of the plain C loop (vectors of 32, the recursion's row
+    lengths), or None without a C compiler."""
+    cc = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
+    if cc is None:
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        src, lib = Path(tmp) / "madd.c", Path(tmp) / "madd.so"
+        src.write_text(C_LOOP)
+        flags = ["-O3", "-ffp-contract=off", "-fno-wrapv", "-march=native", "-shared", "-fPIC"]
+        if subprocess.run([cc, *flags, str(src), "-o", str(lib)], capture_output=True).returncode:
+            flags.remove("-march=native")
+            subprocess.run([cc, *flags, str(src), "-o", str(lib)], check=True, capture_output=True)
+        so = ctypes.CDLL(str(lib))
+        so.madd.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_double]
+        import numpy as np
+
+        length, reps = 32, 2_000_000
+        y, c = np.zeros(length), np.full(length, 1e-9)
+        best = min(_timed(lambda: so.madd(reps, length, y.ctypes.data, c.ctypes.data, 0.5)) for _ in range(5))
+        return reps * length / best
+
+
+def _timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+def counted_madds(design_name: str) -> tuple[int, int, dict]:
+    """(per seed per hold, shared per hold, the sizes) of the design's axial loop."""
+    design = shipped_design(design_name)
+    veh = lvctrl.load_vehicle()
+    model = axial_model(design, veh)
+    flight, samples = span_flight(veh, 0, 400)
+    stepper = Stepper(model, flight, 0.0, 400, samples=samples, saturation=design.actuator.limit_n is not None,
+                      mean_squares=integrated_records("axial", model.record_names))
+    # c: the mean-square factors' columns, G Legendre terms for each integrated record
+    n, m, r, c = model.n, stepper.extra.shape[1] + 2, len(stepper.names), len(stepper.ms_names) * MEAN_SQUARE_TERMS
+    per_seed = n * (n + m) + r * (n + m) + (n + m) + c * (n + m) + c
+    shared = n * (n + m) + 2 * r * (n + m) + (n + m) + c * (n + m)
+    return per_seed, shared, {"n": n, "m": m, "r": r, "c": c}
+
+
+def median_of(fn, repeat: int) -> float:
+    return statistics.median(_timed(fn) for _ in range(repeat))
+
+
+def never_flown(name: str, field: str, repeat: int) -> float:
+    """The median time of a verify of ``name`` with ``field`` of its controller changed anew
+    each time (nothing of its loop cached; the flight and the baseline are, as in a tune)."""
+    base = shipped_design(name)
+    lvctrl.verify(base, span_s=SPAN, lateral=False)  # the flight, the blocks and the baseline
+    times = []
+    for i in range(repeat):
+        spec = dataclasses.replace(base.controller, **{field: getattr(base.controller, field) * (1.0 + 1e-3 * (i + 1))})
+        d = dataclasses.replace(base, controller=spec, name=f"{name}_nf{i}")
+        times.append(_timed(lambda d=d: lvctrl.verify(d, span_s=SPAN, lateral=False)))
+    return statistics.median(times)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    args = ap.parse_args()
+    rate = c_rate()
+    with threadpool_limits(limits=1):
+        blas = sorted({i["num_threads"] for i in threadpool_info()})
+        per_seed, shared, sizes = counted_madds("pid_32hz")
+        lvctrl.verify("designs/pid_32hz.toml", span_s=SPAN, lateral=False)  # warm
+        one = median_of(lambda: lvctrl.verify(ROOT / "designs" / "pid_32hz.toml", span_s=SPAN, lateral=False,
+                                              seed=1), args.repeat)
+        eight = median_of(lambda: lvctrl.verify(ROOT / "designs" / "pid_32hz.toml", span_s=SPAN, lateral=False,
+                                                seeds=range(8)), max(3, args.repeat // 2)) / 8
+        pid_nf = never_flown("pid_32hz", "kp", args.repeat)
+        lqg_nf = never_flown("lqg_32hz", "w_stroke", args.repeat)
+    cmd = [str(Path(sys.executable).with_name("lvctrl")), "compare", "designs/pid_32hz.toml", "--seeds", "100",
+           "--no-lateral"]
+    if not Path(cmd[0]).exists():
+        cmd[0] = "lvctrl"
+    subprocess.run(cmd, cwd=ROOT, capture_output=True, check=True)  # the flight cache filled
+    whole = median_of(lambda: subprocess.run(cmd, cwd=ROOT, capture_output=True, check=True), 3)
+
+    print(f"recursion: {BACKEND}; BLAS threads: {blas}; the axial loop of pid_32hz: {sizes}")
+    print(f"counted: {per_seed} multiply-adds per seed per hold, {shared} per hold shared by a batch")
+    if rate is None:
+        print("no C compiler here: the floor is not measured")
+    else:
+        print(f"the peer, a plain C loop of y[i] += c[i] * a: {rate / 1e9:.2f} G multiply-adds/s")
+
+    def floor(seeds: int) -> float:
+        return float("nan") if rate is None else HOLDS * (seeds * per_seed + shared) / rate
+
+    rows = [("warm verify, 1 seed", one, floor(1), 0.020),
+            ("warm verify, 8 seeds, per seed-flight", eight, floor(8) / 8, 0.008),
+            ("never flown, pid_32hz kp changed", pid_nf, floor(1), 0.040),
+            ("never flown, lqg_32hz w_stroke changed", lqg_nf, floor(1), 0.060),
+            ("lvctrl compare --seeds 100 (whole process)", whole, 2 * floor(100), 2.0)]
+    print(f"{'figure':44s} {'measured':>10s} {'floor':>10s} {'x floor':>8s} {'target':>8s}")
+    for name, t, f, target in rows:
+        print(f"{name:44s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * target:6.0f}ms"
+              f"{'  met' if t <= target else ''}")
+
+
+if __name__ == "__main__":
+    main()
