@@ -19,8 +19,9 @@ factor columns (``MEAN_SQUARE_TERMS`` Legendre terms per integrated record) of t
 
 The figures (medians, one BLAS thread, which it prints; the recursion's backend printed):
 
-1. a warm verify of ``pid_32hz``, one seed, 0-90 s, lateral off (target 20 ms);
-2. the same on 8 seeds batched, per seed-flight (target 8 ms);
+1. a warm verify of ``pid_32hz``, one new seed, 0-90 s, lateral off (target 20 ms): the design and its
+   baseline flown, the flight, blocks and transitions kept from an earlier call;
+2. the same on 8 new seeds batched, per seed-flight (target 8 ms);
 3. a design never flown: ``pid_32hz`` with ``kp`` changed, one seed, lateral off (target 40 ms),
    and ``lqg_32hz`` with ``w_stroke`` changed (target 60 ms);
 4. ``lvctrl compare designs/pid_32hz.toml --seeds 100 --no-lateral`` as a whole process (target 2 s;
@@ -119,7 +120,8 @@ def median_of(fn, repeat: int) -> float:
 
 def never_flown(name: str, field: str, repeat: int) -> float:
     """The median time of a verify of ``name`` with ``field`` of its controller changed anew
-    each time (nothing of its loop cached; the flight and the baseline are, as in a tune)."""
+    each time (nothing of its loop cached; the flight and the baseline on seed 0 are, as in a
+    tune, so its floor is one flight's)."""
     base = shipped_design(name)
     lvctrl.verify(base, span_s=SPAN, lateral=False)  # the flight, the blocks and the baseline
     times = []
@@ -138,11 +140,14 @@ def main():
     with threadpool_limits(limits=1):
         blas = sorted({i["num_threads"] for i in threadpool_info()})
         per_seed, shared, sizes = counted_madds("pid_32hz")
-        lvctrl.verify("designs/pid_32hz.toml", span_s=SPAN, lateral=False)  # warm
-        one = median_of(lambda: lvctrl.verify(ROOT / "designs" / "pid_32hz.toml", span_s=SPAN, lateral=False,
-                                              seed=1), args.repeat)
-        eight = median_of(lambda: lvctrl.verify(ROOT / "designs" / "pid_32hz.toml", span_s=SPAN, lateral=False,
-                                                seeds=range(8)), max(3, args.repeat // 2)) / 8
+        pid = ROOT / "designs" / "pid_32hz.toml"
+        lvctrl.verify(pid, span_s=SPAN, lateral=False)  # warm: the flight, the blocks, the transitions
+        # each call on new seeds: the design and its baseline flown (a seed seen before would find
+        # its baseline kept for the session)
+        seeds = iter(range(1, 10_000))
+        one = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seed=next(seeds)), args.repeat)
+        eight = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False,
+                                                seeds=[next(seeds) for _ in range(8)]), max(3, args.repeat // 2)) / 8
         pid_nf = never_flown("pid_32hz", "kp", args.repeat)
         lqg_nf = never_flown("lqg_32hz", "w_stroke", args.repeat)
     cmd = [str(Path(sys.executable).with_name("lvctrl")), "compare", "designs/pid_32hz.toml", "--seeds", "100",
@@ -162,8 +167,8 @@ def main():
     def floor(seeds: int) -> float:
         return float("nan") if rate is None else HOLDS * (seeds * per_seed + shared) / rate
 
-    rows = [("warm verify, 1 seed", one, floor(1), 0.020),
-            ("warm verify, 8 seeds, per seed-flight", eight, floor(8) / 8, 0.008),
+    rows = [("warm verify, 1 new seed (design + baseline)", one, 2 * floor(1), 0.020),
+            ("warm verify, 8 new seeds, per seed-flight", eight, 2 * floor(8) / 8, 0.008),
             ("never flown, pid_32hz kp changed", pid_nf, floor(1), 0.040),
             ("never flown, lqg_32hz w_stroke changed", lqg_nf, floor(1), 0.060),
             ("lvctrl compare --seeds 100 (whole process)", whole, 2 * floor(100), 2.0)]
