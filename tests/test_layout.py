@@ -229,10 +229,11 @@ def _numpydoc_sections(doc: str) -> dict:
     return out
 
 
-def _documented_parameters(doc: str) -> set:
-    """The names a numpydoc Parameters section documents (``a, b : float`` documents both)."""
+def _documented_parameters(doc: str, section: str = "Parameters") -> set:
+    """The names a numpydoc section (Parameters, or Attributes) documents (``a, b : float``
+    documents both)."""
     names = set()
-    for line in _numpydoc_sections(doc).get("Parameters", []):
+    for line in _numpydoc_sections(doc).get(section, []):
         if line and not line[0].isspace():
             for part in line.split(" : ")[0].split(","):
                 names.add(part.strip().lstrip("*"))
@@ -438,12 +439,8 @@ def _documented_fields(cls) -> tuple[list, list]:
     import dataclasses
     import inspect
 
-    sections = _numpydoc_sections(inspect.getdoc(cls) or "")
-    named = set()
-    for section in ("Attributes", "Parameters"):
-        for line in sections.get(section, []):
-            if line and not line[0].isspace():
-                named |= {part.strip().lstrip("*") for part in line.split(" : ")[0].split(",")}
+    doc = inspect.getdoc(cls) or ""
+    named = _documented_parameters(doc, "Attributes") | _documented_parameters(doc)
     import textwrap
 
     lines = textwrap.dedent(inspect.getsource(cls)).splitlines()

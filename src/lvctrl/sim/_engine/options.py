@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..._validation import check_positive
+from ...design._specs import FEEDBACK
 from ...errors import InputError
 from .hold import check_points_per_hold
 
@@ -147,8 +148,8 @@ class Controllers:
     def __post_init__(self):
         if not isinstance(self.computation_delay, bool):
             raise InputError(f"computation_delay: got {self.computation_delay!r}; allowed: True, False")
-        if self.feedback not in ("negative", "positive"):
-            raise InputError(f"feedback: got {self.feedback!r}; allowed: 'negative', 'positive'")
+        if self.feedback not in FEEDBACK:
+            raise InputError(f"feedback: got {self.feedback!r}; allowed: {', '.join(map(repr, FEEDBACK))}")
         for name in ("axial", "lateral"):
             sys = getattr(self, name)
             if sys is not None and not (hasattr(sys, "ninputs") and hasattr(sys, "noutputs")):
