@@ -178,3 +178,50 @@ def test_an_edges_and_its_transitions_are_freed_without_the_cycle_collector():
         assert refs and all(r() is None for r in refs)  # freed by reference counting alone
     finally:
         gc.enable()
+
+
+@pytest.mark.parametrize("case", ["limited", "diverging", "abandoned"])
+def test_the_compiled_block_loop_flies_what_the_python_one_does(case, monkeypatch):
+    # kernels.run_blocks flies a run of blocks up to the next event in one C call and hands back a
+    # block that needs the limiter or leaves the bound; the Python loop flies every block through
+    # advance_block.  Both must give the same records, saturated holds, mean squares and stops to
+    # the last bit: pid_32hz over 0-90 s (its limit reached in a few blocks, the staging events),
+    # the same loop with kd = 50 N s/m and kp = 1e4 N/m (it diverges at 1.6 s: the reference is
+    # the Python loop, not a number), and a run abandoned half-way by its caller
+    from lvctrl.sim._engine import engine, kernels
+
+    if kernels.run_blocks is None:
+        pytest.skip("the C extension is not built here")
+    import dataclasses
+
+    veh = lvctrl.load_vehicle()
+    design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    k1 = 36_000 if case != "abandoned" else 8_000
+    limits = np.full(k1, design.actuator.limit_n)
+    if case == "diverging":
+        design = dataclasses.replace(design, controller=dataclasses.replace(design.controller, kp=1e4, kd=50.0))
+        limits = None
+    flight, fs = span_flight(veh, 0, k1)
+    model = AxialModel(design, veh)
+    draws = np.stack([noise_draws(0, k1, s, None) for s in (1, 2, 3)])
+    names = ("a_payload_m_s2", "actuator_n")
+    early = EarlyStop(abandon=lambda sums, holds: float(sums["a_payload_m_s2"].sum()) > 1.0) \
+        if case == "abandoned" else None
+
+    def fly():
+        return simulate_many(model, flight, draws, 0.0, samples=fs, limits=limits, mean_squares=names, early=early)
+
+    compiled = fly()
+    monkeypatch.setattr(engine, "run_blocks", None)
+    plain = fly()
+    for a, b in zip(compiled, plain):
+        np.testing.assert_array_equal(a.record, b.record)
+        np.testing.assert_array_equal(a.saturated, b.saturated)
+        np.testing.assert_array_equal(a.hold_mean_square, b.hold_mean_square)
+        assert (a.diverged_at_s, a.abandoned_at_s) == (b.diverged_at_s, b.abandoned_at_s)
+    if case == "limited":
+        assert all(r.saturated.any() and r.diverged_at_s is None for r in compiled)
+    elif case == "diverging":
+        assert all(r.diverged_at_s is not None and r.diverged_at_s < 5.0 for r in compiled)
+    else:
+        assert all(r.abandoned_at_s is not None and r.t_s.size < k1 for r in compiled)

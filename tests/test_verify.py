@@ -192,13 +192,15 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     fast = _free(_kernels.run_free_rec, c)
     slow = _free(_kernels.python_run_free_rec, c)
     for a, b in zip(fast, slow):
+        if _kernels.BACKEND == "c":  # the C recursion's fused products keep the reference's sums: every bit
+            np.testing.assert_array_equal(a, b)
         np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
     compiled = _kernels.numba_kernels()  # the fallback without the C extension: the same numbers
     if compiled is not None:
         for a, b in zip(_free(compiled[0], c), slow):
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
-    # each seed of the batch is what it is alone, to the last bit (the C recursion advances
-    # seeds four at a time and the rest one by one: six seeds take both paths)
+    # each seed of the batch is what it is alone, to the last bit (the hold's matrices are formed
+    # once for the six and each seed's products read them)
     for s in range(c["w"].shape[0]):
         alone = _free(_kernels.run_free_rec, c, slice(s, s + 1))
         assert all(np.array_equal(a[0], b[s]) for a, b in zip(alone, fast))

@@ -1,10 +1,12 @@
 """Every record and statistic of the shipped designs, as JSON, to compare two versions of lvctrl.
 
-``python3 tools/compare_records.py OUT.json`` (run once per version, then compare the files):
+``python3 tools/compare_records.py OUT.json [--full]`` (run once per version, then compare the files):
 for every design in ``designs/``, ``verify`` on one seed with an SRS window (its summary and a
 sha256 of every record array) and on seeds [0, 1, 2]; the per-hold law path (a nonlinear law, a
-digital controller of a four-hold period); a two-design ``compare``.  Used for the refactors of
-issue 36: every summary and digest identical before and after.
+digital controller of a four-hold period); a two-design ``compare``; with ``--full``, every design
+flown 0-90 s on nine seeds batched too (the recursion's batching and the force limiter).  Used for
+the refactors of issue 36 and the kernels of issue 37: every summary and digest identical before
+and after.
 """
 
 import hashlib
@@ -48,8 +50,12 @@ def _json(result) -> str:
     return json.dumps(result.summary(), sort_keys=True, default=str)
 
 
-def main(path: str) -> None:
+def main(path: str, full: bool = False) -> None:
     out = {}
+    if full:  # whole flights, nine seeds batched (every batching path of the recursion, the limiter)
+        for name in sorted(p.stem for p in (ROOT / "designs").glob("*.toml")):
+            rs = verify(shipped_design(name), span_s=(0.0, 90.0), seeds=list(range(9)))
+            out[f"{name}_full"] = {"many": [_json(x) for x in rs], "many_rec": [digest(x.records) for x in rs]}
     for name in sorted(p.stem for p in (ROOT / "designs").glob("*.toml")):
         r = verify(shipped_design(name), span_s=(20.0, 30.0), srs_window=(25.0, 27.0))
         rs = verify(shipped_design(name), span_s=(20.0, 30.0), seeds=[0, 1, 2])
@@ -71,4 +77,4 @@ def main(path: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], "--full" in sys.argv[2:])

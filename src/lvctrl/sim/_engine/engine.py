@@ -45,10 +45,11 @@ import numpy as np
 from ...errors import DivergenceError, InputError
 from ...flight._ascent import Flight
 from .blocks import advance_block, cross_edge, schedule
-from .edges import Edges, Transitions, cached_edges, check_edge_memory, edge_transitions, frozen_check, keep_edges
-from .hold import quadratic_rows
+from .edges import Edges, cached_edges, check_edge_memory, edge_transitions, frozen_check, keep_edges
+from .kernels import run_blocks
 from .loop import VibrationModel
 from .options import EarlyStop, EngineOptions, engine_options
+from .perhold import block_nodes, law_block
 from .records import SimulationRecord, first_unphysical_hold
 from .samples import FlightSamples, flight_samples, noise_draws, span_flight  # noqa: F401 - the doctest's
 
@@ -130,6 +131,7 @@ class Stepper:
         #: the records integrated (not a digital controller's, not one zero all through)
         self.ms_names = () if edges.ms_rows is None else tuple(names[i] for i in edges.ms_rows)
         self.lefts, self.ends = self.sched.block_edges()
+        self._runs = self._hold_starts = None  # the compiled block loop's runs (_clean_runs)
 
     def blocks(self):
         """The span's blocks in order: ``(bi, b, e, left, end)``, the block's holds ``b .. e - 1``
@@ -231,7 +233,20 @@ class Stepper:
         active = np.arange(seeds)
         with np.errstate(over="ignore", invalid="ignore"):
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
-        for bi, b, e, left, end in self.blocks():
+        runs = self._clean_runs(nodes is None)
+        bi, nblocks, forced = 0, len(sched.starts), False
+        while bi < nblocks:
+            if runs is not None and not forced and active.size == seeds:
+                bi, forced, stop = self._compiled_run(bi, runs[bi], packs, ms_packs, z, draws, rec, mean_square,
+                                                      limits, sums, abandon)
+                if stop == "end":
+                    break
+                if stop is not None:
+                    return stop
+                continue
+            forced = False
+            b, e = sched.starts[bi], sched.ends[bi]
+            left, end = self.edges.transitions(*self.lefts[bi]), self.edges.transitions(*self.ends[bi])
             every = active.size == seeds  # then views, written in place; else copies, put back
             sel = slice(None) if every else active
             rec_b = rec[:, b:e] if every else np.empty((active.size, e - b, rec.shape[2]))
@@ -249,7 +264,7 @@ class Stepper:
                 if ms_b is not None:
                     mean_square[active, b:e] = ms_b
             if starts is not None:
-                block = _block_nodes(edges, self.lefts[bi], self.ends[bi], left, end, starts,
+                block = block_nodes(edges, self.lefts[bi], self.ends[bi], left, end, starts,
                                      draws[sel, b:e] * sched.noise_gain[b:e], extra[b:e], sat_b,
                                      None if limits is None else limits[sel, b:e], rec_b[..., actuator_col])
                 nodes[sel, lo - node_start:hi - node_start] = block[:, lo - b:hi - b]
@@ -280,7 +295,46 @@ class Stepper:
             if e == n or active.size == 0:
                 break
             self._cross_active(bi, z, active, seeds)
+            bi += 1
         return out, settled, [None] * seeds
+
+    def _compiled_run(self, bi, b1, packs, ms_packs, z, draws, rec, mean_square, limits, sums, abandon):
+        """Blocks ``bi .. b1 - 1`` (a run up to the next event) flown in one call of the compiled
+        block loop for every seed; it stops before a block that needs the limiter or leaves the
+        bound, which the caller then flies (``forced``).  Returns ``(next block, forced, stop)``:
+        ``stop`` None to go on, ``"end"`` at the span's end, or the result of an ``abandon``."""
+        sched, n, seeds = self.sched, self.n, z.shape[0]
+        done = run_blocks(bi, b1, self._hold_starts, packs, z, draws, sched.noise_gain, self.extra, rec, ms_packs,
+                          mean_square, limits, self.model.divergence_bound, self.model.n_plant // 2)
+        for bj in range(bi, done):
+            e = sched.ends[bj]
+            if sums is not None:  # every seed still flying: may it stop?
+                sums += mean_square[:, sched.starts[bj]:e].sum(axis=1)
+                if e < n and abandon(dict(zip(self.ms_names, sums.T)), n):
+                    return done, False, ([(e, None)] * seeds, [None] * seeds, [float(self.fs.edges[e])] * seeds)
+        if done > bi and sched.ends[done - 1] == n:
+            return done, False, "end"
+        if done == b1:
+            self.cross(b1 - 1, z)
+        return done, done < b1, None
+
+    def _clean_runs(self, plain: bool) -> list | None:
+        """Per block, the end (exclusive) of the run of blocks from it to the next event, which the
+        compiled block loop flies in one call (None where it is not there: no C recursion, or the
+        records at several points per hold wanted); ``self._hold_starts`` the blocks' first holds."""
+        if run_blocks is None or not plain:
+            return None
+        sched = self.sched
+        if self._runs is None:
+            nb = len(sched.starts)
+            runs, stop = [0] * nb, nb
+            for bi in range(nb - 1, -1, -1):
+                if bi < nb - 1 and sched.event_after(bi):
+                    stop = bi + 1
+                runs[bi] = stop
+            self._runs = runs
+            self._hold_starts = np.asarray(list(sched.starts) + [sched.ends[-1]], dtype=np.int64)
+        return self._runs
 
     def _cross_active(self, bi: int, z: np.ndarray, active: np.ndarray, seeds: int) -> None:
         if active.size == seeds:
@@ -311,7 +365,7 @@ class Stepper:
         done, diverged = n, None
         with np.errstate(over="ignore", invalid="ignore"):  # a law that overflows diverges there
             for bi, b, e, left, end in self.blocks():
-                z, stop = _law_block(law, sens, (left, end), z, b, e, draws, sched.noise_gain, extra, fs, limits,
+                z, stop = law_block(law, sens, (left, end), z, b, e, draws, sched.noise_gain, extra, fs, limits,
                                      rec, sat, hms, state, model.n_plant // 2, model.divergence_bound)
                 if stop is not None:
                     done, diverged = stop
@@ -323,78 +377,6 @@ class Stepper:
         if frozen_model is not None:  # the law's linearisation closing the same open loop, at every edge
             frozen = frozen_check(frozen_model, [self.edges.coefs[key] for key in self.edges.keys], self.edges.ts)
         return self._record(rec, sat, hms, limits, done, diverged, on_divergence, frozen=frozen)
-
-
-def _law_block(law, sens: list, ends: tuple, z: np.ndarray, b: int, e: int, draws, noise_gain, extra, fs, limits,
-               rec, sat, hms, state: dict, npos: int, bound: float):
-    """One block of :meth:`Stepper.run_law`, hold by hold: the law reads the plant outputs at
-    the hold's start and holds its force over the hold (the saturated-hold transitions of the
-    block's two ends, interpolated); fills ``rec``, ``sat``, ``hms`` and advances ``state``
-    (the law's ``x`` and last force ``f``).  Returns ``(z, stop)``: the states at the block's
-    end, and ``(holds done, diverged_at_s)`` where the run stops (None: it goes on)."""
-    for tr in ends:
-        tr.ensure_saturation()
-    step = [np.hstack([tr.phi_s, tr.gam_s]) for tr in ends]
-    half = [np.hstack([tr.phi_hs, tr.gam_hs]) for tr in ends]
-    out = [(tr.cr_s, tr.dr_s) for tr in ends]
-    n0 = z.size
-    ys = [(tr.y_rows[0][sens][:, :n0], tr.y_rows[1][sens], tr.y_rows[2][sens]) for tr in ends]
-    facs = [tr.ms_s for tr in ends] if hms is not None else None
-    length = e - b
-    x, f_prev = state["x"], state["f"]
-    for j in range(length):
-        k = b + j
-        a1 = (j + 0.5) / length
-        a0 = 1.0 - a1
-        u = np.concatenate([draws[k] * noise_gain[k], extra[k]])
-        y_z = a0 * ys[0][0] + a1 * ys[1][0]
-        y0 = y_z @ z + (a0 * ys[0][1] + a1 * ys[1][1]) @ u
-        ya = a0 * ys[0][2] + a1 * ys[1][2]
-        t = float(fs.edges[k])
-        f = float(law.force(t, x, y0, ya, f_prev))
-        if limits is not None and abs(f) > limits[k]:
-            f, sat[k] = float(np.copysign(limits[k], f)), True
-        x5 = np.concatenate([z, u, [f]])
-        zms = a0 * (half[0] @ x5) + a1 * (half[1] @ x5)
-        u5 = x5[n0:]
-        rec[k] = a0 * (out[0][0] @ zms + out[0][1] @ u5) + a1 * (out[1][0] @ zms + out[1][1] @ u5)
-        if facs is not None:
-            v = a0 * (x5 @ facs[0]) + a1 * (x5 @ facs[1])
-            hms[k] = np.sum(v.reshape(hms.shape[1], -1) ** 2, axis=1)
-        z_new = a0 * (step[0] @ x5) + a1 * (step[1] @ x5)
-        x = law.update(t, x, y0 + ya * f)
-        f_prev = f
-        state["x"], state["f"] = x, f_prev
-        if not (np.max(np.abs(z[:npos])) <= bound):
-            # the hold before left the bound: the records stop before it
-            return z, (max(k - 1, 0), float(fs.edges[k]))
-        if not np.all(np.isfinite(z_new)):
-            return z, (k, float(fs.edges[k + 1]))
-        z = z_new
-    return z, None
-
-
-def _block_nodes(edges: "Edges", left_key, end_key, left: Transitions, end: Transitions, starts: np.ndarray,
-                 noise: np.ndarray, extra: np.ndarray, sat: np.ndarray, limits, force: np.ndarray) -> np.ndarray:
-    """A block's records at K + 1 points of each hold (N, holds, K + 1, rows) from the states
-    at the holds' starts: the free loop's rows (:meth:`Edges.node_rows`), and in a
-    saturated hold the same with the limit held as the last input."""
-    seeds, length = starts.shape[:2]
-    lam = (np.arange(length) + 0.5) / length
-    w0, w1 = (1 - lam)[None, :, None], lam[None, :, None]
-    u = np.concatenate([noise, np.broadcast_to(extra, (seeds,) + extra.shape)], axis=2)
-    x = np.concatenate([starts, u], axis=2)
-    q_ll, q_x, q_ee = edges.node_rows(left_key, end_key)
-    y = w0 * w0 * (x @ q_ll) + w0 * w1 * (x @ q_x) + w1 * w1 * (x @ q_ee)
-    y = y.reshape(seeds, length, edges.points + 1, -1)
-    held = np.nonzero(sat)
-    qs = quadratic_rows(left.h_s, end.h_s, left.psi_s, end.psi_s) if held[0].size else None
-    for s, j in zip(*held):
-        x5 = np.append(x[s, j], np.copysign(limits[s, j], force[s, j]))
-        a, b = 1 - lam[j], lam[j]
-        y[s, j] = (a * a * (x5 @ qs[0]) + a * b * (x5 @ qs[1]) + b * b * (x5 @ qs[2])).reshape(
-            edges.points + 1, -1)
-    return y
 
 
 def simulate(model: VibrationModel, flight: Flight, draws: np.ndarray, t0: float, *,

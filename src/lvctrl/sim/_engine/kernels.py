@@ -14,7 +14,12 @@ plain-Python functions below, which are the reference the other two are tested a
 (``tests/test_verify.py``); ``lvctrl.sim._engine.kernels.BACKEND`` says which runs.  Both
 recursions take the same products in the same order, so a hold the limiter leaves alone
 is advanced and recorded exactly as the free recursion does it, and a seed of a batch is
-what it is alone, to the last bit.
+what it is alone, to the last bit.  The C recursion forms each hold's matrices as one (its
+columns the transition, the record rows, the mean-square factors and the force row) and takes
+each seed's products as one vector-matrix product held in vector registers, every sum in the
+reference's order (the same bits as the Python functions below); with C, :func:`run_blocks`
+also flies a whole run of blocks up to the next event in one call (None without C: the engine's
+block loop then runs in Python).
 
 >>> BACKEND in ("c", "numba", "python")      # the compiled extension, numba, or numpy
 True
@@ -26,8 +31,8 @@ import numpy as np
 
 from ...errors import InputError
 
-__all__ = ["run_free_rec", "run_limited", "pack", "COMPILED", "BACKEND", "numba_kernels", "python_run_free_rec",
-           "python_run_limited", "seeds_first"]
+__all__ = ["run_free_rec", "run_limited", "run_blocks", "pack", "COMPILED", "BACKEND", "numba_kernels",
+           "python_run_free_rec", "python_run_limited", "seeds_first"]
 
 
 def _hold(w0, w1, phi0, dphi, gam0, dgam, p0, p1, p2, d0, dd, lz0, lz1, q0, q1,
@@ -314,7 +319,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 8
+_ABI_VERSION = 9
 
 
 def _c_library():
@@ -339,6 +344,9 @@ def _c_library():
             lib.lv_run_free_rec.restype = i
             lib.lv_run_limited.argtypes = [i] * 6 + [p] * 13 + [i, i, p, p]
             lib.lv_run_limited.restype = i
+            lib.lv_run_blocks.argtypes = [i] * 5 + [l_, i, i, p, p, l_, p, p, l_, p, p, p, i, i, p, p, p,
+                                                    ctypes.c_double, i]
+            lib.lv_run_blocks.restype = i
             return lib
     return None
 
@@ -400,14 +408,45 @@ def _c_kernels(lib):
             raise MemoryError("the C recursion could not allocate its work space")
         return z
 
-    return run_free_rec, run_limited
+    def run_blocks(b0, b1, starts, packs, z, w, sg, x, rec, msc, hms, limits, bound, npos):
+        """Blocks ``b0 .. b1 - 1`` flown by the free recursion in one call for every seed (``_holds.c``'s
+        ``lv_run_blocks``), until one needs more (a force near its limit, a head past ``bound``, a state
+        not finite): that one is undone and its index returned (``b1`` when every block is done).
+        Whole-flight arrays: ``starts`` (blocks + 1,) int64 hold indices, ``packs`` (blocks, size),
+        ``z`` (N, n) updated in place, ``w`` (N, holds, p), ``sg`` (holds, p), ``x`` (holds, q), ``rec``
+        (N, holds, r), ``msc`` (blocks, 2, n + m, c) or None, ``hms`` (N, holds, o) or None, ``limits``
+        (N, holds) or None."""
+        seeds, n = z.shape
+        holds, pw = w.shape[1], w.shape[2]
+        w_ptr, w_stride = _seed_rows(w, "w")
+        if starts.dtype != np.int64 or not starts.flags.c_contiguous:
+            raise InputError("starts: the C recursion needs C-contiguous int64 hold indices")
+        if rec.shape[:2] != (seeds, holds) or not rec.flags.c_contiguous:
+            raise InputError("rec: the C recursion needs a C-contiguous (seeds, holds, r) array")
+        cols = 0 if msc is None else msc.shape[3]
+        if cols and (hms.shape[:2] != (seeds, holds) or not hms.flags.c_contiguous):
+            raise InputError("hms: the C recursion needs a C-contiguous (seeds, holds, o) array")
+        if limits is not None and (limits.shape != (seeds, holds) or not limits.flags.c_contiguous):
+            limits = np.ascontiguousarray(np.broadcast_to(limits, (seeds, holds)), dtype=float)
+        done = lib.lv_run_blocks(
+            seeds, n, pw, x.shape[1], rec.shape[2], holds, b0, b1, starts.ctypes.data, _ptr(packs, "packs"),
+            packs.shape[1], _ptr(z, "z"), w_ptr, w_stride, _ptr(sg, "sg"), _ptr(x, "x"), rec.ctypes.data, cols,
+            cols // hms.shape[2] if cols else 0, _ptr(msc, "msc") if cols else None,
+            hms.ctypes.data if cols else None, None if limits is None else _ptr(limits, "limits"), float(bound),
+            npos)
+        if done < 0:  # pragma: no cover
+            raise MemoryError("the C recursion could not allocate its work space")
+        return done
+
+    return run_free_rec, run_limited, run_blocks
 
 
 _LIB = _c_library()
 if _LIB is not None:
-    run_free_rec, run_limited = _c_kernels(_LIB)
+    run_free_rec, run_limited, run_blocks = _c_kernels(_LIB)
     BACKEND = "c"
 else:  # pragma: no cover - exercised whichever way the machine has it
+    run_blocks = None  # the block loop runs in Python (engine.Stepper._run_blocks)
     _compiled = numba_kernels()
     if _compiled is not None:
         run_free_rec, run_limited = _compiled
