@@ -31,7 +31,8 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["content_hash", "Provenance", "provenance", "SHORT_HASH", "DefaultsWarning", "vehicle_defaults"]
+__all__ = ["content_hash", "Provenance", "provenance", "reseeded", "SHORT_HASH", "DefaultsWarning",
+           "vehicle_defaults"]
 
 #: the hex digits of a content hash shown in text (the JSON keeps all 64)
 SHORT_HASH = 12
@@ -278,17 +279,35 @@ def provenance(design=None, vehicle=None, *, seeds=None, span_s=None, engine=Non
     """
     from . import __version__
 
-    if isinstance(seeds, (str, int, np.integer)):
-        seeds = (seeds,)
-    seeds = None if seeds is None else tuple(int(s) if isinstance(s, (int, np.integer)) else str(s)
-                                             for s in seeds)
     span = None if span_s is None else tuple(float(x) for x in span_s)
     if span is not None and not all(math.isfinite(x) for x in span):
         raise InputError(f"span_s: got {span_s!r}; allowed: finite times, s")
-    return Provenance(
+    return reseeded(Provenance(
         lvctrl_version=__version__,
         design=None if design is None else design.name,
         design_sha256=None if design is None else content_hash(design),
         vehicle=vehicle.name, vehicle_sha256=content_hash(vehicle), vehicle_source=str(vehicle.source),
-        seeds=seeds, span_s=span, engine=_engine_fields(engine), defaults=vehicle_defaults(vehicle),
-        controller_sha256=None if controller is None else content_hash(controller))
+        span_s=span, engine=_engine_fields(engine), defaults=vehicle_defaults(vehicle),
+        controller_sha256=None if controller is None else content_hash(controller)), seeds)
+
+
+def reseeded(prov: Provenance, seeds) -> Provenance:
+    """``prov`` with the seeds ``seeds`` (as :func:`provenance` takes them): one provenance per
+    seed of a batch without hashing the design and the vehicle again for each.
+
+    Parameters
+    ----------
+    prov : Provenance
+        The provenance of the batch.
+    seeds : int, iterable of int or str, optional
+        The noise seeds flown (a string for given draws or a generator; None: nothing flown).
+
+    Returns
+    -------
+    Provenance
+    """
+    if isinstance(seeds, (str, int, np.integer)):
+        seeds = (seeds,)
+    seeds = None if seeds is None else tuple(int(s) if isinstance(s, (int, np.integer)) else str(s)
+                                             for s in seeds)
+    return dataclasses.replace(prov, seeds=seeds)

@@ -192,17 +192,15 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
         step = mean_square_step(a, b, ts)
         stacked = zoh_many(a, b, ts, step)
 
-    opened = {}  # the loop opened at the force at every edge, built for all at the first need
-
     def make_saturated(key, ms_kept=None):
+        """The loop opened at the force at the edge ``key``, built there alone: only the edges of
+        the blocks in which a force reaches its limit need it."""
         if sampled:
             out = model.saturated_transitions(coefs[key]).keep_rows(rows)
             if ms_kept:  # the sampled loop's own factors, on [xi; u; limit]
                 out = replace(out, ms=model.mean_square_factors(coefs[key], [rows[i] for i in ms_kept], held=True))
             return out
-        if not opened:
-            opened.update(zip(keys, model.matrices_many([coefs[k] for k in keys], scaled=True, saturation=True)))
-        return opened[key].keep_rows(rows)
+        return model.matrices_many([coefs[key]], scaled=True, saturation=True)[0].keep_rows(rows)
 
     def sampled_factors(ms_kept):
         """A digital controller's hold mean-square factors at every edge, or None where its

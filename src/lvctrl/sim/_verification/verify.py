@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..._blas import one_blas_thread
+from ..._provenance import provenance
 from ...design._controllers import controller_realization, resolve_design
 from ...design._files import Design, passive_design
 from ...design._specs import StateSpaceSpec
@@ -271,10 +272,12 @@ def _fly_verified(plan: _Plan, flight: Flight, samples, draws: np.ndarray, label
         baseline_design(veh), flight, draws, t0, samples=samples, records=baseline_records(veh), srs_window=dense,
         engine=engine)[0])
     out = []
+    made_by = provenance(design, flight.vehicle, span_s=(t0, t1), engine=engine, controller=plan.flown_axial)
     for label, rec, base, lrec in zip(labels, recs, bases, lrecs):
         lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh, rec["actuator_n"])
         out.append(verification_result(design, label, (t0, t1), rec, base, flight, lat, name=plan.name,
-                                       srs_window=plan.srs_window, engine=engine, controller=plan.flown_axial))
+                                       srs_window=plan.srs_window, engine=engine, controller=plan.flown_axial,
+                                       made_by=made_by))
     return out
 
 
