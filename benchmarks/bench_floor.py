@@ -21,7 +21,9 @@ The figures (medians, one BLAS thread, which it prints; the recursion's backend 
 
 1. a warm verify of ``pid_32hz``, one new seed, 0-90 s, lateral off (target 20 ms): the design and its
    baseline flown, the flight, blocks and transitions kept from an earlier call;
-2. the same on 8 new seeds batched, per seed-flight (target 8 ms);
+2. the same on 8 new seeds batched, per seed-flight (target 8 ms); both again on seeds seen before
+   (their baselines kept for the session, as a designer's repeated verify finds them: the floor is
+   the design's flight alone);
 3. a design never flown: ``pid_32hz`` with ``kp`` changed, one seed, lateral off (target 40 ms),
    and ``lqg_32hz`` with ``w_stroke`` changed (target 60 ms);
 4. ``lvctrl compare designs/pid_32hz.toml --seeds 100 --no-lateral`` as a whole process (target 2 s;
@@ -148,6 +150,10 @@ def main():
         one = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seed=next(seeds)), args.repeat)
         eight = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False,
                                                 seeds=[next(seeds) for _ in range(8)]), max(3, args.repeat // 2)) / 8
+        # the same on seeds seen before: their baselines kept for the session, the design flown
+        seen = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seed=0), args.repeat)
+        seen8 = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seeds=list(range(8))),
+                          max(3, args.repeat // 2)) / 8
         pid_nf = never_flown("pid_32hz", "kp", args.repeat)
         lqg_nf = never_flown("lqg_32hz", "w_stroke", args.repeat)
     cmd = [str(Path(sys.executable).with_name("lvctrl")), "compare", "designs/pid_32hz.toml", "--seeds", "100",
@@ -169,6 +175,8 @@ def main():
 
     rows = [("warm verify, 1 new seed (design + baseline)", one, 2 * floor(1), 0.020),
             ("warm verify, 8 new seeds, per seed-flight", eight, 2 * floor(8) / 8, 0.008),
+            ("warm verify, 1 seed seen (baseline kept)", seen, floor(1), 0.020),
+            ("warm verify, 8 seeds seen, per seed-flight", seen8, floor(8) / 8, 0.008),
             ("never flown, pid_32hz kp changed", pid_nf, floor(1), 0.040),
             ("never flown, lqg_32hz w_stroke changed", lqg_nf, floor(1), 0.060),
             ("lvctrl compare --seeds 100 (whole process)", whole, 2 * floor(100), 2.0)]

@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
 from .._outputs import atomic_open
 from ..errors import InputError
@@ -47,6 +46,8 @@ def tolerance_factor(n: int, p: float = 0.95, confidence: float = 0.5) -> float:
     >>> round(tolerance_factor(10), 4)  # P95/50 of 10 flights
     1.7016
     """
+    from scipy import stats  # here: scipy.stats takes 0.7 s to import, and only this needs it
+
     from .._validation import require
 
     require(isinstance(n, (int, np.integer)) and n >= 2, "n", n, "an integer >= 2 (flights)")

@@ -17,7 +17,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
+from scipy import special
 
 from .._outputs import Progress, number
 from .._validation import check_count
@@ -76,7 +76,7 @@ class Statistic:
             return cls(float("nan"), float("nan"))
         if v.size == 1:
             return cls(float(v[0]), float("nan"))
-        half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / np.sqrt(v.size)
+        half = special.stdtrit(v.size - 1, 0.975) * v.std(ddof=1) / np.sqrt(v.size)
         return cls(float(v.mean()), float(half))
 
     def scaled(self, k: float) -> "Statistic":
