@@ -18,6 +18,7 @@
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -58,6 +59,24 @@ typedef struct {
 
 static int round8(int k) { return (k + 7) / 8 * 8; }
 
+/* 64-byte aligned memory (W's rows are read as whole vectors), and its release */
+static void *aligned64(size_t bytes) {
+#if defined(_WIN32)
+    return _aligned_malloc(bytes, 64);
+#else
+    void *buf = NULL;
+    return posix_memalign(&buf, 64, bytes) ? NULL : buf;
+#endif
+}
+
+static void aligned_free(void *buf) {
+#if defined(_WIN32)
+    _aligned_free(buf);
+#else
+    free(buf);
+#endif
+}
+
 static void pad(const double *src, int rows, int cols, int ldw, double *dst) {
     for (int k = 0; k < rows; k++)
         memcpy(dst + (size_t)k * ldw, src + (size_t)k * cols, (size_t)cols * sizeof(double));
@@ -74,8 +93,8 @@ static int hold_alloc(hold_t *h, int n, int m, int r, int c, int g) {
     h->wt = round8(n + 1), h->wr = round8(r);
     h->ldw = h->wt + h->wr + round8(c);
     size_t cell = (size_t)nm * h->ldw, size = 4 * cell + (size_t)2 * m * h->ldw + round8(nm) + h->ldw;
-    void *buf = NULL;
-    if (posix_memalign(&buf, 64, size * sizeof(double))) return -1;
+    void *buf = aligned64(size * sizeof(double));
+    if (buf == NULL) return -1;
     memset(buf, 0, size * sizeof(double));
     h->w = (double *)buf;
     h->a = h->w + cell, h->b = h->a + cell, h->q = h->b + cell;
@@ -226,7 +245,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     hold_load(&h, pack, msc);
     free_block(&h, seeds, p, q, length, zt, w, w_stride, sg, x, rec, rec_stride, ua, head, zs, zs_stride, hms,
                hms_stride, npos);
-    free(h.w);
+    aligned_free(h.w);
     return 0;
 }
 
@@ -240,12 +259,12 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
  * x (holds, q), rec (seeds, holds, r) and hms (seeds, holds, c / g), C-contiguous; the blocks'
  * constants packs (blocks, pack_size) and msc (blocks, 2, n + m, c).  Returns the first block not
  * done (b1 when all are), or -1 if out of memory. */
-LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, int b0, int b1, const long *starts,
-                            const double *packs, long pack_size, double *z, const double *w, long w_stride,
-                            const double *sg, const double *x, double *rec, int c, int g, const double *msc,
-                            double *hms, const double *limits, double bound, int npos) {
+LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, int b0, int b1,
+                            const int64_t *starts, const double *packs, long pack_size, double *z,
+                            const double *w, long w_stride, const double *sg, const double *x, double *rec, int c,
+                            int g, const double *msc, double *hms, const double *limits, double bound, int npos) {
     int m = p + q, o = c > 0 ? c / g : 0, b;
-    long longest = 1;
+    int64_t longest = 1;
     for (b = b0; b < b1; b++)
         if (starts[b + 1] - starts[b] > longest) longest = starts[b + 1] - starts[b];
     double *work = (double *)malloc(((size_t)2 * seeds * longest + (size_t)seeds * n) * sizeof(double));
@@ -257,7 +276,7 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
     }
     double *ua = work, *head = ua + (size_t)seeds * longest, *z0 = head + (size_t)seeds * longest;
     for (b = b0; b < b1; b++) {
-        long k0 = starts[b], length = starts[b + 1] - k0;
+        int64_t k0 = starts[b], length = starts[b + 1] - k0;
         hold_load(&h, packs + (size_t)b * pack_size, c > 0 ? msc + (size_t)b * 2 * (n + m) * c : NULL);
         memcpy(z0, z, (size_t)seeds * n * sizeof(double));
         free_block(&h, seeds, p, q, (int)length, z, w + (size_t)k0 * p, w_stride, sg + (size_t)k0 * p,
@@ -266,7 +285,7 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
         int clean = 1;
         for (int s = 0; s < seeds && clean; s++) {
             const double *zs = z + (size_t)s * n, *us = ua + (size_t)s * length, *hs = head + (size_t)s * length;
-            for (long j = 0; j < length && clean; j++) {
+            for (int64_t j = 0; j < length && clean; j++) {
                 if (!(hs[j] <= bound)) clean = 0;
                 if (limits != NULL && fabs(us[j]) > limits[(size_t)s * holds + k0 + j] * (1.0 - 1e-9)) clean = 0;
             }
@@ -278,7 +297,7 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
             break;
         }
     }
-    free(h.w);
+    aligned_free(h.w);
     free(work);
     return b;
 }
@@ -298,7 +317,7 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
     hold_load(&h, pack, msc);
     double *u5 = (double *)malloc((size_t)(m + 1 + n) * sizeof(double));
     if (u5 == NULL) {
-        free(h.w);
+        aligned_free(h.w);
         return -1;
     }
     double *y = u5 + m + 1;
@@ -335,7 +354,7 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
         }
     }
     free(u5);
-    free(h.w);
+    aligned_free(h.w);
     return 0;
 }
 

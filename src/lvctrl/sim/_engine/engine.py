@@ -131,7 +131,12 @@ class Stepper:
         #: the records integrated (not a digital controller's, not one zero all through)
         self.ms_names = () if edges.ms_rows is None else tuple(names[i] for i in edges.ms_rows)
         self.lefts, self.ends = self.sched.block_edges()
-        self._runs = self._hold_starts = None  # the compiled block loop's runs (_clean_runs)
+        # the compiled block loop's runs: per block, the end (exclusive) of the run of blocks from it
+        # to the next event (the C loop flies one in a call), and the blocks' first holds
+        nb = len(self.sched.starts)
+        ends_at = [bi + 1 for bi in range(nb - 1) if self.sched.event_after(bi)] + [nb]
+        self.runs = [next(e for e in ends_at if e > bi) for bi in range(nb)]
+        self.hold_starts = np.asarray(list(self.sched.starts) + [self.sched.ends[-1]], dtype=np.int64)
 
     def blocks(self):
         """The span's blocks in order: ``(bi, b, e, left, end)``, the block's holds ``b .. e - 1``
@@ -233,12 +238,13 @@ class Stepper:
         active = np.arange(seeds)
         with np.errstate(over="ignore", invalid="ignore"):
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
-        runs = self._clean_runs(nodes is None)
+        compiled = run_blocks is not None and nodes is None  # the C block loop (not for dense records)
+        c_limits = None if limits is None or not compiled else np.ascontiguousarray(limits)
         bi, nblocks, forced = 0, len(sched.starts), False
         while bi < nblocks:
-            if runs is not None and not forced and active.size == seeds:
-                bi, forced, stop = self._compiled_run(bi, runs[bi], packs, ms_packs, z, draws, rec, mean_square,
-                                                      limits, sums, abandon)
+            if compiled and not forced and active.size == seeds:
+                bi, forced, stop = self._compiled_run(bi, packs, ms_packs, z, draws, rec, mean_square, c_limits,
+                                                      sums, abandon)
                 if stop == "end":
                     break
                 if stop is not None:
@@ -298,13 +304,13 @@ class Stepper:
             bi += 1
         return out, settled, [None] * seeds
 
-    def _compiled_run(self, bi, b1, packs, ms_packs, z, draws, rec, mean_square, limits, sums, abandon):
-        """Blocks ``bi .. b1 - 1`` (a run up to the next event) flown in one call of the compiled
+    def _compiled_run(self, bi, packs, ms_packs, z, draws, rec, mean_square, limits, sums, abandon):
+        """Blocks ``bi ..`` to the next event (``self.runs[bi]``) flown in one call of the compiled
         block loop for every seed; it stops before a block that needs the limiter or leaves the
         bound, which the caller then flies (``forced``).  Returns ``(next block, forced, stop)``:
         ``stop`` None to go on, ``"end"`` at the span's end, or the result of an ``abandon``."""
-        sched, n, seeds = self.sched, self.n, z.shape[0]
-        done = run_blocks(bi, b1, self._hold_starts, packs, z, draws, sched.noise_gain, self.extra, rec, ms_packs,
+        sched, n, seeds, b1 = self.sched, self.n, z.shape[0], self.runs[bi]
+        done = run_blocks(bi, b1, self.hold_starts, packs, z, draws, sched.noise_gain, self.extra, rec, ms_packs,
                           mean_square, limits, self.model.divergence_bound, self.model.n_plant // 2)
         for bj in range(bi, done):
             e = sched.ends[bj]
@@ -317,24 +323,6 @@ class Stepper:
         if done == b1:
             self.cross(b1 - 1, z)
         return done, done < b1, None
-
-    def _clean_runs(self, plain: bool) -> list | None:
-        """Per block, the end (exclusive) of the run of blocks from it to the next event, which the
-        compiled block loop flies in one call (None where it is not there: no C recursion, or the
-        records at several points per hold wanted); ``self._hold_starts`` the blocks' first holds."""
-        if run_blocks is None or not plain:
-            return None
-        sched = self.sched
-        if self._runs is None:
-            nb = len(sched.starts)
-            runs, stop = [0] * nb, nb
-            for bi in range(nb - 1, -1, -1):
-                if bi < nb - 1 and sched.event_after(bi):
-                    stop = bi + 1
-                runs[bi] = stop
-            self._runs = runs
-            self._hold_starts = np.asarray(list(sched.starts) + [sched.ends[-1]], dtype=np.int64)
-        return self._runs
 
     def _cross_active(self, bi: int, z: np.ndarray, active: np.ndarray, seeds: int) -> None:
         if active.size == seeds:

@@ -427,7 +427,7 @@ def _c_kernels(lib):
         if cols and (hms.shape[:2] != (seeds, holds) or not hms.flags.c_contiguous):
             raise InputError("hms: the C recursion needs a C-contiguous (seeds, holds, o) array")
         if limits is not None and (limits.shape != (seeds, holds) or not limits.flags.c_contiguous):
-            limits = np.ascontiguousarray(np.broadcast_to(limits, (seeds, holds)), dtype=float)
+            raise InputError("limits: the C recursion needs a C-contiguous (seeds, holds) array")
         done = lib.lv_run_blocks(
             seeds, n, pw, x.shape[1], rec.shape[2], holds, b0, b1, starts.ctypes.data, _ptr(packs, "packs"),
             packs.shape[1], _ptr(z, "z"), w_ptr, w_stride, _ptr(sg, "sg"), _ptr(x, "x"), rec.ctypes.data, cols,

@@ -20,7 +20,7 @@ import numpy
 import numpy as np
 
 from ..._outputs import atomic_open, finite_or_none
-from ..._provenance import Provenance, provenance, reseeded
+from ..._provenance import Provenance, reseeded
 from ..._validation import check_positive
 from ...design._files import Design
 from ...errors import InputError
@@ -499,16 +499,13 @@ def head_of(rec: SimulationRecord, n: int) -> SimulationRecord:
 
 
 def verification_result(design: Design, seed, span: tuple, rec: SimulationRecord, base: SimulationRecord,
-                        flight: Flight, lat, *, name: str | None = None, srs_window=None, engine=None,
-                        controller=None, made_by: Provenance | None = None) -> VerificationResult:
+                        flight: Flight, lat, made_by: Provenance, *, name: str | None = None,
+                        srs_window=None) -> VerificationResult:
     """The :class:`VerificationResult` of a design's record and its baseline's (``name``: the
-    result's, default the design's; ``engine``, ``controller``: the engine options and a
-    controller flown instead of the design's, for its provenance; ``made_by``: that provenance
-    already made for the batch, given its seed here)."""
+    result's, default the design's; ``made_by``: the provenance of the batch the seed was flown
+    in, given the seed here)."""
     veh = flight.vehicle
-    label = "generator" if isinstance(seed, np.random.Generator) else seed
-    prov = reseeded(made_by, label) if made_by is not None else provenance(
-        design, veh, seeds=label, span_s=span, engine=engine, controller=controller)
+    prov = reseeded(made_by, "generator" if isinstance(seed, np.random.Generator) else seed)
     g0, ts = veh.earth.g0_m_s2, veh.environment.sample_time_s
     n = rec.t_s.size
     events = tuple((e.name, e.t_s) for e in flight.events() if span[0] <= e.t_s <= span[1])

@@ -275,9 +275,8 @@ def _fly_verified(plan: _Plan, flight: Flight, samples, draws: np.ndarray, label
     made_by = provenance(design, flight.vehicle, span_s=(t0, t1), engine=engine, controller=plan.flown_axial)
     for label, rec, base, lrec in zip(labels, recs, bases, lrecs):
         lat = None if lrec is None else _lateral_summary(design, lrec, (t0, t1), veh, rec["actuator_n"])
-        out.append(verification_result(design, label, (t0, t1), rec, base, flight, lat, name=plan.name,
-                                       srs_window=plan.srs_window, engine=engine, controller=plan.flown_axial,
-                                       made_by=made_by))
+        out.append(verification_result(design, label, (t0, t1), rec, base, flight, lat, made_by, name=plan.name,
+                                       srs_window=plan.srs_window))
     return out
 
 
