@@ -23,6 +23,7 @@ message that names the option, the path and what is wrong.
 from __future__ import annotations
 
 import contextlib
+import csv
 import os
 import tempfile
 import time
@@ -30,7 +31,7 @@ from pathlib import Path
 
 from .errors import InputError, OutputError, WriteError
 
-__all__ = ["atomic_open", "atomic_path", "check_output_file", "check_output_dir",
+__all__ = ["csv_rows", "atomic_open", "atomic_path", "check_output_file", "check_output_dir",
            "number", "finite_or_none", "Progress"]
 
 
@@ -121,6 +122,17 @@ def atomic_open(path: str | Path, mode: str = "w", **kwargs):
         raise
     except OSError as err:  # name the file asked for (not its temporary twin), and say it was being written
         raise WriteError(err.errno, err.strerror, str(path)) from None
+
+
+@contextlib.contextmanager
+def csv_rows(path: str | Path, provenance=None, suffix: str = ""):
+    """A ``csv.writer`` on ``path`` (:func:`atomic_open`: a temporary file renamed into place),
+    its first line the ``#`` line naming what made the rows (``provenance.line()`` and ``suffix``;
+    none when ``provenance`` is None)."""
+    with atomic_open(path, "w", newline="") as fh:
+        if provenance is not None:
+            fh.write(provenance.line() + suffix + "\n")
+        yield csv.writer(fh)
 
 
 def _fsync(path: str | Path) -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._outputs import atomic_open
+from .._outputs import csv_rows
 from ._ascent import Flight
 
 __all__ = ["FLIGHT_CSV_COLUMNS", "write_flight_csv"]
@@ -33,7 +33,6 @@ def write_flight_csv(flight: Flight, t, path) -> None:
     path : str or path
         The CSV file (written to a temporary file and renamed into place).
     """
-    import csv
 
     t = np.asarray(t, dtype=float)
     cols = [
@@ -42,9 +41,7 @@ def write_flight_csv(flight: Flight, t, path) -> None:
         flight.drag_n(t), flight.range_m(t), np.degrees(flight.flight_path_rad(t)),
         flight.density_kg_m3(t), flight.aero_scale(t),
     ]
-    with atomic_open(path, "w", newline="") as fh:
-        fh.write(flight.provenance.line() + "\n")
-        w = csv.writer(fh)
+    with csv_rows(path, flight.provenance) as w:
         w.writerow(FLIGHT_CSV_COLUMNS)
         for row in np.column_stack(cols):
             w.writerow([f"{v:.9g}" for v in row])

@@ -34,13 +34,12 @@ show where that happens: purity near 0.5 and continuity well below 1.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .._outputs import atomic_open
+from .._outputs import csv_rows
 from .._provenance import provenance
 from ..errors import InputError
 from ._axial import FIVE_COMPONENTS, AxialChain, resolve_isolator
@@ -329,10 +328,7 @@ class ModeHistory:
         path : str or path
             Where the CSV is written (through a temporary file renamed into place).
         """
-        with atomic_open(path, "w", newline="") as fh:
-            if self.provenance is not None:
-                fh.write(self.provenance.line() + "\n")
-            w = csv.writer(fh)
+        with csv_rows(path, self.provenance) as w:
             w.writerow(["t_s", *(f"{m}_hz" for m in self.labels),
                         *(f"{m}_zeta" for m in self.labels)])
             for k, t in enumerate(self.t_s):

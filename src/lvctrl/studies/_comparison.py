@@ -10,12 +10,11 @@ with :meth:`~Comparison.summary` (the table), :meth:`~Comparison.to_csv`,
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._outputs import atomic_open, number
+from .._outputs import csv_rows, number
 from .._provenance import SHORT_HASH, Provenance
 from ..sim._loops.lateral import FloorCheck
 from ..sim._metrics.metrics import RUN_METRICS, change_key
@@ -229,8 +228,7 @@ class Comparison(list):
             The CSV file (written to a temporary file and renamed into place).
         """
         columns = csv_columns()
-        with atomic_open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
+        with csv_rows(path) as w:
             w.writerow(columns)
             for vals in self.records():
                 w.writerow([vals[c] if not isinstance(vals[c], float) else number(vals[c], ".6g", "")

@@ -7,10 +7,9 @@
 
 from __future__ import annotations
 
-import csv
 import math
 
-from .._outputs import atomic_open, number
+from .._outputs import csv_rows, number
 
 __all__ = ["launch_report", "launch_summary", "write_launch_csv", "band_text"]
 
@@ -172,10 +171,7 @@ def write_launch_csv(res, path) -> None:
     (:math:`|T|`: the sine's response over its input, the random's :math:`\\sqrt{}` of the PSDs'
     ratio; a shock's SRS ratio is not one, left empty), after a first ``#`` line naming what
     made them; written whole or not at all."""
-    with atomic_open(path, "w", newline="") as fh:
-        if res.provenance is not None:
-            fh.write(res.provenance.line() + f" | launcher {res.launcher} sha256:{res.launcher_sha256[:12]}\n")
-        w = csv.writer(fh)
+    with csv_rows(path, res.provenance, f" | launcher {res.launcher} sha256:{res.launcher_sha256[:12]}") as w:
         w.writerow(["environment", "axis", "freq_hz", "input", "response", "unit", "notched_input",
                     "transmissibility"])
         for env, ax, f, i, o, unit, notched, t in _rows(res):

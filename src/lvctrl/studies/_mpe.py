@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._outputs import atomic_open
+from .._outputs import csv_rows
 from ..errors import InputError
 from ..sim._metrics.metrics import LATERAL_SPECTRA, SPECTRA_COMPONENTS
 from ._runs import format_rows
@@ -219,10 +219,8 @@ def format_mpe(limits: list[EnvironmentLimit], component: str = "payload", markd
 def write_mpe_csv(limits: list[EnvironmentLimit], path: str | Path) -> None:
     """One row per design, component and band: the band and maximax limits (g^2/Hz), and what
     made each (the design's content hash, the vehicle's, lvctrl's version)."""
-    import csv
 
-    with atomic_open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
+    with csv_rows(path) as w:
         w.writerow(["design", "component", "band_hz", "limit", "flights", "psd_g2_hz", "maximax_g2_hz", "rms_g",
                     "design_sha256", "vehicle", "vehicle_sha256", "lvctrl_version"])
         for e in limits:

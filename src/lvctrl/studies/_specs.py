@@ -374,14 +374,9 @@ def points_for_modes(top_hz: float, sample_time_s: float) -> int:
 
 
 def _write_csv(path, header: list[str], rows, prov=None) -> None:
-    import csv
+    from .._outputs import csv_rows
 
-    from .._outputs import atomic_open
-
-    with atomic_open(path, "w", newline="") as fh:
-        if prov is not None:
-            fh.write(prov.line() + "\n")
-        w = csv.writer(fh)
+    with csv_rows(path, prov) as w:
         w.writerow(header)
         for row in rows:
             w.writerow([f"{v:.9g}" if isinstance(v, float) else v for v in row])

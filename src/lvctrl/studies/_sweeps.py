@@ -8,14 +8,13 @@ baselines on the same noise; the statistics are over the seeds.
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .._outputs import atomic_open, number
+from .._outputs import csv_rows, number
 from .._provenance import Provenance, content_hash, provenance
 from .._validation import check_frequency, check_grid
 from ..design._controllers import shipped_design
@@ -93,10 +92,7 @@ class SweepResult:
             Where the CSV is written (through a temporary file renamed into place).
         """
         keys = list(self.rows[0].keys())
-        with atomic_open(path, "w", newline="") as fh:
-            if self.provenance is not None:
-                fh.write(self.provenance.line() + "\n")
-            w = csv.writer(fh)
+        with csv_rows(path, self.provenance) as w:
             w.writerow(keys)
             for r in self.rows:
                 w.writerow([number(r[k], ".6g", "") if isinstance(r[k], float) else r[k] for k in keys])

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._outputs import atomic_open, number
+from .._outputs import atomic_open, csv_rows, number
 from ..design._files import Design, design_to_toml
 from ._runs import format_rows
 from ._space import CONSTRAINT_MARGINS, Objective, metric_name
@@ -372,14 +372,10 @@ class TuneResult:
         Path
             Where it was written.
         """
-        import csv
 
         stats = sorted({k for c in self.history for k in c.stats})
         names = [p.name for p in self.parameters]
-        with atomic_open(path, "w", newline="") as fh:
-            if self.provenance is not None:
-                fh.write(self.provenance.line() + "\n")
-            w = csv.writer(fh)
+        with csv_rows(path, self.provenance) as w:
             w.writerow(["candidate", *names, "feasible", "score", "abandoned_at_s", *stats, "violations"])
             for i, c in enumerate(self.history, 1):
                 w.writerow([i, *(repr(float(c.values.get(n, math.nan))) for n in names), int(c.feasible),

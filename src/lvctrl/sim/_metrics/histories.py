@@ -21,13 +21,12 @@ at K points of every hold (``sample_rate_hz`` = K x 400 Hz); a shock-spectrum wi
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..._outputs import atomic_open
+from ..._outputs import atomic_open, csv_rows
 from ...errors import InputError
 from .._engine.records import SimulationRecord
 from .metrics import psd, sliding_rms, spectrogram, transmission_ratio
@@ -200,10 +199,7 @@ class FlightRecords:
         data = np.column_stack([self.t_s] + [self.accel_g[c] for c in points]
                                + [self.accel_abs_g[c] for c in points]
                                + [self.stroke_m, self.actuator_n, self.power_w])
-        with atomic_open(path, "w", newline="") as fh:
-            if self.provenance is not None:
-                fh.write(self.provenance.line() + "\n")
-            w = csv.writer(fh)
+        with csv_rows(path, self.provenance) as w:
             w.writerow(cols)
             w.writerows([[f"{v:.9g}" for v in row] for row in data])
 

@@ -9,7 +9,6 @@ True
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import json
 from dataclasses import dataclass, field
@@ -19,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy
 import numpy as np
 
-from ..._outputs import atomic_open, finite_or_none
+from ..._outputs import atomic_open, csv_rows, finite_or_none
 from ..._provenance import Provenance, reseeded
 from ..._validation import check_positive
 from ...design._files import Design
@@ -444,10 +443,8 @@ class VerificationList(list):
         path : str or path
             The CSV file.
         """
-        with atomic_open(path, "w", newline="") as fh:
-            if self and self[0].provenance is not None:
-                fh.write(self[0].provenance.line() + f" | seeds {', '.join(str(r.seed) for r in self)}\n")
-            w = csv.writer(fh)
+        with csv_rows(path, self[0].provenance if self else None,
+                      f" | seeds {', '.join(str(r.seed) for r in self)}") as w:
             w.writerow(LIST_COLUMNS)
             for rec in self.records():
                 w.writerow(["" if rec[c] is None else rec[c] for c in LIST_COLUMNS])

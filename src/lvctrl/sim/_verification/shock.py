@@ -10,13 +10,12 @@ the baseline's over a window, with their report, CSV and figure.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..._outputs import atomic_open
+from ..._outputs import csv_rows
 from ..._provenance import Provenance
 
 __all__ = ["ShockSpectrum"]
@@ -109,10 +108,7 @@ class ShockSpectrum:
         path : str or path
             Where the CSV is written (through a temporary file renamed into place).
         """
-        with atomic_open(path, "w", newline="") as fh:
-            if self.provenance is not None:
-                fh.write(self.provenance.line() + "\n")
-            w = csv.writer(fh)
+        with csv_rows(path, self.provenance) as w:
             w.writerow(["freq_hz"] + [f"{k}_g" for k in self.srs_g])
             for i, f in enumerate(self.freq_hz):
                 w.writerow([f"{f:.9g}"] + [f"{v[i]:.9g}" for v in self.srs_g.values()])
