@@ -188,6 +188,36 @@ def test_a_closed_standard_output_is_one_line_and_the_files_are_written(tmp_path
     assert csv_path.read_text().splitlines()[1].startswith("t_s,")
 
 
+def test_an_error_that_a_ctrl_c_caused_ends_as_the_interrupt(monkeypatch, capsys):
+    # a Ctrl-C that lands in a pybind11 module's initialisation (scipy.optimize._highspy._core, met
+    # while python-control imports scipy.signal) comes out as ImportError("initialization failed")
+    # with no KeyboardInterrupt chained; after the first Ctrl-C the command still ends with the
+    # interrupt's one line and 130, while the same error without a Ctrl-C is raised as it is
+    import argparse
+    import signal
+
+    from lvctrl import _cli
+
+    def boom(args):
+        if args.ctrl_c:
+            _cli._CTRL_C.append(signal.SIGINT)
+        raise ImportError("initialization failed")
+
+    monkeypatch.setattr(_cli, "_CTRL_C", [])
+    monkeypatch.setattr(signal, "signal", lambda *a: None)  # this test process keeps its Ctrl-C
+    for ctrl_c in (True, False):
+        parser = argparse.ArgumentParser()
+        parser.set_defaults(command="modes", func=boom, ctrl_c=ctrl_c)
+        monkeypatch.setattr(_cli, "build_parser", lambda parser=parser: parser)
+        if ctrl_c:
+            assert _cli._main([]) == 130
+            assert capsys.readouterr().err.strip() == "lvctrl modes: interrupted"
+        else:
+            monkeypatch.setattr(_cli, "_CTRL_C", [])
+            with pytest.raises(ImportError, match="initialization failed"):
+                _cli._main([])
+
+
 @pytest.mark.slow
 def test_ctrl_c_twice_at_any_moment_is_one_line_and_130():
     # the first Ctrl-C makes every later one ignored at once: a second one during the clean-up's

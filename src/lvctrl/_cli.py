@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 
 from . import __version__
@@ -395,7 +396,10 @@ def check_outputs(args) -> None:
 
 
 def _interrupted(err: BaseException) -> bool:
-    """Ctrl-C, also when it surfaces through a compiled kernel as a SystemError."""
+    """Ctrl-C, also through compiled code (a kernel's SystemError, a pybind11 import's unchained
+    ImportError): after the first one (:data:`_CTRL_C`) whatever ends the command is its doing."""
+    if _CTRL_C:
+        return True
     while err is not None:
         if isinstance(err, KeyboardInterrupt):
             return True
@@ -533,7 +537,7 @@ def _main(argv) -> int:
         name = f" on {err.filename!r}" if getattr(err, "filename", None) else ""
         say(f"{where}: error: file-system error{name}: {err.strerror or err}")
         return 1
-    except SystemError as err:
+    except Exception as err:  # a Ctrl-C through compiled code (anything else is raised)
         if _interrupted(err):
             return _interrupted_exit(where)
         raise
@@ -541,7 +545,6 @@ def _main(argv) -> int:
 
 def _interrupted_exit(where: str) -> int:
     """Ctrl-C: later ones ignored while the workers are stopped (not waited for); one line, 130."""
-    import contextlib
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -558,11 +561,8 @@ def _quiet_stdout() -> None:
     does not raise again."""
     import os
 
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError):
-        pass
+    with contextlib.suppress(OSError, ValueError):
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 #: library parameters that are a command's options under another name: an error the library
@@ -596,12 +596,9 @@ def run() -> int:
     if code == 130:
         import os
 
-        for stream in (sys.stdout, sys.stderr):
-            try:
-                if stream is not None:
-                    stream.flush()
-            except (OSError, ValueError):
-                pass
+        for stream in (s for s in (sys.stdout, sys.stderr) if s is not None):
+            with contextlib.suppress(OSError, ValueError):
+                stream.flush()
         os._exit(130)
     return code
 
