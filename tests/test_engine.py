@@ -225,3 +225,44 @@ def test_the_compiled_block_loop_flies_what_the_python_one_does(case, monkeypatc
         assert all(r.diverged_at_s is not None and r.diverged_at_s < 5.0 for r in compiled)
     else:
         assert all(r.abandoned_at_s is not None and r.t_s.size < k1 for r in compiled)
+
+
+def test_a_second_design_shares_the_plant_and_gets_the_loop_it_would_alone():
+    # issue 37, item 3: the block edges' coefficients and the plant at them (AxialModel._shared)
+    # do not depend on the controller, so a design flown after another on the same samples and
+    # isolator takes them as kept; its loop must be, to the last bit, the one it gets with
+    # nothing kept (the caches cleared), and one edge's loop (at=[i], a limiter's) the row of
+    # the whole stack (the bits test_verify's records depend on)
+    from lvctrl._caches import clear_caches
+    from lvctrl.sim._engine.edges import edge_coefficient_sets
+    from lvctrl.sim._loops.axial import SHARED_PLANTS
+
+    veh = lvctrl.load_vehicle()
+    pid = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    import dataclasses
+
+    # a tune's next candidate: its gain changed, the isolator not
+    gains = dataclasses.replace(pid.controller, kp=2 * pid.controller.kp)
+    other = dataclasses.replace(pid, name="pid_kp2", controller=gains)
+    flight, fs = span_flight(veh, 0, 36_000)
+
+    def loop_of(design):
+        stepper = Stepper(AxialModel(design, veh), flight, 0.0, 36_000, samples=fs)
+        keys, _, values = edge_coefficient_sets(fs, stepper.sched, veh, 36_000)
+        return stepper.model, values, stepper.model.loop_stack(values, saturation=True)
+
+    clear_caches()
+    _, _, alone = loop_of(other)
+    clear_caches()
+    _, first, _ = loop_of(pid)
+    model, values, shared = loop_of(other)
+    assert values is first  # the same list: the coefficients kept
+    assert SHARED_PLANTS.get(values, (True, pid.isolator, model.n, id(veh))) is not None
+    for name in ("a", "b", "cr", "dr", "lz", "lu", "a_sat", "b_sat", "cr_sat", "dr_sat"):
+        assert np.array_equal(getattr(shared, name), getattr(alone, name)), name
+    for i in (0, len(values) // 2, len(values) - 1):
+        one = model.loop_stack(values, saturation=True, at=[i])
+        for name in ("a", "b", "cr", "dr", "lz", "lu", "a_sat", "b_sat", "cr_sat", "dr_sat"):
+            assert np.array_equal(getattr(one, name)[0], getattr(shared, name)[i]), (name, i)
+    with pytest.raises(ValueError):  # kept for every design: read-only
+        SHARED_PLANTS.get(values, (True, pid.isolator, model.n, id(veh)))[1][0][0, 0, 0] = 1.0

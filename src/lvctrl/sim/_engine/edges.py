@@ -3,7 +3,7 @@ kept for the session: what the runner interpolates across each block.
 
 Each edge ``(k, side)`` (the ends of the blocks from inside, the starts after events) has its
 coefficients (:func:`lvctrl.sim._engine.blocks.edge_coefficients`), the model's loop matrices there
-(:meth:`lvctrl.sim._engine.loop.VibrationModel.matrices_many`, or a digital controller's hold maps)
+(:meth:`lvctrl.sim._engine.loop.VibrationModel.loop_stack`, or a digital controller's hold maps)
 and their exact held-input transitions (:func:`lvctrl.sim._engine.hold.zoh_many`); the saturated-hold
 transitions (the force held as an input) are built only for the blocks where a limit is
 reached (:meth:`Transitions.ensure_saturation`).
@@ -25,12 +25,13 @@ from ...model._massprops import component_masses
 from .blocks import Schedule, edge_coefficients
 from .hold import mean_square_rows, mean_square_step, node_transitions, point_rows, quadratic_rows, zoh, zoh_many
 from .kernels import pack
-from .loop import HoldMaps, LoopMatrices, VibrationModel
+from .loop import HoldMaps, KeptByIdentity, LoopMatrices, VibrationModel
 from .records import FrozenCheck, frozen_rates
 from .samples import FlightSamples
 
-__all__ = ["Edges", "Transitions", "edge_transitions", "frozen_check", "check_edge_memory", "memory_budget_bytes",
-           "cached_edges", "keep_edges", "clear_edge_cache", "EDGE_CACHE_SIZE"]
+__all__ = ["Edges", "Transitions", "edge_transitions", "edge_coefficient_sets", "COEFFICIENT_SETS", "frozen_check",
+           "check_edge_memory", "memory_budget_bytes", "cached_edges", "keep_edges", "clear_edge_cache",
+           "EDGE_CACHE_SIZE"]
 
 
 #: how many models' edge transitions a session keeps (:func:`~lvctrl.sim._engine.engine.simulate_many`'s ``cache_key``;
@@ -39,10 +40,14 @@ EDGE_CACHE_SIZE = 4
 
 _EDGE_CACHE: "collections.OrderedDict" = collections.OrderedDict()
 
+#: the block edges' coefficients of the latest samples and blocks (:func:`edge_coefficient_sets`)
+COEFFICIENT_SETS = KeptByIdentity(8)
+
 
 def clear_edge_cache() -> None:
-    """Forget the kept edge transitions (a later run computes them again)."""
+    """Forget the kept edge transitions and coefficients (a later run computes them again)."""
     _EDGE_CACHE.clear()
+    COEFFICIENT_SETS.clear()
 
 
 #: what :func:`lvctrl._caches.clear_caches` calls in this module (besides its lru caches)
@@ -156,15 +161,21 @@ def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
         maps = np.array([model.period_map(c) for c in coefs])
         rates = frozen_rates(maps, keep, hold_s * model.period_holds)
     else:
-        rates = frozen_rates(np.array([m.a for m in model.matrices_many(coefs, scaled=True)]), keep)
+        rates = frozen_rates(model.loop_stack(coefs, scaled=True).a, keep)
     return FrozenCheck(t[order], rates)
 
 
-def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
-                      ts: float, saturation: bool, rows: list, points: int = 1, ms_rows: list | None = None):
-    """The :class:`Edges` of ``run_blocks``: every edge's matrices and exact
-    transitions computed at once (the block ends from inside, the starts after events);
-    the saturated-hold ones only for blocks where a limit is reached."""
+def edge_coefficient_sets(fs: FlightSamples, sched: Schedule, veh, n: int) -> tuple[list, dict, list]:
+    """``(keys, coefs, values)``: the block edges ``(k, side)`` a span's blocks need (the block
+    ends from inside, the starts after events), their :class:`~lvctrl.sim._engine.loop.Coefficients`
+    by key and in key order.  They depend on the samples and the blocks alone, so they are kept
+    (:data:`COEFFICIENT_SETS`) for every design flown on the same ``fs``: the same list, on which
+    a model keeps what of its loop does not depend on the controller
+    (:meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack`)."""
+    key = (id(veh), n, tuple(sched.starts), tuple(sched.events))
+    hit = COEFFICIENT_SETS.get(fs, key)
+    if hit is not None and hit[0] is veh:
+        return hit[1]
     eps = 1e-9
     end_m = float(np.nextafter(veh.end_s, 0))
     # masses at both sides of every block edge, in one vectorised call
@@ -180,14 +191,25 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
     needed += [(e, +1) for bi, e in enumerate(sched.ends[:-1]) if sched.event_after(bi)]
     coefs = {key: edge_coefficients(fs, sched, key[0], key[1], *side_of[(int(key[0]), key[1])],
                                     end_m, eps) for key in needed}
+    out = (list(coefs), coefs, list(coefs.values()))
+    COEFFICIENT_SETS.put(fs, key, (veh, out))
+    return out
+
+
+def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
+                      ts: float, saturation: bool, rows: list, points: int = 1, ms_rows: list | None = None):
+    """The :class:`Edges` of ``run_blocks``: every edge's matrices and exact
+    transitions computed at once (the block ends from inside, the starts after events);
+    the saturated-hold ones only for blocks where a limit is reached."""
+    keys, coefs, values = edge_coefficient_sets(fs, sched, veh, n)
+    index = {k: i for i, k in enumerate(keys)}
     sampled = model.is_sampled  # a digital controller (lvctrl.sim._engine.sampled)
-    keys = list(coefs)
     if sampled:
-        listed, stacked = model.hold_transitions(list(coefs.values()), ts)
-        mats = dict(zip(keys, (m.keep_rows(rows) for m in listed)))
+        listed, stacked = model.hold_transitions(values, ts)
+        mats = LoopMatrices.stacked(listed).keep_rows(rows)
     else:
-        mats = dict(zip(keys, (m.keep_rows(rows) for m in model.matrices_many(list(coefs.values()), scaled=True))))
-        a, b = np.array([mats[k].a for k in keys]), np.array([mats[k].b for k in keys])
+        mats = model.loop_stack(values, scaled=True).keep_rows(rows)
+        a, b = mats.a, mats.b
         # the half-hold transitions are the squares of the mean squares' step: one exponential
         step = mean_square_step(a, b, ts)
         stacked = zoh_many(a, b, ts, step)
@@ -200,7 +222,7 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
             if ms_kept:  # the sampled loop's own factors, on [xi; u; limit]
                 out = replace(out, ms=model.mean_square_factors(coefs[key], [rows[i] for i in ms_kept], held=True))
             return out
-        return model.matrices_many([coefs[key]], scaled=True, saturation=True)[0].keep_rows(rows)
+        return model.loop_stack(values, scaled=True, saturation=True, at=[index[key]]).at(0).keep_rows(rows)
 
     def sampled_factors(ms_kept):
         """A digital controller's hold mean-square factors at every edge, or None where its
@@ -220,26 +242,23 @@ class Edges:
     event), stacked: ``phi``, ``gam``, ``phi_h``, ``gam_h`` (E, ...) in ``keys`` order, the
     record rows and force rows; ``coefs`` the coefficients of each key ``(k, side)``."""
 
-    def __init__(self, keys: list, coefs: dict, mats: dict, stacked: tuple, ts: float, make_saturated,
+    def __init__(self, keys: list, coefs: dict, mats: LoopMatrices, stacked: tuple, ts: float, make_saturated,
                  points: int = 1, ms_rows: list | None = None, step: np.ndarray | None = None,
                  factors=None):
-        """``ms_rows``: the record rows whose hold mean squares are integrated
+        """``mats``: the loop at every edge, stacked in ``keys`` order; ``ms_rows``: the record
+        rows whose hold mean squares are integrated
         (:func:`~lvctrl.sim._engine.hold.mean_square_rows` of every edge from its ``step``, or ``factors(rows)`` (a
         digital controller's loop, stacked or None), ``ms``; None or empty: none)."""
         self.keys, self.coefs, self.ts, self.points = keys, coefs, ts, points
         self.index = {k: i for i, k in enumerate(keys)}
         self.phi, self.gam, self.phi_h, self.gam_h = stacked
-        self.cr = np.stack([mats[k].cr for k in keys])
-        self.dr = np.stack([mats[k].dr for k in keys])
-        self.lz = np.stack([mats[k].lz for k in keys])
-        self.lu = np.stack([mats[k].lu for k in keys])
+        self.cr, self.dr, self.lz, self.lu = mats.cr, mats.dr, mats.lz, mats.lu
         # a record that is zero at every edge (the baseline's force) needs no integral
         ms_rows = [i for i in (ms_rows or ()) if np.any(self.cr[:, i]) or np.any(self.dr[:, i])]
         self.ms_rows = ms_rows or None
         self._mats, self._make_saturated, self._trans = mats, make_saturated, {}
         if points > 1:  # the transitions to j T / K and the record rows on [z, u]
-            self.psi = node_transitions(np.stack([mats[k].a for k in keys]),
-                                        np.stack([mats[k].b for k in keys]), ts, points)
+            self.psi = node_transitions(mats.a, mats.b, ts, points)
             self.h = np.concatenate([self.cr, self.dr], axis=2)
         if self.ms_rows is None:
             self.ms = None
@@ -274,7 +293,7 @@ class Edges:
             # a partial, not a lambda of self: Edges -> Transitions -> Edges was a reference
             # cycle that kept every edge's matrices alive until the cyclic collector ran
             make = functools.partial(self._make_saturated, key, self.ms_rows) if self._make_saturated else None
-            self._trans[key] = Transitions(self._mats[key], (self.phi[i], self.gam[i], self.phi_h[i],
+            self._trans[key] = Transitions(self._mats.at(i), (self.phi[i], self.gam[i], self.phi_h[i],
                                                               self.gam_h[i]), self.ts, make, self.points,
                                            self.ms_rows)
         return self._trans[key]

@@ -30,6 +30,7 @@ names of what it records.
 
 from __future__ import annotations
 
+import collections
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -38,7 +39,7 @@ from ...errors import InputError
 from ...flight._environment import filter_state_space
 
 __all__ = ["Coefficients", "LoopMatrices", "HoldMaps", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP",
-           "sensor_rows"]
+           "sensor_rows", "KeptByIdentity"]
 
 #: Pass as a model's ``controller`` for the loop without a controller (``None`` means the
 #: design's own): the open loop a digital controller closes (:mod:`lvctrl.sim._engine.sampled`).
@@ -112,10 +113,50 @@ class LoopMatrices:
         return LoopMatrices(**{f.name: None if (v := getattr(self, f.name)) is None else v[i] for f in fields(self)})
 
     def keep_rows(self, rows: list) -> "LoopMatrices":
-        """The same loop recording only the record rows ``rows``."""
-        return LoopMatrices(self.a, self.b, self.cr[rows], self.dr[rows], self.lz, self.lu, self.yz, self.yu,
-                            self.ya, self.a_sat, self.b_sat, None if self.cr_sat is None else self.cr_sat[rows],
-                            None if self.dr_sat is None else self.dr_sat[rows])
+        """The same loop (or stack) recording only the record rows ``rows``."""
+        def kept(x):
+            return None if x is None else x[..., rows, :]
+
+        return LoopMatrices(self.a, self.b, kept(self.cr), kept(self.dr), self.lz, self.lu, self.yz, self.yu,
+                            self.ya, self.a_sat, self.b_sat, kept(self.cr_sat), kept(self.dr_sat))
+
+    @staticmethod
+    def stacked(mats: list) -> "LoopMatrices":
+        """One stack of the instants ``mats`` (each field stacked, or None where the first's is)."""
+        return LoopMatrices(**{f.name: None if getattr(mats[0], f.name) is None else
+                               np.stack([getattr(m, f.name) for m in mats]) for f in fields(LoopMatrices)})
+
+
+class KeptByIdentity:
+    """A few values kept for the session under an object's identity and a key: what is computed
+    once on a set of coefficients (their plant at every block edge) and shared by every design
+    flown on them.  The object is kept alive with its value, so its ``id`` is not reused.
+
+    >>> kept, obj = KeptByIdentity(2), [1.0]
+    >>> kept.put(obj, "plant", 42); kept.get(obj, "plant"), kept.get([1.0], "plant")
+    (42, None)
+    """
+
+    def __init__(self, size: int):
+        self.size, self._kept = size, collections.OrderedDict()
+
+    def get(self, obj, key):
+        """The value kept for ``obj`` (the same object) and ``key``, or None."""
+        hit = self._kept.get((id(obj), key))
+        if hit is None or hit[0] is not obj:
+            return None
+        self._kept.move_to_end((id(obj), key))
+        return hit[1]
+
+    def put(self, obj, key, value) -> None:
+        """Keep ``value`` for ``obj`` and ``key`` (the ``size`` latest are kept)."""
+        self._kept[(id(obj), key)] = (obj, value)
+        while len(self._kept) > self.size:
+            self._kept.popitem(last=False)
+
+    def clear(self) -> None:
+        """Forget every value."""
+        self._kept.clear()
 
 
 @dataclass(frozen=True, eq=False)
@@ -232,9 +273,20 @@ class VibrationModel:
         raise NotImplementedError
 
     def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
-        """:meth:`matrices` at each of ``coefs``; a model may compute them all at once (the
+        """:meth:`matrices` at each of ``coefs`` (the instants of :meth:`loop_stack`)."""
+        if not coefs:
+            return []
+        out = self.loop_stack(coefs, scaled=scaled, saturation=saturation)
+        return [out.at(i) for i in range(len(coefs))]
+
+    def loop_stack(self, coefs: list, *, scaled: bool = True, saturation: bool = False,
+                   at: list | None = None) -> LoopMatrices:
+        """:meth:`matrices` at each of ``coefs`` (or of ``coefs[i]`` for ``i`` in ``at``) as one
+        stack (leading axis: the instants).  A model may compute them all at once, and keep what
+        does not depend on its controller for the next design flown on the same ``coefs`` (the
         axial and lateral ones do)."""
-        return [self.matrices(c, scaled=scaled, saturation=saturation) for c in coefs]
+        picked = coefs if at is None else [coefs[i] for i in at]
+        return LoopMatrices.stacked([self.matrices(c, scaled=scaled, saturation=saturation) for c in picked])
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
         """Map the structure's states in place across a mass step at one hold edge."""

@@ -46,9 +46,23 @@ from ...model._massprops import COMPONENTS, component_masses
 from ...model._plant import output_matrices, plant_matrices
 from ...model._structure import AxialLayout, reduction
 from ...model._vehicle import Vehicle
-from .._engine.loop import OPEN_LOOP, Coefficients, LoopMatrices, VibrationModel, assemble_loop, loop_force
+from .._engine.loop import (
+    OPEN_LOOP,
+    Coefficients,
+    KeptByIdentity,
+    LoopMatrices,
+    VibrationModel,
+    assemble_loop,
+    loop_force,
+)
 
-__all__ = ["AxialModel", "stage_change_map", "RECORD", "record_names"]
+__all__ = ["AxialModel", "stage_change_map", "RECORD", "record_names", "SHARED_PLANTS", "clear_module_caches"]
+
+#: the plant at every block edge of the latest sets of coefficients (``AxialModel._shared``)
+SHARED_PLANTS = KeptByIdentity(4)
+
+#: what :func:`lvctrl._caches.clear_caches` calls in this module
+clear_module_caches = SHARED_PLANTS.clear
 
 
 def record_names(points) -> tuple:
@@ -189,14 +203,17 @@ class AxialModel(VibrationModel):
         return self.loop_matrices(ap, bp, gz, gu, e_a, cz + dp @ gz, dp @ gu, dp @ e_a,
                                   rates, record, saturation=saturation, t_s=coef.t_s, plant=(ap, bp, cp, dp))
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
-        """:meth:`matrices` at many coefficients at once.
+    def loop_stack(self, coefs: list, *, scaled: bool = True, saturation: bool = False,
+                   at: list | None = None) -> LoopMatrices:
+        """:meth:`matrices` at many coefficients at once, stacked (leading axis: the instants).
 
         The same loop algebra (:func:`lvctrl.sim._engine.loop.loop_force`,
         :func:`lvctrl.sim._engine.loop.assemble_loop`) on stacks of matrices: one numpy call per
         step for all the block edges of a flight instead of one per edge; equal to
-        :meth:`matrices` to rounding (``tests/test_verify.py``), the loop opened at the force
-        (``saturation``) to the last bit.
+        :meth:`matrices` to rounding (``tests/test_verify.py``), and one edge's loop (``at``) to
+        the last bit of all the edges'.  What does not depend on the controller (the plant, its
+        inputs and outputs at every edge: ``_shared``) is kept for the next design flown on
+        the same ``coefs`` with the same isolator (a tune's candidates).
 
         Parameters
         ----------
@@ -206,37 +223,54 @@ class AxialModel(VibrationModel):
             The scaled form (the filters' states times their force scale) or the direct one.
         saturation : bool
             Also the saturated hold's matrices (the force an input).
+        at : list of int, optional
+            Only the loops at these of ``coefs`` (a limiter's few edges).
 
         Returns
         -------
-        list of LoopMatrices
-            One per coefficient set, each :meth:`matrices`'.
+        LoopMatrices
+            Each field stacked over ``coefs`` (or ``at``), each instant's :meth:`matrices`.
         """
-        e = len(coefs)
-        if e == 0:
-            return []
         ix = self.idx
-        masses = np.array([c.masses_kg for c in coefs], dtype=float)
-        ap, bp, cp, dp, m_g = self._plants(masses, [c.stage_index for c in coefs], self.vehicle.earth.g0_m_s2)
-        gz, gu, e_a, rates = self.input_maps(coefs, scaled)
-        y_z = dp @ gz
-        y_z[:, :, ix["plant"]] += cp
-        y_u, y_a = dp @ gu, dp @ e_a
+        ap, bp, cp, dp, m_g, gz, gu, rates, y_z, y_u, y_a = self._shared(coefs, scaled)
+        e_a = np.eye(len(self.plant_inputs))[self.plant_inputs.index("actuator_n")]
+        if at is not None:
+            ap, bp, cp, dp, m_g, gz, gu, rates, y_z, y_u, y_a = (x[at] for x in (ap, bp, cp, dp, m_g, gz, gu, rates,
+                                                                                  y_z, y_u, y_a))
+            coefs = [coefs[i] for i in at]
         ctrl = self.controller_at([c.t_s for c in coefs], (ap, bp, cp, dp))
         lz, lu = loop_force(ctrl, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
         a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
                                      self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)
-        b = b[..., :4]
         cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
         if not saturation:
-            return [LoopMatrices(a[i], b[i], cr[i], dr[i], lz[i], lu[i]) for i in range(e)]
+            return LoopMatrices(a, b[..., :4], cr, dr, lz, lu)
         a_s, b_s, pz_s, pu_s = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
                                              self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, False)
         cr_s, dr_s = self._records(cp, dp, pz_s, pu_s, m_g, np.zeros_like(lz), np.zeros_like(lu))
         d_act = np.stack([self._record_actuator(d) for d in dp])
         dr_s = np.concatenate([dr_s, d_act[:, :, None]], axis=2)
-        return [LoopMatrices(a[i], b[i], cr[i], dr[i], lz[i], lu[i], y_z[i], y_u[i], y_a[i], a_s[i], b_s[i],
-                             cr_s[i], dr_s[i]) for i in range(e)]
+        return LoopMatrices(a, b[..., :4], cr, dr, lz, lu, y_z, y_u, y_a, a_s, b_s, cr_s, dr_s)
+
+    def _shared(self, coefs: list, scaled: bool) -> tuple:
+        """``(Ap, Bp, Cp, Dp, total mass, Gz, Gu, rates, Yz, Yu, Ya)`` at every one of ``coefs``:
+        the plant, its input maps and its outputs on the loop's states, which do not depend on
+        the controller (only on its number of states), kept (:data:`SHARED_PLANTS`) for the next
+        design flown on the same list ``coefs`` with the same isolator and vehicle."""
+        key = (scaled, self.design.isolator, self.n, id(self.vehicle))
+        hit = SHARED_PLANTS.get(coefs, key)
+        if hit is not None and hit[0] is self.vehicle:
+            return hit[1]
+        masses = np.array([c.masses_kg for c in coefs], dtype=float)
+        ap, bp, cp, dp, m_g = self._plants(masses, [c.stage_index for c in coefs], self.vehicle.earth.g0_m_s2)
+        gz, gu, e_a, rates = self.input_maps(coefs, scaled)
+        y_z = dp @ gz
+        y_z[:, :, self.idx["plant"]] += cp
+        out = (ap, bp, cp, dp, m_g, gz, gu, rates, y_z, dp @ gu, dp @ e_a)
+        for x in out:
+            x.setflags(write=False)  # shared: not to be changed
+        SHARED_PLANTS.put(coefs, key, (self.vehicle, out))
+        return out
 
     def _plants(self, masses: np.ndarray, stages, g0: float):
         """(A, B, C, D, total mass) of the reduced plant at each row of ``masses`` (E, 5), the

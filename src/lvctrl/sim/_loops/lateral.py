@@ -168,7 +168,8 @@ class LateralModel(VibrationModel):
         """
         return self._stacked([coef], scaled, saturation).at(0)
 
-    def matrices_many(self, coefs: list, *, scaled: bool = True, saturation: bool = False) -> list[LoopMatrices]:
+    def loop_stack(self, coefs: list, *, scaled: bool = True, saturation: bool = False,
+                   at: list | None = None) -> LoopMatrices:
         """:meth:`matrices` at every edge at once: the mass properties, chains and plants of
         all the instants stacked (:func:`~lvctrl.model._inertia.lateral_properties_many`,
         :func:`~lvctrl.model._lateral.chain_arrays`), then the shared loop algebra.
@@ -181,16 +182,15 @@ class LateralModel(VibrationModel):
             The scaled form (the filters' states times their force scale) or the direct one.
         saturation : bool
             Also the saturated hold's matrices (the force an input).
+        at : list of int, optional
+            Only the loops at these of ``coefs``.
 
         Returns
         -------
-        list of LoopMatrices
-            One per coefficient set.
+        LoopMatrices
+            Each field stacked over the instants.
         """
-        if not coefs:
-            return []
-        out = self._stacked(coefs, scaled, saturation)
-        return [out.at(i) for i in range(len(coefs))]
+        return self._stacked(coefs if at is None else [coefs[i] for i in at], scaled, saturation)
 
     def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> LoopMatrices:
         """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
