@@ -174,7 +174,7 @@ def edge_coefficient_sets(fs: FlightSamples, sched: Schedule, veh, n: int) -> tu
     (:meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack`)."""
     key = (id(veh), n, tuple(sched.starts), tuple(sched.events))
     hit = COEFFICIENT_SETS.get(fs, key)
-    if hit is not None and hit[0] is veh:
+    if hit is not None:  # veh is kept alive with it: its id is not reused
         return hit[1]
     eps = 1e-9
     end_m = float(np.nextafter(veh.end_s, 0))
@@ -202,7 +202,6 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
     keys, coefs, values = edge_coefficient_sets(fs, sched, veh, n)
-    index = {k: i for i, k in enumerate(keys)}
     sampled = model.is_sampled  # a digital controller (lvctrl.sim._engine.sampled)
     if sampled:
         listed, stacked = model.hold_transitions(values, ts)
@@ -214,15 +213,15 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
         step = mean_square_step(a, b, ts)
         stacked = zoh_many(a, b, ts, step)
 
-    def make_saturated(key, ms_kept=None):
-        """The loop opened at the force at the edge ``key``, built there alone: only the edges of
-        the blocks in which a force reaches its limit need it."""
+    def make_saturated(i, ms_kept=None):
+        """The loop opened at the force at edge ``i`` (of ``keys``), built there alone: only the
+        edges of the blocks in which a force reaches its limit need it."""
         if sampled:
-            out = model.saturated_transitions(coefs[key]).keep_rows(rows)
+            out = model.saturated_transitions(values[i]).keep_rows(rows)
             if ms_kept:  # the sampled loop's own factors, on [xi; u; limit]
-                out = replace(out, ms=model.mean_square_factors(coefs[key], [rows[i] for i in ms_kept], held=True))
+                out = replace(out, ms=model.mean_square_factors(values[i], [rows[r] for r in ms_kept], held=True))
             return out
-        return model.loop_stack(values, scaled=True, saturation=True, at=[index[key]]).at(0).keep_rows(rows)
+        return model.loop_stack(values, scaled=True, saturation=True, at=[i]).at(0).keep_rows(rows)
 
     def sampled_factors(ms_kept):
         """A digital controller's hold mean-square factors at every edge, or None where its
@@ -292,7 +291,7 @@ class Edges:
             i = self.index[key]
             # a partial, not a lambda of self: Edges -> Transitions -> Edges was a reference
             # cycle that kept every edge's matrices alive until the cyclic collector ran
-            make = functools.partial(self._make_saturated, key, self.ms_rows) if self._make_saturated else None
+            make = functools.partial(self._make_saturated, i, self.ms_rows) if self._make_saturated else None
             self._trans[key] = Transitions(self._mats.at(i), (self.phi[i], self.gam[i], self.phi_h[i],
                                                               self.gam_h[i]), self.ts, make, self.points,
                                            self.ms_rows)

@@ -232,8 +232,7 @@ class AxialModel(VibrationModel):
             Each field stacked over ``coefs`` (or ``at``), each instant's :meth:`matrices`.
         """
         ix = self.idx
-        ap, bp, cp, dp, m_g, gz, gu, rates, y_z, y_u, y_a = self._shared(coefs, scaled)
-        e_a = np.eye(len(self.plant_inputs))[self.plant_inputs.index("actuator_n")]
+        ap, bp, cp, dp, m_g, gz, gu, rates, y_z, y_u, y_a, e_a = self._shared(coefs, scaled)
         if at is not None:
             ap, bp, cp, dp, m_g, gz, gu, rates, y_z, y_u, y_a = (x[at] for x in (ap, bp, cp, dp, m_g, gz, gu, rates,
                                                                                   y_z, y_u, y_a))
@@ -253,20 +252,22 @@ class AxialModel(VibrationModel):
         return LoopMatrices(a, b[..., :4], cr, dr, lz, lu, y_z, y_u, y_a, a_s, b_s, cr_s, dr_s)
 
     def _shared(self, coefs: list, scaled: bool) -> tuple:
-        """``(Ap, Bp, Cp, Dp, total mass, Gz, Gu, rates, Yz, Yu, Ya)`` at every one of ``coefs``:
-        the plant, its input maps and its outputs on the loop's states, which do not depend on
-        the controller (only on its number of states), kept (:data:`SHARED_PLANTS`) for the next
-        design flown on the same list ``coefs`` with the same isolator and vehicle."""
+        """``(Ap, Bp, Cp, Dp, total mass, Gz, Gu, rates, Yz, Yu, Ya)`` at every one of ``coefs``
+        and the actuator's column ``e_a`` of the plant input: the plant, its input maps and its
+        outputs on the loop's states, which do not depend on the controller (only on its number
+        of states), kept (:data:`SHARED_PLANTS`) for the next design flown on the same list
+        ``coefs`` with the same isolator and vehicle (kept alive with them: its ``id`` is not
+        reused)."""
         key = (scaled, self.design.isolator, self.n, id(self.vehicle))
         hit = SHARED_PLANTS.get(coefs, key)
-        if hit is not None and hit[0] is self.vehicle:
+        if hit is not None:
             return hit[1]
         masses = np.array([c.masses_kg for c in coefs], dtype=float)
         ap, bp, cp, dp, m_g = self._plants(masses, [c.stage_index for c in coefs], self.vehicle.earth.g0_m_s2)
         gz, gu, e_a, rates = self.input_maps(coefs, scaled)
         y_z = dp @ gz
         y_z[:, :, self.idx["plant"]] += cp
-        out = (ap, bp, cp, dp, m_g, gz, gu, rates, y_z, dp @ gu, dp @ e_a)
+        out = (ap, bp, cp, dp, m_g, gz, gu, rates, y_z, dp @ gu, dp @ e_a, e_a)
         for x in out:
             x.setflags(write=False)  # shared: not to be changed
         SHARED_PLANTS.put(coefs, key, (self.vehicle, out))
