@@ -10,7 +10,8 @@ CFLAGS), which kept the compiler from vectorising loops over ``int`` indices; th
 is compiled for the installing machine's vector units (``-march=native``) when the compiler
 accepts it.  A warm axial verify on a new seed (pid_32hz 0-90 s, design + baseline, one BLAS
 thread, an AVX-512 machine): 0.100 s with Python's flags, 0.078 s with ``-fno-wrapv``,
-0.072 s with ``-march=native`` too.  Set ``LVCTRL_PORTABLE_BUILD=1`` to build for the
+0.072 s with ``-march=native`` too (an older kernel; the register tiles of today's are built
+only where the compiler targets AVX-512, see ``_holds.c``).  Set ``LVCTRL_PORTABLE_BUILD=1`` to build for the
 baseline instruction set (a wheel to copy to other machines).
 """
 

@@ -188,7 +188,7 @@ def _free(kernel, c, sl=slice(None)):
 def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
     from lvctrl.sim._engine import kernels as _kernels
 
-    c = _kernel_case()
+    c = _kernel_case(seeds=15)  # 15 = 8 + 4 + 2 + 1: every tile width of the C recursion's seeds
     fast = _free(_kernels.run_free_rec, c)
     slow = _free(_kernels.python_run_free_rec, c)
     for a, b in zip(fast, slow):
@@ -200,7 +200,7 @@ def test_compiled_kernels_equal_the_python_ones_and_the_matrix_recursion():
         for a, b in zip(_free(compiled[0], c), slow):
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
     # each seed of the batch is what it is alone, to the last bit (the hold's matrices are formed
-    # once for the six and each seed's products read them)
+    # once for each tile of seeds, the seeds' sums kept apart)
     for s in range(c["w"].shape[0]):
         alone = _free(_kernels.run_free_rec, c, slice(s, s + 1))
         assert all(np.array_equal(a[0], b[s]) for a, b in zip(alone, fast))

@@ -29,37 +29,56 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 9
+#define LV_ABI_VERSION 10
 
 /* one hold's products, fused: every seed's state and inputs v = [z, u] (n + m) times one matrix
  * W (n + m, ldw) of the hold, each column's sum 0 + v_0 W_0 + v_1 W_1 + ... in the order of the
  * reference (the products commute, the sums keep their order, so the bits are those of the
  * separate products of kernels.py).  W's columns are three sections, each padded with zeros to a
  * multiple of 8: [0, wt) the transition [Phi_j; Gamma_j]^T (n) and the force row in column n,
- * [wt, wt + wr) the record rows (r), [wt + wr, ldw) the mean-square factors (c).  The row v W is
- * every product of the hold, over groups of 8 columns, up to 8 groups held in registers.
+ * [wt, wl) the mean-square factors (c), both linear in lam, W = A + lam B, and [wl, ldw) the
+ * record rows (r), W = A + lam (B + lam Q), their input rows plus D + lam dD.  Q and D are kept
+ * for the record columns alone, so a block's constants for the thesis's loops (A, B, Q, D: 29 KiB)
+ * stay in a level-1 cache with the seeds' data.
  *
- * A hold forms W by one flat loop, W = A + lam (B + lam Q) (the record rows' quadratic in lam,
- * Q zero in the other sections), the input rows plus D + lam dD, then the force column.  Where Q
- * is zero this is A + lam B exactly but for the sign of a zero entry (B + lam 0 turns a -0 into
- * +0), which no product sees: a column's sum starts from +0 and x + (+-0) is x, +0 + (+-0) is +0. */
-#if defined(__GNUC__) || defined(__clang__)
+ * W is never stored: each row's W is formed in vector registers, 8 columns at a time, and used
+ * there at once by a tile of up to LV_SEEDS seeds (their sums held in registers), so a hold reads
+ * the block's constants once for every LV_SEEDS seeds and writes nothing but the seeds' sums (a W
+ * stored and read back took half a one-seed flight's time; one formed once for 32 or 50 seeds and
+ * read by each was no faster than the tiles).  A formed element is the reference's expression,
+ * so the same bits.  The linear sections' A + lam B is the reference's A + lam (B + lam 0) (and
+ * its input rows plus 0 + lam 0) exactly but for the sign of a zero entry (B + lam 0 turns a -0
+ * into +0), which no product sees: a column's sum starts from +0 and x + (+-0) is x, +0 + (+-0)
+ * is +0.  The register tiles are built for AVX-512 (32 registers of 8 doubles: a tile's sums and
+ * its W rows fit); elsewhere (AVX2, NEON, SSE2: the tiles would spill, 3-4x slower) each row of W
+ * is formed into a buffer and used there by the tile's seeds, loops the compiler vectorises for
+ * its own width.  The force row F (lz0 + lam lz1 for the state, w0 q0 + w1 q1 for the inputs) is
+ * written into A's column n (zero in B) each hold, so column n's sum is the force, F's dot
+ * product with v in k order. */
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__AVX512F__) && !defined(LV_PLAIN_C)
 typedef double v8d __attribute__((vector_size(64)));
 #define LV_VECTOR 1
 #endif
 
+
+/* the most seeds a tile carries */
+#define LV_SEEDS 8
+
 typedef struct {
-    int n, m, r, c, g, wt, wr, ldw;
-    double *w;                 /* the hold's W (n + m, ldw) */
-    double *a, *b, *q;         /* the block's, (n + m, ldw): W = a + lam (b + lam q) */
-    double *d0, *dd;           /* (m, ldw): the input rows' d0 + lam dd */
+    int n, m, r, c, g, wt, wl, wr, ldw, ldv;
+    double w1;                 /* the hold's place lam in its block */
+    double *buf;               /* what hold_alloc took */
+    double *a, *b;             /* the block's linear parts (n + m, ldw), a's column n the hold's force row */
+    double *q;                 /* (n + m, wr): the record columns' lam^2 part */
+    double *d0, *dd;           /* (m, wr): the record columns' input rows' d0 + lam dd */
     const double *lz0, *lz1, *q0, *q1;
-    double *v, *acc;           /* v (n + m), acc (ldw) */
+    double *v, *acc;           /* up to LV_SEEDS seeds' v (ldv each) and sums (ldw each) */
+    double *row;               /* one row of W (ldw), where there are no vector extensions */
 } hold_t;
 
 static int round8(int k) { return (k + 7) / 8 * 8; }
 
-/* 64-byte aligned memory (W's rows are read as whole vectors), and its release */
+/* 64-byte aligned memory (the rows are read as whole vectors), and its release */
 static void *aligned64(size_t bytes) {
 #if defined(_WIN32)
     return _aligned_malloc(bytes, 64);
@@ -77,9 +96,9 @@ static void aligned_free(void *buf) {
 #endif
 }
 
-static void pad(const double *src, int rows, int cols, int ldw, double *dst) {
+static void pad(const double *src, int rows, int cols, int ld, double *dst) {
     for (int k = 0; k < rows; k++)
-        memcpy(dst + (size_t)k * ldw, src + (size_t)k * cols, (size_t)cols * sizeof(double));
+        memcpy(dst + (size_t)k * ld, src + (size_t)k * cols, (size_t)cols * sizeof(double));
 }
 
 /* the block's constants, packed by kernels.pack in this order: Phi0^T, dPhi^T (n, n),
@@ -90,88 +109,162 @@ static void pad(const double *src, int rows, int cols, int ldw, double *dst) {
 static int hold_alloc(hold_t *h, int n, int m, int r, int c, int g) {
     int nm = n + m;
     h->n = n, h->m = m, h->r = r, h->c = c, h->g = g;
-    h->wt = round8(n + 1), h->wr = round8(r);
-    h->ldw = h->wt + h->wr + round8(c);
-    size_t cell = (size_t)nm * h->ldw, size = 4 * cell + (size_t)2 * m * h->ldw + round8(nm) + h->ldw;
+    h->wt = round8(n + 1), h->wl = h->wt + round8(c), h->wr = round8(r);
+    h->ldw = h->wl + h->wr, h->ldv = round8(nm);
+    size_t cell = (size_t)nm * h->ldw, rcell = (size_t)nm * h->wr;
+    size_t size = 2 * cell + rcell + (size_t)2 * m * h->wr + (size_t)LV_SEEDS * (h->ldv + h->ldw) + h->ldw;
     void *buf = aligned64(size * sizeof(double));
     if (buf == NULL) return -1;
     memset(buf, 0, size * sizeof(double));
-    h->w = (double *)buf;
-    h->a = h->w + cell, h->b = h->a + cell, h->q = h->b + cell;
-    h->d0 = h->q + cell, h->dd = h->d0 + (size_t)m * h->ldw;
-    h->acc = h->dd + (size_t)m * h->ldw, h->v = h->acc + h->ldw;
+    h->buf = (double *)buf;
+    h->a = h->buf, h->b = h->a + cell, h->q = h->b + cell;
+    h->d0 = h->q + rcell, h->dd = h->d0 + (size_t)m * h->wr;
+    h->acc = h->dd + (size_t)m * h->wr, h->v = h->acc + (size_t)LV_SEEDS * h->ldw;
+    h->row = h->v + (size_t)LV_SEEDS * h->ldv;
     return 0;
 }
 
 /* a block's constants into h (the padding left zero by hold_alloc stays zero) */
 static void hold_load(hold_t *h, const double *pack, const double *msc) {
-    int n = h->n, m = h->m, r = h->r, c = h->c, nm = n + m;
+    int n = h->n, m = h->m, r = h->r, c = h->c, nm = n + m, ldw = h->ldw, wr = h->wr;
     const double *phi0 = pack, *dphi = phi0 + (size_t)n * n, *gam0 = dphi + (size_t)n * n;
     const double *dgam = gam0 + (size_t)m * n, *p0 = dgam + (size_t)m * n, *p1 = p0 + (size_t)nm * r;
     const double *p2 = p1 + (size_t)nm * r, *d0 = p2 + (size_t)nm * r, *dd = d0 + (size_t)m * r;
     h->lz0 = dd + (size_t)m * r, h->lz1 = h->lz0 + n, h->q0 = h->lz1 + n, h->q1 = h->q0 + m;
-    size_t rn = (size_t)n * h->ldw;
-    pad(phi0, n, n, h->ldw, h->a), pad(gam0, m, n, h->ldw, h->a + rn);
-    pad(dphi, n, n, h->ldw, h->b), pad(dgam, m, n, h->ldw, h->b + rn);
-    pad(p0, nm, r, h->ldw, h->a + h->wt), pad(p1, nm, r, h->ldw, h->b + h->wt), pad(p2, nm, r, h->ldw, h->q + h->wt);
-    pad(d0, m, r, h->ldw, h->d0 + h->wt), pad(dd, m, r, h->ldw, h->dd + h->wt);
-    if (c > 0) {
-        int o = h->wt + h->wr;
-        pad(msc, nm, c, h->ldw, h->a + o), pad(msc + (size_t)nm * c, nm, c, h->ldw, h->b + o);
-    }
+    size_t rn = (size_t)n * ldw;
+    pad(phi0, n, n, ldw, h->a), pad(gam0, m, n, ldw, h->a + rn);
+    pad(dphi, n, n, ldw, h->b), pad(dgam, m, n, ldw, h->b + rn);
+    pad(p0, nm, r, ldw, h->a + h->wl), pad(p1, nm, r, ldw, h->b + h->wl), pad(p2, nm, r, wr, h->q);
+    pad(d0, m, r, wr, h->d0), pad(dd, m, r, wr, h->dd);
+    if (c > 0) pad(msc, nm, c, ldw, h->a + h->wt), pad(msc + (size_t)nm * c, nm, c, ldw, h->b + h->wt);
 }
 
-/* the products of one hold, shared by every seed (kernels._hold and kernels._hold_factors):
- * ph = phi0 + lam dphi, ga = gam0 + lam dgam, the record rows p0 + lam (p1 + lam p2) (the
- * inputs' rows plus d0 + lam dd), the mean-square factors cl + lam dc, the force row
- * lz0 + lam lz1 (state), w0 q0 + w1 q1 (inputs) */
+/* what a hold shares by every seed (kernels._hold, kernels._hold_factors): its place lam, and
+ * its force row into A's column n; the transition phi0 + lam dphi, gam0 + lam dgam, the
+ * mean-square factors cl + lam dc and the record rows p0 + lam (p1 + lam p2) (the inputs' rows
+ * plus d0 + lam dd) are formed in the products */
 static void hold(double w0, double w1, hold_t *h) {
     int n = h->n, m = h->m, ldw = h->ldw;
-    size_t k, cell = (size_t)(n + m) * ldw, rn = (size_t)n * ldw;
-    double *restrict w = h->w;
-    const double *restrict a = h->a, *restrict b = h->b, *restrict q = h->q, *restrict d0 = h->d0,
-                           *restrict dd = h->dd;
-    for (k = 0; k < cell; k++) w[k] = a[k] + w1 * (b[k] + w1 * q[k]);
-    for (k = 0; k < (size_t)m * ldw; k++) w[rn + k] += d0[k] + w1 * dd[k];
-    for (k = 0; k < (size_t)n; k++) w[k * ldw + n] = h->lz0[k] + w1 * h->lz1[k];
-    for (k = 0; k < (size_t)m; k++) w[(n + k) * ldw + n] = w0 * h->q0[k] + w1 * h->q1[k];
+    h->w1 = w1;
+    for (int k = 0; k < n; k++) h->a[(size_t)k * ldw + n] = h->lz0[k] + w1 * h->lz1[k];
+    for (int k = 0; k < m; k++) h->a[(size_t)(n + k) * ldw + n] = w0 * h->q0[k] + w1 * h->q1[k];
 }
 
 #ifdef LV_VECTOR
-/* acc[j0 .. j0 + 8 NB) = v W over those columns, NB groups of 8 held in registers */
-#define LV_COLUMNS(NB)                                                                          \
-    static void columns##NB(const double *restrict v, int nm, const double *restrict w, int ldw, \
-                            int j0, double *restrict acc) {                                     \
-        v8d a[NB];                                                                              \
-        for (int b = 0; b < NB; b++) a[b] = (v8d){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};       \
-        for (int k = 0; k < nm; k++) {                                                          \
-            const v8d *row = (const v8d *)(w + (size_t)k * ldw + j0);                           \
-            double vk = v[k];                                                                   \
-            for (int b = 0; b < NB; b++) a[b] += vk * row[b];                                   \
-        }                                                                                       \
-        for (int b = 0; b < NB; b++) ((v8d *)(acc + j0))[b] = a[b];                             \
+/* sums acc[i][j0 .. j0 + 8 NB) = v_i W of seeds i < SB over NB groups of linear columns, W's rows
+ * formed in registers, the SB x NB sums held there */
+#define LV_TILE(SB, NB)                                                                          \
+    static void tile_##SB##_##NB(const hold_t *restrict h, const double *restrict v, int j0,       \
+                                 double *restrict acc) {                                         \
+        int nm = h->n + h->m, ldw = h->ldw, ldv = h->ldv;                                         \
+        double w1 = h->w1;                                                                       \
+        v8d s[SB][NB];                                                                           \
+        for (int i = 0; i < SB; i++)                                                             \
+            for (int b = 0; b < NB; b++) s[i][b] = (v8d){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  \
+        for (int k = 0; k < nm; k++) {                                                           \
+            const v8d *A = (const v8d *)(h->a + (size_t)k * ldw + j0);                           \
+            const v8d *B = (const v8d *)(h->b + (size_t)k * ldw + j0);                           \
+            v8d w[NB];                                                                           \
+            for (int b = 0; b < NB; b++) w[b] = A[b] + w1 * B[b];                                \
+            for (int i = 0; i < SB; i++) {                                                       \
+                double vk = v[(size_t)i * ldv + k];                                              \
+                for (int b = 0; b < NB; b++) s[i][b] += vk * w[b];                               \
+            }                                                                                    \
+        }                                                                                        \
+        for (int i = 0; i < SB; i++)                                                             \
+            for (int b = 0; b < NB; b++) ((v8d *)(acc + (size_t)i * ldw + j0))[b] = s[i][b];    \
     }
-LV_COLUMNS(8)
-LV_COLUMNS(4)
-LV_COLUMNS(2)
-LV_COLUMNS(1)
+/* the same over NB groups of record columns (from wl + 8 jr): A + lam (B + lam Q), the input
+ * rows plus D + lam dD */
+#define LV_RECORD_TILE(SB, NB)                                                                   \
+    static void record_##SB##_##NB(const hold_t *restrict h, const double *restrict v, int jr,     \
+                                   double *restrict acc) {                                       \
+        int n = h->n, nm = n + h->m, ldw = h->ldw, ldv = h->ldv, wr = h->wr, j0 = h->wl + jr;     \
+        double w1 = h->w1;                                                                       \
+        v8d s[SB][NB];                                                                           \
+        for (int i = 0; i < SB; i++)                                                             \
+            for (int b = 0; b < NB; b++) s[i][b] = (v8d){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  \
+        for (int k = 0; k < nm; k++) {                                                           \
+            const v8d *A = (const v8d *)(h->a + (size_t)k * ldw + j0);                           \
+            const v8d *B = (const v8d *)(h->b + (size_t)k * ldw + j0);                           \
+            const v8d *Q = (const v8d *)(h->q + (size_t)k * wr + jr);                            \
+            v8d w[NB];                                                                           \
+            for (int b = 0; b < NB; b++) w[b] = A[b] + w1 * (B[b] + w1 * Q[b]);                  \
+            if (k >= n) {                                                                        \
+                const v8d *D = (const v8d *)(h->d0 + (size_t)(k - n) * wr + jr);                 \
+                const v8d *E = (const v8d *)(h->dd + (size_t)(k - n) * wr + jr);                 \
+                for (int b = 0; b < NB; b++) w[b] += D[b] + w1 * E[b];                           \
+            }                                                                                    \
+            for (int i = 0; i < SB; i++) {                                                       \
+                double vk = v[(size_t)i * ldv + k];                                              \
+                for (int b = 0; b < NB; b++) s[i][b] += vk * w[b];                               \
+            }                                                                                    \
+        }                                                                                        \
+        for (int i = 0; i < SB; i++)                                                             \
+            for (int b = 0; b < NB; b++) ((v8d *)(acc + (size_t)i * ldw + j0))[b] = s[i][b];    \
+    }
+#define LV_TILES(SB, X, Y, Z) LV_TILE(SB, X) LV_TILE(SB, Y) LV_TILE(SB, Z) \
+    LV_RECORD_TILE(SB, X) LV_RECORD_TILE(SB, Y) LV_RECORD_TILE(SB, Z)
+LV_TILES(1, 4, 2, 1)
+LV_TILE(1, 8)
+LV_TILES(2, 4, 2, 1)
+LV_TILES(4, 4, 2, 1)
+LV_TILE(8, 2)
+LV_TILE(8, 1)
+LV_RECORD_TILE(8, 2)
+LV_RECORD_TILE(8, 1)
+
+/* the widest tile of SB seeds that fits the groups left: the columns it took */
+#define LV_STEP(KIND, SB, NB) if (left >= NB) { KIND##_##SB##_##NB(h, v, j, acc); return 8 * NB; }
+static int linear_tile(const hold_t *h, const double *v, int sb, int j, double *acc) {
+    int left = (h->wl - j) / 8;
+    switch (sb) {
+    case 8: LV_STEP(tile, 8, 2) LV_STEP(tile, 8, 1) break;
+    case 4: LV_STEP(tile, 4, 4) LV_STEP(tile, 4, 2) LV_STEP(tile, 4, 1) break;
+    case 2: LV_STEP(tile, 2, 4) LV_STEP(tile, 2, 2) LV_STEP(tile, 2, 1) break;
+    default: LV_STEP(tile, 1, 8) LV_STEP(tile, 1, 4) LV_STEP(tile, 1, 2) LV_STEP(tile, 1, 1) break;
+    }
+    return 8;
+}
+
+static int record_tile(const hold_t *h, const double *v, int sb, int j, double *acc) {
+    int left = (h->wr - j) / 8;
+    switch (sb) {
+    case 8: LV_STEP(record, 8, 2) LV_STEP(record, 8, 1) break;
+    case 4: LV_STEP(record, 4, 4) LV_STEP(record, 4, 2) LV_STEP(record, 4, 1) break;
+    case 2: LV_STEP(record, 2, 4) LV_STEP(record, 2, 2) LV_STEP(record, 2, 1) break;
+    default: LV_STEP(record, 1, 4) LV_STEP(record, 1, 2) LV_STEP(record, 1, 1) break;
+    }
+    return 8;
+}
+
 #endif
 
-/* acc = v W (every column's sum in k order, from +0) */
-static void products(const hold_t *h, const double *restrict v, double *restrict acc) {
-    int nm = h->n + h->m, ldw = h->ldw;
+/* acc_i = v_i W for the sb (1, 2, 4 or 8) seeds' v, W formed as it is used (every column's sum
+ * in k order, from +0) */
+static void products(const hold_t *h, const double *restrict v, int sb, double *restrict acc) {
 #ifdef LV_VECTOR
-    int j = 0;
-    for (; j + 64 <= ldw; j += 64) columns8(v, nm, h->w, ldw, j, acc);
-    if (j + 32 <= ldw) columns4(v, nm, h->w, ldw, j, acc), j += 32;
-    if (j + 16 <= ldw) columns2(v, nm, h->w, ldw, j, acc), j += 16;
-    if (j + 8 <= ldw) columns1(v, nm, h->w, ldw, j, acc);
+    for (int j = 0; j < h->wl;) j += linear_tile(h, v, sb, j, acc);
+    for (int j = 0; j < h->wr;) j += record_tile(h, v, sb, j, acc);
 #else
-    for (int i = 0; i < ldw; i++) acc[i] = 0.0;
+    /* without vector extensions: each row of W formed into h->row, then used by every seed */
+    int n = h->n, nm = n + h->m, ldw = h->ldw, wl = h->wl, wr = h->wr;
+    double w1 = h->w1, *restrict row = h->row;
+    for (int i = 0; i < sb; i++)
+        for (int j = 0; j < ldw; j++) acc[(size_t)i * ldw + j] = 0.0;
     for (int k = 0; k < nm; k++) {
-        const double *row = h->w + (size_t)k * ldw;
-        double vk = v[k];
-        for (int i = 0; i < ldw; i++) acc[i] += vk * row[i];
+        const double *restrict a = h->a + (size_t)k * ldw, *restrict b = h->b + (size_t)k * ldw;
+        const double *restrict q = h->q + (size_t)k * wr;
+        for (int j = 0; j < wl; j++) row[j] = a[j] + w1 * b[j];
+        for (int j = 0; j < wr; j++) row[wl + j] = a[wl + j] + w1 * (b[wl + j] + w1 * q[j]);
+        if (k >= n) {
+            const double *restrict d0 = h->d0 + (size_t)(k - n) * wr, *restrict dd = h->dd + (size_t)(k - n) * wr;
+            for (int j = 0; j < wr; j++) row[wl + j] += d0[j] + w1 * dd[j];
+        }
+        for (int i = 0; i < sb; i++) {
+            double vk = v[(size_t)i * h->ldv + k], *restrict out = acc + (size_t)i * ldw;
+            for (int j = 0; j < ldw; j++) out[j] += vk * row[j];
+        }
     }
 #endif
 }
@@ -182,10 +275,13 @@ static void inputs(const double *w, const double *sg, const double *x, int p, in
 }
 
 /* the hold's mean squares of one seed (kernels._mean_squares) from its factor products a (c):
- * squared and summed over the g columns of each record */
+ * squared and summed over the g columns of each record, in column order */
 static void squares(const double *restrict a, int c, int g, double *restrict out) {
-    for (int i = 0; i < c / g; i++) out[i] = 0.0;
-    for (int i = 0; i < c; i++) out[i / g] += a[i] * a[i];
+    for (int i = 0; i < c / g; i++) {
+        double s = 0.0;
+        for (int k = 0; k < g; k++) s += a[i * g + k] * a[i * g + k];
+        out[i] = s;
+    }
 }
 
 /* the largest |z[k]| of the first npos (the reduced positions), NaN if one is NaN (kernels: the head) */
@@ -201,18 +297,27 @@ static double head_of(const double *z, int npos) {
     return top;
 }
 
-/* one seed's hold: v = [z, u] from its draws, acc = v W, its record, mean squares and force
- * written; returns the force (the caller steps z: acc[0 .. n) is the unlimited step) */
-static double seed_hold(hold_t *h, const double *z, const double *w, const double *sg, const double *x, int p,
-                        double *rec, double *hms) {
+/* seeds s0 .. s0 + sb - 1's v = [z, u] of hold j from their draws into h->v */
+static void seed_inputs(hold_t *h, int s0, int sb, const double *zt, const double *w, long w_stride, int j,
+                        const double *sg, const double *x, int p) {
     int n = h->n, m = h->m;
-    memcpy(h->v, z, (size_t)n * sizeof(double));
-    inputs(w, sg, x, p, m - p, h->v + n);
-    products(h, h->v, h->acc);
-    memcpy(rec, h->acc + h->wt, (size_t)h->r * sizeof(double));
-    if (h->c > 0) squares(h->acc + h->wt + h->wr, h->c, h->g, hms);
-    return h->acc[n];
+    for (int i = 0; i < sb; i++) {
+        double *v = h->v + (size_t)i * h->ldv;
+        memcpy(v, zt + (size_t)(s0 + i) * n, (size_t)n * sizeof(double));
+        inputs(w + (size_t)(s0 + i) * w_stride + (size_t)j * p, sg, x, p, m - p, v + n);
+    }
 }
+
+/* one seed's record and mean squares written from its sums acc; returns its force (column n; the
+ * caller steps z: acc[0 .. n) is the unlimited step) */
+static double seed_outputs(const hold_t *h, const double *acc, double *rec, double *hms) {
+    memcpy(rec, acc + h->wl, (size_t)h->r * sizeof(double));
+    if (h->c > 0) squares(acc + h->wt, h->c, h->g, hms);
+    return acc[h->n];
+}
+
+/* the seeds a tile takes next of ``left``: 8, 4, 2 or 1 */
+static int tile_seeds(int left) { return left >= 8 ? 8 : left >= 4 ? 4 : left >= 2 ? 2 : 1; }
 
 /* the free recursion over one block of ``length`` holds whose constants h holds (kernels._run_free_rec) */
 static void free_block(hold_t *h, int seeds, int p, int q, int length, double *zt, const double *w, long w_stride,
@@ -222,15 +327,20 @@ static void free_block(hold_t *h, int seeds, int p, int q, int length, double *z
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
         hold(1.0 - lam, lam, h);
-        for (int s = 0; s < seeds; s++) {
-            double *z = zt + (size_t)s * n;
-            if (zs != NULL) memcpy(zs + (size_t)s * zs_stride + (size_t)j * n, z, (size_t)n * sizeof(double));
-            ua[(size_t)s * length + j] = seed_hold(h, z, w + (size_t)s * w_stride + (size_t)j * p,
-                                                   sg + (size_t)j * p, x + (size_t)j * q, p,
-                                                   rec + (size_t)s * rec_stride + (size_t)j * r,
-                                                   hms + (size_t)s * hms_stride + (size_t)j * o);
-            head[(size_t)s * length + j] = head_of(z, npos);
-            memcpy(z, h->acc, (size_t)n * sizeof(double));
+        for (int s0 = 0, sb; s0 < seeds; s0 += sb) {
+            sb = tile_seeds(seeds - s0);
+            seed_inputs(h, s0, sb, zt, w, w_stride, j, sg + (size_t)j * p, x + (size_t)j * q, p);
+            products(h, h->v, sb, h->acc);
+            for (int i = 0; i < sb; i++) {
+                int s = s0 + i;
+                double *z = zt + (size_t)s * n;
+                const double *acc = h->acc + (size_t)i * h->ldw;
+                if (zs != NULL) memcpy(zs + (size_t)s * zs_stride + (size_t)j * n, z, (size_t)n * sizeof(double));
+                ua[(size_t)s * length + j] = seed_outputs(h, acc, rec + (size_t)s * rec_stride + (size_t)j * r,
+                                                          hms + (size_t)s * hms_stride + (size_t)j * o);
+                head[(size_t)s * length + j] = head_of(z, npos);
+                memcpy(z, acc, (size_t)n * sizeof(double));
+            }
         }
     }
 }
@@ -245,7 +355,7 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
     hold_load(&h, pack, msc);
     free_block(&h, seeds, p, q, length, zt, w, w_stride, sg, x, rec, rec_stride, ua, head, zs, zs_stride, hms,
                hms_stride, npos);
-    aligned_free(h.w);
+    aligned_free(h.buf);
     return 0;
 }
 
@@ -297,7 +407,7 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
             break;
         }
     }
-    aligned_free(h.w);
+    aligned_free(h.buf);
     free(work);
     return b;
 }
@@ -317,7 +427,7 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
     hold_load(&h, pack, msc);
     double *u5 = (double *)malloc((size_t)(m + 1 + n) * sizeof(double));
     if (u5 == NULL) {
-        aligned_free(h.w);
+        aligned_free(h.buf);
         return -1;
     }
     double *y = u5 + m + 1;
@@ -328,8 +438,9 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
             double *zz = z + (size_t)s * n;
             size_t sj = (size_t)s * length + j;
             memcpy(zs + sj * n, zz, (size_t)n * sizeof(double));
-            double f = seed_hold(&h, zz, w + sj * p, sg + (size_t)j * p, x + (size_t)j * q, p, rec + sj * r,
-                                 hms + sj * o);
+            seed_inputs(&h, s, 1, z, w, (long)length * p, j, sg + (size_t)j * p, x + (size_t)j * q, p);
+            products(&h, h.v, 1, h.acc);
+            double f = seed_outputs(&h, h.acc, rec + sj * r, hms + sj * o);
             if (fabs(f) > limits[sj]) {
                 sat[sj] = 1;
                 memcpy(u5, h.v + n, (size_t)m * sizeof(double));
@@ -354,7 +465,7 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
         }
     }
     free(u5);
-    aligned_free(h.w);
+    aligned_free(h.buf);
     return 0;
 }
 

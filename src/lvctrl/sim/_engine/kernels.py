@@ -14,9 +14,9 @@ plain-Python functions below, which are the reference the other two are tested a
 (``tests/test_verify.py``); ``lvctrl.sim._engine.kernels.BACKEND`` says which runs.  Both
 recursions take the same products in the same order, so a hold the limiter leaves alone
 is advanced and recorded exactly as the free recursion does it, and a seed of a batch is
-what it is alone, to the last bit.  The C recursion forms each hold's matrices as one (its
-columns the transition, the record rows, the mean-square factors and the force row) and takes
-each seed's products as one vector-matrix product held in vector registers, every sum in the
+what it is alone, to the last bit.  The C recursion treats each hold's matrices as one (its
+columns the transition, the force row, the mean-square factors and the record rows), formed row by
+row in vector registers and used there at once by tiles of up to 8 seeds, every sum in the
 reference's order (the same bits as the Python functions below); with C, :func:`run_blocks`
 also flies a whole run of blocks up to the next event in one call (None without C: the engine's
 block loop then runs in Python).
@@ -319,7 +319,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 9
+_ABI_VERSION = 10
 
 
 def _c_library():
