@@ -27,7 +27,9 @@ The figures (medians, one BLAS thread, which it prints; the recursion's backend 
 3. a design never flown: ``pid_32hz`` with ``kp`` changed, one seed, lateral off (target 40 ms),
    and ``lqg_32hz`` with ``w_stroke`` changed (target 60 ms);
 4. ``lvctrl compare designs/pid_32hz.toml --seeds 100 --no-lateral`` as a whole process (target 2 s;
-   its floor: 100 seed-flights and the baseline's 100).
+   its floor: 100 seed-flights and the baseline's 100), twice: in this environment as it is (which
+   says whether it writes bytecode: one that sets ``PYTHONDONTWRITEBYTECODE`` compiles lvctrl's
+   modules in every process), and with the bytecode kept, as Python's default does.
 
 ``python benchmarks/bench_tune.py`` times the fifth figure (400 candidates x 8 seeds, target 20 s).
 
@@ -134,6 +136,27 @@ def never_flown(name: str, field: str, repeat: int) -> float:
     return statistics.median(times)
 
 
+#: how this environment's own processes treat bytecode (the first whole-process figure's)
+BYTECODE_HERE = ("no bytecode written" if os.environ.get("PYTHONDONTWRITEBYTECODE") else "bytecode as Python does")
+
+
+def whole_process(cmd: list) -> tuple[float, float]:
+    """Median times of ``cmd`` as a whole process (3 runs after one that fills the flight cache):
+    in this environment as it is, and with its bytecode kept as Python's default does (a
+    ``PYTHONPYCACHEPREFIX`` of its own, filled by a first run).  An environment that sets
+    ``PYTHONDONTWRITEBYTECODE`` compiles every module of lvctrl from source in each process
+    (about 0.25 s); a user's installed package has its bytecode cached."""
+    run = lambda env=None: subprocess.run(cmd, cwd=ROOT, capture_output=True, check=True, env=env)  # noqa: E731
+    run()  # the flight cache filled
+    here = median_of(run, 3)
+    with tempfile.TemporaryDirectory() as prefix:
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        env["PYTHONPYCACHEPREFIX"] = prefix
+        run(env)  # every module's bytecode written under the prefix
+        kept = median_of(lambda: run(env), 3)
+    return here, kept
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
@@ -160,8 +183,7 @@ def main():
            "--no-lateral"]
     if not Path(cmd[0]).exists():
         cmd[0] = "lvctrl"
-    subprocess.run(cmd, cwd=ROOT, capture_output=True, check=True)  # the flight cache filled
-    whole = median_of(lambda: subprocess.run(cmd, cwd=ROOT, capture_output=True, check=True), 3)
+    whole, whole_cached = whole_process(cmd)
 
     print(f"recursion: {BACKEND}; BLAS threads: {blas}; the axial loop of pid_32hz: {sizes}")
     print(f"counted: {per_seed} multiply-adds per seed per hold, {shared} per hold shared by a batch")
@@ -179,10 +201,11 @@ def main():
             ("warm verify, 8 seeds seen, per seed-flight", seen8, floor(8) / 8, 0.008),
             ("never flown, pid_32hz kp changed", pid_nf, floor(1), 0.040),
             ("never flown, lqg_32hz w_stroke changed", lqg_nf, floor(1), 0.060),
-            ("lvctrl compare --seeds 100 (whole process)", whole, 2 * floor(100), 2.0)]
-    print(f"{'figure':44s} {'measured':>10s} {'floor':>10s} {'x floor':>8s} {'target':>8s}")
+            (f"lvctrl compare --seeds 100 (whole, {BYTECODE_HERE})", whole, 2 * floor(100), 2.0),
+            ("lvctrl compare --seeds 100 (whole, bytecode kept)", whole_cached, 2 * floor(100), 2.0)]
+    print(f"{'figure':52s} {'measured':>10s} {'floor':>10s} {'x floor':>8s} {'target':>8s}")
     for name, t, f, target in rows:
-        print(f"{name:44s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * target:6.0f}ms"
+        print(f"{name:52s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * target:6.0f}ms"
               f"{'  met' if t <= target else ''}")
 
 
