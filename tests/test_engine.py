@@ -266,3 +266,43 @@ def test_a_second_design_shares_the_plant_and_gets_the_loop_it_would_alone():
             assert np.array_equal(getattr(one, name)[0], getattr(shared, name)[i]), (name, i)
     with pytest.raises(ValueError):  # kept for every design: read-only
         SHARED_PLANTS.get(values, (True, pid.isolator, model.n, id(veh)))[1][0][0, 0, 0] = 1.0
+
+
+def test_saturated_edges_are_built_in_runs_each_edge_as_alone():
+    # issue 37: a limit is reached in stretches of the flight, so the saturated-hold transitions
+    # are built for neighbouring edges in one stack (SaturatedEdges: 2 edges, doubled while a run
+    # goes on, up to SATURATION_RUN_MAX); each edge's must be, to the last bit, what it gets built
+    # alone (the per-edge path it replaced: the loop at [i], zoh, the mean-square factors)
+    from lvctrl.sim._engine.edges import SATURATION_RUN_MAX, SaturatedEdges
+    from lvctrl.sim._engine.hold import mean_square_rows, mean_square_step
+    from lvctrl.sim._metrics.metrics import integrated_records
+
+    veh = lvctrl.load_vehicle()
+    design = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    flight, fs = span_flight(veh, 0, 36_000)
+    model = AxialModel(design, veh)
+    st = Stepper(model, flight, 0.0, 36_000, samples=fs, saturation=True,
+                 mean_squares=integrated_records("axial", model.record_names))
+    edges = st.edges
+    sat = edges.saturated
+    assert isinstance(sat, SaturatedEdges) and sat.count == len(edges.keys)
+    built = []
+    real_build = sat._build
+    sat._build = lambda at: built.append(list(at)) or real_build(at)
+    for i in range(0, 40):  # a run of blocks at their limit: edges 0, 1, 2, ... asked in order
+        sat(i)
+    sat(100)  # a new stretch starts again from two
+    assert built[:4] == [[0, 1], [2, 3, 4, 5], list(range(6, 14)), list(range(14, 30))]
+    assert built[4] == list(range(30, 30 + SATURATION_RUN_MAX)) and built[5] == [100, 101]
+    rows = [model.record_names.index(r) for r in st.names]
+    values = [edges.coefs[k] for k in edges.keys]
+    for i in (0, 5, 31, 100):
+        got = sat(i)
+        one = model.loop_stack(values, scaled=True, saturation=True, at=[i]).at(0).keep_rows(rows)
+        ref = zoh(one.a_sat, one.b_sat, edges.ts)
+        for a, b in zip((got.phi, got.gam, got.phi_h, got.gam_h), ref):
+            assert np.array_equal(a, b), i
+        assert np.array_equal(got.cr, one.cr_sat) and np.array_equal(got.dr, one.dr_sat)
+        h = np.hstack([one.cr_sat, one.dr_sat])[edges.ms_rows]
+        ms = mean_square_rows(mean_square_step(one.a_sat[None], one.b_sat[None], edges.ts), h[None])[0]
+        assert np.array_equal(got.ms, ms), i

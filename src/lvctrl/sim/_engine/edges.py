@@ -17,21 +17,22 @@ from __future__ import annotations
 import collections
 import functools
 from dataclasses import replace
+from types import SimpleNamespace
 
 import numpy as np
 
 from ...errors import InputError
 from ...model._massprops import component_masses
 from .blocks import Schedule, edge_coefficients
-from .hold import mean_square_rows, mean_square_step, node_transitions, point_rows, quadratic_rows, zoh, zoh_many
+from .hold import mean_square_rows, mean_square_step, node_transitions, point_rows, quadratic_rows, zoh_many
 from .kernels import pack
 from .loop import HoldMaps, KeptByIdentity, LoopMatrices, VibrationModel
 from .records import FrozenCheck, frozen_rates
 from .samples import FlightSamples
 
-__all__ = ["Edges", "Transitions", "edge_transitions", "edge_coefficient_sets", "COEFFICIENT_SETS", "frozen_check",
-           "check_edge_memory", "memory_budget_bytes", "cached_edges", "keep_edges", "clear_edge_cache",
-           "EDGE_CACHE_SIZE"]
+__all__ = ["Edges", "Transitions", "SaturatedEdges", "SATURATION_RUN_MAX", "edge_transitions",
+           "edge_coefficient_sets", "COEFFICIENT_SETS", "frozen_check", "check_edge_memory",
+           "memory_budget_bytes", "cached_edges", "keep_edges", "clear_edge_cache", "EDGE_CACHE_SIZE"]
 
 
 #: how many models' edge transitions a session keeps (:func:`~lvctrl.sim._engine.engine.simulate_many`'s ``cache_key``;
@@ -112,12 +113,13 @@ class Transitions:
     def __init__(self, mats: LoopMatrices, transition: tuple, ts: float, make_saturated=None, points: int = 1,
                  ms_rows: list | None = None):
         """``transition``: ``zoh(A, B, ts)`` of ``mats``; ``make_saturated``: a callable
-        returning the loop opened at the force (:class:`~lvctrl.sim._engine.loop.LoopMatrices` with its
-        ``*_sat`` matrices, or a digital loop's :class:`~lvctrl.sim._engine.loop.HoldMaps`), called only
-        if a hold of a block that ends here reaches the force limit (None: no limit);
-        ``points``: the records' points per hold (more than one: the saturated hold's
-        :func:`node_transitions` too); ``ms_rows``: the record rows whose hold mean squares are
-        integrated (the saturated hold's :func:`~lvctrl.sim._engine.hold.mean_square_rows` too)."""
+        returning the saturated hold here (the loop opened at the force: a continuous loop's
+        transitions, rows and factors from :class:`SaturatedEdges`, or a digital loop's
+        :class:`~lvctrl.sim._engine.loop.HoldMaps`), called only if a hold of a block that ends
+        here reaches the force limit (None: no limit); ``points``: the records' points per hold
+        (more than one: the saturated hold's :func:`node_transitions` too); ``ms_rows``: the
+        record rows whose hold mean squares are integrated (the saturated hold's
+        :func:`~lvctrl.sim._engine.hold.mean_square_rows` too)."""
         self.ts, self.points, self.ms_rows = ts, points, ms_rows
         self.phi, self.gam, self.phi_h, self.gam_h = transition
         self.cr, self.dr, self.lz, self.lu = mats.cr, mats.dr, mats.lz, mats.lu
@@ -135,18 +137,68 @@ class Transitions:
                 self.ms_s = mats.ms  # a digital controller's loop gives its own
                 self.has_saturation = True
                 return
-            self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = zoh(mats.a_sat, mats.b_sat, self.ts)
-            self.cr_s, self.dr_s = mats.cr_sat, mats.dr_sat
+            # a continuous loop's, built with its neighbours' (SaturatedEdges)
+            self.phi_s, self.gam_s, self.phi_hs, self.gam_hs = mats.phi, mats.gam, mats.phi_h, mats.gam_h
+            self.cr_s, self.dr_s = mats.cr, mats.dr
             #: the plant outputs' rows ``y = Yz z + Yu u + Ya f`` (what a law stepped per hold reads)
-            self.y_rows = (mats.yz, mats.yu, mats.ya)
+            self.y_rows = mats.y_rows
             if self.points > 1:
-                self.psi_s = node_transitions(mats.a_sat[None], mats.b_sat[None], self.ts, self.points)[0]
-                self.h_s = np.hstack([self.cr_s, self.dr_s])
+                self.psi_s, self.h_s = mats.psi, mats.h
             if self.ms_rows:
-                h_s = np.hstack([self.cr_s, self.dr_s])[self.ms_rows]
-                self.ms_s = mean_square_rows(mean_square_step(mats.a_sat[None], mats.b_sat[None], self.ts),
-                                             h_s[None])[0]
+                self.ms_s = mats.ms
             self.has_saturation = True
+
+
+#: the most edges :class:`SaturatedEdges` builds in one stacked call
+SATURATION_RUN_MAX = 32
+
+
+class SaturatedEdges:
+    """A continuous loop's saturated-hold transitions (the loop opened at the force, the force
+    held as an input: ``zoh`` of its ``a_sat``, ``b_sat``, its records, output rows and
+    mean-square factors) at the block edges that need them, built on first need in stacks of
+    neighbouring edges.
+
+    A limit is reached in stretches of a flight: a tune's candidates that reach it do so at
+    about 50 of the ~290 edges, in one to nine stretches of neighbouring edges.  A stack of
+    edges costs about what one edge does (the loop algebra, the matrix exponentials and the
+    mean-square factors are one numpy call each; scipy's ``expm`` of a stack is each slice's
+    own, and the stacked products each slice's, so every edge's numbers are the ones it gets
+    built alone, to the last bit).  So a request builds its edge and the next; one that
+    continues a run of built edges (its edge one or two after a built one) doubles the next
+    build, up to :data:`SATURATION_RUN_MAX` edges, and one that does not starts again from two.
+
+    ``build(at)``: the loop at the edges ``at`` with its ``*_sat`` matrices, stacked, its rows
+    kept (:meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack`); ``count`` the edges;
+    ``points``, ``ms_rows`` as :class:`Transitions` takes them (a built edge's ``ms`` only with
+    ``ms_rows``: the rows of the records whose mean squares are integrated)."""
+
+    def __init__(self, build, count: int, ts: float, points: int, ms_rows: list | None):
+        self._build, self.count, self.ts, self.points, self.ms_rows = build, count, ts, points, ms_rows
+        self._done: dict = {}
+        self._width = 2
+
+    def __call__(self, i: int, ms_kept=None) -> "SimpleNamespace":
+        """Edge ``i``'s saturated hold: ``phi``, ``gam``, ``phi_h``, ``gam_h``, ``cr``, ``dr``,
+        ``y_rows``, ``psi`` and ``h`` (several points per hold), ``ms``."""
+        if i not in self._done:
+            going = (i - 1) in self._done or (i - 2) in self._done
+            self._width = min(2 * self._width, SATURATION_RUN_MAX) if going else 2
+            self._fill([j for j in range(i, min(i + self._width, self.count)) if j not in self._done])
+        return self._done[i]
+
+    def _fill(self, at: list) -> None:
+        mats = self._build(at)
+        a, b = mats.a_sat, mats.b_sat
+        phi, gam, phi_h, gam_h = zoh_many(a, b, self.ts)
+        h = np.concatenate([mats.cr_sat, mats.dr_sat], axis=2)
+        psi = node_transitions(a, b, self.ts, self.points) if self.points > 1 else None
+        ms = (mean_square_rows(mean_square_step(a, b, self.ts), h[:, self.ms_rows]) if self.ms_rows else None)
+        for j, i in enumerate(at):
+            self._done[i] = SimpleNamespace(
+                phi=phi[j], gam=gam[j], phi_h=phi_h[j], gam_h=gam_h[j], cr=mats.cr_sat[j], dr=mats.dr_sat[j],
+                y_rows=(mats.yz[j], mats.yu[j], mats.ya[j]), psi=None if psi is None else psi[j], h=h[j],
+                ms=None if ms is None else ms[j])
 
 
 def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
@@ -214,14 +266,16 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
         stacked = zoh_many(a, b, ts, step)
 
     def make_saturated(i, ms_kept=None):
-        """The loop opened at the force at edge ``i`` (of ``keys``), built there alone: only the
-        edges of the blocks in which a force reaches its limit need it."""
-        if sampled:
-            out = model.saturated_transitions(values[i]).keep_rows(rows)
-            if ms_kept:  # the sampled loop's own factors, on [xi; u; limit]
-                out = replace(out, ms=model.mean_square_factors(values[i], [rows[r] for r in ms_kept], held=True))
-            return out
-        return model.loop_stack(values, scaled=True, saturation=True, at=[i]).at(0).keep_rows(rows)
+        """A digital loop's hold maps opened at the force at edge ``i`` (of ``keys``), built there
+        alone: only the edges of the blocks in which a force reaches its limit need it."""
+        out = model.saturated_transitions(values[i]).keep_rows(rows)
+        if ms_kept:  # the sampled loop's own factors, on [xi; u; limit]
+            out = replace(out, ms=model.mean_square_factors(values[i], [rows[r] for r in ms_kept], held=True))
+        return out
+
+    def saturated_stack(at):
+        """The continuous loop opened at the force at the edges ``at``, stacked."""
+        return model.loop_stack(values, scaled=True, saturation=True, at=at).keep_rows(rows)
 
     def sampled_factors(ms_kept):
         """A digital controller's hold mean-square factors at every edge, or None where its
@@ -229,8 +283,11 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
         got = [model.mean_square_factors(coefs[k], [rows[i] for i in ms_kept]) for k in keys]
         return None if any(g is None for g in got) else np.stack(got)
 
-    edges = Edges(keys, coefs, mats, stacked, ts, make_saturated if saturation else None, points,
-                  ms_rows, None if sampled else step, sampled_factors if sampled else None)
+    edges = Edges(keys, coefs, mats, stacked, ts, None, points, ms_rows, None if sampled else step,
+                  sampled_factors if sampled else None)
+    if saturation:  # the Edges' own rows of the mean squares (a record zero everywhere dropped)
+        edges.saturated = make_saturated if sampled else SaturatedEdges(saturated_stack, len(keys), ts, points,
+                                                                        edges.ms_rows)
     if model.controller is not None:  # the frozen loop's stability at every edge (the passive structure is)
         edges.frozen_source = (stacked[0], model.loop_states(), ts) if sampled else (a, model.loop_states(), None)
     return edges
@@ -255,7 +312,10 @@ class Edges:
         # a record that is zero at every edge (the baseline's force) needs no integral
         ms_rows = [i for i in (ms_rows or ()) if np.any(self.cr[:, i]) or np.any(self.dr[:, i])]
         self.ms_rows = ms_rows or None
-        self._mats, self._make_saturated, self._trans = mats, make_saturated, {}
+        self._mats, self._trans = mats, {}
+        #: edge i's saturated hold, ``saturated(i, ms_rows)`` (None: no limit): a digital loop's
+        #: :class:`~lvctrl.sim._engine.loop.HoldMaps`, a continuous loop's :class:`SaturatedEdges`
+        self.saturated = make_saturated
         if points > 1:  # the transitions to j T / K and the record rows on [z, u]
             self.psi = node_transitions(mats.a, mats.b, ts, points)
             self.h = np.concatenate([self.cr, self.dr], axis=2)
@@ -291,7 +351,7 @@ class Edges:
             i = self.index[key]
             # a partial, not a lambda of self: Edges -> Transitions -> Edges was a reference
             # cycle that kept every edge's matrices alive until the cyclic collector ran
-            make = functools.partial(self._make_saturated, i, self.ms_rows) if self._make_saturated else None
+            make = functools.partial(self.saturated, i, self.ms_rows) if self.saturated else None
             self._trans[key] = Transitions(self._mats.at(i), (self.phi[i], self.gam[i], self.phi_h[i],
                                                               self.gam_h[i]), self.ts, make, self.points,
                                            self.ms_rows)
