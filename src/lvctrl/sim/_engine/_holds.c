@@ -29,7 +29,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 10
+#define LV_ABI_VERSION 11
 
 /* one hold's products, fused: every seed's state and inputs v = [z, u] (n + m) times one matrix
  * W (n + m, ldw) of the hold, each column's sum 0 + v_0 W_0 + v_1 W_1 + ... in the order of the
@@ -367,12 +367,17 @@ LV_EXPORT int lv_run_free_rec(int seeds, int n, int p, int q, int r, int length,
  * at its start) and the run ends before it, for the caller to fly.  Whole-flight arrays over
  * ``holds``: z (seeds, n), w (seeds, holds, p) with the seed stride w_stride, sg (holds, p),
  * x (holds, q), rec (seeds, holds, r) and hms (seeds, holds, c / g), C-contiguous; the blocks'
- * constants packs (blocks, pack_size) and msc (blocks, 2, n + m, c).  Returns the first block not
- * done (b1 when all are), or -1 if out of memory. */
+ * constants packs (blocks, pack_size) and msc (blocks, 2, n + m, c).  The block undone is left
+ * flown freely for the caller: its records and mean squares in rec and hms, and, unless NULL,
+ * its end states in z_free (seeds, n) and its holds' unlimited forces and heads in ua_free and
+ * head_free ((seeds, L) of its L holds, from the start of each), which the caller's limiter
+ * would otherwise fly again.  Returns the first block not done (b1 when all are), or -1 if out
+ * of memory. */
 LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, int b0, int b1,
                             const int64_t *starts, const double *packs, long pack_size, double *z,
                             const double *w, long w_stride, const double *sg, const double *x, double *rec, int c,
-                            int g, const double *msc, double *hms, const double *limits, double bound, int npos) {
+                            int g, const double *msc, double *hms, const double *limits, double bound, int npos,
+                            double *z_free, double *ua_free, double *head_free) {
     int m = p + q, o = c > 0 ? c / g : 0, b;
     int64_t longest = 1;
     for (b = b0; b < b1; b++)
@@ -403,6 +408,11 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
                 if (!isfinite(zs[i])) clean = 0;
         }
         if (!clean) {
+            if (z_free != NULL) {
+                memcpy(z_free, z, (size_t)seeds * n * sizeof(double));
+                memcpy(ua_free, ua, (size_t)seeds * length * sizeof(double));
+                memcpy(head_free, head, (size_t)seeds * length * sizeof(double));
+            }
             memcpy(z, z0, (size_t)seeds * n * sizeof(double));
             break;
         }

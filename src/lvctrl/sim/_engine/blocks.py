@@ -241,7 +241,8 @@ def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
                   sg: np.ndarray, x: np.ndarray, z: np.ndarray, limits: np.ndarray | None,
                   actuator_col: int, rec: np.ndarray, sat: np.ndarray,
                   starts: np.ndarray | None = None, msc: np.ndarray = None,
-                  mean_square: np.ndarray | None = None, *, npos: int) -> tuple[np.ndarray, np.ndarray]:
+                  mean_square: np.ndarray | None = None, *, npos: int,
+                  flown: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Advance one coefficient block for every seed and record its mid-hold samples.
 
     The transitions are interpolated linearly between the block's ends
@@ -264,7 +265,11 @@ def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
     start and its change to the end (:meth:`~lvctrl.sim._engine.edges.Edges.ms_packs`), ``mean_square``
     (N, holds, o) each hold's continuous-time mean squares.  Returns ``z`` (N, n), the states at
     the block's end, and ``head`` (N, holds), the largest of the first ``npos`` states (the
-    reduced positions) at each hold's start, NaN when not finite.
+    reduced positions) at each hold's start, NaN when not finite.  ``flown``: the block's free
+    pass already done (by the compiled block loop, :func:`lvctrl.sim._engine.kernels.run_blocks`,
+    which hands this block back): ``rec`` and ``mean_square`` hold its records, and ``flown``
+    its ``(z, ua, head)``, the end states, the holds' unlimited forces and heads; without it
+    the free recursion flies the block first.
     """
     seeds, length = w.shape[0], w.shape[1]
     n = z.shape[1]
@@ -273,8 +278,11 @@ def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
     head = np.empty((seeds, length))
     if msc is None:
         msc, mean_square = _NO_SQUARES, _NO_STATES
-    z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
-                     mean_square, npos)
+    if flown is None:
+        z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
+                         mean_square, npos)
+    else:
+        z, ua, head = flown
     if limits is None:
         return z, head
     # the unlimited path's mid-hold forces: if none comes near its limit, the limited

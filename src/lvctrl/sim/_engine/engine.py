@@ -56,6 +56,20 @@ from .samples import FlightSamples, flight_samples, noise_draws, span_flight  # 
 __all__ = ["Stepper", "simulate", "simulate_many", "simulate_law"]
 
 
+def _free_pass_buffers(sched, z: np.ndarray) -> tuple:
+    """Where the compiled block loop leaves the free pass of the block it hands back
+    (:func:`~lvctrl.sim._engine.kernels.run_blocks`'s ``free``): end states, forces, heads."""
+    longest = int(np.max(np.subtract(sched.ends, sched.starts)))
+    return np.empty_like(z), np.empty(z.shape[0] * longest), np.empty(z.shape[0] * longest)
+
+
+def _handed_back(free: tuple, length: int) -> tuple:
+    """``(z, ua, head)`` of the handed-back block of ``length`` holds, as :func:`advance_block`'s ``flown``."""
+    seeds = free[0].shape[0]
+    return free[0].copy(), free[1][:seeds * length].reshape(seeds, length), free[2][:seeds * length].reshape(
+        seeds, length)
+
+
 class Stepper:
     """One model on one span, precomputed: its coefficient blocks, held inputs and exact edge
     transitions (as pyyeti's ``SolveUnc`` precomputes a system and then runs it); run for any
@@ -240,16 +254,19 @@ class Stepper:
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
         compiled = run_blocks is not None and nodes is None  # the C block loop (not for dense records)
         c_limits = None if limits is None or not compiled else np.ascontiguousarray(limits)
+        free = _free_pass_buffers(sched, z) if compiled else None
         bi, nblocks, forced = 0, len(sched.starts), False
         while bi < nblocks:
             if compiled and not forced and active.size == seeds:
                 bi, forced, stop = self._compiled_run(bi, packs, ms_packs, z, draws, rec, mean_square, c_limits,
-                                                      sums, abandon)
+                                                      sums, abandon, free)
                 if stop == "end":
                     break
                 if stop is not None:
                     return stop
                 continue
+            # the block as the compiled loop left it, flown freely (its records in place)
+            flown = _handed_back(free, sched.ends[bi] - sched.starts[bi]) if forced else None
             forced = False
             b, e = sched.starts[bi], sched.ends[bi]
             left, end = self.edges.transitions(*self.lefts[bi]), self.edges.transitions(*self.ends[bi])
@@ -264,7 +281,7 @@ class Stepper:
             z_new, head = advance_block(packs[bi], left, end, draws[sel, b:e], sched.noise_gain[b:e],
                                         extra[b:e], z[sel], None if limits is None else limits[sel, b:e],
                                         actuator_col, rec_b, sat_b, starts,
-                                        None if ms_packs is None else ms_packs[bi], ms_b, npos=npos)
+                                        None if ms_packs is None else ms_packs[bi], ms_b, npos=npos, flown=flown)
             if not every:
                 rec[active, b:e], sat[active, b:e] = rec_b, sat_b
                 if ms_b is not None:
@@ -304,14 +321,15 @@ class Stepper:
             bi += 1
         return out, settled, [None] * seeds
 
-    def _compiled_run(self, bi, packs, ms_packs, z, draws, rec, mean_square, limits, sums, abandon):
+    def _compiled_run(self, bi, packs, ms_packs, z, draws, rec, mean_square, limits, sums, abandon, free):
         """Blocks ``bi ..`` to the next event (``self.runs[bi]``) flown in one call of the compiled
         block loop for every seed; it stops before a block that needs the limiter or leaves the
-        bound, which the caller then flies (``forced``).  Returns ``(next block, forced, stop)``:
+        bound, which the caller then flies (``forced``; that block's free pass left in ``free``,
+        :func:`~lvctrl.sim._engine.kernels.run_blocks`).  Returns ``(next block, forced, stop)``:
         ``stop`` None to go on, ``"end"`` at the span's end, or the result of an ``abandon``."""
         sched, n, seeds, b1 = self.sched, self.n, z.shape[0], self.runs[bi]
         done = run_blocks(bi, b1, self.hold_starts, packs, z, draws, sched.noise_gain, self.extra, rec, ms_packs,
-                          mean_square, limits, self.model.divergence_bound, self.model.n_plant // 2)
+                          mean_square, limits, self.model.divergence_bound, self.model.n_plant // 2, free)
         for bj in range(bi, done):
             e = sched.ends[bj]
             if sums is not None:  # every seed still flying: may it stop?

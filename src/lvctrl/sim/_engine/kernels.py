@@ -319,7 +319,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 10
+_ABI_VERSION = 11
 
 
 def _c_library():
@@ -345,7 +345,7 @@ def _c_library():
             lib.lv_run_limited.argtypes = [i] * 6 + [p] * 13 + [i, i, p, p]
             lib.lv_run_limited.restype = i
             lib.lv_run_blocks.argtypes = [i] * 5 + [l_, i, i, p, p, l_, p, p, l_, p, p, p, i, i, p, p, p,
-                                                    ctypes.c_double, i]
+                                                    ctypes.c_double, i, p, p, p]
             lib.lv_run_blocks.restype = i
             return lib
     return None
@@ -408,14 +408,17 @@ def _c_kernels(lib):
             raise MemoryError("the C recursion could not allocate its work space")
         return z
 
-    def run_blocks(b0, b1, starts, packs, z, w, sg, x, rec, msc, hms, limits, bound, npos):
+    def run_blocks(b0, b1, starts, packs, z, w, sg, x, rec, msc, hms, limits, bound, npos, free=None):
         """Blocks ``b0 .. b1 - 1`` flown by the free recursion in one call for every seed (``_holds.c``'s
         ``lv_run_blocks``), until one needs more (a force near its limit, a head past ``bound``, a state
         not finite): that one is undone and its index returned (``b1`` when every block is done).
         Whole-flight arrays: ``starts`` (blocks + 1,) int64 hold indices, ``packs`` (blocks, size),
         ``z`` (N, n) updated in place, ``w`` (N, holds, p), ``sg`` (holds, p), ``x`` (holds, q), ``rec``
         (N, holds, r), ``msc`` (blocks, 2, n + m, c) or None, ``hms`` (N, holds, o) or None, ``limits``
-        (N, holds) or None."""
+        (N, holds) or None.  The undone block is left flown freely: its records in ``rec`` and
+        ``hms``, and with ``free`` ``(z_end (N, n), ua, head)`` (``ua``, ``head`` C-contiguous, at
+        least N times the longest block's holds), its end states and, in their first N L entries
+        as (N, L), its holds' unlimited forces and heads (what :func:`run_free_rec` gives)."""
         seeds, n = z.shape
         holds, pw = w.shape[1], w.shape[2]
         w_ptr, w_stride = _seed_rows(w, "w")
@@ -433,7 +436,8 @@ def _c_kernels(lib):
             packs.shape[1], _ptr(z, "z"), w_ptr, w_stride, _ptr(sg, "sg"), _ptr(x, "x"), rec.ctypes.data, cols,
             cols // hms.shape[2] if cols else 0, _ptr(msc, "msc") if cols else None,
             hms.ctypes.data if cols else None, None if limits is None else _ptr(limits, "limits"), float(bound),
-            npos)
+            npos, *((None,) * 3 if free is None else (_ptr(free[0], "z_end"), _ptr(free[1], "ua"),
+                                                      _ptr(free[2], "head"))))
         if done < 0:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return done
