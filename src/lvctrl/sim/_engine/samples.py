@@ -154,10 +154,17 @@ def noise_draws(k0: int, k1: int, seed, white_noise) -> np.ndarray:
     return rng.standard_normal((k1, 2))[k0:]
 
 
-@functools.lru_cache(maxsize=48)
+#: how many seeds' draws :func:`seed_draws` keeps: a 100-seed comparison's (0.58 MB each over
+#: 0-90 s, 74 MB for all), whose baseline, passive twin and design each fly the same seeds
+SEED_DRAWS_KEPT = 128
+
+
+@functools.lru_cache(maxsize=SEED_DRAWS_KEPT)
 def seed_draws(k0: int, k1: int, seed: int) -> np.ndarray:
     """:func:`noise_draws` of the integer ``seed`` on samples ``k0 .. k1``, kept for the session
-    (read-only): a study or a search flies many designs on the same seeds."""
+    (read-only, the :data:`SEED_DRAWS_KEPT` latest): a study or a search flies many designs on
+    the same seeds (48 kept were fewer than a 2-worker comparison's 50-seed batches, so each
+    batch drew its seeds anew for every design, 0.8-1.5 ms a seed)."""
     w = noise_draws(k0, k1, seed, None)  # checks the seed (a bool is refused there)
     w.setflags(write=False)
     return w
