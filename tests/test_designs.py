@@ -335,3 +335,23 @@ def test_lateral_lqr_is_control_lqr_on_the_lateral_plant():
                        match=r"\[lateral\] sensor: got 'rocking' for a lqr controller; allowed: state"):
         design_from_dict({**PASSIVE, "lateral": {"sensor": "rocking",
                                                  "controller": {"type": "lqr", **weights}}}, "x")
+
+
+def test_a_design_file_is_kept_loaded_until_it_changes(tmp_path):
+    # issue 37: verify("designs/x.toml") in a notebook parsed and checked the file on every call;
+    # load_design keeps it by path, modification time and size, and reads it again once it changes
+    import shutil
+
+    from lvctrl.design._controllers import _LOADED, load_design
+
+    path = tmp_path / "pid.toml"
+    shutil.copy(Path(__file__).resolve().parents[1] / "designs" / "pid_32hz.toml", path)
+    first = load_design(path)
+    assert load_design(path) is first  # kept: the same object
+    text = path.read_text()
+    kp = first.controller.kp
+    path.write_text(re.sub(r"^kp = [0-9.]+", f"kp = {2 * kp!r}", text, count=1, flags=re.M))
+    again = load_design(path)
+    assert again is not first and again.controller.kp == 2 * kp  # the file's new value, read again
+    lvctrl.clear_caches()
+    assert not _LOADED

@@ -89,7 +89,7 @@ def test_every_entry_point_reaches_the_engine_through_fly_seeds(entry, engine_ca
 def test_a_verify_reads_each_file_once_and_realises_each_controller_once(monkeypatch):
     # issue 36: a design is resolved once on the way down: its file read once, the vehicle's
     # once, each loop's controller (the design's axial and lateral, the baseline's) realised
-    # once; a second verify on another seed realises nothing again
+    # once; a second verify on another seed reads and realises nothing again
     import collections
     import tomllib
 
@@ -113,4 +113,6 @@ def test_a_verify_reads_each_file_once_and_realises_each_controller_once(monkeyp
     assert reads == {"lqg_32hz.toml": 1, "thesis.toml": 1}, reads
     assert realised == {("lqg_32hz", "axial"): 1, ("lqg_32hz", "lateral"): 1, ("baseline", "axial"): 1}, realised
     lvctrl.verify(DESIGNS / "lqg_32hz.toml", span_s=SPAN, seed=1)
-    assert sum(realised.values()) == 3 and reads["lqg_32hz.toml"] == 2  # the file is read again, nothing realised
+    # issue 37: the unchanged file is kept loaded (load_design: its path, modification time and
+    # size), so neither read again nor realised again
+    assert sum(realised.values()) == 3 and reads["lqg_32hz.toml"] == 1

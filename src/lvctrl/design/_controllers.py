@@ -67,7 +67,7 @@ __all__ = [
     "ppf_controller", "lqr_gain", "lqg_controller", "ppf_normalised_gain",
     "place_ppf", "DISTURBANCES", "close_loop", "ring_force_per_rad", "isolator_stiffness",
     "check_design", "load_design", "resolve_design", "design_from_dict", "shipped_design", "save_design",
-    "LQGSpec", "PIDSpec", "PPFSpec", "controller_realization",
+    "LQGSpec", "PIDSpec", "PPFSpec", "controller_realization", "LOADED_DESIGNS", "clear_module_caches",
 ]
 
 if TYPE_CHECKING:  # python-control is imported where a function needs it
@@ -492,7 +492,32 @@ def load_design(path: str | Path, vehicle=None) -> Design:
         Naming the file, the key, what was given and what is allowed.
     """
     veh = resolve_vehicle(vehicle)
-    return check_design(read_design(path, veh.axial_layout.isolator_mass_kg), veh)
+    try:
+        st = Path(path).stat()
+        key = (str(path), str(Path(path).resolve()), st.st_mtime_ns, st.st_size, id(veh))
+    except (OSError, TypeError, ValueError):  # read_design names what is wrong with it
+        key = None
+    hit = _LOADED.get(key)
+    if hit is not None and hit[0] is veh:
+        return hit[1]
+    design = check_design(read_design(path, veh.axial_layout.isolator_mass_kg), veh)
+    if key is not None:
+        _LOADED[key] = (veh, design)  # the vehicle kept alive with it: its id is not reused
+        while len(_LOADED) > LOADED_DESIGNS:
+            del _LOADED[next(iter(_LOADED))]
+    return design
+
+
+#: how many design files :func:`load_design` keeps loaded (a file changed on disk, its
+#: modification time or size with it, is read again): a notebook's verify of a file's path
+#: parsed and checked it on every call (2 ms of a 35 ms one-seed verify)
+LOADED_DESIGNS = 16
+_LOADED: dict = {}
+
+
+def clear_module_caches() -> None:
+    """Forget the kept design files (:func:`load_design`)."""
+    _LOADED.clear()
 
 
 def resolve_design(design: Design | str | Path, vehicle=None) -> Design:
