@@ -33,11 +33,11 @@ import numpy as np
 from ...errors import InputError
 from ...flight._ascent import Flight, breakpoints
 from .kernels import run_free_rec, run_limited
-from .loop import Coefficients
+from .loop import Coefficients, KeptByIdentity
 from .samples import FlightSamples
 
-__all__ = ["Schedule", "schedule", "coefficient_blocks", "kink_samples", "carry_scaled_filters",
-           "edge_coefficients", "log_scale", "cross_edge", "advance_block"]
+__all__ = ["Schedule", "schedule", "SCHEDULES", "coefficient_blocks", "kink_samples", "carry_scaled_filters",
+           "edge_coefficients", "log_scale", "cross_edge", "advance_block", "clear_module_caches"]
 
 
 def log_scale(s_edge: np.ndarray) -> np.ndarray:
@@ -168,14 +168,36 @@ def _blocks_of(flight: Flight, fs: FlightSamples, t0: float, refresh_tol: float,
     return tuple(starts), tuple(steps)  # shared: not to be changed
 
 
+#: the latest schedules (:func:`schedule`), kept for the samples they were made on: every run of
+#: a verify (the design's, the baseline's) made its own (0.6-0.8 ms each)
+SCHEDULES = KeptByIdentity(8)
+
+
+#: what :func:`lvctrl._caches.clear_caches` calls in this module
+clear_module_caches = SCHEDULES.clear
+
+
 def schedule(flight: Flight, fs: FlightSamples, t0: float, *,
-              refresh_tol: float, scale_tol: float, max_block_s: float,
-              controller_changes: tuple = ((), ())) -> Schedule:
+             refresh_tol: float, scale_tol: float, max_block_s: float,
+             controller_changes: tuple = ((), ())) -> Schedule:
     """The held noise's gains (a draw ``w`` is held as ``sqrt(Cov/Ts) w`` times the
     channel's scale), and the blocks (see
     :func:`coefficient_blocks`); the ascent's breakpoints start blocks too, so that no block
     interpolates across a kink in thrust or flight path, and so do a gain schedule's
-    ``controller_changes`` (kinks, switches; s, on the hold grid: a switch is an event)."""
+    ``controller_changes`` (kinks, switches; s, on the hold grid: a switch is an event).
+    Kept (:data:`SCHEDULES`) for the same ``fs``, flight and arguments (read-only: shared)."""
+    changes = tuple(tuple(float(t) for t in times) for times in controller_changes)
+    key = (id(flight), float(t0), float(refresh_tol), float(scale_tol), float(max_block_s), changes)
+    hit = SCHEDULES.get(fs, key)
+    if hit is not None and hit[0] is flight:
+        return hit[1]
+    sched = _made_schedule(flight, fs, t0, refresh_tol, scale_tol, max_block_s, changes)
+    SCHEDULES.put(fs, key, (flight, sched))  # the flight kept alive with it: its id is not reused
+    return sched
+
+
+def _made_schedule(flight, fs, t0, refresh_tol, scale_tol, max_block_s, controller_changes) -> Schedule:
+    """:func:`schedule`, made."""
     env = flight.vehicle.environment
     ts = env.sample_time_s
     n = fs.mid.size
