@@ -425,7 +425,8 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
 /* the sampled limiter over a block for the seeds that reach their limit (kernels._run_limited of
  * each): every array has the seeds first and is C-contiguous, z (seeds, n), zs (seeds, L, n),
  * w (seeds, L, p), limits and sat (seeds, L), rec (seeds, L, r), hms (seeds, L, c / g); each
- * hold's transitions are formed once for all of them, each seed's sums in _run_limited's order */
+ * hold's free products are taken for tiles of seeds (free_block's), each seed's sums in
+ * _run_limited's order */
 LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, const double *pack, double *z,
                              double *zs, const double *w, const double *sg, const double *x, const double *limits,
                              const double *phi_s0, const double *gam_s0, const double *phi_s1,
@@ -444,33 +445,38 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
     for (int j = 0; j < length; j++) {
         double lam = (j + 0.5) / length;
         hold(1.0 - lam, lam, &h);
-        for (int s = 0; s < seeds; s++) {
-            double *zz = z + (size_t)s * n;
-            size_t sj = (size_t)s * length + j;
-            memcpy(zs + sj * n, zz, (size_t)n * sizeof(double));
-            seed_inputs(&h, s, 1, z, w, (long)length * p, j, sg + (size_t)j * p, x + (size_t)j * q, p);
-            products(&h, h.v, 1, h.acc);
-            double f = seed_outputs(&h, h.acc, rec + sj * r, hms + sj * o);
-            if (fabs(f) > limits[sj]) {
-                sat[sj] = 1;
-                memcpy(u5, h.v + n, (size_t)m * sizeof(double));
-                u5[m] = f > 0 ? limits[sj] : -limits[sj];
-                double w0 = 1.0 - lam, w1 = lam;
-                for (int i = 0; i < n; i++) {  /* (1 - lam)(Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5) */
-                    double a = 0.0, b = 0.0;
-                    for (int k = 0; k < n; k++) {
-                        a += phi_s0[(size_t)i * n + k] * zz[k];
-                        b += phi_s1[(size_t)i * n + k] * zz[k];
+        for (int s0 = 0, sb; s0 < seeds; s0 += sb) {  /* a tile of seeds' free products at once */
+            sb = tile_seeds(seeds - s0);
+            seed_inputs(&h, s0, sb, z, w, (long)length * p, j, sg + (size_t)j * p, x + (size_t)j * q, p);
+            products(&h, h.v, sb, h.acc);
+            for (int t = 0; t < sb; t++) {
+                int s = s0 + t;
+                double *zz = z + (size_t)s * n;
+                const double *acc = h.acc + (size_t)t * h.ldw, *v = h.v + (size_t)t * h.ldv;
+                size_t sj = (size_t)s * length + j;
+                memcpy(zs + sj * n, zz, (size_t)n * sizeof(double));
+                double f = seed_outputs(&h, acc, rec + sj * r, hms + sj * o);
+                if (fabs(f) > limits[sj]) {
+                    sat[sj] = 1;
+                    memcpy(u5, v + n, (size_t)m * sizeof(double));
+                    u5[m] = f > 0 ? limits[sj] : -limits[sj];
+                    double w0 = 1.0 - lam, w1 = lam;
+                    for (int i = 0; i < n; i++) {  /* (1 - lam)(Phi_s0 z + G_s0 u5) + lam (Phi_s1 z + G_s1 u5) */
+                        double a = 0.0, b = 0.0;
+                        for (int k = 0; k < n; k++) {
+                            a += phi_s0[(size_t)i * n + k] * zz[k];
+                            b += phi_s1[(size_t)i * n + k] * zz[k];
+                        }
+                        for (int k = 0; k <= m; k++) {
+                            a += gam_s0[(size_t)i * (m + 1) + k] * u5[k];
+                            b += gam_s1[(size_t)i * (m + 1) + k] * u5[k];
+                        }
+                        y[i] = w0 * a + w1 * b;
                     }
-                    for (int k = 0; k <= m; k++) {
-                        a += gam_s0[(size_t)i * (m + 1) + k] * u5[k];
-                        b += gam_s1[(size_t)i * (m + 1) + k] * u5[k];
-                    }
-                    y[i] = w0 * a + w1 * b;
+                    memcpy(zz, y, (size_t)n * sizeof(double));
+                } else {
+                    memcpy(zz, acc, (size_t)n * sizeof(double));
                 }
-                memcpy(zz, y, (size_t)n * sizeof(double));
-            } else {
-                memcpy(zz, h.acc, (size_t)n * sizeof(double));
             }
         }
     }
