@@ -21,7 +21,7 @@ from ...model._massprops import check_flight_time, component_masses
 from ...model._vehicle import Vehicle
 
 __all__ = ["FlightSamples", "flight_samples", "span_flight", "span_end_s", "span_indices", "noise_draws", "seed_draws",
-           "seeds_draws"]
+           "seeds_draws", "SEED_DRAWS_KEPT"]
 
 
 @dataclass(frozen=True, eq=False)
