@@ -151,35 +151,15 @@ static void hold(double w0, double w1, hold_t *h) {
 }
 
 #ifdef LV_VECTOR
-/* sums acc[i][j0 .. j0 + 8 NB) = v_i W of seeds i < SB over NB groups of linear columns, W's rows
- * formed in registers, the SB x NB sums held there */
-#define LV_TILE(SB, NB)                                                                          \
-    static void tile_##SB##_##NB(const hold_t *restrict h, const double *restrict v, int j0,       \
-                                 double *restrict acc) {                                         \
-        int nm = h->n + h->m, ldw = h->ldw, ldv = h->ldv;                                         \
-        double w1 = h->w1;                                                                       \
-        v8d s[SB][NB];                                                                           \
-        for (int i = 0; i < SB; i++)                                                             \
-            for (int b = 0; b < NB; b++) s[i][b] = (v8d){0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  \
-        for (int k = 0; k < nm; k++) {                                                           \
-            const v8d *A = (const v8d *)(h->a + (size_t)k * ldw + j0);                           \
-            const v8d *B = (const v8d *)(h->b + (size_t)k * ldw + j0);                           \
-            v8d w[NB];                                                                           \
-            for (int b = 0; b < NB; b++) w[b] = A[b] + w1 * B[b];                                \
-            for (int i = 0; i < SB; i++) {                                                       \
-                double vk = v[(size_t)i * ldv + k];                                              \
-                for (int b = 0; b < NB; b++) s[i][b] += vk * w[b];                               \
-            }                                                                                    \
-        }                                                                                        \
-        for (int i = 0; i < SB; i++)                                                             \
-            for (int b = 0; b < NB; b++) ((v8d *)(acc + (size_t)i * ldw + j0))[b] = s[i][b];    \
-    }
-/* the same over NB groups of record columns (from wl + 8 jr): A + lam (B + lam Q), the input
- * rows plus D + lam dD */
-#define LV_RECORD_TILE(SB, NB)                                                                   \
-    static void record_##SB##_##NB(const hold_t *restrict h, const double *restrict v, int jr,     \
+/* sums acc[i][j0 .. j0 + 8 NB) = v_i W of seeds i < SB over NB groups of 8 columns from j, W's
+ * rows formed in registers, the SB x NB sums held there: with REC 0 linear columns (j0 = j),
+ * A + lam B; with REC 1 record columns (j0 = wl + j), A + lam (B + lam Q), the input rows plus
+ * D + lam dD (REC a constant: each tile compiles only its own formation) */
+#define LV_TILE_OF(NAME, REC, SB, NB)                                                            \
+    static void NAME##_##SB##_##NB(const hold_t *restrict h, const double *restrict v, int j,      \
                                    double *restrict acc) {                                       \
-        int n = h->n, nm = n + h->m, ldw = h->ldw, ldv = h->ldv, wr = h->wr, j0 = h->wl + jr;     \
+        int n = h->n, nm = n + h->m, ldw = h->ldw, ldv = h->ldv, wr = h->wr;                      \
+        int j0 = REC ? h->wl + j : j;                                                            \
         double w1 = h->w1;                                                                       \
         v8d s[SB][NB];                                                                           \
         for (int i = 0; i < SB; i++)                                                             \
@@ -187,13 +167,17 @@ static void hold(double w0, double w1, hold_t *h) {
         for (int k = 0; k < nm; k++) {                                                           \
             const v8d *A = (const v8d *)(h->a + (size_t)k * ldw + j0);                           \
             const v8d *B = (const v8d *)(h->b + (size_t)k * ldw + j0);                           \
-            const v8d *Q = (const v8d *)(h->q + (size_t)k * wr + jr);                            \
             v8d w[NB];                                                                           \
-            for (int b = 0; b < NB; b++) w[b] = A[b] + w1 * (B[b] + w1 * Q[b]);                  \
-            if (k >= n) {                                                                        \
-                const v8d *D = (const v8d *)(h->d0 + (size_t)(k - n) * wr + jr);                 \
-                const v8d *E = (const v8d *)(h->dd + (size_t)(k - n) * wr + jr);                 \
-                for (int b = 0; b < NB; b++) w[b] += D[b] + w1 * E[b];                           \
+            if (REC) {                                                                           \
+                const v8d *Q = (const v8d *)(h->q + (size_t)k * wr + j);                         \
+                for (int b = 0; b < NB; b++) w[b] = A[b] + w1 * (B[b] + w1 * Q[b]);              \
+                if (k >= n) {                                                                    \
+                    const v8d *D = (const v8d *)(h->d0 + (size_t)(k - n) * wr + j);              \
+                    const v8d *E = (const v8d *)(h->dd + (size_t)(k - n) * wr + j);              \
+                    for (int b = 0; b < NB; b++) w[b] += D[b] + w1 * E[b];                       \
+                }                                                                                \
+            } else {                                                                             \
+                for (int b = 0; b < NB; b++) w[b] = A[b] + w1 * B[b];                            \
             }                                                                                    \
             for (int i = 0; i < SB; i++) {                                                       \
                 double vk = v[(size_t)i * ldv + k];                                              \
@@ -203,6 +187,8 @@ static void hold(double w0, double w1, hold_t *h) {
         for (int i = 0; i < SB; i++)                                                             \
             for (int b = 0; b < NB; b++) ((v8d *)(acc + (size_t)i * ldw + j0))[b] = s[i][b];    \
     }
+#define LV_TILE(SB, NB) LV_TILE_OF(tile, 0, SB, NB)
+#define LV_RECORD_TILE(SB, NB) LV_TILE_OF(record, 1, SB, NB)
 #define LV_TILES(SB, X, Y, Z) LV_TILE(SB, X) LV_TILE(SB, Y) LV_TILE(SB, Z) \
     LV_RECORD_TILE(SB, X) LV_RECORD_TILE(SB, Y) LV_RECORD_TILE(SB, Z)
 LV_TILES(1, 4, 2, 1)
