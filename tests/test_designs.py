@@ -342,7 +342,7 @@ def test_a_design_file_is_kept_loaded_until_it_changes(tmp_path):
     # load_design keeps it by path, modification time and size, and reads it again once it changes
     import shutil
 
-    from lvctrl.design._controllers import _LOADED, load_design
+    from lvctrl.design._controllers import LOADED_DESIGNS, load_design
 
     path = tmp_path / "pid.toml"
     shutil.copy(Path(__file__).resolve().parents[1] / "designs" / "pid_32hz.toml", path)
@@ -354,4 +354,4 @@ def test_a_design_file_is_kept_loaded_until_it_changes(tmp_path):
     again = load_design(path)
     assert again is not first and again.controller.kp == 2 * kp  # the file's new value, read again
     lvctrl.clear_caches()
-    assert not _LOADED
+    assert len(LOADED_DESIGNS) == 0 and load_design(path) is not again  # forgotten: read again

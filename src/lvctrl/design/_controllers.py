@@ -41,6 +41,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .._kept import KeptByIdentity
 from ..errors import FileFormatError, InputError
 from ..model._axial import INPUTS, axial_chain, isolator_stiffness_damping
 from ..model._lateral import lateral_chain
@@ -494,30 +495,25 @@ def load_design(path: str | Path, vehicle=None) -> Design:
     veh = resolve_vehicle(vehicle)
     try:
         st = Path(path).stat()
-        key = (str(path), str(Path(path).resolve()), st.st_mtime_ns, st.st_size, id(veh))
+        key = (str(path), str(Path(path).resolve()), st.st_mtime_ns, st.st_size)
     except (OSError, TypeError, ValueError):  # read_design names what is wrong with it
         key = None
-    hit = _LOADED.get(key)
-    if hit is not None and hit[0] is veh:
-        return hit[1]
+    hit = None if key is None else LOADED_DESIGNS.get(veh, key)
+    if hit is not None:
+        return hit
     design = check_design(read_design(path, veh.axial_layout.isolator_mass_kg), veh)
     if key is not None:
-        _LOADED[key] = (veh, design)  # the vehicle kept alive with it: its id is not reused
-        while len(_LOADED) > LOADED_DESIGNS:
-            del _LOADED[next(iter(_LOADED))]
+        LOADED_DESIGNS.put(veh, key, design)
     return design
 
 
-#: how many design files :func:`load_design` keeps loaded (a file changed on disk, its
-#: modification time or size with it, is read again): a notebook's verify of a file's path
-#: parsed and checked it on every call (2 ms of a 35 ms one-seed verify)
-LOADED_DESIGNS = 16
-_LOADED: dict = {}
+#: the design files :func:`load_design` keeps loaded, the 16 latest, by vehicle (a file changed
+#: on disk, its modification time or size with it, is read again): a notebook's verify of a
+#: file's path parsed and checked it on every call (2 ms of a 35 ms one-seed verify)
+LOADED_DESIGNS = KeptByIdentity(16)
 
-
-def clear_module_caches() -> None:
-    """Forget the kept design files (:func:`load_design`)."""
-    _LOADED.clear()
+#: what :func:`lvctrl._caches.clear_caches` calls in this module
+clear_module_caches = LOADED_DESIGNS.clear
 
 
 def resolve_design(design: Design | str | Path, vehicle=None) -> Design:

@@ -30,10 +30,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..._kept import KeptByIdentity
 from ...errors import InputError
 from ...flight._ascent import Flight, breakpoints
 from .kernels import run_free_rec, run_limited
-from .loop import Coefficients, KeptByIdentity
+from .loop import Coefficients
 from .samples import FlightSamples
 
 __all__ = ["Schedule", "schedule", "SCHEDULES", "coefficient_blocks", "kink_samples", "carry_scaled_filters",

@@ -21,12 +21,13 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from ..._kept import KeptByIdentity
 from ...errors import InputError
 from ...model._massprops import component_masses
 from .blocks import Schedule, edge_coefficients
 from .hold import mean_square_rows, mean_square_step, node_transitions, point_rows, quadratic_rows, zoh_many
 from .kernels import pack
-from .loop import HoldMaps, KeptByIdentity, LoopMatrices, VibrationModel
+from .loop import HoldMaps, LoopMatrices, VibrationModel
 from .records import FrozenCheck, frozen_rates
 from .samples import FlightSamples
 

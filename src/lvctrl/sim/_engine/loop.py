@@ -30,7 +30,6 @@ names of what it records.
 
 from __future__ import annotations
 
-import collections
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -39,7 +38,7 @@ from ...errors import InputError
 from ...flight._environment import filter_state_space
 
 __all__ = ["Coefficients", "LoopMatrices", "HoldMaps", "VibrationModel", "loop_force", "assemble_loop", "OPEN_LOOP",
-           "sensor_rows", "KeptByIdentity"]
+           "sensor_rows"]
 
 #: Pass as a model's ``controller`` for the loop without a controller (``None`` means the
 #: design's own): the open loop a digital controller closes (:mod:`lvctrl.sim._engine.sampled`).
@@ -125,38 +124,6 @@ class LoopMatrices:
         """One stack of the instants ``mats`` (each field stacked, or None where the first's is)."""
         return LoopMatrices(**{f.name: None if getattr(mats[0], f.name) is None else
                                np.stack([getattr(m, f.name) for m in mats]) for f in fields(LoopMatrices)})
-
-
-class KeptByIdentity:
-    """A few values kept for the session under an object's identity and a key: what is computed
-    once on a set of coefficients (their plant at every block edge) and shared by every design
-    flown on them.  The object is kept alive with its value, so its ``id`` is not reused.
-
-    >>> kept, obj = KeptByIdentity(2), [1.0]
-    >>> kept.put(obj, "plant", 42); kept.get(obj, "plant"), kept.get([1.0], "plant")
-    (42, None)
-    """
-
-    def __init__(self, size: int):
-        self.size, self._kept = size, collections.OrderedDict()
-
-    def get(self, obj, key):
-        """The value kept for ``obj`` (the same object) and ``key``, or None."""
-        hit = self._kept.get((id(obj), key))
-        if hit is None or hit[0] is not obj:
-            return None
-        self._kept.move_to_end((id(obj), key))
-        return hit[1]
-
-    def put(self, obj, key, value) -> None:
-        """Keep ``value`` for ``obj`` and ``key`` (the ``size`` latest are kept)."""
-        self._kept[(id(obj), key)] = (obj, value)
-        while len(self._kept) > self.size:
-            self._kept.popitem(last=False)
-
-    def clear(self) -> None:
-        """Forget every value."""
-        self._kept.clear()
 
 
 @dataclass(frozen=True, eq=False)

@@ -39,6 +39,7 @@ import functools
 
 import numpy as np
 
+from ..._kept import KeptByIdentity
 from ...design._controllers import controller_realization
 from ...design._files import Design
 from ...model._axial import EXTERNAL_SIGN, FIVE_COMPONENTS, INPUTS, AxialChain, chain_for_masses
@@ -49,7 +50,6 @@ from ...model._vehicle import Vehicle
 from .._engine.loop import (
     OPEN_LOOP,
     Coefficients,
-    KeptByIdentity,
     LoopMatrices,
     VibrationModel,
     assemble_loop,
