@@ -297,11 +297,10 @@ def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
     seeds, length = w.shape[0], w.shape[1]
     n = z.shape[1]
     z0 = np.array(z, dtype=float)
-    ua = np.empty((seeds, length))
-    head = np.empty((seeds, length))
     if msc is None:
         msc, mean_square = _NO_SQUARES, _NO_STATES
     if flown is None:
+        ua, head = np.empty((seeds, length)), np.empty((seeds, length))
         z = run_free_rec(pk, z0.copy(), w, sg, x, rec, ua, head, _NO_STATES if starts is None else starts, msc,
                          mean_square, npos)
     else:

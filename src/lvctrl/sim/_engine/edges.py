@@ -181,7 +181,9 @@ class SaturatedEdges:
 
     def __call__(self, i: int, ms_kept=None) -> "SimpleNamespace":
         """Edge ``i``'s saturated hold: ``phi``, ``gam``, ``phi_h``, ``gam_h``, ``cr``, ``dr``,
-        ``y_rows``, ``psi`` and ``h`` (several points per hold), ``ms``."""
+        ``y_rows``, ``psi`` and ``h`` (several points per hold), ``ms``.  ``ms_kept``, what
+        :meth:`Edges.transitions` passes every builder (a digital loop's needs it), is this
+        object's own ``ms_rows`` and not read."""
         if i not in self._done:
             going = (i - 1) in self._done or (i - 2) in self._done
             self._width = min(2 * self._width, SATURATION_RUN_MAX) if going else 2
