@@ -306,3 +306,48 @@ def test_saturated_edges_are_built_in_runs_each_edge_as_alone():
         h = np.hstack([one.cr_sat, one.dr_sat])[edges.ms_rows]
         ms = mean_square_rows(mean_square_step(one.a_sat[None], one.b_sat[None], edges.ts), h[None])[0]
         assert np.array_equal(got.ms, ms), i
+
+
+def test_saturated_holds_kept_for_a_design_whose_opened_loop_is_the_same():
+    # issue 37: a PID's gains are its controller's output rows, which the held force replaces,
+    # so a design with other gains has, edge for edge, the same opened loop (a_sat, b_sat, its
+    # record rows): its saturated holds are taken from SATURATED_HOLDS (the very arrays, read-only),
+    # and must be, to the last bit, what the loop there gives built alone; another isolator
+    # changes the loop and is computed anew
+    import dataclasses
+
+    from lvctrl._caches import clear_caches
+    from lvctrl.sim._engine.edges import SATURATED_HOLDS
+    from lvctrl.sim._engine.hold import mean_square_rows, mean_square_step
+    from lvctrl.sim._metrics.metrics import integrated_records
+
+    clear_caches()
+    veh = lvctrl.load_vehicle()
+    base = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    flight, fs = span_flight(veh, 0, 36_000)
+
+    def saturated(design):
+        model = AxialModel(design, veh)
+        st = Stepper(model, flight, 0.0, 36_000, samples=fs, saturation=True,
+                     mean_squares=integrated_records("axial", model.record_names))
+        return model, st, [st.edges.saturated(i) for i in (40, 41, 200)]
+
+    _, _, first = saturated(base)
+    assert len(SATURATED_HOLDS) == 4  # edges 40, 41 (one stack of two), 200, 201
+    gains = dataclasses.replace(base, controller=dataclasses.replace(base.controller, kp=base.controller.kp * 1.7,
+                                                                     kd=base.controller.kd * 0.6))
+    model, st, again = saturated(gains)
+    assert len(SATURATED_HOLDS) == 4
+    edges, rows = st.edges, [model.record_names.index(r) for r in st.names]
+    values = [edges.coefs[k] for k in edges.keys]
+    for i, a, b in zip((40, 41, 200), first, again):
+        assert a.phi is b.phi and a.ms is b.ms and not b.phi.flags.writeable
+        one = model.loop_stack(values, scaled=True, saturation=True, at=[i]).at(0).keep_rows(rows)
+        for got, ref in zip((b.phi, b.gam, b.phi_h, b.gam_h), zoh(one.a_sat, one.b_sat, edges.ts)):
+            assert np.array_equal(got, ref), i
+        h = np.concatenate([b.cr, b.dr], axis=1)[edges.ms_rows]
+        ms = mean_square_rows(mean_square_step(one.a_sat[None], one.b_sat[None], edges.ts), h[None])[0]
+        assert np.array_equal(b.ms, ms), i
+    iso = dataclasses.replace(base, isolator=dataclasses.replace(base.isolator, freq_hz=base.isolator.freq_hz * 1.1))
+    _, _, other = saturated(iso)
+    assert len(SATURATED_HOLDS) == 8 and not np.array_equal(other[0].phi, first[0].phi)

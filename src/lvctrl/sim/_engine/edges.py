@@ -21,7 +21,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..._kept import KeptByIdentity
+from ..._kept import KeptByIdentity, KeptByKey
 from ...errors import InputError
 from ...model._massprops import component_masses
 from .blocks import Schedule, edge_coefficients
@@ -32,7 +32,7 @@ from .records import FrozenCheck, frozen_rates
 from .samples import FlightSamples
 
 __all__ = ["Edges", "Transitions", "SaturatedEdges", "SATURATION_RUN_MAX", "edge_transitions",
-           "edge_coefficient_sets", "COEFFICIENT_SETS", "frozen_check", "check_edge_memory",
+           "edge_coefficient_sets", "COEFFICIENT_SETS", "SATURATED_HOLDS", "frozen_check", "check_edge_memory",
            "memory_budget_bytes", "cached_edges", "keep_edges", "clear_edge_cache", "EDGE_CACHE_SIZE"]
 
 
@@ -45,11 +45,16 @@ _EDGE_CACHE: "collections.OrderedDict" = collections.OrderedDict()
 #: the block edges' coefficients of the latest samples and blocks (:func:`edge_coefficient_sets`)
 COEFFICIENT_SETS = KeptByIdentity(8)
 
+#: the saturated holds' transitions and factors kept by their loop's bytes (:class:`SaturatedEdges`;
+#: about 30 kB each, 100 kB with several points per hold)
+SATURATED_HOLDS = KeptByKey(512)
+
 
 def clear_edge_cache() -> None:
     """Forget the kept edge transitions and coefficients (a later run computes them again)."""
     _EDGE_CACHE.clear()
     COEFFICIENT_SETS.clear()
+    SATURATED_HOLDS.clear()
 
 
 #: what :func:`lvctrl._caches.clear_caches` calls in this module (besides its lru caches)
@@ -169,6 +174,12 @@ class SaturatedEdges:
     continues a run of built edges (its edge one or two after a built one) doubles the next
     build, up to :data:`SATURATION_RUN_MAX` edges, and one that does not starts again from two.
 
+    The opened loop does not see what a tune changes most (a PID's gains are its controller's
+    output rows, which the held force replaces), so one edge's saturated hold is often the one
+    an earlier design had there: its transitions, node transitions and mean-square factors are
+    kept (:data:`SATURATED_HOLDS`, under the bytes of its ``a_sat``, ``b_sat`` and record rows,
+    the hold and the rows integrated: all they are computed from) and only the others computed.
+
     ``build(at)``: the loop at the edges ``at`` with its ``*_sat`` matrices, stacked, its rows
     kept (:meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack`); ``count`` the edges;
     ``points``, ``ms_rows`` as :class:`Transitions` takes them (a built edge's ``ms`` only with
@@ -193,15 +204,28 @@ class SaturatedEdges:
     def _fill(self, at: list) -> None:
         mats = self._build(at)
         a, b = mats.a_sat, mats.b_sat
-        phi, gam, phi_h, gam_h = zoh_many(a, b, self.ts)
         h = np.concatenate([mats.cr_sat, mats.dr_sat], axis=2)
-        psi = node_transitions(a, b, self.ts, self.points) if self.points > 1 else None
-        ms = (mean_square_rows(mean_square_step(a, b, self.ts), h[:, self.ms_rows]) if self.ms_rows else None)
+        rows = tuple(self.ms_rows) if self.ms_rows else ()
+        keys = [(a[j].tobytes(), b[j].tobytes(), h[j].tobytes(), a.shape[1:], b.shape[1:], h.shape[1:], self.ts,
+                 self.points, rows) for j in range(len(at))]
+        held = [SATURATED_HOLDS.get(key) for key in keys]
+        new = [j for j, got in enumerate(held) if got is None]
+        if new:  # each slice's numbers are its own, whatever else is in the stack
+            an, bn = a[new], b[new]
+            phi, gam, phi_h, gam_h = zoh_many(an, bn, self.ts)
+            psi = node_transitions(an, bn, self.ts, self.points) if self.points > 1 else None
+            ms = mean_square_rows(mean_square_step(an, bn, self.ts), h[new][:, list(rows)]) if rows else None
+            for q, j in enumerate(new):
+                held[j] = tuple(None if x is None else x[q].copy() for x in (phi, gam, phi_h, gam_h, psi, ms))
+                for x in held[j]:
+                    if x is not None:
+                        x.flags.writeable = False  # shared by every design that meets this hold
+                SATURATED_HOLDS.put(keys[j], held[j])
         for j, i in enumerate(at):
+            phi, gam, phi_h, gam_h, psi, ms = held[j]
             self._done[i] = SimpleNamespace(
-                phi=phi[j], gam=gam[j], phi_h=phi_h[j], gam_h=gam_h[j], cr=mats.cr_sat[j], dr=mats.dr_sat[j],
-                y_rows=(mats.yz[j], mats.yu[j], mats.ya[j]), psi=None if psi is None else psi[j], h=h[j],
-                ms=None if ms is None else ms[j])
+                phi=phi, gam=gam, phi_h=phi_h, gam_h=gam_h, cr=mats.cr_sat[j], dr=mats.dr_sat[j],
+                y_rows=(mats.yz[j], mats.yu[j], mats.ya[j]), psi=psi, h=h[j], ms=ms)
 
 
 def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
