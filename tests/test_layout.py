@@ -173,7 +173,7 @@ def test_the_import_reader_resolves_relative_imports(tmp_path):
 
 def test_wings_import_only_downwards():
     # model < flight < design < sim < studies < designer < cli; validation, outputs, blas,
-    # external, lazy and plotting are leaves
+    # external, lazy, kept, provenance and plotting are leaves
     src = ROOT / "src" / "lvctrl"
     for path in src.rglob("*.py"):
         rel = path.relative_to(src)
@@ -188,8 +188,9 @@ def test_wings_import_only_downwards():
                 continue  # "from . import __version__": a name of the package, not a wing
             assert target in WING_ORDER, f"{rel}:{line} imports {module}, a wing the order does not know"
             assert WING_ORDER.index(target) <= WING_ORDER.index(wing), f"{rel}:{line} imports {target}"
-            if wing in LEAVES:
-                assert target in (wing, "_outputs", "errors"), f"{rel}:{line} is a leaf but imports {target}"
+            if wing in LEAVES:  # a leaf may keep values for the session (_kept, which imports nothing of lvctrl)
+                assert target in (wing, "_outputs", "errors", "_kept"), f"{rel}:{line} is a leaf but imports {target}"
+            assert wing != "_kept", f"{rel}:{line}: _kept imports {target}; allowed: nothing of lvctrl"
 
 
 def test_one_call_clears_every_cache_and_no_number_moves(tmp_path, monkeypatch):

@@ -406,3 +406,32 @@ def test_many_seeds_come_back_as_a_list_with_its_table_csv_frame_and_figure(tmp_
     assert rs[0].actuator_peak_n == rs[0].metrics["actuator_peak_n"]
     assert "__getattr__" not in type(rs[0]).__dict__
     assert rs.plot(tmp_path / "s.png") == tmp_path / "s.png" and (tmp_path / "s.png").stat().st_size > 1000
+
+
+def test_content_hash_kept_only_for_what_cannot_change():
+    # issue 37: every verify hashes its design and vehicle for the provenance; a frozen object of
+    # numbers, strings, tuples and read-only arrays cannot change, so its hash is kept by identity
+    # (the same digest a fresh hash of an equal object gives); an object with a writable array
+    # can change under the same identity, so it is hashed every time
+    from lvctrl._caches import clear_caches
+    from lvctrl._provenance import _HASHES, content_hash
+
+    @dataclasses.dataclass(frozen=True)
+    class Part:
+        k: float
+        table: np.ndarray
+
+    clear_caches()
+    design = DESIGN["pid_32hz"]
+    first = content_hash(design)
+    assert _HASHES.get(design, "sha256") == first and content_hash(design) == first
+    assert content_hash(dataclasses.replace(design)) == first  # an equal copy: its own hash, the same
+    fixed = np.arange(3.0)
+    fixed.flags.writeable = False
+    assert content_hash(Part(1.0, fixed)) and len(_HASHES) == 3  # the design, its copy, this one
+    view = np.arange(3.0)[:]  # read-only itself, but a view of a writable array
+    view.flags.writeable = False
+    loose = Part(1.0, np.arange(3.0))
+    before = content_hash(loose)
+    loose.table[0] = 7.0  # the same object, other content: another hash
+    assert content_hash(loose) != before and content_hash(Part(1.0, view)) and len(_HASHES) == 3

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._kept import KeptByIdentity
 from .errors import InputError
 
 __all__ = ["content_hash", "Provenance", "provenance", "reseeded", "SHORT_HASH", "DefaultsWarning",
@@ -45,17 +46,33 @@ class DefaultsWarning(UserWarning):
     lateral data flies the thesis payload's cylinder sideways)."""
 
 
-def _feed(h, obj, depth: int = 0) -> None:
+def _fixed_array(a: np.ndarray) -> bool:
+    """Whether nothing can change ``a``'s numbers: it and every array it views are read-only and
+    the memory under them is its own or an immutable ``bytes``."""
+    while isinstance(a, np.ndarray):
+        if a.flags.writeable:
+            return False
+        a = a.base
+    return a is None or isinstance(a, bytes)
+
+
+def _feed(h, obj, depth: int = 0, fixed: list | None = None) -> None:
+    """Feed ``obj``'s content to ``h``; ``fixed[0]`` is set False where a part of it could change
+    later (a list, a dict, a writable array, a dataclass not frozen, any other object)."""
+    fixed = [True] if fixed is None else fixed
     if depth > 50:
         raise InputError("content_hash: got an object nested more than 50 deep; allowed: a design or a vehicle")
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        if not type(obj).__dataclass_params__.frozen:
+            fixed[0] = False
         h.update(f"<{type(obj).__name__}".encode())
         for f in dataclasses.fields(obj):
             if f.name not in _NOT_CONTENT:
                 h.update(f"|{f.name}=".encode())
-                _feed(h, getattr(obj, f.name), depth + 1)
+                _feed(h, getattr(obj, f.name), depth + 1, fixed)
         h.update(b">")
     elif isinstance(obj, np.ndarray):
+        fixed[0] = fixed[0] and _fixed_array(obj)
         a = np.ascontiguousarray(obj)
         h.update(f"<array {a.dtype.str} {a.shape}>".encode())
         h.update(a.tobytes() if a.dtype != object else repr(a.tolist()).encode())
@@ -72,20 +89,25 @@ def _feed(h, obj, depth: int = 0) -> None:
     elif obj is None:
         h.update(b"N")
     elif isinstance(obj, (tuple, list)):
+        if isinstance(obj, list):
+            fixed[0] = False
         h.update(f"[{len(obj)}".encode())
         for x in obj:
-            _feed(h, x, depth + 1)
+            _feed(h, x, depth + 1, fixed)
         h.update(b"]")
     elif isinstance(obj, dict):
+        fixed[0] = False
         h.update(f"{{{len(obj)}".encode())
         for k in sorted(obj, key=str):
-            _feed(h, str(k), depth + 1)
-            _feed(h, obj[k], depth + 1)
+            _feed(h, str(k), depth + 1, fixed)
+            _feed(h, obj[k], depth + 1, fixed)
         h.update(b"}")
     else:  # a python-control system, a callable: its matrices or its text
+        fixed[0] = False
         mats = [getattr(obj, x, None) for x in ("A", "B", "C", "D")]
         if all(m is not None for m in mats):
-            _feed(h, [np.asarray(m, dtype=float) for m in mats] + [float(getattr(obj, "dt", 0) or 0)], depth + 1)
+            _feed(h, [np.asarray(m, dtype=float) for m in mats] + [float(getattr(obj, "dt", 0) or 0)], depth + 1,
+                  fixed)
         else:
             h.update(f"r{type(obj).__name__}".encode())
 
@@ -105,9 +127,25 @@ def content_hash(obj) -> str:
     str
         64 hex digits.
     """
-    h = hashlib.sha256()
-    _feed(h, obj)
-    return h.hexdigest()
+    kept = _HASHES.get(obj, "sha256")
+    if kept is not None:
+        return kept
+    h, fixed = hashlib.sha256(), [True]
+    _feed(h, obj, 0, fixed)
+    digest = h.hexdigest()
+    if fixed[0] and dataclasses.is_dataclass(obj):  # nothing in it can change: kept for the session
+        _HASHES.put(obj, "sha256", digest)
+    return digest
+
+
+#: the hashes of the latest frozen objects hashed whose content cannot change (a loaded design or
+#: vehicle: frozen dataclasses of numbers, strings, tuples and read-only arrays), by identity
+_HASHES = KeptByIdentity(64)
+
+
+def clear_module_caches() -> None:
+    """Forget the kept hashes (what :func:`lvctrl._caches.clear_caches` calls here)."""
+    _HASHES.clear()
 
 
 @dataclass(frozen=True)
