@@ -7,6 +7,13 @@ products reaches here (the peer, compiled and timed in this run with the extensi
 ``-O3 -ffp-contract=off -fno-wrapv -march=native``).  The floor is what the recursion alone would
 cost if it ran at that rate; the ratio measured / floor is how far each figure is from it.
 
+The recursion's register tiles beat that plain loop (each coefficient is read once for 8 seeds
+and the sums never leave the registers), so a figure can come out below that floor.  A second
+peer, compiled with it, has the recursion's own shape: a tile of 8 seeds' sums over 16 columns
+held in registers, each row ``A + lam B`` formed there and used by every seed, a multiply then an
+add (the bits forbid contracting them).  The "tiled" floor, the counted arithmetic at that rate,
+is the nearest this machine comes to doing it at all; "x tiled" is how far each figure is from it.
+
 Counted per 1/400 s hold, with ``n`` states, ``m`` held inputs, ``r`` records and ``c`` mean-square
 factor columns (``MEAN_SQUARE_TERMS`` Legendre terms per integrated record) of the design's axial loop:
 
@@ -71,12 +78,34 @@ void madd(int reps, int len, double *y, const double *c, double a) {
         for (int i = 0; i < len; ++i)
             y[i] += c[i] * a;
 }
+
+/* the second peer: the recursion's own shape, a tile of 8 seeds' sums over 16 columns held in
+ * registers, each row of W = A + lam B formed there (8 columns a vector) and used by every seed */
+typedef double v8d __attribute__((vector_size(64), aligned(8)));
+void tiled(int reps, int nk, const double *a, const double *b, const double *v, double *acc, double lam) {
+    for (int r = 0; r < reps; ++r) {
+        v8d s[8][2];
+        for (int i = 0; i < 8; ++i) s[i][0] = s[i][1] = (v8d){0, 0, 0, 0, 0, 0, 0, 0};
+        for (int k = 0; k < nk; ++k) {
+            const v8d *A = (const v8d *)(a + 16 * k), *B = (const v8d *)(b + 16 * k);
+            v8d w0 = A[0] + lam * B[0], w1 = A[1] + lam * B[1];
+            for (int i = 0; i < 8; ++i) {
+                double x = v[i * nk + k];
+                s[i][0] += x * w0;
+                s[i][1] += x * w1;
+            }
+        }
+        for (int i = 0; i < 8; ++i) ((v8d *)(acc + 16 * i))[0] = s[i][0], ((v8d *)(acc + 16 * i))[1] = s[i][1];
+        __asm__ volatile("" ::: "memory");  /* read again: no rep is skipped */
+    }
+}
 """
 
 
-def c_rate() -> float | None:
+def c_rates() -> tuple[float, float] | None:
     """Multiply-adds per second of the plain C loop (vectors of 32, the recursion's row
-    lengths), or None without a C compiler."""
+    lengths) and of the register-tiled one (8 seeds x 16 columns over 24 rows, W's formation
+    counted too: one multiply-add an element), or None without a C compiler."""
     cc = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
     if cc is None:
         return None
@@ -94,7 +123,12 @@ def c_rate() -> float | None:
         length, reps = 32, 2_000_000
         y, c = np.zeros(length), np.full(length, 1e-9)
         best = min(_timed(lambda: so.madd(reps, length, y.ctypes.data, c.ctypes.data, 0.5)) for _ in range(5))
-        return reps * length / best
+        so.tiled.argtypes = [ctypes.c_int, ctypes.c_int] + [ctypes.c_void_p] * 4 + [ctypes.c_double]
+        nk, reps_t = 24, 400_000
+        a, b, v, acc = np.full((nk, 16), 1e-3), np.full((nk, 16), 1e-4), np.full((8, nk), 0.5), np.zeros((8, 16))
+        best_t = min(_timed(lambda: so.tiled(reps_t, nk, a.ctypes.data, b.ctypes.data, v.ctypes.data,
+                                             acc.ctypes.data, 0.3)) for _ in range(5))
+        return reps * length / best, reps_t * nk * (8 * 16 + 16) / best_t
 
 
 def _timed(fn) -> float:
@@ -161,7 +195,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args()
-    rate = c_rate()
+    rates = c_rates()
+    rate, tiled = (None, None) if rates is None else rates
     with threadpool_limits(limits=1):
         blas = sorted({i["num_threads"] for i in threadpool_info()})
         per_seed, shared, sizes = counted_madds("pid_32hz")
@@ -190,23 +225,29 @@ def main():
     if rate is None:
         print("no C compiler here: the floor is not measured")
     else:
-        print(f"the peer, a plain C loop of y[i] += c[i] * a: {rate / 1e9:.2f} G multiply-adds/s")
+        print(f"the peer, a plain C loop of y[i] += c[i] * a: {rate / 1e9:.2f} G multiply-adds/s; "
+              f"the recursion's own shape, 8 seeds x 16 columns in registers: {tiled / 1e9:.2f} G/s")
 
-    def floor(seeds: int) -> float:
-        return float("nan") if rate is None else HOLDS * (seeds * per_seed + shared) / rate
+    def floor(seeds: int, at=None) -> float:
+        at = rate if at is None else at
+        return float("nan") if at is None else HOLDS * (seeds * per_seed + shared) / at
 
-    rows = [("warm verify, 1 new seed (design + baseline)", one, 2 * floor(1), 0.020),
-            ("warm verify, 8 new seeds, per seed-flight", eight, 2 * floor(8) / 8, 0.008),
-            ("warm verify, 1 seed seen (baseline kept)", seen, floor(1), 0.020),
-            ("warm verify, 8 seeds seen, per seed-flight", seen8, floor(8) / 8, 0.008),
-            ("never flown, pid_32hz kp changed", pid_nf, floor(1), 0.040),
-            ("never flown, lqg_32hz w_stroke changed", lqg_nf, floor(1), 0.060),
-            (f"lvctrl compare --seeds 100 (whole, {BYTECODE_HERE})", whole, 2 * floor(100), 2.0),
-            ("lvctrl compare --seeds 100 (whole, bytecode kept)", whole_cached, 2 * floor(100), 2.0)]
-    print(f"{'figure':52s} {'measured':>10s} {'floor':>10s} {'x floor':>8s} {'target':>8s}")
-    for name, t, f, target in rows:
-        print(f"{name:52s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * target:6.0f}ms"
-              f"{'  met' if t <= target else ''}")
+    rows = [("warm verify, 1 new seed (design + baseline)", one, 2, 1, 0.020),
+            ("warm verify, 8 new seeds, per seed-flight", eight, 2 / 8, 8, 0.008),
+            ("warm verify, 1 seed seen (baseline kept)", seen, 1, 1, 0.020),
+            ("warm verify, 8 seeds seen, per seed-flight", seen8, 1 / 8, 8, 0.008),
+            ("never flown, pid_32hz kp changed", pid_nf, 1, 1, 0.040),
+            ("never flown, lqg_32hz w_stroke changed", lqg_nf, 1, 1, 0.060),
+            (f"lvctrl compare --seeds 100 (whole, {BYTECODE_HERE})", whole, 2, 100, 2.0),
+            ("lvctrl compare --seeds 100 (whole, bytecode kept)", whole_cached, 2, 100, 2.0)]
+    print(f"{'figure':52s} {'measured':>10s} {'floor':>10s} {'x floor':>8s} {'tiled':>10s} {'x tiled':>8s} "
+          f"{'target':>8s}")
+    for name, t, flights, seeds, target in rows:
+        f, ft = flights * floor(seeds), flights * floor(seeds, tiled)
+        print(f"{name:52s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * ft:8.2f}ms {t / ft:8.1f} "
+              f"{1e3 * target:6.0f}ms{'  met' if t <= target else ''}")
+    print("# floor: the counted multiply-adds at the plain loop's rate (the issue's); tiled: at the register-"
+          "tiled loop's, the most these products (multiply then add, no contraction) reach here")
 
 
 if __name__ == "__main__":
