@@ -435,3 +435,23 @@ def test_content_hash_kept_only_for_what_cannot_change():
     before = content_hash(loose)
     loose.table[0] = 7.0  # the same object, other content: another hash
     assert content_hash(loose) != before and content_hash(Part(1.0, view)) and len(_HASHES) == 3
+
+
+def test_one_seed_verify_takes_the_kept_draws_and_refuses_a_bool():
+    # issue 37: verify(seed=s) drew its 0-90 s noise anew every call (1-1.7 ms); an integer seed's
+    # draws are now the session's kept ones (seed_draws), the same numbers as a fresh
+    # default_rng(s) draw (the independent computation here); True (== 1 as a dict key) is
+    # still refused, not given seed 1's draws
+    from lvctrl.sim._engine.samples import seed_draws
+
+    span = (10.0, 10.5)  # holds 4000 .. 4200
+    r = verify(DESIGN["passive_30hz"], span_s=span, seed=5, lateral=False)
+    hits = seed_draws.cache_info().hits
+    again = verify(DESIGN["passive_30hz"], span_s=span, seed=np.int64(5), lateral=False)
+    assert seed_draws.cache_info().hits > hits and again.payload_rms_g == r.payload_rms_g
+    fresh = np.random.default_rng(5).standard_normal((4200, 2))[4000:]
+    assert np.array_equal(seed_draws(4000, 4200, 5), fresh)
+    given = verify(DESIGN["passive_30hz"], span_s=span, white_noise=fresh, lateral=False)
+    assert given.payload_rms_g == r.payload_rms_g
+    with pytest.raises(ValueError, match=r"seed: got True; allowed: an integer >= 0"):
+        verify(DESIGN["passive_30hz"], span_s=span, seed=True, lateral=False)

@@ -38,7 +38,15 @@ from .._engine.loop import Coefficients
 from .._engine.options import Controllers, EngineOptions, as_controllers, engine_options
 from .._engine.records import SimulationRecord, frozen_rates
 from .._engine.sampled import PeriodLaw, SampledModel, period_holds
-from .._engine.samples import flight_samples, noise_draws, seeds_draws, span_end_s, span_flight, span_indices
+from .._engine.samples import (
+    flight_samples,
+    noise_draws,
+    seed_draws,
+    seeds_draws,
+    span_end_s,
+    span_flight,
+    span_indices,
+)
 from .._loops.lateral import isolator_floor, lateral_summary
 from .._loops.nonlinear import NonlinearLaw, is_hold_law, is_nonlinear_law
 from .flying import axial_model, fly_seeds, is_digital, shared_run
@@ -224,7 +232,9 @@ def verify(
             chunk = seeds[c:c + SEED_CHUNK]
             out += _fly_verified(plan, flight, samples, seeds_draws(k0, k1, chunk), chunk, tuple(chunk))
         return out
-    draws = noise_draws(k0, k1, seed, white_noise)
+    kept = white_noise is None and isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0
+    # an integer seed's draws kept for the session (read-only), as a list of seeds' are
+    draws = seed_draws(k0, k1, int(seed)) if kept else noise_draws(k0, k1, seed, white_noise)
     flight, samples = _span_flight(veh, k0, k1, draws, coupled)
     label = seed if white_noise is None else "white_noise"
     shared = (int(seed),) if isinstance(seed, (int, np.integer)) and white_noise is None and not coupled else None
