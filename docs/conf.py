@@ -24,7 +24,7 @@ nitpicky = True
 nitpick_ignore = [("py:class", name) for name in (
     "numpy.ndarray", "pathlib.Path", "control.StateSpace", "control.TransferFunction",
     "numpy.random._generator.Generator", "numpy.random.Generator", "argparse.ArgumentParser",
-    "argparse.Namespace", "matplotlib.figure.Figure")]
+    "argparse.Namespace", "matplotlib.figure.Figure", "collections.abc.Mapping")]
 html_theme = "alabaster"
 exclude_patterns = ["_build", "figures/*.md"]
 # the guide names files of the repository (designs/, benchmarks/, src/) as code, and links

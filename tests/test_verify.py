@@ -340,10 +340,12 @@ def test_coast_ignition_and_jettison_agree_with_solve_ivp(window):
 
 
 def _same(a, b) -> bool:
-    """Equal to the last bit: arrays, dicts of arrays, floats (NaN equal to NaN), dataclasses."""
+    """Equal to the last bit: arrays, mappings of arrays, floats (NaN equal to NaN), dataclasses."""
+    from collections.abc import Mapping
+
     if dataclasses.is_dataclass(a) and not isinstance(a, type):
         return all(_same(getattr(a, f.name), getattr(b, f.name)) for f in dataclasses.fields(a))
-    if isinstance(a, dict):
+    if isinstance(a, Mapping):
         return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
     if isinstance(a, (np.ndarray, float, np.floating)):
         return np.array_equal(a, b, equal_nan=True)
@@ -455,3 +457,34 @@ def test_one_seed_verify_takes_the_kept_draws_and_refuses_a_bool():
     assert given.payload_rms_g == r.payload_rms_g
     with pytest.raises(ValueError, match=r"seed: got True; allowed: an integer >= 0"):
         verify(DESIGN["passive_30hz"], span_s=span, seed=True, lateral=False)
+
+
+def test_flight_records_form_each_series_when_read():
+    # issue 37: a verification's accelerations in g are formed from the engine's records when
+    # first read (SeriesByPoint), each kept; they must be what the engine's records give
+    # (simulate_design on the same draws, the independent path: its record / g0, the baseline
+    # design's likewise), and a pickled copy is a plain dict of every series
+    import pickle
+
+    from lvctrl.sim._metrics.histories import SeriesByPoint
+
+    span, design = (20.0, 21.0), DESIGN["pid_32hz"]
+    r = verify(design, span_s=span, seed=3, lateral=False)
+    acc = r.records.accel_g
+    assert isinstance(acc, SeriesByPoint) and set(acc) >= {"payload", "sub"}
+    assert acc["payload"] is acc["payload"]  # formed once
+    from lvctrl.sim._engine.samples import span_flight
+
+    veh, draws = lvctrl.load_vehicle(), _draws(8000, 8400, 3, None)
+    f, fs = span_flight(veh, 8000, 8400)  # the flight and samples verify flies: the same arithmetic
+    g0 = veh.earth.g0_m_s2
+    rec = simulate_design(design, f, draws, 20.0, samples=fs)
+    base = simulate_design(DESIGN["baseline"], f, draws, 20.0, samples=fs)
+    assert np.array_equal(acc["payload"], rec["a_payload_m_s2"] / g0)
+    assert np.array_equal(r.records.accel_abs_g["sub"], rec["a_sub_abs_m_s2"] / g0)
+    assert np.array_equal(r.records.baseline_accel_g["payload"], base["a_payload_m_s2"] / g0)
+    with pytest.raises(KeyError):
+        acc["nowhere"]
+    copy = pickle.loads(pickle.dumps(r.records))
+    assert type(copy.accel_g) is dict and set(copy.accel_g) == set(acc)
+    assert all(np.array_equal(copy.baseline_accel_g[c], r.records.baseline_accel_g[c]) for c in acc)

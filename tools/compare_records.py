@@ -13,6 +13,7 @@ import hashlib
 import json
 import pathlib
 import sys
+from collections.abc import Mapping
 
 import control
 import numpy as np
@@ -28,7 +29,7 @@ def _walk(h, key, value) -> None:
     if isinstance(value, np.ndarray):
         h.update(key.encode())
         h.update(np.ascontiguousarray(value).tobytes())
-    elif isinstance(value, dict):
+    elif isinstance(value, Mapping):  # a dict, or a verification's SeriesByPoint (every series read)
         for k in sorted(value, key=str):
             _walk(h, f"{key}.{k}", value[k])
     elif isinstance(value, (tuple, list)) and value and isinstance(value[0], np.ndarray):

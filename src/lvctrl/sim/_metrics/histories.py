@@ -21,6 +21,7 @@ at K points of every hold (``sample_rate_hz`` = K x 400 Hz); a shock-spectrum wi
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,7 +32,42 @@ from ...errors import InputError
 from .._engine.records import SimulationRecord
 from .metrics import psd, sliding_rms, spectrogram, transmission_ratio
 
-__all__ = ["FlightRecords", "flight_records"]
+__all__ = ["FlightRecords", "flight_records", "SeriesByPoint"]
+
+
+class SeriesByPoint(Mapping):
+    """Each point's series (a read-only mapping of point name to array), each computed the
+    first time it is read and kept: most verifications are read by their statistics alone,
+    and forming every point's accelerations in g from the engine's records took about a
+    sixth of a warm verify (each a pass over a seed's whole record).  It pickles as the dict
+    of every series.
+
+    >>> s = SeriesByPoint(lambda c: np.full(2, len(c)), ["sub", "payload"])
+    >>> list(s), s["payload"].tolist(), len(s), "deck" in s
+    (['sub', 'payload'], [7, 7], 2, False)
+    """
+
+    def __init__(self, make, points):
+        self._make, self._points, self._made = make, tuple(points), {}
+
+    def __getitem__(self, point):
+        if point not in self._made:
+            if point not in self._points:
+                raise KeyError(point)
+            self._made[point] = self._make(point)
+        return self._made[point]
+
+    def __iter__(self):
+        return iter(self._points)
+
+    def __len__(self) -> int:
+        return len(self._points)
+
+    def __reduce__(self):
+        return dict, (dict(self),)
+
+    def __repr__(self) -> str:
+        return f"SeriesByPoint({list(self._points)!r})"
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,9 +78,10 @@ class FlightRecords:
     ----------
     t_s : numpy.ndarray
         The record instants, flight time, s.
-    accel_g : dict of str to numpy.ndarray
-        Each point's acceleration relative to the vehicle's CM, g.
-    accel_abs_g : dict of str to numpy.ndarray
+    accel_g : mapping of str to numpy.ndarray
+        Each point's acceleration relative to the vehicle's CM, g (a dict, or from a
+        verification a :class:`SeriesByPoint`: each computed when first read).
+    accel_abs_g : mapping of str to numpy.ndarray
         Each point's absolute specific force, g.
     stroke_m : numpy.ndarray
         The isolator's stroke, m.
@@ -52,7 +89,7 @@ class FlightRecords:
         The actuator force, N.
     power_w : numpy.ndarray
         The actuator's power (force times stroke rate), W.
-    baseline_accel_g : dict of str to numpy.ndarray
+    baseline_accel_g : mapping of str to numpy.ndarray
         The baseline's (hard mount's) relative accelerations on the same noise, g.
     sample_rate_hz : float
         The records' rate: 400 Hz, or K x 400 Hz with K points per hold.
@@ -68,12 +105,12 @@ class FlightRecords:
     """
 
     t_s: np.ndarray
-    accel_g: dict
-    accel_abs_g: dict
+    accel_g: Mapping
+    accel_abs_g: Mapping
     stroke_m: np.ndarray
     actuator_n: np.ndarray
     power_w: np.ndarray
-    baseline_accel_g: dict
+    baseline_accel_g: Mapping
     sample_rate_hz: float = 400.0
     points_per_hold: int = 1
     shock: dict | None = None
@@ -204,10 +241,11 @@ class FlightRecords:
             w.writerows([[f"{v:.9g}" for v in row] for row in data])
 
 
-def _g(rec: SimulationRecord, g0: float, kind: str, points) -> dict:
-    """Each recorded point's acceleration (relative to the CM, or absolute), g."""
+def _g(rec: SimulationRecord, g0: float, kind: str, points, size: int | None = None) -> SeriesByPoint:
+    """Each recorded point's acceleration (relative to the CM, or absolute), g, each formed
+    when first read (its first ``size`` samples; None: all)."""
     suffix = "_m_s2" if kind == "rel" else "_abs_m_s2"
-    return {c: rec.fine(f"a_{c}{suffix}")[1] / g0 for c in points}
+    return SeriesByPoint(lambda c: rec.fine(f"a_{c}{suffix}")[1][:size] / g0, points)
 
 
 def _shock_records(rec: SimulationRecord, base: SimulationRecord, g0: float, points) -> dict | None:
@@ -235,7 +273,7 @@ def flight_records(rec: SimulationRecord, base: SimulationRecord, g0_m_s2: float
     return FlightRecords(
         t_s=t_fine, accel_g=_g(rec, g0_m_s2, "rel", points), accel_abs_g=_g(rec, g0_m_s2, "abs", points),
         stroke_m=rec.fine("stroke_m")[1], actuator_n=force, power_w=force * rec.fine("stroke_rate_m_s")[1],
-        baseline_accel_g={c: v[:n * k] for c, v in _g(base, g0_m_s2, "rel", points).items()},
+        baseline_accel_g=_g(base, g0_m_s2, "rel", points, n * k),
         sample_rate_hz=k / hold_s, points_per_hold=k,
         shock=_shock_records(rec, base, g0_m_s2, points) if dense else None,
         shock_hz=0.0 if rec.nodes is None else (rec.nodes.shape[1] - 1) / hold_s, provenance=provenance)
