@@ -130,3 +130,40 @@ print(json.dumps(seen))
     seen = json.loads(out.stdout.strip().splitlines()[-1])
     assert seen and all(len(libs) >= 2 for libs in seen)  # numpy's OpenBLAS and slycot's, both seen
     assert all(n == 1 for libs in seen for _, n in libs), seen
+
+
+def test_an_lqg_tune_of_its_regulator_weights_keeps_its_kalman_filter(monkeypatch):
+    # issue 37: the Kalman gain depends on the plant, the sensor and the noise intensities, not
+    # on the regulator's weights; a design with another w_stroke (what a never-flown LQG
+    # candidate changes) takes the kept gain (KALMAN_GAINS, keyed by those inputs' bytes), which
+    # must be the fresh solve's to the last bit, and solves its LQR anew; another sensor noise
+    # solves the filter again
+    import dataclasses
+
+    import lvctrl
+    from lvctrl.design._registry import KALMAN_GAINS
+
+    lvctrl.clear_caches()
+    base = lvctrl.design.shipped_design("lqg_32hz")
+    lvctrl.verify(base, span_s=(20.0, 20.5), lateral=False)
+    care, calls = scipy.linalg.solve_continuous_are, []
+
+    def counting_care(*a, **k):
+        calls.append(a)
+        return care(*a, **k)
+
+    monkeypatch.setattr(scipy.linalg, "solve_continuous_are", counting_care)
+    weights = dataclasses.replace(base, controller=dataclasses.replace(base.controller,
+                                                                       w_stroke=base.controller.w_stroke * 1.3),
+                                  name="lqg_w")
+    lvctrl.verify(weights, span_s=(20.0, 20.5), lateral=False)
+    assert calls == []  # the filter kept (control.lqr solves the regulator by its own routine)
+    (key, (ell, p)), = [(k, v) for k, v in KALMAN_GAINS._kept.items()]
+    a, c, g, d_w, qn, rn = (np.frombuffer(b).reshape(shape) for shape, b in key)
+    r = rn + d_w @ qn @ d_w.T
+    fresh = care(a.T, c.T, 0.5 * (g @ qn @ g.T + (g @ qn @ g.T).T), r, s=g @ qn @ d_w.T)
+    assert np.array_equal(p, fresh)
+    noisier = dataclasses.replace(base, controller=dataclasses.replace(
+        base.controller, sensor_noise_psd=base.controller.sensor_noise_psd * 2.0), name="lqg_n")
+    lvctrl.verify(noisier, span_s=(20.0, 20.5), lateral=False)
+    assert len(calls) == 1 and len(KALMAN_GAINS) == 2

@@ -23,6 +23,7 @@ from typing import Callable
 import numpy as np
 
 from .._blas import one_thread
+from .._kept import KeptByKey
 from .._validation import require, table_to_dataclass
 from ..errors import FileFormatError, InputError
 from ._realization import Realization
@@ -32,7 +33,7 @@ __all__ = [
     "ControllerType",
     "BuildContext", "CONTROLLER_TYPES", "controller_type", "pid_controller", "ppf_controller",
     "lqr_gain", "lqg_controller", "lqg_gains", "lqg_observer", "PERFORMANCE", "pid_realization",
-    "ppf_realization", "SENSORS", "LATERAL_SENSORS", "with_washout",
+    "ppf_realization", "SENSORS", "LATERAL_SENSORS", "with_washout", "KALMAN_GAINS", "kalman_gain",
 ]
 
 
@@ -214,12 +215,30 @@ def kalman_gain(a: np.ndarray, c: np.ndarray, g: np.ndarray, d_w: np.ndarray, qn
     """
     import scipy.linalg
 
-    r = np.atleast_2d(rn) + d_w @ qn @ d_w.T
+    arrays = [np.asarray(x, dtype=float) for x in (a, c, g, d_w, qn, np.atleast_2d(rn))]
+    key = tuple((x.shape, x.tobytes()) for x in arrays)
+    kept = KALMAN_GAINS.get(key)
+    if kept is not None:  # the same plant, sensor and noise: the same solve's result
+        return kept[0].copy(), kept[1].copy()
+    a, c, g, d_w, qn, rn = arrays
+    r = rn + d_w @ qn @ d_w.T
     nn = g @ qn @ d_w.T
     qx = g @ qn @ g.T
     qx = 0.5 * (qx + qx.T)
     p = scipy.linalg.solve_continuous_are(a.T, c.T, qx, r, s=nn)
-    return (p @ c.T + nn) @ np.linalg.inv(r), p
+    ell = (p @ c.T + nn) @ np.linalg.inv(r)
+    KALMAN_GAINS.put(key, (ell.copy(), p.copy()))
+    return ell, p
+
+
+#: the latest Kalman gains solved, by the bytes of what they were solved from (:func:`kalman_gain`):
+#: an LQG design whose regulator weights alone change (a tune of ``w_stroke``) keeps its filter
+KALMAN_GAINS = KeptByKey(32)
+
+
+def clear_module_caches() -> None:
+    """Forget the kept Kalman gains (what :func:`lvctrl._caches.clear_caches` calls here)."""
+    KALMAN_GAINS.clear()
 
 
 def lqg_gains(plant, spec: LQGSpec, sensor_output: str, gain: np.ndarray | None = None):
