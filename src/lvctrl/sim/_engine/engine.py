@@ -147,9 +147,10 @@ class Stepper:
         self.lefts, self.ends = self.sched.block_edges()
         # the compiled block loop's runs: per block, the end (exclusive) of the run of blocks from it
         # to the next event (the C loop flies one in a call), and the blocks' first holds
-        nb = len(self.sched.starts)
-        ends_at = [bi + 1 for bi in range(nb - 1) if self.sched.event_after(bi)] + [nb]
-        self.runs = [next(e for e in ends_at if e > bi) for bi in range(nb)]
+        nb, events = len(self.sched.starts), self.sched.events
+        self.runs = [nb] * nb
+        for bi in range(nb - 2, -1, -1):  # the next block after an event, or the span's end
+            self.runs[bi] = bi + 1 if events[bi] else self.runs[bi + 1]
         self.hold_starts = np.asarray(list(self.sched.starts) + [self.sched.ends[-1]], dtype=np.int64)
 
     def blocks(self):
