@@ -1,6 +1,7 @@
 """The lvctrl command, driven through main() as a user would."""
 
 import csv
+import json
 
 import numpy as np
 import pytest
@@ -176,3 +177,27 @@ def test_verify_exits_3_when_the_lateral_loop_diverges(tmp_path, monkeypatch, ca
     assert main(["verify", str(path), "--span", "20:30"]) == 3
     out = capsys.readouterr().out
     assert "lateral DIVERGED at t = " in out and "envelope: VIOLATED" in out
+
+
+def test_the_console_script_loads_openblas_without_threads_of_its_own():
+    # `run` (the console script) sets OPENBLAS_NUM_THREADS=1 before numpy and scipy load their
+    # OpenBLAS, so neither starts a thread (each spins ~0.1 s at load); a caller's own value is
+    # kept.  Without it threadpoolctl reports one thread per core (2 on CI).
+    import os
+    import subprocess
+    import sys
+
+    script = ("import json, sys\n"
+              "from lvctrl._cli import run\n"
+              "sys.argv = ['lvctrl', '--version']\n"
+              "try:\n    run()\nexcept SystemExit:\n    pass\n"
+              "import numpy, scipy.linalg\n"
+              "from threadpoolctl import threadpool_info\n"
+              "print(json.dumps([i['num_threads'] for i in threadpool_info() if i['internal_api'] == 'openblas']))\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
+    threads = json.loads(out.stdout.splitlines()[-1])
+    assert threads and all(t == 1 for t in threads), threads
+    env["OPENBLAS_NUM_THREADS"] = "2"  # the caller's value, kept
+    out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
+    assert all(t == 2 for t in json.loads(out.stdout.splitlines()[-1]))

@@ -584,7 +584,15 @@ def run() -> int:
     """The console-script entry point: :func:`main` with Ctrl-C during start-up handled.  After
     a Ctrl-C (130) the process ends at once, streams flushed, without the interpreter's
     finalization, which a pool's threads caught mid-call could abort (outputs are renamed
-    into place whole: none is half-written)."""
+    into place whole: none is half-written).
+
+    Every command runs its BLAS on one thread (:func:`_main`); so that numpy's and scipy's
+    OpenBLAS start no threads of their own when they load (each such thread spins for about
+    0.1 s on a core the command needs: 0.1-0.2 s of a 2-core ``compare``'s 2.4 s),
+    ``OPENBLAS_NUM_THREADS`` is set to 1 before they are imported, unless the caller set it."""
+    import os
+
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         code = main()
     except KeyboardInterrupt:
@@ -594,8 +602,6 @@ def run() -> int:
         say("lvctrl: interrupted")
         code = 130
     if code == 130:
-        import os
-
         for stream in (s for s in (sys.stdout, sys.stderr) if s is not None):
             with contextlib.suppress(OSError, ValueError):
                 stream.flush()
