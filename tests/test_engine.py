@@ -266,6 +266,12 @@ def test_a_second_design_shares_the_plant_and_gets_the_loop_it_would_alone():
             assert np.array_equal(getattr(one, name)[0], getattr(shared, name)[i]), (name, i)
     with pytest.raises(ValueError):  # kept for every design: read-only
         SHARED_PLANTS.get(values, (True, pid.isolator, model.n, id(veh)))[1][0][0, 0, 0] = 1.0
+    # a limiter's edges ask for the opened loop alone (closed=False): the same bits, the closed
+    # loop not built
+    opened = model.loop_stack(values, saturation=True, at=[3, 4], closed=False)
+    assert opened.a is None and opened.cr is None and opened.lz is None
+    for name in ("a_sat", "b_sat", "cr_sat", "dr_sat", "yz", "yu", "ya"):
+        assert np.array_equal(getattr(opened, name), getattr(shared, name)[3:5]), name
 
 
 def test_saturated_edges_are_built_in_runs_each_edge_as_alone():

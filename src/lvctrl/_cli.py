@@ -584,20 +584,15 @@ def run() -> int:
     """The console-script entry point: :func:`main` with Ctrl-C during start-up handled.  After
     a Ctrl-C (130) the process ends at once, streams flushed, without the interpreter's
     finalization, which a pool's threads caught mid-call could abort (outputs are renamed
-    into place whole: none is half-written).
-
-    Every command runs its BLAS on one thread (:func:`_main`); so that numpy's and scipy's
-    OpenBLAS start no threads of their own when they load (each such thread spins for about
-    0.1 s on a core the command needs: 0.1-0.2 s of a 2-core ``compare``'s 2.4 s),
-    ``OPENBLAS_NUM_THREADS`` is set to 1 before they are imported, unless the caller set it."""
+    into place whole: none is half-written).  Every command's BLAS runs one thread, so
+    ``OPENBLAS_NUM_THREADS`` is 1 (unless set) before numpy and scipy load OpenBLAS, which
+    otherwise starts threads that spin ~0.1 s each on the cores the command needs."""
     import os
-
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         code = main()
     except KeyboardInterrupt:
         import signal
-
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         say("lvctrl: interrupted")
         code = 130

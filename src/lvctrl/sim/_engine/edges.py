@@ -302,7 +302,7 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
 
     def saturated_stack(at):
         """The continuous loop opened at the force at the edges ``at``, stacked."""
-        return model.loop_stack(values, scaled=True, saturation=True, at=at).keep_rows(rows)
+        return model.loop_stack(values, scaled=True, saturation=True, at=at, closed=False).keep_rows(rows)
 
     def sampled_factors(ms_kept):
         """A digital controller's hold mean-square factors at every edge, or None where its

@@ -247,11 +247,13 @@ class VibrationModel:
         return [out.at(i) for i in range(len(coefs))]
 
     def loop_stack(self, coefs: list, *, scaled: bool = True, saturation: bool = False,
-                   at: list | None = None) -> LoopMatrices:
+                   at: list | None = None, closed: bool = True) -> LoopMatrices:
         """:meth:`matrices` at each of ``coefs`` (or of ``coefs[i]`` for ``i`` in ``at``) as one
         stack (leading axis: the instants).  A model may compute them all at once, and keep what
         does not depend on its controller for the next design flown on the same ``coefs`` (the
-        axial and lateral ones do)."""
+        axial and lateral ones do).  ``closed=False`` (with ``saturation``): only the opened
+        loop's fields (``*_sat`` and the output rows) are read, so a model may leave the closed
+        loop's None (the axial one does)."""
         picked = coefs if at is None else [coefs[i] for i in at]
         return LoopMatrices.stacked([self.matrices(c, scaled=scaled, saturation=saturation) for c in picked])
 

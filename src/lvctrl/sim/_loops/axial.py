@@ -204,7 +204,7 @@ class AxialModel(VibrationModel):
                                   rates, record, saturation=saturation, t_s=coef.t_s, plant=(ap, bp, cp, dp))
 
     def loop_stack(self, coefs: list, *, scaled: bool = True, saturation: bool = False,
-                   at: list | None = None) -> LoopMatrices:
+                   at: list | None = None, closed: bool = True) -> LoopMatrices:
         """:meth:`matrices` at many coefficients at once, stacked (leading axis: the instants).
 
         The same loop algebra (:func:`lvctrl.sim._engine.loop.loop_force`,
@@ -225,6 +225,10 @@ class AxialModel(VibrationModel):
             Also the saturated hold's matrices (the force an input).
         at : list of int, optional
             Only the loops at these of ``coefs`` (a limiter's few edges).
+        closed : bool
+            False (with ``saturation``): the opened loop alone, the closed loop's ``a``, ``b``,
+            ``cr``, ``dr``, ``lz``, ``lu`` None (what a limiter's edges read; the opened loop
+            does not depend on them, so its bits are the same).
 
         Returns
         -------
@@ -238,18 +242,23 @@ class AxialModel(VibrationModel):
                                                                                   y_z, y_u, y_a))
             coefs = [coefs[i] for i in at]
         ctrl = self.controller_at([c.t_s for c in coefs], (ap, bp, cp, dp))
-        lz, lu = loop_force(ctrl, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
-        a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
-                                     self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)
-        cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
+        if closed or not saturation:
+            lz, lu = loop_force(ctrl, self.sensor_rows, y_z, y_u, y_a, ix["ctrl"], self.design.name)
+            a, b, pz, pu = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
+                                         self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, True)
+            cr, dr = self._records(cp, dp, pz, pu, m_g, lz, lu)
+            b = b[..., :4]
+        else:  # the opened loop reads neither the force rows nor the closed loop
+            a = b = cr = dr = lz = lu = None
         if not saturation:
-            return LoopMatrices(a, b[..., :4], cr, dr, lz, lu)
-        a_s, b_s, pz_s, pu_s = assemble_loop(ix, ap, bp, gz, gu, e_a, lz, lu, self.filt, rates,
+            return LoopMatrices(a, b, cr, dr, lz, lu)
+        a_s, b_s, pz_s, pu_s = assemble_loop(ix, ap, bp, gz, gu, e_a, None, None, self.filt, rates,
                                              self.omega_burn, ctrl, self.sensor_rows, y_z, y_u, y_a, False)
-        cr_s, dr_s = self._records(cp, dp, pz_s, pu_s, m_g, np.zeros_like(lz), np.zeros_like(lu))
+        e = len(coefs)
+        cr_s, dr_s = self._records(cp, dp, pz_s, pu_s, m_g, np.zeros((e, self.n)), np.zeros((e, y_u.shape[-1])))
         d_act = np.stack([self._record_actuator(d) for d in dp])
         dr_s = np.concatenate([dr_s, d_act[:, :, None]], axis=2)
-        return LoopMatrices(a, b[..., :4], cr, dr, lz, lu, y_z, y_u, y_a, a_s, b_s, cr_s, dr_s)
+        return LoopMatrices(a, b, cr, dr, lz, lu, y_z, y_u, y_a, a_s, b_s, cr_s, dr_s)
 
     def _shared(self, coefs: list, scaled: bool) -> tuple:
         """``(Ap, Bp, Cp, Dp, total mass, Gz, Gu, rates, Yz, Yu, Ya)`` at every one of ``coefs``

@@ -169,7 +169,7 @@ class LateralModel(VibrationModel):
         return self._stacked([coef], scaled, saturation).at(0)
 
     def loop_stack(self, coefs: list, *, scaled: bool = True, saturation: bool = False,
-                   at: list | None = None) -> LoopMatrices:
+                   at: list | None = None, closed: bool = True) -> LoopMatrices:
         """:meth:`matrices` at every edge at once: the mass properties, chains and plants of
         all the instants stacked (:func:`~lvctrl.model._inertia.lateral_properties_many`,
         :func:`~lvctrl.model._lateral.chain_arrays`), then the shared loop algebra.
@@ -184,6 +184,9 @@ class LateralModel(VibrationModel):
             Also the saturated hold's matrices (the force an input).
         at : list of int, optional
             Only the loops at these of ``coefs``.
+        closed : bool
+            Unread: the closed loop is built with the opened one here (the edges' own
+            arrays, which :meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack` allows).
 
         Returns
         -------
