@@ -272,6 +272,12 @@ def test_a_second_design_shares_the_plant_and_gets_the_loop_it_would_alone():
     assert opened.a is None and opened.cr is None and opened.lz is None
     for name in ("a_sat", "b_sat", "cr_sat", "dr_sat", "yz", "yu", "ya"):
         assert np.array_equal(getattr(opened, name), getattr(shared, name)[3:5]), name
+    from lvctrl.sim._loops.lateral import lateral_model  # the lateral loop gives the same contract
+    lat = lateral_model(pid, veh)
+    full, alone = (lat.loop_stack(values, saturation=True, at=[3, 4], closed=c) for c in (True, False))
+    assert alone.a is None and alone.cr is None and full.a is not None
+    for name in ("a_sat", "b_sat", "cr_sat", "dr_sat"):
+        assert np.array_equal(getattr(alone, name), getattr(full, name)), name
 
 
 def test_saturated_edges_are_built_in_runs_each_edge_as_alone():

@@ -111,6 +111,11 @@ class LoopMatrices:
         """Instant ``i`` of a stack."""
         return LoopMatrices(**{f.name: None if (v := getattr(self, f.name)) is None else v[i] for f in fields(self)})
 
+    def opened(self) -> "LoopMatrices":
+        """The opened loop alone (``*_sat`` and the output rows): the closed loop's fields None."""
+        return LoopMatrices(None, None, None, None, None, None, self.yz, self.yu, self.ya, self.a_sat, self.b_sat,
+                            self.cr_sat, self.dr_sat)
+
     def keep_rows(self, rows: list) -> "LoopMatrices":
         """The same loop (or stack) recording only the record rows ``rows``."""
         def kept(x):
@@ -251,11 +256,12 @@ class VibrationModel:
         """:meth:`matrices` at each of ``coefs`` (or of ``coefs[i]`` for ``i`` in ``at``) as one
         stack (leading axis: the instants).  A model may compute them all at once, and keep what
         does not depend on its controller for the next design flown on the same ``coefs`` (the
-        axial and lateral ones do).  ``closed=False`` (with ``saturation``): only the opened
-        loop's fields (``*_sat`` and the output rows) are read, so a model may leave the closed
-        loop's None (the axial one does)."""
+        axial and lateral ones do).  ``closed=False`` (with ``saturation``): the opened loop
+        alone (:meth:`LoopMatrices.opened`), which a model may build without the closed one (the
+        axial one does)."""
         picked = coefs if at is None else [coefs[i] for i in at]
-        return LoopMatrices.stacked([self.matrices(c, scaled=scaled, saturation=saturation) for c in picked])
+        out = LoopMatrices.stacked([self.matrices(c, scaled=scaled, saturation=saturation) for c in picked])
+        return out if closed or not saturation else out.opened()
 
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
         """Map the structure's states in place across a mass step at one hold edge."""

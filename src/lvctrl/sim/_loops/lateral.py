@@ -185,15 +185,16 @@ class LateralModel(VibrationModel):
         at : list of int, optional
             Only the loops at these of ``coefs``.
         closed : bool
-            Unread: the closed loop is built with the opened one here (the edges' own
-            arrays, which :meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack` allows).
+            False (with ``saturation``): the opened loop alone
+            (:meth:`~lvctrl.sim._engine.loop.LoopMatrices.opened`; built here with the closed one).
 
         Returns
         -------
         LoopMatrices
             Each field stacked over the instants.
         """
-        return self._stacked(coefs if at is None else [coefs[i] for i in at], scaled, saturation)
+        out = self._stacked(coefs if at is None else [coefs[i] for i in at], scaled, saturation)
+        return out if closed or not saturation else out.opened()
 
     def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> LoopMatrices:
         """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
