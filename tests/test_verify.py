@@ -323,6 +323,30 @@ def test_limited_kernel_flies_several_seeds_each_as_alone():
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
 
 
+def test_limited_kernel_gives_each_holds_head_as_numpy_does():
+    # the limiter's heads (each hold's largest |z| of the first npos states at its start, what
+    # advance_block checks against the divergence bound): the kernel's own (C: _holds.c's
+    # head_of) equal np.max(np.abs(zs[..., :npos])) of the states it returns, exactly (a maximum
+    # rounds nothing), NaN where a state is NaN, inf where one is infinite; the plain-Python
+    # kernel's wrapper computes it that way
+    from lvctrl.sim._engine import kernels as _kernels
+
+    c, sat_mats, limits = _limited_case(5, 13)
+    length, n = c["w"].shape[1], c["z0"].shape[1]
+    z0 = c["z0"].copy()
+    z0[3, 1], z0[4, 2] = np.nan, np.inf  # two seeds whose states are not finite from the start
+    for kernel in (_kernels.run_limited, _kernels.seeds_first(_kernels.python_run_limited)):
+        z, zs, rec = z0.copy(), np.empty((5, length, n)), np.empty((5, length, c["p_ll"].shape[1]))
+        sat, hms, head = np.zeros((5, length), dtype=bool), np.empty((5, length, 2)), np.empty((5, length))
+        lim = np.ascontiguousarray(np.broadcast_to(limits, (5, length)))
+        with np.errstate(invalid="ignore", over="ignore"):
+            kernel(_pack(c), z, zs, np.ascontiguousarray(c["w"]), c["sg"], c["x"], lim, *sat_mats, rec, sat,
+                   c["msc"], hms, head, 4)
+            want = np.max(np.abs(zs[:, :, :4]), axis=2)
+        np.testing.assert_array_equal(head, want)
+        assert np.isnan(head[3, 0]) and np.isinf(head[4, 0]) and np.all(np.isfinite(head[:3]))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("window", [(153.5, 156.0), (166.0, 170.5)],
                          ids=["stage2-burnout-coast", "stage3-ignition-jettison"])

@@ -29,7 +29,7 @@
 #define LV_EXPORT __attribute__((visibility("default")))
 #endif
 
-#define LV_ABI_VERSION 11
+#define LV_ABI_VERSION 12
 
 /* one hold's products, fused: every seed's state and inputs v = [z, u] (n + m) times one matrix
  * W (n + m, ldw) of the hold, each column's sum 0 + v_0 W_0 + v_1 W_1 + ... in the order of the
@@ -412,12 +412,13 @@ LV_EXPORT int lv_run_blocks(int seeds, int n, int p, int q, int r, long holds, i
  * each): every array has the seeds first and is C-contiguous, z (seeds, n), zs (seeds, L, n),
  * w (seeds, L, p), limits and sat (seeds, L), rec (seeds, L, r), hms (seeds, L, c / g); each
  * hold's free products are taken for tiles of seeds (free_block's), each seed's sums in
- * _run_limited's order */
+ * _run_limited's order; head (seeds, L), unless NULL, each hold's largest |z| of the first npos
+ * states at its start (head_of: NaN if one is NaN), what the caller checks against its bound */
 LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, const double *pack, double *z,
                              double *zs, const double *w, const double *sg, const double *x, const double *limits,
                              const double *phi_s0, const double *gam_s0, const double *phi_s1,
                              const double *gam_s1, double *rec, unsigned char *sat, int c, int g,
-                             const double *msc, double *hms) {
+                             const double *msc, double *hms, double *head, int npos) {
     int m = p + q, o = c > 0 ? c / g : 0;
     hold_t h;
     if (hold_alloc(&h, n, m, r, c, g)) return -1;
@@ -441,6 +442,7 @@ LV_EXPORT int lv_run_limited(int seeds, int n, int p, int q, int r, int length, 
                 const double *acc = h.acc + (size_t)t * h.ldw, *v = h.v + (size_t)t * h.ldv;
                 size_t sj = (size_t)s * length + j;
                 memcpy(zs + sj * n, zz, (size_t)n * sizeof(double));
+                if (head != NULL) head[sj] = head_of(zz, npos);
                 double f = seed_outputs(&h, acc, rec + sj * r, hms + sj * o);
                 if (fabs(f) > limits[sj]) {
                     sat[sj] = 1;

@@ -326,12 +326,13 @@ def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
     z_k, rec_k, sat_k = z0[near], rec[near], np.zeros((near.size, length), dtype=bool)
     ms_k = mean_square[near] if squares else _NO_STATES
     lim_k = np.ascontiguousarray(limits[near], dtype=float)
+    head_k = np.empty((near.size, length))
     run_limited(pk, z_k, zs, np.ascontiguousarray(w[near]), sg, x, lim_k, left.phi_s, left.gam_s, end.phi_s,
-                end.gam_s, rec_k, sat_k, msc, ms_k)
+                end.gam_s, rec_k, sat_k, msc, ms_k, head_k, npos)
     z[near] = z_k
     if starts is not None:
         starts[near] = zs
-    head[near] = np.max(np.abs(zs[:, :, :npos]), axis=2)
+    head[near] = head_k
     lam = (np.arange(length) + 0.5) / length  # where each hold sits in the block
     ks, js = np.nonzero(sat_k)
     if js.size:  # the saturated holds: the limit held as an input

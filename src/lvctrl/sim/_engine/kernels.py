@@ -282,10 +282,13 @@ def seeds_first(one_seed):
     with the seeds first (``z`` (S, n), ``zs`` (S, L, n), ``w`` (S, L, p), ``limits`` and
     ``sat`` (S, L), ``rec`` (S, L, r), ``hms`` (S, L, o)), each seed as alone."""
 
-    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
+    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms,
+                    head=None, npos=0):
         for s in range(z.shape[0]):
             z[s] = one_seed(pk, z[s], zs[s], w[s], sg, x, limits[s], phi_s0, gam_s0, phi_s1, gam_s1, rec[s],
                             sat[s], msc, hms[s] if msc.shape[2] else hms)
+        if head is not None:  # each hold's largest |z| of the first npos states at its start
+            head[...] = np.max(np.abs(zs[:, :, :npos]), axis=2)
         return z
 
     return run_limited
@@ -319,7 +322,7 @@ def numba_kernels():
 
 
 #: the version of ``_holds.c``'s interface this module calls (its ``LV_ABI_VERSION``)
-_ABI_VERSION = 11
+_ABI_VERSION = 12
 
 
 def _c_library():
@@ -342,7 +345,7 @@ def _c_library():
             i, l_, p = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
             lib.lv_run_free_rec.argtypes = [i] * 6 + [p, p, p, l_, p, p, p, l_, p, p, p, l_, i, i, p, p, l_, i]
             lib.lv_run_free_rec.restype = i
-            lib.lv_run_limited.argtypes = [i] * 6 + [p] * 13 + [i, i, p, p]
+            lib.lv_run_limited.argtypes = [i] * 6 + [p] * 13 + [i, i, p, p, p, i]
             lib.lv_run_limited.restype = i
             lib.lv_run_blocks.argtypes = [i] * 5 + [l_, i, i, p, p, l_, p, p, l_, p, p, p, i, i, p, p, p,
                                                     ctypes.c_double, i, p, p, p]
@@ -391,19 +394,23 @@ def _c_kernels(lib):
             raise MemoryError("the C recursion could not allocate its work space")
         return zt
 
-    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms):
+    def run_limited(pk, z, zs, w, sg, x, limits, phi_s0, gam_s0, phi_s1, gam_s1, rec, sat, msc, hms,
+                    head=None, npos=0):
         seeds, length = w.shape[0], w.shape[1]
         if seeds == 0 or length == 0:
             return z
         if sat.dtype != np.bool_ or not sat.flags.c_contiguous:
             raise InputError("sat: the C recursion needs a C-contiguous bool array")
+        if head is not None and head.shape != (seeds, length):
+            raise InputError(f"head: got shape {head.shape}; allowed: ({seeds}, {length})")
         c = np.ascontiguousarray
         arrays = [pk, z, zs, w, c(sg), c(x), limits, c(phi_s0), c(gam_s0), c(phi_s1), c(gam_s1), rec]
         cols = msc.shape[2]
         status = lib.lv_run_limited(seeds, z.shape[1], w.shape[2], x.shape[1], rec.shape[2], length,
                                     *(_ptr(a, "arrays") for a in arrays), sat.ctypes.data, cols,
                                     cols // hms.shape[2] if cols else 0, _ptr(msc, "msc") if cols else None,
-                                    _ptr(hms, "hms") if cols else None)
+                                    _ptr(hms, "hms") if cols else None,
+                                    None if head is None else _ptr(head, "head"), npos)
         if status:  # pragma: no cover
             raise MemoryError("the C recursion could not allocate its work space")
         return z
