@@ -182,7 +182,7 @@ def test_an_edges_and_its_transitions_are_freed_without_the_cycle_collector():
 
 @pytest.mark.parametrize("case", ["limited", "diverging", "abandoned"])
 def test_the_compiled_block_loop_flies_what_the_python_one_does(case, monkeypatch):
-    # kernels.run_blocks flies a run of blocks up to the next event in one C call and hands back a
+    # kernels.block_runner flies a run of blocks up to the next event in one C call and hands back a
     # block that needs the limiter or leaves the bound; the Python loop flies every block through
     # advance_block.  Both must give the same records, saturated holds, mean squares and stops to
     # the last bit: pid_32hz over 0-90 s (its limit reached in a few blocks, the staging events),
@@ -190,7 +190,7 @@ def test_the_compiled_block_loop_flies_what_the_python_one_does(case, monkeypatc
     # the Python loop, not a number), and a run abandoned half-way by its caller
     from lvctrl.sim._engine import engine, kernels
 
-    if kernels.run_blocks is None:
+    if kernels.block_runner is None:
         pytest.skip("the C extension is not built here")
     import dataclasses
 
@@ -212,7 +212,7 @@ def test_the_compiled_block_loop_flies_what_the_python_one_does(case, monkeypatc
         return simulate_many(model, flight, draws, 0.0, samples=fs, limits=limits, mean_squares=names, early=early)
 
     compiled = fly()
-    monkeypatch.setattr(engine, "run_blocks", None)
+    monkeypatch.setattr(engine, "block_runner", None)
     plain = fly()
     for a, b in zip(compiled, plain):
         np.testing.assert_array_equal(a.record, b.record)

@@ -293,7 +293,7 @@ def advance_block(pk: np.ndarray, left, end, w: np.ndarray,
     (N, holds, o) each hold's continuous-time mean squares.  Returns ``z`` (N, n), the states at
     the block's end, and ``head`` (N, holds), the largest of the first ``npos`` states (the
     reduced positions) at each hold's start, NaN when not finite.  ``flown``: the block's free
-    pass already done (by the compiled block loop, :func:`lvctrl.sim._engine.kernels.run_blocks`,
+    pass already done (by the compiled block loop, :func:`lvctrl.sim._engine.kernels.block_runner`,
     which hands this block back): ``rec`` and ``mean_square`` hold its records, and ``flown``
     its ``(z, ua, head)``, the end states, the holds' unlimited forces and heads; without it
     the free recursion flies the block first.

@@ -277,7 +277,7 @@ def edge_coefficient_sets(fs: FlightSamples, sched: Schedule, veh, n: int) -> tu
 
 def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, veh, n: int,
                       ts: float, saturation: bool, rows: list, points: int = 1, ms_rows: list | None = None):
-    """The :class:`Edges` of ``run_blocks``: every edge's matrices and exact
+    """The :class:`Edges` of a span's blocks: every edge's matrices and exact
     transitions computed at once (the block ends from inside, the starts after events);
     the saturated-hold ones only for blocks where a limit is reached."""
     keys, coefs, values = edge_coefficient_sets(fs, sched, veh, n)

@@ -46,7 +46,7 @@ from ...errors import DivergenceError, InputError
 from ...flight._ascent import Flight
 from .blocks import advance_block, cross_edge, schedule
 from .edges import Edges, cached_edges, check_edge_memory, edge_transitions, frozen_check, keep_edges
-from .kernels import run_blocks
+from .kernels import block_runner
 from .loop import VibrationModel
 from .options import EarlyStop, EngineOptions, engine_options
 from .perhold import block_nodes, law_block
@@ -58,7 +58,7 @@ __all__ = ["Stepper", "simulate", "simulate_many", "simulate_law"]
 
 def _free_pass_buffers(sched, z: np.ndarray) -> tuple:
     """Where the compiled block loop leaves the free pass of the block it hands back
-    (:func:`~lvctrl.sim._engine.kernels.run_blocks`'s ``free``): end states, forces, heads."""
+    (:func:`~lvctrl.sim._engine.kernels.block_runner`'s ``free``): end states, forces, heads."""
     longest = int(np.max(np.subtract(sched.ends, sched.starts)))
     return np.empty_like(z), np.empty(z.shape[0] * longest), np.empty(z.shape[0] * longest)
 
@@ -253,14 +253,15 @@ class Stepper:
         active = np.arange(seeds)
         with np.errstate(over="ignore", invalid="ignore"):
             packs, ms_packs = edges.block_constants(self.lefts, self.ends, limits is not None)
-        compiled = run_blocks is not None and nodes is None  # the C block loop (not for dense records)
-        c_limits = None if limits is None or not compiled else np.ascontiguousarray(limits)
+        compiled = block_runner is not None and nodes is None  # the C block loop (not for dense records)
         free = _free_pass_buffers(sched, z) if compiled else None
+        runner = None if not compiled else block_runner(
+            self.hold_starts, packs, z, draws, sched.noise_gain, self.extra, rec, ms_packs, mean_square,
+            None if limits is None else np.ascontiguousarray(limits), bound, npos, free)
         bi, nblocks, forced = 0, len(sched.starts), False
         while bi < nblocks:
             if compiled and not forced and active.size == seeds:
-                bi, forced, stop = self._compiled_run(bi, packs, ms_packs, z, draws, rec, mean_square, c_limits,
-                                                      sums, abandon, free)
+                bi, forced, stop = self._compiled_run(runner, bi, z, mean_square, sums, abandon)
                 if stop == "end":
                     break
                 if stop is not None:
@@ -322,15 +323,15 @@ class Stepper:
             bi += 1
         return out, settled, [None] * seeds
 
-    def _compiled_run(self, bi, packs, ms_packs, z, draws, rec, mean_square, limits, sums, abandon, free):
+    def _compiled_run(self, runner, bi, z, mean_square, sums, abandon):
         """Blocks ``bi ..`` to the next event (``self.runs[bi]``) flown in one call of the compiled
-        block loop for every seed; it stops before a block that needs the limiter or leaves the
-        bound, which the caller then flies (``forced``; that block's free pass left in ``free``,
-        :func:`~lvctrl.sim._engine.kernels.run_blocks`).  Returns ``(next block, forced, stop)``:
-        ``stop`` None to go on, ``"end"`` at the span's end, or the result of an ``abandon``."""
+        block loop for every seed (``runner``, the flight's
+        :func:`~lvctrl.sim._engine.kernels.block_runner`); it stops before a block that needs the
+        limiter or leaves the bound, which the caller then flies (``forced``; that block's free
+        pass left in the runner's ``free``).  Returns ``(next block, forced, stop)``: ``stop``
+        None to go on, ``"end"`` at the span's end, or the result of an ``abandon``."""
         sched, n, seeds, b1 = self.sched, self.n, z.shape[0], self.runs[bi]
-        done = run_blocks(bi, b1, self.hold_starts, packs, z, draws, sched.noise_gain, self.extra, rec, ms_packs,
-                          mean_square, limits, self.model.divergence_bound, self.model.n_plant // 2, free)
+        done = runner(bi, b1)
         for bj in range(bi, done):
             e = sched.ends[bj]
             if sums is not None:  # every seed still flying: may it stop?

@@ -17,9 +17,9 @@ is advanced and recorded exactly as the free recursion does it, and a seed of a 
 what it is alone, to the last bit.  The C recursion treats each hold's matrices as one (its
 columns the transition, the force row, the mean-square factors and the record rows), formed row by
 row in vector registers and used there at once by tiles of up to 8 seeds, every sum in the
-reference's order (the same bits as the Python functions below); with C, :func:`run_blocks`
-also flies a whole run of blocks up to the next event in one call (None without C: the engine's
-block loop then runs in Python).
+reference's order (the same bits as the Python functions below); with C, :func:`block_runner`
+gives a flight's runner of whole runs of blocks up to the next event, one call each (None
+without C: the engine's block loop then runs in Python).
 
 >>> BACKEND in ("c", "numba", "python")      # the compiled extension, numba, or numpy
 True
@@ -27,11 +27,13 @@ True
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ...errors import InputError
 
-__all__ = ["run_free_rec", "run_limited", "run_blocks", "pack", "COMPILED", "BACKEND", "numba_kernels",
+__all__ = ["run_free_rec", "run_limited", "block_runner", "pack", "COMPILED", "BACKEND", "numba_kernels",
            "python_run_free_rec", "python_run_limited", "seeds_first"]
 
 
@@ -370,6 +372,52 @@ def _seed_rows(a: np.ndarray, name: str) -> tuple[int, int]:
     return a.ctypes.data, a.strides[0] // 8
 
 
+def _c_block_runner(lib, starts, packs, z, w, sg, x, rec, msc, hms, limits, bound, npos, free=None):
+    """``block_runner`` (this with the C library ``lib``): ``run(b0, b1)``, which flies blocks
+    ``b0 .. b1 - 1`` by the free recursion in one call for every seed (``_holds.c``'s
+    ``lv_run_blocks``) until one needs more (a force near its limit, a head past ``bound``, a
+    state not finite): that one is undone and its index returned (``b1`` when every block is
+    done).  The arrays are checked and their addresses taken once, for every run
+    of the flight (the runner keeps them alive).  Whole-flight arrays: ``starts`` (blocks + 1,)
+    int64 hold indices, ``packs`` (blocks, size), ``z`` (N, n) updated in place, ``w`` (N, holds,
+    p), ``sg`` (holds, p), ``x`` (holds, q), ``rec`` (N, holds, r), ``msc`` (blocks, 2, n + m, c)
+    or None, ``hms`` (N, holds, o) or None, ``limits`` (N, holds) or None.  The undone block is
+    left flown freely: its records in ``rec`` and ``hms``, and with ``free`` ``(z_end (N, n), ua,
+    head)`` (``ua``, ``head`` C-contiguous, at least N times the longest block's holds), its end
+    states and, in their first N L entries as (N, L), its holds' unlimited forces and heads (what
+    :func:`run_free_rec` gives)."""
+    seeds, n = z.shape
+    holds, pw = w.shape[1], w.shape[2]
+    w_ptr, w_stride = _seed_rows(w, "w")
+    if starts.dtype != np.int64 or not starts.flags.c_contiguous:
+        raise InputError("starts: the C recursion needs C-contiguous int64 hold indices")
+    if rec.shape[:2] != (seeds, holds) or not rec.flags.c_contiguous:
+        raise InputError("rec: the C recursion needs a C-contiguous (seeds, holds, r) array")
+    cols = 0 if msc is None else msc.shape[3]
+    if cols and (hms.shape[:2] != (seeds, holds) or not hms.flags.c_contiguous):
+        raise InputError("hms: the C recursion needs a C-contiguous (seeds, holds, o) array")
+    if limits is not None and (limits.shape != (seeds, holds) or not limits.flags.c_contiguous):
+        raise InputError("limits: the C recursion needs a C-contiguous (seeds, holds) array")
+    head = (seeds, n, pw, x.shape[1], rec.shape[2], holds)
+    tail = (starts.ctypes.data, _ptr(packs, "packs"), packs.shape[1], _ptr(z, "z"), w_ptr, w_stride,
+            _ptr(sg, "sg"), _ptr(x, "x"), rec.ctypes.data, cols, cols // hms.shape[2] if cols else 0,
+            _ptr(msc, "msc") if cols else None, hms.ctypes.data if cols else None,
+            None if limits is None else _ptr(limits, "limits"), float(bound), npos,
+            *((None,) * 3 if free is None else (_ptr(free[0], "z_end"), _ptr(free[1], "ua"),
+                                                _ptr(free[2], "head"))))
+    kept = (starts, packs, z, w, sg, x, rec, msc, hms, limits, free)  # what the addresses point into
+    call = lib.lv_run_blocks
+
+    def run(b0: int, b1: int) -> int:
+        done = call(*head, b0, b1, *tail)
+        if done < 0:  # pragma: no cover
+            raise MemoryError("the C recursion could not allocate its work space")
+        return done
+
+    run.kept = kept
+    return run
+
+
 def _c_kernels(lib):
     """``(run_free_rec, run_limited)`` calling the C library: the signatures of
     :func:`_run_free_rec` and :func:`_run_limited`, the same arithmetic."""
@@ -415,49 +463,15 @@ def _c_kernels(lib):
             raise MemoryError("the C recursion could not allocate its work space")
         return z
 
-    def run_blocks(b0, b1, starts, packs, z, w, sg, x, rec, msc, hms, limits, bound, npos, free=None):
-        """Blocks ``b0 .. b1 - 1`` flown by the free recursion in one call for every seed (``_holds.c``'s
-        ``lv_run_blocks``), until one needs more (a force near its limit, a head past ``bound``, a state
-        not finite): that one is undone and its index returned (``b1`` when every block is done).
-        Whole-flight arrays: ``starts`` (blocks + 1,) int64 hold indices, ``packs`` (blocks, size),
-        ``z`` (N, n) updated in place, ``w`` (N, holds, p), ``sg`` (holds, p), ``x`` (holds, q), ``rec``
-        (N, holds, r), ``msc`` (blocks, 2, n + m, c) or None, ``hms`` (N, holds, o) or None, ``limits``
-        (N, holds) or None.  The undone block is left flown freely: its records in ``rec`` and
-        ``hms``, and with ``free`` ``(z_end (N, n), ua, head)`` (``ua``, ``head`` C-contiguous, at
-        least N times the longest block's holds), its end states and, in their first N L entries
-        as (N, L), its holds' unlimited forces and heads (what :func:`run_free_rec` gives)."""
-        seeds, n = z.shape
-        holds, pw = w.shape[1], w.shape[2]
-        w_ptr, w_stride = _seed_rows(w, "w")
-        if starts.dtype != np.int64 or not starts.flags.c_contiguous:
-            raise InputError("starts: the C recursion needs C-contiguous int64 hold indices")
-        if rec.shape[:2] != (seeds, holds) or not rec.flags.c_contiguous:
-            raise InputError("rec: the C recursion needs a C-contiguous (seeds, holds, r) array")
-        cols = 0 if msc is None else msc.shape[3]
-        if cols and (hms.shape[:2] != (seeds, holds) or not hms.flags.c_contiguous):
-            raise InputError("hms: the C recursion needs a C-contiguous (seeds, holds, o) array")
-        if limits is not None and (limits.shape != (seeds, holds) or not limits.flags.c_contiguous):
-            raise InputError("limits: the C recursion needs a C-contiguous (seeds, holds) array")
-        done = lib.lv_run_blocks(
-            seeds, n, pw, x.shape[1], rec.shape[2], holds, b0, b1, starts.ctypes.data, _ptr(packs, "packs"),
-            packs.shape[1], _ptr(z, "z"), w_ptr, w_stride, _ptr(sg, "sg"), _ptr(x, "x"), rec.ctypes.data, cols,
-            cols // hms.shape[2] if cols else 0, _ptr(msc, "msc") if cols else None,
-            hms.ctypes.data if cols else None, None if limits is None else _ptr(limits, "limits"), float(bound),
-            npos, *((None,) * 3 if free is None else (_ptr(free[0], "z_end"), _ptr(free[1], "ua"),
-                                                      _ptr(free[2], "head"))))
-        if done < 0:  # pragma: no cover
-            raise MemoryError("the C recursion could not allocate its work space")
-        return done
-
-    return run_free_rec, run_limited, run_blocks
+    return run_free_rec, run_limited, functools.partial(_c_block_runner, lib)
 
 
 _LIB = _c_library()
 if _LIB is not None:
-    run_free_rec, run_limited, run_blocks = _c_kernels(_LIB)
+    run_free_rec, run_limited, block_runner = _c_kernels(_LIB)
     BACKEND = "c"
 else:  # pragma: no cover - exercised whichever way the machine has it
-    run_blocks = None  # the block loop runs in Python (engine.Stepper._run_blocks)
+    block_runner = None  # the block loop runs in Python (engine.Stepper._run_blocks)
     _compiled = numba_kernels()
     if _compiled is not None:
         run_free_rec, run_limited = _compiled
