@@ -280,6 +280,48 @@ def test_a_second_design_shares_the_plant_and_gets_the_loop_it_would_alone():
         assert np.array_equal(getattr(alone, name), getattr(full, name)), name
 
 
+def test_a_gains_only_design_takes_an_earlier_designs_opened_loop_bit_for_bit():
+    # issue 37: the opened loop (the held force replacing the controller's output) reads the kept
+    # plant and the controller's state matrices only, so a tune's next candidate with a PID's
+    # gains changed finds each edge's saturated hold an earlier design built (OPENED_EDGES,
+    # under AxialModel.opened_inputs) without building its loop; what it takes must be, to the
+    # last bit, what it builds alone (the caches cleared); one whose state matrices differ (the
+    # derivative filter's corner) must not take it
+    import dataclasses
+
+    from lvctrl._caches import clear_caches
+    from lvctrl.sim._engine.edges import OPENED_EDGES
+
+    veh = lvctrl.load_vehicle()
+    pid = lvctrl.load_design(DESIGNS / "pid_32hz.toml")
+    flight, fs = span_flight(veh, 0, 36_000)
+
+    def variant(name, **fields):
+        return dataclasses.replace(pid, name=name, controller=dataclasses.replace(pid.controller, **fields))
+
+    def holds(design, at=(5, 120, 250)):
+        st = Stepper(AxialModel(design, veh), flight, 0.0, 36_000, samples=fs, saturation=True)
+        return {i: st.edges.saturated(i) for i in at}
+
+    fields = ("phi", "gam", "phi_h", "gam_h", "cr", "dr", "h", "ms")
+    gains = variant("pid_gains", kp=2 * pid.controller.kp, kd=0.5 * pid.controller.kd)
+    clear_caches()
+    alone = holds(gains)
+    clear_caches()
+    first = holds(pid)
+    assert len(OPENED_EDGES) >= 3
+    taken = holds(gains)
+    for i, got in taken.items():
+        assert got is first[i]  # taken, not built
+        for name in fields:
+            assert np.array_equal(getattr(got, name), getattr(alone[i], name)), (i, name)
+        assert all(np.array_equal(a, b) for a, b in zip(got.y_rows, alone[i].y_rows))
+        with pytest.raises(ValueError):  # shared by both designs: read-only
+            got.cr[0, 0] = 1.0
+    other = holds(variant("pid_filter", derivative_filter_hz=120.0))
+    assert all(other[i] is not first[i] and not np.array_equal(other[i].phi, first[i].phi) for i in other)
+
+
 def test_saturated_edges_are_built_in_runs_each_edge_as_alone():
     # issue 37: a limit is reached in stretches of the flight, so the saturated-hold transitions
     # are built for neighbouring edges in one stack (SaturatedEdges: 2 edges, doubled while a run

@@ -32,8 +32,9 @@ from .records import FrozenCheck, frozen_rates
 from .samples import FlightSamples
 
 __all__ = ["Edges", "Transitions", "SaturatedEdges", "SATURATION_RUN_MAX", "edge_transitions",
-           "edge_coefficient_sets", "COEFFICIENT_SETS", "SATURATED_HOLDS", "frozen_check", "check_edge_memory",
-           "memory_budget_bytes", "cached_edges", "keep_edges", "clear_edge_cache", "EDGE_CACHE_SIZE"]
+           "edge_coefficient_sets", "COEFFICIENT_SETS", "SATURATED_HOLDS", "OPENED_EDGES", "frozen_check",
+           "check_edge_memory", "memory_budget_bytes", "cached_edges", "keep_edges", "clear_edge_cache",
+           "EDGE_CACHE_SIZE"]
 
 
 #: how many models' edge transitions a session keeps (:func:`~lvctrl.sim._engine.engine.simulate_many`'s ``cache_key``;
@@ -49,12 +50,17 @@ COEFFICIENT_SETS = KeptByIdentity(8)
 #: about 30 kB each, 100 kB with several points per hold)
 SATURATED_HOLDS = KeptByKey(512)
 
+#: an edge's whole saturated hold (:class:`SaturatedEdges`), kept under what its opened loop is
+#: computed from (the model's ``opened_inputs``): a later design's is found without building it
+OPENED_EDGES = KeptByIdentity(512)
+
 
 def clear_edge_cache() -> None:
     """Forget the kept edge transitions and coefficients (a later run computes them again)."""
     _EDGE_CACHE.clear()
     COEFFICIENT_SETS.clear()
     SATURATED_HOLDS.clear()
+    OPENED_EDGES.clear()
 
 
 #: what :func:`lvctrl._caches.clear_caches` calls in this module (besides its lru caches)
@@ -180,13 +186,23 @@ class SaturatedEdges:
     kept (:data:`SATURATED_HOLDS`, under the bytes of its ``a_sat``, ``b_sat`` and record rows,
     the hold and the rows integrated: all they are computed from) and only the others computed.
 
+    Where the model names what its opened loop is computed from (``inputs``, its
+    :meth:`~lvctrl.sim._engine.loop.VibrationModel.opened_inputs`: the kept plant and the
+    controller's state matrices), an edge's whole saturated hold is also kept under that
+    (:data:`OPENED_EDGES`), so a tune's next gains-only candidate takes it without building the
+    opened loop at all.
+
     ``build(at)``: the loop at the edges ``at`` with its ``*_sat`` matrices, stacked, its rows
     kept (:meth:`~lvctrl.sim._engine.loop.VibrationModel.loop_stack`); ``count`` the edges;
     ``points``, ``ms_rows`` as :class:`Transitions` takes them (a built edge's ``ms`` only with
-    ``ms_rows``: the rows of the records whose mean squares are integrated)."""
+    ``ms_rows``: the rows of the records whose mean squares are integrated); ``inputs``
+    ``(anchor, key)`` or None, and ``rows`` the record rows ``build`` keeps (part of the key)."""
 
-    def __init__(self, build, count: int, ts: float, points: int, ms_rows: list | None):
+    def __init__(self, build, count: int, ts: float, points: int, ms_rows: list | None, inputs=None,
+                 rows: tuple = ()):
         self._build, self.count, self.ts, self.points, self.ms_rows = build, count, ts, points, ms_rows
+        self._inputs = None if inputs is None else (inputs[0], (inputs[1], tuple(rows), ts, points,
+                                                                 tuple(ms_rows or ())))
         self._done: dict = {}
         self._width = 2
 
@@ -202,6 +218,15 @@ class SaturatedEdges:
         return self._done[i]
 
     def _fill(self, at: list) -> None:
+        if self._inputs is not None:  # an earlier design's, of the same opened loop
+            anchor, key = self._inputs
+            for i in at:
+                hit = OPENED_EDGES.get(anchor, (key, i))
+                if hit is not None:
+                    self._done[i] = hit
+            at = [i for i in at if i not in self._done]
+            if not at:
+                return
         mats = self._build(at)
         a, b = mats.a_sat, mats.b_sat
         h = np.concatenate([mats.cr_sat, mats.dr_sat], axis=2)
@@ -223,9 +248,19 @@ class SaturatedEdges:
                 SATURATED_HOLDS.put(keys[j], held[j])
         for j, i in enumerate(at):
             phi, gam, phi_h, gam_h, psi, ms = held[j]
-            self._done[i] = SimpleNamespace(
-                phi=phi, gam=gam, phi_h=phi_h, gam_h=gam_h, cr=mats.cr_sat[j], dr=mats.dr_sat[j],
-                y_rows=(mats.yz[j], mats.yu[j], mats.ya[j]), psi=psi, h=h[j], ms=ms)
+            cr, dr, yz, yu, ya, hj = (_read_only(x[j]) for x in (mats.cr_sat, mats.dr_sat, mats.yz, mats.yu,
+                                                                   mats.ya, h))
+            self._done[i] = SimpleNamespace(phi=phi, gam=gam, phi_h=phi_h, gam_h=gam_h, cr=cr, dr=dr,
+                                            y_rows=(yz, yu, ya), psi=psi, h=hj, ms=ms)
+            if self._inputs is not None:
+                OPENED_EDGES.put(self._inputs[0], (self._inputs[1], i), self._done[i])
+
+
+def _read_only(x: np.ndarray) -> np.ndarray:
+    """A read-only copy of ``x`` (what :data:`OPENED_EDGES` shares between designs)."""
+    x = x.copy()
+    x.flags.writeable = False
+    return x
 
 
 def frozen_check(model, coefs: list, hold_s: float) -> FrozenCheck:
@@ -313,8 +348,8 @@ def edge_transitions(model: VibrationModel, fs: FlightSamples, sched: Schedule, 
     edges = Edges(keys, coefs, mats, stacked, ts, None, points, ms_rows, None if sampled else step,
                   sampled_factors if sampled else None)
     if saturation:  # the Edges' own rows of the mean squares (a record zero everywhere dropped)
-        edges.saturated = make_saturated if sampled else SaturatedEdges(saturated_stack, len(keys), ts, points,
-                                                                        edges.ms_rows)
+        edges.saturated = make_saturated if sampled else SaturatedEdges(
+            saturated_stack, len(keys), ts, points, edges.ms_rows, model.opened_inputs(values), rows)
     if model.controller is not None:  # the frozen loop's stability at every edge (the passive structure is)
         edges.frozen_source = (stacked[0], model.loop_states(), ts) if sampled else (a, model.loop_states(), None)
     return edges

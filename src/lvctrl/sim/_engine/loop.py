@@ -263,6 +263,13 @@ class VibrationModel:
         out = LoopMatrices.stacked([self.matrices(c, scaled=scaled, saturation=saturation) for c in picked])
         return out if closed or not saturation else out.opened()
 
+    def opened_inputs(self, coefs: list):
+        """``(anchor, key)``: what this loop opened at the force on ``coefs`` is computed from,
+        for :class:`~lvctrl.sim._engine.edges.SaturatedEdges` to find an earlier design's opened
+        loop without building it: an object kept for the session (compared by identity) and a
+        hashable key; None where the model does not say (the opened loop is then built)."""
+        return None
+
     def remap(self, z: np.ndarray, before: Coefficients, after: Coefficients) -> None:
         """Map the structure's states in place across a mass step at one hold edge."""
         raise NotImplementedError

@@ -260,6 +260,32 @@ class AxialModel(VibrationModel):
         dr_s = np.concatenate([dr_s, d_act[:, :, None]], axis=2)
         return LoopMatrices(a, b, cr, dr, lz, lu, y_z, y_u, y_a, a_s, b_s, cr_s, dr_s)
 
+    def opened_inputs(self, coefs: list):
+        """``(the kept plant at coefs, key)``: the opened loop (:meth:`loop_stack` with
+        ``closed=False``) reads the plant, its inputs and outputs at the edges (``_shared``, kept
+        for the session: its identity names them, with the vehicle and isolator), the filters
+        and the layout (the vehicle's), and of the controller only its state matrices ``A``,
+        ``B`` and sensor rows (the held force replaces its output rows, a PID's gains); None for
+        a gain schedule (its matrices vary over the flight).
+
+        Parameters
+        ----------
+        coefs : list of Coefficients
+            The coefficients at every block edge (the list :meth:`loop_stack` is given).
+
+        Returns
+        -------
+        tuple or None
+            ``(anchor, key)``: the kept plant (compared by identity) and a hashable key.
+        """
+        ctrl = self.controller
+        if ctrl is not None and hasattr(ctrl, "at"):
+            return None
+        own = () if ctrl is None else tuple(
+            (x.tobytes(), x.shape) for x in (np.asarray(ctrl.A, dtype=float), np.asarray(ctrl.B, dtype=float))
+        ) + (tuple(self.sensor_rows),)
+        return self._shared(coefs, True), (self.n, own)
+
     def _shared(self, coefs: list, scaled: bool) -> tuple:
         """``(Ap, Bp, Cp, Dp, total mass, Gz, Gu, rates, Yz, Yu, Ya)`` at every one of ``coefs``
         and the actuator's column ``e_a`` of the plant input: the plant, its input maps and its
