@@ -169,6 +169,12 @@ def test_tolerance_factor_closed_forms():
     for bad in (1, 2.5):
         with pytest.raises(ValueError, match=r"n: got .*; allowed: an integer >= 2"):
             tolerance_factor(bad)
+    # computed with scipy.special (not importing scipy.stats): the very numbers of scipy.stats'
+    # noncentral t and normal quantiles, k = nct.ppf(c, n - 1, z_p sqrt(n)) / sqrt(n), every bit
+    for n in (2, 3, 8, 10, 16, 50, 100, 1000):
+        for p, c in ((0.95, 0.5), (0.99, 0.5), (0.95, 0.9), (0.9987, 0.95)):
+            want = float(stats.nct.ppf(c, n - 1, stats.norm.ppf(p) * np.sqrt(n)) / np.sqrt(n))
+            assert tolerance_factor(n, p, c) == want, (n, p, c)
 
 
 def test_compare_mpe_is_the_limit_of_the_flights_verified_one_by_one(tmp_path, capsys):

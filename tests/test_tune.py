@@ -457,3 +457,23 @@ def test_the_polish_finds_a_bowls_bottom_and_the_finalists_keep_the_start():
     picked = finalists(hist, grade, k=3)
     assert len(picked) == 4 and [s.values for s, _ in picked][-1] == start.values
     assert [f.score for _, f in picked] == sorted(f.score for _, f in picked)
+
+
+def test_the_searchs_latin_hypercube_is_scipys_and_moves_the_generator_as_it_does():
+    # lvctrl.studies._search.latin_hypercube (written here, so a tune need not import
+    # scipy.stats: 0.74 s) must give scipy.stats.qmc.LatinHypercube's points with its defaults,
+    # every bit, and leave the seeded generator where scipy leaves it (the search's evolution
+    # draws from it next): so a seeded tune asks for the same candidates as before
+    from scipy.stats import qmc
+
+    from lvctrl.studies._search import latin_hypercube
+
+    for n, d in ((29, 3), (49, 5), (1, 1), (7, 12)):
+        ours, theirs = np.random.default_rng(20261225), np.random.default_rng(20261225)
+        got = latin_hypercube(n, d, ours)
+        want = qmc.LatinHypercube(d=d, rng=theirs).random(n)
+        assert got.shape == (n, d) and np.array_equal(got, want), (n, d)
+        assert np.array_equal(ours.random(4), theirs.random(4)) and \
+            np.array_equal(ours.spawn(1)[0].random(3), theirs.spawn(1)[0].random(3))
+        # one point in each of the n strata of every dimension
+        assert all(sorted(np.floor(got[:, j] * n).astype(int).tolist()) == list(range(n)) for j in range(d))

@@ -43,17 +43,22 @@ __all__ = ["tolerance_factor", "tolerance_limit", "tolerance_floor", "Environmen
 def tolerance_factor(n: int, p: float = 0.95, confidence: float = 0.5) -> float:
     """The one-sided normal tolerance factor ``k`` for ``n`` samples (module notes).
 
+    It is the ``confidence`` quantile of the noncentral t distribution with ``n - 1`` degrees
+    of freedom and noncentrality ``z_p sqrt(n)``, over ``sqrt(n)``: ``scipy.special.nctdtrit``
+    and ``ndtri``, the functions ``scipy.stats.nct.ppf`` and ``norm.ppf`` evaluate (the same
+    numbers, ``tests/test_studies.py``), without importing ``scipy.stats`` (0.74 s a process).
+
     >>> round(tolerance_factor(10), 4)  # P95/50 of 10 flights
     1.7016
     """
-    from scipy import stats  # here: scipy.stats takes 0.7 s to import, and only this needs it
+    from scipy import special
 
     from .._validation import require
 
     require(isinstance(n, (int, np.integer)) and n >= 2, "n", n, "an integer >= 2 (flights)")
     require(0.0 < p < 1.0, "p", p, "0 < p < 1")
     require(0.0 < confidence < 1.0, "confidence", confidence, "0 < confidence < 1")
-    return float(stats.nct.ppf(confidence, n - 1, stats.norm.ppf(p) * np.sqrt(n)) / np.sqrt(n))
+    return float(special.nctdtrit(n - 1, special.ndtri(p) * np.sqrt(n), confidence) / np.sqrt(n))
 
 
 def tolerance_limit(values, p: float = 0.95, confidence: float = 0.5, axis: int = 0) -> np.ndarray:

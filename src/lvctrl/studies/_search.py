@@ -5,9 +5,10 @@ checkpointed and parallel over a generation.
 to the objective's steps where a verdict flips, parallel over a generation's candidates
 (``workers=``, ``updating="deferred"``) and reproducible from a seeded
 ``numpy.random.Generator``; it ships with scipy, a core dependency.  The first population is
-the start and a Latin hypercube around it (``scipy.stats.qmc.LatinHypercube``), so the
-result is never worse than a feasible start; its size is ``min(10 d, budget / 5)`` (at least
-5) for ``d`` free parameters, and whole generations fill the budget.  The search runs on the
+the start and a Latin hypercube around it (:func:`latin_hypercube`, the draws of
+``scipy.stats.qmc.LatinHypercube``), so the result is never worse than a feasible start; its
+size is ``min(10 d, budget / 5)`` (at least 5) for ``d`` free parameters, and whole
+generations fill the budget.  The search runs on the
 unit cube (a parameter's :meth:`~lvctrl.studies._space.FreeParameter.value` maps it, on the
 logarithm where its bounds span a decade).
 
@@ -44,7 +45,7 @@ from ._runs import Execution, execution_options, parallel_map
 from ._space import FreeParameter
 from ._tuned import Candidate
 
-__all__ = ["search", "population_size", "SearchOptions"]
+__all__ = ["search", "population_size", "latin_hypercube", "SearchOptions"]
 
 
 #: the most candidates a search's budget may ask for
@@ -227,6 +228,28 @@ def population_size(n_free: int, budget: int) -> int:
     return int(min(budget, max(5, min(10 * n_free, budget // 5))))
 
 
+def latin_hypercube(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` points of a Latin hypercube on the unit cube of ``d`` dimensions (McKay, Beckman
+    and Conover 1979): each dimension cut into ``n`` equal strata, one point in each, at a
+    uniform place within it, the strata paired at random between dimensions.
+
+    The draws of ``scipy.stats.qmc.LatinHypercube(d, rng=rng).random(n)`` with its defaults (a
+    generator spawned from ``rng``; its ``n x d`` uniform places, then one shuffle of the
+    strata per dimension), so a seeded search is the one it was (``tests/test_tune.py``),
+    without importing ``scipy.stats`` (0.74 s a process).
+
+    >>> pts = latin_hypercube(4, 2, np.random.default_rng(0))
+    >>> sorted((pts[:, 0] * 4).astype(int).tolist()), bool(((pts >= 0) & (pts < 1)).all())
+    ([0, 1, 2, 3], True)
+    """
+    own = rng.spawn(1)[0]
+    places = own.uniform(size=(n, d))
+    strata = np.tile(np.arange(1, n + 1), (d, 1))
+    for row in strata:
+        own.shuffle(row)
+    return (strata.T - places) / n
+
+
 def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.random.Generator,
            workers: int = 1, checkpoint=None, fingerprint: str = "", progress: bool = False,
            client=None, prune: bool = False) -> list[Candidate]:
@@ -236,13 +259,12 @@ def search(params: tuple[FreeParameter, ...], grade, *, budget: int, rng: np.ran
     ``dask.distributed.Client``).  With ``prune`` a trial is graded ``grade(values, beat)``
     against the score of the member it competes with (module notes)."""
     from scipy.optimize import differential_evolution
-    from scipy.stats import qmc
 
     d = len(params)
     n = population_size(d, budget)
     generations = max(0, budget // n - 1)
     start = np.array([p.unit(p.start) for p in params])
-    init = np.vstack([start, qmc.LatinHypercube(d=d, seed=rng).random(n - 1)]) if n > 1 else start[None]
+    init = np.vstack([start, latin_hypercube(n - 1, d, rng)]) if n > 1 else start[None]
     evals = _Evaluations(params, grade, workers, checkpoint, fingerprint, progress, n * (generations + 1),
                          client, prune)
     if generations == 0:  # the budget is one population: no evolution
