@@ -201,3 +201,27 @@ def test_the_console_script_loads_openblas_without_threads_of_its_own():
     env["OPENBLAS_NUM_THREADS"] = "2"  # the caller's value, kept
     out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
     assert all(t == 2 for t in json.loads(out.stdout.splitlines()[-1]))
+
+
+def test_the_console_script_defers_the_numpy_modules_lvctrl_does_not_use():
+    # scipy 1.17's array_api_compat star-imports numpy, loading numpy.f2py (its Fortran parser,
+    # charset_normalizer), numpy.testing and numpy.ma in every process that imports scipy.linalg;
+    # after run() (lvctrl._startup.prepare_process) they are lazy: not executed by that import,
+    # executed, and working, at their first use
+    import subprocess
+    import sys
+
+    script = ("import json, sys\n"
+              "{prepare}\n"
+              "import scipy.linalg\n"
+              "ran = ['numpy.f2py.crackfortran' in sys.modules, 'numpy.ma.core' in sys.modules]\n"
+              "import numpy as np\n"
+              "np.testing.assert_allclose(np.ma.masked_array([1.0, 2.0], [0, 1]).sum(), 1.0)\n"
+              "print(json.dumps(ran + ['numpy.ma.core' in sys.modules]))\n")
+    plain = subprocess.run([sys.executable, "-c", script.format(prepare="")], capture_output=True, text=True,
+                           check=True)
+    assert json.loads(plain.stdout) == [True, True, True]  # why the deferral is there
+    lean = subprocess.run([sys.executable, "-c", script.format(
+        prepare="from lvctrl._startup import prepare_process; prepare_process(); prepare_process()")],
+        capture_output=True, text=True, check=True)
+    assert json.loads(lean.stdout) == [False, False, True]

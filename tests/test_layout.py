@@ -126,11 +126,12 @@ def test_no_import_circles_and_no_private_names_across_modules():
 
 
 #: the wings in the order they may import: each only those before it (or itself); the
-#: leaves (validation, outputs, blas, external, lazy, kept, provenance, plotting) import none of the wings
-WING_ORDER = ["errors", "_validation", "_outputs", "_blas", "_external", "_lazy", "_kept", "_provenance", "plotting",
-              "model", "flight", "design", "sim", "studies", "_designer_widget", "_interactive", "_caches", "_commands",
-              "_cli"]
-LEAVES = ("errors", "_validation", "_outputs", "_blas", "_external", "_lazy", "_kept", "_provenance", "plotting")
+#: leaves (validation, outputs, startup, blas, external, lazy, kept, provenance, plotting) import none of the wings
+WING_ORDER = ["errors", "_validation", "_outputs", "_startup", "_blas", "_external", "_lazy", "_kept", "_provenance",
+              "plotting", "model", "flight", "design", "sim", "studies", "_designer_widget", "_interactive", "_caches",
+              "_commands", "_cli"]
+LEAVES = ("errors", "_validation", "_outputs", "_startup", "_blas", "_external", "_lazy", "_kept", "_provenance",
+          "plotting")
 
 
 def _lvctrl_imports(path: Path, package_root: Path) -> list[tuple[int, str]]:

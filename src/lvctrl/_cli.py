@@ -28,6 +28,7 @@ from ._commands import (
     cmd_verify,
 )
 from ._outputs import check_output_dir, check_output_file
+from ._startup import prepare_process
 from .errors import OutputError, WriteError
 
 # Each command imports what it uses when it runs (inside main's error handling), so
@@ -584,11 +585,10 @@ def run() -> int:
     """The console-script entry point: :func:`main` with Ctrl-C during start-up handled.  After
     a Ctrl-C (130) the process ends at once, streams flushed, without the interpreter's
     finalization, which a pool's threads caught mid-call could abort (outputs are renamed
-    into place whole: none is half-written).  Every command's BLAS runs one thread, so
-    ``OPENBLAS_NUM_THREADS`` is 1 (unless set) before numpy and scipy load OpenBLAS, which
-    otherwise starts threads that spin ~0.1 s each on the cores the command needs."""
-    import os
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    into place whole: none is half-written).  The process is prepared before numpy and scipy
+    load (:func:`lvctrl._startup.prepare_process`: one OpenBLAS thread, numpy's unused
+    submodules deferred)."""
+    prepare_process()
     try:
         code = main()
     except KeyboardInterrupt:
@@ -597,6 +597,7 @@ def run() -> int:
         say("lvctrl: interrupted")
         code = 130
     if code == 130:
+        import os
         for stream in (s for s in (sys.stdout, sys.stderr) if s is not None):
             with contextlib.suppress(OSError, ValueError):
                 stream.flush()
