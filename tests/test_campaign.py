@@ -230,7 +230,7 @@ def test_ctrl_c_twice_at_any_moment_is_one_line_and_130():
 
     for delay in (0.25, 0.4, 0.6, 0.9, 1.3, 2.0):
         proc = subprocess.Popen([sys.executable, "-c", "import sys; from lvctrl._cli import run; sys.exit(run())",
-                                 "compare", "designs/pid_32hz_rocking.toml", "--seeds", "60", "--workers", "2",
+                                 "compare", "designs/pid_32hz_rocking.toml", "--seeds", "120", "--workers", "2",
                                  "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                                 start_new_session=True)
         time.sleep(delay)

@@ -225,3 +225,23 @@ def test_the_console_script_defers_the_numpy_modules_lvctrl_does_not_use():
         prepare="from lvctrl._startup import prepare_process; prepare_process(); prepare_process()")],
         capture_output=True, text=True, check=True)
     assert json.loads(lean.stdout) == [False, False, True]
+
+
+def test_a_ctrl_c_after_the_console_scripts_command_is_ignored_not_its_death():
+    # after run()'s command is done, SIGINT stays ignored while the process exits (a finished
+    # command's Ctrl-C would otherwise meet Python's handler and kill it by the signal, status
+    # -2 and no line: what CI saw when a comparison ended as the signal arrived); main() called
+    # in a process of its own caller's puts the caller's handler back
+    import subprocess
+    import sys
+
+    script = ("import signal, sys\n"
+              "from lvctrl._cli import {fn}\n"
+              "code = {call}\n"
+              "print(code, signal.getsignal(signal.SIGINT) is signal.SIG_IGN,"
+              " signal.getsignal(signal.SIGINT) is signal.default_int_handler)\n")
+    for fn, call, want in (("run", "(sys.argv.__setitem__(slice(1, None), ['masses']), run())[1]", "0 True False"),
+                           ("main", "main(['masses'])", "0 False True")):
+        out = subprocess.run([sys.executable, "-c", script.format(fn=fn, call=call)], capture_output=True,
+                             text=True, check=True)
+        assert out.stdout.splitlines()[-1] == want, (fn, out.stdout[-200:])

@@ -128,8 +128,8 @@ def test_disk_full_mid_write_leaves_the_old_file(tmp_path, monkeypatch, capsys):
 def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
     good = tmp_path / "good.csv"
     good.write_text("t_s,a\n0,1\n")
-    # a comparison of 40 seeds on one worker runs for several seconds
-    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "40",
+    # a comparison of 80 seeds on one worker runs for several seconds
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "80",
                                       "--workers", "1", "--quiet", "--csv", str(good)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(2.0)
@@ -147,7 +147,7 @@ def test_ctrl_c_exits_130_and_keeps_the_previous_file(tmp_path):
 @pytest.mark.parametrize("workers", ["1", "2"])
 def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
     # a terminal's Ctrl-C reaches the whole process group: the parent and its workers
-    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "60",
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "120",
                                       "--workers", workers, "--quiet"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
@@ -490,7 +490,7 @@ def test_a_figure_onto_a_full_disk_is_one_line_and_status_1(capsys):
 @pytest.mark.slow
 def test_a_second_ctrl_c_while_workers_stop_is_still_one_line():
     # an impatient user presses Ctrl-C twice: the second must not interrupt the clean-up
-    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "60",
+    proc = subprocess.Popen(LVCTRL + ["compare", str(DESIGNS / "pid_32hz_rocking.toml"), "--seeds", "120",
                                       "--workers", "2", "--quiet"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)

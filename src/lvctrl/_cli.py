@@ -28,7 +28,7 @@ from ._commands import (
     cmd_verify,
 )
 from ._outputs import check_output_dir, check_output_file
-from ._startup import prepare_process
+from ._startup import own_process, prepare_process
 from .errors import OutputError, WriteError
 
 # Each command imports what it uses when it runs (inside main's error handling), so
@@ -455,9 +455,8 @@ def main(argv: list[str] | None = None) -> int:
         out.flush()
         sys.stdout = out._stream
         if previous is not None and not _CTRL_C:  # after a Ctrl-C, later ones stay ignored to the end
-            import signal
-
-            signal.signal(signal.SIGINT, previous)
+            import signal  # the console script's process ends with the command: a Ctrl-C now is ignored,
+            signal.signal(signal.SIGINT, signal.SIG_IGN if own_process() else previous)  # not its death
         if out.broken:
             say("lvctrl: standard output closed; the files asked for were written" if closed else
                 "lvctrl: output pipe closed; the files asked for were written")

@@ -12,6 +12,9 @@
   none of which lvctrl uses.  A meta-path finder gives those three an
   ``importlib.util.LazyLoader``: the module exists at once, its code runs at its first
   attribute access.
+* Once the command is done, a Ctrl-C is ignored while the process exits (:func:`own_process`,
+  read by :func:`lvctrl._cli.main`), rather than left to Python's handler, whose
+  ``KeyboardInterrupt`` then would kill the finished process by its signal, with no line.
 
 >>> import numpy
 >>> type(_Deferred.find_spec("numpy.ma", numpy.__path__).loader).__name__
@@ -27,7 +30,7 @@ import importlib.util
 import os
 import sys
 
-__all__ = ["prepare_process", "DEFERRED"]
+__all__ = ["prepare_process", "own_process", "DEFERRED"]
 
 #: the modules loaded at their first use rather than when imported
 DEFERRED = frozenset({"numpy.f2py", "numpy.testing", "numpy.ma"})
@@ -48,6 +51,10 @@ class _Deferred:
         return spec
 
 
+#: non-empty once :func:`prepare_process` ran
+_OWN: list = []
+
+
 def prepare_process() -> None:
     """One BLAS thread (unless ``OPENBLAS_NUM_THREADS`` is set) and the numpy submodules lvctrl
     does not use deferred (:data:`DEFERRED`), for a process that is lvctrl's own: call it before
@@ -55,3 +62,11 @@ def prepare_process() -> None:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     if not any(isinstance(f, _Deferred) for f in sys.meta_path):
         sys.meta_path.insert(0, _Deferred())
+    _OWN.append(True)
+
+
+def own_process() -> bool:
+    """Whether :func:`prepare_process` ran: the process is the ``lvctrl`` command's, and ends
+    with it (so once a command is done a Ctrl-C is ignored rather than left to kill the
+    process by its signal, with no line, while it exits)."""
+    return bool(_OWN)
