@@ -455,8 +455,8 @@ def main(argv: list[str] | None = None) -> int:
         out.flush()
         sys.stdout = out._stream
         if previous is not None and not _CTRL_C:  # after a Ctrl-C, later ones stay ignored to the end
-            import signal  # the console script's process ends with the command: a Ctrl-C now is ignored,
-            signal.signal(signal.SIGINT, signal.SIG_IGN if own_process() else previous)  # not its death
+            import signal  # the console script's own process ignores a Ctrl-C once done (not its death)
+            signal.signal(signal.SIGINT, signal.SIG_IGN if own_process() else previous)
         if out.broken:
             say("lvctrl: standard output closed; the files asked for were written" if closed else
                 "lvctrl: output pipe closed; the files asked for were written")

@@ -51,22 +51,17 @@ class _Deferred:
         return spec
 
 
-#: non-empty once :func:`prepare_process` ran
-_OWN: list = []
-
-
 def prepare_process() -> None:
     """One BLAS thread (unless ``OPENBLAS_NUM_THREADS`` is set) and the numpy submodules lvctrl
     does not use deferred (:data:`DEFERRED`), for a process that is lvctrl's own: call it before
     numpy and scipy are imported.  Idempotent."""
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    if not any(isinstance(f, _Deferred) for f in sys.meta_path):
+    if not own_process():
         sys.meta_path.insert(0, _Deferred())
-    _OWN.append(True)
 
 
 def own_process() -> bool:
-    """Whether :func:`prepare_process` ran: the process is the ``lvctrl`` command's, and ends
-    with it (so once a command is done a Ctrl-C is ignored rather than left to kill the
-    process by its signal, with no line, while it exits)."""
-    return bool(_OWN)
+    """Whether :func:`prepare_process` ran (its finder is in ``sys.meta_path``): the process is
+    the ``lvctrl`` command's, and ends with it (so once a command is done a Ctrl-C is ignored
+    rather than left to kill the process by its signal, with no line, while it exits)."""
+    return any(isinstance(f, _Deferred) for f in sys.meta_path)

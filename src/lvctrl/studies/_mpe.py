@@ -46,7 +46,7 @@ def tolerance_factor(n: int, p: float = 0.95, confidence: float = 0.5) -> float:
     It is the ``confidence`` quantile of the noncentral t distribution with ``n - 1`` degrees
     of freedom and noncentrality ``z_p sqrt(n)``, over ``sqrt(n)``: ``scipy.special.nctdtrit``
     and ``ndtri``, the functions ``scipy.stats.nct.ppf`` and ``norm.ppf`` evaluate (the same
-    numbers, ``tests/test_studies.py``), without importing ``scipy.stats`` (0.74 s a process).
+    numbers, ``tests/test_loads.py``), without importing ``scipy.stats`` (0.74 s a process).
 
     >>> round(tolerance_factor(10), 4)  # P95/50 of 10 flights
     1.7016

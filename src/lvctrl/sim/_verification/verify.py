@@ -232,12 +232,12 @@ def verify(
             chunk = seeds[c:c + SEED_CHUNK]
             out += _fly_verified(plan, flight, samples, seeds_draws(k0, k1, chunk), chunk, tuple(chunk))
         return out
-    kept = white_noise is None and isinstance(seed, (int, np.integer)) and not isinstance(seed, bool) and seed >= 0
+    integer = white_noise is None and isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
     # an integer seed's draws kept for the session (read-only), as a list of seeds' are
-    draws = seed_draws(k0, k1, int(seed)) if kept else noise_draws(k0, k1, seed, white_noise)
+    draws = seed_draws(k0, k1, int(seed)) if integer and seed >= 0 else noise_draws(k0, k1, seed, white_noise)
     flight, samples = _span_flight(veh, k0, k1, draws, coupled)
     label = seed if white_noise is None else "white_noise"
-    shared = (int(seed),) if isinstance(seed, (int, np.integer)) and white_noise is None and not coupled else None
+    shared = (int(seed),) if integer and not coupled else None
     return _fly_verified(plan, flight, samples, draws[None], [label], shared)[0]
 
 
