@@ -405,3 +405,57 @@ def test_saturated_holds_kept_for_a_design_whose_opened_loop_is_the_same():
     iso = dataclasses.replace(base, isolator=dataclasses.replace(base.isolator, freq_hz=base.isolator.freq_hz * 1.1))
     _, _, other = saturated(iso)
     assert len(SATURATED_HOLDS) == 8 and not np.array_equal(other[0].phi, first[0].phi)
+
+
+_ADVICE_PROBE = r"""
+import numpy as np
+from pathlib import Path
+import lvctrl
+from lvctrl.sim._engine.engine import Stepper
+from lvctrl.sim._engine.pages import ordinary_pages
+from lvctrl.sim._engine.samples import noise_draws, span_flight
+from lvctrl.sim._loops.axial import AxialModel
+
+def advised(a):
+    # the VmFlags of the mapping holding a's middle byte (numpy advises from the page after
+    # the allocation's first): "hg" is madvise(MADV_HUGEPAGE)
+    addr, inside = a.ctypes.data + a.nbytes // 2, False
+    for line in open("/proc/self/smaps"):
+        head = line.split()[0]
+        if "-" in head and not head.endswith(":"):
+            lo, hi = (int(x, 16) for x in head.split("-"))
+            inside = lo <= addr < hi
+        elif inside and line.startswith("VmFlags:"):
+            return "hg" in line.split()[1:]
+    raise AssertionError("no mapping holds the array")
+
+veh = lvctrl.load_vehicle()
+design = lvctrl.load_design(Path(DESIGN))
+flight, fs = span_flight(veh, 8000, 8400)
+st = Stepper(AxialModel(design, veh), flight, 20.0, 400, samples=fs)
+big = np.empty((128, 400, 13))
+with ordinary_pages():
+    inside = np.empty((128, 400, 13))
+after = np.empty((128, 400, 13))
+rec = st.run(np.stack([noise_draws(8000, 8400, s, None) for s in range(128)]))[0].record
+print(advised(big), advised(inside), advised(after), advised(rec.base), rec.base.nbytes >= 4 << 20)
+"""
+
+
+def test_the_flights_records_are_allocated_without_the_huge_page_advice(tmp_path):
+    # numpy advises huge pages for allocations of 4 MiB or more (numpy's alloc.c,
+    # madvise(MADV_HUGEPAGE)); the kernel lists the advice as "hg" in the mapping's VmFlags
+    # (proc(5)).  A fresh process, so no earlier allocation left its advice where these land.
+    import subprocess
+    import sys
+
+    if not Path("/proc/self/smaps").is_file():
+        pytest.skip("no /proc/self/smaps here")
+    script = tmp_path / "probe.py"
+    script.write_text(f"DESIGN = {str(DESIGNS / 'pid_32hz.toml')!r}\n" + _ADVICE_PROBE)
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, check=True).stdout.split()
+    if out[0] != "True":
+        pytest.skip("numpy gives no huge-page advice on this machine")
+    # advised outside the context, not inside it, advised again after it; the engine's records
+    # (a 5.3 MB array of 128 seeds x 400 holds x 13 records) not
+    assert out == ["True", "False", "True", "False", "True"]

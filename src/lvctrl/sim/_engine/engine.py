@@ -49,6 +49,7 @@ from .edges import Edges, cached_edges, check_edge_memory, edge_transitions, fro
 from .kernels import block_runner
 from .loop import VibrationModel
 from .options import EarlyStop, EngineOptions, engine_options
+from .pages import ordinary_pages
 from .perhold import block_nodes, law_block
 from .records import SimulationRecord, first_unphysical_hold
 from .samples import FlightSamples, flight_samples, noise_draws, span_flight  # noqa: F401 - the doctest's
@@ -215,13 +216,14 @@ class Stepper:
             raise InputError(f"draws: got shape {draws.shape}; allowed: (seeds, {self.n}, 2)")
         seeds, n, points = draws.shape[0], self.n, self.points
         limits = self._limits(limits, seeds)
-        hms = np.empty((seeds, n, len(self.ms_names))) if self.ms_names else None
-        rec = np.empty((seeds, n, len(self.names)))
-        sat = np.zeros((seeds, n), dtype=bool)
         k_a, k_b = (0, n) if node_range is None else (max(0, int(node_range[0])), min(n, int(node_range[1])))
         if points > 1 and k_b <= k_a:
             raise InputError(f"node_range: got {node_range!r}; allowed: holds k_a < k_b within 0 .. {n}")
-        nodes = np.empty((seeds, k_b - k_a, points + 1, len(self.names))) if points > 1 else None
+        with ordinary_pages():  # first touched by the recursion: no wait for a huge page
+            hms = np.empty((seeds, n, len(self.ms_names))) if self.ms_names else None
+            rec = np.empty((seeds, n, len(self.names)))
+            sat = np.zeros((seeds, n), dtype=bool)
+            nodes = np.empty((seeds, k_b - k_a, points + 1, len(self.names))) if points > 1 else None
         z = np.tile(self.initial_state(), (seeds, 1))
         with np.errstate(over="ignore", invalid="ignore"):  # a diverging seed is cut where it diverged
             results, settled, dropped = self._run_blocks(draws, z, rec, sat, limits, nodes, hms, k_a,

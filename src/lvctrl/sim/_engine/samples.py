@@ -19,6 +19,7 @@ from ...flight._ascent import Flight, loads_from_state
 from ...flight._integrate import fly
 from ...model._massprops import check_flight_time, component_masses
 from ...model._vehicle import Vehicle
+from .pages import ordinary_pages
 
 __all__ = ["FlightSamples", "flight_samples", "span_flight", "span_end_s", "span_indices", "noise_draws", "seed_draws",
            "seeds_draws", "SEED_DRAWS_KEPT"]
@@ -173,5 +174,7 @@ def seed_draws(k0: int, k1: int, seed: int) -> np.ndarray:
 def seeds_draws(k0: int, k1: int, seeds) -> np.ndarray:
     """(N, k1 - k0, 2): the draws of each of ``seeds`` on samples ``k0 .. k1``, stacked (an
     integer seed's kept for the session, :func:`seed_draws`; a generator drawn from)."""
-    return np.stack([seed_draws(k0, k1, s) if isinstance(s, (int, np.integer)) else noise_draws(k0, k1, s, None)
-                     for s in seeds])
+    draws = [seed_draws(k0, k1, s) if isinstance(s, (int, np.integer)) else noise_draws(k0, k1, s, None)
+             for s in seeds]
+    with ordinary_pages():  # a fresh array the recursion reads: no wait for a huge page
+        return np.stack(draws)
