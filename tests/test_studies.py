@@ -48,6 +48,26 @@ def test_compare_pairs_runs_on_the_same_noise_and_parallel_equals_serial():
     assert {r.design: r for r in serial}["pid_32hz"].verdict == "stable"
 
 
+def test_a_comparisons_seeds_fly_in_batches_of_bounded_size_and_the_same_numbers(monkeypatch):
+    from lvctrl.studies import _runs
+
+    veh = lvctrl.load_vehicle()
+    pid = [p for p in DESIGNS if Path(p).stem == "pid_32hz"]
+    # 100 seeds of 0-90 s (36,000 holds each) on 2 workers: ceil(100 x 36,000 / (16 x 36,000)) = 7
+    # batches of 14-15 consecutive seeds; a 10 s span fits 144 seeds a batch, so the 2 workers' 2
+    whole = _runs.batches(pid[0], 100, (0.0, 90.0), veh, lateral=False, workers=2)
+    assert [len(r.seeds) for r in whole] == [15, 15, 14, 14, 14, 14, 14]
+    assert [s for r in whole for s in r.seeds] == list(range(100))
+    assert len(_runs.batches(pid[0], 100, (0.0, 10.0), veh, lateral=False, workers=2)) == 2
+    # each seed's numbers are the same whatever batch flies it: 5 seeds of 2 s (800 holds) in one
+    # batch, then 2 seeds a batch (3 batches)
+    kw = dict(n_seeds=5, span_s=(20.0, 22.0), lateral=False, execution=Execution(workers=1))
+    one = compare(pid, **kw)
+    monkeypatch.setattr(_runs, "BATCH_SEED_HOLDS", 2 * 800)
+    assert [len(r.seeds) for r in _runs.batches(pid[0], 5, (20.0, 22.0), veh, lateral=False, workers=1)] == [2, 2, 1]
+    assert compare(pid, **kw) == one
+
+
 def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
     out = tmp_path / "out.csv"
     assert main(["compare", str(ROOT / "designs" / "*.toml"), "--seeds", "2", "--span", "25:26",

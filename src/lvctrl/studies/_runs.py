@@ -528,12 +528,28 @@ def terminate_workers() -> None:
 atexit.register(terminate_workers)
 
 
+#: the most seed-holds a batch flies at once: 16 seeds of a 90 s span at 400 Hz.  A batch's
+#: largest array, its axial records (5 a hold for a comparison's metrics), is then 23 MB, under
+#: glibc's 32 MiB mmap threshold, so the memory one batch frees is reused by the next instead of
+#: being mapped anew and faulted in page by page.  Measured on the 2-core machine of issue 37,
+#: ``lvctrl compare designs/pid_32hz.toml --seeds 400 --no-lateral --workers 1``: one batch a
+#: design 10.7 s and 1.48 GB peak (956k page faults); 12, 16, 24 and 32 seeds a batch 7.2, 6.3-6.8,
+#: 7.7 and 8.5 s, peaks 221, 238, 263 and 284 MB (69k, 76k, 369k, 606k faults); ``--seeds 1000``
+#: on 2 workers 14.2 s and 1.77 GB a process (11.8 s of it in the kernel) in two batches a design,
+#: 8.3 s and 225 MB in batches of 16
+BATCH_SEED_HOLDS = 16 * 36_000
+
+
 def batches(design, n_seeds: int, span_s, vehicle, *, lateral: bool, workers: int | None,
             spectra: bool = False, engine: EngineOptions | None = None, srs_window: tuple | None = None,
             srs_q: float = 10.0) -> list[Run]:
     """The runs of one design over seeds 0 .. n_seeds-1, in as many batches as there are
-    workers to share them (a batch is flown through one set of transitions)."""
-    parts = max(1, min(n_seeds, workers or (os.cpu_count() or 1)))
+    workers to share them (a batch is flown through one set of transitions), and more where a
+    batch would fly over :data:`BATCH_SEED_HOLDS` seed-holds (its memory grows with its seeds;
+    each seed's numbers are the same whatever batch it flies in)."""
+    veh = resolve_vehicle(vehicle)
+    k0, k1 = span_indices(span_s, veh, veh.environment.sample_time_s)
+    parts = max(1, min(n_seeds, workers or (os.cpu_count() or 1)), -(-n_seeds * (k1 - k0) // BATCH_SEED_HOLDS))
     groups = np.array_split(np.arange(n_seeds), parts)
     return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, engine_options(engine),
                 srs_window, srs_q) for g in groups if g.size]
