@@ -56,27 +56,26 @@ def _fixed_array(a: np.ndarray) -> bool:
     return a is None or isinstance(a, bytes)
 
 
-def _feed(h, obj, depth: int = 0, fixed: list | None = None) -> None:
-    """Feed ``obj``'s content to ``h``; ``fixed[0]`` is set False where a part of it could change
-    later (a list, a dict, a writable array, a dataclass not frozen, any other object)."""
-    fixed = [True] if fixed is None else fixed
+def _feed(h, obj, depth: int = 0) -> bool:
+    """Feed ``obj``'s content to ``h``; whether nothing in it can change later (False for a list,
+    a dict, a writable array, a dataclass not frozen, any other object, or one holding them)."""
     if depth > 50:
         raise InputError("content_hash: got an object nested more than 50 deep; allowed: a design or a vehicle")
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        if not type(obj).__dataclass_params__.frozen:
-            fixed[0] = False
+        fixed = type(obj).__dataclass_params__.frozen
         h.update(f"<{type(obj).__name__}".encode())
         for f in dataclasses.fields(obj):
             if f.name not in _NOT_CONTENT:
                 h.update(f"|{f.name}=".encode())
-                _feed(h, getattr(obj, f.name), depth + 1, fixed)
+                fixed = _feed(h, getattr(obj, f.name), depth + 1) and fixed
         h.update(b">")
-    elif isinstance(obj, np.ndarray):
-        fixed[0] = fixed[0] and _fixed_array(obj)
+        return fixed
+    if isinstance(obj, np.ndarray):
         a = np.ascontiguousarray(obj)
         h.update(f"<array {a.dtype.str} {a.shape}>".encode())
         h.update(a.tobytes() if a.dtype != object else repr(a.tolist()).encode())
-    elif isinstance(obj, (bool, np.bool_)):
+        return _fixed_array(obj)
+    if isinstance(obj, (bool, np.bool_)):
         h.update(b"T" if obj else b"F")
     elif isinstance(obj, (int, np.integer)):
         h.update(f"i{int(obj)}".encode())
@@ -89,27 +88,27 @@ def _feed(h, obj, depth: int = 0, fixed: list | None = None) -> None:
     elif obj is None:
         h.update(b"N")
     elif isinstance(obj, (tuple, list)):
-        if isinstance(obj, list):
-            fixed[0] = False
+        fixed = isinstance(obj, tuple)
         h.update(f"[{len(obj)}".encode())
         for x in obj:
-            _feed(h, x, depth + 1, fixed)
+            fixed = _feed(h, x, depth + 1) and fixed
         h.update(b"]")
+        return fixed
     elif isinstance(obj, dict):
-        fixed[0] = False
         h.update(f"{{{len(obj)}".encode())
         for k in sorted(obj, key=str):
-            _feed(h, str(k), depth + 1, fixed)
-            _feed(h, obj[k], depth + 1, fixed)
+            _feed(h, str(k), depth + 1)
+            _feed(h, obj[k], depth + 1)
         h.update(b"}")
+        return False
     else:  # a python-control system, a callable: its matrices or its text
-        fixed[0] = False
         mats = [getattr(obj, x, None) for x in ("A", "B", "C", "D")]
         if all(m is not None for m in mats):
-            _feed(h, [np.asarray(m, dtype=float) for m in mats] + [float(getattr(obj, "dt", 0) or 0)], depth + 1,
-                  fixed)
+            _feed(h, [np.asarray(m, dtype=float) for m in mats] + [float(getattr(obj, "dt", 0) or 0)], depth + 1)
         else:
             h.update(f"r{type(obj).__name__}".encode())
+        return False
+    return True
 
 
 def content_hash(obj) -> str:
@@ -130,10 +129,10 @@ def content_hash(obj) -> str:
     kept = _HASHES.get(obj, "sha256")
     if kept is not None:
         return kept
-    h, fixed = hashlib.sha256(), [True]
-    _feed(h, obj, 0, fixed)
+    h = hashlib.sha256()
+    fixed = _feed(h, obj)
     digest = h.hexdigest()
-    if fixed[0] and dataclasses.is_dataclass(obj):  # nothing in it can change: kept for the session
+    if fixed and dataclasses.is_dataclass(obj):  # nothing in it can change: kept for the session
         _HASHES.put(obj, "sha256", digest)
     return digest
 

@@ -128,18 +128,15 @@ class Schedule:
         gain schedule's switch)?"""
         return self.events[bi]
 
+    @functools.cached_property
     def block_edges(self) -> tuple[tuple, tuple]:
         """``(lefts, ends)``: each block's two ends ``(k, side)``, known before a run: a block
         ends inside its last hold and starts from the previous one's end unless an event
         lies on that edge (formed once: a schedule is kept for the session, :data:`SCHEDULES`)."""
-        kept = self.__dict__.get("_block_edges")
-        if kept is None:
-            ends = tuple((e, -1) for e in self.ends)
-            lefts = ((0, +1),) + tuple((self.starts[bi], +1) if self.events[bi - 1] else ends[bi - 1]
-                                       for bi in range(1, len(self.starts)))
-            kept = (lefts, ends)
-            object.__setattr__(self, "_block_edges", kept)  # frozen: set once, never changed
-        return kept
+        ends = tuple((e, -1) for e in self.ends)
+        lefts = ((0, +1),) + tuple((self.starts[bi], +1) if self.events[bi - 1] else ends[bi - 1]
+                                   for bi in range(1, len(self.starts)))
+        return lefts, ends
 
     def carry_filters(self, z: np.ndarray, e: int, fs: FlightSamples, filters: tuple[slice, slice]) -> None:
         """:func:`carry_scaled_filters` of the motor and aero filters (state slices

@@ -145,7 +145,7 @@ class Stepper:
         self.edges: Edges = edges
         #: the records integrated (not a digital controller's, not one zero all through)
         self.ms_names = () if edges.ms_rows is None else tuple(names[i] for i in edges.ms_rows)
-        self.lefts, self.ends = self.sched.block_edges()
+        self.lefts, self.ends = self.sched.block_edges
         # the compiled block loop's runs: per block, the end (exclusive) of the run of blocks from it
         # to the next event (the C loop flies one in a call), and the blocks' first holds
         nb, events = len(self.sched.starts), self.sched.events
