@@ -218,6 +218,47 @@ def test_an_error_that_a_ctrl_c_caused_ends_as_the_interrupt(monkeypatch, capsys
                 _cli._main([])
 
 
+@pytest.mark.parametrize("window_s", [0.0, 60.0])
+def test_a_ctrl_c_python_dropped_still_ends_the_command_as_interrupted(monkeypatch, capsys, window_s):
+    # Python drops a KeyboardInterrupt raised inside a weakref callback or a __del__ ("Exception
+    # ignored in ..."): here the command itself swallows the first one.  A second Ctrl-C
+    # LOST_AFTER_S after it (0 here) stops the command then; one within the window is ignored (the
+    # first's clean-up may be running) and the command runs to its end: status 130 either way
+    import argparse
+    import os
+    import signal
+
+    from lvctrl import _cli
+
+    seen = []
+
+    def swallowing(args):
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # the handler runs between bytecodes
+                pass
+        except KeyboardInterrupt:
+            seen.append("first")
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(1000):
+            pass
+        seen.append("ran to its end")
+        return 0
+
+    parser = argparse.ArgumentParser()
+    parser.set_defaults(command="modes", func=swallowing)
+    monkeypatch.setattr(_cli, "build_parser", lambda: parser)
+    monkeypatch.setattr(_cli, "_CTRL_C", [])
+    monkeypatch.setattr(_cli, "LOST_AFTER_S", window_s)
+    before = signal.getsignal(signal.SIGINT)
+    try:
+        assert _cli.main([]) == 130
+    finally:
+        signal.signal(signal.SIGINT, before)  # this test process keeps its Ctrl-C
+    assert seen == (["first"] if window_s == 0.0 else ["first", "ran to its end"])
+    assert capsys.readouterr().err.strip() == "lvctrl modes: interrupted"
+
+
 @pytest.mark.slow
 def test_ctrl_c_twice_at_any_moment_is_one_line_and_130():
     # the first Ctrl-C makes every later one ignored at once: a second one during the clean-up's

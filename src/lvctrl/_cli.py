@@ -8,7 +8,10 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import os
+import signal
 import sys
+import time
 
 from . import __version__
 from ._commands import (
@@ -455,32 +458,33 @@ def main(argv: list[str] | None = None) -> int:
         out.flush()
         sys.stdout = out._stream
         if previous is not None and not _CTRL_C:  # after a Ctrl-C, later ones stay ignored to the end
-            import signal  # the console script's own process ignores a Ctrl-C once done (not its death)
+            # the console script's own process ignores a Ctrl-C once done (not its death)
             signal.signal(signal.SIGINT, signal.SIG_IGN if own_process() else previous)
         if out.broken:
             say("lvctrl: standard output closed; the files asked for were written" if closed else
                 "lvctrl: output pipe closed; the files asked for were written")
 
 
-def _on_first_ctrl_c(signum, frame):
-    """The first Ctrl-C: every later one ignored from this instant (the clean-up, an import it
-    needs, the last line it prints cannot be interrupted), then the KeyboardInterrupt that
-    ends the command with one line and status 130."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _CTRL_C.append(signum)
+def _on_ctrl_c(signum, frame):
+    """A Ctrl-C: the KeyboardInterrupt that ends the command with one line and status 130.  A
+    later one is ignored while that unwinds (the clean-up then ignores SIGINT), unless it comes
+    :data:`LOST_AFTER_S` after the last: Python drops a KeyboardInterrupt raised in a weakref
+    callback or a ``__del__`` ("Exception ignored in"), and the command goes on: it is stopped."""
+    now = time.monotonic()
+    if _CTRL_C and now - _CTRL_C[-1] < LOST_AFTER_S:
+        return
+    _CTRL_C.append(now)
     raise KeyboardInterrupt
 
 
-#: the Ctrl-C this process had (empty: none): SIGINT then stays ignored until it exits
+#: the times (``time.monotonic``) of the Ctrl-Cs that raised; :data:`LOST_AFTER_S` (s): see above
 _CTRL_C: list = []
+LOST_AFTER_S = 1.0
 
 
 def _first_ctrl_c_only():
-    """Install :func:`_on_first_ctrl_c` for SIGINT (in the main thread, where a handler can be
+    """Install :func:`_on_ctrl_c` for SIGINT (in the main thread, where a handler can be
     set); the handler it replaces, to put back, or None."""
-    import signal
     import threading
 
     if threading.current_thread() is not threading.main_thread():
@@ -488,7 +492,7 @@ def _first_ctrl_c_only():
     if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
         return None  # SIGINT ignored by whoever started us (a background job), or handled by a host
     try:
-        return signal.signal(signal.SIGINT, _on_first_ctrl_c)
+        return signal.signal(signal.SIGINT, _on_ctrl_c)
     except (ValueError, OSError):  # no signals here (an embedded interpreter)
         return None
 
@@ -520,7 +524,9 @@ def _main(argv) -> int:
         from threadpoolctl import threadpool_limits
 
         with threadpool_limits(limits=1):  # small dense matrices: BLAS threads only contend
-            return args.func(args)
+            code = args.func(args)
+        # a Ctrl-C whose KeyboardInterrupt Python dropped (_on_ctrl_c): done, outputs whole, but 130
+        return _interrupted_exit(where) if _CTRL_C else code
     except KeyboardInterrupt:
         return _interrupted_exit(where)
     except OutputError as err:
@@ -545,8 +551,6 @@ def _main(argv) -> int:
 
 def _interrupted_exit(where: str) -> int:
     """Ctrl-C: later ones ignored while the workers are stopped (not waited for); one line, 130."""
-    import signal
-
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     runs = sys.modules.get("lvctrl.studies._runs")  # no import: one the Ctrl-C cut short is half done
     if runs is not None:  # not imported: no worker pool was started
@@ -557,10 +561,7 @@ def _interrupted_exit(where: str) -> int:
 
 
 def _quiet_stdout() -> None:
-    """After a closed pipe: point stdout at /dev/null so the interpreter's final flush
-    does not raise again."""
-    import os
-
+    """After a closed pipe: stdout to /dev/null, so the interpreter's final flush does not raise again."""
     with contextlib.suppress(OSError, ValueError):
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
@@ -591,12 +592,10 @@ def run() -> int:
     try:
         code = main()
     except KeyboardInterrupt:
-        import signal
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         say("lvctrl: interrupted")
         code = 130
     if code == 130:
-        import os
         for stream in (s for s in (sys.stdout, sys.stderr) if s is not None):
             with contextlib.suppress(OSError, ValueError):
                 stream.flush()
