@@ -68,6 +68,24 @@ def test_a_comparisons_seeds_fly_in_batches_of_bounded_size_and_the_same_numbers
     assert compare(pid, **kw) == one
 
 
+def test_a_sweeps_designs_fly_in_bounded_batches_each_design_its_own_seeds(monkeypatch):
+    from lvctrl.studies import _runs
+
+    veh = lvctrl.load_vehicle()
+    path = {Path(p).stem: p for p in DESIGNS}
+    passive, pid = lvctrl.load_design(path["passive_30hz"]), lvctrl.load_design(path["pid_32hz"])
+    runs, span = [(pid, veh), (passive, veh), (pid, veh)], (20.0, 21.0)  # a design twice: two groups
+    whole = _runs.fly_designs(runs, 3, span, execution=Execution(workers=1))
+    # 3 seeds of 400 holds at 400 seed-holds a batch: 3 batches a design, the same flights in order
+    monkeypatch.setattr(_runs, "BATCH_SEED_HOLDS", 400)
+    split = _runs.fly_designs(runs, 3, span, execution=Execution(workers=2))
+    assert [len(g) for g in whole] == [3, 3, 3] and split == whole
+    assert whole[0] == whole[2] and whole[0] != whole[1]
+    # and each is the seed's own flight: its payload RMS that of verify on that seed alone
+    alone = verify(path["passive_30hz"], span_s=span, seed=2, lateral=False)
+    assert whole[1][2]["payload_rms_g"] == pytest.approx(alone.payload_rms_g, rel=1e-12)
+
+
 def test_compare_cli_csv_covers_every_design(tmp_path, capsys):
     out = tmp_path / "out.csv"
     assert main(["compare", str(ROOT / "designs" / "*.toml"), "--seeds", "2", "--span", "25:26",

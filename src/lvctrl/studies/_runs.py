@@ -44,7 +44,7 @@ from ..sim._verification.flying import fly_seeds
 from ..sim._verification.verdict import MAX_SATURATED_FRACTION, loop_findings
 
 __all__ = ["Statistic", "seed_statistics", "Run", "run", "Execution", "execution_options", "execute", "check_seeds",
-           "check_span", "batches", "MAX_WORKERS",
+           "check_span", "batches", "fly_designs", "MAX_WORKERS",
            "flight_srs", "format_rows", "usable_workers", "shutdown_workers", "terminate_workers", "worker_pool",
            "dask_client", "parallel_map", "inside_envelope", "flight_srs_frequencies", "saturation_stop"]
 
@@ -528,15 +528,11 @@ def terminate_workers() -> None:
 atexit.register(terminate_workers)
 
 
-#: the most seed-holds a batch flies at once: 16 seeds of a 90 s span at 400 Hz.  A batch's
-#: largest array, its axial records (5 a hold for a comparison's metrics), is then 23 MB, under
-#: glibc's 32 MiB mmap threshold, so the memory one batch frees is reused by the next instead of
-#: being mapped anew and faulted in page by page.  Measured on the 2-core machine of issue 37,
-#: ``lvctrl compare designs/pid_32hz.toml --seeds 400 --no-lateral --workers 1``: one batch a
-#: design 10.7 s and 1.48 GB peak (956k page faults); 12, 16, 24 and 32 seeds a batch 7.2, 6.3-6.8,
-#: 7.7 and 8.5 s, peaks 221, 238, 263 and 284 MB (69k, 76k, 369k, 606k faults); ``--seeds 1000``
-#: on 2 workers 14.2 s and 1.77 GB a process (11.8 s of it in the kernel) in two batches a design,
-#: 8.3 s and 225 MB in batches of 16
+#: the most seed-holds a batch flies at once: 16 seeds of a 90 s span at 400 Hz.  A batch's largest
+#: array, its axial records (5 a hold for a comparison's metrics), is then 23 MB, under glibc's 32 MiB
+#: mmap threshold: the memory one batch frees is reused by the next, not mapped and faulted in anew
+#: (issue 37: ``lvctrl compare designs/pid_32hz.toml --seeds 1000 --no-lateral`` 14.2 s and 1.77 GB a
+#: process in two batches a design, 8.3 s and 225 MB in batches of 16; 12, 24 or 32 were slower)
 BATCH_SEED_HOLDS = 16 * 36_000
 
 
@@ -553,6 +549,20 @@ def batches(design, n_seeds: int, span_s, vehicle, *, lateral: bool, workers: in
     groups = np.array_split(np.arange(n_seeds), parts)
     return [Run(design, tuple(int(s) for s in g), span_s, vehicle, lateral, spectra, engine_options(engine),
                 srs_window, srs_q) for g in groups if g.size]
+
+
+def fly_designs(runs: list, n_seeds: int, span_s, *, execution=None, lateral: bool = False,
+                engine: EngineOptions | None = None) -> list[list[dict]]:
+    """Each ``(design, vehicle)`` of ``runs`` flown on seeds 0 .. n_seeds-1: its seeds' :func:`run`
+    results, in order.  Each design's seeds fly in :func:`batches` of bounded memory (split for
+    memory only: the designs share the workers), every batch through :func:`execute`."""
+    groups = [batches(d, n_seeds, span_s, v, lateral=lateral, workers=1, engine=engine) for d, v in runs]
+    results = execute([t for g in groups for t in g], execution)
+    out, i = [], 0
+    for g in groups:
+        out.append([r for res in results[i:i + len(g)] for r in res])
+        i += len(g)
+    return out
 
 
 def flatten(tasks: list[Run], results: list) -> list[tuple]:

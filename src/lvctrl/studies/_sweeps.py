@@ -29,7 +29,7 @@ from ..sim._engine.options import EngineOptions, engine_options
 from ..sim._loops.lateral import isolator_floor
 from ..sim._metrics.metrics import RUN_METRICS, change_key
 from ..sim._verification.verify import baseline_design, verify
-from ._runs import Run, Statistic, check_seeds, check_span, execute, seed_statistics
+from ._runs import Statistic, check_seeds, check_span, fly_designs, seed_statistics
 
 __all__ = ["SweepResult", "sweep_passive", "sweep_hybrid", "sweep_sub", "sweep_lateral",
            "sweep_crossover", "retuned", "passive_sweep_design", "psd_crossover", "frequency_grid",
@@ -161,8 +161,7 @@ def _grid(points, n_seeds, span_s, execution, baseline_damping_ratio=None,
     bases = {i: baseline_design(v, baseline_damping_ratio) for i, v in enumerate(vehicles)}
     runs = [(bases[i], v) for i, v in enumerate(vehicles)] + [(d, v) for _, d, v in points]
     engine = engine_options(engine)
-    tasks = [Run(d, tuple(range(n_seeds)), span, v, engine=engine) for d, v in runs]  # each design's seeds together
-    chunks = execute(tasks, execution)
+    chunks = fly_designs(runs, n_seeds, span, execution=execution, engine=engine)
     metrics = [m for m in RUN_METRICS if m.name in sweep_metrics()]
     base_stats = [seed_statistics(b, metrics) for b in chunks[:len(vehicles)]]  # each vehicle's baseline, once
     out = []
@@ -311,11 +310,9 @@ def sweep_lateral(freqs_hz, *, damping_ratio: float = 0.01, n_seeds: int = 1, sp
     n = check_seeds(n_seeds)
     designs = [passive_sweep_design(f, damping_ratio) for f in freqs_hz]
     engine = engine_options(engine)
-    tasks = [Run(d, tuple(range(n)), span, veh, True, engine=engine) for d in designs]
-    results = [r for batch in execute(tasks, execution) for r in batch]
+    flights = fly_designs([(d, veh) for d in designs], n, span, execution=execution, lateral=True, engine=engine)
     rows = []
-    for i, d in enumerate(designs):
-        mine = results[i * n:(i + 1) * n]
+    for d, mine in zip(designs, flights):
         fl = isolator_floor(d, span, veh)
         row = {"isolator_hz": float(d.isolator.freq_hz), "damping_ratio": float(damping_ratio),
                "rocking_min_hz": fl.lateral_min_hz, "axial_isolator_min_hz": fl.axial_min_hz,
