@@ -469,7 +469,7 @@ def _on_ctrl_c(signum, frame):
     """A Ctrl-C: the KeyboardInterrupt that ends the command with one line and status 130.  A
     later one is ignored while that unwinds (the clean-up then ignores SIGINT), unless it comes
     :data:`LOST_AFTER_S` after the last: Python drops a KeyboardInterrupt raised in a weakref
-    callback or a ``__del__`` ("Exception ignored in"), and the command goes on: it is stopped."""
+    callback or a ``__del__`` ("Exception ignored in"): the command still running is stopped."""
     now = time.monotonic()
     if _CTRL_C and now - _CTRL_C[-1] < LOST_AFTER_S:
         return

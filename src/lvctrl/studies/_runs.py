@@ -44,7 +44,7 @@ from ..sim._verification.flying import fly_seeds
 from ..sim._verification.verdict import MAX_SATURATED_FRACTION, loop_findings
 
 __all__ = ["Statistic", "seed_statistics", "Run", "run", "Execution", "execution_options", "execute", "check_seeds",
-           "check_span", "batches", "fly_designs", "MAX_WORKERS",
+           "check_span", "batches", "fly_designs", "BATCH_SEED_HOLDS", "MAX_WORKERS",
            "flight_srs", "format_rows", "usable_workers", "shutdown_workers", "terminate_workers", "worker_pool",
            "dask_client", "parallel_map", "inside_envelope", "flight_srs_frequencies", "saturation_stop"]
 
