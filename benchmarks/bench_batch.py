@@ -26,7 +26,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 import lvctrl
 from lvctrl.sim._engine.kernels import BACKEND
 from lvctrl.sim._verification.verify import baseline_design
-from lvctrl.studies._runs import batches, execute, flatten
+from lvctrl.studies._runs import Execution, batches, execute, flatten
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -80,11 +80,11 @@ def main():
     separate = [lvctrl.verify(design, span_s=span, seed=s, lateral=False) for s in range(args.seeds)]
     print(f"(a) {args.seeds} separate verifies (design + baseline):       {t_sep:7.2f} s   (best of 2 passes)")
     for label, designs in (("design only", [design]), ("design + baseline", [design, baseline_design(veh)])):
-        tasks = [r for d in designs for r in batches(d, args.seeds, span, veh, False, args.workers)]
+        tasks = [r for d in designs for r in batches(d, args.seeds, span, veh, lateral=False, workers=args.workers)]
         times = []
         for _ in range(3):  # fresh worker processes each time; the first call in a session is slower
             t = time.perf_counter()
-            rows = flatten(tasks, execute(tasks, args.workers))
+            rows = flatten(tasks, execute(tasks, Execution(workers=args.workers)))
             times.append(time.perf_counter() - t)
         t_b = min(times)
         print(f"(b) batched, {label:18s} on {args.workers} workers:        {t_b:7.2f} s   "
