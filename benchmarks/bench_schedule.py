@@ -78,7 +78,7 @@ def main():
     pid = lvctrl.load_design(ROOT / "designs" / "pid_32hz.toml")
     k20 = twenty_state()
     t_pid = timed(pid)
-    t_20 = timed(pid, controller=k20, feedback="positive")
+    t_20 = timed(pid, controller=lvctrl.sim.Controllers(axial=k20, feedback="positive"))
     print(f"(b) {k20.nstates}-state controller {t_20:.3f} s   pid_32hz (2 states) {t_pid:.3f} s   "
           f"ratio {t_20 / t_pid:.2f}x  (target <= 2x)")
     a = lvctrl.verify(pid, lateral=False)
