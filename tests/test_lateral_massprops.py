@@ -94,3 +94,27 @@ def test_liftoff_inertia_against_an_independent_slice_sum():
 def test_time_outside_flight():
     with pytest.raises(ValueError, match="t: got 800 s, outside the flight"):
         lateral_properties(800.0)
+
+
+def test_kept_lateral_properties_are_the_stack_computed_once_and_read_only():
+    # what the isolator floor check and the lateral loop ask for every candidate of a search:
+    # the same numbers as lateral_properties_many, one object per vehicle and instants
+    from lvctrl.model._inertia import clear_module_caches, kept_lateral_properties, lateral_properties_many
+
+    veh = lvctrl.load_vehicle()
+    t = np.arange(0.0, 90.0, 1.0)
+    clear_module_caches()
+    kept = kept_lateral_properties(t, veh)
+    assert kept_lateral_properties(list(t), veh) is kept  # the same instants, given as a list
+    assert kept_lateral_properties(t[:-1], veh) is not kept
+    fresh = lateral_properties_many(t, veh)
+    for name, value in vars(fresh).items():
+        np.testing.assert_array_equal(getattr(kept, name), value)
+        if isinstance(value, np.ndarray):
+            assert not getattr(kept, name).flags.writeable and value.flags.writeable
+    import dataclasses
+
+    other = dataclasses.replace(veh)  # an equal vehicle, another object: its own stack, the same numbers
+    assert other is not veh and kept_lateral_properties(t, other) is not kept
+    with pytest.raises(ValueError, match="times"):
+        kept_lateral_properties([-1.0], veh)

@@ -29,10 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._kept import KeptByIdentity
 from ._massprops import COMPONENTS, check_flight_time, component_masses
 from ._vehicle import Stage, Vehicle, resolve_vehicle
 
 __all__ = ["cylinder_inertia", "hollow_cylinder_inertia", "LateralProperties", "lateral_properties",
+           "kept_lateral_properties",
            "lateral_properties_many"]
 
 
@@ -226,3 +228,29 @@ def lateral_properties_many(times, vehicle: Vehicle | str | None = None) -> Late
                              vehicle_cm_m=z_cm, joint_m=joints, nozzle_m=z[s_all],
                              payload_top_m=np.full(e, top_stage + p_len),
                              stage_radius_m=op_radius, interface_radius_m=np.full(e, r_p), stage_index=s_all)
+
+
+#: :func:`kept_lateral_properties`' stacks: by vehicle (its identity) and the instants' bytes
+LATERAL_STACKS = KeptByIdentity(16)
+
+
+def kept_lateral_properties(times, vehicle: Vehicle) -> LateralProperties:
+    """:func:`lateral_properties_many` of ``vehicle`` at ``times``, kept for the session (its
+    arrays read-only; the 16 latest): they do not depend on the isolator, and a search asks
+    them at the same instants for every candidate (the isolator floor's modes, the lateral
+    loop's block edges: 2.4 ms a candidate of a tune with the isolator free)."""
+    t = np.ascontiguousarray(times, dtype=float)
+    key = ("lateral", t.shape, t.tobytes())
+    kept = LATERAL_STACKS.get(vehicle, key)
+    if kept is None:
+        kept = lateral_properties_many(t, vehicle)
+        for value in vars(kept).values():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+        LATERAL_STACKS.put(vehicle, key, kept)
+    return kept
+
+
+def clear_module_caches() -> None:
+    """Forget the kept stacks (what :func:`lvctrl._caches.clear_caches` calls here)."""
+    LATERAL_STACKS.clear()

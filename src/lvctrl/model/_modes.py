@@ -44,7 +44,7 @@ from .._provenance import provenance
 from ..errors import InputError
 from ._axial import FIVE_COMPONENTS, AxialChain, resolve_isolator
 from ._chain import check_axis
-from ._inertia import lateral_properties_many
+from ._inertia import kept_lateral_properties
 from ._lateral import LateralChain, chain_arrays, check_lateral
 from ._massprops import check_flight_time, component_masses
 from ._structure import AxialLayout, reduction
@@ -375,7 +375,7 @@ def _stacked_chains(t: np.ndarray, iso_hz: float, zeta: float, veh: Vehicle, axi
     chain at each of ``t``: what :func:`~lvctrl.model._axial.axial_chain` and
     :func:`~lvctrl.model._lateral.lateral_chain` give one instant at a time."""
     if axis == "lateral":
-        arr = chain_arrays(lateral_properties_many(t, veh), isolator_hz=iso_hz, damping_ratio=zeta,
+        arr = chain_arrays(kept_lateral_properties(t, veh), isolator_hz=iso_hz, damping_ratio=zeta,
                            vehicle=veh, reading=reading)
         mass, k, c = arr["inertia_matrix"], arr["stiffness_n_m"], arr["damping_n_s_m"]
     else:

@@ -51,7 +51,7 @@ from ...design._controllers import controller_realization
 from ...design._files import Design
 from ...flight._ascent import Flight
 from ...flight._environment import Gust, gust_for
-from ...model._inertia import lateral_properties, lateral_properties_many
+from ...model._inertia import kept_lateral_properties, lateral_properties
 from ...model._lateral import (
     LATERAL_INPUTS,
     LateralChain,
@@ -198,7 +198,7 @@ class LateralModel(VibrationModel):
 
     def _stacked(self, coefs: list, scaled: bool, saturation: bool) -> LoopMatrices:
         """:meth:`matrices` of ``coefs`` as stacks (leading axis: the instants)."""
-        props = lateral_properties_many([c.t_s for c in coefs], self.vehicle)
+        props = kept_lateral_properties([c.t_s for c in coefs], self.vehicle)
         chains = chain_arrays(props, isolator_hz=self.design.isolator.freq_hz,
                               damping_ratio=self.design.isolator.damping_ratio, vehicle=self.vehicle)
         ap, bp, cp, dp = lateral_plant_matrices_many(chains, self.vehicle.earth.g0_m_s2)
