@@ -46,3 +46,10 @@ def test_bench_schedule_runs_and_flies_pid_32hz_as_verify_does():
     own = lvctrl.verify(ROOT / "designs" / "pid_32hz.toml", lateral=False).payload_rms_g
     assert m.group(2) == f"{own:.4f}"
     assert m.group(1) != m.group(2)  # the low-passes change the payload (0.3879 against 0.3884 g)
+
+
+@pytest.mark.slow
+def test_bench_sweep_runs_and_its_parallel_sweep_is_the_serial_one():
+    # the passive sweep on 2 workers against one: the benchmark compares every row
+    out = _run("benchmarks/bench_sweep.py")
+    assert "identical results: True" in out, out
