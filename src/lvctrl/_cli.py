@@ -451,7 +451,7 @@ def main(argv: list[str] | None = None) -> int:
     out = _Stdout(sys.stdout)
     closed = out.broken  # no standard output from the start (``>&-``)
     sys.stdout = out
-    previous = _first_ctrl_c_only()
+    previous = _install_ctrl_c()
     try:
         return _main(argv)
     finally:
@@ -482,7 +482,7 @@ _CTRL_C: list = []
 LOST_AFTER_S = 1.0
 
 
-def _first_ctrl_c_only():
+def _install_ctrl_c():
     """Install :func:`_on_ctrl_c` for SIGINT (in the main thread, where a handler can be
     set); the handler it replaces, to put back, or None."""
     import threading

@@ -240,7 +240,7 @@ def kept_lateral_properties(times, vehicle: Vehicle) -> LateralProperties:
     them at the same instants for every candidate (the isolator floor's modes, the lateral
     loop's block edges: 2.4 ms a candidate of a tune with the isolator free)."""
     t = np.ascontiguousarray(times, dtype=float)
-    key = ("lateral", t.shape, t.tobytes())
+    key = t.tobytes()  # lateral_properties_many ravels the instants: their values are the key
     kept = LATERAL_STACKS.get(vehicle, key)
     if kept is None:
         kept = lateral_properties_many(t, vehicle)
