@@ -16,6 +16,7 @@ import signal
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +31,9 @@ from lvctrl.studies._runs import Execution
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
 THESIS = ROOT / "src" / "lvctrl" / "data" / "thesis.toml"
-LVCTRL = [sys.executable, "-c", "import sys; from lvctrl._cli import run; sys.exit(run())"]
+#: the command as its console script runs it (pyproject.toml's [project.scripts] entry)
+ENTRY = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]["lvctrl"]
+LVCTRL = [sys.executable, "-c", "import sys; from {} import {} as run; sys.exit(run())".format(*ENTRY.split(":"))]
 
 
 def _one_line_error(err: str, *needles: str) -> None:
@@ -158,6 +161,40 @@ def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
         pytest.skip("the comparison finished before the signal arrived")
     assert proc.returncode == 130, err
     _one_line_error(err, "interrupted")
+
+
+#: a child whose Ctrl-C arrives while the command's modules load: a meta-path finder sends SIGINT
+#: when lvctrl._commands (imported by the command's parser module) is looked up
+_CTRL_C_WHILE_LOADING = """
+import os, signal, sys
+if sys.argv[1] == "ignored":
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+class CtrlC:
+    @staticmethod
+    def find_spec(name, path, target=None):
+        if name == "lvctrl._commands":
+            os.kill(os.getpid(), signal.SIGINT)
+        return None
+sys.meta_path.insert(0, CtrlC)
+sys.argv = ["lvctrl", "--version"]
+from {} import {} as run
+sys.exit(run())
+"""
+
+
+@pytest.mark.parametrize("sigint", ["default", "ignored"])
+def test_ctrl_c_while_the_command_loads_is_one_line(sigint):
+    # Python's own handler would raise KeyboardInterrupt inside the imports: a traceback, status 1
+    # (what the console script gave when it named lvctrl._cli:run); the entry's handler ends it with
+    # one line and 130.  A SIGINT the caller ignores (a background job) stays ignored: it runs on.
+    code = _CTRL_C_WHILE_LOADING.format(*ENTRY.split(":"))
+    proc = subprocess.run([sys.executable, "-c", code, sigint], capture_output=True, text=True, timeout=60)
+    if sigint == "ignored":
+        assert (proc.returncode, proc.stderr) == (0, ""), proc.stderr
+        assert proc.stdout.startswith("lvctrl ")
+    else:
+        assert proc.returncode == 130, proc.stderr
+        assert proc.stderr == "lvctrl: interrupted\n"
 
 
 def test_a_pipe_closed_early_is_not_a_traceback():

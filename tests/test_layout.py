@@ -125,13 +125,14 @@ def test_no_import_circles_and_no_private_names_across_modules():
     assert "underscore names taken from another module: 0" in out
 
 
-#: the wings in the order they may import: each only those before it (or itself); the
-#: leaves (validation, outputs, startup, blas, external, lazy, kept, provenance, plotting) import none of the wings
-WING_ORDER = ["errors", "_validation", "_outputs", "_startup", "_blas", "_external", "_lazy", "_kept", "_provenance",
-              "plotting", "model", "flight", "design", "sim", "studies", "_designer_widget", "_interactive", "_caches",
-              "_commands", "_cli"]
-LEAVES = ("errors", "_validation", "_outputs", "_startup", "_blas", "_external", "_lazy", "_kept", "_provenance",
-          "plotting")
+#: the wings in the order they may import: each only those before it (or itself); the leaves
+#: (validation, outputs, startup, version, blas, external, lazy, kept, provenance, plotting) import none of
+#: the wings; __main__, the console script's module, is the top
+WING_ORDER = ["errors", "_validation", "_outputs", "_startup", "_version", "_blas", "_external", "_lazy", "_kept",
+              "_provenance", "plotting", "model", "flight", "design", "sim", "studies", "_designer_widget",
+              "_interactive", "_caches", "_commands", "_cli", "__main__"]
+LEAVES = ("errors", "_validation", "_outputs", "_startup", "_version", "_blas", "_external", "_lazy", "_kept",
+          "_provenance", "plotting")
 
 
 def _lvctrl_imports(path: Path, package_root: Path) -> list[tuple[int, str]]:

@@ -18,15 +18,7 @@ python-control, scipy.signal and matplotlib only when a call needs them.
 ('pid', 32.0)
 """
 
-from importlib.metadata import PackageNotFoundError
-from importlib.metadata import version as _dist_version
-
 from ._lazy import lazy_names
-
-try:  # one version string: the one pyproject.toml gives the installed distribution
-    __version__ = _dist_version("lvctrl")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0+unknown"
 
 #: public name -> (module below lvctrl, attribute or None for the module itself)
 _PUBLIC = {
@@ -47,8 +39,8 @@ _PUBLIC = {
     "schedule_design": ("design._analysis", "schedule_design"),
     "errors": ("errors", None),
     "Provenance": ("_provenance", "Provenance"), "content_hash": ("_provenance", "content_hash"),
+    "__version__": ("_version", "VERSION"),  # importlib.metadata only when asked (25 ms)
 }
 
 __getattr__, __dir__, __all__ = lazy_names(__name__, _PUBLIC)
 del lazy_names  # a face offers its vocabulary, not its tools
-__all__ += ["__version__"]  # the same list __dir__ gives

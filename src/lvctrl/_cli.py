@@ -13,7 +13,6 @@ import signal
 import sys
 import time
 
-from . import __version__
 from ._commands import (
     FIGURE_POINTS_PER_HOLD,
     cmd_compare,
@@ -346,12 +345,21 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see {self.prog} --help)")
 
 
+class _Version(argparse.Action):
+    """``--version``: the installed version, looked up only when asked (importlib.metadata)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from ._version import VERSION
+        print(f"lvctrl {VERSION}")  # on stdout, as argparse's own version action
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="lvctrl",
         description="Whole-spacecraft launch vibration isolation: plants, modes, designs, verification.",
     )
-    parser.add_argument("--version", action="version", version=f"lvctrl {__version__}")
+    parser.add_argument("--version", action=_Version, nargs=0, help="show the version and exit")
     sub = parser.add_subparsers(dest="command", required=True)
     _parser_modes(sub)
     _parser_flight(sub)
@@ -582,12 +590,11 @@ def _as_option(message: str) -> str:
 
 
 def run() -> int:
-    """The console-script entry point: :func:`main` with Ctrl-C during start-up handled.  After
-    a Ctrl-C (130) the process ends at once, streams flushed, without the interpreter's
-    finalization, which a pool's threads caught mid-call could abort (outputs are renamed
-    into place whole: none is half-written).  The process is prepared before numpy and scipy
-    load (:func:`lvctrl._startup.prepare_process`: one OpenBLAS thread, numpy's unused
-    submodules deferred)."""
+    """The command (:func:`lvctrl.__main__.run` calls it): :func:`main`, a Ctrl-C during start-up
+    handled.  After a Ctrl-C (130) the process ends at once, streams flushed, without the
+    interpreter's finalization, which a pool's threads caught mid-call could abort (outputs are
+    renamed into place whole).  The process is prepared before numpy and scipy load
+    (:func:`lvctrl._startup.prepare_process`: one OpenBLAS thread, numpy's unused submodules deferred)."""
     prepare_process()
     try:
         code = main()
@@ -601,7 +608,3 @@ def run() -> int:
                 stream.flush()
         os._exit(130)
     return code
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(run())
