@@ -28,9 +28,12 @@ The figures (medians, one BLAS thread, which it prints; the recursion's backend 
 
 1. a warm verify of ``pid_32hz``, one new seed, 0-90 s, lateral off (target 20 ms): the design and its
    baseline flown, the flight, blocks and transitions kept from an earlier call;
-2. the same on 8 new seeds batched, per seed-flight (target 8 ms); both again on seeds seen before
-   (their baselines kept for the session, as a designer's repeated verify finds them: the floor is
-   the design's flight alone);
+2. the same on 8 new seeds batched, per seed-flight (target 8 ms): a seed-flight is one seed flown
+   through the flight once, the unit the issue's floor counts ("3-3.5 ms per seed-flight batched",
+   one flight's 1,400 multiply-adds per seed per hold), so 8 new seeds are 16 seed-flights, their
+   designs' 8 and their baselines' 8 (the smaller loop: the figure is their mean); the time per
+   seed, its two flights, is printed above it.  Both again on seeds seen before (their baselines
+   kept for the session, as a designer's repeated verify finds them: the design's flight alone);
 3. a design never flown: ``pid_32hz`` with ``kp`` changed, one seed, lateral off (target 40 ms),
    and ``lqg_32hz`` with ``w_stroke`` changed (target 60 ms);
 4. ``lvctrl compare designs/pid_32hz.toml --seeds 100 --no-lateral`` as a whole process (target 2 s;
@@ -207,7 +210,7 @@ def main():
         seeds = iter(range(1, 10_000))
         one = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seed=next(seeds)), args.repeat)
         eight = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False,
-                                                seeds=[next(seeds) for _ in range(8)]), max(3, args.repeat // 2)) / 8
+                                                seeds=[next(seeds) for _ in range(8)]), max(3, args.repeat // 2))
         # the same on seeds seen before: their baselines kept for the session, the design flown
         seen = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seed=0), args.repeat)
         seen8 = median_of(lambda: lvctrl.verify(pid, span_s=SPAN, lateral=False, seeds=list(range(8))),
@@ -233,7 +236,8 @@ def main():
         return float("nan") if at is None else HOLDS * (seeds * per_seed + shared) / at
 
     rows = [("warm verify, 1 new seed (design + baseline)", one, 2, 1, 0.020),
-            ("warm verify, 8 new seeds, per seed-flight", eight, 2 / 8, 8, 0.008),
+            ("warm verify, 8 new seeds, per seed (2 flights)", eight / 8, 2 / 8, 8, None),
+            ("warm verify, 8 new seeds, per seed-flight (of 16)", eight / 16, 1 / 8, 8, 0.008),
             ("warm verify, 1 seed seen (baseline kept)", seen, 1, 1, 0.020),
             ("warm verify, 8 seeds seen, per seed-flight", seen8, 1 / 8, 8, 0.008),
             ("never flown, pid_32hz kp changed", pid_nf, 1, 1, 0.040),
@@ -244,8 +248,8 @@ def main():
           f"{'target':>8s}")
     for name, t, flights, seeds, target in rows:
         f, ft = flights * floor(seeds), flights * floor(seeds, tiled)
-        print(f"{name:52s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * ft:8.2f}ms {t / ft:8.1f} "
-              f"{1e3 * target:6.0f}ms{'  met' if t <= target else ''}")
+        goal = "       -" if target is None else f"{1e3 * target:6.0f}ms{'  met' if t <= target else ''}"
+        print(f"{name:52s} {1e3 * t:8.1f}ms {1e3 * f:8.2f}ms {t / f:8.1f} {1e3 * ft:8.2f}ms {t / ft:8.1f} {goal}")
     print("# floor: the counted multiply-adds at the plain loop's rate (the issue's); tiled: at the register-"
           "tiled loop's, the most these products (multiply then add, no contraction) reach here")
 
