@@ -164,34 +164,40 @@ def test_ctrl_c_to_the_process_group_of_a_comparison(workers):
 
 
 #: a child whose Ctrl-C arrives while the command's modules load: a meta-path finder sends SIGINT
-#: when lvctrl._commands (imported by the command's parser module) is looked up
+#: when ``argv[2]`` is looked up (once; "datetime" while numpy is importing: from its C code)
 _CTRL_C_WHILE_LOADING = """
 import os, signal, sys
 if sys.argv[1] == "ignored":
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+wanted, fired = sys.argv[2], []
 class CtrlC:
     @staticmethod
     def find_spec(name, path, target=None):
-        if name == "lvctrl._commands":
+        if name == wanted and not fired and (name != "datetime" or "numpy" in sys.modules):
+            fired.append(name)
             os.kill(os.getpid(), signal.SIGINT)
         return None
 sys.meta_path.insert(0, CtrlC)
-sys.argv = ["lvctrl", "--version"]
+sys.argv = ["lvctrl", "modes", "--span", "0:1"]
 from {} import {} as run
 sys.exit(run())
 """
 
 
-@pytest.mark.parametrize("sigint", ["default", "ignored"])
-def test_ctrl_c_while_the_command_loads_is_one_line(sigint):
+@pytest.mark.parametrize("sigint,module", [("default", "lvctrl._commands"), ("ignored", "lvctrl._commands"),
+                                           ("default", "datetime")])
+def test_ctrl_c_while_the_command_loads_is_one_line(sigint, module):
     # Python's own handler would raise KeyboardInterrupt inside the imports: a traceback, status 1
     # (what the console script gave when it named lvctrl._cli:run); the entry's handler ends it with
-    # one line and 130.  A SIGINT the caller ignores (a background job) stays ignored: it runs on.
+    # one line and 130.  One inside numpy's C initialisation (its import of datetime) comes out as
+    # numpy's ImportError, which was a traceback too.  A SIGINT the caller ignores (a background
+    # job) stays ignored: the command runs on.
     code = _CTRL_C_WHILE_LOADING.format(*ENTRY.split(":"))
-    proc = subprocess.run([sys.executable, "-c", code, sigint], capture_output=True, text=True, timeout=60)
+    proc = subprocess.run([sys.executable, "-c", code, sigint, module], capture_output=True, text=True,
+                          timeout=120)
     if sigint == "ignored":
         assert (proc.returncode, proc.stderr) == (0, ""), proc.stderr
-        assert proc.stdout.startswith("lvctrl ")
+        assert proc.stdout.startswith("#")  # the modes' table
     else:
         assert proc.returncode == 130, proc.stderr
         assert proc.stderr == "lvctrl: interrupted\n"

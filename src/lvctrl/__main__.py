@@ -40,9 +40,12 @@ def run() -> int:
         signal.signal(signal.SIGINT, _during_start)
     from ._cli import run as command
 
-    if mine:  # the command installs its own (it leaves a handler not Python's alone)
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-    return command()
+    try:
+        if mine:  # the command installs its own (it leaves a handler not Python's alone)
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        return command()
+    except KeyboardInterrupt:  # in the instant before the command's handler is in place
+        _during_start(signal.SIGINT, None)
 
 
 if __name__ == "__main__":  # pragma: no cover - python -m lvctrl

@@ -598,10 +598,10 @@ def run() -> int:
     prepare_process()
     try:
         code = main()
-    except KeyboardInterrupt:
-        signal.signal(signal.SIGINT, signal.SIG_IGN)
-        say("lvctrl: interrupted")
-        code = 130
+    except (KeyboardInterrupt, Exception) as err:  # also through compiled code (numpy's ImportError)
+        if not (isinstance(err, KeyboardInterrupt) or _interrupted(err)):
+            raise
+        code = _interrupted_exit("lvctrl")
     if code == 130:
         for stream in (s for s in (sys.stdout, sys.stderr) if s is not None):
             with contextlib.suppress(OSError, ValueError):
