@@ -599,7 +599,7 @@ def run() -> int:
     try:
         code = main()
     except (KeyboardInterrupt, Exception) as err:  # also through compiled code (numpy's ImportError)
-        if not (isinstance(err, KeyboardInterrupt) or _interrupted(err)):
+        if not _interrupted(err):  # a KeyboardInterrupt itself, or an error it caused
             raise
         code = _interrupted_exit("lvctrl")
     if code == 130:
